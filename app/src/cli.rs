@@ -1,0 +1,329 @@
+//! The command-line interface: `poise solve|equations|energy|examples`.
+//!
+//! Every subcommand takes the model from flags (`--springs`, `--links`, `--set`), from a project
+//! file (positional) or from a bundled example (`--example`). `--json` prints one JSON object on
+//! stdout. Bad input gets a one-line error on stderr and exit status 2; a solve that is not
+//! `solved` exits with 1 and its diagnosis on stderr.
+
+use std::ffi::OsString;
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, anyhow, bail};
+use clap::{Args, Parser, Subcommand};
+use poise_core::{Design, DesignEquations, Param, Project, SolveOptions, examples, solve::residual_check};
+use serde_json::{Map, Value, json};
+
+#[derive(Debug, Parser)]
+#[command(name = "poise", version, about = "Poise: design statically balanced spring mechanisms")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Solve the design equations for the named unknowns, then verify the answer.
+    Solve {
+        #[command(flatten)]
+        model: ModelArgs,
+        /// Parameters to solve for, e.g. `ax1,bx1,by1,bx2,by2,k1` (default: the project's unknowns).
+        #[arg(long, value_delimiter = ',')]
+        unknowns: Vec<String>,
+        /// Starting values for unknowns, `NAME=VALUE,...`.
+        #[arg(long)]
+        guess: Vec<String>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print the design equations (the off-diagonal blocks of K_t).
+    Equations {
+        #[command(flatten)]
+        model: ModelArgs,
+        #[arg(long)]
+        json: bool,
+    },
+    /// The independent energy check of the given design (energy spread over random poses).
+    Energy {
+        #[command(flatten)]
+        model: ModelArgs,
+        #[arg(long)]
+        json: bool,
+    },
+    /// List the bundled example projects.
+    Examples {
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Debug, Args)]
+struct ModelArgs {
+    /// A project file (`*.poise.json`).
+    project: Option<PathBuf>,
+    /// A bundled example (`poise examples` lists them).
+    #[arg(long, conflicts_with = "project")]
+    example: Option<String>,
+    /// Springs as link pairs, e.g. `1-3,2-3` (spring j is the j-th pair).
+    #[arg(long, conflicts_with_all = ["project", "example"])]
+    springs: Option<String>,
+    /// Number of links, link 1 the fixed world (default: the highest link in --springs).
+    #[arg(long, requires = "springs")]
+    links: Option<usize>,
+    /// Parameter values `NAME=VALUE,NAME=VALUE` (SI units; repeatable).
+    #[arg(long)]
+    set: Vec<String>,
+}
+
+/// A model as the subcommands use it.
+struct Model {
+    design: Design,
+    unknowns: Vec<Param>,
+    source: String,
+}
+
+fn parse_assignments(specs: &[String], flag: &str) -> Result<Vec<(String, f64)>> {
+    let mut out = Vec::new();
+    for spec in specs {
+        for item in spec.split(',') {
+            let item = item.trim();
+            if item.is_empty() {
+                bail!("{flag}: empty entry in `{spec}` (expected NAME=VALUE,NAME=VALUE)");
+            }
+            let (name, value) = item.split_once('=').ok_or_else(|| anyhow!("{flag}: `{item}` is not NAME=VALUE"))?;
+            let v: f64 = value
+                .trim()
+                .parse()
+                .map_err(|_| anyhow!("{flag}: value of `{}` is not a number: `{}`", name.trim(), value.trim()))?;
+            if !v.is_finite() {
+                bail!("{flag}: value of `{}` must be finite, got `{}`", name.trim(), value.trim());
+            }
+            out.push((name.trim().to_string(), v));
+        }
+    }
+    Ok(out)
+}
+
+fn parse_springs(spec: &str) -> Result<Vec<(usize, usize)>> {
+    spec.split(',')
+        .map(|item| {
+            let item = item.trim();
+            let (a, b) =
+                item.split_once('-').ok_or_else(|| anyhow!("--springs: `{item}` is not a link pair like 1-3"))?;
+            let parse = |s: &str| {
+                s.trim().parse::<usize>().map_err(|_| anyhow!("--springs: `{item}` is not a link pair like 1-3"))
+            };
+            Ok((parse(a)?, parse(b)?))
+        })
+        .collect()
+}
+
+impl ModelArgs {
+    fn load(&self) -> Result<Model> {
+        let (project, source) = if let Some(path) = &self.project {
+            (Project::load(path)?, path.display().to_string())
+        } else if let Some(name) = &self.example {
+            (examples::example(name)?, format!("example {name}"))
+        } else if let Some(spec) = &self.springs {
+            let pairs = parse_springs(spec)?;
+            let linkage = poise_core::Linkage::from_pairs(self.links, &pairs)?;
+            (Project::from_design("", &Design::new(linkage), &[]), format!("--springs {spec}"))
+        } else {
+            bail!("no model: give a project file, --example NAME or --springs PAIRS");
+        };
+        let mut design = project.design()?;
+        for (name, v) in parse_assignments(&self.set, "--set")? {
+            design.set_named(&name, v).with_context(|| "--set".to_string())?;
+        }
+        Ok(Model { unknowns: project.unknowns()?, design, source })
+    }
+}
+
+fn named_map(items: impl IntoIterator<Item = (Param, f64)>) -> Value {
+    Value::Object(items.into_iter().map(|(p, v)| (p.to_string(), json!(v))).collect::<Map<_, _>>())
+}
+
+fn print_json(v: &Value) {
+    println!("{}", serde_json::to_string_pretty(v).unwrap_or_default());
+}
+
+fn fmt_num(v: f64) -> String {
+    if v == 0.0 || (1e-3..1e5).contains(&v.abs()) { format!("{v:.6}") } else { format!("{v:.6e}") }
+}
+
+fn run_solve(model: &ModelArgs, unknowns: &[String], guess: &[String], as_json: bool) -> Result<i32> {
+    let m = model.load()?;
+    let linkage = m.design.linkage();
+    let unknowns: Vec<Param> = if unknowns.is_empty() {
+        m.unknowns.clone()
+    } else {
+        unknowns.iter().map(|n| linkage.parse_param(n).context("--unknowns")).collect::<Result<_>>()?
+    };
+    if unknowns.is_empty() {
+        bail!("no unknowns: name the parameters to solve for with --unknowns (e.g. --unknowns k1,bx1)");
+    }
+    let mut opts = SolveOptions::default();
+    for (name, v) in parse_assignments(guess, "--guess")? {
+        opts.guess.push((linkage.parse_param(&name).context("--guess")?, v));
+    }
+    let r = m.design.solve(&unknowns, &opts)?;
+    let diagnosis = r.diagnosis();
+    if as_json {
+        print_json(&json!({
+            "status": r.status.as_str(),
+            "solution": named_map(r.solution.iter().copied()),
+            "parameters": named_map(r.design.named_values()),
+            "max_residual": r.max_residual,
+            "max_relative_residual": r.max_relative_residual,
+            "energy_spread": r.energy.energy_spread,
+            "energy_scale": r.energy.energy_scale,
+            "max_joint_torque": r.energy.max_joint_torque,
+            "poses": r.energy.poses,
+            "rank": r.rank,
+            "equations": r.equations,
+            "total_equations": r.total_equations,
+            "unknowns": r.unknowns.iter().map(|p| p.to_string()).collect::<Vec<_>>(),
+            "dropped": r.dropped,
+            "dependent": r.dependent,
+            "free": r.free.iter().map(|p| p.to_string()).collect::<Vec<_>>(),
+            "inconsistent": r.inconsistent,
+            "warnings": r.warnings,
+            "method": r.method,
+            "starts": r.starts,
+            "iterations": r.iterations,
+            "diagnosis": diagnosis,
+        }));
+    } else {
+        println!("Poise solve — {}", m.source);
+        println!("{}", diagnosis[0]);
+        println!();
+        for (p, v) in &r.solution {
+            println!("  {:<6} = {:>14}  {}", p.to_string(), fmt_num(*v), p.dimension().unit());
+        }
+        println!();
+        println!("  equations      {} of {} (rank {})", r.equations, r.total_equations, r.rank);
+        println!("  max residual   {:.3e} N·m", r.max_residual);
+        println!(
+            "  energy check   spread {:.3e} J of scale {:.3e} J over {} poses; max joint torque {:.3e} N·m",
+            r.energy.energy_spread, r.energy.energy_scale, r.energy.poses, r.energy.max_joint_torque
+        );
+        for line in &diagnosis[1..] {
+            println!("  {line}");
+        }
+    }
+    if r.is_solved() {
+        Ok(0)
+    } else {
+        for line in &diagnosis {
+            eprintln!("poise: {line}");
+        }
+        Ok(1)
+    }
+}
+
+fn run_equations(model: &ModelArgs, as_json: bool) -> Result<i32> {
+    let m = model.load()?;
+    let eqs = DesignEquations::derive(m.design.linkage());
+    let residuals = eqs.residuals(m.design.values());
+    if as_json {
+        print_json(&json!({
+            "equations": (0..eqs.len()).map(|i| eqs.format_machine(i)).collect::<Vec<_>>(),
+            "names": eqs.equations().iter().map(|e| e.name()).collect::<Vec<_>>(),
+            "residuals": residuals,
+            "links": m.design.linkage().links(),
+            "springs": m.design.linkage().springs().iter().map(|s| format!("{}-{}", s.from, s.to)).collect::<Vec<_>>(),
+        }));
+    } else {
+        println!(
+            "Design equations of {} ({} links, springs {}): each = 0",
+            m.source,
+            m.design.linkage().links(),
+            m.design.linkage().springs().iter().map(|s| format!("{}-{}", s.from, s.to)).collect::<Vec<_>>().join(",")
+        );
+        let texts: Vec<String> = (0..eqs.len()).map(|i| eqs.format_human(i)).collect();
+        let width = texts.iter().map(|t| t.chars().count()).max().unwrap_or(0);
+        for (i, e) in eqs.equations().iter().enumerate() {
+            let name = format!("{}:", e.name());
+            println!("  {name:<10} {:<width$}   residual {:>10.3e} N·m", texts[i], residuals[i]);
+        }
+    }
+    Ok(0)
+}
+
+fn run_energy(model: &ModelArgs, as_json: bool) -> Result<i32> {
+    let m = model.load()?;
+    let e = m.design.energy_check();
+    let eqs = DesignEquations::derive(m.design.linkage());
+    let (max_residual, _, _) = residual_check(&eqs, m.design.values(), SolveOptions::default().residual_rel_tol);
+    if as_json {
+        print_json(&json!({
+            "energy_spread": e.energy_spread,
+            "energy_scale": e.energy_scale,
+            "max_joint_torque": e.max_joint_torque,
+            "joint_torques": e.joint_torques,
+            "poses": e.poses,
+            "balanced": e.balanced,
+            "max_residual": max_residual,
+        }));
+    } else {
+        println!("Energy check of {} over {} random poses", m.source, e.poses);
+        println!("  energy spread     {:.3e} J (scale {:.3e} J)", e.energy_spread, e.energy_scale);
+        println!("  max joint torque  {:.3e} N·m", e.max_joint_torque);
+        for (i, t) in e.joint_torques.iter().enumerate() {
+            println!("    joint J{}        {:.3e} N·m", i + 1, t);
+        }
+        println!("  max residual      {:.3e} N·m", max_residual);
+        println!("  {}", if e.balanced { "balanced" } else { "NOT balanced" });
+    }
+    Ok(0)
+}
+
+fn run_examples(as_json: bool) -> Result<i32> {
+    let list: Vec<(String, String)> = examples::example_names()
+        .into_iter()
+        .map(|n| Ok((n.to_string(), examples::example(n)?.name)))
+        .collect::<Result<_>>()?;
+    if as_json {
+        print_json(&json!({"examples": list.iter().map(|(n, t)| json!({"name": n, "title": t})).collect::<Vec<_>>()}));
+    } else {
+        for (n, t) in list {
+            println!("{n:<20} {t}");
+        }
+    }
+    Ok(0)
+}
+
+/// Runs the CLI; returns the process exit status.
+pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                print!("{e}");
+                return 0;
+            }
+            if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                eprint!("{e}");
+                return 2;
+            }
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("error: bad arguments").trim_start_matches("error: ");
+            eprintln!("poise: {first} (see `poise --help`)");
+            return 2;
+        }
+    };
+    let result = match &cli.command {
+        Command::Solve { model, unknowns, guess, json } => run_solve(model, unknowns, guess, *json),
+        Command::Equations { model, json } => run_equations(model, *json),
+        Command::Energy { model, json } => run_energy(model, *json),
+        Command::Examples { json } => run_examples(*json),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            let msg = format!("{e:#}");
+            eprintln!("poise: {}", msg.replace('\n', " "));
+            2
+        }
+    }
+}

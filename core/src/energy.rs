@@ -1,0 +1,206 @@
+//! The independent energy check: potential energy computed straight from the geometry
+//! (½k|B−A|² per spring + m·g·y per centre of mass) at many random poses, with no use of K_t.
+//!
+//! A balanced design has the same energy in every pose, so the spread (max − min) over the
+//! poses is zero up to rounding. The residual joint torques are computed from the forces
+//! (moments about each joint of everything distal to it), again without K_t.
+
+use serde::{Deserialize, Serialize};
+
+use crate::model::Design;
+use crate::param::Param;
+use crate::rng::Rng;
+
+/// Default number of random poses for the energy check.
+pub const DEFAULT_POSES: usize = 512;
+
+/// A spread below `ENERGY_REL_TOL · energy_scale` (plus a femtojoule floor) counts as balanced.
+pub const ENERGY_REL_TOL: f64 = 1e-9;
+const ENERGY_ABS_TOL_J: f64 = 1e-15;
+
+/// A pose: the absolute angle (rad) of every moving link 2..n, measured from global x.
+pub type Pose = [f64];
+
+/// World coordinates of one pose's points.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PoseGeometry {
+    /// Joints J1..J(n−1) (J1 is the origin); `joints[i-1]` is J_i, the distal joint of link i
+    /// (for i ≥ 2) and the proximal joint of link i+1.
+    pub joints: Vec<[f64; 2]>,
+    /// Tip of the last link (its distal end).
+    pub tip: [f64; 2],
+    /// Centre of mass of each moving link 2..n (index u−2).
+    pub centres: Vec<[f64; 2]>,
+    /// Attachment points (A on the proximal link, B on the distal link) of each spring.
+    pub springs: Vec<([f64; 2], [f64; 2])>,
+}
+
+/// Energies of one pose.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PoseEnergy {
+    pub spring_j: f64,
+    pub gravity_j: f64,
+}
+
+impl PoseEnergy {
+    pub fn total_j(&self) -> f64 {
+        self.spring_j + self.gravity_j
+    }
+}
+
+/// Result of the energy check.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EnergyReport {
+    /// max − min of the total potential energy over the poses (J).
+    pub energy_spread: f64,
+    /// The size of the energy terms: the largest over the poses of Σ|spring energy| +
+    /// Σ|m g y| (J). The spread is judged against it.
+    pub energy_scale: f64,
+    /// Largest residual joint torque over poses and joints (N·m).
+    pub max_joint_torque: f64,
+    /// Largest residual torque per joint J1..J(n−1) (N·m).
+    pub joint_torques: Vec<f64>,
+    /// Number of poses checked.
+    pub poses: usize,
+    /// Whether the spread is within tolerance.
+    pub balanced: bool,
+}
+
+impl Design {
+    fn link_frame(&self, pose: &Pose, geo: &PoseGeometry, u: usize) -> ([f64; 2], [f64; 2]) {
+        if u == 1 {
+            ([0.0, 0.0], [1.0, 0.0])
+        } else {
+            let th = pose[u - 2];
+            (geo.joints[u - 2], [th.cos(), th.sin()])
+        }
+    }
+
+    fn local_to_world(origin: [f64; 2], e: [f64; 2], x: f64, y: f64) -> [f64; 2] {
+        // x along e, y along R e = (−e_y, e_x)
+        [origin[0] + x * e[0] - y * e[1], origin[1] + x * e[1] + y * e[0]]
+    }
+
+    /// Forward kinematics: joints, centres of mass and spring attachments in world coordinates.
+    /// `pose` holds the absolute angle of links 2..n.
+    pub fn geometry(&self, pose: &Pose) -> PoseGeometry {
+        let n = self.linkage().links();
+        let mut geo = PoseGeometry { joints: vec![[0.0, 0.0]], ..Default::default() };
+        let mut j = [0.0, 0.0];
+        for u in 2..=n {
+            let th = pose[u - 2];
+            let (c, s) = (th.cos(), th.sin());
+            let com = Self::local_to_world(j, [c, s], self.get(Param::Sx(u)), self.get(Param::Sy(u)));
+            geo.centres.push(com);
+            let l = self.get(Param::L(u));
+            j = [j[0] + l * c, j[1] + l * s];
+            if u < n {
+                geo.joints.push(j);
+            }
+        }
+        geo.tip = j;
+        for (i, s) in self.linkage().springs().iter().enumerate() {
+            let sp = i + 1;
+            let (oa, ea) = self.link_frame(pose, &geo, s.from);
+            let (ob, eb) = self.link_frame(pose, &geo, s.to);
+            let a = Self::local_to_world(oa, ea, self.get(Param::Ax(sp)), self.get(Param::Ay(sp)));
+            let b = Self::local_to_world(ob, eb, self.get(Param::Bx(sp)), self.get(Param::By(sp)));
+            geo.springs.push((a, b));
+        }
+        geo
+    }
+
+    /// Spring and gravity potential energy at a pose (J), from the geometry alone.
+    pub fn pose_energy(&self, pose: &Pose) -> PoseEnergy {
+        let geo = self.geometry(pose);
+        self.energy_of(&geo).0
+    }
+
+    /// Energy and the energy scale (Σ of absolute terms) of a computed geometry.
+    fn energy_of(&self, geo: &PoseGeometry) -> (PoseEnergy, f64) {
+        let g = self.get(Param::G);
+        let mut e = PoseEnergy::default();
+        let mut scale = 0.0;
+        for (i, (a, b)) in geo.springs.iter().enumerate() {
+            let k = self.get(Param::K(i + 1));
+            let d2 = (b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2);
+            let es = 0.5 * k * d2;
+            e.spring_j += es;
+            scale += es.abs();
+        }
+        for (i, c) in geo.centres.iter().enumerate() {
+            let eg = self.get(Param::M(i + 2)) * g * c[1];
+            e.gravity_j += eg;
+            scale += eg.abs();
+        }
+        (e, scale)
+    }
+
+    /// Residual joint torques at a pose (N·m): the net moment about joint J_i of the gravity
+    /// and spring forces acting on links i+1..n. Zero in every pose for a balanced design.
+    pub fn joint_torques(&self, pose: &Pose) -> Vec<f64> {
+        let geo = self.geometry(pose);
+        self.torques_of(&geo)
+    }
+
+    fn torques_of(&self, geo: &PoseGeometry) -> Vec<f64> {
+        let n = self.linkage().links();
+        let g = self.get(Param::G);
+        let cross = |r: [f64; 2], f: [f64; 2]| r[0] * f[1] - r[1] * f[0];
+        (1..n)
+            .map(|i| {
+                let ji = geo.joints[i - 1];
+                let mut t = 0.0;
+                for u in i + 1..=n {
+                    let c = geo.centres[u - 2];
+                    t += cross([c[0] - ji[0], c[1] - ji[1]], [0.0, -self.get(Param::M(u)) * g]);
+                }
+                for (j, (s, (a, b))) in self.linkage().springs().iter().zip(&geo.springs).enumerate() {
+                    if s.from <= i && s.to > i {
+                        let k = self.get(Param::K(j + 1));
+                        let f = [-k * (b[0] - a[0]), -k * (b[1] - a[1])];
+                        t += cross([b[0] - ji[0], b[1] - ji[1]], f);
+                    }
+                }
+                t
+            })
+            .collect()
+    }
+
+    /// The independent energy check at `poses` random poses (deterministic seed).
+    pub fn energy_check_with(&self, poses: usize, seed: u64) -> EnergyReport {
+        let n = self.linkage().links();
+        let mut rng = Rng::new(seed);
+        let mut pose = vec![0.0; n - 1];
+        let (mut lo, mut hi, mut scale) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+        let mut torques = vec![0.0f64; n - 1];
+        for _ in 0..poses.max(1) {
+            for th in pose.iter_mut() {
+                *th = rng.range(-std::f64::consts::PI, std::f64::consts::PI);
+            }
+            let geo = self.geometry(&pose);
+            let (e, s) = self.energy_of(&geo);
+            lo = lo.min(e.total_j());
+            hi = hi.max(e.total_j());
+            scale = scale.max(s);
+            for (t, ti) in torques.iter_mut().zip(self.torques_of(&geo)) {
+                *t = t.max(ti.abs());
+            }
+        }
+        let spread = hi - lo;
+        let max_t = torques.iter().copied().fold(0.0, f64::max);
+        EnergyReport {
+            energy_spread: spread,
+            energy_scale: scale,
+            max_joint_torque: max_t,
+            joint_torques: torques,
+            poses: poses.max(1),
+            balanced: spread.is_finite() && spread <= ENERGY_REL_TOL * scale + ENERGY_ABS_TOL_J,
+        }
+    }
+
+    /// The independent energy check at [`DEFAULT_POSES`] random poses.
+    pub fn energy_check(&self) -> EnergyReport {
+        self.energy_check_with(DEFAULT_POSES, 0x005e_edb4_1ace)
+    }
+}

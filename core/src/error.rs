@@ -1,0 +1,33 @@
+//! Typed errors of the kernel. Every message names the problem.
+
+use thiserror::Error;
+
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum CoreError {
+    #[error("`{0}` is not a parameter name (expected e.g. L2, m3, sx2, sy3, ax1, ay1, bx1, by1, k1 or g)")]
+    BadParameterName(String),
+    #[error("parameter `{name}` does not exist in this model ({why})")]
+    NotInModel { name: String, why: String },
+    #[error("parameter `{name}` must be a finite number, got {value}")]
+    NotFinite { name: String, value: f64 },
+    #[error("a linkage needs at least 2 links (the fixed world and one moving link), got {0}")]
+    TooFewLinks(usize),
+    #[error("a linkage may have at most {max} links, got {got}")]
+    TooManyLinks { got: usize, max: usize },
+    #[error("a model may have at most {max} springs, got {got}")]
+    TooManySprings { got: usize, max: usize },
+    #[error("spring {spring} joins links {from}-{to}: {why}")]
+    BadSpring { spring: usize, from: usize, to: usize, why: String },
+    #[error("`{0}` is listed twice as an unknown")]
+    DuplicateUnknown(String),
+    #[error("no unknowns given: name the parameters to solve for")]
+    NoUnknowns,
+    #[error("project file: {0}")]
+    Project(String),
+    #[error("unknown example `{name}` (available: {available})")]
+    UnknownExample { name: String, available: String },
+    #[error("I/O error on {path}: {message}")]
+    Io { path: String, message: String },
+}
+
+pub type Result<T, E = CoreError> = std::result::Result<T, E>;

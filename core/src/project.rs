@@ -1,0 +1,265 @@
+//! The project file: one pretty-printed JSON document `*.poise.json`,
+//! `{"format": "poise-project", "version": 1, ...}`.
+//!
+//! Loading checks the format tag and the version first: files from a newer Poise are refused
+//! with a message saying so, older versions are migrated step by step. Field names that were
+//! renamed keep loading through serde aliases. Saving writes a temporary file beside the target
+//! and renames it over the old one, so a crash never leaves a half-written project.
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use crate::error::{CoreError, Result};
+use crate::model::{Design, Linkage, SpringPair};
+use crate::param::Param;
+
+/// The `format` tag of a project file.
+pub const PROJECT_FORMAT: &str = "poise-project";
+/// The version this build writes.
+pub const PROJECT_VERSION: u32 = 1;
+
+/// A Poise project, as stored on disk.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Project {
+    pub format: String,
+    pub version: u32,
+    #[serde(default)]
+    pub name: String,
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    pub linkage: LinkageSpec,
+    /// Band materials (rubber-band characterisations); kept as stored until their issue lands.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub materials: Vec<Value>,
+    /// Imported rig measurements.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub measurements: Vec<Value>,
+    /// Spring-subdivision trees.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub subdivisions: Vec<Value>,
+}
+
+/// The linkage part of a project.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkageSpec {
+    /// Number of links, link 1 the fixed world.
+    #[serde(alias = "n_links")]
+    pub links: usize,
+    pub springs: Vec<SpringSpec>,
+    /// Parameter values by name (SI). Parameters not listed are 0, except `g` = 9.81.
+    #[serde(default, alias = "values")]
+    pub parameters: BTreeMap<String, f64>,
+    /// The parameters the design solves for.
+    #[serde(default)]
+    pub unknowns: Vec<String>,
+}
+
+/// One spring of the linkage.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpringSpec {
+    pub from: usize,
+    pub to: usize,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub label: Option<String>,
+}
+
+impl Project {
+    /// A project holding `design`, storing every parameter that differs from its default.
+    pub fn from_design(name: &str, design: &Design, unknowns: &[Param]) -> Project {
+        let linkage = design.linkage();
+        let parameters = design
+            .named_values()
+            .into_iter()
+            .filter(|(p, v)| *v != p.default_value() || unknowns.contains(p))
+            .map(|(p, v)| (p.to_string(), v))
+            .collect();
+        Project {
+            format: PROJECT_FORMAT.to_string(),
+            version: PROJECT_VERSION,
+            name: name.to_string(),
+            description: String::new(),
+            linkage: LinkageSpec {
+                links: linkage.links(),
+                springs: linkage.springs().iter().map(|s| SpringSpec { from: s.from, to: s.to, label: None }).collect(),
+                parameters,
+                unknowns: unknowns.iter().map(|p| p.to_string()).collect(),
+            },
+            materials: Vec::new(),
+            measurements: Vec::new(),
+            subdivisions: Vec::new(),
+        }
+    }
+
+    /// The validated linkage.
+    pub fn linkage(&self) -> Result<Linkage> {
+        Linkage::new(
+            self.linkage.links,
+            self.linkage.springs.iter().map(|s| SpringPair { from: s.from, to: s.to }).collect(),
+        )
+    }
+
+    /// The design: the linkage with its parameter values (validated).
+    pub fn design(&self) -> Result<Design> {
+        let mut d = Design::new(self.linkage()?);
+        for (name, &v) in &self.linkage.parameters {
+            d.set_named(name, v)?;
+        }
+        Ok(d)
+    }
+
+    /// The design's unknowns (validated against the linkage).
+    pub fn unknowns(&self) -> Result<Vec<Param>> {
+        let l = self.linkage()?;
+        let mut out: Vec<Param> = Vec::new();
+        for n in &self.linkage.unknowns {
+            let p = l.parse_param(n)?;
+            if out.contains(&p) {
+                return Err(CoreError::DuplicateUnknown(p.to_string()));
+            }
+            out.push(p);
+        }
+        Ok(out)
+    }
+
+    /// Replaces the linkage and values by `design`, keeping name, description and the rest.
+    pub fn set_design(&mut self, design: &Design, unknowns: &[Param]) {
+        let fresh = Project::from_design(&self.name, design, unknowns);
+        let labels: Vec<Option<String>> = self.linkage.springs.iter().map(|s| s.label.clone()).collect();
+        self.linkage = fresh.linkage;
+        for (s, l) in self.linkage.springs.iter_mut().zip(labels) {
+            s.label = l;
+        }
+    }
+
+    /// Parses and validates a project document, migrating older versions.
+    pub fn from_json_str(text: &str) -> Result<Project> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let value: Value =
+            serde_json::from_str(text).map_err(|e| CoreError::Project(format!("not valid JSON: {e}")))?;
+        let Some(obj) = value.as_object() else {
+            return Err(CoreError::Project("expected a JSON object".into()));
+        };
+        match obj.get("format").and_then(Value::as_str) {
+            Some(PROJECT_FORMAT) => {}
+            Some(other) => {
+                return Err(CoreError::Project(format!("format is \"{other}\", expected \"{PROJECT_FORMAT}\"")));
+            }
+            None => {
+                return Err(CoreError::Project(format!("not a Poise project (no \"format\": \"{PROJECT_FORMAT}\")")));
+            }
+        }
+        let version = obj
+            .get("version")
+            .and_then(Value::as_u64)
+            .ok_or_else(|| CoreError::Project("missing or malformed \"version\" (a positive integer)".into()))?;
+        let value = migrate(value, version)?;
+        let project: Project =
+            serde_json::from_value(value).map_err(|e| CoreError::Project(format!("malformed project: {e}")))?;
+        project.design()?;
+        project.unknowns()?;
+        Ok(project)
+    }
+
+    pub fn to_json_string(&self) -> String {
+        let mut s = serde_json::to_string_pretty(self).unwrap_or_default();
+        s.push('\n');
+        s
+    }
+
+    /// Reads a project file.
+    pub fn load(path: &Path) -> Result<Project> {
+        let bytes = std::fs::read(path).map_err(|e| io_err(path, e))?;
+        let text = String::from_utf8(bytes)
+            .map_err(|_| CoreError::Project(format!("{} is not UTF-8 text", path.display())))?;
+        Project::from_json_str(&text).map_err(|e| match e {
+            CoreError::Project(m) => CoreError::Project(format!("{}: {m}", path.display())),
+            other => CoreError::Project(format!("{}: {other}", path.display())),
+        })
+    }
+
+    /// Writes the project atomically: a temporary file in the same folder, flushed to disk,
+    /// then renamed over `path`.
+    pub fn save(&self, path: &Path) -> Result<()> {
+        atomic_write(path, self.to_json_string().as_bytes())
+    }
+}
+
+/// Brings an older document up to [`PROJECT_VERSION`]. Each step rewrites one version into the
+/// next; version 1 is the first released format, so there is no step yet.
+fn migrate(value: Value, version: u64) -> Result<Value> {
+    match version {
+        v if v == PROJECT_VERSION as u64 => Ok(value),
+        v if v > PROJECT_VERSION as u64 => Err(CoreError::Project(format!(
+            "version {v} was written by a newer Poise; this build reads versions up to {PROJECT_VERSION}"
+        ))),
+        v => Err(CoreError::Project(format!("version {v} is not a Poise project version (versions start at 1)"))),
+    }
+}
+
+fn io_err(path: &Path, e: std::io::Error) -> CoreError {
+    CoreError::Io { path: path.display().to_string(), message: e.to_string() }
+}
+
+/// Writes `bytes` to `path` atomically (temporary file + fsync + rename).
+pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    let file_name = path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_else(|| "project".into());
+    let tmp = dir.join(format!(".{file_name}.tmp-{}", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        drop(f);
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io_err(path, e));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip_and_versions() {
+        let l = Linkage::from_pairs(None, &[(1, 3), (2, 3)]).unwrap();
+        let mut d = Design::new(l);
+        d.set_named("L2", 0.3).unwrap();
+        let p = Project::from_design("t", &d, &[Param::K(1)]);
+        let back = Project::from_json_str(&p.to_json_string()).unwrap();
+        assert_eq!(back, p);
+        assert_eq!(back.design().unwrap(), d);
+        let newer = p.to_json_string().replace("\"version\": 1", "\"version\": 2");
+        let e = Project::from_json_str(&newer).unwrap_err().to_string();
+        assert!(e.contains("newer Poise"), "{e}");
+        let old_names = p.to_json_string().replace("\"links\"", "\"n_links\"").replace("\"parameters\"", "\"values\"");
+        assert_eq!(Project::from_json_str(&old_names).unwrap(), p);
+        assert!(Project::from_json_str("{}").unwrap_err().to_string().contains("not a Poise project"));
+        assert!(Project::from_json_str("[1").is_err());
+    }
+
+    #[test]
+    fn invalid_contents_are_refused() {
+        let base = r#"{"format":"poise-project","version":1,"linkage":{"links":3,"springs":[{"from":1,"to":3}],"parameters":{PARAMS},"unknowns":[UNK]}}"#;
+        let mk = |p: &str, u: &str| base.replace("PARAMS", p).replace("UNK", u);
+        assert!(Project::from_json_str(&mk(r#""L2":0.3"#, r#""k1""#)).is_ok());
+        assert!(Project::from_json_str(&mk(r#""L9":0.3"#, "")).is_err());
+        assert!(Project::from_json_str(&mk(r#""zz":0.3"#, "")).is_err());
+        assert!(Project::from_json_str(&mk("", r#""k2""#)).is_err());
+        assert!(Project::from_json_str(&mk("", r#""k1","k1""#)).is_err());
+        assert!(Project::from_json_str(&mk(r#""L2":1e999"#, "")).is_err());
+    }
+}

@@ -1,0 +1,224 @@
+//! End-to-end tests of the `poise` command line: the JSON contract and every kind of bad input.
+
+#![allow(clippy::unwrap_used, clippy::panic)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn poise(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_poise")).args(args).output().expect("run poise")
+}
+
+fn json_of(out: &Output) -> Value {
+    serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("stdout is not JSON ({e}): {}", String::from_utf8_lossy(&out.stdout)))
+}
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("poise-cli-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const CASE1: &str = "ay1=0.1,k2=600,m2=2,m3=2,L2=0.3,sx2=0.1,sx3=0.15,sy3=0,ax2=0.15,ay2=0,sy2=0";
+const UNKNOWNS: &str = "ax1,bx1,by1,bx2,by2,k1";
+
+#[test]
+fn solve_example_json_contract() {
+    let out = poise(&["solve", "--example", "paper1-ex2-case4", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    assert_eq!(v["status"], "solved");
+    let sol = &v["solution"];
+    for (n, paper) in [("ax1", -0.025), ("bx1", 0.1059), ("by1", 0.0265), ("bx2", -0.06), ("by2", -0.0739)] {
+        assert!((sol[n].as_f64().unwrap() - paper).abs() < 6e-5, "{n} = {}", sol[n]);
+    }
+    assert!((sol["k1"].as_f64().unwrap() - 261.6).abs() < 1e-9);
+    // Every parameter of the model, including defaults.
+    let params = v["parameters"].as_object().unwrap();
+    assert_eq!(params.len(), 5 * 2 + 4 * 2 + 1);
+    assert_eq!(params["g"], 9.81);
+    assert_eq!(params["L3"], 0.0);
+    assert!(v["max_residual"].as_f64().unwrap() < 1e-10);
+    assert!(v["energy_spread"].as_f64().unwrap() < 1e-10);
+    assert_eq!(v["rank"], 6);
+    assert_eq!(v["equations"], 6);
+}
+
+#[test]
+fn solve_from_flags() {
+    let out = poise(&["solve", "--springs", "1-3,2-3", "--set", CASE1, "--unknowns", UNKNOWNS, "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    assert_eq!(v["status"], "solved");
+    assert!((v["solution"]["bx2"].as_f64().unwrap() + 0.0981).abs() < 1e-4);
+    assert!((v["solution"]["bx1"].as_f64().unwrap() - 0.1125).abs() < 1e-9);
+    // --set is repeatable and a guess is accepted.
+    let out = poise(&[
+        "solve",
+        "--springs",
+        "1-3,2-3",
+        "--set",
+        CASE1,
+        "--set",
+        "k2=500",
+        "--unknowns",
+        UNKNOWNS,
+        "--guess",
+        "k1=100,bx1=0.1",
+        "--json",
+    ]);
+    assert!(out.status.success());
+    assert_eq!(json_of(&out)["parameters"]["k2"], 500.0);
+}
+
+#[test]
+fn solve_human_output() {
+    let out = poise(&["solve", "--example", "paper1-ex2-case1"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("solved"), "{text}");
+    assert!(text.contains("k1") && text.contains("261.6"), "{text}");
+}
+
+#[test]
+fn unsolved_exits_nonzero_with_diagnosis() {
+    let out = poise(&["solve", "--example", "paper1-ex2-case4", "--unknowns", "ax1,bx1,by1,bx2,by2,k1,k2", "--json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let v = json_of(&out);
+    assert_eq!(v["status"], "underdetermined");
+    assert_eq!(v["free"].as_array().unwrap().len(), 1);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("left free"));
+
+    let out = poise(&["solve", "--example", "paper1-ex2-case1", "--unknowns", "bx2,by2", "--json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let v = json_of(&out);
+    assert_eq!(v["status"], "inconsistent");
+    assert!(v["inconsistent"].as_array().unwrap().iter().any(|e| e == "K[1,2]b"));
+}
+
+#[test]
+fn equations_json_and_text() {
+    let out = poise(&["equations", "--springs", "1-3,2-3", "--json"]);
+    assert!(out.status.success());
+    let v = json_of(&out);
+    let eqs: Vec<&str> = v["equations"].as_array().unwrap().iter().map(|e| e.as_str().unwrap()).collect();
+    assert_eq!(eqs.len(), 6);
+    assert_eq!(eqs[0], "-k1*ax1*L2 + m2*g*sy2");
+    assert_eq!(eqs[1], "-k1*ay1*L2 + m2*g*sx2 + m3*g*L2");
+    let out = poise(&["equations", "--springs", "1-2", "--links", "3"]);
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("K[1,2]a:") && text.contains("K[2,3]b:"), "{text}");
+    // A spring over two links squares nothing; a 1-2 spring and a heavy link 3 give powers? No:
+    // the degree is at most 3 and products print with `*`.
+    assert!(!eqs.iter().any(|e| e.contains("  ")));
+}
+
+#[test]
+fn energy_check_json() {
+    let out = poise(&["energy", "--example", "paper1-ex2-case1", "--json"]);
+    assert!(out.status.success());
+    let v = json_of(&out);
+    assert_eq!(v["balanced"], false);
+    assert!(v["energy_spread"].as_f64().unwrap() > 1.0);
+    assert!(v["energy_scale"].as_f64().unwrap() > 0.0);
+    assert!(v["max_joint_torque"].as_f64().unwrap() > 1.0);
+    // The solved values from `solve` make it balanced.
+    let solved = json_of(&poise(&["solve", "--example", "paper1-ex2-case1", "--json"]));
+    let set: Vec<String> = solved["solution"].as_object().unwrap().iter().map(|(k, v)| format!("{k}={v}")).collect();
+    let out = poise(&["energy", "--example", "paper1-ex2-case1", "--set", &set.join(","), "--json"]);
+    let v = json_of(&out);
+    assert_eq!(v["balanced"], true, "{v}");
+    assert!(v["energy_spread"].as_f64().unwrap() < 1e-9);
+    assert!(v["max_joint_torque"].as_f64().unwrap() < 1e-9);
+}
+
+#[test]
+fn project_file_round_trip() {
+    let dir = temp_dir("project");
+    let path = dir.join("arm.poise.json");
+    let text = poise_core::examples::example("paper1-ex2-case3").unwrap().to_json_string();
+    std::fs::write(&path, text).unwrap();
+    let out = poise(&["solve", path.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!((json_of(&out)["solution"]["ax1"].as_f64().unwrap() + 0.025).abs() < 1e-9);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn examples_are_listed() {
+    let out = poise(&["examples", "--json"]);
+    assert!(out.status.success());
+    assert_eq!(json_of(&out)["examples"].as_array().unwrap().len(), 4);
+}
+
+/// Bad input: a one-line error that names the problem, exit status 2, never a panic.
+#[test]
+fn bad_input_is_refused_with_one_line() {
+    let dir = temp_dir("bad");
+    let garbage = dir.join("garbage.poise.json");
+    std::fs::write(&garbage, b"{\"format\": \"poise-project\", \"version\": 1, \"linkage\": ").unwrap();
+    let wrong_format = dir.join("other.json");
+    std::fs::write(&wrong_format, b"{\"format\": \"something-else\", \"version\": 1}").unwrap();
+    let newer = dir.join("newer.poise.json");
+    std::fs::write(
+        &newer,
+        poise_core::examples::example("paper1-ex2-case1")
+            .unwrap()
+            .to_json_string()
+            .replace("\"version\": 1", "\"version\": 7"),
+    )
+    .unwrap();
+    let binary = dir.join("binary.poise.json");
+    std::fs::write(&binary, [0xffu8, 0xfe, 0x00, 0x80]).unwrap();
+    let g = garbage.to_str().unwrap();
+    let w = wrong_format.to_str().unwrap();
+    let n = newer.to_str().unwrap();
+    let b = binary.to_str().unwrap();
+    let d = dir.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["solve", "--springs", "1-3,2-3", "--set", "zz=1", "--unknowns", "k1"], "zz"),
+        (vec!["solve", "--springs", "1-3,2-3", "--set", "ax1", "--unknowns", "k1"], "ax1"),
+        (vec!["solve", "--springs", "1-3,2-3", "--set", "ax1=abc", "--unknowns", "k1"], "abc"),
+        (vec!["solve", "--springs", "1-3,2-3", "--set", "ax1=1,,k1=2", "--unknowns", "k1"], "empty"),
+        (vec!["solve", "--springs", "3-1", "--unknowns", "k1"], "3-1"),
+        (vec!["solve", "--springs", "2-2", "--unknowns", "k1"], "2-2"),
+        (vec!["solve", "--springs", "1-x", "--unknowns", "k1"], "1-x"),
+        (vec!["solve", "--springs", "0-2", "--unknowns", "k1"], "0-2"),
+        (vec!["solve", "--springs", "1-3", "--links", "2", "--unknowns", "k1"], "only 2 links"),
+        (vec!["solve", "--springs", "1-3", "--set", "L4=0.3", "--unknowns", "k1"], "L4"),
+        (vec!["solve", "--springs", "1-3", "--set", "L1=0.3", "--unknowns", "k1"], "L1"),
+        (vec!["solve", "--springs", "1-3", "--set", "k1=NaN", "--unknowns", "ax1"], "finite"),
+        (vec!["solve", "--springs", "1-3", "--set", "k1=inf", "--unknowns", "ax1"], "finite"),
+        (vec!["solve", "--springs", "1-3", "--set", "k1=1e999", "--unknowns", "ax1"], "finite"),
+        (vec!["solve", "--springs", "1-3", "--unknowns", "k9"], "k9"),
+        (vec!["solve", "--springs", "1-3", "--unknowns", "banana"], "banana"),
+        (vec!["solve", "--springs", "1-3", "--unknowns", "k1,k1"], "twice"),
+        (vec!["solve", "--springs", "1-3"], "unknowns"),
+        (vec!["solve", "--springs", "1-3", "--unknowns", "k1", "--guess", "ax1=1"], "ax1"),
+        (vec!["solve", "--springs", "1-3", "--links", "100000", "--unknowns", "k1"], "at most"),
+        (vec!["solve", "/nonexistent/x.poise.json", "--unknowns", "k1"], "nonexistent"),
+        (vec!["solve", g, "--unknowns", "k1"], "JSON"),
+        (vec!["solve", w, "--unknowns", "k1"], "something-else"),
+        (vec!["solve", n, "--unknowns", "k1"], "newer"),
+        (vec!["solve", b, "--unknowns", "k1"], "UTF-8"),
+        (vec!["solve", d, "--unknowns", "k1"], "poise-cli-bad"),
+        (vec!["solve", "--example", "nope"], "nope"),
+        (vec!["solve"], "no model"),
+        (vec!["energy", "--springs", "1-3", "--set", "m2=-inf"], "finite"),
+        (vec!["equations", "--springs", ""], "link pair"),
+        (vec!["solve", "--bogus-flag"], "bogus"),
+    ];
+    for (args, needle) in cases {
+        let out = poise(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: stderr {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: not one line: {err}");
+        assert!(err.contains(needle), "{args:?}: error does not name `{needle}`: {err}");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
