@@ -54,6 +54,34 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Draw the real workbench offscreen (wgpu, no window) and write a PNG.
+    Render {
+        /// A project file (default: the embedded default project).
+        project: Option<PathBuf>,
+        /// The PNG file to write.
+        #[arg(long)]
+        out: PathBuf,
+        /// Image size in pixels, WIDTHxHEIGHT.
+        #[arg(long, default_value = "1280x800")]
+        size: String,
+        /// What to draw: editor, equations, energy, parameters or all.
+        #[arg(long, default_value = "all")]
+        panel: String,
+    },
+}
+
+/// Whether a first argument is a subcommand or a flag (so not a project file to open in the GUI).
+pub fn is_cli_word(arg: &std::ffi::OsStr) -> bool {
+    let s = arg.to_string_lossy();
+    s.starts_with('-') || ["solve", "equations", "energy", "examples", "render", "help"].contains(&s.as_ref())
+}
+
+fn run_render(project: Option<&std::path::Path>, out: &std::path::Path, size: &str, panel: &str) -> Result<i32> {
+    let size = crate::render::parse_size(size)?;
+    let panel: crate::workbench::PanelKind = panel.parse()?;
+    crate::render::render_png(project, out, size, panel)?;
+    println!("wrote {}", out.display());
+    Ok(0)
 }
 
 #[derive(Debug, Args)]
@@ -317,6 +345,7 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
         Command::Equations { model, json } => run_equations(model, *json),
         Command::Energy { model, json } => run_energy(model, *json),
         Command::Examples { json } => run_examples(*json),
+        Command::Render { project, out, size, panel } => run_render(project.as_deref(), out, size, panel),
     };
     match result {
         Ok(code) => code,

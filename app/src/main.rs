@@ -1,7 +1,22 @@
-//! `poise`: the Poise workbench binary (command-line interface now; the GUI in a later issue).
+//! `poise`: with no arguments (or a project file) the workbench window; otherwise the CLI.
 
-mod cli;
+use std::ffi::OsString;
+use std::path::PathBuf;
 
 fn main() {
-    std::process::exit(cli::main_with_args(std::env::args_os()));
+    let args: Vec<OsString> = std::env::args_os().collect();
+    let gui_path = match args.len() {
+        1 => Some(None),
+        2 if !poise_app::cli::is_cli_word(&args[1]) => Some(Some(PathBuf::from(&args[1]))),
+        _ => None,
+    };
+    match gui_path {
+        Some(path) => {
+            if let Err(e) = poise_app::app::run_gui(path) {
+                eprintln!("poise: could not open the workbench window: {e}");
+                std::process::exit(1);
+            }
+        }
+        None => std::process::exit(poise_app::cli::main_with_args(args)),
+    }
 }

@@ -8,7 +8,9 @@
 //! - [`energy`]: the independent energy check from the geometry.
 //! - [`project`]: the versioned project file; [`examples`]: the bundled examples.
 
+pub mod analysis;
 pub mod derive;
+pub mod edit;
 pub mod energy;
 pub mod error;
 pub mod examples;

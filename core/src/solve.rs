@@ -14,8 +14,11 @@ use crate::poly::NumPoly;
 use crate::rng::Rng;
 
 /// Options of [`solve`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct SolveOptions {
+    /// Incremented once per starting point tried, so a UI can poll the progress of a solve
+    /// running on another thread.
+    pub progress: Option<std::sync::Arc<std::sync::atomic::AtomicUsize>>,
     /// Starting values for some unknowns (the design's current values are used otherwise).
     pub guess: Vec<(Param, f64)>,
     /// Most starting points tried by the nonlinear solver.
@@ -28,9 +31,18 @@ pub struct SolveOptions {
     pub energy_poses: usize,
 }
 
+impl SolveOptions {
+    fn tick(&self) {
+        if let Some(p) = &self.progress {
+            p.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
+    }
+}
+
 impl Default for SolveOptions {
     fn default() -> Self {
         SolveOptions {
+            progress: None,
             guess: Vec::new(),
             max_starts: 40,
             max_iterations: 200,
@@ -491,6 +503,7 @@ fn solve_nonlinear(
     for s in 0..opts.max_starts.max(1) {
         let mut xs = if s == 0 { x0.clone() } else { random_start(rng, s) };
         out.starts += 1;
+        opts.tick();
         let (ok, it) = sys.levenberg_marquardt(&all_rows, &mut xs, opts.max_iterations, tol);
         out.iterations += it;
         if ok {

@@ -1,0 +1,142 @@
+//! Every action of the workbench, with its label, tooltip and shortcut. Menus, buttons and the
+//! keyboard all go through [`Command`].
+
+use egui::{Key, KeyboardShortcut, Modifiers};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Command {
+    New,
+    Open,
+    Save,
+    SaveAs,
+    Quit,
+    Undo,
+    Redo,
+    Solve,
+    AddLink,
+    RemoveLastLink,
+    AddSpring,
+    RemoveSelectedSpring,
+    FitView,
+    ToggleAnimate,
+    ToggleTheme,
+    ShowHelp,
+}
+
+impl Command {
+    pub const ALL: [Command; 16] = [
+        Command::New,
+        Command::Open,
+        Command::Save,
+        Command::SaveAs,
+        Command::Quit,
+        Command::Undo,
+        Command::Redo,
+        Command::Solve,
+        Command::AddLink,
+        Command::RemoveLastLink,
+        Command::AddSpring,
+        Command::RemoveSelectedSpring,
+        Command::FitView,
+        Command::ToggleAnimate,
+        Command::ToggleTheme,
+        Command::ShowHelp,
+    ];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Command::New => "New",
+            Command::Open => "Open…",
+            Command::Save => "Save",
+            Command::SaveAs => "Save As…",
+            Command::Quit => "Quit",
+            Command::Undo => "Undo",
+            Command::Redo => "Redo",
+            Command::Solve => "Solve",
+            Command::AddLink => "Add link",
+            Command::RemoveLastLink => "Remove last link",
+            Command::AddSpring => "Add spring…",
+            Command::RemoveSelectedSpring => "Remove selected spring",
+            Command::FitView => "Fit to view",
+            Command::ToggleAnimate => "Animate",
+            Command::ToggleTheme => "Dark / light theme",
+            Command::ShowHelp => "Keyboard shortcuts",
+        }
+    }
+
+    pub fn tooltip(self) -> &'static str {
+        match self {
+            Command::New => "Start a new project (a single balanced pendulum)",
+            Command::Open => "Open a project file (*.poise.json)",
+            Command::Save => "Save the project to its file (atomic write)",
+            Command::SaveAs => "Save the project to a new file",
+            Command::Quit => "Close Poise (asks first when there are unsaved changes)",
+            Command::Undo => "Undo the last edit (one drag is one step)",
+            Command::Redo => "Redo the last undone edit",
+            Command::Solve => "Solve the design equations for the parameters marked unknown",
+            Command::AddLink => "Append a moving link at the distal end",
+            Command::RemoveLastLink => "Remove the distal link and the springs attached to it",
+            Command::AddSpring => "Add a zero-free-length spring between two links",
+            Command::RemoveSelectedSpring => "Remove the selected spring",
+            Command::FitView => "Zoom and pan so the whole linkage is in view",
+            Command::ToggleAnimate => "Sweep the joints to watch the design stay put",
+            Command::ToggleTheme => "Switch between the dark and the light theme",
+            Command::ShowHelp => "List the keyboard shortcuts and editor gestures",
+        }
+    }
+
+    pub fn shortcut(self) -> Option<KeyboardShortcut> {
+        let cmd = |k| Some(KeyboardShortcut::new(Modifiers::COMMAND, k));
+        match self {
+            Command::New => cmd(Key::N),
+            Command::Open => cmd(Key::O),
+            Command::Save => cmd(Key::S),
+            Command::SaveAs => Some(KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::S)),
+            Command::Quit => cmd(Key::Q),
+            Command::Undo => cmd(Key::Z),
+            Command::Redo => Some(KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z)),
+            Command::Solve => cmd(Key::Enter),
+            Command::AddLink => cmd(Key::L),
+            Command::RemoveLastLink => None,
+            Command::AddSpring => cmd(Key::K),
+            Command::RemoveSelectedSpring => Some(KeyboardShortcut::new(Modifiers::NONE, Key::Delete)),
+            Command::FitView => Some(KeyboardShortcut::new(Modifiers::NONE, Key::F)),
+            Command::ToggleAnimate => Some(KeyboardShortcut::new(Modifiers::NONE, Key::A)),
+            Command::ToggleTheme => None,
+            Command::ShowHelp => Some(KeyboardShortcut::new(Modifiers::NONE, Key::F1)),
+        }
+    }
+
+    /// Shortcut text for menus and the help window.
+    pub fn shortcut_text(self, ctx: &egui::Context) -> String {
+        self.shortcut().map(|s| ctx.format_shortcut(&s)).unwrap_or_default()
+    }
+
+    /// Commands whose shortcut was pressed this frame (consumed from the input). Shortcuts
+    /// without a modifier are skipped while a text field has the keyboard.
+    pub fn from_input(ctx: &egui::Context) -> Vec<Command> {
+        let typing = ctx.egui_wants_keyboard_input();
+        // Longer modifier sets first, so Ctrl+Shift+Z is not taken as Ctrl+Z.
+        let mut all: Vec<(Command, KeyboardShortcut)> =
+            Command::ALL.iter().filter_map(|c| c.shortcut().map(|s| (*c, s))).collect();
+        all.sort_by_key(|(_, s)| std::cmp::Reverse(s.modifiers.shift as u8 + s.modifiers.command as u8));
+        let mut out = Vec::new();
+        ctx.input_mut(|i| {
+            for (c, s) in all {
+                if s.modifiers.is_none() && typing {
+                    continue;
+                }
+                if i.consume_shortcut(&s) {
+                    out.push(c);
+                }
+            }
+        });
+        out
+    }
+
+    /// A menu entry for this command; returns whether it was chosen.
+    pub fn menu_button(self, ui: &mut egui::Ui, enabled: bool) -> bool {
+        let button = egui::Button::new(self.label()).shortcut_text(self.shortcut_text(ui.ctx()));
+        ui.add_enabled(enabled, button).on_hover_text(self.tooltip()).clicked()
+    }
+}

@@ -1,0 +1,223 @@
+//! The open project: its design, unknowns, file path, unsaved-changes state and undo history.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use poise_core::{Design, Param, Project};
+
+use crate::undo::{Edit, ParamChange, Snapshot, UndoStack};
+
+/// The project being edited.
+#[derive(Debug, Clone)]
+pub struct Document {
+    /// The project as loaded (name, description and the parts other features add).
+    project: Project,
+    design: Design,
+    unknowns: Vec<Param>,
+    path: Option<PathBuf>,
+    undo: UndoStack,
+    /// Bumped on every change of the design; analysis caches key on it.
+    revision: u64,
+    saved_revision: u64,
+    /// A drag in progress: each parameter's value before the drag began.
+    preview: BTreeMap<Param, f64>,
+}
+
+impl Document {
+    /// A document for a project (validated by the caller through [`Project::design`]).
+    pub fn from_project(project: Project, path: Option<PathBuf>) -> Result<Document> {
+        let design = project.design().context("the project's design is invalid")?;
+        let unknowns = project.unknowns().context("the project's unknowns are invalid")?;
+        Ok(Document {
+            project,
+            design,
+            unknowns,
+            path,
+            undo: UndoStack::default(),
+            revision: 1,
+            saved_revision: 1,
+            preview: BTreeMap::new(),
+        })
+    }
+
+    /// Reads a project file. On error nothing changes anywhere: the caller keeps its document.
+    pub fn load(path: &Path) -> Result<Document> {
+        let project = Project::load(path)?;
+        Document::from_project(project, Some(path.to_path_buf()))
+    }
+
+    pub fn design(&self) -> &Design {
+        &self.design
+    }
+
+    pub fn unknowns(&self) -> &[Param] {
+        &self.unknowns
+    }
+
+    pub fn is_unknown(&self, p: Param) -> bool {
+        self.unknowns.contains(&p)
+    }
+
+    pub fn path(&self) -> Option<&Path> {
+        self.path.as_deref()
+    }
+
+    pub fn name(&self) -> String {
+        match (&self.path, self.project.name.is_empty()) {
+            (Some(p), _) => p.file_name().map_or_else(|| p.display().to_string(), |f| f.to_string_lossy().into_owned()),
+            (None, false) => self.project.name.clone(),
+            (None, true) => "Untitled".to_string(),
+        }
+    }
+
+    pub fn project_title(&self) -> &str {
+        &self.project.name
+    }
+
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    pub fn is_dirty(&self) -> bool {
+        self.revision != self.saved_revision || !self.preview.is_empty()
+    }
+
+    pub fn undo_stack(&self) -> &UndoStack {
+        &self.undo
+    }
+
+    /// The project as it would be saved now.
+    pub fn to_project(&self) -> Project {
+        let mut p = self.project.clone();
+        p.set_design(&self.design, &self.unknowns);
+        p
+    }
+
+    /// Writes the project atomically and marks it saved under `path`.
+    pub fn save_as(&mut self, path: &Path) -> Result<()> {
+        self.commit_preview();
+        let mut project = self.to_project();
+        if project.name.is_empty() {
+            project.name = path
+                .file_name()
+                .map(|f| f.to_string_lossy().trim_end_matches(".json").trim_end_matches(".poise").to_string())
+                .unwrap_or_default();
+        }
+        project.save(path).with_context(|| format!("could not save {}", path.display()))?;
+        self.project = project;
+        self.path = Some(path.to_path_buf());
+        self.saved_revision = self.revision;
+        Ok(())
+    }
+
+    fn touch(&mut self) {
+        self.revision += 1;
+    }
+
+    fn apply_raw(&mut self, edit: &Edit, forward: bool) {
+        match edit {
+            Edit::SetParams(changes) => {
+                for c in changes {
+                    let _ = self.design.set(c.param, if forward { c.new } else { c.old });
+                }
+            }
+            Edit::SetUnknown { param, unknown } => {
+                let make = *unknown == forward;
+                self.unknowns.retain(|p| p != param);
+                if make {
+                    self.unknowns.push(*param);
+                }
+            }
+            Edit::Structure { before, after, .. } => {
+                let s = if forward { after } else { before };
+                self.design = s.design.clone();
+                self.unknowns = s.unknowns.clone();
+            }
+        }
+        self.touch();
+    }
+
+    /// Applies an edit as one undo step.
+    pub fn apply(&mut self, edit: Edit) {
+        self.commit_preview();
+        if let Edit::SetParams(ch) = &edit
+            && ch.iter().all(|c| c.old == c.new)
+        {
+            return;
+        }
+        self.apply_raw(&edit, true);
+        self.undo.push(edit);
+    }
+
+    /// Sets one parameter as one undo step.
+    pub fn set_param(&mut self, param: Param, value: f64) {
+        let old = self.design.get(param);
+        self.apply(Edit::SetParams(vec![ParamChange { param, old, new: value }]));
+    }
+
+    /// Replaces the design (links or springs added or removed) as one undo step.
+    pub fn restructure(&mut self, label: &str, design: Design) {
+        self.commit_preview();
+        let unknowns: Vec<Param> =
+            self.unknowns.iter().copied().filter(|p| design.linkage().var(*p).is_some()).collect();
+        let before = Box::new(Snapshot { design: self.design.clone(), unknowns: self.unknowns.clone() });
+        let after = Box::new(Snapshot { design, unknowns });
+        self.apply(Edit::Structure { label: label.to_string(), before, after });
+    }
+
+    /// A live change during a drag: applied at once, recorded as one undo step by
+    /// [`Document::commit_preview`].
+    pub fn preview(&mut self, param: Param, value: f64) {
+        if !value.is_finite() || self.design.linkage().var(param).is_none() {
+            return;
+        }
+        let old = self.design.get(param);
+        self.preview.entry(param).or_insert(old);
+        if old != value {
+            let _ = self.design.set(param, value);
+            self.touch();
+        }
+    }
+
+    pub fn has_preview(&self) -> bool {
+        !self.preview.is_empty()
+    }
+
+    /// Ends a drag: its changes become one undo step.
+    pub fn commit_preview(&mut self) {
+        if self.preview.is_empty() {
+            return;
+        }
+        let changes: Vec<ParamChange> = std::mem::take(&mut self.preview)
+            .into_iter()
+            .map(|(param, old)| ParamChange { param, old, new: self.design.get(param) })
+            .filter(|c| c.old != c.new)
+            .collect();
+        if !changes.is_empty() {
+            self.undo.push(Edit::SetParams(changes));
+        }
+    }
+
+    pub fn undo(&mut self) -> bool {
+        self.commit_preview();
+        match self.undo.pop_undo() {
+            Some(e) => {
+                self.apply_raw(&e, false);
+                true
+            }
+            None => false,
+        }
+    }
+
+    pub fn redo(&mut self) -> bool {
+        self.commit_preview();
+        match self.undo.pop_redo() {
+            Some(e) => {
+                self.apply_raw(&e, true);
+                true
+            }
+            None => false,
+        }
+    }
+}

@@ -1,0 +1,13 @@
+//! Poise workbench: the command line and the eframe desktop GUI over `poise-core`.
+
+pub mod app;
+pub mod cli;
+pub mod commands;
+pub mod document;
+pub mod live;
+pub mod panels;
+pub mod prefs;
+pub mod render;
+pub mod undo;
+pub mod view;
+pub mod workbench;

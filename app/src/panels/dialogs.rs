@@ -1,0 +1,123 @@
+//! Modal questions and small windows: unsaved changes, add spring, keyboard shortcuts.
+
+use crate::commands::Command;
+use crate::workbench::{Action, Pending, Workbench};
+
+#[derive(Debug)]
+pub struct Dialogs<'a> {
+    pub wb: &'a mut Workbench,
+    pub actions: &'a mut Vec<Action>,
+}
+
+impl Dialogs<'_> {
+    pub fn ui(&mut self, ctx: &egui::Context) {
+        self.unsaved_changes(ctx);
+        self.add_spring(ctx);
+        self.help(ctx);
+    }
+
+    fn unsaved_changes(&mut self, ctx: &egui::Context) {
+        let Some(pending) = self.wb.pending.clone() else { return };
+        let what = match &pending {
+            Pending::New => "starting a new project".to_string(),
+            Pending::Open(p) => format!("opening {}", p.display()),
+            Pending::Close => "closing Poise".to_string(),
+        };
+        let mut choice = None;
+        egui::Modal::new(egui::Id::unique("unsaved_changes")).show(ctx, |ui| {
+            ui.heading("Unsaved changes");
+            ui.label(format!("{} has unsaved changes. Save them before {what}?", self.wb.doc.name()));
+            ui.horizontal(|ui| {
+                if ui.button("Save").on_hover_text("Save, then continue").clicked() {
+                    choice = Some(0);
+                }
+                if ui.button("Discard").on_hover_text("Lose the changes and continue").clicked() {
+                    choice = Some(1);
+                }
+                if ui.button("Cancel").on_hover_text("Go back to the project").clicked() {
+                    choice = Some(2);
+                }
+            });
+        });
+        match choice {
+            Some(0) => {
+                self.wb.run(Command::Save);
+                if !self.wb.doc.is_dirty() {
+                    self.wb.pending = None;
+                    self.wb.do_pending(pending);
+                }
+            }
+            Some(1) => {
+                self.wb.pending = None;
+                self.wb.do_pending(pending);
+            }
+            Some(_) => self.wb.pending = None,
+            None => {}
+        }
+    }
+
+    fn add_spring(&mut self, ctx: &egui::Context) {
+        let Some((mut from, mut to)) = self.wb.view.add_spring else { return };
+        let links = self.wb.doc.design().linkage().links();
+        let mut open = true;
+        let mut done = false;
+        egui::Window::new("Add spring").open(&mut open).collapsible(false).resizable(false).show(ctx, |ui| {
+            ui.label("A zero-free-length spring from one link to a later one (link 1 is the fixed world).");
+            egui::Grid::new("add_spring_grid").num_columns(2).show(ui, |ui| {
+                for (name, value, range) in [("from link", &mut from, 1..links), ("to link", &mut to, 2..links + 1)] {
+                    let l = ui.label(name);
+                    egui::ComboBox::from_id_salt(name)
+                        .selected_text(value.to_string())
+                        .show_ui(ui, |ui| {
+                            for k in range {
+                                ui.selectable_value(value, k, k.to_string());
+                            }
+                        })
+                        .response
+                        .labelled_by(l.id);
+                    ui.end_row();
+                }
+            });
+            let ok = from < to;
+            if !ok {
+                ui.label(egui::RichText::new("The first link must come before the second.").color(super::BAD));
+            }
+            if ui.add_enabled(ok, egui::Button::new("Add")).on_hover_text("Add the spring (undoable)").clicked() {
+                done = true;
+            }
+        });
+        if done {
+            self.actions.push(Action::AddSpring(from, to));
+            self.wb.view.add_spring = None;
+        } else if !open {
+            self.wb.view.add_spring = None;
+        } else {
+            self.wb.view.add_spring = Some((from, to));
+        }
+    }
+
+    fn help(&mut self, ctx: &egui::Context) {
+        let mut open = self.wb.view.show_help;
+        egui::Window::new("Keyboard shortcuts").open(&mut open).resizable(false).show(ctx, |ui| {
+            egui::Grid::new("help_grid").num_columns(2).striped(true).show(ui, |ui| {
+                for c in Command::ALL {
+                    ui.label(c.label());
+                    ui.label(c.shortcut_text(ctx));
+                    ui.end_row();
+                }
+            });
+            ui.separator();
+            ui.label(egui::RichText::new("In the editor").strong());
+            for line in [
+                "drag a link: rotate it about its proximal joint (pose only)",
+                "drag A/B points, centres of mass, link ends: change the design",
+                "hold Shift while dragging: snap to link axes and round millimetres",
+                "wheel: zoom; drag the background, middle button or Space + drag: pan",
+                "click: select and show in the inspector",
+            ] {
+                ui.label(line);
+            }
+        });
+        self.wb.view.show_help = open;
+    }
+}

@@ -1,0 +1,456 @@
+//! The linkage editor: the design drawn to scale (grid, scale bar, world, links, joints, centres of
+//! mass, springs as zig-zags, gravity), posed by dragging links and designed by dragging points.
+
+use egui::{Align2, Color32, CursorIcon, FontId, Pos2, Rect, Sense, Shape, Stroke, Vec2};
+use poise_core::Param;
+
+use crate::document::Document;
+use crate::live::LiveAnalysis;
+use crate::panels::BAD;
+use crate::prefs::Preferences;
+use crate::view::{End, Handle, Selection, ViewState};
+use crate::workbench::Action;
+
+#[derive(Debug)]
+pub struct EditorPanel<'a> {
+    pub doc: &'a Document,
+    pub live: &'a LiveAnalysis,
+    pub view: &'a mut ViewState,
+    pub prefs: &'a Preferences,
+    pub actions: &'a mut Vec<Action>,
+}
+
+/// A point in world coordinates (m).
+type World = [f64; 2];
+
+/// World positions of everything the editor draws and grabs, at the current pose.
+struct Scene {
+    /// Per moving link u (index u − 2): proximal point, distal point, unit axis.
+    links: Vec<(World, World, World)>,
+    coms: Vec<[f64; 2]>,
+    /// Per spring: A, B, foot of A and of B on their link axes.
+    springs: Vec<(World, World, World, World)>,
+}
+
+fn add(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] + b[0], a[1] + b[1]]
+}
+
+fn scale(a: [f64; 2], s: f64) -> [f64; 2] {
+    [a[0] * s, a[1] * s]
+}
+
+impl Scene {
+    fn build(doc: &Document, live: &LiveAnalysis) -> Scene {
+        let d = doc.design();
+        let g = &live.geometry;
+        let n = d.linkage().links();
+        let mut links = Vec::new();
+        for u in 2..=n {
+            let th = live.pose_rad.get(u - 2).copied().unwrap_or(0.0);
+            let p0 = g.joints.get(u - 2).copied().unwrap_or([0.0, 0.0]);
+            let p1 = if u < n { g.joints.get(u - 1).copied().unwrap_or(p0) } else { g.tip };
+            links.push((p0, p1, [th.cos(), th.sin()]));
+        }
+        let frame = |u: usize| if u == 1 { ([0.0, 0.0], [1.0, 0.0]) } else { (links[u - 2].0, links[u - 2].2) };
+        let springs = d
+            .linkage()
+            .springs()
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let j = i + 1;
+                let (a, b) = g.springs.get(i).copied().unwrap_or(([0.0; 2], [0.0; 2]));
+                let (oa, ea) = frame(s.from);
+                let (ob, eb) = frame(s.to);
+                (a, b, add(oa, scale(ea, d.get(Param::Ax(j)))), add(ob, scale(eb, d.get(Param::Bx(j)))))
+            })
+            .collect();
+        Scene { links, coms: g.centres.clone(), springs }
+    }
+
+    /// Origin and axis of link u's frame (link 1: the world).
+    fn frame(&self, u: usize) -> ([f64; 2], [f64; 2]) {
+        if u < 2 { ([0.0, 0.0], [1.0, 0.0]) } else { (self.links[u - 2].0, self.links[u - 2].2) }
+    }
+
+    /// World point to link u's local coordinates.
+    fn to_local(&self, u: usize, p: [f64; 2]) -> [f64; 2] {
+        let (o, e) = self.frame(u);
+        let d = [p[0] - o[0], p[1] - o[1]];
+        [d[0] * e[0] + d[1] * e[1], -d[0] * e[1] + d[1] * e[0]]
+    }
+
+    fn bounds(&self) -> ([f64; 2], [f64; 2]) {
+        let mut lo = [0.0f64, 0.0];
+        let mut hi = [0.0f64, 0.0];
+        let mut take = |p: [f64; 2]| {
+            lo = [lo[0].min(p[0]), lo[1].min(p[1])];
+            hi = [hi[0].max(p[0]), hi[1].max(p[1])];
+        };
+        for l in &self.links {
+            take(l.0);
+            take(l.1);
+        }
+        for c in &self.coms {
+            take(*c);
+        }
+        for s in &self.springs {
+            take(s.0);
+            take(s.1);
+        }
+        (lo, hi)
+    }
+}
+
+fn dist_to_segment(p: Pos2, a: Pos2, b: Pos2) -> f32 {
+    let ab = b - a;
+    let t = if ab.length_sq() > 0.0 { ((p - a).dot(ab) / ab.length_sq()).clamp(0.0, 1.0) } else { 0.0 };
+    (a + ab * t).distance(p)
+}
+
+/// A "nice" step (1, 2 or 5 × 10^k) at least `min`.
+fn nice_step(min: f64) -> f64 {
+    let e = min.log10().floor();
+    let base = 10f64.powf(e);
+    for m in [1.0, 2.0, 5.0, 10.0] {
+        if m * base >= min {
+            return m * base;
+        }
+    }
+    10.0 * base
+}
+
+fn zigzag(a: Pos2, b: Pos2, amp: f32) -> Vec<Pos2> {
+    let d = b - a;
+    let len = d.length();
+    if len < 8.0 {
+        return vec![a, b];
+    }
+    let dir = d / len;
+    let nrm = Vec2::new(-dir.y, dir.x);
+    let lead = (len * 0.12).min(14.0);
+    let coils = 12;
+    let mut pts = vec![a, a + dir * lead];
+    let body = len - 2.0 * lead;
+    for i in 1..coils {
+        let t = lead + body * i as f32 / coils as f32;
+        let side = if i % 2 == 0 { -1.0 } else { 1.0 };
+        pts.push(a + dir * t + nrm * amp * side);
+    }
+    pts.push(b - dir * lead);
+    pts.push(b);
+    pts
+}
+
+impl EditorPanel<'_> {
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
+        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "Linkage editor"));
+        let scene = Scene::build(self.doc, self.live);
+        if self.view.canvas.fit_pending && rect.width() > 10.0 && rect.height() > 10.0 {
+            let (lo, hi) = scene.bounds();
+            self.view.canvas.fit(rect, lo, hi);
+        }
+        self.handle_input(ui, rect, &response, &scene);
+        self.draw(ui, rect, &scene);
+    }
+
+    /// The handle under screen point `p`: points first, then link bodies, then spring bodies.
+    fn hit_test(&self, rect: Rect, scene: &Scene, p: Pos2) -> Option<Handle> {
+        let c = &self.view.canvas;
+        let s = |w: [f64; 2]| c.to_screen(rect, w);
+        let nearest = |cands: Vec<(f32, f32, Handle)>| {
+            cands.into_iter().filter(|c| c.0 <= c.1).min_by(|a, b| a.0.total_cmp(&b.0)).map(|c| c.2)
+        };
+        let mut points = Vec::new();
+        for (i, sp) in scene.springs.iter().enumerate() {
+            points.push((s(sp.0).distance(p), 9.0, Handle::Attachment(i + 1, End::A)));
+            points.push((s(sp.1).distance(p), 9.0, Handle::Attachment(i + 1, End::B)));
+        }
+        for (i, com) in scene.coms.iter().enumerate() {
+            points.push((s(*com).distance(p), 10.0, Handle::Com(i + 2)));
+        }
+        for (i, l) in scene.links.iter().enumerate() {
+            points.push((s(l.1).distance(p), 9.0, Handle::LinkEnd(i + 2)));
+        }
+        let bodies = scene
+            .links
+            .iter()
+            .enumerate()
+            .map(|(i, l)| (dist_to_segment(p, s(l.0), s(l.1)), 7.0, Handle::LinkBody(i + 2)));
+        let springs = scene
+            .springs
+            .iter()
+            .enumerate()
+            .map(|(i, sp)| (dist_to_segment(p, s(sp.0), s(sp.1)), 6.0, Handle::Spring(i + 1)));
+        nearest(points).or_else(|| nearest(bodies.collect())).or_else(|| nearest(springs.collect()))
+    }
+
+    fn snap(&self, local: [f64; 2], snapping: bool) -> [f64; 2] {
+        if !snapping {
+            return local;
+        }
+        let step = (self.prefs.snap_step_mm / 1000.0).max(1e-6);
+        let axis_tol = 8.0 / self.view.canvas.px_per_m;
+        let y = if local[1].abs() < axis_tol { 0.0 } else { (local[1] / step).round() * step };
+        [(local[0] / step).round() * step, y]
+    }
+
+    fn handle_input(&mut self, ui: &egui::Ui, rect: Rect, response: &egui::Response, scene: &Scene) {
+        let pointer = response.hover_pos();
+        if self.view.dragging.is_none() {
+            self.view.hovered = pointer.and_then(|p| self.hit_test(rect, scene, p));
+        }
+        if let (Some(p), true) = (pointer, response.hovered()) {
+            let (scroll, zoom) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta()));
+            let factor = zoom as f64 * (scroll as f64 / 200.0).exp();
+            if (factor - 1.0).abs() > 1e-6 {
+                self.view.canvas.zoom(rect, p, factor);
+            }
+        }
+        let (shift, space) = ui.input(|i| (i.modifiers.shift, i.key_down(egui::Key::Space)));
+        if response.drag_started() {
+            let pan = response.dragged_by(egui::PointerButton::Middle) || space;
+            self.view.dragging =
+                Some(if pan { Handle::Background } else { self.view.hovered.unwrap_or(Handle::Background) });
+        }
+        if response.dragged()
+            && let (Some(h), Some(p)) = (self.view.dragging, response.interact_pointer_pos())
+        {
+            let w = self.view.canvas.to_world(rect, p);
+            let linkage = self.doc.design().linkage();
+            match h {
+                Handle::Background | Handle::Spring(_) => self.view.canvas.pan(response.drag_delta()),
+                Handle::Attachment(j, end) => {
+                    let s = linkage.springs()[j - 1];
+                    let (link, px, py) = match end {
+                        End::A => (s.from, Param::Ax(j), Param::Ay(j)),
+                        End::B => (s.to, Param::Bx(j), Param::By(j)),
+                    };
+                    let l = self.snap(scene.to_local(link, w), shift);
+                    self.actions.push(Action::Preview(px, l[0]));
+                    self.actions.push(Action::Preview(py, l[1]));
+                }
+                Handle::Com(u) => {
+                    let l = self.snap(scene.to_local(u, w), shift);
+                    self.actions.push(Action::Preview(Param::Sx(u), l[0]));
+                    self.actions.push(Action::Preview(Param::Sy(u), l[1]));
+                }
+                Handle::LinkEnd(u) => {
+                    let l = self.snap(scene.to_local(u, w), shift);
+                    self.actions.push(Action::Preview(Param::L(u), l[0].max(0.001)));
+                }
+                Handle::LinkBody(u) => {
+                    let (o, _) = scene.frame(u);
+                    let theta = (w[1] - o[1]).atan2(w[0] - o[0]);
+                    let prev = if u > 2 { self.live.pose_rad.get(u - 3).copied().unwrap_or(0.0) } else { 0.0 };
+                    let mut deg = (theta - prev).to_degrees();
+                    if shift {
+                        deg = (deg / 5.0).round() * 5.0;
+                    }
+                    deg = (deg + 180.0).rem_euclid(360.0) - 180.0;
+                    self.actions.push(Action::SetJoint(u - 1, deg));
+                }
+            }
+        }
+        if response.drag_stopped() {
+            self.view.dragging = None;
+        }
+        if response.clicked() {
+            let sel = match self.view.hovered {
+                Some(Handle::Attachment(j, e)) => Selection::Attachment(j, e),
+                Some(Handle::Com(u)) => Selection::Com(u),
+                Some(Handle::LinkEnd(u) | Handle::LinkBody(u)) => Selection::Link(u),
+                Some(Handle::Spring(j)) => Selection::Spring(j),
+                _ => Selection::None,
+            };
+            self.actions.push(Action::Select(sel));
+        }
+        let icon = match self.view.dragging.or(self.view.hovered) {
+            Some(Handle::Background) => CursorIcon::Grabbing,
+            Some(Handle::LinkBody(_)) => CursorIcon::Alias,
+            Some(Handle::Spring(_)) => CursorIcon::PointingHand,
+            Some(_) => CursorIcon::Grab,
+            None => CursorIcon::Default,
+        };
+        if response.hovered() || self.view.dragging.is_some() {
+            ui.ctx().set_cursor_icon(icon);
+        }
+    }
+
+    fn draw(&self, ui: &egui::Ui, rect: Rect, scene: &Scene) {
+        let painter = ui.painter_at(rect);
+        let vis = ui.visuals();
+        let dark = vis.dark_mode;
+        let c = &self.view.canvas;
+        let s = |w: [f64; 2]| c.to_screen(rect, w);
+        let ink = if dark { Color32::from_gray(220) } else { Color32::from_gray(35) };
+        let faint = if dark { Color32::from_gray(55) } else { Color32::from_gray(225) };
+        let link_color = if dark { Color32::from_rgb(120, 160, 220) } else { Color32::from_rgb(45, 85, 150) };
+        let spring_color = Color32::from_rgb(230, 140, 30);
+        let select = Color32::from_rgb(250, 200, 0);
+        let font = FontId::proportional(13.0);
+        let small = FontId::proportional(11.0);
+        painter.rect_filled(rect, 0.0, vis.extreme_bg_color);
+
+        // Grid.
+        if self.prefs.show_grid {
+            let step = nice_step(30.0 / c.px_per_m);
+            let lo = c.to_world(rect, rect.left_bottom());
+            let hi = c.to_world(rect, rect.right_top());
+            let mut x = (lo[0] / step).floor() * step;
+            while x <= hi[0] {
+                let sx = s([x, 0.0]).x;
+                painter
+                    .line_segment([Pos2::new(sx, rect.top()), Pos2::new(sx, rect.bottom())], Stroke::new(1.0, faint));
+                x += step;
+            }
+            let mut y = (lo[1] / step).floor() * step;
+            while y <= hi[1] {
+                let sy = s([0.0, y]).y;
+                painter
+                    .line_segment([Pos2::new(rect.left(), sy), Pos2::new(rect.right(), sy)], Stroke::new(1.0, faint));
+                y += step;
+            }
+        }
+
+        // The fixed world: its x-axis and a hatched ground at J1.
+        let o = s([0.0, 0.0]);
+        painter.line_segment(
+            [Pos2::new(rect.left(), o.y), Pos2::new(rect.right(), o.y)],
+            Stroke::new(1.0, ink.gamma_multiply(0.35)),
+        );
+        let base = Rect::from_center_size(o + Vec2::new(0.0, 14.0), Vec2::new(36.0, 4.0));
+        painter.line_segment([o, base.left_top()], Stroke::new(1.5, ink));
+        painter.line_segment([o, base.right_top()], Stroke::new(1.5, ink));
+        painter.line_segment([base.left_top(), base.right_top()], Stroke::new(2.0, ink));
+        for k in 0..6 {
+            let x = base.left() + 6.0 * k as f32 + 3.0;
+            painter
+                .line_segment([Pos2::new(x, base.top()), Pos2::new(x - 6.0, base.top() + 7.0)], Stroke::new(1.0, ink));
+        }
+        painter.text(
+            o + Vec2::new(-8.0, 26.0),
+            Align2::RIGHT_TOP,
+            "link 1 (world)",
+            small.clone(),
+            ink.gamma_multiply(0.7),
+        );
+
+        let summary = self.live.summary.as_ref();
+        let unbalanced_link =
+            |u: usize| summary.is_some_and(|s| s.unbalanced_links.get(u - 1).copied().unwrap_or(false));
+        let unbalanced_spring =
+            |j: usize| summary.is_some_and(|s| s.unbalanced_springs.get(j - 1).copied().unwrap_or(false));
+        let is_hot = |h: Handle| self.view.hovered == Some(h) || self.view.dragging == Some(h);
+
+        // Springs (under the links) with their rigid brackets to the link axes.
+        for (i, sp) in scene.springs.iter().enumerate() {
+            let j = i + 1;
+            let (a, b) = (s(sp.0), s(sp.1));
+            painter.line_segment([s(sp.2), a], Stroke::new(2.0, ink.gamma_multiply(0.6)));
+            painter.line_segment([s(sp.3), b], Stroke::new(2.0, ink.gamma_multiply(0.6)));
+            let selected = self.view.selection.spring() == Some(j);
+            let color = if unbalanced_spring(j) { BAD } else { spring_color };
+            if selected || is_hot(Handle::Spring(j)) {
+                painter.add(Shape::line(zigzag(a, b, 6.0), Stroke::new(6.0, select.gamma_multiply(0.6))));
+            }
+            painter.add(Shape::line(zigzag(a, b, 6.0), Stroke::new(2.0, color)));
+            let mid = a + (b - a) * 0.5;
+            painter.text(mid + Vec2::new(8.0, -8.0), Align2::LEFT_BOTTOM, format!("k{j}"), small.clone(), color);
+        }
+
+        // Links, joints and link ends.
+        for (i, l) in scene.links.iter().enumerate() {
+            let u = i + 2;
+            let (p0, p1) = (s(l.0), s(l.1));
+            let selected = self.view.selection == Selection::Link(u);
+            if selected || is_hot(Handle::LinkBody(u)) {
+                painter.line_segment([p0, p1], Stroke::new(14.0, select.gamma_multiply(0.5)));
+            }
+            if unbalanced_link(u) {
+                painter.line_segment([p0, p1], Stroke::new(12.0, BAD.gamma_multiply(0.45)));
+            }
+            painter.line_segment([p0, p1], Stroke::new(8.0, link_color));
+            let mid = p0 + (p1 - p0) * 0.5;
+            let nrm = (p1 - p0).normalized().rot90();
+            painter.text(mid + nrm * 14.0, Align2::CENTER_CENTER, format!("{u}"), font.clone(), link_color);
+            let end_hot = is_hot(Handle::LinkEnd(u));
+            painter.circle(p1, if end_hot { 6.0 } else { 4.5 }, vis.extreme_bg_color, Stroke::new(2.0, ink));
+        }
+        for j in &scene.links {
+            painter.circle(s(j.0), 6.0, vis.extreme_bg_color, Stroke::new(2.0, ink));
+        }
+
+        // Centres of mass: the quartered circle, with the mass.
+        let d = self.doc.design();
+        for (i, com) in scene.coms.iter().enumerate() {
+            let u = i + 2;
+            let m = d.get(Param::M(u));
+            let p = s(*com);
+            let r = if is_hot(Handle::Com(u)) { 9.0 } else { 7.0 };
+            if self.view.selection == Selection::Com(u) {
+                painter.circle_filled(p, r + 4.0, select.gamma_multiply(0.6));
+            }
+            painter.circle(p, r, Color32::WHITE, Stroke::new(1.5, ink));
+            for q in [0.0f32, std::f32::consts::PI] {
+                let pts: Vec<Pos2> = std::iter::once(p)
+                    .chain((0..=8).map(|k| {
+                        let a = q + std::f32::consts::FRAC_PI_2 * k as f32 / 8.0;
+                        p + Vec2::new(a.cos(), -a.sin()) * r
+                    }))
+                    .collect();
+                painter.add(Shape::convex_polygon(pts, ink, Stroke::NONE));
+            }
+            painter.text(p + Vec2::new(11.0, 9.0), Align2::LEFT_TOP, format!("m{u} = {m:.2} kg"), small.clone(), ink);
+        }
+
+        // Attachment points with their labels.
+        for (i, sp) in scene.springs.iter().enumerate() {
+            let j = i + 1;
+            for (end, w, label) in [(End::A, sp.0, format!("A{j}")), (End::B, sp.1, format!("B{j}"))] {
+                let p = s(w);
+                let h = Handle::Attachment(j, end);
+                if self.view.selection == Selection::Attachment(j, end) {
+                    painter.circle_filled(p, 9.0, select.gamma_multiply(0.7));
+                }
+                painter.circle(p, if is_hot(h) { 6.0 } else { 4.5 }, spring_color, Stroke::new(1.5, ink));
+                painter.text(p + Vec2::new(7.0, -7.0), Align2::LEFT_BOTTOM, label, font.clone(), ink);
+            }
+        }
+
+        // Gravity arrow (top right) and scale bar (bottom left).
+        let g0 = rect.right_top() + Vec2::new(-40.0, 18.0);
+        let g1 = g0 + Vec2::new(0.0, 40.0);
+        painter.arrow(g0, g1 - g0, Stroke::new(2.0, ink));
+        painter.text(
+            g0 + Vec2::new(-8.0, 18.0),
+            Align2::RIGHT_CENTER,
+            format!("g = {:.2} m/s²", d.get(Param::G)),
+            small.clone(),
+            ink,
+        );
+        let bar_m = nice_step(110.0 / c.px_per_m);
+        let bar_px = (bar_m * c.px_per_m) as f32;
+        let b0 = rect.left_bottom() + Vec2::new(16.0, -18.0);
+        let b1 = b0 + Vec2::new(bar_px, 0.0);
+        painter.line_segment([b0, b1], Stroke::new(3.0, ink));
+        painter.line_segment([b0 + Vec2::new(0.0, -5.0), b0 + Vec2::new(0.0, 5.0)], Stroke::new(1.5, ink));
+        painter.line_segment([b1 + Vec2::new(0.0, -5.0), b1 + Vec2::new(0.0, 5.0)], Stroke::new(1.5, ink));
+        let bar_text = if bar_m >= 1.0 { format!("{bar_m} m") } else { format!("{} mm", (bar_m * 1000.0).round()) };
+        painter.text(b0 + Vec2::new(bar_px / 2.0, -6.0), Align2::CENTER_BOTTOM, bar_text, small.clone(), ink);
+
+        // What a drag would do.
+        let hint = match self.view.dragging.or(self.view.hovered) {
+            Some(Handle::Attachment(j, End::A)) => format!("A{j}: drag to move (ax{j}, ay{j}); Shift snaps"),
+            Some(Handle::Attachment(j, End::B)) => format!("B{j}: drag to move (bx{j}, by{j}); Shift snaps"),
+            Some(Handle::Com(u)) => format!("centre of mass of link {u}: drag to move (sx{u}, sy{u})"),
+            Some(Handle::LinkEnd(u)) => format!("end of link {u}: drag to change L{u}"),
+            Some(Handle::LinkBody(u)) => format!("link {u}: drag to rotate it about its joint (pose only)"),
+            Some(Handle::Spring(j)) => format!("spring {j}: click to select"),
+            _ => "drag links to pose · drag points to design · Shift snaps · wheel zooms · F fits".to_string(),
+        };
+        painter.text(rect.left_top() + Vec2::new(10.0, 8.0), Align2::LEFT_TOP, hint, small, ink.gamma_multiply(0.8));
+    }
+}

@@ -1,0 +1,56 @@
+//! Inspector: the selected element's parameters as editable numbers with units.
+
+use poise_core::Param;
+
+use crate::document::Document;
+use crate::panels::param_row;
+use crate::view::{End, Selection, ViewState};
+use crate::workbench::Action;
+
+#[derive(Debug)]
+pub struct Inspector<'a> {
+    pub doc: &'a Document,
+    pub view: &'a ViewState,
+    pub actions: &'a mut Vec<Action>,
+}
+
+impl Inspector<'_> {
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Inspector");
+        let linkage = self.doc.design().linkage();
+        let (title, params): (String, Vec<Param>) = match self.view.selection {
+            Selection::None => {
+                ui.label("Click a link, a spring, an attachment point or a centre of mass to inspect it.");
+                return;
+            }
+            Selection::Link(u) => (format!("Link {u}"), vec![Param::L(u), Param::M(u), Param::Sx(u), Param::Sy(u)]),
+            Selection::Com(u) => (format!("Centre of mass of link {u}"), vec![Param::M(u), Param::Sx(u), Param::Sy(u)]),
+            Selection::Spring(j) => {
+                let s = linkage.springs()[j - 1];
+                (
+                    format!("Spring {j}: link {} to link {}", s.from, s.to),
+                    vec![Param::K(j), Param::Ax(j), Param::Ay(j), Param::Bx(j), Param::By(j)],
+                )
+            }
+            Selection::Attachment(j, End::A) => {
+                let s = linkage.springs()[j - 1];
+                (format!("A{j}: spring {j} on link {}", s.from), vec![Param::Ax(j), Param::Ay(j), Param::K(j)])
+            }
+            Selection::Attachment(j, End::B) => {
+                let s = linkage.springs()[j - 1];
+                (format!("B{j}: spring {j} on link {}", s.to), vec![Param::Bx(j), Param::By(j), Param::K(j)])
+            }
+        };
+        ui.label(egui::RichText::new(title).strong());
+        egui::Grid::new("inspector_grid").num_columns(3).spacing([8.0, 2.0]).show(ui, |ui| {
+            for p in params {
+                param_row(ui, self.doc, p, true, self.actions);
+            }
+        });
+        if let Some(j) = self.view.selection.spring()
+            && ui.button(format!("Remove spring {j}")).on_hover_text("Remove this spring (undoable)").clicked()
+        {
+            self.actions.push(Action::RemoveSpring(j));
+        }
+    }
+}

@@ -1,0 +1,70 @@
+//! The menu bar: every entry is a [`Command`], with its shortcut and tooltip.
+
+use crate::commands::Command;
+use crate::workbench::{Action, Workbench};
+
+#[derive(Debug)]
+pub struct MenuBar<'a> {
+    pub wb: &'a mut Workbench,
+    pub actions: &'a mut Vec<Action>,
+}
+
+impl MenuBar<'_> {
+    fn item(&mut self, ui: &mut egui::Ui, cmd: Command, enabled: bool) {
+        if cmd.menu_button(ui, enabled) {
+            self.actions.push(Action::Command(cmd));
+        }
+    }
+
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                self.item(ui, Command::New, true);
+                self.item(ui, Command::Open, true);
+                ui.menu_button("Open recent", |ui| {
+                    if self.wb.prefs.recent_files.is_empty() {
+                        ui.label("No recent files");
+                    }
+                    for p in self.wb.prefs.recent_files.clone() {
+                        if ui.button(p.display().to_string()).on_hover_text("Open this project").clicked() {
+                            self.actions.push(Action::OpenPath(p));
+                        }
+                    }
+                });
+                ui.separator();
+                self.item(ui, Command::Save, true);
+                self.item(ui, Command::SaveAs, true);
+                ui.separator();
+                self.item(ui, Command::Quit, true);
+            });
+            ui.menu_button("Edit", |ui| {
+                let (can_undo, can_redo) = (self.wb.doc.undo_stack().can_undo(), self.wb.doc.undo_stack().can_redo());
+                self.item(ui, Command::Undo, can_undo);
+                self.item(ui, Command::Redo, can_redo);
+                ui.separator();
+                self.item(ui, Command::AddLink, true);
+                self.item(ui, Command::RemoveLastLink, self.wb.doc.design().linkage().links() > 2);
+                self.item(ui, Command::AddSpring, true);
+                self.item(ui, Command::RemoveSelectedSpring, self.wb.view.selection.spring().is_some());
+            });
+            ui.menu_button("View", |ui| {
+                self.item(ui, Command::FitView, true);
+                self.item(ui, Command::ToggleAnimate, true);
+                self.item(ui, Command::ToggleTheme, true);
+                ui.separator();
+                let p = &mut self.wb.prefs;
+                ui.checkbox(&mut p.show_parameters, "Parameters panel").on_hover_text("Show the parameters panel");
+                ui.checkbox(&mut p.show_inspector, "Inspector and pose").on_hover_text("Show the inspector panel");
+                ui.checkbox(&mut p.show_equations, "Design equations").on_hover_text("Show the equations panel");
+                ui.checkbox(&mut p.show_energy, "Energy plot").on_hover_text("Show the energy plot");
+                ui.checkbox(&mut p.show_grid, "Grid").on_hover_text("Show the grid in the editor");
+            });
+            ui.menu_button("Design", |ui| {
+                self.item(ui, Command::Solve, !self.wb.is_solving());
+            });
+            ui.menu_button("Help", |ui| {
+                self.item(ui, Command::ShowHelp, true);
+            });
+        });
+    }
+}

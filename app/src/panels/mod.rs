@@ -1,0 +1,86 @@
+//! The workbench's panels, one per file, each with `fn ui(&mut self, ui: &mut egui::Ui)`.
+//! Panels draw plain data (the document and the live analysis) and report [`Action`]s.
+
+pub mod dialogs;
+pub mod editor;
+pub mod energy;
+pub mod equations;
+pub mod inspector;
+pub mod menu;
+pub mod parameters;
+pub mod pose;
+pub mod status;
+
+use egui::{Color32, DragValue};
+use poise_core::{Dimension, Param};
+
+use crate::document::Document;
+use crate::workbench::Action;
+
+/// The colour for "balanced".
+pub const GOOD: Color32 = Color32::from_rgb(40, 160, 70);
+/// The colour for "unbalanced".
+pub const BAD: Color32 = Color32::from_rgb(215, 50, 45);
+
+/// Display factor and unit of a parameter at the UI edge (lengths in millimetres).
+pub fn display_unit(p: Param) -> (f64, &'static str) {
+    match p.dimension() {
+        Dimension::Length => (1000.0, "mm"),
+        Dimension::Mass => (1.0, "kg"),
+        Dimension::Stiffness => (1.0, "N/m"),
+        Dimension::Acceleration => (1.0, "m/s²"),
+    }
+}
+
+/// A value formatted for display with its unit.
+pub fn format_value(p: Param, v: f64) -> String {
+    let (f, unit) = display_unit(p);
+    format!("{:.3} {unit}", v * f)
+}
+
+/// What a parameter is, for tooltips.
+pub fn describe(p: Param) -> String {
+    match p {
+        Param::L(u) => format!("Length of link {u}"),
+        Param::M(u) => format!("Mass of link {u}"),
+        Param::Sx(u) => format!("Centre of mass of link {u}, along its axis from its proximal joint"),
+        Param::Sy(u) => format!("Centre of mass of link {u}, normal to its axis"),
+        Param::Ax(j) => format!("Attachment A{j} on the proximal link, along its axis"),
+        Param::Ay(j) => format!("Attachment A{j} on the proximal link, normal to its axis"),
+        Param::Bx(j) => format!("Attachment B{j} on the distal link, along its axis"),
+        Param::By(j) => format!("Attachment B{j} on the distal link, normal to its axis"),
+        Param::K(j) => format!("Stiffness of zero-free-length spring {j}"),
+        Param::G => "Gravitational acceleration (acts in −y)".to_string(),
+    }
+}
+
+/// One parameter row: name, editable value with its unit and, optionally, the unknown toggle.
+/// Edits are previews; the workbench makes each drag or typed value one undo step.
+pub fn param_row(ui: &mut egui::Ui, doc: &Document, p: Param, with_unknown: bool, actions: &mut Vec<Action>) {
+    let (factor, unit) = display_unit(p);
+    let name = ui.label(egui::RichText::new(p.to_string()).monospace()).on_hover_text(describe(p));
+    let mut shown = doc.design().get(p) * factor;
+    let speed = match p.dimension() {
+        Dimension::Length => 0.5,
+        Dimension::Stiffness => 1.0,
+        _ => 0.01,
+    };
+    let resp = ui
+        .add(DragValue::new(&mut shown).speed(speed).suffix(format!(" {unit}")).max_decimals(4))
+        .labelled_by(name.id)
+        .on_hover_text(format!("{} ({unit}); drag or type a value", describe(p)));
+    if resp.changed() && shown.is_finite() {
+        actions.push(Action::Preview(p, shown / factor));
+    }
+    if with_unknown {
+        let mut unknown = doc.is_unknown(p);
+        let r = ui
+            .add(egui::Checkbox::without_text(&mut unknown))
+            .labelled_by(name.id)
+            .on_hover_text(format!("Solve for {p} (unknown) or keep it as given (known)"));
+        if r.changed() {
+            actions.push(Action::SetUnknown(p, unknown));
+        }
+    }
+    ui.end_row();
+}

@@ -1,0 +1,40 @@
+//! Status bar: the balance badge (balanced or not, with the energy spread and the largest
+//! residual joint torque) and the last message.
+
+use crate::panels::{BAD, GOOD};
+use crate::workbench::Workbench;
+
+#[derive(Debug)]
+pub struct StatusBar<'a> {
+    pub wb: &'a Workbench,
+}
+
+impl StatusBar<'_> {
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            if let Some(s) = &self.wb.live.summary {
+                let (text, color) = if s.balanced { ("BALANCED", GOOD) } else { ("UNBALANCED", BAD) };
+                let badge = egui::RichText::new(format!(" {text} ")).strong().color(egui::Color32::WHITE).background_color(color);
+                ui.label(badge).on_hover_text(
+                    "Balanced when every design equation is met and the energy, computed from the geometry at 512 random poses, is constant",
+                );
+                ui.label(format!(
+                    "energy spread {:.2e} J · max joint torque {:.2e} N·m · max residual {:.2e} N·m",
+                    s.energy.energy_spread, s.energy.max_joint_torque, s.max_residual
+                ))
+                .on_hover_text(format!(
+                    "energy scale {:.3e} J; analysis took {:.2} ms",
+                    s.energy.energy_scale,
+                    self.wb.live.compute_time.as_secs_f64() * 1e3
+                ));
+            }
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                let m = &self.wb.message;
+                if !m.text.is_empty() {
+                    let t = egui::RichText::new(&m.text);
+                    ui.label(if m.is_error { t.color(BAD) } else { t });
+                }
+            });
+        });
+    }
+}

@@ -1,0 +1,104 @@
+//! Undo in deltas: every edit records what it changed, so undo and redo replay it backwards or
+//! forwards. A whole drag is one [`Edit::SetParams`] (see [`crate::document::Document::preview`]).
+
+use poise_core::{Design, Param};
+
+/// One parameter's change.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParamChange {
+    pub param: Param,
+    pub old: f64,
+    pub new: f64,
+}
+
+/// The design and its unknowns: what a structural edit replaces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snapshot {
+    pub design: Design,
+    pub unknowns: Vec<Param>,
+}
+
+/// One undoable step.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Edit {
+    /// Parameter values (one drag, one typed value, one solve).
+    SetParams(Vec<ParamChange>),
+    /// A parameter marked as unknown (`true`) or known.
+    SetUnknown { param: Param, unknown: bool },
+    /// Links or springs added or removed: parameters are renumbered, so before and after are kept.
+    Structure { label: String, before: Box<Snapshot>, after: Box<Snapshot> },
+}
+
+impl Edit {
+    /// A short description for the Edit menu ("Undo move A1").
+    pub fn label(&self) -> String {
+        match self {
+            Edit::SetParams(ch) if ch.len() == 1 => format!("change {}", ch[0].param),
+            Edit::SetParams(ch) => {
+                let names: Vec<String> = ch.iter().take(3).map(|c| c.param.to_string()).collect();
+                let more = if ch.len() > 3 { ", …" } else { "" };
+                format!("change {}{more}", names.join(", "))
+            }
+            Edit::SetUnknown { param, unknown: true } => format!("make {param} unknown"),
+            Edit::SetUnknown { param, unknown: false } => format!("make {param} known"),
+            Edit::Structure { label, .. } => label.clone(),
+        }
+    }
+}
+
+/// Undo and redo stacks.
+#[derive(Debug, Clone, Default)]
+pub struct UndoStack {
+    undo: Vec<Edit>,
+    redo: Vec<Edit>,
+}
+
+/// Most steps kept.
+const MAX_STEPS: usize = 1000;
+
+impl UndoStack {
+    /// Records an edit that has just been applied.
+    pub fn push(&mut self, edit: Edit) {
+        self.undo.push(edit);
+        if self.undo.len() > MAX_STEPS {
+            self.undo.remove(0);
+        }
+        self.redo.clear();
+    }
+
+    pub fn pop_undo(&mut self) -> Option<Edit> {
+        let e = self.undo.pop()?;
+        self.redo.push(e.clone());
+        Some(e)
+    }
+
+    pub fn pop_redo(&mut self) -> Option<Edit> {
+        let e = self.redo.pop()?;
+        self.undo.push(e.clone());
+        Some(e)
+    }
+
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+
+    pub fn next_undo(&self) -> Option<&Edit> {
+        self.undo.last()
+    }
+
+    pub fn next_redo(&self) -> Option<&Edit> {
+        self.redo.last()
+    }
+
+    pub fn len(&self) -> usize {
+        self.undo.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.undo.is_empty()
+    }
+}

@@ -1,0 +1,174 @@
+//! View state of the workbench (pose, canvas transform, selection): never saved in projects.
+
+use egui::{Pos2, Rect, Vec2};
+
+/// Which end of a spring.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum End {
+    /// On the proximal link (`ax`, `ay`).
+    A,
+    /// On the distal link (`bx`, `by`).
+    B,
+}
+
+/// What is selected in the editor.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Selection {
+    #[default]
+    None,
+    /// Moving link u.
+    Link(usize),
+    /// Spring j as a whole.
+    Spring(usize),
+    /// One attachment point of spring j.
+    Attachment(usize, End),
+    /// The centre of mass of link u.
+    Com(usize),
+}
+
+impl Selection {
+    /// The spring the selection belongs to.
+    pub fn spring(self) -> Option<usize> {
+        match self {
+            Selection::Spring(j) | Selection::Attachment(j, _) => Some(j),
+            _ => None,
+        }
+    }
+}
+
+/// The editor's world-to-screen transform: `center_m` is shown at the canvas centre.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CanvasView {
+    pub center_m: [f64; 2],
+    pub px_per_m: f64,
+    /// Fit to view on the next frame (after loading, on request).
+    pub fit_pending: bool,
+}
+
+impl Default for CanvasView {
+    fn default() -> Self {
+        CanvasView { center_m: [0.0, 0.0], px_per_m: 800.0, fit_pending: true }
+    }
+}
+
+impl CanvasView {
+    pub fn to_screen(&self, rect: Rect, p: [f64; 2]) -> Pos2 {
+        let c = rect.center();
+        Pos2::new(
+            c.x + ((p[0] - self.center_m[0]) * self.px_per_m) as f32,
+            c.y - ((p[1] - self.center_m[1]) * self.px_per_m) as f32,
+        )
+    }
+
+    pub fn to_world(&self, rect: Rect, s: Pos2) -> [f64; 2] {
+        let c = rect.center();
+        [self.center_m[0] + (s.x - c.x) as f64 / self.px_per_m, self.center_m[1] - (s.y - c.y) as f64 / self.px_per_m]
+    }
+
+    /// Pans by a screen delta.
+    pub fn pan(&mut self, delta: Vec2) {
+        self.center_m[0] -= delta.x as f64 / self.px_per_m;
+        self.center_m[1] += delta.y as f64 / self.px_per_m;
+    }
+
+    /// Zooms by `factor` keeping the world point under `anchor` in place.
+    pub fn zoom(&mut self, rect: Rect, anchor: Pos2, factor: f64) {
+        let before = self.to_world(rect, anchor);
+        self.px_per_m = (self.px_per_m * factor).clamp(5.0, 1e6);
+        let after = self.to_world(rect, anchor);
+        self.center_m[0] += before[0] - after[0];
+        self.center_m[1] += before[1] - after[1];
+    }
+
+    /// Fits the world box `[min, max]` into `rect` with a margin.
+    pub fn fit(&mut self, rect: Rect, min: [f64; 2], max: [f64; 2]) {
+        let w = (max[0] - min[0]).max(0.05);
+        let h = (max[1] - min[1]).max(0.05);
+        let sx = (rect.width() as f64 * 0.8) / w;
+        let sy = (rect.height() as f64 * 0.8) / h;
+        self.px_per_m = sx.min(sy).clamp(5.0, 1e6);
+        self.center_m = [(min[0] + max[0]) / 2.0, (min[1] + max[1]) / 2.0];
+        self.fit_pending = false;
+    }
+}
+
+/// Something the editor can grab.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Handle {
+    Attachment(usize, End),
+    Com(usize),
+    /// The distal end of link u: dragging it changes `L{u}`.
+    LinkEnd(usize),
+    /// The body of link u: dragging it rotates the link about its proximal joint (pose only).
+    LinkBody(usize),
+    /// The body of spring j: click to select it.
+    Spring(usize),
+    /// Nothing: dragging pans.
+    Background,
+}
+
+/// Everything about how the design is shown.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ViewState {
+    /// Relative joint angles φ1..φ(n−1) in degrees (UI edge; the core works in radians).
+    pub joint_deg: Vec<f64>,
+    pub canvas: CanvasView,
+    pub selection: Selection,
+    pub hovered: Option<Handle>,
+    pub dragging: Option<Handle>,
+    pub animate: bool,
+    /// Animation clock (s) and the pose it sweeps around.
+    pub anim_time_s: f64,
+    pub anim_base_deg: Vec<f64>,
+    /// The joint swept by the energy plot (1-based).
+    pub sweep_joint: usize,
+    pub show_help: bool,
+    /// The "add spring" dialog: chosen links.
+    pub add_spring: Option<(usize, usize)>,
+}
+
+impl ViewState {
+    pub fn new(links: usize) -> ViewState {
+        ViewState {
+            joint_deg: default_pose_deg(links),
+            canvas: CanvasView::default(),
+            selection: Selection::None,
+            hovered: None,
+            dragging: None,
+            animate: false,
+            anim_time_s: 0.0,
+            anim_base_deg: Vec::new(),
+            sweep_joint: 1,
+            show_help: false,
+            add_spring: None,
+        }
+    }
+
+    /// Keeps the pose and the selection valid for a linkage of `links` links.
+    pub fn fit_to_linkage(&mut self, links: usize, springs: usize) {
+        let joints = links.saturating_sub(1);
+        let defaults = default_pose_deg(links);
+        self.joint_deg.truncate(joints);
+        while self.joint_deg.len() < joints {
+            self.joint_deg.push(defaults[self.joint_deg.len()]);
+        }
+        self.sweep_joint = self.sweep_joint.clamp(1, joints.max(1));
+        let valid = match self.selection {
+            Selection::None => true,
+            Selection::Link(u) | Selection::Com(u) => u >= 2 && u <= links,
+            Selection::Spring(j) | Selection::Attachment(j, _) => j >= 1 && j <= springs,
+        };
+        if !valid {
+            self.selection = Selection::None;
+        }
+    }
+
+    pub fn joint_rad(&self) -> Vec<f64> {
+        self.joint_deg.iter().map(|d| d.to_radians()).collect()
+    }
+}
+
+/// A readable starting pose: the first link 30° below horizontal, each next one bent 60° up.
+pub fn default_pose_deg(links: usize) -> Vec<f64> {
+    (1..links).map(|i| if i == 1 { -30.0 } else { 60.0 }).collect()
+}

@@ -1,0 +1,636 @@
+//! The workbench: the open document, its live analysis and the view, with one `ui` that draws
+//! the whole window. Panels only draw and report [`Action`]s; the workbench applies them.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::mpsc;
+
+use anyhow::{Context, Result};
+use poise_core::{Design, Param, Project, SolveOptions, SolveReport, examples};
+
+use crate::commands::Command;
+use crate::document::Document;
+use crate::live::LiveAnalysis;
+use crate::panels;
+use crate::prefs::Preferences;
+use crate::undo::{Edit, ParamChange};
+use crate::view::{Selection, ViewState};
+
+/// What a panel asks the workbench to do.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Action {
+    Command(Command),
+    /// One undo step.
+    SetParam(Param, f64),
+    /// Part of a drag: applied now, one undo step when the drag ends.
+    Preview(Param, f64),
+    SetUnknown(Param, bool),
+    Select(Selection),
+    /// Relative joint angle φ_i in degrees.
+    SetJoint(usize, f64),
+    SetSweepJoint(usize),
+    AddSpring(usize, usize),
+    RemoveSpring(usize),
+    OpenPath(PathBuf),
+}
+
+/// Which part of the window to draw (for `poise render --panel`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PanelKind {
+    All,
+    Editor,
+    Equations,
+    Energy,
+    Parameters,
+}
+
+impl std::str::FromStr for PanelKind {
+    type Err = anyhow::Error;
+    fn from_str(s: &str) -> Result<Self> {
+        Ok(match s {
+            "all" => PanelKind::All,
+            "editor" => PanelKind::Editor,
+            "equations" => PanelKind::Equations,
+            "energy" => PanelKind::Energy,
+            "parameters" => PanelKind::Parameters,
+            other => anyhow::bail!("unknown panel `{other}` (expected editor, equations, energy, parameters or all)"),
+        })
+    }
+}
+
+/// A message in the status bar.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Message {
+    pub text: String,
+    pub is_error: bool,
+}
+
+/// A solve running on a worker thread.
+#[derive(Debug)]
+struct SolveJob {
+    progress: Arc<AtomicUsize>,
+    rx: mpsc::Receiver<Result<SolveReport, String>>,
+    /// The design revision it started from: a result for an edited design is dropped.
+    revision: u64,
+}
+
+/// An action waiting for the answer to "save changes?".
+#[derive(Debug, Clone, PartialEq)]
+pub enum Pending {
+    New,
+    Open(PathBuf),
+    Close,
+}
+
+/// The embedded default project: the method's Example 2, case 4, solved so that it opens balanced.
+pub fn default_project() -> Project {
+    let mut project = examples::example("paper1-ex2-case4").unwrap_or_else(|_| blank_project());
+    if let (Ok(design), Ok(unknowns)) = (project.design(), project.unknowns())
+        && let Ok(r) = design.solve(&unknowns, &SolveOptions::default())
+        && r.is_solved()
+    {
+        project.set_design(&r.design, &unknowns);
+    }
+    project
+}
+
+/// A new project: one pendulum link balanced by one spring from the world.
+pub fn blank_project() -> Project {
+    let mut d = Design::new(poise_core::Linkage::from_pairs(None, &[(1, 2)]).unwrap_or_else(|_| unreachable_linkage()));
+    for (n, v) in [("L2", 0.3), ("m2", 1.0), ("sx2", 0.15), ("ay1", 0.1), ("bx1", 0.15), ("k1", 98.1)] {
+        let _ = d.set_named(n, v);
+    }
+    let k1 = Param::K(1);
+    let mut p = Project::from_design("Untitled", &d, &[k1]);
+    p.name = String::new();
+    p
+}
+
+fn unreachable_linkage() -> poise_core::Linkage {
+    // `1-2` is always a valid layout; this keeps the constructor total without a panic.
+    poise_core::Linkage::new(2, vec![poise_core::SpringPair { from: 1, to: 2 }])
+        .unwrap_or_else(|_| poise_core::synth::complete_layout(2).unwrap_or_else(|_| std::process::abort()))
+}
+
+#[derive(Debug)]
+pub struct Workbench {
+    pub doc: Document,
+    pub view: ViewState,
+    pub live: LiveAnalysis,
+    pub prefs: Preferences,
+    pub message: Message,
+    /// The diagnosis of the last solve, in words.
+    pub diagnosis: Vec<String>,
+    solve_job: Option<SolveJob>,
+    pub pending: Option<Pending>,
+    /// Use native file dialogs (off in tests and headless rendering).
+    pub native_dialogs: bool,
+    /// Close without asking again (after the user said so).
+    pub close_confirmed: bool,
+    title: String,
+}
+
+impl Workbench {
+    pub fn new(doc: Document, prefs: Preferences) -> Workbench {
+        let links = doc.design().linkage().links();
+        let mut wb = Workbench {
+            doc,
+            view: ViewState::new(links),
+            live: LiveAnalysis::default(),
+            prefs,
+            message: Message::default(),
+            diagnosis: Vec::new(),
+            solve_job: None,
+            pending: None,
+            native_dialogs: false,
+            close_confirmed: false,
+            title: String::new(),
+        };
+        wb.refresh();
+        wb
+    }
+
+    /// A workbench on the embedded default project.
+    pub fn with_default_project(prefs: Preferences) -> Workbench {
+        let doc = Document::from_project(default_project(), None)
+            .or_else(|_| Document::from_project(blank_project(), None))
+            .unwrap_or_else(|_| std::process::abort());
+        Workbench::new(doc, prefs)
+    }
+
+    /// Brings the view and the analysis up to date with the document.
+    pub fn refresh(&mut self) {
+        let l = self.doc.design().linkage();
+        self.view.fit_to_linkage(l.links(), l.springs().len());
+        let angles = self.view.joint_rad();
+        self.live.update(&self.doc, &angles, self.view.sweep_joint);
+    }
+
+    pub fn info(&mut self, text: impl Into<String>) {
+        self.message = Message { text: text.into(), is_error: false };
+    }
+
+    pub fn error(&mut self, text: impl Into<String>) {
+        self.message = Message { text: text.into(), is_error: true };
+    }
+
+    pub fn is_solving(&self) -> bool {
+        self.solve_job.is_some()
+    }
+
+    pub fn solve_progress(&self) -> Option<usize> {
+        self.solve_job.as_ref().map(|j| j.progress.load(Ordering::Relaxed))
+    }
+
+    /// The window title: file name and an unsaved-changes mark.
+    pub fn window_title(&self) -> String {
+        format!("{}{} — Poise", self.doc.name(), if self.doc.is_dirty() { " •" } else { "" })
+    }
+
+    // ---- files ----
+
+    /// Opens a project file; a file that fails to load leaves the current project untouched.
+    pub fn open_path(&mut self, path: &Path) -> Result<()> {
+        match Document::load(path) {
+            Ok(doc) => {
+                self.replace_document(doc);
+                self.prefs.add_recent(path);
+                self.info(format!("Opened {}", path.display()));
+                Ok(())
+            }
+            Err(e) => {
+                self.error(format!("Could not open {}: {e:#}", path.display()));
+                Err(e)
+            }
+        }
+    }
+
+    fn replace_document(&mut self, doc: Document) {
+        self.doc = doc;
+        let links = self.doc.design().linkage().links();
+        self.view = ViewState::new(links);
+        self.diagnosis.clear();
+        self.solve_job = None;
+        self.refresh();
+    }
+
+    /// Saves to `path` atomically; on failure the file on disk and the document stay as they were.
+    pub fn save_to(&mut self, path: &Path) -> Result<()> {
+        match self.doc.save_as(path) {
+            Ok(()) => {
+                self.prefs.add_recent(path);
+                self.info(format!("Saved {}", path.display()));
+                Ok(())
+            }
+            Err(e) => {
+                self.error(format!("{e:#}"));
+                Err(e)
+            }
+        }
+    }
+
+    fn new_document(&mut self) {
+        if let Ok(doc) = Document::from_project(blank_project(), None) {
+            self.replace_document(doc);
+            self.info("New project: a pendulum balanced by one spring");
+        }
+    }
+
+    /// Runs an action that discards the document, asking first when there are unsaved changes.
+    pub fn guarded(&mut self, what: Pending) {
+        if self.doc.is_dirty() {
+            self.pending = Some(what);
+        } else {
+            self.do_pending(what);
+        }
+    }
+
+    /// Carries out a confirmed action.
+    pub fn do_pending(&mut self, what: Pending) {
+        match what {
+            Pending::New => self.new_document(),
+            Pending::Open(p) => {
+                let _ = self.open_path(&p);
+            }
+            Pending::Close => self.close_confirmed = true,
+        }
+    }
+
+    fn pick_open(&mut self) -> Option<PathBuf> {
+        if !self.native_dialogs {
+            self.error("No file dialog available here; pass the file on the command line or drop it on the window");
+            return None;
+        }
+        rfd::FileDialog::new().add_filter("Poise project", &["json"]).pick_file()
+    }
+
+    fn pick_save(&mut self) -> Option<PathBuf> {
+        if !self.native_dialogs {
+            self.error("No file dialog available here; the project can be saved through the project API");
+            return None;
+        }
+        let name = format!("{}.poise.json", self.doc.name().trim_end_matches(".json").trim_end_matches(".poise"));
+        rfd::FileDialog::new().add_filter("Poise project", &["json"]).set_file_name(name).save_file()
+    }
+
+    // ---- commands ----
+
+    pub fn run(&mut self, cmd: Command) {
+        match cmd {
+            Command::New => self.guarded(Pending::New),
+            Command::Open => {
+                if let Some(p) = self.pick_open() {
+                    self.guarded(Pending::Open(p));
+                }
+            }
+            Command::Save => match self.doc.path().map(Path::to_path_buf) {
+                Some(p) => {
+                    let _ = self.save_to(&p);
+                }
+                None => self.run(Command::SaveAs),
+            },
+            Command::SaveAs => {
+                if let Some(p) = self.pick_save() {
+                    let _ = self.save_to(&p);
+                }
+            }
+            Command::Quit => self.guarded(Pending::Close),
+            Command::Undo => {
+                let label = self.doc.undo_stack().next_undo().map(Edit::label);
+                if self.doc.undo() {
+                    self.info(format!("Undid {}", label.unwrap_or_default()));
+                }
+            }
+            Command::Redo => {
+                let label = self.doc.undo_stack().next_redo().map(Edit::label);
+                if self.doc.redo() {
+                    self.info(format!("Redid {}", label.unwrap_or_default()));
+                }
+            }
+            Command::Solve => self.start_solve(),
+            Command::AddLink => match self.doc.design().add_link() {
+                Ok(mut d) => {
+                    let n = d.linkage().links();
+                    for (p, v) in [(Param::L(n), 0.25), (Param::M(n), 0.5), (Param::Sx(n), 0.12)] {
+                        let _ = d.set(p, v);
+                    }
+                    self.doc.restructure(&format!("add link {n}"), d);
+                    self.view.canvas.fit_pending = true;
+                }
+                Err(e) => self.error(format!("Cannot add a link: {e}")),
+            },
+            Command::RemoveLastLink => match self.doc.design().remove_last_link() {
+                Ok(d) => {
+                    let n = self.doc.design().linkage().links();
+                    self.doc.restructure(&format!("remove link {n}"), d);
+                }
+                Err(e) => self.error(format!("Cannot remove the last link: {e}")),
+            },
+            Command::AddSpring => {
+                let n = self.doc.design().linkage().links();
+                self.view.add_spring = Some((1, n));
+            }
+            Command::RemoveSelectedSpring => match self.view.selection.spring() {
+                Some(j) => self.apply(Action::RemoveSpring(j)),
+                None => self.info("Select a spring first (click it or one of its attachment points)"),
+            },
+            Command::FitView => self.view.canvas.fit_pending = true,
+            Command::ToggleAnimate => {
+                self.view.animate = !self.view.animate;
+                if self.view.animate {
+                    self.view.anim_base_deg = self.view.joint_deg.clone();
+                    self.view.anim_time_s = 0.0;
+                } else if !self.view.anim_base_deg.is_empty() {
+                    self.view.joint_deg = std::mem::take(&mut self.view.anim_base_deg);
+                }
+            }
+            Command::ToggleTheme => self.prefs.dark_mode = !self.prefs.dark_mode,
+            Command::ShowHelp => self.view.show_help = !self.view.show_help,
+        }
+        self.refresh();
+    }
+
+    pub fn apply(&mut self, action: Action) {
+        match action {
+            Action::Command(c) => self.run(c),
+            Action::SetParam(p, v) => self.doc.set_param(p, v),
+            Action::Preview(p, v) => self.doc.preview(p, v),
+            Action::SetUnknown(p, u) => {
+                if self.doc.is_unknown(p) != u {
+                    self.doc.apply(Edit::SetUnknown { param: p, unknown: u });
+                }
+            }
+            Action::Select(s) => self.view.selection = s,
+            Action::SetJoint(i, deg) => {
+                if let Some(a) = self.view.joint_deg.get_mut(i.wrapping_sub(1)) {
+                    *a = deg;
+                }
+            }
+            Action::SetSweepJoint(j) => self.view.sweep_joint = j,
+            Action::AddSpring(from, to) => match self.doc.design().add_spring(from, to) {
+                Ok(mut d) => {
+                    let j = d.linkage().springs().len();
+                    // A visible default: 0.1 m off the proximal link, on the distal link's axis.
+                    let _ = d.set(Param::Ay(j), 0.1);
+                    let _ = d.set(Param::Bx(j), 0.1);
+                    let _ = d.set(Param::K(j), 100.0);
+                    self.doc.restructure(&format!("add spring {j} ({from}-{to})"), d);
+                    self.view.selection = Selection::Spring(j);
+                }
+                Err(e) => self.error(format!("Cannot add the spring: {e}")),
+            },
+            Action::RemoveSpring(j) => match self.doc.design().remove_spring(j) {
+                Ok(d) => {
+                    self.doc.restructure(&format!("remove spring {j}"), d);
+                    self.view.selection = Selection::None;
+                }
+                Err(e) => self.error(format!("Cannot remove spring {j}: {e}")),
+            },
+            Action::OpenPath(p) => self.guarded(Pending::Open(p)),
+        }
+        self.refresh();
+    }
+
+    // ---- solving ----
+
+    /// Starts solving the design equations for the unknowns on a worker thread.
+    pub fn start_solve(&mut self) {
+        if self.solve_job.is_some() {
+            return;
+        }
+        self.doc.commit_preview();
+        let unknowns = self.doc.unknowns().to_vec();
+        if unknowns.is_empty() {
+            self.diagnosis = vec!["no unknowns: tick the parameters to solve for in the Parameters panel".into()];
+            self.error("Nothing to solve: mark some parameters as unknown");
+            return;
+        }
+        let design = self.doc.design().clone();
+        let progress = Arc::new(AtomicUsize::new(0));
+        let opts = SolveOptions { progress: Some(progress.clone()), ..SolveOptions::default() };
+        let (tx, rx) = mpsc::channel();
+        std::thread::spawn(move || {
+            let r = design.solve(&unknowns, &opts).map_err(|e| e.to_string());
+            let _ = tx.send(r);
+        });
+        self.solve_job = Some(SolveJob { progress, rx, revision: self.doc.revision() });
+        self.info("Solving…");
+    }
+
+    /// Takes a finished solve's result. A solve that fails leaves the design unchanged.
+    pub fn poll_solve(&mut self) {
+        let Some(job) = &self.solve_job else { return };
+        let result = match job.rx.try_recv() {
+            Ok(r) => r,
+            Err(mpsc::TryRecvError::Empty) => return,
+            Err(mpsc::TryRecvError::Disconnected) => Err("the solver stopped unexpectedly".to_string()),
+        };
+        let revision = job.revision;
+        self.solve_job = None;
+        if revision != self.doc.revision() {
+            self.info("The design changed while solving; the result was dropped (solve again)");
+            return;
+        }
+        match result {
+            Ok(r) => {
+                self.diagnosis = r.diagnosis();
+                if r.is_solved() {
+                    let changes: Vec<ParamChange> = r
+                        .solution
+                        .iter()
+                        .map(|&(param, new)| ParamChange { param, old: self.doc.design().get(param), new })
+                        .collect();
+                    self.doc.apply(Edit::SetParams(changes));
+                    self.info(format!("Solved and verified: energy spread {:.2e} J", r.energy.energy_spread));
+                } else {
+                    let first = self.diagnosis.first().cloned().unwrap_or_default();
+                    self.error(format!("Not solved, design unchanged: {first}"));
+                }
+            }
+            Err(e) => {
+                self.diagnosis = vec![e.clone()];
+                self.error(format!("Solve failed, design unchanged: {e}"));
+            }
+        }
+        self.refresh();
+    }
+
+    /// Solves and waits (scripts and tests).
+    pub fn solve_now(&mut self) {
+        self.start_solve();
+        while let Some(job) = &self.solve_job {
+            if let Ok(r) = job.rx.recv_timeout(std::time::Duration::from_millis(5)) {
+                let (tx, rx) = mpsc::channel();
+                let _ = tx.send(r);
+                if let Some(j) = self.solve_job.as_mut() {
+                    j.rx = rx;
+                }
+                self.poll_solve();
+            }
+        }
+    }
+
+    // ---- drawing ----
+
+    /// Draws the whole workbench window.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let ctx = ui.ctx().clone();
+        ctx.set_visuals(if self.prefs.dark_mode { egui::Visuals::dark() } else { egui::Visuals::light() });
+        self.poll_solve();
+        for cmd in Command::from_input(&ctx) {
+            self.run(cmd);
+        }
+        self.handle_dropped_files(&ctx);
+        self.animate(&ctx);
+        self.refresh();
+
+        let mut actions = Vec::new();
+        egui::Panel::top("menu").show(ui, |ui| {
+            panels::menu::MenuBar { wb: self, actions: &mut actions }.ui(ui);
+        });
+        egui::Panel::bottom("status").show(ui, |ui| {
+            panels::status::StatusBar { wb: self }.ui(ui);
+        });
+        if self.prefs.show_parameters {
+            egui::Panel::left("parameters").resizable(true).default_size(300.0).show(ui, |ui| {
+                self.parameters_panel(ui, &mut actions);
+            });
+        }
+        if self.prefs.show_inspector {
+            egui::Panel::right("inspector").resizable(true).default_size(260.0).show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    panels::inspector::Inspector { doc: &self.doc, view: &self.view, actions: &mut actions }.ui(ui);
+                    ui.separator();
+                    panels::pose::PosePanel { view: &self.view, actions: &mut actions }.ui(ui);
+                });
+            });
+        }
+        if self.prefs.show_equations || self.prefs.show_energy {
+            egui::Panel::bottom("analysis").resizable(true).default_size(260.0).show(ui, |ui| {
+                ui.columns(if self.prefs.show_equations && self.prefs.show_energy { 2 } else { 1 }, |cols| {
+                    let mut i = 0;
+                    if self.prefs.show_equations {
+                        panels::equations::EquationsPanel { live: &self.live }.ui(&mut cols[i]);
+                        i += 1;
+                    }
+                    if self.prefs.show_energy {
+                        panels::energy::EnergyPanel { live: &self.live, view: &self.view, actions: &mut actions }
+                            .ui(&mut cols[i]);
+                    }
+                });
+            });
+        }
+        egui::CentralPanel::default().show(ui, |ui| {
+            self.editor_panel(ui, &mut actions);
+        });
+        panels::dialogs::Dialogs { wb: self, actions: &mut actions }.ui(&ctx);
+        for a in actions {
+            self.apply(a);
+        }
+        self.end_frame(&ctx);
+    }
+
+    fn parameters_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        panels::parameters::ParametersPanel {
+            doc: &self.doc,
+            diagnosis: &self.diagnosis,
+            progress: self.solve_progress(),
+            actions,
+        }
+        .ui(ui);
+    }
+
+    fn editor_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        panels::editor::EditorPanel {
+            doc: &self.doc,
+            live: &self.live,
+            view: &mut self.view,
+            prefs: &self.prefs,
+            actions,
+        }
+        .ui(ui);
+    }
+
+    /// Draws one panel filling the whole area (headless rendering of a single panel).
+    pub fn panel_ui(&mut self, ui: &mut egui::Ui, panel: PanelKind) {
+        if panel == PanelKind::All {
+            self.ui(ui);
+            return;
+        }
+        ui.ctx().set_visuals(if self.prefs.dark_mode { egui::Visuals::dark() } else { egui::Visuals::light() });
+        self.refresh();
+        let mut actions = Vec::new();
+        egui::CentralPanel::default().show(ui, |ui| match panel {
+            PanelKind::Editor => self.editor_panel(ui, &mut actions),
+            PanelKind::Equations => panels::equations::EquationsPanel { live: &self.live }.ui(ui),
+            PanelKind::Energy => {
+                panels::energy::EnergyPanel { live: &self.live, view: &self.view, actions: &mut actions }.ui(ui)
+            }
+            PanelKind::Parameters => self.parameters_panel(ui, &mut actions),
+            PanelKind::All => {}
+        });
+        for a in actions {
+            self.apply(a);
+        }
+    }
+
+    fn handle_dropped_files(&mut self, ctx: &egui::Context) {
+        let dropped: Vec<PathBuf> = ctx.input(|i| i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).collect());
+        if let Some(p) = dropped.into_iter().next() {
+            self.guarded(Pending::Open(p));
+        }
+    }
+
+    fn animate(&mut self, ctx: &egui::Context) {
+        if !self.view.animate {
+            return;
+        }
+        let dt = ctx.input(|i| i.stable_dt).min(0.1) as f64;
+        self.view.anim_time_s += dt;
+        let t = self.view.anim_time_s;
+        let base = self.view.anim_base_deg.clone();
+        for (i, a) in self.view.joint_deg.iter_mut().enumerate() {
+            let b = base.get(i).copied().unwrap_or(*a);
+            // Each joint swings ±60° at its own pace: the whole workspace is visited.
+            *a = b + 60.0 * (t * (0.7 + 0.37 * i as f64)).sin();
+        }
+        ctx.request_repaint();
+    }
+
+    fn end_frame(&mut self, ctx: &egui::Context) {
+        // A drag (of a handle or of a number) is one undo step: commit once nothing is held.
+        let held = ctx.input(|i| i.pointer.any_down()) || ctx.egui_wants_keyboard_input();
+        if self.doc.has_preview() && !held {
+            self.doc.commit_preview();
+        }
+        if self.solve_job.is_some() {
+            ctx.request_repaint_after(std::time::Duration::from_millis(16));
+        }
+        let title = self.window_title();
+        if title != self.title {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.title = title;
+        }
+    }
+
+    /// Loads `path` or, when `None`, the embedded default; returns the workbench and a load error.
+    pub fn open_or_default(path: Option<&Path>, prefs: Preferences) -> (Workbench, Option<String>) {
+        match path {
+            Some(p) => match Document::load(p).with_context(|| format!("could not open {}", p.display())) {
+                Ok(doc) => {
+                    let mut wb = Workbench::new(doc, prefs);
+                    wb.prefs.add_recent(p);
+                    (wb, None)
+                }
+                Err(e) => {
+                    let mut wb = Workbench::with_default_project(prefs);
+                    let msg = format!("{e:#}");
+                    wb.error(msg.clone());
+                    (wb, Some(msg))
+                }
+            },
+            None => (Workbench::with_default_project(prefs), None),
+        }
+    }
+}
