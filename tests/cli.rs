@@ -40,7 +40,7 @@ fn solve_example_json_contract() {
     let params = v["parameters"].as_object().unwrap();
     assert_eq!(params.len(), 5 * 2 + 4 * 2 + 1);
     assert_eq!(params["g"], 9.81);
-    assert_eq!(params["L3"], 0.0);
+    assert_eq!(params["L3"], 0.3);
     assert!(v["max_residual"].as_f64().unwrap() < 1e-10);
     assert!(v["energy_spread"].as_f64().unwrap() < 1e-10);
     assert_eq!(v["rank"], 6);

@@ -82,10 +82,11 @@ impl CanvasView {
 
     /// Fits the world box `[min, max]` into `rect` with a margin.
     pub fn fit(&mut self, rect: Rect, min: [f64; 2], max: [f64; 2]) {
+        // Room for labels and the overlays (hint, gravity arrow, scale bar) around the linkage.
         let w = (max[0] - min[0]).max(0.05);
         let h = (max[1] - min[1]).max(0.05);
-        let sx = (rect.width() as f64 * 0.8) / w;
-        let sy = (rect.height() as f64 * 0.8) / h;
+        let sx = ((rect.width() as f64 - 120.0).max(40.0)) / w;
+        let sy = ((rect.height() as f64 - 110.0).max(40.0)) / h;
         self.px_per_m = sx.min(sy).clamp(5.0, 1e6);
         self.center_m = [(min[0] + max[0]) / 2.0, (min[1] + max[1]) / 2.0];
         self.fit_pending = false;
@@ -125,6 +126,8 @@ pub struct ViewState {
     pub show_help: bool,
     /// The "add spring" dialog: chosen links.
     pub add_spring: Option<(usize, usize)>,
+    /// Where the editor canvas was last drawn (screen points).
+    pub editor_rect: Option<egui::Rect>,
 }
 
 impl ViewState {
@@ -141,6 +144,7 @@ impl ViewState {
             sweep_joint: 1,
             show_help: false,
             add_spring: None,
+            editor_rect: None,
         }
     }
 

@@ -493,12 +493,12 @@ impl Workbench {
             panels::status::StatusBar { wb: self }.ui(ui);
         });
         if self.prefs.show_parameters {
-            egui::Panel::left("parameters").resizable(true).default_size(300.0).show(ui, |ui| {
+            egui::Panel::left("parameters").resizable(true).default_size(270.0).show(ui, |ui| {
                 self.parameters_panel(ui, &mut actions);
             });
         }
         if self.prefs.show_inspector {
-            egui::Panel::right("inspector").resizable(true).default_size(260.0).show(ui, |ui| {
+            egui::Panel::right("inspector").resizable(true).default_size(230.0).show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     panels::inspector::Inspector { doc: &self.doc, view: &self.view, actions: &mut actions }.ui(ui);
                     ui.separator();

@@ -147,6 +147,7 @@ impl EditorPanel<'_> {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "Linkage editor"));
+        self.view.editor_rect = Some(rect);
         let scene = Scene::build(self.doc, self.live);
         if self.view.canvas.fit_pending && rect.width() > 10.0 && rect.height() > 10.0 {
             let (lo, hi) = scene.bounds();
@@ -212,8 +213,10 @@ impl EditorPanel<'_> {
         let (shift, space) = ui.input(|i| (i.modifiers.shift, i.key_down(egui::Key::Space)));
         if response.drag_started() {
             let pan = response.dragged_by(egui::PointerButton::Middle) || space;
-            self.view.dragging =
-                Some(if pan { Handle::Background } else { self.view.hovered.unwrap_or(Handle::Background) });
+            // Grab what was under the pointer when the button went down, not where it is now.
+            let origin = ui.input(|i| i.pointer.press_origin()).or(pointer);
+            let grabbed = origin.and_then(|p| self.hit_test(rect, scene, p));
+            self.view.dragging = Some(if pan { Handle::Background } else { grabbed.unwrap_or(Handle::Background) });
         }
         if response.dragged()
             && let (Some(h), Some(p)) = (self.view.dragging, response.interact_pointer_pos())
@@ -403,7 +406,7 @@ impl EditorPanel<'_> {
                     .collect();
                 painter.add(Shape::convex_polygon(pts, ink, Stroke::NONE));
             }
-            painter.text(p + Vec2::new(11.0, 9.0), Align2::LEFT_TOP, format!("m{u} = {m:.2} kg"), small.clone(), ink);
+            painter.text(p + Vec2::new(-11.0, 9.0), Align2::RIGHT_TOP, format!("m{u} = {m:.2} kg"), small.clone(), ink);
         }
 
         // Attachment points with their labels.

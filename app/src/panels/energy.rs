@@ -51,7 +51,7 @@ impl EnergyPanel<'_> {
         let torque_floor = self.live.summary.as_ref().map_or(1.0, |s| (0.05 * s.energy.energy_scale).max(1e-3));
         Plot::new("energy_plot")
             .height(h * 0.62)
-            .legend(Legend::default())
+            .legend(Legend::default().text_style(egui::TextStyle::Small).background_alpha(0.6))
             .x_axis_label(format!("J{} angle (°)", self.live.sweep_joint))
             .y_axis_label("energy (J)")
             .y_axis_min_width(48.0)
@@ -60,11 +60,11 @@ impl EnergyPanel<'_> {
                 p.line(Line::new("spring", series(&s.angle_rad, &s.spring_j)).width(1.5));
                 p.line(Line::new("gravity", series(&s.angle_rad, &s.gravity_j)).width(1.5));
                 p.line(Line::new("total", series(&s.angle_rad, &s.total_j)).width(2.5));
-                p.vline(VLine::new("pose", current).style(LineStyle::dashed_loose()));
+                p.vline(VLine::new("", current).style(LineStyle::dashed_loose()));
             });
         Plot::new("torque_plot")
             .height(h * 0.38)
-            .legend(Legend::default())
+            .legend(Legend::default().text_style(egui::TextStyle::Small).background_alpha(0.6))
             .x_axis_label(format!("J{} angle (°)", self.live.sweep_joint))
             .y_axis_label("torque (N·m)")
             .allow_scroll(false)
@@ -73,7 +73,7 @@ impl EnergyPanel<'_> {
             .y_axis_min_width(48.0)
             .show(ui, |p| {
                 p.line(Line::new("residual torque", series(&s.angle_rad, &s.torque_nm)).width(1.5));
-                p.vline(VLine::new("pose", current).style(LineStyle::dashed_loose()));
+                p.vline(VLine::new("", current).style(LineStyle::dashed_loose()));
             });
     }
 }

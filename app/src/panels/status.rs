@@ -14,8 +14,10 @@ impl StatusBar<'_> {
         ui.horizontal(|ui| {
             if let Some(s) = &self.wb.live.summary {
                 let (text, color) = if s.balanced { ("BALANCED", GOOD) } else { ("UNBALANCED", BAD) };
-                let badge = egui::RichText::new(format!(" {text} ")).strong().color(egui::Color32::WHITE).background_color(color);
-                ui.label(badge).on_hover_text(
+                let badge = egui::RichText::new(text).strong().color(egui::Color32::WHITE);
+                egui::Frame::new().fill(color).inner_margin(egui::Margin::symmetric(6, 1)).corner_radius(3).show(ui, |ui| {
+                    ui.label(badge)
+                }).inner.on_hover_text(
                     "Balanced when every design equation is met and the energy, computed from the geometry at 512 random poses, is constant",
                 );
                 ui.label(format!(

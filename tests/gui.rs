@@ -1,0 +1,299 @@
+//! The workbench driven headlessly through egui_kittest and rendered through wgpu (Mesa's
+//! software Vulkan driver in CI): snapshots of each panel and of the whole window, and the
+//! interactions an engineer performs.
+
+#![allow(clippy::unwrap_used, clippy::panic)]
+
+mod support;
+
+use egui::{Key, Modifiers};
+use egui_kittest::SnapshotResults;
+use egui_kittest::kittest::Queryable;
+use poise_app::document::Document;
+use poise_app::view::{End, Selection};
+use poise_app::workbench::{PanelKind, Pending, Workbench, default_project};
+use poise_core::Param;
+use support::*;
+
+const WINDOW: [f32; 2] = [1180.0, 760.0];
+const PANEL: [f32; 2] = [640.0, 420.0];
+const EXAMPLE_WINDOW: [f32; 2] = [1024.0, 660.0];
+
+#[test]
+fn snapshot_default_window() {
+    let wb = Workbench::with_default_project(prefs());
+    assert!(wb.live.balanced(), "the embedded default opens balanced");
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    h.get_by_label("BALANCED");
+    h.snapshot("window_default");
+}
+
+#[test]
+fn snapshots_of_the_bundled_examples() {
+    let mut results = SnapshotResults::new();
+    for case in 1..=4 {
+        let mut h = harness(solved_example(&format!("paper1-ex2-case{case}")), EXAMPLE_WINDOW, PanelKind::All);
+        h.get_by_label("BALANCED");
+        h.snapshot(format!("window_paper1_ex2_case{case}"));
+        results.extend_harness(&mut h);
+    }
+    results.unwrap();
+}
+
+#[test]
+fn snapshots_of_each_panel() {
+    let mut results = SnapshotResults::new();
+    for (panel, name) in [
+        (PanelKind::Editor, "panel_editor"),
+        (PanelKind::Equations, "panel_equations"),
+        (PanelKind::Energy, "panel_energy"),
+        (PanelKind::Parameters, "panel_parameters"),
+    ] {
+        let mut h = harness(Workbench::with_default_project(prefs()), PANEL, panel);
+        h.snapshot(name);
+        results.extend_harness(&mut h);
+    }
+    results.unwrap();
+}
+
+#[test]
+fn snapshot_dark_unbalanced() {
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.prefs.dark_mode = true;
+    wb.doc.set_param(Param::K(2), 450.0);
+    wb.refresh();
+    assert!(!wb.live.balanced());
+    let summary = wb.live.summary.as_ref().unwrap();
+    assert!(summary.unbalanced_springs[1], "spring 2 is highlighted");
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    h.get_by_label("UNBALANCED");
+    h.snapshot("window_dark_unbalanced");
+}
+
+/// Select an attachment, drag it: unbalanced; Solve: balanced again; undo twice: back to the start.
+#[test]
+fn drag_solve_undo() {
+    let mut h = harness(Workbench::with_default_project(prefs()), WINDOW, PanelKind::All);
+    let start = h.state().doc.design().clone();
+    let steps0 = h.state().doc.undo_stack().len();
+
+    // Select B2 by clicking it.
+    let b2 = screen_of(&h, h.state().live.geometry.springs[1].1);
+    click_at(&mut h, b2);
+    assert_eq!(h.state().view.selection, Selection::Attachment(2, End::B));
+    h.get_by_label("B2: spring 2 on link 3");
+
+    // Drag it 40 px right and 25 px down: one undo step, design changed, unbalanced.
+    drag(&mut h, b2, b2 + egui::vec2(40.0, 25.0));
+    let wb = h.state();
+    assert_ne!(wb.doc.design().get(Param::Bx(2)), start.get(Param::Bx(2)));
+    assert_ne!(wb.doc.design().get(Param::By(2)), start.get(Param::By(2)));
+    assert_eq!(wb.doc.undo_stack().len(), steps0 + 1, "one drag = one undo step");
+    assert!(!wb.live.balanced());
+    assert!(wb.doc.is_dirty());
+    assert!(wb.window_title().contains('•'), "{}", wb.window_title());
+    h.get_by_label("UNBALANCED");
+    let dragged = h.state().doc.design().clone();
+
+    // Solve (the button): balanced again, as one more undo step.
+    h.get_by_label("Solve").click();
+    h.run_ok();
+    wait_for_solve(&mut h);
+    assert!(h.state().live.balanced(), "{:?}", h.state().diagnosis);
+    h.get_by_label("BALANCED");
+    assert_eq!(h.state().doc.undo_stack().len(), steps0 + 2);
+    // The solve moved the unknowns back to the one balanced answer.
+    let bx2 = h.state().doc.design().get(Param::Bx(2));
+    assert!((bx2 - start.get(Param::Bx(2))).abs() < 1e-9, "{bx2}");
+
+    // Ctrl+Z undoes the solve, then the drag.
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_ok();
+    assert_eq!(h.state().doc.design(), &dragged);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_ok();
+    assert_eq!(h.state().doc.design(), &start);
+    assert!(h.state().live.balanced());
+    // Ctrl+Shift+Z redoes.
+    h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    h.run_ok();
+    assert_eq!(h.state().doc.design(), &dragged);
+}
+
+/// Dragging a link rotates it (pose, not design); dragging its end changes its length.
+#[test]
+fn drag_link_poses_and_link_end_resizes() {
+    let mut h = harness(Workbench::with_default_project(prefs()), WINDOW, PanelKind::All);
+    let design = h.state().doc.design().clone();
+    let (p0, p1) = (h.state().live.geometry.joints[0], h.state().live.geometry.joints[1]);
+    let mid = screen_of(&h, [(p0[0] + p1[0]) / 2.0, (p0[1] + p1[1]) / 2.0]);
+    let j1 = h.state().view.joint_deg[0];
+    drag(&mut h, mid, mid + egui::vec2(0.0, 60.0));
+    assert_eq!(h.state().doc.design(), &design, "posing does not change the design");
+    assert!((h.state().view.joint_deg[0] - j1).abs() > 5.0);
+    assert!(h.state().live.balanced(), "a balanced design stays balanced in the new pose");
+    assert!(!h.state().doc.is_dirty());
+
+    let end = screen_of(&h, h.state().live.geometry.joints[1]);
+    let l2 = design.get(Param::L(2));
+    let j1_screen = screen_of(&h, h.state().live.geometry.joints[0]);
+    drag(&mut h, end, end + (end - j1_screen).normalized() * 30.0);
+    let l2_new = h.state().doc.design().get(Param::L(2));
+    assert!(l2_new > l2 + 0.01, "{l2} -> {l2_new}");
+}
+
+/// A solve that fails (here: one unknown too many) leaves the design unchanged and says why.
+#[test]
+fn failed_solve_leaves_the_design_unchanged() {
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.doc.set_param(Param::K(2), 450.0);
+    wb.doc.apply(poise_app::undo::Edit::SetUnknown { param: Param::K(2), unknown: true });
+    let before = wb.doc.design().clone();
+    wb.solve_now();
+    assert_eq!(wb.doc.design(), &before);
+    assert!(wb.message.is_error);
+    assert!(wb.diagnosis.iter().any(|l| l.contains("left free")), "{:?}", wb.diagnosis);
+    let h = harness(wb, WINDOW, PanelKind::All);
+    assert!(h.get_all_by_label_contains("underdetermined").next().is_some());
+}
+
+#[test]
+fn typed_parameter_edit_is_one_undo_step() {
+    let mut h = harness(Workbench::with_default_project(prefs()), WINDOW, PanelKind::All);
+    let steps = h.state().doc.undo_stack().len();
+    // The inspector shows link 2 after clicking its body.
+    let (p0, p1) = (h.state().live.geometry.joints[0], h.state().live.geometry.joints[1]);
+    let mid = screen_of(&h, [(p0[0] + p1[0]) / 2.0, (p0[1] + p1[1]) / 2.0]);
+    click_at(&mut h, mid);
+    assert_eq!(h.state().view.selection, Selection::Link(2));
+    assert!(h.get_all_by_label("Link 2").next().is_some());
+    // Set m2 to 3 kg through the accessibility API of the first m2 field (parameters panel).
+    h.get_all_by_label("m2").next().unwrap().set_value_accesskit(3.0);
+    h.run_ok();
+    assert_eq!(h.state().doc.design().get(Param::M(2)), 3.0);
+    assert_eq!(h.state().doc.undo_stack().len(), steps + 1);
+    assert!(!h.state().live.balanced());
+}
+
+#[test]
+fn add_and_remove_springs_and_links_with_undo() {
+    let mut wb = Workbench::with_default_project(prefs());
+    let start = wb.doc.design().clone();
+    wb.apply(poise_app::workbench::Action::AddSpring(1, 2));
+    assert_eq!(wb.doc.design().linkage().springs().len(), 3);
+    assert_eq!(wb.view.selection, Selection::Spring(3));
+    wb.run(poise_app::commands::Command::RemoveSelectedSpring);
+    assert_eq!(wb.doc.design(), &start);
+    wb.run(poise_app::commands::Command::AddLink);
+    assert_eq!(wb.doc.design().linkage().links(), 4);
+    assert_eq!(wb.view.joint_deg.len(), 3);
+    wb.run(poise_app::commands::Command::Undo);
+    wb.run(poise_app::commands::Command::Undo);
+    wb.run(poise_app::commands::Command::Undo);
+    assert_eq!(wb.doc.design(), &start);
+    // The add-spring dialog from the menu command.
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::K);
+    h.run_ok();
+    h.get_by_label("Add").click();
+    h.run_ok();
+    assert_eq!(h.state().doc.design().linkage().springs().len(), 3);
+    assert_eq!(h.state().doc.design().linkage().springs()[2], poise_core::SpringPair { from: 1, to: 3 });
+}
+
+fn temp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("poise-gui-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn save_open_and_failed_open() {
+    let dir = temp("files");
+    let path = dir.join("arm.poise.json");
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.doc.set_param(Param::M(3), 2.5);
+    assert!(wb.doc.is_dirty());
+    wb.save_to(&path).unwrap();
+    assert!(!wb.doc.is_dirty());
+    assert_eq!(wb.window_title(), "arm.poise.json — Poise");
+    assert_eq!(wb.prefs.recent_files[0], path);
+    // No temporary file left behind.
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
+
+    let mut other = Workbench::with_default_project(prefs());
+    other.open_path(&path).unwrap();
+    assert_eq!(other.doc.design().get(Param::M(3)), 2.5);
+    assert_eq!(other.doc.design(), wb.doc.design());
+
+    // A broken file: an error message, and the open project untouched.
+    let bad = dir.join("broken.poise.json");
+    std::fs::write(&bad, "{\"format\": \"poise-project\", \"version\": 1, \"linkage\": {\"links\": 3, \"springs\": [{\"from\": 3, \"to\": 1}]}}").unwrap();
+    let before = other.doc.design().clone();
+    assert!(other.open_path(&bad).is_err());
+    assert_eq!(other.doc.design(), &before);
+    assert!(other.message.is_error && other.message.text.contains("3-1"), "{}", other.message.text);
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn unsaved_changes_are_guarded() {
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.doc.set_param(Param::M(3), 2.5);
+    wb.guarded(Pending::New);
+    assert_eq!(wb.pending, Some(Pending::New));
+    assert_eq!(wb.doc.design().get(Param::M(3)), 2.5, "nothing happens before the answer");
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    h.get_by_label("Unsaved changes");
+    h.get_by_label("Discard").click();
+    h.run_ok();
+    assert_eq!(h.state().pending, None);
+    assert_eq!(h.state().doc.design().linkage().links(), 2, "the new project is the pendulum");
+    // A clean document is replaced without asking.
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.guarded(Pending::New);
+    assert_eq!(wb.pending, None);
+}
+
+#[test]
+fn the_new_project_is_balanced() {
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.run(poise_app::commands::Command::New);
+    assert!(wb.live.balanced(), "{:?}", wb.live.summary);
+}
+
+#[test]
+fn preferences_load_with_missing_fields() {
+    let p: poise_app::prefs::Preferences = serde_json::from_str("{\"dark_mode\": true}").unwrap();
+    assert!(p.dark_mode);
+    assert!(p.show_energy && p.snap_step_mm == 5.0);
+    let mut p = p;
+    for i in 0..15 {
+        p.add_recent(std::path::Path::new(&format!("/p/{i}.poise.json")));
+    }
+    assert_eq!(p.recent_files.len(), poise_app::prefs::MAX_RECENT);
+    assert_eq!(p.recent_files[0], std::path::PathBuf::from("/p/14.poise.json"));
+}
+
+#[test]
+fn the_default_project_is_the_solved_case4() {
+    let p = default_project();
+    let d = p.design().unwrap();
+    assert!(d.energy_check().balanced);
+    assert!((d.get(Param::K(1)) - 261.6).abs() < 1e-9);
+    assert!(Document::from_project(p, None).is_ok());
+}
+
+/// `poise render` writes the real GUI as a PNG without a window.
+#[test]
+fn render_command_writes_a_png() {
+    let dir = temp("render");
+    let out = dir.join("energy.png");
+    poise_app::render::render_png(None, &out, [500.0, 300.0], PanelKind::Energy).unwrap();
+    let img = image::open(&out).unwrap();
+    assert_eq!((img.width(), img.height()), (500, 300));
+    assert!(poise_app::render::parse_size("12x").is_err());
+    assert!(poise_app::render::parse_size("100000x10").is_err());
+    assert!(poise_app::render::render_png(Some(&dir.join("missing.poise.json")), &out, [500.0, 300.0], PanelKind::All).is_err());
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -1,0 +1,74 @@
+//! Shared helpers of the GUI tests: one place for the harness and snapshot options (the
+//! thresholds live in the root `kittest.toml`). `UPDATE_SNAPSHOTS=1` accepts changed pictures.
+
+#![allow(dead_code)]
+
+use egui_kittest::Harness;
+use poise_app::document::Document;
+use poise_app::prefs::Preferences;
+use poise_app::workbench::{PanelKind, Workbench};
+
+/// Light theme and default panels: what the snapshots show.
+pub fn prefs() -> Preferences {
+    Preferences::default()
+}
+
+/// A strict headless harness (accessible names and glyphs checked) around a workbench.
+pub fn harness(wb: Workbench, size: [f32; 2], panel: PanelKind) -> Harness<'static, Workbench> {
+    let mut h = poise_app::render::harness(wb, size, panel, true);
+    h.run_ok();
+    h
+}
+
+/// The workbench on a bundled example, solved so that it is balanced.
+pub fn solved_example(name: &str) -> Workbench {
+    let project = poise_core::examples::example(name).unwrap();
+    let mut wb = Workbench::new(Document::from_project(project, None).unwrap(), prefs());
+    wb.solve_now();
+    assert!(wb.live.balanced(), "{name} does not solve: {:?}", wb.diagnosis);
+    wb
+}
+
+/// Steps the harness until a background solve has finished.
+pub fn wait_for_solve(h: &mut Harness<'static, Workbench>) {
+    for _ in 0..500 {
+        if !h.state().is_solving() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
+        h.run_ok();
+    }
+    h.run_ok();
+    assert!(!h.state().is_solving(), "the solve did not finish");
+}
+
+/// Screen position of a world point in the editor canvas.
+pub fn screen_of(h: &Harness<'static, Workbench>, world: [f64; 2]) -> egui::Pos2 {
+    let wb = h.state();
+    let rect = wb.view.editor_rect.expect("the editor has been drawn");
+    wb.view.canvas.to_screen(rect, world)
+}
+
+/// A drag with the primary button from `from` to `to`, in several steps, as a person would.
+pub fn drag(h: &mut Harness<'static, Workbench>, from: egui::Pos2, to: egui::Pos2) {
+    h.hover_at(from);
+    h.run_ok();
+    h.drag_at(from);
+    h.run_ok();
+    for k in 1..=5 {
+        h.hover_at(from + (to - from) * (k as f32 / 5.0));
+        h.run_ok();
+    }
+    h.drop_at(to);
+    h.run_ok();
+}
+
+/// A click with the primary button.
+pub fn click_at(h: &mut Harness<'static, Workbench>, p: egui::Pos2) {
+    h.hover_at(p);
+    h.run_ok();
+    h.drag_at(p);
+    h.run_ok();
+    h.drop_at(p);
+    h.run_ok();
+}
