@@ -25,7 +25,7 @@ fn snapshot_default_window() {
     assert!(wb.live.balanced(), "the embedded default opens balanced");
     let mut h = harness(wb, WINDOW, PanelKind::All);
     h.get_by_label("BALANCED");
-    h.snapshot("window_default");
+    snapshot(&mut h, "window_default");
 }
 
 #[test]
@@ -34,7 +34,7 @@ fn snapshots_of_the_bundled_examples() {
     for case in 1..=4 {
         let mut h = harness(solved_example(&format!("paper1-ex2-case{case}")), EXAMPLE_WINDOW, PanelKind::All);
         h.get_by_label("BALANCED");
-        h.snapshot(format!("window_paper1_ex2_case{case}"));
+        snapshot(&mut h, &format!("window_paper1_ex2_case{case}"));
         results.extend_harness(&mut h);
     }
     results.unwrap();
@@ -50,7 +50,7 @@ fn snapshots_of_each_panel() {
         (PanelKind::Parameters, "panel_parameters"),
     ] {
         let mut h = harness(Workbench::with_default_project(prefs()), PANEL, panel);
-        h.snapshot(name);
+        snapshot(&mut h, name);
         results.extend_harness(&mut h);
     }
     results.unwrap();
@@ -67,7 +67,7 @@ fn snapshot_dark_unbalanced() {
     assert!(summary.unbalanced_springs[1], "spring 2 is highlighted");
     let mut h = harness(wb, WINDOW, PanelKind::All);
     h.get_by_label("UNBALANCED");
-    h.snapshot("window_dark_unbalanced");
+    snapshot(&mut h, "window_dark_unbalanced");
 }
 
 /// Select an attachment, drag it: unbalanced; Solve: balanced again; undo twice: back to the start.
@@ -294,6 +294,36 @@ fn render_command_writes_a_png() {
     assert_eq!((img.width(), img.height()), (500, 300));
     assert!(poise_app::render::parse_size("12x").is_err());
     assert!(poise_app::render::parse_size("100000x10").is_err());
-    assert!(poise_app::render::render_png(Some(&dir.join("missing.poise.json")), &out, [500.0, 300.0], PanelKind::All).is_err());
+    assert!(
+        poise_app::render::render_png(Some(&dir.join("missing.poise.json")), &out, [500.0, 300.0], PanelKind::All)
+            .is_err()
+    );
     let _ = std::fs::remove_dir_all(dir);
+}
+
+/// Extreme values an engineer may type (or a solve may produce) are drawn without a panic.
+#[test]
+fn extreme_values_are_drawn() {
+    let mut wb = Workbench::with_default_project(prefs());
+    for (p, v) in
+        [(Param::L(2), 100.0), (Param::M(3), 1e5), (Param::K(1), 1e9), (Param::Bx(2), -100.0), (Param::Sy(2), 1e-9)]
+    {
+        wb.doc.set_param(p, v);
+    }
+    wb.doc.preview(Param::L(3), f64::NAN); // ignored
+    wb.doc.preview(Param::L(3), f64::INFINITY); // ignored
+    assert_eq!(wb.doc.design().get(Param::L(3)), 0.3);
+    wb.refresh();
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    h.get_by_label("UNBALANCED");
+    h.state_mut().run(poise_app::commands::Command::FitView);
+    h.run_ok();
+    assert!(h.render().is_ok());
+    // A two-link world with a zero-length link and nothing else.
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.run(poise_app::commands::Command::New);
+    wb.doc.set_param(Param::L(2), 0.0);
+    let mut h = harness(wb, PANEL, PanelKind::All);
+    h.run_ok();
+    assert!(h.render().is_ok());
 }

@@ -52,11 +52,14 @@ impl Default for CanvasView {
 }
 
 impl CanvasView {
+    /// World to screen. Far-away (or non-finite) points are clamped to a finite box around the
+    /// canvas, so that any design can be drawn.
     pub fn to_screen(&self, rect: Rect, p: [f64; 2]) -> Pos2 {
         let c = rect.center();
+        let clamp = |v: f64| if v.is_finite() { v.clamp(-1e5, 1e5) as f32 } else { 0.0 };
         Pos2::new(
-            c.x + ((p[0] - self.center_m[0]) * self.px_per_m) as f32,
-            c.y - ((p[1] - self.center_m[1]) * self.px_per_m) as f32,
+            c.x + clamp((p[0] - self.center_m[0]) * self.px_per_m),
+            c.y - clamp((p[1] - self.center_m[1]) * self.px_per_m),
         )
     }
 
@@ -82,6 +85,10 @@ impl CanvasView {
 
     /// Fits the world box `[min, max]` into `rect` with a margin.
     pub fn fit(&mut self, rect: Rect, min: [f64; 2], max: [f64; 2]) {
+        self.fit_pending = false;
+        if !(min.iter().chain(&max).all(|v| v.is_finite())) {
+            return;
+        }
         // Room for labels and the overlays (hint, gravity arrow, scale bar) around the linkage.
         let w = (max[0] - min[0]).max(0.05);
         let h = (max[1] - min[1]).max(0.05);
@@ -89,7 +96,6 @@ impl CanvasView {
         let sy = ((rect.height() as f64 - 110.0).max(40.0)) / h;
         self.px_per_m = sx.min(sy).clamp(5.0, 1e6);
         self.center_m = [(min[0] + max[0]) / 2.0, (min[1] + max[1]) / 2.0];
-        self.fit_pending = false;
     }
 }
 

@@ -27,7 +27,7 @@ pub struct BalanceSummary {
 /// Residuals, the energy check and the links and springs involved in unmet equations.
 pub fn balance_summary(eqs: &DesignEquations, design: &Design, rel_tol: f64) -> BalanceSummary {
     let values = design.values();
-    let rs: Vec<(f64, f64)> = eqs.equations().iter().map(|e| (e.poly.eval(values), e.poly.eval_abs(values))).collect();
+    let rs: Vec<(f64, f64)> = eqs.equations().iter().map(|e| e.poly.eval_with_abs(values)).collect();
     let floor = 1e-13 * rs.iter().map(|r| r.1).fold(0.0, f64::max) + 1e-300;
     let met: Vec<bool> = rs.iter().map(|r| r.0.abs() <= rel_tol * r.1 + floor).collect();
     let energy = design.energy_check();

@@ -84,8 +84,18 @@ impl Design {
     /// Forward kinematics: joints, centres of mass and spring attachments in world coordinates.
     /// `pose` holds the absolute angle of links 2..n.
     pub fn geometry(&self, pose: &Pose) -> PoseGeometry {
+        let mut geo = PoseGeometry::default();
+        self.geometry_into(pose, &mut geo);
+        geo
+    }
+
+    /// [`Design::geometry`] into an existing value (no allocation once it has grown).
+    pub fn geometry_into(&self, pose: &Pose, geo: &mut PoseGeometry) {
         let n = self.linkage().links();
-        let mut geo = PoseGeometry { joints: vec![[0.0, 0.0]], ..Default::default() };
+        geo.joints.clear();
+        geo.centres.clear();
+        geo.springs.clear();
+        geo.joints.push([0.0, 0.0]);
         let mut j = [0.0, 0.0];
         for u in 2..=n {
             let th = pose[u - 2];
@@ -101,13 +111,12 @@ impl Design {
         geo.tip = j;
         for (i, s) in self.linkage().springs().iter().enumerate() {
             let sp = i + 1;
-            let (oa, ea) = self.link_frame(pose, &geo, s.from);
-            let (ob, eb) = self.link_frame(pose, &geo, s.to);
+            let (oa, ea) = self.link_frame(pose, geo, s.from);
+            let (ob, eb) = self.link_frame(pose, geo, s.to);
             let a = Self::local_to_world(oa, ea, self.get(Param::Ax(sp)), self.get(Param::Ay(sp)));
             let b = Self::local_to_world(ob, eb, self.get(Param::Bx(sp)), self.get(Param::By(sp)));
             geo.springs.push((a, b));
         }
-        geo
     }
 
     /// Spring and gravity potential energy at a pose (J), from the geometry alone.
@@ -143,28 +152,49 @@ impl Design {
         self.torques_of(&geo)
     }
 
+    /// τ_i = Σ (r − J_i) × F over the forces on links i+1..n = Σ r × F − J_i × Σ F, so each
+    /// force enters through running sums over the joints it acts across: O(links + springs).
     fn torques_of(&self, geo: &PoseGeometry) -> Vec<f64> {
+        let mut scratch = (Vec::new(), Vec::new());
+        let mut out = Vec::new();
+        self.torques_into(geo, &mut scratch, &mut out);
+        out
+    }
+
+    fn torques_into(&self, geo: &PoseGeometry, scratch: &mut (Vec<f64>, Vec<[f64; 2]>), out: &mut Vec<f64>) {
         let n = self.linkage().links();
         let g = self.get(Param::G);
         let cross = |r: [f64; 2], f: [f64; 2]| r[0] * f[1] - r[1] * f[0];
-        (1..n)
-            .map(|i| {
-                let ji = geo.joints[i - 1];
-                let mut t = 0.0;
-                for u in i + 1..=n {
-                    let c = geo.centres[u - 2];
-                    t += cross([c[0] - ji[0], c[1] - ji[1]], [0.0, -self.get(Param::M(u)) * g]);
-                }
-                for (j, (s, (a, b))) in self.linkage().springs().iter().zip(&geo.springs).enumerate() {
-                    if s.from <= i && s.to > i {
-                        let k = self.get(Param::K(j + 1));
-                        let f = [-k * (b[0] - a[0]), -k * (b[1] - a[1])];
-                        t += cross([b[0] - ji[0], b[1] - ji[1]], f);
-                    }
-                }
-                t
-            })
-            .collect()
+        // Difference arrays over joints 1..n−1 (index i−1, one extra slot): moment and force.
+        let (dm, df) = scratch;
+        dm.clear();
+        dm.resize(n, 0.0);
+        df.clear();
+        df.resize(n, [0.0, 0.0]);
+        let mut add = |lo: usize, hi: usize, r: [f64; 2], f: [f64; 2]| {
+            // The force acts across joints lo..hi−1 (1-based).
+            let m = cross(r, f);
+            dm[lo - 1] += m;
+            dm[hi - 1] -= m;
+            df[lo - 1] = [df[lo - 1][0] + f[0], df[lo - 1][1] + f[1]];
+            df[hi - 1] = [df[hi - 1][0] - f[0], df[hi - 1][1] - f[1]];
+        };
+        // The weight of link u acts across every joint proximal to it: J1..J(u−1).
+        for u in 2..=n {
+            add(1, u, geo.centres[u - 2], [0.0, -self.get(Param::M(u)) * g]);
+        }
+        // A spring pulls its distal attachment B back towards A across joints from..to−1.
+        for (j, (s, (a, b))) in self.linkage().springs().iter().zip(&geo.springs).enumerate() {
+            let k = self.get(Param::K(j + 1));
+            add(s.from, s.to, *b, [-k * (b[0] - a[0]), -k * (b[1] - a[1])]);
+        }
+        let (mut m, mut f) = (0.0, [0.0, 0.0]);
+        out.clear();
+        out.extend((1..n).map(|i| {
+            m += dm[i - 1];
+            f = [f[0] + df[i - 1][0], f[1] + df[i - 1][1]];
+            m - cross(geo.joints[i - 1], f)
+        }));
     }
 
     /// The independent energy check at `poses` random poses (deterministic seed).
@@ -174,16 +204,20 @@ impl Design {
         let mut pose = vec![0.0; n - 1];
         let (mut lo, mut hi, mut scale) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
         let mut torques = vec![0.0f64; n - 1];
+        let mut geo = PoseGeometry::default();
+        let mut scratch = (Vec::new(), Vec::new());
+        let mut at_pose = Vec::new();
         for _ in 0..poses.max(1) {
             for th in pose.iter_mut() {
                 *th = rng.range(-std::f64::consts::PI, std::f64::consts::PI);
             }
-            let geo = self.geometry(&pose);
+            self.geometry_into(&pose, &mut geo);
             let (e, s) = self.energy_of(&geo);
             lo = lo.min(e.total_j());
             hi = hi.max(e.total_j());
             scale = scale.max(s);
-            for (t, ti) in torques.iter_mut().zip(self.torques_of(&geo)) {
+            self.torques_into(&geo, &mut scratch, &mut at_pose);
+            for (t, ti) in torques.iter_mut().zip(&at_pose) {
                 *t = t.max(ti.abs());
             }
         }

@@ -57,7 +57,12 @@ impl Mono {
     }
 
     fn eval(&self, x: &[f64]) -> f64 {
-        self.0.iter().map(|&(v, e)| x[v as usize].powi(e as i32)).product()
+        let mut p = 1.0;
+        for &(v, e) in &self.0 {
+            let xv = x[v as usize];
+            p *= if e == 1 { xv } else { xv.powi(e as i32) };
+        }
+        p
     }
 }
 
@@ -228,6 +233,17 @@ impl Poly {
         self.terms.iter().map(|(m, c)| c.to_f64() * m.eval(x)).sum()
     }
 
+    /// Value and sum of the absolute values of the terms at `x`, in one pass.
+    pub fn eval_with_abs(&self, x: &[f64]) -> (f64, f64) {
+        let (mut v, mut a) = (0.0, 0.0);
+        for (m, c) in &self.terms {
+            let t = c.to_f64() * m.eval(x);
+            v += t;
+            a += t.abs();
+        }
+        (v, a)
+    }
+
     /// Sum of the absolute values of the terms at `x`: the scale against which a residual is
     /// judged small.
     pub fn eval_abs(&self, x: &[f64]) -> f64 {
@@ -288,7 +304,7 @@ impl Poly {
             for &(v, e) in &m.0 {
                 match unknown_of[v as usize] {
                     Some(u) => f.push((u as u16, e as u16)),
-                    None => coef *= values[v as usize].powi(e as i32),
+                    None => coef *= if e == 1 { values[v as usize] } else { values[v as usize].powi(e as i32) },
                 }
             }
             if coef == 0.0 {
@@ -393,7 +409,8 @@ impl NumPoly {
         for t in 0..self.coefs.len() {
             let mut p = self.coefs[t];
             for &(u, e) in self.term(t) {
-                p *= x[u as usize].powi(e as i32);
+                let xu = x[u as usize];
+                p *= if e == 1 { xu } else { xu.powi(e as i32) };
             }
             v += p;
             s += p.abs();

@@ -4,10 +4,18 @@ use std::fmt;
 use std::ops::{Add, Mul, Neg, Sub};
 
 /// An exact rational number `num / den`, always normalised (`den > 0`, coprime).
+///
+/// Stored in 64 bits (converting to `f64` is one instruction on the evaluation hot path);
+/// arithmetic runs in 128 bits. The design equations' coefficients are small integers, so
+/// leaving 64 bits would mean a defect, which is reported loudly rather than rounded.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Rational {
-    num: i128,
-    den: i128,
+    num: i64,
+    den: i64,
+}
+
+fn narrow(v: i128) -> i64 {
+    i64::try_from(v).expect("rational coefficient beyond 64 bits")
 }
 
 fn gcd(mut a: i128, mut b: i128) -> i128 {
@@ -32,19 +40,19 @@ impl Rational {
         }
         let g = gcd(num, den).max(1);
         let s = if den < 0 { -1 } else { 1 };
-        Some(Rational { num: s * num / g, den: s * den / g })
+        Some(Rational { num: narrow(s * num / g), den: narrow(s * den / g) })
     }
 
-    pub const fn integer(n: i128) -> Rational {
-        Rational { num: n, den: 1 }
+    pub fn integer(n: i128) -> Rational {
+        Rational { num: narrow(n), den: 1 }
     }
 
     pub fn numer(&self) -> i128 {
-        self.num
+        self.num as i128
     }
 
     pub fn denom(&self) -> i128 {
-        self.den
+        self.den as i128
     }
 
     pub fn is_zero(&self) -> bool {
@@ -56,7 +64,7 @@ impl Rational {
     }
 
     pub fn to_f64(&self) -> f64 {
-        self.num as f64 / self.den as f64
+        if self.den == 1 { self.num as f64 } else { self.num as f64 / self.den as f64 }
     }
 
     pub fn abs(&self) -> Rational {
@@ -67,12 +75,13 @@ impl Rational {
 impl Add for Rational {
     type Output = Rational;
     fn add(self, o: Rational) -> Rational {
-        if self.den == 1 && o.den == 1 {
-            return Rational::integer(self.num + o.num);
+        let (an, ad, bn, bd) = (self.num as i128, self.den as i128, o.num as i128, o.den as i128);
+        if ad == 1 && bd == 1 {
+            return Rational::integer(an + bn);
         }
-        let g = gcd(self.den, o.den);
-        let num = self.num * (o.den / g) + o.num * (self.den / g);
-        let den = self.den / g * o.den;
+        let g = gcd(ad, bd);
+        let num = an * (bd / g) + bn * (ad / g);
+        let den = ad / g * bd;
         Rational::new(num, den).unwrap_or(Rational::ZERO)
     }
 }
@@ -94,12 +103,13 @@ impl Sub for Rational {
 impl Mul for Rational {
     type Output = Rational;
     fn mul(self, o: Rational) -> Rational {
-        if self.den == 1 && o.den == 1 {
-            return Rational::integer(self.num * o.num);
+        let (an, ad, bn, bd) = (self.num as i128, self.den as i128, o.num as i128, o.den as i128);
+        if ad == 1 && bd == 1 {
+            return Rational::integer(an * bn);
         }
-        let g1 = gcd(self.num, o.den).max(1);
-        let g2 = gcd(o.num, self.den).max(1);
-        Rational { num: (self.num / g1) * (o.num / g2), den: (self.den / g2) * (o.den / g1) }
+        let g1 = gcd(an, bd).max(1);
+        let g2 = gcd(bn, ad).max(1);
+        Rational { num: narrow((an / g1) * (bn / g2)), den: narrow((ad / g2) * (bd / g1)) }
     }
 }
 

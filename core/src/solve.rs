@@ -717,22 +717,23 @@ pub fn solve(eqs: &DesignEquations, design: &Design, unknowns: &[Param], opts: &
     }
     // Values at the rounding level (say 1e-47 m) are zeros the arithmetic did not hit exactly:
     // make them exact where that keeps every equation within its tolerance.
-    let before = residual_check(eqs, &vals, tol);
+    let mut check = residual_check(eqs, &vals, tol);
     for (i, &p) in unknowns.iter().enumerate() {
-        let v = linkage.require_var(p)?;
         if x[i] != 0.0 && x[i].abs() <= 1e-12 * typical[i] {
+            let v = linkage.require_var(p)?;
             let keep = vals[v];
             vals[v] = 0.0;
             let after = residual_check(eqs, &vals, tol);
-            if after.2 || (!before.2 && after.1 <= before.1) {
+            if after.2 || (!check.2 && after.1 <= check.1) {
                 x[i] = 0.0;
+                check = after;
             } else {
                 vals[v] = keep;
             }
         }
     }
     let solved_design = design.with_values(vals);
-    let (max_residual, max_relative_residual, residual_ok) = residual_check(eqs, solved_design.values(), tol);
+    let (max_residual, max_relative_residual, residual_ok) = check;
     let energy = solved_design.energy_check_with(opts.energy_poses, 0x005e_edb4_1ace);
     let free: Vec<Param> = (0..n).filter(|&i| free_mask[i]).map(|i| unknowns[i]).collect();
     let status = if !inconsistent.is_empty() {
@@ -771,7 +772,7 @@ pub fn solve(eqs: &DesignEquations, design: &Design, unknowns: &[Param], opts: &
 
 /// (largest |residual|, largest relative residual, all within tolerance) over all equations.
 pub fn residual_check(eqs: &DesignEquations, values: &[f64], tol: f64) -> (f64, f64, bool) {
-    let rs: Vec<(f64, f64)> = eqs.equations().iter().map(|e| (e.poly.eval(values), e.poly.eval_abs(values))).collect();
+    let rs: Vec<(f64, f64)> = eqs.equations().iter().map(|e| e.poly.eval_with_abs(values)).collect();
     let floor = 1e-13 * rs.iter().map(|r| r.1).fold(0.0, f64::max) + 1e-300;
     let max_abs = rs.iter().map(|r| r.0.abs()).fold(0.0, f64::max);
     let max_rel = rs.iter().map(|r| r.0.abs() / (r.1 + floor)).fold(0.0, f64::max);

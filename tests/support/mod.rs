@@ -72,3 +72,27 @@ pub fn click_at(h: &mut Harness<'static, Workbench>, p: egui::Pos2) {
     h.drop_at(p);
     h.run_ok();
 }
+
+/// Whether a label shows a number at the rounding level that a change in the arithmetic may
+/// move (the residuals, the energy spread line): masked in snapshots, asserted in tests instead.
+fn is_rounding_noise(label: &str) -> bool {
+    let signed_sci = (label.starts_with('+') || label.starts_with('-'))
+        && label.contains('e')
+        && label[1..].chars().all(|c| c.is_ascii_digit() || ".e-+".contains(c));
+    signed_sci || label.contains("energy spread")
+}
+
+/// Takes the snapshot `name` with the rounding-level numbers masked.
+pub fn snapshot(h: &mut Harness<'static, Workbench>, name: &str) {
+    use egui_kittest::kittest::{By, Queryable};
+    // AccessKit keeps a `Role::Label`'s text in its value.
+    let by = By::new()
+        .predicate(|n| n.value().or_else(|| n.label()).is_some_and(|l| is_rounding_noise(&l)))
+        .include_labels();
+    let rects: Vec<egui::Rect> = h.query_all(by).map(|n| n.rect()).collect();
+    assert!(!rects.is_empty() || !name.starts_with("window"), "nothing to mask in {name}");
+    for r in rects {
+        h.mask(r);
+    }
+    h.snapshot(name);
+}

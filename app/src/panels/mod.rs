@@ -60,13 +60,15 @@ pub fn param_row(ui: &mut egui::Ui, doc: &Document, p: Param, with_unknown: bool
     let (factor, unit) = display_unit(p);
     let name = ui.label(egui::RichText::new(p.to_string()).monospace()).on_hover_text(describe(p));
     let mut shown = doc.design().get(p) * factor;
-    let speed = match p.dimension() {
-        Dimension::Length => 0.5,
-        Dimension::Stiffness => 1.0,
-        _ => 0.01,
+    // Generous bounds in display units: any value an engineer types is kept finite and drawable.
+    let (speed, bound) = match p.dimension() {
+        Dimension::Length => (0.5, 1e5),
+        Dimension::Stiffness => (1.0, 1e9),
+        Dimension::Mass => (0.01, 1e5),
+        Dimension::Acceleration => (0.01, 1e3),
     };
     let resp = ui
-        .add(DragValue::new(&mut shown).speed(speed).suffix(format!(" {unit}")).max_decimals(4))
+        .add(DragValue::new(&mut shown).speed(speed).range(-bound..=bound).suffix(format!(" {unit}")).max_decimals(4))
         .labelled_by(name.id)
         .on_hover_text(format!("{} ({unit}); drag or type a value", describe(p)));
     if resp.changed() && shown.is_finite() {

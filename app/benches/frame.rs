@@ -1,0 +1,62 @@
+//! How fast editing feels: the live analysis after an edit, a whole workbench frame (layout and
+//! drawing commands, no GPU) after an edit, and a solve from the GUI, on the bundled examples.
+//! One 60 Hz frame is 16.7 ms.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use egui_kittest::Harness;
+use poise_app::document::Document;
+use poise_app::prefs::Preferences;
+use poise_app::workbench::{PanelKind, Workbench};
+use poise_core::Param;
+
+fn workbench(example: &str) -> Workbench {
+    let project = poise_core::examples::example(example).expect("bundled example");
+    let mut wb = Workbench::new(Document::from_project(project, None).expect("valid"), Preferences::default());
+    wb.solve_now();
+    wb
+}
+
+fn frames(c: &mut Criterion) {
+    let mut g = c.benchmark_group("workbench");
+    for example in ["paper1-ex2-case1", "paper1-ex2-case4"] {
+        let mut wb = workbench(example);
+        let k2 = wb.doc.design().get(Param::K(2));
+        let mut i = 0u64;
+        g.bench_function(format!("edit_and_analyse/{example}"), |b| {
+            b.iter(|| {
+                i += 1;
+                wb.doc.preview(Param::K(2), k2 + (i % 7) as f64);
+                wb.refresh();
+                black_box(wb.live.balanced())
+            })
+        });
+
+        let mut h: Harness<'static, Workbench> = Harness::builder()
+            .with_size([1400.0, 900.0])
+            .build_ui_state(|ui, wb: &mut Workbench| wb.panel_ui(ui, PanelKind::All), workbench(example));
+        h.run_ok();
+        let mut j = 0u64;
+        g.bench_function(format!("edit_and_frame/{example}"), |b| {
+            b.iter(|| {
+                j += 1;
+                h.state_mut().doc.preview(Param::K(2), k2 + (j % 7) as f64);
+                h.step();
+            })
+        });
+
+        let mut wb = workbench(example);
+        g.bench_function(format!("solve_from_gui/{example}"), |b| {
+            b.iter(|| {
+                wb.doc.set_param(Param::K(1), 100.0);
+                wb.solve_now();
+                assert!(wb.live.balanced());
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, frames);
+criterion_main!(benches);
