@@ -97,7 +97,7 @@ pub fn default_project() -> Project {
 
 /// A new project: one pendulum link balanced by one spring from the world.
 pub fn blank_project() -> Project {
-    let mut d = Design::new(poise_core::Linkage::from_pairs(None, &[(1, 2)]).unwrap_or_else(|_| unreachable_linkage()));
+    let mut d = Design::new(poise_core::Linkage::from_pairs(None, &[(1, 2)]).expect("1-2 is a valid layout"));
     for (n, v) in [("L2", 0.3), ("m2", 1.0), ("sx2", 0.15), ("ay1", 0.1), ("bx1", 0.15), ("k1", 98.1)] {
         let _ = d.set_named(n, v);
     }
@@ -105,12 +105,6 @@ pub fn blank_project() -> Project {
     let mut p = Project::from_design("Untitled", &d, &[k1]);
     p.name = String::new();
     p
-}
-
-fn unreachable_linkage() -> poise_core::Linkage {
-    // `1-2` is always a valid layout; this keeps the constructor total without a panic.
-    poise_core::Linkage::new(2, vec![poise_core::SpringPair { from: 1, to: 2 }])
-        .unwrap_or_else(|_| poise_core::synth::complete_layout(2).unwrap_or_else(|_| std::process::abort()))
 }
 
 #[derive(Debug)]
@@ -155,7 +149,7 @@ impl Workbench {
     pub fn with_default_project(prefs: Preferences) -> Workbench {
         let doc = Document::from_project(default_project(), None)
             .or_else(|_| Document::from_project(blank_project(), None))
-            .unwrap_or_else(|_| std::process::abort());
+            .expect("the blank project is valid");
         Workbench::new(doc, prefs)
     }
 
@@ -459,15 +453,9 @@ impl Workbench {
     /// Solves and waits (scripts and tests).
     pub fn solve_now(&mut self) {
         self.start_solve();
-        while let Some(job) = &self.solve_job {
-            if let Ok(r) = job.rx.recv_timeout(std::time::Duration::from_millis(5)) {
-                let (tx, rx) = mpsc::channel();
-                let _ = tx.send(r);
-                if let Some(j) = self.solve_job.as_mut() {
-                    j.rx = rx;
-                }
-                self.poll_solve();
-            }
+        while self.solve_job.is_some() {
+            std::thread::sleep(std::time::Duration::from_micros(50));
+            self.poll_solve();
         }
     }
 
