@@ -222,3 +222,79 @@ fn bad_input_is_refused_with_one_line() {
     }
     let _ = std::fs::remove_dir_all(dir);
 }
+
+fn shared(name: &str) -> String {
+    format!("{}/../../shared/data/vhb4910/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn fit_band_json_contract_on_the_real_export() {
+    let f = shared("loading-unloading_rate0.01_stretch3.0.csv");
+    let out = poise(&["fit-band", &f, "--length0", "0.080", "--area", "1e-6", "--model", "ogden3", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    assert_eq!(v["model"], "ogden3");
+    for key in ["mu1", "alpha1", "mu2", "alpha2", "mu3", "alpha3"] {
+        assert!(v["parameters"][key].is_number() && v["std_errors"][key].is_number(), "{key}");
+    }
+    assert!(v["rms_rel_error"].as_f64().unwrap() < 0.01);
+    assert!(v["max_rel_error"].as_f64().unwrap() >= v["rms_rel_error"].as_f64().unwrap());
+    assert_eq!(v["stable"], true);
+    assert_eq!(v["cycles"], 1);
+    assert!(v["softening"].is_null(), "one cycle: no softening fit");
+    let range = v["zfls"]["range"].as_array().unwrap();
+    assert!(range[0].as_f64().unwrap() < range[1].as_f64().unwrap());
+    assert!(v["zfls"]["k"].is_number() && v["zfls"]["free_length"].is_number());
+    assert_eq!(v["rows_skipped"].as_array().unwrap().len(), 0);
+    // Columns by index and by name give the same fit.
+    let by_index =
+        json_of(&poise(&["fit-band", &f, "--length0", "0.080", "--area", "1e-6", "--columns", "0,1,2", "--json"]));
+    assert_eq!(by_index["parameters"], v["parameters"]);
+    let hold = json_of(&poise(&[
+        "fit-band",
+        &shared("relaxation_stretch2.0.csv"),
+        "--length0",
+        "0.08",
+        "--area",
+        "1e-6",
+        "--model",
+        "neo-hookean",
+        "--json",
+    ]));
+    assert_eq!(hold["relaxation"][0]["quantity"], "force");
+    assert!(!hold["relaxation"][0]["time_constants_s"].as_array().unwrap().is_empty());
+}
+
+#[test]
+fn fit_band_bad_input() {
+    let dir = temp_dir("band");
+    let empty = dir.join("empty.csv");
+    std::fs::write(&empty, b"").unwrap();
+    let text = dir.join("text.csv");
+    std::fs::write(&text, b"a,b,c\nx,y,z\n").unwrap();
+    let f = shared("loading-unloading_rate0.05_stretch2.0.csv");
+    let (e, t) = (empty.to_str().unwrap(), text.to_str().unwrap());
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["fit-band", e, "--length0", "0.08", "--area", "1e-6"], "empty"),
+        (vec!["fit-band", t, "--length0", "0.08", "--area", "1e-6"], "no rows of numbers"),
+        (vec!["fit-band", "/nonexistent.csv", "--length0", "0.08", "--area", "1e-6"], "nonexistent"),
+        (vec!["fit-band", &f, "--length0", "-1", "--area", "1e-6"], "--length0"),
+        (vec!["fit-band", &f, "--length0", "0.08", "--area", "NaN"], "--area"),
+        (vec!["fit-band", &f, "--length0", "0.08", "--area", "1e-6", "--model", "ogden9"], "ogden9"),
+        (vec!["fit-band", &f, "--length0", "0.08", "--area", "1e-6", "--cycle", "7"], "cycle 7"),
+        (vec!["fit-band", &f, "--length0", "0.08", "--area", "1e-6", "--cycle", "zero"], "--cycle"),
+        (vec!["fit-band", &f, "--length0", "0.08", "--area", "1e-6", "--columns", "0,1"], "time,extension,force"),
+        (vec!["fit-band", &f, "--length0", "0.08", "--area", "1e-6", "--columns", "0,1,9"], "column 9"),
+        (vec!["fit-band", &f, "--length0", "0.08", "--area", "1e-6", "--tol", "2"], "--tol"),
+        (vec!["fit-band", &f, "--length0", "0.08", "--area", "1e-6", "--strands", "0"], "strands"),
+    ];
+    for (args, needle) in cases {
+        let out = poise(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: `{needle}` not in {err}");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -54,6 +54,38 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Characterise a rubber band from a tensile-test export: hyperelastic fit, softening,
+    /// relaxation and its zero-free-length range.
+    FitBand {
+        /// The tensile-test export (CSV as the tester wrote it).
+        data: PathBuf,
+        /// Unloaded band length L0 (m).
+        #[arg(long, allow_negative_numbers = true)]
+        length0: f64,
+        /// Cross-section A0 of one strand (m²).
+        #[arg(long, allow_negative_numbers = true)]
+        area: f64,
+        /// Strands (a looped band is 2).
+        #[arg(long, default_value_t = 1)]
+        strands: u32,
+        /// ogden3, ogden2, ogden1, neo-hookean, mooney-rivlin, yeoh or gent.
+        #[arg(long, default_value = "ogden3")]
+        model: String,
+        /// Columns time,extension,force by name or 0-based index (default: recognised by unit and name).
+        #[arg(long)]
+        columns: Option<String>,
+        /// The loading branch to fit: a cycle number or `steady` (the last).
+        #[arg(long, default_value = "steady")]
+        cycle: String,
+        /// Fit only points with at least this stretch.
+        #[arg(long, default_value_t = 1.1, allow_negative_numbers = true)]
+        min_stretch: f64,
+        /// Relative tolerance of the zero-free-length range.
+        #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
+        tol: f64,
+        #[arg(long)]
+        json: bool,
+    },
     /// Draw the real workbench offscreen (wgpu, no window) and write a PNG.
     Render {
         /// A project file (default: the embedded default project).
@@ -73,7 +105,8 @@ enum Command {
 /// Whether a first argument is a subcommand or a flag (so not a project file to open in the GUI).
 pub fn is_cli_word(arg: &std::ffi::OsStr) -> bool {
     let s = arg.to_string_lossy();
-    s.starts_with('-') || ["solve", "equations", "energy", "examples", "render", "help"].contains(&s.as_ref())
+    s.starts_with('-')
+        || ["solve", "equations", "energy", "examples", "render", "fit-band", "help"].contains(&s.as_ref())
 }
 
 fn run_render(project: Option<&std::path::Path>, out: &std::path::Path, size: &str, panel: &str) -> Result<i32> {
@@ -320,6 +353,137 @@ fn run_examples(as_json: bool) -> Result<i32> {
     Ok(0)
 }
 
+struct FitBandArgs<'a> {
+    data: &'a std::path::Path,
+    length0: f64,
+    area: f64,
+    strands: u32,
+    model: &'a str,
+    columns: Option<&'a str>,
+    cycle: &'a str,
+    min_stretch: f64,
+    tol: f64,
+    as_json: bool,
+}
+
+fn run_fit_band(a: &FitBandArgs<'_>) -> Result<i32> {
+    use poise_core::band::{
+        BandFitOptions, BandGeometry, ColumnChoice, CycleChoice, Model, TensileRecord, characterise,
+    };
+    let positive = |name: &str, v: f64| -> Result<()> {
+        if !(v.is_finite() && v > 0.0) {
+            bail!("{name} must be a positive finite number, got {v}");
+        }
+        Ok(())
+    };
+    positive("--length0", a.length0)?;
+    positive("--area", a.area)?;
+    positive("--min-stretch", a.min_stretch)?;
+    if !(a.tol.is_finite() && a.tol > 0.0 && a.tol < 1.0) {
+        bail!("--tol must be between 0 and 1, got {}", a.tol);
+    }
+    let model = Model::parse(a.model)?;
+    let cycle = match a.cycle {
+        "steady" => CycleChoice::Steady,
+        n => CycleChoice::Cycle(
+            n.parse()
+                .ok()
+                .filter(|c: &usize| *c >= 1)
+                .ok_or_else(|| anyhow!("--cycle `{n}`: a cycle number from 1, or `steady`"))?,
+        ),
+    };
+    let choice = match a.columns {
+        Some(c) => ColumnChoice::parse(c)?,
+        None => ColumnChoice::default(),
+    };
+    let table = poise_core::import::import_file(a.data, &poise_core::import::ImportOptions::default())?;
+    let rec = TensileRecord::from_table(&table, &choice, a.length0)?;
+    let geometry = BandGeometry { length0_m: a.length0, area_m2: a.area, strands: a.strands };
+    let c = characterise(&rec, &geometry, &BandFitOptions { model, cycle, min_stretch: a.min_stretch, tol: a.tol })?;
+    let by_name = |v: &[f64]| -> Value {
+        Value::Object(c.fit.names.iter().zip(v).map(|(n, x)| (n.clone(), json!(x))).collect::<Map<_, _>>())
+    };
+    let out = json!({
+        "model": c.fit.model.name(),
+        "parameters": by_name(&c.fit.parameters),
+        "std_errors": by_name(&c.fit.std_errors),
+        "rms_rel_error": c.fit.rms_rel_error,
+        "max_rel_error": c.fit.max_rel_error,
+        "stable": c.fit.stable,
+        "stretch_range": c.fit.stretch_range,
+        "points": c.fit.points,
+        "cycles": c.cycles,
+        "softening": c.softening.as_ref().map(|s| json!({
+            "steady_state_factor": s.steady_state_factor,
+            "cycles_to_steady": s.cycles_to_steady,
+            "A": s.a,
+            "n_c": s.n_c,
+            "F_inf": s.f_inf_n,
+            "reference_stretch": s.reference_stretch,
+            "force_per_cycle": s.force_per_cycle_n,
+        })),
+        "zfls": c.zfls.as_ref().map(|z| json!({
+            "k": z.k,
+            "free_length": z.free_length,
+            "range": z.range,
+            "zfls_k": z.zfls_k,
+            "tol": z.tol,
+        })),
+        "relaxation": if c.relaxation.is_empty() { Value::Null } else { json!(c.relaxation) },
+        "rows_skipped": table.rows_skipped,
+        "rows_skipped_count": table.rows_skipped_count,
+        "rows": table.rows(),
+    });
+    if a.as_json {
+        print_json(&out);
+    } else {
+        println!(
+            "Poise fit-band — {} ({} rows, {} unreadable)",
+            a.data.display(),
+            table.rows(),
+            table.rows_skipped_count
+        );
+        println!(
+            "{} on {} points, stretch {:.3}–{:.3}: RMS relative error {:.3} %, max {:.3} %{}",
+            c.fit.model.name(),
+            c.fit.points,
+            c.fit.stretch_range[0],
+            c.fit.stretch_range[1],
+            100.0 * c.fit.rms_rel_error,
+            100.0 * c.fit.max_rel_error,
+            if c.fit.stable { "" } else { "  WARNING: not stable (dP/dλ ≤ 0) over the fitted range" }
+        );
+        for (i, n) in c.fit.names.iter().enumerate() {
+            println!("  {n:<7} = {:>14.6e} ± {:.2e}", c.fit.parameters[i], c.fit.std_errors[i]);
+        }
+        println!("cycles: {}", c.cycles);
+        if let Some(s) = &c.softening {
+            println!(
+                "softening: F_n = {:.4} N (1 + {:.4} e^(-(n-1)/{:.3})); steady-state factor {:.4}, within 1 % from cycle {}",
+                s.f_inf_n, s.a, s.n_c, s.steady_state_factor, s.cycles_to_steady
+            );
+        }
+        if let Some(z) = &c.zfls {
+            println!(
+                "zero-free-length view: best line k = {:.4} N/m, free length {:.4} m; F = {:.4}·L within {:.0} % for L = {:.4}–{:.4} m",
+                z.k,
+                z.free_length,
+                z.zfls_k,
+                100.0 * z.tol,
+                z.range[0],
+                z.range[1]
+            );
+        }
+        for p in &c.relaxation {
+            println!(
+                "{} hold at t = {:.1} s for {:.0} s: y∞ = {:.4}, τ = {:?} s, amplitudes {:?}",
+                p.quantity, p.start_time_s, p.duration_s, p.y_inf, p.time_constants_s, p.amplitudes
+            );
+        }
+    }
+    Ok(0)
+}
+
 /// Runs the CLI; returns the process exit status.
 pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
     let cli = match Cli::try_parse_from(args) {
@@ -346,6 +510,20 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
         Command::Energy { model, json } => run_energy(model, *json),
         Command::Examples { json } => run_examples(*json),
         Command::Render { project, out, size, panel } => run_render(project.as_deref(), out, size, panel),
+        Command::FitBand { data, length0, area, strands, model, columns, cycle, min_stretch, tol, json } => {
+            run_fit_band(&FitBandArgs {
+                data,
+                length0: *length0,
+                area: *area,
+                strands: *strands,
+                model,
+                columns: columns.as_deref(),
+                cycle,
+                min_stretch: *min_stretch,
+                tol: *tol,
+                as_json: *json,
+            })
+        }
     };
     match result {
         Ok(code) => code,

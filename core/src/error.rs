@@ -26,6 +26,10 @@ pub enum CoreError {
     Project(String),
     #[error("unknown example `{name}` (available: {available})")]
     UnknownExample { name: String, available: String },
+    #[error("import: {0}")]
+    Import(String),
+    #[error("fit: {0}")]
+    Fit(String),
     #[error("I/O error on {path}: {message}")]
     Io { path: String, message: String },
 }

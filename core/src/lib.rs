@@ -9,11 +9,14 @@
 //! - [`project`]: the versioned project file; [`examples`]: the bundled examples.
 
 pub mod analysis;
+pub mod band;
 pub mod derive;
 pub mod edit;
 pub mod energy;
 pub mod error;
 pub mod examples;
+pub mod fit;
+pub mod import;
 pub mod model;
 pub mod param;
 pub mod poly;

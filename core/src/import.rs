@@ -1,0 +1,490 @@
+//! Import of tabular test data as tensile testers and DAQ software export it: leading blank
+//! lines and header blocks, a names row and a units row, quoted numbers, `,` `;` or tab
+//! delimiters, decimal commas, UTF-8 with or without BOM, GBK or Latin-1 headers, comment lines
+//! and trailing empty columns. Columns are recognised by unit and by name and converted to SI.
+//! Rows that cannot be read are reported by line number. Shared by the band fits and the rig
+//! measurements.
+
+use std::io::{BufRead, BufReader, Read};
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{CoreError, Result};
+
+/// How much of a file is searched for its header and first data rows.
+pub const HEAD_BYTES: usize = 4 << 20;
+/// Unreadable rows listed by line number (the count is always complete).
+pub const MAX_LISTED_SKIPS: usize = 1000;
+
+/// What a column measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Quantity {
+    Time,
+    /// Crosshead displacement or extension ΔL.
+    Extension,
+    /// Absolute length L.
+    Length,
+    Force,
+    /// Engineering strain (fraction; `%` columns are converted).
+    Strain,
+    /// Anything else (angles, channel counts, …): kept, unconverted.
+    Other,
+}
+
+/// A unit recognised in a header, with its factor to SI.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Unit {
+    pub symbol: String,
+    pub quantity: Quantity,
+    pub to_si: f64,
+}
+
+/// Parses a unit token such as `(mm)`, `[N]`, `kN`, `%`, `min`.
+pub fn parse_unit(token: &str) -> Option<Unit> {
+    let t = token.trim().trim_matches(|c| matches!(c, '(' | ')' | '[' | ']' | '{' | '}' | '"' | '\'')).trim();
+    let (quantity, to_si) = match t {
+        "s" | "sec" | "secs" | "second" | "seconds" => (Quantity::Time, 1.0),
+        "ms" => (Quantity::Time, 1e-3),
+        "min" | "mins" | "minute" | "minutes" => (Quantity::Time, 60.0),
+        "h" | "hr" | "hour" | "hours" => (Quantity::Time, 3600.0),
+        "mm" => (Quantity::Extension, 1e-3),
+        "m" => (Quantity::Extension, 1.0),
+        "cm" => (Quantity::Extension, 1e-2),
+        "µm" | "um" | "μm" => (Quantity::Extension, 1e-6),
+        "in" | "inch" => (Quantity::Extension, 0.0254),
+        "N" | "n" => (Quantity::Force, 1.0),
+        "kN" | "kn" | "KN" => (Quantity::Force, 1e3),
+        "mN" => (Quantity::Force, 1e-3),
+        "lbf" => (Quantity::Force, 4.448_221_615_260_5),
+        "kgf" => (Quantity::Force, 9.806_65),
+        "%" => (Quantity::Strain, 1e-2),
+        "mm/mm" | "m/m" | "-" => (Quantity::Strain, 1.0),
+        _ => return None,
+    };
+    Some(Unit { symbol: t.to_string(), quantity, to_si })
+}
+
+/// What a column's name says it measures.
+fn quantity_of_name(name: &str) -> Option<Quantity> {
+    let n = name.to_lowercase();
+    let has = |keys: &[&str]| keys.iter().any(|k| n.contains(k));
+    if has(&["time", "zeit", "tiempo", "temps", "时间", "時間", "秒"]) {
+        Some(Quantity::Time)
+    } else if has(&["strain", "dehnung", "应变", "déformation"]) {
+        Some(Quantity::Strain)
+    } else if has(&["force", "load", "kraft", "fuerza", "carga", "力", "荷"]) {
+        Some(Quantity::Force)
+    } else if has(&["length", "länge", "长度"]) {
+        Some(Quantity::Length)
+    } else if has(&[
+        "ext",
+        "displ",
+        "position",
+        "elong",
+        "stroke",
+        "crosshead",
+        "travel",
+        "weg",
+        "位移",
+        "伸长",
+        "变形",
+    ]) {
+        Some(Quantity::Extension)
+    } else {
+        None
+    }
+}
+
+/// A unit given inside a name: `Force [N]`, `Time (s)`.
+fn unit_in_name(name: &str) -> Option<Unit> {
+    let open = name.rfind(['[', '('])?;
+    parse_unit(&name[open..])
+}
+
+/// One imported column, in SI.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Column {
+    pub name: String,
+    pub unit: Option<Unit>,
+    pub quantity: Quantity,
+    pub values: Vec<f64>,
+}
+
+/// An imported table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Table {
+    pub columns: Vec<Column>,
+    /// 1-based line numbers of rows that could not be read (the first [`MAX_LISTED_SKIPS`]).
+    pub rows_skipped: Vec<usize>,
+    /// How many rows could not be read in all.
+    pub rows_skipped_count: usize,
+    /// Line number of the first data row.
+    pub first_data_line: usize,
+    pub delimiter: char,
+    /// `utf-8`, `utf-8 (BOM)`, `gbk` or `latin-1` (of the header).
+    pub encoding: String,
+    pub decimal_comma: bool,
+}
+
+impl Table {
+    pub fn rows(&self) -> usize {
+        self.columns.first().map_or(0, |c| c.values.len())
+    }
+
+    /// The column chosen by a name (exact, then case-insensitive substring) or a 0-based index.
+    pub fn column(&self, sel: &str) -> Result<usize> {
+        let sel = sel.trim();
+        if let Ok(i) = sel.parse::<usize>() {
+            return if i < self.columns.len() {
+                Ok(i)
+            } else {
+                Err(CoreError::Import(format!(
+                    "column {i} does not exist (the table has {} columns)",
+                    self.columns.len()
+                )))
+            };
+        }
+        let lower = sel.to_lowercase();
+        self.columns
+            .iter()
+            .position(|c| c.name == sel)
+            .or_else(|| self.columns.iter().position(|c| c.name.to_lowercase().contains(&lower)))
+            .ok_or_else(|| {
+                let names: Vec<&str> = self.columns.iter().map(|c| c.name.as_str()).collect();
+                CoreError::Import(format!("no column named `{sel}` (columns: {})", names.join(", ")))
+            })
+    }
+
+    /// The first column measuring `q`.
+    pub fn find(&self, q: Quantity) -> Option<usize> {
+        self.columns.iter().position(|c| c.quantity == q)
+    }
+}
+
+/// Decodes header bytes: UTF-8 (BOM stripped), else GBK, else Latin-1.
+fn decode(bytes: &[u8]) -> (String, &'static str) {
+    if let Some(rest) = bytes.strip_prefix(b"\xEF\xBB\xBF") {
+        return (String::from_utf8_lossy(rest).into_owned(), "utf-8 (BOM)");
+    }
+    if let Ok(s) = std::str::from_utf8(bytes) {
+        return (s.to_string(), "utf-8");
+    }
+    let (s, _, had_errors) = encoding_rs::GBK.decode(bytes);
+    if !had_errors {
+        return (s.into_owned(), "gbk");
+    }
+    let (s, _, _) = encoding_rs::WINDOWS_1252.decode(bytes);
+    (s.into_owned(), "latin-1")
+}
+
+/// Splits a line on `delim`, honouring double quotes; fields are trimmed and unquoted.
+fn split_fields(line: &str, delim: char, out: &mut Vec<String>) {
+    out.clear();
+    let mut field = String::new();
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c == '"' {
+            if quoted && chars.peek() == Some(&'"') {
+                field.push('"');
+                chars.next();
+            } else {
+                quoted = !quoted;
+            }
+        } else if c == delim && !quoted {
+            out.push(field.trim().to_string());
+            field.clear();
+        } else {
+            field.push(c);
+        }
+    }
+    out.push(field.trim().to_string());
+    // Trailing empty columns.
+    while out.len() > 1 && out.last().is_some_and(|f| f.is_empty()) {
+        out.pop();
+    }
+}
+
+/// Parses a number, with a decimal comma when `decimal_comma`.
+fn parse_number(field: &str, decimal_comma: bool) -> Option<f64> {
+    let f = field.trim();
+    if f.is_empty() {
+        return None;
+    }
+    let v = if decimal_comma && f.contains(',') {
+        f.replace(',', ".").parse::<f64>().ok()?
+    } else {
+        f.parse::<f64>().ok()?
+    };
+    v.is_finite().then_some(v)
+}
+
+fn is_comment(line: &str) -> bool {
+    let t = line.trim_start();
+    t.starts_with('#') || t.starts_with("//") || t.starts_with(';')
+}
+
+/// The numeric fields of a line, or `None` when it is not a data row.
+fn numeric_row(line: &str, delim: char, decimal_comma: bool, buf: &mut Vec<String>) -> Option<Vec<f64>> {
+    split_fields(line, delim, buf);
+    if buf.len() < 2 {
+        return None;
+    }
+    buf.iter().map(|f| parse_number(f, decimal_comma)).collect()
+}
+
+/// Options of [`import_reader`].
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ImportOptions {
+    /// Force a delimiter instead of detecting it.
+    pub delimiter: Option<char>,
+}
+
+/// Chooses the delimiter and decimal separator that read the most lines of the head as data rows
+/// with one consistent number of columns.
+fn detect_format(lines: &[&str]) -> Option<(char, bool, usize)> {
+    let mut best: Option<(usize, char, bool, usize)> = None;
+    let mut buf = Vec::new();
+    for (delim, comma) in [(',', false), (';', false), (';', true), ('\t', false), ('\t', true), (',', true)] {
+        let mut counts = std::collections::HashMap::new();
+        for l in lines.iter().take(400) {
+            if let Some(r) = numeric_row(l, delim, comma, &mut buf) {
+                *counts.entry(r.len()).or_insert(0usize) += 1;
+            }
+        }
+        if let Some((&cols, &n)) = counts.iter().max_by_key(|(c, n)| (**n, **c)) {
+            // Prefer the point as decimal separator on a tie.
+            if best.is_none_or(|b| n > b.0) {
+                best = Some((n, delim, comma, cols));
+            }
+        }
+    }
+    best.filter(|b| b.0 > 0).map(|b| (b.1, b.2, b.3))
+}
+
+/// Imports a table from a reader. The first [`HEAD_BYTES`] are searched for the header and the
+/// first data rows; the rest streams, so a huge file of garbage fails fast with a clear error.
+pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> {
+    let mut reader = BufReader::with_capacity(1 << 16, reader);
+    let mut head = Vec::new();
+    (&mut reader)
+        .take(HEAD_BYTES as u64)
+        .read_to_end(&mut head)
+        .map_err(|e| CoreError::Import(format!("could not read the data: {e}")))?;
+    if head.is_empty() {
+        return Err(CoreError::Import("the file is empty".into()));
+    }
+    // Keep the head to whole lines; the partial last line is carried over to the stream.
+    let full = head.len() == HEAD_BYTES;
+    let cut = if full { head.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1) } else { head.len() };
+    let carry = head.split_off(cut);
+    let (text, encoding) = decode(&head);
+    let lines: Vec<&str> = text.split('\n').map(|l| l.strip_suffix('\r').unwrap_or(l)).collect();
+    let (delim, decimal_comma, ncols) = match opts.delimiter {
+        Some(d) => {
+            let mut counts = std::collections::HashMap::new();
+            let mut buf = Vec::new();
+            for l in lines.iter().take(400) {
+                if let Some(r) = numeric_row(l, d, d != ',', &mut buf) {
+                    *counts.entry(r.len()).or_insert(0usize) += 1;
+                }
+            }
+            let cols = counts.into_iter().max_by_key(|(c, n)| (*n, *c)).map(|(c, _)| c);
+            (d, d != ',', cols.ok_or_else(|| CoreError::Import(format!("no data rows with delimiter {d:?}")))?)
+        }
+        None => detect_format(&lines).ok_or_else(|| {
+            CoreError::Import(format!(
+                "no rows of numbers found in the first {} lines: not a table of test data",
+                lines.len()
+            ))
+        })?,
+    };
+
+    let mut buf = Vec::new();
+    let first = lines
+        .iter()
+        .position(|l| numeric_row(l, delim, decimal_comma, &mut buf).is_some_and(|r| r.len() == ncols))
+        .ok_or_else(|| CoreError::Import("no data rows found".into()))?;
+
+    // Names and units rows: the non-blank, non-comment lines just above the data.
+    let mut names: Vec<String> = (0..ncols).map(|i| format!("column {i}")).collect();
+    let mut units: Vec<Option<Unit>> = vec![None; ncols];
+    let header: Vec<&str> =
+        lines[..first].iter().rev().filter(|l| !l.trim().is_empty() && !is_comment(l)).take(2).copied().collect();
+    let mut have_names = false;
+    for h in header {
+        split_fields(h, delim, &mut buf);
+        if buf.len() < ncols.min(2) {
+            continue;
+        }
+        let parsed: Vec<Option<Unit>> = buf.iter().map(|f| parse_unit(f)).collect();
+        let unit_count = parsed.iter().filter(|u| u.is_some()).count();
+        if unit_count * 2 >= ncols && units.iter().all(|u| u.is_none()) {
+            for (i, u) in parsed.into_iter().enumerate().take(ncols) {
+                units[i] = u;
+            }
+        } else if !have_names {
+            for (i, f) in buf.iter().enumerate().take(ncols) {
+                if !f.is_empty() {
+                    names[i] = f.clone();
+                }
+            }
+            have_names = true;
+        }
+    }
+    let mut columns: Vec<Column> = (0..ncols)
+        .map(|i| {
+            let unit = units[i].clone().or_else(|| unit_in_name(&names[i]));
+            let by_name = quantity_of_name(&names[i]);
+            let quantity = match (&unit, by_name) {
+                // A length unit on a column named as a length is a length, not an extension.
+                (Some(u), Some(Quantity::Length)) if u.quantity == Quantity::Extension => Quantity::Length,
+                (Some(u), _) => u.quantity,
+                (None, Some(q)) => q,
+                (None, None) => Quantity::Other,
+            };
+            Column { name: names[i].clone(), unit, quantity, values: Vec::new() }
+        })
+        .collect();
+
+    let mut skipped = Vec::new();
+    let mut skipped_count = 0usize;
+    let mut push_row = |line_no: usize, line: &str, columns: &mut Vec<Column>, buf: &mut Vec<String>| -> Result<()> {
+        if line.trim().is_empty() || is_comment(line) {
+            return Ok(());
+        }
+        match numeric_row(line, delim, decimal_comma, buf) {
+            Some(r) if r.len() == ncols => {
+                for (c, v) in columns.iter_mut().zip(r) {
+                    c.values.push(v * c.unit.as_ref().map_or(1.0, |u| u.to_si));
+                }
+            }
+            _ => {
+                skipped_count += 1;
+                if skipped.len() < MAX_LISTED_SKIPS {
+                    skipped.push(line_no);
+                }
+                let good = columns.first().map_or(0, |c| c.values.len());
+                if skipped_count > 1000 && skipped_count > good {
+                    return Err(CoreError::Import(format!(
+                        "mostly unreadable: {skipped_count} rows could not be read against {good} that could (first bad row at line {})",
+                        skipped.first().copied().unwrap_or(line_no)
+                    )));
+                }
+            }
+        }
+        Ok(())
+    };
+    // The head holds whole lines; when it was full, the rest of the file streams after it.
+    let head_lines = if text.ends_with('\n') { lines.len() - 1 } else { lines.len() };
+    for (i, l) in lines.iter().enumerate().take(head_lines).skip(first) {
+        push_row(i + 1, l, &mut columns, &mut buf)?;
+    }
+    if full {
+        let mut rest = std::io::Cursor::new(carry).chain(reader);
+        let mut line_no = head_lines;
+        let mut raw = Vec::new();
+        loop {
+            raw.clear();
+            let n = rest
+                .read_until(b'\n', &mut raw)
+                .map_err(|e| CoreError::Import(format!("could not read the data: {e}")))?;
+            if n == 0 {
+                break;
+            }
+            line_no += 1;
+            let l = String::from_utf8_lossy(&raw);
+            push_row(line_no, l.trim_end_matches(['\n', '\r']), &mut columns, &mut buf)?;
+        }
+    }
+    Ok(Table {
+        columns,
+        rows_skipped: skipped,
+        rows_skipped_count: skipped_count,
+        first_data_line: first + 1,
+        delimiter: delim,
+        encoding: encoding.to_string(),
+        decimal_comma,
+    })
+}
+
+/// Imports a file (see [`import_reader`]).
+pub fn import_file(path: &Path, opts: &ImportOptions) -> Result<Table> {
+    let f = std::fs::File::open(path)
+        .map_err(|e| CoreError::Io { path: path.display().to_string(), message: e.to_string() })?;
+    if f.metadata().is_ok_and(|m| m.is_dir()) {
+        return Err(CoreError::Io { path: path.display().to_string(), message: "is a directory".into() });
+    }
+    import_reader(f, opts).map_err(|e| match e {
+        CoreError::Import(m) => CoreError::Import(format!("{}: {m}", path.display())),
+        other => other,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(text: &str) -> Table {
+        import_reader(text.as_bytes(), &ImportOptions::default()).unwrap()
+    }
+
+    #[test]
+    fn names_units_quotes_and_si() {
+        let t = table(
+            "\r\nTime,Extension,Load\r\n(s),(mm),(kN)\r\n\"0.0\",\"1.5\",\"0.002\"\r\n\"0.1\",\"2.5\",\"0.004\"\r\n",
+        );
+        assert_eq!(t.rows(), 2);
+        assert_eq!(t.columns[1].quantity, Quantity::Extension);
+        assert_eq!(t.columns[1].values, vec![0.0015, 0.0025]);
+        assert_eq!(t.columns[2].values, vec![2.0, 4.0]);
+        assert_eq!(t.first_data_line, 4);
+        assert!(t.rows_skipped.is_empty());
+    }
+
+    #[test]
+    fn semicolons_decimal_commas_and_units_in_names() {
+        let t = table(
+            "# exported 2026-01-01\nSample: band 3\nZeit [min];Weg [mm];Kraft [N];\n0,5;1,25;3,5;\n1,0;2,5;7,0;\n",
+        );
+        assert!(t.decimal_comma);
+        assert_eq!(t.delimiter, ';');
+        assert_eq!(t.columns.len(), 3, "trailing empty column dropped");
+        assert_eq!(t.columns[0].values, vec![30.0, 60.0]);
+        assert_eq!(t.columns[1].values, vec![0.00125, 0.0025]);
+        assert_eq!(t.column("kraft").unwrap(), 2);
+        assert_eq!(t.column("2").unwrap(), 2);
+        assert!(t.column("9").is_err());
+    }
+
+    #[test]
+    fn bad_rows_are_reported_by_line() {
+        let t = table("t\tx\tF\ns\tmm\tN\n0\t0\t0\n1\tabc\t2\n2\t2\n3\t3\t3\n");
+        assert_eq!(t.rows(), 2);
+        assert_eq!(t.rows_skipped, vec![4, 5]);
+        assert_eq!(t.rows_skipped_count, 2);
+    }
+
+    #[test]
+    fn gbk_and_latin1_headers() {
+        // 时间,位移,力 in GBK.
+        let mut bytes = vec![0xCA, 0xB1, 0xBC, 0xE4, b',', 0xCE, 0xBB, 0xD2, 0xC6, b',', 0xC1, 0xA6, b'\n'];
+        bytes.extend_from_slice(b"(s),(mm),(N)\n0,1,2\n1,2,3\n");
+        let t = import_reader(&bytes[..], &ImportOptions::default()).unwrap();
+        assert_eq!(t.encoding, "gbk");
+        assert_eq!(t.columns[0].name, "时间");
+        let latin = b"Dur\xe9e;Allongement;Force\ns;mm;N\n0;1;2\n";
+        let t = import_reader(&latin[..], &ImportOptions::default()).unwrap();
+        assert!(t.encoding == "latin-1" || t.encoding == "gbk");
+        assert_eq!(t.rows(), 1);
+    }
+
+    #[test]
+    fn malformed_inputs_give_errors() {
+        assert!(import_reader(&b""[..], &ImportOptions::default()).is_err());
+        assert!(import_reader(&b"hello\nworld\n"[..], &ImportOptions::default()).is_err());
+        assert!(import_reader(&b"\x00\x01\x02\xff\xfe"[..], &ImportOptions::default()).is_err());
+    }
+}

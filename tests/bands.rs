@@ -1,0 +1,309 @@
+//! Rubber-band characterisation against the real tensile-test exports in `../shared/data/` (as
+//! they are) and against synthetic records made from known models.
+
+#![allow(clippy::unwrap_used, clippy::panic)]
+
+use std::io::Read;
+use std::path::PathBuf;
+
+use poise_core::band::*;
+use poise_core::import::{ImportOptions, Quantity, import_file};
+
+fn data(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/vhb4910").join(name)
+}
+
+const L0: f64 = 0.080;
+
+/// The source gives no cross-section; 1 mm² makes the moduli per mm² of section.
+const GEO: BandGeometry = BandGeometry { length0_m: L0, area_m2: 1e-6, strands: 1 };
+
+#[test]
+fn real_exports_import_with_every_row_accounted_for() {
+    for name in [
+        "loading-unloading_rate0.01_stretch3.0.csv",
+        "loading-unloading_rate0.05_stretch2.0.csv",
+        "relaxation_stretch2.0.csv",
+        "relaxation_stretch3.0.csv",
+    ] {
+        let path = data(name);
+        let bytes = std::fs::read(&path).unwrap();
+        let t = import_file(&path, &ImportOptions::default()).unwrap();
+        assert_eq!(t.columns.len(), 3, "{name}");
+        assert_eq!(t.columns[0].quantity, Quantity::Time, "{name}");
+        assert_eq!(t.columns[1].quantity, Quantity::Extension, "{name}");
+        assert_eq!(t.columns[2].quantity, Quantity::Force, "{name}");
+        // Every line after the header is a data row or a reported skip (blank lines aside).
+        let text = String::from_utf8_lossy(&bytes);
+        let after: usize = text.lines().skip(t.first_data_line - 1).filter(|l| !l.trim().is_empty()).count();
+        assert_eq!(t.rows() + t.rows_skipped_count, after, "{name}");
+        assert!(t.rows() > 1000, "{name}: {} rows", t.rows());
+        println!(
+            "{name}: {} rows, {} skipped {:?}, encoding {}",
+            t.rows(),
+            t.rows_skipped_count,
+            &t.rows_skipped[..t.rows_skipped.len().min(5)],
+            t.encoding
+        );
+    }
+}
+
+fn record(name: &str) -> TensileRecord {
+    let t = import_file(&data(name), &ImportOptions::default()).unwrap();
+    TensileRecord::from_table(&t, &ColumnChoice::default(), L0).unwrap()
+}
+
+#[test]
+fn real_loading_branch_fits_ogden3_within_one_percent() {
+    for name in ["loading-unloading_rate0.01_stretch3.0.csv", "loading-unloading_rate0.05_stretch2.0.csv"] {
+        let rec = record(name);
+        let c =
+            characterise(&rec, &GEO, &BandFitOptions { cycle: CycleChoice::Cycle(1), ..Default::default() }).unwrap();
+        println!(
+            "{name}: cycles {} segments {:?}",
+            c.cycles,
+            c.segments.iter().map(|s| (s.kind, s.start, s.end)).collect::<Vec<_>>()
+        );
+        println!(
+            "  fit {:?} rms {} max {} stable {}",
+            c.fit.parameters, c.fit.rms_rel_error, c.fit.max_rel_error, c.fit.stable
+        );
+        println!("  zfls {:?}", c.zfls);
+        assert!(c.fit.rms_rel_error < 0.01, "{name}: rms {}", c.fit.rms_rel_error);
+        assert!(c.fit.stretch_range[0] >= 1.1);
+    }
+}
+
+#[test]
+fn real_hold_records_fit_a_prony_series() {
+    for name in ["relaxation_stretch2.0.csv", "relaxation_stretch3.0.csv"] {
+        let rec = record(name);
+        let c = characterise(&rec, &GEO, &BandFitOptions::default()).unwrap();
+        println!("{name}: segments {:?}", c.segments.iter().map(|s| (s.kind, s.start, s.end)).collect::<Vec<_>>());
+        println!("  relaxation {:?}", c.relaxation);
+        assert!(!c.relaxation.is_empty(), "{name}: no hold found");
+    }
+}
+
+/// A cyclic record from a known model: `cycles` load–unload cycles to `lmax`, softening
+/// F_n = F(1 + A e^{−(n−1)/n_c}) on every branch, unloading at 80 % (hysteresis), and relative
+/// Gaussian noise.
+fn synthetic(
+    model: Model,
+    params: &[f64],
+    cycles: usize,
+    lmax: f64,
+    soft: (f64, f64),
+    noise: f64,
+    seed: u64,
+) -> TensileRecord {
+    let mut rng = poise_core::rng::Rng::new(seed);
+    let scale = GEO.strands as f64 * GEO.area_m2;
+    let mut rec = TensileRecord::default();
+    let per = 800;
+    let mut t = 0.0;
+    let mut g = vec![0.0; params.len()];
+    for n in 0..cycles {
+        let factor = 1.0 + soft.0 * (-(n as f64) / soft.1).exp();
+        for k in 0..2 * per {
+            let up = k < per;
+            let s = if up { k as f64 / per as f64 } else { 2.0 - k as f64 / per as f64 };
+            let l = 1.0 + (lmax - 1.0) * s;
+            let f = scale * model.stress(params, l, l.ln(), &mut g) * factor * if up { 1.0 } else { 0.8 };
+            rec.time_s.push(t);
+            rec.length_m.push(L0 * l);
+            rec.force_n.push(f * (1.0 + noise * rng.normal()));
+            t += 0.05;
+        }
+    }
+    rec
+}
+
+#[test]
+fn synthetic_records_give_back_their_parameters() {
+    let cases: [(Model, Vec<f64>); 5] = [
+        (Model::NeoHookean, vec![4.0e5]),
+        (Model::MooneyRivlin, vec![1.5e5, 0.6e5]),
+        (Model::Yeoh, vec![2.0e5, -2.0e3, 60.0]),
+        (Model::Gent, vec![4.0e5, 30.0]),
+        (Model::Ogden1, vec![3.0e5, 2.5]),
+    ];
+    for (model, truth) in cases {
+        let rec = synthetic(model, &truth, 3, 3.0, (0.25, 1.0), 0.003, 42);
+        let c = characterise(&rec, &GEO, &BandFitOptions { model, cycle: CycleChoice::Cycle(3), ..Default::default() })
+            .unwrap();
+        assert_eq!(c.cycles, 3, "{model:?}");
+        // Cycle 3 carries the softening factor of n = 3.
+        let f3 = 1.0 + 0.25 * (-2.0f64).exp();
+        for (i, (p, se)) in c.fit.parameters.iter().zip(&c.fit.std_errors).enumerate() {
+            let want =
+                if matches!((model, i), (Model::Gent, 1) | (Model::Ogden1, 1)) { truth[i] } else { truth[i] * f3 };
+            assert!(
+                (p - want).abs() <= 4.0 * se + 1e-9 * want.abs(),
+                "{model:?} {}: {p} vs {want} ± {se}",
+                c.fit.names[i]
+            );
+        }
+        assert!(
+            c.fit.rms_rel_error < 0.005,
+            "{model:?}: {} {:?} {:?}",
+            c.fit.rms_rel_error,
+            c.segments,
+            c.fit.stretch_range
+        );
+        assert!(c.fit.stable);
+    }
+}
+
+#[test]
+fn ogden3_reproduces_a_known_curve() {
+    let truth = [1.0e5, 1.3, 5.0e3, 5.0, -1.0e4, -2.0];
+    let rec = synthetic(Model::Ogden3, &truth, 1, 3.5, (0.0, 1.0), 0.002, 7);
+    let c = characterise(&rec, &GEO, &BandFitOptions { cycle: CycleChoice::Cycle(1), ..Default::default() }).unwrap();
+    assert!(c.fit.rms_rel_error < 0.003, "{}", c.fit.rms_rel_error);
+    // The fitted force agrees with the true one over the range to well under 1 %.
+    let scale = GEO.area_m2;
+    let mut g = vec![0.0; 6];
+    for k in 0..=20 {
+        let l = 1.1 + 2.4 * k as f64 / 20.0;
+        let want = scale * Model::Ogden3.stress(&truth, l, l.ln(), &mut g);
+        let got = c.fit.force(l, scale);
+        assert!((got - want).abs() < 0.005 * want, "λ = {l}: {got} vs {want}");
+    }
+}
+
+#[test]
+fn three_cycles_give_back_softening() {
+    let rec = synthetic(Model::NeoHookean, &[4.0e5], 3, 3.0, (0.3, 1.0), 0.0005, 3);
+    let c = characterise(&rec, &GEO, &BandFitOptions { model: Model::NeoHookean, ..Default::default() }).unwrap();
+    let s = c.softening.unwrap();
+    assert_eq!(s.force_per_cycle_n.len(), 3);
+    assert!((s.a - 0.3).abs() < 0.01, "A = {}", s.a);
+    assert!((s.n_c - 1.0).abs() < 0.05, "n_c = {}", s.n_c);
+    assert!((s.steady_state_factor - 1.0 / 1.3).abs() < 0.01);
+    // 0.3 e^{−(n−1)} ≤ 0.01 from n = 1 + ln 30 = 4.4, so cycle 5.
+    assert_eq!(s.cycles_to_steady, 5);
+}
+
+#[test]
+fn relaxation_and_creep_holds_give_back_time_constants() {
+    // Ramp, then hold the length: F(t) = 1 + 0.5 e^{−t/20} + 0.3 e^{−t/300}.
+    let mut rec = TensileRecord::default();
+    for k in 0..100 {
+        rec.time_s.push(k as f64 * 0.1);
+        rec.length_m.push(L0 * (1.0 + k as f64 / 100.0));
+        rec.force_n.push(1.8 * k as f64 / 100.0);
+    }
+    for k in 0..20000 {
+        let t = k as f64 * 0.1;
+        rec.time_s.push(10.0 + t);
+        rec.length_m.push(2.0 * L0);
+        rec.force_n.push(1.0 + 0.5 * (-t / 20.0).exp() + 0.3 * (-t / 300.0).exp());
+    }
+    let c =
+        characterise(&rec, &GEO, &BandFitOptions { model: Model::NeoHookean, min_stretch: 1.05, ..Default::default() })
+            .unwrap();
+    let p = c.relaxation.iter().find(|p| p.quantity == "force").unwrap();
+    assert_eq!(p.time_constants_s.len(), 2, "{p:?}");
+    assert!((p.time_constants_s[0] - 20.0).abs() < 1.0 && (p.time_constants_s[1] - 300.0).abs() < 15.0, "{p:?}");
+    assert!((p.y_inf - 1.0).abs() < 0.01);
+
+    // Creep at constant force: L(t) = L∞ − 0.004 e^{−t/50} (a one-element Kelvin chain).
+    let mut rec = TensileRecord::default();
+    for k in 0..100 {
+        rec.time_s.push(k as f64 * 0.1);
+        rec.length_m.push(L0 * (1.0 + k as f64 / 100.0));
+        rec.force_n.push(1.5 * k as f64 / 100.0);
+    }
+    for k in 0..5000 {
+        let t = k as f64 * 0.1;
+        rec.time_s.push(10.0 + t);
+        rec.length_m.push(2.0 * L0 + 0.004 - 0.004 * (-t / 50.0).exp());
+        rec.force_n.push(1.5);
+    }
+    let c =
+        characterise(&rec, &GEO, &BandFitOptions { model: Model::NeoHookean, min_stretch: 1.05, ..Default::default() })
+            .unwrap();
+    let p = c.relaxation.iter().find(|p| p.quantity == "length").expect("a creep hold");
+    assert!((p.time_constants_s[0] - 50.0).abs() < 2.5, "{p:?}");
+}
+
+#[test]
+fn zfls_range_of_a_line_with_a_knee() {
+    // F = 10 L for L ≥ 0.1 m; below, the band is slack-ish (F = 10 L − 5 (0.1 − L)).
+    let l: Vec<f64> = (1..=300).map(|k| k as f64 * 0.001).collect();
+    let f: Vec<f64> = l.iter().map(|&x| if x >= 0.1 { 10.0 * x } else { 10.0 * x - 5.0 * (0.1 - x) }).collect();
+    let tol = 0.05;
+    let z = zfls_view(&l, &f, tol).unwrap();
+    assert!((z.range[1] - 0.3).abs() < 1e-9);
+    assert!(z.range[0] < 0.1, "{z:?}");
+    // Every point of the range is within tol of F = k L ...
+    let inside = |lo: f64, k: f64| {
+        l.iter().zip(&f).filter(|(x, _)| **x >= lo - 1e-12).all(|(x, y)| (y - k * x).abs() <= tol * y + 1e-12)
+    };
+    assert!(inside(z.range[0], z.zfls_k), "{z:?}");
+    // ... and one point more cannot be, for any k: max q / min q exceeds (1 + tol)/(1 − tol).
+    let lo = z.range[0] - 0.001;
+    let qs: Vec<f64> = l.iter().zip(&f).filter(|(x, _)| **x >= lo - 1e-12).map(|(x, y)| y / x).collect();
+    let (qmin, qmax) = qs.iter().fold((f64::INFINITY, 0.0f64), |(a, b), q| (a.min(*q), b.max(*q)));
+    assert!(qmax / qmin > (1.0 + tol) / (1.0 - tol));
+}
+
+#[test]
+fn malformed_files_give_clear_errors() {
+    use poise_core::import::import_reader;
+    let opts = ImportOptions::default();
+    let cases: [(&[u8], &str); 4] = [
+        (b"", "empty"),
+        (b"time,force\nabc,def\nghi,jkl\n", "no rows of numbers"),
+        (b"\xff\xfe\x00garbage\x00\x01", "no rows of numbers"),
+        (b"(s),(mm),(N)\n", "no rows of numbers"),
+    ];
+    for (bytes, needle) in cases {
+        let e = import_reader(bytes, &opts).unwrap_err().to_string();
+        assert!(e.contains(needle), "{e}");
+    }
+    // Truncated rows, text in number columns and a row with another delimiter are reported.
+    let t = import_reader(&b"(s),(mm),(N)\n0,0,0\n1,1\n2,x,2\n3;3;3\n4,4,4\n"[..], &opts).unwrap();
+    assert_eq!(t.rows(), 2);
+    assert_eq!(t.rows_skipped, vec![3, 4, 5]);
+    // Too few rows for a record; no force column.
+    let t = import_reader(&b"(s),(mm),(N)\n0,0,0\n1,1,1\n"[..], &opts).unwrap();
+    assert!(TensileRecord::from_table(&t, &ColumnChoice::default(), L0).is_err());
+    let t = import_reader(&b"(s),(mm)\n0,0\n1,1\n2,2\n3,3\n"[..], &opts).unwrap();
+    assert!(TensileRecord::from_table(&t, &ColumnChoice::default(), L0).unwrap_err().to_string().contains("force"));
+    assert!(ColumnChoice::parse("a,b").is_err());
+}
+
+/// A reader of `len` bytes of pseudo-random garbage, made on the fly (no disk, no memory).
+struct Garbage {
+    left: u64,
+    state: u64,
+}
+
+impl std::io::Read for Garbage {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = (buf.len() as u64).min(self.left) as usize;
+        for b in &mut buf[..n] {
+            self.state = self.state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            *b = (self.state >> 56) as u8;
+        }
+        self.left -= n as u64;
+        Ok(n)
+    }
+}
+
+#[test]
+fn a_gigabyte_of_garbage_fails_fast() {
+    let t0 = std::time::Instant::now();
+    let e =
+        poise_core::import::import_reader(Garbage { left: 1 << 30, state: 1 }, &ImportOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("no rows of numbers"), "{e}");
+    // Only the head is read: far from reading a gigabyte (a loose bound, not a benchmark).
+    assert!(t0.elapsed().as_secs() < 30);
+    // Numbers first, then a gigabyte of garbage: stops with "mostly unreadable".
+    let head = b"(s),(mm),(N)\n0,0,0\n1,1,1\n".to_vec();
+    let r = std::io::Cursor::new(head).chain(Garbage { left: 1 << 30, state: 9 });
+    let e = poise_core::import::import_reader(r, &ImportOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("mostly unreadable"), "{e}");
+}
