@@ -330,8 +330,10 @@ impl Model {
                 let mut s = 0.0;
                 for k in 0..self.ogden_terms() {
                     let (mu, al) = (p[2 * k], p[2 * k + 1]);
-                    let a = ((al - 1.0) * ln_lambda).exp();
-                    let b = ((-al / 2.0 - 1.0) * ln_lambda).exp();
+                    // λ^(α−1) and λ^(−α/2−1) from one exponential.
+                    let e = (al * ln_lambda).exp();
+                    let a = e / lambda;
+                    let b = 1.0 / (lambda * e.sqrt());
                     grad[2 * k] = a - b;
                     grad[2 * k + 1] = mu * ln_lambda * (a + 0.5 * b);
                     s += mu * (a - b);
@@ -476,14 +478,29 @@ pub fn fit_hyperelastic(
             .map(|a| linear_moduli(model, a, lambda, &ln_l, force, scale))
             .collect(),
     };
+    // Large branches: find the minimum on an even subsample (~1000 points) from every start,
+    // then polish the best on all points.
+    let stride = lambda.len().div_ceil(1000);
+    let (sl, sll, sf): (Vec<f64>, Vec<f64>, Vec<f64>) = if stride > 1 {
+        let pick = |v: &[f64]| v.iter().step_by(stride).copied().collect::<Vec<f64>>();
+        (pick(lambda), pick(&ln_l), pick(force))
+    } else {
+        (Vec::new(), Vec::new(), Vec::new())
+    };
+    let sub = BranchFit { model, lambda: &sl, ln_lambda: &sll, force: &sf, scale_m2: scale };
+    let search: &dyn Residuals = if stride > 1 { &sub } else { &prob };
     let mut best: Option<crate::fit::LsResult> = None;
     for s in starts {
-        let r = least_squares(&prob, &s, &lo, &hi, 300);
+        let r = least_squares(search, &s, &lo, &hi, 300);
         if r.ssr.is_finite() && best.as_ref().is_none_or(|b| r.ssr < b.ssr) {
             best = Some(r);
         }
     }
-    let r = best.ok_or_else(|| CoreError::Fit("the fit failed from every starting point".into()))?;
+    let mut r = best.ok_or_else(|| CoreError::Fit("the fit failed from every starting point".into()))?;
+    if stride > 1 {
+        // From the subsample's optimum a few steps settle the full problem.
+        r = least_squares(&prob, &r.x, &lo, &hi, 10);
+    }
     let mut g = vec![0.0; np];
     let rel: Vec<f64> = (0..lambda.len()).map(|i| prob.residual(&r.x, i, &mut g)).collect();
     let rms = (rel.iter().map(|e| e * e).sum::<f64>() / rel.len() as f64).sqrt();
@@ -677,7 +694,12 @@ fn fit_prony_terms(t: &[f64], y: &[f64], terms: usize) -> Option<PronyTerms> {
     let (amp, ssr) = prob.amplitudes(&x)?;
     let mut pairs: Vec<(f64, f64)> = x.iter().map(|l| l.exp()).zip(amp[1..].iter().copied()).collect();
     pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    Some(PronyTerms { y_inf: amp[0], taus: pairs.iter().map(|p| p.0).collect(), amps: pairs.iter().map(|p| p.1).collect(), ssr })
+    Some(PronyTerms {
+        y_inf: amp[0],
+        taus: pairs.iter().map(|p| p.0).collect(),
+        amps: pairs.iter().map(|p| p.1).collect(),
+        ssr,
+    })
 }
 
 /// The longest run (at least 10 s and 10 samples) where the force stays within 1 % of its mean.

@@ -97,7 +97,8 @@ pub fn least_squares(p: &dyn Residuals, x0: &[f64], lo: &[f64], hi: &[f64], max_
                 ssr = ne.2;
                 lambda = (lambda / 3.0).max(1e-12);
                 improved = true;
-                if rel < 1e-12 || moved < 1e-10 {
+                // ftol 1e-10 on the cost, xtol 1e-9 on the parameters.
+                if rel < 1e-10 || moved < 1e-9 {
                     converged = true;
                 }
                 break;
