@@ -307,3 +307,61 @@ fn a_gigabyte_of_garbage_fails_fast() {
     let e = poise_core::import::import_reader(r, &ImportOptions::default()).unwrap_err();
     assert!(e.to_string().contains("mostly unreadable"), "{e}");
 }
+
+/// A material in a design: stored in the project with its data, and checked over the workspace.
+#[test]
+fn banded_spring_in_the_design() {
+    use poise_core::material::{FitSettings, Material, SpringBands, check_bands};
+    use poise_core::{Param, Project, SolveOptions};
+
+    // A band that is ideal (F = k_zfls L within 5 %) only from 1.5 L0: neo-Hookean data.
+    let rec = synthetic(Model::NeoHookean, &[2.0e6], 1, 4.0, (0.0, 1.0), 0.0, 1);
+    let mut m = Material {
+        name: "band A".into(),
+        source: "synthetic".into(),
+        geometry: GEO,
+        record: rec,
+        settings: FitSettings { model: Model::NeoHookean, cycle: Some(1), ..Default::default() },
+        result: None,
+    };
+    let z = m.refit().unwrap().zfls.clone().unwrap();
+
+    let p = poise_core::examples::example("paper1-ex2-case4").unwrap();
+    let solved = p.design().unwrap().solve(&p.unknowns().unwrap(), &SolveOptions::default()).unwrap().design;
+    let k1 = solved.get(Param::K(1));
+    let bands = (k1 / z.zfls_k).round().max(1.0) as u32;
+    let sb = SpringBands { spring: 1, material: "band A".into(), bands, mount_offset_m: 0.05 };
+    let checks = check_bands(&solved, std::slice::from_ref(&m), std::slice::from_ref(&sb), 2000).unwrap();
+    let c = &checks[0];
+    // Independent: the spring's length in a few poses lies in the range found.
+    for pose in [[0.0, 0.0], [1.0, -2.0], [-2.5, 0.7]] {
+        let (a, b) = solved.geometry(&pose).springs[0];
+        let l = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+        assert!(
+            l >= c.length_range_m[0] - 1e-3 && l <= c.length_range_m[1] + 1e-3,
+            "{l} not in {:?}",
+            c.length_range_m
+        );
+    }
+    assert!((c.band_length_range_m[0] - c.length_range_m[0] - 0.05).abs() < 1e-12);
+    assert_eq!(c.within_zfls_range, c.band_length_range_m[0] >= z.range[0] && c.band_length_range_m[1] <= z.range[1]);
+    // The force error at the longest length, recomputed from the fit.
+    let lmax = c.length_range_m[1];
+    let real = bands as f64 * m.band_force(lmax + 0.05).unwrap();
+    assert!(((real - k1 * lmax) / (k1 * lmax) - c.force_error_at_max).abs() < 1e-12);
+    assert!((c.stiffness_ratio - bands as f64 * z.zfls_k / k1).abs() < 1e-12);
+
+    // Stored in the project with its data; loads back equal; bad references are refused.
+    let mut project = Project::from_design("banded", &solved, &[]);
+    project.materials.push(m.clone());
+    project.spring_bands.push(sb.clone());
+    let back = Project::from_json_str(&project.to_json_string()).unwrap();
+    assert_eq!(back.materials[0], m);
+    assert_eq!(back.spring_bands[0], sb);
+    let mut bad = project.clone();
+    bad.spring_bands[0].material = "nope".into();
+    assert!(Project::from_json_str(&bad.to_json_string()).unwrap_err().to_string().contains("nope"));
+    let mut bad = project.clone();
+    bad.spring_bands[0].spring = 9;
+    assert!(Project::from_json_str(&bad.to_json_string()).is_err());
+}

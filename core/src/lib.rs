@@ -17,6 +17,7 @@ pub mod error;
 pub mod examples;
 pub mod fit;
 pub mod import;
+pub mod material;
 pub mod model;
 pub mod param;
 pub mod poly;

@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::error::{CoreError, Result};
+use crate::material::{Material, SpringBands};
 use crate::model::{Design, Linkage, SpringPair};
 use crate::param::Param;
 
@@ -33,9 +34,12 @@ pub struct Project {
     #[serde(default, skip_serializing_if = "String::is_empty")]
     pub description: String,
     pub linkage: LinkageSpec,
-    /// Band materials (rubber-band characterisations); kept as stored until their issue lands.
+    /// Band materials: characterised bands with their test data embedded.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub materials: Vec<Value>,
+    pub materials: Vec<Material>,
+    /// Springs of the linkage made of band materials.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub spring_bands: Vec<SpringBands>,
     /// Imported rig measurements.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub measurements: Vec<Value>,
@@ -92,6 +96,7 @@ impl Project {
                 unknowns: unknowns.iter().map(|p| p.to_string()).collect(),
             },
             materials: Vec::new(),
+            spring_bands: Vec::new(),
             measurements: Vec::new(),
             subdivisions: Vec::new(),
         }
@@ -138,6 +143,31 @@ impl Project {
         }
     }
 
+    /// Banded springs name existing springs and materials, with at least one band each.
+    pub fn validate_bands(&self) -> Result<()> {
+        let springs = self.linkage.springs.len();
+        for sb in &self.spring_bands {
+            let bad = |why: String| Err(CoreError::Project(format!("spring_bands: spring {}: {why}", sb.spring)));
+            if sb.spring == 0 || sb.spring > springs {
+                return bad(format!("the model has {springs} springs"));
+            }
+            if !self.materials.iter().any(|m| m.name == sb.material) {
+                return bad(format!("no material named `{}`", sb.material));
+            }
+            if sb.bands == 0 || !sb.mount_offset_m.is_finite() {
+                return bad("needs at least one band and a finite mount offset".into());
+            }
+        }
+        for m in &self.materials {
+            m.geometry.validate().map_err(|e| CoreError::Project(format!("material `{}`: {e}", m.name)))?;
+            let n = m.record.time_s.len();
+            if m.record.length_m.len() != n || m.record.force_n.len() != n {
+                return Err(CoreError::Project(format!("material `{}`: its data columns differ in length", m.name)));
+            }
+        }
+        Ok(())
+    }
+
     /// Parses and validates a project document, migrating older versions.
     pub fn from_json_str(text: &str) -> Result<Project> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -164,6 +194,7 @@ impl Project {
             serde_json::from_value(value).map_err(|e| CoreError::Project(format!("malformed project: {e}")))?;
         project.design()?;
         project.unknowns()?;
+        project.validate_bands()?;
         Ok(project)
     }
 

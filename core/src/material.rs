@@ -1,0 +1,164 @@
+//! Band materials in a design: a characterised band (its data embedded, so the project stays
+//! complete when the CSV moves) and springs of the linkage made of such bands. The check sweeps
+//! the joint workspace and reports each such spring's length range, whether the bands stay in
+//! their zero-free-length range, and the force error against the ideal spring at the extremes.
+
+use serde::{Deserialize, Serialize};
+
+use crate::band::{
+    BandCharacterisation, BandFitOptions, BandGeometry, CycleChoice, Model, TensileRecord, characterise,
+};
+use crate::error::{CoreError, Result};
+use crate::model::Design;
+use crate::param::Param;
+use crate::rng::Rng;
+
+/// How a material was fitted (what `poise fit-band` takes as flags).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FitSettings {
+    pub model: Model,
+    /// The loading branch: a cycle number, or `None` for the steady state (the last cycle).
+    #[serde(default)]
+    pub cycle: Option<usize>,
+    pub min_stretch: f64,
+    pub tol: f64,
+}
+
+impl Default for FitSettings {
+    fn default() -> Self {
+        FitSettings { model: Model::Ogden3, cycle: None, min_stretch: 1.1, tol: 0.05 }
+    }
+}
+
+impl FitSettings {
+    pub fn options(&self) -> BandFitOptions {
+        BandFitOptions {
+            model: self.model,
+            cycle: self.cycle.map_or(CycleChoice::Steady, CycleChoice::Cycle),
+            min_stretch: self.min_stretch,
+            tol: self.tol,
+        }
+    }
+}
+
+/// A characterised band material.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Material {
+    pub name: String,
+    /// Where the data came from (informative; the data itself is embedded).
+    #[serde(default)]
+    pub source: String,
+    pub geometry: BandGeometry,
+    pub record: TensileRecord,
+    pub settings: FitSettings,
+    /// The last characterisation (re-computed by [`Material::refit`]).
+    #[serde(default)]
+    pub result: Option<BandCharacterisation>,
+}
+
+impl Material {
+    pub fn refit(&mut self) -> Result<&BandCharacterisation> {
+        let c = characterise(&self.record, &self.geometry, &self.settings.options())?;
+        self.result = Some(c);
+        self.result.as_ref().ok_or_else(|| CoreError::Fit("no result".into()))
+    }
+
+    /// Force (N) of one band at length `length_m` from the fit (0 when slack).
+    pub fn band_force(&self, length_m: f64) -> Option<f64> {
+        let c = self.result.as_ref()?;
+        let lambda = length_m / self.geometry.length0_m;
+        if lambda <= 1.0 {
+            return Some(0.0);
+        }
+        Some(c.fit.force(lambda, self.geometry.strands as f64 * self.geometry.area_m2))
+    }
+}
+
+/// Spring `spring` of the linkage made of `bands` bands of `material` in parallel. A band's length
+/// is the spring's length plus `mount_offset_m` (cables, hooks: 0 for a direct mount).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SpringBands {
+    pub spring: usize,
+    pub material: String,
+    pub bands: u32,
+    #[serde(default)]
+    pub mount_offset_m: f64,
+}
+
+/// What the workspace sweep found for one banded spring.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BandCheck {
+    pub spring: usize,
+    /// Length |B − A| over the workspace (m).
+    pub length_range_m: [f64; 2],
+    /// Band length over the workspace (m).
+    pub band_length_range_m: [f64; 2],
+    /// The band's zero-free-length range (m).
+    pub zfls_range_m: [f64; 2],
+    pub within_zfls_range: bool,
+    /// (bands · F_band − k·L) / (k·L) at the shortest and at the longest length.
+    pub force_error_at_min: f64,
+    pub force_error_at_max: f64,
+    /// bands · k_zfls / k_j: how well the spring's stiffness is matched by its bands.
+    pub stiffness_ratio: f64,
+}
+
+/// Sweeps the joints through full turns (`poses` random poses, deterministic) and checks every
+/// banded spring.
+pub fn check_bands(
+    design: &Design,
+    materials: &[Material],
+    springs: &[SpringBands],
+    poses: usize,
+) -> Result<Vec<BandCheck>> {
+    let n = design.linkage().links();
+    let mut rng = Rng::new(0xba4d);
+    let mut ranges = vec![[f64::INFINITY, f64::NEG_INFINITY]; design.linkage().springs().len()];
+    let mut pose = vec![0.0; n - 1];
+    for _ in 0..poses.max(1) {
+        for a in pose.iter_mut() {
+            *a = rng.range(-std::f64::consts::PI, std::f64::consts::PI);
+        }
+        let g = design.geometry(&pose);
+        for (r, (a, b)) in ranges.iter_mut().zip(&g.springs) {
+            let l = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+            r[0] = r[0].min(l);
+            r[1] = r[1].max(l);
+        }
+    }
+    springs
+        .iter()
+        .map(|sb| {
+            let range = *ranges.get(sb.spring.wrapping_sub(1)).ok_or_else(|| CoreError::NotInModel {
+                name: format!("spring {}", sb.spring),
+                why: format!("the model has {} springs", ranges.len()),
+            })?;
+            let m = materials
+                .iter()
+                .find(|m| m.name == sb.material)
+                .ok_or_else(|| CoreError::Fit(format!("no material named `{}`", sb.material)))?;
+            let c = m.result.as_ref().ok_or_else(|| CoreError::Fit(format!("material `{}` is not fitted", m.name)))?;
+            let z = c
+                .zfls
+                .as_ref()
+                .ok_or_else(|| CoreError::Fit(format!("material `{}` has no zero-free-length range", m.name)))?;
+            let k = design.get(Param::K(sb.spring));
+            let band = [range[0] + sb.mount_offset_m, range[1] + sb.mount_offset_m];
+            let err = |l: f64, lb: f64| -> f64 {
+                let ideal = k * l;
+                let real = sb.bands as f64 * m.band_force(lb).unwrap_or(0.0);
+                if ideal.abs() > 0.0 { (real - ideal) / ideal } else { f64::INFINITY }
+            };
+            Ok(BandCheck {
+                spring: sb.spring,
+                length_range_m: range,
+                band_length_range_m: band,
+                zfls_range_m: z.range,
+                within_zfls_range: band[0] >= z.range[0] && band[1] <= z.range[1],
+                force_error_at_min: err(range[0], band[0]),
+                force_error_at_max: err(range[1], band[1]),
+                stiffness_ratio: if k != 0.0 { sb.bands as f64 * z.zfls_k / k } else { f64::INFINITY },
+            })
+        })
+        .collect()
+}
