@@ -327,3 +327,90 @@ fn extreme_values_are_drawn() {
     h.run_ok();
     assert!(h.render().is_ok());
 }
+
+fn shared(name: &str) -> std::path::PathBuf {
+    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/vhb4910").join(name)
+}
+
+/// Import the real export, fit it in the background, make spring 1 of bands, export; undo.
+#[test]
+fn bands_import_fit_assign_export() {
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.bands.length0_mm = 80.0;
+    wb.bands.area_mm2 = 1.0;
+    wb.bands_import(&shared("loading-unloading_rate0.05_stretch2.0.csv"));
+    assert!(wb.band_busy().is_some());
+    wb.bands_wait();
+    let t = wb.bands.table.clone().expect("imported");
+    assert_eq!(t.rows(), 2008);
+    assert_eq!(wb.bands.mapping, [0, 1, 2]);
+    wb.bands.settings.cycle = Some(1);
+    wb.apply(poise_app::workbench::Action::BandsFit);
+    wb.bands_wait();
+    assert_eq!(wb.doc.materials().len(), 1, "{}", wb.message.text);
+    let fit = &wb.doc.materials()[0].result.as_ref().unwrap().fit;
+    assert!(fit.rms_rel_error < 0.01);
+    assert!(wb.doc.is_dirty());
+    // Spring 1 of 30 bands.
+    let name = wb.doc.materials()[0].name.clone();
+    wb.apply(poise_app::workbench::Action::BandsAssign(poise_core::material::SpringBands {
+        spring: 1,
+        material: name,
+        bands: 30,
+        mount_offset_m: 0.0,
+    }));
+    assert_eq!(wb.live.band_checks.len(), 1);
+    let c = &wb.live.band_checks[0];
+    assert!(c.length_range_m[0] < c.length_range_m[1]);
+    // Exports.
+    let dir = temp("bands");
+    wb.export_curve_csv(&dir.join("curve.csv")).unwrap();
+    let csv = std::fs::read_to_string(dir.join("curve.csv")).unwrap();
+    assert!(csv.starts_with("stretch,length_m,force_N\n") && csv.lines().count() == 202);
+    wb.export_bands_png(&dir.join("bands.png")).unwrap();
+    assert!(image::open(dir.join("bands.png")).is_ok());
+    // Saved with the data embedded, and loaded back.
+    wb.save_to(&dir.join("banded.poise.json")).unwrap();
+    let mut other = Workbench::with_default_project(prefs());
+    other.open_path(&dir.join("banded.poise.json")).unwrap();
+    assert_eq!(other.doc.materials(), wb.doc.materials());
+    assert_eq!(other.live.band_checks, wb.live.band_checks);
+    // Undo the assignment and the material.
+    wb.run(poise_app::commands::Command::Undo);
+    assert!(wb.doc.spring_bands().is_empty() && wb.live.band_checks.is_empty());
+    wb.run(poise_app::commands::Command::Undo);
+    assert!(wb.doc.materials().is_empty());
+    // A file that cannot be imported leaves everything as it was.
+    wb.bands_import(&dir.join("missing.csv"));
+    wb.bands_wait();
+    assert!(wb.message.is_error);
+    assert_eq!(wb.bands.table.as_ref().map(|t| t.rows()), Some(2008));
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn snapshot_bands_panel() {
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.bands.length0_mm = 80.0;
+    wb.bands.area_mm2 = 1.0;
+    wb.bands.settings.cycle = Some(1);
+    wb.bands_import(&shared("loading-unloading_rate0.01_stretch3.0.csv"));
+    wb.bands_wait();
+    wb.bands_fit();
+    wb.bands_wait();
+    let name = wb.doc.materials()[0].name.clone();
+    wb.apply(poise_app::workbench::Action::BandsAssign(poise_core::material::SpringBands {
+        spring: 1,
+        material: name,
+        bands: 50,
+        mount_offset_m: 0.0,
+    }));
+    wb.tab = poise_app::workbench::Tab::Bands;
+    let mut h = harness(wb, [1280.0, 800.0], PanelKind::All);
+    h.get_by_label("Export curve CSV");
+    snapshot(&mut h, "window_bands");
+    // The editor marks the banded spring.
+    h.state_mut().tab = poise_app::workbench::Tab::Linkage;
+    h.run_ok();
+    snapshot(&mut h, "window_banded_spring");
+}

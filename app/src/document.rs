@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use poise_core::{Design, Param, Project};
 
-use crate::undo::{Edit, ParamChange, Snapshot, UndoStack};
+use poise_core::material::{Material, SpringBands};
+
+use crate::undo::{BandsState, Edit, ParamChange, Snapshot, UndoStack};
 
 /// The project being edited.
 #[derive(Debug, Clone)]
@@ -87,6 +89,24 @@ impl Document {
         &self.undo
     }
 
+    pub fn materials(&self) -> &[Material] {
+        &self.project.materials
+    }
+
+    pub fn spring_bands(&self) -> &[SpringBands] {
+        &self.project.spring_bands
+    }
+
+    /// Replaces the band materials and banded springs as one undo step.
+    pub fn set_bands(&mut self, label: &str, materials: Vec<Material>, spring_bands: Vec<SpringBands>) {
+        let before = Box::new(BandsState {
+            materials: self.project.materials.clone(),
+            spring_bands: self.project.spring_bands.clone(),
+        });
+        let after = Box::new(BandsState { materials, spring_bands });
+        self.apply(Edit::Bands { label: label.to_string(), before, after });
+    }
+
     /// The project as it would be saved now.
     pub fn to_project(&self) -> Project {
         let mut p = self.project.clone();
@@ -133,6 +153,12 @@ impl Document {
                 let s = if forward { after } else { before };
                 self.design = s.design.clone();
                 self.unknowns = s.unknowns.clone();
+                self.project.spring_bands = s.spring_bands.clone();
+            }
+            Edit::Bands { before, after, .. } => {
+                let s = if forward { after } else { before };
+                self.project.materials = s.materials.clone();
+                self.project.spring_bands = s.spring_bands.clone();
             }
         }
         self.touch();
@@ -156,13 +182,32 @@ impl Document {
         self.apply(Edit::SetParams(vec![ParamChange { param, old, new: value }]));
     }
 
-    /// Replaces the design (links or springs added or removed) as one undo step.
+    /// Replaces the design (links or springs added or removed) as one undo step; banded springs
+    /// are kept where their spring still joins the same links.
     pub fn restructure(&mut self, label: &str, design: Design) {
+        let old = self.design.linkage().springs();
+        let new = design.linkage().springs();
+        let bands = self
+            .project
+            .spring_bands
+            .iter()
+            .filter(|b| old.get(b.spring - 1).is_some_and(|s| new.get(b.spring - 1) == Some(s)))
+            .cloned()
+            .collect();
+        self.restructure_with_bands(label, design, bands);
+    }
+
+    /// [`Document::restructure`] with the banded springs given.
+    pub fn restructure_with_bands(&mut self, label: &str, design: Design, spring_bands: Vec<SpringBands>) {
         self.commit_preview();
         let unknowns: Vec<Param> =
             self.unknowns.iter().copied().filter(|p| design.linkage().var(*p).is_some()).collect();
-        let before = Box::new(Snapshot { design: self.design.clone(), unknowns: self.unknowns.clone() });
-        let after = Box::new(Snapshot { design, unknowns });
+        let before = Box::new(Snapshot {
+            design: self.design.clone(),
+            unknowns: self.unknowns.clone(),
+            spring_bands: self.project.spring_bands.clone(),
+        });
+        let after = Box::new(Snapshot { design, unknowns, spring_bands });
         self.apply(Edit::Structure { label: label.to_string(), before, after });
     }
 

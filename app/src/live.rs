@@ -8,6 +8,9 @@ use poise_core::{DesignEquations, Linkage, PoseGeometry, SolveOptions};
 
 use crate::document::Document;
 
+/// Poses of the banded-spring workspace sweep.
+pub const BAND_POSES: usize = 2000;
+
 /// Samples of the energy plot over a full turn.
 pub const SWEEP_SAMPLES: usize = 361;
 
@@ -25,6 +28,10 @@ pub struct LiveAnalysis {
     /// Absolute angles of links 2..n at the current pose (rad).
     pub pose_rad: Vec<f64>,
     pub geometry: PoseGeometry,
+    /// Banded springs checked over the workspace.
+    pub band_checks: Vec<poise_core::material::BandCheck>,
+    /// Why the band check could not run.
+    pub band_error: Option<String>,
     /// Time the last update took.
     pub compute_time: Duration,
 }
@@ -42,6 +49,8 @@ impl Default for LiveAnalysis {
             sweep_joint: 1,
             pose_rad: Vec::new(),
             geometry: PoseGeometry::default(),
+            band_checks: Vec::new(),
+            band_error: None,
             compute_time: Duration::ZERO,
         }
     }
@@ -64,8 +73,21 @@ impl LiveAnalysis {
             self.eqs = Some(eqs);
             self.linkage = Some(design.linkage().clone());
         }
-        if let Some(eqs) = &self.eqs {
-            self.summary = Some(balance_summary(eqs, design, SolveOptions::default().residual_rel_tol));
+        let design_changed = self.key.as_ref().is_none_or(|k| k.0 != doc.revision());
+        if design_changed {
+            if let Some(eqs) = &self.eqs {
+                self.summary = Some(balance_summary(eqs, design, SolveOptions::default().residual_rel_tol));
+            }
+            self.band_error = None;
+            self.band_checks = if doc.spring_bands().is_empty() {
+                Vec::new()
+            } else {
+                poise_core::material::check_bands(design, doc.materials(), doc.spring_bands(), BAND_POSES)
+                    .unwrap_or_else(|e| {
+                        self.band_error = Some(e.to_string());
+                        Vec::new()
+                    })
+            };
         }
         self.pose_rad = pose_from_joint_angles(joint_angles_rad);
         self.geometry = design.geometry(&self.pose_rad);

@@ -1,6 +1,7 @@
 //! Undo in deltas: every edit records what it changed, so undo and redo replay it backwards or
 //! forwards. A whole drag is one [`Edit::SetParams`] (see [`crate::document::Document::preview`]).
 
+use poise_core::material::{Material, SpringBands};
 use poise_core::{Design, Param};
 
 /// One parameter's change.
@@ -16,6 +17,8 @@ pub struct ParamChange {
 pub struct Snapshot {
     pub design: Design,
     pub unknowns: Vec<Param>,
+    /// Banded springs are numbered like the springs, so they change with them.
+    pub spring_bands: Vec<poise_core::material::SpringBands>,
 }
 
 /// One undoable step.
@@ -27,6 +30,15 @@ pub enum Edit {
     SetUnknown { param: Param, unknown: bool },
     /// Links or springs added or removed: parameters are renumbered, so before and after are kept.
     Structure { label: String, before: Box<Snapshot>, after: Box<Snapshot> },
+    /// Band materials or banded springs added, refitted or removed.
+    Bands { label: String, before: Box<BandsState>, after: Box<BandsState> },
+}
+
+/// The band part of a project.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct BandsState {
+    pub materials: Vec<Material>,
+    pub spring_bands: Vec<SpringBands>,
 }
 
 impl Edit {
@@ -41,7 +53,7 @@ impl Edit {
             }
             Edit::SetUnknown { param, unknown: true } => format!("make {param} unknown"),
             Edit::SetUnknown { param, unknown: false } => format!("make {param} known"),
-            Edit::Structure { label, .. } => label.clone(),
+            Edit::Structure { label, .. } | Edit::Bands { label, .. } => label.clone(),
         }
     }
 }

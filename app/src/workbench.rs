@@ -33,6 +33,36 @@ pub enum Action {
     AddSpring(usize, usize),
     RemoveSpring(usize),
     OpenPath(PathBuf),
+    BandsImport(PathBuf),
+    BandsFit,
+    BandsAssign(poise_core::material::SpringBands),
+    BandsRemoveMaterial(usize),
+    BandsRemoveAssignment(usize),
+    BandsExportCsv,
+    BandsExportPng,
+    SetTab(Tab),
+}
+
+/// The workbench's main views.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Tab {
+    #[default]
+    Linkage,
+    Bands,
+}
+
+/// What a background band job returns.
+#[derive(Debug)]
+enum BandJobResult {
+    Imported(poise_core::import::Table),
+    Fitted(Box<poise_core::material::Material>),
+}
+
+#[derive(Debug)]
+struct BandJob {
+    what: String,
+    started: std::time::Instant,
+    rx: mpsc::Receiver<Result<BandJobResult, String>>,
 }
 
 /// Which part of the window to draw (for `poise render --panel`).
@@ -43,6 +73,7 @@ pub enum PanelKind {
     Equations,
     Energy,
     Parameters,
+    Bands,
 }
 
 impl std::str::FromStr for PanelKind {
@@ -54,7 +85,10 @@ impl std::str::FromStr for PanelKind {
             "equations" => PanelKind::Equations,
             "energy" => PanelKind::Energy,
             "parameters" => PanelKind::Parameters,
-            other => anyhow::bail!("unknown panel `{other}` (expected editor, equations, energy, parameters or all)"),
+            "bands" => PanelKind::Bands,
+            other => {
+                anyhow::bail!("unknown panel `{other}` (expected editor, equations, energy, parameters, bands or all)")
+            }
         })
     }
 }
@@ -122,6 +156,9 @@ pub struct Workbench {
     pub native_dialogs: bool,
     /// Close without asking again (after the user said so).
     pub close_confirmed: bool,
+    pub tab: Tab,
+    pub bands: crate::panels::bands::BandsView,
+    band_job: Option<BandJob>,
     title: String,
 }
 
@@ -139,6 +176,9 @@ impl Workbench {
             pending: None,
             native_dialogs: false,
             close_confirmed: false,
+            tab: Tab::Linkage,
+            bands: Default::default(),
+            band_job: None,
             title: String::new(),
         };
         wb.refresh();
@@ -202,6 +242,8 @@ impl Workbench {
 
     fn replace_document(&mut self, doc: Document) {
         self.doc = doc;
+        // A new document starts its revisions afresh: drop every cached analysis.
+        self.live = LiveAnalysis::default();
         let links = self.doc.design().linkage().links();
         self.view = ViewState::new(links);
         self.diagnosis.clear();
@@ -376,14 +418,220 @@ impl Workbench {
             },
             Action::RemoveSpring(j) => match self.doc.design().remove_spring(j) {
                 Ok(d) => {
-                    self.doc.restructure(&format!("remove spring {j}"), d);
+                    // Banded springs after j move down with their springs; j's own bands go.
+                    let bands = self
+                        .doc
+                        .spring_bands()
+                        .iter()
+                        .filter(|b| b.spring != j)
+                        .map(|b| {
+                            let mut b = b.clone();
+                            if b.spring > j {
+                                b.spring -= 1;
+                            }
+                            b
+                        })
+                        .collect();
+                    self.doc.restructure_with_bands(&format!("remove spring {j}"), d, bands);
                     self.view.selection = Selection::None;
                 }
                 Err(e) => self.error(format!("Cannot remove spring {j}: {e}")),
             },
             Action::OpenPath(p) => self.guarded(Pending::Open(p)),
+            Action::BandsImport(p) => self.bands_import(&p),
+            Action::BandsFit => self.bands_fit(),
+            Action::BandsAssign(sb) => {
+                let mut bands: Vec<_> =
+                    self.doc.spring_bands().iter().filter(|b| b.spring != sb.spring).cloned().collect();
+                let label = format!("make spring {} of {} × {}", sb.spring, sb.bands, sb.material);
+                bands.push(sb);
+                bands.sort_by_key(|b| b.spring);
+                self.doc.set_bands(&label, self.doc.materials().to_vec(), bands);
+            }
+            Action::BandsRemoveMaterial(i) => {
+                let mut mats = self.doc.materials().to_vec();
+                if i < mats.len() {
+                    let name = mats.remove(i).name;
+                    let bands = self.doc.spring_bands().iter().filter(|b| b.material != name).cloned().collect();
+                    self.doc.set_bands(&format!("remove material {name}"), mats, bands);
+                }
+            }
+            Action::BandsRemoveAssignment(i) => {
+                let mut bands = self.doc.spring_bands().to_vec();
+                if i < bands.len() {
+                    let b = bands.remove(i);
+                    self.doc.set_bands(
+                        &format!("make spring {} ideal", b.spring),
+                        self.doc.materials().to_vec(),
+                        bands,
+                    );
+                }
+            }
+            Action::BandsExportCsv => {
+                if let Some(p) = self.pick_export("csv") {
+                    let _ = self.export_curve_csv(&p);
+                }
+            }
+            Action::BandsExportPng => {
+                if let Some(p) = self.pick_export("png") {
+                    let _ = self.export_bands_png(&p);
+                }
+            }
+            Action::SetTab(t) => self.tab = t,
         }
         self.refresh();
+    }
+
+    // ---- bands ----
+
+    fn pick_export(&mut self, ext: &str) -> Option<PathBuf> {
+        if !self.native_dialogs {
+            self.error("No file dialog available here; export through the workbench API");
+            return None;
+        }
+        rfd::FileDialog::new().add_filter(ext, &[ext]).set_file_name(format!("band-fit.{ext}")).save_file()
+    }
+
+    fn selected_material(&self) -> Result<&poise_core::material::Material> {
+        self.doc.materials().get(self.bands.selected).context("no band material: import a test and fit it first")
+    }
+
+    /// Writes the selected material's fitted curve as CSV (atomically).
+    pub fn export_curve_csv(&mut self, path: &Path) -> Result<()> {
+        let r = self.selected_material().and_then(|m| {
+            let csv = crate::panels::bands::curve_csv(m).context("the material has no fit")?;
+            poise_core::project::atomic_write(path, csv.as_bytes()).map_err(anyhow::Error::from)
+        });
+        match &r {
+            Ok(()) => self.info(format!("Wrote {}", path.display())),
+            Err(e) => self.error(format!("Could not export the curve: {e:#}")),
+        }
+        r
+    }
+
+    /// Draws the Bands panel offscreen into a PNG.
+    pub fn export_bands_png(&mut self, path: &Path) -> Result<()> {
+        let r = Document::from_project(self.doc.to_project(), None).and_then(|doc| {
+            let mut wb = Workbench::new(doc, self.prefs.clone());
+            wb.bands = self.bands.clone();
+            let mut h = crate::render::harness(wb, [1200.0, 800.0], PanelKind::Bands, false);
+            h.run_ok();
+            let img = h.render().map_err(|e| anyhow::anyhow!("headless rendering failed: {e}"))?;
+            img.save_with_format(path, image::ImageFormat::Png)
+                .with_context(|| format!("could not write {}", path.display()))
+        });
+        match &r {
+            Ok(()) => self.info(format!("Wrote {}", path.display())),
+            Err(e) => self.error(format!("Could not export the plots: {e:#}")),
+        }
+        r
+    }
+
+    fn start_band_job(&mut self, what: String, job: impl FnOnce() -> Result<BandJobResult, String> + Send + 'static) {
+        if self.band_job.is_some() {
+            return;
+        }
+        let (tx, rx) = mpsc::channel();
+        std::thread::spawn(move || {
+            let _ = tx.send(job());
+        });
+        self.band_job = Some(BandJob { what, started: std::time::Instant::now(), rx });
+    }
+
+    /// Imports a tensile-test export in the background (preview and mapping follow).
+    pub fn bands_import(&mut self, path: &Path) {
+        let p = path.to_path_buf();
+        self.bands.path = p.display().to_string();
+        self.start_band_job(format!("importing {}", p.display()), move || {
+            poise_core::import::import_file(&p, &Default::default())
+                .map(BandJobResult::Imported)
+                .map_err(|e| e.to_string())
+        });
+    }
+
+    /// Fits the imported test with the panel's geometry and model in the background.
+    pub fn bands_fit(&mut self) {
+        let Some(table) = self.bands.table.clone() else {
+            self.error("Import a tensile test first");
+            return;
+        };
+        let v = self.bands.clone();
+        let [ti, xi, fi] = v.mapping;
+        let name_base =
+            std::path::Path::new(&v.path).file_stem().map_or("band".to_string(), |s| s.to_string_lossy().into_owned());
+        let taken: Vec<String> = self.doc.materials().iter().map(|m| m.name.clone()).collect();
+        let name = (1..)
+            .map(|k| if k == 1 { name_base.clone() } else { format!("{name_base} ({k})") })
+            .find(|n| !taken.contains(n))
+            .unwrap_or(name_base);
+        self.start_band_job(format!("fitting {}", v.settings.model.name()), move || {
+            use poise_core::band::{BandGeometry, ColumnChoice, TensileRecord};
+            let geometry =
+                BandGeometry { length0_m: v.length0_mm / 1e3, area_m2: v.area_mm2 / 1e6, strands: v.strands };
+            let choice = ColumnChoice {
+                time: Some(ti.to_string()),
+                extension: Some(xi.to_string()),
+                force: Some(fi.to_string()),
+            };
+            let record = TensileRecord::from_table(&table, &choice, geometry.length0_m).map_err(|e| e.to_string())?;
+            let mut m = poise_core::material::Material {
+                name,
+                source: v.path.clone(),
+                geometry,
+                record,
+                settings: v.settings.clone(),
+                result: None,
+            };
+            m.refit().map_err(|e| e.to_string())?;
+            Ok(BandJobResult::Fitted(Box::new(m)))
+        });
+    }
+
+    pub fn band_busy(&self) -> Option<(String, f64)> {
+        self.band_job.as_ref().map(|j| (j.what.clone(), j.started.elapsed().as_secs_f64()))
+    }
+
+    /// Takes a finished band job. A failed import or fit leaves everything as it was.
+    pub fn poll_band_job(&mut self) {
+        let Some(job) = &self.band_job else { return };
+        let r = match job.rx.try_recv() {
+            Ok(r) => r,
+            Err(mpsc::TryRecvError::Empty) => return,
+            Err(mpsc::TryRecvError::Disconnected) => Err("the background job stopped unexpectedly".into()),
+        };
+        self.band_job = None;
+        match r {
+            Ok(BandJobResult::Imported(t)) => {
+                use poise_core::import::Quantity;
+                let find = |qs: &[Quantity], d: usize| qs.iter().find_map(|q| t.find(*q)).unwrap_or(d);
+                self.bands.mapping = [
+                    find(&[Quantity::Time], 0),
+                    find(&[Quantity::Extension, Quantity::Length, Quantity::Strain], 1),
+                    find(&[Quantity::Force], 2),
+                ];
+                self.info(format!("Imported {} rows ({} unreadable)", t.rows(), t.rows_skipped_count));
+                self.bands.table = Some(Arc::new(t));
+            }
+            Ok(BandJobResult::Fitted(m)) => {
+                let mut mats = self.doc.materials().to_vec();
+                let label = format!("add material {}", m.name);
+                let rms = m.result.as_ref().map_or(f64::NAN, |c| c.fit.rms_rel_error);
+                mats.push(*m);
+                self.bands.selected = mats.len() - 1;
+                self.doc.set_bands(&label, mats, self.doc.spring_bands().to_vec());
+                self.info(format!("Fitted: RMS relative error {:.3} %", 100.0 * rms));
+            }
+            Err(e) => self.error(format!("Band job failed, nothing changed: {e}")),
+        }
+        self.refresh();
+    }
+
+    /// Waits for a band job (scripts and tests).
+    pub fn bands_wait(&mut self) {
+        while self.band_job.is_some() {
+            std::thread::sleep(std::time::Duration::from_millis(1));
+            self.poll_band_job();
+        }
     }
 
     // ---- solving ----
@@ -466,6 +714,7 @@ impl Workbench {
         let ctx = ui.ctx().clone();
         ctx.set_visuals(if self.prefs.dark_mode { egui::Visuals::dark() } else { egui::Visuals::light() });
         self.poll_solve();
+        self.poll_band_job();
         for cmd in Command::from_input(&ctx) {
             self.run(cmd);
         }
@@ -480,12 +729,14 @@ impl Workbench {
         egui::Panel::bottom("status").show(ui, |ui| {
             panels::status::StatusBar { wb: self }.ui(ui);
         });
-        if self.prefs.show_parameters {
+        // The Bands view takes the whole window; the linkage's panels belong to the Linkage view.
+        let linkage_view = self.tab == Tab::Linkage;
+        if self.prefs.show_parameters && linkage_view {
             egui::Panel::left("parameters").resizable(true).default_size(270.0).show(ui, |ui| {
                 self.parameters_panel(ui, &mut actions);
             });
         }
-        if self.prefs.show_inspector {
+        if self.prefs.show_inspector && linkage_view {
             egui::Panel::right("inspector").resizable(true).default_size(230.0).show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     panels::inspector::Inspector { doc: &self.doc, view: &self.view, actions: &mut actions }.ui(ui);
@@ -494,7 +745,7 @@ impl Workbench {
                 });
             });
         }
-        if self.prefs.show_equations || self.prefs.show_energy {
+        if (self.prefs.show_equations || self.prefs.show_energy) && linkage_view {
             egui::Panel::bottom("analysis").resizable(true).default_size(260.0).show(ui, |ui| {
                 ui.columns(if self.prefs.show_equations && self.prefs.show_energy { 2 } else { 1 }, |cols| {
                     let mut i = 0;
@@ -510,7 +761,20 @@ impl Workbench {
             });
         }
         egui::CentralPanel::default().show(ui, |ui| {
-            self.editor_panel(ui, &mut actions);
+            ui.horizontal(|ui| {
+                for (t, name, tip) in [
+                    (Tab::Linkage, "Linkage", "The linkage editor"),
+                    (Tab::Bands, "Bands", "Characterise rubber bands and make springs of them"),
+                ] {
+                    if ui.selectable_label(self.tab == t, name).on_hover_text(tip).clicked() {
+                        actions.push(Action::SetTab(t));
+                    }
+                }
+            });
+            match self.tab {
+                Tab::Linkage => self.editor_panel(ui, &mut actions),
+                Tab::Bands => self.bands_panel(ui, &mut actions),
+            }
         });
         panels::dialogs::Dialogs { wb: self, actions: &mut actions }.ui(&ctx);
         for a in actions {
@@ -527,6 +791,11 @@ impl Workbench {
             actions,
         }
         .ui(ui);
+    }
+
+    fn bands_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        let busy = self.band_busy();
+        panels::bands::BandsPanel { doc: &self.doc, live: &self.live, view: &mut self.bands, busy, actions }.ui(ui);
     }
 
     fn editor_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
@@ -556,6 +825,7 @@ impl Workbench {
                 panels::energy::EnergyPanel { live: &self.live, view: &self.view, actions: &mut actions }.ui(ui)
             }
             PanelKind::Parameters => self.parameters_panel(ui, &mut actions),
+            PanelKind::Bands => self.bands_panel(ui, &mut actions),
             PanelKind::All => {}
         });
         for a in actions {
@@ -592,7 +862,7 @@ impl Workbench {
         if self.doc.has_preview() && !held {
             self.doc.commit_preview();
         }
-        if self.solve_job.is_some() {
+        if self.solve_job.is_some() || self.band_job.is_some() {
             ctx.request_repaint_after(std::time::Duration::from_millis(16));
         }
         let title = self.window_title();

@@ -413,6 +413,24 @@ impl HyperelasticFit {
     }
 }
 
+impl HyperelasticFit {
+    /// `samples` points (λ, F) of the fitted curve over `[lo, hi]`.
+    pub fn curve(&self, lo: f64, hi: f64, samples: usize, scale_m2: f64) -> Vec<[f64; 2]> {
+        let n = samples.max(2);
+        (0..n)
+            .map(|i| {
+                let l = lo + (hi - lo) * i as f64 / (n - 1) as f64;
+                [l, self.force(l, scale_m2)]
+            })
+            .collect()
+    }
+
+    /// Relative errors (model − data)/data at the points `(λ, F)`.
+    pub fn relative_errors(&self, lambda: &[f64], force: &[f64], scale_m2: f64) -> Vec<f64> {
+        lambda.iter().zip(force).map(|(l, f)| (self.force(*l, scale_m2) - f) / f).collect()
+    }
+}
+
 /// Linear least squares for the moduli at fixed exponents: the starting point of a fit.
 fn linear_moduli(model: Model, alphas: &[f64], lambda: &[f64], ln_l: &[f64], force: &[f64], scale: f64) -> Vec<f64> {
     let k = alphas.len();

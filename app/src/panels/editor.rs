@@ -362,6 +362,18 @@ impl EditorPanel<'_> {
             painter.add(Shape::line(zigzag(a, b, 6.0), Stroke::new(2.0, color)));
             let mid = a + (b - a) * 0.5;
             painter.text(mid + Vec2::new(8.0, -8.0), Align2::LEFT_BOTTOM, format!("k{j}"), small.clone(), color);
+            // A spring made of bands that leave their zero-free-length range somewhere in the workspace.
+            if let Some(c) = self.live.band_checks.iter().find(|c| c.spring == j) {
+                let band_color =
+                    if c.within_zfls_range { Color32::from_rgb(40, 160, 70) } else { Color32::from_rgb(150, 60, 200) };
+                painter.add(Shape::dashed_line(&[a, b], Stroke::new(3.0, band_color.gamma_multiply(0.7)), 6.0, 4.0));
+                let text = if c.within_zfls_range {
+                    format!("bands {j}: in range")
+                } else {
+                    format!("bands {j}: out of range")
+                };
+                painter.text(mid + Vec2::new(8.0, 6.0), Align2::LEFT_TOP, text, small.clone(), band_color);
+            }
         }
 
         // Links, joints and link ends.

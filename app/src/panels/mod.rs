@@ -1,6 +1,7 @@
 //! The workbench's panels, one per file, each with `fn ui(&mut self, ui: &mut egui::Ui)`.
 //! Panels draw plain data (the document and the live analysis) and report [`Action`]s.
 
+pub mod bands;
 pub mod dialogs;
 pub mod editor;
 pub mod energy;
@@ -21,6 +22,13 @@ use crate::workbench::Action;
 pub const GOOD: Color32 = Color32::from_rgb(40, 160, 70);
 /// The colour for "unbalanced".
 pub const BAD: Color32 = Color32::from_rgb(215, 50, 45);
+
+/// Text from outside (file and column names) as the bundled fonts can draw it: characters
+/// beyond Latin, Greek and the usual technical symbols become `?` (the quantity and unit Poise
+/// recognised are shown beside them).
+pub fn printable(s: &str) -> String {
+    s.chars().map(|c| if (c as u32) < 0x0400 || "µ²³°·−…–—‘’“”•".contains(c) { c } else { '?' }).collect()
+}
 
 /// Display factor and unit of a parameter at the UI edge (lengths in millimetres).
 pub fn display_unit(p: Param) -> (f64, &'static str) {

@@ -1,0 +1,529 @@
+//! Bands panel: import a tensile-test export (preview and column mapping), set the band's
+//! geometry and the model, fit in the background, and see the data by cycle with the fitted
+//! curve, the residuals, the softening per cycle and the zero-free-length range; assign bands to
+//! the design's springs and see whether they stay in range over the workspace.
+
+use std::sync::Arc;
+
+use egui_plot::{Legend, Line, Plot, PlotPoints, Points, Polygon};
+use poise_core::band::{Model, SegmentKind};
+use poise_core::import::Table;
+use poise_core::material::{FitSettings, Material, SpringBands};
+
+use crate::document::Document;
+use crate::live::LiveAnalysis;
+use crate::panels::{BAD, GOOD, printable};
+use crate::workbench::Action;
+
+/// The panel's own state (not saved in projects).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BandsView {
+    /// The file to import.
+    pub path: String,
+    /// The last import, for the preview and the column mapping.
+    pub table: Option<Arc<Table>>,
+    /// Columns for time, extension and force.
+    pub mapping: [usize; 3],
+    pub length0_mm: f64,
+    pub area_mm2: f64,
+    pub strands: u32,
+    pub settings: FitSettings,
+    /// The material shown.
+    pub selected: usize,
+    /// The assignment being edited: spring, material, bands, mount offset (mm).
+    pub assign: (usize, usize, u32, f64),
+}
+
+impl Default for BandsView {
+    fn default() -> Self {
+        // The reference arm support's bands: 88 mm long, 26 mm² in section.
+        BandsView {
+            path: String::new(),
+            table: None,
+            mapping: [0, 1, 2],
+            length0_mm: 88.0,
+            area_mm2: 26.0,
+            strands: 1,
+            settings: FitSettings::default(),
+            selected: 0,
+            assign: (1, 0, 1, 0.0),
+        }
+    }
+}
+
+/// What the plots show: computed from the material by `poise-core`, then drawn.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct BandPlots {
+    /// Loading branches per cycle: (cycle, points (λ, F)).
+    pub branches: Vec<(usize, Vec<[f64; 2]>)>,
+    pub curve: Vec<[f64; 2]>,
+    pub residuals: Vec<[f64; 2]>,
+    pub softening: Vec<[f64; 2]>,
+    pub softening_fit: Vec<[f64; 2]>,
+    /// Force against length, the zero-free-length line and its range.
+    pub force_length: Vec<[f64; 2]>,
+    pub zfls_line: Vec<[f64; 2]>,
+    pub zfls_range: Option<[f64; 2]>,
+}
+
+/// At most this many points per plotted series.
+const MAX_POINTS: usize = 1500;
+
+fn thin<T: Copy>(v: &[T]) -> Vec<T> {
+    let step = v.len().div_ceil(MAX_POINTS).max(1);
+    v.iter().step_by(step).copied().collect()
+}
+
+impl BandPlots {
+    pub fn of(m: &Material) -> BandPlots {
+        let Some(c) = &m.result else { return BandPlots::default() };
+        let l0 = m.geometry.length0_m;
+        let scale = m.geometry.strands as f64 * m.geometry.area_m2;
+        let rec = &m.record;
+        let mut out = BandPlots::default();
+        for s in c.segments.iter().filter(|s| s.kind == SegmentKind::Loading) {
+            let pts: Vec<[f64; 2]> = (s.start..s.end).map(|i| [rec.length_m[i] / l0, rec.force_n[i]]).collect();
+            out.branches.push((s.cycle, thin(&pts)));
+        }
+        let [lo, hi] = c.fit.stretch_range;
+        out.curve = c.fit.curve(lo, hi, 200, scale);
+        let fitted: Vec<(f64, f64)> = out
+            .branches
+            .iter()
+            .flat_map(|b| b.1.iter())
+            .filter(|p| p[0] >= lo && p[0] <= hi && p[1] > 0.0)
+            .map(|p| (p[0], p[1]))
+            .collect();
+        let (fl, ff): (Vec<f64>, Vec<f64>) = fitted.into_iter().unzip();
+        out.residuals = fl.iter().zip(c.fit.relative_errors(&fl, &ff, scale)).map(|(l, e)| [*l, 100.0 * e]).collect();
+        if let Some(s) = &c.softening {
+            out.softening = s.force_per_cycle_n.iter().enumerate().map(|(i, f)| [(i + 1) as f64, *f]).collect();
+            let n = s.force_per_cycle_n.len().max(2) as f64;
+            out.softening_fit = (0..=50)
+                .map(|k| {
+                    let x = 1.0 + (n - 1.0) * k as f64 / 50.0;
+                    [x, s.f_inf_n * (1.0 + s.a * (-(x - 1.0) / s.n_c).exp())]
+                })
+                .collect();
+        }
+        out.force_length = out.branches.iter().flat_map(|b| b.1.iter()).map(|p| [p[0] * l0, p[1]]).collect();
+        out.force_length = thin(&out.force_length);
+        if let Some(z) = &c.zfls {
+            let lmax = out.force_length.iter().map(|p| p[0]).fold(0.0, f64::max);
+            out.zfls_line = vec![[0.0, 0.0], [lmax, z.zfls_k * lmax]];
+            out.zfls_range = Some(z.range);
+        }
+        out
+    }
+}
+
+/// The fitted curve as CSV: stretch, length (m), force (N).
+pub fn curve_csv(m: &Material) -> Option<String> {
+    let c = m.result.as_ref()?;
+    let scale = m.geometry.strands as f64 * m.geometry.area_m2;
+    let mut s = String::from("stretch,length_m,force_N\n");
+    for p in c.fit.curve(c.fit.stretch_range[0], c.fit.stretch_range[1], 201, scale) {
+        s.push_str(&format!("{},{},{}\n", p[0], p[0] * m.geometry.length0_m, p[1]));
+    }
+    Some(s)
+}
+
+#[derive(Debug)]
+pub struct BandsPanel<'a> {
+    pub doc: &'a Document,
+    pub live: &'a LiveAnalysis,
+    pub view: &'a mut BandsView,
+    /// A running import or fit: what it does and for how long.
+    pub busy: Option<(String, f64)>,
+    pub actions: &'a mut Vec<Action>,
+}
+
+fn number(ui: &mut egui::Ui, label: &str, v: &mut f64, suffix: &str, range: std::ops::RangeInclusive<f64>, tip: &str) {
+    let l = ui.label(label);
+    ui.add(egui::DragValue::new(v).range(range).suffix(suffix).max_decimals(4)).labelled_by(l.id).on_hover_text(tip);
+}
+
+impl BandsPanel<'_> {
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        egui::Panel::left("bands_controls").resizable(true).default_size(330.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
+        });
+        egui::CentralPanel::default().show(ui, |ui| self.plots(ui));
+    }
+
+    fn controls(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Bands");
+        ui.label(egui::RichText::new("Tensile-test export").strong());
+        ui.horizontal(|ui| {
+            let l = ui.label("file");
+            ui.add(egui::TextEdit::singleline(&mut self.view.path).desired_width(190.0))
+                .labelled_by(l.id)
+                .on_hover_text("Path of the CSV as the tester exported it");
+            if ui.button("Import").on_hover_text("Read the file (in the background)").clicked() {
+                self.actions.push(Action::BandsImport(self.view.path.clone().into()));
+            }
+        });
+        if let Some((what, secs)) = &self.busy {
+            ui.horizontal(|ui| {
+                ui.spinner();
+                ui.label(format!("{what}… {secs:.1} s"));
+            });
+        }
+        if let Some(t) = self.view.table.clone() {
+            self.preview(ui, &t);
+        }
+        ui.separator();
+        ui.label(egui::RichText::new("Band and model").strong());
+        egui::Grid::new("band_geometry").num_columns(2).show(ui, |ui| {
+            number(ui, "unloaded length", &mut self.view.length0_mm, " mm", 0.1..=1e5, "L0 of one band");
+            ui.end_row();
+            number(ui, "cross-section", &mut self.view.area_mm2, " mm²", 1e-4..=1e6, "A0 of one strand");
+            ui.end_row();
+            let l = ui.label("strands");
+            ui.add(egui::DragValue::new(&mut self.view.strands).range(1..=16))
+                .labelled_by(l.id)
+                .on_hover_text("A looped band is 2 strands");
+            ui.end_row();
+            let l = ui.label("model");
+            egui::ComboBox::from_id_salt("band_model")
+                .selected_text(self.view.settings.model.name())
+                .show_ui(ui, |ui| {
+                    for m in Model::ALL {
+                        ui.selectable_value(&mut self.view.settings.model, m, m.name());
+                    }
+                })
+                .response
+                .labelled_by(l.id)
+                .on_hover_text("The hyperelastic model fitted to the loading branch");
+            ui.end_row();
+            let l = ui.label("branch");
+            let mut steady = self.view.settings.cycle.is_none();
+            ui.horizontal(|ui| {
+                ui.checkbox(&mut steady, "steady state")
+                    .labelled_by(l.id)
+                    .on_hover_text("Fit the last cycle's loading branch");
+                if !steady {
+                    let mut c = self.view.settings.cycle.unwrap_or(1);
+                    ui.add(egui::DragValue::new(&mut c).range(1..=1000).prefix("cycle "))
+                        .labelled_by(l.id)
+                        .on_hover_text("The cycle to fit");
+                    self.view.settings.cycle = Some(c);
+                } else {
+                    self.view.settings.cycle = None;
+                }
+            });
+            ui.end_row();
+            number(
+                ui,
+                "min stretch",
+                &mut self.view.settings.min_stretch,
+                "",
+                1.0..=10.0,
+                "Fit only points with at least this stretch",
+            );
+            ui.end_row();
+            number(
+                ui,
+                "ZFLS tolerance",
+                &mut self.view.settings.tol,
+                "",
+                0.001..=0.5,
+                "|F − k L| ≤ tol · F in the zero-free-length range",
+            );
+            ui.end_row();
+        });
+        let can_fit = self.view.table.is_some() && self.busy.is_none();
+        if ui
+            .add_enabled(can_fit, egui::Button::new("Fit"))
+            .on_hover_text("Fit the band in the background and add it as a material")
+            .clicked()
+        {
+            self.actions.push(Action::BandsFit);
+        }
+        ui.separator();
+        self.materials(ui);
+        ui.separator();
+        self.assignments(ui);
+    }
+
+    fn preview(&mut self, ui: &mut egui::Ui, t: &Table) {
+        ui.label(format!(
+            "{} rows ({} unreadable), delimiter {:?}, {}{}",
+            t.rows(),
+            t.rows_skipped_count,
+            t.delimiter,
+            t.encoding,
+            if t.decimal_comma { ", decimal commas" } else { "" }
+        ));
+        egui::Grid::new("band_preview").striped(true).num_columns(t.columns.len()).show(ui, |ui| {
+            for c in &t.columns {
+                ui.label(egui::RichText::new(printable(&c.name)).strong());
+            }
+            ui.end_row();
+            for c in &t.columns {
+                ui.label(format!("{:?} {}", c.quantity, c.unit.as_ref().map_or("", |u| u.symbol.as_str())));
+            }
+            ui.end_row();
+            for r in 0..t.rows().min(5) {
+                for c in &t.columns {
+                    ui.label(format!("{:.5}", c.values[r]));
+                }
+                ui.end_row();
+            }
+        });
+        egui::Grid::new("band_mapping").num_columns(2).show(ui, |ui| {
+            for (k, what) in ["time", "extension", "force"].iter().enumerate() {
+                let l = ui.label(*what);
+                let name =
+                    |i: usize| t.columns.get(i).map_or("?".to_string(), |c| format!("{i}: {}", printable(&c.name)));
+                egui::ComboBox::from_id_salt(format!("map_{what}"))
+                    .selected_text(name(self.view.mapping[k]))
+                    .show_ui(ui, |ui| {
+                        for i in 0..t.columns.len() {
+                            ui.selectable_value(&mut self.view.mapping[k], i, name(i));
+                        }
+                    })
+                    .response
+                    .labelled_by(l.id)
+                    .on_hover_text(format!("The column holding the {what}"));
+                ui.end_row();
+            }
+        });
+    }
+
+    fn materials(&mut self, ui: &mut egui::Ui) {
+        ui.label(egui::RichText::new("Materials").strong());
+        let mats = self.doc.materials();
+        if mats.is_empty() {
+            ui.label("None yet: import a test and press Fit.");
+            return;
+        }
+        self.view.selected = self.view.selected.min(mats.len() - 1);
+        for (i, m) in mats.iter().enumerate() {
+            ui.horizontal(|ui| {
+                ui.selectable_value(&mut self.view.selected, i, printable(&m.name)).on_hover_text(printable(&m.source));
+                if ui.small_button("remove").on_hover_text("Remove this material (undoable)").clicked() {
+                    self.actions.push(Action::BandsRemoveMaterial(i));
+                }
+            });
+        }
+        let m = &mats[self.view.selected];
+        let Some(c) = &m.result else { return };
+        let f = &c.fit;
+        ui.label(format!(
+            "{} on {} points, λ {:.3}–{:.3}: RMS {:.3} %, max {:.3} %",
+            f.model.name(),
+            f.points,
+            f.stretch_range[0],
+            f.stretch_range[1],
+            100.0 * f.rms_rel_error,
+            100.0 * f.max_rel_error
+        ));
+        if !f.stable {
+            ui.colored_label(BAD, "not stable (dP/dλ ≤ 0) somewhere in the fitted range");
+        }
+        egui::Grid::new("band_params").striped(true).num_columns(3).show(ui, |ui| {
+            for (i, n) in f.names.iter().enumerate() {
+                ui.label(egui::RichText::new(n).monospace());
+                ui.label(format!("{:.5e}", f.parameters[i]));
+                ui.label(format!("± {:.2e}", f.std_errors[i]));
+                ui.end_row();
+            }
+        });
+        ui.label(format!("cycles: {}", c.cycles));
+        if let Some(s) = &c.softening {
+            ui.label(format!(
+                "softening: factor {:.4}, A = {:.4}, n_c = {:.3}, within 1 % from cycle {}",
+                s.steady_state_factor, s.a, s.n_c, s.cycles_to_steady
+            ));
+        }
+        if let Some(z) = &c.zfls {
+            ui.label(format!(
+                "ZFLS: F = {:.3} N/m · L within {:.0} % for L = {:.1}–{:.1} mm (λ {:.2}–{:.2})",
+                z.zfls_k,
+                100.0 * z.tol,
+                1e3 * z.range[0],
+                1e3 * z.range[1],
+                z.range[0] / m.geometry.length0_m,
+                z.range[1] / m.geometry.length0_m
+            ));
+        }
+        for p in &c.relaxation {
+            let taus: Vec<String> = p.time_constants_s.iter().map(|t| format!("{t:.1}")).collect();
+            ui.label(format!("{} hold at {:.0} s: τ = {} s", p.quantity, p.start_time_s, taus.join(", ")));
+        }
+        ui.horizontal(|ui| {
+            if ui.button("Export curve CSV").on_hover_text("The fitted curve: stretch, length, force").clicked() {
+                self.actions.push(Action::BandsExportCsv);
+            }
+            if ui.button("Export plots PNG").on_hover_text("This panel drawn offscreen to a PNG").clicked() {
+                self.actions.push(Action::BandsExportPng);
+            }
+        });
+    }
+
+    fn assignments(&mut self, ui: &mut egui::Ui) {
+        ui.label(egui::RichText::new("Springs made of bands").strong());
+        let springs = self.doc.design().linkage().springs().len();
+        let mats = self.doc.materials();
+        for (i, sb) in self.doc.spring_bands().iter().enumerate() {
+            let check = self.live.band_checks.iter().find(|c| c.spring == sb.spring);
+            ui.horizontal(|ui| {
+                ui.label(format!("spring {}: {} × {}", sb.spring, sb.bands, printable(&sb.material)));
+                if ui.small_button("remove").on_hover_text("Make it an ideal spring again (undoable)").clicked() {
+                    self.actions.push(Action::BandsRemoveAssignment(i));
+                }
+            });
+            if let Some(c) = check {
+                let color = if c.within_zfls_range { GOOD } else { BAD };
+                ui.colored_label(
+                    color,
+                    format!(
+                        "length {:.1}–{:.1} mm (band {:.1}–{:.1}, range {:.1}–{:.1}): {}; force error {:+.1} % / {:+.1} %; stiffness ×{:.3}",
+                        1e3 * c.length_range_m[0],
+                        1e3 * c.length_range_m[1],
+                        1e3 * c.band_length_range_m[0],
+                        1e3 * c.band_length_range_m[1],
+                        1e3 * c.zfls_range_m[0],
+                        1e3 * c.zfls_range_m[1],
+                        if c.within_zfls_range { "in range" } else { "LEAVES its range" },
+                        100.0 * c.force_error_at_min,
+                        100.0 * c.force_error_at_max,
+                        c.stiffness_ratio
+                    ),
+                );
+            }
+        }
+        if let Some(e) = &self.live.band_error {
+            ui.colored_label(BAD, e);
+        }
+        if springs == 0 || mats.is_empty() {
+            return;
+        }
+        let (mut j, mut mi, mut n, mut off) = self.view.assign;
+        j = j.clamp(1, springs);
+        mi = mi.min(mats.len() - 1);
+        egui::Grid::new("band_assign").num_columns(2).show(ui, |ui| {
+            let l = ui.label("spring");
+            ui.add(egui::DragValue::new(&mut j).range(1..=springs))
+                .labelled_by(l.id)
+                .on_hover_text("The spring of the linkage");
+            ui.end_row();
+            let l = ui.label("material");
+            egui::ComboBox::from_id_salt("assign_material")
+                .selected_text(printable(&mats[mi].name))
+                .show_ui(ui, |ui| {
+                    for (k, m) in mats.iter().enumerate() {
+                        ui.selectable_value(&mut mi, k, printable(&m.name));
+                    }
+                })
+                .response
+                .labelled_by(l.id)
+                .on_hover_text("The band material");
+            ui.end_row();
+            let l = ui.label("bands in parallel");
+            ui.add(egui::DragValue::new(&mut n).range(1..=100))
+                .labelled_by(l.id)
+                .on_hover_text("How many bands make the spring");
+            ui.end_row();
+            number(ui, "mount offset", &mut off, " mm", -1e4..=1e4, "Band length minus spring length (cables, hooks)");
+            ui.end_row();
+        });
+        self.view.assign = (j, mi, n, off);
+        if ui
+            .button("Make spring of bands")
+            .on_hover_text("Check this spring against the band over the workspace")
+            .clicked()
+        {
+            self.actions.push(Action::BandsAssign(SpringBands {
+                spring: j,
+                material: mats[mi].name.clone(),
+                bands: n,
+                mount_offset_m: off / 1000.0,
+            }));
+        }
+    }
+
+    fn plots(&mut self, ui: &mut egui::Ui) {
+        let Some(m) = self.doc.materials().get(self.view.selected) else {
+            ui.centered_and_justified(|ui| ui.label("Import a tensile test and fit it to see the band here."));
+            return;
+        };
+        let p = BandPlots::of(m);
+        let h = ui.available_height();
+        let w = ui.available_width();
+        let colors = [
+            egui::Color32::from_rgb(31, 119, 180),
+            egui::Color32::from_rgb(255, 127, 14),
+            egui::Color32::from_rgb(44, 160, 44),
+            egui::Color32::from_rgb(148, 103, 189),
+            egui::Color32::from_rgb(140, 86, 75),
+        ];
+        let legend = || Legend::default().text_style(egui::TextStyle::Small).background_alpha(0.6);
+        ui.horizontal(|ui| {
+            ui.vertical(|ui| {
+                ui.set_width(w * 0.5 - 6.0);
+                Plot::new("band_force")
+                    .height(h * 0.5 - 12.0)
+                    .legend(legend())
+                    .x_axis_label("stretch λ")
+                    .y_axis_label("force (N)")
+                    .show(ui, |pu| {
+                        for (i, (cycle, pts)) in p.branches.iter().enumerate() {
+                            pu.points(
+                                Points::new(format!("cycle {cycle}"), PlotPoints::from(pts.clone()))
+                                    .radius(1.5)
+                                    .color(colors[i % colors.len()]),
+                            );
+                        }
+                        pu.line(
+                            Line::new("fit", PlotPoints::from(p.curve.clone())).width(2.0).color(egui::Color32::BLACK),
+                        );
+                    });
+                Plot::new("band_residuals")
+                    .height(h * 0.5 - 12.0)
+                    .legend(legend())
+                    .x_axis_label("stretch λ")
+                    .y_axis_label("error (%)")
+                    .show(ui, |pu| {
+                        pu.points(Points::new("(model − data)/data", PlotPoints::from(thin(&p.residuals))).radius(1.5));
+                    });
+            });
+            ui.vertical(|ui| {
+                if p.softening.is_empty() {
+                    ui.label(
+                        egui::RichText::new("softening per cycle: needs a record of three or more cycles").small(),
+                    );
+                }
+                Plot::new("band_softening")
+                    .height(h * 0.5 - 12.0)
+                    .legend(legend())
+                    .x_axis_label("cycle")
+                    .y_axis_label("force at reference stretch (N)")
+                    .show(ui, |pu| {
+                        pu.points(Points::new("per cycle", PlotPoints::from(p.softening.clone())).radius(4.0));
+                        pu.line(Line::new("F∞(1 + A e^(−(n−1)/n_c))", PlotPoints::from(p.softening_fit.clone())));
+                    });
+                Plot::new("band_zfls")
+                    .height(h * 0.5 - 12.0)
+                    .legend(legend())
+                    .x_axis_label("length (m)")
+                    .y_axis_label("force (N)")
+                    .show(ui, |pu| {
+                        if let Some([a, b]) = p.zfls_range {
+                            let top = p.force_length.iter().map(|q| q[1]).fold(0.0, f64::max);
+                            pu.polygon(
+                                Polygon::new(
+                                    "ZFLS range",
+                                    PlotPoints::from(vec![[a, 0.0], [b, 0.0], [b, top], [a, top]]),
+                                )
+                                .fill_color(GOOD.gamma_multiply(0.15)),
+                            );
+                        }
+                        pu.points(Points::new("data", PlotPoints::from(p.force_length.clone())).radius(1.5));
+                        pu.line(Line::new("F = k L", PlotPoints::from(p.zfls_line.clone())).width(2.0));
+                    });
+            });
+        });
+    }
+}
