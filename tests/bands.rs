@@ -183,6 +183,10 @@ fn three_cycles_give_back_softening() {
     assert!((s.steady_state_factor - 1.0 / 1.3).abs() < 0.01);
     // 0.3 e^{−(n−1)} ≤ 0.01 from n = 1 + ln 30 = 4.4, so cycle 5.
     assert_eq!(s.cycles_to_steady, 5);
+    // The whole curves soften by the same law.
+    assert_eq!(s.curve_ratio_per_cycle.len(), 3);
+    assert!((s.curve_ratio_per_cycle[2] - 1.0).abs() < 1e-3);
+    assert!((s.curve_a - 0.3).abs() < 0.01 && (s.curve_n_c - 1.0).abs() < 0.05, "{} {}", s.curve_a, s.curve_n_c);
 }
 
 #[test]

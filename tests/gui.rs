@@ -414,3 +414,17 @@ fn snapshot_bands_panel() {
     h.run_ok();
     snapshot(&mut h, "window_banded_spring");
 }
+
+/// A file whose units row is missing: the units are chosen in the panel.
+#[test]
+fn bands_unit_override() {
+    use poise_app::panels::bands::with_units;
+    let t = poise_core::import::import_reader(&b"t,x,F\n0,0,0\n1,1,1\n2,2,4\n"[..], &Default::default()).unwrap();
+    let u = with_units(&t, [0, 1, 2], &[Some("min".into()), Some("mm".into()), Some("kN".into())]);
+    assert_eq!(u.columns[0].values, vec![0.0, 60.0, 120.0]);
+    assert_eq!(u.columns[1].values, vec![0.0, 0.001, 0.002]);
+    assert_eq!(u.columns[2].values, vec![0.0, 1000.0, 4000.0]);
+    assert_eq!(u.columns[2].quantity, poise_core::import::Quantity::Force);
+    let l = with_units(&t, [0, 1, 2], &[None, Some(poise_app::panels::bands::LENGTH_MM.into()), None]);
+    assert_eq!(l.columns[1].quantity, poise_core::import::Quantity::Length);
+}

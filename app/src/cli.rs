@@ -421,6 +421,9 @@ fn run_fit_band(a: &FitBandArgs<'_>) -> Result<i32> {
             "F_inf": s.f_inf_n,
             "reference_stretch": s.reference_stretch,
             "force_per_cycle": s.force_per_cycle_n,
+            "curve_ratio_per_cycle": s.curve_ratio_per_cycle,
+            "curve_A": s.curve_a,
+            "curve_n_c": s.curve_n_c,
         })),
         "zfls": c.zfls.as_ref().map(|z| json!({
             "k": z.k,

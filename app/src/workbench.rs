@@ -556,6 +556,7 @@ impl Workbench {
             return;
         };
         let v = self.bands.clone();
+        let table = Arc::new(crate::panels::bands::with_units(&table, v.mapping, &v.units));
         let [ti, xi, fi] = v.mapping;
         let name_base =
             std::path::Path::new(&v.path).file_stem().map_or("band".to_string(), |s| s.to_string_lossy().into_owned());
@@ -604,6 +605,7 @@ impl Workbench {
             Ok(BandJobResult::Imported(t)) => {
                 use poise_core::import::Quantity;
                 let find = |qs: &[Quantity], d: usize| qs.iter().find_map(|q| t.find(*q)).unwrap_or(d);
+                self.bands.units = [None, None, None];
                 self.bands.mapping = [
                     find(&[Quantity::Time], 0),
                     find(&[Quantity::Extension, Quantity::Length, Quantity::Strain], 1),

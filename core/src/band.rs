@@ -558,6 +558,12 @@ pub struct Softening {
     pub steady_state_factor: f64,
     /// First cycle within 1 % of the steady state.
     pub cycles_to_steady: usize,
+    /// The whole loading curve per cycle: its mean ratio to the last cycle's curve over the
+    /// stretch range all cycles share.
+    pub curve_ratio_per_cycle: Vec<f64>,
+    /// The same law fitted to the whole-curve ratios.
+    pub curve_a: f64,
+    pub curve_n_c: f64,
 }
 
 struct SofteningFit<'a> {
@@ -620,6 +626,35 @@ pub fn softening(lambda: &[f64], force: &[f64], segs: &[Segment]) -> Option<Soft
     let r =
         least_squares(&prob, &[last, f[0] / last - 1.0, 1.0], &[0.0, -0.99, 0.05], &[f64::INFINITY, 100.0, 1e4], 300);
     let (f_inf, a, n_c) = (r.x[0], r.x[1], r.x[2]);
+    // The whole curve: mean ratio of each cycle's loading curve to the last one's.
+    let last = loads[loads.len() - 1];
+    let ratios: Vec<f64> = loads
+        .iter()
+        .filter_map(|s| {
+            let (l, f) = (&lambda[s.start..s.end], &force[s.start..s.end]);
+            let (ll, lf) = (&lambda[last.start..last.end], &force[last.start..last.end]);
+            let vals: Vec<f64> = (0..50)
+                .filter_map(|k| {
+                    let at = base + (reach - base) * (0.1 + 0.9 * k as f64 / 49.0);
+                    let (a, b) = (force_at(l, f, at)?, force_at(ll, lf, at)?);
+                    (b > 0.0).then(|| a / b)
+                })
+                .collect();
+            (!vals.is_empty()).then(|| vals.iter().sum::<f64>() / vals.len() as f64)
+        })
+        .collect();
+    let (curve_a, curve_n_c) = if ratios.len() == loads.len() {
+        let rr = least_squares(
+            &SofteningFit { f: &ratios },
+            &[1.0, ratios[0] - 1.0, 1.0],
+            &[0.0, -0.99, 0.05],
+            &[f64::INFINITY, 100.0, 1e4],
+            300,
+        );
+        (rr.x[1], rr.x[2])
+    } else {
+        (f64::NAN, f64::NAN)
+    };
     let cycles_to_steady =
         if a.abs() <= 0.01 { 1 } else { (1.0 + n_c * (a.abs() / 0.01).ln()).ceil().max(1.0) as usize };
     Some(Softening {
@@ -630,6 +665,9 @@ pub fn softening(lambda: &[f64], force: &[f64], segs: &[Segment]) -> Option<Soft
         n_c,
         steady_state_factor: 1.0 / (1.0 + a),
         cycles_to_steady,
+        curve_ratio_per_cycle: ratios,
+        curve_a,
+        curve_n_c,
     })
 }
 

@@ -24,6 +24,8 @@ pub struct BandsView {
     pub table: Option<Arc<Table>>,
     /// Columns for time, extension and force.
     pub mapping: [usize; 3],
+    /// Units chosen for those columns instead of the detected ones (`None`: as detected).
+    pub units: [Option<String>; 3],
     pub length0_mm: f64,
     pub area_mm2: f64,
     pub strands: u32,
@@ -41,6 +43,7 @@ impl Default for BandsView {
             path: String::new(),
             table: None,
             mapping: [0, 1, 2],
+            units: [None, None, None],
             length0_mm: 88.0,
             area_mm2: 26.0,
             strands: 1,
@@ -49,6 +52,34 @@ impl Default for BandsView {
             assign: (1, 0, 1, 0.0),
         }
     }
+}
+
+/// The unit choice for an absolute length column (band length, not extension).
+pub const LENGTH_MM: &str = "mm (band length)";
+
+/// The table with the chosen units applied to the mapped columns (values rescaled to SI).
+pub fn with_units(t: &Table, mapping: [usize; 3], units: &[Option<String>; 3]) -> Table {
+    let mut out = t.clone();
+    for (k, u) in units.iter().enumerate() {
+        let (Some(u), Some(c)) = (u, out.columns.get_mut(mapping[k])) else { continue };
+        let new = if u == LENGTH_MM {
+            poise_core::import::parse_unit("mm").map(|mut n| {
+                n.quantity = poise_core::import::Quantity::Length;
+                n.symbol = u.clone();
+                n
+            })
+        } else {
+            poise_core::import::parse_unit(u)
+        };
+        let Some(new) = new else { continue };
+        let old = c.unit.as_ref().map_or(1.0, |o| o.to_si);
+        for v in &mut c.values {
+            *v = *v / old * new.to_si;
+        }
+        c.quantity = new.quantity;
+        c.unit = Some(new);
+    }
+    out
 }
 
 /// What the plots show: computed from the material by `poise-core`, then drawn.
@@ -271,7 +302,7 @@ impl BandsPanel<'_> {
                 ui.end_row();
             }
         });
-        egui::Grid::new("band_mapping").num_columns(2).show(ui, |ui| {
+        egui::Grid::new("band_mapping").num_columns(3).show(ui, |ui| {
             for (k, what) in ["time", "extension", "force"].iter().enumerate() {
                 let l = ui.label(*what);
                 let name =
@@ -286,6 +317,30 @@ impl BandsPanel<'_> {
                     .response
                     .labelled_by(l.id)
                     .on_hover_text(format!("The column holding the {what}"));
+                let detected = t
+                    .columns
+                    .get(self.view.mapping[k])
+                    .and_then(|c| c.unit.as_ref())
+                    .map_or("none".to_string(), |u| u.symbol.clone());
+                let shown = self.view.units[k].clone().unwrap_or_else(|| format!("{detected} (detected)"));
+                let choices: &[&str] = match k {
+                    0 => &["s", "ms", "min", "h"],
+                    1 => &["mm", "m", "cm", "µm", "in", "%", "mm/mm", LENGTH_MM],
+                    _ => &["N", "kN", "mN", "lbf", "kgf"],
+                };
+                egui::ComboBox::from_id_salt(format!("unit_{what}"))
+                    .selected_text(shown)
+                    .show_ui(ui, |ui| {
+                        ui.selectable_value(&mut self.view.units[k], None, format!("{detected} (detected)"));
+                        for c in choices {
+                            ui.selectable_value(&mut self.view.units[k], Some(c.to_string()), *c);
+                        }
+                    })
+                    .response
+                    .labelled_by(l.id)
+                    .on_hover_text(format!(
+                        "The unit of the {what} column, when the file says it wrongly or not at all"
+                    ));
                 ui.end_row();
             }
         });
@@ -333,8 +388,8 @@ impl BandsPanel<'_> {
         ui.label(format!("cycles: {}", c.cycles));
         if let Some(s) = &c.softening {
             ui.label(format!(
-                "softening: factor {:.4}, A = {:.4}, n_c = {:.3}, within 1 % from cycle {}",
-                s.steady_state_factor, s.a, s.n_c, s.cycles_to_steady
+                "softening: factor {:.4}, A = {:.4}, n_c = {:.3}, within 1 % from cycle {}; whole curves: A = {:.4}, n_c = {:.3}",
+                s.steady_state_factor, s.a, s.n_c, s.cycles_to_steady, s.curve_a, s.curve_n_c
             ));
         }
         if let Some(z) = &c.zfls {
