@@ -152,7 +152,7 @@ fn project_file_round_trip() {
 fn examples_are_listed() {
     let out = poise(&["examples", "--json"]);
     assert!(out.status.success());
-    assert_eq!(json_of(&out)["examples"].as_array().unwrap().len(), 4);
+    assert_eq!(json_of(&out)["examples"].as_array().unwrap().len(), 5);
 }
 
 /// Bad input: a one-line error that names the problem, exit status 2, never a panic.
@@ -297,4 +297,84 @@ fn fit_band_bad_input() {
         assert!(err.contains(needle), "{args:?}: `{needle}` not in {err}");
     }
     let _ = std::fs::remove_dir_all(dir);
+}
+
+const REFERENCE_ARM: &str = "f=0.6666666666666666,b=0.08,c=0.15,d=0.04,k=480,L=0.287,s1=0.287,s2=0.127";
+
+#[test]
+fn arm_json_contract() {
+    let out = poise(&["arm", "--set", REFERENCE_ARM, "--solve", "m1,m2", "--as-linkage", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    let m2 = 480.0 * 0.08 * 0.15 * (2.0 / 9.0) / (9.81 * 0.127);
+    assert!((v["solution"]["m2"].as_f64().unwrap() - m2).abs() < 1e-9);
+    assert!(v["balance_error"]["upper"].as_f64().unwrap().abs() < 1e-9);
+    assert!(v["balance_error"]["lower"].as_f64().unwrap().abs() < 1e-9);
+    assert_eq!(v["linkage"]["balanced"], true);
+    assert!(v["linkage"]["note"].is_null());
+    assert_eq!(v["parameters"]["k"], 480.0);
+    // α ≠ 0: still balanced in the plane, and the output says so.
+    let v = json_of(&poise(&[
+        "arm",
+        "--set",
+        REFERENCE_ARM,
+        "--set",
+        "alpha=0.4",
+        "--solve",
+        "m1,m2",
+        "--as-linkage",
+        "--json",
+    ]));
+    assert_eq!(v["linkage"]["balanced"], true);
+    assert!(v["linkage"]["note"].as_str().unwrap().contains("out of the plane"));
+    // Adjustments for a heavier arm.
+    let v = json_of(&poise(&["arm", "--set", REFERENCE_ARM, "--solve", "m1,m2", "--masses", "1.2,1.3", "--json"]));
+    assert!(v["adjustment"]["delta_d_mm"].as_f64().unwrap() > 0.0);
+    assert!(v["adjustment"]["delta_b_mm"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn ideal_json_contract() {
+    let arm = format!("{}/../assets/arm-support.poise.json", env!("CARGO_MANIFEST_DIR"));
+    let out = poise(&["ideal", &arm, "--phi1", "90", "--phi3", "30,50,70,90,110", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    let pts = v["points"].as_array().unwrap();
+    assert_eq!(pts.len(), 5);
+    let (f_el, f_wr) = (v["F_el"].as_f64().unwrap(), v["F_wr"].as_f64().unwrap());
+    // φ3 = 90° at φ1 = 90°: F_A = F_el + F_wr.
+    assert!((pts[3]["F_A"].as_f64().unwrap() - (f_el + f_wr)).abs() < 1e-9);
+    assert_eq!(pts[0]["F_B1"].as_f64().unwrap(), f_el);
+    assert_eq!(pts[0]["phi3"], 30.0);
+    // The rig flags override the project's rig.
+    let v2 = json_of(&poise(&["ideal", &arm, "--phi1", "90", "--phi3", "90", "--ms", "0", "--json"]));
+    assert!(v2["F_el"].as_f64().unwrap() > f_el);
+}
+
+#[test]
+fn arm_and_ideal_bad_input() {
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["arm", "--set", "zz=1"], "zz"),
+        (vec!["arm", "--set", "k=inf"], "finite"),
+        (vec!["arm", "--set", REFERENCE_ARM, "--solve", "k"], "both design equations"),
+        (vec!["arm", "--set", REFERENCE_ARM, "--solve", "m1,d"], "do not reach"),
+        (vec!["arm", "--set", REFERENCE_ARM, "--solve", "m1,m2,k"], "one or two"),
+        (vec!["arm", "--set", REFERENCE_ARM, "--masses", "1"], "--masses"),
+        (vec!["arm", "--set", REFERENCE_ARM, "--masses", "1,2", "--lift-error", "1,2"], "either"),
+        (vec!["arm", "/nonexistent.poise.json"], "nonexistent"),
+        (vec!["ideal", "--set", REFERENCE_ARM, "--phi1", "90", "--phi3", "0"], "sin"),
+        (vec!["ideal", "--phi1", "90", "--phi3", "30"], "length L"),
+        (vec!["ideal", "--set", REFERENCE_ARM, "--phi1", "nan", "--phi3", "30"], "finite"),
+    ];
+    let example = format!("{}/../assets/paper1-ex2-case1.poise.json", env!("CARGO_MANIFEST_DIR"));
+    let mut cases = cases;
+    cases.push((vec!["ideal", &example, "--phi1", "90", "--phi3", "30"], "not an arm-support project"));
+    for (args, needle) in cases {
+        let out = poise(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: `{needle}` not in {err}");
+    }
 }

@@ -86,6 +86,52 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The arm support: its two design equations, solving, adjustment and the general linkage.
+    Arm {
+        /// An arm-support project (its `arm` parameters), instead of or under --set.
+        project: Option<PathBuf>,
+        /// Arm parameters `f=…,b=…,c=…,d=…,k=…,L=…,s1=…,s2=…[,m1=…,m2=…,alpha=…]` (SI, rad).
+        #[arg(long)]
+        set: Vec<String>,
+        /// One or two parameters to solve for, e.g. `m1,m2`.
+        #[arg(long, value_delimiter = ',')]
+        solve: Vec<String>,
+        /// Also build the design as a general linkage and verify it with the core solver and the
+        /// energy check.
+        #[arg(long)]
+        as_linkage: bool,
+        /// Observed lift errors UPPER,LOWER (N; at the elbow and at the lower arm's centre of
+        /// mass; positive when the support lifts too little): how to adjust d, b or c.
+        #[arg(long, allow_negative_numbers = true)]
+        lift_error: Option<String>,
+        /// Estimated masses M1,M2 (kg) of an arm: how to adjust d, b or c.
+        #[arg(long)]
+        masses: Option<String>,
+        #[arg(long)]
+        json: bool,
+    },
+    /// The test rig's ideal lines for an arm support.
+    Ideal {
+        /// An arm-support project.
+        project: Option<PathBuf>,
+        /// Arm parameters (as for `poise arm`).
+        #[arg(long)]
+        set: Vec<String>,
+        /// Elbow flexion φ1 (degrees).
+        #[arg(long, allow_negative_numbers = true)]
+        phi1: f64,
+        /// Upper-arm elevations φ3 (degrees), comma-separated.
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+        phi3: Vec<f64>,
+        /// Mass of the rig structure (kg).
+        #[arg(long)]
+        ms: Option<f64>,
+        /// Its centre from the shoulder (m).
+        #[arg(long)]
+        ss: Option<f64>,
+        #[arg(long)]
+        json: bool,
+    },
     /// Draw the real workbench offscreen (wgpu, no window) and write a PNG.
     Render {
         /// A project file (default: the embedded default project).
@@ -353,6 +399,183 @@ fn run_examples(as_json: bool) -> Result<i32> {
     Ok(0)
 }
 
+struct ArmArgs<'a> {
+    project: Option<&'a std::path::Path>,
+    set: &'a [String],
+    solve: &'a [String],
+    as_linkage: bool,
+    lift_error: Option<&'a str>,
+    masses: Option<&'a str>,
+    as_json: bool,
+}
+
+/// The arm design and rig from a project and `--set`.
+fn load_arm(
+    project: Option<&std::path::Path>,
+    set: &[String],
+) -> Result<(poise_core::arm::ArmDesign, Option<poise_core::arm::Rig>)> {
+    let (mut arm, rig) = match project {
+        Some(p) => {
+            let proj = Project::load(p)?;
+            let spec = proj
+                .arm
+                .ok_or_else(|| anyhow!("{} is not an arm-support project (no \"arm\" section)", p.display()))?;
+            (spec.design()?, spec.rig)
+        }
+        None => (poise_core::arm::ArmDesign::default(), None),
+    };
+    for (n, v) in parse_assignments(set, "--set")? {
+        arm.set(&n, v).context("--set")?;
+    }
+    Ok((arm, rig))
+}
+
+fn pair(spec: &str, flag: &str) -> Result<(f64, f64)> {
+    let v: Vec<f64> = spec
+        .split(',')
+        .map(|x| x.trim().parse::<f64>().ok().filter(|v| v.is_finite()))
+        .collect::<Option<Vec<f64>>>()
+        .ok_or_else(|| anyhow!("{flag} `{spec}`: expected two finite numbers A,B"))?;
+    match v.as_slice() {
+        [a, b] => Ok((*a, *b)),
+        _ => bail!("{flag} `{spec}`: expected two finite numbers A,B"),
+    }
+}
+
+fn run_arm(a: &ArmArgs<'_>) -> Result<i32> {
+    let (mut arm, _) = load_arm(a.project, a.set)?;
+    let unknowns: Vec<&str> = a.solve.iter().map(|s| s.trim()).collect();
+    if !unknowns.is_empty() {
+        arm.solve(&unknowns)?;
+    }
+    let e = arm.balance_error();
+    let mut out = json!({
+        "solution": Value::Object(unknowns.iter().map(|u| (u.to_string(), json!(arm.get(u)))).collect::<Map<_, _>>()),
+        "parameters": arm.values(),
+        "balance_error": {"upper": e.upper, "lower": e.lower},
+    });
+    let adjustment = match (a.lift_error, a.masses) {
+        (Some(_), Some(_)) => bail!("give either --lift-error or --masses, not both"),
+        (Some(l), None) => {
+            let (u, lo) = pair(l, "--lift-error")?;
+            Some(arm.adjustments(u, lo))
+        }
+        (None, Some(m)) => {
+            let (m1, m2) = pair(m, "--masses")?;
+            Some(arm.adjustments_for_masses(m1, m2))
+        }
+        (None, None) => None,
+    };
+    if let Some(adj) = &adjustment {
+        out["adjustment"] =
+            json!({"delta_d_mm": adj.delta_d_mm, "delta_b_mm": adj.delta_b_mm, "delta_c_mm": adj.delta_c_mm});
+    }
+    let mut linkage_balanced = true;
+    if a.as_linkage {
+        let (design, note) = arm.as_linkage()?;
+        let eqs = DesignEquations::derive(design.linkage());
+        let (max_residual, _, residual_ok) =
+            residual_check(&eqs, design.values(), SolveOptions::default().residual_rel_tol);
+        let energy = design.energy_check();
+        linkage_balanced = residual_ok && energy.balanced;
+        out["linkage"] = json!({
+            "springs": ["1-3", "1-3"],
+            "parameters": named_map(design.named_values()),
+            "max_residual": max_residual,
+            "energy_spread": energy.energy_spread,
+            "energy_scale": energy.energy_scale,
+            "max_joint_torque": energy.max_joint_torque,
+            "balanced": linkage_balanced,
+            "note": note,
+        });
+    }
+    if a.as_json {
+        print_json(&out);
+    } else {
+        println!("Arm support: balance error upper {:.3e} N·m, lower {:.3e} N·m", e.upper, e.lower);
+        for u in &unknowns {
+            println!("  {u} = {}", fmt_num(arm.get(u)));
+        }
+        if let Some(adj) = &adjustment {
+            println!(
+                "adjust: d by {:+.2} mm; lower arm: b by {:+.2} mm or c by {:+.2} mm",
+                adj.delta_d_mm, adj.delta_b_mm, adj.delta_c_mm
+            );
+        }
+        if let Some(l) = out.get("linkage") {
+            println!(
+                "as a linkage (springs 1-3, 1-3): max residual {:.3e} N·m, energy spread {:.3e} J: {}",
+                l["max_residual"].as_f64().unwrap_or(f64::NAN),
+                l["energy_spread"].as_f64().unwrap_or(f64::NAN),
+                if linkage_balanced { "balanced" } else { "NOT balanced" }
+            );
+            if let Some(n) = l["note"].as_str() {
+                println!("  note: {n}");
+            }
+        }
+    }
+    Ok(0)
+}
+
+fn run_ideal(
+    project: Option<&std::path::Path>,
+    set: &[String],
+    phi1: f64,
+    phi3: &[f64],
+    ms: Option<f64>,
+    ss: Option<f64>,
+    as_json: bool,
+) -> Result<i32> {
+    let (arm, rig) = load_arm(project, set)?;
+    if phi3.is_empty() {
+        bail!("--phi3: give at least one elevation (degrees)");
+    }
+    for v in std::iter::once(&phi1).chain(phi3) {
+        if !v.is_finite() {
+            bail!("angles must be finite numbers, got {v}");
+        }
+    }
+    if let Some(p) = phi3.iter().find(|p| p.to_radians().sin().abs() < 1e-9) {
+        bail!("--phi3 {p}: the type A line is undefined where sin φ3 = 0");
+    }
+    let base = rig.unwrap_or(poise_core::arm::Rig { ms_kg: 0.0, ss_m: 0.0 });
+    let rig = poise_core::arm::Rig { ms_kg: ms.unwrap_or(base.ms_kg), ss_m: ss.unwrap_or(base.ss_m) };
+    if !(rig.ms_kg.is_finite() && rig.ss_m.is_finite()) {
+        bail!("--ms and --ss must be finite numbers");
+    }
+    if arm.get("L") == 0.0 {
+        bail!("the upper-arm length L is 0: set it (--set L=…) or give an arm-support project");
+    }
+    let (f_el, f_wr) = arm.rig_forces(&rig);
+    let points: Vec<Value> = phi3
+        .iter()
+        .map(|p3| {
+            let p = arm.ideal(&rig, phi1, *p3);
+            json!({"phi1": p.phi1_deg, "phi3": p.phi3_deg, "F_A": p.f_a, "F_B1": p.f_b1, "F_B2": p.f_b2})
+        })
+        .collect();
+    if as_json {
+        print_json(&json!({"F_el": f_el, "F_wr": f_wr, "ms": rig.ms_kg, "ss": rig.ss_m, "points": points}));
+    } else {
+        println!(
+            "Ideal rig forces: F_el = {f_el:.3} N, F_wr = {f_wr:.3} N (m_s = {} kg at s_s = {} m)",
+            rig.ms_kg, rig.ss_m
+        );
+        println!("  {:>6} {:>6} {:>9} {:>9} {:>9}", "φ1 °", "φ3 °", "F_A N", "F_B1 N", "F_B2 N");
+        for p in &points {
+            println!(
+                "  {:>6.1} {:>6.1} {:>9.3} {:>9.3} {:>9.3}",
+                p["phi1"].as_f64().unwrap_or(0.0),
+                p["phi3"].as_f64().unwrap_or(0.0),
+                p["F_A"].as_f64().unwrap_or(0.0),
+                p["F_B1"].as_f64().unwrap_or(0.0),
+                p["F_B2"].as_f64().unwrap_or(0.0)
+            );
+        }
+    }
+    Ok(0)
+}
+
 struct FitBandArgs<'a> {
     data: &'a std::path::Path,
     length0: f64,
@@ -513,6 +736,18 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
         Command::Energy { model, json } => run_energy(model, *json),
         Command::Examples { json } => run_examples(*json),
         Command::Render { project, out, size, panel } => run_render(project.as_deref(), out, size, panel),
+        Command::Arm { project, set, solve, as_linkage, lift_error, masses, json } => run_arm(&ArmArgs {
+            project: project.as_deref(),
+            set,
+            solve,
+            as_linkage: *as_linkage,
+            lift_error: lift_error.as_deref(),
+            masses: masses.as_deref(),
+            as_json: *json,
+        }),
+        Command::Ideal { project, set, phi1, phi3, ms, ss, json } => {
+            run_ideal(project.as_deref(), set, *phi1, phi3, *ms, *ss, *json)
+        }
         Command::FitBand { data, length0, area, strands, model, columns, cycle, min_stretch, tol, json } => {
             run_fit_band(&FitBandArgs {
                 data,

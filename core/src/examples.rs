@@ -9,6 +9,7 @@ pub const EXAMPLES: &[(&str, &str)] = &[
     ("paper1-ex2-case2", include_str!("../../assets/paper1-ex2-case2.poise.json")),
     ("paper1-ex2-case3", include_str!("../../assets/paper1-ex2-case3.poise.json")),
     ("paper1-ex2-case4", include_str!("../../assets/paper1-ex2-case4.poise.json")),
+    ("arm-support", include_str!("../../assets/arm-support.poise.json")),
 ];
 
 /// Names of the bundled examples.

@@ -9,6 +9,7 @@
 //! - [`project`]: the versioned project file; [`examples`]: the bundled examples.
 
 pub mod analysis;
+pub mod arm;
 pub mod band;
 pub mod derive;
 pub mod edit;

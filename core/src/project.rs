@@ -40,12 +40,36 @@ pub struct Project {
     /// Springs of the linkage made of band materials.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub spring_bands: Vec<SpringBands>,
+    /// An arm-support project: the arm's own parameters and the test rig (the linkage above is
+    /// the same design as a general linkage).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arm: Option<ArmSpec>,
     /// Imported rig measurements.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub measurements: Vec<Value>,
     /// Spring-subdivision trees.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub subdivisions: Vec<Value>,
+}
+
+/// The arm-support part of a project.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ArmSpec {
+    /// `f`, `k`, `b`, `c`, `d`, `L`, `s1`, `s2`, `m1`, `m2`, `g`, `alpha` (SI, rad).
+    pub parameters: BTreeMap<String, f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rig: Option<crate::arm::Rig>,
+}
+
+impl ArmSpec {
+    pub fn design(&self) -> Result<crate::arm::ArmDesign> {
+        let mut a = crate::arm::ArmDesign::default();
+        for (n, v) in &self.parameters {
+            a.set(n, *v)?;
+        }
+        Ok(a)
+    }
 }
 
 /// The linkage part of a project.
@@ -97,6 +121,7 @@ impl Project {
             },
             materials: Vec::new(),
             spring_bands: Vec::new(),
+            arm: None,
             measurements: Vec::new(),
             subdivisions: Vec::new(),
         }
@@ -195,6 +220,9 @@ impl Project {
         project.design()?;
         project.unknowns()?;
         project.validate_bands()?;
+        if let Some(a) = &project.arm {
+            a.design().map_err(|e| CoreError::Project(format!("arm: {e}")))?;
+        }
         Ok(project)
     }
 

@@ -1,0 +1,378 @@
+//! The reference device: a two-link mobile arm support (upper arm, lower arm) balanced by two
+//! bi-articular zero-free-length springs from the fixed world (above and below the shoulder) to
+//! the lower arm, its two design equations, adjustment rules, the same design as a general
+//! linkage, and the test rig's ideal lines.
+//!
+//! Parameters (SI): `f` = k1/(k1 + k2), total stiffness `k`, `b` (distance between the two
+//! lower-arm attachments), `c` (distance between the two fixed-world attachments), `d` (height
+//! above the shoulder of the point splitting c in the ratio f), upper-arm length `L`, `s1`, `s2`
+//! (centres of mass of the upper arm from the shoulder and of the lower arm from the elbow),
+//! masses `m1`, `m2`, `g`, and `alpha`, the simultaneous rotation (rad) of the attachments.
+//!
+//! - Upper arm: m1·g·s1 + m2·g·L = k·d·L.
+//! - Lower arm: m2·g·s2 = k·b·c·(1 − f)·f.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{CoreError, Result};
+use crate::model::{Design, Linkage};
+use crate::param::{Param, STANDARD_GRAVITY};
+
+/// The arm parameters, by name.
+pub const ARM_PARAMS: [&str; 12] = ["f", "k", "b", "c", "d", "L", "s1", "s2", "m1", "m2", "g", "alpha"];
+
+/// An arm-support design.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ArmDesign {
+    values: BTreeMap<String, f64>,
+}
+
+impl Default for ArmDesign {
+    fn default() -> Self {
+        let mut values = BTreeMap::new();
+        for n in ARM_PARAMS {
+            values.insert(n.to_string(), 0.0);
+        }
+        values.insert("g".into(), STANDARD_GRAVITY);
+        ArmDesign { values }
+    }
+}
+
+/// Balance errors (N·m): supplied minus needed torque; 0 when balanced.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BalanceError {
+    /// k·d·L − (m1·g·s1 + m2·g·L).
+    pub upper: f64,
+    /// k·b·c·(1 − f)·f − m2·g·s2.
+    pub lower: f64,
+}
+
+/// Which of the two design equations contain a parameter.
+fn equations_of(name: &str) -> (bool, bool) {
+    match name {
+        "m1" | "s1" | "d" | "L" => (true, false),
+        "s2" | "b" | "c" | "f" => (false, true),
+        "m2" | "k" | "g" => (true, true),
+        _ => (false, false),
+    }
+}
+
+impl ArmDesign {
+    pub fn get(&self, name: &str) -> f64 {
+        self.values.get(name).copied().unwrap_or(0.0)
+    }
+
+    pub fn set(&mut self, name: &str, v: f64) -> Result<()> {
+        if !ARM_PARAMS.contains(&name) {
+            return Err(CoreError::BadParameterName(format!(
+                "{name}` is not an arm parameter (expected one of {})`",
+                ARM_PARAMS.join(", ")
+            )));
+        }
+        if !v.is_finite() {
+            return Err(CoreError::NotFinite { name: name.to_string(), value: v });
+        }
+        self.values.insert(name.to_string(), v);
+        Ok(())
+    }
+
+    pub fn values(&self) -> &BTreeMap<String, f64> {
+        &self.values
+    }
+
+    pub fn balance_error(&self) -> BalanceError {
+        let v = |n| self.get(n);
+        BalanceError {
+            upper: v("k") * v("d") * v("L") - (v("m1") * v("g") * v("s1") + v("m2") * v("g") * v("L")),
+            lower: v("k") * v("b") * v("c") * (1.0 - v("f")) * v("f") - v("m2") * v("g") * v("s2"),
+        }
+    }
+
+    /// Relative balance error: each error over the size of its equation's terms.
+    fn relative_error(&self) -> [f64; 2] {
+        let v = |n| self.get(n);
+        let e = self.balance_error();
+        let su =
+            (v("k") * v("d") * v("L")).abs() + (v("m1") * v("g") * v("s1")).abs() + (v("m2") * v("g") * v("L")).abs();
+        let sl = (v("k") * v("b") * v("c") * (1.0 - v("f")) * v("f")).abs() + (v("m2") * v("g") * v("s2")).abs();
+        [e.upper.abs() / su.max(1e-300), e.lower.abs() / sl.max(1e-300)]
+    }
+
+    /// Solves for one or two parameters: each from a design equation that contains it (one
+    /// unknown: its equation; two: both equations together, by Newton from several starts).
+    pub fn solve(&mut self, unknowns: &[&str]) -> Result<()> {
+        if unknowns.is_empty() || unknowns.len() > 2 {
+            return Err(CoreError::Fit("name one or two arm parameters to solve for".into()));
+        }
+        for u in unknowns {
+            if !ARM_PARAMS.contains(u) || *u == "alpha" {
+                return Err(CoreError::BadParameterName(format!("{u}` is not a parameter of the design equations`")));
+            }
+        }
+        if unknowns.len() == 2 && unknowns[0] == unknowns[1] {
+            return Err(CoreError::DuplicateUnknown(unknowns[0].to_string()));
+        }
+        let eq = |d: &ArmDesign, i: usize| if i == 0 { d.balance_error().upper } else { d.balance_error().lower };
+        let rows: Vec<usize> = if unknowns.len() == 1 {
+            match equations_of(unknowns[0]) {
+                (true, false) => vec![0],
+                (false, true) => vec![1],
+                _ => {
+                    return Err(CoreError::Fit(format!(
+                        "`{}` appears in both design equations: solve it together with a second parameter",
+                        unknowns[0]
+                    )));
+                }
+            }
+        } else {
+            let (a, b) = (equations_of(unknowns[0]), equations_of(unknowns[1]));
+            if !(a.0 || b.0) || !(a.1 || b.1) {
+                return Err(CoreError::Fit(format!(
+                    "{} and {} do not reach both design equations",
+                    unknowns[0], unknowns[1]
+                )));
+            }
+            vec![0, 1]
+        };
+        let n = unknowns.len();
+        let start: Vec<f64> = unknowns.iter().map(|u| self.get(u)).collect();
+        let mut best: Option<(f64, ArmDesign)> = None;
+        for s in 0..12 {
+            let mut d = self.clone();
+            for (i, u) in unknowns.iter().enumerate() {
+                let x0 = start[i];
+                let scale = if x0 != 0.0 {
+                    x0
+                } else if *u == "f" {
+                    0.5
+                } else {
+                    1.0
+                };
+                let v = if s == 0 {
+                    scale
+                } else if *u == "f" {
+                    0.05 + 0.9 * (s as f64 / 12.0)
+                } else {
+                    scale * (0.25 * s as f64)
+                };
+                d.values.insert(u.to_string(), v);
+            }
+            for _ in 0..100 {
+                let r: Vec<f64> = rows.iter().map(|&i| eq(&d, i)).collect();
+                let mut j = nalgebra::DMatrix::zeros(rows.len(), n);
+                for (c, u) in unknowns.iter().enumerate() {
+                    let x = d.get(u);
+                    let h = 1e-7 * x.abs().max(1e-6);
+                    let mut dp = d.clone();
+                    dp.values.insert(u.to_string(), x + h);
+                    for (ri, &i) in rows.iter().enumerate() {
+                        j[(ri, c)] = (eq(&dp, i) - r[ri]) / h;
+                    }
+                }
+                let Some(step) =
+                    j.clone().svd(true, true).solve(&(-nalgebra::DVector::from_vec(r.clone())), 1e-14).ok()
+                else {
+                    break;
+                };
+                for (c, u) in unknowns.iter().enumerate() {
+                    let mut x = d.get(u) + step[c];
+                    if *u == "f" {
+                        x = x.clamp(1e-9, 1.0 - 1e-9);
+                    }
+                    d.values.insert(u.to_string(), x);
+                }
+                if step.norm() < 1e-15 {
+                    break;
+                }
+            }
+            let err = d.relative_error();
+            let worst = rows.iter().map(|&i| err[i]).fold(0.0, f64::max);
+            if worst.is_finite() && best.as_ref().is_none_or(|b| worst < b.0) {
+                best = Some((worst, d));
+            }
+            if worst < 1e-12 {
+                break;
+            }
+        }
+        match best {
+            Some((w, d)) if w < 1e-9 => {
+                *self = d;
+                Ok(())
+            }
+            Some((w, _)) => Err(CoreError::Fit(format!(
+                "no solution for {}: the best attempt leaves a relative balance error of {w:.2e}",
+                unknowns.join(", ")
+            ))),
+            None => Err(CoreError::Fit("no solution found".into())),
+        }
+    }
+
+    /// Adjustments for an arm whose masses differ from the design: from the observed lift errors
+    /// (the extra upward force the support should give, N: at the elbow for the upper arm, at the
+    /// lower arm's centre of mass for the lower arm; positive when it lifts too little).
+    pub fn adjustments(&self, lift_error_upper_n: f64, lift_error_lower_n: f64) -> Adjustment {
+        let v = |n| self.get(n);
+        // Upper: k·Δd·L = ΔF·L. Lower: k·f(1−f)·c·Δb = ΔF·s2 (or with b and c swapped).
+        let kf = v("k") * v("f") * (1.0 - v("f"));
+        Adjustment {
+            delta_d_mm: 1e3 * lift_error_upper_n / v("k"),
+            delta_b_mm: 1e3 * lift_error_lower_n * v("s2") / (kf * v("c")),
+            delta_c_mm: 1e3 * lift_error_lower_n * v("s2") / (kf * v("b")),
+        }
+    }
+
+    /// Adjustments for estimated masses: the lift errors they imply, then [`Self::adjustments`].
+    pub fn adjustments_for_masses(&self, m1_kg: f64, m2_kg: f64) -> Adjustment {
+        let mut d = self.clone();
+        d.values.insert("m1".into(), m1_kg);
+        d.values.insert("m2".into(), m2_kg);
+        let e = d.balance_error();
+        let v = |n| self.get(n);
+        self.adjustments(-e.upper / v("L"), -e.lower / v("s2"))
+    }
+
+    /// The same design as a general linkage (links 2 and 3 the upper and lower arm; springs 1
+    /// (top) and 2 (bottom) from the world to the lower arm). Returns the design and a note when
+    /// α ≠ 0.
+    pub fn as_linkage(&self) -> Result<(Design, Option<String>)> {
+        let v = |n| self.get(n);
+        let (f, k, b, c, d, a) = (v("f"), v("k"), v("b"), v("c"), v("d"), v("alpha"));
+        let linkage = Linkage::from_pairs(Some(3), &[(1, 3), (1, 3)])?;
+        let mut des = Design::new(linkage);
+        let (ca, sa) = (a.cos(), a.sin());
+        // World attachments on the vertical through the shoulder, (1 − f)c above and f·c below the
+        // force-free point D = (0, d), their stiffness-weighted centre; α turns them about D (and
+        // the lower-arm pair about the elbow, their weighted centre), which keeps Σ k_j A_j and
+        // Σ k_j B_j and so the planar balance.
+        let rot = |p: [f64; 2]| [ca * p[0] - sa * p[1], sa * p[0] + ca * p[1]];
+        let about_d = |r: [f64; 2]| {
+            let q = rot(r);
+            [q[0], d + q[1]]
+        };
+        let (t, bo) = (about_d([0.0, (1.0 - f) * c]), about_d([0.0, -f * c]));
+        // Lower-arm attachments (1 − f)b ahead of and f·b behind the elbow, rotated by α.
+        let b1 = rot([(1.0 - f) * b, 0.0]);
+        let b2 = rot([-f * b, 0.0]);
+        let set = |des: &mut Design, p: Param, x: f64| des.set(p, x);
+        set(&mut des, Param::L(2), v("L"))?;
+        set(&mut des, Param::M(2), v("m1"))?;
+        set(&mut des, Param::Sx(2), v("s1"))?;
+        set(&mut des, Param::M(3), v("m2"))?;
+        set(&mut des, Param::Sx(3), v("s2"))?;
+        set(&mut des, Param::L(3), (v("s2") * 2.0).max(b))?;
+        set(&mut des, Param::G, v("g"))?;
+        set(&mut des, Param::K(1), f * k)?;
+        set(&mut des, Param::K(2), (1.0 - f) * k)?;
+        for (j, (a, bb)) in [(t, b1), (bo, b2)].into_iter().enumerate() {
+            let j = j + 1;
+            set(&mut des, Param::Ax(j), a[0])?;
+            set(&mut des, Param::Ay(j), a[1])?;
+            set(&mut des, Param::Bx(j), bb[0])?;
+            set(&mut des, Param::By(j), bb[1])?;
+        }
+        let note = (a != 0.0).then(|| {
+            format!(
+                "alpha = {a} rad: the rotated attachments keep the planar balance, but only alpha = 0 is balanced out of the plane as well"
+            )
+        });
+        Ok((des, note))
+    }
+}
+
+/// Adjustments in millimetres (UI edge): change d for the upper arm, b or c for the lower arm.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Adjustment {
+    pub delta_d_mm: f64,
+    pub delta_b_mm: f64,
+    pub delta_c_mm: f64,
+}
+
+/// The test rig: a structure of mass `ms_kg` with its centre `ss_m` from the shoulder.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Rig {
+    pub ms_kg: f64,
+    pub ss_m: f64,
+}
+
+/// The ideal rig forces at one pose (N).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct IdealPoint {
+    pub phi1_deg: f64,
+    pub phi3_deg: f64,
+    /// Type A: the one downward force at the elbow.
+    pub f_a: f64,
+    /// Type B: the force at the elbow and at the wrist.
+    pub f_b1: f64,
+    pub f_b2: f64,
+}
+
+impl ArmDesign {
+    /// F_wr = m2·g and F_el = m1·g − m_s·g·s_s/L.
+    pub fn rig_forces(&self, rig: &Rig) -> (f64, f64) {
+        let v = |n| self.get(n);
+        (v("m1") * v("g") - rig.ms_kg * v("g") * rig.ss_m / v("L"), v("m2") * v("g"))
+    }
+
+    /// The ideal lines at elbow flexion φ1 and upper-arm elevation φ3 (degrees, the rig's edge).
+    /// Type A: F_A = F_el + F_wr (L sin φ3 + s2 sin(φ1 + φ3)) / (L sin φ3); type B: F_el, F_wr.
+    pub fn ideal(&self, rig: &Rig, phi1_deg: f64, phi3_deg: f64) -> IdealPoint {
+        let (f_el, f_wr) = self.rig_forces(rig);
+        let (p1, p3) = (phi1_deg.to_radians(), phi3_deg.to_radians());
+        let (l, s2) = (self.get("L"), self.get("s2"));
+        let f_a = f_el + f_wr * (l * p3.sin() + s2 * (p1 + p3).sin()) / (l * p3.sin());
+        IdealPoint { phi1_deg, phi3_deg, f_a, f_b1: f_el, f_b2: f_wr }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn reference() -> ArmDesign {
+        let mut a = ArmDesign::default();
+        for (n, v) in [
+            ("f", 2.0 / 3.0),
+            ("b", 0.08),
+            ("c", 0.15),
+            ("d", 0.04),
+            ("k", 480.0),
+            ("L", 0.287),
+            ("s1", 0.287),
+            ("s2", 0.127),
+        ] {
+            a.set(n, v).unwrap();
+        }
+        a
+    }
+
+    #[test]
+    fn reference_masses_from_the_design_equations() {
+        let mut a = reference();
+        a.solve(&["m1", "m2"]).unwrap();
+        // Lower: m2 = k b c f (1 − f) / (g s2); upper: m1 = (k d L − m2 g L) / (g s1).
+        let m2 = 480.0 * 0.08 * 0.15 * (2.0 / 9.0) / (9.81 * 0.127);
+        let m1 = (480.0 * 0.04 * 0.287 - m2 * 9.81 * 0.287) / (9.81 * 0.287);
+        assert!((a.get("m2") - m2).abs() < 1e-9 && (a.get("m1") - m1).abs() < 1e-9, "{} {}", a.get("m1"), a.get("m2"));
+        let e = a.balance_error();
+        assert!(e.upper.abs() < 1e-10 && e.lower.abs() < 1e-10);
+    }
+
+    #[test]
+    fn one_unknown_and_refusals() {
+        let mut a = reference();
+        a.set("m2", 1.0).unwrap();
+        a.set("m1", 1.0).unwrap();
+        a.solve(&["d"]).unwrap();
+        assert!(a.balance_error().upper.abs() < 1e-10);
+        assert!(a.clone().solve(&["k"]).is_err(), "k is in both equations");
+        assert!(a.clone().solve(&["zz"]).is_err());
+        assert!(a.clone().solve(&["m1", "m1"]).is_err());
+        assert!(a.clone().solve(&["m1", "d"]).is_err(), "both in the upper equation only");
+        // f has two roots; the one near the start is found.
+        a.solve(&["m1", "f"]).unwrap();
+        assert!(a.get("f") > 0.0 && a.get("f") < 1.0);
+        assert!(a.balance_error().lower.abs() < 1e-9);
+    }
+}
