@@ -378,3 +378,64 @@ fn arm_and_ideal_bad_input() {
         assert!(err.contains(needle), "{args:?}: `{needle}` not in {err}");
     }
 }
+
+#[test]
+fn compare_both_conventions_and_errors() {
+    let dir = format!("{}/../assets", env!("CARGO_MANIFEST_DIR"));
+    let a = json_of(&poise(&["compare", &format!("{dir}/rig-sample-paper-states.csv"), "--json"]));
+    let b = json_of(&poise(&[
+        "compare",
+        &format!("{dir}/rig-sample-raw.csv"),
+        &format!("{dir}/arm-support.poise.json"),
+        "--json",
+    ]));
+    assert_eq!(a["convention"], "paper_states");
+    assert_eq!(b["convention"], "raw_table");
+    assert_eq!(a["sets"], b["sets"]);
+    let sets = a["sets"].as_array().unwrap();
+    assert_eq!(sets.len(), 12);
+    let p = &sets[0]["points"][0];
+    for key in ["measured_n", "ideal_n", "deviation_n", "phi3_deg", "sequence", "site"] {
+        assert!(!p[key].is_null(), "{key}");
+    }
+    assert!(sets[0]["hysteresis_n"].is_number() && sets[0]["repeatability_n"].is_number());
+    // Renamed columns through --columns.
+    let tmp = temp_dir("rig");
+    let renamed = tmp.join("renamed.csv");
+    let text = std::fs::read_to_string(format!("{dir}/rig-sample-raw.csv"))
+        .unwrap()
+        .replace("plane;alpha;x;y;e;w;run", "Ebene;Ellbogen;x;y;e;w;run");
+    std::fs::write(&renamed, text).unwrap();
+    let r = renamed.to_str().unwrap();
+    let c = json_of(&poise(&["compare", r, "--columns", "plane=Ebene,alpha=Ellbogen", "--json"]));
+    assert_eq!(c["sets"], b["sets"]);
+    for (args, needle) in [
+        (vec!["compare", r], "not a rig table"),
+        (vec!["compare", "/nonexistent.csv"], "nonexistent"),
+        (vec!["compare", r, "--columns", "plane"], "KEY=NAME"),
+        (vec!["compare", r, &format!("{dir}/paper1-ex2-case1.poise.json")], "not an arm-support project"),
+    ] {
+        let out = poise(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle) && !err.contains("panicked"), "{args:?}: {err}");
+    }
+    let _ = std::fs::remove_dir_all(tmp);
+}
+
+/// `poise … | head`: a closed pipe ends the output without a panic.
+#[test]
+fn a_closed_stdout_is_not_a_panic() {
+    use std::io::Read;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_poise"))
+        .args(["compare", &format!("{}/../assets/rig-sample-raw.csv", env!("CARGO_MANIFEST_DIR")), "--json"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 1];
+    child.stdout.as_mut().unwrap().read_exact(&mut first).unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+}

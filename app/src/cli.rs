@@ -5,6 +5,36 @@
 //! stdout. Bad input gets a one-line error on stderr and exit status 2; a solve that is not
 //! `solved` exits with 1 and its diagnosis on stderr.
 
+/// `println!` that never panics: a closed pipe (`poise … | head`) just ends the output.
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout().lock(), $($t)*);
+    }};
+}
+
+macro_rules! say_raw {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout().lock(), $($t)*);
+    }};
+}
+
+/// `eprintln!` that never panics.
+macro_rules! warn {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr().lock(), $($t)*);
+    }};
+}
+
+macro_rules! warn_raw {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stderr().lock(), $($t)*);
+    }};
+}
+
 use std::ffi::OsString;
 use std::path::PathBuf;
 
@@ -132,6 +162,19 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Compare rig measurements with the ideal (and, with banded springs, the predicted) lines.
+    Compare {
+        /// The rig table (the paper's states or the rig's raw table).
+        rig: PathBuf,
+        /// An arm-support project (default: the bundled reference arm support).
+        project: Option<PathBuf>,
+        /// Column names to use for the expected ones, `KEY=NAME,…` (keys: phi1 phi2 phi3 phi4 type
+        /// sequence elbow wrist, or plane alpha x y e w run).
+        #[arg(long)]
+        columns: Option<String>,
+        #[arg(long)]
+        json: bool,
+    },
     /// Draw the real workbench offscreen (wgpu, no window) and write a PNG.
     Render {
         /// A project file (default: the embedded default project).
@@ -159,7 +202,7 @@ fn run_render(project: Option<&std::path::Path>, out: &std::path::Path, size: &s
     let size = crate::render::parse_size(size)?;
     let panel: crate::workbench::PanelKind = panel.parse()?;
     crate::render::render_png(project, out, size, panel)?;
-    println!("wrote {}", out.display());
+    say!("wrote {}", out.display());
     Ok(0)
 }
 
@@ -250,7 +293,7 @@ fn named_map(items: impl IntoIterator<Item = (Param, f64)>) -> Value {
 }
 
 fn print_json(v: &Value) {
-    println!("{}", serde_json::to_string_pretty(v).unwrap_or_default());
+    say!("{}", serde_json::to_string_pretty(v).unwrap_or_default());
 }
 
 fn fmt_num(v: f64) -> String {
@@ -300,28 +343,31 @@ fn run_solve(model: &ModelArgs, unknowns: &[String], guess: &[String], as_json: 
             "diagnosis": diagnosis,
         }));
     } else {
-        println!("Poise solve — {}", m.source);
-        println!("{}", diagnosis[0]);
-        println!();
+        say!("Poise solve — {}", m.source);
+        say!("{}", diagnosis[0]);
+        say!();
         for (p, v) in &r.solution {
-            println!("  {:<6} = {:>14}  {}", p.to_string(), fmt_num(*v), p.dimension().unit());
+            say!("  {:<6} = {:>14}  {}", p.to_string(), fmt_num(*v), p.dimension().unit());
         }
-        println!();
-        println!("  equations      {} of {} (rank {})", r.equations, r.total_equations, r.rank);
-        println!("  max residual   {:.3e} N·m", r.max_residual);
-        println!(
+        say!();
+        say!("  equations      {} of {} (rank {})", r.equations, r.total_equations, r.rank);
+        say!("  max residual   {:.3e} N·m", r.max_residual);
+        say!(
             "  energy check   spread {:.3e} J of scale {:.3e} J over {} poses; max joint torque {:.3e} N·m",
-            r.energy.energy_spread, r.energy.energy_scale, r.energy.poses, r.energy.max_joint_torque
+            r.energy.energy_spread,
+            r.energy.energy_scale,
+            r.energy.poses,
+            r.energy.max_joint_torque
         );
         for line in &diagnosis[1..] {
-            println!("  {line}");
+            say!("  {line}");
         }
     }
     if r.is_solved() {
         Ok(0)
     } else {
         for line in &diagnosis {
-            eprintln!("poise: {line}");
+            warn!("poise: {line}");
         }
         Ok(1)
     }
@@ -340,7 +386,7 @@ fn run_equations(model: &ModelArgs, as_json: bool) -> Result<i32> {
             "springs": m.design.linkage().springs().iter().map(|s| format!("{}-{}", s.from, s.to)).collect::<Vec<_>>(),
         }));
     } else {
-        println!(
+        say!(
             "Design equations of {} ({} links, springs {}): each = 0",
             m.source,
             m.design.linkage().links(),
@@ -350,7 +396,7 @@ fn run_equations(model: &ModelArgs, as_json: bool) -> Result<i32> {
         let width = texts.iter().map(|t| t.chars().count()).max().unwrap_or(0);
         for (i, e) in eqs.equations().iter().enumerate() {
             let name = format!("{}:", e.name());
-            println!("  {name:<10} {:<width$}   residual {:>10.3e} N·m", texts[i], residuals[i]);
+            say!("  {name:<10} {:<width$}   residual {:>10.3e} N·m", texts[i], residuals[i]);
         }
     }
     Ok(0)
@@ -372,14 +418,14 @@ fn run_energy(model: &ModelArgs, as_json: bool) -> Result<i32> {
             "max_residual": max_residual,
         }));
     } else {
-        println!("Energy check of {} over {} random poses", m.source, e.poses);
-        println!("  energy spread     {:.3e} J (scale {:.3e} J)", e.energy_spread, e.energy_scale);
-        println!("  max joint torque  {:.3e} N·m", e.max_joint_torque);
+        say!("Energy check of {} over {} random poses", m.source, e.poses);
+        say!("  energy spread     {:.3e} J (scale {:.3e} J)", e.energy_spread, e.energy_scale);
+        say!("  max joint torque  {:.3e} N·m", e.max_joint_torque);
         for (i, t) in e.joint_torques.iter().enumerate() {
-            println!("    joint J{}        {:.3e} N·m", i + 1, t);
+            say!("    joint J{}        {:.3e} N·m", i + 1, t);
         }
-        println!("  max residual      {:.3e} N·m", max_residual);
-        println!("  {}", if e.balanced { "balanced" } else { "NOT balanced" });
+        say!("  max residual      {:.3e} N·m", max_residual);
+        say!("  {}", if e.balanced { "balanced" } else { "NOT balanced" });
     }
     Ok(0)
 }
@@ -393,7 +439,7 @@ fn run_examples(as_json: bool) -> Result<i32> {
         print_json(&json!({"examples": list.iter().map(|(n, t)| json!({"name": n, "title": t})).collect::<Vec<_>>()}));
     } else {
         for (n, t) in list {
-            println!("{n:<20} {t}");
+            say!("{n:<20} {t}");
         }
     }
     Ok(0)
@@ -492,25 +538,27 @@ fn run_arm(a: &ArmArgs<'_>) -> Result<i32> {
     if a.as_json {
         print_json(&out);
     } else {
-        println!("Arm support: balance error upper {:.3e} N·m, lower {:.3e} N·m", e.upper, e.lower);
+        say!("Arm support: balance error upper {:.3e} N·m, lower {:.3e} N·m", e.upper, e.lower);
         for u in &unknowns {
-            println!("  {u} = {}", fmt_num(arm.get(u)));
+            say!("  {u} = {}", fmt_num(arm.get(u)));
         }
         if let Some(adj) = &adjustment {
-            println!(
+            say!(
                 "adjust: d by {:+.2} mm; lower arm: b by {:+.2} mm or c by {:+.2} mm",
-                adj.delta_d_mm, adj.delta_b_mm, adj.delta_c_mm
+                adj.delta_d_mm,
+                adj.delta_b_mm,
+                adj.delta_c_mm
             );
         }
         if let Some(l) = out.get("linkage") {
-            println!(
+            say!(
                 "as a linkage (springs 1-3, 1-3): max residual {:.3e} N·m, energy spread {:.3e} J: {}",
                 l["max_residual"].as_f64().unwrap_or(f64::NAN),
                 l["energy_spread"].as_f64().unwrap_or(f64::NAN),
                 if linkage_balanced { "balanced" } else { "NOT balanced" }
             );
             if let Some(n) = l["note"].as_str() {
-                println!("  note: {n}");
+                say!("  note: {n}");
             }
         }
     }
@@ -557,19 +605,92 @@ fn run_ideal(
     if as_json {
         print_json(&json!({"F_el": f_el, "F_wr": f_wr, "ms": rig.ms_kg, "ss": rig.ss_m, "points": points}));
     } else {
-        println!(
+        say!(
             "Ideal rig forces: F_el = {f_el:.3} N, F_wr = {f_wr:.3} N (m_s = {} kg at s_s = {} m)",
-            rig.ms_kg, rig.ss_m
+            rig.ms_kg,
+            rig.ss_m
         );
-        println!("  {:>6} {:>6} {:>9} {:>9} {:>9}", "φ1 °", "φ3 °", "F_A N", "F_B1 N", "F_B2 N");
+        say!("  {:>6} {:>6} {:>9} {:>9} {:>9}", "φ1 °", "φ3 °", "F_A N", "F_B1 N", "F_B2 N");
         for p in &points {
-            println!(
+            say!(
                 "  {:>6.1} {:>6.1} {:>9.3} {:>9.3} {:>9.3}",
                 p["phi1"].as_f64().unwrap_or(0.0),
                 p["phi3"].as_f64().unwrap_or(0.0),
                 p["F_A"].as_f64().unwrap_or(0.0),
                 p["F_B1"].as_f64().unwrap_or(0.0),
                 p["F_B2"].as_f64().unwrap_or(0.0)
+            );
+        }
+    }
+    Ok(0)
+}
+
+fn run_compare(
+    rig_path: &std::path::Path,
+    project: Option<&std::path::Path>,
+    columns: Option<&str>,
+    as_json: bool,
+) -> Result<i32> {
+    let proj = match project {
+        Some(p) => Project::load(p)?,
+        None => examples::example("arm-support")?,
+    };
+    let spec = proj.arm.clone().ok_or_else(|| {
+        anyhow!(
+            "{} is not an arm-support project (no \"arm\" section)",
+            project.map_or("the project".into(), |p| p.display().to_string())
+        )
+    })?;
+    let arm = spec.design()?;
+    let rig = spec.rig.unwrap_or(poise_core::arm::Rig { ms_kg: 0.0, ss_m: 0.0 });
+    let mut table = poise_core::import::import_file(rig_path, &poise_core::import::ImportOptions::default())?;
+    if let Some(spec) = columns {
+        for (key, name) in spec
+            .split(',')
+            .map(|kv| kv.split_once('=').ok_or_else(|| anyhow!("--columns `{kv}` is not KEY=NAME")))
+            .collect::<Result<Vec<_>>>()?
+        {
+            let i = table.column(name.trim()).context("--columns")?;
+            table.columns[i].name = key.trim().to_string();
+        }
+    }
+    let (convention, points) = poise_core::rig::rig_points(&table)?;
+    let sets = poise_core::rig::compare(&arm, &rig, &points, &proj.materials, &proj.spring_bands)?;
+    if as_json {
+        print_json(&json!({
+            "convention": convention,
+            "rows_skipped": table.rows_skipped,
+            "sets": sets,
+        }));
+    } else {
+        say!("Rig comparison — {} ({:?}, {} readings)", rig_path.display(), convention, points.len());
+        say!(
+            "  {:>5} {:>5} {:>5} {:>4}  {:>9} {:>9} {:>9} {:>9} {:>11} {:>13}",
+            "φ1",
+            "φ2",
+            "φ4",
+            "type",
+            "RMS N",
+            "max N",
+            "RMS ≤70°",
+            "RMS ≥90°",
+            "hysteresis",
+            "repeatability"
+        );
+        for s in &sets {
+            let opt = |v: Option<f64>| v.map_or("—".to_string(), |x| format!("{x:.3}"));
+            say!(
+                "  {:>5.0} {:>5.0} {:>5.0} {:>4}  {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>11} {:>13}",
+                s.phi1_deg,
+                s.phi2_deg,
+                s.phi4_deg,
+                s.kind,
+                s.all.rms,
+                s.all.max,
+                s.low.rms,
+                s.high.rms,
+                opt(s.hysteresis_n),
+                opt(s.repeatability_n)
             );
         }
     }
@@ -663,13 +784,8 @@ fn run_fit_band(a: &FitBandArgs<'_>) -> Result<i32> {
     if a.as_json {
         print_json(&out);
     } else {
-        println!(
-            "Poise fit-band — {} ({} rows, {} unreadable)",
-            a.data.display(),
-            table.rows(),
-            table.rows_skipped_count
-        );
-        println!(
+        say!("Poise fit-band — {} ({} rows, {} unreadable)", a.data.display(), table.rows(), table.rows_skipped_count);
+        say!(
             "{} on {} points, stretch {:.3}–{:.3}: RMS relative error {:.3} %, max {:.3} %{}",
             c.fit.model.name(),
             c.fit.points,
@@ -680,17 +796,21 @@ fn run_fit_band(a: &FitBandArgs<'_>) -> Result<i32> {
             if c.fit.stable { "" } else { "  WARNING: not stable (dP/dλ ≤ 0) over the fitted range" }
         );
         for (i, n) in c.fit.names.iter().enumerate() {
-            println!("  {n:<7} = {:>14.6e} ± {:.2e}", c.fit.parameters[i], c.fit.std_errors[i]);
+            say!("  {n:<7} = {:>14.6e} ± {:.2e}", c.fit.parameters[i], c.fit.std_errors[i]);
         }
-        println!("cycles: {}", c.cycles);
+        say!("cycles: {}", c.cycles);
         if let Some(s) = &c.softening {
-            println!(
+            say!(
                 "softening: F_n = {:.4} N (1 + {:.4} e^(-(n-1)/{:.3})); steady-state factor {:.4}, within 1 % from cycle {}",
-                s.f_inf_n, s.a, s.n_c, s.steady_state_factor, s.cycles_to_steady
+                s.f_inf_n,
+                s.a,
+                s.n_c,
+                s.steady_state_factor,
+                s.cycles_to_steady
             );
         }
         if let Some(z) = &c.zfls {
-            println!(
+            say!(
                 "zero-free-length view: best line k = {:.4} N/m, free length {:.4} m; F = {:.4}·L within {:.0} % for L = {:.4}–{:.4} m",
                 z.k,
                 z.free_length,
@@ -701,9 +821,14 @@ fn run_fit_band(a: &FitBandArgs<'_>) -> Result<i32> {
             );
         }
         for p in &c.relaxation {
-            println!(
+            say!(
                 "{} hold at t = {:.1} s for {:.0} s: y∞ = {:.4}, τ = {:?} s, amplitudes {:?}",
-                p.quantity, p.start_time_s, p.duration_s, p.y_inf, p.time_constants_s, p.amplitudes
+                p.quantity,
+                p.start_time_s,
+                p.duration_s,
+                p.y_inf,
+                p.time_constants_s,
+                p.amplitudes
             );
         }
     }
@@ -717,16 +842,16 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
         Err(e) => {
             use clap::error::ErrorKind;
             if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
-                print!("{e}");
+                say_raw!("{e}");
                 return 0;
             }
             if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                eprint!("{e}");
+                warn_raw!("{e}");
                 return 2;
             }
             let text = e.render().to_string();
             let first = text.lines().next().unwrap_or("error: bad arguments").trim_start_matches("error: ");
-            eprintln!("poise: {first} (see `poise --help`)");
+            warn!("poise: {first} (see `poise --help`)");
             return 2;
         }
     };
@@ -748,6 +873,9 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
         Command::Ideal { project, set, phi1, phi3, ms, ss, json } => {
             run_ideal(project.as_deref(), set, *phi1, phi3, *ms, *ss, *json)
         }
+        Command::Compare { rig, project, columns, json } => {
+            run_compare(rig, project.as_deref(), columns.as_deref(), *json)
+        }
         Command::FitBand { data, length0, area, strands, model, columns, cycle, min_stretch, tol, json } => {
             run_fit_band(&FitBandArgs {
                 data,
@@ -767,7 +895,7 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
         Ok(code) => code,
         Err(e) => {
             let msg = format!("{e:#}");
-            eprintln!("poise: {}", msg.replace('\n', " "));
+            warn!("poise: {}", msg.replace('\n', " "));
             2
         }
     }

@@ -31,6 +31,8 @@ pub enum Quantity {
     Strain,
     /// Anything else (angles, channel counts, …): kept, unconverted.
     Other,
+    /// A column of labels (`A`, `D1`, `P2`): its cells are in [`Column::text`].
+    Text,
 }
 
 /// A unit recognised in a header, with its factor to SI.
@@ -61,6 +63,9 @@ pub fn parse_unit(token: &str) -> Option<Unit> {
         "kgf" => (Quantity::Force, 9.806_65),
         "%" => (Quantity::Strain, 1e-2),
         "mm/mm" | "m/m" | "-" => (Quantity::Strain, 1.0),
+        // Angles stay in degrees: rig tables are read at the UI edge.
+        "deg" | "°" | "degree" | "degrees" => (Quantity::Other, 1.0),
+        "text" | "label" => (Quantity::Text, 1.0),
         _ => return None,
     };
     Some(Unit { symbol: t.to_string(), quantity, to_si })
@@ -109,7 +114,11 @@ pub struct Column {
     pub name: String,
     pub unit: Option<Unit>,
     pub quantity: Quantity,
+    /// Numbers in SI (NaN in a text column).
     pub values: Vec<f64>,
+    /// The cells of a text column (empty for numeric columns).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub text: Vec<String>,
 }
 
 /// An imported table.
@@ -179,8 +188,9 @@ fn decode(bytes: &[u8]) -> (String, &'static str) {
     (s.into_owned(), "latin-1")
 }
 
-/// Splits a line on `delim`, honouring double quotes; fields are trimmed and unquoted.
-fn split_fields(line: &str, delim: char, out: &mut Vec<String>) {
+/// Splits a line on `delim`, honouring double quotes; fields are trimmed and unquoted, and
+/// trailing empty fields dropped. Returns the number of fields before that.
+fn split_fields(line: &str, delim: char, out: &mut Vec<String>) -> usize {
     out.clear();
     let mut field = String::new();
     let mut quoted = false;
@@ -201,10 +211,12 @@ fn split_fields(line: &str, delim: char, out: &mut Vec<String>) {
         }
     }
     out.push(field.trim().to_string());
+    let raw = out.len();
     // Trailing empty columns.
     while out.len() > 1 && out.last().is_some_and(|f| f.is_empty()) {
         out.pop();
     }
+    raw
 }
 
 /// Parses a number, with a decimal comma when `decimal_comma`.
@@ -226,13 +238,43 @@ fn is_comment(line: &str) -> bool {
     t.starts_with('#') || t.starts_with("//") || t.starts_with(';')
 }
 
-/// The numeric fields of a line, or `None` when it is not a data row.
-fn numeric_row(line: &str, delim: char, decimal_comma: bool, buf: &mut Vec<String>) -> Option<Vec<f64>> {
-    split_fields(line, delim, buf);
-    if buf.len() < 2 {
+/// The fields of a data row: numbers (NaN for text cells) and the mask of text cells, or `None`
+/// when the line is not a data row (fewer than two numbers, more text than numbers, an empty
+/// cell, or more than 64 columns).
+fn parse_row(line: &str, delim: char, decimal_comma: bool, buf: &mut Vec<String>) -> Option<(Vec<f64>, u64, usize)> {
+    let raw = split_fields(line, delim, buf);
+    if buf.len() < 2 || buf.len() > 64 {
         return None;
     }
-    buf.iter().map(|f| parse_number(f, decimal_comma)).collect()
+    let mut mask = 0u64;
+    let mut numbers = 0;
+    let mut out = Vec::with_capacity(buf.len());
+    for (i, f) in buf.iter().enumerate() {
+        match parse_number(f, decimal_comma) {
+            Some(v) => {
+                numbers += 1;
+                out.push(v);
+            }
+            // An empty cell is a missing number.
+            None if f.is_empty() => out.push(f64::NAN),
+            None => {
+                mask |= 1 << i;
+                out.push(f64::NAN);
+            }
+        }
+    }
+    (numbers >= 2 && numbers * 2 >= buf.len()).then_some((out, mask, raw))
+}
+
+/// Whether a row of `len` cells (`raw` with its trailing empty ones) with text mask `m` belongs
+/// to a table of `ncols` columns with text mask `text_mask`: trailing cells may be empty, but
+/// must be there (a row cut short is not read).
+fn fits(len: usize, raw: usize, m: u64, ncols: usize, text_mask: u64) -> bool {
+    if len > ncols || len == 0 || raw < ncols {
+        return false;
+    }
+    let prefix = if len >= 64 { u64::MAX } else { (1u64 << len) - 1 };
+    m == text_mask & prefix && (text_mask & !prefix) == 0
 }
 
 /// Options of [`import_reader`].
@@ -244,20 +286,41 @@ pub struct ImportOptions {
 
 /// Chooses the delimiter and decimal separator that read the most lines of the head as data rows
 /// with one consistent number of columns.
-fn detect_format(lines: &[&str]) -> Option<(char, bool, usize)> {
-    let mut best: Option<(usize, char, bool, usize)> = None;
+/// The most common row shape (columns, text mask) among the head's data rows.
+fn modal_shape(lines: &[&str], delim: char, comma: bool, buf: &mut Vec<String>) -> Option<((usize, u64), usize)> {
+    let mut counts = std::collections::HashMap::new();
+    for l in lines.iter().take(400) {
+        if let Some((r, mask, _)) = parse_row(l, delim, comma, buf) {
+            *counts.entry((r.len(), mask)).or_insert(0usize) += 1;
+        }
+    }
+    let ((n0, m0), count) =
+        counts.iter().max_by_key(|((c, m), n)| (**n, *c, std::cmp::Reverse(*m))).map(|(k, v)| (*k, *v))?;
+    // Rows whose last cells are empty come out shorter: the table is as wide as the longest row
+    // that agrees with the commonest one on its text columns.
+    let prefix = |m: u64, n: usize| if n >= 64 { m } else { m & ((1u64 << n) - 1) };
+    let width = counts
+        .iter()
+        .filter(|((c, m), _)| *c >= n0 && prefix(*m, n0) == m0 && (*m >> n0) == 0)
+        .map(|((c, _), _)| *c)
+        .max()
+        .unwrap_or(n0);
+    let total = counts
+        .iter()
+        .filter(|((c, m), _)| prefix(*m, (*c).min(width)) == prefix(m0, (*c).min(width)))
+        .map(|(_, n)| *n)
+        .sum::<usize>();
+    Some(((width, m0), total.max(count)))
+}
+
+fn detect_format(lines: &[&str]) -> Option<(char, bool, (usize, u64))> {
+    let mut best: Option<(usize, char, bool, (usize, u64))> = None;
     let mut buf = Vec::new();
     for (delim, comma) in [(',', false), (';', false), (';', true), ('\t', false), ('\t', true), (',', true)] {
-        let mut counts = std::collections::HashMap::new();
-        for l in lines.iter().take(400) {
-            if let Some(r) = numeric_row(l, delim, comma, &mut buf) {
-                *counts.entry(r.len()).or_insert(0usize) += 1;
-            }
-        }
-        if let Some((&cols, &n)) = counts.iter().max_by_key(|(c, n)| (**n, **c)) {
+        if let Some((shape, n)) = modal_shape(lines, delim, comma, &mut buf) {
             // Prefer the point as decimal separator on a tie.
             if best.is_none_or(|b| n > b.0) {
-                best = Some((n, delim, comma, cols));
+                best = Some((n, delim, comma, shape));
             }
         }
     }
@@ -282,17 +345,11 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
     let carry = head.split_off(cut);
     let (text, encoding) = decode(&head);
     let lines: Vec<&str> = text.split('\n').map(|l| l.strip_suffix('\r').unwrap_or(l)).collect();
-    let (delim, decimal_comma, ncols) = match opts.delimiter {
+    let (delim, decimal_comma, (ncols, text_mask)) = match opts.delimiter {
         Some(d) => {
-            let mut counts = std::collections::HashMap::new();
             let mut buf = Vec::new();
-            for l in lines.iter().take(400) {
-                if let Some(r) = numeric_row(l, d, d != ',', &mut buf) {
-                    *counts.entry(r.len()).or_insert(0usize) += 1;
-                }
-            }
-            let cols = counts.into_iter().max_by_key(|(c, n)| (*n, *c)).map(|(c, _)| c);
-            (d, d != ',', cols.ok_or_else(|| CoreError::Import(format!("no data rows with delimiter {d:?}")))?)
+            let shape = modal_shape(&lines, d, d != ',', &mut buf).map(|s| s.0);
+            (d, d != ',', shape.ok_or_else(|| CoreError::Import(format!("no data rows with delimiter {d:?}")))?)
         }
         None => detect_format(&lines).ok_or_else(|| {
             CoreError::Import(format!(
@@ -305,7 +362,10 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
     let mut buf = Vec::new();
     let first = lines
         .iter()
-        .position(|l| numeric_row(l, delim, decimal_comma, &mut buf).is_some_and(|r| r.len() == ncols))
+        .position(|l| {
+            parse_row(l, delim, decimal_comma, &mut buf)
+                .is_some_and(|(r, m, raw)| fits(r.len(), raw, m, ncols, text_mask))
+        })
         .ok_or_else(|| CoreError::Import("no data rows found".into()))?;
 
     // Names and units rows: the non-blank, non-comment lines just above the data.
@@ -338,14 +398,18 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
         .map(|i| {
             let unit = units[i].clone().or_else(|| unit_in_name(&names[i]));
             let by_name = quantity_of_name(&names[i]);
-            let quantity = match (&unit, by_name) {
-                // A length unit on a column named as a length is a length, not an extension.
-                (Some(u), Some(Quantity::Length)) if u.quantity == Quantity::Extension => Quantity::Length,
-                (Some(u), _) => u.quantity,
-                (None, Some(q)) => q,
-                (None, None) => Quantity::Other,
+            let quantity = if text_mask & (1 << i) != 0 {
+                Quantity::Text
+            } else {
+                match (&unit, by_name) {
+                    // A length unit on a column named as a length is a length, not an extension.
+                    (Some(u), Some(Quantity::Length)) if u.quantity == Quantity::Extension => Quantity::Length,
+                    (Some(u), _) => u.quantity,
+                    (None, Some(q)) => q,
+                    (None, None) => Quantity::Other,
+                }
             };
-            Column { name: names[i].clone(), unit, quantity, values: Vec::new() }
+            Column { name: names[i].clone(), unit, quantity, values: Vec::new(), text: Vec::new() }
         })
         .collect();
 
@@ -355,10 +419,16 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
         if line.trim().is_empty() || is_comment(line) {
             return Ok(());
         }
-        match numeric_row(line, delim, decimal_comma, buf) {
-            Some(r) if r.len() == ncols => {
-                for (c, v) in columns.iter_mut().zip(r) {
+        match parse_row(line, delim, decimal_comma, buf) {
+            Some((r, m, raw)) if fits(r.len(), raw, m, ncols, text_mask) => {
+                let n = r.len();
+                for (i, c) in columns.iter_mut().enumerate() {
+                    // Cells missing at the end of a row are empty.
+                    let v = if i < n { r[i] } else { f64::NAN };
                     c.values.push(v * c.unit.as_ref().map_or(1.0, |u| u.to_si));
+                    if text_mask & (1 << i) != 0 {
+                        c.text.push(buf.get(i).cloned().unwrap_or_default());
+                    }
                 }
             }
             _ => {
@@ -479,6 +549,16 @@ mod tests {
         let t = import_reader(&latin[..], &ImportOptions::default()).unwrap();
         assert!(t.encoding == "latin-1" || t.encoding == "gbk");
         assert_eq!(t.rows(), 1);
+    }
+
+    #[test]
+    fn text_columns_are_kept() {
+        let t = table("type,seq,phi1,phi3,elbow\nA,D1,90,110,12.5\nA,D1,90,90,13.0\nB,U2,45,30,x\n");
+        assert_eq!(t.rows(), 2);
+        assert_eq!(t.columns[0].quantity, Quantity::Text);
+        assert_eq!(t.columns[1].text, vec!["D1", "D1"]);
+        assert_eq!(t.columns[4].values, vec![12.5, 13.0]);
+        assert_eq!(t.rows_skipped, vec![4]);
     }
 
     #[test]

@@ -24,6 +24,7 @@ pub mod param;
 pub mod poly;
 pub mod project;
 pub mod rational;
+pub mod rig;
 pub mod rng;
 pub mod solve;
 pub mod synth;

@@ -1,0 +1,368 @@
+//! Test-rig measurements of an arm support: import in both conventions, comparison with the
+//! ideal lines (deviation, RMS and maximum per set and per elevation region, hysteresis between
+//! downward and upward runs, repeatability), and the predicted line of a prototype whose springs
+//! are real bands.
+//!
+//! Angles are in degrees here, as the rig and its tables give them: φ1 elbow flexion, φ2 the
+//! orientation of the flexion plane (0° type A, a second force at the wrist for type B), φ3 the
+//! elevation of the upper arm (0° hanging down, 90° horizontal), φ4 the orientation of the
+//! elevation plane.
+
+use serde::{Deserialize, Serialize};
+
+use crate::arm::{ArmDesign, Rig};
+use crate::error::{CoreError, Result};
+use crate::import::{Quantity, Table};
+use crate::material::{Material, SpringBands};
+
+/// One rig reading.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RigPoint {
+    pub phi1_deg: f64,
+    pub phi2_deg: f64,
+    pub phi3_deg: f64,
+    pub phi4_deg: f64,
+    /// `A` (one force at the elbow) or `B` (forces at the elbow and the wrist).
+    pub kind: char,
+    /// `D1`, `U1`, `D2`, `U2`: down or up, repetition 1 or 2.
+    pub sequence: String,
+    pub f_elbow_n: f64,
+    /// The wrist force (type B).
+    pub f_wrist_n: Option<f64>,
+}
+
+/// Which convention a rig table uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Convention {
+    /// The paper's states: φ1…φ4, type, sequence, force at elbow, force at wrist.
+    PaperStates,
+    /// The rig's raw tables: plane P1/P2, elbow angle α, x, y, e, w, D1/U1/D2/U2.
+    RawTable,
+}
+
+fn col(t: &Table, names: &[&str]) -> Option<usize> {
+    t.columns.iter().position(|c| {
+        let n = c.name.trim().to_lowercase();
+        names.iter().any(|k| {
+            n == *k
+                || n.starts_with(&format!("{k} "))
+                || n.starts_with(&format!("{k}("))
+                || n.starts_with(&format!("{k} ["))
+        })
+    })
+}
+
+fn need(t: &Table, names: &[&str], what: &str) -> Result<usize> {
+    col(t, names)
+        .ok_or_else(|| CoreError::Import(format!("rig table: no {what} column (looked for {})", names.join(", "))))
+}
+
+fn text_or_number(t: &Table, c: usize, r: usize) -> String {
+    let col = &t.columns[c];
+    if col.quantity == Quantity::Text { col.text[r].trim().to_string() } else { format!("{}", col.values[r]) }
+}
+
+/// Reads rig points from an imported table in either convention (recognised by its column names).
+pub fn rig_points(t: &Table) -> Result<(Convention, Vec<RigPoint>)> {
+    let num = |c: usize, r: usize| t.columns[c].values[r];
+    let mut out = Vec::new();
+    if col(t, &["phi1", "φ1"]).is_some() {
+        let (p1, p2, p3, p4) = (
+            need(t, &["phi1", "φ1"], "φ1")?,
+            need(t, &["phi2", "φ2"], "φ2")?,
+            need(t, &["phi3", "φ3"], "φ3")?,
+            need(t, &["phi4", "φ4"], "φ4")?,
+        );
+        let (ty, seq) = (need(t, &["type"], "type")?, need(t, &["sequence", "seq"], "sequence")?);
+        let (fe, fw) = (
+            need(t, &["f_elbow", "elbow", "force at elbow"], "elbow force")?,
+            col(t, &["f_wrist", "wrist", "force at wrist"]),
+        );
+        for r in 0..t.rows() {
+            let kind = text_or_number(t, ty, r).chars().next().unwrap_or('A').to_ascii_uppercase();
+            let w = fw.map(|c| num(c, r)).filter(|v| v.is_finite());
+            out.push(RigPoint {
+                phi1_deg: num(p1, r),
+                phi2_deg: num(p2, r),
+                phi3_deg: num(p3, r),
+                phi4_deg: num(p4, r),
+                kind,
+                sequence: text_or_number(t, seq, r).to_uppercase(),
+                f_elbow_n: num(fe, r),
+                f_wrist_n: if kind == 'B' { w } else { None },
+            });
+        }
+        return check(Convention::PaperStates, out);
+    }
+    if col(t, &["plane"]).is_some() {
+        let plane = need(t, &["plane"], "plane")?;
+        let alpha = need(t, &["alpha", "α", "elbow angle"], "elbow angle α")?;
+        let (x, y) = (need(t, &["x"], "x")?, need(t, &["y"], "y")?);
+        let (e, w) = (need(t, &["e"], "e")?, col(t, &["w"]));
+        let seq = need(t, &["run", "sequence", "seq", "label"], "run label")?;
+        for r in 0..t.rows() {
+            let p = text_or_number(t, plane, r).to_uppercase();
+            let phi4 = match p.as_str() {
+                "P1" => 90.0,
+                "P2" => 45.0,
+                other => {
+                    return Err(CoreError::Import(format!("rig table row {}: plane `{other}` is not P1 or P2", r + 1)));
+                }
+            };
+            let wv = w.map(|c| num(c, r)).filter(|v| v.is_finite() && *v != 0.0);
+            out.push(RigPoint {
+                phi1_deg: 180.0 - num(alpha, r),
+                phi2_deg: num(x, r),
+                phi3_deg: 90.0 - num(y, r),
+                phi4_deg: phi4,
+                kind: if wv.is_some() { 'B' } else { 'A' },
+                sequence: text_or_number(t, seq, r).to_uppercase(),
+                f_elbow_n: num(e, r),
+                f_wrist_n: wv,
+            });
+        }
+        return check(Convention::RawTable, out);
+    }
+    Err(CoreError::Import(
+        "not a rig table: expected the paper's states (phi1…phi4, type, sequence, elbow, wrist) or the rig's raw table (plane, alpha, x, y, e, w, run)".into(),
+    ))
+}
+
+fn check(c: Convention, pts: Vec<RigPoint>) -> Result<(Convention, Vec<RigPoint>)> {
+    for (i, p) in pts.iter().enumerate() {
+        let ok = [p.phi1_deg, p.phi2_deg, p.phi3_deg, p.phi4_deg, p.f_elbow_n].iter().all(|v| v.is_finite());
+        if !ok {
+            return Err(CoreError::Import(format!("rig table row {}: a non-numeric angle or force", i + 1)));
+        }
+        if !matches!(p.kind, 'A' | 'B') {
+            return Err(CoreError::Import(format!("rig table row {}: type `{}` is not A or B", i + 1, p.kind)));
+        }
+        let s = p.sequence.as_bytes();
+        if !(s.len() == 2 && (s[0] == b'D' || s[0] == b'U') && s[1].is_ascii_digit()) {
+            return Err(CoreError::Import(format!(
+                "rig table row {}: run `{}` is not D1, U1, D2 or U2",
+                i + 1,
+                p.sequence
+            )));
+        }
+    }
+    if pts.is_empty() {
+        return Err(CoreError::Import("the rig table has no readings".into()));
+    }
+    Ok((c, pts))
+}
+
+/// The force a compared reading stands for: at the elbow, or at the wrist (type B).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Site {
+    Elbow,
+    Wrist,
+}
+
+/// One compared force.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Compared {
+    pub phi3_deg: f64,
+    pub sequence: String,
+    pub site: Site,
+    pub measured_n: f64,
+    pub ideal_n: f64,
+    /// With the springs' real band law (where the project has band materials).
+    pub predicted_n: Option<f64>,
+    pub deviation_n: f64,
+}
+
+/// RMS and maximum |deviation| (N).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct Stats {
+    pub rms: f64,
+    pub max: f64,
+    pub n: usize,
+}
+
+fn stats<'a>(it: impl Iterator<Item = &'a Compared>) -> Stats {
+    let d: Vec<f64> = it.map(|c| c.deviation_n).collect();
+    if d.is_empty() {
+        return Stats::default();
+    }
+    Stats {
+        rms: (d.iter().map(|x| x * x).sum::<f64>() / d.len() as f64).sqrt(),
+        max: d.iter().map(|x| x.abs()).fold(0.0, f64::max),
+        n: d.len(),
+    }
+}
+
+/// A measurement set: fixed φ1, φ2, φ4 and type.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SetComparison {
+    pub phi1_deg: f64,
+    pub phi2_deg: f64,
+    pub phi4_deg: f64,
+    pub kind: char,
+    pub points: Vec<Compared>,
+    pub all: Stats,
+    /// φ3 ≤ 70°.
+    pub low: Stats,
+    /// φ3 ≥ 90°.
+    pub high: Stats,
+    /// Mean (up − down)/2 over the same φ3, repetition and site: the friction estimate (N).
+    pub hysteresis_n: Option<f64>,
+    /// RMS difference between the two repetitions at the same φ3, direction and site (N).
+    pub repeatability_n: Option<f64>,
+}
+
+/// Spring torques (N·m) about the shoulder and the elbow of the arm-as-linkage at a rig pose,
+/// from each spring's tension: ideal ZFLS k·L, or the bands' law where the spring is banded.
+fn spring_torques(
+    arm: &ArmDesign,
+    phi1_deg: f64,
+    phi3_deg: f64,
+    materials: &[Material],
+    bands: &[SpringBands],
+) -> Result<(f64, f64)> {
+    let (design, _) = arm.as_linkage()?;
+    let th2 = (phi3_deg - 90.0).to_radians();
+    let th3 = th2 + phi1_deg.to_radians();
+    let g = design.geometry(&[th2, th3]);
+    let elbow = g.joints[1];
+    let (mut ts, mut te) = (0.0, 0.0);
+    for (j, (a, b)) in g.springs.iter().enumerate() {
+        let d = [b[0] - a[0], b[1] - a[1]];
+        let l = (d[0] * d[0] + d[1] * d[1]).sqrt();
+        let k = design.get(crate::param::Param::K(j + 1));
+        let tension = match bands.iter().find(|s| s.spring == j + 1) {
+            Some(sb) => {
+                let m = materials
+                    .iter()
+                    .find(|m| m.name == sb.material)
+                    .ok_or_else(|| CoreError::Fit(format!("no material named `{}`", sb.material)))?;
+                sb.bands as f64
+                    * m.band_force(l + sb.mount_offset_m)
+                        .ok_or_else(|| CoreError::Fit(format!("material `{}` is not fitted", m.name)))?
+            }
+            None => k * l,
+        };
+        if l > 0.0 {
+            let f = [-tension * d[0] / l, -tension * d[1] / l];
+            let cross = |r: [f64; 2]| r[0] * f[1] - r[1] * f[0];
+            ts += cross(*b);
+            te += cross([b[0] - elbow[0], b[1] - elbow[1]]);
+        }
+    }
+    Ok((ts, te))
+}
+
+/// The rig forces the springs supply at a pose: (type A elbow force, type B elbow, type B wrist).
+/// With ideal springs these are the ideal lines.
+pub fn supplied_forces(
+    arm: &ArmDesign,
+    rig: &Rig,
+    phi1_deg: f64,
+    phi3_deg: f64,
+    materials: &[Material],
+    bands: &[SpringBands],
+) -> Result<(f64, f64, f64)> {
+    // With the lower arm vertical its weight has no lever about the elbow and the wrist force
+    // is 0/0: take the limit from both sides.
+    if (phi1_deg + phi3_deg).to_radians().sin().abs() < 1e-9 {
+        let a = supplied_forces(arm, rig, phi1_deg, phi3_deg - 1e-3, materials, bands)?;
+        let b = supplied_forces(arm, rig, phi1_deg, phi3_deg + 1e-3, materials, bands)?;
+        return Ok(((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0, (a.2 + b.2) / 2.0));
+    }
+    let (ts, te) = spring_torques(arm, phi1_deg, phi3_deg, materials, bands)?;
+    let (l, s2, g) = (arm.get("L"), arm.get("s2"), arm.get("g"));
+    let (s3, s13) = (phi3_deg.to_radians().sin(), (phi1_deg + phi3_deg).to_radians().sin());
+    let structure = rig.ms_kg * g * rig.ss_m / l;
+    let f_a = ts / (l * s3) - structure;
+    let f_b2 = te / (s2 * s13);
+    let f_b1 = (ts - f_b2 * (l * s3 + s2 * s13)) / (l * s3) - structure;
+    Ok((f_a, f_b1, f_b2))
+}
+
+/// Compares rig points with the ideal lines (and the predicted line when springs are banded).
+pub fn compare(
+    arm: &ArmDesign,
+    rig: &Rig,
+    points: &[RigPoint],
+    materials: &[Material],
+    bands: &[SpringBands],
+) -> Result<Vec<SetComparison>> {
+    let mut sets: Vec<SetComparison> = Vec::new();
+    for p in points {
+        let key = |s: &SetComparison| {
+            s.phi1_deg == p.phi1_deg && s.phi2_deg == p.phi2_deg && s.phi4_deg == p.phi4_deg && s.kind == p.kind
+        };
+        let idx = match sets.iter().position(key) {
+            Some(i) => i,
+            None => {
+                sets.push(SetComparison {
+                    phi1_deg: p.phi1_deg,
+                    phi2_deg: p.phi2_deg,
+                    phi4_deg: p.phi4_deg,
+                    kind: p.kind,
+                    points: Vec::new(),
+                    all: Stats::default(),
+                    low: Stats::default(),
+                    high: Stats::default(),
+                    hysteresis_n: None,
+                    repeatability_n: None,
+                });
+                sets.len() - 1
+            }
+        };
+        let ideal = arm.ideal(rig, p.phi1_deg, p.phi3_deg);
+        let predicted = if bands.is_empty() {
+            None
+        } else {
+            Some(supplied_forces(arm, rig, p.phi1_deg, p.phi3_deg, materials, bands)?)
+        };
+        let mut push = |site: Site, measured: f64, ideal: f64, predicted: Option<f64>| {
+            sets[idx].points.push(Compared {
+                phi3_deg: p.phi3_deg,
+                sequence: p.sequence.clone(),
+                site,
+                measured_n: measured,
+                ideal_n: ideal,
+                predicted_n: predicted,
+                deviation_n: measured - ideal,
+            });
+        };
+        if p.kind == 'A' {
+            push(Site::Elbow, p.f_elbow_n, ideal.f_a, predicted.map(|x| x.0));
+        } else {
+            push(Site::Elbow, p.f_elbow_n, ideal.f_b1, predicted.map(|x| x.1));
+            if let Some(w) = p.f_wrist_n {
+                push(Site::Wrist, w, ideal.f_b2, predicted.map(|x| x.2));
+            }
+        }
+    }
+    for s in &mut sets {
+        s.all = stats(s.points.iter());
+        s.low = stats(s.points.iter().filter(|c| c.phi3_deg <= 70.0));
+        s.high = stats(s.points.iter().filter(|c| c.phi3_deg >= 90.0));
+        let find = |seq: &str, c: &Compared| {
+            s.points
+                .iter()
+                .find(|o| o.sequence == seq && o.phi3_deg == c.phi3_deg && o.site == c.site)
+                .map(|o| o.measured_n)
+        };
+        let hyst: Vec<f64> = s
+            .points
+            .iter()
+            .filter(|c| c.sequence.starts_with('D'))
+            .filter_map(|c| find(&format!("U{}", &c.sequence[1..]), c).map(|u| (u - c.measured_n) / 2.0))
+            .collect();
+        s.hysteresis_n = (!hyst.is_empty()).then(|| hyst.iter().sum::<f64>() / hyst.len() as f64);
+        let rep: Vec<f64> = s
+            .points
+            .iter()
+            .filter(|c| c.sequence.ends_with('1'))
+            .filter_map(|c| find(&format!("{}2", &c.sequence[..1]), c).map(|m2| m2 - c.measured_n))
+            .collect();
+        s.repeatability_n =
+            (!rep.is_empty()).then(|| (rep.iter().map(|x| x * x).sum::<f64>() / rep.len() as f64).sqrt());
+    }
+    Ok(sets)
+}
