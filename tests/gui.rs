@@ -428,3 +428,60 @@ fn bands_unit_override() {
     let l = with_units(&t, [0, 1, 2], &[None, Some(poise_app::panels::bands::LENGTH_MM.into()), None]);
     assert_eq!(l.columns[1].quantity, poise_core::import::Quantity::Length);
 }
+
+fn arm_workbench() -> Workbench {
+    let p = poise_core::examples::example("arm-support").unwrap();
+    Workbench::new(Document::from_project(p, None).unwrap(), prefs())
+}
+
+#[test]
+fn arm_form_edits_the_linkage_and_solves_masses() {
+    let mut wb = arm_workbench();
+    assert!(wb.live.balanced());
+    let k1 = wb.doc.design().get(Param::K(1));
+    wb.apply(poise_app::workbench::Action::SetArm("k".into(), 600.0));
+    assert!((wb.doc.design().get(Param::K(1)) - 600.0 * 2.0 / 3.0).abs() < 1e-9, "the linkage follows the arm");
+    assert!(!wb.live.balanced());
+    wb.apply(poise_app::workbench::Action::SolveArm(vec!["m1".into(), "m2".into()]));
+    assert!(wb.live.balanced(), "{}", wb.message.text);
+    wb.run(poise_app::commands::Command::Undo);
+    wb.run(poise_app::commands::Command::Undo);
+    assert_eq!(wb.doc.design().get(Param::K(1)), k1);
+    assert!(wb.live.balanced());
+    // A solve that cannot succeed changes nothing.
+    let before = wb.doc.design().clone();
+    wb.apply(poise_app::workbench::Action::SolveArm(vec!["k".into()]));
+    assert!(wb.message.is_error);
+    assert_eq!(wb.doc.design(), &before);
+    let h = harness(wb, WINDOW, PanelKind::All);
+    h.get_by_label("Arm support");
+    h.get_by_label("Solve masses");
+}
+
+#[test]
+fn measurements_compare_and_export() {
+    let mut wb = arm_workbench();
+    let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv");
+    wb.apply(poise_app::workbench::Action::MeasureImport(rig));
+    wb.bands_wait();
+    assert_eq!(wb.measure.convention, poise_core::rig::Convention::RawTable);
+    assert_eq!(wb.measure.sets.len(), 12, "{:?}", wb.measure.error);
+    let dir = temp("measure");
+    wb.export_measurements_csv(&dir.join("cmp.csv")).unwrap();
+    let csv = std::fs::read_to_string(dir.join("cmp.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 6 * 20 + 6 * 40);
+    // A wrong mapping: an error, no statistics, and nothing else changed.
+    wb.measure.mapping.swap(0, 6);
+    wb.apply(poise_app::workbench::Action::MeasureRecompute);
+    assert!(wb.measure.error.is_some() && wb.measure.sets.is_empty());
+    wb.measure.mapping.swap(0, 6);
+    wb.apply(poise_app::workbench::Action::MeasureRecompute);
+    assert_eq!(wb.measure.sets.len(), 12);
+    wb.tab = poise_app::workbench::Tab::Measurements;
+    // The status line names the temporary file: keep it out of the picture.
+    wb.message = Default::default();
+    let mut h = harness(wb, [1280.0, 800.0], PanelKind::All);
+    h.get_by_label("Export CSV");
+    snapshot(&mut h, "window_measurements");
+    let _ = std::fs::remove_dir_all(dir);
+}

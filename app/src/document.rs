@@ -24,6 +24,8 @@ pub struct Document {
     saved_revision: u64,
     /// A drag in progress: each parameter's value before the drag began.
     preview: BTreeMap<Param, f64>,
+    /// An arm-form drag in progress: further changes of this label extend its undo step.
+    arm_drag: Option<String>,
 }
 
 impl Document {
@@ -40,6 +42,7 @@ impl Document {
             revision: 1,
             saved_revision: 1,
             preview: BTreeMap::new(),
+            arm_drag: None,
         })
     }
 
@@ -87,6 +90,40 @@ impl Document {
 
     pub fn undo_stack(&self) -> &UndoStack {
         &self.undo
+    }
+
+    pub fn arm(&self) -> Option<&poise_core::project::ArmSpec> {
+        self.project.arm.as_ref()
+    }
+
+    /// Sets the arm parameters and the linkage built from them, as one undo step.
+    pub fn set_arm(&mut self, label: &str, arm: poise_core::project::ArmSpec, design: Design) {
+        self.commit_preview();
+        let snap = |d: &Design, u: &[Param], b: &[SpringBands]| Snapshot {
+            design: d.clone(),
+            unknowns: u.to_vec(),
+            spring_bands: b.to_vec(),
+        };
+        let before =
+            Box::new((self.project.arm.clone(), snap(&self.design, &self.unknowns, &self.project.spring_bands)));
+        let after = Box::new((Some(arm), snap(&design, &[], &self.project.spring_bands)));
+        // One drag of an arm field is one undo step: extend the step the drag began.
+        if self.arm_drag.as_deref() == Some(label)
+            && let Some(Edit::Arm { label: l, after: a, .. }) = self.undo.last_mut()
+            && l == label
+        {
+            let edit = Edit::Arm { label: label.to_string(), before: before.clone(), after: after.clone() };
+            *a = after;
+            self.apply_raw(&edit, true);
+            return;
+        }
+        self.apply(Edit::Arm { label: label.to_string(), before, after });
+        self.arm_drag = Some(label.to_string());
+    }
+
+    /// Ends an arm-form drag (nothing is held any more).
+    pub fn end_arm_drag(&mut self) {
+        self.arm_drag = None;
     }
 
     pub fn materials(&self) -> &[Material] {
@@ -154,6 +191,13 @@ impl Document {
                 self.design = s.design.clone();
                 self.unknowns = s.unknowns.clone();
                 self.project.spring_bands = s.spring_bands.clone();
+            }
+            Edit::Arm { before, after, .. } => {
+                let (arm, snap) = if forward { &**after } else { &**before };
+                self.project.arm = arm.clone();
+                self.design = snap.design.clone();
+                self.unknowns = snap.unknowns.clone();
+                self.project.spring_bands = snap.spring_bands.clone();
             }
             Edit::Bands { before, after, .. } => {
                 let s = if forward { after } else { before };

@@ -30,6 +30,12 @@ pub enum Edit {
     SetUnknown { param: Param, unknown: bool },
     /// Links or springs added or removed: parameters are renumbered, so before and after are kept.
     Structure { label: String, before: Box<Snapshot>, after: Box<Snapshot> },
+    /// The arm-support parameters changed, and with them the linkage.
+    Arm {
+        label: String,
+        before: Box<(Option<poise_core::project::ArmSpec>, Snapshot)>,
+        after: Box<(Option<poise_core::project::ArmSpec>, Snapshot)>,
+    },
     /// Band materials or banded springs added, refitted or removed.
     Bands { label: String, before: Box<BandsState>, after: Box<BandsState> },
 }
@@ -53,7 +59,7 @@ impl Edit {
             }
             Edit::SetUnknown { param, unknown: true } => format!("make {param} unknown"),
             Edit::SetUnknown { param, unknown: false } => format!("make {param} known"),
-            Edit::Structure { label, .. } | Edit::Bands { label, .. } => label.clone(),
+            Edit::Structure { label, .. } | Edit::Bands { label, .. } | Edit::Arm { label, .. } => label.clone(),
         }
     }
 }
@@ -76,6 +82,11 @@ impl UndoStack {
             self.undo.remove(0);
         }
         self.redo.clear();
+    }
+
+    /// The last recorded edit, to extend a drag that is still going on.
+    pub fn last_mut(&mut self) -> Option<&mut Edit> {
+        self.undo.last_mut()
     }
 
     pub fn pop_undo(&mut self) -> Option<Edit> {

@@ -41,6 +41,13 @@ pub enum Action {
     BandsExportCsv,
     BandsExportPng,
     SetTab(Tab),
+    /// An arm parameter (SI) changed in the arm form: the linkage follows.
+    SetArm(String, f64),
+    SolveArm(Vec<String>),
+    MeasureImport(PathBuf),
+    MeasureRecompute,
+    MeasureExportCsv,
+    MeasureExportPng,
 }
 
 /// The workbench's main views.
@@ -49,12 +56,14 @@ pub enum Tab {
     #[default]
     Linkage,
     Bands,
+    Measurements,
 }
 
 /// What a background band job returns.
 #[derive(Debug)]
 enum BandJobResult {
     Imported(poise_core::import::Table),
+    ImportedRig(poise_core::import::Table),
     Fitted(Box<poise_core::material::Material>),
 }
 
@@ -74,6 +83,7 @@ pub enum PanelKind {
     Energy,
     Parameters,
     Bands,
+    Measurements,
 }
 
 impl std::str::FromStr for PanelKind {
@@ -159,6 +169,8 @@ pub struct Workbench {
     pub tab: Tab,
     pub bands: crate::panels::bands::BandsView,
     band_job: Option<BandJob>,
+    pub arm_view: crate::panels::arm::ArmView,
+    pub measure: crate::panels::measurements::MeasureView,
     title: String,
 }
 
@@ -179,6 +191,8 @@ impl Workbench {
             tab: Tab::Linkage,
             bands: Default::default(),
             band_job: None,
+            arm_view: Default::default(),
+            measure: Default::default(),
             title: String::new(),
         };
         wb.refresh();
@@ -478,6 +492,27 @@ impl Workbench {
                 }
             }
             Action::SetTab(t) => self.tab = t,
+            Action::SetArm(name, v) => self.set_arm_param(&name, v),
+            Action::SolveArm(unknowns) => self.solve_arm(&unknowns),
+            Action::MeasureImport(p) => {
+                self.measure.path = p.display().to_string();
+                self.start_band_job(format!("importing {}", p.display()), move || {
+                    poise_core::import::import_file(&p, &Default::default())
+                        .map(BandJobResult::ImportedRig)
+                        .map_err(|e| e.to_string())
+                });
+            }
+            Action::MeasureRecompute => self.recompute_measurements(),
+            Action::MeasureExportCsv => {
+                if let Some(p) = self.pick_export("csv") {
+                    let _ = self.export_measurements_csv(&p);
+                }
+            }
+            Action::MeasureExportPng => {
+                if let Some(p) = self.pick_export("png") {
+                    let _ = self.export_panel_png(&p, PanelKind::Measurements);
+                }
+            }
         }
         self.refresh();
     }
@@ -511,10 +546,16 @@ impl Workbench {
 
     /// Draws the Bands panel offscreen into a PNG.
     pub fn export_bands_png(&mut self, path: &Path) -> Result<()> {
+        self.export_panel_png(path, PanelKind::Bands)
+    }
+
+    /// Draws one panel of this workbench offscreen into a PNG.
+    pub fn export_panel_png(&mut self, path: &Path, panel: PanelKind) -> Result<()> {
         let r = Document::from_project(self.doc.to_project(), None).and_then(|doc| {
             let mut wb = Workbench::new(doc, self.prefs.clone());
             wb.bands = self.bands.clone();
-            let mut h = crate::render::harness(wb, [1200.0, 800.0], PanelKind::Bands, false);
+            wb.measure = self.measure.clone();
+            let mut h = crate::render::harness(wb, [1200.0, 800.0], panel, false);
             h.run_ok();
             let img = h.render().map_err(|e| anyhow::anyhow!("headless rendering failed: {e}"))?;
             img.save_with_format(path, image::ImageFormat::Png)
@@ -614,6 +655,12 @@ impl Workbench {
                 self.info(format!("Imported {} rows ({} unreadable)", t.rows(), t.rows_skipped_count));
                 self.bands.table = Some(Arc::new(t));
             }
+            Ok(BandJobResult::ImportedRig(t)) => {
+                self.info(format!("Imported {} rig rows ({} unreadable)", t.rows(), t.rows_skipped_count));
+                self.measure.table = Some(Arc::new(t));
+                self.measure.auto_map();
+                self.recompute_measurements();
+            }
             Ok(BandJobResult::Fitted(m)) => {
                 let mut mats = self.doc.materials().to_vec();
                 let label = format!("add material {}", m.name);
@@ -626,6 +673,77 @@ impl Workbench {
             Err(e) => self.error(format!("Band job failed, nothing changed: {e}")),
         }
         self.refresh();
+    }
+
+    // ---- arm support and measurements ----
+
+    fn set_arm_param(&mut self, name: &str, v: f64) {
+        let Some(spec) = self.doc.arm().cloned() else { return };
+        let Ok(arm) = spec.design() else { return };
+        let Some(new) = crate::panels::arm::with_param(&arm, name, v) else { return };
+        self.apply_arm(&format!("change arm {name}"), &spec, new);
+    }
+
+    fn apply_arm(&mut self, label: &str, spec: &poise_core::project::ArmSpec, arm: poise_core::arm::ArmDesign) {
+        match arm.as_linkage() {
+            Ok((design, _)) => {
+                let mut spec = spec.clone();
+                spec.parameters = arm.values().clone();
+                self.doc.set_arm(label, spec, design);
+                self.recompute_measurements();
+            }
+            Err(e) => self.error(format!("Cannot build the linkage: {e}")),
+        }
+    }
+
+    /// Solves the arm's design equations for one or two parameters; a failure changes nothing.
+    pub fn solve_arm(&mut self, unknowns: &[String]) {
+        let Some(spec) = self.doc.arm().cloned() else { return };
+        let Ok(mut arm) = spec.design() else { return };
+        let u: Vec<&str> = unknowns.iter().map(String::as_str).collect();
+        match arm.solve(&u) {
+            Ok(()) => {
+                self.apply_arm(&format!("solve arm for {}", u.join(", ")), &spec, arm);
+                self.info(format!("Solved the arm for {}", u.join(", ")));
+            }
+            Err(e) => self.error(format!("Not solved, nothing changed: {e}")),
+        }
+    }
+
+    /// Compares the imported rig readings with the ideal and predicted lines.
+    pub fn recompute_measurements(&mut self) {
+        let Some(t) = self.measure.mapped_table() else { return };
+        let Some(spec) = self.doc.arm() else {
+            self.measure.error = Some("not an arm-support project: no arm parameters or rig to compare with".into());
+            return;
+        };
+        let r = spec.design().and_then(|arm| {
+            let rig = spec.rig.unwrap_or(poise_core::arm::Rig { ms_kg: 0.0, ss_m: 0.0 });
+            let (_, pts) = poise_core::rig::rig_points(&t)?;
+            poise_core::rig::compare(&arm, &rig, &pts, self.doc.materials(), self.doc.spring_bands())
+        });
+        match r {
+            Ok(sets) => {
+                self.measure.selected = self.measure.selected.min(sets.len().saturating_sub(1));
+                self.measure.sets = sets;
+                self.measure.error = None;
+            }
+            Err(e) => {
+                self.measure.sets.clear();
+                self.measure.error = Some(e.to_string());
+            }
+        }
+    }
+
+    /// Writes the comparison as CSV (atomically).
+    pub fn export_measurements_csv(&mut self, path: &Path) -> Result<()> {
+        let csv = crate::panels::measurements::comparison_csv(&self.measure.sets);
+        let r = poise_core::project::atomic_write(path, csv.as_bytes()).map_err(anyhow::Error::from);
+        match &r {
+            Ok(()) => self.info(format!("Wrote {}", path.display())),
+            Err(e) => self.error(format!("Could not export: {e:#}")),
+        }
+        r
     }
 
     /// Waits for a band job (scripts and tests).
@@ -741,6 +859,11 @@ impl Workbench {
         if self.prefs.show_inspector && linkage_view {
             egui::Panel::right("inspector").resizable(true).default_size(230.0).show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
+                    if self.doc.arm().is_some() {
+                        panels::arm::ArmPanel { doc: &self.doc, view: &mut self.arm_view, actions: &mut actions }
+                            .ui(ui);
+                        ui.separator();
+                    }
                     panels::inspector::Inspector { doc: &self.doc, view: &self.view, actions: &mut actions }.ui(ui);
                     ui.separator();
                     panels::pose::PosePanel { view: &self.view, actions: &mut actions }.ui(ui);
@@ -767,6 +890,7 @@ impl Workbench {
                 for (t, name, tip) in [
                     (Tab::Linkage, "Linkage", "The linkage editor"),
                     (Tab::Bands, "Bands", "Characterise rubber bands and make springs of them"),
+                    (Tab::Measurements, "Measurements", "Compare test-rig readings with the ideal lines"),
                 ] {
                     if ui.selectable_label(self.tab == t, name).on_hover_text(tip).clicked() {
                         actions.push(Action::SetTab(t));
@@ -776,6 +900,7 @@ impl Workbench {
             match self.tab {
                 Tab::Linkage => self.editor_panel(ui, &mut actions),
                 Tab::Bands => self.bands_panel(ui, &mut actions),
+                Tab::Measurements => self.measurements_panel(ui, &mut actions),
             }
         });
         panels::dialogs::Dialogs { wb: self, actions: &mut actions }.ui(&ctx);
@@ -793,6 +918,12 @@ impl Workbench {
             actions,
         }
         .ui(ui);
+    }
+
+    fn measurements_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        let busy = self.band_busy();
+        let is_arm = self.doc.arm().is_some();
+        panels::measurements::MeasurementsPanel { view: &mut self.measure, is_arm, busy, actions }.ui(ui);
     }
 
     fn bands_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
@@ -828,6 +959,7 @@ impl Workbench {
             }
             PanelKind::Parameters => self.parameters_panel(ui, &mut actions),
             PanelKind::Bands => self.bands_panel(ui, &mut actions),
+            PanelKind::Measurements => self.measurements_panel(ui, &mut actions),
             PanelKind::All => {}
         });
         for a in actions {
@@ -863,6 +995,9 @@ impl Workbench {
         let held = ctx.input(|i| i.pointer.any_down()) || ctx.egui_wants_keyboard_input();
         if self.doc.has_preview() && !held {
             self.doc.commit_preview();
+        }
+        if !held {
+            self.doc.end_arm_drag();
         }
         if self.solve_job.is_some() || self.band_job.is_some() {
             ctx.request_repaint_after(std::time::Duration::from_millis(16));

@@ -1,12 +1,14 @@
 //! The workbench's panels, one per file, each with `fn ui(&mut self, ui: &mut egui::Ui)`.
 //! Panels draw plain data (the document and the live analysis) and report [`Action`]s.
 
+pub mod arm;
 pub mod bands;
 pub mod dialogs;
 pub mod editor;
 pub mod energy;
 pub mod equations;
 pub mod inspector;
+pub mod measurements;
 pub mod menu;
 pub mod parameters;
 pub mod pose;

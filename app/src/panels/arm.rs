@@ -1,0 +1,103 @@
+//! Arm panel: an arm-support project's own parameters in a form beside the editor, its two
+//! balance errors, solving for the masses, and the adjustment for an arm of unknown mass.
+
+use poise_core::arm::ArmDesign;
+
+use crate::document::Document;
+use crate::panels::{BAD, GOOD};
+use crate::workbench::Action;
+
+/// Lift errors typed by the engineer (N), for the adjustment rule.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ArmView {
+    pub lift_error_upper_n: f64,
+    pub lift_error_lower_n: f64,
+}
+
+#[derive(Debug)]
+pub struct ArmPanel<'a> {
+    pub doc: &'a Document,
+    pub view: &'a mut ArmView,
+    pub actions: &'a mut Vec<Action>,
+}
+
+/// (name, display factor, unit, what) of the form's fields; lengths in mm, α in degrees.
+const FIELDS: [(&str, f64, &str, &str); 11] = [
+    ("f", 1.0, "", "k1/(k1 + k2)"),
+    ("k", 1.0, " N/m", "total stiffness"),
+    ("b", 1e3, " mm", "distance between the lower-arm attachments"),
+    ("c", 1e3, " mm", "distance between the fixed-world attachments"),
+    ("d", 1e3, " mm", "height of the force-free point above the shoulder"),
+    ("L", 1e3, " mm", "upper-arm length"),
+    ("s1", 1e3, " mm", "upper-arm centre of mass from the shoulder"),
+    ("s2", 1e3, " mm", "lower-arm centre of mass from the elbow"),
+    ("m1", 1.0, " kg", "upper-arm mass"),
+    ("m2", 1.0, " kg", "lower-arm mass"),
+    ("alpha", 180.0 / std::f64::consts::PI, "°", "rotation of the attachments (0: balanced out of the plane too)"),
+];
+
+impl ArmPanel<'_> {
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let Some(spec) = self.doc.arm() else { return };
+        let Ok(arm) = spec.design() else { return };
+        ui.heading("Arm support");
+        egui::Grid::new("arm_form").num_columns(2).spacing([8.0, 2.0]).show(ui, |ui| {
+            for (name, factor, unit, what) in FIELDS {
+                let l = ui.label(egui::RichText::new(name).monospace()).on_hover_text(what);
+                let mut v = arm.get(name) * factor;
+                let r = ui
+                    .add(
+                        egui::DragValue::new(&mut v)
+                            .speed(if factor > 1.0 { 0.5 } else { 0.01 })
+                            .suffix(unit)
+                            .max_decimals(4),
+                    )
+                    .labelled_by(l.id)
+                    .on_hover_text(what);
+                if r.changed() && v.is_finite() {
+                    self.actions.push(Action::SetArm(name.to_string(), v / factor));
+                }
+                ui.end_row();
+            }
+        });
+        let e = arm.balance_error();
+        for (limb, err) in [("upper arm", e.upper), ("lower arm", e.lower)] {
+            let ok = err.abs() < 1e-9 * (1.0 + arm.get("k"));
+            ui.colored_label(if ok { GOOD } else { BAD }, format!("{limb}: balance error {err:+.4} N·m"));
+        }
+        if ui.button("Solve masses").on_hover_text("m1 and m2 from the two design equations").clicked() {
+            self.actions.push(Action::SolveArm(vec!["m1".into(), "m2".into()]));
+        }
+        ui.separator();
+        ui.label(egui::RichText::new("Adjust for an arm of unknown mass").strong());
+        egui::Grid::new("arm_adjust").num_columns(2).show(ui, |ui| {
+            for (label, v, tip) in [
+                ("lift error, upper", &mut self.view.lift_error_upper_n, "Extra upward force needed at the elbow (N)"),
+                (
+                    "lift error, lower",
+                    &mut self.view.lift_error_lower_n,
+                    "Extra upward force needed at the lower arm's centre of mass (N)",
+                ),
+            ] {
+                let l = ui.label(label);
+                ui.add(egui::DragValue::new(v).speed(0.05).suffix(" N")).labelled_by(l.id).on_hover_text(tip);
+                ui.end_row();
+            }
+        });
+        let adj = arm.adjustments(self.view.lift_error_upper_n, self.view.lift_error_lower_n);
+        ui.label(format!(
+            "change d by {:+.1} mm; lower arm: b by {:+.1} mm or c by {:+.1} mm",
+            adj.delta_d_mm, adj.delta_b_mm, adj.delta_c_mm
+        ));
+        if arm.get("alpha") != 0.0 {
+            ui.colored_label(BAD, "α ≠ 0: balanced in the plane only, not out of it");
+        }
+    }
+}
+
+/// The arm with one parameter changed.
+pub fn with_param(arm: &ArmDesign, name: &str, v: f64) -> Option<ArmDesign> {
+    let mut a = arm.clone();
+    a.set(name, v).ok()?;
+    Some(a)
+}
