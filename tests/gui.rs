@@ -11,7 +11,7 @@ use egui_kittest::SnapshotResults;
 use egui_kittest::kittest::Queryable;
 use poise_app::document::Document;
 use poise_app::view::{End, Selection};
-use poise_app::workbench::{PanelKind, Pending, Workbench, default_project};
+use poise_app::workbench::{PanelKind, Pending, Workbench};
 use poise_core::Param;
 use support::*;
 
@@ -23,9 +23,19 @@ const EXAMPLE_WINDOW: [f32; 2] = [1024.0, 660.0];
 fn snapshot_default_window() {
     let wb = Workbench::with_default_project(prefs());
     assert!(wb.live.balanced(), "the embedded default opens balanced");
+    assert!(wb.doc.arm().is_some(), "the default is the arm support");
+    assert!(!wb.doc.is_dirty());
     let mut h = harness(wb, WINDOW, PanelKind::All);
     h.get_by_label("BALANCED");
+    h.get_by_label("Arm support");
     snapshot(&mut h, "window_default");
+}
+
+#[test]
+fn snapshot_case4_window() {
+    let mut h = harness(case4(), WINDOW, PanelKind::All);
+    h.get_by_label("BALANCED");
+    snapshot(&mut h, "window_case4");
 }
 
 #[test]
@@ -49,7 +59,7 @@ fn snapshots_of_each_panel() {
         (PanelKind::Energy, "panel_energy"),
         (PanelKind::Parameters, "panel_parameters"),
     ] {
-        let mut h = harness(Workbench::with_default_project(prefs()), PANEL, panel);
+        let mut h = harness(case4(), PANEL, panel);
         snapshot(&mut h, name);
         results.extend_harness(&mut h);
     }
@@ -58,7 +68,7 @@ fn snapshots_of_each_panel() {
 
 #[test]
 fn snapshot_dark_unbalanced() {
-    let mut wb = Workbench::with_default_project(prefs());
+    let mut wb = case4();
     wb.prefs.dark_mode = true;
     wb.doc.set_param(Param::K(2), 450.0);
     wb.refresh();
@@ -73,7 +83,7 @@ fn snapshot_dark_unbalanced() {
 /// Select an attachment, drag it: unbalanced; Solve: balanced again; undo twice: back to the start.
 #[test]
 fn drag_solve_undo() {
-    let mut h = harness(Workbench::with_default_project(prefs()), WINDOW, PanelKind::All);
+    let mut h = harness(case4(), WINDOW, PanelKind::All);
     let start = h.state().doc.design().clone();
     let steps0 = h.state().doc.undo_stack().len();
 
@@ -123,7 +133,7 @@ fn drag_solve_undo() {
 /// Dragging a link rotates it (pose, not design); dragging its end changes its length.
 #[test]
 fn drag_link_poses_and_link_end_resizes() {
-    let mut h = harness(Workbench::with_default_project(prefs()), WINDOW, PanelKind::All);
+    let mut h = harness(case4(), WINDOW, PanelKind::All);
     let design = h.state().doc.design().clone();
     let (p0, p1) = (h.state().live.geometry.joints[0], h.state().live.geometry.joints[1]);
     let mid = screen_of(&h, [(p0[0] + p1[0]) / 2.0, (p0[1] + p1[1]) / 2.0]);
@@ -145,7 +155,7 @@ fn drag_link_poses_and_link_end_resizes() {
 /// A solve that fails (here: one unknown too many) leaves the design unchanged and says why.
 #[test]
 fn failed_solve_leaves_the_design_unchanged() {
-    let mut wb = Workbench::with_default_project(prefs());
+    let mut wb = case4();
     wb.doc.set_param(Param::K(2), 450.0);
     wb.doc.apply(poise_app::undo::Edit::SetUnknown { param: Param::K(2), unknown: true });
     let before = wb.doc.design().clone();
@@ -159,7 +169,7 @@ fn failed_solve_leaves_the_design_unchanged() {
 
 #[test]
 fn typed_parameter_edit_is_one_undo_step() {
-    let mut h = harness(Workbench::with_default_project(prefs()), WINDOW, PanelKind::All);
+    let mut h = harness(case4(), WINDOW, PanelKind::All);
     let steps = h.state().doc.undo_stack().len();
     // The inspector shows link 2 after clicking its body.
     let (p0, p1) = (h.state().live.geometry.joints[0], h.state().live.geometry.joints[1]);
@@ -177,7 +187,7 @@ fn typed_parameter_edit_is_one_undo_step() {
 
 #[test]
 fn add_and_remove_springs_and_links_with_undo() {
-    let mut wb = Workbench::with_default_project(prefs());
+    let mut wb = case4();
     let start = wb.doc.design().clone();
     wb.apply(poise_app::workbench::Action::AddSpring(1, 2));
     assert_eq!(wb.doc.design().linkage().springs().len(), 3);
@@ -211,7 +221,7 @@ fn temp(name: &str) -> std::path::PathBuf {
 fn save_open_and_failed_open() {
     let dir = temp("files");
     let path = dir.join("arm.poise.json");
-    let mut wb = Workbench::with_default_project(prefs());
+    let mut wb = case4();
     wb.doc.set_param(Param::M(3), 2.5);
     assert!(wb.doc.is_dirty());
     wb.save_to(&path).unwrap();
@@ -221,7 +231,7 @@ fn save_open_and_failed_open() {
     // No temporary file left behind.
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1);
 
-    let mut other = Workbench::with_default_project(prefs());
+    let mut other = case4();
     other.open_path(&path).unwrap();
     assert_eq!(other.doc.design().get(Param::M(3)), 2.5);
     assert_eq!(other.doc.design(), wb.doc.design());
@@ -238,7 +248,7 @@ fn save_open_and_failed_open() {
 
 #[test]
 fn unsaved_changes_are_guarded() {
-    let mut wb = Workbench::with_default_project(prefs());
+    let mut wb = case4();
     wb.doc.set_param(Param::M(3), 2.5);
     wb.guarded(Pending::New);
     assert_eq!(wb.pending, Some(Pending::New));
@@ -250,14 +260,14 @@ fn unsaved_changes_are_guarded() {
     assert_eq!(h.state().pending, None);
     assert_eq!(h.state().doc.design().linkage().links(), 2, "the new project is the pendulum");
     // A clean document is replaced without asking.
-    let mut wb = Workbench::with_default_project(prefs());
+    let mut wb = case4();
     wb.guarded(Pending::New);
     assert_eq!(wb.pending, None);
 }
 
 #[test]
 fn the_new_project_is_balanced() {
-    let mut wb = Workbench::with_default_project(prefs());
+    let mut wb = case4();
     wb.run(poise_app::commands::Command::New);
     assert!(wb.live.balanced(), "{:?}", wb.live.summary);
 }
@@ -276,8 +286,8 @@ fn preferences_load_with_missing_fields() {
 }
 
 #[test]
-fn the_default_project_is_the_solved_case4() {
-    let p = default_project();
+fn the_case4_project_is_solved() {
+    let p = poise_app::workbench::case4_project();
     let d = p.design().unwrap();
     assert!(d.energy_check().balanced);
     assert!((d.get(Param::K(1)) - 261.6).abs() < 1e-9);
@@ -304,7 +314,7 @@ fn render_command_writes_a_png() {
 /// Extreme values an engineer may type (or a solve may produce) are drawn without a panic.
 #[test]
 fn extreme_values_are_drawn() {
-    let mut wb = Workbench::with_default_project(prefs());
+    let mut wb = case4();
     for (p, v) in
         [(Param::L(2), 100.0), (Param::M(3), 1e5), (Param::K(1), 1e9), (Param::Bx(2), -100.0), (Param::Sy(2), 1e-9)]
     {
@@ -320,7 +330,7 @@ fn extreme_values_are_drawn() {
     h.run_ok();
     assert!(h.render().is_ok());
     // A two-link world with a zero-length link and nothing else.
-    let mut wb = Workbench::with_default_project(prefs());
+    let mut wb = case4();
     wb.run(poise_app::commands::Command::New);
     wb.doc.set_param(Param::L(2), 0.0);
     let mut h = harness(wb, PANEL, PanelKind::All);
@@ -335,7 +345,7 @@ fn shared(name: &str) -> std::path::PathBuf {
 /// Import the real export, fit it in the background, make spring 1 of bands, export; undo.
 #[test]
 fn bands_import_fit_assign_export() {
-    let mut wb = Workbench::with_default_project(prefs());
+    let mut wb = case4();
     wb.bands.length0_mm = 80.0;
     wb.bands.area_mm2 = 1.0;
     wb.bands_import(&shared("loading-unloading_rate0.05_stretch2.0.csv"));
@@ -371,7 +381,7 @@ fn bands_import_fit_assign_export() {
     assert!(image::open(dir.join("bands.png")).is_ok());
     // Saved with the data embedded, and loaded back.
     wb.save_to(&dir.join("banded.poise.json")).unwrap();
-    let mut other = Workbench::with_default_project(prefs());
+    let mut other = case4();
     other.open_path(&dir.join("banded.poise.json")).unwrap();
     assert_eq!(other.doc.materials(), wb.doc.materials());
     assert_eq!(other.live.band_checks, wb.live.band_checks);
@@ -390,7 +400,7 @@ fn bands_import_fit_assign_export() {
 
 #[test]
 fn snapshot_bands_panel() {
-    let mut wb = Workbench::with_default_project(prefs());
+    let mut wb = case4();
     wb.bands.length0_mm = 80.0;
     wb.bands.area_mm2 = 1.0;
     wb.bands.settings.cycle = Some(1);

@@ -126,6 +126,10 @@ enum Command {
         /// One or two parameters to solve for, e.g. `m1,m2`.
         #[arg(long, value_delimiter = ',')]
         solve: Vec<String>,
+        /// With one unknown: the equation to solve, `upper` or `lower` (needed for k, m2 and g,
+        /// which appear in both).
+        #[arg(long)]
+        equation: Option<String>,
         /// Also build the design as a general linkage and verify it with the core solver and the
         /// energy check.
         #[arg(long)]
@@ -449,6 +453,7 @@ struct ArmArgs<'a> {
     project: Option<&'a std::path::Path>,
     set: &'a [String],
     solve: &'a [String],
+    equation: Option<&'a str>,
     as_linkage: bool,
     lift_error: Option<&'a str>,
     masses: Option<&'a str>,
@@ -491,8 +496,11 @@ fn pair(spec: &str, flag: &str) -> Result<(f64, f64)> {
 fn run_arm(a: &ArmArgs<'_>) -> Result<i32> {
     let (mut arm, _) = load_arm(a.project, a.set)?;
     let unknowns: Vec<&str> = a.solve.iter().map(|s| s.trim()).collect();
-    if !unknowns.is_empty() {
-        arm.solve(&unknowns)?;
+    match (a.equation, unknowns.as_slice()) {
+        (Some(eq), [u]) => arm.solve_equation(eq, u)?,
+        (Some(_), _) => bail!("--equation goes with exactly one unknown in --solve"),
+        (None, []) => {}
+        (None, u) => arm.solve(u)?,
     }
     let e = arm.balance_error();
     let mut out = json!({
@@ -861,10 +869,11 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
         Command::Energy { model, json } => run_energy(model, *json),
         Command::Examples { json } => run_examples(*json),
         Command::Render { project, out, size, panel } => run_render(project.as_deref(), out, size, panel),
-        Command::Arm { project, set, solve, as_linkage, lift_error, masses, json } => run_arm(&ArmArgs {
+        Command::Arm { project, set, solve, equation, as_linkage, lift_error, masses, json } => run_arm(&ArmArgs {
             project: project.as_deref(),
             set,
             solve,
+            equation: equation.as_deref(),
             as_linkage: *as_linkage,
             lift_error: lift_error.as_deref(),
             masses: masses.as_deref(),

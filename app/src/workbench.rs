@@ -127,8 +127,13 @@ pub enum Pending {
     Close,
 }
 
-/// The embedded default project: the method's Example 2, case 4, solved so that it opens balanced.
+/// The embedded default project: the reference arm support, balanced.
 pub fn default_project() -> Project {
+    examples::example("arm-support").unwrap_or_else(|_| case4_project())
+}
+
+/// The method's Example 2, case 4, solved so that it opens balanced.
+pub fn case4_project() -> Project {
     let mut project = examples::example("paper1-ex2-case4").unwrap_or_else(|_| blank_project());
     if let (Ok(design), Ok(unknowns)) = (project.design(), project.unknowns())
         && let Ok(r) = design.solve(&unknowns, &SolveOptions::default())

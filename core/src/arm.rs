@@ -100,6 +100,56 @@ impl ArmDesign {
         [e.upper.abs() / su.max(1e-300), e.lower.abs() / sl.max(1e-300)]
     }
 
+    /// Solves one design equation (`upper` or `lower`) for one of its parameters, leaving the
+    /// other equation as it is.
+    pub fn solve_equation(&mut self, equation: &str, unknown: &str) -> Result<()> {
+        let (upper, lower) = equations_of(unknown);
+        let ok = match equation {
+            "upper" => upper,
+            "lower" => lower,
+            other => return Err(CoreError::Fit(format!("equation `{other}`: expected upper or lower"))),
+        };
+        if !ok {
+            return Err(CoreError::Fit(format!("`{unknown}` does not appear in the {equation}-arm equation")));
+        }
+        let mut d = self.clone();
+        let target =
+            |d: &ArmDesign| if equation == "upper" { d.balance_error().upper } else { d.balance_error().lower };
+        let x0 = d.get(unknown);
+        let mut x = if x0 != 0.0 {
+            x0
+        } else if unknown == "f" {
+            0.5
+        } else {
+            1.0
+        };
+        for _ in 0..100 {
+            d.values.insert(unknown.to_string(), x);
+            let r = target(&d);
+            let h = 1e-7 * x.abs().max(1e-6);
+            let mut dp = d.clone();
+            dp.values.insert(unknown.to_string(), x + h);
+            let slope = (target(&dp) - r) / h;
+            if slope == 0.0 || !slope.is_finite() {
+                return Err(CoreError::Fit(format!("the {equation}-arm equation does not depend on `{unknown}` here")));
+            }
+            let nx = x - r / slope;
+            let nx = if unknown == "f" { nx.clamp(1e-9, 1.0 - 1e-9) } else { nx };
+            if (nx - x).abs() <= 1e-15 * x.abs().max(1.0) {
+                x = nx;
+                break;
+            }
+            x = nx;
+        }
+        d.values.insert(unknown.to_string(), x);
+        let i = if equation == "upper" { 0 } else { 1 };
+        if d.relative_error()[i] > 1e-9 {
+            return Err(CoreError::Fit(format!("no solution of the {equation}-arm equation for `{unknown}`")));
+        }
+        *self = d;
+        Ok(())
+    }
+
     /// Solves for one or two parameters: each from a design equation that contains it (one
     /// unknown: its equation; two: both equations together, by Newton from several starts).
     pub fn solve(&mut self, unknowns: &[&str]) -> Result<()> {
@@ -374,5 +424,14 @@ mod tests {
         a.solve(&["m1", "f"]).unwrap();
         assert!(a.get("f") > 0.0 && a.get("f") < 1.0);
         assert!(a.balance_error().lower.abs() < 1e-9);
+        // One equation for a parameter the other one shares: only that equation is met.
+        let mut b = reference();
+        b.set("m1", 1.0).unwrap();
+        b.solve_equation("lower", "m2").unwrap();
+        assert!(b.balance_error().lower.abs() < 1e-10);
+        let m2 = 480.0 * 0.08 * 0.15 * (2.0 / 9.0) / (9.81 * 0.127);
+        assert!((b.get("m2") - m2).abs() < 1e-9);
+        assert!(b.clone().solve_equation("upper", "s2").is_err());
+        assert!(b.clone().solve_equation("middle", "m2").is_err());
     }
 }

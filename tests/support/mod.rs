@@ -20,6 +20,11 @@ pub fn harness(wb: Workbench, size: [f32; 2], panel: PanelKind) -> Harness<'stat
     h
 }
 
+/// The workbench on the method's Example 2, case 4, solved and clean (what most tests drive).
+pub fn case4() -> Workbench {
+    Workbench::new(Document::from_project(poise_app::workbench::case4_project(), None).unwrap(), prefs())
+}
+
 /// The workbench on a bundled example, solved so that it is balanced.
 pub fn solved_example(name: &str) -> Workbench {
     let project = poise_core::examples::example(name).unwrap();

@@ -123,6 +123,21 @@ impl MeasurementsPanel<'_> {
         }
         let Some(t) = self.view.table.clone() else { return };
         ui.label(format!("{} rows ({} unreadable)", t.rows(), t.rows_skipped_count));
+        egui::ScrollArea::horizontal().id_salt("rig_preview_scroll").show(ui, |ui| {
+            egui::Grid::new("rig_preview").striped(true).num_columns(t.columns.len()).show(ui, |ui| {
+                for c in &t.columns {
+                    ui.label(egui::RichText::new(printable(&c.name)).strong());
+                }
+                ui.end_row();
+                for r in 0..t.rows().min(4) {
+                    for c in &t.columns {
+                        let cell = if c.text.is_empty() { format!("{}", c.values[r]) } else { printable(&c.text[r]) };
+                        ui.label(cell);
+                    }
+                    ui.end_row();
+                }
+            });
+        });
         let mut changed = false;
         let l = ui.label("convention");
         let mut conv = self.view.convention;
