@@ -9,8 +9,11 @@ use std::path::PathBuf;
 use poise_core::band::*;
 use poise_core::import::{ImportOptions, Quantity, import_file};
 
+#[path = "shared_data.rs"]
+mod shared_data;
+
 fn data(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/vhb4910").join(name)
+    shared_data::shared_data(&format!("vhb4910/{name}"))
 }
 
 const L0: f64 = 0.080;

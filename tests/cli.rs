@@ -223,8 +223,11 @@ fn bad_input_is_refused_with_one_line() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+#[path = "shared_data.rs"]
+mod shared_data;
+
 fn shared(name: &str) -> String {
-    format!("{}/../../shared/data/vhb4910/{name}", env!("CARGO_MANIFEST_DIR"))
+    shared_data::shared_data(&format!("vhb4910/{name}")).display().to_string()
 }
 
 #[test]
@@ -438,4 +441,83 @@ fn a_closed_stdout_is_not_a_panic() {
     drop(child.stdout.take());
     let out = child.wait_with_output().unwrap();
     assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"));
+}
+
+#[test]
+fn every_subcommand_alone_is_the_cli_not_a_file() {
+    for sub in
+        ["solve", "equations", "energy", "examples", "render", "fit-band", "arm", "ideal", "compare", "subdivide"]
+    {
+        assert!(poise_app::cli::is_cli_word(std::ffi::OsStr::new(sub)), "{sub}");
+    }
+    assert!(!poise_app::cli::is_cli_word(std::ffi::OsStr::new("design.poise.json")));
+    // `poise examples` alone runs the CLI and exits.
+    assert!(poise(&["examples"]).status.success());
+}
+
+#[test]
+fn subdivide_json_contract() {
+    let out = poise(&[
+        "subdivide",
+        "--p",
+        "0,0",
+        "--q",
+        "0.3,0.1",
+        "--k",
+        "400",
+        "--scheme",
+        "v",
+        "--ratio",
+        "0.3",
+        "--offset",
+        "0.04",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    assert_eq!(v["virtual"]["k"], 400.0);
+    let els = v["elements"].as_array().unwrap();
+    assert_eq!(els.len(), 2);
+    let k: f64 = els.iter().map(|e| e["k"].as_f64().unwrap()).sum();
+    assert!((k - 400.0).abs() < 1e-9);
+    assert_eq!(els[0]["p_body"], "fixed");
+    assert!(v["check"]["max_force_error"].as_f64().unwrap() < 1e-9);
+    assert!(v["check"]["max_moment_error"].as_f64().unwrap() < 1e-9);
+    assert!(v["check"]["exact_when"].as_str().unwrap().starts_with("always"));
+    assert!(v["bodies"].as_array().unwrap().iter().any(|b| b["kind"] == "moving"));
+    // Composed, 3D, and from a project's spring.
+    let v = json_of(&poise(&[
+        "subdivide",
+        "--p",
+        "0,0,0",
+        "--q",
+        "0.3,0.1,0.05",
+        "--k",
+        "400",
+        "--scheme",
+        "x,hollow",
+        "--ring",
+        "4",
+        "--json",
+    ]));
+    assert_eq!(v["elements"].as_array().unwrap().len(), 16);
+    assert!(v["bodies"].as_array().unwrap().iter().any(|b| b["kind"] == "floating"));
+    assert!(v["check"]["max_moment_error"].as_f64().unwrap() < 1e-9);
+    let arm = format!("{}/../assets/arm-support.poise.json", env!("CARGO_MANIFEST_DIR"));
+    let v = json_of(&poise(&["subdivide", &arm, "--spring", "1", "--scheme", "parallel", "--json"]));
+    assert!(v["check"]["exact_when"].as_str().unwrap().contains("parallel"));
+    assert!(v["check"]["max_moment_error_translation_only"].as_f64().unwrap() < 1e-9);
+    for (args, needle) in [
+        (vec!["subdivide", "--p", "0,0", "--q", "1,0", "--k", "1", "--scheme", "w"], "--scheme"),
+        (vec!["subdivide", "--p", "0", "--q", "1,0", "--k", "1", "--scheme", "v"], "--p"),
+        (vec!["subdivide", "--p", "0,0", "--q", "1,0", "--k", "-1", "--scheme", "v"], "--k"),
+        (vec!["subdivide", "--p", "0,0", "--q", "1,0", "--k", "1", "--scheme", "v", "--ratio", "1.5"], "ratio"),
+        (vec!["subdivide", "--q", "1,0", "--k", "1", "--scheme", "v"], "--p"),
+        (vec!["subdivide", &arm, "--spring", "9", "--scheme", "v"], "--spring 9"),
+    ] {
+        let out = poise(&args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle) && !err.contains("panicked"), "{args:?}: {err}");
+    }
 }

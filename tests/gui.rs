@@ -338,8 +338,11 @@ fn extreme_values_are_drawn() {
     assert!(h.render().is_ok());
 }
 
+#[path = "shared_data.rs"]
+mod shared_data;
+
 fn shared(name: &str) -> std::path::PathBuf {
-    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/vhb4910").join(name)
+    shared_data::shared_data(&format!("vhb4910/{name}"))
 }
 
 /// Import the real export, fit it in the background, make spring 1 of bands, export; undo.
@@ -416,6 +419,8 @@ fn snapshot_bands_panel() {
         mount_offset_m: 0.0,
     }));
     wb.tab = poise_app::workbench::Tab::Bands;
+    // Where the checkout lies must not show in the picture.
+    wb.bands.path = "loading-unloading_rate0.01_stretch3.0.csv".into();
     let mut h = harness(wb, [1280.0, 800.0], PanelKind::All);
     h.get_by_label("Export curve CSV");
     snapshot(&mut h, "window_bands");
@@ -488,8 +493,9 @@ fn measurements_compare_and_export() {
     wb.apply(poise_app::workbench::Action::MeasureRecompute);
     assert_eq!(wb.measure.sets.len(), 12);
     wb.tab = poise_app::workbench::Tab::Measurements;
-    // The status line names the temporary file: keep it out of the picture.
+    // The status line names the temporary file, the file field the checkout: keep them out.
     wb.message = Default::default();
+    wb.measure.path = "rig-sample-raw.csv".into();
     let mut h = harness(wb, [1280.0, 800.0], PanelKind::All);
     h.get_by_label("Export CSV");
     snapshot(&mut h, "window_measurements");

@@ -179,6 +179,40 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Subdivide a virtual zero-free-length spring into physical ones and verify the equivalence.
+    Subdivide {
+        /// A project, with --spring J: subdivide that spring (at the reference pose).
+        project: Option<PathBuf>,
+        /// The spring of the project.
+        #[arg(long)]
+        spring: Option<usize>,
+        /// P (on the fixed body), `X,Y[,Z]` in metres.
+        #[arg(long, allow_negative_numbers = true)]
+        p: Option<String>,
+        /// Q (on the moving body).
+        #[arg(long, allow_negative_numbers = true)]
+        q: Option<String>,
+        /// Stiffness of the virtual spring (N/m).
+        #[arg(long, allow_negative_numbers = true)]
+        k: Option<f64>,
+        /// v, parallel, serial, x, parallel-v or hollow; comma-separated to subdivide again.
+        #[arg(long)]
+        scheme: String,
+        /// Stiffness ratio a (V, parallel) or knot position h along PQ (serial, X).
+        #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+        ratio: f64,
+        /// Width of the rigid links (m).
+        #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
+        offset: f64,
+        /// Springs in a hollow ring.
+        #[arg(long, default_value_t = 6)]
+        ring: usize,
+        /// Radius of the hollow ring (m).
+        #[arg(long, default_value_t = 0.03, allow_negative_numbers = true)]
+        radius: f64,
+        #[arg(long)]
+        json: bool,
+    },
     /// Draw the real workbench offscreen (wgpu, no window) and write a PNG.
     Render {
         /// A project file (default: the embedded default project).
@@ -197,9 +231,9 @@ enum Command {
 
 /// Whether a first argument is a subcommand or a flag (so not a project file to open in the GUI).
 pub fn is_cli_word(arg: &std::ffi::OsStr) -> bool {
+    use clap::CommandFactory;
     let s = arg.to_string_lossy();
-    s.starts_with('-')
-        || ["solve", "equations", "energy", "examples", "render", "fit-band", "help"].contains(&s.as_ref())
+    s.starts_with('-') || s == "help" || Cli::command().find_subcommand(s.as_ref()).is_some()
 }
 
 fn run_render(project: Option<&std::path::Path>, out: &std::path::Path, size: &str, panel: &str) -> Result<i32> {
@@ -633,6 +667,121 @@ fn run_ideal(
     Ok(0)
 }
 
+struct SubdivideArgs<'a> {
+    project: Option<&'a std::path::Path>,
+    spring: Option<usize>,
+    p: Option<&'a str>,
+    q: Option<&'a str>,
+    k: Option<f64>,
+    scheme: &'a str,
+    ratio: f64,
+    offset: f64,
+    ring: usize,
+    radius: f64,
+    as_json: bool,
+}
+
+fn point(spec: &str, flag: &str) -> Result<[f64; 3]> {
+    let v: Vec<f64> = spec
+        .split(',')
+        .map(|x| x.trim().parse::<f64>().ok().filter(|v| v.is_finite()))
+        .collect::<Option<Vec<f64>>>()
+        .ok_or_else(|| anyhow!("{flag} `{spec}`: expected X,Y or X,Y,Z (finite numbers, m)"))?;
+    match v.as_slice() {
+        [x, y] => Ok([*x, *y, 0.0]),
+        [x, y, z] => Ok([*x, *y, *z]),
+        _ => bail!("{flag} `{spec}`: expected X,Y or X,Y,Z (finite numbers, m)"),
+    }
+}
+
+fn run_subdivide(a: &SubdivideArgs<'_>) -> Result<i32> {
+    use poise_core::subdivide::{Body, Element, Scheme, bodies, build, verify};
+    let top = match (a.project, a.spring) {
+        (Some(path), Some(j)) => {
+            let d = Project::load(path)?.design()?;
+            let n = d.linkage().springs().len();
+            if j == 0 || j > n {
+                bail!("--spring {j}: the project has springs 1..{n}");
+            }
+            let pose = vec![0.0; d.linkage().links() - 1];
+            let (pa, qb) = d.geometry(&pose).springs[j - 1];
+            Element {
+                p: [pa[0], pa[1], 0.0],
+                q: [qb[0], qb[1], 0.0],
+                k: d.get(Param::K(j)),
+                p_body: Body::Fixed,
+                q_body: Body::Moving,
+            }
+        }
+        (Some(_), None) => bail!("a project needs --spring J"),
+        (None, Some(_)) => bail!("--spring needs a project file"),
+        (None, None) => {
+            let p = point(a.p.ok_or_else(|| anyhow!("--p is required (or a project with --spring)"))?, "--p")?;
+            let q = point(a.q.ok_or_else(|| anyhow!("--q is required (or a project with --spring)"))?, "--q")?;
+            let k = a.k.ok_or_else(|| anyhow!("--k is required (or a project with --spring)"))?;
+            if !(k.is_finite() && k > 0.0) {
+                bail!("--k must be a positive stiffness, got {k}");
+            }
+            Element { p, q, k, p_body: Body::Fixed, q_body: Body::Moving }
+        }
+    };
+    let levels: Vec<Scheme> = a
+        .scheme
+        .split(',')
+        .map(|s| {
+            Ok(match s.trim() {
+                "v" => Scheme::V { ratio: a.ratio, offset: a.offset },
+                "parallel" => Scheme::Parallel { ratio: a.ratio, offset: a.offset },
+                "serial" => Scheme::Serial { ratio: a.ratio },
+                "x" => Scheme::X { ratio: a.ratio, offset: a.offset },
+                "parallel-v" => Scheme::ParallelV { ratio: a.ratio, offset: a.offset },
+                "hollow" => Scheme::Hollow { ring: a.ring, radius: a.radius },
+                other => bail!("--scheme `{other}`: expected v, parallel, serial, x, parallel-v or hollow"),
+            })
+        })
+        .collect::<Result<_>>()?;
+    let tree = build(top.clone(), &levels)?;
+    let check = verify(&tree, 200, 0x5ab)?;
+    let body_name = |b: Body| b.name();
+    let out = json!({
+        "virtual": {"p": top.p, "q": top.q, "k": top.k},
+        "elements": tree.leaves().iter().map(|e| json!({"p": e.p, "q": e.q, "k": e.k, "p_body": body_name(e.p_body), "q_body": body_name(e.q_body)})).collect::<Vec<_>>(),
+        "bodies": bodies(&tree).iter().map(|(b, pts)| json!({"name": body_name(*b), "kind": b.kind(), "points": pts})).collect::<Vec<_>>(),
+        "check": {
+            "max_force_error": check.max_force_error,
+            "max_moment_error": check.max_moment_error,
+            "exact_when": check.exact_when,
+            "max_force_error_translation_only": check.max_force_error_translation_only,
+            "max_moment_error_translation_only": check.max_moment_error_translation_only,
+            "poses": check.poses,
+        },
+        "tree": tree,
+    });
+    if a.as_json {
+        print_json(&out);
+    } else {
+        say!("Subdivision of k = {} N/m from {:?} to {:?} into {} springs", top.k, top.p, top.q, tree.leaves().len());
+        for e in tree.leaves() {
+            say!(
+                "  k = {:>10.4} N/m  {:>8} {:?} → {:>8} {:?}",
+                e.k,
+                body_name(e.p_body),
+                e.p,
+                body_name(e.q_body),
+                e.q
+            );
+        }
+        say!(
+            "check over {} rigid motions: force error {:.2e}, moment error {:.2e}; exact {}",
+            check.poses,
+            check.max_force_error,
+            check.max_moment_error,
+            check.exact_when
+        );
+    }
+    Ok(0)
+}
+
 fn run_compare(
     rig_path: &std::path::Path,
     project: Option<&std::path::Path>,
@@ -881,6 +1030,21 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
         }),
         Command::Ideal { project, set, phi1, phi3, ms, ss, json } => {
             run_ideal(project.as_deref(), set, *phi1, phi3, *ms, *ss, *json)
+        }
+        Command::Subdivide { project, spring, p, q, k, scheme, ratio, offset, ring, radius, json } => {
+            run_subdivide(&SubdivideArgs {
+                project: project.as_deref(),
+                spring: *spring,
+                p: p.as_deref(),
+                q: q.as_deref(),
+                k: *k,
+                scheme,
+                ratio: *ratio,
+                offset: *offset,
+                ring: *ring,
+                radius: *radius,
+                as_json: *json,
+            })
         }
         Command::Compare { rig, project, columns, json } => {
             run_compare(rig, project.as_deref(), columns.as_deref(), *json)

@@ -27,6 +27,7 @@ pub mod rational;
 pub mod rig;
 pub mod rng;
 pub mod solve;
+pub mod subdivide;
 pub mod synth;
 
 pub use derive::{DesignEquation, DesignEquations, Entry};
