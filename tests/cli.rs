@@ -16,6 +16,16 @@ fn json_of(out: &Output) -> Value {
         .unwrap_or_else(|e| panic!("stdout is not JSON ({e}): {}", String::from_utf8_lossy(&out.stdout)))
 }
 
+/// Bad input: exit status 2, no panic, one line on stderr that names the problem.
+fn assert_refused(args: &[&str], needle: &str) {
+    let out = poise(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: stderr {err}");
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: not one line: {err}");
+    assert!(err.contains(needle), "{args:?}: error does not name `{needle}`: {err}");
+}
+
 fn temp_dir(tag: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("poise-cli-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
@@ -213,12 +223,7 @@ fn bad_input_is_refused_with_one_line() {
         (vec!["solve", "--bogus-flag"], "bogus"),
     ];
     for (args, needle) in cases {
-        let out = poise(&args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: stderr {err}");
-        assert!(!err.contains("panicked"), "{args:?}: {err}");
-        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: not one line: {err}");
-        assert!(err.contains(needle), "{args:?}: error does not name `{needle}`: {err}");
+        assert_refused(&args, needle);
     }
     let _ = std::fs::remove_dir_all(dir);
 }
@@ -292,12 +297,7 @@ fn fit_band_bad_input() {
         (vec!["fit-band", &f, "--length0", "0.08", "--area", "1e-6", "--strands", "0"], "strands"),
     ];
     for (args, needle) in cases {
-        let out = poise(&args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(!err.contains("panicked"), "{args:?}: {err}");
-        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-        assert!(err.contains(needle), "{args:?}: `{needle}` not in {err}");
+        assert_refused(&args, needle);
     }
     let _ = std::fs::remove_dir_all(dir);
 }
@@ -373,12 +373,7 @@ fn arm_and_ideal_bad_input() {
     let mut cases = cases;
     cases.push((vec!["ideal", &example, "--phi1", "90", "--phi3", "30"], "not an arm-support project"));
     for (args, needle) in cases {
-        let out = poise(&args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(!err.contains("panicked"), "{args:?}: {err}");
-        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-        assert!(err.contains(needle), "{args:?}: `{needle}` not in {err}");
+        assert_refused(&args, needle);
     }
 }
 
@@ -418,10 +413,7 @@ fn compare_both_conventions_and_errors() {
         (vec!["compare", r, "--columns", "plane"], "KEY=NAME"),
         (vec!["compare", r, &format!("{dir}/paper1-ex2-case1.poise.json")], "not an arm-support project"),
     ] {
-        let out = poise(&args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains(needle) && !err.contains("panicked"), "{args:?}: {err}");
+        assert_refused(&args, needle);
     }
     let _ = std::fs::remove_dir_all(tmp);
 }
@@ -515,9 +507,6 @@ fn subdivide_json_contract() {
         (vec!["subdivide", "--q", "1,0", "--k", "1", "--scheme", "v"], "--p"),
         (vec!["subdivide", &arm, "--spring", "9", "--scheme", "v"], "--spring 9"),
     ] {
-        let out = poise(&args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-        assert!(err.contains(needle) && !err.contains("panicked"), "{args:?}: {err}");
+        assert_refused(&args, needle);
     }
 }

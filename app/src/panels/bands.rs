@@ -185,20 +185,8 @@ impl BandsPanel<'_> {
     fn controls(&mut self, ui: &mut egui::Ui) {
         ui.heading("Bands");
         ui.label(egui::RichText::new("Tensile-test export").strong());
-        ui.horizontal(|ui| {
-            let l = ui.label("file");
-            ui.add(egui::TextEdit::singleline(&mut self.view.path).desired_width(190.0))
-                .labelled_by(l.id)
-                .on_hover_text("Path of the CSV as the tester exported it");
-            if ui.button("Import").on_hover_text("Read the file (in the background)").clicked() {
-                self.actions.push(Action::BandsImport(self.view.path.clone().into()));
-            }
-        });
-        if let Some((what, secs)) = &self.busy {
-            ui.horizontal(|ui| {
-                ui.spinner();
-                ui.label(format!("{what}… {secs:.1} s"));
-            });
+        if super::import_row(ui, &mut self.view.path, "Path of the CSV as the tester exported it", &self.busy) {
+            self.actions.push(Action::BandsImport(self.view.path.clone().into()));
         }
         if let Some(t) = self.view.table.clone() {
             self.preview(ui, &t);

@@ -103,20 +103,13 @@ impl MeasurementsPanel<'_> {
         if !self.is_arm {
             ui.label("Open an arm-support project (it has arm parameters and a rig) to compare rig readings.");
         }
-        ui.horizontal(|ui| {
-            let l = ui.label("file");
-            ui.add(egui::TextEdit::singleline(&mut self.view.path).desired_width(190.0))
-                .labelled_by(l.id)
-                .on_hover_text("A rig table: the paper's states or the rig's raw table");
-            if ui.button("Import").on_hover_text("Read the rig table (in the background)").clicked() {
-                self.actions.push(Action::MeasureImport(self.view.path.clone().into()));
-            }
-        });
-        if let Some((what, secs)) = &self.busy {
-            ui.horizontal(|ui| {
-                ui.spinner();
-                ui.label(format!("{what}… {secs:.1} s"));
-            });
+        if super::import_row(
+            ui,
+            &mut self.view.path,
+            "A rig table: the paper's states or the rig's raw table",
+            &self.busy,
+        ) {
+            self.actions.push(Action::MeasureImport(self.view.path.clone().into()));
         }
         if let Some(e) = &self.view.error {
             ui.colored_label(super::BAD, e);

@@ -32,6 +32,25 @@ pub fn printable(s: &str) -> String {
     s.chars().map(|c| if (c as u32) < 0x0400 || "µ²³°·−…–—‘’“”•".contains(c) { c } else { '?' }).collect()
 }
 
+/// A file field with an Import button, and the spinner of a running background job. Returns
+/// whether Import was pressed.
+pub fn import_row(ui: &mut egui::Ui, path: &mut String, tip: &str, busy: &Option<(String, f64)>) -> bool {
+    let pressed = ui
+        .horizontal(|ui| {
+            let l = ui.label("file");
+            ui.add(egui::TextEdit::singleline(path).desired_width(190.0)).labelled_by(l.id).on_hover_text(tip);
+            ui.button("Import").on_hover_text("Read the file (in the background)").clicked()
+        })
+        .inner;
+    if let Some((what, secs)) = busy {
+        ui.horizontal(|ui| {
+            ui.spinner();
+            ui.label(format!("{what}… {secs:.1} s"));
+        });
+    }
+    pressed
+}
+
 /// Display factor and unit of a parameter at the UI edge (lengths in millimetres).
 pub fn display_unit(p: Param) -> (f64, &'static str) {
     match p.dimension() {
