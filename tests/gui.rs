@@ -393,6 +393,9 @@ fn bands_import_fit_assign_export() {
     assert!(wb.doc.spring_bands().is_empty() && wb.live.band_checks.is_empty());
     wb.run(poise_app::commands::Command::Undo);
     assert!(wb.doc.materials().is_empty());
+    // No file given: said so, nothing started.
+    wb.bands_import(std::path::Path::new(""));
+    assert!(wb.message.is_error && wb.message.text.contains("path") && wb.band_busy().is_none());
     // A file that cannot be imported leaves everything as it was.
     wb.bands_import(&dir.join("missing.csv"));
     wb.bands_wait();

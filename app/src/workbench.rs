@@ -499,6 +499,9 @@ impl Workbench {
             Action::SetTab(t) => self.tab = t,
             Action::SetArm(name, v) => self.set_arm_param(&name, v),
             Action::SolveArm(unknowns) => self.solve_arm(&unknowns),
+            Action::MeasureImport(p) if p.as_os_str().is_empty() => {
+                self.error("Type the path of the rig table to import")
+            }
             Action::MeasureImport(p) => {
                 self.measure.path = p.display().to_string();
                 self.start_band_job(format!("importing {}", p.display()), move || {
@@ -586,6 +589,10 @@ impl Workbench {
 
     /// Imports a tensile-test export in the background (preview and mapping follow).
     pub fn bands_import(&mut self, path: &Path) {
+        if path.as_os_str().is_empty() {
+            self.error("Type the path of the tensile-test export to import");
+            return;
+        }
         let p = path.to_path_buf();
         self.bands.path = p.display().to_string();
         self.start_band_job(format!("importing {}", p.display()), move || {
