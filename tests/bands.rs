@@ -192,21 +192,29 @@ fn three_cycles_give_back_softening() {
     assert!((s.curve_a - 0.3).abs() < 0.01 && (s.curve_n_c - 1.0).abs() < 0.05, "{} {}", s.curve_a, s.curve_n_c);
 }
 
-#[test]
-fn relaxation_and_creep_holds_give_back_time_constants() {
-    // Ramp, then hold the length: F(t) = 1 + 0.5 e^{−t/20} + 0.3 e^{−t/300}.
+/// A 10 s ramp to twice the length and `f_end` N, then `n` samples of a hold (every 0.1 s) with
+/// length and force given by `hold(t)`.
+fn ramp_then_hold(f_end: f64, n: usize, hold: impl Fn(f64) -> (f64, f64)) -> TensileRecord {
     let mut rec = TensileRecord::default();
     for k in 0..100 {
         rec.time_s.push(k as f64 * 0.1);
         rec.length_m.push(L0 * (1.0 + k as f64 / 100.0));
-        rec.force_n.push(1.8 * k as f64 / 100.0);
+        rec.force_n.push(f_end * k as f64 / 100.0);
     }
-    for k in 0..20000 {
+    for k in 0..n {
         let t = k as f64 * 0.1;
+        let (l, f) = hold(t);
         rec.time_s.push(10.0 + t);
-        rec.length_m.push(2.0 * L0);
-        rec.force_n.push(1.0 + 0.5 * (-t / 20.0).exp() + 0.3 * (-t / 300.0).exp());
+        rec.length_m.push(l);
+        rec.force_n.push(f);
     }
+    rec
+}
+
+#[test]
+fn relaxation_and_creep_holds_give_back_time_constants() {
+    // Ramp, then hold the length: F(t) = 1 + 0.5 e^{−t/20} + 0.3 e^{−t/300}.
+    let rec = ramp_then_hold(1.8, 20000, |t| (2.0 * L0, 1.0 + 0.5 * (-t / 20.0).exp() + 0.3 * (-t / 300.0).exp()));
     let c =
         characterise(&rec, &GEO, &BandFitOptions { model: Model::NeoHookean, min_stretch: 1.05, ..Default::default() })
             .unwrap();
@@ -216,18 +224,7 @@ fn relaxation_and_creep_holds_give_back_time_constants() {
     assert!((p.y_inf - 1.0).abs() < 0.01);
 
     // Creep at constant force: L(t) = L∞ − 0.004 e^{−t/50} (a one-element Kelvin chain).
-    let mut rec = TensileRecord::default();
-    for k in 0..100 {
-        rec.time_s.push(k as f64 * 0.1);
-        rec.length_m.push(L0 * (1.0 + k as f64 / 100.0));
-        rec.force_n.push(1.5 * k as f64 / 100.0);
-    }
-    for k in 0..5000 {
-        let t = k as f64 * 0.1;
-        rec.time_s.push(10.0 + t);
-        rec.length_m.push(2.0 * L0 + 0.004 - 0.004 * (-t / 50.0).exp());
-        rec.force_n.push(1.5);
-    }
+    let rec = ramp_then_hold(1.5, 5000, |t| (2.0 * L0 + 0.004 - 0.004 * (-t / 50.0).exp(), 1.5));
     let c =
         characterise(&rec, &GEO, &BandFitOptions { model: Model::NeoHookean, min_stretch: 1.05, ..Default::default() })
             .unwrap();

@@ -80,6 +80,12 @@ fn snapshot_dark_unbalanced() {
     snapshot(&mut h, "window_dark_unbalanced");
 }
 
+/// Screen position of the middle of link 2 (the upper arm).
+fn link2_middle(h: &egui_kittest::Harness<'static, Workbench>) -> egui::Pos2 {
+    let (p0, p1) = (h.state().live.geometry.joints[0], h.state().live.geometry.joints[1]);
+    screen_of(h, [(p0[0] + p1[0]) / 2.0, (p0[1] + p1[1]) / 2.0])
+}
+
 /// Select an attachment, drag it: unbalanced; Solve: balanced again; undo twice: back to the start.
 #[test]
 fn drag_solve_undo() {
@@ -135,8 +141,7 @@ fn drag_solve_undo() {
 fn drag_link_poses_and_link_end_resizes() {
     let mut h = harness(case4(), WINDOW, PanelKind::All);
     let design = h.state().doc.design().clone();
-    let (p0, p1) = (h.state().live.geometry.joints[0], h.state().live.geometry.joints[1]);
-    let mid = screen_of(&h, [(p0[0] + p1[0]) / 2.0, (p0[1] + p1[1]) / 2.0]);
+    let mid = link2_middle(&h);
     let j1 = h.state().view.joint_deg[0];
     drag(&mut h, mid, mid + egui::vec2(0.0, 60.0));
     assert_eq!(h.state().doc.design(), &design, "posing does not change the design");
@@ -172,8 +177,7 @@ fn typed_parameter_edit_is_one_undo_step() {
     let mut h = harness(case4(), WINDOW, PanelKind::All);
     let steps = h.state().doc.undo_stack().len();
     // The inspector shows link 2 after clicking its body.
-    let (p0, p1) = (h.state().live.geometry.joints[0], h.state().live.geometry.joints[1]);
-    let mid = screen_of(&h, [(p0[0] + p1[0]) / 2.0, (p0[1] + p1[1]) / 2.0]);
+    let mid = link2_middle(&h);
     click_at(&mut h, mid);
     assert_eq!(h.state().view.selection, Selection::Link(2));
     assert!(h.get_all_by_label("Link 2").next().is_some());
