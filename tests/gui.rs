@@ -349,6 +349,13 @@ fn shared(name: &str) -> std::path::PathBuf {
     shared_data::shared_data(&format!("vhb4910/{name}"))
 }
 
+/// Makes spring 1 of `bands` bands of the first material.
+fn make_spring1_of_bands(wb: &mut Workbench, bands: u32) {
+    let material = wb.doc.materials()[0].name.clone();
+    let sb = poise_core::material::SpringBands { spring: 1, material, bands, mount_offset_m: 0.0 };
+    wb.apply(poise_app::workbench::Action::BandsAssign(sb));
+}
+
 /// Import the real export, fit it in the background, make spring 1 of bands, export; undo.
 #[test]
 fn bands_import_fit_assign_export() {
@@ -369,13 +376,7 @@ fn bands_import_fit_assign_export() {
     assert!(fit.rms_rel_error < 0.01);
     assert!(wb.doc.is_dirty());
     // Spring 1 of 30 bands.
-    let name = wb.doc.materials()[0].name.clone();
-    wb.apply(poise_app::workbench::Action::BandsAssign(poise_core::material::SpringBands {
-        spring: 1,
-        material: name,
-        bands: 30,
-        mount_offset_m: 0.0,
-    }));
+    make_spring1_of_bands(&mut wb, 30);
     assert_eq!(wb.live.band_checks.len(), 1);
     let c = &wb.live.band_checks[0];
     assert!(c.length_range_m[0] < c.length_range_m[1]);
@@ -418,13 +419,7 @@ fn snapshot_bands_panel() {
     wb.bands_wait();
     wb.bands_fit();
     wb.bands_wait();
-    let name = wb.doc.materials()[0].name.clone();
-    wb.apply(poise_app::workbench::Action::BandsAssign(poise_core::material::SpringBands {
-        spring: 1,
-        material: name,
-        bands: 50,
-        mount_offset_m: 0.0,
-    }));
+    make_spring1_of_bands(&mut wb, 50);
     wb.tab = poise_app::workbench::Tab::Bands;
     // Where the checkout lies must not show in the picture.
     wb.bands.path = "loading-unloading_rate0.01_stretch3.0.csv".into();

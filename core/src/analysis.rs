@@ -26,10 +26,8 @@ pub struct BalanceSummary {
 
 /// Residuals, the energy check and the links and springs involved in unmet equations.
 pub fn balance_summary(eqs: &DesignEquations, design: &Design, rel_tol: f64) -> BalanceSummary {
-    let values = design.values();
-    let rs: Vec<(f64, f64)> = eqs.equations().iter().map(|e| e.poly.eval_with_abs(values)).collect();
-    let floor = 1e-13 * rs.iter().map(|r| r.1).fold(0.0, f64::max) + 1e-300;
-    let met: Vec<bool> = rs.iter().map(|r| r.0.abs() <= rel_tol * r.1 + floor).collect();
+    let judged = crate::solve::judge_equations(eqs, design.values(), rel_tol);
+    let met: Vec<bool> = judged.iter().map(|j| j.met).collect();
     let energy = design.energy_check();
     let linkage = design.linkage();
     let mut unbalanced_links = vec![false; linkage.links()];
@@ -53,8 +51,8 @@ pub fn balance_summary(eqs: &DesignEquations, design: &Design, rel_tol: f64) -> 
     }
     let balanced = met.iter().all(|m| *m) && energy.balanced;
     BalanceSummary {
-        max_residual: rs.iter().map(|r| r.0.abs()).fold(0.0, f64::max),
-        residuals: rs.into_iter().map(|r| r.0).collect(),
+        max_residual: judged.iter().map(|j| j.residual.abs()).fold(0.0, f64::max),
+        residuals: judged.iter().map(|j| j.residual).collect(),
         met,
         energy,
         balanced,

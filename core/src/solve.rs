@@ -772,12 +772,32 @@ pub fn solve(eqs: &DesignEquations, design: &Design, unknowns: &[Param], opts: &
 
 /// (largest |residual|, largest relative residual, all within tolerance) over all equations.
 pub fn residual_check(eqs: &DesignEquations, values: &[f64], tol: f64) -> (f64, f64, bool) {
+    let js = judge_equations(eqs, values, tol);
+    let max_abs = js.iter().map(|j| j.residual.abs()).fold(0.0, f64::max);
+    let max_rel = js.iter().map(|j| j.relative).fold(0.0, f64::max);
+    (max_abs, max_rel, js.iter().all(|j| j.met))
+}
+
+/// One design equation judged at some values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Judged {
+    /// The residual (N·m).
+    pub residual: f64,
+    /// |residual| / (Σ|terms| + floor).
+    pub relative: f64,
+    /// |residual| ≤ tol · Σ|terms| + floor, the floor being the rounding level of the largest
+    /// equation (1e-13 of its terms).
+    pub met: bool,
+}
+
+/// Every design equation judged at `values`: the one tolerance rule of the solver, the
+/// verification and the live analysis.
+pub fn judge_equations(eqs: &DesignEquations, values: &[f64], tol: f64) -> Vec<Judged> {
     let rs: Vec<(f64, f64)> = eqs.equations().iter().map(|e| e.poly.eval_with_abs(values)).collect();
     let floor = 1e-13 * rs.iter().map(|r| r.1).fold(0.0, f64::max) + 1e-300;
-    let max_abs = rs.iter().map(|r| r.0.abs()).fold(0.0, f64::max);
-    let max_rel = rs.iter().map(|r| r.0.abs() / (r.1 + floor)).fold(0.0, f64::max);
-    let ok = rs.iter().all(|r| r.0.abs() <= tol * r.1 + floor);
-    (max_abs, max_rel, ok)
+    rs.into_iter()
+        .map(|(v, s)| Judged { residual: v, relative: v.abs() / (s + floor), met: v.abs() <= tol * s + floor })
+        .collect()
 }
 
 /// Warnings for values that are valid mathematically but not physically plain.
