@@ -728,17 +728,7 @@ fn run_subdivide(a: &SubdivideArgs<'_>) -> Result<i32> {
     let levels: Vec<Scheme> = a
         .scheme
         .split(',')
-        .map(|s| {
-            Ok(match s.trim() {
-                "v" => Scheme::V { ratio: a.ratio, offset: a.offset },
-                "parallel" => Scheme::Parallel { ratio: a.ratio, offset: a.offset },
-                "serial" => Scheme::Serial { ratio: a.ratio },
-                "x" => Scheme::X { ratio: a.ratio, offset: a.offset },
-                "parallel-v" => Scheme::ParallelV { ratio: a.ratio, offset: a.offset },
-                "hollow" => Scheme::Hollow { ring: a.ring, radius: a.radius },
-                other => bail!("--scheme `{other}`: expected v, parallel, serial, x, parallel-v or hollow"),
-            })
-        })
+        .map(|s| Scheme::from_name(s, a.ratio, a.offset, a.ring, a.radius).map_err(|e| anyhow!("--scheme: {e}")))
         .collect::<Result<_>>()?;
     let tree = build(top.clone(), &levels)?;
     let check = verify(&tree, 200, 0x5ab)?;

@@ -30,6 +30,8 @@ pub enum CoreError {
     Import(String),
     #[error("fit: {0}")]
     Fit(String),
+    #[error("subdivision: {0}")]
+    Subdivision(String),
     #[error("I/O error on {path}: {message}")]
     Io { path: String, message: String },
 }

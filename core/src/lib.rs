@@ -28,6 +28,7 @@ pub mod rig;
 pub mod rng;
 pub mod solve;
 pub mod subdivide;
+pub mod subdivision;
 pub mod synth;
 
 pub use derive::{DesignEquation, DesignEquations, Entry};

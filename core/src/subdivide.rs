@@ -8,7 +8,7 @@
 //! its equilibrium, and compares the resultant force and moment on each body with the virtual
 //! spring's.
 
-use nalgebra::{DMatrix, DVector, Rotation3, Vector3};
+use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CoreError, Result};
@@ -52,49 +52,113 @@ pub struct Element {
     pub q_body: Body,
 }
 
-/// A subdivision scheme and its parameters.
+/// A subdivision scheme and its parameters (lengths in m, angles in rad).
+///
+/// `plane_rad` turns the plane in which a scheme spreads its springs about the working line PQ:
+/// 0 is the plane of the linkage (the offset normal to PQ in that plane), π/2 is out of it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case", tag = "scheme")]
 pub enum Scheme {
     /// Two springs (1 − a)k and a·k from P to Q1, Q2 on a rigid link of Q's body, Q their
     /// stiffness-weighted centre; the link spans `offset` normal to PQ.
-    V { ratio: f64, offset: f64 },
+    V {
+        ratio: f64,
+        offset: f64,
+        #[serde(default)]
+        plane_rad: f64,
+    },
     /// Two springs between two rigid links, (1 − a)k and a·k, offsets `offset` at both ends:
-    /// exact while the links stay parallel.
-    Parallel { ratio: f64, offset: f64 },
+    /// exact while the links stay parallel (a floating link on one side turns to stay parallel).
+    Parallel {
+        ratio: f64,
+        offset: f64,
+        #[serde(default)]
+        plane_rad: f64,
+    },
     /// Two springs in series through a knot at fraction `ratio` of PQ: k/h and k/(1 − h).
     Serial { ratio: f64 },
-    /// Two V-shapes in series: a knot at fraction `ratio`, each half a V of width `offset`.
-    X { ratio: f64, offset: f64 },
+    /// Two V-shapes in series: a knot at fraction `ratio`; P split into two points `offset` apart,
+    /// Q into two points `far_offset` apart (default `offset`; 0 keeps one spring to Q).
+    X {
+        ratio: f64,
+        offset: f64,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        far_offset: Option<f64>,
+        #[serde(default)]
+        plane_rad: f64,
+    },
     /// Two V-shapes in parallel, in perpendicular planes: four springs of summed stiffness k.
-    ParallelV { ratio: f64, offset: f64 },
+    ParallelV {
+        ratio: f64,
+        offset: f64,
+        #[serde(default)]
+        plane_rad: f64,
+    },
     /// A ring of `ring` springs of k/N from P to points on a circle of `radius` around Q in the
     /// plane normal to PQ (the springs lie on a cone around the working line).
     Hollow { ring: usize, radius: f64 },
 }
 
 impl Scheme {
-    /// When the scheme is exact.
+    /// The scheme's name as the CLI spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme::V { .. } => "v",
+            Scheme::Parallel { .. } => "parallel",
+            Scheme::Serial { .. } => "serial",
+            Scheme::X { .. } => "x",
+            Scheme::ParallelV { .. } => "parallel-v",
+            Scheme::Hollow { .. } => "hollow",
+        }
+    }
+
+    /// A scheme by name with its parameters (those it does not use are ignored).
+    pub fn from_name(name: &str, ratio: f64, offset: f64, ring: usize, radius: f64) -> Result<Scheme> {
+        Ok(match name.trim() {
+            "v" => Scheme::V { ratio, offset, plane_rad: 0.0 },
+            "parallel" => Scheme::Parallel { ratio, offset, plane_rad: 0.0 },
+            "serial" => Scheme::Serial { ratio },
+            "x" => Scheme::X { ratio, offset, far_offset: None, plane_rad: 0.0 },
+            "parallel-v" => Scheme::ParallelV { ratio, offset, plane_rad: 0.0 },
+            "hollow" => Scheme::Hollow { ring, radius },
+            other => {
+                return Err(CoreError::Subdivision(format!(
+                    "scheme `{other}`: expected v, parallel, serial, x, parallel-v or hollow"
+                )));
+            }
+        })
+    }
+
+    /// The theoretical condition for exactness (what [`verify`] then measures).
     pub fn exact_when(self) -> &'static str {
         match self {
-            Scheme::Parallel { .. } => "the two links stay parallel (no relative rotation of the bodies)",
-            _ => "always (any rigid motion of the bodies)",
+            Scheme::Parallel { .. } => PARALLEL_CONDITION,
+            _ => ALWAYS,
         }
     }
 
     fn validate(self) -> Result<()> {
-        let bad = |m: String| Err(CoreError::Fit(format!("subdivision: {m}")));
+        let bad = |m: String| Err(CoreError::Subdivision(format!("{} scheme: {m}", self.name())));
         let ratio_ok = |r: f64| r.is_finite() && r > 0.0 && r < 1.0;
+        let plane_ok = |p: f64| p.is_finite();
         match self {
-            Scheme::V { ratio, offset }
-            | Scheme::Parallel { ratio, offset }
-            | Scheme::X { ratio, offset }
-            | Scheme::ParallelV { ratio, offset } => {
+            Scheme::V { ratio, offset, plane_rad }
+            | Scheme::Parallel { ratio, offset, plane_rad }
+            | Scheme::X { ratio, offset, plane_rad, .. }
+            | Scheme::ParallelV { ratio, offset, plane_rad } => {
                 if !ratio_ok(ratio) {
                     return bad(format!("ratio must be between 0 and 1, got {ratio}"));
                 }
                 if !offset.is_finite() || offset == 0.0 {
                     return bad(format!("offset must be a finite non-zero length, got {offset}"));
+                }
+                if !plane_ok(plane_rad) {
+                    return bad(format!("plane angle must be finite, got {plane_rad}"));
+                }
+                if let Scheme::X { far_offset: Some(f), .. } = self
+                    && !f.is_finite()
+                {
+                    return bad(format!("far offset must be a finite length, got {f}"));
                 }
             }
             Scheme::Serial { ratio } => {
@@ -112,6 +176,110 @@ impl Scheme {
             }
         }
         Ok(())
+    }
+
+    /// How many elements the scheme makes of one spring.
+    pub fn elements(self) -> usize {
+        match self {
+            Scheme::V { .. } | Scheme::Parallel { .. } | Scheme::Serial { .. } => 2,
+            Scheme::X { offset, far_offset, .. } => {
+                if far_offset.unwrap_or(offset) == 0.0 {
+                    3
+                } else {
+                    4
+                }
+            }
+            Scheme::ParallelV { .. } => 4,
+            Scheme::Hollow { ring, .. } => ring,
+        }
+    }
+}
+
+const ALWAYS: &str = "always (any rigid motion of the bodies)";
+const PARALLEL_CONDITION: &str = "the two links stay parallel (no relative rotation of the bodies)";
+
+/// How to subdivide a spring: a scheme, and for each element it makes, how to subdivide that
+/// element again (`null` or a missing list: a physical spring). This is what projects store.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Plan {
+    pub split: Scheme,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub children: Vec<Option<Plan>>,
+}
+
+impl Plan {
+    pub fn new(split: Scheme) -> Plan {
+        Plan { split, children: Vec::new() }
+    }
+
+    /// The plan that applies `levels` level by level (every element of a level alike).
+    pub fn levels(levels: &[Scheme]) -> Option<Plan> {
+        let (first, rest) = levels.split_first()?;
+        let below = Plan::levels(rest);
+        let children = if below.is_some() { vec![below; first.elements()] } else { Vec::new() };
+        Some(Plan { split: *first, children })
+    }
+
+    /// The child plan of element `i` (None: a physical spring).
+    pub fn child(&self, i: usize) -> Option<&Plan> {
+        self.children.get(i).and_then(Option::as_ref)
+    }
+
+    /// The plan at a path of element indices (the empty path is this plan).
+    pub fn at(&self, path: &[usize]) -> Option<&Plan> {
+        match path.split_first() {
+            None => Some(self),
+            Some((i, rest)) => self.child(*i)?.at(rest),
+        }
+    }
+
+    /// Mutable access along a path.
+    pub fn at_mut(&mut self, path: &[usize]) -> Option<&mut Plan> {
+        match path.split_first() {
+            None => Some(self),
+            Some((i, rest)) => self.children.get_mut(*i)?.as_mut()?.at_mut(rest),
+        }
+    }
+
+    /// Sets (or with `None` removes) the subdivision of element `i`.
+    pub fn set_child(&mut self, i: usize, plan: Option<Plan>) {
+        let n = self.split.elements();
+        if i >= n {
+            return;
+        }
+        if self.children.len() != n {
+            self.children = vec![None; n];
+        }
+        self.children[i] = plan;
+        if self.children.iter().all(Option::is_none) {
+            self.children.clear();
+        }
+    }
+
+    /// Replaces the scheme, keeping the children that still have an element to go to.
+    pub fn set_split(&mut self, split: Scheme) {
+        self.split = split;
+        let n = split.elements();
+        if !self.children.is_empty() {
+            self.children.resize(n, None);
+        }
+        if self.children.iter().all(Option::is_none) {
+            self.children.clear();
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        self.split.validate()?;
+        let n = self.split.elements();
+        if !self.children.is_empty() && self.children.len() != n {
+            return Err(CoreError::Subdivision(format!(
+                "a {} scheme makes {n} springs, but the plan lists {} of them",
+                self.split.name(),
+                self.children.len()
+            )));
+        }
+        self.children.iter().flatten().try_for_each(Plan::validate)
     }
 }
 
@@ -144,6 +312,12 @@ fn normals(d: Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     (n1, d.cross(&n1).normalize())
 }
 
+/// The offset direction turned by `plane_rad` about the working line, and its perpendicular.
+fn plane(n1: Vector3<f64>, n2: Vector3<f64>, plane_rad: f64) -> (Vector3<f64>, Vector3<f64>) {
+    let (c, s) = (plane_rad.cos(), plane_rad.sin());
+    (c * n1 + s * n2, -s * n1 + c * n2)
+}
+
 /// Allocates knot numbers for a tree.
 #[derive(Debug, Default)]
 struct Knots(usize);
@@ -158,7 +332,7 @@ impl Knots {
 fn split(s: &Element, scheme: Scheme, knots: &mut Knots) -> Vec<Element> {
     let (p, q) = (v3(s.p), v3(s.q));
     let d = q - p;
-    let (n1, n2) = normals(if d.norm() > 0.0 { d } else { Vector3::x() });
+    let (m1, m2) = normals(if d.norm() > 0.0 { d } else { Vector3::x() });
     let el = |a: Vector3<f64>, b: Vector3<f64>, k: f64, pb: Body, qb: Body| Element {
         p: arr(a),
         q: arr(b),
@@ -168,12 +342,14 @@ fn split(s: &Element, scheme: Scheme, knots: &mut Knots) -> Vec<Element> {
     };
     let k = s.k;
     match scheme {
-        Scheme::V { ratio: a, offset: w } => {
+        Scheme::V { ratio: a, offset: w, plane_rad } => {
+            let n1 = plane(m1, m2, plane_rad).0;
             // Q1, Q2 with (1 − a)Q1 + a·Q2 = Q, Q2 − Q1 = w·n1.
             let (q1, q2) = (q - a * w * n1, q + (1.0 - a) * w * n1);
             vec![el(p, q1, (1.0 - a) * k, s.p_body, s.q_body), el(p, q2, a * k, s.p_body, s.q_body)]
         }
-        Scheme::Parallel { ratio: a, offset: w } => {
+        Scheme::Parallel { ratio: a, offset: w, plane_rad } => {
+            let n1 = plane(m1, m2, plane_rad).0;
             let (o1, o2) = (-a * w * n1, (1.0 - a) * w * n1);
             vec![el(p + o1, q + o1, (1.0 - a) * k, s.p_body, s.q_body), el(p + o2, q + o2, a * k, s.p_body, s.q_body)]
         }
@@ -182,19 +358,27 @@ fn split(s: &Element, scheme: Scheme, knots: &mut Knots) -> Vec<Element> {
             let knot = knots.next();
             vec![el(p, x, k / h, s.p_body, knot), el(x, q, k / (1.0 - h), knot, s.q_body)]
         }
-        Scheme::X { ratio: h, offset: w } => {
+        Scheme::X { ratio: h, offset: w, far_offset, plane_rad } => {
+            let n1 = plane(m1, m2, plane_rad).0;
             let x = p + h * d;
             let knot = knots.next();
             let (k1, k2) = (k / h, k / (1.0 - h));
+            let wf = far_offset.unwrap_or(w);
             // Each half a symmetric V: from the knot to two points on the body, centred on P or Q.
-            vec![
+            let mut out = vec![
                 el(p - 0.5 * w * n1, x, 0.5 * k1, s.p_body, knot),
                 el(p + 0.5 * w * n1, x, 0.5 * k1, s.p_body, knot),
-                el(x, q - 0.5 * w * n1, 0.5 * k2, knot, s.q_body),
-                el(x, q + 0.5 * w * n1, 0.5 * k2, knot, s.q_body),
-            ]
+            ];
+            if wf == 0.0 {
+                out.push(el(x, q, k2, knot, s.q_body));
+            } else {
+                out.push(el(x, q - 0.5 * wf * n1, 0.5 * k2, knot, s.q_body));
+                out.push(el(x, q + 0.5 * wf * n1, 0.5 * k2, knot, s.q_body));
+            }
+            out
         }
-        Scheme::ParallelV { ratio: a, offset: w } => {
+        Scheme::ParallelV { ratio: a, offset: w, plane_rad } => {
+            let (n1, n2) = plane(m1, m2, plane_rad);
             let mut out = Vec::new();
             for n in [n1, n2] {
                 let (q1, q2) = (q - a * w * n, q + (1.0 - a) * w * n);
@@ -206,39 +390,71 @@ fn split(s: &Element, scheme: Scheme, knots: &mut Knots) -> Vec<Element> {
         Scheme::Hollow { ring, radius } => (0..ring)
             .map(|i| {
                 let t = std::f64::consts::TAU * i as f64 / ring as f64;
-                let qi = q + radius * (t.cos() * n1 + t.sin() * n2);
+                let qi = q + radius * (t.cos() * m1 + t.sin() * m2);
                 el(p, qi, k / ring as f64, s.p_body, s.q_body)
             })
             .collect(),
     }
 }
 
+fn check_top(top: &Element) -> Result<()> {
+    if !(top.p.iter().chain(&top.q).all(|v| v.is_finite())) {
+        return Err(CoreError::Subdivision("the virtual spring needs finite attachment points".into()));
+    }
+    if !(top.k.is_finite() && top.k > 0.0) {
+        return Err(CoreError::Subdivision(format!("the virtual spring needs a positive stiffness, got {}", top.k)));
+    }
+    Ok(())
+}
+
+fn check_size(tree: Node) -> Result<Node> {
+    let leaves = tree.leaves().len();
+    if leaves > 100_000 {
+        return Err(CoreError::Subdivision(format!("{leaves} physical springs is too many")));
+    }
+    Ok(tree)
+}
+
 /// A tree from the top spring and a list of schemes applied level by level: level 0 subdivides
 /// the top spring, level 1 every element of level 0, and so on (an X-shape of V-shapes of
 /// hollow rings is `[X, V, Hollow]`).
 pub fn build(top: Element, levels: &[Scheme]) -> Result<Node> {
-    for s in levels {
-        s.validate()?;
+    match Plan::levels(levels) {
+        Some(plan) => build_plan(top, &plan),
+        None => {
+            check_top(&top)?;
+            Ok(Node { spring: top, scheme: None, children: Vec::new() })
+        }
     }
-    if !(top.k.is_finite() && top.p.iter().chain(&top.q).all(|v| v.is_finite())) {
-        return Err(CoreError::Fit("subdivision: the virtual spring needs finite points and stiffness".into()));
+}
+
+/// A tree from the top spring and a plan (each element subdivided its own way).
+pub fn build_plan(top: Element, plan: &Plan) -> Result<Node> {
+    check_top(&top)?;
+    plan.validate()?;
+    // Leaves grow exponentially with depth: refuse before building.
+    fn count(plan: &Plan) -> f64 {
+        (0..plan.split.elements()).map(|i| plan.child(i).map_or(1.0, count)).sum()
+    }
+    let n = count(plan);
+    if n > 100_000.0 {
+        return Err(CoreError::Subdivision(format!("{n} physical springs is too many")));
     }
     let mut knots = Knots::default();
-    fn grow(s: Element, levels: &[Scheme], knots: &mut Knots) -> Node {
-        match levels.split_first() {
+    fn grow(s: Element, plan: Option<&Plan>, knots: &mut Knots) -> Node {
+        match plan {
             None => Node { spring: s, scheme: None, children: Vec::new() },
-            Some((scheme, rest)) => {
-                let children = split(&s, *scheme, knots).into_iter().map(|c| grow(c, rest, knots)).collect();
-                Node { spring: s, scheme: Some(*scheme), children }
+            Some(plan) => {
+                let children = split(&s, plan.split, knots)
+                    .into_iter()
+                    .enumerate()
+                    .map(|(i, c)| grow(c, plan.child(i), knots))
+                    .collect();
+                Node { spring: s, scheme: Some(plan.split), children }
             }
         }
     }
-    let tree = grow(top, levels, &mut knots);
-    let leaves = tree.leaves().len();
-    if leaves > 100_000 {
-        return Err(CoreError::Fit(format!("subdivision: {leaves} physical springs is too many")));
-    }
-    Ok(tree)
+    check_size(grow(top, Some(plan), &mut knots))
 }
 
 impl Node {
@@ -259,9 +475,32 @@ impl Node {
         }
         v
     }
+
+    /// The plan that builds this tree (None for a single spring).
+    pub fn plan(&self) -> Option<Plan> {
+        let split = self.scheme?;
+        let children: Vec<Option<Plan>> = self.children.iter().map(Node::plan).collect();
+        let children = if children.iter().all(Option::is_none) { Vec::new() } else { children };
+        Some(Plan { split, children })
+    }
+
+    /// Every node with its path of element indices, depth first (the root has the empty path).
+    pub fn walk(&self) -> Vec<(Vec<usize>, &Node)> {
+        fn go<'a>(n: &'a Node, path: &mut Vec<usize>, out: &mut Vec<(Vec<usize>, &'a Node)>) {
+            out.push((path.clone(), n));
+            for (i, c) in n.children.iter().enumerate() {
+                path.push(i);
+                go(c, path, out);
+                path.pop();
+            }
+        }
+        let mut out = Vec::new();
+        go(self, &mut Vec::new(), &mut out);
+        out
+    }
 }
 
-/// Force and moment (about the world origin) on each end body, from a set of springs at a pose.
+/// Force and moment (about the world origin) on a body, from a set of springs at a pose.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Wrench {
     pub force: Vector3<f64>,
@@ -269,71 +508,160 @@ pub struct Wrench {
 }
 
 /// A leaf at a pose: both ends in world coordinates, its stiffness and its two bodies.
-type PosedSpring = (Vector3<f64>, Vector3<f64>, f64, Body, Body);
+pub type PosedSpring = (Vector3<f64>, Vector3<f64>, f64, Body, Body);
 
-/// Positions of every leaf end with the moving body moved by (R, t) and each knot at its
-/// equilibrium: Σ k_i (x_i − X) = 0 over the springs at the knot (a linear system).
-fn posed_leaves(leaves: &[&Element], rot: &Rotation3<f64>, t: &Vector3<f64>) -> Result<Vec<PosedSpring>> {
-    let mut knots: Vec<usize> = leaves
-        .iter()
-        .flat_map(|e| [e.p_body, e.q_body])
-        .filter_map(|b| if let Body::Knot(i) = b { Some(i) } else { None })
-        .collect();
-    knots.sort_unstable();
-    knots.dedup();
-    let idx = |i: usize| knots.binary_search(&i).ok();
-    let place = |b: Body, x: [f64; 3]| -> Option<Vector3<f64>> {
-        match b {
-            Body::Fixed => Some(v3(x)),
-            Body::Moving => Some(rot * v3(x) + t),
-            Body::Knot(_) => None,
-        }
-    };
-    let n = knots.len();
-    let mut a = DMatrix::<f64>::zeros(n.max(1), n.max(1));
-    let mut rhs = vec![DVector::<f64>::zeros(n.max(1)); 3];
-    for e in leaves {
-        for (me, other, ox) in [(e.p_body, e.q_body, e.q), (e.q_body, e.p_body, e.p)] {
-            if let Body::Knot(i) = me {
-                let r = idx(i).ok_or_else(|| CoreError::Fit("knot numbering".into()))?;
-                a[(r, r)] += e.k;
-                match (other, place(other, ox)) {
-                    (Body::Knot(j), _) => {
-                        let c = idx(j).ok_or_else(|| CoreError::Fit("knot numbering".into()))?;
-                        a[(r, c)] -= e.k;
-                    }
-                    (_, Some(x)) => {
-                        for d in 0..3 {
-                            rhs[d][r] += e.k * x[d];
-                        }
-                    }
-                    _ => {}
+/// The rigid motions of the two end bodies from the reference pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EndMotion {
+    pub fixed: Isometry3<f64>,
+    pub moving: Isometry3<f64>,
+}
+
+impl EndMotion {
+    pub fn identity() -> EndMotion {
+        EndMotion { fixed: Isometry3::identity(), moving: Isometry3::identity() }
+    }
+}
+
+/// The floating bodies (knots, floating links) of a set of leaves: each rigid, carrying its
+/// attachment points, with its reference centre (the stiffness-weighted mean of its points).
+#[derive(Debug, Clone)]
+struct Floating {
+    ids: Vec<usize>,
+    centres: Vec<Vector3<f64>>,
+}
+
+impl Floating {
+    fn of(leaves: &[&Element]) -> Floating {
+        let mut ids: Vec<usize> = leaves
+            .iter()
+            .flat_map(|e| [e.p_body, e.q_body])
+            .filter_map(|b| if let Body::Knot(i) = b { Some(i) } else { None })
+            .collect();
+        ids.sort_unstable();
+        ids.dedup();
+        let mut sums = vec![(Vector3::zeros(), 0.0); ids.len()];
+        for e in leaves {
+            for (b, x) in [(e.p_body, e.p), (e.q_body, e.q)] {
+                if let Body::Knot(i) = b
+                    && let Ok(r) = ids.binary_search(&i)
+                {
+                    sums[r].0 += e.k.abs() * v3(x);
+                    sums[r].1 += e.k.abs();
                 }
             }
         }
+        let centres = sums.into_iter().map(|(s, w)| if w > 0.0 { s / w } else { s }).collect();
+        Floating { ids, centres }
     }
-    let mut pos = vec![Vector3::zeros(); n];
+
+    fn index(&self, b: Body) -> Option<usize> {
+        if let Body::Knot(i) = b { self.ids.binary_search(&i).ok() } else { None }
+    }
+}
+
+/// Positions of every leaf end with the end bodies moved by `motion` and every floating body in
+/// its equilibrium. A floating body's energy ½Σk|y − (c + T + R(x − c))|² is quadratic in the
+/// translations T (solved together, one linear system) and a weighted Procrustes problem in each
+/// rotation R (solved by SVD); the two are alternated until nothing moves.
+pub fn pose_leaves(leaves: &[&Element], motion: &EndMotion) -> Result<Vec<PosedSpring>> {
+    let fl = Floating::of(leaves);
+    let n = fl.ids.len();
+    let mut rot = vec![Matrix3::<f64>::identity(); n];
+    let mut tr = vec![Vector3::<f64>::zeros(); n];
+    let end = |b: Body, x: [f64; 3], rot: &[Matrix3<f64>], tr: &[Vector3<f64>]| -> Vector3<f64> {
+        match b {
+            Body::Fixed => motion.fixed * Point3::from(v3(x)),
+            Body::Moving => motion.moving * Point3::from(v3(x)),
+            Body::Knot(_) => {
+                let r = fl.index(b).unwrap_or(0);
+                let c = fl.centres.get(r).copied().unwrap_or_default();
+                Point3::from(
+                    c + tr.get(r).copied().unwrap_or_default() + rot.get(r).copied().unwrap_or_default() * (v3(x) - c),
+                )
+            }
+        }
+        .coords
+    };
+    let size = leaves.iter().flat_map(|e| [v3(e.p).norm(), v3(e.q).norm()]).fold(1e-9, f64::max);
     if n > 0 {
+        let mut a = DMatrix::<f64>::zeros(n, n);
+        for e in leaves {
+            for (me, other) in [(e.p_body, e.q_body), (e.q_body, e.p_body)] {
+                if let Some(r) = fl.index(me) {
+                    a[(r, r)] += e.k;
+                    if let Some(c) = fl.index(other) {
+                        a[(r, c)] -= e.k;
+                    }
+                }
+            }
+        }
         let lu = a.lu();
-        for d in 0..3 {
-            let x = lu.solve(&rhs[d]).ok_or_else(|| {
-                CoreError::Fit("subdivision: a knot has no equilibrium (zero total stiffness)".into())
-            })?;
-            for i in 0..n {
-                pos[i][d] = x[i];
+        for _ in 0..500 {
+            // Translations, given the rotations: Σ k (other − me) = 0 at every floating body.
+            let zero = vec![Vector3::zeros(); n];
+            let mut rhs = vec![DVector::<f64>::zeros(n); 3];
+            for e in leaves {
+                for ((me, mx), (other, ox)) in [((e.p_body, e.p), (e.q_body, e.q)), ((e.q_body, e.q), (e.p_body, e.p))]
+                {
+                    if let Some(r) = fl.index(me) {
+                        let diff = end(other, ox, &rot, &zero) - end(me, mx, &rot, &zero);
+                        for d in 0..3 {
+                            rhs[d][r] += e.k * diff[d];
+                        }
+                    }
+                }
+            }
+            let mut new_tr = vec![Vector3::zeros(); n];
+            for d in 0..3 {
+                let x = lu.solve(&rhs[d]).ok_or_else(|| {
+                    CoreError::Subdivision("a floating knot has no equilibrium (zero total stiffness)".into())
+                })?;
+                for i in 0..n {
+                    new_tr[i][d] = x[i];
+                }
+            }
+            // Rotations, given the translations: weighted Procrustes of (x − c) onto (y − c − T).
+            let mut h = vec![Matrix3::<f64>::zeros(); n];
+            for e in leaves {
+                for ((me, mx), (other, ox)) in [((e.p_body, e.p), (e.q_body, e.q)), ((e.q_body, e.q), (e.p_body, e.p))]
+                {
+                    if let Some(r) = fl.index(me) {
+                        let c = fl.centres[r];
+                        let y = end(other, ox, &rot, &new_tr);
+                        h[r] += e.k * (v3(mx) - c) * (y - c - new_tr[r]).transpose();
+                    }
+                }
+            }
+            let mut moved = 0.0f64;
+            for r in 0..n {
+                moved = moved.max((new_tr[r] - tr[r]).norm());
+                tr[r] = new_tr[r];
+                if h[r].norm() > 1e-300 {
+                    let svd = h[r].svd(true, true);
+                    if let (Some(u), Some(vt)) = (svd.u, svd.v_t) {
+                        let v = vt.transpose();
+                        let det = (v * u.transpose()).determinant();
+                        let fix = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, det.signum()));
+                        let nr = v * fix * u.transpose();
+                        moved = moved.max((nr - rot[r]).norm() * size);
+                        rot[r] = nr;
+                    }
+                }
+            }
+            if moved <= 1e-15 * size {
+                break;
             }
         }
     }
-    let at = |b: Body, x: [f64; 3]| -> Vector3<f64> {
-        match b {
-            Body::Knot(i) => idx(i).map_or(Vector3::zeros(), |r| pos[r]),
-            other => place(other, x).unwrap_or_default(),
-        }
-    };
-    Ok(leaves.iter().map(|e| (at(e.p_body, e.p), at(e.q_body, e.q), e.k, e.p_body, e.q_body)).collect())
+    Ok(leaves
+        .iter()
+        .map(|e| (end(e.p_body, e.p, &rot, &tr), end(e.q_body, e.q, &rot, &tr), e.k, e.p_body, e.q_body))
+        .collect())
 }
 
-fn wrench_on(body: Body, springs: &[PosedSpring]) -> Wrench {
+/// The resultant force and moment (about the world origin) of the springs on one body.
+pub fn wrench_on(body: Body, springs: &[PosedSpring]) -> Wrench {
     let mut w = Wrench::default();
     for (p, q, k, pb, qb) in springs {
         // The spring pulls its ends together: on the q end −k(q − p), on the p end +k(q − p).
@@ -351,6 +679,29 @@ fn wrench_on(body: Body, springs: &[PosedSpring]) -> Wrench {
     w
 }
 
+/// Relative force and moment errors of the leaves against the virtual spring at one motion.
+pub fn wrench_errors(top: &Element, leaves: &[&Element], motion: &EndMotion) -> Result<(f64, f64)> {
+    let virt = pose_leaves(&[top], motion)?;
+    let real = pose_leaves(leaves, motion)?;
+    let size = leaves
+        .iter()
+        .flat_map(|e| [v3(e.p), v3(e.q)])
+        .map(|v| v.norm())
+        .fold(v3(top.q).norm().max(v3(top.p).norm()), f64::max)
+        .max(1e-9);
+    let (mut fe, mut me) = (0.0f64, 0.0f64);
+    for body in [Body::Fixed, Body::Moving] {
+        let (a, b) = (wrench_on(body, &virt), wrench_on(body, &real));
+        let fscale = a.force.norm().max(top.k.abs() * size * 1e-6).max(1e-300);
+        fe = fe.max((a.force - b.force).norm() / fscale);
+        me = me.max((a.moment - b.moment).norm() / (fscale * size));
+    }
+    Ok((fe, me))
+}
+
+/// Errors at or below this count as exact (relative).
+pub const EXACT_TOL: f64 = 1e-9;
+
 /// What [`verify`] found.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Check {
@@ -358,12 +709,18 @@ pub struct Check {
     pub max_force_error: f64,
     /// Largest |ΔM| / (|F|·size) over the poses and both end bodies.
     pub max_moment_error: f64,
-    /// When the schemes used are exact.
+    /// When the tree is exact, as measured: always, or only while the links stay parallel.
     pub exact_when: String,
     /// With translations only (no relative rotation): the parallel scheme's exact case.
     pub max_force_error_translation_only: f64,
     pub max_moment_error_translation_only: f64,
     pub poses: usize,
+}
+
+impl Check {
+    pub fn exact(&self) -> bool {
+        self.max_force_error <= EXACT_TOL && self.max_moment_error <= EXACT_TOL
+    }
 }
 
 /// Moves the moving body at random (`poses` rigid motions; planar when every point has z = 0)
@@ -393,29 +750,25 @@ pub fn verify(tree: &Node, poses: usize, seed: u64) -> Result<Check> {
         let t =
             Vector3::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), if planar { 0.0 } else { rng.range(-1.0, 1.0) })
                 * size;
-        let virt = posed_leaves(&[top], &rot, &t)?;
-        let real = posed_leaves(&leaves, &rot, &t)?;
-        for body in [Body::Fixed, Body::Moving] {
-            let (a, b) = (wrench_on(body, &virt), wrench_on(body, &real));
-            let fscale = a.force.norm().max(top.k.abs() * size * 1e-6).max(1e-300);
-            let f = (a.force - b.force).norm() / fscale;
-            let m = (a.moment - b.moment).norm() / (fscale * size);
-            if translation_only {
-                fe_t = fe_t.max(f);
-                me_t = me_t.max(m);
-            } else {
-                fe = fe.max(f);
-                me = me.max(m);
-            }
+        let motion = EndMotion {
+            fixed: Isometry3::identity(),
+            moving: Isometry3::from_parts(Translation3::from(t), UnitQuaternion::from_rotation_matrix(&rot)),
+        };
+        let (f, m) = wrench_errors(top, &leaves, &motion)?;
+        if translation_only {
+            fe_t = fe_t.max(f);
+            me_t = me_t.max(m);
+        } else {
+            fe = fe.max(f);
+            me = me.max(m);
         }
     }
-    let mut conditions: Vec<&str> = tree.schemes().iter().map(|s| s.exact_when()).collect();
-    conditions.sort_unstable();
-    conditions.dedup();
-    let exact_when = if conditions.iter().any(|c| c.starts_with("the two links")) {
-        "the two links stay parallel (no relative rotation of the bodies)".to_string()
+    let exact_when = if fe <= EXACT_TOL && me <= EXACT_TOL {
+        ALWAYS.to_string()
+    } else if fe_t <= EXACT_TOL && me_t <= EXACT_TOL {
+        PARALLEL_CONDITION.to_string()
     } else {
-        "always (any rigid motion of the bodies)".to_string()
+        "never: the springs do not act as the virtual one".to_string()
     };
     Ok(Check {
         max_force_error: fe,
@@ -431,13 +784,34 @@ pub fn verify(tree: &Node, poses: usize, seed: u64) -> Result<Check> {
 pub fn bodies(tree: &Node) -> Vec<(Body, Vec<[f64; 3]>)> {
     let mut map: std::collections::BTreeMap<Body, Vec<[f64; 3]>> = std::collections::BTreeMap::new();
     for e in tree.leaves() {
-        map.entry(e.p_body).or_default().push(e.p);
-        map.entry(e.q_body).or_default().push(e.q);
-    }
-    for v in map.values_mut() {
-        v.dedup();
+        for (b, x) in [(e.p_body, e.p), (e.q_body, e.q)] {
+            let pts = map.entry(b).or_default();
+            if !pts.iter().any(|y| (v3(*y) - v3(x)).norm() <= 1e-12 * (1.0 + v3(x).norm())) {
+                pts.push(x);
+            }
+        }
     }
     map.into_iter().collect()
+}
+
+/// What a set of attachment points on one body is as a rigid part.
+pub fn part_kind(points: &[[f64; 3]]) -> &'static str {
+    let pts: Vec<Vector3<f64>> = points.iter().map(|p| v3(*p)).collect();
+    let Some(first) = pts.first() else { return "point" };
+    let span = pts.iter().map(|p| (p - first).norm()).fold(0.0, f64::max);
+    if pts.len() == 1 || span <= 1e-12 * (1.0 + first.norm()) {
+        return "point";
+    }
+    let far = pts.iter().max_by(|a, b| (*a - first).norm().total_cmp(&(*b - first).norm())).copied().unwrap_or(*first);
+    let dir = (far - first).normalize();
+    let off_line = pts.iter().map(|p| ((p - first) - dir * (p - first).dot(&dir)).norm()).fold(0.0, f64::max);
+    if off_line <= 1e-9 * span {
+        return "link";
+    }
+    let c: Vector3<f64> = pts.iter().sum::<Vector3<f64>>() / pts.len() as f64;
+    let r: Vec<f64> = pts.iter().map(|p| (p - c).norm()).collect();
+    let (lo, hi) = r.iter().fold((f64::INFINITY, 0.0f64), |(l, h), x| (l.min(*x), h.max(*x)));
+    if pts.len() >= 3 && hi - lo <= 1e-9 * hi { "ring" } else { "plate" }
 }
 
 /// Smallest distance (m) between two segments [a0, a1] and [b0, b1].

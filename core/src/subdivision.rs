@@ -1,0 +1,572 @@
+//! Subdivisions of a design's springs, as a project stores them, and their check over the joint
+//! workspace: each physical spring in its bodies' coordinates and in the world at a pose, its band
+//! count and length range, the clearance against the limb (capsules on the links), and the
+//! equivalence with the virtual spring at every pose of the workspace.
+//!
+//! A spring's tree is built at the workspace's reference pose: the virtual spring from A (on link
+//! `from`, the tree's fixed body) to B (on link `to`, the moving body). Every other pose moves the
+//! two links rigidly and puts the floating knots and links in their equilibrium.
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::{CoreError, Result};
+use crate::material::Material;
+use crate::model::Design;
+use crate::param::Param;
+use crate::subdivide::{
+    Body, Check, Element, EndMotion, Node, Plan, bodies, build_plan, part_kind, pose_leaves, segment_distance, verify,
+    wrench_errors,
+};
+
+/// A limb segment as a capsule fixed to a link: its axis from `from_m` to `to_m` in the link's
+/// coordinates (x along the link, y normal to it in the plane, z out of the plane) and its radius.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Limb {
+    pub name: String,
+    pub link: usize,
+    pub from_m: [f64; 3],
+    pub to_m: [f64; 3],
+    pub radius_m: f64,
+}
+
+/// The joint workspace: a range for each joint J1..J(n−1) (the angle of link i+1 relative to link
+/// i, rad; empty: full turns), the reference pose the trees are built in (relative joint angles;
+/// empty: all zero) and how many steps per joint the sweep takes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Workspace {
+    #[serde(default)]
+    pub joint_ranges_rad: Vec<[f64; 2]>,
+    #[serde(default)]
+    pub reference_pose_rad: Vec<f64>,
+    #[serde(default = "default_steps")]
+    pub steps: usize,
+}
+
+fn default_steps() -> usize {
+    25
+}
+
+impl Default for Workspace {
+    fn default() -> Self {
+        Workspace { joint_ranges_rad: Vec::new(), reference_pose_rad: Vec::new(), steps: default_steps() }
+    }
+}
+
+/// Relative joint angles to the absolute link angles of a pose (links 2..n).
+pub fn absolute_pose(joints_rad: &[f64]) -> Vec<f64> {
+    joints_rad
+        .iter()
+        .scan(0.0, |acc, a| {
+            *acc += a;
+            Some(*acc)
+        })
+        .collect()
+}
+
+/// Absolute link angles to relative joint angles.
+pub fn joint_angles(pose: &[f64]) -> Vec<f64> {
+    pose.iter().enumerate().map(|(i, a)| if i == 0 { *a } else { a - pose[i - 1] }).collect()
+}
+
+impl Workspace {
+    pub fn validate(&self, joints: usize) -> Result<()> {
+        let bad = |m: String| Err(CoreError::Subdivision(format!("workspace: {m}")));
+        if !self.joint_ranges_rad.is_empty() && self.joint_ranges_rad.len() != joints {
+            return bad(format!("{} joint ranges for a linkage with {joints} joints", self.joint_ranges_rad.len()));
+        }
+        for (i, r) in self.joint_ranges_rad.iter().enumerate() {
+            if !(r[0].is_finite() && r[1].is_finite() && r[0] <= r[1]) {
+                return bad(format!("the range of J{} must be two finite angles, low first", i + 1));
+            }
+        }
+        if !self.reference_pose_rad.is_empty() && self.reference_pose_rad.len() != joints {
+            return bad(format!("a reference pose of {} angles for {joints} joints", self.reference_pose_rad.len()));
+        }
+        if self.reference_pose_rad.iter().any(|a| !a.is_finite()) {
+            return bad("the reference pose must be finite angles".into());
+        }
+        if !(2..=1000).contains(&self.steps) {
+            return bad(format!("2 to 1000 steps per joint, got {}", self.steps));
+        }
+        Ok(())
+    }
+
+    /// The range of joint `i` (0-based).
+    pub fn range(&self, i: usize) -> [f64; 2] {
+        self.joint_ranges_rad.get(i).copied().unwrap_or([-std::f64::consts::PI, std::f64::consts::PI])
+    }
+
+    /// The reference pose as absolute link angles.
+    pub fn reference_pose(&self, joints: usize) -> Vec<f64> {
+        let rel: Vec<f64> = (0..joints).map(|i| self.reference_pose_rad.get(i).copied().unwrap_or(0.0)).collect();
+        absolute_pose(&rel)
+    }
+
+    /// The sweep: a grid over the joint ranges (at most about 4096 poses: fewer steps per joint
+    /// when there are many joints), as absolute link angles.
+    pub fn poses(&self, joints: usize) -> Vec<Vec<f64>> {
+        if joints == 0 {
+            return vec![Vec::new()];
+        }
+        let cap = (4096f64.powf(1.0 / joints as f64)).floor() as usize;
+        let steps = self.steps.min(cap.max(2)).max(2);
+        let total = steps.saturating_pow(joints as u32);
+        (0..total)
+            .map(|mut idx| {
+                let rel: Vec<f64> = (0..joints)
+                    .map(|j| {
+                        let s = idx % steps;
+                        idx /= steps;
+                        let r = self.range(j);
+                        r[0] + (r[1] - r[0]) * s as f64 / (steps - 1) as f64
+                    })
+                    .collect();
+                absolute_pose(&rel)
+            })
+            .collect()
+    }
+}
+
+/// A subdivided spring of the design.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SubdivisionSpec {
+    /// The spring (1-based) of the linkage.
+    pub spring: usize,
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub name: String,
+    /// How it is subdivided (`null`: kept as one spring).
+    #[serde(default)]
+    pub plan: Option<Plan>,
+    /// The band material its physical springs are made of (a material of the project).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<String>,
+    /// Added to every physical spring's length to get its band length (hooks, cables).
+    #[serde(default)]
+    pub mount_offset_m: f64,
+}
+
+/// The world pose of every link (link 1 the identity) at a pose.
+pub fn link_isometries(design: &Design, pose: &[f64]) -> Vec<Isometry3<f64>> {
+    let n = design.linkage().links();
+    let mut out = vec![Isometry3::identity()];
+    let mut origin = [0.0, 0.0];
+    for u in 2..=n {
+        let th = pose.get(u - 2).copied().unwrap_or(0.0);
+        out.push(Isometry3::from_parts(
+            Translation3::new(origin[0], origin[1], 0.0),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), th),
+        ));
+        let l = design.get(Param::L(u));
+        origin = [origin[0] + l * th.cos(), origin[1] + l * th.sin()];
+    }
+    out
+}
+
+/// A physical spring of a subdivision.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LeafReport {
+    pub k_n_per_m: f64,
+    pub p_body: String,
+    pub q_body: String,
+    /// Attachment points in their bodies' coordinates (a floating body's from its centre).
+    pub p_local_m: [f64; 3],
+    pub q_local_m: [f64; 3],
+    /// Attachment points in the world at the pose asked for.
+    pub p_world_m: [f64; 3],
+    pub q_world_m: [f64; 3],
+    /// Length over the workspace.
+    pub length_range_m: [f64; 2],
+    /// Its bands, with a band material.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bands: Option<LeafBands>,
+    /// Smallest clearance to any limb over the workspace (m; negative: it cuts through).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_clearance_m: Option<f64>,
+}
+
+/// How many bands make a physical spring, and whether they stay in their linear range.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LeafBands {
+    pub bands: u32,
+    /// bands · k_band / k: how well the bands match the spring's stiffness.
+    pub stiffness_ratio: f64,
+    pub band_length_range_m: [f64; 2],
+    pub zfls_range_m: [f64; 2],
+    pub within_zfls_range: bool,
+}
+
+/// A rigid part: the attachment points one body carries.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PartReport {
+    pub body: String,
+    /// fixed, moving or floating.
+    pub kind: String,
+    /// The link of the design the body is (0 for a floating one).
+    pub link: usize,
+    /// point, link, ring or plate.
+    pub shape: String,
+    pub points_local_m: Vec<[f64; 3]>,
+}
+
+/// The clearance against one limb over the workspace.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ClearanceReport {
+    pub limb: String,
+    /// Smallest distance between a physical spring and the limb's surface (m).
+    pub min_clearance_m: f64,
+    /// The spring (index into the leaves) and the joint angles (rad) where it is smallest.
+    pub leaf: usize,
+    pub joints_rad: Vec<f64>,
+    /// Poses of the sweep where some spring cuts through the limb.
+    pub poses_cutting: usize,
+    pub poses: usize,
+}
+
+/// Everything about one subdivided spring.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SubdivisionReport {
+    pub spring: usize,
+    pub name: String,
+    /// The virtual spring at the reference pose (world).
+    pub virtual_spring: Element,
+    pub tree: Node,
+    pub leaves: Vec<LeafReport>,
+    pub parts: Vec<PartReport>,
+    /// The equivalence under random rigid motions of the two links.
+    pub check: Check,
+    /// The equivalence at every pose of the workspace sweep.
+    pub workspace_max_force_error: f64,
+    pub workspace_max_moment_error: f64,
+    pub clearance: Vec<ClearanceReport>,
+    pub poses: usize,
+    /// Problems in words: cuts through a limb, bands out of range, a condition broken.
+    pub warnings: Vec<String>,
+}
+
+fn p3(a: [f64; 3]) -> Point3<f64> {
+    Point3::new(a[0], a[1], a[2])
+}
+
+fn a3(p: Point3<f64>) -> [f64; 3] {
+    [p.x, p.y, p.z]
+}
+
+/// The virtual spring and the tree of `spec` at the reference pose.
+pub fn tree_of(design: &Design, spec: &SubdivisionSpec, workspace: &Workspace) -> Result<(Node, usize, usize)> {
+    let springs = design.linkage().springs();
+    let pair = springs.get(spec.spring.wrapping_sub(1)).ok_or_else(|| {
+        CoreError::Subdivision(format!("spring {}: the model has springs 1..{}", spec.spring, springs.len()))
+    })?;
+    let joints = design.linkage().links() - 1;
+    let reference = workspace.reference_pose(joints);
+    let g = design.geometry(&reference);
+    let (a, b) = g.springs[spec.spring - 1];
+    let top = Element {
+        p: [a[0], a[1], 0.0],
+        q: [b[0], b[1], 0.0],
+        k: design.get(Param::K(spec.spring)),
+        p_body: Body::Fixed,
+        q_body: Body::Moving,
+    };
+    let tree = match &spec.plan {
+        Some(plan) => build_plan(top, plan)?,
+        None => crate::subdivide::build(top, &[])?,
+    };
+    Ok((tree, pair.from, pair.to))
+}
+
+/// Checks one subdivided spring over the workspace; leaf positions in the world at `pose`
+/// (absolute link angles; the reference pose when `None`).
+pub fn analyse(
+    design: &Design,
+    spec: &SubdivisionSpec,
+    limbs: &[Limb],
+    workspace: &Workspace,
+    materials: &[Material],
+    pose: Option<&[f64]>,
+) -> Result<SubdivisionReport> {
+    let links = design.linkage().links();
+    let joints = links - 1;
+    workspace.validate(joints)?;
+    for l in limbs {
+        validate_limb(l, links)?;
+    }
+    let (tree, from, to) = tree_of(design, spec, workspace)?;
+    let leaves = tree.leaves();
+    let reference = workspace.reference_pose(joints);
+    let iso_ref = link_isometries(design, &reference);
+    let motion_at = |pose: &[f64]| -> (EndMotion, Vec<Isometry3<f64>>) {
+        let iso = link_isometries(design, pose);
+        (
+            EndMotion {
+                fixed: iso[from - 1] * iso_ref[from - 1].inverse(),
+                moving: iso[to - 1] * iso_ref[to - 1].inverse(),
+            },
+            iso,
+        )
+    };
+    let sweep = workspace.poses(joints);
+    let mut ranges = vec![[f64::INFINITY, f64::NEG_INFINITY]; leaves.len()];
+    let mut leaf_clear = vec![f64::INFINITY; leaves.len()];
+    let mut clear: Vec<ClearanceReport> = limbs
+        .iter()
+        .map(|l| ClearanceReport {
+            limb: l.name.clone(),
+            min_clearance_m: f64::INFINITY,
+            leaf: 0,
+            joints_rad: Vec::new(),
+            poses_cutting: 0,
+            poses: sweep.len(),
+        })
+        .collect();
+    let (mut wfe, mut wme) = (0.0f64, 0.0f64);
+    for pose in &sweep {
+        let (motion, iso) = motion_at(pose);
+        let posed = pose_leaves(&leaves, &motion)?;
+        let (fe, me) = wrench_errors(&tree.spring, &leaves, &motion)?;
+        wfe = wfe.max(fe);
+        wme = wme.max(me);
+        for (i, (p, q, ..)) in posed.iter().enumerate() {
+            let l = (q - p).norm();
+            ranges[i] = [ranges[i][0].min(l), ranges[i][1].max(l)];
+        }
+        for (limb, c) in limbs.iter().zip(clear.iter_mut()) {
+            let m = iso[limb.link - 1];
+            let (a, b) = (a3(m * p3(limb.from_m)), a3(m * p3(limb.to_m)));
+            let mut cut = false;
+            for (i, (p, q, ..)) in posed.iter().enumerate() {
+                let d = segment_distance([p.x, p.y, p.z], [q.x, q.y, q.z], a, b) - limb.radius_m;
+                cut |= d < 0.0;
+                leaf_clear[i] = leaf_clear[i].min(d);
+                if d < c.min_clearance_m {
+                    c.min_clearance_m = d;
+                    c.leaf = i;
+                    c.joints_rad = crate::subdivision::joint_angles(pose);
+                }
+            }
+            c.poses_cutting += usize::from(cut);
+        }
+    }
+    let here = pose.map_or_else(|| reference.clone(), <[f64]>::to_vec);
+    let (motion, _) = motion_at(&here);
+    let posed = pose_leaves(&leaves, &motion)?;
+    let centres = floating_centres(&tree);
+    let local = |b: Body, x: [f64; 3]| -> [f64; 3] {
+        match b {
+            Body::Fixed => a3(iso_ref[from - 1].inverse() * p3(x)),
+            Body::Moving => a3(iso_ref[to - 1].inverse() * p3(x)),
+            Body::Knot(i) => {
+                let c = centres.iter().find(|(j, _)| *j == i).map_or([0.0; 3], |(_, c)| *c);
+                [x[0] - c[0], x[1] - c[1], x[2] - c[2]]
+            }
+        }
+    };
+    let material = match &spec.material {
+        Some(name) => Some(
+            materials
+                .iter()
+                .find(|m| &m.name == name)
+                .ok_or_else(|| CoreError::Subdivision(format!("no material named `{name}`")))?,
+        ),
+        None => None,
+    };
+    let zfls = match material {
+        Some(m) => {
+            let c = m
+                .result
+                .as_ref()
+                .ok_or_else(|| CoreError::Subdivision(format!("material `{}` is not fitted", m.name)))?;
+            Some(c.zfls.clone().ok_or_else(|| {
+                CoreError::Subdivision(format!("material `{}` has no zero-free-length range", m.name))
+            })?)
+        }
+        None => None,
+    };
+    let mut warnings = Vec::new();
+    let leaves_out: Vec<LeafReport> = leaves
+        .iter()
+        .zip(&posed)
+        .enumerate()
+        .map(|(i, (e, (p, q, ..)))| {
+            let bands = zfls.as_ref().map(|z| {
+                let n = (e.k / z.zfls_k).round().max(1.0).min(u32::MAX as f64) as u32;
+                let band = [ranges[i][0] + spec.mount_offset_m, ranges[i][1] + spec.mount_offset_m];
+                let within = band[0] >= z.range[0] && band[1] <= z.range[1];
+                let ratio = n as f64 * z.zfls_k / e.k;
+                if !within {
+                    warnings.push(format!(
+                        "spring {}: band length {:.1}–{:.1} mm leaves the band's linear range {:.1}–{:.1} mm",
+                        i + 1,
+                        band[0] * 1e3,
+                        band[1] * 1e3,
+                        z.range[0] * 1e3,
+                        z.range[1] * 1e3
+                    ));
+                }
+                if (ratio - 1.0).abs() > 0.1 {
+                    warnings.push(format!(
+                        "spring {}: {n} band(s) give {:.0} % of its stiffness {:.1} N/m",
+                        i + 1,
+                        ratio * 100.0,
+                        e.k
+                    ));
+                }
+                LeafBands {
+                    bands: n,
+                    stiffness_ratio: ratio,
+                    band_length_range_m: band,
+                    zfls_range_m: z.range,
+                    within_zfls_range: within,
+                }
+            });
+            LeafReport {
+                k_n_per_m: e.k,
+                p_body: body_label(e.p_body, from, to),
+                q_body: body_label(e.q_body, from, to),
+                p_local_m: local(e.p_body, e.p),
+                q_local_m: local(e.q_body, e.q),
+                p_world_m: [p.x, p.y, p.z],
+                q_world_m: [q.x, q.y, q.z],
+                length_range_m: ranges[i],
+                bands,
+                min_clearance_m: (!limbs.is_empty()).then_some(leaf_clear[i]),
+            }
+        })
+        .collect();
+    for c in &clear {
+        if c.min_clearance_m < 0.0 {
+            let at: Vec<String> =
+                c.joints_rad.iter().enumerate().map(|(j, a)| format!("J{} {:.0}°", j + 1, a.to_degrees())).collect();
+            warnings.push(format!(
+                "spring {} cuts through the {} by {:.1} mm (at {}); {} of {} poses cut it",
+                c.leaf + 1,
+                c.limb,
+                -c.min_clearance_m * 1e3,
+                at.join(", "),
+                c.poses_cutting,
+                c.poses
+            ));
+        }
+    }
+    let check = verify(&tree, 200, 0x5ab)?;
+    if !check.exact() {
+        warnings.push(format!("exact only when {}", check.exact_when));
+    }
+    let parts = bodies(&tree)
+        .into_iter()
+        .map(|(b, pts)| PartReport {
+            body: body_label(b, from, to),
+            kind: b.kind().into(),
+            link: match b {
+                Body::Fixed => from,
+                Body::Moving => to,
+                Body::Knot(_) => 0,
+            },
+            shape: part_kind(&pts).into(),
+            points_local_m: pts.iter().map(|x| local(b, *x)).collect(),
+        })
+        .collect();
+    Ok(SubdivisionReport {
+        spring: spec.spring,
+        name: spec.name.clone(),
+        virtual_spring: tree.spring.clone(),
+        leaves: leaves_out,
+        tree: tree.clone(),
+        parts,
+        check,
+        workspace_max_force_error: wfe,
+        workspace_max_moment_error: wme,
+        clearance: clear,
+        poses: sweep.len(),
+        warnings,
+    })
+}
+
+/// Every physical spring and the virtual one in the world at a pose.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct PosedSubdivision {
+    /// (P, Q, k) of each physical spring.
+    pub leaves: Vec<([f64; 3], [f64; 3], f64)>,
+    pub virtual_spring: ([f64; 3], [f64; 3]),
+}
+
+/// The world positions of every physical spring and of the virtual one at a pose (for drawing).
+pub fn posed_springs(
+    design: &Design,
+    tree: &Node,
+    from: usize,
+    to: usize,
+    workspace: &Workspace,
+    pose: &[f64],
+) -> Result<PosedSubdivision> {
+    let joints = design.linkage().links() - 1;
+    let iso_ref = link_isometries(design, &workspace.reference_pose(joints));
+    let iso = link_isometries(design, pose);
+    let motion = EndMotion {
+        fixed: iso[from - 1] * iso_ref[from - 1].inverse(),
+        moving: iso[to - 1] * iso_ref[to - 1].inverse(),
+    };
+    let leaves = tree.leaves();
+    let posed = pose_leaves(&leaves, &motion)?;
+    let virt = pose_leaves(&[&tree.spring], &motion)?;
+    let v = |x: Vector3<f64>| [x.x, x.y, x.z];
+    Ok(PosedSubdivision {
+        leaves: posed.iter().map(|(p, q, k, ..)| (v(*p), v(*q), *k)).collect(),
+        virtual_spring: (v(virt[0].0), v(virt[0].1)),
+    })
+}
+
+/// The world axis of each limb at a pose.
+pub fn limb_axes(design: &Design, limbs: &[Limb], pose: &[f64]) -> Vec<([f64; 3], [f64; 3], f64)> {
+    let iso = link_isometries(design, pose);
+    limbs
+        .iter()
+        .filter_map(|l| {
+            let m = iso.get(l.link.wrapping_sub(1))?;
+            Some((a3(m * p3(l.from_m)), a3(m * p3(l.to_m)), l.radius_m))
+        })
+        .collect()
+}
+
+fn floating_centres(tree: &Node) -> Vec<(usize, [f64; 3])> {
+    let mut sums: std::collections::BTreeMap<usize, ([f64; 3], f64)> = Default::default();
+    for e in tree.leaves() {
+        for (b, x) in [(e.p_body, e.p), (e.q_body, e.q)] {
+            if let Body::Knot(i) = b {
+                let s = sums.entry(i).or_insert(([0.0; 3], 0.0));
+                for d in 0..3 {
+                    s.0[d] += e.k.abs() * x[d];
+                }
+                s.1 += e.k.abs();
+            }
+        }
+    }
+    sums.into_iter().map(|(i, (s, w))| (i, if w > 0.0 { [s[0] / w, s[1] / w, s[2] / w] } else { s })).collect()
+}
+
+/// A body's name in a design: the link it is, or the floating part.
+pub fn body_label(b: Body, from: usize, to: usize) -> String {
+    match b {
+        Body::Fixed => format!("link {from}"),
+        Body::Moving => format!("link {to}"),
+        Body::Knot(i) => format!("floating {i}"),
+    }
+}
+
+pub fn validate_limb(l: &Limb, links: usize) -> Result<()> {
+    let bad = |m: String| Err(CoreError::Subdivision(format!("limb `{}`: {m}", l.name)));
+    if l.link == 0 || l.link > links {
+        return bad(format!("link {} is not in the linkage (1..{links})", l.link));
+    }
+    if !(l.radius_m.is_finite() && l.radius_m > 0.0) {
+        return bad(format!("radius must be a positive length, got {}", l.radius_m));
+    }
+    if l.from_m.iter().chain(&l.to_m).any(|v| !v.is_finite()) {
+        return bad("its axis needs finite points".into());
+    }
+    Ok(())
+}
