@@ -499,6 +499,22 @@ fn subdivide_json_contract() {
     let v = json_of(&poise(&["subdivide", &arm, "--spring", "1", "--scheme", "parallel", "--json"]));
     assert!(v["check"]["exact_when"].as_str().unwrap().contains("parallel"));
     assert!(v["check"]["max_moment_error_translation_only"].as_f64().unwrap() < 1e-9);
+    // The project's stored subdivisions, checked over its workspace against its limbs.
+    for spring in ["1", "2"] {
+        let v = json_of(&poise(&["subdivide", &arm, "--spring", spring, "--json"]));
+        assert!(v["check"]["max_force_error"].as_f64().unwrap() < 1e-9);
+        assert_eq!(v["workspace"]["poses"], 625);
+        assert!(v["workspace"]["max_force_error"].as_f64().unwrap() < 1e-9);
+        for c in v["workspace"]["clearance"].as_array().unwrap() {
+            assert!(c["min_clearance_m"].as_f64().unwrap() > 0.0, "{c}");
+        }
+        assert_eq!(v["leaves"].as_array().unwrap().len(), v["elements"].as_array().unwrap().len());
+        assert!(v["leaves"][0]["p_local_m"].is_array() && v["leaves"][0]["length_range_m"].is_array());
+        assert_eq!(v["warnings"].as_array().unwrap().len(), 0);
+    }
+    let case4 = format!("{}/../assets/paper1-ex2-case4.poise.json", env!("CARGO_MANIFEST_DIR"));
+    assert_refused(&["subdivide", &case4, "--spring", "1"], "no stored subdivision");
+    assert_refused(&["subdivide", "--p", "0,0", "--q", "1,0", "--k", "1"], "--scheme");
     for (args, needle) in [
         (vec!["subdivide", "--p", "0,0", "--q", "1,0", "--k", "1", "--scheme", "w"], "--scheme"),
         (vec!["subdivide", "--p", "0", "--q", "1,0", "--k", "1", "--scheme", "v"], "--p"),

@@ -181,7 +181,8 @@ enum Command {
     },
     /// Subdivide a virtual zero-free-length spring into physical ones and verify the equivalence.
     Subdivide {
-        /// A project, with --spring J: subdivide that spring (at the reference pose).
+        /// A project, with --spring J: subdivide that spring at the workspace's reference pose
+        /// (without --scheme: as the project's subdivision stores it), checked over the workspace.
         project: Option<PathBuf>,
         /// The spring of the project.
         #[arg(long)]
@@ -197,7 +198,7 @@ enum Command {
         k: Option<f64>,
         /// v, parallel, serial, x, parallel-v or hollow; comma-separated to subdivide again.
         #[arg(long)]
-        scheme: String,
+        scheme: Option<String>,
         /// Stiffness ratio a (V, parallel) or knot position h along PQ (serial, X).
         #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
         ratio: f64,
@@ -673,7 +674,7 @@ struct SubdivideArgs<'a> {
     p: Option<&'a str>,
     q: Option<&'a str>,
     k: Option<f64>,
-    scheme: &'a str,
+    scheme: Option<&'a str>,
     ratio: f64,
     offset: f64,
     ring: usize,
@@ -695,23 +696,42 @@ fn point(spec: &str, flag: &str) -> Result<[f64; 3]> {
 }
 
 fn run_subdivide(a: &SubdivideArgs<'_>) -> Result<i32> {
-    use poise_core::subdivide::{Body, Element, Scheme, bodies, build, verify};
-    let top = match (a.project, a.spring) {
+    use poise_core::subdivide::{Body, Element, Plan, Scheme, bodies, build_plan, verify};
+    use poise_core::subdivision::{SubdivisionSpec, analyse};
+    let levels: Option<Vec<Scheme>> = a
+        .scheme
+        .map(|list| {
+            list.split(',')
+                .map(|s| {
+                    Scheme::from_name(s, a.ratio, a.offset, a.ring, a.radius).map_err(|e| anyhow!("--scheme: {e}"))
+                })
+                .collect::<Result<Vec<_>>>()
+        })
+        .transpose()?;
+    let plan = levels.as_deref().and_then(Plan::levels);
+    let (tree, report) = match (a.project, a.spring) {
         (Some(path), Some(j)) => {
-            let d = Project::load(path)?.design()?;
+            let proj = Project::load(path)?;
+            let d = proj.design()?;
             let n = d.linkage().springs().len();
             if j == 0 || j > n {
                 bail!("--spring {j}: the project has springs 1..{n}");
             }
-            let pose = vec![0.0; d.linkage().links() - 1];
-            let (pa, qb) = d.geometry(&pose).springs[j - 1];
-            Element {
-                p: [pa[0], pa[1], 0.0],
-                q: [qb[0], qb[1], 0.0],
-                k: d.get(Param::K(j)),
-                p_body: Body::Fixed,
-                q_body: Body::Moving,
-            }
+            let stored = proj.subdivisions.iter().find(|s| s.spring == j);
+            let spec = match (&plan, stored) {
+                (Some(plan), _) => SubdivisionSpec {
+                    spring: j,
+                    name: String::new(),
+                    plan: Some(plan.clone()),
+                    material: stored.and_then(|s| s.material.clone()),
+                    mount_offset_m: stored.map_or(0.0, |s| s.mount_offset_m),
+                },
+                (None, Some(s)) => s.clone(),
+                (None, None) => bail!("spring {j} of {} has no stored subdivision: give --scheme", path.display()),
+            };
+            let ws = proj.workspace.clone().unwrap_or_default();
+            let r = analyse(&d, &spec, &proj.limbs, &ws, &proj.materials, None)?;
+            (r.tree.clone(), Some(r))
         }
         (Some(_), None) => bail!("a project needs --spring J"),
         (None, Some(_)) => bail!("--spring needs a project file"),
@@ -722,18 +742,19 @@ fn run_subdivide(a: &SubdivideArgs<'_>) -> Result<i32> {
             if !(k.is_finite() && k > 0.0) {
                 bail!("--k must be a positive stiffness, got {k}");
             }
-            Element { p, q, k, p_body: Body::Fixed, q_body: Body::Moving }
+            let plan =
+                plan.ok_or_else(|| anyhow!("--scheme is required (v, parallel, serial, x, parallel-v or hollow)"))?;
+            let top = Element { p, q, k, p_body: Body::Fixed, q_body: Body::Moving };
+            (build_plan(top, &plan)?, None)
         }
     };
-    let levels: Vec<Scheme> = a
-        .scheme
-        .split(',')
-        .map(|s| Scheme::from_name(s, a.ratio, a.offset, a.ring, a.radius).map_err(|e| anyhow!("--scheme: {e}")))
-        .collect::<Result<_>>()?;
-    let tree = build(top.clone(), &levels)?;
-    let check = verify(&tree, 200, 0x5ab)?;
+    let check = match &report {
+        Some(r) => r.check.clone(),
+        None => verify(&tree, 200, 0x5ab)?,
+    };
+    let top = &tree.spring;
     let body_name = |b: Body| b.name();
-    let out = json!({
+    let mut out = json!({
         "virtual": {"p": top.p, "q": top.q, "k": top.k},
         "elements": tree.leaves().iter().map(|e| json!({"p": e.p, "q": e.q, "k": e.k, "p_body": body_name(e.p_body), "q_body": body_name(e.q_body)})).collect::<Vec<_>>(),
         "bodies": bodies(&tree).iter().map(|(b, pts)| json!({"name": body_name(*b), "kind": b.kind(), "points": pts})).collect::<Vec<_>>(),
@@ -747,29 +768,88 @@ fn run_subdivide(a: &SubdivideArgs<'_>) -> Result<i32> {
         },
         "tree": tree,
     });
+    if let Some(r) = &report {
+        out["workspace"] = json!({
+            "poses": r.poses,
+            "max_force_error": r.workspace_max_force_error,
+            "max_moment_error": r.workspace_max_moment_error,
+            "clearance": r.clearance,
+        });
+        out["leaves"] = json!(r.leaves);
+        out["parts"] = json!(r.parts);
+        out["warnings"] = json!(r.warnings);
+    }
     if a.as_json {
         print_json(&out);
-    } else {
-        say!("Subdivision of k = {} N/m from {:?} to {:?} into {} springs", top.k, top.p, top.q, tree.leaves().len());
-        for e in tree.leaves() {
-            say!(
-                "  k = {:>10.4} N/m  {:>8} {:?} → {:>8} {:?}",
-                e.k,
-                body_name(e.p_body),
-                e.p,
-                body_name(e.q_body),
-                e.q
-            );
-        }
-        say!(
-            "check over {} rigid motions: force error {:.2e}, moment error {:.2e}; exact {}",
-            check.poses,
-            check.max_force_error,
-            check.max_moment_error,
-            check.exact_when
-        );
+        return Ok(0);
     }
+    say!("Subdivision of k = {} N/m from {:?} to {:?} into {} springs", top.k, top.p, top.q, tree.leaves().len());
+    match &report {
+        Some(r) => {
+            for (i, l) in r.leaves.iter().enumerate() {
+                let bands = l.bands.as_ref().map_or(String::new(), |b| {
+                    format!("  {} band(s){}", b.bands, if b.within_zfls_range { "" } else { " OUT OF RANGE" })
+                });
+                say!(
+                    "  {:>2}  k = {:>9.3} N/m  {} {} → {} {}  length {:.1}–{:.1} mm{bands}",
+                    i + 1,
+                    l.k_n_per_m,
+                    l.p_body,
+                    mm3(l.p_local_m),
+                    l.q_body,
+                    mm3(l.q_local_m),
+                    l.length_range_m[0] * 1e3,
+                    l.length_range_m[1] * 1e3
+                );
+            }
+            for p in &r.parts {
+                say!("  part {} ({}, {}): {} point(s)", p.body, p.kind, p.shape, p.points_local_m.len());
+            }
+            say!(
+                "over {} workspace poses: force error {:.2e}, moment error {:.2e}",
+                r.poses,
+                r.workspace_max_force_error,
+                r.workspace_max_moment_error
+            );
+            for c in &r.clearance {
+                say!(
+                    "  clearance to the {}: {:.1} mm (spring {}){}",
+                    c.limb,
+                    c.min_clearance_m * 1e3,
+                    c.leaf + 1,
+                    if c.poses_cutting > 0 { format!(", cuts it in {} poses", c.poses_cutting) } else { String::new() }
+                );
+            }
+            for w in &r.warnings {
+                say!("warning: {w}");
+            }
+        }
+        None => {
+            for e in tree.leaves() {
+                say!(
+                    "  k = {:>10.4} N/m  {:>8} {:?} → {:>8} {:?}",
+                    e.k,
+                    body_name(e.p_body),
+                    e.p,
+                    body_name(e.q_body),
+                    e.q
+                );
+            }
+        }
+    }
+    say!(
+        "check over {} rigid motions: force error {:.2e}, moment error {:.2e}; exact {}",
+        check.poses,
+        check.max_force_error,
+        check.max_moment_error,
+        check.exact_when
+    );
     Ok(0)
+}
+
+/// A point in millimetres for the CLI's text output.
+fn mm3(p: [f64; 3]) -> String {
+    format!("({:.1}, {:.1}, {:.1}) mm", p[0] * 1e3, p[1] * 1e3, p[2] * 1e3)
 }
 
 fn run_compare(
@@ -1028,7 +1108,7 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
                 p: p.as_deref(),
                 q: q.as_deref(),
                 k: *k,
-                scheme,
+                scheme: scheme.as_deref(),
                 ratio: *ratio,
                 offset: *offset,
                 ring: *ring,

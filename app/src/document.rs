@@ -8,7 +8,7 @@ use poise_core::{Design, Param, Project};
 
 use poise_core::material::{Material, SpringBands};
 
-use crate::undo::{BandsState, Edit, ParamChange, Snapshot, UndoStack};
+use crate::undo::{BandsState, Edit, ParamChange, Snapshot, SubdivisionState, UndoStack};
 
 /// The project being edited.
 #[derive(Debug, Clone)]
@@ -24,8 +24,9 @@ pub struct Document {
     saved_revision: u64,
     /// A drag in progress: each parameter's value before the drag began.
     preview: BTreeMap<Param, f64>,
-    /// An arm-form drag in progress: further changes of this label extend its undo step.
-    arm_drag: Option<String>,
+    /// A drag in progress in a form (arm, subdivision): further changes of this label extend its
+    /// undo step.
+    form_drag: Option<String>,
 }
 
 impl Document {
@@ -42,7 +43,7 @@ impl Document {
             revision: 1,
             saved_revision: 1,
             preview: BTreeMap::new(),
-            arm_drag: None,
+            form_drag: None,
         })
     }
 
@@ -99,16 +100,18 @@ impl Document {
     /// Sets the arm parameters and the linkage built from them, as one undo step.
     pub fn set_arm(&mut self, label: &str, arm: poise_core::project::ArmSpec, design: Design) {
         self.commit_preview();
+        let sub = self.subdivision_state();
         let snap = |d: &Design, u: &[Param], b: &[SpringBands]| Snapshot {
             design: d.clone(),
             unknowns: u.to_vec(),
             spring_bands: b.to_vec(),
+            subdivision: sub.clone(),
         };
         let before =
             Box::new((self.project.arm.clone(), snap(&self.design, &self.unknowns, &self.project.spring_bands)));
         let after = Box::new((Some(arm), snap(&design, &[], &self.project.spring_bands)));
         // One drag of an arm field is one undo step: extend the step the drag began.
-        if self.arm_drag.as_deref() == Some(label)
+        if self.form_drag.as_deref() == Some(label)
             && let Some(Edit::Arm { label: l, after: a, .. }) = self.undo.last_mut()
             && l == label
         {
@@ -118,12 +121,54 @@ impl Document {
             return;
         }
         self.apply(Edit::Arm { label: label.to_string(), before, after });
-        self.arm_drag = Some(label.to_string());
+        self.form_drag = Some(label.to_string());
     }
 
-    /// Ends an arm-form drag (nothing is held any more).
-    pub fn end_arm_drag(&mut self) {
-        self.arm_drag = None;
+    /// Ends a drag in a form (nothing is held any more).
+    pub fn end_form_drag(&mut self) {
+        self.form_drag = None;
+    }
+
+    pub fn subdivisions(&self) -> &[poise_core::subdivision::SubdivisionSpec] {
+        &self.project.subdivisions
+    }
+
+    pub fn limbs(&self) -> &[poise_core::subdivision::Limb] {
+        &self.project.limbs
+    }
+
+    /// The workspace (full turns and a zero reference pose when the project sets none).
+    pub fn workspace(&self) -> poise_core::subdivision::Workspace {
+        self.project.workspace.clone().unwrap_or_default()
+    }
+
+    pub fn subdivision_state(&self) -> SubdivisionState {
+        SubdivisionState {
+            subdivisions: self.project.subdivisions.clone(),
+            limbs: self.project.limbs.clone(),
+            workspace: self.project.workspace.clone(),
+        }
+    }
+
+    /// Replaces subdivisions, limbs and workspace as one undo step (changes with the same label
+    /// during one drag extend that step).
+    pub fn set_subdivision(&mut self, label: &str, state: SubdivisionState) {
+        self.commit_preview();
+        let before = Box::new(self.subdivision_state());
+        if *before == state {
+            return;
+        }
+        let after = Box::new(state);
+        if self.form_drag.as_deref() == Some(label)
+            && let Some(Edit::Subdivision { label: l, after: a, .. }) = self.undo.last_mut()
+            && l == label
+        {
+            *a = after.clone();
+            self.apply_raw(&Edit::Subdivision { label: label.to_string(), before, after }, true);
+            return;
+        }
+        self.apply(Edit::Subdivision { label: label.to_string(), before, after });
+        self.form_drag = Some(label.to_string());
     }
 
     pub fn materials(&self) -> &[Material] {
@@ -191,6 +236,11 @@ impl Document {
                 self.design = s.design.clone();
                 self.unknowns = s.unknowns.clone();
                 self.project.spring_bands = s.spring_bands.clone();
+                self.put_subdivision_state(&s.subdivision);
+            }
+            Edit::Subdivision { before, after, .. } => {
+                let s = if forward { after } else { before };
+                self.put_subdivision_state(s);
             }
             Edit::Arm { before, after, .. } => {
                 let (arm, snap) = if forward { &**after } else { &**before };
@@ -198,6 +248,7 @@ impl Document {
                 self.design = snap.design.clone();
                 self.unknowns = snap.unknowns.clone();
                 self.project.spring_bands = snap.spring_bands.clone();
+                self.put_subdivision_state(&snap.subdivision);
             }
             Edit::Bands { before, after, .. } => {
                 let s = if forward { after } else { before };
@@ -226,32 +277,59 @@ impl Document {
         self.apply(Edit::SetParams(vec![ParamChange { param, old, new: value }]));
     }
 
-    /// Replaces the design (links or springs added or removed) as one undo step; banded springs
-    /// are kept where their spring still joins the same links.
-    pub fn restructure(&mut self, label: &str, design: Design) {
+    fn put_subdivision_state(&mut self, s: &SubdivisionState) {
+        self.project.subdivisions = s.subdivisions.clone();
+        self.project.limbs = s.limbs.clone();
+        self.project.workspace = s.workspace.clone();
+    }
+
+    /// Replaces the design (links or springs added or removed) as one undo step. Banded and
+    /// subdivided springs follow their springs: with `removed` = Some(j), spring j's go and later
+    /// ones move down; otherwise they stay where their spring still joins the same links. Limbs
+    /// on links that are gone go; the workspace gets a range per joint.
+    pub fn restructure(&mut self, label: &str, design: Design, removed: Option<usize>) {
+        self.commit_preview();
         let old = self.design.linkage().springs();
         let new = design.linkage().springs();
-        let bands = self
+        let follow = |spring: usize| -> Option<usize> {
+            match removed {
+                Some(j) if spring == j => None,
+                Some(j) if spring > j => Some(spring - 1),
+                Some(_) => Some(spring),
+                None => old.get(spring.wrapping_sub(1)).filter(|s| new.get(spring - 1) == Some(*s)).map(|_| spring),
+            }
+        };
+        let spring_bands: Vec<SpringBands> = self
             .project
             .spring_bands
             .iter()
-            .filter(|b| old.get(b.spring - 1).is_some_and(|s| new.get(b.spring - 1) == Some(s)))
-            .cloned()
+            .filter_map(|b| follow(b.spring).map(|spring| SpringBands { spring, ..b.clone() }))
             .collect();
-        self.restructure_with_bands(label, design, bands);
-    }
-
-    /// [`Document::restructure`] with the banded springs given.
-    pub fn restructure_with_bands(&mut self, label: &str, design: Design, spring_bands: Vec<SpringBands>) {
-        self.commit_preview();
+        let links = design.linkage().links();
+        let mut sub = self.subdivision_state();
+        sub.subdivisions = sub
+            .subdivisions
+            .into_iter()
+            .filter_map(|s| follow(s.spring).map(|spring| poise_core::subdivision::SubdivisionSpec { spring, ..s }))
+            .collect();
+        sub.limbs.retain(|l| l.link <= links);
+        if let Some(ws) = &mut sub.workspace {
+            if !ws.joint_ranges_rad.is_empty() {
+                ws.joint_ranges_rad.resize(links - 1, [-std::f64::consts::PI, std::f64::consts::PI]);
+            }
+            if !ws.reference_pose_rad.is_empty() {
+                ws.reference_pose_rad.resize(links - 1, 0.0);
+            }
+        }
         let unknowns: Vec<Param> =
             self.unknowns.iter().copied().filter(|p| design.linkage().var(*p).is_some()).collect();
         let before = Box::new(Snapshot {
             design: self.design.clone(),
             unknowns: self.unknowns.clone(),
             spring_bands: self.project.spring_bands.clone(),
+            subdivision: self.subdivision_state(),
         });
-        let after = Box::new(Snapshot { design, unknowns, spring_bands });
+        let after = Box::new(Snapshot { design, unknowns, spring_bands, subdivision: sub });
         self.apply(Edit::Structure { label: label.to_string(), before, after });
     }
 

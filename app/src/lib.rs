@@ -8,6 +8,7 @@ pub mod live;
 pub mod panels;
 pub mod prefs;
 pub mod render;
+pub mod sublive;
 pub mod undo;
 pub mod view;
 pub mod workbench;

@@ -34,10 +34,14 @@ pub fn parse_size(s: &str) -> Result<[f32; 2]> {
 
 /// Renders the workbench on `project` (or the embedded default) to a PNG file.
 pub fn render_png(project: Option<&Path>, out: &Path, size: [f32; 2], panel: PanelKind) -> Result<()> {
-    let (wb, err) = Workbench::open_or_default(project, Preferences::default());
+    let (mut wb, err) = Workbench::open_or_default(project, Preferences::default());
     if let Some(e) = err {
         anyhow::bail!("{e}");
     }
+    if panel == PanelKind::Subdivision {
+        wb.tab = crate::workbench::Tab::Subdivision;
+    }
+    wb.subdivisions_wait();
     let mut h = harness(wb, size, panel, false);
     h.run_ok();
     let image = h.render().map_err(|e| anyhow!("headless rendering failed: {e}"))?;

@@ -2,6 +2,7 @@
 //! forwards. A whole drag is one [`Edit::SetParams`] (see [`crate::document::Document::preview`]).
 
 use poise_core::material::{Material, SpringBands};
+use poise_core::subdivision::{Limb, SubdivisionSpec, Workspace};
 use poise_core::{Design, Param};
 
 /// One parameter's change.
@@ -19,6 +20,16 @@ pub struct Snapshot {
     pub unknowns: Vec<Param>,
     /// Banded springs are numbered like the springs, so they change with them.
     pub spring_bands: Vec<poise_core::material::SpringBands>,
+    /// So are subdivided springs; limbs and the workspace follow the links.
+    pub subdivision: SubdivisionState,
+}
+
+/// The subdivision part of a project: subdivided springs, the limb and the joint workspace.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SubdivisionState {
+    pub subdivisions: Vec<SubdivisionSpec>,
+    pub limbs: Vec<Limb>,
+    pub workspace: Option<Workspace>,
 }
 
 /// One undoable step.
@@ -38,6 +49,8 @@ pub enum Edit {
     },
     /// Band materials or banded springs added, refitted or removed.
     Bands { label: String, before: Box<BandsState>, after: Box<BandsState> },
+    /// Subdivisions, limbs or the workspace changed (one drag of a number is one step).
+    Subdivision { label: String, before: Box<SubdivisionState>, after: Box<SubdivisionState> },
 }
 
 /// The band part of a project.
@@ -59,7 +72,10 @@ impl Edit {
             }
             Edit::SetUnknown { param, unknown: true } => format!("make {param} unknown"),
             Edit::SetUnknown { param, unknown: false } => format!("make {param} known"),
-            Edit::Structure { label, .. } | Edit::Bands { label, .. } | Edit::Arm { label, .. } => label.clone(),
+            Edit::Structure { label, .. }
+            | Edit::Bands { label, .. }
+            | Edit::Arm { label, .. }
+            | Edit::Subdivision { label, .. } => label.clone(),
         }
     }
 }

@@ -48,6 +48,8 @@ pub enum Action {
     MeasureRecompute,
     MeasureExportCsv,
     MeasureExportPng,
+    /// Subdivisions, limbs or workspace changed in the Subdivision tab (label, new state).
+    SetSubdivision(String, Box<crate::undo::SubdivisionState>),
 }
 
 /// The workbench's main views.
@@ -57,6 +59,7 @@ pub enum Tab {
     Linkage,
     Bands,
     Measurements,
+    Subdivision,
 }
 
 /// What a background band job returns.
@@ -84,6 +87,10 @@ pub enum PanelKind {
     Parameters,
     Bands,
     Measurements,
+    /// The Subdivision tab (outline, editor, cross-section and 3D view).
+    Subdivision,
+    Section,
+    View3d,
 }
 
 impl std::str::FromStr for PanelKind {
@@ -96,8 +103,14 @@ impl std::str::FromStr for PanelKind {
             "energy" => PanelKind::Energy,
             "parameters" => PanelKind::Parameters,
             "bands" => PanelKind::Bands,
+            "measurements" => PanelKind::Measurements,
+            "subdivision" => PanelKind::Subdivision,
+            "section" => PanelKind::Section,
+            "view3d" => PanelKind::View3d,
             other => {
-                anyhow::bail!("unknown panel `{other}` (expected editor, equations, energy, parameters, bands or all)")
+                anyhow::bail!(
+                    "unknown panel `{other}` (expected editor, equations, energy, parameters, bands, measurements, subdivision, section, view3d or all)"
+                )
             }
         })
     }
@@ -176,6 +189,8 @@ pub struct Workbench {
     band_job: Option<BandJob>,
     pub arm_view: crate::panels::arm::ArmView,
     pub measure: crate::panels::measurements::MeasureView,
+    pub sub_view: crate::panels::subdivision::SubView,
+    pub sub_live: crate::sublive::SubdivisionLive,
     title: String,
 }
 
@@ -198,6 +213,8 @@ impl Workbench {
             band_job: None,
             arm_view: Default::default(),
             measure: Default::default(),
+            sub_view: Default::default(),
+            sub_live: Default::default(),
             title: String::new(),
         };
         wb.refresh();
@@ -218,6 +235,13 @@ impl Workbench {
         self.view.fit_to_linkage(l.links(), l.springs().len());
         let angles = self.view.joint_rad();
         self.live.update(&self.doc, &angles, self.view.sweep_joint);
+        self.sub_live.update(&self.doc, &self.live.pose_rad, (self.sub_view.spring, &self.sub_view.path));
+    }
+
+    /// Waits for the subdivisions' workspace check (tests and headless rendering).
+    pub fn subdivisions_wait(&mut self) {
+        self.sub_live.wait(&self.doc);
+        self.refresh();
     }
 
     pub fn info(&mut self, text: impl Into<String>) {
@@ -370,7 +394,7 @@ impl Workbench {
                     for (p, v) in [(Param::L(n), 0.25), (Param::M(n), 0.5), (Param::Sx(n), 0.12)] {
                         let _ = d.set(p, v);
                     }
-                    self.doc.restructure(&format!("add link {n}"), d);
+                    self.doc.restructure(&format!("add link {n}"), d, None);
                     self.view.canvas.fit_pending = true;
                 }
                 Err(e) => self.error(format!("Cannot add a link: {e}")),
@@ -378,7 +402,7 @@ impl Workbench {
             Command::RemoveLastLink => match self.doc.design().remove_last_link() {
                 Ok(d) => {
                     let n = self.doc.design().linkage().links();
-                    self.doc.restructure(&format!("remove link {n}"), d);
+                    self.doc.restructure(&format!("remove link {n}"), d, None);
                 }
                 Err(e) => self.error(format!("Cannot remove the last link: {e}")),
             },
@@ -430,28 +454,15 @@ impl Workbench {
                     let _ = d.set(Param::Ay(j), 0.1);
                     let _ = d.set(Param::Bx(j), 0.1);
                     let _ = d.set(Param::K(j), 100.0);
-                    self.doc.restructure(&format!("add spring {j} ({from}-{to})"), d);
+                    self.doc.restructure(&format!("add spring {j} ({from}-{to})"), d, None);
                     self.view.selection = Selection::Spring(j);
                 }
                 Err(e) => self.error(format!("Cannot add the spring: {e}")),
             },
             Action::RemoveSpring(j) => match self.doc.design().remove_spring(j) {
                 Ok(d) => {
-                    // Banded springs after j move down with their springs; j's own bands go.
-                    let bands = self
-                        .doc
-                        .spring_bands()
-                        .iter()
-                        .filter(|b| b.spring != j)
-                        .map(|b| {
-                            let mut b = b.clone();
-                            if b.spring > j {
-                                b.spring -= 1;
-                            }
-                            b
-                        })
-                        .collect();
-                    self.doc.restructure_with_bands(&format!("remove spring {j}"), d, bands);
+                    // Banded and subdivided springs after j move down with their springs.
+                    self.doc.restructure(&format!("remove spring {j}"), d, Some(j));
                     self.view.selection = Selection::None;
                 }
                 Err(e) => self.error(format!("Cannot remove spring {j}: {e}")),
@@ -469,7 +480,15 @@ impl Workbench {
             }
             Action::BandsRemoveMaterial(i) => {
                 let mut mats = self.doc.materials().to_vec();
-                if i < mats.len() {
+                let used = mats.get(i).and_then(|m| {
+                    self.doc.subdivisions().iter().find(|s| s.material.as_deref() == Some(&m.name)).map(|s| s.spring)
+                });
+                if let Some(j) = used {
+                    self.error(format!(
+                        "Cannot remove material {}: the subdivision of spring {j} is made of it",
+                        mats[i].name
+                    ));
+                } else if i < mats.len() {
                     let name = mats.remove(i).name;
                     let bands = self.doc.spring_bands().iter().filter(|b| b.material != name).cloned().collect();
                     self.doc.set_bands(&format!("remove material {name}"), mats, bands);
@@ -521,6 +540,7 @@ impl Workbench {
                     let _ = self.export_panel_png(&p, PanelKind::Measurements);
                 }
             }
+            Action::SetSubdivision(label, state) => self.set_subdivision(&label, *state),
         }
         self.refresh();
     }
@@ -685,6 +705,21 @@ impl Workbench {
             Err(e) => self.error(format!("Band job failed, nothing changed: {e}")),
         }
         self.refresh();
+    }
+
+    // ---- subdivision ----
+
+    /// A new subdivision state, checked as a project would be on load: a state that would make
+    /// the project invalid is refused with the reason and changes nothing.
+    pub fn set_subdivision(&mut self, label: &str, state: crate::undo::SubdivisionState) {
+        let mut p = self.doc.to_project();
+        p.subdivisions = state.subdivisions.clone();
+        p.limbs = state.limbs.clone();
+        p.workspace = state.workspace.clone();
+        match p.validate_subdivisions() {
+            Ok(()) => self.doc.set_subdivision(label, state),
+            Err(e) => self.error(format!("Cannot {label}: {e}")),
+        }
     }
 
     // ---- arm support and measurements ----
@@ -903,6 +938,7 @@ impl Workbench {
                     (Tab::Linkage, "Linkage", "The linkage editor"),
                     (Tab::Bands, "Bands", "Characterise rubber bands and make springs of them"),
                     (Tab::Measurements, "Measurements", "Compare test-rig readings with the ideal lines"),
+                    (Tab::Subdivision, "Subdivision", "Make a spring of several physical springs around the body"),
                 ] {
                     if ui.selectable_label(self.tab == t, name).on_hover_text(tip).clicked() {
                         actions.push(Action::SetTab(t));
@@ -913,6 +949,7 @@ impl Workbench {
                 Tab::Linkage => self.editor_panel(ui, &mut actions),
                 Tab::Bands => self.bands_panel(ui, &mut actions),
                 Tab::Measurements => self.measurements_panel(ui, &mut actions),
+                Tab::Subdivision => self.subdivision_tab(ui, &mut actions),
             }
         });
         panels::dialogs::Dialogs { wb: self, actions: &mut actions }.ui(&ctx);
@@ -938,6 +975,43 @@ impl Workbench {
         panels::measurements::MeasurementsPanel { view: &mut self.measure, is_arm, busy, actions }.ui(ui);
     }
 
+    /// The Subdivision tab: the panel on the left; the editor with the scheme drawn, the
+    /// cross-section and the 3D view on the right.
+    fn subdivision_tab(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        egui::Panel::left("subdivision_panel").resizable(true).default_size(440.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| self.subdivision_panel(ui, actions));
+        });
+        let h = ui.available_height();
+        egui::Panel::bottom("subdivision_views").resizable(true).default_size(0.45 * h).show(ui, |ui| {
+            ui.columns(2, |cols| {
+                self.section_panel(&mut cols[0]);
+                self.view3d_panel(&mut cols[1]);
+            });
+        });
+        egui::CentralPanel::default().show(ui, |ui| self.editor_panel(ui, actions));
+    }
+
+    fn subdivision_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        panels::subdivision::SubdivisionPanel {
+            doc: &self.doc,
+            live: &self.sub_live,
+            view: &mut self.sub_view,
+            actions,
+        }
+        .ui(ui);
+    }
+
+    fn section_panel(&mut self, ui: &mut egui::Ui) {
+        let section = self.sub_live.scene(self.sub_view.spring).map(|s| s.section(self.sub_view.section_fraction));
+        panels::section::SectionPanel { section: section.as_ref(), fraction: &mut self.sub_view.section_fraction }
+            .ui(ui);
+    }
+
+    fn view3d_panel(&mut self, ui: &mut egui::Ui) {
+        let scene = self.sub_live.scene(self.sub_view.spring);
+        panels::view3d::View3dPanel { scene, camera: &mut self.sub_view.camera }.ui(ui);
+    }
+
     fn bands_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         let busy = self.band_busy();
         panels::bands::BandsPanel { doc: &self.doc, live: &self.live, view: &mut self.bands, busy, actions }.ui(ui);
@@ -949,6 +1023,7 @@ impl Workbench {
             live: &self.live,
             view: &mut self.view,
             prefs: &self.prefs,
+            subdivisions: &self.sub_live.scenes,
             actions,
         }
         .ui(ui);
@@ -972,6 +1047,9 @@ impl Workbench {
             PanelKind::Parameters => self.parameters_panel(ui, &mut actions),
             PanelKind::Bands => self.bands_panel(ui, &mut actions),
             PanelKind::Measurements => self.measurements_panel(ui, &mut actions),
+            PanelKind::Subdivision => self.subdivision_tab(ui, &mut actions),
+            PanelKind::Section => self.section_panel(ui),
+            PanelKind::View3d => self.view3d_panel(ui),
             PanelKind::All => {}
         });
         for a in actions {
@@ -1009,9 +1087,9 @@ impl Workbench {
             self.doc.commit_preview();
         }
         if !held {
-            self.doc.end_arm_drag();
+            self.doc.end_form_drag();
         }
-        if self.solve_job.is_some() || self.band_job.is_some() {
+        if self.solve_job.is_some() || self.band_job.is_some() || self.sub_live.progress().is_some() {
             ctx.request_repaint_after(std::time::Duration::from_millis(16));
         }
         let title = self.window_title();

@@ -55,18 +55,9 @@ impl Default for Workspace {
     }
 }
 
-/// Relative joint angles to the absolute link angles of a pose (links 2..n).
-pub fn absolute_pose(joints_rad: &[f64]) -> Vec<f64> {
-    joints_rad
-        .iter()
-        .scan(0.0, |acc, a| {
-            *acc += a;
-            Some(*acc)
-        })
-        .collect()
-}
+pub use crate::analysis::pose_from_joint_angles as absolute_pose;
 
-/// Absolute link angles to relative joint angles.
+/// Absolute link angles to relative joint angles (the inverse of [`absolute_pose`]).
 pub fn joint_angles(pose: &[f64]) -> Vec<f64> {
     pose.iter().enumerate().map(|(i, a)| if i == 0 { *a } else { a - pose[i - 1] }).collect()
 }
@@ -289,6 +280,20 @@ pub fn analyse(
     materials: &[Material],
     pose: Option<&[f64]>,
 ) -> Result<SubdivisionReport> {
+    analyse_with_progress(design, spec, limbs, workspace, materials, pose, &|_, _| true)
+}
+
+/// [`analyse`], calling `progress(done, total)` every 64 poses of the sweep; it returns `false`
+/// to cancel (the result is then an error saying so).
+pub fn analyse_with_progress(
+    design: &Design,
+    spec: &SubdivisionSpec,
+    limbs: &[Limb],
+    workspace: &Workspace,
+    materials: &[Material],
+    pose: Option<&[f64]>,
+    progress: &dyn Fn(usize, usize) -> bool,
+) -> Result<SubdivisionReport> {
     let links = design.linkage().links();
     let joints = links - 1;
     workspace.validate(joints)?;
@@ -324,7 +329,10 @@ pub fn analyse(
         })
         .collect();
     let (mut wfe, mut wme) = (0.0f64, 0.0f64);
-    for pose in &sweep {
+    for (n, pose) in sweep.iter().enumerate() {
+        if n % 64 == 0 && !progress(n, sweep.len()) {
+            return Err(CoreError::Subdivision("the workspace sweep was cancelled".into()));
+        }
         let (motion, iso) = motion_at(pose);
         let posed = pose_leaves(&leaves, &motion)?;
         let (fe, me) = wrench_errors(&tree.spring, &leaves, &motion)?;

@@ -6,8 +6,9 @@ use poise_core::Param;
 
 use crate::document::Document;
 use crate::live::LiveAnalysis;
-use crate::panels::BAD;
+use crate::panels::{BAD, nice_step};
 use crate::prefs::Preferences;
+use crate::sublive::SubScene;
 use crate::view::{End, Handle, Selection, ViewState};
 use crate::workbench::Action;
 
@@ -17,6 +18,8 @@ pub struct EditorPanel<'a> {
     pub live: &'a LiveAnalysis,
     pub view: &'a mut ViewState,
     pub prefs: &'a Preferences,
+    /// Subdivided springs at the current pose: drawn as their physical springs.
+    pub subdivisions: &'a [SubScene],
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -107,18 +110,6 @@ fn dist_to_segment(p: Pos2, a: Pos2, b: Pos2) -> f32 {
     let ab = b - a;
     let t = if ab.length_sq() > 0.0 { ((p - a).dot(ab) / ab.length_sq()).clamp(0.0, 1.0) } else { 0.0 };
     (a + ab * t).distance(p)
-}
-
-/// A "nice" step (1, 2 or 5 × 10^k) at least `min`.
-fn nice_step(min: f64) -> f64 {
-    let e = min.log10().floor();
-    let base = 10f64.powf(e);
-    for m in [1.0, 2.0, 5.0, 10.0] {
-        if m * base >= min {
-            return m * base;
-        }
-    }
-    10.0 * base
 }
 
 fn zigzag(a: Pos2, b: Pos2, amp: f32) -> Vec<Pos2> {
@@ -348,6 +339,18 @@ impl EditorPanel<'_> {
             |j: usize| summary.is_some_and(|s| s.unbalanced_springs.get(j - 1).copied().unwrap_or(false));
         let is_hot = |h: Handle| self.view.hovered == Some(h) || self.view.dragging == Some(h);
 
+        // The limb (capsules seen from the side) under everything.
+        if let Some(sub) = self.subdivisions.first() {
+            let skin = Color32::from_rgba_unmultiplied(225, 175, 145, if dark { 60 } else { 90 });
+            for l in &sub.limbs {
+                let (a, b) = (s([l.a[0], l.a[1]]), s([l.b[0], l.b[1]]));
+                let r = (l.radius_m * c.px_per_m) as f32;
+                painter.line_segment([a, b], Stroke::new(2.0 * r, skin));
+                painter.circle_filled(a, r, skin);
+                painter.circle_filled(b, r, skin);
+            }
+        }
+
         // Springs (under the links) with their rigid brackets to the link axes.
         for (i, sp) in scene.springs.iter().enumerate() {
             let j = i + 1;
@@ -359,7 +362,43 @@ impl EditorPanel<'_> {
             if selected || is_hot(Handle::Spring(j)) {
                 painter.add(Shape::line(zigzag(a, b, 6.0), Stroke::new(6.0, select.gamma_multiply(0.6))));
             }
-            painter.add(Shape::line(zigzag(a, b, 6.0), Stroke::new(2.0, color)));
+            if let Some(sub) = self.subdivisions.iter().find(|x| x.spring == j) {
+                // A subdivided spring: the virtual spring dashed, its physical springs and rigid
+                // parts (projected on the linkage's plane), flagged where they cut the limb or
+                // leave their bands' range.
+                painter.add(Shape::dashed_line(&[a, b], Stroke::new(1.5, color), 7.0, 4.0));
+                for part in &sub.parts {
+                    let pts: Vec<Pos2> = part.iter().map(|p| s([p[0], p[1]])).collect();
+                    painter.add(Shape::line(pts, Stroke::new(4.0, ink.gamma_multiply(0.5))));
+                }
+                for leaf in &sub.leaves {
+                    let (p, q) = (s([leaf.p[0], leaf.p[1]]), s([leaf.q[0], leaf.q[1]]));
+                    let cuts = leaf.cuts_in_workspace || leaf.clearance_now_m.is_some_and(|c| c < 0.0);
+                    let lc = if cuts {
+                        BAD
+                    } else if leaf.out_of_band_range {
+                        Color32::from_rgb(150, 60, 200)
+                    } else {
+                        color
+                    };
+                    if leaf.selected {
+                        painter.line_segment([p, q], Stroke::new(5.0, select.gamma_multiply(0.6)));
+                    }
+                    painter.line_segment([p, q], Stroke::new(1.5, lc));
+                    painter.circle_filled(p, 2.5, lc);
+                    painter.circle_filled(q, 2.5, lc);
+                }
+                let flagged = sub.leaves.iter().filter(|l| l.cuts_in_workspace || l.out_of_band_range).count();
+                let mid = a + (b - a) * 0.5;
+                let (text, tc) = if flagged > 0 {
+                    (format!("{} springs, {flagged} flagged", sub.leaves.len()), BAD)
+                } else {
+                    (format!("{} springs", sub.leaves.len()), color)
+                };
+                painter.text(mid + Vec2::new(8.0, 8.0), Align2::LEFT_TOP, text, small.clone(), tc);
+            } else {
+                painter.add(Shape::line(zigzag(a, b, 6.0), Stroke::new(2.0, color)));
+            }
             let mid = a + (b - a) * 0.5;
             painter.text(mid + Vec2::new(8.0, -8.0), Align2::LEFT_BOTTOM, format!("k{j}"), small.clone(), color);
             // A spring made of bands that leave their zero-free-length range somewhere in the workspace.

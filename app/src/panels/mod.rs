@@ -12,7 +12,10 @@ pub mod measurements;
 pub mod menu;
 pub mod parameters;
 pub mod pose;
+pub mod section;
 pub mod status;
+pub mod subdivision;
+pub mod view3d;
 
 use egui::{Color32, DragValue};
 use poise_core::{Dimension, Param};
@@ -114,4 +117,16 @@ pub fn param_row(ui: &mut egui::Ui, doc: &Document, p: Param, with_unknown: bool
         }
     }
     ui.end_row();
+}
+
+/// A "nice" step (1, 2 or 5 × 10^k) at least `min`.
+pub fn nice_step(min: f64) -> f64 {
+    let e = min.log10().floor();
+    let base = 10f64.powf(e);
+    for m in [1.0, 2.0, 5.0, 10.0] {
+        if m * base >= min {
+            return m * base;
+        }
+    }
+    10.0 * base
 }

@@ -1,0 +1,125 @@
+//! Cross-section view: the plane normal to a subdivided spring's working line, with every
+//! physical spring that crosses it as a dot of area proportional to its stiffness (as the
+//! method's papers draw them), the virtual spring's dot dashed at the centre, and the limbs the
+//! plane cuts.
+
+use egui::{Align2, Color32, FontId, Pos2, Sense, Shape, Stroke, Vec2};
+
+use crate::panels::{BAD, nice_step};
+use crate::sublive::Section;
+
+#[derive(Debug)]
+pub struct SectionPanel<'a> {
+    pub section: Option<&'a Section>,
+    /// Where along the working line (0 at P, 1 at Q); the slider changes it.
+    pub fraction: &'a mut f64,
+}
+
+/// Radius (px) of the virtual spring's dot; a physical spring's dot has area ∝ its stiffness.
+const VIRTUAL_DOT_PX: f32 = 16.0;
+
+impl SectionPanel<'_> {
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            let l = ui.label("cross-section at");
+            ui.add(egui::Slider::new(self.fraction, 0.0..=1.0).fixed_decimals(2))
+                .labelled_by(l.id)
+                .on_hover_text("Where along the working line the plane is taken: 0 at P, 1 at Q");
+        });
+        let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::hover());
+        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "Cross-section"));
+        let painter = ui.painter_at(rect);
+        let vis = ui.visuals();
+        painter.rect_filled(rect, 0.0, vis.extreme_bg_color);
+        let ink = vis.text_color();
+        let small = FontId::proportional(11.0);
+        let Some(sec) = self.section else {
+            painter.text(rect.center(), Align2::CENTER_CENTER, "no subdivided spring", small, ink);
+            return;
+        };
+        // Scale: everything in view with a margin.
+        let extent = sec
+            .dots
+            .iter()
+            .map(|d| d.u_m.abs().max(d.v_m.abs()))
+            .chain(sec.limbs.iter().map(|l| l.1.abs().max(l.2.abs()) + l.3))
+            .fold(0.02f64, f64::max);
+        let half = 0.5 * rect.width().min(rect.height()) - 24.0;
+        let px_per_m = (half.max(10.0) as f64) / extent;
+        let c = rect.center();
+        let at = |u: f64, v: f64| c + Vec2::new((u * px_per_m) as f32, -(v * px_per_m) as f32);
+        let faint = ink.gamma_multiply(0.3);
+        painter.line_segment([Pos2::new(rect.left(), c.y), Pos2::new(rect.right(), c.y)], Stroke::new(1.0, faint));
+        painter.line_segment([Pos2::new(c.x, rect.top()), Pos2::new(c.x, rect.bottom())], Stroke::new(1.0, faint));
+        painter.text(
+            Pos2::new(rect.right() - 6.0, c.y - 4.0),
+            Align2::RIGHT_BOTTOM,
+            "in the plane",
+            small.clone(),
+            faint,
+        );
+        painter.text(
+            Pos2::new(c.x + 4.0, rect.top() + 4.0),
+            Align2::LEFT_TOP,
+            "out of the plane",
+            small.clone(),
+            faint,
+        );
+        for (name, u, v, r) in &sec.limbs {
+            let p = at(*u, *v);
+            let rp = (*r * px_per_m) as f32;
+            painter.circle(
+                p,
+                rp,
+                Color32::from_rgba_unmultiplied(230, 180, 150, 70),
+                Stroke::new(1.5, ink.gamma_multiply(0.6)),
+            );
+            painter.text(
+                p + Vec2::new(0.0, rp + 2.0),
+                Align2::CENTER_TOP,
+                name,
+                small.clone(),
+                ink.gamma_multiply(0.8),
+            );
+        }
+        // The virtual spring: a dashed circle of the reference area at the centre.
+        let k_ref = sec.virtual_k.abs().max(1e-300);
+        let ring: Vec<Pos2> = (0..=48)
+            .map(|i| {
+                let a = std::f32::consts::TAU * i as f32 / 48.0;
+                c + Vec2::new(a.cos(), a.sin()) * VIRTUAL_DOT_PX
+            })
+            .collect();
+        painter.add(Shape::dashed_line(&ring, Stroke::new(1.5, ink.gamma_multiply(0.7)), 4.0, 3.0));
+        let spring = Color32::from_rgb(230, 140, 30);
+        for d in &sec.dots {
+            let p = at(d.u_m, d.v_m);
+            let r = VIRTUAL_DOT_PX * ((d.k.abs() / k_ref).sqrt() as f32).clamp(0.05, 6.0);
+            let color = if d.flagged { BAD } else { spring };
+            if d.selected {
+                painter.circle_filled(p, r + 4.0, Color32::from_rgb(250, 200, 0).gamma_multiply(0.6));
+            }
+            painter.circle(p, r, color.gamma_multiply(0.85), Stroke::new(1.0, ink));
+            painter.text(p + Vec2::new(r + 3.0, 0.0), Align2::LEFT_CENTER, format!("{:.0}", d.k), small.clone(), ink);
+        }
+        let note = format!(
+            "at {:.0} % of PQ: {} springs cross, Σk = {:.1} N/m\nvirtual k = {:.1} N/m (dashed); dot area proportional to k",
+            sec.fraction * 100.0,
+            sec.dots.len(),
+            sec.crossing_k,
+            sec.virtual_k
+        );
+        painter.text(rect.left_bottom() + Vec2::new(6.0, -6.0), Align2::LEFT_BOTTOM, note, small.clone(), ink);
+        let bar_m = nice_step(60.0 / px_per_m);
+        let px = (bar_m * px_per_m) as f32;
+        let b0 = rect.right_bottom() + Vec2::new(-16.0 - px, -24.0);
+        painter.line_segment([b0, b0 + Vec2::new(px, 0.0)], Stroke::new(2.0, ink));
+        painter.text(
+            b0 + Vec2::new(px / 2.0, -3.0),
+            Align2::CENTER_BOTTOM,
+            format!("{} mm", (bar_m * 1e3).round()),
+            small,
+            ink,
+        );
+    }
+}

@@ -1,0 +1,402 @@
+//! The subdivisions of the open design as plain data for the panels: the workspace check of
+//! every subdivided spring (a sweep, run on a worker thread with its progress in an atomic), and
+//! the scene at the current pose (every physical spring, rigid part, virtual spring and limb in
+//! the world), the cross-section and the 3D view are drawn from.
+
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, mpsc};
+
+use poise_core::subdivide::Body;
+use poise_core::subdivision::{
+    SubdivisionReport, SubdivisionSpec, analyse_with_progress, limb_axes, posed_springs, tree_of,
+};
+
+use crate::document::Document;
+
+/// A physical spring at the current pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneLeaf {
+    pub p: [f64; 3],
+    pub q: [f64; 3],
+    pub k: f64,
+    /// Clearance to the nearest limb at this pose (m), with limbs.
+    pub clearance_now_m: Option<f64>,
+    /// Cuts through a limb somewhere in the workspace (from the report).
+    pub cuts_in_workspace: bool,
+    /// Its bands leave their linear range somewhere in the workspace (from the report).
+    pub out_of_band_range: bool,
+    /// Under the node selected in the outline.
+    pub selected: bool,
+}
+
+/// A limb capsule at the current pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneLimb {
+    pub name: String,
+    pub a: [f64; 3],
+    pub b: [f64; 3],
+    pub radius_m: f64,
+}
+
+/// One subdivided spring at the current pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SubScene {
+    pub spring: usize,
+    /// The links the virtual spring joins (the tree's fixed and moving bodies).
+    pub from: usize,
+    pub to: usize,
+    /// The tree at the reference pose (for the outline).
+    pub tree: poise_core::subdivide::Node,
+    pub virtual_spring: ([f64; 3], [f64; 3]),
+    pub virtual_k: f64,
+    pub leaves: Vec<SceneLeaf>,
+    /// The attachment points each rigid part carries (two or more), in order around the part.
+    pub parts: Vec<Vec<[f64; 3]>>,
+    pub limbs: Vec<SceneLimb>,
+}
+
+/// A dot of the cross-section: where a physical spring crosses the plane normal to the working
+/// line, in the plane's coordinates (m), with its stiffness.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SectionDot {
+    pub u_m: f64,
+    pub v_m: f64,
+    pub k: f64,
+    pub flagged: bool,
+    pub selected: bool,
+}
+
+/// The cross-section at a fraction of the working line.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Section {
+    pub fraction: f64,
+    pub dots: Vec<SectionDot>,
+    /// Limbs the plane cuts: centre (u, v) and radius (m), by name.
+    pub limbs: Vec<(String, f64, f64, f64)>,
+    pub virtual_k: f64,
+    /// The sum of the stiffnesses crossing the plane (for a single spring, the virtual one's).
+    pub crossing_k: f64,
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+fn unit(a: [f64; 3]) -> [f64; 3] {
+    let n = dot(a, a).sqrt();
+    if n > 0.0 { [a[0] / n, a[1] / n, a[2] / n] } else { [1.0, 0.0, 0.0] }
+}
+
+impl SubScene {
+    /// The plane normal to the working line at `fraction` of it: origin and in-plane axes (u in
+    /// the linkage's plane, v out of it).
+    pub fn section_frame(&self, fraction: f64) -> ([f64; 3], [f64; 3], [f64; 3], [f64; 3]) {
+        let (p, q) = self.virtual_spring;
+        let d = unit(sub(q, p));
+        let o = [p[0] + fraction * (q[0] - p[0]), p[1] + fraction * (q[1] - p[1]), p[2] + fraction * (q[2] - p[2])];
+        let mut u = [-d[1], d[0], 0.0];
+        if dot(u, u) < 1e-18 {
+            u = [1.0, 0.0, 0.0];
+        }
+        let u = unit(u);
+        (o, d, u, unit(cross(d, u)))
+    }
+
+    /// The cross-section at `fraction` of the working line.
+    pub fn section(&self, fraction: f64) -> Section {
+        let (o, d, u, v) = self.section_frame(fraction);
+        let mut out = Section { fraction, virtual_k: self.virtual_k, ..Section::default() };
+        for l in &self.leaves {
+            let (a, b) = (dot(sub(l.p, o), d), dot(sub(l.q, o), d));
+            if (a <= 0.0 && b >= 0.0) || (a >= 0.0 && b <= 0.0) {
+                let t = if a == b { 0.0 } else { a / (a - b) };
+                let x =
+                    [l.p[0] + t * (l.q[0] - l.p[0]), l.p[1] + t * (l.q[1] - l.p[1]), l.p[2] + t * (l.q[2] - l.p[2])];
+                let r = sub(x, o);
+                out.dots.push(SectionDot {
+                    u_m: dot(r, u),
+                    v_m: dot(r, v),
+                    k: l.k,
+                    flagged: l.cuts_in_workspace || l.out_of_band_range,
+                    selected: l.selected,
+                });
+                out.crossing_k += l.k;
+            }
+        }
+        for limb in &self.limbs {
+            let (a, b) = (dot(sub(limb.a, o), d), dot(sub(limb.b, o), d));
+            if (a <= 0.0 && b >= 0.0) || (a >= 0.0 && b <= 0.0) {
+                let t = if a == b { 0.0 } else { a / (a - b) };
+                let x = [
+                    limb.a[0] + t * (limb.b[0] - limb.a[0]),
+                    limb.a[1] + t * (limb.b[1] - limb.a[1]),
+                    limb.a[2] + t * (limb.b[2] - limb.a[2]),
+                ];
+                let r = sub(x, o);
+                out.limbs.push((limb.name.clone(), dot(r, u), dot(r, v), limb.radius_m));
+            }
+        }
+        out
+    }
+}
+
+/// A running workspace check.
+#[derive(Debug)]
+struct Job {
+    revision: u64,
+    progress: Arc<AtomicUsize>,
+    total: usize,
+    cancel: Arc<AtomicBool>,
+    rx: mpsc::Receiver<Reports>,
+}
+
+type Reports = Vec<(usize, Result<SubdivisionReport, String>)>;
+
+/// The subdivisions' reports and the scene at the current pose.
+#[derive(Debug, Default)]
+pub struct SubdivisionLive {
+    /// The document revision the reports are for.
+    reports_revision: Option<u64>,
+    pub reports: Reports,
+    scene_key: Option<(u64, Vec<u64>, usize, Vec<usize>, Option<u64>)>,
+    pub scenes: Vec<SubScene>,
+    /// Why a scene could not be built, by spring.
+    pub scene_errors: Vec<(usize, String)>,
+    job: Option<Job>,
+}
+
+impl Drop for SubdivisionLive {
+    fn drop(&mut self) {
+        if let Some(j) = &self.job {
+            j.cancel.store(true, Ordering::Relaxed);
+        }
+    }
+}
+
+impl SubdivisionLive {
+    /// Starts the workspace check when the document changed, takes a finished one, and rebuilds
+    /// the scene when the document, the pose, the selection or the reports changed.
+    pub fn update(&mut self, doc: &Document, pose_rad: &[f64], selected: (usize, &[usize])) {
+        self.poll();
+        let rev = doc.revision();
+        let running = self.job.as_ref().map(|j| j.revision);
+        if self.reports_revision != Some(rev) && running != Some(rev) {
+            self.start(doc);
+        }
+        let key = (
+            rev,
+            pose_rad.iter().map(|a| a.to_bits()).collect(),
+            selected.0,
+            selected.1.to_vec(),
+            self.reports_revision,
+        );
+        if self.scene_key.as_ref() != Some(&key) {
+            self.rebuild_scenes(doc, pose_rad, selected);
+            self.scene_key = Some(key);
+        }
+    }
+
+    /// Whether the reports are for the current document.
+    pub fn is_current(&self, doc: &Document) -> bool {
+        self.reports_revision == Some(doc.revision())
+    }
+
+    /// The running check's progress: (poses done, poses in all).
+    pub fn progress(&self) -> Option<(usize, usize)> {
+        self.job.as_ref().map(|j| (j.progress.load(Ordering::Relaxed).min(j.total), j.total))
+    }
+
+    pub fn report(&self, spring: usize) -> Option<&Result<SubdivisionReport, String>> {
+        self.reports.iter().find(|(s, _)| *s == spring).map(|(_, r)| r)
+    }
+
+    pub fn scene(&self, spring: usize) -> Option<&SubScene> {
+        self.scenes.iter().find(|s| s.spring == spring)
+    }
+
+    /// Waits for the running check (tests and headless rendering).
+    pub fn wait(&mut self, doc: &Document) {
+        for _ in 0..3 {
+            if let Some(j) = self.job.take() {
+                if let Ok(r) = j.rx.recv() {
+                    self.reports = r;
+                    self.reports_revision = Some(j.revision);
+                }
+            }
+            if self.is_current(doc) {
+                return;
+            }
+            self.start(doc);
+        }
+    }
+
+    fn poll(&mut self) {
+        let Some(j) = &self.job else { return };
+        match j.rx.try_recv() {
+            Ok(r) => {
+                self.reports = r;
+                self.reports_revision = Some(j.revision);
+                self.job = None;
+            }
+            Err(mpsc::TryRecvError::Disconnected) => self.job = None,
+            Err(mpsc::TryRecvError::Empty) => {}
+        }
+    }
+
+    fn start(&mut self, doc: &Document) {
+        if let Some(j) = self.job.take() {
+            j.cancel.store(true, Ordering::Relaxed);
+        }
+        let specs: Vec<SubdivisionSpec> = doc.subdivisions().to_vec();
+        if specs.is_empty() {
+            self.reports.clear();
+            self.reports_revision = Some(doc.revision());
+            return;
+        }
+        let design = doc.design().clone();
+        let limbs = doc.limbs().to_vec();
+        let ws = doc.workspace();
+        let materials = doc.materials().to_vec();
+        let joints = design.linkage().links() - 1;
+        let per = ws.poses(joints).len();
+        let total = per * specs.len();
+        let progress = Arc::new(AtomicUsize::new(0));
+        let cancel = Arc::new(AtomicBool::new(false));
+        let (tx, rx) = mpsc::channel();
+        let (p2, c2) = (progress.clone(), cancel.clone());
+        std::thread::spawn(move || {
+            let out: Reports = specs
+                .iter()
+                .enumerate()
+                .map(|(i, spec)| {
+                    let tick = |done: usize, _: usize| {
+                        p2.store(i * per + done, Ordering::Relaxed);
+                        !c2.load(Ordering::Relaxed)
+                    };
+                    let r = analyse_with_progress(&design, spec, &limbs, &ws, &materials, None, &tick)
+                        .map_err(|e| e.to_string());
+                    (spec.spring, r)
+                })
+                .collect();
+            let _ = tx.send(out);
+        });
+        self.job = Some(Job { revision: doc.revision(), progress, total, cancel, rx });
+    }
+
+    fn rebuild_scenes(&mut self, doc: &Document, pose_rad: &[f64], selected: (usize, &[usize])) {
+        self.scenes.clear();
+        self.scene_errors.clear();
+        let design = doc.design();
+        let ws = doc.workspace();
+        for spec in doc.subdivisions() {
+            let built = tree_of(design, spec, &ws).and_then(|(tree, from, to)| {
+                posed_springs(design, &tree, from, to, &ws, pose_rad).map(|posed| ((tree, from, to), posed))
+            });
+            let ((tree, from, to), posed) = match built {
+                Ok(t) => t,
+                Err(e) => {
+                    self.scene_errors.push((spec.spring, e.to_string()));
+                    continue;
+                }
+            };
+            let report = self.report(spec.spring).and_then(|r| r.as_ref().ok());
+            // Leaves under the selected node, by index.
+            let mut chosen = vec![false; posed.leaves.len()];
+            if selected.0 == spec.spring && !selected.1.is_empty() {
+                let mut i = 0;
+                for (path, node) in tree.walk() {
+                    if node.children.is_empty() {
+                        if path.starts_with(selected.1) {
+                            chosen[i] = true;
+                        }
+                        i += 1;
+                    }
+                }
+            }
+            let limbs: Vec<SceneLimb> = doc
+                .limbs()
+                .iter()
+                .zip(limb_axes(design, doc.limbs(), pose_rad))
+                .map(|(l, (a, b, r))| SceneLimb { name: l.name.clone(), a, b, radius_m: r })
+                .collect();
+            let leaves: Vec<SceneLeaf> = posed
+                .leaves
+                .iter()
+                .enumerate()
+                .map(|(i, (p, q, k))| {
+                    let lr = report.and_then(|r| r.leaves.get(i));
+                    SceneLeaf {
+                        p: *p,
+                        q: *q,
+                        k: *k,
+                        clearance_now_m: (!limbs.is_empty()).then(|| {
+                            limbs
+                                .iter()
+                                .map(|l| segment_distance_to_limb(*p, *q, l.a, l.b, l.radius_m))
+                                .fold(f64::INFINITY, f64::min)
+                        }),
+                        cuts_in_workspace: lr.and_then(|l| l.min_clearance_m).is_some_and(|c| c < 0.0),
+                        out_of_band_range: lr.and_then(|l| l.bands.as_ref()).is_some_and(|b| !b.within_zfls_range),
+                        selected: chosen[i],
+                    }
+                })
+                .collect();
+            // Rigid parts: the posed points of every body with two or more of them.
+            let mut by_body: Vec<(Body, Vec<[f64; 3]>)> = Vec::new();
+            for (e, (p, q, _)) in tree.leaves().iter().zip(&posed.leaves) {
+                for (b, x) in [(e.p_body, *p), (e.q_body, *q)] {
+                    match by_body.iter_mut().find(|(bb, _)| *bb == b) {
+                        Some((_, pts)) => {
+                            if !pts.iter().any(|y| dot(sub(*y, x), sub(*y, x)) < 1e-20) {
+                                pts.push(x);
+                            }
+                        }
+                        None => by_body.push((b, vec![x])),
+                    }
+                }
+            }
+            let parts = by_body.into_iter().filter(|(_, p)| p.len() >= 2).map(|(_, p)| around(p)).collect();
+            self.scenes.push(SubScene {
+                spring: spec.spring,
+                from,
+                to,
+                virtual_spring: posed.virtual_spring,
+                virtual_k: tree.spring.k,
+                tree,
+                leaves,
+                parts,
+                limbs,
+            });
+        }
+    }
+}
+
+/// Points in order around their centre (a ring drawn as a polygon, a link as a segment).
+fn around(mut pts: Vec<[f64; 3]>) -> Vec<[f64; 3]> {
+    if pts.len() < 3 {
+        return pts;
+    }
+    let n = pts.len() as f64;
+    let c = pts.iter().fold([0.0; 3], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n, a[2] + p[2] / n]);
+    let e1 = unit(sub(pts[0], c));
+    let normal = pts.iter().skip(1).map(|p| cross(e1, sub(*p, c))).max_by(|a, b| dot(*a, *a).total_cmp(&dot(*b, *b)));
+    let e2 = unit(cross(unit(normal.unwrap_or([0.0, 0.0, 1.0])), e1));
+    pts.sort_by(|a, b| {
+        let ang = |p: &[f64; 3]| dot(sub(*p, c), e2).atan2(dot(sub(*p, c), e1));
+        ang(a).total_cmp(&ang(b))
+    });
+    pts
+}
+
+/// Distance (m) from a spring to a limb capsule's surface (negative inside).
+fn segment_distance_to_limb(p: [f64; 3], q: [f64; 3], a: [f64; 3], b: [f64; 3], r: f64) -> f64 {
+    poise_core::subdivide::segment_distance(p, q, a, b) - r
+}
