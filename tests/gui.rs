@@ -503,3 +503,122 @@ fn measurements_compare_and_export() {
     snapshot(&mut h, "window_measurements");
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// The Subdivision tab on the reference arm support: outline, report, the scheme in the editor,
+/// the cross-section and the 3D view.
+#[test]
+fn snapshot_subdivision_tab_and_cross_section() {
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.tab = poise_app::workbench::Tab::Subdivision;
+    wb.subdivisions_wait();
+    let r = wb.sub_live.report(1).unwrap().as_ref().unwrap();
+    assert!(r.check.exact() && r.clearance.iter().all(|c| c.min_clearance_m > 0.0));
+    let mut results = SnapshotResults::new();
+    let mut h = harness(wb, [1500.0, 950.0], PanelKind::All);
+    h.get_by_label("Tree");
+    h.get_by_label("clearance to the upper arm: 17.9 mm (spring 3, at J1 -25°, J2 135°)");
+    h.get_by_label("Cross-section");
+    h.get_by_label("3D view");
+    snapshot(&mut h, "window_subdivision");
+    results.extend_harness(&mut h);
+
+    // The cross-section alone: the bottom spring's X at a fifth of its length, where the four
+    // springs meet at the knot... and just before it, where the two from the chest and from
+    // behind the shoulder cross the plane.
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.sub_view.spring = 2;
+    wb.sub_view.section_fraction = 0.1;
+    wb.subdivisions_wait();
+    let sec = wb.sub_live.scene(2).unwrap().section(0.1);
+    assert_eq!(sec.dots.len(), 2);
+    // Each carries half of k2/h (series stiffness of the X's first half).
+    let k2 = wb.doc.design().get(Param::K(2));
+    assert!((sec.crossing_k - k2 / 0.2).abs() < 1e-9 * k2, "{}", sec.crossing_k);
+    // The two dots lie out of the plane, 50 mm either side of the working line (half way from the
+    // chest and behind the shoulder, 100 mm out, to the knot on the line).
+    for d in &sec.dots {
+        assert!((d.v_m.abs() - 0.05).abs() < 1e-9 && d.u_m.abs() < 1e-9, "{d:?}");
+    }
+    assert!(sec.dots[0].v_m * sec.dots[1].v_m < 0.0);
+    let mut h = harness(wb, [520.0, 420.0], PanelKind::Section);
+    h.get_by_label("Cross-section");
+    snapshot(&mut h, "panel_section");
+    results.extend_harness(&mut h);
+}
+
+/// Splitting, editing and merging in the outline are undoable steps; a state the project would
+/// refuse changes nothing; subdivisions are saved and follow their springs.
+#[test]
+fn subdivision_edits_undo_save_and_follow_springs() {
+    use poise_app::undo::SubdivisionState;
+    use poise_core::subdivide::{Plan, Scheme};
+    let mut wb = case4();
+    assert!(wb.doc.subdivisions().is_empty());
+    wb.tab = poise_app::workbench::Tab::Subdivision;
+    wb.sub_view.spring = 2;
+    let mut h = harness(wb, [1400.0, 900.0], PanelKind::All);
+    h.get_by_label("split…").click();
+    h.run_ok();
+    h.get_by_label("hollow").click();
+    h.run_ok();
+    h.state_mut().subdivisions_wait();
+    h.run_ok();
+    {
+        let wb = h.state();
+        assert_eq!(wb.doc.subdivisions().len(), 1);
+        assert_eq!(wb.doc.subdivisions()[0].spring, 2);
+        assert_eq!(wb.sub_live.scene(2).unwrap().leaves.len(), 6, "a ring of six");
+        let r = wb.sub_live.report(2).unwrap().as_ref().unwrap();
+        assert!(r.check.exact(), "{:?}", r.check);
+        assert_eq!(wb.doc.undo_stack().next_undo().unwrap().label(), "split spring 2 by hollow");
+    }
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_ok();
+    assert!(h.state().doc.subdivisions().is_empty(), "undo takes the split back");
+    h.key_press_modifiers(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z);
+    h.run_ok();
+    assert!(h.state().doc.subdivisions()[0].plan.is_some());
+
+    let mut wb = case4();
+    // Refused: a limb on a link the linkage does not have. Nothing changes, the message says why.
+    let mut bad = SubdivisionState::default();
+    bad.limbs.push(poise_core::subdivision::Limb {
+        name: "forearm".into(),
+        link: 9,
+        from_m: [0.0; 3],
+        to_m: [0.2, 0.0, 0.0],
+        radius_m: 0.03,
+    });
+    let steps = wb.doc.undo_stack().len();
+    wb.apply(poise_app::workbench::Action::SetSubdivision("add a limb".into(), Box::new(bad)));
+    assert_eq!(wb.doc.undo_stack().len(), steps);
+    assert!(wb.doc.limbs().is_empty());
+    assert!(wb.message.is_error && wb.message.text.contains("forearm"), "{}", wb.message.text);
+    // Springs 1 and 2 subdivided; removing spring 1 moves spring 2's subdivision to 1.
+    assert!(wb.doc.design().linkage().springs().len() >= 2);
+    let mut state = wb.doc.subdivision_state();
+    for spring in [1, 2] {
+        state.subdivisions.push(poise_core::subdivision::SubdivisionSpec {
+            spring,
+            name: String::new(),
+            plan: Some(Plan::new(Scheme::Serial { ratio: 0.4 })),
+            material: None,
+            mount_offset_m: 0.0,
+        });
+    }
+    wb.apply(poise_app::workbench::Action::SetSubdivision("subdivide".into(), Box::new(state)));
+    assert_eq!(wb.doc.subdivisions().len(), 2);
+    let dir = temp("subdivision");
+    let path = dir.join("sub.poise.json");
+    wb.save_to(&path).unwrap();
+    let mut other = case4();
+    other.open_path(&path).unwrap();
+    assert_eq!(other.doc.subdivisions(), wb.doc.subdivisions());
+    wb.apply(poise_app::workbench::Action::RemoveSpring(1));
+    let springs: Vec<usize> = wb.doc.subdivisions().iter().map(|s| s.spring).collect();
+    assert_eq!(springs, vec![1]);
+    assert!(wb.doc.undo());
+    let springs: Vec<usize> = wb.doc.subdivisions().iter().map(|s| s.spring).collect();
+    assert_eq!(springs, vec![1, 2]);
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -342,3 +342,27 @@ fn band_counts_per_physical_spring() {
         poise_core::Project::from_json_str(&bad.to_json_string()).unwrap_err().to_string().contains("joint ranges")
     );
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, .. ProptestConfig::default() })]
+
+    /// Any scheme on either half of a serial split stays exact: the floating knot or link takes
+    /// its equilibrium, turning where a parallel pair makes it. Only a parallel pair on both
+    /// halves fixes the link's turn twice, and then the tree is exact only without rotation.
+    #[test]
+    fn any_scheme_on_either_half_of_a_serial_split(a in 0usize..6, b in 0usize..6, h in 0.2f64..0.8, ratio in 0.1f64..0.9,
+        offset in 0.02f64..0.1, plane in -3.0f64..3.0, seed in any::<u64>()) {
+        let plan = Plan {
+            split: Scheme::Serial { ratio: h },
+            children: vec![Some(Plan::new(scheme(a, ratio, offset, 5, plane))), Some(Plan::new(scheme(b, ratio, offset, 4, plane)))],
+        };
+        let t = build_plan(top([0.0, 0.1, 0.0], [0.4, -0.1, 0.0], 300.0), &plan).unwrap();
+        let c = verify(&t, 30, seed).unwrap();
+        prop_assert!(c.max_force_error_translation_only < 1e-9 && c.max_moment_error_translation_only < 1e-9, "{:?}", c);
+        if a == 5 && b == 5 {
+            prop_assert!(c.exact_when.contains("parallel"), "{:?}", c);
+        } else {
+            prop_assert!(c.exact(), "{a} {b} {:?}", c);
+        }
+    }
+}

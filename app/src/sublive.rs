@@ -66,13 +66,26 @@ pub struct SectionDot {
     pub selected: bool,
 }
 
+/// Where the plane cuts a limb: an ellipse with centre (u, v), its minor semi-axis the limb's
+/// radius and its major semi-axis r/|cos θ| along (major_u, major_v) (θ between the limb's axis
+/// and the working line; capped at 6 r where they are nearly perpendicular).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionLimb {
+    pub name: String,
+    pub u_m: f64,
+    pub v_m: f64,
+    pub radius_m: f64,
+    pub major_m: f64,
+    pub major_dir: [f64; 2],
+}
+
 /// The cross-section at a fraction of the working line.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Section {
     pub fraction: f64,
     pub dots: Vec<SectionDot>,
-    /// Limbs the plane cuts: centre (u, v) and radius (m), by name.
-    pub limbs: Vec<(String, f64, f64, f64)>,
+    /// Limbs the plane cuts: an ellipse (a cylinder cut at a slant) by name.
+    pub limbs: Vec<SectionLimb>,
     pub virtual_k: f64,
     /// The sum of the stiffnesses crossing the plane (for a single spring, the virtual one's).
     pub crossing_k: f64,
@@ -141,7 +154,18 @@ impl SubScene {
                     limb.a[2] + t * (limb.b[2] - limb.a[2]),
                 ];
                 let r = sub(x, o);
-                out.limbs.push((limb.name.clone(), dot(r, u), dot(r, v), limb.radius_m));
+                let axis = unit(sub(limb.b, limb.a));
+                let c = dot(axis, d).abs();
+                let along = [dot(axis, u), dot(axis, v)];
+                let n = (along[0] * along[0] + along[1] * along[1]).sqrt();
+                out.limbs.push(SectionLimb {
+                    name: limb.name.clone(),
+                    u_m: dot(r, u),
+                    v_m: dot(r, v),
+                    radius_m: limb.radius_m,
+                    major_m: limb.radius_m / c.max(1.0 / 6.0),
+                    major_dir: if n > 1e-12 { [along[0] / n, along[1] / n] } else { [1.0, 0.0] },
+                });
             }
         }
         out
@@ -160,13 +184,16 @@ struct Job {
 
 type Reports = Vec<(usize, Result<SubdivisionReport, String>)>;
 
+/// What a scene depends on: revision, pose bits, selected spring and node, reports' revision.
+type SceneKey = (u64, Vec<u64>, usize, Vec<usize>, Option<u64>);
+
 /// The subdivisions' reports and the scene at the current pose.
 #[derive(Debug, Default)]
 pub struct SubdivisionLive {
     /// The document revision the reports are for.
     reports_revision: Option<u64>,
     pub reports: Reports,
-    scene_key: Option<(u64, Vec<u64>, usize, Vec<usize>, Option<u64>)>,
+    scene_key: Option<SceneKey>,
     pub scenes: Vec<SubScene>,
     /// Why a scene could not be built, by spring.
     pub scene_errors: Vec<(usize, String)>,

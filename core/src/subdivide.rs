@@ -597,6 +597,17 @@ pub fn pose_leaves(leaves: &[&Element], motion: &EndMotion) -> Result<Vec<PosedS
             }
         }
         let lu = a.lu();
+        // Each floating body's attachment points relative to its centre: how far a rotation
+        // moves them is what converges (a bar may turn about itself without moving anything).
+        let mut offsets: Vec<Vec<Vector3<f64>>> = vec![Vec::new(); n];
+        for e in leaves {
+            for (b, x) in [(e.p_body, e.p), (e.q_body, e.q)] {
+                if let Some(r) = fl.index(b) {
+                    offsets[r].push(v3(x) - fl.centres[r]);
+                }
+            }
+        }
+        let mut last_move = f64::INFINITY;
         for _ in 0..500 {
             // Translations, given the rotations: Σ k (other − me) = 0 at every floating body.
             let zero = vec![Vector3::zeros(); n];
@@ -623,13 +634,16 @@ pub fn pose_leaves(leaves: &[&Element], motion: &EndMotion) -> Result<Vec<PosedS
             }
             // Rotations, given the translations: weighted Procrustes of (x − c) onto (y − c − T).
             let mut h = vec![Matrix3::<f64>::zeros(); n];
+            let mut h_scale = vec![0.0f64; n];
             for e in leaves {
                 for ((me, mx), (other, ox)) in [((e.p_body, e.p), (e.q_body, e.q)), ((e.q_body, e.q), (e.p_body, e.p))]
                 {
                     if let Some(r) = fl.index(me) {
                         let c = fl.centres[r];
                         let y = end(other, ox, &rot, &new_tr);
-                        h[r] += e.k * (v3(mx) - c) * (y - c - new_tr[r]).transpose();
+                        let (a, b) = (v3(mx) - c, y - c - new_tr[r]);
+                        h[r] += e.k * a * b.transpose();
+                        h_scale[r] += e.k.abs() * a.norm() * b.norm();
                     }
                 }
             }
@@ -637,21 +651,33 @@ pub fn pose_leaves(leaves: &[&Element], motion: &EndMotion) -> Result<Vec<PosedS
             for r in 0..n {
                 moved = moved.max((new_tr[r] - tr[r]).norm());
                 tr[r] = new_tr[r];
-                if h[r].norm() > 1e-300 {
-                    let svd = h[r].svd(true, true);
+                // A body whose springs all meet at its centre, or pull with no moment about it
+                // (a V's weighted centre), is free to turn: any rotation is an equilibrium. Where
+                // only some turns are free (a bar about itself), a proximal term keeps the last
+                // rotation in those; it does not move the fixed point (its gradient vanishes
+                // there), so the equilibrium found is the exact one.
+                if h[r].norm() > 1e-12 * h_scale[r] && h_scale[r] > 0.0 {
+                    let svd = (h[r] + 1e-3 * h_scale[r] * rot[r].transpose()).svd(true, true);
                     if let (Some(u), Some(vt)) = (svd.u, svd.v_t) {
                         let v = vt.transpose();
                         let det = (v * u.transpose()).determinant();
                         let fix = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, det.signum()));
                         let nr = v * fix * u.transpose();
-                        moved = moved.max((nr - rot[r]).norm() * size);
+                        let dr = nr - rot[r];
+                        moved = offsets[r].iter().fold(moved, |m, o| m.max((dr * o).norm()));
                         rot[r] = nr;
                     }
                 }
             }
+            last_move = moved;
             if moved <= 1e-15 * size {
                 break;
             }
+        }
+        if last_move > 1e-10 * size {
+            return Err(CoreError::Subdivision(format!(
+                "the floating parts did not settle (still moving {last_move:.1e} m after 500 steps)"
+            )));
         }
     }
     Ok(leaves
@@ -681,8 +707,18 @@ pub fn wrench_on(body: Body, springs: &[PosedSpring]) -> Wrench {
 
 /// Relative force and moment errors of the leaves against the virtual spring at one motion.
 pub fn wrench_errors(top: &Element, leaves: &[&Element], motion: &EndMotion) -> Result<(f64, f64)> {
-    let virt = pose_leaves(&[top], motion)?;
     let real = pose_leaves(leaves, motion)?;
+    wrench_errors_posed(top, leaves, &real, motion)
+}
+
+/// [`wrench_errors`] with the leaves already posed (`real`, in the order of `leaves`).
+pub fn wrench_errors_posed(
+    top: &Element,
+    leaves: &[&Element],
+    real: &[PosedSpring],
+    motion: &EndMotion,
+) -> Result<(f64, f64)> {
+    let virt = pose_leaves(&[top], motion)?;
     let size = leaves
         .iter()
         .flat_map(|e| [v3(e.p), v3(e.q)])
@@ -691,7 +727,7 @@ pub fn wrench_errors(top: &Element, leaves: &[&Element], motion: &EndMotion) -> 
         .max(1e-9);
     let (mut fe, mut me) = (0.0f64, 0.0f64);
     for body in [Body::Fixed, Body::Moving] {
-        let (a, b) = (wrench_on(body, &virt), wrench_on(body, &real));
+        let (a, b) = (wrench_on(body, &virt), wrench_on(body, real));
         let fscale = a.force.norm().max(top.k.abs() * size * 1e-6).max(1e-300);
         fe = fe.max((a.force - b.force).norm() / fscale);
         me = me.max((a.moment - b.moment).norm() / (fscale * size));

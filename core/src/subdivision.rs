@@ -16,7 +16,7 @@ use crate::model::Design;
 use crate::param::Param;
 use crate::subdivide::{
     Body, Check, Element, EndMotion, Node, Plan, bodies, build_plan, part_kind, pose_leaves, segment_distance, verify,
-    wrench_errors,
+    wrench_errors_posed,
 };
 
 /// A limb segment as a capsule fixed to a link: its axis from `from_m` to `to_m` in the link's
@@ -335,7 +335,7 @@ pub fn analyse_with_progress(
         }
         let (motion, iso) = motion_at(pose);
         let posed = pose_leaves(&leaves, &motion)?;
-        let (fe, me) = wrench_errors(&tree.spring, &leaves, &motion)?;
+        let (fe, me) = wrench_errors_posed(&tree.spring, &leaves, &posed, &motion)?;
         wfe = wfe.max(fe);
         wme = wme.max(me);
         for (i, (p, q, ..)) in posed.iter().enumerate() {

@@ -79,12 +79,12 @@ pub fn click_at(h: &mut Harness<'static, Workbench>, p: egui::Pos2) {
 }
 
 /// Whether a label shows a number at the rounding level that a change in the arithmetic may
-/// move (the residuals, the energy spread line): masked in snapshots, asserted in tests instead.
+/// move (the residuals, the energy spread line, the subdivision's force errors): masked in snapshots, asserted in tests instead.
 fn is_rounding_noise(label: &str) -> bool {
     let signed_sci = (label.starts_with('+') || label.starts_with('-'))
         && label.contains('e')
         && label[1..].chars().all(|c| c.is_ascii_digit() || ".e-+".contains(c));
-    signed_sci || label.contains("energy spread")
+    signed_sci || label.contains("energy spread") || label.contains("force error")
 }
 
 /// Takes the snapshot `name` with the rounding-level numbers masked.

@@ -42,7 +42,7 @@ impl SectionPanel<'_> {
             .dots
             .iter()
             .map(|d| d.u_m.abs().max(d.v_m.abs()))
-            .chain(sec.limbs.iter().map(|l| l.1.abs().max(l.2.abs()) + l.3))
+            .chain(sec.limbs.iter().map(|l| l.u_m.abs().max(l.v_m.abs()) + l.major_m))
             .fold(0.02f64, f64::max);
         let half = 0.5 * rect.width().min(rect.height()) - 24.0;
         let px_per_m = (half.max(10.0) as f64) / extent;
@@ -65,19 +65,26 @@ impl SectionPanel<'_> {
             small.clone(),
             faint,
         );
-        for (name, u, v, r) in &sec.limbs {
-            let p = at(*u, *v);
-            let rp = (*r * px_per_m) as f32;
-            painter.circle(
-                p,
-                rp,
+        for l in &sec.limbs {
+            let [eu, ev] = l.major_dir;
+            let outline: Vec<Pos2> = (0..64)
+                .map(|i| {
+                    let t = std::f64::consts::TAU * i as f64 / 64.0;
+                    let (a, b) = (l.major_m * t.cos(), l.radius_m * t.sin());
+                    at(l.u_m + a * eu - b * ev, l.v_m + a * ev + b * eu)
+                })
+                .collect();
+            let below = outline.iter().map(|p| p.y).fold(f32::MIN, f32::max);
+            painter.add(Shape::convex_polygon(
+                outline,
                 Color32::from_rgba_unmultiplied(230, 180, 150, 70),
                 Stroke::new(1.5, ink.gamma_multiply(0.6)),
-            );
+            ));
+            let p = at(l.u_m, l.v_m);
             painter.text(
-                p + Vec2::new(0.0, rp + 2.0),
+                Pos2::new(p.x, below + 2.0),
                 Align2::CENTER_TOP,
-                name,
+                &l.name,
                 small.clone(),
                 ink.gamma_multiply(0.8),
             );
