@@ -333,4 +333,26 @@ fn banded_spring_in_the_design() {
     let mut bad = project.clone();
     bad.spring_bands[0].spring = 9;
     assert!(Project::from_json_str(&bad.to_json_string()).is_err());
+
+    // Over a project's joint workspace: the length range is the one of its grid of poses.
+    let ws = poise_core::subdivision::Workspace {
+        joint_ranges_rad: vec![[-0.5, 0.5], [0.2, 1.2]],
+        reference_pose_rad: Vec::new(),
+        steps: 11,
+    };
+    let c = &poise_core::material::check_bands_in(&solved, std::slice::from_ref(&m), std::slice::from_ref(&sb), &ws)
+        .unwrap()[0];
+    let lengths: Vec<f64> = ws
+        .poses(2)
+        .iter()
+        .map(|pose| {
+            let (a, b) = solved.geometry(pose).springs[0];
+            ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
+        })
+        .collect();
+    let lo = lengths.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = lengths.iter().copied().fold(0.0, f64::max);
+    assert!((c.length_range_m[0] - lo).abs() < 1e-15 && (c.length_range_m[1] - hi).abs() < 1e-15);
+    assert!(c.length_range_m[1] - c.length_range_m[0] < checks[0].length_range_m[1] - checks[0].length_range_m[0]);
+    assert_eq!(ws.poses(2).len(), 121);
 }

@@ -622,3 +622,30 @@ fn subdivision_edits_undo_save_and_follow_springs() {
     assert_eq!(springs, vec![1, 2]);
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// One drag of a scheme's number in the outline is one undo step.
+#[test]
+fn dragging_a_scheme_number_is_one_undo_step() {
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.tab = poise_app::workbench::Tab::Subdivision;
+    let mut h = harness(wb, [1500.0, 950.0], PanelKind::All);
+    let ratio = |h: &egui_kittest::Harness<'static, Workbench>| match h.state().doc.subdivisions()[0]
+        .plan
+        .as_ref()
+        .unwrap()
+        .split
+    {
+        poise_core::subdivide::Scheme::Serial { ratio } => ratio,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(ratio(&h), 0.5);
+    let steps = h.state().doc.undo_stack().len();
+    let at = h.get_by_label("h").rect().center();
+    drag(&mut h, at, at + egui::vec2(60.0, 0.0));
+    h.run_ok();
+    let dragged = ratio(&h);
+    assert!(dragged > 0.5 && dragged <= 0.99, "{dragged}");
+    assert_eq!(h.state().doc.undo_stack().len(), steps + 1, "one step for the whole drag");
+    assert!(h.state_mut().doc.undo());
+    assert_eq!(ratio(&h), 0.5);
+}

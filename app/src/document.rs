@@ -142,6 +142,11 @@ impl Document {
         self.project.workspace.clone().unwrap_or_default()
     }
 
+    /// The workspace the project sets, if it sets one.
+    pub fn project_workspace(&self) -> Option<&poise_core::subdivision::Workspace> {
+        self.project.workspace.as_ref()
+    }
+
     pub fn subdivision_state(&self) -> SubdivisionState {
         SubdivisionState {
             subdivisions: self.project.subdivisions.clone(),

@@ -82,11 +82,14 @@ impl LiveAnalysis {
             self.band_checks = if doc.spring_bands().is_empty() {
                 Vec::new()
             } else {
-                poise_core::material::check_bands(design, doc.materials(), doc.spring_bands(), BAND_POSES)
-                    .unwrap_or_else(|e| {
-                        self.band_error = Some(e.to_string());
-                        Vec::new()
-                    })
+                match doc.project_workspace() {
+                    Some(ws) => poise_core::material::check_bands_in(design, doc.materials(), doc.spring_bands(), ws),
+                    None => poise_core::material::check_bands(design, doc.materials(), doc.spring_bands(), BAND_POSES),
+                }
+                .unwrap_or_else(|e| {
+                    self.band_error = Some(e.to_string());
+                    Vec::new()
+                })
             };
         }
         self.pose_rad = pose_from_joint_angles(joint_angles_rad);

@@ -113,13 +113,34 @@ pub fn check_bands(
 ) -> Result<Vec<BandCheck>> {
     let n = design.linkage().links();
     let mut rng = Rng::new(0xba4d);
+    let sweep: Vec<Vec<f64>> = (0..poses.max(1))
+        .map(|_| (0..n - 1).map(|_| rng.range(-std::f64::consts::PI, std::f64::consts::PI)).collect())
+        .collect();
+    check_bands_at(design, materials, springs, &sweep)
+}
+
+/// [`check_bands`] over the poses of a joint workspace (the project's, where it sets one).
+pub fn check_bands_in(
+    design: &Design,
+    materials: &[Material],
+    springs: &[SpringBands],
+    workspace: &crate::subdivision::Workspace,
+) -> Result<Vec<BandCheck>> {
+    let joints = design.linkage().links() - 1;
+    workspace.validate(joints)?;
+    check_bands_at(design, materials, springs, &workspace.poses(joints))
+}
+
+/// Checks every banded spring over the given poses (absolute link angles).
+pub fn check_bands_at(
+    design: &Design,
+    materials: &[Material],
+    springs: &[SpringBands],
+    poses: &[Vec<f64>],
+) -> Result<Vec<BandCheck>> {
     let mut ranges = vec![[f64::INFINITY, f64::NEG_INFINITY]; design.linkage().springs().len()];
-    let mut pose = vec![0.0; n - 1];
-    for _ in 0..poses.max(1) {
-        for a in pose.iter_mut() {
-            *a = rng.range(-std::f64::consts::PI, std::f64::consts::PI);
-        }
-        let g = design.geometry(&pose);
+    for pose in poses {
+        let g = design.geometry(pose);
         for (r, (a, b)) in ranges.iter_mut().zip(&g.springs) {
             let l = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
             r[0] = r[0].min(l);

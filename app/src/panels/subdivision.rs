@@ -298,7 +298,7 @@ impl SubdivisionPanel<'_> {
                 if ui.small_button("remove").on_hover_text("Remove this limb segment").clicked() {
                     let mut v = limbs.clone();
                     v.remove(i);
-                    changed = Some((format!("remove limb {}", limb.name), v));
+                    changed = Some((format!("remove limb {}", i + 1), v));
                 }
             });
             for (end, pt) in [("from", &mut l.from_m), ("to", &mut l.to_m)] {
@@ -327,7 +327,7 @@ impl SubdivisionPanel<'_> {
             if edit && changed.is_none() {
                 let mut v = limbs.clone();
                 v[i] = l;
-                changed = Some((format!("edit limb {}", limb.name), v));
+                changed = Some((format!("edit limb {}", i + 1), v));
             }
         }
         if ui.button("Add limb segment").on_hover_text("A capsule on a link (radius 40 mm along its axis)").clicked() {
@@ -412,13 +412,13 @@ impl SubdivisionPanel<'_> {
             Some(Err(e)) => {
                 ui.colored_label(BAD, e);
             }
-            Some(Ok(r)) => report_ui(ui, r, self.live.is_current(self.doc)),
+            Some(Ok(r)) => report_ui(ui, r, self.live.is_current(self.doc), self.live.scene(j)),
         }
     }
 }
 
 /// The report of one subdivided spring.
-fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool) {
+fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Option<&crate::sublive::SubScene>) {
     ui.label(RichText::new("Check").strong());
     if !current {
         ui.weak("(for the previous edit; updating)");
@@ -463,15 +463,19 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool) {
     }
     ui.label(RichText::new("Physical springs").strong());
     egui::Grid::new("sub_leaves").num_columns(6).striped(true).show(ui, |ui| {
-        for h in ["#", "k (N/m)", "from", "to", "length (mm)", "bands · clearance"] {
+        for h in ["#", "k (N/m)", "from (mm)", "to (mm)", "length (mm)", "bands · clearance"] {
             ui.label(RichText::new(h).small().strong());
         }
         ui.end_row();
         for (i, l) in r.leaves.iter().enumerate() {
             ui.label(format!("{}", i + 1));
             ui.label(format!("{:.2}", l.k_n_per_m));
-            ui.label(format!("{} {}", l.p_body, mm(l.p_local_m))).on_hover_text(format!("world {}", mm(l.p_world_m)));
-            ui.label(format!("{} {}", l.q_body, mm(l.q_local_m))).on_hover_text(format!("world {}", mm(l.q_world_m)));
+            // World coordinates at the current pose (the scene), else at the reference pose.
+            let now = scene.and_then(|s| s.leaves.get(i)).map(|x| (x.p, x.q));
+            let (pw, qw) = now.unwrap_or((l.p_world_m, l.q_world_m));
+            let at = if now.is_some() { "at the current pose" } else { "at the reference pose" };
+            ui.label(format!("{} {}", l.p_body, mm(l.p_local_m))).on_hover_text(format!("world {} mm {at}", mm(pw)));
+            ui.label(format!("{} {}", l.q_body, mm(l.q_local_m))).on_hover_text(format!("world {} mm {at}", mm(qw)));
             ui.label(format!("{:.1}–{:.1}", l.length_range_m[0] * 1e3, l.length_range_m[1] * 1e3));
             let mut notes = Vec::new();
             let mut bad = false;
