@@ -55,6 +55,23 @@ fn frames(c: &mut Criterion) {
             })
         });
     }
+    // The Subdivision tab on the arm support: an edit starts the workspace check on a worker
+    // thread (the last one cancelled) and the frame draws the scene at the current pose.
+    let mut arm = workbench("arm-support");
+    arm.tab = poise_app::workbench::Tab::Subdivision;
+    let mut h: Harness<'static, Workbench> = Harness::builder()
+        .with_size([1500.0, 950.0])
+        .build_ui_state(|ui, wb: &mut Workbench| wb.panel_ui(ui, PanelKind::All), arm);
+    h.run_ok();
+    let k1 = h.state().doc.design().get(Param::K(1));
+    let mut j = 0u64;
+    g.bench_function("edit_and_frame/arm-support-subdivision-tab", |b| {
+        b.iter(|| {
+            j += 1;
+            h.state_mut().doc.preview(Param::K(1), k1 + (j % 7) as f64);
+            h.step();
+        })
+    });
     g.finish();
 }
 
