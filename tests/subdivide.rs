@@ -99,6 +99,13 @@ fn bad_parameters_are_refused() {
         assert!(build(s.clone(), &[bad]).is_err(), "{bad:?}");
     }
     assert!(build(top([f64::NAN, 0.0, 0.0], [1.0, 0.0, 0.0], 1.0), &[]).is_err());
+    // Trees that would not fit are refused before they are made.
+    let ring = Scheme::Hollow { ring: 1000, radius: 0.01 };
+    let e = build(s.clone(), &[ring, ring, ring, ring]).unwrap_err().to_string();
+    assert!(e.contains("physical springs is too many"), "{e}");
+    let serial = Scheme::Serial { ratio: 0.5 };
+    let e = build(s, &[serial; 8]).unwrap_err().to_string();
+    assert!(e.contains("floating knots"), "{e}");
 }
 
 #[test]

@@ -407,18 +407,38 @@ fn check_top(top: &Element) -> Result<()> {
     Ok(())
 }
 
-fn check_size(tree: Node) -> Result<Node> {
-    let leaves = tree.leaves().len();
-    if leaves > 100_000 {
-        return Err(CoreError::Subdivision(format!("{leaves} physical springs is too many")));
+/// Most physical springs in one tree.
+pub const MAX_LEAVES: usize = 20_000;
+/// Most floating knots and links in one tree (their equilibrium is one dense linear system).
+pub const MAX_FLOATING: usize = 200;
+
+fn check_counts(leaves: f64, floating: f64) -> Result<()> {
+    if leaves > MAX_LEAVES as f64 {
+        return Err(CoreError::Subdivision(format!("{leaves} physical springs is too many (at most {MAX_LEAVES})")));
     }
-    Ok(tree)
+    if floating > MAX_FLOATING as f64 {
+        return Err(CoreError::Subdivision(format!(
+            "{floating} floating knots and links is too many (at most {MAX_FLOATING})"
+        )));
+    }
+    Ok(())
 }
 
 /// A tree from the top spring and a list of schemes applied level by level: level 0 subdivides
 /// the top spring, level 1 every element of level 0, and so on (an X-shape of V-shapes of
 /// hollow rings is `[X, V, Hollow]`).
 pub fn build(top: Element, levels: &[Scheme]) -> Result<Node> {
+    // Refuse before the plan (which grows like the tree) is made.
+    let (mut leaves, mut floating, mut width) = (1.0f64, 0.0f64, 1.0f64);
+    for s in levels {
+        s.validate()?;
+        if matches!(s, Scheme::Serial { .. } | Scheme::X { .. }) {
+            floating += width;
+        }
+        width *= s.elements() as f64;
+        leaves = width;
+        check_counts(leaves, floating)?;
+    }
     match Plan::levels(levels) {
         Some(plan) => build_plan(top, &plan),
         None => {
@@ -433,13 +453,15 @@ pub fn build_plan(top: Element, plan: &Plan) -> Result<Node> {
     check_top(&top)?;
     plan.validate()?;
     // Leaves grow exponentially with depth: refuse before building.
-    fn count(plan: &Plan) -> f64 {
-        (0..plan.split.elements()).map(|i| plan.child(i).map_or(1.0, count)).sum()
+    fn count(plan: &Plan) -> (f64, f64) {
+        let own = if matches!(plan.split, Scheme::Serial { .. } | Scheme::X { .. }) { 1.0 } else { 0.0 };
+        (0..plan.split.elements()).fold((0.0, own), |(l, f), i| {
+            let (cl, cf) = plan.child(i).map_or((1.0, 0.0), count);
+            (l + cl, f + cf)
+        })
     }
-    let n = count(plan);
-    if n > 100_000.0 {
-        return Err(CoreError::Subdivision(format!("{n} physical springs is too many")));
-    }
+    let (leaves, floating) = count(plan);
+    check_counts(leaves, floating)?;
     let mut knots = Knots::default();
     fn grow(s: Element, plan: Option<&Plan>, knots: &mut Knots) -> Node {
         match plan {
@@ -454,7 +476,7 @@ pub fn build_plan(top: Element, plan: &Plan) -> Result<Node> {
             }
         }
     }
-    check_size(grow(top, Some(plan), &mut knots))
+    Ok(grow(top, Some(plan), &mut knots))
 }
 
 impl Node {
