@@ -429,15 +429,14 @@ fn check_counts(leaves: f64, floating: f64) -> Result<()> {
 /// hollow rings is `[X, V, Hollow]`).
 pub fn build(top: Element, levels: &[Scheme]) -> Result<Node> {
     // Refuse before the plan (which grows like the tree) is made.
-    let (mut leaves, mut floating, mut width) = (1.0f64, 0.0f64, 1.0f64);
+    let (mut floating, mut width) = (0.0f64, 1.0f64);
     for s in levels {
         s.validate()?;
         if matches!(s, Scheme::Serial { .. } | Scheme::X { .. }) {
             floating += width;
         }
         width *= s.elements() as f64;
-        leaves = width;
-        check_counts(leaves, floating)?;
+        check_counts(width, floating)?;
     }
     match Plan::levels(levels) {
         Some(plan) => build_plan(top, &plan),
