@@ -493,6 +493,26 @@ fn subdivide_json_contract() {
         "--json",
     ]));
     assert_eq!(v["elements"].as_array().unwrap().len(), 16);
+    let cyl = json_of(&poise(&[
+        "subdivide",
+        "--p",
+        "0,0",
+        "--q",
+        "0.3,0",
+        "--k",
+        "100",
+        "--scheme",
+        "hollow",
+        "--ring",
+        "4",
+        "--radius",
+        "0.02",
+        "--p-radius",
+        "0.02",
+        "--json",
+    ]));
+    assert!(cyl["check"]["exact_when"].as_str().unwrap().contains("parallel"));
+    assert!((cyl["elements"][0]["p"][1].as_f64().unwrap().abs() - 0.02).abs() < 1e-12);
     assert!(v["bodies"].as_array().unwrap().iter().any(|b| b["kind"] == "floating"));
     assert!(v["check"]["max_moment_error"].as_f64().unwrap() < 1e-9);
     let arm = format!("{}/../assets/arm-support.poise.json", env!("CARGO_MANIFEST_DIR"));

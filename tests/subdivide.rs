@@ -22,7 +22,7 @@ fn scheme(kind: usize, ratio: f64, offset: f64, ring: usize, plane_rad: f64) -> 
         1 => Scheme::Serial { ratio },
         2 => Scheme::X { ratio, offset, far_offset: None, plane_rad },
         3 => Scheme::ParallelV { ratio, offset, plane_rad },
-        4 => Scheme::Hollow { ring, radius: offset.abs() },
+        4 => Scheme::Hollow { ring, radius: offset.abs(), p_radius: 0.0 },
         _ => Scheme::Parallel { ratio, offset, plane_rad },
     }
 }
@@ -58,7 +58,7 @@ fn a_composed_tree_stays_equivalent() {
     let levels = [
         Scheme::X { ratio: 0.4, offset: 0.05, far_offset: None, plane_rad: 0.0 },
         Scheme::V { ratio: 0.3, offset: 0.03, plane_rad: 0.0 },
-        Scheme::Hollow { ring: 6, radius: 0.02 },
+        Scheme::Hollow { ring: 6, radius: 0.02, p_radius: 0.0 },
     ];
     let t = build(top([0.0, 0.0, 0.0], [0.3, 0.2, 0.1], 500.0), &levels).unwrap();
     assert_eq!(t.leaves().len(), 4 * 2 * 6);
@@ -92,15 +92,15 @@ fn bad_parameters_are_refused() {
         Scheme::V { ratio: 0.0, offset: 0.1, plane_rad: 0.0 },
         Scheme::V { ratio: 0.5, offset: 0.0, plane_rad: 0.0 },
         Scheme::Serial { ratio: 1.0 },
-        Scheme::Hollow { ring: 1, radius: 0.1 },
-        Scheme::Hollow { ring: 4, radius: -1.0 },
+        Scheme::Hollow { ring: 1, radius: 0.1, p_radius: 0.0 },
+        Scheme::Hollow { ring: 4, radius: -1.0, p_radius: 0.0 },
         Scheme::X { ratio: f64::NAN, offset: 0.1, far_offset: None, plane_rad: 0.0 },
     ] {
         assert!(build(s.clone(), &[bad]).is_err(), "{bad:?}");
     }
     assert!(build(top([f64::NAN, 0.0, 0.0], [1.0, 0.0, 0.0], 1.0), &[]).is_err());
     // Trees that would not fit are refused before they are made.
-    let ring = Scheme::Hollow { ring: 1000, radius: 0.01 };
+    let ring = Scheme::Hollow { ring: 1000, radius: 0.01, p_radius: 0.0 };
     let e = build(s.clone(), &[ring, ring, ring, ring]).unwrap_err().to_string();
     assert!(e.contains("physical springs is too many"), "{e}");
     let serial = Scheme::Serial { ratio: 0.5 };
@@ -112,7 +112,9 @@ fn bad_parameters_are_refused() {
 fn clearance_of_a_ring_around_a_limb() {
     // A hollow ring of radius 30 mm around a limb of radius 20 mm along the working line clears it
     // near the ring; the springs converge on P, so they come closer there.
-    let t = build(top([0.0, 0.0, 0.0], [0.3, 0.0, 0.0], 100.0), &[Scheme::Hollow { ring: 8, radius: 0.03 }]).unwrap();
+    let t =
+        build(top([0.0, 0.0, 0.0], [0.3, 0.0, 0.0], 100.0), &[Scheme::Hollow { ring: 8, radius: 0.03, p_radius: 0.0 }])
+            .unwrap();
     let c = clearance(&t, ([0.25, 0.0, 0.0], [0.3, 0.0, 0.0]), 0.02);
     assert!(c > 0.0 && c < 0.01, "{c}");
     assert!(clearance(&t, ([0.0, 0.0, 0.0], [0.3, 0.0, 0.0]), 0.02) < 0.0, "the cone meets the axis at P");
@@ -372,4 +374,25 @@ proptest! {
             prop_assert!(c.exact(), "{a} {b} {:?}", c);
         }
     }
+}
+
+/// A hollow ring on a cylinder (rings at both ends): the force is exact, the moment only while
+/// the bodies do not turn; from a floating link (after a serial split) it is exact again.
+#[test]
+fn hollow_cylinder_is_exact_without_rotation_or_from_a_floating_link() {
+    let cyl = Scheme::Hollow { ring: 8, radius: 0.04, p_radius: 0.04 };
+    let s = top([0.0, 0.0, 0.0], [0.35, 0.1, 0.0], 250.0);
+    let t = build(s.clone(), &[cyl]).unwrap();
+    let l = t.leaves();
+    // Every spring parallel to the working line, 40 mm from it.
+    for e in &l {
+        let d = [e.q[0] - e.p[0], e.q[1] - e.p[1], e.q[2] - e.p[2]];
+        assert!((d[0] - 0.35).abs() < 1e-12 && (d[1] - 0.1).abs() < 1e-12 && d[2].abs() < 1e-12);
+    }
+    let c = verify(&t, 60, 4).unwrap();
+    assert!(c.max_force_error < 1e-9 && c.max_moment_error > 1e-6, "{c:?}");
+    assert!(c.max_moment_error_translation_only < 1e-9 && c.exact_when.contains("parallel"));
+    let plan = Plan { split: Scheme::Serial { ratio: 0.5 }, children: vec![None, Some(Plan::new(cyl))] };
+    let c = verify(&build_plan(s, &plan).unwrap(), 60, 5).unwrap();
+    assert!(c.exact(), "{c:?}");
 }

@@ -211,6 +211,9 @@ enum Command {
         /// Radius of the hollow ring (m).
         #[arg(long, default_value_t = 0.03, allow_negative_numbers = true)]
         radius: f64,
+        /// Radius of the hollow ring around P (m): 0 a cone from P, equal to --radius a cylinder.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        p_radius: f64,
         #[arg(long)]
         json: bool,
     },
@@ -679,6 +682,7 @@ struct SubdivideArgs<'a> {
     offset: f64,
     ring: usize,
     radius: f64,
+    p_radius: f64,
     as_json: bool,
 }
 
@@ -702,8 +706,11 @@ fn run_subdivide(a: &SubdivideArgs<'_>) -> Result<i32> {
         .scheme
         .map(|list| {
             list.split(',')
-                .map(|s| {
-                    Scheme::from_name(s, a.ratio, a.offset, a.ring, a.radius).map_err(|e| anyhow!("--scheme: {e}"))
+                .map(|s| match Scheme::from_name(s, a.ratio, a.offset, a.ring, a.radius) {
+                    Ok(Scheme::Hollow { ring, radius, .. }) => {
+                        Ok(Scheme::Hollow { ring, radius, p_radius: a.p_radius })
+                    }
+                    other => other.map_err(|e| anyhow!("--scheme: {e}")),
                 })
                 .collect::<Result<Vec<_>>>()
         })
@@ -1101,7 +1108,7 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
         Command::Ideal { project, set, phi1, phi3, ms, ss, json } => {
             run_ideal(project.as_deref(), set, *phi1, phi3, *ms, *ss, *json)
         }
-        Command::Subdivide { project, spring, p, q, k, scheme, ratio, offset, ring, radius, json } => {
+        Command::Subdivide { project, spring, p, q, k, scheme, ratio, offset, ring, radius, p_radius, json } => {
             run_subdivide(&SubdivideArgs {
                 project: project.as_deref(),
                 spring: *spring,
@@ -1113,6 +1120,7 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
                 offset: *offset,
                 ring: *ring,
                 radius: *radius,
+                p_radius: *p_radius,
                 as_json: *json,
             })
         }

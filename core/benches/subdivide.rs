@@ -27,7 +27,7 @@ fn composed(c: &mut Criterion) {
     let levels = [
         Scheme::X { ratio: 0.4, offset: 0.05, far_offset: None, plane_rad: 0.0 },
         Scheme::V { ratio: 0.3, offset: 0.03, plane_rad: 0.0 },
-        Scheme::Hollow { ring: 6, radius: 0.02 },
+        Scheme::Hollow { ring: 6, radius: 0.02, p_radius: 0.0 },
     ];
     let tree = build(top, &levels).expect("builds");
     c.bench_function("verify_x_v_hollow_48_springs_200_motions", |b| {

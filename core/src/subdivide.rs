@@ -95,8 +95,15 @@ pub enum Scheme {
         plane_rad: f64,
     },
     /// A ring of `ring` springs of k/N from P to points on a circle of `radius` around Q in the
-    /// plane normal to PQ (the springs lie on a cone around the working line).
-    Hollow { ring: usize, radius: f64 },
+    /// plane normal to PQ: the springs lie on a cone around the working line. With `p_radius` > 0
+    /// they start on a circle around P too (a cylinder when the radii are equal; exact, like the
+    /// parallel scheme, while the two bodies do not turn relative to each other).
+    Hollow {
+        ring: usize,
+        radius: f64,
+        #[serde(default, skip_serializing_if = "is_zero")]
+        p_radius: f64,
+    },
 }
 
 impl Scheme {
@@ -120,7 +127,7 @@ impl Scheme {
             "serial" => Scheme::Serial { ratio },
             "x" => Scheme::X { ratio, offset, far_offset: None, plane_rad: 0.0 },
             "parallel-v" => Scheme::ParallelV { ratio, offset, plane_rad: 0.0 },
-            "hollow" => Scheme::Hollow { ring, radius },
+            "hollow" => Scheme::Hollow { ring, radius, p_radius: 0.0 },
             other => {
                 return Err(CoreError::Subdivision(format!(
                     "scheme `{other}`: expected v, parallel, serial, x, parallel-v or hollow"
@@ -133,6 +140,7 @@ impl Scheme {
     pub fn exact_when(self) -> &'static str {
         match self {
             Scheme::Parallel { .. } => PARALLEL_CONDITION,
+            Scheme::Hollow { p_radius, .. } if p_radius != 0.0 => PARALLEL_CONDITION,
             _ => ALWAYS,
         }
     }
@@ -166,12 +174,15 @@ impl Scheme {
                     return bad(format!("ratio must be between 0 and 1, got {ratio}"));
                 }
             }
-            Scheme::Hollow { ring, radius } => {
+            Scheme::Hollow { ring, radius, p_radius } => {
                 if !(2..=1000).contains(&ring) {
                     return bad(format!("a ring needs 2 to 1000 springs, got {ring}"));
                 }
                 if !(radius.is_finite() && radius > 0.0) {
                     return bad(format!("radius must be a positive length, got {radius}"));
+                }
+                if !(p_radius.is_finite() && p_radius >= 0.0) {
+                    return bad(format!("the radius at P must be zero or a positive length, got {p_radius}"));
                 }
             }
         }
@@ -193,6 +204,10 @@ impl Scheme {
             Scheme::Hollow { ring, .. } => ring,
         }
     }
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 const ALWAYS: &str = "always (any rigid motion of the bodies)";
@@ -387,11 +402,11 @@ fn split(s: &Element, scheme: Scheme, knots: &mut Knots) -> Vec<Element> {
             }
             out
         }
-        Scheme::Hollow { ring, radius } => (0..ring)
+        Scheme::Hollow { ring, radius, p_radius } => (0..ring)
             .map(|i| {
                 let t = std::f64::consts::TAU * i as f64 / ring as f64;
-                let qi = q + radius * (t.cos() * m1 + t.sin() * m2);
-                el(p, qi, k / ring as f64, s.p_body, s.q_body)
+                let e = t.cos() * m1 + t.sin() * m2;
+                el(p + p_radius * e, q + radius * e, k / ring as f64, s.p_body, s.q_body)
             })
             .collect(),
     }

@@ -561,16 +561,21 @@ fn scheme_form(ui: &mut egui::Ui, scheme: Scheme, id: &str) -> Option<Scheme> {
                     *far_offset = Some(f);
                 }
             }
-            Scheme::Hollow { ring, radius } => {
+            Scheme::Hollow { ring, radius, p_radius } => {
                 let l = ui.label("N");
                 changed |= ui
                     .add(DragValue::new(ring).range(2..=64))
                     .labelled_by(l.id)
                     .on_hover_text("Springs in the ring")
                     .changed();
-                changed |= len_field(ui, radius, "r", "Radius of the ring", true);
+                changed |= len_field(ui, radius, "r", "Radius of the ring around Q", true);
                 if *radius <= 0.0 {
                     *radius = 1e-3;
+                }
+                changed |=
+                    len_field(ui, p_radius, "r_P", "Radius around P (0: a cone from P; equal to r: a cylinder)", false);
+                if *p_radius < 0.0 {
+                    *p_radius = 0.0;
                 }
             }
             Scheme::Serial { .. } => {}
@@ -634,6 +639,6 @@ fn convert(s: Scheme, name: &str) -> Scheme {
         Scheme::Serial { .. } => Scheme::Serial { ratio },
         Scheme::X { .. } => Scheme::X { ratio, offset, far_offset: None, plane_rad },
         Scheme::ParallelV { .. } => Scheme::ParallelV { ratio, offset, plane_rad },
-        Scheme::Hollow { ring, .. } => Scheme::Hollow { ring, radius: offset.abs().max(1e-3) },
+        Scheme::Hollow { ring, .. } => Scheme::Hollow { ring, radius: offset.abs().max(1e-3), p_radius: 0.0 },
     }
 }
