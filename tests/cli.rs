@@ -525,6 +525,8 @@ fn subdivide_json_contract() {
         assert!(v["check"]["max_force_error"].as_f64().unwrap() < 1e-9);
         assert_eq!(v["workspace"]["poses"], 625);
         assert!(v["workspace"]["max_force_error"].as_f64().unwrap() < 1e-9);
+        let spread = v["workspace"]["energy_offset_spread_j"].as_f64().unwrap();
+        assert!(spread <= 1e-9 * v["workspace"]["energy_scale_j"].as_f64().unwrap(), "{spread}");
         for c in v["workspace"]["clearance"].as_array().unwrap() {
             assert!(c["min_clearance_m"].as_f64().unwrap() > 0.0, "{c}");
         }

@@ -222,6 +222,8 @@ fn reference_arm_support_subdivisions_are_exact_and_clear_the_arm() {
             assert!(c.min_clearance_m > 0.0 && c.poses_cutting == 0, "{} {c:?}", r.name);
         }
         assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+        // Independently, by energy: physical minus virtual is the same in every pose.
+        assert!(r.energy_scale_j > 1.0 && r.energy_offset_spread_j <= 1e-12 * r.energy_scale_j, "{r:?}");
         // The leaves' stiffnesses add up per end as the virtual spring's (1/k = Σ 1/k_series).
         let k = d.get(poise_core::Param::K(r.spring));
         let at_fixed: f64 = r.leaves.iter().filter(|l| l.p_body == "link 1").map(|l| l.k_n_per_m).sum();
@@ -248,6 +250,22 @@ fn reference_arm_support_subdivisions_are_exact_and_clear_the_arm() {
     assert!((z[0] + 0.1).abs() < 1e-12 && (z[1] - 0.1).abs() < 1e-12, "{z:?}");
     assert!(fixed.points_local_m.iter().all(|p| (p[1] + 0.06).abs() < 1e-12));
     assert_eq!(bottom.parts.iter().find(|p| p.kind == "floating").unwrap().shape, "point");
+    // A parallel pair straight between the world and the lower arm, in the plane, is not exact
+    // when they turn: the force check, the energy check and the warnings say so.
+    let mut par = p.subdivisions[0].clone();
+    par.plan = Some(Plan::new(parallel(0.5, 0.12, 0.0)));
+    let r = analyse(&d, &par, &p.limbs, &ws, &p.materials, None).unwrap();
+    assert!(r.check.exact_when.contains("parallel") && r.workspace_max_moment_error > 1e-6);
+    assert!(r.energy_offset_spread_j > 1e-6 * r.energy_scale_j, "{r:?}");
+    assert!(r.warnings.iter().any(|w| w.contains("energy")) && r.warnings.iter().any(|w| w.contains("parallel")));
+    // Stacked out of the plane, the same pair is exact for the planar linkage (a turn about z
+    // leaves the z offsets alone), though not under a general 3D turn.
+    par.plan = Some(Plan::new(parallel(0.5, 0.12, std::f64::consts::FRAC_PI_2)));
+    let r = analyse(&d, &par, &p.limbs, &ws, &p.materials, None).unwrap();
+    assert!(r.check.exact_when.contains("parallel"));
+    assert!(r.workspace_max_force_error < 1e-9 && r.workspace_max_moment_error < 1e-9);
+    assert!(r.energy_offset_spread_j <= 1e-12 * r.energy_scale_j);
+    assert!(!r.warnings.iter().any(|w| w.contains("exact")), "{:?}", r.warnings);
     // Without the subdivision the same springs cut through the arm.
     for s in &p.subdivisions {
         let mut plain = s.clone();

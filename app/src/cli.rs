@@ -780,6 +780,8 @@ fn run_subdivide(a: &SubdivideArgs<'_>) -> Result<i32> {
             "poses": r.poses,
             "max_force_error": r.workspace_max_force_error,
             "max_moment_error": r.workspace_max_moment_error,
+            "energy_offset_spread_j": r.energy_offset_spread_j,
+            "energy_scale_j": r.energy_scale_j,
             "clearance": r.clearance,
         });
         out["leaves"] = json!(r.leaves);
@@ -813,10 +815,12 @@ fn run_subdivide(a: &SubdivideArgs<'_>) -> Result<i32> {
                 say!("  part {} ({}, {}): {} point(s)", p.body, p.kind, p.shape, p.points_local_m.len());
             }
             say!(
-                "over {} workspace poses: force error {:.2e}, moment error {:.2e}",
+                "over {} workspace poses: force error {:.2e}, moment error {:.2e}; energy (physical − virtual) spread {:.2e} J of {:.2e} J",
                 r.poses,
                 r.workspace_max_force_error,
-                r.workspace_max_moment_error
+                r.workspace_max_moment_error,
+                r.energy_offset_spread_j,
+                r.energy_scale_j
             );
             for c in &r.clearance {
                 say!(

@@ -15,8 +15,8 @@ use crate::material::Material;
 use crate::model::Design;
 use crate::param::Param;
 use crate::subdivide::{
-    Body, Check, Element, EndMotion, Node, Plan, bodies, build_plan, part_kind, pose_leaves, segment_distance, verify,
-    wrench_errors_posed,
+    Body, Check, EXACT_TOL, Element, EndMotion, Node, Plan, bodies, build_plan, part_kind, pose_leaves,
+    segment_distance, verify, wrench_errors_posed,
 };
 
 /// A limb segment as a capsule fixed to a link: its axis from `from_m` to `to_m` in the link's
@@ -232,6 +232,11 @@ pub struct SubdivisionReport {
     /// The equivalence at every pose of the workspace sweep.
     pub workspace_max_force_error: f64,
     pub workspace_max_moment_error: f64,
+    /// An independent check by energy: the physical springs' energy minus the virtual spring's
+    /// is the same in every pose of the sweep when the two act alike (J, max − min), and the
+    /// scale it is judged against (the largest virtual-spring energy, J).
+    pub energy_offset_spread_j: f64,
+    pub energy_scale_j: f64,
     pub clearance: Vec<ClearanceReport>,
     pub poses: usize,
     /// Problems in words: cuts through a limb, bands out of range, a condition broken.
@@ -329,6 +334,8 @@ pub fn analyse_with_progress(
         })
         .collect();
     let (mut wfe, mut wme) = (0.0f64, 0.0f64);
+    let (mut e_lo, mut e_hi, mut e_scale) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    let top = &tree.spring;
     for (n, pose) in sweep.iter().enumerate() {
         if n % 64 == 0 && !progress(n, sweep.len()) {
             return Err(CoreError::Subdivision("the workspace sweep was cancelled".into()));
@@ -338,6 +345,14 @@ pub fn analyse_with_progress(
         let (fe, me) = wrench_errors_posed(&tree.spring, &leaves, &posed, &motion)?;
         wfe = wfe.max(fe);
         wme = wme.max(me);
+        let energy = |s: &[crate::subdivide::PosedSpring]| {
+            s.iter().map(|(p, q, k, ..)| 0.5 * k * (q - p).norm_squared()).sum::<f64>()
+        };
+        let virt = energy(&pose_leaves(&[top], &motion)?);
+        let offset = energy(&posed) - virt;
+        e_lo = e_lo.min(offset);
+        e_hi = e_hi.max(offset);
+        e_scale = e_scale.max(virt.abs());
         for (i, (p, q, ..)) in posed.iter().enumerate() {
             let l = (q - p).norm();
             ranges[i] = [ranges[i][0].min(l), ranges[i][1].max(l)];
@@ -461,8 +476,20 @@ pub fn analyse_with_progress(
         }
     }
     let check = verify(&tree, 200, 0x5ab)?;
-    if !check.exact() {
-        warnings.push(format!("exact only when {}", check.exact_when));
+    // The random motions are 3D where the tree is: a scheme exact only without relative turns
+    // may still be exact for the linkage's planar motion (a parallel pair stacked out of the
+    // plane); what the workspace shows decides the warning.
+    if wfe > EXACT_TOL || wme > EXACT_TOL {
+        warnings.push(format!(
+            "not exact over the workspace (force error {wfe:.1e}, moment error {wme:.1e}): exact only when {}",
+            check.exact_when
+        ));
+    }
+    let energy_offset_spread_j = (e_hi - e_lo).max(0.0);
+    if energy_offset_spread_j > EXACT_TOL * e_scale.max(1e-300) {
+        warnings.push(format!(
+            "over the workspace the physical springs' energy departs from the virtual spring's by up to {energy_offset_spread_j:.2e} J: they do not act as one"
+        ));
     }
     let parts = bodies(&tree)
         .into_iter()
@@ -488,6 +515,8 @@ pub fn analyse_with_progress(
         check,
         workspace_max_force_error: wfe,
         workspace_max_moment_error: wme,
+        energy_offset_spread_j,
+        energy_scale_j: e_scale,
         clearance: clear,
         poses: sweep.len(),
         warnings,

@@ -84,7 +84,7 @@ fn is_rounding_noise(label: &str) -> bool {
     let signed_sci = (label.starts_with('+') || label.starts_with('-'))
         && label.contains('e')
         && label[1..].chars().all(|c| c.is_ascii_digit() || ".e-+".contains(c));
-    signed_sci || label.contains("energy spread") || label.contains("force error")
+    signed_sci || label.contains("energy spread") || label.contains("force error") || label.contains("energy check")
 }
 
 /// Takes the snapshot `name` with the rounding-level numbers masked.

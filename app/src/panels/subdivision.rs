@@ -443,6 +443,14 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
             r.poses, r.workspace_max_force_error, r.workspace_max_moment_error
         ),
     );
+    let e_ok = r.energy_offset_spread_j <= 1e-9 * r.energy_scale_j.max(1e-300);
+    ui.colored_label(
+        if e_ok { GOOD } else { BAD },
+        format!(
+            "energy check: physical minus virtual varies by {:.1e} J over the workspace (energy up to {:.2} J)",
+            r.energy_offset_spread_j, r.energy_scale_j
+        ),
+    );
     for c in &r.clearance {
         let ok = c.min_clearance_m >= 0.0;
         let at: Vec<String> =
