@@ -649,3 +649,22 @@ fn dragging_a_scheme_number_is_one_undo_step() {
     assert!(h.state_mut().doc.undo());
     assert_eq!(ratio(&h), 0.5);
 }
+
+/// The 3D view of a hollow spring around the limb: the top spring through a floating ring (a
+/// serial split whose second half is a cylinder of eight springs, 60 mm around the working line).
+#[test]
+fn snapshot_view3d_of_a_hollow_spring() {
+    use poise_core::subdivide::{Plan, Scheme};
+    let mut project = poise_core::examples::example("arm-support").unwrap();
+    let ring = Scheme::Hollow { ring: 8, radius: 0.06, p_radius: 0.06 };
+    project.subdivisions[0].plan =
+        Some(Plan { split: Scheme::Serial { ratio: 0.35 }, children: vec![None, Some(Plan::new(ring))] });
+    let mut wb = Workbench::new(Document::from_project(project, None).unwrap(), prefs());
+    wb.subdivisions_wait();
+    let r = wb.sub_live.report(1).unwrap().as_ref().unwrap();
+    assert!(r.check.exact(), "the floating ring turns with the lower arm: {:?}", r.check);
+    assert_eq!(wb.sub_live.scene(1).unwrap().leaves.len(), 9);
+    let mut h = harness(wb, [560.0, 420.0], PanelKind::View3d);
+    h.get_by_label("3D view");
+    snapshot(&mut h, "panel_view3d");
+}

@@ -390,7 +390,7 @@ impl SubdivisionLive {
                     }
                 }
             }
-            let parts = by_body.into_iter().filter(|(_, p)| p.len() >= 2).map(|(_, p)| around(p)).collect();
+            let parts = by_body.into_iter().filter(|(_, p)| p.len() >= 2).flat_map(|(_, p)| part_outline(p)).collect();
             self.scenes.push(SubScene {
                 spring: spec.spring,
                 from,
@@ -404,6 +404,21 @@ impl SubdivisionLive {
             });
         }
     }
+}
+
+/// How a rigid part is drawn: its outer points in order around their centre (a ring as a
+/// polygon, a link as a segment) and a spoke from each point at the centre (a hub) to the rim.
+fn part_outline(pts: Vec<[f64; 3]>) -> Vec<Vec<[f64; 3]>> {
+    let n = pts.len() as f64;
+    let c = pts.iter().fold([0.0; 3], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n, a[2] + p[2] / n]);
+    let size = pts.iter().map(|p| dot(sub(*p, c), sub(*p, c)).sqrt()).fold(0.0, f64::max);
+    let (hub, rim): (Vec<[f64; 3]>, Vec<[f64; 3]>) =
+        pts.into_iter().partition(|p| dot(sub(*p, c), sub(*p, c)).sqrt() <= 1e-9 * size.max(1e-12));
+    let mut out = vec![around(rim.clone())];
+    for h in &hub {
+        out.extend(rim.iter().map(|r| vec![*h, *r]));
+    }
+    out
 }
 
 /// Points in order around their centre (a ring drawn as a polygon, a link as a segment).

@@ -136,7 +136,7 @@ impl SubdivisionPanel<'_> {
                 ui.colored_label(BAD, e);
             }
             ui.horizontal(|ui| {
-                ui.label("Split spring");
+                ui.label(format!("k{j} is one physical spring"));
                 self.split_menu(ui, j, &[]);
             });
             return;
