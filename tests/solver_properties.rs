@@ -285,6 +285,19 @@ fn joint_torques_are_minus_the_energy_gradient() {
         assert!((t[i] + grads[i]).abs() < 1e-6, "J{}: torque {} vs −dU {}", i + 1, t[i], -grads[i]);
     }
     assert!(t[0].abs() > 1.0, "the unbalanced design has a real torque");
+    // The springs' part alone, from their tensions k·L, is minus the springs' energy gradient;
+    // a tension law twice as strong doubles it.
+    let spring_u = |q: [f64; 2]| d.pose_energy(&q).spring_j;
+    let ts = d.spring_torques_with(&pose, |j, l| Ok::<_, ()>(d.get(poise_core::Param::K(j)) * l)).unwrap();
+    let sg = [
+        (spring_u([pose[0] + h, pose[1] + h]) - spring_u([pose[0] - h, pose[1] - h])) / (2.0 * h),
+        (spring_u([pose[0], pose[1] + h]) - spring_u([pose[0], pose[1] - h])) / (2.0 * h),
+    ];
+    let t2 = d.spring_torques_with(&pose, |j, l| Ok::<_, ()>(2.0 * d.get(poise_core::Param::K(j)) * l)).unwrap();
+    for i in 0..2 {
+        assert!((ts[i] + sg[i]).abs() < 1e-6, "J{}: {} vs {}", i + 1, ts[i], -sg[i]);
+        assert!((t2[i] - 2.0 * ts[i]).abs() < 1e-9 * (1.0 + ts[i].abs()));
+    }
 }
 
 #[test]

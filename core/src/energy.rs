@@ -162,6 +162,41 @@ impl Design {
     }
 
     fn torques_into(&self, geo: &PoseGeometry, scratch: &mut (Vec<f64>, Vec<[f64; 2]>), out: &mut Vec<f64>) {
+        // Ideal zero-free-length springs: the tension is k·L (the force −k(B − A) on B).
+        let ideal = |j: usize, _l: f64, a: [f64; 2], b: [f64; 2]| {
+            let k = self.get(Param::K(j));
+            Ok::<_, std::convert::Infallible>([-k * (b[0] - a[0]), -k * (b[1] - a[1])])
+        };
+        let Ok(()) = self.moments_into(geo, true, ideal, scratch, out);
+    }
+
+    /// The springs' torques about every joint at a pose (N·m) with each spring's tension given
+    /// by `tension(j, length_m)` (a band's law, say) instead of k·L; no gravity.
+    pub fn spring_torques_with<E>(
+        &self,
+        pose: &Pose,
+        tension: impl Fn(usize, f64) -> Result<f64, E>,
+    ) -> Result<Vec<f64>, E> {
+        let geo = self.geometry(pose);
+        let force = |j: usize, l: f64, a: [f64; 2], b: [f64; 2]| -> Result<[f64; 2], E> {
+            let t = tension(j, l)?;
+            Ok(if l > 0.0 { [-t * (b[0] - a[0]) / l, -t * (b[1] - a[1]) / l] } else { [0.0, 0.0] })
+        };
+        let mut out = Vec::new();
+        self.moments_into(&geo, false, force, &mut (Vec::new(), Vec::new()), &mut out)?;
+        Ok(out)
+    }
+
+    /// τ_i about every joint of the weights (with `gravity`) and of the spring forces
+    /// `spring_force(j, length, A, B)` on B.
+    fn moments_into<E>(
+        &self,
+        geo: &PoseGeometry,
+        gravity: bool,
+        spring_force: impl Fn(usize, f64, [f64; 2], [f64; 2]) -> Result<[f64; 2], E>,
+        scratch: &mut (Vec<f64>, Vec<[f64; 2]>),
+        out: &mut Vec<f64>,
+    ) -> Result<(), E> {
         let n = self.linkage().links();
         let g = self.get(Param::G);
         let cross = |r: [f64; 2], f: [f64; 2]| r[0] * f[1] - r[1] * f[0];
@@ -180,13 +215,15 @@ impl Design {
             df[hi - 1] = [df[hi - 1][0] - f[0], df[hi - 1][1] - f[1]];
         };
         // The weight of link u acts across every joint proximal to it: J1..J(u−1).
-        for u in 2..=n {
-            add(1, u, geo.centres[u - 2], [0.0, -self.get(Param::M(u)) * g]);
+        if gravity {
+            for u in 2..=n {
+                add(1, u, geo.centres[u - 2], [0.0, -self.get(Param::M(u)) * g]);
+            }
         }
         // A spring pulls its distal attachment B back towards A across joints from..to−1.
         for (j, (s, (a, b))) in self.linkage().springs().iter().zip(&geo.springs).enumerate() {
-            let k = self.get(Param::K(j + 1));
-            add(s.from, s.to, *b, [-k * (b[0] - a[0]), -k * (b[1] - a[1])]);
+            let l = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+            add(s.from, s.to, *b, spring_force(j + 1, l, *a, *b)?);
         }
         let (mut m, mut f) = (0.0, [0.0, 0.0]);
         out.clear();
@@ -195,6 +232,7 @@ impl Design {
             f = [f[0] + df[i - 1][0], f[1] + df[i - 1][1]];
             m - cross(geo.joints[i - 1], f)
         }));
+        Ok(())
     }
 
     /// The independent energy check at `poses` random poses (deterministic seed).

@@ -225,33 +225,19 @@ fn spring_torques(
     let (design, _) = arm.as_linkage()?;
     let th2 = (phi3_deg - 90.0).to_radians();
     let th3 = th2 + phi1_deg.to_radians();
-    let g = design.geometry(&[th2, th3]);
-    let elbow = g.joints[1];
-    let (mut ts, mut te) = (0.0, 0.0);
-    for (j, (a, b)) in g.springs.iter().enumerate() {
-        let d = [b[0] - a[0], b[1] - a[1]];
-        let l = (d[0] * d[0] + d[1] * d[1]).sqrt();
-        let k = design.get(crate::param::Param::K(j + 1));
-        let tension = match bands.iter().find(|s| s.spring == j + 1) {
-            Some(sb) => {
-                let m = materials
-                    .iter()
-                    .find(|m| m.name == sb.material)
-                    .ok_or_else(|| CoreError::Fit(format!("no material named `{}`", sb.material)))?;
-                sb.bands as f64
-                    * m.band_force(l + sb.mount_offset_m)
-                        .ok_or_else(|| CoreError::Fit(format!("material `{}` is not fitted", m.name)))?
-            }
-            None => k * l,
-        };
-        if l > 0.0 {
-            let f = [-tension * d[0] / l, -tension * d[1] / l];
-            let cross = |r: [f64; 2]| r[0] * f[1] - r[1] * f[0];
-            ts += cross(*b);
-            te += cross([b[0] - elbow[0], b[1] - elbow[1]]);
+    let t = design.spring_torques_with(&[th2, th3], |j, l| match bands.iter().find(|s| s.spring == j) {
+        Some(sb) => {
+            let m = materials
+                .iter()
+                .find(|m| m.name == sb.material)
+                .ok_or_else(|| CoreError::Fit(format!("no material named `{}`", sb.material)))?;
+            Ok(sb.bands as f64
+                * m.band_force(l + sb.mount_offset_m)
+                    .ok_or_else(|| CoreError::Fit(format!("material `{}` is not fitted", m.name)))?)
         }
-    }
-    Ok((ts, te))
+        None => Ok(design.get(crate::param::Param::K(j)) * l),
+    })?;
+    Ok((t[0], t[1]))
 }
 
 /// The rig forces the springs supply at a pose: (type A elbow force, type B elbow, type B wrist).
