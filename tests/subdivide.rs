@@ -313,6 +313,16 @@ fn workspace_sweep_matches_direct_geometry() {
             assert!(here >= c.min_clearance_m - 1e-3, "{here} < {}", c.min_clearance_m);
         }
     }
+    // A sweep stays bounded however many joints: a grid while it fits, random poses beyond.
+    let wide = poise_core::subdivision::Workspace { steps: 25, ..Default::default() };
+    assert_eq!(wide.poses(1).len(), 25);
+    assert_eq!(wide.poses(2).len(), 625);
+    assert_eq!(wide.poses(3).len(), 16usize.pow(3));
+    for joints in [12, 40] {
+        let poses = wide.poses(joints);
+        assert_eq!(poses.len(), poise_core::subdivision::MAX_SWEEP_POSES);
+        assert!(poses.iter().all(|p| p.len() == joints && p.iter().all(|a| a.is_finite())));
+    }
     // Workspace angles: relative joints ↔ absolute links.
     assert_eq!(joint_angles(&absolute_pose(&[0.25, 0.5])), vec![0.25, 0.5]);
 }

@@ -96,16 +96,32 @@ impl Workspace {
         absolute_pose(&rel)
     }
 
-    /// The sweep: a grid over the joint ranges (at most about 4096 poses: fewer steps per joint
-    /// when there are many joints), as absolute link angles.
+    /// The sweep, as absolute link angles: a grid over the joint ranges with `steps` per joint
+    /// (fewer when there are many joints) while it stays within [`MAX_SWEEP_POSES`]; beyond
+    /// that (a dozen joints and more), that many poses drawn at random in the ranges
+    /// (deterministic).
     pub fn poses(&self, joints: usize) -> Vec<Vec<f64>> {
         if joints == 0 {
             return vec![Vec::new()];
         }
-        let cap = (4096f64.powf(1.0 / joints as f64)).floor() as usize;
-        let steps = self.steps.min(cap.max(2)).max(2);
-        let total = steps.saturating_pow(joints as u32);
-        (0..total)
+        let cap = (MAX_SWEEP_POSES as f64).powf(1.0 / joints as f64).floor() as usize;
+        let steps = self.steps.min(cap).max(2);
+        let total = (steps as f64).powi(joints as i32);
+        if total > MAX_SWEEP_POSES as f64 {
+            let mut rng = crate::rng::Rng::new(0x5eed);
+            return (0..MAX_SWEEP_POSES)
+                .map(|_| {
+                    let rel: Vec<f64> = (0..joints)
+                        .map(|j| {
+                            let r = self.range(j);
+                            rng.range(r[0], r[1])
+                        })
+                        .collect();
+                    absolute_pose(&rel)
+                })
+                .collect();
+        }
+        (0..total as usize)
             .map(|mut idx| {
                 let rel: Vec<f64> = (0..joints)
                     .map(|j| {
@@ -120,6 +136,9 @@ impl Workspace {
             .collect()
     }
 }
+
+/// Most poses in a workspace sweep.
+pub const MAX_SWEEP_POSES: usize = 4096;
 
 /// A subdivided spring of the design.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
