@@ -15,6 +15,10 @@ impl PoiseApp {
         let prefs: Preferences = cc.storage.and_then(|s| eframe::get_value(s, STORAGE_KEY)).unwrap_or_default();
         let (mut wb, _) = Workbench::open_or_default(path.as_deref(), prefs);
         wb.native_dialogs = true;
+        if let Some(rs) = &cc.wgpu_render_state {
+            crate::gpu3d::install(rs);
+            wb.gpu_3d = true;
+        }
         PoiseApp { wb }
     }
 }

@@ -11,8 +11,14 @@ use crate::workbench::{PanelKind, Workbench};
 
 /// A headless harness around a workbench, `size` in points. `strict` keeps kittest's checks
 /// (accessible names, glyphs), as the tests want.
-pub fn harness(wb: Workbench, size: [f32; 2], panel: PanelKind, strict: bool) -> Harness<'static, Workbench> {
-    let mut b = Harness::builder().with_size(size).with_pixels_per_point(1.0).with_max_steps(200).wgpu();
+pub fn harness(mut wb: Workbench, size: [f32; 2], panel: PanelKind, strict: bool) -> Harness<'static, Workbench> {
+    // kittest's own wgpu render state, with the 3D renderer installed in it.
+    use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
+    let rs = create_render_state(default_wgpu_setup(), eframe::egui_wgpu::RendererOptions::PREDICTABLE);
+    crate::gpu3d::install(&rs);
+    wb.gpu_3d = true;
+    let renderer = WgpuTestRenderer::from_render_state(rs);
+    let mut b = Harness::builder().with_size(size).with_pixels_per_point(1.0).with_max_steps(200).renderer(renderer);
     if !strict {
         b = b.allow_missing_glyphs().with_accessibility_check(false);
     }

@@ -191,6 +191,8 @@ pub struct Workbench {
     pub measure: crate::panels::measurements::MeasureView,
     pub sub_view: crate::panels::subdivision::SubView,
     pub sub_live: crate::sublive::SubdivisionLive,
+    /// The wgpu 3D renderer is installed in the renderer that draws this workbench.
+    pub gpu_3d: bool,
     title: String,
 }
 
@@ -215,6 +217,7 @@ impl Workbench {
             measure: Default::default(),
             sub_view: Default::default(),
             sub_live: Default::default(),
+            gpu_3d: false,
             title: String::new(),
         };
         wb.refresh();
@@ -1009,7 +1012,7 @@ impl Workbench {
 
     fn view3d_panel(&mut self, ui: &mut egui::Ui) {
         let scene = self.sub_live.scene(self.sub_view.spring);
-        panels::view3d::View3dPanel { scene, camera: &mut self.sub_view.camera }.ui(ui);
+        panels::view3d::View3dPanel { scene, camera: &mut self.sub_view.camera, gpu: self.gpu_3d }.ui(ui);
     }
 
     fn bands_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {

@@ -1,21 +1,160 @@
 //! 3D view: a subdivided spring's physical springs, rigid parts and virtual spring (dashed)
 //! around the limb capsules at the current pose, seen through an orbit camera (drag to turn,
-//! wheel to zoom, double-click to reset). Everything is sorted back to front and drawn by
-//! egui's painter, which the wgpu renderer puts on screen.
+//! wheel to zoom, double-click to reset). With wgpu (the window and the headless renderer) the
+//! scene is a shaded mesh drawn with a depth buffer ([`crate::gpu3d`]); without it, flat shapes
+//! sorted back to front through egui's painter.
 
 use egui::{Align2, Color32, FontId, Pos2, Sense, Shape, Stroke, Vec2};
 
+use crate::gpu3d::{Mesh, View3dCallback};
 use crate::panels::BAD;
 use crate::panels::subdivision::Orbit;
-use crate::sublive::SubScene;
+use crate::sublive::{SceneLeaf, SubScene};
 
 #[derive(Debug)]
 pub struct View3dPanel<'a> {
     pub scene: Option<&'a SubScene>,
     pub camera: &'a mut Orbit,
+    /// Draw through the wgpu mesh renderer (installed in this renderer).
+    pub gpu: bool,
 }
 
-/// What one item of the view is.
+/// The orbit camera fitted to a scene in a rectangle: world y up, turned about it (yaw), then
+/// tilted (pitch); orthographic.
+struct Camera {
+    centre: [f64; 3],
+    px_per_m: f64,
+    /// Half the depth range (m).
+    depth_m: f64,
+    yaw: (f64, f64),
+    pitch: (f64, f64),
+    rect: egui::Rect,
+}
+
+impl Camera {
+    fn fit(scene: &SubScene, orbit: &Orbit, rect: egui::Rect) -> Camera {
+        // Fit on the springs (the limb may reach out of view).
+        let mut pts: Vec<[f64; 3]> = vec![scene.virtual_spring.0, scene.virtual_spring.1];
+        for l in &scene.leaves {
+            pts.push(l.p);
+            pts.push(l.q);
+        }
+        let n = pts.len() as f64;
+        let centre = pts.iter().fold([0.0; 3], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n, a[2] + p[2] / n]);
+        let dist = |p: &[f64; 3]| {
+            ((p[0] - centre[0]).powi(2) + (p[1] - centre[1]).powi(2) + (p[2] - centre[2]).powi(2)).sqrt()
+        };
+        let size = pts.iter().map(dist).fold(0.05f64, f64::max);
+        let reach =
+            scene.limbs.iter().flat_map(|l| [dist(&l.a) + l.radius_m, dist(&l.b) + l.radius_m]).fold(size, f64::max);
+        Camera {
+            centre,
+            px_per_m: orbit.zoom * 0.42 * rect.width().min(rect.height()) as f64 / size,
+            depth_m: 1.2 * reach,
+            yaw: (orbit.yaw_rad.cos(), orbit.yaw_rad.sin()),
+            pitch: (orbit.pitch_rad.cos(), orbit.pitch_rad.sin()),
+            rect,
+        }
+    }
+
+    /// The view axes: rows taking world offsets to (right, up, towards the viewer).
+    fn rows(&self) -> [[f64; 3]; 3] {
+        let ((cy, sy), (cp, sp)) = (self.yaw, self.pitch);
+        [[cy, 0.0, sy], [sp * sy, cp, -sp * cy], [-cp * sy, sp, cp * cy]]
+    }
+
+    /// Screen point and depth (larger is nearer).
+    fn project(&self, p: [f64; 3]) -> (Pos2, f64) {
+        let d = [p[0] - self.centre[0], p[1] - self.centre[1], p[2] - self.centre[2]];
+        let r = self.rows();
+        let v = |k: usize| r[k][0] * d[0] + r[k][1] * d[1] + r[k][2] * d[2];
+        (self.rect.center() + Vec2::new((v(0) * self.px_per_m) as f32, -(v(1) * self.px_per_m) as f32), v(2))
+    }
+
+    /// World to clip (column-major) for the wgpu renderer: x and y as [`Camera::project`], depth
+    /// 0 (near) to 1 (far).
+    fn view_proj(&self) -> [[f32; 4]; 4] {
+        let r = self.rows();
+        let sx = self.px_per_m / (0.5 * self.rect.width() as f64);
+        let sy = self.px_per_m / (0.5 * self.rect.height() as f64);
+        let sz = -0.5 / self.depth_m;
+        let rows = [
+            [r[0][0] * sx, r[0][1] * sx, r[0][2] * sx],
+            [r[1][0] * sy, r[1][1] * sy, r[1][2] * sy],
+            [r[2][0] * sz, r[2][1] * sz, r[2][2] * sz],
+        ];
+        let t = |k: usize, off: f64| {
+            off - (rows[k][0] * self.centre[0] + rows[k][1] * self.centre[1] + rows[k][2] * self.centre[2])
+        };
+        let c = |v: f64| v as f32;
+        [
+            [c(rows[0][0]), c(rows[1][0]), c(rows[2][0]), 0.0],
+            [c(rows[0][1]), c(rows[1][1]), c(rows[2][1]), 0.0],
+            [c(rows[0][2]), c(rows[1][2]), c(rows[2][2]), 0.0],
+            [c(t(0, 0.0)), c(t(1, 0.0)), c(t(2, 0.5)), 1.0],
+        ]
+    }
+
+    /// Direction towards the light (world): from over the viewer's right shoulder.
+    fn light(&self) -> [f32; 3] {
+        let r = self.rows();
+        let v = [0.4, 0.6, 1.0];
+        let w = |k: usize| (r[0][k] * v[0] + r[1][k] * v[1] + r[2][k] * v[2]) as f32;
+        [w(0), w(1), w(2)]
+    }
+}
+
+fn rgba(c: Color32) -> [f32; 4] {
+    let [r, g, b, a] = c.to_srgba_unmultiplied();
+    [r as f32 / 255.0, g as f32 / 255.0, b as f32 / 255.0, a as f32 / 255.0]
+}
+
+/// The colour of a physical spring: red where it cuts the limb, purple where its bands leave
+/// their range, yellow when selected.
+fn leaf_color(l: &SceneLeaf) -> Color32 {
+    if l.clearance_now_m.is_some_and(|c| c < 0.0) || l.cuts_in_workspace {
+        BAD
+    } else if l.out_of_band_range {
+        Color32::from_rgb(150, 60, 200)
+    } else if l.selected {
+        Color32::from_rgb(250, 200, 0)
+    } else {
+        Color32::from_rgb(230, 140, 30)
+    }
+}
+
+/// The scene as a mesh: springs as tubes (thicker for stiffer), rigid parts, the virtual spring
+/// dashed, then the limb translucent.
+pub fn scene_mesh(scene: &SubScene, ink: Color32) -> Mesh {
+    let mut m = Mesh::default();
+    let kmax = scene.leaves.iter().map(|l| l.k.abs()).fold(1e-300, f64::max);
+    for l in &scene.leaves {
+        let c = rgba(leaf_color(l));
+        let r = 0.0012 + 0.0022 * (l.k.abs() / kmax).sqrt();
+        m.tube(l.p, l.q, r, c, 10);
+        m.sphere(l.p, r * 1.6, c, 6, 10);
+        m.sphere(l.q, r * 1.6, c, 6, 10);
+    }
+    let grey = rgba(Color32::from_gray(120));
+    for part in &scene.parts {
+        for w in part.windows(2) {
+            m.tube(w[0], w[1], 0.003, grey, 10);
+        }
+        if part.len() > 2
+            && let (Some(a), Some(b)) = (part.last(), part.first())
+        {
+            m.tube(*a, *b, 0.003, grey, 10);
+        }
+    }
+    m.dashed(scene.virtual_spring.0, scene.virtual_spring.1, 0.0012, rgba(ink.gamma_multiply(0.8)), 14);
+    m.begin_translucent();
+    for l in &scene.limbs {
+        m.capsule(l.a, l.b, l.radius_m, [0.88, 0.69, 0.57, 0.45]);
+    }
+    m
+}
+
+/// What one flat item of the painter fallback is.
 enum Item {
     Limb { a: Pos2, b: Pos2, radius_px: f32, name: String },
     Part(Vec<Pos2>),
@@ -50,90 +189,24 @@ impl View3dPanel<'_> {
             painter.text(rect.center(), Align2::CENTER_CENTER, "no subdivided spring", small, ink);
             return;
         };
-        // Fit on the springs (the limb may reach out of view).
-        let mut pts: Vec<[f64; 3]> = vec![scene.virtual_spring.0, scene.virtual_spring.1];
-        for l in &scene.leaves {
-            pts.push(l.p);
-            pts.push(l.q);
-        }
-        let n = pts.len() as f64;
-        let centre = pts.iter().fold([0.0; 3], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n, a[2] + p[2] / n]);
-        let size = pts
-            .iter()
-            .map(|p| ((p[0] - centre[0]).powi(2) + (p[1] - centre[1]).powi(2) + (p[2] - centre[2]).powi(2)).sqrt())
-            .fold(0.05f64, f64::max);
-        let px_per_m = self.camera.zoom * 0.42 * rect.width().min(rect.height()) as f64 / size;
-        let (cy, sy) = (self.camera.yaw_rad.cos(), self.camera.yaw_rad.sin());
-        let (cp, sp) = (self.camera.pitch_rad.cos(), self.camera.pitch_rad.sin());
-        // World y is up; the camera turns about it (yaw), then tilts (pitch). Returns the screen
-        // point and the depth (larger is nearer).
-        let project = |p: [f64; 3]| -> (Pos2, f64) {
-            let (x, y, z) = (p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]);
-            let (x1, z1) = (cy * x + sy * z, -sy * x + cy * z);
-            let (y2, z2) = (cp * y - sp * z1, sp * y + cp * z1);
-            (rect.center() + Vec2::new((x1 * px_per_m) as f32, -(y2 * px_per_m) as f32), z2)
-        };
-        let mut items: Vec<(f64, Item)> = Vec::new();
-        for l in &scene.limbs {
-            let (a, da) = project(l.a);
-            let (b, db) = project(l.b);
-            let item = Item::Limb { a, b, radius_px: (l.radius_m * px_per_m) as f32, name: l.name.clone() };
-            items.push((0.5 * (da + db), item));
-        }
-        for part in &scene.parts {
-            let proj: Vec<(Pos2, f64)> = part.iter().map(|p| project(*p)).collect();
-            let depth = proj.iter().map(|p| p.1).sum::<f64>() / proj.len().max(1) as f64;
-            items.push((depth, Item::Part(proj.into_iter().map(|p| p.0).collect())));
-        }
-        let spring = Color32::from_rgb(230, 140, 30);
-        let kmax = scene.leaves.iter().map(|l| l.k.abs()).fold(1e-300, f64::max);
-        for l in &scene.leaves {
-            let (a, da) = project(l.p);
-            let (b, db) = project(l.q);
-            let color = if l.clearance_now_m.is_some_and(|c| c < 0.0) || l.cuts_in_workspace {
-                BAD
-            } else if l.out_of_band_range {
-                Color32::from_rgb(150, 60, 200)
-            } else if l.selected {
-                Color32::from_rgb(250, 200, 0)
-            } else {
-                spring
+        let cam = Camera::fit(scene, self.camera, rect);
+        if self.gpu {
+            let ppp = ui.ctx().pixels_per_point();
+            let callback = View3dCallback {
+                mesh: std::sync::Arc::new(scene_mesh(scene, ink)),
+                view_proj: cam.view_proj(),
+                light: cam.light(),
+                size_px: [(rect.width() * ppp).round() as u32, (rect.height() * ppp).round() as u32],
+                background: rgba(vis.extreme_bg_color),
             };
-            let width = 1.0 + 2.5 * (l.k.abs() / kmax).sqrt() as f32;
-            items.push((0.5 * (da + db), Item::Leaf { a, b, color, width }));
-        }
-        let (va, da) = project(scene.virtual_spring.0);
-        let (vb, db) = project(scene.virtual_spring.1);
-        items.push((0.5 * (da + db) + 1e-6, Item::Virtual { a: va, b: vb }));
-        items.sort_by(|x, y| x.0.total_cmp(&y.0));
-        let skin = Color32::from_rgba_unmultiplied(225, 175, 145, 110);
-        for (_, item) in items {
-            match item {
-                Item::Limb { a, b, radius_px, name } => {
-                    painter.line_segment([a, b], Stroke::new(2.0 * radius_px, skin));
-                    painter.circle_filled(a, radius_px, skin);
-                    painter.circle_filled(b, radius_px, skin);
-                    painter.line_segment([a, b], Stroke::new(1.0, ink.gamma_multiply(0.3)));
-                    let mid = a + (b - a) * 0.5;
-                    painter.text(mid, Align2::CENTER_CENTER, name, small.clone(), ink.gamma_multiply(0.7));
-                }
-                Item::Part(p) => {
-                    let stroke = Stroke::new(4.0, ink.gamma_multiply(0.55));
-                    if p.len() > 2 {
-                        painter.add(Shape::closed_line(p, stroke));
-                    } else {
-                        painter.add(Shape::line(p, stroke));
-                    }
-                }
-                Item::Leaf { a, b, color, width } => {
-                    painter.line_segment([a, b], Stroke::new(width, color));
-                    painter.circle_filled(a, 2.5, color);
-                    painter.circle_filled(b, 2.5, color);
-                }
-                Item::Virtual { a, b } => {
-                    painter.add(Shape::dashed_line(&[a, b], Stroke::new(1.5, ink.gamma_multiply(0.8)), 6.0, 4.0));
-                }
+            painter.add(eframe::egui_wgpu::Callback::new_paint_callback(rect, callback));
+            for l in &scene.limbs {
+                let (a, _) = cam.project(l.a);
+                let (b, _) = cam.project(l.b);
+                painter.text(a + (b - a) * 0.5, Align2::CENTER_CENTER, &l.name, small.clone(), ink.gamma_multiply(0.8));
             }
+        } else {
+            flat(&painter, scene, &cam, ink, &small);
         }
         // Axes: x (along the world), y (up), z (out of the linkage's plane).
         let o = rect.left_bottom() + Vec2::new(34.0, -30.0);
@@ -142,8 +215,9 @@ impl View3dPanel<'_> {
             ([0.0, 1.0, 0.0], "y", Color32::from_rgb(60, 160, 60)),
             ([0.0, 0.0, 1.0], "z", Color32::from_rgb(60, 90, 210)),
         ] {
-            let (a, _) = project(centre);
-            let (b, _) = project([centre[0] + axis[0], centre[1] + axis[1], centre[2] + axis[2]]);
+            let c = cam.centre;
+            let (a, _) = cam.project(c);
+            let (b, _) = cam.project([c[0] + axis[0], c[1] + axis[1], c[2] + axis[2]]);
             let d = (b - a).normalized() * 20.0;
             painter.arrow(o, d, Stroke::new(1.5, color));
             painter.text(o + d * 1.2, Align2::CENTER_CENTER, name, small.clone(), color);
@@ -155,5 +229,62 @@ impl View3dPanel<'_> {
             small,
             ink.gamma_multiply(0.7),
         );
+    }
+}
+
+/// The scene as flat shapes sorted back to front (where there is no wgpu).
+fn flat(painter: &egui::Painter, scene: &SubScene, cam: &Camera, ink: Color32, small: &FontId) {
+    let px_per_m = cam.px_per_m;
+    let mut items: Vec<(f64, Item)> = Vec::new();
+    for l in &scene.limbs {
+        let (a, da) = cam.project(l.a);
+        let (b, db) = cam.project(l.b);
+        let item = Item::Limb { a, b, radius_px: (l.radius_m * px_per_m) as f32, name: l.name.clone() };
+        items.push((0.5 * (da + db), item));
+    }
+    for part in &scene.parts {
+        let proj: Vec<(Pos2, f64)> = part.iter().map(|p| cam.project(*p)).collect();
+        let depth = proj.iter().map(|p| p.1).sum::<f64>() / proj.len().max(1) as f64;
+        items.push((depth, Item::Part(proj.into_iter().map(|p| p.0).collect())));
+    }
+    let kmax = scene.leaves.iter().map(|l| l.k.abs()).fold(1e-300, f64::max);
+    for l in &scene.leaves {
+        let (a, da) = cam.project(l.p);
+        let (b, db) = cam.project(l.q);
+        let width = 1.0 + 2.5 * (l.k.abs() / kmax).sqrt() as f32;
+        items.push((0.5 * (da + db), Item::Leaf { a, b, color: leaf_color(l), width }));
+    }
+    let (va, da) = cam.project(scene.virtual_spring.0);
+    let (vb, db) = cam.project(scene.virtual_spring.1);
+    items.push((0.5 * (da + db) + 1e-6, Item::Virtual { a: va, b: vb }));
+    items.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let skin = Color32::from_rgba_unmultiplied(225, 175, 145, 110);
+    for (_, item) in items {
+        match item {
+            Item::Limb { a, b, radius_px, name } => {
+                painter.line_segment([a, b], Stroke::new(2.0 * radius_px, skin));
+                painter.circle_filled(a, radius_px, skin);
+                painter.circle_filled(b, radius_px, skin);
+                painter.line_segment([a, b], Stroke::new(1.0, ink.gamma_multiply(0.3)));
+                let mid = a + (b - a) * 0.5;
+                painter.text(mid, Align2::CENTER_CENTER, name, small.clone(), ink.gamma_multiply(0.7));
+            }
+            Item::Part(p) => {
+                let stroke = Stroke::new(4.0, ink.gamma_multiply(0.55));
+                if p.len() > 2 {
+                    painter.add(Shape::closed_line(p, stroke));
+                } else {
+                    painter.add(Shape::line(p, stroke));
+                }
+            }
+            Item::Leaf { a, b, color, width } => {
+                painter.line_segment([a, b], Stroke::new(width, color));
+                painter.circle_filled(a, 2.5, color);
+                painter.circle_filled(b, 2.5, color);
+            }
+            Item::Virtual { a, b } => {
+                painter.add(Shape::dashed_line(&[a, b], Stroke::new(1.5, ink.gamma_multiply(0.8)), 6.0, 4.0));
+            }
+        }
     }
 }

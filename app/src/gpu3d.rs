@@ -1,0 +1,482 @@
+//! The 3D view's wgpu renderer: the scene as a shaded triangle mesh (limb capsules, physical
+//! springs and rigid parts as tubes, the virtual spring as a dashed tube) drawn with a depth
+//! buffer into an offscreen texture, then put into egui's pass as a textured quad through an
+//! egui_wgpu paint callback. The mesh is plain data built from the scene; this module only draws.
+
+use std::sync::Arc;
+
+use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor, wgpu};
+
+const MESH_SHADER: &str = r#"
+struct U { view_proj: mat4x4<f32>, light: vec4<f32> };
+@group(0) @binding(0) var<uniform> u: U;
+struct VIn { @location(0) pos: vec3<f32>, @location(1) normal: vec3<f32>, @location(2) color: vec4<f32> };
+struct VOut { @builtin(position) clip: vec4<f32>, @location(0) normal: vec3<f32>, @location(1) color: vec4<f32> };
+@vertex fn vs(v: VIn) -> VOut {
+    var o: VOut;
+    o.clip = u.view_proj * vec4<f32>(v.pos, 1.0);
+    o.normal = v.normal;
+    o.color = v.color;
+    return o;
+}
+@fragment fn fs(i: VOut) -> @location(0) vec4<f32> {
+    let n = normalize(i.normal);
+    let d = abs(dot(n, normalize(u.light.xyz)));
+    return vec4<f32>(i.color.rgb * (0.45 + 0.55 * d), i.color.a);
+}
+"#;
+
+const BLIT_SHADER: &str = r#"
+@group(0) @binding(0) var t: texture_2d<f32>;
+@group(0) @binding(1) var s: sampler;
+struct O { @builtin(position) p: vec4<f32>, @location(0) uv: vec2<f32> };
+@vertex fn vs(@builtin(vertex_index) i: u32) -> O {
+    let uv = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u));
+    var o: O;
+    o.p = vec4<f32>(uv.x * 2.0 - 1.0, 1.0 - uv.y * 2.0, 0.0, 1.0);
+    o.uv = uv;
+    return o;
+}
+@fragment fn fs(i: O) -> @location(0) vec4<f32> { return textureSample(t, s, i.uv); }
+"#;
+
+const DEPTH: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// Bytes per vertex: position, normal (3 × f32 each), colour (4 × f32).
+const VERTEX_BYTES: u64 = 40;
+
+/// A triangle mesh in world coordinates (m), one colour per vertex (sRGB-encoded, 0..1). The
+/// indices from `translucent_from` on are drawn after the rest, without writing depth (the limb,
+/// so that a spring through it still shows).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Mesh {
+    pub positions: Vec<[f32; 3]>,
+    pub normals: Vec<[f32; 3]>,
+    pub colors: Vec<[f32; 4]>,
+    pub indices: Vec<u32>,
+    pub translucent_from: Option<usize>,
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+fn norm(a: [f64; 3]) -> f64 {
+    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
+}
+
+fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
+    [a[0] * s, a[1] * s, a[2] * s]
+}
+
+fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+fn f32s(a: [f64; 3]) -> [f32; 3] {
+    [a[0] as f32, a[1] as f32, a[2] as f32]
+}
+
+impl Mesh {
+    fn vertex(&mut self, p: [f64; 3], n: [f64; 3], c: [f32; 4]) -> u32 {
+        self.positions.push(f32s(p));
+        self.normals.push(f32s(n));
+        self.colors.push(c);
+        (self.positions.len() - 1) as u32
+    }
+
+    /// A tube of radius `r` from `a` to `b` (open ends), `segments` around.
+    pub fn tube(&mut self, a: [f64; 3], b: [f64; 3], r: f64, color: [f32; 4], segments: usize) {
+        let d = sub(b, a);
+        let len = norm(d);
+        if len <= 0.0 || r <= 0.0 || !len.is_finite() {
+            return;
+        }
+        let axis = scale(d, 1.0 / len);
+        let helper = if axis[2].abs() < 0.9 { [0.0, 0.0, 1.0] } else { [1.0, 0.0, 0.0] };
+        let e1 = {
+            let c = cross(axis, helper);
+            scale(c, 1.0 / norm(c))
+        };
+        let e2 = cross(axis, e1);
+        let base = self.positions.len() as u32;
+        for i in 0..segments {
+            let t = std::f64::consts::TAU * i as f64 / segments as f64;
+            let n = add(scale(e1, t.cos()), scale(e2, t.sin()));
+            self.vertex(add(a, scale(n, r)), n, color);
+            self.vertex(add(b, scale(n, r)), n, color);
+        }
+        let s = segments as u32;
+        for i in 0..s {
+            let j = (i + 1) % s;
+            let (a0, b0, a1, b1) = (base + 2 * i, base + 2 * i + 1, base + 2 * j, base + 2 * j + 1);
+            self.indices.extend_from_slice(&[a0, b0, a1, a1, b0, b1]);
+        }
+    }
+
+    /// A sphere of radius `r` at `c`.
+    pub fn sphere(&mut self, c: [f64; 3], r: f64, color: [f32; 4], rings: usize, segments: usize) {
+        if r <= 0.0 || !r.is_finite() {
+            return;
+        }
+        let base = self.positions.len() as u32;
+        for i in 0..=rings {
+            let phi = std::f64::consts::PI * i as f64 / rings as f64;
+            for j in 0..=segments {
+                let th = std::f64::consts::TAU * j as f64 / segments as f64;
+                let n = [phi.sin() * th.cos(), phi.cos(), phi.sin() * th.sin()];
+                self.vertex(add(c, scale(n, r)), n, color);
+            }
+        }
+        let w = segments as u32 + 1;
+        for i in 0..rings as u32 {
+            for j in 0..segments as u32 {
+                let (a, b) = (base + i * w + j, base + (i + 1) * w + j);
+                self.indices.extend_from_slice(&[a, b, a + 1, a + 1, b, b + 1]);
+            }
+        }
+    }
+
+    /// A capsule: a tube with a sphere at each end.
+    pub fn capsule(&mut self, a: [f64; 3], b: [f64; 3], r: f64, color: [f32; 4]) {
+        self.tube(a, b, r, color, 24);
+        self.sphere(a, r, color, 10, 24);
+        self.sphere(b, r, color, 10, 24);
+    }
+
+    /// A dashed tube: `dashes` pieces with gaps between.
+    pub fn dashed(&mut self, a: [f64; 3], b: [f64; 3], r: f64, color: [f32; 4], dashes: usize) {
+        let d = sub(b, a);
+        for i in 0..dashes {
+            let (t0, t1) = (i as f64 / dashes as f64, (i as f64 + 0.6) / dashes as f64);
+            self.tube(add(a, scale(d, t0)), add(a, scale(d, t1)), r, color, 8);
+        }
+    }
+
+    /// What is added from now on is drawn translucent, after the opaque part.
+    pub fn begin_translucent(&mut self) {
+        self.translucent_from.get_or_insert(self.indices.len());
+    }
+
+    fn vertex_bytes(&self, linear: bool) -> Vec<u8> {
+        let mut out = Vec::with_capacity(self.positions.len() * VERTEX_BYTES as usize);
+        let to_linear = |c: f32| if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) };
+        for ((p, n), c) in self.positions.iter().zip(&self.normals).zip(&self.colors) {
+            let c = if linear { [to_linear(c[0]), to_linear(c[1]), to_linear(c[2]), c[3]] } else { *c };
+            for v in p.iter().chain(n).chain(&c) {
+                out.extend_from_slice(&v.to_ne_bytes());
+            }
+        }
+        out
+    }
+
+    fn index_bytes(&self) -> Vec<u8> {
+        self.indices.iter().flat_map(|i| i.to_ne_bytes()).collect()
+    }
+}
+
+/// The pipelines, installed once per renderer into its callback resources.
+struct Resources {
+    mesh_pipeline: wgpu::RenderPipeline,
+    translucent_pipeline: wgpu::RenderPipeline,
+    mesh_layout: wgpu::BindGroupLayout,
+    blit_pipeline: wgpu::RenderPipeline,
+    blit_layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    format: wgpu::TextureFormat,
+    /// What `paint` draws: the last prepared picture.
+    blit: Option<wgpu::BindGroup>,
+}
+
+/// Installs the 3D renderer into an egui_wgpu render state (the window's or a headless one).
+pub fn install(rs: &egui_wgpu::RenderState) {
+    let device = &rs.device;
+    let format = rs.target_format;
+    let mesh_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("poise 3d uniforms"),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        }],
+    });
+    let mesh_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("poise 3d mesh"),
+        source: wgpu::ShaderSource::Wgsl(MESH_SHADER.into()),
+    });
+    let mesh_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("poise 3d mesh"),
+        bind_group_layouts: &[Some(&mesh_layout)],
+        immediate_size: 0,
+    });
+    let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
+    let mesh_pipeline_with = |depth_write: bool| {
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("poise 3d mesh"),
+            layout: Some(&mesh_pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &mesh_module,
+                entry_point: Some("vs"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: VERTEX_BYTES,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &attributes,
+                })],
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &mesh_module,
+                entry_point: Some("fs"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH,
+                depth_write_enabled: Some(depth_write),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: wgpu::MultisampleState::default(),
+            multiview_mask: None,
+            cache: None,
+        })
+    };
+    let mesh_pipeline = mesh_pipeline_with(true);
+    let translucent_pipeline = mesh_pipeline_with(false);
+    let blit_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("poise 3d blit"),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+                count: None,
+            },
+            wgpu::BindGroupLayoutEntry {
+                binding: 1,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                count: None,
+            },
+        ],
+    });
+    let blit_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("poise 3d blit"),
+        source: wgpu::ShaderSource::Wgsl(BLIT_SHADER.into()),
+    });
+    let blit_pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("poise 3d blit"),
+        bind_group_layouts: &[Some(&blit_layout)],
+        immediate_size: 0,
+    });
+    let blit_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("poise 3d blit"),
+        layout: Some(&blit_pipeline_layout),
+        vertex: wgpu::VertexState {
+            module: &blit_module,
+            entry_point: Some("vs"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        fragment: Some(wgpu::FragmentState {
+            module: &blit_module,
+            entry_point: Some("fs"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format,
+                blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        multiview_mask: None,
+        cache: None,
+    });
+    let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+        label: Some("poise 3d"),
+        mag_filter: wgpu::FilterMode::Linear,
+        min_filter: wgpu::FilterMode::Linear,
+        ..Default::default()
+    });
+    rs.renderer.write().callback_resources.insert(Resources {
+        mesh_pipeline,
+        translucent_pipeline,
+        mesh_layout,
+        blit_pipeline,
+        blit_layout,
+        sampler,
+        format,
+        blit: None,
+    });
+}
+
+/// One frame of the 3D view: the mesh, the camera and the picture's size in pixels.
+#[derive(Debug)]
+pub struct View3dCallback {
+    pub mesh: Arc<Mesh>,
+    /// Column-major view-projection matrix (world to clip).
+    pub view_proj: [[f32; 4]; 4],
+    /// Direction towards the light (world).
+    pub light: [f32; 3],
+    pub size_px: [u32; 2],
+    /// Background colour (sRGB, 0..1).
+    pub background: [f32; 4],
+}
+
+impl CallbackTrait for View3dCallback {
+    fn prepare(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        _screen: &ScreenDescriptor,
+        encoder: &mut wgpu::CommandEncoder,
+        resources: &mut CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        let Some(res) = resources.get_mut::<Resources>() else { return Vec::new() };
+        let [w, h] = [self.size_px[0].max(1), self.size_px[1].max(1)];
+        let extent = wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 };
+        let color = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("poise 3d colour"),
+            size: extent,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: res.format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let depth = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("poise 3d depth"),
+            size: extent,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: DEPTH,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        });
+        let color_view = color.create_view(&Default::default());
+        let depth_view = depth.create_view(&Default::default());
+        let linear = res.format.is_srgb();
+        let mut uniform = Vec::with_capacity(80);
+        for col in &self.view_proj {
+            for v in col {
+                uniform.extend_from_slice(&v.to_ne_bytes());
+            }
+        }
+        for v in [self.light[0], self.light[1], self.light[2], 0.0] {
+            uniform.extend_from_slice(&v.to_ne_bytes());
+        }
+        let ubuf = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("poise 3d uniforms"),
+            size: uniform.len() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        queue.write_buffer(&ubuf, 0, &uniform);
+        let ubind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("poise 3d uniforms"),
+            layout: &res.mesh_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: ubuf.as_entire_binding() }],
+        });
+        let bg = self.background;
+        let to_linear = |c: f32| if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) };
+        let clear = if linear { [to_linear(bg[0]), to_linear(bg[1]), to_linear(bg[2]), bg[3]] } else { bg };
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("poise 3d"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &color_view,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: clear[0] as f64,
+                            g: clear[1] as f64,
+                            b: clear[2] as f64,
+                            a: clear[3] as f64,
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                    depth_slice: None,
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &depth_view,
+                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                    stencil_ops: None,
+                }),
+                ..Default::default()
+            });
+            if !self.mesh.indices.is_empty() {
+                let vbytes = self.mesh.vertex_bytes(linear);
+                let ibytes = self.mesh.index_bytes();
+                let vbuf = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("poise 3d vertices"),
+                    size: vbytes.len() as u64,
+                    usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                queue.write_buffer(&vbuf, 0, &vbytes);
+                let ibuf = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("poise 3d indices"),
+                    size: ibytes.len() as u64,
+                    usage: wgpu::BufferUsages::INDEX | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                queue.write_buffer(&ibuf, 0, &ibytes);
+                let n = self.mesh.indices.len() as u32;
+                let split = self.mesh.translucent_from.map_or(n, |t| (t as u32).min(n));
+                pass.set_bind_group(0, &ubind, &[]);
+                pass.set_vertex_buffer(0, vbuf.slice(..));
+                pass.set_index_buffer(ibuf.slice(..), wgpu::IndexFormat::Uint32);
+                pass.set_pipeline(&res.mesh_pipeline);
+                pass.draw_indexed(0..split, 0, 0..1);
+                if split < n {
+                    pass.set_pipeline(&res.translucent_pipeline);
+                    pass.draw_indexed(split..n, 0, 0..1);
+                }
+            }
+        }
+        res.blit = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("poise 3d blit"),
+            layout: &res.blit_layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&color_view) },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&res.sampler) },
+            ],
+        }));
+        Vec::new()
+    }
+
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        render_pass: &mut wgpu::RenderPass<'static>,
+        resources: &CallbackResources,
+    ) {
+        let Some(res) = resources.get::<Resources>() else { return };
+        let Some(bind) = &res.blit else { return };
+        render_pass.set_pipeline(&res.blit_pipeline);
+        render_pass.set_bind_group(0, bind, &[]);
+        render_pass.draw(0..3, 0..1);
+    }
+}
