@@ -668,3 +668,20 @@ fn snapshot_view3d_of_a_hollow_spring() {
     h.get_by_label("3D view");
     snapshot(&mut h, "panel_view3d");
 }
+
+/// The views are commands: the tab bar, the View menu and Ctrl+1…4 go through the same ones.
+#[test]
+fn view_commands_switch_tabs() {
+    use poise_app::workbench::Tab;
+    let mut h = harness(case4(), WINDOW, PanelKind::All);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Num4);
+    h.run_ok();
+    assert_eq!(h.state().tab, Tab::Subdivision);
+    h.get_by_label("Tree");
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Num2);
+    h.run_ok();
+    assert_eq!(h.state().tab, Tab::Bands);
+    h.get_by_label("Linkage").click();
+    h.run_ok();
+    assert_eq!(h.state().tab, Tab::Linkage);
+}

@@ -21,10 +21,14 @@ pub enum Command {
     ToggleAnimate,
     ToggleTheme,
     ShowHelp,
+    ViewLinkage,
+    ViewBands,
+    ViewMeasurements,
+    ViewSubdivision,
 }
 
 impl Command {
-    pub const ALL: [Command; 16] = [
+    pub const ALL: [Command; 20] = [
         Command::New,
         Command::Open,
         Command::Save,
@@ -41,6 +45,10 @@ impl Command {
         Command::ToggleAnimate,
         Command::ToggleTheme,
         Command::ShowHelp,
+        Command::ViewLinkage,
+        Command::ViewBands,
+        Command::ViewMeasurements,
+        Command::ViewSubdivision,
     ];
 
     pub fn label(self) -> &'static str {
@@ -61,6 +69,10 @@ impl Command {
             Command::ToggleAnimate => "Animate",
             Command::ToggleTheme => "Dark / light theme",
             Command::ShowHelp => "Keyboard shortcuts",
+            Command::ViewLinkage => "Linkage",
+            Command::ViewBands => "Bands",
+            Command::ViewMeasurements => "Measurements",
+            Command::ViewSubdivision => "Subdivision",
         }
     }
 
@@ -82,6 +94,10 @@ impl Command {
             Command::ToggleAnimate => "Sweep the joints to watch the design stay put",
             Command::ToggleTheme => "Switch between the dark and the light theme",
             Command::ShowHelp => "List the keyboard shortcuts and editor gestures",
+            Command::ViewLinkage => "The linkage editor",
+            Command::ViewBands => "Characterise rubber bands and make springs of them",
+            Command::ViewMeasurements => "Compare test-rig readings with the ideal lines",
+            Command::ViewSubdivision => "Make a spring of several physical springs around the body",
         }
     }
 
@@ -104,6 +120,10 @@ impl Command {
             Command::ToggleAnimate => Some(KeyboardShortcut::new(Modifiers::NONE, Key::A)),
             Command::ToggleTheme => None,
             Command::ShowHelp => Some(KeyboardShortcut::new(Modifiers::NONE, Key::F1)),
+            Command::ViewLinkage => cmd(Key::Num1),
+            Command::ViewBands => cmd(Key::Num2),
+            Command::ViewMeasurements => cmd(Key::Num3),
+            Command::ViewSubdivision => cmd(Key::Num4),
         }
     }
 
@@ -133,6 +153,22 @@ impl Command {
         });
         out
     }
+
+    /// The tab a view command shows.
+    pub fn tab(self) -> Option<crate::workbench::Tab> {
+        use crate::workbench::Tab;
+        match self {
+            Command::ViewLinkage => Some(Tab::Linkage),
+            Command::ViewBands => Some(Tab::Bands),
+            Command::ViewMeasurements => Some(Tab::Measurements),
+            Command::ViewSubdivision => Some(Tab::Subdivision),
+            _ => None,
+        }
+    }
+
+    /// The view commands, in tab order.
+    pub const VIEWS: [Command; 4] =
+        [Command::ViewLinkage, Command::ViewBands, Command::ViewMeasurements, Command::ViewSubdivision];
 
     /// A menu entry for this command; returns whether it was chosen.
     pub fn menu_button(self, ui: &mut egui::Ui, enabled: bool) -> bool {

@@ -40,7 +40,6 @@ pub enum Action {
     BandsRemoveAssignment(usize),
     BandsExportCsv,
     BandsExportPng,
-    SetTab(Tab),
     /// An arm parameter (SI) changed in the arm form: the linkage follows.
     SetArm(String, f64),
     SolveArm(Vec<String>),
@@ -429,6 +428,11 @@ impl Workbench {
             }
             Command::ToggleTheme => self.prefs.dark_mode = !self.prefs.dark_mode,
             Command::ShowHelp => self.view.show_help = !self.view.show_help,
+            Command::ViewLinkage | Command::ViewBands | Command::ViewMeasurements | Command::ViewSubdivision => {
+                if let Some(t) = cmd.tab() {
+                    self.tab = t;
+                }
+            }
         }
         self.refresh();
     }
@@ -518,7 +522,6 @@ impl Workbench {
                     let _ = self.export_bands_png(&p);
                 }
             }
-            Action::SetTab(t) => self.tab = t,
             Action::SetArm(name, v) => self.set_arm_param(&name, v),
             Action::SolveArm(unknowns) => self.solve_arm(&unknowns),
             Action::MeasureImport(p) if p.as_os_str().is_empty() => {
@@ -937,14 +940,11 @@ impl Workbench {
         }
         egui::CentralPanel::default().show(ui, |ui| {
             ui.horizontal(|ui| {
-                for (t, name, tip) in [
-                    (Tab::Linkage, "Linkage", "The linkage editor"),
-                    (Tab::Bands, "Bands", "Characterise rubber bands and make springs of them"),
-                    (Tab::Measurements, "Measurements", "Compare test-rig readings with the ideal lines"),
-                    (Tab::Subdivision, "Subdivision", "Make a spring of several physical springs around the body"),
-                ] {
-                    if ui.selectable_label(self.tab == t, name).on_hover_text(tip).clicked() {
-                        actions.push(Action::SetTab(t));
+                for cmd in Command::VIEWS {
+                    let Some(t) = cmd.tab() else { continue };
+                    let tip = format!("{} ({})", cmd.tooltip(), cmd.shortcut_text(ui.ctx()));
+                    if ui.selectable_label(self.tab == t, cmd.label()).on_hover_text(tip).clicked() {
+                        actions.push(Action::Command(cmd));
                     }
                 }
             });

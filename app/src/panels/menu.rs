@@ -48,6 +48,10 @@ impl MenuBar<'_> {
                 self.item(ui, Command::RemoveSelectedSpring, self.wb.view.selection.spring().is_some());
             });
             ui.menu_button("View", |ui| {
+                for cmd in Command::VIEWS {
+                    self.item(ui, cmd, true);
+                }
+                ui.separator();
                 self.item(ui, Command::FitView, true);
                 self.item(ui, Command::ToggleAnimate, true);
                 self.item(ui, Command::ToggleTheme, true);
