@@ -99,6 +99,9 @@ fn bad_parameters_are_refused() {
         assert!(build(s.clone(), &[bad]).is_err(), "{bad:?}");
     }
     assert!(build(top([f64::NAN, 0.0, 0.0], [1.0, 0.0, 0.0], 1.0), &[]).is_err());
+    // Numbers that overflow are refused, not reported as exact.
+    let e = build(top([0.0; 3], [1e300, 0.0, 0.0], 1e308), &[Scheme::Serial { ratio: 0.5 }]).unwrap_err();
+    assert!(e.to_string().contains("range of numbers"), "{e}");
     // Trees that would not fit are refused before they are made.
     let ring = Scheme::Hollow { ring: 1000, radius: 0.01, p_radius: 0.0 };
     let e = build(s.clone(), &[ring, ring, ring, ring]).unwrap_err().to_string();

@@ -490,7 +490,18 @@ pub fn build_plan(top: Element, plan: &Plan) -> Result<Node> {
             }
         }
     }
-    Ok(grow(top, Some(plan), &mut knots))
+    let tree = grow(top, Some(plan), &mut knots);
+    if let Some(e) = tree
+        .leaves()
+        .into_iter()
+        .find(|e| !(e.k.is_finite() && e.k > 0.0 && e.p.iter().chain(&e.q).all(|v| v.is_finite())))
+    {
+        return Err(CoreError::Subdivision(format!(
+            "a physical spring leaves the range of numbers (k = {}, from {:?} to {:?}): scale the design down",
+            e.k, e.p, e.q
+        )));
+    }
+    Ok(tree)
 }
 
 impl Node {
@@ -762,11 +773,13 @@ pub fn wrench_errors_posed(
         .fold(v3(top.q).norm().max(v3(top.p).norm()), f64::max)
         .max(1e-9);
     let (mut fe, mut me) = (0.0f64, 0.0f64);
+    // A number that is not finite is the worst error, never a silent zero.
+    let worse = |a: f64, b: f64| if b.is_finite() { a.max(b) } else { f64::INFINITY };
     for body in [Body::Fixed, Body::Moving] {
         let (a, b) = (wrench_on(body, &virt), wrench_on(body, real));
         let fscale = a.force.norm().max(top.k.abs() * size * 1e-6).max(1e-300);
-        fe = fe.max((a.force - b.force).norm() / fscale);
-        me = me.max((a.moment - b.moment).norm() / (fscale * size));
+        fe = worse(fe, (a.force - b.force).norm() / fscale);
+        me = worse(me, (a.moment - b.moment).norm() / (fscale * size));
     }
     Ok((fe, me))
 }
@@ -827,12 +840,13 @@ pub fn verify(tree: &Node, poses: usize, seed: u64) -> Result<Check> {
             moving: Isometry3::from_parts(Translation3::from(t), UnitQuaternion::from_rotation_matrix(&rot)),
         };
         let (f, m) = wrench_errors(top, &leaves, &motion)?;
+        let worse = |a: f64, b: f64| if b.is_finite() { a.max(b) } else { f64::INFINITY };
         if translation_only {
-            fe_t = fe_t.max(f);
-            me_t = me_t.max(m);
+            fe_t = worse(fe_t, f);
+            me_t = worse(me_t, m);
         } else {
-            fe = fe.max(f);
-            me = me.max(m);
+            fe = worse(fe, f);
+            me = worse(me, m);
         }
     }
     let exact_when = if fe <= EXACT_TOL && me <= EXACT_TOL {

@@ -362,8 +362,9 @@ pub fn analyse_with_progress(
         let (motion, iso) = motion_at(pose);
         let posed = pose_leaves(&leaves, &motion)?;
         let (fe, me) = wrench_errors_posed(&tree.spring, &leaves, &posed, &motion)?;
-        wfe = wfe.max(fe);
-        wme = wme.max(me);
+        // A number that is not finite is the worst error, never a silent zero.
+        wfe = if fe.is_finite() { wfe.max(fe) } else { f64::INFINITY };
+        wme = if me.is_finite() { wme.max(me) } else { f64::INFINITY };
         let energy = |s: &[crate::subdivide::PosedSpring]| {
             s.iter().map(|(p, q, k, ..)| 0.5 * k * (q - p).norm_squared()).sum::<f64>()
         };
@@ -504,7 +505,8 @@ pub fn analyse_with_progress(
             check.exact_when
         ));
     }
-    let energy_offset_spread_j = (e_hi - e_lo).max(0.0);
+    let spread = e_hi - e_lo;
+    let energy_offset_spread_j = if spread.is_finite() { spread.max(0.0) } else { f64::INFINITY };
     if energy_offset_spread_j > EXACT_TOL * e_scale.max(1e-300) {
         warnings.push(format!(
             "over the workspace the physical springs' energy departs from the virtual spring's by up to {energy_offset_spread_j:.2e} J: they do not act as one"
