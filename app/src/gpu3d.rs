@@ -189,6 +189,8 @@ struct Resources {
     format: wgpu::TextureFormat,
     /// What `paint` draws: the last prepared picture.
     blit: Option<wgpu::BindGroup>,
+    /// The offscreen colour and depth views and their size in pixels.
+    target: Option<([u32; 2], wgpu::TextureView, wgpu::TextureView)>,
 }
 
 /// Installs the 3D renderer into an egui_wgpu render state (the window's or a headless one).
@@ -327,6 +329,7 @@ pub fn install(rs: &egui_wgpu::RenderState) {
         sampler,
         format,
         blit: None,
+        target: None,
     });
 }
 
@@ -354,29 +357,31 @@ impl CallbackTrait for View3dCallback {
     ) -> Vec<wgpu::CommandBuffer> {
         let Some(res) = resources.get_mut::<Resources>() else { return Vec::new() };
         let [w, h] = [self.size_px[0].max(1), self.size_px[1].max(1)];
-        let extent = wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 };
-        let color = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("poise 3d colour"),
-            size: extent,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: res.format,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[],
-        });
-        let depth = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("poise 3d depth"),
-            size: extent,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: DEPTH,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            view_formats: &[],
-        });
-        let color_view = color.create_view(&Default::default());
-        let depth_view = depth.create_view(&Default::default());
+        // The offscreen picture and its depth buffer, kept while the view keeps its size.
+        if res.target.as_ref().is_none_or(|t| t.0 != [w, h]) {
+            let extent = wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 };
+            let texture = |label, format, usage| {
+                device
+                    .create_texture(&wgpu::TextureDescriptor {
+                        label: Some(label),
+                        size: extent,
+                        mip_level_count: 1,
+                        sample_count: 1,
+                        dimension: wgpu::TextureDimension::D2,
+                        format,
+                        usage,
+                        view_formats: &[],
+                    })
+                    .create_view(&Default::default())
+            };
+            let color_usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
+            res.target = Some((
+                [w, h],
+                texture("poise 3d colour", res.format, color_usage),
+                texture("poise 3d depth", DEPTH, wgpu::TextureUsages::RENDER_ATTACHMENT),
+            ));
+        }
+        let Some((_, color_view, depth_view)) = res.target.clone() else { return Vec::new() };
         let linear = res.format.is_srgb();
         let mut uniform = Vec::with_capacity(80);
         for col in &self.view_proj {
