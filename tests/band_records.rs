@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 use poise_core::band::{BandGeometry, Model, TensileRecord};
+use poise_core::material::{FitSettings, Material};
 
 pub const L0: f64 = 0.080;
 
@@ -42,4 +43,17 @@ pub fn synthetic(
         }
     }
     rec
+}
+
+/// "band A": a neo-Hookean band (μ = 2 MPa per mm² of section) pulled once to 4 L0, not yet
+/// fitted; ideal (F = k_zfls·L within 5 %) only from about 1.5 L0.
+pub fn band_a() -> Material {
+    Material {
+        name: "band A".into(),
+        source: "synthetic".into(),
+        geometry: GEO,
+        record: synthetic(Model::NeoHookean, &[2.0e6], 1, 4.0, (0.0, 1.0), 0.0, 1),
+        settings: FitSettings { model: Model::NeoHookean, cycle: Some(1), ..Default::default() },
+        result: None,
+    }
 }

@@ -18,7 +18,7 @@ fn data(name: &str) -> PathBuf {
 
 #[path = "band_records.rs"]
 mod band_records;
-use band_records::{GEO, L0, synthetic};
+use band_records::{GEO, L0, band_a, synthetic};
 
 #[test]
 fn real_exports_import_with_every_row_accounted_for() {
@@ -280,19 +280,11 @@ fn a_gigabyte_of_garbage_fails_fast() {
 /// A material in a design: stored in the project with its data, and checked over the workspace.
 #[test]
 fn banded_spring_in_the_design() {
-    use poise_core::material::{FitSettings, Material, SpringBands, check_bands};
+    use poise_core::material::{SpringBands, check_bands};
     use poise_core::{Param, Project, SolveOptions};
 
     // A band that is ideal (F = k_zfls L within 5 %) only from 1.5 L0: neo-Hookean data.
-    let rec = synthetic(Model::NeoHookean, &[2.0e6], 1, 4.0, (0.0, 1.0), 0.0, 1);
-    let mut m = Material {
-        name: "band A".into(),
-        source: "synthetic".into(),
-        geometry: GEO,
-        record: rec,
-        settings: FitSettings { model: Model::NeoHookean, cycle: Some(1), ..Default::default() },
-        result: None,
-    };
+    let mut m = band_a();
     let z = m.refit().unwrap().zfls.clone().unwrap();
 
     let p = poise_core::examples::example("paper1-ex2-case4").unwrap();

@@ -685,3 +685,33 @@ fn view_commands_switch_tabs() {
     h.run_ok();
     assert_eq!(h.state().tab, Tab::Linkage);
 }
+
+#[path = "band_records.rs"]
+mod band_records;
+
+/// Physical springs made of a band material: band counts in the report, and the springs whose
+/// bands leave their linear range flagged in the scene the views draw.
+#[test]
+fn subdivision_band_counts_reach_the_drawing() {
+    let mut m = band_records::band_a();
+    m.refit().unwrap();
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.doc.set_bands("add band A", vec![m], Vec::new());
+    let mut state = wb.doc.subdivision_state();
+    state.subdivisions[0].material = Some("band A".into());
+    wb.apply(poise_app::workbench::Action::SetSubdivision("band material of spring 1".into(), Box::new(state)));
+    assert!(!wb.message.is_error, "{}", wb.message.text);
+    wb.subdivisions_wait();
+    let r = wb.sub_live.report(1).unwrap().as_ref().unwrap();
+    let scene = wb.sub_live.scene(1).unwrap();
+    assert_eq!(r.leaves.len(), scene.leaves.len());
+    for (l, s) in r.leaves.iter().zip(&scene.leaves) {
+        let b = l.bands.as_ref().expect("a band count per physical spring");
+        assert!(b.bands >= 1);
+        assert_eq!(s.out_of_band_range, !b.within_zfls_range);
+    }
+    // Removing the material the subdivision is made of is refused, naming why.
+    wb.apply(poise_app::workbench::Action::BandsRemoveMaterial(0));
+    assert_eq!(wb.doc.materials().len(), 1);
+    assert!(wb.message.is_error && wb.message.text.contains("spring 1"), "{}", wb.message.text);
+}

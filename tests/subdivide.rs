@@ -333,17 +333,7 @@ fn workspace_sweep_matches_direct_geometry() {
 /// Band counts per physical spring from a band material's zero-free-length stiffness.
 #[test]
 fn band_counts_per_physical_spring() {
-    use poise_core::band::Model;
-    use poise_core::material::{FitSettings, Material};
-    let rec = band_records::synthetic(Model::NeoHookean, &[2.0e6], 1, 4.0, (0.0, 1.0), 0.0, 1);
-    let mut m = Material {
-        name: "band A".into(),
-        source: "synthetic".into(),
-        geometry: band_records::GEO,
-        record: rec,
-        settings: FitSettings { model: Model::NeoHookean, cycle: Some(1), ..Default::default() },
-        result: None,
-    };
+    let mut m = band_records::band_a();
     let z = m.refit().unwrap().zfls.clone().unwrap();
     let mut p = poise_core::examples::example("arm-support").unwrap();
     p.materials.push(m);
