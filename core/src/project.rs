@@ -17,7 +17,7 @@ use crate::error::{CoreError, Result};
 use crate::material::{Material, SpringBands};
 use crate::model::{Design, Linkage, SpringPair};
 use crate::param::Param;
-use crate::subdivision::{Limb, SubdivisionSpec, Workspace, validate_limb};
+use crate::subdivision::{Limb, SubdivisionSpec, Workspace};
 
 /// The `format` tag of a project file.
 pub const PROJECT_FORMAT: &str = "poise-project";
@@ -205,41 +205,14 @@ impl Project {
     /// Subdivisions name existing springs (once each) and materials; limbs name existing links;
     /// the workspace fits the linkage.
     pub fn validate_subdivisions(&self) -> Result<()> {
-        let links = self.linkage.links;
-        let springs = self.linkage.springs.len();
-        let err = |m: String| CoreError::Project(m);
-        self.workspace.clone().unwrap_or_default().validate(links.saturating_sub(1)).map_err(|e| err(e.to_string()))?;
-        for l in &self.limbs {
-            validate_limb(l, links).map_err(|e| err(e.to_string()))?;
-        }
-        for (i, s) in self.subdivisions.iter().enumerate() {
-            if s.spring == 0 || s.spring > springs {
-                return Err(err(format!("subdivisions: spring {}: the model has {springs} springs", s.spring)));
-            }
-            if self.subdivisions[..i].iter().any(|o| o.spring == s.spring) {
-                return Err(err(format!("subdivisions: spring {} is subdivided twice", s.spring)));
-            }
-            if let Some(m) = &s.material
-                && !self.materials.iter().any(|x| &x.name == m)
-            {
-                return Err(err(format!("subdivisions: spring {}: no material named `{m}`", s.spring)));
-            }
-            if !s.mount_offset_m.is_finite() {
-                return Err(err(format!("subdivisions: spring {}: the mount offset must be finite", s.spring)));
-            }
-            if let Some(p) = &s.plan {
-                let top = crate::subdivide::Element {
-                    p: [0.0; 3],
-                    q: [1.0, 0.0, 0.0],
-                    k: 1.0,
-                    p_body: crate::subdivide::Body::Fixed,
-                    q_body: crate::subdivide::Body::Moving,
-                };
-                crate::subdivide::build_plan(top, p)
-                    .map_err(|e| err(format!("subdivisions: spring {}: {e}", s.spring)))?;
-            }
-        }
-        Ok(())
+        crate::subdivision::validate_subdivisions(
+            &self.subdivisions,
+            &self.limbs,
+            self.workspace.as_ref(),
+            self.linkage.links,
+            self.linkage.springs.len(),
+            &self.materials,
+        )
     }
 
     /// Parses and validates a project document, migrating older versions.

@@ -607,6 +607,13 @@ impl Floating {
     }
 }
 
+/// Each floating body's reference centre (knot number, point): the stiffness-weighted mean of
+/// its attachment points, about which [`pose_leaves`] turns it.
+pub fn floating_centres(leaves: &[&Element]) -> Vec<(usize, [f64; 3])> {
+    let f = Floating::of(leaves);
+    f.ids.into_iter().zip(f.centres.into_iter().map(arr)).collect()
+}
+
 /// Positions of every leaf end with the end bodies moved by `motion` and every floating body in
 /// its equilibrium. A floating body's energy ½Σk|y − (c + T + R(x − c))|² is quadratic in the
 /// translations T (solved together, one linear system) and a weighted Procrustes problem in each
@@ -752,36 +759,40 @@ pub fn wrench_on(body: Body, springs: &[PosedSpring]) -> Wrench {
     w
 }
 
-/// Relative force and moment errors of the leaves against the virtual spring at one motion.
-pub fn wrench_errors(top: &Element, leaves: &[&Element], motion: &EndMotion) -> Result<(f64, f64)> {
-    let real = pose_leaves(leaves, motion)?;
-    wrench_errors_posed(top, leaves, &real, motion)
-}
-
-/// [`wrench_errors`] with the leaves already posed (`real`, in the order of `leaves`).
-pub fn wrench_errors_posed(
-    top: &Element,
-    leaves: &[&Element],
-    real: &[PosedSpring],
-    motion: &EndMotion,
-) -> Result<(f64, f64)> {
-    let virt = pose_leaves(&[top], motion)?;
-    let size = leaves
+/// The size the errors are judged with: the farthest attachment from the origin (m).
+pub fn reach(top: &Element, leaves: &[&Element]) -> f64 {
+    leaves
         .iter()
         .flat_map(|e| [v3(e.p), v3(e.q)])
         .map(|v| v.norm())
         .fold(v3(top.q).norm().max(v3(top.p).norm()), f64::max)
-        .max(1e-9);
+        .max(1e-9)
+}
+
+/// The larger of two errors; a number that is not finite is the worst error, never a silent
+/// zero.
+pub fn worse(a: f64, b: f64) -> f64 {
+    if b.is_finite() { a.max(b) } else { f64::INFINITY }
+}
+
+/// Relative force and moment errors of the leaves against the virtual spring at one motion.
+pub fn wrench_errors(top: &Element, leaves: &[&Element], motion: &EndMotion) -> Result<(f64, f64)> {
+    let virt = pose_leaves(&[top], motion)?;
+    let real = pose_leaves(leaves, motion)?;
+    Ok(wrench_errors_between(top, &virt, &real, reach(top, leaves)))
+}
+
+/// [`wrench_errors`] of the posed virtual spring (`virt`) and leaves (`real`), judged with
+/// `size` ([`reach`]).
+pub fn wrench_errors_between(top: &Element, virt: &[PosedSpring], real: &[PosedSpring], size: f64) -> (f64, f64) {
     let (mut fe, mut me) = (0.0f64, 0.0f64);
-    // A number that is not finite is the worst error, never a silent zero.
-    let worse = |a: f64, b: f64| if b.is_finite() { a.max(b) } else { f64::INFINITY };
     for body in [Body::Fixed, Body::Moving] {
-        let (a, b) = (wrench_on(body, &virt), wrench_on(body, real));
+        let (a, b) = (wrench_on(body, virt), wrench_on(body, real));
         let fscale = a.force.norm().max(top.k.abs() * size * 1e-6).max(1e-300);
         fe = worse(fe, (a.force - b.force).norm() / fscale);
         me = worse(me, (a.moment - b.moment).norm() / (fscale * size));
     }
-    Ok((fe, me))
+    (fe, me)
 }
 
 /// Errors at or below this count as exact (relative).
@@ -814,12 +825,7 @@ pub fn verify(tree: &Node, poses: usize, seed: u64) -> Result<Check> {
     let leaves = tree.leaves();
     let top = &tree.spring;
     let planar = leaves.iter().all(|e| e.p[2] == 0.0 && e.q[2] == 0.0) && top.p[2] == 0.0 && top.q[2] == 0.0;
-    let size = leaves
-        .iter()
-        .flat_map(|e| [v3(e.p), v3(e.q)])
-        .map(|v| v.norm())
-        .fold(v3(top.q).norm().max(v3(top.p).norm()), f64::max)
-        .max(1e-9);
+    let size = reach(top, &leaves);
     let mut rng = Rng::new(seed);
     let (mut fe, mut me, mut fe_t, mut me_t) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for i in 0..poses.max(1) {
@@ -839,8 +845,8 @@ pub fn verify(tree: &Node, poses: usize, seed: u64) -> Result<Check> {
             fixed: Isometry3::identity(),
             moving: Isometry3::from_parts(Translation3::from(t), UnitQuaternion::from_rotation_matrix(&rot)),
         };
-        let (f, m) = wrench_errors(top, &leaves, &motion)?;
-        let worse = |a: f64, b: f64| if b.is_finite() { a.max(b) } else { f64::INFINITY };
+        let (virt, real) = (pose_leaves(&[top], &motion)?, pose_leaves(&leaves, &motion)?);
+        let (f, m) = wrench_errors_between(top, &virt, &real, size);
         if translation_only {
             fe_t = worse(fe_t, f);
             me_t = worse(me_t, m);
@@ -868,13 +874,16 @@ pub fn verify(tree: &Node, poses: usize, seed: u64) -> Result<Check> {
 
 /// Points of each body in the reference pose (for listing the rigid parts).
 pub fn bodies(tree: &Node) -> Vec<(Body, Vec<[f64; 3]>)> {
+    group_by_body(tree.leaves().iter().flat_map(|e| [(e.p_body, e.p), (e.q_body, e.q)]))
+}
+
+/// Attachment points grouped by the body that carries them, each point once, bodies in order.
+pub fn group_by_body(ends: impl IntoIterator<Item = (Body, [f64; 3])>) -> Vec<(Body, Vec<[f64; 3]>)> {
     let mut map: std::collections::BTreeMap<Body, Vec<[f64; 3]>> = std::collections::BTreeMap::new();
-    for e in tree.leaves() {
-        for (b, x) in [(e.p_body, e.p), (e.q_body, e.q)] {
-            let pts = map.entry(b).or_default();
-            if !pts.iter().any(|y| (v3(*y) - v3(x)).norm() <= 1e-12 * (1.0 + v3(x).norm())) {
-                pts.push(x);
-            }
+    for (b, x) in ends {
+        let pts = map.entry(b).or_default();
+        if !pts.iter().any(|y| (v3(*y) - v3(x)).norm() <= 1e-12 * (1.0 + v3(x).norm())) {
+            pts.push(x);
         }
     }
     map.into_iter().collect()
@@ -931,8 +940,14 @@ pub fn segment_distance(a0: [f64; 3], a1: [f64; 3], b0: [f64; 3], b1: [f64; 3]) 
     ((p1 + d1 * s) - (p2 + d2 * t)).norm()
 }
 
+/// Clearance (m) of a spring [p, q] to a capsule (axis a→b, radius r): negative where the
+/// spring cuts through it.
+pub fn capsule_clearance(p: [f64; 3], q: [f64; 3], a: [f64; 3], b: [f64; 3], radius: f64) -> f64 {
+    segment_distance(p, q, a, b) - radius
+}
+
 /// Clearance (m) of the leaves against a capsule (axis a→b, radius r) at the reference pose:
 /// negative where a spring cuts through it.
 pub fn clearance(tree: &Node, axis: ([f64; 3], [f64; 3]), radius: f64) -> f64 {
-    tree.leaves().iter().map(|e| segment_distance(e.p, e.q, axis.0, axis.1) - radius).fold(f64::INFINITY, f64::min)
+    tree.leaves().iter().map(|e| capsule_clearance(e.p, e.q, axis.0, axis.1, radius)).fold(f64::INFINITY, f64::min)
 }

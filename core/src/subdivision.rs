@@ -15,8 +15,8 @@ use crate::material::Material;
 use crate::model::Design;
 use crate::param::Param;
 use crate::subdivide::{
-    Body, Check, EXACT_TOL, Element, EndMotion, Node, Plan, bodies, build_plan, part_kind, pose_leaves,
-    segment_distance, verify, wrench_errors_posed,
+    Body, Check, EXACT_TOL, Element, EndMotion, Node, Plan, bodies, build_plan, capsule_clearance, floating_centres,
+    part_kind, pose_leaves, reach, verify, worse, wrench_errors_between,
 };
 
 /// A limb segment as a capsule fixed to a link: its axis from `from_m` to `to_m` in the link's
@@ -176,6 +176,22 @@ pub fn link_isometries(design: &Design, pose: &[f64]) -> Vec<Isometry3<f64>> {
     out
 }
 
+/// How the two links a tree joins have moved from the reference pose (`iso_ref`, from
+/// [`link_isometries`]) to `pose`, and every link's world pose there.
+fn end_motion(
+    design: &Design,
+    (from, to): (usize, usize),
+    iso_ref: &[Isometry3<f64>],
+    pose: &[f64],
+) -> (EndMotion, Vec<Isometry3<f64>>) {
+    let iso = link_isometries(design, pose);
+    let motion = EndMotion {
+        fixed: iso[from - 1] * iso_ref[from - 1].inverse(),
+        moving: iso[to - 1] * iso_ref[to - 1].inverse(),
+    };
+    (motion, iso)
+}
+
 /// A physical spring of a subdivision.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LeafReport {
@@ -328,16 +344,8 @@ pub fn analyse_with_progress(
     let leaves = tree.leaves();
     let reference = workspace.reference_pose(joints);
     let iso_ref = link_isometries(design, &reference);
-    let motion_at = |pose: &[f64]| -> (EndMotion, Vec<Isometry3<f64>>) {
-        let iso = link_isometries(design, pose);
-        (
-            EndMotion {
-                fixed: iso[from - 1] * iso_ref[from - 1].inverse(),
-                moving: iso[to - 1] * iso_ref[to - 1].inverse(),
-            },
-            iso,
-        )
-    };
+    let top = &tree.spring;
+    let size = reach(top, &leaves);
     let sweep = workspace.poses(joints);
     let mut ranges = vec![[f64::INFINITY, f64::NEG_INFINITY]; leaves.len()];
     let mut leaf_clear = vec![f64::INFINITY; leaves.len()];
@@ -354,25 +362,24 @@ pub fn analyse_with_progress(
         .collect();
     let (mut wfe, mut wme) = (0.0f64, 0.0f64);
     let (mut e_lo, mut e_hi, mut e_scale) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
-    let top = &tree.spring;
     for (n, pose) in sweep.iter().enumerate() {
         if n % 64 == 0 && !progress(n, sweep.len()) {
             return Err(CoreError::Subdivision("the workspace sweep was cancelled".into()));
         }
-        let (motion, iso) = motion_at(pose);
+        let (motion, iso) = end_motion(design, (from, to), &iso_ref, pose);
         let posed = pose_leaves(&leaves, &motion)?;
-        let (fe, me) = wrench_errors_posed(&tree.spring, &leaves, &posed, &motion)?;
-        // A number that is not finite is the worst error, never a silent zero.
-        wfe = if fe.is_finite() { wfe.max(fe) } else { f64::INFINITY };
-        wme = if me.is_finite() { wme.max(me) } else { f64::INFINITY };
+        let virt = pose_leaves(&[top], &motion)?;
+        let (fe, me) = wrench_errors_between(top, &virt, &posed, size);
+        wfe = worse(wfe, fe);
+        wme = worse(wme, me);
         let energy = |s: &[crate::subdivide::PosedSpring]| {
             s.iter().map(|(p, q, k, ..)| 0.5 * k * (q - p).norm_squared()).sum::<f64>()
         };
-        let virt = energy(&pose_leaves(&[top], &motion)?);
-        let offset = energy(&posed) - virt;
+        let virt_j = energy(&virt);
+        let offset = energy(&posed) - virt_j;
         e_lo = e_lo.min(offset);
         e_hi = e_hi.max(offset);
-        e_scale = e_scale.max(virt.abs());
+        e_scale = e_scale.max(virt_j.abs());
         for (i, (p, q, ..)) in posed.iter().enumerate() {
             let l = (q - p).norm();
             ranges[i] = [ranges[i][0].min(l), ranges[i][1].max(l)];
@@ -382,7 +389,7 @@ pub fn analyse_with_progress(
             let (a, b) = (a3(m * p3(limb.from_m)), a3(m * p3(limb.to_m)));
             let mut cut = false;
             for (i, (p, q, ..)) in posed.iter().enumerate() {
-                let d = segment_distance([p.x, p.y, p.z], [q.x, q.y, q.z], a, b) - limb.radius_m;
+                let d = capsule_clearance([p.x, p.y, p.z], [q.x, q.y, q.z], a, b, limb.radius_m);
                 cut |= d < 0.0;
                 leaf_clear[i] = leaf_clear[i].min(d);
                 if d < c.min_clearance_m {
@@ -395,9 +402,9 @@ pub fn analyse_with_progress(
         }
     }
     let here = pose.map_or_else(|| reference.clone(), <[f64]>::to_vec);
-    let (motion, _) = motion_at(&here);
+    let (motion, _) = end_motion(design, (from, to), &iso_ref, &here);
     let posed = pose_leaves(&leaves, &motion)?;
-    let centres = floating_centres(&tree);
+    let centres = floating_centres(&leaves);
     let local = |b: Body, x: [f64; 3]| -> [f64; 3] {
         match b {
             Body::Fixed => a3(iso_ref[from - 1].inverse() * p3(x)),
@@ -563,11 +570,7 @@ pub fn posed_springs(
 ) -> Result<PosedSubdivision> {
     let joints = design.linkage().links() - 1;
     let iso_ref = link_isometries(design, &workspace.reference_pose(joints));
-    let iso = link_isometries(design, pose);
-    let motion = EndMotion {
-        fixed: iso[from - 1] * iso_ref[from - 1].inverse(),
-        moving: iso[to - 1] * iso_ref[to - 1].inverse(),
-    };
+    let (motion, _) = end_motion(design, (from, to), &iso_ref, pose);
     let leaves = tree.leaves();
     let posed = pose_leaves(&leaves, &motion)?;
     let virt = pose_leaves(&[&tree.spring], &motion)?;
@@ -590,22 +593,6 @@ pub fn limb_axes(design: &Design, limbs: &[Limb], pose: &[f64]) -> Vec<([f64; 3]
         .collect()
 }
 
-fn floating_centres(tree: &Node) -> Vec<(usize, [f64; 3])> {
-    let mut sums: std::collections::BTreeMap<usize, ([f64; 3], f64)> = Default::default();
-    for e in tree.leaves() {
-        for (b, x) in [(e.p_body, e.p), (e.q_body, e.q)] {
-            if let Body::Knot(i) = b {
-                let s = sums.entry(i).or_insert(([0.0; 3], 0.0));
-                for d in 0..3 {
-                    s.0[d] += e.k.abs() * x[d];
-                }
-                s.1 += e.k.abs();
-            }
-        }
-    }
-    sums.into_iter().map(|(i, (s, w))| (i, if w > 0.0 { [s[0] / w, s[1] / w, s[2] / w] } else { s })).collect()
-}
-
 /// A body's name in a design: the link it is, or the floating part.
 pub fn body_label(b: Body, from: usize, to: usize) -> String {
     match b {
@@ -625,6 +612,46 @@ pub fn validate_limb(l: &Limb, links: usize) -> Result<()> {
     }
     if l.from_m.iter().chain(&l.to_m).any(|v| !v.is_finite()) {
         return bad("its axis needs finite points".into());
+    }
+    Ok(())
+}
+
+/// Subdivisions name existing springs (once each) and materials and build; limbs name existing
+/// links; the workspace fits the linkage (what a project is checked for on load and on every
+/// edit of these parts).
+pub fn validate_subdivisions(
+    subdivisions: &[SubdivisionSpec],
+    limbs: &[Limb],
+    workspace: Option<&Workspace>,
+    links: usize,
+    springs: usize,
+    materials: &[Material],
+) -> Result<()> {
+    let err = CoreError::Project;
+    workspace.cloned().unwrap_or_default().validate(links.saturating_sub(1)).map_err(|e| err(e.to_string()))?;
+    for l in limbs {
+        validate_limb(l, links).map_err(|e| err(e.to_string()))?;
+    }
+    for (i, s) in subdivisions.iter().enumerate() {
+        if s.spring == 0 || s.spring > springs {
+            return Err(err(format!("subdivisions: spring {}: the model has {springs} springs", s.spring)));
+        }
+        if subdivisions[..i].iter().any(|o| o.spring == s.spring) {
+            return Err(err(format!("subdivisions: spring {} is subdivided twice", s.spring)));
+        }
+        if let Some(m) = &s.material
+            && !materials.iter().any(|x| &x.name == m)
+        {
+            return Err(err(format!("subdivisions: spring {}: no material named `{m}`", s.spring)));
+        }
+        if !s.mount_offset_m.is_finite() {
+            return Err(err(format!("subdivisions: spring {}: the mount offset must be finite", s.spring)));
+        }
+        if let Some(p) = &s.plan {
+            // Built on a unit spring: the plan's own checks, its size and its numbers.
+            let top = Element { p: [0.0; 3], q: [1.0, 0.0, 0.0], k: 1.0, p_body: Body::Fixed, q_body: Body::Moving };
+            build_plan(top, p).map_err(|e| err(format!("subdivisions: spring {}: {e}", s.spring)))?;
+        }
     }
     Ok(())
 }
