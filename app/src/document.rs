@@ -110,18 +110,22 @@ impl Document {
         let before =
             Box::new((self.project.arm.clone(), snap(&self.design, &self.unknowns, &self.project.spring_bands)));
         let after = Box::new((Some(arm), snap(&design, &[], &self.project.spring_bands)));
-        // One drag of an arm field is one undo step: extend the step the drag began.
-        if self.form_drag.as_deref() == Some(label)
-            && let Some(Edit::Arm { label: l, after: a, .. }) = self.undo.last_mut()
-            && l == label
+        self.apply_form(Edit::Arm { label: label.to_string(), before, after });
+    }
+
+    /// Applies a form field's change: one undo step, which later changes of the same field
+    /// during one drag extend (see [`Document::end_form_drag`]).
+    fn apply_form(&mut self, edit: Edit) {
+        let label = edit.label();
+        if self.form_drag.as_deref() == Some(label.as_str())
+            && let Some(last) = self.undo.last_mut()
+            && last.extend(&edit)
         {
-            let edit = Edit::Arm { label: label.to_string(), before: before.clone(), after: after.clone() };
-            *a = after;
             self.apply_raw(&edit, true);
             return;
         }
-        self.apply(Edit::Arm { label: label.to_string(), before, after });
-        self.form_drag = Some(label.to_string());
+        self.apply(edit);
+        self.form_drag = Some(label);
     }
 
     /// Ends a drag in a form (nothing is held any more).
@@ -163,17 +167,7 @@ impl Document {
         if *before == state {
             return;
         }
-        let after = Box::new(state);
-        if self.form_drag.as_deref() == Some(label)
-            && let Some(Edit::Subdivision { label: l, after: a, .. }) = self.undo.last_mut()
-            && l == label
-        {
-            *a = after.clone();
-            self.apply_raw(&Edit::Subdivision { label: label.to_string(), before, after }, true);
-            return;
-        }
-        self.apply(Edit::Subdivision { label: label.to_string(), before, after });
-        self.form_drag = Some(label.to_string());
+        self.apply_form(Edit::Subdivision { label: label.to_string(), before, after: Box::new(state) });
     }
 
     pub fn materials(&self) -> &[Material] {

@@ -7,6 +7,8 @@ use std::sync::Arc;
 
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor, wgpu};
 
+use crate::vec3::{add, cross, norm, scale, sub, unit};
+
 const MESH_SHADER: &str = r#"
 struct U { view_proj: mat4x4<f32>, light: vec4<f32> };
 @group(0) @binding(0) var<uniform> u: U;
@@ -56,24 +58,10 @@ pub struct Mesh {
     pub translucent_from: Option<usize>,
 }
 
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-}
-
-fn norm(a: [f64; 3]) -> f64 {
-    (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
-}
-
-fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-
-fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+/// An sRGB-encoded colour in linear light (alpha as it is), for an sRGB render target.
+fn to_linear(c: [f32; 4]) -> [f32; 4] {
+    let l = |v: f32| if v <= 0.04045 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) };
+    [l(c[0]), l(c[1]), l(c[2]), c[3]]
 }
 
 fn f32s(a: [f64; 3]) -> [f32; 3] {
@@ -97,10 +85,7 @@ impl Mesh {
         }
         let axis = scale(d, 1.0 / len);
         let helper = if axis[2].abs() < 0.9 { [0.0, 0.0, 1.0] } else { [1.0, 0.0, 0.0] };
-        let e1 = {
-            let c = cross(axis, helper);
-            scale(c, 1.0 / norm(c))
-        };
+        let e1 = unit(cross(axis, helper));
         let e2 = cross(axis, e1);
         let base = self.positions.len() as u32;
         for i in 0..segments {
@@ -163,9 +148,8 @@ impl Mesh {
 
     fn vertex_bytes(&self, linear: bool) -> Vec<u8> {
         let mut out = Vec::with_capacity(self.positions.len() * VERTEX_BYTES as usize);
-        let to_linear = |c: f32| if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) };
         for ((p, n), c) in self.positions.iter().zip(&self.normals).zip(&self.colors) {
-            let c = if linear { [to_linear(c[0]), to_linear(c[1]), to_linear(c[2]), c[3]] } else { *c };
+            let c = if linear { to_linear(*c) } else { *c };
             for v in p.iter().chain(n).chain(&c) {
                 out.extend_from_slice(&v.to_ne_bytes());
             }
@@ -405,8 +389,7 @@ impl CallbackTrait for View3dCallback {
             entries: &[wgpu::BindGroupEntry { binding: 0, resource: ubuf.as_entire_binding() }],
         });
         let bg = self.background;
-        let to_linear = |c: f32| if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) };
-        let clear = if linear { [to_linear(bg[0]), to_linear(bg[1]), to_linear(bg[2]), bg[3]] } else { bg };
+        let clear = if linear { to_linear(bg) } else { bg };
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("poise 3d"),

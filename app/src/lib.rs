@@ -11,5 +11,6 @@ pub mod prefs;
 pub mod render;
 pub mod sublive;
 pub mod undo;
+pub mod vec3;
 pub mod view;
 pub mod workbench;

@@ -6,12 +6,13 @@
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, mpsc};
 
-use poise_core::subdivide::Body;
+use poise_core::subdivide::{capsule_clearance, group_by_body};
 use poise_core::subdivision::{
     SubdivisionReport, SubdivisionSpec, analyse_with_progress, limb_axes, posed_springs, tree_of,
 };
 
 use crate::document::Document;
+use crate::vec3::{centroid, cross, dot, lerp, norm, sub, unit};
 
 /// A physical spring at the current pose.
 #[derive(Debug, Clone, PartialEq)]
@@ -91,21 +92,14 @@ pub struct Section {
     pub crossing_k: f64,
 }
 
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-}
-
-fn unit(a: [f64; 3]) -> [f64; 3] {
-    let n = dot(a, a).sqrt();
-    if n > 0.0 { [a[0] / n, a[1] / n, a[2] / n] } else { [1.0, 0.0, 0.0] }
+/// Where the segment [a, b] crosses the plane through `o` normal to `d` (None: it does not).
+fn crossing(a: [f64; 3], b: [f64; 3], o: [f64; 3], d: [f64; 3]) -> Option<[f64; 3]> {
+    let (sa, sb) = (dot(sub(a, o), d), dot(sub(b, o), d));
+    if (sa <= 0.0 && sb >= 0.0) || (sa >= 0.0 && sb <= 0.0) {
+        Some(lerp(a, b, if sa == sb { 0.0 } else { sa / (sa - sb) }))
+    } else {
+        None
+    }
 }
 
 impl SubScene {
@@ -114,7 +108,7 @@ impl SubScene {
     pub fn section_frame(&self, fraction: f64) -> ([f64; 3], [f64; 3], [f64; 3], [f64; 3]) {
         let (p, q) = self.virtual_spring;
         let d = unit(sub(q, p));
-        let o = [p[0] + fraction * (q[0] - p[0]), p[1] + fraction * (q[1] - p[1]), p[2] + fraction * (q[2] - p[2])];
+        let o = lerp(p, q, fraction);
         let mut u = [-d[1], d[0], 0.0];
         if dot(u, u) < 1e-18 {
             u = [1.0, 0.0, 0.0];
@@ -128,11 +122,7 @@ impl SubScene {
         let (o, d, u, v) = self.section_frame(fraction);
         let mut out = Section { fraction, virtual_k: self.virtual_k, ..Section::default() };
         for l in &self.leaves {
-            let (a, b) = (dot(sub(l.p, o), d), dot(sub(l.q, o), d));
-            if (a <= 0.0 && b >= 0.0) || (a >= 0.0 && b <= 0.0) {
-                let t = if a == b { 0.0 } else { a / (a - b) };
-                let x =
-                    [l.p[0] + t * (l.q[0] - l.p[0]), l.p[1] + t * (l.q[1] - l.p[1]), l.p[2] + t * (l.q[2] - l.p[2])];
+            if let Some(x) = crossing(l.p, l.q, o, d) {
                 let r = sub(x, o);
                 out.dots.push(SectionDot {
                     u_m: dot(r, u),
@@ -145,14 +135,7 @@ impl SubScene {
             }
         }
         for limb in &self.limbs {
-            let (a, b) = (dot(sub(limb.a, o), d), dot(sub(limb.b, o), d));
-            if (a <= 0.0 && b >= 0.0) || (a >= 0.0 && b <= 0.0) {
-                let t = if a == b { 0.0 } else { a / (a - b) };
-                let x = [
-                    limb.a[0] + t * (limb.b[0] - limb.a[0]),
-                    limb.a[1] + t * (limb.b[1] - limb.a[1]),
-                    limb.a[2] + t * (limb.b[2] - limb.a[2]),
-                ];
+            if let Some(x) = crossing(limb.a, limb.b, o, d) {
                 let r = sub(x, o);
                 let axis = unit(sub(limb.b, limb.a));
                 let c = dot(axis, d).abs();
@@ -367,7 +350,7 @@ impl SubdivisionLive {
                         clearance_now_m: (!limbs.is_empty()).then(|| {
                             limbs
                                 .iter()
-                                .map(|l| segment_distance_to_limb(*p, *q, l.a, l.b, l.radius_m))
+                                .map(|l| capsule_clearance(*p, *q, l.a, l.b, l.radius_m))
                                 .fold(f64::INFINITY, f64::min)
                         }),
                         cuts_in_workspace: lr.and_then(|l| l.min_clearance_m).is_some_and(|c| c < 0.0),
@@ -377,20 +360,16 @@ impl SubdivisionLive {
                 })
                 .collect();
             // Rigid parts: the posed points of every body with two or more of them.
-            let mut by_body: Vec<(Body, Vec<[f64; 3]>)> = Vec::new();
-            for (e, (p, q, _)) in tree.leaves().iter().zip(&posed.leaves) {
-                for (b, x) in [(e.p_body, *p), (e.q_body, *q)] {
-                    match by_body.iter_mut().find(|(bb, _)| *bb == b) {
-                        Some((_, pts)) => {
-                            if !pts.iter().any(|y| dot(sub(*y, x), sub(*y, x)) < 1e-20) {
-                                pts.push(x);
-                            }
-                        }
-                        None => by_body.push((b, vec![x])),
-                    }
-                }
-            }
-            let parts = by_body.into_iter().filter(|(_, p)| p.len() >= 2).flat_map(|(_, p)| part_outline(p)).collect();
+            let ends = tree
+                .leaves()
+                .into_iter()
+                .zip(&posed.leaves)
+                .flat_map(|(e, (p, q, _))| [(e.p_body, *p), (e.q_body, *q)]);
+            let parts = group_by_body(ends)
+                .into_iter()
+                .filter(|(_, p)| p.len() >= 2)
+                .flat_map(|(_, p)| part_outline(p))
+                .collect();
             self.scenes.push(SubScene {
                 spring: spec.spring,
                 from,
@@ -409,11 +388,10 @@ impl SubdivisionLive {
 /// How a rigid part is drawn: its outer points in order around their centre (a ring as a
 /// polygon, a link as a segment) and a spoke from each point at the centre (a hub) to the rim.
 fn part_outline(pts: Vec<[f64; 3]>) -> Vec<Vec<[f64; 3]>> {
-    let n = pts.len() as f64;
-    let c = pts.iter().fold([0.0; 3], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n, a[2] + p[2] / n]);
-    let size = pts.iter().map(|p| dot(sub(*p, c), sub(*p, c)).sqrt()).fold(0.0, f64::max);
+    let c = centroid(&pts);
+    let size = pts.iter().map(|p| norm(sub(*p, c))).fold(0.0, f64::max);
     let (hub, rim): (Vec<[f64; 3]>, Vec<[f64; 3]>) =
-        pts.into_iter().partition(|p| dot(sub(*p, c), sub(*p, c)).sqrt() <= 1e-9 * size.max(1e-12));
+        pts.into_iter().partition(|p| norm(sub(*p, c)) <= 1e-9 * size.max(1e-12));
     let mut out = vec![around(rim.clone())];
     for h in &hub {
         out.extend(rim.iter().map(|r| vec![*h, *r]));
@@ -426,8 +404,7 @@ fn around(mut pts: Vec<[f64; 3]>) -> Vec<[f64; 3]> {
     if pts.len() < 3 {
         return pts;
     }
-    let n = pts.len() as f64;
-    let c = pts.iter().fold([0.0; 3], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n, a[2] + p[2] / n]);
+    let c = centroid(&pts);
     let e1 = unit(sub(pts[0], c));
     let normal = pts.iter().skip(1).map(|p| cross(e1, sub(*p, c))).max_by(|a, b| dot(*a, *a).total_cmp(&dot(*b, *b)));
     let e2 = unit(cross(unit(normal.unwrap_or([0.0, 0.0, 1.0])), e1));
@@ -436,9 +413,4 @@ fn around(mut pts: Vec<[f64; 3]>) -> Vec<[f64; 3]> {
         ang(a).total_cmp(&ang(b))
     });
     pts
-}
-
-/// Distance (m) from a spring to a limb capsule's surface (negative inside).
-fn segment_distance_to_limb(p: [f64; 3], q: [f64; 3], a: [f64; 3], b: [f64; 3], r: f64) -> f64 {
-    poise_core::subdivide::segment_distance(p, q, a, b) - r
 }

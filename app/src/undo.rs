@@ -61,6 +61,23 @@ pub struct BandsState {
 }
 
 impl Edit {
+    /// Extends this step with `next`, a later change of the same form field (same kind and
+    /// label): the step then goes from this one's `before` to `next`'s `after`. Returns whether
+    /// it did.
+    pub fn extend(&mut self, next: &Edit) -> bool {
+        match (self, next) {
+            (Edit::Arm { label, after, .. }, Edit::Arm { label: l, after: a, .. }) if label == l => {
+                *after = a.clone();
+                true
+            }
+            (Edit::Subdivision { label, after, .. }, Edit::Subdivision { label: l, after: a, .. }) if label == l => {
+                *after = a.clone();
+                true
+            }
+            _ => false,
+        }
+    }
+
     /// A short description for the Edit menu ("Undo move A1").
     pub fn label(&self) -> String {
         match self {

@@ -6,7 +6,7 @@ use poise_core::Param;
 
 use crate::document::Document;
 use crate::live::LiveAnalysis;
-use crate::panels::{BAD, nice_step};
+use crate::panels::{BAD, OUT_OF_RANGE, SELECT, SPRING, capsule, leaf_flag, nice_step};
 use crate::prefs::Preferences;
 use crate::sublive::SubScene;
 use crate::view::{End, Handle, Selection, ViewState};
@@ -282,8 +282,7 @@ impl EditorPanel<'_> {
         let ink = if dark { Color32::from_gray(220) } else { Color32::from_gray(35) };
         let faint = if dark { Color32::from_gray(55) } else { Color32::from_gray(225) };
         let link_color = if dark { Color32::from_rgb(120, 160, 220) } else { Color32::from_rgb(45, 85, 150) };
-        let spring_color = Color32::from_rgb(230, 140, 30);
-        let select = Color32::from_rgb(250, 200, 0);
+        let (spring_color, select) = (SPRING, SELECT);
         let font = FontId::proportional(13.0);
         let small = FontId::proportional(11.0);
         painter.rect_filled(rect, 0.0, vis.extreme_bg_color);
@@ -343,11 +342,7 @@ impl EditorPanel<'_> {
         if let Some(sub) = self.subdivisions.first() {
             let skin = Color32::from_rgba_unmultiplied(225, 175, 145, if dark { 60 } else { 90 });
             for l in &sub.limbs {
-                let (a, b) = (s([l.a[0], l.a[1]]), s([l.b[0], l.b[1]]));
-                let r = (l.radius_m * c.px_per_m) as f32;
-                painter.line_segment([a, b], Stroke::new(2.0 * r, skin));
-                painter.circle_filled(a, r, skin);
-                painter.circle_filled(b, r, skin);
+                capsule(&painter, s([l.a[0], l.a[1]]), s([l.b[0], l.b[1]]), (l.radius_m * c.px_per_m) as f32, skin);
             }
         }
 
@@ -373,14 +368,7 @@ impl EditorPanel<'_> {
                 }
                 for leaf in &sub.leaves {
                     let (p, q) = (s([leaf.p[0], leaf.p[1]]), s([leaf.q[0], leaf.q[1]]));
-                    let cuts = leaf.cuts_in_workspace || leaf.clearance_now_m.is_some_and(|c| c < 0.0);
-                    let lc = if cuts {
-                        BAD
-                    } else if leaf.out_of_band_range {
-                        Color32::from_rgb(150, 60, 200)
-                    } else {
-                        color
-                    };
+                    let lc = leaf_flag(leaf).unwrap_or(color);
                     if leaf.selected {
                         painter.line_segment([p, q], Stroke::new(5.0, select.gamma_multiply(0.6)));
                     }
@@ -403,8 +391,7 @@ impl EditorPanel<'_> {
             painter.text(mid + Vec2::new(8.0, -8.0), Align2::LEFT_BOTTOM, format!("k{j}"), small.clone(), color);
             // A spring made of bands that leave their zero-free-length range somewhere in the workspace.
             if let Some(c) = self.live.band_checks.iter().find(|c| c.spring == j) {
-                let band_color =
-                    if c.within_zfls_range { Color32::from_rgb(40, 160, 70) } else { Color32::from_rgb(150, 60, 200) };
+                let band_color = if c.within_zfls_range { Color32::from_rgb(40, 160, 70) } else { OUT_OF_RANGE };
                 painter.add(Shape::dashed_line(&[a, b], Stroke::new(3.0, band_color.gamma_multiply(0.7)), 6.0, 4.0));
                 let text = if c.within_zfls_range {
                     format!("bands {j}: in range")

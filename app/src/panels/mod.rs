@@ -27,6 +27,31 @@ use crate::workbench::Action;
 pub const GOOD: Color32 = Color32::from_rgb(40, 160, 70);
 /// The colour for "unbalanced".
 pub const BAD: Color32 = Color32::from_rgb(215, 50, 45);
+/// The colour of bands that leave their zero-free-length range.
+pub const OUT_OF_RANGE: Color32 = Color32::from_rgb(150, 60, 200);
+/// Springs and their attachments.
+pub const SPRING: Color32 = Color32::from_rgb(230, 140, 30);
+/// The highlight of what is selected.
+pub const SELECT: Color32 = Color32::from_rgb(250, 200, 0);
+
+/// A physical spring's warning colour: red where it cuts the limb (now or somewhere in the
+/// workspace), purple where its bands leave their range; None when all is well.
+pub fn leaf_flag(l: &crate::sublive::SceneLeaf) -> Option<Color32> {
+    if l.cuts_in_workspace || l.clearance_now_m.is_some_and(|c| c < 0.0) {
+        Some(BAD)
+    } else if l.out_of_band_range {
+        Some(OUT_OF_RANGE)
+    } else {
+        None
+    }
+}
+
+/// A limb capsule seen from the side: a band of its diameter with round ends.
+pub fn capsule(painter: &egui::Painter, a: egui::Pos2, b: egui::Pos2, radius_px: f32, fill: Color32) {
+    painter.line_segment([a, b], egui::Stroke::new(2.0 * radius_px, fill));
+    painter.circle_filled(a, radius_px, fill);
+    painter.circle_filled(b, radius_px, fill);
+}
 
 /// Text from outside (file and column names) as the bundled fonts can draw it: characters
 /// beyond Latin, Greek and the usual technical symbols become `?` (the quantity and unit Poise

@@ -5,7 +5,7 @@
 
 use egui::{Align2, Color32, FontId, Pos2, Sense, Shape, Stroke, Vec2};
 
-use crate::panels::{BAD, nice_step};
+use crate::panels::{BAD, SELECT, SPRING, nice_step};
 use crate::sublive::Section;
 
 #[derive(Debug)]
@@ -98,13 +98,13 @@ impl SectionPanel<'_> {
             })
             .collect();
         painter.add(Shape::dashed_line(&ring, Stroke::new(1.5, ink.gamma_multiply(0.7)), 4.0, 3.0));
-        let spring = Color32::from_rgb(230, 140, 30);
+        let spring = SPRING;
         for d in &sec.dots {
             let p = at(d.u_m, d.v_m);
             let r = VIRTUAL_DOT_PX * ((d.k.abs() / k_ref).sqrt() as f32).clamp(0.05, 6.0);
             let color = if d.flagged { BAD } else { spring };
             if d.selected {
-                painter.circle_filled(p, r + 4.0, Color32::from_rgb(250, 200, 0).gamma_multiply(0.6));
+                painter.circle_filled(p, r + 4.0, SELECT.gamma_multiply(0.6));
             }
             painter.circle(p, r, color.gamma_multiply(0.85), Stroke::new(1.0, ink));
             painter.text(p + Vec2::new(r + 3.0, 0.0), Align2::LEFT_CENTER, format!("{:.0}", d.k), small.clone(), ink);

@@ -7,9 +7,10 @@
 use egui::{Align2, Color32, FontId, Pos2, Sense, Shape, Stroke, Vec2};
 
 use crate::gpu3d::{Mesh, View3dCallback};
-use crate::panels::BAD;
 use crate::panels::subdivision::Orbit;
+use crate::panels::{SELECT, SPRING, capsule, leaf_flag};
 use crate::sublive::{SceneLeaf, SubScene};
+use crate::vec3::{add, centroid, norm, sub};
 
 #[derive(Debug)]
 pub struct View3dPanel<'a> {
@@ -39,11 +40,8 @@ impl Camera {
             pts.push(l.p);
             pts.push(l.q);
         }
-        let n = pts.len() as f64;
-        let centre = pts.iter().fold([0.0; 3], |a, p| [a[0] + p[0] / n, a[1] + p[1] / n, a[2] + p[2] / n]);
-        let dist = |p: &[f64; 3]| {
-            ((p[0] - centre[0]).powi(2) + (p[1] - centre[1]).powi(2) + (p[2] - centre[2]).powi(2)).sqrt()
-        };
+        let centre = centroid(&pts);
+        let dist = |p: &[f64; 3]| norm(sub(*p, centre));
         let size = pts.iter().map(dist).fold(0.05f64, f64::max);
         let reach =
             scene.limbs.iter().flat_map(|l| [dist(&l.a) + l.radius_m, dist(&l.b) + l.radius_m]).fold(size, f64::max);
@@ -112,15 +110,7 @@ fn rgba(c: Color32) -> [f32; 4] {
 /// The colour of a physical spring: red where it cuts the limb, purple where its bands leave
 /// their range, yellow when selected.
 fn leaf_color(l: &SceneLeaf) -> Color32 {
-    if l.clearance_now_m.is_some_and(|c| c < 0.0) || l.cuts_in_workspace {
-        BAD
-    } else if l.out_of_band_range {
-        Color32::from_rgb(150, 60, 200)
-    } else if l.selected {
-        Color32::from_rgb(250, 200, 0)
-    } else {
-        Color32::from_rgb(230, 140, 30)
-    }
+    leaf_flag(l).unwrap_or(if l.selected { SELECT } else { SPRING })
 }
 
 /// The scene as a mesh: springs as tubes (thicker for stiffer), rigid parts, the virtual spring
@@ -217,7 +207,7 @@ impl View3dPanel<'_> {
         ] {
             let c = cam.centre;
             let (a, _) = cam.project(c);
-            let (b, _) = cam.project([c[0] + axis[0], c[1] + axis[1], c[2] + axis[2]]);
+            let (b, _) = cam.project(add(c, axis));
             let d = (b - a).normalized() * 20.0;
             painter.arrow(o, d, Stroke::new(1.5, color));
             painter.text(o + d * 1.2, Align2::CENTER_CENTER, name, small.clone(), color);
@@ -262,9 +252,7 @@ fn flat(painter: &egui::Painter, scene: &SubScene, cam: &Camera, ink: Color32, s
     for (_, item) in items {
         match item {
             Item::Limb { a, b, radius_px, name } => {
-                painter.line_segment([a, b], Stroke::new(2.0 * radius_px, skin));
-                painter.circle_filled(a, radius_px, skin);
-                painter.circle_filled(b, radius_px, skin);
+                capsule(painter, a, b, radius_px, skin);
                 painter.line_segment([a, b], Stroke::new(1.0, ink.gamma_multiply(0.3)));
                 let mid = a + (b - a) * 0.5;
                 painter.text(mid, Align2::CENTER_CENTER, name, small.clone(), ink.gamma_multiply(0.7));
