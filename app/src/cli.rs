@@ -5,34 +5,53 @@
 //! stdout. Bad input gets a one-line error on stderr and exit status 2; a solve that is not
 //! `solved` exits with 1 and its diagnosis on stderr.
 
-/// `println!` that never panics: a closed pipe (`poise … | head`) just ends the output.
+/// `println!` that never panics: a closed pipe (`poise … | head`) just ends the output. Under
+/// [`run_captured`] the text goes to a buffer instead (the fuzzer and tests read it there).
 macro_rules! say {
-    ($($t:tt)*) => {{
-        use std::io::Write as _;
-        let _ = writeln!(std::io::stdout().lock(), $($t)*);
-    }};
+    () => { $crate::cli::emit(false, format_args!("\n")) };
+    ($($t:tt)*) => { $crate::cli::emit(false, format_args!("{}\n", format_args!($($t)*))) };
 }
 
 macro_rules! say_raw {
-    ($($t:tt)*) => {{
-        use std::io::Write as _;
-        let _ = write!(std::io::stdout().lock(), $($t)*);
-    }};
+    ($($t:tt)*) => { $crate::cli::emit(false, format_args!($($t)*)) };
 }
 
 /// `eprintln!` that never panics.
 macro_rules! warn {
-    ($($t:tt)*) => {{
-        use std::io::Write as _;
-        let _ = writeln!(std::io::stderr().lock(), $($t)*);
-    }};
+    ($($t:tt)*) => { $crate::cli::emit(true, format_args!("{}\n", format_args!($($t)*))) };
 }
 
 macro_rules! warn_raw {
-    ($($t:tt)*) => {{
-        use std::io::Write as _;
-        let _ = write!(std::io::stderr().lock(), $($t)*);
-    }};
+    ($($t:tt)*) => { $crate::cli::emit(true, format_args!($($t)*)) };
+}
+
+thread_local! {
+    /// Stdout and stderr of a captured run.
+    static CAPTURE: std::cell::RefCell<Option<(Vec<u8>, Vec<u8>)>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Writes CLI output to stdout or stderr, or to the capture buffers of [`run_captured`].
+pub fn emit(to_stderr: bool, args: std::fmt::Arguments<'_>) {
+    use std::io::Write as _;
+    let captured = CAPTURE.with(|c| match c.borrow_mut().as_mut() {
+        Some((out, err)) => {
+            let _ = if to_stderr { err.write_fmt(args) } else { out.write_fmt(args) };
+            true
+        }
+        None => false,
+    });
+    if !captured {
+        let _ =
+            if to_stderr { std::io::stderr().lock().write_fmt(args) } else { std::io::stdout().lock().write_fmt(args) };
+    }
+}
+
+/// Runs the CLI with its output captured: (exit status, stdout, stderr).
+pub fn run_captured<I: IntoIterator<Item = OsString>>(args: I) -> (i32, String, String) {
+    CAPTURE.with(|c| *c.borrow_mut() = Some((Vec::new(), Vec::new())));
+    let code = main_with_args(args);
+    let (out, err) = CAPTURE.with(|c| c.borrow_mut().take()).unwrap_or_default();
+    (code, String::from_utf8_lossy(&out).into_owned(), String::from_utf8_lossy(&err).into_owned())
 }
 
 use std::ffi::OsString;
@@ -40,7 +59,8 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Parser, Subcommand};
-use poise_core::{Design, DesignEquations, Param, Project, SolveOptions, examples, solve::residual_check};
+use poise_core::limits::{self, Kind};
+use poise_core::{Design, DesignEquations, Param, Project, SolveOptions, examples, finite, solve::residual_check};
 use serde_json::{Map, Value, json};
 
 #[derive(Debug, Parser)]
@@ -53,6 +73,7 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Solve the design equations for the named unknowns, then verify the answer.
+    #[command(allow_negative_numbers = true)]
     Solve {
         #[command(flatten)]
         model: ModelArgs,
@@ -66,6 +87,7 @@ enum Command {
         json: bool,
     },
     /// Print the design equations (the off-diagonal blocks of K_t).
+    #[command(allow_negative_numbers = true)]
     Equations {
         #[command(flatten)]
         model: ModelArgs,
@@ -73,6 +95,7 @@ enum Command {
         json: bool,
     },
     /// The independent energy check of the given design (energy spread over random poses).
+    #[command(allow_negative_numbers = true)]
     Energy {
         #[command(flatten)]
         model: ModelArgs,
@@ -86,6 +109,7 @@ enum Command {
     },
     /// Characterise a rubber band from a tensile-test export: hyperelastic fit, softening,
     /// relaxation and its zero-free-length range.
+    #[command(allow_negative_numbers = true)]
     FitBand {
         /// The tensile-test export (CSV as the tester wrote it).
         data: PathBuf,
@@ -117,6 +141,7 @@ enum Command {
         json: bool,
     },
     /// The arm support: its two design equations, solving, adjustment and the general linkage.
+    #[command(allow_negative_numbers = true)]
     Arm {
         /// An arm-support project (its `arm` parameters), instead of or under --set.
         project: Option<PathBuf>,
@@ -145,6 +170,7 @@ enum Command {
         json: bool,
     },
     /// The test rig's ideal lines for an arm support.
+    #[command(allow_negative_numbers = true)]
     Ideal {
         /// An arm-support project.
         project: Option<PathBuf>,
@@ -167,6 +193,7 @@ enum Command {
         json: bool,
     },
     /// Compare rig measurements with the ideal (and, with banded springs, the predicted) lines.
+    #[command(allow_negative_numbers = true)]
     Compare {
         /// The rig table (the paper's states or the rig's raw table).
         rig: PathBuf,
@@ -180,6 +207,7 @@ enum Command {
         json: bool,
     },
     /// Subdivide a virtual zero-free-length spring into physical ones and verify the equivalence.
+    #[command(allow_negative_numbers = true)]
     Subdivide {
         /// A project, with --spring J: subdivide that spring at the workspace's reference pose
         /// (without --scheme: as the project's subdivision stores it), checked over the workspace.
@@ -218,6 +246,7 @@ enum Command {
         json: bool,
     },
     /// Draw the real workbench offscreen (wgpu, no window) and write a PNG.
+    #[command(allow_negative_numbers = true)]
     Render {
         /// A project file (default: the embedded default project).
         project: Option<PathBuf>,
@@ -238,6 +267,26 @@ pub fn is_cli_word(arg: &std::ffi::OsStr) -> bool {
     use clap::CommandFactory;
     let s = arg.to_string_lossy();
     s.starts_with('-') || s == "help" || Cli::command().find_subcommand(s.as_ref()).is_some()
+}
+
+/// A lone argument that is no subcommand must be a project file to open in the workbench: an
+/// unknown word that names no file is an unknown command, and a FIFO or a device is refused
+/// before anything reads it.
+pub fn check_gui_file(path: &std::path::Path) -> Result<()> {
+    use clap::CommandFactory;
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_file() => Ok(()),
+        Ok(_) => bail!("{} is not a regular file: give a project file (*.poise.json)", path.display()),
+        Err(_) => {
+            let commands: Vec<String> =
+                Cli::command().get_subcommands().map(|c| c.get_name().to_string()).filter(|n| n != "help").collect();
+            bail!(
+                "unknown command or file `{}` (commands: {}; or a project file to open; see `poise --help`)",
+                path.display(),
+                commands.join(", ")
+            )
+        }
+    }
 }
 
 fn run_render(project: Option<&std::path::Path>, out: &std::path::Path, size: &str, panel: &str) -> Result<i32> {
@@ -324,7 +373,7 @@ impl ModelArgs {
         };
         let mut design = project.design()?;
         for (name, v) in parse_assignments(&self.set, "--set")? {
-            design.set_named(&name, v).with_context(|| "--set".to_string())?;
+            design.set_named_input(&name, v).with_context(|| "--set".to_string())?;
         }
         Ok(Model { unknowns: project.unknowns()?, design, source })
     }
@@ -332,6 +381,13 @@ impl ModelArgs {
 
 fn named_map(items: impl IntoIterator<Item = (Param, f64)>) -> Value {
     Value::Object(items.into_iter().map(|(p, v)| (p.to_string(), json!(v))).collect::<Map<_, _>>())
+}
+
+/// Every named value is finite, or an error names the first that is not.
+fn finite_named(what: &str, items: &[(Param, f64)]) -> Result<()> {
+    let names: Vec<String> = items.iter().map(|(p, _)| p.to_string()).collect();
+    let pairs: Vec<(&str, f64)> = names.iter().map(String::as_str).zip(items.iter().map(|(_, v)| *v)).collect();
+    Ok(finite::check_numbers(what, &pairs)?)
 }
 
 fn print_json(v: &Value) {
@@ -358,6 +414,13 @@ fn run_solve(model: &ModelArgs, unknowns: &[String], guess: &[String], as_json: 
         opts.guess.push((linkage.parse_param(&name).context("--guess")?, v));
     }
     let r = m.design.solve(&unknowns, &opts)?;
+    finite_named("solve: solution", &r.solution)?;
+    finite_named("solve: parameters", &r.design.named_values())?;
+    finite::check(&r.energy, "solve: energy check")?;
+    finite::check_numbers(
+        "solve",
+        &[("max_residual", r.max_residual), ("max_relative_residual", r.max_relative_residual)],
+    )?;
     let diagnosis = r.diagnosis();
     if as_json {
         print_json(&json!({
@@ -419,6 +482,7 @@ fn run_equations(model: &ModelArgs, as_json: bool) -> Result<i32> {
     let m = model.load()?;
     let eqs = DesignEquations::derive(m.design.linkage());
     let residuals = eqs.residuals(m.design.values());
+    finite::check(&residuals, "equations: residuals")?;
     if as_json {
         print_json(&json!({
             "equations": (0..eqs.len()).map(|i| eqs.format_machine(i)).collect::<Vec<_>>(),
@@ -449,6 +513,8 @@ fn run_energy(model: &ModelArgs, as_json: bool) -> Result<i32> {
     let e = m.design.energy_check();
     let eqs = DesignEquations::derive(m.design.linkage());
     let (max_residual, _, _) = residual_check(&eqs, m.design.values(), SolveOptions::default().residual_rel_tol);
+    finite::check(&e, "energy")?;
+    finite::check_numbers("energy", &[("max_residual", max_residual)])?;
     if as_json {
         print_json(&json!({
             "energy_spread": e.energy_spread,
@@ -514,19 +580,20 @@ fn load_arm(
         None => (poise_core::arm::ArmDesign::default(), None),
     };
     for (n, v) in parse_assignments(set, "--set")? {
-        arm.set(&n, v).context("--set")?;
+        arm.set_input(&n, v).context("--set")?;
     }
     Ok((arm, rig))
 }
 
-fn pair(spec: &str, flag: &str) -> Result<(f64, f64)> {
+/// Two numbers `A,B`, each within the plausible range of `kind`.
+fn pair(spec: &str, flag: &str, kind: Kind) -> Result<(f64, f64)> {
     let v: Vec<f64> = spec
         .split(',')
         .map(|x| x.trim().parse::<f64>().ok().filter(|v| v.is_finite()))
         .collect::<Option<Vec<f64>>>()
         .ok_or_else(|| anyhow!("{flag} `{spec}`: expected two finite numbers A,B"))?;
     match v.as_slice() {
-        [a, b] => Ok((*a, *b)),
+        [a, b] => Ok((limits::check(flag, *a, kind)?, limits::check(flag, *b, kind)?)),
         _ => bail!("{flag} `{spec}`: expected two finite numbers A,B"),
     }
 }
@@ -541,6 +608,8 @@ fn run_arm(a: &ArmArgs<'_>) -> Result<i32> {
         (None, u) => arm.solve(u)?,
     }
     let e = arm.balance_error();
+    finite::check(&e, "arm: balance_error")?;
+    finite::check(arm.values(), "arm: parameters")?;
     let mut out = json!({
         "solution": Value::Object(unknowns.iter().map(|u| (u.to_string(), json!(arm.get(u)))).collect::<Map<_, _>>()),
         "parameters": arm.values(),
@@ -549,16 +618,17 @@ fn run_arm(a: &ArmArgs<'_>) -> Result<i32> {
     let adjustment = match (a.lift_error, a.masses) {
         (Some(_), Some(_)) => bail!("give either --lift-error or --masses, not both"),
         (Some(l), None) => {
-            let (u, lo) = pair(l, "--lift-error")?;
+            let (u, lo) = pair(l, "--lift-error", Kind::Force)?;
             Some(arm.adjustments(u, lo))
         }
         (None, Some(m)) => {
-            let (m1, m2) = pair(m, "--masses")?;
+            let (m1, m2) = pair(m, "--masses", Kind::Mass)?;
             Some(arm.adjustments_for_masses(m1, m2))
         }
         (None, None) => None,
     };
     if let Some(adj) = &adjustment {
+        finite::check(adj, "arm: adjustment")?;
         out["adjustment"] =
             json!({"delta_d_mm": adj.delta_d_mm, "delta_b_mm": adj.delta_b_mm, "delta_c_mm": adj.delta_c_mm});
     }
@@ -569,6 +639,9 @@ fn run_arm(a: &ArmArgs<'_>) -> Result<i32> {
         let (max_residual, _, residual_ok) =
             residual_check(&eqs, design.values(), SolveOptions::default().residual_rel_tol);
         let energy = design.energy_check();
+        finite_named("arm: linkage parameters", &design.named_values())?;
+        finite::check(&energy, "arm: linkage energy check")?;
+        finite::check_numbers("arm: linkage", &[("max_residual", max_residual)])?;
         linkage_balanced = residual_ok && energy.balanced;
         out["linkage"] = json!({
             "springs": ["1-3", "1-3"],
@@ -624,29 +697,27 @@ fn run_ideal(
     if phi3.is_empty() {
         bail!("--phi3: give at least one elevation (degrees)");
     }
-    for v in std::iter::once(&phi1).chain(phi3) {
-        if !v.is_finite() {
-            bail!("angles must be finite numbers, got {v}");
-        }
+    limits::check("--phi1", phi1, Kind::AngleDeg)?;
+    for v in phi3 {
+        limits::check("--phi3", *v, Kind::AngleDeg)?;
     }
     if let Some(p) = phi3.iter().find(|p| p.to_radians().sin().abs() < 1e-9) {
         bail!("--phi3 {p}: the type A line is undefined where sin φ3 = 0");
     }
     let base = rig.unwrap_or(poise_core::arm::Rig { ms_kg: 0.0, ss_m: 0.0 });
     let rig = poise_core::arm::Rig { ms_kg: ms.unwrap_or(base.ms_kg), ss_m: ss.unwrap_or(base.ss_m) };
-    if !(rig.ms_kg.is_finite() && rig.ss_m.is_finite()) {
-        bail!("--ms and --ss must be finite numbers");
-    }
+    limits::check("--ms", rig.ms_kg, Kind::Mass)?;
+    limits::check("--ss", rig.ss_m, Kind::Length)?;
     if arm.get("L") == 0.0 {
         bail!("the upper-arm length L is 0: set it (--set L=…) or give an arm-support project");
     }
     let (f_el, f_wr) = arm.rig_forces(&rig);
-    let points: Vec<Value> = phi3
+    finite::check_numbers("ideal", &[("F_el", f_el), ("F_wr", f_wr)])?;
+    let ideal: Vec<_> = phi3.iter().map(|p3| arm.ideal(&rig, phi1, *p3)).collect();
+    finite::check(&ideal, "ideal: points")?;
+    let points: Vec<Value> = ideal
         .iter()
-        .map(|p3| {
-            let p = arm.ideal(&rig, phi1, *p3);
-            json!({"phi1": p.phi1_deg, "phi3": p.phi3_deg, "F_A": p.f_a, "F_B1": p.f_b1, "F_B2": p.f_b2})
-        })
+        .map(|p| json!({"phi1": p.phi1_deg, "phi3": p.phi3_deg, "F_A": p.f_a, "F_B1": p.f_b1, "F_B2": p.f_b2}))
         .collect();
     if as_json {
         print_json(&json!({"F_el": f_el, "F_wr": f_wr, "ms": rig.ms_kg, "ss": rig.ss_m, "points": points}));
@@ -715,7 +786,10 @@ fn run_subdivide(a: &SubdivideArgs<'_>) -> Result<i32> {
                 .collect::<Result<Vec<_>>>()
         })
         .transpose()?;
-    let plan = levels.as_deref().and_then(Plan::levels);
+    let plan = match levels.as_deref() {
+        Some(l) => Plan::from_levels(l).context("--scheme")?,
+        None => None,
+    };
     let (tree, report) = match (a.project, a.spring) {
         (Some(path), Some(j)) => {
             let proj = Project::load(path)?;
@@ -747,10 +821,17 @@ fn run_subdivide(a: &SubdivideArgs<'_>) -> Result<i32> {
             let q = point(a.q.ok_or_else(|| anyhow!("--q is required (or a project with --spring)"))?, "--q")?;
             let k = a.k.ok_or_else(|| anyhow!("--k is required (or a project with --spring)"))?;
             if !(k.is_finite() && k > 0.0) {
-                bail!("--k must be a positive stiffness, got {k}");
+                bail!("--k must be a positive stiffness, got {}", limits::show(k));
             }
+            limits::check("--k", k, Kind::Stiffness)?;
             let plan =
                 plan.ok_or_else(|| anyhow!("--scheme is required (v, parallel, serial, x, parallel-v or hollow)"))?;
+            if a.offset < 0.0 {
+                bail!(
+                    "--offset {}: a width cannot be negative; to put the rigid link on the other side, turn the scheme's plane by 180°",
+                    limits::show(a.offset)
+                );
+            }
             let top = Element { p, q, k, p_body: Body::Fixed, q_body: Body::Moving };
             (build_plan(top, &plan)?, None)
         }
@@ -759,6 +840,11 @@ fn run_subdivide(a: &SubdivideArgs<'_>) -> Result<i32> {
         Some(r) => r.check.clone(),
         None => verify(&tree, 200, 0x5ab)?,
     };
+    finite::check(&tree, "subdivide: tree")?;
+    finite::check(&check, "subdivide: check")?;
+    if let Some(r) = &report {
+        finite::check(r, "subdivide: workspace check")?;
+    }
     let top = &tree.spring;
     let body_name = |b: Body| b.name();
     let mut out = json!({
@@ -894,6 +980,7 @@ fn run_compare(
     }
     let (convention, points) = poise_core::rig::rig_points(&table)?;
     let sets = poise_core::rig::compare(&arm, &rig, &points, &proj.materials, &proj.spring_bands)?;
+    finite::check(&sets, "compare: sets")?;
     if as_json {
         print_json(&json!({
             "convention": convention,
@@ -954,7 +1041,7 @@ fn run_fit_band(a: &FitBandArgs<'_>) -> Result<i32> {
     };
     let positive = |name: &str, v: f64| -> Result<()> {
         if !(v.is_finite() && v > 0.0) {
-            bail!("{name} must be a positive finite number, got {v}");
+            bail!("{name} must be a positive finite number, got {}", limits::show(v));
         }
         Ok(())
     };
@@ -982,6 +1069,7 @@ fn run_fit_band(a: &FitBandArgs<'_>) -> Result<i32> {
     let rec = TensileRecord::from_table(&table, &choice, a.length0)?;
     let geometry = BandGeometry { length0_m: a.length0, area_m2: a.area, strands: a.strands };
     let c = characterise(&rec, &geometry, &BandFitOptions { model, cycle, min_stretch: a.min_stretch, tol: a.tol })?;
+    finite::check(&c, "fit-band")?;
     let by_name = |v: &[f64]| -> Value {
         Value::Object(c.fit.names.iter().zip(v).map(|(n, x)| (n.clone(), json!(x))).collect::<Map<_, _>>())
     };

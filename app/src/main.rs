@@ -7,7 +7,14 @@ fn main() {
     let args: Vec<OsString> = std::env::args_os().collect();
     let gui_path = match args.len() {
         1 => Some(None),
-        2 if !poise_app::cli::is_cli_word(&args[1]) => Some(Some(PathBuf::from(&args[1]))),
+        2 if !poise_app::cli::is_cli_word(&args[1]) => {
+            let path = PathBuf::from(&args[1]);
+            if let Err(e) = poise_app::cli::check_gui_file(&path) {
+                eprintln!("poise: {e}");
+                std::process::exit(2);
+            }
+            Some(Some(path))
+        }
         _ => None,
     };
     match gui_path {

@@ -1,7 +1,8 @@
 //! Criterion benchmarks for the numbers the core issue names:
 //! - the paper's four cases, derive + solve + verify (target: < 200 µs each);
 //! - deriving a 20-link chain with 40 springs (target: < 50 ms);
-//! - growth of derive and solve time with the number of links (5, 10, 20, 40).
+//! - growth of derive and solve time with the number of links (5, 10, 20, 40);
+//! - long world-sprung chains, derive + solve + verify at 8, 16, 32 and 64 links.
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -56,5 +57,20 @@ fn scaling(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, paper_cases, chain_20_40, scaling);
+/// Long serial chains held by world springs (issue 10): derive + solve + verify, as `poise solve`
+/// does it, at 8, 16, 32 and 64 links (targets, whole process: 32 links < 50 ms, 64 < 300 ms).
+fn long_chains(c: &mut Criterion) {
+    let mut g = c.benchmark_group("long_chain");
+    g.sample_size(10).measurement_time(Duration::from_secs(4));
+    for links in [8usize, 16, 32, 64] {
+        let (d, unknowns) = synth::world_spring_chain(links, &mut Rng::new(links as u64)).expect("valid chain");
+        let opts = SolveOptions::default();
+        g.bench_function(BenchmarkId::new("derive_solve_verify", links), |b| {
+            b.iter(|| black_box(&d).solve(black_box(&unknowns), &opts).expect("solves"))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, paper_cases, chain_20_40, scaling, long_chains);
 criterion_main!(benches);

@@ -49,6 +49,23 @@ pub struct BalanceError {
     pub lower: f64,
 }
 
+/// The kind of quantity an arm parameter is, for its plausible range.
+fn arm_kind(name: &str) -> Result<crate::limits::Kind> {
+    use crate::limits::Kind;
+    Ok(match name {
+        "f" => Kind::Ratio,
+        "k" => Kind::Stiffness,
+        "b" | "c" | "d" => Kind::Length,
+        "L" | "s1" | "s2" => Kind::PositiveLength,
+        "m1" | "m2" => Kind::Mass,
+        "g" => Kind::Acceleration,
+        "alpha" => Kind::AngleRad,
+        _ => {
+            return Err(CoreError::BadArmParameter { name: name.to_string(), expected: ARM_PARAMS.join(", ") });
+        }
+    })
+}
+
 /// Which of the two design equations contain a parameter.
 fn equations_of(name: &str) -> (bool, bool) {
     match name {
@@ -65,17 +82,17 @@ impl ArmDesign {
     }
 
     pub fn set(&mut self, name: &str, v: f64) -> Result<()> {
-        if !ARM_PARAMS.contains(&name) {
-            return Err(CoreError::BadParameterName(format!(
-                "{name}` is not an arm parameter (expected one of {})`",
-                ARM_PARAMS.join(", ")
-            )));
-        }
-        if !v.is_finite() {
-            return Err(CoreError::NotFinite { name: name.to_string(), value: v });
-        }
+        let kind = arm_kind(name)?;
+        crate::limits::check_magnitude(name, v, kind)?;
         self.values.insert(name.to_string(), v);
         Ok(())
+    }
+
+    /// [`ArmDesign::set`] for a value an engineer types: lengths L, s1, s2 and the masses cannot
+    /// be negative either.
+    pub fn set_input(&mut self, name: &str, v: f64) -> Result<()> {
+        crate::limits::check(name, v, arm_kind(name)?)?;
+        self.set(name, v)
     }
 
     pub fn values(&self) -> &BTreeMap<String, f64> {
@@ -107,10 +124,10 @@ impl ArmDesign {
         let ok = match equation {
             "upper" => upper,
             "lower" => lower,
-            other => return Err(CoreError::Fit(format!("equation `{other}`: expected upper or lower"))),
+            other => return Err(CoreError::Arm(format!("equation `{other}`: expected upper or lower"))),
         };
         if !ok {
-            return Err(CoreError::Fit(format!("`{unknown}` does not appear in the {equation}-arm equation")));
+            return Err(CoreError::Arm(format!("`{unknown}` does not appear in the {equation}-arm equation")));
         }
         let mut d = self.clone();
         let target =
@@ -131,7 +148,7 @@ impl ArmDesign {
             dp.values.insert(unknown.to_string(), x + h);
             let slope = (target(&dp) - r) / h;
             if slope == 0.0 || !slope.is_finite() {
-                return Err(CoreError::Fit(format!("the {equation}-arm equation does not depend on `{unknown}` here")));
+                return Err(CoreError::Arm(format!("the {equation}-arm equation does not depend on `{unknown}` here")));
             }
             let nx = x - r / slope;
             let nx = if unknown == "f" { nx.clamp(1e-9, 1.0 - 1e-9) } else { nx };
@@ -144,7 +161,7 @@ impl ArmDesign {
         d.values.insert(unknown.to_string(), x);
         let i = if equation == "upper" { 0 } else { 1 };
         if d.relative_error()[i] > 1e-9 {
-            return Err(CoreError::Fit(format!("no solution of the {equation}-arm equation for `{unknown}`")));
+            return Err(CoreError::Arm(format!("no solution of the {equation}-arm equation for `{unknown}`")));
         }
         *self = d;
         Ok(())
@@ -154,11 +171,14 @@ impl ArmDesign {
     /// unknown: its equation; two: both equations together, by Newton from several starts).
     pub fn solve(&mut self, unknowns: &[&str]) -> Result<()> {
         if unknowns.is_empty() || unknowns.len() > 2 {
-            return Err(CoreError::Fit("name one or two arm parameters to solve for".into()));
+            return Err(CoreError::Arm("name one or two arm parameters to solve for".into()));
         }
         for u in unknowns {
             if !ARM_PARAMS.contains(u) || *u == "alpha" {
-                return Err(CoreError::BadParameterName(format!("{u}` is not a parameter of the design equations`")));
+                return Err(CoreError::BadArmParameter {
+                    name: u.to_string(),
+                    expected: format!("a parameter of the design equations: {}", ARM_PARAMS[..11].join(", ")),
+                });
             }
         }
         if unknowns.len() == 2 && unknowns[0] == unknowns[1] {
@@ -170,7 +190,7 @@ impl ArmDesign {
                 (true, false) => vec![0],
                 (false, true) => vec![1],
                 _ => {
-                    return Err(CoreError::Fit(format!(
+                    return Err(CoreError::Arm(format!(
                         "`{}` appears in both design equations: solve it together with a second parameter",
                         unknowns[0]
                     )));
@@ -179,7 +199,7 @@ impl ArmDesign {
         } else {
             let (a, b) = (equations_of(unknowns[0]), equations_of(unknowns[1]));
             if !(a.0 || b.0) || !(a.1 || b.1) {
-                return Err(CoreError::Fit(format!(
+                return Err(CoreError::Arm(format!(
                     "{} and {} do not reach both design equations",
                     unknowns[0], unknowns[1]
                 )));
@@ -251,11 +271,11 @@ impl ArmDesign {
                 *self = d;
                 Ok(())
             }
-            Some((w, _)) => Err(CoreError::Fit(format!(
+            Some((w, _)) => Err(CoreError::Arm(format!(
                 "no solution for {}: the best attempt leaves a relative balance error of {w:.2e}",
                 unknowns.join(", ")
             ))),
-            None => Err(CoreError::Fit("no solution found".into())),
+            None => Err(CoreError::Arm("no solution found".into())),
         }
     }
 
@@ -344,6 +364,15 @@ pub struct Adjustment {
 pub struct Rig {
     pub ms_kg: f64,
     pub ss_m: f64,
+}
+
+impl Rig {
+    /// The rig structure's mass is not negative and both values are plausible.
+    pub fn validate(&self) -> Result<()> {
+        crate::limits::check("the rig's mass ms_kg", self.ms_kg, crate::limits::Kind::Mass)?;
+        crate::limits::check("the rig's centre ss_m", self.ss_m, crate::limits::Kind::Length)?;
+        Ok(())
+    }
 }
 
 /// The ideal rig forces at one pose (N).

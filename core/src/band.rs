@@ -19,16 +19,20 @@ pub struct BandGeometry {
 }
 
 impl BandGeometry {
+    /// The unloaded length lies between 0.1 mm and 1 km, the cross-section between 10⁻¹² m² and
+    /// 1 m², the strands between 1 and 10 000.
     pub fn validate(&self) -> Result<()> {
-        let bad = |what: &str, v: f64| CoreError::Fit(format!("{what} must be a positive finite number, got {v}"));
-        if !(self.length0_m.is_finite() && self.length0_m > 0.0) {
-            return Err(bad("the unloaded length", self.length0_m));
+        let bad = |what: &str, v: f64, range: &str| {
+            CoreError::Fit(format!("{what} must be a positive finite number ({range}), got {}", crate::limits::show(v)))
+        };
+        if !(self.length0_m.is_finite() && (1e-4..=1e3).contains(&self.length0_m)) {
+            return Err(bad("the unloaded length", self.length0_m, "0.1 mm to 1 km, in m"));
         }
-        if !(self.area_m2.is_finite() && self.area_m2 > 0.0) {
-            return Err(bad("the cross-section", self.area_m2));
+        if !crate::limits::Kind::Area.holds(self.area_m2) {
+            return Err(bad("the cross-section", self.area_m2, "1e-12 to 1 m²"));
         }
-        if self.strands == 0 {
-            return Err(CoreError::Fit("the number of strands must be at least 1".into()));
+        if !(1..=10_000).contains(&self.strands) {
+            return Err(CoreError::Fit(format!("the number of strands must be 1 to 10000, got {}", self.strands)));
         }
         Ok(())
     }
@@ -75,7 +79,11 @@ impl TensileRecord {
             match sel {
                 Some(s) => t.column(s),
                 None => qs.iter().find_map(|q| t.find(*q)).ok_or_else(|| {
-                    CoreError::Import(format!("no {what} column recognised; choose it by name or index (--columns)"))
+                    CoreError::Import(format!(
+                        "{}no {what} column recognised among the columns {}; choose it by name or index (--columns time,extension,force)",
+                        t.origin(),
+                        t.describe_columns()
+                    ))
                 }),
             }
         };
@@ -83,7 +91,11 @@ impl TensileRecord {
         let xi = pick(&choice.extension, &[Quantity::Extension, Quantity::Length, Quantity::Strain], "extension")?;
         let fi = pick(&choice.force, &[Quantity::Force], "force")?;
         if ti == xi || xi == fi || ti == fi {
-            return Err(CoreError::Import("time, extension and force must be three different columns".into()));
+            return Err(CoreError::Import(format!(
+                "{}time, extension and force must be three different columns (columns {})",
+                t.origin(),
+                t.describe_columns()
+            )));
         }
         let x = &t.columns[xi];
         let length_m = match x.quantity {
@@ -91,12 +103,26 @@ impl TensileRecord {
             Quantity::Strain => x.values.iter().map(|e| length0_m * (1.0 + e)).collect(),
             _ => x.values.iter().map(|d| length0_m + d).collect(),
         };
-        let rec =
-            TensileRecord { time_s: t.columns[ti].values.clone(), length_m, force_n: t.columns[fi].values.clone() };
+        // A row with an empty cell in one of the three columns is incomplete: left out.
+        let mut rec = TensileRecord::default();
+        let time = &t.columns[ti].values;
+        let force = &t.columns[fi].values;
+        for r in 0..time.len() {
+            if time[r].is_finite() && length_m[r].is_finite() && force[r].is_finite() {
+                rec.time_s.push(time[r]);
+                rec.length_m.push(length_m[r]);
+                rec.force_n.push(force[r]);
+            }
+        }
         if rec.time_s.len() < 3 {
             return Err(CoreError::Import(format!(
-                "only {} data rows: too few for a tensile record",
-                rec.time_s.len()
+                "{}only {} complete data rows (of {}) in the columns {}, {} and {}: too few for a tensile record",
+                t.origin(),
+                rec.time_s.len(),
+                time.len(),
+                t.columns[ti].name,
+                x.name,
+                t.columns[fi].name
             )));
         }
         Ok(rec)
@@ -210,7 +236,7 @@ pub fn segment(rec: &TensileRecord) -> Vec<Segment> {
         };
         // The extremum itself starts the next branch (it belongs to both).
         if let Some(m) = pick {
-            let m = m.clamp(merged[k - 1].1 + 1, merged[k].2 - 1);
+            let m = m.max(merged[k - 1].1 + 1).min(merged[k].2.saturating_sub(1));
             merged[k - 1].2 = m;
             merged[k].1 = m;
         }
@@ -347,7 +373,11 @@ impl Model {
     fn bounds(self, max_i1m3: f64) -> (Vec<f64>, Vec<f64>) {
         const M: f64 = 1e10;
         match self {
-            Model::Gent => (vec![0.0, max_i1m3 * 1.0001 + 1e-9], vec![M, 1e6]),
+            // Jm above the largest I1 − 3 reached (the upper bound follows far stretches).
+            Model::Gent => {
+                let jm_lo = max_i1m3 * 1.0001 + 1e-9;
+                (vec![0.0, jm_lo], vec![M, (1e6f64).max(jm_lo * 1e3)])
+            }
             Model::NeoHookean => (vec![-M], vec![M]),
             Model::MooneyRivlin => (vec![-M, -M], vec![M, M]),
             Model::Yeoh => (vec![-M, -M, -M], vec![M, M, M]),
@@ -394,6 +424,8 @@ pub struct HyperelasticFit {
     pub model: Model,
     pub names: Vec<String>,
     pub parameters: Vec<f64>,
+    /// NaN (written `null`) where the parameters are not identifiable (JᵀJ singular).
+    #[serde(serialize_with = "crate::finite::nans_as_null", deserialize_with = "crate::finite::nulls_as_nan")]
     pub std_errors: Vec<f64>,
     pub rms_rel_error: f64,
     pub max_rel_error: f64,
@@ -464,10 +496,29 @@ pub fn fit_hyperelastic(
     let np = model.param_names().len();
     if lambda.len() < np + 2 {
         return Err(CoreError::Fit(format!(
-            "{} points to fit {} parameters: need at least {}",
+            "{} usable points to fit the {} parameters of {}: need at least {} (a point needs a stretch of at \
+             least the minimum stretch and a positive force)",
             lambda.len(),
             np,
+            model.name(),
             np + 2
+        )));
+    }
+    if lambda.len() != force.len() {
+        return Err(CoreError::Fit(format!("{} stretches but {} forces", lambda.len(), force.len())));
+    }
+    if let Some(i) = (0..lambda.len()).find(|&i| {
+        !(lambda[i].is_finite()
+            && lambda[i] > 0.0
+            && lambda[i] <= MAX_STRETCH
+            && force[i].is_finite()
+            && force[i] > 0.0)
+    }) {
+        return Err(CoreError::Fit(format!(
+            "point {}: stretch {} and force {} N cannot be fitted (a stretch of 0 to {MAX_STRETCH} and a positive force)",
+            i + 1,
+            lambda[i],
+            force[i]
         )));
     }
     let scale = geometry.strands as f64 * geometry.area_m2;
@@ -514,10 +565,31 @@ pub fn fit_hyperelastic(
             best = Some(r);
         }
     }
-    let mut r = best.ok_or_else(|| CoreError::Fit("the fit failed from every starting point".into()))?;
+    let mut r = best.ok_or_else(|| {
+        let (fmin, fmax) = force.iter().fold((f64::INFINITY, 0.0f64), |(a, b), f| (a.min(*f), b.max(*f)));
+        CoreError::Fit(format!(
+            "the {} fit failed from every starting point: the cost was not finite at any of them \
+             ({} points, stretch {:.4}–{:.4}, force {fmin:.3e}–{fmax:.3e} N, cross-section {:e} m² × {} strands)",
+            model.name(),
+            lambda.len(),
+            lambda.iter().copied().fold(f64::INFINITY, f64::min),
+            lambda.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            geometry.area_m2,
+            geometry.strands
+        ))
+    })?;
     if stride > 1 {
         // From the subsample's optimum a few steps settle the full problem.
         r = least_squares(&prob, &r.x, &lo, &hi, 10);
+    }
+    if !(r.ssr.is_finite() && r.x.iter().all(|v| v.is_finite())) {
+        return Err(CoreError::Fit(format!(
+            "the {} fit did not reach a finite answer on these data (forces up to {:.3e} N on {:e} m²): \
+             check the units of the columns and the band geometry",
+            model.name(),
+            force.iter().copied().fold(0.0, f64::max),
+            scale
+        )));
     }
     let mut g = vec![0.0; np];
     let rel: Vec<f64> = (0..lambda.len()).map(|i| prob.residual(&r.x, i, &mut g)).collect();
@@ -561,8 +633,11 @@ pub struct Softening {
     /// The whole loading curve per cycle: its mean ratio to the last cycle's curve over the
     /// stretch range all cycles share.
     pub curve_ratio_per_cycle: Vec<f64>,
-    /// The same law fitted to the whole-curve ratios.
+    /// The same law fitted to the whole-curve ratios (NaN, written `null`, where the cycles share
+    /// no stretch range).
+    #[serde(serialize_with = "crate::finite::nan_as_null", deserialize_with = "crate::finite::null_as_nan")]
     pub curve_a: f64,
+    #[serde(serialize_with = "crate::finite::nan_as_null", deserialize_with = "crate::finite::null_as_nan")]
     pub curve_n_c: f64,
 }
 
@@ -731,7 +806,7 @@ fn fit_prony_terms(t: &[f64], y: &[f64], terms: usize) -> Option<PronyTerms> {
             for dir in [1.0, -1.0] {
                 let mut trial = x.clone();
                 trial[k] += dir * step;
-                trial[k] = trial[k].clamp(dt.ln() - 2.0, tmax.ln() + 3.0);
+                trial[k] = trial[k].max(dt.ln() - 2.0).min(tmax.ln() + 3.0);
                 let ct = cost(&trial);
                 if ct < c {
                     x = trial;
@@ -787,7 +862,14 @@ fn force_hold(time_s: &[f64], force: &[f64]) -> Option<(usize, usize)> {
 
 /// Fits a Prony series with 1–3 terms to `y(t)` and keeps the term count with the lowest BIC.
 pub fn fit_prony(time_s: &[f64], y: &[f64], quantity: &str) -> Option<Prony> {
-    if time_s.len() < 10 {
+    // A hold needs its samples in time order and finite numbers.
+    if time_s.len() < 10
+        || time_s.len() != y.len()
+        || y.iter().any(|v| !v.is_finite())
+        || time_s.windows(2).any(|w| w[1] < w[0] || !w[1].is_finite())
+        || !time_s[0].is_finite()
+        || time_s[time_s.len() - 1] <= time_s[0]
+    {
         return None;
     }
     let t0 = time_s[0];
@@ -860,6 +942,10 @@ pub fn zfls_view(length_m: &[f64], force_n: &[f64], tol: f64) -> Option<ZflsView
     let (sxx, sxy) = pts.iter().fold((0.0, 0.0), |(a, b), p| (a + (p.0 - ml).powi(2), b + (p.0 - ml) * (p.1 - mf)));
     let k = sxy / sxx.max(1e-300);
     let free_length = ml - mf / k;
+    // A force that does not grow with length (a constant column) is no spring at all.
+    if !(k.is_finite() && k > 0.0 && free_length.is_finite()) {
+        return None;
+    }
     // Longest window (in L order) with max q / min q ≤ (1 + tol)/(1 − tol), q = F/L.
     let q: Vec<f64> = pts.iter().map(|p| p.1 / p.0).collect();
     let ratio = (1.0 + tol) / (1.0 - tol);
@@ -934,6 +1020,54 @@ pub struct BandCharacterisation {
     pub relaxation: Vec<Prony>,
 }
 
+/// The points of a branch that a relative-error fit can use: stretch ≥ `min_stretch` and at most
+/// [`MAX_STRETCH`], force above a millionth of the branch's largest. Too few is an error that says
+/// which filter removed the points.
+fn branch_points(
+    rec: &TensileRecord,
+    lambda: &[f64],
+    seg: Segment,
+    min_stretch: f64,
+    length0_m: f64,
+) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+    let range = seg.start..seg.end;
+    let fmax = rec.force_n[range.clone()].iter().copied().filter(|f| f.is_finite()).fold(0.0, f64::max);
+    let floor = 1e-6 * fmax;
+    let (mut fl, mut ff, mut len) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut low, mut high, mut weak) = (0usize, 0usize, 0usize);
+    for i in range {
+        let (l, f) = (lambda[i], rec.force_n[i]);
+        // NaN falls to the first rule (the records hold finite numbers; this is the safe side).
+        if l.is_nan() || l < min_stretch {
+            low += 1;
+        } else if l > MAX_STRETCH {
+            high += 1;
+        } else if f.is_nan() || f <= floor {
+            weak += 1;
+        } else {
+            fl.push(l);
+            ff.push(f);
+            len.push(rec.length_m[i]);
+        }
+    }
+    if fl.len() < 3 {
+        return Err(CoreError::Fit(format!(
+            "only {} of the {} points of loading branch {} can be fitted: {low} below the minimum stretch {min_stretch} \
+             (--min-stretch; the branch reaches λ = {:.4} with L0 = {} m), {high} beyond λ = {MAX_STRETCH}, \
+             {weak} with a force at or below {floor:.3e} N (zero or negative)",
+            fl.len(),
+            seg.end - seg.start,
+            seg.cycle,
+            lambda[seg.start..seg.end].iter().copied().filter(|l| l.is_finite()).fold(f64::NEG_INFINITY, f64::max),
+            length0_m,
+        )));
+    }
+    Ok((fl, ff, len))
+}
+
+/// The largest stretch a band fit accepts: no rubber band stretches a hundredfold.
+pub const MAX_STRETCH: f64 = 100.0;
+
 /// Segments the record, fits the chosen loading branch, and characterises softening,
 /// relaxation and the zero-free-length range.
 pub fn characterise(
@@ -954,14 +1088,7 @@ pub fn characterise(
             CoreError::Fit(format!("cycle {n} does not exist (the record has {} cycles)", loads.len()))
         })?,
     };
-    let (mut fl, mut ff, mut len) = (Vec::new(), Vec::new(), Vec::new());
-    for i in seg.start..seg.end {
-        if lambda[i] >= opts.min_stretch && rec.force_n[i] > 0.0 {
-            fl.push(lambda[i]);
-            ff.push(rec.force_n[i]);
-            len.push(rec.length_m[i]);
-        }
-    }
+    let (fl, ff, len) = branch_points(rec, &lambda, seg, opts.min_stretch, geometry.length0_m)?;
     let fit = fit_hyperelastic(opts.model, &fl, &ff, geometry)?;
     let mut relaxation: Vec<Prony> = segs
         .iter()

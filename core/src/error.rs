@@ -30,8 +30,18 @@ pub enum CoreError {
     Import(String),
     #[error("fit: {0}")]
     Fit(String),
+    #[error("arm support: {0}")]
+    Arm(String),
+    #[error("`{name}` is not an arm-support parameter (expected one of {expected})")]
+    BadArmParameter { name: String, expected: String },
     #[error("subdivision: {0}")]
     Subdivision(String),
+    #[error(
+        "{what}: {field} came out as {value}, not a finite number: an input is too large or too small for the computation"
+    )]
+    NonFinite { what: String, field: String, value: f64 },
+    #[error("{name} = {value} is outside the plausible range for a {kind} ({range})")]
+    Implausible { name: String, value: String, kind: String, range: String },
     #[error("I/O error on {path}: {message}")]
     Io { path: String, message: String },
 }

@@ -60,16 +60,23 @@ fn ssr_only(p: &dyn Residuals, x: &[f64]) -> f64 {
 /// Minimises Σ r_i(x)² from `x0` within the box `[lo, hi]` (steps are projected onto it).
 pub fn least_squares(p: &dyn Residuals, x0: &[f64], lo: &[f64], hi: &[f64], max_iter: usize) -> LsResult {
     let n = p.params();
+    // `max`/`min` rather than `clamp`: never a panic on NaN or crossed bounds from odd data.
     let clamp = |x: &mut [f64]| {
         for i in 0..n {
-            x[i] = x[i].clamp(lo[i], hi[i]);
+            let v = if x[i].is_nan() { x0[i] } else { x[i] };
+            x[i] = v.max(lo[i]).min(hi[i]);
         }
     };
     let mut x = x0.to_vec();
     clamp(&mut x);
     let (mut jtj, mut jtr, mut ssr) = normal_equations(p, &x);
+    if !(ssr.is_finite() && jtj.iter().all(|v| v.is_finite()) && jtr.iter().all(|v| v.is_finite())) {
+        // Nothing to descend on: the start is returned as not converged, with an infinite cost.
+        return LsResult { x, ssr: f64::INFINITY, iterations: 0, converged: false, std_errors: vec![f64::NAN; n] };
+    }
     let mut lambda = 1e-3;
     let mut converged = false;
+    let mut overflow = false;
     let mut iterations = 0;
     for it in 0..max_iter {
         iterations = it + 1;
@@ -92,6 +99,12 @@ pub fn least_squares(p: &dyn Residuals, x0: &[f64], lo: &[f64], hi: &[f64], max_
                 let moved = trial.iter().zip(&x).map(|(a, b)| (a - b).abs() / (b.abs() + 1e-12)).fold(0.0, f64::max);
                 x = trial;
                 let ne = normal_equations(p, &x);
+                if !(ne.0.iter().all(|v| v.is_finite()) && ne.1.iter().all(|v| v.is_finite())) {
+                    // The gradient overflowed at a finite cost: stop at this point, not converged.
+                    ssr = s;
+                    overflow = true;
+                    break;
+                }
                 jtj = ne.0;
                 jtr = ne.1;
                 ssr = ne.2;
@@ -104,6 +117,9 @@ pub fn least_squares(p: &dyn Residuals, x0: &[f64], lo: &[f64], hi: &[f64], max_
                 break;
             }
             lambda *= 4.0;
+        }
+        if overflow {
+            break;
         }
         if !improved {
             // No step lowers the cost: a (constrained) minimum.
@@ -124,9 +140,13 @@ pub fn least_squares(p: &dyn Residuals, x0: &[f64], lo: &[f64], hi: &[f64], max_
 }
 
 /// Linear least squares `min ‖A c − y‖` (small dense problems), `None` when singular.
+/// Non-finite entries give `None` (the SVD would fail on them).
 pub fn linear_least_squares(a: &DMatrix<f64>, y: &DVector<f64>) -> Option<DVector<f64>> {
+    if a.is_empty() || !(a.iter().all(|v| v.is_finite()) && y.iter().all(|v| v.is_finite())) {
+        return None;
+    }
     let svd = a.clone().svd(true, true);
-    svd.solve(y, 1e-12).ok()
+    svd.solve(y, 1e-12).ok().filter(|c| c.iter().all(|v| v.is_finite()))
 }
 
 #[cfg(test)]

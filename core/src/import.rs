@@ -14,6 +14,8 @@ use crate::error::{CoreError, Result};
 
 /// How much of a file is searched for its header and first data rows.
 pub const HEAD_BYTES: usize = 4 << 20;
+/// The largest data file imported (a million-row export is about 40 MiB).
+pub const MAX_FILE_BYTES: u64 = 2 << 30;
 /// Unreadable rows listed by line number (the count is always complete).
 pub const MAX_LISTED_SKIPS: usize = 1000;
 
@@ -47,16 +49,19 @@ pub struct Unit {
 pub fn parse_unit(token: &str) -> Option<Unit> {
     let t = token.trim().trim_matches(|c| matches!(c, '(' | ')' | '[' | ']' | '{' | '}' | '"' | '\'')).trim();
     let (quantity, to_si) = match t {
-        "s" | "sec" | "secs" | "second" | "seconds" => (Quantity::Time, 1.0),
+        "s" | "sec" | "secs" | "second" | "seconds" | "sek" | "sekunden" | "seg" | "segundos" | "secondes"
+        | "sekund" | "с" | "秒" => (Quantity::Time, 1.0),
         "ms" => (Quantity::Time, 1e-3),
         "min" | "mins" | "minute" | "minutes" => (Quantity::Time, 60.0),
         "h" | "hr" | "hour" | "hours" => (Quantity::Time, 3600.0),
-        "mm" => (Quantity::Extension, 1e-3),
+        "mm" | "мм" | "毫米" => (Quantity::Extension, 1e-3),
         "m" => (Quantity::Extension, 1.0),
         "cm" => (Quantity::Extension, 1e-2),
         "µm" | "um" | "μm" => (Quantity::Extension, 1e-6),
         "in" | "inch" => (Quantity::Extension, 0.0254),
-        "N" | "n" => (Quantity::Force, 1.0),
+        "N" | "n" | "Н" | "牛" => (Quantity::Force, 1.0),
+        "daN" | "dan" => (Quantity::Force, 10.0),
+        "gf" => (Quantity::Force, 9.806_65e-3),
         "kN" | "kn" | "KN" => (Quantity::Force, 1e3),
         "mN" => (Quantity::Force, 1e-3),
         "lbf" => (Quantity::Force, 4.448_221_615_260_5),
@@ -75,13 +80,70 @@ pub fn parse_unit(token: &str) -> Option<Unit> {
 fn quantity_of_name(name: &str) -> Option<Quantity> {
     let n = name.to_lowercase();
     let has = |keys: &[&str]| keys.iter().any(|k| n.contains(k));
-    if has(&["time", "zeit", "tiempo", "temps", "时间", "時間", "秒"]) {
+    // English, German, French, Spanish, Italian, Portuguese, Dutch, Scandinavian, Polish,
+    // Russian, Chinese and Japanese names of the columns a tensile tester writes.
+    if has(&[
+        "time",
+        "zeit",
+        "tiempo",
+        "temps",
+        "durée",
+        "duree",
+        "tempo",
+        "tijd",
+        "tid",
+        "czas",
+        "время",
+        "时间",
+        "時間",
+        "秒",
+    ]) {
         Some(Quantity::Time)
-    } else if has(&["strain", "dehnung", "应变", "déformation"]) {
+    } else if has(&[
+        "strain",
+        "dehnung",
+        "应变",
+        "déformation",
+        "deformación",
+        "deformazione",
+        "töjning",
+        "odkształcenie",
+        "деформация",
+        "ひずみ",
+    ]) {
         Some(Quantity::Strain)
-    } else if has(&["force", "load", "kraft", "fuerza", "carga", "力", "荷"]) {
+    } else if has(&[
+        "force",
+        "load",
+        "kraft",
+        "fuerza",
+        "carga",
+        "charge",
+        "effort",
+        "forza",
+        "força",
+        "kracht",
+        "belasting",
+        "siła",
+        "sila",
+        "сила",
+        "нагрузка",
+        "力",
+        "荷",
+    ]) {
         Some(Quantity::Force)
-    } else if has(&["length", "länge", "长度"]) {
+    } else if has(&[
+        "length",
+        "länge",
+        "longueur",
+        "longitud",
+        "lunghezza",
+        "comprimento",
+        "lengte",
+        "längd",
+        "длина",
+        "长度",
+    ]) {
         Some(Quantity::Length)
     } else if has(&[
         "ext",
@@ -92,6 +154,29 @@ fn quantity_of_name(name: &str) -> Option<Quantity> {
         "crosshead",
         "travel",
         "weg",
+        "dehnweg",
+        "verlängerung",
+        "déplacement",
+        "deplacement",
+        "allong",
+        "desplazamiento",
+        "alargamiento",
+        "spostamento",
+        "allungamento",
+        "deslocamento",
+        "alongamento",
+        "verplaatsing",
+        "verlenging",
+        "förlängning",
+        "forlengelse",
+        "forskydning",
+        "przemieszczenie",
+        "wydłużenie",
+        "перемещение",
+        "удлинение",
+        "变位",
+        "変位",
+        "伸び",
         "位移",
         "伸长",
         "变形",
@@ -102,10 +187,15 @@ fn quantity_of_name(name: &str) -> Option<Quantity> {
     }
 }
 
-/// A unit given inside a name: `Force [N]`, `Time (s)`.
+/// A unit given inside a name: `Force [N]`, `Time (s)`, `Kraft / N`, `Zeit in s`.
 fn unit_in_name(name: &str) -> Option<Unit> {
-    let open = name.rfind(['[', '('])?;
-    parse_unit(&name[open..])
+    if let Some(open) = name.rfind(['[', '(']) {
+        return parse_unit(&name[open..]);
+    }
+    let n = name.trim();
+    [" / ", " in ", " en ", " em ", " i ", " w ", " в ", ", "]
+        .iter()
+        .find_map(|sep| n.rsplit_once(sep).filter(|(head, _)| !head.trim().is_empty()).and_then(|(_, u)| parse_unit(u)))
 }
 
 /// One imported column, in SI.
@@ -135,6 +225,12 @@ pub struct Table {
     /// `utf-8`, `utf-8 (BOM)`, `gbk` or `latin-1` (of the header).
     pub encoding: String,
     pub decimal_comma: bool,
+    /// 1-based line number of each row that was read.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub lines: Vec<usize>,
+    /// Where the table came from (a file's path), for messages; empty when read from memory.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub source: String,
 }
 
 impl Table {
@@ -169,6 +265,57 @@ impl Table {
     /// The first column measuring `q`.
     pub fn find(&self, q: Quantity) -> Option<usize> {
         self.columns.iter().position(|c| c.quantity == q)
+    }
+
+    /// The line of the file that row `r` was read from (1-based).
+    pub fn line_of(&self, r: usize) -> usize {
+        self.lines.get(r).copied().unwrap_or(self.first_data_line + r)
+    }
+
+    /// `FILE: ` for messages, or nothing for a table read from memory.
+    pub fn origin(&self) -> String {
+        if self.source.is_empty() { String::new() } else { format!("{}: ", self.source) }
+    }
+
+    /// The columns as the importer saw them: `0 "Time" (s, time), 1 "Weg" (mm, extension), …`.
+    pub fn describe_columns(&self) -> String {
+        self.columns
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let unit = c.unit.as_ref().map_or("no unit".to_string(), |u| u.symbol.clone());
+                format!("{i} \"{}\" ({unit}, {})", c.name, c.quantity.name())
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
+impl Quantity {
+    /// The name used in messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Quantity::Time => "time",
+            Quantity::Extension => "extension",
+            Quantity::Length => "length",
+            Quantity::Force => "force",
+            Quantity::Strain => "strain",
+            Quantity::Other => "other",
+            Quantity::Text => "text",
+        }
+    }
+
+    /// The plausible range of a value in SI, for cells (`None`: not checked).
+    fn plausible(self) -> Option<crate::limits::Kind> {
+        use crate::limits::Kind;
+        match self {
+            Quantity::Time => Some(Kind::Time),
+            Quantity::Extension | Quantity::Length => Some(Kind::Length),
+            Quantity::Force => Some(Kind::Force),
+            Quantity::Strain => Some(Kind::Ratio),
+            Quantity::Other => Some(Kind::Large),
+            Quantity::Text => None,
+        }
     }
 }
 
@@ -219,16 +366,31 @@ fn split_fields(line: &str, delim: char, out: &mut Vec<String>) -> usize {
     raw
 }
 
-/// Parses a number, with a decimal comma when `decimal_comma`.
+/// Parses a number, with a decimal comma when `decimal_comma`. Thousands separators are
+/// understood where they cannot be mistaken: `1.234,5` (with a decimal comma), `1,234.5`,
+/// `1 234,5`, `1'234.5`; a Unicode minus sign too.
 fn parse_number(field: &str, decimal_comma: bool) -> Option<f64> {
     let f = field.trim();
     if f.is_empty() {
         return None;
     }
-    let v = if decimal_comma && f.contains(',') {
-        f.replace(',', ".").parse::<f64>().ok()?
-    } else {
-        f.parse::<f64>().ok()?
+    let plain = if decimal_comma { !f.contains(',') } else { true };
+    let v = match plain.then(|| f.parse::<f64>().ok()).flatten() {
+        Some(v) => v,
+        None => {
+            let mut t: String =
+                f.chars().filter(|c| !matches!(c, ' ' | '\'' | '\u{a0}' | '\u{202f}' | '\u{2009}')).collect();
+            t = t.replace('\u{2212}', "-");
+            if decimal_comma {
+                if t.contains(',') {
+                    t = t.replace('.', "").replace(',', ".");
+                }
+            } else if t.contains('.') {
+                t = t.replace(',', "");
+            }
+            // Letters other than an exponent are not numbers (`inf`, `NaN` are refused below).
+            t.parse::<f64>().ok()?
+        }
     };
     v.is_finite().then_some(v)
 }
@@ -287,7 +449,12 @@ pub struct ImportOptions {
 /// Chooses the delimiter and decimal separator that read the most lines of the head as data rows
 /// with one consistent number of columns.
 /// The most common row shape (columns, text mask) among the head's data rows.
-fn modal_shape(lines: &[&str], delim: char, comma: bool, buf: &mut Vec<String>) -> Option<((usize, u64), usize)> {
+fn modal_shape(
+    lines: &[&str],
+    delim: char,
+    comma: bool,
+    buf: &mut Vec<String>,
+) -> Option<((usize, u64), (usize, i64))> {
     let mut counts = std::collections::HashMap::new();
     for l in lines.iter().take(400) {
         if let Some((r, mask, _)) = parse_row(l, delim, comma, buf) {
@@ -310,11 +477,17 @@ fn modal_shape(lines: &[&str], delim: char, comma: bool, buf: &mut Vec<String>) 
         .filter(|((c, m), _)| prefix(*m, (*c).min(width)) == prefix(m0, (*c).min(width)))
         .map(|(_, n)| *n)
         .sum::<usize>();
-    Some(((width, m0), total.max(count)))
+    // Ties between readings (`0,5;1,5` is two cells with a decimal comma, or `0`, `5;1`, `5`
+    // with a comma delimiter) go to the one with more numbers and fewer text cells per row.
+    let numeric = width as i64 - 2 * m0.count_ones() as i64;
+    Some(((width, m0), (total.max(count), numeric)))
 }
 
+/// A reading of the head: (rows read, numbers per row), delimiter, decimal comma, (width, text mask).
+type Reading = ((usize, i64), char, bool, (usize, u64));
+
 fn detect_format(lines: &[&str]) -> Option<(char, bool, (usize, u64))> {
-    let mut best: Option<(usize, char, bool, (usize, u64))> = None;
+    let mut best: Option<Reading> = None;
     let mut buf = Vec::new();
     for (delim, comma) in [(',', false), (';', false), (';', true), ('\t', false), ('\t', true), (',', true)] {
         if let Some((shape, n)) = modal_shape(lines, delim, comma, &mut buf) {
@@ -324,7 +497,7 @@ fn detect_format(lines: &[&str]) -> Option<(char, bool, (usize, u64))> {
             }
         }
     }
-    best.filter(|b| b.0 > 0).map(|b| (b.1, b.2, b.3))
+    best.filter(|b| b.0.0 > 0).map(|b| (b.1, b.2, b.3))
 }
 
 /// Imports a table from a reader. The first [`HEAD_BYTES`] are searched for the header and the
@@ -415,21 +588,31 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
 
     let mut skipped = Vec::new();
     let mut skipped_count = 0usize;
+    let mut line_numbers = Vec::new();
+    let scale: Vec<(f64, Option<crate::limits::Kind>)> =
+        columns.iter().map(|c| (c.unit.as_ref().map_or(1.0, |u| u.to_si), c.quantity.plausible())).collect();
     let mut push_row = |line_no: usize, line: &str, columns: &mut Vec<Column>, buf: &mut Vec<String>| -> Result<()> {
         if line.trim().is_empty() || is_comment(line) {
             return Ok(());
         }
-        match parse_row(line, delim, decimal_comma, buf) {
-            Some((r, m, raw)) if fits(r.len(), raw, m, ncols, text_mask) => {
+        let parsed =
+            parse_row(line, delim, decimal_comma, buf).filter(|(r, m, raw)| fits(r.len(), *raw, *m, ncols, text_mask));
+        // A number beyond any plausible value of its column (`1e308 N`) makes the row unreadable.
+        let plausible = |r: &[f64]| {
+            r.iter().zip(&scale).all(|(v, (to_si, kind))| v.is_nan() || kind.is_none_or(|k| k.holds(v * to_si)))
+        };
+        match parsed {
+            Some((r, _, _)) if plausible(&r) => {
                 let n = r.len();
                 for (i, c) in columns.iter_mut().enumerate() {
                     // Cells missing at the end of a row are empty.
                     let v = if i < n { r[i] } else { f64::NAN };
-                    c.values.push(v * c.unit.as_ref().map_or(1.0, |u| u.to_si));
+                    c.values.push(v * scale[i].0);
                     if text_mask & (1 << i) != 0 {
                         c.text.push(buf.get(i).cloned().unwrap_or_default());
                     }
                 }
+                line_numbers.push(line_no);
             }
             _ => {
                 skipped_count += 1;
@@ -477,20 +660,38 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
         delimiter: delim,
         encoding: encoding.to_string(),
         decimal_comma,
+        lines: line_numbers,
+        source: String::new(),
     })
 }
 
 /// Imports a file (see [`import_reader`]).
 pub fn import_file(path: &Path, opts: &ImportOptions) -> Result<Table> {
+    // Metadata first: opening a FIFO would block, and a device never ends.
+    let meta = std::fs::metadata(path)
+        .map_err(|e| CoreError::Io { path: path.display().to_string(), message: e.to_string() })?;
+    if !meta.is_file() {
+        let kind = if meta.is_dir() { "a directory" } else { "not a regular file (a pipe, socket or device)" };
+        return Err(CoreError::Io { path: path.display().to_string(), message: format!("is {kind}, not a data file") });
+    }
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(CoreError::Io {
+            path: path.display().to_string(),
+            message: format!(
+                "is {} MiB, larger than a data file may be ({} MiB)",
+                meta.len() >> 20,
+                MAX_FILE_BYTES >> 20
+            ),
+        });
+    }
     let f = std::fs::File::open(path)
         .map_err(|e| CoreError::Io { path: path.display().to_string(), message: e.to_string() })?;
-    if f.metadata().is_ok_and(|m| m.is_dir()) {
-        return Err(CoreError::Io { path: path.display().to_string(), message: "is a directory".into() });
-    }
-    import_reader(f, opts).map_err(|e| match e {
+    let mut t = import_reader(f, opts).map_err(|e| match e {
         CoreError::Import(m) => CoreError::Import(format!("{}: {m}", path.display())),
         other => other,
-    })
+    })?;
+    t.source = path.display().to_string();
+    Ok(t)
 }
 
 #[cfg(test)]

@@ -176,8 +176,32 @@ impl Design {
         if !value.is_finite() {
             return Err(CoreError::NotFinite { name: p.to_string(), value });
         }
+        // Magnitudes only: a solve may legitimately give a negative mass (it warns), and a saved
+        // design must load again. Negative lengths and masses are refused at the input edge.
+        crate::limits::check_magnitude(&p.to_string(), value, p.dimension().into())?;
         self.values[i] = value;
         Ok(())
+    }
+
+    /// [`Design::set`] for a value an engineer typed: link lengths and masses cannot be negative
+    /// either, and every value lies in its quantity's plausible range.
+    pub fn set_input(&mut self, p: Param, value: f64) -> Result<()> {
+        use crate::limits::Kind;
+        let kind = match p {
+            Param::L(_) => Kind::PositiveLength,
+            Param::M(_) => Kind::Mass,
+            _ => p.dimension().into(),
+        };
+        self.linkage.require_var(p)?;
+        crate::limits::check(&p.to_string(), value, kind)?;
+        self.set(p, value)
+    }
+
+    /// [`Design::set_input`] by name.
+    pub fn set_named_input(&mut self, name: &str, value: f64) -> Result<Param> {
+        let p = self.linkage.parse_param(name)?;
+        self.set_input(p, value)?;
+        Ok(p)
     }
 
     /// Sets a parameter given by name.

@@ -245,6 +245,9 @@ impl Project {
         project.validate_subdivisions()?;
         if let Some(a) = &project.arm {
             a.design().map_err(|e| CoreError::Project(format!("arm: {e}")))?;
+            if let Some(r) = &a.rig {
+                r.validate().map_err(|e| CoreError::Project(format!("arm.rig: {e}")))?;
+            }
         }
         Ok(project)
     }
@@ -255,9 +258,10 @@ impl Project {
         s
     }
 
-    /// Reads a project file.
+    /// Reads a project file: a regular file (never a FIFO or a device, which could block or never
+    /// end) of at most [`MAX_PROJECT_BYTES`].
     pub fn load(path: &Path) -> Result<Project> {
-        let bytes = std::fs::read(path).map_err(|e| io_err(path, e))?;
+        let bytes = read_regular_file(path, MAX_PROJECT_BYTES, "a project file")?;
         let text = String::from_utf8(bytes)
             .map_err(|_| CoreError::Project(format!("{} is not UTF-8 text", path.display())))?;
         Project::from_json_str(&text).map_err(|e| match e {
@@ -283,6 +287,35 @@ fn migrate(value: Value, version: u64) -> Result<Value> {
         ))),
         v => Err(CoreError::Project(format!("version {v} is not a Poise project version (versions start at 1)"))),
     }
+}
+
+/// The largest project file read (a project embeds its bands' test data).
+pub const MAX_PROJECT_BYTES: u64 = 256 << 20;
+
+/// Reads a whole regular file of at most `max` bytes; anything else is refused before reading.
+pub fn read_regular_file(path: &Path, max: u64, what: &str) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let meta = std::fs::metadata(path).map_err(|e| io_err(path, e))?;
+    if !meta.is_file() {
+        let kind = if meta.is_dir() { "a directory" } else { "not a regular file (a pipe, socket or device)" };
+        return Err(CoreError::Io { path: path.display().to_string(), message: format!("is {kind}, not {what}") });
+    }
+    if meta.len() > max {
+        return Err(CoreError::Io {
+            path: path.display().to_string(),
+            message: format!("is {} MiB, larger than {what} may be ({} MiB)", meta.len() >> 20, max >> 20),
+        });
+    }
+    let f = std::fs::File::open(path).map_err(|e| io_err(path, e))?;
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    f.take(max + 1).read_to_end(&mut bytes).map_err(|e| io_err(path, e))?;
+    if bytes.len() as u64 > max {
+        return Err(CoreError::Io {
+            path: path.display().to_string(),
+            message: format!("grew beyond {} MiB while read", max >> 20),
+        });
+    }
+    Ok(bytes)
 }
 
 fn io_err(path: &Path, e: std::io::Error) -> CoreError {

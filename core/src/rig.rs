@@ -93,7 +93,7 @@ pub fn rig_points(t: &Table) -> Result<(Convention, Vec<RigPoint>)> {
                 f_wrist_n: if kind == 'B' { w } else { None },
             });
         }
-        return check(Convention::PaperStates, out);
+        return check(t, Convention::PaperStates, out, &[p1, p2, p3, p4, fe]);
     }
     if col(t, &["plane"]).is_some() {
         let plane = need(t, &["plane"], "plane")?;
@@ -107,7 +107,12 @@ pub fn rig_points(t: &Table) -> Result<(Convention, Vec<RigPoint>)> {
                 "P1" => 90.0,
                 "P2" => 45.0,
                 other => {
-                    return Err(CoreError::Import(format!("rig table row {}: plane `{other}` is not P1 or P2", r + 1)));
+                    return Err(CoreError::Import(format!(
+                        "{}rig table line {}, column `{}`: plane `{other}` is not P1 or P2",
+                        t.origin(),
+                        t.line_of(r),
+                        t.columns[plane].name
+                    )));
                 }
             };
             let wv = w.map(|c| num(c, r)).filter(|v| v.is_finite() && *v != 0.0);
@@ -122,33 +127,70 @@ pub fn rig_points(t: &Table) -> Result<(Convention, Vec<RigPoint>)> {
                 f_wrist_n: wv,
             });
         }
-        return check(Convention::RawTable, out);
+        return check(t, Convention::RawTable, out, &[alpha, x, y, plane, e]);
     }
     Err(CoreError::Import(
         "not a rig table: expected the paper's states (phi1…phi4, type, sequence, elbow, wrist) or the rig's raw table (plane, alpha, x, y, e, w, run)".into(),
     ))
 }
 
-fn check(c: Convention, pts: Vec<RigPoint>) -> Result<(Convention, Vec<RigPoint>)> {
+/// Every reading has its angles and force (`numeric`: the table's columns that φ1, φ2, φ3, φ4
+/// and the elbow force come from),
+/// a type and a run label; a message names the file, the line and the column.
+fn check(t: &Table, c: Convention, pts: Vec<RigPoint>, numeric: &[usize]) -> Result<(Convention, Vec<RigPoint>)> {
+    let at = |i: usize, col: usize| {
+        format!("{}rig table line {}, column `{}`", t.origin(), t.line_of(i), t.columns[col].name)
+    };
     for (i, p) in pts.iter().enumerate() {
-        let ok = [p.phi1_deg, p.phi2_deg, p.phi3_deg, p.phi4_deg, p.f_elbow_n].iter().all(|v| v.is_finite());
-        if !ok {
-            return Err(CoreError::Import(format!("rig table row {}: a non-numeric angle or force", i + 1)));
+        if let Some(&col) = numeric
+            .iter()
+            .find(|&&col| t.columns[col].quantity != Quantity::Text && !t.columns[col].values[i].is_finite())
+        {
+            return Err(CoreError::Import(format!(
+                "{}: the cell is empty (a row cut short?) where an angle or force belongs",
+                at(i, col)
+            )));
+        }
+        let values = [p.phi1_deg, p.phi2_deg, p.phi3_deg, p.phi4_deg, p.f_elbow_n];
+        for (k, (&col, v)) in numeric.iter().zip(values).enumerate() {
+            let kind = if k == 4 { crate::limits::Kind::Force } else { crate::limits::Kind::AngleDeg };
+            if !kind.holds(v) {
+                return Err(CoreError::Import(format!(
+                    "{}: {} is not a plausible {}",
+                    at(i, col),
+                    crate::limits::show(v),
+                    kind.range().3
+                )));
+            }
         }
         if !matches!(p.kind, 'A' | 'B') {
-            return Err(CoreError::Import(format!("rig table row {}: type `{}` is not A or B", i + 1, p.kind)));
+            return Err(CoreError::Import(format!(
+                "{}rig table line {}: type `{}` is not A or B",
+                t.origin(),
+                t.line_of(i),
+                p.kind
+            )));
         }
         let s = p.sequence.as_bytes();
         if !(s.len() == 2 && (s[0] == b'D' || s[0] == b'U') && s[1].is_ascii_digit()) {
             return Err(CoreError::Import(format!(
-                "rig table row {}: run `{}` is not D1, U1, D2 or U2",
-                i + 1,
+                "{}rig table line {}: run `{}` is not D1, U1, D2 or U2",
+                t.origin(),
+                t.line_of(i),
                 p.sequence
+            )));
+        }
+        if let Some(w) = p.f_wrist_n.filter(|w| !crate::limits::Kind::Force.holds(*w)) {
+            return Err(CoreError::Import(format!(
+                "{}rig table line {}: wrist force {} N is not plausible",
+                t.origin(),
+                t.line_of(i),
+                crate::limits::show(w)
             )));
         }
     }
     if pts.is_empty() {
-        return Err(CoreError::Import("the rig table has no readings".into()));
+        return Err(CoreError::Import(format!("{}the rig table has no readings", t.origin())));
     }
     Ok((c, pts))
 }
@@ -299,6 +341,12 @@ pub fn compare(
             }
         };
         let ideal = arm.ideal(rig, p.phi1_deg, p.phi3_deg);
+        if ![ideal.f_a, ideal.f_b1, ideal.f_b2].iter().all(|v| v.is_finite()) {
+            return Err(CoreError::Import(format!(
+                "the reading at φ1 = {}°, φ3 = {}° ({}, {}) has no ideal line there (the type A force is undefined where sin φ3 = 0, and the design must be finite)",
+                p.phi1_deg, p.phi3_deg, p.kind, p.sequence
+            )));
+        }
         let predicted = if bands.is_empty() {
             None
         } else {

@@ -703,9 +703,14 @@ pub fn solve(eqs: &DesignEquations, design: &Design, unknowns: &[Param], opts: &
         SolveMethod::None
     };
     // Report equations in the model's order, whatever group found them.
+    // Each name formatted once (not on every comparison: long chains report thousands).
+    let position: std::collections::HashMap<String, usize> = if dependent.len() + inconsistent.len() > 1 {
+        eqs.equations().iter().enumerate().map(|(i, e)| (e.name(), i)).collect()
+    } else {
+        Default::default()
+    };
     let order = |names: &mut Vec<String>| {
-        let pos = |n: &String| eqs.equations().iter().position(|e| &e.name() == n).unwrap_or(usize::MAX);
-        names.sort_by_key(pos);
+        names.sort_by_cached_key(|n| position.get(n).copied().unwrap_or(usize::MAX));
     };
     order(&mut dependent);
     order(&mut inconsistent);

@@ -157,14 +157,17 @@ impl Scheme {
                 if !ratio_ok(ratio) {
                     return bad(format!("ratio must be between 0 and 1, got {ratio}"));
                 }
-                if !offset.is_finite() || offset == 0.0 {
-                    return bad(format!("offset must be a finite non-zero length, got {offset}"));
+                if !offset.is_finite() || offset == 0.0 || offset.abs() > 1e3 {
+                    return bad(format!(
+                        "offset must be a finite non-zero length of at most 1 km, got {}",
+                        crate::limits::show(offset)
+                    ));
                 }
-                if !plane_ok(plane_rad) {
+                if !(plane_ok(plane_rad) && plane_rad.abs() <= 1e3) {
                     return bad(format!("plane angle must be finite, got {plane_rad}"));
                 }
                 if let Scheme::X { far_offset: Some(f), .. } = self
-                    && !f.is_finite()
+                    && !(f.is_finite() && f.abs() <= 1e3)
                 {
                     return bad(format!("far offset must be a finite length, got {f}"));
                 }
@@ -178,10 +181,13 @@ impl Scheme {
                 if !(2..=1000).contains(&ring) {
                     return bad(format!("a ring needs 2 to 1000 springs, got {ring}"));
                 }
-                if !(radius.is_finite() && radius > 0.0) {
-                    return bad(format!("radius must be a positive length, got {radius}"));
+                if !(radius.is_finite() && radius > 0.0 && radius <= 1e3) {
+                    return bad(format!(
+                        "radius must be a positive length of at most 1 km, got {}",
+                        crate::limits::show(radius)
+                    ));
                 }
-                if !(p_radius.is_finite() && p_radius >= 0.0) {
+                if !(p_radius.is_finite() && (0.0..=1e3).contains(&p_radius)) {
                     return bad(format!("the radius at P must be zero or a positive length, got {p_radius}"));
                 }
             }
@@ -228,7 +234,24 @@ impl Plan {
         Plan { split, children: Vec::new() }
     }
 
-    /// The plan that applies `levels` level by level (every element of a level alike).
+    /// [`Plan::levels`], refused before it is made when the tree it describes would exceed
+    /// [`MAX_LEAVES`] physical springs or [`MAX_FLOATING`] floating parts (the plan grows like
+    /// the tree), or a scheme is invalid.
+    pub fn from_levels(levels: &[Scheme]) -> Result<Option<Plan>> {
+        let (mut floating, mut width) = (0.0f64, 1.0f64);
+        for s in levels {
+            s.validate()?;
+            if matches!(s, Scheme::Serial { .. } | Scheme::X { .. }) {
+                floating += width;
+            }
+            width *= s.elements() as f64;
+            check_counts(width, floating)?;
+        }
+        Ok(Plan::levels(levels))
+    }
+
+    /// The plan that applies `levels` level by level (every element of a level alike). Its size
+    /// grows like the tree's: [`Plan::from_levels`] checks it first.
     pub fn levels(levels: &[Scheme]) -> Option<Plan> {
         let (first, rest) = levels.split_first()?;
         let below = Plan::levels(rest);
@@ -417,7 +440,19 @@ fn check_top(top: &Element) -> Result<()> {
         return Err(CoreError::Subdivision("the virtual spring needs finite attachment points".into()));
     }
     if !(top.k.is_finite() && top.k > 0.0) {
-        return Err(CoreError::Subdivision(format!("the virtual spring needs a positive stiffness, got {}", top.k)));
+        return Err(CoreError::Subdivision(format!(
+            "the virtual spring needs a positive stiffness, got {}",
+            crate::limits::show(top.k)
+        )));
+    }
+    let far = top.p.iter().chain(&top.q).map(|v| v.abs()).fold(0.0, f64::max);
+    if far > 1e3 || top.k > 1e9 {
+        return Err(CoreError::Subdivision(format!(
+            "the virtual spring leaves the range of numbers a mechanism has (attachments within 1 km, \
+             stiffness at most 1e9 N/m): an attachment {} m from the origin, k = {} N/m",
+            crate::limits::show(far),
+            crate::limits::show(top.k)
+        )));
     }
     Ok(())
 }
@@ -443,17 +478,7 @@ fn check_counts(leaves: f64, floating: f64) -> Result<()> {
 /// the top spring, level 1 every element of level 0, and so on (an X-shape of V-shapes of
 /// hollow rings is `[X, V, Hollow]`).
 pub fn build(top: Element, levels: &[Scheme]) -> Result<Node> {
-    // Refuse before the plan (which grows like the tree) is made.
-    let (mut floating, mut width) = (0.0f64, 1.0f64);
-    for s in levels {
-        s.validate()?;
-        if matches!(s, Scheme::Serial { .. } | Scheme::X { .. }) {
-            floating += width;
-        }
-        width *= s.elements() as f64;
-        check_counts(width, floating)?;
-    }
-    match Plan::levels(levels) {
+    match Plan::from_levels(levels)? {
         Some(plan) => build_plan(top, &plan),
         None => {
             check_top(&top)?;

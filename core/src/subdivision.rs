@@ -72,12 +72,21 @@ impl Workspace {
             if !(r[0].is_finite() && r[1].is_finite() && r[0] <= r[1]) {
                 return bad(format!("the range of J{} must be two finite angles, low first", i + 1));
             }
+            // Wider than a few turns is a typo (and would lose the angles' precision).
+            if r[0].abs() > 100.0 || r[1].abs() > 100.0 {
+                return bad(format!(
+                    "the range of J{} ({} to {} rad) reaches beyond ±100 rad (16 turns)",
+                    i + 1,
+                    crate::limits::show(r[0]),
+                    crate::limits::show(r[1])
+                ));
+            }
         }
         if !self.reference_pose_rad.is_empty() && self.reference_pose_rad.len() != joints {
             return bad(format!("a reference pose of {} angles for {joints} joints", self.reference_pose_rad.len()));
         }
-        if self.reference_pose_rad.iter().any(|a| !a.is_finite()) {
-            return bad("the reference pose must be finite angles".into());
+        if self.reference_pose_rad.iter().any(|a| !(a.is_finite() && a.abs() <= 100.0)) {
+            return bad("the reference pose must be finite angles within ±100 rad".into());
         }
         if !(2..=1000).contains(&self.steps) {
             return bad(format!("2 to 1000 steps per joint, got {}", self.steps));
@@ -607,10 +616,13 @@ pub fn validate_limb(l: &Limb, links: usize) -> Result<()> {
     if l.link == 0 || l.link > links {
         return bad(format!("link {} is not in the linkage (1..{links})", l.link));
     }
-    if !(l.radius_m.is_finite() && l.radius_m > 0.0) {
-        return bad(format!("radius must be a positive length, got {}", l.radius_m));
+    if !(l.radius_m.is_finite() && l.radius_m > 0.0 && l.radius_m <= 1e3) {
+        return bad(format!(
+            "radius must be a positive length of at most 1 km, got {}",
+            crate::limits::show(l.radius_m)
+        ));
     }
-    if l.from_m.iter().chain(&l.to_m).any(|v| !v.is_finite()) {
+    if l.from_m.iter().chain(&l.to_m).any(|v| !crate::limits::Kind::Length.holds(*v)) {
         return bad("its axis needs finite points".into());
     }
     Ok(())

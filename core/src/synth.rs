@@ -48,6 +48,31 @@ pub fn complete_design(links: usize, rng: &mut Rng) -> Result<Design> {
     Ok(d)
 }
 
+/// A serial chain of `links` links (link 1 the world) held by two springs from the world to each
+/// moving link, with arm-sized values as in [`complete_design`], and as unknowns every link-side
+/// attachment but the last `by`: the long-chain case of the solver's benchmarks (a linear
+/// system of 4(n − 1) − 1 unknowns in about n² equations).
+pub fn world_spring_chain(links: usize, rng: &mut Rng) -> Result<(Design, Vec<Param>)> {
+    let links = links.max(2);
+    let pairs = (2..=links).flat_map(|u| [SpringPair { from: 1, to: u }, SpringPair { from: 1, to: u }]).collect();
+    let linkage = Linkage::new(links, pairs)?;
+    let springs = linkage.springs().len();
+    let mut d = Design::new(linkage);
+    for u in 2..=links {
+        d.set(Param::L(u), rng.range(0.2, 0.5))?;
+        d.set(Param::M(u), rng.range(0.5, 3.0))?;
+        d.set(Param::Sx(u), rng.range(0.05, 0.3))?;
+    }
+    for j in 1..=springs {
+        d.set(Param::K(j), rng.range(200.0, 1000.0))?;
+        d.set(Param::Ax(j), rng.range(-0.1, 0.1))?;
+        d.set(Param::Ay(j), rng.range(0.05, 0.15))?;
+    }
+    let mut unknowns = distal_attachments(d.linkage());
+    unknowns.pop();
+    Ok((d, unknowns))
+}
+
 /// Every distal attachment (`bx{j}`, `by{j}`) of a design's springs.
 pub fn distal_attachments(linkage: &Linkage) -> Vec<Param> {
     (1..=linkage.springs().len()).flat_map(|j| [Param::Bx(j), Param::By(j)]).collect()

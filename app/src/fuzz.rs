@@ -1,0 +1,167 @@
+//! Fuzz targets: what parses user input, each with its oracle. The mutation fuzzer
+//! (`app/examples/fuzz.rs`, run by `tests/fuzz.sh`) feeds them mutated inputs; the corpus test
+//! (`tests/fuzz_corpus.rs`) replays every input that ever failed, in CI.
+//!
+//! A target returns `Ok` when the input was handled as it should be: a clean error, or a
+//! success whose numbers are all finite. A panic is caught by the caller; so is a hang (a
+//! watchdog in the fuzzer).
+
+use std::ffi::OsString;
+
+use poise_core::import::{ImportOptions, import_reader};
+use poise_core::{Project, finite};
+
+/// What is fuzzed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Target {
+    /// The tabular importer (tensile exports and rig tables alike).
+    Import,
+    /// The project loader (JSON, versions, validation), with an energy check of what loads.
+    Project,
+    /// Rig tables: import, both conventions, the comparison with the reference arm support.
+    Rig,
+    /// The command line: one argument per line of the input.
+    Cli,
+    /// A band record: import, then the hyperelastic fit and the rest of the characterisation.
+    Fit,
+}
+
+impl Target {
+    pub const ALL: [Target; 5] = [Target::Import, Target::Project, Target::Rig, Target::Cli, Target::Fit];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Target::Import => "import",
+            Target::Project => "project",
+            Target::Rig => "rig",
+            Target::Cli => "cli",
+            Target::Fit => "fit",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Target> {
+        Target::ALL.into_iter().find(|t| t.name() == s)
+    }
+
+    /// Runs the target on one input; `Err` names what went wrong (a success with a non-finite
+    /// number, an exit status outside 0–2, a project that does not load again as saved).
+    pub fn run(self, input: &[u8]) -> Result<(), String> {
+        match self {
+            Target::Import => import(input),
+            Target::Project => project(input),
+            Target::Rig => rig(input),
+            Target::Cli => cli(input),
+            Target::Fit => fit(input),
+        }
+    }
+}
+
+fn import(input: &[u8]) -> Result<(), String> {
+    let Ok(t) = import_reader(input, &ImportOptions::default()) else { return Ok(()) };
+    for c in &t.columns {
+        if c.values.len() != t.rows() {
+            return Err(format!("column `{}` has {} values for {} rows", c.name, c.values.len(), t.rows()));
+        }
+        // NaN marks an empty cell; an infinity is never read.
+        if let Some(v) = c.values.iter().find(|v| v.is_infinite()) {
+            return Err(format!("column `{}` holds {v}", c.name));
+        }
+    }
+    if t.lines.len() != t.rows() {
+        return Err(format!("{} line numbers for {} rows", t.lines.len(), t.rows()));
+    }
+    Ok(())
+}
+
+fn project(input: &[u8]) -> Result<(), String> {
+    let Ok(text) = std::str::from_utf8(input) else { return Ok(()) };
+    let Ok(p) = Project::from_json_str(text) else { return Ok(()) };
+    let d = p.design().map_err(|e| format!("loaded, but its design is refused: {e}"))?;
+    finite::check(&d.energy_check(), "energy check").map_err(|e| e.to_string())?;
+    let again = Project::from_json_str(&p.to_json_string()).map_err(|e| format!("saved, it does not load: {e}"))?;
+    if again != p {
+        return Err("saved and loaded again, it differs".into());
+    }
+    Ok(())
+}
+
+fn reference_arm() -> Result<Project, String> {
+    poise_core::examples::example("arm-support").map_err(|e| e.to_string())
+}
+
+fn rig(input: &[u8]) -> Result<(), String> {
+    let Ok(t) = import_reader(input, &ImportOptions::default()) else { return Ok(()) };
+    let Ok((_, points)) = poise_core::rig::rig_points(&t) else { return Ok(()) };
+    let proj = reference_arm()?;
+    let spec = proj.arm.clone().ok_or("the reference project has no arm")?;
+    let arm = spec.design().map_err(|e| e.to_string())?;
+    let rig = spec.rig.unwrap_or(poise_core::arm::Rig { ms_kg: 0.0, ss_m: 0.0 });
+    let Ok(sets) = poise_core::rig::compare(&arm, &rig, &points, &proj.materials, &proj.spring_bands) else {
+        return Ok(());
+    };
+    finite::check(&sets, "compare").map_err(|e| e.to_string())
+}
+
+/// Subcommands the CLI target leaves out: `render` needs a GPU context per run, and `fit-band`
+/// is the fit target's.
+const SKIPPED_COMMANDS: [&str; 1] = ["render"];
+
+fn cli(input: &[u8]) -> Result<(), String> {
+    let text = String::from_utf8_lossy(input);
+    let args: Vec<&str> = text.split('\n').collect();
+    if args.iter().any(|a| SKIPPED_COMMANDS.contains(&a.trim())) || args.len() > 64 {
+        return Ok(());
+    }
+    let argv = std::iter::once(OsString::from("poise")).chain(args.iter().map(OsString::from));
+    let (code, out, err) = crate::cli::run_captured(argv);
+    if !(0..=2).contains(&code) {
+        return Err(format!("exit status {code}"));
+    }
+    if code == 0 && has_non_finite(&out) {
+        return Err(format!("a success printed a non-finite number: {}", out.chars().take(400).collect::<String>()));
+    }
+    if code == 2 && err.trim().is_empty() {
+        return Err("refused without a message".into());
+    }
+    Ok(())
+}
+
+/// Whether text holds `NaN` or `inf` as a word.
+pub fn has_non_finite(text: &str) -> bool {
+    text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).any(|w| w == "NaN" || w == "inf" || w == "nan")
+}
+
+fn fit(input: &[u8]) -> Result<(), String> {
+    use poise_core::band::{BandFitOptions, BandGeometry, ColumnChoice, Model, TensileRecord, characterise};
+    let Ok(t) = import_reader(input, &ImportOptions::default()) else { return Ok(()) };
+    let Ok(rec) = TensileRecord::from_table(&t, &ColumnChoice::default(), 0.08) else { return Ok(()) };
+    let geometry = BandGeometry { length0_m: 0.08, area_m2: 1e-6, strands: 1 };
+    // The model follows the input, so every model meets odd data.
+    let model = Model::ALL[input.len() % Model::ALL.len()];
+    let Ok(c) = characterise(&rec, &geometry, &BandFitOptions { model, ..Default::default() }) else { return Ok(()) };
+    finite::check(&c, "fit").map_err(|e| e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn non_finite_words() {
+        assert!(has_non_finite("x = NaN"));
+        assert!(has_non_finite("[inf, 1]"));
+        assert!(!has_non_finite("info: infinite loop avoided, nano, y_inf"));
+    }
+
+    #[test]
+    fn targets_accept_good_and_bad_input() {
+        for t in Target::ALL {
+            assert_eq!(Target::parse(t.name()), Some(t));
+            assert!(t.run(b"").is_ok(), "{t:?}");
+            assert!(t.run(b"\xff\xfe garbage \x00").is_ok(), "{t:?}");
+        }
+        assert!(Target::Cli.run(b"energy\n--example\npaper1-ex2-case1").is_ok());
+        let p = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/arm-support.poise.json")).unwrap();
+        assert!(Target::Project.run(&p).is_ok());
+    }
+}

@@ -1,0 +1,152 @@
+//! Plausible magnitudes of physical inputs, checked at the edge (CLI flags, project files, GUI
+//! fields, imported cells), so that a finite but absurd value (`m2 = 1e308`) is refused with a
+//! message instead of overflowing later. The ranges are generous: they hold every mechanism from
+//! a watch spring to a crane, and refuse only what no engineer means.
+
+use crate::error::{CoreError, Result};
+use crate::param::Dimension;
+
+/// A kind of physical quantity with its plausible range.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// A position or length (m): |x| ≤ 1 km.
+    Length,
+    /// A length that cannot be negative (m): 0 ≤ x ≤ 1 km.
+    PositiveLength,
+    /// A mass (kg): 0 ≤ m ≤ 10⁶ kg.
+    Mass,
+    /// A stiffness (N/m): |k| ≤ 10⁹ N/m.
+    Stiffness,
+    /// An acceleration (m/s²): |a| ≤ 1000 m/s².
+    Acceleration,
+    /// A force (N): |F| ≤ 10⁷ N.
+    Force,
+    /// An angle (rad): |θ| ≤ 1000 rad (about 160 turns).
+    AngleRad,
+    /// An angle (degrees), as rig tables give them: |θ| ≤ 36 000°.
+    AngleDeg,
+    /// A cross-section (m²): 10⁻¹² m² (a 1 µm square) ≤ A ≤ 1 m².
+    Area,
+    /// A dimensionless ratio or factor: |x| ≤ 10⁶.
+    Ratio,
+    /// A time (s): |t| ≤ 10⁹ s (about 30 years).
+    Time,
+    /// Any other number read from a file (channel counts, angles): |x| ≤ 10¹⁵, so that sums
+    /// and squares of a million of them stay finite.
+    Large,
+}
+
+impl Kind {
+    /// `(lo, hi)` and the unit, for the message.
+    pub fn range(self) -> (f64, f64, &'static str, &'static str) {
+        match self {
+            Kind::Length => (-1e3, 1e3, "m", "length or position"),
+            Kind::PositiveLength => (0.0, 1e3, "m", "length"),
+            Kind::Mass => (0.0, 1e6, "kg", "mass"),
+            Kind::Stiffness => (-1e9, 1e9, "N/m", "stiffness"),
+            Kind::Acceleration => (-1e3, 1e3, "m/s²", "acceleration"),
+            Kind::Force => (-1e7, 1e7, "N", "force"),
+            Kind::AngleRad => (-1e3, 1e3, "rad", "angle"),
+            Kind::AngleDeg => (-36e3, 36e3, "°", "angle"),
+            Kind::Area => (1e-12, 1.0, "m²", "cross-section"),
+            Kind::Ratio => (-1e6, 1e6, "", "ratio"),
+            Kind::Time => (-1e9, 1e9, "s", "time"),
+            Kind::Large => (-1e15, 1e15, "", "number"),
+        }
+    }
+
+    /// Whether `v` lies in the range (finite numbers only).
+    pub fn holds(self, v: f64) -> bool {
+        let (lo, hi, _, _) = self.range();
+        v.is_finite() && (lo..=hi).contains(&v)
+    }
+}
+
+impl From<Dimension> for Kind {
+    fn from(d: Dimension) -> Kind {
+        match d {
+            Dimension::Length => Kind::Length,
+            Dimension::Mass => Kind::Mass,
+            Dimension::Stiffness => Kind::Stiffness,
+            Dimension::Acceleration => Kind::Acceleration,
+        }
+    }
+}
+
+/// `Ok(v)` when `v` is finite and plausible for `kind`; otherwise an error naming `name`, the
+/// value and the range.
+pub fn check(name: &str, v: f64, kind: Kind) -> Result<f64> {
+    if !v.is_finite() {
+        return Err(CoreError::NotFinite { name: name.to_string(), value: v });
+    }
+    if kind.holds(v) {
+        return Ok(v);
+    }
+    let (lo, hi, unit, what) = kind.range();
+    let range = if lo == 0.0 {
+        format!("0 to {}", bound(hi, unit))
+    } else if lo == -hi {
+        format!("at most {} in magnitude", bound(hi, unit))
+    } else {
+        format!("{lo:e} to {}", bound(hi, unit))
+    };
+    let why = if v < 0.0 && lo >= 0.0 { format!("{range}; a {what} cannot be negative") } else { range };
+    Err(CoreError::Implausible {
+        name: name.to_string(),
+        value: with_unit(v, unit),
+        kind: what.to_string(),
+        range: why.trim().to_string(),
+    })
+}
+
+/// Like [`check`], but for the magnitude alone (a negative value of a kind that cannot be
+/// negative passes): for values a computation may produce, such as a solved negative mass.
+pub fn check_magnitude(name: &str, v: f64, kind: Kind) -> Result<f64> {
+    let (lo, hi, _, _) = kind.range();
+    let max = hi.max(-lo);
+    if v.is_finite() && v.abs() <= max {
+        return Ok(v);
+    }
+    if !v.is_finite() {
+        return Err(CoreError::NotFinite { name: name.to_string(), value: v });
+    }
+    let (_, _, unit, what) = kind.range();
+    Err(CoreError::Implausible {
+        name: name.to_string(),
+        value: with_unit(v, unit),
+        kind: what.to_string(),
+        range: format!("at most {} in magnitude", bound(max, unit)),
+    })
+}
+
+/// A range's bound: `1e6 kg`.
+fn bound(v: f64, unit: &str) -> String {
+    let n = if v.abs() >= 1e4 { format!("{v:e}") } else { format!("{v}") };
+    if unit.is_empty() { n } else { format!("{n} {unit}") }
+}
+
+fn with_unit(v: f64, unit: &str) -> String {
+    if unit.is_empty() { show(v) } else { format!("{} {unit}", show(v)) }
+}
+
+/// A number as a message shows it: plain where that is short, in exponent form otherwise.
+pub fn show(v: f64) -> String {
+    if v == 0.0 || (1e-4..1e9).contains(&v.abs()) { format!("{v}") } else { format!("{v:e}") }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_refuse_the_absurd_and_name_it() {
+        assert_eq!(check("L2", 0.3, Kind::PositiveLength).unwrap(), 0.3);
+        let e = check("m2", 1e308, Kind::Mass).unwrap_err().to_string();
+        assert!(e.contains("m2") && e.contains("1e308") && e.contains("mass"), "{e}");
+        let e = check("m1", -1.0, Kind::Mass).unwrap_err().to_string();
+        assert!(e.contains("cannot be negative"), "{e}");
+        assert!(check("A", 1e-320, Kind::Area).is_err());
+        assert!(check("k", f64::NAN, Kind::Stiffness).is_err());
+        assert!(check("x", -1e3, Kind::Length).is_ok() && check("x", -1.01e3, Kind::Length).is_err());
+    }
+}

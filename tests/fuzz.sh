@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The fuzz run (not part of CI's default run): every target for a fixed budget of mutated inputs,
+# seeded, in release mode. Failures are written to tests/fuzz-corpus/TARGET/ (commit them: the
+# corpus test replays them in CI). Usage: bash tests/fuzz.sh [INPUTS_PER_TARGET] [SEED] [TARGET...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+inputs="${1:-1000000}"
+seed="${2:-1}"
+shift $(( $# > 2 ? 2 : $# ))
+targets=("${@:-import project rig cli fit}")
+data="${POISE_SHARED_DATA:-}"
+for d in ../shared/data shared/data ../../shared/data; do
+  [ -z "$data" ] && [ -d "$d/vhb4910" ] && data="$d"
+done
+cargo build --release -p poise-app --example fuzz
+bin=target/release/examples/fuzz
+for t in ${targets[*]}; do
+  case "$t" in
+    import) seeds=(--seeds tests/fuzz-seeds/import --seeds assets/rig-sample-raw.csv --seeds assets/rig-sample-paper-states.csv) ;;
+    project) seeds=(--seeds assets) ;;
+    rig) seeds=(--seeds assets/rig-sample-raw.csv --seeds assets/rig-sample-paper-states.csv) ;;
+    cli) seeds=(--seeds tests/fuzz-seeds/cli) ;;
+    fit) seeds=(--seeds tests/fuzz-seeds/import) ;;
+    *) echo "tests/fuzz.sh: unknown target $t" >&2; exit 2 ;;
+  esac
+  # The real tensile exports (their first 16 KiB) seed the importer and the fit where present.
+  if [ -n "$data" ] && { [ "$t" = import ] || [ "$t" = fit ]; }; then
+    seeds+=(--seeds "$data/vhb4910")
+  fi
+  n="$inputs"
+  # A fit costs milliseconds: a tenth of the budget.
+  [ "$t" = fit ] && n=$(( inputs / 10 ))
+  "$bin" --target "$t" --inputs "$n" --seed "$seed" "${seeds[@]}" --corpus tests/fuzz-corpus
+done
