@@ -715,3 +715,158 @@ fn subdivision_band_counts_reach_the_drawing() {
     assert_eq!(wb.doc.materials().len(), 1);
     assert!(wb.message.is_error && wb.message.text.contains("spring 1"), "{}", wb.message.text);
 }
+
+#[test]
+fn open_without_a_native_dialog_goes_through_the_file_browser() {
+    let dir = temp("browser");
+    let path = dir.join("chosen.poise.json");
+    let mut src = case4();
+    src.doc.set_param(Param::M(3), 2.25);
+    src.save_to(&path).unwrap();
+    let wb = Workbench::with_default_project(prefs());
+    assert!(!wb.native_dialogs);
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::O);
+    h.run_ok();
+    assert!(h.state().files.is_some(), "Ctrl+O opens Poise's own browser");
+    h.get_by_label("Open project");
+    let field = h.get_by_label("File name");
+    field.click();
+    field.type_text(path.to_str().unwrap());
+    h.run_ok();
+    h.get_by_role_and_label(egui::accesskit::Role::Button, "Open").click();
+    h.run_ok();
+    assert!(h.state().files.is_none(), "the browser closes");
+    assert_eq!(h.state().doc.design().get(Param::M(3)), 2.25, "{}", h.state().message.text);
+    assert_eq!(h.state().doc.path(), Some(path.as_path()));
+    // A name that is no file keeps the browser open with the reason, the project untouched.
+    h.state_mut().run(poise_app::commands::Command::Open);
+    h.run_ok();
+    let b = h.state_mut().files.as_mut().unwrap();
+    b.input = "missing.poise.json".into();
+    assert!(b.choose().is_none() && b.error.as_deref().is_some_and(|e| e.contains("not a file")));
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn a_long_message_never_overlaps_the_balance_readout() {
+    let mut wb = case4();
+    let long = format!("Could not open {}: {}", "/a/very/long/path/".repeat(8), "a diagnosis that goes on ".repeat(10));
+    wb.error(long.clone());
+    let mut h = harness(wb, [1024.0, 700.0], PanelKind::All);
+    h.run_ok();
+    let badge = h.get_by_label("BALANCED").rect();
+    let readout = h.query_by_label_contains("energy spread").unwrap().rect();
+    let msg = h.query_by_label_contains("a diagnosis that goes on").unwrap().rect();
+    assert!(
+        !msg.intersects(badge) && !msg.intersects(readout),
+        "message {msg:?} over badge {badge:?} / readout {readout:?}"
+    );
+    assert!(msg.right() <= 1024.0 + 0.5, "{msg:?}");
+    // Recent files are absolute.
+    let mut p = poise_app::prefs::Preferences::default();
+    p.add_recent(std::path::Path::new("assets/x.poise.json"));
+    assert!(p.recent_files[0].is_absolute(), "{:?}", p.recent_files);
+}
+
+#[test]
+fn the_arm_form_follows_an_edit_of_the_linkage() {
+    let wb = arm_workbench();
+    let arm = wb.doc.arm().unwrap().design().unwrap();
+    assert_eq!(arm.linkage_deviation(wb.doc.design()).unwrap(), Vec::<String>::new(), "the default follows its arm");
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    h.get_by_label_contains("upper arm: balance error +0.0000");
+    // Move A1 (an edit of the linkage, as a drag in the editor makes it).
+    let a1 = h.state().doc.design().get(Param::Ax(1));
+    h.state_mut().doc.set_param(Param::Ax(1), a1 + 0.02);
+    h.state_mut().refresh();
+    h.run_ok();
+    let summary = h.state().live.summary.clone().unwrap();
+    assert!(!summary.balanced);
+    h.get_by_label("UNBALANCED");
+    h.get_by_label_contains("edited away from these arm parameters (ax1)");
+    // The form shows the status bar's numbers: the linkage's residual torque per joint.
+    let j1 = summary.energy.joint_torques[0];
+    assert!(j1 > 1e-3 && (summary.energy.max_joint_torque - j1.max(summary.energy.joint_torques[1])).abs() < 1e-12);
+    h.get_by_label_contains(&format!("shoulder J1: residual torque up to {j1:.4}"));
+    assert!(h.query_by_label_contains("upper arm: balance error").is_none(), "no stale zero");
+    // Undo: both agree on balance again.
+    h.state_mut().run(poise_app::commands::Command::Undo);
+    h.run_ok();
+    h.get_by_label("BALANCED");
+    h.get_by_label_contains("upper arm: balance error +0.0000");
+}
+
+#[test]
+fn help_and_about_stay_below_the_menu_bar() {
+    let mut wb = case4();
+    wb.run(poise_app::commands::Command::ShowHelp);
+    wb.run(poise_app::commands::Command::ShowAbout);
+    let mut h = harness(wb, [1024.0, 700.0], PanelKind::All);
+    h.run_ok();
+    let menu = h.get_by_label("Help").rect();
+    h.get_by_label_contains(&format!("Poise {}", env!("CARGO_PKG_VERSION")));
+    h.get_by_label_contains("quartered circle: a centre of mass");
+    let top = h.query_all_by_label("Keyboard shortcuts").map(|n| n.rect().top()).fold(f32::INFINITY, f32::min);
+    assert!(top >= menu.bottom(), "help window at {top} over the menu bar {menu:?}");
+}
+
+#[test]
+fn an_underdetermined_solve_offers_the_free_unknowns() {
+    let mut wb = case4();
+    wb.apply(poise_app::workbench::Action::SetUnknown(Param::Ax(2), true));
+    wb.apply(poise_app::workbench::Action::SetUnknown(Param::Ay(2), true));
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    h.state_mut().run(poise_app::commands::Command::Solve);
+    wait_for_solve(&mut h);
+    let free = h.state().solve_free.clone();
+    assert!(!free.is_empty(), "{:?}", h.state().diagnosis);
+    let first = h.state().diagnosis[0].clone();
+    assert!(first.contains("Mark one of them known") && !first.contains("--set"), "{first}");
+    assert!(h.state().diagnosis.iter().all(|l| !l.contains("--set")));
+    assert!(h.state().message.text.contains("see Parameters") && !h.state().message.text.contains("--set"));
+    // Clicking a free unknown marks it known and clears the diagnosis.
+    let p = free[0];
+    h.get_by_role_and_label(egui::accesskit::Role::Button, &p.to_string()).click();
+    h.run_ok();
+    assert!(!h.state().doc.is_unknown(p));
+    assert!(h.state().diagnosis.is_empty() && h.state().solve_free.is_empty());
+}
+
+/// Labels on the canvas never overlap each other and stay inside it, also in a crowded design.
+#[test]
+fn crowded_labels_do_not_collide() {
+    let mut wb = case4();
+    // Attachments and centres of mass bunched together near the joints.
+    for (p, v) in [
+        (Param::Ax(1), 0.0),
+        (Param::Ay(1), 0.01),
+        (Param::Ax(2), 0.29),
+        (Param::Ay(2), 0.01),
+        (Param::Bx(1), 0.01),
+        (Param::By(1), 0.0),
+        (Param::Bx(2), 0.02),
+        (Param::By(2), 0.01),
+        (Param::Sx(2), 0.28),
+        (Param::Sx(3), 0.03),
+    ] {
+        wb.doc.set_param(p, v);
+    }
+    wb.refresh();
+    let mut h = harness(wb, [1024.0, 700.0], PanelKind::All);
+    h.run_ok();
+    let canvas = h.state().view.editor_rect.unwrap();
+    let rects: Vec<egui::Rect> = h
+        .ctx
+        .data(|d| d.get_temp(egui::Id::unique(poise_app::panels::editor::LABEL_RECTS)))
+        .expect("the editor records its labels");
+    assert!(rects.len() >= 10, "{} labels", rects.len());
+    for (i, a) in rects.iter().enumerate() {
+        assert!(canvas.contains_rect(*a), "label {a:?} leaves the canvas {canvas:?}");
+        for b in &rects[i + 1..] {
+            let o = a.intersect(*b);
+            assert!(!o.is_positive() || o.area() < 1.0, "labels {a:?} and {b:?} overlap");
+        }
+    }
+    snapshot(&mut h, "window_crowded_labels");
+}

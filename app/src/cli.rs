@@ -290,8 +290,27 @@ pub fn check_gui_file(path: &std::path::Path) -> Result<()> {
 }
 
 fn run_render(project: Option<&std::path::Path>, out: &std::path::Path, size: &str, panel: &str) -> Result<i32> {
-    let size = crate::render::parse_size(size)?;
-    let panel: crate::workbench::PanelKind = panel.parse()?;
+    let size_px = crate::render::parse_size(size)?;
+    let panel_kind: crate::workbench::PanelKind = panel.parse()?;
+    // Mesa's device-select Vulkan layer tries a Wayland connection and prints `XDG_RUNTIME_DIR is
+    // invalid` on a headless machine, although the render succeeds. Without a runtime directory
+    // the render runs in a child with that layer off (the variable Mesa documents for it).
+    let runtime_ok = std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|d| std::path::Path::new(&d).is_dir());
+    if !runtime_ok
+        && std::env::var_os("NODEVICE_SELECT").is_none()
+        && let Ok(exe) = std::env::current_exe()
+    {
+        let mut cmd = std::process::Command::new(exe);
+        cmd.arg("render");
+        if let Some(p) = project {
+            cmd.arg(p);
+        }
+        cmd.arg("--out").arg(out).arg("--size").arg(size).arg("--panel").arg(panel).env("NODEVICE_SELECT", "1");
+        if let Ok(status) = cmd.status() {
+            return Ok(status.code().unwrap_or(1));
+        }
+    }
+    let (size, panel) = (size_px, panel_kind);
     crate::render::render_png(project, out, size, panel)?;
     say!("wrote {}", out.display());
     Ok(0)
@@ -935,11 +954,11 @@ fn run_subdivide(a: &SubdivideArgs<'_>) -> Result<i32> {
         }
     }
     say!(
-        "check over {} rigid motions: force error {:.2e}, moment error {:.2e}; exact {}",
+        "check over {} rigid motions: force error {:.2e}, moment error {:.2e}; {}",
         check.poses,
         check.max_force_error,
         check.max_moment_error,
-        check.exact_when
+        check.exactness()
     );
     Ok(0)
 }

@@ -21,6 +21,7 @@ pub enum Command {
     ToggleAnimate,
     ToggleTheme,
     ShowHelp,
+    ShowAbout,
     ViewLinkage,
     ViewBands,
     ViewMeasurements,
@@ -28,7 +29,7 @@ pub enum Command {
 }
 
 impl Command {
-    pub const ALL: [Command; 20] = [
+    pub const ALL: [Command; 21] = [
         Command::New,
         Command::Open,
         Command::Save,
@@ -45,6 +46,7 @@ impl Command {
         Command::ToggleAnimate,
         Command::ToggleTheme,
         Command::ShowHelp,
+        Command::ShowAbout,
         Command::ViewLinkage,
         Command::ViewBands,
         Command::ViewMeasurements,
@@ -69,6 +71,7 @@ impl Command {
             Command::ToggleAnimate => "Animate",
             Command::ToggleTheme => "Dark / light theme",
             Command::ShowHelp => "Keyboard shortcuts",
+            Command::ShowAbout => "About Poise",
             Command::ViewLinkage => "Linkage",
             Command::ViewBands => "Bands",
             Command::ViewMeasurements => "Measurements",
@@ -94,6 +97,7 @@ impl Command {
             Command::ToggleAnimate => "Sweep the joints to watch the design stay put",
             Command::ToggleTheme => "Switch between the dark and the light theme",
             Command::ShowHelp => "List the keyboard shortcuts and editor gestures",
+            Command::ShowAbout => "The version, and what the editor's symbols and colours mean",
             Command::ViewLinkage => "The linkage editor",
             Command::ViewBands => "Characterise rubber bands and make springs of them",
             Command::ViewMeasurements => "Compare test-rig readings with the ideal lines",
@@ -120,6 +124,7 @@ impl Command {
             Command::ToggleAnimate => Some(KeyboardShortcut::new(Modifiers::NONE, Key::A)),
             Command::ToggleTheme => None,
             Command::ShowHelp => Some(KeyboardShortcut::new(Modifiers::NONE, Key::F1)),
+            Command::ShowAbout => None,
             Command::ViewLinkage => cmd(Key::Num1),
             Command::ViewBands => cmd(Key::Num2),
             Command::ViewMeasurements => cmd(Key::Num3),

@@ -41,9 +41,12 @@ impl Default for Preferences {
 
 impl Preferences {
     /// Puts `path` first in the recent files.
+    /// Remembers a file, by its absolute path (a relative one would point elsewhere once Poise
+    /// starts from another folder).
     pub fn add_recent(&mut self, path: &Path) {
-        self.recent_files.retain(|p| p != path);
-        self.recent_files.insert(0, path.to_path_buf());
+        let path = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+        self.recent_files.retain(|p| *p != path);
+        self.recent_files.insert(0, path);
         self.recent_files.truncate(MAX_RECENT);
     }
 }

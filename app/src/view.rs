@@ -43,11 +43,15 @@ pub struct CanvasView {
     pub px_per_m: f64,
     /// Fit to view on the next frame (after loading, on request).
     pub fit_pending: bool,
+    /// Fit on the next frame only if the linkage does not lie inside the canvas (after a solve).
+    pub fit_if_outside: bool,
+    /// The canvas size last drawn (a resize re-fits).
+    pub last_size: Option<[f32; 2]>,
 }
 
 impl Default for CanvasView {
     fn default() -> Self {
-        CanvasView { center_m: [0.0, 0.0], px_per_m: 800.0, fit_pending: true }
+        CanvasView { center_m: [0.0, 0.0], px_per_m: 800.0, fit_pending: true, fit_if_outside: false, last_size: None }
     }
 }
 
@@ -130,6 +134,7 @@ pub struct ViewState {
     /// The joint swept by the energy plot (1-based).
     pub sweep_joint: usize,
     pub show_help: bool,
+    pub show_about: bool,
     /// The "add spring" dialog: chosen links.
     pub add_spring: Option<(usize, usize)>,
     /// Where the editor canvas was last drawn (screen points).
@@ -149,6 +154,7 @@ impl ViewState {
             anim_base_deg: Vec::new(),
             sweep_joint: 1,
             show_help: false,
+            show_about: false,
             add_spring: None,
             editor_rect: None,
         }

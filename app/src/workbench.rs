@@ -13,6 +13,7 @@ use crate::commands::Command;
 use crate::document::Document;
 use crate::live::LiveAnalysis;
 use crate::panels;
+use crate::panels::files::{FileBrowser, FilePurpose};
 use crate::prefs::Preferences;
 use crate::undo::{Edit, ParamChange};
 use crate::view::{Selection, ViewState};
@@ -49,6 +50,11 @@ pub enum Action {
     MeasureExportPng,
     /// Subdivisions, limbs or workspace changed in the Subdivision tab (label, new state).
     SetSubdivision(String, Box<crate::undo::SubdivisionState>),
+    /// Pick a file for a purpose (native dialog, else Poise's own browser).
+    Browse(FilePurpose),
+    /// The file browser's choice.
+    FileChosen(FilePurpose, PathBuf),
+    FileCancelled,
 }
 
 /// The workbench's main views.
@@ -139,6 +145,25 @@ pub enum Pending {
     Close,
 }
 
+/// A solve's diagnosis as the workbench says it: for an under-determined solve, what to do in
+/// the Parameters panel (not the CLI's `--set`), with the free unknowns offered there as buttons.
+pub fn gui_diagnosis(r: &SolveReport) -> Vec<String> {
+    let mut lines = r.diagnosis();
+    if r.status == poise_core::SolveStatus::Underdetermined {
+        let family = r.energy.balanced;
+        lines.retain(|l| !l.starts_with("the values shown are one balanced design"));
+        lines[0] = format!(
+            "underdetermined: {} independent equations for {} unknowns, so a family of designs balances{}; \
+             unknowns left free: {}. Mark one of them known to pick one:",
+            r.rank,
+            r.unknowns.len(),
+            if family { " (the values shown are one of them)" } else { "" },
+            r.free.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(", ")
+        );
+    }
+    lines
+}
+
 /// The embedded default project: the reference arm support, balanced.
 pub fn default_project() -> Project {
     examples::example("arm-support").unwrap_or_else(|_| case4_project())
@@ -177,10 +202,15 @@ pub struct Workbench {
     pub message: Message,
     /// The diagnosis of the last solve, in words.
     pub diagnosis: Vec<String>,
+    /// The unknowns an under-determined solve left free (offered to be marked known).
+    pub solve_free: Vec<Param>,
     solve_job: Option<SolveJob>,
     pub pending: Option<Pending>,
-    /// Use native file dialogs (off in tests and headless rendering).
+    /// Use native file dialogs (off in tests and headless rendering, and once one turned out
+    /// not to exist: then Poise's own browser serves).
     pub native_dialogs: bool,
+    /// Poise's own file browser, while it is open.
+    pub files: Option<FileBrowser>,
     /// Close without asking again (after the user said so).
     pub close_confirmed: bool,
     pub tab: Tab,
@@ -205,9 +235,11 @@ impl Workbench {
             prefs,
             message: Message::default(),
             diagnosis: Vec::new(),
+            solve_free: Vec::new(),
             solve_job: None,
             pending: None,
             native_dialogs: false,
+            files: None,
             close_confirmed: false,
             tab: Tab::Linkage,
             bands: Default::default(),
@@ -279,7 +311,14 @@ impl Workbench {
                 Ok(())
             }
             Err(e) => {
-                self.error(format!("Could not open {}: {e:#}", path.display()));
+                // The core's message names the file already.
+                let text = format!("{e:#}");
+                let shown = path.display().to_string();
+                self.error(if text.contains(&shown) {
+                    format!("Could not open {text}")
+                } else {
+                    format!("Could not open {shown}: {text}")
+                });
                 Err(e)
             }
         }
@@ -292,6 +331,7 @@ impl Workbench {
         let links = self.doc.design().linkage().links();
         self.view = ViewState::new(links);
         self.diagnosis.clear();
+        self.solve_free.clear();
         self.solve_job = None;
         self.refresh();
     }
@@ -338,21 +378,64 @@ impl Workbench {
         }
     }
 
-    fn pick_open(&mut self) -> Option<PathBuf> {
-        if !self.native_dialogs {
-            self.error("No file dialog available here; pass the file on the command line or drop it on the window");
-            return None;
+    /// Picks a file for `purpose`: the native dialog where there is one, otherwise (or when it
+    /// returns at once without asking: no portal, a bare X server) Poise's own browser, with one
+    /// message saying so. The choice arrives through [`Workbench::file_chosen`].
+    pub fn browse(&mut self, purpose: FilePurpose) {
+        let name = match purpose {
+            FilePurpose::SaveProject => {
+                format!("{}.poise.json", self.doc.name().trim_end_matches(".json").trim_end_matches(".poise"))
+            }
+            FilePurpose::ExportBandsCsv => "band-fit.csv".into(),
+            FilePurpose::ExportBandsPng => "band-fit.png".into(),
+            FilePurpose::ExportMeasureCsv => "rig-comparison.csv".into(),
+            FilePurpose::ExportMeasurePng => "rig-comparison.png".into(),
+            _ => String::new(),
+        };
+        let dir = self.doc.path().and_then(Path::parent).filter(|d| !d.as_os_str().is_empty()).map(Path::to_path_buf);
+        if self.native_dialogs {
+            let started = std::time::Instant::now();
+            let mut d = rfd::FileDialog::new().add_filter(purpose.title(), purpose.extensions());
+            if let Some(dir) = &dir {
+                d = d.set_directory(dir);
+            }
+            let picked = if purpose.writes() { d.set_file_name(&name).save_file() } else { d.pick_file() };
+            match picked {
+                Some(p) => return self.file_chosen(purpose, p),
+                // A person takes longer than this to cancel: no dialog was shown.
+                None if started.elapsed() < std::time::Duration::from_millis(250) => {
+                    self.native_dialogs = false;
+                    self.info("No native file dialog here: Poise's own file browser opens instead");
+                }
+                None => return,
+            }
         }
-        rfd::FileDialog::new().add_filter("Poise project", &["json"]).pick_file()
+        self.files = Some(FileBrowser::new(purpose, dir, &name));
     }
 
-    fn pick_save(&mut self) -> Option<PathBuf> {
-        if !self.native_dialogs {
-            self.error("No file dialog available here; the project can be saved through the project API");
-            return None;
+    /// Carries out what a file was picked for.
+    pub fn file_chosen(&mut self, purpose: FilePurpose, p: PathBuf) {
+        self.files = None;
+        match purpose {
+            FilePurpose::OpenProject => self.guarded(Pending::Open(p)),
+            FilePurpose::SaveProject => {
+                let _ = self.save_to(&p);
+            }
+            FilePurpose::ImportBands => self.bands_import(&p),
+            FilePurpose::ImportRig => self.apply(Action::MeasureImport(p)),
+            FilePurpose::ExportBandsCsv => {
+                let _ = self.export_curve_csv(&p);
+            }
+            FilePurpose::ExportBandsPng => {
+                let _ = self.export_bands_png(&p);
+            }
+            FilePurpose::ExportMeasureCsv => {
+                let _ = self.export_measurements_csv(&p);
+            }
+            FilePurpose::ExportMeasurePng => {
+                let _ = self.export_panel_png(&p, PanelKind::Measurements);
+            }
         }
-        let name = format!("{}.poise.json", self.doc.name().trim_end_matches(".json").trim_end_matches(".poise"));
-        rfd::FileDialog::new().add_filter("Poise project", &["json"]).set_file_name(name).save_file()
     }
 
     // ---- commands ----
@@ -360,22 +443,14 @@ impl Workbench {
     pub fn run(&mut self, cmd: Command) {
         match cmd {
             Command::New => self.guarded(Pending::New),
-            Command::Open => {
-                if let Some(p) = self.pick_open() {
-                    self.guarded(Pending::Open(p));
-                }
-            }
+            Command::Open => self.browse(FilePurpose::OpenProject),
             Command::Save => match self.doc.path().map(Path::to_path_buf) {
                 Some(p) => {
                     let _ = self.save_to(&p);
                 }
                 None => self.run(Command::SaveAs),
             },
-            Command::SaveAs => {
-                if let Some(p) = self.pick_save() {
-                    let _ = self.save_to(&p);
-                }
-            }
+            Command::SaveAs => self.browse(FilePurpose::SaveProject),
             Command::Quit => self.guarded(Pending::Close),
             Command::Undo => {
                 let label = self.doc.undo_stack().next_undo().map(Edit::label);
@@ -428,6 +503,7 @@ impl Workbench {
             }
             Command::ToggleTheme => self.prefs.dark_mode = !self.prefs.dark_mode,
             Command::ShowHelp => self.view.show_help = !self.view.show_help,
+            Command::ShowAbout => self.view.show_about = !self.view.show_about,
             Command::ViewLinkage | Command::ViewBands | Command::ViewMeasurements | Command::ViewSubdivision => {
                 if let Some(t) = cmd.tab() {
                     self.tab = t;
@@ -445,6 +521,9 @@ impl Workbench {
             Action::SetUnknown(p, u) => {
                 if self.doc.is_unknown(p) != u {
                     self.doc.apply(Edit::SetUnknown { param: p, unknown: u });
+                    // The last solve's diagnosis was about other unknowns.
+                    self.diagnosis.clear();
+                    self.solve_free.clear();
                 }
             }
             Action::Select(s) => self.view.selection = s,
@@ -512,16 +591,8 @@ impl Workbench {
                     );
                 }
             }
-            Action::BandsExportCsv => {
-                if let Some(p) = self.pick_export("csv") {
-                    let _ = self.export_curve_csv(&p);
-                }
-            }
-            Action::BandsExportPng => {
-                if let Some(p) = self.pick_export("png") {
-                    let _ = self.export_bands_png(&p);
-                }
-            }
+            Action::BandsExportCsv => self.browse(FilePurpose::ExportBandsCsv),
+            Action::BandsExportPng => self.browse(FilePurpose::ExportBandsPng),
             Action::SetArm(name, v) => self.set_arm_param(&name, v),
             Action::SolveArm(unknowns) => self.solve_arm(&unknowns),
             Action::MeasureImport(p) if p.as_os_str().is_empty() => {
@@ -536,30 +607,17 @@ impl Workbench {
                 });
             }
             Action::MeasureRecompute => self.recompute_measurements(),
-            Action::MeasureExportCsv => {
-                if let Some(p) = self.pick_export("csv") {
-                    let _ = self.export_measurements_csv(&p);
-                }
-            }
-            Action::MeasureExportPng => {
-                if let Some(p) = self.pick_export("png") {
-                    let _ = self.export_panel_png(&p, PanelKind::Measurements);
-                }
-            }
+            Action::MeasureExportCsv => self.browse(FilePurpose::ExportMeasureCsv),
+            Action::MeasureExportPng => self.browse(FilePurpose::ExportMeasurePng),
+            Action::Browse(purpose) => self.browse(purpose),
+            Action::FileChosen(purpose, p) => self.file_chosen(purpose, p),
+            Action::FileCancelled => self.files = None,
             Action::SetSubdivision(label, state) => self.set_subdivision(&label, *state),
         }
         self.refresh();
     }
 
     // ---- bands ----
-
-    fn pick_export(&mut self, ext: &str) -> Option<PathBuf> {
-        if !self.native_dialogs {
-            self.error("No file dialog available here; export through the workbench API");
-            return None;
-        }
-        rfd::FileDialog::new().add_filter(ext, &[ext]).set_file_name(format!("band-fit.{ext}")).save_file()
-    }
 
     fn selected_material(&self) -> Result<&poise_core::material::Material> {
         self.doc.materials().get(self.bands.selected).context("no band material: import a test and fit it first")
@@ -854,7 +912,9 @@ impl Workbench {
         }
         match result {
             Ok(r) => {
-                self.diagnosis = r.diagnosis();
+                self.diagnosis = gui_diagnosis(&r);
+                self.solve_free =
+                    if r.status == poise_core::SolveStatus::Underdetermined { r.free.clone() } else { Vec::new() };
                 if r.is_solved() {
                     let changes: Vec<ParamChange> = r
                         .solution
@@ -862,10 +922,11 @@ impl Workbench {
                         .map(|&(param, new)| ParamChange { param, old: self.doc.design().get(param), new })
                         .collect();
                     self.doc.apply(Edit::SetParams(changes));
+                    self.view.canvas.fit_if_outside = true;
                     self.info(format!("Solved and verified: energy spread {:.2e} J", r.energy.energy_spread));
                 } else {
-                    let first = self.diagnosis.first().cloned().unwrap_or_default();
-                    self.error(format!("Not solved, design unchanged: {first}"));
+                    // The Parameters panel says why, once; the status bar only that it did not.
+                    self.error(format!("Not solved ({}), design unchanged: see Parameters", r.status.as_str()));
                 }
             }
             Err(e) => {
@@ -918,8 +979,13 @@ impl Workbench {
             egui::Panel::right("inspector").resizable(true).default_size(230.0).show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     if self.doc.arm().is_some() {
-                        panels::arm::ArmPanel { doc: &self.doc, view: &mut self.arm_view, actions: &mut actions }
-                            .ui(ui);
+                        panels::arm::ArmPanel {
+                            doc: &self.doc,
+                            live: &self.live,
+                            view: &mut self.arm_view,
+                            actions: &mut actions,
+                        }
+                        .ui(ui);
                         ui.separator();
                     }
                     panels::inspector::Inspector { doc: &self.doc, view: &self.view, actions: &mut actions }.ui(ui);
@@ -971,6 +1037,7 @@ impl Workbench {
         panels::parameters::ParametersPanel {
             doc: &self.doc,
             diagnosis: &self.diagnosis,
+            free: &self.solve_free,
             progress: self.solve_progress(),
             actions,
         }

@@ -306,6 +306,23 @@ impl ArmDesign {
     /// The same design as a general linkage (links 2 and 3 the upper and lower arm; springs 1
     /// (top) and 2 (bottom) from the world to the lower arm). Returns the design and a note when
     /// α ≠ 0.
+    /// The parameters in which `design` differs from this arm's linkage ([`ArmDesign::as_linkage`]),
+    /// by name: empty while the linkage follows the arm's parameters, otherwise the ones an edit
+    /// of the linkage itself moved (the arm form then no longer describes it).
+    pub fn linkage_deviation(&self, design: &Design) -> Result<Vec<String>> {
+        let (mine, _) = self.as_linkage()?;
+        if mine.linkage() != design.linkage() {
+            return Ok(vec!["the links and springs".to_string()]);
+        }
+        Ok(mine
+            .named_values()
+            .into_iter()
+            .zip(design.values())
+            .filter(|((_, a), b)| (a - *b).abs() > 1e-12 * (1.0 + a.abs().max(b.abs())))
+            .map(|((p, _), _)| p.to_string())
+            .collect())
+    }
+
     pub fn as_linkage(&self) -> Result<(Design, Option<String>)> {
         let v = |n| self.get(n);
         let (f, k, b, c, d, a) = (v("f"), v("k"), v("b"), v("c"), v("d"), v("alpha"));

@@ -112,6 +112,19 @@ struct Compound<'a> {
 
 type R = std::result::Result<(), NonFinite>;
 
+fn compound(w: &mut Walker) -> Compound<'_> {
+    Compound { w, index: 0, key: None }
+}
+
+/// Values that hold no number: nothing to check.
+macro_rules! ignored {
+    ($($method:ident: $t:ty),*) => {$(
+        fn $method(self, _: $t) -> R {
+            Ok(())
+        }
+    )*};
+}
+
 impl<'a> ser::Serializer for &'a mut Walker {
     type Ok = ();
     type Error = NonFinite;
@@ -123,47 +136,25 @@ impl<'a> ser::Serializer for &'a mut Walker {
     type SerializeStruct = Compound<'a>;
     type SerializeStructVariant = Compound<'a>;
 
-    fn serialize_bool(self, _: bool) -> R {
-        Ok(())
-    }
-    fn serialize_i8(self, _: i8) -> R {
-        Ok(())
-    }
-    fn serialize_i16(self, _: i16) -> R {
-        Ok(())
-    }
-    fn serialize_i32(self, _: i32) -> R {
-        Ok(())
-    }
-    fn serialize_i64(self, _: i64) -> R {
-        Ok(())
-    }
-    fn serialize_u8(self, _: u8) -> R {
-        Ok(())
-    }
-    fn serialize_u16(self, _: u16) -> R {
-        Ok(())
-    }
-    fn serialize_u32(self, _: u32) -> R {
-        Ok(())
-    }
-    fn serialize_u64(self, _: u64) -> R {
-        Ok(())
-    }
+    ignored!(
+        serialize_bool: bool,
+        serialize_i8: i8,
+        serialize_i16: i16,
+        serialize_i32: i32,
+        serialize_i64: i64,
+        serialize_u8: u8,
+        serialize_u16: u16,
+        serialize_u32: u32,
+        serialize_u64: u64,
+        serialize_char: char,
+        serialize_str: &str,
+        serialize_bytes: &[u8]
+    );
     fn serialize_f32(self, v: f32) -> R {
         self.float(v as f64)
     }
     fn serialize_f64(self, v: f64) -> R {
         self.float(v)
-    }
-    fn serialize_char(self, _: char) -> R {
-        Ok(())
-    }
-    fn serialize_str(self, _: &str) -> R {
-        Ok(())
-    }
-    fn serialize_bytes(self, _: &[u8]) -> R {
-        Ok(())
     }
     fn serialize_none(self) -> R {
         Ok(())
@@ -187,13 +178,13 @@ impl<'a> ser::Serializer for &'a mut Walker {
         self.nested(var.to_string(), v)
     }
     fn serialize_seq(self, _: Option<usize>) -> std::result::Result<Compound<'a>, NonFinite> {
-        Ok(Compound { w: self, index: 0, key: None })
+        Ok(compound(self))
     }
     fn serialize_tuple(self, _: usize) -> std::result::Result<Compound<'a>, NonFinite> {
-        Ok(Compound { w: self, index: 0, key: None })
+        Ok(compound(self))
     }
     fn serialize_tuple_struct(self, _: &'static str, _: usize) -> std::result::Result<Compound<'a>, NonFinite> {
-        Ok(Compound { w: self, index: 0, key: None })
+        Ok(compound(self))
     }
     fn serialize_tuple_variant(
         self,
@@ -202,13 +193,13 @@ impl<'a> ser::Serializer for &'a mut Walker {
         _: &'static str,
         _: usize,
     ) -> std::result::Result<Compound<'a>, NonFinite> {
-        Ok(Compound { w: self, index: 0, key: None })
+        Ok(compound(self))
     }
     fn serialize_map(self, _: Option<usize>) -> std::result::Result<Compound<'a>, NonFinite> {
-        Ok(Compound { w: self, index: 0, key: None })
+        Ok(compound(self))
     }
     fn serialize_struct(self, _: &'static str, _: usize) -> std::result::Result<Compound<'a>, NonFinite> {
-        Ok(Compound { w: self, index: 0, key: None })
+        Ok(compound(self))
     }
     fn serialize_struct_variant(
         self,
@@ -217,7 +208,7 @@ impl<'a> ser::Serializer for &'a mut Walker {
         _: &'static str,
         _: usize,
     ) -> std::result::Result<Compound<'a>, NonFinite> {
-        Ok(Compound { w: self, index: 0, key: None })
+        Ok(compound(self))
     }
 }
 

@@ -575,6 +575,8 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
                 Quantity::Text
             } else {
                 match (&unit, by_name) {
+                    // A column of numbers under a `text` unit holds numbers, not labels.
+                    (Some(u), _) if u.quantity == Quantity::Text => Quantity::Other,
                     // A length unit on a column named as a length is a length, not an extension.
                     (Some(u), Some(Quantity::Length)) if u.quantity == Quantity::Extension => Quantity::Length,
                     (Some(u), _) => u.quantity,
@@ -668,24 +670,7 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
 /// Imports a file (see [`import_reader`]).
 pub fn import_file(path: &Path, opts: &ImportOptions) -> Result<Table> {
     // Metadata first: opening a FIFO would block, and a device never ends.
-    let meta = std::fs::metadata(path)
-        .map_err(|e| CoreError::Io { path: path.display().to_string(), message: e.to_string() })?;
-    if !meta.is_file() {
-        let kind = if meta.is_dir() { "a directory" } else { "not a regular file (a pipe, socket or device)" };
-        return Err(CoreError::Io { path: path.display().to_string(), message: format!("is {kind}, not a data file") });
-    }
-    if meta.len() > MAX_FILE_BYTES {
-        return Err(CoreError::Io {
-            path: path.display().to_string(),
-            message: format!(
-                "is {} MiB, larger than a data file may be ({} MiB)",
-                meta.len() >> 20,
-                MAX_FILE_BYTES >> 20
-            ),
-        });
-    }
-    let f = std::fs::File::open(path)
-        .map_err(|e| CoreError::Io { path: path.display().to_string(), message: e.to_string() })?;
+    let (f, _) = crate::project::open_regular_file(path, MAX_FILE_BYTES, "a data file")?;
     let mut t = import_reader(f, opts).map_err(|e| match e {
         CoreError::Import(m) => CoreError::Import(format!("{}: {m}", path.display())),
         other => other,

@@ -292,9 +292,9 @@ fn migrate(value: Value, version: u64) -> Result<Value> {
 /// The largest project file read (a project embeds its bands' test data).
 pub const MAX_PROJECT_BYTES: u64 = 256 << 20;
 
-/// Reads a whole regular file of at most `max` bytes; anything else is refused before reading.
-pub fn read_regular_file(path: &Path, max: u64, what: &str) -> Result<Vec<u8>> {
-    use std::io::Read;
+/// Opens a regular file of at most `max` bytes; anything else (a directory, a FIFO that would
+/// block, a device that never ends, a file too large) is refused before it is opened.
+pub fn open_regular_file(path: &Path, max: u64, what: &str) -> Result<(std::fs::File, u64)> {
     let meta = std::fs::metadata(path).map_err(|e| io_err(path, e))?;
     if !meta.is_file() {
         let kind = if meta.is_dir() { "a directory" } else { "not a regular file (a pipe, socket or device)" };
@@ -306,8 +306,14 @@ pub fn read_regular_file(path: &Path, max: u64, what: &str) -> Result<Vec<u8>> {
             message: format!("is {} MiB, larger than {what} may be ({} MiB)", meta.len() >> 20, max >> 20),
         });
     }
-    let f = std::fs::File::open(path).map_err(|e| io_err(path, e))?;
-    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    Ok((std::fs::File::open(path).map_err(|e| io_err(path, e))?, meta.len()))
+}
+
+/// Reads a whole regular file of at most `max` bytes (see [`open_regular_file`]).
+pub fn read_regular_file(path: &Path, max: u64, what: &str) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let (f, len) = open_regular_file(path, max, what)?;
+    let mut bytes = Vec::with_capacity(len as usize);
     f.take(max + 1).read_to_end(&mut bytes).map_err(|e| io_err(path, e))?;
     if bytes.len() as u64 > max {
         return Err(CoreError::Io {

@@ -60,7 +60,10 @@ fn need(t: &Table, names: &[&str], what: &str) -> Result<usize> {
 
 fn text_or_number(t: &Table, c: usize, r: usize) -> String {
     let col = &t.columns[c];
-    if col.quantity == Quantity::Text { col.text[r].trim().to_string() } else { format!("{}", col.values[r]) }
+    match col.text.get(r) {
+        Some(t) if col.quantity == Quantity::Text => t.trim().to_string(),
+        _ => format!("{}", col.values[r]),
+    }
 }
 
 /// Reads rig points from an imported table in either convention (recognised by its column names).
@@ -142,6 +145,17 @@ fn check(t: &Table, c: Convention, pts: Vec<RigPoint>, numeric: &[usize]) -> Res
         format!("{}rig table line {}, column `{}`", t.origin(), t.line_of(i), t.columns[col].name)
     };
     for (i, p) in pts.iter().enumerate() {
+        // `plane` (raw tables) is the one text column among these.
+        let plane_col = if c == Convention::RawTable { numeric.get(3).copied() } else { None };
+        if let Some(&col) =
+            numeric.iter().find(|&&col| Some(col) != plane_col && t.columns[col].quantity == Quantity::Text)
+        {
+            return Err(CoreError::Import(format!(
+                "{}: `{}` is text where an angle or force belongs",
+                at(i, col),
+                t.columns[col].text.get(i).map_or("", |s| s.as_str())
+            )));
+        }
         if let Some(&col) = numeric
             .iter()
             .find(|&&col| t.columns[col].quantity != Quantity::Text && !t.columns[col].values[i].is_finite())

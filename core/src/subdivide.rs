@@ -842,6 +842,18 @@ impl Check {
     pub fn exact(&self) -> bool {
         self.max_force_error <= EXACT_TOL && self.max_moment_error <= EXACT_TOL
     }
+
+    /// The finding as a sentence part: `exact always (…)`, `exact only while the two links stay
+    /// parallel (…)` or `never exact: …`.
+    pub fn exactness(&self) -> String {
+        if self.exact_when.starts_with("always") {
+            format!("exact {}", self.exact_when)
+        } else if let Some(why) = self.exact_when.strip_prefix("never") {
+            format!("never exact{why}")
+        } else {
+            format!("exact only while {}", self.exact_when)
+        }
+    }
 }
 
 /// Moves the moving body at random (`poses` rigid motions; planar when every point has z = 0)

@@ -17,6 +17,8 @@ pub struct ArmView {
 #[derive(Debug)]
 pub struct ArmPanel<'a> {
     pub doc: &'a Document,
+    /// The linkage's live balance (the status bar's numbers).
+    pub live: &'a crate::live::LiveAnalysis,
     pub view: &'a mut ArmView,
     pub actions: &'a mut Vec<Action>,
 }
@@ -43,7 +45,12 @@ impl ArmPanel<'_> {
         ui.heading("Arm support");
         egui::Grid::new("arm_form").num_columns(2).spacing([8.0, 2.0]).show(ui, |ui| {
             for (name, factor, unit, what) in FIELDS {
-                let l = ui.label(egui::RichText::new(name).monospace()).on_hover_text(what);
+                // Where the arm's name differs from the linkage's, both are shown.
+                let text = match linkage_name(name) {
+                    Some(other) => format!("{name} ({other})"),
+                    None => name.to_string(),
+                };
+                let l = ui.label(egui::RichText::new(text).monospace()).on_hover_text(what);
                 let mut v = arm.get(name) * factor;
                 let r = ui
                     .add(
@@ -60,10 +67,36 @@ impl ArmPanel<'_> {
                 ui.end_row();
             }
         });
-        let e = arm.balance_error();
-        for (limb, err) in [("upper arm", e.upper), ("lower arm", e.lower)] {
-            let ok = err.abs() < 1e-9 * (1.0 + arm.get("k"));
-            ui.colored_label(if ok { GOOD } else { BAD }, format!("{limb}: balance error {err:+.4} N·m"));
+        // The form describes the linkage only while the linkage follows it; an edit in the
+        // editor (a dragged attachment) leaves it, and then the linkage's own balance is shown.
+        let deviation = arm.linkage_deviation(self.doc.design()).unwrap_or_default();
+        if deviation.is_empty() {
+            let e = arm.balance_error();
+            for (limb, err) in [("upper arm", e.upper), ("lower arm", e.lower)] {
+                let ok = err.abs() < 1e-9 * (1.0 + arm.get("k"));
+                ui.colored_label(if ok { GOOD } else { BAD }, format!("{limb}: balance error {err:+.4}\u{a0}N·m"));
+            }
+        } else {
+            ui.colored_label(
+                BAD,
+                format!(
+                    "The linkage was edited away from these arm parameters ({}): the form no longer describes it.",
+                    deviation.join(", ")
+                ),
+            );
+            if let Some(s) = &self.live.summary {
+                for (i, t) in s.energy.joint_torques.iter().enumerate() {
+                    let joint = if i == 0 { "shoulder J1" } else { "elbow J2" };
+                    let ok = s.balanced;
+                    ui.colored_label(
+                        if ok { GOOD } else { BAD },
+                        format!("{joint}: residual torque up to {t:.4}\u{a0}N·m (the linkage's)"),
+                    );
+                }
+            }
+            if ui.button("Rebuild the linkage from the arm parameters").clicked() {
+                self.actions.push(Action::SetArm("f".into(), arm.get("f")));
+            }
         }
         if ui.button("Solve masses").on_hover_text("m1 and m2 from the two design equations").clicked() {
             self.actions.push(Action::SolveArm(vec!["m1".into(), "m2".into()]));
@@ -92,6 +125,18 @@ impl ArmPanel<'_> {
         if arm.get("alpha") != 0.0 {
             ui.colored_label(BAD, "α ≠ 0: balanced in the plane only, not out of it");
         }
+    }
+}
+
+/// The linkage's name of an arm parameter that is one parameter there too.
+pub fn linkage_name(arm_name: &str) -> Option<&'static str> {
+    match arm_name {
+        "L" => Some("link 2: L2"),
+        "s1" => Some("link 2: sx2"),
+        "s2" => Some("link 3: sx3"),
+        "m1" => Some("link 2: m2"),
+        "m2" => Some("link 3: m3"),
+        _ => None,
     }
 }
 

@@ -185,8 +185,10 @@ impl BandsPanel<'_> {
     fn controls(&mut self, ui: &mut egui::Ui) {
         ui.heading("Bands");
         ui.label(egui::RichText::new("Tensile-test export").strong());
-        if super::import_row(ui, &mut self.view.path, "Path of the CSV as the tester exported it", &self.busy) {
-            self.actions.push(Action::BandsImport(self.view.path.clone().into()));
+        match super::import_row(ui, &mut self.view.path, "Path of the CSV as the tester exported it", &self.busy) {
+            super::ImportRow::Import => self.actions.push(Action::BandsImport(self.view.path.clone().into())),
+            super::ImportRow::Browse => self.actions.push(Action::Browse(super::files::FilePurpose::ImportBands)),
+            super::ImportRow::None => {}
         }
         if let Some(t) = self.view.table.clone() {
             self.preview(ui, &t);
@@ -280,12 +282,20 @@ impl BandsPanel<'_> {
             }
             ui.end_row();
             for c in &t.columns {
-                ui.label(format!("{:?} {}", c.quantity, c.unit.as_ref().map_or("", |u| u.symbol.as_str())));
+                ui.label(format!("{} {}", c.quantity.name(), c.unit.as_ref().map_or("", |u| u.symbol.as_str())));
             }
             ui.end_row();
+            // The values in the units the header names (the table holds SI).
             for r in 0..t.rows().min(5) {
                 for c in &t.columns {
-                    ui.label(format!("{:.5}", c.values[r]));
+                    let to_si = c.unit.as_ref().map_or(1.0, |u| u.to_si);
+                    let v = c.values[r] / to_si;
+                    let cell = match c.text.get(r) {
+                        Some(text) => text.clone(),
+                        None if v.is_finite() => format!("{v:.5}"),
+                        None => "—".to_string(),
+                    };
+                    ui.label(cell);
                 }
                 ui.end_row();
             }
@@ -533,22 +543,27 @@ impl BandsPanel<'_> {
                     });
             });
             ui.vertical(|ui| {
-                if p.softening.is_empty() {
+                // A record of one or two cycles has no softening to plot: its note alone, and the
+                // zero-free-length plot takes the whole column.
+                let zfls_height = if p.softening.is_empty() {
                     ui.label(
                         egui::RichText::new("softening per cycle: needs a record of three or more cycles").small(),
                     );
-                }
-                Plot::new("band_softening")
-                    .height(h * 0.5 - 12.0)
-                    .legend(legend())
-                    .x_axis_label("cycle")
-                    .y_axis_label("force at reference stretch (N)")
-                    .show(ui, |pu| {
-                        pu.points(Points::new("per cycle", PlotPoints::from(p.softening.clone())).radius(4.0));
-                        pu.line(Line::new("F∞(1 + A e^(−(n−1)/n_c))", PlotPoints::from(p.softening_fit.clone())));
-                    });
+                    h - 30.0
+                } else {
+                    Plot::new("band_softening")
+                        .height(h * 0.5 - 12.0)
+                        .legend(legend())
+                        .x_axis_label("cycle")
+                        .y_axis_label("force at reference stretch (N)")
+                        .show(ui, |pu| {
+                            pu.points(Points::new("per cycle", PlotPoints::from(p.softening.clone())).radius(4.0));
+                            pu.line(Line::new("F∞(1 + A e^(−(n−1)/n_c))", PlotPoints::from(p.softening_fit.clone())));
+                        });
+                    h * 0.5 - 12.0
+                };
                 Plot::new("band_zfls")
-                    .height(h * 0.5 - 12.0)
+                    .height(zfls_height)
                     .legend(legend())
                     .x_axis_label("length (m)")
                     .y_axis_label("force (N)")

@@ -1,4 +1,5 @@
-//! Modal questions and small windows: unsaved changes, add spring, keyboard shortcuts.
+//! Modal questions and small windows: unsaved changes, add spring, keyboard shortcuts, and
+//! Poise's own file browser.
 
 use crate::commands::Command;
 use crate::workbench::{Action, Pending, Workbench};
@@ -14,6 +15,23 @@ impl Dialogs<'_> {
         self.unsaved_changes(ctx);
         self.add_spring(ctx);
         self.help(ctx);
+        self.about(ctx);
+        self.file_browser(ctx);
+    }
+
+    /// Poise's own file browser, where no native dialog exists.
+    fn file_browser(&mut self, ctx: &egui::Context) {
+        let Some(browser) = self.wb.files.as_mut() else { return };
+        let mut open = true;
+        egui::Window::new(browser.purpose.title())
+            .id(egui::Id::unique("file_browser"))
+            .open(&mut open)
+            .collapsible(false)
+            .default_width(480.0)
+            .show(ctx, |ui| crate::panels::files::FilesPanel { browser, actions: self.actions }.ui(ui));
+        if !open {
+            self.actions.push(Action::FileCancelled);
+        }
     }
 
     fn unsaved_changes(&mut self, ctx: &egui::Context) {
@@ -98,26 +116,67 @@ impl Dialogs<'_> {
 
     fn help(&mut self, ctx: &egui::Context) {
         let mut open = self.wb.view.show_help;
-        egui::Window::new("Keyboard shortcuts").open(&mut open).resizable(false).show(ctx, |ui| {
-            egui::Grid::new("help_grid").num_columns(2).striped(true).show(ui, |ui| {
-                for c in Command::ALL {
-                    ui.label(c.label());
-                    ui.label(c.shortcut_text(ctx));
+        // Below the menu bar, never over it.
+        egui::Window::new("Keyboard shortcuts")
+            .open(&mut open)
+            .resizable(false)
+            .default_pos([60.0, 60.0])
+            .constrain_to(ctx.content_rect().shrink2(egui::vec2(0.0, 28.0)).translate(egui::vec2(0.0, 28.0)))
+            .show(ctx, |ui| {
+                egui::Grid::new("help_grid").num_columns(2).striped(true).show(ui, |ui| {
+                    for c in Command::ALL {
+                        ui.label(c.label());
+                        ui.label(c.shortcut_text(ctx));
+                        ui.end_row();
+                    }
+                });
+                ui.separator();
+                ui.label(egui::RichText::new("In the editor").strong());
+                for line in [
+                    "drag a link: rotate it about its proximal joint (pose only)",
+                    "drag A/B points, centres of mass, link ends: change the design",
+                    "hold Shift while dragging: snap to link axes and round millimetres",
+                    "wheel: zoom; drag the background, middle button or Space + drag: pan",
+                    "click: select and show in the inspector",
+                ] {
+                    ui.label(line);
+                }
+            });
+        self.wb.view.show_help = open;
+    }
+
+    /// The version, and a legend of the editor's symbols and colours.
+    fn about(&mut self, ctx: &egui::Context) {
+        use crate::panels::{BAD, GOOD, OUT_OF_RANGE, SELECT, SPRING};
+        let mut open = self.wb.view.show_about;
+        egui::Window::new("About Poise").open(&mut open).resizable(false).default_pos([80.0, 60.0]).show(ctx, |ui| {
+            ui.label(format!("Poise {} — statically balanced spring mechanisms", env!("CARGO_PKG_VERSION")));
+            ui.separator();
+            ui.label(egui::RichText::new("The editor's symbols").strong());
+            egui::Grid::new("legend").num_columns(2).show(ui, |ui| {
+                for (color, what) in [
+                    (SPRING, "zig-zag: a zero-free-length spring, k1 … by its number"),
+                    (BAD, "red: a link or spring in an unmet design equation, or a physical spring that cuts the limb"),
+                    (OUT_OF_RANGE, "purple dashes: bands that leave their zero-free-length range in the workspace"),
+                    (GOOD, "green dashes: bands within their zero-free-length range"),
+                    (SELECT, "yellow halo: the selection"),
+                ] {
+                    let (r, _) = ui.allocate_exact_size(egui::vec2(14.0, 14.0), egui::Sense::hover());
+                    ui.painter().rect_filled(r, 2.0, color);
+                    ui.label(what);
+                    ui.end_row();
+                }
+                for (sym, what) in [
+                    ("CoM", "quartered circle: a centre of mass, with its mass"),
+                    ("A1 / B1", "a spring's attachments on its proximal and distal link"),
+                    ("- - -", "dashed line: a subdivided spring, drawn with its physical springs"),
+                ] {
+                    ui.label(sym);
+                    ui.label(what);
                     ui.end_row();
                 }
             });
-            ui.separator();
-            ui.label(egui::RichText::new("In the editor").strong());
-            for line in [
-                "drag a link: rotate it about its proximal joint (pose only)",
-                "drag A/B points, centres of mass, link ends: change the design",
-                "hold Shift while dragging: snap to link axes and round millimetres",
-                "wheel: zoom; drag the background, middle button or Space + drag: pan",
-                "click: select and show in the inspector",
-            ] {
-                ui.label(line);
-            }
         });
-        self.wb.view.show_help = open;
+        self.wb.view.show_about = open;
     }
 }

@@ -134,15 +134,125 @@ fn zigzag(a: Pos2, b: Pos2, amp: f32) -> Vec<Pos2> {
     pts
 }
 
+/// Canvas labels laid out so that they neither overlap each other nor leave the canvas: each
+/// tries its preferred offset from its anchor, then the mirrored ones and farther ones, and is
+/// drawn at the end, above the drawing. The rects placed are kept in egui's memory under
+/// [`LABEL_RECTS`] (the tests read them).
+struct Labels {
+    bounds: Rect,
+    placed: Vec<Rect>,
+    queue: Vec<(Pos2, std::sync::Arc<egui::Galley>)>,
+}
+
+/// Where the editor's placed label rects are kept (egui temporary memory).
+pub const LABEL_RECTS: &str = "editor_label_rects";
+
+fn flip(a: egui::Align) -> egui::Align {
+    match a {
+        egui::Align::Min => egui::Align::Max,
+        egui::Align::Max => egui::Align::Min,
+        egui::Align::Center => egui::Align::Center,
+    }
+}
+
+impl Labels {
+    fn new(bounds: Rect) -> Labels {
+        Labels { bounds: bounds.shrink(2.0), placed: Vec::new(), queue: Vec::new() }
+    }
+
+    /// A label that keeps its place (overlays: the hint, the scale bar); others avoid it.
+    fn fixed(&mut self, painter: &egui::Painter, pos: Pos2, align: Align2, text: String, font: FontId, color: Color32) {
+        let g = painter.layout_no_wrap(text, font, color);
+        let r = self.inside(align.anchor_size(pos, g.size()));
+        self.placed.push(r);
+        self.queue.push((r.min, g));
+    }
+
+    /// Moves a rect inside the canvas.
+    fn inside(&self, r: Rect) -> Rect {
+        let b = self.bounds;
+        let dx = if r.left() < b.left() { b.left() - r.left() } else { (b.right() - r.right()).min(0.0) };
+        let dy = if r.top() < b.top() { b.top() - r.top() } else { (b.bottom() - r.bottom()).min(0.0) };
+        r.translate(Vec2::new(dx, dy))
+    }
+
+    /// A label near `anchor`: at `offset` with `align` if there is room, else the first free of
+    /// the mirrored and farther places, else where it overlaps least.
+    fn place(
+        &mut self,
+        painter: &egui::Painter,
+        anchor: Pos2,
+        offset: Vec2,
+        align: Align2,
+        text: String,
+        font: FontId,
+        color: Color32,
+    ) {
+        let g = painter.layout_no_wrap(text, font, color);
+        let size = g.size();
+        let flip_x = Align2([flip(align.x()), align.y()]);
+        let flip_y = Align2([align.x(), flip(align.y())]);
+        let flip_xy = Align2([flip(align.x()), flip(align.y())]);
+        let mut candidates = Vec::with_capacity(12);
+        for scale in [1.0, 2.0, 3.2] {
+            let o = offset * scale;
+            candidates.push((o, align));
+            candidates.push((Vec2::new(-o.x, o.y), flip_x));
+            candidates.push((Vec2::new(o.x, -o.y), flip_y));
+            candidates.push((-o, flip_xy));
+        }
+        let overlap = |r: &Rect, placed: &[Rect]| -> f32 {
+            placed.iter().map(|p| r.expand(1.0).intersect(*p)).filter(|i| i.is_positive()).map(|i| i.area()).sum()
+        };
+        let mut best: Option<(f32, Rect)> = None;
+        for (o, a) in candidates {
+            let r = self.inside(a.anchor_size(anchor + o, size));
+            let cost = overlap(&r, &self.placed);
+            if cost == 0.0 {
+                best = Some((0.0, r));
+                break;
+            }
+            if best.is_none_or(|(c, _)| cost < c) {
+                best = Some((cost, r));
+            }
+        }
+        if let Some((_, r)) = best {
+            self.placed.push(r);
+            self.queue.push((r.min, g));
+        }
+    }
+
+    fn finish(self, ui: &egui::Ui, painter: &egui::Painter) {
+        for (pos, g) in self.queue {
+            painter.galley(pos, g, Color32::PLACEHOLDER);
+        }
+        ui.ctx().data_mut(|d| d.insert_temp(egui::Id::unique(LABEL_RECTS), self.placed));
+    }
+}
+
 impl EditorPanel<'_> {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "Linkage editor"));
         self.view.editor_rect = Some(rect);
         let scene = Scene::build(self.doc, self.live);
-        if self.view.canvas.fit_pending && rect.width() > 10.0 && rect.height() > 10.0 {
-            let (lo, hi) = scene.bounds();
-            self.view.canvas.fit(rect, lo, hi);
+        let (lo, hi) = scene.bounds();
+        let canvas = &mut self.view.canvas;
+        let size = [rect.width(), rect.height()];
+        // A resized canvas re-fits; so does a solve that moved the linkage out of view.
+        if canvas.last_size.is_some_and(|s| s != size) {
+            canvas.fit_pending = true;
+        }
+        canvas.last_size = Some(size);
+        if canvas.fit_if_outside {
+            canvas.fit_if_outside = false;
+            let inside = |p: [f64; 2]| rect.shrink(8.0).contains(canvas.to_screen(rect, p));
+            if !(inside(lo) && inside(hi) && inside([lo[0], hi[1]]) && inside([hi[0], lo[1]])) {
+                canvas.fit_pending = true;
+            }
+        }
+        if canvas.fit_pending && rect.width() > 10.0 && rect.height() > 10.0 {
+            canvas.fit(rect, lo, hi);
         }
         self.handle_input(ui, rect, &response, &scene);
         self.draw(ui, rect, &scene);
@@ -286,6 +396,29 @@ impl EditorPanel<'_> {
         let font = FontId::proportional(13.0);
         let small = FontId::proportional(11.0);
         painter.rect_filled(rect, 0.0, vis.extreme_bg_color);
+        let d = self.doc.design();
+
+        // The overlays' texts keep their places; every other label avoids them.
+        let mut labels = Labels::new(rect);
+        let hint = match self.view.dragging.or(self.view.hovered) {
+            Some(Handle::Attachment(j, End::A)) => format!("A{j}: drag to move (ax{j}, ay{j}); Shift snaps"),
+            Some(Handle::Attachment(j, End::B)) => format!("B{j}: drag to move (bx{j}, by{j}); Shift snaps"),
+            Some(Handle::Com(u)) => format!("centre of mass of link {u}: drag to move (sx{u}, sy{u})"),
+            Some(Handle::LinkEnd(u)) => format!("end of link {u}: drag to change L{u}"),
+            Some(Handle::LinkBody(u)) => format!("link {u}: drag to rotate it about its joint (pose only)"),
+            Some(Handle::Spring(j)) => format!("spring {j}: click to select"),
+            _ => "drag links to pose · drag points to design · Shift snaps · wheel zooms · F fits".to_string(),
+        };
+        let hint_pos = rect.left_top() + Vec2::new(10.0, 8.0);
+        labels.fixed(&painter, hint_pos, Align2::LEFT_TOP, hint, small.clone(), ink.gamma_multiply(0.8));
+        let g0 = rect.right_top() + Vec2::new(-40.0, 18.0);
+        let g_text = format!("g = {:.2} m/s²", d.get(Param::G));
+        labels.fixed(&painter, g0 + Vec2::new(-8.0, 18.0), Align2::RIGHT_CENTER, g_text, small.clone(), ink);
+        let bar_m = nice_step(110.0 / c.px_per_m);
+        let bar_px = (bar_m * c.px_per_m) as f32;
+        let b0 = rect.left_bottom() + Vec2::new(16.0, -18.0);
+        let bar_text = if bar_m >= 1.0 { format!("{bar_m} m") } else { format!("{} mm", (bar_m * 1000.0).round()) };
+        labels.fixed(&painter, b0 + Vec2::new(bar_px / 2.0, -6.0), Align2::CENTER_BOTTOM, bar_text, small.clone(), ink);
 
         // Grid.
         if self.prefs.show_grid {
@@ -323,10 +456,12 @@ impl EditorPanel<'_> {
             painter
                 .line_segment([Pos2::new(x, base.top()), Pos2::new(x - 6.0, base.top() + 7.0)], Stroke::new(1.0, ink));
         }
-        painter.text(
-            o + Vec2::new(-8.0, 26.0),
+        labels.place(
+            &painter,
+            o,
+            Vec2::new(-8.0, 26.0),
             Align2::RIGHT_TOP,
-            "link 1 (world)",
+            "link 1 (world)".into(),
             small.clone(),
             ink.gamma_multiply(0.7),
         );
@@ -383,12 +518,20 @@ impl EditorPanel<'_> {
                 } else {
                     (format!("{} springs", sub.leaves.len()), color)
                 };
-                painter.text(mid + Vec2::new(8.0, 8.0), Align2::LEFT_TOP, text, small.clone(), tc);
+                labels.place(&painter, mid, Vec2::new(8.0, 8.0), Align2::LEFT_TOP, text, small.clone(), tc);
             } else {
                 painter.add(Shape::line(zigzag(a, b, 6.0), Stroke::new(2.0, color)));
             }
             let mid = a + (b - a) * 0.5;
-            painter.text(mid + Vec2::new(8.0, -8.0), Align2::LEFT_BOTTOM, format!("k{j}"), small.clone(), color);
+            labels.place(
+                &painter,
+                mid,
+                Vec2::new(8.0, -8.0),
+                Align2::LEFT_BOTTOM,
+                format!("k{j}"),
+                small.clone(),
+                color,
+            );
             // A spring made of bands that leave their zero-free-length range somewhere in the workspace.
             if let Some(c) = self.live.band_checks.iter().find(|c| c.spring == j) {
                 let band_color = if c.within_zfls_range { Color32::from_rgb(40, 160, 70) } else { OUT_OF_RANGE };
@@ -398,7 +541,7 @@ impl EditorPanel<'_> {
                 } else {
                     format!("bands {j}: out of range")
                 };
-                painter.text(mid + Vec2::new(8.0, 6.0), Align2::LEFT_TOP, text, small.clone(), band_color);
+                labels.place(&painter, mid, Vec2::new(8.0, 6.0), Align2::LEFT_TOP, text, small.clone(), band_color);
             }
         }
 
@@ -416,7 +559,7 @@ impl EditorPanel<'_> {
             painter.line_segment([p0, p1], Stroke::new(8.0, link_color));
             let mid = p0 + (p1 - p0) * 0.5;
             let nrm = (p1 - p0).normalized().rot90();
-            painter.text(mid + nrm * 14.0, Align2::CENTER_CENTER, format!("{u}"), font.clone(), link_color);
+            labels.place(&painter, mid, nrm * 14.0, Align2::CENTER_CENTER, format!("{u}"), font.clone(), link_color);
             let end_hot = is_hot(Handle::LinkEnd(u));
             painter.circle(p1, if end_hot { 6.0 } else { 4.5 }, vis.extreme_bg_color, Stroke::new(2.0, ink));
         }
@@ -425,7 +568,6 @@ impl EditorPanel<'_> {
         }
 
         // Centres of mass: the quartered circle, with the mass.
-        let d = self.doc.design();
         for (i, com) in scene.coms.iter().enumerate() {
             let u = i + 2;
             let m = d.get(Param::M(u));
@@ -434,7 +576,9 @@ impl EditorPanel<'_> {
             if self.view.selection == Selection::Com(u) {
                 painter.circle_filled(p, r + 4.0, select.gamma_multiply(0.6));
             }
-            painter.circle(p, r, Color32::WHITE, Stroke::new(1.5, ink));
+            // The quartered centre-of-mass symbol, paper and ink swapped in the dark theme.
+            let paper = if dark { Color32::from_gray(30) } else { Color32::WHITE };
+            painter.circle(p, r, paper, Stroke::new(1.5, ink));
             for q in [0.0f32, std::f32::consts::PI] {
                 let pts: Vec<Pos2> = std::iter::once(p)
                     .chain((0..=8).map(|k| {
@@ -444,7 +588,15 @@ impl EditorPanel<'_> {
                     .collect();
                 painter.add(Shape::convex_polygon(pts, ink, Stroke::NONE));
             }
-            painter.text(p + Vec2::new(-11.0, 9.0), Align2::RIGHT_TOP, format!("m{u} = {m:.2} kg"), small.clone(), ink);
+            labels.place(
+                &painter,
+                p,
+                Vec2::new(-11.0, 9.0),
+                Align2::RIGHT_TOP,
+                format!("m{u} = {m:.2} kg"),
+                small.clone(),
+                ink,
+            );
         }
 
         // Attachment points with their labels.
@@ -457,41 +609,17 @@ impl EditorPanel<'_> {
                     painter.circle_filled(p, 9.0, select.gamma_multiply(0.7));
                 }
                 painter.circle(p, if is_hot(h) { 6.0 } else { 4.5 }, spring_color, Stroke::new(1.5, ink));
-                painter.text(p + Vec2::new(7.0, -7.0), Align2::LEFT_BOTTOM, label, font.clone(), ink);
+                labels.place(&painter, p, Vec2::new(7.0, -7.0), Align2::LEFT_BOTTOM, label, font.clone(), ink);
             }
         }
 
         // Gravity arrow (top right) and scale bar (bottom left).
-        let g0 = rect.right_top() + Vec2::new(-40.0, 18.0);
         let g1 = g0 + Vec2::new(0.0, 40.0);
         painter.arrow(g0, g1 - g0, Stroke::new(2.0, ink));
-        painter.text(
-            g0 + Vec2::new(-8.0, 18.0),
-            Align2::RIGHT_CENTER,
-            format!("g = {:.2} m/s²", d.get(Param::G)),
-            small.clone(),
-            ink,
-        );
-        let bar_m = nice_step(110.0 / c.px_per_m);
-        let bar_px = (bar_m * c.px_per_m) as f32;
-        let b0 = rect.left_bottom() + Vec2::new(16.0, -18.0);
         let b1 = b0 + Vec2::new(bar_px, 0.0);
         painter.line_segment([b0, b1], Stroke::new(3.0, ink));
         painter.line_segment([b0 + Vec2::new(0.0, -5.0), b0 + Vec2::new(0.0, 5.0)], Stroke::new(1.5, ink));
         painter.line_segment([b1 + Vec2::new(0.0, -5.0), b1 + Vec2::new(0.0, 5.0)], Stroke::new(1.5, ink));
-        let bar_text = if bar_m >= 1.0 { format!("{bar_m} m") } else { format!("{} mm", (bar_m * 1000.0).round()) };
-        painter.text(b0 + Vec2::new(bar_px / 2.0, -6.0), Align2::CENTER_BOTTOM, bar_text, small.clone(), ink);
-
-        // What a drag would do.
-        let hint = match self.view.dragging.or(self.view.hovered) {
-            Some(Handle::Attachment(j, End::A)) => format!("A{j}: drag to move (ax{j}, ay{j}); Shift snaps"),
-            Some(Handle::Attachment(j, End::B)) => format!("B{j}: drag to move (bx{j}, by{j}); Shift snaps"),
-            Some(Handle::Com(u)) => format!("centre of mass of link {u}: drag to move (sx{u}, sy{u})"),
-            Some(Handle::LinkEnd(u)) => format!("end of link {u}: drag to change L{u}"),
-            Some(Handle::LinkBody(u)) => format!("link {u}: drag to rotate it about its joint (pose only)"),
-            Some(Handle::Spring(j)) => format!("spring {j}: click to select"),
-            _ => "drag links to pose · drag points to design · Shift snaps · wheel zooms · F fits".to_string(),
-        };
-        painter.text(rect.left_top() + Vec2::new(10.0, 8.0), Align2::LEFT_TOP, hint, small, ink.gamma_multiply(0.8));
+        labels.finish(ui, &painter);
     }
 }

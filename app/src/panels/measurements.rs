@@ -103,13 +103,15 @@ impl MeasurementsPanel<'_> {
         if !self.is_arm {
             ui.label("Open an arm-support project (it has arm parameters and a rig) to compare rig readings.");
         }
-        if super::import_row(
+        match super::import_row(
             ui,
             &mut self.view.path,
             "A rig table: the paper's states or the rig's raw table",
             &self.busy,
         ) {
-            self.actions.push(Action::MeasureImport(self.view.path.clone().into()));
+            super::ImportRow::Import => self.actions.push(Action::MeasureImport(self.view.path.clone().into())),
+            super::ImportRow::Browse => self.actions.push(Action::Browse(super::files::FilePurpose::ImportRig)),
+            super::ImportRow::None => {}
         }
         if let Some(e) = &self.view.error {
             ui.colored_label(super::BAD, e);

@@ -68,6 +68,7 @@ impl MenuBar<'_> {
             });
             ui.menu_button("Help", |ui| {
                 self.item(ui, Command::ShowHelp, true);
+                self.item(ui, Command::ShowAbout, true);
             });
         });
     }

@@ -7,6 +7,7 @@ pub mod dialogs;
 pub mod editor;
 pub mod energy;
 pub mod equations;
+pub mod files;
 pub mod inspector;
 pub mod measurements;
 pub mod menu;
@@ -62,12 +63,28 @@ pub fn printable(s: &str) -> String {
 
 /// A file field with an Import button, and the spinner of a running background job. Returns
 /// whether Import was pressed.
-pub fn import_row(ui: &mut egui::Ui, path: &mut String, tip: &str, busy: &Option<(String, f64)>) -> bool {
+/// What an import row asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ImportRow {
+    None,
+    /// Import the typed path.
+    Import,
+    /// Pick the file (native dialog or Poise's own browser).
+    Browse,
+}
+
+pub fn import_row(ui: &mut egui::Ui, path: &mut String, tip: &str, busy: &Option<(String, f64)>) -> ImportRow {
     let pressed = ui
         .horizontal(|ui| {
             let l = ui.label("file");
-            ui.add(egui::TextEdit::singleline(path).desired_width(190.0)).labelled_by(l.id).on_hover_text(tip);
-            ui.button("Import").on_hover_text("Read the file (in the background)").clicked()
+            ui.add(egui::TextEdit::singleline(path).desired_width(170.0)).labelled_by(l.id).on_hover_text(tip);
+            if ui.button("Browse…").on_hover_text("Pick the file").clicked() {
+                ImportRow::Browse
+            } else if ui.button("Import").on_hover_text("Read the file (in the background)").clicked() {
+                ImportRow::Import
+            } else {
+                ImportRow::None
+            }
         })
         .inner;
     if let Some((what, secs)) = busy {
@@ -77,6 +94,23 @@ pub fn import_row(ui: &mut egui::Ui, path: &mut String, tip: &str, busy: &Option
         });
     }
     pressed
+}
+
+/// Decimals shown for a parameter: one rule per unit (mm to the hundredth, kg to the gram,
+/// N/m to the hundredth, m/s² to the thousandth).
+pub fn display_decimals(p: Param) -> usize {
+    match p.dimension() {
+        Dimension::Length => 2,
+        Dimension::Mass => 3,
+        Dimension::Stiffness => 2,
+        Dimension::Acceleration => 3,
+    }
+}
+
+/// A value with a fixed number of decimals, never `-0.00` (what rounds to zero shows as zero).
+pub fn fmt_fixed(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') { s[1..].to_string() } else { s }
 }
 
 /// Display factor and unit of a parameter at the UI edge (lengths in millimetres).
@@ -124,8 +158,15 @@ pub fn param_row(ui: &mut egui::Ui, doc: &Document, p: Param, with_unknown: bool
         Dimension::Mass => (0.01, 1e5),
         Dimension::Acceleration => (0.01, 1e3),
     };
+    let decimals = display_decimals(p);
     let resp = ui
-        .add(DragValue::new(&mut shown).speed(speed).range(-bound..=bound).suffix(format!(" {unit}")).max_decimals(4))
+        .add(
+            DragValue::new(&mut shown)
+                .speed(speed)
+                .range(-bound..=bound)
+                .suffix(format!(" {unit}"))
+                .custom_formatter(move |v, _| fmt_fixed(v, decimals)),
+        )
         .labelled_by(name.id)
         .on_hover_text(format!("{} ({unit}); drag or type a value", describe(p)));
     if resp.changed() && shown.is_finite() {
@@ -154,4 +195,17 @@ pub fn nice_step(min: f64) -> f64 {
         }
     }
     10.0 * base
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fixed_decimals_never_show_minus_zero() {
+        assert_eq!(fmt_fixed(-0.0, 2), "0.00");
+        assert_eq!(fmt_fixed(-0.0004, 2), "0.00");
+        assert_eq!(fmt_fixed(-0.006, 2), "-0.01");
+        assert_eq!(fmt_fixed(118.4193, 2), "118.42");
+    }
 }

@@ -11,6 +11,8 @@ use crate::workbench::Action;
 pub struct ParametersPanel<'a> {
     pub doc: &'a Document,
     pub diagnosis: &'a [String],
+    /// Free unknowns of an under-determined solve: a click marks one known.
+    pub free: &'a [Param],
     /// Starting points tried so far, while a solve runs.
     pub progress: Option<usize>,
     pub actions: &'a mut Vec<Action>,
@@ -37,7 +39,16 @@ impl ParametersPanel<'_> {
             }
         });
         for line in self.diagnosis {
-            ui.label(egui::RichText::new(line).small());
+            ui.label(line);
+        }
+        if !self.free.is_empty() {
+            ui.horizontal_wrapped(|ui| {
+                for p in self.free {
+                    if ui.button(p.to_string()).on_hover_text(format!("Keep {p} at its value (known)")).clicked() {
+                        self.actions.push(Action::SetUnknown(*p, false));
+                    }
+                }
+            });
         }
         ui.separator();
         let design = self.doc.design();

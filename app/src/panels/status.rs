@@ -30,11 +30,14 @@ impl StatusBar<'_> {
                     self.wb.live.compute_time.as_secs_f64() * 1e3
                 ));
             }
+            // The message takes the room that is left, elided, with the whole text on hover: it
+            // never runs over the readout.
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
                 let m = &self.wb.message;
                 if !m.text.is_empty() {
                     let t = egui::RichText::new(&m.text);
-                    ui.label(if m.is_error { t.color(BAD) } else { t });
+                    ui.add(egui::Label::new(if m.is_error { t.color(BAD) } else { t }).truncate())
+                        .on_hover_text(&m.text);
                 }
             });
         });

@@ -427,9 +427,9 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
     ui.colored_label(
         if exact { GOOD } else { BAD },
         format!(
-            "{} physical springs · exact {} · force error {:.1e}, moment error {:.1e} over {} motions",
+            "{} physical springs · {} · force error {:.1e}, moment error {:.1e} over {} motions",
             r.leaves.len(),
-            r.check.exact_when,
+            r.check.exactness(),
             r.check.max_force_error,
             r.check.max_moment_error,
             r.check.poses
