@@ -775,7 +775,7 @@ fn the_arm_form_follows_an_edit_of_the_linkage() {
     let arm = wb.doc.arm().unwrap().design().unwrap();
     assert_eq!(arm.linkage_deviation(wb.doc.design()).unwrap(), Vec::<String>::new(), "the default follows its arm");
     let mut h = harness(wb, WINDOW, PanelKind::All);
-    h.get_by_label_contains("upper arm: balance error +0.0000");
+    h.get_by_label_contains("upper arm: +0.0000");
     // Move A1 (an edit of the linkage, as a drag in the editor makes it).
     let a1 = h.state().doc.design().get(Param::Ax(1));
     h.state_mut().doc.set_param(Param::Ax(1), a1 + 0.02);
@@ -789,12 +789,12 @@ fn the_arm_form_follows_an_edit_of_the_linkage() {
     let j1 = summary.energy.joint_torques[0];
     assert!(j1 > 1e-3 && (summary.energy.max_joint_torque - j1.max(summary.energy.joint_torques[1])).abs() < 1e-12);
     h.get_by_label_contains(&format!("shoulder J1: residual torque up to {j1:.4}"));
-    assert!(h.query_by_label_contains("upper arm: balance error").is_none(), "no stale zero");
+    assert!(h.query_by_label_contains("upper arm: +").is_none(), "no stale zero");
     // Undo: both agree on balance again.
     h.state_mut().run(poise_app::commands::Command::Undo);
     h.run_ok();
     h.get_by_label("BALANCED");
-    h.get_by_label_contains("upper arm: balance error +0.0000");
+    h.get_by_label_contains("upper arm: +0.0000");
 }
 
 #[test]
@@ -869,4 +869,19 @@ fn crowded_labels_do_not_collide() {
         }
     }
     snapshot(&mut h, "window_crowded_labels");
+}
+
+/// Opening another project drops the old one's subdivided springs (its revisions start afresh).
+#[test]
+fn opening_a_project_forgets_the_old_subdivisions() {
+    let dir = temp("reopen");
+    let path = dir.join("case4.poise.json");
+    case4().save_to(&path).unwrap();
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.subdivisions_wait();
+    assert!(!wb.sub_live.scenes.is_empty(), "the arm support is subdivided");
+    wb.open_path(&path).unwrap();
+    wb.subdivisions_wait();
+    assert!(wb.sub_live.scenes.is_empty(), "{} scenes left from the arm support", wb.sub_live.scenes.len());
+    let _ = std::fs::remove_dir_all(dir);
 }

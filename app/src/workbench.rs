@@ -326,8 +326,10 @@ impl Workbench {
 
     fn replace_document(&mut self, doc: Document) {
         self.doc = doc;
-        // A new document starts its revisions afresh: drop every cached analysis.
+        // A new document starts its revisions afresh: drop every cached analysis (the
+        // subdivisions' too, or the old project's springs would be drawn on the new one).
         self.live = LiveAnalysis::default();
+        self.sub_live = Default::default();
         let links = self.doc.design().linkage().links();
         self.view = ViewState::new(links);
         self.diagnosis.clear();

@@ -72,9 +72,10 @@ impl ArmPanel<'_> {
         let deviation = arm.linkage_deviation(self.doc.design()).unwrap_or_default();
         if deviation.is_empty() {
             let e = arm.balance_error();
+            ui.label("Balance error of the design equations:");
             for (limb, err) in [("upper arm", e.upper), ("lower arm", e.lower)] {
                 let ok = err.abs() < 1e-9 * (1.0 + arm.get("k"));
-                ui.colored_label(if ok { GOOD } else { BAD }, format!("{limb}: balance error {err:+.4}\u{a0}N·m"));
+                ui.colored_label(if ok { GOOD } else { BAD }, format!("{limb}: {err:+.4}\u{a0}N·m"));
             }
         } else {
             ui.colored_label(

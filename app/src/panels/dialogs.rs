@@ -28,6 +28,8 @@ impl Dialogs<'_> {
             .open(&mut open)
             .collapsible(false)
             .default_width(480.0)
+            .default_pos([60.0, 60.0])
+            .constrain_to(ctx.content_rect().shrink2(egui::vec2(0.0, 28.0)).translate(egui::vec2(0.0, 28.0)))
             .show(ctx, |ui| crate::panels::files::FilesPanel { browser, actions: self.actions }.ui(ui));
         if !open {
             self.actions.push(Action::FileCancelled);

@@ -250,6 +250,12 @@ impl FilesPanel<'_> {
                 .on_hover_text("A name in this folder or a path; Tab completes, Enter confirms");
             if r.has_focus() && ui.input(|i| i.key_pressed(egui::Key::Tab)) {
                 b.complete();
+                // The cursor goes to the end of the completed text, where typing goes on.
+                if let Some(mut state) = egui::TextEdit::load_state(ui.ctx(), r.id) {
+                    let end = egui::text::CCursor::new(b.input.chars().count());
+                    state.cursor.set_char_range(Some(egui::text::CCursorRange::one(end)));
+                    state.store(ui.ctx(), r.id);
+                }
             }
             if r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)) {
                 chosen = Some(());
