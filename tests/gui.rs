@@ -885,3 +885,35 @@ fn opening_a_project_forgets_the_old_subdivisions() {
     assert!(wb.sub_live.scenes.is_empty(), "{} scenes left from the arm support", wb.sub_live.scenes.len());
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// Every tab at the smallest window Poise supports and at full HD, on the reference arm support
+/// (its rig sample imported), looked at: nothing cut off or drawn over.
+#[test]
+fn snapshots_of_every_tab_at_two_sizes() {
+    use poise_app::workbench::Tab;
+    let mut results = SnapshotResults::new();
+    for (size, tag) in [([1024.0, 700.0], "1024x700"), ([1920.0, 1080.0], "1920x1080")] {
+        for (tab, name) in [
+            (Tab::Linkage, "linkage"),
+            (Tab::Bands, "bands"),
+            (Tab::Measurements, "measurements"),
+            (Tab::Subdivision, "subdivision"),
+        ] {
+            let mut wb = Workbench::with_default_project(prefs());
+            if tab == Tab::Measurements {
+                let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv");
+                wb.apply(poise_app::workbench::Action::MeasureImport(rig));
+                wb.bands_wait();
+                wb.measure.path = "rig-sample-raw.csv".into();
+                wb.message = Default::default();
+            }
+            wb.tab = tab;
+            wb.subdivisions_wait();
+            let mut h = harness(wb, size, PanelKind::All);
+            h.run_ok();
+            snapshot(&mut h, &format!("tab_{name}_{tag}"));
+            results.extend_harness(&mut h);
+        }
+    }
+    results.unwrap();
+}

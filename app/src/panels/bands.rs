@@ -177,6 +177,9 @@ fn number(ui: &mut egui::Ui, label: &str, v: &mut f64, suffix: &str, range: std:
 impl BandsPanel<'_> {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         egui::Panel::left("bands_controls").resizable(true).default_size(330.0).show(ui, |ui| {
+            if self.doc.materials().get(self.view.selected).is_some_and(|m| m.result.is_some()) {
+                egui::Panel::bottom("bands_exports").show(ui, |ui| self.exports(ui));
+            }
             egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
         });
         egui::CentralPanel::default().show(ui, |ui| self.plots(ui));
@@ -405,6 +408,10 @@ impl BandsPanel<'_> {
             let taus: Vec<String> = p.time_constants_s.iter().map(|t| format!("{t:.1}")).collect();
             ui.label(format!("{} hold at {:.0} s: τ = {} s", p.quantity, p.start_time_s, taus.join(", ")));
         }
+    }
+
+    /// The exports, in a strip at the foot of the controls: always in sight.
+    fn exports(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
             if ui.button("Export curve CSV").on_hover_text("The fitted curve: stretch, length, force").clicked() {
                 self.actions.push(Action::BandsExportCsv);

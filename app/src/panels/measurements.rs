@@ -93,6 +93,9 @@ pub struct MeasurementsPanel<'a> {
 impl MeasurementsPanel<'_> {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         egui::Panel::left("measure_controls").resizable(true).default_size(320.0).show(ui, |ui| {
+            if !self.view.sets.is_empty() {
+                egui::Panel::bottom("measure_exports").show(ui, |ui| self.exports(ui));
+            }
             egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
         });
         egui::CentralPanel::default().show(ui, |ui| self.plots(ui));
@@ -208,6 +211,10 @@ impl MeasurementsPanel<'_> {
                 ui.end_row();
             }
         });
+    }
+
+    /// The exports, in a strip at the foot of the controls: always in sight.
+    fn exports(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
             if ui
                 .button("Export CSV")

@@ -22,6 +22,8 @@ impl SectionPanel<'_> {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
             let l = ui.label("cross-section at");
+            // The slider gives way in a narrow view, so that its value stays in sight.
+            ui.spacing_mut().slider_width = (ui.available_width() - 60.0).clamp(30.0, 100.0);
             ui.add(egui::Slider::new(self.fraction, 0.0..=1.0).fixed_decimals(2))
                 .labelled_by(l.id)
                 .on_hover_text("Where along the working line the plane is taken: 0 at P, 1 at Q");
@@ -116,10 +118,13 @@ impl SectionPanel<'_> {
             sec.crossing_k,
             sec.virtual_k
         );
-        painter.text(rect.left_bottom() + Vec2::new(6.0, -6.0), Align2::LEFT_BOTTOM, note, small.clone(), ink);
+        // The caption wraps to the panel's width; the scale bar sits above it, never across it.
+        let caption = painter.layout(note, small.clone(), ink, (rect.width() - 12.0).max(40.0));
+        let caption_top = rect.bottom() - 6.0 - caption.size().y;
+        painter.galley(egui::pos2(rect.left() + 6.0, caption_top), caption, ink);
         let bar_m = nice_step(60.0 / px_per_m);
         let px = (bar_m * px_per_m) as f32;
-        let b0 = rect.right_bottom() + Vec2::new(-16.0 - px, -24.0);
+        let b0 = egui::pos2(rect.right() - 16.0 - px, caption_top - 8.0);
         painter.line_segment([b0, b0 + Vec2::new(px, 0.0)], Stroke::new(2.0, ink));
         painter.text(
             b0 + Vec2::new(px / 2.0, -3.0),

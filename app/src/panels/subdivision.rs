@@ -126,7 +126,8 @@ impl SubdivisionPanel<'_> {
         egui::CollapsingHeader::new("Limb (capsules)").default_open(false).show(ui, |ui| self.limbs_form(ui));
         egui::CollapsingHeader::new("Workspace").default_open(false).show(ui, |ui| self.workspace_form(ui));
         ui.separator();
-        self.report(ui, j);
+        // The report scrolls: a small window keeps its last lines (the rigid parts) reachable.
+        egui::ScrollArea::vertical().id_salt("sub_report").show(ui, |ui| self.report(ui, j));
     }
 
     fn outline(&mut self, ui: &mut egui::Ui, j: usize, spec: Option<&SubdivisionSpec>) {
@@ -472,7 +473,7 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
     ui.label(RichText::new("Physical springs").strong());
     egui::Grid::new("sub_leaves").num_columns(6).striped(true).show(ui, |ui| {
         for h in ["#", "k (N/m)", "from (mm)", "to (mm)", "length (mm)", "bands · clearance"] {
-            ui.label(RichText::new(h).small().strong());
+            ui.label(RichText::new(h).size(11.0).strong());
         }
         ui.end_row();
         for (i, l) in r.leaves.iter().enumerate() {

@@ -212,13 +212,14 @@ impl View3dPanel<'_> {
             painter.arrow(o, d, Stroke::new(1.5, color));
             painter.text(o + d * 1.2, Align2::CENTER_CENTER, name, small.clone(), color);
         }
-        painter.text(
-            rect.left_top() + Vec2::new(6.0, 4.0),
-            Align2::LEFT_TOP,
-            "drag to turn · wheel to zoom · double-click to reset",
+        // Wrapped to the view's width: a narrow view keeps the whole hint.
+        let hint = painter.layout(
+            "drag to turn · wheel to zoom · double-click to reset".to_string(),
             small,
             ink.gamma_multiply(0.7),
+            (rect.width() - 12.0).max(40.0),
         );
+        painter.galley(rect.left_top() + Vec2::new(6.0, 4.0), hint, ink);
     }
 }
 
