@@ -827,7 +827,7 @@ fn an_underdetermined_solve_offers_the_free_unknowns() {
     assert!(h.state().message.text.contains("see Parameters") && !h.state().message.text.contains("--set"));
     // Clicking a free unknown marks it known and clears the diagnosis.
     let p = free[0];
-    h.get_by_role_and_label(egui::accesskit::Role::Button, &p.to_string()).click();
+    h.get_by_label(&format!("keep {p}")).click();
     h.run_ok();
     assert!(!h.state().doc.is_unknown(p));
     assert!(h.state().diagnosis.is_empty() && h.state().solve_free.is_empty());
@@ -916,4 +916,18 @@ fn snapshots_of_every_tab_at_two_sizes() {
         }
     }
     results.unwrap();
+}
+
+/// The inspector says why the editor marks a spring red.
+#[test]
+fn the_inspector_says_why_a_spring_is_red() {
+    let mut wb = case4();
+    wb.doc.set_param(Param::K(2), 450.0);
+    wb.refresh();
+    wb.view.selection = Selection::Spring(2);
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    h.run_ok();
+    h.get_by_label_contains("red: in the unmet design equations K[");
+    let marks = h.state().live.marks(2, false);
+    assert!(marks.iter().all(|m| !m.bands) && marks.len() == 1, "{marks:?}");
 }

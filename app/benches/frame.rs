@@ -1,6 +1,6 @@
 //! How fast editing feels: the live analysis after an edit, a whole workbench frame (layout and
 //! drawing commands, no GPU) after an edit, and a solve from the GUI, on the bundled examples.
-//! One 60 Hz frame is 16.7 ms.
+//! One 60 Hz frame is 16.7 ms. `rendered_frame` adds the wgpu render on the software renderer.
 
 use std::hint::black_box;
 
@@ -75,5 +75,48 @@ fn frames(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, frames);
+/// Whole frames as a user sees them (issue 11): layout, drawing, tessellation **and the wgpu
+/// render** through the same renderer as the window (Mesa's lavapipe on this machine, no GPU),
+/// at 1400×900 for each tab while a value is dragged, and a frame of Animate. The readback of the
+/// rendered image is included (a window presents instead), so these are upper bounds.
+fn rendered_frames(c: &mut Criterion) {
+    use poise_app::workbench::Tab;
+    let mut g = c.benchmark_group("rendered_frame");
+    g.sample_size(20);
+    for (tab, name, param) in [
+        (Tab::Linkage, "linkage", Param::Ax(1)),
+        (Tab::Bands, "bands", Param::K(1)),
+        (Tab::Measurements, "measurements", Param::K(1)),
+        (Tab::Subdivision, "subdivision", Param::K(1)),
+    ] {
+        let mut wb = workbench("arm-support");
+        wb.tab = tab;
+        wb.subdivisions_wait();
+        let mut h = poise_app::render::harness(wb, [1400.0, 900.0], PanelKind::All, false);
+        h.run_ok();
+        let v0 = h.state().doc.design().get(param);
+        let mut j = 0u64;
+        g.bench_function(format!("drag/{name}"), |b| {
+            b.iter(|| {
+                j += 1;
+                h.state_mut().doc.preview(param, v0 + 1e-3 * (j % 7) as f64);
+                h.step();
+                black_box(h.render().expect("rendered"))
+            })
+        });
+    }
+    let mut wb = workbench("arm-support");
+    wb.run(poise_app::commands::Command::ToggleAnimate);
+    let mut h = poise_app::render::harness(wb, [1400.0, 900.0], PanelKind::All, false);
+    h.step();
+    g.bench_function("animate/linkage", |b| {
+        b.iter(|| {
+            h.step();
+            black_box(h.render().expect("rendered"))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, frames, rendered_frames);
 criterion_main!(benches);

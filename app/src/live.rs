@@ -104,3 +104,52 @@ impl LiveAnalysis {
         self.summary.as_ref().is_some_and(|s| s.balanced)
     }
 }
+
+/// Why the editor marks an element, in words: red for the unmet design equations it takes part
+/// in, purple for bands that leave their zero-free-length range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mark {
+    /// `true`: bands out of range (purple); `false`: unmet equations (red).
+    pub bands: bool,
+    pub text: String,
+}
+
+impl LiveAnalysis {
+    /// The marks of spring `j` (1-based) or of link `u` (`link = true`).
+    pub fn marks(&self, index: usize, link: bool) -> Vec<Mark> {
+        let mut out = Vec::new();
+        let (Some(eqs), Some(summary)) = (&self.eqs, &self.summary) else { return out };
+        let Some(linkage) = &self.linkage else { return out };
+        let unmet: Vec<String> = eqs
+            .equations()
+            .iter()
+            .zip(&summary.met)
+            .filter(|(_, met)| !**met)
+            .filter(|(e, _)| {
+                let (a, b) = e.block;
+                if link {
+                    a == index || b == index
+                } else {
+                    linkage.springs().get(index.wrapping_sub(1)).is_some_and(|s| s.from <= a && b <= s.to)
+                }
+            })
+            .map(|(e, _)| e.name())
+            .collect();
+        if !unmet.is_empty() {
+            out.push(Mark { bands: false, text: format!("red: in the unmet design equations {}", unmet.join(", ")) });
+        }
+        if !link && let Some(c) = self.band_checks.iter().find(|c| c.spring == index && !c.within_zfls_range) {
+            out.push(Mark {
+                bands: true,
+                text: format!(
+                    "purple: its bands stretch to {:.1}–{:.1} mm over the workspace, outside their zero-free-length range {:.1}–{:.1} mm",
+                    c.band_length_range_m[0] * 1e3,
+                    c.band_length_range_m[1] * 1e3,
+                    c.zfls_range_m[0] * 1e3,
+                    c.zfls_range_m[1] * 1e3
+                ),
+            });
+        }
+        out
+    }
+}

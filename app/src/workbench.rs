@@ -990,7 +990,13 @@ impl Workbench {
                         .ui(ui);
                         ui.separator();
                     }
-                    panels::inspector::Inspector { doc: &self.doc, view: &self.view, actions: &mut actions }.ui(ui);
+                    panels::inspector::Inspector {
+                        doc: &self.doc,
+                        live: &self.live,
+                        view: &self.view,
+                        actions: &mut actions,
+                    }
+                    .ui(ui);
                     ui.separator();
                     panels::pose::PosePanel { view: &self.view, actions: &mut actions }.ui(ui);
                 });
@@ -1154,7 +1160,9 @@ impl Workbench {
             // Each joint swings ±60° at its own pace: the whole workspace is visited.
             *a = b + 60.0 * (t * (0.7 + 0.37 * i as f64)).sin();
         }
-        ctx.request_repaint();
+        // 30 frames a second are smooth for a swinging linkage and keep the software renderer
+        // under one core (the time step follows the real time, so the motion's pace is the same).
+        ctx.request_repaint_after(std::time::Duration::from_millis(33));
     }
 
     fn end_frame(&mut self, ctx: &egui::Context) {

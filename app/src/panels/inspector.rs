@@ -10,6 +10,7 @@ use crate::workbench::Action;
 #[derive(Debug)]
 pub struct Inspector<'a> {
     pub doc: &'a Document,
+    pub live: &'a crate::live::LiveAnalysis,
     pub view: &'a ViewState,
     pub actions: &'a mut Vec<Action>,
 }
@@ -42,6 +43,15 @@ impl Inspector<'_> {
             }
         };
         ui.label(egui::RichText::new(title).strong());
+        // Why the editor marks it.
+        let marks = match self.view.selection {
+            Selection::Link(u) => self.live.marks(u, true),
+            Selection::Spring(j) | Selection::Attachment(j, _) => self.live.marks(j, false),
+            _ => Vec::new(),
+        };
+        for m in marks {
+            ui.colored_label(if m.bands { crate::panels::OUT_OF_RANGE } else { crate::panels::BAD }, m.text);
+        }
         egui::Grid::new("inspector_grid").num_columns(3).spacing([8.0, 2.0]).show(ui, |ui| {
             for p in params {
                 param_row(ui, self.doc, p, true, self.actions);

@@ -174,8 +174,10 @@ pub fn param_row(ui: &mut egui::Ui, doc: &Document, p: Param, with_unknown: bool
     }
     if with_unknown {
         let mut unknown = doc.is_unknown(p);
+        // A word, not a bare tick box: "unknown" highlighted, "known" plain.
+        let word = if unknown { "unknown" } else { "known" };
         let r = ui
-            .add(egui::Checkbox::without_text(&mut unknown))
+            .toggle_value(&mut unknown, word)
             .labelled_by(name.id)
             .on_hover_text(format!("Solve for {p} (unknown) or keep it as given (known)"));
         if r.changed() {

@@ -44,7 +44,8 @@ impl ParametersPanel<'_> {
         if !self.free.is_empty() {
             ui.horizontal_wrapped(|ui| {
                 for p in self.free {
-                    if ui.button(p.to_string()).on_hover_text(format!("Keep {p} at its value (known)")).clicked() {
+                    if ui.button(format!("keep {p}")).on_hover_text(format!("Keep {p} at its value (known)")).clicked()
+                    {
                         self.actions.push(Action::SetUnknown(*p, false));
                     }
                 }
@@ -62,7 +63,7 @@ impl ParametersPanel<'_> {
                 });
             };
             ui.horizontal(|ui| {
-                ui.label(egui::RichText::new("name · value · unknown").small().weak());
+                ui.label(egui::RichText::new("name · value · known or unknown (click to switch)").small().weak());
             });
             ui.label(egui::RichText::new("World").strong());
             grid(ui, "params_world".into(), vec![Param::G], self.actions);
