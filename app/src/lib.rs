@@ -4,6 +4,7 @@ pub mod app;
 pub mod cli;
 pub mod commands;
 pub mod document;
+pub mod fonts;
 pub mod fuzz;
 pub mod gpu3d;
 pub mod live;

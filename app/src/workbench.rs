@@ -952,6 +952,7 @@ impl Workbench {
 
     /// Draws the whole workbench window.
     pub fn ui(&mut self, ui: &mut egui::Ui) {
+        crate::fonts::install(ui.ctx());
         let ctx = ui.ctx().clone();
         ctx.set_visuals(if self.prefs.dark_mode { egui::Visuals::dark() } else { egui::Visuals::light() });
         self.poll_solve();
@@ -1114,6 +1115,7 @@ impl Workbench {
 
     /// Draws one panel filling the whole area (headless rendering of a single panel).
     pub fn panel_ui(&mut self, ui: &mut egui::Ui, panel: PanelKind) {
+        crate::fonts::install(ui.ctx());
         if panel == PanelKind::All {
             self.ui(ui);
             return;

@@ -54,12 +54,7 @@ pub fn capsule(painter: &egui::Painter, a: egui::Pos2, b: egui::Pos2, radius_px:
     painter.circle_filled(b, radius_px, fill);
 }
 
-/// Text from outside (file and column names) as the bundled fonts can draw it: characters
-/// beyond Latin, Greek and the usual technical symbols become `?` (the quantity and unit Poise
-/// recognised are shown beside them).
-pub fn printable(s: &str) -> String {
-    s.chars().map(|c| if (c as u32) < 0x0400 || "µ²³°·−…–—‘’“”•".contains(c) { c } else { '?' }).collect()
-}
+pub use crate::fonts::printable;
 
 /// A file field with an Import button, and the spinner of a running background job. Returns
 /// whether Import was pressed.
