@@ -776,15 +776,16 @@ fn the_arm_form_follows_an_edit_of_the_linkage() {
     assert_eq!(arm.linkage_deviation(wb.doc.design()).unwrap(), Vec::<String>::new(), "the default follows its arm");
     let mut h = harness(wb, WINDOW, PanelKind::All);
     h.get_by_label_contains("upper arm: +0.0000");
-    // Move A1 (an edit of the linkage, as a drag in the editor makes it).
-    let a1 = h.state().doc.design().get(Param::Ax(1));
-    h.state_mut().doc.set_param(Param::Ax(1), a1 + 0.02);
-    h.state_mut().refresh();
+    // Drag A1 in the editor, as a person would: one undo step.
+    let d = h.state().doc.design().clone();
+    let a1 = screen_of(&h, [d.get(Param::Ax(1)), d.get(Param::Ay(1))]);
+    drag(&mut h, a1, a1 + egui::vec2(25.0, -15.0));
     h.run_ok();
+    assert_ne!(h.state().doc.design().get(Param::Ax(1)), d.get(Param::Ax(1)), "the drag moved A1");
     let summary = h.state().live.summary.clone().unwrap();
     assert!(!summary.balanced);
     h.get_by_label("UNBALANCED");
-    h.get_by_label_contains("edited away from these arm parameters (ax1)");
+    h.get_by_label_contains("edited away from these arm parameters (ax1, ay1)");
     // The form shows the status bar's numbers: the linkage's residual torque per joint.
     let j1 = summary.energy.joint_torques[0];
     assert!(j1 > 1e-3 && (summary.energy.max_joint_torque - j1.max(summary.energy.joint_torques[1])).abs() < 1e-12);

@@ -472,6 +472,19 @@ impl EditorPanel<'_> {
         let unbalanced_spring =
             |j: usize| summary.is_some_and(|s| s.unbalanced_springs.get(j - 1).copied().unwrap_or(false));
         let is_hot = |h: Handle| self.view.hovered == Some(h) || self.view.dragging == Some(h);
+        // A legend for what the colours mark, while something is marked (bottom right).
+        let any_unmet = summary.is_some_and(|s| s.unbalanced_springs.iter().chain(&s.unbalanced_links).any(|b| *b));
+        let any_band = self.live.band_checks.iter().any(|c| !c.within_zfls_range);
+        let mut corner = rect.right_bottom() + Vec2::new(-10.0, -8.0);
+        for (on, text, color) in [
+            (any_band, "purple: bands out of their zero-free-length range", OUT_OF_RANGE),
+            (any_unmet, "red: in an unmet design equation (select it: the inspector says which)", BAD),
+        ] {
+            if on {
+                labels.fixed(&painter, corner, Align2::RIGHT_BOTTOM, text.to_string(), small.clone(), color);
+                corner.y -= 15.0;
+            }
+        }
 
         // The limb (capsules seen from the side) under everything.
         if let Some(sub) = self.subdivisions.first() {

@@ -23,7 +23,9 @@ impl EquationsPanel<'_> {
                     let (r, met) = (summary.residuals[i], summary.met[i]);
                     ui.label(egui::RichText::new(format!("{r:+.2e}")).monospace().color(if met { GOOD } else { BAD }))
                         .on_hover_text(if met { "met" } else { "not met: the design is unbalanced here" });
-                    ui.label(egui::RichText::new(&self.live.texts[i]).monospace());
+                    // Long equations scroll sideways; the whole one is in the tooltip too.
+                    ui.label(egui::RichText::new(&self.live.texts[i]).monospace())
+                        .on_hover_text(format!("{} = {} = 0", self.live.names[i], self.live.texts[i]));
                     ui.end_row();
                 }
             });
