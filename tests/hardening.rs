@@ -271,3 +271,22 @@ fn long_chains_solve() {
         assert!(pos.windows(2).all(|w| w[0] < w[1]), "{pos:?}");
     }
 }
+
+/// `poise render` on a headless machine without a runtime directory prints only what it wrote.
+#[test]
+fn render_without_a_runtime_directory_says_nothing_stray() {
+    let dir = std::env::temp_dir().join(format!("poise-render-quiet-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("editor.png");
+    let o = Command::new(env!("CARGO_BIN_EXE_poise"))
+        .args(["render", "--panel", "editor", "--size", "320x240", "--out", out.to_str().unwrap()])
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("NODEVICE_SELECT")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(!err.contains("XDG_RUNTIME_DIR"), "{err}");
+    assert!(out.is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -523,8 +523,10 @@ impl BandsPanel<'_> {
         ui.horizontal(|ui| {
             ui.vertical(|ui| {
                 ui.set_width(w * 0.5 - 6.0);
+                let top = super::legend_headroom(p.branches.iter().flat_map(|(_, pts)| pts.iter().map(|q| q[1])));
                 Plot::new("band_force")
                     .height(h * 0.5 - 12.0)
+                    .include_y(top.unwrap_or(0.0))
                     .legend(legend())
                     .x_axis_label("stretch λ")
                     .y_axis_label("force (N)")

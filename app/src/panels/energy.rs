@@ -49,8 +49,10 @@ impl EnergyPanel<'_> {
         // A balanced design's residual torque is rounding noise: show it against the size of the
         // energies (J per radian) so that a flat line looks flat.
         let torque_floor = self.live.summary.as_ref().map_or(1.0, |s| (0.05 * s.energy.energy_scale).max(1e-3));
+        let top = super::legend_headroom(s.spring_j.iter().chain(&s.gravity_j).chain(&s.total_j).copied());
         Plot::new("energy_plot")
             .height(h * 0.62)
+            .include_y(top.unwrap_or(0.0))
             .legend(Legend::default().text_style(egui::TextStyle::Small).background_alpha(0.6))
             .x_axis_label(format!("J{} angle (°)", self.live.sweep_joint))
             .y_axis_label("energy (J)")

@@ -253,8 +253,10 @@ impl MeasurementsPanel<'_> {
             v.dedup_by(|a, b| a[0] == b[0]);
             v
         };
+        let top = super::legend_headroom(s.points.iter().flat_map(|p| [p.measured_n, p.ideal_n]));
         Plot::new("rig_forces")
             .height(h * 0.62 - 20.0)
+            .include_y(top.unwrap_or(0.0))
             .legend(Legend::default().text_style(egui::TextStyle::Small))
             .x_axis_label("φ3 elevation (°)")
             .y_axis_label("force (N)")

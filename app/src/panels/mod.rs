@@ -182,6 +182,16 @@ pub fn param_row(ui: &mut egui::Ui, doc: &Document, p: Param, with_unknown: bool
     ui.end_row();
 }
 
+/// The top of a plot's y range that leaves the upper third free for its legend (so the legend
+/// never covers a curve): `None` without finite values.
+pub fn legend_headroom(values: impl IntoIterator<Item = f64>) -> Option<f64> {
+    let (lo, hi) = values
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    (lo <= hi).then(|| hi + 0.5 * (hi - lo).max(1e-9 * hi.abs().max(1.0)))
+}
+
 /// A "nice" step (1, 2 or 5 × 10^k) at least `min`.
 pub fn nice_step(min: f64) -> f64 {
     let e = min.log10().floor();
