@@ -980,6 +980,10 @@ impl Workbench {
         }
         if self.prefs.show_inspector && linkage_view {
             egui::Panel::right("inspector").resizable(true).default_size(230.0).show(ui, |ui| {
+                // The pose (sliders, Animate) stays in sight at the foot; the rest scrolls.
+                egui::Panel::bottom("pose_strip").show(ui, |ui| {
+                    panels::pose::PosePanel { view: &self.view, actions: &mut actions }.ui(ui);
+                });
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     if self.doc.arm().is_some() {
                         panels::arm::ArmPanel {
@@ -998,8 +1002,6 @@ impl Workbench {
                         actions: &mut actions,
                     }
                     .ui(ui);
-                    ui.separator();
-                    panels::pose::PosePanel { view: &self.view, actions: &mut actions }.ui(ui);
                 });
             });
         }
