@@ -288,38 +288,10 @@ impl Document {
     /// on links that are gone go; the workspace gets a range per joint.
     pub fn restructure(&mut self, label: &str, design: Design, removed: Option<usize>) {
         self.commit_preview();
-        let old = self.design.linkage().springs();
-        let new = design.linkage().springs();
-        let follow = |spring: usize| -> Option<usize> {
-            match removed {
-                Some(j) if spring == j => None,
-                Some(j) if spring > j => Some(spring - 1),
-                Some(_) => Some(spring),
-                None => old.get(spring.wrapping_sub(1)).filter(|s| new.get(spring - 1) == Some(*s)).map(|_| spring),
-            }
-        };
-        let spring_bands: Vec<SpringBands> = self
-            .project
-            .spring_bands
-            .iter()
-            .filter_map(|b| follow(b.spring).map(|spring| SpringBands { spring, ..b.clone() }))
-            .collect();
-        let links = design.linkage().links();
-        let mut sub = self.subdivision_state();
-        sub.subdivisions = sub
-            .subdivisions
-            .into_iter()
-            .filter_map(|s| follow(s.spring).map(|spring| poise_core::subdivision::SubdivisionSpec { spring, ..s }))
-            .collect();
-        sub.limbs.retain(|l| l.link <= links);
-        if let Some(ws) = &mut sub.workspace {
-            if !ws.joint_ranges_rad.is_empty() {
-                ws.joint_ranges_rad.resize(links - 1, [-std::f64::consts::PI, std::f64::consts::PI]);
-            }
-            if !ws.reference_pose_rad.is_empty() {
-                ws.reference_pose_rad.resize(links - 1, 0.0);
-            }
-        }
+        // The bands, subdivisions, limbs and workspace follow their springs and links (core).
+        let f = self.project.follow_structure(self.design.linkage(), design.linkage(), removed);
+        let spring_bands = f.spring_bands;
+        let sub = SubdivisionState { subdivisions: f.subdivisions, limbs: f.limbs, workspace: f.workspace };
         let unknowns: Vec<Param> =
             self.unknowns.iter().copied().filter(|p| design.linkage().var(*p).is_some()).collect();
         let before = Box::new(Snapshot {

@@ -277,6 +277,59 @@ impl Project {
     }
 }
 
+/// The parts of a project that hang on springs and links (bands, subdivisions, limbs, the
+/// workspace), carried over a structural edit of the linkage.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FollowedParts {
+    pub spring_bands: Vec<SpringBands>,
+    pub subdivisions: Vec<SubdivisionSpec>,
+    pub limbs: Vec<Limb>,
+    pub workspace: Option<Workspace>,
+}
+
+impl Project {
+    /// Carries this project's bands, subdivisions, limbs and workspace from the linkage `old` to
+    /// `new` after a structural edit: with `removed = Some(j)` spring j was removed (its parts go,
+    /// later springs move down by one); otherwise a spring keeps its parts only while it joins the
+    /// same links. Limbs on links that no longer exist go; the workspace's ranges and reference
+    /// pose take the new number of joints (new joints: a full turn, at 0).
+    pub fn follow_structure(&self, old: &Linkage, new: &Linkage, removed: Option<usize>) -> FollowedParts {
+        let (os, ns) = (old.springs(), new.springs());
+        let follow = |spring: usize| -> Option<usize> {
+            match removed {
+                Some(j) if spring == j => None,
+                Some(j) if spring > j => Some(spring - 1),
+                Some(_) => Some(spring),
+                None => os.get(spring.wrapping_sub(1)).filter(|s| ns.get(spring - 1) == Some(*s)).map(|_| spring),
+            }
+        };
+        let links = new.links();
+        let workspace = self.workspace.clone().map(|mut ws| {
+            if !ws.joint_ranges_rad.is_empty() {
+                ws.joint_ranges_rad.resize(links - 1, [-std::f64::consts::PI, std::f64::consts::PI]);
+            }
+            if !ws.reference_pose_rad.is_empty() {
+                ws.reference_pose_rad.resize(links - 1, 0.0);
+            }
+            ws
+        });
+        FollowedParts {
+            spring_bands: self
+                .spring_bands
+                .iter()
+                .filter_map(|b| follow(b.spring).map(|spring| SpringBands { spring, ..b.clone() }))
+                .collect(),
+            subdivisions: self
+                .subdivisions
+                .iter()
+                .filter_map(|s| follow(s.spring).map(|spring| SubdivisionSpec { spring, ..s.clone() }))
+                .collect(),
+            limbs: self.limbs.iter().filter(|l| l.link <= links).cloned().collect(),
+            workspace,
+        }
+    }
+}
+
 /// Brings an older document up to [`PROJECT_VERSION`]. Each step rewrites one version into the
 /// next; version 1 is the first released format, so there is no step yet.
 fn migrate(value: Value, version: u64) -> Result<Value> {
@@ -370,6 +423,39 @@ mod tests {
         assert_eq!(Project::from_json_str(&old_names).unwrap(), p);
         assert!(Project::from_json_str("{}").unwrap_err().to_string().contains("not a Poise project"));
         assert!(Project::from_json_str("[1").is_err());
+    }
+
+    #[test]
+    fn parts_follow_a_structural_edit() {
+        let mut p = crate::examples::example("arm-support").unwrap();
+        let old = p.linkage().unwrap();
+        assert_eq!(p.subdivisions.iter().map(|s| s.spring).collect::<Vec<_>>(), vec![1, 2]);
+        p.spring_bands = vec![SpringBands { spring: 2, material: "m".into(), bands: 3, mount_offset_m: 0.0 }];
+        // Spring 1 removed: spring 2's parts become spring 1's; spring 1's go.
+        let fewer = Linkage::from_pairs(Some(3), &[(1, 3)]).unwrap();
+        let f = p.follow_structure(&old, &fewer, Some(1));
+        assert_eq!(f.spring_bands.iter().map(|b| b.spring).collect::<Vec<_>>(), vec![1]);
+        assert_eq!(f.subdivisions.iter().map(|s| s.spring).collect::<Vec<_>>(), vec![1]);
+        assert_eq!(f.subdivisions[0].plan, p.subdivisions[1].plan);
+        // A link added: the workspace gains a full-turn joint at 0; the limbs stay.
+        let more = Linkage::from_pairs(Some(4), &[(1, 3), (1, 3)]).unwrap();
+        let f = p.follow_structure(&old, &more, None);
+        let ws = f.workspace.unwrap();
+        assert_eq!(ws.joint_ranges_rad.len(), 3);
+        assert_eq!(ws.joint_ranges_rad[2], [-std::f64::consts::PI, std::f64::consts::PI]);
+        assert_eq!(ws.reference_pose_rad.len().max(3), 3);
+        assert_eq!(f.limbs, p.limbs);
+        assert_eq!(f.subdivisions.len(), 2, "springs joining the same links keep their parts");
+        // Spring 2 re-pointed (1-3 → 2-3) without a removal: its parts go.
+        let repointed = Linkage::from_pairs(Some(3), &[(1, 3), (2, 3)]).unwrap();
+        let f = p.follow_structure(&old, &repointed, None);
+        assert_eq!(f.subdivisions.iter().map(|s| s.spring).collect::<Vec<_>>(), vec![1]);
+        assert!(f.spring_bands.is_empty());
+        // The last link removed: the limbs on it go, the workspace shrinks.
+        let two = Linkage::from_pairs(Some(2), &[(1, 2)]).unwrap();
+        let f = p.follow_structure(&old, &two, None);
+        assert!(f.limbs.iter().all(|l| l.link <= 2));
+        assert!(f.workspace.unwrap().joint_ranges_rad.len() <= 1);
     }
 
     #[test]
