@@ -327,7 +327,7 @@ fn banded_spring_in_the_design() {
     assert!(Project::from_json_str(&bad.to_json_string()).is_err());
 
     // Over a project's joint workspace: the length range is the one of its grid of poses.
-    let ws = poise_core::subdivision::Workspace {
+    let ws = poise_core::pose::Workspace {
         joint_ranges_rad: vec![[-0.5, 0.5], [0.2, 1.2]],
         reference_pose_rad: Vec::new(),
         steps: 11,

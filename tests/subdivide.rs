@@ -3,10 +3,11 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
+use poise_core::pose::{joint_angles, pose_from_joint_angles as absolute_pose};
 use poise_core::subdivide::{
     Body, Element, Plan, Scheme, bodies, build, build_plan, clearance, part_kind, segment_distance, verify,
 };
-use poise_core::subdivision::{absolute_pose, analyse, joint_angles, limb_axes, posed_springs, tree_of};
+use poise_core::subdivision::{analyse, limb_axes, posed_springs, tree_of};
 
 #[path = "band_records.rs"]
 mod band_records;
@@ -317,13 +318,13 @@ fn workspace_sweep_matches_direct_geometry() {
         }
     }
     // A sweep stays bounded however many joints: a grid while it fits, random poses beyond.
-    let wide = poise_core::subdivision::Workspace { steps: 25, ..Default::default() };
+    let wide = poise_core::pose::Workspace { steps: 25, ..Default::default() };
     assert_eq!(wide.poses(1).len(), 25);
     assert_eq!(wide.poses(2).len(), 625);
     assert_eq!(wide.poses(3).len(), 16usize.pow(3));
     for joints in [12, 40] {
         let poses = wide.poses(joints);
-        assert_eq!(poses.len(), poise_core::subdivision::MAX_SWEEP_POSES);
+        assert_eq!(poses.len(), poise_core::pose::MAX_SWEEP_POSES);
         assert!(poses.iter().all(|p| p.len() == joints && p.iter().all(|a| a.is_finite())));
     }
     // Workspace angles: relative joints ↔ absolute links.

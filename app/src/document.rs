@@ -142,12 +142,12 @@ impl Document {
     }
 
     /// The workspace (full turns and a zero reference pose when the project sets none).
-    pub fn workspace(&self) -> poise_core::subdivision::Workspace {
+    pub fn workspace(&self) -> poise_core::pose::Workspace {
         self.project.workspace.clone().unwrap_or_default()
     }
 
     /// The workspace the project sets, if it sets one.
-    pub fn project_workspace(&self) -> Option<&poise_core::subdivision::Workspace> {
+    pub fn project_workspace(&self) -> Option<&poise_core::pose::Workspace> {
         self.project.workspace.as_ref()
     }
 

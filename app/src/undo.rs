@@ -2,7 +2,8 @@
 //! forwards. A whole drag is one [`Edit::SetParams`] (see [`crate::document::Document::preview`]).
 
 use poise_core::material::{Material, SpringBands};
-use poise_core::subdivision::{Limb, SubdivisionSpec, Workspace};
+use poise_core::pose::Workspace;
+use poise_core::subdivision::{Limb, SubdivisionSpec};
 use poise_core::{Design, Param};
 
 /// One parameter's change.

@@ -124,7 +124,7 @@ pub fn check_bands_in(
     design: &Design,
     materials: &[Material],
     springs: &[SpringBands],
-    workspace: &crate::subdivision::Workspace,
+    workspace: &crate::pose::Workspace,
 ) -> Result<Vec<BandCheck>> {
     let joints = design.linkage().links() - 1;
     workspace.validate(joints)?;

@@ -17,7 +17,8 @@ use crate::error::{CoreError, Result};
 use crate::material::{Material, SpringBands};
 use crate::model::{Design, Linkage, SpringPair};
 use crate::param::Param;
-use crate::subdivision::{Limb, SubdivisionSpec, Workspace};
+use crate::pose::Workspace;
+use crate::subdivision::{Limb, SubdivisionSpec};
 
 /// The `format` tag of a project file.
 pub const PROJECT_FORMAT: &str = "poise-project";
