@@ -932,3 +932,25 @@ fn the_inspector_says_why_a_spring_is_red() {
     let marks = h.state().live.marks(2, false);
     assert!(marks.iter().all(|m| !m.bands) && marks.len() == 1, "{marks:?}");
 }
+
+/// The View menu's panel switches and the unsaved-changes answers go through actions.
+#[test]
+fn menu_switches_and_answers_are_actions() {
+    let mut wb = case4();
+    let grid = wb.prefs.show_grid;
+    wb.apply(poise_app::workbench::Action::ShowPanel(poise_app::workbench::PanelToggle::Grid, !grid));
+    assert_eq!(wb.prefs.show_grid, !grid);
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    h.get_by_label("View").click();
+    h.run_ok();
+    h.get_by_label("Grid").click();
+    h.run_ok();
+    assert_eq!(h.state().prefs.show_grid, grid, "the menu's checkbox switched it back");
+    // Cancel keeps the project and its changes.
+    let mut wb = case4();
+    wb.doc.set_param(Param::M(3), 2.5);
+    wb.guarded(Pending::New);
+    wb.apply(poise_app::workbench::Action::AnswerUnsaved(poise_app::workbench::UnsavedAnswer::Cancel));
+    assert_eq!(wb.pending, None);
+    assert_eq!(wb.doc.design().get(Param::M(3)), 2.5);
+}

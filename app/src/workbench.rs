@@ -55,6 +55,32 @@ pub enum Action {
     /// The file browser's choice.
     FileChosen(FilePurpose, PathBuf),
     FileCancelled,
+    /// The answer to "save changes?" for the pending action.
+    AnswerUnsaved(UnsavedAnswer),
+    /// The Add spring dialog's state (`None`: closed).
+    SetAddSpring(Option<(usize, usize)>),
+    /// Show or hide a panel or the grid (View menu).
+    ShowPanel(PanelToggle, bool),
+    /// Close the help (`false`) or the About window (`true`).
+    CloseWindow(bool),
+}
+
+/// The answers to "save changes?".
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UnsavedAnswer {
+    Save,
+    Discard,
+    Cancel,
+}
+
+/// What the View menu shows or hides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PanelToggle {
+    Parameters,
+    Inspector,
+    Equations,
+    Energy,
+    Grid,
 }
 
 /// The workbench's main views.
@@ -369,6 +395,26 @@ impl Workbench {
         }
     }
 
+    /// The answer to "save changes?": Save (then go on if the save succeeded), Discard (go on)
+    /// or Cancel (stay).
+    pub fn answer_unsaved(&mut self, answer: UnsavedAnswer) {
+        let Some(pending) = self.pending.clone() else { return };
+        match answer {
+            UnsavedAnswer::Save => {
+                self.run(Command::Save);
+                if !self.doc.is_dirty() {
+                    self.pending = None;
+                    self.do_pending(pending);
+                }
+            }
+            UnsavedAnswer::Discard => {
+                self.pending = None;
+                self.do_pending(pending);
+            }
+            UnsavedAnswer::Cancel => self.pending = None,
+        }
+    }
+
     /// Carries out a confirmed action.
     pub fn do_pending(&mut self, what: Pending) {
         match what {
@@ -614,6 +660,25 @@ impl Workbench {
             Action::Browse(purpose) => self.browse(purpose),
             Action::FileChosen(purpose, p) => self.file_chosen(purpose, p),
             Action::FileCancelled => self.files = None,
+            Action::AnswerUnsaved(answer) => self.answer_unsaved(answer),
+            Action::SetAddSpring(state) => self.view.add_spring = state,
+            Action::ShowPanel(which, on) => {
+                let p = &mut self.prefs;
+                *match which {
+                    PanelToggle::Parameters => &mut p.show_parameters,
+                    PanelToggle::Inspector => &mut p.show_inspector,
+                    PanelToggle::Equations => &mut p.show_equations,
+                    PanelToggle::Energy => &mut p.show_energy,
+                    PanelToggle::Grid => &mut p.show_grid,
+                } = on;
+            }
+            Action::CloseWindow(about) => {
+                if about {
+                    self.view.show_about = false;
+                } else {
+                    self.view.show_help = false;
+                }
+            }
             Action::SetSubdivision(label, state) => self.set_subdivision(&label, *state),
         }
         self.refresh();
@@ -1037,7 +1102,14 @@ impl Workbench {
                 Tab::Subdivision => self.subdivision_tab(ui, &mut actions),
             }
         });
-        panels::dialogs::Dialogs { wb: self, actions: &mut actions }.ui(&ctx);
+        panels::dialogs::Dialogs {
+            doc: &self.doc,
+            pending: self.pending.as_ref(),
+            view: &self.view,
+            files: &mut self.files,
+            actions: &mut actions,
+        }
+        .ui(&ctx);
         for a in actions {
             self.apply(a);
         }

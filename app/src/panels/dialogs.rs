@@ -2,11 +2,19 @@
 //! Poise's own file browser.
 
 use crate::commands::Command;
-use crate::workbench::{Action, Pending, Workbench};
+use crate::document::Document;
+use crate::panels::files::FileBrowser;
+use crate::view::ViewState;
+use crate::workbench::{Action, Pending, UnsavedAnswer};
 
+/// Reads the document and the view; every change is an action (the file browser's fields are
+/// its own state, edited in place like any text field).
 #[derive(Debug)]
 pub struct Dialogs<'a> {
-    pub wb: &'a mut Workbench,
+    pub doc: &'a Document,
+    pub pending: Option<&'a Pending>,
+    pub view: &'a ViewState,
+    pub files: &'a mut Option<FileBrowser>,
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -21,7 +29,7 @@ impl Dialogs<'_> {
 
     /// Poise's own file browser, where no native dialog exists.
     fn file_browser(&mut self, ctx: &egui::Context) {
-        let Some(browser) = self.wb.files.as_mut() else { return };
+        let Some(browser) = self.files.as_mut() else { return };
         let mut open = true;
         egui::Window::new(browser.purpose.title())
             .id(egui::Id::unique("file_browser"))
@@ -37,7 +45,7 @@ impl Dialogs<'_> {
     }
 
     fn unsaved_changes(&mut self, ctx: &egui::Context) {
-        let Some(pending) = self.wb.pending.clone() else { return };
+        let Some(pending) = self.pending.cloned() else { return };
         let what = match &pending {
             Pending::New => "starting a new project".to_string(),
             Pending::Open(p) => format!("opening {}", p.display()),
@@ -46,7 +54,7 @@ impl Dialogs<'_> {
         let mut choice = None;
         egui::Modal::new(egui::Id::unique("unsaved_changes")).show(ctx, |ui| {
             ui.heading("Unsaved changes");
-            ui.label(format!("{} has unsaved changes. Save them before {what}?", self.wb.doc.name()));
+            ui.label(format!("{} has unsaved changes. Save them before {what}?", self.doc.name()));
             ui.horizontal(|ui| {
                 if ui.button("Save").on_hover_text("Save, then continue").clicked() {
                     choice = Some(0);
@@ -59,26 +67,18 @@ impl Dialogs<'_> {
                 }
             });
         });
-        match choice {
-            Some(0) => {
-                self.wb.run(Command::Save);
-                if !self.wb.doc.is_dirty() {
-                    self.wb.pending = None;
-                    self.wb.do_pending(pending);
-                }
-            }
-            Some(1) => {
-                self.wb.pending = None;
-                self.wb.do_pending(pending);
-            }
-            Some(_) => self.wb.pending = None,
-            None => {}
-        }
+        let answer = match choice {
+            Some(0) => UnsavedAnswer::Save,
+            Some(1) => UnsavedAnswer::Discard,
+            Some(_) => UnsavedAnswer::Cancel,
+            None => return,
+        };
+        self.actions.push(Action::AnswerUnsaved(answer));
     }
 
     fn add_spring(&mut self, ctx: &egui::Context) {
-        let Some((mut from, mut to)) = self.wb.view.add_spring else { return };
-        let links = self.wb.doc.design().linkage().links();
+        let Some((mut from, mut to)) = self.view.add_spring else { return };
+        let links = self.doc.design().linkage().links();
         let mut open = true;
         let mut done = false;
         egui::Window::new("Add spring").open(&mut open).collapsible(false).resizable(false).show(ctx, |ui| {
@@ -108,16 +108,16 @@ impl Dialogs<'_> {
         });
         if done {
             self.actions.push(Action::AddSpring(from, to));
-            self.wb.view.add_spring = None;
+            self.actions.push(Action::SetAddSpring(None));
         } else if !open {
-            self.wb.view.add_spring = None;
-        } else {
-            self.wb.view.add_spring = Some((from, to));
+            self.actions.push(Action::SetAddSpring(None));
+        } else if self.view.add_spring != Some((from, to)) {
+            self.actions.push(Action::SetAddSpring(Some((from, to))));
         }
     }
 
     fn help(&mut self, ctx: &egui::Context) {
-        let mut open = self.wb.view.show_help;
+        let mut open = self.view.show_help;
         // Below the menu bar, never over it.
         egui::Window::new("Keyboard shortcuts")
             .open(&mut open)
@@ -144,13 +144,15 @@ impl Dialogs<'_> {
                     ui.label(line);
                 }
             });
-        self.wb.view.show_help = open;
+        if !open {
+            self.actions.push(Action::CloseWindow(false));
+        }
     }
 
     /// The version, and a legend of the editor's symbols and colours.
     fn about(&mut self, ctx: &egui::Context) {
         use crate::panels::{BAD, GOOD, OUT_OF_RANGE, SELECT, SPRING};
-        let mut open = self.wb.view.show_about;
+        let mut open = self.view.show_about;
         egui::Window::new("About Poise").open(&mut open).resizable(false).default_pos([80.0, 60.0]).show(ctx, |ui| {
             ui.label(format!("Poise {} — statically balanced spring mechanisms", env!("CARGO_PKG_VERSION")));
             ui.separator();
@@ -179,6 +181,8 @@ impl Dialogs<'_> {
                 }
             });
         });
-        self.wb.view.show_about = open;
+        if !open {
+            self.actions.push(Action::CloseWindow(true));
+        }
     }
 }

@@ -1,11 +1,12 @@
 //! The menu bar: every entry is a [`Command`], with its shortcut and tooltip.
 
 use crate::commands::Command;
-use crate::workbench::{Action, Workbench};
+use crate::workbench::{Action, PanelToggle, Workbench};
 
+/// Reads the workbench; every change is an action.
 #[derive(Debug)]
 pub struct MenuBar<'a> {
-    pub wb: &'a mut Workbench,
+    pub wb: &'a Workbench,
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -56,12 +57,19 @@ impl MenuBar<'_> {
                 self.item(ui, Command::ToggleAnimate, true);
                 self.item(ui, Command::ToggleTheme, true);
                 ui.separator();
-                let p = &mut self.wb.prefs;
-                ui.checkbox(&mut p.show_parameters, "Parameters panel").on_hover_text("Show the parameters panel");
-                ui.checkbox(&mut p.show_inspector, "Inspector and pose").on_hover_text("Show the inspector panel");
-                ui.checkbox(&mut p.show_equations, "Design equations").on_hover_text("Show the equations panel");
-                ui.checkbox(&mut p.show_energy, "Energy plot").on_hover_text("Show the energy plot");
-                ui.checkbox(&mut p.show_grid, "Grid").on_hover_text("Show the grid in the editor");
+                let p = &self.wb.prefs;
+                for (which, on, label, tip) in [
+                    (PanelToggle::Parameters, p.show_parameters, "Parameters panel", "Show the parameters panel"),
+                    (PanelToggle::Inspector, p.show_inspector, "Inspector and pose", "Show the inspector panel"),
+                    (PanelToggle::Equations, p.show_equations, "Design equations", "Show the equations panel"),
+                    (PanelToggle::Energy, p.show_energy, "Energy plot", "Show the energy plot"),
+                    (PanelToggle::Grid, p.show_grid, "Grid", "Show the grid in the editor"),
+                ] {
+                    let mut v = on;
+                    if ui.checkbox(&mut v, label).on_hover_text(tip).changed() {
+                        self.actions.push(Action::ShowPanel(which, v));
+                    }
+                }
             });
             ui.menu_button("Design", |ui| {
                 self.item(ui, Command::Solve, !self.wb.is_solving());
