@@ -477,8 +477,8 @@ impl EditorPanel<'_> {
         let any_band = self.live.band_checks.iter().any(|c| !c.within_zfls_range);
         let mut corner = rect.right_bottom() + Vec2::new(-10.0, -8.0);
         for (on, text, color) in [
-            (any_band, "purple: bands out of their zero-free-length range", OUT_OF_RANGE),
-            (any_unmet, "red: in an unmet design equation (select it: the inspector says which)", BAD),
+            (any_band, "purple: bands out of range", OUT_OF_RANGE),
+            (any_unmet, "red: in an unmet equation (see the inspector)", BAD),
         ] {
             if on {
                 labels.fixed(&painter, corner, Align2::RIGHT_BOTTOM, text.to_string(), small.clone(), color);
