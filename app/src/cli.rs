@@ -290,6 +290,7 @@ pub fn check_gui_file(path: &std::path::Path) -> Result<()> {
 }
 
 fn run_render(project: Option<&std::path::Path>, out: &std::path::Path, size: &str, panel: &str) -> Result<i32> {
+    // Both are checked here, before any child is started.
     let size_px = crate::render::parse_size(size)?;
     let panel_kind: crate::workbench::PanelKind = panel.parse()?;
     // Mesa's device-select Vulkan layer tries a Wayland connection and prints `XDG_RUNTIME_DIR is
@@ -310,8 +311,7 @@ fn run_render(project: Option<&std::path::Path>, out: &std::path::Path, size: &s
             return Ok(status.code().unwrap_or(1));
         }
     }
-    let (size, panel) = (size_px, panel_kind);
-    crate::render::render_png(project, out, size, panel)?;
+    crate::render::render_png(project, out, size_px, panel_kind)?;
     say!("wrote {}", out.display());
     Ok(0)
 }

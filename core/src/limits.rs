@@ -76,9 +76,6 @@ impl From<Dimension> for Kind {
 /// `Ok(v)` when `v` is finite and plausible for `kind`; otherwise an error naming `name`, the
 /// value and the range.
 pub fn check(name: &str, v: f64, kind: Kind) -> Result<f64> {
-    if !v.is_finite() {
-        return Err(CoreError::NotFinite { name: name.to_string(), value: v });
-    }
     if kind.holds(v) {
         return Ok(v);
     }
@@ -91,32 +88,27 @@ pub fn check(name: &str, v: f64, kind: Kind) -> Result<f64> {
         format!("{lo:e} to {}", bound(hi, unit))
     };
     let why = if v < 0.0 && lo >= 0.0 { format!("{range}; a {what} cannot be negative") } else { range };
-    Err(CoreError::Implausible {
-        name: name.to_string(),
-        value: with_unit(v, unit),
-        kind: what.to_string(),
-        range: why.trim().to_string(),
-    })
+    Err(refusal(name, v, kind, why))
 }
 
 /// Like [`check`], but for the magnitude alone (a negative value of a kind that cannot be
 /// negative passes): for values a computation may produce, such as a solved negative mass.
 pub fn check_magnitude(name: &str, v: f64, kind: Kind) -> Result<f64> {
-    let (lo, hi, _, _) = kind.range();
+    let (lo, hi, unit, _) = kind.range();
     let max = hi.max(-lo);
     if v.is_finite() && v.abs() <= max {
         return Ok(v);
     }
+    Err(refusal(name, v, kind, format!("at most {} in magnitude", bound(max, unit))))
+}
+
+/// The error for a value outside `range` (or not a number at all).
+fn refusal(name: &str, v: f64, kind: Kind, range: String) -> CoreError {
     if !v.is_finite() {
-        return Err(CoreError::NotFinite { name: name.to_string(), value: v });
+        return CoreError::NotFinite { name: name.to_string(), value: v };
     }
     let (_, _, unit, what) = kind.range();
-    Err(CoreError::Implausible {
-        name: name.to_string(),
-        value: with_unit(v, unit),
-        kind: what.to_string(),
-        range: format!("at most {} in magnitude", bound(max, unit)),
-    })
+    CoreError::Implausible { name: name.to_string(), value: with_unit(v, unit), kind: what.to_string(), range }
 }
 
 /// A range's bound: `1e6 kg`.

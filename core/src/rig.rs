@@ -96,7 +96,7 @@ pub fn rig_points(t: &Table) -> Result<(Convention, Vec<RigPoint>)> {
                 f_wrist_n: if kind == 'B' { w } else { None },
             });
         }
-        return check(t, Convention::PaperStates, out, &[p1, p2, p3, p4, fe]);
+        return check(t, Convention::PaperStates, out, [Some(p1), Some(p2), Some(p3), Some(p4), Some(fe)]);
     }
     if col(t, &["plane"]).is_some() {
         let plane = need(t, &["plane"], "plane")?;
@@ -130,45 +130,46 @@ pub fn rig_points(t: &Table) -> Result<(Convention, Vec<RigPoint>)> {
                 f_wrist_n: wv,
             });
         }
-        return check(t, Convention::RawTable, out, &[alpha, x, y, plane, e]);
+        return check(t, Convention::RawTable, out, [Some(alpha), Some(x), Some(y), None, Some(e)]);
     }
     Err(CoreError::Import(
         "not a rig table: expected the paper's states (phi1…phi4, type, sequence, elbow, wrist) or the rig's raw table (plane, alpha, x, y, e, w, run)".into(),
     ))
 }
 
-/// Every reading has its angles and force (`numeric`: the table's columns that φ1, φ2, φ3, φ4
-/// and the elbow force come from),
-/// a type and a run label; a message names the file, the line and the column.
-fn check(t: &Table, c: Convention, pts: Vec<RigPoint>, numeric: &[usize]) -> Result<(Convention, Vec<RigPoint>)> {
+/// Every reading has its angles and force, a type and a run label; a message names the file,
+/// the line and the column. `numeric`: the columns φ1, φ2, φ3, φ4 and the elbow force are read
+/// from (`None`: derived from a label, as a raw table's φ4 from its plane).
+fn check(
+    t: &Table,
+    c: Convention,
+    pts: Vec<RigPoint>,
+    numeric: [Option<usize>; 5],
+) -> Result<(Convention, Vec<RigPoint>)> {
     let at = |i: usize, col: usize| {
         format!("{}rig table line {}, column `{}`", t.origin(), t.line_of(i), t.columns[col].name)
     };
+    // A column of labels where numbers belong fails on its first row already.
+    if let Some(&col) = numeric.iter().flatten().find(|&&col| t.columns[col].quantity == Quantity::Text) {
+        return Err(CoreError::Import(format!(
+            "{}: `{}` is text where an angle or force belongs",
+            at(0, col),
+            t.columns[col].text.first().map_or("", |s| s.as_str())
+        )));
+    }
     for (i, p) in pts.iter().enumerate() {
-        // `plane` (raw tables) is the one text column among these.
-        let plane_col = if c == Convention::RawTable { numeric.get(3).copied() } else { None };
-        if let Some(&col) =
-            numeric.iter().find(|&&col| Some(col) != plane_col && t.columns[col].quantity == Quantity::Text)
-        {
-            return Err(CoreError::Import(format!(
-                "{}: `{}` is text where an angle or force belongs",
-                at(i, col),
-                t.columns[col].text.get(i).map_or("", |s| s.as_str())
-            )));
-        }
-        if let Some(&col) = numeric
-            .iter()
-            .find(|&&col| t.columns[col].quantity != Quantity::Text && !t.columns[col].values[i].is_finite())
-        {
+        if let Some(&col) = numeric.iter().flatten().find(|&&col| !t.columns[col].values[i].is_finite()) {
             return Err(CoreError::Import(format!(
                 "{}: the cell is empty (a row cut short?) where an angle or force belongs",
                 at(i, col)
             )));
         }
         let values = [p.phi1_deg, p.phi2_deg, p.phi3_deg, p.phi4_deg, p.f_elbow_n];
-        for (k, (&col, v)) in numeric.iter().zip(values).enumerate() {
+        for (k, (col, v)) in numeric.iter().zip(values).enumerate() {
             let kind = if k == 4 { crate::limits::Kind::Force } else { crate::limits::Kind::AngleDeg };
-            if !kind.holds(v) {
+            if let Some(&col) = col.as_ref()
+                && !kind.holds(v)
+            {
                 return Err(CoreError::Import(format!(
                     "{}: {} is not a plausible {}",
                     at(i, col),
