@@ -6,6 +6,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use egui_kittest::Harness;
+use poise_app::app::PoiseApp;
 use poise_app::document::Document;
 use poise_app::prefs::Preferences;
 use poise_app::workbench::{PanelKind, Workbench};
@@ -75,12 +76,88 @@ fn frames(c: &mut Criterion) {
     g.finish();
 }
 
-/// Whole frames as a user sees them (issue 11): layout, drawing, tessellation **and the wgpu
-/// render** through the same renderer as the window (Mesa's lavapipe on this machine, no GPU),
-/// at 1400×900 for each tab while a value is dragged, and a frame of Animate. The readback of the
-/// rendered image is included (a window presents instead), so these are upper bounds.
+/// Draws a harness's last frame as a window does: tessellation, buffer uploads and the wgpu
+/// render into a kept target (a swapchain image), cleared to the app's clear colour, waiting
+/// until the software renderer has finished. No readback: a window presents instead.
+struct WindowLikeRenderer {
+    rs: eframe::egui_wgpu::RenderState,
+    view: wgpu::TextureView,
+    size_px: [u32; 2],
+}
+
+use eframe::egui_wgpu::wgpu;
+
+impl WindowLikeRenderer {
+    fn new(rs: eframe::egui_wgpu::RenderState, size_px: [u32; 2]) -> Self {
+        let texture = rs.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("window-like target"),
+            size: wgpu::Extent3d { width: size_px[0], height: size_px[1], depth_or_array_layers: 1 },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: rs.target_format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        WindowLikeRenderer { rs, view, size_px }
+    }
+
+    fn draw(&self, ctx: &egui::Context, output: &egui::FullOutput, clear: [f32; 4]) {
+        let screen = eframe::egui_wgpu::ScreenDescriptor { size_in_pixels: self.size_px, pixels_per_point: 1.0 };
+        let prims = ctx.tessellate(output.shapes.clone(), 1.0);
+        let mut encoder = self.rs.device.create_command_encoder(&Default::default());
+        let mut renderer = self.rs.renderer.write();
+        let user = renderer.update_buffers(&self.rs.device, &self.rs.queue, &mut encoder, &prims, &screen);
+        {
+            let [r, g, b, a] = clear.map(f64::from);
+            let mut pass = encoder
+                .begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("window-like pass"),
+                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                        view: &self.view,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
+                            store: wgpu::StoreOp::Store,
+                        },
+                        depth_slice: None,
+                    })],
+                    ..Default::default()
+                })
+                .forget_lifetime();
+            renderer.render(&mut pass, &prims, &screen);
+        }
+        self.rs.queue.submit(user.into_iter().chain(std::iter::once(encoder.finish())));
+        self.rs.device.poll(wgpu::PollType::wait_indefinitely()).expect("the software renderer finished");
+    }
+}
+
+/// The app as eframe runs it (no kittest frame around it) with its wgpu state, and a
+/// window-like renderer on the same device.
+fn window(size: [u32; 2]) -> (Harness<'static, PoiseApp>, WindowLikeRenderer) {
+    use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
+    let rs = create_render_state(default_wgpu_setup(), eframe::egui_wgpu::RendererOptions::default());
+    let target = WindowLikeRenderer::new(rs.clone(), size);
+    let h = Harness::builder()
+        .with_size([size[0] as f32, size[1] as f32])
+        .with_pixels_per_point(1.0)
+        .with_max_steps(200)
+        .allow_missing_glyphs()
+        .with_accessibility_check(false)
+        .renderer(WgpuTestRenderer::from_render_state(rs))
+        .build_eframe(|cc| PoiseApp::new(cc, None));
+    (h, target)
+}
+
+/// Whole frames as a user sees them (issue 11): the workbench's layout and drawing,
+/// tessellation **and the wgpu render** on the same renderer as the window (Mesa's lavapipe on
+/// this machine, no GPU), at 1400×900 for each tab while a value is dragged, and a frame of
+/// Animate. `floor/one_layer` is the least any egui frame of this size costs here: a window
+/// with one fill over every pixel and nothing else.
 fn rendered_frames(c: &mut Criterion) {
     use poise_app::workbench::Tab;
+    const SIZE: [u32; 2] = [1400, 900];
     let mut g = c.benchmark_group("rendered_frame");
     g.sample_size(20);
     for (tab, name, param) in [
@@ -89,30 +166,53 @@ fn rendered_frames(c: &mut Criterion) {
         (Tab::Measurements, "measurements", Param::K(1)),
         (Tab::Subdivision, "subdivision", Param::K(1)),
     ] {
-        let mut wb = workbench("arm-support");
-        wb.tab = tab;
-        wb.subdivisions_wait();
-        let mut h = poise_app::render::harness(wb, [1400.0, 900.0], PanelKind::All, false);
+        let (mut h, target) = window(SIZE);
+        h.state_mut().wb.solve_now();
+        h.state_mut().wb.tab = tab;
+        h.state_mut().wb.subdivisions_wait();
         h.run_ok();
-        let v0 = h.state().doc.design().get(param);
+        let v0 = h.state().wb.doc.design().get(param);
         let mut j = 0u64;
         g.bench_function(format!("drag/{name}"), |b| {
             b.iter(|| {
                 j += 1;
-                h.state_mut().doc.preview(param, v0 + 1e-3 * (j % 7) as f64);
+                h.state_mut().wb.doc.preview(param, v0 + 1e-3 * (j % 7) as f64);
                 h.step();
-                black_box(h.render().expect("rendered"))
+                let clear = eframe::App::clear_color(h.state(), &h.ctx.global_style().visuals);
+                target.draw(&h.ctx, h.output(), clear);
             })
         });
     }
-    let mut wb = workbench("arm-support");
-    wb.run(poise_app::commands::Command::ToggleAnimate);
-    let mut h = poise_app::render::harness(wb, [1400.0, 900.0], PanelKind::All, false);
+    let (mut h, target) = window(SIZE);
+    h.state_mut().wb.run(poise_app::commands::Command::ToggleAnimate);
     h.step();
     g.bench_function("animate/linkage", |b| {
         b.iter(|| {
             h.step();
-            black_box(h.render().expect("rendered"))
+            let clear = eframe::App::clear_color(h.state(), &h.ctx.global_style().visuals);
+            target.draw(&h.ctx, h.output(), clear);
+        })
+    });
+    // The floor: one full-window fill, as a bare egui panel draws.
+    let rs = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        eframe::egui_wgpu::RendererOptions::default(),
+    );
+    let target = WindowLikeRenderer::new(rs.clone(), SIZE);
+    let mut h = Harness::builder()
+        .with_size([SIZE[0] as f32, SIZE[1] as f32])
+        .with_pixels_per_point(1.0)
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs))
+        .build_ui(|ui| {
+            ui.painter().rect_filled(ui.ctx().content_rect(), 0.0, ui.visuals().panel_fill);
+            ui.label("floor");
+        });
+    h.run_ok();
+    g.bench_function("floor/one_layer", |b| {
+        b.iter(|| {
+            h.ctx.request_repaint();
+            h.step();
+            target.draw(&h.ctx, h.output(), [0.0, 0.0, 0.0, 1.0]);
         })
     });
     g.finish();

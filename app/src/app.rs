@@ -8,6 +8,48 @@ use crate::workbench::{Pending, Workbench};
 #[derive(Debug)]
 pub struct PoiseApp {
     pub wb: Workbench,
+    /// With `POISE_FRAME_STATS` set: frame intervals and UI times, printed every two seconds.
+    stats: Option<FrameStats>,
+}
+
+/// Frame timings of a real window (`POISE_FRAME_STATS=1 poise`): how often frames come and how
+/// long the workbench's own part of each took; the rest of an interval is tessellation, the
+/// wgpu render and presenting, or idle time when nothing asked for a repaint.
+#[derive(Debug, Default)]
+struct FrameStats {
+    frames: u32,
+    interval_s: f64,
+    max_interval_s: f64,
+    ui_s: f64,
+    since: Option<std::time::Instant>,
+    cpu_since: Option<std::time::Duration>,
+}
+
+impl FrameStats {
+    fn record(&mut self, interval_s: f64, ui_s: f64) {
+        let now = std::time::Instant::now();
+        let since = *self.since.get_or_insert(now);
+        let cpu_now = cpu_time::ProcessTime::try_now().ok().map(|t| t.as_duration());
+        let cpu_since = *self.cpu_since.get_or_insert(cpu_now.unwrap_or_default());
+        self.frames += 1;
+        self.interval_s += interval_s;
+        self.max_interval_s = self.max_interval_s.max(interval_s);
+        self.ui_s += ui_s;
+        if now.duration_since(since).as_secs_f64() >= 2.0 {
+            let n = self.frames as f64;
+            let wall_s = now.duration_since(since).as_secs_f64();
+            let cores = cpu_now.map(|c| c.saturating_sub(cpu_since).as_secs_f64() / wall_s).unwrap_or(f64::NAN);
+            eprintln!(
+                "poise frames: {} in {:.1} s, {cores:.2} cores, interval mean {:.1} ms (max {:.1} ms), workbench ui {:.2} ms",
+                self.frames,
+                wall_s,
+                1e3 * self.interval_s / n,
+                1e3 * self.max_interval_s,
+                1e3 * self.ui_s / n
+            );
+            *self = FrameStats { since: Some(now), cpu_since: cpu_now, ..FrameStats::default() };
+        }
+    }
 }
 
 impl PoiseApp {
@@ -19,13 +61,15 @@ impl PoiseApp {
             crate::gpu3d::install(rs);
             wb.gpu_3d = true;
         }
-        PoiseApp { wb }
+        let stats = std::env::var_os("POISE_FRAME_STATS").map(|_| FrameStats::default());
+        PoiseApp { wb, stats }
     }
 }
 
 impl eframe::App for PoiseApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
+        let started = std::time::Instant::now();
         if ctx.input(|i| i.viewport().close_requested()) && self.wb.doc.is_dirty() && !self.wb.close_confirmed {
             ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
             self.wb.pending = Some(Pending::Close);
@@ -34,6 +78,15 @@ impl eframe::App for PoiseApp {
         if self.wb.close_confirmed {
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);
         }
+        if let Some(stats) = &mut self.stats {
+            let interval_s = ctx.input(|i| i.unstable_dt) as f64;
+            stats.record(interval_s, started.elapsed().as_secs_f64());
+        }
+    }
+
+    /// The panel colour: the panels draw no fill of their own (see `panels::bare_side`).
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

@@ -11,10 +11,23 @@ use crate::workbench::{PanelKind, Workbench};
 
 /// A headless harness around a workbench, `size` in points. `strict` keeps kittest's checks
 /// (accessible names, glyphs), as the tests want.
-pub fn harness(mut wb: Workbench, size: [f32; 2], panel: PanelKind, strict: bool) -> Harness<'static, Workbench> {
+pub fn harness(wb: Workbench, size: [f32; 2], panel: PanelKind, strict: bool) -> Harness<'static, Workbench> {
     // kittest's own wgpu render state, with the 3D renderer installed in it.
-    use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
+    use egui_kittest::wgpu::{create_render_state, default_wgpu_setup};
     let rs = create_render_state(default_wgpu_setup(), eframe::egui_wgpu::RendererOptions::PREDICTABLE);
+    harness_on(rs, wb, size, panel, strict)
+}
+
+/// [`harness`] on a fresh render state `rs` the caller keeps a clone of (the frame benchmark
+/// renders into its own target with it, as a window does).
+pub fn harness_on(
+    rs: eframe::egui_wgpu::RenderState,
+    mut wb: Workbench,
+    size: [f32; 2],
+    panel: PanelKind,
+    strict: bool,
+) -> Harness<'static, Workbench> {
+    use egui_kittest::wgpu::WgpuTestRenderer;
     crate::gpu3d::install(&rs);
     wb.gpu_3d = true;
     let renderer = WgpuTestRenderer::from_render_state(rs);

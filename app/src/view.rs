@@ -118,6 +118,45 @@ pub enum Handle {
     Background,
 }
 
+/// Paces Animate by the CPU time its frames take: 30 frames a second where frames are cheap
+/// (a GPU), fewer where they are not, so that Animate uses at most [`AnimPacer::CORES`] of the
+/// machine. The software renderer shades on every core: a linkage frame at 1400×900 costs
+/// ~0.1 CPU-s on this 2-core machine's lavapipe, which at 30 fps would be three cores.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct AnimPacer {
+    last_cpu: Option<std::time::Duration>,
+}
+
+impl AnimPacer {
+    /// The nominal time between frames (30 fps).
+    pub const FRAME_S: f64 = 1.0 / 30.0;
+    /// The longest wait between frames: the motion stays visible however slow the frames.
+    pub const MAX_DELAY_S: f64 = 0.5;
+    /// The share of the machine Animate may use, in cores.
+    pub const CORES: f64 = 0.5;
+
+    /// The wait before the next frame when a frame costs `cpu_s` of processor time.
+    pub fn delay_s(cpu_s: f64) -> f64 {
+        (cpu_s / Self::CORES).clamp(Self::FRAME_S, Self::MAX_DELAY_S)
+    }
+
+    /// The wait before the next frame, given the process's CPU time now (all its threads, the
+    /// renderer's included): the time used since the last frame is what one frame costs.
+    pub fn next_delay_s(&mut self, cpu_now: Option<std::time::Duration>) -> f64 {
+        let cost_s = match (self.last_cpu, cpu_now) {
+            (Some(last), Some(now)) => now.saturating_sub(last).as_secs_f64(),
+            _ => 0.0,
+        };
+        self.last_cpu = cpu_now;
+        Self::delay_s(cost_s)
+    }
+
+    /// Forgets the last frame (Animate switched off): the next frame measures nothing.
+    pub fn reset(&mut self) {
+        *self = AnimPacer::default();
+    }
+}
+
 /// Everything about how the design is shown.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ViewState {
@@ -131,6 +170,7 @@ pub struct ViewState {
     /// Animation clock (s) and the pose it sweeps around.
     pub anim_time_s: f64,
     pub anim_base_deg: Vec<f64>,
+    pub anim_pacer: AnimPacer,
     /// The joint swept by the energy plot (1-based).
     pub sweep_joint: usize,
     pub show_help: bool,
@@ -152,6 +192,7 @@ impl ViewState {
             animate: false,
             anim_time_s: 0.0,
             anim_base_deg: Vec::new(),
+            anim_pacer: AnimPacer::default(),
             sweep_joint: 1,
             show_help: false,
             show_about: false,
@@ -187,4 +228,28 @@ impl ViewState {
 /// A readable starting pose: the first link 30° below horizontal, each next one bent 60° up.
 pub fn default_pose_deg(links: usize) -> Vec<f64> {
     (1..links).map(|i| if i == 1 { -30.0 } else { 60.0 }).collect()
+}
+
+#[cfg(test)]
+mod pacer_tests {
+    use super::AnimPacer;
+    use std::time::Duration;
+
+    #[test]
+    fn cheap_frames_run_at_30_fps_and_slow_ones_within_the_cpu_share() {
+        let mut p = AnimPacer::default();
+        let ms = |v: u64| Some(Duration::from_millis(v));
+        // The first frame measures nothing.
+        assert_eq!(p.next_delay_s(ms(1000)), AnimPacer::FRAME_S);
+        // A frame that cost 3 ms of CPU: 30 fps.
+        assert_eq!(p.next_delay_s(ms(1003)), AnimPacer::FRAME_S);
+        // A frame that cost 0.1 CPU-s (lavapipe on two cores): 0.2 s apart, half a core.
+        assert!((p.next_delay_s(ms(1103)) - 0.2).abs() < 1e-12);
+        // Seconds of CPU: the wait is capped.
+        assert_eq!(p.next_delay_s(ms(5103)), AnimPacer::MAX_DELAY_S);
+        // No clock: 30 fps.
+        assert_eq!(p.next_delay_s(None), AnimPacer::FRAME_S);
+        p.reset();
+        assert_eq!(p.next_delay_s(ms(9000)), AnimPacer::FRAME_S);
+    }
 }

@@ -1030,62 +1030,74 @@ impl Workbench {
         self.refresh();
 
         let mut actions = Vec::new();
-        egui::Panel::top("menu").show(ui, |ui| {
+        egui::Panel::top("menu").frame(crate::panels::bare_side(ui)).show(ui, |ui| {
             panels::menu::MenuBar { wb: self, actions: &mut actions }.ui(ui);
         });
-        egui::Panel::bottom("status").show(ui, |ui| {
+        egui::Panel::bottom("status").frame(crate::panels::bare_side(ui)).show(ui, |ui| {
             panels::status::StatusBar { wb: self }.ui(ui);
         });
         // The Bands view takes the whole window; the linkage's panels belong to the Linkage view.
         let linkage_view = self.tab == Tab::Linkage;
         if self.prefs.show_parameters && linkage_view {
-            egui::Panel::left("parameters").resizable(true).default_size(270.0).show(ui, |ui| {
-                self.parameters_panel(ui, &mut actions);
-            });
+            egui::Panel::left("parameters")
+                .frame(crate::panels::bare_side(ui))
+                .resizable(true)
+                .default_size(270.0)
+                .show(ui, |ui| {
+                    self.parameters_panel(ui, &mut actions);
+                });
         }
         if self.prefs.show_inspector && linkage_view {
-            egui::Panel::right("inspector").resizable(true).default_size(230.0).show(ui, |ui| {
-                // The pose (sliders, Animate) stays in sight at the foot; the rest scrolls.
-                egui::Panel::bottom("pose_strip").show(ui, |ui| {
-                    panels::pose::PosePanel { view: &self.view, actions: &mut actions }.ui(ui);
-                });
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    if self.doc.arm().is_some() {
-                        panels::arm::ArmPanel {
+            egui::Panel::right("inspector")
+                .frame(crate::panels::bare_side(ui))
+                .resizable(true)
+                .default_size(230.0)
+                .show(ui, |ui| {
+                    // The pose (sliders, Animate) stays in sight at the foot; the rest scrolls.
+                    egui::Panel::bottom("pose_strip").frame(crate::panels::bare_side(ui)).show(ui, |ui| {
+                        panels::pose::PosePanel { view: &self.view, actions: &mut actions }.ui(ui);
+                    });
+                    egui::ScrollArea::vertical().show(ui, |ui| {
+                        if self.doc.arm().is_some() {
+                            panels::arm::ArmPanel {
+                                doc: &self.doc,
+                                live: &self.live,
+                                view: &mut self.arm_view,
+                                actions: &mut actions,
+                            }
+                            .ui(ui);
+                            ui.separator();
+                        }
+                        panels::inspector::Inspector {
                             doc: &self.doc,
                             live: &self.live,
-                            view: &mut self.arm_view,
+                            view: &self.view,
                             actions: &mut actions,
                         }
                         .ui(ui);
-                        ui.separator();
-                    }
-                    panels::inspector::Inspector {
-                        doc: &self.doc,
-                        live: &self.live,
-                        view: &self.view,
-                        actions: &mut actions,
-                    }
-                    .ui(ui);
+                    });
                 });
-            });
         }
         if (self.prefs.show_equations || self.prefs.show_energy) && linkage_view {
-            egui::Panel::bottom("analysis").resizable(true).default_size(260.0).show(ui, |ui| {
-                ui.columns(if self.prefs.show_equations && self.prefs.show_energy { 2 } else { 1 }, |cols| {
-                    let mut i = 0;
-                    if self.prefs.show_equations {
-                        panels::equations::EquationsPanel { live: &self.live }.ui(&mut cols[i]);
-                        i += 1;
-                    }
-                    if self.prefs.show_energy {
-                        panels::energy::EnergyPanel { live: &self.live, view: &self.view, actions: &mut actions }
-                            .ui(&mut cols[i]);
-                    }
+            egui::Panel::bottom("analysis")
+                .frame(crate::panels::bare_side(ui))
+                .resizable(true)
+                .default_size(260.0)
+                .show(ui, |ui| {
+                    ui.columns(if self.prefs.show_equations && self.prefs.show_energy { 2 } else { 1 }, |cols| {
+                        let mut i = 0;
+                        if self.prefs.show_equations {
+                            panels::equations::EquationsPanel { live: &self.live }.ui(&mut cols[i]);
+                            i += 1;
+                        }
+                        if self.prefs.show_energy {
+                            panels::energy::EnergyPanel { live: &self.live, view: &self.view, actions: &mut actions }
+                                .ui(&mut cols[i]);
+                        }
+                    });
                 });
-            });
         }
-        egui::CentralPanel::default().show(ui, |ui| {
+        egui::CentralPanel::default().frame(crate::panels::bare_central(ui)).show(ui, |ui| {
             ui.horizontal(|ui| {
                 for cmd in Command::VIEWS {
                     let Some(t) = cmd.tab() else { continue };
@@ -1136,17 +1148,27 @@ impl Workbench {
     /// The Subdivision tab: the panel on the left; the editor with the scheme drawn, the
     /// cross-section and the 3D view on the right.
     fn subdivision_tab(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        egui::Panel::left("subdivision_panel").resizable(true).default_size(440.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| self.subdivision_panel(ui, actions));
-        });
-        let h = ui.available_height();
-        egui::Panel::bottom("subdivision_views").resizable(true).default_size(0.45 * h).show(ui, |ui| {
-            ui.columns(2, |cols| {
-                self.section_panel(&mut cols[0]);
-                self.view3d_panel(&mut cols[1]);
+        egui::Panel::left("subdivision_panel")
+            .frame(crate::panels::bare_side(ui))
+            .resizable(true)
+            .default_size(440.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.subdivision_panel(ui, actions));
             });
-        });
-        egui::CentralPanel::default().show(ui, |ui| self.editor_panel(ui, actions));
+        let h = ui.available_height();
+        egui::Panel::bottom("subdivision_views")
+            .frame(crate::panels::bare_side(ui))
+            .resizable(true)
+            .default_size(0.45 * h)
+            .show(ui, |ui| {
+                ui.columns(2, |cols| {
+                    self.section_panel(&mut cols[0]);
+                    self.view3d_panel(&mut cols[1]);
+                });
+            });
+        egui::CentralPanel::default()
+            .frame(crate::panels::bare_central(ui))
+            .show(ui, |ui| self.editor_panel(ui, actions));
     }
 
     fn subdivision_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
@@ -1197,7 +1219,7 @@ impl Workbench {
         ui.ctx().set_visuals(if self.prefs.dark_mode { egui::Visuals::dark() } else { egui::Visuals::light() });
         self.refresh();
         let mut actions = Vec::new();
-        egui::CentralPanel::default().show(ui, |ui| match panel {
+        egui::CentralPanel::default().frame(crate::panels::bare_central(ui)).show(ui, |ui| match panel {
             PanelKind::Editor => self.editor_panel(ui, &mut actions),
             PanelKind::Equations => panels::equations::EquationsPanel { live: &self.live }.ui(ui),
             PanelKind::Energy => {
@@ -1225,9 +1247,11 @@ impl Workbench {
 
     fn animate(&mut self, ctx: &egui::Context) {
         if !self.view.animate {
+            self.view.anim_pacer.reset();
             return;
         }
-        let dt = ctx.input(|i| i.stable_dt).min(0.1) as f64;
+        // The real time since the last frame (slow frames still move at the same pace).
+        let dt = ctx.input(|i| i.unstable_dt).clamp(0.0, 0.6) as f64;
         self.view.anim_time_s += dt;
         let t = self.view.anim_time_s;
         let base = self.view.anim_base_deg.clone();
@@ -1236,9 +1260,11 @@ impl Workbench {
             // Each joint swings ±60° at its own pace: the whole workspace is visited.
             *a = b + 60.0 * (t * (0.7 + 0.37 * i as f64)).sin();
         }
-        // 30 frames a second are smooth for a swinging linkage and keep the software renderer
-        // under one core (the time step follows the real time, so the motion's pace is the same).
-        ctx.request_repaint_after(std::time::Duration::from_millis(33));
+        // 30 frames a second where the renderer keeps up; fewer where frames are expensive, so
+        // that Animate stays under one core (see AnimPacer).
+        let cpu = cpu_time::ProcessTime::try_now().ok().map(|t| t.as_duration());
+        let delay_s = self.view.anim_pacer.next_delay_s(cpu);
+        ctx.request_repaint_after(std::time::Duration::from_secs_f64(delay_s));
     }
 
     fn end_frame(&mut self, ctx: &egui::Context) {

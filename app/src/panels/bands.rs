@@ -176,13 +176,16 @@ fn number(ui: &mut egui::Ui, label: &str, v: &mut f64, suffix: &str, range: std:
 
 impl BandsPanel<'_> {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
-        egui::Panel::left("bands_controls").resizable(true).default_size(330.0).show(ui, |ui| {
-            if self.doc.materials().get(self.view.selected).is_some_and(|m| m.result.is_some()) {
-                egui::Panel::bottom("bands_exports").show(ui, |ui| self.exports(ui));
-            }
-            egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
-        });
-        egui::CentralPanel::default().show(ui, |ui| self.plots(ui));
+        egui::Panel::left("bands_controls").frame(super::bare_side(ui)).resizable(true).default_size(330.0).show(
+            ui,
+            |ui| {
+                if self.doc.materials().get(self.view.selected).is_some_and(|m| m.result.is_some()) {
+                    egui::Panel::bottom("bands_exports").frame(super::bare_side(ui)).show(ui, |ui| self.exports(ui));
+                }
+                egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
+            },
+        );
+        egui::CentralPanel::default().frame(super::bare_central(ui)).show(ui, |ui| self.plots(ui));
     }
 
     fn controls(&mut self, ui: &mut egui::Ui) {

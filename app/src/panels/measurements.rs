@@ -92,13 +92,16 @@ pub struct MeasurementsPanel<'a> {
 
 impl MeasurementsPanel<'_> {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
-        egui::Panel::left("measure_controls").resizable(true).default_size(320.0).show(ui, |ui| {
-            if !self.view.sets.is_empty() {
-                egui::Panel::bottom("measure_exports").show(ui, |ui| self.exports(ui));
-            }
-            egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
-        });
-        egui::CentralPanel::default().show(ui, |ui| self.plots(ui));
+        egui::Panel::left("measure_controls").frame(super::bare_side(ui)).resizable(true).default_size(320.0).show(
+            ui,
+            |ui| {
+                if !self.view.sets.is_empty() {
+                    egui::Panel::bottom("measure_exports").frame(super::bare_side(ui)).show(ui, |ui| self.exports(ui));
+                }
+                egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
+            },
+        );
+        egui::CentralPanel::default().frame(super::bare_central(ui)).show(ui, |ui| self.plots(ui));
     }
 
     fn controls(&mut self, ui: &mut egui::Ui) {

@@ -204,6 +204,18 @@ pub fn nice_step(min: f64) -> f64 {
     10.0 * base
 }
 
+/// A side, top or bottom panel's frame without its fill. The window is cleared to the panel
+/// colour ([`crate::app::PoiseApp`]), so the software renderer (whose cost is per shaded pixel)
+/// shades the background once instead of once per nested panel.
+pub fn bare_side(ui: &egui::Ui) -> egui::Frame {
+    egui::Frame::side_top_panel(ui.style()).fill(Color32::TRANSPARENT)
+}
+
+/// The central panel's frame without its fill; see [`bare_side`].
+pub fn bare_central(ui: &egui::Ui) -> egui::Frame {
+    egui::Frame::central_panel(ui.style()).fill(Color32::TRANSPARENT)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
