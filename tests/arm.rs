@@ -3,8 +3,8 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-use poise_core::arm::{ArmDesign, Rig};
-use poise_core::rng::Rng;
+use poise_core::arm::design::{ArmDesign, Rig};
+use poise_core::math::rng::Rng;
 use poise_core::{DesignEquations, Param, SolveOptions, SolveStatus};
 
 fn random_arm(rng: &mut Rng) -> ArmDesign {
@@ -114,7 +114,7 @@ fn ideal_lines_match_hand_computed_values() {
 
 #[test]
 fn the_bundled_arm_support_is_balanced() {
-    let p = poise_core::examples::example("arm-support").unwrap();
+    let p = poise_core::io::examples::example("arm-support").unwrap();
     let d = p.design().unwrap();
     assert!(d.energy_check().balanced);
     let arm = p.arm.as_ref().unwrap().design().unwrap();

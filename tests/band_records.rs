@@ -3,8 +3,11 @@
 
 #![allow(dead_code)]
 
-use poise_core::band::{BandGeometry, Model, TensileRecord};
-use poise_core::material::{FitSettings, Material};
+use poise_core::bands::material::{FitSettings, Material};
+use poise_core::bands::{
+    hyperelastic::Model,
+    record::{BandGeometry, TensileRecord},
+};
 
 pub const L0: f64 = 0.080;
 
@@ -23,7 +26,7 @@ pub fn synthetic(
     noise: f64,
     seed: u64,
 ) -> TensileRecord {
-    let mut rng = poise_core::rng::Rng::new(seed);
+    let mut rng = poise_core::math::rng::Rng::new(seed);
     let scale = GEO.strands as f64 * GEO.area_m2;
     let mut rec = TensileRecord::default();
     let per = 800;

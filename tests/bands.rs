@@ -6,8 +6,8 @@
 use std::io::Read;
 use std::path::PathBuf;
 
-use poise_core::band::*;
-use poise_core::import::{ImportOptions, Quantity, import_file};
+use poise_core::bands::{characterise::*, hyperelastic::*, record::*, zfls::*};
+use poise_core::io::import::{ImportOptions, Quantity, import_file};
 
 #[path = "shared_data.rs"]
 mod shared_data;
@@ -220,7 +220,7 @@ fn zfls_range_of_a_line_with_a_knee() {
 
 #[test]
 fn malformed_files_give_clear_errors() {
-    use poise_core::import::import_reader;
+    use poise_core::io::import::import_reader;
     let opts = ImportOptions::default();
     let cases: [(&[u8], &str); 4] = [
         (b"", "empty"),
@@ -265,29 +265,29 @@ impl std::io::Read for Garbage {
 #[test]
 fn a_gigabyte_of_garbage_fails_fast() {
     let t0 = std::time::Instant::now();
-    let e =
-        poise_core::import::import_reader(Garbage { left: 1 << 30, state: 1 }, &ImportOptions::default()).unwrap_err();
+    let e = poise_core::io::import::import_reader(Garbage { left: 1 << 30, state: 1 }, &ImportOptions::default())
+        .unwrap_err();
     assert!(e.to_string().contains("no rows of numbers"), "{e}");
     // Only the head is read: far from reading a gigabyte (a loose bound, not a benchmark).
     assert!(t0.elapsed().as_secs() < 30);
     // Numbers first, then a gigabyte of garbage: stops with "mostly unreadable".
     let head = b"(s),(mm),(N)\n0,0,0\n1,1,1\n".to_vec();
     let r = std::io::Cursor::new(head).chain(Garbage { left: 1 << 30, state: 9 });
-    let e = poise_core::import::import_reader(r, &ImportOptions::default()).unwrap_err();
+    let e = poise_core::io::import::import_reader(r, &ImportOptions::default()).unwrap_err();
     assert!(e.to_string().contains("mostly unreadable"), "{e}");
 }
 
 /// A material in a design: stored in the project with its data, and checked over the workspace.
 #[test]
 fn banded_spring_in_the_design() {
-    use poise_core::material::{SpringBands, check_bands};
+    use poise_core::bands::material::{SpringBands, check_bands};
     use poise_core::{Param, Project, SolveOptions};
 
     // A band that is ideal (F = k_zfls L within 5 %) only from 1.5 L0: neo-Hookean data.
     let mut m = band_a();
     let z = m.refit().unwrap().zfls.clone().unwrap();
 
-    let p = poise_core::examples::example("paper1-ex2-case4").unwrap();
+    let p = poise_core::io::examples::example("paper1-ex2-case4").unwrap();
     let solved = p.design().unwrap().solve(&p.unknowns().unwrap(), &SolveOptions::default()).unwrap().design;
     let k1 = solved.get(Param::K(1));
     let bands = (k1 / z.zfls_k).round().max(1.0) as u32;
@@ -327,13 +327,14 @@ fn banded_spring_in_the_design() {
     assert!(Project::from_json_str(&bad.to_json_string()).is_err());
 
     // Over a project's joint workspace: the length range is the one of its grid of poses.
-    let ws = poise_core::pose::Workspace {
+    let ws = poise_core::linkage::pose::Workspace {
         joint_ranges_rad: vec![[-0.5, 0.5], [0.2, 1.2]],
         reference_pose_rad: Vec::new(),
         steps: 11,
     };
-    let c = &poise_core::material::check_bands_in(&solved, std::slice::from_ref(&m), std::slice::from_ref(&sb), &ws)
-        .unwrap()[0];
+    let c =
+        &poise_core::bands::material::check_bands_in(&solved, std::slice::from_ref(&m), std::slice::from_ref(&sb), &ws)
+            .unwrap()[0];
     let lengths: Vec<f64> = ws
         .poses(2)
         .iter()

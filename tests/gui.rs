@@ -352,7 +352,7 @@ fn shared(name: &str) -> std::path::PathBuf {
 /// Makes spring 1 of `bands` bands of the first material.
 fn make_spring1_of_bands(wb: &mut Workbench, bands: u32) {
     let material = wb.doc.materials()[0].name.clone();
-    let sb = poise_core::material::SpringBands { spring: 1, material, bands, mount_offset_m: 0.0 };
+    let sb = poise_core::bands::material::SpringBands { spring: 1, material, bands, mount_offset_m: 0.0 };
     wb.apply(poise_app::workbench::Action::BandsAssign(sb));
 }
 
@@ -436,18 +436,18 @@ fn snapshot_bands_panel() {
 #[test]
 fn bands_unit_override() {
     use poise_app::panels::bands::with_units;
-    let t = poise_core::import::import_reader(&b"t,x,F\n0,0,0\n1,1,1\n2,2,4\n"[..], &Default::default()).unwrap();
+    let t = poise_core::io::import::import_reader(&b"t,x,F\n0,0,0\n1,1,1\n2,2,4\n"[..], &Default::default()).unwrap();
     let u = with_units(&t, [0, 1, 2], &[Some("min".into()), Some("mm".into()), Some("kN".into())]);
     assert_eq!(u.columns[0].values, vec![0.0, 60.0, 120.0]);
     assert_eq!(u.columns[1].values, vec![0.0, 0.001, 0.002]);
     assert_eq!(u.columns[2].values, vec![0.0, 1000.0, 4000.0]);
-    assert_eq!(u.columns[2].quantity, poise_core::import::Quantity::Force);
+    assert_eq!(u.columns[2].quantity, poise_core::io::import::Quantity::Force);
     let l = with_units(&t, [0, 1, 2], &[None, Some(poise_app::panels::bands::LENGTH_MM.into()), None]);
-    assert_eq!(l.columns[1].quantity, poise_core::import::Quantity::Length);
+    assert_eq!(l.columns[1].quantity, poise_core::io::import::Quantity::Length);
 }
 
 fn arm_workbench() -> Workbench {
-    let p = poise_core::examples::example("arm-support").unwrap();
+    let p = poise_core::io::examples::example("arm-support").unwrap();
     Workbench::new(Document::from_project(p, None).unwrap(), prefs())
 }
 
@@ -481,7 +481,7 @@ fn measurements_compare_and_export() {
     let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv");
     wb.apply(poise_app::workbench::Action::MeasureImport(rig));
     wb.bands_wait();
-    assert_eq!(wb.measure.convention, poise_core::rig::Convention::RawTable);
+    assert_eq!(wb.measure.convention, poise_core::arm::rig::Convention::RawTable);
     assert_eq!(wb.measure.sets.len(), 12, "{:?}", wb.measure.error);
     let dir = temp("measure");
     wb.export_measurements_csv(&dir.join("cmp.csv")).unwrap();
@@ -551,7 +551,7 @@ fn snapshot_subdivision_tab_and_cross_section() {
 #[test]
 fn subdivision_edits_undo_save_and_follow_springs() {
     use poise_app::undo::SubdivisionState;
-    use poise_core::subdivide::{Plan, Scheme};
+    use poise_core::subdivision::scheme::{Plan, Scheme};
     let mut wb = case4();
     assert!(wb.doc.subdivisions().is_empty());
     wb.tab = poise_app::workbench::Tab::Subdivision;
@@ -582,7 +582,7 @@ fn subdivision_edits_undo_save_and_follow_springs() {
     let mut wb = case4();
     // Refused: a limb on a link the linkage does not have. Nothing changes, the message says why.
     let mut bad = SubdivisionState::default();
-    bad.limbs.push(poise_core::subdivision::Limb {
+    bad.limbs.push(poise_core::subdivision::spec::Limb {
         name: "forearm".into(),
         link: 9,
         from_m: [0.0; 3],
@@ -598,7 +598,7 @@ fn subdivision_edits_undo_save_and_follow_springs() {
     assert!(wb.doc.design().linkage().springs().len() >= 2);
     let mut state = wb.doc.subdivision_state();
     for spring in [1, 2] {
-        state.subdivisions.push(poise_core::subdivision::SubdivisionSpec {
+        state.subdivisions.push(poise_core::subdivision::spec::SubdivisionSpec {
             spring,
             name: String::new(),
             plan: Some(Plan::new(Scheme::Serial { ratio: 0.4 })),
@@ -635,7 +635,7 @@ fn dragging_a_scheme_number_is_one_undo_step() {
         .unwrap()
         .split
     {
-        poise_core::subdivide::Scheme::Serial { ratio } => ratio,
+        poise_core::subdivision::scheme::Scheme::Serial { ratio } => ratio,
         other => panic!("{other:?}"),
     };
     assert_eq!(ratio(&h), 0.5);
@@ -654,8 +654,8 @@ fn dragging_a_scheme_number_is_one_undo_step() {
 /// serial split whose second half is a cylinder of eight springs, 60 mm around the working line).
 #[test]
 fn snapshot_view3d_of_a_hollow_spring() {
-    use poise_core::subdivide::{Plan, Scheme};
-    let mut project = poise_core::examples::example("arm-support").unwrap();
+    use poise_core::subdivision::scheme::{Plan, Scheme};
+    let mut project = poise_core::io::examples::example("arm-support").unwrap();
     let ring = Scheme::Hollow { ring: 8, radius: 0.06, p_radius: 0.06 };
     project.subdivisions[0].plan =
         Some(Plan { split: Scheme::Serial { ratio: 0.35 }, children: vec![None, Some(Plan::new(ring))] });

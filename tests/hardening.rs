@@ -5,8 +5,12 @@
 
 use std::process::{Command, Output};
 
-use poise_core::band::{BandFitOptions, BandGeometry, ColumnChoice, Model, TensileRecord, characterise};
-use poise_core::import::{ImportOptions, Quantity, import_reader};
+use poise_core::bands::{
+    characterise::{BandFitOptions, characterise},
+    hyperelastic::Model,
+    record::{BandGeometry, ColumnChoice, TensileRecord},
+};
+use poise_core::io::import::{ImportOptions, Quantity, import_reader};
 
 fn poise(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_poise"))
@@ -258,9 +262,9 @@ fn fits_never_report_a_non_finite_number() {
 
 #[test]
 fn long_chains_solve() {
-    use poise_core::rng::Rng;
+    use poise_core::math::rng::Rng;
     for links in [8, 32] {
-        let (d, unknowns) = poise_core::synth::world_spring_chain(links, &mut Rng::new(links as u64)).unwrap();
+        let (d, unknowns) = poise_core::linkage::synth::world_spring_chain(links, &mut Rng::new(links as u64)).unwrap();
         let r = d.solve(&unknowns, &poise_core::SolveOptions::default()).unwrap();
         assert_eq!(r.unknowns.len(), 4 * (links - 1) - 1);
         assert!(r.max_residual.is_finite() && r.energy.energy_spread.is_finite());

@@ -3,7 +3,8 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-use poise_core::{DesignEquations, Linkage, Param, SolveMethod, SolveOptions, SolveStatus, examples};
+use poise_core::io::examples;
+use poise_core::{DesignEquations, Linkage, Param, SolveMethod, SolveOptions, SolveStatus};
 
 /// (case, ax2, ay2, sy2) → (ax1, bx1, by1, bx2, by2, k1), as printed in the paper (4 digits).
 const CASES: [(u32, [f64; 3], [f64; 6]); 4] = [
@@ -86,7 +87,7 @@ fn the_six_equations_match_the_paper() {
         |v| -v("k1") * v("by1") * v("L2") - v("k2") * (v("ay2") * v("bx2") + v("by2") * (v("L2") - v("ax2"))),
     ];
     let names = eqs.var_names().to_vec();
-    let mut rng = poise_core::rng::Rng::new(7);
+    let mut rng = poise_core::math::rng::Rng::new(7);
     for _ in 0..50 {
         let x: Vec<f64> = names.iter().map(|_| rng.range(-3.0, 3.0)).collect();
         let v = |n: &str| x[names.iter().position(|m| m == n).unwrap()];

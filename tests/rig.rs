@@ -3,15 +3,15 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-use poise_core::import::{ImportOptions, import_file, import_reader};
-use poise_core::rig::{Convention, Site, compare, rig_points, supplied_forces};
+use poise_core::arm::rig::{Convention, Site, compare, rig_points, supplied_forces};
+use poise_core::io::import::{ImportOptions, import_file, import_reader};
 
 fn asset(name: &str) -> std::path::PathBuf {
     std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets").join(name)
 }
 
-fn arm() -> (poise_core::arm::ArmDesign, poise_core::arm::Rig) {
-    let p = poise_core::examples::example("arm-support").unwrap();
+fn arm() -> (poise_core::arm::design::ArmDesign, poise_core::arm::design::Rig) {
+    let p = poise_core::io::examples::example("arm-support").unwrap();
     let a = p.arm.unwrap();
     (a.design().unwrap(), a.rig.unwrap())
 }
@@ -69,8 +69,11 @@ fn ideal_springs_supply_exactly_the_ideal_lines() {
 
 #[test]
 fn banded_springs_give_a_predicted_line() {
-    use poise_core::band::{BandGeometry, Model, TensileRecord};
-    use poise_core::material::{FitSettings, Material, SpringBands};
+    use poise_core::bands::material::{FitSettings, Material, SpringBands};
+    use poise_core::bands::{
+        hyperelastic::Model,
+        record::{BandGeometry, TensileRecord},
+    };
     let (arm, rig) = arm();
     // A neo-Hookean band: stiff at small stretch, softer per length when long.
     let geo = BandGeometry { length0_m: 0.05, area_m2: 1e-6, strands: 1 };

@@ -4,7 +4,7 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-use poise_core::rng::Rng;
+use poise_core::math::rng::Rng;
 use poise_core::{Design, DesignEquations, Linkage, Param, SolveMethod, SolveOptions, SolveStatus};
 use proptest::prelude::*;
 
@@ -27,11 +27,11 @@ fn value(r: &poise_core::SolveReport, p: Param) -> f64 {
 }
 
 fn complete_design(links: usize, rng: &mut Rng) -> Design {
-    poise_core::synth::complete_design(links, rng).unwrap()
+    poise_core::linkage::synth::complete_design(links, rng).unwrap()
 }
 
 fn all_b(d: &Design) -> Vec<Param> {
-    poise_core::synth::distal_attachments(d.linkage())
+    poise_core::linkage::synth::distal_attachments(d.linkage())
 }
 
 proptest! {
@@ -60,7 +60,7 @@ proptest! {
     /// Rotating spring 2's attachments about joint J2 together keeps a balanced design balanced.
     #[test]
     fn rotating_spring2_about_j2_keeps_balance(alpha in -3.1f64..3.1, case in 1usize..=4) {
-        let p = poise_core::examples::example(&format!("paper1-ex2-case{case}")).unwrap();
+        let p = poise_core::io::examples::example(&format!("paper1-ex2-case{case}")).unwrap();
         let d = p.design().unwrap();
         let r = d.solve(&p.unknowns().unwrap(), &SolveOptions::default()).unwrap();
         prop_assert!(r.is_solved());
@@ -85,7 +85,7 @@ proptest! {
     /// spring's contribution, so balance.
     #[test]
     fn stiffness_attachment_scaling_keeps_balance(sc in 0.2f64..5.0) {
-        let p = poise_core::examples::example("paper1-ex2-case4").unwrap();
+        let p = poise_core::io::examples::example("paper1-ex2-case4").unwrap();
         let r = p.design().unwrap().solve(&p.unknowns().unwrap(), &SolveOptions::default()).unwrap();
         let mut d = r.design.clone();
         d.set(Param::K(2), d.get(Param::K(2)) * sc).unwrap();
@@ -100,7 +100,7 @@ proptest! {
     #[test]
     fn equations_are_the_energys_pose_dependence(seed in any::<u64>(), links in 2usize..8, nspr in 1usize..10) {
         let mut rng = Rng::new(seed);
-        let l = poise_core::synth::random_layout(links, nspr, &mut rng).unwrap();
+        let l = poise_core::linkage::synth::random_layout(links, nspr, &mut rng).unwrap();
         let mut d = Design::new(l.clone());
         for p in l.params() {
             if p != Param::G {
@@ -170,7 +170,7 @@ fn chains_solve_nonlinearly_for_stiffnesses() {
 
 #[test]
 fn underdetermined_names_the_free_unknown() {
-    let p = poise_core::examples::example("paper1-ex2-case4").unwrap();
+    let p = poise_core::io::examples::example("paper1-ex2-case4").unwrap();
     let d = p.design().unwrap();
     let r = d.solve(&params(&d, &["ax1", "bx1", "by1", "bx2", "by2", "k1", "k2"]), &SolveOptions::default()).unwrap();
     assert_eq!(r.status, SolveStatus::Underdetermined, "{:?}", r.diagnosis());
@@ -186,7 +186,7 @@ fn parallel_twin_springs_leave_one_stiffness_free() {
     // Springs 2 and 3 are identical 2-3 springs: only k2 + k3 matters.
     let l = Linkage::from_pairs(None, &[(1, 3), (2, 3), (2, 3)]).unwrap();
     let mut d = Design::new(l);
-    let p = poise_core::examples::example("paper1-ex2-case4").unwrap();
+    let p = poise_core::io::examples::example("paper1-ex2-case4").unwrap();
     let base = p.design().unwrap().solve(&p.unknowns().unwrap(), &SolveOptions::default()).unwrap().design;
     for (prm, v) in base.named_values() {
         d.set(prm, v).unwrap();
@@ -211,7 +211,7 @@ fn parallel_twin_springs_leave_one_stiffness_free() {
 
 #[test]
 fn overdetermined_names_the_inconsistent_equations() {
-    let p = poise_core::examples::example("paper1-ex2-case1").unwrap();
+    let p = poise_core::io::examples::example("paper1-ex2-case1").unwrap();
     let d = p.design().unwrap(); // ax1 = bx1 = ... = 0, not balanced
     // Only spring 2's attachment unknown: K[1,2]b has no unknown left and is not met.
     let r = d.solve(&params(&d, &["bx2", "by2"]), &SolveOptions::default()).unwrap();
@@ -230,7 +230,7 @@ fn overdetermined_names_the_inconsistent_equations() {
 
     // Nonlinear and over-determined: five unknowns for six independent equations (case 2 needs
     // by2 ≠ 0, here held at 0).
-    let d = poise_core::examples::example("paper1-ex2-case2").unwrap().design().unwrap();
+    let d = poise_core::io::examples::example("paper1-ex2-case2").unwrap().design().unwrap();
     let r = d.solve(&params(&d, &["ax1", "bx1", "by1", "bx2", "k1"]), &SolveOptions::default()).unwrap();
     assert_eq!(r.status, SolveStatus::Inconsistent, "{:?}", r.diagnosis());
     assert_eq!(r.inconsistent.len(), 1);
@@ -238,7 +238,7 @@ fn overdetermined_names_the_inconsistent_equations() {
 
 #[test]
 fn negative_stiffness_is_an_answer_with_a_warning() {
-    let p = poise_core::examples::example("paper1-ex2-case1").unwrap();
+    let p = poise_core::io::examples::example("paper1-ex2-case1").unwrap();
     let mut d = p.design().unwrap();
     set(&mut d, &[("ay1", -0.1)]);
     let r = d.solve(&p.unknowns().unwrap(), &SolveOptions::default()).unwrap();
@@ -269,7 +269,7 @@ fn derivatives_are_exact() {
 
 #[test]
 fn joint_torques_are_minus_the_energy_gradient() {
-    let p = poise_core::examples::example("paper1-ex2-case2").unwrap();
+    let p = poise_core::io::examples::example("paper1-ex2-case2").unwrap();
     let d = p.design().unwrap(); // unbalanced as stored
     let pose = [0.4, -1.1];
     let t = d.joint_torques(&pose);
@@ -303,7 +303,7 @@ fn joint_torques_are_minus_the_energy_gradient() {
 #[test]
 fn twenty_link_chain_derives() {
     let mut rng = Rng::new(3);
-    let l = poise_core::synth::random_layout(20, 40, &mut rng).unwrap();
+    let l = poise_core::linkage::synth::random_layout(20, 40, &mut rng).unwrap();
     assert_eq!(l.springs().len(), 40);
     let eqs = DesignEquations::derive(&l);
     assert_eq!(eqs.len(), 380);

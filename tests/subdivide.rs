@@ -3,11 +3,11 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-use poise_core::pose::{joint_angles, pose_from_joint_angles as absolute_pose};
-use poise_core::subdivide::{
+use poise_core::linkage::pose::{joint_angles, pose_from_joint_angles as absolute_pose};
+use poise_core::subdivision::scheme::{
     Body, Element, Plan, Scheme, bodies, build, build_plan, clearance, part_kind, segment_distance, verify,
 };
-use poise_core::subdivision::{analyse, limb_axes, posed_springs, tree_of};
+use poise_core::subdivision::spec::{analyse, limb_axes, posed_springs, tree_of};
 
 #[path = "band_records.rs"]
 mod band_records;
@@ -211,7 +211,7 @@ fn plane_angle_turns_the_offsets_about_the_working_line() {
 /// The reference arm support's two subdivided springs, as its project stores them.
 #[test]
 fn reference_arm_support_subdivisions_are_exact_and_clear_the_arm() {
-    let p = poise_core::examples::example("arm-support").unwrap();
+    let p = poise_core::io::examples::example("arm-support").unwrap();
     let d = p.design().unwrap();
     let ws = p.workspace.clone().unwrap();
     assert_eq!(p.subdivisions.len(), 2);
@@ -283,7 +283,7 @@ fn reference_arm_support_subdivisions_are_exact_and_clear_the_arm() {
 /// Clearance and lengths against an independent computation at a few poses.
 #[test]
 fn workspace_sweep_matches_direct_geometry() {
-    let p = poise_core::examples::example("arm-support").unwrap();
+    let p = poise_core::io::examples::example("arm-support").unwrap();
     let d = p.design().unwrap();
     let ws = p.workspace.clone().unwrap();
     let spec = &p.subdivisions[1];
@@ -318,13 +318,13 @@ fn workspace_sweep_matches_direct_geometry() {
         }
     }
     // A sweep stays bounded however many joints: a grid while it fits, random poses beyond.
-    let wide = poise_core::pose::Workspace { steps: 25, ..Default::default() };
+    let wide = poise_core::linkage::pose::Workspace { steps: 25, ..Default::default() };
     assert_eq!(wide.poses(1).len(), 25);
     assert_eq!(wide.poses(2).len(), 625);
     assert_eq!(wide.poses(3).len(), 16usize.pow(3));
     for joints in [12, 40] {
         let poses = wide.poses(joints);
-        assert_eq!(poses.len(), poise_core::pose::MAX_SWEEP_POSES);
+        assert_eq!(poses.len(), poise_core::linkage::pose::MAX_SWEEP_POSES);
         assert!(poses.iter().all(|p| p.len() == joints && p.iter().all(|a| a.is_finite())));
     }
     // Workspace angles: relative joints ↔ absolute links.
@@ -336,7 +336,7 @@ fn workspace_sweep_matches_direct_geometry() {
 fn band_counts_per_physical_spring() {
     let mut m = band_records::band_a();
     let z = m.refit().unwrap().zfls.clone().unwrap();
-    let mut p = poise_core::examples::example("arm-support").unwrap();
+    let mut p = poise_core::io::examples::example("arm-support").unwrap();
     p.materials.push(m);
     p.subdivisions[0].material = Some("band A".into());
     p.subdivisions[0].mount_offset_m = 0.02;

@@ -13,7 +13,7 @@ use poise_app::workbench::{PanelKind, Workbench};
 use poise_core::Param;
 
 fn workbench(example: &str) -> Workbench {
-    let project = poise_core::examples::example(example).expect("bundled example");
+    let project = poise_core::io::examples::example(example).expect("bundled example");
     let mut wb = Workbench::new(Document::from_project(project, None).expect("valid"), Preferences::default());
     wb.solve_now();
     wb

@@ -14,7 +14,7 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use poise_app::fuzz::Target;
-use poise_core::rng::Rng;
+use poise_core::math::rng::Rng;
 
 const TOKENS: &[&str] = &[
     "1e308",

@@ -59,8 +59,10 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Parser, Subcommand};
+use poise_core::io::examples;
 use poise_core::limits::{self, Kind};
-use poise_core::{Design, DesignEquations, Param, Project, SolveOptions, examples, finite, solve::residual_check};
+use poise_core::linkage::solve::residual_check;
+use poise_core::{Design, DesignEquations, Param, Project, SolveOptions, finite};
 use serde_json::{Map, Value, json};
 
 #[derive(Debug, Parser)]
@@ -587,7 +589,7 @@ struct ArmArgs<'a> {
 fn load_arm(
     project: Option<&std::path::Path>,
     set: &[String],
-) -> Result<(poise_core::arm::ArmDesign, Option<poise_core::arm::Rig>)> {
+) -> Result<(poise_core::arm::design::ArmDesign, Option<poise_core::arm::design::Rig>)> {
     let (mut arm, rig) = match project {
         Some(p) => {
             let proj = Project::load(p)?;
@@ -596,7 +598,7 @@ fn load_arm(
                 .ok_or_else(|| anyhow!("{} is not an arm-support project (no \"arm\" section)", p.display()))?;
             (spec.design()?, spec.rig)
         }
-        None => (poise_core::arm::ArmDesign::default(), None),
+        None => (poise_core::arm::design::ArmDesign::default(), None),
     };
     for (n, v) in parse_assignments(set, "--set")? {
         arm.set_input(&n, v).context("--set")?;
@@ -723,8 +725,8 @@ fn run_ideal(
     if let Some(p) = phi3.iter().find(|p| p.to_radians().sin().abs() < 1e-9) {
         bail!("--phi3 {p}: the type A line is undefined where sin φ3 = 0");
     }
-    let base = rig.unwrap_or(poise_core::arm::Rig { ms_kg: 0.0, ss_m: 0.0 });
-    let rig = poise_core::arm::Rig { ms_kg: ms.unwrap_or(base.ms_kg), ss_m: ss.unwrap_or(base.ss_m) };
+    let base = rig.unwrap_or(poise_core::arm::design::Rig { ms_kg: 0.0, ss_m: 0.0 });
+    let rig = poise_core::arm::design::Rig { ms_kg: ms.unwrap_or(base.ms_kg), ss_m: ss.unwrap_or(base.ss_m) };
     limits::check("--ms", rig.ms_kg, Kind::Mass)?;
     limits::check("--ss", rig.ss_m, Kind::Length)?;
     if arm.get("L") == 0.0 {
@@ -790,8 +792,8 @@ fn point(spec: &str, flag: &str) -> Result<[f64; 3]> {
 }
 
 fn run_subdivide(a: &SubdivideArgs<'_>) -> Result<i32> {
-    use poise_core::subdivide::{Body, Element, Plan, Scheme, bodies, build_plan, verify};
-    use poise_core::subdivision::{SubdivisionSpec, analyse};
+    use poise_core::subdivision::scheme::{Body, Element, Plan, Scheme, bodies, build_plan, verify};
+    use poise_core::subdivision::spec::{SubdivisionSpec, analyse};
     let levels: Option<Vec<Scheme>> = a
         .scheme
         .map(|list| {
@@ -985,8 +987,8 @@ fn run_compare(
         )
     })?;
     let arm = spec.design()?;
-    let rig = spec.rig.unwrap_or(poise_core::arm::Rig { ms_kg: 0.0, ss_m: 0.0 });
-    let mut table = poise_core::import::import_file(rig_path, &poise_core::import::ImportOptions::default())?;
+    let rig = spec.rig.unwrap_or(poise_core::arm::design::Rig { ms_kg: 0.0, ss_m: 0.0 });
+    let mut table = poise_core::io::import::import_file(rig_path, &poise_core::io::import::ImportOptions::default())?;
     if let Some(spec) = columns {
         for (key, name) in spec
             .split(',')
@@ -997,8 +999,8 @@ fn run_compare(
             table.columns[i].name = key.trim().to_string();
         }
     }
-    let (convention, points) = poise_core::rig::rig_points(&table)?;
-    let sets = poise_core::rig::compare(&arm, &rig, &points, &proj.materials, &proj.spring_bands)?;
+    let (convention, points) = poise_core::arm::rig::rig_points(&table)?;
+    let sets = poise_core::arm::rig::compare(&arm, &rig, &points, &proj.materials, &proj.spring_bands)?;
     finite::check(&sets, "compare: sets")?;
     if as_json {
         print_json(&json!({
@@ -1055,8 +1057,10 @@ struct FitBandArgs<'a> {
 }
 
 fn run_fit_band(a: &FitBandArgs<'_>) -> Result<i32> {
-    use poise_core::band::{
-        BandFitOptions, BandGeometry, ColumnChoice, CycleChoice, Model, TensileRecord, characterise,
+    use poise_core::bands::{
+        characterise::{BandFitOptions, CycleChoice, characterise},
+        hyperelastic::Model,
+        record::{BandGeometry, ColumnChoice, TensileRecord},
     };
     let positive = |name: &str, v: f64| -> Result<()> {
         if !(v.is_finite() && v > 0.0) {
@@ -1084,7 +1088,7 @@ fn run_fit_band(a: &FitBandArgs<'_>) -> Result<i32> {
         Some(c) => ColumnChoice::parse(c)?,
         None => ColumnChoice::default(),
     };
-    let table = poise_core::import::import_file(a.data, &poise_core::import::ImportOptions::default())?;
+    let table = poise_core::io::import::import_file(a.data, &poise_core::io::import::ImportOptions::default())?;
     let rec = TensileRecord::from_table(&table, &choice, a.length0)?;
     let geometry = BandGeometry { length0_m: a.length0, area_m2: a.area, strands: a.strands };
     let c = characterise(&rec, &geometry, &BandFitOptions { model, cycle, min_stretch: a.min_stretch, tol: a.tol })?;

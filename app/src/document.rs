@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use poise_core::{Design, Param, Project};
 
-use poise_core::material::{Material, SpringBands};
+use poise_core::bands::material::{Material, SpringBands};
 
 use crate::undo::{BandsState, Edit, ParamChange, Snapshot, SubdivisionState, UndoStack};
 
@@ -93,12 +93,12 @@ impl Document {
         &self.undo
     }
 
-    pub fn arm(&self) -> Option<&poise_core::project::ArmSpec> {
+    pub fn arm(&self) -> Option<&poise_core::io::project::ArmSpec> {
         self.project.arm.as_ref()
     }
 
     /// Sets the arm parameters and the linkage built from them, as one undo step.
-    pub fn set_arm(&mut self, label: &str, arm: poise_core::project::ArmSpec, design: Design) {
+    pub fn set_arm(&mut self, label: &str, arm: poise_core::io::project::ArmSpec, design: Design) {
         self.commit_preview();
         let sub = self.subdivision_state();
         let snap = |d: &Design, u: &[Param], b: &[SpringBands]| Snapshot {
@@ -133,21 +133,21 @@ impl Document {
         self.form_drag = None;
     }
 
-    pub fn subdivisions(&self) -> &[poise_core::subdivision::SubdivisionSpec] {
+    pub fn subdivisions(&self) -> &[poise_core::subdivision::spec::SubdivisionSpec] {
         &self.project.subdivisions
     }
 
-    pub fn limbs(&self) -> &[poise_core::subdivision::Limb] {
+    pub fn limbs(&self) -> &[poise_core::subdivision::spec::Limb] {
         &self.project.limbs
     }
 
     /// The workspace (full turns and a zero reference pose when the project sets none).
-    pub fn workspace(&self) -> poise_core::pose::Workspace {
+    pub fn workspace(&self) -> poise_core::linkage::pose::Workspace {
         self.project.workspace.clone().unwrap_or_default()
     }
 
     /// The workspace the project sets, if it sets one.
-    pub fn project_workspace(&self) -> Option<&poise_core::pose::Workspace> {
+    pub fn project_workspace(&self) -> Option<&poise_core::linkage::pose::Workspace> {
         self.project.workspace.as_ref()
     }
 

@@ -8,7 +8,7 @@
 
 use std::ffi::OsString;
 
-use poise_core::import::{ImportOptions, import_reader};
+use poise_core::io::import::{ImportOptions, import_reader};
 use poise_core::{Project, finite};
 
 /// What is fuzzed.
@@ -86,17 +86,17 @@ fn project(input: &[u8]) -> Result<(), String> {
 }
 
 fn reference_arm() -> Result<Project, String> {
-    poise_core::examples::example("arm-support").map_err(|e| e.to_string())
+    poise_core::io::examples::example("arm-support").map_err(|e| e.to_string())
 }
 
 fn rig(input: &[u8]) -> Result<(), String> {
     let Ok(t) = import_reader(input, &ImportOptions::default()) else { return Ok(()) };
-    let Ok((_, points)) = poise_core::rig::rig_points(&t) else { return Ok(()) };
+    let Ok((_, points)) = poise_core::arm::rig::rig_points(&t) else { return Ok(()) };
     let proj = reference_arm()?;
     let spec = proj.arm.clone().ok_or("the reference project has no arm")?;
     let arm = spec.design().map_err(|e| e.to_string())?;
-    let rig = spec.rig.unwrap_or(poise_core::arm::Rig { ms_kg: 0.0, ss_m: 0.0 });
-    let Ok(sets) = poise_core::rig::compare(&arm, &rig, &points, &proj.materials, &proj.spring_bands) else {
+    let rig = spec.rig.unwrap_or(poise_core::arm::design::Rig { ms_kg: 0.0, ss_m: 0.0 });
+    let Ok(sets) = poise_core::arm::rig::compare(&arm, &rig, &points, &proj.materials, &proj.spring_bands) else {
         return Ok(());
     };
     finite::check(&sets, "compare").map_err(|e| e.to_string())
@@ -132,7 +132,11 @@ pub fn has_non_finite(text: &str) -> bool {
 }
 
 fn fit(input: &[u8]) -> Result<(), String> {
-    use poise_core::band::{BandFitOptions, BandGeometry, ColumnChoice, Model, TensileRecord, characterise};
+    use poise_core::bands::{
+        characterise::{BandFitOptions, characterise},
+        hyperelastic::Model,
+        record::{BandGeometry, ColumnChoice, TensileRecord},
+    };
     let Ok(t) = import_reader(input, &ImportOptions::default()) else { return Ok(()) };
     let Ok(rec) = TensileRecord::from_table(&t, &ColumnChoice::default(), 0.08) else { return Ok(()) };
     let geometry = BandGeometry { length0_m: 0.08, area_m2: 1e-6, strands: 1 };

@@ -3,7 +3,8 @@
 
 use std::time::{Duration, Instant};
 
-use poise_core::analysis::{BalanceSummary, EnergySweep, balance_summary, energy_sweep, pose_from_joint_angles};
+use poise_core::linkage::analysis::{BalanceSummary, EnergySweep, balance_summary, energy_sweep};
+use poise_core::linkage::pose::pose_from_joint_angles;
 use poise_core::{DesignEquations, Linkage, PoseGeometry, SolveOptions};
 
 use crate::document::Document;
@@ -29,7 +30,7 @@ pub struct LiveAnalysis {
     pub pose_rad: Vec<f64>,
     pub geometry: PoseGeometry,
     /// Banded springs checked over the workspace.
-    pub band_checks: Vec<poise_core::material::BandCheck>,
+    pub band_checks: Vec<poise_core::bands::material::BandCheck>,
     /// Why the band check could not run.
     pub band_error: Option<String>,
     /// Time the last update took.
@@ -83,8 +84,15 @@ impl LiveAnalysis {
                 Vec::new()
             } else {
                 match doc.project_workspace() {
-                    Some(ws) => poise_core::material::check_bands_in(design, doc.materials(), doc.spring_bands(), ws),
-                    None => poise_core::material::check_bands(design, doc.materials(), doc.spring_bands(), BAND_POSES),
+                    Some(ws) => {
+                        poise_core::bands::material::check_bands_in(design, doc.materials(), doc.spring_bands(), ws)
+                    }
+                    None => poise_core::bands::material::check_bands(
+                        design,
+                        doc.materials(),
+                        doc.spring_bands(),
+                        BAND_POSES,
+                    ),
                 }
                 .unwrap_or_else(|e| {
                     self.band_error = Some(e.to_string());

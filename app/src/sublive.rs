@@ -6,8 +6,8 @@
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, mpsc};
 
-use poise_core::subdivide::{capsule_clearance, group_by_body};
-use poise_core::subdivision::{
+use poise_core::subdivision::scheme::{capsule_clearance, group_by_body};
+use poise_core::subdivision::spec::{
     SubdivisionReport, SubdivisionSpec, analyse_with_progress, limb_axes, posed_springs, tree_of,
 };
 
@@ -47,7 +47,7 @@ pub struct SubScene {
     pub from: usize,
     pub to: usize,
     /// The tree at the reference pose (for the outline).
-    pub tree: poise_core::subdivide::Node,
+    pub tree: poise_core::subdivision::scheme::Node,
     pub virtual_spring: ([f64; 3], [f64; 3]),
     pub virtual_k: f64,
     pub leaves: Vec<SceneLeaf>,

@@ -1,9 +1,9 @@
 //! Undo in deltas: every edit records what it changed, so undo and redo replay it backwards or
 //! forwards. A whole drag is one [`Edit::SetParams`] (see [`crate::document::Document::preview`]).
 
-use poise_core::material::{Material, SpringBands};
-use poise_core::pose::Workspace;
-use poise_core::subdivision::{Limb, SubdivisionSpec};
+use poise_core::bands::material::{Material, SpringBands};
+use poise_core::linkage::pose::Workspace;
+use poise_core::subdivision::spec::{Limb, SubdivisionSpec};
 use poise_core::{Design, Param};
 
 /// One parameter's change.
@@ -20,7 +20,7 @@ pub struct Snapshot {
     pub design: Design,
     pub unknowns: Vec<Param>,
     /// Banded springs are numbered like the springs, so they change with them.
-    pub spring_bands: Vec<poise_core::material::SpringBands>,
+    pub spring_bands: Vec<poise_core::bands::material::SpringBands>,
     /// So are subdivided springs; limbs and the workspace follow the links.
     pub subdivision: SubdivisionState,
 }
@@ -45,8 +45,8 @@ pub enum Edit {
     /// The arm-support parameters changed, and with them the linkage.
     Arm {
         label: String,
-        before: Box<(Option<poise_core::project::ArmSpec>, Snapshot)>,
-        after: Box<(Option<poise_core::project::ArmSpec>, Snapshot)>,
+        before: Box<(Option<poise_core::io::project::ArmSpec>, Snapshot)>,
+        after: Box<(Option<poise_core::io::project::ArmSpec>, Snapshot)>,
     },
     /// Band materials or banded springs added, refitted or removed.
     Bands { label: String, before: Box<BandsState>, after: Box<BandsState> },

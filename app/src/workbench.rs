@@ -7,7 +7,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::mpsc;
 
 use anyhow::{Context, Result};
-use poise_core::{Design, Param, Project, SolveOptions, SolveReport, examples};
+use poise_core::io::examples;
+use poise_core::{Design, Param, Project, SolveOptions, SolveReport};
 
 use crate::commands::Command;
 use crate::document::Document;
@@ -36,7 +37,7 @@ pub enum Action {
     OpenPath(PathBuf),
     BandsImport(PathBuf),
     BandsFit,
-    BandsAssign(poise_core::material::SpringBands),
+    BandsAssign(poise_core::bands::material::SpringBands),
     BandsRemoveMaterial(usize),
     BandsRemoveAssignment(usize),
     BandsExportCsv,
@@ -96,9 +97,9 @@ pub enum Tab {
 /// What a background band job returns.
 #[derive(Debug)]
 enum BandJobResult {
-    Imported(poise_core::import::Table),
-    ImportedRig(poise_core::import::Table),
-    Fitted(Box<poise_core::material::Material>),
+    Imported(poise_core::io::import::Table),
+    ImportedRig(poise_core::io::import::Table),
+    Fitted(Box<poise_core::bands::material::Material>),
 }
 
 #[derive(Debug)]
@@ -649,7 +650,7 @@ impl Workbench {
             Action::MeasureImport(p) => {
                 self.measure.path = p.display().to_string();
                 self.start_band_job(format!("importing {}", p.display()), move || {
-                    poise_core::import::import_file(&p, &Default::default())
+                    poise_core::io::import::import_file(&p, &Default::default())
                         .map(BandJobResult::ImportedRig)
                         .map_err(|e| e.to_string())
                 });
@@ -686,7 +687,7 @@ impl Workbench {
 
     // ---- bands ----
 
-    fn selected_material(&self) -> Result<&poise_core::material::Material> {
+    fn selected_material(&self) -> Result<&poise_core::bands::material::Material> {
         self.doc.materials().get(self.bands.selected).context("no band material: import a test and fit it first")
     }
 
@@ -694,7 +695,7 @@ impl Workbench {
     pub fn export_curve_csv(&mut self, path: &Path) -> Result<()> {
         let r = self.selected_material().and_then(|m| {
             let csv = crate::panels::bands::curve_csv(m).context("the material has no fit")?;
-            poise_core::project::atomic_write(path, csv.as_bytes()).map_err(anyhow::Error::from)
+            poise_core::io::project::atomic_write(path, csv.as_bytes()).map_err(anyhow::Error::from)
         });
         match &r {
             Ok(()) => self.info(format!("Wrote {}", path.display())),
@@ -747,7 +748,7 @@ impl Workbench {
         let p = path.to_path_buf();
         self.bands.path = p.display().to_string();
         self.start_band_job(format!("importing {}", p.display()), move || {
-            poise_core::import::import_file(&p, &Default::default())
+            poise_core::io::import::import_file(&p, &Default::default())
                 .map(BandJobResult::Imported)
                 .map_err(|e| e.to_string())
         });
@@ -770,7 +771,7 @@ impl Workbench {
             .find(|n| !taken.contains(n))
             .unwrap_or(name_base);
         self.start_band_job(format!("fitting {}", v.settings.model.name()), move || {
-            use poise_core::band::{BandGeometry, ColumnChoice, TensileRecord};
+            use poise_core::bands::record::{BandGeometry, ColumnChoice, TensileRecord};
             let geometry =
                 BandGeometry { length0_m: v.length0_mm / 1e3, area_m2: v.area_mm2 / 1e6, strands: v.strands };
             let choice = ColumnChoice {
@@ -779,7 +780,7 @@ impl Workbench {
                 force: Some(fi.to_string()),
             };
             let record = TensileRecord::from_table(&table, &choice, geometry.length0_m).map_err(|e| e.to_string())?;
-            let mut m = poise_core::material::Material {
+            let mut m = poise_core::bands::material::Material {
                 name,
                 source: v.path.clone(),
                 geometry,
@@ -807,7 +808,7 @@ impl Workbench {
         self.band_job = None;
         match r {
             Ok(BandJobResult::Imported(t)) => {
-                use poise_core::import::Quantity;
+                use poise_core::io::import::Quantity;
                 let find = |qs: &[Quantity], d: usize| qs.iter().find_map(|q| t.find(*q)).unwrap_or(d);
                 self.bands.units = [None, None, None];
                 self.bands.mapping = [
@@ -844,7 +845,7 @@ impl Workbench {
     /// the project invalid is refused with the reason and changes nothing.
     pub fn set_subdivision(&mut self, label: &str, state: crate::undo::SubdivisionState) {
         let linkage = self.doc.design().linkage();
-        let valid = poise_core::subdivision::validate_subdivisions(
+        let valid = poise_core::subdivision::spec::validate_subdivisions(
             &state.subdivisions,
             &state.limbs,
             state.workspace.as_ref(),
@@ -867,7 +868,12 @@ impl Workbench {
         self.apply_arm(&format!("change arm {name}"), &spec, new);
     }
 
-    fn apply_arm(&mut self, label: &str, spec: &poise_core::project::ArmSpec, arm: poise_core::arm::ArmDesign) {
+    fn apply_arm(
+        &mut self,
+        label: &str,
+        spec: &poise_core::io::project::ArmSpec,
+        arm: poise_core::arm::design::ArmDesign,
+    ) {
         match arm.as_linkage() {
             Ok((design, _)) => {
                 let mut spec = spec.clone();
@@ -901,9 +907,9 @@ impl Workbench {
             return;
         };
         let r = spec.design().and_then(|arm| {
-            let rig = spec.rig.unwrap_or(poise_core::arm::Rig { ms_kg: 0.0, ss_m: 0.0 });
-            let (_, pts) = poise_core::rig::rig_points(&t)?;
-            poise_core::rig::compare(&arm, &rig, &pts, self.doc.materials(), self.doc.spring_bands())
+            let rig = spec.rig.unwrap_or(poise_core::arm::design::Rig { ms_kg: 0.0, ss_m: 0.0 });
+            let (_, pts) = poise_core::arm::rig::rig_points(&t)?;
+            poise_core::arm::rig::compare(&arm, &rig, &pts, self.doc.materials(), self.doc.spring_bands())
         });
         match r {
             Ok(sets) => {
@@ -921,7 +927,7 @@ impl Workbench {
     /// Writes the comparison as CSV (atomically).
     pub fn export_measurements_csv(&mut self, path: &Path) -> Result<()> {
         let csv = crate::panels::measurements::comparison_csv(&self.measure.sets);
-        let r = poise_core::project::atomic_write(path, csv.as_bytes()).map_err(anyhow::Error::from);
+        let r = poise_core::io::project::atomic_write(path, csv.as_bytes()).map_err(anyhow::Error::from);
         match &r {
             Ok(()) => self.info(format!("Wrote {}", path.display())),
             Err(e) => self.error(format!("Could not export: {e:#}")),

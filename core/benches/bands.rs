@@ -6,8 +6,11 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use poise_core::band::{BandGeometry, Model, fit_hyperelastic};
-use poise_core::import::{ImportOptions, import_reader};
+use poise_core::bands::{
+    hyperelastic::{Model, fit_hyperelastic},
+    record::BandGeometry,
+};
+use poise_core::io::import::{ImportOptions, import_reader};
 
 /// A tester-style export: blank line, names, units, quoted numbers, CRLF.
 fn export(rows: usize) -> Vec<u8> {
@@ -38,7 +41,7 @@ fn import(c: &mut Criterion) {
 fn ogden3(c: &mut Criterion) {
     let geo = BandGeometry { length0_m: 0.088, area_m2: 26e-6, strands: 1 };
     let truth = [1.0e5, 1.3, 5.0e3, 5.0, -1.0e4, -2.0];
-    let mut rng = poise_core::rng::Rng::new(5);
+    let mut rng = poise_core::math::rng::Rng::new(5);
     let mut g0 = vec![0.0; 6];
     let lambda: Vec<f64> = (0..100_000).map(|i| 1.1 + 2.4 * i as f64 / 99_999.0).collect();
     let force: Vec<f64> = lambda

@@ -8,8 +8,10 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use poise_core::rng::Rng;
-use poise_core::{DesignEquations, SolveOptions, examples, synth};
+use poise_core::io::examples;
+use poise_core::linkage::synth;
+use poise_core::math::rng::Rng;
+use poise_core::{DesignEquations, SolveOptions};
 
 fn paper_cases(c: &mut Criterion) {
     let mut g = c.benchmark_group("paper1_ex2");
@@ -48,7 +50,7 @@ fn scaling(c: &mut Criterion) {
         let opts = SolveOptions::default();
         g.bench_function(BenchmarkId::new("solve_verify", links), |b| {
             b.iter(|| {
-                let r = poise_core::solve(&eqs, black_box(&d), &unknowns, &opts).expect("solves");
+                let r = poise_core::linkage::solve::solve(&eqs, black_box(&d), &unknowns, &opts).expect("solves");
                 assert!(r.is_solved(), "{:?}", r.diagnosis());
                 r
             })

@@ -6,11 +6,11 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use poise_core::subdivide::{Body, Element, Scheme, build, verify};
-use poise_core::subdivision::analyse;
+use poise_core::subdivision::scheme::{Body, Element, Scheme, build, verify};
+use poise_core::subdivision::spec::analyse;
 
 fn workspace(c: &mut Criterion) {
-    let p = poise_core::examples::example("arm-support").expect("bundled");
+    let p = poise_core::io::examples::example("arm-support").expect("bundled");
     let d = p.design().expect("valid");
     let ws = p.workspace.clone().expect("a workspace");
     let mut g = c.benchmark_group("subdivision_workspace");

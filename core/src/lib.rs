@@ -1,51 +1,36 @@
 #![doc = include_str!("../../README.md")]
 //!
 //! # Crate layout
-//! - [`param`]: the parameter names of the method (`L2`, `m3`, `ax1`, `k1`, `g`, …) and their dimensions.
-//! - [`model`]: the linkage topology and a design's values; [`edit`]: adding and removing links and springs.
-//! - [`derive`](mod@derive): K_t and the design equations as exact polynomials ([`poly`] over [`rational`]).
-//! - [`solve`](mod@solve): solving for chosen unknowns, with diagnosis and verification.
-//! - [`energy`]: the independent energy check from the geometry; [`analysis`]: the live balance summary and sweeps.
-//! - [`pose`]: joint angles, link angles and the joint workspace with its sweep.
-//! - [`synth`]: synthetic linkages for tests and benchmarks; [`rng`]: the deterministic generator.
-//! - [`import`]: tabular test data as testers export it, in every locale; [`limits`]: plausible magnitudes.
-//! - [`band`]: tensile records, hyperelastic fits, softening, relaxation, the ZFLS view; [`fit`]: least squares.
-//! - [`material`]: band materials and banded springs checked over the workspace.
-//! - [`arm`]: the reference arm support's design equations and adjustment; [`rig`]: its test rig.
-//! - [`subdivide`]: the subdivision schemes and their equivalence check; [`subdivision`]: what a project stores, checked over the workspace.
-//! - [`project`]: the versioned project file; [`examples`]: the bundled examples.
-//! - [`finite`]: the check that a reported result holds only finite numbers; [`error`]: the typed errors.
+//! - [`linkage`]: the linkage and its balance ([`linkage::param`], [`linkage::model`],
+//!   [`linkage::edit`], [`linkage::stiffness`], [`linkage::solve`](mod@linkage::solve),
+//!   [`linkage::energy`], [`linkage::analysis`], [`linkage::pose`], [`linkage::synth`]).
+//! - [`math`]: exact polynomials and rationals, least squares, the deterministic generator
+//!   ([`math::poly`], [`math::rational`], [`math::lsq`], [`math::rng`]).
+//! - [`bands`]: rubber bands from tensile record to material ([`bands::record`],
+//!   [`bands::hyperelastic`], [`bands::cycles`], [`bands::zfls`], [`bands::characterise`],
+//!   [`bands::material`]).
+//! - [`arm`]: the reference arm support ([`arm::design`]) and its test rig ([`arm::rig`]).
+//! - [`subdivision`]: the schemes and their equivalence check ([`subdivision::scheme`]) and what
+//!   a project stores, checked over the workspace ([`subdivision::spec`]).
+//! - [`io`]: tabular imports ([`io::import`]), the project file ([`io::project`]), the bundled
+//!   examples ([`io::examples`]).
+//! - [`limits`]: plausible magnitudes; [`finite`]: the check that a result holds only finite
+//!   numbers; [`error`]: the typed errors.
 
-pub mod analysis;
 pub mod arm;
-pub mod band;
-pub mod derive;
-pub mod edit;
-pub mod energy;
+pub mod bands;
 pub mod error;
-pub mod examples;
 pub mod finite;
-pub mod fit;
-pub mod import;
+pub mod io;
 pub mod limits;
-pub mod material;
-pub mod model;
-pub mod param;
-pub mod poly;
-pub mod pose;
-pub mod project;
-pub mod rational;
-pub mod rig;
-pub mod rng;
-pub mod solve;
-pub mod subdivide;
+pub mod linkage;
+pub mod math;
 pub mod subdivision;
-pub mod synth;
 
-pub use derive::{DesignEquation, DesignEquations, Entry};
-pub use energy::{EnergyReport, PoseEnergy, PoseGeometry};
 pub use error::{CoreError, Result};
-pub use model::{Design, Linkage, SpringPair};
-pub use param::{Dimension, Param};
-pub use project::Project;
-pub use solve::{SolveMethod, SolveOptions, SolveReport, SolveStatus, solve};
+pub use io::project::Project;
+pub use linkage::energy::{EnergyReport, PoseEnergy, PoseGeometry};
+pub use linkage::model::{Design, Linkage, SpringPair};
+pub use linkage::param::{Dimension, Param};
+pub use linkage::solve::{SolveMethod, SolveOptions, SolveReport, SolveStatus, solve};
+pub use linkage::stiffness::{DesignEquation, DesignEquations, Entry};

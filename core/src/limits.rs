@@ -4,7 +4,7 @@
 //! a watch spring to a crane, and refuse only what no engineer means.
 
 use crate::error::{CoreError, Result};
-use crate::param::Dimension;
+use crate::linkage::param::Dimension;
 
 /// A kind of physical quantity with its plausible range.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -27,7 +27,7 @@ pub fn case4() -> Workbench {
 
 /// The workbench on a bundled example, solved so that it is balanced.
 pub fn solved_example(name: &str) -> Workbench {
-    let project = poise_core::examples::example(name).unwrap();
+    let project = poise_core::io::examples::example(name).unwrap();
     let mut wb = Workbench::new(Document::from_project(project, None).unwrap(), prefs());
     wb.solve_now();
     assert!(wb.live.balanced(), "{name} does not solve: {:?}", wb.diagnosis);

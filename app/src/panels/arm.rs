@@ -1,7 +1,7 @@
 //! Arm panel: an arm-support project's own parameters in a form beside the editor, its two
 //! balance errors, solving for the masses, and the adjustment for an arm of unknown mass.
 
-use poise_core::arm::ArmDesign;
+use poise_core::arm::design::ArmDesign;
 
 use crate::document::Document;
 use crate::panels::{BAD, GOOD};

@@ -6,9 +6,9 @@
 use std::sync::Arc;
 
 use egui_plot::{Legend, Line, Plot, PlotPoints, Points, Polygon};
-use poise_core::band::{Model, SegmentKind};
-use poise_core::import::Table;
-use poise_core::material::{FitSettings, Material, SpringBands};
+use poise_core::bands::material::{FitSettings, Material, SpringBands};
+use poise_core::bands::{hyperelastic::Model, record::SegmentKind};
+use poise_core::io::import::Table;
 
 use crate::document::Document;
 use crate::live::LiveAnalysis;
@@ -63,13 +63,13 @@ pub fn with_units(t: &Table, mapping: [usize; 3], units: &[Option<String>; 3]) -
     for (k, u) in units.iter().enumerate() {
         let (Some(u), Some(c)) = (u, out.columns.get_mut(mapping[k])) else { continue };
         let new = if u == LENGTH_MM {
-            poise_core::import::parse_unit("mm").map(|mut n| {
-                n.quantity = poise_core::import::Quantity::Length;
+            poise_core::io::import::parse_unit("mm").map(|mut n| {
+                n.quantity = poise_core::io::import::Quantity::Length;
                 n.symbol = u.clone();
                 n
             })
         } else {
-            poise_core::import::parse_unit(u)
+            poise_core::io::import::parse_unit(u)
         };
         let Some(new) = new else { continue };
         let old = c.unit.as_ref().map_or(1.0, |o| o.to_si);

@@ -6,8 +6,8 @@
 use std::sync::Arc;
 
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points};
-use poise_core::import::Table;
-use poise_core::rig::{Convention, SetComparison, Site};
+use poise_core::arm::rig::{Convention, SetComparison, Site};
+use poise_core::io::import::Table;
 
 use crate::panels::printable;
 use crate::workbench::Action;
@@ -249,7 +249,7 @@ impl MeasurementsPanel<'_> {
                 .map(|p| [p.phi3_deg, p.measured_n])
                 .collect()
         };
-        let line = |site: Site, f: &dyn Fn(&poise_core::rig::Compared) -> Option<f64>| -> Vec<[f64; 2]> {
+        let line = |site: Site, f: &dyn Fn(&poise_core::arm::rig::Compared) -> Option<f64>| -> Vec<[f64; 2]> {
             let mut v: Vec<[f64; 2]> =
                 s.points.iter().filter(|p| p.site == site).filter_map(|p| f(p).map(|y| [p.phi3_deg, y])).collect();
             v.sort_by(|a, b| a[0].total_cmp(&b[0]));

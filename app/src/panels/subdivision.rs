@@ -4,8 +4,8 @@
 //! Lengths in millimetres and angles in degrees here; the core gets metres and radians.
 
 use egui::{DragValue, RichText};
-use poise_core::subdivide::{Node, Plan, Scheme};
-use poise_core::subdivision::{Limb, SubdivisionReport, SubdivisionSpec, body_label};
+use poise_core::subdivision::scheme::{Node, Plan, Scheme};
+use poise_core::subdivision::spec::{Limb, SubdivisionReport, SubdivisionSpec, body_label};
 
 use crate::document::Document;
 use crate::panels::{BAD, GOOD};

@@ -2,8 +2,8 @@
 //! parameter value that still has a place.
 
 use crate::error::{CoreError, Result};
-use crate::model::{Design, Linkage, SpringPair};
-use crate::param::Param;
+use crate::linkage::model::{Design, Linkage, SpringPair};
+use crate::linkage::param::Param;
 
 impl Design {
     /// The design on another linkage: each new parameter takes the value of `source(p)` in this

@@ -4,7 +4,6 @@
 
 use serde::{Deserialize, Serialize};
 
-pub use crate::analysis::pose_from_joint_angles;
 use crate::error::{CoreError, Result};
 
 /// The joint workspace: a range for each joint J1..J(n−1) (the angle of link i+1 relative to link
@@ -29,6 +28,19 @@ impl Default for Workspace {
     fn default() -> Self {
         Workspace { joint_ranges_rad: Vec::new(), reference_pose_rad: Vec::new(), steps: default_steps() }
     }
+}
+
+/// Absolute link angles (rad) of links 2..n from the relative joint angles φ1..φ(n−1)
+/// (φ_i: link i+1 relative to link i; link 1 is at 0).
+pub fn pose_from_joint_angles(joint_angles_rad: &[f64]) -> Vec<f64> {
+    let mut acc = 0.0;
+    joint_angles_rad
+        .iter()
+        .map(|phi| {
+            acc += phi;
+            acc
+        })
+        .collect()
 }
 
 /// Absolute link angles to relative joint angles (the inverse of [`pose_from_joint_angles`]).
@@ -91,7 +103,7 @@ impl Workspace {
         let steps = self.steps.min(cap).max(2);
         let total = (steps as f64).powi(joints as i32);
         if total > MAX_SWEEP_POSES as f64 {
-            let mut rng = crate::rng::Rng::new(0x5eed);
+            let mut rng = crate::math::rng::Rng::new(0x5eed);
             return (0..MAX_SWEEP_POSES)
                 .map(|_| {
                     let rel: Vec<f64> = (0..joints)

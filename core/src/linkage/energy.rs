@@ -7,9 +7,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::Design;
-use crate::param::Param;
-use crate::rng::Rng;
+use crate::linkage::model::Design;
+use crate::linkage::param::Param;
+use crate::math::rng::Rng;
 
 /// Default number of random poses for the energy check.
 pub const DEFAULT_POSES: usize = 512;

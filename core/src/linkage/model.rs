@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CoreError, Result};
-use crate::param::Param;
+use crate::linkage::param::Param;
 
 /// Largest number of links a model may have (guards against absurd input).
 pub const MAX_LINKS: usize = 256;

@@ -5,13 +5,15 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::band::{
-    BandCharacterisation, BandFitOptions, BandGeometry, CycleChoice, Model, TensileRecord, characterise,
+use crate::bands::{
+    characterise::{BandCharacterisation, BandFitOptions, CycleChoice, characterise},
+    hyperelastic::Model,
+    record::{BandGeometry, TensileRecord},
 };
 use crate::error::{CoreError, Result};
-use crate::model::Design;
-use crate::param::Param;
-use crate::rng::Rng;
+use crate::linkage::model::Design;
+use crate::linkage::param::Param;
+use crate::math::rng::Rng;
 
 /// How a material was fitted (what `poise fit-band` takes as flags).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -124,7 +126,7 @@ pub fn check_bands_in(
     design: &Design,
     materials: &[Material],
     springs: &[SpringBands],
-    workspace: &crate::pose::Workspace,
+    workspace: &crate::linkage::pose::Workspace,
 ) -> Result<Vec<BandCheck>> {
     let joints = design.linkage().links() - 1;
     workspace.validate(joints)?;

@@ -7,7 +7,7 @@
 use std::cmp::Ordering;
 use std::fmt::Write;
 
-use crate::rational::Rational;
+use crate::math::rational::Rational;
 
 /// A monomial: `(variable, exponent)` pairs sorted by variable, exponents ≥ 1.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]

@@ -13,12 +13,12 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+use crate::bands::material::{Material, SpringBands};
 use crate::error::{CoreError, Result};
-use crate::material::{Material, SpringBands};
-use crate::model::{Design, Linkage, SpringPair};
-use crate::param::Param;
-use crate::pose::Workspace;
-use crate::subdivision::{Limb, SubdivisionSpec};
+use crate::linkage::model::{Design, Linkage, SpringPair};
+use crate::linkage::param::Param;
+use crate::linkage::pose::Workspace;
+use crate::subdivision::spec::{Limb, SubdivisionSpec};
 
 /// The `format` tag of a project file.
 pub const PROJECT_FORMAT: &str = "poise-project";
@@ -67,12 +67,12 @@ pub struct ArmSpec {
     /// `f`, `k`, `b`, `c`, `d`, `L`, `s1`, `s2`, `m1`, `m2`, `g`, `alpha` (SI, rad).
     pub parameters: BTreeMap<String, f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rig: Option<crate::arm::Rig>,
+    pub rig: Option<crate::arm::design::Rig>,
 }
 
 impl ArmSpec {
-    pub fn design(&self) -> Result<crate::arm::ArmDesign> {
-        let mut a = crate::arm::ArmDesign::default();
+    pub fn design(&self) -> Result<crate::arm::design::ArmDesign> {
+        let mut a = crate::arm::design::ArmDesign::default();
         for (n, v) in &self.parameters {
             a.set(n, *v)?;
         }
@@ -206,7 +206,7 @@ impl Project {
     /// Subdivisions name existing springs (once each) and materials; limbs name existing links;
     /// the workspace fits the linkage.
     pub fn validate_subdivisions(&self) -> Result<()> {
-        crate::subdivision::validate_subdivisions(
+        crate::subdivision::spec::validate_subdivisions(
             &self.subdivisions,
             &self.limbs,
             self.workspace.as_ref(),
@@ -428,7 +428,7 @@ mod tests {
 
     #[test]
     fn parts_follow_a_structural_edit() {
-        let mut p = crate::examples::example("arm-support").unwrap();
+        let mut p = crate::io::examples::example("arm-support").unwrap();
         let old = p.linkage().unwrap();
         assert_eq!(p.subdivisions.iter().map(|s| s.spring).collect::<Vec<_>>(), vec![1, 2]);
         p.spring_bands = vec![SpringBands { spring: 2, material: "m".into(), bands: 3, mount_offset_m: 0.0 }];

@@ -10,12 +10,12 @@
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
+use crate::bands::material::Material;
 use crate::error::{CoreError, Result};
-use crate::material::Material;
-use crate::model::Design;
-use crate::param::Param;
-use crate::pose::Workspace;
-use crate::subdivide::{
+use crate::linkage::model::Design;
+use crate::linkage::param::Param;
+use crate::linkage::pose::Workspace;
+use crate::subdivision::scheme::{
     Body, Check, EXACT_TOL, Element, EndMotion, Node, Plan, bodies, build_plan, capsule_clearance, floating_centres,
     part_kind, pose_leaves, reach, verify, worse, wrench_errors_between,
 };
@@ -197,7 +197,7 @@ pub fn tree_of(design: &Design, spec: &SubdivisionSpec, workspace: &Workspace) -
     };
     let tree = match &spec.plan {
         Some(plan) => build_plan(top, plan)?,
-        None => crate::subdivide::build(top, &[])?,
+        None => crate::subdivision::scheme::build(top, &[])?,
     };
     Ok((tree, pair.from, pair.to))
 }
@@ -264,7 +264,7 @@ pub fn analyse_with_progress(
         let (fe, me) = wrench_errors_between(top, &virt, &posed, size);
         wfe = worse(wfe, fe);
         wme = worse(wme, me);
-        let energy = |s: &[crate::subdivide::PosedSpring]| {
+        let energy = |s: &[crate::subdivision::scheme::PosedSpring]| {
             s.iter().map(|(p, q, k, ..)| 0.5 * k * (q - p).norm_squared()).sum::<f64>()
         };
         let virt_j = energy(&virt);
@@ -287,7 +287,7 @@ pub fn analyse_with_progress(
                 if d < c.min_clearance_m {
                     c.min_clearance_m = d;
                     c.leaf = i;
-                    c.joints_rad = crate::pose::joint_angles(pose);
+                    c.joints_rad = crate::linkage::pose::joint_angles(pose);
                 }
             }
             c.poses_cutting += usize::from(cut);

@@ -1,9 +1,10 @@
 //! Live analysis of a design, for the workbench and for scripts: which equations are met,
 //! which links and springs are unbalanced, and the energy along one joint's full turn.
 
-use crate::derive::DesignEquations;
-use crate::energy::EnergyReport;
-use crate::model::Design;
+use crate::linkage::energy::EnergyReport;
+use crate::linkage::model::Design;
+use crate::linkage::pose::pose_from_joint_angles;
+use crate::linkage::stiffness::DesignEquations;
 
 /// The balance of a design at its current values.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,7 +27,7 @@ pub struct BalanceSummary {
 
 /// Residuals, the energy check and the links and springs involved in unmet equations.
 pub fn balance_summary(eqs: &DesignEquations, design: &Design, rel_tol: f64) -> BalanceSummary {
-    let judged = crate::solve::judge_equations(eqs, design.values(), rel_tol);
+    let judged = crate::linkage::solve::judge_equations(eqs, design.values(), rel_tol);
     let met: Vec<bool> = judged.iter().map(|j| j.met).collect();
     let energy = design.energy_check();
     let linkage = design.linkage();
@@ -59,19 +60,6 @@ pub fn balance_summary(eqs: &DesignEquations, design: &Design, rel_tol: f64) -> 
         unbalanced_links,
         unbalanced_springs,
     }
-}
-
-/// Absolute link angles (rad) of links 2..n from the relative joint angles φ1..φ(n−1)
-/// (φ_i: link i+1 relative to link i; link 1 is at 0).
-pub fn pose_from_joint_angles(joint_angles_rad: &[f64]) -> Vec<f64> {
-    let mut acc = 0.0;
-    joint_angles_rad
-        .iter()
-        .map(|phi| {
-            acc += phi;
-            acc
-        })
-        .collect()
 }
 
 /// Energy and residual torque along one joint's full turn.

@@ -5,13 +5,13 @@
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
-use crate::derive::DesignEquations;
-use crate::energy::EnergyReport;
 use crate::error::{CoreError, Result};
-use crate::model::Design;
-use crate::param::{Dimension, Param};
-use crate::poly::NumPoly;
-use crate::rng::Rng;
+use crate::linkage::energy::EnergyReport;
+use crate::linkage::model::Design;
+use crate::linkage::param::{Dimension, Param};
+use crate::linkage::stiffness::DesignEquations;
+use crate::math::poly::NumPoly;
+use crate::math::rng::Rng;
 
 /// Options of [`solve`].
 #[derive(Debug, Clone)]
@@ -47,7 +47,7 @@ impl Default for SolveOptions {
             max_starts: 40,
             max_iterations: 200,
             residual_rel_tol: 1e-9,
-            energy_poses: crate::energy::DEFAULT_POSES,
+            energy_poses: crate::linkage::energy::DEFAULT_POSES,
         }
     }
 }
@@ -206,7 +206,7 @@ impl Scales {
         let mean = |s: (f64, usize), fallback: f64| if s.1 > 0 { s.0 / s.1 as f64 } else { fallback };
         let length_m = mean(sums[0], 0.3);
         let mass_kg = mean(sums[1], 1.0);
-        let g = mean(sums[3], crate::param::STANDARD_GRAVITY);
+        let g = mean(sums[3], crate::linkage::param::STANDARD_GRAVITY);
         let stiffness_n_per_m = mean(sums[2], mass_kg * g / length_m);
         Scales { length_m, mass_kg, stiffness_n_per_m }
     }
@@ -216,7 +216,7 @@ impl Scales {
             Dimension::Length => self.length_m,
             Dimension::Mass => self.mass_kg,
             Dimension::Stiffness => self.stiffness_n_per_m,
-            Dimension::Acceleration => crate::param::STANDARD_GRAVITY,
+            Dimension::Acceleration => crate::linkage::param::STANDARD_GRAVITY,
         }
     }
 }

@@ -12,7 +12,7 @@ use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translat
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CoreError, Result};
-use crate::rng::Rng;
+use crate::math::rng::Rng;
 
 /// A body: 0 is the fixed one (A of the top spring), 1 the moving one (B); knots are floating.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, PartialOrd, Ord)]

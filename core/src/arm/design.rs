@@ -17,8 +17,8 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CoreError, Result};
-use crate::model::{Design, Linkage};
-use crate::param::{Param, STANDARD_GRAVITY};
+use crate::linkage::model::{Design, Linkage};
+use crate::linkage::param::{Param, STANDARD_GRAVITY};
 
 /// The arm parameters, by name.
 pub const ARM_PARAMS: [&str; 12] = ["f", "k", "b", "c", "d", "L", "s1", "s2", "m1", "m2", "g", "alpha"];

@@ -1,15 +1,15 @@
 //! The example projects bundled with Poise (the files in `assets/`, embedded at build time).
 
 use crate::error::{CoreError, Result};
-use crate::project::Project;
+use crate::io::project::Project;
 
 /// `(name, project file text)` of every bundled example.
 pub const EXAMPLES: &[(&str, &str)] = &[
-    ("paper1-ex2-case1", include_str!("../../assets/paper1-ex2-case1.poise.json")),
-    ("paper1-ex2-case2", include_str!("../../assets/paper1-ex2-case2.poise.json")),
-    ("paper1-ex2-case3", include_str!("../../assets/paper1-ex2-case3.poise.json")),
-    ("paper1-ex2-case4", include_str!("../../assets/paper1-ex2-case4.poise.json")),
-    ("arm-support", include_str!("../../assets/arm-support.poise.json")),
+    ("paper1-ex2-case1", include_str!("../../../assets/paper1-ex2-case1.poise.json")),
+    ("paper1-ex2-case2", include_str!("../../../assets/paper1-ex2-case2.poise.json")),
+    ("paper1-ex2-case3", include_str!("../../../assets/paper1-ex2-case3.poise.json")),
+    ("paper1-ex2-case4", include_str!("../../../assets/paper1-ex2-case4.poise.json")),
+    ("arm-support", include_str!("../../../assets/arm-support.poise.json")),
 ];
 
 /// Names of the bundled examples.

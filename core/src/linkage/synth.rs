@@ -1,9 +1,9 @@
 //! Synthetic linkages: random layouts and fully sprung chains for tests, benchmarks and demos.
 
 use crate::error::Result;
-use crate::model::{Design, Linkage, SpringPair};
-use crate::param::Param;
-use crate::rng::Rng;
+use crate::linkage::model::{Design, Linkage, SpringPair};
+use crate::linkage::param::Param;
+use crate::math::rng::Rng;
 
 /// `springs` springs between random link pairs of an `links`-link chain (any span).
 pub fn random_layout(links: usize, springs: usize, rng: &mut Rng) -> Result<Linkage> {

@@ -7,10 +7,10 @@
 //! the first row, give the design equations `K[a,b]a: p = 0` and `K[a,b]b: −q = 0` for every
 //! a < b. Blocks below the diagonal are the transposes and give the same equations.
 
-use crate::model::Linkage;
-use crate::param::Param;
-use crate::poly::Poly;
-use crate::rational::Rational;
+use crate::linkage::model::Linkage;
+use crate::linkage::param::Param;
+use crate::math::poly::Poly;
+use crate::math::rational::Rational;
 
 /// Which entry of the block an equation is: `A` the first-row diagonal entry (the I part),
 /// `B` the first-row off-diagonal entry (minus the R part).
@@ -59,8 +59,8 @@ struct CPoly {
 /// block by repeated merges would cost a pass over the block per spring).
 #[derive(Clone, Default)]
 struct BlockTerms {
-    re: Vec<(crate::poly::Mono, Rational)>,
-    im: Vec<(crate::poly::Mono, Rational)>,
+    re: Vec<(crate::math::poly::Mono, Rational)>,
+    im: Vec<(crate::math::poly::Mono, Rational)>,
 }
 
 impl DesignEquations {

@@ -10,10 +10,10 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::arm::{ArmDesign, Rig};
+use crate::arm::design::{ArmDesign, Rig};
+use crate::bands::material::{Material, SpringBands};
 use crate::error::{CoreError, Result};
-use crate::import::{Quantity, Table};
-use crate::material::{Material, SpringBands};
+use crate::io::import::{Quantity, Table};
 
 /// One rig reading.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -292,7 +292,7 @@ fn spring_torques(
                 * m.band_force(l + sb.mount_offset_m)
                     .ok_or_else(|| CoreError::Fit(format!("material `{}` is not fitted", m.name)))?)
         }
-        None => Ok(design.get(crate::param::Param::K(j)) * l),
+        None => Ok(design.get(crate::linkage::param::Param::K(j)) * l),
     })?;
     Ok((t[0], t[1]))
 }

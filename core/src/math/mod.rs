@@ -1,0 +1,11 @@
+//! The numerics under the kernel: exact polynomials over exact rationals, bounded least squares
+//! (Levenberg–Marquardt), and a deterministic random generator.
+//!
+//! - [`poly`]: sparse multivariate polynomials; [`rational`]: exact rationals with a float fallback.
+//! - [`lsq`]: linear and bounded non-linear least squares.
+//! - [`rng`]: the deterministic generator for sampled checks.
+
+pub mod lsq;
+pub mod poly;
+pub mod rational;
+pub mod rng;
