@@ -3,7 +3,7 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-use poise_core::arm::design::{ArmDesign, Rig};
+use poise_core::arm::design::{ArmDesign, ArmParam, Rig};
 use poise_core::math::rng::Rng;
 use poise_core::{DesignEquations, Param, SolveOptions, SolveStatus};
 
@@ -19,7 +19,7 @@ fn random_arm(rng: &mut Rng) -> ArmDesign {
         ("s1", 0.1, 0.3),
         ("s2", 0.08, 0.2),
     ] {
-        a.set(n, rng.range(lo, hi)).unwrap();
+        a.set(n.parse().unwrap(), rng.range(lo, hi)).unwrap();
     }
     a
 }
@@ -29,7 +29,7 @@ fn design_equations_agree_with_the_general_solver() {
     let mut rng = Rng::new(21);
     for _ in 0..50 {
         let mut a = random_arm(&mut rng);
-        a.solve(&["m1", "m2"]).unwrap();
+        a.solve(&[ArmParam::M1, ArmParam::M2]).unwrap();
         let (d, note) = a.as_linkage().unwrap();
         assert!(note.is_none());
         let e = d.energy_check();
@@ -42,8 +42,8 @@ fn design_equations_agree_with_the_general_solver() {
         start.set(Param::M(3), 0.0).unwrap();
         let r = start.solve(&[Param::M(2), Param::M(3)], &SolveOptions::default()).unwrap();
         assert_eq!(r.status, SolveStatus::Solved, "{:?}", r.diagnosis());
-        assert!((r.design.get(Param::M(2)) - a.get("m1")).abs() < 1e-9);
-        assert!((r.design.get(Param::M(3)) - a.get("m2")).abs() < 1e-9);
+        assert!((r.design.get(Param::M(2)) - a.get(ArmParam::M1)).abs() < 1e-9);
+        assert!((r.design.get(Param::M(3)) - a.get(ArmParam::M2)).abs() < 1e-9);
     }
 }
 
@@ -52,8 +52,8 @@ fn rotating_the_attachments_keeps_planar_balance() {
     let mut rng = Rng::new(22);
     for _ in 0..20 {
         let mut a = random_arm(&mut rng);
-        a.solve(&["m1", "m2"]).unwrap();
-        a.set("alpha", rng.range(-1.5, 1.5)).unwrap();
+        a.solve(&[ArmParam::M1, ArmParam::M2]).unwrap();
+        a.set(ArmParam::Alpha, rng.range(-1.5, 1.5)).unwrap();
         let (d, note) = a.as_linkage().unwrap();
         assert!(note.unwrap().contains("out of the plane"));
         assert!(d.energy_check().balanced);
@@ -63,8 +63,8 @@ fn rotating_the_attachments_keeps_planar_balance() {
 #[test]
 fn unbalanced_arms_show_in_both_views() {
     let mut a = random_arm(&mut Rng::new(23));
-    a.solve(&["m1", "m2"]).unwrap();
-    a.set("m2", a.get("m2") * 1.2).unwrap();
+    a.solve(&[ArmParam::M1, ArmParam::M2]).unwrap();
+    a.set(ArmParam::M2, a.get(ArmParam::M2) * 1.2).unwrap();
     let e = a.balance_error();
     assert!(e.upper < 0.0 && e.lower < 0.0, "a heavier lower arm is lifted too little: {e:?}");
     assert!(!a.as_linkage().unwrap().0.energy_check().balanced);
@@ -73,32 +73,32 @@ fn unbalanced_arms_show_in_both_views() {
 #[test]
 fn adjustments_rebalance_a_heavier_arm() {
     let mut a = random_arm(&mut Rng::new(24));
-    a.solve(&["m1", "m2"]).unwrap();
-    let (m1, m2) = (a.get("m1") * 1.3, a.get("m2") * 1.1);
+    a.solve(&[ArmParam::M1, ArmParam::M2]).unwrap();
+    let (m1, m2) = (a.get(ArmParam::M1) * 1.3, a.get(ArmParam::M2) * 1.1);
     let adj = a.adjustments_for_masses(m1, m2);
     // Apply the d and b changes to the heavier arm: balanced again.
     let mut b = a.clone();
-    b.set("m1", m1).unwrap();
-    b.set("m2", m2).unwrap();
-    b.set("d", a.get("d") + adj.delta_d_mm / 1000.0).unwrap();
-    b.set("b", a.get("b") + adj.delta_b_mm / 1000.0).unwrap();
+    b.set(ArmParam::M1, m1).unwrap();
+    b.set(ArmParam::M2, m2).unwrap();
+    b.set(ArmParam::D, a.get(ArmParam::D) + adj.delta_d_mm / 1000.0).unwrap();
+    b.set(ArmParam::B, a.get(ArmParam::B) + adj.delta_b_mm / 1000.0).unwrap();
     let e = b.balance_error();
     assert!(e.upper.abs() < 1e-12 && e.lower.abs() < 1e-12, "{e:?}");
     // Or the c change instead of b.
     let mut c = b.clone();
-    c.set("b", a.get("b")).unwrap();
-    c.set("c", a.get("c") + adj.delta_c_mm / 1000.0).unwrap();
+    c.set(ArmParam::B, a.get(ArmParam::B)).unwrap();
+    c.set(ArmParam::C, a.get(ArmParam::C) + adj.delta_c_mm / 1000.0).unwrap();
     assert!(c.balance_error().lower.abs() < 1e-12);
     // From lift errors: ΔF = 1 N at the elbow means d up by 1/k metres.
     let adj = a.adjustments(1.0, 0.0);
-    assert!((adj.delta_d_mm - 1000.0 / a.get("k")).abs() < 1e-9);
+    assert!((adj.delta_d_mm - 1000.0 / a.get(ArmParam::K)).abs() < 1e-9);
 }
 
 #[test]
 fn ideal_lines_match_hand_computed_values() {
     let mut a = ArmDesign::default();
     for (n, v) in [("m1", 1.0), ("m2", 1.0), ("L", 0.3), ("s2", 0.15)] {
-        a.set(n, v).unwrap();
+        a.set(n.parse().unwrap(), v).unwrap();
     }
     let rig = Rig { ms_kg: 0.6, ss_m: 0.2 };
     // F_el = 9.81 − 0.6·9.81·0.2/0.3 = 5.886 N; F_wr = 9.81 N.

@@ -456,10 +456,13 @@ fn arm_form_edits_the_linkage_and_solves_masses() {
     let mut wb = arm_workbench();
     assert!(wb.live.balanced());
     let k1 = wb.doc.design().get(Param::K(1));
-    wb.apply(poise_app::workbench::Action::SetArm("k".into(), 600.0));
+    wb.apply(poise_app::workbench::Action::SetArm(poise_core::arm::design::ArmParam::K, 600.0));
     assert!((wb.doc.design().get(Param::K(1)) - 600.0 * 2.0 / 3.0).abs() < 1e-9, "the linkage follows the arm");
     assert!(!wb.live.balanced());
-    wb.apply(poise_app::workbench::Action::SolveArm(vec!["m1".into(), "m2".into()]));
+    wb.apply(poise_app::workbench::Action::SolveArm(vec![
+        poise_core::arm::design::ArmParam::M1,
+        poise_core::arm::design::ArmParam::M2,
+    ]));
     assert!(wb.live.balanced(), "{}", wb.message.text);
     wb.run(poise_app::commands::Command::Undo);
     wb.run(poise_app::commands::Command::Undo);
@@ -467,7 +470,7 @@ fn arm_form_edits_the_linkage_and_solves_masses() {
     assert!(wb.live.balanced());
     // A solve that cannot succeed changes nothing.
     let before = wb.doc.design().clone();
-    wb.apply(poise_app::workbench::Action::SolveArm(vec!["k".into()]));
+    wb.apply(poise_app::workbench::Action::SolveArm(vec![poise_core::arm::design::ArmParam::K]));
     assert!(wb.message.is_error);
     assert_eq!(wb.doc.design(), &before);
     let h = harness(wb, WINDOW, PanelKind::All);

@@ -59,6 +59,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Parser, Subcommand};
+use poise_core::arm::design::ArmParam;
 use poise_core::io::examples;
 use poise_core::limits::{self, Kind};
 use poise_core::linkage::solve::residual_check;
@@ -601,7 +602,7 @@ fn load_arm(
         None => (poise_core::arm::design::ArmDesign::default(), None),
     };
     for (n, v) in parse_assignments(set, "--set")? {
-        arm.set_input(&n, v).context("--set")?;
+        arm.set_input(n.parse().context("--set")?, v).context("--set")?;
     }
     Ok((arm, rig))
 }
@@ -621,19 +622,20 @@ fn pair(spec: &str, flag: &str, kind: Kind) -> Result<(f64, f64)> {
 
 fn run_arm(a: &ArmArgs<'_>) -> Result<i32> {
     let (mut arm, _) = load_arm(a.project, a.set)?;
-    let unknowns: Vec<&str> = a.solve.iter().map(|s| s.trim()).collect();
+    let unknowns: Vec<ArmParam> = a.solve.iter().map(|s| s.trim().parse()).collect::<Result<_, _>>()?;
     match (a.equation, unknowns.as_slice()) {
-        (Some(eq), [u]) => arm.solve_equation(eq, u)?,
+        (Some(eq), [u]) => arm.solve_equation(eq.parse()?, *u)?,
         (Some(_), _) => bail!("--equation goes with exactly one unknown in --solve"),
         (None, []) => {}
         (None, u) => arm.solve(u)?,
     }
     let e = arm.balance_error();
     finite::check(&e, "arm: balance_error")?;
-    finite::check(arm.values(), "arm: parameters")?;
+    let parameters = arm.by_name();
+    finite::check(&parameters, "arm: parameters")?;
     let mut out = json!({
-        "solution": Value::Object(unknowns.iter().map(|u| (u.to_string(), json!(arm.get(u)))).collect::<Map<_, _>>()),
-        "parameters": arm.values(),
+        "solution": Value::Object(unknowns.iter().map(|u| (u.to_string(), json!(arm.get(*u)))).collect::<Map<_, _>>()),
+        "parameters": parameters,
         "balance_error": {"upper": e.upper, "lower": e.lower},
     });
     let adjustment = match (a.lift_error, a.masses) {
@@ -680,7 +682,7 @@ fn run_arm(a: &ArmArgs<'_>) -> Result<i32> {
     } else {
         say!("Arm support: balance error upper {:.3e} N·m, lower {:.3e} N·m", e.upper, e.lower);
         for u in &unknowns {
-            say!("  {u} = {}", fmt_num(arm.get(u)));
+            say!("  {u} = {}", fmt_num(arm.get(*u)));
         }
         if let Some(adj) = &adjustment {
             say!(
@@ -729,7 +731,7 @@ fn run_ideal(
     let rig = poise_core::arm::design::Rig { ms_kg: ms.unwrap_or(base.ms_kg), ss_m: ss.unwrap_or(base.ss_m) };
     limits::check("--ms", rig.ms_kg, Kind::Mass)?;
     limits::check("--ss", rig.ss_m, Kind::Length)?;
-    if arm.get("L") == 0.0 {
+    if arm.get(ArmParam::L) == 0.0 {
         bail!("the upper-arm length L is 0: set it (--set L=…) or give an arm-support project");
     }
     let (f_el, f_wr) = arm.rig_forces(&rig);

@@ -43,8 +43,8 @@ pub enum Action {
     BandsExportCsv,
     BandsExportPng,
     /// An arm parameter (SI) changed in the arm form: the linkage follows.
-    SetArm(String, f64),
-    SolveArm(Vec<String>),
+    SetArm(poise_core::arm::design::ArmParam, f64),
+    SolveArm(Vec<poise_core::arm::design::ArmParam>),
     MeasureImport(PathBuf),
     MeasureRecompute,
     MeasureExportCsv,
@@ -642,7 +642,7 @@ impl Workbench {
             }
             Action::BandsExportCsv => self.browse(FilePurpose::ExportBandsCsv),
             Action::BandsExportPng => self.browse(FilePurpose::ExportBandsPng),
-            Action::SetArm(name, v) => self.set_arm_param(&name, v),
+            Action::SetArm(p, v) => self.set_arm_param(p, v),
             Action::SolveArm(unknowns) => self.solve_arm(&unknowns),
             Action::MeasureImport(p) if p.as_os_str().is_empty() => {
                 self.error("Type the path of the rig table to import")
@@ -861,11 +861,11 @@ impl Workbench {
 
     // ---- arm support and measurements ----
 
-    fn set_arm_param(&mut self, name: &str, v: f64) {
+    fn set_arm_param(&mut self, p: poise_core::arm::design::ArmParam, v: f64) {
         let Some(spec) = self.doc.arm().cloned() else { return };
         let Ok(arm) = spec.design() else { return };
-        let Some(new) = crate::panels::arm::with_param(&arm, name, v) else { return };
-        self.apply_arm(&format!("change arm {name}"), &spec, new);
+        let Some(new) = crate::panels::arm::with_param(&arm, p, v) else { return };
+        self.apply_arm(&format!("change arm {p}"), &spec, new);
     }
 
     fn apply_arm(
@@ -877,7 +877,7 @@ impl Workbench {
         match arm.as_linkage() {
             Ok((design, _)) => {
                 let mut spec = spec.clone();
-                spec.parameters = arm.values().clone();
+                spec.parameters = arm.by_name();
                 self.doc.set_arm(label, spec, design);
                 self.recompute_measurements();
             }
@@ -886,11 +886,11 @@ impl Workbench {
     }
 
     /// Solves the arm's design equations for one or two parameters; a failure changes nothing.
-    pub fn solve_arm(&mut self, unknowns: &[String]) {
+    pub fn solve_arm(&mut self, unknowns: &[poise_core::arm::design::ArmParam]) {
         let Some(spec) = self.doc.arm().cloned() else { return };
         let Ok(mut arm) = spec.design() else { return };
-        let u: Vec<&str> = unknowns.iter().map(String::as_str).collect();
-        match arm.solve(&u) {
+        let u: Vec<&str> = unknowns.iter().map(|p| p.name()).collect();
+        match arm.solve(unknowns) {
             Ok(()) => {
                 self.apply_arm(&format!("solve arm for {}", u.join(", ")), &spec, arm);
                 self.info(format!("Solved the arm for {}", u.join(", ")));

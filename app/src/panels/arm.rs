@@ -1,7 +1,7 @@
 //! Arm panel: an arm-support project's own parameters in a form beside the editor, its two
 //! balance errors, solving for the masses, and the adjustment for an arm of unknown mass.
 
-use poise_core::arm::design::ArmDesign;
+use poise_core::arm::design::{ArmDesign, ArmParam};
 
 use crate::document::Document;
 use crate::panels::{BAD, GOOD};
@@ -24,18 +24,23 @@ pub struct ArmPanel<'a> {
 }
 
 /// (name, display factor, unit, what) of the form's fields; lengths in mm, α in degrees.
-const FIELDS: [(&str, f64, &str, &str); 11] = [
-    ("f", 1.0, "", "k1/(k1 + k2)"),
-    ("k", 1.0, " N/m", "total stiffness"),
-    ("b", 1e3, " mm", "distance between the lower-arm attachments"),
-    ("c", 1e3, " mm", "distance between the fixed-world attachments"),
-    ("d", 1e3, " mm", "height of the force-free point above the shoulder"),
-    ("L", 1e3, " mm", "upper-arm length"),
-    ("s1", 1e3, " mm", "upper-arm centre of mass from the shoulder"),
-    ("s2", 1e3, " mm", "lower-arm centre of mass from the elbow"),
-    ("m1", 1.0, " kg", "upper-arm mass"),
-    ("m2", 1.0, " kg", "lower-arm mass"),
-    ("alpha", 180.0 / std::f64::consts::PI, "°", "rotation of the attachments (0: balanced out of the plane too)"),
+const FIELDS: [(ArmParam, f64, &str, &str); 11] = [
+    (ArmParam::F, 1.0, "", "k1/(k1 + k2)"),
+    (ArmParam::K, 1.0, " N/m", "total stiffness"),
+    (ArmParam::B, 1e3, " mm", "distance between the lower-arm attachments"),
+    (ArmParam::C, 1e3, " mm", "distance between the fixed-world attachments"),
+    (ArmParam::D, 1e3, " mm", "height of the force-free point above the shoulder"),
+    (ArmParam::L, 1e3, " mm", "upper-arm length"),
+    (ArmParam::S1, 1e3, " mm", "upper-arm centre of mass from the shoulder"),
+    (ArmParam::S2, 1e3, " mm", "lower-arm centre of mass from the elbow"),
+    (ArmParam::M1, 1.0, " kg", "upper-arm mass"),
+    (ArmParam::M2, 1.0, " kg", "lower-arm mass"),
+    (
+        ArmParam::Alpha,
+        180.0 / std::f64::consts::PI,
+        "°",
+        "rotation of the attachments (0: balanced out of the plane too)",
+    ),
 ];
 
 impl ArmPanel<'_> {
@@ -44,14 +49,14 @@ impl ArmPanel<'_> {
         let Ok(arm) = spec.design() else { return };
         ui.heading("Arm support");
         egui::Grid::new("arm_form").num_columns(2).spacing([8.0, 2.0]).show(ui, |ui| {
-            for (name, factor, unit, what) in FIELDS {
+            for (param, factor, unit, what) in FIELDS {
                 // Where the arm's name differs from the linkage's, both are shown.
-                let text = match linkage_name(name) {
-                    Some(other) => format!("{name} ({other})"),
-                    None => name.to_string(),
+                let text = match linkage_name(param) {
+                    Some(other) => format!("{param} ({other})"),
+                    None => param.to_string(),
                 };
                 let l = ui.label(egui::RichText::new(text).monospace()).on_hover_text(what);
-                let mut v = arm.get(name) * factor;
+                let mut v = arm.get(param) * factor;
                 let r = ui
                     .add(
                         egui::DragValue::new(&mut v)
@@ -62,7 +67,7 @@ impl ArmPanel<'_> {
                     .labelled_by(l.id)
                     .on_hover_text(what);
                 if r.changed() && v.is_finite() {
-                    self.actions.push(Action::SetArm(name.to_string(), v / factor));
+                    self.actions.push(Action::SetArm(param, v / factor));
                 }
                 ui.end_row();
             }
@@ -74,7 +79,7 @@ impl ArmPanel<'_> {
             let e = arm.balance_error();
             ui.label("Balance error of the design equations:");
             for (limb, err) in [("upper arm", e.upper), ("lower arm", e.lower)] {
-                let ok = err.abs() < 1e-9 * (1.0 + arm.get("k"));
+                let ok = err.abs() < 1e-9 * (1.0 + arm.get(ArmParam::K));
                 ui.colored_label(if ok { GOOD } else { BAD }, format!("{limb}: {err:+.4}\u{a0}N·m"));
             }
         } else {
@@ -96,11 +101,11 @@ impl ArmPanel<'_> {
                 }
             }
             if ui.button("Rebuild the linkage from the arm parameters").clicked() {
-                self.actions.push(Action::SetArm("f".into(), arm.get("f")));
+                self.actions.push(Action::SetArm(ArmParam::F, arm.get(ArmParam::F)));
             }
         }
         if ui.button("Solve masses").on_hover_text("m1 and m2 from the two design equations").clicked() {
-            self.actions.push(Action::SolveArm(vec!["m1".into(), "m2".into()]));
+            self.actions.push(Action::SolveArm(vec![ArmParam::M1, ArmParam::M2]));
         }
         ui.separator();
         ui.label(egui::RichText::new("Adjust for an arm of unknown mass").strong());
@@ -123,27 +128,27 @@ impl ArmPanel<'_> {
             "change d by {:+.1} mm; lower arm: b by {:+.1} mm or c by {:+.1} mm",
             adj.delta_d_mm, adj.delta_b_mm, adj.delta_c_mm
         ));
-        if arm.get("alpha") != 0.0 {
+        if arm.get(ArmParam::Alpha) != 0.0 {
             ui.colored_label(BAD, "α ≠ 0: balanced in the plane only, not out of it");
         }
     }
 }
 
 /// The linkage's name of an arm parameter that is one parameter there too.
-pub fn linkage_name(arm_name: &str) -> Option<&'static str> {
-    match arm_name {
-        "L" => Some("link 2: L2"),
-        "s1" => Some("link 2: sx2"),
-        "s2" => Some("link 3: sx3"),
-        "m1" => Some("link 2: m2"),
-        "m2" => Some("link 3: m3"),
+pub fn linkage_name(p: ArmParam) -> Option<&'static str> {
+    match p {
+        ArmParam::L => Some("link 2: L2"),
+        ArmParam::S1 => Some("link 2: sx2"),
+        ArmParam::S2 => Some("link 3: sx3"),
+        ArmParam::M1 => Some("link 2: m2"),
+        ArmParam::M2 => Some("link 3: m3"),
         _ => None,
     }
 }
 
 /// The arm with one parameter changed.
-pub fn with_param(arm: &ArmDesign, name: &str, v: f64) -> Option<ArmDesign> {
+pub fn with_param(arm: &ArmDesign, p: ArmParam, v: f64) -> Option<ArmDesign> {
     let mut a = arm.clone();
-    a.set(name, v).ok()?;
+    a.set(p, v).ok()?;
     Some(a)
 }

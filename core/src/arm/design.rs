@@ -20,22 +20,190 @@ use crate::error::{CoreError, Result};
 use crate::linkage::model::{Design, Linkage};
 use crate::linkage::param::{Param, STANDARD_GRAVITY};
 
-/// The arm parameters, by name.
-pub const ARM_PARAMS: [&str; 12] = ["f", "k", "b", "c", "d", "L", "s1", "s2", "m1", "m2", "g", "alpha"];
+/// An arm-support parameter. The names are the ones the thesis and the CLI use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum ArmParam {
+    /// f = k1/(k1 + k2), the share of the top spring.
+    F,
+    /// k, the total stiffness (N/m).
+    K,
+    /// b, between the two lower-arm attachments (m).
+    B,
+    /// c, between the two fixed-world attachments (m).
+    C,
+    /// d, the height above the shoulder of the point splitting c in the ratio f (m).
+    D,
+    /// L, the upper-arm length (m).
+    L,
+    /// s1, the upper arm's centre of mass from the shoulder (m).
+    S1,
+    /// s2, the lower arm's centre of mass from the elbow (m).
+    S2,
+    /// m1, the upper arm's mass (kg).
+    M1,
+    /// m2, the lower arm's mass (kg).
+    M2,
+    /// g (m/s²).
+    G,
+    /// alpha, the simultaneous rotation of the attachments (rad).
+    Alpha,
+}
 
-/// An arm-support design.
+impl ArmParam {
+    /// Every parameter, in the order of the form.
+    pub const ALL: [ArmParam; 12] = [
+        ArmParam::F,
+        ArmParam::K,
+        ArmParam::B,
+        ArmParam::C,
+        ArmParam::D,
+        ArmParam::L,
+        ArmParam::S1,
+        ArmParam::S2,
+        ArmParam::M1,
+        ArmParam::M2,
+        ArmParam::G,
+        ArmParam::Alpha,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ArmParam::F => "f",
+            ArmParam::K => "k",
+            ArmParam::B => "b",
+            ArmParam::C => "c",
+            ArmParam::D => "d",
+            ArmParam::L => "L",
+            ArmParam::S1 => "s1",
+            ArmParam::S2 => "s2",
+            ArmParam::M1 => "m1",
+            ArmParam::M2 => "m2",
+            ArmParam::G => "g",
+            ArmParam::Alpha => "alpha",
+        }
+    }
+
+    /// The kind of quantity, for its plausible range.
+    pub fn kind(self) -> crate::limits::Kind {
+        use crate::limits::Kind;
+        match self {
+            ArmParam::F => Kind::Ratio,
+            ArmParam::K => Kind::Stiffness,
+            ArmParam::B | ArmParam::C | ArmParam::D => Kind::Length,
+            ArmParam::L | ArmParam::S1 | ArmParam::S2 => Kind::PositiveLength,
+            ArmParam::M1 | ArmParam::M2 => Kind::Mass,
+            ArmParam::G => Kind::Acceleration,
+            ArmParam::Alpha => Kind::AngleRad,
+        }
+    }
+
+    /// Which of the two design equations (upper, lower) contain the parameter.
+    pub fn equations(self) -> (bool, bool) {
+        match self {
+            ArmParam::M1 | ArmParam::S1 | ArmParam::D | ArmParam::L => (true, false),
+            ArmParam::S2 | ArmParam::B | ArmParam::C | ArmParam::F => (false, true),
+            ArmParam::M2 | ArmParam::K | ArmParam::G => (true, true),
+            ArmParam::Alpha => (false, false),
+        }
+    }
+
+    fn index(self) -> usize {
+        self as usize
+    }
+
+    fn names() -> String {
+        ArmParam::ALL.map(ArmParam::name).join(", ")
+    }
+}
+
+impl std::fmt::Display for ArmParam {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for ArmParam {
+    type Err = CoreError;
+    fn from_str(s: &str) -> Result<ArmParam> {
+        ArmParam::ALL
+            .into_iter()
+            .find(|p| p.name() == s)
+            .ok_or_else(|| CoreError::BadArmParameter { name: s.to_string(), expected: ArmParam::names() })
+    }
+}
+
+/// One of the two design equations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ArmEquation {
+    /// m1·g·s1 + m2·g·L = k·d·L.
+    Upper,
+    /// m2·g·s2 = k·b·c·(1 − f)·f.
+    Lower,
+}
+
+impl ArmEquation {
+    pub fn name(self) -> &'static str {
+        match self {
+            ArmEquation::Upper => "upper",
+            ArmEquation::Lower => "lower",
+        }
+    }
+
+    fn index(self) -> usize {
+        match self {
+            ArmEquation::Upper => 0,
+            ArmEquation::Lower => 1,
+        }
+    }
+}
+
+impl std::str::FromStr for ArmEquation {
+    type Err = CoreError;
+    fn from_str(s: &str) -> Result<ArmEquation> {
+        match s {
+            "upper" => Ok(ArmEquation::Upper),
+            "lower" => Ok(ArmEquation::Lower),
+            other => Err(CoreError::Arm(format!("equation `{other}`: expected upper or lower"))),
+        }
+    }
+}
+
+/// An arm-support design. Stored in project files as `{"values": {"f": …, "k": …, …}}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "ArmValues", into = "ArmValues")]
 pub struct ArmDesign {
+    values: [f64; 12],
+}
+
+/// The stored form of an [`ArmDesign`]: its values by name (a name that is not an arm
+/// parameter is refused; a missing one is 0, g the standard gravity).
+#[derive(Serialize, Deserialize)]
+struct ArmValues {
     values: BTreeMap<String, f64>,
+}
+
+impl TryFrom<ArmValues> for ArmDesign {
+    type Error = CoreError;
+    fn try_from(v: ArmValues) -> Result<ArmDesign> {
+        let mut d = ArmDesign::default();
+        for (name, x) in v.values {
+            let p: ArmParam = name.parse()?;
+            d.values[p.index()] = x;
+        }
+        Ok(d)
+    }
+}
+
+impl From<ArmDesign> for ArmValues {
+    fn from(d: ArmDesign) -> ArmValues {
+        ArmValues { values: d.by_name() }
+    }
 }
 
 impl Default for ArmDesign {
     fn default() -> Self {
-        let mut values = BTreeMap::new();
-        for n in ARM_PARAMS {
-            values.insert(n.to_string(), 0.0);
-        }
-        values.insert("g".into(), STANDARD_GRAVITY);
+        let mut values = [0.0; 12];
+        values[ArmParam::G.index()] = STANDARD_GRAVITY;
         ArmDesign { values }
     }
 }
@@ -49,61 +217,47 @@ pub struct BalanceError {
     pub lower: f64,
 }
 
-/// The kind of quantity an arm parameter is, for its plausible range.
-fn arm_kind(name: &str) -> Result<crate::limits::Kind> {
-    use crate::limits::Kind;
-    Ok(match name {
-        "f" => Kind::Ratio,
-        "k" => Kind::Stiffness,
-        "b" | "c" | "d" => Kind::Length,
-        "L" | "s1" | "s2" => Kind::PositiveLength,
-        "m1" | "m2" => Kind::Mass,
-        "g" => Kind::Acceleration,
-        "alpha" => Kind::AngleRad,
-        _ => {
-            return Err(CoreError::BadArmParameter { name: name.to_string(), expected: ARM_PARAMS.join(", ") });
-        }
-    })
-}
-
-/// Which of the two design equations contain a parameter.
-fn equations_of(name: &str) -> (bool, bool) {
-    match name {
-        "m1" | "s1" | "d" | "L" => (true, false),
-        "s2" | "b" | "c" | "f" => (false, true),
-        "m2" | "k" | "g" => (true, true),
-        _ => (false, false),
-    }
-}
-
 impl ArmDesign {
-    pub fn get(&self, name: &str) -> f64 {
-        self.values.get(name).copied().unwrap_or(0.0)
+    pub fn get(&self, p: ArmParam) -> f64 {
+        self.values[p.index()]
     }
 
-    pub fn set(&mut self, name: &str, v: f64) -> Result<()> {
-        let kind = arm_kind(name)?;
-        crate::limits::check_magnitude(name, v, kind)?;
-        self.values.insert(name.to_string(), v);
+    pub fn set(&mut self, p: ArmParam, v: f64) -> Result<()> {
+        crate::limits::check_magnitude(p.name(), v, p.kind())?;
+        self.values[p.index()] = v;
         Ok(())
     }
 
     /// [`ArmDesign::set`] for a value an engineer types: lengths L, s1, s2 and the masses cannot
     /// be negative either.
-    pub fn set_input(&mut self, name: &str, v: f64) -> Result<()> {
-        crate::limits::check(name, v, arm_kind(name)?)?;
-        self.set(name, v)
+    pub fn set_input(&mut self, p: ArmParam, v: f64) -> Result<()> {
+        crate::limits::check(p.name(), v, p.kind())?;
+        self.set(p, v)
     }
 
-    pub fn values(&self) -> &BTreeMap<String, f64> {
-        &self.values
+    /// Every parameter with its value, in the order of [`ArmParam::ALL`].
+    pub fn values(&self) -> impl Iterator<Item = (ArmParam, f64)> + '_ {
+        ArmParam::ALL.into_iter().map(|p| (p, self.get(p)))
+    }
+
+    /// The values by name, as project files and the CLI's JSON write them.
+    pub fn by_name(&self) -> BTreeMap<String, f64> {
+        self.values().map(|(p, x)| (p.name().to_string(), x)).collect()
+    }
+
+    /// Sets a value without the plausibility check (the solver's trial values).
+    fn put(&mut self, p: ArmParam, v: f64) {
+        self.values[p.index()] = v;
     }
 
     pub fn balance_error(&self) -> BalanceError {
         let v = |n| self.get(n);
         BalanceError {
-            upper: v("k") * v("d") * v("L") - (v("m1") * v("g") * v("s1") + v("m2") * v("g") * v("L")),
-            lower: v("k") * v("b") * v("c") * (1.0 - v("f")) * v("f") - v("m2") * v("g") * v("s2"),
+            upper: v(ArmParam::K) * v(ArmParam::D) * v(ArmParam::L)
+                - (v(ArmParam::M1) * v(ArmParam::G) * v(ArmParam::S1)
+                    + v(ArmParam::M2) * v(ArmParam::G) * v(ArmParam::L)),
+            lower: v(ArmParam::K) * v(ArmParam::B) * v(ArmParam::C) * (1.0 - v(ArmParam::F)) * v(ArmParam::F)
+                - v(ArmParam::M2) * v(ArmParam::G) * v(ArmParam::S2),
         }
     }
 
@@ -111,57 +265,61 @@ impl ArmDesign {
     fn relative_error(&self) -> [f64; 2] {
         let v = |n| self.get(n);
         let e = self.balance_error();
-        let su =
-            (v("k") * v("d") * v("L")).abs() + (v("m1") * v("g") * v("s1")).abs() + (v("m2") * v("g") * v("L")).abs();
-        let sl = (v("k") * v("b") * v("c") * (1.0 - v("f")) * v("f")).abs() + (v("m2") * v("g") * v("s2")).abs();
+        let su = (v(ArmParam::K) * v(ArmParam::D) * v(ArmParam::L)).abs()
+            + (v(ArmParam::M1) * v(ArmParam::G) * v(ArmParam::S1)).abs()
+            + (v(ArmParam::M2) * v(ArmParam::G) * v(ArmParam::L)).abs();
+        let sl = (v(ArmParam::K) * v(ArmParam::B) * v(ArmParam::C) * (1.0 - v(ArmParam::F)) * v(ArmParam::F)).abs()
+            + (v(ArmParam::M2) * v(ArmParam::G) * v(ArmParam::S2)).abs();
         [e.upper.abs() / su.max(1e-300), e.lower.abs() / sl.max(1e-300)]
     }
 
     /// Solves one design equation (`upper` or `lower`) for one of its parameters, leaving the
     /// other equation as it is.
-    pub fn solve_equation(&mut self, equation: &str, unknown: &str) -> Result<()> {
-        let (upper, lower) = equations_of(unknown);
+    pub fn solve_equation(&mut self, equation: ArmEquation, unknown: ArmParam) -> Result<()> {
+        let (upper, lower) = unknown.equations();
         let ok = match equation {
-            "upper" => upper,
-            "lower" => lower,
-            other => return Err(CoreError::Arm(format!("equation `{other}`: expected upper or lower"))),
+            ArmEquation::Upper => upper,
+            ArmEquation::Lower => lower,
         };
+        let equation_name = equation.name();
         if !ok {
-            return Err(CoreError::Arm(format!("`{unknown}` does not appear in the {equation}-arm equation")));
+            return Err(CoreError::Arm(format!("`{unknown}` does not appear in the {equation_name}-arm equation")));
         }
         let mut d = self.clone();
-        let target =
-            |d: &ArmDesign| if equation == "upper" { d.balance_error().upper } else { d.balance_error().lower };
+        let target = |d: &ArmDesign| {
+            if equation == ArmEquation::Upper { d.balance_error().upper } else { d.balance_error().lower }
+        };
         let x0 = d.get(unknown);
         let mut x = if x0 != 0.0 {
             x0
-        } else if unknown == "f" {
+        } else if unknown == ArmParam::F {
             0.5
         } else {
             1.0
         };
         for _ in 0..100 {
-            d.values.insert(unknown.to_string(), x);
+            d.put(unknown, x);
             let r = target(&d);
             let h = 1e-7 * x.abs().max(1e-6);
             let mut dp = d.clone();
-            dp.values.insert(unknown.to_string(), x + h);
+            dp.put(unknown, x + h);
             let slope = (target(&dp) - r) / h;
             if slope == 0.0 || !slope.is_finite() {
-                return Err(CoreError::Arm(format!("the {equation}-arm equation does not depend on `{unknown}` here")));
+                return Err(CoreError::Arm(format!(
+                    "the {equation_name}-arm equation does not depend on `{unknown}` here"
+                )));
             }
             let nx = x - r / slope;
-            let nx = if unknown == "f" { nx.clamp(1e-9, 1.0 - 1e-9) } else { nx };
+            let nx = if unknown == ArmParam::F { nx.clamp(1e-9, 1.0 - 1e-9) } else { nx };
             if (nx - x).abs() <= 1e-15 * x.abs().max(1.0) {
                 x = nx;
                 break;
             }
             x = nx;
         }
-        d.values.insert(unknown.to_string(), x);
-        let i = if equation == "upper" { 0 } else { 1 };
-        if d.relative_error()[i] > 1e-9 {
-            return Err(CoreError::Arm(format!("no solution of the {equation}-arm equation for `{unknown}`")));
+        d.put(unknown, x);
+        if d.relative_error()[equation.index()] > 1e-9 {
+            return Err(CoreError::Arm(format!("no solution of the {equation_name}-arm equation for `{unknown}`")));
         }
         *self = d;
         Ok(())
@@ -169,15 +327,18 @@ impl ArmDesign {
 
     /// Solves for one or two parameters: each from a design equation that contains it (one
     /// unknown: its equation; two: both equations together, by Newton from several starts).
-    pub fn solve(&mut self, unknowns: &[&str]) -> Result<()> {
+    pub fn solve(&mut self, unknowns: &[ArmParam]) -> Result<()> {
         if unknowns.is_empty() || unknowns.len() > 2 {
             return Err(CoreError::Arm("name one or two arm parameters to solve for".into()));
         }
         for u in unknowns {
-            if !ARM_PARAMS.contains(u) || *u == "alpha" {
+            if *u == ArmParam::Alpha {
                 return Err(CoreError::BadArmParameter {
                     name: u.to_string(),
-                    expected: format!("a parameter of the design equations: {}", ARM_PARAMS[..11].join(", ")),
+                    expected: format!(
+                        "a parameter of the design equations: {}",
+                        ArmParam::ALL[..11].iter().map(|p| p.name()).collect::<Vec<_>>().join(", ")
+                    ),
                 });
             }
         }
@@ -186,7 +347,7 @@ impl ArmDesign {
         }
         let eq = |d: &ArmDesign, i: usize| if i == 0 { d.balance_error().upper } else { d.balance_error().lower };
         let rows: Vec<usize> = if unknowns.len() == 1 {
-            match equations_of(unknowns[0]) {
+            match unknowns[0].equations() {
                 (true, false) => vec![0],
                 (false, true) => vec![1],
                 _ => {
@@ -197,7 +358,7 @@ impl ArmDesign {
                 }
             }
         } else {
-            let (a, b) = (equations_of(unknowns[0]), equations_of(unknowns[1]));
+            let (a, b) = (unknowns[0].equations(), unknowns[1].equations());
             if !(a.0 || b.0) || !(a.1 || b.1) {
                 return Err(CoreError::Arm(format!(
                     "{} and {} do not reach both design equations",
@@ -207,7 +368,7 @@ impl ArmDesign {
             vec![0, 1]
         };
         let n = unknowns.len();
-        let start: Vec<f64> = unknowns.iter().map(|u| self.get(u)).collect();
+        let start: Vec<f64> = unknowns.iter().map(|u| self.get(*u)).collect();
         let mut best: Option<(f64, ArmDesign)> = None;
         for s in 0..12 {
             let mut d = self.clone();
@@ -215,28 +376,28 @@ impl ArmDesign {
                 let x0 = start[i];
                 let scale = if x0 != 0.0 {
                     x0
-                } else if *u == "f" {
+                } else if *u == ArmParam::F {
                     0.5
                 } else {
                     1.0
                 };
                 let v = if s == 0 {
                     scale
-                } else if *u == "f" {
+                } else if *u == ArmParam::F {
                     0.05 + 0.9 * (s as f64 / 12.0)
                 } else {
                     scale * (0.25 * s as f64)
                 };
-                d.values.insert(u.to_string(), v);
+                d.put(*u, v);
             }
             for _ in 0..100 {
                 let r: Vec<f64> = rows.iter().map(|&i| eq(&d, i)).collect();
                 let mut j = nalgebra::DMatrix::zeros(rows.len(), n);
                 for (c, u) in unknowns.iter().enumerate() {
-                    let x = d.get(u);
+                    let x = d.get(*u);
                     let h = 1e-7 * x.abs().max(1e-6);
                     let mut dp = d.clone();
-                    dp.values.insert(u.to_string(), x + h);
+                    dp.put(*u, x + h);
                     for (ri, &i) in rows.iter().enumerate() {
                         j[(ri, c)] = (eq(&dp, i) - r[ri]) / h;
                     }
@@ -247,11 +408,11 @@ impl ArmDesign {
                     break;
                 };
                 for (c, u) in unknowns.iter().enumerate() {
-                    let mut x = d.get(u) + step[c];
-                    if *u == "f" {
+                    let mut x = d.get(*u) + step[c];
+                    if *u == ArmParam::F {
                         x = x.clamp(1e-9, 1.0 - 1e-9);
                     }
-                    d.values.insert(u.to_string(), x);
+                    d.put(*u, x);
                 }
                 if step.norm() < 1e-15 {
                     break;
@@ -273,7 +434,7 @@ impl ArmDesign {
             }
             Some((w, _)) => Err(CoreError::Arm(format!(
                 "no solution for {}: the best attempt leaves a relative balance error of {w:.2e}",
-                unknowns.join(", ")
+                unknowns.iter().map(|u| u.name()).collect::<Vec<_>>().join(", ")
             ))),
             None => Err(CoreError::Arm("no solution found".into())),
         }
@@ -285,22 +446,22 @@ impl ArmDesign {
     pub fn adjustments(&self, lift_error_upper_n: f64, lift_error_lower_n: f64) -> Adjustment {
         let v = |n| self.get(n);
         // Upper: k·Δd·L = ΔF·L. Lower: k·f(1−f)·c·Δb = ΔF·s2 (or with b and c swapped).
-        let kf = v("k") * v("f") * (1.0 - v("f"));
+        let kf = v(ArmParam::K) * v(ArmParam::F) * (1.0 - v(ArmParam::F));
         Adjustment {
-            delta_d_mm: 1e3 * lift_error_upper_n / v("k"),
-            delta_b_mm: 1e3 * lift_error_lower_n * v("s2") / (kf * v("c")),
-            delta_c_mm: 1e3 * lift_error_lower_n * v("s2") / (kf * v("b")),
+            delta_d_mm: 1e3 * lift_error_upper_n / v(ArmParam::K),
+            delta_b_mm: 1e3 * lift_error_lower_n * v(ArmParam::S2) / (kf * v(ArmParam::C)),
+            delta_c_mm: 1e3 * lift_error_lower_n * v(ArmParam::S2) / (kf * v(ArmParam::B)),
         }
     }
 
     /// Adjustments for estimated masses: the lift errors they imply, then [`Self::adjustments`].
     pub fn adjustments_for_masses(&self, m1_kg: f64, m2_kg: f64) -> Adjustment {
         let mut d = self.clone();
-        d.values.insert("m1".into(), m1_kg);
-        d.values.insert("m2".into(), m2_kg);
+        d.put(ArmParam::M1, m1_kg);
+        d.put(ArmParam::M2, m2_kg);
         let e = d.balance_error();
         let v = |n| self.get(n);
-        self.adjustments(-e.upper / v("L"), -e.lower / v("s2"))
+        self.adjustments(-e.upper / v(ArmParam::L), -e.lower / v(ArmParam::S2))
     }
 
     /// The same design as a general linkage (links 2 and 3 the upper and lower arm; springs 1
@@ -325,7 +486,8 @@ impl ArmDesign {
 
     pub fn as_linkage(&self) -> Result<(Design, Option<String>)> {
         let v = |n| self.get(n);
-        let (f, k, b, c, d, a) = (v("f"), v("k"), v("b"), v("c"), v("d"), v("alpha"));
+        let (f, k, b, c, d, a) =
+            (v(ArmParam::F), v(ArmParam::K), v(ArmParam::B), v(ArmParam::C), v(ArmParam::D), v(ArmParam::Alpha));
         let linkage = Linkage::from_pairs(Some(3), &[(1, 3), (1, 3)])?;
         let mut des = Design::new(linkage);
         let (ca, sa) = (a.cos(), a.sin());
@@ -343,13 +505,13 @@ impl ArmDesign {
         let b1 = rot([(1.0 - f) * b, 0.0]);
         let b2 = rot([-f * b, 0.0]);
         let set = |des: &mut Design, p: Param, x: f64| des.set(p, x);
-        set(&mut des, Param::L(2), v("L"))?;
-        set(&mut des, Param::M(2), v("m1"))?;
-        set(&mut des, Param::Sx(2), v("s1"))?;
-        set(&mut des, Param::M(3), v("m2"))?;
-        set(&mut des, Param::Sx(3), v("s2"))?;
-        set(&mut des, Param::L(3), (v("s2") * 2.0).max(b))?;
-        set(&mut des, Param::G, v("g"))?;
+        set(&mut des, Param::L(2), v(ArmParam::L))?;
+        set(&mut des, Param::M(2), v(ArmParam::M1))?;
+        set(&mut des, Param::Sx(2), v(ArmParam::S1))?;
+        set(&mut des, Param::M(3), v(ArmParam::M2))?;
+        set(&mut des, Param::Sx(3), v(ArmParam::S2))?;
+        set(&mut des, Param::L(3), (v(ArmParam::S2) * 2.0).max(b))?;
+        set(&mut des, Param::G, v(ArmParam::G))?;
         set(&mut des, Param::K(1), f * k)?;
         set(&mut des, Param::K(2), (1.0 - f) * k)?;
         for (j, (a, bb)) in [(t, b1), (bo, b2)].into_iter().enumerate() {
@@ -408,7 +570,10 @@ impl ArmDesign {
     /// F_wr = m2·g and F_el = m1·g − m_s·g·s_s/L.
     pub fn rig_forces(&self, rig: &Rig) -> (f64, f64) {
         let v = |n| self.get(n);
-        (v("m1") * v("g") - rig.ms_kg * v("g") * rig.ss_m / v("L"), v("m2") * v("g"))
+        (
+            v(ArmParam::M1) * v(ArmParam::G) - rig.ms_kg * v(ArmParam::G) * rig.ss_m / v(ArmParam::L),
+            v(ArmParam::M2) * v(ArmParam::G),
+        )
     }
 
     /// The ideal lines at elbow flexion φ1 and upper-arm elevation φ3 (degrees, the rig's edge).
@@ -416,7 +581,7 @@ impl ArmDesign {
     pub fn ideal(&self, rig: &Rig, phi1_deg: f64, phi3_deg: f64) -> IdealPoint {
         let (f_el, f_wr) = self.rig_forces(rig);
         let (p1, p3) = (phi1_deg.to_radians(), phi3_deg.to_radians());
-        let (l, s2) = (self.get("L"), self.get("s2"));
+        let (l, s2) = (self.get(ArmParam::L), self.get(ArmParam::S2));
         let f_a = f_el + f_wr * (l * p3.sin() + s2 * (p1 + p3).sin()) / (l * p3.sin());
         IdealPoint { phi1_deg, phi3_deg, f_a, f_b1: f_el, f_b2: f_wr }
     }
@@ -438,7 +603,7 @@ mod tests {
             ("s1", 0.287),
             ("s2", 0.127),
         ] {
-            a.set(n, v).unwrap();
+            a.set(n.parse().unwrap(), v).unwrap();
         }
         a
     }
@@ -446,11 +611,16 @@ mod tests {
     #[test]
     fn reference_masses_from_the_design_equations() {
         let mut a = reference();
-        a.solve(&["m1", "m2"]).unwrap();
+        a.solve(&[ArmParam::M1, ArmParam::M2]).unwrap();
         // Lower: m2 = k b c f (1 − f) / (g s2); upper: m1 = (k d L − m2 g L) / (g s1).
         let m2 = 480.0 * 0.08 * 0.15 * (2.0 / 9.0) / (9.81 * 0.127);
         let m1 = (480.0 * 0.04 * 0.287 - m2 * 9.81 * 0.287) / (9.81 * 0.287);
-        assert!((a.get("m2") - m2).abs() < 1e-9 && (a.get("m1") - m1).abs() < 1e-9, "{} {}", a.get("m1"), a.get("m2"));
+        assert!(
+            (a.get(ArmParam::M2) - m2).abs() < 1e-9 && (a.get(ArmParam::M1) - m1).abs() < 1e-9,
+            "{} {}",
+            a.get(ArmParam::M1),
+            a.get(ArmParam::M2)
+        );
         let e = a.balance_error();
         assert!(e.upper.abs() < 1e-10 && e.lower.abs() < 1e-10);
     }
@@ -458,26 +628,26 @@ mod tests {
     #[test]
     fn one_unknown_and_refusals() {
         let mut a = reference();
-        a.set("m2", 1.0).unwrap();
-        a.set("m1", 1.0).unwrap();
-        a.solve(&["d"]).unwrap();
+        a.set(ArmParam::M2, 1.0).unwrap();
+        a.set(ArmParam::M1, 1.0).unwrap();
+        a.solve(&[ArmParam::D]).unwrap();
         assert!(a.balance_error().upper.abs() < 1e-10);
-        assert!(a.clone().solve(&["k"]).is_err(), "k is in both equations");
-        assert!(a.clone().solve(&["zz"]).is_err());
-        assert!(a.clone().solve(&["m1", "m1"]).is_err());
-        assert!(a.clone().solve(&["m1", "d"]).is_err(), "both in the upper equation only");
+        assert!(a.clone().solve(&[ArmParam::K]).is_err(), "k is in both equations");
+        assert!("zz".parse::<ArmParam>().is_err());
+        assert!(a.clone().solve(&[ArmParam::M1, ArmParam::M1]).is_err());
+        assert!(a.clone().solve(&[ArmParam::M1, ArmParam::D]).is_err(), "both in the upper equation only");
         // f has two roots; the one near the start is found.
-        a.solve(&["m1", "f"]).unwrap();
-        assert!(a.get("f") > 0.0 && a.get("f") < 1.0);
+        a.solve(&[ArmParam::M1, ArmParam::F]).unwrap();
+        assert!(a.get(ArmParam::F) > 0.0 && a.get(ArmParam::F) < 1.0);
         assert!(a.balance_error().lower.abs() < 1e-9);
         // One equation for a parameter the other one shares: only that equation is met.
         let mut b = reference();
-        b.set("m1", 1.0).unwrap();
-        b.solve_equation("lower", "m2").unwrap();
+        b.set(ArmParam::M1, 1.0).unwrap();
+        b.solve_equation(ArmEquation::Lower, ArmParam::M2).unwrap();
         assert!(b.balance_error().lower.abs() < 1e-10);
         let m2 = 480.0 * 0.08 * 0.15 * (2.0 / 9.0) / (9.81 * 0.127);
-        assert!((b.get("m2") - m2).abs() < 1e-9);
-        assert!(b.clone().solve_equation("upper", "s2").is_err());
-        assert!(b.clone().solve_equation("middle", "m2").is_err());
+        assert!((b.get(ArmParam::M2) - m2).abs() < 1e-9);
+        assert!(b.clone().solve_equation(ArmEquation::Upper, ArmParam::S2).is_err());
+        assert!("middle".parse::<ArmEquation>().is_err());
     }
 }

@@ -10,6 +10,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::arm::design::ArmParam;
 use crate::arm::design::{ArmDesign, Rig};
 use crate::bands::material::{Material, SpringBands};
 use crate::error::{CoreError, Result};
@@ -315,7 +316,7 @@ pub fn supplied_forces(
         return Ok(((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0, (a.2 + b.2) / 2.0));
     }
     let (ts, te) = spring_torques(arm, phi1_deg, phi3_deg, materials, bands)?;
-    let (l, s2, g) = (arm.get("L"), arm.get("s2"), arm.get("g"));
+    let (l, s2, g) = (arm.get(ArmParam::L), arm.get(ArmParam::S2), arm.get(ArmParam::G));
     let (s3, s13) = (phi3_deg.to_radians().sin(), (phi1_deg + phi3_deg).to_radians().sin());
     let structure = rig.ms_kg * g * rig.ss_m / l;
     let f_a = ts / (l * s3) - structure;

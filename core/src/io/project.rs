@@ -46,9 +46,6 @@ pub struct Project {
     /// the same design as a general linkage).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub arm: Option<ArmSpec>,
-    /// Imported rig measurements.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub measurements: Vec<Value>,
     /// Subdivided springs: how each is made of physical springs.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub subdivisions: Vec<SubdivisionSpec>,
@@ -74,7 +71,7 @@ impl ArmSpec {
     pub fn design(&self) -> Result<crate::arm::design::ArmDesign> {
         let mut a = crate::arm::design::ArmDesign::default();
         for (n, v) in &self.parameters {
-            a.set(n, *v)?;
+            a.set(n.parse()?, *v)?;
         }
         Ok(a)
     }
@@ -130,7 +127,6 @@ impl Project {
             materials: Vec::new(),
             spring_bands: Vec::new(),
             arm: None,
-            measurements: Vec::new(),
             subdivisions: Vec::new(),
             limbs: Vec::new(),
             workspace: None,
@@ -238,6 +234,7 @@ impl Project {
             .and_then(Value::as_u64)
             .ok_or_else(|| CoreError::Project("missing or malformed \"version\" (a positive integer)".into()))?;
         let value = migrate(value, version)?;
+        let value = drop_measurements(value)?;
         let project: Project =
             serde_json::from_value(value).map_err(|e| CoreError::Project(format!("malformed project: {e}")))?;
         project.design()?;
@@ -329,6 +326,25 @@ impl Project {
             workspace,
         }
     }
+}
+
+/// Version-1 files had a `measurements` list that Poise never wrote nor read (rig readings are
+/// imported from their own files in the Measurements tab). An empty one is dropped on load; one
+/// with entries is refused by name, since loading it would silently lose them.
+fn drop_measurements(mut value: Value) -> Result<Value> {
+    if let Some(obj) = value.as_object_mut()
+        && let Some(m) = obj.remove("measurements")
+    {
+        let empty = m.is_null() || m.as_array().is_some_and(Vec::is_empty);
+        if !empty {
+            return Err(CoreError::Project(
+                "\"measurements\" holds entries, but project files do not store rig readings: Poise never read \
+                 them; keep them in their own file, import it in the Measurements tab, and delete the field"
+                    .into(),
+            ));
+        }
+    }
+    Ok(value)
 }
 
 /// Brings an older document up to [`PROJECT_VERSION`]. Each step rewrites one version into the
@@ -469,5 +485,16 @@ mod tests {
         assert!(Project::from_json_str(&mk("", r#""k2""#)).is_err());
         assert!(Project::from_json_str(&mk("", r#""k1","k1""#)).is_err());
         assert!(Project::from_json_str(&mk(r#""L2":1e999"#, "")).is_err());
+    }
+
+    #[test]
+    fn the_unused_measurements_field_is_dropped_when_empty_and_refused_with_entries() {
+        let l = Linkage::from_pairs(None, &[(1, 3), (2, 3)]).unwrap();
+        let p = Project::from_design("t", &Design::new(l), &[Param::K(1)]);
+        let text = p.to_json_string();
+        let with = |m: &str| text.replacen("\"version\": 1,", &format!("\"version\": 1, \"measurements\": {m},"), 1);
+        assert_eq!(Project::from_json_str(&with("[]")).unwrap(), p);
+        let e = Project::from_json_str(&with(r#"[{"phi1": 1}]"#)).unwrap_err().to_string();
+        assert!(e.contains("\"measurements\" holds entries") && e.contains("Measurements tab"), "{e}");
     }
 }
