@@ -957,3 +957,22 @@ fn menu_switches_and_answers_are_actions() {
     assert_eq!(wb.pending, None);
     assert_eq!(wb.doc.design().get(Param::M(3)), 2.5);
 }
+
+/// Background work has one type and separate slots: a rig import started while a band import
+/// runs is done too (it used to be dropped silently), and a second band job while one runs is
+/// refused in words.
+#[test]
+fn a_rig_import_during_a_band_job_is_not_dropped_and_a_second_band_job_is_refused_by_name() {
+    let mut wb = arm_workbench();
+    wb.bands_import(&shared("loading-unloading_rate0.05_stretch2.0.csv"));
+    let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv");
+    wb.apply(poise_app::workbench::Action::MeasureImport(rig));
+    assert!(wb.band_busy().is_some() || wb.bands.table.is_some());
+    wb.bands_import(&shared("loading-unloading_rate0.01_stretch3.0.csv"));
+    if wb.band_busy().is_some() {
+        assert!(wb.message.is_error && wb.message.text.starts_with("Busy importing"), "{}", wb.message.text);
+    }
+    wb.bands_wait();
+    assert_eq!(wb.bands.table.as_ref().expect("the band import finished").rows(), 2008);
+    assert_eq!(wb.measure.sets.len(), 12, "the rig import finished too: {:?}", wb.measure.error);
+}

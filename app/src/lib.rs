@@ -7,6 +7,7 @@ pub mod document;
 pub mod fonts;
 pub mod fuzz;
 pub mod gpu3d;
+pub mod job;
 pub mod live;
 pub mod panels;
 pub mod prefs;

@@ -3,15 +3,13 @@
 //! the scene at the current pose (every physical spring, rigid part, virtual spring and limb in
 //! the world), the cross-section and the 3D view are drawn from.
 
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::{Arc, mpsc};
-
 use poise_core::subdivision::scheme::{capsule_clearance, group_by_body};
 use poise_core::subdivision::spec::{
     SubdivisionReport, SubdivisionSpec, analyse_with_progress, limb_axes, posed_springs, tree_of,
 };
 
 use crate::document::Document;
+use crate::job::Job;
 use crate::vec3::{centroid, cross, dot, lerp, norm, sub, unit};
 
 /// A physical spring at the current pose.
@@ -155,16 +153,6 @@ impl SubScene {
     }
 }
 
-/// A running workspace check.
-#[derive(Debug)]
-struct Job {
-    revision: u64,
-    progress: Arc<AtomicUsize>,
-    total: usize,
-    cancel: Arc<AtomicBool>,
-    rx: mpsc::Receiver<Reports>,
-}
-
 type Reports = Vec<(usize, Result<SubdivisionReport, String>)>;
 
 /// What a scene depends on: revision, pose bits, selected spring and node, reports' revision.
@@ -180,15 +168,8 @@ pub struct SubdivisionLive {
     pub scenes: Vec<SubScene>,
     /// Why a scene could not be built, by spring.
     pub scene_errors: Vec<(usize, String)>,
-    job: Option<Job>,
-}
-
-impl Drop for SubdivisionLive {
-    fn drop(&mut self) {
-        if let Some(j) = &self.job {
-            j.cancel.store(true, Ordering::Relaxed);
-        }
-    }
+    /// The running workspace check (dropping it cancels it).
+    job: Option<Job<Reports>>,
 }
 
 impl SubdivisionLive {
@@ -197,7 +178,7 @@ impl SubdivisionLive {
     pub fn update(&mut self, doc: &Document, pose_rad: &[f64], selected: (usize, &[usize])) {
         self.poll();
         let rev = doc.revision();
-        let running = self.job.as_ref().map(|j| j.revision);
+        let running = self.job.as_ref().map(Job::revision);
         if self.reports_revision != Some(rev) && running != Some(rev) {
             self.start(doc);
         }
@@ -221,7 +202,7 @@ impl SubdivisionLive {
 
     /// The running check's progress: (poses done, poses in all).
     pub fn progress(&self) -> Option<(usize, usize)> {
-        self.job.as_ref().map(|j| (j.progress.load(Ordering::Relaxed).min(j.total), j.total))
+        self.job.as_ref().map(Job::progress)
     }
 
     pub fn report(&self, spring: usize) -> Option<&Result<SubdivisionReport, String>> {
@@ -236,9 +217,10 @@ impl SubdivisionLive {
     pub fn wait(&mut self, doc: &Document) {
         for _ in 0..3 {
             if let Some(j) = self.job.take() {
-                if let Ok(r) = j.rx.recv() {
+                let revision = j.revision();
+                if let Ok(r) = j.wait() {
                     self.reports = r;
-                    self.reports_revision = Some(j.revision);
+                    self.reports_revision = Some(revision);
                 }
             }
             if self.is_current(doc) {
@@ -250,21 +232,17 @@ impl SubdivisionLive {
 
     fn poll(&mut self) {
         let Some(j) = &self.job else { return };
-        match j.rx.try_recv() {
-            Ok(r) => {
-                self.reports = r;
-                self.reports_revision = Some(j.revision);
-                self.job = None;
-            }
-            Err(mpsc::TryRecvError::Disconnected) => self.job = None,
-            Err(mpsc::TryRecvError::Empty) => {}
+        let Some(r) = j.poll() else { return };
+        if let Ok(r) = r {
+            self.reports = r;
+            self.reports_revision = Some(j.revision());
         }
+        self.job = None;
     }
 
     fn start(&mut self, doc: &Document) {
-        if let Some(j) = self.job.take() {
-            j.cancel.store(true, Ordering::Relaxed);
-        }
+        // The running check (for an older revision) is dropped, which cancels it.
+        self.job = None;
         let specs: Vec<SubdivisionSpec> = doc.subdivisions().to_vec();
         if specs.is_empty() {
             self.reports.clear();
@@ -278,27 +256,22 @@ impl SubdivisionLive {
         let joints = design.linkage().links() - 1;
         let per = ws.poses(joints).len();
         let total = per * specs.len();
-        let progress = Arc::new(AtomicUsize::new(0));
-        let cancel = Arc::new(AtomicBool::new(false));
-        let (tx, rx) = mpsc::channel();
-        let (p2, c2) = (progress.clone(), cancel.clone());
-        std::thread::spawn(move || {
-            let out: Reports = specs
-                .iter()
-                .enumerate()
-                .map(|(i, spec)| {
-                    let tick = |done: usize, _: usize| {
-                        p2.store(i * per + done, Ordering::Relaxed);
-                        !c2.load(Ordering::Relaxed)
-                    };
-                    let r = analyse_with_progress(&design, spec, &limbs, &ws, &materials, None, &tick)
-                        .map_err(|e| e.to_string());
-                    (spec.spring, r)
-                })
-                .collect();
-            let _ = tx.send(out);
-        });
-        self.job = Some(Job { revision: doc.revision(), progress, total, cancel, rx });
+        self.job =
+            Some(Job::spawn("checking the subdivisions over the workspace", doc.revision(), total, move |ctx| {
+                Ok(specs
+                    .iter()
+                    .enumerate()
+                    .map(|(i, spec)| {
+                        let tick = |done: usize, _: usize| {
+                            ctx.set_progress(i * per + done);
+                            !ctx.is_cancelled()
+                        };
+                        let r = analyse_with_progress(&design, spec, &limbs, &ws, &materials, None, &tick)
+                            .map_err(|e| e.to_string());
+                        (spec.spring, r)
+                    })
+                    .collect())
+            }));
     }
 
     fn rebuild_scenes(&mut self, doc: &Document, pose_rad: &[f64], selected: (usize, &[usize])) {

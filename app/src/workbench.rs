@@ -3,8 +3,6 @@
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::mpsc;
 
 use anyhow::{Context, Result};
 use poise_core::io::examples;
@@ -12,6 +10,7 @@ use poise_core::{Design, Param, Project, SolveOptions, SolveReport};
 
 use crate::commands::Command;
 use crate::document::Document;
+use crate::job::Job;
 use crate::live::LiveAnalysis;
 use crate::panels;
 use crate::panels::files::{FileBrowser, FilePurpose};
@@ -98,15 +97,7 @@ pub enum Tab {
 #[derive(Debug)]
 enum BandJobResult {
     Imported(poise_core::io::import::Table),
-    ImportedRig(poise_core::io::import::Table),
     Fitted(Box<poise_core::bands::material::Material>),
-}
-
-#[derive(Debug)]
-struct BandJob {
-    what: String,
-    started: std::time::Instant,
-    rx: mpsc::Receiver<Result<BandJobResult, String>>,
 }
 
 /// Which part of the window to draw (for `poise render --panel`).
@@ -153,15 +144,6 @@ impl std::str::FromStr for PanelKind {
 pub struct Message {
     pub text: String,
     pub is_error: bool,
-}
-
-/// A solve running on a worker thread.
-#[derive(Debug)]
-struct SolveJob {
-    progress: Arc<AtomicUsize>,
-    rx: mpsc::Receiver<Result<SolveReport, String>>,
-    /// The design revision it started from: a result for an edited design is dropped.
-    revision: u64,
 }
 
 /// An action waiting for the answer to "save changes?".
@@ -231,7 +213,8 @@ pub struct Workbench {
     pub diagnosis: Vec<String>,
     /// The unknowns an under-determined solve left free (offered to be marked known).
     pub solve_free: Vec<Param>,
-    solve_job: Option<SolveJob>,
+    /// A solve on a worker thread; a result for an edited design (another revision) is dropped.
+    solve_job: Option<Job<SolveReport>>,
     pub pending: Option<Pending>,
     /// Use native file dialogs (off in tests and headless rendering, and once one turned out
     /// not to exist: then Poise's own browser serves).
@@ -242,7 +225,10 @@ pub struct Workbench {
     pub close_confirmed: bool,
     pub tab: Tab,
     pub bands: crate::panels::bands::BandsView,
-    band_job: Option<BandJob>,
+    /// A band import or fit (one at a time; a second asks to wait, by name).
+    band_job: Option<Job<BandJobResult>>,
+    /// A rig import for the Measurements tab, beside any band job.
+    rig_job: Option<Job<poise_core::io::import::Table>>,
     pub arm_view: crate::panels::arm::ArmView,
     pub measure: crate::panels::measurements::MeasureView,
     pub sub_view: crate::panels::subdivision::SubView,
@@ -271,6 +257,7 @@ impl Workbench {
             tab: Tab::Linkage,
             bands: Default::default(),
             band_job: None,
+            rig_job: None,
             arm_view: Default::default(),
             measure: Default::default(),
             sub_view: Default::default(),
@@ -318,7 +305,7 @@ impl Workbench {
     }
 
     pub fn solve_progress(&self) -> Option<usize> {
-        self.solve_job.as_ref().map(|j| j.progress.load(Ordering::Relaxed))
+        self.solve_job.as_ref().map(|j| j.progress().0)
     }
 
     /// The window title: file name and an unsaved-changes mark.
@@ -647,14 +634,7 @@ impl Workbench {
             Action::MeasureImport(p) if p.as_os_str().is_empty() => {
                 self.error("Type the path of the rig table to import")
             }
-            Action::MeasureImport(p) => {
-                self.measure.path = p.display().to_string();
-                self.start_band_job(format!("importing {}", p.display()), move || {
-                    poise_core::io::import::import_file(&p, &Default::default())
-                        .map(BandJobResult::ImportedRig)
-                        .map_err(|e| e.to_string())
-                });
-            }
+            Action::MeasureImport(p) => self.measure_import(p),
             Action::MeasureRecompute => self.recompute_measurements(),
             Action::MeasureExportCsv => self.browse(FilePurpose::ExportMeasureCsv),
             Action::MeasureExportPng => self.browse(FilePurpose::ExportMeasurePng),
@@ -728,15 +708,43 @@ impl Workbench {
         r
     }
 
-    fn start_band_job(&mut self, what: String, job: impl FnOnce() -> Result<BandJobResult, String> + Send + 'static) {
-        if self.band_job.is_some() {
+    /// Starts a band import or fit; while one runs, another is refused in words, never dropped
+    /// silently.
+    fn start_band_job(&mut self, what: String, work: impl FnOnce() -> Result<BandJobResult, String> + Send + 'static) {
+        if let Some(j) = &self.band_job {
+            let s = j.status();
+            self.error(format!("Busy {} ({:.0} s so far): wait for it to finish, then {what}", s.label, s.elapsed_s));
             return;
         }
-        let (tx, rx) = mpsc::channel();
-        std::thread::spawn(move || {
-            let _ = tx.send(job());
-        });
-        self.band_job = Some(BandJob { what, started: std::time::Instant::now(), rx });
+        self.band_job = Some(Job::spawn(what, self.doc.revision(), 0, move |_| work()));
+    }
+
+    /// Imports a rig table in the background, in its own slot (a band fit may be running).
+    fn measure_import(&mut self, p: PathBuf) {
+        if let Some(j) = &self.rig_job {
+            let s = j.status();
+            self.error(format!("Busy {} ({:.0} s so far): wait for it to finish", s.label, s.elapsed_s));
+            return;
+        }
+        self.measure.path = p.display().to_string();
+        self.rig_job = Some(Job::spawn(format!("importing {}", p.display()), self.doc.revision(), 0, move |_| {
+            poise_core::io::import::import_file(&p, &Default::default()).map_err(|e| e.to_string())
+        }));
+    }
+
+    /// Takes a finished rig import. A failed one leaves the measurements as they were.
+    pub fn poll_rig_job(&mut self) {
+        let Some(r) = self.rig_job.as_ref().and_then(Job::poll) else { return };
+        self.rig_job = None;
+        match r {
+            Ok(t) => {
+                self.info(format!("Imported {} rig rows ({} unreadable)", t.rows(), t.rows_skipped_count));
+                self.measure.table = Some(Arc::new(t));
+                self.measure.auto_map();
+                self.recompute_measurements();
+            }
+            Err(e) => self.error(format!("Rig import failed, nothing changed: {e}")),
+        }
     }
 
     /// Imports a tensile-test export in the background (preview and mapping follow).
@@ -794,17 +802,16 @@ impl Workbench {
     }
 
     pub fn band_busy(&self) -> Option<(String, f64)> {
-        self.band_job.as_ref().map(|j| (j.what.clone(), j.started.elapsed().as_secs_f64()))
+        self.band_job.as_ref().map(|j| (j.label().to_string(), j.status().elapsed_s))
+    }
+
+    pub fn rig_busy(&self) -> Option<(String, f64)> {
+        self.rig_job.as_ref().map(|j| (j.label().to_string(), j.status().elapsed_s))
     }
 
     /// Takes a finished band job. A failed import or fit leaves everything as it was.
     pub fn poll_band_job(&mut self) {
-        let Some(job) = &self.band_job else { return };
-        let r = match job.rx.try_recv() {
-            Ok(r) => r,
-            Err(mpsc::TryRecvError::Empty) => return,
-            Err(mpsc::TryRecvError::Disconnected) => Err("the background job stopped unexpectedly".into()),
-        };
+        let Some(r) = self.band_job.as_ref().and_then(Job::poll) else { return };
         self.band_job = None;
         match r {
             Ok(BandJobResult::Imported(t)) => {
@@ -818,12 +825,6 @@ impl Workbench {
                 ];
                 self.info(format!("Imported {} rows ({} unreadable)", t.rows(), t.rows_skipped_count));
                 self.bands.table = Some(Arc::new(t));
-            }
-            Ok(BandJobResult::ImportedRig(t)) => {
-                self.info(format!("Imported {} rig rows ({} unreadable)", t.rows(), t.rows_skipped_count));
-                self.measure.table = Some(Arc::new(t));
-                self.measure.auto_map();
-                self.recompute_measurements();
             }
             Ok(BandJobResult::Fitted(m)) => {
                 let mut mats = self.doc.materials().to_vec();
@@ -937,9 +938,11 @@ impl Workbench {
 
     /// Waits for a band job (scripts and tests).
     pub fn bands_wait(&mut self) {
-        while self.band_job.is_some() {
+        while self.band_job.is_some() || self.rig_job.is_some() {
             std::thread::sleep(std::time::Duration::from_millis(1));
             self.poll_band_job();
+            self.poll_rig_job();
+            self.poll_rig_job();
         }
     }
 
@@ -958,26 +961,18 @@ impl Workbench {
             return;
         }
         let design = self.doc.design().clone();
-        let progress = Arc::new(AtomicUsize::new(0));
-        let opts = SolveOptions { progress: Some(progress.clone()), ..SolveOptions::default() };
-        let (tx, rx) = mpsc::channel();
-        std::thread::spawn(move || {
-            let r = design.solve(&unknowns, &opts).map_err(|e| e.to_string());
-            let _ = tx.send(r);
-        });
-        self.solve_job = Some(SolveJob { progress, rx, revision: self.doc.revision() });
+        self.solve_job = Some(Job::spawn("solving", self.doc.revision(), 0, move |ctx| {
+            let opts = SolveOptions { progress: Some(ctx.progress_counter()), ..SolveOptions::default() };
+            design.solve(&unknowns, &opts).map_err(|e| e.to_string())
+        }));
         self.info("Solving…");
     }
 
     /// Takes a finished solve's result. A solve that fails leaves the design unchanged.
     pub fn poll_solve(&mut self) {
         let Some(job) = &self.solve_job else { return };
-        let result = match job.rx.try_recv() {
-            Ok(r) => r,
-            Err(mpsc::TryRecvError::Empty) => return,
-            Err(mpsc::TryRecvError::Disconnected) => Err("the solver stopped unexpectedly".to_string()),
-        };
-        let revision = job.revision;
+        let Some(result) = job.poll() else { return };
+        let revision = job.revision();
         self.solve_job = None;
         if revision != self.doc.revision() {
             self.info("The design changed while solving; the result was dropped (solve again)");
@@ -1146,7 +1141,7 @@ impl Workbench {
     }
 
     fn measurements_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        let busy = self.band_busy();
+        let busy = self.rig_busy();
         let is_arm = self.doc.arm().is_some();
         panels::measurements::MeasurementsPanel { view: &mut self.measure, is_arm, busy, actions }.ui(ui);
     }
@@ -1282,7 +1277,8 @@ impl Workbench {
         if !held {
             self.doc.end_form_drag();
         }
-        if self.solve_job.is_some() || self.band_job.is_some() || self.sub_live.progress().is_some() {
+        let busy = self.solve_job.is_some() || self.band_job.is_some() || self.rig_job.is_some();
+        if busy || self.sub_live.progress().is_some() {
             ctx.request_repaint_after(std::time::Duration::from_millis(16));
         }
         let title = self.window_title();
