@@ -1,0 +1,194 @@
+//! Commands and actions: what a menu, a key or a panel asks for, applied to the document.
+
+use super::*;
+
+impl Workbench {
+    pub fn run(&mut self, cmd: Command) {
+        match cmd {
+            Command::New => self.guarded(Pending::New),
+            Command::Open => self.browse(FilePurpose::OpenProject),
+            Command::Save => match self.doc.path().map(Path::to_path_buf) {
+                Some(p) => {
+                    let _ = self.save_to(&p);
+                }
+                None => self.run(Command::SaveAs),
+            },
+            Command::SaveAs => self.browse(FilePurpose::SaveProject),
+            Command::Quit => self.guarded(Pending::Close),
+            Command::Undo => {
+                let label = self.doc.undo_stack().next_undo().map(Edit::label);
+                if self.doc.undo() {
+                    self.info(format!("Undid {}", label.unwrap_or_default()));
+                }
+            }
+            Command::Redo => {
+                let label = self.doc.undo_stack().next_redo().map(Edit::label);
+                if self.doc.redo() {
+                    self.info(format!("Redid {}", label.unwrap_or_default()));
+                }
+            }
+            Command::Solve => self.start_solve(),
+            Command::AddLink => match self.doc.design().add_link() {
+                Ok(mut d) => {
+                    let n = d.linkage().links();
+                    for (p, v) in [(Param::L(n), 0.25), (Param::M(n), 0.5), (Param::Sx(n), 0.12)] {
+                        let _ = d.set(p, v);
+                    }
+                    self.doc.restructure(&format!("add link {n}"), d, None);
+                    self.view.canvas.fit_pending = true;
+                }
+                Err(e) => self.error(format!("Cannot add a link: {e}")),
+            },
+            Command::RemoveLastLink => match self.doc.design().remove_last_link() {
+                Ok(d) => {
+                    let n = self.doc.design().linkage().links();
+                    self.doc.restructure(&format!("remove link {n}"), d, None);
+                }
+                Err(e) => self.error(format!("Cannot remove the last link: {e}")),
+            },
+            Command::AddSpring => {
+                let n = self.doc.design().linkage().links();
+                self.view.add_spring = Some((1, n));
+            }
+            Command::RemoveSelectedSpring => match self.view.selection.spring() {
+                Some(j) => self.apply(Action::RemoveSpring(j)),
+                None => self.info("Select a spring first (click it or one of its attachment points)"),
+            },
+            Command::FitView => self.view.canvas.fit_pending = true,
+            Command::ToggleAnimate => {
+                self.view.animate = !self.view.animate;
+                if self.view.animate {
+                    self.view.anim_base_deg = self.view.joint_deg.clone();
+                    self.view.anim_time_s = 0.0;
+                } else if !self.view.anim_base_deg.is_empty() {
+                    self.view.joint_deg = std::mem::take(&mut self.view.anim_base_deg);
+                }
+            }
+            Command::ToggleTheme => self.prefs.dark_mode = !self.prefs.dark_mode,
+            Command::ShowHelp => self.view.show_help = !self.view.show_help,
+            Command::ShowAbout => self.view.show_about = !self.view.show_about,
+            Command::ViewLinkage | Command::ViewBands | Command::ViewMeasurements | Command::ViewSubdivision => {
+                if let Some(t) = cmd.tab() {
+                    self.tab = t;
+                }
+            }
+        }
+        self.refresh();
+    }
+
+    pub fn apply(&mut self, action: Action) {
+        match action {
+            Action::Command(c) => self.run(c),
+            Action::SetParam(p, v) => self.doc.set_param(p, v),
+            Action::Preview(p, v) => self.doc.preview(p, v),
+            Action::SetUnknown(p, u) => {
+                if self.doc.is_unknown(p) != u {
+                    self.doc.apply(Edit::SetUnknown { param: p, unknown: u });
+                    // The last solve's diagnosis was about other unknowns.
+                    self.diagnosis.clear();
+                    self.solve_free.clear();
+                }
+            }
+            Action::Select(s) => self.view.selection = s,
+            Action::SetJoint(i, deg) => {
+                if let Some(a) = self.view.joint_deg.get_mut(i.wrapping_sub(1)) {
+                    *a = deg;
+                }
+            }
+            Action::SetSweepJoint(j) => self.view.sweep_joint = j,
+            Action::AddSpring(from, to) => match self.doc.design().add_spring(from, to) {
+                Ok(mut d) => {
+                    let j = d.linkage().springs().len();
+                    // A visible default: 0.1 m off the proximal link, on the distal link's axis.
+                    let _ = d.set(Param::Ay(j), 0.1);
+                    let _ = d.set(Param::Bx(j), 0.1);
+                    let _ = d.set(Param::K(j), 100.0);
+                    self.doc.restructure(&format!("add spring {j} ({from}-{to})"), d, None);
+                    self.view.selection = Selection::Spring(j);
+                }
+                Err(e) => self.error(format!("Cannot add the spring: {e}")),
+            },
+            Action::RemoveSpring(j) => match self.doc.design().remove_spring(j) {
+                Ok(d) => {
+                    // Banded and subdivided springs after j move down with their springs.
+                    self.doc.restructure(&format!("remove spring {j}"), d, Some(j));
+                    self.view.selection = Selection::None;
+                }
+                Err(e) => self.error(format!("Cannot remove spring {j}: {e}")),
+            },
+            Action::OpenPath(p) => self.guarded(Pending::Open(p)),
+            Action::BandsImport(p) => self.bands_import(&p),
+            Action::BandsFit => self.bands_fit(),
+            Action::BandsAssign(sb) => {
+                let mut bands: Vec<_> =
+                    self.doc.spring_bands().iter().filter(|b| b.spring != sb.spring).cloned().collect();
+                let label = format!("make spring {} of {} × {}", sb.spring, sb.bands, sb.material);
+                bands.push(sb);
+                bands.sort_by_key(|b| b.spring);
+                self.doc.set_bands(&label, self.doc.materials().to_vec(), bands);
+            }
+            Action::BandsRemoveMaterial(i) => {
+                let mut mats = self.doc.materials().to_vec();
+                let used = mats.get(i).and_then(|m| {
+                    self.doc.subdivisions().iter().find(|s| s.material.as_deref() == Some(&m.name)).map(|s| s.spring)
+                });
+                if let Some(j) = used {
+                    self.error(format!(
+                        "Cannot remove material {}: the subdivision of spring {j} is made of it",
+                        mats[i].name
+                    ));
+                } else if i < mats.len() {
+                    let name = mats.remove(i).name;
+                    let bands = self.doc.spring_bands().iter().filter(|b| b.material != name).cloned().collect();
+                    self.doc.set_bands(&format!("remove material {name}"), mats, bands);
+                }
+            }
+            Action::BandsRemoveAssignment(i) => {
+                let mut bands = self.doc.spring_bands().to_vec();
+                if i < bands.len() {
+                    let b = bands.remove(i);
+                    self.doc.set_bands(
+                        &format!("make spring {} ideal", b.spring),
+                        self.doc.materials().to_vec(),
+                        bands,
+                    );
+                }
+            }
+            Action::BandsExportCsv => self.browse(FilePurpose::ExportBandsCsv),
+            Action::BandsExportPng => self.browse(FilePurpose::ExportBandsPng),
+            Action::SetArm(p, v) => self.set_arm_param(p, v),
+            Action::SolveArm(unknowns) => self.solve_arm(&unknowns),
+            Action::MeasureImport(p) if p.as_os_str().is_empty() => {
+                self.error("Type the path of the rig table to import")
+            }
+            Action::MeasureImport(p) => self.measure_import(p),
+            Action::MeasureRecompute => self.recompute_measurements(),
+            Action::MeasureExportCsv => self.browse(FilePurpose::ExportMeasureCsv),
+            Action::MeasureExportPng => self.browse(FilePurpose::ExportMeasurePng),
+            Action::Browse(purpose) => self.browse(purpose),
+            Action::FileChosen(purpose, p) => self.file_chosen(purpose, p),
+            Action::FileCancelled => self.files = None,
+            Action::AnswerUnsaved(answer) => self.answer_unsaved(answer),
+            Action::SetAddSpring(state) => self.view.add_spring = state,
+            Action::ShowPanel(which, on) => {
+                let p = &mut self.prefs;
+                *match which {
+                    PanelToggle::Parameters => &mut p.show_parameters,
+                    PanelToggle::Inspector => &mut p.show_inspector,
+                    PanelToggle::Equations => &mut p.show_equations,
+                    PanelToggle::Energy => &mut p.show_energy,
+                    PanelToggle::Grid => &mut p.show_grid,
+                } = on;
+            }
+            Action::CloseWindow(about) => {
+                if about {
+                    self.view.show_about = false;
+                } else {
+                    self.view.show_help = false;
+                }
+            }
+            Action::SetSubdivision(label, state) => self.set_subdivision(&label, *state),
+        }
+        self.refresh();
+    }
+}

@@ -1,0 +1,164 @@
+//! Files: opening, saving, recent files, the in-app browser and the unsaved-changes guard.
+
+use super::*;
+
+impl Workbench {
+    /// Opens a project file; a file that fails to load leaves the current project untouched.
+    pub fn open_path(&mut self, path: &Path) -> Result<()> {
+        match Document::load(path) {
+            Ok(doc) => {
+                self.replace_document(doc);
+                self.prefs.add_recent(path);
+                self.info(format!("Opened {}", path.display()));
+                Ok(())
+            }
+            Err(e) => {
+                // The core's message names the file already.
+                let text = format!("{e:#}");
+                let shown = path.display().to_string();
+                self.error(if text.contains(&shown) {
+                    format!("Could not open {text}")
+                } else {
+                    format!("Could not open {shown}: {text}")
+                });
+                Err(e)
+            }
+        }
+    }
+
+    pub(super) fn replace_document(&mut self, doc: Document) {
+        self.doc = doc;
+        // A new document starts its revisions afresh: drop every cached analysis (the
+        // subdivisions' too, or the old project's springs would be drawn on the new one).
+        self.live = LiveAnalysis::default();
+        self.sub_live = Default::default();
+        let links = self.doc.design().linkage().links();
+        self.view = ViewState::new(links);
+        self.diagnosis.clear();
+        self.solve_free.clear();
+        self.solve_job = None;
+        self.refresh();
+    }
+
+    /// Saves to `path` atomically; on failure the file on disk and the document stay as they were.
+    pub fn save_to(&mut self, path: &Path) -> Result<()> {
+        match self.doc.save_as(path) {
+            Ok(()) => {
+                self.prefs.add_recent(path);
+                self.info(format!("Saved {}", path.display()));
+                Ok(())
+            }
+            Err(e) => {
+                self.error(format!("{e:#}"));
+                Err(e)
+            }
+        }
+    }
+
+    pub(super) fn new_document(&mut self) {
+        if let Ok(doc) = Document::from_project(blank_project(), None) {
+            self.replace_document(doc);
+            self.info("New project: a pendulum balanced by one spring");
+        }
+    }
+
+    /// Runs an action that discards the document, asking first when there are unsaved changes.
+    pub fn guarded(&mut self, what: Pending) {
+        if self.doc.is_dirty() {
+            self.pending = Some(what);
+        } else {
+            self.do_pending(what);
+        }
+    }
+
+    /// The answer to "save changes?": Save (then go on if the save succeeded), Discard (go on)
+    /// or Cancel (stay).
+    pub fn answer_unsaved(&mut self, answer: UnsavedAnswer) {
+        let Some(pending) = self.pending.clone() else { return };
+        match answer {
+            UnsavedAnswer::Save => {
+                self.run(Command::Save);
+                if !self.doc.is_dirty() {
+                    self.pending = None;
+                    self.do_pending(pending);
+                }
+            }
+            UnsavedAnswer::Discard => {
+                self.pending = None;
+                self.do_pending(pending);
+            }
+            UnsavedAnswer::Cancel => self.pending = None,
+        }
+    }
+
+    /// Carries out a confirmed action.
+    pub fn do_pending(&mut self, what: Pending) {
+        match what {
+            Pending::New => self.new_document(),
+            Pending::Open(p) => {
+                let _ = self.open_path(&p);
+            }
+            Pending::Close => self.close_confirmed = true,
+        }
+    }
+
+    /// Picks a file for `purpose`: the native dialog where there is one, otherwise (or when it
+    /// returns at once without asking: no portal, a bare X server) Poise's own browser, with one
+    /// message saying so. The choice arrives through [`Workbench::file_chosen`].
+    pub fn browse(&mut self, purpose: FilePurpose) {
+        let name = match purpose {
+            FilePurpose::SaveProject => {
+                format!("{}.poise.json", self.doc.name().trim_end_matches(".json").trim_end_matches(".poise"))
+            }
+            FilePurpose::ExportBandsCsv => "band-fit.csv".into(),
+            FilePurpose::ExportBandsPng => "band-fit.png".into(),
+            FilePurpose::ExportMeasureCsv => "rig-comparison.csv".into(),
+            FilePurpose::ExportMeasurePng => "rig-comparison.png".into(),
+            _ => String::new(),
+        };
+        let dir = self.doc.path().and_then(Path::parent).filter(|d| !d.as_os_str().is_empty()).map(Path::to_path_buf);
+        if self.native_dialogs {
+            let started = std::time::Instant::now();
+            let mut d = rfd::FileDialog::new().add_filter(purpose.title(), purpose.extensions());
+            if let Some(dir) = &dir {
+                d = d.set_directory(dir);
+            }
+            let picked = if purpose.writes() { d.set_file_name(&name).save_file() } else { d.pick_file() };
+            match picked {
+                Some(p) => return self.file_chosen(purpose, p),
+                // A person takes longer than this to cancel: no dialog was shown.
+                None if started.elapsed() < std::time::Duration::from_millis(250) => {
+                    self.native_dialogs = false;
+                    self.info("No native file dialog here: Poise's own file browser opens instead");
+                }
+                None => return,
+            }
+        }
+        self.files = Some(FileBrowser::new(purpose, dir, &name));
+    }
+
+    /// Carries out what a file was picked for.
+    pub fn file_chosen(&mut self, purpose: FilePurpose, p: PathBuf) {
+        self.files = None;
+        match purpose {
+            FilePurpose::OpenProject => self.guarded(Pending::Open(p)),
+            FilePurpose::SaveProject => {
+                let _ = self.save_to(&p);
+            }
+            FilePurpose::ImportBands => self.bands_import(&p),
+            FilePurpose::ImportRig => self.apply(Action::MeasureImport(p)),
+            FilePurpose::ExportBandsCsv => {
+                let _ = self.export_curve_csv(&p);
+            }
+            FilePurpose::ExportBandsPng => {
+                let _ = self.export_bands_png(&p);
+            }
+            FilePurpose::ExportMeasureCsv => {
+                let _ = self.export_measurements_csv(&p);
+            }
+            FilePurpose::ExportMeasurePng => {
+                let _ = self.export_panel_png(&p, PanelKind::Measurements);
+            }
+        }
+    }
+}

@@ -1,0 +1,323 @@
+//! The workbench: the open document, its live analysis and the view, with one `ui` that draws
+//! the whole window. Panels only draw and report [`Action`]s; the workbench applies them.
+
+mod actions;
+mod bands;
+mod files;
+mod layout;
+mod measure;
+mod solve;
+mod subdivision;
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use anyhow::{Context, Result};
+use poise_core::io::examples;
+use poise_core::{Design, Param, Project, SolveOptions, SolveReport};
+
+use crate::commands::Command;
+use crate::document::Document;
+use crate::job::Job;
+use crate::live::LiveAnalysis;
+use crate::panels;
+use crate::panels::files::{FileBrowser, FilePurpose};
+use crate::prefs::Preferences;
+use crate::undo::{Edit, ParamChange};
+use crate::view::{Selection, ViewState};
+
+/// What a panel asks the workbench to do.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Action {
+    Command(Command),
+    /// One undo step.
+    SetParam(Param, f64),
+    /// Part of a drag: applied now, one undo step when the drag ends.
+    Preview(Param, f64),
+    SetUnknown(Param, bool),
+    Select(Selection),
+    /// Relative joint angle φ_i in degrees.
+    SetJoint(usize, f64),
+    SetSweepJoint(usize),
+    AddSpring(usize, usize),
+    RemoveSpring(usize),
+    OpenPath(PathBuf),
+    BandsImport(PathBuf),
+    BandsFit,
+    BandsAssign(poise_core::bands::material::SpringBands),
+    BandsRemoveMaterial(usize),
+    BandsRemoveAssignment(usize),
+    BandsExportCsv,
+    BandsExportPng,
+    /// An arm parameter (SI) changed in the arm form: the linkage follows.
+    SetArm(poise_core::arm::design::ArmParam, f64),
+    SolveArm(Vec<poise_core::arm::design::ArmParam>),
+    MeasureImport(PathBuf),
+    MeasureRecompute,
+    MeasureExportCsv,
+    MeasureExportPng,
+    /// Subdivisions, limbs or workspace changed in the Subdivision tab (label, new state).
+    SetSubdivision(String, Box<crate::undo::SubdivisionState>),
+    /// Pick a file for a purpose (native dialog, else Poise's own browser).
+    Browse(FilePurpose),
+    /// The file browser's choice.
+    FileChosen(FilePurpose, PathBuf),
+    FileCancelled,
+    /// The answer to "save changes?" for the pending action.
+    AnswerUnsaved(UnsavedAnswer),
+    /// The Add spring dialog's state (`None`: closed).
+    SetAddSpring(Option<(usize, usize)>),
+    /// Show or hide a panel or the grid (View menu).
+    ShowPanel(PanelToggle, bool),
+    /// Close the help (`false`) or the About window (`true`).
+    CloseWindow(bool),
+}
+
+/// The answers to "save changes?".
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UnsavedAnswer {
+    Save,
+    Discard,
+    Cancel,
+}
+
+/// What the View menu shows or hides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PanelToggle {
+    Parameters,
+    Inspector,
+    Equations,
+    Energy,
+    Grid,
+}
+
+/// The workbench's main views.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Tab {
+    #[default]
+    Linkage,
+    Bands,
+    Measurements,
+    Subdivision,
+}
+
+/// What a background band job returns.
+#[derive(Debug)]
+enum BandJobResult {
+    Imported(poise_core::io::import::Table),
+    Fitted(Box<poise_core::bands::material::Material>),
+}
+
+/// Which part of the window to draw (for `poise render --panel`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PanelKind {
+    All,
+    Editor,
+    Equations,
+    Energy,
+    Parameters,
+    Bands,
+    Measurements,
+    /// The Subdivision tab (outline, editor, cross-section and 3D view).
+    Subdivision,
+    Section,
+    View3d,
+}
+
+impl std::str::FromStr for PanelKind {
+    type Err = anyhow::Error;
+    fn from_str(s: &str) -> Result<Self> {
+        Ok(match s {
+            "all" => PanelKind::All,
+            "editor" => PanelKind::Editor,
+            "equations" => PanelKind::Equations,
+            "energy" => PanelKind::Energy,
+            "parameters" => PanelKind::Parameters,
+            "bands" => PanelKind::Bands,
+            "measurements" => PanelKind::Measurements,
+            "subdivision" => PanelKind::Subdivision,
+            "section" => PanelKind::Section,
+            "view3d" => PanelKind::View3d,
+            other => {
+                anyhow::bail!(
+                    "unknown panel `{other}` (expected editor, equations, energy, parameters, bands, measurements, subdivision, section, view3d or all)"
+                )
+            }
+        })
+    }
+}
+
+/// A message in the status bar.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Message {
+    pub text: String,
+    pub is_error: bool,
+}
+
+/// An action waiting for the answer to "save changes?".
+#[derive(Debug, Clone, PartialEq)]
+pub enum Pending {
+    New,
+    Open(PathBuf),
+    Close,
+}
+
+/// A solve's diagnosis as the workbench says it: for an under-determined solve, what to do in
+/// the Parameters panel (not the CLI's `--set`), with the free unknowns offered there as buttons.
+pub fn gui_diagnosis(r: &SolveReport) -> Vec<String> {
+    let mut lines = r.diagnosis();
+    if r.status == poise_core::SolveStatus::Underdetermined {
+        let family = r.energy.balanced;
+        lines.retain(|l| !l.starts_with("the values shown are one balanced design"));
+        lines[0] = format!(
+            "underdetermined: {} independent equations for {} unknowns, so a family of designs balances{}; \
+             unknowns left free: {}. Mark one of them known to pick one:",
+            r.rank,
+            r.unknowns.len(),
+            if family { " (the values shown are one of them)" } else { "" },
+            r.free.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(", ")
+        );
+    }
+    lines
+}
+
+/// The embedded default project: the reference arm support, balanced.
+pub fn default_project() -> Project {
+    examples::example("arm-support").unwrap_or_else(|_| case4_project())
+}
+
+/// The method's Example 2, case 4, solved so that it opens balanced.
+pub fn case4_project() -> Project {
+    let mut project = examples::example("paper1-ex2-case4").unwrap_or_else(|_| blank_project());
+    if let (Ok(design), Ok(unknowns)) = (project.design(), project.unknowns())
+        && let Ok(r) = design.solve(&unknowns, &SolveOptions::default())
+        && r.is_solved()
+    {
+        project.set_design(&r.design, &unknowns);
+    }
+    project
+}
+
+/// A new project: one pendulum link balanced by one spring from the world.
+pub fn blank_project() -> Project {
+    let mut d = Design::new(poise_core::Linkage::from_pairs(None, &[(1, 2)]).expect("1-2 is a valid layout"));
+    for (n, v) in [("L2", 0.3), ("m2", 1.0), ("sx2", 0.15), ("ay1", 0.1), ("bx1", 0.15), ("k1", 98.1)] {
+        let _ = d.set_named(n, v);
+    }
+    let k1 = Param::K(1);
+    let mut p = Project::from_design("Untitled", &d, &[k1]);
+    p.name = String::new();
+    p
+}
+
+#[derive(Debug)]
+pub struct Workbench {
+    pub doc: Document,
+    pub view: ViewState,
+    pub live: LiveAnalysis,
+    pub prefs: Preferences,
+    pub message: Message,
+    /// The diagnosis of the last solve, in words.
+    pub diagnosis: Vec<String>,
+    /// The unknowns an under-determined solve left free (offered to be marked known).
+    pub solve_free: Vec<Param>,
+    /// A solve on a worker thread; a result for an edited design (another revision) is dropped.
+    solve_job: Option<Job<SolveReport>>,
+    pub pending: Option<Pending>,
+    /// Use native file dialogs (off in tests and headless rendering, and once one turned out
+    /// not to exist: then Poise's own browser serves).
+    pub native_dialogs: bool,
+    /// Poise's own file browser, while it is open.
+    pub files: Option<FileBrowser>,
+    /// Close without asking again (after the user said so).
+    pub close_confirmed: bool,
+    pub tab: Tab,
+    pub bands: crate::panels::bands::BandsView,
+    /// A band import or fit (one at a time; a second asks to wait, by name).
+    band_job: Option<Job<BandJobResult>>,
+    /// A rig import for the Measurements tab, beside any band job.
+    rig_job: Option<Job<poise_core::io::import::Table>>,
+    pub arm_view: crate::panels::arm::ArmView,
+    pub measure: crate::panels::measurements::MeasureView,
+    pub sub_view: crate::panels::subdivision::SubView,
+    pub sub_live: crate::sublive::SubdivisionLive,
+    /// The wgpu 3D renderer is installed in the renderer that draws this workbench.
+    pub gpu_3d: bool,
+    title: String,
+}
+
+impl Workbench {
+    pub fn new(doc: Document, prefs: Preferences) -> Workbench {
+        let links = doc.design().linkage().links();
+        let mut wb = Workbench {
+            doc,
+            view: ViewState::new(links),
+            live: LiveAnalysis::default(),
+            prefs,
+            message: Message::default(),
+            diagnosis: Vec::new(),
+            solve_free: Vec::new(),
+            solve_job: None,
+            pending: None,
+            native_dialogs: false,
+            files: None,
+            close_confirmed: false,
+            tab: Tab::Linkage,
+            bands: Default::default(),
+            band_job: None,
+            rig_job: None,
+            arm_view: Default::default(),
+            measure: Default::default(),
+            sub_view: Default::default(),
+            sub_live: Default::default(),
+            gpu_3d: false,
+            title: String::new(),
+        };
+        wb.refresh();
+        wb
+    }
+
+    /// A workbench on the embedded default project.
+    pub fn with_default_project(prefs: Preferences) -> Workbench {
+        let doc = Document::from_project(default_project(), None)
+            .or_else(|_| Document::from_project(blank_project(), None))
+            .expect("the blank project is valid");
+        Workbench::new(doc, prefs)
+    }
+
+    /// Brings the view and the analysis up to date with the document.
+    pub fn refresh(&mut self) {
+        let l = self.doc.design().linkage();
+        self.view.fit_to_linkage(l.links(), l.springs().len());
+        let angles = self.view.joint_rad();
+        self.live.update(&self.doc, &angles, self.view.sweep_joint);
+        self.sub_live.update(&self.doc, &self.live.pose_rad, (self.sub_view.spring, &self.sub_view.path));
+    }
+
+    /// Waits for the subdivisions' workspace check (tests and headless rendering).
+    pub fn subdivisions_wait(&mut self) {
+        self.sub_live.wait(&self.doc);
+        self.refresh();
+    }
+
+    pub fn info(&mut self, text: impl Into<String>) {
+        self.message = Message { text: text.into(), is_error: false };
+    }
+
+    pub fn error(&mut self, text: impl Into<String>) {
+        self.message = Message { text: text.into(), is_error: true };
+    }
+
+    pub fn is_solving(&self) -> bool {
+        self.solve_job.is_some()
+    }
+
+    pub fn solve_progress(&self) -> Option<usize> {
+        self.solve_job.as_ref().map(|j| j.progress().0)
+    }
+
+    /// The window title: file name and an unsaved-changes mark.
+    pub fn window_title(&self) -> String {
+        format!("{}{} — Poise", self.doc.name(), if self.doc.is_dirty() { " •" } else { "" })
+    }
+}

@@ -1,0 +1,71 @@
+//! Solving on a worker thread, its result applied or dropped.
+
+use super::*;
+
+impl Workbench {
+    /// Starts solving the design equations for the unknowns on a worker thread.
+    pub fn start_solve(&mut self) {
+        if self.solve_job.is_some() {
+            return;
+        }
+        self.doc.commit_preview();
+        let unknowns = self.doc.unknowns().to_vec();
+        if unknowns.is_empty() {
+            self.diagnosis = vec!["no unknowns: tick the parameters to solve for in the Parameters panel".into()];
+            self.error("Nothing to solve: mark some parameters as unknown");
+            return;
+        }
+        let design = self.doc.design().clone();
+        self.solve_job = Some(Job::spawn("solving", self.doc.revision(), 0, move |ctx| {
+            let opts = SolveOptions { progress: Some(ctx.progress_counter()), ..SolveOptions::default() };
+            design.solve(&unknowns, &opts).map_err(|e| e.to_string())
+        }));
+        self.info("Solving…");
+    }
+
+    /// Takes a finished solve's result. A solve that fails leaves the design unchanged.
+    pub fn poll_solve(&mut self) {
+        let Some(job) = &self.solve_job else { return };
+        let Some(result) = job.poll() else { return };
+        let revision = job.revision();
+        self.solve_job = None;
+        if revision != self.doc.revision() {
+            self.info("The design changed while solving; the result was dropped (solve again)");
+            return;
+        }
+        match result {
+            Ok(r) => {
+                self.diagnosis = gui_diagnosis(&r);
+                self.solve_free =
+                    if r.status == poise_core::SolveStatus::Underdetermined { r.free.clone() } else { Vec::new() };
+                if r.is_solved() {
+                    let changes: Vec<ParamChange> = r
+                        .solution
+                        .iter()
+                        .map(|&(param, new)| ParamChange { param, old: self.doc.design().get(param), new })
+                        .collect();
+                    self.doc.apply(Edit::SetParams(changes));
+                    self.view.canvas.fit_if_outside = true;
+                    self.info(format!("Solved and verified: energy spread {:.2e} J", r.energy.energy_spread));
+                } else {
+                    // The Parameters panel says why, once; the status bar only that it did not.
+                    self.error(format!("Not solved ({}), design unchanged: see Parameters", r.status.as_str()));
+                }
+            }
+            Err(e) => {
+                self.diagnosis = vec![e.clone()];
+                self.error(format!("Solve failed, design unchanged: {e}"));
+            }
+        }
+        self.refresh();
+    }
+
+    /// Solves and waits (scripts and tests).
+    pub fn solve_now(&mut self) {
+        self.start_solve();
+        while self.solve_job.is_some() {
+            std::thread::sleep(std::time::Duration::from_micros(50));
+            self.poll_solve();
+        }
+    }
+}
