@@ -150,7 +150,7 @@ fn energy_check_json() {
 fn project_file_round_trip() {
     let dir = temp_dir("project");
     let path = dir.join("arm.poise.json");
-    let text = poise_core::io::examples::example("paper1-ex2-case3").unwrap().to_json_string();
+    let text = poise_core::examples::example("paper1-ex2-case3").unwrap().to_json_string();
     std::fs::write(&path, text).unwrap();
     let out = poise(&["solve", path.to_str().unwrap(), "--json"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -176,7 +176,7 @@ fn bad_input_is_refused_with_one_line() {
     let newer = dir.join("newer.poise.json");
     std::fs::write(
         &newer,
-        poise_core::io::examples::example("paper1-ex2-case1")
+        poise_core::examples::example("paper1-ex2-case1")
             .unwrap()
             .to_json_string()
             .replace("\"version\": 1", "\"version\": 7"),

@@ -28,6 +28,7 @@ pub mod math;
 pub mod subdivision;
 
 pub use error::{CoreError, Result};
+pub use io::examples;
 pub use io::project::Project;
 pub use linkage::energy::{EnergyReport, PoseEnergy, PoseGeometry};
 pub use linkage::model::{Design, Linkage, SpringPair};

@@ -109,7 +109,7 @@ enum BandJobResult {
 }
 
 /// Which part of the window to draw (for `poise render --panel`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum PanelKind {
     All,
     Editor,
@@ -121,30 +121,8 @@ pub enum PanelKind {
     /// The Subdivision tab (outline, editor, cross-section and 3D view).
     Subdivision,
     Section,
+    #[value(name = "view3d")]
     View3d,
-}
-
-impl std::str::FromStr for PanelKind {
-    type Err = anyhow::Error;
-    fn from_str(s: &str) -> Result<Self> {
-        Ok(match s {
-            "all" => PanelKind::All,
-            "editor" => PanelKind::Editor,
-            "equations" => PanelKind::Equations,
-            "energy" => PanelKind::Energy,
-            "parameters" => PanelKind::Parameters,
-            "bands" => PanelKind::Bands,
-            "measurements" => PanelKind::Measurements,
-            "subdivision" => PanelKind::Subdivision,
-            "section" => PanelKind::Section,
-            "view3d" => PanelKind::View3d,
-            other => {
-                anyhow::bail!(
-                    "unknown panel `{other}` (expected editor, equations, energy, parameters, bands, measurements, subdivision, section, view3d or all)"
-                )
-            }
-        })
-    }
 }
 
 /// A message in the status bar.

@@ -142,6 +142,8 @@ pub enum ArmEquation {
 }
 
 impl ArmEquation {
+    pub const ALL: [ArmEquation; 2] = [ArmEquation::Upper, ArmEquation::Lower];
+
     pub fn name(self) -> &'static str {
         match self {
             ArmEquation::Upper => "upper",

@@ -107,6 +107,9 @@ pub enum Scheme {
 }
 
 impl Scheme {
+    /// Every scheme's name as the CLI spells it, in the order of [`Scheme::name`].
+    pub const NAMES: [&'static str; 6] = ["v", "parallel", "serial", "x", "parallel-v", "hollow"];
+
     /// The scheme's name as the CLI spells it.
     pub fn name(self) -> &'static str {
         match self {
@@ -130,7 +133,8 @@ impl Scheme {
             "hollow" => Scheme::Hollow { ring, radius, p_radius: 0.0 },
             other => {
                 return Err(CoreError::Subdivision(format!(
-                    "scheme `{other}`: expected v, parallel, serial, x, parallel-v or hollow"
+                    "scheme `{other}`: expected one of {}",
+                    Scheme::NAMES.join(", ")
                 )));
             }
         })

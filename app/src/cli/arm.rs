@@ -1,0 +1,393 @@
+//! `poise arm`, `ideal` and `compare`: the reference arm support's two design equations, its
+//! test rig's ideal lines, and measurements compared with them.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, anyhow, bail};
+use clap::Args;
+use poise_core::arm::design::{Adjustment, ArmDesign, ArmEquation, ArmParam, Rig};
+use poise_core::arm::rig::{Convention, SetComparison};
+use poise_core::io::examples;
+use poise_core::limits::{self, Kind};
+use poise_core::linkage::solve::residual_check;
+use poise_core::{DesignEquations, Project, SolveOptions};
+use serde::Serialize;
+
+use super::{Names, Report, fmt_num, named, parse_assignments, parse_pair, print_report};
+
+/// The two design equations by name (`upper`, `lower`).
+const EQUATIONS: Names<ArmEquation> = Names::new(&ArmEquation::ALL, |e| e.name(), str::parse);
+
+/// The arm parameters by name (`f`, `k`, `b`, …), the core's ([`ArmParam::name`]).
+const ARM_PARAMS: Names<ArmParam> = Names::new(&ArmParam::ALL, |p| p.name(), str::parse);
+
+/// The arm design and rig from a project and `--set`.
+fn load_arm(project: Option<&Path>, set: &[String]) -> Result<(ArmDesign, Option<Rig>)> {
+    let (mut arm, rig) = match project {
+        Some(p) => {
+            let proj = Project::load(p)?;
+            let spec = proj
+                .arm
+                .ok_or_else(|| anyhow!("{} is not an arm-support project (no \"arm\" section)", p.display()))?;
+            (spec.design()?, spec.rig)
+        }
+        None => (ArmDesign::default(), None),
+    };
+    for (n, v) in parse_assignments(set, "--set")? {
+        arm.set_input(n.parse().context("--set")?, v).context("--set")?;
+    }
+    Ok((arm, rig))
+}
+
+#[derive(Debug, Args)]
+pub struct ArmArgs {
+    /// An arm-support project (its `arm` parameters), instead of or under --set.
+    project: Option<PathBuf>,
+    /// Arm parameters `f=…,b=…,c=…,d=…,k=…,L=…,s1=…,s2=…[,m1=…,m2=…,alpha=…]` (SI, rad).
+    #[arg(long)]
+    set: Vec<String>,
+    /// One or two parameters to solve for, e.g. `m1,m2` (f, k, b, c, d, L, s1, s2, m1, m2, g).
+    #[arg(long, value_delimiter = ',', value_parser = ARM_PARAMS)]
+    solve: Vec<ArmParam>,
+    /// With one unknown: the equation to solve (needed for k, m2 and g, which appear in both).
+    #[arg(long, value_parser = EQUATIONS)]
+    equation: Option<ArmEquation>,
+    /// Also build the design as a general linkage and verify it with the core solver and the
+    /// energy check.
+    #[arg(long)]
+    as_linkage: bool,
+    /// Observed lift errors UPPER,LOWER (N; at the elbow and at the lower arm's centre of
+    /// mass; positive when the support lifts too little): how to adjust d, b or c.
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_pair)]
+    lift_error: Option<[f64; 2]>,
+    /// Estimated masses M1,M2 (kg) of an arm: how to adjust d, b or c.
+    #[arg(long, value_parser = parse_pair)]
+    masses: Option<[f64; 2]>,
+    #[arg(long)]
+    json: bool,
+}
+
+/// The balance errors of the two design equations (N·m).
+#[derive(Debug, Serialize)]
+pub struct BalanceOut {
+    upper: f64,
+    lower: f64,
+}
+
+/// The arm as a general linkage, verified.
+#[derive(Debug, Serialize)]
+pub struct LinkageOut {
+    springs: [&'static str; 2],
+    parameters: BTreeMap<String, f64>,
+    max_residual: f64,
+    energy_spread: f64,
+    energy_scale: f64,
+    max_joint_torque: f64,
+    balanced: bool,
+    note: Option<String>,
+}
+
+/// What `poise arm` reports.
+#[derive(Debug, Serialize)]
+pub struct ArmOutput {
+    solution: BTreeMap<String, f64>,
+    parameters: BTreeMap<String, f64>,
+    balance_error: BalanceOut,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    adjustment: Option<Adjustment>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    linkage: Option<LinkageOut>,
+    /// The unknowns in the order given, for the text.
+    #[serde(skip)]
+    solved: Vec<(ArmParam, f64)>,
+}
+
+impl Report for ArmOutput {
+    const WHAT: &'static str = "arm";
+    fn text(&self) {
+        let e = &self.balance_error;
+        say!("Arm support: balance error upper {:.3e} N·m, lower {:.3e} N·m", e.upper, e.lower);
+        for (u, v) in &self.solved {
+            say!("  {u} = {}", fmt_num(*v));
+        }
+        if let Some(adj) = &self.adjustment {
+            say!(
+                "adjust: d by {:+.2} mm; lower arm: b by {:+.2} mm or c by {:+.2} mm",
+                adj.delta_d_mm,
+                adj.delta_b_mm,
+                adj.delta_c_mm
+            );
+        }
+        if let Some(l) = &self.linkage {
+            say!(
+                "as a linkage (springs 1-3, 1-3): max residual {:.3e} N·m, energy spread {:.3e} J: {}",
+                l.max_residual,
+                l.energy_spread,
+                if l.balanced { "balanced" } else { "NOT balanced" }
+            );
+            if let Some(n) = &l.note {
+                say!("  note: {n}");
+            }
+        }
+    }
+}
+
+impl ArmArgs {
+    pub fn run(&self) -> Result<i32> {
+        let (mut arm, _) = load_arm(self.project.as_deref(), &self.set)?;
+        match (self.equation, self.solve.as_slice()) {
+            (Some(eq), [u]) => arm.solve_equation(eq, *u)?,
+            (Some(_), _) => bail!("--equation goes with exactly one unknown in --solve"),
+            (None, []) => {}
+            (None, u) => arm.solve(u)?,
+        }
+        let e = arm.balance_error();
+        let adjustment = match (self.lift_error, self.masses) {
+            (Some(_), Some(_)) => bail!("give either --lift-error or --masses, not both"),
+            (Some([u, lo]), None) => {
+                limits::check("--lift-error", u, Kind::Force)?;
+                limits::check("--lift-error", lo, Kind::Force)?;
+                Some(arm.adjustments(u, lo))
+            }
+            (None, Some([m1, m2])) => {
+                limits::check("--masses", m1, Kind::Mass)?;
+                limits::check("--masses", m2, Kind::Mass)?;
+                Some(arm.adjustments_for_masses(m1, m2))
+            }
+            (None, None) => None,
+        };
+        let linkage = if self.as_linkage {
+            let (design, note) = arm.as_linkage()?;
+            let eqs = DesignEquations::derive(design.linkage());
+            let (max_residual, _, residual_ok) =
+                residual_check(&eqs, design.values(), SolveOptions::default().residual_rel_tol);
+            let energy = design.energy_check();
+            Some(LinkageOut {
+                springs: ["1-3", "1-3"],
+                parameters: named(design.named_values()),
+                max_residual,
+                energy_spread: energy.energy_spread,
+                energy_scale: energy.energy_scale,
+                max_joint_torque: energy.max_joint_torque,
+                balanced: residual_ok && energy.balanced,
+                note,
+            })
+        } else {
+            None
+        };
+        let solved: Vec<(ArmParam, f64)> = self.solve.iter().map(|u| (*u, arm.get(*u))).collect();
+        let out = ArmOutput {
+            solution: solved.iter().map(|(u, v)| (u.to_string(), *v)).collect(),
+            parameters: arm.by_name(),
+            balance_error: BalanceOut { upper: e.upper, lower: e.lower },
+            adjustment,
+            linkage,
+            solved,
+        };
+        print_report(&out, self.json)?;
+        Ok(0)
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct IdealArgs {
+    /// An arm-support project.
+    project: Option<PathBuf>,
+    /// Arm parameters (as for `poise arm`).
+    #[arg(long)]
+    set: Vec<String>,
+    /// Elbow flexion φ1 (degrees).
+    #[arg(long, allow_negative_numbers = true)]
+    phi1: f64,
+    /// Upper-arm elevations φ3 (degrees), comma-separated.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    phi3: Vec<f64>,
+    /// Mass of the rig structure (kg).
+    #[arg(long)]
+    ms: Option<f64>,
+    /// Its centre from the shoulder (m).
+    #[arg(long)]
+    ss: Option<f64>,
+    #[arg(long)]
+    json: bool,
+}
+
+/// One pose's ideal rig forces (N), as `ideal` writes them.
+#[derive(Debug, Serialize)]
+pub struct IdealPointOut {
+    phi1: f64,
+    phi3: f64,
+    #[serde(rename = "F_A")]
+    f_a: f64,
+    #[serde(rename = "F_B1")]
+    f_b1: f64,
+    #[serde(rename = "F_B2")]
+    f_b2: f64,
+}
+
+/// What `poise ideal` reports.
+#[derive(Debug, Serialize)]
+pub struct IdealOutput {
+    #[serde(rename = "F_el")]
+    f_el: f64,
+    #[serde(rename = "F_wr")]
+    f_wr: f64,
+    ms: f64,
+    ss: f64,
+    points: Vec<IdealPointOut>,
+}
+
+impl Report for IdealOutput {
+    const WHAT: &'static str = "ideal";
+    fn text(&self) {
+        say!(
+            "Ideal rig forces: F_el = {:.3} N, F_wr = {:.3} N (m_s = {} kg at s_s = {} m)",
+            self.f_el,
+            self.f_wr,
+            self.ms,
+            self.ss
+        );
+        say!("  {:>6} {:>6} {:>9} {:>9} {:>9}", "φ1 °", "φ3 °", "F_A N", "F_B1 N", "F_B2 N");
+        for p in &self.points {
+            say!("  {:>6.1} {:>6.1} {:>9.3} {:>9.3} {:>9.3}", p.phi1, p.phi3, p.f_a, p.f_b1, p.f_b2);
+        }
+    }
+}
+
+impl IdealArgs {
+    pub fn run(&self) -> Result<i32> {
+        let (arm, rig) = load_arm(self.project.as_deref(), &self.set)?;
+        if self.phi3.is_empty() {
+            bail!("--phi3: give at least one elevation (degrees)");
+        }
+        limits::check("--phi1", self.phi1, Kind::AngleDeg)?;
+        for v in &self.phi3 {
+            limits::check("--phi3", *v, Kind::AngleDeg)?;
+        }
+        if let Some(p) = self.phi3.iter().find(|p| p.to_radians().sin().abs() < 1e-9) {
+            bail!("--phi3 {p}: the type A line is undefined where sin φ3 = 0");
+        }
+        let base = rig.unwrap_or(Rig { ms_kg: 0.0, ss_m: 0.0 });
+        let rig = Rig { ms_kg: self.ms.unwrap_or(base.ms_kg), ss_m: self.ss.unwrap_or(base.ss_m) };
+        limits::check("--ms", rig.ms_kg, Kind::Mass)?;
+        limits::check("--ss", rig.ss_m, Kind::Length)?;
+        if arm.get(ArmParam::L) == 0.0 {
+            bail!("the upper-arm length L is 0: set it (--set L=…) or give an arm-support project");
+        }
+        let (f_el, f_wr) = arm.rig_forces(&rig);
+        let points = self
+            .phi3
+            .iter()
+            .map(|p3| {
+                let p = arm.ideal(&rig, self.phi1, *p3);
+                IdealPointOut { phi1: p.phi1_deg, phi3: p.phi3_deg, f_a: p.f_a, f_b1: p.f_b1, f_b2: p.f_b2 }
+            })
+            .collect();
+        print_report(&IdealOutput { f_el, f_wr, ms: rig.ms_kg, ss: rig.ss_m, points }, self.json)?;
+        Ok(0)
+    }
+}
+
+/// `KEY=NAME` (a `value_parser` for `--columns`).
+fn parse_key_name(kv: &str) -> Result<(String, String), String> {
+    kv.split_once('=')
+        .map(|(k, n)| (k.trim().to_string(), n.trim().to_string()))
+        .ok_or_else(|| format!("`{kv}` is not KEY=NAME"))
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// The rig table (the paper's states or the rig's raw table).
+    rig: PathBuf,
+    /// An arm-support project (default: the bundled reference arm support).
+    project: Option<PathBuf>,
+    /// Column names to use for the expected ones, `KEY=NAME,…` (keys: phi1 phi2 phi3 phi4 type
+    /// sequence elbow wrist, or plane alpha x y e w run).
+    #[arg(long, value_delimiter = ',', value_parser = parse_key_name)]
+    columns: Vec<(String, String)>,
+    #[arg(long)]
+    json: bool,
+}
+
+/// What `poise compare` reports.
+#[derive(Debug, Serialize)]
+pub struct CompareOutput {
+    convention: Convention,
+    rows_skipped: Vec<usize>,
+    sets: Vec<SetComparison>,
+    #[serde(skip)]
+    source: String,
+    #[serde(skip)]
+    readings: usize,
+}
+
+impl Report for CompareOutput {
+    const WHAT: &'static str = "compare";
+    fn text(&self) {
+        say!("Rig comparison — {} ({:?}, {} readings)", self.source, self.convention, self.readings);
+        say!(
+            "  {:>5} {:>5} {:>5} {:>4}  {:>9} {:>9} {:>9} {:>9} {:>11} {:>13}",
+            "φ1",
+            "φ2",
+            "φ4",
+            "type",
+            "RMS N",
+            "max N",
+            "RMS ≤70°",
+            "RMS ≥90°",
+            "hysteresis",
+            "repeatability"
+        );
+        for s in &self.sets {
+            let opt = |v: Option<f64>| v.map_or("—".to_string(), |x| format!("{x:.3}"));
+            say!(
+                "  {:>5.0} {:>5.0} {:>5.0} {:>4}  {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>11} {:>13}",
+                s.phi1_deg,
+                s.phi2_deg,
+                s.phi4_deg,
+                s.kind,
+                s.all.rms,
+                s.all.max,
+                s.low.rms,
+                s.high.rms,
+                opt(s.hysteresis_n),
+                opt(s.repeatability_n)
+            );
+        }
+    }
+}
+
+impl CompareArgs {
+    pub fn run(&self) -> Result<i32> {
+        let proj = match &self.project {
+            Some(p) => Project::load(p)?,
+            None => examples::example("arm-support")?,
+        };
+        let spec = proj.arm.clone().ok_or_else(|| {
+            anyhow!(
+                "{} is not an arm-support project (no \"arm\" section)",
+                self.project.as_ref().map_or("the project".into(), |p| p.display().to_string())
+            )
+        })?;
+        let arm = spec.design()?;
+        let rig = spec.rig.unwrap_or(Rig { ms_kg: 0.0, ss_m: 0.0 });
+        let mut table =
+            poise_core::io::import::import_file(&self.rig, &poise_core::io::import::ImportOptions::default())?;
+        for (key, name) in &self.columns {
+            let i = table.column(name).context("--columns")?;
+            table.columns[i].name = key.clone();
+        }
+        let (convention, points) = poise_core::arm::rig::rig_points(&table)?;
+        let sets = poise_core::arm::rig::compare(&arm, &rig, &points, &proj.materials, &proj.spring_bands)?;
+        let out = CompareOutput {
+            convention,
+            rows_skipped: table.rows_skipped.clone(),
+            sets,
+            source: self.rig.display().to_string(),
+            readings: points.len(),
+        };
+        print_report(&out, self.json)?;
+        Ok(0)
+    }
+}

@@ -1,0 +1,295 @@
+//! `poise solve`, `equations`, `energy` and `examples`: a linkage's design equations, solving
+//! them for chosen unknowns, and the independent energy check.
+
+use std::collections::BTreeMap;
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use poise_core::io::examples;
+use poise_core::linkage::solve::residual_check;
+use poise_core::{DesignEquations, Param, SolveMethod, SolveOptions};
+use serde::Serialize;
+
+use super::{ModelArgs, Report, fmt_num, named, parse_assignments, print_report};
+
+#[derive(Debug, Args)]
+pub struct SolveArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Parameters to solve for, e.g. `ax1,bx1,by1,bx2,by2,k1` (default: the project's unknowns).
+    #[arg(long, value_delimiter = ',')]
+    unknowns: Vec<String>,
+    /// Starting values for unknowns, `NAME=VALUE,...`.
+    #[arg(long)]
+    guess: Vec<String>,
+    #[arg(long)]
+    json: bool,
+}
+
+/// What `poise solve` reports.
+#[derive(Debug, Serialize)]
+pub struct SolveOutput {
+    status: &'static str,
+    solution: BTreeMap<String, f64>,
+    parameters: BTreeMap<String, f64>,
+    max_residual: f64,
+    max_relative_residual: f64,
+    energy_spread: f64,
+    energy_scale: f64,
+    max_joint_torque: f64,
+    poses: usize,
+    rank: usize,
+    equations: usize,
+    total_equations: usize,
+    unknowns: Vec<String>,
+    dropped: Vec<String>,
+    dependent: Vec<String>,
+    free: Vec<String>,
+    inconsistent: Vec<String>,
+    warnings: Vec<String>,
+    method: SolveMethod,
+    starts: usize,
+    iterations: usize,
+    diagnosis: Vec<String>,
+    /// For the text: where the model came from, and the solution in order with units.
+    #[serde(skip)]
+    source: String,
+    #[serde(skip)]
+    solution_in_order: Vec<(Param, f64)>,
+}
+
+impl Report for SolveOutput {
+    const WHAT: &'static str = "solve";
+    fn text(&self) {
+        say!("Poise solve — {}", self.source);
+        say!("{}", self.diagnosis[0]);
+        say!();
+        for (p, v) in &self.solution_in_order {
+            say!("  {:<6} = {:>14}  {}", p.to_string(), fmt_num(*v), p.dimension().unit());
+        }
+        say!();
+        say!("  equations      {} of {} (rank {})", self.equations, self.total_equations, self.rank);
+        say!("  max residual   {:.3e} N·m", self.max_residual);
+        say!(
+            "  energy check   spread {:.3e} J of scale {:.3e} J over {} poses; max joint torque {:.3e} N·m",
+            self.energy_spread,
+            self.energy_scale,
+            self.poses,
+            self.max_joint_torque
+        );
+        for line in &self.diagnosis[1..] {
+            say!("  {line}");
+        }
+    }
+}
+
+impl SolveArgs {
+    pub fn run(&self) -> Result<i32> {
+        let m = self.model.load()?;
+        let linkage = m.design.linkage();
+        let unknowns: Vec<Param> = if self.unknowns.is_empty() {
+            m.unknowns.clone()
+        } else {
+            self.unknowns.iter().map(|n| linkage.parse_param(n).context("--unknowns")).collect::<Result<_>>()?
+        };
+        if unknowns.is_empty() {
+            bail!("no unknowns: name the parameters to solve for with --unknowns (e.g. --unknowns k1,bx1)");
+        }
+        let mut opts = SolveOptions::default();
+        for (name, v) in parse_assignments(&self.guess, "--guess")? {
+            opts.guess.push((linkage.parse_param(&name).context("--guess")?, v));
+        }
+        let r = m.design.solve(&unknowns, &opts)?;
+        let diagnosis = r.diagnosis();
+        let out = SolveOutput {
+            status: r.status.as_str(),
+            solution: named(r.solution.iter().copied()),
+            parameters: named(r.design.named_values()),
+            max_residual: r.max_residual,
+            max_relative_residual: r.max_relative_residual,
+            energy_spread: r.energy.energy_spread,
+            energy_scale: r.energy.energy_scale,
+            max_joint_torque: r.energy.max_joint_torque,
+            poses: r.energy.poses,
+            rank: r.rank,
+            equations: r.equations,
+            total_equations: r.total_equations,
+            unknowns: r.unknowns.iter().map(|p| p.to_string()).collect(),
+            dropped: r.dropped.clone(),
+            dependent: r.dependent.clone(),
+            free: r.free.iter().map(|p| p.to_string()).collect(),
+            inconsistent: r.inconsistent.clone(),
+            warnings: r.warnings.clone(),
+            method: r.method,
+            starts: r.starts,
+            iterations: r.iterations,
+            diagnosis: diagnosis.clone(),
+            source: m.source,
+            solution_in_order: r.solution.clone(),
+        };
+        print_report(&out, self.json)?;
+        if r.is_solved() {
+            Ok(0)
+        } else {
+            for line in &diagnosis {
+                warn!("poise: {line}");
+            }
+            Ok(1)
+        }
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct EquationsArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    #[arg(long)]
+    json: bool,
+}
+
+/// What `poise equations` reports.
+#[derive(Debug, Serialize)]
+pub struct EquationsOutput {
+    /// The equations in machine form.
+    equations: Vec<String>,
+    names: Vec<String>,
+    residuals: Vec<f64>,
+    links: usize,
+    springs: Vec<String>,
+    #[serde(skip)]
+    source: String,
+    /// The equations in human form.
+    #[serde(skip)]
+    human: Vec<String>,
+}
+
+impl Report for EquationsOutput {
+    const WHAT: &'static str = "equations";
+    fn text(&self) {
+        say!(
+            "Design equations of {} ({} links, springs {}): each = 0",
+            self.source,
+            self.links,
+            self.springs.join(",")
+        );
+        let width = self.human.iter().map(|t| t.chars().count()).max().unwrap_or(0);
+        for (i, name) in self.names.iter().enumerate() {
+            let name = format!("{name}:");
+            say!("  {name:<10} {:<width$}   residual {:>10.3e} N·m", self.human[i], self.residuals[i]);
+        }
+    }
+}
+
+impl EquationsArgs {
+    pub fn run(&self) -> Result<i32> {
+        let m = self.model.load()?;
+        let eqs = DesignEquations::derive(m.design.linkage());
+        let out = EquationsOutput {
+            equations: (0..eqs.len()).map(|i| eqs.format_machine(i)).collect(),
+            names: eqs.equations().iter().map(|e| e.name()).collect(),
+            residuals: eqs.residuals(m.design.values()),
+            links: m.design.linkage().links(),
+            springs: m.design.linkage().springs().iter().map(|s| format!("{}-{}", s.from, s.to)).collect(),
+            source: m.source,
+            human: (0..eqs.len()).map(|i| eqs.format_human(i)).collect(),
+        };
+        print_report(&out, self.json)?;
+        Ok(0)
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct EnergyArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    #[arg(long)]
+    json: bool,
+}
+
+/// What `poise energy` reports.
+#[derive(Debug, Serialize)]
+pub struct EnergyOutput {
+    energy_spread: f64,
+    energy_scale: f64,
+    max_joint_torque: f64,
+    joint_torques: Vec<f64>,
+    poses: usize,
+    balanced: bool,
+    max_residual: f64,
+    #[serde(skip)]
+    source: String,
+}
+
+impl Report for EnergyOutput {
+    const WHAT: &'static str = "energy";
+    fn text(&self) {
+        say!("Energy check of {} over {} random poses", self.source, self.poses);
+        say!("  energy spread     {:.3e} J (scale {:.3e} J)", self.energy_spread, self.energy_scale);
+        say!("  max joint torque  {:.3e} N·m", self.max_joint_torque);
+        for (i, t) in self.joint_torques.iter().enumerate() {
+            say!("    joint J{}        {:.3e} N·m", i + 1, t);
+        }
+        say!("  max residual      {:.3e} N·m", self.max_residual);
+        say!("  {}", if self.balanced { "balanced" } else { "NOT balanced" });
+    }
+}
+
+impl EnergyArgs {
+    pub fn run(&self) -> Result<i32> {
+        let m = self.model.load()?;
+        let e = m.design.energy_check();
+        let eqs = DesignEquations::derive(m.design.linkage());
+        let (max_residual, _, _) = residual_check(&eqs, m.design.values(), SolveOptions::default().residual_rel_tol);
+        let out = EnergyOutput {
+            energy_spread: e.energy_spread,
+            energy_scale: e.energy_scale,
+            max_joint_torque: e.max_joint_torque,
+            joint_torques: e.joint_torques,
+            poses: e.poses,
+            balanced: e.balanced,
+            max_residual,
+            source: m.source,
+        };
+        print_report(&out, self.json)?;
+        Ok(0)
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct ExamplesArgs {
+    #[arg(long)]
+    json: bool,
+}
+
+/// One bundled example.
+#[derive(Debug, Serialize)]
+pub struct ExampleEntry {
+    name: String,
+    title: String,
+}
+
+/// What `poise examples` reports.
+#[derive(Debug, Serialize)]
+pub struct ExamplesOutput {
+    examples: Vec<ExampleEntry>,
+}
+
+impl Report for ExamplesOutput {
+    const WHAT: &'static str = "examples";
+    fn text(&self) {
+        for e in &self.examples {
+            say!("{:<20} {}", e.name, e.title);
+        }
+    }
+}
+
+impl ExamplesArgs {
+    pub fn run(&self) -> Result<i32> {
+        let examples = examples::example_names()
+            .into_iter()
+            .map(|n| Ok(ExampleEntry { name: n.to_string(), title: examples::example(n)?.name }))
+            .collect::<Result<_>>()?;
+        print_report(&ExamplesOutput { examples }, self.json)?;
+        Ok(0)
+    }
+}

@@ -1,0 +1,363 @@
+//! The command line: `poise solve | equations | energy | examples | fit-band | arm | ideal |
+//! compare | subdivide | render`, one file per family.
+//!
+//! - [`design`]: `solve`, `equations`, `energy`, `examples` — a linkage from flags (`--springs`,
+//!   `--links`, `--set`), a project file (positional) or a bundled example (`--example`).
+//! - [`bands`]: `fit-band` — a band characterised from a tensile-test export.
+//! - [`arm`]: `arm`, `ideal`, `compare` — the arm support, its rig's ideal lines and measurements.
+//! - [`subdivide`]: `subdivide` — a virtual spring split into physical ones, verified.
+//! - [`render`]: `render` — the workbench drawn offscreen into a PNG.
+//!
+//! Each subcommand is a `#[derive(Args)]` struct whose closed sets of names are `ValueEnum`s
+//! (`--help` lists them); its output is one `#[derive(Serialize)]` struct, checked to hold only
+//! finite numbers, printed as JSON by `--json` and as text from the same struct ([`Report`]).
+//! Bad input gets a one-line error on stderr and exit status 2; a solve that is not `solved`
+//! exits with 1 and its diagnosis on stderr.
+
+/// `println!` that never panics: a closed pipe (`poise … | head`) just ends the output. Under
+/// [`run_captured`] the text goes to a buffer instead (the fuzzer and tests read it there).
+macro_rules! say {
+    () => { $crate::cli::emit(false, format_args!("\n")) };
+    ($($t:tt)*) => { $crate::cli::emit(false, format_args!("{}\n", format_args!($($t)*))) };
+}
+
+macro_rules! say_raw {
+    ($($t:tt)*) => { $crate::cli::emit(false, format_args!($($t)*)) };
+}
+
+/// `eprintln!` that never panics.
+macro_rules! warn {
+    ($($t:tt)*) => { $crate::cli::emit(true, format_args!("{}\n", format_args!($($t)*))) };
+}
+
+macro_rules! warn_raw {
+    ($($t:tt)*) => { $crate::cli::emit(true, format_args!($($t)*)) };
+}
+
+thread_local! {
+    /// Stdout and stderr of a captured run.
+    static CAPTURE: std::cell::RefCell<Option<(Vec<u8>, Vec<u8>)>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Writes CLI output to stdout or stderr, or to the capture buffers of [`run_captured`].
+pub fn emit(to_stderr: bool, args: std::fmt::Arguments<'_>) {
+    use std::io::Write as _;
+    let captured = CAPTURE.with(|c| match c.borrow_mut().as_mut() {
+        Some((out, err)) => {
+            let _ = if to_stderr { err.write_fmt(args) } else { out.write_fmt(args) };
+            true
+        }
+        None => false,
+    });
+    if !captured {
+        let _ =
+            if to_stderr { std::io::stderr().lock().write_fmt(args) } else { std::io::stdout().lock().write_fmt(args) };
+    }
+}
+
+/// Runs the CLI with its output captured: (exit status, stdout, stderr).
+pub fn run_captured<I: IntoIterator<Item = OsString>>(args: I) -> (i32, String, String) {
+    CAPTURE.with(|c| *c.borrow_mut() = Some((Vec::new(), Vec::new())));
+    let code = main_with_args(args);
+    let (out, err) = CAPTURE.with(|c| c.borrow_mut().take()).unwrap_or_default();
+    (code, String::from_utf8_lossy(&out).into_owned(), String::from_utf8_lossy(&err).into_owned())
+}
+
+pub mod arm;
+pub mod bands;
+pub mod design;
+pub mod render;
+pub mod subdivide;
+
+use std::ffi::OsString;
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, anyhow, bail};
+use clap::{Args, Parser, Subcommand};
+use poise_core::io::examples;
+use poise_core::{Design, Param, Project, finite};
+use serde::Serialize;
+
+#[derive(Debug, Parser)]
+#[command(name = "poise", version, about = "Poise: design statically balanced spring mechanisms")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Solve the design equations for the named unknowns, then verify the answer.
+    #[command(allow_negative_numbers = true)]
+    Solve(design::SolveArgs),
+    /// Print the design equations (the off-diagonal blocks of K_t).
+    #[command(allow_negative_numbers = true)]
+    Equations(design::EquationsArgs),
+    /// The independent energy check of the given design (energy spread over random poses).
+    #[command(allow_negative_numbers = true)]
+    Energy(design::EnergyArgs),
+    /// List the bundled example projects.
+    Examples(design::ExamplesArgs),
+    /// Characterise a rubber band from a tensile-test export: hyperelastic fit, softening,
+    /// relaxation and its zero-free-length range.
+    #[command(allow_negative_numbers = true)]
+    FitBand(bands::FitBandArgs),
+    /// The arm support: its two design equations, solving, adjustment and the general linkage.
+    #[command(allow_negative_numbers = true)]
+    Arm(arm::ArmArgs),
+    /// The test rig's ideal lines for an arm support.
+    #[command(allow_negative_numbers = true)]
+    Ideal(arm::IdealArgs),
+    /// Compare rig measurements with the ideal (and, with banded springs, the predicted) lines.
+    #[command(allow_negative_numbers = true)]
+    Compare(arm::CompareArgs),
+    /// Subdivide a virtual zero-free-length spring into physical ones and verify the equivalence.
+    #[command(allow_negative_numbers = true)]
+    Subdivide(subdivide::SubdivideArgs),
+    /// Draw the real workbench offscreen (wgpu, no window) and write a PNG.
+    #[command(allow_negative_numbers = true)]
+    Render(render::RenderArgs),
+}
+
+/// A subcommand's output: serialised as its JSON, and written as text from the same data.
+pub trait Report: Serialize {
+    /// What the finite-number check names (the subcommand).
+    const WHAT: &'static str;
+    /// The text form (without `--json`).
+    fn text(&self);
+}
+
+/// Checks that `report` holds only finite numbers (a success prints nothing else), then prints
+/// it as pretty JSON or as text.
+pub fn print_report<R: Report>(report: &R, as_json: bool) -> Result<()> {
+    finite::check(report, R::WHAT)?;
+    if as_json {
+        say!("{}", serde_json::to_string_pretty(report).context("the output as JSON")?);
+    } else {
+        report.text();
+    }
+    Ok(())
+}
+
+/// Whether a first argument is a subcommand or a flag (so not a project file to open in the GUI).
+pub fn is_cli_word(arg: &std::ffi::OsStr) -> bool {
+    use clap::CommandFactory;
+    let s = arg.to_string_lossy();
+    s.starts_with('-') || s == "help" || Cli::command().find_subcommand(s.as_ref()).is_some()
+}
+
+/// A lone argument that is no subcommand must be a project file to open in the workbench: an
+/// unknown word that names no file is an unknown command, and a FIFO or a device is refused
+/// before anything reads it.
+pub fn check_gui_file(path: &std::path::Path) -> Result<()> {
+    use clap::CommandFactory;
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_file() => Ok(()),
+        Ok(_) => bail!("{} is not a regular file: give a project file (*.poise.json)", path.display()),
+        Err(_) => {
+            let commands: Vec<String> =
+                Cli::command().get_subcommands().map(|c| c.get_name().to_string()).filter(|n| n != "help").collect();
+            bail!(
+                "unknown command or file `{}` (commands: {}; or a project file to open; see `poise --help`)",
+                path.display(),
+                commands.join(", ")
+            )
+        }
+    }
+}
+
+/// Where a linkage comes from: a project file, a bundled example, or flags.
+#[derive(Debug, Args)]
+pub struct ModelArgs {
+    /// A project file (`*.poise.json`).
+    project: Option<PathBuf>,
+    /// A bundled example (`poise examples` lists them).
+    #[arg(long, conflicts_with = "project")]
+    example: Option<String>,
+    /// Springs as link pairs, e.g. `1-3,2-3` (spring j is the j-th pair).
+    #[arg(long, conflicts_with_all = ["project", "example"])]
+    springs: Option<String>,
+    /// Number of links, link 1 the fixed world (default: the highest link in --springs).
+    #[arg(long, requires = "springs")]
+    links: Option<usize>,
+    /// Parameter values `NAME=VALUE,NAME=VALUE` (SI units; repeatable).
+    #[arg(long)]
+    set: Vec<String>,
+}
+
+/// A model as the subcommands use it.
+#[derive(Debug)]
+pub struct Model {
+    pub design: Design,
+    pub unknowns: Vec<Param>,
+    pub source: String,
+}
+
+pub fn parse_assignments(specs: &[String], flag: &str) -> Result<Vec<(String, f64)>> {
+    let mut out = Vec::new();
+    for spec in specs {
+        for item in spec.split(',') {
+            let item = item.trim();
+            if item.is_empty() {
+                bail!("{flag}: empty entry in `{spec}` (expected NAME=VALUE,NAME=VALUE)");
+            }
+            let (name, value) = item.split_once('=').ok_or_else(|| anyhow!("{flag}: `{item}` is not NAME=VALUE"))?;
+            let v: f64 = value
+                .trim()
+                .parse()
+                .map_err(|_| anyhow!("{flag}: value of `{}` is not a number: `{}`", name.trim(), value.trim()))?;
+            if !v.is_finite() {
+                bail!("{flag}: value of `{}` must be finite, got `{}`", name.trim(), value.trim());
+            }
+            out.push((name.trim().to_string(), v));
+        }
+    }
+    Ok(out)
+}
+
+fn parse_springs(spec: &str) -> Result<Vec<(usize, usize)>> {
+    spec.split(',')
+        .map(|item| {
+            let item = item.trim();
+            let (a, b) =
+                item.split_once('-').ok_or_else(|| anyhow!("--springs: `{item}` is not a link pair like 1-3"))?;
+            let parse = |s: &str| {
+                s.trim().parse::<usize>().map_err(|_| anyhow!("--springs: `{item}` is not a link pair like 1-3"))
+            };
+            Ok((parse(a)?, parse(b)?))
+        })
+        .collect()
+}
+
+impl ModelArgs {
+    pub fn load(&self) -> Result<Model> {
+        let (project, source) = if let Some(path) = &self.project {
+            (Project::load(path)?, path.display().to_string())
+        } else if let Some(name) = &self.example {
+            (examples::example(name)?, format!("example {name}"))
+        } else if let Some(spec) = &self.springs {
+            let pairs = parse_springs(spec)?;
+            let linkage = poise_core::Linkage::from_pairs(self.links, &pairs)?;
+            (Project::from_design("", &Design::new(linkage), &[]), format!("--springs {spec}"))
+        } else {
+            bail!("no model: give a project file, --example NAME or --springs PAIRS");
+        };
+        let mut design = project.design()?;
+        for (name, v) in parse_assignments(&self.set, "--set")? {
+            design.set_named_input(&name, v).with_context(|| "--set".to_string())?;
+        }
+        Ok(Model { unknowns: project.unknowns()?, design, source })
+    }
+}
+
+/// Parameter values by name, as the JSON writes them.
+pub fn named(items: impl IntoIterator<Item = (Param, f64)>) -> std::collections::BTreeMap<String, f64> {
+    items.into_iter().map(|(p, v)| (p.to_string(), v)).collect()
+}
+
+pub fn fmt_num(v: f64) -> String {
+    if v == 0.0 || (1e-3..1e5).contains(&v.abs()) { format!("{v:.6}") } else { format!("{v:.6e}") }
+}
+
+/// A list of finite numbers `A,B[,C]` (a `value_parser`): `n` of them, or `n_alt` where given.
+fn numbers(spec: &str, counts: &[usize], what: &str) -> Result<Vec<f64>, String> {
+    let v: Option<Vec<f64>> = spec.split(',').map(|x| x.trim().parse::<f64>().ok().filter(|v| v.is_finite())).collect();
+    match v {
+        Some(v) if counts.contains(&v.len()) => Ok(v),
+        _ => Err(format!("expected {what}")),
+    }
+}
+
+/// `A,B`: two finite numbers.
+pub fn parse_pair(spec: &str) -> Result<[f64; 2], String> {
+    let v = numbers(spec, &[2], "two finite numbers A,B")?;
+    Ok([v[0], v[1]])
+}
+
+/// `X,Y[,Z]` in metres (Z = 0 when left out).
+pub fn parse_point(spec: &str) -> Result<[f64; 3], String> {
+    let v = numbers(spec, &[2, 3], "X,Y or X,Y,Z (finite numbers, m)")?;
+    Ok([v[0], v[1], v.get(2).copied().unwrap_or(0.0)])
+}
+
+/// A closed set of names the core owns (models, schemes, equations, arm parameters) as a clap
+/// value parser: `--help` lists the names, and a wrong one gets the core's own message, after
+/// the flag's name.
+#[derive(Debug, Clone)]
+pub struct Names<T: 'static> {
+    all: &'static [T],
+    name: fn(&T) -> &'static str,
+    parse: fn(&str) -> Result<T, poise_core::CoreError>,
+}
+
+impl<T: Clone + Send + Sync + 'static> Names<T> {
+    pub const fn new(
+        all: &'static [T],
+        name: fn(&T) -> &'static str,
+        parse: fn(&str) -> Result<T, poise_core::CoreError>,
+    ) -> Self {
+        Names { all, name, parse }
+    }
+}
+
+impl<T: Clone + Send + Sync + 'static> clap::builder::TypedValueParser for Names<T> {
+    type Value = T;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<T, clap::Error> {
+        use clap::error::ErrorKind;
+        let flag = arg.and_then(|a| a.get_long()).map_or(String::new(), |l| format!("--{l}: "));
+        let text = value.to_str().ok_or_else(|| clap::Error::new(ErrorKind::InvalidUtf8).with_cmd(cmd))?;
+        (self.parse)(text.trim()).map_err(|e| clap::Error::raw(ErrorKind::ValueValidation, format!("{flag}{e}\n")))
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
+        Some(Box::new(self.all.iter().map(|v| clap::builder::PossibleValue::new((self.name)(v)))))
+    }
+}
+
+/// Runs the CLI; returns the process exit status.
+pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                say_raw!("{e}");
+                return 0;
+            }
+            if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                warn_raw!("{e}");
+                return 2;
+            }
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("error: bad arguments").trim_start_matches("error: ");
+            warn!("poise: {first} (see `poise --help`)");
+            return 2;
+        }
+    };
+    let result = match &cli.command {
+        Command::Solve(a) => a.run(),
+        Command::Equations(a) => a.run(),
+        Command::Energy(a) => a.run(),
+        Command::Examples(a) => a.run(),
+        Command::FitBand(a) => a.run(),
+        Command::Arm(a) => a.run(),
+        Command::Ideal(a) => a.run(),
+        Command::Compare(a) => a.run(),
+        Command::Subdivide(a) => a.run(),
+        Command::Render(a) => a.run(),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            let msg = format!("{e:#}");
+            warn!("poise: {}", msg.replace('\n', " "));
+            2
+        }
+    }
+}

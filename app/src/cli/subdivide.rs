@@ -1,0 +1,300 @@
+//! `poise subdivide`: a virtual zero-free-length spring split into physical ones (from flags, or
+//! a project's spring over its workspace), with the equivalence check.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, anyhow, bail};
+use clap::Args;
+use poise_core::limits::{self, Kind};
+use poise_core::subdivision::scheme::{Body, Check, Element, Node, Plan, Scheme, bodies, build_plan, verify};
+use poise_core::subdivision::spec::{
+    ClearanceReport, LeafReport, PartReport, SubdivisionReport, SubdivisionSpec, analyse,
+};
+use poise_core::{CoreError, Project};
+use serde::Serialize;
+
+use super::{Names, Report, parse_point, print_report};
+
+fn scheme_name(s: &str) -> Result<&'static str, CoreError> {
+    Scheme::NAMES
+        .into_iter()
+        .find(|n| *n == s)
+        .ok_or_else(|| CoreError::Subdivision(format!("scheme `{s}`: expected one of {}", Scheme::NAMES.join(", "))))
+}
+
+/// The schemes by the core's names.
+const SCHEMES: Names<&'static str> = Names::new(&Scheme::NAMES, |n| n, scheme_name);
+
+#[derive(Debug, Args)]
+pub struct SubdivideArgs {
+    /// A project, with --spring J: subdivide that spring at the workspace's reference pose
+    /// (without --scheme: as the project's subdivision stores it), checked over the workspace.
+    project: Option<PathBuf>,
+    /// The spring of the project.
+    #[arg(long)]
+    spring: Option<usize>,
+    /// P (on the fixed body), `X,Y[,Z]` in metres.
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_point)]
+    p: Option<[f64; 3]>,
+    /// Q (on the moving body).
+    #[arg(long, allow_negative_numbers = true, value_parser = parse_point)]
+    q: Option<[f64; 3]>,
+    /// Stiffness of the virtual spring (N/m).
+    #[arg(long, allow_negative_numbers = true)]
+    k: Option<f64>,
+    /// The scheme; comma-separated to subdivide again.
+    #[arg(long, value_delimiter = ',', value_parser = SCHEMES)]
+    scheme: Vec<&'static str>,
+    /// Stiffness ratio a (V, parallel) or knot position h along PQ (serial, X).
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    ratio: f64,
+    /// Width of the rigid links (m).
+    #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
+    offset: f64,
+    /// Springs in a hollow ring.
+    #[arg(long, default_value_t = 6)]
+    ring: usize,
+    /// Radius of the hollow ring (m).
+    #[arg(long, default_value_t = 0.03, allow_negative_numbers = true)]
+    radius: f64,
+    /// Radius of the hollow ring around P (m): 0 a cone from P, equal to --radius a cylinder.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    p_radius: f64,
+    #[arg(long)]
+    json: bool,
+}
+
+/// The virtual spring.
+#[derive(Debug, Serialize)]
+pub struct VirtualOut {
+    p: [f64; 3],
+    q: [f64; 3],
+    k: f64,
+}
+
+/// A physical spring of the subdivision.
+#[derive(Debug, Serialize)]
+pub struct ElementOut {
+    p: [f64; 3],
+    q: [f64; 3],
+    k: f64,
+    p_body: String,
+    q_body: String,
+}
+
+/// A body and the attachment points on it.
+#[derive(Debug, Serialize)]
+pub struct BodyOut {
+    name: String,
+    kind: &'static str,
+    points: Vec<[f64; 3]>,
+}
+
+/// The check over a project's workspace.
+#[derive(Debug, Serialize)]
+pub struct WorkspaceOut {
+    poses: usize,
+    max_force_error: f64,
+    max_moment_error: f64,
+    energy_offset_spread_j: f64,
+    energy_scale_j: f64,
+    clearance: Vec<ClearanceReport>,
+}
+
+/// What `poise subdivide` reports.
+#[derive(Debug, Serialize)]
+pub struct SubdivideOutput {
+    #[serde(rename = "virtual")]
+    virtual_spring: VirtualOut,
+    elements: Vec<ElementOut>,
+    bodies: Vec<BodyOut>,
+    check: Check,
+    tree: Node,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    workspace: Option<WorkspaceOut>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    leaves: Option<Vec<LeafReport>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    parts: Option<Vec<PartReport>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    warnings: Option<Vec<String>>,
+}
+
+/// A point in millimetres for the text output.
+fn mm3(p: [f64; 3]) -> String {
+    format!("({:.1}, {:.1}, {:.1}) mm", p[0] * 1e3, p[1] * 1e3, p[2] * 1e3)
+}
+
+impl Report for SubdivideOutput {
+    const WHAT: &'static str = "subdivide";
+    fn text(&self) {
+        let top = &self.virtual_spring;
+        say!("Subdivision of k = {} N/m from {:?} to {:?} into {} springs", top.k, top.p, top.q, self.elements.len());
+        match (&self.leaves, &self.workspace) {
+            (Some(leaves), Some(ws)) => {
+                for (i, l) in leaves.iter().enumerate() {
+                    let bands = l.bands.as_ref().map_or(String::new(), |b| {
+                        format!("  {} band(s){}", b.bands, if b.within_zfls_range { "" } else { " OUT OF RANGE" })
+                    });
+                    say!(
+                        "  {:>2}  k = {:>9.3} N/m  {} {} → {} {}  length {:.1}–{:.1} mm{bands}",
+                        i + 1,
+                        l.k_n_per_m,
+                        l.p_body,
+                        mm3(l.p_local_m),
+                        l.q_body,
+                        mm3(l.q_local_m),
+                        l.length_range_m[0] * 1e3,
+                        l.length_range_m[1] * 1e3
+                    );
+                }
+                for p in self.parts.iter().flatten() {
+                    say!("  part {} ({}, {}): {} point(s)", p.body, p.kind, p.shape, p.points_local_m.len());
+                }
+                say!(
+                    "over {} workspace poses: force error {:.2e}, moment error {:.2e}; energy (physical − virtual) spread {:.2e} J of {:.2e} J",
+                    ws.poses,
+                    ws.max_force_error,
+                    ws.max_moment_error,
+                    ws.energy_offset_spread_j,
+                    ws.energy_scale_j
+                );
+                for c in &ws.clearance {
+                    say!(
+                        "  clearance to the {}: {:.1} mm (spring {}){}",
+                        c.limb,
+                        c.min_clearance_m * 1e3,
+                        c.leaf + 1,
+                        if c.poses_cutting > 0 {
+                            format!(", cuts it in {} poses", c.poses_cutting)
+                        } else {
+                            String::new()
+                        }
+                    );
+                }
+                for w in self.warnings.iter().flatten() {
+                    say!("warning: {w}");
+                }
+            }
+            _ => {
+                for e in &self.elements {
+                    say!("  k = {:>10.4} N/m  {:>8} {:?} → {:>8} {:?}", e.k, e.p_body, e.p, e.q_body, e.q);
+                }
+            }
+        }
+        let c = &self.check;
+        say!(
+            "check over {} rigid motions: force error {:.2e}, moment error {:.2e}; {}",
+            c.poses,
+            c.max_force_error,
+            c.max_moment_error,
+            c.exactness()
+        );
+    }
+}
+
+impl SubdivideArgs {
+    fn plan(&self) -> Result<Option<Plan>> {
+        if self.scheme.is_empty() {
+            return Ok(None);
+        }
+        let levels = self
+            .scheme
+            .iter()
+            .map(|s| match Scheme::from_name(s, self.ratio, self.offset, self.ring, self.radius) {
+                Ok(Scheme::Hollow { ring, radius, .. }) => Ok(Scheme::Hollow { ring, radius, p_radius: self.p_radius }),
+                other => other.map_err(|e| anyhow!("--scheme: {e}")),
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Plan::from_levels(&levels).context("--scheme")
+    }
+
+    /// A project's spring, subdivided as given or as stored, and checked over its workspace.
+    fn project_spring(&self, path: &std::path::Path, j: usize, plan: Option<Plan>) -> Result<SubdivisionReport> {
+        let proj = Project::load(path)?;
+        let d = proj.design()?;
+        let n = d.linkage().springs().len();
+        if j == 0 || j > n {
+            bail!("--spring {j}: the project has springs 1..{n}");
+        }
+        let stored = proj.subdivisions.iter().find(|s| s.spring == j);
+        let spec = match (plan, stored) {
+            (Some(plan), _) => SubdivisionSpec {
+                spring: j,
+                name: String::new(),
+                plan: Some(plan),
+                material: stored.and_then(|s| s.material.clone()),
+                mount_offset_m: stored.map_or(0.0, |s| s.mount_offset_m),
+            },
+            (None, Some(s)) => s.clone(),
+            (None, None) => bail!("spring {j} of {} has no stored subdivision: give --scheme", path.display()),
+        };
+        let ws = proj.workspace.clone().unwrap_or_default();
+        Ok(analyse(&d, &spec, &proj.limbs, &ws, &proj.materials, None)?)
+    }
+
+    /// A virtual spring from the flags, subdivided.
+    fn flag_spring(&self, plan: Option<Plan>) -> Result<Node> {
+        let p = self.p.ok_or_else(|| anyhow!("--p is required (or a project with --spring)"))?;
+        let q = self.q.ok_or_else(|| anyhow!("--q is required (or a project with --spring)"))?;
+        let k = self.k.ok_or_else(|| anyhow!("--k is required (or a project with --spring)"))?;
+        if !(k.is_finite() && k > 0.0) {
+            bail!("--k must be a positive stiffness, got {}", limits::show(k));
+        }
+        limits::check("--k", k, Kind::Stiffness)?;
+        let plan = plan.ok_or_else(|| anyhow!("--scheme is required ({})", Scheme::NAMES.join(", ")))?;
+        if self.offset < 0.0 {
+            bail!(
+                "--offset {}: a width cannot be negative; to put the rigid link on the other side, turn the scheme's plane by 180°",
+                limits::show(self.offset)
+            );
+        }
+        let top = Element { p, q, k, p_body: Body::Fixed, q_body: Body::Moving };
+        Ok(build_plan(top, &plan)?)
+    }
+
+    pub fn run(&self) -> Result<i32> {
+        let plan = self.plan()?;
+        let (tree, report) = match (&self.project, self.spring) {
+            (Some(path), Some(j)) => {
+                let r = self.project_spring(path, j, plan)?;
+                (r.tree.clone(), Some(r))
+            }
+            (Some(_), None) => bail!("a project needs --spring J"),
+            (None, Some(_)) => bail!("--spring needs a project file"),
+            (None, None) => (self.flag_spring(plan)?, None),
+        };
+        let check = match &report {
+            Some(r) => r.check.clone(),
+            None => verify(&tree, 200, 0x5ab)?,
+        };
+        let top = &tree.spring;
+        let out = SubdivideOutput {
+            virtual_spring: VirtualOut { p: top.p, q: top.q, k: top.k },
+            elements: tree
+                .leaves()
+                .iter()
+                .map(|e| ElementOut { p: e.p, q: e.q, k: e.k, p_body: e.p_body.name(), q_body: e.q_body.name() })
+                .collect(),
+            bodies: bodies(&tree)
+                .into_iter()
+                .map(|(b, points)| BodyOut { name: b.name(), kind: b.kind(), points })
+                .collect(),
+            check,
+            workspace: report.as_ref().map(|r| WorkspaceOut {
+                poses: r.poses,
+                max_force_error: r.workspace_max_force_error,
+                max_moment_error: r.workspace_max_moment_error,
+                energy_offset_spread_j: r.energy_offset_spread_j,
+                energy_scale_j: r.energy_scale_j,
+                clearance: r.clearance.clone(),
+            }),
+            leaves: report.as_ref().map(|r| r.leaves.clone()),
+            parts: report.as_ref().map(|r| r.parts.clone()),
+            warnings: report.as_ref().map(|r| r.warnings.clone()),
+            tree,
+        };
+        print_report(&out, self.json)?;
+        Ok(0)
+    }
+}
