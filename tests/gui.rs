@@ -976,3 +976,22 @@ fn a_rig_import_during_a_band_job_is_not_dropped_and_a_second_band_job_is_refuse
     assert_eq!(wb.bands.table.as_ref().expect("the band import finished").rows(), 2008);
     assert_eq!(wb.measure.sets.len(), 12, "the rig import finished too: {:?}", wb.measure.error);
 }
+
+/// Derived data follows the document's revision: the rig comparison is recomputed after an arm
+/// edit and after its undo (it used to keep the edited numbers until the next import).
+#[test]
+fn the_rig_comparison_follows_undo() {
+    let mut wb = arm_workbench();
+    let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv");
+    wb.apply(poise_app::workbench::Action::MeasureImport(rig));
+    wb.bands_wait();
+    let before = wb.measure.sets.clone();
+    assert_eq!(before.len(), 12);
+    // A heavier lower arm moves the ideal lines (F_wr = m2·g).
+    wb.apply(poise_app::workbench::Action::SetArm(poise_core::arm::design::ArmParam::M2, 1.5));
+    wb.refresh();
+    assert!(wb.measure.sets != before, "a heavier lower arm changes the comparison");
+    wb.run(poise_app::commands::Command::Undo);
+    wb.refresh();
+    assert!(wb.measure.sets == before, "undone: the comparison is the first one again");
+}

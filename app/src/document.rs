@@ -11,10 +11,15 @@ use poise_core::bands::material::{Material, SpringBands};
 use crate::undo::{BandsState, Edit, ParamChange, Snapshot, SubdivisionState, UndoStack};
 
 /// The project being edited.
+///
+/// The project is the one source of truth: it is what is saved, and every change is written
+/// into it as it happens (see `touch`). The parsed design and its unknowns are its typed form,
+/// kept beside it so that drawing and dragging need not parse parameter names each frame.
 #[derive(Debug, Clone)]
 pub struct Document {
-    /// The project as loaded (name, description and the parts other features add).
+    /// The project: name, description, linkage, materials, arm, subdivisions, limbs, workspace.
     project: Project,
+    /// `project.linkage` parsed (rewritten into the project on every change).
     design: Design,
     unknowns: Vec<Param>,
     path: Option<PathBuf>,
@@ -189,10 +194,13 @@ impl Document {
     }
 
     /// The project as it would be saved now.
+    pub fn project(&self) -> &Project {
+        &self.project
+    }
+
+    /// A copy of the project as it would be saved now.
     pub fn to_project(&self) -> Project {
-        let mut p = self.project.clone();
-        p.set_design(&self.design, &self.unknowns);
-        p
+        self.project.clone()
     }
 
     /// Writes the project atomically and marks it saved under `path`.
@@ -212,8 +220,11 @@ impl Document {
         Ok(())
     }
 
+    /// After every change: a new revision (the caches key on it), and the design written back
+    /// into the project, which so is never stale.
     fn touch(&mut self) {
         self.revision += 1;
+        self.project.set_design(&self.design, &self.unknowns);
     }
 
     fn apply_raw(&mut self, edit: &Edit, forward: bool) {
@@ -357,5 +368,40 @@ impl Document {
             }
             None => false,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The project never goes stale: after previews, edits, a structural edit, undo and redo,
+    /// the design parsed from it is the document's design.
+    #[test]
+    fn the_project_is_the_one_truth_after_every_kind_of_change() {
+        let project = poise_core::examples::example("paper1-ex2-case4").unwrap();
+        let mut doc = Document::from_project(project, None).unwrap();
+        let agrees = |doc: &Document| {
+            assert_eq!(&doc.project().design().unwrap(), doc.design());
+            assert_eq!(doc.project().unknowns().unwrap(), doc.unknowns());
+        };
+        doc.preview(Param::K(1), 123.0);
+        agrees(&doc);
+        doc.commit_preview();
+        doc.set_param(Param::Ax(1), 0.05);
+        agrees(&doc);
+        doc.apply(Edit::SetUnknown { param: Param::K(2), unknown: true });
+        agrees(&doc);
+        let wider = doc.design().add_spring(2, 3).unwrap();
+        doc.restructure("add spring", wider, None);
+        agrees(&doc);
+        assert_eq!(doc.project().linkage.springs.len(), doc.design().linkage().springs().len());
+        while doc.undo() {
+            agrees(&doc);
+        }
+        while doc.redo() {
+            agrees(&doc);
+        }
+        assert_eq!(doc.to_project(), *doc.project());
     }
 }

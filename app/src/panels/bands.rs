@@ -34,6 +34,9 @@ pub struct BandsView {
     pub selected: usize,
     /// The assignment being edited: spring, material, bands, mount offset (mm).
     pub assign: (usize, usize, u32, f64),
+    /// The plots of the material shown, for (document revision, material): computed once per
+    /// change, not per frame.
+    pub plots: Option<(u64, usize, Arc<BandPlots>)>,
 }
 
 impl Default for BandsView {
@@ -48,6 +51,7 @@ impl Default for BandsView {
             area_mm2: 26.0,
             strands: 1,
             settings: FitSettings::default(),
+            plots: None,
             selected: 0,
             assign: (1, 0, 1, 0.0),
         }
@@ -133,7 +137,7 @@ impl BandPlots {
             out.softening_fit = (0..=50)
                 .map(|k| {
                     let x = 1.0 + (n - 1.0) * k as f64 / 50.0;
-                    [x, s.f_inf_n * (1.0 + s.a * (-(x - 1.0) / s.n_c).exp())]
+                    [x, s.force_at_cycle_n(x)]
                 })
                 .collect();
         }
@@ -512,7 +516,15 @@ impl BandsPanel<'_> {
             ui.centered_and_justified(|ui| ui.label("Import a tensile test and fit it to see the band here."));
             return;
         };
-        let p = BandPlots::of(m);
+        let key = (self.doc.revision(), self.view.selected);
+        let p = match &self.view.plots {
+            Some((rev, sel, p)) if (*rev, *sel) == key => p.clone(),
+            _ => {
+                let p = Arc::new(BandPlots::of(m));
+                self.view.plots = Some((key.0, key.1, p.clone()));
+                p
+            }
+        };
         let h = ui.available_height();
         let w = ui.available_width();
         let colors = [

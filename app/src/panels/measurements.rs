@@ -33,6 +33,9 @@ pub struct MeasureView {
     pub sets: Vec<SetComparison>,
     pub error: Option<String>,
     pub selected: usize,
+    /// What `sets` were computed for: the document revision, the mapping and the table (by
+    /// address); the workbench recomputes when any of them changed (an undone arm edit too).
+    pub computed_for: Option<(u64, Vec<usize>, usize)>,
 }
 
 impl Default for MeasureView {
@@ -45,11 +48,18 @@ impl Default for MeasureView {
             sets: Vec::new(),
             error: None,
             selected: 0,
+            computed_for: None,
         }
     }
 }
 
 impl MeasureView {
+    /// The key of a comparison of this table and mapping at document revision `revision`.
+    pub fn key(&self, revision: u64) -> Option<(u64, Vec<usize>, usize)> {
+        let t = self.table.as_ref()?;
+        Some((revision, self.mapping.clone(), Arc::as_ptr(t) as usize))
+    }
+
     /// The table with the mapped columns renamed to the expected keys.
     pub fn mapped_table(&self) -> Option<Table> {
         let t = self.table.as_ref()?;

@@ -44,6 +44,7 @@ impl Workbench {
     /// Compares the imported rig readings with the ideal and predicted lines.
     pub fn recompute_measurements(&mut self) {
         let Some(t) = self.measure.mapped_table() else { return };
+        self.measure.computed_for = self.measure.key(self.doc.revision());
         let Some(spec) = self.doc.arm() else {
             self.measure.error = Some("not an arm-support project: no arm parameters or rig to compare with".into());
             return;
@@ -82,7 +83,6 @@ impl Workbench {
         while self.band_job.is_some() || self.rig_job.is_some() {
             std::thread::sleep(std::time::Duration::from_millis(1));
             self.poll_band_job();
-            self.poll_rig_job();
             self.poll_rig_job();
         }
     }

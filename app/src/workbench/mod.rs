@@ -270,6 +270,10 @@ impl Workbench {
         let angles = self.view.joint_rad();
         self.live.update(&self.doc, &angles, self.view.sweep_joint);
         self.sub_live.update(&self.doc, &self.live.pose_rad, (self.sub_view.spring, &self.sub_view.path));
+        let key = self.measure.key(self.doc.revision());
+        if key.is_some() && self.measure.computed_for != key {
+            self.recompute_measurements();
+        }
     }
 
     /// Waits for the subdivisions' workspace check (tests and headless rendering).

@@ -31,6 +31,13 @@ pub struct Softening {
     pub curve_n_c: f64,
 }
 
+impl Softening {
+    /// The fitted law at cycle `n` (1-based, real for a smooth curve): F_∞ (1 + A·e^{−(n−1)/n_c}).
+    pub fn force_at_cycle_n(&self, n: f64) -> f64 {
+        self.f_inf_n * (1.0 + self.a * (-(n - 1.0) / self.n_c).exp())
+    }
+}
+
 struct SofteningFit<'a> {
     f: &'a [f64],
 }
@@ -303,4 +310,28 @@ pub fn fit_prony(time_s: &[f64], y: &[f64], quantity: &str) -> Option<Prony> {
         rms_error: (p.ssr / m).sqrt(),
         points: t.len(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_softening_law_starts_at_one_plus_a_and_settles_at_f_inf() {
+        let s = Softening {
+            reference_stretch: 2.0,
+            force_per_cycle_n: vec![],
+            f_inf_n: 10.0,
+            a: 0.2,
+            n_c: 1.5,
+            steady_state_factor: 1.0,
+            cycles_to_steady: 1,
+            curve_ratio_per_cycle: vec![],
+            curve_a: f64::NAN,
+            curve_n_c: f64::NAN,
+        };
+        assert!((s.force_at_cycle_n(1.0) - 12.0).abs() < 1e-12);
+        assert!((s.force_at_cycle_n(2.5) - 10.0 * (1.0 + 0.2 * (-1.0f64).exp())).abs() < 1e-12);
+        assert!((s.force_at_cycle_n(1e3) - 10.0).abs() < 1e-12);
+    }
 }
