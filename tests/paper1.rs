@@ -114,3 +114,107 @@ fn the_bundled_examples_are_these_cases() {
         }
     }
 }
+
+/// The symbols' values of a design, by variable, with the unknowns' values too (for evaluating a
+/// relation at the design).
+fn values_of(d: &poise_core::Design) -> Vec<f64> {
+    d.values().to_vec()
+}
+
+/// Eq. 19: with unknowns {ax1, bx1, by1, bx2, by2, k1} and every other parameter a symbol, B1 is
+/// a function of the link parameters alone, with the paper's denominator, exactly.
+#[test]
+fn relations_give_eq_19_for_b1() {
+    use poise_core::linkage::relations::{RelationStatus, relations};
+    let d = design_for(&CASES[3]);
+    let eqs = DesignEquations::derive(d.linkage());
+    let r = relations(&eqs, &unknowns(&d), &[]).unwrap();
+    assert_eq!(r.status, RelationStatus::ClosedForm, "{:?}", r.blocks);
+    assert_eq!(r.relations.len(), 6);
+    // Blocks: k1, then ax1, then B1 from K[1,3], B2 from K[2,3].
+    assert_eq!(r.blocks[0].unknowns, ["k1"]);
+    assert_eq!(r.blocks[0].equations, ["K[1,2]b"]);
+    assert_eq!(r.blocks[1].unknowns, ["ax1"]);
+    let link_only = ["L2", "m2", "m3", "sx2", "sy2", "sx3", "sy3"];
+    let by_name = |n: &str| r.relations.iter().find(|x| x.unknown == n).unwrap();
+    for n in ["bx1", "by1"] {
+        let rel = by_name(n);
+        assert!(rel.depends_on.iter().all(|s| link_only.contains(&s.as_str())), "{n}: {:?}", rel.depends_on);
+    }
+    // The paper's formulas, at the case's values and at arbitrary ones.
+    let eq19 = |v: &dyn Fn(&str) -> f64| {
+        let (l2, m2, m3, sx2, sy2, sx3, sy3) = (v("L2"), v("m2"), v("m3"), v("sx2"), v("sy2"), v("sx3"), v("sy3"));
+        let den = (l2 * m3 + m2 * sx2).powi(2) + m2 * m2 * sy2 * sy2;
+        (
+            (l2 * l2 * m3 * m3 * sx3 + l2 * m2 * m3 * (sx2 * sx3 + sy2 * sy3)) / den,
+            (l2 * l2 * m3 * m3 * sy3 + l2 * m2 * m3 * (sx2 * sy3 - sx3 * sy2)) / den,
+            den,
+        )
+    };
+    let names = eqs.var_names().to_vec();
+    let mut rng = poise_core::math::rng::Rng::new(19);
+    for trial in 0..20 {
+        let mut x = values_of(&d);
+        if trial > 0 {
+            for v in &mut x {
+                *v = rng.range(0.05, 2.0);
+            }
+        }
+        let get = |n: &str| x[names.iter().position(|m| m == n).unwrap()];
+        let (bx1, by1, den) = eq19(&get);
+        let (gx, gy) = (by_name("bx1").value_at(&x), by_name("by1").value_at(&x));
+        assert!((gx - bx1).abs() < 1e-12 * (1.0 + bx1.abs()), "bx1 {gx} vs {bx1}");
+        assert!((gy - by1).abs() < 1e-12 * (1.0 + by1.abs()), "by1 {gy} vs {by1}");
+        // Reduced: the denominator is the paper's, up to a constant factor.
+        let ratio = by_name("bx1").value.den.eval(&x) / den;
+        let ratio0 = {
+            let x0 = values_of(&d);
+            let g0 = |n: &str| x0[names.iter().position(|m| m == n).unwrap()];
+            by_name("bx1").value.den.eval(&x0) / eq19(&g0).2
+        };
+        assert!(
+            (ratio - ratio0).abs() < 1e-9 * ratio0.abs(),
+            "denominator not the paper's: {}",
+            by_name("bx1").denominator
+        );
+    }
+    // Each relation at the case's symbols is what the solver finds.
+    let solved = d.solve(&unknowns(&d), &SolveOptions::default()).unwrap();
+    let x = values_of(&d);
+    for (p, v) in &solved.solution {
+        let rel = by_name(&p.to_string());
+        assert!((rel.value_at(&x) - v).abs() < 1e-9 * (1.0 + v.abs()), "{p}: {} vs {v}", rel.value_at(&x));
+    }
+    assert!(r.remaining.is_empty(), "{:?}", r.remaining);
+}
+
+/// Eq. 20: with unknowns {ax1, ay1}, A1 lies on the ray through J1, inversely proportional to k1;
+/// K[1,3] and K[2,3] become conditions on the other parameters.
+#[test]
+fn relations_give_eq_20_for_a1_and_the_rest_as_conditions() {
+    use poise_core::linkage::relations::{RelationStatus, relations};
+    let d = design_for(&CASES[3]);
+    let eqs = DesignEquations::derive(d.linkage());
+    let r = relations(&eqs, &[Param::Ax(1), Param::Ay(1)], &[]).unwrap();
+    assert_eq!(r.status, RelationStatus::ClosedForm);
+    let names = eqs.var_names().to_vec();
+    let mut rng = poise_core::math::rng::Rng::new(20);
+    for _ in 0..20 {
+        let x: Vec<f64> = (0..names.len()).map(|_| rng.range(0.05, 2.0)).collect();
+        let v = |n: &str| x[names.iter().position(|m| m == n).unwrap()];
+        let ax1 = v("m2") * v("g") * v("sy2") / v("L2") / v("k1");
+        let ay1 = (v("m2") * v("g") * v("sx2") + v("m3") * v("g") * v("L2")) / v("L2") / v("k1");
+        let got = |n: &str| r.relations.iter().find(|x| x.unknown == n).unwrap().value_at(&x);
+        assert!((got("ax1") - ax1).abs() < 1e-12 * (1.0 + ax1.abs()));
+        assert!((got("ay1") - ay1).abs() < 1e-12 * (1.0 + ay1.abs()));
+    }
+    // |A1| ∝ 1/k1: k1 is in the denominator, alone.
+    let ax1 = r.relations.iter().find(|x| x.unknown == "ax1").unwrap();
+    assert!(ax1.denominator.contains("k1"), "{}", ax1.expr);
+    assert_eq!(r.remaining.len(), 4, "K[1,3] and K[2,3] are conditions: {:?}", r.remaining);
+    assert!(r.conditions.iter().any(|c| c.contains("k1")), "{:?}", r.conditions);
+    // Set values are exact: g = 9.81 is 981/100.
+    let set = relations(&eqs, &[Param::Ax(1), Param::Ay(1)], &[(Param::G, 9.81)]).unwrap();
+    let ax1 = set.relations.iter().find(|x| x.unknown == "ax1").unwrap();
+    assert!(!ax1.depends_on.contains(&"g".to_string()) && ax1.expr.contains("981"), "{}", ax1.expr);
+}

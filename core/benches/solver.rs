@@ -2,7 +2,8 @@
 //! - the paper's four cases, derive + solve + verify (target: < 200 µs each);
 //! - deriving a 20-link chain with 40 springs (target: < 50 ms);
 //! - growth of derive and solve time with the number of links (5, 10, 20, 40);
-//! - long world-sprung chains, derive + solve + verify at 8, 16, 32 and 64 links.
+//! - long world-sprung chains, derive + solve + verify at 8, 16, 32 and 64 links;
+//! - the design space: closed-form relations of Example 2, growth to 12 links.
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -11,7 +12,7 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use poise_core::io::examples;
 use poise_core::linkage::synth;
 use poise_core::math::rng::Rng;
-use poise_core::{DesignEquations, SolveOptions};
+use poise_core::{Design, DesignEquations, Param, SolveOptions};
 
 fn paper_cases(c: &mut Criterion) {
     let mut g = c.benchmark_group("paper1_ex2");
@@ -74,5 +75,42 @@ fn long_chains(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, paper_cases, chain_20_40, scaling, long_chains);
+/// Issue 13: closed-form relations for Example 2 (target < 5 ms) and growing a balanced linkage
+/// from one link to 12 moving links with the building block (target < 50 ms), each step verified
+/// by the energy check.
+fn design_space(c: &mut Criterion) {
+    use poise_core::linkage::grow::{NewLink, grow};
+    use poise_core::linkage::relations::relations;
+    let d = examples::example("paper1-ex2-case4").expect("bundled and valid").design().expect("bundled and valid");
+    let eqs = DesignEquations::derive(d.linkage());
+    let unknowns: Vec<Param> = ["ax1", "bx1", "by1", "bx2", "by2", "k1"]
+        .iter()
+        .map(|n| d.linkage().parse_param(n).expect("bundled and valid"))
+        .collect();
+    let mut g = c.benchmark_group("design_space");
+    g.bench_function("relations/paper1-ex2", |b| {
+        b.iter(|| relations(black_box(&eqs), &unknowns, &[]).expect("closed form"))
+    });
+    let mut start = Design::new(poise_core::Linkage::from_pairs(None, &[(1, 2)]).expect("bundled and valid"));
+    for (p, v) in
+        [(Param::L(2), 0.3), (Param::M(2), 1.0), (Param::Sx(2), 0.15), (Param::K(1), 200.0), (Param::Bx(1), 0.3)]
+    {
+        start.set(p, v).expect("bundled and valid");
+    }
+    let start = start.solve(&[Param::Ax(1), Param::Ay(1)], &SolveOptions::default()).expect("bundled and valid").design;
+    g.bench_function("grow_to_12_links_verified", |b| {
+        b.iter(|| {
+            let mut d = start.clone();
+            while d.linkage().links() < 13 {
+                d = grow(&d, 1, NewLink { length_m: 0.2, mass_kg: 0.5, com_m: [0.1, 0.01] }, 0.5)
+                    .expect("bundled and valid");
+                assert!(d.energy_check().balanced);
+            }
+            d
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, paper_cases, chain_20_40, scaling, long_chains, design_space);
 criterion_main!(benches);

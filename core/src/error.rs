@@ -20,6 +20,8 @@ pub enum CoreError {
     BadSpring { spring: usize, from: usize, to: usize, why: String },
     #[error("`{0}` is listed twice as an unknown")]
     DuplicateUnknown(String),
+    #[error("`{0}` is an unknown: it cannot also be given a value with --set")]
+    SetUnknown(String),
     #[error("no unknowns given: name the parameters to solve for")]
     NoUnknowns,
     #[error("project file: {0}")]
@@ -34,6 +36,10 @@ pub enum CoreError {
     Arm(String),
     #[error("`{name}` is not an arm-support parameter (expected one of {expected})")]
     BadArmParameter { name: String, expected: String },
+    #[error("relations: {0}")]
+    Relations(String),
+    #[error("grow: {0}")]
+    Grow(String),
     #[error("subdivision: {0}")]
     Subdivision(String),
     #[error(

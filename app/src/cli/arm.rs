@@ -6,15 +6,14 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
+use poise_core::Project;
 use poise_core::arm::design::{Adjustment, ArmDesign, ArmEquation, ArmParam, Rig};
 use poise_core::arm::rig::{Convention, SetComparison};
 use poise_core::io::examples;
 use poise_core::limits::{self, Kind};
-use poise_core::linkage::solve::residual_check;
-use poise_core::{DesignEquations, Project, SolveOptions};
 use serde::Serialize;
 
-use super::{Names, Report, fmt_num, named, parse_assignments, parse_pair, print_report};
+use super::{Names, Report, Verification, fmt_num, parse_assignments, parse_pair, print_report};
 
 /// The two design equations by name (`upper`, `lower`).
 const EQUATIONS: Names<ArmEquation> = Names::new(&ArmEquation::ALL, |e| e.name(), str::parse);
@@ -79,12 +78,8 @@ pub struct BalanceOut {
 #[derive(Debug, Serialize)]
 pub struct LinkageOut {
     springs: [&'static str; 2],
-    parameters: BTreeMap<String, f64>,
-    max_residual: f64,
-    energy_spread: f64,
-    energy_scale: f64,
-    max_joint_torque: f64,
-    balanced: bool,
+    #[serde(flatten)]
+    check: Verification,
     note: Option<String>,
 }
 
@@ -122,9 +117,9 @@ impl Report for ArmOutput {
         if let Some(l) = &self.linkage {
             say!(
                 "as a linkage (springs 1-3, 1-3): max residual {:.3e} N·m, energy spread {:.3e} J: {}",
-                l.max_residual,
-                l.energy_spread,
-                if l.balanced { "balanced" } else { "NOT balanced" }
+                l.check.max_residual,
+                l.check.energy_spread,
+                if l.check.balanced { "balanced" } else { "NOT balanced" }
             );
             if let Some(n) = &l.note {
                 say!("  note: {n}");
@@ -159,20 +154,7 @@ impl ArmArgs {
         };
         let linkage = if self.as_linkage {
             let (design, note) = arm.as_linkage()?;
-            let eqs = DesignEquations::derive(design.linkage());
-            let (max_residual, _, residual_ok) =
-                residual_check(&eqs, design.values(), SolveOptions::default().residual_rel_tol);
-            let energy = design.energy_check();
-            Some(LinkageOut {
-                springs: ["1-3", "1-3"],
-                parameters: named(design.named_values()),
-                max_residual,
-                energy_spread: energy.energy_spread,
-                energy_scale: energy.energy_scale,
-                max_joint_torque: energy.max_joint_torque,
-                balanced: residual_ok && energy.balanced,
-                note,
-            })
+            Some(LinkageOut { springs: ["1-3", "1-3"], check: Verification::of(&design), note })
         } else {
             None
         };

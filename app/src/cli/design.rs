@@ -51,6 +51,9 @@ pub struct SolveOutput {
     starts: usize,
     iterations: usize,
     diagnosis: Vec<String>,
+    /// Under-determined: the directions that keep balance to first order.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    family: Option<poise_core::linkage::solve::Family>,
     /// For the text: where the model came from, and the solution in order with units.
     #[serde(skip)]
     source: String,
@@ -80,6 +83,14 @@ impl Report for SolveOutput {
         for line in &self.diagnosis[1..] {
             say!("  {line}");
         }
+        if let Some(f) = &self.family {
+            say!("  balanced family: {} direction(s) that keep balance to first order", f.dimension);
+            for t in &f.tangent {
+                let parts: Vec<String> =
+                    t.iter().filter(|(_, c)| c.abs() > 1e-9).map(|(p, c)| format!("{c:+.4} {p}")).collect();
+                say!("    {}", parts.join(" "));
+            }
+        }
     }
 }
 
@@ -101,6 +112,10 @@ impl SolveArgs {
         }
         let r = m.design.solve(&unknowns, &opts)?;
         let diagnosis = r.diagnosis();
+        let family = (r.status == poise_core::SolveStatus::Underdetermined).then(|| {
+            let eqs = DesignEquations::derive(r.design.linkage());
+            poise_core::linkage::solve::family(&eqs, &r.design, &unknowns, &r.free)
+        });
         let out = SolveOutput {
             status: r.status.as_str(),
             solution: named(r.solution.iter().copied()),
@@ -124,6 +139,7 @@ impl SolveArgs {
             starts: r.starts,
             iterations: r.iterations,
             diagnosis: diagnosis.clone(),
+            family,
             source: m.source,
             solution_in_order: r.solution.clone(),
         };
@@ -291,5 +307,183 @@ impl ExamplesArgs {
             .collect::<Result<_>>()?;
         print_report(&ExamplesOutput { examples }, self.json)?;
         Ok(0)
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct RelationsArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// The unknowns to eliminate, e.g. `ax1,bx1,by1,bx2,by2,k1`; every other parameter stays a
+    /// symbol unless given a number with --set.
+    #[arg(long, value_delimiter = ',', required = true)]
+    unknowns: Vec<String>,
+    #[arg(long)]
+    json: bool,
+}
+
+/// What `poise relations` reports: the core's relations, and where the model came from.
+#[derive(Debug, Serialize)]
+pub struct RelationsOutput {
+    #[serde(flatten)]
+    relations: poise_core::linkage::relations::Relations,
+    #[serde(skip)]
+    source: String,
+}
+
+impl Report for RelationsOutput {
+    const WHAT: &'static str = "relations";
+    fn text(&self) {
+        use poise_core::linkage::relations::RelationStatus;
+        let r = &self.relations;
+        let status = match r.status {
+            RelationStatus::ClosedForm => "closed form for every unknown",
+            RelationStatus::Partial => "closed form for some unknowns; the rest is not linear (numeric answers only)",
+            RelationStatus::None => "no closed form by elimination (numeric answers only)",
+        };
+        say!("Relations of {}: {status}", self.source);
+        for b in &r.blocks {
+            say!(
+                "  {} from {}{}",
+                b.unknowns.join(", "),
+                b.equations.join(", "),
+                if b.linear { "" } else { " (not linear)" }
+            );
+        }
+        say!();
+        for rel in &r.relations {
+            say!("  {}", rel.text);
+        }
+        if !r.conditions.is_empty() {
+            say!();
+            say!("where {}", r.conditions.join(", "));
+        }
+        if !r.remaining_text.is_empty() {
+            say!();
+            say!("conditions on the other parameters:");
+            for c in &r.remaining_text {
+                say!("  {c}");
+            }
+        }
+        if !r.free.is_empty() {
+            say!("free (no equation holds them): {}", r.free.join(", "));
+        }
+    }
+}
+
+impl RelationsArgs {
+    pub fn run(&self) -> Result<i32> {
+        let m = self.model.load()?;
+        let linkage = m.design.linkage();
+        let unknowns: Vec<Param> =
+            self.unknowns.iter().map(|n| linkage.parse_param(n).context("--unknowns")).collect::<Result<_>>()?;
+        let set: Vec<(Param, f64)> = parse_assignments(&self.model.set, "--set")?
+            .into_iter()
+            .map(|(n, v)| Ok((linkage.parse_param(&n).context("--set")?, v)))
+            .collect::<Result<_>>()?;
+        let eqs = DesignEquations::derive(linkage);
+        let relations = poise_core::linkage::relations::relations(&eqs, &unknowns, &set)?;
+        print_report(&RelationsOutput { relations, source: m.source }, self.json)?;
+        Ok(0)
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct GrowArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// The spring to replace: from the fixed world to the last link's distal joint.
+    #[arg(long)]
+    spring: usize,
+    /// Spring J's share of the stiffness (the new spring takes the rest).
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    split: f64,
+    /// Write the grown design as a project file.
+    #[arg(long)]
+    out: Option<std::path::PathBuf>,
+    #[arg(long)]
+    json: bool,
+}
+
+/// What `poise grow` reports: the new design and its verification.
+#[derive(Debug, Serialize)]
+pub struct GrowOutput {
+    links: usize,
+    springs: Vec<String>,
+    #[serde(flatten)]
+    check: super::Verification,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    written: Option<String>,
+}
+
+impl Report for GrowOutput {
+    const WHAT: &'static str = "grow";
+    fn text(&self) {
+        let c = &self.check;
+        say!("Grown to {} links, springs {}", self.links, self.springs.join(", "));
+        for (p, v) in &c.parameters {
+            say!("  {p:<6} = {:>14}", fmt_num(*v));
+        }
+        say!(
+            "  max residual {:.3e} N·m; energy spread {:.3e} J of {:.3e} J; max joint torque {:.3e} N·m: {}",
+            c.max_residual,
+            c.energy_spread,
+            c.energy_scale,
+            c.max_joint_torque,
+            if c.balanced { "balanced" } else { "NOT balanced" }
+        );
+        if let Some(w) = &self.written {
+            say!("wrote {w}");
+        }
+    }
+}
+
+impl GrowArgs {
+    pub fn run(&self) -> Result<i32> {
+        // --set may name the new link's L, m, sx, sy (link n + 1, not in the model yet).
+        let assignments = parse_assignments(&self.model.set, "--set")?;
+        let base = {
+            let mut b = self.model.clone();
+            b.set = Vec::new();
+            b.load()?
+        };
+        let u = base.design.linkage().links() + 1;
+        let is_new = |name: &str| matches!(name.parse::<Param>(), Ok(Param::L(i) | Param::M(i) | Param::Sx(i) | Param::Sy(i)) if i == u);
+        let mut model = self.model.clone();
+        model.set = assignments.iter().filter(|(n, _)| !is_new(n)).map(|(n, v)| format!("{n}={v:?}")).collect();
+        let m = model.load()?;
+        let last = u - 1;
+        let mut link = poise_core::linkage::grow::NewLink {
+            length_m: m.design.get(Param::L(last)),
+            mass_kg: m.design.get(Param::M(last)),
+            com_m: [m.design.get(Param::L(last)) / 2.0, 0.0],
+        };
+        for (name, v) in assignments.iter().filter(|(n, _)| is_new(n)) {
+            poise_core::limits::check(name, *v, poise_core::limits::Kind::Length)?;
+            match name.parse::<Param>() {
+                Ok(Param::L(_)) => link.length_m = *v,
+                Ok(Param::M(_)) => link.mass_kg = *v,
+                Ok(Param::Sx(_)) => link.com_m[0] = *v,
+                Ok(Param::Sy(_)) => link.com_m[1] = *v,
+                _ => {}
+            }
+        }
+        let d = poise_core::linkage::grow::grow(&m.design, self.spring, link, self.split)?;
+        let written = match &self.out {
+            Some(path) => {
+                let name = format!("{} grown from spring {}", m.source, self.spring);
+                poise_core::Project::from_design(&name, &d, &[]).save(path)?;
+                Some(path.display().to_string())
+            }
+            None => None,
+        };
+        let out = GrowOutput {
+            links: d.linkage().links(),
+            springs: d.linkage().springs().iter().map(|s| format!("{}-{}", s.from, s.to)).collect(),
+            check: super::Verification::of(&d),
+            written,
+        };
+        print_report(&out, self.json)?;
+        Ok(if out.check.balanced { 0 } else { 1 })
     }
 }

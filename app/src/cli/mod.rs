@@ -1,7 +1,7 @@
-//! The command line: `poise solve | equations | energy | examples | fit-band | arm | ideal |
-//! compare | subdivide | render`, one file per family.
+//! The command line: `poise solve | equations | energy | examples | relations | grow | fit-band |
+//! arm | ideal | compare | subdivide | render`, one file per family.
 //!
-//! - [`design`]: `solve`, `equations`, `energy`, `examples` — a linkage from flags (`--springs`,
+//! - [`design`]: `solve`, `equations`, `energy`, `examples`, `relations`, `grow` — a linkage from flags (`--springs`,
 //!   `--links`, `--set`), a project file (positional) or a bundled example (`--example`).
 //! - [`bands`]: `fit-band` — a band characterised from a tensile-test export.
 //! - [`arm`]: `arm`, `ideal`, `compare` — the arm support, its rig's ideal lines and measurements.
@@ -98,6 +98,14 @@ enum Command {
     Energy(design::EnergyArgs),
     /// List the bundled example projects.
     Examples(design::ExamplesArgs),
+    /// Eliminate the named unknowns exactly: each as a reduced rational function of the other
+    /// parameters (symbols unless set), with the blocks, conditions and what remains.
+    #[command(allow_negative_numbers = true)]
+    Relations(design::RelationsArgs),
+    /// Replace a spring from the world to the last link's distal joint by the building block: a
+    /// new balanced link and two springs (the design stays balanced; verified).
+    #[command(allow_negative_numbers = true)]
+    Grow(design::GrowArgs),
     /// Characterise a rubber band from a tensile-test export: hyperelastic fit, softening,
     /// relaxation and its zero-free-length range.
     #[command(allow_negative_numbers = true)]
@@ -167,7 +175,7 @@ pub fn check_gui_file(path: &std::path::Path) -> Result<()> {
 }
 
 /// Where a linkage comes from: a project file, a bundled example, or flags.
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Args)]
 pub struct ModelArgs {
     /// A project file (`*.poise.json`).
     project: Option<PathBuf>,
@@ -247,6 +255,35 @@ impl ModelArgs {
             design.set_named_input(&name, v).with_context(|| "--set".to_string())?;
         }
         Ok(Model { unknowns: project.unknowns()?, design, source })
+    }
+}
+
+/// A design verified as `solve` verifies it: every parameter, the design equations' largest
+/// residual and the independent energy check.
+#[derive(Debug, Serialize)]
+pub struct Verification {
+    pub parameters: std::collections::BTreeMap<String, f64>,
+    pub max_residual: f64,
+    pub energy_spread: f64,
+    pub energy_scale: f64,
+    pub max_joint_torque: f64,
+    pub balanced: bool,
+}
+
+impl Verification {
+    pub fn of(design: &Design) -> Verification {
+        let eqs = poise_core::DesignEquations::derive(design.linkage());
+        let tol = poise_core::SolveOptions::default().residual_rel_tol;
+        let (max_residual, _, residual_ok) = poise_core::linkage::solve::residual_check(&eqs, design.values(), tol);
+        let e = design.energy_check();
+        Verification {
+            parameters: named(design.named_values()),
+            max_residual,
+            energy_spread: e.energy_spread,
+            energy_scale: e.energy_scale,
+            max_joint_torque: e.max_joint_torque,
+            balanced: residual_ok && e.balanced,
+        }
     }
 }
 
@@ -334,8 +371,14 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
                 warn_raw!("{e}");
                 return 2;
             }
+            // The first line, with the indented lines that continue it (the missing arguments).
             let text = e.render().to_string();
-            let first = text.lines().next().unwrap_or("error: bad arguments").trim_start_matches("error: ");
+            let mut lines = text.lines();
+            let mut first = lines.next().unwrap_or("error: bad arguments").trim_start_matches("error: ").to_string();
+            for l in lines.take_while(|l| l.starts_with("  ")) {
+                first.push(' ');
+                first.push_str(l.trim());
+            }
             warn!("poise: {first} (see `poise --help`)");
             return 2;
         }
@@ -345,6 +388,8 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
         Command::Equations(a) => a.run(),
         Command::Energy(a) => a.run(),
         Command::Examples(a) => a.run(),
+        Command::Relations(a) => a.run(),
+        Command::Grow(a) => a.run(),
         Command::FitBand(a) => a.run(),
         Command::Arm(a) => a.run(),
         Command::Ideal(a) => a.run(),

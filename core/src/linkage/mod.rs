@@ -6,16 +6,20 @@
 //! - [`model`]: the linkage topology and a design's values; [`edit`]: adding and removing links and springs.
 //! - [`stiffness`]: K_t and the design equations as exact polynomials.
 //! - [`solve`](mod@solve): solving for chosen unknowns, with diagnosis and verification.
+//! - [`relations`]: the unknowns eliminated exactly, as reduced rational functions of the symbols.
 //! - [`energy`]: the energy check from the geometry; [`analysis`]: the live balance summary and sweeps.
 //! - [`pose`]: joint angles, link angles and the joint workspace with its sweep.
+//! - [`grow`]: the building block: a spring replaced by a new balanced link and two springs.
 //! - [`synth`]: synthetic linkages for tests and benchmarks.
 
 pub mod analysis;
 pub mod edit;
 pub mod energy;
+pub mod grow;
 pub mod model;
 pub mod param;
 pub mod pose;
+pub mod relations;
 pub mod solve;
 pub mod stiffness;
 pub mod synth;

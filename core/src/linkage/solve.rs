@@ -837,3 +837,65 @@ mod tests {
         assert_eq!(greedy_independent(&v, 1e-10), vec![true, false, true, false]);
     }
 }
+
+/// The balanced family through a design: the directions in the unknowns' space that keep every
+/// design equation at zero to first order (the null space of the equations' Jacobian there).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Family {
+    /// The number of independent directions.
+    pub dimension: usize,
+    /// The unknowns the solver left free.
+    pub free: Vec<String>,
+    /// A basis: each direction as coefficients by parameter name (unit length, its largest
+    /// coefficient positive).
+    pub tangent: Vec<std::collections::BTreeMap<String, f64>>,
+}
+
+/// The family of balanced designs through `design` in the `unknowns` (see [`Family`]); `free`
+/// is what the solver reported. Directions are those of the Jacobian's singular values below
+/// 1e-8 of the largest (unknowns scaled to their size).
+pub fn family(eqs: &DesignEquations, design: &Design, unknowns: &[Param], free: &[Param]) -> Family {
+    let linkage = design.linkage();
+    let vars: Vec<usize> = unknowns.iter().filter_map(|p| linkage.var(*p)).collect();
+    let values = design.values();
+    let rows = eqs.len();
+    let mut j = DMatrix::<f64>::zeros(rows.max(1), vars.len());
+    for (i, e) in eqs.equations().iter().enumerate() {
+        for (c, v) in vars.iter().enumerate() {
+            j[(i, c)] = e.poly.derivative(*v).eval(values);
+        }
+    }
+    // Columns scaled to the unknowns' sizes, so a stiffness and a length weigh alike.
+    let scale: Vec<f64> = vars.iter().map(|v| values[*v].abs().max(1e-3)).collect();
+    for (c, s) in scale.iter().enumerate() {
+        for r in 0..j.nrows() {
+            j[(r, c)] *= s;
+        }
+    }
+    let mut tangent = Vec::new();
+    if !vars.is_empty() && j.iter().all(|x| x.is_finite()) {
+        // The null space: right singular vectors of J (padded to square) with σ ≤ 1e-8 σ_max.
+        let n = vars.len();
+        let mut sq = DMatrix::<f64>::zeros(j.nrows().max(n), n);
+        sq.view_mut((0, 0), (j.nrows(), n)).copy_from(&j);
+        let svd = sq.svd(false, true);
+        let top = svd.singular_values.iter().fold(0.0f64, |a, b| a.max(*b));
+        if let Some(vt) = &svd.v_t {
+            for (k, sv) in svd.singular_values.iter().enumerate() {
+                if *sv <= 1e-8 * top || top == 0.0 {
+                    let mut dir: Vec<f64> = (0..n).map(|c| vt[(k, c)] * scale[c]).collect();
+                    let norm = dir.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    if norm > 0.0 {
+                        dir.iter_mut().for_each(|x| *x /= norm);
+                    }
+                    let big = dir.iter().copied().fold(0.0f64, |a, b| if b.abs() > a.abs() { b } else { a });
+                    if big < 0.0 {
+                        dir.iter_mut().for_each(|x| *x = -*x);
+                    }
+                    tangent.push(unknowns.iter().zip(dir).map(|(p, x)| (p.to_string(), x)).collect());
+                }
+            }
+        }
+    }
+    Family { dimension: tangent.len(), free: free.iter().map(|p| p.to_string()).collect(), tangent }
+}
