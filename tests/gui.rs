@@ -995,3 +995,75 @@ fn the_rig_comparison_follows_undo() {
     wb.refresh();
     assert!(wb.measure.sets == before, "undone: the comparison is the first one again");
 }
+
+/// Design › Grow from selected spring: the building block on the selected spring, balanced,
+/// one undo step; a spring that does not qualify changes nothing and says why.
+#[test]
+fn grow_from_the_selected_spring_is_balanced_and_one_undo_step() {
+    use poise_core::{Design, Linkage, Param, SolveOptions};
+    let mut d = Design::new(Linkage::from_pairs(None, &[(1, 2)]).unwrap());
+    for (p, v) in
+        [(Param::L(2), 0.3), (Param::M(2), 1.0), (Param::Sx(2), 0.15), (Param::K(1), 200.0), (Param::Bx(1), 0.3)]
+    {
+        d.set(p, v).unwrap();
+    }
+    let d = d.solve(&[Param::Ax(1), Param::Ay(1)], &SolveOptions::default()).unwrap().design;
+    let project = poise_core::Project::from_design("one link", &d, &[]);
+    let mut wb = Workbench::new(Document::from_project(project, None).unwrap(), prefs());
+    assert!(wb.live.balanced());
+    wb.view.selection = poise_app::view::Selection::Spring(1);
+    wb.run(poise_app::commands::Command::GrowFromSpring);
+    wb.refresh();
+    assert_eq!(wb.doc.design().linkage().links(), 3, "{}", wb.message.text);
+    assert_eq!(wb.doc.design().linkage().springs().len(), 2);
+    assert!(wb.live.balanced(), "grown design balanced");
+    // Spring 2 ends behind the new link's joint: refused, nothing changed.
+    wb.view.selection = poise_app::view::Selection::Spring(2);
+    wb.run(poise_app::commands::Command::GrowFromSpring);
+    assert!(wb.message.is_error && wb.message.text.contains("distal joint"), "{}", wb.message.text);
+    assert_eq!(wb.doc.design().linkage().links(), 3);
+    wb.run(poise_app::commands::Command::Undo);
+    wb.refresh();
+    assert_eq!(wb.doc.design().linkage().links(), 2);
+    assert!(wb.live.balanced());
+}
+
+/// Background imports finish through the frames a window runs, not only in `bands_wait`: the
+/// rig import's result is taken by the frame loop.
+#[test]
+fn a_rig_import_finishes_through_frames() {
+    let mut wb = arm_workbench();
+    wb.tab = poise_app::workbench::Tab::Measurements;
+    let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv");
+    wb.apply(poise_app::workbench::Action::MeasureImport(rig));
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    for _ in 0..200 {
+        if !h.state().measure.sets.is_empty() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        h.step();
+    }
+    assert_eq!(h.state().measure.sets.len(), 12, "{}", h.state().message.text);
+}
+
+/// Design › Relations…: the ticked unknowns eliminated in the window, each formula with its
+/// value at the current design (equal to the design's own value: it is balanced).
+#[test]
+fn the_relations_window_shows_the_formulas_and_their_values() {
+    let mut wb = case4();
+    wb.run(poise_app::commands::Command::ShowRelations);
+    wb.apply(poise_app::workbench::Action::ComputeRelations);
+    wb.relations_wait();
+    wb.refresh();
+    let (names, outcome) = wb.relations.result.clone().expect("computed");
+    assert_eq!(names.len(), 6);
+    let r = outcome.expect("closed form");
+    let i = r.relations.iter().position(|x| x.unknown == "bx1").unwrap();
+    let bx1 = wb.doc.design().get(Param::Bx(1));
+    assert!((wb.relations.values[i] - bx1).abs() < 1e-9, "{} vs {bx1}", wb.relations.values[i]);
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    h.run_ok();
+    h.get_by_label_contains("bx1 = ");
+    snapshot(&mut h, "window_relations");
+}

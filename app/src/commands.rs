@@ -17,6 +17,8 @@ pub enum Command {
     RemoveLastLink,
     AddSpring,
     RemoveSelectedSpring,
+    GrowFromSpring,
+    ShowRelations,
     FitView,
     ToggleAnimate,
     ToggleTheme,
@@ -29,7 +31,7 @@ pub enum Command {
 }
 
 impl Command {
-    pub const ALL: [Command; 21] = [
+    pub const ALL: [Command; 23] = [
         Command::New,
         Command::Open,
         Command::Save,
@@ -42,6 +44,8 @@ impl Command {
         Command::RemoveLastLink,
         Command::AddSpring,
         Command::RemoveSelectedSpring,
+        Command::GrowFromSpring,
+        Command::ShowRelations,
         Command::FitView,
         Command::ToggleAnimate,
         Command::ToggleTheme,
@@ -67,6 +71,8 @@ impl Command {
             Command::RemoveLastLink => "Remove last link",
             Command::AddSpring => "Add spring…",
             Command::RemoveSelectedSpring => "Remove selected spring",
+            Command::GrowFromSpring => "Grow from selected spring",
+            Command::ShowRelations => "Relations…",
             Command::FitView => "Fit to view",
             Command::ToggleAnimate => "Animate",
             Command::ToggleTheme => "Dark / light theme",
@@ -93,6 +99,10 @@ impl Command {
             Command::RemoveLastLink => "Remove the distal link and the springs attached to it",
             Command::AddSpring => "Add a zero-free-length spring between two links",
             Command::RemoveSelectedSpring => "Remove the selected spring",
+            Command::ShowRelations => "The unknowns as formulas in the other parameters (exact elimination)",
+            Command::GrowFromSpring => {
+                "Replace the selected spring (from the world to the last link's distal joint) by a new balanced link and two springs"
+            }
             Command::FitView => "Zoom and pan so the whole linkage is in view",
             Command::ToggleAnimate => "Sweep the joints to watch the design stay put",
             Command::ToggleTheme => "Switch between the dark and the light theme",
@@ -120,6 +130,8 @@ impl Command {
             Command::RemoveLastLink => None,
             Command::AddSpring => cmd(Key::K),
             Command::RemoveSelectedSpring => Some(KeyboardShortcut::new(Modifiers::NONE, Key::Delete)),
+            Command::GrowFromSpring => None,
+            Command::ShowRelations => None,
             Command::FitView => Some(KeyboardShortcut::new(Modifiers::NONE, Key::F)),
             Command::ToggleAnimate => Some(KeyboardShortcut::new(Modifiers::NONE, Key::A)),
             Command::ToggleTheme => None,

@@ -47,6 +47,8 @@ impl MenuBar<'_> {
                 self.item(ui, Command::RemoveLastLink, self.wb.doc.design().linkage().links() > 2);
                 self.item(ui, Command::AddSpring, true);
                 self.item(ui, Command::RemoveSelectedSpring, self.wb.view.selection.spring().is_some());
+                self.item(ui, Command::GrowFromSpring, self.wb.view.selection.spring().is_some());
+                self.item(ui, Command::ShowRelations, true);
             });
             ui.menu_button("View", |ui| {
                 for cmd in Command::VIEWS {

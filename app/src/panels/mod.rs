@@ -13,6 +13,7 @@ pub mod measurements;
 pub mod menu;
 pub mod parameters;
 pub mod pose;
+pub mod relations;
 pub mod section;
 pub mod status;
 pub mod subdivision;

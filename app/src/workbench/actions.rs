@@ -54,6 +54,11 @@ impl Workbench {
                 Some(j) => self.apply(Action::RemoveSpring(j)),
                 None => self.info("Select a spring first (click it or one of its attachment points)"),
             },
+            Command::GrowFromSpring => match self.view.selection.spring() {
+                Some(j) => self.grow_from_spring(j),
+                None => self.info("Select a spring first (from the world to the last link's distal joint)"),
+            },
+            Command::ShowRelations => self.relations.open = !self.relations.open,
             Command::FitView => self.view.canvas.fit_pending = true,
             Command::ToggleAnimate => {
                 self.view.animate = !self.view.animate;
@@ -180,6 +185,8 @@ impl Workbench {
                     PanelToggle::Grid => &mut p.show_grid,
                 } = on;
             }
+            Action::ShowRelations(open) => self.relations.open = open,
+            Action::ComputeRelations => self.start_relations(),
             Action::CloseWindow(about) => {
                 if about {
                     self.view.show_about = false;
@@ -190,5 +197,76 @@ impl Workbench {
             Action::SetSubdivision(label, state) => self.set_subdivision(&label, *state),
         }
         self.refresh();
+    }
+
+    /// The building block on spring `j`: a new link like the last one (centre of mass at half
+    /// its length) and two springs; one undo step. A spring that does not qualify changes nothing.
+    pub(super) fn grow_from_spring(&mut self, j: usize) {
+        let d = self.doc.design();
+        let n = d.linkage().links();
+        let link = poise_core::linkage::grow::NewLink {
+            length_m: d.get(Param::L(n)),
+            mass_kg: d.get(Param::M(n)),
+            com_m: [d.get(Param::L(n)) / 2.0, 0.0],
+        };
+        match poise_core::linkage::grow::grow(d, j, link, 0.5) {
+            Ok(grown) => {
+                self.doc.restructure(&format!("grow from spring {j}"), grown, None);
+                self.view.canvas.fit_pending = true;
+                self.info(format!("Grew link {} from spring {j}: balanced by construction", n + 1));
+            }
+            Err(e) => self.error(format!("Cannot grow: {e}")),
+        }
+    }
+
+    /// Starts eliminating the document's unknowns on a worker thread.
+    pub fn start_relations(&mut self) {
+        if self.relations_job.is_some() {
+            return;
+        }
+        let unknowns = self.doc.unknowns().to_vec();
+        if unknowns.is_empty() {
+            self.error("No unknowns: tick the parameters to eliminate in the Parameters panel");
+            return;
+        }
+        let linkage = self.doc.design().linkage().clone();
+        self.relations_job = Some(Job::spawn("eliminating the unknowns", self.doc.revision(), 0, move |_| {
+            let eqs = poise_core::DesignEquations::derive(&linkage);
+            poise_core::linkage::relations::relations(&eqs, &unknowns, &[]).map_err(|e| e.to_string())
+        }));
+    }
+
+    /// Takes a finished elimination (it depends on the linkage and the unknowns only).
+    pub fn poll_relations(&mut self) {
+        let Some(r) = self.relations_job.as_ref().and_then(Job::poll) else { return };
+        self.relations_job = None;
+        let names: Vec<String> = self.doc.unknowns().iter().map(|p| p.to_string()).collect();
+        self.relations.result = Some((names, r));
+        self.relations.values_revision = 0;
+        self.refresh_relation_values();
+    }
+
+    /// Waits for the elimination (tests).
+    pub fn relations_wait(&mut self) {
+        while self.relations_job.is_some() {
+            std::thread::sleep(std::time::Duration::from_millis(1));
+            self.poll_relations();
+        }
+    }
+
+    pub fn relations_busy(&self) -> Option<f64> {
+        self.relations_job.as_ref().map(|j| j.status().elapsed_s)
+    }
+
+    /// Each relation's value at the current design, once per document revision.
+    pub(super) fn refresh_relation_values(&mut self) {
+        if self.relations.values_revision == self.doc.revision() {
+            return;
+        }
+        self.relations.values_revision = self.doc.revision();
+        self.relations.values = match &self.relations.result {
+            Some((_, Ok(r))) => r.relations.iter().map(|rel| rel.value_at(self.doc.design().values())).collect(),
+            _ => Vec::new(),
+        };
     }
 }

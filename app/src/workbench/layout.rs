@@ -10,6 +10,8 @@ impl Workbench {
         ctx.set_visuals(if self.prefs.dark_mode { egui::Visuals::dark() } else { egui::Visuals::light() });
         self.poll_solve();
         self.poll_band_job();
+        self.poll_rig_job();
+        self.poll_relations();
         for cmd in Command::from_input(&ctx) {
             self.run(cmd);
         }
@@ -102,6 +104,12 @@ impl Workbench {
                 Tab::Subdivision => self.subdivision_tab(ui, &mut actions),
             }
         });
+        if self.relations.open {
+            let unknowns = self.doc.unknowns().iter().map(|p| p.to_string()).collect();
+            let busy = self.relations_busy();
+            panels::relations::RelationsWindow { view: &self.relations, unknowns, busy, actions: &mut actions }
+                .show(&ctx);
+        }
         panels::dialogs::Dialogs {
             doc: &self.doc,
             pending: self.pending.as_ref(),

@@ -71,6 +71,10 @@ pub enum Action {
     ShowPanel(PanelToggle, bool),
     /// Close the help (`false`) or the About window (`true`).
     CloseWindow(bool),
+    /// Open or close the Relations window.
+    ShowRelations(bool),
+    /// Eliminate the document's unknowns (on a worker thread).
+    ComputeRelations,
 }
 
 /// The answers to "save changes?".
@@ -213,6 +217,10 @@ pub struct Workbench {
     pub bands: crate::panels::bands::BandsView,
     /// A band import or fit (one at a time; a second asks to wait, by name).
     band_job: Option<Job<BandJobResult>>,
+    /// The Relations window and its last elimination.
+    pub relations: crate::panels::relations::RelationsView,
+    /// An elimination on a worker thread (it may take up to the core's time budget).
+    relations_job: Option<Job<poise_core::linkage::relations::Relations>>,
     /// A rig import for the Measurements tab, beside any band job.
     rig_job: Option<Job<poise_core::io::import::Table>>,
     pub arm_view: crate::panels::arm::ArmView,
@@ -244,6 +252,8 @@ impl Workbench {
             bands: Default::default(),
             band_job: None,
             rig_job: None,
+            relations: Default::default(),
+            relations_job: None,
             arm_view: Default::default(),
             measure: Default::default(),
             sub_view: Default::default(),
@@ -274,6 +284,7 @@ impl Workbench {
         if key.is_some() && self.measure.computed_for != key {
             self.recompute_measurements();
         }
+        self.refresh_relation_values();
     }
 
     /// Waits for the subdivisions' workspace check (tests and headless rendering).

@@ -1,0 +1,112 @@
+//! Relations window: the unknowns ticked in the Parameters panel eliminated exactly, each as a
+//! formula in the other parameters, with its value at the current design.
+
+use poise_core::linkage::relations::{RelationStatus, Relations};
+
+use crate::workbench::Action;
+
+/// The last elimination and what the window shows of it.
+#[derive(Debug, Clone, Default)]
+pub struct RelationsView {
+    pub open: bool,
+    /// The unknowns it was for, its outcome, and each relation's value at the design (by the
+    /// document revision `values_revision`).
+    pub result: Option<(Vec<String>, Result<Relations, String>)>,
+    pub values: Vec<f64>,
+    pub values_revision: u64,
+}
+
+#[derive(Debug)]
+pub struct RelationsWindow<'a> {
+    pub view: &'a RelationsView,
+    /// The document's unknowns, by name.
+    pub unknowns: Vec<String>,
+    /// The elimination running, if one is.
+    pub busy: Option<f64>,
+    pub actions: &'a mut Vec<Action>,
+}
+
+impl RelationsWindow<'_> {
+    pub fn show(&mut self, ctx: &egui::Context) {
+        let mut open = self.view.open;
+        egui::Window::new("Relations")
+            .open(&mut open)
+            .default_pos([120.0, 90.0])
+            .default_size([560.0, 380.0])
+            .vscroll(true)
+            .show(ctx, |ui| self.ui(ui));
+        if !open {
+            self.actions.push(Action::ShowRelations(false));
+        }
+    }
+
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        ui.label(format!(
+            "Unknowns (tick them in Parameters): {}",
+            if self.unknowns.is_empty() { "none".to_string() } else { self.unknowns.join(", ") }
+        ));
+        ui.horizontal(|ui| {
+            let enabled = self.busy.is_none() && !self.unknowns.is_empty();
+            if ui
+                .add_enabled(enabled, egui::Button::new("Eliminate"))
+                .on_hover_text("Each unknown as a formula in the other parameters, all kept symbolic")
+                .clicked()
+            {
+                self.actions.push(Action::ComputeRelations);
+            }
+            if let Some(s) = self.busy {
+                ui.spinner();
+                ui.label(format!("eliminating… {s:.0} s"));
+            }
+        });
+        let Some((for_unknowns, outcome)) = &self.view.result else { return };
+        ui.separator();
+        match outcome {
+            Err(e) => {
+                ui.colored_label(crate::panels::BAD, e);
+            }
+            Ok(r) => {
+                let status = match r.status {
+                    RelationStatus::ClosedForm => "closed form for every unknown",
+                    RelationStatus::Partial => "closed form for some; the rest is not linear (numbers only: Solve)",
+                    RelationStatus::None => "no closed form by elimination (numbers only: Solve)",
+                };
+                ui.label(format!("{}: {status}", for_unknowns.join(", ")));
+                for b in &r.blocks {
+                    ui.label(
+                        egui::RichText::new(format!(
+                            "{} from {}{}",
+                            b.unknowns.join(", "),
+                            b.equations.join(", "),
+                            if b.linear { "" } else { " (not linear)" }
+                        ))
+                        .small(),
+                    );
+                }
+                ui.separator();
+                for (i, rel) in r.relations.iter().enumerate() {
+                    let value = self.view.values.get(i).copied().unwrap_or(f64::NAN);
+                    let shown = if value.is_finite() { format!("{value:.6}") } else { "undefined".into() };
+                    ui.label(egui::RichText::new(&rel.text).monospace()).on_hover_text(format!(
+                        "{} = {shown} at the current design; depends on {}",
+                        rel.unknown,
+                        rel.depends_on.join(", ")
+                    ));
+                    ui.label(egui::RichText::new(format!("    = {shown} at the current design")).small());
+                }
+                if !r.conditions.is_empty() {
+                    ui.label(egui::RichText::new(format!("where {}", r.conditions.join(", "))).small());
+                }
+                if !r.remaining_text.is_empty() {
+                    ui.label("Conditions on the other parameters:");
+                    for c in &r.remaining_text {
+                        ui.label(egui::RichText::new(c).monospace().small());
+                    }
+                }
+                if !r.free.is_empty() {
+                    ui.label(format!("Free (no equation holds them): {}", r.free.join(", ")));
+                }
+            }
+        }
+    }
+}
