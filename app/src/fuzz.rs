@@ -103,8 +103,8 @@ fn rig(input: &[u8]) -> Result<(), String> {
 }
 
 /// Subcommands the CLI target leaves out: `render` needs a GPU context per run, and `fit-band`
-/// is the fit target's.
-const SKIPPED_COMMANDS: [&str; 1] = ["render"];
+/// is the fit target's. `--out` (grow's project file) would write files where the fuzzer runs.
+const SKIPPED_COMMANDS: [&str; 2] = ["render", "--out"];
 
 fn cli(input: &[u8]) -> Result<(), String> {
     let text = String::from_utf8_lossy(input);
