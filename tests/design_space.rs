@@ -103,3 +103,30 @@ fn an_underdetermined_solve_has_its_balanced_family() {
     let (q1, q2) = (step(10.0, &k2_only), step(20.0, &k2_only));
     assert!(q2 / q1 > 1.8 && q2 / q1 < 2.2 && q1 > 10.0 * r1, "first order off it: {q1}, {q2}");
 }
+
+/// Example 2: A1 with k1 (and the springs' other attachments) following lies on the ray through J1 at the paper's angle (eq. 18d/20),
+/// where k1 > 0; B1 with k1 and A1 following is a single point (eq. 19).
+#[test]
+fn loci_of_a1_and_b1_in_example_2() {
+    use poise_core::linkage::locus::{LocusKind, LocusPoint, locus};
+    let d = poise_core::examples::example("paper1-ex2-case4").unwrap();
+    let mut d = d.design().unwrap();
+    let unknowns: Vec<Param> = ["ax1", "bx1", "by1", "bx2", "by2", "k1"].iter().map(|n| n.parse().unwrap()).collect();
+    d = d.solve(&unknowns, &SolveOptions::default()).unwrap().design;
+    // k1 and the springs' other attachments follow.
+    let follow = [Param::K(1), Param::Bx(1), Param::By(1), Param::Bx(2), Param::By(2)];
+    let a1 = locus(&d, LocusPoint::A(1), &follow, 0.05).unwrap();
+    assert_eq!(a1.kind, LocusKind::Curve, "{:?}", a1.notes);
+    assert!(a1.points.len() > 10, "{:?}", a1.notes);
+    let (m2, m3, l2, sx2, sy2) = (2.0, 2.0, 0.3, 0.1, -0.1);
+    let dir = [m2 * sy2, m2 * sx2 + m3 * l2];
+    for p in &a1.points {
+        // On the line through J1 with the paper's direction.
+        let cross = p[0] * dir[1] - p[1] * dir[0];
+        assert!(cross.abs() < 1e-7, "{p:?} off the ray");
+        assert!(p[0] * dir[0] + p[1] * dir[1] > 0.0, "{p:?} on the side where k1 > 0");
+    }
+    let b1 = locus(&d, LocusPoint::B(1), &[Param::K(1), Param::Ax(1)], 0.05).unwrap();
+    assert_eq!(b1.kind, LocusKind::Point);
+    assert_eq!(b1.dimension, 0);
+}

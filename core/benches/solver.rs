@@ -109,6 +109,20 @@ fn design_space(c: &mut Criterion) {
             d
         })
     });
+    // The locus of A1 in Example 2 (k1 and the springs' other attachments following): a curve
+    // traced by continuation, every position solved and verified.
+    let mut solved = d.clone();
+    solved = solved.solve(&unknowns, &SolveOptions::default()).expect("solves").design;
+    let follow = [Param::K(1), Param::Bx(1), Param::By(1), Param::Bx(2), Param::By(2)];
+    g.bench_function("locus_curve/paper1-ex2-A1", |b| {
+        b.iter(|| {
+            let l =
+                poise_core::linkage::locus::locus(&solved, poise_core::linkage::locus::LocusPoint::A(1), &follow, 0.2)
+                    .expect("a curve");
+            assert!(l.points.len() > 100);
+            l
+        })
+    });
     g.finish();
 }
 

@@ -38,6 +38,8 @@ pub enum CoreError {
     BadArmParameter { name: String, expected: String },
     #[error("relations: {0}")]
     Relations(String),
+    #[error("locus: {0}")]
+    Locus(String),
     #[error("grow: {0}")]
     Grow(String),
     #[error("subdivision: {0}")]

@@ -2,7 +2,7 @@
 //!
 //! # Crate layout
 //! - [`linkage`]: the linkage and its balance ([`linkage::param`], [`linkage::model`],
-//!   [`linkage::edit`], [`linkage::stiffness`], [`linkage::solve`](mod@linkage::solve), [`linkage::relations`], [`linkage::grow`],
+//!   [`linkage::edit`], [`linkage::stiffness`], [`linkage::solve`](mod@linkage::solve), [`linkage::relations`], [`linkage::grow`], [`linkage::locus`],
 //!   [`linkage::energy`], [`linkage::analysis`], [`linkage::pose`], [`linkage::synth`]).
 //! - [`math`]: exact polynomials and rationals, least squares, the deterministic generator
 //!   ([`math::poly`], [`math::rational`], [`math::lsq`], [`math::rng`]).

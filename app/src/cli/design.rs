@@ -487,3 +487,61 @@ impl GrowArgs {
         Ok(if out.check.balanced { 0 } else { 1 })
     }
 }
+
+#[derive(Debug, Args)]
+pub struct LocusArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// The point: A1, B2 (a spring's attachments) or S3 (a centre of mass).
+    #[arg(long)]
+    point: String,
+    /// The parameters re-solved at each position, e.g. `k1,bx1,by1`.
+    #[arg(long, value_delimiter = ',', required = true)]
+    follow: Vec<String>,
+    /// How far from its position the point is followed (m).
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    radius: f64,
+    #[arg(long)]
+    json: bool,
+}
+
+/// What `poise locus` reports: the core's locus.
+#[derive(Debug, Serialize)]
+pub struct LocusOutput {
+    #[serde(flatten)]
+    locus: poise_core::linkage::locus::Locus,
+}
+
+impl Report for LocusOutput {
+    const WHAT: &'static str = "locus";
+    fn text(&self) {
+        let l = &self.locus;
+        say!(
+            "Locus of {} ({}, {}): {:?}, dimension {}, {} positions",
+            l.point,
+            l.params[0],
+            l.params[1],
+            l.kind,
+            l.dimension,
+            l.points.len()
+        );
+        if let (Some(a), Some(b)) = (l.points.first(), l.points.last()) {
+            say!("  from ({:.4}, {:.4}) m to ({:.4}, {:.4}) m", a[0], a[1], b[0], b[1]);
+        }
+        for n in &l.notes {
+            say!("  {n}");
+        }
+    }
+}
+
+impl LocusArgs {
+    pub fn run(&self) -> Result<i32> {
+        let m = self.model.load()?;
+        let point: poise_core::linkage::locus::LocusPoint = self.point.parse().context("--point")?;
+        let follow: Vec<Param> =
+            self.follow.iter().map(|n| m.design.linkage().parse_param(n).context("--follow")).collect::<Result<_>>()?;
+        let locus = poise_core::linkage::locus::locus(&m.design, point, &follow, self.radius)?;
+        print_report(&LocusOutput { locus }, self.json)?;
+        Ok(0)
+    }
+}

@@ -1,7 +1,8 @@
-//! The command line: `poise solve | equations | energy | examples | relations | grow | fit-band |
+//! The command line: `poise solve | equations | energy | examples | relations | grow | locus |
+//! fit-band |
 //! arm | ideal | compare | subdivide | render`, one file per family.
 //!
-//! - [`design`]: `solve`, `equations`, `energy`, `examples`, `relations`, `grow` — a linkage from flags (`--springs`,
+//! - [`design`]: `solve`, `equations`, `energy`, `examples`, `relations`, `grow`, `locus` — a linkage from flags (`--springs`,
 //!   `--links`, `--set`), a project file (positional) or a bundled example (`--example`).
 //! - [`bands`]: `fit-band` — a band characterised from a tensile-test export.
 //! - [`arm`]: `arm`, `ideal`, `compare` — the arm support, its rig's ideal lines and measurements.
@@ -106,6 +107,10 @@ enum Command {
     /// new balanced link and two springs (the design stays balanced; verified).
     #[command(allow_negative_numbers = true)]
     Grow(design::GrowArgs),
+    /// Where a point may move while the design stays balanced, its followers re-solved: a
+    /// point, a curve or a region, every position verified.
+    #[command(allow_negative_numbers = true)]
+    Locus(design::LocusArgs),
     /// Characterise a rubber band from a tensile-test export: hyperelastic fit, softening,
     /// relaxation and its zero-free-length range.
     #[command(allow_negative_numbers = true)]
@@ -390,6 +395,7 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
         Command::Examples(a) => a.run(),
         Command::Relations(a) => a.run(),
         Command::Grow(a) => a.run(),
+        Command::Locus(a) => a.run(),
         Command::FitBand(a) => a.run(),
         Command::Arm(a) => a.run(),
         Command::Ideal(a) => a.run(),

@@ -9,6 +9,7 @@
 //! - [`relations`]: the unknowns eliminated exactly, as reduced rational functions of the symbols.
 //! - [`energy`]: the energy check from the geometry; [`analysis`]: the live balance summary and sweeps.
 //! - [`pose`]: joint angles, link angles and the joint workspace with its sweep.
+//! - [`locus`]: where a point may move while balance holds (point, curve or region).
 //! - [`grow`]: the building block: a spring replaced by a new balanced link and two springs.
 //! - [`synth`]: synthetic linkages for tests and benchmarks.
 
@@ -16,6 +17,7 @@ pub mod analysis;
 pub mod edit;
 pub mod energy;
 pub mod grow;
+pub mod locus;
 pub mod model;
 pub mod param;
 pub mod pose;

@@ -1,0 +1,235 @@
+//! The locus of an attachment point or centre of mass: with the point's two parameters free and
+//! chosen followers re-solved at each position, where the design can stay balanced, in the
+//! point's link coordinates — a single point, a curve (traced by continuation) or a region.
+//!
+//! The kind comes from the balanced family at the start ([`super::solve::family`]) projected
+//! onto the point's two parameters: rank 0 is a point, 1 a curve, 2 a region. A curve is traced
+//! both ways by predictor (the family's tangent) and corrector (the coordinate that moves less
+//! solved with the followers, the other fixed), until it leaves the radius, a stiffness follower
+//! crosses zero or no balanced design is found. Every returned position is a solved and verified
+//! design (the design equations and the energy check).
+
+use serde::Serialize;
+
+use crate::error::{CoreError, Result};
+use crate::linkage::model::Design;
+use crate::linkage::param::Param;
+use crate::linkage::solve::{SolveOptions, SolveStatus, family};
+use crate::linkage::stiffness::DesignEquations;
+
+/// Which point: a spring's attachment or a centre of mass.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LocusPoint {
+    /// A spring's attachment on its proximal body (`A1`).
+    A(usize),
+    /// A spring's attachment on its distal body (`B2`).
+    B(usize),
+    /// A centre of mass (`S3`).
+    S(usize),
+}
+
+impl LocusPoint {
+    pub fn params(self) -> [Param; 2] {
+        match self {
+            LocusPoint::A(j) => [Param::Ax(j), Param::Ay(j)],
+            LocusPoint::B(j) => [Param::Bx(j), Param::By(j)],
+            LocusPoint::S(u) => [Param::Sx(u), Param::Sy(u)],
+        }
+    }
+
+    pub fn name(self) -> String {
+        match self {
+            LocusPoint::A(j) => format!("A{j}"),
+            LocusPoint::B(j) => format!("B{j}"),
+            LocusPoint::S(u) => format!("S{u}"),
+        }
+    }
+}
+
+impl std::str::FromStr for LocusPoint {
+    type Err = CoreError;
+    fn from_str(s: &str) -> Result<LocusPoint> {
+        let bad = || {
+            CoreError::Locus(format!("`{s}` is not a point: A1, B2 (a spring's attachments) or S3 (a centre of mass)"))
+        };
+        let (kind, num) = s.trim().split_at_checked(1).ok_or_else(bad)?;
+        let n: usize = num.parse().map_err(|_| bad())?;
+        match kind {
+            "A" | "a" => Ok(LocusPoint::A(n)),
+            "B" | "b" => Ok(LocusPoint::B(n)),
+            "S" | "s" => Ok(LocusPoint::S(n)),
+            _ => Err(bad()),
+        }
+    }
+}
+
+/// Point, curve or region.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LocusKind {
+    Point,
+    Curve,
+    Region,
+}
+
+/// Where a point can be while the design stays balanced.
+#[derive(Debug, Clone, Serialize)]
+pub struct Locus {
+    pub point: String,
+    pub params: [String; 2],
+    pub kind: LocusKind,
+    pub dimension: usize,
+    /// Positions (m, the point's link coordinates), each a verified balanced design.
+    pub points: Vec<[f64; 2]>,
+    /// A region's boundary (grid positions next to one that is not balanced or outside).
+    pub boundary: Option<Vec<[f64; 2]>>,
+    pub notes: Vec<String>,
+}
+
+/// The design with the point at `p` and the followers (and `extra`) solved; `None` when not
+/// solved and verified.
+fn balanced_at(design: &Design, point: [Param; 2], p: [f64; 2], unknowns: &[Param]) -> Option<Design> {
+    let mut d = design.clone();
+    d.set(point[0], p[0]).ok()?;
+    d.set(point[1], p[1]).ok()?;
+    let opts =
+        SolveOptions { guess: unknowns.iter().map(|u| (*u, design.get(*u))).collect(), ..SolveOptions::default() };
+    let r = d.solve(unknowns, &opts).ok()?;
+    (r.status == SolveStatus::Solved).then_some(r.design)
+}
+
+/// The locus of `point` with `followers` re-solved, within `radius_m` of its current position.
+pub fn locus(design: &Design, point: LocusPoint, followers: &[Param], radius_m: f64) -> Result<Locus> {
+    let linkage = design.linkage();
+    let pp = point.params();
+    for p in pp.iter().chain(followers) {
+        linkage.require_var(*p)?;
+    }
+    if followers.iter().any(|f| pp.contains(f)) {
+        return Err(CoreError::Locus(format!("the followers cannot include the point's own {} or {}", pp[0], pp[1])));
+    }
+    if !(radius_m.is_finite() && radius_m > 0.0 && radius_m <= 1e3) {
+        return Err(CoreError::Locus(format!("the radius must be 0 to 1000 m, got {radius_m}")));
+    }
+    let start = [design.get(pp[0]), design.get(pp[1])];
+    let Some(base) = balanced_at(design, pp, start, followers) else {
+        return Err(CoreError::Locus(format!(
+            "no balanced design with {} where it is and {} solved: choose other followers",
+            point.name(),
+            followers.iter().map(|f| f.to_string()).collect::<Vec<_>>().join(", ")
+        )));
+    };
+    let mut all: Vec<Param> = pp.to_vec();
+    all.extend_from_slice(followers);
+    let eqs = DesignEquations::derive(linkage);
+    let fam = family(&eqs, &base, &all, &[]);
+    // The family projected onto the point's two parameters.
+    let proj: Vec<[f64; 2]> = fam.tangent.iter().map(|t| [t[&pp[0].to_string()], t[&pp[1].to_string()]]).collect();
+    let m = nalgebra::DMatrix::from_fn(2, proj.len().max(1), |r, c| proj.get(c).map_or(0.0, |v| v[r]));
+    let sv = m.svd(true, false);
+    let top = sv.singular_values.iter().fold(0.0f64, |a, b| a.max(*b));
+    let rank = if top < 1e-9 { 0 } else { sv.singular_values.iter().filter(|s| **s > 1e-6 * top).count() };
+    let names = [pp[0].to_string(), pp[1].to_string()];
+    let mut notes = Vec::new();
+    let stiffness: Vec<Param> = followers.iter().copied().filter(|f| matches!(f, Param::K(_))).collect();
+    let (kind, points, boundary) = match rank {
+        0 => (LocusKind::Point, vec![start], None),
+        1 => {
+            let u = sv.u.as_ref().map_or([1.0, 0.0], |u| [u[(0, 0)], u[(1, 0)]]);
+            let h = radius_m / 100.0;
+            let mut pts = vec![start];
+            for sign in [1.0, -1.0] {
+                let (mut pos, mut d, mut dir) = (start, base.clone(), [sign * u[0], sign * u[1]]);
+                let mut trail = Vec::new();
+                for _ in 0..200 {
+                    let pred = [pos[0] + h * dir[0], pos[1] + h * dir[1]];
+                    if ((pred[0] - start[0]).powi(2) + (pred[1] - start[1]).powi(2)).sqrt() > radius_m {
+                        notes.push(format!(
+                            "{} side: leaves the radius {radius_m} m",
+                            if sign > 0.0 { "one" } else { "other" }
+                        ));
+                        break;
+                    }
+                    // Corrector: the coordinate that moves more is held, the other solved.
+                    let (hold, free) = if dir[0].abs() >= dir[1].abs() { (0, 1) } else { (1, 0) };
+                    let mut unknowns = followers.to_vec();
+                    unknowns.push(pp[free]);
+                    let mut trial = d.clone();
+                    let _ = trial.set(pp[free], pred[free]);
+                    let solved = {
+                        let mut t = trial.clone();
+                        let _ = t.set(pp[hold], pred[hold]);
+                        let opts = SolveOptions {
+                            guess: unknowns.iter().map(|q| (*q, t.get(*q))).collect(),
+                            ..SolveOptions::default()
+                        };
+                        t.solve(&unknowns, &opts).ok().filter(|r| r.status == SolveStatus::Solved).map(|r| r.design)
+                    };
+                    let Some(next) = solved else {
+                        notes.push(format!("no balanced design beyond ({:.4}, {:.4}) m", pos[0], pos[1]));
+                        break;
+                    };
+                    if let Some(k) = stiffness.iter().find(|k| next.get(**k) <= 0.0) {
+                        notes.push(format!("{k} changes sign near ({:.4}, {:.4}) m", pos[0], pos[1]));
+                        break;
+                    }
+                    let np = [next.get(pp[0]), next.get(pp[1])];
+                    let step = [np[0] - pos[0], np[1] - pos[1]];
+                    let len = (step[0] * step[0] + step[1] * step[1]).sqrt();
+                    if len < 1e-12 {
+                        break;
+                    }
+                    dir = [step[0] / len, step[1] / len];
+                    pos = np;
+                    d = next;
+                    trail.push(pos);
+                }
+                if sign > 0.0 {
+                    pts.extend(trail);
+                } else {
+                    trail.reverse();
+                    trail.extend(pts);
+                    pts = trail;
+                }
+            }
+            (LocusKind::Curve, pts, None)
+        }
+        _ => {
+            let n = 21;
+            let mut ok = vec![vec![false; n]; n];
+            let mut pts = Vec::new();
+            let at = |i: usize| -radius_m + 2.0 * radius_m * i as f64 / (n - 1) as f64;
+            for (i, row) in ok.iter_mut().enumerate() {
+                for (j, cell) in row.iter_mut().enumerate() {
+                    let (dx, dy) = (at(i), at(j));
+                    if dx * dx + dy * dy > radius_m * radius_m {
+                        continue;
+                    }
+                    let p = [start[0] + dx, start[1] + dy];
+                    if let Some(d) = balanced_at(&base, pp, p, followers)
+                        && !stiffness.iter().any(|k| d.get(*k) <= 0.0)
+                    {
+                        *cell = true;
+                        pts.push(p);
+                    }
+                }
+            }
+            let mut edge = Vec::new();
+            for i in 0..n {
+                for j in 0..n {
+                    let inside = |a: isize, b: isize| {
+                        a >= 0 && b >= 0 && (a as usize) < n && (b as usize) < n && ok[a as usize][b as usize]
+                    };
+                    if ok[i][j] {
+                        let (a, b) = (i as isize, j as isize);
+                        if !(inside(a - 1, b) && inside(a + 1, b) && inside(a, b - 1) && inside(a, b + 1)) {
+                            edge.push([start[0] + at(i), start[1] + at(j)]);
+                        }
+                    }
+                }
+            }
+            (LocusKind::Region, pts, Some(edge))
+        }
+    };
+    Ok(Locus { point: point.name(), params: names, kind, dimension: rank, points, boundary, notes })
+}
