@@ -442,23 +442,18 @@ impl GrowArgs {
     pub fn run(&self) -> Result<i32> {
         // --set may name the new link's L, m, sx, sy (link n + 1, not in the model yet).
         let assignments = parse_assignments(&self.model.set, "--set")?;
-        let base = {
-            let mut b = self.model.clone();
-            b.set = Vec::new();
-            b.load()?
-        };
-        let u = base.design.linkage().links() + 1;
+        let mut m = self.model.load_unset()?;
+        let u = m.design.linkage().links() + 1;
         let is_new = |name: &str| matches!(name.parse::<Param>(), Ok(Param::L(i) | Param::M(i) | Param::Sx(i) | Param::Sy(i)) if i == u);
-        let mut model = self.model.clone();
-        model.set = assignments.iter().filter(|(n, _)| !is_new(n)).map(|(n, v)| format!("{n}={v:?}")).collect();
-        let m = model.load()?;
+        let (new, old): (Vec<_>, Vec<_>) = assignments.into_iter().partition(|(n, _)| is_new(n));
+        m.set_inputs(&old)?;
         let last = u - 1;
         let mut link = poise_core::linkage::grow::NewLink {
             length_m: m.design.get(Param::L(last)),
             mass_kg: m.design.get(Param::M(last)),
             com_m: [m.design.get(Param::L(last)) / 2.0, 0.0],
         };
-        for (name, v) in assignments.iter().filter(|(n, _)| is_new(n)) {
+        for (name, v) in &new {
             poise_core::limits::check(name, *v, poise_core::limits::Kind::Length)?;
             match name.parse::<Param>() {
                 Ok(Param::L(_)) => link.length_m = *v,

@@ -180,7 +180,7 @@ pub fn check_gui_file(path: &std::path::Path) -> Result<()> {
 }
 
 /// Where a linkage comes from: a project file, a bundled example, or flags.
-#[derive(Debug, Clone, Args)]
+#[derive(Debug, Args)]
 pub struct ModelArgs {
     /// A project file (`*.poise.json`).
     project: Option<PathBuf>,
@@ -243,7 +243,15 @@ fn parse_springs(spec: &str) -> Result<Vec<(usize, usize)>> {
 }
 
 impl ModelArgs {
+    /// The model with `--set` applied.
     pub fn load(&self) -> Result<Model> {
+        let mut m = self.load_unset()?;
+        m.set_inputs(&parse_assignments(&self.set, "--set")?)?;
+        Ok(m)
+    }
+
+    /// The model as its source has it, without `--set`.
+    pub fn load_unset(&self) -> Result<Model> {
         let (project, source) = if let Some(path) = &self.project {
             (Project::load(path)?, path.display().to_string())
         } else if let Some(name) = &self.example {
@@ -255,11 +263,17 @@ impl ModelArgs {
         } else {
             bail!("no model: give a project file, --example NAME or --springs PAIRS");
         };
-        let mut design = project.design()?;
-        for (name, v) in parse_assignments(&self.set, "--set")? {
-            design.set_named_input(&name, v).with_context(|| "--set".to_string())?;
+        Ok(Model { unknowns: project.unknowns()?, design: project.design()?, source })
+    }
+}
+
+impl Model {
+    /// Typed values (`--set`), each checked as an input.
+    pub fn set_inputs(&mut self, assignments: &[(String, f64)]) -> Result<()> {
+        for (name, v) in assignments {
+            self.design.set_named_input(name, *v).context("--set")?;
         }
-        Ok(Model { unknowns: project.unknowns()?, design, source })
+        Ok(())
     }
 }
 

@@ -5,25 +5,18 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
+use poise_core::Project;
 use poise_core::limits::{self, Kind};
 use poise_core::subdivision::scheme::{Body, Check, Element, Node, Plan, Scheme, bodies, build_plan, verify};
 use poise_core::subdivision::spec::{
     ClearanceReport, LeafReport, PartReport, SubdivisionReport, SubdivisionSpec, analyse,
 };
-use poise_core::{CoreError, Project};
 use serde::Serialize;
 
 use super::{Names, Report, parse_point, print_report};
 
-fn scheme_name(s: &str) -> Result<&'static str, CoreError> {
-    Scheme::NAMES
-        .into_iter()
-        .find(|n| *n == s)
-        .ok_or_else(|| CoreError::Subdivision(format!("scheme `{s}`: expected one of {}", Scheme::NAMES.join(", "))))
-}
-
 /// The schemes by the core's names.
-const SCHEMES: Names<&'static str> = Names::new(&Scheme::NAMES, |n| n, scheme_name);
+const SCHEMES: Names<&'static str> = Names::new(&Scheme::NAMES, |n| n, Scheme::name_of);
 
 #[derive(Debug, Args)]
 pub struct SubdivideArgs {

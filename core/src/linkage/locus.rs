@@ -86,16 +86,21 @@ pub struct Locus {
     pub notes: Vec<String>,
 }
 
-/// The design with the point at `p` and the followers (and `extra`) solved; `None` when not
-/// solved and verified.
-fn balanced_at(design: &Design, point: [Param; 2], p: [f64; 2], unknowns: &[Param]) -> Option<Design> {
+/// The design with the values `set` (the point's position, and starting values of unknowns)
+/// and `unknowns` solved from there; `None` when not solved and verified.
+fn balanced_with(design: &Design, set: &[(Param, f64)], unknowns: &[Param]) -> Option<Design> {
     let mut d = design.clone();
-    d.set(point[0], p[0]).ok()?;
-    d.set(point[1], p[1]).ok()?;
-    let opts =
-        SolveOptions { guess: unknowns.iter().map(|u| (*u, design.get(*u))).collect(), ..SolveOptions::default() };
+    for (p, v) in set {
+        d.set(*p, *v).ok()?;
+    }
+    let opts = SolveOptions { guess: unknowns.iter().map(|u| (*u, d.get(*u))).collect(), ..SolveOptions::default() };
     let r = d.solve(unknowns, &opts).ok()?;
     (r.status == SolveStatus::Solved).then_some(r.design)
+}
+
+/// The design with the point at `p` and the followers solved.
+fn balanced_at(design: &Design, point: [Param; 2], p: [f64; 2], followers: &[Param]) -> Option<Design> {
+    balanced_with(design, &[(point[0], p[0]), (point[1], p[1])], followers)
 }
 
 /// The locus of `point` with `followers` re-solved, within `radius_m` of its current position.
@@ -154,17 +159,7 @@ pub fn locus(design: &Design, point: LocusPoint, followers: &[Param], radius_m: 
                     let (hold, free) = if dir[0].abs() >= dir[1].abs() { (0, 1) } else { (1, 0) };
                     let mut unknowns = followers.to_vec();
                     unknowns.push(pp[free]);
-                    let mut trial = d.clone();
-                    let _ = trial.set(pp[free], pred[free]);
-                    let solved = {
-                        let mut t = trial.clone();
-                        let _ = t.set(pp[hold], pred[hold]);
-                        let opts = SolveOptions {
-                            guess: unknowns.iter().map(|q| (*q, t.get(*q))).collect(),
-                            ..SolveOptions::default()
-                        };
-                        t.solve(&unknowns, &opts).ok().filter(|r| r.status == SolveStatus::Solved).map(|r| r.design)
-                    };
+                    let solved = balanced_with(&d, &[(pp[hold], pred[hold]), (pp[free], pred[free])], &unknowns);
                     let Some(next) = solved else {
                         notes.push(format!("no balanced design beyond ({:.4}, {:.4}) m", pos[0], pos[1]));
                         break;

@@ -97,21 +97,6 @@ fn exact(v: f64) -> Result<Q> {
     })
 }
 
-/// `p` with variable `v` replaced by the constant `c`.
-fn substitute_const(p: &SPoly, v: usize, c: &Q) -> SPoly {
-    let n = p.vars_count();
-    let mut out = SPoly::zero(n);
-    for (e, k) in p.terms() {
-        let mut e2 = e.clone();
-        let pow = e2[v];
-        e2[v] = 0;
-        let mut t = SPoly::constant(n, k * num_traits::pow(c.clone(), pow as usize));
-        t = t.mul(&SPoly::monomial(n, e2));
-        out = out.add(&t);
-    }
-    out
-}
-
 /// The numerator of `p` with `v = r.num / r.den`: Σ P_k N^k D^(d−k).
 fn substitute_rat(p: &SPoly, v: usize, r: &RatFunc) -> SPoly {
     let d = p.degree_in(v);
@@ -245,7 +230,7 @@ fn eliminate(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)]) ->
         }
         let c = exact(*value)?;
         for e in &mut list {
-            e.poly = substitute_const(&e.poly, v, &c);
+            e.poly = e.poly.substitute(v, &c);
         }
     }
     list.retain(|e| !e.poly.is_zero());

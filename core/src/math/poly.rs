@@ -5,7 +5,6 @@
 //! known parameters and yields a [`NumPoly`] over the unknowns for the numeric solver.
 
 use std::cmp::Ordering;
-use std::fmt::Write;
 
 use crate::math::rational::Rational;
 
@@ -253,38 +252,20 @@ impl Poly {
     /// Formats with the given variable names. `mul` is the product separator (`"*"` for the
     /// machine form, `" "` for the paper form); powers print as `x^2`.
     pub fn format(&self, names: &[String], mul: &str) -> String {
-        if self.terms.is_empty() {
-            return "0".to_string();
-        }
-        let mut s = String::new();
         // Constants print last, as engineers write them.
         let ordered =
             self.terms.iter().filter(|t| !t.0.0.is_empty()).chain(self.terms.iter().filter(|t| t.0.0.is_empty()));
-        for (i, (m, c)) in ordered.enumerate() {
-            let neg = c.numer() < 0;
-            if i == 0 {
-                if neg {
-                    s.push('-');
-                }
-            } else {
-                s.push_str(if neg { " - " } else { " + " });
-            }
-            let a = c.abs();
-            let mut parts: Vec<String> = Vec::new();
-            if a != Rational::ONE || m.0.is_empty() {
-                parts.push(a.to_string());
-            }
-            for &(v, e) in &m.0 {
-                let name = names.get(v as usize).map_or("?", |n| n.as_str());
-                if e == 1 {
-                    parts.push(name.to_string());
-                } else {
-                    parts.push(format!("{name}^{e}"));
-                }
-            }
-            let _ = write!(s, "{}", parts.join(mul));
-        }
-        s
+        write_terms(
+            ordered.map(|(m, c)| {
+                let a = c.abs();
+                let coef = (a != Rational::ONE || m.0.is_empty()).then(|| a.to_string());
+                let factors =
+                    m.0.iter().map(|&(v, e)| (names.get(v as usize).map_or("?", |n| n.as_str()), e)).collect();
+                (c.numer() < 0, coef, factors)
+            }),
+            mul,
+            |name, e| format!("{name}^{e}"),
+        )
     }
 
     /// Substitutes every variable that is not an unknown by its value and returns the
@@ -337,6 +318,37 @@ impl Poly {
         out.starts.push(out.factors.len() as u32);
         out
     }
+}
+
+/// Writes a sum of terms: each its sign, its coefficient (none when 1) and its factors
+/// (name, power), joined by `mul`, powers by `power`; `0` when there are none. Shared by the
+/// design equations' [`Poly`] and the symbolic [`super::symbolic::SPoly`].
+pub(crate) fn write_terms<'a>(
+    terms: impl Iterator<Item = (bool, Option<String>, Vec<(&'a str, u32)>)>,
+    mul: &str,
+    power: impl Fn(&str, u32) -> String,
+) -> String {
+    let mut s = String::new();
+    for (i, (neg, coef, factors)) in terms.enumerate() {
+        if i == 0 {
+            if neg {
+                s.push('-');
+            }
+        } else {
+            s.push_str(if neg { " - " } else { " + " });
+        }
+        let parts: Vec<String> = coef
+            .into_iter()
+            .chain(
+                factors
+                    .into_iter()
+                    .filter(|(_, e)| *e > 0)
+                    .map(|(n, e)| if e == 1 { n.to_string() } else { power(n, e) }),
+            )
+            .collect();
+        s.push_str(&parts.join(mul));
+    }
+    if s.is_empty() { "0".to_string() } else { s }
 }
 
 /// A polynomial with `f64` coefficients over the solver's unknowns, in a flat layout.

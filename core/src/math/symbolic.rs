@@ -11,7 +11,6 @@
 //! is fast and exact.
 
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
@@ -210,6 +209,17 @@ impl SPoly {
         out
     }
 
+    /// The polynomial with variable `v` replaced by the constant `c`.
+    pub fn substitute(&self, v: usize, c: &Q) -> SPoly {
+        let mut out = SPoly::zero(self.n);
+        for (e, k) in &self.terms {
+            let mut e2 = e.clone();
+            let power = std::mem::take(&mut e2[v]);
+            out.add_term(e2, k * num_traits::pow(c.clone(), power as usize));
+        }
+        out
+    }
+
     /// The degree in variable `v`.
     pub fn degree_in(&self, v: usize) -> u32 {
         self.terms.keys().map(|e| e[v]).max().unwrap_or(0)
@@ -335,51 +345,27 @@ impl SPoly {
 
     /// Written for SymPy and Python (`*`, `**`, integers or `p/q`), variables by `names`.
     pub fn to_sympy(&self, names: &[String]) -> String {
-        self.write(names, "*", |name, k| format!("{name}**{k}"), |c| c.to_string())
+        self.write(names, "*", |name, k| format!("{name}**{k}"))
     }
 
     /// Written as an engineer writes it: `·`, superscript powers.
     pub fn to_text(&self, names: &[String]) -> String {
-        self.write(names, "·", |name, k| format!("{name}{}", superscript(k)), |c| c.to_string())
+        self.write(names, "·", |name, k| format!("{name}{}", superscript(k)))
     }
 
-    fn write(
-        &self,
-        names: &[String],
-        mul: &str,
-        power: impl Fn(&str, u32) -> String,
-        coef: impl Fn(&Q) -> String,
-    ) -> String {
-        if self.is_zero() {
-            return "0".into();
-        }
-        let mut s = String::new();
-        for (i, (e, c)) in self.terms.iter().rev().enumerate() {
-            let neg = c.is_negative();
-            if i == 0 {
-                if neg {
-                    s.push('-');
-                }
-            } else {
-                s.push_str(if neg { " - " } else { " + " });
-            }
-            let a = c.abs();
-            let mut parts: Vec<String> = Vec::new();
-            let constant = e.iter().all(|k| *k == 0);
-            if !a.is_one() || constant {
-                parts.push(coef(&a));
-            }
-            for (v, k) in e.iter().enumerate() {
-                let name = names.get(v).map_or("?", |n| n.as_str());
-                match *k {
-                    0 => {}
-                    1 => parts.push(name.to_string()),
-                    k => parts.push(power(name, k)),
-                }
-            }
-            let _ = write!(s, "{}", parts.join(mul));
-        }
-        s
+    fn write(&self, names: &[String], mul: &str, power: impl Fn(&str, u32) -> String) -> String {
+        super::poly::write_terms(
+            self.terms.iter().rev().map(|(e, c)| {
+                let a = c.abs();
+                let constant = e.iter().all(|k| *k == 0);
+                let coef = (!a.is_one() || constant).then(|| a.to_string());
+                let factors =
+                    e.iter().enumerate().map(|(v, k)| (names.get(v).map_or("?", |n| n.as_str()), *k)).collect();
+                (c.is_negative(), coef, factors)
+            }),
+            mul,
+            power,
+        )
     }
 }
 
@@ -490,6 +476,12 @@ fn coprime_in(a: &SPoly, b: &SPoly, v: usize) -> bool {
     false
 }
 
+/// The largest monomial dividing both `a` and `b`.
+fn common_monomial(a: &SPoly, b: &SPoly) -> SPoly {
+    let (ma, mb) = (monomial_content(a), monomial_content(b));
+    SPoly::monomial(a.n, ma.iter().zip(&mb).map(|(x, y)| *x.min(y)).collect())
+}
+
 /// The monomial that divides every term: the smallest exponent of each variable.
 fn monomial_content(p: &SPoly) -> Vec<u32> {
     let mut m: Option<Vec<u32>> = None;
@@ -515,8 +507,7 @@ pub fn gcd(a: &SPoly, b: &SPoly) -> SPoly {
     }
     // A monomial's GCD with anything is the monomial part they share.
     if a.terms.len() == 1 || b.terms.len() == 1 {
-        let (ma, mb) = (monomial_content(a), monomial_content(b));
-        return SPoly::monomial(a.n, ma.iter().zip(&mb).map(|(x, y)| *x.min(y)).collect());
+        return common_monomial(a, b);
     }
     // The common case, coprime, shown cheaply: a common factor must contain a variable both
     // contain, and would survive in the images in that variable.
@@ -567,15 +558,6 @@ pub struct RatFunc {
 }
 
 impl RatFunc {
-    pub fn from_poly(p: SPoly) -> RatFunc {
-        let n = p.n;
-        RatFunc::new(p, SPoly::one(n))
-    }
-
-    pub fn constant(n: usize, c: Q) -> RatFunc {
-        RatFunc::from_poly(SPoly::constant(n, c))
-    }
-
     /// `num / den` reduced; `None` when `den` is zero.
     pub fn try_new(num: SPoly, den: SPoly) -> Option<RatFunc> {
         if den.is_zero() {
@@ -596,8 +578,7 @@ impl RatFunc {
         if num.is_zero() {
             return Some(RatFunc { num, den: SPoly::one(n) });
         }
-        let (ma, mb) = (monomial_content(&num), monomial_content(&den));
-        let m = SPoly::monomial(n, ma.iter().zip(&mb).map(|(x, y)| *x.min(y)).collect());
+        let m = common_monomial(&num, &den);
         let (mut num, mut den) = (num.div_exact(&m)?, den.div_exact(&m)?);
         for c in candidates.iter().filter(|c| !c.is_constant()) {
             while let (Some(a), Some(b)) = (num.div_exact(c), den.div_exact(c)) {
@@ -629,37 +610,6 @@ impl RatFunc {
         let num2 = num.div_exact(&g).unwrap_or_else(|| num.clone());
         let den2 = den.div_exact(&g).unwrap_or(den);
         RatFunc::scaled(num2, den2)
-    }
-
-    pub fn is_zero(&self) -> bool {
-        self.num.is_zero()
-    }
-
-    pub fn add(&self, o: &RatFunc) -> RatFunc {
-        if self.den == o.den {
-            return RatFunc::new(self.num.add(&o.num), self.den.clone());
-        }
-        RatFunc::new(self.num.mul(&o.den).add(&o.num.mul(&self.den)), self.den.mul(&o.den))
-    }
-
-    pub fn neg(&self) -> RatFunc {
-        RatFunc { num: self.num.neg(), den: self.den.clone() }
-    }
-
-    pub fn sub(&self, o: &RatFunc) -> RatFunc {
-        self.add(&o.neg())
-    }
-
-    pub fn mul(&self, o: &RatFunc) -> RatFunc {
-        RatFunc::new(self.num.mul(&o.num), self.den.mul(&o.den))
-    }
-
-    /// `self / o`; `None` when `o` is zero.
-    pub fn div(&self, o: &RatFunc) -> Option<RatFunc> {
-        if o.is_zero() {
-            return None;
-        }
-        Some(RatFunc::new(self.num.mul(&o.den), self.den.mul(&o.num)))
     }
 
     pub fn eval(&self, x: &[f64]) -> f64 {

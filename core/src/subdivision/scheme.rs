@@ -122,21 +122,24 @@ impl Scheme {
         }
     }
 
+    /// A scheme's name as spelt in [`Scheme::NAMES`], or an error listing them.
+    pub fn name_of(name: &str) -> Result<&'static str> {
+        let name = name.trim();
+        Scheme::NAMES.into_iter().find(|n| *n == name).ok_or_else(|| {
+            CoreError::Subdivision(format!("scheme `{name}`: expected one of {}", Scheme::NAMES.join(", ")))
+        })
+    }
+
     /// A scheme by name with its parameters (those it does not use are ignored).
     pub fn from_name(name: &str, ratio: f64, offset: f64, ring: usize, radius: f64) -> Result<Scheme> {
-        Ok(match name.trim() {
+        Ok(match Scheme::name_of(name)? {
             "v" => Scheme::V { ratio, offset, plane_rad: 0.0 },
             "parallel" => Scheme::Parallel { ratio, offset, plane_rad: 0.0 },
             "serial" => Scheme::Serial { ratio },
             "x" => Scheme::X { ratio, offset, far_offset: None, plane_rad: 0.0 },
             "parallel-v" => Scheme::ParallelV { ratio, offset, plane_rad: 0.0 },
-            "hollow" => Scheme::Hollow { ring, radius, p_radius: 0.0 },
-            other => {
-                return Err(CoreError::Subdivision(format!(
-                    "scheme `{other}`: expected one of {}",
-                    Scheme::NAMES.join(", ")
-                )));
-            }
+            // "hollow", the last of the names.
+            _ => Scheme::Hollow { ring, radius, p_radius: 0.0 },
         })
     }
 
