@@ -104,15 +104,19 @@ fn an_underdetermined_solve_has_its_balanced_family() {
     assert!(q2 / q1 > 1.8 && q2 / q1 < 2.2 && q1 > 10.0 * r1, "first order off it: {q1}, {q2}");
 }
 
+/// Example 2, case 4, solved for its unknowns (ax1, B1, B2, k1).
+fn example2_solved() -> Design {
+    let d = poise_core::examples::example("paper1-ex2-case4").unwrap().design().unwrap();
+    let unknowns: Vec<Param> = ["ax1", "bx1", "by1", "bx2", "by2", "k1"].iter().map(|n| n.parse().unwrap()).collect();
+    d.solve(&unknowns, &SolveOptions::default()).unwrap().design
+}
+
 /// Example 2: A1 with k1 (and the springs' other attachments) following lies on the ray through J1 at the paper's angle (eq. 18d/20),
 /// where k1 > 0; B1 with k1 and A1 following is a single point (eq. 19).
 #[test]
 fn loci_of_a1_and_b1_in_example_2() {
     use poise_core::linkage::locus::{LocusKind, LocusPoint, locus};
-    let d = poise_core::examples::example("paper1-ex2-case4").unwrap();
-    let mut d = d.design().unwrap();
-    let unknowns: Vec<Param> = ["ax1", "bx1", "by1", "bx2", "by2", "k1"].iter().map(|n| n.parse().unwrap()).collect();
-    d = d.solve(&unknowns, &SolveOptions::default()).unwrap().design;
+    let d = example2_solved();
     // k1 and the springs' other attachments follow.
     let follow = [Param::K(1), Param::Bx(1), Param::By(1), Param::Bx(2), Param::By(2)];
     let a1 = locus(&d, LocusPoint::A(1), &follow, 0.05).unwrap();
@@ -126,7 +130,144 @@ fn loci_of_a1_and_b1_in_example_2() {
         assert!(cross.abs() < 1e-7, "{p:?} off the ray");
         assert!(p[0] * dir[0] + p[1] * dir[1] > 0.0, "{p:?} on the side where k1 > 0");
     }
+    // The benchmarked curve: 0.3 m each way in 1.5 mm steps, every position on the ray and
+    // balanced by the full energy check.
+    let long = poise_core::linkage::locus::locus_with_step(&d, LocusPoint::A(1), &follow, 0.3, 0.0015).unwrap();
+    println!("benchmarked curve: {} points, {:?}", long.points.len(), long.notes);
+    assert!(long.points.len() >= 200, "{:?}", long.notes);
+    for p in long.points.iter().step_by(10) {
+        assert!((p[0] * dir[1] - p[1] * dir[0]).abs() < 1e-7, "{p:?} off the ray");
+        let mut at = d.clone();
+        at.set(Param::Ax(1), p[0]).unwrap();
+        at.set(Param::Ay(1), p[1]).unwrap();
+        let r = at.solve(&follow, &SolveOptions::default()).unwrap();
+        assert_eq!(r.status, SolveStatus::Solved, "at {p:?}");
+        assert_balanced(&r.design, "a position of the curve");
+    }
+    assert!(long.notes.iter().any(|n| n.contains("k1")), "the J1 end is where k1 changes sign: {:?}", long.notes);
     let b1 = locus(&d, LocusPoint::B(1), &[Param::K(1), Param::Ax(1)], 0.05).unwrap();
     assert_eq!(b1.kind, LocusKind::Point);
     assert_eq!(b1.dimension, 0);
+}
+
+/// Keep-balanced dragging (the tracker behind Alt-drag): a target on the locus is reached, one
+/// off it is projected onto it, a drag across J1 stops where k1 would reach zero; every step is
+/// balanced by the full independent energy check.
+#[test]
+fn keep_balanced_steps_follow_the_locus_and_stop_where_k1_would_vanish() {
+    use poise_core::linkage::locus::LocusPoint;
+    use poise_core::linkage::track::{Stop, Tracker};
+    let d = example2_solved();
+    let follow = [Param::K(1), Param::Bx(1), Param::By(1), Param::Bx(2), Param::By(2)];
+    let t = Tracker::new(&d, LocusPoint::A(1), &follow).unwrap();
+    let (m2, m3, l2, sx2, sy2): (f64, f64, f64, f64, f64) = (2.0, 2.0, 0.3, 0.1, -0.1);
+    let dir = [m2 * sy2, m2 * sx2 + m3 * l2];
+    let n = (dir[0] * dir[0] + dir[1] * dir[1]).sqrt();
+    let u = [dir[0] / n, dir[1] / n];
+    let a1 = [d.get(Param::Ax(1)), d.get(Param::Ay(1))];
+    let r0 = a1[0] * u[0] + a1[1] * u[1];
+    // Along the ray: reached exactly; k1 ∝ 1/|A1|.
+    let on = [u[0] * r0 * 1.5, u[1] * r0 * 1.5];
+    let s = t.step(&d, on).unwrap();
+    assert!(s.reached);
+    assert_balanced(&s.design, "on the ray");
+    assert!((s.design.get(Param::K(1)) * 1.5 - d.get(Param::K(1))).abs() < 1e-6 * d.get(Param::K(1)));
+    // 10 mm off the ray: the nearest point of the ray.
+    let off = [on[0] - 0.01 * u[1], on[1] + 0.01 * u[0]];
+    let s = t.step(&d, off).unwrap();
+    assert!(!s.reached);
+    let p = s.position_m;
+    assert!((p[0] * u[1] - p[1] * u[0]).abs() < 1e-7, "{p:?} off the ray");
+    assert!(((p[0] - on[0]).powi(2) + (p[1] - on[1]).powi(2)).sqrt() < 1e-4, "{p:?} is not the nearest");
+    assert_balanced(&s.design, "projected");
+    // A drag in small steps towards and past J1: it stops before k1 changes sign.
+    let mut cur = d.clone();
+    let mut stopped = None;
+    for i in 1..=40 {
+        let r = r0 * (1.0 - i as f64 / 20.0);
+        match t.step(&cur, [u[0] * r, u[1] * r]) {
+            Ok(s) => cur = s.design,
+            Err(e) => {
+                stopped = Some(e);
+                break;
+            }
+        }
+    }
+    assert!(cur.get(Param::K(1)) > 0.0);
+    assert_balanced(&cur, "before the stop");
+    assert!(matches!(stopped, Some(Stop::StiffnessSign(Param::K(1))) | Some(Stop::NoBalance)), "{stopped:?}");
+}
+
+/// The arm support: A1 of the top spring with the springs' stiffnesses and distal attachments
+/// following lies on ax1 = 0 (as sy2 = ax2 = 0 in K[1,2]a); a drag step is projected there.
+#[test]
+fn keep_balanced_arm_support_a1_stays_on_its_line() {
+    use poise_core::linkage::locus::LocusPoint;
+    use poise_core::linkage::track::Tracker;
+    let d = poise_core::examples::example("arm-support").unwrap().design().unwrap();
+    let follow: Vec<Param> = ["k1", "k2", "bx1", "by1", "bx2", "by2"].iter().map(|n| n.parse().unwrap()).collect();
+    let t = Tracker::new(&d, LocusPoint::A(1), &follow).unwrap();
+    let mut cur = d.clone();
+    for i in 1..=10 {
+        let target = [0.004, 0.09 + 0.002 * i as f64];
+        let s = t.step(&cur, target).unwrap();
+        assert!(!s.reached);
+        assert!(s.position_m[0].abs() < 1e-9, "{:?}", s.position_m);
+        assert!((s.position_m[1] - target[1]).abs() < 1e-6, "{:?}", s.position_m);
+        cur = s.design;
+    }
+    assert_balanced(&cur, "after ten steps");
+    assert!(Tracker::new(&d, LocusPoint::A(1), &[Param::Ax(1)]).is_err());
+    assert!(Tracker::new(&d, LocusPoint::A(1), &[]).is_err());
+}
+
+/// A keep-balanced drag of the arm support's A1 down onto J1 (k1, B1 and k2 following): k1
+/// grows as 1/ay1; the drag never leaves an unbalanced or out-of-range design behind, whatever
+/// the pointer does.
+#[test]
+fn keep_balanced_drag_onto_a_pole_never_leaves_an_unbalanced_design() {
+    use poise_core::linkage::locus::LocusPoint;
+    use poise_core::linkage::track::Tracker;
+    let d = poise_core::examples::example("arm-support").unwrap().design().unwrap();
+    let follow: Vec<Param> = ["k1", "bx1", "by1", "k2"].iter().map(|n| n.parse().unwrap()).collect();
+    let t = Tracker::new(&d, LocusPoint::A(1), &follow).unwrap();
+    let mut cur = d.clone();
+    let mut stops = 0;
+    for ay in [0.08, 0.05, 0.01, 1e-3, 1e-5, 1e-7, 1e-9, 1e-12, 0.0, -1e-9, -0.01] {
+        match t.step(&cur, [0.0, ay]) {
+            Ok(s) => {
+                cur = s.design;
+                assert_balanced(&cur, &format!("at ay1 = {ay}"));
+                assert!(cur.get(Param::K(1)) > 0.0 && cur.get(Param::K(1)) <= 1e9);
+            }
+            Err(_) => stops += 1,
+        }
+    }
+    assert!(stops >= 2, "the pole and the far side stop the drag");
+}
+
+/// The same drag bounded by its start (what the workbench does): it stops before k1 grows past
+/// a hundred times its starting value, and says so.
+#[test]
+fn a_bounded_keep_balanced_drag_stops_before_the_pole() {
+    use poise_core::linkage::locus::LocusPoint;
+    use poise_core::linkage::track::{Stop, Tracker};
+    let d = poise_core::examples::example("arm-support").unwrap().design().unwrap();
+    let follow: Vec<Param> = ["k1", "bx1", "by1", "k2"].iter().map(|n| n.parse().unwrap()).collect();
+    let t = Tracker::new(&d, LocusPoint::A(1), &follow).unwrap();
+    let mut cur = d.clone();
+    let mut last = None;
+    for i in 1..=100 {
+        match t.step_bounded(&cur, [0.0, 0.09 * (1.0 - i as f64 / 100.0)], &d) {
+            Ok(s) => cur = s.design,
+            Err(e) => {
+                last = Some(e);
+                break;
+            }
+        }
+    }
+    assert_eq!(last, Some(Stop::StiffnessGrowth(Param::K(1))));
+    assert!(last.unwrap().to_string().contains("k1 would grow past 100 times"));
+    assert!(cur.get(Param::K(1)) <= 100.0 * d.get(Param::K(1)));
+    assert_balanced(&cur, "where the drag stopped");
 }

@@ -112,3 +112,33 @@ fn an_underdetermined_solve_reports_its_family() {
     let v = json_of(&poise(&["solve", "--example", "paper1-ex2-case4", "--json"]));
     assert!(v.get("family").is_none());
 }
+
+/// `poise locus`: the JSON contract; the arm support's A1 with the springs' other parameters
+/// following lies on ax1 = 0; a bad step or point is refused by name.
+#[test]
+fn locus_json_contract_and_refusals() {
+    let args = ["locus", "--example", "arm-support", "--point", "A1", "--follow", "k1,k2,bx1,by1,bx2,by2"];
+    let out = poise(&[&args[..], &["--radius", "0.05", "--step", "0.001", "--json"]].concat());
+    let v = json_of(&out);
+    assert_eq!(v["point"], "A1");
+    assert_eq!(v["params"], serde_json::json!(["ax1", "ay1"]));
+    assert_eq!(v["kind"], "curve");
+    assert_eq!(v["dimension"], 1);
+    assert!(v["boundary"].is_null());
+    let pts = v["points"].as_array().unwrap();
+    assert!(pts.len() >= 90, "{} points", pts.len());
+    for p in pts {
+        let (x, y) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+        assert!(x.abs() < 1e-9 && (y - 0.09).abs() <= 0.05 + 1e-9, "({x}, {y})");
+    }
+    assert!(v["notes"].as_array().unwrap().iter().all(|n| n.as_str().unwrap().contains("radius")), "{}", v["notes"]);
+    for (bad, says) in [(&["--step", "0"][..], "step"), (&["--radius", "-1"][..], "radius")] {
+        let out = poise(&[&args[..], bad].concat());
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{bad:?}: {err}");
+    }
+    let out = poise(&["locus", "--example", "arm-support", "--point", "Q1", "--follow", "k1"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("`Q1` is not a point"));
+}

@@ -1064,6 +1064,96 @@ fn the_relations_window_shows_the_formulas_and_their_values() {
     assert!((wb.relations.values[i] - bx1).abs() < 1e-9, "{} vs {bx1}", wb.relations.values[i]);
     let mut h = harness(wb, WINDOW, PanelKind::All);
     h.run_ok();
-    h.get_by_label_contains("bx1 = ");
+    // Click the symbol bx1: its value at the design, the design's own value, and its inputs.
+    h.get_by_label("symbol bx1").click();
+    h.run_ok();
+    assert_eq!(h.state().relations.picked, Some(i));
+    h.get_by_label_contains("(the design has bx1 = ");
+    h.get_by_label_contains(": on its relation");
+    h.get_by_label_contains("with m2 = 2.000000");
     snapshot(&mut h, "window_relations");
+}
+
+fn alt_drag(h: &mut egui_kittest::Harness<'static, Workbench>, from: egui::Pos2, to: egui::Pos2) {
+    h.event(egui::Event::ModifiersChanged(Modifiers::ALT));
+    drag(h, from, to);
+    h.event(egui::Event::ModifiersChanged(Modifiers::NONE));
+    h.run_ok();
+}
+
+/// Select A1 of Example 2: its locus (k1 and the springs' other attachments following, the
+/// project's unknowns) is the ray through J1, drawn on the canvas. Alt-drag it off the ray: it
+/// moves along the ray, the followers re-solved every frame, balanced throughout, one undo
+/// step; a follower clicked off makes the locus a point.
+#[test]
+fn the_locus_of_a1_is_drawn_and_alt_drag_keeps_balance_in_one_undo_step() {
+    let mut h = harness(case4(), WINDOW, PanelKind::All);
+    let start = h.state().doc.design().clone();
+    let steps0 = h.state().doc.undo_stack().len();
+    let a1 = screen_of(&h, h.state().live.geometry.springs[0].0);
+    click_at(&mut h, a1);
+    assert_eq!(h.state().view.selection, Selection::Attachment(1, End::A));
+    h.state_mut().locus_wait();
+    h.run_ok();
+    let (kind, link, n) = {
+        let (l, link) = h.state().shown_locus().expect("a locus for A1");
+        (l.kind, link, l.points.len())
+    };
+    assert_eq!(kind, poise_core::linkage::locus::LocusKind::Curve);
+    assert_eq!(link, 1);
+    assert!(n > 20, "{n} positions");
+    assert_eq!(h.state().view.followers, vec![Param::Bx(1), Param::By(1), Param::Bx(2), Param::By(2), Param::K(1)]);
+    h.get_by_label_contains("a curve of");
+    snapshot(&mut h, "window_locus_a1");
+
+    // 40 px along the ray (outwards) and 25 px across it.
+    let (m2, m3, l2, sx2, sy2) = (2.0f64, 2.0f64, 0.3f64, 0.1f64, -0.1f64);
+    let dir = [m2 * sy2, m2 * sx2 + m3 * l2];
+    let len = dir[0].hypot(dir[1]);
+    let u = egui::vec2((dir[0] / len) as f32, -(dir[1] / len) as f32);
+    let to = a1 + u * 40.0 + u.rot90() * 25.0;
+    alt_drag(&mut h, a1, to);
+    let wb = h.state();
+    let d = wb.doc.design();
+    let (ax1, ay1) = (d.get(Param::Ax(1)), d.get(Param::Ay(1)));
+    assert!((ax1 * dir[1] - ay1 * dir[0]).abs() < 1e-9, "A1 ({ax1}, {ay1}) left the ray");
+    assert!(ax1.hypot(ay1) > start.get(Param::Ax(1)).hypot(start.get(Param::Ay(1))), "it moved outwards");
+    assert!(wb.live.balanced(), "{}", wb.message.text);
+    assert!(d.energy_check().balanced);
+    assert_ne!(d.get(Param::K(1)), start.get(Param::K(1)), "k1 followed");
+    assert_eq!(wb.doc.undo_stack().len(), steps0 + 1, "one drag = one undo step");
+    assert!(wb.message.text.contains("A1 stays on its locus"), "{}", wb.message.text);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_ok();
+    assert_eq!(h.state().doc.design(), &start, "undo restores the point and every follower");
+
+    // The same with the toggle (B) instead of Alt; a plain drag then unbalances.
+    h.key_press(Key::B);
+    h.run_ok();
+    assert!(h.state().view.keep_balanced);
+    drag(&mut h, a1, a1 + u * 30.0);
+    assert!(h.state().live.balanced());
+    h.key_press(Key::B);
+    h.run_ok();
+    let a1 = screen_of(&h, h.state().live.geometry.springs[0].0);
+    drag(&mut h, a1, a1 + u.rot90() * 30.0);
+    assert!(!h.state().live.balanced(), "a plain drag off the ray unbalances");
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_ok();
+
+    // Followers chosen with a click: k1 held, A1 can no longer move.
+    h.get_by_label("follower k1").click();
+    h.run_ok();
+    assert!(!h.state().view.followers.contains(&Param::K(1)));
+    h.state_mut().locus_wait();
+    h.run_ok();
+    let kind = h.state().shown_locus().map(|(l, _)| l.kind);
+    assert_eq!(kind, Some(poise_core::linkage::locus::LocusKind::Point));
+    h.get_by_label_contains("A1 cannot move");
+    let before = h.state().doc.design().clone();
+    let a1 = screen_of(&h, h.state().live.geometry.springs[0].0);
+    alt_drag(&mut h, a1, a1 + u * 30.0);
+    let d = h.state().doc.design();
+    assert!((d.get(Param::Ax(1)) - before.get(Param::Ax(1))).abs() < 1e-9, "a point locus holds A1");
+    assert!(h.state().live.balanced());
 }

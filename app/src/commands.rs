@@ -19,6 +19,7 @@ pub enum Command {
     RemoveSelectedSpring,
     GrowFromSpring,
     ShowRelations,
+    ToggleKeepBalanced,
     FitView,
     ToggleAnimate,
     ToggleTheme,
@@ -31,7 +32,7 @@ pub enum Command {
 }
 
 impl Command {
-    pub const ALL: [Command; 23] = [
+    pub const ALL: [Command; 24] = [
         Command::New,
         Command::Open,
         Command::Save,
@@ -46,6 +47,7 @@ impl Command {
         Command::RemoveSelectedSpring,
         Command::GrowFromSpring,
         Command::ShowRelations,
+        Command::ToggleKeepBalanced,
         Command::FitView,
         Command::ToggleAnimate,
         Command::ToggleTheme,
@@ -73,6 +75,7 @@ impl Command {
             Command::RemoveSelectedSpring => "Remove selected spring",
             Command::GrowFromSpring => "Grow from selected spring",
             Command::ShowRelations => "Relations…",
+            Command::ToggleKeepBalanced => "Keep balanced",
             Command::FitView => "Fit to view",
             Command::ToggleAnimate => "Animate",
             Command::ToggleTheme => "Dark / light theme",
@@ -100,6 +103,9 @@ impl Command {
             Command::AddSpring => "Add a zero-free-length spring between two links",
             Command::RemoveSelectedSpring => "Remove the selected spring",
             Command::ShowRelations => "The unknowns as formulas in the other parameters (exact elimination)",
+            Command::ToggleKeepBalanced => {
+                "Dragging a point keeps the design balanced: its followers are re-solved every frame, and where no balanced position exists the point stays on its locus"
+            }
             Command::GrowFromSpring => {
                 "Replace the selected spring (from the world to the last link's distal joint) by a new balanced link and two springs"
             }
@@ -132,6 +138,7 @@ impl Command {
             Command::RemoveSelectedSpring => Some(KeyboardShortcut::new(Modifiers::NONE, Key::Delete)),
             Command::GrowFromSpring => None,
             Command::ShowRelations => None,
+            Command::ToggleKeepBalanced => Some(KeyboardShortcut::new(Modifiers::NONE, Key::B)),
             Command::FitView => Some(KeyboardShortcut::new(Modifiers::NONE, Key::F)),
             Command::ToggleAnimate => Some(KeyboardShortcut::new(Modifiers::NONE, Key::A)),
             Command::ToggleTheme => None,

@@ -27,6 +27,17 @@ pub enum Selection {
 }
 
 impl Selection {
+    /// The point a locus or a keep-balanced drag is about: an attachment or a centre of mass.
+    pub fn point(self) -> Option<poise_core::linkage::locus::LocusPoint> {
+        use poise_core::linkage::locus::LocusPoint;
+        match self {
+            Selection::Attachment(j, End::A) => Some(LocusPoint::A(j)),
+            Selection::Attachment(j, End::B) => Some(LocusPoint::B(j)),
+            Selection::Com(u) => Some(LocusPoint::S(u)),
+            _ => None,
+        }
+    }
+
     /// The spring the selection belongs to.
     pub fn spring(self) -> Option<usize> {
         match self {
@@ -179,6 +190,13 @@ pub struct ViewState {
     pub add_spring: Option<(usize, usize)>,
     /// Where the editor canvas was last drawn (screen points).
     pub editor_rect: Option<egui::Rect>,
+    /// Dragging a point keeps the design balanced, its followers re-solved every frame (also
+    /// while Alt is held).
+    pub keep_balanced: bool,
+    /// The parameters re-solved as the selected point moves (its locus, keep-balanced drags),
+    /// and the point they were chosen for (another point starts from the document's unknowns).
+    pub followers: Vec<poise_core::Param>,
+    pub followers_for: Option<poise_core::linkage::locus::LocusPoint>,
 }
 
 impl ViewState {
@@ -198,6 +216,9 @@ impl ViewState {
             show_about: false,
             add_spring: None,
             editor_rect: None,
+            keep_balanced: false,
+            followers: Vec::new(),
+            followers_for: None,
         }
     }
 

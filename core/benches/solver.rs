@@ -80,7 +80,9 @@ fn long_chains(c: &mut Criterion) {
 /// by the energy check.
 fn design_space(c: &mut Criterion) {
     use poise_core::linkage::grow::{NewLink, grow};
+    use poise_core::linkage::locus::LocusPoint;
     use poise_core::linkage::relations::relations;
+    use poise_core::linkage::track::Tracker;
     let d = examples::example("paper1-ex2-case4").expect("bundled and valid").design().expect("bundled and valid");
     let eqs = DesignEquations::derive(d.linkage());
     let unknowns: Vec<Param> = ["ax1", "bx1", "by1", "bx2", "by2", "k1"]
@@ -116,11 +118,31 @@ fn design_space(c: &mut Criterion) {
     let follow = [Param::K(1), Param::Bx(1), Param::By(1), Param::Bx(2), Param::By(2)];
     g.bench_function("locus_curve/paper1-ex2-A1", |b| {
         b.iter(|| {
-            let l =
-                poise_core::linkage::locus::locus(&solved, poise_core::linkage::locus::LocusPoint::A(1), &follow, 0.2)
-                    .expect("a curve");
-            assert!(l.points.len() > 100);
+            let l = poise_core::linkage::locus::locus_with_step(&solved, LocusPoint::A(1), &follow, 0.3, 0.0015)
+                .expect("a curve");
+            assert!(l.points.len() >= 200, "{} points: {:?}", l.points.len(), l.notes);
             l
+        })
+    });
+    // One keep-balanced drag step of the arm support: A1 moved by a millimetre-sized frame step
+    // along its locus with the springs' other parameters following, warm-started from the last
+    // frame's design, verified (equations and the energy check).
+    let arm = examples::example("arm-support").expect("bundled").design().expect("bundled and valid");
+    let follow: Vec<Param> = ["k1", "k2", "bx1", "by1", "bx2", "by2"]
+        .iter()
+        .map(|n| arm.linkage().parse_param(n).expect("bundled and valid"))
+        .collect();
+    let tracker = Tracker::new(&arm, LocusPoint::A(1), &follow).expect("valid followers");
+    let a1 = [arm.get(Param::Ax(1)), arm.get(Param::Ay(1))];
+    let mut frame = 0usize;
+    g.bench_function("keep_balanced_step/arm-support-A1", |b| {
+        b.iter(|| {
+            frame = (frame + 1) % 20;
+            // Off the locus in x (the pointer is never exactly on it): the step projects.
+            let target = [a1[0] + 0.001, a1[1] + 0.0005 * frame as f64];
+            let s = tracker.step(black_box(&arm), target).expect("balanced");
+            assert!(s.position_m[1].is_finite());
+            s
         })
     });
     g.finish();

@@ -496,6 +496,9 @@ pub struct LocusArgs {
     /// How far from its position the point is followed (m).
     #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
     radius: f64,
+    /// The step along a curve (m); a hundredth of the radius unless given.
+    #[arg(long, allow_negative_numbers = true)]
+    step: Option<f64>,
     #[arg(long)]
     json: bool,
 }
@@ -535,7 +538,8 @@ impl LocusArgs {
         let point: poise_core::linkage::locus::LocusPoint = self.point.parse().context("--point")?;
         let follow: Vec<Param> =
             self.follow.iter().map(|n| m.design.linkage().parse_param(n).context("--follow")).collect::<Result<_>>()?;
-        let locus = poise_core::linkage::locus::locus(&m.design, point, &follow, self.radius)?;
+        let step = self.step.unwrap_or(self.radius / 100.0);
+        let locus = poise_core::linkage::locus::locus_with_step(&m.design, point, &follow, self.radius, step)?;
         print_report(&LocusOutput { locus }, self.json)?;
         Ok(0)
     }

@@ -3,10 +3,11 @@
 
 use egui::{Align2, Color32, CursorIcon, FontId, Pos2, Rect, Sense, Shape, Stroke, Vec2};
 use poise_core::Param;
+use poise_core::linkage::locus::{LocusKind, LocusPoint};
 
 use crate::document::Document;
 use crate::live::LiveAnalysis;
-use crate::panels::{BAD, OUT_OF_RANGE, SELECT, SPRING, capsule, leaf_flag, nice_step};
+use crate::panels::{BAD, LOCUS, OUT_OF_RANGE, SELECT, SPRING, capsule, leaf_flag, nice_step};
 use crate::prefs::Preferences;
 use crate::sublive::SubScene;
 use crate::view::{End, Handle, Selection, ViewState};
@@ -20,6 +21,8 @@ pub struct EditorPanel<'a> {
     pub prefs: &'a Preferences,
     /// Subdivided springs at the current pose: drawn as their physical springs.
     pub subdivisions: &'a [SubScene],
+    /// The selected point's locus (in the coordinates of the link given) to draw.
+    pub locus: Option<(&'a poise_core::linkage::locus::Locus, usize)>,
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -289,6 +292,10 @@ impl EditorPanel<'_> {
         nearest(points).or_else(|| nearest(bodies.collect())).or_else(|| nearest(springs.collect()))
     }
 
+    fn keep_hint(&self) -> &'static str {
+        if self.view.keep_balanced { "kept balanced (B turns off)" } else { "Alt-drag keeps it balanced" }
+    }
+
     fn snap(&self, local: [f64; 2], snapping: bool) -> [f64; 2] {
         if !snapping {
             return local;
@@ -311,7 +318,7 @@ impl EditorPanel<'_> {
                 self.view.canvas.zoom(rect, p, factor);
             }
         }
-        let (shift, space) = ui.input(|i| (i.modifiers.shift, i.key_down(egui::Key::Space)));
+        let (shift, alt, space) = ui.input(|i| (i.modifiers.shift, i.modifiers.alt, i.key_down(egui::Key::Space)));
         if response.drag_started() {
             let pan = response.dragged_by(egui::PointerButton::Middle) || space;
             // Grab what was under the pointer when the button went down, not where it is now.
@@ -326,20 +333,21 @@ impl EditorPanel<'_> {
             let linkage = self.doc.design().linkage();
             match h {
                 Handle::Background | Handle::Spring(_) => self.view.canvas.pan(response.drag_delta()),
-                Handle::Attachment(j, end) => {
-                    let s = linkage.springs()[j - 1];
-                    let (link, px, py) = match end {
-                        End::A => (s.from, Param::Ax(j), Param::Ay(j)),
-                        End::B => (s.to, Param::Bx(j), Param::By(j)),
+                Handle::Attachment(..) | Handle::Com(_) => {
+                    let (point, link) = match h {
+                        Handle::Attachment(j, End::A) => (LocusPoint::A(j), linkage.springs()[j - 1].from),
+                        Handle::Attachment(j, End::B) => (LocusPoint::B(j), linkage.springs()[j - 1].to),
+                        Handle::Com(u) => (LocusPoint::S(u), u),
+                        _ => unreachable!("matched above"),
                     };
                     let l = self.snap(scene.to_local(link, w), shift);
-                    self.actions.push(Action::Preview(px, l[0]));
-                    self.actions.push(Action::Preview(py, l[1]));
-                }
-                Handle::Com(u) => {
-                    let l = self.snap(scene.to_local(u, w), shift);
-                    self.actions.push(Action::Preview(Param::Sx(u), l[0]));
-                    self.actions.push(Action::Preview(Param::Sy(u), l[1]));
+                    if self.view.keep_balanced || alt {
+                        self.actions.push(Action::DragBalanced(point, l));
+                    } else {
+                        let [px, py] = point.params();
+                        self.actions.push(Action::Preview(px, l[0]));
+                        self.actions.push(Action::Preview(py, l[1]));
+                    }
                 }
                 Handle::LinkEnd(u) => {
                     let l = self.snap(scene.to_local(u, w), shift);
@@ -401,9 +409,15 @@ impl EditorPanel<'_> {
         // The overlays' texts keep their places; every other label avoids them.
         let mut labels = Labels::new(rect);
         let hint = match self.view.dragging.or(self.view.hovered) {
-            Some(Handle::Attachment(j, End::A)) => format!("A{j}: drag to move (ax{j}, ay{j}); Shift snaps"),
-            Some(Handle::Attachment(j, End::B)) => format!("B{j}: drag to move (bx{j}, by{j}); Shift snaps"),
-            Some(Handle::Com(u)) => format!("centre of mass of link {u}: drag to move (sx{u}, sy{u})"),
+            Some(Handle::Attachment(j, End::A)) => {
+                format!("A{j}: drag to move (ax{j}, ay{j}); Shift snaps; {keep}", keep = self.keep_hint())
+            }
+            Some(Handle::Attachment(j, End::B)) => {
+                format!("B{j}: drag to move (bx{j}, by{j}); Shift snaps; {keep}", keep = self.keep_hint())
+            }
+            Some(Handle::Com(u)) => {
+                format!("centre of mass of link {u}: drag to move (sx{u}, sy{u}); {keep}", keep = self.keep_hint())
+            }
             Some(Handle::LinkEnd(u)) => format!("end of link {u}: drag to change L{u}"),
             Some(Handle::LinkBody(u)) => format!("link {u}: drag to rotate it about its joint (pose only)"),
             Some(Handle::Spring(j)) => format!("spring {j}: click to select"),
@@ -610,6 +624,39 @@ impl EditorPanel<'_> {
                 small.clone(),
                 ink,
             );
+        }
+
+        // The selected point's locus: where it may be while balance holds.
+        if let Some((locus, link)) = self.locus {
+            let (o, e) = scene.frame(link);
+            let world = |p: &[f64; 2]| s(add(o, add(scale(e, p[0]), scale([-e[1], e[0]], p[1]))));
+            let color = LOCUS;
+            match locus.kind {
+                LocusKind::Point => {
+                    if let Some(p) = locus.points.first() {
+                        painter.circle_stroke(world(p), 12.0, Stroke::new(2.0, color));
+                    }
+                }
+                LocusKind::Curve => {
+                    let pts: Vec<Pos2> = locus.points.iter().map(world).collect();
+                    painter.add(Shape::dashed_line(&pts, Stroke::new(2.5, color), 8.0, 5.0));
+                }
+                LocusKind::Region => {
+                    let fill = color.gamma_multiply(0.25);
+                    for p in &locus.points {
+                        painter.circle_filled(world(p), 3.0, fill);
+                    }
+                    for p in locus.boundary.iter().flatten() {
+                        painter.circle_filled(world(p), 2.0, color);
+                    }
+                }
+            }
+            // Labelled in the middle of its part in view.
+            let seen: Vec<Pos2> = locus.points.iter().map(world).filter(|p| rect.shrink(20.0).contains(*p)).collect();
+            if let Some(p) = seen.get(seen.len() / 2) {
+                let text = format!("locus of {}", locus.point);
+                labels.place(&painter, *p, Vec2::new(8.0, 8.0), Align2::LEFT_TOP, text, small.clone(), color);
+            }
         }
 
         // Attachment points with their labels.

@@ -49,6 +49,12 @@ impl MenuBar<'_> {
                 self.item(ui, Command::RemoveSelectedSpring, self.wb.view.selection.spring().is_some());
                 self.item(ui, Command::GrowFromSpring, self.wb.view.selection.spring().is_some());
                 self.item(ui, Command::ShowRelations, true);
+                let mut keep = self.wb.view.keep_balanced;
+                let cmd = Command::ToggleKeepBalanced;
+                let tip = format!("{} ({})", cmd.tooltip(), cmd.shortcut_text(ui.ctx()));
+                if ui.checkbox(&mut keep, cmd.label()).on_hover_text(tip).changed() {
+                    self.actions.push(Action::Command(cmd));
+                }
             });
             ui.menu_button("View", |ui| {
                 for cmd in Command::VIEWS {

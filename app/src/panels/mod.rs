@@ -9,6 +9,7 @@ pub mod energy;
 pub mod equations;
 pub mod files;
 pub mod inspector;
+pub mod locus;
 pub mod measurements;
 pub mod menu;
 pub mod parameters;
@@ -33,6 +34,8 @@ pub const BAD: Color32 = Color32::from_rgb(215, 50, 45);
 pub const OUT_OF_RANGE: Color32 = Color32::from_rgb(150, 60, 200);
 /// Springs and their attachments.
 pub const SPRING: Color32 = Color32::from_rgb(230, 140, 30);
+/// Where a point may move while the design stays balanced (its locus).
+pub const LOCUS: Color32 = Color32::from_rgb(0, 150, 140);
 /// The highlight of what is selected.
 pub const SELECT: Color32 = Color32::from_rgb(250, 200, 0);
 

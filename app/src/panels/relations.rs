@@ -13,7 +13,12 @@ pub struct RelationsView {
     /// document revision `values_revision`).
     pub result: Option<(Vec<String>, Result<Relations, String>)>,
     pub values: Vec<f64>,
+    /// Per relation: the design's current value of its unknown, and of each symbol it depends on.
+    pub current: Vec<f64>,
+    pub inputs: Vec<Vec<(String, f64)>>,
     pub values_revision: u64,
+    /// The relation whose symbol was clicked: its inputs shown.
+    pub picked: Option<usize>,
 }
 
 #[derive(Debug)]
@@ -87,12 +92,49 @@ impl RelationsWindow<'_> {
                 for (i, rel) in r.relations.iter().enumerate() {
                     let value = self.view.values.get(i).copied().unwrap_or(f64::NAN);
                     let shown = if value.is_finite() { format!("{value:.6}") } else { "undefined".into() };
-                    ui.label(egui::RichText::new(&rel.text).monospace()).on_hover_text(format!(
-                        "{} = {shown} at the current design; depends on {}",
-                        rel.unknown,
-                        rel.depends_on.join(", ")
-                    ));
-                    ui.label(egui::RichText::new(format!("    = {shown} at the current design")).small());
+                    let picked = self.view.picked == Some(i);
+                    ui.horizontal_wrapped(|ui| {
+                        let symbol =
+                            ui.selectable_label(picked, egui::RichText::new(&rel.unknown).monospace().strong());
+                        symbol.widget_info(|| {
+                            let label = format!("symbol {}", rel.unknown);
+                            egui::WidgetInfo::selected(egui::Role::Button, true, picked, label)
+                        });
+                        let symbol =
+                            symbol.on_hover_text(format!("{}: click for its value at the current design", rel.unknown));
+                        if symbol.clicked() {
+                            self.actions.push(Action::PickRelation(if picked { None } else { Some(i) }));
+                        }
+                        let body = rel.text.split_once('=').map_or(rel.text.as_str(), |(_, r)| r.trim());
+                        ui.label(egui::RichText::new(format!("= {body}")).monospace()).on_hover_text(format!(
+                            "{} = {shown} at the current design; depends on {}",
+                            rel.unknown,
+                            rel.depends_on.join(", ")
+                        ));
+                    });
+                    if picked {
+                        let now = self.view.current.get(i).copied().unwrap_or(f64::NAN);
+                        ui.label(
+                            egui::RichText::new(format!(
+                                "    = {shown} at the current design (the design has {} = {now:.6}{})",
+                                rel.unknown,
+                                if value.is_finite()
+                                    && (value - now).abs() <= 1e-9 * value.abs().max(now.abs()).max(1e-12)
+                                {
+                                    ": on its relation"
+                                } else {
+                                    ": not on its relation"
+                                }
+                            ))
+                            .small(),
+                        );
+                        if let Some(inputs) = self.view.inputs.get(i) {
+                            let list: Vec<String> = inputs.iter().map(|(n, v)| format!("{n} = {v:.6}")).collect();
+                            ui.label(egui::RichText::new(format!("    with {}", list.join(", "))).small().weak());
+                        }
+                    } else {
+                        ui.label(egui::RichText::new(format!("    = {shown} at the current design")).small());
+                    }
                 }
                 if !r.conditions.is_empty() {
                     ui.label(egui::RichText::new(format!("where {}", r.conditions.join(", "))).small());

@@ -59,6 +59,14 @@ impl Workbench {
                 None => self.info("Select a spring first (from the world to the last link's distal joint)"),
             },
             Command::ShowRelations => self.relations.open = !self.relations.open,
+            Command::ToggleKeepBalanced => {
+                self.view.keep_balanced = !self.view.keep_balanced;
+                self.info(if self.view.keep_balanced {
+                    "Keep balanced: dragging a point re-solves its followers (see the inspector)"
+                } else {
+                    "Keep balanced off: dragging a point changes only the point (hold Alt to keep balance)"
+                });
+            }
             Command::FitView => self.view.canvas.fit_pending = true,
             Command::ToggleAnimate => {
                 self.view.animate = !self.view.animate;
@@ -187,6 +195,9 @@ impl Workbench {
             }
             Action::ShowRelations(open) => self.relations.open = open,
             Action::ComputeRelations => self.start_relations(),
+            Action::ToggleFollower(p) => self.toggle_follower(p),
+            Action::DragBalanced(point, target) => self.drag_balanced(point, target),
+            Action::PickRelation(i) => self.relations.picked = i,
             Action::CloseWindow(about) => {
                 if about {
                     self.view.show_about = false;
@@ -242,6 +253,7 @@ impl Workbench {
         self.relations_job = None;
         let names: Vec<String> = self.doc.unknowns().iter().map(|p| p.to_string()).collect();
         self.relations.result = Some((names, r));
+        self.relations.picked = None;
         self.relations.values_revision = 0;
         self.refresh_relation_values();
     }
@@ -264,9 +276,15 @@ impl Workbench {
             return;
         }
         self.relations.values_revision = self.doc.revision();
-        self.relations.values = match &self.relations.result {
-            Some((_, Ok(r))) => r.relations.iter().map(|rel| rel.value_at(self.doc.design().values())).collect(),
-            _ => Vec::new(),
+        let d = self.doc.design();
+        let named = |n: &str| d.linkage().parse_param(n).ok().map(|p| d.get(p)).unwrap_or(f64::NAN);
+        let rels = match &self.relations.result {
+            Some((_, Ok(r))) => r.relations.as_slice(),
+            _ => &[],
         };
+        self.relations.values = rels.iter().map(|rel| rel.value_at(d.values())).collect();
+        self.relations.current = rels.iter().map(|rel| named(&rel.unknown)).collect();
+        self.relations.inputs =
+            rels.iter().map(|rel| rel.depends_on.iter().map(|n| (n.clone(), named(n))).collect()).collect();
     }
 }

@@ -12,6 +12,7 @@ impl Workbench {
         self.poll_band_job();
         self.poll_rig_job();
         self.poll_relations();
+        self.update_locus();
         for cmd in Command::from_input(&ctx) {
             self.run(cmd);
         }
@@ -65,6 +66,18 @@ impl Workbench {
                             actions: &mut actions,
                         }
                         .ui(ui);
+                        if let Some(point) = self.selected_point() {
+                            ui.separator();
+                            panels::locus::LocusSection {
+                                point,
+                                candidates: self.follower_candidates(point),
+                                followers: &self.view.followers,
+                                keep_balanced: self.view.keep_balanced,
+                                view: &self.locus,
+                                actions: &mut actions,
+                            }
+                            .ui(ui);
+                        }
                     });
                 });
         }
@@ -194,7 +207,10 @@ impl Workbench {
     }
 
     pub(super) fn editor_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        let point = self.view.selection.point();
+        let locus = point.and_then(|p| Some((self.locus.shown_for(p)?, p.link(self.doc.design().linkage())?)));
         panels::editor::EditorPanel {
+            locus,
             doc: &self.doc,
             live: &self.live,
             view: &mut self.view,
@@ -272,7 +288,11 @@ impl Workbench {
         if !held {
             self.doc.end_form_drag();
         }
-        let busy = self.solve_job.is_some() || self.band_job.is_some() || self.rig_job.is_some();
+        let busy = self.solve_job.is_some()
+            || self.band_job.is_some()
+            || self.rig_job.is_some()
+            || self.locus_job.is_some()
+            || self.relations_job.is_some();
         if busy || self.sub_live.progress().is_some() {
             ctx.request_repaint_after(std::time::Duration::from_millis(16));
         }

@@ -5,6 +5,7 @@ mod actions;
 mod bands;
 mod files;
 mod layout;
+mod locus;
 mod measure;
 mod solve;
 mod subdivision;
@@ -75,6 +76,12 @@ pub enum Action {
     ShowRelations(bool),
     /// Eliminate the document's unknowns (on a worker thread).
     ComputeRelations,
+    /// Add or remove a follower of the selected point.
+    ToggleFollower(Param),
+    /// A keep-balanced drag's frame: the point towards a position (m, its link's coordinates).
+    DragBalanced(poise_core::linkage::locus::LocusPoint, [f64; 2]),
+    /// Show (`Some`) or hide a relation's inputs in the Relations window.
+    PickRelation(Option<usize>),
 }
 
 /// The answers to "save changes?".
@@ -221,6 +228,14 @@ pub struct Workbench {
     pub relations: crate::panels::relations::RelationsView,
     /// An elimination on a worker thread (it may take up to the core's time budget).
     relations_job: Option<Job<poise_core::linkage::relations::Relations>>,
+    /// The selected point's locus, drawn on the canvas.
+    pub locus: crate::panels::locus::LocusView,
+    /// The locus on a worker thread.
+    locus_job: Option<Job<poise_core::linkage::locus::Locus>>,
+    /// The keep-balanced drag's prepared equations (for a point, its followers and the linkage).
+    tracker: Option<poise_core::linkage::track::Tracker>,
+    /// The design when the current keep-balanced drag began.
+    drag_start: Option<Design>,
     /// A rig import for the Measurements tab, beside any band job.
     rig_job: Option<Job<poise_core::io::import::Table>>,
     pub arm_view: crate::panels::arm::ArmView,
@@ -254,6 +269,10 @@ impl Workbench {
             rig_job: None,
             relations: Default::default(),
             relations_job: None,
+            locus: Default::default(),
+            locus_job: None,
+            tracker: None,
+            drag_start: None,
             arm_view: Default::default(),
             measure: Default::default(),
             sub_view: Default::default(),

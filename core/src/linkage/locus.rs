@@ -15,7 +15,14 @@ use crate::error::{CoreError, Result};
 use crate::linkage::model::Design;
 use crate::linkage::param::Param;
 use crate::linkage::solve::{SolveOptions, SolveStatus, family};
-use crate::linkage::stiffness::DesignEquations;
+use crate::linkage::track::Tracker;
+
+/// A curve ends where a stiffness follower grows past this multiple of its starting value
+/// (towards a point where it would be infinite).
+pub const STIFFNESS_GROWTH: f64 = 100.0;
+
+/// Most steps from the start to the radius along a curve.
+pub const MAX_CURVE_STEPS: usize = 5000;
 
 /// Which point: a spring's attachment or a centre of mass.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -34,6 +41,15 @@ impl LocusPoint {
             LocusPoint::A(j) => [Param::Ax(j), Param::Ay(j)],
             LocusPoint::B(j) => [Param::Bx(j), Param::By(j)],
             LocusPoint::S(u) => [Param::Sx(u), Param::Sy(u)],
+        }
+    }
+
+    /// The link whose coordinates the point is given in; `None` when not in `linkage`.
+    pub fn link(self, linkage: &crate::linkage::model::Linkage) -> Option<usize> {
+        match self {
+            LocusPoint::A(j) => linkage.springs().get(j.checked_sub(1)?).map(|s| s.from),
+            LocusPoint::B(j) => linkage.springs().get(j.checked_sub(1)?).map(|s| s.to),
+            LocusPoint::S(u) => (u >= 2 && u <= linkage.links()).then_some(u),
         }
     }
 
@@ -95,7 +111,11 @@ fn balanced_with(design: &Design, set: &[(Param, f64)], unknowns: &[Param]) -> O
     }
     let opts = SolveOptions { guess: unknowns.iter().map(|u| (*u, d.get(*u))).collect(), ..SolveOptions::default() };
     let r = d.solve(unknowns, &opts).ok()?;
-    (r.status == SolveStatus::Solved).then_some(r.design)
+    let balanced = r.status == SolveStatus::Solved
+        || (r.status == SolveStatus::Underdetermined
+            && r.energy.balanced
+            && r.max_relative_residual <= opts.residual_rel_tol);
+    balanced.then_some(r.design)
 }
 
 /// The design with the point at `p` and the followers solved.
@@ -103,8 +123,20 @@ fn balanced_at(design: &Design, point: [Param; 2], p: [f64; 2], followers: &[Par
     balanced_with(design, &[(point[0], p[0]), (point[1], p[1])], followers)
 }
 
-/// The locus of `point` with `followers` re-solved, within `radius_m` of its current position.
+/// The locus of `point` with `followers` re-solved, within `radius_m` of its current position,
+/// a curve traced in steps of a hundredth of the radius.
 pub fn locus(design: &Design, point: LocusPoint, followers: &[Param], radius_m: f64) -> Result<Locus> {
+    locus_with_step(design, point, followers, radius_m, radius_m / 100.0)
+}
+
+/// [`locus`] with a curve traced in steps of `step_m` (at most [`MAX_CURVE_STEPS`] each way).
+pub fn locus_with_step(
+    design: &Design,
+    point: LocusPoint,
+    followers: &[Param],
+    radius_m: f64,
+    step_m: f64,
+) -> Result<Locus> {
     let linkage = design.linkage();
     let pp = point.params();
     for p in pp.iter().chain(followers) {
@@ -116,8 +148,14 @@ pub fn locus(design: &Design, point: LocusPoint, followers: &[Param], radius_m: 
     if !(radius_m.is_finite() && radius_m > 0.0 && radius_m <= 1e3) {
         return Err(CoreError::Locus(format!("the radius must be 0 to 1000 m, got {radius_m}")));
     }
+    if !(step_m.is_finite() && step_m > 0.0 && step_m <= radius_m && radius_m / step_m <= MAX_CURVE_STEPS as f64) {
+        return Err(CoreError::Locus(format!(
+            "the step must be above 0 and at most the radius, with at most {MAX_CURVE_STEPS} steps to it; got {step_m} m for a radius of {radius_m} m"
+        )));
+    }
     let start = [design.get(pp[0]), design.get(pp[1])];
-    let Some(base) = balanced_at(design, pp, start, followers) else {
+    let tracker = Tracker::new(design, point, followers)?;
+    let Some(base) = tracker.hold(design, start).or_else(|| balanced_at(design, pp, start, followers)) else {
         return Err(CoreError::Locus(format!(
             "no balanced design with {} where it is and {} solved: choose other followers",
             point.name(),
@@ -126,8 +164,7 @@ pub fn locus(design: &Design, point: LocusPoint, followers: &[Param], radius_m: 
     };
     let mut all: Vec<Param> = pp.to_vec();
     all.extend_from_slice(followers);
-    let eqs = DesignEquations::derive(linkage);
-    let fam = family(&eqs, &base, &all, &[]);
+    let fam = family(tracker.equations(), &base, &all, &[]);
     // The family projected onto the point's two parameters.
     let proj: Vec<[f64; 2]> = fam.tangent.iter().map(|t| [t[&pp[0].to_string()], t[&pp[1].to_string()]]).collect();
     let m = nalgebra::DMatrix::from_fn(2, proj.len().max(1), |r, c| proj.get(c).map_or(0.0, |v| v[r]));
@@ -141,12 +178,13 @@ pub fn locus(design: &Design, point: LocusPoint, followers: &[Param], radius_m: 
         0 => (LocusKind::Point, vec![start], None),
         1 => {
             let u = sv.u.as_ref().map_or([1.0, 0.0], |u| [u[(0, 0)], u[(1, 0)]]);
-            let h = radius_m / 100.0;
+            let h = step_m;
+            let max_steps = (2.0 * radius_m / h).ceil() as usize;
             let mut pts = vec![start];
             for sign in [1.0, -1.0] {
                 let (mut pos, mut d, mut dir) = (start, base.clone(), [sign * u[0], sign * u[1]]);
                 let mut trail = Vec::new();
-                for _ in 0..200 {
+                for _ in 0..max_steps {
                     let pred = [pos[0] + h * dir[0], pos[1] + h * dir[1]];
                     if ((pred[0] - start[0]).powi(2) + (pred[1] - start[1]).powi(2)).sqrt() > radius_m {
                         notes.push(format!(
@@ -155,11 +193,14 @@ pub fn locus(design: &Design, point: LocusPoint, followers: &[Param], radius_m: 
                         ));
                         break;
                     }
-                    // Corrector: the coordinate that moves more is held, the other solved.
-                    let (hold, free) = if dir[0].abs() >= dir[1].abs() { (0, 1) } else { (1, 0) };
-                    let mut unknowns = followers.to_vec();
-                    unknowns.push(pp[free]);
-                    let solved = balanced_with(&d, &[(pp[hold], pred[hold]), (pp[free], pred[free])], &unknowns);
+                    // Corrector: the nearest balanced position to the prediction (warm Newton);
+                    // failing that, the coordinate that moves more held and the other solved.
+                    let solved = tracker.project(&d, pred).or_else(|| {
+                        let (hold, free) = if dir[0].abs() >= dir[1].abs() { (0, 1) } else { (1, 0) };
+                        let mut unknowns = followers.to_vec();
+                        unknowns.push(pp[free]);
+                        balanced_with(&d, &[(pp[hold], pred[hold]), (pp[free], pred[free])], &unknowns)
+                    });
                     let Some(next) = solved else {
                         notes.push(format!("no balanced design beyond ({:.4}, {:.4}) m", pos[0], pos[1]));
                         break;
@@ -168,10 +209,23 @@ pub fn locus(design: &Design, point: LocusPoint, followers: &[Param], radius_m: 
                         notes.push(format!("{k} changes sign near ({:.4}, {:.4}) m", pos[0], pos[1]));
                         break;
                     }
+                    if let Some(k) = stiffness.iter().find(|k| next.get(**k) > STIFFNESS_GROWTH * base.get(**k).abs()) {
+                        notes.push(format!(
+                            "{k} grows past {STIFFNESS_GROWTH} times its value near ({:.4}, {:.4}) m",
+                            pos[0], pos[1]
+                        ));
+                        break;
+                    }
                     let np = [next.get(pp[0]), next.get(pp[1])];
                     let step = [np[0] - pos[0], np[1] - pos[1]];
                     let len = (step[0] * step[0] + step[1] * step[1]).sqrt();
                     if len < 1e-12 {
+                        notes.push(format!(
+                            "{} side: stops at ({:.4}, {:.4}) m, no balanced position further on",
+                            if sign > 0.0 { "one" } else { "other" },
+                            pos[0],
+                            pos[1]
+                        ));
                         break;
                     }
                     dir = [step[0] / len, step[1] / len];
@@ -201,7 +255,7 @@ pub fn locus(design: &Design, point: LocusPoint, followers: &[Param], radius_m: 
                         continue;
                     }
                     let p = [start[0] + dx, start[1] + dy];
-                    if let Some(d) = balanced_at(&base, pp, p, followers)
+                    if let Some(d) = tracker.hold(&base, p).or_else(|| balanced_at(&base, pp, p, followers))
                         && !stiffness.iter().any(|k| d.get(*k) <= 0.0)
                     {
                         *cell = true;

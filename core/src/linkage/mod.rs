@@ -25,3 +25,4 @@ pub mod relations;
 pub mod solve;
 pub mod stiffness;
 pub mod synth;
+pub mod track;

@@ -181,14 +181,14 @@ impl SolveReport {
 }
 
 /// Typical magnitudes of the parameter kinds, taken from the known values, for starting points.
-struct Scales {
+pub(crate) struct Scales {
     length_m: f64,
     mass_kg: f64,
     stiffness_n_per_m: f64,
 }
 
 impl Scales {
-    fn of(design: &Design, unknown: &[Option<usize>]) -> Scales {
+    pub(crate) fn of(design: &Design, unknown: &[Option<usize>]) -> Scales {
         let mut sums = [(0.0, 0usize); 4];
         for (i, (p, v)) in design.named_values().into_iter().enumerate() {
             if unknown[i].is_some() || v == 0.0 {
@@ -211,7 +211,7 @@ impl Scales {
         Scales { length_m, mass_kg, stiffness_n_per_m }
     }
 
-    fn of_param(&self, p: Param) -> f64 {
+    pub(crate) fn of_param(&self, p: Param) -> f64 {
         match p.dimension() {
             Dimension::Length => self.length_m,
             Dimension::Mass => self.mass_kg,
