@@ -42,6 +42,12 @@ pub enum CoreError {
     Locus(String),
     #[error("grow: {0}")]
     Grow(String),
+    #[error("optimise: {0}")]
+    Optimise(String),
+    #[error("tolerance: {0}")]
+    Tolerance(String),
+    #[error("payload: {0}")]
+    Payload(String),
     #[error("subdivision: {0}")]
     Subdivision(String),
     #[error(

@@ -12,6 +12,10 @@
 //! - [`arm`]: the reference arm support ([`arm::design`]) and its test rig ([`arm::rig`]).
 //! - [`subdivision`]: the schemes and their equivalence check ([`subdivision::scheme`]) and what
 //!   a project stores, checked over the workspace ([`subdivision::spec`]).
+//! - [`robust`]: designs that survive reality: the workspace metrics of a scenario
+//!   ([`robust::metrics`]), constrained optimisation over the balanced family
+//!   ([`robust::optimise`]), tolerance analysis ([`robust::tolerance`]) and the payload range
+//!   ([`robust::payload`]).
 //! - [`io`]: tabular imports ([`io::import`]), the project file ([`io::project`]), the bundled
 //!   examples ([`io::examples`]).
 //! - [`limits`]: plausible magnitudes; [`finite`]: the check that a result holds only finite
@@ -25,6 +29,7 @@ pub mod io;
 pub mod limits;
 pub mod linkage;
 pub mod math;
+pub mod robust;
 pub mod subdivision;
 
 pub use error::{CoreError, Result};

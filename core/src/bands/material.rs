@@ -59,6 +59,30 @@ pub struct Material {
 }
 
 impl Material {
+    /// A material fitted from a tensile-test export as the tester wrote it (columns recognised
+    /// by unit and name).
+    pub fn from_export(
+        name: &str,
+        path: &std::path::Path,
+        geometry: BandGeometry,
+        settings: FitSettings,
+    ) -> Result<Material> {
+        geometry.validate()?;
+        let table = crate::io::import::import_file(path, &crate::io::import::ImportOptions::default())?;
+        let choice = crate::bands::record::ColumnChoice::default();
+        let record = TensileRecord::from_table(&table, &choice, geometry.length0_m)?;
+        let mut m = Material {
+            name: name.to_string(),
+            source: path.display().to_string(),
+            geometry,
+            record,
+            settings,
+            result: None,
+        };
+        m.refit()?;
+        Ok(m)
+    }
+
     pub fn refit(&mut self) -> Result<&BandCharacterisation> {
         let c = characterise(&self.record, &self.geometry, &self.settings.options())?;
         self.result = Some(c);

@@ -187,6 +187,23 @@ impl Design {
         Ok(out)
     }
 
+    /// The residual joint torques at a computed geometry (N·m; gravity included) with each
+    /// spring's tension given by `tension(j, length_m)`, into `out` (reusing `scratch`): the
+    /// real law's balance where springs are bands.
+    pub fn joint_torques_at_with(
+        &self,
+        geo: &PoseGeometry,
+        tension: impl Fn(usize, f64) -> f64,
+        scratch: &mut (Vec<f64>, Vec<[f64; 2]>),
+        out: &mut Vec<f64>,
+    ) {
+        let force = |j: usize, l: f64, a: [f64; 2], b: [f64; 2]| -> Result<[f64; 2], std::convert::Infallible> {
+            let t = tension(j, l);
+            Ok(if l > 0.0 { [-t * (b[0] - a[0]) / l, -t * (b[1] - a[1]) / l] } else { [0.0, 0.0] })
+        };
+        let Ok(()) = self.moments_into(geo, true, force, scratch, out);
+    }
+
     /// τ_i about every joint of the weights (with `gravity`) and of the spring forces
     /// `spring_force(j, length, A, B)` on B.
     fn moments_into<E>(

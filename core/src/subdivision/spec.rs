@@ -178,6 +178,50 @@ fn a3(p: Point3<f64>) -> [f64; 3] {
     [p.x, p.y, p.z]
 }
 
+/// A limb's axis in the world at the link isometries `iso`.
+fn limb_axis(limb: &Limb, iso: &[Isometry3<f64>]) -> ([f64; 3], [f64; 3]) {
+    let m = iso[limb.link - 1];
+    (a3(m * p3(limb.from_m)), a3(m * p3(limb.to_m)))
+}
+
+/// What a search needs of a subdivided spring over the workspace, and no more: each physical
+/// spring's stiffness, length range and smallest clearance to any limb (∞ without limbs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LeafSweep {
+    pub k_n_per_m: Vec<f64>,
+    pub length_range_m: Vec<[f64; 2]>,
+    pub min_clearance_m: Vec<f64>,
+}
+
+/// The physical springs of `spec` swept over `workspace` ([`analyse`] without the equivalence,
+/// energy and wrench checks: for an optimiser's candidates).
+pub fn leaf_sweep(design: &Design, spec: &SubdivisionSpec, limbs: &[Limb], workspace: &Workspace) -> Result<LeafSweep> {
+    let links = design.linkage().links();
+    let joints = links - 1;
+    workspace.validate(joints)?;
+    for l in limbs {
+        validate_limb(l, links)?;
+    }
+    let (tree, from, to) = tree_of(design, spec, workspace)?;
+    let leaves = tree.leaves();
+    let iso_ref = link_isometries(design, &workspace.reference_pose(joints));
+    let mut ranges = vec![[f64::INFINITY, f64::NEG_INFINITY]; leaves.len()];
+    let mut clear = vec![f64::INFINITY; leaves.len()];
+    for pose in workspace.poses(joints) {
+        let (motion, iso) = end_motion(design, (from, to), &iso_ref, &pose);
+        let posed = pose_leaves(&leaves, &motion)?;
+        for (i, (p, q, ..)) in posed.iter().enumerate() {
+            let l = (q - p).norm();
+            ranges[i] = [ranges[i][0].min(l), ranges[i][1].max(l)];
+            for limb in limbs {
+                let (a, b) = limb_axis(limb, &iso);
+                clear[i] = clear[i].min(capsule_clearance([p.x, p.y, p.z], [q.x, q.y, q.z], a, b, limb.radius_m));
+            }
+        }
+    }
+    Ok(LeafSweep { k_n_per_m: leaves.iter().map(|e| e.k).collect(), length_range_m: ranges, min_clearance_m: clear })
+}
+
 /// The virtual spring and the tree of `spec` at the reference pose.
 pub fn tree_of(design: &Design, spec: &SubdivisionSpec, workspace: &Workspace) -> Result<(Node, usize, usize)> {
     let springs = design.linkage().springs();
@@ -277,8 +321,7 @@ pub fn analyse_with_progress(
             ranges[i] = [ranges[i][0].min(l), ranges[i][1].max(l)];
         }
         for (limb, c) in limbs.iter().zip(clear.iter_mut()) {
-            let m = iso[limb.link - 1];
-            let (a, b) = (a3(m * p3(limb.from_m)), a3(m * p3(limb.to_m)));
+            let (a, b) = limb_axis(limb, &iso);
             let mut cut = false;
             for (i, (p, q, ..)) in posed.iter().enumerate() {
                 let d = capsule_clearance([p.x, p.y, p.z], [q.x, q.y, q.z], a, b, limb.radius_m);

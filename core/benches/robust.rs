@@ -1,0 +1,60 @@
+//! Criterion benchmarks for issue 14's numbers, on the reference arm support with both springs
+//! made of bands of VHB 4910 fitted from the real export:
+//! - one optimiser candidate: the followers (k1, ay2, bx2) re-solved and verified, then the
+//!   stretch and clearance sweep over the searched workspace grid (target: < 2 ms);
+//! - 2 000 Monte Carlo samples over the 625-pose workspace (target: < 2 s on 2 cores).
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use poise_core::Param;
+use poise_core::bands::material::{FitSettings, Material};
+use poise_core::bands::record::BandGeometry;
+use poise_core::robust::{CANDIDATE_ENERGY_POSES, Scenario, metrics::evaluate, size_bands, tolerance};
+
+#[path = "../../tests/shared_data.rs"]
+#[allow(clippy::panic)]
+mod shared_data;
+
+fn banded_arm() -> Scenario {
+    let project = poise_core::examples::example("arm-support").expect("bundled");
+    let path = shared_data::shared_data("vhb4910/loading-unloading_rate0.01_stretch3.0.csv");
+    let geometry = BandGeometry { length0_m: 0.08, area_m2: 1e-5, strands: 1 };
+    let m = Material::from_export("vhb4910", &path, geometry, FitSettings::default()).expect("fits");
+    let sc = Scenario::from_project(&project).expect("valid");
+    let bands = (1..=2).map(|j| size_bands(&sc.design, &sc.workspace, j, &m, 0.05).expect("sized")).collect();
+    sc.with_bands(vec![m], bands)
+}
+
+fn robust(c: &mut Criterion) {
+    let sc = banded_arm();
+    let d = sc.design.clone();
+    let followers = ["k1", "ay2", "bx2"].iter().map(|n| d.linkage().parse_param(n).expect("valid")).collect();
+    let sc = sc.with_followers(followers).expect("valid");
+    let search = sc.workspace_with_steps(6);
+    let mut g = c.benchmark_group("robust");
+    let mut i = 0usize;
+    g.bench_function("optimise_candidate/arm-support", |b| {
+        b.iter(|| {
+            i = (i + 1) % 16;
+            let mut cand = d.clone();
+            cand.set(Param::Ay(1), 0.08 + 0.002 * i as f64).expect("valid");
+            let solved = sc.balanced(black_box(&cand), CANDIDATE_ENERGY_POSES, 4).expect("solves");
+            evaluate(&sc, &solved, &search).expect("evaluates")
+        })
+    });
+    let tols = tolerance::parse_tolerances(&d, "ax1=0.001,bx1=0.001,k1=5%,m3=10%").expect("valid");
+    g.sample_size(10).measurement_time(Duration::from_secs(8));
+    g.bench_function("monte_carlo_2000x625/arm-support", |b| {
+        b.iter(|| {
+            let r = tolerance::tolerance(&sc, &tols, &tolerance::ToleranceOptions::default()).expect("runs");
+            assert_eq!(r.samples * r.poses, 2000 * 625);
+            r
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, robust);
+criterion_main!(benches);

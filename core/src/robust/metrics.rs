@@ -1,0 +1,164 @@
+//! What a design does over its workspace: the bands' stretch against their zero-free-length
+//! range, the subdivided springs' clearance to the limb, the spring forces, the band count and
+//! the residual joint torques with the bands' real law. The plain data every robustness tool
+//! (and the workbench) reads.
+
+use serde::Serialize;
+
+use crate::bands::material::Material;
+use crate::error::{CoreError, Result};
+use crate::linkage::energy::PoseGeometry;
+use crate::linkage::model::Design;
+use crate::linkage::param::Param;
+use crate::linkage::pose::Workspace;
+use crate::robust::Scenario;
+use crate::subdivision::spec::leaf_sweep;
+
+/// One banded physical spring's stretch over the workspace.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Stretch {
+    /// `spring 1`, or `spring 2, physical 3` for a subdivided spring's part.
+    pub name: String,
+    pub bands: u32,
+    /// Band stretch λ = band length / unloaded length, smallest and largest over the workspace.
+    pub stretch: [f64; 2],
+    /// The material's zero-free-length range, as stretch.
+    pub zfls_stretch: [f64; 2],
+}
+
+impl Stretch {
+    /// The smaller distance of the stretch from the range's bounds, relative to the range
+    /// (negative: outside).
+    pub fn margin(&self) -> f64 {
+        let w = self.zfls_stretch[1] - self.zfls_stretch[0];
+        ((self.stretch[0] - self.zfls_stretch[0]).min(self.zfls_stretch[1] - self.stretch[1])) / w
+    }
+}
+
+/// A design's workspace figures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metrics {
+    pub stretch: Vec<Stretch>,
+    /// The smallest [`Stretch::margin`] (`None` without banded springs).
+    pub stretch_margin: Option<f64>,
+    /// The smallest and largest band stretch over all banded springs.
+    pub stretch_range: Option<[f64; 2]>,
+    /// The smallest clearance of a subdivided spring's physical springs to a limb (m; `None`
+    /// without subdivisions and limbs).
+    pub clearance_m: Option<f64>,
+    /// The largest spring tension over the workspace (N; the bands' law where banded).
+    pub peak_force_n: f64,
+    /// Bands in all (banded springs and the subdivided springs' physical springs).
+    pub bands: u32,
+    /// The largest residual joint torque over the workspace with the bands' real law (N·m).
+    pub max_joint_torque_nm: f64,
+    pub poses: usize,
+}
+
+fn material<'a>(materials: &'a [Material], name: &str) -> Result<&'a Material> {
+    let m = materials
+        .iter()
+        .find(|m| m.name == name)
+        .ok_or_else(|| CoreError::Fit(format!("no material named `{name}`")))?;
+    if m.result.as_ref().and_then(|c| c.zfls.as_ref()).is_none() {
+        return Err(CoreError::Fit(format!("material `{name}` is not fitted (no zero-free-length range)")));
+    }
+    Ok(m)
+}
+
+fn zfls_stretch(m: &Material) -> [f64; 2] {
+    let l0 = m.geometry.length0_m;
+    let r = m.result.as_ref().and_then(|c| c.zfls.as_ref()).map_or([f64::NAN; 2], |z| z.range);
+    [r[0] / l0, r[1] / l0]
+}
+
+/// The figures of `design` over `workspace` (its grid), with `sc`'s bands, subdivisions and limbs.
+pub fn evaluate(sc: &Scenario, design: &Design, workspace: &Workspace) -> Result<Metrics> {
+    let joints = design.linkage().links() - 1;
+    workspace.validate(joints)?;
+    let poses = workspace.poses(joints);
+    let springs = design.linkage().springs().len();
+    // The band law per spring, where the spring is made of bands.
+    let mut law: Vec<Option<(&Material, u32, f64)>> = vec![None; springs];
+    for sb in &sc.spring_bands {
+        let m = material(&sc.materials, &sb.material)?;
+        let slot = law.get_mut(sb.spring.wrapping_sub(1)).ok_or_else(|| CoreError::NotInModel {
+            name: format!("spring {}", sb.spring),
+            why: format!("the model has {springs} springs"),
+        })?;
+        *slot = Some((m, sb.bands, sb.mount_offset_m));
+    }
+    let tension = |j: usize, l: f64| -> f64 {
+        match law[j - 1] {
+            Some((m, n, off)) => n as f64 * m.band_force(l + off).unwrap_or(0.0),
+            None => design.get(Param::K(j)) * l,
+        }
+    };
+    let mut ranges = vec![[f64::INFINITY, f64::NEG_INFINITY]; springs];
+    let (mut peak, mut torque) = (0.0f64, 0.0f64);
+    let mut geo = PoseGeometry::default();
+    let mut scratch = (Vec::new(), Vec::new());
+    let mut tau = Vec::new();
+    for pose in &poses {
+        design.geometry_into(pose, &mut geo);
+        for (j, (r, (a, b))) in ranges.iter_mut().zip(&geo.springs).enumerate() {
+            let l = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+            r[0] = r[0].min(l);
+            r[1] = r[1].max(l);
+            peak = peak.max(tension(j + 1, l).abs());
+        }
+        design.joint_torques_at_with(&geo, tension, &mut scratch, &mut tau);
+        torque = tau.iter().fold(torque, |t, x| t.max(x.abs()));
+    }
+    let mut stretch = Vec::new();
+    let mut bands = 0u32;
+    for sb in &sc.spring_bands {
+        let Some((m, n, off)) = law[sb.spring - 1] else { continue };
+        let r = ranges[sb.spring - 1];
+        let l0 = m.geometry.length0_m;
+        stretch.push(Stretch {
+            name: format!("spring {}", sb.spring),
+            bands: n,
+            stretch: [(r[0] + off) / l0, (r[1] + off) / l0],
+            zfls_stretch: zfls_stretch(m),
+        });
+        bands += n;
+    }
+    let mut clearance: Option<f64> = None;
+    for spec in &sc.subdivisions {
+        let sweep = leaf_sweep(design, spec, &sc.limbs, workspace)?;
+        let mat = spec.material.as_deref().map(|n| material(&sc.materials, n)).transpose()?;
+        for (i, (k, r)) in sweep.k_n_per_m.iter().zip(&sweep.length_range_m).enumerate() {
+            if !sc.limbs.is_empty() {
+                let c = sweep.min_clearance_m[i];
+                clearance = Some(clearance.map_or(c, |x| x.min(c)));
+            }
+            if let Some(m) = mat {
+                // As the subdivision's report counts them: the bands nearest its stiffness.
+                let z = m.result.as_ref().and_then(|c| c.zfls.as_ref()).map_or(f64::NAN, |z| z.zfls_k);
+                let n = (k / z).round().clamp(1.0, u32::MAX as f64) as u32;
+                let l0 = m.geometry.length0_m;
+                let off = spec.mount_offset_m;
+                stretch.push(Stretch {
+                    name: format!("spring {}, physical {}", spec.spring, i + 1),
+                    bands: n,
+                    stretch: [(r[0] + off) / l0, (r[1] + off) / l0],
+                    zfls_stretch: zfls_stretch(m),
+                });
+                bands += n;
+            }
+        }
+    }
+    let stretch_margin = stretch.iter().map(Stretch::margin).reduce(f64::min);
+    let stretch_range = stretch.iter().map(|s| s.stretch).reduce(|a, b| [a[0].min(b[0]), a[1].max(b[1])]);
+    Ok(Metrics {
+        stretch,
+        stretch_margin,
+        stretch_range,
+        clearance_m: clearance,
+        peak_force_n: peak,
+        bands,
+        max_joint_torque_nm: torque,
+        poses: poses.len(),
+    })
+}

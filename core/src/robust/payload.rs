@@ -1,0 +1,223 @@
+//! The payload range: for each payload at a point (the hand by default), the adjustment that
+//! re-balances the design, whether it stays within its travel, and the payloads covered.
+//!
+//! A payload m_p at point P of link u makes that link's mass m + m_p with its centre of mass at
+//! (m·s + m_p·P)/(m + m_p). Where the project is an arm support, the arm's own adjustments are
+//! re-solved from its two design equations: d (the upper arm) with b or c (the lower arm);
+//! otherwise the parameters named are re-solved from the design equations. Every answer is
+//! verified by the independent energy check.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use crate::arm::design::{ArmDesign, ArmParam};
+use crate::error::{CoreError, Result};
+use crate::linkage::model::Design;
+use crate::linkage::param::Param;
+use crate::linkage::solve::{SolveOptions, SolveStatus};
+use crate::robust::tolerance::Point;
+
+/// Parameter values by name.
+type Values = BTreeMap<String, f64>;
+
+/// What is adjusted.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Adjust {
+    /// The arm support's own parameters (d, b, c: one or two of them).
+    Arm(Vec<ArmParam>),
+    /// Parameters of the linkage, re-solved.
+    Params(Vec<Param>),
+}
+
+/// One payload's answer.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PayloadPoint {
+    pub mass_kg: f64,
+    /// The adjusted parameters' values (SI), and their change from the design's.
+    pub adjustment: BTreeMap<String, f64>,
+    pub change: BTreeMap<String, f64>,
+    pub within_travel: bool,
+    /// Re-balanced and verified by the energy check.
+    pub balanced: bool,
+    /// Why not, where not.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PayloadReport {
+    pub point: Point,
+    pub adjust: Vec<String>,
+    pub travel: BTreeMap<String, [f64; 2]>,
+    pub points: Vec<PayloadPoint>,
+    /// The longest run of consecutive payloads that are balanced within travel (`null`: none).
+    pub covered_kg: Option<[f64; 2]>,
+}
+
+/// Parses `0:2:0.25` (from, to, step; kg) into the payloads.
+pub fn parse_masses(text: &str) -> Result<Vec<f64>> {
+    let bad = || CoreError::Payload(format!("`{text}` is not FROM:TO:STEP in kg (e.g. 0:2:0.25)"));
+    let parts: Vec<&str> = text.split(':').collect();
+    let [a, b, s] = parts.as_slice() else { return Err(bad()) };
+    let (a, b, s): (f64, f64, f64) = (
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
+        s.trim().parse().map_err(|_| bad())?,
+    );
+    if !(a.is_finite() && b.is_finite() && s.is_finite() && a >= 0.0 && b >= a && s > 0.0 && b <= 1e4) {
+        return Err(CoreError::Payload(format!("`{text}`: 0 ≤ FROM ≤ TO ≤ 10 000 kg and STEP > 0")));
+    }
+    let n = ((b - a) / s + 1e-9).floor() as usize + 1;
+    if n > 10_000 {
+        return Err(CoreError::Payload(format!("`{text}`: {n} payloads, at most 10 000")));
+    }
+    Ok((0..n).map(|i| a + s * i as f64).collect())
+}
+
+/// Parses `d=0:0.08,b=0.05:0.12` into travel limits.
+pub fn parse_travel(text: &str) -> Result<BTreeMap<String, [f64; 2]>> {
+    let mut out = BTreeMap::new();
+    for part in text.split(',').filter(|p| !p.trim().is_empty()) {
+        let bad = || CoreError::Payload(format!("`{part}` is not NAME=LO:HI (e.g. d=0:0.08)"));
+        let (n, r) = part.split_once('=').ok_or_else(bad)?;
+        let (lo, hi) = r.split_once(':').ok_or_else(bad)?;
+        let (lo, hi): (f64, f64) = (lo.trim().parse().map_err(|_| bad())?, hi.trim().parse().map_err(|_| bad())?);
+        if !(lo.is_finite() && hi.is_finite() && lo <= hi && lo.abs() <= 1e3 && hi.abs() <= 1e3) {
+            return Err(CoreError::Payload(format!("`{part}`: finite LO ≤ HI within ±1000")));
+        }
+        out.insert(n.trim().to_string(), [lo, hi]);
+    }
+    Ok(out)
+}
+
+/// Link `u`'s mass and centre of mass with `mass_kg` added at `local_m`.
+fn with_payload(m: f64, s: [f64; 2], mass_kg: f64, local_m: [f64; 2]) -> (f64, [f64; 2]) {
+    let total = m + mass_kg;
+    if total <= 0.0 {
+        return (total, s);
+    }
+    (total, [(m * s[0] + mass_kg * local_m[0]) / total, (m * s[1] + mass_kg * local_m[1]) / total])
+}
+
+/// The payload range of `design` (with `arm` for an arm support).
+pub fn payload(
+    design: &Design,
+    arm: Option<&ArmDesign>,
+    point: Point,
+    masses: &[f64],
+    adjust: &Adjust,
+    travel: &BTreeMap<String, [f64; 2]>,
+) -> Result<PayloadReport> {
+    let n = design.linkage().links();
+    if !(2..=n).contains(&point.link) {
+        return Err(CoreError::Payload(format!("the point must be on a moving link, 2 to {n}")));
+    }
+    if masses.is_empty() {
+        return Err(CoreError::Payload("name the payloads (--mass FROM:TO:STEP)".into()));
+    }
+    let names: Vec<String> = match adjust {
+        Adjust::Arm(ps) => {
+            if arm.is_none() {
+                return Err(CoreError::Payload(
+                    "d, b and c are the arm support's: this project has no arm section".into(),
+                ));
+            }
+            if ps.is_empty() || ps.len() > 2 || ps.iter().any(|p| !matches!(p, ArmParam::D | ArmParam::B | ArmParam::C))
+            {
+                return Err(CoreError::Payload("adjust one or two of the arm's d, b and c".into()));
+            }
+            if point.link != 3 {
+                return Err(CoreError::Payload("an arm support's payload is on the lower arm (link 3)".into()));
+            }
+            ps.iter().map(|p| p.name().to_string()).collect()
+        }
+        Adjust::Params(ps) => {
+            if ps.is_empty() {
+                return Err(CoreError::Payload("name the parameters to adjust".into()));
+            }
+            for p in ps {
+                design.linkage().require_var(*p)?;
+            }
+            ps.iter().map(|p| p.to_string()).collect()
+        }
+    };
+    for t in travel.keys() {
+        if !names.contains(t) {
+            return Err(CoreError::Payload(format!("travel for `{t}`, which is not adjusted ({})", names.join(", "))));
+        }
+    }
+    let u = point.link;
+    let (m0, s0) = (design.get(Param::M(u)), [design.get(Param::Sx(u)), design.get(Param::Sy(u))]);
+    let mut points = Vec::with_capacity(masses.len());
+    for &mass in masses {
+        let (m, s) = with_payload(m0, s0, mass, point.local_m);
+        let outcome: std::result::Result<(Values, Values), String> = match adjust {
+            Adjust::Arm(ps) => {
+                let base = arm.ok_or_else(|| CoreError::Payload("no arm".into()))?;
+                let mut a = base.clone();
+                let set = a.set(ArmParam::M2, m).and_then(|_| a.set(ArmParam::S2, s[0]));
+                match set.and_then(|_| a.solve(ps)) {
+                    Ok(()) => match a.as_linkage() {
+                        Ok((d, _)) if d.energy_check().balanced => Ok((
+                            ps.iter().map(|p| (p.name().to_string(), a.get(*p))).collect(),
+                            ps.iter().map(|p| (p.name().to_string(), a.get(*p) - base.get(*p))).collect(),
+                        )),
+                        Ok(_) => Err("the energy check of the adjusted arm disagrees".to_string()),
+                        Err(e) => Err(e.to_string()),
+                    },
+                    Err(e) => Err(e.to_string()),
+                }
+            }
+            Adjust::Params(ps) => {
+                let mut d = design.clone();
+                let set = d
+                    .set(Param::M(u), m)
+                    .and_then(|_| d.set(Param::Sx(u), s[0]))
+                    .and_then(|_| d.set(Param::Sy(u), s[1]));
+                match set.and_then(|_| d.solve(ps, &SolveOptions::default())) {
+                    Ok(r) if r.status == SolveStatus::Solved => Ok((
+                        ps.iter().map(|p| (p.to_string(), r.design.get(*p))).collect(),
+                        ps.iter().map(|p| (p.to_string(), r.design.get(*p) - design.get(*p))).collect(),
+                    )),
+                    Ok(r) => Err(format!("not re-balanced: {}", r.diagnosis().join("; "))),
+                    Err(e) => Err(e.to_string()),
+                }
+            }
+        };
+        points.push(match outcome {
+            Ok((adjustment, change)) => {
+                let within = adjustment.iter().all(|(n, v)| travel.get(n).is_none_or(|r| *v >= r[0] && *v <= r[1]));
+                PayloadPoint { mass_kg: mass, adjustment, change, within_travel: within, balanced: true, note: None }
+            }
+            Err(why) => PayloadPoint {
+                mass_kg: mass,
+                adjustment: BTreeMap::new(),
+                change: BTreeMap::new(),
+                within_travel: false,
+                balanced: false,
+                note: Some(why),
+            },
+        });
+    }
+    // The longest run of consecutive covered payloads.
+    let mut best: Option<(usize, usize)> = None;
+    let mut start = None;
+    for (i, p) in points.iter().enumerate() {
+        if p.balanced && p.within_travel {
+            let s = *start.get_or_insert(i);
+            if best.is_none_or(|(a, b)| i - s > b - a) {
+                best = Some((s, i));
+            }
+        } else {
+            start = None;
+        }
+    }
+    Ok(PayloadReport {
+        point,
+        adjust: names,
+        travel: travel.clone(),
+        covered_kg: best.map(|(a, b)| [points[a].mass_kg, points[b].mass_kg]),
+        points,
+    })
+}

@@ -1,0 +1,626 @@
+//! Tolerance analysis: how a built design scatters from the workshop's tolerances and the bands'
+//! scatter. Monte Carlo (seeded, parallel over samples, deterministic) and a worst case (the
+//! corners of the largest first-order contributors), over the workspace: the residual joint
+//! torques and the vertical force error at a point (the force a hand there would have to add to
+//! hold the pose), as P50 / P95 / max over the samples of each sample's largest value over the
+//! workspace; and a first-order sensitivity ranking, each tolerance's share of the variance of
+//! the force error summed over the workspace.
+//!
+//! The derivatives are central differences. The residual torques are polynomials of degree at
+//! most two in each stiffness, mass, attachment and centre-of-mass coordinate (and the force
+//! error is linear in the torques), so for those the central difference is exact up to
+//! rounding; link lengths also move the lever arms (a rational dependence), where it is
+//! accurate to O(h²) with h a millionth of the parameter's scale.
+
+use std::collections::BTreeMap;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::bands::material::Material;
+use crate::error::{CoreError, Result};
+use crate::linkage::energy::PoseGeometry;
+use crate::linkage::model::Design;
+use crate::linkage::param::Param;
+use crate::math::rng::Rng;
+use crate::robust::Scenario;
+
+/// How far a parameter may be off: ± an absolute amount (SI) or ± a fraction of its value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Spread {
+    Absolute(f64),
+    Relative(f64),
+}
+
+/// One parameter's tolerance: for a uniform distribution the half-width, for a normal one σ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance {
+    pub param: Param,
+    pub spread: Spread,
+}
+
+impl Tolerance {
+    /// The spread in the parameter's units at its nominal value.
+    pub fn width(&self, nominal: f64) -> f64 {
+        match self.spread {
+            Spread::Absolute(a) => a,
+            Spread::Relative(r) => r * nominal.abs(),
+        }
+    }
+}
+
+/// Parses `ax1=0.001,bx1=0.001,k1=5%,m3=10%`.
+pub fn parse_tolerances(design: &Design, text: &str) -> Result<Vec<Tolerance>> {
+    let mut out: Vec<Tolerance> = Vec::new();
+    for part in text.split(',').filter(|p| !p.trim().is_empty()) {
+        let bad = |why: &str| CoreError::Tolerance(format!("`{part}`: {why} (e.g. ax1=0.001 or k1=5%)"));
+        let (name, v) = part.split_once('=').ok_or_else(|| bad("expected NAME=VALUE"))?;
+        let param = design.linkage().parse_param(name.trim())?;
+        let v = v.trim();
+        let spread = if let Some(pct) = v.strip_suffix('%') {
+            let r: f64 = pct.trim().parse().map_err(|_| bad("not a percentage"))?;
+            if !(r.is_finite() && r > 0.0 && r <= 100.0) {
+                return Err(bad("a relative tolerance is above 0 and at most 100 %"));
+            }
+            Spread::Relative(r / 100.0)
+        } else {
+            let a: f64 = v.parse().map_err(|_| bad("not a number"))?;
+            if !(a.is_finite() && a > 0.0) {
+                return Err(bad("a tolerance is a positive number"));
+            }
+            crate::limits::check_magnitude(&param.to_string(), a, param.dimension().into())?;
+            Spread::Absolute(a)
+        };
+        if out.iter().any(|t| t.param == param) {
+            return Err(bad("named twice"));
+        }
+        out.push(Tolerance { param, spread });
+    }
+    if out.is_empty() {
+        return Err(CoreError::Tolerance("name at least one tolerance (e.g. --tol ax1=0.001,k1=5%)".into()));
+    }
+    Ok(out)
+}
+
+/// Uniform within ± the tolerance, or normal with σ the tolerance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Distribution {
+    Uniform,
+    Normal,
+}
+
+impl Distribution {
+    fn draw(self, rng: &mut Rng) -> f64 {
+        match self {
+            Distribution::Uniform => rng.range(-1.0, 1.0),
+            Distribution::Normal => rng.normal(),
+        }
+    }
+
+    /// The standard deviation of a draw times the tolerance.
+    fn sigma(self) -> f64 {
+        match self {
+            Distribution::Uniform => 1.0 / 3f64.sqrt(),
+            Distribution::Normal => 1.0,
+        }
+    }
+
+    /// The extreme used for a worst-case corner (normal: 3σ).
+    fn extreme(self) -> f64 {
+        match self {
+            Distribution::Uniform => 1.0,
+            Distribution::Normal => 3.0,
+        }
+    }
+}
+
+/// A point on a link: link `link`'s coordinates (m).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Point {
+    pub link: usize,
+    pub local_m: [f64; 2],
+}
+
+/// Parses `3:0.254,0` (link 3, x = 0.254 m, y = 0).
+pub fn parse_point(design: &Design, text: &str) -> Result<Point> {
+    let bad = || CoreError::Tolerance(format!("`{text}` is not LINK:X,Y (e.g. 3:0.254,0)"));
+    let (link, xy) = text.split_once(':').ok_or_else(bad)?;
+    let (x, y) = xy.split_once(',').ok_or_else(bad)?;
+    let link: usize = link.trim().parse().map_err(|_| bad())?;
+    let x: f64 = x.trim().parse().map_err(|_| bad())?;
+    let y: f64 = y.trim().parse().map_err(|_| bad())?;
+    let n = design.linkage().links();
+    if !(2..=n).contains(&link) {
+        return Err(CoreError::Tolerance(format!("`{text}`: the point must be on a moving link, 2 to {n}")));
+    }
+    for v in [x, y] {
+        crate::limits::check_magnitude("the point", v, crate::limits::Kind::Length)?;
+    }
+    Ok(Point { link, local_m: [x, y] })
+}
+
+/// The last link's distal end.
+pub fn hand(design: &Design) -> Point {
+    let n = design.linkage().links();
+    Point { link: n, local_m: [design.get(Param::L(n)), 0.0] }
+}
+
+#[derive(Debug, Clone)]
+pub struct ToleranceOptions {
+    pub samples: usize,
+    pub seed: u64,
+    pub distribution: Distribution,
+    pub point: Option<Point>,
+    /// Include the band materials' scatter (their fits' standard errors) where springs are banded.
+    pub band_scatter: bool,
+    /// Largest first-order contributors whose corners the worst case searches (2^n corners).
+    pub corners: usize,
+    pub progress: Option<Arc<AtomicUsize>>,
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+impl Default for ToleranceOptions {
+    fn default() -> Self {
+        ToleranceOptions {
+            samples: 2000,
+            seed: 1,
+            distribution: Distribution::Uniform,
+            point: None,
+            band_scatter: true,
+            corners: 8,
+            progress: None,
+            cancel: None,
+        }
+    }
+}
+
+/// P50, P95 and the largest value over the samples.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Stats {
+    pub p50: f64,
+    pub p95: f64,
+    pub max: f64,
+}
+
+impl Stats {
+    /// Of the values (sorted in place).
+    pub fn of(values: &mut [f64]) -> Stats {
+        values.sort_by(f64::total_cmp);
+        Stats { p50: quantile(values, 0.5), p95: quantile(values, 0.95), max: values.last().copied().unwrap_or(0.0) }
+    }
+}
+
+/// The `q` quantile of sorted values (linear between order statistics).
+pub fn quantile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return 0.0;
+    }
+    let pos = q * (sorted.len() - 1) as f64;
+    let (i, f) = (pos.floor() as usize, pos.fract());
+    let next = sorted.get(i + 1).copied().unwrap_or(sorted[i]);
+    sorted[i] + f * (next - sorted[i])
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct JointStats {
+    pub joint: usize,
+    pub p50: f64,
+    pub p95: f64,
+    pub max: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Share {
+    /// A parameter, or `bands:MATERIAL` for a material's scatter.
+    pub param: String,
+    pub share: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WorstCase {
+    /// The largest vertical force error over the workspace at the worst corner found (N).
+    pub point_force_error_n: f64,
+    /// The parameters at that corner (the others nominal).
+    pub parameters: BTreeMap<String, f64>,
+    pub corners: usize,
+}
+
+/// The force error along one joint's range (the other joints at the reference pose).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Fan {
+    pub joint: usize,
+    pub angle_rad: Vec<f64>,
+    pub p50: Vec<f64>,
+    pub p95: Vec<f64>,
+    pub max: Vec<f64>,
+    /// The nominal design's error there.
+    pub nominal: Vec<f64>,
+}
+
+/// What the analysis found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ToleranceReport {
+    pub samples: usize,
+    pub poses: usize,
+    pub distribution: Distribution,
+    pub point: Point,
+    /// Per joint: the largest |residual torque| over the workspace, across the samples (N·m).
+    pub joint_torque_nm: Vec<JointStats>,
+    /// The largest |vertical force error| at the point over the workspace, across the samples (N).
+    pub point_force_error_n: Stats,
+    /// The nominal design's largest force error (N; zero for an ideal balanced design).
+    pub nominal_point_force_error_n: f64,
+    /// First-order shares of the variance of the force error, largest first (they sum to 1).
+    pub sensitivity: Vec<Share>,
+    pub worst_case: WorstCase,
+    pub fans: Vec<Fan>,
+    pub seconds: f64,
+}
+
+/// A perturbation: parameter values and, per material, fit parameters.
+#[derive(Debug, Clone)]
+struct Sample {
+    values: Vec<(Param, f64)>,
+    materials: Vec<Material>,
+}
+
+/// The evaluator of one design (its band law) over poses.
+struct Law<'a> {
+    design: Design,
+    bands: Vec<Option<(&'a Material, u32, f64)>>,
+}
+
+struct Evaluator<'a> {
+    sc: &'a Scenario,
+    point: Point,
+}
+
+impl Evaluator<'_> {
+    fn law<'m>(&self, design: Design, materials: &'m [Material]) -> Law<'m> {
+        let mut bands = vec![None; design.linkage().springs().len()];
+        for sb in &self.sc.spring_bands {
+            if let (Some(slot), Some(m)) =
+                (bands.get_mut(sb.spring.wrapping_sub(1)), materials.iter().find(|m| m.name == sb.material))
+            {
+                *slot = Some((m, sb.bands, sb.mount_offset_m));
+            }
+        }
+        Law { design, bands }
+    }
+
+    /// Per pose: (|τ| per joint, vertical force error at the point), into `out`.
+    fn over(&self, law: &Law<'_>, poses: &[Vec<f64>], mut each: impl FnMut(&[f64], f64)) {
+        let d = &law.design;
+        let tension = |j: usize, l: f64| match law.bands[j - 1] {
+            Some((m, n, off)) => n as f64 * m.band_force(l + off).unwrap_or(0.0),
+            None => d.get(Param::K(j)) * l,
+        };
+        let mut geo = PoseGeometry::default();
+        let mut scratch = (Vec::new(), Vec::new());
+        let mut tau = Vec::new();
+        for pose in poses {
+            d.geometry_into(pose, &mut geo);
+            d.joint_torques_at_with(&geo, tension, &mut scratch, &mut tau);
+            let fy = point_force(&geo, pose, &tau, self.point)[1];
+            each(&tau, fy);
+        }
+    }
+}
+
+/// The force at `point` that holds the pose against residual torques `tau`: (P − J_i) × F = −τ_i
+/// over the joints proximal to the point's link, least squares (minimum norm where one joint).
+fn point_force(geo: &PoseGeometry, pose: &[f64], tau: &[f64], point: Point) -> [f64; 2] {
+    let u = point.link;
+    let origin = geo.joints[u - 2];
+    let th = pose[u - 2];
+    let (c, s) = (th.cos(), th.sin());
+    let p = [
+        origin[0] + point.local_m[0] * c - point.local_m[1] * s,
+        origin[1] + point.local_m[0] * s + point.local_m[1] * c,
+    ];
+    // Rows a_i = (−r_y, r_x), right side −τ_i.
+    let (mut aa, mut ab, mut bb, mut ra, mut rb) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    let mut first = None;
+    for i in 0..(u - 1).min(tau.len()) {
+        let j = geo.joints[i];
+        let r = [p[0] - j[0], p[1] - j[1]];
+        let a = [-r[1], r[0]];
+        let b = -tau[i];
+        aa += a[0] * a[0];
+        ab += a[0] * a[1];
+        bb += a[1] * a[1];
+        ra += a[0] * b;
+        rb += a[1] * b;
+        first.get_or_insert((a, b));
+    }
+    let det = aa * bb - ab * ab;
+    if det > 1e-12 * (aa + bb) * (aa + bb) {
+        [(bb * ra - ab * rb) / det, (aa * rb - ab * ra) / det]
+    } else if let Some((a, b)) = first {
+        let n2 = a[0] * a[0] + a[1] * a[1];
+        if n2 > 0.0 { [a[0] * b / n2, a[1] * b / n2] } else { [0.0, 0.0] }
+    } else {
+        [0.0, 0.0]
+    }
+}
+
+/// Perturbs a material's fit parameters by `z` standard errors each (NaN errors: unchanged).
+fn perturb_material(m: &Material, z: &[f64]) -> Material {
+    let mut m = m.clone();
+    if let Some(c) = m.result.as_mut() {
+        for ((p, se), zi) in c.fit.parameters.iter_mut().zip(&c.fit.std_errors).zip(z) {
+            if se.is_finite() {
+                *p += zi * se;
+            }
+        }
+    }
+    m
+}
+
+/// Runs the analysis.
+pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> Result<ToleranceReport> {
+    let started = std::time::Instant::now();
+    let design = &sc.design;
+    if tols.is_empty() {
+        return Err(CoreError::Tolerance("name at least one tolerance".into()));
+    }
+    if !(1..=1_000_000).contains(&opts.samples) {
+        return Err(CoreError::Tolerance("samples must be 1 to 1000000".into()));
+    }
+    for t in tols {
+        design.linkage().require_var(t.param)?;
+    }
+    let point = opts.point.unwrap_or_else(|| hand(design));
+    if !(2..=design.linkage().links()).contains(&point.link) {
+        return Err(CoreError::Tolerance(format!(
+            "the point must be on a moving link, 2 to {}",
+            design.linkage().links()
+        )));
+    }
+    let joints = design.linkage().links() - 1;
+    let poses = sc.workspace.poses(joints);
+    let ev = Evaluator { sc, point };
+    // The banded materials, and how many fit parameters each scatters.
+    let banded: Vec<&Material> = if opts.band_scatter {
+        let mut v: Vec<&Material> = Vec::new();
+        for sb in &sc.spring_bands {
+            if let Some(m) = sc.materials.iter().find(|m| m.name == sb.material)
+                && m.result.is_some()
+                && !v.iter().any(|x| x.name == m.name)
+            {
+                v.push(m);
+            }
+        }
+        v
+    } else {
+        Vec::new()
+    };
+    let dist = opts.distribution;
+    let nominal_values: Vec<f64> = tols.iter().map(|t| design.get(t.param)).collect();
+    let widths: Vec<f64> = tols.iter().zip(&nominal_values).map(|(t, v)| t.width(*v)).collect();
+
+    // The nominal design.
+    let nominal_law = ev.law(design.clone(), &sc.materials);
+    let mut nominal_err = 0.0f64;
+    ev.over(&nominal_law, &poses, |_, fy| nominal_err = nominal_err.max(fy.abs()));
+
+    // Monte Carlo: each sample its own stream (deterministic whatever the threads).
+    let draw = |i: usize| -> Sample {
+        let mut rng = Rng::new(opts.seed.wrapping_mul(0xa076_1d64_78bd_642f) ^ (i as u64).wrapping_mul(0x9e37_79b9));
+        let values = tols
+            .iter()
+            .zip(&nominal_values)
+            .zip(&widths)
+            .map(|((t, v), w)| (t.param, v + w * dist.draw(&mut rng)))
+            .collect();
+        let materials = sc
+            .materials
+            .iter()
+            .map(|m| {
+                if banded.iter().any(|b| b.name == m.name) {
+                    let k = m.result.as_ref().map_or(0, |c| c.fit.parameters.len());
+                    let z: Vec<f64> = (0..k).map(|_| rng.normal()).collect();
+                    perturb_material(m, &z)
+                } else {
+                    m.clone()
+                }
+            })
+            .collect();
+        Sample { values, materials }
+    };
+    let cancelled = || opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed));
+    let per_sample: Vec<Option<(Vec<f64>, f64)>> = (0..opts.samples)
+        .into_par_iter()
+        .map(|i| {
+            if cancelled() {
+                return None;
+            }
+            let s = draw(i);
+            let mut d = design.clone();
+            for (p, v) in &s.values {
+                d.set(*p, *v).ok()?;
+            }
+            let law = ev.law(d, &s.materials);
+            let mut tmax = vec![0.0f64; joints];
+            let mut fmax = 0.0f64;
+            ev.over(&law, &poses, |tau, fy| {
+                for (m, t) in tmax.iter_mut().zip(tau) {
+                    *m = m.max(t.abs());
+                }
+                fmax = fmax.max(fy.abs());
+            });
+            if let Some(p) = &opts.progress {
+                p.fetch_add(1, Ordering::Relaxed);
+            }
+            Some((tmax, fmax))
+        })
+        .collect();
+    if cancelled() {
+        return Err(CoreError::Tolerance("cancelled".into()));
+    }
+    let done: Vec<(Vec<f64>, f64)> = per_sample.into_iter().flatten().collect();
+    if done.is_empty() {
+        return Err(CoreError::Tolerance(
+            "no sample could be evaluated (a tolerance takes a value out of range)".into(),
+        ));
+    }
+    let joint_torque_nm = (0..joints)
+        .map(|j| {
+            let mut v: Vec<f64> = done.iter().map(|d| d.0[j]).collect();
+            let s = Stats::of(&mut v);
+            JointStats { joint: j + 1, p50: s.p50, p95: s.p95, max: s.max }
+        })
+        .collect();
+    let mut f: Vec<f64> = done.iter().map(|d| d.1).collect();
+    let point_force_error_n = Stats::of(&mut f);
+
+    // First-order sensitivity: Σ over poses of (∂F_y/∂p · σ)² per tolerance (and per material).
+    let fy_at = |d: &Design, materials: &[Material]| -> Vec<f64> {
+        let law = ev.law(d.clone(), materials);
+        let mut out = Vec::with_capacity(poses.len());
+        ev.over(&law, &poses, |_, fy| out.push(fy));
+        out
+    };
+    let sigma = dist.sigma();
+    let mut contributions: Vec<(String, f64, Vec<f64>)> = Vec::new();
+    for (t, (v, w)) in tols.iter().zip(nominal_values.iter().zip(&widths)) {
+        let h = 1e-6 * v.abs().max(w.abs()).max(1e-9);
+        let (mut up, mut dn) = (design.clone(), design.clone());
+        up.set(t.param, v + h)?;
+        dn.set(t.param, v - h)?;
+        let (fu, fd) = (fy_at(&up, &sc.materials), fy_at(&dn, &sc.materials));
+        let slope: Vec<f64> = fu.iter().zip(&fd).map(|(a, b)| (a - b) / (2.0 * h)).collect();
+        let var: f64 = slope.iter().map(|s| (s * w * sigma).powi(2)).sum();
+        contributions.push((t.param.to_string(), var, slope));
+    }
+    for m in &banded {
+        let Some(c) = m.result.as_ref() else { continue };
+        let mut var = 0.0;
+        for (k, se) in c.fit.std_errors.iter().enumerate() {
+            if !se.is_finite() {
+                continue;
+            }
+            let mut z = vec![0.0; c.fit.parameters.len()];
+            z[k] = 1e-3;
+            let up: Vec<Material> = sc
+                .materials
+                .iter()
+                .map(|x| if x.name == m.name { perturb_material(x, &z) } else { x.clone() })
+                .collect();
+            z[k] = -1e-3;
+            let dn: Vec<Material> = sc
+                .materials
+                .iter()
+                .map(|x| if x.name == m.name { perturb_material(x, &z) } else { x.clone() })
+                .collect();
+            let (fu, fd) = (fy_at(design, &up), fy_at(design, &dn));
+            // Per standard error: (f(+δ) − f(−δ)) / 2δ with δ = 10⁻³ standard errors.
+            var += fu.iter().zip(&fd).map(|(a, b)| ((a - b) / 2e-3).powi(2)).sum::<f64>();
+        }
+        contributions.push((format!("bands:{}", m.name), var, Vec::new()));
+    }
+    let total: f64 = contributions.iter().map(|c| c.1).sum();
+    let mut sensitivity: Vec<Share> = contributions
+        .iter()
+        .map(|c| Share {
+            param: c.0.clone(),
+            share: if total > 0.0 { c.1 / total } else { 1.0 / contributions.len() as f64 },
+        })
+        .collect();
+    sensitivity.sort_by(|a, b| b.share.total_cmp(&a.share).then(a.param.cmp(&b.param)));
+
+    // Worst case: the corners of the largest parameter contributors, the others nominal.
+    let mut ranked: Vec<usize> = (0..tols.len()).collect();
+    ranked.sort_by(|a, b| contributions[*b].1.total_cmp(&contributions[*a].1));
+    let k = ranked.len().min(opts.corners.clamp(1, 12));
+    let top = &ranked[..k];
+    let corner_results: Vec<(f64, Vec<(Param, f64)>)> = (0..(1usize << k))
+        .into_par_iter()
+        .filter_map(|mask| {
+            let mut d = design.clone();
+            let mut set = Vec::new();
+            for (b, &i) in top.iter().enumerate() {
+                let sign = if mask >> b & 1 == 1 { 1.0 } else { -1.0 };
+                let v = nominal_values[i] + sign * dist.extreme() * widths[i];
+                d.set(tols[i].param, v).ok()?;
+                set.push((tols[i].param, v));
+            }
+            let law = ev.law(d, &sc.materials);
+            let mut fmax = 0.0f64;
+            ev.over(&law, &poses, |_, fy| fmax = fmax.max(fy.abs()));
+            Some((fmax, set))
+        })
+        .collect();
+    let worst = corner_results.iter().max_by(|a, b| a.0.total_cmp(&b.0));
+    let worst_case = WorstCase {
+        point_force_error_n: worst.map_or(nominal_err, |w| w.0),
+        parameters: worst.map(|w| w.1.iter().map(|(p, v)| (p.to_string(), *v)).collect()).unwrap_or_default(),
+        corners: corner_results.len(),
+    };
+
+    // Fans: each joint swept over its range, the others at the reference pose.
+    let reference = crate::linkage::pose::joint_angles(&sc.workspace.reference_pose(joints));
+    let steps = sc.workspace.steps.clamp(2, 200);
+    let fan_samples = opts.samples.min(400);
+    let mut fans = Vec::new();
+    for j in 0..joints {
+        let r = sc.workspace.range(j);
+        let angles: Vec<f64> = (0..steps).map(|i| r[0] + (r[1] - r[0]) * i as f64 / (steps - 1) as f64).collect();
+        let line: Vec<Vec<f64>> = angles
+            .iter()
+            .map(|a| {
+                let mut rel = reference.clone();
+                rel[j] = *a;
+                crate::linkage::pose::pose_from_joint_angles(&rel)
+            })
+            .collect();
+        let rows: Vec<Vec<f64>> = (0..fan_samples)
+            .into_par_iter()
+            .filter_map(|i| {
+                let s = draw(i);
+                let mut d = design.clone();
+                for (p, v) in &s.values {
+                    d.set(*p, *v).ok()?;
+                }
+                let law = ev.law(d, &s.materials);
+                let mut out = Vec::with_capacity(line.len());
+                ev.over(&law, &line, |_, fy| out.push(fy.abs()));
+                Some(out)
+            })
+            .collect();
+        let mut fan = Fan {
+            joint: j + 1,
+            angle_rad: angles,
+            p50: Vec::new(),
+            p95: Vec::new(),
+            max: Vec::new(),
+            nominal: Vec::new(),
+        };
+        ev.over(&nominal_law, &line, |_, fy| fan.nominal.push(fy.abs()));
+        for a in 0..line.len() {
+            let mut col: Vec<f64> = rows.iter().map(|r| r[a]).collect();
+            let s = Stats::of(&mut col);
+            fan.p50.push(s.p50);
+            fan.p95.push(s.p95);
+            fan.max.push(s.max);
+        }
+        fans.push(fan);
+    }
+    let report = ToleranceReport {
+        samples: done.len(),
+        poses: poses.len(),
+        distribution: dist,
+        point,
+        joint_torque_nm,
+        point_force_error_n,
+        nominal_point_force_error_n: nominal_err,
+        sensitivity,
+        worst_case,
+        fans,
+        seconds: started.elapsed().as_secs_f64(),
+    };
+    Ok(report)
+}

@@ -1,0 +1,305 @@
+//! Designs that survive reality (issue 14): optimisation within the balanced family, tolerance
+//! analysis and the payload range, each checked independently here.
+
+#![allow(clippy::unwrap_used, clippy::panic)]
+
+#[path = "shared_data.rs"]
+mod shared_data;
+
+use poise_core::bands::material::{FitSettings, Material, SpringBands};
+use poise_core::bands::record::BandGeometry;
+use poise_core::robust::Scenario;
+use poise_core::{Design, Param};
+
+/// The reference arm support with both springs made of bands of VHB 4910 fitted from the real
+/// export (L0 = 80 mm, 10 mm²): each spring's band count matches its stiffness, and a cable puts
+/// its shortest band length 5 % into the zero-free-length range.
+fn banded_arm() -> Scenario {
+    let project = poise_core::examples::example("arm-support").unwrap();
+    let path = shared_data::shared_data("vhb4910/loading-unloading_rate0.01_stretch3.0.csv");
+    let geometry = BandGeometry { length0_m: 0.08, area_m2: 1e-5, strands: 1 };
+    let m = Material::from_export("vhb4910", &path, geometry, FitSettings::default()).unwrap();
+    let sc = Scenario::from_project(&project).unwrap();
+    let bands: Vec<SpringBands> =
+        (1..=2).map(|j| poise_core::robust::size_bands(&sc.design, &sc.workspace, j, &m, 0.05).unwrap()).collect();
+    sc.with_bands(vec![m], bands)
+}
+
+fn params(d: &Design, names: &[&str]) -> Vec<Param> {
+    names.iter().map(|n| d.linkage().parse_param(n).unwrap()).collect()
+}
+
+/// The banded arm with k1, A2's height and B2 re-solved: the family the optimiser searches.
+fn arm_family() -> Scenario {
+    let sc = banded_arm();
+    let d = sc.design.clone();
+    sc.with_followers(params(&d, &["k1", "ay2", "bx2"])).unwrap()
+}
+
+fn arm_vars() -> Vec<poise_core::robust::optimise::Variable> {
+    use poise_core::robust::optimise::Variable;
+    vec![
+        Variable { param: Param::Ay(1), bounds: [0.06, 0.14] },
+        Variable { param: Param::Bx(1), bounds: [0.015, 0.045] },
+    ]
+}
+
+fn assert_balanced(d: &Design, what: &str) {
+    let eqs = poise_core::DesignEquations::derive(d.linkage());
+    let (_, rel, ok) = poise_core::linkage::solve::residual_check(&eqs, d.values(), 1e-9);
+    assert!(ok, "{what}: design equations not met (relative residual {rel:e})");
+    let e = d.energy_check();
+    assert!(e.balanced, "{what}: energy spread {} of {}", e.energy_spread, e.energy_scale);
+}
+
+/// The optimised arm support is balanced by the independent energy check, meets every
+/// constraint when checked here on the project's full workspace grid by the full subdivision
+/// analysis (not the optimiser's sweep), and is at least as good as the start.
+#[test]
+fn an_optimised_design_is_balanced_and_meets_every_constraint_on_the_fine_grid() {
+    use poise_core::robust::optimise::*;
+    let sc = arm_family();
+    let d = sc.design.clone();
+    let terms = parse_objective("stretch-margin").unwrap();
+    let cons = vec![parse_constraint(&d, "k>0").unwrap(), parse_constraint(&d, "clearance=0").unwrap()];
+    let r = optimise(&sc, &arm_vars(), &terms, &cons, &OptimiseOptions::default()).unwrap();
+    assert!(matches!(r.status, OptimiseStatus::Optimal | OptimiseStatus::Feasible), "{:?} {:?}", r.status, r.notes);
+    assert!(r.balanced);
+    assert_balanced(&r.design, "the optimised design");
+    assert!(r.check_poses >= 16 * r.search_poses, "{} vs {}", r.check_poses, r.search_poses);
+    for c in &r.constraints {
+        assert!(c.met, "{c:?}");
+    }
+    // Independently: every stiffness positive, and the full subdivision analysis over the
+    // project's workspace finds no physical spring inside a limb.
+    for j in 1..=2 {
+        assert!(r.design.get(Param::K(j)) > 0.0);
+    }
+    let project = poise_core::examples::example("arm-support").unwrap();
+    let ws = project.workspace.clone().unwrap();
+    for spec in &project.subdivisions {
+        let rep = poise_core::subdivision::spec::analyse(&r.design, spec, &project.limbs, &ws, &[], None).unwrap();
+        for c in &rep.clearance {
+            assert!(c.min_clearance_m >= 0.0, "{}: {} m", c.limb, c.min_clearance_m);
+        }
+    }
+    let (before, after) = (r.objective.before.unwrap(), r.objective.after.unwrap());
+    assert!(after >= before, "{before} -> {after}");
+    assert!((after - r.after.stretch_margin.unwrap()).abs() < 1e-12);
+    // The varied parameters within their bounds; the same answer for the same seed.
+    for v in arm_vars() {
+        let x = r.parameters[&v.param.to_string()];
+        assert!(x >= v.bounds[0] && x <= v.bounds[1], "{} = {x}", v.param);
+    }
+    let again = optimise(&sc, &arm_vars(), &terms, &cons, &OptimiseOptions::default()).unwrap();
+    assert_eq!(again.parameters, r.parameters, "deterministic for a seed");
+}
+
+/// Wide bounds where most candidates' followers do not solve (k1 and B2 have no real solution
+/// for much of the box): the answer is still a solved, balanced design whose followers solve
+/// again from elsewhere to the same values.
+#[test]
+fn the_optimiser_never_returns_a_candidate_whose_followers_did_not_solve() {
+    use poise_core::robust::optimise::*;
+    let sc = arm_family();
+    let d = sc.design.clone();
+    let vars = vec![
+        Variable { param: Param::Ay(1), bounds: [-0.2, 0.2] },
+        Variable { param: Param::Bx(1), bounds: [-0.1, 0.1] },
+    ];
+    let terms = parse_objective("torque").unwrap();
+    let cons = vec![parse_constraint(&d, "k>0").unwrap()];
+    let opts = OptimiseOptions { starts: 4, max_evaluations: 120, ..Default::default() };
+    let r = optimise(&sc, &vars, &terms, &cons, &opts).unwrap();
+    assert_ne!(r.status, OptimiseStatus::Infeasible, "{:?}", r.notes);
+    assert_balanced(&r.design, "the answer");
+    let mut shifted = r.design.clone();
+    for f in &sc.followers {
+        shifted.set(*f, r.design.get(*f) * 1.1).unwrap();
+    }
+    let again = sc.balanced(&shifted, 512, 40).expect("its followers solve");
+    for f in &sc.followers {
+        let (a, b) = (again.get(*f), r.design.get(*f));
+        assert!((a - b).abs() <= 1e-6 * b.abs().max(1e-3), "{f}: {a} vs {b}");
+    }
+}
+
+/// A stretch window the bands cannot keep over this workspace: infeasible, naming the stretch
+/// and the best margin reached (short of zero).
+#[test]
+fn an_infeasible_search_names_the_constraint_and_its_best_value() {
+    use poise_core::robust::optimise::*;
+    let sc = arm_family();
+    let d = sc.design.clone();
+    let terms = parse_objective("bands").unwrap();
+    let cons = vec![parse_constraint(&d, "stretch=1.32:2.3").unwrap(), parse_constraint(&d, "k>0").unwrap()];
+    let opts = OptimiseOptions { starts: 3, max_evaluations: 80, ..Default::default() };
+    let r = optimise(&sc, &arm_vars(), &terms, &cons, &opts).unwrap();
+    assert_eq!(r.status, OptimiseStatus::Infeasible);
+    let s = r.infeasible.unwrap();
+    assert_eq!(s.constraint, "stretch");
+    assert!(s.best_margin < 0.0 && s.best_margin > -10.0, "{}", s.best_margin);
+    // Refusals by name.
+    assert!(parse_objective("speed").unwrap_err().to_string().contains("stretch-margin"));
+    assert!(parse_constraint(&d, "stretch=3:2").is_err());
+    let e = optimise(&sc, &[Variable { param: Param::K(1), bounds: [1.0, 2.0] }], &terms, &[], &opts).unwrap_err();
+    assert!(e.to_string().contains("k1 is a follower"), "{e}");
+}
+
+/// A small deterministic generator for the brute-force reference (not the core's).
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// The Monte Carlo P95 of the hand's vertical force error agrees with a brute force computed
+/// here (its own generator, the torques from `Design::joint_torques`, the 2×2 lever system
+/// solved by Cramer's rule) within sampling error; the sensitivity shares sum to 1; a designed
+/// dominant tolerance ranks first.
+#[test]
+fn monte_carlo_agrees_with_a_brute_force_reference_and_sensitivity_ranks_the_dominant_tolerance() {
+    use poise_core::robust::tolerance::*;
+    let project = poise_core::examples::example("arm-support").unwrap();
+    let sc = Scenario::from_project(&project).unwrap();
+    let d = sc.design.clone();
+    let tols = parse_tolerances(&d, "ax1=0.001,bx1=0.001,k1=5%,m3=10%").unwrap();
+    let r = tolerance(&sc, &tols, &ToleranceOptions::default()).unwrap();
+    assert_eq!(r.samples, 2000);
+    assert_eq!(r.poses, 625);
+    assert!(r.nominal_point_force_error_n < 1e-9, "the ideal design holds itself");
+    let sum: f64 = r.sensitivity.iter().map(|s| s.share).sum();
+    assert!((sum - 1.0).abs() < 1e-12, "{sum}");
+
+    let poses = sc.workspace.poses(2);
+    let mut rng = SplitMix(42);
+    let mut errs = Vec::new();
+    for _ in 0..4000 {
+        let mut s = d.clone();
+        let mut u = |w: f64| (2.0 * rng.unit() - 1.0) * w;
+        s.set(Param::Ax(1), d.get(Param::Ax(1)) + u(0.001)).unwrap();
+        s.set(Param::Bx(1), d.get(Param::Bx(1)) + u(0.001)).unwrap();
+        s.set(Param::K(1), d.get(Param::K(1)) * (1.0 + u(0.05))).unwrap();
+        s.set(Param::M(3), d.get(Param::M(3)) * (1.0 + u(0.10))).unwrap();
+        let mut worst = 0.0f64;
+        for pose in &poses {
+            let tau = s.joint_torques(pose);
+            let g = s.geometry(pose);
+            let p = g.tip;
+            let (r1, r2) =
+                ([p[0] - g.joints[0][0], p[1] - g.joints[0][1]], [p[0] - g.joints[1][0], p[1] - g.joints[1][1]]);
+            // (−r_y, r_x)·F = −τ for both joints.
+            let (a, b, c, e) = (-r1[1], r1[0], -r2[1], r2[0]);
+            let det = a * e - b * c;
+            let fy = (a * -tau[1] - c * -tau[0]) / det;
+            worst = worst.max(fy.abs());
+        }
+        errs.push(worst);
+    }
+    errs.sort_by(f64::total_cmp);
+    // Within sampling error: the brute force's order statistics three standard deviations
+    // either side of its P95, widened for the Monte Carlo's own 2000 samples.
+    let n = errs.len() as f64;
+    let k = 0.95 * (n - 1.0);
+    let band = 3.0 * (n * 0.95 * 0.05 * (1.0 + n / 2000.0)).sqrt();
+    let (lo, hi) = (errs[(k - band).floor() as usize], errs[(k + band).ceil() as usize]);
+    let p95 = r.point_force_error_n.p95;
+    assert!(p95 >= lo && p95 <= hi, "Monte Carlo P95 {p95} N outside the brute force's {lo}..{hi} N");
+    assert!(r.point_force_error_n.max <= r.worst_case.point_force_error_n * 1.0001, "the corners bound the samples");
+
+    // A designed case: 20 % on k1 against a hundredth of a millimetre on ax1.
+    let tols = parse_tolerances(&d, "ax1=0.00001,k1=20%").unwrap();
+    let r = tolerance(&sc, &tols, &ToleranceOptions { samples: 200, ..Default::default() }).unwrap();
+    assert_eq!(r.sensitivity[0].param, "k1");
+    assert!(r.sensitivity[0].share > 0.99, "{:?}", r.sensitivity);
+    assert!(parse_tolerances(&d, "k1=150%").is_err());
+    assert!(parse_tolerances(&d, "q9=1").is_err());
+}
+
+/// The arm support's payload range: each adjustment (d for the upper arm, b for the lower)
+/// re-balances, checked here by the arm's own design equations and the energy check of its
+/// linkage; travel limits decide what is covered. A general linkage re-solves named parameters.
+#[test]
+fn payload_adjustments_rebalance_and_respect_travel() {
+    use poise_core::arm::design::ArmParam;
+    use poise_core::robust::payload::*;
+    use poise_core::robust::tolerance::hand;
+    let project = poise_core::examples::example("arm-support").unwrap();
+    let d = project.design().unwrap();
+    let arm = project.arm.as_ref().unwrap().design().unwrap();
+    let masses = parse_masses("0:2:0.25").unwrap();
+    assert_eq!(masses.len(), 9);
+    let travel = parse_travel("d=0:0.08").unwrap();
+    let at = hand(&d);
+    let r = payload(&d, Some(&arm), at, &masses, &Adjust::Arm(vec![ArmParam::D, ArmParam::B]), &travel).unwrap();
+    for p in &r.points {
+        assert!(p.balanced, "{p:?}");
+        let mut a = arm.clone();
+        let (m2, s2) = (arm.get(ArmParam::M2), arm.get(ArmParam::S2));
+        a.set(ArmParam::M2, m2 + p.mass_kg).unwrap();
+        a.set(ArmParam::S2, (m2 * s2 + p.mass_kg * at.local_m[0]) / (m2 + p.mass_kg)).unwrap();
+        a.set(ArmParam::D, p.adjustment["d"]).unwrap();
+        a.set(ArmParam::B, p.adjustment["b"]).unwrap();
+        let e = a.balance_error();
+        assert!(e.upper.abs() < 1e-9 && e.lower.abs() < 1e-9, "{e:?}");
+        assert!(a.as_linkage().unwrap().0.energy_check().balanced);
+        let d_ok = (0.0..=0.08).contains(&p.adjustment["d"]);
+        assert_eq!(p.within_travel, d_ok, "{p:?}");
+    }
+    // d grows with the payload: 2 kg needs more than 80 mm.
+    assert!(!r.points.last().unwrap().within_travel);
+    assert_eq!(r.covered_kg, Some([0.0, 1.75]));
+    assert!(payload(&d, None, at, &masses, &Adjust::Arm(vec![ArmParam::D]), &travel).is_err(), "d needs an arm");
+
+    // Example 2 with its unknowns re-solved for a payload at link 3's end.
+    let ex = poise_core::examples::example("paper1-ex2-case4").unwrap();
+    let unknowns = ex.unknowns().unwrap();
+    let d = ex.design().unwrap().solve(&unknowns, &poise_core::SolveOptions::default()).unwrap().design;
+    let r = payload(
+        &d,
+        None,
+        hand(&d),
+        &parse_masses("0:1:0.5").unwrap(),
+        &Adjust::Params(unknowns),
+        &parse_travel("k1=0:400").unwrap(),
+    )
+    .unwrap();
+    for p in &r.points {
+        assert!(p.balanced, "{p:?}");
+        let mut s = d.clone();
+        let (m, sx, sy) = (d.get(Param::M(3)), d.get(Param::Sx(3)), d.get(Param::Sy(3)));
+        let l = d.get(Param::L(3));
+        s.set(Param::M(3), m + p.mass_kg).unwrap();
+        s.set(Param::Sx(3), (m * sx + p.mass_kg * l) / (m + p.mass_kg)).unwrap();
+        s.set(Param::Sy(3), m * sy / (m + p.mass_kg)).unwrap();
+        for (n, v) in &p.adjustment {
+            s.set_named(n, *v).unwrap();
+        }
+        assert_balanced(&s, &format!("payload {} kg", p.mass_kg));
+        assert_eq!(p.within_travel, p.adjustment["k1"] <= 400.0);
+    }
+}
+
+/// The optimiser's clearance (its lean sweep) equals the full subdivision analysis's.
+#[test]
+fn the_candidate_sweep_agrees_with_the_full_subdivision_analysis() {
+    let sc = banded_arm();
+    let m = poise_core::robust::metrics::evaluate(&sc, &sc.design, &sc.workspace).unwrap();
+    let mut full = f64::INFINITY;
+    for spec in &sc.subdivisions {
+        let rep =
+            poise_core::subdivision::spec::analyse(&sc.design, spec, &sc.limbs, &sc.workspace, &[], None).unwrap();
+        for c in &rep.clearance {
+            full = full.min(c.min_clearance_m);
+        }
+    }
+    assert!((m.clearance_m.unwrap() - full).abs() < 1e-12, "{:?} vs {full}", m.clearance_m);
+    assert_eq!(m.bands, 61 + 31);
+    assert_eq!(m.poses, 625);
+}
