@@ -138,7 +138,7 @@ fn an_infeasible_search_names_the_constraint_and_its_best_value() {
     assert_eq!(r.status, OptimiseStatus::Infeasible);
     let s = r.infeasible.unwrap();
     assert_eq!(s.constraint, "stretch");
-    assert!(s.best_margin < 0.0 && s.best_margin > -10.0, "{}", s.best_margin);
+    assert!(s.best_value < 0.0 && s.best_value > -10.0, "{}", s.best_value);
     // Refusals by name.
     assert!(parse_objective("speed").unwrap_err().to_string().contains("stretch-margin"));
     assert!(parse_constraint(&d, "stretch=3:2").is_err());

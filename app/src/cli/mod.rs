@@ -68,6 +68,7 @@ pub mod arm;
 pub mod bands;
 pub mod design;
 pub mod render;
+pub mod robust;
 pub mod subdivide;
 
 use std::ffi::OsString;
@@ -127,6 +128,18 @@ enum Command {
     /// Subdivide a virtual zero-free-length spring into physical ones and verify the equivalence.
     #[command(allow_negative_numbers = true)]
     Subdivide(subdivide::SubdivideArgs),
+    /// Optimise within the balanced family: the varied parameters within their bounds, the
+    /// project's unknowns re-solved for every candidate, an objective over the workspace
+    /// subject to constraints; re-checked on a finer grid and by the energy check.
+    #[command(allow_negative_numbers = true)]
+    Optimise(robust::OptimiseArgs),
+    /// Tolerance analysis: Monte Carlo and worst case over the workspace (joint torques and the
+    /// force error at a point), with each tolerance's share of the variance.
+    #[command(allow_negative_numbers = true)]
+    Tolerance(robust::ToleranceArgs),
+    /// The payload range: the adjustment that re-balances each payload, within its travel.
+    #[command(allow_negative_numbers = true)]
+    Payload(robust::PayloadArgs),
     /// Draw the real workbench offscreen (wgpu, no window) and write a PNG.
     #[command(allow_negative_numbers = true)]
     Render(render::RenderArgs),
@@ -252,7 +265,22 @@ impl ModelArgs {
 
     /// The model as its source has it, without `--set`.
     pub fn load_unset(&self) -> Result<Model> {
-        let (project, source) = if let Some(path) = &self.project {
+        let (project, source) = self.load_project()?;
+        Ok(Model { unknowns: project.unknowns()?, design: project.design()?, source })
+    }
+
+    /// The whole project (bands, subdivisions, workspace, arm) with `--set` applied to its
+    /// design, and where it came from.
+    pub fn load_project_set(&self) -> Result<(Project, String)> {
+        let (mut project, source) = self.load_project()?;
+        let mut m = Model { unknowns: project.unknowns()?, design: project.design()?, source: source.clone() };
+        m.set_inputs(&parse_assignments(&self.set, "--set")?)?;
+        project.set_design(&m.design, &m.unknowns);
+        Ok((project, source))
+    }
+
+    fn load_project(&self) -> Result<(Project, String)> {
+        Ok(if let Some(path) = &self.project {
             (Project::load(path)?, path.display().to_string())
         } else if let Some(name) = &self.example {
             (examples::example(name)?, format!("example {name}"))
@@ -262,8 +290,7 @@ impl ModelArgs {
             (Project::from_design("", &Design::new(linkage), &[]), format!("--springs {spec}"))
         } else {
             bail!("no model: give a project file, --example NAME or --springs PAIRS");
-        };
-        Ok(Model { unknowns: project.unknowns()?, design: project.design()?, source })
+        })
     }
 }
 
@@ -416,6 +443,9 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
         Command::Compare(a) => a.run(),
         Command::Subdivide(a) => a.run(),
         Command::Render(a) => a.run(),
+        Command::Optimise(a) => a.run(),
+        Command::Tolerance(a) => a.run(),
+        Command::Payload(a) => a.run(),
     };
     match result {
         Ok(code) => code,

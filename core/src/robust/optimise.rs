@@ -317,8 +317,8 @@ pub struct ConstraintReport {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Shortfall {
     pub constraint: String,
-    /// The best margin any solved candidate reached (negative: short of the limit).
-    pub best_margin: f64,
+    /// The best margin (value less limit) any solved candidate reached (negative: short of it).
+    pub best_value: f64,
 }
 
 /// What `optimise` found.
@@ -366,6 +366,12 @@ struct StartResult {
     evaluations: usize,
     converged: bool,
 }
+
+/// Most starts, evaluations per start and evaluations in all of one search (a search stays
+/// within seconds).
+pub const MAX_STARTS: usize = 64;
+pub const MAX_EVALUATIONS: usize = 5_000;
+pub const MAX_TOTAL_EVALUATIONS: usize = 20_000;
 
 /// A COBYLA constraint: ≥ 0 when met.
 type ConstraintFn<'a> = dyn Fn(&[f64], &mut ()) -> f64 + 'a;
@@ -504,8 +510,14 @@ pub fn optimise(
     if terms.is_empty() {
         return Err(CoreError::Optimise("name an objective".into()));
     }
-    if !(1..=256).contains(&opts.starts) || !(1..=100_000).contains(&opts.max_evaluations) {
-        return Err(CoreError::Optimise("starts must be 1 to 256 and evaluations per start 1 to 100000".into()));
+    if !(1..=MAX_STARTS).contains(&opts.starts)
+        || !(1..=MAX_EVALUATIONS).contains(&opts.max_evaluations)
+        || opts.starts * opts.max_evaluations > MAX_TOTAL_EVALUATIONS
+    {
+        return Err(CoreError::Optimise(format!(
+            "starts must be 1 to {MAX_STARTS} and evaluations per start 1 to {MAX_EVALUATIONS}, at most {MAX_TOTAL_EVALUATIONS} in all (got {} × {})",
+            opts.starts, opts.max_evaluations
+        )));
     }
     let joints = linkage.links() - 1;
     let search_steps = opts.search_steps.unwrap_or((sc.workspace.steps / 4).max(3)).clamp(2, 64);
@@ -640,10 +652,7 @@ pub fn optimise(
         check_poses: before.poses,
         after: before.clone(),
         before,
-        infeasible: Some(Shortfall {
-            constraint: worst,
-            best_margin: if margin.is_finite() { margin } else { -1e300 },
-        }),
+        infeasible: Some(Shortfall { constraint: worst, best_value: if margin.is_finite() { margin } else { -1e300 } }),
         notes,
         design: base,
     })

@@ -18,6 +18,9 @@ use crate::linkage::param::Param;
 use crate::linkage::solve::{SolveOptions, SolveStatus};
 use crate::robust::tolerance::Point;
 
+/// Most payloads of one range (each is a solve).
+pub const MAX_PAYLOADS: usize = 500;
+
 /// Parameter values by name.
 type Values = BTreeMap<String, f64>;
 
@@ -69,8 +72,8 @@ pub fn parse_masses(text: &str) -> Result<Vec<f64>> {
         return Err(CoreError::Payload(format!("`{text}`: 0 ≤ FROM ≤ TO ≤ 10 000 kg and STEP > 0")));
     }
     let n = ((b - a) / s + 1e-9).floor() as usize + 1;
-    if n > 10_000 {
-        return Err(CoreError::Payload(format!("`{text}`: {n} payloads, at most 10 000")));
+    if n > MAX_PAYLOADS {
+        return Err(CoreError::Payload(format!("`{text}`: {n} payloads, at most {MAX_PAYLOADS}")));
     }
     Ok((0..n).map(|i| a + s * i as f64).collect())
 }

@@ -27,6 +27,10 @@ use crate::linkage::param::Param;
 use crate::math::rng::Rng;
 use crate::robust::Scenario;
 
+/// Most samples, and samples times poses, of one analysis (it stays within seconds).
+pub const MAX_SAMPLES: usize = 50_000;
+pub const MAX_SAMPLE_POSES: usize = 30_000_000;
+
 /// How far a parameter may be off: ± an absolute amount (SI) or ± a fraction of its value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Spread {
@@ -367,8 +371,8 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
     if tols.is_empty() {
         return Err(CoreError::Tolerance("name at least one tolerance".into()));
     }
-    if !(1..=1_000_000).contains(&opts.samples) {
-        return Err(CoreError::Tolerance("samples must be 1 to 1000000".into()));
+    if !(1..=MAX_SAMPLES).contains(&opts.samples) {
+        return Err(CoreError::Tolerance(format!("samples must be 1 to {MAX_SAMPLES}, got {}", opts.samples)));
     }
     for t in tols {
         design.linkage().require_var(t.param)?;
@@ -382,6 +386,13 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
     }
     let joints = design.linkage().links() - 1;
     let poses = sc.workspace.poses(joints);
+    if opts.samples * poses.len() > MAX_SAMPLE_POSES {
+        return Err(CoreError::Tolerance(format!(
+            "{} samples over {} poses: at most {MAX_SAMPLE_POSES} sample-poses (fewer samples, or a coarser workspace)",
+            opts.samples,
+            poses.len()
+        )));
+    }
     let ev = Evaluator { sc, point };
     // The banded materials, and how many fit parameters each scatters.
     let banded: Vec<&Material> = if opts.band_scatter {

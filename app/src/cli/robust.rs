@@ -1,0 +1,346 @@
+//! `poise optimise`, `poise tolerance` and `poise payload`: designs that survive reality.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use poise_core::Param;
+use poise_core::robust::{Scenario, optimise, payload, tolerance};
+use serde::Serialize;
+
+use super::{ModelArgs, Report, print_report};
+
+/// The scenario of a project, its followers the project's unknowns or `--follow`.
+fn scenario(model: &ModelArgs, follow: &Option<Vec<String>>) -> Result<(poise_core::Project, Scenario, String)> {
+    let (project, source) = model.load_project_set()?;
+    let mut sc = Scenario::from_project(&project).with_context(|| format!("the scenario of {source}"))?;
+    if let Some(names) = follow {
+        let ps: Vec<Param> =
+            names.iter().map(|n| sc.design.linkage().parse_param(n).context("--follow")).collect::<Result<_>>()?;
+        sc = sc.with_followers(ps)?;
+    }
+    Ok((project, sc, source))
+}
+
+#[derive(Debug, Args)]
+pub struct OptimiseArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// The design variables, e.g. `ay1,bx1`.
+    #[arg(long, value_delimiter = ',', required = true)]
+    vary: Vec<String>,
+    /// Each variable's bounds (SI), e.g. `ay1=0.05:0.15,bx1=0.01:0.05`.
+    #[arg(long, value_delimiter = ',')]
+    bounds: Vec<String>,
+    /// The objective, or a weighted sum: stretch-margin, clearance, peak-force, bands, torque
+    /// (e.g. `stretch-margin=1,torque=0.2`).
+    #[arg(long, default_value = "stretch-margin")]
+    objective: String,
+    /// A constraint (repeatable): `stretch=LO:HI`, `clearance=METRES`, `k>0`, `k>=MIN`,
+    /// `PARAM=LO:HI`.
+    #[arg(long)]
+    constraint: Vec<String>,
+    /// The parameters re-solved for every candidate (default: the project's unknowns).
+    #[arg(long, value_delimiter = ',')]
+    follow: Option<Vec<String>>,
+    /// Starts of the search (the current design, then seeded random points).
+    #[arg(long, default_value_t = 8)]
+    starts: usize,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Candidate evaluations per start.
+    #[arg(long, default_value_t = 300)]
+    evaluations: usize,
+    /// Write the optimised design as a project (not when infeasible).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct OptimiseOutput {
+    #[serde(flatten)]
+    report: optimise::OptimiseReport,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    written: Option<String>,
+}
+
+impl Report for OptimiseOutput {
+    const WHAT: &'static str = "optimise";
+    fn text(&self) {
+        let r = &self.report;
+        let fmt = |v: Option<f64>| v.map_or("undefined".to_string(), |v| format!("{v:.6}"));
+        say!("Optimise {}: {:?}", r.objective.name, r.status);
+        say!("  objective {} -> {}", fmt(r.objective.before), fmt(r.objective.after));
+        for c in &r.constraints {
+            say!("  {} = {} (limit {}): {}", c.name, c.value, c.limit, if c.met { "met" } else { "NOT met" });
+        }
+        if let Some(s) = &r.infeasible {
+            say!("  no candidate met {}: its best margin {:.6}", s.constraint, s.best_value);
+        }
+        for (p, v) in &r.parameters {
+            say!("  {p} = {v:.6}");
+        }
+        if let Some(s) = r.after.stretch_range {
+            say!("  band stretch {:.3}..{:.3}", s[0], s[1]);
+        }
+        say!(
+            "  balanced: {} (energy spread {:.3e} J), {} evaluations in {:.2} s, {} poses searched, {} checked",
+            r.balanced,
+            r.energy_spread,
+            r.evaluations,
+            r.seconds,
+            r.search_poses,
+            r.check_poses
+        );
+        for n in &r.notes {
+            say!("  {n}");
+        }
+        if let Some(w) = &self.written {
+            say!("  written to {w}");
+        }
+    }
+}
+
+impl OptimiseArgs {
+    pub fn run(&self) -> Result<i32> {
+        let (mut project, sc, _) = scenario(&self.model, &self.follow)?;
+        let d = &sc.design;
+        let bounds: Vec<(Param, [f64; 2])> = self
+            .bounds
+            .iter()
+            .map(|b| poise_core::robust::parse_bounds(d, b).context("--bounds"))
+            .collect::<Result<_>>()?;
+        let vars = self
+            .vary
+            .iter()
+            .map(|n| {
+                let p = d.linkage().parse_param(n).context("--vary")?;
+                let b = bounds.iter().find(|(q, _)| *q == p).map(|(_, b)| *b);
+                let Some(bounds) = b else { bail!("--vary {p}: give its bounds, e.g. --bounds {p}=LO:HI") };
+                Ok(optimise::Variable { param: p, bounds })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        if let Some((p, _)) = bounds.iter().find(|(p, _)| !vars.iter().any(|v| v.param == *p)) {
+            bail!("--bounds {p}: {p} is not varied (add it to --vary)");
+        }
+        let terms = optimise::parse_objective(&self.objective).context("--objective")?;
+        let constraints = self
+            .constraint
+            .iter()
+            .map(|c| optimise::parse_constraint(d, c).context("--constraint"))
+            .collect::<Result<Vec<_>>>()?;
+        let opts = optimise::OptimiseOptions {
+            starts: self.starts,
+            seed: self.seed,
+            max_evaluations: self.evaluations,
+            ..Default::default()
+        };
+        let report = optimise::optimise(&sc, &vars, &terms, &constraints, &opts)?;
+        let feasible = report.status != optimise::OptimiseStatus::Infeasible;
+        let written = match (&self.out, feasible) {
+            (Some(path), true) => {
+                project.set_design(&report.design, &sc.followers);
+                project.save(path)?;
+                Some(path.display().to_string())
+            }
+            _ => None,
+        };
+        print_report(&OptimiseOutput { report, written }, self.json)?;
+        Ok(if feasible { 0 } else { 1 })
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Dist {
+    Uniform,
+    Normal,
+}
+
+#[derive(Debug, Args)]
+pub struct ToleranceArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Tolerances: absolute (SI) or relative (%), e.g. `ax1=0.001,bx1=0.001,k1=5%,m3=10%`.
+    #[arg(long, required = true)]
+    tol: String,
+    /// Uniform within ± each tolerance, or normal with σ the tolerance.
+    #[arg(long, value_enum, default_value_t = Dist::Uniform)]
+    dist: Dist,
+    #[arg(long, default_value_t = 2000)]
+    samples: usize,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// The point whose vertical force error is reported: `LINK:X,Y` in the link's
+    /// coordinates (m); the last link's distal end by default.
+    #[arg(long)]
+    point: Option<String>,
+    /// Leave out the band materials' scatter (their fits' standard errors).
+    #[arg(long)]
+    no_band_scatter: bool,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct ToleranceOutput {
+    #[serde(flatten)]
+    report: tolerance::ToleranceReport,
+}
+
+impl Report for ToleranceOutput {
+    const WHAT: &'static str = "tolerance";
+    fn text(&self) {
+        let r = &self.report;
+        say!(
+            "Tolerance: {} samples ({:?}) over {} poses; point on link {} at ({:.4}, {:.4}) m",
+            r.samples,
+            r.distribution,
+            r.poses,
+            r.point.link,
+            r.point.local_m[0],
+            r.point.local_m[1]
+        );
+        for j in &r.joint_torque_nm {
+            say!("  J{} residual torque: P50 {:.4}  P95 {:.4}  max {:.4} N·m", j.joint, j.p50, j.p95, j.max);
+        }
+        let f = &r.point_force_error_n;
+        say!(
+            "  vertical force error: P50 {:.4}  P95 {:.4}  max {:.4} N (nominal {:.4} N)",
+            f.p50,
+            f.p95,
+            f.max,
+            r.nominal_point_force_error_n
+        );
+        say!("  worst case ({} corners): {:.4} N", r.worst_case.corners, r.worst_case.point_force_error_n);
+        say!("  sensitivity (share of the variance):");
+        for s in &r.sensitivity {
+            say!("    {:<12} {:6.2} %", s.param, 100.0 * s.share);
+        }
+    }
+}
+
+impl ToleranceArgs {
+    pub fn run(&self) -> Result<i32> {
+        let (_, sc, _) = scenario(&self.model, &None)?;
+        let tols = tolerance::parse_tolerances(&sc.design, &self.tol).context("--tol")?;
+        let point =
+            self.point.as_deref().map(|p| tolerance::parse_point(&sc.design, p).context("--point")).transpose()?;
+        let opts = tolerance::ToleranceOptions {
+            samples: self.samples,
+            seed: self.seed,
+            distribution: match self.dist {
+                Dist::Uniform => tolerance::Distribution::Uniform,
+                Dist::Normal => tolerance::Distribution::Normal,
+            },
+            point,
+            band_scatter: !self.no_band_scatter,
+            ..Default::default()
+        };
+        let report = tolerance::tolerance(&sc, &tols, &opts)?;
+        print_report(&ToleranceOutput { report }, self.json)?;
+        Ok(0)
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct PayloadArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// The payloads: `FROM:TO:STEP` (kg).
+    #[arg(long, required = true)]
+    mass: String,
+    /// Where the payload sits: `LINK:X,Y` (m, the link's coordinates); the hand (the last
+    /// link's distal end) by default.
+    #[arg(long)]
+    at: Option<String>,
+    /// What re-balances each payload: the arm support's `d`, `b`, `c` (one or two, e.g. `d,b`),
+    /// or linkage parameters to re-solve (default: `d,b` for an arm support, else the project's
+    /// unknowns).
+    #[arg(long, value_delimiter = ',')]
+    adjust: Option<Vec<String>>,
+    /// Each adjustment's travel (SI), e.g. `d=0:0.08`.
+    #[arg(long)]
+    travel: Option<String>,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct PayloadOutput {
+    #[serde(flatten)]
+    report: payload::PayloadReport,
+}
+
+impl Report for PayloadOutput {
+    const WHAT: &'static str = "payload";
+    fn text(&self) {
+        let r = &self.report;
+        say!(
+            "Payload at link {} ({:.4}, {:.4}) m, adjusting {}",
+            r.point.link,
+            r.point.local_m[0],
+            r.point.local_m[1],
+            r.adjust.join(", ")
+        );
+        for p in &r.points {
+            let adj: Vec<String> = p.adjustment.iter().map(|(n, v)| format!("{n} = {v:.5}")).collect();
+            let state = match (p.balanced, p.within_travel) {
+                (true, true) => "balanced",
+                (true, false) => "balanced, beyond its travel",
+                _ => "not re-balanced",
+            };
+            say!(
+                "  {:7.3} kg: {} ({state}){}",
+                p.mass_kg,
+                adj.join(", "),
+                p.note.as_ref().map_or(String::new(), |n| format!(": {n}"))
+            );
+        }
+        match r.covered_kg {
+            Some([a, b]) => say!("  covers {a} to {b} kg"),
+            None => say!("  covers no payload"),
+        }
+    }
+}
+
+impl PayloadArgs {
+    pub fn run(&self) -> Result<i32> {
+        let (project, source) = self.model.load_project_set()?;
+        let design = project.design()?;
+        let arm =
+            project.arm.as_ref().map(|a| a.design()).transpose().with_context(|| format!("the arm of {source}"))?;
+        let masses = payload::parse_masses(&self.mass).context("--mass")?;
+        let at = match &self.at {
+            Some(t) => tolerance::parse_point(&design, t).context("--at")?,
+            None => tolerance::hand(&design),
+        };
+        use poise_core::arm::design::ArmParam;
+        let arm_names = |names: &[String]| -> Option<Vec<ArmParam>> {
+            names
+                .iter()
+                .map(|n| match n.trim() {
+                    "d" => Some(ArmParam::D),
+                    "b" => Some(ArmParam::B),
+                    "c" => Some(ArmParam::C),
+                    _ => None,
+                })
+                .collect()
+        };
+        let adjust = match (&self.adjust, &arm) {
+            (None, Some(_)) => payload::Adjust::Arm(vec![ArmParam::D, ArmParam::B]),
+            (None, None) => payload::Adjust::Params(project.unknowns()?),
+            (Some(names), _) => match arm_names(names) {
+                Some(ps) => payload::Adjust::Arm(ps),
+                None => payload::Adjust::Params(
+                    names.iter().map(|n| design.linkage().parse_param(n).context("--adjust")).collect::<Result<_>>()?,
+                ),
+            },
+        };
+        let travel = payload::parse_travel(self.travel.as_deref().unwrap_or("")).context("--travel")?;
+        let report = payload::payload(&design, arm.as_ref(), at, &masses, &adjust, &travel)?;
+        print_report(&PayloadOutput { report }, self.json)?;
+        Ok(0)
+    }
+}

@@ -1,0 +1,227 @@
+//! The contracts of `poise optimise`, `poise tolerance` and `poise payload` (issue 14).
+
+#![allow(clippy::unwrap_used, clippy::panic)]
+
+#[path = "shared_data.rs"]
+mod shared_data;
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn poise(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_poise")).args(args).output().expect("poise runs")
+}
+
+fn json_of(out: &std::process::Output) -> serde_json::Value {
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "stdout is not JSON ({e}): {} {}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    })
+}
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("poise-robust-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+/// The arm support with both springs made of VHB 4910 bands (fitted from the real export) and
+/// k1, ay2, bx2 as its unknowns, written as a project.
+fn banded_arm_project() -> PathBuf {
+    use poise_core::bands::material::{FitSettings, Material};
+    use poise_core::bands::record::BandGeometry;
+    let mut project = poise_core::examples::example("arm-support").unwrap();
+    let path = shared_data::shared_data("vhb4910/loading-unloading_rate0.01_stretch3.0.csv");
+    let geometry = BandGeometry { length0_m: 0.08, area_m2: 1e-5, strands: 1 };
+    let m = Material::from_export("vhb4910", &path, geometry, FitSettings::default()).unwrap();
+    let d = project.design().unwrap();
+    let ws = project.workspace.clone().unwrap();
+    project.spring_bands = (1..=2).map(|j| poise_core::robust::size_bands(&d, &ws, j, &m, 0.05).unwrap()).collect();
+    project.materials = vec![m];
+    let unknowns: Vec<poise_core::Param> = ["k1", "ay2", "bx2"].iter().map(|n| n.parse().unwrap()).collect();
+    project.set_design(&d, &unknowns);
+    let out = temp("banded-arm.poise.json");
+    project.save(&out).unwrap();
+    out
+}
+
+#[test]
+fn optimise_json_contract_out_file_and_infeasible() {
+    let project = banded_arm_project();
+    let p = project.to_str().unwrap();
+    let out_file = temp("optimised.poise.json");
+    let args = [
+        "optimise",
+        p,
+        "--vary",
+        "ay1,bx1",
+        "--bounds",
+        "ay1=0.06:0.14,bx1=0.015:0.045",
+        "--objective",
+        "stretch-margin",
+        "--constraint",
+        "k>0",
+        "--constraint",
+        "clearance=0",
+        "--starts",
+        "4",
+        "--seed",
+        "3",
+        "--out",
+        out_file.to_str().unwrap(),
+        "--json",
+    ];
+    let out = poise(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    assert!(["optimal", "feasible"].contains(&v["status"].as_str().unwrap()), "{}", v["status"]);
+    assert_eq!(v["objective"]["name"], "stretch-margin");
+    assert!(v["objective"]["after"].as_f64().unwrap() >= v["objective"]["before"].as_f64().unwrap());
+    for c in v["constraints"].as_array().unwrap() {
+        for f in ["name", "value", "limit", "met"] {
+            assert!(c.get(f).is_some(), "{c}");
+        }
+        assert_eq!(c["met"], true);
+    }
+    assert_eq!(v["balanced"], true);
+    for f in ["energy_spread", "max_joint_torque", "evaluations", "seconds"] {
+        assert!(v[f].is_number(), "{f}");
+    }
+    for n in ["ay1", "bx1", "k1", "ay2", "bx2"] {
+        assert!(v["parameters"][n].is_number(), "{n}");
+    }
+    // The written project loads and is balanced, with the answer's values.
+    let written = poise_core::Project::load(&out_file).unwrap();
+    let d = written.design().unwrap();
+    assert!(d.energy_check().balanced);
+    assert!((d.get(poise_core::Param::Ay(1)) - v["parameters"]["ay1"].as_f64().unwrap()).abs() < 1e-12);
+    assert_eq!(written.spring_bands.len(), 2, "the bands travel with the design");
+
+    // A stretch window no candidate keeps: exit 1, the constraint named, nothing written.
+    let none = temp("never.poise.json");
+    let out = poise(&[
+        "optimise",
+        p,
+        "--vary",
+        "ay1",
+        "--bounds",
+        "ay1=0.06:0.14",
+        "--objective",
+        "bands",
+        "--constraint",
+        "stretch=1.32:2.3",
+        "--starts",
+        "2",
+        "--evaluations",
+        "40",
+        "--out",
+        none.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let v = json_of(&out);
+    assert_eq!(v["status"], "infeasible");
+    assert_eq!(v["infeasible"]["constraint"], "stretch");
+    assert!(v["infeasible"]["best_value"].as_f64().unwrap() < 0.0);
+    assert!(!none.exists());
+
+    // Refusals, by name.
+    for (bad, says) in [
+        (vec!["--vary", "ay1"], "give its bounds"),
+        (vec!["--vary", "ay1", "--bounds", "ay1=0.2:0.1"], "LO < HI"),
+        (vec!["--vary", "k1", "--bounds", "k1=1:2"], "follower"),
+        (vec!["--vary", "ay1", "--bounds", "ay1=0.06:0.14", "--objective", "beauty"], "not an objective"),
+        (vec!["--vary", "ay1", "--bounds", "ay1=0.06:0.14", "--constraint", "stretch=0.5:2"], "between 1 and 100"),
+    ] {
+        let out = poise(&[&["optimise", p][..], &bad[..]].concat());
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{bad:?}: {err}");
+    }
+}
+
+#[test]
+fn tolerance_and_payload_json_contracts() {
+    let out = poise(&[
+        "tolerance",
+        "--example",
+        "arm-support",
+        "--tol",
+        "ax1=0.001,bx1=0.001,k1=5%,m3=10%",
+        "--samples",
+        "500",
+        "--point",
+        "3:0.254,0",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    assert_eq!(v["samples"], 500);
+    let joints = v["joint_torque_nm"].as_array().unwrap();
+    assert_eq!(joints.len(), 2);
+    for j in joints {
+        for f in ["joint", "p50", "p95", "max"] {
+            assert!(j[f].is_number(), "{j}");
+        }
+        assert!(j["p50"].as_f64().unwrap() <= j["p95"].as_f64().unwrap());
+    }
+    for f in ["p50", "p95", "max"] {
+        assert!(v["point_force_error_n"][f].is_number());
+    }
+    let shares: f64 = v["sensitivity"].as_array().unwrap().iter().map(|s| s["share"].as_f64().unwrap()).sum();
+    assert!((shares - 1.0).abs() < 1e-9);
+    assert!(v["worst_case"]["point_force_error_n"].is_number());
+    assert!(v["worst_case"]["parameters"].is_object());
+    // Normal distribution and a seed: deterministic.
+    let run = || {
+        json_of(&poise(&[
+            "tolerance",
+            "--example",
+            "arm-support",
+            "--tol",
+            "k1=5%",
+            "--dist",
+            "normal",
+            "--samples",
+            "300",
+            "--seed",
+            "9",
+            "--json",
+        ]))
+    };
+    assert_eq!(run()["point_force_error_n"], run()["point_force_error_n"]);
+    let out = poise(&["tolerance", "--example", "arm-support", "--tol", "k1=500%"]);
+    assert_eq!(out.status.code(), Some(2));
+
+    let out = poise(&[
+        "payload",
+        "--example",
+        "arm-support",
+        "--mass",
+        "0:2:0.25",
+        "--adjust",
+        "d,b",
+        "--travel",
+        "d=0:0.08",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    let pts = v["points"].as_array().unwrap();
+    assert_eq!(pts.len(), 9);
+    for p in pts {
+        for f in ["mass_kg", "adjustment", "within_travel", "balanced"] {
+            assert!(p.get(f).is_some(), "{p}");
+        }
+        assert_eq!(p["balanced"], true);
+        let d = p["adjustment"]["d"].as_f64().unwrap();
+        assert_eq!(p["within_travel"], (0.0..=0.08).contains(&d), "{p}");
+    }
+    assert_eq!(v["covered_kg"], serde_json::json!([0.0, 1.75]));
+    let out = poise(&["payload", "--example", "paper1-ex2-case4", "--mass", "0:1:0.5", "--adjust", "d"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("arm"));
+}
