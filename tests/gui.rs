@@ -902,8 +902,20 @@ fn snapshots_of_every_tab_at_two_sizes() {
             (Tab::Bands, "bands"),
             (Tab::Measurements, "measurements"),
             (Tab::Subdivision, "subdivision"),
+            (Tab::Robustness, "robustness"),
         ] {
             let mut wb = Workbench::with_default_project(prefs());
+            if tab == Tab::Robustness {
+                use poise_app::panels::tolerance::TolRow;
+                wb.tolerance.rows = vec![
+                    TolRow { param: Param::K(1), value: 0.05, relative: true },
+                    TolRow { param: Param::M(3), value: 0.1, relative: true },
+                ];
+                wb.tolerance.samples = 200;
+                wb.apply(poise_app::workbench::Action::ToleranceRun);
+                wb.apply(poise_app::workbench::Action::PayloadRun);
+                wb.robust_wait();
+            }
             if tab == Tab::Measurements {
                 let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv");
                 wb.apply(poise_app::workbench::Action::MeasureImport(rig));
@@ -1156,4 +1168,100 @@ fn the_locus_of_a1_is_drawn_and_alt_drag_keeps_balance_in_one_undo_step() {
     let d = h.state().doc.design();
     assert!((d.get(Param::Ax(1)) - before.get(Param::Ax(1))).abs() < 1e-9, "a point locus holds A1");
     assert!(h.state().live.balanced());
+}
+
+/// The arm support with both springs of VHB 4910 bands and k1, ay2, bx2 as its unknowns.
+fn banded_arm_workbench() -> Workbench {
+    use poise_core::bands::material::{FitSettings, Material};
+    use poise_core::bands::record::BandGeometry;
+    let mut project = poise_core::examples::example("arm-support").unwrap();
+    let geometry = BandGeometry { length0_m: 0.08, area_m2: 1e-5, strands: 1 };
+    let m = Material::from_export(
+        "vhb4910",
+        &shared("loading-unloading_rate0.01_stretch3.0.csv"),
+        geometry,
+        FitSettings::default(),
+    )
+    .unwrap();
+    let d = project.design().unwrap();
+    let ws = project.workspace.clone().unwrap();
+    project.spring_bands = (1..=2).map(|j| poise_core::robust::size_bands(&d, &ws, j, &m, 0.05).unwrap()).collect();
+    project.materials = vec![m];
+    project.set_design(&d, &[Param::K(1), Param::Ay(2), Param::Bx(2)]);
+    Workbench::new(Document::from_project(project, None).unwrap(), prefs())
+}
+
+/// Design › Optimise…: the search on a worker thread, its answer against the start (figures and
+/// the two linkages side by side), Apply as one undo step, balanced; undo restores the start.
+#[test]
+fn the_optimise_window_searches_applies_in_one_step_and_undoes() {
+    use poise_app::panels::RangeRow;
+    use poise_app::workbench::Action;
+    let mut wb = banded_arm_workbench();
+    wb.run(poise_app::commands::Command::ShowOptimise);
+    assert!(wb.optimise.open);
+    assert!(wb.optimise.objectives[0].0, "stretch-margin is offered first for a banded project");
+    wb.optimise.vars = vec![
+        RangeRow { param: Param::Ay(1), lo: 0.06, hi: 0.14 },
+        RangeRow { param: Param::Bx(1), lo: 0.015, hi: 0.045 },
+    ];
+    wb.optimise.clearance = (true, 0.0);
+    wb.optimise.starts = 4;
+    let start = wb.doc.design().clone();
+    let steps0 = wb.doc.undo_stack().len();
+    wb.apply(Action::OptimiseRun);
+    assert!(wb.robust_busy());
+    wb.robust_wait();
+    let r = wb.optimise.result.clone().unwrap().unwrap();
+    assert_ne!(r.status, poise_core::robust::optimise::OptimiseStatus::Infeasible);
+    assert!(wb.optimise.sketches.is_some());
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    h.run_ok();
+    h.get_by_label_contains("stretch-margin: ");
+    snapshot(&mut h, "window_optimise");
+    h.get_by_label("Apply").click();
+    h.run_ok();
+    let wb = h.state();
+    assert_eq!(wb.doc.undo_stack().len(), steps0 + 1, "one undo step");
+    assert!((wb.doc.design().get(Param::Ay(1)) - r.design.get(Param::Ay(1))).abs() < 1e-12);
+    assert!(wb.live.balanced(), "{}", wb.message.text);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Z);
+    h.run_ok();
+    assert_eq!(h.state().doc.design(), &start);
+}
+
+/// The Robustness tab: tolerances run on a worker thread (fan chart and sensitivity bars), the
+/// payload range with d's travel (table and plot).
+#[test]
+fn the_robustness_tab_runs_tolerances_and_the_payload_range() {
+    use poise_app::panels::tolerance::TolRow;
+    use poise_app::workbench::Action;
+    let mut wb = arm_workbench();
+    wb.tab = poise_app::workbench::Tab::Robustness;
+    wb.tolerance.rows = vec![
+        TolRow { param: Param::Ax(1), value: 0.001, relative: false },
+        TolRow { param: Param::Bx(1), value: 0.001, relative: false },
+        TolRow { param: Param::K(1), value: 0.05, relative: true },
+        TolRow { param: Param::M(3), value: 0.10, relative: true },
+    ];
+    wb.tolerance.samples = 500;
+    wb.apply(Action::ToleranceRun);
+    wb.payload.travel.insert("d".into(), (true, [0.0, 0.08]));
+    wb.apply(Action::PayloadRun);
+    wb.robust_wait();
+    let t = wb.tolerance.result.clone().unwrap().unwrap();
+    assert_eq!(t.samples, 500);
+    assert_eq!(t.sensitivity.len(), 4);
+    let p = wb.payload.result.clone().unwrap().unwrap();
+    assert_eq!(p.covered_kg, Some([0.0, 1.75]));
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    h.run_ok();
+    h.get_by_label("covers 0.00 to 1.75 kg");
+    h.get_by_label_contains("worst case ");
+    snapshot(&mut h, "tab_robustness");
+    // The tab through its command (Ctrl+5) from the Linkage view.
+    h.state_mut().tab = poise_app::workbench::Tab::Linkage;
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Num5);
+    h.run_ok();
+    assert_eq!(h.state().tab, poise_app::workbench::Tab::Robustness);
 }

@@ -20,6 +20,7 @@ pub enum Command {
     GrowFromSpring,
     ShowRelations,
     ToggleKeepBalanced,
+    ShowOptimise,
     FitView,
     ToggleAnimate,
     ToggleTheme,
@@ -29,10 +30,11 @@ pub enum Command {
     ViewBands,
     ViewMeasurements,
     ViewSubdivision,
+    ViewRobustness,
 }
 
 impl Command {
-    pub const ALL: [Command; 24] = [
+    pub const ALL: [Command; 26] = [
         Command::New,
         Command::Open,
         Command::Save,
@@ -48,6 +50,7 @@ impl Command {
         Command::GrowFromSpring,
         Command::ShowRelations,
         Command::ToggleKeepBalanced,
+        Command::ShowOptimise,
         Command::FitView,
         Command::ToggleAnimate,
         Command::ToggleTheme,
@@ -57,6 +60,7 @@ impl Command {
         Command::ViewBands,
         Command::ViewMeasurements,
         Command::ViewSubdivision,
+        Command::ViewRobustness,
     ];
 
     pub fn label(self) -> &'static str {
@@ -76,6 +80,7 @@ impl Command {
             Command::GrowFromSpring => "Grow from selected spring",
             Command::ShowRelations => "Relations…",
             Command::ToggleKeepBalanced => "Keep balanced",
+            Command::ShowOptimise => "Optimise…",
             Command::FitView => "Fit to view",
             Command::ToggleAnimate => "Animate",
             Command::ToggleTheme => "Dark / light theme",
@@ -85,6 +90,7 @@ impl Command {
             Command::ViewBands => "Bands",
             Command::ViewMeasurements => "Measurements",
             Command::ViewSubdivision => "Subdivision",
+            Command::ViewRobustness => "Robustness",
         }
     }
 
@@ -103,6 +109,9 @@ impl Command {
             Command::AddSpring => "Add a zero-free-length spring between two links",
             Command::RemoveSelectedSpring => "Remove the selected spring",
             Command::ShowRelations => "The unknowns as formulas in the other parameters (exact elimination)",
+            Command::ShowOptimise => {
+                "Search the balanced family: vary parameters within bounds, the unknowns re-solved, for an objective under constraints"
+            }
             Command::ToggleKeepBalanced => {
                 "Dragging a point keeps the design balanced: its followers are re-solved every frame, and where no balanced position exists the point stays on its locus"
             }
@@ -118,6 +127,7 @@ impl Command {
             Command::ViewBands => "Characterise rubber bands and make springs of them",
             Command::ViewMeasurements => "Compare test-rig readings with the ideal lines",
             Command::ViewSubdivision => "Make a spring of several physical springs around the body",
+            Command::ViewRobustness => "Tolerances and the payload range of the design",
         }
     }
 
@@ -139,6 +149,7 @@ impl Command {
             Command::GrowFromSpring => None,
             Command::ShowRelations => None,
             Command::ToggleKeepBalanced => Some(KeyboardShortcut::new(Modifiers::NONE, Key::B)),
+            Command::ShowOptimise => None,
             Command::FitView => Some(KeyboardShortcut::new(Modifiers::NONE, Key::F)),
             Command::ToggleAnimate => Some(KeyboardShortcut::new(Modifiers::NONE, Key::A)),
             Command::ToggleTheme => None,
@@ -148,6 +159,7 @@ impl Command {
             Command::ViewBands => cmd(Key::Num2),
             Command::ViewMeasurements => cmd(Key::Num3),
             Command::ViewSubdivision => cmd(Key::Num4),
+            Command::ViewRobustness => cmd(Key::Num5),
         }
     }
 
@@ -186,13 +198,19 @@ impl Command {
             Command::ViewBands => Some(Tab::Bands),
             Command::ViewMeasurements => Some(Tab::Measurements),
             Command::ViewSubdivision => Some(Tab::Subdivision),
+            Command::ViewRobustness => Some(Tab::Robustness),
             _ => None,
         }
     }
 
     /// The view commands, in tab order.
-    pub const VIEWS: [Command; 4] =
-        [Command::ViewLinkage, Command::ViewBands, Command::ViewMeasurements, Command::ViewSubdivision];
+    pub const VIEWS: [Command; 5] = [
+        Command::ViewLinkage,
+        Command::ViewBands,
+        Command::ViewMeasurements,
+        Command::ViewSubdivision,
+        Command::ViewRobustness,
+    ];
 
     /// A menu entry for this command; returns whether it was chosen.
     pub fn menu_button(self, ui: &mut egui::Ui, enabled: bool) -> bool {

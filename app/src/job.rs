@@ -29,6 +29,11 @@ impl JobContext {
         self.progress.clone()
     }
 
+    /// The cancel flag itself, for core functions that take one.
+    pub fn cancel_flag(&self) -> Arc<AtomicBool> {
+        self.cancel.clone()
+    }
+
     pub fn is_cancelled(&self) -> bool {
         self.cancel.load(Ordering::Relaxed)
     }

@@ -84,7 +84,12 @@ fn is_rounding_noise(label: &str) -> bool {
     let signed_sci = (label.starts_with('+') || label.starts_with('-'))
         && label.contains('e')
         && label[1..].chars().all(|c| c.is_ascii_digit() || ".e-+".contains(c));
-    signed_sci || label.contains("energy spread") || label.contains("force error") || label.contains("energy check")
+    // A search's time varies with the machine.
+    signed_sci
+        || label.contains("energy spread")
+        || label.contains("force error")
+        || label.contains("energy check")
+        || label.contains("candidates in")
 }
 
 /// Takes the snapshot `name` with the rounding-level numbers masked.
@@ -94,7 +99,24 @@ pub fn snapshot(h: &mut Harness<'static, Workbench>, name: &str) {
     let by = By::new()
         .predicate(|n| n.value().or_else(|| n.label()).is_some_and(|l| is_rounding_noise(&l)))
         .include_labels();
-    let rects: Vec<egui::Rect> = h.query_all(by).map(|n| n.rect()).collect();
+    // Numbers under a window are hidden: masking them would paint over the window. A label
+    // whose centre lies under a window (the topmost layer there) and that is not in one stays.
+    use egui_kittest::kittest::NodeT;
+    let in_window = |n: &egui_kittest::Node<'_>| {
+        let mut a = n.accesskit_node();
+        // The tree's root is the viewport's window; an egui window is one below it.
+        while let Some(p) = a.parent() {
+            if p.role() == egui::accesskit::Role::Window && p.parent().is_some() {
+                return true;
+            }
+            a = p;
+        }
+        false
+    };
+    let ctx = h.ctx.clone();
+    let under_window = |r: egui::Rect| ctx.layer_id_at(r.center()).is_some_and(|l| l.order == egui::Order::Middle);
+    let rects: Vec<egui::Rect> =
+        h.query_all(by).filter(|n| in_window(n) || !under_window(n.rect())).map(|n| n.rect()).collect();
     assert!(!rects.is_empty() || !name.starts_with("window"), "nothing to mask in {name}");
     for r in rects {
         h.mask(r);

@@ -81,6 +81,7 @@ impl MenuBar<'_> {
             });
             ui.menu_button("Design", |ui| {
                 self.item(ui, Command::Solve, !self.wb.is_solving());
+                self.item(ui, Command::ShowOptimise, true);
             });
             ui.menu_button("Help", |ui| {
                 self.item(ui, Command::ShowHelp, true);

@@ -12,12 +12,15 @@ pub mod inspector;
 pub mod locus;
 pub mod measurements;
 pub mod menu;
+pub mod optimise;
 pub mod parameters;
+pub mod payload;
 pub mod pose;
 pub mod relations;
 pub mod section;
 pub mod status;
 pub mod subdivision;
+pub mod tolerance;
 pub mod view3d;
 
 use egui::{Color32, DragValue};
@@ -126,6 +129,101 @@ pub fn display_unit(p: Param) -> (f64, &'static str) {
 pub fn format_value(p: Param, v: f64) -> String {
     let (f, unit) = display_unit(p);
     format!("{:.3} {unit}", v * f)
+}
+
+/// A parameter with a range (SI inside; display units in the row): a design variable's
+/// bounds, a box constraint, a tolerance's travel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RangeRow {
+    pub param: Param,
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl RangeRow {
+    /// ±`fraction` of the parameter's value (at least a millimetre, a gram or 1 N/m) around it.
+    pub fn around(param: Param, value: f64, fraction: f64) -> RangeRow {
+        let (f, _) = display_unit(param);
+        let w = (value.abs() * fraction).max(1.0 / f);
+        RangeRow { param, lo: value - w, hi: value + w }
+    }
+}
+
+/// One row of a grid: the parameter (chosen among `candidates`), its range in display units and
+/// a remove button; returns whether the row asks to be removed. `id` keeps the rows apart.
+pub fn range_row(ui: &mut egui::Ui, id: &str, candidates: &[Param], row: &mut RangeRow) -> bool {
+    let (factor, unit) = display_unit(row.param);
+    let l = ui.label(egui::RichText::new(id).small());
+    egui::ComboBox::from_id_salt(format!("{id}_param"))
+        .selected_text(row.param.to_string())
+        .width(60.0)
+        .show_ui(ui, |ui| {
+            for p in candidates {
+                ui.selectable_value(&mut row.param, *p, p.to_string());
+            }
+        })
+        .response
+        .labelled_by(l.id)
+        .on_hover_text("The parameter");
+    let decimals = display_decimals(row.param);
+    for (which, v) in [("from", &mut row.lo), ("to", &mut row.hi)] {
+        let mut shown = *v * factor;
+        let r = ui
+            .add(
+                DragValue::new(&mut shown)
+                    .speed(0.1)
+                    .range(-1e9..=1e9)
+                    .suffix(format!(" {unit}"))
+                    .custom_formatter(move |x, _| fmt_fixed(x, decimals)),
+            )
+            .labelled_by(l.id)
+            .on_hover_text(format!("{} {which} ({unit})", row.param));
+        if r.changed() && shown.is_finite() {
+            *v = shown / factor;
+        }
+    }
+    let remove = ui.small_button("remove").on_hover_text("Remove this row").clicked();
+    ui.end_row();
+    remove
+}
+
+/// A run button (`run` when clicked) and, while the work runs (`busy`: done, total, seconds),
+/// its progress in `unit`s with a Cancel button (`cancel`).
+pub fn run_row(
+    ui: &mut egui::Ui,
+    (label, tip, ready): (&str, &str, bool),
+    busy: Option<(usize, usize, f64)>,
+    unit: &str,
+    (run, cancel): (Action, Action),
+    actions: &mut Vec<Action>,
+) {
+    ui.horizontal(|ui| {
+        if ui.add_enabled(ready && busy.is_none(), egui::Button::new(label)).on_hover_text(tip).clicked() {
+            actions.push(run);
+        }
+        if let Some((done, total, secs)) = busy {
+            ui.add(
+                egui::ProgressBar::new(done as f32 / total.max(1) as f32)
+                    .desired_width(160.0)
+                    .text(format!("{done} {unit}, {secs:.0} s")),
+            );
+            if ui.button("Cancel").on_hover_text("Stop: what was found so far is kept").clicked() {
+                actions.push(cancel);
+            }
+        }
+    });
+}
+
+/// A background result to show: the answer, or its error in red (then `None`); `None` too while
+/// there is none yet.
+pub fn outcome<'a, T>(ui: &mut egui::Ui, result: &'a Option<Result<T, String>>) -> Option<&'a T> {
+    match result.as_ref()? {
+        Err(e) => {
+            ui.colored_label(BAD, e);
+            None
+        }
+        Ok(r) => Some(r),
+    }
 }
 
 /// What a parameter is, for tooltips.

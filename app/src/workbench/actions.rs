@@ -80,7 +80,12 @@ impl Workbench {
             Command::ToggleTheme => self.prefs.dark_mode = !self.prefs.dark_mode,
             Command::ShowHelp => self.view.show_help = !self.view.show_help,
             Command::ShowAbout => self.view.show_about = !self.view.show_about,
-            Command::ViewLinkage | Command::ViewBands | Command::ViewMeasurements | Command::ViewSubdivision => {
+            Command::ShowOptimise => self.open_optimise(),
+            Command::ViewLinkage
+            | Command::ViewBands
+            | Command::ViewMeasurements
+            | Command::ViewSubdivision
+            | Command::ViewRobustness => {
                 if let Some(t) = cmd.tab() {
                     self.tab = t;
                 }
@@ -198,6 +203,21 @@ impl Workbench {
             Action::ToggleFollower(p) => self.toggle_follower(p),
             Action::DragBalanced(point, target) => self.drag_balanced(point, target),
             Action::PickRelation(i) => self.relations.picked = i,
+            Action::ShowOptimise(open) => self.optimise.open = open,
+            Action::OptimiseRun => self.start_optimise(),
+            Action::OptimiseCancel => {
+                if let Some(j) = &self.optimise_job {
+                    j.cancel();
+                }
+            }
+            Action::OptimiseApply => self.apply_optimised(),
+            Action::ToleranceRun => self.start_tolerance(),
+            Action::ToleranceCancel => {
+                if let Some(j) = &self.tolerance_job {
+                    j.cancel();
+                }
+            }
+            Action::PayloadRun => self.start_payload(),
             Action::CloseWindow(about) => {
                 if about {
                     self.view.show_about = false;

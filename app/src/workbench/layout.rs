@@ -13,6 +13,7 @@ impl Workbench {
         self.poll_rig_job();
         self.poll_relations();
         self.update_locus();
+        self.poll_robust();
         for cmd in Command::from_input(&ctx) {
             self.run(cmd);
         }
@@ -115,8 +116,22 @@ impl Workbench {
                 Tab::Bands => self.bands_panel(ui, &mut actions),
                 Tab::Measurements => self.measurements_panel(ui, &mut actions),
                 Tab::Subdivision => self.subdivision_tab(ui, &mut actions),
+                Tab::Robustness => self.robustness_tab(ui, &mut actions),
             }
         });
+        if self.optimise.open {
+            let candidates = self.optimise_candidates();
+            let followers = self.doc.unknowns().iter().map(|p| p.to_string()).collect();
+            let busy = self.optimise_progress();
+            panels::optimise::OptimiseWindow {
+                view: &mut self.optimise,
+                candidates,
+                followers,
+                busy,
+                actions: &mut actions,
+            }
+            .show(&ctx);
+        }
         if self.relations.open {
             let unknowns = self.doc.unknowns().iter().map(|p| p.to_string()).collect();
             let busy = self.relations_busy();
@@ -135,6 +150,31 @@ impl Workbench {
             self.apply(a);
         }
         self.end_frame(&ctx);
+    }
+
+    /// The Robustness tab: the tolerance analysis beside the payload range.
+    pub(super) fn robustness_tab(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        ui.horizontal(|ui| {
+            let cmd = Command::ShowOptimise;
+            if ui.button(cmd.label()).on_hover_text(cmd.tooltip()).clicked() {
+                actions.push(Action::Command(cmd));
+            }
+            ui.label(egui::RichText::new("the workspace is the project's (full turns where it sets none)").small());
+        });
+        let candidates: Vec<Param> =
+            self.doc.design().linkage().params().into_iter().filter(|p| *p != Param::G).collect();
+        let busy = self.tolerance_progress();
+        let default_adjust = self.payload_default_adjust();
+        let payload_busy = self.payload_job.is_some();
+        ui.columns(2, |cols| {
+            egui::ScrollArea::vertical().id_salt("tolerance_scroll").show(&mut cols[0], |ui| {
+                panels::tolerance::TolerancePanel { view: &mut self.tolerance, candidates, busy, actions }.ui(ui);
+            });
+            egui::ScrollArea::vertical().id_salt("payload_scroll").show(&mut cols[1], |ui| {
+                panels::payload::PayloadPanel { view: &mut self.payload, default_adjust, busy: payload_busy, actions }
+                    .ui(ui);
+            });
+        });
     }
 
     pub(super) fn parameters_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
@@ -292,7 +332,8 @@ impl Workbench {
             || self.band_job.is_some()
             || self.rig_job.is_some()
             || self.locus_job.is_some()
-            || self.relations_job.is_some();
+            || self.relations_job.is_some()
+            || self.robust_busy();
         if busy || self.sub_live.progress().is_some() {
             ctx.request_repaint_after(std::time::Duration::from_millis(16));
         }

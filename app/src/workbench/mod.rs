@@ -7,6 +7,7 @@ mod files;
 mod layout;
 mod locus;
 mod measure;
+mod robust;
 mod solve;
 mod subdivision;
 
@@ -82,6 +83,15 @@ pub enum Action {
     DragBalanced(poise_core::linkage::locus::LocusPoint, [f64; 2]),
     /// Show (`Some`) or hide a relation's inputs in the Relations window.
     PickRelation(Option<usize>),
+    /// Open or close the Optimise window.
+    ShowOptimise(bool),
+    OptimiseRun,
+    OptimiseCancel,
+    /// Make the design the optimised one (one undo step).
+    OptimiseApply,
+    ToleranceRun,
+    ToleranceCancel,
+    PayloadRun,
 }
 
 /// The answers to "save changes?".
@@ -110,6 +120,7 @@ pub enum Tab {
     Bands,
     Measurements,
     Subdivision,
+    Robustness,
 }
 
 /// What a background band job returns.
@@ -236,6 +247,16 @@ pub struct Workbench {
     tracker: Option<poise_core::linkage::track::Tracker>,
     /// The design when the current keep-balanced drag began.
     drag_start: Option<Design>,
+    /// The Optimise window, its search, and the revision its answer is for.
+    pub optimise: crate::panels::optimise::OptimiseView,
+    optimise_job: Option<Job<poise_core::robust::optimise::OptimiseReport>>,
+    optimise_total: usize,
+    optimise_revision: u64,
+    /// The Robustness tab: the tolerance analysis and the payload range.
+    pub tolerance: crate::panels::tolerance::ToleranceView,
+    tolerance_job: Option<Job<poise_core::robust::tolerance::ToleranceReport>>,
+    pub payload: crate::panels::payload::PayloadView,
+    payload_job: Option<Job<poise_core::robust::payload::PayloadReport>>,
     /// A rig import for the Measurements tab, beside any band job.
     rig_job: Option<Job<poise_core::io::import::Table>>,
     pub arm_view: crate::panels::arm::ArmView,
@@ -273,6 +294,14 @@ impl Workbench {
             locus_job: None,
             tracker: None,
             drag_start: None,
+            optimise: Default::default(),
+            optimise_job: None,
+            optimise_total: 0,
+            optimise_revision: 0,
+            tolerance: Default::default(),
+            tolerance_job: None,
+            payload: Default::default(),
+            payload_job: None,
             arm_view: Default::default(),
             measure: Default::default(),
             sub_view: Default::default(),

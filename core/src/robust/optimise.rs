@@ -596,31 +596,10 @@ pub fn optimise(
             ));
             continue;
         }
-        let e = d.energy_check();
         let status =
             if results[*i].converged && !cancelled { OptimiseStatus::Optimal } else { OptimiseStatus::Feasible };
-        return Ok(OptimiseReport {
-            status,
-            objective: ObjectiveReport {
-                name: objective_name(terms),
-                before: score_report(terms, &before),
-                after: score_report(terms, &after),
-            },
-            constraints: reports,
-            parameters: parameters(vars, &sc.followers, &d),
-            balanced: e.balanced,
-            energy_spread: e.energy_spread,
-            max_joint_torque: e.max_joint_torque,
-            evaluations,
-            seconds: started.elapsed().as_secs_f64(),
-            search_poses: problem.search.poses(joints).len(),
-            check_poses: after.poses,
-            before,
-            after,
-            infeasible: None,
-            notes,
-            design: d,
-        });
+        let parts = Outcome { status, reports, before, after, design: d, infeasible: None, notes, evaluations };
+        return Ok(parts.report(terms, vars, sc, started, problem.search.poses(joints).len()));
     }
     // Nothing feasible: the constraint furthest from being met names the shortfall.
     let (worst, margin) = best_margins
@@ -633,29 +612,68 @@ pub fn optimise(
     if best_margins.iter().all(|m| *m == f64::NEG_INFINITY) && !constraints.is_empty() {
         notes.push("no candidate's followers solved".into());
     }
-    let e = base.energy_check();
-    Ok(OptimiseReport {
+    let infeasible =
+        Some(Shortfall { constraint: worst, best_value: if margin.is_finite() { margin } else { -1e300 } });
+    let reports = constraint_reports(constraints, &base, &before);
+    let parts = Outcome {
         status: OptimiseStatus::Infeasible,
-        objective: ObjectiveReport {
-            name: objective_name(terms),
-            before: score_report(terms, &before),
-            after: score_report(terms, &before),
-        },
-        constraints: constraint_reports(constraints, &base, &before),
-        parameters: parameters(vars, &sc.followers, &base),
-        balanced: e.balanced,
-        energy_spread: e.energy_spread,
-        max_joint_torque: e.max_joint_torque,
-        evaluations,
-        seconds: started.elapsed().as_secs_f64(),
-        search_poses: problem.search.poses(joints).len(),
-        check_poses: before.poses,
+        reports,
         after: before.clone(),
         before,
-        infeasible: Some(Shortfall { constraint: worst, best_value: if margin.is_finite() { margin } else { -1e300 } }),
-        notes,
         design: base,
-    })
+        infeasible,
+        notes,
+        evaluations,
+    };
+    Ok(parts.report(terms, vars, sc, started, problem.search.poses(joints).len()))
+}
+
+/// What a search ends with, before it is reported.
+struct Outcome {
+    status: OptimiseStatus,
+    reports: Vec<ConstraintReport>,
+    before: Metrics,
+    after: Metrics,
+    design: Design,
+    infeasible: Option<Shortfall>,
+    notes: Vec<String>,
+    evaluations: usize,
+}
+
+impl Outcome {
+    /// The report, with the full energy check of the design it ends with.
+    fn report(
+        self,
+        terms: &[Term],
+        vars: &[Variable],
+        sc: &Scenario,
+        started: std::time::Instant,
+        search_poses: usize,
+    ) -> OptimiseReport {
+        let e = self.design.energy_check();
+        OptimiseReport {
+            status: self.status,
+            objective: ObjectiveReport {
+                name: objective_name(terms),
+                before: score_report(terms, &self.before),
+                after: score_report(terms, &self.after),
+            },
+            constraints: self.reports,
+            parameters: parameters(vars, &sc.followers, &self.design),
+            balanced: e.balanced,
+            energy_spread: e.energy_spread,
+            max_joint_torque: e.max_joint_torque,
+            evaluations: self.evaluations,
+            seconds: started.elapsed().as_secs_f64(),
+            search_poses,
+            check_poses: self.after.poses,
+            before: self.before,
+            after: self.after,
+            infeasible: self.infeasible,
+            notes: self.notes,
+            design: self.design,
+        }
+    }
 }
 
 fn score_report(terms: &[Term], m: &Metrics) -> Option<f64> {

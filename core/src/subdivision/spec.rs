@@ -184,6 +184,25 @@ fn limb_axis(limb: &Limb, iso: &[Isometry3<f64>]) -> ([f64; 3], [f64; 3]) {
     (a3(m * p3(limb.from_m)), a3(m * p3(limb.to_m)))
 }
 
+/// The workspace and limbs checked, the tree at the reference pose, its two links, and the
+/// links' isometries there: what every sweep of a subdivided spring starts from.
+fn prepare(
+    design: &Design,
+    spec: &SubdivisionSpec,
+    limbs: &[Limb],
+    workspace: &Workspace,
+) -> Result<(Node, usize, usize, Vec<Isometry3<f64>>)> {
+    let links = design.linkage().links();
+    let joints = links - 1;
+    workspace.validate(joints)?;
+    for l in limbs {
+        validate_limb(l, links)?;
+    }
+    let (tree, from, to) = tree_of(design, spec, workspace)?;
+    let iso_ref = link_isometries(design, &workspace.reference_pose(joints));
+    Ok((tree, from, to, iso_ref))
+}
+
 /// What a search needs of a subdivided spring over the workspace, and no more: each physical
 /// spring's stiffness, length range and smallest clearance to any limb (∞ without limbs).
 #[derive(Debug, Clone, PartialEq)]
@@ -196,15 +215,9 @@ pub struct LeafSweep {
 /// The physical springs of `spec` swept over `workspace` ([`analyse`] without the equivalence,
 /// energy and wrench checks: for an optimiser's candidates).
 pub fn leaf_sweep(design: &Design, spec: &SubdivisionSpec, limbs: &[Limb], workspace: &Workspace) -> Result<LeafSweep> {
-    let links = design.linkage().links();
-    let joints = links - 1;
-    workspace.validate(joints)?;
-    for l in limbs {
-        validate_limb(l, links)?;
-    }
-    let (tree, from, to) = tree_of(design, spec, workspace)?;
+    let (tree, from, to, iso_ref) = prepare(design, spec, limbs, workspace)?;
+    let joints = design.linkage().links() - 1;
     let leaves = tree.leaves();
-    let iso_ref = link_isometries(design, &workspace.reference_pose(joints));
     let mut ranges = vec![[f64::INFINITY, f64::NEG_INFINITY]; leaves.len()];
     let mut clear = vec![f64::INFINITY; leaves.len()];
     for pose in workspace.poses(joints) {
@@ -270,16 +283,10 @@ pub fn analyse_with_progress(
     pose: Option<&[f64]>,
     progress: &dyn Fn(usize, usize) -> bool,
 ) -> Result<SubdivisionReport> {
-    let links = design.linkage().links();
-    let joints = links - 1;
-    workspace.validate(joints)?;
-    for l in limbs {
-        validate_limb(l, links)?;
-    }
-    let (tree, from, to) = tree_of(design, spec, workspace)?;
+    let (tree, from, to, iso_ref) = prepare(design, spec, limbs, workspace)?;
+    let joints = design.linkage().links() - 1;
     let leaves = tree.leaves();
     let reference = workspace.reference_pose(joints);
-    let iso_ref = link_isometries(design, &reference);
     let top = &tree.spring;
     let size = reach(top, &leaves);
     let sweep = workspace.poses(joints);

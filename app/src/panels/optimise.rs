@@ -1,0 +1,320 @@
+//! The Optimise window: design variables with bounds, the objective, the constraints; the search
+//! on a worker thread with progress and Cancel; the answer against the start (its figures and
+//! the two linkages side by side), applied as one undo step.
+
+use egui::{Color32, Pos2, Sense, Stroke, Vec2};
+use poise_core::Param;
+use poise_core::robust::optimise::{Objective, OptimiseReport, OptimiseStatus};
+
+use crate::panels::{BAD, GOOD, RangeRow, display_unit, range_row};
+use crate::workbench::Action;
+
+/// A linkage drawn small: links, springs and centres of mass in world coordinates (m).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Sketch {
+    pub links: Vec<[[f64; 2]; 2]>,
+    pub springs: Vec<[[f64; 2]; 2]>,
+    pub coms: Vec<[f64; 2]>,
+}
+
+impl Sketch {
+    /// The design at a pose (absolute link angles).
+    pub fn of(design: &poise_core::Design, pose: &[f64]) -> Sketch {
+        let g = design.geometry(pose);
+        let mut pts = g.joints.clone();
+        pts.push(g.tip);
+        Sketch {
+            links: pts.windows(2).map(|w| [w[0], w[1]]).collect(),
+            springs: g.springs.iter().map(|(a, b)| [*a, *b]).collect(),
+            coms: g.centres.clone(),
+        }
+    }
+
+    fn points(&self) -> impl Iterator<Item = [f64; 2]> + '_ {
+        self.links.iter().chain(&self.springs).flat_map(|s| s.iter().copied()).chain(self.coms.iter().copied())
+    }
+}
+
+/// The form and the last answer.
+#[derive(Debug, Clone)]
+pub struct OptimiseView {
+    pub open: bool,
+    pub vars: Vec<RangeRow>,
+    /// Per [`Objective::ALL`]: on, and its weight.
+    pub objectives: [(bool, f64); 5],
+    pub k_positive: bool,
+    pub stretch: (bool, [f64; 2]),
+    /// Clearance to the limbs (m).
+    pub clearance: (bool, f64),
+    pub boxes: Vec<RangeRow>,
+    pub starts: usize,
+    pub seed: u64,
+    pub result: Option<Result<OptimiseReport, String>>,
+    /// The start and the answer at the current pose, side by side.
+    pub sketches: Option<(Sketch, Sketch)>,
+}
+
+impl Default for OptimiseView {
+    fn default() -> Self {
+        OptimiseView {
+            open: false,
+            vars: Vec::new(),
+            objectives: [(false, 1.0), (false, 1.0), (true, 1.0), (false, 1.0), (false, 1.0)],
+            k_positive: true,
+            stretch: (false, [1.5, 3.5]),
+            clearance: (false, 0.005),
+            boxes: Vec::new(),
+            starts: 8,
+            seed: 1,
+            result: None,
+            sketches: None,
+        }
+    }
+}
+
+#[derive(Debug)]
+pub struct OptimiseWindow<'a> {
+    pub view: &'a mut OptimiseView,
+    /// Parameters that may be varied (not the followers, not g).
+    pub candidates: Vec<Param>,
+    /// The followers, by name.
+    pub followers: Vec<String>,
+    /// Evaluations done and in all, seconds, while the search runs.
+    pub busy: Option<(usize, usize, f64)>,
+    pub actions: &'a mut Vec<Action>,
+}
+
+impl OptimiseWindow<'_> {
+    pub fn show(&mut self, ctx: &egui::Context) {
+        let mut open = self.view.open;
+        egui::Window::new("Optimise")
+            .open(&mut open)
+            .default_pos([150.0, 60.0])
+            .default_size([820.0, 560.0])
+            .vscroll(true)
+            .show(ctx, |ui| self.ui(ui));
+        if !open {
+            self.actions.push(Action::ShowOptimise(false));
+        }
+    }
+
+    /// The form beside the answer.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        ui.columns(2, |cols| {
+            self.form(&mut cols[0]);
+            self.answer(&mut cols[1]);
+        });
+    }
+
+    fn form(&mut self, ui: &mut egui::Ui) {
+        let v = &mut *self.view;
+        ui.label(if self.followers.is_empty() {
+            "No unknowns: every candidate must be balanced as it is (tick the parameters to re-solve in Parameters)"
+                .to_string()
+        } else {
+            format!("Re-solved for every candidate: {} (the unknowns in Parameters)", self.followers.join(", "))
+        });
+        ui.separator();
+        ui.label(egui::RichText::new("Variables, within their bounds").strong());
+        let mut remove = None;
+        egui::Grid::new("opt_vars").num_columns(5).show(ui, |ui| {
+            for (i, row) in v.vars.iter_mut().enumerate() {
+                if range_row(ui, &format!("variable {}", i + 1), &self.candidates, row) {
+                    remove = Some(i);
+                }
+            }
+        });
+        if let Some(i) = remove {
+            v.vars.remove(i);
+        }
+        if let Some(&p) = self.candidates.iter().find(|p| !v.vars.iter().any(|r| r.param == **p))
+            && ui.button("+ variable").on_hover_text("Vary another parameter").clicked()
+        {
+            v.vars.push(RangeRow { param: p, lo: 0.0, hi: 0.1 });
+        }
+        ui.separator();
+        ui.label(egui::RichText::new("Objective (a weighted sum of those ticked)").strong());
+        egui::Grid::new("opt_objectives").num_columns(3).show(ui, |ui| {
+            for (o, (on, w)) in Objective::ALL.iter().zip(v.objectives.iter_mut()) {
+                let what = if o.maximise() { "maximise" } else { "minimise" };
+                ui.checkbox(on, o.name()).on_hover_text(format!("{what} {}", o.name()));
+                let l = ui.label("weight");
+                ui.add_enabled(*on, egui::DragValue::new(w).speed(0.05).range(0.001..=1e6))
+                    .labelled_by(l.id)
+                    .on_hover_text(format!("The weight of {}", o.name()));
+                ui.end_row();
+            }
+        });
+        ui.separator();
+        ui.label(egui::RichText::new("Constraints").strong());
+        ui.checkbox(&mut v.k_positive, "every stiffness k > 0");
+        ui.horizontal(|ui| {
+            ui.checkbox(&mut v.stretch.0, "band stretch within");
+            let [lo, hi] = &mut v.stretch.1;
+            for (which, x) in [("lowest", lo), ("highest", hi)] {
+                let l = ui.label(which);
+                ui.add(egui::DragValue::new(x).speed(0.01).range(1.0..=100.0))
+                    .labelled_by(l.id)
+                    .on_hover_text(format!("The {which} band stretch allowed at any pose"));
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.checkbox(&mut v.clearance.0, "limb clearance at least");
+            let mut mm = v.clearance.1 * 1e3;
+            let l = ui.label("mm");
+            if ui
+                .add(egui::DragValue::new(&mut mm).speed(0.1).range(-1000.0..=1000.0).suffix(" mm"))
+                .labelled_by(l.id)
+                .on_hover_text("The subdivided springs' smallest distance to a limb")
+                .changed()
+            {
+                v.clearance.1 = mm / 1e3;
+            }
+        });
+        let mut remove = None;
+        egui::Grid::new("opt_boxes").num_columns(5).show(ui, |ui| {
+            for (i, row) in v.boxes.iter_mut().enumerate() {
+                if range_row(ui, &format!("box {}", i + 1), &self.candidates, row) {
+                    remove = Some(i);
+                }
+            }
+        });
+        if let Some(i) = remove {
+            v.boxes.remove(i);
+        }
+        if let Some(&p) = self.candidates.first()
+            && ui.button("+ box").on_hover_text("Keep a parameter within a box").clicked()
+        {
+            v.boxes.push(RangeRow { param: p, lo: 0.0, hi: 0.1 });
+        }
+        ui.separator();
+        ui.horizontal(|ui| {
+            let l = ui.label("starts");
+            ui.add(egui::DragValue::new(&mut v.starts).range(1..=64))
+                .labelled_by(l.id)
+                .on_hover_text("The current design and seeded random points within the bounds, searched in parallel");
+            let l = ui.label("seed");
+            ui.add(egui::DragValue::new(&mut v.seed).range(0..=1_000_000))
+                .labelled_by(l.id)
+                .on_hover_text("The same seed gives the same answer");
+        });
+        let ready = ("Optimise", "Search on a worker thread", !v.vars.is_empty());
+        let actions = (Action::OptimiseRun, Action::OptimiseCancel);
+        crate::panels::run_row(ui, ready, self.busy, "candidates", actions, self.actions);
+    }
+
+    fn answer(&mut self, ui: &mut egui::Ui) {
+        let v = &mut *self.view;
+        let Some(result) = &v.result else {
+            ui.label("Vary parameters, tick an objective and Optimise: every candidate is balanced, its unknowns re-solved; the answer is re-checked on a four times finer workspace grid.");
+            return;
+        };
+        let Ok(r) = result else {
+            crate::panels::outcome(ui, &v.result);
+            return;
+        };
+        let (status, color) = match r.status {
+            OptimiseStatus::Optimal => ("optimal", GOOD),
+            OptimiseStatus::Feasible => ("feasible (the search stopped before it converged)", GOOD),
+            OptimiseStatus::Infeasible => ("infeasible", BAD),
+        };
+        ui.colored_label(color, format!("{status}: {} candidates in {:.2} s", r.evaluations, r.seconds));
+        let fmt = |x: Option<f64>| x.map_or("undefined".to_string(), |x| format!("{x:.4}"));
+        ui.label(format!("{}: {} before, {} after", r.objective.name, fmt(r.objective.before), fmt(r.objective.after)));
+        if let Some(s) = &r.infeasible {
+            ui.colored_label(BAD, format!("no candidate met {} (best margin {:.4})", s.constraint, s.best_value));
+        }
+        egui::Grid::new("opt_constraints").num_columns(3).striped(true).show(ui, |ui| {
+            for c in &r.constraints {
+                ui.label(&c.name);
+                ui.label(format!("{} (limit {})", short(&c.value), short(&c.limit)));
+                ui.colored_label(if c.met { GOOD } else { BAD }, if c.met { "met" } else { "not met" });
+                ui.end_row();
+            }
+        });
+        if let (Some(a), Some(b)) = (r.before.stretch_range, r.after.stretch_range) {
+            ui.label(format!("band stretch {:.3}–{:.3} before, {:.3}–{:.3} after", a[0], a[1], b[0], b[1]));
+        }
+        egui::Grid::new("opt_parameters").num_columns(2).striped(true).show(ui, |ui| {
+            for (name, x) in &r.parameters {
+                ui.label(egui::RichText::new(name).monospace());
+                let shown = name.parse::<Param>().map_or(format!("{x:.6}"), |p| {
+                    let (f, unit) = display_unit(p);
+                    format!("{:.3} {unit}", x * f)
+                });
+                ui.label(shown);
+                ui.end_row();
+            }
+        });
+        if let Some((before, after)) = &v.sketches {
+            sketches(ui, before, after);
+        }
+        let can_apply = r.status != OptimiseStatus::Infeasible && self.busy.is_none();
+        if ui
+            .add_enabled(can_apply, egui::Button::new("Apply"))
+            .on_hover_text("Make the design the optimised one (one undo step)")
+            .clicked()
+        {
+            self.actions.push(Action::OptimiseApply);
+        }
+    }
+}
+
+/// A constraint's value or limit, numbers to four significant digits.
+fn short(v: &serde_json::Value) -> String {
+    match v {
+        serde_json::Value::Number(n) => n.as_f64().map_or(n.to_string(), |x| {
+            if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e5) { format!("{x:.3e}") } else { format!("{x:.4}") }
+        }),
+        serde_json::Value::Array(a) => {
+            format!("{}–{}", a.first().map_or(String::new(), short), a.last().map_or(String::new(), short))
+        }
+        serde_json::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// The start and the answer side by side, to one scale.
+fn sketches(ui: &mut egui::Ui, before: &Sketch, after: &Sketch) {
+    let w = (ui.available_width() - 8.0).max(120.0) / 2.0;
+    let size = Vec2::new(w, 150.0);
+    let (lo, hi) =
+        before.points().chain(after.points()).fold(([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]), |(lo, hi), p| {
+            ([lo[0].min(p[0]), lo[1].min(p[1])], [hi[0].max(p[0]), hi[1].max(p[1])])
+        });
+    if !(lo[0].is_finite() && hi[0].is_finite()) {
+        return;
+    }
+    let span = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-3);
+    let scale = ((size.x.min(size.y) - 24.0) as f64 / span) as f32;
+    let dark = ui.visuals().dark_mode;
+    let ink = if dark { Color32::from_gray(210) } else { Color32::from_gray(40) };
+    ui.horizontal(|ui| {
+        for (title, s, link) in [("start", before, Color32::GRAY), ("optimised", after, Color32::from_rgb(45, 85, 150))]
+        {
+            let (rect, _) = ui.allocate_exact_size(size, Sense::hover());
+            let p = ui.painter_at(rect);
+            p.rect_stroke(rect, 2.0, Stroke::new(1.0, ink.gamma_multiply(0.3)), egui::StrokeKind::Inside);
+            let c = rect.center();
+            let mid = [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0];
+            let at =
+                |q: [f64; 2]| Pos2::new(c.x + (q[0] - mid[0]) as f32 * scale, c.y - (q[1] - mid[1]) as f32 * scale);
+            for sp in &s.springs {
+                p.line_segment([at(sp[0]), at(sp[1])], Stroke::new(1.5, crate::panels::SPRING));
+            }
+            for l in &s.links {
+                p.line_segment([at(l[0]), at(l[1])], Stroke::new(4.0, link));
+            }
+            for m in &s.coms {
+                p.circle_filled(at(*m), 3.0, ink);
+            }
+            p.text(
+                rect.left_top() + Vec2::new(6.0, 4.0),
+                egui::Align2::LEFT_TOP,
+                title,
+                egui::FontId::proportional(12.0),
+                ink,
+            );
+        }
+    });
+}

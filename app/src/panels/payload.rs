@@ -1,0 +1,177 @@
+//! The Payload panel: the payload range, the adjustments that re-balance each payload with their
+//! travel, as a table and a plot against the payload.
+
+use std::collections::BTreeMap;
+
+use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
+use poise_core::robust::payload::PayloadReport;
+
+use crate::panels::{BAD, GOOD};
+use crate::workbench::Action;
+
+#[derive(Debug, Clone)]
+pub struct PayloadView {
+    pub from_kg: f64,
+    pub to_kg: f64,
+    pub step_kg: f64,
+    /// What re-balances: the arm's `d,b` or `d,c`, or linkage parameters (empty: the default).
+    pub adjust: String,
+    /// Per adjusted name: its travel is limited, and the limits (SI).
+    pub travel: BTreeMap<String, (bool, [f64; 2])>,
+    pub result: Option<Result<PayloadReport, String>>,
+}
+
+impl Default for PayloadView {
+    fn default() -> Self {
+        PayloadView {
+            from_kg: 0.0,
+            to_kg: 2.0,
+            step_kg: 0.25,
+            adjust: String::new(),
+            travel: BTreeMap::new(),
+            result: None,
+        }
+    }
+}
+
+/// Lengths show in mm: every arm adjustment is one, and so are the linkage's but k, m and g.
+fn is_length(name: &str) -> bool {
+    match name.parse::<poise_core::Param>() {
+        Ok(p) => p.dimension() == poise_core::Dimension::Length,
+        Err(_) => matches!(name, "d" | "b" | "c"),
+    }
+}
+
+fn unit_of(name: &str) -> (f64, &'static str) {
+    match name.parse::<poise_core::Param>() {
+        Ok(p) => crate::panels::display_unit(p),
+        Err(_) => (1000.0, "mm"),
+    }
+}
+
+#[derive(Debug)]
+pub struct PayloadPanel<'a> {
+    pub view: &'a mut PayloadView,
+    /// What is adjusted when the field is empty (shown as its hint).
+    pub default_adjust: String,
+    pub busy: bool,
+    pub actions: &'a mut Vec<Action>,
+}
+
+impl PayloadPanel<'_> {
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let v = &mut *self.view;
+        ui.heading("Payload");
+        ui.horizontal(|ui| {
+            for (what, x) in [("from", &mut v.from_kg), ("to", &mut v.to_kg), ("step", &mut v.step_kg)] {
+                let l = ui.label(what);
+                ui.add(egui::DragValue::new(x).speed(0.01).range(0.0..=1e4).suffix(" kg"))
+                    .labelled_by(l.id)
+                    .on_hover_text(format!("Payload {what} (kg), at the hand"));
+            }
+        });
+        ui.horizontal(|ui| {
+            let l = ui.label("adjust");
+            ui.add(
+                egui::TextEdit::singleline(&mut v.adjust).hint_text(self.default_adjust.as_str()).desired_width(140.0),
+            )
+            .labelled_by(l.id)
+            .on_hover_text("The arm support's d,b or d,c; or linkage parameters to re-solve, e.g. ay1,bx1");
+        });
+        let names: Vec<String> =
+            if v.adjust.trim().is_empty() { self.default_adjust.clone() } else { v.adjust.clone() }
+                .split(',')
+                .map(|s| s.trim().to_string())
+                .filter(|s| !s.is_empty())
+                .collect();
+        egui::Grid::new("payload_travel").num_columns(3).show(ui, |ui| {
+            for n in &names {
+                let (factor, unit) = unit_of(n);
+                let entry =
+                    v.travel.entry(n.clone()).or_insert((false, [0.0, if is_length(n) { 0.1 } else { 1000.0 }]));
+                ui.checkbox(&mut entry.0, format!("{n} travel")).on_hover_text(format!("Limit {n}'s travel"));
+                let on = entry.0;
+                let [lo, hi] = &mut entry.1;
+                for (which, x) in [("from", lo), ("to", hi)] {
+                    let mut shown = *x * factor;
+                    let l = ui.label(which);
+                    if ui
+                        .add_enabled(
+                            on,
+                            egui::DragValue::new(&mut shown).speed(0.5).range(-1e6..=1e6).suffix(format!(" {unit}")),
+                        )
+                        .labelled_by(l.id)
+                        .on_hover_text(format!("{n}'s travel {which} ({unit})"))
+                        .changed()
+                    {
+                        *x = shown / factor;
+                    }
+                }
+                ui.end_row();
+            }
+        });
+        if ui
+            .add_enabled(!self.busy, egui::Button::new("Compute"))
+            .on_hover_text("Re-balance each payload (on a worker thread)")
+            .clicked()
+        {
+            self.actions.push(Action::PayloadRun);
+        }
+        if self.busy {
+            ui.spinner();
+        }
+        let Some(r) = crate::panels::outcome(ui, &v.result) else { return };
+        ui.separator();
+        match r.covered_kg {
+            Some([a, b]) => ui.colored_label(GOOD, format!("covers {a:.2} to {b:.2} kg")),
+            None => ui.colored_label(BAD, "covers no payload"),
+        };
+        egui::Grid::new("payload_table").num_columns(r.adjust.len() + 2).striped(true).show(ui, |ui| {
+            ui.label(egui::RichText::new("payload").strong());
+            for n in &r.adjust {
+                ui.label(egui::RichText::new(format!("{n} ({})", unit_of(n).1)).strong());
+            }
+            ui.label("");
+            ui.end_row();
+            for p in &r.points {
+                ui.label(format!("{:.2} kg", p.mass_kg));
+                for n in &r.adjust {
+                    let (f, _) = unit_of(n);
+                    ui.label(p.adjustment.get(n).map_or("—".to_string(), |x| format!("{:.1}", x * f)));
+                }
+                let (text, color) = match (p.balanced, p.within_travel) {
+                    (true, true) => ("balanced".to_string(), GOOD),
+                    (true, false) => ("beyond travel".to_string(), BAD),
+                    _ => (p.note.clone().unwrap_or_else(|| "not balanced".into()), BAD),
+                };
+                ui.colored_label(color, text);
+                ui.end_row();
+            }
+        });
+        Plot::new("payload_plot")
+            .height(170.0)
+            .legend(Legend::default().text_style(egui::TextStyle::Small).background_alpha(0.6))
+            .x_axis_label("payload (kg)")
+            .y_axis_label("adjustment")
+            .allow_scroll(false)
+            .show(ui, |plot| {
+                for n in &r.adjust {
+                    let (f, unit) = unit_of(n);
+                    let pts: Vec<[f64; 2]> =
+                        r.points.iter().filter_map(|p| p.adjustment.get(n).map(|x| [p.mass_kg, x * f])).collect();
+                    let beyond: Vec<[f64; 2]> = r
+                        .points
+                        .iter()
+                        .filter(|p| !p.within_travel)
+                        .filter_map(|p| p.adjustment.get(n).map(|x| [p.mass_kg, x * f]))
+                        .collect();
+                    plot.line(Line::new(format!("{n} ({unit})"), PlotPoints::from(pts)).width(2.0));
+                    if !beyond.is_empty() {
+                        plot.points(
+                            Points::new(format!("{n} beyond travel"), PlotPoints::from(beyond)).radius(4.0).color(BAD),
+                        );
+                    }
+                }
+            });
+    }
+}

@@ -1,0 +1,194 @@
+//! The Tolerance panel: the tolerances table, the Monte Carlo on a worker thread, a fan chart of
+//! the force error over a joint's range (P50 / P95 / max) and the sensitivity bars.
+
+use egui::{Color32, Sense, Vec2};
+use egui_plot::{Legend, Line, Plot, PlotPoints};
+use poise_core::Param;
+use poise_core::robust::tolerance::ToleranceReport;
+
+use crate::panels::display_unit;
+use crate::workbench::Action;
+
+/// One tolerance: absolute (SI) or relative (a fraction).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TolRow {
+    pub param: Param,
+    pub value: f64,
+    pub relative: bool,
+}
+
+#[derive(Debug, Clone)]
+pub struct ToleranceView {
+    pub rows: Vec<TolRow>,
+    pub normal: bool,
+    pub samples: usize,
+    pub seed: u64,
+    pub band_scatter: bool,
+    /// The joint whose fan is drawn (1-based).
+    pub fan_joint: usize,
+    pub result: Option<Result<ToleranceReport, String>>,
+}
+
+impl Default for ToleranceView {
+    fn default() -> Self {
+        ToleranceView {
+            rows: Vec::new(),
+            normal: false,
+            samples: 2000,
+            seed: 1,
+            band_scatter: true,
+            fan_joint: 1,
+            result: None,
+        }
+    }
+}
+
+#[derive(Debug)]
+pub struct TolerancePanel<'a> {
+    pub view: &'a mut ToleranceView,
+    pub candidates: Vec<Param>,
+    /// Samples done and in all, seconds, while it runs.
+    pub busy: Option<(usize, usize, f64)>,
+    pub actions: &'a mut Vec<Action>,
+}
+
+impl TolerancePanel<'_> {
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let v = &mut *self.view;
+        ui.heading("Tolerance");
+        ui.label(egui::RichText::new("± each tolerance: absolute, or % of the value").small());
+        let mut remove = None;
+        egui::Grid::new("tol_rows").num_columns(5).show(ui, |ui| {
+            for (i, row) in v.rows.iter_mut().enumerate() {
+                let l = ui.label(egui::RichText::new(format!("tolerance {}", i + 1)).small());
+                egui::ComboBox::from_id_salt(format!("tol_param_{i}"))
+                    .selected_text(row.param.to_string())
+                    .width(60.0)
+                    .show_ui(ui, |ui| {
+                        for p in &self.candidates {
+                            ui.selectable_value(&mut row.param, *p, p.to_string());
+                        }
+                    })
+                    .response
+                    .labelled_by(l.id)
+                    .on_hover_text("The parameter");
+                let (factor, unit) = if row.relative { (100.0, "%") } else { display_unit(row.param) };
+                let mut shown = row.value * factor;
+                if ui
+                    .add(egui::DragValue::new(&mut shown).speed(0.01).range(0.0..=1e6).suffix(format!(" {unit}")))
+                    .labelled_by(l.id)
+                    .on_hover_text(format!("± {} ({unit})", row.param))
+                    .changed()
+                {
+                    row.value = shown / factor;
+                }
+                let was = row.relative;
+                ui.toggle_value(&mut row.relative, "%").labelled_by(l.id).on_hover_text("Relative (% of the value)");
+                if row.relative != was {
+                    row.value = if row.relative { 0.05 } else { 0.001 };
+                }
+                if ui.small_button("remove").on_hover_text("Remove this tolerance").clicked() {
+                    remove = Some(i);
+                }
+                ui.end_row();
+            }
+        });
+        if let Some(i) = remove {
+            v.rows.remove(i);
+        }
+        if let Some(&p) = self.candidates.iter().find(|p| !v.rows.iter().any(|r| r.param == **p))
+            && ui.button("+ tolerance").on_hover_text("Add a parameter's tolerance").clicked()
+        {
+            v.rows.push(TolRow { param: p, value: 0.001, relative: false });
+        }
+        ui.horizontal(|ui| {
+            ui.radio_value(&mut v.normal, false, "uniform").on_hover_text("Uniform within ± each tolerance");
+            ui.radio_value(&mut v.normal, true, "normal").on_hover_text("Normal with σ the tolerance");
+            let l = ui.label("samples");
+            ui.add(egui::DragValue::new(&mut v.samples).range(10..=50_000).speed(10))
+                .labelled_by(l.id)
+                .on_hover_text("Monte Carlo samples, each over the whole workspace");
+            let l = ui.label("seed");
+            ui.add(egui::DragValue::new(&mut v.seed).range(0..=1_000_000))
+                .labelled_by(l.id)
+                .on_hover_text("The same seed gives the same samples");
+        });
+        ui.checkbox(&mut v.band_scatter, "bands' scatter (their fits' standard errors)");
+        let ready = ("Run", "Monte Carlo on a worker thread", !v.rows.is_empty());
+        let actions = (Action::ToleranceRun, Action::ToleranceCancel);
+        crate::panels::run_row(ui, ready, self.busy, "samples", actions, self.actions);
+        let Some(r) = crate::panels::outcome(ui, &v.result) else { return };
+        ui.separator();
+        ui.label(format!(
+            "{} samples over {} poses; the force a hand at link {} ({:.0}, {:.0}) mm must add",
+            r.samples,
+            r.poses,
+            r.point.link,
+            r.point.local_m[0] * 1e3,
+            r.point.local_m[1] * 1e3
+        ));
+        egui::Grid::new("tol_stats").num_columns(4).striped(true).show(ui, |ui| {
+            for h in ["", "P50", "P95", "max"] {
+                ui.label(egui::RichText::new(h).strong());
+            }
+            ui.end_row();
+            for j in &r.joint_torque_nm {
+                ui.label(format!("J{} torque (N·m)", j.joint));
+                for x in [j.p50, j.p95, j.max] {
+                    ui.label(format!("{x:.3}"));
+                }
+                ui.end_row();
+            }
+            let f = &r.point_force_error_n;
+            ui.label("hand force (N)");
+            for x in [f.p50, f.p95, f.max] {
+                ui.label(format!("{x:.3}"));
+            }
+            ui.end_row();
+        });
+        ui.label(format!(
+            "worst case {:.3} N ({} corners); the nominal design {:.3} N",
+            r.worst_case.point_force_error_n, r.worst_case.corners, r.nominal_point_force_error_n
+        ));
+        ui.horizontal(|ui| {
+            ui.label("fan over");
+            for f in &r.fans {
+                ui.selectable_value(&mut v.fan_joint, f.joint, format!("J{}", f.joint));
+            }
+        });
+        if let Some(f) = r.fans.iter().find(|f| f.joint == v.fan_joint) {
+            let pts = |y: &[f64]| {
+                PlotPoints::from(f.angle_rad.iter().zip(y).map(|(a, b)| [a.to_degrees(), *b]).collect::<Vec<_>>())
+            };
+            let top = crate::panels::legend_headroom(f.max.iter().copied());
+            Plot::new("tol_fan")
+                .height(150.0)
+                .include_y(0.0)
+                .include_y(top.unwrap_or(1.0))
+                .legend(Legend::default().text_style(egui::TextStyle::Small).background_alpha(0.6))
+                .x_axis_label(format!("J{} angle (°)", f.joint))
+                .y_axis_label("force error (N)")
+                .allow_scroll(false)
+                .show(ui, |p| {
+                    p.line(Line::new("max", pts(&f.max)).width(1.0));
+                    p.line(Line::new("P95", pts(&f.p95)).width(2.0));
+                    p.line(Line::new("P50", pts(&f.p50)).width(2.0));
+                    p.line(Line::new("nominal", pts(&f.nominal)).width(1.0));
+                });
+        }
+        ui.label(egui::RichText::new("Each tolerance's share of the variance (first order)").strong());
+        let dark = ui.visuals().dark_mode;
+        let bar = if dark { Color32::from_rgb(120, 160, 220) } else { Color32::from_rgb(45, 85, 150) };
+        for s in &r.sensitivity {
+            ui.horizontal(|ui| {
+                ui.add_sized([90.0, 16.0], egui::Label::new(egui::RichText::new(&s.param).monospace()));
+                let (rect, _) = ui.allocate_exact_size(Vec2::new(160.0, 12.0), Sense::hover());
+                ui.painter().rect_filled(rect, 2.0, ui.visuals().faint_bg_color);
+                let mut filled = rect;
+                filled.set_width(rect.width() * s.share.clamp(0.0, 1.0) as f32);
+                ui.painter().rect_filled(filled, 2.0, bar);
+                ui.label(format!("{:.1} %", 100.0 * s.share));
+            });
+        }
+    }
+}

@@ -1,0 +1,270 @@
+//! Optimise, Tolerance and Payload: their forms turned into the core's inputs, run on worker
+//! threads with progress and cancel, and the optimised design applied as one undo step.
+
+use poise_core::robust::optimise::{Constraint, Objective, OptimiseOptions, OptimiseStatus, Term, Variable};
+use poise_core::robust::{Scenario, optimise, payload, tolerance};
+
+use super::*;
+use crate::panels::optimise::Sketch;
+
+impl Workbench {
+    /// The scenario of the open project: its unknowns re-solved.
+    fn scenario(&self) -> Result<Scenario, String> {
+        Scenario::from_project(self.doc.project()).map_err(|e| e.to_string())
+    }
+
+    /// Parameters the Optimise window may vary: all but the unknowns and g.
+    pub fn optimise_candidates(&self) -> Vec<Param> {
+        let u = self.doc.unknowns();
+        self.doc.design().linkage().params().into_iter().filter(|p| *p != Param::G && !u.contains(p)).collect()
+    }
+
+    pub(super) fn open_optimise(&mut self) {
+        self.optimise.open = true;
+        // A first objective that the project can measure: the bands' stretch where it has bands.
+        if self.optimise.result.is_none() && !self.doc.spring_bands().is_empty() {
+            self.optimise.objectives = [(true, 1.0), (false, 1.0), (false, 1.0), (false, 1.0), (false, 1.0)];
+        }
+    }
+
+    pub(super) fn start_optimise(&mut self) {
+        if self.optimise_job.is_some() {
+            return;
+        }
+        let v = &self.optimise;
+        let mut vars = Vec::new();
+        for r in &v.vars {
+            if r.lo >= r.hi || !r.lo.is_finite() || !r.hi.is_finite() {
+                self.error(format!("Optimise: {}'s bounds must have from below to", r.param));
+                return;
+            }
+            vars.push(Variable { param: r.param, bounds: [r.lo, r.hi] });
+        }
+        let terms: Vec<Term> = Objective::ALL
+            .iter()
+            .zip(&v.objectives)
+            .filter(|(_, (on, _))| *on)
+            .map(|(o, (_, w))| Term { objective: *o, weight: *w })
+            .collect();
+        if terms.is_empty() {
+            self.error("Optimise: tick an objective");
+            return;
+        }
+        let mut constraints = Vec::new();
+        if v.k_positive {
+            constraints.push(Constraint::Stiffness { min_n_per_m: 0.0, strict: true });
+        }
+        if v.stretch.0 {
+            constraints.push(Constraint::Stretch(v.stretch.1));
+        }
+        if v.clearance.0 {
+            constraints.push(Constraint::Clearance(v.clearance.1));
+        }
+        for b in &v.boxes {
+            constraints.push(Constraint::Box { param: b.param, bounds: [b.lo, b.hi] });
+        }
+        let sc = match self.scenario() {
+            Ok(sc) => sc,
+            Err(e) => {
+                self.error(format!("Optimise: {e}"));
+                return;
+            }
+        };
+        let (starts, seed) = (v.starts, v.seed);
+        let evaluations = OptimiseOptions::default().max_evaluations;
+        self.optimise_total = starts * evaluations;
+        self.optimise_revision = self.doc.revision();
+        self.optimise.result = None;
+        self.optimise.sketches = None;
+        self.optimise_job = Some(Job::spawn("optimising", self.doc.revision(), self.optimise_total, move |ctx| {
+            let opts = OptimiseOptions {
+                starts,
+                seed,
+                max_evaluations: evaluations,
+                search_steps: None,
+                progress: Some(ctx.progress_counter()),
+                cancel: Some(ctx.cancel_flag()),
+            };
+            optimise::optimise(&sc, &vars, &terms, &constraints, &opts).map_err(|e| e.to_string())
+        }));
+    }
+
+    /// Takes the answers of finished jobs.
+    pub fn poll_robust(&mut self) {
+        if let Some(r) = self.optimise_job.as_ref().and_then(Job::poll) {
+            self.optimise_job = None;
+            if let Ok(rep) = &r {
+                let pose = self.live.pose_rad.clone();
+                self.optimise.sketches = Some((Sketch::of(self.doc.design(), &pose), Sketch::of(&rep.design, &pose)));
+                self.info(format!("Optimise: {:?} after {} candidates", rep.status, rep.evaluations));
+            }
+            self.optimise.result = Some(r);
+        }
+        if let Some(r) = self.tolerance_job.as_ref().and_then(Job::poll) {
+            self.tolerance_job = None;
+            self.tolerance.result = Some(r);
+        }
+        if let Some(r) = self.payload_job.as_ref().and_then(Job::poll) {
+            self.payload_job = None;
+            self.payload.result = Some(r);
+        }
+    }
+
+    /// Waits for every robustness job (tests, headless rendering).
+    pub fn robust_wait(&mut self) {
+        while self.optimise_job.is_some() || self.tolerance_job.is_some() || self.payload_job.is_some() {
+            std::thread::sleep(std::time::Duration::from_millis(2));
+            self.poll_robust();
+        }
+    }
+
+    pub fn robust_busy(&self) -> bool {
+        self.optimise_job.is_some() || self.tolerance_job.is_some() || self.payload_job.is_some()
+    }
+
+    /// (done, total, seconds) of the running search.
+    pub fn optimise_progress(&self) -> Option<(usize, usize, f64)> {
+        self.optimise_job.as_ref().map(|j| {
+            let (d, t) = j.progress();
+            (d, t, j.status().elapsed_s)
+        })
+    }
+
+    pub fn tolerance_progress(&self) -> Option<(usize, usize, f64)> {
+        self.tolerance_job.as_ref().map(|j| {
+            let (d, t) = j.progress();
+            (d, t, j.status().elapsed_s)
+        })
+    }
+
+    pub(super) fn apply_optimised(&mut self) {
+        let Some(Ok(r)) = &self.optimise.result else { return };
+        if r.status == OptimiseStatus::Infeasible {
+            return;
+        }
+        if self.optimise_revision != self.doc.revision() {
+            self.error("The design changed since the search: optimise again before applying");
+            return;
+        }
+        let changes: Vec<ParamChange> = r
+            .parameters
+            .keys()
+            .filter_map(|n| self.doc.design().linkage().parse_param(n).ok())
+            .map(|p| ParamChange { param: p, old: self.doc.design().get(p), new: r.design.get(p) })
+            .collect();
+        self.doc.apply(Edit::SetParams(changes));
+        self.optimise_revision = self.doc.revision();
+        self.view.canvas.fit_if_outside = true;
+        self.info(format!("Applied the optimised design ({}): one undo step", r.objective.name));
+    }
+
+    pub(super) fn start_tolerance(&mut self) {
+        if self.tolerance_job.is_some() {
+            return;
+        }
+        let tols: Vec<tolerance::Tolerance> = self
+            .tolerance
+            .rows
+            .iter()
+            .map(|r| tolerance::Tolerance {
+                param: r.param,
+                spread: if r.relative {
+                    tolerance::Spread::Relative(r.value)
+                } else {
+                    tolerance::Spread::Absolute(r.value)
+                },
+            })
+            .collect();
+        if let Some(r) = self.tolerance.rows.iter().find(|r| r.value <= 0.0 || !r.value.is_finite()) {
+            self.error(format!("Tolerance: {}'s tolerance must be above zero", r.param));
+            return;
+        }
+        let sc = match self.scenario() {
+            Ok(sc) => sc,
+            Err(e) => {
+                self.error(format!("Tolerance: {e}"));
+                return;
+            }
+        };
+        let v = &self.tolerance;
+        let (samples, seed, normal, band_scatter) = (v.samples, v.seed, v.normal, v.band_scatter);
+        self.tolerance.result = None;
+        self.tolerance_job = Some(Job::spawn("tolerance analysis", self.doc.revision(), samples, move |ctx| {
+            let opts = tolerance::ToleranceOptions {
+                samples,
+                seed,
+                distribution: if normal { tolerance::Distribution::Normal } else { tolerance::Distribution::Uniform },
+                band_scatter,
+                progress: Some(ctx.progress_counter()),
+                cancel: Some(ctx.cancel_flag()),
+                ..Default::default()
+            };
+            tolerance::tolerance(&sc, &tols, &opts).map_err(|e| e.to_string())
+        }));
+    }
+
+    /// What the payload re-balances by default: the arm's d and b, or the unknowns.
+    pub fn payload_default_adjust(&self) -> String {
+        if self.doc.arm().is_some() {
+            "d,b".into()
+        } else {
+            self.doc.unknowns().iter().map(|p| p.to_string()).collect::<Vec<_>>().join(",")
+        }
+    }
+
+    pub(super) fn start_payload(&mut self) {
+        if self.payload_job.is_some() {
+            return;
+        }
+        let v = &self.payload;
+        let masses = match payload::parse_masses(&format!("{}:{}:{}", v.from_kg, v.to_kg, v.step_kg)) {
+            Ok(m) => m,
+            Err(e) => {
+                self.error(format!("Payload: {e}"));
+                return;
+            }
+        };
+        let text = if v.adjust.trim().is_empty() { self.payload_default_adjust() } else { v.adjust.clone() };
+        let names: Vec<String> = text.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect();
+        use poise_core::arm::design::ArmParam;
+        let arm_of = |n: &str| match n {
+            "d" => Some(ArmParam::D),
+            "b" => Some(ArmParam::B),
+            "c" => Some(ArmParam::C),
+            _ => None,
+        };
+        let adjust = match names.iter().map(|n| arm_of(n)).collect::<Option<Vec<_>>>() {
+            Some(ps) if !ps.is_empty() => payload::Adjust::Arm(ps),
+            _ => {
+                let parsed: Result<Vec<Param>, _> =
+                    names.iter().map(|n| self.doc.design().linkage().parse_param(n)).collect();
+                match parsed {
+                    Ok(ps) => payload::Adjust::Params(ps),
+                    Err(e) => {
+                        self.error(format!("Payload: {e}"));
+                        return;
+                    }
+                }
+            }
+        };
+        let travel: std::collections::BTreeMap<String, [f64; 2]> = v
+            .travel
+            .iter()
+            .filter(|(n, (on, _))| *on && names.contains(n))
+            .map(|(n, (_, r))| (n.clone(), *r))
+            .collect();
+        let design = self.doc.design().clone();
+        let arm = match self.doc.arm().map(|a| a.design()).transpose() {
+            Ok(a) => a,
+            Err(e) => {
+                self.error(format!("Payload: {e}"));
+                return;
+            }
+        };
+        self.payload.result = None;
+        self.payload_job = Some(Job::spawn("payload range", self.doc.revision(), 0, move |_| {
+            let at = tolerance::hand(&design);
+            payload::payload(&design, arm.as_ref(), at, &masses, &adjust, &travel).map_err(|e| e.to_string())
+        }));
+    }
+}
