@@ -237,7 +237,9 @@ fn payload_adjustments_rebalance_and_respect_travel() {
     assert_eq!(masses.len(), 9);
     let travel = parse_travel("d=0:0.08").unwrap();
     let at = hand(&d);
-    let r = payload(&d, Some(&arm), at, &masses, &Adjust::Arm(vec![ArmParam::D, ArmParam::B]), &travel).unwrap();
+    let r =
+        payload(&d, Some(&arm), at, &masses, &Adjust::Arm(vec![ArmParam::D, ArmParam::B]), &travel, &Hooks::default())
+            .unwrap();
     for p in &r.points {
         assert!(p.balanced, "{p:?}");
         let mut a = arm.clone();
@@ -255,7 +257,10 @@ fn payload_adjustments_rebalance_and_respect_travel() {
     // d grows with the payload: 2 kg needs more than 80 mm.
     assert!(!r.points.last().unwrap().within_travel);
     assert_eq!(r.covered_kg, Some([0.0, 1.75]));
-    assert!(payload(&d, None, at, &masses, &Adjust::Arm(vec![ArmParam::D]), &travel).is_err(), "d needs an arm");
+    assert_eq!(r.covered_by["d"], Some([0.0, 1.75]));
+    assert_eq!(r.covered_by["b"], Some([0.0, 2.0]), "b has no travel limit");
+    let none = Hooks::default();
+    assert!(payload(&d, None, at, &masses, &Adjust::Arm(vec![ArmParam::D]), &travel, &none).is_err(), "d needs an arm");
 
     // Example 2 with its unknowns re-solved for a payload at link 3's end.
     let ex = poise_core::examples::example("paper1-ex2-case4").unwrap();
@@ -268,6 +273,7 @@ fn payload_adjustments_rebalance_and_respect_travel() {
         &parse_masses("0:1:0.5").unwrap(),
         &Adjust::Params(unknowns),
         &parse_travel("k1=0:400").unwrap(),
+        &Hooks::default(),
     )
     .unwrap();
     for p in &r.points {

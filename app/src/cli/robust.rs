@@ -339,7 +339,7 @@ impl PayloadArgs {
             },
         };
         let travel = payload::parse_travel(self.travel.as_deref().unwrap_or("")).context("--travel")?;
-        let report = payload::payload(&design, arm.as_ref(), at, &masses, &adjust, &travel)?;
+        let report = payload::payload(&design, arm.as_ref(), at, &masses, &adjust, &travel, &Default::default())?;
         print_report(&PayloadOutput { report }, self.json)?;
         Ok(0)
     }

@@ -54,7 +54,8 @@ pub struct PayloadPanel<'a> {
     pub view: &'a mut PayloadView,
     /// What is adjusted when the field is empty (shown as its hint).
     pub default_adjust: String,
-    pub busy: bool,
+    /// Payloads done and in all, seconds, while it runs.
+    pub busy: Option<(usize, usize, f64)>,
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -110,22 +111,26 @@ impl PayloadPanel<'_> {
                 ui.end_row();
             }
         });
-        if ui
-            .add_enabled(!self.busy, egui::Button::new("Compute"))
-            .on_hover_text("Re-balance each payload (on a worker thread)")
-            .clicked()
-        {
-            self.actions.push(Action::PayloadRun);
-        }
-        if self.busy {
-            ui.spinner();
-        }
+        let ready = ("Compute", "Re-balance each payload (on a worker thread)", true);
+        let actions = (Action::PayloadRun, Action::PayloadCancel);
+        crate::panels::run_row(ui, ready, self.busy, "payloads", actions, self.actions);
         let Some(r) = crate::panels::outcome(ui, &v.result) else { return };
         ui.separator();
         match r.covered_kg {
             Some([a, b]) => ui.colored_label(GOOD, format!("covers {a:.2} to {b:.2} kg")),
             None => ui.colored_label(BAD, "covers no payload"),
         };
+        if r.adjust.len() > 1 {
+            let each: Vec<String> = r
+                .covered_by
+                .iter()
+                .map(|(n, c)| match c {
+                    Some([a, b]) => format!("{n} {a:.2}–{b:.2} kg"),
+                    None => format!("{n} none"),
+                })
+                .collect();
+            ui.label(egui::RichText::new(format!("within its own travel: {}", each.join(", "))).small());
+        }
         egui::Grid::new("payload_table").num_columns(r.adjust.len() + 2).striped(true).show(ui, |ui| {
             ui.label(egui::RichText::new("payload").strong());
             for n in &r.adjust {

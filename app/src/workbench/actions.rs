@@ -218,6 +218,11 @@ impl Workbench {
                 }
             }
             Action::PayloadRun => self.start_payload(),
+            Action::PayloadCancel => {
+                if let Some(j) = &self.payload_job {
+                    j.cancel();
+                }
+            }
             Action::CloseWindow(about) => {
                 if about {
                     self.view.show_about = false;

@@ -165,7 +165,7 @@ impl Workbench {
             self.doc.design().linkage().params().into_iter().filter(|p| *p != Param::G).collect();
         let busy = self.tolerance_progress();
         let default_adjust = self.payload_default_adjust();
-        let payload_busy = self.payload_job.is_some();
+        let payload_busy = self.payload_progress();
         ui.columns(2, |cols| {
             egui::ScrollArea::vertical().id_salt("tolerance_scroll").show(&mut cols[0], |ui| {
                 panels::tolerance::TolerancePanel { view: &mut self.tolerance, candidates, busy, actions }.ui(ui);

@@ -92,6 +92,7 @@ pub enum Action {
     ToleranceRun,
     ToleranceCancel,
     PayloadRun,
+    PayloadCancel,
 }
 
 /// The answers to "save changes?".

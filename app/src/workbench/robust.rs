@@ -130,6 +130,13 @@ impl Workbench {
         })
     }
 
+    pub fn payload_progress(&self) -> Option<(usize, usize, f64)> {
+        self.payload_job.as_ref().map(|j| {
+            let (d, t) = j.progress();
+            (d, t, j.status().elapsed_s)
+        })
+    }
+
     pub fn tolerance_progress(&self) -> Option<(usize, usize, f64)> {
         self.tolerance_job.as_ref().map(|j| {
             let (d, t) = j.progress();
@@ -262,9 +269,10 @@ impl Workbench {
             }
         };
         self.payload.result = None;
-        self.payload_job = Some(Job::spawn("payload range", self.doc.revision(), 0, move |_| {
+        self.payload_job = Some(Job::spawn("payload range", self.doc.revision(), masses.len(), move |ctx| {
             let at = tolerance::hand(&design);
-            payload::payload(&design, arm.as_ref(), at, &masses, &adjust, &travel).map_err(|e| e.to_string())
+            let hooks = payload::Hooks { progress: Some(ctx.progress_counter()), cancel: Some(ctx.cancel_flag()) };
+            payload::payload(&design, arm.as_ref(), at, &masses, &adjust, &travel, &hooks).map_err(|e| e.to_string())
         }));
     }
 }

@@ -9,6 +9,10 @@
 
 use std::collections::BTreeMap;
 
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::arm::design::{ArmDesign, ArmParam};
@@ -56,6 +60,26 @@ pub struct PayloadReport {
     pub points: Vec<PayloadPoint>,
     /// The longest run of consecutive payloads that are balanced within travel (`null`: none).
     pub covered_kg: Option<[f64; 2]>,
+    /// Per adjustment: the longest run of consecutive payloads that are balanced with it within
+    /// its own travel (`null`: none).
+    pub covered_by: BTreeMap<String, Option<[f64; 2]>>,
+}
+
+/// The longest run of consecutive points that pass, as the first and last payload.
+fn longest_run(points: &[PayloadPoint], pass: impl Fn(&PayloadPoint) -> bool) -> Option<[f64; 2]> {
+    let mut best: Option<(usize, usize)> = None;
+    let mut start = None;
+    for (i, p) in points.iter().enumerate() {
+        if pass(p) {
+            let s = *start.get_or_insert(i);
+            if best.is_none_or(|(a, b)| i - s > b - a) {
+                best = Some((s, i));
+            }
+        } else {
+            start = None;
+        }
+    }
+    best.map(|(a, b)| [points[a].mass_kg, points[b].mass_kg])
 }
 
 /// Parses `0:2:0.25` (from, to, step; kg) into the payloads.
@@ -103,7 +127,15 @@ fn with_payload(m: f64, s: [f64; 2], mass_kg: f64, local_m: [f64; 2]) -> (f64, [
     (total, [(m * s[0] + mass_kg * local_m[0]) / total, (m * s[1] + mass_kg * local_m[1]) / total])
 }
 
-/// The payload range of `design` (with `arm` for an arm support).
+/// Progress (payloads done) and a cancel flag, for a UI.
+#[derive(Debug, Clone, Default)]
+pub struct Hooks {
+    pub progress: Option<Arc<AtomicUsize>>,
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+/// The payload range of `design` (with `arm` for an arm support), each payload re-balanced on
+/// its own (in parallel).
 pub fn payload(
     design: &Design,
     arm: Option<&ArmDesign>,
@@ -111,6 +143,7 @@ pub fn payload(
     masses: &[f64],
     adjust: &Adjust,
     travel: &BTreeMap<String, [f64; 2]>,
+    hooks: &Hooks,
 ) -> Result<PayloadReport> {
     let n = design.linkage().links();
     if !(2..=n).contains(&point.link) {
@@ -152,8 +185,7 @@ pub fn payload(
     }
     let u = point.link;
     let (m0, s0) = (design.get(Param::M(u)), [design.get(Param::Sx(u)), design.get(Param::Sy(u))]);
-    let mut points = Vec::with_capacity(masses.len());
-    for &mass in masses {
+    let one = |mass: f64| -> Result<PayloadPoint> {
         let (m, s) = with_payload(m0, s0, mass, point.local_m);
         let outcome: std::result::Result<(Values, Values), String> = match adjust {
             Adjust::Arm(ps) => {
@@ -188,7 +220,10 @@ pub fn payload(
                 }
             }
         };
-        points.push(match outcome {
+        if let Some(p) = &hooks.progress {
+            p.fetch_add(1, Ordering::Relaxed);
+        }
+        Ok(match outcome {
             Ok((adjustment, change)) => {
                 let within = adjustment.iter().all(|(n, v)| travel.get(n).is_none_or(|r| *v >= r[0] && *v <= r[1]));
                 PayloadPoint { mass_kg: mass, adjustment, change, within_travel: within, balanced: true, note: None }
@@ -201,26 +236,33 @@ pub fn payload(
                 balanced: false,
                 note: Some(why),
             },
-        });
-    }
-    // The longest run of consecutive covered payloads.
-    let mut best: Option<(usize, usize)> = None;
-    let mut start = None;
-    for (i, p) in points.iter().enumerate() {
-        if p.balanced && p.within_travel {
-            let s = *start.get_or_insert(i);
-            if best.is_none_or(|(a, b)| i - s > b - a) {
-                best = Some((s, i));
+        })
+    };
+    let points: Vec<PayloadPoint> = masses
+        .par_iter()
+        .map(|&m| {
+            if hooks.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
+                return Err(CoreError::Payload("cancelled".into()));
             }
-        } else {
-            start = None;
-        }
-    }
+            one(m)
+        })
+        .collect::<Result<_>>()?;
+    let covered_by = names
+        .iter()
+        .map(|n| {
+            let within = |p: &PayloadPoint| {
+                p.balanced
+                    && p.adjustment.get(n).is_some_and(|v| travel.get(n).is_none_or(|r| *v >= r[0] && *v <= r[1]))
+            };
+            (n.clone(), longest_run(&points, within))
+        })
+        .collect();
     Ok(PayloadReport {
         point,
         adjust: names,
         travel: travel.clone(),
-        covered_kg: best.map(|(a, b)| [points[a].mass_kg, points[b].mass_kg]),
+        covered_kg: longest_run(&points, |p| p.balanced && p.within_travel),
+        covered_by,
         points,
     })
 }
