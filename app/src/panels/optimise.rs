@@ -75,8 +75,9 @@ impl Default for OptimiseView {
 #[derive(Debug)]
 pub struct OptimiseWindow<'a> {
     pub view: &'a mut OptimiseView,
-    /// Parameters that may be varied (not the followers, not g).
+    /// Parameters that may be varied (not the followers, not g), and their values now.
     pub candidates: Vec<Param>,
+    pub current: Vec<f64>,
     /// The followers, by name.
     pub followers: Vec<String>,
     /// Evaluations done and in all, seconds, while the search runs.
@@ -127,10 +128,10 @@ impl OptimiseWindow<'_> {
         if let Some(i) = remove {
             v.vars.remove(i);
         }
-        if let Some(&p) = self.candidates.iter().find(|p| !v.vars.iter().any(|r| r.param == **p))
-            && ui.button("+ variable").on_hover_text("Vary another parameter").clicked()
+        if let Some(i) = self.candidates.iter().position(|p| !v.vars.iter().any(|r| r.param == *p))
+            && ui.button("+ variable").on_hover_text("Vary another parameter (±25 % around its value)").clicked()
         {
-            v.vars.push(RangeRow { param: p, lo: 0.0, hi: 0.1 });
+            v.vars.push(RangeRow::around(self.candidates[i], self.current[i], 0.25));
         }
         ui.separator();
         ui.label(egui::RichText::new("Objective (a weighted sum of those ticked)").strong());
@@ -182,10 +183,10 @@ impl OptimiseWindow<'_> {
         if let Some(i) = remove {
             v.boxes.remove(i);
         }
-        if let Some(&p) = self.candidates.first()
+        if let (Some(&p), Some(&x)) = (self.candidates.first(), self.current.first())
             && ui.button("+ box").on_hover_text("Keep a parameter within a box").clicked()
         {
-            v.boxes.push(RangeRow { param: p, lo: 0.0, hi: 0.1 });
+            v.boxes.push(RangeRow::around(p, x, 0.25));
         }
         ui.separator();
         ui.horizontal(|ui| {

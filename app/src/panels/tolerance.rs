@@ -17,6 +17,22 @@ pub struct TolRow {
     pub relative: bool,
 }
 
+impl TolRow {
+    /// A workshop's usual tolerance: ±1 mm on a length, ±5 % otherwise; absolute ones of other
+    /// quantities start at 10 g, 1 N/m or 0.01 m/s².
+    pub fn typical(param: Param, relative: bool) -> TolRow {
+        use poise_core::Dimension;
+        let value = match (relative, param.dimension()) {
+            (true, _) => 0.05,
+            (false, Dimension::Length) => 0.001,
+            (false, Dimension::Mass) => 0.01,
+            (false, Dimension::Stiffness) => 1.0,
+            (false, Dimension::Acceleration) => 0.01,
+        };
+        TolRow { param, value, relative }
+    }
+}
+
 #[derive(Debug, Clone)]
 pub struct ToleranceView {
     pub rows: Vec<TolRow>,
@@ -85,7 +101,7 @@ impl TolerancePanel<'_> {
                 let was = row.relative;
                 ui.toggle_value(&mut row.relative, "%").labelled_by(l.id).on_hover_text("Relative (% of the value)");
                 if row.relative != was {
-                    row.value = if row.relative { 0.05 } else { 0.001 };
+                    *row = TolRow::typical(row.param, row.relative);
                 }
                 if ui.small_button("remove").on_hover_text("Remove this tolerance").clicked() {
                     remove = Some(i);
@@ -99,7 +115,8 @@ impl TolerancePanel<'_> {
         if let Some(&p) = self.candidates.iter().find(|p| !v.rows.iter().any(|r| r.param == **p))
             && ui.button("+ tolerance").on_hover_text("Add a parameter's tolerance").clicked()
         {
-            v.rows.push(TolRow { param: p, value: 0.001, relative: false });
+            let relative = p.dimension() != poise_core::Dimension::Length;
+            v.rows.push(TolRow::typical(p, relative));
         }
         ui.horizontal(|ui| {
             ui.radio_value(&mut v.normal, false, "uniform").on_hover_text("Uniform within ± each tolerance");

@@ -121,11 +121,13 @@ impl Workbench {
         });
         if self.optimise.open {
             let candidates = self.optimise_candidates();
+            let current = candidates.iter().map(|p| self.doc.design().get(*p)).collect();
             let followers = self.doc.unknowns().iter().map(|p| p.to_string()).collect();
             let busy = self.optimise_progress();
             panels::optimise::OptimiseWindow {
                 view: &mut self.optimise,
                 candidates,
+                current,
                 followers,
                 busy,
                 actions: &mut actions,
