@@ -1264,4 +1264,9 @@ fn the_robustness_tab_runs_tolerances_and_the_payload_range() {
     h.key_press_modifiers(Modifiers::COMMAND, Key::Num5);
     h.run_ok();
     assert_eq!(h.state().tab, poise_app::workbench::Tab::Robustness);
+    // An edit makes both results stale, and they say so.
+    h.state_mut().doc.set_param(Param::K(1), 330.0);
+    h.run_ok();
+    h.get_by_label("for the design before the last edit: Run again");
+    h.get_by_label("for the design before the last edit: Compute again");
 }

@@ -19,6 +19,8 @@ pub struct PayloadView {
     /// Per adjusted name: its travel is limited, and the limits (SI).
     pub travel: BTreeMap<String, (bool, [f64; 2])>,
     pub result: Option<Result<PayloadReport, String>>,
+    /// The document revision the result is for.
+    pub result_revision: u64,
 }
 
 impl Default for PayloadView {
@@ -30,6 +32,7 @@ impl Default for PayloadView {
             adjust: String::new(),
             travel: BTreeMap::new(),
             result: None,
+            result_revision: 0,
         }
     }
 }
@@ -56,6 +59,8 @@ pub struct PayloadPanel<'a> {
     pub default_adjust: String,
     /// Payloads done and in all, seconds, while it runs.
     pub busy: Option<(usize, usize, f64)>,
+    /// The design changed since the result.
+    pub stale: bool,
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -116,6 +121,9 @@ impl PayloadPanel<'_> {
         crate::panels::run_row(ui, ready, self.busy, "payloads", actions, self.actions);
         let Some(r) = crate::panels::outcome(ui, &v.result) else { return };
         ui.separator();
+        if self.stale {
+            ui.colored_label(BAD, "for the design before the last edit: Compute again");
+        }
         match r.covered_kg {
             Some([a, b]) => ui.colored_label(GOOD, format!("covers {a:.2} to {b:.2} kg")),
             None => ui.colored_label(BAD, "covers no payload"),

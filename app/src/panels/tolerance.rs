@@ -43,6 +43,8 @@ pub struct ToleranceView {
     /// The joint whose fan is drawn (1-based).
     pub fan_joint: usize,
     pub result: Option<Result<ToleranceReport, String>>,
+    /// The document revision the result is for.
+    pub result_revision: u64,
 }
 
 impl Default for ToleranceView {
@@ -55,6 +57,7 @@ impl Default for ToleranceView {
             band_scatter: true,
             fan_joint: 1,
             result: None,
+            result_revision: 0,
         }
     }
 }
@@ -65,6 +68,8 @@ pub struct TolerancePanel<'a> {
     pub candidates: Vec<Param>,
     /// Samples done and in all, seconds, while it runs.
     pub busy: Option<(usize, usize, f64)>,
+    /// The design changed since the result.
+    pub stale: bool,
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -136,6 +141,9 @@ impl TolerancePanel<'_> {
         crate::panels::run_row(ui, ready, self.busy, "samples", actions, self.actions);
         let Some(r) = crate::panels::outcome(ui, &v.result) else { return };
         ui.separator();
+        if self.stale {
+            ui.colored_label(crate::panels::BAD, "for the design before the last edit: Run again");
+        }
         ui.label(format!(
             "{} samples over {} poses; the force a hand at link {} ({:.0}, {:.0}) mm must add",
             r.samples,

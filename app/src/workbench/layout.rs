@@ -168,13 +168,28 @@ impl Workbench {
         let busy = self.tolerance_progress();
         let default_adjust = self.payload_default_adjust();
         let payload_busy = self.payload_progress();
+        let rev = self.doc.revision();
+        let (tol_stale, pay_stale) = (self.tolerance.result_revision != rev, self.payload.result_revision != rev);
         ui.columns(2, |cols| {
             egui::ScrollArea::vertical().id_salt("tolerance_scroll").show(&mut cols[0], |ui| {
-                panels::tolerance::TolerancePanel { view: &mut self.tolerance, candidates, busy, actions }.ui(ui);
+                panels::tolerance::TolerancePanel {
+                    view: &mut self.tolerance,
+                    candidates,
+                    busy,
+                    stale: tol_stale,
+                    actions,
+                }
+                .ui(ui);
             });
             egui::ScrollArea::vertical().id_salt("payload_scroll").show(&mut cols[1], |ui| {
-                panels::payload::PayloadPanel { view: &mut self.payload, default_adjust, busy: payload_busy, actions }
-                    .ui(ui);
+                panels::payload::PayloadPanel {
+                    view: &mut self.payload,
+                    default_adjust,
+                    busy: payload_busy,
+                    stale: pay_stale,
+                    actions,
+                }
+                .ui(ui);
             });
         });
     }

@@ -100,11 +100,17 @@ impl Workbench {
             }
             self.optimise.result = Some(r);
         }
-        if let Some(r) = self.tolerance_job.as_ref().and_then(Job::poll) {
+        if let Some(j) = &self.tolerance_job
+            && let Some(r) = j.poll()
+        {
+            self.tolerance.result_revision = j.revision();
             self.tolerance_job = None;
             self.tolerance.result = Some(r);
         }
-        if let Some(r) = self.payload_job.as_ref().and_then(Job::poll) {
+        if let Some(j) = &self.payload_job
+            && let Some(r) = j.poll()
+        {
+            self.payload.result_revision = j.revision();
             self.payload_job = None;
             self.payload.result = Some(r);
         }
