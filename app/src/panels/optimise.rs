@@ -118,6 +118,7 @@ impl OptimiseWindow<'_> {
         ui.separator();
         ui.label(egui::RichText::new("Variables, within their bounds").strong());
         let mut remove = None;
+        let chosen: Vec<Param> = v.vars.iter().map(|r| r.param).collect();
         egui::Grid::new("opt_vars").num_columns(5).show(ui, |ui| {
             for (i, row) in v.vars.iter_mut().enumerate() {
                 if range_row(ui, &format!("variable {}", i + 1), &self.candidates, row) {
@@ -125,6 +126,7 @@ impl OptimiseWindow<'_> {
                 }
             }
         });
+        around_new_choices(&mut v.vars, &chosen, &self.candidates, &self.current);
         if let Some(i) = remove {
             v.vars.remove(i);
         }
@@ -173,6 +175,7 @@ impl OptimiseWindow<'_> {
             }
         });
         let mut remove = None;
+        let chosen: Vec<Param> = v.boxes.iter().map(|r| r.param).collect();
         egui::Grid::new("opt_boxes").num_columns(5).show(ui, |ui| {
             for (i, row) in v.boxes.iter_mut().enumerate() {
                 if range_row(ui, &format!("box {}", i + 1), &self.candidates, row) {
@@ -180,6 +183,7 @@ impl OptimiseWindow<'_> {
                 }
             }
         });
+        around_new_choices(&mut v.boxes, &chosen, &self.candidates, &self.current);
         if let Some(i) = remove {
             v.boxes.remove(i);
         }
@@ -257,6 +261,17 @@ impl OptimiseWindow<'_> {
             .clicked()
         {
             self.actions.push(Action::OptimiseApply);
+        }
+    }
+}
+
+/// Rows whose parameter was just chosen anew start ±25 % around its value.
+fn around_new_choices(rows: &mut [RangeRow], before: &[Param], candidates: &[Param], current: &[f64]) {
+    for (row, was) in rows.iter_mut().zip(before) {
+        if row.param != *was
+            && let Some(i) = candidates.iter().position(|p| *p == row.param)
+        {
+            *row = RangeRow::around(row.param, current[i], 0.25);
         }
     }
 }
