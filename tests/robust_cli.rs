@@ -225,3 +225,50 @@ fn tolerance_and_payload_json_contracts() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("arm"));
 }
+
+/// `poise identify` (issue 15): the JSON contract on the sample table, `--out` writing the
+/// identified design as a new project, the confounded case named, refusals.
+#[test]
+fn identify_json_contract_and_out_file() {
+    let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv");
+    let rig = rig.to_str().unwrap();
+    let out_file = temp("identified.poise.json");
+    let out = poise(&["identify", rig, "--fit", "d,k", "--friction", "--out", out_file.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    for n in ["d", "k"] {
+        let p = &v["parameters"][n];
+        for f in ["value", "change", "std_error"] {
+            assert!(p[f].is_number(), "{n}.{f}: {p}");
+        }
+        assert_eq!(p["ci95"].as_array().unwrap().len(), 2);
+    }
+    assert_eq!(v["friction_n"].as_array().unwrap().len(), 12);
+    assert!(v["rank"].as_u64().unwrap() == 14 && v["condition"].is_number());
+    assert_eq!(v["confounded"], serde_json::json!([]));
+    assert!(v["rms_after_n"].as_f64().unwrap() < v["rms_before_n"].as_f64().unwrap());
+    assert!(!v["sets"].as_array().unwrap().is_empty());
+    for f in ["d_mm", "b_mm", "c_mm"] {
+        assert!(v["adjustment"][f].is_number(), "{f}");
+    }
+    let written = poise_core::Project::load(&out_file).unwrap();
+    let d = written.arm.as_ref().unwrap().parameters["d"];
+    assert!((d - v["parameters"]["d"]["value"].as_f64().unwrap()).abs() < 1e-12);
+    // The written linkage is the identified arm's.
+    let arm = written.arm.as_ref().unwrap().design().unwrap();
+    assert!(arm.linkage_deviation(&written.design().unwrap()).unwrap().is_empty());
+    let v = json_of(&poise(&["identify", rig, "--fit", "b,c", "--json"]));
+    assert_eq!(v["confounded"], serde_json::json!([["b", "c"]]));
+    assert!(v["parameters"]["b"]["value"].is_null());
+    assert_eq!(v["combinations"][0]["expr"], "b*c");
+    for (bad, says) in [
+        (vec!["--fit", "alpha"], "not identified"),
+        (vec!["--fit", "zz"], "not an arm-support parameter"),
+        (vec![], "name the parameters"),
+    ] {
+        let out = poise(&[&["identify", rig][..], &bad[..]].concat());
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{bad:?}: {err}");
+    }
+}

@@ -56,5 +56,30 @@ fn robust(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, robust);
+/// Issue 15: identifying 4 parameters (d, k, s2 and the rig's m_s: d and m_s are confounded, a
+/// constant offset of the elbow force each, which the identification must find) from the 240 rows
+/// of the sample rig table (360 forces) (target: < 20 ms); and d, k with a friction force per
+/// set (14 unknowns).
+fn identify(c: &mut Criterion) {
+    use poise_core::arm::identify::{IdentifyOptions, Target, identify};
+    let p = poise_core::examples::example("arm-support").expect("bundled");
+    let spec = p.arm.expect("an arm");
+    let (arm, rig) = (spec.design().expect("valid"), spec.rig.expect("a rig"));
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv");
+    let table = poise_core::io::import::import_file(&path, &Default::default()).expect("imports");
+    let (_, points) = poise_core::arm::rig::rig_points(&table).expect("rig points");
+    assert_eq!(points.len(), 240);
+    let targets: Vec<Target> = ["d", "k", "s2", "ms"].iter().map(|n| Target::parse(n).expect("valid")).collect();
+    c.bench_function("identify/4_params_240_readings", |b| {
+        b.iter(|| identify(black_box(&arm), &rig, &points, &targets, &IdentifyOptions::default()).expect("identifies"))
+    });
+    let two: Vec<Target> = ["d", "k"].iter().map(|n| Target::parse(n).expect("valid")).collect();
+    c.bench_function("identify/d_k_and_12_frictions_240_readings", |b| {
+        b.iter(|| {
+            identify(black_box(&arm), &rig, &points, &two, &IdentifyOptions { friction: true }).expect("identifies")
+        })
+    });
+}
+
+criterion_group!(benches, robust, identify);
 criterion_main!(benches);

@@ -340,27 +340,43 @@ impl Report for CompareOutput {
     }
 }
 
+/// An arm-support project (the bundled reference by default), its arm and rig, and a rig
+/// table's readings with `--columns` applied.
+struct RigInput {
+    proj: Project,
+    arm: poise_core::arm::design::ArmDesign,
+    rig: Rig,
+    convention: Convention,
+    points: Vec<poise_core::arm::rig::RigPoint>,
+    table: poise_core::io::import::Table,
+}
+
+fn rig_input(rig_path: &std::path::Path, project: &Option<PathBuf>, columns: &[(String, String)]) -> Result<RigInput> {
+    let proj = match project {
+        Some(p) => Project::load(p)?,
+        None => examples::example("arm-support")?,
+    };
+    let spec = proj.arm.clone().ok_or_else(|| {
+        anyhow!(
+            "{} is not an arm-support project (no \"arm\" section)",
+            project.as_ref().map_or("the project".into(), |p| p.display().to_string())
+        )
+    })?;
+    let arm = spec.design()?;
+    let rig = spec.rig.unwrap_or(Rig { ms_kg: 0.0, ss_m: 0.0 });
+    let mut table = poise_core::io::import::import_file(rig_path, &poise_core::io::import::ImportOptions::default())?;
+    for (key, name) in columns {
+        let i = table.column(name).context("--columns")?;
+        table.columns[i].name = key.clone();
+    }
+    let (convention, points) = poise_core::arm::rig::rig_points(&table)?;
+    Ok(RigInput { proj, arm, rig, convention, points, table })
+}
+
 impl CompareArgs {
     pub fn run(&self) -> Result<i32> {
-        let proj = match &self.project {
-            Some(p) => Project::load(p)?,
-            None => examples::example("arm-support")?,
-        };
-        let spec = proj.arm.clone().ok_or_else(|| {
-            anyhow!(
-                "{} is not an arm-support project (no \"arm\" section)",
-                self.project.as_ref().map_or("the project".into(), |p| p.display().to_string())
-            )
-        })?;
-        let arm = spec.design()?;
-        let rig = spec.rig.unwrap_or(Rig { ms_kg: 0.0, ss_m: 0.0 });
-        let mut table =
-            poise_core::io::import::import_file(&self.rig, &poise_core::io::import::ImportOptions::default())?;
-        for (key, name) in &self.columns {
-            let i = table.column(name).context("--columns")?;
-            table.columns[i].name = key.clone();
-        }
-        let (convention, points) = poise_core::arm::rig::rig_points(&table)?;
+        let RigInput { proj, arm, rig, convention, points, table } =
+            rig_input(&self.rig, &self.project, &self.columns)?;
         let sets = poise_core::arm::rig::compare(&arm, &rig, &points, &proj.materials, &proj.spring_bands)?;
         let out = CompareOutput {
             convention,
@@ -370,6 +386,108 @@ impl CompareArgs {
             readings: points.len(),
         };
         print_report(&out, self.json)?;
+        Ok(0)
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct IdentifyArgs {
+    /// The rig table (the paper's states or the rig's raw table).
+    rig: PathBuf,
+    /// An arm-support project (default: the bundled reference arm support).
+    project: Option<PathBuf>,
+    /// The parameters to identify: the arm's d, b, c, f, k, L, s1, s2, m1, m2 and the rig's
+    /// ms, ss.
+    #[arg(long, value_delimiter = ',')]
+    fit: Vec<String>,
+    /// Fit a friction force per measurement set (down runs read low, up runs high).
+    #[arg(long)]
+    friction: bool,
+    /// Column names to use for the expected ones, `KEY=NAME,…` (as for `compare`).
+    #[arg(long, value_delimiter = ',', value_parser = parse_key_name)]
+    columns: Vec<(String, String)>,
+    /// Write the identified design as a new project (the original untouched).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Serialize)]
+pub struct IdentifyOutput {
+    convention: Convention,
+    #[serde(flatten)]
+    identified: poise_core::arm::identify::Identified,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    written: Option<String>,
+}
+
+impl Report for IdentifyOutput {
+    const WHAT: &'static str = "identify";
+    fn text(&self) {
+        let r = &self.identified;
+        say!(
+            "Identified from {} readings ({:?}), rank {} (condition {:.3e})",
+            r.readings,
+            self.convention,
+            r.rank,
+            r.condition
+        );
+        for (n, e) in &r.parameters {
+            match (e.value, e.std_error, e.ci95) {
+                (Some(v), Some(se), Some(ci)) => {
+                    say!("  {n:<3} = {v:.6} ± {se:.2e} (95 %: {:.6} to {:.6}; was {:.6})", ci[0], ci[1], e.start)
+                }
+                _ => say!("  {n:<3}: not identified alone (see the combinations)"),
+            }
+        }
+        for c in &r.combinations {
+            say!("  {} = {:.6} (the readings see only this)", c.expr, c.value);
+        }
+        for g in &r.confounded {
+            say!("  confounded: {}", g.join(", "));
+        }
+        if let Some(f) = &r.friction_n {
+            let v: Vec<String> = f.iter().map(|x| format!("{:.2}", x.value)).collect();
+            say!("  friction per set (N): {}", v.join(" "));
+        }
+        say!("  RMS {:.3} N -> {:.3} N", r.rms_before_n, r.rms_after_n);
+        let mm = |v: Option<f64>| v.map_or("none".to_string(), |x| format!("{x:+.2} mm"));
+        say!(
+            "  re-balance: d {}, or for the lower arm b {} or c {}",
+            mm(r.adjustment.d_mm),
+            mm(r.adjustment.b_mm),
+            mm(r.adjustment.c_mm)
+        );
+        if let Some(w) = &self.written {
+            say!("  written to {w}");
+        }
+    }
+}
+
+impl IdentifyArgs {
+    pub fn run(&self) -> Result<i32> {
+        use poise_core::arm::identify::{IdentifyOptions, Target, identify};
+        let RigInput { mut proj, arm, rig, convention, points, .. } =
+            rig_input(&self.rig, &self.project, &self.columns)?;
+        let targets: Vec<Target> = self.fit.iter().map(|n| Target::parse(n).context("--fit")).collect::<Result<_>>()?;
+        let identified = identify(&arm, &rig, &points, &targets, &IdentifyOptions { friction: self.friction })?;
+        let written = match &self.out {
+            Some(path) => {
+                let (design, _) = identified.arm.as_linkage()?;
+                let unknowns = proj.unknowns()?;
+                proj.set_design(&design, &unknowns);
+                if let Some(spec) = proj.arm.as_mut() {
+                    spec.parameters = identified.arm.by_name();
+                    spec.rig = Some(identified.rig);
+                }
+                proj.name = format!("{} (identified from {})", proj.name, self.rig.display());
+                proj.save(path)?;
+                Some(path.display().to_string())
+            }
+            None => None,
+        };
+        print_report(&IdentifyOutput { convention, identified, written }, self.json)?;
         Ok(0)
     }
 }

@@ -125,6 +125,11 @@ enum Command {
     /// Compare rig measurements with the ideal (and, with banded springs, the predicted) lines.
     #[command(allow_negative_numbers = true)]
     Compare(arm::CompareArgs),
+    /// Identify the built prototype from its rig readings: the named parameters (and friction)
+    /// by least squares, with intervals, what the readings cannot tell apart, and the
+    /// adjustment that re-balances it.
+    #[command(allow_negative_numbers = true)]
+    Identify(arm::IdentifyArgs),
     /// Subdivide a virtual zero-free-length spring into physical ones and verify the equivalence.
     #[command(allow_negative_numbers = true)]
     Subdivide(subdivide::SubdivideArgs),
@@ -441,6 +446,7 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
         Command::Arm(a) => a.run(),
         Command::Ideal(a) => a.run(),
         Command::Compare(a) => a.run(),
+        Command::Identify(a) => a.run(),
         Command::Subdivide(a) => a.run(),
         Command::Render(a) => a.run(),
         Command::Optimise(a) => a.run(),

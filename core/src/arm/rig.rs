@@ -281,19 +281,19 @@ fn spring_torques(
     bands: &[SpringBands],
 ) -> Result<(f64, f64)> {
     let (design, _) = arm.as_linkage()?;
-    let th2 = (phi3_deg - 90.0).to_radians();
-    let th3 = th2 + phi1_deg.to_radians();
-    let t = design.spring_torques_with(&[th2, th3], |j, l| match bands.iter().find(|s| s.spring == j) {
-        Some(sb) => {
-            let m = materials
-                .iter()
-                .find(|m| m.name == sb.material)
-                .ok_or_else(|| CoreError::Fit(format!("no material named `{}`", sb.material)))?;
-            Ok(sb.bands as f64
-                * m.band_force(l + sb.mount_offset_m)
-                    .ok_or_else(|| CoreError::Fit(format!("material `{}` is not fitted", m.name)))?)
+    let t = design.spring_torques_with(&linkage_pose(phi1_deg, phi3_deg), |j, l| {
+        match bands.iter().find(|s| s.spring == j) {
+            Some(sb) => {
+                let m = materials
+                    .iter()
+                    .find(|m| m.name == sb.material)
+                    .ok_or_else(|| CoreError::Fit(format!("no material named `{}`", sb.material)))?;
+                Ok(sb.bands as f64
+                    * m.band_force(l + sb.mount_offset_m)
+                        .ok_or_else(|| CoreError::Fit(format!("material `{}` is not fitted", m.name)))?)
+            }
+            None => Ok(design.get(crate::linkage::param::Param::K(j)) * l),
         }
-        None => Ok(design.get(crate::linkage::param::Param::K(j)) * l),
     })?;
     Ok((t[0], t[1]))
 }
@@ -316,13 +316,32 @@ pub fn supplied_forces(
         return Ok(((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0, (a.2 + b.2) / 2.0));
     }
     let (ts, te) = spring_torques(arm, phi1_deg, phi3_deg, materials, bands)?;
+    Ok(forces_from_torques(arm, rig, phi1_deg, phi3_deg, ts, te))
+}
+
+/// The rig forces (type A elbow, type B elbow, type B wrist) from the springs' torques about the
+/// shoulder and the elbow at a pose.
+pub fn forces_from_torques(
+    arm: &ArmDesign,
+    rig: &Rig,
+    phi1_deg: f64,
+    phi3_deg: f64,
+    ts: f64,
+    te: f64,
+) -> (f64, f64, f64) {
     let (l, s2, g) = (arm.get(ArmParam::L), arm.get(ArmParam::S2), arm.get(ArmParam::G));
     let (s3, s13) = (phi3_deg.to_radians().sin(), (phi1_deg + phi3_deg).to_radians().sin());
     let structure = rig.ms_kg * g * rig.ss_m / l;
     let f_a = ts / (l * s3) - structure;
     let f_b2 = te / (s2 * s13);
     let f_b1 = (ts - f_b2 * (l * s3 + s2 * s13)) / (l * s3) - structure;
-    Ok((f_a, f_b1, f_b2))
+    (f_a, f_b1, f_b2)
+}
+
+/// The rig pose as the arm-as-linkage's absolute link angles (rad).
+pub fn linkage_pose(phi1_deg: f64, phi3_deg: f64) -> [f64; 2] {
+    let th2 = (phi3_deg - 90.0).to_radians();
+    [th2, th2 + phi1_deg.to_radians()]
 }
 
 /// Compares rig points with the ideal lines (and the predicted line when springs are banded).

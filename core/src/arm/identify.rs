@@ -1,0 +1,592 @@
+//! From the rig back to the design: the parameters of the built prototype identified from its
+//! rig readings by least squares, with standard errors, 95 % intervals and correlations; a
+//! friction force per measurement set (down runs read low, up runs high) so that friction does
+//! not bias the rest; which parameters the readings cannot tell apart (the Jacobian's rank and
+//! condition, and the combinations they do determine); and the adjustment that re-balances the
+//! prototype as built.
+//!
+//! The model is the statics behind the rig's lines: the springs' torques about the shoulder and
+//! the elbow of the arm-as-linkage (ideal zero-free-length springs) turned into the rig forces,
+//! less the rig structure's weight. The unknowns are scaled by their starting values, so the
+//! Jacobian's columns are (locally) derivatives with respect to the logarithms: a null direction
+//! (1, −1) of k and d means the readings see k·d only.
+
+use std::collections::BTreeMap;
+
+use nalgebra::{DMatrix, DVector};
+use serde::Serialize;
+
+use crate::arm::design::{ArmDesign, ArmEquation, ArmParam, Rig};
+use crate::arm::rig::{RigPoint, forces_from_torques, linkage_pose};
+use crate::error::{CoreError, Result};
+use crate::linkage::param::Param;
+
+/// What may be identified: an arm parameter, or the rig structure's mass (`ms`) or centre (`ss`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Target {
+    Arm(ArmParam),
+    RigMass,
+    RigCentre,
+}
+
+impl Target {
+    pub fn parse(s: &str) -> Result<Target> {
+        match s.trim() {
+            "ms" => Ok(Target::RigMass),
+            "ss" => Ok(Target::RigCentre),
+            n => {
+                let p: ArmParam = n.parse()?;
+                if matches!(p, ArmParam::G | ArmParam::Alpha) {
+                    return Err(CoreError::Arm(format!(
+                        "`{n}` is not identified from the rig (fix it in the project)"
+                    )));
+                }
+                Ok(Target::Arm(p))
+            }
+        }
+    }
+
+    pub fn name(self) -> String {
+        match self {
+            Target::Arm(p) => p.name().to_string(),
+            Target::RigMass => "ms".into(),
+            Target::RigCentre => "ss".into(),
+        }
+    }
+
+    fn get(self, arm: &ArmDesign, rig: &Rig) -> f64 {
+        match self {
+            Target::Arm(p) => arm.get(p),
+            Target::RigMass => rig.ms_kg,
+            Target::RigCentre => rig.ss_m,
+        }
+    }
+
+    fn set(self, arm: &mut ArmDesign, rig: &mut Rig, v: f64) -> Result<()> {
+        match self {
+            Target::Arm(p) => arm.set(p, v),
+            Target::RigMass => {
+                rig.ms_kg = v;
+                Ok(())
+            }
+            Target::RigCentre => {
+                rig.ss_m = v;
+                Ok(())
+            }
+        }
+    }
+}
+
+#[derive(Debug, Clone, Default)]
+pub struct IdentifyOptions {
+    /// Fit a friction force per measurement set.
+    pub friction: bool,
+}
+
+/// One identified parameter. `value`, `std_error` and `ci95` are `null` for a parameter the
+/// readings cannot tell apart from others (see `confounded`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Estimate {
+    pub value: Option<f64>,
+    pub change: Option<f64>,
+    pub std_error: Option<f64>,
+    pub ci95: Option<[f64; 2]>,
+    /// The value the fit ended at (not identified alone where confounded).
+    pub fitted: f64,
+    pub start: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Friction {
+    /// Index of the set (in the order of the comparison).
+    pub set: usize,
+    pub value: f64,
+    pub std_error: f64,
+}
+
+/// A combination of confounded parameters that the readings do determine: Π p_i^{e_i}.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Combination {
+    pub params: Vec<String>,
+    pub exponents: Vec<f64>,
+    /// `k*d`, `b*c^-1`, …
+    pub expr: String,
+    pub value: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SetFit {
+    pub set: usize,
+    pub phi1_deg: f64,
+    pub phi2_deg: f64,
+    pub phi4_deg: f64,
+    pub kind: char,
+    pub readings: usize,
+    pub rms_before_n: f64,
+    pub max_before_n: f64,
+    pub rms_after_n: f64,
+    pub max_after_n: f64,
+}
+
+/// One reading's residual before and after, for plots.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Residual {
+    pub set: usize,
+    pub phi3_deg: f64,
+    pub sequence: String,
+    /// `elbow` or `wrist`.
+    pub site: &'static str,
+    pub measured_n: f64,
+    pub before_n: f64,
+    pub after_n: f64,
+    /// The identified model's force there (friction included).
+    pub fitted_n: f64,
+}
+
+/// The adjustment that re-balances the prototype as built (mm; `null` where that equation has
+/// no solution for it).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Readjust {
+    pub d_mm: Option<f64>,
+    pub b_mm: Option<f64>,
+    pub c_mm: Option<f64>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct Identified {
+    pub parameters: BTreeMap<String, Estimate>,
+    pub friction_n: Option<Vec<Friction>>,
+    /// The rank and condition number of the scaled Jacobian (parameters and frictions).
+    pub rank: usize,
+    pub condition: f64,
+    /// The scaled Jacobian's singular values, largest first.
+    pub singular_values: Vec<f64>,
+    pub confounded: Vec<Vec<String>>,
+    pub combinations: Vec<Combination>,
+    /// Correlations of the identified parameters, in the order of `correlation_params`.
+    pub correlation_params: Vec<String>,
+    pub correlation: Vec<Vec<f64>>,
+    pub rms_before_n: f64,
+    pub rms_after_n: f64,
+    pub sets: Vec<SetFit>,
+    pub residuals: Vec<Residual>,
+    /// Δd re-balances the upper arm; Δb or Δc the lower arm (either one).
+    pub adjustment: Readjust,
+    pub readings: usize,
+    pub iterations: usize,
+    /// The identified design and rig.
+    #[serde(skip)]
+    pub arm: ArmDesign,
+    #[serde(skip)]
+    pub rig: Rig,
+}
+
+/// One force a reading gives: its set, its direction (−1 down, +1 up), site and pose.
+struct Obs {
+    set: usize,
+    dir: f64,
+    kind: char,
+    wrist: bool,
+    phi1: f64,
+    phi3: f64,
+    measured: f64,
+}
+
+/// A measurement set: φ1, φ2, φ4 (degrees) and the type.
+type SetKey = (f64, f64, f64, char);
+
+fn observations(points: &[RigPoint]) -> (Vec<Obs>, Vec<SetKey>) {
+    let mut sets: Vec<SetKey> = Vec::new();
+    let mut obs = Vec::new();
+    for p in points {
+        let key = (p.phi1_deg, p.phi2_deg, p.phi4_deg, p.kind);
+        let set = sets.iter().position(|s| *s == key).unwrap_or_else(|| {
+            sets.push(key);
+            sets.len() - 1
+        });
+        let dir = if p.sequence.starts_with('U') { 1.0 } else { -1.0 };
+        let mut push = |wrist: bool, measured: f64| {
+            obs.push(Obs { set, dir, kind: p.kind, wrist, phi1: p.phi1_deg, phi3: p.phi3_deg, measured });
+        };
+        if p.kind == 'A' {
+            push(false, p.f_elbow_n);
+        } else {
+            push(false, p.f_elbow_n);
+            if let Some(w) = p.f_wrist_n {
+                push(true, w);
+            }
+        }
+    }
+    (obs, sets)
+}
+
+/// The model's forces (without friction) at every observation.
+fn model(arm: &ArmDesign, rig: &Rig, obs: &[Obs], out: &mut Vec<f64>) -> Result<()> {
+    let (design, _) = arm.as_linkage()?;
+    out.clear();
+    let at = |phi1: f64, phi3: f64| {
+        let t = design.spring_torques_with(&linkage_pose(phi1, phi3), |j, l| {
+            Ok::<f64, std::convert::Infallible>(design.get(Param::K(j)) * l)
+        });
+        let Ok(t) = t;
+        forces_from_torques(arm, rig, phi1, phi3, t[0], t[1])
+    };
+    for o in obs {
+        // With the lower arm vertical the wrist force is 0/0: its limit from both sides, as
+        // the rig's lines take it, LIMIT_DEG either side (far enough that the two tiny torques'
+        // rounding does not swamp the derivatives; the symmetric mean is off by O(δ²) ≈ 1e-6).
+        let (fa, fb1, fb2) = if (o.phi1 + o.phi3).to_radians().sin().abs() < 1e-9 {
+            let (a, b) = (at(o.phi1, o.phi3 - LIMIT_DEG), at(o.phi1, o.phi3 + LIMIT_DEG));
+            ((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0, (a.2 + b.2) / 2.0)
+        } else {
+            at(o.phi1, o.phi3)
+        };
+        out.push(if o.wrist {
+            fb2
+        } else if o.kind == 'A' {
+            fa
+        } else {
+            fb1
+        });
+    }
+    Ok(())
+}
+
+struct Problem<'a> {
+    arm: &'a ArmDesign,
+    rig: &'a Rig,
+    targets: &'a [Target],
+    scale: Vec<f64>,
+    obs: Vec<Obs>,
+    sets: usize,
+    friction: bool,
+}
+
+impl Problem<'_> {
+    fn unknowns(&self) -> usize {
+        self.targets.len() + if self.friction { self.sets } else { 0 }
+    }
+
+    /// The design and rig at scaled unknowns `u` (u = 1: the start).
+    fn at(&self, u: &[f64]) -> Result<(ArmDesign, Rig)> {
+        let (mut arm, mut rig) = (self.arm.clone(), *self.rig);
+        for (i, t) in self.targets.iter().enumerate() {
+            t.set(&mut arm, &mut rig, u[i] * self.scale[i])?;
+        }
+        Ok((arm, rig))
+    }
+
+    /// Residuals measured − (model + direction · friction).
+    fn residuals(&self, u: &[f64], out: &mut Vec<f64>) -> Result<()> {
+        let (arm, rig) = self.at(u)?;
+        let mut m = Vec::with_capacity(self.obs.len());
+        model(&arm, &rig, &self.obs, &mut m)?;
+        out.clear();
+        for (o, f) in self.obs.iter().zip(&m) {
+            let fr = if self.friction { u[self.targets.len() + o.set] } else { 0.0 };
+            out.push(o.measured - (f + o.dir * fr));
+        }
+        if out.iter().all(|r| r.is_finite()) {
+            Ok(())
+        } else {
+            Err(CoreError::Arm("the model is not finite at these parameters (a reading where sin φ3 = 0?)".into()))
+        }
+    }
+
+    /// Residuals and the Jacobian of the residuals (central differences).
+    fn jacobian(&self, u: &[f64]) -> Result<(DVector<f64>, DMatrix<f64>)> {
+        let n = self.unknowns();
+        let mut r = Vec::new();
+        self.residuals(u, &mut r)?;
+        let m = r.len();
+        let mut j = DMatrix::zeros(m, n);
+        let (mut rp, mut rm) = (Vec::new(), Vec::new());
+        // A friction enters linearly: −direction for the readings of its set.
+        if self.friction {
+            for (i, o) in self.obs.iter().enumerate() {
+                j[(i, self.targets.len() + o.set)] = -o.dir;
+            }
+        }
+        for c in 0..self.targets.len() {
+            let h = 1e-6;
+            let mut up = u.to_vec();
+            up[c] += h;
+            let mut dn = u.to_vec();
+            dn[c] -= h;
+            self.residuals(&up, &mut rp)?;
+            self.residuals(&dn, &mut rm)?;
+            for i in 0..m {
+                j[(i, c)] = (rp[i] - rm[i]) / (2.0 * h);
+            }
+        }
+        Ok((DVector::from_vec(r), j))
+    }
+}
+
+/// Singular values at or below this fraction of the largest count as zero (rank): a direction
+/// that moves the readings a millionth as much as the best-determined one is not seen.
+const RANK_TOL: f64 = 1e-6;
+
+/// How far either side of a singular pose its limit is taken (degrees).
+const LIMIT_DEG: f64 = 0.05;
+
+/// Identifies `targets` (and friction) from `points` starting at `arm` and `rig`.
+pub fn identify(
+    arm: &ArmDesign,
+    rig: &Rig,
+    points: &[RigPoint],
+    targets: &[Target],
+    opts: &IdentifyOptions,
+) -> Result<Identified> {
+    if targets.is_empty() && !opts.friction {
+        return Err(CoreError::Arm("name the parameters to identify (--fit d,b,k) or --friction".into()));
+    }
+    for (i, t) in targets.iter().enumerate() {
+        if targets[..i].contains(t) {
+            return Err(CoreError::Arm(format!("{} is named twice", t.name())));
+        }
+    }
+    let (obs, sets) = observations(points);
+    let scale: Vec<f64> = targets
+        .iter()
+        .map(|t| {
+            let v = t.get(arm, rig);
+            if v != 0.0 { v } else { 1e-3 }
+        })
+        .collect();
+    let p = Problem { arm, rig, targets, scale, obs, sets: sets.len(), friction: opts.friction };
+    let n = p.unknowns();
+    if p.obs.len() <= n {
+        return Err(CoreError::Arm(format!("{} readings for {n} unknowns: too few", p.obs.len())));
+    }
+    let mut u: Vec<f64> = (0..n).map(|i| if i < targets.len() { 1.0 } else { 0.0 }).collect();
+    let mut r0 = Vec::new();
+    p.residuals(&u, &mut r0)?;
+    let before = r0.clone();
+    // Levenberg–Marquardt with truncated-SVD steps: directions the readings do not see are not
+    // moved (the confounded stay at their starting split).
+    let ssr = |r: &[f64]| r.iter().map(|x| x * x).sum::<f64>();
+    let mut cost = ssr(&r0);
+    let mut lambda = 1e-3;
+    let mut iterations = 0;
+    for it in 0..100 {
+        iterations = it + 1;
+        let (r, j) = p.jacobian(&u)?;
+        let svd = j.clone().svd(true, true);
+        let top = svd.singular_values.iter().fold(0.0f64, |a, b| a.max(*b));
+        let (Some(uu), Some(vt)) = (&svd.u, &svd.v_t) else { break };
+        let g = uu.transpose() * &r;
+        let mut improved = false;
+        for _ in 0..12 {
+            let mut step = DVector::zeros(n);
+            for (k, s) in svd.singular_values.iter().enumerate() {
+                if *s > RANK_TOL * top {
+                    // Damped: s / (s² + λ s_max²).
+                    let w = s / (s * s + lambda * top * top) * g[k];
+                    step += vt.row(k).transpose() * w;
+                }
+            }
+            let trial: Vec<f64> = u.iter().zip(step.iter()).map(|(a, b)| a - b).collect();
+            let mut rt = Vec::new();
+            if p.residuals(&trial, &mut rt).is_ok() && ssr(&rt) < cost {
+                let rel = (cost - ssr(&rt)) / cost.max(1e-300);
+                u = trial;
+                cost = ssr(&rt);
+                lambda = (lambda * 0.3).max(1e-12);
+                improved = rel > 1e-12;
+                break;
+            }
+            lambda *= 10.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    let (r, j) = p.jacobian(&u)?;
+    let m = r.len();
+    let svd = j.clone().svd(true, true);
+    let sv: Vec<f64> = svd.singular_values.iter().copied().collect();
+    let top = sv.iter().fold(0.0f64, |a, b| a.max(*b));
+    let rank = sv.iter().filter(|s| **s > RANK_TOL * top).count();
+    let low = sv.iter().copied().filter(|s| *s > RANK_TOL * top).fold(f64::INFINITY, f64::min);
+    if rank == 0 {
+        return Err(CoreError::Arm("the readings depend on none of the parameters named".into()));
+    }
+    let condition = top / low;
+    let vt = svd.v_t.clone().ok_or_else(|| CoreError::Arm("no singular vectors".into()))?;
+    // Null directions among the parameters: who is confounded with whom.
+    let np = targets.len();
+    let mut group: Vec<usize> = (0..np).collect();
+    fn find(g: &mut [usize], i: usize) -> usize {
+        let mut i = i;
+        while g[i] != i {
+            g[i] = g[g[i]];
+            i = g[i];
+        }
+        i
+    }
+    let mut null_dirs: Vec<Vec<f64>> = Vec::new();
+    for (k, s) in sv.iter().enumerate() {
+        if *s <= RANK_TOL * top {
+            null_dirs.push(vt.row(k).iter().copied().collect());
+        }
+    }
+    // Columns beyond the rows (never here: readings > unknowns) would be null too.
+    let mut in_null = vec![false; np];
+    for v in &null_dirs {
+        let idx: Vec<usize> = (0..np).filter(|i| v[*i].abs() > 0.05).collect();
+        for &i in &idx {
+            in_null[i] = true;
+        }
+        for w in idx.windows(2) {
+            let (a, b) = (find(&mut group, w[0]), find(&mut group, w[1]));
+            group[a] = b;
+        }
+    }
+    let mut by_root: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+    for i in (0..np).filter(|i| in_null[*i]) {
+        by_root.entry(find(&mut group, i)).or_default().push(i);
+    }
+    let confounded: Vec<Vec<usize>> = by_root.into_values().collect();
+    // Covariance: σ² V Σ⁻² Vᵀ over the identified directions.
+    let dof = (m - rank.min(m)).max(1) as f64;
+    let sigma2 = r.iter().map(|x| x * x).sum::<f64>() / dof;
+    let mut cov = DMatrix::<f64>::zeros(n, n);
+    for (k, s) in sv.iter().enumerate() {
+        if *s > RANK_TOL * top {
+            let v = vt.row(k).transpose();
+            cov += &v * v.transpose() * (sigma2 / (s * s));
+        }
+    }
+    let (arm_fit, rig_fit) = p.at(&u)?;
+    let mut parameters = BTreeMap::new();
+    for (i, t) in targets.iter().enumerate() {
+        let fitted = u[i] * p.scale[i];
+        let start = t.get(arm, rig);
+        let se = cov[(i, i)].max(0.0).sqrt() * p.scale[i].abs();
+        let known = !in_null[i];
+        parameters.insert(
+            t.name(),
+            Estimate {
+                value: known.then_some(fitted),
+                change: known.then_some(fitted - start),
+                std_error: known.then_some(se),
+                ci95: known.then_some([fitted - 1.96 * se, fitted + 1.96 * se]),
+                fitted,
+                start,
+            },
+        );
+    }
+    let combinations = confounded
+        .iter()
+        .filter(|g| g.len() == 2)
+        .filter_map(|g| {
+            let v = null_dirs.iter().find(|v| g.iter().all(|i| v[*i].abs() > 0.05))?;
+            // The readings see the direction orthogonal to the null one: exponents (−v2, v1),
+            // the first made 1 (the columns are derivatives with respect to the logarithms).
+            let (a, b) = (-v[g[1]], v[g[0]]);
+            let e = [1.0, b / a];
+            let names: Vec<String> = g.iter().map(|i| targets[*i].name()).collect();
+            let value = g.iter().zip(e).map(|(i, ei)| (u[*i] * p.scale[*i]).powf(ei)).product();
+            let fmt = |x: f64| if (x - 1.0).abs() < 0.02 { String::new() } else { format!("^{x:.2}") };
+            let expr = format!("{}{}*{}{}", names[0], fmt(e[0]), names[1], fmt(e[1]));
+            Some(Combination { params: names, exponents: e.to_vec(), expr, value })
+        })
+        .collect();
+    let known: Vec<usize> = (0..np).filter(|i| !in_null[*i]).collect();
+    let correlation = known
+        .iter()
+        .map(|a| {
+            known
+                .iter()
+                .map(|b| {
+                    let d = (cov[(*a, *a)] * cov[(*b, *b)]).sqrt();
+                    if d > 0.0 { cov[(*a, *b)] / d } else { 0.0 }
+                })
+                .collect()
+        })
+        .collect();
+    let friction_n = opts.friction.then(|| {
+        (0..p.sets)
+            .map(|s| {
+                let c = np + s;
+                Friction { set: s, value: u[c], std_error: cov[(c, c)].max(0.0).sqrt() }
+            })
+            .collect()
+    });
+    let rms =
+        |v: &[f64]| if v.is_empty() { 0.0 } else { (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt() };
+    let maxabs = |v: &[f64]| v.iter().map(|x| x.abs()).fold(0.0, f64::max);
+    let after: Vec<f64> = r.iter().copied().collect();
+    let set_fits = sets
+        .iter()
+        .enumerate()
+        .map(|(s, key)| {
+            let b: Vec<f64> = p.obs.iter().zip(&before).filter(|(o, _)| o.set == s).map(|(_, r)| *r).collect();
+            let a: Vec<f64> = p.obs.iter().zip(&after).filter(|(o, _)| o.set == s).map(|(_, r)| *r).collect();
+            SetFit {
+                set: s,
+                phi1_deg: key.0,
+                phi2_deg: key.1,
+                phi4_deg: key.2,
+                kind: key.3,
+                readings: a.len(),
+                rms_before_n: rms(&b),
+                max_before_n: maxabs(&b),
+                rms_after_n: rms(&a),
+                max_after_n: maxabs(&a),
+            }
+        })
+        .collect();
+    let residuals = p
+        .obs
+        .iter()
+        .zip(before.iter().zip(&after))
+        .map(|(o, (b, a))| Residual {
+            set: o.set,
+            phi3_deg: o.phi3,
+            sequence: if o.dir > 0.0 { "U".into() } else { "D".into() },
+            site: if o.wrist { "wrist" } else { "elbow" },
+            measured_n: o.measured,
+            before_n: *b,
+            after_n: *a,
+            fitted_n: o.measured - a,
+        })
+        .collect();
+    // Re-balance the prototype as built: each design equation solved for its adjustment.
+    let solve_for = |eq: ArmEquation, p: ArmParam| -> Option<f64> {
+        let mut a = arm_fit.clone();
+        a.solve_equation(eq, p).ok()?;
+        let v = (a.get(p) - arm_fit.get(p)) * 1e3;
+        v.is_finite().then_some(v)
+    };
+    let adjustment = Readjust {
+        d_mm: solve_for(ArmEquation::Upper, ArmParam::D),
+        b_mm: solve_for(ArmEquation::Lower, ArmParam::B),
+        c_mm: solve_for(ArmEquation::Lower, ArmParam::C),
+    };
+    Ok(Identified {
+        parameters,
+        friction_n,
+        rank,
+        condition,
+        singular_values: {
+            let mut v = sv.clone();
+            v.sort_by(|a, b| b.total_cmp(a));
+            v
+        },
+        confounded: confounded.iter().map(|g| g.iter().map(|i| targets[*i].name()).collect()).collect(),
+        combinations,
+        correlation_params: known.iter().map(|i| targets[*i].name()).collect(),
+        correlation,
+        rms_before_n: rms(&before),
+        rms_after_n: rms(&after),
+        sets: set_fits,
+        residuals,
+        adjustment,
+        readings: m,
+        iterations,
+        arm: arm_fit,
+        rig: rig_fit,
+    })
+}
