@@ -147,3 +147,54 @@ fn confounded_parameters_are_named_and_their_combination_fitted() {
     assert!(identify(&arm, &rig, &pts, &[], &IdentifyOptions::default()).is_err());
     assert!(Target::parse("alpha").is_err());
 }
+
+/// The thesis's knot: the top spring's world attachment rides higher at small elevations (here
+/// 8 mm per radian from the horizontal). With the orientation option the shift is identified
+/// within its interval, with d and k; without it, the fit is worse.
+#[test]
+fn an_attachment_that_moves_with_the_elevation_is_identified() {
+    use poise_core::Param;
+    use poise_core::arm::rig::{forces_from_torques, linkage_pose};
+    let (arm, rig) = reference();
+    let protocol = asset("rig-sample-raw.csv");
+    let a_true = 0.008;
+    let (nominal, _) = arm.as_linkage().unwrap();
+    let mut noise = Noise(11);
+    let pts: Vec<RigPoint> = protocol
+        .iter()
+        .map(|p| {
+            let force = |phi3: f64| {
+                let mut d = nominal.clone();
+                let y = nominal.get(Param::Ay(1)) + a_true * (std::f64::consts::FRAC_PI_2 - phi3.to_radians());
+                d.set(Param::Ay(1), y).unwrap();
+                let t = d
+                    .spring_torques_with(&linkage_pose(p.phi1_deg, phi3), |j, l| Ok::<f64, ()>(d.get(Param::K(j)) * l))
+                    .unwrap();
+                forces_from_torques(&arm, &rig, p.phi1_deg, phi3, t[0], t[1])
+            };
+            let f = if (p.phi1_deg + p.phi3_deg).to_radians().sin().abs() < 1e-9 {
+                let (a, b) = (force(p.phi3_deg - 0.05), force(p.phi3_deg + 0.05));
+                ((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0, (a.2 + b.2) / 2.0)
+            } else {
+                force(p.phi3_deg)
+            };
+            let dir = if p.sequence.starts_with('U') { 1.0 } else { -1.0 };
+            let mut read = |x: f64| ((x + dir * 0.4 + 0.25 * noise.normal()) / 0.5).round() * 0.5;
+            let mut q = p.clone();
+            if p.kind == 'A' {
+                q.f_elbow_n = read(f.0);
+            } else {
+                q.f_elbow_n = read(f.1);
+                q.f_wrist_n = p.f_wrist_n.map(|_| read(f.2));
+            }
+            q
+        })
+        .collect();
+    let opts = IdentifyOptions { friction: true };
+    let with = identify(&arm, &rig, &pts, &targets(&["d", "k", "shift_top"]), &opts).unwrap();
+    let e = &with.parameters["shift_top"];
+    let ci = e.ci95.unwrap();
+    assert!(ci[0] <= a_true && a_true <= ci[1], "shift {:?} vs {a_true}", e);
+    let without = identify(&arm, &rig, &pts, &targets(&["d", "k"]), &opts).unwrap();
+    assert!(with.rms_after_n < without.rms_after_n, "{} vs {}", with.rms_after_n, without.rms_after_n);
+}

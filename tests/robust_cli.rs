@@ -257,6 +257,8 @@ fn identify_json_contract_and_out_file() {
     // The written linkage is the identified arm's.
     let arm = written.arm.as_ref().unwrap().design().unwrap();
     assert!(arm.linkage_deviation(&written.design().unwrap()).unwrap().is_empty());
+    let v = json_of(&poise(&["identify", rig, "--fit", "d", "--orientation-shift", "top", "--json"]));
+    assert!(v["parameters"]["shift_top"]["value"].is_number(), "{}", v["parameters"]);
     let v = json_of(&poise(&["identify", rig, "--fit", "b,c", "--json"]));
     assert_eq!(v["confounded"], serde_json::json!([["b", "c"]]));
     assert!(v["parameters"]["b"]["value"].is_null());

@@ -403,6 +403,10 @@ pub struct IdentifyArgs {
     /// Fit a friction force per measurement set (down runs read low, up runs high).
     #[arg(long)]
     friction: bool,
+    /// Let a spring's world attachment move with the elevation (`top` or `bottom`): its
+    /// effective height is the nominal plus a·(π/2 − φ3), a (m/rad) identified with the rest.
+    #[arg(long, value_parser = ["top", "bottom"])]
+    orientation_shift: Option<String>,
     /// Column names to use for the expected ones, `KEY=NAME,…` (as for `compare`).
     #[arg(long, value_delimiter = ',', value_parser = parse_key_name)]
     columns: Vec<(String, String)>,
@@ -470,7 +474,13 @@ impl IdentifyArgs {
         use poise_core::arm::identify::{IdentifyOptions, Target, identify};
         let RigInput { mut proj, arm, rig, convention, points, .. } =
             rig_input(&self.rig, &self.project, &self.columns)?;
-        let targets: Vec<Target> = self.fit.iter().map(|n| Target::parse(n).context("--fit")).collect::<Result<_>>()?;
+        let mut targets: Vec<Target> =
+            self.fit.iter().map(|n| Target::parse(n).context("--fit")).collect::<Result<_>>()?;
+        match self.orientation_shift.as_deref() {
+            Some("top") => targets.push(Target::Shift(1)),
+            Some(_) => targets.push(Target::Shift(2)),
+            None => {}
+        }
         let identified = identify(&arm, &rig, &points, &targets, &IdentifyOptions { friction: self.friction })?;
         let written = match &self.out {
             Some(path) => {

@@ -21,12 +21,25 @@ use crate::arm::rig::{RigPoint, forces_from_torques, linkage_pose};
 use crate::error::{CoreError, Result};
 use crate::linkage::param::Param;
 
-/// What may be identified: an arm parameter, or the rig structure's mass (`ms`) or centre (`ss`).
+/// What may be identified: an arm parameter, the rig structure's mass (`ms`) or centre (`ss`),
+/// or how far a spring's world attachment moves with the elevation (`shift_top`,
+/// `shift_bottom`: its effective height is the nominal plus a·(π/2 − φ3), a in m/rad — a knot
+/// that rides up a cylinder as the spring turns).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Target {
     Arm(ArmParam),
     RigMass,
     RigCentre,
+    /// Spring 1 (top) or 2 (bottom).
+    Shift(usize),
+}
+
+/// The prototype as the model sees it: the arm, the rig and the attachments' shifts (m/rad).
+#[derive(Debug, Clone)]
+struct Built {
+    arm: ArmDesign,
+    rig: Rig,
+    shift: [f64; 2],
 }
 
 impl Target {
@@ -34,6 +47,8 @@ impl Target {
         match s.trim() {
             "ms" => Ok(Target::RigMass),
             "ss" => Ok(Target::RigCentre),
+            "shift_top" => Ok(Target::Shift(1)),
+            "shift_bottom" => Ok(Target::Shift(2)),
             n => {
                 let p: ArmParam = n.parse()?;
                 if matches!(p, ArmParam::G | ArmParam::Alpha) {
@@ -51,29 +66,28 @@ impl Target {
             Target::Arm(p) => p.name().to_string(),
             Target::RigMass => "ms".into(),
             Target::RigCentre => "ss".into(),
+            Target::Shift(1) => "shift_top".into(),
+            Target::Shift(_) => "shift_bottom".into(),
         }
     }
 
-    fn get(self, arm: &ArmDesign, rig: &Rig) -> f64 {
+    fn get(self, b: &Built) -> f64 {
         match self {
-            Target::Arm(p) => arm.get(p),
-            Target::RigMass => rig.ms_kg,
-            Target::RigCentre => rig.ss_m,
+            Target::Arm(p) => b.arm.get(p),
+            Target::RigMass => b.rig.ms_kg,
+            Target::RigCentre => b.rig.ss_m,
+            Target::Shift(j) => b.shift[j - 1],
         }
     }
 
-    fn set(self, arm: &mut ArmDesign, rig: &mut Rig, v: f64) -> Result<()> {
+    fn set(self, b: &mut Built, v: f64) -> Result<()> {
         match self {
-            Target::Arm(p) => arm.set(p, v),
-            Target::RigMass => {
-                rig.ms_kg = v;
-                Ok(())
-            }
-            Target::RigCentre => {
-                rig.ss_m = v;
-                Ok(())
-            }
+            Target::Arm(p) => b.arm.set(p, v)?,
+            Target::RigMass => b.rig.ms_kg = v,
+            Target::RigCentre => b.rig.ss_m = v,
+            Target::Shift(j) => b.shift[j - 1] = v,
         }
+        Ok(())
     }
 }
 
@@ -221,10 +235,20 @@ fn observations(points: &[RigPoint]) -> (Vec<Obs>, Vec<SetKey>) {
 }
 
 /// The model's forces (without friction) at every observation.
-fn model(arm: &ArmDesign, rig: &Rig, obs: &[Obs], out: &mut Vec<f64>) -> Result<()> {
-    let (design, _) = arm.as_linkage()?;
+fn model(b: &Built, obs: &[Obs], out: &mut Vec<f64>) -> Result<()> {
+    let (arm, rig) = (&b.arm, &b.rig);
+    let (nominal, _) = arm.as_linkage()?;
     out.clear();
+    let shifted = b.shift.iter().any(|a| *a != 0.0);
     let at = |phi1: f64, phi3: f64| {
+        let mut design = std::borrow::Cow::Borrowed(&nominal);
+        if shifted {
+            let d = design.to_mut();
+            for (j, a) in b.shift.iter().enumerate() {
+                let y = nominal.get(Param::Ay(j + 1)) + a * (std::f64::consts::FRAC_PI_2 - phi3.to_radians());
+                let _ = d.set(Param::Ay(j + 1), y);
+            }
+        }
         let t = design.spring_torques_with(&linkage_pose(phi1, phi3), |j, l| {
             Ok::<f64, std::convert::Infallible>(design.get(Param::K(j)) * l)
         });
@@ -267,20 +291,20 @@ impl Problem<'_> {
         self.targets.len() + if self.friction { self.sets } else { 0 }
     }
 
-    /// The design and rig at scaled unknowns `u` (u = 1: the start).
-    fn at(&self, u: &[f64]) -> Result<(ArmDesign, Rig)> {
-        let (mut arm, mut rig) = (self.arm.clone(), *self.rig);
+    /// The prototype at scaled unknowns `u` (u = start / scale: the start).
+    fn at(&self, u: &[f64]) -> Result<Built> {
+        let mut b = Built { arm: self.arm.clone(), rig: *self.rig, shift: [0.0; 2] };
         for (i, t) in self.targets.iter().enumerate() {
-            t.set(&mut arm, &mut rig, u[i] * self.scale[i])?;
+            t.set(&mut b, u[i] * self.scale[i])?;
         }
-        Ok((arm, rig))
+        Ok(b)
     }
 
     /// Residuals measured − (model + direction · friction).
     fn residuals(&self, u: &[f64], out: &mut Vec<f64>) -> Result<()> {
-        let (arm, rig) = self.at(u)?;
+        let b = self.at(u)?;
         let mut m = Vec::with_capacity(self.obs.len());
-        model(&arm, &rig, &self.obs, &mut m)?;
+        model(&b, &self.obs, &mut m)?;
         out.clear();
         for (o, f) in self.obs.iter().zip(&m) {
             let fr = if self.friction { u[self.targets.len() + o.set] } else { 0.0 };
@@ -347,19 +371,15 @@ pub fn identify(
         }
     }
     let (obs, sets) = observations(points);
-    let scale: Vec<f64> = targets
-        .iter()
-        .map(|t| {
-            let v = t.get(arm, rig);
-            if v != 0.0 { v } else { 1e-3 }
-        })
-        .collect();
+    let start_built = Built { arm: arm.clone(), rig: *rig, shift: [0.0; 2] };
+    let starts: Vec<f64> = targets.iter().map(|t| t.get(&start_built)).collect();
+    let scale: Vec<f64> = starts.iter().map(|v| if *v != 0.0 { *v } else { 1e-3 }).collect();
     let p = Problem { arm, rig, targets, scale, obs, sets: sets.len(), friction: opts.friction };
     let n = p.unknowns();
     if p.obs.len() <= n {
         return Err(CoreError::Arm(format!("{} readings for {n} unknowns: too few", p.obs.len())));
     }
-    let mut u: Vec<f64> = (0..n).map(|i| if i < targets.len() { 1.0 } else { 0.0 }).collect();
+    let mut u: Vec<f64> = (0..n).map(|i| if i < targets.len() { starts[i] / p.scale[i] } else { 0.0 }).collect();
     let mut r0 = Vec::new();
     p.residuals(&u, &mut r0)?;
     let before = r0.clone();
@@ -458,11 +478,12 @@ pub fn identify(
             cov += &v * v.transpose() * (sigma2 / (s * s));
         }
     }
-    let (arm_fit, rig_fit) = p.at(&u)?;
+    let built = p.at(&u)?;
+    let (arm_fit, rig_fit) = (built.arm.clone(), built.rig);
     let mut parameters = BTreeMap::new();
     for (i, t) in targets.iter().enumerate() {
         let fitted = u[i] * p.scale[i];
-        let start = t.get(arm, rig);
+        let start = starts[i];
         let se = cov[(i, i)].max(0.0).sqrt() * p.scale[i].abs();
         let known = !in_null[i];
         parameters.insert(
