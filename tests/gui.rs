@@ -1270,3 +1270,73 @@ fn the_robustness_tab_runs_tolerances_and_the_payload_range() {
     h.get_by_label("for the design before the last edit: Run again");
     h.get_by_label("for the design before the last edit: Compute again");
 }
+
+/// `wb` on the Measurements tab with the bundled sample rig table imported.
+fn with_sample_readings(mut wb: Workbench) -> Workbench {
+    wb.tab = poise_app::workbench::Tab::Measurements;
+    let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv");
+    wb.apply(poise_app::workbench::Action::MeasureImport(rig));
+    wb.bands_wait();
+    wb
+}
+
+/// The Measurements tab's Identify section: d and k with friction from the sample table, the
+/// identified line and the residuals after it drawn; Apply adjustment makes the project the
+/// prototype as identified, re-balanced, in one undo step.
+#[test]
+fn the_identify_section_fits_the_readings_and_applies_the_adjustment() {
+    use poise_app::workbench::Action;
+    let mut wb = with_sample_readings(arm_workbench());
+    wb.measure.path = "rig-sample-raw.csv".into();
+    wb.message = Default::default();
+    assert!(!wb.measure.sets.is_empty());
+    wb.apply(Action::IdentifyRun);
+    wb.identify_wait();
+    let r = wb.identify.result.clone().unwrap().unwrap();
+    assert!(r.parameters["d"].value.is_some() && r.parameters["k"].value.is_some());
+    let steps0 = wb.doc.undo_stack().len();
+    let d0 = wb.doc.arm().unwrap().parameters["d"];
+    let mut h = harness(wb, [1400.0, 900.0], PanelKind::All);
+    h.run_ok();
+    h.get_by_label_contains("re-balance as built: d ").scroll_to_me();
+    h.run_ok();
+    snapshot(&mut h, "tab_measurements_identify");
+    h.get_by_label("Apply adjustment").scroll_to_me();
+    h.run_ok();
+    h.get_by_label("Apply adjustment").click();
+    h.run_ok();
+    let wb = h.state();
+    assert_eq!(wb.doc.undo_stack().len(), steps0 + 1, "{}", wb.message.text);
+    let d1 = wb.doc.arm().unwrap().parameters["d"];
+    let expect = r.parameters["d"].value.unwrap() + r.adjustment.d_mm.unwrap() / 1e3;
+    assert!((d1 - expect).abs() < 1e-12, "{d0} -> {d1}, expected {expect}");
+    assert!(wb.live.balanced(), "re-balanced");
+    h.get_by_label("for the design before the last edit: Identify again");
+}
+
+/// Banded springs: the Identify section offers the band law's scale and the mount offset; the
+/// identified mount offset goes into the project with the adjustment, one undo step.
+#[test]
+fn the_identify_section_fits_band_parameters_of_banded_springs() {
+    use poise_app::workbench::Action;
+    let mut wb = with_sample_readings(banded_arm_workbench());
+    wb.identify.fit = [false; 12];
+    wb.identify.fit[0] = true;
+    wb.identify.band = [true, false, false, true];
+    wb.apply(Action::IdentifyRun);
+    wb.identify_wait();
+    let r = wb.identify.result.clone().unwrap().unwrap();
+    let offset = r.parameters["mount_offset_bottom"].value.unwrap();
+    assert!(r.parameters["band_scale_top"].value.is_some() && r.effective_k_n_per_m.is_some());
+    let steps0 = wb.doc.undo_stack().len();
+    let mut h = harness(wb, [1400.0, 900.0], PanelKind::All);
+    h.run_ok();
+    h.get_by_label("band_scale_bottom");
+    h.get_by_label_contains("the bands' effective stiffness: top ");
+    h.state_mut().apply(Action::IdentifyApply);
+    h.run_ok();
+    let wb = h.state();
+    assert_eq!(wb.doc.undo_stack().len(), steps0 + 1, "{}", wb.message.text);
+    let sb = wb.doc.spring_bands().iter().find(|s| s.spring == 2).unwrap();
+    assert!((sb.mount_offset_m - offset).abs() < 1e-12);
+}

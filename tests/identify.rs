@@ -42,11 +42,28 @@ impl Noise {
 /// The readings of `truth` at the protocol's poses: friction (low down, high up), Gaussian
 /// noise σ = 0.25 N, then the scales' 0.5 N resolution.
 fn readings(truth: &ArmDesign, rig: &Rig, protocol: &[RigPoint], friction_n: f64, seed: u64) -> Vec<RigPoint> {
+    read_protocol(protocol, friction_n, seed, |phi1, phi3| supplied_forces(truth, rig, phi1, phi3, &[], &[]).unwrap())
+}
+
+/// The readings at the protocol's poses of a prototype whose rig forces (type A elbow, type B
+/// elbow, type B wrist) at (φ1, φ3) are `forces`, the 0/0 pose (lower arm vertical) taken as the
+/// mean 0.05° either side; friction, noise and resolution as in [`readings`].
+fn read_protocol(
+    protocol: &[RigPoint],
+    friction_n: f64,
+    seed: u64,
+    forces: impl Fn(f64, f64) -> (f64, f64, f64),
+) -> Vec<RigPoint> {
     let mut noise = Noise(seed);
     protocol
         .iter()
         .map(|p| {
-            let (fa, fb1, fb2) = supplied_forces(truth, rig, p.phi1_deg, p.phi3_deg, &[], &[]).unwrap();
+            let (fa, fb1, fb2) = if (p.phi1_deg + p.phi3_deg).to_radians().sin().abs() < 1e-9 {
+                let (a, b) = (forces(p.phi1_deg, p.phi3_deg - 0.05), forces(p.phi1_deg, p.phi3_deg + 0.05));
+                ((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0, (a.2 + b.2) / 2.0)
+            } else {
+                forces(p.phi1_deg, p.phi3_deg)
+            };
             let dir = if p.sequence.starts_with('U') { 1.0 } else { -1.0 };
             let mut read = |f: f64| ((f + dir * friction_n + 0.25 * noise.normal()) / 0.5).round() * 0.5;
             let mut q = p.clone();
@@ -67,7 +84,7 @@ fn readings(truth: &ArmDesign, rig: &Rig, protocol: &[RigPoint], friction_n: f64
 #[test]
 fn the_sample_tables_identify_to_the_design_they_were_generated_from_in_both_conventions() {
     let (arm, rig) = reference();
-    let opts = IdentifyOptions { friction: true };
+    let opts = IdentifyOptions { friction: true, ..Default::default() };
     let raw = identify(&arm, &rig, &asset("rig-sample-raw.csv"), &targets(&["d", "k"]), &opts).unwrap();
     let paper = identify(&arm, &rig, &asset("rig-sample-paper-states.csv"), &targets(&["d", "k"]), &opts).unwrap();
     for n in ["d", "k"] {
@@ -99,7 +116,7 @@ fn identified_values_lie_within_their_intervals_and_the_adjustment_rebalances() 
     let mut truth = arm.clone();
     truth.set(ArmParam::D, arm.get(ArmParam::D) + 0.004).unwrap();
     truth.set(ArmParam::K, arm.get(ArmParam::K) * 0.97).unwrap();
-    let opts = IdentifyOptions { friction: true };
+    let opts = IdentifyOptions { friction: true, ..Default::default() };
     let (mut hits, mut events) = (0, 0);
     for seed in 1..=20u64 {
         let pts = readings(&truth, &rig, &protocol, 0.4, seed);
@@ -159,38 +176,14 @@ fn an_attachment_that_moves_with_the_elevation_is_identified() {
     let protocol = asset("rig-sample-raw.csv");
     let a_true = 0.008;
     let (nominal, _) = arm.as_linkage().unwrap();
-    let mut noise = Noise(11);
-    let pts: Vec<RigPoint> = protocol
-        .iter()
-        .map(|p| {
-            let force = |phi3: f64| {
-                let mut d = nominal.clone();
-                let y = nominal.get(Param::Ay(1)) + a_true * (std::f64::consts::FRAC_PI_2 - phi3.to_radians());
-                d.set(Param::Ay(1), y).unwrap();
-                let t = d
-                    .spring_torques_with(&linkage_pose(p.phi1_deg, phi3), |j, l| Ok::<f64, ()>(d.get(Param::K(j)) * l))
-                    .unwrap();
-                forces_from_torques(&arm, &rig, p.phi1_deg, phi3, t[0], t[1])
-            };
-            let f = if (p.phi1_deg + p.phi3_deg).to_radians().sin().abs() < 1e-9 {
-                let (a, b) = (force(p.phi3_deg - 0.05), force(p.phi3_deg + 0.05));
-                ((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0, (a.2 + b.2) / 2.0)
-            } else {
-                force(p.phi3_deg)
-            };
-            let dir = if p.sequence.starts_with('U') { 1.0 } else { -1.0 };
-            let mut read = |x: f64| ((x + dir * 0.4 + 0.25 * noise.normal()) / 0.5).round() * 0.5;
-            let mut q = p.clone();
-            if p.kind == 'A' {
-                q.f_elbow_n = read(f.0);
-            } else {
-                q.f_elbow_n = read(f.1);
-                q.f_wrist_n = p.f_wrist_n.map(|_| read(f.2));
-            }
-            q
-        })
-        .collect();
-    let opts = IdentifyOptions { friction: true };
+    let pts = read_protocol(&protocol, 0.4, 11, |phi1, phi3| {
+        let mut d = nominal.clone();
+        let y = nominal.get(Param::Ay(1)) + a_true * (std::f64::consts::FRAC_PI_2 - phi3.to_radians());
+        d.set(Param::Ay(1), y).unwrap();
+        let t = d.spring_torques_with(&linkage_pose(phi1, phi3), |j, l| Ok::<f64, ()>(d.get(Param::K(j)) * l)).unwrap();
+        forces_from_torques(&arm, &rig, phi1, phi3, t[0], t[1])
+    });
+    let opts = IdentifyOptions { friction: true, ..Default::default() };
     let with = identify(&arm, &rig, &pts, &targets(&["d", "k", "shift_top"]), &opts).unwrap();
     let e = &with.parameters["shift_top"];
     let ci = e.ci95.unwrap();
@@ -198,3 +191,128 @@ fn an_attachment_that_moves_with_the_elevation_is_identified() {
     let without = identify(&arm, &rig, &pts, &targets(&["d", "k"]), &opts).unwrap();
     assert!(with.rms_after_n < without.rms_after_n, "{} vs {}", with.rms_after_n, without.rms_after_n);
 }
+
+/// The reference arm with both springs made of VHB 4910 bands (fitted from the real export and
+/// sized to the springs, as the Bands tab does).
+fn banded_reference()
+-> (ArmDesign, Rig, Vec<poise_core::bands::material::SpringBands>, poise_core::bands::material::Material) {
+    use poise_core::bands::material::{FitSettings, Material};
+    use poise_core::bands::record::BandGeometry;
+    let project = poise_core::examples::example("arm-support").unwrap();
+    let (arm, rig) = reference();
+    let path = shared_data::shared_data("vhb4910/loading-unloading_rate0.01_stretch3.0.csv");
+    let geometry = BandGeometry { length0_m: 0.08, area_m2: 1e-5, strands: 1 };
+    let m = Material::from_export("vhb4910", &path, geometry, FitSettings::default()).unwrap();
+    let (d, _) = arm.as_linkage().unwrap();
+    let ws = project.workspace.clone().unwrap();
+    let bands = (1..=2).map(|j| poise_core::robust::size_bands(&d, &ws, j, &m, 0.05).unwrap()).collect();
+    (arm, rig, bands, m)
+}
+
+/// Banded springs: the top spring's bands 6 % weaker than characterised and the bottom band's
+/// mount 5 mm longer than the project says. Over 10 seeds the band-law scale and the mount
+/// offset lie within their 95 % intervals ≥ 90 % of the time; the model starts from the
+/// predicted line (the bands' law), and the adjustment uses the bands' effective stiffness.
+#[test]
+fn a_band_law_scale_and_a_mount_offset_are_identified_for_banded_springs() {
+    use poise_core::arm::identify::BandedSpring;
+    use poise_core::arm::rig::{forces_from_torques, linkage_pose};
+    let (arm, rig, bands, m) = banded_reference();
+    let protocol = asset("rig-sample-raw.csv");
+    let (scale_true, offset_true) = (0.94, bands[1].mount_offset_m + 0.005);
+    let (nominal, _) = arm.as_linkage().unwrap();
+    let truth = |phi1: f64, phi3: f64| {
+        let t = nominal
+            .spring_torques_with(&linkage_pose(phi1, phi3), |j, l| {
+                let (scale, offset) = if j == 1 { (scale_true, bands[0].mount_offset_m) } else { (1.0, offset_true) };
+                Ok::<f64, ()>(scale * f64::from(bands[j - 1].bands) * m.band_force(l + offset).unwrap())
+            })
+            .unwrap();
+        forces_from_torques(&arm, &rig, phi1, phi3, t[0], t[1])
+    };
+    let opts = IdentifyOptions {
+        friction: true,
+        bands: BandedSpring::from_project(std::slice::from_ref(&m), &bands).unwrap(),
+    };
+    let names = ["band_scale_top", "mount_offset_bottom"];
+    let (mut hits, mut events) = (0, 0);
+    for seed in 1..=10u64 {
+        let pts = read_protocol(&protocol, 0.4, seed, truth);
+        let r = identify(&arm, &rig, &pts, &targets(&names), &opts).unwrap();
+        assert!(r.confounded.is_empty(), "{:?}", r.confounded);
+        for (n, t) in names.iter().zip([scale_true, offset_true]) {
+            let ci = r.parameters[*n].ci95.unwrap();
+            events += 1;
+            hits += usize::from(ci[0] <= t && t <= ci[1]);
+        }
+        assert!(r.rms_after_n < r.rms_before_n);
+        let k = r.effective_k_n_per_m.unwrap();
+        assert!(k.iter().all(|x| x.is_finite() && *x > 0.0), "{k:?}");
+        if seed == 1 {
+            println!(
+                "banded: {:?}, rms {} -> {}, k_eff {k:?}, {:?}",
+                r.parameters, r.rms_before_n, r.rms_after_n, r.adjustment
+            );
+        }
+    }
+    assert!(hits * 10 >= events * 9, "{hits} of {events} within their 95 % intervals");
+    // Readings exactly at the predicted line (no deviation, no noise) fit with nothing to change.
+    let exact: Vec<RigPoint> = protocol
+        .iter()
+        .map(|p| {
+            let (fa, fb1, fb2) =
+                supplied_forces(&arm, &rig, p.phi1_deg, p.phi3_deg, std::slice::from_ref(&m), &bands).unwrap();
+            let mut q = p.clone();
+            q.f_elbow_n = if p.kind == 'A' { fa } else { fb1 };
+            q.f_wrist_n = p.f_wrist_n.map(|_| fb2);
+            q
+        })
+        .collect();
+    let r =
+        identify(&arm, &rig, &exact, &targets(&names), &IdentifyOptions { friction: false, ..opts.clone() }).unwrap();
+    assert!(r.rms_before_n < 1e-6, "the model starts at the predicted line: {}", r.rms_before_n);
+    // A spring without bands has no band law to scale; k does not enter with both banded.
+    let plain = IdentifyOptions::default();
+    let e = identify(&arm, &rig, &exact, &targets(&["band_scale_top"]), &plain).unwrap_err().to_string();
+    assert!(e.contains("band_scale_top") && e.contains("not made of bands"), "{e}");
+    let e = identify(&arm, &rig, &exact, &targets(&["k"]), &opts).unwrap_err().to_string();
+    assert!(e.contains("both springs are made of bands"), "{e}");
+}
+
+/// The per-spring re-balancing rule is the arm's own where the springs split k as f does, and it
+/// balances the per-spring equations where they do not.
+#[test]
+fn the_per_spring_rebalance_agrees_with_the_arm_equations() {
+    use poise_core::arm::design::ArmEquation;
+    use poise_core::arm::identify::rebalance;
+    let (arm, _) = reference();
+    let mut built = arm.clone();
+    built.set(ArmParam::D, arm.get(ArmParam::D) + 0.006).unwrap();
+    built.set(ArmParam::M2, arm.get(ArmParam::M2) * 1.1).unwrap();
+    let (f, k) = (built.get(ArmParam::F), built.get(ArmParam::K));
+    let (adj, note) = rebalance(&built, [f * k, (1.0 - f) * k]);
+    assert!(note.is_none());
+    for (eq, p, got) in [
+        (ArmEquation::Upper, ArmParam::D, adj.d_mm),
+        (ArmEquation::Lower, ArmParam::B, adj.b_mm),
+        (ArmEquation::Lower, ArmParam::C, adj.c_mm),
+    ] {
+        let mut a = built.clone();
+        a.solve_equation(eq, p).unwrap();
+        let want = (a.get(p) - built.get(p)) * 1e3;
+        assert!((got.unwrap() - want).abs() < 1e-6, "{p:?}: {got:?} vs {want}");
+    }
+    // Unequal split: the adjusted d meets Σ k_j A_j = (m1 s1 + m2 L) g / L exactly.
+    let ks = [f * k * 0.9, (1.0 - f) * k];
+    let (adj, note) = rebalance(&built, ks);
+    assert!(note.unwrap().contains("cannot remove"));
+    let v = |p| built.get(p);
+    let d = v(ArmParam::D) + adj.d_mm.unwrap() / 1e3;
+    let c = v(ArmParam::C);
+    let lhs = ks[0] * (d + (1.0 - f) * c) + ks[1] * (d - f * c);
+    let rhs = (v(ArmParam::M1) * v(ArmParam::S1) + v(ArmParam::M2) * v(ArmParam::L)) * v(ArmParam::G) / v(ArmParam::L);
+    assert!((lhs - rhs).abs() < 1e-9 * rhs.abs(), "{lhs} vs {rhs}");
+}
+
+#[path = "shared_data.rs"]
+mod shared_data;

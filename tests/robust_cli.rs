@@ -263,7 +263,24 @@ fn identify_json_contract_and_out_file() {
     assert_eq!(v["confounded"], serde_json::json!([["b", "c"]]));
     assert!(v["parameters"]["b"]["value"].is_null());
     assert_eq!(v["combinations"][0]["expr"], "b*c");
+    // Banded springs: the band law's scale and the mount offset, the effective stiffness, and
+    // the identified offset written into the new project.
+    let banded = banded_arm_project();
+    let out_file = temp("identified-banded.poise.json");
+    let args = ["identify", rig, banded.to_str().unwrap(), "--fit", "band_scale_top,mount_offset_bottom", "--friction"];
+    let out = poise(&[&args[..], &["--out", out_file.to_str().unwrap(), "--json"]].concat());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    assert!(v["parameters"]["band_scale_top"]["value"].is_number(), "{}", v["parameters"]);
+    let offset = v["parameters"]["mount_offset_bottom"]["value"].as_f64().unwrap();
+    assert!(v["effective_k_n_per_m"].as_array().unwrap().iter().all(|k| k.as_f64().unwrap() > 0.0));
+    let written = poise_core::Project::load(&out_file).unwrap();
+    let sb = written.spring_bands.iter().find(|s| s.spring == 2).unwrap();
+    assert!((sb.mount_offset_m - offset).abs() < 1e-12);
+    let text = poise(&args);
+    assert!(String::from_utf8_lossy(&text.stdout).contains("effective stiffness of the bands"));
     for (bad, says) in [
+        (vec!["--fit", "band_scale_top"], "not made of bands"),
         (vec!["--fit", "alpha"], "not identified"),
         (vec!["--fit", "zz"], "not an arm-support parameter"),
         (vec![], "name the parameters"),

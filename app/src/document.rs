@@ -104,6 +104,19 @@ impl Document {
 
     /// Sets the arm parameters and the linkage built from them, as one undo step.
     pub fn set_arm(&mut self, label: &str, arm: poise_core::io::project::ArmSpec, design: Design) {
+        let bands = self.project.spring_bands.clone();
+        self.set_arm_and_bands(label, arm, design, bands);
+    }
+
+    /// As [`Self::set_arm`], the banded springs changing in the same undo step (identified
+    /// mount offsets).
+    pub fn set_arm_and_bands(
+        &mut self,
+        label: &str,
+        arm: poise_core::io::project::ArmSpec,
+        design: Design,
+        spring_bands: Vec<SpringBands>,
+    ) {
         self.commit_preview();
         let sub = self.subdivision_state();
         let snap = |d: &Design, u: &[Param], b: &[SpringBands]| Snapshot {
@@ -114,7 +127,7 @@ impl Document {
         };
         let before =
             Box::new((self.project.arm.clone(), snap(&self.design, &self.unknowns, &self.project.spring_bands)));
-        let after = Box::new((Some(arm), snap(&design, &[], &self.project.spring_bands)));
+        let after = Box::new((Some(arm), snap(&design, &[], &spring_bands)));
         self.apply_form(Edit::Arm { label: label.to_string(), before, after });
     }
 

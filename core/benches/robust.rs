@@ -76,7 +76,8 @@ fn identify(c: &mut Criterion) {
     let two: Vec<Target> = ["d", "k"].iter().map(|n| Target::parse(n).expect("valid")).collect();
     c.bench_function("identify/d_k_and_12_frictions_240_readings", |b| {
         b.iter(|| {
-            identify(black_box(&arm), &rig, &points, &two, &IdentifyOptions { friction: true }).expect("identifies")
+            identify(black_box(&arm), &rig, &points, &two, &IdentifyOptions { friction: true, ..Default::default() })
+                .expect("identifies")
         })
     });
 }

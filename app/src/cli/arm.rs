@@ -463,15 +463,34 @@ impl Report for IdentifyOutput {
             mm(r.adjustment.b_mm),
             mm(r.adjustment.c_mm)
         );
+        if let Some(k) = r.effective_k_n_per_m {
+            say!("  effective stiffness of the bands: top {:.1} N/m, bottom {:.1} N/m", k[0], k[1]);
+        }
+        if let Some(n) = &r.adjustment_note {
+            say!("  note: {n}");
+        }
         if let Some(w) = &self.written {
             say!("  written to {w}");
+            let unsaved: Vec<&str> = r
+                .parameters
+                .keys()
+                .map(String::as_str)
+                .filter(|n| n.starts_with("band_scale") || n.starts_with("shift"))
+                .collect();
+            if !unsaved.is_empty() {
+                say!("  ({} not a project field: not written)", unsaved.join(", "));
+            }
         }
     }
 }
 
+fn spring_word(j: usize) -> &'static str {
+    if j == 1 { "top" } else { "bottom" }
+}
+
 impl IdentifyArgs {
     pub fn run(&self) -> Result<i32> {
-        use poise_core::arm::identify::{IdentifyOptions, Target, identify};
+        use poise_core::arm::identify::{BandedSpring, IdentifyOptions, Target, identify};
         let RigInput { mut proj, arm, rig, convention, points, .. } =
             rig_input(&self.rig, &self.project, &self.columns)?;
         let mut targets: Vec<Target> =
@@ -481,7 +500,8 @@ impl IdentifyArgs {
             Some(_) => targets.push(Target::Shift(2)),
             None => {}
         }
-        let identified = identify(&arm, &rig, &points, &targets, &IdentifyOptions { friction: self.friction })?;
+        let bands = BandedSpring::from_project(&proj.materials, &proj.spring_bands)?;
+        let identified = identify(&arm, &rig, &points, &targets, &IdentifyOptions { friction: self.friction, bands })?;
         let written = match &self.out {
             Some(path) => {
                 let (design, _) = identified.arm.as_linkage()?;
@@ -490,6 +510,13 @@ impl IdentifyArgs {
                 if let Some(spec) = proj.arm.as_mut() {
                     spec.parameters = identified.arm.by_name();
                     spec.rig = Some(identified.rig);
+                }
+                // The identified mount offsets are the project's; a band-law scale or an
+                // attachment's shift has no field there (the text report says so).
+                for sb in &mut proj.spring_bands {
+                    if let Some(e) = identified.parameters.get(&format!("mount_offset_{}", spring_word(sb.spring))) {
+                        sb.mount_offset_m = e.value.unwrap_or(e.fitted);
+                    }
                 }
                 proj.name = format!("{} (identified from {})", proj.name, self.rig.display());
                 proj.save(path)?;

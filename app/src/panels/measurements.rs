@@ -97,6 +97,13 @@ pub struct MeasurementsPanel<'a> {
     pub view: &'a mut MeasureView,
     pub is_arm: bool,
     pub busy: Option<(String, f64)>,
+    /// The Identify section's form and result, its job's progress, and whether the design
+    /// changed since.
+    pub identify: &'a mut super::identify::IdentifyView,
+    pub identify_busy: Option<(usize, usize, f64)>,
+    pub identify_stale: bool,
+    /// Which springs (top, bottom) are made of bands.
+    pub banded: [bool; 2],
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -108,7 +115,21 @@ impl MeasurementsPanel<'_> {
                 if !self.view.sets.is_empty() {
                     egui::Panel::bottom("measure_exports").frame(super::bare_side(ui)).show(ui, |ui| self.exports(ui));
                 }
-                egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    self.controls(ui);
+                    if self.is_arm {
+                        ui.separator();
+                        super::identify::IdentifyPanel {
+                            view: self.identify,
+                            busy: self.identify_busy,
+                            stale: self.identify_stale,
+                            banded: self.banded,
+                            ready: !self.view.sets.is_empty(),
+                            actions: self.actions,
+                        }
+                        .ui(ui);
+                    }
+                });
             },
         );
         egui::CentralPanel::default().frame(super::bare_central(ui)).show(ui, |ui| self.plots(ui));
@@ -266,6 +287,24 @@ impl MeasurementsPanel<'_> {
             v.dedup_by(|a, b| a[0] == b[0]);
             v
         };
+        // The identified model over this set (readings of the same set index).
+        let set_index = self.view.selected;
+        let result = self.identify.result.as_ref().and_then(|r| r.as_ref().ok());
+        let identified = |site: Site, f: &dyn Fn(&poise_core::arm::identify::Residual) -> f64| -> Vec<[f64; 2]> {
+            let want = if site == Site::Elbow { "elbow" } else { "wrist" };
+            let mut v: Vec<[f64; 2]> = result
+                .map(|r| {
+                    r.residuals
+                        .iter()
+                        .filter(|x| x.set == set_index && x.site == want)
+                        .map(|x| [x.phi3_deg, f(x)])
+                        .collect()
+                })
+                .unwrap_or_default();
+            v.sort_by(|a, b| a[0].total_cmp(&b[0]));
+            v.dedup_by(|a, b| a[0] == b[0]);
+            v
+        };
         let top = super::legend_headroom(s.points.iter().flat_map(|p| [p.measured_n, p.ideal_n]));
         Plot::new("rig_forces")
             .height(h * 0.62 - 20.0)
@@ -308,6 +347,10 @@ impl MeasurementsPanel<'_> {
                     if !pred.is_empty() {
                         pu.line(Line::new(format!("{tag}, predicted (bands)"), PlotPoints::from(pred)).width(2.0));
                     }
+                    let fitted = identified(site, &|r| r.model_n);
+                    if !fitted.is_empty() {
+                        pu.line(Line::new(format!("{tag}, identified"), PlotPoints::from(fitted)).width(2.0));
+                    }
                 }
             });
         Plot::new("rig_deviation")
@@ -320,6 +363,11 @@ impl MeasurementsPanel<'_> {
             .show(ui, |pu| {
                 let pts: Vec<[f64; 2]> = s.points.iter().map(|p| [p.phi3_deg, p.deviation_n]).collect();
                 pu.points(Points::new("deviation", PlotPoints::from(pts)).radius(3.0));
+                if let Some(r) = result {
+                    let after: Vec<[f64; 2]> =
+                        r.residuals.iter().filter(|x| x.set == set_index).map(|x| [x.phi3_deg, x.after_n]).collect();
+                    pu.points(Points::new("after identification", PlotPoints::from(after)).radius(3.0));
+                }
             });
     }
 }

@@ -8,6 +8,7 @@ pub mod editor;
 pub mod energy;
 pub mod equations;
 pub mod files;
+pub mod identify;
 pub mod inspector;
 pub mod locus;
 pub mod measurements;

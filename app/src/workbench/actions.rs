@@ -218,6 +218,9 @@ impl Workbench {
                 }
             }
             Action::PayloadRun => self.start_payload(),
+            Action::IdentifyRun => self.start_identify(),
+            Action::IdentifyCancel => self.identify_job = None,
+            Action::IdentifyApply => self.apply_identified(),
             Action::PayloadCancel => {
                 if let Some(j) = &self.payload_job {
                     j.cancel();

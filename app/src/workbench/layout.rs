@@ -14,6 +14,7 @@ impl Workbench {
         self.poll_relations();
         self.update_locus();
         self.poll_robust();
+        self.poll_identify();
         for cmd in Command::from_input(&ctx) {
             self.run(cmd);
         }
@@ -208,7 +209,20 @@ impl Workbench {
     pub(super) fn measurements_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         let busy = self.rig_busy();
         let is_arm = self.doc.arm().is_some();
-        panels::measurements::MeasurementsPanel { view: &mut self.measure, is_arm, busy, actions }.ui(ui);
+        let identify_busy = self.identify_busy();
+        let identify_stale = self.identify.result_revision != self.doc.revision();
+        let banded = self.banded_springs();
+        panels::measurements::MeasurementsPanel {
+            view: &mut self.measure,
+            is_arm,
+            busy,
+            identify: &mut self.identify,
+            identify_busy,
+            identify_stale,
+            banded,
+            actions,
+        }
+        .ui(ui);
     }
 
     /// The Subdivision tab: the panel on the left; the editor with the scheme drawn, the
@@ -350,7 +364,8 @@ impl Workbench {
             || self.rig_job.is_some()
             || self.locus_job.is_some()
             || self.relations_job.is_some()
-            || self.robust_busy();
+            || self.robust_busy()
+            || self.identify_job.is_some();
         if busy || self.sub_live.progress().is_some() {
             ctx.request_repaint_after(std::time::Duration::from_millis(16));
         }

@@ -16,11 +16,22 @@ impl Workbench {
         spec: &poise_core::io::project::ArmSpec,
         arm: poise_core::arm::design::ArmDesign,
     ) {
+        let bands = self.doc.spring_bands().to_vec();
+        self.apply_arm_and_bands(label, spec, arm, bands);
+    }
+
+    fn apply_arm_and_bands(
+        &mut self,
+        label: &str,
+        spec: &poise_core::io::project::ArmSpec,
+        arm: poise_core::arm::design::ArmDesign,
+        bands: Vec<poise_core::bands::material::SpringBands>,
+    ) {
         match arm.as_linkage() {
             Ok((design, _)) => {
                 let mut spec = spec.clone();
                 spec.parameters = arm.by_name();
-                self.doc.set_arm(label, spec, design);
+                self.doc.set_arm_and_bands(label, spec, design, bands);
                 self.recompute_measurements();
             }
             Err(e) => self.error(format!("Cannot build the linkage: {e}")),
@@ -39,6 +50,100 @@ impl Workbench {
             }
             Err(e) => self.error(format!("Not solved, nothing changed: {e}")),
         }
+    }
+
+    /// Identifies the prototype from the imported readings on a worker thread.
+    pub(super) fn start_identify(&mut self) {
+        if self.identify_job.is_some() {
+            return;
+        }
+        let Some(t) = self.measure.mapped_table() else {
+            self.error("Identify: import rig readings first");
+            return;
+        };
+        let Some(spec) = self.doc.arm().cloned() else {
+            self.error("Identify: not an arm-support project");
+            return;
+        };
+        let bands = match poise_core::arm::identify::BandedSpring::from_project(
+            self.doc.materials(),
+            self.doc.spring_bands(),
+        ) {
+            Ok(b) => b,
+            Err(e) => {
+                self.error(format!("Identify: {e}"));
+                return;
+            }
+        };
+        let names = self.identify.targets(self.banded_springs());
+        let friction = self.identify.friction;
+        self.identify.result = None;
+        self.identify_job = Some(Job::spawn("identifying", self.doc.revision(), 0, move |_| {
+            use poise_core::arm::identify::{IdentifyOptions, Target, identify};
+            let arm = spec.design().map_err(|e| e.to_string())?;
+            let rig = spec.rig.unwrap_or(poise_core::arm::design::Rig { ms_kg: 0.0, ss_m: 0.0 });
+            let (_, pts) = poise_core::arm::rig::rig_points(&t).map_err(|e| e.to_string())?;
+            let targets: Vec<Target> =
+                names.iter().map(|n| Target::parse(n)).collect::<poise_core::Result<_>>().map_err(|e| e.to_string())?;
+            identify(&arm, &rig, &pts, &targets, &IdentifyOptions { friction, bands }).map_err(|e| e.to_string())
+        }));
+    }
+
+    /// Which of the arm's springs (top, bottom) are made of bands.
+    pub fn banded_springs(&self) -> [bool; 2] {
+        let b = |j| self.doc.spring_bands().iter().any(|s| s.spring == j);
+        [b(1), b(2)]
+    }
+
+    /// Takes a finished identification.
+    pub fn poll_identify(&mut self) {
+        if let Some(j) = &self.identify_job
+            && let Some(r) = j.poll()
+        {
+            self.identify.result_revision = j.revision();
+            self.identify_job = None;
+            self.identify.result = Some(r);
+        }
+    }
+
+    pub fn identify_wait(&mut self) {
+        while self.identify_job.is_some() {
+            std::thread::sleep(std::time::Duration::from_millis(1));
+            self.poll_identify();
+        }
+    }
+
+    pub fn identify_busy(&self) -> Option<(usize, usize, f64)> {
+        self.identify_job.as_ref().map(|j| (0, 0, j.status().elapsed_s))
+    }
+
+    /// The project becomes the prototype as identified, re-balanced by d and b: one undo step.
+    pub(super) fn apply_identified(&mut self) {
+        let Some(Ok(r)) = &self.identify.result else { return };
+        if self.identify.result_revision != self.doc.revision() {
+            self.error("The design changed since the identification: identify again");
+            return;
+        }
+        let (Some(dd), Some(db)) = (r.adjustment.d_mm, r.adjustment.b_mm) else { return };
+        let Some(mut spec) = self.doc.arm().cloned() else { return };
+        use poise_core::arm::design::ArmParam;
+        let mut arm = r.arm.clone();
+        let (d, b) = (arm.get(ArmParam::D) + dd / 1e3, arm.get(ArmParam::B) + db / 1e3);
+        if let Err(e) = arm.set(ArmParam::D, d).and_then(|_| arm.set(ArmParam::B, b)) {
+            self.error(format!("Cannot apply the adjustment: {e}"));
+            return;
+        }
+        spec.rig = Some(r.rig);
+        // Identified mount offsets are the prototype's too.
+        let mut bands = self.doc.spring_bands().to_vec();
+        for sb in &mut bands {
+            let name = format!("mount_offset_{}", if sb.spring == 1 { "top" } else { "bottom" });
+            if let Some(x) = r.parameters.get(&name).and_then(|e| e.value) {
+                sb.mount_offset_m = x;
+            }
+        }
+        self.apply_arm_and_bands("apply the identified prototype's adjustment", &spec, arm, bands);
+        self.info(format!("The prototype as identified, re-balanced: d {dd:+.2} mm, b {db:+.2} mm (one undo step)"));
     }
 
     /// Compares the imported rig readings with the ideal and predicted lines.

@@ -93,6 +93,11 @@ pub enum Action {
     ToleranceCancel,
     PayloadRun,
     PayloadCancel,
+    /// Identify the prototype from the imported rig readings (Measurements tab).
+    IdentifyRun,
+    IdentifyCancel,
+    /// The project becomes the identified prototype, re-balanced (one undo step).
+    IdentifyApply,
 }
 
 /// The answers to "save changes?".
@@ -258,6 +263,9 @@ pub struct Workbench {
     tolerance_job: Option<Job<poise_core::robust::tolerance::ToleranceReport>>,
     pub payload: crate::panels::payload::PayloadView,
     payload_job: Option<Job<poise_core::robust::payload::PayloadReport>>,
+    /// The Measurements tab's identification and its job.
+    pub identify: crate::panels::identify::IdentifyView,
+    identify_job: Option<Job<poise_core::arm::identify::Identified>>,
     /// A rig import for the Measurements tab, beside any band job.
     rig_job: Option<Job<poise_core::io::import::Table>>,
     pub arm_view: crate::panels::arm::ArmView,
@@ -303,6 +311,8 @@ impl Workbench {
             tolerance_job: None,
             payload: Default::default(),
             payload_job: None,
+            identify: Default::default(),
+            identify_job: None,
             arm_view: Default::default(),
             measure: Default::default(),
             sub_view: Default::default(),

@@ -18,13 +18,17 @@ use serde::Serialize;
 
 use crate::arm::design::{ArmDesign, ArmEquation, ArmParam, Rig};
 use crate::arm::rig::{RigPoint, forces_from_torques, linkage_pose};
+use crate::bands::material::{Material, SpringBands};
 use crate::error::{CoreError, Result};
 use crate::linkage::param::Param;
 
 /// What may be identified: an arm parameter, the rig structure's mass (`ms`) or centre (`ss`),
-/// or how far a spring's world attachment moves with the elevation (`shift_top`,
-/// `shift_bottom`: its effective height is the nominal plus a·(π/2 − φ3), a in m/rad — a knot
-/// that rides up a cylinder as the spring turns).
+/// how far a spring's world attachment moves with the elevation (`shift_top`, `shift_bottom`:
+/// its effective height is the nominal plus a·(π/2 − φ3), a in m/rad — a knot that rides up a
+/// cylinder as the spring turns), and for a spring made of bands a scale on the band law
+/// (`band_scale_top`, `band_scale_bottom`: the bands pull that many times their characterised
+/// force) and its mount offset (`mount_offset_top`, `mount_offset_bottom`, m: the band's length is
+/// the spring's plus the offset).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Target {
     Arm(ArmParam),
@@ -32,14 +36,62 @@ pub enum Target {
     RigCentre,
     /// Spring 1 (top) or 2 (bottom).
     Shift(usize),
+    BandScale(usize),
+    MountOffset(usize),
 }
 
-/// The prototype as the model sees it: the arm, the rig and the attachments' shifts (m/rad).
+/// A spring of the arm made of rubber bands, as the identification models it: tension =
+/// scale · bands · F_band(length + mount offset), with the material's fitted law.
+#[derive(Debug, Clone)]
+pub struct BandedSpring {
+    /// 1 (top) or 2 (bottom).
+    pub spring: usize,
+    pub bands: u32,
+    pub mount_offset_m: f64,
+    pub material: Material,
+}
+
+impl BandedSpring {
+    /// The project's banded springs with their materials; an error names a missing or unfitted
+    /// material.
+    pub fn from_project(materials: &[Material], bands: &[SpringBands]) -> Result<Vec<BandedSpring>> {
+        bands
+            .iter()
+            .map(|sb| {
+                let m = materials
+                    .iter()
+                    .find(|m| m.name == sb.material)
+                    .ok_or_else(|| CoreError::Fit(format!("no material named `{}`", sb.material)))?;
+                if m.result.is_none() {
+                    return Err(CoreError::Fit(format!("material `{}` is not fitted", m.name)));
+                }
+                if !(1..=2).contains(&sb.spring) {
+                    return Err(CoreError::Arm(format!("the arm has springs 1 and 2, not {}", sb.spring)));
+                }
+                Ok(BandedSpring {
+                    spring: sb.spring,
+                    bands: sb.bands,
+                    mount_offset_m: sb.mount_offset_m,
+                    material: m.clone(),
+                })
+            })
+            .collect()
+    }
+}
+
+/// The prototype as the model sees it: the arm, the rig, the attachments' shifts (m/rad) and,
+/// per spring, the band law's scale and the mount offset (m; used where the spring is banded).
 #[derive(Debug, Clone)]
 struct Built {
     arm: ArmDesign,
     rig: Rig,
     shift: [f64; 2],
+    band_scale: [f64; 2],
+    mount_offset_m: [f64; 2],
+}
+
+fn spring_name(j: usize) -> &'static str {
+    if j == 1 { "top" } else { "bottom" }
 }
 
 impl Target {
@@ -49,6 +101,10 @@ impl Target {
             "ss" => Ok(Target::RigCentre),
             "shift_top" => Ok(Target::Shift(1)),
             "shift_bottom" => Ok(Target::Shift(2)),
+            "band_scale_top" => Ok(Target::BandScale(1)),
+            "band_scale_bottom" => Ok(Target::BandScale(2)),
+            "mount_offset_top" => Ok(Target::MountOffset(1)),
+            "mount_offset_bottom" => Ok(Target::MountOffset(2)),
             n => {
                 let p: ArmParam = n.parse()?;
                 if matches!(p, ArmParam::G | ArmParam::Alpha) {
@@ -66,8 +122,9 @@ impl Target {
             Target::Arm(p) => p.name().to_string(),
             Target::RigMass => "ms".into(),
             Target::RigCentre => "ss".into(),
-            Target::Shift(1) => "shift_top".into(),
-            Target::Shift(_) => "shift_bottom".into(),
+            Target::Shift(j) => format!("shift_{}", spring_name(j)),
+            Target::BandScale(j) => format!("band_scale_{}", spring_name(j)),
+            Target::MountOffset(j) => format!("mount_offset_{}", spring_name(j)),
         }
     }
 
@@ -77,6 +134,8 @@ impl Target {
             Target::RigMass => b.rig.ms_kg,
             Target::RigCentre => b.rig.ss_m,
             Target::Shift(j) => b.shift[j - 1],
+            Target::BandScale(j) => b.band_scale[j - 1],
+            Target::MountOffset(j) => b.mount_offset_m[j - 1],
         }
     }
 
@@ -86,6 +145,8 @@ impl Target {
             Target::RigMass => b.rig.ms_kg = v,
             Target::RigCentre => b.rig.ss_m = v,
             Target::Shift(j) => b.shift[j - 1] = v,
+            Target::BandScale(j) => b.band_scale[j - 1] = v,
+            Target::MountOffset(j) => b.mount_offset_m[j - 1] = v,
         }
         Ok(())
     }
@@ -95,6 +156,9 @@ impl Target {
 pub struct IdentifyOptions {
     /// Fit a friction force per measurement set.
     pub friction: bool,
+    /// The springs made of bands (the model then uses their law, as the predicted line does;
+    /// see [`BandedSpring::from_project`]). Empty: ideal zero-free-length springs.
+    pub bands: Vec<BandedSpring>,
 }
 
 /// One identified parameter. `value`, `std_error` and `ci95` are `null` for a parameter the
@@ -153,8 +217,9 @@ pub struct Residual {
     pub measured_n: f64,
     pub before_n: f64,
     pub after_n: f64,
-    /// The identified model's force there (friction included).
+    /// The identified model's force there (friction included), and without friction.
     pub fitted_n: f64,
+    pub model_n: f64,
 }
 
 /// The adjustment that re-balances the prototype as built (mm; `null` where that equation has
@@ -186,6 +251,12 @@ pub struct Identified {
     pub residuals: Vec<Residual>,
     /// Δd re-balances the upper arm; Δb or Δc the lower arm (either one).
     pub adjustment: Readjust,
+    /// Where springs are banded: the top and bottom springs' effective stiffness (N/m, the slope
+    /// of the least-squares line through the bands' forces at the lengths the rig visited), with
+    /// which the adjustment is computed; `null` for ideal springs.
+    pub effective_k_n_per_m: Option<[f64; 2]>,
+    /// What the adjustment cannot do (banded springs whose stiffness ratio no longer matches f).
+    pub adjustment_note: Option<String>,
     pub readings: usize,
     pub iterations: usize,
     /// The identified design and rig.
@@ -234,8 +305,29 @@ fn observations(points: &[RigPoint]) -> (Vec<Obs>, Vec<SetKey>) {
     (obs, sets)
 }
 
-/// The model's forces (without friction) at every observation.
-fn model(b: &Built, obs: &[Obs], out: &mut Vec<f64>) -> Result<()> {
+/// A spring's tension at length `l`: k·l for an ideal spring, the scaled band law for a banded one.
+fn tension(b: &Built, k: f64, bands: &[BandedSpring], j: usize, l: f64) -> Result<f64> {
+    match bands.iter().find(|s| s.spring == j) {
+        Some(s) => {
+            let f = s
+                .material
+                .band_force(l + b.mount_offset_m[j - 1])
+                .ok_or_else(|| CoreError::Fit(format!("material `{}` is not fitted", s.material.name)))?;
+            Ok(b.band_scale[j - 1] * s.bands as f64 * f)
+        }
+        None => Ok(k * l),
+    }
+}
+
+/// The model's forces (without friction) at every observation; `lengths`, where given, records
+/// each spring's length at every pose visited.
+fn model(
+    b: &Built,
+    bands: &[BandedSpring],
+    obs: &[Obs],
+    out: &mut Vec<f64>,
+    lengths: Option<&std::cell::RefCell<Vec<(usize, f64)>>>,
+) -> Result<()> {
     let (arm, rig) = (&b.arm, &b.rig);
     let (nominal, _) = arm.as_linkage()?;
     out.clear();
@@ -250,20 +342,22 @@ fn model(b: &Built, obs: &[Obs], out: &mut Vec<f64>) -> Result<()> {
             }
         }
         let t = design.spring_torques_with(&linkage_pose(phi1, phi3), |j, l| {
-            Ok::<f64, std::convert::Infallible>(design.get(Param::K(j)) * l)
-        });
-        let Ok(t) = t;
-        forces_from_torques(arm, rig, phi1, phi3, t[0], t[1])
+            if let Some(r) = lengths {
+                r.borrow_mut().push((j, l));
+            }
+            tension(b, design.get(Param::K(j)), bands, j, l)
+        })?;
+        Ok::<_, CoreError>(forces_from_torques(arm, rig, phi1, phi3, t[0], t[1]))
     };
     for o in obs {
         // With the lower arm vertical the wrist force is 0/0: its limit from both sides, as
         // the rig's lines take it, LIMIT_DEG either side (far enough that the two tiny torques'
         // rounding does not swamp the derivatives; the symmetric mean is off by O(δ²) ≈ 1e-6).
         let (fa, fb1, fb2) = if (o.phi1 + o.phi3).to_radians().sin().abs() < 1e-9 {
-            let (a, b) = (at(o.phi1, o.phi3 - LIMIT_DEG), at(o.phi1, o.phi3 + LIMIT_DEG));
+            let (a, b) = (at(o.phi1, o.phi3 - LIMIT_DEG)?, at(o.phi1, o.phi3 + LIMIT_DEG)?);
             ((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0, (a.2 + b.2) / 2.0)
         } else {
-            at(o.phi1, o.phi3)
+            at(o.phi1, o.phi3)?
         };
         out.push(if o.wrist {
             fb2
@@ -279,6 +373,7 @@ fn model(b: &Built, obs: &[Obs], out: &mut Vec<f64>) -> Result<()> {
 struct Problem<'a> {
     arm: &'a ArmDesign,
     rig: &'a Rig,
+    bands: &'a [BandedSpring],
     targets: &'a [Target],
     scale: Vec<f64>,
     obs: Vec<Obs>,
@@ -293,7 +388,7 @@ impl Problem<'_> {
 
     /// The prototype at scaled unknowns `u` (u = start / scale: the start).
     fn at(&self, u: &[f64]) -> Result<Built> {
-        let mut b = Built { arm: self.arm.clone(), rig: *self.rig, shift: [0.0; 2] };
+        let mut b = built(self.arm, self.rig, self.bands);
         for (i, t) in self.targets.iter().enumerate() {
             t.set(&mut b, u[i] * self.scale[i])?;
         }
@@ -304,7 +399,7 @@ impl Problem<'_> {
     fn residuals(&self, u: &[f64], out: &mut Vec<f64>) -> Result<()> {
         let b = self.at(u)?;
         let mut m = Vec::with_capacity(self.obs.len());
-        model(&b, &self.obs, &mut m)?;
+        model(&b, self.bands, &self.obs, &mut m, None)?;
         out.clear();
         for (o, f) in self.obs.iter().zip(&m) {
             let fr = if self.friction { u[self.targets.len() + o.set] } else { 0.0 };
@@ -347,6 +442,66 @@ impl Problem<'_> {
     }
 }
 
+/// Each spring's effective stiffness (N/m) at the identified prototype: the slope of the
+/// least-squares line T ≈ k·l + T0 through its tension (the band law where banded) at the spring
+/// lengths of the rig's poses. (T0, a pretension a mount offset brings, is no zero-free-length
+/// force: d, b and c do not balance it.)
+fn effective_stiffness(b: &Built, bands: &[BandedSpring], obs: &[Obs]) -> Result<[f64; 2]> {
+    let rec = std::cell::RefCell::new(Vec::new());
+    model(b, bands, obs, &mut Vec::new(), Some(&rec))?;
+    let (nominal, _) = b.arm.as_linkage()?;
+    let mut ks = [0.0; 2];
+    for j in 1..=2 {
+        let mut pts = Vec::new();
+        for (_, l) in rec.borrow().iter().filter(|(s, _)| *s == j) {
+            pts.push((*l, tension(b, nominal.get(Param::K(j)), bands, j, *l)?));
+        }
+        let n = pts.len() as f64;
+        let (ml, mt) = (pts.iter().map(|p| p.0).sum::<f64>() / n, pts.iter().map(|p| p.1).sum::<f64>() / n);
+        let (slt, sll) = pts.iter().fold((0.0, 0.0), |(a, c), (l, t)| (a + (l - ml) * (t - mt), c + (l - ml).powi(2)));
+        ks[j - 1] = if sll > 1e-12 * ml * ml { slt / sll } else { nominal.get(Param::K(j)) };
+    }
+    Ok(ks)
+}
+
+/// The adjustment that re-balances the arm with the top and bottom springs' stiffnesses `ks`
+/// (N/m): the arm's two design equations written per spring (world attachments d + (1 − f)c and
+/// d − f·c, lower-arm ones (1 − f)b and −f·b), Σ k_j A_j = (m1·s1 + m2·L)·g/L for Δd and
+/// Σ k_j b_j A_j = m2·g·s2 for Δb or Δc. With ks = (f·k, (1 − f)·k) these are the arm's own.
+/// The third condition, Σ k_j b_j = 0 (k_top·(1 − f) = k_bottom·f), no d, b or c can meet: the
+/// note says when it fails.
+pub fn rebalance(arm: &ArmDesign, ks: [f64; 2]) -> (Readjust, Option<String>) {
+    let v = |p| arm.get(p);
+    let (d, b, c, f) = (v(ArmParam::D), v(ArmParam::B), v(ArmParam::C), v(ArmParam::F));
+    let (m1, m2, s1, s2, l, g) =
+        (v(ArmParam::M1), v(ArmParam::M2), v(ArmParam::S1), v(ArmParam::S2), v(ArmParam::L), v(ArmParam::G));
+    let [k1, k2] = ks;
+    let (a1, a2) = (d + (1.0 - f) * c, d - f * c);
+    let mm = |x: f64| (x.is_finite()).then_some(x * 1e3);
+    let d_new = ((m1 * s1 + m2 * l) * g / l - k1 * (a1 - d) - k2 * (a2 - d)) / (k1 + k2);
+    let lower = m2 * g * s2;
+    let b_new = lower / (k1 * (1.0 - f) * a1 - k2 * f * a2);
+    let c_new = (lower / b - d * (k1 * (1.0 - f) - k2 * f)) / (k1 * (1.0 - f).powi(2) + k2 * f * f);
+    let adj = Readjust { d_mm: mm(d_new - d), b_mm: mm(b_new - b), c_mm: mm(c_new - c) };
+    let cross = k1 * (1.0 - f) - k2 * f;
+    let note = (cross.abs() > 1e-3 * (k1 + k2)).then(|| {
+        format!(
+            "the springs' stiffnesses {k1:.1} and {k2:.1} N/m no longer split as f = {f:.3} does (their ratio would need f = {:.3}): d, b or c cannot remove that part of the imbalance",
+            k1 / (k1 + k2)
+        )
+    });
+    (adj, note)
+}
+
+/// The prototype as designed: no shifts, the bands at their characterised law and mount offsets.
+fn built(arm: &ArmDesign, rig: &Rig, bands: &[BandedSpring]) -> Built {
+    let mut b = Built { arm: arm.clone(), rig: *rig, shift: [0.0; 2], band_scale: [1.0; 2], mount_offset_m: [0.0; 2] };
+    for s in bands {
+        b.mount_offset_m[s.spring - 1] = s.mount_offset_m;
+    }
+    b
+}
+
 /// Singular values at or below this fraction of the largest count as zero (rank): a direction
 /// that moves the readings a millionth as much as the best-determined one is not seen.
 const RANK_TOL: f64 = 1e-6;
@@ -370,11 +525,39 @@ pub fn identify(
             return Err(CoreError::Arm(format!("{} is named twice", t.name())));
         }
     }
+    let bands = opts.bands.as_slice();
+    for (i, s) in bands.iter().enumerate() {
+        if bands[..i].iter().any(|o| o.spring == s.spring) {
+            return Err(CoreError::Arm(format!("spring {} is given bands twice", s.spring)));
+        }
+        if s.material.result.is_none() {
+            return Err(CoreError::Fit(format!("material `{}` is not fitted", s.material.name)));
+        }
+    }
+    let banded = |j: usize| bands.iter().any(|s| s.spring == j);
+    for t in targets {
+        match *t {
+            Target::BandScale(j) | Target::MountOffset(j) if !banded(j) => {
+                return Err(CoreError::Arm(format!(
+                    "{}: the {} spring is not made of bands in the project",
+                    t.name(),
+                    spring_name(j)
+                )));
+            }
+            Target::Arm(ArmParam::K) if banded(1) && banded(2) => {
+                return Err(CoreError::Arm(
+                    "k: both springs are made of bands, so k does not enter the model (fit band_scale_top, band_scale_bottom)"
+                        .into(),
+                ));
+            }
+            _ => {}
+        }
+    }
     let (obs, sets) = observations(points);
-    let start_built = Built { arm: arm.clone(), rig: *rig, shift: [0.0; 2] };
+    let start_built = built(arm, rig, bands);
     let starts: Vec<f64> = targets.iter().map(|t| t.get(&start_built)).collect();
     let scale: Vec<f64> = starts.iter().map(|v| if *v != 0.0 { *v } else { 1e-3 }).collect();
-    let p = Problem { arm, rig, targets, scale, obs, sets: sets.len(), friction: opts.friction };
+    let p = Problem { arm, rig, bands, targets, scale, obs, sets: sets.len(), friction: opts.friction };
     let n = p.unknowns();
     if p.obs.len() <= n {
         return Err(CoreError::Arm(format!("{} readings for {n} unknowns: too few", p.obs.len())));
@@ -572,19 +755,28 @@ pub fn identify(
             before_n: *b,
             after_n: *a,
             fitted_n: o.measured - a,
+            model_n: o.measured - a - if opts.friction { o.dir * u[np + o.set] } else { 0.0 },
         })
         .collect();
-    // Re-balance the prototype as built: each design equation solved for its adjustment.
-    let solve_for = |eq: ArmEquation, p: ArmParam| -> Option<f64> {
-        let mut a = arm_fit.clone();
-        a.solve_equation(eq, p).ok()?;
-        let v = (a.get(p) - arm_fit.get(p)) * 1e3;
-        v.is_finite().then_some(v)
-    };
-    let adjustment = Readjust {
-        d_mm: solve_for(ArmEquation::Upper, ArmParam::D),
-        b_mm: solve_for(ArmEquation::Lower, ArmParam::B),
-        c_mm: solve_for(ArmEquation::Lower, ArmParam::C),
+    // Re-balance the prototype as built: each design equation solved for its adjustment. A
+    // banded spring counts with its effective stiffness over the lengths the rig visited.
+    let (adjustment, effective_k_n_per_m, adjustment_note) = if bands.is_empty() {
+        let solve_for = |eq: ArmEquation, p: ArmParam| -> Option<f64> {
+            let mut a = arm_fit.clone();
+            a.solve_equation(eq, p).ok()?;
+            let v = (a.get(p) - arm_fit.get(p)) * 1e3;
+            v.is_finite().then_some(v)
+        };
+        let adj = Readjust {
+            d_mm: solve_for(ArmEquation::Upper, ArmParam::D),
+            b_mm: solve_for(ArmEquation::Lower, ArmParam::B),
+            c_mm: solve_for(ArmEquation::Lower, ArmParam::C),
+        };
+        (adj, None, None)
+    } else {
+        let ks = effective_stiffness(&built, bands, &p.obs)?;
+        let (adj, note) = rebalance(&arm_fit, ks);
+        (adj, Some(ks), note)
     };
     Ok(Identified {
         parameters,
@@ -605,6 +797,8 @@ pub fn identify(
         sets: set_fits,
         residuals,
         adjustment,
+        effective_k_n_per_m,
+        adjustment_note,
         readings: m,
         iterations,
         arm: arm_fit,

@@ -1,0 +1,191 @@
+//! The Measurements tab's Identify section: which parameters of the rig model to fit, friction
+//! and the orientation option; the identified values with their intervals, what the readings
+//! cannot tell apart (in words), the fit's RMS, and "Apply adjustment".
+
+use poise_core::arm::identify::Identified;
+
+use crate::panels::BAD;
+use crate::workbench::Action;
+
+/// What may be fitted of a banded spring: the band law's scale and the mount offset, top and
+/// bottom.
+pub const BAND_FITTABLE: [(&str, usize); 4] =
+    [("band_scale_top", 1), ("band_scale_bottom", 2), ("mount_offset_top", 1), ("mount_offset_bottom", 2)];
+
+/// What may be fitted, in the form's order.
+pub const FITTABLE: [&str; 12] = ["d", "b", "c", "f", "k", "L", "s1", "s2", "m1", "m2", "ms", "ss"];
+
+#[derive(Debug, Clone)]
+pub struct IdentifyView {
+    /// Per [`FITTABLE`]: fitted or not.
+    pub fit: [bool; 12],
+    pub friction: bool,
+    /// 0: no orientation option; 1: the top spring's attachment; 2: the bottom one's.
+    pub shift: usize,
+    /// Per [`BAND_FITTABLE`] (used where that spring is banded).
+    pub band: [bool; 4],
+    pub result: Option<Result<Identified, String>>,
+    pub result_revision: u64,
+}
+
+impl Default for IdentifyView {
+    fn default() -> Self {
+        let mut fit = [false; 12];
+        fit[0] = true;
+        fit[4] = true;
+        IdentifyView { fit, friction: true, shift: 0, band: [false; 4], result: None, result_revision: 0 }
+    }
+}
+
+impl IdentifyView {
+    /// The names ticked, with the orientation option's parameter and, of the springs that are
+    /// banded (`banded`: top, bottom), the band parameters ticked.
+    pub fn targets(&self, banded: [bool; 2]) -> Vec<String> {
+        let mut v: Vec<String> =
+            FITTABLE.iter().zip(&self.fit).filter(|(_, on)| **on).map(|(n, _)| n.to_string()).collect();
+        for ((name, spring), on) in BAND_FITTABLE.iter().zip(&self.band) {
+            if *on && banded[spring - 1] {
+                v.push(name.to_string());
+            }
+        }
+        match self.shift {
+            1 => v.push("shift_top".into()),
+            2 => v.push("shift_bottom".into()),
+            _ => {}
+        }
+        v
+    }
+}
+
+/// Lengths (and the shift, m/rad) show in mm; the rest in SI.
+fn shown(name: &str, v: f64) -> String {
+    match name {
+        "d" | "b" | "c" | "L" | "s1" | "s2" | "ss" => format!("{:.2} mm", v * 1e3),
+        "shift_top" | "shift_bottom" => format!("{:.2} mm/rad", v * 1e3),
+        "mount_offset_top" | "mount_offset_bottom" => format!("{:.2} mm", v * 1e3),
+        "band_scale_top" | "band_scale_bottom" => format!("{v:.4}x"),
+        "k" => format!("{v:.2} N/m"),
+        "m1" | "m2" | "ms" => format!("{v:.3} kg"),
+        _ => format!("{v:.4}"),
+    }
+}
+
+#[derive(Debug)]
+pub struct IdentifyPanel<'a> {
+    pub view: &'a mut IdentifyView,
+    pub busy: Option<(usize, usize, f64)>,
+    /// The design changed since the result.
+    pub stale: bool,
+    /// Readings are there to identify from.
+    pub ready: bool,
+    /// Which springs (top, bottom) are made of bands.
+    pub banded: [bool; 2],
+    pub actions: &'a mut Vec<Action>,
+}
+
+impl IdentifyPanel<'_> {
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        let v = &mut *self.view;
+        ui.label(egui::RichText::new("Identify the prototype as built").strong());
+        // Two rows of six: the side panel's width does not decide where they break.
+        for (names, ons) in FITTABLE.chunks(6).zip(v.fit.chunks_mut(6)) {
+            ui.horizontal(|ui| {
+                for (name, on) in names.iter().zip(ons) {
+                    ui.checkbox(on, *name).on_hover_text(format!("Fit {name} to the readings"));
+                }
+            });
+        }
+        if self.banded.iter().any(|b| *b) {
+            ui.label("bands:");
+            for (pair, ons) in BAND_FITTABLE.chunks(2).zip(v.band.chunks_mut(2)) {
+                ui.horizontal(|ui| {
+                    for ((name, spring), on) in pair.iter().zip(ons) {
+                        if !self.banded[spring - 1] {
+                            continue;
+                        }
+                        let what = if name.starts_with("band_scale") {
+                            "Fit a scale on this spring's band law (the bands pull that many times their characterised force)"
+                        } else {
+                            "Fit this band's mount offset (its length = the spring's + the offset)"
+                        };
+                        ui.checkbox(on, *name).on_hover_text(what);
+                    }
+                });
+            }
+        }
+        ui.checkbox(&mut v.friction, "friction per set").on_hover_text("Down runs read low, up runs high");
+        ui.horizontal(|ui| {
+            ui.label("attachment riding with the elevation:");
+            for (i, what) in ["none", "top", "bottom"].iter().enumerate() {
+                ui.radio_value(&mut v.shift, i, *what)
+                    .on_hover_text("Its height = nominal + a·(90° − φ3), a identified");
+            }
+        });
+        let ready =
+            ("Identify", "Least squares over every set at once", self.ready && !v.targets(self.banded).is_empty());
+        crate::panels::run_row(ui, ready, self.busy, "", (Action::IdentifyRun, Action::IdentifyCancel), self.actions);
+        let Some(r) = crate::panels::outcome(ui, &v.result) else { return };
+        if self.stale {
+            ui.colored_label(BAD, "for the design before the last edit: Identify again");
+        }
+        ui.label(format!(
+            "RMS {:.3} N before, {:.3} N after, over {} forces; rank {}, condition {:.1}",
+            r.rms_before_n, r.rms_after_n, r.readings, r.rank, r.condition
+        ));
+        egui::Grid::new("identified").num_columns(3).striped(true).show(ui, |ui| {
+            for (name, e) in &r.parameters {
+                ui.label(egui::RichText::new(name).monospace());
+                match (e.value, e.std_error, e.ci95) {
+                    (Some(x), Some(_), Some(ci)) => {
+                        ui.label(format!("{} (was {})", shown(name, x), shown(name, e.start)));
+                        ui.label(format!("95 %: {} to {}", shown(name, ci[0]), shown(name, ci[1])));
+                    }
+                    _ => {
+                        ui.colored_label(BAD, "not identified alone");
+                        ui.label("");
+                    }
+                }
+                ui.end_row();
+            }
+        });
+        for c in &r.combinations {
+            ui.colored_label(
+                BAD,
+                format!(
+                    "{} cannot be told apart: the readings see only {} = {:.6}",
+                    c.params.join(" and "),
+                    c.expr,
+                    c.value
+                ),
+            );
+        }
+        for g in r.confounded.iter().filter(|g| !r.combinations.iter().any(|c| &c.params == *g)) {
+            ui.colored_label(BAD, format!("not determined by these readings: {}", g.join(", ")));
+        }
+        if let Some(f) = &r.friction_n {
+            let v: Vec<String> = f.iter().map(|x| format!("{:.2}", x.value)).collect();
+            ui.label(format!("friction per set (N): {}", v.join(" ")));
+        }
+        let mm = |x: Option<f64>| x.map_or("none".to_string(), |x| format!("{x:+.2} mm"));
+        ui.label(format!(
+            "re-balance as built: d {}, and b {} (or c {})",
+            mm(r.adjustment.d_mm),
+            mm(r.adjustment.b_mm),
+            mm(r.adjustment.c_mm)
+        ));
+        if let Some(k) = r.effective_k_n_per_m {
+            ui.label(format!("the bands' effective stiffness: top {:.1} N/m, bottom {:.1} N/m", k[0], k[1]));
+        }
+        if let Some(n) = &r.adjustment_note {
+            ui.colored_label(BAD, n);
+        }
+        let can = r.adjustment.d_mm.is_some() && r.adjustment.b_mm.is_some() && !self.stale;
+        if ui
+            .add_enabled(can, egui::Button::new("Apply adjustment"))
+            .on_hover_text("Make the project the prototype as identified, re-balanced by d and b (one undo step)")
+            .clicked()
+        {
+            self.actions.push(Action::IdentifyApply);
+        }
+    }
+}
