@@ -316,3 +316,42 @@ fn the_per_spring_rebalance_agrees_with_the_arm_equations() {
 
 #[path = "shared_data.rs"]
 mod shared_data;
+
+/// The thesis's case in a linkage parameter: the top spring's world attachment built 6 mm
+/// higher than the arm's parameters put it (`ay1`, a parameter of the arm-as-linkage). It is
+/// identified within its interval, and the adjustment that re-balances it lowers d by f·6 mm
+/// (the top spring carries f of the stiffness); per region the fit improves both.
+#[test]
+fn a_linkage_parameter_is_identified_and_the_adjustment_follows_it() {
+    use poise_core::Param;
+    use poise_core::arm::rig::{forces_from_torques, linkage_pose};
+    let (arm, rig) = reference();
+    let protocol = asset("rig-sample-raw.csv");
+    let (mut built, _) = arm.as_linkage().unwrap();
+    let dy = 0.006;
+    built.set(Param::Ay(1), built.get(Param::Ay(1)) + dy).unwrap();
+    let pts = read_protocol(&protocol, 0.4, 5, |phi1, phi3| {
+        let t = built
+            .spring_torques_with(&linkage_pose(phi1, phi3), |j, l| Ok::<f64, ()>(built.get(Param::K(j)) * l))
+            .unwrap();
+        forces_from_torques(&arm, &rig, phi1, phi3, t[0], t[1])
+    });
+    let opts = IdentifyOptions { friction: true, ..Default::default() };
+    let r = identify(&arm, &rig, &pts, &targets(&["ay1"]), &opts).unwrap();
+    let e = &r.parameters["ay1"];
+    let ci = e.ci95.unwrap();
+    let truth = built.get(Param::Ay(1));
+    assert!(ci[0] <= truth && truth <= ci[1], "ay1 {e:?} vs {truth}");
+    let f = arm.get(ArmParam::F);
+    let dd = r.adjustment.d_mm.unwrap();
+    assert!((dd + f * dy * 1e3).abs() < 0.3, "Δd {dd} mm, expected {}", -f * dy * 1e3);
+    for g in [r.regions.low, r.regions.high] {
+        assert!(g.readings > 0 && g.rms_after_n < g.rms_before_n, "{g:?}");
+    }
+    for s in &r.sets {
+        assert_eq!(s.low.readings + s.high.readings, s.readings, "the sample protocol has no φ3 between 70° and 90°");
+    }
+    for bad in ["L2", "ay3", "sx3"] {
+        assert!(Target::parse(bad).is_err(), "{bad}");
+    }
+}

@@ -259,6 +259,14 @@ fn identify_json_contract_and_out_file() {
     assert!(arm.linkage_deviation(&written.design().unwrap()).unwrap().is_empty());
     let v = json_of(&poise(&["identify", rig, "--fit", "d", "--orientation-shift", "top", "--json"]));
     assert!(v["parameters"]["shift_top"]["value"].is_number(), "{}", v["parameters"]);
+    let v = json_of(&poise(&["identify", rig, "--fit", "ay1", "--friction", "--json"]));
+    assert!(v["parameters"]["ay1"]["ci95"].is_array(), "{}", v["parameters"]);
+    for region in ["low", "high"] {
+        for f in ["readings", "rms_before_n", "max_before_n", "rms_after_n", "max_after_n"] {
+            assert!(v["regions"][region][f].is_number(), "{region}.{f}");
+            assert!(v["sets"][0][region][f].is_number(), "sets[0].{region}.{f}");
+        }
+    }
     let v = json_of(&poise(&["identify", rig, "--fit", "b,c", "--json"]));
     assert_eq!(v["confounded"], serde_json::json!([["b", "c"]]));
     assert!(v["parameters"]["b"]["value"].is_null());
@@ -282,6 +290,7 @@ fn identify_json_contract_and_out_file() {
     for (bad, says) in [
         (vec!["--fit", "band_scale_top"], "not made of bands"),
         (vec!["--fit", "alpha"], "not identified"),
+        (vec!["--fit", "L2"], "by their arm names"),
         (vec!["--fit", "zz"], "not an arm-support parameter"),
         (vec![], "name the parameters"),
     ] {

@@ -396,8 +396,10 @@ pub struct IdentifyArgs {
     rig: PathBuf,
     /// An arm-support project (default: the bundled reference arm support).
     project: Option<PathBuf>,
-    /// The parameters to identify: the arm's d, b, c, f, k, L, s1, s2, m1, m2 and the rig's
-    /// ms, ss.
+    /// The parameters to identify: the arm's d, b, c, f, k, L, s1, s2, m1, m2, the rig's ms, ss,
+    /// a spring parameter of the arm-as-linkage apart from the arm's (ax1, ay2, bx1, by2, k1, …;
+    /// 1 top, 2 bottom) and, for banded springs, band_scale_top|bottom and
+    /// mount_offset_top|bottom.
     #[arg(long, value_delimiter = ',')]
     fit: Vec<String>,
     /// Fit a friction force per measurement set (down runs read low, up runs high).
@@ -456,6 +458,18 @@ impl Report for IdentifyOutput {
             say!("  friction per set (N): {}", v.join(" "));
         }
         say!("  RMS {:.3} N -> {:.3} N", r.rms_before_n, r.rms_after_n);
+        for (what, g) in [("φ3 ≤ 70°", r.regions.low), ("φ3 ≥ 90°", r.regions.high)] {
+            if g.readings > 0 {
+                say!(
+                    "    {what}: RMS {:.3} -> {:.3} N, max {:.3} -> {:.3} N ({} forces)",
+                    g.rms_before_n,
+                    g.rms_after_n,
+                    g.max_before_n,
+                    g.max_after_n,
+                    g.readings
+                );
+            }
+        }
         let mm = |v: Option<f64>| v.map_or("none".to_string(), |x| format!("{x:+.2} mm"));
         say!(
             "  re-balance: d {}, or for the lower arm b {} or c {}",
@@ -475,10 +489,15 @@ impl Report for IdentifyOutput {
                 .parameters
                 .keys()
                 .map(String::as_str)
-                .filter(|n| n.starts_with("band_scale") || n.starts_with("shift"))
+                .filter(|n| {
+                    n.starts_with("band_scale")
+                        || n.starts_with("shift")
+                        || poise_core::arm::identify::Target::parse(n)
+                            .is_ok_and(|t| matches!(t, poise_core::arm::identify::Target::Linkage(_)))
+                })
                 .collect();
             if !unsaved.is_empty() {
-                say!("  ({} not a project field: not written)", unsaved.join(", "));
+                say!("  ({}: not a field of the arm's project, not written)", unsaved.join(", "));
             }
         }
     }

@@ -24,6 +24,9 @@ pub struct IdentifyView {
     pub shift: usize,
     /// Per [`BAND_FITTABLE`] (used where that spring is banded).
     pub band: [bool; 4],
+    /// Spring parameters of the arm-as-linkage to fit apart from the arm's, comma-separated
+    /// (`ay1, bx2`).
+    pub linkage: String,
     pub result: Option<Result<Identified, String>>,
     pub result_revision: u64,
 }
@@ -33,7 +36,15 @@ impl Default for IdentifyView {
         let mut fit = [false; 12];
         fit[0] = true;
         fit[4] = true;
-        IdentifyView { fit, friction: true, shift: 0, band: [false; 4], result: None, result_revision: 0 }
+        IdentifyView {
+            fit,
+            friction: true,
+            shift: 0,
+            band: [false; 4],
+            linkage: String::new(),
+            result: None,
+            result_revision: 0,
+        }
     }
 }
 
@@ -48,6 +59,7 @@ impl IdentifyView {
                 v.push(name.to_string());
             }
         }
+        v.extend(self.linkage.split(',').map(str::trim).filter(|n| !n.is_empty()).map(String::from));
         match self.shift {
             1 => v.push("shift_top".into()),
             2 => v.push("shift_bottom".into()),
@@ -66,6 +78,8 @@ fn shown(name: &str, v: f64) -> String {
         "band_scale_top" | "band_scale_bottom" => format!("{v:.4}x"),
         "k" => format!("{v:.2} N/m"),
         "m1" | "m2" | "ms" => format!("{v:.3} kg"),
+        n if n.starts_with('k') => format!("{v:.2} N/m"),
+        n if n.starts_with('a') || n.starts_with('b') => format!("{:.2} mm", v * 1e3),
         _ => format!("{v:.4}"),
     }
 }
@@ -113,6 +127,14 @@ impl IdentifyPanel<'_> {
                 });
             }
         }
+        ui.horizontal(|ui| {
+            let l = ui.label("linkage:");
+            ui.add(egui::TextEdit::singleline(&mut v.linkage).hint_text("ay1, bx2").desired_width(120.0))
+                .labelled_by(l.id)
+                .on_hover_text(
+                    "Spring parameters of the arm-as-linkage to fit apart from the arm's: ax, ay, bx, by, k of spring 1 (top) or 2 (bottom)",
+                );
+        });
         ui.checkbox(&mut v.friction, "friction per set").on_hover_text("Down runs read low, up runs high");
         ui.horizontal(|ui| {
             ui.label("attachment riding with the elevation:");
@@ -132,6 +154,18 @@ impl IdentifyPanel<'_> {
             "RMS {:.3} N before, {:.3} N after, over {} forces; rank {}, condition {:.1}",
             r.rms_before_n, r.rms_after_n, r.readings, r.rank, r.condition
         ));
+        let region = |g: poise_core::arm::identify::FitStats| {
+            format!(
+                "RMS {:.3} to {:.3} N, max {:.2} to {:.2} N",
+                g.rms_before_n, g.rms_after_n, g.max_before_n, g.max_after_n
+            )
+        };
+        if r.regions.low.readings > 0 {
+            ui.label(format!("φ3 ≤ 70°: {}", region(r.regions.low)));
+        }
+        if r.regions.high.readings > 0 {
+            ui.label(format!("φ3 ≥ 90°: {}", region(r.regions.high)));
+        }
         egui::Grid::new("identified").num_columns(3).striped(true).show(ui, |ui| {
             for (name, e) in &r.parameters {
                 ui.label(egui::RichText::new(name).monospace());

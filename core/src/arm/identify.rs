@@ -16,10 +16,11 @@ use std::collections::BTreeMap;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
-use crate::arm::design::{ArmDesign, ArmEquation, ArmParam, Rig};
+use crate::arm::design::{ArmDesign, ArmParam, Rig};
 use crate::arm::rig::{RigPoint, forces_from_torques, linkage_pose};
 use crate::bands::material::{Material, SpringBands};
 use crate::error::{CoreError, Result};
+use crate::linkage::model::Design;
 use crate::linkage::param::Param;
 
 /// What may be identified: an arm parameter, the rig structure's mass (`ms`) or centre (`ss`),
@@ -38,6 +39,9 @@ pub enum Target {
     Shift(usize),
     BandScale(usize),
     MountOffset(usize),
+    /// A spring parameter of the arm-as-linkage itself (`ax1`, `ay2`, `bx1`, `by2`, `k1`, …): one
+    /// attachment or one spring's stiffness apart from the arm's parameterisation.
+    Linkage(Param),
 }
 
 /// A spring of the arm made of rubber bands, as the identification models it: tension =
@@ -88,6 +92,19 @@ struct Built {
     shift: [f64; 2],
     band_scale: [f64; 2],
     mount_offset_m: [f64; 2],
+    /// Linkage parameters set apart from the arm's (targets of [`Target::Linkage`]).
+    linkage: Vec<(Param, f64)>,
+}
+
+impl Built {
+    /// The arm-as-linkage with the linkage parameters set apart.
+    fn linkage(&self) -> Result<Design> {
+        let (mut d, _) = self.arm.as_linkage()?;
+        for (p, v) in &self.linkage {
+            d.set(*p, *v)?;
+        }
+        Ok(d)
+    }
 }
 
 fn spring_name(j: usize) -> &'static str {
@@ -105,6 +122,17 @@ impl Target {
             "band_scale_bottom" => Ok(Target::BandScale(2)),
             "mount_offset_top" => Ok(Target::MountOffset(1)),
             "mount_offset_bottom" => Ok(Target::MountOffset(2)),
+            n if n.parse::<ArmParam>().is_err() && n.parse::<Param>().is_ok() => {
+                let p: Param = n.parse()?;
+                match p {
+                    Param::Ax(j) | Param::Ay(j) | Param::Bx(j) | Param::By(j) | Param::K(j) if (1..=2).contains(&j) => {
+                        Ok(Target::Linkage(p))
+                    }
+                    _ => Err(CoreError::Arm(format!(
+                        "`{n}`: of the arm-as-linkage, the springs' ax, ay, bx, by and k (1 top, 2 bottom) may be fitted; the rest by their arm names (d, b, c, f, k, L, s1, s2, m1, m2)"
+                    ))),
+                }
+            }
             n => {
                 let p: ArmParam = n.parse()?;
                 if matches!(p, ArmParam::G | ArmParam::Alpha) {
@@ -125,18 +153,23 @@ impl Target {
             Target::Shift(j) => format!("shift_{}", spring_name(j)),
             Target::BandScale(j) => format!("band_scale_{}", spring_name(j)),
             Target::MountOffset(j) => format!("mount_offset_{}", spring_name(j)),
+            Target::Linkage(p) => p.to_string(),
         }
     }
 
-    fn get(self, b: &Built) -> f64 {
-        match self {
+    fn get(self, b: &Built) -> Result<f64> {
+        Ok(match self {
             Target::Arm(p) => b.arm.get(p),
             Target::RigMass => b.rig.ms_kg,
             Target::RigCentre => b.rig.ss_m,
             Target::Shift(j) => b.shift[j - 1],
             Target::BandScale(j) => b.band_scale[j - 1],
             Target::MountOffset(j) => b.mount_offset_m[j - 1],
-        }
+            Target::Linkage(p) => match b.linkage.iter().find(|(q, _)| *q == p) {
+                Some((_, v)) => *v,
+                None => b.linkage()?.get(p),
+            },
+        })
     }
 
     fn set(self, b: &mut Built, v: f64) -> Result<()> {
@@ -147,6 +180,10 @@ impl Target {
             Target::Shift(j) => b.shift[j - 1] = v,
             Target::BandScale(j) => b.band_scale[j - 1] = v,
             Target::MountOffset(j) => b.mount_offset_m[j - 1] = v,
+            Target::Linkage(p) => match b.linkage.iter_mut().find(|(q, _)| *q == p) {
+                Some(e) => e.1 = v,
+                None => b.linkage.push((p, v)),
+            },
         }
         Ok(())
     }
@@ -204,6 +241,49 @@ pub struct SetFit {
     pub max_before_n: f64,
     pub rms_after_n: f64,
     pub max_after_n: f64,
+    /// φ3 ≤ 70° and φ3 ≥ 90° (the regions of the rig comparison).
+    pub low: FitStats,
+    pub high: FitStats,
+}
+
+/// RMS and max |residual| before and after identification over some forces (N).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Default)]
+pub struct FitStats {
+    pub readings: usize,
+    pub rms_before_n: f64,
+    pub max_before_n: f64,
+    pub rms_after_n: f64,
+    pub max_after_n: f64,
+}
+
+impl FitStats {
+    fn of(pairs: impl Iterator<Item = (f64, f64)>) -> FitStats {
+        let (mut n, mut sb, mut sa, mut mb, mut ma) = (0usize, 0.0, 0.0, 0.0f64, 0.0f64);
+        for (b, a) in pairs {
+            n += 1;
+            sb += b * b;
+            sa += a * a;
+            mb = mb.max(b.abs());
+            ma = ma.max(a.abs());
+        }
+        let rms = |s: f64| if n == 0 { 0.0 } else { (s / n as f64).sqrt() };
+        FitStats { readings: n, rms_before_n: rms(sb), max_before_n: mb, rms_after_n: rms(sa), max_after_n: ma }
+    }
+}
+
+/// The regions of the rig comparison: φ3 ≤ 70° and φ3 ≥ 90°.
+fn is_low(phi3_deg: f64) -> bool {
+    phi3_deg <= 70.0
+}
+
+fn is_high(phi3_deg: f64) -> bool {
+    phi3_deg >= 90.0
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Regions {
+    pub low: FitStats,
+    pub high: FitStats,
 }
 
 /// One reading's residual before and after, for plots.
@@ -248,6 +328,8 @@ pub struct Identified {
     pub rms_before_n: f64,
     pub rms_after_n: f64,
     pub sets: Vec<SetFit>,
+    /// Over every set: φ3 ≤ 70° and φ3 ≥ 90°.
+    pub regions: Regions,
     pub residuals: Vec<Residual>,
     /// Δd re-balances the upper arm; Δb or Δc the lower arm (either one).
     pub adjustment: Readjust,
@@ -329,7 +411,7 @@ fn model(
     lengths: Option<&std::cell::RefCell<Vec<(usize, f64)>>>,
 ) -> Result<()> {
     let (arm, rig) = (&b.arm, &b.rig);
-    let (nominal, _) = arm.as_linkage()?;
+    let nominal = b.linkage()?;
     out.clear();
     let shifted = b.shift.iter().any(|a| *a != 0.0);
     let at = |phi1: f64, phi3: f64| {
@@ -471,22 +553,36 @@ fn effective_stiffness(b: &Built, bands: &[BandedSpring], obs: &[Obs]) -> Result
 /// The third condition, Σ k_j b_j = 0 (k_top·(1 − f) = k_bottom·f), no d, b or c can meet: the
 /// note says when it fails.
 pub fn rebalance(arm: &ArmDesign, ks: [f64; 2]) -> (Readjust, Option<String>) {
+    rebalance_at(arm, ks, [0.0; 2], [0.0; 2])
+}
+
+/// As [`rebalance`], the springs' world attachments `dy` (m) higher and their lower-arm ones
+/// `dbx` (m) further along than the arm's parameters put them (linkage parameters identified
+/// apart: ay, bx). The attachments' other coordinates are taken as designed.
+pub fn rebalance_at(arm: &ArmDesign, ks: [f64; 2], dy: [f64; 2], dbx: [f64; 2]) -> (Readjust, Option<String>) {
     let v = |p| arm.get(p);
     let (d, b, c, f) = (v(ArmParam::D), v(ArmParam::B), v(ArmParam::C), v(ArmParam::F));
     let (m1, m2, s1, s2, l, g) =
         (v(ArmParam::M1), v(ArmParam::M2), v(ArmParam::S1), v(ArmParam::S2), v(ArmParam::L), v(ArmParam::G));
     let [k1, k2] = ks;
-    let (a1, a2) = (d + (1.0 - f) * c, d - f * c);
+    // World attachments' heights and lower-arm attachments' positions along the lower arm.
+    let (a1, a2) = (d + (1.0 - f) * c + dy[0], d - f * c + dy[1]);
+    let (b1, b2) = ((1.0 - f) * b + dbx[0], -f * b + dbx[1]);
     let mm = |x: f64| (x.is_finite()).then_some(x * 1e3);
-    let d_new = ((m1 * s1 + m2 * l) * g / l - k1 * (a1 - d) - k2 * (a2 - d)) / (k1 + k2);
+    // Σ k_j (a_j + Δd) = (m1·s1 + m2·L)·g/L.
+    let dd = ((m1 * s1 + m2 * l) * g / l - k1 * a1 - k2 * a2) / (k1 + k2);
     let lower = m2 * g * s2;
-    let b_new = lower / (k1 * (1.0 - f) * a1 - k2 * f * a2);
-    let c_new = (lower / b - d * (k1 * (1.0 - f) - k2 * f)) / (k1 * (1.0 - f).powi(2) + k2 * f * f);
-    let adj = Readjust { d_mm: mm(d_new - d), b_mm: mm(b_new - b), c_mm: mm(c_new - c) };
-    let cross = k1 * (1.0 - f) - k2 * f;
-    let note = (cross.abs() > 1e-3 * (k1 + k2)).then(|| {
+    // Σ k_j b_j(b') a_j = m2·g·s2, b_j linear in b'.
+    let b_new = (lower - k1 * dbx[0] * a1 - k2 * dbx[1] * a2) / (k1 * (1.0 - f) * a1 - k2 * f * a2);
+    // Σ k_j b_j a_j(c') = m2·g·s2, a_j linear in c'.
+    let c_new = (lower - k1 * b1 * (d + dy[0]) - k2 * b2 * (d + dy[1])) / (k1 * b1 * (1.0 - f) - k2 * b2 * f);
+    let adj = Readjust { d_mm: mm(dd), b_mm: mm(b_new - b), c_mm: mm(c_new - c) };
+    let cross = k1 * b1 + k2 * b2;
+    let note = (cross.abs() > 1e-3 * (k1 + k2) * b.abs()).then(|| {
         format!(
-            "the springs' stiffnesses {k1:.1} and {k2:.1} N/m no longer split as f = {f:.3} does (their ratio would need f = {:.3}): d, b or c cannot remove that part of the imbalance",
+            "the springs ({k1:.1} and {k2:.1} N/m, {:.1} and {:.1} mm along the lower arm) no longer cancel along the lower arm (their stiffnesses would need f = {:.3}): d, b or c cannot remove that part of the imbalance",
+            b1 * 1e3,
+            b2 * 1e3,
             k1 / (k1 + k2)
         )
     });
@@ -495,7 +591,14 @@ pub fn rebalance(arm: &ArmDesign, ks: [f64; 2]) -> (Readjust, Option<String>) {
 
 /// The prototype as designed: no shifts, the bands at their characterised law and mount offsets.
 fn built(arm: &ArmDesign, rig: &Rig, bands: &[BandedSpring]) -> Built {
-    let mut b = Built { arm: arm.clone(), rig: *rig, shift: [0.0; 2], band_scale: [1.0; 2], mount_offset_m: [0.0; 2] };
+    let mut b = Built {
+        arm: arm.clone(),
+        rig: *rig,
+        shift: [0.0; 2],
+        band_scale: [1.0; 2],
+        mount_offset_m: [0.0; 2],
+        linkage: Vec::new(),
+    };
     for s in bands {
         b.mount_offset_m[s.spring - 1] = s.mount_offset_m;
     }
@@ -555,7 +658,7 @@ pub fn identify(
     }
     let (obs, sets) = observations(points);
     let start_built = built(arm, rig, bands);
-    let starts: Vec<f64> = targets.iter().map(|t| t.get(&start_built)).collect();
+    let starts: Vec<f64> = targets.iter().map(|t| t.get(&start_built)).collect::<Result<_>>()?;
     let scale: Vec<f64> = starts.iter().map(|v| if *v != 0.0 { *v } else { 1e-3 }).collect();
     let p = Problem { arm, rig, bands, targets, scale, obs, sets: sets.len(), friction: opts.friction };
     let n = p.unknowns();
@@ -718,30 +821,41 @@ pub fn identify(
             })
             .collect()
     });
-    let rms =
-        |v: &[f64]| if v.is_empty() { 0.0 } else { (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt() };
-    let maxabs = |v: &[f64]| v.iter().map(|x| x.abs()).fold(0.0, f64::max);
     let after: Vec<f64> = r.iter().copied().collect();
+    let pairs = |keep: &dyn Fn(&Obs) -> bool| {
+        p.obs
+            .iter()
+            .zip(before.iter().zip(&after))
+            .filter(|(o, _)| keep(o))
+            .map(|(_, (b, a))| (*b, *a))
+            .collect::<Vec<_>>()
+    };
     let set_fits = sets
         .iter()
         .enumerate()
         .map(|(s, key)| {
-            let b: Vec<f64> = p.obs.iter().zip(&before).filter(|(o, _)| o.set == s).map(|(_, r)| *r).collect();
-            let a: Vec<f64> = p.obs.iter().zip(&after).filter(|(o, _)| o.set == s).map(|(_, r)| *r).collect();
+            let all = FitStats::of(pairs(&|o| o.set == s).into_iter());
             SetFit {
                 set: s,
                 phi1_deg: key.0,
                 phi2_deg: key.1,
                 phi4_deg: key.2,
                 kind: key.3,
-                readings: a.len(),
-                rms_before_n: rms(&b),
-                max_before_n: maxabs(&b),
-                rms_after_n: rms(&a),
-                max_after_n: maxabs(&a),
+                readings: all.readings,
+                rms_before_n: all.rms_before_n,
+                max_before_n: all.max_before_n,
+                rms_after_n: all.rms_after_n,
+                max_after_n: all.max_after_n,
+                low: FitStats::of(pairs(&|o| o.set == s && is_low(o.phi3)).into_iter()),
+                high: FitStats::of(pairs(&|o| o.set == s && is_high(o.phi3)).into_iter()),
             }
         })
         .collect();
+    let overall = FitStats::of(pairs(&|_| true).into_iter());
+    let regions = Regions {
+        low: FitStats::of(pairs(&|o| is_low(o.phi3)).into_iter()),
+        high: FitStats::of(pairs(&|o| is_high(o.phi3)).into_iter()),
+    };
     let residuals = p
         .obs
         .iter()
@@ -758,26 +872,18 @@ pub fn identify(
             model_n: o.measured - a - if opts.friction { o.dir * u[np + o.set] } else { 0.0 },
         })
         .collect();
-    // Re-balance the prototype as built: each design equation solved for its adjustment. A
-    // banded spring counts with its effective stiffness over the lengths the rig visited.
-    let (adjustment, effective_k_n_per_m, adjustment_note) = if bands.is_empty() {
-        let solve_for = |eq: ArmEquation, p: ArmParam| -> Option<f64> {
-            let mut a = arm_fit.clone();
-            a.solve_equation(eq, p).ok()?;
-            let v = (a.get(p) - arm_fit.get(p)) * 1e3;
-            v.is_finite().then_some(v)
-        };
-        let adj = Readjust {
-            d_mm: solve_for(ArmEquation::Upper, ArmParam::D),
-            b_mm: solve_for(ArmEquation::Lower, ArmParam::B),
-            c_mm: solve_for(ArmEquation::Lower, ArmParam::C),
-        };
-        (adj, None, None)
+    // Re-balance the prototype as built: each design equation, per spring, solved for its
+    // adjustment; a banded spring counts with its effective stiffness over the rig's lengths.
+    let base = built.linkage()?;
+    let (nominal, _) = arm_fit.as_linkage()?;
+    let ks = if bands.is_empty() {
+        [base.get(Param::K(1)), base.get(Param::K(2))]
     } else {
-        let ks = effective_stiffness(&built, bands, &p.obs)?;
-        let (adj, note) = rebalance(&arm_fit, ks);
-        (adj, Some(ks), note)
+        effective_stiffness(&built, bands, &p.obs)?
     };
+    let apart = |q: fn(usize) -> Param| [1, 2].map(|j| base.get(q(j)) - nominal.get(q(j)));
+    let (adjustment, adjustment_note) = rebalance_at(&arm_fit, ks, apart(Param::Ay), apart(Param::Bx));
+    let effective_k_n_per_m = (!bands.is_empty()).then_some(ks);
     Ok(Identified {
         parameters,
         friction_n,
@@ -792,9 +898,10 @@ pub fn identify(
         combinations,
         correlation_params: known.iter().map(|i| targets[*i].name()).collect(),
         correlation,
-        rms_before_n: rms(&before),
-        rms_after_n: rms(&after),
+        rms_before_n: overall.rms_before_n,
+        rms_after_n: overall.rms_after_n,
         sets: set_fits,
+        regions,
         residuals,
         adjustment,
         effective_k_n_per_m,
