@@ -1312,6 +1312,16 @@ fn the_identify_section_fits_the_readings_and_applies_the_adjustment() {
     assert!((d1 - expect).abs() < 1e-12, "{d0} -> {d1}, expected {expect}");
     assert!(wb.live.balanced(), "re-balanced");
     h.get_by_label("for the design before the last edit: Identify again");
+    // Confounded parameters: nothing to apply.
+    let wb = h.state_mut();
+    wb.identify.linkage = "ay1".into();
+    wb.apply(Action::IdentifyRun);
+    wb.identify_wait();
+    assert!(!wb.identify.result.clone().unwrap().unwrap().confounded.is_empty());
+    let steps = wb.doc.undo_stack().len();
+    wb.apply(Action::IdentifyApply);
+    assert_eq!(wb.doc.undo_stack().len(), steps);
+    assert!(wb.message.text.contains("not determined apart"), "{}", wb.message.text);
 }
 
 /// Banded springs: the Identify section offers the band law's scale and the mount offset; the

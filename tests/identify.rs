@@ -155,6 +155,10 @@ fn confounded_parameters_are_named_and_their_combination_fitted() {
     assert!(r.parameters["b"].value.is_none() && r.parameters["c"].value.is_none());
     let combo = &r.combinations[0];
     assert_eq!(combo.expr, "b*c");
+    assert!(r.adjustment_note.as_ref().unwrap().contains("b, c are not determined apart"), "{:?}", r.adjustment_note);
+    // d, k and the top world attachment's height: two effects for three parameters.
+    let r = identify(&arm, &rig, &pts, &targets(&["d", "k", "ay1"]), &IdentifyOptions::default()).unwrap();
+    assert_eq!(r.confounded, vec![vec!["d".to_string(), "k".to_string(), "ay1".to_string()]]);
     let bc = truth.get(ArmParam::B) * truth.get(ArmParam::C);
     assert!((combo.value - bc).abs() < 0.02 * bc, "{} vs {bc}", combo.value);
     let r = identify(&arm, &rig, &pts, &targets(&["b", "m1"]), &IdentifyOptions::default()).unwrap();

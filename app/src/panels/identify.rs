@@ -136,8 +136,8 @@ impl IdentifyPanel<'_> {
                 );
         });
         ui.checkbox(&mut v.friction, "friction per set").on_hover_text("Down runs read low, up runs high");
+        ui.label("attachment riding with the elevation:");
         ui.horizontal(|ui| {
-            ui.label("attachment riding with the elevation:");
             for (i, what) in ["none", "top", "bottom"].iter().enumerate() {
                 ui.radio_value(&mut v.shift, i, *what)
                     .on_hover_text("Its height = nominal + a·(90° − φ3), a identified");
@@ -213,10 +213,13 @@ impl IdentifyPanel<'_> {
         if let Some(n) = &r.adjustment_note {
             ui.colored_label(BAD, n);
         }
-        let can = r.adjustment.d_mm.is_some() && r.adjustment.b_mm.is_some() && !self.stale;
+        let can = r.adjustment.d_mm.is_some() && r.adjustment.b_mm.is_some() && !self.stale && r.confounded.is_empty();
         if ui
             .add_enabled(can, egui::Button::new("Apply adjustment"))
             .on_hover_text("Make the project the prototype as identified, re-balanced by d and b (one undo step)")
+            .on_disabled_hover_text(
+                "Identify parameters the readings can tell apart (no confounded ones) for the design as it is",
+            )
             .clicked()
         {
             self.actions.push(Action::IdentifyApply);

@@ -124,6 +124,13 @@ impl Workbench {
             self.error("The design changed since the identification: identify again");
             return;
         }
+        if !r.confounded.is_empty() {
+            self.error(format!(
+                "Not applied: {} are not determined apart by the readings; fix some of them and identify again",
+                r.confounded.iter().flatten().cloned().collect::<Vec<_>>().join(", ")
+            ));
+            return;
+        }
         let (Some(dd), Some(db)) = (r.adjustment.d_mm, r.adjustment.b_mm) else { return };
         let Some(mut spec) = self.doc.arm().cloned() else { return };
         use poise_core::arm::design::ArmParam;

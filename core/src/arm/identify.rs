@@ -337,7 +337,8 @@ pub struct Identified {
     /// of the least-squares line through the bands' forces at the lengths the rig visited), with
     /// which the adjustment is computed; `null` for ideal springs.
     pub effective_k_n_per_m: Option<[f64; 2]>,
-    /// What the adjustment cannot do (banded springs whose stiffness ratio no longer matches f).
+    /// What the adjustment cannot do (springs that no longer cancel along the lower arm) or rests
+    /// on (the fit's split of confounded parameters).
     pub adjustment_note: Option<String>,
     pub readings: usize,
     pub iterations: usize,
@@ -882,7 +883,18 @@ pub fn identify(
         effective_stiffness(&built, bands, &p.obs)?
     };
     let apart = |q: fn(usize) -> Param| [1, 2].map(|j| base.get(q(j)) - nominal.get(q(j)));
-    let (adjustment, adjustment_note) = rebalance_at(&arm_fit, ks, apart(Param::Ay), apart(Param::Bx));
+    let (adjustment, mut adjustment_note) = rebalance_at(&arm_fit, ks, apart(Param::Ay), apart(Param::Bx));
+    if !confounded.is_empty() {
+        let names: Vec<String> = confounded.iter().flatten().map(|i| targets[*i].name()).collect();
+        let split = format!(
+            "{} are not determined apart: the adjustment holds for the fit's split of them, which the readings do not decide (fix some of them and identify again)",
+            names.join(", ")
+        );
+        adjustment_note = Some(match adjustment_note {
+            Some(n) => format!("{split}; {n}"),
+            None => split,
+        });
+    }
     let effective_k_n_per_m = (!bands.is_empty()).then_some(ks);
     Ok(Identified {
         parameters,
