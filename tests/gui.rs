@@ -1350,3 +1350,46 @@ fn the_identify_section_fits_band_parameters_of_banded_springs() {
     let sb = wb.doc.spring_bands().iter().find(|s| s.spring == 2).unwrap();
     assert!((sb.mount_offset_m - offset).abs() < 1e-12);
 }
+
+/// File › Export: the submenu lists the drawing (SVG, DXF), the cut list and the report; each is
+/// written on a worker thread from the project as it is (the report with the session's rig
+/// comparison and identification), and a failed write leaves a message, not a file.
+#[test]
+fn file_export_writes_the_drawing_the_cut_list_and_the_report() {
+    use poise_app::commands::Command;
+    use poise_app::panels::files::FilePurpose;
+    use poise_app::workbench::Action;
+    let mut h = harness(arm_workbench(), WINDOW, PanelKind::All);
+    h.get_by_label("File").click();
+    h.run_ok();
+    // The submenu opens on a resting pointer in a real window (checked under Xvfb); here its
+    // entry is there, and its items are the four commands.
+    h.get_by_label("Export");
+    for cmd in [Command::ExportDrawingSvg, Command::ExportDrawingDxf, Command::ExportCutList, Command::ExportReport] {
+        assert!(Command::ALL.contains(&cmd) && !cmd.tooltip().is_empty());
+    }
+    let dir = std::env::temp_dir().join(format!("poise-gui-export-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut wb = with_sample_readings(arm_workbench());
+    wb.apply(Action::IdentifyRun);
+    wb.identify_wait();
+    // Without a native dialog the command opens Poise's own file browser for its purpose.
+    wb.run(Command::ExportReport);
+    assert_eq!(wb.files.as_ref().map(|f| f.purpose), Some(FilePurpose::ExportReport));
+    for (purpose, name, expect) in [
+        (FilePurpose::ExportDrawingSvg, "d.svg", "viewBox"),
+        (FilePurpose::ExportDrawingDxf, "d.dxf", "AC1009"),
+        (FilePurpose::ExportCutList, "c.csv", "spring,leaf,material"),
+        (FilePurpose::ExportReport, "r.html", "<h2>Identification</h2>"),
+    ] {
+        wb.file_chosen(purpose, dir.join(name));
+        wb.export_wait();
+        assert!(!wb.message.is_error, "{}", wb.message.text);
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
+        assert!(text.contains(expect), "{name} lacks {expect}");
+    }
+    assert!(std::fs::read_to_string(dir.join("r.html")).unwrap().contains("<h2>Rig comparison</h2>"));
+    wb.file_chosen(FilePurpose::ExportDrawingSvg, dir.join("no-such-dir/d.svg"));
+    wb.export_wait();
+    assert!(wb.message.is_error && wb.message.text.contains("Could not export"), "{}", wb.message.text);
+}

@@ -9,6 +9,10 @@ pub enum Command {
     Open,
     Save,
     SaveAs,
+    ExportDrawingSvg,
+    ExportDrawingDxf,
+    ExportCutList,
+    ExportReport,
     Quit,
     Undo,
     Redo,
@@ -34,11 +38,15 @@ pub enum Command {
 }
 
 impl Command {
-    pub const ALL: [Command; 26] = [
+    pub const ALL: [Command; 30] = [
         Command::New,
         Command::Open,
         Command::Save,
         Command::SaveAs,
+        Command::ExportDrawingSvg,
+        Command::ExportDrawingDxf,
+        Command::ExportCutList,
+        Command::ExportReport,
         Command::Quit,
         Command::Undo,
         Command::Redo,
@@ -69,6 +77,10 @@ impl Command {
             Command::Open => "Open…",
             Command::Save => "Save",
             Command::SaveAs => "Save As…",
+            Command::ExportDrawingSvg => "Drawing (SVG, 1:1)…",
+            Command::ExportDrawingDxf => "Drawing (DXF, 1:1)…",
+            Command::ExportCutList => "Cut list (CSV)…",
+            Command::ExportReport => "Design report (HTML)…",
             Command::Quit => "Quit",
             Command::Undo => "Undo",
             Command::Redo => "Redo",
@@ -100,6 +112,18 @@ impl Command {
             Command::Open => "Open a project file (*.poise.json)",
             Command::Save => "Save the project to its file (atomic write)",
             Command::SaveAs => "Save the project to a new file",
+            Command::ExportDrawingSvg => {
+                "The design at the pose shown, in mm at 1:1: links, joints, centres, springs and physical springs with their attachments and a coordinate table, limbs, scale bar, title block"
+            }
+            Command::ExportDrawingDxf => {
+                "The same drawing as DXF (R12, mm) for LibreCAD, FreeCAD or QCAD, one layer per kind, with the subdivisions' parts to cut"
+            }
+            Command::ExportCutList => {
+                "Per physical spring: material, band count, unloaded and mounted length, stretch range, attachments"
+            }
+            Command::ExportReport => {
+                "One self-contained HTML file: summary, equations, verification, plots, bands, subdivisions, the results computed, the cut list (prints to A4)"
+            }
             Command::Quit => "Close Poise (asks first when there are unsaved changes)",
             Command::Undo => "Undo the last edit (one drag is one step)",
             Command::Redo => "Redo the last undone edit",
@@ -138,6 +162,8 @@ impl Command {
             Command::Open => cmd(Key::O),
             Command::Save => cmd(Key::S),
             Command::SaveAs => Some(KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::S)),
+            Command::ExportDrawingSvg | Command::ExportDrawingDxf | Command::ExportCutList => None,
+            Command::ExportReport => Some(KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::E)),
             Command::Quit => cmd(Key::Q),
             Command::Undo => cmd(Key::Z),
             Command::Redo => Some(KeyboardShortcut::new(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z)),

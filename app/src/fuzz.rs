@@ -103,8 +103,9 @@ fn rig(input: &[u8]) -> Result<(), String> {
 }
 
 /// Subcommands the CLI target leaves out: `render` needs a GPU context per run, and `fit-band`
-/// is the fit target's. `--out` (grow's project file) would write files where the fuzzer runs.
-const SKIPPED_COMMANDS: [&str; 2] = ["render", "--out"];
+/// is the fit target's. `--out` (a project or report file) and export's `--svg`, `--dxf` and
+/// `--parts` would write files where the fuzzer runs.
+const SKIPPED_COMMANDS: [&str; 5] = ["render", "--out", "--svg", "--dxf", "--parts"];
 
 fn cli(input: &[u8]) -> Result<(), String> {
     let text = String::from_utf8_lossy(input);

@@ -50,6 +50,8 @@ pub enum CoreError {
     Payload(String),
     #[error("subdivision: {0}")]
     Subdivision(String),
+    #[error("export: {0}")]
+    Export(String),
     #[error(
         "{what}: {field} came out as {value}, not a finite number: an input is too large or too small for the computation"
     )]

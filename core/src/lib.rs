@@ -18,12 +18,15 @@
 //!   ([`robust::payload`]).
 //! - [`io`]: tabular imports ([`io::import`]), the project file ([`io::project`]), the bundled
 //!   examples ([`io::examples`]).
+//! - [`export`]: to the workshop and the report: the 1:1 drawing sheet as SVG and DXF, the band
+//!   cut list, the SVG plot writer and the HTML design report.
 //! - [`limits`]: plausible magnitudes; [`finite`]: the check that a result holds only finite
 //!   numbers; [`error`]: the typed errors.
 
 pub mod arm;
 pub mod bands;
 pub mod error;
+pub mod export;
 pub mod finite;
 pub mod io;
 pub mod limits;

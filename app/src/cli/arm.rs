@@ -342,13 +342,13 @@ impl Report for CompareOutput {
 
 /// An arm-support project (the bundled reference by default), its arm and rig, and a rig
 /// table's readings with `--columns` applied.
-struct RigInput {
-    proj: Project,
-    arm: poise_core::arm::design::ArmDesign,
-    rig: Rig,
-    convention: Convention,
-    points: Vec<poise_core::arm::rig::RigPoint>,
-    table: poise_core::io::import::Table,
+pub(super) struct RigInput {
+    pub(super) proj: Project,
+    pub(super) arm: poise_core::arm::design::ArmDesign,
+    pub(super) rig: Rig,
+    pub(super) convention: Convention,
+    pub(super) points: Vec<poise_core::arm::rig::RigPoint>,
+    pub(super) table: poise_core::io::import::Table,
 }
 
 fn rig_input(rig_path: &std::path::Path, project: &Option<PathBuf>, columns: &[(String, String)]) -> Result<RigInput> {
@@ -356,12 +356,18 @@ fn rig_input(rig_path: &std::path::Path, project: &Option<PathBuf>, columns: &[(
         Some(p) => Project::load(p)?,
         None => examples::example("arm-support")?,
     };
-    let spec = proj.arm.clone().ok_or_else(|| {
-        anyhow!(
-            "{} is not an arm-support project (no \"arm\" section)",
-            project.as_ref().map_or("the project".into(), |p| p.display().to_string())
-        )
-    })?;
+    let name = project.as_ref().map_or("the project".into(), |p| p.display().to_string());
+    rig_input_from(proj, &name, rig_path, columns)
+}
+
+/// [`rig_input`] for a project already loaded (`name` says which, in errors).
+pub(super) fn rig_input_from(
+    proj: Project,
+    name: &str,
+    rig_path: &std::path::Path,
+    columns: &[(String, String)],
+) -> Result<RigInput> {
+    let spec = proj.arm.clone().ok_or_else(|| anyhow!("{name} is not an arm-support project (no \"arm\" section)"))?;
     let arm = spec.design()?;
     let rig = spec.rig.unwrap_or(Rig { ms_kg: 0.0, ss_m: 0.0 });
     let mut table = poise_core::io::import::import_file(rig_path, &poise_core::io::import::ImportOptions::default())?;

@@ -67,6 +67,7 @@ pub fn run_captured<I: IntoIterator<Item = OsString>>(args: I) -> (i32, String, 
 pub mod arm;
 pub mod bands;
 pub mod design;
+pub mod export;
 pub mod render;
 pub mod robust;
 pub mod subdivide;
@@ -145,6 +146,18 @@ enum Command {
     /// The payload range: the adjustment that re-balances each payload, within its travel.
     #[command(allow_negative_numbers = true)]
     Payload(robust::PayloadArgs),
+    /// The drawing at 1:1 for the workshop: SVG and/or DXF of the design at a pose (links,
+    /// joints, centres of mass, springs and physical springs with their attachments and a
+    /// coordinate table, limbs, scale bar, title block), and each rigid part on its own sheet.
+    #[command(allow_negative_numbers = true)]
+    Export(export::ExportArgs),
+    /// The band cut list: per physical spring its material, band count, unloaded and mounted
+    /// length, stretch range and attachments; the rigid parts to cut.
+    #[command(allow_negative_numbers = true)]
+    Bom(export::BomArgs),
+    /// The design report: one self-contained HTML file (figures inline as SVG, print CSS for A4).
+    #[command(allow_negative_numbers = true)]
+    Report(export::ReportArgs),
     /// Draw the real workbench offscreen (wgpu, no window) and write a PNG.
     #[command(allow_negative_numbers = true)]
     Render(render::RenderArgs),
@@ -448,6 +461,9 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
         Command::Compare(a) => a.run(),
         Command::Identify(a) => a.run(),
         Command::Subdivide(a) => a.run(),
+        Command::Export(a) => a.run(),
+        Command::Bom(a) => a.run(),
+        Command::Report(a) => a.run(),
         Command::Render(a) => a.run(),
         Command::Optimise(a) => a.run(),
         Command::Tolerance(a) => a.run(),

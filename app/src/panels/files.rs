@@ -17,6 +17,10 @@ pub enum FilePurpose {
     ExportBandsPng,
     ExportMeasureCsv,
     ExportMeasurePng,
+    ExportDrawingSvg,
+    ExportDrawingDxf,
+    ExportCutList,
+    ExportReport,
 }
 
 impl FilePurpose {
@@ -30,6 +34,10 @@ impl FilePurpose {
             FilePurpose::ExportBandsPng => "Export the band plots (PNG)",
             FilePurpose::ExportMeasureCsv => "Export the comparison (CSV)",
             FilePurpose::ExportMeasurePng => "Export the measurement plots (PNG)",
+            FilePurpose::ExportDrawingSvg => "Export the drawing (SVG, 1:1)",
+            FilePurpose::ExportDrawingDxf => "Export the drawing (DXF, 1:1)",
+            FilePurpose::ExportCutList => "Export the cut list (CSV)",
+            FilePurpose::ExportReport => "Export the design report (HTML)",
         }
     }
 
@@ -48,7 +56,10 @@ impl FilePurpose {
         match self {
             FilePurpose::OpenProject | FilePurpose::SaveProject => &["json"],
             FilePurpose::ImportBands | FilePurpose::ImportRig => &["csv", "txt", "tsv", "dat"],
-            FilePurpose::ExportBandsCsv | FilePurpose::ExportMeasureCsv => &["csv"],
+            FilePurpose::ExportBandsCsv | FilePurpose::ExportMeasureCsv | FilePurpose::ExportCutList => &["csv"],
+            FilePurpose::ExportDrawingSvg => &["svg"],
+            FilePurpose::ExportDrawingDxf => &["dxf"],
+            FilePurpose::ExportReport => &["html", "htm"],
             FilePurpose::ExportBandsPng | FilePurpose::ExportMeasurePng => &["png"],
         }
     }

@@ -36,6 +36,18 @@ impl MenuBar<'_> {
                 self.item(ui, Command::Save, true);
                 self.item(ui, Command::SaveAs, true);
                 ui.separator();
+                ui.menu_button("Export", |ui| {
+                    let idle = !self.wb.export_busy();
+                    for cmd in [
+                        Command::ExportDrawingSvg,
+                        Command::ExportDrawingDxf,
+                        Command::ExportCutList,
+                        Command::ExportReport,
+                    ] {
+                        self.item(ui, cmd, idle);
+                    }
+                });
+                ui.separator();
                 self.item(ui, Command::Quit, true);
             });
             ui.menu_button("Edit", |ui| {

@@ -14,6 +14,10 @@ impl Workbench {
                 None => self.run(Command::SaveAs),
             },
             Command::SaveAs => self.browse(FilePurpose::SaveProject),
+            Command::ExportDrawingSvg => self.browse(FilePurpose::ExportDrawingSvg),
+            Command::ExportDrawingDxf => self.browse(FilePurpose::ExportDrawingDxf),
+            Command::ExportCutList => self.browse(FilePurpose::ExportCutList),
+            Command::ExportReport => self.browse(FilePurpose::ExportReport),
             Command::Quit => self.guarded(Pending::Close),
             Command::Undo => {
                 let label = self.doc.undo_stack().next_undo().map(Edit::label);

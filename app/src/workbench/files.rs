@@ -114,6 +114,10 @@ impl Workbench {
             FilePurpose::ExportBandsPng => "band-fit.png".into(),
             FilePurpose::ExportMeasureCsv => "rig-comparison.csv".into(),
             FilePurpose::ExportMeasurePng => "rig-comparison.png".into(),
+            FilePurpose::ExportDrawingSvg => "drawing.svg".into(),
+            FilePurpose::ExportDrawingDxf => "drawing.dxf".into(),
+            FilePurpose::ExportCutList => "cut-list.csv".into(),
+            FilePurpose::ExportReport => "report.html".into(),
             _ => String::new(),
         };
         let dir = self.doc.path().and_then(Path::parent).filter(|d| !d.as_os_str().is_empty()).map(Path::to_path_buf);
@@ -159,6 +163,10 @@ impl Workbench {
             FilePurpose::ExportMeasurePng => {
                 let _ = self.export_panel_png(&p, PanelKind::Measurements);
             }
+            FilePurpose::ExportDrawingSvg => self.start_export(super::export::ExportKind::Svg, p),
+            FilePurpose::ExportDrawingDxf => self.start_export(super::export::ExportKind::Dxf, p),
+            FilePurpose::ExportCutList => self.start_export(super::export::ExportKind::CutList, p),
+            FilePurpose::ExportReport => self.start_export(super::export::ExportKind::Report, p),
         }
     }
 }

@@ -15,6 +15,7 @@ impl Workbench {
         self.update_locus();
         self.poll_robust();
         self.poll_identify();
+        self.poll_export();
         for cmd in Command::from_input(&ctx) {
             self.run(cmd);
         }
@@ -365,7 +366,8 @@ impl Workbench {
             || self.locus_job.is_some()
             || self.relations_job.is_some()
             || self.robust_busy()
-            || self.identify_job.is_some();
+            || self.identify_job.is_some()
+            || self.export_job.is_some();
         if busy || self.sub_live.progress().is_some() {
             ctx.request_repaint_after(std::time::Duration::from_millis(16));
         }

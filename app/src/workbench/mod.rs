@@ -3,6 +3,7 @@
 
 mod actions;
 mod bands;
+pub mod export;
 mod files;
 mod layout;
 mod locus;
@@ -266,6 +267,8 @@ pub struct Workbench {
     /// The Measurements tab's identification and its job.
     pub identify: crate::panels::identify::IdentifyView,
     identify_job: Option<Job<poise_core::arm::identify::Identified>>,
+    /// A File › Export being written.
+    export_job: Option<Job<String>>,
     /// A rig import for the Measurements tab, beside any band job.
     rig_job: Option<Job<poise_core::io::import::Table>>,
     pub arm_view: crate::panels::arm::ArmView,
@@ -313,6 +316,7 @@ impl Workbench {
             payload_job: None,
             identify: Default::default(),
             identify_job: None,
+            export_job: None,
             arm_view: Default::default(),
             measure: Default::default(),
             sub_view: Default::default(),

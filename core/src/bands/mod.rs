@@ -6,10 +6,12 @@
 //! - [`hyperelastic`]: the models P(λ) and their fit; [`cycles`]: softening and Prony relaxation.
 //! - [`zfls`]: the best zero-free-length line; [`characterise`]: a record's whole characterisation.
 //! - [`material`]: band materials and banded springs over the workspace.
+//! - [`plots`]: what a material's plots show (the Bands tab's and the report's).
 
 pub mod characterise;
 pub mod cycles;
 pub mod hyperelastic;
 pub mod material;
+pub mod plots;
 pub mod record;
 pub mod zfls;

@@ -1,0 +1,293 @@
+//! `poise export`, `poise bom`, `poise report`: the workshop's drawings (SVG and DXF at 1:1, the
+//! rigid parts one per sheet), the band cut list, and the self-contained HTML design report.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use poise_core::export::{self, bom::Bom};
+use serde::Serialize;
+
+use super::{ModelArgs, Report, print_report};
+
+/// Joint angles (rad) from `--pose` (degrees).
+#[derive(Debug, Clone)]
+pub struct Pose(Vec<f64>);
+
+/// `--pose 0,90`: joint angles in degrees, one per joint.
+fn parse_pose(s: &str) -> Result<Pose, String> {
+    s.split(',')
+        .map(|x| {
+            let v: f64 = x.trim().parse().map_err(|_| format!("`{}` is not an angle in degrees", x.trim()))?;
+            if v.is_finite() && v.abs() <= 3600.0 {
+                Ok(v.to_radians())
+            } else {
+                Err(format!("`{}`: an angle within ±3600°", x.trim()))
+            }
+        })
+        .collect::<Result<Vec<f64>, String>>()
+        .map(Pose)
+}
+
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Write the drawing as SVG (mm at 1:1).
+    #[arg(long)]
+    svg: Option<PathBuf>,
+    /// Write the drawing as DXF (R12, mm).
+    #[arg(long)]
+    dxf: Option<PathBuf>,
+    /// Also write each rigid part of the subdivisions as a DXF sheet of its own into DIR.
+    #[arg(long)]
+    parts: Option<PathBuf>,
+    /// Joint angles φ1,φ2,… in degrees (default: the workspace's reference pose).
+    #[arg(long, value_parser = parse_pose, allow_negative_numbers = true)]
+    pose: Option<Pose>,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Serialize)]
+pub struct ExportOutput {
+    written: Vec<String>,
+    pose_deg: Vec<f64>,
+    springs: usize,
+    physical_springs: usize,
+    parts: usize,
+}
+
+impl Report for ExportOutput {
+    const WHAT: &'static str = "export";
+    fn text(&self) {
+        let pose: Vec<String> = self.pose_deg.iter().map(|a| format!("{a:.1}")).collect();
+        say!(
+            "Drawing at joint angles {} deg: {} springs, {} physical springs, {} parts",
+            pose.join(", "),
+            self.springs,
+            self.physical_springs,
+            self.parts
+        );
+        for w in &self.written {
+            say!("  wrote {w}");
+        }
+    }
+}
+
+fn write(path: &Path, text: &str) -> Result<()> {
+    poise_core::io::project::atomic_write(path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))
+}
+
+/// A file name for a part: `part-1-floating-2.dxf`.
+fn part_file(p: &export::Part, i: usize) -> String {
+    let body: String = p.body.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '-' }).collect();
+    format!("part-{}-{}-{}.dxf", i + 1, p.spring, body)
+}
+
+impl ExportArgs {
+    pub fn run(&self) -> Result<i32> {
+        if self.svg.is_none() && self.dxf.is_none() && self.parts.is_none() {
+            bail!("name what to write: --svg OUT.svg, --dxf OUT.dxf and/or --parts DIR");
+        }
+        let (project, _) = self.model.load_project_set()?;
+        let sheet = export::sheet(&project, self.pose.as_ref().map(|p| p.0.as_slice()), &export::today())?;
+        let mut written = Vec::new();
+        if let Some(p) = &self.svg {
+            write(p, &export::svg::to_svg(&sheet))?;
+            written.push(p.display().to_string());
+        }
+        if let Some(p) = &self.dxf {
+            write(p, &export::dxf::to_dxf(&sheet)?)?;
+            written.push(p.display().to_string());
+        }
+        if let Some(dir) = &self.parts {
+            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+            for (i, part) in sheet.parts.iter().enumerate() {
+                let path = dir.join(part_file(part, i));
+                write(&path, &export::dxf::part_to_dxf(part, &sheet.title)?)?;
+                written.push(path.display().to_string());
+            }
+        }
+        print_report(
+            &ExportOutput {
+                written,
+                pose_deg: sheet.pose_deg.clone(),
+                springs: sheet.springs.len(),
+                physical_springs: sheet.physical.len(),
+                parts: sheet.parts.len(),
+            },
+            self.json,
+        )?;
+        Ok(0)
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct BomArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Print the cut list as CSV (one row per physical spring).
+    #[arg(long, conflicts_with = "json")]
+    csv: bool,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Serialize)]
+#[serde(transparent)]
+pub struct BomOutput(Bom);
+
+impl Report for BomOutput {
+    const WHAT: &'static str = "bom";
+    fn text(&self) {
+        let b = &self.0;
+        say!("Cut list: {} physical springs, {} parts", b.springs.len(), b.parts.len());
+        for s in &b.springs {
+            let bands = match (&s.material, s.bands) {
+                (Some(m), Some(n)) => format!("{n} x {m}"),
+                (Some(m), None) => m.clone(),
+                _ => "ideal".into(),
+            };
+            let stretch = s.stretch_range.map_or(String::new(), |r| format!(", stretch {:.2}-{:.2}", r[0], r[1]));
+            let range = match s.in_range {
+                Some(true) => ", in range",
+                Some(false) => ", OUT OF RANGE",
+                None => "",
+            };
+            say!(
+                "  {}.{}: {bands}, k {:.1} N/m, mounted {:.1} mm{stretch}{range}; P on {} {} mm, Q on {} {} mm",
+                s.spring,
+                s.leaf,
+                s.k_n_per_m,
+                s.mount_length_m * 1e3,
+                s.p_body,
+                mm3(s.p_local_m),
+                s.q_body,
+                mm3(s.q_local_m)
+            );
+        }
+        for p in &b.parts {
+            say!("  part: spring {}, {} ({}, {}), {} holes", p.spring, p.body, p.kind, p.shape, p.holes);
+        }
+    }
+}
+
+/// A point in mm to 0.1 mm, `(x, y, z)`, with no "-0.0".
+fn mm3(p: [f64; 3]) -> String {
+    let one = |x: f64| {
+        let s = format!("{:.1}", x * 1e3);
+        if s == "-0.0" { "0.0".to_string() } else { s }
+    };
+    format!("({}, {}, {})", one(p[0]), one(p[1]), one(p[2]))
+}
+
+impl BomArgs {
+    pub fn run(&self) -> Result<i32> {
+        let (project, _) = self.model.load_project_set()?;
+        let bom = export::bom::bom(&project)?;
+        if self.csv {
+            poise_core::finite::check(&bom, "bom")?;
+            say_raw!("{}", export::bom::to_csv(&bom));
+        } else {
+            print_report(&BomOutput(bom), self.json)?;
+        }
+        Ok(0)
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// The HTML file to write.
+    #[arg(long)]
+    out: PathBuf,
+    /// Rig readings to compare with the ideal lines (a section of the report).
+    #[arg(long)]
+    rig: Option<PathBuf>,
+    /// With --rig: identify these parameters from the readings (with friction), as `identify`.
+    #[arg(long, value_delimiter = ',', requires = "rig")]
+    identify: Vec<String>,
+    /// Tolerances to analyse, as `tolerance --tol` (e.g. `ax1=0.001,k1=5%`).
+    #[arg(long)]
+    tolerances: Option<String>,
+    /// Joint angles φ1,φ2,… in degrees for the drawing (default: the reference pose).
+    #[arg(long, value_parser = parse_pose, allow_negative_numbers = true)]
+    pose: Option<Pose>,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Debug, Serialize)]
+pub struct ReportOutput {
+    written: String,
+    bytes: usize,
+    sections: Vec<String>,
+}
+
+impl Report for ReportOutput {
+    const WHAT: &'static str = "report";
+    fn text(&self) {
+        say!("Wrote {} ({} bytes): {}", self.written, self.bytes, self.sections.join(", "));
+    }
+}
+
+impl ReportArgs {
+    pub fn run(&self) -> Result<i32> {
+        let (project, _) = self.model.load_project_set()?;
+        let mut inputs = export::report::ReportInputs {
+            date: export::today(),
+            pose_rad: self.pose.as_ref().map(|p| p.0.clone()),
+            ..Default::default()
+        };
+        let rig_sets;
+        let identified;
+        let rig_name;
+        if let Some(path) = &self.rig {
+            let input = super::arm::rig_input_from(project.clone(), "the project", path, &[])?;
+            rig_sets = poise_core::arm::rig::compare(
+                &input.arm,
+                &input.rig,
+                &input.points,
+                &project.materials,
+                &project.spring_bands,
+            )?;
+            rig_name = path.display().to_string();
+            inputs.rig = Some((rig_name.as_str(), rig_sets.as_slice()));
+            if !self.identify.is_empty() {
+                use poise_core::arm::identify::{BandedSpring, IdentifyOptions, Target, identify};
+                let targets: Vec<Target> =
+                    self.identify.iter().map(|n| Target::parse(n).context("--identify")).collect::<Result<_>>()?;
+                let bands = BandedSpring::from_project(&project.materials, &project.spring_bands)?;
+                identified = identify(
+                    &input.arm,
+                    &input.rig,
+                    &input.points,
+                    &targets,
+                    &IdentifyOptions { friction: true, bands },
+                )?;
+                inputs.identified = Some(&identified);
+            }
+        }
+        let tolerance;
+        if let Some(tols) = &self.tolerances {
+            let sc = poise_core::robust::Scenario::from_project(&project)?;
+            let t = poise_core::robust::tolerance::parse_tolerances(&sc.design, tols).context("--tolerances")?;
+            tolerance = poise_core::robust::tolerance::tolerance(&sc, &t, &Default::default())?;
+            inputs.tolerance = Some(&tolerance);
+        }
+        let html = export::report::report(&project, &inputs)?;
+        write(&self.out, &html)?;
+        let sections = export::report::SECTIONS
+            .iter()
+            .filter(|s| html.contains(&format!("<h2>{s}</h2>")))
+            .map(|s| s.to_string())
+            .collect();
+        print_report(
+            &ReportOutput { written: self.out.display().to_string(), bytes: html.len(), sections },
+            self.json,
+        )?;
+        Ok(0)
+    }
+}

@@ -1,0 +1,208 @@
+//! The band cut list: per physical spring its material, band count (the unrounded count and the
+//! stiffness the rounded one gives), the band's unloaded length, its mount length at the
+//! reference pose (the pre-stretch), its stretch range over the workspace and whether it stays
+//! in the band's zero-free-length range, and its two attachments in their bodies' coordinates;
+//! and the rigid parts to be cut.
+//!
+//! A subdivided spring's physical springs come from the subdivision check itself
+//! ([`crate::subdivision::spec::analyse`]), so the list and the check cannot disagree; a spring
+//! made of bands as a whole from the band check ([`crate::bands::material::check_bands_in`]);
+//! an ideal spring is listed with its stiffness and attachments only.
+
+use serde::Serialize;
+
+use super::Part;
+use crate::bands::material::check_bands_in;
+use crate::error::Result;
+use crate::io::project::Project;
+use crate::linkage::param::Param;
+use crate::subdivision::spec::SubdivisionReport;
+
+/// One physical spring of the cut list (SI: m, N/m).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BomSpring {
+    /// The spring of the design.
+    pub spring: usize,
+    /// Its physical spring (1-based; 1 for a spring not subdivided).
+    pub leaf: usize,
+    pub material: Option<String>,
+    /// Bands in parallel (rounded), the unrounded count k / k_band, and the stiffness the
+    /// rounded count gives (N/m).
+    pub bands: Option<u32>,
+    pub bands_exact: Option<f64>,
+    pub bands_k_n_per_m: Option<f64>,
+    /// The stiffness the spring must have (N/m).
+    pub k_n_per_m: f64,
+    /// The band's unloaded length (the tested length L0).
+    pub unloaded_length_m: Option<f64>,
+    /// The band's length when mounted at the reference pose: the spring's length there plus the
+    /// mount offset (without bands, the spring's length).
+    pub mount_length_m: f64,
+    /// The spring's length over the workspace.
+    pub length_range_m: [f64; 2],
+    /// The band's stretch λ = length / unloaded length over the workspace.
+    pub stretch_range: Option<[f64; 2]>,
+    /// The band's length stays in its zero-free-length range over the workspace.
+    pub in_range: Option<bool>,
+    pub p_body: String,
+    pub p_local_m: [f64; 3],
+    pub q_body: String,
+    pub q_local_m: [f64; 3],
+}
+
+/// A rigid part to be cut.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BomPart {
+    pub spring: usize,
+    pub body: String,
+    pub kind: String,
+    pub shape: String,
+    pub holes: usize,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Bom {
+    pub springs: Vec<BomSpring>,
+    pub parts: Vec<BomPart>,
+}
+
+fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+/// The cut list of `project`, its subdivisions' reports taken at the reference pose
+/// (`reports`, from [`super::subdivision_reports`]) and the parts to cut (from the sheet).
+pub fn bom_with(project: &Project, reports: &[SubdivisionReport], parts: &[Part]) -> Result<Bom> {
+    let design = project.design()?;
+    let ws = project.workspace.clone().unwrap_or_default();
+    let joints = design.linkage().links() - 1;
+    let geo = design.geometry(&ws.reference_pose(joints));
+    let checks = check_bands_in(&design, &project.materials, &project.spring_bands, &ws)?;
+    let material = |name: &str| project.materials.iter().find(|m| m.name == name);
+    let mut springs = Vec::new();
+    for (i, s) in design.linkage().springs().iter().enumerate() {
+        let j = i + 1;
+        if let Some(r) = reports.iter().find(|r| r.spring == j) {
+            let spec = project.subdivisions.iter().find(|s| s.spring == j);
+            let offset = spec.map_or(0.0, |s| s.mount_offset_m);
+            let mat = spec.and_then(|s| s.material.clone());
+            let l0 = mat.as_deref().and_then(material).map(|m| m.geometry.length0_m);
+            for (k, leaf) in r.leaves.iter().enumerate() {
+                let b = leaf.bands.as_ref();
+                springs.push(BomSpring {
+                    spring: j,
+                    leaf: k + 1,
+                    material: mat.clone(),
+                    bands: b.map(|b| b.bands),
+                    bands_exact: b.map(|b| f64::from(b.bands) / b.stiffness_ratio),
+                    bands_k_n_per_m: b.map(|b| b.stiffness_ratio * leaf.k_n_per_m),
+                    k_n_per_m: leaf.k_n_per_m,
+                    unloaded_length_m: l0,
+                    mount_length_m: dist(leaf.p_world_m, leaf.q_world_m) + if b.is_some() { offset } else { 0.0 },
+                    length_range_m: leaf.length_range_m,
+                    stretch_range: b
+                        .zip(l0)
+                        .map(|(b, l0)| [b.band_length_range_m[0] / l0, b.band_length_range_m[1] / l0]),
+                    in_range: b.map(|b| b.within_zfls_range),
+                    p_body: leaf.p_body.clone(),
+                    p_local_m: leaf.p_local_m,
+                    q_body: leaf.q_body.clone(),
+                    q_local_m: leaf.q_local_m,
+                });
+            }
+            continue;
+        }
+        let (a, bpt) = geo.springs[i];
+        let length = ((bpt[0] - a[0]).powi(2) + (bpt[1] - a[1]).powi(2)).sqrt();
+        let k = design.get(Param::K(j));
+        let sb = project.spring_bands.iter().find(|b| b.spring == j);
+        let check = checks.iter().find(|c| c.spring == j);
+        let m = sb.and_then(|sb| material(&sb.material));
+        let l0 = m.map(|m| m.geometry.length0_m);
+        let zk = m.and_then(|m| m.result.as_ref()).and_then(|r| r.zfls.as_ref()).map(|z| z.zfls_k);
+        springs.push(BomSpring {
+            spring: j,
+            leaf: 1,
+            material: sb.map(|s| s.material.clone()),
+            bands: sb.map(|s| s.bands),
+            bands_exact: zk.map(|z| k / z),
+            bands_k_n_per_m: sb.zip(zk).map(|(s, z)| f64::from(s.bands) * z),
+            k_n_per_m: k,
+            unloaded_length_m: l0,
+            mount_length_m: length + sb.map_or(0.0, |s| s.mount_offset_m),
+            length_range_m: check.map_or([length, length], |c| c.length_range_m),
+            stretch_range: check.zip(l0).map(|(c, l0)| [c.band_length_range_m[0] / l0, c.band_length_range_m[1] / l0]),
+            in_range: check.map(|c| c.within_zfls_range),
+            p_body: format!("link {}", s.from),
+            p_local_m: [design.get(Param::Ax(j)), design.get(Param::Ay(j)), 0.0],
+            q_body: format!("link {}", s.to),
+            q_local_m: [design.get(Param::Bx(j)), design.get(Param::By(j)), 0.0],
+        });
+    }
+    let parts = parts
+        .iter()
+        .map(|p| BomPart {
+            spring: p.spring,
+            body: p.body.clone(),
+            kind: p.kind.clone(),
+            shape: p.shape.clone(),
+            holes: p.holes_mm.len(),
+        })
+        .collect();
+    let bom = Bom { springs, parts };
+    crate::finite::check(&bom, "cut list")?;
+    Ok(bom)
+}
+
+/// The cut list of `project` (its subdivisions checked at the reference pose).
+pub fn bom(project: &Project) -> Result<Bom> {
+    let design = project.design()?;
+    let phi = super::drawing_pose(project, &design, None)?;
+    let pose = crate::linkage::pose::pose_from_joint_angles(&phi);
+    let reports = super::subdivision_reports(project, &design, &pose)?;
+    let sheet = super::sheet_with(project, &design, &phi, &reports, "")?;
+    bom_with(project, &reports, &sheet.parts)
+}
+
+/// A CSV cell: quoted where it holds a comma, a quote or a line break.
+fn cell(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s.to_string() }
+}
+
+/// The cut list's springs as CSV (one header row; SI units in the column names; empty cells
+/// where a spring has no bands).
+pub fn to_csv(bom: &Bom) -> String {
+    let mut out = String::from(
+        "spring,leaf,material,bands,bands_exact,bands_k_n_per_m,k_n_per_m,unloaded_length_m,mount_length_m,length_min_m,length_max_m,stretch_min,stretch_max,in_range,p_body,p_x_m,p_y_m,p_z_m,q_body,q_x_m,q_y_m,q_z_m\n",
+    );
+    let o = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
+    for s in &bom.springs {
+        let row = [
+            s.spring.to_string(),
+            s.leaf.to_string(),
+            cell(s.material.as_deref().unwrap_or("")),
+            s.bands.map_or(String::new(), |b| b.to_string()),
+            o(s.bands_exact),
+            o(s.bands_k_n_per_m),
+            format!("{}", s.k_n_per_m),
+            o(s.unloaded_length_m),
+            format!("{}", s.mount_length_m),
+            format!("{}", s.length_range_m[0]),
+            format!("{}", s.length_range_m[1]),
+            o(s.stretch_range.map(|r| r[0])),
+            o(s.stretch_range.map(|r| r[1])),
+            s.in_range.map_or(String::new(), |b| b.to_string()),
+            cell(&s.p_body),
+            format!("{}", s.p_local_m[0]),
+            format!("{}", s.p_local_m[1]),
+            format!("{}", s.p_local_m[2]),
+            cell(&s.q_body),
+            format!("{}", s.q_local_m[0]),
+            format!("{}", s.q_local_m[1]),
+            format!("{}", s.q_local_m[2]),
+        ];
+        out.push_str(&row.join(","));
+        out.push('\n');
+    }
+    out
+}

@@ -1,0 +1,241 @@
+//! A small SVG plot writer for the report: line, dashed and point series over linear axes with
+//! round-number ticks, axis labels and a legend. It draws the same plain data the workbench's
+//! plots draw (energy sweeps, band plots, rig comparisons), so the two cannot disagree.
+
+use std::fmt::Write;
+
+use super::svg::n;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    Line,
+    Dashed,
+    Points,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    pub name: String,
+    pub points: Vec<[f64; 2]>,
+    pub style: Style,
+    pub colour: &'static str,
+}
+
+impl Series {
+    pub fn new(name: &str, points: Vec<[f64; 2]>, style: Style, colour: &'static str) -> Series {
+        Series { name: name.to_string(), points, style, colour }
+    }
+}
+
+/// A plot: its series and labels; the axes fit the finite points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plot {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+    /// A shaded band of x (e.g. a range), drawn behind the series.
+    pub x_band: Option<[f64; 2]>,
+}
+
+/// The colours the report's plots use.
+pub const BLUE: &str = "#1f77b4";
+pub const ORANGE: &str = "#ff7f0e";
+pub const GREEN: &str = "#2ca02c";
+pub const RED: &str = "#d62728";
+pub const PURPLE: &str = "#9467bd";
+pub const GREY: &str = "#7f7f7f";
+
+const W: f64 = 640.0;
+const H: f64 = 300.0;
+const LEFT: f64 = 64.0;
+const RIGHT: f64 = 16.0;
+const TOP: f64 = 28.0;
+const BOTTOM: f64 = 44.0;
+
+/// Round-number ticks covering [lo, hi]: steps of 1, 2 or 5 × 10^k, about five of them.
+pub fn ticks(lo: f64, hi: f64) -> Vec<f64> {
+    if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
+        return Vec::new();
+    }
+    let raw = (hi - lo) / 5.0;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw).unwrap_or(10.0 * mag);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last).map(|i| i as f64 * step).collect()
+}
+
+fn range(values: impl Iterator<Item = f64>) -> [f64; 2] {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return [0.0, 1.0];
+    }
+    if hi - lo <= 1e-12 * (1.0 + lo.abs().max(hi.abs())) {
+        let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+        return [lo - d, hi + d];
+    }
+    let pad = 0.04 * (hi - lo);
+    [lo - pad, hi + pad]
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// A tick's label: as few digits as tell the ticks apart.
+fn label(v: f64, step: f64) -> String {
+    if v.abs() <= 1e-9 * step.abs() {
+        return "0".into();
+    }
+    if v.abs() >= 1e5 || step.abs() < 1e-3 {
+        return format!("{v:.1e}");
+    }
+    let digits = if step > 0.0 { (-step.log10().floor()).max(0.0) as usize } else { 0 };
+    format!("{:.*}", digits, v + 0.0)
+}
+
+impl Plot {
+    pub fn new(title: &str, x_label: &str, y_label: &str) -> Plot {
+        Plot { title: title.into(), x_label: x_label.into(), y_label: y_label.into(), series: Vec::new(), x_band: None }
+    }
+
+    pub fn with(mut self, s: Series) -> Plot {
+        self.series.push(s);
+        self
+    }
+
+    /// The plot as an `<svg>` element (pixels; it scales with its container).
+    pub fn to_svg(&self) -> String {
+        let pts = || self.series.iter().flat_map(|s| s.points.iter());
+        let xr = range(pts().map(|p| p[0]).chain(self.x_band.into_iter().flatten()));
+        let yr = range(pts().map(|p| p[1]));
+        let (pw, ph) = (W - LEFT - RIGHT, H - TOP - BOTTOM);
+        let sx = |x: f64| LEFT + (x - xr[0]) / (xr[1] - xr[0]) * pw;
+        let sy = |y: f64| TOP + ph - (y - yr[0]) / (yr[1] - yr[0]) * ph;
+        let mut s = String::new();
+        let _ = write!(
+            s,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" class="plot" viewBox="0 0 {W} {H}" role="img" aria-label="{}">"#,
+            esc(&self.title)
+        );
+        let _ = write!(s, r#"<rect x="0" y="0" width="{W}" height="{H}" fill="white"/>"#);
+        let _ = write!(s, r#"<text x="{}" y="18" font-size="13" font-weight="bold">{}</text>"#, LEFT, esc(&self.title));
+        if let Some([a, b]) = self.x_band {
+            let _ = write!(
+                s,
+                r##"<rect x="{}" y="{TOP}" width="{}" height="{ph}" fill="#2ca02c" fill-opacity="0.12"/>"##,
+                n(sx(a.max(xr[0]))),
+                n((sx(b.min(xr[1])) - sx(a.max(xr[0]))).max(0.0))
+            );
+        }
+        let xt = ticks(xr[0], xr[1]);
+        let yt = ticks(yr[0], yr[1]);
+        let step = |t: &[f64]| if t.len() > 1 { t[1] - t[0] } else { 1.0 };
+        for t in &xt {
+            let x = n(sx(*t));
+            let _ = write!(s, r##"<line x1="{x}" y1="{TOP}" x2="{x}" y2="{}" stroke="#e3e3e3"/>"##, TOP + ph);
+            let _ = write!(
+                s,
+                r#"<text x="{x}" y="{}" font-size="11" text-anchor="middle">{}</text>"#,
+                TOP + ph + 15.0,
+                label(*t, step(&xt))
+            );
+        }
+        for t in &yt {
+            let y = n(sy(*t));
+            let _ = write!(s, r##"<line x1="{LEFT}" y1="{y}" x2="{}" y2="{y}" stroke="#e3e3e3"/>"##, LEFT + pw);
+            let _ = write!(
+                s,
+                r#"<text x="{}" y="{y}" font-size="11" text-anchor="end" dy="4">{}</text>"#,
+                LEFT - 5.0,
+                label(*t, step(&yt))
+            );
+        }
+        if yr[0] < 0.0 && yr[1] > 0.0 {
+            let y = n(sy(0.0));
+            let _ = write!(s, r##"<line x1="{LEFT}" y1="{y}" x2="{}" y2="{y}" stroke="#999"/>"##, LEFT + pw);
+        }
+        let _ = write!(s, r##"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="#555"/>"##);
+        let _ = write!(
+            s,
+            r#"<text x="{}" y="{}" font-size="12" text-anchor="middle">{}</text>"#,
+            LEFT + pw / 2.0,
+            H - 8.0,
+            esc(&self.x_label)
+        );
+        let _ = write!(
+            s,
+            r#"<text x="14" y="{}" font-size="12" text-anchor="middle" transform="rotate(-90 14 {})">{}</text>"#,
+            TOP + ph / 2.0,
+            TOP + ph / 2.0,
+            esc(&self.y_label)
+        );
+        for se in &self.series {
+            let finite: Vec<&[f64; 2]> = se.points.iter().filter(|p| p[0].is_finite() && p[1].is_finite()).collect();
+            match se.style {
+                Style::Points => {
+                    for p in finite {
+                        let _ = write!(
+                            s,
+                            r#"<circle cx="{}" cy="{}" r="2.2" fill="{}"/>"#,
+                            n(sx(p[0])),
+                            n(sy(p[1])),
+                            se.colour
+                        );
+                    }
+                }
+                Style::Line | Style::Dashed => {
+                    if finite.len() < 2 {
+                        continue;
+                    }
+                    let d: Vec<String> = finite.iter().map(|p| format!("{},{}", n(sx(p[0])), n(sy(p[1])))).collect();
+                    let dash = if se.style == Style::Dashed { r#" stroke-dasharray="6 4""# } else { "" };
+                    let _ = write!(
+                        s,
+                        r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="1.6"{dash}/>"#,
+                        d.join(" "),
+                        se.colour
+                    );
+                }
+            }
+        }
+        // Legend, top right inside the frame, on a white ground.
+        if !self.series.is_empty() {
+            let _ = write!(
+                s,
+                r##"<rect x="{}" y="{}" width="146" height="{}" fill="white" fill-opacity="0.85" stroke="#ccc"/>"##,
+                LEFT + pw - 154.0,
+                TOP + 3.0,
+                15.0 * self.series.len() as f64 + 4.0
+            );
+        }
+        for (i, se) in self.series.iter().enumerate() {
+            let y = TOP + 14.0 + 15.0 * i as f64;
+            let x = LEFT + pw - 150.0;
+            match se.style {
+                Style::Points => {
+                    let _ = write!(s, r#"<circle cx="{}" cy="{}" r="3" fill="{}"/>"#, x + 9.0, y - 4.0, se.colour);
+                }
+                _ => {
+                    let dash = if se.style == Style::Dashed { r#" stroke-dasharray="6 4""# } else { "" };
+                    let _ = write!(
+                        s,
+                        r#"<line x1="{x}" y1="{}" x2="{}" y2="{}" stroke="{}" stroke-width="2"{dash}/>"#,
+                        y - 4.0,
+                        x + 18.0,
+                        y - 4.0,
+                        se.colour
+                    );
+                }
+            }
+            let _ = write!(s, r#"<text x="{}" y="{y}" font-size="11">{}</text>"#, x + 24.0, esc(&se.name));
+        }
+        s.push_str("</svg>");
+        s
+    }
+}

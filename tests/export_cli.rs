@@ -1,0 +1,209 @@
+//! The contracts of `poise export`, `poise bom` and `poise report` (issue 16), and the report in
+//! a real browser: headless Chromium loads it, its DOM has every section, it prints to a PDF and
+//! its screenshot is not blank.
+
+#![allow(clippy::unwrap_used, clippy::panic)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn poise(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_poise")).args(args).output().expect("poise runs")
+}
+
+fn ok(out: &std::process::Output) -> serde_json::Value {
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout)
+        .unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(&out.stdout)))
+}
+
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("poise-export-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+fn rig() -> String {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv").display().to_string()
+}
+
+#[test]
+fn export_writes_svg_dxf_and_part_sheets() {
+    let (svg, dxf, parts) = (temp("arm.svg"), temp("arm.dxf"), temp("parts"));
+    let v = ok(&poise(&[
+        "export",
+        "--example",
+        "arm-support",
+        "--svg",
+        svg.to_str().unwrap(),
+        "--dxf",
+        dxf.to_str().unwrap(),
+        "--parts",
+        parts.to_str().unwrap(),
+        "--json",
+    ]));
+    assert_eq!(v["physical_springs"], 8);
+    assert_eq!(v["parts"], 2);
+    assert_eq!(v["written"].as_array().unwrap().len(), 4);
+    assert_eq!(v["pose_deg"], serde_json::json!([0.0, 90.0]));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("viewBox") && text.contains("mm\""));
+    let d = dxf::Drawing::load_file(&dxf).unwrap();
+    assert!(d.entities().count() > 50);
+    assert_eq!(std::fs::read_dir(&parts).unwrap().count(), 2);
+    // Another pose.
+    let v = ok(&poise(&[
+        "export",
+        "--example",
+        "arm-support",
+        "--svg",
+        svg.to_str().unwrap(),
+        "--pose",
+        "20,60",
+        "--json",
+    ]));
+    let pose: Vec<f64> = v["pose_deg"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    assert!((pose[0] - 20.0).abs() < 1e-9 && (pose[1] - 60.0).abs() < 1e-9, "{pose:?}");
+    for (args, says) in [
+        (vec!["export", "--example", "arm-support"], "name what to write"),
+        (
+            vec!["export", "--example", "arm-support", "--svg", "x.svg", "--pose", "10"],
+            "1 angles for a linkage with 2 joints",
+        ),
+        (vec!["export", "--example", "arm-support", "--svg", "x.svg", "--pose", "a,b"], "not an angle"),
+        (
+            vec!["export", "--example", "arm-support", "--svg", "/nonexistent-dir/x.svg"],
+            "writing /nonexistent-dir/x.svg",
+        ),
+    ] {
+        let out = poise(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn bom_json_and_csv_contract() {
+    let v = ok(&poise(&["bom", "--example", "arm-support", "--json"]));
+    let springs = v["springs"].as_array().unwrap();
+    assert_eq!(springs.len(), 8);
+    for s in springs {
+        for f in [
+            "spring",
+            "leaf",
+            "material",
+            "bands",
+            "k_n_per_m",
+            "unloaded_length_m",
+            "mount_length_m",
+            "stretch_range",
+            "in_range",
+            "p_body",
+            "p_local_m",
+            "q_body",
+            "q_local_m",
+        ] {
+            assert!(s.get(f).is_some(), "field {f} in {s}");
+        }
+        assert!(s["k_n_per_m"].as_f64().unwrap() > 0.0 && s["mount_length_m"].as_f64().unwrap() > 0.0);
+    }
+    let parts = v["parts"].as_array().unwrap();
+    assert_eq!(parts.len(), 2);
+    for p in parts {
+        assert!(p["body"].is_string() && p["kind"].is_string() && p["holes"].as_u64().unwrap() >= 1);
+    }
+    let out = poise(&["bom", "--example", "arm-support", "--csv"]);
+    assert!(out.status.success());
+    let csv = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(csv.lines().count(), 9);
+    assert!(csv.lines().nth(1).unwrap().starts_with("1,1,,"));
+    let text = String::from_utf8(poise(&["bom", "--example", "arm-support"]).stdout).unwrap();
+    assert!(text.contains("Cut list: 8 physical springs, 2 parts") && !text.contains("-0.0"), "{text}");
+}
+
+const FLAGS: [&str; 8] = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+];
+
+fn chromium() -> PathBuf {
+    for c in ["/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/bin/google-chrome"] {
+        if Path::new(c).exists() {
+            return PathBuf::from(c);
+        }
+    }
+    panic!("the report's browser test needs Chromium (Debian package `chromium`; tests/run installs it)");
+}
+
+fn browse(args: &[String]) -> std::process::Output {
+    let profile = temp(&format!("chromium-profile-{}", args.len()));
+    let mut c = Command::new(chromium());
+    c.args(FLAGS).arg(format!("--user-data-dir={}", profile.display())).args(args);
+    c.output().expect("chromium runs")
+}
+
+/// `poise report` with the rig comparison, an identification and a tolerance analysis: the file
+/// is self-contained (no external references), and in headless Chromium its DOM has every
+/// section's heading, it prints to an A4 PDF, and its screenshot has content (kept at
+/// `$TMPDIR/poise-export-cli-PID/report.png` to look at).
+#[test]
+fn the_report_renders_in_a_real_browser() {
+    let html = temp("report.html");
+    let v = ok(&poise(&[
+        "report",
+        "--example",
+        "arm-support",
+        "--rig",
+        &rig(),
+        "--identify",
+        "d,k",
+        "--tolerances",
+        "k1=5%,ax1=0.001",
+        "--out",
+        html.to_str().unwrap(),
+        "--json",
+    ]));
+    let sections: Vec<&str> = v["sections"].as_array().unwrap().iter().map(|s| s.as_str().unwrap()).collect();
+    assert_eq!(sections, poise_core::export::report::SECTIONS.to_vec());
+    let text = std::fs::read_to_string(&html).unwrap();
+    for external in ["<script", "<link", "src=\"http", "href=\"http", "url(http", "@import"] {
+        assert!(!text.contains(external), "the report refers outside itself: {external}");
+    }
+    assert!(text.matches("<svg").count() >= 8, "figures inline as SVG");
+    let url = format!("file://{}", html.display());
+    let dom = browse(&["--dump-dom".into(), url.clone()]);
+    let dom = String::from_utf8_lossy(&dom.stdout);
+    for s in poise_core::export::report::SECTIONS {
+        assert!(dom.contains(&format!("<h2>{s}</h2>")), "the rendered DOM lacks the section {s}");
+    }
+    let pdf = temp("report.pdf");
+    let out = browse(&[format!("--print-to-pdf={}", pdf.display()), "--no-pdf-header-footer".into(), url.clone()]);
+    let bytes =
+        std::fs::read(&pdf).unwrap_or_else(|e| panic!("no PDF ({e}): {}", String::from_utf8_lossy(&out.stderr)));
+    assert!(bytes.starts_with(b"%PDF") && bytes.len() > 20_000, "{} bytes", bytes.len());
+    // A4 pages: every MediaBox is 595 × 842 points (210 × 297 mm), to a point.
+    let pdf_text = String::from_utf8_lossy(&bytes);
+    let boxes: Vec<Vec<f64>> = pdf_text
+        .split("/MediaBox [")
+        .skip(1)
+        .map(|r| r.split(']').next().unwrap().split_whitespace().map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert!(boxes.len() >= 2, "several pages: {boxes:?}");
+    for b in &boxes {
+        assert!((b[2] - 595.0).abs() < 1.0 && (b[3] - 842.0).abs() < 1.0, "A4 pages: {b:?}");
+    }
+    let png = temp("report.png");
+    let out = browse(&[format!("--screenshot={}", png.display()), "--window-size=1000,1400".into(), url]);
+    let img = image::open(&png)
+        .unwrap_or_else(|e| panic!("no screenshot ({e}): {}", String::from_utf8_lossy(&out.stderr)))
+        .to_rgb8();
+    let inked = img.pixels().filter(|p| p.0.iter().any(|c| *c < 200)).count();
+    assert!(inked * 50 > (img.width() * img.height()) as usize, "the page is blank ({inked} inked pixels)");
+}
