@@ -1,12 +1,15 @@
 //! The command line: `poise solve | equations | energy | examples | relations | grow | locus |
-//! fit-band |
-//! arm | ideal | compare | subdivide | render`, one file per family.
+//! fit-band | arm | ideal | compare | identify | subdivide | optimise | tolerance | payload |
+//! export | bom | report | render`, one file per family.
 //!
 //! - [`design`]: `solve`, `equations`, `energy`, `examples`, `relations`, `grow`, `locus` — a linkage from flags (`--springs`,
 //!   `--links`, `--set`), a project file (positional) or a bundled example (`--example`).
 //! - [`bands`]: `fit-band` — a band characterised from a tensile-test export.
-//! - [`arm`]: `arm`, `ideal`, `compare` — the arm support, its rig's ideal lines and measurements.
+//! - [`arm`]: `arm`, `ideal`, `compare`, `identify` — the arm support, its rig's ideal lines and
+//!   measurements, and the prototype identified from them.
 //! - [`subdivide`]: `subdivide` — a virtual spring split into physical ones, verified.
+//! - [`robust`]: `optimise`, `tolerance`, `payload` — designs that survive reality.
+//! - [`export`]: `export`, `bom`, `report` — the 1:1 drawings, the cut list, the design report.
 //! - [`render`]: `render` — the workbench drawn offscreen into a PNG.
 //!
 //! Each subcommand is a `#[derive(Args)]` struct whose closed sets of names are `ValueEnum`s
