@@ -432,6 +432,9 @@ pub struct IdentifyOutput {
     identified: poise_core::arm::identify::Identified,
     #[serde(skip_serializing_if = "Option::is_none")]
     written: Option<String>,
+    /// The identified parameters a project file has no field for (named in the text).
+    #[serde(skip)]
+    not_written: Vec<String>,
 }
 
 impl Report for IdentifyOutput {
@@ -491,26 +494,11 @@ impl Report for IdentifyOutput {
         }
         if let Some(w) = &self.written {
             say!("  written to {w}");
-            let unsaved: Vec<&str> = r
-                .parameters
-                .keys()
-                .map(String::as_str)
-                .filter(|n| {
-                    n.starts_with("band_scale")
-                        || n.starts_with("shift")
-                        || poise_core::arm::identify::Target::parse(n)
-                            .is_ok_and(|t| matches!(t, poise_core::arm::identify::Target::Linkage(_)))
-                })
-                .collect();
-            if !unsaved.is_empty() {
-                say!("  ({}: not a field of the arm's project, not written)", unsaved.join(", "));
+            if !self.not_written.is_empty() {
+                say!("  ({}: not a field of the arm's project, not written)", self.not_written.join(", "));
             }
         }
     }
-}
-
-fn spring_word(j: usize) -> &'static str {
-    if j == 1 { "top" } else { "bottom" }
 }
 
 impl IdentifyArgs {
@@ -536,20 +524,18 @@ impl IdentifyArgs {
                     spec.parameters = identified.arm.by_name();
                     spec.rig = Some(identified.rig);
                 }
-                // The identified mount offsets are the project's; a band-law scale or an
-                // attachment's shift has no field there (the text report says so).
-                for sb in &mut proj.spring_bands {
-                    if let Some(e) = identified.parameters.get(&format!("mount_offset_{}", spring_word(sb.spring))) {
-                        sb.mount_offset_m = e.value.unwrap_or(e.fitted);
-                    }
-                }
+                // The identified mount offsets are the project's; what has no field there the
+                // text report names.
+                identified.write_mount_offsets(&mut proj.spring_bands);
                 proj.name = format!("{} (identified from {})", proj.name, self.rig.display());
                 proj.save(path)?;
                 Some(path.display().to_string())
             }
             None => None,
         };
-        print_report(&IdentifyOutput { convention, identified, written }, self.json)?;
+        let mut not_written: Vec<String> = targets.iter().filter(|t| !t.is_project_field()).map(|t| t.name()).collect();
+        not_written.sort();
+        print_report(&IdentifyOutput { convention, identified, written, not_written }, self.json)?;
         Ok(0)
     }
 }

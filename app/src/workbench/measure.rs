@@ -143,12 +143,7 @@ impl Workbench {
         spec.rig = Some(r.rig);
         // Identified mount offsets are the prototype's too.
         let mut bands = self.doc.spring_bands().to_vec();
-        for sb in &mut bands {
-            let name = format!("mount_offset_{}", if sb.spring == 1 { "top" } else { "bottom" });
-            if let Some(x) = r.parameters.get(&name).and_then(|e| e.value) {
-                sb.mount_offset_m = x;
-            }
-        }
+        r.write_mount_offsets(&mut bands);
         self.apply_arm_and_bands("apply the identified prototype's adjustment", &spec, arm, bands);
         self.info(format!("The prototype as identified, re-balanced: d {dd:+.2} mm, b {db:+.2} mm (one undo step)"));
     }

@@ -107,7 +107,8 @@ impl Built {
     }
 }
 
-fn spring_name(j: usize) -> &'static str {
+/// The arm's spring `j` in words: 1 is the top spring, 2 the bottom one.
+pub fn spring_name(j: usize) -> &'static str {
     if j == 1 { "top" } else { "bottom" }
 }
 
@@ -155,6 +156,13 @@ impl Target {
             Target::MountOffset(j) => format!("mount_offset_{}", spring_name(j)),
             Target::Linkage(p) => p.to_string(),
         }
+    }
+
+    /// Whether a project file has a field for it (the arm's parameters, the rig and the mount
+    /// offsets do; a band-law scale, an attachment's shift or a linkage parameter set apart from
+    /// the arm's do not).
+    pub fn is_project_field(self) -> bool {
+        !matches!(self, Target::Shift(_) | Target::BandScale(_) | Target::Linkage(_))
     }
 
     fn get(self, b: &Built) -> Result<f64> {
@@ -522,6 +530,18 @@ impl Problem<'_> {
             }
         }
         Ok((DVector::from_vec(r), j))
+    }
+}
+
+impl Identified {
+    /// Puts the identified mount offsets into the project's banded springs (the fit's values, as
+    /// `arm` holds them).
+    pub fn write_mount_offsets(&self, bands: &mut [SpringBands]) {
+        for sb in bands {
+            if let Some(e) = self.parameters.get(&Target::MountOffset(sb.spring).name()) {
+                sb.mount_offset_m = e.fitted;
+            }
+        }
     }
 }
 

@@ -11,7 +11,6 @@
 
 use serde::Serialize;
 
-use super::Part;
 use crate::bands::material::check_bands_in;
 use crate::error::Result;
 use crate::io::project::Project;
@@ -70,9 +69,9 @@ fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
-/// The cut list of `project`, its subdivisions' reports taken at the reference pose
-/// (`reports`, from [`super::subdivision_reports`]) and the parts to cut (from the sheet).
-pub fn bom_with(project: &Project, reports: &[SubdivisionReport], parts: &[Part]) -> Result<Bom> {
+/// The cut list of `project` from its subdivisions' reports taken at the reference pose
+/// (`reports`, from [`super::subdivision_reports`]: the mount lengths are the lengths there).
+pub fn bom_with(project: &Project, reports: &[SubdivisionReport]) -> Result<Bom> {
     let design = project.design()?;
     let ws = project.workspace.clone().unwrap_or_default();
     let joints = design.linkage().links() - 1;
@@ -139,7 +138,7 @@ pub fn bom_with(project: &Project, reports: &[SubdivisionReport], parts: &[Part]
             q_local_m: [design.get(Param::Bx(j)), design.get(Param::By(j)), 0.0],
         });
     }
-    let parts = parts
+    let parts = super::parts_of(reports)
         .iter()
         .map(|p| BomPart {
             spring: p.spring,
@@ -160,8 +159,7 @@ pub fn bom(project: &Project) -> Result<Bom> {
     let phi = super::drawing_pose(project, &design, None)?;
     let pose = crate::linkage::pose::pose_from_joint_angles(&phi);
     let reports = super::subdivision_reports(project, &design, &pose)?;
-    let sheet = super::sheet_with(project, &design, &phi, &reports, "")?;
-    bom_with(project, &reports, &sheet.parts)
+    bom_with(project, &reports)
 }
 
 /// A CSV cell: quoted where it holds a comma, a quote or a line break.

@@ -116,6 +116,11 @@ pub const HOLE_DIAMETER_MM: f64 = 4.5;
 /// Material left around a hole's centre on a part (mm).
 pub const PART_MARGIN_MM: f64 = 8.0;
 
+/// Text escaped for XML and HTML (element text and attribute values).
+pub(crate) fn esc(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
 fn mm2(p: [f64; 2]) -> [f64; 2] {
     [p[0] * 1e3, p[1] * 1e3]
 }
@@ -207,7 +212,6 @@ pub fn sheet_with(
         })
         .collect();
     let mut physical = Vec::new();
-    let mut parts = Vec::new();
     for r in reports {
         for (i, l) in r.leaves.iter().enumerate() {
             let label = format!("{}.{}", r.spring, i + 1);
@@ -227,23 +231,6 @@ pub fn sheet_with(
                 },
                 k_n_per_m: l.k_n_per_m,
                 subdivided: false,
-            });
-        }
-        for p in &r.parts {
-            // Holes on a link (one, or a row) need no part; rings, plates and floating parts do.
-            if p.kind != "floating" && (p.shape == "point" || p.shape == "link") {
-                continue;
-            }
-            let holes = flatten(&p.points_local_m);
-            let outline = outline(&p.shape, &holes);
-            parts.push(Part {
-                spring: r.spring,
-                body: p.body.clone(),
-                kind: p.kind.clone(),
-                shape: p.shape.clone(),
-                holes_mm: holes,
-                hole_diameter_mm: HOLE_DIAMETER_MM,
-                outline,
             });
         }
     }
@@ -268,10 +255,35 @@ pub fn sheet_with(
         springs,
         physical,
         limbs,
-        parts,
+        parts: parts_of(reports),
     };
     crate::finite::check(&sheet, "drawing")?;
     Ok(sheet)
+}
+
+/// The rigid parts to cut of the subdivisions in `reports` (they do not depend on the pose):
+/// holes on a link (one, or a row) need no part; rings, plates and floating parts do.
+pub fn parts_of(reports: &[SubdivisionReport]) -> Vec<Part> {
+    let mut parts = Vec::new();
+    for r in reports {
+        for p in &r.parts {
+            if p.kind != "floating" && (p.shape == "point" || p.shape == "link") {
+                continue;
+            }
+            let holes = flatten(&p.points_local_m);
+            let outline = outline(&p.shape, &holes);
+            parts.push(Part {
+                spring: r.spring,
+                body: p.body.clone(),
+                kind: p.kind.clone(),
+                shape: p.shape.clone(),
+                holes_mm: holes,
+                hole_diameter_mm: HOLE_DIAMETER_MM,
+                outline,
+            });
+        }
+    }
+    parts
 }
 
 /// A part's holes (m, 3D in its body's coordinates) laid flat in mm: coordinates along the

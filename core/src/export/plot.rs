@@ -4,6 +4,7 @@
 
 use std::fmt::Write;
 
+use super::esc;
 use super::svg::n;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -81,10 +82,6 @@ fn range(values: impl Iterator<Item = f64>) -> [f64; 2] {
     }
     let pad = 0.04 * (hi - lo);
     [lo - pad, hi + pad]
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
 /// A tick's label: as few digits as tell the ticks apart.

@@ -7,6 +7,7 @@
 use std::fmt::Write;
 
 use super::bom::Bom;
+use super::esc;
 use super::plot::{BLUE, GREEN, GREY, ORANGE, PURPLE, Plot, RED, Series, Style};
 use crate::arm::identify::Identified;
 use crate::arm::rig::{SetComparison, Site};
@@ -71,10 +72,6 @@ figcaption { font-size: 9pt; color: #555; }
 }
 "#;
 
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
-}
-
 /// A number with 4 significant digits (plain where it reads well).
 fn num(x: f64) -> String {
     if !x.is_finite() {
@@ -135,7 +132,12 @@ pub fn report(project: &Project, inputs: &ReportInputs) -> Result<String> {
     let pose = crate::linkage::pose::pose_from_joint_angles(&phi);
     let reports = super::subdivision_reports(project, &design, &pose)?;
     let sheet = super::sheet_with(project, &design, &phi, &reports, &inputs.date)?;
-    let bom: Bom = super::bom::bom(project)?;
+    // The cut list is of the reference pose: the drawing's reports serve when it is drawn there.
+    let bom: Bom = if phi == super::drawing_pose(project, &design, None)? {
+        super::bom::bom_with(project, &reports)?
+    } else {
+        super::bom::bom(project)?
+    };
     let unknowns = project.unknowns()?;
     let title = if project.name.is_empty() { "Poise design".to_string() } else { project.name.clone() };
 
