@@ -235,6 +235,41 @@ fn shared(name: &str) -> String {
     shared_data::shared_data(&format!("vhb4910/{name}")).display().to_string()
 }
 
+/// A parameter the record does not determine (standard error above its value) is flagged with
+/// the parameters it trades off against, and the simpler model is named by Akaike's criterion
+/// with the rule (issue 21 §3); a well-determined fit has every parameter determined.
+#[test]
+fn fit_band_flags_parameters_the_record_does_not_determine() {
+    let f = shared("relaxation_stretch2.0.csv");
+    let v = json_of(&poise(&["fit-band", &f, "--length0", "0.080", "--area", "1e-5", "--model", "ogden3", "--json"]));
+    let (values, errors) = (v["parameters"].as_object().unwrap(), v["std_errors"].as_object().unwrap());
+    for (k, d) in v["determined"].as_object().unwrap() {
+        let (x, se) = (values[k].as_f64().unwrap(), errors[k].as_f64());
+        assert_eq!(d.as_bool().unwrap(), se.is_some_and(|se| se <= x.abs()), "{k}: {x} ± {se:?}");
+    }
+    assert_eq!(v["determined"]["mu1"], false);
+    let nd = v["not_determined"].as_array().unwrap();
+    let mu1 = nd.iter().find(|u| u["parameter"] == "mu1").unwrap();
+    assert!(!mu1["correlated_with"].as_array().unwrap().is_empty(), "{mu1}");
+    let s = &v["suggestion"];
+    assert!(s["model"].is_string() && s["rule"].as_str().unwrap().contains("Akaike"), "{s}");
+    assert!(s["parameters"].as_u64().unwrap() < 6);
+    // It fits as well exactly when its AIC is within 2 of the fitted model's.
+    let as_well = s["aic"].as_f64().unwrap() <= s["fitted_aic"].as_f64().unwrap() + 2.0;
+    assert_eq!(s["fits_as_well"], as_well);
+    let g = json_of(&poise(&[
+        "fit-band",
+        &shared("loading-unloading_rate0.01_stretch3.0.csv"),
+        "--length0",
+        "0.080",
+        "--area",
+        "1e-5",
+        "--json",
+    ]));
+    assert!(g["not_determined"].as_array().unwrap().is_empty());
+    assert!(g["suggestion"].is_null());
+}
+
 #[test]
 fn fit_band_json_contract_on_the_real_export() {
     let f = shared("loading-unloading_rate0.01_stretch3.0.csv");
@@ -313,7 +348,7 @@ fn arm_json_contract() {
     assert!((v["solution"]["m2"].as_f64().unwrap() - m2).abs() < 1e-9);
     assert!(v["balance_error"]["upper"].as_f64().unwrap().abs() < 1e-9);
     assert!(v["balance_error"]["lower"].as_f64().unwrap().abs() < 1e-9);
-    assert_eq!(v["linkage"]["balanced"], true);
+    assert_eq!(v["linkage"]["verification"]["balanced"], true);
     assert!(v["linkage"]["note"].is_null());
     assert_eq!(v["parameters"]["k"], 480.0);
     // α ≠ 0: still balanced in the plane, and the output says so.
@@ -328,7 +363,7 @@ fn arm_json_contract() {
         "--as-linkage",
         "--json",
     ]));
-    assert_eq!(v["linkage"]["balanced"], true);
+    assert_eq!(v["linkage"]["verification"]["balanced"], true);
     assert!(v["linkage"]["note"].as_str().unwrap().contains("out of the plane"));
     // Adjustments for a heavier arm.
     let v = json_of(&poise(&["arm", "--set", REFERENCE_ARM, "--solve", "m1,m2", "--masses", "1.2,1.3", "--json"]));

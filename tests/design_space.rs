@@ -150,6 +150,36 @@ fn loci_of_a1_and_b1_in_example_2() {
     assert_eq!(b1.dimension, 0);
 }
 
+/// Loci from wherever the point stands (issue 21 §2): from the stored, unsolved example (k1 = 0,
+/// B1 at the origin) A1's locus is still the paper's ray and B1's the eq. 19 point; the start is
+/// moved onto the set first and the locus says where from and where to.
+#[test]
+fn loci_from_the_stored_example_project_the_start_onto_the_set() {
+    use poise_core::linkage::locus::{LocusKind, LocusPoint, locus};
+    let stored = poise_core::examples::example("paper1-ex2-case4").unwrap().design().unwrap();
+    let solved = example2_solved();
+    let (m2, m3, l2, sx2, sy2) = (2.0, 2.0, 0.3, 0.1, -0.1);
+    let dir = [m2 * sy2, m2 * sx2 + m3 * l2];
+    let follow = [Param::K(1), Param::Bx(1), Param::By(1), Param::Bx(2), Param::By(2)];
+    let a1 = locus(&stored, LocusPoint::A(1), &follow, 0.05).unwrap();
+    assert_eq!(a1.kind, LocusKind::Curve, "{:?}", a1.notes);
+    let moved = a1.moved_to_m.expect("A1 at the origin with k1 = 0 is off the set");
+    assert_eq!(a1.given_m, [0.0, 0.1]);
+    assert!((moved[0] * dir[1] - moved[1] * dir[0]).abs() < 1e-7, "moved to {moved:?}, off the ray");
+    assert!(a1.notes.iter().any(|n| n.contains("off the locus")), "{:?}", a1.notes);
+    for p in &a1.points {
+        assert!((p[0] * dir[1] - p[1] * dir[0]).abs() < 1e-7, "{p:?} off the ray");
+    }
+    // B1 with k1, ax1, B2 following: one point, eq. 19's, whatever the start.
+    let follow = [Param::K(1), Param::Ax(1), Param::Bx(2), Param::By(2)];
+    let b1 = locus(&stored, LocusPoint::B(1), &follow, 0.05).unwrap();
+    assert_eq!(b1.kind, LocusKind::Point, "{:?}", b1.notes);
+    let want = [solved.get(Param::Bx(1)), solved.get(Param::By(1))];
+    let got = b1.points[0];
+    assert!((got[0] - want[0]).abs() < 1e-9 && (got[1] - want[1]).abs() < 1e-9, "{got:?} vs eq. 19's {want:?}");
+    assert!(b1.moved_to_m.is_some());
+}
+
 /// Keep-balanced dragging (the tracker behind Alt-drag): a target on the locus is reached, one
 /// off it is projected onto it, a drag across J1 stops where k1 would reach zero; every step is
 /// balanced by the full independent energy check.

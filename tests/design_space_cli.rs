@@ -81,12 +81,12 @@ fn grow_writes_a_balanced_project_that_grows_again() {
     let v = json_of(&out);
     assert_eq!(v["links"], 3);
     assert_eq!(v["springs"], serde_json::json!(["1-3", "1-3"]));
-    assert_eq!(v["balanced"], true);
+    assert_eq!(v["verification"]["balanced"], true);
     assert_eq!(v["parameters"]["L3"], 0.25);
     assert_eq!(v["parameters"]["sy3"], 0.02);
     let v = json_of(&poise(&["grow", first.to_str().unwrap(), "--spring", "1", "--json"]));
     assert_eq!(v["links"], 4);
-    assert_eq!(v["balanced"], true);
+    assert_eq!(v["verification"]["balanced"], true);
     // The project written is balanced on its own.
     let e = json_of(&poise(&["energy", first.to_str().unwrap(), "--json"]));
     assert_eq!(e["balanced"], true);

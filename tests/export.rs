@@ -15,6 +15,11 @@ fn reference() -> Project {
     poise_core::examples::example("arm-support").unwrap()
 }
 
+/// The balanced design of a project (what every export takes).
+fn bal(p: &poise_core::Project) -> poise_core::Balanced {
+    poise_core::Balanced::from_project(p).unwrap()
+}
+
 fn snapshots() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/snapshots")
 }
@@ -104,7 +109,7 @@ fn check_snapshot(pixmap: &resvg::tiny_skia::Pixmap, name: &str) {
 #[test]
 fn the_svg_drawing_is_1_to_1_and_its_attachments_read_back() {
     let p = reference();
-    let sheet = export::sheet(&p, None, "2026-12-15").unwrap();
+    let sheet = export::sheet(&bal(&p), None, "2026-12-15").unwrap();
     let svg = export::svg::to_svg(&sheet);
     let doc = roxmltree::Document::parse(&svg).unwrap();
     let root = doc.root_element();
@@ -168,7 +173,7 @@ fn dxf_of(sheet: &Sheet) -> dxf::Drawing {
 fn the_dxf_reads_back_with_the_project_coordinates() {
     use dxf::entities::EntityType;
     let p = reference();
-    let sheet = export::sheet(&p, None, "2026-12-15").unwrap();
+    let sheet = export::sheet(&bal(&p), None, "2026-12-15").unwrap();
     let d = dxf_of(&sheet);
     assert_eq!(d.header.version, dxf::enums::AcadVersion::R12);
     let layers: Vec<String> = d.layers().map(|l| l.name.clone()).collect();
@@ -256,7 +261,7 @@ fn a_floating_link_is_laid_flat_at_its_true_size() {
     let knot = r.parts.iter().find(|q| q.kind == "floating").unwrap();
     let [a, b] = [knot.points_local_m[0], knot.points_local_m[1]];
     let true_mm = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt() * 1e3;
-    let sheet = export::sheet(&p, None, "").unwrap();
+    let sheet = export::sheet(&bal(&p), None, "").unwrap();
     let part = sheet.parts.iter().find(|q| q.spring == 1).unwrap();
     let [h0, h1] = [part.holes_mm[0], part.holes_mm[1]];
     assert!(((h0[0] - h1[0]).hypot(h0[1] - h1[1]) - true_mm).abs() < 1e-9);
@@ -269,7 +274,7 @@ fn a_floating_link_is_laid_flat_at_its_true_size() {
 #[test]
 fn the_cut_list_matches_the_subdivision_check() {
     let p = reference();
-    let bom = export::bom::bom(&p).unwrap();
+    let bom = export::bom::bom(&bal(&p)).unwrap();
     let design = p.design().unwrap();
     let ws = p.workspace.clone().unwrap();
     let reference = ws.reference_pose(2);
@@ -310,7 +315,7 @@ fn the_cut_list_of_banded_springs_matches_the_band_check() {
     let ws = p.workspace.clone().unwrap();
     p.spring_bands = (1..=2).map(|j| poise_core::robust::size_bands(&d, &ws, j, &m, 0.05).unwrap()).collect();
     p.materials = vec![m.clone()];
-    let bom = export::bom::bom(&p).unwrap();
+    let bom = export::bom::bom(&bal(&p)).unwrap();
     let checks = check_bands_in(&d, &p.materials, &p.spring_bands, &ws).unwrap();
     let zk = m.result.as_ref().unwrap().zfls.as_ref().unwrap().zfls_k;
     assert_eq!(bom.springs.len(), 2);
@@ -333,7 +338,7 @@ fn the_cut_list_of_banded_springs_matches_the_band_check() {
 #[test]
 fn the_drawing_pose_is_chosen_and_checked() {
     let p = reference();
-    let a = export::sheet(&p, Some(&[0.3, 1.2]), "").unwrap();
+    let a = export::sheet(&bal(&p), Some(&[0.3, 1.2]), "").unwrap();
     let expected = expected_attachments(&p, &[0.3, 1.2]);
     for s in a.springs.iter().chain(&a.physical) {
         for att in [&s.p, &s.q] {
@@ -342,9 +347,9 @@ fn the_drawing_pose_is_chosen_and_checked() {
         }
     }
     assert!((a.pose_deg[0] - 0.3f64.to_degrees()).abs() < 1e-9);
-    let e = export::sheet(&p, Some(&[0.3]), "").unwrap_err().to_string();
+    let e = export::sheet(&bal(&p), Some(&[0.3]), "").unwrap_err().to_string();
     assert!(e.contains("1 angles for a linkage with 2 joints"), "{e}");
-    assert!(export::sheet(&p, Some(&[f64::NAN, 0.0]), "").is_err());
+    assert!(export::sheet(&bal(&p), Some(&[f64::NAN, 0.0]), "").is_err());
 }
 
 #[path = "shared_data.rs"]
@@ -361,9 +366,11 @@ fn the_report_draws_a_band_material_and_leaves_out_what_was_not_computed() {
     let path = shared_data::shared_data("vhb4910/loading-unloading_rate0.01_stretch3.0.csv");
     let geometry = BandGeometry { length0_m: 0.08, area_m2: 1e-5, strands: 1 };
     p.materials = vec![Material::from_export("vhb4910", &path, geometry, FitSettings::default()).unwrap()];
-    let html =
-        export::report::report(&p, &export::report::ReportInputs { date: "2026-12-15".into(), ..Default::default() })
-            .unwrap();
+    let html = export::report::report(
+        &bal(&p),
+        &export::report::ReportInputs { date: "2026-12-15".into(), ..Default::default() },
+    )
+    .unwrap();
     for s in export::report::SECTIONS {
         let want = !matches!(s, "Rig comparison" | "Tolerance analysis" | "Identification");
         assert_eq!(html.contains(&format!("<h2>{s}</h2>")), want, "{s}");

@@ -19,7 +19,7 @@ fn banded_arm() -> Scenario {
     let path = shared_data::shared_data("vhb4910/loading-unloading_rate0.01_stretch3.0.csv");
     let geometry = BandGeometry { length0_m: 0.08, area_m2: 1e-5, strands: 1 };
     let m = Material::from_export("vhb4910", &path, geometry, FitSettings::default()).unwrap();
-    let sc = Scenario::from_project(&project).unwrap();
+    let sc = Scenario::from_balanced(&poise_core::Balanced::from_project(&project).unwrap()).unwrap();
     let bands: Vec<SpringBands> =
         (1..=2).map(|j| poise_core::robust::size_bands(&sc.design, &sc.workspace, j, &m, 0.05).unwrap()).collect();
     sc.with_bands(vec![m], bands)
@@ -64,7 +64,7 @@ fn an_optimised_design_is_balanced_and_meets_every_constraint_on_the_fine_grid()
     let cons = vec![parse_constraint(&d, "k>0").unwrap(), parse_constraint(&d, "clearance=0").unwrap()];
     let r = optimise(&sc, &arm_vars(), &terms, &cons, &OptimiseOptions::default()).unwrap();
     assert!(matches!(r.status, OptimiseStatus::Optimal | OptimiseStatus::Feasible), "{:?} {:?}", r.status, r.notes);
-    assert!(r.balanced);
+    assert!(r.verification.balanced);
     assert_balanced(&r.design, "the optimised design");
     assert!(r.check_poses >= 16 * r.search_poses, "{} vs {}", r.check_poses, r.search_poses);
     for c in &r.constraints {
@@ -88,11 +88,11 @@ fn an_optimised_design_is_balanced_and_meets_every_constraint_on_the_fine_grid()
     assert!((after - r.after.stretch_margin.unwrap()).abs() < 1e-12);
     // The varied parameters within their bounds; the same answer for the same seed.
     for v in arm_vars() {
-        let x = r.parameters[&v.param.to_string()];
+        let x = r.changed[&v.param.to_string()];
         assert!(x >= v.bounds[0] && x <= v.bounds[1], "{} = {x}", v.param);
     }
     let again = optimise(&sc, &arm_vars(), &terms, &cons, &OptimiseOptions::default()).unwrap();
-    assert_eq!(again.parameters, r.parameters, "deterministic for a seed");
+    assert_eq!(again.changed, r.changed, "deterministic for a seed");
 }
 
 /// Wide bounds where most candidates' followers do not solve (k1 and B2 have no real solution
@@ -167,7 +167,7 @@ impl SplitMix {
 fn monte_carlo_agrees_with_a_brute_force_reference_and_sensitivity_ranks_the_dominant_tolerance() {
     use poise_core::robust::tolerance::*;
     let project = poise_core::examples::example("arm-support").unwrap();
-    let sc = Scenario::from_project(&project).unwrap();
+    let sc = Scenario::from_balanced(&poise_core::Balanced::from_project(&project).unwrap()).unwrap();
     let d = sc.design.clone();
     let tols = parse_tolerances(&d, "ax1=0.001,bx1=0.001,k1=5%,m3=10%").unwrap();
     let r = tolerance(&sc, &tols, &ToleranceOptions::default()).unwrap();
@@ -237,8 +237,9 @@ fn payload_adjustments_rebalance_and_respect_travel() {
     assert_eq!(masses.len(), 9);
     let travel = parse_travel("d=0:0.08").unwrap();
     let at = hand(&d);
+    let b = poise_core::Balanced::from_project(&project).unwrap();
     let r =
-        payload(&d, Some(&arm), at, &masses, &Adjust::Arm(vec![ArmParam::D, ArmParam::B]), &travel, &Hooks::default())
+        payload(&b, Some(&arm), at, &masses, &Adjust::Arm(vec![ArmParam::D, ArmParam::B]), &travel, &Hooks::default())
             .unwrap();
     for p in &r.points {
         assert!(p.balanced, "{p:?}");
@@ -260,14 +261,15 @@ fn payload_adjustments_rebalance_and_respect_travel() {
     assert_eq!(r.covered_by["d"], Some([0.0, 1.75]));
     assert_eq!(r.covered_by["b"], Some([0.0, 2.0]), "b has no travel limit");
     let none = Hooks::default();
-    assert!(payload(&d, None, at, &masses, &Adjust::Arm(vec![ArmParam::D]), &travel, &none).is_err(), "d needs an arm");
+    assert!(payload(&b, None, at, &masses, &Adjust::Arm(vec![ArmParam::D]), &travel, &none).is_err(), "d needs an arm");
 
     // Example 2 with its unknowns re-solved for a payload at link 3's end.
     let ex = poise_core::examples::example("paper1-ex2-case4").unwrap();
     let unknowns = ex.unknowns().unwrap();
-    let d = ex.design().unwrap().solve(&unknowns, &poise_core::SolveOptions::default()).unwrap().design;
+    let b = poise_core::Balanced::from_project(&ex).unwrap();
+    let d = b.design().clone();
     let r = payload(
-        &d,
+        &b,
         None,
         hand(&d),
         &parse_masses("0:1:0.5").unwrap(),
@@ -308,4 +310,34 @@ fn the_candidate_sweep_agrees_with_the_full_subdivision_analysis() {
     assert!((m.clearance_m.unwrap() - full).abs() < 1e-12, "{:?} vs {full}", m.clearance_m);
     assert_eq!(m.bands, 61 + 31);
     assert_eq!(m.poses, 625);
+}
+
+/// A band law is never used beyond the stretch it was fitted to without saying so (issue 21
+/// §3): the band check names the spring and the stretch, and the tolerance analysis says so.
+#[test]
+fn a_band_law_beyond_its_fitted_stretch_is_named_and_refused_by_tolerance() {
+    use poise_core::bands::material::{check_bands_in, extrapolations};
+    use poise_core::robust::tolerance::{ToleranceOptions, parse_tolerances, tolerance};
+    let mut sc = banded_arm();
+    let checks = check_bands_in(&sc.design, &sc.materials, &sc.spring_bands, &sc.workspace).unwrap();
+    // Sized 5 % into the zero-free-length range, spring 1 stays within the stretch its law was
+    // fitted to (3.0); spring 2's longest band reaches 3.06, just beyond.
+    assert!(!checks[0].extrapolated && checks[1].extrapolated, "{checks:?}");
+    let fitted = checks[0].fitted_stretch_max;
+    assert!(fitted > 2.9 && checks[0].stretch_range[1] <= fitted);
+    let l0 = sc.materials[0].geometry.length0_m;
+    // Spring 1's bands stretched to 1.5 times the fitted stretch at their longest.
+    sc.spring_bands[0].mount_offset_m += 1.5 * fitted * l0 - checks[0].band_length_range_m[1];
+    let checks = check_bands_in(&sc.design, &sc.materials, &sc.spring_bands, &sc.workspace).unwrap();
+    assert!(checks[0].extrapolated);
+    assert!((checks[0].stretch_range[1] - 1.5 * fitted).abs() < 1e-9);
+    let words = extrapolations(&checks);
+    assert_eq!(words.len(), 2);
+    assert!(
+        words[0].starts_with("spring 1 (61 × vhb4910)") && words[0].contains(&format!("{:.2}", 1.5 * fitted)),
+        "{words:?}"
+    );
+    let tols = parse_tolerances(&sc.design, "k1=5%").unwrap();
+    let r = tolerance(&sc, &tols, &ToleranceOptions { samples: 20, ..Default::default() }).unwrap();
+    assert_eq!(r.band_extrapolation, words, "the tolerance analysis says so");
 }

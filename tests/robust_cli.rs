@@ -86,10 +86,19 @@ fn optimise_json_contract_out_file_and_infeasible() {
         }
         assert_eq!(c["met"], true);
     }
-    assert_eq!(v["balanced"], true);
-    for f in ["energy_spread", "max_joint_torque", "evaluations", "seconds"] {
+    assert_eq!(v["verification"]["balanced"], true);
+    assert_eq!(v["verification"]["verdict"], "balanced");
+    for f in ["energy_spread", "max_joint_torque"] {
+        assert!(v["verification"][f].is_number(), "{f}");
+    }
+    for f in ["evaluations", "seconds"] {
         assert!(v[f].is_number(), "{f}");
     }
+    // `changed` holds the varied and re-solved values, `parameters` every one.
+    for (n, x) in v["changed"].as_object().unwrap() {
+        assert_eq!(&v["parameters"][n], x, "{n}");
+    }
+    assert!(v["parameters"]["L2"].is_number());
     for n in ["ay1", "bx1", "k1", "ay2", "bx2"] {
         assert!(v["parameters"][n].is_number(), "{n}");
     }
@@ -237,7 +246,7 @@ fn identify_json_contract_and_out_file() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v = json_of(&out);
     for n in ["d", "k"] {
-        let p = &v["parameters"][n];
+        let p = &v["estimates"][n];
         for f in ["value", "change", "std_error"] {
             assert!(p[f].is_number(), "{n}.{f}: {p}");
         }
@@ -253,14 +262,14 @@ fn identify_json_contract_and_out_file() {
     }
     let written = poise_core::Project::load(&out_file).unwrap();
     let d = written.arm.as_ref().unwrap().parameters["d"];
-    assert!((d - v["parameters"]["d"]["value"].as_f64().unwrap()).abs() < 1e-12);
+    assert!((d - v["estimates"]["d"]["value"].as_f64().unwrap()).abs() < 1e-12);
     // The written linkage is the identified arm's.
     let arm = written.arm.as_ref().unwrap().design().unwrap();
     assert!(arm.linkage_deviation(&written.design().unwrap()).unwrap().is_empty());
     let v = json_of(&poise(&["identify", rig, "--fit", "d", "--orientation-shift", "top", "--json"]));
-    assert!(v["parameters"]["shift_top"]["value"].is_number(), "{}", v["parameters"]);
+    assert!(v["estimates"]["shift_top"]["value"].is_number(), "{}", v["estimates"]);
     let v = json_of(&poise(&["identify", rig, "--fit", "ay1", "--friction", "--json"]));
-    assert!(v["parameters"]["ay1"]["ci95"].is_array(), "{}", v["parameters"]);
+    assert!(v["estimates"]["ay1"]["ci95"].is_array(), "{}", v["estimates"]);
     for region in ["low", "high"] {
         for f in ["readings", "rms_before_n", "max_before_n", "rms_after_n", "max_after_n"] {
             assert!(v["regions"][region][f].is_number(), "{region}.{f}");
@@ -269,7 +278,7 @@ fn identify_json_contract_and_out_file() {
     }
     let v = json_of(&poise(&["identify", rig, "--fit", "b,c", "--json"]));
     assert_eq!(v["confounded"], serde_json::json!([["b", "c"]]));
-    assert!(v["parameters"]["b"]["value"].is_null());
+    assert!(v["estimates"]["b"]["value"].is_null());
     assert_eq!(v["combinations"][0]["expr"], "b*c");
     // Banded springs: the band law's scale and the mount offset, the effective stiffness, and
     // the identified offset written into the new project.
@@ -279,8 +288,8 @@ fn identify_json_contract_and_out_file() {
     let out = poise(&[&args[..], &["--out", out_file.to_str().unwrap(), "--json"]].concat());
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v = json_of(&out);
-    assert!(v["parameters"]["band_scale_top"]["value"].is_number(), "{}", v["parameters"]);
-    let offset = v["parameters"]["mount_offset_bottom"]["value"].as_f64().unwrap();
+    assert!(v["estimates"]["band_scale_top"]["value"].is_number(), "{}", v["estimates"]);
+    let offset = v["estimates"]["mount_offset_bottom"]["value"].as_f64().unwrap();
     assert!(v["effective_k_n_per_m"].as_array().unwrap().iter().all(|k| k.as_f64().unwrap() > 0.0));
     let written = poise_core::Project::load(&out_file).unwrap();
     let sb = written.spring_bands.iter().find(|s| s.spring == 2).unwrap();

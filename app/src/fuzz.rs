@@ -84,11 +84,13 @@ fn project(input: &[u8]) -> Result<(), String> {
     }
     // What File › Export writes of it: a refusal is fine, a panic is not (the sheet itself is
     // checked finite by the core; the SVG's text holds the project's name, which may say "inf").
-    if let Ok(sheet) = poise_core::export::sheet(&p, None, "") {
-        let _ = poise_core::export::svg::to_svg(&sheet);
-        let _ = poise_core::export::dxf::to_dxf(&sheet);
+    if let Ok(b) = poise_core::Balanced::from_project(&p) {
+        if let Ok(sheet) = poise_core::export::sheet(&b, None, "") {
+            let _ = poise_core::export::svg::to_svg(&sheet);
+            let _ = poise_core::export::dxf::to_dxf(&sheet);
+        }
+        let _ = poise_core::export::bom::bom(&b);
     }
-    let _ = poise_core::export::bom::bom(&p);
     Ok(())
 }
 

@@ -7,17 +7,23 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use poise_core::export;
-use poise_core::{Design, Linkage, Project};
+use poise_core::{Balanced, Design, Linkage, Project};
 
 fn chain() -> Project {
     let pairs: Vec<(usize, usize)> = (1..20).flat_map(|u| [(u, u + 1), (1, u + 1)]).collect();
     let linkage = Linkage::from_pairs(Some(20), &pairs).expect("a chain");
-    Project::from_design("20-link chain", &Design::new(linkage), &[])
+    let mut d = Design::new(linkage);
+    // Every spring buildable (k > 0): the chain's joints coincide, so it balances as it is.
+    for j in 1..=d.linkage().springs().len() {
+        d.set(poise_core::Param::K(j), 100.0).expect("a stiffness");
+    }
+    Project::from_design("20-link chain", &d, &[])
 }
 
 fn bench(c: &mut Criterion) {
-    let arm = poise_core::examples::example("arm-support").expect("bundled");
-    let big = chain();
+    let arm =
+        Balanced::from_project(&poise_core::examples::example("arm-support").expect("bundled")).expect("balanced");
+    let big = Balanced::from_project(&chain()).expect("balanced");
     let mut g = c.benchmark_group("export");
     g.measurement_time(Duration::from_secs(8));
     g.bench_function("arm_support_sheet_svg_dxf", |b| {

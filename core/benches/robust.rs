@@ -22,7 +22,7 @@ fn banded_arm() -> Scenario {
     let path = shared_data::shared_data("vhb4910/loading-unloading_rate0.01_stretch3.0.csv");
     let geometry = BandGeometry { length0_m: 0.08, area_m2: 1e-5, strands: 1 };
     let m = Material::from_export("vhb4910", &path, geometry, FitSettings::default()).expect("fits");
-    let sc = Scenario::from_project(&project).expect("valid");
+    let sc = Scenario::from_balanced(&poise_core::Balanced::from_project(&project).expect("balanced")).expect("valid");
     let bands = (1..=2).map(|j| size_bands(&sc.design, &sc.workspace, j, &m, 0.05).expect("sized")).collect();
     sc.with_bands(vec![m], bands)
 }

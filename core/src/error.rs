@@ -24,6 +24,9 @@ pub enum CoreError {
     SetUnknown(String),
     #[error("no unknowns given: name the parameters to solve for")]
     NoUnknowns,
+    /// No balanced, realisable design: the solver's diagnosis in words.
+    #[error("{0}")]
+    NotBalanced(String),
     #[error("project file: {0}")]
     Project(String),
     #[error("unknown example `{name}` (available: {available})")]

@@ -1,6 +1,8 @@
 #![doc = include_str!("../../README.md")]
 //!
 //! # Crate layout
+//! - [`balanced`]: the one rule: [`Balanced`], the project's design solved and verified, is
+//!   what every analysis takes; [`Verification`] is the one verdict.
 //! - [`linkage`]: the linkage and its balance ([`linkage::param`], [`linkage::model`],
 //!   [`linkage::edit`], [`linkage::stiffness`], [`linkage::solve`](mod@linkage::solve), [`linkage::relations`], [`linkage::grow`], [`linkage::locus`],
 //!   [`linkage::energy`], [`linkage::analysis`], [`linkage::pose`], [`linkage::synth`]).
@@ -24,6 +26,7 @@
 //!   numbers; [`error`]: the typed errors.
 
 pub mod arm;
+pub mod balanced;
 pub mod bands;
 pub mod error;
 pub mod export;
@@ -35,6 +38,7 @@ pub mod math;
 pub mod robust;
 pub mod subdivision;
 
+pub use balanced::{Balanced, Verdict, Verification};
 pub use error::{CoreError, Result};
 pub use io::examples;
 pub use io::project::Project;

@@ -126,9 +126,45 @@ pub fn show(v: f64) -> String {
     if v == 0.0 || (1e-4..1e9).contains(&v.abs()) { format!("{v}") } else { format!("{v:e}") }
 }
 
+/// `v` to `sig` significant figures as a person reads it: no e-notation between 1e-4 and 1e9,
+/// no `-0`, no trailing zeros (`-176.6`, `0.105882`, `1.25e17`).
+pub fn show_rounded(v: f64, sig: usize) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    if v == 0.0 {
+        return "0".to_string();
+    }
+    let sig = sig.max(1);
+    let a = v.abs();
+    if !(1e-4..1e9).contains(&a) {
+        let s = format!("{v:.*e}", sig - 1);
+        // 1.250e17 -> 1.25e17
+        return match s.split_once('e') {
+            Some((m, e)) if m.contains('.') => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+            _ => s,
+        };
+    }
+    let digits = (sig as i32 - 1 - a.log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.digits$}");
+    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s };
+    if s == "-0" { "0".to_string() } else { s }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rounded_numbers_read_plainly() {
+        assert_eq!(show_rounded(-176.6000000001, 4), "-176.6");
+        assert_eq!(show_rounded(0.10588235294117646, 6), "0.105882");
+        assert_eq!(show_rounded(1.25e17, 3), "1.25e17");
+        assert_eq!(show_rounded(-1e-20, 3), "-1e-20");
+        assert_eq!(show_rounded(-0.00001, 1), "-1e-5");
+        assert_eq!(show_rounded(400.00000000000006, 6), "400");
+        assert_eq!(show_rounded(-0.0, 3), "0");
+    }
 
     #[test]
     fn ranges_refuse_the_absurd_and_name_it() {

@@ -13,7 +13,7 @@ use poise_core::io::examples;
 use poise_core::limits::{self, Kind};
 use serde::Serialize;
 
-use super::{Names, Report, Verification, fmt_num, parse_assignments, parse_pair, print_report};
+use super::{DesignOut, Names, Report, fmt_num, parse_assignments, parse_pair, print_report};
 
 /// The two design equations by name (`upper`, `lower`).
 const EQUATIONS: Names<ArmEquation> = Names::new(&ArmEquation::ALL, |e| e.name(), str::parse);
@@ -79,7 +79,7 @@ pub struct BalanceOut {
 pub struct LinkageOut {
     springs: [&'static str; 2],
     #[serde(flatten)]
-    check: Verification,
+    design: DesignOut,
     note: Option<String>,
 }
 
@@ -117,9 +117,9 @@ impl Report for ArmOutput {
         if let Some(l) = &self.linkage {
             say!(
                 "as a linkage (springs 1-3, 1-3): max residual {:.3e} N·m, energy spread {:.3e} J: {}",
-                l.check.max_residual,
-                l.check.energy_spread,
-                if l.check.balanced { "balanced" } else { "NOT balanced" }
+                l.design.verification.max_residual,
+                l.design.verification.energy_spread,
+                l.design.verification.words()
             );
             if let Some(n) = &l.note {
                 say!("  note: {n}");
@@ -154,7 +154,7 @@ impl ArmArgs {
         };
         let linkage = if self.as_linkage {
             let (design, note) = arm.as_linkage()?;
-            Some(LinkageOut { springs: ["1-3", "1-3"], check: Verification::of(&design), note })
+            Some(LinkageOut { springs: ["1-3", "1-3"], design: DesignOut::given(&design), note })
         } else {
             None
         };
@@ -298,6 +298,9 @@ pub struct CompareOutput {
     convention: Convention,
     rows_skipped: Vec<usize>,
     sets: Vec<SetComparison>,
+    /// The balanced design the readings are compared with.
+    #[serde(flatten)]
+    design: DesignOut,
     #[serde(skip)]
     source: String,
     #[serde(skip)]
@@ -344,6 +347,7 @@ impl Report for CompareOutput {
 /// table's readings with `--columns` applied.
 pub(super) struct RigInput {
     pub(super) proj: Project,
+    pub(super) balanced: poise_core::Balanced,
     pub(super) arm: poise_core::arm::design::ArmDesign,
     pub(super) rig: Rig,
     pub(super) convention: Convention,
@@ -368,6 +372,10 @@ pub(super) fn rig_input_from(
     columns: &[(String, String)],
 ) -> Result<RigInput> {
     let spec = proj.arm.clone().ok_or_else(|| anyhow!("{name} is not an arm-support project (no \"arm\" section)"))?;
+    // The prototype is compared with (and identified against) the balanced design.
+    let balanced =
+        poise_core::Balanced::from_project(&proj).with_context(|| format!("no balanced design of {name}"))?;
+    let proj = balanced.project().clone();
     let arm = spec.design()?;
     let rig = spec.rig.unwrap_or(Rig { ms_kg: 0.0, ss_m: 0.0 });
     let mut table = poise_core::io::import::import_file(rig_path, &poise_core::io::import::ImportOptions::default())?;
@@ -376,12 +384,12 @@ pub(super) fn rig_input_from(
         table.columns[i].name = key.clone();
     }
     let (convention, points) = poise_core::arm::rig::rig_points(&table)?;
-    Ok(RigInput { proj, arm, rig, convention, points, table })
+    Ok(RigInput { proj, balanced, arm, rig, convention, points, table })
 }
 
 impl CompareArgs {
     pub fn run(&self) -> Result<i32> {
-        let RigInput { proj, arm, rig, convention, points, table } =
+        let RigInput { proj, balanced, arm, rig, convention, points, table } =
             rig_input(&self.rig, &self.project, &self.columns)?;
         let sets = poise_core::arm::rig::compare(&arm, &rig, &points, &proj.materials, &proj.spring_bands)?;
         let out = CompareOutput {
@@ -390,6 +398,7 @@ impl CompareArgs {
             sets,
             source: self.rig.display().to_string(),
             readings: points.len(),
+            design: DesignOut::of(&balanced),
         };
         print_report(&out, self.json)?;
         Ok(0)
@@ -430,6 +439,9 @@ pub struct IdentifyOutput {
     convention: Convention,
     #[serde(flatten)]
     identified: poise_core::arm::identify::Identified,
+    /// The balanced design identified against.
+    #[serde(flatten)]
+    design: DesignOut,
     #[serde(skip_serializing_if = "Option::is_none")]
     written: Option<String>,
     /// The identified parameters a project file has no field for (named in the text).
@@ -504,7 +516,7 @@ impl Report for IdentifyOutput {
 impl IdentifyArgs {
     pub fn run(&self) -> Result<i32> {
         use poise_core::arm::identify::{BandedSpring, IdentifyOptions, Target, identify};
-        let RigInput { mut proj, arm, rig, convention, points, .. } =
+        let RigInput { mut proj, balanced, arm, rig, convention, points, .. } =
             rig_input(&self.rig, &self.project, &self.columns)?;
         let mut targets: Vec<Target> =
             self.fit.iter().map(|n| Target::parse(n).context("--fit")).collect::<Result<_>>()?;
@@ -535,7 +547,8 @@ impl IdentifyArgs {
         };
         let mut not_written: Vec<String> = targets.iter().filter(|t| !t.is_project_field()).map(|t| t.name()).collect();
         not_written.sort();
-        print_report(&IdentifyOutput { convention, identified, written, not_written }, self.json)?;
+        let design = DesignOut::of(&balanced);
+        print_report(&IdentifyOutput { convention, identified, design, written, not_written }, self.json)?;
         Ok(0)
     }
 }

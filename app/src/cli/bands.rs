@@ -98,6 +98,16 @@ pub struct FitBandOutput {
     parameters: BTreeMap<String, f64>,
     /// Null for a parameter the data cannot identify.
     std_errors: BTreeMap<String, Option<f64>>,
+    /// Whether the record determines each parameter (its standard error no larger than its
+    /// value).
+    determined: BTreeMap<String, bool>,
+    /// The parameters "not determined by this record", each with those it is correlated with
+    /// (|r| ≥ 0.9).
+    not_determined: Vec<poise_core::bands::hyperelastic::Undetermined>,
+    /// The fit's Akaike criterion n·ln(RMS²) + 2p.
+    aic: f64,
+    /// Where a parameter is not determined: the simpler model that fits as well, and the rule.
+    suggestion: Option<poise_core::bands::characterise::ModelSuggestion>,
     rms_rel_error: f64,
     max_rel_error: f64,
     stable: bool,
@@ -138,7 +148,26 @@ impl Report for FitBandOutput {
             if self.stable { "" } else { "  WARNING: not stable (dP/dλ ≤ 0) over the fitted range" }
         );
         for (n, v, se) in &self.in_order {
-            say!("  {n:<7} = {v:>14.6e} ± {se:.2e}");
+            let flag =
+                if self.determined.get(n).copied().unwrap_or(true) { "" } else { "  not determined by this record" };
+            say!("  {n:<7} = {v:>14.6e} ± {se:.2e}{flag}");
+        }
+        for u in &self.not_determined {
+            if !u.correlated_with.is_empty() {
+                say!("  {} trades off against {}", u.parameter, u.correlated_with.join(", "));
+            }
+        }
+        if let Some(s) = &self.suggestion {
+            say!(
+                "{}: {} ({} parameters, RMS {:.3} %, AIC {:.1} against {:.1}) — {}",
+                if s.fits_as_well { "suggestion, it fits as well" } else { "no simpler model fits as well; the best" },
+                s.model.name(),
+                s.parameters,
+                100.0 * s.rms_rel_error,
+                s.aic,
+                s.fitted_aic,
+                s.rule
+            );
         }
         say!("cycles: {}", self.cycles);
         if let Some(s) = &self.softening {
@@ -205,6 +234,10 @@ impl FitBandArgs {
             model: fit.model.name(),
             parameters: fit.names.iter().cloned().zip(fit.parameters.iter().copied()).collect(),
             std_errors: fit.names.iter().cloned().zip(fit.std_errors.iter().map(|v| known(*v))).collect(),
+            determined: fit.names.iter().cloned().zip(fit.determined()).collect(),
+            not_determined: fit.undetermined(),
+            aic: fit.aic(),
+            suggestion: c.suggestion.clone(),
             rms_rel_error: fit.rms_rel_error,
             max_rel_error: fit.max_rel_error,
             stable: fit.stable,

@@ -3,7 +3,7 @@
 
 use std::collections::BTreeMap;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::Args;
 use poise_core::io::examples;
 use poise_core::linkage::solve::residual_check;
@@ -51,6 +51,8 @@ pub struct SolveOutput {
     starts: usize,
     iterations: usize,
     diagnosis: Vec<String>,
+    /// The one verdict (balanced, realisable), as every command reports it.
+    verification: poise_core::Verification,
     /// Under-determined: the directions that keep balance to first order.
     #[serde(skip_serializing_if = "Option::is_none")]
     family: Option<poise_core::linkage::solve::Family>,
@@ -95,6 +97,57 @@ impl Report for SolveOutput {
 }
 
 impl SolveArgs {
+    /// A project that names no unknowns: nothing to solve, so its stored design is verified
+    /// (status `verified`, or `not_balanced`), reported under the same keys as a solve.
+    fn verify_as_stored(&self, m: super::Model) -> Result<i32> {
+        let v = poise_core::Verification::of(&m.design);
+        if !v.is_success() {
+            anyhow::bail!(
+                "no unknowns: name the parameters to solve for with --unknowns (e.g. --unknowns k1,bx1); the design as given is {}",
+                v.words()
+            );
+        }
+        let eqs = DesignEquations::derive(m.design.linkage());
+        let status = "verified";
+        let diagnosis = vec![format!(
+            "{status}: no unknowns to solve for, so the design as stored was checked: {} (largest residual {:.3e} N·m, energy spread {:.3e} J over {} poses)",
+            v.words(),
+            v.max_residual,
+            v.energy_spread,
+            v.poses
+        )];
+        let out = SolveOutput {
+            status,
+            solution: BTreeMap::new(),
+            parameters: named(m.design.named_values()),
+            max_residual: v.max_residual,
+            max_relative_residual: v.max_relative_residual,
+            energy_spread: v.energy_spread,
+            energy_scale: v.energy_scale,
+            max_joint_torque: v.max_joint_torque,
+            poses: v.poses,
+            rank: 0,
+            equations: 0,
+            total_equations: eqs.len(),
+            unknowns: Vec::new(),
+            dropped: Vec::new(),
+            dependent: Vec::new(),
+            free: Vec::new(),
+            inconsistent: Vec::new(),
+            warnings: poise_core::linkage::solve::physical_warnings(&m.design),
+            method: SolveMethod::None,
+            starts: 0,
+            iterations: 0,
+            diagnosis: diagnosis.clone(),
+            verification: v.clone(),
+            family: None,
+            source: m.source,
+            solution_in_order: Vec::new(),
+        };
+        print_report(&out, self.json)?;
+        Ok(0)
+    }
+
     pub fn run(&self) -> Result<i32> {
         let m = self.model.load()?;
         let linkage = m.design.linkage();
@@ -104,14 +157,22 @@ impl SolveArgs {
             self.unknowns.iter().map(|n| linkage.parse_param(n).context("--unknowns")).collect::<Result<_>>()?
         };
         if unknowns.is_empty() {
-            bail!("no unknowns: name the parameters to solve for with --unknowns (e.g. --unknowns k1,bx1)");
+            return self.verify_as_stored(m);
         }
         let mut opts = SolveOptions::default();
         for (name, v) in parse_assignments(&self.guess, "--guess")? {
             opts.guess.push((linkage.parse_param(&name).context("--guess")?, v));
         }
         let r = m.design.solve(&unknowns, &opts)?;
-        let diagnosis = r.diagnosis();
+        let verification = poise_core::Verification::of_solve(&r);
+        let mut diagnosis = r.diagnosis();
+        if r.status == poise_core::SolveStatus::Inconsistent {
+            let eqs = DesignEquations::derive(r.design.linkage());
+            diagnosis.insert(1, poise_core::balanced::inconsistent_hint(&eqs, &m.design, &unknowns, &r.inconsistent));
+        }
+        if r.is_solved() && !verification.realisable {
+            diagnosis.insert(1, verification.words());
+        }
         let family = (r.status == poise_core::SolveStatus::Underdetermined).then(|| {
             let eqs = DesignEquations::derive(r.design.linkage());
             poise_core::linkage::solve::family(&eqs, &r.design, &unknowns, &r.free)
@@ -139,12 +200,13 @@ impl SolveArgs {
             starts: r.starts,
             iterations: r.iterations,
             diagnosis: diagnosis.clone(),
+            verification: verification.clone(),
             family,
             source: m.source,
             solution_in_order: r.solution.clone(),
         };
         print_report(&out, self.json)?;
-        if r.is_solved() {
+        if r.is_solved() && verification.is_success() {
             Ok(0)
         } else {
             for line in &diagnosis {
@@ -172,6 +234,10 @@ pub struct EquationsOutput {
     residuals: Vec<f64>,
     links: usize,
     springs: Vec<String>,
+    /// Whether the residuals are of the values the project's unknowns solve to.
+    solved_design: bool,
+    /// What differs from the solved design, when it does.
+    note: Option<String>,
     #[serde(skip)]
     source: String,
     /// The equations in human form.
@@ -193,6 +259,9 @@ impl Report for EquationsOutput {
             let name = format!("{name}:");
             say!("  {name:<10} {:<width$}   residual {:>10.3e} N·m", self.human[i], self.residuals[i]);
         }
+        if let Some(n) = &self.note {
+            say!("note: {n}");
+        }
     }
 }
 
@@ -200,7 +269,10 @@ impl EquationsArgs {
     pub fn run(&self) -> Result<i32> {
         let m = self.model.load()?;
         let eqs = DesignEquations::derive(m.design.linkage());
+        let (solved_design, note) = poise_core::balanced::as_given(&m.design, &m.unknowns);
         let out = EquationsOutput {
+            solved_design,
+            note,
             equations: (0..eqs.len()).map(|i| eqs.format_machine(i)).collect(),
             names: eqs.equations().iter().map(|e| e.name()).collect(),
             residuals: eqs.residuals(m.design.values()),
@@ -232,6 +304,11 @@ pub struct EnergyOutput {
     poses: usize,
     balanced: bool,
     max_residual: f64,
+    verification: poise_core::Verification,
+    /// Whether the values checked are the ones the project's unknowns solve to.
+    solved_design: bool,
+    /// What differs from the solved design, when it does.
+    note: Option<String>,
     #[serde(skip)]
     source: String,
 }
@@ -246,7 +323,10 @@ impl Report for EnergyOutput {
             say!("    joint J{}        {:.3e} N·m", i + 1, t);
         }
         say!("  max residual      {:.3e} N·m", self.max_residual);
-        say!("  {}", if self.balanced { "balanced" } else { "NOT balanced" });
+        say!("  {}", self.verification.words());
+        if let Some(n) = &self.note {
+            say!("  note: {n}");
+        }
     }
 }
 
@@ -256,7 +336,11 @@ impl EnergyArgs {
         let e = m.design.energy_check();
         let eqs = DesignEquations::derive(m.design.linkage());
         let (max_residual, _, _) = residual_check(&eqs, m.design.values(), SolveOptions::default().residual_rel_tol);
+        let (solved_design, note) = poise_core::balanced::as_given(&m.design, &m.unknowns);
         let out = EnergyOutput {
+            verification: poise_core::Verification::of(&m.design),
+            solved_design,
+            note,
             energy_spread: e.energy_spread,
             energy_scale: e.energy_scale,
             max_joint_torque: e.max_joint_torque,
@@ -411,7 +495,7 @@ pub struct GrowOutput {
     links: usize,
     springs: Vec<String>,
     #[serde(flatten)]
-    check: super::Verification,
+    design: super::DesignOut,
     #[serde(skip_serializing_if = "Option::is_none")]
     written: Option<String>,
 }
@@ -419,9 +503,9 @@ pub struct GrowOutput {
 impl Report for GrowOutput {
     const WHAT: &'static str = "grow";
     fn text(&self) {
-        let c = &self.check;
+        let c = &self.design.verification;
         say!("Grown to {} links, springs {}", self.links, self.springs.join(", "));
-        for (p, v) in &c.parameters {
+        for (p, v) in &self.design.parameters {
             say!("  {p:<6} = {:>14}", fmt_num(*v));
         }
         say!(
@@ -430,7 +514,7 @@ impl Report for GrowOutput {
             c.energy_spread,
             c.energy_scale,
             c.max_joint_torque,
-            if c.balanced { "balanced" } else { "NOT balanced" }
+            c.words()
         );
         if let Some(w) = &self.written {
             say!("wrote {w}");
@@ -475,11 +559,11 @@ impl GrowArgs {
         let out = GrowOutput {
             links: d.linkage().links(),
             springs: d.linkage().springs().iter().map(|s| format!("{}-{}", s.from, s.to)).collect(),
-            check: super::Verification::of(&d),
+            design: super::DesignOut::given(&d),
             written,
         };
         print_report(&out, self.json)?;
-        Ok(if out.check.balanced { 0 } else { 1 })
+        Ok(if out.design.verification.is_success() { 0 } else { 1 })
     }
 }
 
@@ -508,6 +592,10 @@ pub struct LocusArgs {
 pub struct LocusOutput {
     #[serde(flatten)]
     locus: poise_core::linkage::locus::Locus,
+    /// The design the locus starts from: the balanced design where the project's unknowns
+    /// solve, else the design as given.
+    #[serde(flatten)]
+    design: super::DesignOut,
 }
 
 impl Report for LocusOutput {
@@ -539,8 +627,19 @@ impl LocusArgs {
         let follow: Vec<Param> =
             self.follow.iter().map(|n| m.design.linkage().parse_param(n).context("--follow")).collect::<Result<_>>()?;
         let step = self.step.unwrap_or(self.radius / 100.0);
-        let locus = poise_core::linkage::locus::locus_with_step(&m.design, point, &follow, self.radius, step)?;
-        print_report(&LocusOutput { locus }, self.json)?;
+        // From the balanced design where the project's unknowns solve; else from the design as
+        // given, which the locus projects onto the set itself.
+        let (start, design, note) = match self.model.load_balanced() {
+            Ok((b, _)) => (b.design().clone(), super::DesignOut::of(&b), None),
+            Err(e) => (
+                m.design.clone(),
+                super::DesignOut::given(&m.design),
+                Some(format!("started from the design as given ({e:#})")),
+            ),
+        };
+        let mut locus = poise_core::linkage::locus::locus_with_step(&start, point, &follow, self.radius, step)?;
+        locus.notes.extend(note);
+        print_report(&LocusOutput { locus, design }, self.json)?;
         Ok(0)
     }
 }

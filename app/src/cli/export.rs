@@ -8,7 +8,7 @@ use clap::Args;
 use poise_core::export::{self, bom::Bom};
 use serde::Serialize;
 
-use super::{ModelArgs, Report, print_report};
+use super::{DesignOut, ModelArgs, Report, print_report};
 
 /// Joint angles (rad) from `--pose` (degrees).
 #[derive(Debug, Clone)]
@@ -56,6 +56,9 @@ pub struct ExportOutput {
     springs: usize,
     physical_springs: usize,
     parts: usize,
+    /// The balanced design drawn.
+    #[serde(flatten)]
+    design: DesignOut,
 }
 
 impl Report for ExportOutput {
@@ -75,6 +78,16 @@ impl Report for ExportOutput {
     }
 }
 
+/// The file a path writes to, for comparing two outputs: a link's target, its folder resolved.
+fn landing(p: &Path) -> PathBuf {
+    let t = poise_core::io::project::write_target(p).unwrap_or_else(|_| p.to_path_buf());
+    let t = std::path::absolute(&t).unwrap_or(t);
+    match (t.parent().and_then(|d| d.canonicalize().ok()), t.file_name()) {
+        (Some(d), Some(f)) => d.join(f),
+        _ => t,
+    }
+}
+
 fn write(path: &Path, text: &str) -> Result<()> {
     poise_core::io::project::atomic_write(path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))
 }
@@ -90,8 +103,13 @@ impl ExportArgs {
         if self.svg.is_none() && self.dxf.is_none() && self.parts.is_none() {
             bail!("name what to write: --svg OUT.svg, --dxf OUT.dxf and/or --parts DIR");
         }
-        let (project, _) = self.model.load_project_set()?;
-        let sheet = export::sheet(&project, self.pose.as_ref().map(|p| p.0.as_slice()), &export::today())?;
+        if let (Some(s), Some(d)) = (&self.svg, &self.dxf)
+            && landing(s) == landing(d)
+        {
+            bail!("--svg and --dxf name the same file ({}): give each output its own path", s.display());
+        }
+        let (b, _) = self.model.load_balanced()?;
+        let sheet = export::sheet(&b, self.pose.as_ref().map(|p| p.0.as_slice()), &export::today())?;
         let mut written = Vec::new();
         if let Some(p) = &self.svg {
             write(p, &export::svg::to_svg(&sheet))?;
@@ -116,6 +134,7 @@ impl ExportArgs {
                 springs: sheet.springs.len(),
                 physical_springs: sheet.physical.len(),
                 parts: sheet.parts.len(),
+                design: DesignOut::of(&b),
             },
             self.json,
         )?;
@@ -135,13 +154,18 @@ pub struct BomArgs {
 }
 
 #[derive(Debug, Serialize)]
-#[serde(transparent)]
-pub struct BomOutput(Bom);
+pub struct BomOutput {
+    #[serde(flatten)]
+    bom: Bom,
+    /// The balanced design the cut list is of.
+    #[serde(flatten)]
+    design: DesignOut,
+}
 
 impl Report for BomOutput {
     const WHAT: &'static str = "bom";
     fn text(&self) {
-        let b = &self.0;
+        let b = &self.bom;
         say!("Cut list: {} physical springs, {} parts", b.springs.len(), b.parts.len());
         for s in &b.springs {
             let bands = match (&s.material, s.bands) {
@@ -184,13 +208,13 @@ fn mm3(p: [f64; 3]) -> String {
 
 impl BomArgs {
     pub fn run(&self) -> Result<i32> {
-        let (project, _) = self.model.load_project_set()?;
-        let bom = export::bom::bom(&project)?;
+        let (b, _) = self.model.load_balanced()?;
+        let bom = export::bom::bom(&b)?;
         if self.csv {
             poise_core::finite::check(&bom, "bom")?;
             say_raw!("{}", export::bom::to_csv(&bom));
         } else {
-            print_report(&BomOutput(bom), self.json)?;
+            print_report(&BomOutput { bom, design: DesignOut::of(&b) }, self.json)?;
         }
         Ok(0)
     }
@@ -224,6 +248,9 @@ pub struct ReportOutput {
     written: String,
     bytes: usize,
     sections: Vec<String>,
+    /// The balanced design reported on.
+    #[serde(flatten)]
+    design: DesignOut,
 }
 
 impl Report for ReportOutput {
@@ -235,7 +262,8 @@ impl Report for ReportOutput {
 
 impl ReportArgs {
     pub fn run(&self) -> Result<i32> {
-        let (project, _) = self.model.load_project_set()?;
+        let (b, _) = self.model.load_balanced()?;
+        let project = b.project().clone();
         let mut inputs = export::report::ReportInputs {
             date: export::today(),
             pose_rad: self.pose.as_ref().map(|p| p.0.clone()),
@@ -272,12 +300,12 @@ impl ReportArgs {
         }
         let tolerance;
         if let Some(tols) = &self.tolerances {
-            let sc = poise_core::robust::Scenario::from_project(&project)?;
+            let sc = poise_core::robust::Scenario::from_balanced(&b)?;
             let t = poise_core::robust::tolerance::parse_tolerances(&sc.design, tols).context("--tolerances")?;
             tolerance = poise_core::robust::tolerance::tolerance(&sc, &t, &Default::default())?;
             inputs.tolerance = Some(&tolerance);
         }
-        let html = export::report::report(&project, &inputs)?;
+        let html = export::report::report(&b, &inputs)?;
         write(&self.out, &html)?;
         let sections = export::report::SECTIONS
             .iter()
@@ -285,7 +313,12 @@ impl ReportArgs {
             .map(|s| s.to_string())
             .collect();
         print_report(
-            &ReportOutput { written: self.out.display().to_string(), bytes: html.len(), sections },
+            &ReportOutput {
+                written: self.out.display().to_string(),
+                bytes: html.len(),
+                sections,
+                design: DesignOut::of(&b),
+            },
             self.json,
         )?;
         Ok(0)

@@ -81,6 +81,7 @@ use std::path::PathBuf;
 use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, Parser, Subcommand};
 use poise_core::io::examples;
+use poise_core::{Balanced, Verification};
 use poise_core::{Design, Param, Project, finite};
 use serde::Serialize;
 
@@ -300,6 +301,14 @@ impl ModelArgs {
         Ok((project, source))
     }
 
+    /// The balanced design of the source with `--set` applied: its unknowns solved and
+    /// verified (a project without unknowns verified as stored). Every analysis starts here.
+    pub fn load_balanced(&self) -> Result<(Balanced, String)> {
+        let (project, source) = self.load_project_set()?;
+        let b = Balanced::from_project(&project).with_context(|| format!("no balanced design of {source}"))?;
+        Ok((b, source))
+    }
+
     fn load_project(&self) -> Result<(Project, String)> {
         Ok(if let Some(path) = &self.project {
             (Project::load(path)?, path.display().to_string())
@@ -325,31 +334,32 @@ impl Model {
     }
 }
 
-/// A design verified as `solve` verifies it: every parameter, the design equations' largest
-/// residual and the independent energy check.
+/// The design a command analysed, under the same keys in every command's JSON: `parameters`
+/// (every parameter, SI), `solved` (the project's unknowns as solved; empty when the stored
+/// design was verified as it is) and `verification` (the core's one verdict).
 #[derive(Debug, Serialize)]
-pub struct Verification {
+pub struct DesignOut {
     pub parameters: std::collections::BTreeMap<String, f64>,
-    pub max_residual: f64,
-    pub energy_spread: f64,
-    pub energy_scale: f64,
-    pub max_joint_torque: f64,
-    pub balanced: bool,
+    pub solved: std::collections::BTreeMap<String, f64>,
+    pub verification: Verification,
 }
 
-impl Verification {
-    pub fn of(design: &Design) -> Verification {
-        let eqs = poise_core::DesignEquations::derive(design.linkage());
-        let tol = poise_core::SolveOptions::default().residual_rel_tol;
-        let (max_residual, _, residual_ok) = poise_core::linkage::solve::residual_check(&eqs, design.values(), tol);
-        let e = design.energy_check();
-        Verification {
+impl DesignOut {
+    /// The balanced design a command started from.
+    pub fn of(b: &Balanced) -> DesignOut {
+        DesignOut {
+            parameters: named(b.design().named_values()),
+            solved: b.solved().iter().map(|(p, _, v)| (p.to_string(), *v)).collect(),
+            verification: b.verification().clone(),
+        }
+    }
+
+    /// A design as given (no solve): its parameters and verification.
+    pub fn given(design: &Design) -> DesignOut {
+        DesignOut {
             parameters: named(design.named_values()),
-            max_residual,
-            energy_spread: e.energy_spread,
-            energy_scale: e.energy_scale,
-            max_joint_torque: e.max_joint_torque,
-            balanced: residual_ok && e.balanced,
+            solved: Default::default(),
+            verification: Verification::of(design),
         }
     }
 }

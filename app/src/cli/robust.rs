@@ -8,18 +8,19 @@ use poise_core::Param;
 use poise_core::robust::{Scenario, optimise, payload, tolerance};
 use serde::Serialize;
 
-use super::{ModelArgs, Report, print_report};
+use super::{DesignOut, ModelArgs, Report, print_report};
+use poise_core::Balanced;
 
 /// The scenario of a project, its followers the project's unknowns or `--follow`.
-fn scenario(model: &ModelArgs, follow: &Option<Vec<String>>) -> Result<(poise_core::Project, Scenario, String)> {
-    let (project, source) = model.load_project_set()?;
-    let mut sc = Scenario::from_project(&project).with_context(|| format!("the scenario of {source}"))?;
+fn scenario(model: &ModelArgs, follow: &Option<Vec<String>>) -> Result<(Balanced, Scenario, String)> {
+    let (b, source) = model.load_balanced()?;
+    let mut sc = Scenario::from_balanced(&b).with_context(|| format!("the scenario of {source}"))?;
     if let Some(names) = follow {
         let ps: Vec<Param> =
             names.iter().map(|n| sc.design.linkage().parse_param(n).context("--follow")).collect::<Result<_>>()?;
         sc = sc.with_followers(ps)?;
     }
-    Ok((project, sc, source))
+    Ok((b, sc, source))
 }
 
 #[derive(Debug, Args)]
@@ -62,6 +63,9 @@ pub struct OptimiseArgs {
 struct OptimiseOutput {
     #[serde(flatten)]
     report: optimise::OptimiseReport,
+    /// The answer (the starting design when infeasible): every parameter (its verification is
+    /// the report's).
+    parameters: std::collections::BTreeMap<String, f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     written: Option<String>,
 }
@@ -79,16 +83,16 @@ impl Report for OptimiseOutput {
         if let Some(s) = &r.infeasible {
             say!("  no candidate met {}: its best margin {:.6}", s.constraint, s.best_value);
         }
-        for (p, v) in &r.parameters {
+        for (p, v) in &r.changed {
             say!("  {p} = {v:.6}");
         }
         if let Some(s) = r.after.stretch_range {
             say!("  band stretch {:.3}..{:.3}", s[0], s[1]);
         }
         say!(
-            "  balanced: {} (energy spread {:.3e} J), {} evaluations in {:.2} s, {} poses searched, {} checked",
-            r.balanced,
-            r.energy_spread,
+            "  {} (energy spread {:.3e} J), {} evaluations in {:.2} s, {} poses searched, {} checked",
+            r.verification.words(),
+            r.verification.energy_spread,
             r.evaluations,
             r.seconds,
             r.search_poses,
@@ -105,7 +109,7 @@ impl Report for OptimiseOutput {
 
 impl OptimiseArgs {
     pub fn run(&self) -> Result<i32> {
-        let (mut project, sc, _) = scenario(&self.model, &self.follow)?;
+        let (b, sc, _) = scenario(&self.model, &self.follow)?;
         let d = &sc.design;
         let bounds: Vec<(Param, [f64; 2])> = self
             .bounds
@@ -139,15 +143,18 @@ impl OptimiseArgs {
         };
         let report = optimise::optimise(&sc, &vars, &terms, &constraints, &opts)?;
         let feasible = report.status != optimise::OptimiseStatus::Infeasible;
+        let answer = b.with_design(&report.design).context("the optimised design")?;
         let written = match (&self.out, feasible) {
             (Some(path), true) => {
-                project.set_design(&report.design, &sc.followers);
+                let mut project = answer.project().clone();
+                project.set_design(answer.design(), &sc.followers);
                 project.save(path)?;
                 Some(path.display().to_string())
             }
             _ => None,
         };
-        print_report(&OptimiseOutput { report, written }, self.json)?;
+        let parameters = DesignOut::of(&answer).parameters;
+        print_report(&OptimiseOutput { report, parameters, written }, self.json)?;
         Ok(if feasible { 0 } else { 1 })
     }
 }
@@ -187,6 +194,9 @@ pub struct ToleranceArgs {
 struct ToleranceOutput {
     #[serde(flatten)]
     report: tolerance::ToleranceReport,
+    /// The balanced design analysed.
+    #[serde(flatten)]
+    design: DesignOut,
 }
 
 impl Report for ToleranceOutput {
@@ -213,6 +223,16 @@ impl Report for ToleranceOutput {
             f.max,
             r.nominal_point_force_error_n
         );
+        if r.point_force_excluded_poses > 0 {
+            say!(
+                "  ({} of {} poses left out of the force error: the arm within about 3° of straight or folded)",
+                r.point_force_excluded_poses,
+                r.poses
+            );
+        }
+        for w in &r.band_extrapolation {
+            say!("  warning: the band law is extrapolated: {w}");
+        }
         say!("  worst case ({} corners): {:.4} N", r.worst_case.corners, r.worst_case.point_force_error_n);
         say!("  sensitivity (share of the variance):");
         for s in &r.sensitivity {
@@ -223,7 +243,7 @@ impl Report for ToleranceOutput {
 
 impl ToleranceArgs {
     pub fn run(&self) -> Result<i32> {
-        let (_, sc, _) = scenario(&self.model, &None)?;
+        let (b, sc, _) = scenario(&self.model, &None)?;
         let tols = tolerance::parse_tolerances(&sc.design, &self.tol).context("--tol")?;
         let point =
             self.point.as_deref().map(|p| tolerance::parse_point(&sc.design, p).context("--point")).transpose()?;
@@ -239,7 +259,7 @@ impl ToleranceArgs {
             ..Default::default()
         };
         let report = tolerance::tolerance(&sc, &tols, &opts)?;
-        print_report(&ToleranceOutput { report }, self.json)?;
+        print_report(&ToleranceOutput { report, design: DesignOut::of(&b) }, self.json)?;
         Ok(0)
     }
 }
@@ -271,6 +291,9 @@ pub struct PayloadArgs {
 struct PayloadOutput {
     #[serde(flatten)]
     report: payload::PayloadReport,
+    /// The balanced design re-balanced for each payload.
+    #[serde(flatten)]
+    design: DesignOut,
 }
 
 impl Report for PayloadOutput {
@@ -307,8 +330,9 @@ impl Report for PayloadOutput {
 
 impl PayloadArgs {
     pub fn run(&self) -> Result<i32> {
-        let (project, source) = self.model.load_project_set()?;
-        let design = project.design()?;
+        let (b, source) = self.model.load_balanced()?;
+        let project = b.project();
+        let design = b.design().clone();
         let arm =
             project.arm.as_ref().map(|a| a.design()).transpose().with_context(|| format!("the arm of {source}"))?;
         let masses = payload::parse_masses(&self.mass).context("--mass")?;
@@ -339,8 +363,8 @@ impl PayloadArgs {
             },
         };
         let travel = payload::parse_travel(self.travel.as_deref().unwrap_or("")).context("--travel")?;
-        let report = payload::payload(&design, arm.as_ref(), at, &masses, &adjust, &travel, &Default::default())?;
-        print_report(&PayloadOutput { report }, self.json)?;
+        let report = payload::payload(&b, arm.as_ref(), at, &masses, &adjust, &travel, &Default::default())?;
+        print_report(&PayloadOutput { report, design: DesignOut::of(&b) }, self.json)?;
         Ok(0)
     }
 }

@@ -109,6 +109,9 @@ pub struct SubdivideOutput {
     leaves: Option<Vec<LeafReport>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     parts: Option<Vec<PartReport>>,
+    /// With a project: the balanced design whose spring is subdivided.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    design: Option<super::DesignOut>,
     #[serde(skip_serializing_if = "Option::is_none")]
     warnings: Option<Vec<String>>,
 }
@@ -203,9 +206,16 @@ impl SubdivideArgs {
     }
 
     /// A project's spring, subdivided as given or as stored, and checked over its workspace.
-    fn project_spring(&self, path: &std::path::Path, j: usize, plan: Option<Plan>) -> Result<SubdivisionReport> {
-        let proj = Project::load(path)?;
-        let d = proj.design()?;
+    fn project_spring(
+        &self,
+        path: &std::path::Path,
+        j: usize,
+        plan: Option<Plan>,
+    ) -> Result<(SubdivisionReport, super::DesignOut)> {
+        let loaded = Project::load(path)?;
+        let b = poise_core::Balanced::from_project(&loaded)
+            .with_context(|| format!("no balanced design of {}", path.display()))?;
+        let (proj, d) = (b.project(), b.design());
         let n = d.linkage().springs().len();
         if j == 0 || j > n {
             bail!("--spring {j}: the project has springs 1..{n}");
@@ -223,7 +233,7 @@ impl SubdivideArgs {
             (None, None) => bail!("spring {j} of {} has no stored subdivision: give --scheme", path.display()),
         };
         let ws = proj.workspace.clone().unwrap_or_default();
-        Ok(analyse(&d, &spec, &proj.limbs, &ws, &proj.materials, None)?)
+        Ok((analyse(d, &spec, &proj.limbs, &ws, &proj.materials, None)?, super::DesignOut::of(&b)))
     }
 
     /// A virtual spring from the flags, subdivided.
@@ -248,14 +258,14 @@ impl SubdivideArgs {
 
     pub fn run(&self) -> Result<i32> {
         let plan = self.plan()?;
-        let (tree, report) = match (&self.project, self.spring) {
+        let (tree, report, design) = match (&self.project, self.spring) {
             (Some(path), Some(j)) => {
-                let r = self.project_spring(path, j, plan)?;
-                (r.tree.clone(), Some(r))
+                let (r, design) = self.project_spring(path, j, plan)?;
+                (r.tree.clone(), Some(r), Some(design))
             }
             (Some(_), None) => bail!("a project needs --spring J"),
             (None, Some(_)) => bail!("--spring needs a project file"),
-            (None, None) => (self.flag_spring(plan)?, None),
+            (None, None) => (self.flag_spring(plan)?, None, None),
         };
         let check = match &report {
             Some(r) => r.check.clone(),
@@ -286,6 +296,7 @@ impl SubdivideArgs {
             parts: report.as_ref().map(|r| r.parts.clone()),
             warnings: report.as_ref().map(|r| r.warnings.clone()),
             tree,
+            design,
         };
         print_report(&out, self.json)?;
         Ok(0)

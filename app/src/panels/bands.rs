@@ -310,14 +310,45 @@ impl BandsPanel<'_> {
         if !f.stable {
             ui.colored_label(BAD, "not stable (dP/dλ ≤ 0) somewhere in the fitted range");
         }
-        egui::Grid::new("band_params").striped(true).num_columns(3).show(ui, |ui| {
+        let determined = f.determined();
+        egui::Grid::new("band_params").striped(true).num_columns(4).show(ui, |ui| {
             for (i, n) in f.names.iter().enumerate() {
                 ui.label(egui::RichText::new(n).monospace());
                 ui.label(format!("{:.5e}", f.parameters[i]));
                 ui.label(format!("± {:.2e}", f.std_errors[i]));
+                if !determined[i] {
+                    ui.colored_label(BAD, "not determined by this record")
+                        .on_hover_text("Its standard error exceeds its value: the record cannot tell it apart");
+                }
                 ui.end_row();
             }
         });
+        for u in f.undetermined() {
+            if !u.correlated_with.is_empty() {
+                ui.label(format!("{} trades off against {}", u.parameter, u.correlated_with.join(", ")));
+            }
+        }
+        if let Some(s) = &c.suggestion {
+            let text = if s.fits_as_well {
+                format!(
+                    "{} fits this record as well with {} parameters (RMS {:.2} %, AIC {:.0} against {:.0}): choose it as the model",
+                    s.model.name(),
+                    s.parameters,
+                    100.0 * s.rms_rel_error,
+                    s.aic,
+                    s.fitted_aic
+                )
+            } else {
+                format!(
+                    "no model with fewer parameters fits as well: the best, {}, has RMS {:.2} % (AIC {:.0} against {:.0})",
+                    s.model.name(),
+                    100.0 * s.rms_rel_error,
+                    s.aic,
+                    s.fitted_aic
+                )
+            };
+            ui.label(text).on_hover_text(&s.rule);
+        }
         ui.label(format!("cycles: {}", c.cycles));
         if let Some(s) = &c.softening {
             ui.label(format!(
@@ -384,6 +415,9 @@ impl BandsPanel<'_> {
                         c.stiffness_ratio
                     ),
                 );
+                if let Some(w) = c.extrapolation_words() {
+                    ui.colored_label(BAD, format!("the band law is extrapolated here: {w}"));
+                }
             }
         }
         if let Some(e) = &self.live.band_error {

@@ -34,6 +34,8 @@ use crate::workbench::Action;
 pub const GOOD: Color32 = Color32::from_rgb(40, 160, 70);
 /// The colour for "unbalanced".
 pub const BAD: Color32 = Color32::from_rgb(215, 50, 45);
+/// Balanced, but not a success: a spring that cannot be built, a band law extrapolated.
+pub const WARN: Color32 = Color32::from_rgb(200, 120, 0);
 /// The colour of bands that leave their zero-free-length range.
 pub const OUT_OF_RANGE: Color32 = Color32::from_rgb(150, 60, 200);
 /// Springs and their attachments.

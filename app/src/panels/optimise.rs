@@ -241,7 +241,7 @@ impl OptimiseWindow<'_> {
             ui.label(format!("band stretch {:.3}–{:.3} before, {:.3}–{:.3} after", a[0], a[1], b[0], b[1]));
         }
         egui::Grid::new("opt_parameters").num_columns(2).striped(true).show(ui, |ui| {
-            for (name, x) in &r.parameters {
+            for (name, x) in &r.changed {
                 ui.label(egui::RichText::new(name).monospace());
                 let shown = name.parse::<Param>().map_or(format!("{x:.6}"), |p| {
                     let (f, unit) = display_unit(p);

@@ -1,7 +1,7 @@
 //! Status bar: the balance badge (balanced or not, with the energy spread and the largest
 //! residual joint torque) and the last message.
 
-use crate::panels::{BAD, GOOD};
+use crate::panels::{BAD, GOOD, WARN};
 use crate::workbench::Workbench;
 
 #[derive(Debug)]
@@ -13,7 +13,16 @@ impl StatusBar<'_> {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
             if let Some(s) = &self.wb.live.summary {
-                let (text, color) = if s.balanced { ("BALANCED", GOOD) } else { ("UNBALANCED", BAD) };
+                // Balanced is a success only when every spring can be built and every band law is
+                // used within the stretch it was fitted to.
+                let not_realisable = poise_core::balanced::not_realisable(self.wb.doc.design());
+                let beyond = poise_core::bands::material::extrapolations(&self.wb.live.band_checks);
+                let (text, color) = match (s.balanced, not_realisable.is_empty(), beyond.is_empty()) {
+                    (false, _, _) => ("UNBALANCED", BAD),
+                    (true, false, _) => ("NOT REALISABLE", WARN),
+                    (true, true, false) => ("BALANCED · BANDS EXTRAPOLATED", WARN),
+                    (true, true, true) => ("BALANCED", GOOD),
+                };
                 let badge = egui::RichText::new(text).strong().color(egui::Color32::WHITE);
                 egui::Frame::new().fill(color).inner_margin(egui::Margin::symmetric(6, 1)).corner_radius(3).show(ui, |ui| {
                     ui.label(badge)
@@ -29,6 +38,11 @@ impl StatusBar<'_> {
                     s.energy.energy_scale,
                     self.wb.live.compute_time.as_secs_f64() * 1e3
                 ));
+                if s.balanced && !not_realisable.is_empty() {
+                    ui.colored_label(WARN, format!("balanced but not realisable: {}", not_realisable.join(", ")));
+                } else if s.balanced && !beyond.is_empty() {
+                    ui.colored_label(WARN, format!("band law extrapolated: {}", beyond.join("; ")));
+                }
             }
             // The message takes the room that is left, elided, with the whole text on hover: it
             // never runs over the readout.

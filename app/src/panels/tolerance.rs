@@ -175,6 +175,15 @@ impl TolerancePanel<'_> {
             "worst case {:.3} N ({} corners); the nominal design {:.3} N",
             r.worst_case.point_force_error_n, r.worst_case.corners, r.nominal_point_force_error_n
         ));
+        if r.point_force_excluded_poses > 0 {
+            ui.label(format!(
+                "{} of {} poses left out of the hand force: the arm within about 3° of straight or folded, where the hand cannot resist a force along it",
+                r.point_force_excluded_poses, r.poses
+            ));
+        }
+        for w in &r.band_extrapolation {
+            ui.colored_label(crate::panels::BAD, format!("band law extrapolated: {w}"));
+        }
         ui.horizontal(|ui| {
             ui.label("fan over");
             for f in &r.fans {

@@ -37,6 +37,9 @@ fn build(
 ) -> poise_core::Result<String> {
     use poise_core::export;
     let date = export::today();
+    // Every export is of the balanced design: the project's unknowns solved and verified.
+    let balanced = poise_core::Balanced::from_project(project)?;
+    let project = &balanced;
     match kind {
         ExportKind::Svg => Ok(export::svg::to_svg(&export::sheet(project, Some(joint_angles), &date)?)),
         ExportKind::Dxf => export::dxf::to_dxf(&export::sheet(project, Some(joint_angles), &date)?),

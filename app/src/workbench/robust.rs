@@ -8,9 +8,11 @@ use super::*;
 use crate::panels::optimise::Sketch;
 
 impl Workbench {
-    /// The scenario of the open project: its unknowns re-solved.
-    fn scenario(&self) -> Result<Scenario, String> {
-        Scenario::from_project(self.doc.project()).map_err(|e| e.to_string())
+    /// The scenario of a project: its balanced design (its unknowns solved and verified). Run
+    /// on the worker thread: the solve may take a while.
+    fn scenario(project: &poise_core::Project) -> Result<Scenario, String> {
+        let b = poise_core::Balanced::from_project(project).map_err(|e| e.to_string())?;
+        Scenario::from_balanced(&b).map_err(|e| e.to_string())
     }
 
     /// Parameters the Optimise window may vary: all but the unknowns and g.
@@ -63,13 +65,7 @@ impl Workbench {
         for b in &v.boxes {
             constraints.push(Constraint::Box { param: b.param, bounds: [b.lo, b.hi] });
         }
-        let sc = match self.scenario() {
-            Ok(sc) => sc,
-            Err(e) => {
-                self.error(format!("Optimise: {e}"));
-                return;
-            }
-        };
+        let project = self.doc.project().clone();
         let (starts, seed) = (v.starts, v.seed);
         let evaluations = OptimiseOptions::default().max_evaluations;
         self.optimise_total = starts * evaluations;
@@ -85,6 +81,7 @@ impl Workbench {
                 progress: Some(ctx.progress_counter()),
                 cancel: Some(ctx.cancel_flag()),
             };
+            let sc = Self::scenario(&project)?;
             optimise::optimise(&sc, &vars, &terms, &constraints, &opts).map_err(|e| e.to_string())
         }));
     }
@@ -160,7 +157,7 @@ impl Workbench {
             return;
         }
         let changes: Vec<ParamChange> = r
-            .parameters
+            .changed
             .keys()
             .filter_map(|n| self.doc.design().linkage().parse_param(n).ok())
             .map(|p| ParamChange { param: p, old: self.doc.design().get(p), new: r.design.get(p) })
@@ -192,13 +189,7 @@ impl Workbench {
             self.error(format!("Tolerance: {}'s tolerance must be above zero", r.param));
             return;
         }
-        let sc = match self.scenario() {
-            Ok(sc) => sc,
-            Err(e) => {
-                self.error(format!("Tolerance: {e}"));
-                return;
-            }
-        };
+        let project = self.doc.project().clone();
         let v = &self.tolerance;
         let (samples, seed, normal, band_scatter) = (v.samples, v.seed, v.normal, v.band_scatter);
         self.tolerance.result = None;
@@ -212,6 +203,7 @@ impl Workbench {
                 cancel: Some(ctx.cancel_flag()),
                 ..Default::default()
             };
+            let sc = Self::scenario(&project)?;
             tolerance::tolerance(&sc, &tols, &opts).map_err(|e| e.to_string())
         }));
     }
@@ -266,7 +258,7 @@ impl Workbench {
             .filter(|(n, (on, _))| *on && names.contains(n))
             .map(|(n, (_, r))| (n.clone(), *r))
             .collect();
-        let design = self.doc.design().clone();
+        let project = self.doc.project().clone();
         let arm = match self.doc.arm().map(|a| a.design()).transpose() {
             Ok(a) => a,
             Err(e) => {
@@ -276,9 +268,10 @@ impl Workbench {
         };
         self.payload.result = None;
         self.payload_job = Some(Job::spawn("payload range", self.doc.revision(), masses.len(), move |ctx| {
-            let at = tolerance::hand(&design);
+            let b = poise_core::Balanced::from_project(&project).map_err(|e| e.to_string())?;
+            let at = tolerance::hand(b.design());
             let hooks = payload::Hooks { progress: Some(ctx.progress_counter()), cancel: Some(ctx.cancel_flag()) };
-            payload::payload(&design, arm.as_ref(), at, &masses, &adjust, &travel, &hooks).map_err(|e| e.to_string())
+            payload::payload(&b, arm.as_ref(), at, &masses, &adjust, &travel, &hooks).map_err(|e| e.to_string())
         }));
     }
 }

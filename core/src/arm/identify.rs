@@ -321,6 +321,9 @@ pub struct Readjust {
 
 #[derive(Debug, Clone, Serialize)]
 pub struct Identified {
+    /// Each identified parameter's estimate (`estimates` in JSON: `parameters` is always a
+    /// design's full parameter set).
+    #[serde(rename = "estimates")]
     pub parameters: BTreeMap<String, Estimate>,
     pub friction_n: Option<Vec<Friction>>,
     /// The rank and condition number of the scaled Jacobian (parameters and frictions).

@@ -55,6 +55,58 @@ pub struct BandCharacterisation {
     pub softening: Option<Softening>,
     pub zfls: Option<ZflsView>,
     pub relaxation: Vec<Prony>,
+    /// Where the fit leaves a parameter undetermined: the model with fewer parameters that fits
+    /// this record best by Akaike's criterion.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub suggestion: Option<ModelSuggestion>,
+}
+
+/// A simpler model for a record that does not determine every parameter of the one fitted.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelSuggestion {
+    pub model: Model,
+    pub parameters: usize,
+    pub aic: f64,
+    /// The fitted model's AIC, for comparison.
+    pub fitted_aic: f64,
+    pub rms_rel_error: f64,
+    /// Its AIC is at most 2 above the fitted model's: it fits this record as well, with fewer
+    /// parameters (Burnham & Anderson's rule of thumb for "substantial support").
+    pub fits_as_well: bool,
+    /// The rule, in words.
+    pub rule: String,
+}
+
+/// Among the models with fewer parameters than `fit`'s, the one with the lowest AIC on the same
+/// points, when some parameter of `fit` is undetermined and that model's every parameter is
+/// determined; `None` otherwise.
+fn suggest_simpler(
+    fit: &HyperelasticFit,
+    lambda: &[f64],
+    force: &[f64],
+    geometry: &BandGeometry,
+) -> Option<ModelSuggestion> {
+    if fit.undetermined().is_empty() {
+        return None;
+    }
+    let np = fit.parameters.len();
+    let best = Model::ALL
+        .iter()
+        .filter(|m| m.param_names().len() < np)
+        .filter_map(|m| fit_hyperelastic(*m, lambda, force, geometry).ok())
+        .filter(|f| f.undetermined().is_empty() && f.stable)
+        .min_by(|a, b| a.aic().total_cmp(&b.aic()))?;
+    Some(ModelSuggestion {
+        model: best.model,
+        parameters: best.parameters.len(),
+        aic: best.aic(),
+        fitted_aic: fit.aic(),
+        rms_rel_error: best.rms_rel_error,
+        fits_as_well: best.aic() <= fit.aic() + 2.0,
+        rule: "of the models with fewer parameters, each determined by the record and stable, the lowest Akaike \
+               criterion n·ln(RMS²) + 2p on the same points; it fits as well when that is at most 2 above the fitted model's"
+            .into(),
+    })
 }
 
 /// The points of a branch that a relative-error fit can use: stretch ≥ `min_stretch` and at most
@@ -124,6 +176,7 @@ pub fn characterise(
     };
     let (fl, ff, len) = branch_points(rec, &lambda, seg, opts.min_stretch, geometry.length0_m)?;
     let fit = fit_hyperelastic(opts.model, &fl, &ff, geometry)?;
+    let suggestion = suggest_simpler(&fit, &fl, &ff, geometry);
     let mut relaxation: Vec<Prony> = segs
         .iter()
         .filter(|s| s.kind == SegmentKind::Hold && s.end - s.start >= 10)
@@ -147,5 +200,6 @@ pub fn characterise(
         relaxation,
         fit,
         segments: segs,
+        suggestion,
     })
 }

@@ -183,6 +183,61 @@ pub struct HyperelasticFit {
     pub stretch_range: [f64; 2],
     pub points: usize,
     pub iterations: usize,
+    /// The parameters' correlations (empty where they cannot be had: JᵀJ singular, or a file
+    /// written before they were kept).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub correlations: Vec<Vec<f64>>,
+}
+
+/// A parameter the record does not determine: its standard error exceeds its value (or none
+/// can be computed), with the parameters it is most correlated with.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Undetermined {
+    pub parameter: String,
+    /// |correlation| ≥ [`STRONG_CORRELATION`] with this one.
+    pub correlated_with: Vec<String>,
+}
+
+/// The correlation above which two parameters are named as trading off against each other.
+pub const STRONG_CORRELATION: f64 = 0.9;
+
+impl HyperelasticFit {
+    /// Per parameter: whether the record determines it (a finite standard error no larger than
+    /// the value's magnitude).
+    pub fn determined(&self) -> Vec<bool> {
+        self.parameters.iter().zip(&self.std_errors).map(|(v, se)| se.is_finite() && *se <= v.abs()).collect()
+    }
+
+    /// The parameters this record does not determine, each with those it is correlated with.
+    pub fn undetermined(&self) -> Vec<Undetermined> {
+        self.determined()
+            .iter()
+            .enumerate()
+            .filter(|(_, ok)| !**ok)
+            .map(|(i, _)| Undetermined {
+                parameter: self.names[i].clone(),
+                correlated_with: self
+                    .correlations
+                    .get(i)
+                    .map(|row| {
+                        row.iter()
+                            .enumerate()
+                            .filter(|(j, c)| *j != i && c.abs() >= STRONG_CORRELATION)
+                            .map(|(j, _)| self.names[j].clone())
+                            .collect()
+                    })
+                    .unwrap_or_default(),
+            })
+            .collect()
+    }
+
+    /// Akaike's information criterion of the fit on its relative residuals:
+    /// n·ln(SSR/n) + 2p, SSR/n = RMS² (lower is better; 2 units per parameter is the price).
+    pub fn aic(&self) -> f64 {
+        let n = self.points.max(1) as f64;
+        let ms = (self.rms_rel_error * self.rms_rel_error).max(1e-300);
+        n * ms.ln() + 2.0 * self.parameters.len() as f64
+    }
 }
 
 impl HyperelasticFit {
@@ -362,5 +417,6 @@ pub fn fit_hyperelastic(
         stretch_range: [lmin, lmax],
         points: lambda.len(),
         iterations: r.iterations,
+        correlations: r.correlations,
     })
 }

@@ -127,6 +127,40 @@ pub struct BandCheck {
     pub force_error_at_max: f64,
     /// bands · k_zfls / k_j: how well the spring's stiffness is matched by its bands.
     pub stiffness_ratio: f64,
+    /// The band's stretch (band length / unloaded length) over the workspace.
+    #[serde(default)]
+    pub stretch_range: [f64; 2],
+    /// The largest stretch the material's law was fitted to.
+    #[serde(default)]
+    pub fitted_stretch_max: f64,
+    /// The workspace stretches the band beyond what its law was fitted to: every force there is
+    /// an extrapolation of the law.
+    #[serde(default)]
+    pub extrapolated: bool,
+    /// The material's name and the band count, for messages.
+    #[serde(default)]
+    pub material: String,
+    #[serde(default)]
+    pub bands: u32,
+}
+
+impl BandCheck {
+    /// `spring 1 (15 × vhb4910): band stretch up to 5.70, beyond the 2.00 its law was fitted to`
+    /// where the law is extrapolated.
+    pub fn extrapolation_words(&self) -> Option<String> {
+        self.extrapolated.then(|| {
+            format!(
+                "spring {} ({} × {}): band stretch up to {:.2}, beyond the {:.2} its law was fitted to",
+                self.spring, self.bands, self.material, self.stretch_range[1], self.fitted_stretch_max
+            )
+        })
+    }
+}
+
+/// What every tool that uses a band law says where the workspace takes a band beyond the
+/// stretch its law was fitted to (empty: the law is used within its range).
+pub fn extrapolations(checks: &[BandCheck]) -> Vec<String> {
+    checks.iter().filter_map(BandCheck::extrapolation_words).collect()
 }
 
 /// Sweeps the joints through full turns (`poses` random poses, deterministic) and checks every
@@ -196,7 +230,16 @@ pub fn check_bands_at(
                 let real = sb.bands as f64 * m.band_force(lb).unwrap_or(0.0);
                 if ideal.abs() > 0.0 { (real - ideal) / ideal } else { f64::INFINITY }
             };
+            let l0 = m.geometry.length0_m;
+            let stretch_range = [band[0] / l0, band[1] / l0];
+            let fitted_stretch_max = c.fit.stretch_range[1];
             Ok(BandCheck {
+                stretch_range,
+                fitted_stretch_max,
+                // A hair beyond (round-off of a sized mount) is not an extrapolation.
+                extrapolated: stretch_range[1] > fitted_stretch_max * (1.0 + 1e-9),
+                material: m.name.clone(),
+                bands: sb.bands,
                 spring: sb.spring,
                 length_range_m: range,
                 band_length_range_m: band,

@@ -11,6 +11,7 @@
 
 use serde::Serialize;
 
+use crate::balanced::Balanced;
 use crate::bands::material::check_bands_in;
 use crate::error::Result;
 use crate::io::project::Project;
@@ -154,11 +155,11 @@ pub fn bom_with(project: &Project, reports: &[SubdivisionReport]) -> Result<Bom>
 }
 
 /// The cut list of `project` (its subdivisions checked at the reference pose).
-pub fn bom(project: &Project) -> Result<Bom> {
-    let design = project.design()?;
-    let phi = super::drawing_pose(project, &design, None)?;
+pub fn bom(balanced: &Balanced) -> Result<Bom> {
+    let (project, design) = (balanced.project(), balanced.design());
+    let phi = super::drawing_pose(project, design, None)?;
     let pose = crate::linkage::pose::pose_from_joint_angles(&phi);
-    let reports = super::subdivision_reports(project, &design, &pose)?;
+    let reports = super::subdivision_reports(project, design, &pose)?;
     bom_with(project, &reports)
 }
 

@@ -14,6 +14,7 @@ pub mod svg;
 use nalgebra::{DMatrix, Vector3};
 use serde::Serialize;
 
+use crate::balanced::Balanced;
 use crate::error::{CoreError, Result};
 use crate::io::project::Project;
 use crate::linkage::model::Design;
@@ -161,12 +162,12 @@ pub fn subdivision_reports(project: &Project, design: &Design, pose: &[f64]) -> 
 
 /// The drawing sheet of `project` at joint angles `joint_angles_rad` (the workspace's reference
 /// pose when `None`), dated `date`.
-pub fn sheet(project: &Project, joint_angles_rad: Option<&[f64]>, date: &str) -> Result<Sheet> {
-    let design = project.design()?;
-    let phi = drawing_pose(project, &design, joint_angles_rad)?;
+pub fn sheet(balanced: &Balanced, joint_angles_rad: Option<&[f64]>, date: &str) -> Result<Sheet> {
+    let (project, design) = (balanced.project(), balanced.design());
+    let phi = drawing_pose(project, design, joint_angles_rad)?;
     let pose = pose_from_joint_angles(&phi);
-    let reports = subdivision_reports(project, &design, &pose)?;
-    sheet_with(project, &design, &phi, &reports, date)
+    let reports = subdivision_reports(project, design, &pose)?;
+    sheet_with(project, design, &phi, &reports, date)
 }
 
 /// [`sheet`] from a design, its joint angles and its subdivision reports at that pose.

@@ -11,9 +11,9 @@ use super::esc;
 use super::plot::{BLUE, GREEN, GREY, ORANGE, PURPLE, Plot, RED, Series, Style};
 use crate::arm::identify::Identified;
 use crate::arm::rig::{SetComparison, Site};
+use crate::balanced::Balanced;
 use crate::bands::plots::BandPlots;
 use crate::error::Result;
-use crate::io::project::Project;
 use crate::linkage::analysis::{balance_summary, energy_sweep};
 use crate::linkage::stiffness::DesignEquations;
 use crate::robust::tolerance::ToleranceReport;
@@ -122,8 +122,9 @@ fn figure(svg: &str, caption: &str) -> String {
 }
 
 /// The report of `project` as one HTML document.
-pub fn report(project: &Project, inputs: &ReportInputs) -> Result<String> {
-    let design = project.design()?;
+pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
+    let project = balanced.project();
+    let design = balanced.design().clone();
     let linkage = design.linkage();
     let n_joints = linkage.links() - 1;
     let eqs = DesignEquations::derive(linkage);
@@ -136,7 +137,7 @@ pub fn report(project: &Project, inputs: &ReportInputs) -> Result<String> {
     let bom: Bom = if phi == super::drawing_pose(project, &design, None)? {
         super::bom::bom_with(project, &reports)?
     } else {
-        super::bom::bom(project)?
+        super::bom::bom(balanced)?
     };
     let unknowns = project.unknowns()?;
     let title = if project.name.is_empty() { "Poise design".to_string() } else { project.name.clone() };
@@ -171,6 +172,21 @@ pub fn report(project: &Project, inputs: &ReportInputs) -> Result<String> {
         .map(|(i, s)| format!("spring {}: link {} to link {}", i + 1, s.from, s.to))
         .collect();
     let _ = write!(body, "<p>{}.</p>", esc(&springs.join("; ")));
+    // A band law used beyond the stretch it was fitted to is said beside the verdict.
+    if !project.spring_bands.is_empty() {
+        let ws = project.workspace.clone().unwrap_or_default();
+        if let Ok(checks) =
+            crate::bands::material::check_bands_in(&design, &project.materials, &project.spring_bands, &ws)
+        {
+            for w in crate::bands::material::extrapolations(&checks) {
+                let _ = write!(
+                    body,
+                    "<p class=\"bad\">The band law is extrapolated over the workspace: {}. Forces and torques computed with it there are not the prototype's.</p>",
+                    esc(&w)
+                );
+            }
+        }
+    }
     body.push_str("<table>");
     body.push_str(&head(&["parameter", "value", "unit", ""]));
     for (p, v) in design.named_values() {

@@ -400,15 +400,72 @@ fn is_comment(line: &str) -> bool {
     t.starts_with('#') || t.starts_with("//") || t.starts_with(';')
 }
 
+/// The widest row read: a line of more cells is not a data row (and the error says so).
+pub const MAX_COLUMNS: usize = 4096;
+
+/// The set of a row's text cells, any width: the first 64 columns in a word (no allocation for
+/// the usual table), the rest in further words, kept without trailing zero words so that equal
+/// sets compare and hash equal.
+#[derive(Debug, Clone, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
+struct Mask {
+    lo: u64,
+    hi: Vec<u64>,
+}
+
+impl Mask {
+    fn set(&mut self, i: usize) {
+        if i < 64 {
+            self.lo |= 1 << i;
+        } else {
+            let w = i / 64 - 1;
+            if self.hi.len() <= w {
+                self.hi.resize(w + 1, 0);
+            }
+            self.hi[w] |= 1 << (i % 64);
+        }
+    }
+
+    fn get(&self, i: usize) -> bool {
+        if i < 64 { self.lo & (1 << i) != 0 } else { self.hi.get(i / 64 - 1).is_some_and(|w| w & (1 << (i % 64)) != 0) }
+    }
+
+    /// The cells before `n`.
+    fn prefix(&self, n: usize) -> Mask {
+        let keep = |w: u64, start: usize| {
+            if n <= start {
+                0
+            } else if n - start >= 64 {
+                w
+            } else {
+                w & ((1u64 << (n - start)) - 1)
+            }
+        };
+        let mut hi: Vec<u64> = self.hi.iter().enumerate().map(|(k, w)| keep(*w, 64 * (k + 1))).collect();
+        while hi.last() == Some(&0) {
+            hi.pop();
+        }
+        Mask { lo: keep(self.lo, 0), hi }
+    }
+
+    /// No cell at or after `n`.
+    fn none_from(&self, n: usize) -> bool {
+        self.prefix(n) == *self
+    }
+
+    fn count(&self) -> u32 {
+        self.lo.count_ones() + self.hi.iter().map(|w| w.count_ones()).sum::<u32>()
+    }
+}
+
 /// The fields of a data row: numbers (NaN for text cells) and the mask of text cells, or `None`
 /// when the line is not a data row (fewer than two numbers, more text than numbers, an empty
-/// cell, or more than 64 columns).
-fn parse_row(line: &str, delim: char, decimal_comma: bool, buf: &mut Vec<String>) -> Option<(Vec<f64>, u64, usize)> {
+/// cell, or more than [`MAX_COLUMNS`] columns).
+fn parse_row(line: &str, delim: char, decimal_comma: bool, buf: &mut Vec<String>) -> Option<(Vec<f64>, Mask, usize)> {
     let raw = split_fields(line, delim, buf);
-    if buf.len() < 2 || buf.len() > 64 {
+    if buf.len() < 2 || buf.len() > MAX_COLUMNS {
         return None;
     }
-    let mut mask = 0u64;
+    let mut mask = Mask::default();
     let mut numbers = 0;
     let mut out = Vec::with_capacity(buf.len());
     for (i, f) in buf.iter().enumerate() {
@@ -420,7 +477,7 @@ fn parse_row(line: &str, delim: char, decimal_comma: bool, buf: &mut Vec<String>
             // An empty cell is a missing number.
             None if f.is_empty() => out.push(f64::NAN),
             None => {
-                mask |= 1 << i;
+                mask.set(i);
                 out.push(f64::NAN);
             }
         }
@@ -431,12 +488,11 @@ fn parse_row(line: &str, delim: char, decimal_comma: bool, buf: &mut Vec<String>
 /// Whether a row of `len` cells (`raw` with its trailing empty ones) with text mask `m` belongs
 /// to a table of `ncols` columns with text mask `text_mask`: trailing cells may be empty, but
 /// must be there (a row cut short is not read).
-fn fits(len: usize, raw: usize, m: u64, ncols: usize, text_mask: u64) -> bool {
+fn fits(len: usize, raw: usize, m: &Mask, ncols: usize, text_mask: &Mask) -> bool {
     if len > ncols || len == 0 || raw < ncols {
         return false;
     }
-    let prefix = if len >= 64 { u64::MAX } else { (1u64 << len) - 1 };
-    m == text_mask & prefix && (text_mask & !prefix) == 0
+    *m == text_mask.prefix(len) && text_mask.none_from(len)
 }
 
 /// Options of [`import_reader`].
@@ -454,45 +510,46 @@ fn modal_shape(
     delim: char,
     comma: bool,
     buf: &mut Vec<String>,
-) -> Option<((usize, u64), (usize, i64))> {
+) -> Option<((usize, Mask), (usize, i64))> {
     let mut counts = std::collections::HashMap::new();
     for l in lines.iter().take(400) {
         if let Some((r, mask, _)) = parse_row(l, delim, comma, buf) {
             *counts.entry((r.len(), mask)).or_insert(0usize) += 1;
         }
     }
-    let ((n0, m0), count) =
-        counts.iter().max_by_key(|((c, m), n)| (**n, *c, std::cmp::Reverse(*m))).map(|(k, v)| (*k, *v))?;
+    let ((n0, m0), count) = counts
+        .iter()
+        .max_by_key(|((c, m), n)| (**n, *c, std::cmp::Reverse(m.clone())))
+        .map(|(k, v)| (k.clone(), *v))?;
     // Rows whose last cells are empty come out shorter: the table is as wide as the longest row
     // that agrees with the commonest one on its text columns.
-    let prefix = |m: u64, n: usize| if n >= 64 { m } else { m & ((1u64 << n) - 1) };
     let width = counts
         .iter()
-        .filter(|((c, m), _)| *c >= n0 && prefix(*m, n0) == m0 && (*m >> n0) == 0)
+        .filter(|((c, m), _)| *c >= n0 && m.prefix(n0) == m0 && m.none_from(n0))
         .map(|((c, _), _)| *c)
         .max()
         .unwrap_or(n0);
     let total = counts
         .iter()
-        .filter(|((c, m), _)| prefix(*m, (*c).min(width)) == prefix(m0, (*c).min(width)))
+        .filter(|((c, m), _)| m.prefix((*c).min(width)) == m0.prefix((*c).min(width)))
         .map(|(_, n)| *n)
         .sum::<usize>();
     // Ties between readings (`0,5;1,5` is two cells with a decimal comma, or `0`, `5;1`, `5`
     // with a comma delimiter) go to the one with more numbers and fewer text cells per row.
-    let numeric = width as i64 - 2 * m0.count_ones() as i64;
+    let numeric = width as i64 - 2 * m0.count() as i64;
     Some(((width, m0), (total.max(count), numeric)))
 }
 
 /// A reading of the head: (rows read, numbers per row), delimiter, decimal comma, (width, text mask).
-type Reading = ((usize, i64), char, bool, (usize, u64));
+type Reading = ((usize, i64), char, bool, (usize, Mask));
 
-fn detect_format(lines: &[&str]) -> Option<(char, bool, (usize, u64))> {
+fn detect_format(lines: &[&str]) -> Option<(char, bool, (usize, Mask))> {
     let mut best: Option<Reading> = None;
     let mut buf = Vec::new();
     for (delim, comma) in [(',', false), (';', false), (';', true), ('\t', false), ('\t', true), (',', true)] {
         if let Some((shape, n)) = modal_shape(lines, delim, comma, &mut buf) {
             // Prefer the point as decimal separator on a tie.
-            if best.is_none_or(|b| n > b.0) {
+            if best.as_ref().is_none_or(|b| n > b.0) {
                 best = Some((n, delim, comma, shape));
             }
         }
@@ -525,8 +582,18 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
             (d, d != ',', shape.ok_or_else(|| CoreError::Import(format!("no data rows with delimiter {d:?}")))?)
         }
         None => detect_format(&lines).ok_or_else(|| {
+            let widest = lines
+                .iter()
+                .map(|l| [',', ';', '\t'].iter().map(|d| l.matches(*d).count() + 1).max().unwrap_or(1))
+                .max()
+                .unwrap_or(0);
+            let too_wide = if widest > MAX_COLUMNS {
+                format!(" (rows of more than {MAX_COLUMNS} columns are not read; this file has rows of {widest})")
+            } else {
+                String::new()
+            };
             CoreError::Import(format!(
-                "no rows of numbers found in the first {} lines: not a table of test data",
+                "no rows of numbers found in the first {} lines: not a table of test data{too_wide}",
                 lines.len()
             ))
         })?,
@@ -537,7 +604,7 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
         .iter()
         .position(|l| {
             parse_row(l, delim, decimal_comma, &mut buf)
-                .is_some_and(|(r, m, raw)| fits(r.len(), raw, m, ncols, text_mask))
+                .is_some_and(|(r, m, raw)| fits(r.len(), raw, &m, ncols, &text_mask))
         })
         .ok_or_else(|| CoreError::Import("no data rows found".into()))?;
 
@@ -571,7 +638,7 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
         .map(|i| {
             let unit = units[i].clone().or_else(|| unit_in_name(&names[i]));
             let by_name = quantity_of_name(&names[i]);
-            let quantity = if text_mask & (1 << i) != 0 {
+            let quantity = if text_mask.get(i) {
                 Quantity::Text
             } else {
                 match (&unit, by_name) {
@@ -598,7 +665,7 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
             return Ok(());
         }
         let parsed =
-            parse_row(line, delim, decimal_comma, buf).filter(|(r, m, raw)| fits(r.len(), *raw, *m, ncols, text_mask));
+            parse_row(line, delim, decimal_comma, buf).filter(|(r, m, raw)| fits(r.len(), *raw, m, ncols, &text_mask));
         // A number beyond any plausible value of its column (`1e308 N`) makes the row unreadable.
         let plausible = |r: &[f64]| {
             r.iter().zip(&scale).all(|(v, (to_si, kind))| v.is_nan() || kind.is_none_or(|k| k.holds(v * to_si)))
@@ -610,7 +677,7 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
                     // Cells missing at the end of a row are empty.
                     let v = if i < n { r[i] } else { f64::NAN };
                     c.values.push(v * scale[i].0);
-                    if text_mask & (1 << i) != 0 {
+                    if text_mask.get(i) {
                         c.text.push(buf.get(i).cloned().unwrap_or_default());
                     }
                 }
@@ -685,6 +752,49 @@ mod tests {
 
     fn table(text: &str) -> Table {
         import_reader(text.as_bytes(), &ImportOptions::default()).unwrap()
+    }
+
+    /// A multi-channel export wider than 64 columns (issue 21 §4), with a text column past the
+    /// 64th: every column read, the text one as text.
+    #[test]
+    fn tables_wider_than_64_columns_are_read() {
+        let width = 100;
+        let mut text = String::new();
+        let names: Vec<String> = (0..width).map(|i| if i == 70 { "Note".into() } else { format!("ch{i}") }).collect();
+        text.push_str(&names.join(","));
+        text.push('\n');
+        for r in 0..20 {
+            let row: Vec<String> =
+                (0..width).map(|i| if i == 70 { format!("run{r}") } else { format!("{}", r * 1000 + i) }).collect();
+            text.push_str(&row.join(","));
+            text.push('\n');
+        }
+        let t = table(&text);
+        assert_eq!(t.columns.len(), width);
+        assert_eq!(t.columns[0].values.len(), 20);
+        assert_eq!(t.columns[99].values[3], 3099.0);
+        assert_eq!(t.columns[70].quantity, Quantity::Text);
+        assert_eq!(t.columns[70].text[2], "run2");
+        // Wider than the limit: refused, naming it.
+        let wide: Vec<String> = (0..MAX_COLUMNS + 10).map(|i| i.to_string()).collect();
+        let wide = format!("{}\n{}\n", wide.join(","), wide.join(","));
+        let e = import_reader(wide.as_bytes(), &ImportOptions::default()).unwrap_err().to_string();
+        assert!(e.contains(&MAX_COLUMNS.to_string()), "{e}");
+    }
+
+    #[test]
+    fn masks_of_any_width_compare_by_their_cells() {
+        let mut a = Mask::default();
+        a.set(3);
+        a.set(130);
+        assert!(a.get(130) && a.get(3) && !a.get(64));
+        assert_eq!(a.count(), 2);
+        assert_eq!(a.prefix(100), {
+            let mut m = Mask::default();
+            m.set(3);
+            m
+        });
+        assert!(a.none_from(131) && !a.none_from(130));
     }
 
     #[test]

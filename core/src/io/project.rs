@@ -68,7 +68,19 @@ pub struct ArmSpec {
 }
 
 impl ArmSpec {
+    /// The arm's parameters every arm-support project must give (`g` and `alpha` default to
+    /// 9.81 m/s² and 0 rad): a missing one is an error naming it, never a silent 0.
+    pub const REQUIRED: [&'static str; 10] = ["f", "k", "b", "c", "d", "L", "s1", "s2", "m1", "m2"];
+
     pub fn design(&self) -> Result<crate::arm::design::ArmDesign> {
+        let missing: Vec<&str> = Self::REQUIRED.iter().copied().filter(|n| !self.parameters.contains_key(*n)).collect();
+        if !missing.is_empty() {
+            return Err(CoreError::Arm(format!(
+                "the arm's parameters lack {} (an arm support needs {})",
+                missing.join(", "),
+                Self::REQUIRED.join(", ")
+            )));
+        }
         let mut a = crate::arm::design::ArmDesign::default();
         for (n, v) in &self.parameters {
             a.set(n.parse()?, *v)?;
@@ -215,8 +227,11 @@ impl Project {
     /// Parses and validates a project document, migrating older versions.
     pub fn from_json_str(text: &str) -> Result<Project> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let value: Value =
-            serde_json::from_str(text).map_err(|e| CoreError::Project(format!("not valid JSON: {e}")))?;
+        // Parsed strictly: a key given twice in one object is refused with the key and its line
+        // (a plain parse lets the last one silently win).
+        let value: Value = serde_json::from_str::<StrictValue>(text)
+            .map(|v| v.0)
+            .map_err(|e| CoreError::Project(format!("not valid JSON: {e}")))?;
         let Some(obj) = value.as_object() else {
             return Err(CoreError::Project("expected a JSON object".into()));
         };
@@ -359,6 +374,70 @@ fn migrate(value: Value, version: u64) -> Result<Value> {
     }
 }
 
+/// A JSON value parsed with every object's keys checked for repeats.
+struct StrictValue(Value);
+
+impl<'de> Deserialize<'de> for StrictValue {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        d.deserialize_any(StrictVisitor).map(StrictValue)
+    }
+}
+
+struct StrictVisitor;
+
+impl<'de> serde::de::Visitor<'de> for StrictVisitor {
+    type Value = Value;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a JSON value")
+    }
+    fn visit_bool<E>(self, v: bool) -> std::result::Result<Value, E> {
+        Ok(Value::Bool(v))
+    }
+    fn visit_i64<E>(self, v: i64) -> std::result::Result<Value, E> {
+        Ok(Value::from(v))
+    }
+    fn visit_u64<E>(self, v: u64) -> std::result::Result<Value, E> {
+        Ok(Value::from(v))
+    }
+    fn visit_f64<E>(self, v: f64) -> std::result::Result<Value, E> {
+        Ok(Value::from(v))
+    }
+    fn visit_str<E>(self, v: &str) -> std::result::Result<Value, E> {
+        Ok(Value::String(v.to_string()))
+    }
+    fn visit_string<E>(self, v: String) -> std::result::Result<Value, E> {
+        Ok(Value::String(v))
+    }
+    fn visit_unit<E>(self) -> std::result::Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_none<E>(self) -> std::result::Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_some<D: serde::Deserializer<'de>>(self, d: D) -> std::result::Result<Value, D::Error> {
+        StrictValue::deserialize(d).map(|v| v.0)
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<Value, A::Error> {
+        let mut out = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(1 << 16));
+        while let Some(v) = seq.next_element::<StrictValue>()? {
+            out.push(v.0);
+        }
+        Ok(Value::Array(out))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> std::result::Result<Value, A::Error> {
+        let mut out = serde_json::Map::new();
+        while let Some(k) = map.next_key::<String>()? {
+            if out.contains_key(&k) {
+                return Err(serde::de::Error::custom(format!("the key \"{k}\" is given twice in one object")));
+            }
+            let v = map.next_value::<StrictValue>()?;
+            out.insert(k, v.0);
+        }
+        Ok(Value::Object(out))
+    }
+}
+
 /// The largest project file read (a project embeds its bands' test data).
 pub const MAX_PROJECT_BYTES: u64 = 256 << 20;
 
@@ -398,13 +477,65 @@ fn io_err(path: &Path, e: std::io::Error) -> CoreError {
     CoreError::Io { path: path.display().to_string(), message: e.to_string() }
 }
 
-/// Writes `bytes` to `path` atomically (temporary file + fsync + rename).
+/// Where a write to `path` lands: a symbolic link's target (followed to its end, a dangling
+/// link's too), so that a write replaces the file it points to and keeps the link. A directory,
+/// FIFO, socket or device is refused: a write would block, vanish or replace it.
+pub fn write_target(path: &Path) -> Result<std::path::PathBuf> {
+    let mut target = path.to_path_buf();
+    for _ in 0..40 {
+        match std::fs::symlink_metadata(&target) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let link = std::fs::read_link(&target).map_err(|e| io_err(path, e))?;
+                target = match target.parent() {
+                    Some(dir) if link.is_relative() => dir.join(link),
+                    _ => link,
+                };
+            }
+            Ok(m) if m.is_file() => return Ok(target),
+            Ok(m) => {
+                let kind = if m.is_dir() { "a directory" } else { "not a regular file (a pipe, socket or device)" };
+                return Err(CoreError::Io {
+                    path: path.display().to_string(),
+                    message: format!("is {kind}: refusing to write over it"),
+                });
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(target),
+            Err(e) => return Err(io_err(path, e)),
+        }
+    }
+    Err(CoreError::Io { path: path.display().to_string(), message: "too many levels of symbolic links".into() })
+}
+
+/// Removes temporary files that a killed write to `file_name` in `dir` left behind (their
+/// process is gone); on systems without `/proc` only this process's own.
+fn remove_stale_temps(dir: &Path, file_name: &str) {
+    let prefix = format!(".{file_name}.tmp-");
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let have_proc = Path::new("/proc/self").exists();
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(pid) = name.to_str().and_then(|n| n.strip_prefix(&prefix)).and_then(|p| p.parse::<u32>().ok()) else {
+            continue;
+        };
+        let gone = pid == std::process::id() || (have_proc && !Path::new(&format!("/proc/{pid}")).exists());
+        if gone && e.file_type().is_ok_and(|t| t.is_file()) {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
+/// Writes `bytes` to `path` atomically (temporary file + fsync + rename). A symbolic link is
+/// followed (its target is replaced, the link kept); a directory, FIFO or device is refused;
+/// temporary files of earlier writes that were killed are removed.
 pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
+    let target = write_target(path)?;
+    let path = target.as_path();
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => std::path::PathBuf::from("."),
     };
     let file_name = path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_else(|| "project".into());
+    remove_stale_temps(&dir, &file_name);
     let tmp = dir.join(format!(".{file_name}.tmp-{}", std::process::id()));
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
@@ -423,6 +554,69 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn example_text() -> String {
+        crate::io::examples::example("arm-support").unwrap().to_json_string()
+    }
+
+    /// Issue 21 §4: a key given twice is refused with the key and its line, at any depth.
+    #[test]
+    fn duplicate_keys_are_refused_with_the_key_and_line() {
+        let text = example_text().replacen("\"L2\": 0.287,", "\"L2\": 0.287,\n      \"L2\": -5,", 1);
+        let e = Project::from_json_str(&text).unwrap_err().to_string();
+        assert!(e.contains("\"L2\" is given twice") && e.contains("line"), "{e}");
+        let text = example_text().replacen("\"links\": 3,", "\"links\": 3,\n    \"links\": 4,", 1);
+        let e = Project::from_json_str(&text).unwrap_err().to_string();
+        assert!(e.contains("\"links\" is given twice"), "{e}");
+        // The same key in two objects is fine.
+        assert!(Project::from_json_str(&example_text()).is_ok());
+    }
+
+    /// Issue 21 §4: an arm support without L is an error naming L, not L = 0.
+    #[test]
+    fn a_missing_arm_parameter_is_named() {
+        let mut p = crate::io::examples::example("arm-support").unwrap();
+        p.arm.as_mut().unwrap().parameters.remove("L");
+        let e = Project::from_json_str(&p.to_json_string()).unwrap_err().to_string();
+        assert!(e.contains("lack L"), "{e}");
+    }
+
+    /// Issue 21 §4: writers follow a symbolic link (the target replaced, the link kept), refuse
+    /// a directory or a FIFO, and clear the temporary file a killed write left.
+    #[cfg(unix)]
+    #[test]
+    fn writes_follow_links_refuse_devices_and_clear_stale_temps() {
+        let dir = std::env::temp_dir().join(format!("poise-write-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("real")).unwrap();
+        let target = dir.join("real/out.txt");
+        std::fs::write(&target, "old").unwrap();
+        let link = dir.join("link.txt");
+        std::os::unix::fs::symlink("real/out.txt", &link).unwrap();
+        atomic_write(&link, b"new").unwrap();
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "the link is kept");
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "new");
+        // A dangling link: its target is created.
+        let dangling = dir.join("dangling.txt");
+        std::os::unix::fs::symlink("real/new.txt", &dangling).unwrap();
+        atomic_write(&dangling, b"x").unwrap();
+        assert_eq!(std::fs::read_to_string(dir.join("real/new.txt")).unwrap(), "x");
+        // A directory and a FIFO are refused, and left as they are.
+        let e = atomic_write(&dir.join("real"), b"x").unwrap_err().to_string();
+        assert!(e.contains("directory"), "{e}");
+        let fifo = dir.join("fifo");
+        if std::process::Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success()) {
+            let e = atomic_write(&fifo, b"x").unwrap_err().to_string();
+            assert!(e.contains("not a regular file"), "{e}");
+            assert!(!std::fs::metadata(&fifo).unwrap().is_file());
+        }
+        // A temporary file of a killed write (a process that is gone) is removed by the next.
+        let stale = dir.join("real/.out.txt.tmp-4000000");
+        std::fs::write(&stale, "half").unwrap();
+        atomic_write(&target, b"again").unwrap();
+        assert!(!stale.exists());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn round_trip_and_versions() {

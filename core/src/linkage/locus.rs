@@ -99,6 +99,11 @@ pub struct Locus {
     pub points: Vec<[f64; 2]>,
     /// A region's boundary (grid positions next to one that is not balanced or outside).
     pub boundary: Option<Vec<[f64; 2]>>,
+    /// Where the point stood in the design given (m, its link's coordinates).
+    pub given_m: [f64; 2],
+    /// Where it was moved to first when that position is off the locus: the nearest balanced
+    /// design found with the point and the followers free (`null` when it was on the locus).
+    pub moved_to_m: Option<[f64; 2]>,
     pub notes: Vec<String>,
 }
 
@@ -153,15 +158,32 @@ pub fn locus_with_step(
             "the step must be above 0 and at most the radius, with at most {MAX_CURVE_STEPS} steps to it; got {step_m} m for a radius of {radius_m} m"
         )));
     }
-    let start = [design.get(pp[0]), design.get(pp[1])];
+    let given = [design.get(pp[0]), design.get(pp[1])];
     let tracker = Tracker::new(design, point, followers)?;
-    let Some(base) = tracker.hold(design, start).or_else(|| balanced_at(design, pp, start, followers)) else {
-        return Err(CoreError::Locus(format!(
-            "no balanced design with {} where it is and {} solved: choose other followers",
-            point.name(),
-            followers.iter().map(|f| f.to_string()).collect::<Vec<_>>().join(", ")
-        )));
+    let mut notes = Vec::new();
+    let (base, moved_to_m) = match tracker.hold(design, given).or_else(|| balanced_at(design, pp, given, followers)) {
+        Some(b) => (b, None),
+        None => {
+            let near = project_onto(design, &tracker, pp, given, followers).map_err(|why| {
+                CoreError::Locus(format!(
+                    "no balanced design exists with {} and {} free: {why}; choose other followers",
+                    point.name(),
+                    followers.iter().map(|f| f.to_string()).collect::<Vec<_>>().join(", ")
+                ))
+            })?;
+            let at = [near.get(pp[0]), near.get(pp[1])];
+            notes.push(format!(
+                "{} at ({:.4}, {:.4}) m is off the locus: moved to the nearest balanced position found, ({:.4}, {:.4}) m",
+                point.name(),
+                given[0],
+                given[1],
+                at[0],
+                at[1]
+            ));
+            (near, Some(at))
+        }
     };
+    let start = moved_to_m.unwrap_or(given);
     let mut all: Vec<Param> = pp.to_vec();
     all.extend_from_slice(followers);
     let fam = family(tracker.equations(), &base, &all, &[]);
@@ -172,7 +194,6 @@ pub fn locus_with_step(
     let top = sv.singular_values.iter().fold(0.0f64, |a, b| a.max(*b));
     let rank = if top < 1e-9 { 0 } else { sv.singular_values.iter().filter(|s| **s > 1e-6 * top).count() };
     let names = [pp[0].to_string(), pp[1].to_string()];
-    let mut notes = Vec::new();
     let stiffness: Vec<Param> = followers.iter().copied().filter(|f| matches!(f, Param::K(_))).collect();
     let (kind, points, boundary) = match rank {
         0 => (LocusKind::Point, vec![start], None),
@@ -280,5 +301,38 @@ pub fn locus_with_step(
             (LocusKind::Region, pts, Some(edge))
         }
     };
-    Ok(Locus { point: point.name(), params: names, kind, dimension: rank, points, boundary, notes })
+    Ok(Locus {
+        point: point.name(),
+        params: names,
+        kind,
+        dimension: rank,
+        points,
+        boundary,
+        given_m: given,
+        moved_to_m,
+        notes,
+    })
+}
+
+/// The balanced design nearest the point's position `given`, the point and the followers free:
+/// a balanced design with both free (solved from `design`), then the tracker's nearest balanced
+/// position to `given` from there. `Err` with the solver's reason where none exists.
+fn project_onto(
+    design: &Design,
+    tracker: &Tracker,
+    pp: [Param; 2],
+    given: [f64; 2],
+    followers: &[Param],
+) -> std::result::Result<Design, String> {
+    let mut all = followers.to_vec();
+    all.extend(pp);
+    let opts = SolveOptions { guess: all.iter().map(|u| (*u, design.get(*u))).collect(), ..SolveOptions::default() };
+    let r = design.solve(&all, &opts).map_err(|e| e.to_string())?;
+    let balanced = matches!(r.status, SolveStatus::Solved | SolveStatus::Underdetermined)
+        && r.energy.balanced
+        && r.max_relative_residual <= opts.residual_rel_tol;
+    if !balanced {
+        return Err(r.diagnosis().into_iter().next().unwrap_or_else(|| r.status.as_str().to_string()));
+    }
+    Ok(tracker.project(&r.design, given).unwrap_or(r.design))
 }

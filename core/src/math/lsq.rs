@@ -26,6 +26,8 @@ pub struct LsResult {
     pub converged: bool,
     /// Standard errors √diag(s² (JᵀJ)⁻¹), s² = SSR/(m − p); NaN where JᵀJ is singular.
     pub std_errors: Vec<f64>,
+    /// The parameters' correlations from (JᵀJ)⁻¹ (empty where JᵀJ is singular).
+    pub correlations: Vec<Vec<f64>>,
 }
 
 fn normal_equations(p: &dyn Residuals, x: &[f64]) -> (DMatrix<f64>, DVector<f64>, f64) {
@@ -72,7 +74,14 @@ pub fn least_squares(p: &dyn Residuals, x0: &[f64], lo: &[f64], hi: &[f64], max_
     let (mut jtj, mut jtr, mut ssr) = normal_equations(p, &x);
     if !(ssr.is_finite() && jtj.iter().all(|v| v.is_finite()) && jtr.iter().all(|v| v.is_finite())) {
         // Nothing to descend on: the start is returned as not converged, with an infinite cost.
-        return LsResult { x, ssr: f64::INFINITY, iterations: 0, converged: false, std_errors: vec![f64::NAN; n] };
+        return LsResult {
+            x,
+            ssr: f64::INFINITY,
+            iterations: 0,
+            converged: false,
+            std_errors: vec![f64::NAN; n],
+            correlations: Vec::new(),
+        };
     }
     let mut lambda = 1e-3;
     let mut converged = false;
@@ -132,11 +141,25 @@ pub fn least_squares(p: &dyn Residuals, x0: &[f64], lo: &[f64], hi: &[f64], max_
     }
     let dof = p.len().saturating_sub(n).max(1) as f64;
     let s2 = ssr / dof;
-    let std_errors = match jtj.clone().try_inverse() {
-        Some(inv) => (0..n).map(|i| (s2 * inv[(i, i)]).max(0.0).sqrt()).collect(),
-        None => vec![f64::NAN; n],
+    let (std_errors, correlations) = match jtj.clone().try_inverse() {
+        Some(inv) => {
+            let se = (0..n).map(|i| (s2 * inv[(i, i)]).max(0.0).sqrt()).collect();
+            let corr = (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|j| {
+                            let d = (inv[(i, i)] * inv[(j, j)]).sqrt();
+                            let c = inv[(i, j)] / d;
+                            if d > 0.0 && c.is_finite() { c.clamp(-1.0, 1.0) } else { 0.0 }
+                        })
+                        .collect()
+                })
+                .collect();
+            (se, corr)
+        }
+        None => (vec![f64::NAN; n], Vec::new()),
     };
-    LsResult { x, ssr, iterations, converged, std_errors }
+    LsResult { x, ssr, iterations, converged, std_errors, correlations }
 }
 
 /// Linear least squares `min ‖A c − y‖` (small dense problems), `None` when singular.

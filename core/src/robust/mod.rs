@@ -10,9 +10,9 @@ pub mod optimise;
 pub mod payload;
 pub mod tolerance;
 
+use crate::balanced::Balanced;
 use crate::bands::material::{Material, SpringBands};
 use crate::error::{CoreError, Result};
-use crate::io::project::Project;
 use crate::linkage::model::Design;
 use crate::linkage::param::Param;
 use crate::linkage::pose::Workspace;
@@ -40,10 +40,12 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// The scenario of a project (its workspace, or full turns of every joint where it sets none).
-    pub fn from_project(p: &Project) -> Result<Scenario> {
-        let design = p.design()?;
-        let followers = p.unknowns()?;
+    /// The scenario of a balanced project: its balanced design, its unknowns as the followers,
+    /// its workspace (or full turns of every joint where it sets none).
+    pub fn from_balanced(b: &Balanced) -> Result<Scenario> {
+        let p = b.project();
+        let design = b.design().clone();
+        let followers = b.unknowns().to_vec();
         p.validate_bands()?;
         p.validate_subdivisions()?;
         let workspace = p.workspace.clone().unwrap_or_default();

@@ -11,6 +11,7 @@
 //! re-checked on a workspace grid at least four times finer per joint than the one searched and
 //! by the full independent energy check.
 
+use crate::balanced::Verification;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -327,12 +328,10 @@ pub struct OptimiseReport {
     pub status: OptimiseStatus,
     pub objective: ObjectiveReport,
     pub constraints: Vec<ConstraintReport>,
-    /// The variables and the followers at the answer (SI).
-    pub parameters: BTreeMap<String, f64>,
-    /// The full independent energy check of the answer.
-    pub balanced: bool,
-    pub energy_spread: f64,
-    pub max_joint_torque: f64,
+    /// The variables and the followers at the answer (SI): what the search changed.
+    pub changed: BTreeMap<String, f64>,
+    /// The answer's verification (design equations, full energy check, realisable).
+    pub verification: Verification,
     pub evaluations: usize,
     pub seconds: f64,
     /// Poses of the grid searched and of the re-check.
@@ -596,6 +595,14 @@ pub fn optimise(
             ));
             continue;
         }
+        if !sc.spring_bands.is_empty()
+            && let Ok(checks) =
+                crate::bands::material::check_bands_in(&d, &sc.materials, &sc.spring_bands, &sc.workspace)
+        {
+            for w in crate::bands::material::extrapolations(&checks) {
+                notes.push(format!("the answer's band law is extrapolated: {w}"));
+            }
+        }
         let status =
             if results[*i].converged && !cancelled { OptimiseStatus::Optimal } else { OptimiseStatus::Feasible };
         let parts = Outcome { status, reports, before, after, design: d, infeasible: None, notes, evaluations };
@@ -650,7 +657,6 @@ impl Outcome {
         started: std::time::Instant,
         search_poses: usize,
     ) -> OptimiseReport {
-        let e = self.design.energy_check();
         OptimiseReport {
             status: self.status,
             objective: ObjectiveReport {
@@ -659,10 +665,8 @@ impl Outcome {
                 after: score_report(terms, &self.after),
             },
             constraints: self.reports,
-            parameters: parameters(vars, &sc.followers, &self.design),
-            balanced: e.balanced,
-            energy_spread: e.energy_spread,
-            max_joint_torque: e.max_joint_torque,
+            changed: parameters(vars, &sc.followers, &self.design),
+            verification: Verification::of(&self.design),
             evaluations: self.evaluations,
             seconds: started.elapsed().as_secs_f64(),
             search_poses,

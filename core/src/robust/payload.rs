@@ -16,8 +16,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::arm::design::{ArmDesign, ArmParam};
+use crate::balanced::Balanced;
 use crate::error::{CoreError, Result};
-use crate::linkage::model::Design;
 use crate::linkage::param::Param;
 use crate::linkage::solve::{SolveOptions, SolveStatus};
 use crate::robust::tolerance::Point;
@@ -137,7 +137,7 @@ pub struct Hooks {
 /// The payload range of `design` (with `arm` for an arm support), each payload re-balanced on
 /// its own (in parallel).
 pub fn payload(
-    design: &Design,
+    balanced: &Balanced,
     arm: Option<&ArmDesign>,
     point: Point,
     masses: &[f64],
@@ -145,6 +145,7 @@ pub fn payload(
     travel: &BTreeMap<String, [f64; 2]>,
     hooks: &Hooks,
 ) -> Result<PayloadReport> {
+    let design = balanced.design();
     let n = design.linkage().links();
     if !(2..=n).contains(&point.link) {
         return Err(CoreError::Payload(format!("the point must be on a moving link, 2 to {n}")));

@@ -257,6 +257,13 @@ pub struct ToleranceReport {
     pub point_force_error_n: Stats,
     /// The nominal design's largest force error (N; zero for an ideal balanced design).
     pub nominal_point_force_error_n: f64,
+    /// Poses of the workspace where the force error is undefined and left out of every force
+    /// figure: the point's Jacobian has a condition number above 20 (the arm within about 3° of
+    /// straight or folded), where it cannot resist a force along the arm.
+    pub point_force_excluded_poses: usize,
+    /// Banded springs the workspace stretches beyond what their law was fitted to (spring,
+    /// bands, stretch reached, stretch fitted): the figures rest on an extrapolated law there.
+    pub band_extrapolation: Vec<String>,
     /// First-order shares of the variance of the force error, largest first (they sum to 1).
     pub sensitivity: Vec<Share>,
     pub worst_case: WorstCase,
@@ -308,15 +315,31 @@ impl Evaluator<'_> {
         for pose in poses {
             d.geometry_into(pose, &mut geo);
             d.joint_torques_at_with(&geo, tension, &mut scratch, &mut tau);
-            let fy = point_force(&geo, pose, &tau, self.point)[1];
+            // Where the point cannot resist a general force (see [`point_force`]) the force
+            // error is undefined: it reads 0, so it adds to no maximum and to no sensitivity.
+            let fy = point_force(&geo, pose, &tau, self.point).map_or(0.0, |f| f[1]);
             each(&tau, fy);
         }
     }
 }
 
+/// The smallest ratio of the point's Jacobian's singular values (σ_min/σ_max) at which the
+/// force error is defined: beyond a condition number of 20 (an arm within about 3° of straight
+/// or folded) the point cannot resist a force along the arm and the least-squares force grows
+/// without bound (1e16 N at a straight arm), so such poses are excluded and counted.
+pub const POINT_FORCE_MIN_SINGULAR_RATIO: f64 = 0.05;
+
+/// Whether the point force is defined at a pose (the geometry's conditioning only).
+fn point_force_defined(geo: &PoseGeometry, pose: &[f64], point: Point) -> bool {
+    let tau = vec![0.0; pose.len()];
+    point_force(geo, pose, &tau, point).is_some()
+}
+
 /// The force at `point` that holds the pose against residual torques `tau`: (P − J_i) × F = −τ_i
 /// over the joints proximal to the point's link, least squares (minimum norm where one joint).
-fn point_force(geo: &PoseGeometry, pose: &[f64], tau: &[f64], point: Point) -> [f64; 2] {
+/// `None` where the point's Jacobian is ill-conditioned (σ_min/σ_max below
+/// [`POINT_FORCE_MIN_SINGULAR_RATIO`]) or the point sits on its only joint.
+fn point_force(geo: &PoseGeometry, pose: &[f64], tau: &[f64], point: Point) -> Option<[f64; 2]> {
     let u = point.link;
     let origin = geo.joints[u - 2];
     let th = pose[u - 2];
@@ -341,13 +364,20 @@ fn point_force(geo: &PoseGeometry, pose: &[f64], tau: &[f64], point: Point) -> [
         first.get_or_insert((a, b));
     }
     let det = aa * bb - ab * ab;
-    if det > 1e-12 * (aa + bb) * (aa + bb) {
-        [(bb * ra - ab * rb) / det, (aa * rb - ab * ra) / det]
-    } else if let Some((a, b)) = first {
-        let n2 = a[0] * a[0] + a[1] * a[1];
-        if n2 > 0.0 { [a[0] * b / n2, a[1] * b / n2] } else { [0.0, 0.0] }
+    let rows = (u - 1).min(tau.len());
+    if rows >= 2 {
+        // The normal matrix's eigenvalues are the Jacobian's squared singular values.
+        let (tr, disc) = (aa + bb, ((aa - bb).powi(2) + 4.0 * ab * ab).sqrt());
+        let (lmax, lmin) = (0.5 * (tr + disc), 0.5 * (tr - disc));
+        let r = POINT_FORCE_MIN_SINGULAR_RATIO;
+        if !(lmax > 0.0 && lmin >= r * r * lmax && det > 0.0) {
+            return None;
+        }
+        Some([(bb * ra - ab * rb) / det, (aa * rb - ab * ra) / det])
     } else {
-        [0.0, 0.0]
+        let (a, b) = first?;
+        let n2 = a[0] * a[0] + a[1] * a[1];
+        (n2 > 0.0).then(|| [a[0] * b / n2, a[1] * b / n2])
     }
 }
 
@@ -385,6 +415,14 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
         )));
     }
     let joints = design.linkage().links() - 1;
+    // Where the workspace takes a band beyond the stretch its law was fitted to, the torques
+    // there rest on an extrapolated law: said in the report, by spring and stretch.
+    let band_extrapolation = if sc.spring_bands.is_empty() {
+        Vec::new()
+    } else {
+        let checks = crate::bands::material::check_bands_in(design, &sc.materials, &sc.spring_bands, &sc.workspace)?;
+        crate::bands::material::extrapolations(&checks)
+    };
     let poses = sc.workspace.poses(joints);
     if opts.samples * poses.len() > MAX_SAMPLE_POSES {
         return Err(CoreError::Tolerance(format!(
@@ -394,6 +432,16 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
         )));
     }
     let ev = Evaluator { sc, point };
+    let point_force_excluded_poses = {
+        let mut geo = PoseGeometry::default();
+        poses
+            .iter()
+            .filter(|pose| {
+                design.geometry_into(pose, &mut geo);
+                !point_force_defined(&geo, pose, point)
+            })
+            .count()
+    };
     // The banded materials, and how many fit parameters each scatters.
     let banded: Vec<&Material> = if opts.band_scatter {
         let mut v: Vec<&Material> = Vec::new();
@@ -628,6 +676,8 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
         joint_torque_nm,
         point_force_error_n,
         nominal_point_force_error_n: nominal_err,
+        point_force_excluded_poses,
+        band_extrapolation,
         sensitivity,
         worst_case,
         fans,
