@@ -207,3 +207,155 @@ fn the_report_renders_in_a_real_browser() {
     let inked = img.pixels().filter(|p| p.0.iter().any(|c| *c < 200)).count();
     assert!(inked * 50 > (img.width() * img.height()) as usize, "the page is blank ({inked} inked pixels)");
 }
+
+/// What ezdxf (the default, strict reader) says of a DXF file: audit errors, entity counts per
+/// layer and type, header extents, the entities' bounding box without and with text (mm).
+const EZDXF_CHECK: &str = r#"
+import json, sys, ezdxf
+from ezdxf import bbox
+doc = ezdxf.readfile(sys.argv[1])
+audit = doc.audit()
+msp = doc.modelspace()
+counts = {}
+for e in msp:
+    key = e.dxf.layer + "/" + e.dxftype()
+    counts[key] = counts.get(key, 0) + 1
+geo = bbox.extents([e for e in msp if e.dxftype() != "TEXT"])
+print(json.dumps({
+    "version": doc.dxfversion,
+    "errors": [str(e.message) for e in audit.errors],
+    "counts": counts,
+    "extmin": list(doc.header["$EXTMIN"])[:2],
+    "extmax": list(doc.header["$EXTMAX"])[:2],
+    "geometry": [list(geo.extmin)[:2], list(geo.extmax)[:2]],
+    "layers": sorted(l.dxf.name for l in doc.layers),
+}))
+"#;
+
+/// Every DXF Poise writes (the drawings of the bundled projects and each part's sheet) opens in
+/// two independent strict readers (issue 21 §4): ezdxf's `readfile` with an `audit()` that finds
+/// no error, its entities and layers as written (counted against the `dxf` crate's reading); and
+/// LibreCAD's `dxf2pdf`, which prints it on the ISO sheet the header names, at 1:1, the inked
+/// area the size of the drawing's entities (the same sheet the SVG draws).
+#[test]
+fn every_dxf_opens_in_ezdxf_and_librecad() {
+    use dxf::entities::EntityType;
+    let dir = temp("dxf-readers");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut files = Vec::new();
+    for ex in ["arm-support", "paper1-ex2-case1", "paper1-ex2-case4"] {
+        let (d, parts) = (dir.join(format!("{ex}.dxf")), dir.join(format!("{ex}-parts")));
+        let v = ok(&poise(&[
+            "export",
+            "--example",
+            ex,
+            "--dxf",
+            d.to_str().unwrap(),
+            "--parts",
+            parts.to_str().unwrap(),
+            "--json",
+        ]));
+        assert_eq!(v["verification"]["verdict"], "balanced");
+        files.push(d);
+        for e in std::fs::read_dir(&parts).unwrap() {
+            files.push(e.unwrap().path());
+        }
+    }
+    assert!(files.len() >= 5, "{files:?}");
+    for f in &files {
+        let out = Command::new("python3").args(["-c", EZDXF_CHECK, f.to_str().unwrap()]).output().expect("python3");
+        assert!(
+            out.status.success(),
+            "ezdxf cannot read {} (tests/run installs ezdxf): {}",
+            f.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["version"], "AC1009", "{}", f.display());
+        assert_eq!(v["errors"], serde_json::json!([]), "{}: audit", f.display());
+        // The same entities, layer by layer, as the dxf crate reads them.
+        let d = dxf::Drawing::load_file(f).unwrap();
+        let mut counts = std::collections::BTreeMap::<String, u64>::new();
+        for e in d.entities() {
+            let kind = match &e.specific {
+                EntityType::Line(_) => "LINE",
+                EntityType::Circle(_) => "CIRCLE",
+                EntityType::Arc(_) => "ARC",
+                EntityType::Text(_) => "TEXT",
+                EntityType::Polyline(_) => "POLYLINE",
+                other => panic!("unexpected entity {other:?}"),
+            };
+            *counts.entry(format!("{}/{kind}", e.common.layer)).or_default() += 1;
+        }
+        let theirs: std::collections::BTreeMap<String, u64> =
+            v["counts"].as_object().unwrap().iter().map(|(k, n)| (k.clone(), n.as_u64().unwrap())).collect();
+        assert_eq!(theirs, counts, "{}", f.display());
+        for (name, _) in poise_core::export::dxf::LAYERS {
+            assert!(v["layers"].as_array().unwrap().iter().any(|l| l == name), "{}: layer {name}", f.display());
+        }
+        // The header's extents hold every entity.
+        let (lo, hi) = (&v["extmin"], &v["extmax"]);
+        let g = &v["geometry"];
+        for k in 0..2 {
+            assert!(lo[k].as_f64().unwrap() <= g[0][k].as_f64().unwrap() + 1e-6, "{}", f.display());
+            assert!(hi[k].as_f64().unwrap() >= g[1][k].as_f64().unwrap() - 1e-6, "{}", f.display());
+        }
+    }
+    // LibreCAD prints the drawing on its ISO sheet at 1:1.
+    for f in files.iter().filter(|f| f.extension().is_some_and(|e| e == "dxf")).take(4) {
+        let pdf = f.with_extension("pdf");
+        let out = Command::new("librecad")
+            .args(["dxf2pdf", "-o", pdf.to_str().unwrap(), f.to_str().unwrap()])
+            .env("QT_QPA_PLATFORM", "offscreen")
+            .output()
+            .expect("LibreCAD (Debian package `librecad`; tests/run installs it)");
+        assert!(pdf.exists(), "LibreCAD printed no PDF of {}: {}", f.display(), String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(
+            &Command::new("python3").args(["-c", EZDXF_CHECK, f.to_str().unwrap()]).output().unwrap().stdout,
+        )
+        .unwrap();
+        let (lo, hi) = (&v["extmin"], &v["extmax"]);
+        let size = [0, 1].map(|k| hi[k].as_f64().unwrap() - lo[k].as_f64().unwrap());
+        let (pw, ph) = poise_core::export::dxf::paper_mm(size);
+        let info = Command::new("pdfinfo").arg(&pdf).output().expect("pdfinfo (poppler-utils)");
+        let info = String::from_utf8_lossy(&info.stdout).to_string();
+        let line = info.lines().find(|l| l.starts_with("Page size:")).unwrap();
+        let nums: Vec<f64> = line.split_whitespace().filter_map(|w| w.parse().ok()).collect();
+        let page_mm = [nums[0] * 25.4 / 72.0, nums[1] * 25.4 / 72.0];
+        assert!(
+            (page_mm[0] - pw).abs() < 1.0 && (page_mm[1] - ph).abs() < 1.0,
+            "{}: {line}, want {pw}×{ph} mm",
+            f.display()
+        );
+        // Rendered at 50 dpi: the inked area is the entities' size at 1:1 (text aside).
+        let png = f.with_extension("");
+        let st = Command::new("pdftoppm")
+            .args(["-png", "-r", "50", "-singlefile", pdf.to_str().unwrap(), png.to_str().unwrap()])
+            .status()
+            .unwrap();
+        assert!(st.success());
+        let img = image::open(png.with_extension("png")).unwrap().to_rgb8();
+        let (mut x0, mut y0, mut x1, mut y1) = (u32::MAX, u32::MAX, 0, 0);
+        for (x, y, p) in img.enumerate_pixels() {
+            if p.0.iter().any(|c| *c < 200) {
+                (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
+            }
+        }
+        assert!(x1 > x0 && y1 > y0, "{}: nothing printed", f.display());
+        let inked = [(x1 - x0) as f64 * 25.4 / 50.0, (y1 - y0) as f64 * 25.4 / 50.0];
+        let g = &v["geometry"];
+        let geo = [0, 1].map(|k| g[1][k].as_f64().unwrap() - g[0][k].as_f64().unwrap());
+        for k in 0..2 {
+            assert!(
+                inked[k] >= geo[k] - 3.0 && inked[k] <= size[k] + 3.0,
+                "{}: inked {:?} mm, entities {:?} mm, extents {:?} mm",
+                f.display(),
+                inked,
+                geo,
+                size
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,19 +1,21 @@
-//! The drawing sheet as DXF (R12, which LibreCAD, FreeCAD and QCAD read) in millimetres, one
-//! layer per kind: LINKS, JOINTS, CENTRES, SPRINGS (a subdivided one on VIRTUAL_SPRINGS),
-//! PHYSICAL_SPRINGS, ATTACHMENTS (a circle around every attachment point), LIMBS, TEXT, and
-//! for the subdivisions' rigid parts PARTS (closed outlines) and HOLES. The parts lie in a row
-//! under the drawing; [`part_to_dxf`] puts one on a sheet of its own.
+//! The drawing sheet as DXF R12 (AC1009) in millimetres, one layer per kind: LINKS, JOINTS,
+//! CENTRES, SPRINGS (a subdivided one on VIRTUAL_SPRINGS), PHYSICAL_SPRINGS, ATTACHMENTS (a
+//! circle around every attachment point), LIMBS, TEXT, and for the subdivisions' rigid parts
+//! PARTS (closed outlines) and HOLES. The parts lie in a row under the drawing; [`part_to_dxf`]
+//! puts one on a sheet of its own.
 //!
-//! Written with the `dxf` crate (ixmilia's reader and writer: typed entities, every version
-//! from R10 on), which the tests also read the files back with.
+//! R12 because laser-cutter and CNC software commonly read nothing newer, and the drawing needs
+//! nothing newer (lines, circles, arcs, text, closed polylines with bulges). It is written here,
+//! group by group, as the R12 reference defines it: no subclass markers (group 100) and no
+//! handles, which R12 does not have and strict readers refuse (ezdxf's default reader; LibreCAD
+//! then prints a 12 × 9 mm page); the header's extents and limits are the drawing's. Text
+//! outside ASCII is written as `\U+XXXX`, which AutoCAD, ezdxf and LibreCAD decode. The tests
+//! read every file back with three independent readers (the `dxf` crate, ezdxf, LibreCAD).
 
-use dxf::entities::{Arc, Circle, Entity, EntityType, Line, Polyline, Text, Vertex};
-use dxf::enums::AcadVersion;
-use dxf::tables::Layer;
-use dxf::{Color, Drawing, Point};
+use std::fmt::Write;
 
 use super::{Outline, Part, Sheet, bounds};
-use crate::error::{CoreError, Result};
+use crate::error::Result;
 
 /// The layers, with their AutoCAD colour indices.
 pub const LAYERS: [(&str, u8); 12] = [
@@ -31,59 +33,144 @@ pub const LAYERS: [(&str, u8); 12] = [
     ("GROUND", 8),
 ];
 
+/// ISO 216 A sheets, smallest first (mm, portrait).
+pub const ISO_SHEETS_MM: [(&str, f64, f64); 5] =
+    [("A4", 210.0, 297.0), ("A3", 297.0, 420.0), ("A2", 420.0, 594.0), ("A1", 594.0, 841.0), ("A0", 841.0, 1189.0)];
+
+/// The paper (width, height in mm) for a drawing of `size_mm` at 1:1: the smallest ISO A sheet,
+/// portrait or landscape, that holds it with 10 mm all round; larger than A0, the drawing's own
+/// size with that margin.
+pub fn paper_mm(size_mm: [f64; 2]) -> (f64, f64) {
+    let need = [size_mm[0].max(0.0) + 20.0, size_mm[1].max(0.0) + 20.0];
+    for (_, a, b) in ISO_SHEETS_MM {
+        for (w, h) in [(b, a), (a, b)] {
+            if w >= need[0] && h >= need[1] {
+                return (w, h);
+            }
+        }
+    }
+    (need[0], need[1])
+}
+
+/// A coordinate as DXF writes it: enough digits for 1e-9 mm, no `-0`.
+fn num(v: f64) -> String {
+    let v = if v == 0.0 || !v.is_finite() { 0.0 } else { v };
+    let s = format!("{v:.9}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".to_string() } else { s.to_string() }
+}
+
+/// A text value for R12: one line, ASCII, anything else as `\U+XXXX`.
+fn r12_text(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '\n' | '\r' | '\t' => out.push(' '),
+            c if c.is_ascii_control() => {}
+            c if c.is_ascii() => out.push(c),
+            c if (c as u32) <= 0xFFFF => {
+                let _ = write!(out, "\\U+{:04X}", c as u32);
+            }
+            // Beyond the basic plane R12 has no escape: a replacement mark.
+            _ => out.push('?'),
+        }
+    }
+    out
+}
+
+/// The entities being written and the drawing's extent.
 struct Out {
-    d: Drawing,
+    entities: String,
+    lo: [f64; 2],
+    hi: [f64; 2],
     /// Where the next part goes (its left edge) and the row's top.
     at: [f64; 2],
 }
 
 impl Out {
     fn new() -> Out {
-        let mut d = Drawing::new();
-        d.header.version = AcadVersion::R12;
-        // Millimetres (INSUNITS 4).
-        d.header.default_drawing_units = dxf::enums::Units::Millimeters;
-        for (name, c) in LAYERS {
-            d.add_layer(Layer { name: name.into(), color: Color::from_index(c), ..Default::default() });
-        }
-        Out { d, at: [0.0, 0.0] }
+        Out { entities: String::new(), lo: [f64::INFINITY; 2], hi: [f64::NEG_INFINITY; 2], at: [0.0, 0.0] }
     }
 
-    fn add(&mut self, layer: &str, e: EntityType) {
-        let mut ent = Entity::new(e);
-        ent.common.layer = layer.into();
-        self.d.add_entity(ent);
+    fn extend(&mut self, c: [f64; 2], r: f64) {
+        if c[0].is_finite() && c[1].is_finite() {
+            self.lo = [self.lo[0].min(c[0] - r), self.lo[1].min(c[1] - r)];
+            self.hi = [self.hi[0].max(c[0] + r), self.hi[1].max(c[1] + r)];
+        }
+    }
+
+    /// Group code and value, each on its own line.
+    fn group(&mut self, code: u16, value: &str) {
+        let _ = write!(self.entities, "{code:>3}\n{value}\n");
+    }
+
+    fn point(&mut self, base: u16, a: [f64; 2]) {
+        self.group(base, &num(a[0]));
+        self.group(base + 10, &num(a[1]));
+        self.group(base + 20, "0");
+    }
+
+    fn start(&mut self, kind: &str, layer: &str) {
+        self.group(0, kind);
+        self.group(8, layer);
     }
 
     fn line(&mut self, layer: &str, a: [f64; 2], b: [f64; 2]) {
-        self.add(layer, EntityType::Line(Line::new(p(a), p(b))));
+        self.start("LINE", layer);
+        self.point(10, a);
+        self.point(11, b);
+        self.extend(a, 0.0);
+        self.extend(b, 0.0);
     }
 
     fn circle(&mut self, layer: &str, c: [f64; 2], r: f64) {
-        self.add(layer, EntityType::Circle(Circle::new(p(c), r)));
+        self.start("CIRCLE", layer);
+        self.point(10, c);
+        self.group(40, &num(r));
+        self.extend(c, r);
+    }
+
+    /// An arc around `c` from `from_deg` to `to_deg`, counter-clockwise.
+    fn arc(&mut self, layer: &str, c: [f64; 2], r: f64, from_deg: f64, to_deg: f64) {
+        self.start("ARC", layer);
+        self.point(10, c);
+        self.group(40, &num(r));
+        self.group(50, &num(from_deg.rem_euclid(360.0)));
+        self.group(51, &num(to_deg.rem_euclid(360.0)));
+        self.extend(c, r);
     }
 
     fn text(&mut self, at: [f64; 2], s: &str, h: f64) {
-        let t = Text {
-            location: p(at),
-            text_height: h,
-            value: s.to_string(),
-            text_style_name: "STANDARD".into(),
-            ..Default::default()
-        };
-        self.add("TEXT", EntityType::Text(t));
+        self.start("TEXT", "TEXT");
+        self.point(10, at);
+        self.group(40, &num(h));
+        self.group(1, &r12_text(s));
+        self.group(7, "STANDARD");
+        // The text's extent, generously: 0.8 of the height per character (LibreCAD's default
+        // font draws about 0.72).
+        self.extend(at, 0.0);
+        self.extend([at[0] + 0.8 * h * s.chars().count() as f64, at[1] + h], 0.0);
     }
 
     /// A closed polyline; `bulges[i]` bends the segment from vertex i to i + 1.
     fn closed(&mut self, layer: &str, pts: &[[f64; 2]], bulges: &[f64]) {
-        let mut pl = Polyline::default();
-        pl.set_is_closed(true);
+        self.start("POLYLINE", layer);
+        self.group(66, "1");
+        self.point(10, [0.0, 0.0]);
+        self.group(70, "1");
         for (i, q) in pts.iter().enumerate() {
-            let mut v = Vertex::new(p(*q));
-            v.bulge = bulges.get(i).copied().unwrap_or(0.0);
-            pl.add_vertex(&mut self.d, v);
+            self.start("VERTEX", layer);
+            self.point(10, *q);
+            let b = bulges.get(i).copied().unwrap_or(0.0);
+            if b != 0.0 {
+                self.group(42, &num(b));
+            }
+            // A bulge of ±1 is a half-circle: its extent reaches half the chord beyond it.
+            let next = pts[(i + 1) % pts.len()];
+            let r = if b != 0.0 { 0.5 * (next[0] - q[0]).hypot(next[1] - q[1]) } else { 0.0 };
+            self.extend(*q, r);
         }
-        self.add(layer, EntityType::Polyline(pl));
+        self.start("SEQEND", layer);
     }
 
     /// A capsule: two lines and two arcs.
@@ -99,8 +186,8 @@ impl Out {
         self.line(layer, [a[0] - nx, a[1] - ny], [b[0] - nx, b[1] - ny]);
         let ang = dy.atan2(dx).to_degrees();
         // Around b from −90° to +90° of the axis; around a the other half.
-        self.add(layer, EntityType::Arc(Arc::new(p(b), r, ang - 90.0, ang + 90.0)));
-        self.add(layer, EntityType::Arc(Arc::new(p(a), r, ang + 90.0, ang + 270.0)));
+        self.arc(layer, b, r, ang - 90.0, ang + 90.0);
+        self.arc(layer, a, r, ang + 90.0, ang + 270.0);
     }
 
     /// A part's outline and holes, its plane's origin at `o`.
@@ -135,15 +222,103 @@ impl Out {
         self.text([o[0] + lo[0], o[1] + lo[1] - 6.0], label, 3.0);
     }
 
+    /// The whole file: header (version, units, extents and limits), the tables R12 readers
+    /// expect (line type, layers, text style), the entities.
     fn finish(self) -> Result<String> {
-        let mut buf = Vec::new();
-        self.d.save(&mut buf).map_err(|e| CoreError::Export(format!("DXF: {e}")))?;
-        String::from_utf8(buf).map_err(|e| CoreError::Export(format!("DXF: {e}")))
+        let (lo, hi) = if self.lo[0].is_finite() { (self.lo, self.hi) } else { ([0.0; 2], [0.0; 2]) };
+        let mut h = Out::new();
+        let g = |h: &mut Out, code: u16, v: &str| h.group(code, v);
+        g(&mut h, 0, "SECTION");
+        g(&mut h, 2, "HEADER");
+        g(&mut h, 9, "$ACADVER");
+        g(&mut h, 1, "AC1009");
+        g(&mut h, 9, "$DWGCODEPAGE");
+        g(&mut h, 3, "ANSI_1252");
+        g(&mut h, 9, "$INSBASE");
+        h.point(10, [0.0, 0.0]);
+        g(&mut h, 9, "$EXTMIN");
+        h.point(10, lo);
+        g(&mut h, 9, "$EXTMAX");
+        h.point(10, hi);
+        g(&mut h, 9, "$LIMMIN");
+        g(&mut h, 10, &num(lo[0]));
+        g(&mut h, 20, &num(lo[1]));
+        g(&mut h, 9, "$LIMMAX");
+        g(&mut h, 10, &num(hi[0]));
+        g(&mut h, 20, &num(hi[1]));
+        // The paper: the smallest ISO sheet that holds the drawing at 1:1 with a 10 mm margin,
+        // centred on it (what LibreCAD and other readers print on).
+        let (w, hgt) = paper_mm([hi[0] - lo[0], hi[1] - lo[1]]);
+        let c = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+        // The paper's corner is the drawing's point (c − paper/2): the insertion base puts the
+        // drawing's origin that far in on the paper.
+        g(&mut h, 9, "$PINSBASE");
+        h.point(10, [0.5 * w - c[0], 0.5 * hgt - c[1]]);
+        g(&mut h, 9, "$PLIMMIN");
+        g(&mut h, 10, &num(c[0] - 0.5 * w));
+        g(&mut h, 20, &num(c[1] - 0.5 * hgt));
+        g(&mut h, 9, "$PLIMMAX");
+        g(&mut h, 10, &num(c[0] + 0.5 * w));
+        g(&mut h, 20, &num(c[1] + 0.5 * hgt));
+        // Millimetres: metric measurement and drawing units.
+        g(&mut h, 9, "$MEASUREMENT");
+        g(&mut h, 70, "1");
+        g(&mut h, 9, "$INSUNITS");
+        g(&mut h, 70, "4");
+        g(&mut h, 9, "$TEXTSTYLE");
+        g(&mut h, 7, "STANDARD");
+        g(&mut h, 9, "$CLAYER");
+        g(&mut h, 8, "0");
+        g(&mut h, 0, "ENDSEC");
+        g(&mut h, 0, "SECTION");
+        g(&mut h, 2, "TABLES");
+        g(&mut h, 0, "TABLE");
+        g(&mut h, 2, "LTYPE");
+        g(&mut h, 70, "1");
+        g(&mut h, 0, "LTYPE");
+        g(&mut h, 2, "CONTINUOUS");
+        g(&mut h, 70, "0");
+        g(&mut h, 3, "Solid line");
+        g(&mut h, 72, "65");
+        g(&mut h, 73, "0");
+        g(&mut h, 40, "0");
+        g(&mut h, 0, "ENDTAB");
+        g(&mut h, 0, "TABLE");
+        g(&mut h, 2, "LAYER");
+        g(&mut h, 70, &(LAYERS.len() + 1).to_string());
+        for (name, colour) in std::iter::once(("0", 7u8)).chain(LAYERS) {
+            g(&mut h, 0, "LAYER");
+            g(&mut h, 2, name);
+            g(&mut h, 70, "0");
+            g(&mut h, 62, &colour.to_string());
+            g(&mut h, 6, "CONTINUOUS");
+        }
+        g(&mut h, 0, "ENDTAB");
+        g(&mut h, 0, "TABLE");
+        g(&mut h, 2, "STYLE");
+        g(&mut h, 70, "1");
+        g(&mut h, 0, "STYLE");
+        g(&mut h, 2, "STANDARD");
+        g(&mut h, 70, "0");
+        g(&mut h, 40, "0");
+        g(&mut h, 41, "1");
+        g(&mut h, 50, "0");
+        g(&mut h, 71, "0");
+        g(&mut h, 42, "2.5");
+        g(&mut h, 3, "txt");
+        g(&mut h, 4, "");
+        g(&mut h, 0, "ENDTAB");
+        g(&mut h, 0, "ENDSEC");
+        g(&mut h, 0, "SECTION");
+        g(&mut h, 2, "BLOCKS");
+        g(&mut h, 0, "ENDSEC");
+        g(&mut h, 0, "SECTION");
+        g(&mut h, 2, "ENTITIES");
+        let mut out = h.entities;
+        out.push_str(&self.entities);
+        out.push_str("  0\nENDSEC\n  0\nEOF\n");
+        Ok(out)
     }
-}
-
-fn p(a: [f64; 2]) -> Point {
-    Point::new(a[0] + 0.0, a[1] + 0.0, 0.0)
 }
 
 /// A part's extent in its plane (mm): lower-left and upper-right corners.
@@ -245,4 +420,26 @@ pub fn part_to_dxf(part: &Part, title: &str) -> Result<String> {
     let mut o = Out::new();
     o.part(part, [0.0, 0.0], &format!("{title}: {}", part_label(part)));
     o.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn r12_text_is_one_ascii_line() {
+        assert_eq!(r12_text("φ1 = 90°\nnext"), "\\U+03C61 = 90\\U+00B0 next");
+        assert_eq!(r12_text("手臂"), "\\U+624B\\U+81C2");
+        assert_eq!(num(-0.0), "0");
+        assert_eq!(num(1.5), "1.5");
+        assert_eq!(num(-1e-12), "0");
+    }
+
+    #[test]
+    fn the_paper_is_the_smallest_iso_sheet_that_holds_the_drawing() {
+        assert_eq!(paper_mm([100.0, 50.0]), (297.0, 210.0));
+        assert_eq!(paper_mm([377.0, 417.0]), (420.0, 594.0));
+        assert_eq!(paper_mm([626.0, 250.0]), (841.0, 594.0));
+        assert_eq!(paper_mm([2000.0, 100.0]), (2020.0, 120.0));
+    }
 }
