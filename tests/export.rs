@@ -386,3 +386,33 @@ fn the_report_draws_a_band_material_and_leaves_out_what_was_not_computed() {
         roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("figure {i}: {e}"));
     }
 }
+
+/// A banded spring that is subdivided keeps its bands in the cut list (issue 21 §1): each
+/// physical spring is cut from the spring's material, with its own band count for its own
+/// stiffness, in the JSON and in the CSV.
+#[test]
+fn a_subdivided_banded_spring_keeps_its_bands_in_the_cut_list() {
+    use poise_core::bands::material::{FitSettings, Material};
+    use poise_core::bands::record::BandGeometry;
+    let mut p = reference();
+    assert!(p.subdivisions.iter().all(|s| s.material.is_none()));
+    let path = shared_data::shared_data("vhb4910/loading-unloading_rate0.01_stretch3.0.csv");
+    let geometry = BandGeometry { length0_m: 0.08, area_m2: 1e-5, strands: 1 };
+    let m = Material::from_export("vhb4910", &path, geometry, FitSettings::default()).unwrap();
+    let d = p.design().unwrap();
+    let ws = p.workspace.clone().unwrap();
+    p.spring_bands = (1..=2).map(|j| poise_core::robust::size_bands(&d, &ws, j, &m, 0.05).unwrap()).collect();
+    let zk = m.result.as_ref().unwrap().zfls.as_ref().unwrap().zfls_k;
+    p.materials = vec![m];
+    let bom = export::bom::bom(&bal(&p)).unwrap();
+    assert_eq!(bom.springs.len(), 8);
+    for s in &bom.springs {
+        assert_eq!(s.material.as_deref(), Some("vhb4910"), "{s:?}");
+        let n = s.bands.unwrap_or_else(|| panic!("spring {}.{} has no band count", s.spring, s.leaf));
+        assert!(n >= 1);
+        assert!((s.bands_exact.unwrap() - s.k_n_per_m / zk).abs() < 1e-9 * s.k_n_per_m / zk);
+        assert_eq!(n, (s.k_n_per_m / zk).round().max(1.0) as u32, "{s:?}");
+    }
+    let csv = export::bom::to_csv(&bom);
+    assert!(csv.lines().skip(1).all(|l| l.contains("vhb4910")), "{csv}");
+}

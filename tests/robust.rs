@@ -253,13 +253,17 @@ fn payload_adjustments_rebalance_and_respect_travel() {
         assert!(e.upper.abs() < 1e-9 && e.lower.abs() < 1e-9, "{e:?}");
         assert!(a.as_linkage().unwrap().0.energy_check().balanced);
         let d_ok = (0.0..=0.08).contains(&p.adjustment["d"]);
-        assert_eq!(p.within_travel, d_ok, "{p:?}");
+        let b_ok = (0.0..=0.254 * 1.5).contains(&p.adjustment["b"]);
+        assert_eq!(p.within_travel, d_ok && b_ok, "{p:?}");
     }
     // d grows with the payload: 2 kg needs more than 80 mm.
     assert!(!r.points.last().unwrap().within_travel);
     assert_eq!(r.covered_kg, Some([0.0, 1.75]));
     assert_eq!(r.covered_by["d"], Some([0.0, 1.75]));
-    assert_eq!(r.covered_by["b"], Some([0.0, 2.0]), "b has no travel limit");
+    // b's travel is the design's: both lower-arm attachments on the 254 mm lower arm, so
+    // b ≤ 254 mm / max(f, 1 − f) = 381 mm, which 2 kg (b = 391.5 mm) exceeds.
+    assert_eq!(r.travel_from["b"], "both lower-arm attachments within the lower arm's 254.0 mm");
+    assert_eq!(r.covered_by["b"], Some([0.0, 1.75]), "b within the design's travel");
     let none = Hooks::default();
     assert!(payload(&b, None, at, &masses, &Adjust::Arm(vec![ArmParam::D]), &travel, &none).is_err(), "d needs an arm");
 

@@ -309,3 +309,31 @@ fn identify_json_contract_and_out_file() {
         assert!(err.contains(says), "{bad:?}: {err}");
     }
 }
+
+/// The payload's default travel comes from the design and is stated (issue 21 §3): the arm's
+/// lower-arm attachments (1 − f)·b ahead of and f·b behind the elbow stay on the 254 mm lower
+/// arm, so b ≤ 381 mm; 2 kg needs b = 391.5 mm and is not covered, with the reason; a range
+/// with nothing covered exits 1 with the verdict in the JSON.
+#[test]
+fn payload_travel_comes_from_the_design_and_nothing_covered_exits_1() {
+    let out = poise(&["payload", "--example", "arm-support", "--mass", "0:2:0.5", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    assert_eq!(v["status"], "covered");
+    let b = v["travel"]["b"].as_array().unwrap();
+    assert!((b[1].as_f64().unwrap() - 0.254 / (2.0 / 3.0)).abs() < 1e-9, "{b:?}");
+    assert!(v["travel_from"]["b"].as_str().unwrap().contains("lower arm"));
+    assert!(v["travel_from"]["d"].as_str().unwrap().contains("upper arm"));
+    let last = v["points"].as_array().unwrap().last().unwrap();
+    assert_eq!(last["mass_kg"], 2.0);
+    assert_eq!(last["within_travel"], false);
+    assert!((last["adjustment"]["b"].as_f64().unwrap() - 0.39147).abs() < 1e-4);
+    assert!(last["note"].as_str().unwrap().contains("b = 0.39147 beyond its travel"), "{last}");
+    assert_eq!(v["covered_kg"], serde_json::json!([0.0, 1.5]));
+    // Nothing covered: exit 1, the verdict in the JSON.
+    let out = poise(&["payload", "--example", "arm-support", "--mass", "2:3:0.5", "--json"]);
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    assert_eq!(v["status"], "not_covered");
+    assert!(v["covered_kg"].is_null());
+}

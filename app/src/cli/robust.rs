@@ -321,6 +321,9 @@ impl Report for PayloadOutput {
                 p.note.as_ref().map_or(String::new(), |n| format!(": {n}"))
             );
         }
+        for (n, t) in &r.travel {
+            say!("  travel of {n}: {} to {} ({})", t[0], t[1], r.travel_from.get(n).map_or("given", String::as_str));
+        }
         match r.covered_kg {
             Some([a, b]) => say!("  covers {a} to {b} kg"),
             None => say!("  covers no payload"),
@@ -364,7 +367,9 @@ impl PayloadArgs {
         };
         let travel = payload::parse_travel(self.travel.as_deref().unwrap_or("")).context("--travel")?;
         let report = payload::payload(&b, arm.as_ref(), at, &masses, &adjust, &travel, &Default::default())?;
+        let covered = report.covered_kg.is_some();
         print_report(&PayloadOutput { report, design: DesignOut::of(&b) }, self.json)?;
-        Ok(0)
+        // Nothing in the range covered: a verdict, not an error (as optimise when infeasible).
+        Ok(if covered { 0 } else { 1 })
     }
 }

@@ -85,7 +85,11 @@ pub fn bom_with(project: &Project, reports: &[SubdivisionReport]) -> Result<Bom>
         if let Some(r) = reports.iter().find(|r| r.spring == j) {
             let spec = project.subdivisions.iter().find(|s| s.spring == j);
             let offset = spec.map_or(0.0, |s| s.mount_offset_m);
-            let mat = spec.and_then(|s| s.material.clone());
+            // The subdivision's material, or the bands the spring is made of as a whole (as
+            // `subdivision_reports` sized the leaves).
+            let mat = spec
+                .and_then(|s| s.material.clone())
+                .or_else(|| project.spring_bands.iter().find(|b| b.spring == j).map(|b| b.material.clone()));
             let l0 = mat.as_deref().and_then(material).map(|m| m.geometry.length0_m);
             for (k, leaf) in r.leaves.iter().enumerate() {
                 let b = leaf.bands.as_ref();

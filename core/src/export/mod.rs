@@ -151,12 +151,26 @@ pub fn drawing_pose(project: &Project, design: &Design, joint_angles_rad: Option
 
 /// The subdivision reports of a project at the absolute pose `pose` (each physical spring in
 /// the world there), in the order of its subdivisions.
+///
+/// A subdivided spring that names no material of its own but is made of bands as a whole keeps
+/// those bands: its physical springs are sized in that material (each its own band count).
 pub fn subdivision_reports(project: &Project, design: &Design, pose: &[f64]) -> Result<Vec<SubdivisionReport>> {
     let ws = project.workspace.clone().unwrap_or_default();
     project
         .subdivisions
         .iter()
-        .map(|s| analyse(design, s, &project.limbs, &ws, &project.materials, Some(pose)))
+        .map(|s| {
+            let banded = project.spring_bands.iter().find(|b| b.spring == s.spring);
+            let spec = match (&s.material, banded) {
+                (None, Some(b)) => {
+                    let mut with = s.clone();
+                    with.material = Some(b.material.clone());
+                    std::borrow::Cow::Owned(with)
+                }
+                _ => std::borrow::Cow::Borrowed(s),
+            };
+            analyse(design, &spec, &project.limbs, &ws, &project.materials, Some(pose))
+        })
         .collect()
 }
 

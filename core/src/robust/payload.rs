@@ -18,6 +18,7 @@ use serde::Serialize;
 use crate::arm::design::{ArmDesign, ArmParam};
 use crate::balanced::Balanced;
 use crate::error::{CoreError, Result};
+use crate::linkage::model::Design;
 use crate::linkage::param::Param;
 use crate::linkage::solve::{SolveOptions, SolveStatus};
 use crate::robust::tolerance::Point;
@@ -54,9 +55,14 @@ pub struct PayloadPoint {
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PayloadReport {
+    /// `covered` when some payload of the range is balanced within travel, else `not_covered`.
+    pub status: &'static str,
     pub point: Point,
     pub adjust: Vec<String>,
+    /// Each adjustment's travel (SI): as given, or from the design (see `travel_from`).
     pub travel: BTreeMap<String, [f64; 2]>,
+    /// Where each travel comes from: `given`, or the design's rule in words.
+    pub travel_from: BTreeMap<String, String>,
     pub points: Vec<PayloadPoint>,
     /// The longest run of consecutive payloads that are balanced within travel (`null`: none).
     pub covered_kg: Option<[f64; 2]>,
@@ -116,6 +122,64 @@ pub fn parse_travel(text: &str) -> Result<BTreeMap<String, [f64; 2]>> {
         out.insert(n.trim().to_string(), [lo, hi]);
     }
     Ok(out)
+}
+
+/// The travel an adjustment has on this design, and the rule in words; `None` where the design
+/// sets no bound (a mass, a length, a stiffness: k > 0 is checked apart).
+///
+/// The arm support's lower-arm attachments sit (1 − f)·b ahead of and f·b behind the elbow, both
+/// within the lower arm's length L3: 0 ≤ b ≤ L3 / max(f, 1 − f). Its world attachments sit
+/// d + (1 − f)·c above and f·c − d below the shoulder, both within the upper arm's length L (the
+/// project sets no frame): f·c − L ≤ d ≤ L − (1 − f)·c, and 0 ≤ c ≤ min((L − d)/(1 − f), (L + d)/f).
+/// A linkage's attachment coordinate stays within its link's length (the world's: the reach,
+/// the sum of the moving links' lengths).
+fn default_travel(design: &Design, arm: Option<&ArmDesign>, adjust: &Adjust, name: &str) -> Option<([f64; 2], String)> {
+    let show = |v: f64| format!("{:.1} mm", v * 1e3);
+    match adjust {
+        Adjust::Arm(_) => {
+            let a = arm?;
+            let (f, c, d, l) = (a.get(ArmParam::F), a.get(ArmParam::C), a.get(ArmParam::D), a.get(ArmParam::L));
+            match name {
+                "b" => {
+                    let l3 = design.get(Param::L(3));
+                    let hi = l3 / f.max(1.0 - f).max(1e-9);
+                    Some(([0.0, hi], format!("both lower-arm attachments within the lower arm's {}", show(l3))))
+                }
+                "d" => Some((
+                    [f * c - l, l - (1.0 - f) * c],
+                    format!("both world attachments within the upper arm's {} of the shoulder", show(l)),
+                )),
+                "c" => {
+                    let hi = ((l - d) / (1.0 - f).max(1e-9)).min((l + d) / f.max(1e-9)).max(0.0);
+                    Some((
+                        [0.0, hi],
+                        format!("both world attachments within the upper arm's {} of the shoulder", show(l)),
+                    ))
+                }
+                _ => None,
+            }
+        }
+        Adjust::Params(_) => {
+            let p: Param = name.parse().ok()?;
+            let linkage = design.linkage();
+            let on_link = |u: usize| -> (f64, String) {
+                if u >= 2 {
+                    let l = design.get(Param::L(u));
+                    (l.abs(), format!("within link {u}'s length, {}", show(l.abs())))
+                } else {
+                    let reach: f64 = (2..=linkage.links()).map(|v| design.get(Param::L(v)).abs()).sum();
+                    (reach, format!("within the linkage's reach from the world's origin, {}", show(reach)))
+                }
+            };
+            let spring = |j: usize| linkage.springs().get(j.wrapping_sub(1)).copied();
+            let (r, rule) = match p {
+                Param::Ax(j) | Param::Ay(j) => on_link(spring(j)?.from),
+                Param::Bx(j) | Param::By(j) => on_link(spring(j)?.to),
+                _ => return None,
+            };
+            (r > 0.0).then(|| ([-r, r], rule))
+        }
+    }
 }
 
 /// Link `u`'s mass and centre of mass with `mass_kg` added at `local_m`.
@@ -184,6 +248,18 @@ pub fn payload(
             return Err(CoreError::Payload(format!("travel for `{t}`, which is not adjusted ({})", names.join(", "))));
         }
     }
+    // Each adjustment's travel: as given, else what the design allows.
+    let mut travel_from: BTreeMap<String, String> = BTreeMap::new();
+    let mut travel = travel.clone();
+    for n in &names {
+        if travel.contains_key(n) {
+            travel_from.insert(n.clone(), "given".into());
+        } else if let Some((range, rule)) = default_travel(design, arm, adjust, n) {
+            travel.insert(n.clone(), range);
+            travel_from.insert(n.clone(), rule);
+        }
+    }
+    let travel = &travel;
     let u = point.link;
     let (m0, s0) = (design.get(Param::M(u)), [design.get(Param::Sx(u)), design.get(Param::Sy(u))]);
     let one = |mass: f64| -> Result<PayloadPoint> {
@@ -226,8 +302,27 @@ pub fn payload(
         }
         Ok(match outcome {
             Ok((adjustment, change)) => {
-                let within = adjustment.iter().all(|(n, v)| travel.get(n).is_none_or(|r| *v >= r[0] && *v <= r[1]));
-                PayloadPoint { mass_kg: mass, adjustment, change, within_travel: within, balanced: true, note: None }
+                // Beyond its travel, or a stiffness that cannot be built: not covered, and why.
+                let mut why = Vec::new();
+                for (n, v) in &adjustment {
+                    if let Some(r) = travel.get(n)
+                        && !(*v >= r[0] && *v <= r[1])
+                    {
+                        let rule = travel_from.get(n).map_or(String::new(), |t| format!(" ({t})"));
+                        why.push(format!(
+                            "{n} = {} beyond its travel {} to {}{rule}",
+                            crate::limits::show_rounded(*v, 5),
+                            crate::limits::show_rounded(r[0], 5),
+                            crate::limits::show_rounded(r[1], 5)
+                        ));
+                    }
+                    if n.starts_with('k') && n[1..].parse::<usize>().is_ok() && *v <= 0.0 {
+                        why.push(format!("{n} = {} N/m: a spring needs k > 0", crate::limits::show_rounded(*v, 5)));
+                    }
+                }
+                let within = why.is_empty();
+                let note = (!within).then(|| why.join("; "));
+                PayloadPoint { mass_kg: mass, adjustment, change, within_travel: within, balanced: true, note }
             }
             Err(why) => PayloadPoint {
                 mass_kg: mass,
@@ -258,11 +353,14 @@ pub fn payload(
             (n.clone(), longest_run(&points, within))
         })
         .collect();
+    let covered_kg = longest_run(&points, |p| p.balanced && p.within_travel);
     Ok(PayloadReport {
+        status: if covered_kg.is_some() { "covered" } else { "not_covered" },
         point,
         adjust: names,
         travel: travel.clone(),
-        covered_kg: longest_run(&points, |p| p.balanced && p.within_travel),
+        travel_from,
+        covered_kg,
         covered_by,
         points,
     })
