@@ -301,3 +301,32 @@ fn a_bounded_keep_balanced_drag_stops_before_the_pole() {
     assert!(cur.get(Param::K(1)) <= 100.0 * d.get(Param::K(1)));
     assert_balanced(&cur, "where the drag stopped");
 }
+
+/// Relations on the new project's pendulum (issue 21 §2): K[1,2]a gives k1 only as 0/0 there
+/// (its coefficient holds ax1 = 0), so the elimination takes k1 from K[1,2]b, whose formula
+/// is defined and equals the solved k1; with every choice degenerate the answer says which.
+#[test]
+fn relations_avoid_a_block_that_is_degenerate_at_the_design() {
+    use poise_core::linkage::relations::{relations, relations_at};
+    let mut d = Design::new(Linkage::from_pairs(None, &[(1, 2)]).unwrap());
+    for (n, v) in [("L2", 0.3), ("m2", 1.0), ("sx2", 0.15), ("ay1", 0.1), ("bx1", 0.15), ("k1", 98.1)] {
+        d.set_named(n, v).unwrap();
+    }
+    let eqs = DesignEquations::derive(d.linkage());
+    let k1 = [Param::K(1)];
+    let plain = relations(&eqs, &k1, &[]).unwrap();
+    let at = relations_at(&eqs, &k1, &[], Some(d.values())).unwrap();
+    assert!(at.degenerate_at_design.is_empty(), "{:?}", at.degenerate_at_design);
+    let r = &at.relations[0];
+    assert_eq!(r.unknown, "k1");
+    // The formula is defined at the design and gives the balancing stiffness.
+    let solved = d.solve(&k1, &SolveOptions::default()).unwrap().design.get(Param::K(1));
+    assert!((solved - 98.1).abs() < 1e-9);
+    let block = &at.blocks[0];
+    assert_ne!(block.equations, vec!["K[1,2]a".to_string()], "{:?} (plain: {:?})", at.blocks, plain.blocks);
+    // With ay1 = 0 as well, both blocks read 0/0 at the design: said, by name.
+    d.set_named("ay1", 0.0).unwrap();
+    let both = relations_at(&eqs, &k1, &[], Some(d.values())).unwrap();
+    assert_eq!(both.degenerate_at_design.len(), 1, "{both:?}");
+    assert!(both.degenerate_at_design[0].contains("vanishes at the design"), "{:?}", both.degenerate_at_design);
+}

@@ -275,6 +275,19 @@ fn a_band_law_scale_and_a_mount_offset_are_identified_for_banded_springs() {
     let r =
         identify(&arm, &rig, &exact, &targets(&names), &IdentifyOptions { friction: false, ..opts.clone() }).unwrap();
     assert!(r.rms_before_n < 1e-6, "the model starts at the predicted line: {}", r.rms_before_n);
+    // Where the rig's poses stretch a band beyond its fitted law, identify says so by spring
+    // (issue 21 §3): with a mount offset 0.2 m longer, spring 2's bands reach past stretch 3.
+    let mut far = bands.clone();
+    far[1].mount_offset_m += 0.2;
+    let far_opts =
+        IdentifyOptions { friction: false, bands: BandedSpring::from_project(std::slice::from_ref(&m), &far).unwrap() };
+    // (The offset is not identified here, or the fit would move it back.)
+    let fr = identify(&arm, &rig, &exact, &targets(&["band_scale_top"]), &far_opts).unwrap();
+    assert!(fr.band_extrapolation.iter().any(|w| w.starts_with("spring 2 (")), "{:?}", fr.band_extrapolation);
+    // The rig's poses reach further than the workspace the bands were sized over: spring 1's
+    // bands already pass the fitted stretch there (3.29 of 3.00), spring 2's only with the offset.
+    assert!(r.band_extrapolation.iter().any(|w| w.starts_with("spring 1 (")), "{:?}", r.band_extrapolation);
+    assert!(r.band_extrapolation.iter().all(|w| !w.starts_with("spring 2 (")), "{:?}", r.band_extrapolation);
     // A spring without bands has no band law to scale; k does not enter with both banded.
     let plain = IdentifyOptions::default();
     let e = identify(&arm, &rig, &exact, &targets(&["band_scale_top"]), &plain).unwrap_err().to_string();

@@ -196,7 +196,7 @@ fn tolerance_of_the_stored_example_equals_the_solved_one() {
     let explicit = json_ok(&with_set);
     for key in ["joint_torque_nm", "point_force_error_n", "sensitivity"] {
         let (a, b) = (&stored[key], &explicit[key]);
-        assert_eq!(a.to_string().len() > 2, true);
+        assert!(a.to_string().len() > 2, "{key} is reported");
         let (a, b) = (a.to_string(), b.to_string());
         assert_eq!(a, b, "{key}");
     }
@@ -263,4 +263,48 @@ fn energy_and_equations_say_when_the_design_is_not_the_solved_one() {
     let v = json_ok(&["energy", &asset("arm-support.poise.json"), "--json"]);
     assert_eq!(v["solved_design"], true);
     assert!(v["note"].is_null());
+}
+
+/// A negative mass in a project file is not realisable either: `solve` says so by name and
+/// exits 1; the analyses refuse it.
+#[test]
+fn a_negative_mass_is_not_realisable() {
+    let mut p = poise_core::examples::example("paper1-ex2-case1").unwrap();
+    p.linkage.parameters.insert("m2".into(), -2.0);
+    let file = temp("negative-mass.poise.json");
+    p.save(&file).unwrap();
+    let file = file.to_str().unwrap();
+    let out = poise(&["solve", file, "--json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["verification"]["realisable"], false);
+    assert!(v["verification"]["not_realisable"].to_string().contains("m2 = -2 kg"), "{v}");
+    let out = poise(&["bom", file]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not realisable"));
+}
+
+/// The cut list's length range of a spring is its range over the workspace, as the subdivision
+/// check's, not one length.
+#[test]
+fn the_cut_list_length_range_is_the_workspace_range() {
+    let v = json_ok(&["bom", "--example", "paper1-ex2-case4", "--json"]);
+    let r = v["springs"][0]["length_range_m"].as_array().unwrap();
+    let (lo, hi) = (r[0].as_f64().unwrap(), r[1].as_f64().unwrap());
+    assert!(hi - lo > 0.1, "{lo}..{hi}");
+    let m = v["springs"][0]["mount_length_m"].as_f64().unwrap();
+    assert!(lo <= m && m <= hi);
+}
+
+/// `export` checks every output before writing any: a directory as `--dxf` leaves no SVG.
+#[test]
+fn export_writes_nothing_when_an_output_is_refused() {
+    let svg = temp("partial.svg");
+    let _ = std::fs::remove_file(&svg);
+    let dir = std::env::temp_dir();
+    let out =
+        poise(&["export", "--example", "arm-support", "--svg", svg.to_str().unwrap(), "--dxf", dir.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("directory"));
+    assert!(!svg.exists(), "no partial output");
 }

@@ -51,7 +51,7 @@ pub struct Verification {
     pub verdict: Verdict,
     /// Every design equation met and the energy check passed (realisable or not).
     pub balanced: bool,
-    /// Every spring's stiffness > 0.
+    /// Every spring's stiffness > 0 and every mass ≥ 0.
     pub realisable: bool,
     /// Largest |residual| over the design equations (N·m).
     pub max_residual: f64,
@@ -160,13 +160,17 @@ fn residual_met(design: &Design) -> bool {
     residual_check(&eqs, design.values(), SolveOptions::default().residual_rel_tol).2
 }
 
-/// The springs of `design` that cannot be built (stiffness ≤ 0), as `k2 = -176.6 N/m`.
+/// What of `design` cannot be built: a spring of stiffness ≤ 0 (`k2 = -176.6 N/m`) or a link of
+/// negative mass (`m2 = -2 kg`).
 pub fn not_realisable(design: &Design) -> Vec<String> {
     design
         .named_values()
         .into_iter()
-        .filter(|(p, v)| matches!(p, Param::K(_)) && !(*v > 0.0))
-        .map(|(p, v)| format!("{p} = {} N/m", crate::limits::show_rounded(v, 4)))
+        .filter_map(|(p, v)| match p {
+            Param::K(_) if v.is_nan() || v <= 0.0 => Some(format!("{p} = {} N/m", crate::limits::show_rounded(v, 4))),
+            Param::M(_) if v < 0.0 => Some(format!("{p} = {} kg", crate::limits::show_rounded(v, 4))),
+            _ => None,
+        })
         .collect()
 }
 
@@ -219,7 +223,7 @@ impl Balanced {
         };
         if !verification.realisable {
             return Err(CoreError::NotBalanced(format!(
-                "{}: a spring needs a positive stiffness (change the known values or choose other unknowns)",
+                "{}: a spring needs a positive stiffness and a link a mass of at least 0 (change the known values or choose other unknowns)",
                 verification.words()
             )));
         }

@@ -21,6 +21,8 @@ pub enum Kind {
     Acceleration,
     /// A force (N): |F| ≤ 10⁷ N.
     Force,
+    /// A torque (N·m): |τ| ≤ 10⁷ N·m.
+    Torque,
     /// An angle (rad): |θ| ≤ 1000 rad (about 160 turns).
     AngleRad,
     /// An angle (degrees), as rig tables give them: |θ| ≤ 36 000°.
@@ -46,6 +48,7 @@ impl Kind {
             Kind::Stiffness => (-1e9, 1e9, "N/m", "stiffness"),
             Kind::Acceleration => (-1e3, 1e3, "m/s²", "acceleration"),
             Kind::Force => (-1e7, 1e7, "N", "force"),
+            Kind::Torque => (-1e7, 1e7, "N·m", "torque"),
             Kind::AngleRad => (-1e3, 1e3, "rad", "angle"),
             Kind::AngleDeg => (-36e3, 36e3, "°", "angle"),
             Kind::Area => (1e-12, 1.0, "m²", "cross-section"),
@@ -151,9 +154,65 @@ pub fn show_rounded(v: f64, sig: usize) -> String {
     if s == "-0" { "0".to_string() } else { s }
 }
 
+/// The quantity a result's field holds, from its name's unit suffix (`_n` force, `_nm` torque,
+/// `_n_per_m` stiffness, `_m` length, `_kg` mass); `None` for a field without one.
+pub fn kind_of_field(name: &str) -> Option<Kind> {
+    if name.ends_with("_n_per_m") {
+        Some(Kind::Stiffness)
+    } else if name.ends_with("_nm") || name.ends_with("_n_m") {
+        Some(Kind::Torque)
+    } else if name.ends_with("_n") {
+        Some(Kind::Force)
+    } else if name.ends_with("_m") {
+        Some(Kind::Length)
+    } else if name.ends_with("_kg") {
+        Some(Kind::Mass)
+    } else {
+        None
+    }
+}
+
+/// Every number of a result (its JSON) whose field names a quantity by its unit suffix is
+/// plausible for that quantity (a nested field without a suffix takes its parent's): a finite
+/// but impossible number (a 1e16 N force error) is an error naming the field, never a success.
+pub fn check_result(value: &serde_json::Value, what: &str) -> Result<()> {
+    fn walk(v: &serde_json::Value, path: &str, kind: Option<Kind>, what: &str) -> Result<()> {
+        match v {
+            serde_json::Value::Number(n) => match (kind, n.as_f64()) {
+                (Some(k), Some(x)) if !(k.holds(x) || (k == Kind::Mass && Kind::Mass.holds(-x))) => {
+                    check(&format!("{what}: {path}"), x, k).map(|_| ())
+                }
+                _ => Ok(()),
+            },
+            serde_json::Value::Array(a) => {
+                a.iter().enumerate().try_for_each(|(i, x)| walk(x, &format!("{path}[{i}]"), kind, what))
+            }
+            serde_json::Value::Object(o) => o.iter().try_for_each(|(k, x)| {
+                let p = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+                walk(x, &p, kind_of_field(k).or(kind), what)
+            }),
+            _ => Ok(()),
+        }
+    }
+    walk(value, "", None, what)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn results_with_impossible_quantities_are_refused_by_field() {
+        let ok = serde_json::json!({"point_force_error_n": {"p50": 4.9, "max": 9.7}, "k_n_per_m": 320.0, "rows": 1e20});
+        assert!(check_result(&ok, "tolerance").is_ok());
+        let bad = serde_json::json!({"point_force_error_n": {"p50": 4.9, "max": 1.25e17}});
+        let e = check_result(&bad, "tolerance").unwrap_err().to_string();
+        assert!(e.contains("point_force_error_n.max") && e.contains("force"), "{e}");
+        let bad = serde_json::json!({"joint_torque_nm": [{"joint": 1, "p95": -3e8}]});
+        assert!(check_result(&bad, "t").unwrap_err().to_string().contains("torque"));
+        assert_eq!(kind_of_field("mount_length_m"), Some(Kind::Length));
+        assert_eq!(kind_of_field("energy_spread"), None);
+    }
 
     #[test]
     fn rounded_numbers_read_plainly() {

@@ -347,7 +347,7 @@ impl Report for CompareOutput {
 /// table's readings with `--columns` applied.
 pub(super) struct RigInput {
     pub(super) proj: Project,
-    pub(super) balanced: poise_core::Balanced,
+    pub(super) design: DesignOut,
     pub(super) arm: poise_core::arm::design::ArmDesign,
     pub(super) rig: Rig,
     pub(super) convention: Convention,
@@ -372,10 +372,20 @@ pub(super) fn rig_input_from(
     columns: &[(String, String)],
 ) -> Result<RigInput> {
     let spec = proj.arm.clone().ok_or_else(|| anyhow!("{name} is not an arm-support project (no \"arm\" section)"))?;
-    // The prototype is compared with (and identified against) the balanced design.
-    let balanced =
-        poise_core::Balanced::from_project(&proj).with_context(|| format!("no balanced design of {name}"))?;
-    let proj = balanced.project().clone();
+    // The prototype is compared with (and identified against) the balanced design; a project
+    // that names no unknowns and is not balanced is an as-built record (`identify --out` writes
+    // one): compared as it is, and the output says so.
+    let (proj, design) = match poise_core::Balanced::from_project(&proj) {
+        Ok(b) => (b.project().clone(), DesignOut::of(&b)),
+        Err(e) if proj.linkage.unknowns.is_empty() => {
+            let mut d = DesignOut::given(&proj.design()?);
+            d.note = Some(format!(
+                "the design as stored, an as-built record with no unknowns to solve for, is compared as it is: {e}"
+            ));
+            (proj, d)
+        }
+        Err(e) => return Err(anyhow::Error::new(e).context(format!("no balanced design of {name}"))),
+    };
     let arm = spec.design()?;
     let rig = spec.rig.unwrap_or(Rig { ms_kg: 0.0, ss_m: 0.0 });
     let mut table = poise_core::io::import::import_file(rig_path, &poise_core::io::import::ImportOptions::default())?;
@@ -384,12 +394,12 @@ pub(super) fn rig_input_from(
         table.columns[i].name = key.clone();
     }
     let (convention, points) = poise_core::arm::rig::rig_points(&table)?;
-    Ok(RigInput { proj, balanced, arm, rig, convention, points, table })
+    Ok(RigInput { proj, design, arm, rig, convention, points, table })
 }
 
 impl CompareArgs {
     pub fn run(&self) -> Result<i32> {
-        let RigInput { proj, balanced, arm, rig, convention, points, table } =
+        let RigInput { proj, design, arm, rig, convention, points, table } =
             rig_input(&self.rig, &self.project, &self.columns)?;
         let sets = poise_core::arm::rig::compare(&arm, &rig, &points, &proj.materials, &proj.spring_bands)?;
         let out = CompareOutput {
@@ -398,7 +408,7 @@ impl CompareArgs {
             sets,
             source: self.rig.display().to_string(),
             readings: points.len(),
-            design: DesignOut::of(&balanced),
+            design,
         };
         print_report(&out, self.json)?;
         Ok(0)
@@ -504,6 +514,9 @@ impl Report for IdentifyOutput {
         if let Some(n) = &r.adjustment_note {
             say!("  note: {n}");
         }
+        for w in &r.band_extrapolation {
+            say!("  warning: the band law is extrapolated: {w}");
+        }
         if let Some(w) = &self.written {
             say!("  written to {w}");
             if !self.not_written.is_empty() {
@@ -516,7 +529,7 @@ impl Report for IdentifyOutput {
 impl IdentifyArgs {
     pub fn run(&self) -> Result<i32> {
         use poise_core::arm::identify::{BandedSpring, IdentifyOptions, Target, identify};
-        let RigInput { mut proj, balanced, arm, rig, convention, points, .. } =
+        let RigInput { mut proj, design, arm, rig, convention, points, .. } =
             rig_input(&self.rig, &self.project, &self.columns)?;
         let mut targets: Vec<Target> =
             self.fit.iter().map(|n| Target::parse(n).context("--fit")).collect::<Result<_>>()?;
@@ -547,7 +560,6 @@ impl IdentifyArgs {
         };
         let mut not_written: Vec<String> = targets.iter().filter(|t| !t.is_project_field()).map(|t| t.name()).collect();
         not_written.sort();
-        let design = DesignOut::of(&balanced);
         print_report(&IdentifyOutput { convention, identified, design, written, not_written }, self.json)?;
         Ok(0)
     }

@@ -234,6 +234,9 @@ pub struct EquationsOutput {
     residuals: Vec<f64>,
     links: usize,
     springs: Vec<String>,
+    /// Every parameter of the design (SI) and its verification, as given.
+    parameters: BTreeMap<String, f64>,
+    verification: poise_core::Verification,
     /// Whether the residuals are of the values the project's unknowns solve to.
     solved_design: bool,
     /// What differs from the solved design, when it does.
@@ -271,6 +274,8 @@ impl EquationsArgs {
         let eqs = DesignEquations::derive(m.design.linkage());
         let (solved_design, note) = poise_core::balanced::as_given(&m.design, &m.unknowns);
         let out = EquationsOutput {
+            parameters: named(m.design.named_values()),
+            verification: poise_core::Verification::of(&m.design),
             solved_design,
             note,
             equations: (0..eqs.len()).map(|i| eqs.format_machine(i)).collect(),
@@ -304,6 +309,8 @@ pub struct EnergyOutput {
     poses: usize,
     balanced: bool,
     max_residual: f64,
+    /// Every parameter of the design checked (SI).
+    parameters: BTreeMap<String, f64>,
     verification: poise_core::Verification,
     /// Whether the values checked are the ones the project's unknowns solve to.
     solved_design: bool,
@@ -338,6 +345,7 @@ impl EnergyArgs {
         let (max_residual, _, _) = residual_check(&eqs, m.design.values(), SolveOptions::default().residual_rel_tol);
         let (solved_design, note) = poise_core::balanced::as_given(&m.design, &m.unknowns);
         let out = EnergyOutput {
+            parameters: named(m.design.named_values()),
             verification: poise_core::Verification::of(&m.design),
             solved_design,
             note,

@@ -108,6 +108,18 @@ impl ExportArgs {
         {
             bail!("--svg and --dxf name the same file ({}): give each output its own path", s.display());
         }
+        // Every output checked before anything is written: a refusal leaves no partial output.
+        for (flag, p) in [("--svg", &self.svg), ("--dxf", &self.dxf)] {
+            if let Some(p) = p {
+                poise_core::io::project::write_target(p).with_context(|| flag.to_string())?;
+            }
+        }
+        if let Some(dir) = &self.parts
+            && dir.exists()
+            && !dir.is_dir()
+        {
+            bail!("--parts {}: is a file, not a folder to write the parts' sheets into", dir.display());
+        }
         let (b, _) = self.model.load_balanced()?;
         let sheet = export::sheet(&b, self.pose.as_ref().map(|p| p.0.as_slice()), &export::today())?;
         let mut written = Vec::new();

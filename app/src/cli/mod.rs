@@ -179,6 +179,9 @@ pub trait Report: Serialize {
 /// it as pretty JSON or as text.
 pub fn print_report<R: Report>(report: &R, as_json: bool) -> Result<()> {
     finite::check(report, R::WHAT)?;
+    // Every force, torque, length, stiffness and mass within what a mechanism can have.
+    let value = serde_json::to_value(report).context("the output as JSON")?;
+    poise_core::limits::check_result(&value, R::WHAT)?;
     if as_json {
         say!("{}", serde_json::to_string_pretty(report).context("the output as JSON")?);
     } else {
@@ -342,6 +345,9 @@ pub struct DesignOut {
     pub parameters: std::collections::BTreeMap<String, f64>,
     pub solved: std::collections::BTreeMap<String, f64>,
     pub verification: Verification,
+    /// Where the design analysed is not the balanced one, why (`design_note` in JSON).
+    #[serde(rename = "design_note", skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
 }
 
 impl DesignOut {
@@ -351,6 +357,7 @@ impl DesignOut {
             parameters: named(b.design().named_values()),
             solved: b.solved().iter().map(|(p, _, v)| (p.to_string(), *v)).collect(),
             verification: b.verification().clone(),
+            note: None,
         }
     }
 
@@ -360,6 +367,7 @@ impl DesignOut {
             parameters: named(design.named_values()),
             solved: Default::default(),
             verification: Verification::of(design),
+            note: None,
         }
     }
 }

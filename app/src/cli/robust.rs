@@ -34,9 +34,10 @@ pub struct OptimiseArgs {
     #[arg(long, value_delimiter = ',')]
     bounds: Vec<String>,
     /// The objective, or a weighted sum: stretch-margin, clearance, peak-force, bands, torque
-    /// (e.g. `stretch-margin=1,torque=0.2`).
-    #[arg(long, default_value = "stretch-margin")]
-    objective: String,
+    /// (e.g. `stretch-margin=1,torque=0.2`); default: stretch-margin where the project has banded
+    /// springs, else peak-force.
+    #[arg(long)]
+    objective: Option<String>,
     /// A constraint (repeatable): `stretch=LO:HI`, `clearance=METRES`, `k>0`, `k>=MIN`,
     /// `PARAM=LO:HI`.
     #[arg(long)]
@@ -129,7 +130,11 @@ impl OptimiseArgs {
         if let Some((p, _)) = bounds.iter().find(|(p, _)| !vars.iter().any(|v| v.param == *p)) {
             bail!("--bounds {p}: {p} is not varied (add it to --vary)");
         }
-        let terms = optimise::parse_objective(&self.objective).context("--objective")?;
+        let objective = self
+            .objective
+            .clone()
+            .unwrap_or_else(|| if sc.spring_bands.is_empty() { "peak-force" } else { "stretch-margin" }.to_string());
+        let terms = optimise::parse_objective(&objective).context("--objective")?;
         let constraints = self
             .constraint
             .iter()

@@ -213,6 +213,9 @@ impl IdentifyPanel<'_> {
         if let Some(n) = &r.adjustment_note {
             ui.colored_label(BAD, n);
         }
+        for w in &r.band_extrapolation {
+            ui.colored_label(BAD, format!("band law extrapolated at the rig's poses: {w}"));
+        }
         let can = r.adjustment.d_mm.is_some() && r.adjustment.b_mm.is_some() && !self.stale && r.confounded.is_empty();
         if ui
             .add_enabled(can, egui::Button::new("Apply adjustment"))

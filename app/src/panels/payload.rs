@@ -139,6 +139,15 @@ impl PayloadPanel<'_> {
                 .collect();
             ui.label(egui::RichText::new(format!("within its own travel: {}", each.join(", "))).small());
         }
+        // The travel the design gives an adjustment that was not given one, and its rule.
+        for (n, t) in &r.travel {
+            if let Some(rule) = r.travel_from.get(n).filter(|w| w.as_str() != "given") {
+                let (f, unit) = unit_of(n);
+                ui.label(
+                    egui::RichText::new(format!("{n} travel {:.1}–{:.1} {unit}: {rule}", t[0] * f, t[1] * f)).small(),
+                );
+            }
+        }
         egui::Grid::new("payload_table").num_columns(r.adjust.len() + 2).striped(true).show(ui, |ui| {
             ui.label(egui::RichText::new("payload").strong());
             for n in &r.adjust {

@@ -136,6 +136,9 @@ impl RelationsWindow<'_> {
                         ui.label(egui::RichText::new(format!("    = {shown} at the current design")).small());
                     }
                 }
+                for d in &r.degenerate_at_design {
+                    ui.colored_label(crate::panels::BAD, d);
+                }
                 if !r.conditions.is_empty() {
                     ui.label(egui::RichText::new(format!("where {}", r.conditions.join(", "))).small());
                 }

@@ -192,9 +192,17 @@ impl TolerancePanel<'_> {
         });
         if let Some(f) = r.fans.iter().find(|f| f.joint == v.fan_joint) {
             let pts = |y: &[f64]| {
-                PlotPoints::from(f.angle_rad.iter().zip(y).map(|(a, b)| [a.to_degrees(), *b]).collect::<Vec<_>>())
+                // Angles where the force error is undefined are left out.
+                PlotPoints::from(
+                    f.angle_rad
+                        .iter()
+                        .zip(y)
+                        .filter(|(_, b)| b.is_finite())
+                        .map(|(a, b)| [a.to_degrees(), *b])
+                        .collect::<Vec<_>>(),
+                )
             };
-            let top = crate::panels::legend_headroom(f.max.iter().copied());
+            let top = crate::panels::legend_headroom(f.max.iter().copied().filter(|x| x.is_finite()));
             Plot::new("tol_fan")
                 .height(150.0)
                 .include_y(0.0)

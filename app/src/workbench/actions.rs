@@ -272,10 +272,12 @@ impl Workbench {
             self.error("No unknowns: tick the parameters to eliminate in the Parameters panel");
             return;
         }
-        let linkage = self.doc.design().linkage().clone();
+        let design = self.doc.design().clone();
         self.relations_job = Some(Job::spawn("eliminating the unknowns", self.doc.revision(), 0, move |_| {
-            let eqs = poise_core::DesignEquations::derive(&linkage);
-            poise_core::linkage::relations::relations(&eqs, &unknowns, &[]).map_err(|e| e.to_string())
+            let eqs = poise_core::DesignEquations::derive(design.linkage());
+            // An elimination that is not 0/0 at the design's values, where one is open.
+            poise_core::linkage::relations::relations_at(&eqs, &unknowns, &[], Some(design.values()))
+                .map_err(|e| e.to_string())
         }));
     }
 

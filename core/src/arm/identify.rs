@@ -351,6 +351,9 @@ pub struct Identified {
     /// What the adjustment cannot do (springs that no longer cancel along the lower arm) or rests
     /// on (the fit's split of confounded parameters).
     pub adjustment_note: Option<String>,
+    /// Banded springs the rig's poses stretch beyond what their law was fitted to (spring, bands,
+    /// stretch reached, stretch fitted): the model rests on an extrapolated law there.
+    pub band_extrapolation: Vec<String>,
     pub readings: usize,
     pub iterations: usize,
     /// The identified design and rig.
@@ -568,6 +571,28 @@ fn effective_stiffness(b: &Built, bands: &[BandedSpring], obs: &[Obs]) -> Result
         ks[j - 1] = if sll > 1e-12 * ml * ml { slt / sll } else { nominal.get(Param::K(j)) };
     }
     Ok(ks)
+}
+
+/// Where the rig's poses take a banded spring's bands beyond the stretch their law was fitted to,
+/// at the identified prototype: `spring 1 (61 × vhb4910): band stretch up to 3.06, beyond the
+/// 3.00 its law was fitted to`.
+fn extrapolation(b: &Built, bands: &[BandedSpring], obs: &[Obs]) -> Result<Vec<String>> {
+    let rec = std::cell::RefCell::new(Vec::new());
+    model(b, bands, obs, &mut Vec::new(), Some(&rec))?;
+    let mut out = Vec::new();
+    for s in bands {
+        let (Some(c), l0) = (s.material.result.as_ref(), s.material.geometry.length0_m) else { continue };
+        let longest = rec.borrow().iter().filter(|(j, _)| *j == s.spring).map(|(_, l)| *l).fold(f64::NAN, f64::max);
+        let stretch = (longest + b.mount_offset_m[s.spring - 1]) / l0;
+        let fitted = c.fit.stretch_range[1];
+        if stretch > fitted * (1.0 + 1e-9) {
+            out.push(format!(
+                "spring {} ({} × {}): band stretch up to {stretch:.2}, beyond the {fitted:.2} its law was fitted to",
+                s.spring, s.bands, s.material.name
+            ));
+        }
+    }
+    Ok(out)
 }
 
 /// The adjustment that re-balances the arm with the top and bottom springs' stiffnesses `ks`
@@ -919,6 +944,7 @@ pub fn identify(
         });
     }
     let effective_k_n_per_m = (!bands.is_empty()).then_some(ks);
+    let band_extrapolation = if bands.is_empty() { Vec::new() } else { extrapolation(&built, bands, &p.obs)? };
     Ok(Identified {
         parameters,
         friction_n,
@@ -941,6 +967,7 @@ pub fn identify(
         adjustment,
         effective_k_n_per_m,
         adjustment_note,
+        band_extrapolation,
         readings: m,
         iterations,
         arm: arm_fit,

@@ -78,6 +78,15 @@ pub fn bom_with(project: &Project, reports: &[SubdivisionReport]) -> Result<Bom>
     let joints = design.linkage().links() - 1;
     let geo = design.geometry(&ws.reference_pose(joints));
     let checks = check_bands_in(&design, &project.materials, &project.spring_bands, &ws)?;
+    // Every spring's length over the workspace (banded or not).
+    let mut ranges = vec![[f64::INFINITY, f64::NEG_INFINITY]; design.linkage().springs().len()];
+    for pose in ws.poses(joints) {
+        let g = design.geometry(&pose);
+        for (r, (a, b)) in ranges.iter_mut().zip(&g.springs) {
+            let l = (b[0] - a[0]).hypot(b[1] - a[1]);
+            *r = [r[0].min(l), r[1].max(l)];
+        }
+    }
     let material = |name: &str| project.materials.iter().find(|m| m.name == name);
     let mut springs = Vec::new();
     for (i, s) in design.linkage().springs().iter().enumerate() {
@@ -134,7 +143,10 @@ pub fn bom_with(project: &Project, reports: &[SubdivisionReport]) -> Result<Bom>
             k_n_per_m: k,
             unloaded_length_m: l0,
             mount_length_m: length + sb.map_or(0.0, |s| s.mount_offset_m),
-            length_range_m: check.map_or([length, length], |c| c.length_range_m),
+            length_range_m: check.map_or_else(
+                || if ranges[i][0].is_finite() { ranges[i] } else { [length, length] },
+                |c| c.length_range_m,
+            ),
             stretch_range: check.zip(l0).map(|(c, l0)| [c.band_length_range_m[0] / l0, c.band_length_range_m[1] / l0]),
             in_range: check.map(|c| c.within_zfls_range),
             p_body: format!("link {}", s.from),

@@ -63,6 +63,10 @@ pub struct Relations {
     pub remaining: Vec<String>,
     /// Unknowns no equation constrains (they stay symbols).
     pub free: Vec<String>,
+    /// Where every elimination open to a block is degenerate at the design's values (its
+    /// denominator vanishes there, 0/0): which, and what to change.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub degenerate_at_design: Vec<String>,
     #[serde(skip)]
     pub remaining_text: Vec<String>,
 }
@@ -194,7 +198,21 @@ pub const TIME_BUDGET_S: f64 = 3.0;
 /// otherwise symbols (every parameter that is not an unknown, `g` included, is a symbol unless
 /// set). An elimination that would take more than [`WORK_BUDGET`] is refused, saying so.
 pub fn relations(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)]) -> Result<Relations> {
-    let (out, spent) = crate::math::symbolic::with_budget(WORK_BUDGET, TIME_BUDGET_S, || eliminate(eqs, unknowns, set));
+    relations_at(eqs, unknowns, set, None)
+}
+
+/// [`relations`] for a design at hand (`at`: its values, in the equations' variable order): of
+/// the eliminations open to each block, one whose denominator does not vanish at those values
+/// (a block that reads 0/0 there, such as K[1,2]a for k1 on a pendulum with its spring on the
+/// axis, is left for another); where every one does, the answer says which and what to change.
+pub fn relations_at(
+    eqs: &DesignEquations,
+    unknowns: &[Param],
+    set: &[(Param, f64)],
+    at: Option<&[f64]>,
+) -> Result<Relations> {
+    let (out, spent) =
+        crate::math::symbolic::with_budget(WORK_BUDGET, TIME_BUDGET_S, || eliminate(eqs, unknowns, set, at));
     if spent {
         return Err(CoreError::Relations(format!(
             "eliminating {} unknowns grows beyond {WORK_BUDGET} term products or {TIME_BUDGET_S} s: no closed form \
@@ -206,7 +224,7 @@ pub fn relations(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)]
     out
 }
 
-fn eliminate(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)]) -> Result<Relations> {
+fn eliminate(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)], at: Option<&[f64]>) -> Result<Relations> {
     let linkage = eqs.linkage();
     let names = eqs.var_names().to_vec();
     let n = names.len();
@@ -239,6 +257,7 @@ fn eliminate(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)]) ->
     let mut solved: Vec<(usize, RatFunc)> = Vec::new();
     let mut blocks: Vec<Block> = Vec::new();
     let mut denominators: Vec<SPoly> = Vec::new();
+    let mut degenerate_at_design: Vec<String> = Vec::new();
     loop {
         // Equations without unknowns leave the system (conditions, or identically zero).
         let with: Vec<usize> =
@@ -247,6 +266,9 @@ fn eliminate(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)]) ->
             break;
         }
         let mut found: Option<(Vec<usize>, Vec<usize>, Vec<RatFunc>)> = None;
+        // The first elimination found whose denominator vanishes at the design, kept in case
+        // no other is open.
+        let mut degenerate: Option<(Vec<usize>, Vec<usize>, Vec<RatFunc>)> = None;
         let sizes: Vec<usize> = (1..=MAX_BLOCK.min(with.len())).chain([with.len()]).collect();
         'search: for k in sizes {
             for s in combinations(&with, k) {
@@ -275,10 +297,32 @@ fn eliminate(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)]) ->
                     })
                     .collect();
                 if let Some(x) = solve_linear(a, b, &denominators) {
+                    if at.is_some_and(|v| x.iter().any(|r| r.den.vanishes_at(v))) {
+                        degenerate.get_or_insert((s, ys, x));
+                        continue;
+                    }
                     found = Some((s, ys, x));
                     break 'search;
                 }
             }
+        }
+        if found.is_none()
+            && let Some((s, ys, x)) = degenerate
+        {
+            let dens: Vec<String> =
+                x.iter().filter(|r| at.is_some_and(|v| r.den.vanishes_at(v))).map(|r| r.den.to_text(&names)).collect();
+            let mut vars: Vec<String> =
+                x.iter().flat_map(|r| r.den.vars()).filter(|v| !uvars.contains(v)).map(|v| names[v].clone()).collect();
+            vars.dedup();
+            degenerate_at_design.push(format!(
+                "{} from {}: {} vanishes at the design's values (0/0), so the formula is undefined there; \
+                 change {} so that it does not vanish, or choose other unknowns",
+                ys.iter().map(|u| names[*u].clone()).collect::<Vec<_>>().join(", "),
+                s.iter().map(|i| list[*i].name.clone()).collect::<Vec<_>>().join(", "),
+                dens.join(", "),
+                if vars.is_empty() { "the known parameters".to_string() } else { vars.join(", ") }
+            ));
+            found = Some((s, ys, x));
         }
         let Some((s, ys, x)) = found else {
             blocks.push(Block {
@@ -375,7 +419,7 @@ fn eliminate(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)]) ->
     } else {
         RelationStatus::ClosedForm
     };
-    Ok(Relations { status, relations, blocks, conditions, remaining, free, remaining_text })
+    Ok(Relations { status, relations, blocks, conditions, remaining, free, degenerate_at_design, remaining_text })
 }
 
 impl Relation {

@@ -333,6 +333,22 @@ impl SPoly {
         self.scale(&f)
     }
 
+    /// Whether the polynomial vanishes at `x` (to round-off: |p(x)| ≤ 1e-12 Σ|terms at x|); a
+    /// point with too few values never counts as a zero.
+    pub fn vanishes_at(&self, x: &[f64]) -> bool {
+        let (mut sum, mut scale) = (0.0f64, 0.0f64);
+        for (e, c) in &self.terms {
+            if e.len() > x.len() && e[x.len()..].iter().any(|k| *k > 0) {
+                return false;
+            }
+            let m: f64 = e.iter().zip(x).map(|(k, v)| v.powi(*k as i32)).product();
+            let t = c.to_f64().unwrap_or(f64::NAN) * m;
+            sum += t;
+            scale += t.abs();
+        }
+        sum.abs() <= 1e-12 * scale
+    }
+
     pub fn eval(&self, x: &[f64]) -> f64 {
         self.terms
             .iter()

@@ -575,6 +575,13 @@ pub fn optimise(
         results.iter().enumerate().filter_map(|(i, r)| r.best.as_ref().map(|c| (i, c))).collect();
     ranked.sort_by(|a, b| b.1.score.total_cmp(&a.1.score).then(a.0.cmp(&b.0)));
     let mut notes = Vec::new();
+    if sc.followers.is_empty() {
+        notes.push(
+            "no unknowns re-solved: every candidate must be balanced as it is, so the search can only keep \
+             what balances (mark parameters to re-solve as the project's unknowns, or name them to follow)"
+                .to_string(),
+        );
+    }
     let cancelled = opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed));
     if cancelled {
         notes.push("cancelled: the best candidate found so far".into());

@@ -237,10 +237,15 @@ pub struct WorstCase {
 pub struct Fan {
     pub joint: usize,
     pub angle_rad: Vec<f64>,
+    /// NaN (written `null`) at angles where the force error is undefined.
+    #[serde(serialize_with = "crate::finite::nans_as_null")]
     pub p50: Vec<f64>,
+    #[serde(serialize_with = "crate::finite::nans_as_null")]
     pub p95: Vec<f64>,
+    #[serde(serialize_with = "crate::finite::nans_as_null")]
     pub max: Vec<f64>,
     /// The nominal design's error there.
+    #[serde(serialize_with = "crate::finite::nans_as_null")]
     pub nominal: Vec<f64>,
 }
 
@@ -303,7 +308,8 @@ impl Evaluator<'_> {
     }
 
     /// Per pose: (|τ| per joint, vertical force error at the point), into `out`.
-    fn over(&self, law: &Law<'_>, poses: &[Vec<f64>], mut each: impl FnMut(&[f64], f64)) {
+    /// The force error is `None` where it is undefined (see [`point_force`]).
+    fn over(&self, law: &Law<'_>, poses: &[Vec<f64>], mut each: impl FnMut(&[f64], Option<f64>)) {
         let d = &law.design;
         let tension = |j: usize, l: f64| match law.bands[j - 1] {
             Some((m, n, off)) => n as f64 * m.band_force(l + off).unwrap_or(0.0),
@@ -316,9 +322,8 @@ impl Evaluator<'_> {
             d.geometry_into(pose, &mut geo);
             d.joint_torques_at_with(&geo, tension, &mut scratch, &mut tau);
             // Where the point cannot resist a general force (see [`point_force`]) the force
-            // error is undefined: it reads 0, so it adds to no maximum and to no sensitivity.
-            let fy = point_force(&geo, pose, &tau, self.point).map_or(0.0, |f| f[1]);
-            each(&tau, fy);
+            // error is undefined: the callers leave it out of every maximum and sensitivity.
+            each(&tau, point_force(&geo, pose, &tau, self.point).map(|f| f[1]));
         }
     }
 }
@@ -464,7 +469,7 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
     // The nominal design.
     let nominal_law = ev.law(design.clone(), &sc.materials);
     let mut nominal_err = 0.0f64;
-    ev.over(&nominal_law, &poses, |_, fy| nominal_err = nominal_err.max(fy.abs()));
+    ev.over(&nominal_law, &poses, |_, fy| nominal_err = nominal_err.max(fy.map_or(0.0, f64::abs)));
 
     // Monte Carlo: each sample its own stream (deterministic whatever the threads).
     let draw = |i: usize| -> Sample {
@@ -509,7 +514,7 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
                 for (m, t) in tmax.iter_mut().zip(tau) {
                     *m = m.max(t.abs());
                 }
-                fmax = fmax.max(fy.abs());
+                fmax = fmax.max(fy.map_or(0.0, f64::abs));
             });
             if let Some(p) = &opts.progress {
                 p.fetch_add(1, Ordering::Relaxed);
@@ -540,7 +545,7 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
     let fy_at = |d: &Design, materials: &[Material]| -> Vec<f64> {
         let law = ev.law(d.clone(), materials);
         let mut out = Vec::with_capacity(poses.len());
-        ev.over(&law, &poses, |_, fy| out.push(fy));
+        ev.over(&law, &poses, |_, fy| out.push(fy.unwrap_or(0.0)));
         out
     };
     let sigma = dist.sigma();
@@ -609,7 +614,7 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
             }
             let law = ev.law(d, &sc.materials);
             let mut fmax = 0.0f64;
-            ev.over(&law, &poses, |_, fy| fmax = fmax.max(fy.abs()));
+            ev.over(&law, &poses, |_, fy| fmax = fmax.max(fy.map_or(0.0, f64::abs)));
             Some((fmax, set))
         })
         .collect();
@@ -646,7 +651,7 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
                 }
                 let law = ev.law(d, &s.materials);
                 let mut out = Vec::with_capacity(line.len());
-                ev.over(&law, &line, |_, fy| out.push(fy.abs()));
+                ev.over(&law, &line, |_, fy| out.push(fy.map_or(f64::NAN, f64::abs)));
                 Some(out)
             })
             .collect();
@@ -658,9 +663,17 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
             max: Vec::new(),
             nominal: Vec::new(),
         };
-        ev.over(&nominal_law, &line, |_, fy| fan.nominal.push(fy.abs()));
+        ev.over(&nominal_law, &line, |_, fy| fan.nominal.push(fy.map_or(f64::NAN, f64::abs)));
         for a in 0..line.len() {
-            let mut col: Vec<f64> = rows.iter().map(|r| r[a]).collect();
+            // Where the force error is undefined (the arm straight or folded), the fan has no
+            // value: null in JSON, a gap in the plot.
+            let mut col: Vec<f64> = rows.iter().map(|r| r[a]).filter(|x| x.is_finite()).collect();
+            if col.is_empty() || !fan.nominal[a].is_finite() {
+                fan.p50.push(f64::NAN);
+                fan.p95.push(f64::NAN);
+                fan.max.push(f64::NAN);
+                continue;
+            }
             let s = Stats::of(&mut col);
             fan.p50.push(s.p50);
             fan.p95.push(s.p95);
