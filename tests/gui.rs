@@ -172,6 +172,22 @@ fn failed_solve_leaves_the_design_unchanged() {
     assert!(h.get_all_by_label_contains("underdetermined").next().is_some());
 }
 
+/// A solve to a negative stiffness is no success (issue 21 §1): the message is an error that
+/// names the spring, the diagnosis says "balanced but not realisable", the badge is not green.
+#[test]
+fn a_solve_to_a_negative_stiffness_is_not_a_success() {
+    let mut wb = Workbench::new(Document::from_project(poise_app::workbench::blank_project(), None).unwrap(), prefs());
+    wb.doc.set_param(Param::Ay(1), -0.1);
+    wb.solve_now();
+    assert!(wb.doc.design().get(Param::K(1)) < 0.0);
+    assert!(wb.message.is_error, "{}", wb.message.text);
+    assert!(wb.message.text.contains("balanced but not realisable: k1 = -98.1 N/m"), "{}", wb.message.text);
+    assert!(wb.diagnosis.iter().any(|l| l.contains("not realisable")), "{:?}", wb.diagnosis);
+    let h = harness(wb, WINDOW, PanelKind::All);
+    assert!(h.get_all_by_label_contains("NOT REALISABLE").next().is_some());
+    assert!(h.query_by_label("BALANCED").is_none());
+}
+
 #[test]
 fn typed_parameter_edit_is_one_undo_step() {
     let mut h = harness(case4(), WINDOW, PanelKind::All);

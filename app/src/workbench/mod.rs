@@ -185,6 +185,16 @@ pub fn gui_diagnosis(r: &SolveReport) -> Vec<String> {
             r.free.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(", ")
         );
     }
+    if r.status == poise_core::SolveStatus::Inconsistent {
+        let eqs = poise_core::DesignEquations::derive(r.design.linkage());
+        lines.insert(1, poise_core::balanced::inconsistent_hint(&eqs, &r.design, &r.unknowns, &r.inconsistent));
+    }
+    if r.is_solved() {
+        let v = poise_core::Verification::of_solve(r);
+        if !v.realisable {
+            lines.insert(1, v.words());
+        }
+    }
     lines
 }
 

@@ -46,7 +46,13 @@ impl Workbench {
                         .collect();
                     self.doc.apply(Edit::SetParams(changes));
                     self.view.canvas.fit_if_outside = true;
-                    self.info(format!("Solved and verified: energy spread {:.2e} J", r.energy.energy_spread));
+                    let v = poise_core::Verification::of_solve(&r);
+                    if v.realisable {
+                        self.info(format!("Solved and verified: energy spread {:.2e} J", r.energy.energy_spread));
+                    } else {
+                        // Balanced on paper, but it cannot be built: no success.
+                        self.error(format!("Solved, but {}", v.words()));
+                    }
                 } else {
                     // The Parameters panel says why, once; the status bar only that it did not.
                     self.error(format!("Not solved ({}), design unchanged: see Parameters", r.status.as_str()));
