@@ -300,21 +300,29 @@ fn the_cut_list_matches_the_subdivision_check() {
     assert!(csv.starts_with("spring,leaf,material,bands,"));
 }
 
+/// Both springs of `p` made of VHB 4910 bands fitted from the real export (L0 = 80 mm, 10 mm²),
+/// sized 5 % into the zero-free-length range; the material.
+fn band_both_springs(p: &mut poise_core::Project) -> poise_core::bands::material::Material {
+    use poise_core::bands::material::{FitSettings, Material};
+    use poise_core::bands::record::BandGeometry;
+    let path = shared_data::shared_data("vhb4910/loading-unloading_rate0.01_stretch3.0.csv");
+    let geometry = BandGeometry { length0_m: 0.08, area_m2: 1e-5, strands: 1 };
+    let m = Material::from_export("vhb4910", &path, geometry, FitSettings::default()).unwrap();
+    let (d, ws) = (p.design().unwrap(), p.workspace.clone().unwrap());
+    p.spring_bands = (1..=2).map(|j| poise_core::robust::size_bands(&d, &ws, j, &m, 0.05).unwrap()).collect();
+    p.materials = vec![m.clone()];
+    m
+}
+
 /// With bands: the arm's springs made of VHB 4910 as a whole (not subdivided): the cut list's
 /// band count, stiffness, stretch range and in-range flag are the band check's.
 #[test]
 fn the_cut_list_of_banded_springs_matches_the_band_check() {
-    use poise_core::bands::material::{FitSettings, Material, check_bands_in};
-    use poise_core::bands::record::BandGeometry;
+    use poise_core::bands::material::check_bands_in;
     let mut p = reference();
     p.subdivisions.clear();
-    let path = shared_data::shared_data("vhb4910/loading-unloading_rate0.01_stretch3.0.csv");
-    let geometry = BandGeometry { length0_m: 0.08, area_m2: 1e-5, strands: 1 };
-    let m = Material::from_export("vhb4910", &path, geometry, FitSettings::default()).unwrap();
-    let d = p.design().unwrap();
-    let ws = p.workspace.clone().unwrap();
-    p.spring_bands = (1..=2).map(|j| poise_core::robust::size_bands(&d, &ws, j, &m, 0.05).unwrap()).collect();
-    p.materials = vec![m.clone()];
+    let m = band_both_springs(&mut p);
+    let (d, ws) = (p.design().unwrap(), p.workspace.clone().unwrap());
     let bom = export::bom::bom(&bal(&p)).unwrap();
     let checks = check_bands_in(&d, &p.materials, &p.spring_bands, &ws).unwrap();
     let zk = m.result.as_ref().unwrap().zfls.as_ref().unwrap().zfls_k;
@@ -392,18 +400,10 @@ fn the_report_draws_a_band_material_and_leaves_out_what_was_not_computed() {
 /// stiffness, in the JSON and in the CSV.
 #[test]
 fn a_subdivided_banded_spring_keeps_its_bands_in_the_cut_list() {
-    use poise_core::bands::material::{FitSettings, Material};
-    use poise_core::bands::record::BandGeometry;
     let mut p = reference();
     assert!(p.subdivisions.iter().all(|s| s.material.is_none()));
-    let path = shared_data::shared_data("vhb4910/loading-unloading_rate0.01_stretch3.0.csv");
-    let geometry = BandGeometry { length0_m: 0.08, area_m2: 1e-5, strands: 1 };
-    let m = Material::from_export("vhb4910", &path, geometry, FitSettings::default()).unwrap();
-    let d = p.design().unwrap();
-    let ws = p.workspace.clone().unwrap();
-    p.spring_bands = (1..=2).map(|j| poise_core::robust::size_bands(&d, &ws, j, &m, 0.05).unwrap()).collect();
+    let m = band_both_springs(&mut p);
     let zk = m.result.as_ref().unwrap().zfls.as_ref().unwrap().zfls_k;
-    p.materials = vec![m];
     let bom = export::bom::bom(&bal(&p)).unwrap();
     assert_eq!(bom.springs.len(), 8);
     for s in &bom.springs {
