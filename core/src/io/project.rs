@@ -506,23 +506,36 @@ pub fn write_target(path: &Path) -> Result<std::path::PathBuf> {
     Err(CoreError::Io { path: path.display().to_string(), message: "too many levels of symbolic links".into() })
 }
 
-/// Removes temporary files that a killed write to `file_name` in `dir` left behind (their
-/// process is gone); on systems without `/proc` only this process's own.
+/// Removes temporary files that a killed write to `file_name` in `dir` left behind: those of a
+/// process that is gone (`/proc` tells; where it does not, none are removed). This process's own
+/// are never touched: another thread may be writing one.
 fn remove_stale_temps(dir: &Path, file_name: &str) {
     let prefix = format!(".{file_name}.tmp-");
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
     let Ok(entries) = std::fs::read_dir(dir) else { return };
-    let have_proc = Path::new("/proc/self").exists();
     for e in entries.flatten() {
         let name = e.file_name();
-        let Some(pid) = name.to_str().and_then(|n| n.strip_prefix(&prefix)).and_then(|p| p.parse::<u32>().ok()) else {
+        // `.NAME.tmp-PID-N` (and the older `.NAME.tmp-PID`).
+        let Some(pid) = name
+            .to_str()
+            .and_then(|n| n.strip_prefix(&prefix))
+            .and_then(|rest| rest.split('-').next())
+            .and_then(|p| p.parse::<u32>().ok())
+        else {
             continue;
         };
-        let gone = pid == std::process::id() || (have_proc && !Path::new(&format!("/proc/{pid}")).exists());
+        let gone = pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists();
         if gone && e.file_type().is_ok_and(|t| t.is_file()) {
             let _ = std::fs::remove_file(e.path());
         }
     }
 }
+
+/// A number for each write of this process, so that two threads writing the same target never
+/// share a temporary file.
+static WRITES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
 
 /// Writes `bytes` to `path` atomically (temporary file + fsync + rename). A symbolic link is
 /// followed (its target is replaced, the link kept); a directory, FIFO or device is refused;
@@ -536,7 +549,8 @@ pub fn atomic_write(path: &Path, bytes: &[u8]) -> Result<()> {
     };
     let file_name = path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_else(|| "project".into());
     remove_stale_temps(&dir, &file_name);
-    let tmp = dir.join(format!(".{file_name}.tmp-{}", std::process::id()));
+    let n = WRITES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let tmp = dir.join(format!(".{file_name}.tmp-{}-{n}", std::process::id()));
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
@@ -570,6 +584,29 @@ mod tests {
         assert!(e.contains("\"links\" is given twice"), "{e}");
         // The same key in two objects is fine.
         assert!(Project::from_json_str(&example_text()).is_ok());
+    }
+
+    /// Threads of one process writing the same target at once never share or remove each
+    /// other's temporary file: every write succeeds, and the file is one of them, whole.
+    #[test]
+    fn concurrent_writes_to_one_target_all_succeed() {
+        let dir = std::env::temp_dir().join(format!("poise-concurrent-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let target = dir.join("same.txt");
+        std::thread::scope(|s| {
+            for i in 0..8 {
+                let t = target.clone();
+                s.spawn(move || {
+                    for _ in 0..20 {
+                        atomic_write(&t, format!("writer {i}").as_bytes()).unwrap();
+                    }
+                });
+            }
+        });
+        assert!(std::fs::read_to_string(&target).unwrap().starts_with("writer "));
+        let left: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().filter(|e| e.file_name() != "same.txt").collect();
+        assert!(left.is_empty(), "temporary files left: {left:?}");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     /// Issue 21 §4: an arm support without L is an error naming L, not L = 0.
