@@ -191,13 +191,9 @@ pub fn check_bands_in(
     check_bands_at(design, materials, springs, &workspace.poses(joints))
 }
 
-/// Checks every banded spring over the given poses (absolute link angles).
-pub fn check_bands_at(
-    design: &Design,
-    materials: &[Material],
-    springs: &[SpringBands],
-    poses: &[Vec<f64>],
-) -> Result<Vec<BandCheck>> {
+/// Every spring's length |B − A| (shortest, longest) over the given poses (absolute link
+/// angles); `[inf, -inf]` for none.
+pub fn spring_length_ranges(design: &Design, poses: &[Vec<f64>]) -> Vec<[f64; 2]> {
     let mut ranges = vec![[f64::INFINITY, f64::NEG_INFINITY]; design.linkage().springs().len()];
     for pose in poses {
         let g = design.geometry(pose);
@@ -207,6 +203,17 @@ pub fn check_bands_at(
             r[1] = r[1].max(l);
         }
     }
+    ranges
+}
+
+/// Checks every banded spring over the given poses (absolute link angles).
+pub fn check_bands_at(
+    design: &Design,
+    materials: &[Material],
+    springs: &[SpringBands],
+    poses: &[Vec<f64>],
+) -> Result<Vec<BandCheck>> {
+    let ranges = spring_length_ranges(design, poses);
     springs
         .iter()
         .map(|sb| {

@@ -79,14 +79,7 @@ pub fn bom_with(project: &Project, reports: &[SubdivisionReport]) -> Result<Bom>
     let geo = design.geometry(&ws.reference_pose(joints));
     let checks = check_bands_in(&design, &project.materials, &project.spring_bands, &ws)?;
     // Every spring's length over the workspace (banded or not).
-    let mut ranges = vec![[f64::INFINITY, f64::NEG_INFINITY]; design.linkage().springs().len()];
-    for pose in ws.poses(joints) {
-        let g = design.geometry(&pose);
-        for (r, (a, b)) in ranges.iter_mut().zip(&g.springs) {
-            let l = (b[0] - a[0]).hypot(b[1] - a[1]);
-            *r = [r[0].min(l), r[1].max(l)];
-        }
-    }
+    let ranges = crate::bands::material::spring_length_ranges(&design, &ws.poses(joints));
     let material = |name: &str| project.materials.iter().find(|m| m.name == name);
     let mut springs = Vec::new();
     for (i, s) in design.linkage().springs().iter().enumerate() {
