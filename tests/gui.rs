@@ -1089,7 +1089,8 @@ fn the_relations_window_shows_the_formulas_and_their_values() {
     let r = outcome.expect("closed form");
     let i = r.relations.iter().position(|x| x.unknown == "bx1").unwrap();
     let bx1 = wb.doc.design().get(Param::Bx(1));
-    assert!((wb.relations.values[i] - bx1).abs() < 1e-9, "{} vs {bx1}", wb.relations.values[i]);
+    let value = wb.relations.values[i].clone().expect("a value");
+    assert!((value - bx1).abs() < 1e-9, "{value} vs {bx1}");
     let mut h = harness(wb, WINDOW, PanelKind::All);
     h.run_ok();
     // Click the symbol bx1: its value at the design, the design's own value, and its inputs.
@@ -1098,8 +1099,55 @@ fn the_relations_window_shows_the_formulas_and_their_values() {
     assert_eq!(h.state().relations.picked, Some(i));
     h.get_by_label_contains("(the design has bx1 = ");
     h.get_by_label_contains(": on its relation");
-    h.get_by_label_contains("with m2 = 2.000000");
+    h.get_by_label_contains("with m2 = 2.000 kg");
     snapshot(&mut h, "window_relations");
+}
+
+/// Case 4 → Relations → Eliminate → File › New → drag a point: no panic (the relations were
+/// for case 4 and must never be evaluated on the new pendulum), and no result of any tool
+/// survives into the new document.
+#[test]
+fn relations_then_new_then_drag_leaves_no_stale_result() {
+    use poise_app::commands::Command;
+    let mut wb = case4();
+    wb.run(Command::ShowRelations);
+    wb.apply(poise_app::workbench::Action::ComputeRelations);
+    wb.relations_wait();
+    wb.apply(poise_app::workbench::Action::ToleranceRun);
+    wb.robust_wait();
+    assert!(wb.relations.result.is_some() && wb.tolerance.result.is_some());
+    wb.run(Command::New);
+    assert!(wb.relations.result.is_none(), "the relations of case 4 survived File › New");
+    assert!(wb.relations.values.is_empty());
+    assert!(wb.tolerance.result.is_none() && wb.optimise.result.is_none() && wb.payload.result.is_none());
+    assert!(wb.identify.result.is_none() && wb.locus.result.is_none());
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    let a1 = screen_of(&h, h.state().live.geometry.springs[0].0);
+    drag(&mut h, a1, a1 + egui::vec2(30.0, 20.0));
+    h.run_ok();
+    // The window is still open, with nothing of case 4 in it.
+    assert!(h.state().relations.open);
+    assert!(h.query_by_label_contains("at the current design").is_none());
+}
+
+/// A relation kept across an edit that removes one of its symbols has no value (and says why),
+/// never another parameter's.
+#[test]
+fn a_relation_whose_symbol_is_gone_has_no_value() {
+    let mut wb = case4();
+    wb.apply(poise_app::workbench::Action::ComputeRelations);
+    wb.relations_wait();
+    let (_, r) = wb.relations.result.clone().unwrap();
+    let r = r.unwrap();
+    let uses_spring2 = r
+        .relations
+        .iter()
+        .position(|x| x.depends_on.iter().any(|n| n.ends_with('2') && n.starts_with(['a', 'b', 'k'])))
+        .expect("a relation in spring 2");
+    wb.apply(poise_app::workbench::Action::RemoveSpring(2));
+    wb.refresh();
+    let v = &wb.relations.values[uses_spring2];
+    assert!(v.is_err(), "{v:?}");
 }
 
 fn alt_drag(h: &mut egui_kittest::Harness<'static, Workbench>, from: egui::Pos2, to: egui::Pos2) {
@@ -1408,4 +1456,76 @@ fn file_export_writes_the_drawing_the_cut_list_and_the_report() {
     wb.file_chosen(FilePurpose::ExportDrawingSvg, dir.join("no-such-dir/d.svg"));
     wb.export_wait();
     assert!(wb.message.is_error && wb.message.text.contains("Could not export"), "{}", wb.message.text);
+}
+
+/// Every menu shows the commands the README's menu table lists for it, and Help › About Poise
+/// and Help › Keyboard shortcuts open when clicked (the menu runs before the dialogs).
+#[test]
+fn the_menus_match_the_readme_and_the_help_items_open() {
+    use poise_app::commands::Command;
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md")).unwrap();
+    for (menu, commands) in Command::MENUS.iter().copied() {
+        let row = readme
+            .lines()
+            .find(|l| l.trim_start().starts_with(&format!("| {menu} |")))
+            .unwrap_or_else(|| panic!("the README's menu table has no row for {menu}"));
+        let listed: Vec<&str> =
+            row.trim().trim_matches('|').split('|').nth(1).unwrap().split(['·', '›']).map(str::trim).collect();
+        for c in commands {
+            assert!(listed.contains(&c.label()), "README's {menu} row lacks {:?}: {row}", c.label());
+        }
+        let mut h = harness(case4(), [1024.0, 700.0], PanelKind::All);
+        h.get_by_label(menu).click();
+        h.run_ok();
+        let in_export = |c: &Command| {
+            c.label().contains("(SVG")
+                || c.label().contains("(DXF")
+                || c.label().contains("(CSV")
+                || c.label().contains("(HTML")
+        };
+        for c in commands.iter().filter(|c| !in_export(c)) {
+            assert!(h.query_all_by_label_contains(c.label()).count() > 0, "{menu} menu lacks {:?}", c.label());
+        }
+        if menu == "File" {
+            h.get_by_label("Export").hover();
+            h.run_ok();
+            h.run_ok();
+            for c in commands.iter().filter(|c| in_export(c)) {
+                assert!(h.query_all_by_label_contains(c.label()).count() > 0, "File › Export lacks {:?}", c.label());
+            }
+        }
+    }
+    for (item, shows) in [
+        ("About Poise", format!("Poise {}", env!("CARGO_PKG_VERSION"))),
+        ("Keyboard shortcuts", "In the editor".to_string()),
+    ] {
+        let mut h = harness(case4(), [1024.0, 700.0], PanelKind::All);
+        h.get_by_label("Help").click();
+        h.run_ok();
+        h.query_all_by_label_contains(item).next().expect("the item").click();
+        h.run_ok();
+        h.run_ok();
+        assert!(h.query_by_label_contains(&shows).is_some(), "Help › {item} did not open");
+    }
+}
+
+/// Bare-letter shortcuts are the canvas's: F typed while a parameter field has the keyboard,
+/// or with the pointer elsewhere, does nothing; over the canvas it fits the view.
+#[test]
+fn bare_letter_shortcuts_act_only_on_the_canvas() {
+    let mut h = harness(case4(), WINDOW, PanelKind::All);
+    let before = h.state().view.animate;
+    // The pointer over the parameters panel: A does not animate.
+    h.hover_at(egui::pos2(40.0, 300.0));
+    h.run_ok();
+    h.key_press(Key::A);
+    h.run_ok();
+    assert_eq!(h.state().view.animate, before, "A acted with the pointer off the canvas");
+    // Over the canvas it does.
+    let c = h.state().view.editor_rect.unwrap().center();
+    h.hover_at(c);
+    h.run_ok();
+    h.key_press(Key::A);
+    h.run_ok();
+    assert_ne!(h.state().view.animate, before, "A over the canvas did not animate");
 }

@@ -162,15 +162,15 @@ fn relations_give_eq_19_for_b1() {
         }
         let get = |n: &str| x[names.iter().position(|m| m == n).unwrap()];
         let (bx1, by1, den) = eq19(&get);
-        let (gx, gy) = (by_name("bx1").value_at(&x), by_name("by1").value_at(&x));
+        let (gx, gy) = (by_name("bx1").value_at(&x).unwrap(), by_name("by1").value_at(&x).unwrap());
         assert!((gx - bx1).abs() < 1e-12 * (1.0 + bx1.abs()), "bx1 {gx} vs {bx1}");
         assert!((gy - by1).abs() < 1e-12 * (1.0 + by1.abs()), "by1 {gy} vs {by1}");
         // Reduced: the denominator is the paper's, up to a constant factor.
-        let ratio = by_name("bx1").value.den.eval(&x) / den;
+        let ratio = by_name("bx1").value.den.eval(&x).unwrap() / den;
         let ratio0 = {
             let x0 = values_of(&d);
             let g0 = |n: &str| x0[names.iter().position(|m| m == n).unwrap()];
-            by_name("bx1").value.den.eval(&x0) / eq19(&g0).2
+            by_name("bx1").value.den.eval(&x0).unwrap() / eq19(&g0).2
         };
         assert!(
             (ratio - ratio0).abs() < 1e-9 * ratio0.abs(),
@@ -183,7 +183,11 @@ fn relations_give_eq_19_for_b1() {
     let x = values_of(&d);
     for (p, v) in &solved.solution {
         let rel = by_name(&p.to_string());
-        assert!((rel.value_at(&x) - v).abs() < 1e-9 * (1.0 + v.abs()), "{p}: {} vs {v}", rel.value_at(&x));
+        assert!(
+            (rel.value_at(&x).unwrap() - v).abs() < 1e-9 * (1.0 + v.abs()),
+            "{p}: {} vs {v}",
+            rel.value_at(&x).unwrap()
+        );
     }
     assert!(r.remaining.is_empty(), "{:?}", r.remaining);
 }
@@ -204,7 +208,7 @@ fn relations_give_eq_20_for_a1_and_the_rest_as_conditions() {
         let v = |n: &str| x[names.iter().position(|m| m == n).unwrap()];
         let ax1 = v("m2") * v("g") * v("sy2") / v("L2") / v("k1");
         let ay1 = (v("m2") * v("g") * v("sx2") + v("m3") * v("g") * v("L2")) / v("L2") / v("k1");
-        let got = |n: &str| r.relations.iter().find(|x| x.unknown == n).unwrap().value_at(&x);
+        let got = |n: &str| r.relations.iter().find(|x| x.unknown == n).unwrap().value_at(&x).unwrap();
         assert!((got("ax1") - ax1).abs() < 1e-12 * (1.0 + ax1.abs()));
         assert!((got("ay1") - ay1).abs() < 1e-12 * (1.0 + ay1.abs()));
     }

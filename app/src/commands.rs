@@ -194,10 +194,15 @@ impl Command {
         self.shortcut().map(|s| ctx.format_shortcut(&s)).unwrap_or_default()
     }
 
-    /// Commands whose shortcut was pressed this frame (consumed from the input). Shortcuts
-    /// without a modifier are skipped while a text field has the keyboard.
-    pub fn from_input(ctx: &egui::Context) -> Vec<Command> {
+    /// Commands whose shortcut was pressed this frame (consumed from the input). A shortcut
+    /// that is a bare letter (A, B, F) is the canvas's: it acts only while the canvas (`canvas`:
+    /// its id and rectangle, from the last frame) has the keyboard focus, or no widget has it and
+    /// the pointer is over the canvas; never while typing elsewhere.
+    pub fn from_input(ctx: &egui::Context, canvas: Option<(egui::Id, egui::Rect)>) -> Vec<Command> {
         let typing = ctx.egui_wants_keyboard_input();
+        let focused = ctx.memory(|m| m.focused());
+        let over = |r: egui::Rect| ctx.input(|i| i.pointer.hover_pos()).is_some_and(|p| r.contains(p));
+        let canvas_has_keys = canvas.is_some_and(|(id, r)| focused == Some(id) || (focused.is_none() && over(r)));
         // Longer modifier sets first, so Ctrl+Shift+Z is not taken as Ctrl+Z.
         let mut all: Vec<(Command, KeyboardShortcut)> =
             Command::ALL.iter().filter_map(|c| c.shortcut().map(|s| (*c, s))).collect();
@@ -205,7 +210,7 @@ impl Command {
         let mut out = Vec::new();
         ctx.input_mut(|i| {
             for (c, s) in all {
-                if s.modifiers.is_none() && typing {
+                if s.modifiers.is_none() && (typing || (is_letter(s.logical_key) && !canvas_has_keys)) {
                     continue;
                 }
                 if i.consume_shortcut(&s) {
@@ -229,6 +234,60 @@ impl Command {
         }
     }
 
+    /// Each menu and the commands in it, in order (what the README's menu table lists; File
+    /// also has Open recent and Export, View its panel switches).
+    pub const MENUS: [(&'static str, &'static [Command]); 5] = [
+        (
+            "File",
+            &[
+                Command::New,
+                Command::Open,
+                Command::Save,
+                Command::SaveAs,
+                Command::ExportDrawingSvg,
+                Command::ExportDrawingDxf,
+                Command::ExportCutList,
+                Command::ExportReport,
+                Command::Quit,
+            ],
+        ),
+        (
+            "Edit",
+            &[
+                Command::Undo,
+                Command::Redo,
+                Command::AddLink,
+                Command::RemoveLastLink,
+                Command::AddSpring,
+                Command::RemoveSelectedSpring,
+            ],
+        ),
+        (
+            "View",
+            &[
+                Command::ViewLinkage,
+                Command::ViewBands,
+                Command::ViewMeasurements,
+                Command::ViewSubdivision,
+                Command::ViewRobustness,
+                Command::FitView,
+                Command::ToggleAnimate,
+                Command::ToggleTheme,
+            ],
+        ),
+        (
+            "Design",
+            &[
+                Command::Solve,
+                Command::ShowRelations,
+                Command::ToggleKeepBalanced,
+                Command::GrowFromSpring,
+                Command::ShowOptimise,
+            ],
+        ),
+        ("Help", &[Command::ShowHelp, Command::ShowAbout]),
+    ];
+
     /// The view commands, in tab order.
     pub const VIEWS: [Command; 5] = [
         Command::ViewLinkage,
@@ -243,4 +302,9 @@ impl Command {
         let button = egui::Button::new(self.label()).shortcut_text(self.shortcut_text(ui.ctx()));
         ui.add_enabled(enabled, button).on_hover_text(self.tooltip()).clicked()
     }
+}
+
+/// A letter key (the canvas's bare shortcuts), as opposed to F1 and other function keys.
+fn is_letter(k: Key) -> bool {
+    k.name().len() == 1 && k.name().chars().all(|c| c.is_ascii_alphabetic())
 }

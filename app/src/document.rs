@@ -10,6 +10,12 @@ use poise_core::bands::material::{Material, SpringBands};
 
 use crate::undo::{BandsState, Edit, ParamChange, Snapshot, SubdivisionState, UndoStack};
 
+/// A revision number never given out before in this process.
+fn next_revision() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}
+
 /// The project being edited.
 ///
 /// The project is the one source of truth: it is what is saved, and every change is written
@@ -24,9 +30,9 @@ pub struct Document {
     unknowns: Vec<Param>,
     path: Option<PathBuf>,
     undo: UndoStack,
-    /// Bumped on every change of the design; analysis caches key on it.
+    /// A new one on every change of the design, unique in the process (across documents too, so
+    /// a result computed for one document never passes for another's); analysis caches key on it.
     revision: u64,
-    saved_revision: u64,
     /// A drag in progress: each parameter's value before the drag began.
     preview: BTreeMap<Param, f64>,
     /// A drag in progress in a form (arm, subdivision): further changes of this label extend its
@@ -45,8 +51,7 @@ impl Document {
             unknowns,
             path,
             undo: UndoStack::default(),
-            revision: 1,
-            saved_revision: 1,
+            revision: next_revision(),
             preview: BTreeMap::new(),
             form_drag: None,
         })
@@ -91,7 +96,7 @@ impl Document {
     }
 
     pub fn is_dirty(&self) -> bool {
-        self.revision != self.saved_revision || !self.preview.is_empty()
+        !self.undo.at_saved() || !self.preview.is_empty()
     }
 
     pub fn undo_stack(&self) -> &UndoStack {
@@ -229,14 +234,14 @@ impl Document {
         project.save(path).with_context(|| format!("could not save {}", path.display()))?;
         self.project = project;
         self.path = Some(path.to_path_buf());
-        self.saved_revision = self.revision;
+        self.undo.mark_saved();
         Ok(())
     }
 
     /// After every change: a new revision (the caches key on it), and the design written back
     /// into the project, which so is never stale.
     fn touch(&mut self) {
-        self.revision += 1;
+        self.revision = next_revision();
         self.project.set_design(&self.design, &self.unknowns);
     }
 
@@ -316,8 +321,17 @@ impl Document {
         let f = self.project.follow_structure(self.design.linkage(), design.linkage(), removed);
         let spring_bands = f.spring_bands;
         let sub = SubdivisionState { subdivisions: f.subdivisions, limbs: f.limbs, workspace: f.workspace };
-        let unknowns: Vec<Param> =
-            self.unknowns.iter().copied().filter(|p| design.linkage().var(*p).is_some()).collect();
+        // The unknowns follow their springs too: a removed spring's go, later ones move down.
+        let unknowns: Vec<Param> = self
+            .unknowns
+            .iter()
+            .filter_map(|&p| match removed {
+                Some(j) if p.is_spring_param() && p.index() == j => None,
+                Some(j) if p.is_spring_param() && p.index() > j => Some(p.with_spring(p.index() - 1)),
+                _ => Some(p),
+            })
+            .filter(|p| design.linkage().var(*p).is_some())
+            .collect();
         let before = Box::new(Snapshot {
             design: self.design.clone(),
             unknowns: self.unknowns.clone(),

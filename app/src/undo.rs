@@ -99,10 +99,19 @@ impl Edit {
 }
 
 /// Undo and redo stacks.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct UndoStack {
     undo: Vec<Edit>,
     redo: Vec<Edit>,
+    /// How many steps were done when the project was last saved (or opened); `None` once that
+    /// state can no longer be reached by undo and redo.
+    saved: Option<usize>,
+}
+
+impl Default for UndoStack {
+    fn default() -> Self {
+        UndoStack { undo: Vec::new(), redo: Vec::new(), saved: Some(0) }
+    }
 }
 
 /// Most steps kept.
@@ -111,15 +120,34 @@ const MAX_STEPS: usize = 1000;
 impl UndoStack {
     /// Records an edit that has just been applied.
     pub fn push(&mut self, edit: Edit) {
+        if self.saved.is_some_and(|s| s > self.undo.len()) {
+            // The saved state was among the steps undone: a new step makes it unreachable.
+            self.saved = None;
+        }
         self.undo.push(edit);
         if self.undo.len() > MAX_STEPS {
             self.undo.remove(0);
+            self.saved = self.saved.and_then(|s| s.checked_sub(1));
         }
         self.redo.clear();
     }
 
+    /// The current state is the one saved.
+    pub fn mark_saved(&mut self) {
+        self.saved = Some(self.undo.len());
+    }
+
+    /// Whether undo and redo have brought the project back to the state last saved.
+    pub fn at_saved(&self) -> bool {
+        self.saved == Some(self.undo.len())
+    }
+
     /// The last recorded edit, to extend a drag that is still going on.
     pub fn last_mut(&mut self) -> Option<&mut Edit> {
+        if self.at_saved() {
+            // Extending the last step changes the saved state itself.
+            self.saved = None;
+        }
         self.undo.last_mut()
     }
 

@@ -190,6 +190,9 @@ pub struct ViewState {
     pub add_spring: Option<(usize, usize)>,
     /// Where the editor canvas was last drawn (screen points).
     pub editor_rect: Option<egui::Rect>,
+    /// The editor canvas's widget id (single-letter shortcuts act only while it has the
+    /// keyboard focus, or no widget has it and the pointer is over the canvas).
+    pub editor_id: Option<egui::Id>,
     /// Dragging a point keeps the design balanced, its followers re-solved every frame (also
     /// while Alt is held).
     pub keep_balanced: bool,
@@ -216,6 +219,7 @@ impl ViewState {
             show_about: false,
             add_spring: None,
             editor_rect: None,
+            editor_id: None,
             keep_balanced: false,
             followers: Vec::new(),
             followers_for: None,

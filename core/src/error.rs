@@ -27,6 +27,10 @@ pub enum CoreError {
     /// No balanced, realisable design: the solver's diagnosis in words.
     #[error("{0}")]
     NotBalanced(String),
+    #[error("an expression in {needed} variables was evaluated at {given} values")]
+    Arity { needed: usize, given: usize },
+    #[error("`{0}` is not a parameter of the current design")]
+    MissingSymbol(String),
     #[error("project file: {0}")]
     Project(String),
     #[error("unknown example `{name}` (available: {available})")]

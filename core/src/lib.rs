@@ -23,7 +23,8 @@
 //! - [`export`]: to the workshop and the report: the 1:1 drawing sheet as SVG and DXF, the band
 //!   cut list, the SVG plot writer and the HTML design report.
 //! - [`limits`]: plausible magnitudes; [`finite`]: the check that a result holds only finite
-//!   numbers; [`error`]: the typed errors.
+//!   numbers; [`error`]: the typed errors; [`units`]: numbers as a person reads them (one
+//!   precision per unit).
 
 pub mod arm;
 pub mod balanced;
@@ -37,6 +38,7 @@ pub mod linkage;
 pub mod math;
 pub mod robust;
 pub mod subdivision;
+pub mod units;
 
 pub use balanced::{Balanced, Verdict, Verification};
 pub use error::{CoreError, Result};

@@ -144,7 +144,9 @@ impl Dialogs<'_> {
                     ui.label(line);
                 }
             });
-        if !open {
+        // Only a window that was shown can be closed: a menu that opens it earlier in this frame
+        // (its action not yet applied) must not be cancelled by it.
+        if self.view.show_help && !open {
             self.actions.push(Action::CloseWindow(false));
         }
     }
@@ -181,7 +183,7 @@ impl Dialogs<'_> {
                 }
             });
         });
-        if !open {
+        if self.view.show_about && !open {
             self.actions.push(Action::CloseWindow(true));
         }
     }

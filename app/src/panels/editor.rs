@@ -238,6 +238,11 @@ impl EditorPanel<'_> {
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "Linkage editor"));
         self.view.editor_rect = Some(rect);
+        self.view.editor_id = Some(response.id);
+        if response.clicked() || response.drag_started() {
+            // The canvas takes the keyboard: its single-letter shortcuts (A, B, F) act.
+            response.request_focus();
+        }
         let scene = Scene::build(self.doc, self.live);
         let (lo, hi) = scene.bounds();
         let canvas = &mut self.view.canvas;

@@ -59,14 +59,6 @@ impl MenuBar<'_> {
                 self.item(ui, Command::RemoveLastLink, self.wb.doc.design().linkage().links() > 2);
                 self.item(ui, Command::AddSpring, true);
                 self.item(ui, Command::RemoveSelectedSpring, self.wb.view.selection.spring().is_some());
-                self.item(ui, Command::GrowFromSpring, self.wb.view.selection.spring().is_some());
-                self.item(ui, Command::ShowRelations, true);
-                let mut keep = self.wb.view.keep_balanced;
-                let cmd = Command::ToggleKeepBalanced;
-                let tip = format!("{} ({})", cmd.tooltip(), cmd.shortcut_text(ui.ctx()));
-                if ui.checkbox(&mut keep, cmd.label()).on_hover_text(tip).changed() {
-                    self.actions.push(Action::Command(cmd));
-                }
             });
             ui.menu_button("View", |ui| {
                 for cmd in Command::VIEWS {
@@ -92,7 +84,18 @@ impl MenuBar<'_> {
                 }
             });
             ui.menu_button("Design", |ui| {
+                // The design tools: solve, the exact relations, the locus (keep balanced), the
+                // building block, the optimiser.
                 self.item(ui, Command::Solve, !self.wb.is_solving());
+                self.item(ui, Command::ShowRelations, true);
+                let mut keep = self.wb.view.keep_balanced;
+                let cmd = Command::ToggleKeepBalanced;
+                let tip = format!("{} ({})", cmd.tooltip(), cmd.shortcut_text(ui.ctx()));
+                if ui.checkbox(&mut keep, cmd.label()).on_hover_text(tip).changed() {
+                    self.actions.push(Action::Command(cmd));
+                }
+                self.item(ui, Command::GrowFromSpring, self.wb.view.selection.spring().is_some());
+                ui.separator();
                 self.item(ui, Command::ShowOptimise, true);
             });
             ui.menu_button("Help", |ui| {

@@ -3,7 +3,14 @@
 
 use poise_core::linkage::relations::{RelationStatus, Relations};
 
+use poise_core::units::Unit;
+
 use crate::workbench::Action;
+
+/// The unit a symbol is shown in (millimetres for lengths), from its name.
+fn unit_of(name: &str) -> Unit {
+    name.parse::<poise_core::Param>().map_or(Unit::Plain, Unit::of_param)
+}
 
 /// The last elimination and what the window shows of it.
 #[derive(Debug, Clone, Default)]
@@ -12,7 +19,9 @@ pub struct RelationsView {
     /// The unknowns it was for, its outcome, and each relation's value at the design (by the
     /// document revision `values_revision`).
     pub result: Option<(Vec<String>, Result<Relations, String>)>,
-    pub values: Vec<f64>,
+    /// Per relation: its value at the current design, or why it has none (a symbol the design
+    /// no longer has).
+    pub values: Vec<Result<f64, String>>,
     /// Per relation: the design's current value of its unknown, and of each symbol it depends on.
     pub current: Vec<f64>,
     pub inputs: Vec<Vec<(String, f64)>>,
@@ -28,6 +37,9 @@ pub struct RelationsWindow<'a> {
     pub unknowns: Vec<String>,
     /// The elimination running, if one is.
     pub busy: Option<f64>,
+    /// The design's linkage or unknowns changed since the elimination: it is for an earlier
+    /// design.
+    pub stale: bool,
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -66,6 +78,12 @@ impl RelationsWindow<'_> {
         });
         let Some((for_unknowns, outcome)) = &self.view.result else { return };
         ui.separator();
+        if self.stale {
+            ui.colored_label(
+                crate::panels::WARN,
+                "These relations are for an earlier design (its springs, links or unknowns have changed since): Eliminate again.",
+            );
+        }
         match outcome {
             Err(e) => {
                 ui.colored_label(crate::panels::BAD, e);
@@ -90,8 +108,17 @@ impl RelationsWindow<'_> {
                 }
                 ui.separator();
                 for (i, rel) in r.relations.iter().enumerate() {
-                    let value = self.view.values.get(i).copied().unwrap_or(f64::NAN);
-                    let shown = if value.is_finite() { format!("{value:.6}") } else { "undefined".into() };
+                    let value = match self.view.values.get(i) {
+                        Some(Ok(v)) => *v,
+                        _ => f64::NAN,
+                    };
+                    let unit = unit_of(&rel.unknown);
+                    let shown = match self.view.values.get(i) {
+                        Some(Ok(v)) if v.is_finite() => unit.show(*v),
+                        Some(Ok(_)) => "undefined (its denominator vanishes here)".into(),
+                        Some(Err(e)) => format!("no value: {e}"),
+                        None => "not yet evaluated".into(),
+                    };
                     let picked = self.view.picked == Some(i);
                     ui.horizontal_wrapped(|ui| {
                         let symbol =
@@ -116,8 +143,9 @@ impl RelationsWindow<'_> {
                         let now = self.view.current.get(i).copied().unwrap_or(f64::NAN);
                         ui.label(
                             egui::RichText::new(format!(
-                                "    = {shown} at the current design (the design has {} = {now:.6}{})",
+                                "    = {shown} at the current design (the design has {} = {}{})",
                                 rel.unknown,
+                                unit.show(now),
                                 if value.is_finite()
                                     && (value - now).abs() <= 1e-9 * value.abs().max(now.abs()).max(1e-12)
                                 {
@@ -129,7 +157,8 @@ impl RelationsWindow<'_> {
                             .small(),
                         );
                         if let Some(inputs) = self.view.inputs.get(i) {
-                            let list: Vec<String> = inputs.iter().map(|(n, v)| format!("{n} = {v:.6}")).collect();
+                            let list: Vec<String> =
+                                inputs.iter().map(|(n, v)| format!("{n} = {}", unit_of(n).show(*v))).collect();
                             ui.label(egui::RichText::new(format!("    with {}", list.join(", "))).small().weak());
                         }
                     } else {

@@ -304,19 +304,22 @@ impl Workbench {
         self.relations_job.as_ref().map(|j| j.status().elapsed_s)
     }
 
-    /// Each relation's value at the current design, once per document revision.
+    /// Each relation's value at the current design, once per document revision. The symbols are
+    /// looked up by name, so a relation whose symbols the design no longer has (a spring or link
+    /// removed since) has no value rather than another parameter's.
     pub(super) fn refresh_relation_values(&mut self) {
         if self.relations.values_revision == self.doc.revision() {
             return;
         }
         self.relations.values_revision = self.doc.revision();
         let d = self.doc.design();
-        let named = |n: &str| d.linkage().parse_param(n).ok().map(|p| d.get(p)).unwrap_or(f64::NAN);
+        let value_of = |n: &str| d.linkage().parse_param(n).ok().map(|p| d.get(p));
+        let named = |n: &str| value_of(n).unwrap_or(f64::NAN);
         let rels = match &self.relations.result {
             Some((_, Ok(r))) => r.relations.as_slice(),
             _ => &[],
         };
-        self.relations.values = rels.iter().map(|rel| rel.value_at(d.values())).collect();
+        self.relations.values = rels.iter().map(|rel| rel.value_by_name(value_of).map_err(|e| e.to_string())).collect();
         self.relations.current = rels.iter().map(|rel| named(&rel.unknown)).collect();
         self.relations.inputs =
             rels.iter().map(|rel| rel.depends_on.iter().map(|n| (n.clone(), named(n))).collect()).collect();

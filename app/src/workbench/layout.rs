@@ -16,7 +16,8 @@ impl Workbench {
         self.poll_robust();
         self.poll_identify();
         self.poll_export();
-        for cmd in Command::from_input(&ctx) {
+        let canvas = self.view.editor_id.zip(self.view.editor_rect).filter(|_| self.tab == Tab::Linkage);
+        for cmd in Command::from_input(&ctx, canvas) {
             self.run(cmd);
         }
         self.handle_dropped_files(&ctx);
@@ -137,9 +138,18 @@ impl Workbench {
             .show(&ctx);
         }
         if self.relations.open {
-            let unknowns = self.doc.unknowns().iter().map(|p| p.to_string()).collect();
+            let unknowns: Vec<String> = self.doc.unknowns().iter().map(|p| p.to_string()).collect();
             let busy = self.relations_busy();
-            panels::relations::RelationsWindow { view: &self.relations, unknowns, busy, actions: &mut actions }
+            // For an earlier design when the unknowns or the linkage's parameters changed since.
+            let names: Vec<String> = self.doc.design().linkage().params().iter().map(|p| p.to_string()).collect();
+            let stale = match &self.relations.result {
+                Some((for_unknowns, Ok(r))) => {
+                    *for_unknowns != unknowns || r.relations.first().is_some_and(|x| x.variables != names)
+                }
+                Some((for_unknowns, Err(_))) => *for_unknowns != unknowns,
+                None => false,
+            };
+            panels::relations::RelationsWindow { view: &self.relations, unknowns, busy, stale, actions: &mut actions }
                 .show(&ctx);
         }
         panels::dialogs::Dialogs {

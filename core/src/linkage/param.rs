@@ -91,6 +91,18 @@ impl Param {
         }
     }
 
+    /// The same parameter of spring `j` (a spring's parameter renumbered; others as they are).
+    pub fn with_spring(self, j: usize) -> Param {
+        match self {
+            Param::K(_) => Param::K(j),
+            Param::Ax(_) => Param::Ax(j),
+            Param::Ay(_) => Param::Ay(j),
+            Param::Bx(_) => Param::Bx(j),
+            Param::By(_) => Param::By(j),
+            other => other,
+        }
+    }
+
     /// Whether the parameter belongs to a link (as opposed to a spring or `g`).
     pub fn is_link_param(self) -> bool {
         matches!(self, Param::L(_) | Param::M(_) | Param::Sx(_) | Param::Sy(_))

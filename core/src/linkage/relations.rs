@@ -32,6 +32,9 @@ pub struct Relation {
     pub text: String,
     #[serde(skip)]
     pub value: RatFunc,
+    /// The names of the variables `value` is indexed by (the design's, when it was eliminated).
+    #[serde(skip)]
+    pub variables: Vec<String>,
 }
 
 /// A block of equations solved together for its unknowns.
@@ -402,6 +405,7 @@ fn eliminate(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)], at
                 depends_on: r.vars().into_iter().map(|i| names[i].clone()).collect(),
                 text,
                 value: r,
+                variables: names.clone(),
             }
         })
         .collect();
@@ -424,7 +428,20 @@ fn eliminate(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)], at
 
 impl Relation {
     /// The relation's value with every symbol at `values` (the design's values, by variable).
-    pub fn value_at(&self, values: &[f64]) -> f64 {
+    /// An error when `values` lacks a variable the relation uses.
+    pub fn value_at(&self, values: &[f64]) -> Result<f64> {
         self.value.eval(values)
+    }
+
+    /// The relation's value with each symbol it depends on looked up by name (`value_of`), so it
+    /// can be evaluated on a design whose parameters are numbered differently from the one it
+    /// was eliminated for; a symbol `value_of` does not know is [`CoreError::MissingSymbol`].
+    pub fn value_by_name(&self, value_of: impl Fn(&str) -> Option<f64>) -> Result<f64> {
+        let mut x = vec![0.0; self.variables.len()];
+        for v in self.value.vars() {
+            let name = self.variables.get(v).ok_or(CoreError::Arity { needed: v + 1, given: self.variables.len() })?;
+            x[v] = value_of(name).ok_or_else(|| CoreError::MissingSymbol(name.clone()))?;
+        }
+        self.value.eval(&x)
     }
 }

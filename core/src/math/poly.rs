@@ -58,7 +58,8 @@ impl Mono {
     fn eval(&self, x: &[f64]) -> f64 {
         let mut p = 1.0;
         for &(v, e) in &self.0 {
-            let xv = x[v as usize];
+            // A variable without a value is NaN (callers check finiteness), never a panic.
+            let xv = x.get(v as usize).copied().unwrap_or(f64::NAN);
             p *= if e == 1 { xv } else { xv.powi(e as i32) };
         }
         p

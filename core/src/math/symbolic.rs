@@ -17,6 +17,7 @@ use num_rational::BigRational;
 use num_traits::{One, Signed, ToPrimitive, Zero};
 
 use super::poly::Poly;
+use crate::error::CoreError;
 
 /// A rational coefficient.
 pub type Q = BigRational;
@@ -349,14 +350,22 @@ impl SPoly {
         sum.abs() <= 1e-12 * scale
     }
 
-    pub fn eval(&self, x: &[f64]) -> f64 {
-        self.terms
-            .iter()
-            .map(|(e, c)| {
-                let m: f64 = e.iter().enumerate().map(|(v, k)| x[v].powi(*k as i32)).product();
-                c.to_f64().unwrap_or(f64::NAN) * m
-            })
-            .sum()
+    /// The value at `x` (indexed by variable). A term in a variable `x` has no value for is an
+    /// error ([`CoreError::Arity`]), never an index past the end.
+    pub fn eval(&self, x: &[f64]) -> Result<f64, CoreError> {
+        let mut sum = 0.0;
+        for (e, c) in &self.terms {
+            let mut m = 1.0;
+            for (v, k) in e.iter().enumerate() {
+                if *k == 0 {
+                    continue;
+                }
+                let xv = *x.get(v).ok_or(CoreError::Arity { needed: v + 1, given: x.len() })?;
+                m *= xv.powi(*k as i32);
+            }
+            sum += c.to_f64().unwrap_or(f64::NAN) * m;
+        }
+        Ok(sum)
     }
 
     /// Written for SymPy and Python (`*`, `**`, integers or `p/q`), variables by `names`.
@@ -628,8 +637,9 @@ impl RatFunc {
         RatFunc::scaled(num2, den2)
     }
 
-    pub fn eval(&self, x: &[f64]) -> f64 {
-        self.num.eval(x) / self.den.eval(x)
+    /// The value at `x`; an error when `x` lacks a variable the function uses.
+    pub fn eval(&self, x: &[f64]) -> Result<f64, CoreError> {
+        Ok(self.num.eval(x)? / self.den.eval(x)?)
     }
 
     /// The variables that occur in numerator or denominator.

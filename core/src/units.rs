@@ -1,0 +1,183 @@
+//! Numbers as an engineer reads them: one formatter for every number a person reads (panels,
+//! messages, CSV, the report, the drawing), one precision per unit.
+//!
+//! Values come in SI (metres, radians) and leave in the units of the UI edge: lengths in
+//! millimetres to 0.01 (0.1 on drawings), masses to the gram, angles in degrees. There is no
+//! e-notation in ordinary ranges and no `-0`; a residual that is zero to round-off reads
+//! `< 1e-12`. JSON keeps full precision in SI and does not come through here.
+
+use crate::linkage::param::{Dimension, Param};
+
+/// What a number is, and so how it is shown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unit {
+    /// A length, shown in millimetres to 0.01.
+    Length,
+    /// A length on a drawing, in millimetres to 0.1.
+    DrawingLength,
+    /// A mass in kilograms to the gram.
+    Mass,
+    /// A stiffness in N/m to 0.01.
+    Stiffness,
+    /// An acceleration in m/s² to 0.001.
+    Acceleration,
+    /// A force in newtons to 0.01.
+    Force,
+    /// A torque in N·m to 0.001.
+    Torque,
+    /// An energy in joules to 0.001.
+    Energy,
+    /// An angle (radians inside), shown in degrees to 0.1.
+    Angle,
+    /// A duration in seconds to 0.01.
+    Time,
+    /// A ratio shown as a percentage to 0.1.
+    Percent,
+    /// A number without a unit, to six significant figures.
+    Plain,
+}
+
+impl Unit {
+    /// The unit of a design parameter (lengths in millimetres at the UI edge).
+    pub fn of_param(p: Param) -> Unit {
+        match p.dimension() {
+            Dimension::Length => Unit::Length,
+            Dimension::Mass => Unit::Mass,
+            Dimension::Stiffness => Unit::Stiffness,
+            Dimension::Acceleration => Unit::Acceleration,
+        }
+    }
+
+    /// The symbol written after the number.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Unit::Length | Unit::DrawingLength => "mm",
+            Unit::Mass => "kg",
+            Unit::Stiffness => "N/m",
+            Unit::Acceleration => "m/s²",
+            Unit::Force => "N",
+            Unit::Torque => "N·m",
+            Unit::Energy => "J",
+            Unit::Angle => "°",
+            Unit::Time => "s",
+            Unit::Percent => "%",
+            Unit::Plain => "",
+        }
+    }
+
+    /// The factor from SI to the shown unit.
+    pub fn factor(self) -> f64 {
+        match self {
+            Unit::Length | Unit::DrawingLength => 1000.0,
+            Unit::Angle => 180.0 / std::f64::consts::PI,
+            Unit::Percent => 100.0,
+            _ => 1.0,
+        }
+    }
+
+    /// The decimals shown (the one precision of this unit).
+    pub fn decimals(self) -> usize {
+        match self {
+            Unit::Length | Unit::Stiffness | Unit::Force | Unit::Time => 2,
+            Unit::DrawingLength | Unit::Angle | Unit::Percent => 1,
+            Unit::Mass | Unit::Acceleration | Unit::Torque | Unit::Energy => 3,
+            Unit::Plain => 6,
+        }
+    }
+
+    /// The number alone, in the shown unit (`80.19` for 0.0801892 m).
+    pub fn number(self, v_si: f64) -> String {
+        if !v_si.is_finite() {
+            return "undefined".to_string();
+        }
+        let v = v_si * self.factor();
+        if self == Unit::Plain {
+            return crate::limits::show_rounded(v, 6);
+        }
+        if v.abs() >= 1e9 {
+            // Out of every ordinary range: say so plainly rather than print 13 digits.
+            return crate::limits::show_rounded(v, 4);
+        }
+        fixed(v, self.decimals())
+    }
+
+    /// The number and its unit (`80.19 mm`, `6.870 J`, `30.0°`).
+    pub fn show(self, v_si: f64) -> String {
+        if !v_si.is_finite() {
+            return "undefined".to_string();
+        }
+        let n = self.number(v_si);
+        match self.symbol() {
+            "" => n,
+            "°" | "%" => format!("{n}{}", self.symbol()),
+            s => format!("{n} {s}"),
+        }
+    }
+
+    /// A residual or error that should be zero: `< 1e-12 N·m` when it is zero to round-off,
+    /// otherwise three significant figures (`2.41e-6 N·m`).
+    pub fn residual(self, v_si: f64) -> String {
+        if !v_si.is_finite() {
+            return "undefined".to_string();
+        }
+        let v = v_si * self.factor();
+        let sym = self.symbol();
+        let sep = if sym.is_empty() || sym == "°" || sym == "%" { "" } else { " " };
+        if v.abs() < ROUND_OFF {
+            format!("< 1e-12{sep}{sym}")
+        } else {
+            format!("{}{sep}{sym}", crate::limits::show_rounded(v, 3))
+        }
+    }
+}
+
+/// Below this a residual is zero to round-off.
+pub const ROUND_OFF: f64 = 1e-12;
+
+/// `v` with a fixed number of decimals, never `-0` (what rounds to zero shows as zero).
+pub fn fixed(v: f64, decimals: usize) -> String {
+    if !v.is_finite() {
+        return "undefined".to_string();
+    }
+    let s = format!("{v:.decimals$}");
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => s,
+    }
+}
+
+/// A point in millimetres, `(x, y) mm`, from metres.
+pub fn point_mm(x_m: f64, y_m: f64) -> String {
+    format!("({}, {}) mm", Unit::Length.number(x_m), Unit::Length.number(y_m))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_precision_per_unit_and_no_negative_zero() {
+        assert_eq!(Unit::Length.show(0.0801892), "80.19 mm");
+        assert_eq!(Unit::Length.show(0.15), "150.00 mm");
+        assert_eq!(Unit::DrawingLength.show(0.15), "150.0 mm");
+        assert_eq!(Unit::Energy.show(6.87), "6.870 J");
+        assert_eq!(Unit::Stiffness.show(400.00000000000006), "400.00 N/m");
+        assert_eq!(Unit::Length.show(-0.059999999999999984), "-60.00 mm");
+        assert_eq!(Unit::Length.show(1.3877787807814457e-17), "0.00 mm");
+        assert_eq!(Unit::Length.show(-1e-9), "0.00 mm");
+        assert_eq!(Unit::Angle.show(std::f64::consts::FRAC_PI_6), "30.0°");
+        assert_eq!(Unit::Force.show(113.8549), "113.85 N");
+        assert_eq!(Unit::Plain.show(0.10588235294117646), "0.105882");
+        assert_eq!(Unit::Length.show(f64::NAN), "undefined");
+        assert_eq!(fixed(-0.0001, 2), "0.00");
+        assert_eq!(point_mm(-0.0003, 0.001), "(-0.30, 1.00) mm");
+    }
+
+    #[test]
+    fn residuals_zero_to_round_off_say_so() {
+        assert_eq!(Unit::Torque.residual(5e-15), "< 1e-12 N·m");
+        assert_eq!(Unit::Torque.residual(-5e-15), "< 1e-12 N·m");
+        assert_eq!(Unit::Torque.residual(2.4137e-6), "2.41e-6 N·m");
+        assert_eq!(Unit::Force.residual(0.5), "0.5 N");
+    }
+}
