@@ -888,7 +888,37 @@ fn crowded_labels_do_not_collide() {
             assert!(!o.is_positive() || o.area() < 1.0, "labels {a:?} and {b:?} overlap");
         }
     }
+    assert_labels_clear_of_the_drawing(&h);
     snapshot(&mut h, "window_crowded_labels");
+}
+
+/// No placed label covers a drawn link, spring, bracket, joint or point (overlays that keep
+/// their places, like the hint line, sit on a plate and are exempt).
+fn assert_labels_clear_of_the_drawing(h: &egui_kittest::Harness<'static, Workbench>) {
+    use poise_app::panels::editor::{LABEL_OBSTACLES, LABEL_RECTS, LABEL_TEXTS, Obstacle};
+    let get = |k: &str| egui::Id::unique(k);
+    let rects: Vec<egui::Rect> = h.ctx.data(|d| d.get_temp(get(LABEL_RECTS))).unwrap();
+    let texts: Vec<(String, bool)> = h.ctx.data(|d| d.get_temp(get(LABEL_TEXTS))).unwrap();
+    let obstacles: Vec<Obstacle> = h.ctx.data(|d| d.get_temp(get(LABEL_OBSTACLES))).unwrap();
+    assert!(obstacles.len() >= 10, "{} obstacles", obstacles.len());
+    for (r, (text, fixed)) in rects.iter().zip(&texts) {
+        if *fixed {
+            continue;
+        }
+        for o in &obstacles {
+            assert_eq!(o.covered_by(*r), 0.0, "label {text:?} at {r:?} covers {o:?}");
+        }
+    }
+}
+
+/// The bundled designs at the small window: every label clear of the drawing.
+#[test]
+fn labels_keep_clear_of_the_drawing_at_1024x700() {
+    for wb in [case4(), Workbench::with_default_project(prefs()), solved_example("paper1-ex2-case1")] {
+        let mut h = harness(wb, [1024.0, 700.0], PanelKind::All);
+        h.run_ok();
+        assert_labels_clear_of_the_drawing(&h);
+    }
 }
 
 /// Opening another project drops the old one's subdivided springs (its revisions start afresh).
@@ -1528,4 +1558,34 @@ fn bare_letter_shortcuts_act_only_on_the_canvas() {
     h.key_press(Key::A);
     h.run_ok();
     assert_ne!(h.state().view.animate, before, "A over the canvas did not animate");
+}
+
+/// A physical spring that cuts the limb has its own colour and a legend, and the inspector says
+/// which spring, which limb and by how much; it is never the red of an unmet equation.
+#[test]
+fn a_spring_that_cuts_the_limb_is_magenta_with_its_reason() {
+    let mut wb = Workbench::with_default_project(prefs());
+    let mut state = wb.doc.subdivision_state();
+    for l in &mut state.limbs {
+        l.radius_m = 0.2;
+    }
+    wb.apply(poise_app::workbench::Action::SetSubdivision("fat limbs".into(), Box::new(state)));
+    wb.subdivisions_wait();
+    wb.refresh();
+    let cutting: Vec<_> =
+        wb.sub_live.scenes.iter().flat_map(|s| &s.leaves).filter(|l| poise_app::panels::leaf_cuts(l)).collect();
+    assert!(!cutting.is_empty(), "a 200 mm limb cuts some physical spring");
+    assert_eq!(poise_app::panels::leaf_flag(cutting[0]), Some(poise_app::panels::CUTS_LIMB));
+    assert_ne!(poise_app::panels::CUTS_LIMB, poise_app::panels::BAD);
+    let j = wb.sub_live.scenes.iter().find(|s| s.leaves.iter().any(poise_app::panels::leaf_cuts)).unwrap().spring;
+    wb.view.selection = Selection::Spring(j);
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    h.run_ok();
+    let texts: Vec<(String, bool)> =
+        h.ctx.data(|d| d.get_temp(egui::Id::unique(poise_app::panels::editor::LABEL_TEXTS))).unwrap();
+    assert!(texts.iter().any(|(t, _)| t.starts_with("magenta dots: a physical spring cuts the limb")), "{texts:?}");
+    let why = poise_app::panels::inspector::limb_cuts(h.state().sub_live.scene(j).unwrap());
+    assert!(why[0].contains("arm") && why[0].contains(" mm"), "{why:?}");
+    h.get_by_label(&why[0]);
+    assert!(h.query_by_label_contains("red: in an unmet").is_none());
 }

@@ -195,14 +195,13 @@ impl Command {
     }
 
     /// Commands whose shortcut was pressed this frame (consumed from the input). A shortcut
-    /// that is a bare letter (A, B, F) is the canvas's: it acts only while the canvas (`canvas`:
-    /// its id and rectangle, from the last frame) has the keyboard focus, or no widget has it and
-    /// the pointer is over the canvas; never while typing elsewhere.
-    pub fn from_input(ctx: &egui::Context, canvas: Option<(egui::Id, egui::Rect)>) -> Vec<Command> {
+    /// that is a bare letter (A, B, F) is the canvas's: it acts only while no widget has the
+    /// keyboard and the canvas does (`canvas`: whether it was clicked last, and its rectangle
+    /// from the last frame, the pointer over it counting too); never while typing elsewhere.
+    pub fn from_input(ctx: &egui::Context, canvas: Option<(bool, egui::Rect)>) -> Vec<Command> {
         let typing = ctx.egui_wants_keyboard_input();
-        let focused = ctx.memory(|m| m.focused());
         let over = |r: egui::Rect| ctx.input(|i| i.pointer.hover_pos()).is_some_and(|p| r.contains(p));
-        let canvas_has_keys = canvas.is_some_and(|(id, r)| focused == Some(id) || (focused.is_none() && over(r)));
+        let canvas_has_keys = !typing && canvas.is_some_and(|(active, r)| active || over(r));
         // Longer modifier sets first, so Ctrl+Shift+Z is not taken as Ctrl+Z.
         let mut all: Vec<(Command, KeyboardShortcut)> =
             Command::ALL.iter().filter_map(|c| c.shortcut().map(|s| (*c, s))).collect();

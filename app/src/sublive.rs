@@ -22,6 +22,12 @@ pub struct SceneLeaf {
     pub clearance_now_m: Option<f64>,
     /// Cuts through a limb somewhere in the workspace (from the report).
     pub cuts_in_workspace: bool,
+    /// Its smallest clearance to any limb over the workspace (m, negative where it cuts).
+    pub min_clearance_ws_m: Option<f64>,
+    /// The limb nearest to it at this pose, and which of its ends lie inside that limb (an end
+    /// inside a limb cuts it in every pose: the attachment must move).
+    pub nearest_limb: Option<String>,
+    pub ends_inside: [bool; 2],
     /// Its bands leave their linear range somewhere in the workspace (from the report).
     pub out_of_band_range: bool,
     /// Under the node selected in the outline.
@@ -316,17 +322,21 @@ impl SubdivisionLive {
                 .enumerate()
                 .map(|(i, (p, q, k))| {
                     let lr = report.and_then(|r| r.leaves.get(i));
+                    let nearest = limbs
+                        .iter()
+                        .map(|l| (l, capsule_clearance(*p, *q, l.a, l.b, l.radius_m)))
+                        .min_by(|x, y| x.1.total_cmp(&y.1));
                     SceneLeaf {
                         p: *p,
                         q: *q,
                         k: *k,
-                        clearance_now_m: (!limbs.is_empty()).then(|| {
-                            limbs
-                                .iter()
-                                .map(|l| capsule_clearance(*p, *q, l.a, l.b, l.radius_m))
-                                .fold(f64::INFINITY, f64::min)
-                        }),
+                        clearance_now_m: nearest.map(|(_, c)| c),
                         cuts_in_workspace: lr.and_then(|l| l.min_clearance_m).is_some_and(|c| c < 0.0),
+                        min_clearance_ws_m: lr.and_then(|l| l.min_clearance_m),
+                        nearest_limb: nearest.map(|(l, _)| l.name.clone()),
+                        ends_inside: nearest.map_or([false; 2], |(l, _)| {
+                            [p, q].map(|e| capsule_clearance(*e, *e, l.a, l.b, l.radius_m) < 0.0)
+                        }),
                         out_of_band_range: lr.and_then(|l| l.bands.as_ref()).is_some_and(|b| !b.within_zfls_range),
                         selected: chosen[i],
                     }

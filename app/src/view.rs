@@ -190,9 +190,8 @@ pub struct ViewState {
     pub add_spring: Option<(usize, usize)>,
     /// Where the editor canvas was last drawn (screen points).
     pub editor_rect: Option<egui::Rect>,
-    /// The editor canvas's widget id (single-letter shortcuts act only while it has the
-    /// keyboard focus, or no widget has it and the pointer is over the canvas).
-    pub editor_id: Option<egui::Id>,
+    /// The canvas was clicked last (a click elsewhere ends it): its bare-letter shortcuts act.
+    pub canvas_active: bool,
     /// Dragging a point keeps the design balanced, its followers re-solved every frame (also
     /// while Alt is held).
     pub keep_balanced: bool,
@@ -219,7 +218,7 @@ impl ViewState {
             show_about: false,
             add_spring: None,
             editor_rect: None,
-            editor_id: None,
+            canvas_active: false,
             keep_balanced: false,
             followers: Vec::new(),
             followers_for: None,

@@ -9,7 +9,7 @@
 use crate::linkage::param::{Dimension, Param};
 
 /// What a number is, and so how it is shown.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Unit {
     /// A length, shown in millimetres to 0.01.
     Length,
@@ -33,7 +33,12 @@ pub enum Unit {
     Time,
     /// A ratio shown as a percentage to 0.1.
     Percent,
+    /// A ratio (a stretch, a margin relative to a range) to 0.001.
+    Ratio,
+    /// A count (bands, samples): a whole number.
+    Count,
     /// A number without a unit, to six significant figures.
+    #[default]
     Plain,
 }
 
@@ -61,7 +66,7 @@ impl Unit {
             Unit::Angle => "°",
             Unit::Time => "s",
             Unit::Percent => "%",
-            Unit::Plain => "",
+            Unit::Ratio | Unit::Count | Unit::Plain => "",
         }
     }
 
@@ -80,7 +85,8 @@ impl Unit {
         match self {
             Unit::Length | Unit::Stiffness | Unit::Force | Unit::Time => 2,
             Unit::DrawingLength | Unit::Angle | Unit::Percent => 1,
-            Unit::Mass | Unit::Acceleration | Unit::Torque | Unit::Energy => 3,
+            Unit::Mass | Unit::Acceleration | Unit::Torque | Unit::Energy | Unit::Ratio => 3,
+            Unit::Count => 0,
             Unit::Plain => 6,
         }
     }

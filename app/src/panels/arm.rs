@@ -60,6 +60,7 @@ impl ArmPanel<'_> {
                 let r = ui
                     .add(
                         egui::DragValue::new(&mut v)
+                            .update_while_editing(false)
                             .speed(if factor > 1.0 { 0.5 } else { 0.01 })
                             .suffix(unit)
                             .max_decimals(4),
@@ -119,7 +120,9 @@ impl ArmPanel<'_> {
                 ),
             ] {
                 let l = ui.label(label);
-                ui.add(egui::DragValue::new(v).speed(0.05).suffix(" N")).labelled_by(l.id).on_hover_text(tip);
+                ui.add(egui::DragValue::new(v).update_while_editing(false).speed(0.05).suffix(" N"))
+                    .labelled_by(l.id)
+                    .on_hover_text(tip);
                 ui.end_row();
             }
         });

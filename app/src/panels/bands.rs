@@ -100,7 +100,9 @@ pub struct BandsPanel<'a> {
 
 fn number(ui: &mut egui::Ui, label: &str, v: &mut f64, suffix: &str, range: std::ops::RangeInclusive<f64>, tip: &str) {
     let l = ui.label(label);
-    ui.add(egui::DragValue::new(v).range(range).suffix(suffix).max_decimals(4)).labelled_by(l.id).on_hover_text(tip);
+    ui.add(egui::DragValue::new(v).update_while_editing(false).range(range).suffix(suffix).max_decimals(4))
+        .labelled_by(l.id)
+        .on_hover_text(tip);
 }
 
 impl BandsPanel<'_> {
@@ -136,7 +138,7 @@ impl BandsPanel<'_> {
             number(ui, "cross-section", &mut self.view.area_mm2, " mm²", 1e-4..=1e6, "A0 of one strand");
             ui.end_row();
             let l = ui.label("strands");
-            ui.add(egui::DragValue::new(&mut self.view.strands).range(1..=16))
+            ui.add(egui::DragValue::new(&mut self.view.strands).update_while_editing(false).range(1..=16))
                 .labelled_by(l.id)
                 .on_hover_text("A looped band is 2 strands");
             ui.end_row();
@@ -160,7 +162,7 @@ impl BandsPanel<'_> {
                     .on_hover_text("Fit the last cycle's loading branch");
                 if !steady {
                     let mut c = self.view.settings.cycle.unwrap_or(1);
-                    ui.add(egui::DragValue::new(&mut c).range(1..=1000).prefix("cycle "))
+                    ui.add(egui::DragValue::new(&mut c).update_while_editing(false).range(1..=1000).prefix("cycle "))
                         .labelled_by(l.id)
                         .on_hover_text("The cycle to fit");
                     self.view.settings.cycle = Some(c);
@@ -431,7 +433,7 @@ impl BandsPanel<'_> {
         mi = mi.min(mats.len() - 1);
         egui::Grid::new("band_assign").num_columns(2).show(ui, |ui| {
             let l = ui.label("spring");
-            ui.add(egui::DragValue::new(&mut j).range(1..=springs))
+            ui.add(egui::DragValue::new(&mut j).update_while_editing(false).range(1..=springs))
                 .labelled_by(l.id)
                 .on_hover_text("The spring of the linkage");
             ui.end_row();
@@ -448,7 +450,7 @@ impl BandsPanel<'_> {
                 .on_hover_text("The band material");
             ui.end_row();
             let l = ui.label("bands in parallel");
-            ui.add(egui::DragValue::new(&mut n).range(1..=100))
+            ui.add(egui::DragValue::new(&mut n).update_while_editing(false).range(1..=100))
                 .labelled_by(l.id)
                 .on_hover_text("How many bands make the spring");
             ui.end_row();

@@ -153,7 +153,7 @@ impl Dialogs<'_> {
 
     /// The version, and a legend of the editor's symbols and colours.
     fn about(&mut self, ctx: &egui::Context) {
-        use crate::panels::{BAD, GOOD, OUT_OF_RANGE, SELECT, SPRING};
+        use crate::panels::{BAD, CUTS_LIMB, GOOD, OUT_OF_RANGE, SELECT, SPRING};
         let mut open = self.view.show_about;
         egui::Window::new("About Poise").open(&mut open).resizable(false).default_pos([80.0, 60.0]).show(ctx, |ui| {
             ui.label(format!("Poise {} — statically balanced spring mechanisms", env!("CARGO_PKG_VERSION")));
@@ -162,7 +162,8 @@ impl Dialogs<'_> {
             egui::Grid::new("legend").num_columns(2).show(ui, |ui| {
                 for (color, what) in [
                     (SPRING, "zig-zag: a zero-free-length spring, k1 … by its number"),
-                    (BAD, "red: a link or spring in an unmet design equation, or a physical spring that cuts the limb"),
+                    (BAD, "red: a link or spring in an unmet design equation"),
+                    (CUTS_LIMB, "magenta dots: a physical spring that cuts the limb (the inspector says which, and by how much)"),
                     (OUT_OF_RANGE, "purple dashes: bands that leave their zero-free-length range in the workspace"),
                     (GOOD, "green dashes: bands within their zero-free-length range"),
                     (SELECT, "yellow halo: the selection"),

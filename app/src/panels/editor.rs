@@ -144,11 +144,51 @@ fn zigzag(a: Pos2, b: Pos2, amp: f32) -> Vec<Pos2> {
 struct Labels {
     bounds: Rect,
     placed: Vec<Rect>,
+    /// Each label's text, and whether it is an overlay that keeps its place (drawn on a plate).
+    texts: Vec<(String, bool)>,
+    /// What is drawn that a label must not cover: links, springs, brackets, joints, points.
+    obstacles: Vec<Obstacle>,
     queue: Vec<(Pos2, std::sync::Arc<egui::Galley>)>,
+}
+
+/// Something drawn on the canvas, as a label sees it: a thick segment (a circle is a segment of
+/// no length), in screen points.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Obstacle {
+    pub a: Pos2,
+    pub b: Pos2,
+    /// Half the stroke's width, or the circle's radius.
+    pub radius: f32,
+}
+
+impl Obstacle {
+    pub fn segment(a: Pos2, b: Pos2, radius: f32) -> Obstacle {
+        Obstacle { a, b, radius }
+    }
+
+    pub fn circle(c: Pos2, radius: f32) -> Obstacle {
+        Obstacle { a: c, b: c, radius }
+    }
+
+    /// How much of it lies under `r` (points of its axis within `r` grown by the radius, every
+    /// 2 px, weighted by the radius): 0 when the label keeps clear of it.
+    pub fn covered_by(&self, r: Rect) -> f32 {
+        let grown = r.expand(self.radius);
+        if !grown.intersects(Rect::from_two_pos(self.a, self.b)) {
+            return 0.0;
+        }
+        let n = ((self.b - self.a).length() / 2.0).ceil().max(1.0) as usize;
+        let inside = (0..=n).filter(|k| grown.contains(self.a + (self.b - self.a) * (*k as f32 / n as f32))).count();
+        inside as f32 * (2.0 + self.radius) * 2.0
+    }
 }
 
 /// Where the editor's placed label rects are kept (egui temporary memory).
 pub const LABEL_RECTS: &str = "editor_label_rects";
+/// The labels' texts, in the order of [`LABEL_RECTS`].
+pub const LABEL_TEXTS: &str = "editor_label_texts";
+/// What the labels had to keep clear of ([`Obstacle`]s).
+pub const LABEL_OBSTACLES: &str = "editor_label_obstacles";
 
 fn flip(a: egui::Align) -> egui::Align {
     match a {
@@ -160,14 +200,25 @@ fn flip(a: egui::Align) -> egui::Align {
 
 impl Labels {
     fn new(bounds: Rect) -> Labels {
-        Labels { bounds: bounds.shrink(2.0), placed: Vec::new(), queue: Vec::new() }
+        Labels {
+            bounds: bounds.shrink(2.0),
+            placed: Vec::new(),
+            texts: Vec::new(),
+            obstacles: Vec::new(),
+            queue: Vec::new(),
+        }
+    }
+
+    fn avoid(&mut self, o: Obstacle) {
+        self.obstacles.push(o);
     }
 
     /// A label that keeps its place (overlays: the hint, the scale bar); others avoid it.
     fn fixed(&mut self, painter: &egui::Painter, pos: Pos2, align: Align2, text: String, font: FontId, color: Color32) {
-        let g = painter.layout_no_wrap(text, font, color);
+        let g = painter.layout_no_wrap(text.clone(), font, color);
         let r = self.inside(align.anchor_size(pos, g.size()));
         self.placed.push(r);
+        self.texts.push((text, true));
         self.queue.push((r.min, g));
     }
 
@@ -179,8 +230,10 @@ impl Labels {
         r.translate(Vec2::new(dx, dy))
     }
 
-    /// A label near `anchor`: at `offset` with `align` if there is room, else the first free of
-    /// the mirrored and farther places, else where it overlaps least.
+    /// A label near `anchor`: at `offset` with `align` if that place is clear of the other
+    /// labels and of what is drawn, else the first clear one of the mirrored, turned and farther
+    /// places, else where it covers least.
+    #[allow(clippy::too_many_arguments)]
     fn place(
         &mut self,
         painter: &egui::Painter,
@@ -191,45 +244,71 @@ impl Labels {
         font: FontId,
         color: Color32,
     ) {
-        let g = painter.layout_no_wrap(text, font, color);
+        let g = painter.layout_no_wrap(text.clone(), font, color);
         let size = g.size();
         let flip_x = Align2([flip(align.x()), align.y()]);
         let flip_y = Align2([align.x(), flip(align.y())]);
         let flip_xy = Align2([flip(align.x()), flip(align.y())]);
-        let mut candidates = Vec::with_capacity(12);
-        for scale in [1.0, 2.0, 3.2] {
+        let len = offset.length().max(8.0);
+        let mut candidates = Vec::with_capacity(40);
+        for scale in [1.0, 1.8, 2.8, 4.0, 5.5] {
             let o = offset * scale;
             candidates.push((o, align));
             candidates.push((Vec2::new(-o.x, o.y), flip_x));
             candidates.push((Vec2::new(o.x, -o.y), flip_y));
             candidates.push((-o, flip_xy));
+            // Straight above, below, left and right of the anchor.
+            let l = len * scale;
+            candidates.push((Vec2::new(0.0, -l), Align2::CENTER_BOTTOM));
+            candidates.push((Vec2::new(0.0, l), Align2::CENTER_TOP));
+            candidates.push((Vec2::new(l, 0.0), Align2::LEFT_CENTER));
+            candidates.push((Vec2::new(-l, 0.0), Align2::RIGHT_CENTER));
         }
-        let overlap = |r: &Rect, placed: &[Rect]| -> f32 {
-            placed.iter().map(|p| r.expand(1.0).intersect(*p)).filter(|i| i.is_positive()).map(|i| i.area()).sum()
+        let cost = |r: &Rect| -> f32 {
+            let labels: f32 = self
+                .placed
+                .iter()
+                .map(|p| r.expand(1.0).intersect(*p))
+                .filter(|i| i.is_positive())
+                .map(|i| i.area())
+                .sum();
+            labels + self.obstacles.iter().map(|o| o.covered_by(*r)).sum::<f32>()
         };
         let mut best: Option<(f32, Rect)> = None;
         for (o, a) in candidates {
             let r = self.inside(a.anchor_size(anchor + o, size));
-            let cost = overlap(&r, &self.placed);
-            if cost == 0.0 {
+            let c = cost(&r);
+            if c == 0.0 {
                 best = Some((0.0, r));
                 break;
             }
-            if best.is_none_or(|(c, _)| cost < c) {
-                best = Some((cost, r));
+            if best.is_none_or(|(b, _)| c < b) {
+                best = Some((c, r));
             }
         }
         if let Some((_, r)) = best {
             self.placed.push(r);
+            self.texts.push((text, false));
             self.queue.push((r.min, g));
         }
     }
 
     fn finish(self, ui: &egui::Ui, painter: &egui::Painter) {
+        // Overlays keep their places over whatever is drawn there: a plate keeps them legible.
+        let plate = ui.visuals().extreme_bg_color.gamma_multiply(0.85);
+        for (r, (_, fixed)) in self.placed.iter().zip(&self.texts) {
+            if *fixed {
+                painter.rect_filled(r.expand(1.5), 2.0, plate);
+            }
+        }
         for (pos, g) in self.queue {
             painter.galley(pos, g, Color32::PLACEHOLDER);
         }
-        ui.ctx().data_mut(|d| d.insert_temp(egui::Id::unique(LABEL_RECTS), self.placed));
+        ui.ctx().data_mut(|d| {
+            d.insert_temp(egui::Id::unique(LABEL_RECTS), self.placed);
+            d.insert_temp(egui::Id::unique(LABEL_TEXTS), self.texts);
+            d.insert_temp(egui::Id::unique(LABEL_OBSTACLES), self.obstacles);
+        });
     }
 }
 
@@ -238,10 +317,10 @@ impl EditorPanel<'_> {
         let (rect, response) = ui.allocate_exact_size(ui.available_size(), Sense::click_and_drag());
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Canvas, true, "Linkage editor"));
         self.view.editor_rect = Some(rect);
-        self.view.editor_id = Some(response.id);
         if response.clicked() || response.drag_started() {
-            // The canvas takes the keyboard: its single-letter shortcuts (A, B, F) act.
-            response.request_focus();
+            // The canvas takes the keys: its single-letter shortcuts (A, B, F) act until a click
+            // elsewhere. (Not egui's focus: that would hold every drag's undo step open.)
+            self.view.canvas_active = true;
         }
         let scene = Scene::build(self.doc, self.live);
         let (lo, hi) = scene.bounds();
@@ -411,8 +490,28 @@ impl EditorPanel<'_> {
         painter.rect_filled(rect, 0.0, vis.extreme_bg_color);
         let d = self.doc.design();
 
-        // The overlays' texts keep their places; every other label avoids them.
+        // The overlays' texts keep their places; every other label avoids them, and avoids what
+        // is drawn: links, springs and their brackets, joints, centres of mass, attachments.
         let mut labels = Labels::new(rect);
+        for l in &scene.links {
+            labels.avoid(Obstacle::segment(s(l.0), s(l.1), 5.0));
+            labels.avoid(Obstacle::circle(s(l.0), 7.0));
+            labels.avoid(Obstacle::circle(s(l.1), 6.0));
+        }
+        for sp in &scene.springs {
+            labels.avoid(Obstacle::segment(s(sp.0), s(sp.1), 7.0));
+            labels.avoid(Obstacle::segment(s(sp.2), s(sp.0), 1.5));
+            labels.avoid(Obstacle::segment(s(sp.3), s(sp.1), 1.5));
+            labels.avoid(Obstacle::circle(s(sp.0), 6.0));
+            labels.avoid(Obstacle::circle(s(sp.1), 6.0));
+        }
+        for com in &scene.coms {
+            labels.avoid(Obstacle::circle(s(*com), 8.0));
+        }
+        for leaf in self.subdivisions.iter().flat_map(|x| &x.leaves) {
+            labels.avoid(Obstacle::segment(s([leaf.p[0], leaf.p[1]]), s([leaf.q[0], leaf.q[1]]), 2.5));
+        }
+        labels.avoid(Obstacle::circle(s([0.0, 0.0]) + Vec2::new(0.0, 10.0), 18.0));
         let hint = match self.view.dragging.or(self.view.hovered) {
             Some(Handle::Attachment(j, End::A)) => {
                 format!("A{j}: drag to move (ax{j}, ay{j}); Shift snaps; {keep}", keep = self.keep_hint())
@@ -438,6 +537,8 @@ impl EditorPanel<'_> {
         let b0 = rect.left_bottom() + Vec2::new(16.0, -18.0);
         let bar_text = if bar_m >= 1.0 { format!("{bar_m} m") } else { format!("{} mm", (bar_m * 1000.0).round()) };
         labels.fixed(&painter, b0 + Vec2::new(bar_px / 2.0, -6.0), Align2::CENTER_BOTTOM, bar_text, small.clone(), ink);
+        labels.avoid(Obstacle::segment(g0, g0 + Vec2::new(0.0, 40.0), 5.0));
+        labels.avoid(Obstacle::segment(b0, b0 + Vec2::new(bar_px, 0.0), 5.0));
 
         // Grid.
         if self.prefs.show_grid {
@@ -493,11 +594,14 @@ impl EditorPanel<'_> {
         let is_hot = |h: Handle| self.view.hovered == Some(h) || self.view.dragging == Some(h);
         // A legend for what the colours mark, while something is marked (bottom right).
         let any_unmet = summary.is_some_and(|s| s.unbalanced_springs.iter().chain(&s.unbalanced_links).any(|b| *b));
-        let any_band = self.live.band_checks.iter().any(|c| !c.within_zfls_range);
+        let any_band = self.live.band_checks.iter().any(|c| !c.within_zfls_range)
+            || self.subdivisions.iter().flat_map(|x| &x.leaves).any(|l| l.out_of_band_range);
+        let any_cut = self.subdivisions.iter().flat_map(|x| &x.leaves).any(crate::panels::leaf_cuts);
         let mut corner = rect.right_bottom() + Vec2::new(-10.0, -8.0);
         for (on, text, color) in [
             (any_band, "purple: bands out of range", OUT_OF_RANGE),
             (any_unmet, "red: in an unmet equation (see the inspector)", BAD),
+            (any_cut, "magenta dots: a physical spring cuts the limb (see the inspector)", crate::panels::CUTS_LIMB),
         ] {
             if on {
                 labels.fixed(&painter, corner, Align2::RIGHT_BOTTOM, text.to_string(), small.clone(), color);
@@ -539,14 +643,22 @@ impl EditorPanel<'_> {
                     if leaf.selected {
                         painter.line_segment([p, q], Stroke::new(5.0, select.gamma_multiply(0.6)));
                     }
-                    painter.line_segment([p, q], Stroke::new(1.5, lc));
+                    if crate::panels::leaf_cuts(leaf) {
+                        // Its own style: dotted and thicker, so it reads apart from an unmet equation.
+                        painter.add(Shape::dotted_line(&[p, q], lc, 5.0, 1.8));
+                    } else {
+                        painter.line_segment([p, q], Stroke::new(1.5, lc));
+                    }
                     painter.circle_filled(p, 2.5, lc);
                     painter.circle_filled(q, 2.5, lc);
                 }
-                let flagged = sub.leaves.iter().filter(|l| l.cuts_in_workspace || l.out_of_band_range).count();
+                let cutting = sub.leaves.iter().filter(|l| crate::panels::leaf_cuts(l)).count();
+                let out = sub.leaves.iter().filter(|l| l.out_of_band_range).count();
                 let mid = a + (b - a) * 0.5;
-                let (text, tc) = if flagged > 0 {
-                    (format!("{} springs, {flagged} flagged", sub.leaves.len()), BAD)
+                let (text, tc) = if cutting > 0 {
+                    (format!("{} springs, {cutting} cut the limb", sub.leaves.len()), crate::panels::CUTS_LIMB)
+                } else if out > 0 {
+                    (format!("{} springs, {out} out of band range", sub.leaves.len()), OUT_OF_RANGE)
                 } else {
                     (format!("{} springs", sub.leaves.len()), color)
                 };
@@ -654,6 +766,11 @@ impl EditorPanel<'_> {
                     for p in locus.boundary.iter().flatten() {
                         painter.circle_filled(world(p), 2.0, color);
                     }
+                }
+            }
+            if locus.kind == LocusKind::Curve {
+                for w in locus.points.windows(2) {
+                    labels.avoid(Obstacle::segment(world(&w[0]), world(&w[1]), 2.0));
                 }
             }
             // Labelled in the middle of its part in view.

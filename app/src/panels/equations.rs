@@ -16,19 +16,30 @@ impl EquationsPanel<'_> {
         );
         let Some(summary) = &self.live.summary else { return };
         ui.label(egui::RichText::new("each = 0; residual in N·m").small());
-        egui::ScrollArea::both().id_salt("equations_scroll").auto_shrink([false, false]).show(ui, |ui| {
-            egui::Grid::new("equations_grid").num_columns(3).striped(true).spacing([12.0, 3.0]).show(ui, |ui| {
-                for i in 0..self.live.names.len() {
-                    ui.label(egui::RichText::new(&self.live.names[i]).monospace());
-                    let (r, met) = (summary.residuals[i], summary.met[i]);
-                    ui.label(egui::RichText::new(format!("{r:+.2e}")).monospace().color(if met { GOOD } else { BAD }))
-                        .on_hover_text(if met { "met" } else { "not met: the design is unbalanced here" });
-                    // Long equations scroll sideways; the whole one is in the tooltip too.
-                    ui.label(egui::RichText::new(&self.live.texts[i]).monospace())
+        // Each equation wraps at the panel's width (scrolling down when there are many), beside
+        // its name and residual; the whole one is in the tooltip too.
+        egui::ScrollArea::vertical().id_salt("equations_scroll").auto_shrink([false, false]).show(ui, |ui| {
+            for i in 0..self.live.names.len() {
+                let (r, met) = (summary.residuals[i], summary.met[i]);
+                ui.horizontal_top(|ui| {
+                    ui.add_sized([62.0, 16.0], egui::Label::new(egui::RichText::new(&self.live.names[i]).monospace()));
+                    ui.add_sized(
+                        [92.0, 16.0],
+                        egui::Label::new(
+                            egui::RichText::new(poise_core::units::Unit::Torque.residual(r))
+                                .monospace()
+                                .color(if met { GOOD } else { BAD }),
+                        ),
+                    )
+                    .on_hover_text(if met {
+                        "met"
+                    } else {
+                        "not met: the design is unbalanced here"
+                    });
+                    ui.add(egui::Label::new(egui::RichText::new(&self.live.texts[i]).monospace()).wrap())
                         .on_hover_text(format!("{} = {} = 0", self.live.names[i], self.live.texts[i]));
-                    ui.end_row();
-                }
-            });
+                });
+            }
         });
     }
 }

@@ -12,6 +12,8 @@ pub struct Inspector<'a> {
     pub doc: &'a Document,
     pub live: &'a crate::live::LiveAnalysis,
     pub view: &'a ViewState,
+    /// The selected spring's subdivision at this pose, when it is subdivided.
+    pub sub: Option<&'a crate::sublive::SubScene>,
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -52,6 +54,11 @@ impl Inspector<'_> {
         for m in marks {
             ui.colored_label(if m.bands { crate::panels::OUT_OF_RANGE } else { crate::panels::BAD }, m.text);
         }
+        if let Some(sub) = self.sub {
+            for line in limb_cuts(sub) {
+                ui.colored_label(crate::panels::CUTS_LIMB, line);
+            }
+        }
         egui::Grid::new("inspector_grid").num_columns(3).spacing([8.0, 2.0]).show(ui, |ui| {
             for p in params {
                 param_row(ui, self.doc, p, true, self.actions);
@@ -63,4 +70,36 @@ impl Inspector<'_> {
             self.actions.push(Action::RemoveSpring(j));
         }
     }
+}
+
+/// Why a subdivided spring's physical springs are drawn magenta: which leaf, which limb, by how
+/// much (here and at worst over the workspace), and what to do when an end lies inside the limb.
+pub fn limb_cuts(sub: &crate::sublive::SubScene) -> Vec<String> {
+    use poise_core::units::Unit;
+    let mut out = Vec::new();
+    for (i, l) in sub.leaves.iter().enumerate() {
+        if !crate::panels::leaf_cuts(l) {
+            continue;
+        }
+        let limb = l.nearest_limb.as_deref().unwrap_or("the limb");
+        let here = match l.clearance_now_m {
+            Some(c) if c < 0.0 => format!("cuts {limb} by {} here", Unit::Length.show(-c)),
+            Some(c) => format!("clears {limb} by {} here", Unit::Length.show(c)),
+            None => String::new(),
+        };
+        let worst = match l.min_clearance_ws_m {
+            Some(c) if c < 0.0 => format!("by {} at worst over the workspace", Unit::Length.show(-c)),
+            _ => String::new(),
+        };
+        let joined = [here, worst].into_iter().filter(|x| !x.is_empty()).collect::<Vec<_>>().join(", ");
+        out.push(format!("magenta: physical spring {} (k = {}) {joined}", i + 1, Unit::Stiffness.show(l.k)));
+        for (end, inside) in ["P", "Q"].iter().zip(l.ends_inside) {
+            if inside {
+                out.push(format!(
+                    "    its end {end} lies inside {limb}, so it cuts in every pose: attach it outside the limb (further than the limb's radius from its axis), or make the limb thinner"
+                ));
+            }
+        }
+    }
+    out
 }

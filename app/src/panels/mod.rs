@@ -45,11 +45,20 @@ pub const LOCUS: Color32 = Color32::from_rgb(0, 150, 140);
 /// The highlight of what is selected.
 pub const SELECT: Color32 = Color32::from_rgb(250, 200, 0);
 
-/// A physical spring's warning colour: red where it cuts the limb (now or somewhere in the
+/// A physical spring that cuts through the limb: its own colour (never the red of an unmet
+/// equation), drawn dotted.
+pub const CUTS_LIMB: Color32 = Color32::from_rgb(210, 0, 150);
+
+/// Whether a physical spring cuts the limb, now or somewhere in the workspace.
+pub fn leaf_cuts(l: &crate::sublive::SceneLeaf) -> bool {
+    l.cuts_in_workspace || l.clearance_now_m.is_some_and(|c| c < 0.0)
+}
+
+/// A physical spring's warning colour: magenta where it cuts the limb (now or somewhere in the
 /// workspace), purple where its bands leave their range; None when all is well.
 pub fn leaf_flag(l: &crate::sublive::SceneLeaf) -> Option<Color32> {
-    if l.cuts_in_workspace || l.clearance_now_m.is_some_and(|c| c < 0.0) {
-        Some(BAD)
+    if leaf_cuts(l) {
+        Some(CUTS_LIMB)
     } else if l.out_of_band_range {
         Some(OUT_OF_RANGE)
     } else {
@@ -174,6 +183,7 @@ pub fn range_row(ui: &mut egui::Ui, id: &str, candidates: &[Param], row: &mut Ra
         let r = ui
             .add(
                 DragValue::new(&mut shown)
+                    .update_while_editing(false)
                     .speed(0.1)
                     .range(-1e9..=1e9)
                     .suffix(format!(" {unit}"))
@@ -262,6 +272,7 @@ pub fn param_row(ui: &mut egui::Ui, doc: &Document, p: Param, with_unknown: bool
     let resp = ui
         .add(
             DragValue::new(&mut shown)
+                .update_while_editing(false)
                 .speed(speed)
                 .range(-bound..=bound)
                 .suffix(format!(" {unit}"))

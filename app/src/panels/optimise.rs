@@ -6,7 +6,7 @@ use egui::{Color32, Pos2, Sense, Stroke, Vec2};
 use poise_core::Param;
 use poise_core::robust::optimise::{Objective, OptimiseReport, OptimiseStatus};
 
-use crate::panels::{BAD, GOOD, RangeRow, display_unit, range_row};
+use crate::panels::{BAD, GOOD, RangeRow, range_row};
 use crate::workbench::Action;
 
 /// A linkage drawn small: links, springs and centres of mass in world coordinates (m).
@@ -82,6 +82,11 @@ pub struct OptimiseWindow<'a> {
     pub followers: Vec<String>,
     /// Evaluations done and in all, seconds, while the search runs.
     pub busy: Option<(usize, usize, f64)>,
+    /// Per objective (as [`Objective::ALL`]): why it cannot apply to this project, if it cannot.
+    pub unavailable: [Option<String>; 5],
+    /// Why the stretch and the clearance constraints cannot apply, if they cannot.
+    pub stretch_unavailable: Option<String>,
+    pub clearance_unavailable: Option<String>,
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -109,6 +114,7 @@ impl OptimiseWindow<'_> {
 
     fn form(&mut self, ui: &mut egui::Ui) {
         let v = &mut *self.view;
+        let before = form_state(v);
         ui.label(if self.followers.is_empty() {
             "No unknowns: every candidate must be balanced as it is (tick the parameters to re-solve in Parameters)"
                 .to_string()
@@ -138,13 +144,24 @@ impl OptimiseWindow<'_> {
         ui.separator();
         ui.label(egui::RichText::new("Objective (a weighted sum of those ticked)").strong());
         egui::Grid::new("opt_objectives").num_columns(3).show(ui, |ui| {
-            for (o, (on, w)) in Objective::ALL.iter().zip(v.objectives.iter_mut()) {
+            for ((o, (on, w)), why) in Objective::ALL.iter().zip(v.objectives.iter_mut()).zip(&self.unavailable) {
                 let what = if o.maximise() { "maximise" } else { "minimise" };
-                ui.checkbox(on, o.name()).on_hover_text(format!("{what} {}", o.name()));
+                if why.is_some() {
+                    // Disabled, with the reason, before any search: never refused after one.
+                    *on = false;
+                }
+                let tip = why.clone().unwrap_or_else(|| format!("{what} {}", o.name()));
+                ui.add_enabled(why.is_none(), egui::Checkbox::new(on, o.name()))
+                    .on_hover_text(&tip)
+                    .on_disabled_hover_text(&tip);
                 let l = ui.label("weight");
-                ui.add_enabled(*on, egui::DragValue::new(w).speed(0.05).range(0.001..=1e6))
+                ui.add_enabled(*on, egui::DragValue::new(w).update_while_editing(false).speed(0.05).range(0.001..=1e6))
                     .labelled_by(l.id)
                     .on_hover_text(format!("The weight of {}", o.name()));
+                match why {
+                    Some(why) => ui.label(egui::RichText::new(why).small().weak()),
+                    None => ui.label(""),
+                };
                 ui.end_row();
             }
         });
@@ -152,21 +169,42 @@ impl OptimiseWindow<'_> {
         ui.label(egui::RichText::new("Constraints").strong());
         ui.checkbox(&mut v.k_positive, "every stiffness k > 0");
         ui.horizontal(|ui| {
-            ui.checkbox(&mut v.stretch.0, "band stretch within");
+            if let Some(why) = &self.stretch_unavailable {
+                v.stretch.0 = false;
+                ui.add_enabled(false, egui::Checkbox::new(&mut v.stretch.0, "band stretch within"))
+                    .on_disabled_hover_text(why);
+            } else {
+                ui.checkbox(&mut v.stretch.0, "band stretch within");
+            }
             let [lo, hi] = &mut v.stretch.1;
             for (which, x) in [("lowest", lo), ("highest", hi)] {
                 let l = ui.label(which);
-                ui.add(egui::DragValue::new(x).speed(0.01).range(1.0..=100.0))
+                ui.add(egui::DragValue::new(x).update_while_editing(false).speed(0.01).range(1.0..=100.0))
                     .labelled_by(l.id)
                     .on_hover_text(format!("The {which} band stretch allowed at any pose"));
             }
         });
+        if let Some(why) = &self.stretch_unavailable {
+            ui.label(egui::RichText::new(format!("    band stretch {why}")).small().weak());
+        }
         ui.horizontal(|ui| {
-            ui.checkbox(&mut v.clearance.0, "limb clearance at least");
+            if let Some(why) = &self.clearance_unavailable {
+                v.clearance.0 = false;
+                ui.add_enabled(false, egui::Checkbox::new(&mut v.clearance.0, "limb clearance at least"))
+                    .on_disabled_hover_text(why);
+            } else {
+                ui.checkbox(&mut v.clearance.0, "limb clearance at least");
+            }
             let mut mm = v.clearance.1 * 1e3;
             let l = ui.label("mm");
             if ui
-                .add(egui::DragValue::new(&mut mm).speed(0.1).range(-1000.0..=1000.0).suffix(" mm"))
+                .add(
+                    egui::DragValue::new(&mut mm)
+                        .update_while_editing(false)
+                        .speed(0.1)
+                        .range(-1000.0..=1000.0)
+                        .suffix(" mm"),
+                )
                 .labelled_by(l.id)
                 .on_hover_text("The subdivided springs' smallest distance to a limb")
                 .changed()
@@ -195,15 +233,23 @@ impl OptimiseWindow<'_> {
         ui.separator();
         ui.horizontal(|ui| {
             let l = ui.label("starts");
-            ui.add(egui::DragValue::new(&mut v.starts).range(1..=64))
+            ui.add(egui::DragValue::new(&mut v.starts).update_while_editing(false).range(1..=64))
                 .labelled_by(l.id)
                 .on_hover_text("The current design and seeded random points within the bounds, searched in parallel");
             let l = ui.label("seed");
-            ui.add(egui::DragValue::new(&mut v.seed).range(0..=1_000_000))
+            ui.add(egui::DragValue::new(&mut v.seed).update_while_editing(false).range(0..=1_000_000))
                 .labelled_by(l.id)
                 .on_hover_text("The same seed gives the same answer");
         });
-        let ready = ("Optimise", "Search on a worker thread", !v.vars.is_empty());
+        if let Some(why) = &self.clearance_unavailable {
+            ui.label(egui::RichText::new(format!("    limb clearance {why}")).small().weak());
+        }
+        // An error about the form clears once the form changes (its cause may be fixed).
+        if form_state(v) != before && matches!(v.result, Some(Err(_))) {
+            v.result = None;
+        }
+        let ready =
+            ("Optimise", "Search on a worker thread", !v.vars.is_empty() && v.objectives.iter().any(|(on, _)| *on));
         let actions = (Action::OptimiseRun, Action::OptimiseCancel);
         crate::panels::run_row(ui, ready, self.busy, "candidates", actions, self.actions);
     }
@@ -224,15 +270,21 @@ impl OptimiseWindow<'_> {
             OptimiseStatus::Infeasible => ("infeasible", BAD),
         };
         ui.colored_label(color, format!("{status}: {} candidates in {:.2} s", r.evaluations, r.seconds));
-        let fmt = |x: Option<f64>| x.map_or("undefined".to_string(), |x| format!("{x:.4}"));
+        let unit = r.objective.unit;
+        let fmt = |x: Option<f64>| x.map_or("undefined".to_string(), |x| unit.show(x));
         ui.label(format!("{}: {} before, {} after", r.objective.name, fmt(r.objective.before), fmt(r.objective.after)));
         if let Some(s) = &r.infeasible {
-            ui.colored_label(BAD, format!("no candidate met {} (best margin {:.4})", s.constraint, s.best_value));
+            let u = r
+                .constraints
+                .iter()
+                .find(|c| c.name == s.constraint)
+                .map_or(poise_core::units::Unit::Plain, |c| c.unit);
+            ui.colored_label(BAD, format!("no candidate met {} (best margin {})", s.constraint, u.show(s.best_value)));
         }
         egui::Grid::new("opt_constraints").num_columns(3).striped(true).show(ui, |ui| {
             for c in &r.constraints {
                 ui.label(&c.name);
-                ui.label(format!("{} (limit {})", short(&c.value), short(&c.limit)));
+                ui.label(format!("{} (limit {})", short(&c.value, c.unit), short(&c.limit, c.unit)));
                 ui.colored_label(if c.met { GOOD } else { BAD }, if c.met { "met" } else { "not met" });
                 ui.end_row();
             }
@@ -243,10 +295,9 @@ impl OptimiseWindow<'_> {
         egui::Grid::new("opt_parameters").num_columns(2).striped(true).show(ui, |ui| {
             for (name, x) in &r.changed {
                 ui.label(egui::RichText::new(name).monospace());
-                let shown = name.parse::<Param>().map_or(format!("{x:.6}"), |p| {
-                    let (f, unit) = display_unit(p);
-                    format!("{:.3} {unit}", x * f)
-                });
+                let shown = name
+                    .parse::<Param>()
+                    .map_or(poise_core::units::Unit::Plain.show(*x), |p| poise_core::units::Unit::of_param(p).show(*x));
                 ui.label(shown);
                 ui.end_row();
             }
@@ -265,6 +316,14 @@ impl OptimiseWindow<'_> {
     }
 }
 
+/// What the form asks for (to see whether it changed this frame).
+fn form_state(v: &OptimiseView) -> String {
+    format!(
+        "{:?}{:?}{}{:?}{:?}{:?}{}{}",
+        v.vars, v.objectives, v.k_positive, v.stretch, v.clearance, v.boxes, v.starts, v.seed
+    )
+}
+
 /// Rows whose parameter was just chosen anew start ±25 % around its value.
 fn around_new_choices(rows: &mut [RangeRow], before: &[Param], candidates: &[Param], current: &[f64]) {
     for (row, was) in rows.iter_mut().zip(before) {
@@ -276,14 +335,14 @@ fn around_new_choices(rows: &mut [RangeRow], before: &[Param], candidates: &[Par
     }
 }
 
-/// A constraint's value or limit, numbers to four significant digits.
-fn short(v: &serde_json::Value) -> String {
+/// A constraint's value or limit in its unit (a range as `lo–hi`).
+fn short(v: &serde_json::Value, unit: poise_core::units::Unit) -> String {
     match v {
-        serde_json::Value::Number(n) => n.as_f64().map_or(n.to_string(), |x| {
-            if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e5) { format!("{x:.3e}") } else { format!("{x:.4}") }
-        }),
+        serde_json::Value::Number(n) => n.as_f64().map_or(n.to_string(), |x| unit.show(x)),
         serde_json::Value::Array(a) => {
-            format!("{}–{}", a.first().map_or(String::new(), short), a.last().map_or(String::new(), short))
+            let n: Vec<String> = a.iter().map(|x| x.as_f64().map_or(x.to_string(), |x| unit.number(x))).collect();
+            let sym = unit.symbol();
+            format!("{}{}{sym}", n.join("–"), if sym.is_empty() { "" } else { " " })
         }
         serde_json::Value::String(s) => s.clone(),
         other => other.to_string(),

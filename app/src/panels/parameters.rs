@@ -39,7 +39,7 @@ impl ParametersPanel<'_> {
             }
         });
         for line in self.diagnosis {
-            ui.label(line);
+            ui.add(egui::Label::new(line.as_str()).wrap());
         }
         if !self.free.is_empty() {
             ui.horizontal_wrapped(|ui| {

@@ -71,7 +71,7 @@ impl PayloadPanel<'_> {
         ui.horizontal(|ui| {
             for (what, x) in [("from", &mut v.from_kg), ("to", &mut v.to_kg), ("step", &mut v.step_kg)] {
                 let l = ui.label(what);
-                ui.add(egui::DragValue::new(x).speed(0.01).range(0.0..=1e4).suffix(" kg"))
+                ui.add(egui::DragValue::new(x).update_while_editing(false).speed(0.01).range(0.0..=1e4).suffix(" kg"))
                     .labelled_by(l.id)
                     .on_hover_text(format!("Payload {what} (kg), at the hand"));
             }
@@ -104,7 +104,11 @@ impl PayloadPanel<'_> {
                     if ui
                         .add_enabled(
                             on,
-                            egui::DragValue::new(&mut shown).speed(0.5).range(-1e6..=1e6).suffix(format!(" {unit}")),
+                            egui::DragValue::new(&mut shown)
+                                .update_while_editing(false)
+                                .speed(0.5)
+                                .range(-1e6..=1e6)
+                                .suffix(format!(" {unit}")),
                         )
                         .labelled_by(l.id)
                         .on_hover_text(format!("{n}'s travel {which} ({unit})"))

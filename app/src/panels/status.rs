@@ -17,11 +17,27 @@ impl StatusBar<'_> {
                 // used within the stretch it was fitted to.
                 let not_realisable = poise_core::balanced::not_realisable(self.wb.doc.design());
                 let beyond = poise_core::bands::material::extrapolations(&self.wb.live.band_checks);
-                let (text, color) = match (s.balanced, not_realisable.is_empty(), beyond.is_empty()) {
-                    (false, _, _) => ("UNBALANCED", BAD),
-                    (true, false, _) => ("NOT REALISABLE", WARN),
-                    (true, true, false) => ("BALANCED · BANDS EXTRAPOLATED", WARN),
-                    (true, true, true) => ("BALANCED", GOOD),
+                // Bands that leave their zero-free-length range somewhere in the workspace (a
+                // banded spring's, or a subdivided spring's physical ones).
+                let mut out_of_range: Vec<String> = self
+                    .wb
+                    .live
+                    .band_checks
+                    .iter()
+                    .filter(|c| !c.within_zfls_range)
+                    .map(|c| format!("spring {}", c.spring))
+                    .collect();
+                for sc in &self.wb.sub_live.scenes {
+                    if sc.leaves.iter().any(|l| l.out_of_band_range) {
+                        out_of_range.push(format!("spring {} (physical springs)", sc.spring));
+                    }
+                }
+                let (text, color) = match (s.balanced, not_realisable.is_empty(), beyond.is_empty(), out_of_range.is_empty()) {
+                    (false, ..) => ("UNBALANCED", BAD),
+                    (true, false, ..) => ("NOT REALISABLE", WARN),
+                    (true, true, false, _) => ("BALANCED · BANDS EXTRAPOLATED", WARN),
+                    (true, true, true, false) => ("BALANCED · BANDS OUT OF RANGE", WARN),
+                    (true, true, true, true) => ("BALANCED", GOOD),
                 };
                 let badge = egui::RichText::new(text).strong().color(egui::Color32::WHITE);
                 egui::Frame::new().fill(color).inner_margin(egui::Margin::symmetric(6, 1)).corner_radius(3).show(ui, |ui| {
@@ -29,19 +45,27 @@ impl StatusBar<'_> {
                 }).inner.on_hover_text(
                     "Balanced when every design equation is met and the energy, computed from the geometry at 512 random poses, is constant",
                 );
+                use poise_core::units::Unit;
                 ui.label(format!(
-                    "energy spread {:.2e} J · max joint torque {:.2e} N·m · max residual {:.2e} N·m",
-                    s.energy.energy_spread, s.energy.max_joint_torque, s.max_residual
+                    "energy spread {} · max joint torque {} · max residual {}",
+                    Unit::Energy.residual(s.energy.energy_spread),
+                    Unit::Torque.residual(s.energy.max_joint_torque),
+                    Unit::Torque.residual(s.max_residual)
                 ))
                 .on_hover_text(format!(
-                    "energy scale {:.3e} J; analysis took {:.2} ms",
-                    s.energy.energy_scale,
+                    "energy scale {}; analysis took {:.2} ms",
+                    Unit::Energy.show(s.energy.energy_scale),
                     self.wb.live.compute_time.as_secs_f64() * 1e3
                 ));
                 if s.balanced && !not_realisable.is_empty() {
                     ui.colored_label(WARN, format!("balanced but not realisable: {}", not_realisable.join(", ")));
                 } else if s.balanced && !beyond.is_empty() {
                     ui.colored_label(WARN, format!("band law extrapolated: {}", beyond.join("; ")));
+                } else if s.balanced && !out_of_range.is_empty() {
+                    ui.colored_label(
+                        WARN,
+                        format!("bands leave their zero-free-length range: {}", out_of_range.join(", ")),
+                    );
                 }
             }
             // The message takes the room that is left, elided, with the whole text on hover: it
@@ -50,8 +74,8 @@ impl StatusBar<'_> {
                 let m = &self.wb.message;
                 if !m.text.is_empty() {
                     let t = egui::RichText::new(&m.text);
-                    ui.add(egui::Label::new(if m.is_error { t.color(BAD) } else { t }).truncate())
-                        .on_hover_text(&m.text);
+                    // An elided label shows its whole text on hover by itself (one tooltip).
+                    ui.add(egui::Label::new(if m.is_error { t.color(BAD) } else { t }).truncate());
                 }
             });
         });

@@ -63,6 +63,8 @@ pub const SCHEMES: [(&str, &str); 6] = [
 #[derive(Debug)]
 pub struct SubdivisionPanel<'a> {
     pub doc: &'a Document,
+    /// The link selected in the editor, where a new limb segment goes.
+    pub selected_link: Option<usize>,
     pub live: &'a SubdivisionLive,
     pub view: &'a mut SubView,
     pub actions: &'a mut Vec<Action>,
@@ -261,7 +263,7 @@ impl SubdivisionPanel<'_> {
             let l = ui.label("mount offset");
             let mut mm = spec.mount_offset_m * 1e3;
             let r = ui
-                .add(DragValue::new(&mut mm).speed(0.5).range(-1e4..=1e4).suffix(" mm"))
+                .add(DragValue::new(&mut mm).update_while_editing(false).speed(0.5).range(-1e4..=1e4).suffix(" mm"))
                 .labelled_by(l.id)
                 .on_hover_text("Added to every physical spring's length for its band length (hooks, cables)");
             if r.changed() && mm.is_finite() {
@@ -288,10 +290,16 @@ impl SubdivisionPanel<'_> {
                 let n = ui.label("name");
                 edit |= ui.add(egui::TextEdit::singleline(&mut l.name).desired_width(80.0)).labelled_by(n.id).changed();
                 let n = ui.label("on link");
-                edit |= ui.add(DragValue::new(&mut l.link).range(1..=links)).labelled_by(n.id).changed();
+                edit |= ui
+                    .add(DragValue::new(&mut l.link).update_while_editing(false).range(1..=links))
+                    .labelled_by(n.id)
+                    .changed();
                 let mut r = l.radius_m * 1e3;
                 let n = ui.label("radius");
-                if ui.add(DragValue::new(&mut r).speed(0.5).range(0.1..=1e4).suffix(" mm")).labelled_by(n.id).changed()
+                if ui
+                    .add(DragValue::new(&mut r).update_while_editing(false).speed(0.5).range(0.1..=1e4).suffix(" mm"))
+                    .labelled_by(n.id)
+                    .changed()
                 {
                     l.radius_m = r * 1e-3;
                     edit = true;
@@ -311,6 +319,7 @@ impl SubdivisionPanel<'_> {
                         let r = ui
                             .add(
                                 DragValue::new(&mut mm)
+                                    .update_while_editing(false)
                                     .speed(1.0)
                                     .range(-1e4..=1e4)
                                     .prefix(format!("{axis} "))
@@ -331,14 +340,29 @@ impl SubdivisionPanel<'_> {
                 changed = Some((format!("edit limb {}", i + 1), v));
             }
         }
-        if ui.button("Add limb segment").on_hover_text("A capsule on a link (radius 40 mm along its axis)").clicked() {
-            let link = links.min(2);
+        // On the selected link, else on the distal link of the spring being subdivided; along
+        // its axis, as long as the link.
+        let springs = self.doc.design().linkage().springs();
+        let link = self
+            .selected_link
+            .filter(|u| (2..=links).contains(u))
+            .or_else(|| springs.get(self.view.spring.wrapping_sub(1)).map(|s| s.to).filter(|u| *u >= 2))
+            .unwrap_or(links.min(2));
+        let length_m = self.doc.design().get(poise_core::Param::L(link)).abs().max(0.05);
+        if ui
+            .button(format!("Add limb segment on link {link}"))
+            .on_hover_text(format!(
+                "A capsule of radius 40 mm along link {link}'s axis, {} long (select another link in the editor to put it there)",
+                poise_core::units::Unit::Length.show(length_m)
+            ))
+            .clicked()
+        {
             let mut v = limbs.clone();
             v.push(Limb {
                 name: format!("limb {}", v.len() + 1),
                 link,
                 from_m: [0.0; 3],
-                to_m: [0.25, 0.0, 0.0],
+                to_m: [length_m, 0.0, 0.0],
                 radius_m: 0.04,
             });
             changed = Some(("add a limb segment".into(), v));
@@ -367,10 +391,32 @@ impl SubdivisionPanel<'_> {
                 let mut lo = r[0].to_degrees();
                 let mut hi = r[1].to_degrees();
                 let mut rf = ws.reference_pose_rad.get(i).copied().unwrap_or(0.0).to_degrees();
-                let a = ui.add(DragValue::new(&mut lo).speed(1.0).range(-720.0..=720.0).suffix("°")).labelled_by(n.id);
-                let b = ui.add(DragValue::new(&mut hi).speed(1.0).range(-720.0..=720.0).suffix("°")).labelled_by(n.id);
+                let a = ui
+                    .add(
+                        DragValue::new(&mut lo)
+                            .update_while_editing(false)
+                            .speed(1.0)
+                            .range(-720.0..=720.0)
+                            .suffix("°"),
+                    )
+                    .labelled_by(n.id);
+                let b = ui
+                    .add(
+                        DragValue::new(&mut hi)
+                            .update_while_editing(false)
+                            .speed(1.0)
+                            .range(-720.0..=720.0)
+                            .suffix("°"),
+                    )
+                    .labelled_by(n.id);
                 let c = ui
-                    .add(DragValue::new(&mut rf).speed(1.0).range(-720.0..=720.0).suffix("°"))
+                    .add(
+                        DragValue::new(&mut rf)
+                            .update_while_editing(false)
+                            .speed(1.0)
+                            .range(-720.0..=720.0)
+                            .suffix("°"),
+                    )
                     .labelled_by(n.id)
                     .on_hover_text("The pose the trees are built in");
                 if a.changed() || b.changed() {
@@ -390,7 +436,10 @@ impl SubdivisionPanel<'_> {
         });
         ui.horizontal(|ui| {
             let n = ui.label("steps per joint");
-            edit |= ui.add(DragValue::new(&mut new.steps).range(2..=200)).labelled_by(n.id).changed();
+            edit |= ui
+                .add(DragValue::new(&mut new.steps).update_while_editing(false).range(2..=200))
+                .labelled_by(n.id)
+                .changed();
         });
         if edit {
             let mut state = self.doc.subdivision_state();
@@ -573,7 +622,7 @@ fn scheme_form(ui: &mut egui::Ui, scheme: Scheme, id: &str) -> Option<Scheme> {
             Scheme::Hollow { ring, radius, p_radius } => {
                 let l = ui.label("N");
                 changed |= ui
-                    .add(DragValue::new(ring).range(2..=64))
+                    .add(DragValue::new(ring).update_while_editing(false).range(2..=64))
                     .labelled_by(l.id)
                     .on_hover_text("Springs in the ring")
                     .changed();
@@ -597,7 +646,14 @@ fn scheme_form(ui: &mut egui::Ui, scheme: Scheme, id: &str) -> Option<Scheme> {
             let l = ui.label("plane");
             let mut deg = plane_rad.to_degrees();
             let r = ui
-                .add(DragValue::new(&mut deg).speed(1.0).range(-360.0..=360.0).suffix("°").max_decimals(1))
+                .add(
+                    DragValue::new(&mut deg)
+                        .update_while_editing(false)
+                        .speed(1.0)
+                        .range(-360.0..=360.0)
+                        .suffix("°")
+                        .max_decimals(1),
+                )
                 .labelled_by(l.id)
                 .on_hover_text("Turns the scheme about the working line: 0° in the linkage's plane, 90° out of it");
             if r.changed() && deg.is_finite() {
@@ -611,7 +667,7 @@ fn scheme_form(ui: &mut egui::Ui, scheme: Scheme, id: &str) -> Option<Scheme> {
 
 fn ratio_field(ui: &mut egui::Ui, r: &mut f64, label: &str, tip: &str) -> bool {
     let l = ui.label(label);
-    ui.add(DragValue::new(r).speed(0.005).range(0.01..=0.99).max_decimals(3))
+    ui.add(DragValue::new(r).update_while_editing(false).speed(0.005).range(0.01..=0.99).max_decimals(3))
         .labelled_by(l.id)
         .on_hover_text(tip)
         .changed()
@@ -622,7 +678,14 @@ fn len_field(ui: &mut egui::Ui, v: &mut f64, label: &str, tip: &str, nonzero: bo
     let l = ui.label(label);
     let mut mm = *v * 1e3;
     let r = ui
-        .add(DragValue::new(&mut mm).speed(0.5).range(-1e4..=1e4).suffix(" mm").max_decimals(1))
+        .add(
+            DragValue::new(&mut mm)
+                .update_while_editing(false)
+                .speed(0.5)
+                .range(-1e4..=1e4)
+                .suffix(" mm")
+                .max_decimals(1),
+        )
         .labelled_by(l.id)
         .on_hover_text(tip);
     if r.changed() && mm.is_finite() && (!nonzero || mm != 0.0) {

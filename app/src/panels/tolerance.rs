@@ -96,7 +96,13 @@ impl TolerancePanel<'_> {
                 let (factor, unit) = if row.relative { (100.0, "%") } else { display_unit(row.param) };
                 let mut shown = row.value * factor;
                 if ui
-                    .add(egui::DragValue::new(&mut shown).speed(0.01).range(0.0..=1e6).suffix(format!(" {unit}")))
+                    .add(
+                        egui::DragValue::new(&mut shown)
+                            .update_while_editing(false)
+                            .speed(0.01)
+                            .range(0.0..=1e6)
+                            .suffix(format!(" {unit}")),
+                    )
                     .labelled_by(l.id)
                     .on_hover_text(format!("± {} ({unit})", row.param))
                     .changed()
@@ -127,11 +133,11 @@ impl TolerancePanel<'_> {
             ui.radio_value(&mut v.normal, false, "uniform").on_hover_text("Uniform within ± each tolerance");
             ui.radio_value(&mut v.normal, true, "normal").on_hover_text("Normal with σ the tolerance");
             let l = ui.label("samples");
-            ui.add(egui::DragValue::new(&mut v.samples).range(10..=50_000).speed(10))
+            ui.add(egui::DragValue::new(&mut v.samples).update_while_editing(false).range(10..=50_000).speed(10))
                 .labelled_by(l.id)
                 .on_hover_text("Monte Carlo samples, each over the whole workspace");
             let l = ui.label("seed");
-            ui.add(egui::DragValue::new(&mut v.seed).range(0..=1_000_000))
+            ui.add(egui::DragValue::new(&mut v.seed).update_while_editing(false).range(0..=1_000_000))
                 .labelled_by(l.id)
                 .on_hover_text("The same seed gives the same samples");
         });

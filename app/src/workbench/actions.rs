@@ -256,9 +256,19 @@ impl Workbench {
             Ok(grown) => {
                 self.doc.restructure(&format!("grow from spring {j}"), grown, None);
                 self.view.canvas.fit_pending = true;
-                self.info(format!("Grew link {} from spring {j}: balanced by construction", n + 1));
+                use poise_core::units::Unit;
+                // Say what it chose for the new link (a copy of the last one's length and mass).
+                self.info(format!(
+                    "Grew link {u} from spring {j}, balanced by construction; link {u} copies link {n}: \
+                     L{u} = {}, m{u} = {}, its centre of mass at {} (change them in Parameters)",
+                    Unit::Length.show(link.length_m),
+                    Unit::Mass.show(link.mass_kg),
+                    poise_core::units::point_mm(link.com_m[0], link.com_m[1]),
+                    u = n + 1
+                ));
             }
-            Err(e) => self.error(format!("Cannot grow: {e}")),
+            // The core's message starts "grow: " already.
+            Err(e) => self.error(format!("Cannot {e}")),
         }
     }
 

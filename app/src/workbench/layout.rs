@@ -16,7 +16,13 @@ impl Workbench {
         self.poll_robust();
         self.poll_identify();
         self.poll_export();
-        let canvas = self.view.editor_id.zip(self.view.editor_rect).filter(|_| self.tab == Tab::Linkage);
+        // A click anywhere but the canvas takes its keys away.
+        if let Some(r) = self.view.editor_rect
+            && ctx.input(|i| i.pointer.any_pressed() && i.pointer.interact_pos().is_some_and(|p| !r.contains(p)))
+        {
+            self.view.canvas_active = false;
+        }
+        let canvas = self.view.editor_rect.map(|r| (self.view.canvas_active, r)).filter(|_| self.tab == Tab::Linkage);
         for cmd in Command::from_input(&ctx, canvas) {
             self.run(cmd);
         }
@@ -67,6 +73,7 @@ impl Workbench {
                             doc: &self.doc,
                             live: &self.live,
                             view: &self.view,
+                            sub: self.view.selection.spring().and_then(|j| self.sub_live.scene(j)),
                             actions: &mut actions,
                         }
                         .ui(ui);
@@ -127,12 +134,25 @@ impl Workbench {
             let current = candidates.iter().map(|p| self.doc.design().get(*p)).collect();
             let followers = self.doc.unknowns().iter().map(|p| p.to_string()).collect();
             let busy = self.optimise_progress();
+            // Objectives and constraints the project cannot have, with the reason, before a search.
+            let offers = poise_core::robust::optimise::Offers::of(self.doc.project());
+            let unavailable = poise_core::robust::optimise::Objective::ALL.map(|o| o.unavailable(offers));
+            let stretch_unavailable = (!offers.banded_springs).then(|| "needs banded springs".to_string());
+            let clearance_unavailable =
+                (!offers.limb_clearance).then(|| "needs subdivided springs and limbs".to_string());
+            // An error of a search for an earlier design, or another form, no longer applies.
+            if matches!(self.optimise.result, Some(Err(_))) && self.optimise_revision != self.doc.revision() {
+                self.optimise.result = None;
+            }
             panels::optimise::OptimiseWindow {
                 view: &mut self.optimise,
                 candidates,
                 current,
                 followers,
                 busy,
+                unavailable,
+                stretch_unavailable,
+                clearance_unavailable,
                 actions: &mut actions,
             }
             .show(&ctx);
@@ -263,8 +283,13 @@ impl Workbench {
     }
 
     pub(super) fn subdivision_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        let selected_link = match self.view.selection {
+            crate::view::Selection::Link(u) | crate::view::Selection::Com(u) => Some(u),
+            _ => None,
+        };
         panels::subdivision::SubdivisionPanel {
             doc: &self.doc,
+            selected_link,
             live: &self.sub_live,
             view: &mut self.sub_view,
             actions,

@@ -159,6 +159,9 @@ pub enum PanelKind {
 pub struct Message {
     pub text: String,
     pub is_error: bool,
+    /// The design revision a message about a result is for (a solve's outcome): it goes once
+    /// the design changes. `None`: a message about an action, which stays until the next.
+    pub for_revision: Option<u64>,
 }
 
 /// An action waiting for the answer to "save changes?".
@@ -176,11 +179,12 @@ pub fn gui_diagnosis(r: &SolveReport) -> Vec<String> {
     if r.status == poise_core::SolveStatus::Underdetermined {
         let family = r.energy.balanced;
         lines.retain(|l| !l.starts_with("the values shown are one balanced design"));
+        let count = |k: usize, one: &str, many: &str| format!("{k} {}", if k == 1 { one } else { many });
         lines[0] = format!(
-            "underdetermined: {} independent equations for {} unknowns, so a family of designs balances{}; \
+            "underdetermined: {} for {}, so a family of designs balances{}; \
              unknowns left free: {}. Mark one of them known to pick one:",
-            r.rank,
-            r.unknowns.len(),
+            count(r.rank, "independent equation", "independent equations"),
+            count(r.unknowns.len(), "unknown", "unknowns"),
             if family { " (the values shown are one of them)" } else { "" },
             r.free.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(", ")
         );
@@ -238,6 +242,8 @@ pub struct Workbench {
     pub diagnosis: Vec<String>,
     /// The unknowns an under-determined solve left free (offered to be marked known).
     pub solve_free: Vec<Param>,
+    /// The document revision the diagnosis is for.
+    diagnosis_revision: u64,
     /// A solve on a worker thread; a result for an edited design (another revision) is dropped.
     solve_job: Option<Job<SolveReport>>,
     pub pending: Option<Pending>,
@@ -301,6 +307,7 @@ impl Workbench {
             message: Message::default(),
             diagnosis: Vec::new(),
             solve_free: Vec::new(),
+            diagnosis_revision: 0,
             solve_job: None,
             pending: None,
             native_dialogs: false,
@@ -348,6 +355,16 @@ impl Workbench {
 
     /// Brings the view and the analysis up to date with the document.
     pub fn refresh(&mut self) {
+        // A solve's diagnosis and message are about the design it solved: an edit, a Grow, an
+        // applied adjustment or an undo since makes them history.
+        if self.diagnosis_revision != self.doc.revision() && !(self.diagnosis.is_empty() && self.solve_free.is_empty())
+        {
+            self.diagnosis.clear();
+            self.solve_free.clear();
+        }
+        if self.message.for_revision.is_some_and(|r| r != self.doc.revision()) {
+            self.message = Message::default();
+        }
         let l = self.doc.design().linkage();
         self.view.fit_to_linkage(l.links(), l.springs().len());
         let angles = self.view.joint_rad();
@@ -367,11 +384,16 @@ impl Workbench {
     }
 
     pub fn info(&mut self, text: impl Into<String>) {
-        self.message = Message { text: text.into(), is_error: false };
+        self.message = Message { text: text.into(), is_error: false, for_revision: None };
+    }
+
+    /// A message about the design as it is now (it goes when the design changes).
+    pub fn about_design(&mut self, text: impl Into<String>, is_error: bool) {
+        self.message = Message { text: text.into(), is_error, for_revision: Some(self.doc.revision()) };
     }
 
     pub fn error(&mut self, text: impl Into<String>) {
-        self.message = Message { text: text.into(), is_error: true };
+        self.message = Message { text: text.into(), is_error: true, for_revision: None };
     }
 
     pub fn is_solving(&self) -> bool {

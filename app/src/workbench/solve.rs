@@ -12,6 +12,7 @@ impl Workbench {
         let unknowns = self.doc.unknowns().to_vec();
         if unknowns.is_empty() {
             self.diagnosis = vec!["no unknowns: tick the parameters to solve for in the Parameters panel".into()];
+            self.diagnosis_revision = self.doc.revision();
             self.error("Nothing to solve: mark some parameters as unknown");
             return;
         }
@@ -48,21 +49,32 @@ impl Workbench {
                     self.view.canvas.fit_if_outside = true;
                     let v = poise_core::Verification::of_solve(&r);
                     if v.realisable {
-                        self.info(format!("Solved and verified: energy spread {:.2e} J", r.energy.energy_spread));
+                        self.about_design(
+                            format!(
+                                "Solved and verified: energy spread {}",
+                                poise_core::units::Unit::Energy.residual(r.energy.energy_spread)
+                            ),
+                            false,
+                        );
                     } else {
                         // Balanced on paper, but it cannot be built: no success.
-                        self.error(format!("Solved, but {}", v.words()));
+                        self.about_design(format!("Solved, but {}", v.words()), true);
                     }
                 } else {
                     // The Parameters panel says why, once; the status bar only that it did not.
-                    self.error(format!("Not solved ({}), design unchanged: see Parameters", r.status.as_str()));
+                    self.about_design(
+                        format!("Not solved ({}), design unchanged: see Parameters", r.status.as_str()),
+                        true,
+                    );
                 }
             }
             Err(e) => {
                 self.diagnosis = vec![e.clone()];
-                self.error(format!("Solve failed, design unchanged: {e}"));
+                self.about_design(format!("Solve failed, design unchanged: {e}"), true);
             }
         }
+        // The diagnosis is about the design as it now is (after the solve's own edit).
+        self.diagnosis_revision = self.doc.revision();
         self.refresh();
     }
 

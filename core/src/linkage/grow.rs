@@ -57,13 +57,18 @@ pub fn grow(design: &Design, j: usize, link: NewLink, split: f64) -> Result<Desi
         return Err(refuse(
             j,
             format!(
-                "it ends at ({}, {}) m on link {n}, not at its distal joint ({ln}, 0): set bx{j}={ln}, by{j}=0 first",
-                b[0], b[1]
+                "it ends at {} on link {n}, not at its distal joint {}: set bx{j} = {}, by{j} = 0 first",
+                crate::units::point_mm(b[0], b[1]),
+                crate::units::point_mm(ln, 0.0),
+                crate::units::Unit::Length.show(ln)
             ),
         ));
     }
     if !(k.is_finite() && k > 0.0) {
-        return Err(refuse(j, format!("its stiffness k{j} = {k} N/m must be positive")));
+        return Err(refuse(
+            j,
+            format!("its stiffness k{j} = {} must be positive", crate::units::Unit::Stiffness.show(k)),
+        ));
     }
     if !(split.is_finite() && split > 0.0 && split < 1.0) {
         return Err(CoreError::Grow(format!("the split must be between 0 and 1, got {split}")));

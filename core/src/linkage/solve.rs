@@ -138,17 +138,22 @@ impl SolveReport {
 
     /// The diagnosis in words, one line per finding.
     pub fn diagnosis(&self) -> Vec<String> {
+        use crate::units::Unit;
         let names = |v: &[String]| v.join(", ");
         let n = self.unknowns.len();
+        let count = |k: usize, one: &str, many: &str| format!("{k} {}", if k == 1 { one } else { many });
+        let (unknowns, equations) =
+            (count(n, "unknown", "unknowns"), count(self.rank, "independent equation", "independent equations"));
         let mut out = Vec::new();
         out.push(match self.status {
             SolveStatus::Solved => format!(
-                "solved: {n} unknowns from {} independent equations; largest residual {:.3e} N·m, energy spread {:.3e} J over {} poses",
-                self.rank, self.max_residual, self.energy.energy_spread, self.energy.poses
+                "solved: {unknowns} from {equations}; largest residual {}, energy spread {} over {} poses",
+                Unit::Torque.residual(self.max_residual),
+                Unit::Energy.residual(self.energy.energy_spread),
+                self.energy.poses
             ),
             SolveStatus::Underdetermined => format!(
-                "underdetermined: {} independent equations for {n} unknowns; unknowns left free: {} (fix them with --set, or drop them from the unknowns)",
-                self.rank,
+                "underdetermined: {equations} for {unknowns}; unknowns left free: {} (fix them with --set, or drop them from the unknowns)",
                 self.free.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(", ")
             ),
             SolveStatus::Inconsistent => format!(
@@ -165,7 +170,13 @@ impl SolveReport {
             ),
         });
         if !self.dropped.is_empty() {
-            out.push(format!("vanish identically with these values: {}", names(&self.dropped)));
+            out.push(format!(
+                "{} {} identically with the known values: {} whatever the unknowns are, so {} no condition on them",
+                names(&self.dropped),
+                if self.dropped.len() == 1 { "vanishes" } else { "vanish" },
+                if self.dropped.len() == 1 { "it holds" } else { "they hold" },
+                if self.dropped.len() == 1 { "it puts" } else { "they put" },
+            ));
         }
         if !self.dependent.is_empty() {
             out.push(format!("dependent on earlier equations: {}", names(&self.dependent)));

@@ -57,6 +57,18 @@ impl Objective {
         }
     }
 
+    /// The unit of its value.
+    pub fn unit(self) -> crate::units::Unit {
+        use crate::units::Unit;
+        match self {
+            Objective::StretchMargin => Unit::Ratio,
+            Objective::Clearance => Unit::Length,
+            Objective::PeakForce => Unit::Force,
+            Objective::Bands => Unit::Count,
+            Objective::Torque => Unit::Torque,
+        }
+    }
+
     pub fn names() -> Vec<&'static str> {
         Objective::ALL.iter().map(|o| o.name()).collect()
     }
@@ -83,12 +95,43 @@ impl Objective {
         }
     }
 
+    /// Why this objective cannot apply to a project that `offers` this, before any search (`None`: it can):
+    /// a stretch margin or a band count needs banded springs, a clearance subdivided springs and
+    /// limbs.
+    pub fn unavailable(self, offers: Offers) -> Option<String> {
+        let ok = match self {
+            Objective::StretchMargin | Objective::Bands => offers.banded_springs,
+            Objective::Clearance => offers.limb_clearance,
+            Objective::PeakForce | Objective::Torque => true,
+        };
+        (!ok).then(|| format!("{} needs {}", self.name(), self.needs()))
+    }
+
     fn needs(self) -> &'static str {
         match self {
             Objective::StretchMargin => "banded springs (springs made of a fitted band material)",
             Objective::Clearance => "subdivided springs and limbs",
             Objective::Bands => "banded springs",
             _ => "",
+        }
+    }
+}
+
+/// What a project offers the objectives and constraints that need more than a linkage.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Offers {
+    /// Springs made of bands (banded as a whole, or a subdivision's physical springs).
+    pub banded_springs: bool,
+    /// Subdivided springs and limbs to keep clear of.
+    pub limb_clearance: bool,
+}
+
+impl Offers {
+    pub fn of(project: &crate::Project) -> Offers {
+        Offers {
+            banded_springs: !project.spring_bands.is_empty()
+                || project.subdivisions.iter().any(|s| s.material.is_some()),
+            limb_clearance: !project.subdivisions.is_empty() && !project.limbs.is_empty(),
         }
     }
 }
@@ -162,6 +205,17 @@ impl Constraint {
             Constraint::Clearance(_) => "clearance".into(),
             Constraint::Stiffness { .. } => "k".into(),
             Constraint::Box { param, .. } => param.to_string(),
+        }
+    }
+
+    /// The unit of its value and limit.
+    pub fn unit(&self) -> crate::units::Unit {
+        use crate::units::Unit;
+        match self {
+            Constraint::Stretch(_) => Unit::Ratio,
+            Constraint::Clearance(_) => Unit::Length,
+            Constraint::Stiffness { .. } => Unit::Stiffness,
+            Constraint::Box { param, .. } => Unit::of_param(*param),
         }
     }
 
@@ -299,6 +353,9 @@ pub enum OptimiseStatus {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ObjectiveReport {
     pub name: String,
+    /// What its value is (a weighted sum of several objectives is a plain number).
+    #[serde(skip)]
+    pub unit: crate::units::Unit,
     /// At the starting design and at the answer, on the fine grid (`null` where undefined).
     pub before: Option<f64>,
     pub after: Option<f64>,
@@ -307,6 +364,9 @@ pub struct ObjectiveReport {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ConstraintReport {
     pub name: String,
+    /// The unit of its value and limit.
+    #[serde(skip)]
+    pub unit: crate::units::Unit,
     pub value: serde_json::Value,
     pub limit: serde_json::Value,
     /// ≥ 0 when met (the units of the value).
@@ -668,6 +728,10 @@ impl Outcome {
             status: self.status,
             objective: ObjectiveReport {
                 name: objective_name(terms),
+                unit: match terms {
+                    [t] => t.objective.unit(),
+                    _ => crate::units::Unit::Plain,
+                },
                 before: score_report(terms, &self.before),
                 after: score_report(terms, &self.after),
             },
@@ -698,6 +762,7 @@ fn constraint_reports(constraints: &[Constraint], d: &Design, m: &Metrics) -> Ve
             let (margin, value) = c.margin(d, m);
             ConstraintReport {
                 name: c.name(),
+                unit: c.unit(),
                 value,
                 limit: c.limit(),
                 margin: if margin.is_finite() { margin } else { -1e300 },
