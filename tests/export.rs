@@ -416,3 +416,25 @@ fn a_subdivided_banded_spring_keeps_its_bands_in_the_cut_list() {
     let csv = export::bom::to_csv(&bom);
     assert!(csv.lines().skip(1).all(|l| l.contains("vhb4910")), "{csv}");
 }
+
+/// The cut list's CSV reads as a person reads it: millimetres to 0.01, no e-notation, no `-0`,
+/// no 17-digit round-off.
+#[test]
+fn the_cut_list_csv_has_one_precision_per_unit() {
+    let p = poise_core::examples::example("arm-support").unwrap();
+    let b = poise_core::Balanced::from_project(&p).unwrap();
+    let bom = export::bom::bom(&b).unwrap();
+    let csv = export::bom::to_csv(&bom);
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert!(header.contains(&"mount_length_mm") && header.contains(&"p_x_mm"), "{header:?}");
+    for line in csv.lines().skip(1) {
+        for (name, cell) in header.iter().zip(line.split(',')) {
+            assert!(!cell.contains('e') || !cell.chars().any(|c| c.is_ascii_digit()) || name.ends_with("body") || *name == "material", "{name} = {cell}");
+            assert!(!cell.starts_with("-0.00") || cell.chars().skip(1).any(|c| c.is_ascii_digit() && c != '0'), "{name} = {cell}");
+            if name.ends_with("_mm") && !cell.is_empty() {
+                let decimals = cell.split_once('.').map_or(0, |(_, d)| d.len());
+                assert_eq!(decimals, 2, "{name} = {cell}");
+            }
+        }
+    }
+}

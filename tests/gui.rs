@@ -535,7 +535,7 @@ fn snapshot_subdivision_tab_and_cross_section() {
     let mut results = SnapshotResults::new();
     let mut h = harness(wb, [1500.0, 950.0], PanelKind::All);
     h.get_by_label("Tree");
-    h.get_by_label("clearance to the upper arm: 17.9 mm (spring 3, at J1 -25°, J2 135°)");
+    h.get_by_label("clearance to the upper arm: 17.89 mm (spring 3, at J1 -25°, J2 135°)");
     h.get_by_label("Cross-section");
     h.get_by_label("3D view");
     snapshot(&mut h, "window_subdivision");
@@ -794,7 +794,7 @@ fn the_arm_form_follows_an_edit_of_the_linkage() {
     let arm = wb.doc.arm().unwrap().design().unwrap();
     assert_eq!(arm.linkage_deviation(wb.doc.design()).unwrap(), Vec::<String>::new(), "the default follows its arm");
     let mut h = harness(wb, WINDOW, PanelKind::All);
-    h.get_by_label_contains("upper arm: +0.0000");
+    h.get_by_label_contains("upper arm: < 1e-12");
     // Drag A1 in the editor, as a person would: one undo step.
     let d = h.state().doc.design().clone();
     let a1 = screen_of(&h, [d.get(Param::Ax(1)), d.get(Param::Ay(1))]);
@@ -808,13 +808,13 @@ fn the_arm_form_follows_an_edit_of_the_linkage() {
     // The form shows the status bar's numbers: the linkage's residual torque per joint.
     let j1 = summary.energy.joint_torques[0];
     assert!(j1 > 1e-3 && (summary.energy.max_joint_torque - j1.max(summary.energy.joint_torques[1])).abs() < 1e-12);
-    h.get_by_label_contains(&format!("shoulder J1: residual torque up to {j1:.4}"));
-    assert!(h.query_by_label_contains("upper arm: +").is_none(), "no stale zero");
+    h.get_by_label_contains(&format!("shoulder J1: residual torque up to {}", poise_core::units::Unit::Torque.residual(j1)));
+    assert!(h.query_by_label_contains("upper arm: ").is_none(), "no stale zero");
     // Undo: both agree on balance again.
     h.state_mut().run(poise_app::commands::Command::Undo);
     h.run_ok();
     h.get_by_label("BALANCED");
-    h.get_by_label_contains("upper arm: +0.0000");
+    h.get_by_label_contains("upper arm: < 1e-12");
 }
 
 #[test]

@@ -57,13 +57,19 @@ impl ArmPanel<'_> {
                 };
                 let l = ui.label(egui::RichText::new(text).monospace()).on_hover_text(what);
                 let mut v = arm.get(param) * factor;
+                // One precision per unit: mm to 0.01, kg to 0.001, N/m to 0.01, degrees to 0.1.
+                let decimals = match unit {
+                    " mm" | " N/m" => 2,
+                    "°" => 1,
+                    _ => 3,
+                };
                 let r = ui
                     .add(
                         egui::DragValue::new(&mut v)
                             .update_while_editing(false)
                             .speed(if factor > 1.0 { 0.5 } else { 0.01 })
                             .suffix(unit)
-                            .max_decimals(4),
+                            .custom_formatter(move |x, _| poise_core::units::fixed(x, decimals)),
                     )
                     .labelled_by(l.id)
                     .on_hover_text(what);
@@ -81,7 +87,10 @@ impl ArmPanel<'_> {
             ui.label("Balance error of the design equations:");
             for (limb, err) in [("upper arm", e.upper), ("lower arm", e.lower)] {
                 let ok = err.abs() < 1e-9 * (1.0 + arm.get(ArmParam::K));
-                ui.colored_label(if ok { GOOD } else { BAD }, format!("{limb}: {err:+.4}\u{a0}N·m"));
+                ui.colored_label(
+                    if ok { GOOD } else { BAD },
+                    format!("{limb}: {}", poise_core::units::Unit::Torque.residual(err)),
+                );
             }
         } else {
             ui.colored_label(
@@ -97,7 +106,10 @@ impl ArmPanel<'_> {
                     let ok = s.balanced;
                     ui.colored_label(
                         if ok { GOOD } else { BAD },
-                        format!("{joint}: residual torque up to {t:.4}\u{a0}N·m (the linkage's)"),
+                        format!(
+                            "{joint}: residual torque up to {} (the linkage's)",
+                            poise_core::units::Unit::Torque.residual(*t)
+                        ),
                     );
                 }
             }

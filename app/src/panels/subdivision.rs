@@ -497,8 +497,9 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
     ui.colored_label(
         if e_ok { GOOD } else { BAD },
         format!(
-            "energy check: physical minus virtual varies by {:.1e} J over the workspace (energy up to {:.2} J)",
-            r.energy_offset_spread_j, r.energy_scale_j
+            "energy check: physical minus virtual varies by {} over the workspace (energy up to {})",
+            poise_core::units::Unit::Energy.residual(r.energy_offset_spread_j),
+            poise_core::units::Unit::Energy.show(r.energy_scale_j)
         ),
     );
     for c in &r.clearance {
@@ -508,9 +509,9 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
         ui.colored_label(
             if ok { GOOD } else { BAD },
             format!(
-                "clearance to the {}: {:.1} mm (spring {}, at {})",
+                "clearance to the {}: {} (spring {}, at {})",
                 c.limb,
-                c.min_clearance_m * 1e3,
+                poise_core::units::Unit::Length.show(c.min_clearance_m),
                 c.leaf + 1,
                 at.join(", ")
             ),
@@ -527,14 +528,15 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
         ui.end_row();
         for (i, l) in r.leaves.iter().enumerate() {
             ui.label(format!("{}", i + 1));
-            ui.label(format!("{:.2}", l.k_n_per_m));
+            ui.label(poise_core::units::Unit::Stiffness.number(l.k_n_per_m));
             // World coordinates at the current pose (the scene), else at the reference pose.
             let now = scene.and_then(|s| s.leaves.get(i)).map(|x| (x.p, x.q));
             let (pw, qw) = now.unwrap_or((l.p_world_m, l.q_world_m));
             let at = if now.is_some() { "at the current pose" } else { "at the reference pose" };
             ui.label(format!("{} {}", l.p_body, mm(l.p_local_m))).on_hover_text(format!("world {} mm {at}", mm(pw)));
             ui.label(format!("{} {}", l.q_body, mm(l.q_local_m))).on_hover_text(format!("world {} mm {at}", mm(qw)));
-            ui.label(format!("{:.1}–{:.1}", l.length_range_m[0] * 1e3, l.length_range_m[1] * 1e3));
+            let n = |v: f64| poise_core::units::Unit::Length.number(v);
+            ui.label(format!("{}–{}", n(l.length_range_m[0]), n(l.length_range_m[1])));
             let mut notes = Vec::new();
             let mut bad = false;
             if let Some(b) = &l.bands {
@@ -542,7 +544,7 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
                 bad |= !b.within_zfls_range;
             }
             if let Some(c) = l.min_clearance_m {
-                notes.push(format!("{:.1} mm", c * 1e3));
+                notes.push(poise_core::units::Unit::Length.show(c));
                 bad |= c < 0.0;
             }
             ui.colored_label(if bad { BAD } else { ui.visuals().text_color() }, notes.join(" · "));
@@ -556,8 +558,10 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
     }
 }
 
+/// A point in millimetres to 0.01 (never `-0`).
 fn mm(p: [f64; 3]) -> String {
-    format!("({:.0}, {:.0}, {:.0})", p[0] * 1e3, p[1] * 1e3, p[2] * 1e3)
+    let n = |v: f64| poise_core::units::Unit::Length.number(v);
+    format!("({}, {}, {})", n(p[0]), n(p[1]), n(p[2]))
 }
 
 fn spring_name(doc: &Document, j: usize) -> String {

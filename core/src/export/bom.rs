@@ -177,37 +177,41 @@ fn cell(s: &str) -> String {
     if s.contains([',', '"', '\n', '\r']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s.to_string() }
 }
 
-/// The cut list's springs as CSV (one header row; SI units in the column names; empty cells
-/// where a spring has no bands).
+/// The cut list's springs as CSV for the workshop (one header row; the unit in each column's
+/// name; one precision per unit, as a person reads it: millimetres to 0.01, N/m to 0.01,
+/// stretches to 0.001; empty cells where a spring has no bands). The JSON keeps full precision
+/// in SI.
 pub fn to_csv(bom: &Bom) -> String {
+    use crate::units::Unit;
     let mut out = String::from(
-        "spring,leaf,material,bands,bands_exact,bands_k_n_per_m,k_n_per_m,unloaded_length_m,mount_length_m,length_min_m,length_max_m,stretch_min,stretch_max,in_range,p_body,p_x_m,p_y_m,p_z_m,q_body,q_x_m,q_y_m,q_z_m\n",
+        "spring,leaf,material,bands,bands_exact,bands_k_n_per_m,k_n_per_m,unloaded_length_mm,mount_length_mm,length_min_mm,length_max_mm,stretch_min,stretch_max,in_range,p_body,p_x_mm,p_y_mm,p_z_mm,q_body,q_x_mm,q_y_mm,q_z_mm\n",
     );
-    let o = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
+    let mm = |v: f64| Unit::Length.number(v);
+    let o = |x: Option<f64>, u: Unit| x.map_or(String::new(), |v| u.number(v));
     for s in &bom.springs {
         let row = [
             s.spring.to_string(),
             s.leaf.to_string(),
             cell(s.material.as_deref().unwrap_or("")),
             s.bands.map_or(String::new(), |b| b.to_string()),
-            o(s.bands_exact),
-            o(s.bands_k_n_per_m),
-            format!("{}", s.k_n_per_m),
-            o(s.unloaded_length_m),
-            format!("{}", s.mount_length_m),
-            format!("{}", s.length_range_m[0]),
-            format!("{}", s.length_range_m[1]),
-            o(s.stretch_range.map(|r| r[0])),
-            o(s.stretch_range.map(|r| r[1])),
+            s.bands_exact.map_or(String::new(), |v| crate::units::fixed(v, 2)),
+            o(s.bands_k_n_per_m, Unit::Stiffness),
+            Unit::Stiffness.number(s.k_n_per_m),
+            o(s.unloaded_length_m, Unit::Length),
+            mm(s.mount_length_m),
+            mm(s.length_range_m[0]),
+            mm(s.length_range_m[1]),
+            o(s.stretch_range.map(|r| r[0]), Unit::Ratio),
+            o(s.stretch_range.map(|r| r[1]), Unit::Ratio),
             s.in_range.map_or(String::new(), |b| b.to_string()),
             cell(&s.p_body),
-            format!("{}", s.p_local_m[0]),
-            format!("{}", s.p_local_m[1]),
-            format!("{}", s.p_local_m[2]),
+            mm(s.p_local_m[0]),
+            mm(s.p_local_m[1]),
+            mm(s.p_local_m[2]),
             cell(&s.q_body),
-            format!("{}", s.q_local_m[0]),
-            format!("{}", s.q_local_m[1]),
-            format!("{}", s.q_local_m[2]),
+            mm(s.q_local_m[0]),
+            mm(s.q_local_m[1]),
+            mm(s.q_local_m[2]),
         ];
         out.push_str(&row.join(","));
         out.push('\n');

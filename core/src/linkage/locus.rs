@@ -173,12 +173,10 @@ pub fn locus_with_step(
             })?;
             let at = [near.get(pp[0]), near.get(pp[1])];
             notes.push(format!(
-                "{} at ({:.4}, {:.4}) m is off the locus: moved to the nearest balanced position found, ({:.4}, {:.4}) m",
+                "{} at {} is off the locus: moved to the nearest balanced position found, {}",
                 point.name(),
-                given[0],
-                given[1],
-                at[0],
-                at[1]
+                crate::units::point_mm(given[0], given[1]),
+                crate::units::point_mm(at[0], at[1])
             ));
             (near, Some(at))
         }
@@ -223,17 +221,17 @@ pub fn locus_with_step(
                         balanced_with(&d, &[(pp[hold], pred[hold]), (pp[free], pred[free])], &unknowns)
                     });
                     let Some(next) = solved else {
-                        notes.push(format!("no balanced design beyond ({:.4}, {:.4}) m", pos[0], pos[1]));
+                        notes.push(format!("no balanced design beyond {}", crate::units::point_mm(pos[0], pos[1])));
                         break;
                     };
                     if let Some(k) = stiffness.iter().find(|k| next.get(**k) <= 0.0) {
-                        notes.push(format!("{k} changes sign near ({:.4}, {:.4}) m", pos[0], pos[1]));
+                        notes.push(format!("{k} changes sign near {}", crate::units::point_mm(pos[0], pos[1])));
                         break;
                     }
                     if let Some(k) = stiffness.iter().find(|k| next.get(**k) > STIFFNESS_GROWTH * base.get(**k).abs()) {
                         notes.push(format!(
-                            "{k} grows past {STIFFNESS_GROWTH} times its value near ({:.4}, {:.4}) m",
-                            pos[0], pos[1]
+                            "{k} grows past {STIFFNESS_GROWTH} times its value near {}",
+                            crate::units::point_mm(pos[0], pos[1])
                         ));
                         break;
                     }
@@ -242,10 +240,9 @@ pub fn locus_with_step(
                     let len = (step[0] * step[0] + step[1] * step[1]).sqrt();
                     if len < 1e-12 {
                         notes.push(format!(
-                            "{} side: stops at ({:.4}, {:.4}) m, no balanced position further on",
+                            "{} side: stops at {}, no balanced position further on",
                             if sign > 0.0 { "one" } else { "other" },
-                            pos[0],
-                            pos[1]
+                            crate::units::point_mm(pos[0], pos[1])
                         ));
                         break;
                     }
