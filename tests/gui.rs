@@ -829,6 +829,9 @@ fn help_and_about_stay_below_the_menu_bar() {
     h.get_by_label_contains("quartered circle: a centre of mass");
     let top = h.query_all_by_label("Keyboard shortcuts").map(|n| n.rect().top()).fold(f32::INFINITY, f32::min);
     assert!(top >= menu.bottom(), "help window at {top} over the menu bar {menu:?}");
+    // Nothing of the help window below the window's bottom: it scrolls instead.
+    let help = h.ctx.memory(|m| m.area_rect(egui::Id::unique(poise_app::panels::dialogs::HELP_WINDOW))).expect("the help window");
+    assert!(help.bottom() <= 700.0, "the help window reaches {} px in a 700 px window", help.bottom());
 }
 
 #[test]
@@ -1130,6 +1133,12 @@ fn the_relations_window_shows_the_formulas_and_their_values() {
     h.get_by_label_contains("(the design has bx1 = ");
     h.get_by_label_contains(": on its relation");
     h.get_by_label_contains("with m2 = 2.000 kg");
+    // Shared or long denominators are named once; every relation can be copied in SymPy form.
+    let (_, r) = h.state().relations.result.clone().unwrap();
+    for (name, _) in poise_app::panels::relations::common_denominators(&r.unwrap().relations) {
+        h.get_by_label_contains(&format!("{name} = "));
+    }
+    assert!(h.query_all_by_label("copy").count() >= 6);
     snapshot(&mut h, "window_relations");
 }
 

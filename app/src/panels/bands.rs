@@ -454,6 +454,30 @@ impl BandsPanel<'_> {
                 .labelled_by(l.id)
                 .on_hover_text("How many bands make the spring");
             ui.end_row();
+            // The count the spring's stiffness needs, offered.
+            let k = self.doc.design().get(poise_core::Param::K(j));
+            if let Some(c) = mats[mi].bands_for(k) {
+                ui.label("");
+                ui.horizontal(|ui| {
+                    use poise_core::units::Unit;
+                    ui.label(
+                        egui::RichText::new(format!(
+                            "k{j} = {} needs {} bands of {} each",
+                            Unit::Stiffness.show(k),
+                            poise_core::units::fixed(c.exact, 2),
+                            Unit::Stiffness.show(c.band_k_n_per_m)
+                        ))
+                        .small(),
+                    );
+                    if c.bands <= 100
+                        && c.bands != n
+                        && ui.small_button(format!("use {}", c.bands)).on_hover_text("The nearest whole count").clicked()
+                    {
+                        n = c.bands;
+                    }
+                });
+                ui.end_row();
+            }
             number(ui, "mount offset", &mut off, " mm", -1e4..=1e4, "Band length minus spring length (cables, hooks)");
             ui.end_row();
         });

@@ -116,14 +116,19 @@ impl Dialogs<'_> {
         }
     }
 
+    /// The help window (its id: the tests look its size up).
     fn help(&mut self, ctx: &egui::Context) {
         let mut open = self.view.show_help;
         // Below the menu bar, never over it.
         egui::Window::new("Keyboard shortcuts")
+            .id(egui::Id::unique(HELP_WINDOW))
             .open(&mut open)
             .resizable(false)
             .default_pos([60.0, 60.0])
             .constrain_to(ctx.content_rect().shrink2(egui::vec2(0.0, 28.0)).translate(egui::vec2(0.0, 28.0)))
+            // Never taller than the window: it scrolls instead.
+            .max_height((ctx.content_rect().height() - 140.0).max(200.0))
+            .vscroll(true)
             .show(ctx, |ui| {
                 egui::Grid::new("help_grid").num_columns(2).striped(true).show(ui, |ui| {
                     for c in Command::ALL {
@@ -189,3 +194,6 @@ impl Dialogs<'_> {
         }
     }
 }
+
+/// The id of the Keyboard shortcuts window.
+pub const HELP_WINDOW: &str = "help_window";

@@ -323,7 +323,14 @@ impl EditorPanel<'_> {
             self.view.canvas_active = true;
         }
         let scene = Scene::build(self.doc, self.live);
-        let (lo, hi) = scene.bounds();
+        // While animating, the view holds every pose the sweep can reach, so the arm never
+        // leaves the canvas.
+        let (lo, hi) = if self.view.animate {
+            let r = reach_m(self.doc.design());
+            ([-r, -r], [r, r])
+        } else {
+            scene.bounds()
+        };
         let canvas = &mut self.view.canvas;
         let size = [rect.width(), rect.height()];
         // A resized canvas re-fits; so does a solve that moved the linkage out of view.
@@ -623,6 +630,23 @@ impl EditorPanel<'_> {
             let (a, b) = (s(sp.0), s(sp.1));
             painter.line_segment([s(sp.2), a], Stroke::new(2.0, ink.gamma_multiply(0.6)));
             painter.line_segment([s(sp.3), b], Stroke::new(2.0, ink.gamma_multiply(0.6)));
+            // An attachment whose foot lies beyond its link (behind the joint, past the end): the
+            // link's axis carried on to it, so it is seen to be on that link.
+            let pair = d.linkage().springs()[i];
+            for (link, foot) in [(pair.from, sp.2), (pair.to, sp.3)] {
+                let Some(l) = scene.links.get(link.wrapping_sub(2)) else { continue };
+                let (p0, p1) = (l.0, l.1);
+                let ab = [p1[0] - p0[0], p1[1] - p0[1]];
+                let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+                if len2 <= 0.0 {
+                    continue;
+                }
+                let t = ((foot[0] - p0[0]) * ab[0] + (foot[1] - p0[1]) * ab[1]) / len2;
+                let from = if t < 0.0 { Some(p0) } else if t > 1.0 { Some(p1) } else { None };
+                if let Some(from) = from {
+                    painter.line_segment([s(from), s(foot)], Stroke::new(2.0, ink.gamma_multiply(0.6)));
+                }
+            }
             let selected = self.view.selection.spring() == Some(j);
             let color = if unbalanced_spring(j) { BAD } else { spring_color };
             if selected || is_hot(Handle::Spring(j)) {
@@ -804,4 +828,19 @@ impl EditorPanel<'_> {
         painter.line_segment([b1 + Vec2::new(0.0, -5.0), b1 + Vec2::new(0.0, 5.0)], Stroke::new(1.5, ink));
         labels.finish(ui, &painter);
     }
+}
+
+/// How far from the first joint any point of the linkage can get, in any pose: the links'
+/// lengths end to end, plus the farthest a centre of mass or an attachment sits from its link's
+/// joint.
+fn reach_m(d: &poise_core::Design) -> f64 {
+    let l = d.linkage();
+    let lengths: f64 = (2..=l.links()).map(|u| d.get(Param::L(u)).abs()).sum();
+    let norm = |x: f64, y: f64| (x * x + y * y).sqrt();
+    let coms = (2..=l.links()).map(|u| norm(d.get(Param::Sx(u)), d.get(Param::Sy(u))));
+    let ends = (1..=l.springs().len()).flat_map(|j| {
+        [norm(d.get(Param::Ax(j)), d.get(Param::Ay(j))), norm(d.get(Param::Bx(j)), d.get(Param::By(j)))]
+    });
+    let extra = coms.chain(ends).fold(0.0f64, f64::max);
+    (lengths + extra).max(0.05)
 }

@@ -155,6 +155,25 @@ impl MeasurementsPanel<'_> {
         }
         let Some(t) = self.view.table.clone() else { return };
         ui.label(format!("{} rows ({} unreadable)", t.rows(), t.rows_skipped_count));
+        // The preview and the column mapping fold away once the table is read, so that the
+        // statistics and the Identify section stay above the fold on a small screen.
+        let mut changed = false;
+        egui::CollapsingHeader::new(format!("Columns: {} convention", match self.view.convention {
+            Convention::PaperStates => "paper's states",
+            Convention::RawTable => "rig's raw table",
+        }))
+        .id_salt("rig_columns")
+        .default_open(self.view.sets.is_empty())
+        .show(ui, |ui| changed = self.columns(ui, &t));
+        if changed {
+            self.actions.push(Action::MeasureRecompute);
+        }
+        self.statistics(ui);
+    }
+
+    /// The table's first rows, its convention and which column holds what; whether the user
+    /// changed the mapping.
+    fn columns(&mut self, ui: &mut egui::Ui, t: &poise_core::io::import::Table) -> bool {
         egui::ScrollArea::horizontal().id_salt("rig_preview_scroll").show(ui, |ui| {
             egui::Grid::new("rig_preview").striped(true).num_columns(t.columns.len()).show(ui, |ui| {
                 for c in &t.columns {
@@ -215,8 +234,12 @@ impl MeasurementsPanel<'_> {
                 ui.end_row();
             }
         });
-        if changed {
-            self.actions.push(Action::MeasureRecompute);
+        changed
+    }
+
+    fn statistics(&mut self, ui: &mut egui::Ui) {
+        if self.view.sets.is_empty() {
+            return;
         }
         ui.separator();
         ui.label(egui::RichText::new("Statistics (N)").strong());

@@ -152,6 +152,10 @@ impl PayloadPanel<'_> {
                 );
             }
         }
+        // The table scrolls where it is long, so that the plot below it stays whole on a small
+        // screen (its axis titles included).
+        let table_h = (ui.available_height() - 190.0).max(90.0);
+        egui::ScrollArea::vertical().id_salt("payload_table_scroll").max_height(table_h).show(ui, |ui| {
         egui::Grid::new("payload_table").num_columns(r.adjust.len() + 2).striped(true).show(ui, |ui| {
             ui.label(egui::RichText::new("payload").strong());
             for n in &r.adjust {
@@ -174,9 +178,21 @@ impl PayloadPanel<'_> {
                 ui.end_row();
             }
         });
+        });
+        // The legend in the upper left, which the rising curves leave free, with headroom above
+        // the highest point so it never covers a curve's end.
+        let top = crate::panels::legend_headroom(
+            r.points.iter().flat_map(|p| r.adjust.iter().filter_map(|n| p.adjustment.get(n).map(|x| x * unit_of(n).0))),
+        );
         Plot::new("payload_plot")
-            .height(170.0)
-            .legend(Legend::default().text_style(egui::TextStyle::Small).background_alpha(0.6))
+            .height((ui.available_height() - 8.0).clamp(150.0, 260.0))
+            .include_y(top.unwrap_or(0.0))
+            .legend(
+                Legend::default()
+                    .text_style(egui::TextStyle::Small)
+                    .background_alpha(0.6)
+                    .position(egui_plot::Corner::LeftTop),
+            )
             .x_axis_label("payload (kg)")
             .y_axis_label("adjustment")
             .allow_scroll(false)

@@ -107,6 +107,15 @@ impl RelationsWindow<'_> {
                     );
                 }
                 ui.separator();
+                // A denominator that several relations share, or a long one, is named once
+                // (D1 = …) and each relation written over its name.
+                let named = common_denominators(&r.relations);
+                for (name, den) in &named {
+                    ui.add(egui::Label::new(egui::RichText::new(format!("{name} = {den}")).monospace()).wrap());
+                }
+                if !named.is_empty() {
+                    ui.separator();
+                }
                 for (i, rel) in r.relations.iter().enumerate() {
                     let value = match self.view.values.get(i) {
                         Some(Ok(v)) => *v,
@@ -132,12 +141,23 @@ impl RelationsWindow<'_> {
                         if symbol.clicked() {
                             self.actions.push(Action::PickRelation(if picked { None } else { Some(i) }));
                         }
-                        let body = rel.text.split_once('=').map_or(rel.text.as_str(), |(_, r)| r.trim());
-                        ui.label(egui::RichText::new(format!("= {body}")).monospace()).on_hover_text(format!(
-                            "{} = {shown} at the current design; depends on {}",
-                            rel.unknown,
-                            rel.depends_on.join(", ")
-                        ));
+                        let body = match named.iter().find(|(_, d)| *d == rel.denominator_text) {
+                            Some((name, _)) => format!("({}) / {name}", rel.numerator_text),
+                            None => rel.text.split_once('=').map_or(rel.text.clone(), |(_, r)| r.trim().to_string()),
+                        };
+                        ui.add(egui::Label::new(egui::RichText::new(format!("= {body}")).monospace()).wrap())
+                            .on_hover_text(format!(
+                                "{} = {shown} at the current design; depends on {}",
+                                rel.unknown,
+                                rel.depends_on.join(", ")
+                            ));
+                        if ui
+                            .small_button("copy")
+                            .on_hover_text(format!("Copy {} = … in SymPy's form (the whole expression)", rel.unknown))
+                            .clicked()
+                        {
+                            ui.ctx().copy_text(format!("{} = {}", rel.unknown, rel.expr));
+                        }
                     });
                     if picked {
                         let now = self.view.current.get(i).copied().unwrap_or(f64::NAN);
@@ -183,4 +203,21 @@ impl RelationsWindow<'_> {
             }
         }
     }
+}
+
+/// The denominators worth naming: those two or more relations share, and any longer than a
+/// line (60 characters); named D1, D2, … in the order they first appear.
+pub fn common_denominators(relations: &[poise_core::linkage::relations::Relation]) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = Vec::new();
+    for r in relations {
+        let d = &r.denominator_text;
+        if d == "1" || out.iter().any(|(_, x)| x == d) {
+            continue;
+        }
+        let shared = relations.iter().filter(|x| &x.denominator_text == d).count() >= 2;
+        if shared || d.chars().count() > 60 {
+            out.push((format!("D{}", out.len() + 1), d.clone()));
+        }
+    }
+    out
 }

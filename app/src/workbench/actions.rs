@@ -80,6 +80,8 @@ impl Workbench {
                 } else if !self.view.anim_base_deg.is_empty() {
                     self.view.joint_deg = std::mem::take(&mut self.view.anim_base_deg);
                 }
+                // The view fits the sweep's reach while animating, and the linkage after.
+                self.view.canvas.fit_pending = true;
             }
             Command::ToggleTheme => self.prefs.dark_mode = !self.prefs.dark_mode,
             Command::ShowHelp => self.view.show_help = !self.view.show_help,

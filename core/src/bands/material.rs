@@ -58,7 +58,30 @@ pub struct Material {
     pub result: Option<BandCharacterisation>,
 }
 
+/// How many bands of a material in parallel give a stiffness.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BandCount {
+    /// k / k_band before rounding.
+    pub exact: f64,
+    /// The nearest whole count, at least one.
+    pub bands: u32,
+    /// One band's zero-free-length stiffness (N/m).
+    pub band_k_n_per_m: f64,
+}
+
 impl Material {
+    /// The band count nearest the stiffness `k_n_per_m` (`None` before the material is fitted
+    /// or for a stiffness that is not positive and finite).
+    pub fn bands_for(&self, k_n_per_m: f64) -> Option<BandCount> {
+        let z = self.result.as_ref()?.zfls.as_ref()?;
+        let exact = k_n_per_m / z.zfls_k;
+        (exact.is_finite() && exact > 0.0 && z.zfls_k > 0.0).then(|| BandCount {
+            exact,
+            bands: exact.round().clamp(1.0, u32::MAX as f64) as u32,
+            band_k_n_per_m: z.zfls_k,
+        })
+    }
+
     /// A material fitted from a tensile-test export as the tester wrote it (columns recognised
     /// by unit and name).
     pub fn from_export(

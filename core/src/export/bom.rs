@@ -125,13 +125,14 @@ pub fn bom_with(project: &Project, reports: &[SubdivisionReport]) -> Result<Bom>
         let check = checks.iter().find(|c| c.spring == j);
         let m = sb.and_then(|sb| material(&sb.material));
         let l0 = m.map(|m| m.geometry.length0_m);
-        let zk = m.and_then(|m| m.result.as_ref()).and_then(|r| r.zfls.as_ref()).map(|z| z.zfls_k);
+        let count = m.and_then(|m| m.bands_for(k));
+        let zk = count.map(|c| c.band_k_n_per_m);
         springs.push(BomSpring {
             spring: j,
             leaf: 1,
             material: sb.map(|s| s.material.clone()),
             bands: sb.map(|s| s.bands),
-            bands_exact: zk.map(|z| k / z),
+            bands_exact: count.map(|c| c.exact),
             bands_k_n_per_m: sb.zip(zk).map(|(s, z)| f64::from(s.bands) * z),
             k_n_per_m: k,
             unloaded_length_m: l0,

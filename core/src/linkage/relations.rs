@@ -30,6 +30,12 @@ pub struct Relation {
     pub depends_on: Vec<String>,
     /// As an engineer writes it (`·`, superscripts).
     pub text: String,
+    /// Its numerator and denominator as an engineer writes them (the denominator `1` when there
+    /// is none), so a denominator several relations share can be named once.
+    #[serde(skip)]
+    pub numerator_text: String,
+    #[serde(skip)]
+    pub denominator_text: String,
     #[serde(skip)]
     pub value: RatFunc,
     /// The names of the variables `value` is indexed by (the design's, when it was eliminated).
@@ -404,6 +410,8 @@ fn eliminate(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)], at
                 denominator: den,
                 depends_on: r.vars().into_iter().map(|i| names[i].clone()).collect(),
                 text,
+                numerator_text: r.num.to_text(&names),
+                denominator_text: r.den.to_text(&names),
                 value: r,
                 variables: names.clone(),
             }
