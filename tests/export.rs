@@ -380,7 +380,7 @@ fn the_report_draws_a_band_material_and_leaves_out_what_was_not_computed() {
     )
     .unwrap();
     for s in export::report::SECTIONS {
-        let want = !matches!(s, "Rig comparison" | "Tolerance analysis" | "Identification");
+        let want = !matches!(s, "Rig comparison" | "Tolerance analysis" | "Payload range" | "Identification");
         assert_eq!(html.contains(&format!("<h2>{s}</h2>")), want, "{s}");
     }
     for t in ["<h3>vhb4910</h3>", "Force against stretch", "Fit residuals", "Zero-free-length view"] {
@@ -429,8 +429,17 @@ fn the_cut_list_csv_has_one_precision_per_unit() {
     assert!(header.contains(&"mount_length_mm") && header.contains(&"p_x_mm"), "{header:?}");
     for line in csv.lines().skip(1) {
         for (name, cell) in header.iter().zip(line.split(',')) {
-            assert!(!cell.contains('e') || !cell.chars().any(|c| c.is_ascii_digit()) || name.ends_with("body") || *name == "material", "{name} = {cell}");
-            assert!(!cell.starts_with("-0.00") || cell.chars().skip(1).any(|c| c.is_ascii_digit() && c != '0'), "{name} = {cell}");
+            assert!(
+                !cell.contains('e')
+                    || !cell.chars().any(|c| c.is_ascii_digit())
+                    || name.ends_with("body")
+                    || *name == "material",
+                "{name} = {cell}"
+            );
+            assert!(
+                !cell.starts_with("-0.00") || cell.chars().skip(1).any(|c| c.is_ascii_digit() && c != '0'),
+                "{name} = {cell}"
+            );
             if name.ends_with("_mm") && !cell.is_empty() {
                 let decimals = cell.split_once('.').map_or(0, |(_, d)| d.len());
                 assert_eq!(decimals, 2, "{name} = {cell}");

@@ -166,6 +166,8 @@ fn the_report_renders_in_a_real_browser() {
         "d,k",
         "--tolerances",
         "k1=5%,ax1=0.001",
+        "--payload",
+        "0:1.5:0.5",
         "--out",
         html.to_str().unwrap(),
         "--json",

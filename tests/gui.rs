@@ -808,7 +808,10 @@ fn the_arm_form_follows_an_edit_of_the_linkage() {
     // The form shows the status bar's numbers: the linkage's residual torque per joint.
     let j1 = summary.energy.joint_torques[0];
     assert!(j1 > 1e-3 && (summary.energy.max_joint_torque - j1.max(summary.energy.joint_torques[1])).abs() < 1e-12);
-    h.get_by_label_contains(&format!("shoulder J1: residual torque up to {}", poise_core::units::Unit::Torque.residual(j1)));
+    h.get_by_label_contains(&format!(
+        "shoulder J1: residual torque up to {}",
+        poise_core::units::Unit::Torque.residual(j1)
+    ));
     assert!(h.query_by_label_contains("upper arm: ").is_none(), "no stale zero");
     // Undo: both agree on balance again.
     h.state_mut().run(poise_app::commands::Command::Undo);
@@ -830,7 +833,10 @@ fn help_and_about_stay_below_the_menu_bar() {
     let top = h.query_all_by_label("Keyboard shortcuts").map(|n| n.rect().top()).fold(f32::INFINITY, f32::min);
     assert!(top >= menu.bottom(), "help window at {top} over the menu bar {menu:?}");
     // Nothing of the help window below the window's bottom: it scrolls instead.
-    let help = h.ctx.memory(|m| m.area_rect(egui::Id::unique(poise_app::panels::dialogs::HELP_WINDOW))).expect("the help window");
+    let help = h
+        .ctx
+        .memory(|m| m.area_rect(egui::Id::unique(poise_app::panels::dialogs::HELP_WINDOW)))
+        .expect("the help window");
     assert!(help.bottom() <= 700.0, "the help window reaches {} px in a 700 px window", help.bottom());
 }
 
@@ -1597,4 +1603,47 @@ fn a_spring_that_cuts_the_limb_is_magenta_with_its_reason() {
     assert!(why[0].contains("arm") && why[0].contains(" mm"), "{why:?}");
     h.get_by_label(&why[0]);
     assert!(h.query_by_label_contains("red: in an unmet").is_none());
+}
+
+/// The report has every result the session computed (tolerance, payload, identification), those
+/// from before the last edit marked stale, and it draws the reference pose, not the one shown.
+#[test]
+fn the_report_has_every_session_result_marked_stale_after_an_edit() {
+    use poise_app::panels::files::FilePurpose;
+    use poise_app::workbench::Action;
+    let dir = std::env::temp_dir().join(format!("poise-gui-report-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut wb = with_sample_readings(arm_workbench());
+    wb.apply(Action::IdentifyRun);
+    wb.identify_wait();
+    wb.tolerance.samples = 100;
+    wb.tolerance.rows = vec![poise_app::panels::tolerance::TolRow { param: Param::K(1), value: 0.05, relative: true }];
+    wb.apply(Action::ToleranceRun);
+    wb.apply(Action::PayloadRun);
+    wb.robust_wait();
+    assert!(matches!(wb.tolerance.result, Some(Ok(_))), "{:?}", wb.tolerance.result.as_ref().map(|r| r.as_ref().err()));
+    assert!(matches!(wb.payload.result, Some(Ok(_))), "{:?}", wb.payload.result.as_ref().map(|r| r.as_ref().err()));
+    // Pose the arm away from the reference pose, then change the design (the identified
+    // prototype, re-balanced: still balanced, but not the design the results were for).
+    wb.apply(Action::SetJoint(0, 15.6));
+    let before = wb.doc.revision();
+    wb.apply(Action::IdentifyApply);
+    assert_ne!(wb.doc.revision(), before, "{}", wb.message.text);
+    assert!(wb.live.balanced());
+    wb.file_chosen(FilePurpose::ExportReport, dir.join("r.html"));
+    wb.export_wait();
+    assert!(!wb.message.is_error, "{}", wb.message.text);
+    let html = std::fs::read_to_string(dir.join("r.html")).unwrap();
+    for s in ["Tolerance analysis", "Payload range", "Identification", "Rig comparison"] {
+        assert!(html.contains(&format!("<h2>{s}</h2>")), "the report lacks {s}");
+    }
+    assert_eq!(
+        html.matches("Computed for an earlier version of this design").count(),
+        3,
+        "tolerance, payload, identification are stale"
+    );
+    let reference = wb.doc.project().workspace.clone().unwrap_or_default().reference_pose_rad;
+    let deg: Vec<String> = reference.iter().map(|a| format!("{:.1}", a.to_degrees())).collect();
+    let at = format!("The design at joint angles {} deg", deg.join(", "));
+    assert!(html.contains(&at), "the report is not drawn at the reference pose: {at}");
 }

@@ -248,6 +248,10 @@ pub struct ReportArgs {
     /// Tolerances to analyse, as `tolerance --tol` (e.g. `ax1=0.001,k1=5%`).
     #[arg(long)]
     tolerances: Option<String>,
+    /// The payload range to report, as `payload --mass` (`FROM:TO:STEP`, kg), at the hand,
+    /// re-balanced by `payload`'s default adjustment.
+    #[arg(long)]
+    payload: Option<String>,
     /// Joint angles φ1,φ2,… in degrees for the drawing (default: the reference pose).
     #[arg(long, value_parser = parse_pose, allow_negative_numbers = true)]
     pose: Option<Pose>,
@@ -316,6 +320,23 @@ impl ReportArgs {
             let t = poise_core::robust::tolerance::parse_tolerances(&sc.design, tols).context("--tolerances")?;
             tolerance = poise_core::robust::tolerance::tolerance(&sc, &t, &Default::default())?;
             inputs.tolerance = Some(&tolerance);
+        }
+        let payload;
+        if let Some(mass) = &self.payload {
+            use poise_core::robust::{payload as pl, tolerance as tl};
+            let masses = pl::parse_masses(mass).context("--payload")?;
+            let arm = project.arm.as_ref().map(|a| a.design()).transpose().context("the project's arm")?;
+            let adjust = super::robust::adjust_of(&b, arm.as_ref(), None)?;
+            payload = pl::payload(
+                &b,
+                arm.as_ref(),
+                tl::hand(b.design()),
+                &masses,
+                &adjust,
+                &Default::default(),
+                &Default::default(),
+            )?;
+            inputs.payload = Some(&payload);
         }
         let html = export::report::report(&b, &inputs)?;
         write(&self.out, &html)?;

@@ -336,6 +336,37 @@ impl Report for PayloadOutput {
     }
 }
 
+/// What re-balances each payload: the named arm parameters (`d`, `b`, `c`) or linkage
+/// parameters; by default `d,b` for an arm support, else the project's unknowns.
+pub fn adjust_of(
+    b: &poise_core::Balanced,
+    arm: Option<&poise_core::arm::design::ArmDesign>,
+    names: Option<&[String]>,
+) -> Result<payload::Adjust> {
+    use poise_core::arm::design::ArmParam;
+    let arm_names = |names: &[String]| -> Option<Vec<ArmParam>> {
+        names
+            .iter()
+            .map(|n| match n.trim() {
+                "d" => Some(ArmParam::D),
+                "b" => Some(ArmParam::B),
+                "c" => Some(ArmParam::C),
+                _ => None,
+            })
+            .collect()
+    };
+    Ok(match (names, arm) {
+        (None, Some(_)) => payload::Adjust::Arm(vec![ArmParam::D, ArmParam::B]),
+        (None, None) => payload::Adjust::Params(b.project().unknowns()?),
+        (Some(names), _) => match arm_names(names) {
+            Some(ps) => payload::Adjust::Arm(ps),
+            None => payload::Adjust::Params(
+                names.iter().map(|n| b.design().linkage().parse_param(n).context("--adjust")).collect::<Result<_>>()?,
+            ),
+        },
+    })
+}
+
 impl PayloadArgs {
     pub fn run(&self) -> Result<i32> {
         let (b, source) = self.model.load_balanced()?;
@@ -348,28 +379,7 @@ impl PayloadArgs {
             Some(t) => tolerance::parse_point(&design, t).context("--at")?,
             None => tolerance::hand(&design),
         };
-        use poise_core::arm::design::ArmParam;
-        let arm_names = |names: &[String]| -> Option<Vec<ArmParam>> {
-            names
-                .iter()
-                .map(|n| match n.trim() {
-                    "d" => Some(ArmParam::D),
-                    "b" => Some(ArmParam::B),
-                    "c" => Some(ArmParam::C),
-                    _ => None,
-                })
-                .collect()
-        };
-        let adjust = match (&self.adjust, &arm) {
-            (None, Some(_)) => payload::Adjust::Arm(vec![ArmParam::D, ArmParam::B]),
-            (None, None) => payload::Adjust::Params(project.unknowns()?),
-            (Some(names), _) => match arm_names(names) {
-                Some(ps) => payload::Adjust::Arm(ps),
-                None => payload::Adjust::Params(
-                    names.iter().map(|n| design.linkage().parse_param(n).context("--adjust")).collect::<Result<_>>()?,
-                ),
-            },
-        };
+        let adjust = adjust_of(&b, arm.as_ref(), self.adjust.as_deref())?;
         let travel = payload::parse_travel(self.travel.as_deref().unwrap_or("")).context("--travel")?;
         let report = payload::payload(&b, arm.as_ref(), at, &masses, &adjust, &travel, &Default::default())?;
         let covered = report.covered_kg.is_some();

@@ -471,7 +471,10 @@ impl BandsPanel<'_> {
                     );
                     if c.bands <= 100
                         && c.bands != n
-                        && ui.small_button(format!("use {}", c.bands)).on_hover_text("The nearest whole count").clicked()
+                        && ui
+                            .small_button(format!("use {}", c.bands))
+                            .on_hover_text("The nearest whole count")
+                            .clicked()
                     {
                         n = c.bands;
                     }

@@ -642,7 +642,13 @@ impl EditorPanel<'_> {
                     continue;
                 }
                 let t = ((foot[0] - p0[0]) * ab[0] + (foot[1] - p0[1]) * ab[1]) / len2;
-                let from = if t < 0.0 { Some(p0) } else if t > 1.0 { Some(p1) } else { None };
+                let from = if t < 0.0 {
+                    Some(p0)
+                } else if t > 1.0 {
+                    Some(p1)
+                } else {
+                    None
+                };
                 if let Some(from) = from {
                     painter.line_segment([s(from), s(foot)], Stroke::new(2.0, ink.gamma_multiply(0.6)));
                 }
@@ -838,9 +844,8 @@ fn reach_m(d: &poise_core::Design) -> f64 {
     let lengths: f64 = (2..=l.links()).map(|u| d.get(Param::L(u)).abs()).sum();
     let norm = |x: f64, y: f64| (x * x + y * y).sqrt();
     let coms = (2..=l.links()).map(|u| norm(d.get(Param::Sx(u)), d.get(Param::Sy(u))));
-    let ends = (1..=l.springs().len()).flat_map(|j| {
-        [norm(d.get(Param::Ax(j)), d.get(Param::Ay(j))), norm(d.get(Param::Bx(j)), d.get(Param::By(j)))]
-    });
+    let ends = (1..=l.springs().len())
+        .flat_map(|j| [norm(d.get(Param::Ax(j)), d.get(Param::Ay(j))), norm(d.get(Param::Bx(j)), d.get(Param::By(j)))]);
     let extra = coms.chain(ends).fold(0.0f64, f64::max);
     (lengths + extra).max(0.05)
 }

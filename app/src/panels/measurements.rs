@@ -158,10 +158,13 @@ impl MeasurementsPanel<'_> {
         // The preview and the column mapping fold away once the table is read, so that the
         // statistics and the Identify section stay above the fold on a small screen.
         let mut changed = false;
-        egui::CollapsingHeader::new(format!("Columns: {} convention", match self.view.convention {
-            Convention::PaperStates => "paper's states",
-            Convention::RawTable => "rig's raw table",
-        }))
+        egui::CollapsingHeader::new(format!(
+            "Columns: {} convention",
+            match self.view.convention {
+                Convention::PaperStates => "paper's states",
+                Convention::RawTable => "rig's raw table",
+            }
+        ))
         .id_salt("rig_columns")
         .default_open(self.view.sets.is_empty())
         .show(ui, |ui| changed = self.columns(ui, &t));

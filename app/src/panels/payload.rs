@@ -156,28 +156,28 @@ impl PayloadPanel<'_> {
         // screen (its axis titles included).
         let table_h = (ui.available_height() - 190.0).max(90.0);
         egui::ScrollArea::vertical().id_salt("payload_table_scroll").max_height(table_h).show(ui, |ui| {
-        egui::Grid::new("payload_table").num_columns(r.adjust.len() + 2).striped(true).show(ui, |ui| {
-            ui.label(egui::RichText::new("payload").strong());
-            for n in &r.adjust {
-                ui.label(egui::RichText::new(format!("{n} ({})", unit_of(n).1)).strong());
-            }
-            ui.label("");
-            ui.end_row();
-            for p in &r.points {
-                ui.label(format!("{:.2} kg", p.mass_kg));
+            egui::Grid::new("payload_table").num_columns(r.adjust.len() + 2).striped(true).show(ui, |ui| {
+                ui.label(egui::RichText::new("payload").strong());
                 for n in &r.adjust {
-                    let (f, _) = unit_of(n);
-                    ui.label(p.adjustment.get(n).map_or("—".to_string(), |x| format!("{:.1}", x * f)));
+                    ui.label(egui::RichText::new(format!("{n} ({})", unit_of(n).1)).strong());
                 }
-                let (text, color) = match (p.balanced, p.within_travel) {
-                    (true, true) => ("balanced".to_string(), GOOD),
-                    (true, false) => ("beyond travel".to_string(), BAD),
-                    _ => (p.note.clone().unwrap_or_else(|| "not balanced".into()), BAD),
-                };
-                ui.colored_label(color, text);
+                ui.label("");
                 ui.end_row();
-            }
-        });
+                for p in &r.points {
+                    ui.label(format!("{:.2} kg", p.mass_kg));
+                    for n in &r.adjust {
+                        let (f, _) = unit_of(n);
+                        ui.label(p.adjustment.get(n).map_or("—".to_string(), |x| format!("{:.1}", x * f)));
+                    }
+                    let (text, color) = match (p.balanced, p.within_travel) {
+                        (true, true) => ("balanced".to_string(), GOOD),
+                        (true, false) => ("beyond travel".to_string(), BAD),
+                        _ => (p.note.clone().unwrap_or_else(|| "not balanced".into()), BAD),
+                    };
+                    ui.colored_label(color, text);
+                    ui.end_row();
+                }
+            });
         });
         // The legend in the upper left, which the rising curves leave free, with headroom above
         // the highest point so it never covers a curve's end.

@@ -26,14 +26,21 @@ impl ExportKind {
     }
 }
 
+/// The session's results for the report, each with whether it is stale (computed for an
+/// earlier revision of the design).
+struct Session {
+    rig: Option<(String, Vec<poise_core::arm::rig::SetComparison>)>,
+    identified: Option<(poise_core::arm::identify::Identified, bool)>,
+    tolerance: Option<(poise_core::robust::tolerance::ToleranceReport, bool)>,
+    payload: Option<(poise_core::robust::payload::PayloadReport, bool)>,
+}
+
 /// Builds what `kind` writes (text) from the project and the session's results.
 fn build(
     kind: ExportKind,
     project: &poise_core::Project,
     joint_angles: &[f64],
-    rig: Option<(String, Vec<poise_core::arm::rig::SetComparison>)>,
-    identified: Option<poise_core::arm::identify::Identified>,
-    tolerance: Option<poise_core::robust::tolerance::ToleranceReport>,
+    session: Session,
 ) -> poise_core::Result<String> {
     use poise_core::export;
     let date = export::today();
@@ -45,12 +52,21 @@ fn build(
         ExportKind::Dxf => export::dxf::to_dxf(&export::sheet(project, Some(joint_angles), &date)?),
         ExportKind::CutList => Ok(export::bom::to_csv(&export::bom::bom(project)?)),
         ExportKind::Report => {
+            // The report draws the reference pose (the pose shown is the drawing's).
+            let Session { rig, identified, tolerance, payload } = &session;
             let inputs = export::report::ReportInputs {
                 date,
-                pose_rad: Some(joint_angles.to_vec()),
+                pose_rad: None,
                 rig: rig.as_ref().map(|(n, s)| (n.as_str(), s.as_slice())),
-                identified: identified.as_ref(),
-                tolerance: tolerance.as_ref(),
+                identified: identified.as_ref().map(|x| &x.0),
+                tolerance: tolerance.as_ref().map(|x| &x.0),
+                payload: payload.as_ref().map(|x| &x.0),
+                stale: export::report::Stale {
+                    rig: false,
+                    identified: identified.as_ref().is_some_and(|x| x.1),
+                    tolerance: tolerance.as_ref().is_some_and(|x| x.1),
+                    payload: payload.as_ref().is_some_and(|x| x.1),
+                },
             };
             export::report::report(project, &inputs)
         }
@@ -65,20 +81,33 @@ impl Workbench {
             return;
         }
         let project = self.doc.to_project();
-        let joint_angles = poise_core::linkage::pose::joint_angles(&self.live.pose_rad);
-        let current = |rev: u64| rev == self.doc.revision();
+        // The drawing is of the pose shown (while animating, the pose the sweep started from).
+        let shown_deg = if self.view.animate && !self.view.anim_base_deg.is_empty() {
+            self.view.anim_base_deg.clone()
+        } else {
+            self.view.joint_deg.clone()
+        };
+        let joint_angles: Vec<f64> = shown_deg.iter().map(|a| a.to_radians()).collect();
+        // Every result the session computed for this document goes in the report, marked
+        // stale where the design changed since (they are dropped on New and Open).
+        let stale = |rev: u64| rev != self.doc.revision();
         let rig = (!self.measure.sets.is_empty()).then(|| (self.measure.path.clone(), self.measure.sets.clone()));
         let identified = match &self.identify.result {
-            Some(Ok(r)) if current(self.identify.result_revision) => Some(r.clone()),
+            Some(Ok(r)) => Some((r.clone(), stale(self.identify.result_revision))),
             _ => None,
         };
         let tolerance = match &self.tolerance.result {
-            Some(Ok(r)) if current(self.tolerance.result_revision) => Some(r.clone()),
+            Some(Ok(r)) => Some((r.clone(), stale(self.tolerance.result_revision))),
             _ => None,
         };
+        let payload = match &self.payload.result {
+            Some(Ok(r)) => Some((r.clone(), stale(self.payload.result_revision))),
+            _ => None,
+        };
+        let session = Session { rig, identified, tolerance, payload };
         self.info(format!("Exporting {} to {}…", kind.what(), path.display()));
         self.export_job = Some(Job::spawn(format!("exporting {}", kind.what()), self.doc.revision(), 0, move |_| {
-            let text = build(kind, &project, &joint_angles, rig, identified, tolerance).map_err(|e| e.to_string())?;
+            let text = build(kind, &project, &joint_angles, session).map_err(|e| e.to_string())?;
             poise_core::io::project::atomic_write(&path, text.as_bytes()).map_err(|e| e.to_string())?;
             Ok(format!("Wrote {} to {}", kind.what(), path.display()))
         }));

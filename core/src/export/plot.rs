@@ -37,6 +37,10 @@ pub struct Plot {
     pub series: Vec<Series>,
     /// A shaded band of x (e.g. a range), drawn behind the series.
     pub x_band: Option<[f64; 2]>,
+    /// A shaded band of y (e.g. a tolerance), drawn behind the series.
+    pub y_band: Option<[f64; 2]>,
+    /// The y axis's range, where the data's own would mislead (round-off drawn full height).
+    pub y_range: Option<[f64; 2]>,
 }
 
 /// The colours the report's plots use.
@@ -98,7 +102,15 @@ fn label(v: f64, step: f64) -> String {
 
 impl Plot {
     pub fn new(title: &str, x_label: &str, y_label: &str) -> Plot {
-        Plot { title: title.into(), x_label: x_label.into(), y_label: y_label.into(), series: Vec::new(), x_band: None }
+        Plot {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            series: Vec::new(),
+            x_band: None,
+            y_band: None,
+            y_range: None,
+        }
     }
 
     pub fn with(mut self, s: Series) -> Plot {
@@ -110,8 +122,42 @@ impl Plot {
     pub fn to_svg(&self) -> String {
         let pts = || self.series.iter().flat_map(|s| s.points.iter());
         let xr = range(pts().map(|p| p[0]).chain(self.x_band.into_iter().flatten()));
-        let yr = range(pts().map(|p| p[1]));
+        let mut yr =
+            self.y_range.unwrap_or_else(|| range(pts().map(|p| p[1]).chain(self.y_band.into_iter().flatten())));
         let (pw, ph) = (W - LEFT - RIGHT, H - TOP - BOTTOM);
+        // The legend goes in the corner where it covers the fewest data points; where every
+        // corner covers some, the y axis grows above the data to make room for it on top.
+        let legend = (!self.series.is_empty()).then(|| (146.0, 15.0 * self.series.len() as f64 + 4.0));
+        let mut corner = (true, true); // (top, right)
+        if let Some((lw, lh)) = legend {
+            let covered = |yr: [f64; 2], top: bool, right: bool| -> usize {
+                let x0 = if right { LEFT + pw - 154.0 } else { LEFT + 8.0 };
+                let y0 = if top { TOP + 3.0 } else { TOP + ph - 3.0 - lh };
+                pts()
+                    .filter(|p| p[0].is_finite() && p[1].is_finite())
+                    .filter(|p| {
+                        let (x, y) = (
+                            LEFT + (p[0] - xr[0]) / (xr[1] - xr[0]) * pw,
+                            TOP + ph - (p[1] - yr[0]) / (yr[1] - yr[0]) * ph,
+                        );
+                        x >= x0 - 4.0 && x <= x0 + lw + 4.0 && y >= y0 - 4.0 && y <= y0 + lh + 4.0
+                    })
+                    .count()
+            };
+            let best = [(true, true), (true, false), (false, true), (false, false)]
+                .into_iter()
+                .map(|(t, r)| (covered(yr, t, r), (t, r)))
+                .min_by_key(|(c, _)| *c);
+            match best {
+                Some((0, c)) => corner = c,
+                _ if self.y_range.is_none() => {
+                    let grow = (yr[1] - yr[0]) * (lh + 10.0) / (ph - lh - 10.0).max(1.0);
+                    yr[1] += grow;
+                }
+                Some((_, c)) => corner = c,
+                None => {}
+            }
+        }
         let sx = |x: f64| LEFT + (x - xr[0]) / (xr[1] - xr[0]) * pw;
         let sy = |y: f64| TOP + ph - (y - yr[0]) / (yr[1] - yr[0]) * ph;
         let mut s = String::new();
@@ -128,6 +174,15 @@ impl Plot {
                 r##"<rect x="{}" y="{TOP}" width="{}" height="{ph}" fill="#2ca02c" fill-opacity="0.12"/>"##,
                 n(sx(a.max(xr[0]))),
                 n((sx(b.min(xr[1])) - sx(a.max(xr[0]))).max(0.0))
+            );
+        }
+        if let Some([a, b]) = self.y_band {
+            let (ya, yb) = (sy(b.min(yr[1])), sy(a.max(yr[0])));
+            let _ = write!(
+                s,
+                r##"<rect x="{LEFT}" y="{}" width="{pw}" height="{}" fill="#2ca02c" fill-opacity="0.12"/>"##,
+                n(ya),
+                n((yb - ya).max(0.0))
             );
         }
         let xt = ticks(xr[0], xr[1]);
@@ -201,19 +256,23 @@ impl Plot {
                 }
             }
         }
-        // Legend, top right inside the frame, on a white ground.
-        if !self.series.is_empty() {
+        // Legend, inside the frame in the corner chosen above, on a white ground.
+        let (lx, ly) = match legend {
+            Some((_, lh)) => (
+                if corner.1 { LEFT + pw - 154.0 } else { LEFT + 8.0 },
+                if corner.0 { TOP + 3.0 } else { TOP + ph - 3.0 - lh },
+            ),
+            None => (0.0, 0.0),
+        };
+        if let Some((lw, lh)) = legend {
             let _ = write!(
                 s,
-                r##"<rect x="{}" y="{}" width="146" height="{}" fill="white" fill-opacity="0.85" stroke="#ccc"/>"##,
-                LEFT + pw - 154.0,
-                TOP + 3.0,
-                15.0 * self.series.len() as f64 + 4.0
+                r##"<rect x="{lx}" y="{ly}" width="{lw}" height="{lh}" fill="white" fill-opacity="0.85" stroke="#ccc"/>"##,
             );
         }
         for (i, se) in self.series.iter().enumerate() {
-            let y = TOP + 14.0 + 15.0 * i as f64;
-            let x = LEFT + pw - 150.0;
+            let y = ly + 11.0 + 15.0 * i as f64;
+            let x = lx + 4.0;
             match se.style {
                 Style::Points => {
                     let _ = write!(s, r#"<circle cx="{}" cy="{}" r="3" fill="{}"/>"#, x + 9.0, y - 4.0, se.colour);

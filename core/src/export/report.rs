@@ -16,7 +16,9 @@ use crate::bands::plots::BandPlots;
 use crate::error::Result;
 use crate::linkage::analysis::{balance_summary, energy_sweep};
 use crate::linkage::stiffness::DesignEquations;
+use crate::robust::payload::PayloadReport;
 use crate::robust::tolerance::ToleranceReport;
+use crate::units::Unit;
 
 /// What a report shows beyond the project: results computed for it (each optional).
 #[derive(Debug, Clone, Default)]
@@ -29,10 +31,23 @@ pub struct ReportInputs<'a> {
     pub rig: Option<(&'a str, &'a [SetComparison])>,
     pub identified: Option<&'a Identified>,
     pub tolerance: Option<&'a ToleranceReport>,
+    pub payload: Option<&'a PayloadReport>,
+    /// Which of the session's results were computed for an earlier version of the design (it
+    /// changed since): they are reported, marked so.
+    pub stale: Stale,
+}
+
+/// Results computed before the design's last change.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Stale {
+    pub rig: bool,
+    pub identified: bool,
+    pub tolerance: bool,
+    pub payload: bool,
 }
 
 /// The section headings, in order (the ones without data are left out).
-pub const SECTIONS: [&str; 10] = [
+pub const SECTIONS: [&str; 11] = [
     "Design summary",
     "Design equations",
     "Verification",
@@ -41,9 +56,19 @@ pub const SECTIONS: [&str; 10] = [
     "Subdivisions",
     "Rig comparison",
     "Tolerance analysis",
+    "Payload range",
     "Identification",
     "Cut list",
 ];
+
+/// The note a section of a stale result opens with.
+fn stale_note(stale: bool) -> &'static str {
+    if stale {
+        "<p class=\"bad\">Computed for an earlier version of this design (it changed since): these numbers are not the current design's; compute them again.</p>"
+    } else {
+        ""
+    }
+}
 
 const CSS: &str = r#"
 body { font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; font-size: 10.5pt; color: #222; margin: 2em auto; max-width: 190mm; line-height: 1.35; }
@@ -190,8 +215,10 @@ pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
     body.push_str("<table>");
     body.push_str(&head(&["parameter", "value", "unit", ""]));
     for (p, v) in design.named_values() {
+        // In the workbench's units: lengths in millimetres.
         let u = if unknowns.contains(&p) { "unknown (solved)" } else { "" };
-        body.push_str(&row(&[format!("<code>{p}</code>"), num(v), p.dimension().unit().to_string(), u.into()]));
+        let unit = Unit::of_param(p);
+        body.push_str(&row(&[format!("<code>{p}</code>"), unit.number(v), unit.symbol().to_string(), u.into()]));
     }
     body.push_str("</table>");
     section(&mut out, "summary", SECTIONS[0], &body);
@@ -239,13 +266,28 @@ pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
             .with(Series::new("spring", deg(&s.spring_j), Style::Line, ORANGE))
             .with(Series::new("gravity", deg(&s.gravity_j), Style::Line, BLUE))
             .with(Series::new("total", deg(&s.total_j), Style::Line, GREEN));
-        let torque = Plot::new(&format!("Residual torque at J{j}"), &format!("J{j} angle (deg)"), "torque (N·m)")
+        let mut torque = Plot::new(&format!("Residual torque at J{j}"), &format!("J{j} angle (deg)"), "torque (N·m)")
             .with(Series::new("residual torque", deg(&s.torque_nm), Style::Line, RED));
+        // Round-off is not a curve: within the balance tolerance it is drawn flat, inside the
+        // tolerance band, and said so.
+        let largest = s.torque_nm.iter().fold(0.0f64, |m, t| m.max(t.abs()));
+        let tol = (1e-9 * summary.energy.energy_scale).max(1e-12);
+        let caption = if largest <= tol {
+            torque.y_range = Some([-2.0 * tol, 2.0 * tol]);
+            torque.y_band = Some([-tol, tol]);
+            format!(
+                "The residual torque at J{j}: zero to round-off (largest {}; shaded: the balance tolerance ±{}).",
+                Unit::Torque.residual(largest),
+                crate::limits::show_rounded(tol, 2)
+            )
+        } else {
+            format!("The residual torque at J{j} (zero when balanced; largest {}).", Unit::Torque.show(largest))
+        };
         body.push_str(&figure(
             &energy.to_svg(),
             &format!("Spring, gravity and total energy along a full turn of J{j}."),
         ));
-        body.push_str(&figure(&torque.to_svg(), &format!("The residual torque at J{j} (zero when balanced).")));
+        body.push_str(&figure(&torque.to_svg(), &caption));
     }
     section(&mut out, "plots", SECTIONS[3], &body);
 
@@ -351,7 +393,9 @@ pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
 
     // Rig comparison.
     if let Some((file, sets)) = inputs.rig {
-        let mut body = format!(
+        let mut body = stale_note(inputs.stale.rig).to_string();
+        let _ = write!(
+            body,
             "<p>Readings from <code>{}</code>, against the ideal lines (and the predicted ones where springs are banded).</p><table>",
             esc(file)
         );
@@ -421,7 +465,9 @@ pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
 
     // Tolerance analysis.
     if let Some(t) = inputs.tolerance {
-        let mut body = format!(
+        let mut body = stale_note(inputs.stale.tolerance).to_string();
+        let _ = write!(
+            body,
             "<p>{} samples ({:?}) over {} poses. Vertical force error at the point ({}, {}) m on link {}: median {} N, 95 % {} N, largest {} N (nominal {} N); worst case over {} corners {} N.</p><table>",
             t.samples,
             t.distribution,
@@ -449,9 +495,59 @@ pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
         section(&mut out, "tolerance", SECTIONS[7], &body);
     }
 
+    // Payload range.
+    if let Some(r) = inputs.payload {
+        let mut body = stale_note(inputs.stale.payload).to_string();
+        let _ = write!(
+            body,
+            "<p>Payload at link {} {}, re-balanced by {}: {}.</p><table>",
+            r.point.link,
+            crate::units::point_mm(r.point.local_m[0], r.point.local_m[1]),
+            esc(&r.adjust.join(", ")),
+            match r.covered_kg {
+                Some([a, b]) => format!("covers {} to {}", Unit::Mass.show(a), Unit::Mass.show(b)),
+                None => "covers no payload".into(),
+            }
+        );
+        let unit_of = |n: &str| match n {
+            "d" | "b" | "c" => Unit::Length,
+            _ => n.parse::<crate::Param>().map_or(Unit::Plain, Unit::of_param),
+        };
+        let mut cols: Vec<String> = vec!["payload (kg)".into()];
+        cols.extend(r.adjust.iter().map(|n| format!("{n} ({})", unit_of(n).symbol())));
+        cols.push("".into());
+        let cols: Vec<&str> = cols.iter().map(String::as_str).collect();
+        body.push_str(&head(&cols));
+        for p in &r.points {
+            let mut cells = vec![Unit::Mass.number(p.mass_kg)];
+            cells.extend(r.adjust.iter().map(|n| p.adjustment.get(n).map_or("—".into(), |v| unit_of(n).number(*v))));
+            cells.push(match (p.balanced, p.within_travel) {
+                (true, true) => verdict(true, "balanced", ""),
+                (true, false) => verdict(false, "", "beyond travel"),
+                _ => verdict(false, "", &esc(p.note.as_deref().unwrap_or("not balanced"))),
+            });
+            body.push_str(&row(&cells));
+        }
+        body.push_str("</table>");
+        for (n, t) in &r.travel {
+            let u = unit_of(n);
+            let _ = write!(
+                body,
+                "<p>Travel of {}: {} to {} ({}).</p>",
+                esc(n),
+                u.show(t[0]),
+                u.show(t[1]),
+                esc(r.travel_from.get(n).map_or("given", String::as_str))
+            );
+        }
+        section(&mut out, "payload", SECTIONS[8], &body);
+    }
+
     // Identification.
     if let Some(r) = inputs.identified {
-        let mut body = format!(
+        let mut body = stale_note(inputs.stale.identified).to_string();
+        let _ = write!(
+            body,
             "<p>From {} forces: RMS {} N before, {} N after; rank {}, condition {}.</p><table>",
             r.readings,
             num(r.rms_before_n),
@@ -488,7 +584,7 @@ pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
         if let Some(n) = &r.adjustment_note {
             let _ = write!(body, "<p class=\"bad\">{}</p>", esc(n));
         }
-        section(&mut out, "identification", SECTIONS[8], &body);
+        section(&mut out, "identification", SECTIONS[9], &body);
     }
 
     // Cut list.
@@ -539,7 +635,7 @@ pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
         }
         body.push_str("</table>");
     }
-    section(&mut out, "cut-list", SECTIONS[9], &body);
+    section(&mut out, "cut-list", SECTIONS[10], &body);
     out.push_str("</body></html>\n");
     Ok(out)
 }
