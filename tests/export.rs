@@ -104,8 +104,9 @@ fn check_snapshot(pixmap: &resvg::tiny_skia::Pixmap, name: &str) {
 }
 
 /// The reference arm support's drawing: the SVG parses and renders (a snapshot, kept and looked
-/// at), it is 1:1 in mm, every layer is a group, and every attachment read back from it — the
-/// circle's centre and the coordinate table's row — is the project's to 0.01 mm.
+/// at), it is an ISO sheet in mm with its scale written, every layer is a group, and every
+/// attachment read back from it — the circle's centre (model mm) to 0.01 mm and the coordinate
+/// table's row to 0.1 mm — is the project's.
 #[test]
 fn the_svg_drawing_is_1_to_1_and_its_attachments_read_back() {
     let p = reference();
@@ -148,12 +149,48 @@ fn the_svg_drawing_is_1_to_1_and_its_attachments_read_back() {
         let cells: Vec<&str> =
             row.children().filter(|c| c.is_element()).filter_map(|c| c.text()).map(str::trim).collect();
         let (tx, ty): (f64, f64) = (cells[2].parse().unwrap(), cells[3].parse().unwrap());
-        assert!((tx - at[0]).abs() < 0.01 && (ty - at[1]).abs() < 0.01, "{label} row: {cells:?} vs {at:?}");
+        // The table is to 0.1 mm, as a drawing's coordinates are read.
+        assert!((tx - at[0]).abs() <= 0.05 + 1e-9 && (ty - at[1]).abs() <= 0.05 + 1e-9, "{label} row: {cells:?} vs {at:?}");
+        assert!(cells[2..].iter().all(|c| c.split_once('.').is_some_and(|(_, d)| d.len() == 1)), "{cells:?}");
     }
     // The 100 mm scale bar is 100 units of the viewBox.
     let bar = doc.descendants().find(|n| n.attribute("id") == Some("scale-bar")).unwrap();
     let l = bar.children().find(|n| n.tag_name().name() == "line").unwrap();
     assert!((attr(&l, "x2") - attr(&l, "x1") - 100.0).abs() < 1e-9);
+    // An ISO A4 or A3 sheet, landscape, at a standard scale that the title block states.
+    let paper = (vb[2], vb[3]);
+    assert!(paper == (297.0, 210.0) || paper == (420.0, 297.0), "{paper:?}");
+    let scale = root.attribute("data-scale").unwrap();
+    assert!(["1:1", "1:2", "1:5", "1:10", "1:20"].contains(&scale), "{scale}");
+    let title_text: String = doc
+        .descendants()
+        .find(|n| n.attribute("id") == Some("title-block"))
+        .unwrap()
+        .descendants()
+        .filter_map(|n| n.text())
+        .collect::<Vec<_>>()
+        .join(" ");
+    assert!(title_text.contains(&format!("scale {scale}")), "{title_text}");
+    // Dimensions: every link's length and every design attachment's x from its joint.
+    let dims: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("dimension"))
+        .filter_map(|n| n.text().map(|t| t.trim().to_string()))
+        .collect();
+    for l in &sheet.links {
+        assert!(dims.iter().any(|d| d.starts_with(&format!("L{} ", l.link))), "no dimension of link {}: {dims:?}", l.link);
+    }
+    for s in &sheet.springs {
+        for a in [&s.p, &s.q] {
+            // At its link's joint (x = y = 0) an attachment has no length to dimension.
+            if a.local_mm[0].abs() < 0.5 && a.local_mm[1].abs() < 0.5 {
+                continue;
+            }
+            let has = |axis: &str| dims.iter().any(|d| d.starts_with(&format!("{} {axis} ", a.label)));
+            assert!(a.local_mm[0].abs() < 0.5 || has("x"), "no x dimension of {}: {dims:?}", a.label);
+            assert!(a.local_mm[1].abs() < 0.5 || has("y"), "no y dimension of {}: {dims:?}", a.label);
+        }
+    }
     let pix = render(&svg, 2.0);
     assert!((pix.width() as f64 - vb[2] * 2.0).abs() <= 2.0, "{} px for {} mm", pix.width(), vb[2]);
     let inked = pix.data().chunks(4).filter(|c| c[0] < 200 || c[1] < 200 || c[2] < 200).count();

@@ -77,7 +77,7 @@ impl Command {
             Command::Open => "Open…",
             Command::Save => "Save",
             Command::SaveAs => "Save As…",
-            Command::ExportDrawingSvg => "Drawing (SVG, 1:1)…",
+            Command::ExportDrawingSvg => "Drawing (SVG, ISO sheet)…",
             Command::ExportDrawingDxf => "Drawing (DXF, 1:1)…",
             Command::ExportCutList => "Cut list (CSV)…",
             Command::ExportReport => "Design report (HTML)…",
@@ -113,7 +113,7 @@ impl Command {
             Command::Save => "Save the project to its file (atomic write)",
             Command::SaveAs => "Save the project to a new file",
             Command::ExportDrawingSvg => {
-                "The design at the pose shown, in mm at 1:1: links, joints, centres, springs and physical springs with their attachments and a coordinate table, limbs, scale bar, title block"
+                "The design at the pose shown on an ISO A4 or A3 sheet (landscape) at a standard scale, stated in the title block: links, joints, centres, springs and physical springs with their attachments, dimensions, a ruled coordinate table to 0.1 mm, limbs, scale bar, title block"
             }
             Command::ExportDrawingDxf => {
                 "The same drawing as DXF (R12, mm) for LibreCAD, FreeCAD or QCAD, one layer per kind, with the subdivisions' parts to cut"

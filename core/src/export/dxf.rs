@@ -220,6 +220,11 @@ impl Out {
         }
         let (lo, _) = part_extent(part);
         self.text([o[0] + lo[0], o[1] + lo[1] - 6.0], label, 3.0);
+        self.text(
+            [o[0] + lo[0], o[1] + lo[1] - 10.5],
+            &format!("{} × ⌀{} mm through", part.holes_mm.len(), crate::units::fixed(part.hole_diameter_mm, 1)),
+            2.5,
+        );
     }
 
     /// The whole file: header (version, units, extents and limits), the tables R12 readers
@@ -419,6 +424,8 @@ pub fn to_dxf(sheet: &Sheet) -> Result<String> {
 pub fn part_to_dxf(part: &Part, title: &str) -> Result<String> {
     let mut o = Out::new();
     o.part(part, [0.0, 0.0], &format!("{title}: {}", part_label(part)));
+    let (lo, _) = part_extent(part);
+    o.text([lo[0], lo[1] - 15.0], &format!("{}; scale 1:1, millimetres; cut the outline, drill the holes", part.kind), 2.5);
     o.finish()
 }
 
