@@ -150,7 +150,10 @@ fn the_svg_drawing_is_1_to_1_and_its_attachments_read_back() {
             row.children().filter(|c| c.is_element()).filter_map(|c| c.text()).map(str::trim).collect();
         let (tx, ty): (f64, f64) = (cells[2].parse().unwrap(), cells[3].parse().unwrap());
         // The table is to 0.1 mm, as a drawing's coordinates are read.
-        assert!((tx - at[0]).abs() <= 0.05 + 1e-9 && (ty - at[1]).abs() <= 0.05 + 1e-9, "{label} row: {cells:?} vs {at:?}");
+        assert!(
+            (tx - at[0]).abs() <= 0.05 + 1e-9 && (ty - at[1]).abs() <= 0.05 + 1e-9,
+            "{label} row: {cells:?} vs {at:?}"
+        );
         assert!(cells[2..].iter().all(|c| c.split_once('.').is_some_and(|(_, d)| d.len() == 1)), "{cells:?}");
     }
     // The 100 mm scale bar is 100 units of the viewBox.
@@ -178,7 +181,11 @@ fn the_svg_drawing_is_1_to_1_and_its_attachments_read_back() {
         .filter_map(|n| n.text().map(|t| t.trim().to_string()))
         .collect();
     for l in &sheet.links {
-        assert!(dims.iter().any(|d| d.starts_with(&format!("L{} ", l.link))), "no dimension of link {}: {dims:?}", l.link);
+        assert!(
+            dims.iter().any(|d| d.starts_with(&format!("L{} ", l.link))),
+            "no dimension of link {}: {dims:?}",
+            l.link
+        );
     }
     for s in &sheet.springs {
         for a in [&s.p, &s.q] {

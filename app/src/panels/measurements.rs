@@ -246,30 +246,33 @@ impl MeasurementsPanel<'_> {
         }
         ui.separator();
         ui.label(egui::RichText::new("Statistics (N)").strong());
-        egui::Grid::new("rig_stats").striped(true).num_columns(8).show(ui, |ui| {
-            for h in ["φ1", "φ2", "φ4", "type", "RMS", "max", "hyst.", "repeat."] {
-                ui.label(egui::RichText::new(h).strong());
-            }
-            ui.end_row();
-            let opt = |v: Option<f64>| v.map_or("—".to_string(), |x| format!("{x:.2}"));
-            for (i, s) in self.view.sets.iter().enumerate() {
-                if ui
-                    .selectable_label(self.view.selected == i, format!("{:.0}", s.phi1_deg))
-                    .on_hover_text("Show this set")
-                    .clicked()
-                {
-                    self.view.selected = i;
+        // At most about six sets in sight (it scrolls), so the Identify section below stays in view.
+        egui::ScrollArea::vertical().id_salt("rig_stats_scroll").max_height(150.0).show(ui, |ui| {
+            egui::Grid::new("rig_stats").striped(true).num_columns(8).show(ui, |ui| {
+                for h in ["φ1", "φ2", "φ4", "type", "RMS", "max", "hyst.", "repeat."] {
+                    ui.label(egui::RichText::new(h).strong());
                 }
-                ui.label(format!("{:.0}", s.phi2_deg));
-                ui.label(format!("{:.0}", s.phi4_deg));
-                ui.label(s.kind.to_string());
-                ui.label(format!("{:.2}", s.all.rms))
-                    .on_hover_text(format!("φ3 ≤ 70°: {:.2}; φ3 ≥ 90°: {:.2}", s.low.rms, s.high.rms));
-                ui.label(format!("{:.2}", s.all.max));
-                ui.label(opt(s.hysteresis_n));
-                ui.label(opt(s.repeatability_n));
                 ui.end_row();
-            }
+                let opt = |v: Option<f64>| v.map_or("—".to_string(), |x| format!("{x:.2}"));
+                for (i, s) in self.view.sets.iter().enumerate() {
+                    if ui
+                        .selectable_label(self.view.selected == i, format!("{:.0}", s.phi1_deg))
+                        .on_hover_text("Show this set")
+                        .clicked()
+                    {
+                        self.view.selected = i;
+                    }
+                    ui.label(format!("{:.0}", s.phi2_deg));
+                    ui.label(format!("{:.0}", s.phi4_deg));
+                    ui.label(s.kind.to_string());
+                    ui.label(format!("{:.2}", s.all.rms))
+                        .on_hover_text(format!("φ3 ≤ 70°: {:.2}; φ3 ≥ 90°: {:.2}", s.low.rms, s.high.rms));
+                    ui.label(format!("{:.2}", s.all.max));
+                    ui.label(opt(s.hysteresis_n));
+                    ui.label(opt(s.repeatability_n));
+                    ui.end_row();
+                }
+            });
         });
     }
 

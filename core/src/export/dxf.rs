@@ -425,7 +425,11 @@ pub fn part_to_dxf(part: &Part, title: &str) -> Result<String> {
     let mut o = Out::new();
     o.part(part, [0.0, 0.0], &format!("{title}: {}", part_label(part)));
     let (lo, _) = part_extent(part);
-    o.text([lo[0], lo[1] - 15.0], &format!("{}; scale 1:1, millimetres; cut the outline, drill the holes", part.kind), 2.5);
+    o.text(
+        [lo[0], lo[1] - 15.0],
+        &format!("{}; scale 1:1, millimetres; cut the outline, drill the holes", part.kind),
+        2.5,
+    );
     o.finish()
 }
 

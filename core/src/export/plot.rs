@@ -127,7 +127,7 @@ impl Plot {
         let (pw, ph) = (W - LEFT - RIGHT, H - TOP - BOTTOM);
         // The legend goes in the corner where it covers the fewest data points; where every
         // corner covers some, the y axis grows above the data to make room for it on top.
-        let legend = (!self.series.is_empty()).then(|| (146.0, 15.0 * self.series.len() as f64 + 4.0));
+        let legend = (!self.series.is_empty()).then_some((146.0, 15.0 * self.series.len() as f64 + 4.0));
         let mut corner = (true, true); // (top, right)
         if let Some((lw, lh)) = legend {
             let covered = |yr: [f64; 2], top: bool, right: bool| -> usize {

@@ -102,8 +102,11 @@ pub fn layout(sheet: &Sheet) -> Layout {
     let (mw, mh) = (b[2] - b[0], b[3] - b[1]);
     let pick = |(paper, w, h): (&'static str, f64, f64), k: f64, row_mm: f64| -> Option<Layout> {
         let band = (row_mm * (rows as f64 + 1.0) + 2.0).max(TITLE_H);
-        let area = [FRAME[0] + DIM_ROOM, FRAME[1] + DIM_ROOM, w - FRAME[2] - DIM_ROOM, h - FRAME[3] - band - 4.0 - DIM_ROOM];
-        let fits = mw / k <= area[2] - area[0] && mh / k <= area[3] - area[1] && TABLE_W + TITLE_W + 6.0 <= w - FRAME[0] - FRAME[2];
+        let area =
+            [FRAME[0] + DIM_ROOM, FRAME[1] + DIM_ROOM, w - FRAME[2] - DIM_ROOM, h - FRAME[3] - band - 4.0 - DIM_ROOM];
+        let fits = mw / k <= area[2] - area[0]
+            && mh / k <= area[3] - area[1]
+            && TABLE_W + TITLE_W + 6.0 <= w - FRAME[0] - FRAME[2];
         // Centred in the drawing area (model y up, paper y down).
         let centre = [(area[0] + area[2]) / 2.0, (area[1] + area[3]) / 2.0];
         let origin = [centre[0] - (b[0] + b[2]) / 2.0 / k, centre[1] + (b[1] + b[3]) / 2.0 / k];
@@ -170,9 +173,23 @@ impl Placer {
         let mut best: Option<(f64, [f64; 4])> = None;
         'search: for reach in [1.0, 2.2, 3.6, 5.5] {
             let d = size * reach;
-            for (dx, dy) in [(1.0, -1.0), (1.0, 1.0), (-1.0, -1.0), (-1.0, 1.0), (0.0, -1.4), (0.0, 1.4), (1.4, 0.0), (-1.4, 0.0)] {
-                let x0 = if dx > 0.0 { ax + d * dx } else if dx < 0.0 { ax + d * dx - w } else { ax - w / 2.0 };
-                let y1 = if dy > 0.0 { ay + d * dy + size } else if dy < 0.0 { ay + d * dy } else { ay + size / 2.0 };
+            for (dx, dy) in
+                [(1.0, -1.0), (1.0, 1.0), (-1.0, -1.0), (-1.0, 1.0), (0.0, -1.4), (0.0, 1.4), (1.4, 0.0), (-1.4, 0.0)]
+            {
+                let x0 = if dx > 0.0 {
+                    ax + d * dx
+                } else if dx < 0.0 {
+                    ax + d * dx - w
+                } else {
+                    ax - w / 2.0
+                };
+                let y1 = if dy > 0.0 {
+                    ay + d * dy + size
+                } else if dy < 0.0 {
+                    ay + d * dy
+                } else {
+                    ay + size / 2.0
+                };
                 let r = [x0, y1 - size, x0 + w, y1];
                 let c = self.cost(r);
                 if best.is_none_or(|(b, _)| c < b) {
@@ -243,7 +260,14 @@ pub fn to_svg(sheet: &Sheet) -> String {
         .set("height", format!("{}mm", n(height)))
         .set("data-paper", format!("{} landscape", lay.paper))
         .set("data-scale", format!("1:{}", n(k)))
-        .add(Rectangle::new().set("x", 0).set("y", 0).set("width", n(width)).set("height", n(height)).set("fill", "white"))
+        .add(
+            Rectangle::new()
+                .set("x", 0)
+                .set("y", 0)
+                .set("width", n(width))
+                .set("height", n(height))
+                .set("fill", "white"),
+        )
         .add(
             Rectangle::new()
                 .set("id", "frame")
@@ -277,11 +301,8 @@ pub fn to_svg(sheet: &Sheet) -> String {
         ground = ground.add(line(gk(x, -1.5), gk(x - 1.5, -3.0)));
     }
     placer.avoid_segment(gk(-4.0, -2.2), gk(4.0, -2.2), 1.0 * k);
-    let mut joints = Group::new()
-        .set("id", "joints")
-        .set("stroke", "#1f3d99")
-        .set("stroke-width", n(0.3 * k))
-        .set("fill", "white");
+    let mut joints =
+        Group::new().set("id", "joints").set("stroke", "#1f3d99").set("stroke-width", n(0.3 * k)).set("fill", "white");
     for j in &sheet.joints {
         joints = joints.add(
             Circle::new()
@@ -329,7 +350,15 @@ pub fn to_svg(sheet: &Sheet) -> String {
     let mut dims = stroke(Group::new().set("id", "dimensions"), "#333", 0.18);
     for l in &sheet.links {
         let len = (l.to_mm[0] - l.from_mm[0]).hypot(l.to_mm[1] - l.from_mm[1]);
-        dims = dimension(dims, &mut placer, l.from_mm, l.to_mm, 6.0 * k, &format!("L{} {}", l.link, crate::units::fixed(len, 1)), k);
+        dims = dimension(
+            dims,
+            &mut placer,
+            l.from_mm,
+            l.to_mm,
+            6.0 * k,
+            &format!("L{} {}", l.link, crate::units::fixed(len, 1)),
+            k,
+        );
     }
     let mut on_link: std::collections::BTreeMap<String, usize> = Default::default();
     for s in &sheet.springs {
@@ -350,9 +379,25 @@ pub fn to_svg(sheet: &Sheet) -> String {
             let [x, y] = [a.local_mm[0], a.local_mm[1]];
             let foot = [joint[0] + axis[0] * x, joint[1] + axis[1] * x];
             let w = [a.world_mm[0], a.world_mm[1]];
-            dims = dimension(dims, &mut placer, joint, foot, -stagger, &format!("{} x {}", a.label, crate::units::fixed(x, 1)), k);
+            dims = dimension(
+                dims,
+                &mut placer,
+                joint,
+                foot,
+                -stagger,
+                &format!("{} x {}", a.label, crate::units::fixed(x, 1)),
+                k,
+            );
             if y.abs() >= 0.5 {
-                dims = dimension(dims, &mut placer, foot, w, if y > 0.0 { -2.0 * k } else { 2.0 * k }, &format!("{} y {}", a.label, crate::units::fixed(y, 1)), k);
+                dims = dimension(
+                    dims,
+                    &mut placer,
+                    foot,
+                    w,
+                    if y > 0.0 { -2.0 * k } else { 2.0 * k },
+                    &format!("{} y {}", a.label, crate::units::fixed(y, 1)),
+                    k,
+                );
             }
         }
     }
@@ -378,7 +423,9 @@ pub fn to_svg(sheet: &Sheet) -> String {
         scale = scale.add(Line::new().set("x1", n(x)).set("y1", n(sb[1])).set("x2", n(x)).set("y2", n(sb[1] - h)));
     }
     scale = scale.add(
-        text([sb[0] + 100.0 + 2.0 * k, sb[1]], &format!("100 mm (1:{})", n(k)), 2.5 * k).set("stroke", "none").set("fill", "#222"),
+        text([sb[0] + 100.0 + 2.0 * k, sb[1]], &format!("100 mm (1:{})", n(k)), 2.5 * k)
+            .set("stroke", "none")
+            .set("fill", "#222"),
     );
     let drawing = Group::new()
         .set("id", "drawing")
@@ -442,7 +489,11 @@ pub fn to_svg(sheet: &Sheet) -> String {
     // Title block, bottom right inside the frame.
     let (bx, by) = (width - FRAME[2] - TITLE_W, height - FRAME[3] - TITLE_H);
     let pose: Vec<String> = sheet.pose_deg.iter().map(|a| format!("{a:.1}")).collect();
-    let scale_text = if k == 1.0 { "scale 1:1".to_string() } else { format!("scale 1:{} (not 1:1: measure with the scale bar)", n(k)) };
+    let scale_text = if k == 1.0 {
+        "scale 1:1".to_string()
+    } else {
+        format!("scale 1:{} (not 1:1: measure with the scale bar)", n(k))
+    };
     let title = Group::new()
         .set("id", "title-block")
         .add(
