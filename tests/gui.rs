@@ -1082,6 +1082,9 @@ fn grow_from_the_selected_spring_is_balanced_and_one_undo_step() {
     wb.run(poise_app::commands::Command::GrowFromSpring);
     wb.refresh();
     assert_eq!(wb.doc.design().linkage().links(), 3, "{}", wb.message.text);
+    for said in ["L3 = 300.00 mm", "m3 = 1.000 kg", "(150.00, 0.00) mm", "change them in Parameters"] {
+        assert!(wb.message.text.contains(said), "{}", wb.message.text);
+    }
     assert_eq!(wb.doc.design().linkage().springs().len(), 2);
     assert!(wb.live.balanced(), "grown design balanced");
     // Spring 2 ends behind the new link's joint: refused, nothing changed.
@@ -1089,6 +1092,7 @@ fn grow_from_the_selected_spring_is_balanced_and_one_undo_step() {
     wb.run(poise_app::commands::Command::GrowFromSpring);
     assert!(wb.message.is_error && wb.message.text.contains("distal joint"), "{}", wb.message.text);
     assert_eq!(wb.doc.design().linkage().links(), 3);
+    // The grow said what it chose for the new link.
     wb.run(poise_app::commands::Command::Undo);
     wb.refresh();
     assert_eq!(wb.doc.design().linkage().links(), 2);
@@ -1646,4 +1650,125 @@ fn the_report_has_every_session_result_marked_stale_after_an_edit() {
     let deg: Vec<String> = reference.iter().map(|a| format!("{:.1}", a.to_degrees())).collect();
     let at = format!("The design at joint angles {} deg", deg.join(", "));
     assert!(html.contains(&at), "the report is not drawn at the reference pose: {at}");
+}
+
+/// Undoing back to the saved state is clean again; a new step from an undone state makes the
+/// saved state unreachable (dirty until saved).
+#[test]
+fn undo_back_to_the_saved_state_is_not_unsaved() {
+    let mut wb = case4();
+    assert!(!wb.doc.is_dirty());
+    wb.doc.set_param(Param::M(3), 2.5);
+    assert!(wb.doc.is_dirty());
+    wb.run(poise_app::commands::Command::Undo);
+    assert!(!wb.doc.is_dirty(), "back at the saved state");
+    assert!(!wb.window_title().contains('•'), "{}", wb.window_title());
+    wb.run(poise_app::commands::Command::Redo);
+    assert!(wb.doc.is_dirty());
+    wb.run(poise_app::commands::Command::Undo);
+    wb.doc.set_param(Param::M(2), 2.5);
+    wb.run(poise_app::commands::Command::Undo);
+    assert!(!wb.doc.is_dirty(), "undoing the other branch's step returns to the saved state");
+    wb.run(poise_app::commands::Command::Redo);
+    assert!(wb.doc.is_dirty());
+}
+
+/// Removing a spring renumbers the later ones: their unknown flags follow them, the removed
+/// spring's go.
+#[test]
+fn unknown_flags_follow_a_removed_springs_renumbering() {
+    let mut wb = case4();
+    // Case 4's unknowns are k1, ax1, bx1, by1, bx2, by2 (spring 1 and spring 2's B).
+    let before: Vec<Param> = wb.doc.unknowns().to_vec();
+    assert!(before.contains(&Param::Bx(2)) && before.contains(&Param::K(1)));
+    wb.apply(poise_app::workbench::Action::RemoveSpring(1));
+    let after = wb.doc.unknowns().to_vec();
+    // Spring 2 is now spring 1: its unknowns bx2, by2 became bx1, by1; spring 1's k1, ax1 went.
+    assert!(after.contains(&Param::Bx(1)) && after.contains(&Param::By(1)), "{after:?}");
+    assert!(!after.contains(&Param::K(1)) && !after.contains(&Param::Ax(1)), "{after:?}");
+    assert_eq!(after.len(), 2, "{after:?}");
+}
+
+/// A solve's diagnosis and message are history once the design changes (an undo, a Grow, an
+/// applied adjustment): they go.
+#[test]
+fn a_solves_diagnosis_goes_when_the_design_changes() {
+    let mut wb = case4();
+    wb.doc.set_param(Param::M(3), 2.5);
+    wb.solve_now();
+    assert!(!wb.diagnosis.is_empty() && wb.diagnosis[0].starts_with("solved: 6 unknowns from"), "{:?}", wb.diagnosis);
+    assert!(wb.message.text.starts_with("Solved and verified"), "{}", wb.message.text);
+    wb.run(poise_app::commands::Command::Undo);
+    wb.refresh();
+    assert!(wb.diagnosis.is_empty(), "{:?}", wb.diagnosis);
+    assert!(!wb.message.text.starts_with("Solved"), "{}", wb.message.text);
+}
+
+/// Optimise: objectives and constraints the project cannot have are disabled with the reason
+/// before any search.
+#[test]
+fn optimise_disables_what_cannot_apply_with_the_reason() {
+    let mut wb = case4();
+    wb.run(poise_app::commands::Command::ShowOptimise);
+    let mut h = harness(wb, [1280.0, 900.0], PanelKind::All);
+    h.run_ok();
+    for why in [
+        "stretch-margin needs banded springs",
+        "clearance needs subdivided springs and limbs",
+        "band stretch needs banded springs",
+    ] {
+        assert!(h.query_all_by_label_contains(why).count() >= 1, "no reason {why:?}");
+    }
+    // The stretch-margin checkbox is there but cannot be ticked.
+    let boxes: Vec<_> = h.query_all_by_label("stretch-margin").collect();
+    assert!(!boxes.is_empty());
+    use egui_kittest::kittest::NodeT;
+    assert!(boxes.iter().all(|b| b.accesskit_node().is_disabled()), "stretch-margin is enabled");
+    assert!(
+        h.state().optimise.objectives.iter().zip(poise_core::robust::optimise::Objective::ALL).all(|((on, _), o)| !*on
+            || o.unavailable(poise_core::robust::optimise::Offers::of(h.state().doc.project())).is_none())
+    );
+}
+
+/// The status bar says when bands leave their zero-free-length range, not only the canvas.
+#[test]
+fn the_status_bar_says_when_bands_leave_their_range() {
+    // Case 4 with spring 1 made of too few bands of the real VHB record: they stretch beyond
+    // their zero-free-length range over the workspace.
+    let mut wb = case4();
+    wb.bands.length0_mm = 80.0;
+    wb.bands.area_mm2 = 1.0;
+    wb.bands_import(&shared("loading-unloading_rate0.01_stretch3.0.csv"));
+    wb.bands_wait();
+    wb.bands_fit();
+    wb.bands_wait();
+    make_spring1_of_bands(&mut wb, 50);
+    wb.refresh();
+    let out = wb.live.band_checks.iter().any(|c| !c.within_zfls_range);
+    assert!(out && wb.live.balanced(), "{:?}", wb.live.band_checks);
+    let mut h = harness(wb, WINDOW, PanelKind::All);
+    h.run_ok();
+    assert!(
+        h.query_by_label("BALANCED · BANDS OUT OF RANGE").is_some()
+            || h.query_by_label("BALANCED · BANDS EXTRAPOLATED").is_some(),
+        "the status bar stays green while bands leave their range"
+    );
+    assert!(h.query_by_label("BALANCED").is_none());
+}
+
+/// While animating, the view holds every pose the sweep reaches: the linkage stays on the canvas.
+#[test]
+fn animate_keeps_the_arm_on_the_canvas() {
+    let mut h = harness(case4(), [1024.0, 700.0], PanelKind::All);
+    h.state_mut().run(poise_app::commands::Command::ToggleAnimate);
+    let canvas = h.state().view.editor_rect.unwrap();
+    for k in 0..6 {
+        h.state_mut().view.anim_time_s = 0.7 * k as f64;
+        h.run_ok();
+        let g = h.state().live.geometry.clone();
+        for p in g.joints.iter().chain(std::iter::once(&g.tip)) {
+            let s = screen_of(&h, *p);
+            assert!(canvas.contains(s), "frame {k}: a joint at {s:?} leaves the canvas {canvas:?}");
+        }
+    }
 }

@@ -87,6 +87,8 @@ pub struct OptimiseWindow<'a> {
     /// Why the stretch and the clearance constraints cannot apply, if they cannot.
     pub stretch_unavailable: Option<String>,
     pub clearance_unavailable: Option<String>,
+    /// The design changed since the search: its answer is for an earlier design.
+    pub stale: bool,
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -264,6 +266,9 @@ impl OptimiseWindow<'_> {
             crate::panels::outcome(ui, &v.result);
             return;
         };
+        if self.stale {
+            ui.colored_label(BAD, "for the design before the last edit: Optimise again (Apply is off)");
+        }
         let (status, color) = match r.status {
             OptimiseStatus::Optimal => ("optimal", GOOD),
             OptimiseStatus::Feasible => ("feasible (the search stopped before it converged)", GOOD),
@@ -305,7 +310,7 @@ impl OptimiseWindow<'_> {
         if let Some((before, after)) = &v.sketches {
             sketches(ui, before, after);
         }
-        let can_apply = r.status != OptimiseStatus::Infeasible && self.busy.is_none();
+        let can_apply = r.status != OptimiseStatus::Infeasible && self.busy.is_none() && !self.stale;
         if ui
             .add_enabled(can_apply, egui::Button::new("Apply"))
             .on_hover_text("Make the design the optimised one (one undo step)")

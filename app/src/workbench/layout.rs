@@ -153,6 +153,7 @@ impl Workbench {
                 unavailable,
                 stretch_unavailable,
                 clearance_unavailable,
+                stale: self.optimise_revision != self.doc.revision(),
                 actions: &mut actions,
             }
             .show(&ctx);
