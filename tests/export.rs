@@ -491,3 +491,31 @@ fn the_cut_list_csv_has_one_precision_per_unit() {
         }
     }
 }
+
+/// The report's plots, rendered and kept as snapshots (looked at): a balanced design's residual
+/// torque is zero to round-off, drawn flat inside its tolerance band and said so, not as a
+/// full-height jagged curve of ±1e-15 N·m.
+#[test]
+fn the_reports_residual_torque_is_zero_to_round_off_and_drawn_flat() {
+    let p = reference();
+    let html = export::report::report(
+        &bal(&p),
+        &export::report::ReportInputs { date: "2026-12-15".into(), ..Default::default() },
+    )
+    .unwrap();
+    assert!(html.contains("The residual torque at J1: zero to round-off"), "no round-off caption");
+    let figures: Vec<&str> = html.split("<svg").skip(1).map(|s| s.split("</svg>").next().unwrap()).collect();
+    let torque = figures.iter().find(|f| f.contains("aria-label=\"Residual torque at J1\"")).expect("the torque plot");
+    let svg = format!("<svg{torque}</svg>");
+    // The curve lies on the zero line: its y coordinates all within a pixel of each other.
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let line = doc.descendants().find(|n| n.tag_name().name() == "polyline").unwrap();
+    let ys: Vec<f64> =
+        line.attribute("points").unwrap().split(' ').map(|p| p.split(',').nth(1).unwrap().parse().unwrap()).collect();
+    let spread =
+        ys.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - ys.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(spread < 1.0, "the round-off is drawn {spread} px high");
+    check_snapshot(&render(&svg, 1.0), "report_torque_j1");
+    let energy = figures.iter().find(|f| f.contains("aria-label=\"Energy along J1\"")).expect("the energy plot");
+    check_snapshot(&render(&format!("<svg{energy}</svg>"), 1.0), "report_energy_j1");
+}

@@ -10,6 +10,8 @@ use poise_core::linkage::solve::residual_check;
 use poise_core::{DesignEquations, Param, SolveMethod, SolveOptions};
 use serde::Serialize;
 
+use poise_core::units::Unit;
+
 use super::{ModelArgs, Report, fmt_num, named, parse_assignments, print_report};
 
 #[derive(Debug, Args)]
@@ -70,17 +72,17 @@ impl Report for SolveOutput {
         say!("{}", self.diagnosis[0]);
         say!();
         for (p, v) in &self.solution_in_order {
-            say!("  {:<6} = {:>14}  {}", p.to_string(), fmt_num(*v), p.dimension().unit());
+            say!("  {:<6} = {:>14}", p.to_string(), Unit::of_param(*p).show(*v));
         }
         say!();
         say!("  equations      {} of {} (rank {})", self.equations, self.total_equations, self.rank);
-        say!("  max residual   {:.3e} N·m", self.max_residual);
+        say!("  max residual   {}", Unit::Torque.residual(self.max_residual));
         say!(
-            "  energy check   spread {:.3e} J of scale {:.3e} J over {} poses; max joint torque {:.3e} N·m",
-            self.energy_spread,
-            self.energy_scale,
+            "  energy check   spread {} of scale {} over {} poses; max joint torque {}",
+            Unit::Energy.residual(self.energy_spread),
+            Unit::Energy.show(self.energy_scale),
             self.poses,
-            self.max_joint_torque
+            Unit::Torque.residual(self.max_joint_torque)
         );
         for line in &self.diagnosis[1..] {
             say!("  {line}");
@@ -110,10 +112,10 @@ impl SolveArgs {
         let eqs = DesignEquations::derive(m.design.linkage());
         let status = "verified";
         let diagnosis = vec![format!(
-            "{status}: no unknowns to solve for, so the design as stored was checked: {} (largest residual {:.3e} N·m, energy spread {:.3e} J over {} poses)",
+            "{status}: no unknowns to solve for, so the design as stored was checked: {} (largest residual {}, energy spread {} over {} poses)",
             v.words(),
-            v.max_residual,
-            v.energy_spread,
+            Unit::Torque.residual(v.max_residual),
+            Unit::Energy.residual(v.energy_spread),
             v.poses
         )];
         let out = SolveOutput {
@@ -260,7 +262,7 @@ impl Report for EquationsOutput {
         let width = self.human.iter().map(|t| t.chars().count()).max().unwrap_or(0);
         for (i, name) in self.names.iter().enumerate() {
             let name = format!("{name}:");
-            say!("  {name:<10} {:<width$}   residual {:>10.3e} N·m", self.human[i], self.residuals[i]);
+            say!("  {name:<10} {:<width$}   residual {:>14}", self.human[i], Unit::Torque.residual(self.residuals[i]));
         }
         if let Some(n) = &self.note {
             say!("note: {n}");
@@ -324,12 +326,16 @@ impl Report for EnergyOutput {
     const WHAT: &'static str = "energy";
     fn text(&self) {
         say!("Energy check of {} over {} random poses", self.source, self.poses);
-        say!("  energy spread     {:.3e} J (scale {:.3e} J)", self.energy_spread, self.energy_scale);
-        say!("  max joint torque  {:.3e} N·m", self.max_joint_torque);
+        say!(
+            "  energy spread     {} (scale {})",
+            Unit::Energy.residual(self.energy_spread),
+            Unit::Energy.show(self.energy_scale)
+        );
+        say!("  max joint torque  {}", Unit::Torque.residual(self.max_joint_torque));
         for (i, t) in self.joint_torques.iter().enumerate() {
-            say!("    joint J{}        {:.3e} N·m", i + 1, t);
+            say!("    joint J{}        {}", i + 1, Unit::Torque.residual(*t));
         }
-        say!("  max residual      {:.3e} N·m", self.max_residual);
+        say!("  max residual      {}", Unit::Torque.residual(self.max_residual));
         say!("  {}", self.verification.words());
         if let Some(n) = &self.note {
             say!("  note: {n}");
@@ -514,14 +520,15 @@ impl Report for GrowOutput {
         let c = &self.design.verification;
         say!("Grown to {} links, springs {}", self.links, self.springs.join(", "));
         for (p, v) in &self.design.parameters {
-            say!("  {p:<6} = {:>14}", fmt_num(*v));
+            let shown = p.parse::<poise_core::Param>().map_or_else(|_| fmt_num(*v), |q| Unit::of_param(q).show(*v));
+            say!("  {p:<6} = {:>14}", shown);
         }
         say!(
-            "  max residual {:.3e} N·m; energy spread {:.3e} J of {:.3e} J; max joint torque {:.3e} N·m: {}",
-            c.max_residual,
-            c.energy_spread,
-            c.energy_scale,
-            c.max_joint_torque,
+            "  max residual {}; energy spread {} of {}; max joint torque {}: {}",
+            Unit::Torque.residual(c.max_residual),
+            Unit::Energy.residual(c.energy_spread),
+            Unit::Energy.show(c.energy_scale),
+            Unit::Torque.residual(c.max_joint_torque),
             c.words()
         );
         if let Some(w) = &self.written {

@@ -1,5 +1,5 @@
-//! `poise export`, `poise bom`, `poise report`: the workshop's drawings (SVG and DXF at 1:1, the
-//! rigid parts one per sheet), the band cut list, and the self-contained HTML design report.
+//! `poise export`, `poise bom`, `poise report`: the workshop's drawings (an SVG sheet at a stated
+//! standard scale, a DXF at 1:1, the rigid parts one per 1:1 sheet), the band cut list, and the self-contained HTML design report.
 
 use std::path::{Path, PathBuf};
 
@@ -33,7 +33,8 @@ fn parse_pose(s: &str) -> Result<Pose, String> {
 pub struct ExportArgs {
     #[command(flatten)]
     model: ModelArgs,
-    /// Write the drawing as SVG (mm at 1:1).
+    /// Write the drawing as SVG: an ISO A4/A3 landscape sheet at the largest standard scale that
+    /// fits (stated in its title block), with dimensions and a ruled coordinate table.
     #[arg(long)]
     svg: Option<PathBuf>,
     /// Write the drawing as DXF (R12, mm).
@@ -72,6 +73,7 @@ impl Report for ExportOutput {
             self.physical_springs,
             self.parts
         );
+        self.design.say_solved();
         for w in &self.written {
             say!("  wrote {w}");
         }
@@ -179,6 +181,7 @@ impl Report for BomOutput {
     fn text(&self) {
         let b = &self.bom;
         say!("Cut list: {} physical springs, {} parts", b.springs.len(), b.parts.len());
+        self.design.say_solved();
         for s in &b.springs {
             let bands = match (&s.material, s.bands) {
                 (Some(m), Some(n)) => format!("{n} x {m}"),
@@ -192,11 +195,11 @@ impl Report for BomOutput {
                 None => "",
             };
             say!(
-                "  {}.{}: {bands}, k {:.1} N/m, mounted {:.1} mm{stretch}{range}; P on {} {} mm, Q on {} {} mm",
+                "  {}.{}: {bands}, k {}, mounted {}{stretch}{range}; P on {} {} mm, Q on {} {} mm",
                 s.spring,
                 s.leaf,
-                s.k_n_per_m,
-                s.mount_length_m * 1e3,
+                poise_core::units::Unit::Stiffness.show(s.k_n_per_m),
+                poise_core::units::Unit::Length.show(s.mount_length_m),
                 s.p_body,
                 mm3(s.p_local_m),
                 s.q_body,
@@ -204,17 +207,15 @@ impl Report for BomOutput {
             );
         }
         for p in &b.parts {
-            say!("  part: spring {}, {} ({}, {}), {} holes", p.spring, p.body, p.kind, p.shape, p.holes);
+            let holes = if p.holes == 1 { "1 hole".to_string() } else { format!("{} holes", p.holes) };
+            say!("  part: spring {}, {} ({}, {}), {holes}", p.spring, p.body, p.kind, p.shape);
         }
     }
 }
 
-/// A point in mm to 0.1 mm, `(x, y, z)`, with no "-0.0".
+/// A point in mm to 0.01 mm, `(x, y, z)`, with no "-0".
 fn mm3(p: [f64; 3]) -> String {
-    let one = |x: f64| {
-        let s = format!("{:.1}", x * 1e3);
-        if s == "-0.0" { "0.0".to_string() } else { s }
-    };
+    let one = |x: f64| poise_core::units::Unit::Length.number(x);
     format!("({}, {}, {})", one(p[0]), one(p[1]), one(p[2]))
 }
 
@@ -273,6 +274,7 @@ impl Report for ReportOutput {
     const WHAT: &'static str = "report";
     fn text(&self) {
         say!("Wrote {} ({} bytes): {}", self.written, self.bytes, self.sections.join(", "));
+        self.design.say_solved();
     }
 }
 

@@ -9,7 +9,7 @@
 //!   measurements, and the prototype identified from them.
 //! - [`subdivide`]: `subdivide` — a virtual spring split into physical ones, verified.
 //! - [`robust`]: `optimise`, `tolerance`, `payload` — designs that survive reality.
-//! - [`export`]: `export`, `bom`, `report` — the 1:1 drawings, the cut list, the design report.
+//! - [`export`]: `export`, `bom`, `report` — the drawings, the cut list, the design report.
 //! - [`render`]: `render` — the workbench drawn offscreen into a PNG.
 //!
 //! Each subcommand is a `#[derive(Args)]` struct whose closed sets of names are `ValueEnum`s
@@ -150,9 +150,9 @@ enum Command {
     /// The payload range: the adjustment that re-balances each payload, within its travel.
     #[command(allow_negative_numbers = true)]
     Payload(robust::PayloadArgs),
-    /// The drawing at 1:1 for the workshop: SVG and/or DXF of the design at a pose (links,
-    /// joints, centres of mass, springs and physical springs with their attachments and a
-    /// coordinate table, limbs, scale bar, title block), and each rigid part on its own sheet.
+    /// The drawing for the workshop: an SVG workshop sheet (ISO A4/A3 landscape at a standard
+    /// scale it states, with dimensions and a ruled coordinate table) and/or a DXF at 1:1 in
+    /// model space, of the design at a pose, and each rigid part on its own 1:1 DXF sheet.
     #[command(allow_negative_numbers = true)]
     Export(export::ExportArgs),
     /// The band cut list: per physical spring its material, band count, unloaded and mounted
@@ -359,6 +359,23 @@ impl DesignOut {
             verification: b.verification().clone(),
             note: None,
         }
+    }
+
+    /// Says, in the text output, that the design is the balanced one and what solving the
+    /// project's unknowns gave (the JSON has it as `solved`).
+    pub fn say_solved(&self) {
+        if self.solved.is_empty() {
+            return;
+        }
+        let shown: Vec<String> = self
+            .solved
+            .iter()
+            .map(|(n, v)| match n.parse::<Param>() {
+                Ok(p) => format!("{n} = {}", poise_core::units::Unit::of_param(p).show(*v)),
+                Err(_) => format!("{n} = {}", poise_core::limits::show_rounded(*v, 6)),
+            })
+            .collect();
+        say!("Of the balanced design: the project's unknowns solved, {}", shown.join(", "));
     }
 
     /// A design as given (no solve): its parameters and verification.

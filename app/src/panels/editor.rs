@@ -607,7 +607,7 @@ impl EditorPanel<'_> {
         let mut corner = rect.right_bottom() + Vec2::new(-10.0, -8.0);
         for (on, text, color) in [
             (any_band, "purple: bands out of range", OUT_OF_RANGE),
-            (any_unmet, "red: in an unmet equation (see the inspector)", BAD),
+            (any_unmet, "red: in an unmet equation (select it: the inspector says which)", BAD),
             (any_cut, "magenta dots: a physical spring cuts the limb (see the inspector)", crate::panels::CUTS_LIMB),
         ] {
             if on {

@@ -148,8 +148,16 @@ impl SubdivisionPanel<'_> {
         let (from, to) = (scene.from, scene.to);
         let plan = spec.and_then(|s| s.plan.clone());
         egui::ScrollArea::vertical().id_salt("sub_outline").max_height(300.0).show(ui, |ui| {
+            // Physical springs (the tree's leaves) are numbered j.n in the order the cut list,
+            // the drawing and the report number them; the schemes between by letters (a, a.b),
+            // so that no number means two things.
+            let mut leaves = 0;
             for (path, node) in tree.walk() {
-                self.node_row(ui, j, &path, node, plan.as_ref(), (from, to));
+                let leaf = node.children.is_empty().then(|| {
+                    leaves += 1;
+                    leaves
+                });
+                self.node_row(ui, j, &path, node, plan.as_ref(), (from, to), leaf);
             }
         });
     }
@@ -162,16 +170,17 @@ impl SubdivisionPanel<'_> {
         node: &Node,
         plan: Option<&Plan>,
         (from, to): (usize, usize),
+        leaf: Option<usize>,
     ) {
         let e = &node.spring;
         let what = match node.scheme {
             Some(s) => s.name().to_string(),
             None => "spring".to_string(),
         };
-        let name = if path.is_empty() {
-            format!("k{j}")
-        } else {
-            path.iter().map(|i| (i + 1).to_string()).collect::<Vec<_>>().join(".")
+        let name = match leaf {
+            Some(n) if !path.is_empty() => format!("{j}.{n}"),
+            _ if path.is_empty() => format!("k{j}"),
+            _ => path.iter().map(|i| char::from(b'a' + (*i as u8).min(25)).to_string()).collect::<Vec<_>>().join("."),
         };
         ui.horizontal(|ui| {
             ui.add_space(14.0 * path.len() as f32);
@@ -477,11 +486,11 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
     ui.colored_label(
         if exact { GOOD } else { BAD },
         format!(
-            "{} physical springs · {} · force error {:.1e}, moment error {:.1e} over {} motions",
+            "{} physical springs · {} · force error {}, moment error {} over {} motions (relative)",
             r.leaves.len(),
             r.check.exactness(),
-            r.check.max_force_error,
-            r.check.max_moment_error,
+            poise_core::units::Unit::Plain.residual(r.check.max_force_error),
+            poise_core::units::Unit::Plain.residual(r.check.max_moment_error),
             r.check.poses
         ),
     );
@@ -489,8 +498,10 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
     ui.colored_label(
         if ws_ok { GOOD } else { BAD },
         format!(
-            "over the workspace ({} poses): force error {:.1e}, moment error {:.1e}",
-            r.poses, r.workspace_max_force_error, r.workspace_max_moment_error
+            "over the workspace ({} poses): force error {}, moment error {} (relative)",
+            r.poses,
+            poise_core::units::Unit::Plain.residual(r.workspace_max_force_error),
+            poise_core::units::Unit::Plain.residual(r.workspace_max_moment_error)
         ),
     );
     let e_ok = r.energy_offset_spread_j <= 1e-9 * r.energy_scale_j.max(1e-300);
@@ -527,7 +538,8 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
         }
         ui.end_row();
         for (i, l) in r.leaves.iter().enumerate() {
-            ui.label(format!("{}", i + 1));
+            // Numbered as the cut list, the drawing and the report number them.
+            ui.label(format!("{}.{}", r.spring, i + 1));
             ui.label(poise_core::units::Unit::Stiffness.number(l.k_n_per_m));
             // World coordinates at the current pose (the scene), else at the reference pose.
             let now = scene.and_then(|s| s.leaves.get(i)).map(|x| (x.p, x.q));

@@ -295,3 +295,21 @@ impl Plot {
         s
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The legend goes where it covers no data: points filling the upper right push it to
+    /// another corner.
+    #[test]
+    fn the_legend_keeps_clear_of_the_data() {
+        let pts: Vec<[f64; 2]> = (0..50).map(|i| [f64::from(i) / 49.0, (f64::from(i) / 49.0).powi(4)]).collect();
+        let svg = Plot::new("t", "x", "y").with(Series::new("rising", pts, Style::Points, RED)).to_svg();
+        // The legend's box: the first rect after the frame with a #ccc stroke.
+        let at = svg.find(r##"stroke="#ccc""##).unwrap();
+        let rect = &svg[svg[..at].rfind("<rect").unwrap()..at];
+        let x: f64 = rect.split("x=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap();
+        assert!(x < 100.0, "the legend sits over the rising data at the right: {rect}");
+    }
+}

@@ -227,11 +227,11 @@ pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
     let mut body = String::from(
         "<p>Each equation is an off-diagonal entry of the stiffness matrix K<sub>t</sub>; the design is balanced when all vanish. Residuals in N·m.</p><table>",
     );
-    body.push_str(&head(&["equation", "residual (N·m)", "met", "terms"]));
+    body.push_str(&head(&["equation", "residual", "met", "terms"]));
     for (i, e) in eqs.equations().iter().enumerate() {
         body.push_str(&row(&[
             format!("<code>{}</code>", esc(&e.name())),
-            num(summary.residuals[i]),
+            Unit::Torque.residual(summary.residuals[i]),
             verdict(summary.met[i], "yes", "no"),
             format!("<code class=\"terms\">{}</code>", esc(&eqs.format_human(i))),
         ]));
@@ -242,16 +242,16 @@ pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
     // Verification.
     let e = &summary.energy;
     let mut body = format!(
-        "<p>The independent energy check over {} poses: the total potential energy varies by {} J against terms of {} J ({}); the largest residual joint torque is {} N·m.</p><table>",
+        "<p>The independent energy check over {} poses: the total potential energy varies by {} against terms of {} ({}); the largest residual joint torque is {}.</p><table>",
         e.poses,
-        num(e.energy_spread),
-        num(e.energy_scale),
+        Unit::Energy.residual(e.energy_spread),
+        Unit::Energy.show(e.energy_scale),
         verdict(e.balanced, "within tolerance", "not constant"),
-        num(e.max_joint_torque)
+        Unit::Torque.residual(e.max_joint_torque)
     );
-    body.push_str(&head(&["joint", "largest residual torque (N·m)"]));
+    body.push_str(&head(&["joint", "largest residual torque"]));
     for (i, t) in e.joint_torques.iter().enumerate() {
-        body.push_str(&row(&[format!("J{}", i + 1), num(*t)]));
+        body.push_str(&row(&[format!("J{}", i + 1), Unit::Torque.residual(*t)]));
     }
     body.push_str("</table>");
     section(&mut out, "verification", SECTIONS[2], &body);
@@ -353,7 +353,7 @@ pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
 
     // Subdivisions: the drawing and the checks.
     let mut body = format!(
-        "<div class=\"drawing\">{}</div><p class=\"meta\">The design at joint angles {} deg (1:1 on export: <code>poise export --svg</code>).</p>",
+        "<div class=\"drawing\">{}</div><p class=\"meta\">The design at joint angles {} deg (scaled to the page here; the workshop sheet states its scale: <code>poise export --svg</code>, and the DXF is 1:1).</p>",
         super::svg::to_svg(&sheet),
         sheet.pose_deg.iter().map(|a| format!("{a:.1}")).collect::<Vec<_>>().join(", ")
     );
@@ -468,17 +468,16 @@ pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
         let mut body = stale_note(inputs.stale.tolerance).to_string();
         let _ = write!(
             body,
-            "<p>{} samples ({:?}) over {} poses. Vertical force error at the point ({}, {}) m on link {}: median {} N, 95 % {} N, largest {} N (nominal {} N); worst case over {} corners {} N.</p><table>",
+            "<p>{} samples ({:?}) over {} poses. Vertical force error at the point {} on link {}: median {} N, 95 % {} N, largest {} N (nominal {}); worst case over {} corners {} N.</p><table>",
             t.samples,
             t.distribution,
             t.poses,
-            num(t.point.local_m[0]),
-            num(t.point.local_m[1]),
+            crate::units::point_mm(t.point.local_m[0], t.point.local_m[1]),
             t.point.link,
             num(t.point_force_error_n.p50),
             num(t.point_force_error_n.p95),
             num(t.point_force_error_n.max),
-            num(t.nominal_point_force_error_n),
+            Unit::Force.residual(t.nominal_point_force_error_n),
             t.worst_case.corners,
             num(t.worst_case.point_force_error_n)
         );
@@ -601,8 +600,8 @@ pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
         "P (body: x, y, z mm)",
         "Q (body: x, y, z mm)",
     ]));
-    let pt =
-        |b: &str, p: [f64; 3]| format!("{}: {}, {}, {}", esc(b), num(p[0] * 1e3), num(p[1] * 1e3), num(p[2] * 1e3));
+    let mm = |v: f64| Unit::Length.number(v);
+    let pt = |b: &str, p: [f64; 3]| format!("{}: {}, {}, {}", esc(b), mm(p[0]), mm(p[1]), mm(p[2]));
     for s in &bom.springs {
         body.push_str(&row(&[
             format!("{}.{}", s.spring, s.leaf),
@@ -612,10 +611,11 @@ pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
                 (Some(b), None) => b.to_string(),
                 _ => String::new(),
             },
-            num(s.k_n_per_m),
-            s.unloaded_length_m.map_or(String::new(), |l| num(l * 1e3)),
-            num(s.mount_length_m * 1e3),
-            s.stretch_range.map_or(String::new(), |r| format!("{}–{}", num(r[0]), num(r[1]))),
+            Unit::Stiffness.number(s.k_n_per_m),
+            s.unloaded_length_m.map_or(String::new(), mm),
+            mm(s.mount_length_m),
+            s.stretch_range
+                .map_or(String::new(), |r| format!("{}–{}", Unit::Ratio.number(r[0]), Unit::Ratio.number(r[1]))),
             s.in_range.map_or(String::new(), |ok| verdict(ok, "yes", "no")),
             pt(&s.p_body, s.p_local_m),
             pt(&s.q_body, s.q_local_m),
