@@ -91,10 +91,15 @@ pub fn import_row(ui: &mut egui::Ui, path: &mut String, tip: &str, busy: &Option
     let pressed = ui
         .horizontal(|ui| {
             let l = ui.label("file");
-            ui.add(egui::TextEdit::singleline(path).desired_width(170.0)).labelled_by(l.id).on_hover_text(tip);
+            let field = ui
+                .add(egui::TextEdit::singleline(path).desired_width(170.0))
+                .labelled_by(l.id)
+                .on_hover_text(format!("{tip} (Enter imports it)"));
+            let entered =
+                field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)) && !path.trim().is_empty();
             if ui.button("Browse…").on_hover_text("Pick the file").clicked() {
                 ImportRow::Browse
-            } else if ui.button("Import").on_hover_text("Read the file (in the background)").clicked() {
+            } else if ui.button("Import").on_hover_text("Read the file (in the background)").clicked() || entered {
                 ImportRow::Import
             } else {
                 ImportRow::None
@@ -211,7 +216,14 @@ pub fn run_row(
     actions: &mut Vec<Action>,
 ) {
     ui.horizontal(|ui| {
-        if ui.add_enabled(ready && busy.is_none(), egui::Button::new(label)).on_hover_text(tip).clicked() {
+        let why_not =
+            if busy.is_some() { "running" } else { "not ready: fill in the form above (a variable, an objective)" };
+        if ui
+            .add_enabled(ready && busy.is_none(), egui::Button::new(label))
+            .on_hover_text(tip)
+            .on_disabled_hover_text(format!("{tip} — {why_not}"))
+            .clicked()
+        {
             actions.push(run);
         }
         if let Some((done, total, secs)) = busy {

@@ -148,7 +148,12 @@ impl PayloadPanel<'_> {
             if let Some(rule) = r.travel_from.get(n).filter(|w| w.as_str() != "given") {
                 let (f, unit) = unit_of(n);
                 ui.label(
-                    egui::RichText::new(format!("{n} travel {:.1}–{:.1} {unit}: {rule}", t[0] * f, t[1] * f)).small(),
+                    egui::RichText::new(format!(
+                        "{n} travel from {} to {} {unit}: {rule}",
+                        poise_core::units::fixed(t[0] * f, 2),
+                        poise_core::units::fixed(t[1] * f, 2)
+                    ))
+                    .small(),
                 );
             }
         }
@@ -167,7 +172,7 @@ impl PayloadPanel<'_> {
                     ui.label(format!("{:.2} kg", p.mass_kg));
                     for n in &r.adjust {
                         let (f, _) = unit_of(n);
-                        ui.label(p.adjustment.get(n).map_or("—".to_string(), |x| format!("{:.1}", x * f)));
+                        ui.label(p.adjustment.get(n).map_or("—".to_string(), |x| poise_core::units::fixed(x * f, 2)));
                     }
                     let (text, color) = match (p.balanced, p.within_travel) {
                         (true, true) => ("balanced".to_string(), GOOD),
@@ -194,20 +199,28 @@ impl PayloadPanel<'_> {
                     .position(egui_plot::Corner::LeftTop),
             )
             .x_axis_label("payload (kg)")
-            .y_axis_label("adjustment")
+            .y_axis_label(format!("adjustment ({})", r.adjust.first().map_or("", |n| unit_of(n).1)))
             .allow_scroll(false)
             .show(ui, |plot| {
                 for n in &r.adjust {
                     let (f, unit) = unit_of(n);
                     let pts: Vec<[f64; 2]> =
                         r.points.iter().filter_map(|p| p.adjustment.get(n).map(|x| [p.mass_kg, x * f])).collect();
+                    // Beyond this adjustment's own travel (not another's).
+                    let travel = r.travel.get(n).copied();
                     let beyond: Vec<[f64; 2]> = r
                         .points
                         .iter()
-                        .filter(|p| !p.within_travel)
-                        .filter_map(|p| p.adjustment.get(n).map(|x| [p.mass_kg, x * f]))
+                        .filter_map(|p| p.adjustment.get(n).map(|x| (p.mass_kg, *x)))
+                        .filter(|(_, x)| travel.is_some_and(|t| *x < t[0] - 1e-12 || *x > t[1] + 1e-12))
+                        .map(|(m, x)| [m, x * f])
                         .collect();
-                    plot.line(Line::new(format!("{n} ({unit})"), PlotPoints::from(pts)).width(2.0));
+                    let colour = if Some(n) == r.adjust.first() {
+                        egui::Color32::from_rgb(31, 119, 180)
+                    } else {
+                        egui::Color32::from_rgb(44, 160, 44)
+                    };
+                    plot.line(Line::new(format!("{n} ({unit})"), PlotPoints::from(pts)).width(2.0).color(colour));
                     if !beyond.is_empty() {
                         plot.points(
                             Points::new(format!("{n} beyond travel"), PlotPoints::from(beyond)).radius(4.0).color(BAD),

@@ -195,6 +195,12 @@ impl TolerancePanel<'_> {
             for f in &r.fans {
                 ui.selectable_value(&mut v.fan_joint, f.joint, format!("J{}", f.joint));
             }
+            // The fan is a slice: the table's figures are over the whole workspace.
+            ui.label(
+                egui::RichText::new("(the other joints at the reference pose; the table is over the whole workspace)")
+                    .small()
+                    .weak(),
+            );
         });
         if let Some(f) = r.fans.iter().find(|f| f.joint == v.fan_joint) {
             let pts = |y: &[f64]| {

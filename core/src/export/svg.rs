@@ -334,7 +334,8 @@ pub fn to_svg(sheet: &Sheet) -> String {
         });
         placer.avoid_segment(a, b, 0.4 * k);
     }
-    let mut physical = stroke(Group::new().set("id", "physical-springs"), "#b3261e", 0.3);
+    // Brown, not red: red is what the workbench marks an unmet equation with.
+    let mut physical = stroke(Group::new().set("id", "physical-springs"), "#8c564b", 0.3);
     for s in &sheet.physical {
         let (a, b) = ([s.p.world_mm[0], s.p.world_mm[1]], [s.q.world_mm[0], s.q.world_mm[1]]);
         physical = physical.add(line(a, b).set("data-spring", s.label.clone()));
@@ -345,6 +346,16 @@ pub fn to_svg(sheet: &Sheet) -> String {
         atts = atts.add(attachment(a).set("r", n(0.7 * k)));
         placer.avoid_segment([a.world_mm[0], a.world_mm[1]], [a.world_mm[0], a.world_mm[1]], 0.9 * k);
     }
+    // The scale bar's place (drawn below), kept clear of every label.
+    let b = bounds(sheet);
+    let sb = [b[0], -b[1] + 9.0 * k];
+    let bar_text = format!("100 mm (1:{})", n(k));
+    placer.boxes.push([
+        sb[0],
+        sb[1] - 2.0 * k,
+        sb[0] + 100.0 + 2.0 * k + 0.6 * 2.5 * k * bar_text.len() as f64,
+        sb[1] + k,
+    ]);
     // Dimensions: each link's length beside it, and each design attachment's position from its
     // link's joint (along the link and across it; from J1 for the fixed world's).
     let mut dims = stroke(Group::new().set("id", "dimensions"), "#333", 0.18);
@@ -412,8 +423,6 @@ pub fn to_svg(sheet: &Sheet) -> String {
         labels = labels.add(text(at, &m.label, size));
     }
     // Scale bar: 100 mm of the model with 10 mm ticks, under the drawing.
-    let b = bounds(sheet);
-    let sb = [b[0], -b[1] + 9.0 * k];
     let mut scale = stroke(Group::new().set("id", "scale-bar"), "#222", 0.25);
     scale =
         scale.add(Line::new().set("x1", n(sb[0])).set("y1", n(sb[1])).set("x2", n(sb[0] + 100.0)).set("y2", n(sb[1])));
@@ -471,9 +480,15 @@ pub fn to_svg(sheet: &Sheet) -> String {
     let d1 = |v: f64| crate::units::fixed(v, 1);
     for (i, a) in rows.iter().enumerate() {
         let y = ty + row_h * (i as f64 + 2.0) - 0.9;
+        // A floating body's name is per subdivision: say whose (floating 1 of spring 2).
+        let spring = a.label.split('.').next().filter(|_| a.label.contains('.'));
+        let body = match spring {
+            Some(j) if a.body.starts_with("floating") => format!("{} of k{j}", a.body),
+            _ => a.body.clone(),
+        };
         let cells = [
             a.label.clone(),
-            a.body.clone(),
+            body,
             d1(a.world_mm[0]),
             d1(a.world_mm[1]),
             d1(a.local_mm[0]),
