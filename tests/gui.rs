@@ -1605,6 +1605,8 @@ fn a_spring_that_cuts_the_limb_is_magenta_with_its_reason() {
     assert!(texts.iter().any(|(t, _)| t.starts_with("magenta dots: a physical spring cuts the limb")), "{texts:?}");
     let why = poise_app::panels::inspector::limb_cuts(h.state().sub_live.scene(j).unwrap());
     assert!(why[0].contains("arm") && why[0].contains(" mm"), "{why:?}");
+    // A 200 mm limb holds some attachment inside it: the hint says what to do.
+    assert!(why.iter().any(|l| l.contains("lies inside") && l.contains("attach it outside the limb")), "{why:?}");
     h.get_by_label(&why[0]);
     assert!(h.query_by_label_contains("red: in an unmet").is_none());
 }
@@ -1771,4 +1773,78 @@ fn animate_keeps_the_arm_on_the_canvas() {
             assert!(canvas.contains(s), "frame {k}: a joint at {s:?} leaves the canvas {canvas:?}");
         }
     }
+}
+
+/// A new limb segment goes on the link selected in the editor (as long as the link), and the
+/// button says which.
+#[test]
+fn a_new_limb_goes_on_the_selected_link() {
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.view.selection = Selection::Link(3);
+    wb.tab = poise_app::workbench::Tab::Subdivision;
+    let before = wb.doc.limbs().len();
+    let mut h = harness(wb, [1400.0, 900.0], PanelKind::All);
+    h.get_by_label("Limb (capsules)").click();
+    h.run_ok();
+    h.get_by_label("Add limb segment on link 3").click();
+    h.run_ok();
+    let limbs = h.state().doc.limbs().to_vec();
+    assert_eq!(limbs.len(), before + 1);
+    let new = limbs.last().unwrap();
+    assert_eq!(new.link, 3);
+    assert!((new.to_m[0] - h.state().doc.design().get(Param::L(3))).abs() < 1e-12, "{new:?}");
+}
+
+/// The Bands tab offers the band count a spring's stiffness needs, and uses it on a click.
+#[test]
+fn the_bands_tab_offers_the_band_count_a_spring_needs() {
+    let mut wb = case4();
+    wb.bands.length0_mm = 80.0;
+    wb.bands.area_mm2 = 1.0;
+    wb.bands_import(&shared("loading-unloading_rate0.01_stretch3.0.csv"));
+    wb.bands_wait();
+    wb.bands_fit();
+    wb.bands_wait();
+    wb.tab = poise_app::workbench::Tab::Bands;
+    let k1 = wb.doc.design().get(Param::K(1));
+    let c = wb.doc.materials()[0].bands_for(k1).expect("a fitted material");
+    assert!((c.exact - k1 / c.band_k_n_per_m).abs() < 1e-12 && c.bands == c.exact.round() as u32);
+    let mut h = harness(wb, [1400.0, 900.0], PanelKind::All);
+    h.run_ok();
+    h.get_by_label_contains(&format!("k1 = {} needs", poise_core::units::Unit::Stiffness.show(k1)));
+    h.get_by_label(&format!("use {}", c.bands)).scroll_to_me();
+    h.run_ok();
+    h.get_by_label(&format!("use {}", c.bands)).click();
+    h.run_ok();
+    assert_eq!(h.state().bands.assign.2, c.bands);
+}
+
+/// A typed value applies on Enter, not at each keystroke: typing 150 into a joint's "to" never
+/// passes through 1 and 15 (which would clamp "from").
+#[test]
+fn a_typed_workspace_range_applies_on_enter() {
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.tab = poise_app::workbench::Tab::Subdivision;
+    let before = wb.doc.workspace().range(0);
+    let mut h = harness(wb, [1400.0, 900.0], PanelKind::All);
+    h.get_by_label("Workspace").click();
+    h.run_ok();
+    let steps = h.state().doc.undo_stack().len();
+    // The second field labelled J1 is its "to".
+    let to = h.get_all_by_label("J1").nth(1).expect("J1's to");
+    to.click();
+    h.run_ok();
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.run_ok();
+    for c in ["1", "5", "0"] {
+        h.get_all_by_label("J1").nth(1).unwrap().type_text(c);
+        h.run_ok();
+        assert_eq!(h.state().doc.workspace().range(0), before, "applied at a keystroke");
+    }
+    h.key_press(Key::Enter);
+    h.run_ok();
+    let after = h.state().doc.workspace().range(0);
+    assert!((after[1].to_degrees() - 150.0).abs() < 1e-9, "{:?}", after.map(f64::to_degrees));
+    assert!((after[0] - before[0]).abs() < 1e-12, "from changed: {:?}", after.map(f64::to_degrees));
+    assert_eq!(h.state().doc.undo_stack().len(), steps + 1);
 }
