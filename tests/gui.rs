@@ -1149,6 +1149,12 @@ fn the_relations_window_shows_the_formulas_and_their_values() {
         h.get_by_label_contains(&format!("{name} = "));
     }
     assert!(h.query_all_by_label("copy").count() >= 6);
+    // Conditions read as ≠ 0, a named denominator by its name.
+    let (_, r) = h.state().relations.result.clone().unwrap();
+    if !r.unwrap().conditions.is_empty() {
+        h.get_by_label_contains("≠ 0");
+        assert!(h.query_by_label_contains("!= 0").is_none(), "a condition written as != 0");
+    }
     snapshot(&mut h, "window_relations");
 }
 

@@ -189,7 +189,28 @@ impl RelationsWindow<'_> {
                     ui.colored_label(crate::panels::BAD, d);
                 }
                 if !r.conditions.is_empty() {
-                    ui.label(egui::RichText::new(format!("where {}", r.conditions.join(", "))).small());
+                    // The named denominators by their names; every condition as ≠ 0.
+                    let named_sympy: Vec<(String, String)> = named
+                        .iter()
+                        .filter_map(|(name, text)| {
+                            r.relations
+                                .iter()
+                                .find(|x| &x.denominator_text == text)
+                                .map(|x| (name.clone(), x.denominator.clone()))
+                        })
+                        .collect();
+                    let shown: Vec<String> = r
+                        .conditions
+                        .iter()
+                        .map(|c| {
+                            let lhs = c.trim_end_matches(" != 0");
+                            match named_sympy.iter().find(|(_, d)| d == lhs) {
+                                Some((name, _)) => format!("{name} ≠ 0"),
+                                None => format!("{lhs} ≠ 0"),
+                            }
+                        })
+                        .collect();
+                    ui.add(egui::Label::new(format!("where {}", shown.join(", "))).wrap());
                 }
                 if !r.remaining_text.is_empty() {
                     ui.label("Conditions on the other parameters:");
