@@ -574,24 +574,31 @@ impl BandsPanel<'_> {
                         });
                     h * 0.5 - 12.0
                 };
+                // Lengths in millimetres, as everywhere else at the UI edge; the legend in the
+                // upper left, which the rising force leaves free, with headroom above the data.
+                let mm = |v: &[[f64; 2]]| -> Vec<[f64; 2]> { v.iter().map(|q| [q[0] * 1e3, q[1]]).collect() };
+                let top_y = crate::panels::legend_headroom(p.force_length.iter().map(|q| q[1]));
                 Plot::new("band_zfls")
                     .height(zfls_height)
-                    .legend(legend())
-                    .x_axis_label("length (m)")
+                    .legend(legend().position(egui_plot::Corner::LeftTop))
+                    .include_y(top_y.unwrap_or(0.0))
+                    .x_axis_label("length (mm)")
                     .y_axis_label("force (N)")
                     .show(ui, |pu| {
                         if let Some([a, b]) = p.zfls_range {
                             let top = p.force_length.iter().map(|q| q[1]).fold(0.0, f64::max);
+                            let (a, b) = (a * 1e3, b * 1e3);
                             pu.polygon(
                                 Polygon::new(
                                     "ZFLS range",
                                     PlotPoints::from(vec![[a, 0.0], [b, 0.0], [b, top], [a, top]]),
                                 )
-                                .fill_color(GOOD.gamma_multiply(0.15)),
+                                .fill_color(GOOD.gamma_multiply(0.15))
+                                .stroke(egui::Stroke::new(1.0, GOOD)),
                             );
                         }
-                        pu.points(Points::new("data", PlotPoints::from(p.force_length.clone())).radius(1.5));
-                        pu.line(Line::new("F = k L", PlotPoints::from(p.zfls_line.clone())).width(2.0));
+                        pu.points(Points::new("data", PlotPoints::from(mm(&p.force_length))).radius(1.5));
+                        pu.line(Line::new("F = k L", PlotPoints::from(mm(&p.zfls_line))).width(2.0));
                     });
             });
         });

@@ -166,17 +166,22 @@ impl IdentifyPanel<'_> {
         if r.regions.high.readings > 0 {
             ui.label(format!("φ3 ≥ 90°: {}", region(r.regions.high)));
         }
-        egui::Grid::new("identified").num_columns(3).striped(true).show(ui, |ui| {
+        // Two columns, the interval on a row of its own: the panel keeps its width.
+        egui::Grid::new("identified").num_columns(2).striped(true).show(ui, |ui| {
             for (name, e) in &r.parameters {
                 ui.label(egui::RichText::new(name).monospace());
                 match (e.value, e.std_error, e.ci95) {
                     (Some(x), Some(_), Some(ci)) => {
                         ui.label(format!("{} (was {})", shown(name, x), shown(name, e.start)));
-                        ui.label(format!("95 %: {} to {}", shown(name, ci[0]), shown(name, ci[1])));
+                        ui.end_row();
+                        ui.label("");
+                        ui.label(
+                            egui::RichText::new(format!("95 %: {} to {}", shown(name, ci[0]), shown(name, ci[1])))
+                                .small(),
+                        );
                     }
                     _ => {
                         ui.colored_label(BAD, "not identified alone");
-                        ui.label("");
                     }
                 }
                 ui.end_row();

@@ -274,7 +274,27 @@ impl OptimiseWindow<'_> {
             OptimiseStatus::Feasible => ("feasible (the search stopped before it converged)", GOOD),
             OptimiseStatus::Infeasible => ("infeasible", BAD),
         };
-        ui.colored_label(color, format!("{status}: {} candidates in {:.2} s", r.evaluations, r.seconds));
+        // A search that moved nothing is not a success to celebrate: say so plainly.
+        let same = |a: Option<f64>, b: Option<f64>| match (a, b) {
+            (Some(a), Some(b)) => (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1e-12),
+            _ => false,
+        };
+        let unchanged = same(r.objective.before, r.objective.after)
+            && r.changed.iter().all(|(n, x)| {
+                self.candidates
+                    .iter()
+                    .position(|p| p.to_string() == *n)
+                    .and_then(|i| self.current.get(i))
+                    .is_none_or(|c| (c - x).abs() <= 1e-9 * c.abs().max(x.abs()).max(1e-12))
+            });
+        if unchanged && r.status != OptimiseStatus::Infeasible {
+            ui.label(format!(
+                "no better design found within the bounds: the start is kept ({} candidates in {:.2} s)",
+                r.evaluations, r.seconds
+            ));
+        } else {
+            ui.colored_label(color, format!("{status}: {} candidates in {:.2} s", r.evaluations, r.seconds));
+        }
         let unit = r.objective.unit;
         let fmt = |x: Option<f64>| x.map_or("undefined".to_string(), |x| unit.show(x));
         ui.label(format!("{}: {} before, {} after", r.objective.name, fmt(r.objective.before), fmt(r.objective.after)));

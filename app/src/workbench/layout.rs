@@ -37,6 +37,18 @@ impl Workbench {
         egui::Panel::bottom("status").frame(crate::panels::bare_side(ui)).show(ui, |ui| {
             panels::status::StatusBar { wb: self }.ui(ui);
         });
+        // The view tabs across the whole window, at the same place in every view.
+        egui::Panel::top("tabs").frame(crate::panels::bare_side(ui)).show(ui, |ui| {
+            ui.horizontal(|ui| {
+                for cmd in Command::VIEWS {
+                    let Some(t) = cmd.tab() else { continue };
+                    let tip = format!("{} ({})", cmd.tooltip(), cmd.shortcut_text(ui.ctx()));
+                    if ui.selectable_label(self.tab == t, cmd.label()).on_hover_text(tip).clicked() {
+                        actions.push(Action::Command(cmd));
+                    }
+                }
+            });
+        });
         // The Bands view takes the whole window; the linkage's panels belong to the Linkage view.
         let linkage_view = self.tab == Tab::Linkage;
         if self.prefs.show_parameters && linkage_view {
@@ -111,23 +123,12 @@ impl Workbench {
                     });
                 });
         }
-        egui::CentralPanel::default().frame(crate::panels::bare_central(ui)).show(ui, |ui| {
-            ui.horizontal(|ui| {
-                for cmd in Command::VIEWS {
-                    let Some(t) = cmd.tab() else { continue };
-                    let tip = format!("{} ({})", cmd.tooltip(), cmd.shortcut_text(ui.ctx()));
-                    if ui.selectable_label(self.tab == t, cmd.label()).on_hover_text(tip).clicked() {
-                        actions.push(Action::Command(cmd));
-                    }
-                }
-            });
-            match self.tab {
-                Tab::Linkage => self.editor_panel(ui, &mut actions),
-                Tab::Bands => self.bands_panel(ui, &mut actions),
-                Tab::Measurements => self.measurements_panel(ui, &mut actions),
-                Tab::Subdivision => self.subdivision_tab(ui, &mut actions),
-                Tab::Robustness => self.robustness_tab(ui, &mut actions),
-            }
+        egui::CentralPanel::default().frame(crate::panels::bare_central(ui)).show(ui, |ui| match self.tab {
+            Tab::Linkage => self.editor_panel(ui, &mut actions),
+            Tab::Bands => self.bands_panel(ui, &mut actions),
+            Tab::Measurements => self.measurements_panel(ui, &mut actions),
+            Tab::Subdivision => self.subdivision_tab(ui, &mut actions),
+            Tab::Robustness => self.robustness_tab(ui, &mut actions),
         });
         if self.optimise.open {
             let candidates = self.optimise_candidates();
