@@ -535,7 +535,7 @@ fn snapshot_subdivision_tab_and_cross_section() {
     let mut results = SnapshotResults::new();
     let mut h = harness(wb, [1500.0, 950.0], PanelKind::All);
     h.get_by_label("Tree");
-    h.get_by_label("clearance to the upper arm: 17.89 mm (spring 3, at J1 -25°, J2 135°)");
+    h.get_by_label("clearance to the upper arm: 17.89 mm (physical spring 1.3, at J1 -25°, J2 135°)");
     h.get_by_label("Cross-section");
     h.get_by_label("3D view");
     snapshot(&mut h, "window_subdivision");
@@ -1720,11 +1720,9 @@ fn optimise_disables_what_cannot_apply_with_the_reason() {
     wb.run(poise_app::commands::Command::ShowOptimise);
     let mut h = harness(wb, [1280.0, 900.0], PanelKind::All);
     h.run_ok();
-    for why in [
-        "stretch-margin needs banded springs",
-        "clearance needs subdivided springs and limbs",
-        "band stretch needs banded springs",
-    ] {
+    for why in
+        ["stretch-margin needs banded springs", "clearance needs subdivided springs and limbs", "needs banded springs"]
+    {
         assert!(h.query_all_by_label_contains(why).count() >= 1, "no reason {why:?}");
     }
     // The stretch-margin checkbox is there but cannot be ticked.

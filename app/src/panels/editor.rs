@@ -215,7 +215,8 @@ impl Labels {
 
     /// A label that keeps its place (overlays: the hint, the scale bar); others avoid it.
     fn fixed(&mut self, painter: &egui::Painter, pos: Pos2, align: Align2, text: String, font: FontId, color: Color32) {
-        let g = painter.layout_no_wrap(text.clone(), font, color);
+        // Wrapped at the canvas's width, so a long hint on a narrow canvas is never cut.
+        let g = painter.layout(text.clone(), font, color, (self.bounds.width() - 8.0).max(40.0));
         let r = self.inside(align.anchor_size(pos, g.size()));
         self.placed.push(r);
         self.texts.push((text, true));

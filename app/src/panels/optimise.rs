@@ -175,6 +175,8 @@ impl OptimiseWindow<'_> {
                 v.stretch.0 = false;
                 ui.add_enabled(false, egui::Checkbox::new(&mut v.stretch.0, "band stretch within"))
                     .on_disabled_hover_text(why);
+                ui.label(egui::RichText::new(why).small().weak());
+                return;
             } else {
                 ui.checkbox(&mut v.stretch.0, "band stretch within");
             }
@@ -186,14 +188,13 @@ impl OptimiseWindow<'_> {
                     .on_hover_text(format!("The {which} band stretch allowed at any pose"));
             }
         });
-        if let Some(why) = &self.stretch_unavailable {
-            ui.label(egui::RichText::new(format!("    band stretch {why}")).small().weak());
-        }
         ui.horizontal(|ui| {
             if let Some(why) = &self.clearance_unavailable {
                 v.clearance.0 = false;
                 ui.add_enabled(false, egui::Checkbox::new(&mut v.clearance.0, "limb clearance at least"))
                     .on_disabled_hover_text(why);
+                ui.label(egui::RichText::new(why).small().weak());
+                return;
             } else {
                 ui.checkbox(&mut v.clearance.0, "limb clearance at least");
             }
@@ -243,9 +244,6 @@ impl OptimiseWindow<'_> {
                 .labelled_by(l.id)
                 .on_hover_text("The same seed gives the same answer");
         });
-        if let Some(why) = &self.clearance_unavailable {
-            ui.label(egui::RichText::new(format!("    limb clearance {why}")).small().weak());
-        }
         // An error about the form clears once the form changes (its cause may be fixed).
         if form_state(v) != before && matches!(v.result, Some(Err(_))) {
             v.result = None;

@@ -520,9 +520,10 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
         ui.colored_label(
             if ok { GOOD } else { BAD },
             format!(
-                "clearance to the {}: {} (spring {}, at {})",
+                "clearance to the {}: {} (physical spring {}.{}, at {})",
                 c.limb,
                 poise_core::units::Unit::Length.show(c.min_clearance_m),
+                r.spring,
                 c.leaf + 1,
                 at.join(", ")
             ),
