@@ -152,6 +152,11 @@ pub fn fixed(v: f64, decimals: usize) -> String {
     }
 }
 
+/// A count with its noun, singular or plural: `1 unknown`, `6 unknowns`.
+pub fn count(k: usize, one: &str, many: &str) -> String {
+    format!("{k} {}", if k == 1 { one } else { many })
+}
+
 /// A point in millimetres, `(x, y) mm`, from metres.
 pub fn point_mm(x_m: f64, y_m: f64) -> String {
     format!("({}, {}) mm", Unit::Length.number(x_m), Unit::Length.number(y_m))
@@ -177,6 +182,8 @@ mod tests {
         assert_eq!(Unit::Length.show(f64::NAN), "undefined");
         assert_eq!(fixed(-0.0001, 2), "0.00");
         assert_eq!(point_mm(-0.0003, 0.001), "(-0.30, 1.00) mm");
+        assert_eq!(count(1, "unknown", "unknowns"), "1 unknown");
+        assert_eq!(count(6, "unknown", "unknowns"), "6 unknowns");
     }
 
     #[test]

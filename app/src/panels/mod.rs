@@ -128,8 +128,7 @@ pub fn display_decimals(p: Param) -> usize {
 
 /// A value with a fixed number of decimals, never `-0.00` (what rounds to zero shows as zero).
 pub fn fmt_fixed(v: f64, decimals: usize) -> String {
-    let s = format!("{v:.decimals$}");
-    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') { s[1..].to_string() } else { s }
+    poise_core::units::fixed(v, decimals)
 }
 
 /// Display factor and unit of a parameter at the UI edge (lengths in millimetres).

@@ -179,7 +179,7 @@ pub fn gui_diagnosis(r: &SolveReport) -> Vec<String> {
     if r.status == poise_core::SolveStatus::Underdetermined {
         let family = r.energy.balanced;
         lines.retain(|l| !l.starts_with("the values shown are one balanced design"));
-        let count = |k: usize, one: &str, many: &str| format!("{k} {}", if k == 1 { one } else { many });
+        use poise_core::units::count;
         lines[0] = format!(
             "underdetermined: {} for {}, so a family of designs balances{}; \
              unknowns left free: {}. Mark one of them known to pick one:",

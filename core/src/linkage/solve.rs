@@ -141,7 +141,7 @@ impl SolveReport {
         use crate::units::Unit;
         let names = |v: &[String]| v.join(", ");
         let n = self.unknowns.len();
-        let count = |k: usize, one: &str, many: &str| format!("{k} {}", if k == 1 { one } else { many });
+        use crate::units::count;
         let (unknowns, equations) =
             (count(n, "unknown", "unknowns"), count(self.rank, "independent equation", "independent equations"));
         let mut out = Vec::new();
