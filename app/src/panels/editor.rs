@@ -170,16 +170,36 @@ impl Obstacle {
         Obstacle { a: c, b: c, radius }
     }
 
-    /// How much of it lies under `r` (points of its axis within `r` grown by the radius, every
-    /// 2 px, weighted by the radius): 0 when the label keeps clear of it.
+    /// How much of it lies under `r`: the length of its axis inside `r` grown by its radius
+    /// (clipped exactly, Liang–Barsky), plus one for touching, weighted by the radius; 0 when the
+    /// label keeps clear of it. Constant time, so placing labels stays cheap in every frame.
     pub fn covered_by(&self, r: Rect) -> f32 {
-        let grown = r.expand(self.radius);
-        if !grown.intersects(Rect::from_two_pos(self.a, self.b)) {
-            return 0.0;
+        let g = r.expand(self.radius);
+        let d = self.b - self.a;
+        let (mut t0, mut t1) = (0.0f32, 1.0f32);
+        for (p, q) in [
+            (-d.x, self.a.x - g.min.x),
+            (d.x, g.max.x - self.a.x),
+            (-d.y, self.a.y - g.min.y),
+            (d.y, g.max.y - self.a.y),
+        ] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    return 0.0;
+                }
+            } else {
+                let t = q / p;
+                if p < 0.0 {
+                    t0 = t0.max(t);
+                } else {
+                    t1 = t1.min(t);
+                }
+                if t0 > t1 {
+                    return 0.0;
+                }
+            }
         }
-        let n = ((self.b - self.a).length() / 2.0).ceil().max(1.0) as usize;
-        let inside = (0..=n).filter(|k| grown.contains(self.a + (self.b - self.a) * (*k as f32 / n as f32))).count();
-        inside as f32 * (2.0 + self.radius) * 2.0
+        (1.0 + (t1 - t0) * d.length()) * (2.0 + self.radius)
     }
 }
 
