@@ -365,6 +365,19 @@ fn shared(name: &str) -> std::path::PathBuf {
     shared_data::shared_data(&format!("vhb4910/{name}"))
 }
 
+/// Case 4 with the real VHB 4910 export imported and fitted as its first material (80 mm long,
+/// 1 mm² in section).
+fn case4_with_vhb_material() -> Workbench {
+    let mut wb = case4();
+    wb.bands.length0_mm = 80.0;
+    wb.bands.area_mm2 = 1.0;
+    wb.bands_import(&shared("loading-unloading_rate0.01_stretch3.0.csv"));
+    wb.bands_wait();
+    wb.bands_fit();
+    wb.bands_wait();
+    wb
+}
+
 /// Makes spring 1 of `bands` bands of the first material.
 fn make_spring1_of_bands(wb: &mut Workbench, bands: u32) {
     let material = wb.doc.materials()[0].name.clone();
@@ -1741,13 +1754,7 @@ fn optimise_disables_what_cannot_apply_with_the_reason() {
 fn the_status_bar_says_when_bands_leave_their_range() {
     // Case 4 with spring 1 made of too few bands of the real VHB record: they stretch beyond
     // their zero-free-length range over the workspace.
-    let mut wb = case4();
-    wb.bands.length0_mm = 80.0;
-    wb.bands.area_mm2 = 1.0;
-    wb.bands_import(&shared("loading-unloading_rate0.01_stretch3.0.csv"));
-    wb.bands_wait();
-    wb.bands_fit();
-    wb.bands_wait();
+    let mut wb = case4_with_vhb_material();
     make_spring1_of_bands(&mut wb, 50);
     wb.refresh();
     let out = wb.live.band_checks.iter().any(|c| !c.within_zfls_range);
@@ -1802,13 +1809,7 @@ fn a_new_limb_goes_on_the_selected_link() {
 /// The Bands tab offers the band count a spring's stiffness needs, and uses it on a click.
 #[test]
 fn the_bands_tab_offers_the_band_count_a_spring_needs() {
-    let mut wb = case4();
-    wb.bands.length0_mm = 80.0;
-    wb.bands.area_mm2 = 1.0;
-    wb.bands_import(&shared("loading-unloading_rate0.01_stretch3.0.csv"));
-    wb.bands_wait();
-    wb.bands_fit();
-    wb.bands_wait();
+    let mut wb = case4_with_vhb_material();
     wb.tab = poise_app::workbench::Tab::Bands;
     let k1 = wb.doc.design().get(Param::K(1));
     let c = wb.doc.materials()[0].bands_for(k1).expect("a fitted material");

@@ -171,14 +171,8 @@ impl OptimiseWindow<'_> {
         ui.label(egui::RichText::new("Constraints").strong());
         ui.checkbox(&mut v.k_positive, "every stiffness k > 0");
         ui.horizontal(|ui| {
-            if let Some(why) = &self.stretch_unavailable {
-                v.stretch.0 = false;
-                ui.add_enabled(false, egui::Checkbox::new(&mut v.stretch.0, "band stretch within"))
-                    .on_disabled_hover_text(why);
-                ui.label(egui::RichText::new(why).small().weak());
+            if !constraint_checkbox(ui, &mut v.stretch.0, "band stretch within", self.stretch_unavailable.as_deref()) {
                 return;
-            } else {
-                ui.checkbox(&mut v.stretch.0, "band stretch within");
             }
             let [lo, hi] = &mut v.stretch.1;
             for (which, x) in [("lowest", lo), ("highest", hi)] {
@@ -189,14 +183,13 @@ impl OptimiseWindow<'_> {
             }
         });
         ui.horizontal(|ui| {
-            if let Some(why) = &self.clearance_unavailable {
-                v.clearance.0 = false;
-                ui.add_enabled(false, egui::Checkbox::new(&mut v.clearance.0, "limb clearance at least"))
-                    .on_disabled_hover_text(why);
-                ui.label(egui::RichText::new(why).small().weak());
+            if !constraint_checkbox(
+                ui,
+                &mut v.clearance.0,
+                "limb clearance at least",
+                self.clearance_unavailable.as_deref(),
+            ) {
                 return;
-            } else {
-                ui.checkbox(&mut v.clearance.0, "limb clearance at least");
             }
             let mut mm = v.clearance.1 * 1e3;
             let l = ui.label("mm");
@@ -335,6 +328,23 @@ impl OptimiseWindow<'_> {
             .clicked()
         {
             self.actions.push(Action::OptimiseApply);
+        }
+    }
+}
+
+/// A constraint's checkbox; where the project cannot have the constraint (`unavailable`: why),
+/// unticked and disabled with the reason beside it. Returns whether the constraint is available.
+fn constraint_checkbox(ui: &mut egui::Ui, on: &mut bool, label: &str, unavailable: Option<&str>) -> bool {
+    match unavailable {
+        Some(why) => {
+            *on = false;
+            ui.add_enabled(false, egui::Checkbox::new(on, label)).on_disabled_hover_text(why);
+            ui.label(egui::RichText::new(why).small().weak());
+            false
+        }
+        None => {
+            ui.checkbox(on, label);
+            true
         }
     }
 }
