@@ -9,15 +9,17 @@ use std::path::PathBuf;
 use poise_core::bands::{characterise::*, hyperelastic::*, record::*, zfls::*};
 use poise_core::io::import::{ImportOptions, Quantity, import_file};
 
-#[path = "shared_data.rs"]
-mod shared_data;
+mod support {
+    pub mod band_records;
+    pub mod shared_data;
+}
+use support::band_records;
+use support::shared_data;
 
 fn data(name: &str) -> PathBuf {
     shared_data::shared_data(&format!("vhb4910/{name}"))
 }
 
-#[path = "band_records.rs"]
-mod band_records;
 use band_records::{GEO, L0, band_a, synthetic};
 
 #[test]

@@ -228,8 +228,10 @@ fn bad_input_is_refused_with_one_line() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
-#[path = "shared_data.rs"]
-mod shared_data;
+mod support {
+    pub mod shared_data;
+}
+use support::shared_data;
 
 fn shared(name: &str) -> String {
     shared_data::shared_data(&format!("vhb4910/{name}")).display().to_string()

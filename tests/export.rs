@@ -74,14 +74,50 @@ fn render(svg: &str, px_per_mm: f32) -> resvg::tiny_skia::Pixmap {
     pixmap
 }
 
+/// What a snapshot check does: compare with the committed picture, write it (accepted with
+/// `UPDATE_SNAPSHOTS=1`, or new on a developer's machine), or fail (missing under `CI`, where
+/// writing it would pass a check that compared nothing).
+#[derive(Debug, PartialEq)]
+enum SnapshotStep {
+    Compare,
+    Write,
+    FailMissing,
+}
+
+fn snapshot_step(exists: bool, update: bool, ci: bool) -> SnapshotStep {
+    match (exists, update, ci) {
+        (_, true, _) => SnapshotStep::Write,
+        (true, false, _) => SnapshotStep::Compare,
+        (false, false, true) => SnapshotStep::FailMissing,
+        (false, false, false) => SnapshotStep::Write,
+    }
+}
+
+#[test]
+fn a_missing_snapshot_fails_under_ci() {
+    assert_eq!(snapshot_step(false, false, true), SnapshotStep::FailMissing);
+    assert_eq!(snapshot_step(false, false, false), SnapshotStep::Write);
+    assert_eq!(snapshot_step(true, false, true), SnapshotStep::Compare);
+    assert_eq!(snapshot_step(false, true, true), SnapshotStep::Write);
+}
+
 /// Compares `pixmap` with the committed snapshot `name` (fewer than 0.5 % of pixels off by more
-/// than 16 levels), or writes it where missing or with `UPDATE_SNAPSHOTS=1`.
+/// than 16 levels), or writes it with `UPDATE_SNAPSHOTS=1` or where missing outside CI.
 fn check_snapshot(pixmap: &resvg::tiny_skia::Pixmap, name: &str) {
     let path = snapshots().join(format!("{name}.png"));
-    let update = std::env::var("UPDATE_SNAPSHOTS").is_ok_and(|v| v != "0");
-    if update || !path.exists() {
-        pixmap.save_png(&path).unwrap();
-        return;
+    let flag = |v: &str| std::env::var(v).is_ok_and(|v| !v.is_empty() && v != "0" && v != "false");
+    match snapshot_step(path.exists(), flag("UPDATE_SNAPSHOTS"), flag("CI")) {
+        SnapshotStep::Write => {
+            pixmap.save_png(&path).unwrap();
+            return;
+        }
+        SnapshotStep::FailMissing => {
+            panic!(
+                "{name}: no committed snapshot {} (run with UPDATE_SNAPSHOTS=1, look at it, commit it)",
+                path.display()
+            )
+        }
+        SnapshotStep::Compare => {}
     }
     let old = resvg::tiny_skia::Pixmap::load_png(&path).unwrap();
     assert_eq!(
@@ -404,8 +440,10 @@ fn the_drawing_pose_is_chosen_and_checked() {
     assert!(export::sheet(&bal(&p), Some(&[f64::NAN, 0.0]), "").is_err());
 }
 
-#[path = "shared_data.rs"]
-mod shared_data;
+mod support {
+    pub mod shared_data;
+}
+use support::shared_data;
 
 /// The report of a project with a band material: the material's fit, residuals and
 /// zero-free-length view are drawn, every section without session results is there, none with

@@ -12,7 +12,7 @@ data="${POISE_SHARED_DATA:-}"
 for d in ../shared/data shared/data ../../shared/data; do
   [ -z "$data" ] && [ -d "$d/vhb4910" ] && data="$d"
 done
-cargo build --release -p poise-app --example fuzz
+cargo build --release -p poise-app --features fuzz --example fuzz
 bin=target/release/examples/fuzz
 for t in ${targets[*]}; do
   case "$t" in

@@ -4,7 +4,11 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-mod support;
+mod support {
+    pub mod band_records;
+    pub mod gui;
+    pub mod shared_data;
+}
 
 use egui::{Key, Modifiers};
 use egui_kittest::SnapshotResults;
@@ -13,7 +17,7 @@ use poise_app::document::Document;
 use poise_app::view::{End, Selection};
 use poise_app::workbench::{PanelKind, Pending, Workbench};
 use poise_core::Param;
-use support::*;
+use support::gui::*;
 
 const WINDOW: [f32; 2] = [1180.0, 760.0];
 const PANEL: [f32; 2] = [640.0, 420.0];
@@ -358,8 +362,8 @@ fn extreme_values_are_drawn() {
     assert!(h.render().is_ok());
 }
 
-#[path = "shared_data.rs"]
-mod shared_data;
+use support::band_records;
+use support::shared_data;
 
 fn shared(name: &str) -> std::path::PathBuf {
     shared_data::shared_data(&format!("vhb4910/{name}"))
@@ -717,9 +721,6 @@ fn view_commands_switch_tabs() {
     h.run_ok();
     assert_eq!(h.state().tab, Tab::Linkage);
 }
-
-#[path = "band_records.rs"]
-mod band_records;
 
 /// Physical springs made of a band material: band counts in the report, and the springs whose
 /// bands leave their linear range flagged in the scene the views draw.

@@ -331,8 +331,10 @@ fn the_per_spring_rebalance_agrees_with_the_arm_equations() {
     assert!((lhs - rhs).abs() < 1e-9 * rhs.abs(), "{lhs} vs {rhs}");
 }
 
-#[path = "shared_data.rs"]
-mod shared_data;
+mod support {
+    pub mod shared_data;
+}
+use support::shared_data;
 
 /// The thesis's case in a linkage parameter: the top spring's world attachment built 6 mm
 /// higher than the arm's parameters put it (`ay1`, a parameter of the arm-as-linkage). It is

@@ -3,8 +3,10 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-#[path = "shared_data.rs"]
-mod shared_data;
+mod support {
+    pub mod shared_data;
+}
+use support::shared_data;
 
 use poise_core::bands::material::{FitSettings, Material, SpringBands};
 use poise_core::bands::record::BandGeometry;

@@ -2,8 +2,10 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-#[path = "shared_data.rs"]
-mod shared_data;
+mod support {
+    pub mod shared_data;
+}
+use support::shared_data;
 
 use std::path::PathBuf;
 use std::process::Command;

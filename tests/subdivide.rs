@@ -9,9 +9,11 @@ use poise_core::subdivision::scheme::{
 };
 use poise_core::subdivision::spec::{analyse, limb_axes, posed_springs, tree_of};
 
-#[path = "band_records.rs"]
-mod band_records;
+mod support {
+    pub mod band_records;
+}
 use proptest::prelude::*;
+use support::band_records;
 
 fn top(p: [f64; 3], q: [f64; 3], k: f64) -> Element {
     Element { p, q, k, p_body: Body::Fixed, q_body: Body::Moving }

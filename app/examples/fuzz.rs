@@ -117,7 +117,7 @@ fn mutate(data: &mut Vec<u8>, other: &[u8], rng: &mut Rng) {
             let mut lines: Vec<Vec<u8>> = data.split(|b| *b == b'\n').map(<[u8]>::to_vec).collect();
             if lines.len() > 1 {
                 let (i, j) = (below(rng, lines.len()), below(rng, lines.len()));
-                if rng.next_u64() % 2 == 0 {
+                if rng.next_u64().is_multiple_of(2) {
                     lines.swap(i, j);
                 } else {
                     lines.remove(i);
@@ -150,7 +150,7 @@ fn mutate(data: &mut Vec<u8>, other: &[u8], rng: &mut Rng) {
             // Scale a number by 1e300 (or shrink it) by appending an exponent.
             let i = below(rng, n);
             if let Some(p) = (i..n).find(|&j| data[j].is_ascii_digit()) {
-                let t: &[u8] = if rng.next_u64() % 2 == 0 { b"e300" } else { b"e-320" };
+                let t: &[u8] = if rng.next_u64().is_multiple_of(2) { b"e300" } else { b"e-320" };
                 data.splice(p + 1..p + 1, t.to_vec());
             }
         }
@@ -235,6 +235,8 @@ fn main() {
     let epoch = Instant::now();
     {
         let (current, started, corpus) = (current.clone(), started.clone(), corpus.clone());
+        // The harness's watchdog, not the workbench's background work.
+        #[allow(clippy::disallowed_methods)]
         std::thread::spawn(move || {
             loop {
                 std::thread::sleep(Duration::from_millis(200));

@@ -221,8 +221,8 @@ impl Command {
     }
 
     /// The tab a view command shows.
-    pub fn tab(self) -> Option<crate::workbench::Tab> {
-        use crate::workbench::Tab;
+    pub fn tab(self) -> Option<crate::view::Tab> {
+        use crate::view::Tab;
         match self {
             Command::ViewLinkage => Some(Tab::Linkage),
             Command::ViewBands => Some(Tab::Bands),

@@ -72,6 +72,8 @@ impl<T: Send + 'static> Job<T> {
         let ctx = JobContext { progress: Arc::new(AtomicUsize::new(0)), cancel: Arc::new(AtomicBool::new(false)) };
         let (tx, rx) = mpsc::channel();
         let worker = ctx.clone();
+        // The one place a thread is started (clippy.toml disallows it everywhere else).
+        #[allow(clippy::disallowed_methods)]
         std::thread::spawn(move || {
             let _ = tx.send(work(&worker));
         });

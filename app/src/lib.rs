@@ -1,10 +1,12 @@
 //! Poise workbench: the command line and the eframe desktop GUI over `poise-core`.
 
+pub mod action;
 pub mod app;
 pub mod cli;
 pub mod commands;
 pub mod document;
 pub mod fonts;
+#[cfg(feature = "fuzz")]
 pub mod fuzz;
 pub mod gpu3d;
 pub mod job;

@@ -58,7 +58,7 @@ pub fn render_png(project: Option<&Path>, out: &Path, size: [f32; 2], panel: Pan
         anyhow::bail!("{e}");
     }
     if panel == PanelKind::Subdivision {
-        wb.tab = crate::workbench::Tab::Subdivision;
+        wb.tab = crate::action::Tab::Subdivision;
     }
     wb.subdivisions_wait();
     let mut h = harness(wb, size, panel, false);

@@ -2,6 +2,17 @@
 
 use egui::{Pos2, Rect, Vec2};
 
+/// The workbench's main views.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Tab {
+    #[default]
+    Linkage,
+    Bands,
+    Measurements,
+    Subdivision,
+    Robustness,
+}
+
 /// Which end of a spring.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum End {

@@ -13,7 +13,7 @@ use poise_core::bands::material::{FitSettings, Material};
 use poise_core::bands::record::BandGeometry;
 use poise_core::robust::{CANDIDATE_ENERGY_POSES, Scenario, metrics::evaluate, size_bands, tolerance};
 
-#[path = "../../tests/shared_data.rs"]
+#[path = "../../tests/support/shared_data.rs"]
 #[allow(clippy::panic)]
 mod shared_data;
 

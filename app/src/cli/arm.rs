@@ -13,7 +13,7 @@ use poise_core::io::examples;
 use poise_core::limits::{self, Kind};
 use serde::Serialize;
 
-use super::{DesignOut, Names, Report, fmt_num, parse_assignments, parse_pair, print_report};
+use super::common::{DesignOut, Names, Report, fmt_num, parse_assignments, parse_pair, print_report};
 
 /// The two design equations by name (`upper`, `lower`).
 const EQUATIONS: Names<ArmEquation> = Names::new(&ArmEquation::ALL, |e| e.name(), str::parse);

@@ -12,7 +12,7 @@ use poise_core::bands::record::{BandGeometry, ColumnChoice, TensileRecord};
 use poise_core::limits;
 use serde::Serialize;
 
-use super::{Names, Report, print_report};
+use super::common::{Names, Report, print_report};
 
 /// The hyperelastic models by the core's names.
 const MODELS: Names<Model> = Names::new(&Model::ALL, |m| m.name(), Model::parse);

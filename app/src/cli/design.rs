@@ -12,7 +12,7 @@ use serde::Serialize;
 
 use poise_core::units::Unit;
 
-use super::{ModelArgs, Report, fmt_num, named, parse_assignments, print_report};
+use super::common::{ModelArgs, Report, fmt_num, named, parse_assignments, print_report};
 
 #[derive(Debug, Args)]
 pub struct SolveArgs {
@@ -101,7 +101,7 @@ impl Report for SolveOutput {
 impl SolveArgs {
     /// A project that names no unknowns: nothing to solve, so its stored design is verified
     /// (status `verified`, or `not_balanced`), reported under the same keys as a solve.
-    fn verify_as_stored(&self, m: super::Model) -> Result<i32> {
+    fn verify_as_stored(&self, m: super::common::Model) -> Result<i32> {
         let v = poise_core::Verification::of(&m.design);
         if !v.is_success() {
             anyhow::bail!(
@@ -509,7 +509,7 @@ pub struct GrowOutput {
     links: usize,
     springs: Vec<String>,
     #[serde(flatten)]
-    design: super::DesignOut,
+    design: super::common::DesignOut,
     #[serde(skip_serializing_if = "Option::is_none")]
     written: Option<String>,
 }
@@ -574,7 +574,7 @@ impl GrowArgs {
         let out = GrowOutput {
             links: d.linkage().links(),
             springs: d.linkage().springs().iter().map(|s| format!("{}-{}", s.from, s.to)).collect(),
-            design: super::DesignOut::given(&d),
+            design: super::common::DesignOut::given(&d),
             written,
         };
         print_report(&out, self.json)?;
@@ -610,7 +610,7 @@ pub struct LocusOutput {
     /// The design the locus starts from: the balanced design where the project's unknowns
     /// solve, else the design as given.
     #[serde(flatten)]
-    design: super::DesignOut,
+    design: super::common::DesignOut,
 }
 
 impl Report for LocusOutput {
@@ -645,10 +645,10 @@ impl LocusArgs {
         // From the balanced design where the project's unknowns solve; else from the design as
         // given, which the locus projects onto the set itself.
         let (start, design, note) = match self.model.load_balanced() {
-            Ok((b, _)) => (b.design().clone(), super::DesignOut::of(&b), None),
+            Ok((b, _)) => (b.design().clone(), super::common::DesignOut::of(&b), None),
             Err(e) => (
                 m.design.clone(),
-                super::DesignOut::given(&m.design),
+                super::common::DesignOut::given(&m.design),
                 Some(format!("started from the design as given ({e:#})")),
             ),
         };

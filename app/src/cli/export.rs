@@ -8,7 +8,7 @@ use clap::Args;
 use poise_core::export::{self, bom::Bom};
 use serde::Serialize;
 
-use super::{DesignOut, ModelArgs, Report, print_report};
+use super::common::{DesignOut, ModelArgs, Report, print_report};
 
 /// Joint angles (rad) from `--pose` (degrees).
 #[derive(Debug, Clone)]
@@ -82,7 +82,7 @@ impl Report for ExportOutput {
 
 /// The file a path writes to, for comparing two outputs: a link's target, its folder resolved.
 fn landing(p: &Path) -> PathBuf {
-    let t = poise_core::io::project::write_target(p).unwrap_or_else(|_| p.to_path_buf());
+    let t = poise_core::io::fs::write_target(p).unwrap_or_else(|_| p.to_path_buf());
     let t = std::path::absolute(&t).unwrap_or(t);
     match (t.parent().and_then(|d| d.canonicalize().ok()), t.file_name()) {
         (Some(d), Some(f)) => d.join(f),
@@ -91,7 +91,7 @@ fn landing(p: &Path) -> PathBuf {
 }
 
 fn write(path: &Path, text: &str) -> Result<()> {
-    poise_core::io::project::atomic_write(path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))
+    poise_core::io::fs::atomic_write(path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))
 }
 
 /// A file name for a part: `part-1-floating-2.dxf`.
@@ -113,7 +113,7 @@ impl ExportArgs {
         // Every output checked before anything is written: a refusal leaves no partial output.
         for (flag, p) in [("--svg", &self.svg), ("--dxf", &self.dxf)] {
             if let Some(p) = p {
-                poise_core::io::project::write_target(p).with_context(|| flag.to_string())?;
+                poise_core::io::fs::write_target(p).with_context(|| flag.to_string())?;
             }
         }
         if let Some(dir) = &self.parts

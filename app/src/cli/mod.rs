@@ -69,6 +69,7 @@ pub fn run_captured<I: IntoIterator<Item = OsString>>(args: I) -> (i32, String, 
 
 pub mod arm;
 pub mod bands;
+mod common;
 pub mod design;
 pub mod export;
 pub mod render;
@@ -76,14 +77,11 @@ pub mod robust;
 pub mod subdivide;
 
 use std::ffi::OsString;
-use std::path::PathBuf;
 
-use anyhow::{Context, Result, anyhow, bail};
-use clap::{Args, Parser, Subcommand};
-use poise_core::io::examples;
-use poise_core::{Balanced, Verification};
-use poise_core::{Design, Param, Project, finite};
-use serde::Serialize;
+use anyhow::{Result, bail};
+use clap::{Parser, Subcommand};
+
+pub use common::*;
 
 #[derive(Debug, Parser)]
 #[command(name = "poise", version, about = "Poise: design statically balanced spring mechanisms")]
@@ -167,29 +165,6 @@ enum Command {
     Render(render::RenderArgs),
 }
 
-/// A subcommand's output: serialised as its JSON, and written as text from the same data.
-pub trait Report: Serialize {
-    /// What the finite-number check names (the subcommand).
-    const WHAT: &'static str;
-    /// The text form (without `--json`).
-    fn text(&self);
-}
-
-/// Checks that `report` holds only finite numbers (a success prints nothing else), then prints
-/// it as pretty JSON or as text.
-pub fn print_report<R: Report>(report: &R, as_json: bool) -> Result<()> {
-    finite::check(report, R::WHAT)?;
-    // Every force, torque, length, stiffness and mass within what a mechanism can have.
-    let value = serde_json::to_value(report).context("the output as JSON")?;
-    poise_core::limits::check_result(&value, R::WHAT)?;
-    if as_json {
-        say!("{}", serde_json::to_string_pretty(report).context("the output as JSON")?);
-    } else {
-        report.text();
-    }
-    Ok(())
-}
-
 /// Whether a first argument is a subcommand or a flag (so not a project file to open in the GUI).
 pub fn is_cli_word(arg: &std::ffi::OsStr) -> bool {
     use clap::CommandFactory;
@@ -214,248 +189,6 @@ pub fn check_gui_file(path: &std::path::Path) -> Result<()> {
                 commands.join(", ")
             )
         }
-    }
-}
-
-/// Where a linkage comes from: a project file, a bundled example, or flags.
-#[derive(Debug, Args)]
-pub struct ModelArgs {
-    /// A project file (`*.poise.json`).
-    project: Option<PathBuf>,
-    /// A bundled example (`poise examples` lists them).
-    #[arg(long, conflicts_with = "project")]
-    example: Option<String>,
-    /// Springs as link pairs, e.g. `1-3,2-3` (spring j is the j-th pair).
-    #[arg(long, conflicts_with_all = ["project", "example"])]
-    springs: Option<String>,
-    /// Number of links, link 1 the fixed world (default: the highest link in --springs).
-    #[arg(long, requires = "springs")]
-    links: Option<usize>,
-    /// Parameter values `NAME=VALUE,NAME=VALUE` (SI units; repeatable).
-    #[arg(long)]
-    set: Vec<String>,
-}
-
-/// A model as the subcommands use it.
-#[derive(Debug)]
-pub struct Model {
-    pub design: Design,
-    pub unknowns: Vec<Param>,
-    pub source: String,
-}
-
-pub fn parse_assignments(specs: &[String], flag: &str) -> Result<Vec<(String, f64)>> {
-    let mut out = Vec::new();
-    for spec in specs {
-        for item in spec.split(',') {
-            let item = item.trim();
-            if item.is_empty() {
-                bail!("{flag}: empty entry in `{spec}` (expected NAME=VALUE,NAME=VALUE)");
-            }
-            let (name, value) = item.split_once('=').ok_or_else(|| anyhow!("{flag}: `{item}` is not NAME=VALUE"))?;
-            let v: f64 = value
-                .trim()
-                .parse()
-                .map_err(|_| anyhow!("{flag}: value of `{}` is not a number: `{}`", name.trim(), value.trim()))?;
-            if !v.is_finite() {
-                bail!("{flag}: value of `{}` must be finite, got `{}`", name.trim(), value.trim());
-            }
-            out.push((name.trim().to_string(), v));
-        }
-    }
-    Ok(out)
-}
-
-fn parse_springs(spec: &str) -> Result<Vec<(usize, usize)>> {
-    spec.split(',')
-        .map(|item| {
-            let item = item.trim();
-            let (a, b) =
-                item.split_once('-').ok_or_else(|| anyhow!("--springs: `{item}` is not a link pair like 1-3"))?;
-            let parse = |s: &str| {
-                s.trim().parse::<usize>().map_err(|_| anyhow!("--springs: `{item}` is not a link pair like 1-3"))
-            };
-            Ok((parse(a)?, parse(b)?))
-        })
-        .collect()
-}
-
-impl ModelArgs {
-    /// The model with `--set` applied.
-    pub fn load(&self) -> Result<Model> {
-        let mut m = self.load_unset()?;
-        m.set_inputs(&parse_assignments(&self.set, "--set")?)?;
-        Ok(m)
-    }
-
-    /// The model as its source has it, without `--set`.
-    pub fn load_unset(&self) -> Result<Model> {
-        let (project, source) = self.load_project()?;
-        Ok(Model { unknowns: project.unknowns()?, design: project.design()?, source })
-    }
-
-    /// The whole project (bands, subdivisions, workspace, arm) with `--set` applied to its
-    /// design, and where it came from.
-    pub fn load_project_set(&self) -> Result<(Project, String)> {
-        let (mut project, source) = self.load_project()?;
-        let mut m = Model { unknowns: project.unknowns()?, design: project.design()?, source: source.clone() };
-        m.set_inputs(&parse_assignments(&self.set, "--set")?)?;
-        project.set_design(&m.design, &m.unknowns);
-        Ok((project, source))
-    }
-
-    /// The balanced design of the source with `--set` applied: its unknowns solved and
-    /// verified (a project without unknowns verified as stored). Every analysis starts here.
-    pub fn load_balanced(&self) -> Result<(Balanced, String)> {
-        let (project, source) = self.load_project_set()?;
-        let b = Balanced::from_project(&project).with_context(|| format!("no balanced design of {source}"))?;
-        Ok((b, source))
-    }
-
-    fn load_project(&self) -> Result<(Project, String)> {
-        Ok(if let Some(path) = &self.project {
-            (Project::load(path)?, path.display().to_string())
-        } else if let Some(name) = &self.example {
-            (examples::example(name)?, format!("example {name}"))
-        } else if let Some(spec) = &self.springs {
-            let pairs = parse_springs(spec)?;
-            let linkage = poise_core::Linkage::from_pairs(self.links, &pairs)?;
-            (Project::from_design("", &Design::new(linkage), &[]), format!("--springs {spec}"))
-        } else {
-            bail!("no model: give a project file, --example NAME or --springs PAIRS");
-        })
-    }
-}
-
-impl Model {
-    /// Typed values (`--set`), each checked as an input.
-    pub fn set_inputs(&mut self, assignments: &[(String, f64)]) -> Result<()> {
-        for (name, v) in assignments {
-            self.design.set_named_input(name, *v).context("--set")?;
-        }
-        Ok(())
-    }
-}
-
-/// The design a command analysed, under the same keys in every command's JSON: `parameters`
-/// (every parameter, SI), `solved` (the project's unknowns as solved; empty when the stored
-/// design was verified as it is) and `verification` (the core's one verdict).
-#[derive(Debug, Serialize)]
-pub struct DesignOut {
-    pub parameters: std::collections::BTreeMap<String, f64>,
-    pub solved: std::collections::BTreeMap<String, f64>,
-    pub verification: Verification,
-    /// Where the design analysed is not the balanced one, why (`design_note` in JSON).
-    #[serde(rename = "design_note", skip_serializing_if = "Option::is_none")]
-    pub note: Option<String>,
-}
-
-impl DesignOut {
-    /// The balanced design a command started from.
-    pub fn of(b: &Balanced) -> DesignOut {
-        DesignOut {
-            parameters: named(b.design().named_values()),
-            solved: b.solved().iter().map(|(p, _, v)| (p.to_string(), *v)).collect(),
-            verification: b.verification().clone(),
-            note: None,
-        }
-    }
-
-    /// Says, in the text output, that the design is the balanced one and what solving the
-    /// project's unknowns gave (the JSON has it as `solved`).
-    pub fn say_solved(&self) {
-        if self.solved.is_empty() {
-            return;
-        }
-        let shown: Vec<String> = self
-            .solved
-            .iter()
-            .map(|(n, v)| match n.parse::<Param>() {
-                Ok(p) => format!("{n} = {}", poise_core::units::Unit::of_param(p).show(*v)),
-                Err(_) => format!("{n} = {}", poise_core::limits::show_rounded(*v, 6)),
-            })
-            .collect();
-        say!("Of the balanced design: the project's unknowns solved, {}", shown.join(", "));
-    }
-
-    /// A design as given (no solve): its parameters and verification.
-    pub fn given(design: &Design) -> DesignOut {
-        DesignOut {
-            parameters: named(design.named_values()),
-            solved: Default::default(),
-            verification: Verification::of(design),
-            note: None,
-        }
-    }
-}
-
-/// Parameter values by name, as the JSON writes them.
-pub fn named(items: impl IntoIterator<Item = (Param, f64)>) -> std::collections::BTreeMap<String, f64> {
-    items.into_iter().map(|(p, v)| (p.to_string(), v)).collect()
-}
-
-pub fn fmt_num(v: f64) -> String {
-    if v == 0.0 || (1e-3..1e5).contains(&v.abs()) { format!("{v:.6}") } else { format!("{v:.6e}") }
-}
-
-/// A list of finite numbers `A,B[,C]` (a `value_parser`): `n` of them, or `n_alt` where given.
-fn numbers(spec: &str, counts: &[usize], what: &str) -> Result<Vec<f64>, String> {
-    let v: Option<Vec<f64>> = spec.split(',').map(|x| x.trim().parse::<f64>().ok().filter(|v| v.is_finite())).collect();
-    match v {
-        Some(v) if counts.contains(&v.len()) => Ok(v),
-        _ => Err(format!("expected {what}")),
-    }
-}
-
-/// `A,B`: two finite numbers.
-pub fn parse_pair(spec: &str) -> Result<[f64; 2], String> {
-    let v = numbers(spec, &[2], "two finite numbers A,B")?;
-    Ok([v[0], v[1]])
-}
-
-/// `X,Y[,Z]` in metres (Z = 0 when left out).
-pub fn parse_point(spec: &str) -> Result<[f64; 3], String> {
-    let v = numbers(spec, &[2, 3], "X,Y or X,Y,Z (finite numbers, m)")?;
-    Ok([v[0], v[1], v.get(2).copied().unwrap_or(0.0)])
-}
-
-/// A closed set of names the core owns (models, schemes, equations, arm parameters) as a clap
-/// value parser: `--help` lists the names, and a wrong one gets the core's own message, after
-/// the flag's name.
-#[derive(Debug, Clone)]
-pub struct Names<T: 'static> {
-    all: &'static [T],
-    name: fn(&T) -> &'static str,
-    parse: fn(&str) -> Result<T, poise_core::CoreError>,
-}
-
-impl<T: Clone + Send + Sync + 'static> Names<T> {
-    pub const fn new(
-        all: &'static [T],
-        name: fn(&T) -> &'static str,
-        parse: fn(&str) -> Result<T, poise_core::CoreError>,
-    ) -> Self {
-        Names { all, name, parse }
-    }
-}
-
-impl<T: Clone + Send + Sync + 'static> clap::builder::TypedValueParser for Names<T> {
-    type Value = T;
-
-    fn parse_ref(
-        &self,
-        cmd: &clap::Command,
-        arg: Option<&clap::Arg>,
-        value: &std::ffi::OsStr,
-    ) -> Result<T, clap::Error> {
-        use clap::error::ErrorKind;
-        let flag = arg.and_then(|a| a.get_long()).map_or(String::new(), |l| format!("--{l}: "));
-        let text = value.to_str().ok_or_else(|| clap::Error::new(ErrorKind::InvalidUtf8).with_cmd(cmd))?;
-        (self.parse)(text.trim()).map_err(|e| clap::Error::raw(ErrorKind::ValueValidation, format!("{flag}{e}\n")))
-    }
-
-    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
-        Some(Box::new(self.all.iter().map(|v| clap::builder::PossibleValue::new((self.name)(v)))))
     }
 }
 

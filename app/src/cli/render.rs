@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use clap::{Args, ValueEnum};
 
-use crate::workbench::PanelKind;
+use crate::action::PanelKind;
 
 #[derive(Debug, Args)]
 pub struct RenderArgs {

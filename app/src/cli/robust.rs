@@ -8,7 +8,7 @@ use poise_core::Param;
 use poise_core::robust::{Scenario, optimise, payload, tolerance};
 use serde::Serialize;
 
-use super::{DesignOut, ModelArgs, Report, print_report};
+use super::common::{DesignOut, ModelArgs, Report, print_report};
 use poise_core::Balanced;
 
 /// The scenario of a project, its followers the project's unknowns or `--follow`.

@@ -13,7 +13,7 @@ use poise_core::subdivision::spec::{
 };
 use serde::Serialize;
 
-use super::{Names, Report, parse_point, print_report};
+use super::common::{Names, Report, parse_point, print_report};
 
 /// The schemes by the core's names.
 const SCHEMES: Names<&'static str> = Names::new(&Scheme::NAMES, |n| n, Scheme::name_of);
@@ -111,7 +111,7 @@ pub struct SubdivideOutput {
     parts: Option<Vec<PartReport>>,
     /// With a project: the balanced design whose spring is subdivided.
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
-    design: Option<super::DesignOut>,
+    design: Option<super::common::DesignOut>,
     #[serde(skip_serializing_if = "Option::is_none")]
     warnings: Option<Vec<String>>,
 }
@@ -211,7 +211,7 @@ impl SubdivideArgs {
         path: &std::path::Path,
         j: usize,
         plan: Option<Plan>,
-    ) -> Result<(SubdivisionReport, super::DesignOut)> {
+    ) -> Result<(SubdivisionReport, super::common::DesignOut)> {
         let loaded = Project::load(path)?;
         let b = poise_core::Balanced::from_project(&loaded)
             .with_context(|| format!("no balanced design of {}", path.display()))?;
@@ -233,7 +233,7 @@ impl SubdivideArgs {
             (None, None) => bail!("spring {j} of {} has no stored subdivision: give --scheme", path.display()),
         };
         let ws = proj.workspace.clone().unwrap_or_default();
-        Ok((analyse(d, &spec, &proj.limbs, &ws, &proj.materials, None)?, super::DesignOut::of(&b)))
+        Ok((analyse(d, &spec, &proj.limbs, &ws, &proj.materials, None)?, super::common::DesignOut::of(&b)))
     }
 
     /// A virtual spring from the flags, subdivided.

@@ -3,9 +3,9 @@
 
 use poise_core::arm::design::{ArmDesign, ArmParam};
 
+use crate::action::Action;
 use crate::document::Document;
 use crate::panels::{BAD, GOOD};
-use crate::workbench::Action;
 
 /// Lift errors typed by the engineer (N), for the adjustment rule.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -10,10 +10,10 @@ use poise_core::bands::hyperelastic::Model;
 use poise_core::bands::material::{FitSettings, SpringBands};
 use poise_core::io::import::Table;
 
+use crate::action::Action;
 use crate::document::Document;
 use crate::live::LiveAnalysis;
 use crate::panels::{BAD, GOOD, printable};
-use crate::workbench::Action;
 
 /// The panel's own state (not saved in projects).
 #[derive(Debug, Clone, PartialEq)]

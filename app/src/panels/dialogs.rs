@@ -1,11 +1,11 @@
 //! Modal questions and small windows: unsaved changes, add spring, keyboard shortcuts, and
 //! Poise's own file browser.
 
+use crate::action::{Action, Pending, UnsavedAnswer};
 use crate::commands::Command;
 use crate::document::Document;
 use crate::panels::files::FileBrowser;
 use crate::view::ViewState;
-use crate::workbench::{Action, Pending, UnsavedAnswer};
 
 /// Reads the document and the view; every change is an action (the file browser's fields are
 /// its own state, edited in place like any text field).

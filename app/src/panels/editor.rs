@@ -5,13 +5,13 @@ use egui::{Align2, Color32, CursorIcon, FontId, Pos2, Rect, Sense, Shape, Stroke
 use poise_core::Param;
 use poise_core::linkage::locus::{LocusKind, LocusPoint};
 
+use crate::action::Action;
 use crate::document::Document;
 use crate::live::LiveAnalysis;
 use crate::panels::{BAD, LOCUS, OUT_OF_RANGE, SELECT, SPRING, capsule, leaf_flag, nice_step};
 use crate::prefs::Preferences;
 use crate::sublive::SubScene;
 use crate::view::{End, Handle, Selection, ViewState};
-use crate::workbench::Action;
 
 #[derive(Debug)]
 pub struct EditorPanel<'a> {

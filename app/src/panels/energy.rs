@@ -3,9 +3,9 @@
 
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, VLine};
 
+use crate::action::Action;
 use crate::live::LiveAnalysis;
 use crate::view::ViewState;
-use crate::workbench::Action;
 
 #[derive(Debug)]
 pub struct EnergyPanel<'a> {

@@ -4,71 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::workbench::Action;
-
-/// What the chosen file is for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FilePurpose {
-    OpenProject,
-    SaveProject,
-    ImportBands,
-    ImportRig,
-    ExportBandsCsv,
-    ExportBandsPng,
-    ExportMeasureCsv,
-    ExportMeasurePng,
-    ExportDrawingSvg,
-    ExportDrawingDxf,
-    ExportCutList,
-    ExportReport,
-}
-
-impl FilePurpose {
-    pub fn title(self) -> &'static str {
-        match self {
-            FilePurpose::OpenProject => "Open project",
-            FilePurpose::SaveProject => "Save project as",
-            FilePurpose::ImportBands => "Import a tensile test",
-            FilePurpose::ImportRig => "Import rig readings",
-            FilePurpose::ExportBandsCsv => "Export the fitted curve (CSV)",
-            FilePurpose::ExportBandsPng => "Export the band plots (PNG)",
-            FilePurpose::ExportMeasureCsv => "Export the comparison (CSV)",
-            FilePurpose::ExportMeasurePng => "Export the measurement plots (PNG)",
-            FilePurpose::ExportDrawingSvg => "Export the drawing (SVG, 1:1)",
-            FilePurpose::ExportDrawingDxf => "Export the drawing (DXF, 1:1)",
-            FilePurpose::ExportCutList => "Export the cut list (CSV)",
-            FilePurpose::ExportReport => "Export the design report (HTML)",
-        }
-    }
-
-    /// The button's word.
-    pub fn verb(self) -> &'static str {
-        match self {
-            FilePurpose::OpenProject => "Open",
-            FilePurpose::ImportBands | FilePurpose::ImportRig => "Import",
-            FilePurpose::SaveProject => "Save",
-            _ => "Export",
-        }
-    }
-
-    /// The file endings listed (empty: every file).
-    pub fn extensions(self) -> &'static [&'static str] {
-        match self {
-            FilePurpose::OpenProject | FilePurpose::SaveProject => &["json"],
-            FilePurpose::ImportBands | FilePurpose::ImportRig => &["csv", "txt", "tsv", "dat"],
-            FilePurpose::ExportBandsCsv | FilePurpose::ExportMeasureCsv | FilePurpose::ExportCutList => &["csv"],
-            FilePurpose::ExportDrawingSvg => &["svg"],
-            FilePurpose::ExportDrawingDxf => &["dxf"],
-            FilePurpose::ExportReport => &["html", "htm"],
-            FilePurpose::ExportBandsPng | FilePurpose::ExportMeasurePng => &["png"],
-        }
-    }
-
-    /// Whether the file is written (so it need not exist).
-    pub fn writes(self) -> bool {
-        !matches!(self, FilePurpose::OpenProject | FilePurpose::ImportBands | FilePurpose::ImportRig)
-    }
-}
+use crate::action::Action;
+pub use crate::action::FilePurpose;
 
 /// One entry of the listed folder.
 #[derive(Debug, Clone, PartialEq, Eq)]

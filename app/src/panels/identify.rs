@@ -4,8 +4,8 @@
 
 use poise_core::arm::identify::Identified;
 
+use crate::action::Action;
 use crate::panels::BAD;
-use crate::workbench::Action;
 
 /// What may be fitted of a banded spring: the band law's scale and the mount offset, top and
 /// bottom.

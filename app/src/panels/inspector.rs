@@ -2,10 +2,10 @@
 
 use poise_core::Param;
 
+use crate::action::Action;
 use crate::document::Document;
 use crate::panels::param_row;
 use crate::view::{End, Selection, ViewState};
-use crate::workbench::Action;
 
 #[derive(Debug)]
 pub struct Inspector<'a> {

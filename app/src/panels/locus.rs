@@ -4,8 +4,8 @@
 use poise_core::Param;
 use poise_core::linkage::locus::{Locus, LocusKind, LocusPoint};
 
+use crate::action::Action;
 use crate::commands::Command;
-use crate::workbench::Action;
 
 /// The locus shown on the canvas and how it came about.
 #[derive(Debug, Clone, Default)]

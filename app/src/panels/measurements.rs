@@ -9,8 +9,8 @@ use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points};
 use poise_core::arm::rig::{Convention, SetComparison, Site};
 use poise_core::io::import::Table;
 
+use crate::action::Action;
 use crate::panels::printable;
-use crate::workbench::Action;
 
 /// The expected column keys of each convention.
 pub fn keys(c: Convention) -> &'static [&'static str] {

@@ -1,7 +1,8 @@
 //! The menu bar: every entry is a [`Command`], with its shortcut and tooltip.
 
+use crate::action::{Action, PanelToggle};
 use crate::commands::Command;
-use crate::workbench::{Action, PanelToggle, Workbench};
+use crate::workbench::Workbench;
 
 /// Reads the workbench; every change is an action.
 #[derive(Debug)]

@@ -27,8 +27,8 @@ pub mod view3d;
 use egui::{Color32, DragValue};
 use poise_core::{Dimension, Param};
 
+use crate::action::Action;
 use crate::document::Document;
-use crate::workbench::Action;
 
 /// The colour for "balanced".
 pub const GOOD: Color32 = Color32::from_rgb(40, 160, 70);

@@ -6,8 +6,8 @@ use egui::{Color32, Pos2, Sense, Stroke, Vec2};
 use poise_core::Param;
 use poise_core::robust::optimise::{Objective, OptimiseReport, OptimiseStatus};
 
+use crate::action::Action;
 use crate::panels::{BAD, GOOD, RangeRow, range_row};
-use crate::workbench::Action;
 
 /// A linkage drawn small: links, springs and centres of mass in world coordinates (m).
 #[derive(Debug, Clone, Default, PartialEq)]

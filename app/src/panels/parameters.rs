@@ -2,10 +2,10 @@
 
 use poise_core::Param;
 
+use crate::action::Action;
 use crate::commands::Command;
 use crate::document::Document;
 use crate::panels::param_row;
-use crate::workbench::Action;
 
 #[derive(Debug)]
 pub struct ParametersPanel<'a> {

@@ -6,8 +6,8 @@ use std::collections::BTreeMap;
 use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
 use poise_core::robust::payload::PayloadReport;
 
+use crate::action::Action;
 use crate::panels::{BAD, GOOD};
-use crate::workbench::Action;
 
 #[derive(Debug, Clone)]
 pub struct PayloadView {

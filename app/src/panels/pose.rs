@@ -1,9 +1,9 @@
 //! Pose panel: one angle slider per joint and the animate toggle. The pose is view state: it
 //! never changes the design.
 
+use crate::action::Action;
 use crate::commands::Command;
 use crate::view::{ViewState, default_pose_deg};
-use crate::workbench::Action;
 
 #[derive(Debug)]
 pub struct PosePanel<'a> {

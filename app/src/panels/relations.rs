@@ -5,7 +5,7 @@ use poise_core::linkage::relations::{RelationStatus, Relations};
 
 use poise_core::units::Unit;
 
-use crate::workbench::Action;
+use crate::action::Action;
 
 /// The unit a symbol is shown in (millimetres for lengths), from its name.
 fn unit_of(name: &str) -> Unit {

@@ -7,11 +7,11 @@ use egui::{DragValue, RichText};
 use poise_core::subdivision::scheme::{Node, Plan, Scheme};
 use poise_core::subdivision::spec::{Limb, SubdivisionReport, SubdivisionSpec, body_label};
 
+use crate::action::Action;
 use crate::document::Document;
 use crate::panels::{BAD, GOOD};
 use crate::sublive::SubdivisionLive;
 use crate::undo::SubdivisionState;
-use crate::workbench::Action;
 
 /// What the Subdivision tab shows (not part of the project).
 #[derive(Debug, Clone, PartialEq)]

@@ -6,8 +6,8 @@ use egui_plot::{Legend, Line, Plot, PlotPoints};
 use poise_core::Param;
 use poise_core::robust::tolerance::ToleranceReport;
 
+use crate::action::Action;
 use crate::panels::display_unit;
-use crate::workbench::Action;
 
 /// One tolerance: absolute (SI) or relative (a fraction).
 #[derive(Debug, Clone, Copy, PartialEq)]

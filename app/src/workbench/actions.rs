@@ -1,6 +1,7 @@
 //! Commands and actions: what a menu, a key or a panel asks for, applied to the document.
 
 use super::*;
+use crate::view::Selection;
 
 impl Workbench {
     pub fn run(&mut self, cmd: Command) {

@@ -11,7 +11,7 @@ impl Workbench {
     pub fn export_curve_csv(&mut self, path: &Path) -> Result<()> {
         let r = self.selected_material().and_then(|m| {
             let csv = crate::panels::bands::curve_csv(m).context("the material has no fit")?;
-            poise_core::io::project::atomic_write(path, csv.as_bytes()).map_err(anyhow::Error::from)
+            poise_core::io::fs::atomic_write(path, csv.as_bytes()).map_err(anyhow::Error::from)
         });
         match &r {
             Ok(()) => self.info(format!("Wrote {}", path.display())),

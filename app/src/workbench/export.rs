@@ -108,7 +108,7 @@ impl Workbench {
         self.info(format!("Exporting {} to {}…", kind.what(), path.display()));
         self.export_job = Some(Job::spawn(format!("exporting {}", kind.what()), self.doc.revision(), 0, move |_| {
             let text = build(kind, &project, &joint_angles, session).map_err(|e| e.to_string())?;
-            poise_core::io::project::atomic_write(&path, text.as_bytes()).map_err(|e| e.to_string())?;
+            poise_core::io::fs::atomic_write(&path, text.as_bytes()).map_err(|e| e.to_string())?;
             Ok(format!("Wrote {} to {}", kind.what(), path.display()))
         }));
     }

@@ -177,7 +177,7 @@ impl Workbench {
     /// Writes the comparison as CSV (atomically).
     pub fn export_measurements_csv(&mut self, path: &Path) -> Result<()> {
         let csv = crate::panels::measurements::comparison_csv(&self.measure.sets);
-        let r = poise_core::io::project::atomic_write(path, csv.as_bytes()).map_err(anyhow::Error::from);
+        let r = poise_core::io::fs::atomic_write(path, csv.as_bytes()).map_err(anyhow::Error::from);
         match &r {
             Ok(()) => self.info(format!("Wrote {}", path.display())),
             Err(e) => self.error(format!("Could not export: {e:#}")),

@@ -27,131 +27,15 @@ use crate::panels;
 use crate::panels::files::{FileBrowser, FilePurpose};
 use crate::prefs::Preferences;
 use crate::undo::{Edit, ParamChange};
-use crate::view::{Selection, ViewState};
+use crate::view::ViewState;
 
-/// What a panel asks the workbench to do.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Action {
-    Command(Command),
-    /// One undo step.
-    SetParam(Param, f64),
-    /// Part of a drag: applied now, one undo step when the drag ends.
-    Preview(Param, f64),
-    SetUnknown(Param, bool),
-    Select(Selection),
-    /// Relative joint angle φ_i in degrees.
-    SetJoint(usize, f64),
-    SetSweepJoint(usize),
-    AddSpring(usize, usize),
-    RemoveSpring(usize),
-    OpenPath(PathBuf),
-    BandsImport(PathBuf),
-    BandsFit,
-    BandsAssign(poise_core::bands::material::SpringBands),
-    BandsRemoveMaterial(usize),
-    BandsRemoveAssignment(usize),
-    BandsExportCsv,
-    BandsExportPng,
-    /// An arm parameter (SI) changed in the arm form: the linkage follows.
-    SetArm(poise_core::arm::design::ArmParam, f64),
-    SolveArm(Vec<poise_core::arm::design::ArmParam>),
-    MeasureImport(PathBuf),
-    MeasureRecompute,
-    MeasureExportCsv,
-    MeasureExportPng,
-    /// Subdivisions, limbs or workspace changed in the Subdivision tab (label, new state).
-    SetSubdivision(String, Box<crate::undo::SubdivisionState>),
-    /// Pick a file for a purpose (native dialog, else Poise's own browser).
-    Browse(FilePurpose),
-    /// The file browser's choice.
-    FileChosen(FilePurpose, PathBuf),
-    FileCancelled,
-    /// The answer to "save changes?" for the pending action.
-    AnswerUnsaved(UnsavedAnswer),
-    /// The Add spring dialog's state (`None`: closed).
-    SetAddSpring(Option<(usize, usize)>),
-    /// Show or hide a panel or the grid (View menu).
-    ShowPanel(PanelToggle, bool),
-    /// Close the help (`false`) or the About window (`true`).
-    CloseWindow(bool),
-    /// Open or close the Relations window.
-    ShowRelations(bool),
-    /// Eliminate the document's unknowns (on a worker thread).
-    ComputeRelations,
-    /// Add or remove a follower of the selected point.
-    ToggleFollower(Param),
-    /// A keep-balanced drag's frame: the point towards a position (m, its link's coordinates).
-    DragBalanced(poise_core::linkage::locus::LocusPoint, [f64; 2]),
-    /// Show (`Some`) or hide a relation's inputs in the Relations window.
-    PickRelation(Option<usize>),
-    /// Open or close the Optimise window.
-    ShowOptimise(bool),
-    OptimiseRun,
-    OptimiseCancel,
-    /// Make the design the optimised one (one undo step).
-    OptimiseApply,
-    ToleranceRun,
-    ToleranceCancel,
-    PayloadRun,
-    PayloadCancel,
-    /// Identify the prototype from the imported rig readings (Measurements tab).
-    IdentifyRun,
-    IdentifyCancel,
-    /// The project becomes the identified prototype, re-balanced (one undo step).
-    IdentifyApply,
-}
-
-/// The answers to "save changes?".
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum UnsavedAnswer {
-    Save,
-    Discard,
-    Cancel,
-}
-
-/// What the View menu shows or hides.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PanelToggle {
-    Parameters,
-    Inspector,
-    Equations,
-    Energy,
-    Grid,
-}
-
-/// The workbench's main views.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Tab {
-    #[default]
-    Linkage,
-    Bands,
-    Measurements,
-    Subdivision,
-    Robustness,
-}
+pub use crate::action::{Action, PanelKind, PanelToggle, Pending, Tab, UnsavedAnswer};
 
 /// What a background band job returns.
 #[derive(Debug)]
 enum BandJobResult {
     Imported(poise_core::io::import::Table),
     Fitted(Box<poise_core::bands::material::Material>),
-}
-
-/// Which part of the window to draw (for `poise render --panel`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum PanelKind {
-    All,
-    Editor,
-    Equations,
-    Energy,
-    Parameters,
-    Bands,
-    Measurements,
-    /// The Subdivision tab (outline, editor, cross-section and 3D view).
-    Subdivision,
-    Section,
-    #[value(name = "view3d")]
-    View3d,
 }
 
 /// A message in the status bar.
@@ -162,14 +46,6 @@ pub struct Message {
     /// The design revision a message about a result is for (a solve's outcome): it goes once
     /// the design changes. `None`: a message about an action, which stays until the next.
     pub for_revision: Option<u64>,
-}
-
-/// An action waiting for the answer to "save changes?".
-#[derive(Debug, Clone, PartialEq)]
-pub enum Pending {
-    New,
-    Open(PathBuf),
-    Close,
 }
 
 /// A solve's diagnosis as the workbench says it: for an under-determined solve, what to do in

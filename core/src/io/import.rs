@@ -737,7 +737,7 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
 /// Imports a file (see [`import_reader`]).
 pub fn import_file(path: &Path, opts: &ImportOptions) -> Result<Table> {
     // Metadata first: opening a FIFO would block, and a device never ends.
-    let (f, _) = crate::io::project::open_regular_file(path, MAX_FILE_BYTES, "a data file")?;
+    let (f, _) = crate::io::fs::open_regular_file(path, MAX_FILE_BYTES, "a data file")?;
     let mut t = import_reader(f, opts).map_err(|e| match e {
         CoreError::Import(m) => CoreError::Import(format!("{}: {m}", path.display())),
         other => other,

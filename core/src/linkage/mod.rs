@@ -9,7 +9,8 @@
 //! - [`relations`]: the unknowns eliminated exactly, as reduced rational functions of the symbols.
 //! - [`energy`]: the energy check from the geometry; [`analysis`]: the live balance summary and sweeps.
 //! - [`pose`]: joint angles, link angles and the joint workspace with its sweep.
-//! - [`locus`]: where a point may move while balance holds (point, curve or region).
+//! - [`locus`]: where a point may move while balance holds (point, curve or region); [`point`]:
+//!   the points it is traced for; [`track`]: warm-started balanced moves (the keep-balanced drag).
 //! - [`grow`]: the building block: a spring replaced by a new balanced link and two springs.
 //! - [`synth`]: synthetic linkages for tests and benchmarks.
 
@@ -20,6 +21,7 @@ pub mod grow;
 pub mod locus;
 pub mod model;
 pub mod param;
+pub mod point;
 pub mod pose;
 pub mod relations;
 pub mod solve;

@@ -9,9 +9,9 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::{CoreError, Result};
-use crate::linkage::locus::{LocusPoint, STIFFNESS_GROWTH};
 use crate::linkage::model::Design;
 use crate::linkage::param::Param;
+use crate::linkage::point::{LocusPoint, STIFFNESS_GROWTH};
 use crate::linkage::solve::{Scales, judge_equations};
 use crate::linkage::stiffness::DesignEquations;
 use crate::math::poly::Poly;

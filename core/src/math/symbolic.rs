@@ -684,4 +684,60 @@ mod tests {
     fn q1(n: usize) -> SPoly {
         SPoly::one(n)
     }
+
+    use proptest::prelude::*;
+
+    /// A small polynomial in three variables: up to four terms, exponents up to 2, integer
+    /// coefficients in −3..=3 (zero terms drop out).
+    fn poly() -> impl Strategy<Value = SPoly> {
+        proptest::collection::vec((0u32..3, 0u32..3, 0u32..3, -3i64..=3), 1..5).prop_map(|terms| {
+            let n = 3;
+            let mut p = SPoly::zero(n);
+            for (a, b, c, k) in terms {
+                p = p.add(&SPoly::monomial(n, vec![a, b, c]).scale(&q(k)));
+            }
+            p
+        })
+    }
+
+    fn nonzero() -> impl Strategy<Value = SPoly> {
+        poly().prop_filter("non-zero", |p| !p.is_zero())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+
+        /// A factor both share survives: gcd(a·c, b·c) is divisible by c.
+        #[test]
+        fn a_common_factor_divides_the_gcd(a in nonzero(), b in nonzero(), c in nonzero()) {
+            let g = gcd(&a.mul(&c), &b.mul(&c));
+            prop_assert!(!g.is_zero());
+            prop_assert!(g.div_exact(&c).is_some(), "gcd {:?} of a·c and b·c is not divisible by c = {:?}", g, c);
+        }
+
+        /// What is left after dividing by the gcd has no common factor: a/g and b/g are coprime.
+        #[test]
+        fn the_cofactors_are_coprime(a in nonzero(), b in nonzero(), c in nonzero()) {
+            let (a, b) = (a.mul(&c), b.mul(&c));
+            let g = gcd(&a, &b);
+            let (ra, rb) = (a.div_exact(&g), b.div_exact(&g));
+            prop_assert!(ra.is_some() && rb.is_some(), "the gcd divides both");
+            let (ra, rb) = (ra.unwrap_or_else(|| a.clone()), rb.unwrap_or_else(|| b.clone()));
+            prop_assert!(gcd(&ra, &rb).is_constant(), "a/g and b/g share a factor");
+        }
+
+        /// The reduced form is the same function: num/den at random points equals the input's.
+        #[test]
+        fn the_reduced_form_equals_the_input(a in poly(), b in nonzero(), c in nonzero(),
+                                             x in proptest::collection::vec(-2.0f64..2.0, 3)) {
+            let (num, den) = (a.mul(&c), b.mul(&c));
+            let r = RatFunc::try_new(num.clone(), den.clone()).ok_or_else(|| TestCaseError::fail("den is 0"))?;
+            let d = den.eval(&x).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            let rd = r.den.eval(&x).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            prop_assume!(d.abs() > 1e-3 && rd.abs() > 1e-3);
+            let want = num.eval(&x).map_err(|e| TestCaseError::fail(e.to_string()))? / d;
+            let got = r.eval(&x).map_err(|e| TestCaseError::fail(e.to_string()))?;
+            prop_assert!((want - got).abs() <= 1e-9 * (1.0 + want.abs()), "{want} vs {got}");
+        }
+    }
 }

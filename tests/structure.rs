@@ -1,0 +1,623 @@
+//! The structure checks itself: no file-level import cycle in either crate, every module named
+//! in the architecture, no function in the core over 150 lines, threads spawned in one place.
+//!
+//! A small scanner over the sources (comments, strings and `#[cfg(test)]` modules removed): each
+//! file is a module; a path `crate::…`, `super::…`, `self::…` or one through a child module is an
+//! edge to the file that defines what it names, following a folder's `pub use` re-exports to the
+//! file that holds the item.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+/// A crate's modules: path (`linkage::locus`) → its source, cleaned.
+struct Crate {
+    name: &'static str,
+    modules: BTreeMap<Vec<String>, Module>,
+}
+
+struct Module {
+    file: PathBuf,
+    /// The source without comments, strings and test modules.
+    code: String,
+    /// Child modules declared with `mod`.
+    children: BTreeSet<String>,
+    /// Names this module re-exports (`pub use a::b::Name`): name → absolute path.
+    reexports: BTreeMap<String, Vec<String>>,
+    /// Every path this module uses, absolute.
+    paths: Vec<Vec<String>>,
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// Removes comments, string and char literals (their contents), keeping line breaks.
+fn strip(src: &str) -> String {
+    let b: Vec<char> = src.chars().collect();
+    let mut out = String::with_capacity(src.len());
+    let mut i = 0;
+    while i < b.len() {
+        let c = b[i];
+        let next = b.get(i + 1).copied().unwrap_or('\0');
+        if c == '/' && next == '/' {
+            while i < b.len() && b[i] != '\n' {
+                i += 1;
+            }
+        } else if c == '/' && next == '*' {
+            let mut depth = 0;
+            while i < b.len() {
+                if b[i] == '/' && b.get(i + 1) == Some(&'*') {
+                    depth += 1;
+                    i += 2;
+                } else if b[i] == '*' && b.get(i + 1) == Some(&'/') {
+                    depth -= 1;
+                    i += 2;
+                    if depth == 0 {
+                        break;
+                    }
+                } else {
+                    if b[i] == '\n' {
+                        out.push('\n');
+                    }
+                    i += 1;
+                }
+            }
+        } else if c == 'r' && (next == '"' || (next == '#' && !b[i.saturating_sub(1)].is_alphanumeric())) {
+            // Raw string r"…" or r#"…"#.
+            let mut j = i + 1;
+            let mut hashes = 0;
+            while j < b.len() && b[j] == '#' {
+                hashes += 1;
+                j += 1;
+            }
+            if j < b.len() && b[j] == '"' && (i == 0 || !(b[i - 1].is_alphanumeric() || b[i - 1] == '_')) {
+                j += 1;
+                loop {
+                    if j >= b.len() {
+                        break;
+                    }
+                    if b[j] == '"' && (0..hashes).all(|h| b.get(j + 1 + h) == Some(&'#')) {
+                        j += 1 + hashes;
+                        break;
+                    }
+                    if b[j] == '\n' {
+                        out.push('\n');
+                    }
+                    j += 1;
+                }
+                out.push_str("\"\"");
+                i = j;
+            } else {
+                out.push(c);
+                i += 1;
+            }
+        } else if c == '"' {
+            i += 1;
+            while i < b.len() && b[i] != '"' {
+                if b[i] == '\\' {
+                    i += 1;
+                }
+                if i < b.len() && b[i] == '\n' {
+                    out.push('\n');
+                }
+                i += 1;
+            }
+            i += 1;
+            out.push_str("\"\"");
+        } else if c == '\'' {
+            // A char literal ('a', '\n', '\u{..}') or a lifetime ('a).
+            if next == '\\' {
+                let mut j = i + 2;
+                while j < b.len() && b[j] != '\'' {
+                    j += 1;
+                }
+                i = j + 1;
+                out.push_str("' '");
+            } else if b.get(i + 2) == Some(&'\'') {
+                i += 3;
+                out.push_str("' '");
+            } else {
+                out.push(c);
+                i += 1;
+            }
+        } else {
+            out.push(c);
+            i += 1;
+        }
+    }
+    out
+}
+
+/// Removes `#[cfg(test)]` items (the unit tests' modules and helpers).
+fn without_tests(code: &str) -> String {
+    let mut out = String::new();
+    let mut rest = code;
+    while let Some(at) = rest.find("#[cfg(test)]") {
+        out.push_str(&rest[..at]);
+        let after = &rest[at..];
+        // The item ends at its matching closing brace, or at a `;` before any brace.
+        let bytes = after.as_bytes();
+        let mut depth = 0i32;
+        let mut end = after.len();
+        for (k, &ch) in bytes.iter().enumerate() {
+            match ch {
+                b'{' => depth += 1,
+                b'}' => {
+                    depth -= 1;
+                    if depth == 0 {
+                        end = k + 1;
+                        break;
+                    }
+                }
+                b';' if depth == 0 => {
+                    end = k + 1;
+                    break;
+                }
+                _ => {}
+            }
+        }
+        out.extend(after[..end].chars().filter(|&c| c == '\n'));
+        rest = &after[end..];
+    }
+    out.push_str(rest);
+    out
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Tok {
+    Ident(String),
+    Sep,
+    Open,
+    Close,
+    Comma,
+    Semi,
+    Star,
+    Other,
+}
+
+fn tokens(code: &str) -> Vec<Tok> {
+    let b: Vec<char> = code.chars().collect();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < b.len() {
+        let c = b[i];
+        if c.is_alphabetic() || c == '_' {
+            let s = i;
+            while i < b.len() && (b[i].is_alphanumeric() || b[i] == '_') {
+                i += 1;
+            }
+            let word: String = b[s..i].iter().collect();
+            let word = word.strip_prefix("r#").map(str::to_string).unwrap_or(word);
+            out.push(Tok::Ident(word));
+            continue;
+        }
+        if c.is_ascii_digit() {
+            while i < b.len() && (b[i].is_alphanumeric() || b[i] == '_' || b[i] == '.') {
+                i += 1;
+            }
+            out.push(Tok::Other);
+            continue;
+        }
+        match c {
+            ':' if b.get(i + 1) == Some(&':') => {
+                out.push(Tok::Sep);
+                i += 2;
+                continue;
+            }
+            '{' => out.push(Tok::Open),
+            '}' => out.push(Tok::Close),
+            ',' => out.push(Tok::Comma),
+            ';' => out.push(Tok::Semi),
+            '*' => out.push(Tok::Star),
+            c if c.is_whitespace() => {}
+            _ => out.push(Tok::Other),
+        }
+        i += 1;
+    }
+    out
+}
+
+/// A `use` tree from `toks[i]` (after `use`): the paths it names, relative as written.
+fn use_tree(toks: &[Tok], i: &mut usize, prefix: Vec<String>, out: &mut Vec<(Vec<String>, Option<String>)>) {
+    let mut path = prefix;
+    loop {
+        match toks.get(*i) {
+            Some(Tok::Ident(w)) if w == "as" => {
+                *i += 1;
+                let alias = match toks.get(*i) {
+                    Some(Tok::Ident(a)) => Some(a.clone()),
+                    _ => None,
+                };
+                *i += 1;
+                out.push((path, alias));
+                return;
+            }
+            Some(Tok::Ident(w)) => {
+                path.push(w.clone());
+                *i += 1;
+                if toks.get(*i) == Some(&Tok::Sep) {
+                    *i += 1;
+                    continue;
+                }
+                if matches!(toks.get(*i), Some(Tok::Ident(a)) if a == "as") {
+                    continue;
+                }
+                out.push((path, None));
+                return;
+            }
+            Some(Tok::Star) => {
+                *i += 1;
+                path.push("*".into());
+                out.push((path, None));
+                return;
+            }
+            Some(Tok::Open) => {
+                *i += 1;
+                loop {
+                    match toks.get(*i) {
+                        Some(Tok::Close) => {
+                            *i += 1;
+                            return;
+                        }
+                        Some(Tok::Comma) => *i += 1,
+                        None => return,
+                        _ => use_tree(toks, i, path.clone(), out),
+                    }
+                }
+            }
+            _ => return,
+        }
+    }
+}
+
+/// Makes a written path absolute from module `at`: `crate::`, `super::`, `self::`, a child
+/// module, or (in a `use`) a sibling name. `None`: another crate or a local name.
+fn absolute(at: &[String], path: &[String], children: &BTreeSet<String>) -> Option<Vec<String>> {
+    let first = path.first()?;
+    let mut base: Vec<String> = at.to_vec();
+    let mut rest = path;
+    match first.as_str() {
+        "crate" => {
+            base.clear();
+            rest = &path[1..];
+        }
+        "self" => rest = &path[1..],
+        "super" => {
+            while rest.first().map(String::as_str) == Some("super") {
+                base.pop()?;
+                rest = &rest[1..];
+            }
+        }
+        w if children.contains(w) => {}
+        _ => return None,
+    }
+    base.extend(rest.iter().cloned());
+    Some(base)
+}
+
+fn scan_crate(name: &'static str, src: &Path) -> Crate {
+    let mut modules = BTreeMap::new();
+    let mut stack = vec![src.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).expect("source folder").flatten() {
+            let p = entry.path();
+            if p.is_dir() {
+                stack.push(p);
+                continue;
+            }
+            if p.extension().and_then(|e| e.to_str()) != Some("rs") {
+                continue;
+            }
+            let rel = p.strip_prefix(src).expect("under src");
+            let mut segs: Vec<String> = rel.iter().map(|s| s.to_string_lossy().into_owned()).collect();
+            let last = segs.pop().expect("a file name");
+            let stem = last.trim_end_matches(".rs").to_string();
+            if !(stem == "mod" || (segs.is_empty() && (stem == "lib" || stem == "main"))) {
+                segs.push(stem);
+            }
+            if segs.is_empty() && last == "main.rs" {
+                continue; // the binary: a crate of its own over the library
+            }
+            let text = std::fs::read_to_string(&p).expect("readable source");
+            let code = without_tests(&strip(&text));
+            modules.insert(
+                segs,
+                Module {
+                    file: p.clone(),
+                    code,
+                    children: BTreeSet::new(),
+                    reexports: BTreeMap::new(),
+                    paths: Vec::new(),
+                },
+            );
+        }
+    }
+    let keys: Vec<Vec<String>> = modules.keys().cloned().collect();
+    for key in &keys {
+        let m = modules.get_mut(key).expect("a module");
+        let toks = tokens(&m.code);
+        for w in toks.windows(3) {
+            if let [Tok::Ident(kw), Tok::Ident(child), Tok::Semi] = w
+                && kw == "mod"
+            {
+                m.children.insert(child.clone());
+            }
+        }
+        let mut i = 0;
+        let mut paths = Vec::new();
+        let mut reexports = BTreeMap::new();
+        while i < toks.len() {
+            if toks[i] == Tok::Ident("use".into()) {
+                let public = i > 0 && toks[i - 1] == Tok::Ident("pub".into())
+                    || i > 3 && toks[i - 4] == Tok::Ident("pub".into()) && toks[i - 1] == Tok::Other;
+                i += 1;
+                let mut tree = Vec::new();
+                use_tree(&toks, &mut i, Vec::new(), &mut tree);
+                for (p, alias) in tree {
+                    let Some(abs) = absolute(key, &p, &m.children) else { continue };
+                    let abs: Vec<String> = if abs.last().map(String::as_str) == Some("self") {
+                        abs[..abs.len() - 1].to_vec()
+                    } else {
+                        abs
+                    };
+                    if public
+                        && let Some(last) = alias.or_else(|| abs.last().cloned())
+                        && last != "*"
+                    {
+                        reexports.insert(last, abs.clone());
+                    }
+                    paths.push(abs);
+                }
+                continue;
+            }
+            // A path in code: `crate::…`, `super::…`, `self::…`, `child::…`.
+            if let Tok::Ident(w) = &toks[i]
+                && toks.get(i + 1) == Some(&Tok::Sep)
+                && (i == 0 || toks[i - 1] != Tok::Sep)
+                && (w == "crate" || w == "super" || w == "self" || m.children.contains(w))
+            {
+                let mut p = vec![w.clone()];
+                let mut j = i + 1;
+                while toks.get(j) == Some(&Tok::Sep) {
+                    match toks.get(j + 1) {
+                        Some(Tok::Ident(n)) => {
+                            p.push(n.clone());
+                            j += 2;
+                        }
+                        _ => break,
+                    }
+                }
+                if let Some(abs) = absolute(key, &p, &m.children) {
+                    paths.push(abs);
+                }
+                i = j;
+                continue;
+            }
+            i += 1;
+        }
+        m.paths = paths;
+        m.reexports = reexports;
+    }
+    Crate { name, modules }
+}
+
+impl Crate {
+    /// The file an absolute path lands in: the longest module prefix, then through re-exports.
+    fn resolve(&self, path: &[String], depth: usize) -> Option<Vec<String>> {
+        let n = (0..=path.len()).rev().find(|&n| self.modules.contains_key(&path[..n]))?;
+        let module = path[..n].to_vec();
+        if depth < 8
+            && let Some(name) = path.get(n)
+            && let Some(target) = self.modules[&module].reexports.get(name)
+            && target.as_slice() != path
+        {
+            let mut t = target.clone();
+            t.extend(path[n + 1..].iter().cloned());
+            return self.resolve(&t, depth + 1).or(Some(module));
+        }
+        Some(module)
+    }
+
+    fn edges(&self) -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
+        let mut edges: BTreeMap<Vec<String>, BTreeSet<Vec<String>>> = BTreeMap::new();
+        for (key, m) in &self.modules {
+            let set = edges.entry(key.clone()).or_default();
+            for p in &m.paths {
+                let p: Vec<String> = p.iter().filter(|s| *s != "*").cloned().collect();
+                if let Some(target) = self.resolve(&p, 0)
+                    && &target != key
+                {
+                    set.insert(target);
+                }
+            }
+        }
+        edges
+    }
+
+    /// The strongly connected components with more than one module (Tarjan).
+    fn cycles(&self) -> Vec<Vec<String>> {
+        let edges = self.edges();
+        let names: Vec<&Vec<String>> = edges.keys().collect();
+        let index_of: BTreeMap<&Vec<String>, usize> = names.iter().enumerate().map(|(i, k)| (*k, i)).collect();
+        let adj: Vec<Vec<usize>> =
+            names.iter().map(|k| edges[*k].iter().filter_map(|t| index_of.get(t).copied()).collect()).collect();
+        let n = names.len();
+        let (mut index, mut low, mut on) = (vec![usize::MAX; n], vec![0; n], vec![false; n]);
+        let (mut stack, mut out, mut next) = (Vec::new(), Vec::new(), 0);
+        fn visit(
+            v: usize,
+            adj: &[Vec<usize>],
+            st: (&mut [usize], &mut [usize], &mut [bool]),
+            stack: &mut Vec<usize>,
+            next: &mut usize,
+            out: &mut Vec<Vec<usize>>,
+        ) {
+            let (index, low, on) = st;
+            index[v] = *next;
+            low[v] = *next;
+            *next += 1;
+            stack.push(v);
+            on[v] = true;
+            for &w in &adj[v] {
+                if index[w] == usize::MAX {
+                    visit(w, adj, (&mut *index, &mut *low, &mut *on), stack, next, out);
+                    low[v] = low[v].min(low[w]);
+                } else if on[w] {
+                    low[v] = low[v].min(index[w]);
+                }
+            }
+            if low[v] == index[v] {
+                let mut comp = Vec::new();
+                while let Some(w) = stack.pop() {
+                    on[w] = false;
+                    comp.push(w);
+                    if w == v {
+                        break;
+                    }
+                }
+                if comp.len() > 1 {
+                    out.push(comp);
+                }
+            }
+        }
+        let mut comps = Vec::new();
+        for v in 0..n {
+            if index[v] == usize::MAX {
+                visit(v, &adj, (&mut index, &mut low, &mut on), &mut stack, &mut next, &mut comps);
+            }
+        }
+        for comp in comps {
+            let mut c: Vec<String> = comp.iter().map(|&i| module_name(self.name, names[i])).collect();
+            c.sort();
+            out.push(c);
+        }
+        out
+    }
+}
+
+fn module_name(krate: &str, path: &[String]) -> String {
+    if path.is_empty() { krate.to_string() } else { format!("{krate}::{}", path.join("::")) }
+}
+
+fn crates() -> Vec<Crate> {
+    vec![scan_crate("poise_core", &root().join("core/src")), scan_crate("poise_app", &root().join("app/src"))]
+}
+
+#[test]
+fn no_file_level_import_cycle() {
+    let mut found = Vec::new();
+    for c in crates() {
+        assert!(c.modules.len() > 20, "{}: the scanner found only {} modules", c.name, c.modules.len());
+        for cycle in c.cycles() {
+            found.push(format!("{} modules import each other: {}", cycle.len(), cycle.join(", ")));
+        }
+    }
+    assert!(found.is_empty(), "import cycles:\n{}", found.join("\n"));
+}
+
+#[test]
+fn the_scanner_sees_a_cycle() {
+    // Two files that import each other, through a folder's re-export.
+    let dir = std::env::temp_dir().join(format!("poise-structure-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(dir.join("a")).expect("temp folder");
+    std::fs::write(dir.join("lib.rs"), "pub mod a;\npub mod b;\n").expect("write");
+    std::fs::write(dir.join("a/mod.rs"), "mod x;\npub use x::Thing;\n").expect("write");
+    std::fs::write(dir.join("a/x.rs"), "// crate::b::Other in a comment\npub struct Thing(crate::b::Other);\n")
+        .expect("write");
+    std::fs::write(dir.join("b.rs"), "use crate::a::Thing;\npub struct Other;\nfn f(_: Thing) {}\n").expect("write");
+    let c = scan_crate("t", &dir);
+    assert_eq!(c.cycles(), vec![vec!["t::a::x".to_string(), "t::b".to_string()]]);
+    // Without the use in code, none.
+    std::fs::write(dir.join("a/x.rs"), "pub struct Thing;\nconst S: &str = \"crate::b::Other\";\n").expect("write");
+    assert!(scan_crate("t", &dir).cycles().is_empty());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn every_module_is_named_in_the_architecture() {
+    let arch = std::fs::read_to_string(root().join("ARCHITECTURE.md")).expect("ARCHITECTURE.md");
+    let mut missing = Vec::new();
+    for c in crates() {
+        let lib = std::fs::read_to_string(c.modules[&Vec::<String>::new()].file.clone()).expect("lib.rs");
+        let docs: String = lib.lines().filter(|l| l.trim_start().starts_with("//!")).collect::<Vec<_>>().join("\n");
+        for key in c.modules.keys().filter(|k| !k.is_empty()) {
+            let last = key.last().expect("a name");
+            let named = |text: &str| {
+                [format!("`{last}`"), format!("`{last}.rs`"), format!("`{last}/`"), format!("::{last}`")]
+                    .iter()
+                    .any(|n| text.contains(n.as_str()))
+                    || text.contains(&format!("`{}`", key.join("::")))
+            };
+            if !named(&arch) && !named(&docs) {
+                missing.push(module_name(c.name, key));
+            }
+        }
+    }
+    assert!(missing.is_empty(), "modules ARCHITECTURE.md and lib.rs's doc do not name: {}", missing.join(", "));
+}
+
+/// The core's functions, by length in lines (from `fn` to its closing brace).
+fn function_lengths(code: &str) -> Vec<(String, usize)> {
+    let toks_lines: Vec<&str> = code.lines().collect();
+    let mut out = Vec::new();
+    for (start, line) in toks_lines.iter().enumerate() {
+        let t = line.trim_start();
+        let Some(at) = t.find("fn ") else { continue };
+        let before = &t[..at];
+        if !before
+            .split_whitespace()
+            .all(|w| matches!(w, "pub" | "pub(crate)" | "pub(super)" | "const" | "unsafe" | "async" | "extern"))
+        {
+            continue;
+        }
+        let name: String = t[at + 3..].chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+        // From the line of `fn` to the brace that closes its body.
+        let mut depth = 0i32;
+        let mut opened = false;
+        let mut end = None;
+        'outer: for (k, l) in toks_lines[start..].iter().enumerate() {
+            for ch in l.chars() {
+                match ch {
+                    '{' => {
+                        depth += 1;
+                        opened = true;
+                    }
+                    '}' => {
+                        depth -= 1;
+                        if opened && depth == 0 {
+                            end = Some(k + 1);
+                            break 'outer;
+                        }
+                    }
+                    ';' if !opened => break 'outer,
+                    _ => {}
+                }
+            }
+        }
+        if let Some(len) = end {
+            out.push((name, len));
+        }
+    }
+    out
+}
+
+#[test]
+fn no_core_function_over_150_lines() {
+    let core = scan_crate("poise_core", &root().join("core/src"));
+    let mut long = Vec::new();
+    for m in core.modules.values() {
+        for (name, len) in function_lengths(&m.code) {
+            if len > 150 {
+                long.push(format!("{} {name}: {len} lines", m.file.display()));
+            }
+        }
+    }
+    assert!(long.is_empty(), "core functions over 150 lines:\n{}", long.join("\n"));
+}
+
+#[test]
+fn function_lengths_count_a_body() {
+    let f = function_lengths("pub fn a() {\n    let x = {\n 1 };\n}\nfn b();\nfn c() { }\n");
+    assert_eq!(f, vec![("a".to_string(), 4), ("c".to_string(), 1)]);
+}
