@@ -54,16 +54,34 @@ fn assert_balanced(d: &Design, what: &str) {
     assert!(e.balanced, "{what}: energy spread {} of {}", e.energy_spread, e.energy_scale);
 }
 
+/// Tolerances as the method writes them: absolute (SI) or relative (a fraction).
+fn tols_of(d: &Design, items: &[(&str, f64, bool)]) -> Vec<poise_core::robust::tolerance::Tolerance> {
+    use poise_core::robust::tolerance::{Spread, Tolerance, check_tolerances};
+    let t: Vec<Tolerance> = items
+        .iter()
+        .map(|(n, v, rel)| Tolerance {
+            param: d.linkage().parse_param(n).unwrap(),
+            spread: if *rel { Spread::Relative(*v) } else { Spread::Absolute(*v) },
+        })
+        .collect();
+    check_tolerances(d, &t).unwrap();
+    t
+}
+
+fn term(o: poise_core::robust::optimise::Objective) -> Vec<poise_core::robust::optimise::Term> {
+    vec![poise_core::robust::optimise::Term { objective: o, weight: 1.0 }]
+}
+
 /// The optimised arm support is balanced by the independent energy check, meets every
 /// constraint when checked here on the project's full workspace grid by the full subdivision
 /// analysis (not the optimiser's sweep), and is at least as good as the start.
+
 #[test]
 fn an_optimised_design_is_balanced_and_meets_every_constraint_on_the_fine_grid() {
     use poise_core::robust::optimise::*;
     let sc = arm_family();
-    let d = sc.design.clone();
-    let terms = parse_objective("stretch-margin").unwrap();
-    let cons = vec![parse_constraint(&d, "k>0").unwrap(), parse_constraint(&d, "clearance=0").unwrap()];
+    let terms = term(Objective::StretchMargin);
+    let cons = vec![Constraint::Stiffness { min_n_per_m: 0.0, strict: true }, Constraint::Clearance(0.0)];
     let r = optimise(&sc, &arm_vars(), &terms, &cons, &OptimiseOptions::default()).unwrap();
     assert!(matches!(r.status, OptimiseStatus::Optimal | OptimiseStatus::Feasible), "{:?} {:?}", r.status, r.notes);
     assert!(r.verification.balanced);
@@ -104,13 +122,12 @@ fn an_optimised_design_is_balanced_and_meets_every_constraint_on_the_fine_grid()
 fn the_optimiser_never_returns_a_candidate_whose_followers_did_not_solve() {
     use poise_core::robust::optimise::*;
     let sc = arm_family();
-    let d = sc.design.clone();
     let vars = vec![
         Variable { param: Param::Ay(1), bounds: [-0.2, 0.2] },
         Variable { param: Param::Bx(1), bounds: [-0.1, 0.1] },
     ];
-    let terms = parse_objective("torque").unwrap();
-    let cons = vec![parse_constraint(&d, "k>0").unwrap()];
+    let terms = term(Objective::Torque);
+    let cons = vec![Constraint::Stiffness { min_n_per_m: 0.0, strict: true }];
     let opts = OptimiseOptions { starts: 4, max_evaluations: 120, ..Default::default() };
     let r = optimise(&sc, &vars, &terms, &cons, &opts).unwrap();
     assert_ne!(r.status, OptimiseStatus::Infeasible, "{:?}", r.notes);
@@ -133,8 +150,8 @@ fn an_infeasible_search_names_the_constraint_and_its_best_value() {
     use poise_core::robust::optimise::*;
     let sc = arm_family();
     let d = sc.design.clone();
-    let terms = parse_objective("bands").unwrap();
-    let cons = vec![parse_constraint(&d, "stretch=1.32:2.3").unwrap(), parse_constraint(&d, "k>0").unwrap()];
+    let terms = term(Objective::Bands);
+    let cons = vec![Constraint::Stretch([1.32, 2.3]), Constraint::Stiffness { min_n_per_m: 0.0, strict: true }];
     let opts = OptimiseOptions { starts: 3, max_evaluations: 80, ..Default::default() };
     let r = optimise(&sc, &arm_vars(), &terms, &cons, &opts).unwrap();
     assert_eq!(r.status, OptimiseStatus::Infeasible);
@@ -142,8 +159,8 @@ fn an_infeasible_search_names_the_constraint_and_its_best_value() {
     assert_eq!(s.constraint, "stretch");
     assert!(s.best_value < 0.0 && s.best_value > -10.0, "{}", s.best_value);
     // Refusals by name.
-    assert!(parse_objective("speed").unwrap_err().to_string().contains("stretch-margin"));
-    assert!(parse_constraint(&d, "stretch=3:2").is_err());
+    assert!(Objective::from_name("speed").unwrap_err().to_string().contains("stretch-margin"));
+    assert!(Constraint::Stretch([3.0, 2.0]).check(&d).is_err());
     let e = optimise(&sc, &[Variable { param: Param::K(1), bounds: [1.0, 2.0] }], &terms, &[], &opts).unwrap_err();
     assert!(e.to_string().contains("k1 is a follower"), "{e}");
 }
@@ -171,7 +188,7 @@ fn monte_carlo_agrees_with_a_brute_force_reference_and_sensitivity_ranks_the_dom
     let project = poise_core::examples::example("arm-support").unwrap();
     let sc = Scenario::from_balanced(&poise_core::Balanced::from_project(&project).unwrap()).unwrap();
     let d = sc.design.clone();
-    let tols = parse_tolerances(&d, "ax1=0.001,bx1=0.001,k1=5%,m3=10%").unwrap();
+    let tols = tols_of(&d, &[("ax1", 0.001, false), ("bx1", 0.001, false), ("k1", 0.05, true), ("m3", 0.10, true)]);
     let r = tolerance(&sc, &tols, &ToleranceOptions::default()).unwrap();
     assert_eq!(r.samples, 2000);
     assert_eq!(r.poses, 625);
@@ -216,12 +233,12 @@ fn monte_carlo_agrees_with_a_brute_force_reference_and_sensitivity_ranks_the_dom
     assert!(r.point_force_error_n.max <= r.worst_case.point_force_error_n * 1.0001, "the corners bound the samples");
 
     // A designed case: 20 % on k1 against a hundredth of a millimetre on ax1.
-    let tols = parse_tolerances(&d, "ax1=0.00001,k1=20%").unwrap();
+    let tols = tols_of(&d, &[("ax1", 0.00001, false), ("k1", 0.20, true)]);
     let r = tolerance(&sc, &tols, &ToleranceOptions { samples: 200, ..Default::default() }).unwrap();
     assert_eq!(r.sensitivity[0].param, "k1");
     assert!(r.sensitivity[0].share > 0.99, "{:?}", r.sensitivity);
-    assert!(parse_tolerances(&d, "k1=150%").is_err());
-    assert!(parse_tolerances(&d, "q9=1").is_err());
+    assert!(check_tolerances(&d, &[Tolerance { param: Param::K(1), spread: Spread::Relative(1.5) }]).is_err());
+    assert!("q9".parse::<Param>().is_err());
 }
 
 /// The arm support's payload range: each adjustment (d for the upper arm, b for the lower)
@@ -235,9 +252,9 @@ fn payload_adjustments_rebalance_and_respect_travel() {
     let project = poise_core::examples::example("arm-support").unwrap();
     let d = project.design().unwrap();
     let arm = project.arm.as_ref().unwrap().design().unwrap();
-    let masses = parse_masses("0:2:0.25").unwrap();
+    let masses = MassRange { from_kg: 0.0, to_kg: 2.0, step_kg: 0.25 }.masses().unwrap();
     assert_eq!(masses.len(), 9);
-    let travel = parse_travel("d=0:0.08").unwrap();
+    let travel = std::collections::BTreeMap::from([(Adjuster::Arm(ArmParam::D), [0.0, 0.08])]);
     let at = hand(&d);
     let b = poise_core::Balanced::from_project(&project).unwrap();
     let r =
@@ -278,9 +295,9 @@ fn payload_adjustments_rebalance_and_respect_travel() {
         &b,
         None,
         hand(&d),
-        &parse_masses("0:1:0.5").unwrap(),
+        &MassRange { from_kg: 0.0, to_kg: 1.0, step_kg: 0.5 }.masses().unwrap(),
         &Adjust::Params(unknowns),
-        &parse_travel("k1=0:400").unwrap(),
+        &std::collections::BTreeMap::from([(Adjuster::Param(Param::K(1)), [0.0, 400.0])]),
         &Hooks::default(),
     )
     .unwrap();
@@ -323,7 +340,7 @@ fn the_candidate_sweep_agrees_with_the_full_subdivision_analysis() {
 #[test]
 fn a_band_law_beyond_its_fitted_stretch_is_named_and_refused_by_tolerance() {
     use poise_core::bands::material::{check_bands_in, extrapolations};
-    use poise_core::robust::tolerance::{ToleranceOptions, parse_tolerances, tolerance};
+    use poise_core::robust::tolerance::{ToleranceOptions, tolerance};
     let mut sc = banded_arm();
     let checks = check_bands_in(&sc.design, &sc.materials, &sc.spring_bands, &sc.workspace).unwrap();
     // Sized 5 % into the zero-free-length range, spring 1 stays within the stretch its law was
@@ -343,7 +360,7 @@ fn a_band_law_beyond_its_fitted_stretch_is_named_and_refused_by_tolerance() {
         words[0].starts_with("spring 1 (61 × vhb4910)") && words[0].contains(&format!("{:.2}", 1.5 * fitted)),
         "{words:?}"
     );
-    let tols = parse_tolerances(&sc.design, "k1=5%").unwrap();
+    let tols = tols_of(&sc.design, &[("k1", 0.05, true)]);
     let r = tolerance(&sc, &tols, &ToleranceOptions { samples: 20, ..Default::default() }).unwrap();
     assert_eq!(r.band_extrapolation, words, "the tolerance analysis says so");
 }

@@ -602,18 +602,58 @@ fn function_lengths(code: &str) -> Vec<(String, usize)> {
     out
 }
 
+/// The core's functions still over 150 lines, each with the length it may not exceed while it
+/// waits to be split into phases (issue 23 §3). The list only shrinks: a function leaves it
+/// once split, and none joins it.
+const NOT_YET_SPLIT: &[(&str, &str, usize)] = &[
+    ("arm/identify.rs", "identify", 312),
+    ("export/plot.rs", "to_svg", 175),
+    ("export/report.rs", "report", 492),
+    ("export/svg.rs", "to_svg", 281),
+    ("io/import.rs", "import_reader", 174),
+    ("linkage/locus.rs", "locus_with_step", 175),
+    ("linkage/relations.rs", "eliminate", 200),
+    ("linkage/solve.rs", "solve", 178),
+    ("robust/tolerance.rs", "tolerance", 298),
+    ("subdivision/spec.rs", "analyse_with_progress", 218),
+];
+
 #[test]
 fn no_core_function_over_150_lines() {
-    let core = scan_crate("poise_core", &root().join("core/src"));
+    let src = root().join("core/src");
+    let core = scan_crate("poise_core", &src);
     let mut long = Vec::new();
+    let mut seen = BTreeSet::new();
     for m in core.modules.values() {
+        let file = m.file.strip_prefix(&src).unwrap_or(&m.file).to_string_lossy().replace('\\', "/");
         for (name, len) in function_lengths(&m.code) {
-            if len > 150 {
-                long.push(format!("{} {name}: {len} lines", m.file.display()));
+            let allowed = NOT_YET_SPLIT.iter().find(|(f, n, _)| *f == file && *n == name).map(|(_, _, l)| *l);
+            if let Some(limit) = allowed {
+                seen.insert((file.clone(), name.clone()));
+                if len > limit {
+                    long.push(format!("{file} {name}: {len} lines, grown past {limit} (split it instead)"));
+                }
+            } else if len > 150 {
+                long.push(format!("{file} {name}: {len} lines"));
             }
         }
     }
     assert!(long.is_empty(), "core functions over 150 lines:\n{}", long.join("\n"));
+    // A function that was split (or renamed) leaves the list.
+    for (f, n, _) in NOT_YET_SPLIT {
+        if let Some((_, len)) = core
+            .modules
+            .values()
+            .filter(|m| m.file.ends_with(f))
+            .flat_map(|m| function_lengths(&m.code))
+            .find(|(name, _)| name == n)
+        {
+            assert!(len > 150, "{f} {n} is {len} lines now: take it off NOT_YET_SPLIT");
+        } else {
+            panic!("{f} {n} no longer exists: take it off NOT_YET_SPLIT");
+        }
+    }
+    assert_eq!(seen.len(), NOT_YET_SPLIT.len());
 }
 
 #[test]

@@ -8,7 +8,7 @@ use poise_core::{Design, Param, Project};
 
 use poise_core::bands::material::{Material, SpringBands};
 
-use crate::undo::{BandsState, Edit, ParamChange, Snapshot, SubdivisionState, UndoStack};
+use crate::undo::{Edit, ParamChange, Snapshot, SubdivisionState, UndoStack};
 
 /// A revision number never given out before in this process.
 fn next_revision() -> u64 {
@@ -201,14 +201,16 @@ impl Document {
         &self.project.spring_bands
     }
 
-    /// Replaces the band materials and banded springs as one undo step.
+    /// Replaces the band materials and banded springs as one undo step, which keeps only what
+    /// changed ([`crate::undo::MaterialChange`]).
     pub fn set_bands(&mut self, label: &str, materials: Vec<Material>, spring_bands: Vec<SpringBands>) {
-        let before = Box::new(BandsState {
-            materials: self.project.materials.clone(),
-            spring_bands: self.project.spring_bands.clone(),
-        });
-        let after = Box::new(BandsState { materials, spring_bands });
-        self.apply(Edit::Bands { label: label.to_string(), before, after });
+        let changes = crate::undo::MaterialChange::diff(&self.project.materials, &materials);
+        let springs = (self.project.spring_bands != spring_bands)
+            .then(|| Box::new((self.project.spring_bands.clone(), spring_bands)));
+        if changes.is_empty() && springs.is_none() {
+            return;
+        }
+        self.apply(Edit::Bands { label: label.to_string(), materials: changes, spring_bands: springs });
     }
 
     /// The project as it would be saved now.
@@ -278,10 +280,19 @@ impl Document {
                 self.project.spring_bands = snap.spring_bands.clone();
                 self.put_subdivision_state(&snap.subdivision);
             }
-            Edit::Bands { before, after, .. } => {
-                let s = if forward { after } else { before };
-                self.project.materials = s.materials.clone();
-                self.project.spring_bands = s.spring_bands.clone();
+            Edit::Bands { materials, spring_bands, .. } => {
+                if forward {
+                    for c in materials {
+                        c.apply(&mut self.project.materials, true);
+                    }
+                } else {
+                    for c in materials.iter().rev() {
+                        c.apply(&mut self.project.materials, false);
+                    }
+                }
+                if let Some(s) = spring_bands {
+                    self.project.spring_bands = if forward { s.1.clone() } else { s.0.clone() };
+                }
             }
         }
         self.touch();

@@ -48,17 +48,111 @@ pub enum Edit {
         before: Box<(Option<poise_core::io::project::ArmSpec>, Snapshot)>,
         after: Box<(Option<poise_core::io::project::ArmSpec>, Snapshot)>,
     },
-    /// Band materials or banded springs added, refitted or removed.
-    Bands { label: String, before: Box<BandsState>, after: Box<BandsState> },
+    /// Band materials or banded springs added, refitted or removed: only the materials that
+    /// changed, and a refit without its tensile record (which stays where it is).
+    Bands {
+        label: String,
+        materials: Vec<MaterialChange>,
+        spring_bands: Option<Box<(Vec<SpringBands>, Vec<SpringBands>)>>,
+    },
     /// Subdivisions, limbs or the workspace changed (one drag of a number is one step).
     Subdivision { label: String, before: Box<SubdivisionState>, after: Box<SubdivisionState> },
 }
 
-/// The band part of a project.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct BandsState {
-    pub materials: Vec<Material>,
-    pub spring_bands: Vec<SpringBands>,
+/// One band material's change, by its place in the project's list.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MaterialChange {
+    /// Added at `index` (redo puts it back).
+    Insert { index: usize, material: Box<Material> },
+    /// Removed from `index` (undo puts it back).
+    Remove { index: usize, material: Box<Material> },
+    /// Its name, settings, geometry or fit changed, its tensile record not: both sides are kept
+    /// without the record (an empty one), which the document keeps in place.
+    Patch { index: usize, before: Box<Material>, after: Box<Material> },
+    /// Its record changed too (a new import under the same place).
+    Replace { index: usize, before: Box<Material>, after: Box<Material> },
+}
+
+impl MaterialChange {
+    /// The changes that turn `old` into `new`: by place where the count is the same, else the one
+    /// run inserted or removed between a common head and tail (anything else: replace all).
+    pub fn diff(old: &[Material], new: &[Material]) -> Vec<MaterialChange> {
+        let head = old.iter().zip(new).take_while(|(a, b)| a == b).count();
+        let tail = old[head..].iter().rev().zip(new[head..].iter().rev()).take_while(|(a, b)| a == b).count();
+        let (old_mid, new_mid) = (&old[head..old.len() - tail], &new[head..new.len() - tail]);
+        let mut out = Vec::new();
+        if old_mid.len() == new_mid.len() {
+            for (i, (a, b)) in old_mid.iter().zip(new_mid).enumerate() {
+                let index = head + i;
+                if a.record == b.record {
+                    out.push(MaterialChange::Patch {
+                        index,
+                        before: Box::new(without_record(a)),
+                        after: Box::new(without_record(b)),
+                    });
+                } else {
+                    out.push(MaterialChange::Replace {
+                        index,
+                        before: Box::new(a.clone()),
+                        after: Box::new(b.clone()),
+                    });
+                }
+            }
+        } else {
+            // Removals first (from the back, so places hold), then insertions.
+            for (i, m) in old_mid.iter().enumerate().rev() {
+                out.push(MaterialChange::Remove { index: head + i, material: Box::new(m.clone()) });
+            }
+            for (i, m) in new_mid.iter().enumerate() {
+                out.push(MaterialChange::Insert { index: head + i, material: Box::new(m.clone()) });
+            }
+        }
+        out
+    }
+
+    /// Applies the change to `materials`, forwards or backwards.
+    pub fn apply(&self, materials: &mut Vec<Material>, forward: bool) {
+        let put = |materials: &mut Vec<Material>, index: usize, m: &Material| {
+            if index <= materials.len() {
+                materials.insert(index, m.clone());
+            }
+        };
+        let take = |materials: &mut Vec<Material>, index: usize| {
+            if index < materials.len() {
+                materials.remove(index);
+            }
+        };
+        match self {
+            MaterialChange::Insert { index, material } if forward => put(materials, *index, material),
+            MaterialChange::Insert { index, .. } => take(materials, *index),
+            MaterialChange::Remove { index, .. } if forward => take(materials, *index),
+            MaterialChange::Remove { index, material } => put(materials, *index, material),
+            MaterialChange::Patch { index, before, after } => {
+                if let Some(m) = materials.get_mut(*index) {
+                    let record = std::mem::take(&mut m.record);
+                    *m = (**if forward { after } else { before }).clone();
+                    m.record = record;
+                }
+            }
+            MaterialChange::Replace { index, before, after } => {
+                if let Some(m) = materials.get_mut(*index) {
+                    *m = (**if forward { after } else { before }).clone();
+                }
+            }
+        }
+    }
+}
+
+/// A material without its tensile record.
+fn without_record(m: &Material) -> Material {
+    Material {
+        name: m.name.clone(),
+        source: m.source.clone(),
+        geometry: m.geometry,
+        record: Default::default(),
+        settings: m.settings.clone(),
+        result: m.result.clone(),
+    }
 }
 
 impl Edit {
@@ -185,5 +279,57 @@ impl UndoStack {
 
     pub fn is_empty(&self) -> bool {
         self.undo.is_empty()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use poise_core::bands::record::{BandGeometry, TensileRecord};
+
+    fn material(name: &str, rows: usize) -> Material {
+        Material {
+            name: name.into(),
+            source: String::new(),
+            geometry: BandGeometry { length0_m: 0.08, area_m2: 1e-6, strands: 1 },
+            record: TensileRecord { time_s: vec![0.0; rows], length_m: vec![0.08; rows], force_n: vec![0.0; rows] },
+            settings: Default::default(),
+            result: None,
+        }
+    }
+
+    /// Every kind of material change undoes and redoes to the lists it came from, and a refit
+    /// keeps no record.
+    #[test]
+    fn material_changes_replay_both_ways() {
+        let (a, b, c) = (material("a", 3), material("b", 4), material("c", 5));
+        let mut renamed = b.clone();
+        renamed.name = "b2".into();
+        let mut reimported = c.clone();
+        reimported.record.force_n[0] = 1.0;
+        let cases: Vec<(Vec<Material>, Vec<Material>)> = vec![
+            (vec![a.clone()], vec![a.clone(), b.clone()]),
+            (vec![a.clone(), b.clone(), c.clone()], vec![a.clone(), c.clone()]),
+            (vec![a.clone(), b.clone()], vec![a.clone(), renamed.clone()]),
+            (vec![a.clone(), c.clone()], vec![a.clone(), reimported.clone()]),
+            (vec![], vec![a.clone(), b.clone()]),
+            (vec![a.clone(), b.clone()], vec![]),
+        ];
+        for (old, new) in cases {
+            let changes = MaterialChange::diff(&old, &new);
+            let mut m = old.clone();
+            for ch in &changes {
+                ch.apply(&mut m, true);
+            }
+            assert_eq!(m, new);
+            for ch in changes.iter().rev() {
+                ch.apply(&mut m, false);
+            }
+            assert_eq!(m, old);
+        }
+        let patch = MaterialChange::diff(&[a.clone(), b.clone()], &[a, renamed]);
+        assert!(
+            matches!(&patch[..], [MaterialChange::Patch { before, after, .. }] if before.record.length_m.is_empty() && after.record.length_m.is_empty())
+        );
     }
 }

@@ -44,7 +44,14 @@ fn robust(c: &mut Criterion) {
             evaluate(&sc, &solved, &search).expect("evaluates")
         })
     });
-    let tols = tolerance::parse_tolerances(&d, "ax1=0.001,bx1=0.001,k1=5%,m3=10%").expect("valid");
+    let tol = |n: &str, spread| tolerance::Tolerance { param: d.linkage().parse_param(n).expect("valid"), spread };
+    use tolerance::Spread::{Absolute, Relative};
+    let tols = vec![
+        tol("ax1", Absolute(0.001)),
+        tol("bx1", Absolute(0.001)),
+        tol("k1", Relative(0.05)),
+        tol("m3", Relative(0.10)),
+    ];
     g.sample_size(10).measurement_time(Duration::from_secs(8));
     g.bench_function("monte_carlo_2000x625/arm-support", |b| {
         b.iter(|| {

@@ -296,6 +296,23 @@ impl Balanced {
     }
 }
 
+/// A solve's diagnosis as every tool says it: the solver's findings, with which known values an
+/// inconsistent set of equations involves, and the verdict where a solved design cannot be built.
+pub fn diagnosis(r: &SolveReport) -> Vec<String> {
+    let mut out = r.diagnosis();
+    if r.status == SolveStatus::Inconsistent {
+        let eqs = DesignEquations::derive(r.design.linkage());
+        out.insert(1, inconsistent_hint(&eqs, &r.design, &r.unknowns, &r.inconsistent));
+    }
+    if r.is_solved() {
+        let v = Verification::of_solve(r);
+        if !v.realisable {
+            out.insert(1, v.words());
+        }
+    }
+    out
+}
+
 /// Why a solve gives no balanced design, in words without command-line syntax: which unknowns
 /// are free, which equations are inconsistent and which known parameters they involve.
 fn refusal(eqs: &DesignEquations, design: &Design, unknowns: &[Param], r: &SolveReport) -> String {

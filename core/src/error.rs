@@ -20,7 +20,7 @@ pub enum CoreError {
     BadSpring { spring: usize, from: usize, to: usize, why: String },
     #[error("`{0}` is listed twice as an unknown")]
     DuplicateUnknown(String),
-    #[error("`{0}` is an unknown: it cannot also be given a value with --set")]
+    #[error("`{0}` is an unknown: it cannot also be given a value")]
     SetUnknown(String),
     #[error("no unknowns given: name the parameters to solve for")]
     NoUnknowns,

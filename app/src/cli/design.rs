@@ -167,13 +167,17 @@ impl SolveArgs {
         }
         let r = m.design.solve(&unknowns, &opts)?;
         let verification = poise_core::Verification::of_solve(&r);
-        let mut diagnosis = r.diagnosis();
-        if r.status == poise_core::SolveStatus::Inconsistent {
-            let eqs = DesignEquations::derive(r.design.linkage());
-            diagnosis.insert(1, poise_core::balanced::inconsistent_hint(&eqs, &m.design, &unknowns, &r.inconsistent));
-        }
-        if r.is_solved() && !verification.realisable {
-            diagnosis.insert(1, verification.words());
+        let mut diagnosis = poise_core::balanced::diagnosis(&r);
+        // The command line's way of doing what the diagnosis asks.
+        match r.status {
+            poise_core::SolveStatus::Underdetermined => diagnosis.push(
+                "on the command line: give a free unknown a value with --set NAME=VALUE, or drop it from --unknowns"
+                    .into(),
+            ),
+            poise_core::SolveStatus::NotConverged => {
+                diagnosis.push("on the command line: start the solve near an answer with --guess NAME=VALUE".into())
+            }
+            _ => {}
         }
         let family = (r.status == poise_core::SolveStatus::Underdetermined).then(|| {
             let eqs = DesignEquations::derive(r.design.linkage());

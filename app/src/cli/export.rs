@@ -247,12 +247,12 @@ pub struct ReportArgs {
     #[arg(long, value_delimiter = ',', requires = "rig")]
     identify: Vec<String>,
     /// Tolerances to analyse, as `tolerance --tol` (e.g. `ax1=0.001,k1=5%`).
-    #[arg(long)]
-    tolerances: Option<String>,
+    #[arg(long, value_delimiter = ',', value_parser = super::parse::tolerance)]
+    tolerances: Option<Vec<poise_core::robust::tolerance::Tolerance>>,
     /// The payload range to report, as `payload --mass` (`FROM:TO:STEP`, kg), at the hand,
     /// re-balanced by `payload`'s default adjustment.
-    #[arg(long)]
-    payload: Option<String>,
+    #[arg(long, value_parser = super::parse::mass_range)]
+    payload: Option<poise_core::robust::payload::MassRange>,
     /// Joint angles φ1,φ2,… in degrees for the drawing (default: the reference pose).
     #[arg(long, value_parser = parse_pose, allow_negative_numbers = true)]
     pose: Option<Pose>,
@@ -319,14 +319,14 @@ impl ReportArgs {
         let tolerance;
         if let Some(tols) = &self.tolerances {
             let sc = poise_core::robust::Scenario::from_balanced(&b)?;
-            let t = poise_core::robust::tolerance::parse_tolerances(&sc.design, tols).context("--tolerances")?;
-            tolerance = poise_core::robust::tolerance::tolerance(&sc, &t, &Default::default())?;
+            poise_core::robust::tolerance::check_tolerances(&sc.design, tols).context("--tolerances")?;
+            tolerance = poise_core::robust::tolerance::tolerance(&sc, tols, &Default::default())?;
             inputs.tolerance = Some(&tolerance);
         }
         let payload;
         if let Some(mass) = &self.payload {
             use poise_core::robust::{payload as pl, tolerance as tl};
-            let masses = pl::parse_masses(mass).context("--payload")?;
+            let masses = mass.masses().context("--payload")?;
             let arm = project.arm.as_ref().map(|a| a.design()).transpose().context("the project's arm")?;
             let adjust = super::robust::adjust_of(&b, arm.as_ref(), None)?;
             payload = pl::payload(

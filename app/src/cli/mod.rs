@@ -72,6 +72,7 @@ pub mod bands;
 mod common;
 pub mod design;
 pub mod export;
+pub mod parse;
 pub mod render;
 pub mod robust;
 pub mod subdivide;

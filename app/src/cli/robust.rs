@@ -9,6 +9,7 @@ use poise_core::robust::{Scenario, optimise, payload, tolerance};
 use serde::Serialize;
 
 use super::common::{DesignOut, ModelArgs, Report, print_report};
+use super::parse;
 use poise_core::Balanced;
 
 /// The scenario of a project, its followers the project's unknowns or `--follow`.
@@ -28,20 +29,20 @@ pub struct OptimiseArgs {
     #[command(flatten)]
     model: ModelArgs,
     /// The design variables, e.g. `ay1,bx1`.
-    #[arg(long, value_delimiter = ',', required = true)]
-    vary: Vec<String>,
+    #[arg(long, value_delimiter = ',', required = true, value_parser = parse::param)]
+    vary: Vec<Param>,
     /// Each variable's bounds (SI), e.g. `ay1=0.05:0.15,bx1=0.01:0.05`.
-    #[arg(long, value_delimiter = ',')]
-    bounds: Vec<String>,
+    #[arg(long, value_delimiter = ',', value_parser = parse::bounds)]
+    bounds: Vec<(Param, [f64; 2])>,
     /// The objective, or a weighted sum: stretch-margin, clearance, peak-force, bands, torque
     /// (e.g. `stretch-margin=1,torque=0.2`); default: stretch-margin where the project has banded
     /// springs, else peak-force.
-    #[arg(long)]
-    objective: Option<String>,
+    #[arg(long, value_delimiter = ',', value_parser = parse::term)]
+    objective: Option<Vec<optimise::Term>>,
     /// A constraint (repeatable): `stretch=LO:HI`, `clearance=METRES`, `k>0`, `k>=MIN`,
     /// `PARAM=LO:HI`.
-    #[arg(long)]
-    constraint: Vec<String>,
+    #[arg(long, value_parser = parse::constraint)]
+    constraint: Vec<optimise::Constraint>,
     /// The parameters re-solved for every candidate (default: the project's unknowns).
     #[arg(long, value_delimiter = ',')]
     follow: Option<Vec<String>>,
@@ -112,16 +113,15 @@ impl OptimiseArgs {
     pub fn run(&self) -> Result<i32> {
         let (b, sc, _) = scenario(&self.model, &self.follow)?;
         let d = &sc.design;
-        let bounds: Vec<(Param, [f64; 2])> = self
-            .bounds
-            .iter()
-            .map(|b| poise_core::robust::parse_bounds(d, b).context("--bounds"))
-            .collect::<Result<_>>()?;
+        let bounds = &self.bounds;
+        for (p, b) in bounds {
+            poise_core::robust::check_bounds(d, *p, *b).context("--bounds")?;
+        }
         let vars = self
             .vary
             .iter()
-            .map(|n| {
-                let p = d.linkage().parse_param(n).context("--vary")?;
+            .map(|&p| {
+                d.linkage().require_var(p).context("--vary")?;
                 let b = bounds.iter().find(|(q, _)| *q == p).map(|(_, b)| *b);
                 let Some(bounds) = b else { bail!("--vary {p}: give its bounds, e.g. --bounds {p}=LO:HI") };
                 Ok(optimise::Variable { param: p, bounds })
@@ -130,16 +130,16 @@ impl OptimiseArgs {
         if let Some((p, _)) = bounds.iter().find(|(p, _)| !vars.iter().any(|v| v.param == *p)) {
             bail!("--bounds {p}: {p} is not varied (add it to --vary)");
         }
-        let objective = self
-            .objective
-            .clone()
-            .unwrap_or_else(|| if sc.spring_bands.is_empty() { "peak-force" } else { "stretch-margin" }.to_string());
-        let terms = optimise::parse_objective(&objective).context("--objective")?;
-        let constraints = self
-            .constraint
-            .iter()
-            .map(|c| optimise::parse_constraint(d, c).context("--constraint"))
-            .collect::<Result<Vec<_>>>()?;
+        let default = if sc.spring_bands.is_empty() {
+            optimise::Objective::PeakForce
+        } else {
+            optimise::Objective::StretchMargin
+        };
+        let terms = self.objective.clone().unwrap_or_else(|| vec![optimise::Term { objective: default, weight: 1.0 }]);
+        let constraints = self.constraint.clone();
+        for c in &constraints {
+            c.check(d).context("--constraint")?;
+        }
         let opts = optimise::OptimiseOptions {
             starts: self.starts,
             seed: self.seed,
@@ -175,8 +175,8 @@ pub struct ToleranceArgs {
     #[command(flatten)]
     model: ModelArgs,
     /// Tolerances: absolute (SI) or relative (%), e.g. `ax1=0.001,bx1=0.001,k1=5%,m3=10%`.
-    #[arg(long, required = true)]
-    tol: String,
+    #[arg(long, required = true, value_delimiter = ',', value_parser = parse::tolerance)]
+    tol: Vec<tolerance::Tolerance>,
     /// Uniform within ± each tolerance, or normal with σ the tolerance.
     #[arg(long, value_enum, default_value_t = Dist::Uniform)]
     dist: Dist,
@@ -186,8 +186,8 @@ pub struct ToleranceArgs {
     seed: u64,
     /// The point whose vertical force error is reported: `LINK:X,Y` in the link's
     /// coordinates (m); the last link's distal end by default.
-    #[arg(long)]
-    point: Option<String>,
+    #[arg(long, value_parser = parse::link_point, allow_negative_numbers = true)]
+    point: Option<tolerance::Point>,
     /// Leave out the band materials' scatter (their fits' standard errors).
     #[arg(long)]
     no_band_scatter: bool,
@@ -249,9 +249,12 @@ impl Report for ToleranceOutput {
 impl ToleranceArgs {
     pub fn run(&self) -> Result<i32> {
         let (b, sc, _) = scenario(&self.model, &None)?;
-        let tols = tolerance::parse_tolerances(&sc.design, &self.tol).context("--tol")?;
-        let point =
-            self.point.as_deref().map(|p| tolerance::parse_point(&sc.design, p).context("--point")).transpose()?;
+        let tols = self.tol.clone();
+        tolerance::check_tolerances(&sc.design, &tols).context("--tol")?;
+        let point = self.point;
+        if let Some(p) = point {
+            p.check(&sc.design).context("--point")?;
+        }
         let opts = tolerance::ToleranceOptions {
             samples: self.samples,
             seed: self.seed,
@@ -274,20 +277,20 @@ pub struct PayloadArgs {
     #[command(flatten)]
     model: ModelArgs,
     /// The payloads: `FROM:TO:STEP` (kg).
-    #[arg(long, required = true)]
-    mass: String,
+    #[arg(long, required = true, value_parser = parse::mass_range)]
+    mass: payload::MassRange,
     /// Where the payload sits: `LINK:X,Y` (m, the link's coordinates); the hand (the last
     /// link's distal end) by default.
-    #[arg(long)]
-    at: Option<String>,
+    #[arg(long, value_parser = parse::link_point, allow_negative_numbers = true)]
+    at: Option<tolerance::Point>,
     /// What re-balances each payload: the arm support's `d`, `b`, `c` (one or two, e.g. `d,b`),
     /// or linkage parameters to re-solve (default: `d,b` for an arm support, else the project's
     /// unknowns).
-    #[arg(long, value_delimiter = ',')]
-    adjust: Option<Vec<String>>,
+    #[arg(long, value_delimiter = ',', value_parser = parse::adjuster)]
+    adjust: Option<Vec<payload::Adjuster>>,
     /// Each adjustment's travel (SI), e.g. `d=0:0.08`.
-    #[arg(long)]
-    travel: Option<String>,
+    #[arg(long, value_delimiter = ',', value_parser = parse::travel, allow_negative_numbers = true)]
+    travel: Vec<(payload::Adjuster, [f64; 2])>,
     #[arg(long)]
     json: bool,
 }
@@ -337,33 +340,33 @@ impl Report for PayloadOutput {
 }
 
 /// What re-balances each payload: the named arm parameters (`d`, `b`, `c`) or linkage
-/// parameters; by default `d,b` for an arm support, else the project's unknowns.
+/// parameters (not both); by default `d,b` for an arm support, else the project's unknowns.
 pub fn adjust_of(
     b: &poise_core::Balanced,
     arm: Option<&poise_core::arm::design::ArmDesign>,
-    names: Option<&[String]>,
+    names: Option<&[payload::Adjuster]>,
 ) -> Result<payload::Adjust> {
+    use payload::Adjuster;
     use poise_core::arm::design::ArmParam;
-    let arm_names = |names: &[String]| -> Option<Vec<ArmParam>> {
-        names
-            .iter()
-            .map(|n| match n.trim() {
-                "d" => Some(ArmParam::D),
-                "b" => Some(ArmParam::B),
-                "c" => Some(ArmParam::C),
-                _ => None,
-            })
-            .collect()
-    };
     Ok(match (names, arm) {
         (None, Some(_)) => payload::Adjust::Arm(vec![ArmParam::D, ArmParam::B]),
         (None, None) => payload::Adjust::Params(b.project().unknowns()?),
-        (Some(names), _) => match arm_names(names) {
-            Some(ps) => payload::Adjust::Arm(ps),
-            None => payload::Adjust::Params(
-                names.iter().map(|n| b.design().linkage().parse_param(n).context("--adjust")).collect::<Result<_>>()?,
-            ),
-        },
+        (Some(names), _) => {
+            let arm: Vec<ArmParam> =
+                names.iter().filter_map(|a| if let Adjuster::Arm(p) = a { Some(*p) } else { None }).collect();
+            let params: Vec<Param> =
+                names.iter().filter_map(|a| if let Adjuster::Param(p) = a { Some(*p) } else { None }).collect();
+            match (arm.is_empty(), params.is_empty()) {
+                (false, true) => payload::Adjust::Arm(arm),
+                (true, _) => {
+                    for p in &params {
+                        b.design().linkage().require_var(*p).context("--adjust")?;
+                    }
+                    payload::Adjust::Params(params)
+                }
+                (false, false) => bail!("--adjust: the arm support's d, b, c or linkage parameters, not both"),
+            }
+        }
     })
 }
 
@@ -374,13 +377,16 @@ impl PayloadArgs {
         let design = b.design().clone();
         let arm =
             project.arm.as_ref().map(|a| a.design()).transpose().with_context(|| format!("the arm of {source}"))?;
-        let masses = payload::parse_masses(&self.mass).context("--mass")?;
-        let at = match &self.at {
-            Some(t) => tolerance::parse_point(&design, t).context("--at")?,
-            None => tolerance::hand(&design),
-        };
+        let masses = self.mass.masses().context("--mass")?;
+        let at = self.at.unwrap_or_else(|| tolerance::hand(&design));
+        at.check(&design).context("--at")?;
         let adjust = adjust_of(&b, arm.as_ref(), self.adjust.as_deref())?;
-        let travel = payload::parse_travel(self.travel.as_deref().unwrap_or("")).context("--travel")?;
+        let mut travel = std::collections::BTreeMap::new();
+        for (a, r) in &self.travel {
+            if travel.insert(*a, *r).is_some() {
+                bail!("--travel: {} is given twice", a.name());
+            }
+        }
         let report = payload::payload(&b, arm.as_ref(), at, &masses, &adjust, &travel, &Default::default())?;
         let covered = report.covered_kg.is_some();
         print_report(&PayloadOutput { report, design: DesignOut::of(&b) }, self.json)?;

@@ -48,36 +48,6 @@ pub struct Message {
     pub for_revision: Option<u64>,
 }
 
-/// A solve's diagnosis as the workbench says it: for an under-determined solve, what to do in
-/// the Parameters panel (not the CLI's `--set`), with the free unknowns offered there as buttons.
-pub fn gui_diagnosis(r: &SolveReport) -> Vec<String> {
-    let mut lines = r.diagnosis();
-    if r.status == poise_core::SolveStatus::Underdetermined {
-        let family = r.energy.balanced;
-        lines.retain(|l| !l.starts_with("the values shown are one balanced design"));
-        use poise_core::units::count;
-        lines[0] = format!(
-            "underdetermined: {} for {}, so a family of designs balances{}; \
-             unknowns left free: {}. Mark one of them known to pick one:",
-            count(r.rank, "independent equation", "independent equations"),
-            count(r.unknowns.len(), "unknown", "unknowns"),
-            if family { " (the values shown are one of them)" } else { "" },
-            r.free.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(", ")
-        );
-    }
-    if r.status == poise_core::SolveStatus::Inconsistent {
-        let eqs = poise_core::DesignEquations::derive(r.design.linkage());
-        lines.insert(1, poise_core::balanced::inconsistent_hint(&eqs, &r.design, &r.unknowns, &r.inconsistent));
-    }
-    if r.is_solved() {
-        let v = poise_core::Verification::of_solve(r);
-        if !v.realisable {
-            lines.insert(1, v.words());
-        }
-    }
-    lines
-}
-
 /// The embedded default project: the reference arm support, balanced.
 pub fn default_project() -> Project {
     examples::example("arm-support").unwrap_or_else(|_| case4_project())

@@ -222,7 +222,8 @@ impl Workbench {
             return;
         }
         let v = &self.payload;
-        let masses = match payload::parse_masses(&format!("{}:{}:{}", v.from_kg, v.to_kg, v.step_kg)) {
+        let range = payload::MassRange { from_kg: v.from_kg, to_kg: v.to_kg, step_kg: v.step_kg };
+        let masses = match range.masses() {
             Ok(m) => m,
             Err(e) => {
                 self.error(format!("Payload: {e}"));
@@ -252,11 +253,13 @@ impl Workbench {
                 }
             }
         };
-        let travel: std::collections::BTreeMap<String, [f64; 2]> = v
-            .travel
-            .iter()
-            .filter(|(n, (on, _))| *on && names.contains(n))
-            .map(|(n, (_, r))| (n.clone(), *r))
+        let travel: std::collections::BTreeMap<payload::Adjuster, [f64; 2]> = adjust
+            .adjusters()
+            .into_iter()
+            .filter_map(|a| match self.payload.travel.get(&a.name()) {
+                Some((true, r)) => Some((a, *r)),
+                _ => None,
+            })
             .collect();
         let project = self.doc.project().clone();
         let arm = match self.doc.arm().map(|a| a.design()).transpose() {

@@ -36,7 +36,7 @@ impl Workbench {
         }
         match result {
             Ok(r) => {
-                self.diagnosis = gui_diagnosis(&r);
+                self.diagnosis = poise_core::balanced::diagnosis(&r);
                 self.solve_free =
                     if r.status == poise_core::SolveStatus::Underdetermined { r.free.clone() } else { Vec::new() };
                 if r.is_solved() {

@@ -670,7 +670,7 @@ pub fn identify(
     opts: &IdentifyOptions,
 ) -> Result<Identified> {
     if targets.is_empty() && !opts.friction {
-        return Err(CoreError::Arm("name the parameters to identify (--fit d,b,k) or --friction".into()));
+        return Err(CoreError::Arm("name the parameters to identify (of d, b, k, …) or ask for the friction".into()));
     }
     for (i, t) in targets.iter().enumerate() {
         if targets[..i].contains(t) {

@@ -76,7 +76,7 @@ impl TensileRecord {
                 Some(s) => t.column(s),
                 None => qs.iter().find_map(|q| t.find(*q)).ok_or_else(|| {
                     CoreError::Import(format!(
-                        "{}no {what} column recognised among the columns {}; choose it by name or index (--columns time,extension,force)",
+                        "{}no {what} column recognised among the columns {}; choose the time, extension and force columns by name or index",
                         t.origin(),
                         t.describe_columns()
                     ))

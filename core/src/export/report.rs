@@ -353,7 +353,7 @@ pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
 
     // Subdivisions: the drawing and the checks.
     let mut body = format!(
-        "<div class=\"drawing\">{}</div><p class=\"meta\">The design at joint angles {} deg (scaled to the page here; the workshop sheet states its scale: <code>poise export --svg</code>, and the DXF is 1:1).</p>",
+        "<div class=\"drawing\">{}</div><p class=\"meta\">The design at joint angles {} deg (scaled to the page here; the workshop drawing states its scale, and its DXF is 1:1).</p>",
         super::svg::to_svg(&sheet),
         sheet.pose_deg.iter().map(|a| format!("{a:.1}")).collect::<Vec<_>>().join(", ")
     );

@@ -136,7 +136,8 @@ impl SolveReport {
         self.status == SolveStatus::Solved
     }
 
-    /// The diagnosis in words, one line per finding.
+    /// The diagnosis in words, one line per finding (the solver's own; with the verdict on what
+    /// was found, as every tool says it: [`crate::balanced::diagnosis`]).
     pub fn diagnosis(&self) -> Vec<String> {
         use crate::units::Unit;
         let names = |v: &[String]| v.join(", ");
@@ -153,7 +154,9 @@ impl SolveReport {
                 self.energy.poses
             ),
             SolveStatus::Underdetermined => format!(
-                "underdetermined: {equations} for {unknowns}; unknowns left free: {} (fix them with --set, or drop them from the unknowns)",
+                "underdetermined: {equations} for {unknowns}, so a family of designs balances{}; \
+                 unknowns left free: {}. Mark one of them known (give it a value) to pick one",
+                if self.energy.balanced { " (the values shown are one of them)" } else { "" },
                 self.free.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(", ")
             ),
             SolveStatus::Inconsistent => format!(
@@ -161,7 +164,7 @@ impl SolveReport {
                 names(&self.inconsistent)
             ),
             SolveStatus::NotConverged => format!(
-                "not converged: no solution found from {} starting points (largest relative residual {:.3e}); try --guess near an expected answer",
+                "not converged: no solution found from {} starting points (largest relative residual {:.3e}); a starting guess near an expected answer may help",
                 self.starts, self.max_relative_residual
             ),
             SolveStatus::Unverified => format!(
@@ -180,9 +183,6 @@ impl SolveReport {
         }
         if !self.dependent.is_empty() {
             out.push(format!("dependent on earlier equations: {}", names(&self.dependent)));
-        }
-        if self.status == SolveStatus::Underdetermined && self.energy.balanced {
-            out.push("the values shown are one balanced design out of a family".to_string());
         }
         for w in &self.warnings {
             out.push(format!("warning: {w}"));

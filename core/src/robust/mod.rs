@@ -162,18 +162,15 @@ pub fn size_bands(
     })
 }
 
-/// Parses `name=lo:hi` (SI) into a parameter and its bounds.
-pub fn parse_bounds(design: &Design, text: &str) -> Result<(Param, [f64; 2])> {
-    let bad = || CoreError::Optimise(format!("`{text}` is not NAME=LO:HI (e.g. ay1=0.05:0.15)"));
-    let (name, range) = text.split_once('=').ok_or_else(bad)?;
-    let (lo, hi) = range.split_once(':').ok_or_else(bad)?;
-    let p = design.linkage().parse_param(name.trim())?;
-    let lo: f64 = lo.trim().parse().map_err(|_| bad())?;
-    let hi: f64 = hi.trim().parse().map_err(|_| bad())?;
+/// Whether `bounds` (SI) suit `param` of `design`: one of its parameters, finite LO < HI, each
+/// of a plausible magnitude for the parameter's dimension.
+pub fn check_bounds(design: &Design, param: Param, bounds: [f64; 2]) -> Result<()> {
+    design.linkage().require_var(param)?;
+    let [lo, hi] = bounds;
     if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-        return Err(CoreError::Optimise(format!("`{text}`: the bounds must be finite with LO < HI")));
+        return Err(CoreError::Optimise(format!("{param}: the bounds {lo} to {hi} must be finite with LO < HI")));
     }
-    crate::limits::check_magnitude(&p.to_string(), lo, p.dimension().into())?;
-    crate::limits::check_magnitude(&p.to_string(), hi, p.dimension().into())?;
-    Ok((p, [lo, hi]))
+    crate::limits::check_magnitude(&param.to_string(), lo, param.dimension().into())?;
+    crate::limits::check_magnitude(&param.to_string(), hi, param.dimension().into())?;
+    Ok(())
 }

@@ -144,28 +144,18 @@ pub struct Term {
     pub weight: f64,
 }
 
-/// Parses `stretch-margin` or `stretch-margin=1,torque=0.2`.
-pub fn parse_objective(text: &str) -> Result<Vec<Term>> {
-    let mut out = Vec::new();
-    for part in text.split(',').filter(|p| !p.trim().is_empty()) {
-        let (name, w) = match part.split_once('=') {
-            Some((n, w)) => {
-                let w: f64 = w.trim().parse().map_err(|_| {
-                    CoreError::Optimise(format!("`{part}`: the weight must be a number (e.g. torque=0.5)"))
-                })?;
-                (n, w)
-            }
-            None => (part, 1.0),
-        };
-        if !(w.is_finite() && w > 0.0 && w <= 1e6) {
-            return Err(CoreError::Optimise(format!("`{part}`: the weight must be above 0 and at most 1e6")));
+impl Term {
+    /// A weight is above 0 and at most 1e6.
+    pub fn check(&self) -> Result<()> {
+        if !(self.weight.is_finite() && self.weight > 0.0 && self.weight <= 1e6) {
+            return Err(CoreError::Optimise(format!(
+                "{}: the weight must be above 0 and at most 1e6 (got {})",
+                self.objective.name(),
+                self.weight
+            )));
         }
-        out.push(Term { objective: Objective::from_name(name)?, weight: w });
+        Ok(())
     }
-    if out.is_empty() {
-        return Err(CoreError::Optimise(format!("name an objective: {}", Objective::names().join(", "))));
-    }
-    Ok(out)
 }
 
 /// The weighted score (larger is better) and its name.
@@ -264,45 +254,49 @@ impl Constraint {
     }
 }
 
-/// Parses `stretch=1.5:3.5`, `clearance=0.005`, `k>0`, `k>=20`, `m2=0:2`.
-pub fn parse_constraint(design: &Design, text: &str) -> Result<Constraint> {
-    let t = text.trim();
-    let bad = |why: &str| CoreError::Optimise(format!("`{text}`: {why}"));
-    let num = |s: &str| -> Result<f64> {
-        let v: f64 = s.trim().parse().map_err(|_| bad("not a number"))?;
-        if v.is_finite() { Ok(v) } else { Err(bad("not a finite number")) }
-    };
-    if let Some(rest) = t.strip_prefix("k>=") {
-        return Ok(Constraint::Stiffness { min_n_per_m: num(rest)?, strict: false });
-    }
-    if let Some(rest) = t.strip_prefix("k>") {
-        return Ok(Constraint::Stiffness { min_n_per_m: num(rest)?, strict: true });
-    }
-    let (name, value) =
-        t.split_once('=').ok_or_else(|| bad("expected stretch=LO:HI, clearance=METRES, k>0, k>=MIN or PARAM=LO:HI"))?;
-    let range = |v: &str| -> Result<[f64; 2]> {
-        let (lo, hi) = v.split_once(':').ok_or_else(|| bad("expected LO:HI"))?;
-        let (lo, hi) = (num(lo)?, num(hi)?);
-        if lo < hi { Ok([lo, hi]) } else { Err(bad("LO must be below HI")) }
-    };
-    match name.trim() {
-        "stretch" => {
-            let r = range(value)?;
-            if r[0] < 1.0 || r[1] > 100.0 {
-                return Err(bad("a band's stretch lies between 1 and 100"));
-            }
-            Ok(Constraint::Stretch(r))
+impl Constraint {
+    /// Whether the limit makes sense for `design`: [`Constraint::check_limit`], and a box on one
+    /// of the design's parameters with bounds of a plausible magnitude.
+    pub fn check(&self, design: &Design) -> Result<()> {
+        self.check_limit()?;
+        match *self {
+            Constraint::Box { param, bounds } => crate::robust::check_bounds(design, param, bounds),
+            _ => Ok(()),
         }
-        "clearance" => {
-            let c = num(value)?;
-            if c.abs() > 1.0 {
-                return Err(bad("a clearance is within ±1 m"));
+    }
+
+    /// Whether the limit makes sense whatever the design: a stretch range between 1 and 100, a
+    /// clearance within ±1 m, a finite stiffness, a box with finite LO < HI.
+    pub fn check_limit(&self) -> Result<()> {
+        let bad = |why: String| Err(CoreError::Optimise(format!("constraint {}: {why}", self.name())));
+        match *self {
+            Constraint::Stretch([lo, hi]) => {
+                if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                    return bad(format!("the stretch range {lo} to {hi} needs finite LO < HI"));
+                }
+                if lo < 1.0 || hi > 100.0 {
+                    return bad("a band's stretch lies between 1 and 100".into());
+                }
+                Ok(())
             }
-            Ok(Constraint::Clearance(c))
-        }
-        p => {
-            let (param, bounds) = crate::robust::parse_bounds(design, &format!("{p}={value}"))?;
-            Ok(Constraint::Box { param, bounds })
+            Constraint::Clearance(c) => {
+                if !c.is_finite() || c.abs() > 1.0 {
+                    return bad(format!("a clearance is within ±1 m (got {c} m)"));
+                }
+                Ok(())
+            }
+            Constraint::Stiffness { min_n_per_m, .. } => {
+                if !min_n_per_m.is_finite() {
+                    return bad("the least stiffness must be a finite number".into());
+                }
+                Ok(())
+            }
+            Constraint::Box { bounds: [lo, hi], .. } => {
+                if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                    return bad(format!("the bounds {lo} to {hi} must be finite with LO < HI"));
+                }
+                Ok(())
+            }
         }
     }
 }
@@ -535,24 +529,24 @@ impl Problem<'_> {
     }
 }
 
-/// Optimises `sc`'s design over `vars` for `terms` subject to `constraints`.
-pub fn optimise(
+/// Whether the search is well posed: variables on the design, not followers, named once, with
+/// plausible bounds; an objective with sensible weights; constraints that make sense; a budget
+/// within the limits.
+fn check_inputs(
     sc: &Scenario,
     vars: &[Variable],
     terms: &[Term],
     constraints: &[Constraint],
     opts: &OptimiseOptions,
-) -> Result<OptimiseReport> {
-    let started = std::time::Instant::now();
-    let linkage = sc.design.linkage();
+) -> Result<()> {
     if vars.is_empty() {
-        return Err(CoreError::Optimise("name the design variables (--vary)".into()));
+        return Err(CoreError::Optimise("name the design variables to vary".into()));
     }
     if vars.len() > 32 {
         return Err(CoreError::Optimise(format!("{} variables: at most 32", vars.len())));
     }
     for (i, v) in vars.iter().enumerate() {
-        linkage.require_var(v.param)?;
+        crate::robust::check_bounds(&sc.design, v.param, v.bounds)?;
         if sc.followers.contains(&v.param) {
             return Err(CoreError::Optimise(format!(
                 "{} is a follower (an unknown, re-solved for every candidate): it cannot also be varied",
@@ -562,12 +556,15 @@ pub fn optimise(
         if vars[..i].iter().any(|w| w.param == v.param) {
             return Err(CoreError::Optimise(format!("{} is varied twice", v.param)));
         }
-        if !(v.bounds[0].is_finite() && v.bounds[1].is_finite() && v.bounds[0] < v.bounds[1]) {
-            return Err(CoreError::Optimise(format!("{}: the bounds must be finite with LO < HI", v.param)));
-        }
     }
     if terms.is_empty() {
-        return Err(CoreError::Optimise("name an objective".into()));
+        return Err(CoreError::Optimise(format!("name an objective: {}", Objective::names().join(", "))));
+    }
+    for t in terms {
+        t.check()?;
+    }
+    for c in constraints {
+        c.check(&sc.design)?;
     }
     if !(1..=MAX_STARTS).contains(&opts.starts)
         || !(1..=MAX_EVALUATIONS).contains(&opts.max_evaluations)
@@ -578,6 +575,20 @@ pub fn optimise(
             opts.starts, opts.max_evaluations
         )));
     }
+    Ok(())
+}
+
+/// Optimises `sc`'s design over `vars` for `terms` subject to `constraints`.
+pub fn optimise(
+    sc: &Scenario,
+    vars: &[Variable],
+    terms: &[Term],
+    constraints: &[Constraint],
+    opts: &OptimiseOptions,
+) -> Result<OptimiseReport> {
+    let started = std::time::Instant::now();
+    check_inputs(sc, vars, terms, constraints, opts)?;
+    let linkage = sc.design.linkage();
     let joints = linkage.links() - 1;
     let search_steps = opts.search_steps.unwrap_or((sc.workspace.steps / 4).max(3)).clamp(2, 64);
     let check_steps = sc.workspace.steps.max(4 * search_steps);

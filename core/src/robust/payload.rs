@@ -88,40 +88,57 @@ fn longest_run(points: &[PayloadPoint], pass: impl Fn(&PayloadPoint) -> bool) ->
     best.map(|(a, b)| [points[a].mass_kg, points[b].mass_kg])
 }
 
-/// Parses `0:2:0.25` (from, to, step; kg) into the payloads.
-pub fn parse_masses(text: &str) -> Result<Vec<f64>> {
-    let bad = || CoreError::Payload(format!("`{text}` is not FROM:TO:STEP in kg (e.g. 0:2:0.25)"));
-    let parts: Vec<&str> = text.split(':').collect();
-    let [a, b, s] = parts.as_slice() else { return Err(bad()) };
-    let (a, b, s): (f64, f64, f64) = (
-        a.trim().parse().map_err(|_| bad())?,
-        b.trim().parse().map_err(|_| bad())?,
-        s.trim().parse().map_err(|_| bad())?,
-    );
-    if !(a.is_finite() && b.is_finite() && s.is_finite() && a >= 0.0 && b >= a && s > 0.0 && b <= 1e4) {
-        return Err(CoreError::Payload(format!("`{text}`: 0 ≤ FROM ≤ TO ≤ 10 000 kg and STEP > 0")));
-    }
-    let n = ((b - a) / s + 1e-9).floor() as usize + 1;
-    if n > MAX_PAYLOADS {
-        return Err(CoreError::Payload(format!("`{text}`: {n} payloads, at most {MAX_PAYLOADS}")));
-    }
-    Ok((0..n).map(|i| a + s * i as f64).collect())
+/// A range of payloads: from, to, step (kg).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MassRange {
+    pub from_kg: f64,
+    pub to_kg: f64,
+    pub step_kg: f64,
 }
 
-/// Parses `d=0:0.08,b=0.05:0.12` into travel limits.
-pub fn parse_travel(text: &str) -> Result<BTreeMap<String, [f64; 2]>> {
-    let mut out = BTreeMap::new();
-    for part in text.split(',').filter(|p| !p.trim().is_empty()) {
-        let bad = || CoreError::Payload(format!("`{part}` is not NAME=LO:HI (e.g. d=0:0.08)"));
-        let (n, r) = part.split_once('=').ok_or_else(bad)?;
-        let (lo, hi) = r.split_once(':').ok_or_else(bad)?;
-        let (lo, hi): (f64, f64) = (lo.trim().parse().map_err(|_| bad())?, hi.trim().parse().map_err(|_| bad())?);
-        if !(lo.is_finite() && hi.is_finite() && lo <= hi && lo.abs() <= 1e3 && hi.abs() <= 1e3) {
-            return Err(CoreError::Payload(format!("`{part}`: finite LO ≤ HI within ±1000")));
+impl MassRange {
+    /// The payloads: 0 ≤ from ≤ to ≤ 10 000 kg, step > 0, at most [`MAX_PAYLOADS`] of them.
+    pub fn masses(&self) -> Result<Vec<f64>> {
+        let MassRange { from_kg: a, to_kg: b, step_kg: s } = *self;
+        if !(a.is_finite() && b.is_finite() && s.is_finite() && a >= 0.0 && b >= a && s > 0.0 && b <= 1e4) {
+            return Err(CoreError::Payload(format!(
+                "payloads {a} to {b} kg in steps of {s} kg: 0 ≤ from ≤ to ≤ 10 000 kg and step > 0"
+            )));
         }
-        out.insert(n.trim().to_string(), [lo, hi]);
+        let n = ((b - a) / s + 1e-9).floor() as usize + 1;
+        if n > MAX_PAYLOADS {
+            return Err(CoreError::Payload(format!(
+                "payloads {a} to {b} kg in steps of {s} kg: {n} payloads, at most {MAX_PAYLOADS}"
+            )));
+        }
+        Ok((0..n).map(|i| a + s * i as f64).collect())
     }
-    Ok(out)
+}
+
+/// One adjusted parameter: the arm support's own (d, b, c) or one of the linkage's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Adjuster {
+    Arm(ArmParam),
+    Param(Param),
+}
+
+impl Adjuster {
+    pub fn name(self) -> String {
+        match self {
+            Adjuster::Arm(p) => p.name().to_string(),
+            Adjuster::Param(p) => p.to_string(),
+        }
+    }
+}
+
+impl Adjust {
+    /// The parameters it adjusts, one by one.
+    pub fn adjusters(&self) -> Vec<Adjuster> {
+        match self {
+            Adjust::Arm(ps) => ps.iter().map(|p| Adjuster::Arm(*p)).collect(),
+            Adjust::Params(ps) => ps.iter().map(|p| Adjuster::Param(*p)).collect(),
+        }
+    }
 }
 
 /// The travel an adjustment has on this design, and the rule in words; `None` where the design
@@ -206,7 +223,7 @@ pub fn payload(
     point: Point,
     masses: &[f64],
     adjust: &Adjust,
-    travel: &BTreeMap<String, [f64; 2]>,
+    travel: &BTreeMap<Adjuster, [f64; 2]>,
     hooks: &Hooks,
 ) -> Result<PayloadReport> {
     let design = balanced.design();
@@ -215,7 +232,7 @@ pub fn payload(
         return Err(CoreError::Payload(format!("the point must be on a moving link, 2 to {n}")));
     }
     if masses.is_empty() {
-        return Err(CoreError::Payload("name the payloads (--mass FROM:TO:STEP)".into()));
+        return Err(CoreError::Payload("name the payloads (from, to and step in kg)".into()));
     }
     let names: Vec<String> = match adjust {
         Adjust::Arm(ps) => {
@@ -243,14 +260,28 @@ pub fn payload(
             ps.iter().map(|p| p.to_string()).collect()
         }
     };
-    for t in travel.keys() {
-        if !names.contains(t) {
-            return Err(CoreError::Payload(format!("travel for `{t}`, which is not adjusted ({})", names.join(", "))));
+    let adjusted = adjust.adjusters();
+    for (t, r) in travel {
+        if !adjusted.contains(t) {
+            return Err(CoreError::Payload(format!(
+                "travel for {}, which is not adjusted ({})",
+                t.name(),
+                names.join(", ")
+            )));
+        }
+        if !(r[0].is_finite() && r[1].is_finite() && r[0] <= r[1] && r[0].abs() <= 1e3 && r[1].abs() <= 1e3) {
+            return Err(CoreError::Payload(format!(
+                "travel of {} from {} to {}: finite LO ≤ HI within ±1000",
+                t.name(),
+                r[0],
+                r[1]
+            )));
         }
     }
+    let travel: BTreeMap<String, [f64; 2]> = travel.iter().map(|(a, r)| (a.name(), *r)).collect();
     // Each adjustment's travel: as given, else what the design allows.
     let mut travel_from: BTreeMap<String, String> = BTreeMap::new();
-    let mut travel = travel.clone();
+    let mut travel = travel;
     for n in &names {
         if travel.contains_key(n) {
             travel_from.insert(n.clone(), "given".into());

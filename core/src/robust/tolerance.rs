@@ -55,37 +55,35 @@ impl Tolerance {
     }
 }
 
-/// Parses `ax1=0.001,bx1=0.001,k1=5%,m3=10%`.
-pub fn parse_tolerances(design: &Design, text: &str) -> Result<Vec<Tolerance>> {
-    let mut out: Vec<Tolerance> = Vec::new();
-    for part in text.split(',').filter(|p| !p.trim().is_empty()) {
-        let bad = |why: &str| CoreError::Tolerance(format!("`{part}`: {why} (e.g. ax1=0.001 or k1=5%)"));
-        let (name, v) = part.split_once('=').ok_or_else(|| bad("expected NAME=VALUE"))?;
-        let param = design.linkage().parse_param(name.trim())?;
-        let v = v.trim();
-        let spread = if let Some(pct) = v.strip_suffix('%') {
-            let r: f64 = pct.trim().parse().map_err(|_| bad("not a percentage"))?;
-            if !(r.is_finite() && r > 0.0 && r <= 100.0) {
-                return Err(bad("a relative tolerance is above 0 and at most 100 %"));
+/// Whether the tolerances suit `design`: at least one, each on one of its parameters, named
+/// once, an absolute one positive and of a plausible magnitude, a relative one above 0 and at
+/// most 100 %.
+pub fn check_tolerances(design: &Design, tolerances: &[Tolerance]) -> Result<()> {
+    if tolerances.is_empty() {
+        return Err(CoreError::Tolerance("name at least one tolerance (e.g. ax1 ± 1 mm, k1 ± 5 %)".into()));
+    }
+    for (i, t) in tolerances.iter().enumerate() {
+        let param = t.param;
+        design.linkage().require_var(param)?;
+        let bad = |why: &str| Err(CoreError::Tolerance(format!("tolerance on {param}: {why}")));
+        match t.spread {
+            Spread::Relative(r) => {
+                if !(r.is_finite() && r > 0.0 && r <= 1.0) {
+                    return bad("a relative tolerance is above 0 and at most 100 %");
+                }
             }
-            Spread::Relative(r / 100.0)
-        } else {
-            let a: f64 = v.parse().map_err(|_| bad("not a number"))?;
-            if !(a.is_finite() && a > 0.0) {
-                return Err(bad("a tolerance is a positive number"));
+            Spread::Absolute(a) => {
+                if !(a.is_finite() && a > 0.0) {
+                    return bad("a tolerance is a positive number");
+                }
+                crate::limits::check_magnitude(&param.to_string(), a, param.dimension().into())?;
             }
-            crate::limits::check_magnitude(&param.to_string(), a, param.dimension().into())?;
-            Spread::Absolute(a)
-        };
-        if out.iter().any(|t| t.param == param) {
-            return Err(bad("named twice"));
         }
-        out.push(Tolerance { param, spread });
+        if tolerances[..i].iter().any(|u| u.param == param) {
+            return bad("named twice");
+        }
     }
-    if out.is_empty() {
-        return Err(CoreError::Tolerance("name at least one tolerance (e.g. --tol ax1=0.001,k1=5%)".into()));
-    }
-    Ok(out)
+    Ok(())
 }
 
 /// Uniform within ± the tolerance, or normal with σ the tolerance.
@@ -128,22 +126,21 @@ pub struct Point {
     pub local_m: [f64; 2],
 }
 
-/// Parses `3:0.254,0` (link 3, x = 0.254 m, y = 0).
-pub fn parse_point(design: &Design, text: &str) -> Result<Point> {
-    let bad = || CoreError::Tolerance(format!("`{text}` is not LINK:X,Y (e.g. 3:0.254,0)"));
-    let (link, xy) = text.split_once(':').ok_or_else(bad)?;
-    let (x, y) = xy.split_once(',').ok_or_else(bad)?;
-    let link: usize = link.trim().parse().map_err(|_| bad())?;
-    let x: f64 = x.trim().parse().map_err(|_| bad())?;
-    let y: f64 = y.trim().parse().map_err(|_| bad())?;
-    let n = design.linkage().links();
-    if !(2..=n).contains(&link) {
-        return Err(CoreError::Tolerance(format!("`{text}`: the point must be on a moving link, 2 to {n}")));
+impl Point {
+    /// Whether the point is on a moving link of `design`, at a plausible distance.
+    pub fn check(&self, design: &Design) -> Result<()> {
+        let n = design.linkage().links();
+        if !(2..=n).contains(&self.link) {
+            return Err(CoreError::Tolerance(format!(
+                "the point on link {}: it must be on a moving link, 2 to {n}",
+                self.link
+            )));
+        }
+        for v in self.local_m {
+            crate::limits::check_magnitude("the point", v, crate::limits::Kind::Length)?;
+        }
+        Ok(())
     }
-    for v in [x, y] {
-        crate::limits::check_magnitude("the point", v, crate::limits::Kind::Length)?;
-    }
-    Ok(Point { link, local_m: [x, y] })
 }
 
 /// The last link's distal end.
@@ -403,22 +400,12 @@ fn perturb_material(m: &Material, z: &[f64]) -> Material {
 pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> Result<ToleranceReport> {
     let started = std::time::Instant::now();
     let design = &sc.design;
-    if tols.is_empty() {
-        return Err(CoreError::Tolerance("name at least one tolerance".into()));
-    }
+    check_tolerances(design, tols)?;
     if !(1..=MAX_SAMPLES).contains(&opts.samples) {
         return Err(CoreError::Tolerance(format!("samples must be 1 to {MAX_SAMPLES}, got {}", opts.samples)));
     }
-    for t in tols {
-        design.linkage().require_var(t.param)?;
-    }
     let point = opts.point.unwrap_or_else(|| hand(design));
-    if !(2..=design.linkage().links()).contains(&point.link) {
-        return Err(CoreError::Tolerance(format!(
-            "the point must be on a moving link, 2 to {}",
-            design.linkage().links()
-        )));
-    }
+    point.check(design)?;
     let joints = design.linkage().links() - 1;
     // Where the workspace takes a band beyond the stretch its law was fitted to, the torques
     // there rest on an extrapolated law: said in the report, by spring and stretch.
