@@ -7,7 +7,9 @@ use std::sync::Arc;
 
 use eframe::egui_wgpu::{self, CallbackResources, CallbackTrait, ScreenDescriptor, wgpu};
 
-use crate::vec3::{add, cross, norm, scale, sub, unit};
+use nalgebra::Vector3;
+
+type V3 = Vector3<f64>;
 
 const MESH_SHADER: &str = r#"
 struct U { view_proj: mat4x4<f32>, light: vec4<f32> };
@@ -78,21 +80,22 @@ impl Mesh {
 
     /// A tube of radius `r` from `a` to `b` (open ends), `segments` around.
     pub fn tube(&mut self, a: [f64; 3], b: [f64; 3], r: f64, color: [f32; 4], segments: usize) {
-        let d = sub(b, a);
-        let len = norm(d);
+        let (a, b) = (V3::from(a), V3::from(b));
+        let d = b - a;
+        let len = d.norm();
         if len <= 0.0 || r <= 0.0 || !len.is_finite() {
             return;
         }
-        let axis = scale(d, 1.0 / len);
-        let helper = if axis[2].abs() < 0.9 { [0.0, 0.0, 1.0] } else { [1.0, 0.0, 0.0] };
-        let e1 = unit(cross(axis, helper));
-        let e2 = cross(axis, e1);
+        let axis = d / len;
+        let helper = if axis.z.abs() < 0.9 { V3::z() } else { V3::x() };
+        let e1 = axis.cross(&helper).try_normalize(0.0).unwrap_or_else(V3::x);
+        let e2 = axis.cross(&e1);
         let base = self.positions.len() as u32;
         for i in 0..segments {
             let t = std::f64::consts::TAU * i as f64 / segments as f64;
-            let n = add(scale(e1, t.cos()), scale(e2, t.sin()));
-            self.vertex(add(a, scale(n, r)), n, color);
-            self.vertex(add(b, scale(n, r)), n, color);
+            let n = e1 * t.cos() + e2 * t.sin();
+            self.vertex((a + n * r).into(), n.into(), color);
+            self.vertex((b + n * r).into(), n.into(), color);
         }
         let s = segments as u32;
         for i in 0..s {
@@ -112,8 +115,8 @@ impl Mesh {
             let phi = std::f64::consts::PI * i as f64 / rings as f64;
             for j in 0..=segments {
                 let th = std::f64::consts::TAU * j as f64 / segments as f64;
-                let n = [phi.sin() * th.cos(), phi.cos(), phi.sin() * th.sin()];
-                self.vertex(add(c, scale(n, r)), n, color);
+                let n = V3::new(phi.sin() * th.cos(), phi.cos(), phi.sin() * th.sin());
+                self.vertex((V3::from(c) + n * r).into(), n.into(), color);
             }
         }
         let w = segments as u32 + 1;
@@ -134,10 +137,10 @@ impl Mesh {
 
     /// A dashed tube: `dashes` pieces with gaps between.
     pub fn dashed(&mut self, a: [f64; 3], b: [f64; 3], r: f64, color: [f32; 4], dashes: usize) {
-        let d = sub(b, a);
+        let (a, b) = (V3::from(a), V3::from(b));
         for i in 0..dashes {
             let (t0, t1) = (i as f64 / dashes as f64, (i as f64 + 0.6) / dashes as f64);
-            self.tube(add(a, scale(d, t0)), add(a, scale(d, t1)), r, color, 8);
+            self.tube(a.lerp(&b, t0).into(), a.lerp(&b, t1).into(), r, color, 8);
         }
     }
 

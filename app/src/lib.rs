@@ -16,6 +16,5 @@ pub mod prefs;
 pub mod render;
 pub mod sublive;
 pub mod undo;
-pub mod vec3;
 pub mod view;
 pub mod workbench;

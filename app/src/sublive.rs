@@ -10,7 +10,7 @@ use poise_core::subdivision::spec::{
 
 use crate::document::Document;
 use crate::job::Job;
-use crate::vec3::{centroid, cross, dot, lerp, norm, sub, unit};
+use nalgebra::Vector3;
 
 /// A physical spring at the current pose.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,11 +96,24 @@ pub struct Section {
     pub crossing_k: f64,
 }
 
+type V3 = Vector3<f64>;
+
+/// `x` scaled to length 1 (the x axis for the zero vector).
+fn unit(x: V3) -> V3 {
+    x.try_normalize(0.0).unwrap_or_else(V3::x)
+}
+
+/// The mean of some points (the origin for none).
+fn centroid(pts: &[[f64; 3]]) -> V3 {
+    pts.iter().map(|p| V3::from(*p)).sum::<V3>() / pts.len().max(1) as f64
+}
+
 /// Where the segment [a, b] crosses the plane through `o` normal to `d` (None: it does not).
-fn crossing(a: [f64; 3], b: [f64; 3], o: [f64; 3], d: [f64; 3]) -> Option<[f64; 3]> {
-    let (sa, sb) = (dot(sub(a, o), d), dot(sub(b, o), d));
+fn crossing(a: [f64; 3], b: [f64; 3], o: V3, d: V3) -> Option<V3> {
+    let (a, b) = (V3::from(a), V3::from(b));
+    let (sa, sb) = ((a - o).dot(&d), (b - o).dot(&d));
     if (sa <= 0.0 && sb >= 0.0) || (sa >= 0.0 && sb <= 0.0) {
-        Some(lerp(a, b, if sa == sb { 0.0 } else { sa / (sa - sb) }))
+        Some(a.lerp(&b, if sa == sb { 0.0 } else { sa / (sa - sb) }))
     } else {
         None
     }
@@ -110,27 +123,32 @@ impl SubScene {
     /// The plane normal to the working line at `fraction` of it: origin and in-plane axes (u in
     /// the linkage's plane, v out of it).
     pub fn section_frame(&self, fraction: f64) -> ([f64; 3], [f64; 3], [f64; 3], [f64; 3]) {
-        let (p, q) = self.virtual_spring;
-        let d = unit(sub(q, p));
-        let o = lerp(p, q, fraction);
-        let mut u = [-d[1], d[0], 0.0];
-        if dot(u, u) < 1e-18 {
-            u = [1.0, 0.0, 0.0];
+        let (o, d, u, v) = self.section_axes(fraction);
+        (o.into(), d.into(), u.into(), v.into())
+    }
+
+    fn section_axes(&self, fraction: f64) -> (V3, V3, V3, V3) {
+        let (p, q) = (V3::from(self.virtual_spring.0), V3::from(self.virtual_spring.1));
+        let d = unit(q - p);
+        let o = p.lerp(&q, fraction);
+        let mut u = V3::new(-d.y, d.x, 0.0);
+        if u.norm_squared() < 1e-18 {
+            u = V3::x();
         }
         let u = unit(u);
-        (o, d, u, unit(cross(d, u)))
+        (o, d, u, unit(d.cross(&u)))
     }
 
     /// The cross-section at `fraction` of the working line.
     pub fn section(&self, fraction: f64) -> Section {
-        let (o, d, u, v) = self.section_frame(fraction);
+        let (o, d, u, v) = self.section_axes(fraction);
         let mut out = Section { fraction, virtual_k: self.virtual_k, ..Section::default() };
         for l in &self.leaves {
             if let Some(x) = crossing(l.p, l.q, o, d) {
-                let r = sub(x, o);
+                let r = x - o;
                 out.dots.push(SectionDot {
-                    u_m: dot(r, u),
-                    v_m: dot(r, v),
+                    u_m: r.dot(&u),
+                    v_m: r.dot(&v),
                     k: l.k,
                     flagged: l.cuts_in_workspace || l.out_of_band_range,
                     selected: l.selected,
@@ -140,15 +158,15 @@ impl SubScene {
         }
         for limb in &self.limbs {
             if let Some(x) = crossing(limb.a, limb.b, o, d) {
-                let r = sub(x, o);
-                let axis = unit(sub(limb.b, limb.a));
-                let c = dot(axis, d).abs();
-                let along = [dot(axis, u), dot(axis, v)];
+                let r = x - o;
+                let axis = unit(V3::from(limb.b) - V3::from(limb.a));
+                let c = axis.dot(&d).abs();
+                let along = [axis.dot(&u), axis.dot(&v)];
                 let n = (along[0] * along[0] + along[1] * along[1]).sqrt();
                 out.limbs.push(SectionLimb {
                     name: limb.name.clone(),
-                    u_m: dot(r, u),
-                    v_m: dot(r, v),
+                    u_m: r.dot(&u),
+                    v_m: r.dot(&v),
                     radius_m: limb.radius_m,
                     major_m: limb.radius_m / c.max(1.0 / 6.0),
                     major_dir: if n > 1e-12 { [along[0] / n, along[1] / n] } else { [1.0, 0.0] },
@@ -372,9 +390,9 @@ impl SubdivisionLive {
 /// polygon, a link as a segment) and a spoke from each point at the centre (a hub) to the rim.
 fn part_outline(pts: Vec<[f64; 3]>) -> Vec<Vec<[f64; 3]>> {
     let c = centroid(&pts);
-    let size = pts.iter().map(|p| norm(sub(*p, c))).fold(0.0, f64::max);
+    let size = pts.iter().map(|p| (V3::from(*p) - c).norm()).fold(0.0, f64::max);
     let (hub, rim): (Vec<[f64; 3]>, Vec<[f64; 3]>) =
-        pts.into_iter().partition(|p| norm(sub(*p, c)) <= 1e-9 * size.max(1e-12));
+        pts.into_iter().partition(|p| (V3::from(*p) - c).norm() <= 1e-9 * size.max(1e-12));
     let mut out = vec![around(rim.clone())];
     for h in &hub {
         out.extend(rim.iter().map(|r| vec![*h, *r]));
@@ -388,11 +406,15 @@ fn around(mut pts: Vec<[f64; 3]>) -> Vec<[f64; 3]> {
         return pts;
     }
     let c = centroid(&pts);
-    let e1 = unit(sub(pts[0], c));
-    let normal = pts.iter().skip(1).map(|p| cross(e1, sub(*p, c))).max_by(|a, b| dot(*a, *a).total_cmp(&dot(*b, *b)));
-    let e2 = unit(cross(unit(normal.unwrap_or([0.0, 0.0, 1.0])), e1));
+    let e1 = unit(V3::from(pts[0]) - c);
+    let normal = pts
+        .iter()
+        .skip(1)
+        .map(|p| e1.cross(&(V3::from(*p) - c)))
+        .max_by(|a, b| a.norm_squared().total_cmp(&b.norm_squared()));
+    let e2 = unit(unit(normal.unwrap_or_else(V3::z)).cross(&e1));
     pts.sort_by(|a, b| {
-        let ang = |p: &[f64; 3]| dot(sub(*p, c), e2).atan2(dot(sub(*p, c), e1));
+        let ang = |p: &[f64; 3]| (V3::from(*p) - c).dot(&e2).atan2((V3::from(*p) - c).dot(&e1));
         ang(a).total_cmp(&ang(b))
     });
     pts

@@ -162,9 +162,31 @@ pub fn point_mm(x_m: f64, y_m: f64) -> String {
     format!("({}, {}) mm", Unit::Length.number(x_m), Unit::Length.number(y_m))
 }
 
+/// The smallest round step (1, 2 or 5 × 10^k) at least `min`: a scale bar's length, a grid's
+/// spacing, a plot's tick step. `min` must be positive and finite (else 1).
+pub fn nice_step(min: f64) -> f64 {
+    if !(min.is_finite() && min > 0.0) {
+        return 1.0;
+    }
+    let base = 10f64.powf(min.log10().floor());
+    [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * base).find(|s| *s >= min).unwrap_or(10.0 * base)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// One rule for scale bars, grids and plot ticks.
+    #[test]
+    fn nice_steps_are_1_2_5_times_a_power_of_ten() {
+        assert_eq!(nice_step(0.3), 0.5);
+        assert_eq!(nice_step(0.2), 0.2);
+        assert_eq!(nice_step(1.2), 2.0);
+        assert_eq!(nice_step(7.0), 10.0);
+        assert!((nice_step(0.00031) - 0.0005).abs() < 1e-15);
+        assert_eq!(nice_step(0.0), 1.0);
+        assert_eq!(nice_step(f64::NAN), 1.0);
+    }
 
     #[test]
     fn one_precision_per_unit_and_no_negative_zero() {

@@ -8,10 +8,12 @@ use poise_core::linkage::locus::{LocusKind, LocusPoint};
 use crate::action::Action;
 use crate::document::Document;
 use crate::live::LiveAnalysis;
-use crate::panels::{BAD, LOCUS, OUT_OF_RANGE, SELECT, SPRING, capsule, leaf_flag, nice_step};
+use crate::panels::{BAD, LOCUS, OUT_OF_RANGE, SELECT, SPRING, capsule, leaf_flag};
 use crate::prefs::Preferences;
 use crate::sublive::SubScene;
 use crate::view::{End, Handle, Selection, ViewState};
+use poise_core::linkage::energy::Frame;
+use poise_core::units::nice_step;
 
 #[derive(Debug)]
 pub struct EditorPanel<'a> {
@@ -53,12 +55,11 @@ impl Scene {
         let n = d.linkage().links();
         let mut links = Vec::new();
         for u in 2..=n {
-            let th = live.pose_rad.get(u - 2).copied().unwrap_or(0.0);
-            let p0 = g.joints.get(u - 2).copied().unwrap_or([0.0, 0.0]);
-            let p1 = if u < n { g.joints.get(u - 1).copied().unwrap_or(p0) } else { g.tip };
-            links.push((p0, p1, [th.cos(), th.sin()]));
+            let f = g.frames.get(u - 1).copied().unwrap_or(Frame::WORLD);
+            let p1 = if u < n { g.joints.get(u - 1).copied().unwrap_or(f.origin) } else { g.tip };
+            links.push((f.origin, p1, f.axis));
         }
-        let frame = |u: usize| if u == 1 { ([0.0, 0.0], [1.0, 0.0]) } else { (links[u - 2].0, links[u - 2].2) };
+        let frame = |u: usize| g.frames.get(u - 1).copied().unwrap_or(Frame::WORLD);
         let springs = d
             .linkage()
             .springs()
@@ -67,24 +68,26 @@ impl Scene {
             .map(|(i, s)| {
                 let j = i + 1;
                 let (a, b) = g.springs.get(i).copied().unwrap_or(([0.0; 2], [0.0; 2]));
-                let (oa, ea) = frame(s.from);
-                let (ob, eb) = frame(s.to);
-                (a, b, add(oa, scale(ea, d.get(Param::Ax(j)))), add(ob, scale(eb, d.get(Param::Bx(j)))))
+                // The feet of the attachments' brackets: their x on the link's axis.
+                (
+                    a,
+                    b,
+                    frame(s.from).to_world([d.get(Param::Ax(j)), 0.0]),
+                    frame(s.to).to_world([d.get(Param::Bx(j)), 0.0]),
+                )
             })
             .collect();
         Scene { links, coms: g.centres.clone(), springs }
     }
 
-    /// Origin and axis of link u's frame (link 1: the world).
-    fn frame(&self, u: usize) -> ([f64; 2], [f64; 2]) {
-        if u < 2 { ([0.0, 0.0], [1.0, 0.0]) } else { (self.links[u - 2].0, self.links[u - 2].2) }
+    /// Link u's frame (link 1: the world).
+    fn frame(&self, u: usize) -> Frame {
+        if u < 2 { Frame::WORLD } else { Frame { origin: self.links[u - 2].0, axis: self.links[u - 2].2 } }
     }
 
     /// World point to link u's local coordinates.
     fn to_local(&self, u: usize, p: [f64; 2]) -> [f64; 2] {
-        let (o, e) = self.frame(u);
-        let d = [p[0] - o[0], p[1] - o[1]];
-        [d[0] * e[0] + d[1] * e[1], -d[0] * e[1] + d[1] * e[0]]
+        self.frame(u).to_local(p)
     }
 
     fn bounds(&self) -> ([f64; 2], [f64; 2]) {
@@ -466,7 +469,7 @@ impl EditorPanel<'_> {
                     self.actions.push(Action::Preview(Param::L(u), l[0].max(0.001)));
                 }
                 Handle::LinkBody(u) => {
-                    let (o, _) = scene.frame(u);
+                    let o = scene.frame(u).origin;
                     let theta = (w[1] - o[1]).atan2(w[0] - o[0]);
                     let prev = if u > 2 { self.live.pose_rad.get(u - 3).copied().unwrap_or(0.0) } else { 0.0 };
                     let mut deg = (theta - prev).to_degrees();
@@ -796,7 +799,7 @@ impl EditorPanel<'_> {
 
         // The selected point's locus: where it may be while balance holds.
         if let Some((locus, link)) = self.locus {
-            let (o, e) = scene.frame(link);
+            let Frame { origin: o, axis: e } = scene.frame(link);
             let world = |p: &[f64; 2]| s(add(o, add(scale(e, p[0]), scale([-e[1], e[0]], p[1]))));
             let color = LOCUS;
             match locus.kind {

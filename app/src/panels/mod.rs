@@ -319,18 +319,6 @@ pub fn legend_headroom(values: impl IntoIterator<Item = f64>) -> Option<f64> {
     (lo <= hi).then(|| hi + 0.5 * (hi - lo).max(1e-9 * hi.abs().max(1.0)))
 }
 
-/// A "nice" step (1, 2 or 5 × 10^k) at least `min`.
-pub fn nice_step(min: f64) -> f64 {
-    let e = min.log10().floor();
-    let base = 10f64.powf(e);
-    for m in [1.0, 2.0, 5.0, 10.0] {
-        if m * base >= min {
-            return m * base;
-        }
-    }
-    10.0 * base
-}
-
 /// A side, top or bottom panel's frame without its fill. The window is cleared to the panel
 /// colour ([`crate::app::PoiseApp`]), so the software renderer (whose cost is per shaded pixel)
 /// shades the background once instead of once per nested panel.

@@ -5,8 +5,9 @@
 
 use egui::{Align2, Color32, FontId, Pos2, Sense, Shape, Stroke, Vec2};
 
-use crate::panels::{BAD, SELECT, SPRING, nice_step};
+use crate::panels::{BAD, SELECT, SPRING};
 use crate::sublive::Section;
+use poise_core::units::nice_step;
 
 #[derive(Debug)]
 pub struct SectionPanel<'a> {

@@ -10,7 +10,7 @@ use crate::gpu3d::{Mesh, View3dCallback};
 use crate::panels::subdivision::Orbit;
 use crate::panels::{SELECT, SPRING, capsule, leaf_flag};
 use crate::sublive::{SceneLeaf, SubScene};
-use crate::vec3::{add, centroid, norm, sub};
+use nalgebra::Vector3;
 
 #[derive(Debug)]
 pub struct View3dPanel<'a> {
@@ -40,8 +40,8 @@ impl Camera {
             pts.push(l.p);
             pts.push(l.q);
         }
-        let centre = centroid(&pts);
-        let dist = |p: &[f64; 3]| norm(sub(*p, centre));
+        let centre: [f64; 3] = (pts.iter().map(|p| Vector3::from(*p)).sum::<Vector3<f64>>() / pts.len() as f64).into();
+        let dist = |p: &[f64; 3]| (Vector3::from(*p) - Vector3::from(centre)).norm();
         let size = pts.iter().map(dist).fold(0.05f64, f64::max);
         let reach =
             scene.limbs.iter().flat_map(|l| [dist(&l.a) + l.radius_m, dist(&l.b) + l.radius_m]).fold(size, f64::max);
@@ -207,7 +207,7 @@ impl View3dPanel<'_> {
         ] {
             let c = cam.centre;
             let (a, _) = cam.project(c);
-            let (b, _) = cam.project(add(c, axis));
+            let (b, _) = cam.project((Vector3::from(c) + Vector3::from(axis)).into());
             let d = (b - a).normalized() * 20.0;
             painter.arrow(o, d, Stroke::new(1.5, color));
             painter.text(o + d * 1.2, Align2::CENTER_CENTER, name, small.clone(), color);

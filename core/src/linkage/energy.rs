@@ -33,6 +33,40 @@ pub struct PoseGeometry {
     pub centres: Vec<[f64; 2]>,
     /// Attachment points (A on the proximal link, B on the distal link) of each spring.
     pub springs: Vec<([f64; 2], [f64; 2])>,
+    /// Every link's frame, link 1 (the world) first: `frames[u - 1]` is link u's.
+    pub frames: Vec<Frame>,
+}
+
+/// A link's frame at a pose: the origin (its proximal joint; the world's origin for link 1) and
+/// the unit axis along the link. A point (x, y) of the link's coordinates is at
+/// origin + x·axis + y·R·axis, R the quarter turn. The one place frames and world points are
+/// computed: the energy check, the drawing, the editor and the tolerance analysis use it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Frame {
+    pub origin: [f64; 2],
+    pub axis: [f64; 2],
+}
+
+impl Frame {
+    pub const WORLD: Frame = Frame { origin: [0.0, 0.0], axis: [1.0, 0.0] };
+
+    /// The frame at `origin` turned by `angle_rad`.
+    pub fn at(origin: [f64; 2], angle_rad: f64) -> Frame {
+        Frame { origin, axis: [angle_rad.cos(), angle_rad.sin()] }
+    }
+
+    /// A point of the link's coordinates in the world.
+    pub fn to_world(&self, local: [f64; 2]) -> [f64; 2] {
+        let (o, e) = (self.origin, self.axis);
+        [o[0] + local[0] * e[0] - local[1] * e[1], o[1] + local[0] * e[1] + local[1] * e[0]]
+    }
+
+    /// A world point in the link's coordinates.
+    pub fn to_local(&self, world: [f64; 2]) -> [f64; 2] {
+        let (o, e) = (self.origin, self.axis);
+        let d = [world[0] - o[0], world[1] - o[1]];
+        [d[0] * e[0] + d[1] * e[1], -d[0] * e[1] + d[1] * e[0]]
+    }
 }
 
 /// Energies of one pose.
@@ -67,20 +101,6 @@ pub struct EnergyReport {
 }
 
 impl Design {
-    fn link_frame(&self, pose: &Pose, geo: &PoseGeometry, u: usize) -> ([f64; 2], [f64; 2]) {
-        if u == 1 {
-            ([0.0, 0.0], [1.0, 0.0])
-        } else {
-            let th = pose[u - 2];
-            (geo.joints[u - 2], [th.cos(), th.sin()])
-        }
-    }
-
-    fn local_to_world(origin: [f64; 2], e: [f64; 2], x: f64, y: f64) -> [f64; 2] {
-        // x along e, y along R e = (−e_y, e_x)
-        [origin[0] + x * e[0] - y * e[1], origin[1] + x * e[1] + y * e[0]]
-    }
-
     /// Forward kinematics: joints, centres of mass and spring attachments in world coordinates.
     /// `pose` holds the absolute angle of links 2..n.
     pub fn geometry(&self, pose: &Pose) -> PoseGeometry {
@@ -95,15 +115,15 @@ impl Design {
         geo.joints.clear();
         geo.centres.clear();
         geo.springs.clear();
+        geo.frames.clear();
         geo.joints.push([0.0, 0.0]);
+        geo.frames.push(Frame::WORLD);
         let mut j = [0.0, 0.0];
         for u in 2..=n {
-            let th = pose[u - 2];
-            let (c, s) = (th.cos(), th.sin());
-            let com = Self::local_to_world(j, [c, s], self.get(Param::Sx(u)), self.get(Param::Sy(u)));
-            geo.centres.push(com);
-            let l = self.get(Param::L(u));
-            j = [j[0] + l * c, j[1] + l * s];
+            let frame = Frame::at(j, pose[u - 2]);
+            geo.frames.push(frame);
+            geo.centres.push(frame.to_world([self.get(Param::Sx(u)), self.get(Param::Sy(u))]));
+            j = frame.to_world([self.get(Param::L(u)), 0.0]);
             if u < n {
                 geo.joints.push(j);
             }
@@ -111,10 +131,8 @@ impl Design {
         geo.tip = j;
         for (i, s) in self.linkage().springs().iter().enumerate() {
             let sp = i + 1;
-            let (oa, ea) = self.link_frame(pose, geo, s.from);
-            let (ob, eb) = self.link_frame(pose, geo, s.to);
-            let a = Self::local_to_world(oa, ea, self.get(Param::Ax(sp)), self.get(Param::Ay(sp)));
-            let b = Self::local_to_world(ob, eb, self.get(Param::Bx(sp)), self.get(Param::By(sp)));
+            let a = geo.frames[s.from - 1].to_world([self.get(Param::Ax(sp)), self.get(Param::Ay(sp))]);
+            let b = geo.frames[s.to - 1].to_world([self.get(Param::Bx(sp)), self.get(Param::By(sp))]);
             geo.springs.push((a, b));
         }
     }

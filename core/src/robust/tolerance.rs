@@ -343,13 +343,7 @@ fn point_force_defined(geo: &PoseGeometry, pose: &[f64], point: Point) -> bool {
 /// [`POINT_FORCE_MIN_SINGULAR_RATIO`]) or the point sits on its only joint.
 fn point_force(geo: &PoseGeometry, pose: &[f64], tau: &[f64], point: Point) -> Option<[f64; 2]> {
     let u = point.link;
-    let origin = geo.joints[u - 2];
-    let th = pose[u - 2];
-    let (c, s) = (th.cos(), th.sin());
-    let p = [
-        origin[0] + point.local_m[0] * c - point.local_m[1] * s,
-        origin[1] + point.local_m[0] * s + point.local_m[1] * c,
-    ];
+    let p = crate::linkage::energy::Frame::at(geo.joints[u - 2], pose[u - 2]).to_world(point.local_m);
     // Rows a_i = (−r_y, r_x), right side −τ_i.
     let (mut aa, mut ab, mut bb, mut ra, mut rb) = (0.0, 0.0, 0.0, 0.0, 0.0);
     let mut first = None;
