@@ -177,6 +177,9 @@ impl SolveArgs {
             poise_core::SolveStatus::NotConverged => {
                 diagnosis.push("on the command line: start the solve near an answer with --guess NAME=VALUE".into())
             }
+            poise_core::SolveStatus::Inconsistent => diagnosis.push(
+                "on the command line: free another parameter with --unknowns, or change a known value with --set NAME=VALUE".into(),
+            ),
             _ => {}
         }
         let family = (r.status == poise_core::SolveStatus::Underdetermined).then(|| {

@@ -114,8 +114,11 @@ impl OptimiseArgs {
         let (b, sc, _) = scenario(&self.model, &self.follow)?;
         let d = &sc.design;
         let bounds = &self.bounds;
-        for (p, b) in bounds {
+        for (i, (p, b)) in bounds.iter().enumerate() {
             poise_core::robust::check_bounds(d, *p, *b).context("--bounds")?;
+            if bounds[..i].iter().any(|(q, _)| q == p) {
+                bail!("--bounds: {p} is given twice");
+            }
         }
         let vars = self
             .vary
@@ -136,9 +139,16 @@ impl OptimiseArgs {
             optimise::Objective::StretchMargin
         };
         let terms = self.objective.clone().unwrap_or_else(|| vec![optimise::Term { objective: default, weight: 1.0 }]);
+        if let Some(t) = terms.iter().enumerate().find(|(i, t)| terms[..*i].iter().any(|u| u.objective == t.objective))
+        {
+            bail!("--objective: {} is given twice", t.1.objective.name());
+        }
         let constraints = self.constraint.clone();
-        for c in &constraints {
+        for (i, c) in constraints.iter().enumerate() {
             c.check(d).context("--constraint")?;
+            if constraints[..i].iter().any(|o| o.name() == c.name()) {
+                bail!("--constraint: {} is limited twice", c.name());
+            }
         }
         let opts = optimise::OptimiseOptions {
             starts: self.starts,
@@ -253,7 +263,7 @@ impl ToleranceArgs {
         tolerance::check_tolerances(&sc.design, &tols).context("--tol")?;
         let point = self.point;
         if let Some(p) = point {
-            p.check(&sc.design).context("--point")?;
+            p.check(&sc.design).map_err(anyhow::Error::msg).context("--point")?;
         }
         let opts = tolerance::ToleranceOptions {
             samples: self.samples,
@@ -379,10 +389,15 @@ impl PayloadArgs {
             project.arm.as_ref().map(|a| a.design()).transpose().with_context(|| format!("the arm of {source}"))?;
         let masses = self.mass.masses().context("--mass")?;
         let at = self.at.unwrap_or_else(|| tolerance::hand(&design));
-        at.check(&design).context("--at")?;
+        at.check(&design).map_err(anyhow::Error::msg).context("--at")?;
         let adjust = adjust_of(&b, arm.as_ref(), self.adjust.as_deref())?;
         let mut travel = std::collections::BTreeMap::new();
+        let adjusted = adjust.adjusters();
         for (a, r) in &self.travel {
+            if !adjusted.contains(a) {
+                let names: Vec<String> = adjusted.iter().map(|a| a.name()).collect();
+                bail!("--travel: {} is not adjusted ({}); name it in --adjust", a.name(), names.join(", "));
+            }
             if travel.insert(*a, *r).is_some() {
                 bail!("--travel: {} is given twice", a.name());
             }

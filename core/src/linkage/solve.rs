@@ -155,9 +155,15 @@ impl SolveReport {
             ),
             SolveStatus::Underdetermined => format!(
                 "underdetermined: {equations} for {unknowns}, so a family of designs balances{}; \
-                 unknowns left free: {}. Mark one of them known (give it a value) to pick one",
+                 unknowns left free: {}. Mark {} of them known (give each a value) to pick one",
                 if self.energy.balanced { " (the values shown are one of them)" } else { "" },
-                self.free.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(", ")
+                self.free.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(", "),
+                match self.free.len() {
+                    0 | 1 => "one".to_string(),
+                    2 => "two".to_string(),
+                    3 => "three".to_string(),
+                    n => n.to_string(),
+                }
             ),
             SolveStatus::Inconsistent => format!(
                 "inconsistent: equations {} cannot be met together with the others for these unknowns (free another parameter or change the known values)",

@@ -102,13 +102,13 @@ impl MassRange {
         let MassRange { from_kg: a, to_kg: b, step_kg: s } = *self;
         if !(a.is_finite() && b.is_finite() && s.is_finite() && a >= 0.0 && b >= a && s > 0.0 && b <= 1e4) {
             return Err(CoreError::Payload(format!(
-                "payloads {a} to {b} kg in steps of {s} kg: 0 ≤ from ≤ to ≤ 10 000 kg and step > 0"
+                "the range {a} to {b} kg in steps of {s} kg: 0 ≤ from ≤ to ≤ 10 000 kg and step > 0"
             )));
         }
         let n = ((b - a) / s + 1e-9).floor() as usize + 1;
         if n > MAX_PAYLOADS {
             return Err(CoreError::Payload(format!(
-                "payloads {a} to {b} kg in steps of {s} kg: {n} payloads, at most {MAX_PAYLOADS}"
+                "the range {a} to {b} kg in steps of {s} kg: {n} payloads, at most {MAX_PAYLOADS}"
             )));
         }
         Ok((0..n).map(|i| a + s * i as f64).collect())
@@ -227,10 +227,7 @@ pub fn payload(
     hooks: &Hooks,
 ) -> Result<PayloadReport> {
     let design = balanced.design();
-    let n = design.linkage().links();
-    if !(2..=n).contains(&point.link) {
-        return Err(CoreError::Payload(format!("the point must be on a moving link, 2 to {n}")));
-    }
+    point.check(design).map_err(CoreError::Payload)?;
     if masses.is_empty() {
         return Err(CoreError::Payload("name the payloads (from, to and step in kg)".into()));
     }

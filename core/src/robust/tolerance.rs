@@ -65,7 +65,7 @@ pub fn check_tolerances(design: &Design, tolerances: &[Tolerance]) -> Result<()>
     for (i, t) in tolerances.iter().enumerate() {
         let param = t.param;
         design.linkage().require_var(param)?;
-        let bad = |why: &str| Err(CoreError::Tolerance(format!("tolerance on {param}: {why}")));
+        let bad = |why: &str| Err(CoreError::Tolerance(format!("{param}: {why}")));
         match t.spread {
             Spread::Relative(r) => {
                 if !(r.is_finite() && r > 0.0 && r <= 1.0) {
@@ -80,7 +80,7 @@ pub fn check_tolerances(design: &Design, tolerances: &[Tolerance]) -> Result<()>
             }
         }
         if tolerances[..i].iter().any(|u| u.param == param) {
-            return bad("named twice");
+            return bad("its tolerance is given twice");
         }
     }
     Ok(())
@@ -127,17 +127,15 @@ pub struct Point {
 }
 
 impl Point {
-    /// Whether the point is on a moving link of `design`, at a plausible distance.
-    pub fn check(&self, design: &Design) -> Result<()> {
+    /// Whether the point is on a moving link of `design`, at a plausible distance; the reason
+    /// where not (each analysis says it in its own error).
+    pub fn check(&self, design: &Design) -> std::result::Result<(), String> {
         let n = design.linkage().links();
         if !(2..=n).contains(&self.link) {
-            return Err(CoreError::Tolerance(format!(
-                "the point on link {}: it must be on a moving link, 2 to {n}",
-                self.link
-            )));
+            return Err(format!("the point on link {}: it must be on a moving link, 2 to {n}", self.link));
         }
         for v in self.local_m {
-            crate::limits::check_magnitude("the point", v, crate::limits::Kind::Length)?;
+            crate::limits::check_magnitude("the point", v, crate::limits::Kind::Length).map_err(|e| e.to_string())?;
         }
         Ok(())
     }
@@ -399,7 +397,7 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
         return Err(CoreError::Tolerance(format!("samples must be 1 to {MAX_SAMPLES}, got {}", opts.samples)));
     }
     let point = opts.point.unwrap_or_else(|| hand(design));
-    point.check(design)?;
+    point.check(design).map_err(CoreError::Tolerance)?;
     let joints = design.linkage().links() - 1;
     // Where the workspace takes a band beyond the stretch its law was fitted to, the torques
     // there rest on an extrapolated law: said in the report, by spring and stretch.
