@@ -150,6 +150,8 @@ mod tests {
         let m = mass_range("0:2:0.25").unwrap();
         assert_eq!(m.masses().unwrap().len(), 9);
         assert!(mass_range("2:0:0.25").is_err());
+        // The end is kept where floating point would lose it.
+        assert_eq!(mass_range("1.9:2:0.05").unwrap().masses().unwrap(), vec![1.9, 1.95, 2.0]);
         assert!(mass_range("0:2").is_err());
         use poise_core::arm::design::ArmParam;
         assert_eq!(travel("d=0:0.08").unwrap(), (Adjuster::Arm(ArmParam::D), [0.0, 0.08]));

@@ -105,13 +105,15 @@ impl MassRange {
                 "the range {a} to {b} kg in steps of {s} kg: 0 ≤ from ≤ to ≤ 10 000 kg and step > 0"
             )));
         }
-        let n = ((b - a) / s + 1e-9).floor() as usize + 1;
+        // The count by a relative tolerance, so that 1.9:2:0.05 keeps its end (0.1/0.05 is
+        // 1.999…98 in floating point); the last payload is the end exactly.
+        let n = ((b - a) / s * (1.0 + 1e-9) + 1e-9).floor() as usize + 1;
         if n > MAX_PAYLOADS {
             return Err(CoreError::Payload(format!(
                 "the range {a} to {b} kg in steps of {s} kg: {n} payloads, at most {MAX_PAYLOADS}"
             )));
         }
-        Ok((0..n).map(|i| a + s * i as f64).collect())
+        Ok((0..n).map(|i| (a + s * i as f64).min(b)).collect())
     }
 }
 
