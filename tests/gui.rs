@@ -865,7 +865,9 @@ fn an_underdetermined_solve_offers_the_free_unknowns() {
     let free = h.state().solve_free.clone();
     assert!(!free.is_empty(), "{:?}", h.state().diagnosis);
     let first = h.state().diagnosis[0].clone();
-    assert!(first.contains("Mark one of them known") && !first.contains("--set"), "{first}");
+    // Two unknowns are free (a two-parameter family): both must be marked known to pick one.
+    assert_eq!(free.len(), 2, "{free:?}");
+    assert!(first.contains("Mark two of them known") && !first.contains("--set"), "{first}");
     assert!(h.state().diagnosis.iter().all(|l| !l.contains("--set")));
     assert!(h.state().message.text.contains("see Parameters") && !h.state().message.text.contains("--set"));
     // Clicking a free unknown marks it known and clears the diagnosis.
@@ -1184,12 +1186,14 @@ fn relations_then_new_then_drag_leaves_no_stale_result() {
     wb.relations_wait();
     wb.apply(poise_app::workbench::Action::ToleranceRun);
     wb.robust_wait();
-    assert!(wb.relations.result.is_some() && wb.tolerance.result.is_some());
+    assert!(wb.relations.result.is_some() && wb.tolerance.run.result().is_some());
     wb.run(Command::New);
     assert!(wb.relations.result.is_none(), "the relations of case 4 survived File › New");
     assert!(wb.relations.values.is_empty());
-    assert!(wb.tolerance.result.is_none() && wb.optimise.result.is_none() && wb.payload.result.is_none());
-    assert!(wb.identify.result.is_none() && wb.locus.result.is_none());
+    assert!(
+        wb.tolerance.run.result().is_none() && wb.optimise.run.result().is_none() && wb.payload.run.result().is_none()
+    );
+    assert!(wb.identify.run.result().is_none() && wb.locus.run.result().is_none());
     let mut h = harness(wb, WINDOW, PanelKind::All);
     let a1 = screen_of(&h, h.state().live.geometry.springs[0].0);
     drag(&mut h, a1, a1 + egui::vec2(30.0, 20.0));
@@ -1345,7 +1349,7 @@ fn the_optimise_window_searches_applies_in_one_step_and_undoes() {
     wb.apply(Action::OptimiseRun);
     assert!(wb.robust_busy());
     wb.robust_wait();
-    let r = wb.optimise.result.clone().unwrap().unwrap();
+    let r = wb.optimise.run.result().cloned().unwrap().unwrap();
     assert_ne!(r.status, poise_core::robust::optimise::OptimiseStatus::Infeasible);
     assert!(wb.optimise.sketches.is_some());
     let mut h = harness(wb, WINDOW, PanelKind::All);
@@ -1382,10 +1386,10 @@ fn the_robustness_tab_runs_tolerances_and_the_payload_range() {
     wb.payload.travel.insert("d".into(), (true, [0.0, 0.08]));
     wb.apply(Action::PayloadRun);
     wb.robust_wait();
-    let t = wb.tolerance.result.clone().unwrap().unwrap();
+    let t = wb.tolerance.run.result().cloned().unwrap().unwrap();
     assert_eq!(t.samples, 500);
     assert_eq!(t.sensitivity.len(), 4);
-    let p = wb.payload.result.clone().unwrap().unwrap();
+    let p = wb.payload.run.result().cloned().unwrap().unwrap();
     assert_eq!(p.covered_kg, Some([0.0, 1.75]));
     let mut h = harness(wb, WINDOW, PanelKind::All);
     h.run_ok();
@@ -1425,7 +1429,7 @@ fn the_identify_section_fits_the_readings_and_applies_the_adjustment() {
     assert!(!wb.measure.sets.is_empty());
     wb.apply(Action::IdentifyRun);
     wb.identify_wait();
-    let r = wb.identify.result.clone().unwrap().unwrap();
+    let r = wb.identify.run.result().cloned().unwrap().unwrap();
     assert!(r.parameters["d"].value.is_some() && r.parameters["k"].value.is_some());
     let steps0 = wb.doc.undo_stack().len();
     let d0 = wb.doc.arm().unwrap().parameters["d"];
@@ -1450,7 +1454,7 @@ fn the_identify_section_fits_the_readings_and_applies_the_adjustment() {
     wb.identify.linkage = "ay1".into();
     wb.apply(Action::IdentifyRun);
     wb.identify_wait();
-    assert!(!wb.identify.result.clone().unwrap().unwrap().confounded.is_empty());
+    assert!(!wb.identify.run.result().cloned().unwrap().unwrap().confounded.is_empty());
     let steps = wb.doc.undo_stack().len();
     wb.apply(Action::IdentifyApply);
     assert_eq!(wb.doc.undo_stack().len(), steps);
@@ -1468,7 +1472,7 @@ fn the_identify_section_fits_band_parameters_of_banded_springs() {
     wb.identify.band = [true, false, false, true];
     wb.apply(Action::IdentifyRun);
     wb.identify_wait();
-    let r = wb.identify.result.clone().unwrap().unwrap();
+    let r = wb.identify.run.result().cloned().unwrap().unwrap();
     let offset = r.parameters["mount_offset_bottom"].value.unwrap();
     assert!(r.parameters["band_scale_top"].value.is_some() && r.effective_k_n_per_m.is_some());
     let steps0 = wb.doc.undo_stack().len();
@@ -1647,8 +1651,12 @@ fn the_report_has_every_session_result_marked_stale_after_an_edit() {
     wb.apply(Action::ToleranceRun);
     wb.apply(Action::PayloadRun);
     wb.robust_wait();
-    assert!(matches!(wb.tolerance.result, Some(Ok(_))), "{:?}", wb.tolerance.result.as_ref().map(|r| r.as_ref().err()));
-    assert!(matches!(wb.payload.result, Some(Ok(_))), "{:?}", wb.payload.result.as_ref().map(|r| r.as_ref().err()));
+    assert!(
+        matches!(wb.tolerance.run.result(), Some(Ok(_))),
+        "{:?}",
+        wb.tolerance.run.result().map(|r| r.as_ref().err())
+    );
+    assert!(matches!(wb.payload.run.result(), Some(Ok(_))), "{:?}", wb.payload.run.result().map(|r| r.as_ref().err()));
     // Pose the arm away from the reference pose, then change the design (the identified
     // prototype, re-balanced: still balanced, but not the design the results were for).
     wb.apply(Action::SetJoint(0, 15.6));

@@ -129,6 +129,150 @@ impl<T> Drop for Job<T> {
     }
 }
 
+/// One tool's background work and its last answer: the running job (at most one), the result,
+/// and the document revision the result was computed for. Every tool keeps its work in one, so
+/// starting, polling, waiting, cancelling and telling a stale answer work the same everywhere.
+#[derive(Debug)]
+pub struct JobSlot<T> {
+    job: Option<Job<T>>,
+    result: Option<Result<T, String>>,
+    revision: u64,
+    /// The running work checks the cancel flag and answers with what it has (else a cancel
+    /// abandons it).
+    stoppable: bool,
+}
+
+impl<T> Default for JobSlot<T> {
+    fn default() -> Self {
+        JobSlot { job: None, result: None, revision: 0, stoppable: false }
+    }
+}
+
+impl<T: Send + 'static> JobSlot<T> {
+    /// Starts `work` that does not look at the cancel flag (see [`Job::spawn`]): a cancel
+    /// abandons it. A job still running is dropped; the last result stays until the new one.
+    pub fn start(
+        &mut self,
+        label: impl Into<String>,
+        revision: u64,
+        total: usize,
+        work: impl FnOnce(&JobContext) -> Result<T, String> + Send + 'static,
+    ) {
+        self.job = Some(Job::spawn(label, revision, total, work));
+        self.stoppable = false;
+    }
+
+    /// Starts `work` that checks [`JobContext::is_cancelled`] and then answers with what it has
+    /// (the best so far, or an error saying it was cancelled): a cancel waits for that answer.
+    pub fn start_stoppable(
+        &mut self,
+        label: impl Into<String>,
+        revision: u64,
+        total: usize,
+        work: impl FnOnce(&JobContext) -> Result<T, String> + Send + 'static,
+    ) {
+        self.start(label, revision, total, work);
+        self.stoppable = true;
+    }
+}
+
+impl<T> JobSlot<T> {
+    /// Takes the finished job's answer in: `true` once, when a new result has arrived.
+    pub fn poll(&mut self) -> bool {
+        let Some(r) = self.job.as_ref().and_then(Job::poll) else { return false };
+        if let Some(j) = self.job.take() {
+            self.revision = j.revision();
+        }
+        self.result = Some(r);
+        true
+    }
+
+    /// Blocks until the running job (if any) has answered, and takes its answer in.
+    pub fn wait(&mut self) -> bool {
+        if let Some(j) = self.job.take() {
+            self.revision = j.revision();
+            self.result = Some(j.wait());
+            return true;
+        }
+        false
+    }
+
+    /// Stops the running job, the one way for every tool: work that checks the flag is told to
+    /// stop and answers with what it has; other work is abandoned (its answer dropped, the last
+    /// result kept).
+    pub fn cancel(&mut self) {
+        match &self.job {
+            Some(j) if self.stoppable => j.cancel(),
+            _ => self.job = None,
+        }
+    }
+
+    /// The answer holds for `revision` too (it was applied, and that is the new revision).
+    pub fn renew(&mut self, revision: u64) {
+        if self.result.is_some() {
+            self.revision = revision;
+        }
+    }
+
+    /// Drops the job and the result (a new document).
+    pub fn clear(&mut self) {
+        self.job = None;
+        self.result = None;
+        self.revision = 0;
+    }
+
+    pub fn is_running(&self) -> bool {
+        self.job.is_some()
+    }
+
+    pub fn job(&self) -> Option<&Job<T>> {
+        self.job.as_ref()
+    }
+
+    /// The last answer, with the revision it is for.
+    pub fn result(&self) -> Option<&Result<T, String>> {
+        self.result.as_ref()
+    }
+
+    /// The last answer where it succeeded.
+    pub fn ok(&self) -> Option<&T> {
+        self.result.as_ref().and_then(|r| r.as_ref().ok())
+    }
+
+    /// Takes the answer out (it is then gone).
+    pub fn take_result(&mut self) -> Option<Result<T, String>> {
+        self.result.take()
+    }
+
+    /// Sets an answer computed elsewhere, for `revision`.
+    pub fn set_result(&mut self, result: Result<T, String>, revision: u64) {
+        self.result = Some(result);
+        self.revision = revision;
+    }
+
+    /// The document revision the result is for.
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// Whether there is a result and it is for another revision than `current`.
+    pub fn is_stale(&self, current: u64) -> bool {
+        self.result.is_some() && self.revision != current
+    }
+
+    /// (done, total, seconds) of the running job.
+    pub fn progress(&self) -> Option<(usize, usize, f64)> {
+        self.job.as_ref().map(|j| {
+            let s = j.status();
+            (s.done, s.total, s.elapsed_s)
+        })
+    }
+
+    pub fn status(&self) -> Option<JobStatus> {
+        self.job.as_ref().map(Job::status)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -166,5 +310,39 @@ mod tests {
         let job: Job<()> = Job::spawn("the doomed job", 0, 0, |_| panic!("boom"));
         let e = job.wait().unwrap_err();
         assert!(e.contains("the doomed job stopped unexpectedly"), "{e}");
+    }
+
+    #[test]
+    fn a_slot_keeps_the_answer_and_its_revision_and_cancels_one_way() {
+        let mut slot: JobSlot<u32> = JobSlot::default();
+        assert!(!slot.poll() && !slot.is_running() && slot.result().is_none());
+        slot.start("first", 3, 0, |_| Ok(1));
+        assert!(slot.is_running());
+        assert!(slot.wait());
+        assert_eq!(slot.ok(), Some(&1));
+        assert_eq!(slot.revision(), 3);
+        assert!(slot.is_stale(4) && !slot.is_stale(3));
+        // A cancelled job leaves the last answer; its own is dropped.
+        slot.start("second", 5, 0, |ctx| {
+            while !ctx.is_cancelled() {
+                std::thread::sleep(std::time::Duration::from_millis(1));
+            }
+            Ok(2)
+        });
+        slot.cancel();
+        assert!(!slot.is_running() && !slot.wait());
+        assert_eq!(slot.ok(), Some(&1));
+        // Stoppable work answers with what it has.
+        slot.start_stoppable("third", 6, 0, |ctx| {
+            while !ctx.is_cancelled() {
+                std::thread::sleep(std::time::Duration::from_millis(1));
+            }
+            Ok(3)
+        });
+        slot.cancel();
+        assert!(slot.is_running() && slot.wait());
+        assert_eq!((slot.ok(), slot.revision()), (Some(&3), 6));
+        slot.clear();
+        assert!(slot.result().is_none() && !slot.is_stale(0));
     }
 }

@@ -15,7 +15,7 @@ pub const BAND_FITTABLE: [(&str, usize); 4] =
 /// What may be fitted, in the form's order.
 pub const FITTABLE: [&str; 12] = ["d", "b", "c", "f", "k", "L", "s1", "s2", "m1", "m2", "ms", "ss"];
 
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct IdentifyView {
     /// Per [`FITTABLE`]: fitted or not.
     pub fit: [bool; 12],
@@ -27,8 +27,8 @@ pub struct IdentifyView {
     /// Spring parameters of the arm-as-linkage to fit apart from the arm's, comma-separated
     /// (`ay1, bx2`).
     pub linkage: String,
-    pub result: Option<Result<Identified, String>>,
-    pub result_revision: u64,
+    /// The identification on a worker thread and its last answer, with the revision it is for.
+    pub run: crate::job::JobSlot<Identified>,
 }
 
 impl Default for IdentifyView {
@@ -42,8 +42,7 @@ impl Default for IdentifyView {
             shift: 0,
             band: [false; 4],
             linkage: String::new(),
-            result: None,
-            result_revision: 0,
+            run: Default::default(),
         }
     }
 }
@@ -146,7 +145,7 @@ impl IdentifyPanel<'_> {
         let ready =
             ("Identify", "Least squares over every set at once", self.ready && !v.targets(self.banded).is_empty());
         crate::panels::run_row(ui, ready, self.busy, "", (Action::IdentifyRun, Action::IdentifyCancel), self.actions);
-        let Some(r) = crate::panels::outcome(ui, &v.result) else { return };
+        let Some(r) = crate::panels::outcome(ui, v.run.result()) else { return };
         if self.stale {
             ui.colored_label(BAD, "for the design before the last edit: Identify again");
         }

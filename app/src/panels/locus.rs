@@ -8,19 +8,18 @@ use crate::action::Action;
 use crate::commands::Command;
 
 /// The locus shown on the canvas and how it came about.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Default)]
 pub struct LocusView {
     /// The point, followers and document revision the result is for.
     pub key: Option<(LocusPoint, Vec<Param>, u64)>,
-    pub result: Option<Result<Locus, String>>,
-    /// The locus is being traced on a worker thread.
-    pub busy: bool,
+    /// The locus traced on a worker thread, and the last one found.
+    pub run: crate::job::JobSlot<Locus>,
 }
 
 impl LocusView {
     /// The locus to draw for `point`: the last one found for it, whatever the followers' values.
     pub fn shown_for(&self, point: LocusPoint) -> Option<&Locus> {
-        match (&self.key, &self.result) {
+        match (&self.key, self.run.result()) {
             (Some((p, _, _)), Some(Ok(l))) if *p == point => Some(l),
             _ => None,
         }
@@ -69,10 +68,10 @@ impl LocusSection<'_> {
         }
         let text = if self.followers.is_empty() {
             Some((format!("Choose followers to see where {name} may move while balance holds"), false))
-        } else if self.view.busy {
+        } else if self.view.run.is_running() {
             Some(("tracing the locus…".to_string(), false))
         } else {
-            match &self.view.result {
+            match self.view.run.result() {
                 Some(Ok(l)) => {
                     let what = match l.kind {
                         LocusKind::Point => format!("{name} cannot move: a single balanced position"),
@@ -92,7 +91,7 @@ impl LocusSection<'_> {
                 ui.label(egui::RichText::new(t).small());
             }
         }
-        if let Some(Ok(l)) = &self.view.result {
+        if let Some(l) = self.view.run.ok() {
             for n in &l.notes {
                 ui.label(egui::RichText::new(n).small().weak());
             }

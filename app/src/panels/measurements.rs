@@ -318,7 +318,7 @@ impl MeasurementsPanel<'_> {
         };
         // The identified model over this set (readings of the same set index).
         let set_index = self.view.selected;
-        let result = self.identify.result.as_ref().and_then(|r| r.as_ref().ok());
+        let result = self.identify.run.ok();
         let identified = |site: Site, f: &dyn Fn(&poise_core::arm::identify::Residual) -> f64| -> Vec<[f64; 2]> {
             let want = if site == Site::Elbow { "elbow" } else { "wrist" };
             let mut v: Vec<[f64; 2]> = result

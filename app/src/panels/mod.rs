@@ -240,8 +240,8 @@ pub fn run_row(
 
 /// A background result to show: the answer, or its error in red (then `None`); `None` too while
 /// there is none yet.
-pub fn outcome<'a, T>(ui: &mut egui::Ui, result: &'a Option<Result<T, String>>) -> Option<&'a T> {
-    match result.as_ref()? {
+pub fn outcome<'a, T>(ui: &mut egui::Ui, result: Option<&'a Result<T, String>>) -> Option<&'a T> {
+    match result? {
         Err(e) => {
             ui.colored_label(BAD, e);
             None

@@ -36,7 +36,7 @@ impl Sketch {
 }
 
 /// The form and the last answer.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct OptimiseView {
     pub open: bool,
     pub vars: Vec<RangeRow>,
@@ -49,7 +49,8 @@ pub struct OptimiseView {
     pub boxes: Vec<RangeRow>,
     pub starts: usize,
     pub seed: u64,
-    pub result: Option<Result<OptimiseReport, String>>,
+    /// The search on a worker thread and its last answer, with the revision it is for.
+    pub run: crate::job::JobSlot<OptimiseReport>,
     /// The start and the answer at the current pose, side by side.
     pub sketches: Option<(Sketch, Sketch)>,
 }
@@ -66,7 +67,7 @@ impl Default for OptimiseView {
             boxes: Vec::new(),
             starts: 8,
             seed: 1,
-            result: None,
+            run: Default::default(),
             sketches: None,
         }
     }
@@ -238,8 +239,8 @@ impl OptimiseWindow<'_> {
                 .on_hover_text("The same seed gives the same answer");
         });
         // An error about the form clears once the form changes (its cause may be fixed).
-        if form_state(v) != before && matches!(v.result, Some(Err(_))) {
-            v.result = None;
+        if form_state(v) != before && matches!(v.run.result(), Some(Err(_))) {
+            v.run.take_result();
         }
         let ready =
             ("Optimise", "Search on a worker thread", !v.vars.is_empty() && v.objectives.iter().any(|(on, _)| *on));
@@ -249,12 +250,12 @@ impl OptimiseWindow<'_> {
 
     fn answer(&mut self, ui: &mut egui::Ui) {
         let v = &mut *self.view;
-        let Some(result) = &v.result else {
+        let Some(result) = v.run.result() else {
             ui.label("Vary parameters, tick an objective and Optimise: every candidate is balanced, its unknowns re-solved; the answer is re-checked on a four times finer workspace grid.");
             return;
         };
         let Ok(r) = result else {
-            crate::panels::outcome(ui, &v.result);
+            crate::panels::outcome(ui, v.run.result());
             return;
         };
         if self.stale {

@@ -9,7 +9,7 @@ use poise_core::robust::payload::PayloadReport;
 use crate::action::Action;
 use crate::panels::{BAD, GOOD};
 
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct PayloadView {
     pub from_kg: f64,
     pub to_kg: f64,
@@ -18,9 +18,8 @@ pub struct PayloadView {
     pub adjust: String,
     /// Per adjusted name: its travel is limited, and the limits (SI).
     pub travel: BTreeMap<String, (bool, [f64; 2])>,
-    pub result: Option<Result<PayloadReport, String>>,
-    /// The document revision the result is for.
-    pub result_revision: u64,
+    /// The payload range on a worker thread and its last answer, with the revision it is for.
+    pub run: crate::job::JobSlot<PayloadReport>,
 }
 
 impl Default for PayloadView {
@@ -31,8 +30,7 @@ impl Default for PayloadView {
             step_kg: 0.25,
             adjust: String::new(),
             travel: BTreeMap::new(),
-            result: None,
-            result_revision: 0,
+            run: Default::default(),
         }
     }
 }
@@ -123,7 +121,7 @@ impl PayloadPanel<'_> {
         let ready = ("Compute", "Re-balance each payload (on a worker thread)", true);
         let actions = (Action::PayloadRun, Action::PayloadCancel);
         crate::panels::run_row(ui, ready, self.busy, "payloads", actions, self.actions);
-        let Some(r) = crate::panels::outcome(ui, &v.result) else { return };
+        let Some(r) = crate::panels::outcome(ui, v.run.result()) else { return };
         ui.separator();
         if self.stale {
             ui.colored_label(BAD, "for the design before the last edit: Compute again");

@@ -13,7 +13,7 @@ fn unit_of(name: &str) -> Unit {
 }
 
 /// The last elimination and what the window shows of it.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Default)]
 pub struct RelationsView {
     pub open: bool,
     /// The unknowns it was for, its outcome, and each relation's value at the design (by the
@@ -28,6 +28,8 @@ pub struct RelationsView {
     pub values_revision: u64,
     /// The relation whose symbol was clicked: its inputs shown.
     pub picked: Option<usize>,
+    /// The elimination on a worker thread (its answer moves into `result`).
+    pub run: crate::job::JobSlot<Relations>,
 }
 
 #[derive(Debug)]

@@ -33,7 +33,7 @@ impl TolRow {
     }
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct ToleranceView {
     pub rows: Vec<TolRow>,
     pub normal: bool,
@@ -42,9 +42,8 @@ pub struct ToleranceView {
     pub band_scatter: bool,
     /// The joint whose fan is drawn (1-based).
     pub fan_joint: usize,
-    pub result: Option<Result<ToleranceReport, String>>,
-    /// The document revision the result is for.
-    pub result_revision: u64,
+    /// The Monte Carlo on a worker thread and its last answer, with the revision it is for.
+    pub run: crate::job::JobSlot<ToleranceReport>,
 }
 
 impl Default for ToleranceView {
@@ -56,8 +55,7 @@ impl Default for ToleranceView {
             seed: 1,
             band_scatter: true,
             fan_joint: 1,
-            result: None,
-            result_revision: 0,
+            run: Default::default(),
         }
     }
 }
@@ -145,7 +143,7 @@ impl TolerancePanel<'_> {
         let ready = ("Run", "Monte Carlo on a worker thread", !v.rows.is_empty());
         let actions = (Action::ToleranceRun, Action::ToleranceCancel);
         crate::panels::run_row(ui, ready, self.busy, "samples", actions, self.actions);
-        let Some(r) = crate::panels::outcome(ui, &v.result) else { return };
+        let Some(r) = crate::panels::outcome(ui, v.run.result()) else { return };
         ui.separator();
         if self.stale {
             ui.colored_label(crate::panels::BAD, "for the design before the last edit: Run again");

@@ -212,27 +212,15 @@ impl Workbench {
             Action::PickRelation(i) => self.relations.picked = i,
             Action::ShowOptimise(open) => self.optimise.open = open,
             Action::OptimiseRun => self.start_optimise(),
-            Action::OptimiseCancel => {
-                if let Some(j) = &self.optimise_job {
-                    j.cancel();
-                }
-            }
+            Action::OptimiseCancel => self.optimise.run.cancel(),
             Action::OptimiseApply => self.apply_optimised(),
             Action::ToleranceRun => self.start_tolerance(),
-            Action::ToleranceCancel => {
-                if let Some(j) = &self.tolerance_job {
-                    j.cancel();
-                }
-            }
+            Action::ToleranceCancel => self.tolerance.run.cancel(),
             Action::PayloadRun => self.start_payload(),
             Action::IdentifyRun => self.start_identify(),
-            Action::IdentifyCancel => self.identify_job = None,
+            Action::IdentifyCancel => self.identify.run.cancel(),
             Action::IdentifyApply => self.apply_identified(),
-            Action::PayloadCancel => {
-                if let Some(j) = &self.payload_job {
-                    j.cancel();
-                }
-            }
+            Action::PayloadCancel => self.payload.run.cancel(),
             Action::CloseWindow(about) => {
                 if about {
                     self.view.show_about = false;
@@ -277,7 +265,7 @@ impl Workbench {
 
     /// Starts eliminating the document's unknowns on a worker thread.
     pub fn start_relations(&mut self) {
-        if self.relations_job.is_some() {
+        if self.relations.run.is_running() {
             return;
         }
         let unknowns = self.doc.unknowns().to_vec();
@@ -286,18 +274,23 @@ impl Workbench {
             return;
         }
         let design = self.doc.design().clone();
-        self.relations_job = Some(Job::spawn("eliminating the unknowns", self.doc.revision(), 0, move |_| {
+        self.relations.run.start("eliminating the unknowns", self.doc.revision(), 0, move |_| {
             let eqs = poise_core::DesignEquations::derive(design.linkage());
             // An elimination that is not 0/0 at the design's values, where one is open.
             poise_core::linkage::relations::relations_at(&eqs, &unknowns, &[], Some(design.values()))
                 .map_err(|e| e.to_string())
-        }));
+        });
     }
 
     /// Takes a finished elimination (it depends on the linkage and the unknowns only).
     pub fn poll_relations(&mut self) {
-        let Some(r) = self.relations_job.as_ref().and_then(Job::poll) else { return };
-        self.relations_job = None;
+        if self.relations.run.poll() {
+            self.relations_answered();
+        }
+    }
+
+    fn relations_answered(&mut self) {
+        let Some(r) = self.relations.run.take_result() else { return };
         let names: Vec<String> = self.doc.unknowns().iter().map(|p| p.to_string()).collect();
         self.relations.result = Some((names, r));
         self.relations.picked = None;
@@ -307,14 +300,13 @@ impl Workbench {
 
     /// Waits for the elimination (tests).
     pub fn relations_wait(&mut self) {
-        while self.relations_job.is_some() {
-            std::thread::sleep(std::time::Duration::from_millis(1));
-            self.poll_relations();
+        if self.relations.run.wait() {
+            self.relations_answered();
         }
     }
 
     pub fn relations_busy(&self) -> Option<f64> {
-        self.relations_job.as_ref().map(|j| j.status().elapsed_s)
+        self.relations.run.progress().map(|p| p.2)
     }
 
     /// Each relation's value at the current design, once per document revision. The symbols are

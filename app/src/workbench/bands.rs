@@ -51,31 +51,34 @@ impl Workbench {
         what: String,
         work: impl FnOnce() -> Result<BandJobResult, String> + Send + 'static,
     ) {
-        if let Some(j) = &self.band_job {
-            let s = j.status();
+        if let Some(s) = self.band_work.status() {
             self.error(format!("Busy {} ({:.0} s so far): wait for it to finish, then {what}", s.label, s.elapsed_s));
             return;
         }
-        self.band_job = Some(Job::spawn(what, self.doc.revision(), 0, move |_| work()));
+        self.band_work.start(what, self.doc.revision(), 0, move |_| work());
     }
 
     /// Imports a rig table in the background, in its own slot (a band fit may be running).
     pub(super) fn measure_import(&mut self, p: PathBuf) {
-        if let Some(j) = &self.rig_job {
-            let s = j.status();
+        if let Some(s) = self.rig_import.status() {
             self.error(format!("Busy {} ({:.0} s so far): wait for it to finish", s.label, s.elapsed_s));
             return;
         }
         self.measure.path = p.display().to_string();
-        self.rig_job = Some(Job::spawn(format!("importing {}", p.display()), self.doc.revision(), 0, move |_| {
+        self.rig_import.start(format!("importing {}", p.display()), self.doc.revision(), 0, move |_| {
             poise_core::io::import::import_file(&p, &Default::default()).map_err(|e| e.to_string())
-        }));
+        });
     }
 
     /// Takes a finished rig import. A failed one leaves the measurements as they were.
     pub fn poll_rig_job(&mut self) {
-        let Some(r) = self.rig_job.as_ref().and_then(Job::poll) else { return };
-        self.rig_job = None;
+        if self.rig_import.poll() {
+            self.rig_answered();
+        }
+    }
+
+    pub(super) fn rig_answered(&mut self) {
+        let Some(r) = self.rig_import.take_result() else { return };
         match r {
             Ok(t) => {
                 self.info(format!("Imported {} rig rows ({} unreadable)", t.rows(), t.rows_skipped_count));
@@ -142,17 +145,22 @@ impl Workbench {
     }
 
     pub fn band_busy(&self) -> Option<(String, f64)> {
-        self.band_job.as_ref().map(|j| (j.label().to_string(), j.status().elapsed_s))
+        self.band_work.status().map(|s| (s.label, s.elapsed_s))
     }
 
     pub fn rig_busy(&self) -> Option<(String, f64)> {
-        self.rig_job.as_ref().map(|j| (j.label().to_string(), j.status().elapsed_s))
+        self.rig_import.status().map(|s| (s.label, s.elapsed_s))
     }
 
     /// Takes a finished band job. A failed import or fit leaves everything as it was.
     pub fn poll_band_job(&mut self) {
-        let Some(r) = self.band_job.as_ref().and_then(Job::poll) else { return };
-        self.band_job = None;
+        if self.band_work.poll() {
+            self.band_answered();
+        }
+    }
+
+    pub(super) fn band_answered(&mut self) {
+        let Some(r) = self.band_work.take_result() else { return };
         match r {
             Ok(BandJobResult::Imported(t)) => {
                 use poise_core::io::import::Quantity;

@@ -76,7 +76,7 @@ fn build(
 impl Workbench {
     /// Starts writing `kind` to `path` in the background; the status line says when it is done.
     pub fn start_export(&mut self, kind: ExportKind, path: PathBuf) {
-        if self.export_job.is_some() {
+        if self.export.is_running() {
             self.error("An export is running: wait for it to finish");
             return;
         }
@@ -90,51 +90,43 @@ impl Workbench {
         let joint_angles: Vec<f64> = shown_deg.iter().map(|a| a.to_radians()).collect();
         // Every result the session computed for this document goes in the report, marked
         // stale where the design changed since (they are dropped on New and Open).
-        let stale = |rev: u64| rev != self.doc.revision();
+        let rev = self.doc.revision();
         let rig = (!self.measure.sets.is_empty()).then(|| (self.measure.path.clone(), self.measure.sets.clone()));
-        let identified = match &self.identify.result {
-            Some(Ok(r)) => Some((r.clone(), stale(self.identify.result_revision))),
-            _ => None,
-        };
-        let tolerance = match &self.tolerance.result {
-            Some(Ok(r)) => Some((r.clone(), stale(self.tolerance.result_revision))),
-            _ => None,
-        };
-        let payload = match &self.payload.result {
-            Some(Ok(r)) => Some((r.clone(), stale(self.payload.result_revision))),
-            _ => None,
-        };
+        let identified = self.identify.run.ok().map(|r| (r.clone(), self.identify.run.is_stale(rev)));
+        let tolerance = self.tolerance.run.ok().map(|r| (r.clone(), self.tolerance.run.is_stale(rev)));
+        let payload = self.payload.run.ok().map(|r| (r.clone(), self.payload.run.is_stale(rev)));
         let session = Session { rig, identified, tolerance, payload };
         self.info(format!("Exporting {} to {}…", kind.what(), path.display()));
-        self.export_job = Some(Job::spawn(format!("exporting {}", kind.what()), self.doc.revision(), 0, move |_| {
+        self.export.start(format!("exporting {}", kind.what()), self.doc.revision(), 0, move |_| {
             let text = build(kind, &project, &joint_angles, session).map_err(|e| e.to_string())?;
             poise_core::io::fs::atomic_write(&path, text.as_bytes()).map_err(|e| e.to_string())?;
             Ok(format!("Wrote {} to {}", kind.what(), path.display()))
-        }));
+        });
     }
 
     /// Takes a finished export.
     pub fn poll_export(&mut self) {
-        if let Some(j) = &self.export_job
-            && let Some(r) = j.poll()
-        {
-            self.export_job = None;
-            match r {
-                Ok(m) => self.info(m),
-                Err(e) => self.error(format!("Could not export: {e}")),
-            }
+        if self.export.poll() {
+            self.export_answered();
+        }
+    }
+
+    fn export_answered(&mut self) {
+        match self.export.take_result() {
+            Some(Ok(m)) => self.info(m),
+            Some(Err(e)) => self.error(format!("Could not export: {e}")),
+            None => {}
         }
     }
 
     pub fn export_busy(&self) -> bool {
-        self.export_job.is_some()
+        self.export.is_running()
     }
 
     /// Waits for an export (scripts and tests).
     pub fn export_wait(&mut self) {
-        while self.export_job.is_some() {
-            std::thread::sleep(std::time::Duration::from_millis(1));
-            self.poll_export();
+        if self.export.wait() {
+            self.export_answered();
         }
     }
 }

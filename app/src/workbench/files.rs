@@ -36,7 +36,7 @@ impl Workbench {
         self.view = ViewState::new(links);
         self.diagnosis.clear();
         self.solve_free.clear();
-        self.solve_job = None;
+        self.solve.clear();
         self.clear_results();
         self.refresh();
     }
@@ -45,22 +45,16 @@ impl Workbench {
     /// replaced, and must never be shown, or evaluated, against another one. The tools' settings
     /// (sample counts, objectives, ranges) stay.
     fn clear_results(&mut self) {
-        self.relations_job = None;
         self.relations = crate::panels::relations::RelationsView { open: self.relations.open, ..Default::default() };
-        self.locus_job = None;
         self.locus = Default::default();
         self.tracker = None;
         self.drag_start = None;
-        self.optimise_job = None;
-        self.optimise.result = None;
+        self.optimise.run.clear();
         self.optimise.sketches = None;
-        self.tolerance_job = None;
-        self.tolerance.result = None;
-        self.payload_job = None;
-        self.payload.result = None;
-        self.identify_job = None;
-        self.identify.result = None;
-        self.export_job = None;
+        self.tolerance.run.clear();
+        self.payload.run.clear();
+        self.identify.run.clear();
+        self.export.clear();
     }
 
     /// Saves to `path` atomically; on failure the file on disk and the document stay as they were.

@@ -134,7 +134,7 @@ impl Workbench {
             let candidates = self.optimise_candidates();
             let current = candidates.iter().map(|p| self.doc.design().get(*p)).collect();
             let followers = self.doc.unknowns().iter().map(|p| p.to_string()).collect();
-            let busy = self.optimise_progress();
+            let busy = self.optimise.run.progress();
             // Objectives and constraints the project cannot have, with the reason, before a search.
             let offers = poise_core::robust::optimise::Offers::of(self.doc.project());
             let unavailable = poise_core::robust::optimise::Objective::ALL.map(|o| o.unavailable(offers));
@@ -142,9 +142,10 @@ impl Workbench {
             let clearance_unavailable =
                 (!offers.limb_clearance).then(|| "needs subdivided springs and limbs".to_string());
             // An error of a search for an earlier design, or another form, no longer applies.
-            if matches!(self.optimise.result, Some(Err(_))) && self.optimise_revision != self.doc.revision() {
-                self.optimise.result = None;
+            if matches!(self.optimise.run.result(), Some(Err(_))) && self.optimise.run.is_stale(self.doc.revision()) {
+                self.optimise.run.take_result();
             }
+            let stale = self.optimise.run.is_stale(self.doc.revision());
             panels::optimise::OptimiseWindow {
                 view: &mut self.optimise,
                 candidates,
@@ -154,7 +155,7 @@ impl Workbench {
                 unavailable,
                 stretch_unavailable,
                 clearance_unavailable,
-                stale: self.optimise_revision != self.doc.revision(),
+                stale,
                 actions: &mut actions,
             }
             .show(&ctx);
@@ -199,11 +200,11 @@ impl Workbench {
         });
         let candidates: Vec<Param> =
             self.doc.design().linkage().params().into_iter().filter(|p| *p != Param::G).collect();
-        let busy = self.tolerance_progress();
+        let busy = self.tolerance.run.progress();
         let default_adjust = self.payload_default_adjust();
-        let payload_busy = self.payload_progress();
+        let payload_busy = self.payload.run.progress();
         let rev = self.doc.revision();
-        let (tol_stale, pay_stale) = (self.tolerance.result_revision != rev, self.payload.result_revision != rev);
+        let (tol_stale, pay_stale) = (self.tolerance.run.is_stale(rev), self.payload.run.is_stale(rev));
         ui.columns(2, |cols| {
             egui::ScrollArea::vertical().id_salt("tolerance_scroll").show(&mut cols[0], |ui| {
                 panels::tolerance::TolerancePanel {
@@ -243,7 +244,7 @@ impl Workbench {
         let busy = self.rig_busy();
         let is_arm = self.doc.arm().is_some();
         let identify_busy = self.identify_busy();
-        let identify_stale = self.identify.result_revision != self.doc.revision();
+        let identify_stale = self.identify.run.is_stale(self.doc.revision());
         let banded = self.banded_springs();
         panels::measurements::MeasurementsPanel {
             view: &mut self.measure,
@@ -397,14 +398,14 @@ impl Workbench {
         if !held {
             self.doc.end_form_drag();
         }
-        let busy = self.solve_job.is_some()
-            || self.band_job.is_some()
-            || self.rig_job.is_some()
-            || self.locus_job.is_some()
-            || self.relations_job.is_some()
+        let busy = self.solve.is_running()
+            || self.band_work.is_running()
+            || self.rig_import.is_running()
+            || self.locus.run.is_running()
+            || self.relations.run.is_running()
             || self.robust_busy()
-            || self.identify_job.is_some()
-            || self.export_job.is_some();
+            || self.identify.run.is_running()
+            || self.export.is_running();
         if busy || self.sub_live.progress().is_some() {
             ctx.request_repaint_after(std::time::Duration::from_millis(16));
         }

@@ -51,13 +51,8 @@ impl Workbench {
     /// Takes a finished locus, and starts one when the selected point, its followers or the
     /// design changed (not while a drag is on: the locus is drawn as it was).
     pub fn update_locus(&mut self) {
-        if let Some(r) = self.locus_job.as_ref().and_then(Job::poll) {
-            self.locus_job = None;
-            self.locus.result = Some(r);
-            self.locus.busy = false;
-        }
+        self.locus.run.poll();
         let Some(point) = self.selected_point() else {
-            self.locus_job = None;
             self.locus = Default::default();
             return;
         };
@@ -71,9 +66,7 @@ impl Workbench {
         }
         self.locus.key = Some(key);
         if self.view.followers.is_empty() {
-            self.locus_job = None;
-            self.locus.result = None;
-            self.locus.busy = false;
+            self.locus.run.clear();
             return;
         }
         let design = self.doc.design().clone();
@@ -82,20 +75,16 @@ impl Workbench {
         let longest =
             params.iter().filter(|p| matches!(p, Param::L(_))).map(|p| design.get(*p).abs()).fold(0.0, f64::max);
         let radius_m = (LOCUS_RADIUS_LINKS * longest).clamp(0.05, 100.0);
-        self.locus.busy = true;
-        self.locus_job =
-            Some(Job::spawn(format!("tracing the locus of {}", point.name()), self.doc.revision(), 0, move |_| {
-                poise_core::linkage::locus::locus(&design, point, &followers, radius_m).map_err(|e| e.to_string())
-            }));
+        self.locus.run.start(format!("tracing the locus of {}", point.name()), self.doc.revision(), 0, move |_| {
+            poise_core::linkage::locus::locus(&design, point, &followers, radius_m).map_err(|e| e.to_string())
+        });
     }
 
     /// Waits for the locus (tests, headless rendering).
     pub fn locus_wait(&mut self) {
         self.update_locus();
-        while self.locus_job.is_some() {
-            std::thread::sleep(std::time::Duration::from_millis(1));
-            self.update_locus();
-        }
+        self.locus.run.wait();
+        self.update_locus();
     }
 
     /// The locus drawn for the selected point, with the link whose coordinates it is in.

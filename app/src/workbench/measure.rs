@@ -54,7 +54,7 @@ impl Workbench {
 
     /// Identifies the prototype from the imported readings on a worker thread.
     pub(super) fn start_identify(&mut self) {
-        if self.identify_job.is_some() {
+        if self.identify.run.is_running() {
             return;
         }
         let Some(t) = self.measure.mapped_table() else {
@@ -77,8 +77,8 @@ impl Workbench {
         };
         let names = self.identify.targets(self.banded_springs());
         let friction = self.identify.friction;
-        self.identify.result = None;
-        self.identify_job = Some(Job::spawn("identifying", self.doc.revision(), 0, move |_| {
+        self.identify.run.clear();
+        self.identify.run.start("identifying", self.doc.revision(), 0, move |_| {
             use poise_core::arm::identify::{IdentifyOptions, Target, identify};
             let arm = spec.design().map_err(|e| e.to_string())?;
             let rig = spec.rig.unwrap_or(poise_core::arm::design::Rig { ms_kg: 0.0, ss_m: 0.0 });
@@ -86,7 +86,7 @@ impl Workbench {
             let targets: Vec<Target> =
                 names.iter().map(|n| Target::parse(n)).collect::<poise_core::Result<_>>().map_err(|e| e.to_string())?;
             identify(&arm, &rig, &pts, &targets, &IdentifyOptions { friction, bands }).map_err(|e| e.to_string())
-        }));
+        });
     }
 
     /// Which of the arm's springs (top, bottom) are made of bands.
@@ -97,30 +97,21 @@ impl Workbench {
 
     /// Takes a finished identification.
     pub fn poll_identify(&mut self) {
-        if let Some(j) = &self.identify_job
-            && let Some(r) = j.poll()
-        {
-            self.identify.result_revision = j.revision();
-            self.identify_job = None;
-            self.identify.result = Some(r);
-        }
+        self.identify.run.poll();
     }
 
     pub fn identify_wait(&mut self) {
-        while self.identify_job.is_some() {
-            std::thread::sleep(std::time::Duration::from_millis(1));
-            self.poll_identify();
-        }
+        self.identify.run.wait();
     }
 
     pub fn identify_busy(&self) -> Option<(usize, usize, f64)> {
-        self.identify_job.as_ref().map(|j| (0, 0, j.status().elapsed_s))
+        self.identify.run.progress()
     }
 
     /// The project becomes the prototype as identified, re-balanced by d and b: one undo step.
     pub(super) fn apply_identified(&mut self) {
-        let Some(Ok(r)) = &self.identify.result else { return };
-        if self.identify.result_revision != self.doc.revision() {
+        let Some(Ok(r)) = self.identify.run.result() else { return };
+        if self.identify.run.revision() != self.doc.revision() {
             self.error("The design changed since the identification: identify again");
             return;
         }
@@ -187,10 +178,11 @@ impl Workbench {
 
     /// Waits for a band job (scripts and tests).
     pub fn bands_wait(&mut self) {
-        while self.band_job.is_some() || self.rig_job.is_some() {
-            std::thread::sleep(std::time::Duration::from_millis(1));
-            self.poll_band_job();
-            self.poll_rig_job();
+        if self.band_work.wait() {
+            self.band_answered();
+        }
+        if self.rig_import.wait() {
+            self.rig_answered();
         }
     }
 }

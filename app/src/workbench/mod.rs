@@ -21,7 +21,6 @@ use poise_core::{Design, Param, Project, SolveOptions, SolveReport};
 
 use crate::commands::Command;
 use crate::document::Document;
-use crate::job::Job;
 use crate::live::LiveAnalysis;
 use crate::panels;
 use crate::panels::files::{FileBrowser, FilePurpose};
@@ -91,7 +90,7 @@ pub struct Workbench {
     /// The document revision the diagnosis is for.
     diagnosis_revision: u64,
     /// A solve on a worker thread; a result for an edited design (another revision) is dropped.
-    solve_job: Option<Job<SolveReport>>,
+    solve: crate::job::JobSlot<SolveReport>,
     pub pending: Option<Pending>,
     /// Use native file dialogs (off in tests and headless rendering, and once one turned out
     /// not to exist: then Poise's own browser serves).
@@ -103,36 +102,28 @@ pub struct Workbench {
     pub tab: Tab,
     pub bands: crate::panels::bands::BandsView,
     /// A band import or fit (one at a time; a second asks to wait, by name).
-    band_job: Option<Job<BandJobResult>>,
+    band_work: crate::job::JobSlot<BandJobResult>,
     /// The Relations window and its last elimination.
     pub relations: crate::panels::relations::RelationsView,
     /// An elimination on a worker thread (it may take up to the core's time budget).
-    relations_job: Option<Job<poise_core::linkage::relations::Relations>>,
     /// The selected point's locus, drawn on the canvas.
     pub locus: crate::panels::locus::LocusView,
     /// The locus on a worker thread.
-    locus_job: Option<Job<poise_core::linkage::locus::Locus>>,
     /// The keep-balanced drag's prepared equations (for a point, its followers and the linkage).
     tracker: Option<poise_core::linkage::track::Tracker>,
     /// The design when the current keep-balanced drag began.
     drag_start: Option<Design>,
     /// The Optimise window, its search, and the revision its answer is for.
     pub optimise: crate::panels::optimise::OptimiseView,
-    optimise_job: Option<Job<poise_core::robust::optimise::OptimiseReport>>,
-    optimise_total: usize,
-    optimise_revision: u64,
     /// The Robustness tab: the tolerance analysis and the payload range.
     pub tolerance: crate::panels::tolerance::ToleranceView,
-    tolerance_job: Option<Job<poise_core::robust::tolerance::ToleranceReport>>,
     pub payload: crate::panels::payload::PayloadView,
-    payload_job: Option<Job<poise_core::robust::payload::PayloadReport>>,
     /// The Measurements tab's identification and its job.
     pub identify: crate::panels::identify::IdentifyView,
-    identify_job: Option<Job<poise_core::arm::identify::Identified>>,
     /// A File › Export being written.
-    export_job: Option<Job<String>>,
+    export: crate::job::JobSlot<String>,
     /// A rig import for the Measurements tab, beside any band job.
-    rig_job: Option<Job<poise_core::io::import::Table>>,
+    rig_import: crate::job::JobSlot<poise_core::io::import::Table>,
     pub arm_view: crate::panels::arm::ArmView,
     pub measure: crate::panels::measurements::MeasureView,
     pub sub_view: crate::panels::subdivision::SubView,
@@ -154,32 +145,24 @@ impl Workbench {
             diagnosis: Vec::new(),
             solve_free: Vec::new(),
             diagnosis_revision: 0,
-            solve_job: None,
+            solve: Default::default(),
             pending: None,
             native_dialogs: false,
             files: None,
             close_confirmed: false,
             tab: Tab::Linkage,
             bands: Default::default(),
-            band_job: None,
-            rig_job: None,
+            band_work: Default::default(),
+            rig_import: Default::default(),
             relations: Default::default(),
-            relations_job: None,
             locus: Default::default(),
-            locus_job: None,
             tracker: None,
             drag_start: None,
             optimise: Default::default(),
-            optimise_job: None,
-            optimise_total: 0,
-            optimise_revision: 0,
             tolerance: Default::default(),
-            tolerance_job: None,
             payload: Default::default(),
-            payload_job: None,
             identify: Default::default(),
-            identify_job: None,
-            export_job: None,
+            export: Default::default(),
             arm_view: Default::default(),
             measure: Default::default(),
             sub_view: Default::default(),
@@ -243,11 +226,11 @@ impl Workbench {
     }
 
     pub fn is_solving(&self) -> bool {
-        self.solve_job.is_some()
+        self.solve.is_running()
     }
 
     pub fn solve_progress(&self) -> Option<usize> {
-        self.solve_job.as_ref().map(|j| j.progress().0)
+        self.solve.progress().map(|p| p.0)
     }
 
     /// The window title: file name and an unsaved-changes mark.

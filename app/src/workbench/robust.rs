@@ -24,13 +24,13 @@ impl Workbench {
     pub(super) fn open_optimise(&mut self) {
         self.optimise.open = true;
         // A first objective that the project can measure: the bands' stretch where it has bands.
-        if self.optimise.result.is_none() && !self.doc.spring_bands().is_empty() {
+        if self.optimise.run.result().is_none() && !self.doc.spring_bands().is_empty() {
             self.optimise.objectives = [(true, 1.0), (false, 1.0), (false, 1.0), (false, 1.0), (false, 1.0)];
         }
     }
 
     pub(super) fn start_optimise(&mut self) {
-        if self.optimise_job.is_some() {
+        if self.optimise.run.is_running() {
             return;
         }
         let v = &self.optimise;
@@ -68,11 +68,9 @@ impl Workbench {
         let project = self.doc.project().clone();
         let (starts, seed) = (v.starts, v.seed);
         let evaluations = OptimiseOptions::default().max_evaluations;
-        self.optimise_total = starts * evaluations;
-        self.optimise_revision = self.doc.revision();
-        self.optimise.result = None;
+        self.optimise.run.clear();
         self.optimise.sketches = None;
-        self.optimise_job = Some(Job::spawn("optimising", self.doc.revision(), self.optimise_total, move |ctx| {
+        self.optimise.run.start_stoppable("optimising", self.doc.revision(), starts * evaluations, move |ctx| {
             let opts = OptimiseOptions {
                 starts,
                 seed,
@@ -83,76 +81,47 @@ impl Workbench {
             };
             let sc = Self::scenario(&project)?;
             optimise::optimise(&sc, &vars, &terms, &constraints, &opts).map_err(|e| e.to_string())
-        }));
+        });
     }
 
     /// Takes the answers of finished jobs.
     pub fn poll_robust(&mut self) {
-        if let Some(r) = self.optimise_job.as_ref().and_then(Job::poll) {
-            self.optimise_job = None;
-            if let Ok(rep) = &r {
-                let pose = self.live.pose_rad.clone();
-                self.optimise.sketches = Some((Sketch::of(self.doc.design(), &pose), Sketch::of(&rep.design, &pose)));
-                self.info(format!("Optimise: {:?} after {} candidates", rep.status, rep.evaluations));
-            }
-            self.optimise.result = Some(r);
+        if self.optimise.run.poll() {
+            self.optimise_answered();
         }
-        if let Some(j) = &self.tolerance_job
-            && let Some(r) = j.poll()
-        {
-            self.tolerance.result_revision = j.revision();
-            self.tolerance_job = None;
-            self.tolerance.result = Some(r);
-        }
-        if let Some(j) = &self.payload_job
-            && let Some(r) = j.poll()
-        {
-            self.payload.result_revision = j.revision();
-            self.payload_job = None;
-            self.payload.result = Some(r);
-        }
+        self.tolerance.run.poll();
+        self.payload.run.poll();
+    }
+
+    /// A search answered: the start and the answer sketched side by side, and said.
+    fn optimise_answered(&mut self) {
+        let Some(Ok(rep)) = self.optimise.run.result() else { return };
+        let pose = self.live.pose_rad.clone();
+        let sketches = (Sketch::of(self.doc.design(), &pose), Sketch::of(&rep.design, &pose));
+        let text = format!("Optimise: {:?} after {} candidates", rep.status, rep.evaluations);
+        self.optimise.sketches = Some(sketches);
+        self.info(text);
     }
 
     /// Waits for every robustness job (tests, headless rendering).
     pub fn robust_wait(&mut self) {
-        while self.optimise_job.is_some() || self.tolerance_job.is_some() || self.payload_job.is_some() {
-            std::thread::sleep(std::time::Duration::from_millis(2));
-            self.poll_robust();
+        if self.optimise.run.wait() {
+            self.optimise_answered();
         }
+        self.tolerance.run.wait();
+        self.payload.run.wait();
     }
 
     pub fn robust_busy(&self) -> bool {
-        self.optimise_job.is_some() || self.tolerance_job.is_some() || self.payload_job.is_some()
-    }
-
-    /// (done, total, seconds) of the running search.
-    pub fn optimise_progress(&self) -> Option<(usize, usize, f64)> {
-        self.optimise_job.as_ref().map(|j| {
-            let (d, t) = j.progress();
-            (d, t, j.status().elapsed_s)
-        })
-    }
-
-    pub fn payload_progress(&self) -> Option<(usize, usize, f64)> {
-        self.payload_job.as_ref().map(|j| {
-            let (d, t) = j.progress();
-            (d, t, j.status().elapsed_s)
-        })
-    }
-
-    pub fn tolerance_progress(&self) -> Option<(usize, usize, f64)> {
-        self.tolerance_job.as_ref().map(|j| {
-            let (d, t) = j.progress();
-            (d, t, j.status().elapsed_s)
-        })
+        self.optimise.run.is_running() || self.tolerance.run.is_running() || self.payload.run.is_running()
     }
 
     pub(super) fn apply_optimised(&mut self) {
-        let Some(Ok(r)) = &self.optimise.result else { return };
+        let Some(Ok(r)) = self.optimise.run.result() else { return };
         if r.status == OptimiseStatus::Infeasible {
             return;
         }
-        if self.optimise_revision != self.doc.revision() {
+        if self.optimise.run.revision() != self.doc.revision() {
             self.error("The design changed since the search: optimise again before applying");
             return;
         }
@@ -162,14 +131,16 @@ impl Workbench {
             .filter_map(|n| self.doc.design().linkage().parse_param(n).ok())
             .map(|p| ParamChange { param: p, old: self.doc.design().get(p), new: r.design.get(p) })
             .collect();
+        let text = format!("Applied the optimised design ({}): one undo step", r.objective.name);
         self.doc.apply(Edit::SetParams(changes));
-        self.optimise_revision = self.doc.revision();
+        // The answer is the design now: it is not stale.
+        self.optimise.run.renew(self.doc.revision());
         self.view.canvas.fit_if_outside = true;
-        self.info(format!("Applied the optimised design ({}): one undo step", r.objective.name));
+        self.info(text);
     }
 
     pub(super) fn start_tolerance(&mut self) {
-        if self.tolerance_job.is_some() {
+        if self.tolerance.run.is_running() {
             return;
         }
         let tols: Vec<tolerance::Tolerance> = self
@@ -192,8 +163,8 @@ impl Workbench {
         let project = self.doc.project().clone();
         let v = &self.tolerance;
         let (samples, seed, normal, band_scatter) = (v.samples, v.seed, v.normal, v.band_scatter);
-        self.tolerance.result = None;
-        self.tolerance_job = Some(Job::spawn("tolerance analysis", self.doc.revision(), samples, move |ctx| {
+        self.tolerance.run.clear();
+        self.tolerance.run.start_stoppable("tolerance analysis", self.doc.revision(), samples, move |ctx| {
             let opts = tolerance::ToleranceOptions {
                 samples,
                 seed,
@@ -205,7 +176,7 @@ impl Workbench {
             };
             let sc = Self::scenario(&project)?;
             tolerance::tolerance(&sc, &tols, &opts).map_err(|e| e.to_string())
-        }));
+        });
     }
 
     /// What the payload re-balances by default: the arm's d and b, or the unknowns.
@@ -218,7 +189,7 @@ impl Workbench {
     }
 
     pub(super) fn start_payload(&mut self) {
-        if self.payload_job.is_some() {
+        if self.payload.run.is_running() {
             return;
         }
         let v = &self.payload;
@@ -269,12 +240,12 @@ impl Workbench {
                 return;
             }
         };
-        self.payload.result = None;
-        self.payload_job = Some(Job::spawn("payload range", self.doc.revision(), masses.len(), move |ctx| {
+        self.payload.run.clear();
+        self.payload.run.start_stoppable("payload range", self.doc.revision(), masses.len(), move |ctx| {
             let b = poise_core::Balanced::from_project(&project).map_err(|e| e.to_string())?;
             let at = tolerance::hand(b.design());
             let hooks = payload::Hooks { progress: Some(ctx.progress_counter()), cancel: Some(ctx.cancel_flag()) };
             payload::payload(&b, arm.as_ref(), at, &masses, &adjust, &travel, &hooks).map_err(|e| e.to_string())
-        }));
+        });
     }
 }

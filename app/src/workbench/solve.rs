@@ -5,7 +5,7 @@ use super::*;
 impl Workbench {
     /// Starts solving the design equations for the unknowns on a worker thread.
     pub fn start_solve(&mut self) {
-        if self.solve_job.is_some() {
+        if self.solve.is_running() {
             return;
         }
         self.doc.commit_preview();
@@ -17,19 +17,24 @@ impl Workbench {
             return;
         }
         let design = self.doc.design().clone();
-        self.solve_job = Some(Job::spawn("solving", self.doc.revision(), 0, move |ctx| {
+        self.solve.start("solving", self.doc.revision(), 0, move |ctx| {
             let opts = SolveOptions { progress: Some(ctx.progress_counter()), ..SolveOptions::default() };
             design.solve(&unknowns, &opts).map_err(|e| e.to_string())
-        }));
+        });
         self.info("Solving…");
     }
 
     /// Takes a finished solve's result. A solve that fails leaves the design unchanged.
     pub fn poll_solve(&mut self) {
-        let Some(job) = &self.solve_job else { return };
-        let Some(result) = job.poll() else { return };
-        let revision = job.revision();
-        self.solve_job = None;
+        if self.solve.poll() {
+            self.solve_answered();
+        }
+    }
+
+    /// Applies (or drops) the answer that just arrived.
+    fn solve_answered(&mut self) {
+        let revision = self.solve.revision();
+        let Some(result) = self.solve.take_result() else { return };
         if revision != self.doc.revision() {
             self.info("The design changed while solving; the result was dropped (solve again)");
             return;
@@ -81,9 +86,8 @@ impl Workbench {
     /// Solves and waits (scripts and tests).
     pub fn solve_now(&mut self) {
         self.start_solve();
-        while self.solve_job.is_some() {
-            std::thread::sleep(std::time::Duration::from_micros(50));
-            self.poll_solve();
+        if self.solve.wait() {
+            self.solve_answered();
         }
     }
 }

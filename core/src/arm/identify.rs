@@ -661,6 +661,26 @@ const RANK_TOL: f64 = 1e-6;
 /// How far either side of a singular pose its limit is taken (degrees).
 const LIMIT_DEG: f64 = 0.05;
 
+/// The identification as a least-squares problem in its scaled unknowns.
+struct Fit<'a, 'b>(&'a Problem<'b>);
+
+impl crate::math::lsq::System for Fit<'_, '_> {
+    fn cols(&self) -> usize {
+        self.0.unknowns()
+    }
+
+    fn cost(&self, u: &[f64]) -> Option<f64> {
+        let mut r = Vec::new();
+        self.0.residuals(u, &mut r).ok()?;
+        Some(r.iter().map(|x| x * x).sum())
+    }
+
+    fn linearise(&self, u: &[f64]) -> Option<crate::math::lsq::Linearisation> {
+        let (r, j) = self.0.jacobian(u).ok()?;
+        Some(crate::math::lsq::Linearisation::from_jacobian(j, r))
+    }
+}
+
 /// Identifies `targets` (and friction) from `points` starting at `arm` and `rig`.
 pub fn identify(
     arm: &ArmDesign,
@@ -714,49 +734,25 @@ pub fn identify(
     if p.obs.len() <= n {
         return Err(CoreError::Arm(format!("{} readings for {n} unknowns: too few", p.obs.len())));
     }
-    let mut u: Vec<f64> = (0..n).map(|i| if i < targets.len() { starts[i] / p.scale[i] } else { 0.0 }).collect();
+    let u: Vec<f64> = (0..n).map(|i| if i < targets.len() { starts[i] / p.scale[i] } else { 0.0 }).collect();
     let mut r0 = Vec::new();
     p.residuals(&u, &mut r0)?;
     let before = r0.clone();
     // Levenberg–Marquardt with truncated-SVD steps: directions the readings do not see are not
     // moved (the confounded stay at their starting split).
-    let ssr = |r: &[f64]| r.iter().map(|x| x * x).sum::<f64>();
-    let mut cost = ssr(&r0);
-    let mut lambda = 1e-3;
-    let mut iterations = 0;
-    for it in 0..100 {
-        iterations = it + 1;
-        let (r, j) = p.jacobian(&u)?;
-        let svd = j.clone().svd(true, true);
-        let top = svd.singular_values.iter().fold(0.0f64, |a, b| a.max(*b));
-        let (Some(uu), Some(vt)) = (&svd.u, &svd.v_t) else { break };
-        let g = uu.transpose() * &r;
-        let mut improved = false;
-        for _ in 0..12 {
-            let mut step = DVector::zeros(n);
-            for (k, s) in svd.singular_values.iter().enumerate() {
-                if *s > RANK_TOL * top {
-                    // Damped: s / (s² + λ s_max²).
-                    let w = s / (s * s + lambda * top * top) * g[k];
-                    step += vt.row(k).transpose() * w;
-                }
-            }
-            let trial: Vec<f64> = u.iter().zip(step.iter()).map(|(a, b)| a - b).collect();
-            let mut rt = Vec::new();
-            if p.residuals(&trial, &mut rt).is_ok() && ssr(&rt) < cost {
-                let rel = (cost - ssr(&rt)) / cost.max(1e-300);
-                u = trial;
-                cost = ssr(&rt);
-                lambda = (lambda * 0.3).max(1e-12);
-                improved = rel > 1e-12;
-                break;
-            }
-            lambda *= 10.0;
-        }
-        if !improved {
-            break;
-        }
-    }
+    let lm = crate::math::lsq::LmOptions {
+        max_iter: 100,
+        step: crate::math::lsq::StepRule::TruncatedSvd { rank_tol: RANK_TOL },
+        tries: 12,
+        lambda0: 1e-3,
+        lambda_down: 0.3,
+        lambda_min: 1e-12,
+        lambda_up: 10.0,
+        ftol: 1e-12,
+        xtol: 0.0,
+    };
+    let fit = crate::math::lsq::levenberg_marquardt(&Fit(&p), &u, None, &lm);
+    let (u, iterations) = (fit.x, fit.iterations);
     let (r, j) = p.jacobian(&u)?;
     let m = r.len();
     let svd = j.clone().svd(true, true);

@@ -311,70 +311,88 @@ impl System<'_> {
         }
     }
 
-    /// Levenberg–Marquardt on `rows` from `x`; returns (converged, iterations).
+    /// Levenberg–Marquardt ([`crate::math::lsq::levenberg_marquardt`]) on `rows` from `x`, done
+    /// when every row is met; where it converges or stalls short of that, one Gauss–Newton step
+    /// through the pseudo-inverse. Returns (every row met, iterations).
     fn levenberg_marquardt(&self, rows: &[usize], x: &mut [f64], max_iter: usize, tol: f64) -> (bool, usize) {
-        let m = rows.len();
-        let n = self.n;
-        let mut f = DVector::zeros(m);
-        let mut scale = vec![0.0; m];
-        let mut jac = DMatrix::zeros(m, n);
-        let mut lambda = 1e-3;
-        let cost = |f: &DVector<f64>| 0.5 * f.norm_squared();
-        self.eval(rows, x, &mut f, &mut scale, &mut jac);
-        let mut c = cost(&f);
-        let mut trial = x.to_vec();
-        let mut ft = DVector::zeros(m);
-        let mut st = vec![0.0; m];
-        let mut jt = DMatrix::zeros(m, n);
-        for it in 0..max_iter {
-            if self.met(rows, x, tol * 1e-2).0 {
-                return (true, it);
-            }
-            let jtj = jac.transpose() * &jac;
-            let g = jac.transpose() * &f;
-            let mut stepped = false;
-            for _ in 0..12 {
-                let mut a = jtj.clone();
-                for d in 0..n {
-                    a[(d, d)] += lambda * (jtj[(d, d)] + 1e-12);
-                }
-                let Some(ch) = a.cholesky() else {
-                    lambda *= 10.0;
-                    continue;
-                };
-                let delta = ch.solve(&(-&g));
-                for d in 0..n {
-                    trial[d] = x[d] + delta[d];
-                }
-                self.eval(rows, &trial, &mut ft, &mut st, &mut jt);
-                let ct = cost(&ft);
-                if ct.is_finite() && ct < c {
-                    x.copy_from_slice(&trial);
-                    std::mem::swap(&mut f, &mut ft);
-                    std::mem::swap(&mut jac, &mut jt);
-                    c = ct;
-                    lambda = (lambda / 3.0).max(1e-15);
-                    stepped = true;
-                    break;
-                }
-                lambda *= 4.0;
-            }
-            if !stepped {
+        use crate::math::lsq::{self, LmOptions, StepRule, Stop};
+        let rows_sys = Rows { sys: self, rows, tol, last: Default::default() };
+        let opts = LmOptions {
+            max_iter,
+            step: StepRule::Cholesky { floor: 1e-12 },
+            tries: 12,
+            lambda0: 1e-3,
+            lambda_down: 1.0 / 3.0,
+            lambda_min: 1e-15,
+            lambda_up: 4.0,
+            // Done is the rows met (below), not the cost levelling off.
+            ftol: 0.0,
+            xtol: 0.0,
+        };
+        let out = lsq::levenberg_marquardt(&rows_sys, x, None, &opts);
+        x.copy_from_slice(&out.x);
+        match out.stop {
+            Stop::Done => (true, out.iterations),
+            Stop::Converged | Stop::Stalled => {
                 // No descent: try a Gauss–Newton step through the pseudo-inverse before giving up.
-                let svd = jac.clone().svd(true, true);
-                if let Ok(delta) = svd.solve(&(-&f), 1e-14) {
-                    for d in 0..n {
-                        trial[d] = x[d] + delta[d];
-                    }
+                if let Some((j, f)) = out.at.as_ref().and_then(|l| l.jacobian.as_ref())
+                    && let Ok(delta) = j.clone().svd(true, true).solve(&(-f), 1e-14)
+                {
+                    let trial: Vec<f64> = x.iter().zip(delta.iter()).map(|(a, d)| a + d).collect();
                     if self.met(rows, &trial, tol).0 {
                         x.copy_from_slice(&trial);
-                        return (true, it + 1);
+                        return (true, out.iterations);
                     }
                 }
-                return (self.met(rows, x, tol).0, it + 1);
+                (self.met(rows, x, tol).0, out.iterations)
             }
+            Stop::MaxIterations | Stop::NonFinite => (self.met(rows, x, tol).0, out.iterations),
         }
-        (self.met(rows, x, tol).0, max_iter)
+    }
+}
+
+/// Rows of the system as a least-squares problem, done when every row is met to a hundredth of
+/// the tolerance. A trial's evaluation gives its Jacobian too: kept, so the accepted step's
+/// linearisation costs nothing more.
+struct Rows<'a, 'b> {
+    sys: &'a System<'b>,
+    rows: &'a [usize],
+    tol: f64,
+    last: std::cell::RefCell<Option<(Vec<f64>, crate::math::lsq::Linearisation)>>,
+}
+
+impl Rows<'_, '_> {
+    fn evaluate(&self, x: &[f64]) -> crate::math::lsq::Linearisation {
+        let m = self.rows.len();
+        let (mut f, mut s, mut j) = (DVector::zeros(m), vec![0.0; m], DMatrix::zeros(m, self.sys.n));
+        self.sys.eval(self.rows, x, &mut f, &mut s, &mut j);
+        crate::math::lsq::Linearisation::from_jacobian(j, f)
+    }
+}
+
+impl crate::math::lsq::System for Rows<'_, '_> {
+    fn cols(&self) -> usize {
+        self.sys.n
+    }
+
+    fn cost(&self, x: &[f64]) -> Option<f64> {
+        let lin = self.evaluate(x);
+        let ssr = lin.ssr;
+        *self.last.borrow_mut() = Some((x.to_vec(), lin));
+        Some(ssr)
+    }
+
+    fn linearise(&self, x: &[f64]) -> Option<crate::math::lsq::Linearisation> {
+        if let Some((at, lin)) = self.last.borrow_mut().take()
+            && at == x
+        {
+            return Some(lin);
+        }
+        Some(self.evaluate(x))
+    }
+
+    fn done(&self, x: &[f64]) -> bool {
+        self.sys.met(self.rows, x, self.tol * 1e-2).0
     }
 }
 
