@@ -358,15 +358,19 @@ struct Rows<'a, 'b> {
     sys: &'a System<'b>,
     rows: &'a [usize],
     tol: f64,
-    last: std::cell::RefCell<Option<(Vec<f64>, crate::math::lsq::Linearisation)>>,
+    last: std::cell::RefCell<Option<Evaluated>>,
 }
 
+/// A point with its residuals and Jacobian.
+type Evaluated = (Vec<f64>, DVector<f64>, DMatrix<f64>);
+
 impl Rows<'_, '_> {
-    fn evaluate(&self, x: &[f64]) -> crate::math::lsq::Linearisation {
+    /// The residuals and Jacobian at `x`.
+    fn evaluate(&self, x: &[f64]) -> (DVector<f64>, DMatrix<f64>) {
         let m = self.rows.len();
         let (mut f, mut s, mut j) = (DVector::zeros(m), vec![0.0; m], DMatrix::zeros(m, self.sys.n));
         self.sys.eval(self.rows, x, &mut f, &mut s, &mut j);
-        crate::math::lsq::Linearisation::from_jacobian(j, f)
+        (f, j)
     }
 }
 
@@ -376,19 +380,18 @@ impl crate::math::lsq::System for Rows<'_, '_> {
     }
 
     fn cost(&self, x: &[f64]) -> Option<f64> {
-        let lin = self.evaluate(x);
-        let ssr = lin.ssr;
-        *self.last.borrow_mut() = Some((x.to_vec(), lin));
+        let (f, j) = self.evaluate(x);
+        let ssr = f.norm_squared();
+        *self.last.borrow_mut() = Some((x.to_vec(), f, j));
         Some(ssr)
     }
 
     fn linearise(&self, x: &[f64]) -> Option<crate::math::lsq::Linearisation> {
-        if let Some((at, lin)) = self.last.borrow_mut().take()
-            && at == x
-        {
-            return Some(lin);
-        }
-        Some(self.evaluate(x))
+        let (f, j) = match self.last.borrow_mut().take() {
+            Some((at, f, j)) if at == x => (f, j),
+            _ => self.evaluate(x),
+        };
+        Some(crate::math::lsq::Linearisation::from_jacobian(j, f))
     }
 
     fn done(&self, x: &[f64]) -> bool {
