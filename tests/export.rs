@@ -557,3 +557,36 @@ fn the_reports_residual_torque_is_zero_to_round_off_and_drawn_flat() {
     let energy = figures.iter().find(|f| f.contains("aria-label=\"Energy along J1\"")).expect("the energy plot");
     check_snapshot(&render(&format!("<svg{energy}</svg>"), 1.0), "report_energy_j1");
 }
+
+/// The report is data first (issue 23 §3): the reference design's `ReportData` says what the
+/// page will, checked without HTML, and serialises; text from the project is escaped by the
+/// writer's structure, wherever it lands.
+#[test]
+fn the_report_is_data_first_and_escapes_by_structure() {
+    let mut p = reference();
+    let inputs = export::report::ReportInputs { date: "2026-12-17".into(), ..Default::default() };
+    let d = export::report::data(&bal(&p), &inputs).unwrap();
+    assert!(d.summary.balanced);
+    assert_eq!(d.summary.links, 3);
+    assert_eq!(d.equations.len(), d.summary.equations);
+    assert!(d.equations.iter().all(|e| e.met), "{:?}", d.equations.iter().map(|e| e.residual_nm).collect::<Vec<_>>());
+    assert_eq!(d.joints.len(), 2);
+    for j in &d.joints {
+        assert_eq!(j.angle_deg.len(), 181);
+        assert!(j.largest_nm <= j.tolerance_nm, "J{}: {} N·m", j.joint, j.largest_nm);
+        // Spring plus gravity is the total, pose by pose.
+        for i in 0..j.angle_deg.len() {
+            assert!((j.spring_j[i] + j.gravity_j[i] - j.total_j[i]).abs() < 1e-9);
+        }
+    }
+    assert!(d.rig.is_none() && d.tolerance.is_none() && d.payload.is_none() && d.identified.is_none());
+    let json = serde_json::to_value(&d).unwrap();
+    assert!(json["summary"]["parameters"].as_array().is_some_and(|a| !a.is_empty()));
+    // Escaping: a name and description with markup come out as text.
+    p.name = "<script>alert(1)</script> & co".into();
+    p.description = "\"quoted\" <b>bold</b>".into();
+    let html = export::report::render(&export::report::data(&bal(&p), &inputs).unwrap());
+    assert!(!html.contains("<script>") && !html.contains("<b>bold"), "unescaped markup");
+    assert!(html.contains("&lt;script&gt;alert(1)&lt;/script&gt; &amp; co"));
+    assert!(html.contains("&quot;quoted&quot; &lt;b&gt;bold&lt;/b&gt;"));
+}

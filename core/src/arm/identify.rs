@@ -681,14 +681,9 @@ impl crate::math::lsq::System for Fit<'_, '_> {
     }
 }
 
-/// Identifies `targets` (and friction) from `points` starting at `arm` and `rig`.
-pub fn identify(
-    arm: &ArmDesign,
-    rig: &Rig,
-    points: &[RigPoint],
-    targets: &[Target],
-    opts: &IdentifyOptions,
-) -> Result<Identified> {
+/// Whether the request makes sense: something to identify, nothing named twice, banded springs
+/// fitted, band parameters only for banded springs, `k` only where a spring is not banded.
+fn check_request(targets: &[Target], opts: &IdentifyOptions) -> Result<()> {
     if targets.is_empty() && !opts.friction {
         return Err(CoreError::Arm("name the parameters to identify (of d, b, k, …) or ask for the friction".into()));
     }
@@ -725,6 +720,242 @@ pub fn identify(
             _ => {}
         }
     }
+    Ok(())
+}
+
+/// The identified values with their uncertainty, the confounded pairs' combinations the
+/// readings do see, the correlations among the identified, and the friction per set.
+struct Estimates {
+    parameters: BTreeMap<String, Estimate>,
+    combinations: Vec<Combination>,
+    known: Vec<usize>,
+    correlation: Vec<Vec<f64>>,
+    friction_n: Option<Vec<Friction>>,
+}
+
+impl Estimates {
+    /// From the fit `u` (scaled by `scale`) started at `starts`, and the spectrum's null
+    /// directions and covariance; `sets` the number of sets where friction was fitted.
+    fn of(
+        targets: &[Target],
+        u: &[f64],
+        scale: &[f64],
+        starts: &[f64],
+        null_dirs: &[Vec<f64>],
+        in_null: &[bool],
+        confounded: &[Vec<usize>],
+        cov: &DMatrix<f64>,
+        sets: Option<usize>,
+    ) -> Estimates {
+        let np = targets.len();
+        let mut parameters = BTreeMap::new();
+        for (i, t) in targets.iter().enumerate() {
+            let fitted = u[i] * scale[i];
+            let start = starts[i];
+            let se = cov[(i, i)].max(0.0).sqrt() * scale[i].abs();
+            let known = !in_null[i];
+            parameters.insert(
+                t.name(),
+                Estimate {
+                    value: known.then_some(fitted),
+                    change: known.then_some(fitted - start),
+                    std_error: known.then_some(se),
+                    ci95: known.then_some([fitted - 1.96 * se, fitted + 1.96 * se]),
+                    fitted,
+                    start,
+                },
+            );
+        }
+        let combinations = confounded
+            .iter()
+            .filter(|g| g.len() == 2)
+            .filter_map(|g| {
+                let v = null_dirs.iter().find(|v| g.iter().all(|i| v[*i].abs() > 0.05))?;
+                // The readings see the direction orthogonal to the null one: exponents (−v2, v1),
+                // the first made 1 (the columns are derivatives with respect to the logarithms).
+                let (a, b) = (-v[g[1]], v[g[0]]);
+                let e = [1.0, b / a];
+                let names: Vec<String> = g.iter().map(|i| targets[*i].name()).collect();
+                let value = g.iter().zip(e).map(|(i, ei)| (u[*i] * scale[*i]).powf(ei)).product();
+                let fmt = |x: f64| if (x - 1.0).abs() < 0.02 { String::new() } else { format!("^{x:.2}") };
+                let expr = format!("{}{}*{}{}", names[0], fmt(e[0]), names[1], fmt(e[1]));
+                Some(Combination { params: names, exponents: e.to_vec(), expr, value })
+            })
+            .collect();
+        let known: Vec<usize> = (0..np).filter(|i| !in_null[*i]).collect();
+        let correlation = known
+            .iter()
+            .map(|a| {
+                known
+                    .iter()
+                    .map(|b| {
+                        let d = (cov[(*a, *a)] * cov[(*b, *b)]).sqrt();
+                        if d > 0.0 { cov[(*a, *b)] / d } else { 0.0 }
+                    })
+                    .collect()
+            })
+            .collect();
+        let friction_n = sets.map(|n_sets| {
+            (0..n_sets)
+                .map(|s| {
+                    let c = np + s;
+                    Friction { set: s, value: u[c], std_error: cov[(c, c)].max(0.0).sqrt() }
+                })
+                .collect()
+        });
+        Estimates { parameters, combinations, known, correlation, friction_n }
+    }
+}
+
+/// How the model meets the readings before and after the fit: per set, overall, in the low and
+/// high φ3 regions, and reading by reading.
+struct FitReport {
+    set_fits: Vec<SetFit>,
+    overall: FitStats,
+    regions: Regions,
+    residuals: Vec<Residual>,
+}
+
+impl FitReport {
+    /// `before` and `after` the residuals per observation; `friction` the fitted friction force
+    /// per set, where fitted.
+    fn of(obs: &[Obs], sets: &[SetKey], before: &[f64], after: &[f64], friction: Option<&[f64]>) -> FitReport {
+        let pairs = |keep: &dyn Fn(&Obs) -> bool| {
+            obs.iter()
+                .zip(before.iter().zip(after))
+                .filter(|(o, _)| keep(o))
+                .map(|(_, (b, a))| (*b, *a))
+                .collect::<Vec<_>>()
+        };
+        let set_fits = sets
+            .iter()
+            .enumerate()
+            .map(|(s, key)| {
+                let all = FitStats::of(pairs(&|o| o.set == s).into_iter());
+                SetFit {
+                    set: s,
+                    phi1_deg: key.0,
+                    phi2_deg: key.1,
+                    phi4_deg: key.2,
+                    kind: key.3,
+                    readings: all.readings,
+                    rms_before_n: all.rms_before_n,
+                    max_before_n: all.max_before_n,
+                    rms_after_n: all.rms_after_n,
+                    max_after_n: all.max_after_n,
+                    low: FitStats::of(pairs(&|o| o.set == s && is_low(o.phi3)).into_iter()),
+                    high: FitStats::of(pairs(&|o| o.set == s && is_high(o.phi3)).into_iter()),
+                }
+            })
+            .collect();
+        let overall = FitStats::of(pairs(&|_| true).into_iter());
+        let regions = Regions {
+            low: FitStats::of(pairs(&|o| is_low(o.phi3)).into_iter()),
+            high: FitStats::of(pairs(&|o| is_high(o.phi3)).into_iter()),
+        };
+        let residuals = obs
+            .iter()
+            .zip(before.iter().zip(after))
+            .map(|(o, (b, a))| Residual {
+                set: o.set,
+                phi3_deg: o.phi3,
+                sequence: if o.dir > 0.0 { "U".into() } else { "D".into() },
+                site: if o.wrist { "wrist" } else { "elbow" },
+                measured_n: o.measured,
+                before_n: *b,
+                after_n: *a,
+                fitted_n: o.measured - a,
+                model_n: o.measured - a - friction.map_or(0.0, |f| o.dir * f[o.set]),
+            })
+            .collect();
+        FitReport { set_fits, overall, regions, residuals }
+    }
+}
+
+/// What the readings see of the unknowns at the fit: the singular values of the Jacobian, its
+/// rank and condition, the null directions and which targets they confound, and the covariance
+/// over the identified directions.
+struct Spectrum {
+    sv: Vec<f64>,
+    rank: usize,
+    condition: f64,
+    null_dirs: Vec<Vec<f64>>,
+    in_null: Vec<bool>,
+    confounded: Vec<Vec<usize>>,
+    cov: DMatrix<f64>,
+}
+
+impl Spectrum {
+    /// Of the residuals `r` and Jacobian `j` at the fit, the first `np` unknowns the targets.
+    fn of(r: &DVector<f64>, j: &DMatrix<f64>, np: usize) -> Result<Spectrum> {
+        let (m, n) = (r.len(), j.ncols());
+        let svd = j.clone().svd(true, true);
+        let sv: Vec<f64> = svd.singular_values.iter().copied().collect();
+        let top = sv.iter().fold(0.0f64, |a, b| a.max(*b));
+        let rank = sv.iter().filter(|s| **s > RANK_TOL * top).count();
+        let low = sv.iter().copied().filter(|s| *s > RANK_TOL * top).fold(f64::INFINITY, f64::min);
+        if rank == 0 {
+            return Err(CoreError::Arm("the readings depend on none of the parameters named".into()));
+        }
+        let condition = top / low;
+        let vt = svd.v_t.clone().ok_or_else(|| CoreError::Arm("no singular vectors".into()))?;
+        // Null directions among the parameters: who is confounded with whom.
+        let mut group: Vec<usize> = (0..np).collect();
+        fn find(g: &mut [usize], i: usize) -> usize {
+            let mut i = i;
+            while g[i] != i {
+                g[i] = g[g[i]];
+                i = g[i];
+            }
+            i
+        }
+        let mut null_dirs: Vec<Vec<f64>> = Vec::new();
+        for (k, s) in sv.iter().enumerate() {
+            if *s <= RANK_TOL * top {
+                null_dirs.push(vt.row(k).iter().copied().collect());
+            }
+        }
+        // Columns beyond the rows (never here: readings > unknowns) would be null too.
+        let mut in_null = vec![false; np];
+        for v in &null_dirs {
+            let idx: Vec<usize> = (0..np).filter(|i| v[*i].abs() > 0.05).collect();
+            for &i in &idx {
+                in_null[i] = true;
+            }
+            for w in idx.windows(2) {
+                let (a, b) = (find(&mut group, w[0]), find(&mut group, w[1]));
+                group[a] = b;
+            }
+        }
+        let mut by_root: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+        for i in (0..np).filter(|i| in_null[*i]) {
+            by_root.entry(find(&mut group, i)).or_default().push(i);
+        }
+        let confounded: Vec<Vec<usize>> = by_root.into_values().collect();
+        // Covariance: σ² V Σ⁻² Vᵀ over the identified directions.
+        let dof = (m - rank.min(m)).max(1) as f64;
+        let sigma2 = r.iter().map(|x| x * x).sum::<f64>() / dof;
+        let mut cov = DMatrix::<f64>::zeros(n, n);
+        for (k, s) in sv.iter().enumerate() {
+            if *s > RANK_TOL * top {
+                let v = vt.row(k).transpose();
+                cov += &v * v.transpose() * (sigma2 / (s * s));
+            }
+        }
+        Ok(Spectrum { sv, rank, condition, null_dirs, in_null, confounded, cov })
+    }
+}
+
+/// Identifies `targets` (and friction) from `points` starting at `arm` and `rig`.
+pub fn identify(
+    arm: &ArmDesign,
+    rig: &Rig,
+    points: &[RigPoint],
+    targets: &[Target],
+    opts: &IdentifyOptions,
+) -> Result<Identified> {
+    check_request(targets, opts)?;
+    let bands = opts.bands.as_slice();
     let (obs, sets) = observations(points);
     let start_built = built(arm, rig, bands);
     let starts: Vec<f64> = targets.iter().map(|t| t.get(&start_built)).collect::<Result<_>>()?;
@@ -755,168 +986,25 @@ pub fn identify(
     let (u, iterations) = (fit.x, fit.iterations);
     let (r, j) = p.jacobian(&u)?;
     let m = r.len();
-    let svd = j.clone().svd(true, true);
-    let sv: Vec<f64> = svd.singular_values.iter().copied().collect();
-    let top = sv.iter().fold(0.0f64, |a, b| a.max(*b));
-    let rank = sv.iter().filter(|s| **s > RANK_TOL * top).count();
-    let low = sv.iter().copied().filter(|s| *s > RANK_TOL * top).fold(f64::INFINITY, f64::min);
-    if rank == 0 {
-        return Err(CoreError::Arm("the readings depend on none of the parameters named".into()));
-    }
-    let condition = top / low;
-    let vt = svd.v_t.clone().ok_or_else(|| CoreError::Arm("no singular vectors".into()))?;
-    // Null directions among the parameters: who is confounded with whom.
     let np = targets.len();
-    let mut group: Vec<usize> = (0..np).collect();
-    fn find(g: &mut [usize], i: usize) -> usize {
-        let mut i = i;
-        while g[i] != i {
-            g[i] = g[g[i]];
-            i = g[i];
-        }
-        i
-    }
-    let mut null_dirs: Vec<Vec<f64>> = Vec::new();
-    for (k, s) in sv.iter().enumerate() {
-        if *s <= RANK_TOL * top {
-            null_dirs.push(vt.row(k).iter().copied().collect());
-        }
-    }
-    // Columns beyond the rows (never here: readings > unknowns) would be null too.
-    let mut in_null = vec![false; np];
-    for v in &null_dirs {
-        let idx: Vec<usize> = (0..np).filter(|i| v[*i].abs() > 0.05).collect();
-        for &i in &idx {
-            in_null[i] = true;
-        }
-        for w in idx.windows(2) {
-            let (a, b) = (find(&mut group, w[0]), find(&mut group, w[1]));
-            group[a] = b;
-        }
-    }
-    let mut by_root: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
-    for i in (0..np).filter(|i| in_null[*i]) {
-        by_root.entry(find(&mut group, i)).or_default().push(i);
-    }
-    let confounded: Vec<Vec<usize>> = by_root.into_values().collect();
-    // Covariance: σ² V Σ⁻² Vᵀ over the identified directions.
-    let dof = (m - rank.min(m)).max(1) as f64;
-    let sigma2 = r.iter().map(|x| x * x).sum::<f64>() / dof;
-    let mut cov = DMatrix::<f64>::zeros(n, n);
-    for (k, s) in sv.iter().enumerate() {
-        if *s > RANK_TOL * top {
-            let v = vt.row(k).transpose();
-            cov += &v * v.transpose() * (sigma2 / (s * s));
-        }
-    }
+    let spec = Spectrum::of(&r, &j, np)?;
+    let Spectrum { sv, rank, condition, null_dirs, in_null, confounded, cov } = spec;
     let built = p.at(&u)?;
     let (arm_fit, rig_fit) = (built.arm.clone(), built.rig);
-    let mut parameters = BTreeMap::new();
-    for (i, t) in targets.iter().enumerate() {
-        let fitted = u[i] * p.scale[i];
-        let start = starts[i];
-        let se = cov[(i, i)].max(0.0).sqrt() * p.scale[i].abs();
-        let known = !in_null[i];
-        parameters.insert(
-            t.name(),
-            Estimate {
-                value: known.then_some(fitted),
-                change: known.then_some(fitted - start),
-                std_error: known.then_some(se),
-                ci95: known.then_some([fitted - 1.96 * se, fitted + 1.96 * se]),
-                fitted,
-                start,
-            },
-        );
-    }
-    let combinations = confounded
-        .iter()
-        .filter(|g| g.len() == 2)
-        .filter_map(|g| {
-            let v = null_dirs.iter().find(|v| g.iter().all(|i| v[*i].abs() > 0.05))?;
-            // The readings see the direction orthogonal to the null one: exponents (−v2, v1),
-            // the first made 1 (the columns are derivatives with respect to the logarithms).
-            let (a, b) = (-v[g[1]], v[g[0]]);
-            let e = [1.0, b / a];
-            let names: Vec<String> = g.iter().map(|i| targets[*i].name()).collect();
-            let value = g.iter().zip(e).map(|(i, ei)| (u[*i] * p.scale[*i]).powf(ei)).product();
-            let fmt = |x: f64| if (x - 1.0).abs() < 0.02 { String::new() } else { format!("^{x:.2}") };
-            let expr = format!("{}{}*{}{}", names[0], fmt(e[0]), names[1], fmt(e[1]));
-            Some(Combination { params: names, exponents: e.to_vec(), expr, value })
-        })
-        .collect();
-    let known: Vec<usize> = (0..np).filter(|i| !in_null[*i]).collect();
-    let correlation = known
-        .iter()
-        .map(|a| {
-            known
-                .iter()
-                .map(|b| {
-                    let d = (cov[(*a, *a)] * cov[(*b, *b)]).sqrt();
-                    if d > 0.0 { cov[(*a, *b)] / d } else { 0.0 }
-                })
-                .collect()
-        })
-        .collect();
-    let friction_n = opts.friction.then(|| {
-        (0..p.sets)
-            .map(|s| {
-                let c = np + s;
-                Friction { set: s, value: u[c], std_error: cov[(c, c)].max(0.0).sqrt() }
-            })
-            .collect()
-    });
+    let Estimates { parameters, combinations, known, correlation, friction_n } = Estimates::of(
+        targets,
+        &u,
+        &p.scale,
+        &starts,
+        &null_dirs,
+        &in_null,
+        &confounded,
+        &cov,
+        opts.friction.then_some(p.sets),
+    );
     let after: Vec<f64> = r.iter().copied().collect();
-    let pairs = |keep: &dyn Fn(&Obs) -> bool| {
-        p.obs
-            .iter()
-            .zip(before.iter().zip(&after))
-            .filter(|(o, _)| keep(o))
-            .map(|(_, (b, a))| (*b, *a))
-            .collect::<Vec<_>>()
-    };
-    let set_fits = sets
-        .iter()
-        .enumerate()
-        .map(|(s, key)| {
-            let all = FitStats::of(pairs(&|o| o.set == s).into_iter());
-            SetFit {
-                set: s,
-                phi1_deg: key.0,
-                phi2_deg: key.1,
-                phi4_deg: key.2,
-                kind: key.3,
-                readings: all.readings,
-                rms_before_n: all.rms_before_n,
-                max_before_n: all.max_before_n,
-                rms_after_n: all.rms_after_n,
-                max_after_n: all.max_after_n,
-                low: FitStats::of(pairs(&|o| o.set == s && is_low(o.phi3)).into_iter()),
-                high: FitStats::of(pairs(&|o| o.set == s && is_high(o.phi3)).into_iter()),
-            }
-        })
-        .collect();
-    let overall = FitStats::of(pairs(&|_| true).into_iter());
-    let regions = Regions {
-        low: FitStats::of(pairs(&|o| is_low(o.phi3)).into_iter()),
-        high: FitStats::of(pairs(&|o| is_high(o.phi3)).into_iter()),
-    };
-    let residuals = p
-        .obs
-        .iter()
-        .zip(before.iter().zip(&after))
-        .map(|(o, (b, a))| Residual {
-            set: o.set,
-            phi3_deg: o.phi3,
-            sequence: if o.dir > 0.0 { "U".into() } else { "D".into() },
-            site: if o.wrist { "wrist" } else { "elbow" },
-            measured_n: o.measured,
-            before_n: *b,
-            after_n: *a,
-            fitted_n: o.measured - a,
-            model_n: o.measured - a - if opts.friction { o.dir * u[np + o.set] } else { 0.0 },
-        })
-        .collect();
+    let FitReport { set_fits, overall, regions, residuals } =
+        FitReport::of(&p.obs, &sets, &before, &after, opts.friction.then(|| &u[np..]));
     // Re-balance the prototype as built: each design equation, per spring, solved for its
     // adjustment; a banded spring counts with its effective stiffness over the rig's lengths.
     let base = built.linkage()?;

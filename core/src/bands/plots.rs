@@ -6,7 +6,7 @@ use crate::bands::material::Material;
 use crate::bands::record::SegmentKind;
 
 /// What the plots show: computed from the material, then drawn (by the workbench or the report).
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
 pub struct BandPlots {
     /// Loading branches per cycle: (cycle, points (λ, F)).
     pub branches: Vec<(usize, Vec<[f64; 2]>)>,

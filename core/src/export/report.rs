@@ -4,8 +4,9 @@
 //! the rig comparison, tolerance and identification results where they were computed, and the
 //! cut list. Print CSS makes the browser's Print a clean A4 PDF.
 
-use std::fmt::Write;
+use serde::Serialize;
 
+use super::Sheet;
 use super::bom::Bom;
 use super::esc;
 use super::plot::{BLUE, GREEN, GREY, ORANGE, PURPLE, Plot, RED, Series, Style};
@@ -15,9 +16,11 @@ use crate::balanced::Balanced;
 use crate::bands::plots::BandPlots;
 use crate::error::Result;
 use crate::linkage::analysis::{balance_summary, energy_sweep};
+use crate::linkage::energy::EnergyReport;
 use crate::linkage::stiffness::DesignEquations;
 use crate::robust::payload::PayloadReport;
 use crate::robust::tolerance::ToleranceReport;
+use crate::subdivision::spec::SubdivisionReport;
 use crate::units::Unit;
 
 /// What a report shows beyond the project: results computed for it (each optional).
@@ -60,15 +63,6 @@ pub const SECTIONS: [&str; 11] = [
     "Identification",
     "Cut list",
 ];
-
-/// The note a section of a stale result opens with.
-fn stale_note(stale: bool) -> &'static str {
-    if stale {
-        "<p class=\"bad\">Computed for an earlier version of this design (it changed since): these numbers are not the current design's; compute them again.</p>"
-    } else {
-        ""
-    }
-}
 
 const CSS: &str = r#"
 body { font-family: "DejaVu Sans", Helvetica, Arial, sans-serif; font-size: 10.5pt; color: #222; margin: 2em auto; max-width: 190mm; line-height: 1.35; }
@@ -114,204 +108,504 @@ fn num(x: f64) -> String {
     }
 }
 
-fn row(cells: &[String]) -> String {
-    let mut s = String::from("<tr>");
-    for (i, c) in cells.iter().enumerate() {
-        let cls = if i == 0 { " class=\"l\"" } else { "" };
-        let _ = write!(s, "<td{cls}>{c}</td>");
-    }
-    s.push_str("</tr>");
-    s
+// ---------------------------------------------------------------------------------------------
+// The data: everything the report shows, computed first (no HTML).
+
+/// Everything the report shows, computed from the balanced design and the session's results:
+/// plain data, serialisable, testable without HTML. [`render`] writes it.
+#[derive(Debug, Clone, Serialize)]
+pub struct ReportData {
+    pub title: String,
+    pub description: String,
+    pub date: String,
+    pub version: String,
+    pub summary: Summary,
+    pub equations: Vec<EquationRow>,
+    /// The energy check over the workspace.
+    pub energy: EnergyReport,
+    /// Energy and residual torque along each joint's full turn, the others at the drawn pose.
+    pub joints: Vec<JointSweep>,
+    pub materials: Vec<MaterialData>,
+    /// The drawing (the pose it is drawn at) and the subdivided springs' checks there.
+    pub sheet: Sheet,
+    pub subdivisions: Vec<SubdivisionReport>,
+    pub rig: Option<RigData>,
+    pub tolerance: Option<Stamped<ToleranceReport>>,
+    pub payload: Option<Stamped<PayloadReport>>,
+    pub identified: Option<Stamped<Identified>>,
+    /// The cut list at the reference pose.
+    pub bom: Bom,
 }
 
-fn head(cells: &[&str]) -> String {
-    let mut s = String::from("<tr>");
-    for (i, c) in cells.iter().enumerate() {
-        let cls = if i == 0 { " class=\"l\"" } else { "" };
-        let _ = write!(s, "<th{cls}>{}</th>", esc(c));
-    }
-    s.push_str("</tr>");
-    s
+/// A session result, and whether it was computed for an earlier version of the design.
+#[derive(Debug, Clone, Serialize)]
+pub struct Stamped<T> {
+    pub result: T,
+    pub stale: bool,
 }
 
-fn verdict(ok: bool, yes: &str, no: &str) -> String {
-    if ok { format!("<span class=\"ok\">{yes}</span>") } else { format!("<span class=\"bad\">{no}</span>") }
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    pub links: usize,
+    /// Each spring's (from, to) links.
+    pub springs: Vec<[usize; 2]>,
+    pub equations: usize,
+    /// The one verdict ([`crate::Verification`]): equations met and energy constant.
+    pub balanced: bool,
+    /// Where the band law is used beyond the stretch it was fitted to, in words.
+    pub extrapolations: Vec<String>,
+    pub parameters: Vec<ParamRow>,
 }
 
-fn section(out: &mut String, id: &str, title: &str, body: &str) {
-    let _ = write!(out, "<section id=\"{id}\"><h2>{}</h2>\n{body}\n</section>\n", esc(title));
+#[derive(Debug, Clone, Serialize)]
+pub struct ParamRow {
+    pub name: String,
+    /// SI.
+    pub value: f64,
+    #[serde(skip)]
+    pub unit: Unit,
+    pub unknown: bool,
 }
 
-fn figure(svg: &str, caption: &str) -> String {
-    format!("<figure>{svg}<figcaption>{}</figcaption></figure>", esc(caption))
+#[derive(Debug, Clone, Serialize)]
+pub struct EquationRow {
+    pub name: String,
+    pub residual_nm: f64,
+    pub met: bool,
+    /// The equation as the engineer writes it.
+    pub terms: String,
 }
 
-/// The report of `project` as one HTML document.
-pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
+#[derive(Debug, Clone, Serialize)]
+pub struct JointSweep {
+    pub joint: usize,
+    pub angle_deg: Vec<f64>,
+    pub spring_j: Vec<f64>,
+    pub gravity_j: Vec<f64>,
+    pub total_j: Vec<f64>,
+    pub torque_nm: Vec<f64>,
+    /// The largest residual torque along the turn.
+    pub largest_nm: f64,
+    /// The balance tolerance on torque (the energy check's, relative to the energy's terms):
+    /// below it the residual is round-off.
+    pub tolerance_nm: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct MaterialData {
+    pub name: String,
+    pub source: String,
+    pub length0_m: f64,
+    pub area_m2: f64,
+    pub strands: u32,
+    /// The fitted model's name and what its plots show; `None`: not fitted.
+    pub fit: Option<(String, BandPlots)>,
+    /// The zero-free-length stiffness per band (N/m) and the band lengths it holds over (m).
+    pub zfls: Option<(f64, [f64; 2])>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct RigData {
+    pub file: String,
+    pub sets: Vec<SetComparison>,
+    pub stale: bool,
+}
+
+/// The report's data for `balanced` with the session's `inputs`.
+pub fn data(balanced: &Balanced, inputs: &ReportInputs) -> Result<ReportData> {
     let project = balanced.project();
     let design = balanced.design().clone();
     let linkage = design.linkage();
-    let n_joints = linkage.links() - 1;
     let eqs = DesignEquations::derive(linkage);
-    let summary = balance_summary(&eqs, &design, 1e-9);
+    // The equations judged as the solver and the verification judge them.
+    let summary = balance_summary(&eqs, &design, crate::SolveOptions::default().residual_rel_tol);
     let phi = super::drawing_pose(project, &design, inputs.pose_rad.as_deref())?;
     let pose = crate::linkage::pose::pose_from_joint_angles(&phi);
-    let reports = super::subdivision_reports(project, &design, &pose)?;
-    let sheet = super::sheet_with(project, &design, &phi, &reports, &inputs.date)?;
+    let subdivisions = super::subdivision_reports(project, &design, &pose)?;
+    let sheet = super::sheet_with(project, &design, &phi, &subdivisions, &inputs.date)?;
     // The cut list is of the reference pose: the drawing's reports serve when it is drawn there.
-    let bom: Bom = if phi == super::drawing_pose(project, &design, None)? {
-        super::bom::bom_with(project, &reports)?
+    let bom = if phi == super::drawing_pose(project, &design, None)? {
+        super::bom::bom_with(project, &subdivisions)?
     } else {
         super::bom::bom(balanced)?
     };
     let unknowns = project.unknowns()?;
-    let title = if project.name.is_empty() { "Poise design".to_string() } else { project.name.clone() };
-
-    let mut out = String::new();
-    let _ = write!(
-        out,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title><style>{CSS}</style></head><body>\n",
-        esc(&title)
-    );
-    let _ = writeln!(
-        out,
-        "<header><h1>{}</h1><p class=\"meta\">{}Design report, {}; Poise {}.</p></header>",
-        esc(&title),
-        if project.description.is_empty() { String::new() } else { format!("{}<br>", esc(&project.description)) },
-        esc(&inputs.date),
-        env!("CARGO_PKG_VERSION")
-    );
-
-    // Design summary and parameters.
-    let mut body = format!(
-        "<p>{} links (link 1 the fixed world), {} springs, {} design equations; {}.</p>",
-        linkage.links(),
-        linkage.springs().len(),
-        eqs.len(),
-        verdict(summary.balanced, "balanced", "not balanced")
-    );
-    let springs: Vec<String> = linkage
-        .springs()
-        .iter()
-        .enumerate()
-        .map(|(i, s)| format!("spring {}: link {} to link {}", i + 1, s.from, s.to))
-        .collect();
-    let _ = write!(body, "<p>{}.</p>", esc(&springs.join("; ")));
-    // A band law used beyond the stretch it was fitted to is said beside the verdict.
+    let mut extrapolations = Vec::new();
     if !project.spring_bands.is_empty() {
         let ws = project.workspace.clone().unwrap_or_default();
         if let Ok(checks) =
             crate::bands::material::check_bands_in(&design, &project.materials, &project.spring_bands, &ws)
         {
-            for w in crate::bands::material::extrapolations(&checks) {
-                let _ = write!(
-                    body,
-                    "<p class=\"bad\">The band law is extrapolated over the workspace: {}. Forces and torques computed with it there are not the prototype's.</p>",
-                    esc(&w)
-                );
+            extrapolations = crate::bands::material::extrapolations(&checks);
+        }
+    }
+    let parameters = design
+        .named_values()
+        .into_iter()
+        .map(|(p, value)| ParamRow {
+            name: p.to_string(),
+            value,
+            unit: Unit::of_param(p),
+            unknown: unknowns.contains(&p),
+        })
+        .collect();
+    let equations = eqs
+        .equations()
+        .iter()
+        .enumerate()
+        .map(|(i, e)| EquationRow {
+            name: e.name(),
+            residual_nm: summary.residuals[i],
+            met: summary.met[i],
+            terms: eqs.format_human(i),
+        })
+        .collect();
+    let tolerance_nm = (crate::linkage::energy::ENERGY_REL_TOL * summary.energy.energy_scale).max(1e-12);
+    let joints = (1..linkage.links())
+        .map(|j| {
+            let s = energy_sweep(&design, &phi, j, 181);
+            JointSweep {
+                joint: j,
+                angle_deg: s.angle_rad.iter().map(|a| a.to_degrees()).collect(),
+                largest_nm: s.torque_nm.iter().fold(0.0f64, |m, t| m.max(t.abs())),
+                spring_j: s.spring_j,
+                gravity_j: s.gravity_j,
+                total_j: s.total_j,
+                torque_nm: s.torque_nm,
+                tolerance_nm,
+            }
+        })
+        .collect();
+    let materials = project
+        .materials
+        .iter()
+        .map(|m| MaterialData {
+            name: m.name.clone(),
+            source: m.source.clone(),
+            length0_m: m.geometry.length0_m,
+            area_m2: m.geometry.area_m2,
+            strands: m.geometry.strands,
+            fit: m.result.as_ref().map(|c| (format!("{:?}", c.fit.model), BandPlots::of(m))),
+            zfls: m.result.as_ref().and_then(|c| c.zfls.as_ref()).map(|z| (z.zfls_k, z.range)),
+        })
+        .collect();
+    Ok(ReportData {
+        title: if project.name.is_empty() { "Poise design".to_string() } else { project.name.clone() },
+        description: project.description.clone(),
+        date: inputs.date.clone(),
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        summary: Summary {
+            links: linkage.links(),
+            springs: linkage.springs().iter().map(|s| [s.from, s.to]).collect(),
+            equations: eqs.len(),
+            balanced: balanced.verification().balanced,
+            extrapolations,
+            parameters,
+        },
+        equations,
+        energy: summary.energy,
+        joints,
+        materials,
+        sheet,
+        subdivisions,
+        rig: inputs.rig.map(|(file, sets)| RigData {
+            file: file.to_string(),
+            sets: sets.to_vec(),
+            stale: inputs.stale.rig,
+        }),
+        tolerance: inputs.tolerance.map(|r| Stamped { result: r.clone(), stale: inputs.stale.tolerance }),
+        payload: inputs.payload.map(|r| Stamped { result: r.clone(), stale: inputs.stale.payload }),
+        identified: inputs.identified.map(|r| Stamped { result: r.clone(), stale: inputs.stale.identified }),
+        bom,
+    })
+}
+
+/// The report of `balanced` as one HTML document: [`data`], then [`render`].
+pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
+    Ok(render(&data(balanced, inputs)?))
+}
+
+// ---------------------------------------------------------------------------------------------
+// The HTML: written by structure, text escaped where it is put.
+
+/// A piece of running text.
+enum Inline<'a> {
+    /// Text, escaped.
+    T(std::borrow::Cow<'a, str>),
+    /// Text in `<code>`, escaped.
+    Code(std::borrow::Cow<'a, str>),
+    /// A verdict: good (green) or bad (red), escaped.
+    Ok(std::borrow::Cow<'a, str>),
+    Bad(std::borrow::Cow<'a, str>),
+    /// A subscript, escaped.
+    Sub(&'a str),
+    /// An equation's terms: `<code class="terms">`, escaped (left-aligned in its cell).
+    Terms(&'a str),
+}
+
+fn t<'a>(s: impl Into<std::borrow::Cow<'a, str>>) -> Inline<'a> {
+    Inline::T(s.into())
+}
+
+fn code<'a>(s: impl Into<std::borrow::Cow<'a, str>>) -> Inline<'a> {
+    Inline::Code(s.into())
+}
+
+fn verdict<'a>(ok: bool, yes: &'a str, no: &'a str) -> Inline<'a> {
+    if ok { Inline::Ok(yes.into()) } else { Inline::Bad(no.into()) }
+}
+
+/// An HTML document under construction.
+#[derive(Default)]
+struct Html(String);
+
+impl Html {
+    fn inline(&mut self, parts: &[Inline]) {
+        for p in parts {
+            match p {
+                Inline::T(s) => self.0.push_str(&esc(s)),
+                Inline::Code(s) => self.0.push_str(&format!("<code>{}</code>", esc(s))),
+                Inline::Ok(s) => self.0.push_str(&format!("<span class=\"ok\">{}</span>", esc(s))),
+                Inline::Bad(s) => self.0.push_str(&format!("<span class=\"bad\">{}</span>", esc(s))),
+                Inline::Sub(s) => self.0.push_str(&format!("<sub>{}</sub>", esc(s))),
+                Inline::Terms(s) => self.0.push_str(&format!("<code class=\"terms\">{}</code>", esc(s))),
             }
         }
     }
-    body.push_str("<table>");
-    body.push_str(&head(&["parameter", "value", "unit", ""]));
-    for (p, v) in design.named_values() {
-        // In the workbench's units: lengths in millimetres.
-        let u = if unknowns.contains(&p) { "unknown (solved)" } else { "" };
-        let unit = Unit::of_param(p);
-        body.push_str(&row(&[format!("<code>{p}</code>"), unit.number(v), unit.symbol().to_string(), u.into()]));
-    }
-    body.push_str("</table>");
-    section(&mut out, "summary", SECTIONS[0], &body);
 
-    // Design equations.
-    let mut body = String::from(
-        "<p>Each equation is an off-diagonal entry of the stiffness matrix K<sub>t</sub>; the design is balanced when all vanish. Residuals in N·m.</p><table>",
+    fn p(&mut self, class: Option<&str>, parts: &[Inline]) {
+        match class {
+            Some(c) => self.0.push_str(&format!("<p class=\"{}\">", esc(c))),
+            None => self.0.push_str("<p>"),
+        }
+        self.inline(parts);
+        self.0.push_str("</p>");
+    }
+
+    fn h3(&mut self, text: &str) {
+        self.0.push_str(&format!("<h3>{}</h3>", esc(text)));
+    }
+
+    /// A table: the head's cells, then each row's (the first column left-aligned).
+    fn table(&mut self, head: &[&str], rows: &[Vec<Vec<Inline>>]) {
+        self.0.push_str("<table><tr>");
+        for (i, c) in head.iter().enumerate() {
+            let cls = if i == 0 { " class=\"l\"" } else { "" };
+            self.0.push_str(&format!("<th{cls}>{}</th>", esc(c)));
+        }
+        self.0.push_str("</tr>");
+        for row in rows {
+            self.0.push_str("<tr>");
+            for (i, cell) in row.iter().enumerate() {
+                let cls = if i == 0 { " class=\"l\"" } else { "" };
+                self.0.push_str(&format!("<td{cls}>"));
+                self.inline(cell);
+                self.0.push_str("</td>");
+            }
+            self.0.push_str("</tr>");
+        }
+        self.0.push_str("</table>");
+    }
+
+    /// A figure: SVG markup from Poise's own writers (the plot writer, the drawing) and a
+    /// caption, escaped.
+    fn figure(&mut self, svg: &str, caption: &str) {
+        self.0.push_str(&format!("<figure>{svg}<figcaption>{}</figcaption></figure>", esc(caption)));
+    }
+
+    /// The note a section of a stale result opens with.
+    fn stale(&mut self, stale: bool) {
+        if stale {
+            self.p(
+                Some("bad"),
+                &[t("Computed for an earlier version of this design (it changed since): these numbers are not the current design's; compute them again.")],
+            );
+        }
+    }
+}
+
+/// Writes one section: its heading and what `body` puts in it.
+fn section(out: &mut Html, id: &str, title: &str, body: impl FnOnce(&mut Html)) {
+    out.0.push_str(&format!("<section id=\"{}\"><h2>{}</h2>\n", esc(id), esc(title)));
+    body(out);
+    out.0.push_str("\n</section>\n");
+}
+
+/// The report as one HTML document.
+pub fn render(d: &ReportData) -> String {
+    let mut h = Html::default();
+    h.0.push_str(&format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{}</title><style>{CSS}</style></head><body>\n",
+        esc(&d.title)
+    ));
+    h.0.push_str(&format!("<header><h1>{}</h1><p class=\"meta\">", esc(&d.title)));
+    if !d.description.is_empty() {
+        h.0.push_str(&format!("{}<br>", esc(&d.description)));
+    }
+    h.0.push_str(&format!("Design report, {}; Poise {}.</p></header>\n", esc(&d.date), esc(&d.version)));
+    section(&mut h, "summary", SECTIONS[0], |h| summary(h, d));
+    section(&mut h, "equations", SECTIONS[1], |h| equations(h, d));
+    section(&mut h, "verification", SECTIONS[2], |h| verification(h, &d.energy));
+    section(&mut h, "plots", SECTIONS[3], |h| d.joints.iter().for_each(|j| joint_plots(h, j)));
+    section(&mut h, "bands", SECTIONS[4], |h| bands(h, &d.materials));
+    section(&mut h, "subdivisions", SECTIONS[5], |h| subdivisions(h, d));
+    if let Some(r) = &d.rig {
+        section(&mut h, "rig", SECTIONS[6], |h| rig(h, r));
+    }
+    if let Some(t) = &d.tolerance {
+        section(&mut h, "tolerance", SECTIONS[7], |h| tolerance(h, t));
+    }
+    if let Some(p) = &d.payload {
+        section(&mut h, "payload", SECTIONS[8], |h| payload(h, p));
+    }
+    if let Some(r) = &d.identified {
+        section(&mut h, "identification", SECTIONS[9], |h| identification(h, r));
+    }
+    section(&mut h, "cut-list", SECTIONS[10], |h| cut_list(h, &d.bom));
+    h.0.push_str("</body></html>\n");
+    h.0
+}
+
+fn summary(h: &mut Html, d: &ReportData) {
+    let s = &d.summary;
+    h.p(
+        None,
+        &[
+            t(format!(
+                "{} links (link 1 the fixed world), {} springs, {} design equations; ",
+                s.links,
+                s.springs.len(),
+                s.equations
+            )),
+            verdict(s.balanced, "balanced", "not balanced"),
+            t("."),
+        ],
     );
-    body.push_str(&head(&["equation", "residual", "met", "terms"]));
-    for (i, e) in eqs.equations().iter().enumerate() {
-        body.push_str(&row(&[
-            format!("<code>{}</code>", esc(&e.name())),
-            Unit::Torque.residual(summary.residuals[i]),
-            verdict(summary.met[i], "yes", "no"),
-            format!("<code class=\"terms\">{}</code>", esc(&eqs.format_human(i))),
-        ]));
-    }
-    body.push_str("</table>");
-    section(&mut out, "equations", SECTIONS[1], &body);
-
-    // Verification.
-    let e = &summary.energy;
-    let mut body = format!(
-        "<p>The independent energy check over {} poses: the total potential energy varies by {} against terms of {} ({}); the largest residual joint torque is {}.</p><table>",
-        e.poses,
-        Unit::Energy.residual(e.energy_spread),
-        Unit::Energy.show(e.energy_scale),
-        verdict(e.balanced, "within tolerance", "not constant"),
-        Unit::Torque.residual(e.max_joint_torque)
-    );
-    body.push_str(&head(&["joint", "largest residual torque"]));
-    for (i, t) in e.joint_torques.iter().enumerate() {
-        body.push_str(&row(&[format!("J{}", i + 1), Unit::Torque.residual(*t)]));
-    }
-    body.push_str("</table>");
-    section(&mut out, "verification", SECTIONS[2], &body);
-
-    // Energy and torque along each joint's full turn, the others at the drawn pose.
-    let mut body = String::new();
-    for j in 1..=n_joints {
-        let s = energy_sweep(&design, &phi, j, 181);
-        let deg =
-            |v: &[f64]| -> Vec<[f64; 2]> { s.angle_rad.iter().zip(v).map(|(a, y)| [a.to_degrees(), *y]).collect() };
-        let energy = Plot::new(&format!("Energy along J{j}"), &format!("J{j} angle (deg)"), "energy (J)")
-            .with(Series::new("spring", deg(&s.spring_j), Style::Line, ORANGE))
-            .with(Series::new("gravity", deg(&s.gravity_j), Style::Line, BLUE))
-            .with(Series::new("total", deg(&s.total_j), Style::Line, GREEN));
-        let mut torque = Plot::new(&format!("Residual torque at J{j}"), &format!("J{j} angle (deg)"), "torque (N·m)")
-            .with(Series::new("residual torque", deg(&s.torque_nm), Style::Line, RED));
-        // Round-off is not a curve: within the balance tolerance it is drawn flat, inside the
-        // tolerance band, and said so.
-        let largest = s.torque_nm.iter().fold(0.0f64, |m, t| m.max(t.abs()));
-        let tol = (1e-9 * summary.energy.energy_scale).max(1e-12);
-        let caption = if largest <= tol {
-            torque.y_range = Some([-2.0 * tol, 2.0 * tol]);
-            torque.y_band = Some([-tol, tol]);
-            format!(
-                "The residual torque at J{j}: zero to round-off (largest {}; shaded: the balance tolerance ±{}).",
-                Unit::Torque.residual(largest),
-                crate::limits::show_rounded(tol, 2)
-            )
-        } else {
-            format!("The residual torque at J{j} (zero when balanced; largest {}).", Unit::Torque.show(largest))
-        };
-        body.push_str(&figure(
-            &energy.to_svg(),
-            &format!("Spring, gravity and total energy along a full turn of J{j}."),
-        ));
-        body.push_str(&figure(&torque.to_svg(), &caption));
-    }
-    section(&mut out, "plots", SECTIONS[3], &body);
-
-    // Band materials.
-    let mut body = String::new();
-    if project.materials.is_empty() {
-        body.push_str("<p>No band materials in this project.</p>");
-    }
-    for m in &project.materials {
-        let _ = write!(body, "<h3>{}</h3>", esc(&m.name));
-        let g = &m.geometry;
-        let _ = write!(
-            body,
-            "<p>Band {} mm long, {} mm² in section, {} strand(s); from <code>{}</code>.</p>",
-            num(g.length0_m * 1e3),
-            num(g.area_m2 * 1e6),
-            g.strands,
-            esc(&m.source)
+    let springs: Vec<String> =
+        s.springs.iter().enumerate().map(|(i, [a, b])| format!("spring {}: link {a} to link {b}", i + 1)).collect();
+    h.p(None, &[t(format!("{}.", springs.join("; ")))]);
+    // A band law used beyond the stretch it was fitted to is said beside the verdict.
+    for w in &s.extrapolations {
+        h.p(
+            Some("bad"),
+            &[t(format!(
+                "The band law is extrapolated over the workspace: {w}. Forces and torques computed with it there are not the prototype's."
+            ))],
         );
-        let Some(c) = &m.result else {
-            body.push_str("<p class=\"bad\">Not fitted.</p>");
+    }
+    // In the workbench's units: lengths in millimetres.
+    let rows: Vec<Vec<Vec<Inline>>> = s
+        .parameters
+        .iter()
+        .map(|p| {
+            vec![
+                vec![code(p.name.as_str())],
+                vec![t(p.unit.number(p.value))],
+                vec![t(p.unit.symbol())],
+                vec![t(if p.unknown { "unknown (solved)" } else { "" })],
+            ]
+        })
+        .collect();
+    h.table(&["parameter", "value", "unit", ""], &rows);
+}
+
+fn equations(h: &mut Html, d: &ReportData) {
+    h.p(
+        None,
+        &[
+            t("Each equation is an off-diagonal entry of the stiffness matrix K"),
+            Inline::Sub("t"),
+            t("; the design is balanced when all vanish. Residuals in N·m."),
+        ],
+    );
+    let rows: Vec<Vec<Vec<Inline>>> = d
+        .equations
+        .iter()
+        .map(|e| {
+            vec![
+                vec![code(e.name.as_str())],
+                vec![t(Unit::Torque.residual(e.residual_nm))],
+                vec![verdict(e.met, "yes", "no")],
+                vec![Inline::Terms(&e.terms)],
+            ]
+        })
+        .collect();
+    h.table(&["equation", "residual", "met", "terms"], &rows);
+}
+
+fn verification(h: &mut Html, e: &EnergyReport) {
+    h.p(
+        None,
+        &[
+            t(format!(
+                "The independent energy check over {} poses: the total potential energy varies by {} against terms of {} (",
+                e.poses,
+                Unit::Energy.residual(e.energy_spread),
+                Unit::Energy.show(e.energy_scale)
+            )),
+            verdict(e.balanced, "within tolerance", "not constant"),
+            t(format!("); the largest residual joint torque is {}.", Unit::Torque.residual(e.max_joint_torque))),
+        ],
+    );
+    let rows: Vec<Vec<Vec<Inline>>> = e
+        .joint_torques
+        .iter()
+        .enumerate()
+        .map(|(i, tq)| vec![vec![t(format!("J{}", i + 1))], vec![t(Unit::Torque.residual(*tq))]])
+        .collect();
+    h.table(&["joint", "largest residual torque"], &rows);
+}
+
+fn joint_plots(h: &mut Html, s: &JointSweep) {
+    let j = s.joint;
+    let pts = |v: &[f64]| -> Vec<[f64; 2]> { s.angle_deg.iter().zip(v).map(|(a, y)| [*a, *y]).collect() };
+    let energy = Plot::new(&format!("Energy along J{j}"), &format!("J{j} angle (deg)"), "energy (J)")
+        .with(Series::new("spring", pts(&s.spring_j), Style::Line, ORANGE))
+        .with(Series::new("gravity", pts(&s.gravity_j), Style::Line, BLUE))
+        .with(Series::new("total", pts(&s.total_j), Style::Line, GREEN));
+    let mut torque = Plot::new(&format!("Residual torque at J{j}"), &format!("J{j} angle (deg)"), "torque (N·m)")
+        .with(Series::new("residual torque", pts(&s.torque_nm), Style::Line, RED));
+    // Round-off is not a curve: within the balance tolerance it is drawn flat, inside the
+    // tolerance band, and said so.
+    let tol = s.tolerance_nm;
+    let caption = if s.largest_nm <= tol {
+        torque.y_range = Some([-2.0 * tol, 2.0 * tol]);
+        torque.y_band = Some([-tol, tol]);
+        format!(
+            "The residual torque at J{j}: zero to round-off (largest {}; shaded: the balance tolerance ±{}).",
+            Unit::Torque.residual(s.largest_nm),
+            crate::limits::show_rounded(tol, 2)
+        )
+    } else {
+        format!("The residual torque at J{j} (zero when balanced; largest {}).", Unit::Torque.show(s.largest_nm))
+    };
+    h.figure(&energy.to_svg(), &format!("Spring, gravity and total energy along a full turn of J{j}."));
+    h.figure(&torque.to_svg(), &caption);
+}
+
+fn bands(h: &mut Html, materials: &[MaterialData]) {
+    if materials.is_empty() {
+        h.p(None, &[t("No band materials in this project.")]);
+    }
+    for m in materials {
+        h.h3(&m.name);
+        h.p(
+            None,
+            &[
+                t(format!(
+                    "Band {} mm long, {} mm² in section, {} strand(s); from ",
+                    num(m.length0_m * 1e3),
+                    num(m.area_m2 * 1e6),
+                    m.strands
+                )),
+                code(m.source.as_str()),
+                t("."),
+            ],
+        );
+        let Some((model, bp)) = &m.fit else {
+            h.p(Some("bad"), &[t("Not fitted.")]);
             continue;
         };
-        let bp = BandPlots::of(m);
         let mut fit = Plot::new("Force against stretch", "stretch λ", "force (N)");
         let colours = [GREY, BLUE, PURPLE, ORANGE];
         for (i, (cycle, pts)) in bp.branches.iter().enumerate() {
@@ -322,320 +616,341 @@ pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
                 colours[i % colours.len()],
             ));
         }
-        fit = fit.with(Series::new(&format!("fit ({:?})", c.fit.model), bp.curve.clone(), Style::Line, RED));
-        body.push_str(&figure(&fit.to_svg(), "The loading branches and the fitted hyperelastic law."));
+        fit = fit.with(Series::new(&format!("fit ({model})"), bp.curve.clone(), Style::Line, RED));
+        h.figure(&fit.to_svg(), "The loading branches and the fitted hyperelastic law.");
         let res = Plot::new("Fit residuals", "stretch λ", "relative error (%)").with(Series::new(
             "residual",
             bp.residuals.clone(),
             Style::Points,
             RED,
         ));
-        body.push_str(&figure(&res.to_svg(), "The fit's relative error over the fitted range."));
-        if let Some(z) = &c.zfls {
+        h.figure(&res.to_svg(), "The fit's relative error over the fitted range.");
+        if let Some((k, range)) = m.zfls {
             let mut zp = Plot::new("Zero-free-length view", "band length (m)", "force (N)")
                 .with(Series::new("measured", bp.force_length.clone(), Style::Points, BLUE))
                 .with(Series::new("ZFLS line", bp.zfls_line.clone(), Style::Dashed, GREEN));
-            zp.x_band = Some(z.range);
-            body.push_str(&figure(
+            zp.x_band = Some(range);
+            h.figure(
                 &zp.to_svg(),
                 "Force against length with the best zero-free-length line; shaded: the range where it holds.",
-            ));
-            let _ = write!(
-                body,
-                "<p>Zero-free-length stiffness {} N/m per band over {}–{} mm of band length.</p>",
-                num(z.zfls_k),
-                num(z.range[0] * 1e3),
-                num(z.range[1] * 1e3)
+            );
+            h.p(
+                None,
+                &[t(format!(
+                    "Zero-free-length stiffness {} N/m per band over {}–{} mm of band length.",
+                    num(k),
+                    num(range[0] * 1e3),
+                    num(range[1] * 1e3)
+                ))],
             );
         }
     }
-    section(&mut out, "bands", SECTIONS[4], &body);
+}
 
-    // Subdivisions: the drawing and the checks.
-    let mut body = format!(
-        "<div class=\"drawing\">{}</div><p class=\"meta\">The design at joint angles {} deg (scaled to the page here; the workshop drawing states its scale, and its DXF is 1:1).</p>",
-        super::svg::to_svg(&sheet),
-        sheet.pose_deg.iter().map(|a| format!("{a:.1}")).collect::<Vec<_>>().join(", ")
+fn subdivisions(h: &mut Html, d: &ReportData) {
+    h.0.push_str(&format!("<div class=\"drawing\">{}</div>", super::svg::to_svg(&d.sheet)));
+    let pose: Vec<String> = d.sheet.pose_deg.iter().map(|a| format!("{a:.1}")).collect();
+    h.p(
+        Some("meta"),
+        &[t(format!(
+            "The design at joint angles {} deg (scaled to the page here; the workshop drawing states its scale, and its DXF is 1:1).",
+            pose.join(", ")
+        ))],
     );
-    if reports.is_empty() {
-        body.push_str("<p>No subdivided springs.</p>");
+    if d.subdivisions.is_empty() {
+        h.p(None, &[t("No subdivided springs.")]);
     }
-    for r in &reports {
-        let _ = write!(
-            body,
-            "<h3>Spring {}{}</h3><p>{} physical springs; equivalence: {} (largest force error {} N, moment error {} N·m over the workspace; energy offset spread {} J).</p>",
+    for r in &d.subdivisions {
+        h.h3(&format!(
+            "Spring {}{}",
             r.spring,
-            if r.name.is_empty() { String::new() } else { format!(": {}", esc(&r.name)) },
-            r.leaves.len(),
-            verdict(r.check.exact(), "exact", "not exact"),
-            num(r.workspace_max_force_error),
-            num(r.workspace_max_moment_error),
-            num(r.energy_offset_spread_j)
+            if r.name.is_empty() { String::new() } else { format!(": {}", r.name) }
+        ));
+        h.p(
+            None,
+            &[
+                t(format!("{} physical springs; equivalence: ", r.leaves.len())),
+                verdict(r.check.exact(), "exact", "not exact"),
+                t(format!(
+                    " (largest force error {} N, moment error {} N·m over the workspace; energy offset spread {} J).",
+                    num(r.workspace_max_force_error),
+                    num(r.workspace_max_moment_error),
+                    num(r.energy_offset_spread_j)
+                )),
+            ],
         );
         if !r.clearance.is_empty() {
-            body.push_str("<table>");
-            body.push_str(&head(&["limb", "least clearance (mm)", "at physical spring", "poses cutting"]));
-            for c in &r.clearance {
-                body.push_str(&row(&[
-                    esc(&c.limb),
-                    num(c.min_clearance_m * 1e3),
-                    format!("{}.{}", r.spring, c.leaf + 1),
-                    format!("{} of {}", c.poses_cutting, c.poses),
-                ]));
-            }
-            body.push_str("</table>");
+            let rows: Vec<Vec<Vec<Inline>>> = r
+                .clearance
+                .iter()
+                .map(|c| {
+                    vec![
+                        vec![t(c.limb.as_str())],
+                        vec![t(num(c.min_clearance_m * 1e3))],
+                        vec![t(format!("{}.{}", r.spring, c.leaf + 1))],
+                        vec![t(format!("{} of {}", c.poses_cutting, c.poses))],
+                    ]
+                })
+                .collect();
+            h.table(&["limb", "least clearance (mm)", "at physical spring", "poses cutting"], &rows);
         }
         for w in &r.warnings {
-            let _ = write!(body, "<p class=\"bad\">{}</p>", esc(w));
+            h.p(Some("bad"), &[t(w.as_str())]);
         }
     }
-    section(&mut out, "subdivisions", SECTIONS[5], &body);
+}
 
-    // Rig comparison.
-    if let Some((file, sets)) = inputs.rig {
-        let mut body = stale_note(inputs.stale.rig).to_string();
-        let _ = write!(
-            body,
-            "<p>Readings from <code>{}</code>, against the ideal lines (and the predicted ones where springs are banded).</p><table>",
-            esc(file)
-        );
-        body.push_str(&head(&[
-            "set (φ1, φ2, φ4, type)",
-            "RMS (N)",
-            "max (N)",
-            "φ3 ≤ 70° RMS",
-            "φ3 ≥ 90° RMS",
-            "friction (N)",
-        ]));
-        for s in sets {
-            body.push_str(&row(&[
-                format!("{}°, {}°, {}°, {}", num(s.phi1_deg), num(s.phi2_deg), num(s.phi4_deg), s.kind),
-                num(s.all.rms),
-                num(s.all.max),
-                num(s.low.rms),
-                num(s.high.rms),
-                s.hysteresis_n.map_or("n/a".into(), num),
-            ]));
-        }
-        body.push_str("</table>");
-        for s in sets.iter().take(12) {
-            let pick = |site: Site, f: &dyn Fn(&crate::arm::rig::Compared) -> Option<f64>| -> Vec<[f64; 2]> {
-                s.points.iter().filter(|c| c.site == site).filter_map(|c| f(c).map(|y| [c.phi3_deg, y])).collect()
-            };
-            let mut p = Plot::new(
-                &format!(
-                    "Set φ1 = {}°, φ2 = {}°, φ4 = {}°, type {}",
-                    num(s.phi1_deg),
-                    num(s.phi2_deg),
-                    num(s.phi4_deg),
-                    s.kind
-                ),
-                "φ3 elevation (deg)",
-                "force (N)",
-            )
-            .with(Series::new("elbow, measured", pick(Site::Elbow, &|c| Some(c.measured_n)), Style::Points, RED))
-            .with(Series::new(
-                "elbow, ideal",
-                pick(Site::Elbow, &|c| Some(c.ideal_n)),
-                Style::Dashed,
-                GREEN,
-            ));
-            let pred = pick(Site::Elbow, &|c| c.predicted_n);
-            if !pred.is_empty() {
-                p = p.with(Series::new("elbow, predicted", pred, Style::Line, PURPLE));
-            }
-            if s.kind == 'B' {
-                p = p
-                    .with(Series::new(
-                        "wrist, measured",
-                        pick(Site::Wrist, &|c| Some(c.measured_n)),
-                        Style::Points,
-                        BLUE,
-                    ))
-                    .with(Series::new("wrist, ideal", pick(Site::Wrist, &|c| Some(c.ideal_n)), Style::Dashed, ORANGE));
-            }
-            // Ideal lines over φ3 in order.
-            for se in &mut p.series {
-                se.points.sort_by(|a, b| a[0].total_cmp(&b[0]));
-            }
-            body.push_str(&figure(&p.to_svg(), "Measured forces (down and up runs) against the ideal line."));
-        }
-        section(&mut out, "rig", SECTIONS[6], &body);
+fn rig(h: &mut Html, r: &RigData) {
+    h.stale(r.stale);
+    h.p(
+        None,
+        &[
+            t("Readings from "),
+            code(r.file.as_str()),
+            t(", against the ideal lines (and the predicted ones where springs are banded)."),
+        ],
+    );
+    let rows: Vec<Vec<Vec<Inline>>> = r
+        .sets
+        .iter()
+        .map(|s| {
+            vec![
+                vec![t(format!("{}°, {}°, {}°, {}", num(s.phi1_deg), num(s.phi2_deg), num(s.phi4_deg), s.kind))],
+                vec![t(num(s.all.rms))],
+                vec![t(num(s.all.max))],
+                vec![t(num(s.low.rms))],
+                vec![t(num(s.high.rms))],
+                vec![t(s.hysteresis_n.map_or("n/a".into(), num))],
+            ]
+        })
+        .collect();
+    h.table(&["set (φ1, φ2, φ4, type)", "RMS (N)", "max (N)", "φ3 ≤ 70° RMS", "φ3 ≥ 90° RMS", "friction (N)"], &rows);
+    for s in r.sets.iter().take(12) {
+        h.figure(&rig_plot(s).to_svg(), "Measured forces (down and up runs) against the ideal line.");
     }
+}
 
-    // Tolerance analysis.
-    if let Some(t) = inputs.tolerance {
-        let mut body = stale_note(inputs.stale.tolerance).to_string();
-        let _ = write!(
-            body,
-            "<p>{} samples ({:?}) over {} poses. Vertical force error at the point {} on link {}: median {} N, 95 % {} N, largest {} N (nominal {}); worst case over {} corners {} N.</p><table>",
-            t.samples,
-            t.distribution,
-            t.poses,
-            crate::units::point_mm(t.point.local_m[0], t.point.local_m[1]),
-            t.point.link,
-            num(t.point_force_error_n.p50),
-            num(t.point_force_error_n.p95),
-            num(t.point_force_error_n.max),
-            Unit::Force.residual(t.nominal_point_force_error_n),
-            t.worst_case.corners,
-            num(t.worst_case.point_force_error_n)
-        );
-        body.push_str(&head(&["joint", "median (N·m)", "95 % (N·m)", "largest (N·m)"]));
-        for j in &t.joint_torque_nm {
-            body.push_str(&row(&[format!("J{}", j.joint), num(j.p50), num(j.p95), num(j.max)]));
-        }
-        body.push_str("</table><table>");
-        body.push_str(&head(&["tolerance", "share of the variance"]));
-        for s in &t.sensitivity {
-            body.push_str(&row(&[format!("<code>{}</code>", esc(&s.param)), format!("{:.1} %", 100.0 * s.share)]));
-        }
-        body.push_str("</table>");
-        section(&mut out, "tolerance", SECTIONS[7], &body);
+/// One set's measured forces against the ideal (and predicted) lines over φ3.
+fn rig_plot(s: &SetComparison) -> Plot {
+    let pick = |site: Site, f: &dyn Fn(&crate::arm::rig::Compared) -> Option<f64>| -> Vec<[f64; 2]> {
+        s.points.iter().filter(|c| c.site == site).filter_map(|c| f(c).map(|y| [c.phi3_deg, y])).collect()
+    };
+    let title =
+        format!("Set φ1 = {}°, φ2 = {}°, φ4 = {}°, type {}", num(s.phi1_deg), num(s.phi2_deg), num(s.phi4_deg), s.kind);
+    let mut p = Plot::new(&title, "φ3 elevation (deg)", "force (N)")
+        .with(Series::new("elbow, measured", pick(Site::Elbow, &|c| Some(c.measured_n)), Style::Points, RED))
+        .with(Series::new("elbow, ideal", pick(Site::Elbow, &|c| Some(c.ideal_n)), Style::Dashed, GREEN));
+    let pred = pick(Site::Elbow, &|c| c.predicted_n);
+    if !pred.is_empty() {
+        p = p.with(Series::new("elbow, predicted", pred, Style::Line, PURPLE));
     }
+    if s.kind == 'B' {
+        p = p
+            .with(Series::new("wrist, measured", pick(Site::Wrist, &|c| Some(c.measured_n)), Style::Points, BLUE))
+            .with(Series::new("wrist, ideal", pick(Site::Wrist, &|c| Some(c.ideal_n)), Style::Dashed, ORANGE));
+    }
+    // Ideal lines over φ3 in order.
+    for se in &mut p.series {
+        se.points.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    }
+    p
+}
 
-    // Payload range.
-    if let Some(r) = inputs.payload {
-        let mut body = stale_note(inputs.stale.payload).to_string();
-        let _ = write!(
-            body,
-            "<p>Payload at link {} {}, re-balanced by {}: {}.</p><table>",
+fn tolerance(h: &mut Html, s: &Stamped<ToleranceReport>) {
+    let r = &s.result;
+    h.stale(s.stale);
+    h.p(
+        None,
+        &[t(format!(
+            "{} samples ({:?}) over {} poses. Vertical force error at the point {} on link {}: median {} N, 95 % {} N, largest {} N (nominal {}); worst case over {} corners {} N.",
+            r.samples,
+            r.distribution,
+            r.poses,
+            crate::units::point_mm(r.point.local_m[0], r.point.local_m[1]),
+            r.point.link,
+            num(r.point_force_error_n.p50),
+            num(r.point_force_error_n.p95),
+            num(r.point_force_error_n.max),
+            Unit::Force.residual(r.nominal_point_force_error_n),
+            r.worst_case.corners,
+            num(r.worst_case.point_force_error_n)
+        ))],
+    );
+    let rows: Vec<Vec<Vec<Inline>>> = r
+        .joint_torque_nm
+        .iter()
+        .map(|j| vec![vec![t(format!("J{}", j.joint))], vec![t(num(j.p50))], vec![t(num(j.p95))], vec![t(num(j.max))]])
+        .collect();
+    h.table(&["joint", "median (N·m)", "95 % (N·m)", "largest (N·m)"], &rows);
+    let rows: Vec<Vec<Vec<Inline>>> = r
+        .sensitivity
+        .iter()
+        .map(|x| vec![vec![code(x.param.as_str())], vec![t(format!("{:.1} %", 100.0 * x.share))]])
+        .collect();
+    h.table(&["tolerance", "share of the variance"], &rows);
+}
+
+fn payload(h: &mut Html, s: &Stamped<PayloadReport>) {
+    let r = &s.result;
+    h.stale(s.stale);
+    let covers = match r.covered_kg {
+        Some([a, b]) => format!("covers {} to {}", Unit::Mass.show(a), Unit::Mass.show(b)),
+        None => "covers no payload".into(),
+    };
+    h.p(
+        None,
+        &[t(format!(
+            "Payload at link {} {}, re-balanced by {}: {covers}.",
             r.point.link,
             crate::units::point_mm(r.point.local_m[0], r.point.local_m[1]),
-            esc(&r.adjust.join(", ")),
-            match r.covered_kg {
-                Some([a, b]) => format!("covers {} to {}", Unit::Mass.show(a), Unit::Mass.show(b)),
-                None => "covers no payload".into(),
-            }
-        );
-        let unit_of = |n: &str| match n {
-            "d" | "b" | "c" => Unit::Length,
-            _ => n.parse::<crate::Param>().map_or(Unit::Plain, Unit::of_param),
-        };
-        let mut cols: Vec<String> = vec!["payload (kg)".into()];
-        cols.extend(r.adjust.iter().map(|n| format!("{n} ({})", unit_of(n).symbol())));
-        cols.push("".into());
-        let cols: Vec<&str> = cols.iter().map(String::as_str).collect();
-        body.push_str(&head(&cols));
-        for p in &r.points {
-            let mut cells = vec![Unit::Mass.number(p.mass_kg)];
-            cells.extend(r.adjust.iter().map(|n| p.adjustment.get(n).map_or("—".into(), |v| unit_of(n).number(*v))));
-            cells.push(match (p.balanced, p.within_travel) {
+            r.adjust.join(", ")
+        ))],
+    );
+    let unit_of = |n: &str| match n {
+        "d" | "b" | "c" => Unit::Length,
+        _ => n.parse::<crate::Param>().map_or(Unit::Plain, Unit::of_param),
+    };
+    let mut cols: Vec<String> = vec!["payload (kg)".into()];
+    cols.extend(r.adjust.iter().map(|n| format!("{n} ({})", unit_of(n).symbol())));
+    cols.push("".into());
+    let cols: Vec<&str> = cols.iter().map(String::as_str).collect();
+    let rows: Vec<Vec<Vec<Inline>>> = r
+        .points
+        .iter()
+        .map(|p| {
+            let mut cells = vec![vec![t(Unit::Mass.number(p.mass_kg))]];
+            cells.extend(
+                r.adjust.iter().map(|n| vec![t(p.adjustment.get(n).map_or("—".into(), |v| unit_of(n).number(*v)))]),
+            );
+            cells.push(vec![match (p.balanced, p.within_travel) {
                 (true, true) => verdict(true, "balanced", ""),
                 (true, false) => verdict(false, "", "beyond travel"),
-                _ => verdict(false, "", &esc(p.note.as_deref().unwrap_or("not balanced"))),
-            });
-            body.push_str(&row(&cells));
-        }
-        body.push_str("</table>");
-        for (n, t) in &r.travel {
-            let u = unit_of(n);
-            let _ = write!(
-                body,
-                "<p>Travel of {}: {} to {} ({}).</p>",
-                esc(n),
-                u.show(t[0]),
-                u.show(t[1]),
-                esc(r.travel_from.get(n).map_or("given", String::as_str))
-            );
-        }
-        section(&mut out, "payload", SECTIONS[8], &body);
+                _ => Inline::Bad(p.note.as_deref().unwrap_or("not balanced").into()),
+            }]);
+            cells
+        })
+        .collect();
+    h.table(&cols, &rows);
+    for (n, tr) in &r.travel {
+        let u = unit_of(n);
+        h.p(
+            None,
+            &[t(format!(
+                "Travel of {n}: {} to {} ({}).",
+                u.show(tr[0]),
+                u.show(tr[1]),
+                r.travel_from.get(n).map_or("given", String::as_str)
+            ))],
+        );
     }
+}
 
-    // Identification.
-    if let Some(r) = inputs.identified {
-        let mut body = stale_note(inputs.stale.identified).to_string();
-        let _ = write!(
-            body,
-            "<p>From {} forces: RMS {} N before, {} N after; rank {}, condition {}.</p><table>",
+fn identification(h: &mut Html, s: &Stamped<Identified>) {
+    let r = &s.result;
+    h.stale(s.stale);
+    h.p(
+        None,
+        &[t(format!(
+            "From {} forces: RMS {} N before, {} N after; rank {}, condition {}.",
             r.readings,
             num(r.rms_before_n),
             num(r.rms_after_n),
             r.rank,
             num(r.condition)
-        );
-        body.push_str(&head(&["parameter", "identified", "was", "95 % interval"]));
-        for (name, e) in &r.parameters {
+        ))],
+    );
+    let rows: Vec<Vec<Vec<Inline>>> = r
+        .parameters
+        .iter()
+        .map(|(name, e)| {
             let (v, ci) = match (e.value, e.ci95) {
                 (Some(v), Some(ci)) => (num(v), format!("{} to {}", num(ci[0]), num(ci[1]))),
                 _ => ("not identified alone".into(), String::new()),
             };
-            body.push_str(&row(&[format!("<code>{}</code>", esc(name)), v, num(e.start), ci]));
-        }
-        body.push_str("</table>");
-        for c in &r.combinations {
-            let _ = write!(
-                body,
-                "<p>{} cannot be told apart: the readings see only <code>{}</code> = {}.</p>",
-                esc(&c.params.join(" and ")),
-                esc(&c.expr),
-                num(c.value)
-            );
-        }
-        let mm = |x: Option<f64>| x.map_or("none".to_string(), |v| format!("{v:+.2} mm"));
-        let _ = write!(
-            body,
-            "<p>Re-balance as built: d {}, and b {} (or c {}).</p>",
+            vec![vec![code(name.as_str())], vec![t(v)], vec![t(num(e.start))], vec![t(ci)]]
+        })
+        .collect();
+    h.table(&["parameter", "identified", "was", "95 % interval"], &rows);
+    for c in &r.combinations {
+        h.p(
+            None,
+            &[
+                t(format!("{} cannot be told apart: the readings see only ", c.params.join(" and "))),
+                code(c.expr.as_str()),
+                t(format!(" = {}.", num(c.value))),
+            ],
+        );
+    }
+    let mm = |x: Option<f64>| x.map_or("none".to_string(), |v| format!("{v:+.2} mm"));
+    h.p(
+        None,
+        &[t(format!(
+            "Re-balance as built: d {}, and b {} (or c {}).",
             mm(r.adjustment.d_mm),
             mm(r.adjustment.b_mm),
             mm(r.adjustment.c_mm)
-        );
-        if let Some(n) = &r.adjustment_note {
-            let _ = write!(body, "<p class=\"bad\">{}</p>", esc(n));
-        }
-        section(&mut out, "identification", SECTIONS[9], &body);
+        ))],
+    );
+    if let Some(n) = &r.adjustment_note {
+        h.p(Some("bad"), &[t(n.as_str())]);
     }
+}
 
-    // Cut list.
-    let mut body = String::from("<table>");
-    body.push_str(&head(&[
-        "spring",
-        "material",
-        "bands",
-        "k (N/m)",
-        "unloaded (mm)",
-        "mounted (mm)",
-        "stretch",
-        "in range",
-        "P (body: x, y, z mm)",
-        "Q (body: x, y, z mm)",
-    ]));
+fn cut_list(h: &mut Html, bom: &Bom) {
     let mm = |v: f64| Unit::Length.number(v);
-    let pt = |b: &str, p: [f64; 3]| format!("{}: {}, {}, {}", esc(b), mm(p[0]), mm(p[1]), mm(p[2]));
-    for s in &bom.springs {
-        body.push_str(&row(&[
-            format!("{}.{}", s.spring, s.leaf),
-            s.material.as_deref().map_or("ideal".into(), esc),
-            match (s.bands, s.bands_exact) {
-                (Some(b), Some(x)) => format!("{b} ({})", num(x)),
-                (Some(b), None) => b.to_string(),
-                _ => String::new(),
-            },
-            Unit::Stiffness.number(s.k_n_per_m),
-            s.unloaded_length_m.map_or(String::new(), mm),
-            mm(s.mount_length_m),
-            s.stretch_range
-                .map_or(String::new(), |r| format!("{}–{}", Unit::Ratio.number(r[0]), Unit::Ratio.number(r[1]))),
-            s.in_range.map_or(String::new(), |ok| verdict(ok, "yes", "no")),
-            pt(&s.p_body, s.p_local_m),
-            pt(&s.q_body, s.q_local_m),
-        ]));
-    }
-    body.push_str("</table>");
+    let pt = |b: &str, p: [f64; 3]| format!("{b}: {}, {}, {}", mm(p[0]), mm(p[1]), mm(p[2]));
+    let rows: Vec<Vec<Vec<Inline>>> = bom
+        .springs
+        .iter()
+        .map(|s| {
+            vec![
+                vec![t(format!("{}.{}", s.spring, s.leaf))],
+                vec![t(s.material.as_deref().unwrap_or("ideal"))],
+                vec![t(match (s.bands, s.bands_exact) {
+                    (Some(b), Some(x)) => format!("{b} ({})", num(x)),
+                    (Some(b), None) => b.to_string(),
+                    _ => String::new(),
+                })],
+                vec![t(Unit::Stiffness.number(s.k_n_per_m))],
+                vec![t(s.unloaded_length_m.map_or(String::new(), mm))],
+                vec![t(mm(s.mount_length_m))],
+                vec![t(s
+                    .stretch_range
+                    .map_or(String::new(), |r| format!("{}–{}", Unit::Ratio.number(r[0]), Unit::Ratio.number(r[1]))))],
+                s.in_range.map_or_else(Vec::new, |ok| vec![verdict(ok, "yes", "no")]),
+                vec![t(pt(&s.p_body, s.p_local_m))],
+                vec![t(pt(&s.q_body, s.q_local_m))],
+            ]
+        })
+        .collect();
+    h.table(
+        &[
+            "spring",
+            "material",
+            "bands",
+            "k (N/m)",
+            "unloaded (mm)",
+            "mounted (mm)",
+            "stretch",
+            "in range",
+            "P (body: x, y, z mm)",
+            "Q (body: x, y, z mm)",
+        ],
+        &rows,
+    );
     if !bom.parts.is_empty() {
-        body.push_str("<table>");
-        body.push_str(&head(&["part", "kind", "shape", "holes"]));
-        for p in &bom.parts {
-            body.push_str(&row(&[
-                format!("spring {}, {}", p.spring, esc(&p.body)),
-                esc(&p.kind),
-                esc(&p.shape),
-                p.holes.to_string(),
-            ]));
-        }
-        body.push_str("</table>");
+        let rows: Vec<Vec<Vec<Inline>>> = bom
+            .parts
+            .iter()
+            .map(|p| {
+                vec![
+                    vec![t(format!("spring {}, {}", p.spring, p.body))],
+                    vec![t(p.kind.as_str())],
+                    vec![t(p.shape.as_str())],
+                    vec![t(p.holes.to_string())],
+                ]
+            })
+            .collect();
+        h.table(&["part", "kind", "shape", "holes"], &rows);
     }
-    section(&mut out, "cut-list", SECTIONS[10], &body);
-    out.push_str("</body></html>\n");
-    Ok(out)
 }
