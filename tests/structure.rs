@@ -612,7 +612,6 @@ const NOT_YET_SPLIT: &[(&str, &str, usize)] = &[
     ("linkage/locus.rs", "locus_with_step", 175),
     ("linkage/relations.rs", "eliminate", 200),
     ("linkage/solve.rs", "solve", 178),
-    ("robust/tolerance.rs", "tolerance", 298),
     ("subdivision/spec.rs", "analyse_with_progress", 218),
 ];
 

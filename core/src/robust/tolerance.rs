@@ -389,6 +389,259 @@ fn perturb_material(m: &Material, z: &[f64]) -> Material {
 }
 
 /// Runs the analysis.
+/// What every phase of the analysis shares: the scenario, the tolerances with their nominal
+/// values and widths, the banded materials that scatter, the workspace's poses.
+struct Run<'a> {
+    sc: &'a Scenario,
+    ev: Evaluator<'a>,
+    tols: &'a [Tolerance],
+    opts: &'a ToleranceOptions,
+    banded: Vec<&'a Material>,
+    nominal_values: Vec<f64>,
+    widths: Vec<f64>,
+    poses: Vec<Vec<f64>>,
+    joints: usize,
+}
+
+/// The Monte Carlo's statistics.
+struct MonteCarlo {
+    samples: usize,
+    joint_torque_nm: Vec<JointStats>,
+    point_force_error_n: Stats,
+}
+
+impl Run<'_> {
+    /// Sample `i`: each its own stream (deterministic whatever the threads).
+    fn draw(&self, i: usize) -> Sample {
+        let mut rng =
+            Rng::new(self.opts.seed.wrapping_mul(0xa076_1d64_78bd_642f) ^ (i as u64).wrapping_mul(0x9e37_79b9));
+        let values = self
+            .tols
+            .iter()
+            .zip(&self.nominal_values)
+            .zip(&self.widths)
+            .map(|((t, v), w)| (t.param, v + w * self.opts.distribution.draw(&mut rng)))
+            .collect();
+        let materials = self
+            .sc
+            .materials
+            .iter()
+            .map(|m| {
+                if self.banded.iter().any(|b| b.name == m.name) {
+                    let k = m.result.as_ref().map_or(0, |c| c.fit.parameters.len());
+                    let z: Vec<f64> = (0..k).map(|_| rng.normal()).collect();
+                    perturb_material(m, &z)
+                } else {
+                    m.clone()
+                }
+            })
+            .collect();
+        Sample { values, materials }
+    }
+
+    /// The Monte Carlo: every sample over every pose, the joints' torques and the point's force.
+    fn monte_carlo(&self) -> Result<MonteCarlo> {
+        let cancelled = || self.opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed));
+        let per_sample: Vec<Option<(Vec<f64>, f64)>> = (0..self.opts.samples)
+            .into_par_iter()
+            .map(|i| {
+                if cancelled() {
+                    return None;
+                }
+                let s = self.draw(i);
+                let mut d = self.sc.design.clone();
+                for (p, v) in &s.values {
+                    d.set(*p, *v).ok()?;
+                }
+                let law = self.ev.law(d, &s.materials);
+                let mut tmax = vec![0.0f64; self.joints];
+                let mut fmax = 0.0f64;
+                self.ev.over(&law, &self.poses, |tau, fy| {
+                    for (m, t) in tmax.iter_mut().zip(tau) {
+                        *m = m.max(t.abs());
+                    }
+                    fmax = fmax.max(fy.map_or(0.0, f64::abs));
+                });
+                if let Some(p) = &self.opts.progress {
+                    p.fetch_add(1, Ordering::Relaxed);
+                }
+                Some((tmax, fmax))
+            })
+            .collect();
+        if cancelled() {
+            return Err(CoreError::Tolerance("cancelled".into()));
+        }
+        let done: Vec<(Vec<f64>, f64)> = per_sample.into_iter().flatten().collect();
+        if done.is_empty() {
+            return Err(CoreError::Tolerance(
+                "no sample could be evaluated (a tolerance takes a value out of range)".into(),
+            ));
+        }
+        let joint_torque_nm = (0..self.joints)
+            .map(|j| {
+                let mut v: Vec<f64> = done.iter().map(|d| d.0[j]).collect();
+                let s = Stats::of(&mut v);
+                JointStats { joint: j + 1, p50: s.p50, p95: s.p95, max: s.max }
+            })
+            .collect();
+        let mut f: Vec<f64> = done.iter().map(|d| d.1).collect();
+        let point_force_error_n = Stats::of(&mut f);
+        Ok(MonteCarlo { samples: done.len(), joint_torque_nm, point_force_error_n })
+    }
+
+    /// First-order sensitivity: each tolerance's (and banded material's) share of the force
+    /// error's variance, and the variances themselves (tolerances first, in order).
+    fn sensitivity(&self) -> Result<(Vec<Share>, Vec<f64>)> {
+        // First-order sensitivity: Σ over poses of (∂F_y/∂p · σ)² per tolerance (and per material).
+        let fy_at = |d: &Design, materials: &[Material]| -> Vec<f64> {
+            let law = self.ev.law(d.clone(), materials);
+            let mut out = Vec::with_capacity(self.poses.len());
+            self.ev.over(&law, &self.poses, |_, fy| out.push(fy.unwrap_or(0.0)));
+            out
+        };
+        let sigma = self.opts.distribution.sigma();
+        let mut contributions: Vec<(String, f64, Vec<f64>)> = Vec::new();
+        for (t, (v, w)) in self.tols.iter().zip(self.nominal_values.iter().zip(&self.widths)) {
+            let h = 1e-6 * v.abs().max(w.abs()).max(1e-9);
+            let (mut up, mut dn) = (self.sc.design.clone(), self.sc.design.clone());
+            up.set(t.param, v + h)?;
+            dn.set(t.param, v - h)?;
+            let (fu, fd) = (fy_at(&up, &self.sc.materials), fy_at(&dn, &self.sc.materials));
+            let slope: Vec<f64> = fu.iter().zip(&fd).map(|(a, b)| (a - b) / (2.0 * h)).collect();
+            let var: f64 = slope.iter().map(|s| (s * w * sigma).powi(2)).sum();
+            contributions.push((t.param.to_string(), var, slope));
+        }
+        for m in &self.banded {
+            let Some(c) = m.result.as_ref() else { continue };
+            let mut var = 0.0;
+            for (k, se) in c.fit.std_errors.iter().enumerate() {
+                if !se.is_finite() {
+                    continue;
+                }
+                // The materials with this one's parameter k moved by ±δ standard errors.
+                let moved = |delta: f64| -> Vec<Material> {
+                    let mut z = vec![0.0; c.fit.parameters.len()];
+                    z[k] = delta;
+                    self.sc
+                        .materials
+                        .iter()
+                        .map(|x| if x.name == m.name { perturb_material(x, &z) } else { x.clone() })
+                        .collect()
+                };
+                let (up, dn) = (moved(1e-3), moved(-1e-3));
+                let (fu, fd) = (fy_at(&self.sc.design, &up), fy_at(&self.sc.design, &dn));
+                // Per standard error: (f(+δ) − f(−δ)) / 2δ with δ = 10⁻³ standard errors.
+                var += fu.iter().zip(&fd).map(|(a, b)| ((a - b) / 2e-3).powi(2)).sum::<f64>();
+            }
+            contributions.push((format!("bands:{}", m.name), var, Vec::new()));
+        }
+        let total: f64 = contributions.iter().map(|c| c.1).sum();
+        let mut sensitivity: Vec<Share> = contributions
+            .iter()
+            .map(|c| Share {
+                param: c.0.clone(),
+                share: if total > 0.0 { c.1 / total } else { 1.0 / contributions.len() as f64 },
+            })
+            .collect();
+        sensitivity.sort_by(|a, b| b.share.total_cmp(&a.share).then(a.param.cmp(&b.param)));
+        Ok((sensitivity, contributions.iter().map(|c| c.1).collect()))
+    }
+
+    /// The worst case over the corners of the largest parameter contributors (`variances` by
+    /// tolerance), the others nominal.
+    fn worst_case(&self, variances: &[f64], nominal_err: f64) -> WorstCase {
+        // Worst case: the corners of the largest parameter contributors, the others nominal.
+        let mut ranked: Vec<usize> = (0..self.tols.len()).collect();
+        ranked.sort_by(|a, b| variances[*b].total_cmp(&variances[*a]));
+        let k = ranked.len().min(self.opts.corners.clamp(1, 12));
+        let top = &ranked[..k];
+        let corner_results: Vec<(f64, Vec<(Param, f64)>)> = (0..(1usize << k))
+            .into_par_iter()
+            .filter_map(|mask| {
+                let mut d = self.sc.design.clone();
+                let mut set = Vec::new();
+                for (b, &i) in top.iter().enumerate() {
+                    let sign = if mask >> b & 1 == 1 { 1.0 } else { -1.0 };
+                    let v = self.nominal_values[i] + sign * self.opts.distribution.extreme() * self.widths[i];
+                    d.set(self.tols[i].param, v).ok()?;
+                    set.push((self.tols[i].param, v));
+                }
+                let law = self.ev.law(d, &self.sc.materials);
+                let mut fmax = 0.0f64;
+                self.ev.over(&law, &self.poses, |_, fy| fmax = fmax.max(fy.map_or(0.0, f64::abs)));
+                Some((fmax, set))
+            })
+            .collect();
+        let worst = corner_results.iter().max_by(|a, b| a.0.total_cmp(&b.0));
+        WorstCase {
+            point_force_error_n: worst.map_or(nominal_err, |w| w.0),
+            parameters: worst.map(|w| w.1.iter().map(|(p, v)| (p.to_string(), *v)).collect()).unwrap_or_default(),
+            corners: corner_results.len(),
+        }
+    }
+
+    /// Fans: each joint swept over its range, the others at the reference pose.
+    fn fans(&self, nominal_law: &Law<'_>) -> Vec<Fan> {
+        // Fans: each joint swept over its range, the others at the reference pose.
+        let reference = crate::linkage::pose::joint_angles(&self.sc.workspace.reference_pose(self.joints));
+        let steps = self.sc.workspace.steps.clamp(2, 200);
+        let fan_samples = self.opts.samples.min(400);
+        let mut fans = Vec::new();
+        for j in 0..self.joints {
+            let r = self.sc.workspace.range(j);
+            let angles: Vec<f64> = (0..steps).map(|i| r[0] + (r[1] - r[0]) * i as f64 / (steps - 1) as f64).collect();
+            let line: Vec<Vec<f64>> = angles
+                .iter()
+                .map(|a| {
+                    let mut rel = reference.clone();
+                    rel[j] = *a;
+                    crate::linkage::pose::pose_from_joint_angles(&rel)
+                })
+                .collect();
+            let rows: Vec<Vec<f64>> = (0..fan_samples)
+                .into_par_iter()
+                .filter_map(|i| {
+                    let s = self.draw(i);
+                    let mut d = self.sc.design.clone();
+                    for (p, v) in &s.values {
+                        d.set(*p, *v).ok()?;
+                    }
+                    let law = self.ev.law(d, &s.materials);
+                    let mut out = Vec::with_capacity(line.len());
+                    self.ev.over(&law, &line, |_, fy| out.push(fy.map_or(f64::NAN, f64::abs)));
+                    Some(out)
+                })
+                .collect();
+            let mut fan = Fan {
+                joint: j + 1,
+                angle_rad: angles,
+                p50: Vec::new(),
+                p95: Vec::new(),
+                max: Vec::new(),
+                nominal: Vec::new(),
+            };
+            self.ev.over(nominal_law, &line, |_, fy| fan.nominal.push(fy.map_or(f64::NAN, f64::abs)));
+            for a in 0..line.len() {
+                // Where the force error is undefined (the arm straight or folded), the fan has no
+                // value: null in JSON, a gap in the plot.
+                let mut col: Vec<f64> = rows.iter().map(|r| r[a]).filter(|x| x.is_finite()).collect();
+                if col.is_empty() || !fan.nominal[a].is_finite() {
+                    fan.p50.push(f64::NAN);
+                    fan.p95.push(f64::NAN);
+                    fan.max.push(f64::NAN);
+                    continue;
+                }
+                let s = Stats::of(&mut col);
+                fan.p50.push(s.p50);
+                fan.p95.push(s.p95);
+                fan.max.push(s.max);
+            }
+            fans.push(fan);
+        }
+        fans
+    }
+}
+
 pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> Result<ToleranceReport> {
     let started = std::time::Instant::now();
     let design = &sc.design;
@@ -450,219 +703,16 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
     let mut nominal_err = 0.0f64;
     ev.over(&nominal_law, &poses, |_, fy| nominal_err = nominal_err.max(fy.map_or(0.0, f64::abs)));
 
-    // Monte Carlo: each sample its own stream (deterministic whatever the threads).
-    let draw = |i: usize| -> Sample {
-        let mut rng = Rng::new(opts.seed.wrapping_mul(0xa076_1d64_78bd_642f) ^ (i as u64).wrapping_mul(0x9e37_79b9));
-        let values = tols
-            .iter()
-            .zip(&nominal_values)
-            .zip(&widths)
-            .map(|((t, v), w)| (t.param, v + w * dist.draw(&mut rng)))
-            .collect();
-        let materials = sc
-            .materials
-            .iter()
-            .map(|m| {
-                if banded.iter().any(|b| b.name == m.name) {
-                    let k = m.result.as_ref().map_or(0, |c| c.fit.parameters.len());
-                    let z: Vec<f64> = (0..k).map(|_| rng.normal()).collect();
-                    perturb_material(m, &z)
-                } else {
-                    m.clone()
-                }
-            })
-            .collect();
-        Sample { values, materials }
-    };
-    let cancelled = || opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed));
-    let per_sample: Vec<Option<(Vec<f64>, f64)>> = (0..opts.samples)
-        .into_par_iter()
-        .map(|i| {
-            if cancelled() {
-                return None;
-            }
-            let s = draw(i);
-            let mut d = design.clone();
-            for (p, v) in &s.values {
-                d.set(*p, *v).ok()?;
-            }
-            let law = ev.law(d, &s.materials);
-            let mut tmax = vec![0.0f64; joints];
-            let mut fmax = 0.0f64;
-            ev.over(&law, &poses, |tau, fy| {
-                for (m, t) in tmax.iter_mut().zip(tau) {
-                    *m = m.max(t.abs());
-                }
-                fmax = fmax.max(fy.map_or(0.0, f64::abs));
-            });
-            if let Some(p) = &opts.progress {
-                p.fetch_add(1, Ordering::Relaxed);
-            }
-            Some((tmax, fmax))
-        })
-        .collect();
-    if cancelled() {
-        return Err(CoreError::Tolerance("cancelled".into()));
-    }
-    let done: Vec<(Vec<f64>, f64)> = per_sample.into_iter().flatten().collect();
-    if done.is_empty() {
-        return Err(CoreError::Tolerance(
-            "no sample could be evaluated (a tolerance takes a value out of range)".into(),
-        ));
-    }
-    let joint_torque_nm = (0..joints)
-        .map(|j| {
-            let mut v: Vec<f64> = done.iter().map(|d| d.0[j]).collect();
-            let s = Stats::of(&mut v);
-            JointStats { joint: j + 1, p50: s.p50, p95: s.p95, max: s.max }
-        })
-        .collect();
-    let mut f: Vec<f64> = done.iter().map(|d| d.1).collect();
-    let point_force_error_n = Stats::of(&mut f);
-
-    // First-order sensitivity: Σ over poses of (∂F_y/∂p · σ)² per tolerance (and per material).
-    let fy_at = |d: &Design, materials: &[Material]| -> Vec<f64> {
-        let law = ev.law(d.clone(), materials);
-        let mut out = Vec::with_capacity(poses.len());
-        ev.over(&law, &poses, |_, fy| out.push(fy.unwrap_or(0.0)));
-        out
-    };
-    let sigma = dist.sigma();
-    let mut contributions: Vec<(String, f64, Vec<f64>)> = Vec::new();
-    for (t, (v, w)) in tols.iter().zip(nominal_values.iter().zip(&widths)) {
-        let h = 1e-6 * v.abs().max(w.abs()).max(1e-9);
-        let (mut up, mut dn) = (design.clone(), design.clone());
-        up.set(t.param, v + h)?;
-        dn.set(t.param, v - h)?;
-        let (fu, fd) = (fy_at(&up, &sc.materials), fy_at(&dn, &sc.materials));
-        let slope: Vec<f64> = fu.iter().zip(&fd).map(|(a, b)| (a - b) / (2.0 * h)).collect();
-        let var: f64 = slope.iter().map(|s| (s * w * sigma).powi(2)).sum();
-        contributions.push((t.param.to_string(), var, slope));
-    }
-    for m in &banded {
-        let Some(c) = m.result.as_ref() else { continue };
-        let mut var = 0.0;
-        for (k, se) in c.fit.std_errors.iter().enumerate() {
-            if !se.is_finite() {
-                continue;
-            }
-            let mut z = vec![0.0; c.fit.parameters.len()];
-            z[k] = 1e-3;
-            let up: Vec<Material> = sc
-                .materials
-                .iter()
-                .map(|x| if x.name == m.name { perturb_material(x, &z) } else { x.clone() })
-                .collect();
-            z[k] = -1e-3;
-            let dn: Vec<Material> = sc
-                .materials
-                .iter()
-                .map(|x| if x.name == m.name { perturb_material(x, &z) } else { x.clone() })
-                .collect();
-            let (fu, fd) = (fy_at(design, &up), fy_at(design, &dn));
-            // Per standard error: (f(+δ) − f(−δ)) / 2δ with δ = 10⁻³ standard errors.
-            var += fu.iter().zip(&fd).map(|(a, b)| ((a - b) / 2e-3).powi(2)).sum::<f64>();
-        }
-        contributions.push((format!("bands:{}", m.name), var, Vec::new()));
-    }
-    let total: f64 = contributions.iter().map(|c| c.1).sum();
-    let mut sensitivity: Vec<Share> = contributions
-        .iter()
-        .map(|c| Share {
-            param: c.0.clone(),
-            share: if total > 0.0 { c.1 / total } else { 1.0 / contributions.len() as f64 },
-        })
-        .collect();
-    sensitivity.sort_by(|a, b| b.share.total_cmp(&a.share).then(a.param.cmp(&b.param)));
-
-    // Worst case: the corners of the largest parameter contributors, the others nominal.
-    let mut ranked: Vec<usize> = (0..tols.len()).collect();
-    ranked.sort_by(|a, b| contributions[*b].1.total_cmp(&contributions[*a].1));
-    let k = ranked.len().min(opts.corners.clamp(1, 12));
-    let top = &ranked[..k];
-    let corner_results: Vec<(f64, Vec<(Param, f64)>)> = (0..(1usize << k))
-        .into_par_iter()
-        .filter_map(|mask| {
-            let mut d = design.clone();
-            let mut set = Vec::new();
-            for (b, &i) in top.iter().enumerate() {
-                let sign = if mask >> b & 1 == 1 { 1.0 } else { -1.0 };
-                let v = nominal_values[i] + sign * dist.extreme() * widths[i];
-                d.set(tols[i].param, v).ok()?;
-                set.push((tols[i].param, v));
-            }
-            let law = ev.law(d, &sc.materials);
-            let mut fmax = 0.0f64;
-            ev.over(&law, &poses, |_, fy| fmax = fmax.max(fy.map_or(0.0, f64::abs)));
-            Some((fmax, set))
-        })
-        .collect();
-    let worst = corner_results.iter().max_by(|a, b| a.0.total_cmp(&b.0));
-    let worst_case = WorstCase {
-        point_force_error_n: worst.map_or(nominal_err, |w| w.0),
-        parameters: worst.map(|w| w.1.iter().map(|(p, v)| (p.to_string(), *v)).collect()).unwrap_or_default(),
-        corners: corner_results.len(),
-    };
-
-    // Fans: each joint swept over its range, the others at the reference pose.
-    let reference = crate::linkage::pose::joint_angles(&sc.workspace.reference_pose(joints));
-    let steps = sc.workspace.steps.clamp(2, 200);
-    let fan_samples = opts.samples.min(400);
-    let mut fans = Vec::new();
-    for j in 0..joints {
-        let r = sc.workspace.range(j);
-        let angles: Vec<f64> = (0..steps).map(|i| r[0] + (r[1] - r[0]) * i as f64 / (steps - 1) as f64).collect();
-        let line: Vec<Vec<f64>> = angles
-            .iter()
-            .map(|a| {
-                let mut rel = reference.clone();
-                rel[j] = *a;
-                crate::linkage::pose::pose_from_joint_angles(&rel)
-            })
-            .collect();
-        let rows: Vec<Vec<f64>> = (0..fan_samples)
-            .into_par_iter()
-            .filter_map(|i| {
-                let s = draw(i);
-                let mut d = design.clone();
-                for (p, v) in &s.values {
-                    d.set(*p, *v).ok()?;
-                }
-                let law = ev.law(d, &s.materials);
-                let mut out = Vec::with_capacity(line.len());
-                ev.over(&law, &line, |_, fy| out.push(fy.map_or(f64::NAN, f64::abs)));
-                Some(out)
-            })
-            .collect();
-        let mut fan = Fan {
-            joint: j + 1,
-            angle_rad: angles,
-            p50: Vec::new(),
-            p95: Vec::new(),
-            max: Vec::new(),
-            nominal: Vec::new(),
-        };
-        ev.over(&nominal_law, &line, |_, fy| fan.nominal.push(fy.map_or(f64::NAN, f64::abs)));
-        for a in 0..line.len() {
-            // Where the force error is undefined (the arm straight or folded), the fan has no
-            // value: null in JSON, a gap in the plot.
-            let mut col: Vec<f64> = rows.iter().map(|r| r[a]).filter(|x| x.is_finite()).collect();
-            if col.is_empty() || !fan.nominal[a].is_finite() {
-                fan.p50.push(f64::NAN);
-                fan.p95.push(f64::NAN);
-                fan.max.push(f64::NAN);
-                continue;
-            }
-            let s = Stats::of(&mut col);
-            fan.p50.push(s.p50);
-            fan.p95.push(s.p95);
-            fan.max.push(s.max);
-        }
-        fans.push(fan);
-    }
+    let run = Run { sc, ev, tols, opts, banded, nominal_values, widths, poses, joints };
+    let spread = run.monte_carlo()?;
+    let (sensitivity, variances) = run.sensitivity()?;
+    let worst_case = run.worst_case(&variances, nominal_err);
+    let fans = run.fans(&nominal_law);
+    let MonteCarlo { samples, joint_torque_nm, point_force_error_n } = spread;
+    let poses = run.poses.len();
     let report = ToleranceReport {
-        samples: done.len(),
-        poses: poses.len(),
+        samples,
+        poses,
         distribution: dist,
         point,
         joint_torque_nm,
