@@ -34,9 +34,21 @@ pub struct BandsView {
     pub selected: usize,
     /// The assignment being edited: spring, material, bands, mount offset (mm).
     pub assign: (usize, usize, u32, f64),
-    /// The plots of the material shown, for (document revision, material): computed once per
-    /// change, not per frame.
+    /// The plots of the material shown, for (document revision, material): computed by
+    /// [`BandsView::refresh_plots`] once per change, before the panel draws, never by it.
     pub plots: Option<(u64, usize, Arc<BandPlots>)>,
+}
+
+impl BandsView {
+    /// Brings the shown material's plots up to date with the document (none without a material).
+    pub fn refresh_plots(&mut self, doc: &Document) {
+        let key = (doc.revision(), self.selected);
+        match doc.materials().get(self.selected) {
+            None => self.plots = None,
+            Some(_) if self.plots.as_ref().is_some_and(|(r, s, _)| (*r, *s) == key) => {}
+            Some(m) => self.plots = Some((key.0, key.1, Arc::new(BandPlots::of(m)))),
+        }
+    }
 }
 
 impl Default for BandsView {
@@ -500,19 +512,11 @@ impl BandsPanel<'_> {
     }
 
     fn plots(&mut self, ui: &mut egui::Ui) {
-        let Some(m) = self.doc.materials().get(self.view.selected) else {
+        let (Some(_), Some((_, _, p))) = (self.doc.materials().get(self.view.selected), &self.view.plots) else {
             ui.centered_and_justified(|ui| ui.label("Import a tensile test and fit it to see the band here."));
             return;
         };
-        let key = (self.doc.revision(), self.view.selected);
-        let p = match &self.view.plots {
-            Some((rev, sel, p)) if (*rev, *sel) == key => p.clone(),
-            _ => {
-                let p = Arc::new(BandPlots::of(m));
-                self.view.plots = Some((key.0, key.1, p.clone()));
-                p
-            }
-        };
+        let p = p.clone();
         let h = ui.available_height();
         let w = ui.available_width();
         let colors = [

@@ -33,9 +33,11 @@ pub struct MeasureView {
     pub sets: Vec<SetComparison>,
     pub error: Option<String>,
     pub selected: usize,
-    /// What `sets` were computed for: the document revision, the mapping and the table (by
-    /// address); the workbench recomputes when any of them changed (an undone arm edit too).
-    pub computed_for: Option<(u64, Vec<usize>, usize)>,
+    /// What `sets` were computed for: the document revision, the mapping and the table (its
+    /// import number); the workbench recomputes when any of them changed (an undone arm edit too).
+    pub computed_for: Option<(u64, Vec<usize>, u64)>,
+    /// Counts the tables imported, so a new table is told from the old one by number.
+    pub table_number: u64,
 }
 
 impl Default for MeasureView {
@@ -49,15 +51,22 @@ impl Default for MeasureView {
             error: None,
             selected: 0,
             computed_for: None,
+            table_number: 0,
         }
     }
 }
 
 impl MeasureView {
     /// The key of a comparison of this table and mapping at document revision `revision`.
-    pub fn key(&self, revision: u64) -> Option<(u64, Vec<usize>, usize)> {
-        let t = self.table.as_ref()?;
-        Some((revision, self.mapping.clone(), Arc::as_ptr(t) as usize))
+    pub fn key(&self, revision: u64) -> Option<(u64, Vec<usize>, u64)> {
+        self.table.as_ref()?;
+        Some((revision, self.mapping.clone(), self.table_number))
+    }
+
+    /// Takes a newly imported table.
+    pub fn set_table(&mut self, table: Table) {
+        self.table = Some(Arc::new(table));
+        self.table_number += 1;
     }
 
     /// The table with the mapped columns renamed to the expected keys.

@@ -82,7 +82,7 @@ impl Workbench {
         match r {
             Ok(t) => {
                 self.info(format!("Imported {} rig rows ({} unreadable)", t.rows(), t.rows_skipped_count));
-                self.measure.table = Some(Arc::new(t));
+                self.measure.set_table(t);
                 self.measure.auto_map();
                 self.recompute_measurements();
             }

@@ -313,6 +313,7 @@ impl Workbench {
 
     pub(super) fn bands_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         let busy = self.band_busy();
+        self.bands.refresh_plots(&self.doc);
         panels::bands::BandsPanel { doc: &self.doc, live: &self.live, view: &mut self.bands, busy, actions }.ui(ui);
     }
 
