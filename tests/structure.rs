@@ -606,7 +606,6 @@ fn function_lengths(code: &str) -> Vec<(String, usize)> {
 /// waits to be split into phases (issue 23 §3). The list only shrinks: a function leaves it
 /// once split, and none joins it.
 const NOT_YET_SPLIT: &[(&str, &str, usize)] = &[
-    ("export/plot.rs", "to_svg", 175),
     ("export/svg.rs", "to_svg", 281),
     ("io/import.rs", "import_reader", 174),
     ("linkage/locus.rs", "locus_with_step", 175),

@@ -118,13 +118,31 @@ impl Plot {
 
     /// The plot as an `<svg>` element (pixels; it scales with its container).
     pub fn to_svg(&self) -> String {
+        let ax = self.axes();
+        let mut s = String::new();
+        let _ = write!(
+            s,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" class="plot" viewBox="0 0 {W} {H}" role="img" aria-label="{}">"#,
+            esc(&self.title)
+        );
+        let _ = write!(s, r#"<rect x="0" y="0" width="{W}" height="{H}" fill="white"/>"#);
+        let _ = write!(s, r#"<text x="{}" y="18" font-size="13" font-weight="bold">{}</text>"#, LEFT, esc(&self.title));
+        self.grid(&mut s, &ax);
+        self.draw_series(&mut s, &ax);
+        self.legend(&mut s, &ax);
+        s.push_str("</svg>");
+        s
+    }
+
+    /// The data ranges and where the legend goes: in the corner where it covers the fewest data
+    /// points; where every corner covers some, the y axis grows above the data to make room for
+    /// it on top.
+    fn axes(&self) -> Axes {
         let pts = || self.series.iter().flat_map(|s| s.points.iter());
         let xr = range(pts().map(|p| p[0]).chain(self.x_band.into_iter().flatten()));
         let mut yr =
             self.y_range.unwrap_or_else(|| range(pts().map(|p| p[1]).chain(self.y_band.into_iter().flatten())));
         let (pw, ph) = (W - LEFT - RIGHT, H - TOP - BOTTOM);
-        // The legend goes in the corner where it covers the fewest data points; where every
-        // corner covers some, the y axis grows above the data to make room for it on top.
         let legend = (!self.series.is_empty()).then_some((146.0, 15.0 * self.series.len() as f64 + 4.0));
         let mut corner = (true, true); // (top, right)
         if let Some((lw, lh)) = legend {
@@ -156,26 +174,22 @@ impl Plot {
                 None => {}
             }
         }
-        let sx = |x: f64| LEFT + (x - xr[0]) / (xr[1] - xr[0]) * pw;
-        let sy = |y: f64| TOP + ph - (y - yr[0]) / (yr[1] - yr[0]) * ph;
-        let mut s = String::new();
-        let _ = write!(
-            s,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" class="plot" viewBox="0 0 {W} {H}" role="img" aria-label="{}">"#,
-            esc(&self.title)
-        );
-        let _ = write!(s, r#"<rect x="0" y="0" width="{W}" height="{H}" fill="white"/>"#);
-        let _ = write!(s, r#"<text x="{}" y="18" font-size="13" font-weight="bold">{}</text>"#, LEFT, esc(&self.title));
+        Axes { xr, yr, corner, legend }
+    }
+
+    /// The bands, the grid with its tick labels, the zero line, the frame and the axis labels.
+    fn grid(&self, s: &mut String, ax: &Axes) {
+        let (pw, ph) = (W - LEFT - RIGHT, H - TOP - BOTTOM);
         if let Some([a, b]) = self.x_band {
             let _ = write!(
                 s,
                 r##"<rect x="{}" y="{TOP}" width="{}" height="{ph}" fill="#2ca02c" fill-opacity="0.12"/>"##,
-                n(sx(a.max(xr[0]))),
-                n((sx(b.min(xr[1])) - sx(a.max(xr[0]))).max(0.0))
+                n(ax.x(a.max(ax.xr[0]))),
+                n((ax.x(b.min(ax.xr[1])) - ax.x(a.max(ax.xr[0]))).max(0.0))
             );
         }
         if let Some([a, b]) = self.y_band {
-            let (ya, yb) = (sy(b.min(yr[1])), sy(a.max(yr[0])));
+            let (ya, yb) = (ax.y(b.min(ax.yr[1])), ax.y(a.max(ax.yr[0])));
             let _ = write!(
                 s,
                 r##"<rect x="{LEFT}" y="{}" width="{pw}" height="{}" fill="#2ca02c" fill-opacity="0.12"/>"##,
@@ -183,11 +197,11 @@ impl Plot {
                 n((yb - ya).max(0.0))
             );
         }
-        let xt = ticks(xr[0], xr[1]);
-        let yt = ticks(yr[0], yr[1]);
+        let xt = ticks(ax.xr[0], ax.xr[1]);
+        let yt = ticks(ax.yr[0], ax.yr[1]);
         let step = |t: &[f64]| if t.len() > 1 { t[1] - t[0] } else { 1.0 };
         for t in &xt {
-            let x = n(sx(*t));
+            let x = n(ax.x(*t));
             let _ = write!(s, r##"<line x1="{x}" y1="{TOP}" x2="{x}" y2="{}" stroke="#e3e3e3"/>"##, TOP + ph);
             let _ = write!(
                 s,
@@ -197,7 +211,7 @@ impl Plot {
             );
         }
         for t in &yt {
-            let y = n(sy(*t));
+            let y = n(ax.y(*t));
             let _ = write!(s, r##"<line x1="{LEFT}" y1="{y}" x2="{}" y2="{y}" stroke="#e3e3e3"/>"##, LEFT + pw);
             let _ = write!(
                 s,
@@ -206,8 +220,8 @@ impl Plot {
                 label(*t, step(&yt))
             );
         }
-        if yr[0] < 0.0 && yr[1] > 0.0 {
-            let y = n(sy(0.0));
+        if ax.yr[0] < 0.0 && ax.yr[1] > 0.0 {
+            let y = n(ax.y(0.0));
             let _ = write!(s, r##"<line x1="{LEFT}" y1="{y}" x2="{}" y2="{y}" stroke="#999"/>"##, LEFT + pw);
         }
         let _ = write!(s, r##"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="#555"/>"##);
@@ -225,6 +239,10 @@ impl Plot {
             TOP + ph / 2.0,
             esc(&self.y_label)
         );
+    }
+
+    /// Each series: points as dots, lines as polylines through the finite points.
+    fn draw_series(&self, s: &mut String, ax: &Axes) {
         for se in &self.series {
             let finite: Vec<&[f64; 2]> = se.points.iter().filter(|p| p[0].is_finite() && p[1].is_finite()).collect();
             match se.style {
@@ -233,8 +251,8 @@ impl Plot {
                         let _ = write!(
                             s,
                             r#"<circle cx="{}" cy="{}" r="2.2" fill="{}"/>"#,
-                            n(sx(p[0])),
-                            n(sy(p[1])),
+                            n(ax.x(p[0])),
+                            n(ax.y(p[1])),
                             se.colour
                         );
                     }
@@ -243,7 +261,8 @@ impl Plot {
                     if finite.len() < 2 {
                         continue;
                     }
-                    let d: Vec<String> = finite.iter().map(|p| format!("{},{}", n(sx(p[0])), n(sy(p[1])))).collect();
+                    let d: Vec<String> =
+                        finite.iter().map(|p| format!("{},{}", n(ax.x(p[0])), n(ax.y(p[1])))).collect();
                     let dash = if se.style == Style::Dashed { r#" stroke-dasharray="6 4""# } else { "" };
                     let _ = write!(
                         s,
@@ -254,15 +273,19 @@ impl Plot {
                 }
             }
         }
-        // Legend, inside the frame in the corner chosen above, on a white ground.
-        let (lx, ly) = match legend {
+    }
+
+    /// The legend, inside the frame in the corner chosen, on a white ground.
+    fn legend(&self, s: &mut String, ax: &Axes) {
+        let (pw, ph) = (W - LEFT - RIGHT, H - TOP - BOTTOM);
+        let (lx, ly) = match ax.legend {
             Some((_, lh)) => (
-                if corner.1 { LEFT + pw - 154.0 } else { LEFT + 8.0 },
-                if corner.0 { TOP + 3.0 } else { TOP + ph - 3.0 - lh },
+                if ax.corner.1 { LEFT + pw - 154.0 } else { LEFT + 8.0 },
+                if ax.corner.0 { TOP + 3.0 } else { TOP + ph - 3.0 - lh },
             ),
             None => (0.0, 0.0),
         };
-        if let Some((lw, lh)) = legend {
+        if let Some((lw, lh)) = ax.legend {
             let _ = write!(
                 s,
                 r##"<rect x="{lx}" y="{ly}" width="{lw}" height="{lh}" fill="white" fill-opacity="0.85" stroke="#ccc"/>"##,
@@ -289,8 +312,27 @@ impl Plot {
             }
             let _ = write!(s, r#"<text x="{}" y="{y}" font-size="11">{}</text>"#, x + 24.0, esc(&se.name));
         }
-        s.push_str("</svg>");
-        s
+    }
+}
+
+/// A plot's data ranges, the legend's size and its corner (top, right).
+struct Axes {
+    xr: [f64; 2],
+    yr: [f64; 2],
+    corner: (bool, bool),
+    legend: Option<(f64, f64)>,
+}
+
+impl Axes {
+    /// A data x in the plot's coordinates.
+    fn x(&self, x: f64) -> f64 {
+        LEFT + (x - self.xr[0]) / (self.xr[1] - self.xr[0]) * (W - LEFT - RIGHT)
+    }
+
+    /// A data y in the plot's coordinates.
+    fn y(&self, y: f64) -> f64 {
+        let ph = H - TOP - BOTTOM;
+        TOP + ph - (y - self.yr[0]) / (self.yr[1] - self.yr[0]) * ph
     }
 }
 
