@@ -559,23 +559,10 @@ fn detect_format(lines: &[&str]) -> Option<(char, bool, (usize, Mask))> {
 
 /// Imports a table from a reader. The first [`HEAD_BYTES`] are searched for the header and the
 /// first data rows; the rest streams, so a huge file of garbage fails fast with a clear error.
-pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> {
-    let mut reader = BufReader::with_capacity(1 << 16, reader);
-    let mut head = Vec::new();
-    (&mut reader)
-        .take(HEAD_BYTES as u64)
-        .read_to_end(&mut head)
-        .map_err(|e| CoreError::Import(format!("could not read the data: {e}")))?;
-    if head.is_empty() {
-        return Err(CoreError::Import("the file is empty".into()));
-    }
-    // Keep the head to whole lines; the partial last line is carried over to the stream.
-    let full = head.len() == HEAD_BYTES;
-    let cut = if full { head.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1) } else { head.len() };
-    let carry = head.split_off(cut);
-    let (text, encoding) = decode(&head);
-    let lines: Vec<&str> = text.split('\n').map(|l| l.strip_suffix('\r').unwrap_or(l)).collect();
-    let (delim, decimal_comma, (ncols, text_mask)) = match opts.delimiter {
+/// The delimiter, whether the decimal mark is a comma, and the rows' shape (columns, which hold
+/// text): as given, or detected from the head's lines.
+fn table_shape(lines: &[&str], opts: &ImportOptions) -> Result<(char, bool, (usize, Mask))> {
+    Ok(match opts.delimiter {
         Some(d) => {
             let mut buf = Vec::new();
             let shape = modal_shape(&lines, d, d != ',', &mut buf).map(|s| s.0);
@@ -597,25 +584,20 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
                 lines.len()
             ))
         })?,
-    };
+    })
+}
 
-    let mut buf = Vec::new();
-    let first = lines
-        .iter()
-        .position(|l| {
-            parse_row(l, delim, decimal_comma, &mut buf)
-                .is_some_and(|(r, m, raw)| fits(r.len(), raw, &m, ncols, &text_mask))
-        })
-        .ok_or_else(|| CoreError::Import("no data rows found".into()))?;
-
+/// The columns named and given units from the rows `above` the data (the non-blank,
+/// non-comment lines just above it), each with the quantity its unit or name says.
+fn header_columns(above: &[&str], delim: char, ncols: usize, text_mask: &Mask, buf: &mut Vec<String>) -> Vec<Column> {
     // Names and units rows: the non-blank, non-comment lines just above the data.
     let mut names: Vec<String> = (0..ncols).map(|i| format!("column {i}")).collect();
     let mut units: Vec<Option<Unit>> = vec![None; ncols];
     let header: Vec<&str> =
-        lines[..first].iter().rev().filter(|l| !l.trim().is_empty() && !is_comment(l)).take(2).copied().collect();
+        above.iter().rev().filter(|l| !l.trim().is_empty() && !is_comment(l)).take(2).copied().collect();
     let mut have_names = false;
     for h in header {
-        split_fields(h, delim, &mut buf);
+        split_fields(h, delim, buf);
         if buf.len() < ncols.min(2) {
             continue;
         }
@@ -634,7 +616,7 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
             have_names = true;
         }
     }
-    let mut columns: Vec<Column> = (0..ncols)
+    (0..ncols)
         .map(|i| {
             let unit = units[i].clone().or_else(|| unit_in_name(&names[i]));
             let by_name = quantity_of_name(&names[i]);
@@ -653,8 +635,36 @@ pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> 
             };
             Column { name: names[i].clone(), unit, quantity, values: Vec::new(), text: Vec::new() }
         })
-        .collect();
+        .collect()
+}
 
+pub fn import_reader<R: Read>(reader: R, opts: &ImportOptions) -> Result<Table> {
+    let mut reader = BufReader::with_capacity(1 << 16, reader);
+    let mut head = Vec::new();
+    (&mut reader)
+        .take(HEAD_BYTES as u64)
+        .read_to_end(&mut head)
+        .map_err(|e| CoreError::Import(format!("could not read the data: {e}")))?;
+    if head.is_empty() {
+        return Err(CoreError::Import("the file is empty".into()));
+    }
+    // Keep the head to whole lines; the partial last line is carried over to the stream.
+    let full = head.len() == HEAD_BYTES;
+    let cut = if full { head.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1) } else { head.len() };
+    let carry = head.split_off(cut);
+    let (text, encoding) = decode(&head);
+    let lines: Vec<&str> = text.split('\n').map(|l| l.strip_suffix('\r').unwrap_or(l)).collect();
+    let (delim, decimal_comma, (ncols, text_mask)) = table_shape(&lines, opts)?;
+    let mut buf = Vec::new();
+    let first = lines
+        .iter()
+        .position(|l| {
+            parse_row(l, delim, decimal_comma, &mut buf)
+                .is_some_and(|(r, m, raw)| fits(r.len(), raw, &m, ncols, &text_mask))
+        })
+        .ok_or_else(|| CoreError::Import("no data rows found".into()))?;
+
+    let mut columns = header_columns(&lines[..first], delim, ncols, &text_mask, &mut buf);
     let mut skipped = Vec::new();
     let mut skipped_count = 0usize;
     let mut line_numbers = Vec::new();
