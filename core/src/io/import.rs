@@ -565,10 +565,10 @@ fn table_shape(lines: &[&str], opts: &ImportOptions) -> Result<(char, bool, (usi
     Ok(match opts.delimiter {
         Some(d) => {
             let mut buf = Vec::new();
-            let shape = modal_shape(&lines, d, d != ',', &mut buf).map(|s| s.0);
+            let shape = modal_shape(lines, d, d != ',', &mut buf).map(|s| s.0);
             (d, d != ',', shape.ok_or_else(|| CoreError::Import(format!("no data rows with delimiter {d:?}")))?)
         }
-        None => detect_format(&lines).ok_or_else(|| {
+        None => detect_format(lines).ok_or_else(|| {
             let widest = lines
                 .iter()
                 .map(|l| [',', ';', '\t'].iter().map(|d| l.matches(*d).count() + 1).max().unwrap_or(1))
