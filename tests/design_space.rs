@@ -330,3 +330,33 @@ fn relations_avoid_a_block_that_is_degenerate_at_the_design() {
     assert_eq!(both.degenerate_at_design.len(), 1, "{both:?}");
     assert!(both.degenerate_at_design[0].contains("vanishes at the design"), "{:?}", both.degenerate_at_design);
 }
+
+/// A region locus: the arm support's lower-arm centre of mass S3 with both springs' stiffness
+/// and distal attachments following is free in two directions. Its positions lie within the
+/// radius, each is balanced with the followers re-solved, and its edge is among them.
+#[test]
+fn a_region_locus_is_balanced_within_its_radius_and_its_edge_is_on_it() {
+    use poise_core::linkage::locus::{LocusKind, LocusPoint, locus};
+    let b = poise_core::Balanced::from_project(&poise_core::examples::example("arm-support").unwrap()).unwrap();
+    let d = b.design();
+    let followers: Vec<Param> =
+        ["k1", "k2", "bx1", "bx2", "by1", "by2"].iter().map(|n| d.linkage().parse_param(n).unwrap()).collect();
+    let radius = 0.05;
+    let l = locus(d, LocusPoint::S(3), &followers, radius).unwrap();
+    assert_eq!(l.kind, LocusKind::Region);
+    assert_eq!(l.dimension, 2);
+    let (s0, edge) = (l.given_m, l.boundary.clone().unwrap());
+    assert!(l.points.len() > 100 && !edge.is_empty(), "{} points, {} on the edge", l.points.len(), edge.len());
+    assert!(l.points.iter().all(|p| ((p[0] - s0[0]).powi(2) + (p[1] - s0[1]).powi(2)).sqrt() <= radius + 1e-12));
+    assert!(edge.iter().all(|e| l.points.iter().any(|p| (p[0] - e[0]).abs() < 1e-12 && (p[1] - e[1]).abs() < 1e-12)));
+    // A few positions re-solved on their own: a balanced design exists there (six followers for
+    // fewer independent equations: a family, of which the solver shows one, energy-checked).
+    for p in l.points.iter().step_by(l.points.len() / 5) {
+        let mut moved = d.clone();
+        moved.set(Param::Sx(3), p[0]).unwrap();
+        moved.set(Param::Sy(3), p[1]).unwrap();
+        let r = moved.solve(&followers, &SolveOptions::default()).unwrap();
+        let balanced = r.is_solved() || (r.status == SolveStatus::Underdetermined && r.energy.balanced);
+        assert!(balanced, "S3 at {p:?}: {:?}", r.status);
+    }
+}

@@ -607,7 +607,6 @@ fn function_lengths(code: &str) -> Vec<(String, usize)> {
 /// once split, and none joins it.
 const NOT_YET_SPLIT: &[(&str, &str, usize)] = &[
     ("export/svg.rs", "to_svg", 281),
-    ("linkage/locus.rs", "locus_with_step", 175),
     ("linkage/relations.rs", "eliminate", 200),
     ("linkage/solve.rs", "solve", 178),
     ("subdivision/spec.rs", "analyse_with_progress", 218),

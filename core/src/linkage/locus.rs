@@ -205,39 +205,7 @@ pub fn locus_with_step(
             (LocusKind::Curve, pts, None)
         }
         _ => {
-            let n = 21;
-            let mut ok = vec![vec![false; n]; n];
-            let mut pts = Vec::new();
-            let at = |i: usize| -radius_m + 2.0 * radius_m * i as f64 / (n - 1) as f64;
-            for (i, row) in ok.iter_mut().enumerate() {
-                for (j, cell) in row.iter_mut().enumerate() {
-                    let (dx, dy) = (at(i), at(j));
-                    if dx * dx + dy * dy > radius_m * radius_m {
-                        continue;
-                    }
-                    let p = [start[0] + dx, start[1] + dy];
-                    if let Some(d) = tracker.hold(&base, p).or_else(|| balanced_at(&base, pp, p, followers))
-                        && !stiffness.iter().any(|k| d.get(*k) <= 0.0)
-                    {
-                        *cell = true;
-                        pts.push(p);
-                    }
-                }
-            }
-            let mut edge = Vec::new();
-            for i in 0..n {
-                for j in 0..n {
-                    let inside = |a: isize, b: isize| {
-                        a >= 0 && b >= 0 && (a as usize) < n && (b as usize) < n && ok[a as usize][b as usize]
-                    };
-                    if ok[i][j] {
-                        let (a, b) = (i as isize, j as isize);
-                        if !(inside(a - 1, b) && inside(a + 1, b) && inside(a, b - 1) && inside(a, b + 1)) {
-                            edge.push([start[0] + at(i), start[1] + at(j)]);
-                        }
-                    }
-                }
-            }
+            let (pts, edge) = region(&tracker, &base, pp, start, followers, &stiffness, radius_m);
             (LocusKind::Region, pts, Some(edge))
         }
     };
@@ -252,6 +220,53 @@ pub fn locus_with_step(
         moved_to_m,
         notes,
     })
+}
+
+/// A region locus: the balanced positions on a 21 × 21 grid within `radius_m` of `start`
+/// (every stiffness follower positive), and the grid points on its edge.
+fn region(
+    tracker: &Tracker,
+    base: &Design,
+    pp: [Param; 2],
+    start: [f64; 2],
+    followers: &[Param],
+    stiffness: &[Param],
+    radius_m: f64,
+) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    let n = 21;
+    let mut ok = vec![vec![false; n]; n];
+    let mut pts = Vec::new();
+    let at = |i: usize| -radius_m + 2.0 * radius_m * i as f64 / (n - 1) as f64;
+    for (i, row) in ok.iter_mut().enumerate() {
+        for (j, cell) in row.iter_mut().enumerate() {
+            let (dx, dy) = (at(i), at(j));
+            if dx * dx + dy * dy > radius_m * radius_m {
+                continue;
+            }
+            let p = [start[0] + dx, start[1] + dy];
+            if let Some(d) = tracker.hold(base, p).or_else(|| balanced_at(base, pp, p, followers))
+                && !stiffness.iter().any(|k| d.get(*k) <= 0.0)
+            {
+                *cell = true;
+                pts.push(p);
+            }
+        }
+    }
+    let mut edge = Vec::new();
+    for i in 0..n {
+        for j in 0..n {
+            let inside = |a: isize, b: isize| {
+                a >= 0 && b >= 0 && (a as usize) < n && (b as usize) < n && ok[a as usize][b as usize]
+            };
+            if ok[i][j] {
+                let (a, b) = (i as isize, j as isize);
+                if !(inside(a - 1, b) && inside(a + 1, b) && inside(a, b - 1) && inside(a, b + 1)) {
+                    edge.push([start[0] + at(i), start[1] + at(j)]);
+                }
+            }
+        }
+    }
+    (pts, edge)
 }
 
 /// The balanced design nearest the point's position `given`, the point and the followers free:
