@@ -373,12 +373,14 @@ fn shared(name: &str) -> std::path::PathBuf {
 /// 1 mm² in section).
 fn case4_with_vhb_material() -> Workbench {
     let mut wb = case4();
-    wb.bands.length0_mm = 80.0;
-    wb.bands.area_mm2 = 1.0;
-    wb.bands_import(&shared("loading-unloading_rate0.01_stretch3.0.csv"));
-    wb.bands_wait();
-    wb.bands_fit();
-    wb.bands_wait();
+    wb.tools.bands.length0_mm = 80.0;
+    wb.tools.bands.area_mm2 = 1.0;
+    wb.apply(poise_app::tools::bands::BandsAction::Import(std::path::PathBuf::from(&shared(
+        "loading-unloading_rate0.01_stretch3.0.csv",
+    ))));
+    wb.wait();
+    wb.apply(poise_app::tools::bands::BandsAction::Fit);
+    wb.wait();
     wb
 }
 
@@ -386,24 +388,26 @@ fn case4_with_vhb_material() -> Workbench {
 fn make_spring1_of_bands(wb: &mut Workbench, bands: u32) {
     let material = wb.doc.materials()[0].name.clone();
     let sb = poise_core::bands::material::SpringBands { spring: 1, material, bands, mount_offset_m: 0.0 };
-    wb.apply(poise_app::workbench::Action::BandsAssign(sb));
+    wb.apply(poise_app::tools::bands::BandsAction::Assign(sb));
 }
 
 /// Import the real export, fit it in the background, make spring 1 of bands, export; undo.
 #[test]
 fn bands_import_fit_assign_export() {
     let mut wb = case4();
-    wb.bands.length0_mm = 80.0;
-    wb.bands.area_mm2 = 1.0;
-    wb.bands_import(&shared("loading-unloading_rate0.05_stretch2.0.csv"));
-    assert!(wb.band_busy().is_some());
-    wb.bands_wait();
-    let t = wb.bands.table.clone().expect("imported");
+    wb.tools.bands.length0_mm = 80.0;
+    wb.tools.bands.area_mm2 = 1.0;
+    wb.apply(poise_app::tools::bands::BandsAction::Import(std::path::PathBuf::from(&shared(
+        "loading-unloading_rate0.05_stretch2.0.csv",
+    ))));
+    assert!(wb.tools.bands.status().is_some());
+    wb.wait();
+    let t = wb.tools.bands.table.clone().expect("imported");
     assert_eq!(t.rows(), 2008);
-    assert_eq!(wb.bands.mapping, [0, 1, 2]);
-    wb.bands.settings.cycle = Some(1);
-    wb.apply(poise_app::workbench::Action::BandsFit);
-    wb.bands_wait();
+    assert_eq!(wb.tools.bands.mapping, [0, 1, 2]);
+    wb.tools.bands.settings.cycle = Some(1);
+    wb.apply(poise_app::tools::bands::BandsAction::Fit);
+    wb.wait();
     assert_eq!(wb.doc.materials().len(), 1, "{}", wb.message.text);
     let fit = &wb.doc.materials()[0].result.as_ref().unwrap().fit;
     assert!(fit.rms_rel_error < 0.01);
@@ -415,10 +419,10 @@ fn bands_import_fit_assign_export() {
     assert!(c.length_range_m[0] < c.length_range_m[1]);
     // Exports.
     let dir = temp("bands");
-    wb.export_curve_csv(&dir.join("curve.csv")).unwrap();
+    wb.tools.bands.write_curve_csv(&wb.doc, &dir.join("curve.csv")).unwrap();
     let csv = std::fs::read_to_string(dir.join("curve.csv")).unwrap();
     assert!(csv.starts_with("stretch,length_m,force_N\n") && csv.lines().count() == 202);
-    wb.export_bands_png(&dir.join("bands.png")).unwrap();
+    wb.export_panel_png(&dir.join("bands.png"), poise_app::action::PanelKind::Bands).unwrap();
     assert!(image::open(dir.join("bands.png")).is_ok());
     // Saved with the data embedded, and loaded back.
     wb.save_to(&dir.join("banded.poise.json")).unwrap();
@@ -432,30 +436,32 @@ fn bands_import_fit_assign_export() {
     wb.run(poise_app::commands::Command::Undo);
     assert!(wb.doc.materials().is_empty());
     // No file given: said so, nothing started.
-    wb.bands_import(std::path::Path::new(""));
-    assert!(wb.message.is_error && wb.message.text.contains("path") && wb.band_busy().is_none());
+    wb.apply(poise_app::tools::bands::BandsAction::Import(std::path::PathBuf::from(std::path::Path::new(""))));
+    assert!(wb.message.is_error && wb.message.text.contains("path") && wb.tools.bands.status().is_none());
     // A file that cannot be imported leaves everything as it was.
-    wb.bands_import(&dir.join("missing.csv"));
-    wb.bands_wait();
+    wb.apply(poise_app::tools::bands::BandsAction::Import(std::path::PathBuf::from(&dir.join("missing.csv"))));
+    wb.wait();
     assert!(wb.message.is_error);
-    assert_eq!(wb.bands.table.as_ref().map(|t| t.rows()), Some(2008));
+    assert_eq!(wb.tools.bands.table.as_ref().map(|t| t.rows()), Some(2008));
     let _ = std::fs::remove_dir_all(dir);
 }
 
 #[test]
 fn snapshot_bands_panel() {
     let mut wb = case4();
-    wb.bands.length0_mm = 80.0;
-    wb.bands.area_mm2 = 1.0;
-    wb.bands.settings.cycle = Some(1);
-    wb.bands_import(&shared("loading-unloading_rate0.01_stretch3.0.csv"));
-    wb.bands_wait();
-    wb.bands_fit();
-    wb.bands_wait();
+    wb.tools.bands.length0_mm = 80.0;
+    wb.tools.bands.area_mm2 = 1.0;
+    wb.tools.bands.settings.cycle = Some(1);
+    wb.apply(poise_app::tools::bands::BandsAction::Import(std::path::PathBuf::from(&shared(
+        "loading-unloading_rate0.01_stretch3.0.csv",
+    ))));
+    wb.wait();
+    wb.apply(poise_app::tools::bands::BandsAction::Fit);
+    wb.wait();
     make_spring1_of_bands(&mut wb, 50);
     wb.tab = poise_app::workbench::Tab::Bands;
     // Where the checkout lies must not show in the picture.
-    wb.bands.path = "loading-unloading_rate0.01_stretch3.0.csv".into();
+    wb.tools.bands.path = "loading-unloading_rate0.01_stretch3.0.csv".into();
     let mut h = harness(wb, [1280.0, 800.0], PanelKind::All);
     h.get_by_label("Export curve CSV");
     snapshot(&mut h, "window_bands");
@@ -468,14 +474,14 @@ fn snapshot_bands_panel() {
 /// A file whose units row is missing: the units are chosen in the panel.
 #[test]
 fn bands_unit_override() {
-    use poise_app::panels::bands::with_units;
+    use poise_app::tools::bands::with_units;
     let t = poise_core::io::import::import_reader(&b"t,x,F\n0,0,0\n1,1,1\n2,2,4\n"[..], &Default::default()).unwrap();
     let u = with_units(&t, [0, 1, 2], &[Some("min".into()), Some("mm".into()), Some("kN".into())]);
     assert_eq!(u.columns[0].values, vec![0.0, 60.0, 120.0]);
     assert_eq!(u.columns[1].values, vec![0.0, 0.001, 0.002]);
     assert_eq!(u.columns[2].values, vec![0.0, 1000.0, 4000.0]);
     assert_eq!(u.columns[2].quantity, poise_core::io::import::Quantity::Force);
-    let l = with_units(&t, [0, 1, 2], &[None, Some(poise_app::panels::bands::LENGTH_MM.into()), None]);
+    let l = with_units(&t, [0, 1, 2], &[None, Some(poise_app::tools::bands::LENGTH_MM.into()), None]);
     assert_eq!(l.columns[1].quantity, poise_core::io::import::Quantity::Length);
 }
 
@@ -515,25 +521,25 @@ fn arm_form_edits_the_linkage_and_solves_masses() {
 fn measurements_compare_and_export() {
     let mut wb = arm_workbench();
     let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv");
-    wb.apply(poise_app::workbench::Action::MeasureImport(rig));
-    wb.bands_wait();
-    assert_eq!(wb.measure.convention, poise_core::arm::rig::Convention::RawTable);
-    assert_eq!(wb.measure.sets.len(), 12, "{:?}", wb.measure.error);
+    wb.apply(poise_app::tools::measurements::MeasureAction::Import(rig));
+    wb.wait();
+    assert_eq!(wb.tools.measurements.convention, poise_core::arm::rig::Convention::RawTable);
+    assert_eq!(wb.tools.measurements.sets.len(), 12, "{:?}", wb.tools.measurements.error);
     let dir = temp("measure");
-    wb.export_measurements_csv(&dir.join("cmp.csv")).unwrap();
+    wb.tools.measurements.write_comparison_csv(&dir.join("cmp.csv")).unwrap();
     let csv = std::fs::read_to_string(dir.join("cmp.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 6 * 20 + 6 * 40);
     // A wrong mapping: an error, no statistics, and nothing else changed.
-    wb.measure.mapping.swap(0, 6);
-    wb.apply(poise_app::workbench::Action::MeasureRecompute);
-    assert!(wb.measure.error.is_some() && wb.measure.sets.is_empty());
-    wb.measure.mapping.swap(0, 6);
-    wb.apply(poise_app::workbench::Action::MeasureRecompute);
-    assert_eq!(wb.measure.sets.len(), 12);
+    wb.tools.measurements.mapping.swap(0, 6);
+    wb.apply(poise_app::tools::measurements::MeasureAction::Recompute);
+    assert!(wb.tools.measurements.error.is_some() && wb.tools.measurements.sets.is_empty());
+    wb.tools.measurements.mapping.swap(0, 6);
+    wb.apply(poise_app::tools::measurements::MeasureAction::Recompute);
+    assert_eq!(wb.tools.measurements.sets.len(), 12);
     wb.tab = poise_app::workbench::Tab::Measurements;
     // The status line names the temporary file, the file field the checkout: keep them out.
     wb.message = Default::default();
-    wb.measure.path = "rig-sample-raw.csv".into();
+    wb.tools.measurements.path = "rig-sample-raw.csv".into();
     let mut h = harness(wb, [1280.0, 800.0], PanelKind::All);
     h.get_by_label("Export CSV");
     snapshot(&mut h, "window_measurements");
@@ -546,8 +552,8 @@ fn measurements_compare_and_export() {
 fn snapshot_subdivision_tab_and_cross_section() {
     let mut wb = Workbench::with_default_project(prefs());
     wb.tab = poise_app::workbench::Tab::Subdivision;
-    wb.subdivisions_wait();
-    let r = wb.sub_live.report(1).unwrap().as_ref().unwrap();
+    wb.wait();
+    let r = wb.tools.subdivision.live.report(1).unwrap().as_ref().unwrap();
     assert!(r.check.exact() && r.clearance.iter().all(|c| c.min_clearance_m > 0.0));
     let mut results = SnapshotResults::new();
     let mut h = harness(wb, [1500.0, 950.0], PanelKind::All);
@@ -562,10 +568,10 @@ fn snapshot_subdivision_tab_and_cross_section() {
     // springs meet at the knot... and just before it, where the two from the chest and from
     // behind the shoulder cross the plane.
     let mut wb = Workbench::with_default_project(prefs());
-    wb.sub_view.spring = 2;
-    wb.sub_view.section_fraction = 0.1;
-    wb.subdivisions_wait();
-    let sec = wb.sub_live.scene(2).unwrap().section(0.1);
+    wb.tools.subdivision.view.spring = 2;
+    wb.tools.subdivision.view.section_fraction = 0.1;
+    wb.wait();
+    let sec = wb.tools.subdivision.live.scene(2).unwrap().section(0.1);
     assert_eq!(sec.dots.len(), 2);
     // Each carries half of k2/h (series stiffness of the X's first half).
     let k2 = wb.doc.design().get(Param::K(2));
@@ -591,20 +597,20 @@ fn subdivision_edits_undo_save_and_follow_springs() {
     let mut wb = case4();
     assert!(wb.doc.subdivisions().is_empty());
     wb.tab = poise_app::workbench::Tab::Subdivision;
-    wb.sub_view.spring = 2;
+    wb.tools.subdivision.view.spring = 2;
     let mut h = harness(wb, [1400.0, 900.0], PanelKind::All);
     h.get_by_label("split…").click();
     h.run_ok();
     h.get_by_label("hollow").click();
     h.run_ok();
-    h.state_mut().subdivisions_wait();
+    h.state_mut().wait();
     h.run_ok();
     {
         let wb = h.state();
         assert_eq!(wb.doc.subdivisions().len(), 1);
         assert_eq!(wb.doc.subdivisions()[0].spring, 2);
-        assert_eq!(wb.sub_live.scene(2).unwrap().leaves.len(), 6, "a ring of six");
-        let r = wb.sub_live.report(2).unwrap().as_ref().unwrap();
+        assert_eq!(wb.tools.subdivision.live.scene(2).unwrap().leaves.len(), 6, "a ring of six");
+        let r = wb.tools.subdivision.live.report(2).unwrap().as_ref().unwrap();
         assert!(r.check.exact(), "{:?}", r.check);
         assert_eq!(wb.doc.undo_stack().next_undo().unwrap().label(), "split spring 2 by hollow");
     }
@@ -626,7 +632,7 @@ fn subdivision_edits_undo_save_and_follow_springs() {
         radius_m: 0.03,
     });
     let steps = wb.doc.undo_stack().len();
-    wb.apply(poise_app::workbench::Action::SetSubdivision("add a limb".into(), Box::new(bad)));
+    wb.apply(poise_app::tools::subdivision::SubdivisionAction::Set("add a limb".into(), Box::new(bad)));
     assert_eq!(wb.doc.undo_stack().len(), steps);
     assert!(wb.doc.limbs().is_empty());
     assert!(wb.message.is_error && wb.message.text.contains("forearm"), "{}", wb.message.text);
@@ -642,7 +648,7 @@ fn subdivision_edits_undo_save_and_follow_springs() {
             mount_offset_m: 0.0,
         });
     }
-    wb.apply(poise_app::workbench::Action::SetSubdivision("subdivide".into(), Box::new(state)));
+    wb.apply(poise_app::tools::subdivision::SubdivisionAction::Set("subdivide".into(), Box::new(state)));
     assert_eq!(wb.doc.subdivisions().len(), 2);
     let dir = temp("subdivision");
     let path = dir.join("sub.poise.json");
@@ -696,10 +702,10 @@ fn snapshot_view3d_of_a_hollow_spring() {
     project.subdivisions[0].plan =
         Some(Plan { split: Scheme::Serial { ratio: 0.35 }, children: vec![None, Some(Plan::new(ring))] });
     let mut wb = Workbench::new(Document::from_project(project, None).unwrap(), prefs());
-    wb.subdivisions_wait();
-    let r = wb.sub_live.report(1).unwrap().as_ref().unwrap();
+    wb.wait();
+    let r = wb.tools.subdivision.live.report(1).unwrap().as_ref().unwrap();
     assert!(r.check.exact(), "the floating ring turns with the lower arm: {:?}", r.check);
-    assert_eq!(wb.sub_live.scene(1).unwrap().leaves.len(), 9);
+    assert_eq!(wb.tools.subdivision.live.scene(1).unwrap().leaves.len(), 9);
     let mut h = harness(wb, [560.0, 420.0], PanelKind::View3d);
     h.get_by_label("3D view");
     snapshot(&mut h, "panel_view3d");
@@ -732,11 +738,14 @@ fn subdivision_band_counts_reach_the_drawing() {
     wb.doc.set_bands("add band A", vec![m], Vec::new());
     let mut state = wb.doc.subdivision_state();
     state.subdivisions[0].material = Some("band A".into());
-    wb.apply(poise_app::workbench::Action::SetSubdivision("band material of spring 1".into(), Box::new(state)));
+    wb.apply(poise_app::tools::subdivision::SubdivisionAction::Set(
+        "band material of spring 1".into(),
+        Box::new(state),
+    ));
     assert!(!wb.message.is_error, "{}", wb.message.text);
-    wb.subdivisions_wait();
-    let r = wb.sub_live.report(1).unwrap().as_ref().unwrap();
-    let scene = wb.sub_live.scene(1).unwrap();
+    wb.wait();
+    let r = wb.tools.subdivision.live.report(1).unwrap().as_ref().unwrap();
+    let scene = wb.tools.subdivision.live.scene(1).unwrap();
     assert_eq!(r.leaves.len(), scene.leaves.len());
     for (l, s) in r.leaves.iter().zip(&scene.leaves) {
         let b = l.bands.as_ref().expect("a band count per physical spring");
@@ -744,7 +753,7 @@ fn subdivision_band_counts_reach_the_drawing() {
         assert_eq!(s.out_of_band_range, !b.within_zfls_range);
     }
     // Removing the material the subdivision is made of is refused, naming why.
-    wb.apply(poise_app::workbench::Action::BandsRemoveMaterial(0));
+    wb.apply(poise_app::tools::bands::BandsAction::RemoveMaterial(0));
     assert_eq!(wb.doc.materials().len(), 1);
     assert!(wb.message.is_error && wb.message.text.contains("spring 1"), "{}", wb.message.text);
 }
@@ -953,11 +962,15 @@ fn opening_a_project_forgets_the_old_subdivisions() {
     let path = dir.join("case4.poise.json");
     case4().save_to(&path).unwrap();
     let mut wb = Workbench::with_default_project(prefs());
-    wb.subdivisions_wait();
-    assert!(!wb.sub_live.scenes.is_empty(), "the arm support is subdivided");
+    wb.wait();
+    assert!(!wb.tools.subdivision.live.scenes.is_empty(), "the arm support is subdivided");
     wb.open_path(&path).unwrap();
-    wb.subdivisions_wait();
-    assert!(wb.sub_live.scenes.is_empty(), "{} scenes left from the arm support", wb.sub_live.scenes.len());
+    wb.wait();
+    assert!(
+        wb.tools.subdivision.live.scenes.is_empty(),
+        "{} scenes left from the arm support",
+        wb.tools.subdivision.live.scenes.len()
+    );
     let _ = std::fs::remove_dir_all(dir);
 }
 
@@ -977,25 +990,25 @@ fn snapshots_of_every_tab_at_two_sizes() {
         ] {
             let mut wb = Workbench::with_default_project(prefs());
             if tab == Tab::Robustness {
-                use poise_app::panels::tolerance::TolRow;
-                wb.tolerance.rows = vec![
+                use poise_app::tools::tolerance::TolRow;
+                wb.tools.tolerance.rows = vec![
                     TolRow { param: Param::K(1), value: 0.05, relative: true },
                     TolRow { param: Param::M(3), value: 0.1, relative: true },
                 ];
-                wb.tolerance.samples = 200;
-                wb.apply(poise_app::workbench::Action::ToleranceRun);
-                wb.apply(poise_app::workbench::Action::PayloadRun);
-                wb.robust_wait();
+                wb.tools.tolerance.samples = 200;
+                wb.apply(poise_app::tools::tolerance::ToleranceAction::Run);
+                wb.apply(poise_app::tools::payload::PayloadAction::Run);
+                wb.wait();
             }
             if tab == Tab::Measurements {
                 let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv");
-                wb.apply(poise_app::workbench::Action::MeasureImport(rig));
-                wb.bands_wait();
-                wb.measure.path = "rig-sample-raw.csv".into();
+                wb.apply(poise_app::tools::measurements::MeasureAction::Import(rig));
+                wb.wait();
+                wb.tools.measurements.path = "rig-sample-raw.csv".into();
                 wb.message = Default::default();
             }
             wb.tab = tab;
-            wb.subdivisions_wait();
+            wb.wait();
             let mut h = harness(wb, size, PanelKind::All);
             h.run_ok();
             snapshot(&mut h, &format!("tab_{name}_{tag}"));
@@ -1047,17 +1060,21 @@ fn menu_switches_and_answers_are_actions() {
 #[test]
 fn a_rig_import_during_a_band_job_is_not_dropped_and_a_second_band_job_is_refused_by_name() {
     let mut wb = arm_workbench();
-    wb.bands_import(&shared("loading-unloading_rate0.05_stretch2.0.csv"));
+    wb.apply(poise_app::tools::bands::BandsAction::Import(std::path::PathBuf::from(&shared(
+        "loading-unloading_rate0.05_stretch2.0.csv",
+    ))));
     let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv");
-    wb.apply(poise_app::workbench::Action::MeasureImport(rig));
-    assert!(wb.band_busy().is_some() || wb.bands.table.is_some());
-    wb.bands_import(&shared("loading-unloading_rate0.01_stretch3.0.csv"));
-    if wb.band_busy().is_some() {
+    wb.apply(poise_app::tools::measurements::MeasureAction::Import(rig));
+    assert!(wb.tools.bands.status().is_some() || wb.tools.bands.table.is_some());
+    wb.apply(poise_app::tools::bands::BandsAction::Import(std::path::PathBuf::from(&shared(
+        "loading-unloading_rate0.01_stretch3.0.csv",
+    ))));
+    if wb.tools.bands.status().is_some() {
         assert!(wb.message.is_error && wb.message.text.starts_with("Busy importing"), "{}", wb.message.text);
     }
-    wb.bands_wait();
-    assert_eq!(wb.bands.table.as_ref().expect("the band import finished").rows(), 2008);
-    assert_eq!(wb.measure.sets.len(), 12, "the rig import finished too: {:?}", wb.measure.error);
+    wb.wait();
+    assert_eq!(wb.tools.bands.table.as_ref().expect("the band import finished").rows(), 2008);
+    assert_eq!(wb.tools.measurements.sets.len(), 12, "the rig import finished too: {:?}", wb.tools.measurements.error);
 }
 
 /// Derived data follows the document's revision: the rig comparison is recomputed after an arm
@@ -1066,17 +1083,17 @@ fn a_rig_import_during_a_band_job_is_not_dropped_and_a_second_band_job_is_refuse
 fn the_rig_comparison_follows_undo() {
     let mut wb = arm_workbench();
     let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv");
-    wb.apply(poise_app::workbench::Action::MeasureImport(rig));
-    wb.bands_wait();
-    let before = wb.measure.sets.clone();
+    wb.apply(poise_app::tools::measurements::MeasureAction::Import(rig));
+    wb.wait();
+    let before = wb.tools.measurements.sets.clone();
     assert_eq!(before.len(), 12);
     // A heavier lower arm moves the ideal lines (F_wr = m2·g).
     wb.apply(poise_app::workbench::Action::SetArm(poise_core::arm::design::ArmParam::M2, 1.5));
     wb.refresh();
-    assert!(wb.measure.sets != before, "a heavier lower arm changes the comparison");
+    assert!(wb.tools.measurements.sets != before, "a heavier lower arm changes the comparison");
     wb.run(poise_app::commands::Command::Undo);
     wb.refresh();
-    assert!(wb.measure.sets == before, "undone: the comparison is the first one again");
+    assert!(wb.tools.measurements.sets == before, "undone: the comparison is the first one again");
 }
 
 /// Design › Grow from selected spring: the building block on the selected spring, balanced,
@@ -1122,16 +1139,16 @@ fn a_rig_import_finishes_through_frames() {
     let mut wb = arm_workbench();
     wb.tab = poise_app::workbench::Tab::Measurements;
     let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv");
-    wb.apply(poise_app::workbench::Action::MeasureImport(rig));
+    wb.apply(poise_app::tools::measurements::MeasureAction::Import(rig));
     let mut h = harness(wb, WINDOW, PanelKind::All);
     for _ in 0..200 {
-        if !h.state().measure.sets.is_empty() {
+        if !h.state().tools.measurements.sets.is_empty() {
             break;
         }
         std::thread::sleep(std::time::Duration::from_millis(5));
         h.step();
     }
-    assert_eq!(h.state().measure.sets.len(), 12, "{}", h.state().message.text);
+    assert_eq!(h.state().tools.measurements.sets.len(), 12, "{}", h.state().message.text);
 }
 
 /// Design › Relations…: the ticked unknowns eliminated in the window, each formula with its
@@ -1140,33 +1157,33 @@ fn a_rig_import_finishes_through_frames() {
 fn the_relations_window_shows_the_formulas_and_their_values() {
     let mut wb = case4();
     wb.run(poise_app::commands::Command::ShowRelations);
-    wb.apply(poise_app::workbench::Action::ComputeRelations);
-    wb.relations_wait();
+    wb.apply(poise_app::tools::relations::RelationsAction::Compute);
+    wb.wait();
     wb.refresh();
-    let (names, outcome) = wb.relations.result.clone().expect("computed");
+    let (names, outcome) = wb.tools.relations.result.clone().expect("computed");
     assert_eq!(names.len(), 6);
     let r = outcome.expect("closed form");
     let i = r.relations.iter().position(|x| x.unknown == "bx1").unwrap();
     let bx1 = wb.doc.design().get(Param::Bx(1));
-    let value = wb.relations.values[i].clone().expect("a value");
+    let value = wb.tools.relations.values[i].clone().expect("a value");
     assert!((value - bx1).abs() < 1e-9, "{value} vs {bx1}");
     let mut h = harness(wb, WINDOW, PanelKind::All);
     h.run_ok();
     // Click the symbol bx1: its value at the design, the design's own value, and its inputs.
     h.get_by_label("symbol bx1").click();
     h.run_ok();
-    assert_eq!(h.state().relations.picked, Some(i));
+    assert_eq!(h.state().tools.relations.picked, Some(i));
     h.get_by_label_contains("(the design has bx1 = ");
     h.get_by_label_contains(": on its relation");
     h.get_by_label_contains("with m2 = 2.000 kg");
     // Shared or long denominators are named once; every relation can be copied in SymPy form.
-    let (_, r) = h.state().relations.result.clone().unwrap();
-    for (name, _) in poise_app::panels::relations::common_denominators(&r.unwrap().relations) {
+    let (_, r) = h.state().tools.relations.result.clone().unwrap();
+    for (name, _) in poise_app::tools::relations::window::common_denominators(&r.unwrap().relations) {
         h.get_by_label_contains(&format!("{name} = "));
     }
     assert!(h.query_all_by_label("copy").count() >= 6);
     // Conditions read as ≠ 0, a named denominator by its name.
-    let (_, r) = h.state().relations.result.clone().unwrap();
+    let (_, r) = h.state().tools.relations.result.clone().unwrap();
     if !r.unwrap().conditions.is_empty() {
         h.get_by_label_contains("≠ 0");
         assert!(h.query_by_label_contains("!= 0").is_none(), "a condition written as != 0");
@@ -1182,24 +1199,26 @@ fn relations_then_new_then_drag_leaves_no_stale_result() {
     use poise_app::commands::Command;
     let mut wb = case4();
     wb.run(Command::ShowRelations);
-    wb.apply(poise_app::workbench::Action::ComputeRelations);
-    wb.relations_wait();
-    wb.apply(poise_app::workbench::Action::ToleranceRun);
-    wb.robust_wait();
-    assert!(wb.relations.result.is_some() && wb.tolerance.run.result().is_some());
+    wb.apply(poise_app::tools::relations::RelationsAction::Compute);
+    wb.wait();
+    wb.apply(poise_app::tools::tolerance::ToleranceAction::Run);
+    wb.wait();
+    assert!(wb.tools.relations.result.is_some() && wb.tools.tolerance.run.result().is_some());
     wb.run(Command::New);
-    assert!(wb.relations.result.is_none(), "the relations of case 4 survived File › New");
-    assert!(wb.relations.values.is_empty());
+    assert!(wb.tools.relations.result.is_none(), "the relations of case 4 survived File › New");
+    assert!(wb.tools.relations.values.is_empty());
     assert!(
-        wb.tolerance.run.result().is_none() && wb.optimise.run.result().is_none() && wb.payload.run.result().is_none()
+        wb.tools.tolerance.run.result().is_none()
+            && wb.tools.optimise.run.result().is_none()
+            && wb.tools.payload.run.result().is_none()
     );
-    assert!(wb.identify.run.result().is_none() && wb.locus.run.result().is_none());
+    assert!(wb.tools.measurements.identify.run.result().is_none() && wb.tools.locus.run.result().is_none());
     let mut h = harness(wb, WINDOW, PanelKind::All);
     let a1 = screen_of(&h, h.state().live.geometry.springs[0].0);
     drag(&mut h, a1, a1 + egui::vec2(30.0, 20.0));
     h.run_ok();
     // The window is still open, with nothing of case 4 in it.
-    assert!(h.state().relations.open);
+    assert!(h.state().tools.relations.open);
     assert!(h.query_by_label_contains("at the current design").is_none());
 }
 
@@ -1208,9 +1227,9 @@ fn relations_then_new_then_drag_leaves_no_stale_result() {
 #[test]
 fn a_relation_whose_symbol_is_gone_has_no_value() {
     let mut wb = case4();
-    wb.apply(poise_app::workbench::Action::ComputeRelations);
-    wb.relations_wait();
-    let (_, r) = wb.relations.result.clone().unwrap();
+    wb.apply(poise_app::tools::relations::RelationsAction::Compute);
+    wb.wait();
+    let (_, r) = wb.tools.relations.result.clone().unwrap();
     let r = r.unwrap();
     let uses_spring2 = r
         .relations
@@ -1219,7 +1238,7 @@ fn a_relation_whose_symbol_is_gone_has_no_value() {
         .expect("a relation in spring 2");
     wb.apply(poise_app::workbench::Action::RemoveSpring(2));
     wb.refresh();
-    let v = &wb.relations.values[uses_spring2];
+    let v = &wb.tools.relations.values[uses_spring2];
     assert!(v.is_err(), "{v:?}");
 }
 
@@ -1242,10 +1261,10 @@ fn the_locus_of_a1_is_drawn_and_alt_drag_keeps_balance_in_one_undo_step() {
     let a1 = screen_of(&h, h.state().live.geometry.springs[0].0);
     click_at(&mut h, a1);
     assert_eq!(h.state().view.selection, Selection::Attachment(1, End::A));
-    h.state_mut().locus_wait();
+    h.state_mut().wait();
     h.run_ok();
     let (kind, link, n) = {
-        let (l, link) = h.state().shown_locus().expect("a locus for A1");
+        let (l, link) = h.state().tools.locus.shown(&h.state().doc, &h.state().view).expect("a locus for A1");
         (l.kind, link, l.points.len())
     };
     assert_eq!(kind, poise_core::linkage::locus::LocusKind::Curve);
@@ -1294,9 +1313,9 @@ fn the_locus_of_a1_is_drawn_and_alt_drag_keeps_balance_in_one_undo_step() {
     h.get_by_label("follower k1").click();
     h.run_ok();
     assert!(!h.state().view.followers.contains(&Param::K(1)));
-    h.state_mut().locus_wait();
+    h.state_mut().wait();
     h.run_ok();
-    let kind = h.state().shown_locus().map(|(l, _)| l.kind);
+    let kind = h.state().tools.locus.shown(&h.state().doc, &h.state().view).map(|(l, _)| l.kind);
     assert_eq!(kind, Some(poise_core::linkage::locus::LocusKind::Point));
     h.get_by_label_contains("A1 cannot move");
     let before = h.state().doc.design().clone();
@@ -1333,25 +1352,24 @@ fn banded_arm_workbench() -> Workbench {
 #[test]
 fn the_optimise_window_searches_applies_in_one_step_and_undoes() {
     use poise_app::panels::RangeRow;
-    use poise_app::workbench::Action;
     let mut wb = banded_arm_workbench();
     wb.run(poise_app::commands::Command::ShowOptimise);
-    assert!(wb.optimise.open);
-    assert!(wb.optimise.objectives[0].0, "stretch-margin is offered first for a banded project");
-    wb.optimise.vars = vec![
+    assert!(wb.tools.optimise.open);
+    assert!(wb.tools.optimise.objectives[0].0, "stretch-margin is offered first for a banded project");
+    wb.tools.optimise.vars = vec![
         RangeRow { param: Param::Ay(1), lo: 0.06, hi: 0.14 },
         RangeRow { param: Param::Bx(1), lo: 0.015, hi: 0.045 },
     ];
-    wb.optimise.clearance = (true, 0.0);
-    wb.optimise.starts = 4;
+    wb.tools.optimise.clearance = (true, 0.0);
+    wb.tools.optimise.starts = 4;
     let start = wb.doc.design().clone();
     let steps0 = wb.doc.undo_stack().len();
-    wb.apply(Action::OptimiseRun);
-    assert!(wb.robust_busy());
-    wb.robust_wait();
-    let r = wb.optimise.run.result().cloned().unwrap().unwrap();
+    wb.apply(poise_app::tools::optimise::OptimiseAction::Run);
+    assert!(wb.busy());
+    wb.wait();
+    let r = wb.tools.optimise.run.result().cloned().unwrap().unwrap();
     assert_ne!(r.status, poise_core::robust::optimise::OptimiseStatus::Infeasible);
-    assert!(wb.optimise.sketches.is_some());
+    assert!(wb.tools.optimise.sketches.is_some());
     let mut h = harness(wb, WINDOW, PanelKind::All);
     h.run_ok();
     h.get_by_label_contains("stretch-margin: ");
@@ -1371,25 +1389,24 @@ fn the_optimise_window_searches_applies_in_one_step_and_undoes() {
 /// payload range with d's travel (table and plot).
 #[test]
 fn the_robustness_tab_runs_tolerances_and_the_payload_range() {
-    use poise_app::panels::tolerance::TolRow;
-    use poise_app::workbench::Action;
+    use poise_app::tools::tolerance::TolRow;
     let mut wb = arm_workbench();
     wb.tab = poise_app::workbench::Tab::Robustness;
-    wb.tolerance.rows = vec![
+    wb.tools.tolerance.rows = vec![
         TolRow { param: Param::Ax(1), value: 0.001, relative: false },
         TolRow { param: Param::Bx(1), value: 0.001, relative: false },
         TolRow { param: Param::K(1), value: 0.05, relative: true },
         TolRow { param: Param::M(3), value: 0.10, relative: true },
     ];
-    wb.tolerance.samples = 500;
-    wb.apply(Action::ToleranceRun);
-    wb.payload.travel.insert("d".into(), (true, [0.0, 0.08]));
-    wb.apply(Action::PayloadRun);
-    wb.robust_wait();
-    let t = wb.tolerance.run.result().cloned().unwrap().unwrap();
+    wb.tools.tolerance.samples = 500;
+    wb.apply(poise_app::tools::tolerance::ToleranceAction::Run);
+    wb.tools.payload.travel.insert("d".into(), (true, [0.0, 0.08]));
+    wb.apply(poise_app::tools::payload::PayloadAction::Run);
+    wb.wait();
+    let t = wb.tools.tolerance.run.result().cloned().unwrap().unwrap();
     assert_eq!(t.samples, 500);
     assert_eq!(t.sensitivity.len(), 4);
-    let p = wb.payload.run.result().cloned().unwrap().unwrap();
+    let p = wb.tools.payload.run.result().cloned().unwrap().unwrap();
     assert_eq!(p.covered_kg, Some([0.0, 1.75]));
     let mut h = harness(wb, WINDOW, PanelKind::All);
     h.run_ok();
@@ -1412,8 +1429,8 @@ fn the_robustness_tab_runs_tolerances_and_the_payload_range() {
 fn with_sample_readings(mut wb: Workbench) -> Workbench {
     wb.tab = poise_app::workbench::Tab::Measurements;
     let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-raw.csv");
-    wb.apply(poise_app::workbench::Action::MeasureImport(rig));
-    wb.bands_wait();
+    wb.apply(poise_app::tools::measurements::MeasureAction::Import(rig));
+    wb.wait();
     wb
 }
 
@@ -1422,14 +1439,13 @@ fn with_sample_readings(mut wb: Workbench) -> Workbench {
 /// prototype as identified, re-balanced, in one undo step.
 #[test]
 fn the_identify_section_fits_the_readings_and_applies_the_adjustment() {
-    use poise_app::workbench::Action;
     let mut wb = with_sample_readings(arm_workbench());
-    wb.measure.path = "rig-sample-raw.csv".into();
+    wb.tools.measurements.path = "rig-sample-raw.csv".into();
     wb.message = Default::default();
-    assert!(!wb.measure.sets.is_empty());
-    wb.apply(Action::IdentifyRun);
-    wb.identify_wait();
-    let r = wb.identify.run.result().cloned().unwrap().unwrap();
+    assert!(!wb.tools.measurements.sets.is_empty());
+    wb.apply(poise_app::tools::measurements::MeasureAction::IdentifyRun);
+    wb.wait();
+    let r = wb.tools.measurements.identify.run.result().cloned().unwrap().unwrap();
     assert!(r.parameters["d"].value.is_some() && r.parameters["k"].value.is_some());
     let steps0 = wb.doc.undo_stack().len();
     let d0 = wb.doc.arm().unwrap().parameters["d"];
@@ -1451,12 +1467,12 @@ fn the_identify_section_fits_the_readings_and_applies_the_adjustment() {
     h.get_by_label("for the design before the last edit: Identify again");
     // Confounded parameters: nothing to apply.
     let wb = h.state_mut();
-    wb.identify.linkage = "ay1".into();
-    wb.apply(Action::IdentifyRun);
-    wb.identify_wait();
-    assert!(!wb.identify.run.result().cloned().unwrap().unwrap().confounded.is_empty());
+    wb.tools.measurements.identify.linkage = "ay1".into();
+    wb.apply(poise_app::tools::measurements::MeasureAction::IdentifyRun);
+    wb.wait();
+    assert!(!wb.tools.measurements.identify.run.result().cloned().unwrap().unwrap().confounded.is_empty());
     let steps = wb.doc.undo_stack().len();
-    wb.apply(Action::IdentifyApply);
+    wb.apply(poise_app::tools::measurements::MeasureAction::IdentifyApply);
     assert_eq!(wb.doc.undo_stack().len(), steps);
     assert!(wb.message.text.contains("not determined apart"), "{}", wb.message.text);
 }
@@ -1465,14 +1481,13 @@ fn the_identify_section_fits_the_readings_and_applies_the_adjustment() {
 /// identified mount offset goes into the project with the adjustment, one undo step.
 #[test]
 fn the_identify_section_fits_band_parameters_of_banded_springs() {
-    use poise_app::workbench::Action;
     let mut wb = with_sample_readings(banded_arm_workbench());
-    wb.identify.fit = [false; 12];
-    wb.identify.fit[0] = true;
-    wb.identify.band = [true, false, false, true];
-    wb.apply(Action::IdentifyRun);
-    wb.identify_wait();
-    let r = wb.identify.run.result().cloned().unwrap().unwrap();
+    wb.tools.measurements.identify.fit = [false; 12];
+    wb.tools.measurements.identify.fit[0] = true;
+    wb.tools.measurements.identify.band = [true, false, false, true];
+    wb.apply(poise_app::tools::measurements::MeasureAction::IdentifyRun);
+    wb.wait();
+    let r = wb.tools.measurements.identify.run.result().cloned().unwrap().unwrap();
     let offset = r.parameters["mount_offset_bottom"].value.unwrap();
     assert!(r.parameters["band_scale_top"].value.is_some() && r.effective_k_n_per_m.is_some());
     let steps0 = wb.doc.undo_stack().len();
@@ -1480,7 +1495,7 @@ fn the_identify_section_fits_band_parameters_of_banded_springs() {
     h.run_ok();
     h.get_by_label("band_scale_bottom");
     h.get_by_label_contains("the bands' effective stiffness: top ");
-    h.state_mut().apply(Action::IdentifyApply);
+    h.state_mut().apply(poise_app::tools::measurements::MeasureAction::IdentifyApply);
     h.run_ok();
     let wb = h.state();
     assert_eq!(wb.doc.undo_stack().len(), steps0 + 1, "{}", wb.message.text);
@@ -1494,8 +1509,6 @@ fn the_identify_section_fits_band_parameters_of_banded_springs() {
 #[test]
 fn file_export_writes_the_drawing_the_cut_list_and_the_report() {
     use poise_app::commands::Command;
-    use poise_app::panels::files::FilePurpose;
-    use poise_app::workbench::Action;
     let mut h = harness(arm_workbench(), WINDOW, PanelKind::All);
     h.get_by_label("File").click();
     h.run_ok();
@@ -1508,26 +1521,26 @@ fn file_export_writes_the_drawing_the_cut_list_and_the_report() {
     let dir = std::env::temp_dir().join(format!("poise-gui-export-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut wb = with_sample_readings(arm_workbench());
-    wb.apply(Action::IdentifyRun);
-    wb.identify_wait();
+    wb.apply(poise_app::tools::measurements::MeasureAction::IdentifyRun);
+    wb.wait();
     // Without a native dialog the command opens Poise's own file browser for its purpose.
     wb.run(Command::ExportReport);
-    assert_eq!(wb.files.as_ref().map(|f| f.purpose), Some(FilePurpose::ExportReport));
+    assert_eq!(wb.files.as_ref().map(|f| f.purpose), Some(poise_app::tools::export::REPORT));
     for (purpose, name, expect) in [
-        (FilePurpose::ExportDrawingSvg, "d.svg", "viewBox"),
-        (FilePurpose::ExportDrawingDxf, "d.dxf", "AC1009"),
-        (FilePurpose::ExportCutList, "c.csv", "spring,leaf,material"),
-        (FilePurpose::ExportReport, "r.html", "<h2>Identification</h2>"),
+        (poise_app::tools::export::SVG, "d.svg", "viewBox"),
+        (poise_app::tools::export::DXF, "d.dxf", "AC1009"),
+        (poise_app::tools::export::CUT_LIST, "c.csv", "spring,leaf,material"),
+        (poise_app::tools::export::REPORT, "r.html", "<h2>Identification</h2>"),
     ] {
         wb.file_chosen(purpose, dir.join(name));
-        wb.export_wait();
+        wb.wait();
         assert!(!wb.message.is_error, "{}", wb.message.text);
         let text = std::fs::read_to_string(dir.join(name)).unwrap();
         assert!(text.contains(expect), "{name} lacks {expect}");
     }
     assert!(std::fs::read_to_string(dir.join("r.html")).unwrap().contains("<h2>Rig comparison</h2>"));
-    wb.file_chosen(FilePurpose::ExportDrawingSvg, dir.join("no-such-dir/d.svg"));
-    wb.export_wait();
+    wb.file_chosen(poise_app::tools::export::SVG, dir.join("no-such-dir/d.svg"));
+    wb.wait();
     assert!(wb.message.is_error && wb.message.text.contains("Could not export"), "{}", wb.message.text);
 }
 
@@ -1612,22 +1625,37 @@ fn a_spring_that_cuts_the_limb_is_magenta_with_its_reason() {
     for l in &mut state.limbs {
         l.radius_m = 0.2;
     }
-    wb.apply(poise_app::workbench::Action::SetSubdivision("fat limbs".into(), Box::new(state)));
-    wb.subdivisions_wait();
+    wb.apply(poise_app::tools::subdivision::SubdivisionAction::Set("fat limbs".into(), Box::new(state)));
+    wb.wait();
     wb.refresh();
-    let cutting: Vec<_> =
-        wb.sub_live.scenes.iter().flat_map(|s| &s.leaves).filter(|l| poise_app::panels::leaf_cuts(l)).collect();
+    let cutting: Vec<_> = wb
+        .tools
+        .subdivision
+        .live
+        .scenes
+        .iter()
+        .flat_map(|s| &s.leaves)
+        .filter(|l| poise_app::panels::leaf_cuts(l))
+        .collect();
     assert!(!cutting.is_empty(), "a 200 mm limb cuts some physical spring");
     assert_eq!(poise_app::panels::leaf_flag(cutting[0]), Some(poise_app::panels::CUTS_LIMB));
     assert_ne!(poise_app::panels::CUTS_LIMB, poise_app::panels::BAD);
-    let j = wb.sub_live.scenes.iter().find(|s| s.leaves.iter().any(poise_app::panels::leaf_cuts)).unwrap().spring;
+    let j = wb
+        .tools
+        .subdivision
+        .live
+        .scenes
+        .iter()
+        .find(|s| s.leaves.iter().any(poise_app::panels::leaf_cuts))
+        .unwrap()
+        .spring;
     wb.view.selection = Selection::Spring(j);
     let mut h = harness(wb, WINDOW, PanelKind::All);
     h.run_ok();
     let texts: Vec<(String, bool)> =
         h.ctx.data(|d| d.get_temp(egui::Id::unique(poise_app::panels::editor::LABEL_TEXTS))).unwrap();
     assert!(texts.iter().any(|(t, _)| t.starts_with("magenta dots: a physical spring cuts the limb")), "{texts:?}");
-    let why = poise_app::panels::inspector::limb_cuts(h.state().sub_live.scene(j).unwrap());
+    let why = poise_app::panels::inspector::limb_cuts(h.state().tools.subdivision.live.scene(j).unwrap());
     assert!(why[0].contains("arm") && why[0].contains(" mm"), "{why:?}");
     // A 200 mm limb holds some attachment inside it: the hint says what to do.
     assert!(why.iter().any(|l| l.contains("lies inside") && l.contains("attach it outside the limb")), "{why:?}");
@@ -1639,33 +1667,37 @@ fn a_spring_that_cuts_the_limb_is_magenta_with_its_reason() {
 /// from before the last edit marked stale, and it draws the reference pose, not the one shown.
 #[test]
 fn the_report_has_every_session_result_marked_stale_after_an_edit() {
-    use poise_app::panels::files::FilePurpose;
     use poise_app::workbench::Action;
     let dir = std::env::temp_dir().join(format!("poise-gui-report-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let mut wb = with_sample_readings(arm_workbench());
-    wb.apply(Action::IdentifyRun);
-    wb.identify_wait();
-    wb.tolerance.samples = 100;
-    wb.tolerance.rows = vec![poise_app::panels::tolerance::TolRow { param: Param::K(1), value: 0.05, relative: true }];
-    wb.apply(Action::ToleranceRun);
-    wb.apply(Action::PayloadRun);
-    wb.robust_wait();
+    wb.apply(poise_app::tools::measurements::MeasureAction::IdentifyRun);
+    wb.wait();
+    wb.tools.tolerance.samples = 100;
+    wb.tools.tolerance.rows =
+        vec![poise_app::tools::tolerance::TolRow { param: Param::K(1), value: 0.05, relative: true }];
+    wb.apply(poise_app::tools::tolerance::ToleranceAction::Run);
+    wb.apply(poise_app::tools::payload::PayloadAction::Run);
+    wb.wait();
     assert!(
-        matches!(wb.tolerance.run.result(), Some(Ok(_))),
+        matches!(wb.tools.tolerance.run.result(), Some(Ok(_))),
         "{:?}",
-        wb.tolerance.run.result().map(|r| r.as_ref().err())
+        wb.tools.tolerance.run.result().map(|r| r.as_ref().err())
     );
-    assert!(matches!(wb.payload.run.result(), Some(Ok(_))), "{:?}", wb.payload.run.result().map(|r| r.as_ref().err()));
+    assert!(
+        matches!(wb.tools.payload.run.result(), Some(Ok(_))),
+        "{:?}",
+        wb.tools.payload.run.result().map(|r| r.as_ref().err())
+    );
     // Pose the arm away from the reference pose, then change the design (the identified
     // prototype, re-balanced: still balanced, but not the design the results were for).
     wb.apply(Action::SetJoint(0, 15.6));
     let before = wb.doc.revision();
-    wb.apply(Action::IdentifyApply);
+    wb.apply(poise_app::tools::measurements::MeasureAction::IdentifyApply);
     assert_ne!(wb.doc.revision(), before, "{}", wb.message.text);
     assert!(wb.live.balanced());
-    wb.file_chosen(FilePurpose::ExportReport, dir.join("r.html"));
-    wb.export_wait();
+    wb.file_chosen(poise_app::tools::export::REPORT, dir.join("r.html"));
+    wb.wait();
     assert!(!wb.message.is_error, "{}", wb.message.text);
     let html = std::fs::read_to_string(dir.join("r.html")).unwrap();
     for s in ["Tolerance analysis", "Payload range", "Identification", "Rig comparison"] {
@@ -1753,8 +1785,14 @@ fn optimise_disables_what_cannot_apply_with_the_reason() {
     use egui_kittest::kittest::NodeT;
     assert!(boxes.iter().all(|b| b.accesskit_node().is_disabled()), "stretch-margin is enabled");
     assert!(
-        h.state().optimise.objectives.iter().zip(poise_core::robust::optimise::Objective::ALL).all(|((on, _), o)| !*on
-            || o.unavailable(poise_core::robust::optimise::Offers::of(h.state().doc.project())).is_none())
+        h.state()
+            .tools
+            .optimise
+            .objectives
+            .iter()
+            .zip(poise_core::robust::optimise::Objective::ALL)
+            .all(|((on, _), o)| !*on
+                || o.unavailable(poise_core::robust::optimise::Offers::of(h.state().doc.project())).is_none())
     );
 }
 
@@ -1830,7 +1868,7 @@ fn the_bands_tab_offers_the_band_count_a_spring_needs() {
     h.run_ok();
     h.get_by_label(&format!("use {}", c.bands)).click();
     h.run_ok();
-    assert_eq!(h.state().bands.assign.2, c.bands);
+    assert_eq!(h.state().tools.bands.assign.2, c.bands);
 }
 
 /// A typed value applies on Enter, not at each keystroke: typing 150 into a joint's "to" never

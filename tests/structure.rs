@@ -605,12 +605,7 @@ fn function_lengths(code: &str) -> Vec<(String, usize)> {
 /// The core's functions still over 150 lines, each with the length it may not exceed while it
 /// waits to be split into phases (issue 23 §3). The list only shrinks: a function leaves it
 /// once split, and none joins it.
-const NOT_YET_SPLIT: &[(&str, &str, usize)] = &[
-    ("export/svg.rs", "to_svg", 281),
-    ("linkage/relations.rs", "eliminate", 200),
-    ("linkage/solve.rs", "solve", 178),
-    ("subdivision/spec.rs", "analyse_with_progress", 218),
-];
+const NOT_YET_SPLIT: &[(&str, &str, usize)] = &[];
 
 #[test]
 fn no_core_function_over_150_lines() {

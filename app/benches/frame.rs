@@ -169,7 +169,7 @@ fn rendered_frames(c: &mut Criterion) {
         let (mut h, target) = window(SIZE);
         h.state_mut().wb.solve_now();
         h.state_mut().wb.tab = tab;
-        h.state_mut().wb.subdivisions_wait();
+        h.state_mut().wb.wait();
         h.run_ok();
         let v0 = h.state().wb.doc.design().get(param);
         let mut j = 0u64;

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use crate::commands::Command;
-use crate::undo::SubdivisionState;
+use crate::tools::boxed::{IsToolAction, ToolAction};
 use crate::view::Selection;
 pub use crate::view::Tab;
 use poise_core::Param;
@@ -26,22 +26,15 @@ pub enum Action {
     AddSpring(usize, usize),
     RemoveSpring(usize),
     OpenPath(PathBuf),
-    BandsImport(PathBuf),
-    BandsFit,
-    BandsAssign(poise_core::bands::material::SpringBands),
-    BandsRemoveMaterial(usize),
-    BandsRemoveAssignment(usize),
-    BandsExportCsv,
-    BandsExportPng,
+    /// Save the project to a path.
+    SaveTo(PathBuf),
     /// An arm parameter (SI) changed in the arm form: the linkage follows.
     SetArm(poise_core::arm::design::ArmParam, f64),
     SolveArm(Vec<poise_core::arm::design::ArmParam>),
-    MeasureImport(PathBuf),
-    MeasureRecompute,
-    MeasureExportCsv,
-    MeasureExportPng,
-    /// Subdivisions, limbs or workspace changed in the Subdivision tab (label, new state).
-    SetSubdivision(String, Box<SubdivisionState>),
+    /// Draw a panel offscreen into a PNG file.
+    ExportPanelPng(PanelKind, PathBuf),
+    /// A tool's own action (see [`crate::tools`]).
+    Tool(ToolAction),
     /// Pick a file for a purpose (native dialog, else Poise's own browser).
     Browse(FilePurpose),
     /// The file browser's choice.
@@ -55,31 +48,12 @@ pub enum Action {
     ShowPanel(PanelToggle, bool),
     /// Close the help (`false`) or the About window (`true`).
     CloseWindow(bool),
-    /// Open or close the Relations window.
-    ShowRelations(bool),
-    /// Eliminate the document's unknowns (on a worker thread).
-    ComputeRelations,
-    /// Add or remove a follower of the selected point.
-    ToggleFollower(Param),
-    /// A keep-balanced drag's frame: the point towards a position (m, its link's coordinates).
-    DragBalanced(poise_core::linkage::locus::LocusPoint, [f64; 2]),
-    /// Show (`Some`) or hide a relation's inputs in the Relations window.
-    PickRelation(Option<usize>),
-    /// Open or close the Optimise window.
-    ShowOptimise(bool),
-    OptimiseRun,
-    OptimiseCancel,
-    /// Make the design the optimised one (one undo step).
-    OptimiseApply,
-    ToleranceRun,
-    ToleranceCancel,
-    PayloadRun,
-    PayloadCancel,
-    /// Identify the prototype from the imported rig readings (Measurements tab).
-    IdentifyRun,
-    IdentifyCancel,
-    /// The project becomes the identified prototype, re-balanced (one undo step).
-    IdentifyApply,
+}
+
+impl<A: IsToolAction> From<A> for Action {
+    fn from(a: A) -> Action {
+        Action::Tool(ToolAction::new(a))
+    }
 }
 
 /// The answers to "save changes?".
@@ -125,66 +99,53 @@ pub enum Pending {
     Close,
 }
 
-/// What the chosen file is for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FilePurpose {
-    OpenProject,
-    SaveProject,
-    ImportBands,
-    ImportRig,
-    ExportBandsCsv,
-    ExportBandsPng,
-    ExportMeasureCsv,
-    ExportMeasurePng,
-    ExportDrawingSvg,
-    ExportDrawingDxf,
-    ExportCutList,
-    ExportReport,
+/// What a chosen file is for: the browser's title, verb and file endings, and the action the
+/// chosen path becomes. The workbench's own are here; each tool declares its own.
+#[derive(Clone, Copy)]
+pub struct FilePurpose {
+    pub title: &'static str,
+    /// The button's word.
+    pub verb: &'static str,
+    /// The file endings listed (empty: every file).
+    pub extensions: &'static [&'static str],
+    /// Whether the file is written (so it need not exist).
+    pub writes: bool,
+    /// The name offered for a file written.
+    pub file_name: &'static str,
+    /// What the chosen path becomes.
+    pub then: fn(PathBuf) -> Action,
 }
 
 impl FilePurpose {
-    pub fn title(self) -> &'static str {
-        match self {
-            FilePurpose::OpenProject => "Open project",
-            FilePurpose::SaveProject => "Save project as",
-            FilePurpose::ImportBands => "Import a tensile test",
-            FilePurpose::ImportRig => "Import rig readings",
-            FilePurpose::ExportBandsCsv => "Export the fitted curve (CSV)",
-            FilePurpose::ExportBandsPng => "Export the band plots (PNG)",
-            FilePurpose::ExportMeasureCsv => "Export the comparison (CSV)",
-            FilePurpose::ExportMeasurePng => "Export the measurement plots (PNG)",
-            FilePurpose::ExportDrawingSvg => "Export the drawing (SVG, 1:1)",
-            FilePurpose::ExportDrawingDxf => "Export the drawing (DXF, 1:1)",
-            FilePurpose::ExportCutList => "Export the cut list (CSV)",
-            FilePurpose::ExportReport => "Export the design report (HTML)",
-        }
-    }
+    pub const OPEN_PROJECT: FilePurpose = FilePurpose {
+        title: "Open project",
+        verb: "Open",
+        extensions: &["json"],
+        writes: false,
+        file_name: "",
+        then: Action::OpenPath,
+    };
+    pub const SAVE_PROJECT: FilePurpose = FilePurpose {
+        title: "Save project as",
+        verb: "Save",
+        extensions: &["json"],
+        writes: true,
+        file_name: "",
+        then: Action::SaveTo,
+    };
+}
 
-    /// The button's word.
-    pub fn verb(self) -> &'static str {
-        match self {
-            FilePurpose::OpenProject => "Open",
-            FilePurpose::ImportBands | FilePurpose::ImportRig => "Import",
-            FilePurpose::SaveProject => "Save",
-            _ => "Export",
-        }
+/// Purposes are told apart by their titles.
+impl PartialEq for FilePurpose {
+    fn eq(&self, other: &Self) -> bool {
+        self.title == other.title
     }
+}
 
-    /// The file endings listed (empty: every file).
-    pub fn extensions(self) -> &'static [&'static str] {
-        match self {
-            FilePurpose::OpenProject | FilePurpose::SaveProject => &["json"],
-            FilePurpose::ImportBands | FilePurpose::ImportRig => &["csv", "txt", "tsv", "dat"],
-            FilePurpose::ExportBandsCsv | FilePurpose::ExportMeasureCsv | FilePurpose::ExportCutList => &["csv"],
-            FilePurpose::ExportDrawingSvg => &["svg"],
-            FilePurpose::ExportDrawingDxf => &["dxf"],
-            FilePurpose::ExportReport => &["html", "htm"],
-            FilePurpose::ExportBandsPng | FilePurpose::ExportMeasurePng => &["png"],
-        }
-    }
+impl Eq for FilePurpose {}
 
-    /// Whether the file is written (so it need not exist).
-    pub fn writes(self) -> bool {
-        !matches!(self, FilePurpose::OpenProject | FilePurpose::ImportBands | FilePurpose::ImportRig)
+impl std::fmt::Debug for FilePurpose {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "FilePurpose({:?})", self.title)
     }
 }

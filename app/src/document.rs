@@ -115,6 +115,22 @@ impl Document {
 
     /// As [`Self::set_arm`], the banded springs changing in the same undo step (identified
     /// mount offsets).
+    /// The arm support becomes `arm` (its linkage rebuilt from it) with `spring_bands`: one undo
+    /// step. An arm whose linkage cannot be built changes nothing and says why.
+    pub fn set_arm_design(
+        &mut self,
+        label: &str,
+        spec: &poise_core::io::project::ArmSpec,
+        arm: &poise_core::arm::design::ArmDesign,
+        spring_bands: Vec<SpringBands>,
+    ) -> Result<(), String> {
+        let (design, _) = arm.as_linkage().map_err(|e| format!("Cannot build the linkage: {e}"))?;
+        let mut spec = spec.clone();
+        spec.parameters = arm.by_name();
+        self.set_arm_and_bands(label, spec, design, spring_bands);
+        Ok(())
+    }
+
     pub fn set_arm_and_bands(
         &mut self,
         label: &str,

@@ -60,7 +60,7 @@ pub fn render_png(project: Option<&Path>, out: &Path, size: [f32; 2], panel: Pan
     if panel == PanelKind::Subdivision {
         wb.tab = crate::action::Tab::Subdivision;
     }
-    wb.subdivisions_wait();
+    wb.wait();
     let mut h = harness(wb, size, panel, false);
     h.run_ok();
     let image = h.render().map_err(|e| anyhow!("headless rendering failed: {e}"))?;

@@ -13,6 +13,13 @@ pub enum Tab {
     Robustness,
 }
 
+impl Tab {
+    /// Whether the tab shows the linkage editor (beside its tools).
+    pub fn has_editor(self) -> bool {
+        matches!(self, Tab::Linkage | Tab::Subdivision)
+    }
+}
+
 /// Which end of a spring.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum End {

@@ -31,7 +31,7 @@ impl Dialogs<'_> {
     fn file_browser(&mut self, ctx: &egui::Context) {
         let Some(browser) = self.files.as_mut() else { return };
         let mut open = true;
-        egui::Window::new(browser.purpose.title())
+        egui::Window::new(browser.purpose.title)
             .id(egui::Id::unique("file_browser"))
             .open(&mut open)
             .collapsible(false)

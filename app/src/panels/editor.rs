@@ -10,7 +10,7 @@ use crate::document::Document;
 use crate::live::LiveAnalysis;
 use crate::panels::{BAD, LOCUS, OUT_OF_RANGE, SELECT, SPRING, capsule, leaf_flag};
 use crate::prefs::Preferences;
-use crate::sublive::SubScene;
+use crate::tools::subdivision::live::SubScene;
 use crate::view::{End, Handle, Selection, ViewState};
 use poise_core::linkage::energy::Frame;
 use poise_core::units::nice_step;
@@ -457,7 +457,7 @@ impl EditorPanel<'_> {
                     };
                     let l = self.snap(scene.to_local(link, w), shift);
                     if self.view.keep_balanced || alt {
-                        self.actions.push(Action::DragBalanced(point, l));
+                        self.actions.push(crate::tools::locus::LocusAction::DragBalanced(point, l).into());
                     } else {
                         let [px, py] = point.params();
                         self.actions.push(Action::Preview(px, l[0]));

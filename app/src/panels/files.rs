@@ -41,7 +41,7 @@ impl FileBrowser {
     pub fn read_dir(&mut self) {
         self.entries.clear();
         self.error = None;
-        let exts = self.purpose.extensions();
+        let exts = self.purpose.extensions;
         match std::fs::read_dir(&self.dir) {
             Ok(it) => {
                 for e in it.flatten() {
@@ -124,9 +124,9 @@ impl FileBrowser {
             self.read_dir();
             return None;
         }
-        if self.purpose.writes() {
+        if self.purpose.writes {
             if p.extension().is_none()
-                && let Some(ext) = self.purpose.extensions().first()
+                && let Some(ext) = self.purpose.extensions.first()
             {
                 p.set_extension(ext);
             }
@@ -217,7 +217,7 @@ impl FilesPanel<'_> {
             ui.colored_label(crate::panels::BAD, e);
         }
         ui.horizontal(|ui| {
-            if ui.button(b.purpose.verb()).clicked() {
+            if ui.button(b.purpose.verb).clicked() {
                 chosen = Some(());
             }
             if ui.button("Cancel").clicked() {
@@ -249,7 +249,7 @@ mod tests {
     #[test]
     fn lists_filters_completes_and_chooses() {
         let d = temp("list");
-        let mut b = FileBrowser::new(FilePurpose::OpenProject, Some(d.clone()), "");
+        let mut b = FileBrowser::new(FilePurpose::OPEN_PROJECT, Some(d.clone()), "");
         let names: Vec<&str> = b.entries.iter().map(|e| e.name.as_str()).collect();
         assert_eq!(names, ["sub", "alpha.poise.json", "alpine.poise.json"]);
         b.input = "al".into();
@@ -267,7 +267,7 @@ mod tests {
         assert_eq!(b.dir, d.join("sub"));
         b.enter("..");
         assert_eq!(b.dir, d);
-        let mut s = FileBrowser::new(FilePurpose::ExportBandsCsv, Some(d.clone()), "fit");
+        let mut s = FileBrowser::new(crate::tools::bands::EXPORT_CSV, Some(d.clone()), "fit");
         assert_eq!(s.choose(), Some(d.join("fit.csv")));
         s.input = "nowhere/fit.csv".into();
         assert_eq!(s.choose(), None);

@@ -13,7 +13,7 @@ pub struct Inspector<'a> {
     pub live: &'a crate::live::LiveAnalysis,
     pub view: &'a ViewState,
     /// The selected spring's subdivision at this pose, when it is subdivided.
-    pub sub: Option<&'a crate::sublive::SubScene>,
+    pub sub: Option<&'a crate::tools::subdivision::live::SubScene>,
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -74,7 +74,7 @@ impl Inspector<'_> {
 
 /// Why a subdivided spring's physical springs are drawn magenta: which leaf, which limb, by how
 /// much (here and at worst over the workspace), and what to do when an end lies inside the limb.
-pub fn limb_cuts(sub: &crate::sublive::SubScene) -> Vec<String> {
+pub fn limb_cuts(sub: &crate::tools::subdivision::live::SubScene) -> Vec<String> {
     use poise_core::units::Unit;
     let mut out = Vec::new();
     for (i, l) in sub.leaves.iter().enumerate() {

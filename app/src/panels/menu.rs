@@ -38,7 +38,7 @@ impl MenuBar<'_> {
                 self.item(ui, Command::SaveAs, true);
                 ui.separator();
                 ui.menu_button("Export", |ui| {
-                    let idle = !self.wb.export_busy();
+                    let idle = !crate::tools::Tool::busy(&self.wb.tools.export);
                     for cmd in [
                         Command::ExportDrawingSvg,
                         Command::ExportDrawingDxf,

@@ -2,27 +2,16 @@
 //! Panels draw plain data (the document and the live analysis) and report [`Action`]s.
 
 pub mod arm;
-pub mod bands;
 pub mod dialogs;
 pub mod editor;
 pub mod energy;
 pub mod equations;
 pub mod files;
-pub mod identify;
 pub mod inspector;
-pub mod locus;
-pub mod measurements;
 pub mod menu;
-pub mod optimise;
 pub mod parameters;
-pub mod payload;
 pub mod pose;
-pub mod relations;
-pub mod section;
 pub mod status;
-pub mod subdivision;
-pub mod tolerance;
-pub mod view3d;
 
 use egui::{Color32, DragValue};
 use poise_core::{Dimension, Param};
@@ -50,13 +39,13 @@ pub const SELECT: Color32 = Color32::from_rgb(250, 200, 0);
 pub const CUTS_LIMB: Color32 = Color32::from_rgb(210, 0, 150);
 
 /// Whether a physical spring cuts the limb, now or somewhere in the workspace.
-pub fn leaf_cuts(l: &crate::sublive::SceneLeaf) -> bool {
+pub fn leaf_cuts(l: &crate::tools::subdivision::live::SceneLeaf) -> bool {
     l.cuts_in_workspace || l.clearance_now_m.is_some_and(|c| c < 0.0)
 }
 
 /// A physical spring's warning colour: magenta where it cuts the limb (now or somewhere in the
 /// workspace), purple where its bands leave their range; None when all is well.
-pub fn leaf_flag(l: &crate::sublive::SceneLeaf) -> Option<Color32> {
+pub fn leaf_flag(l: &crate::tools::subdivision::live::SceneLeaf) -> Option<Color32> {
     if leaf_cuts(l) {
         Some(CUTS_LIMB)
     } else if l.out_of_band_range {

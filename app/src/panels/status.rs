@@ -27,7 +27,7 @@ impl StatusBar<'_> {
                     .filter(|c| !c.within_zfls_range)
                     .map(|c| format!("spring {}", c.spring))
                     .collect();
-                for sc in &self.wb.sub_live.scenes {
+                for sc in &self.wb.tools.subdivision.live.scenes {
                     if sc.leaves.iter().any(|l| l.out_of_band_range) {
                         out_of_range.push(format!("spring {} (physical springs)", sc.spring));
                     }

@@ -1,24 +1,27 @@
 //! Commands and actions: what a menu, a key or a panel asks for, applied to the document.
 
 use super::*;
+use crate::tools::export;
+use crate::tools::optimise::OptimiseAction;
+use crate::tools::relations::RelationsAction;
 use crate::view::Selection;
 
 impl Workbench {
     pub fn run(&mut self, cmd: Command) {
         match cmd {
             Command::New => self.guarded(Pending::New),
-            Command::Open => self.browse(FilePurpose::OpenProject),
+            Command::Open => self.browse(FilePurpose::OPEN_PROJECT),
             Command::Save => match self.doc.path().map(Path::to_path_buf) {
                 Some(p) => {
                     let _ = self.save_to(&p);
                 }
                 None => self.run(Command::SaveAs),
             },
-            Command::SaveAs => self.browse(FilePurpose::SaveProject),
-            Command::ExportDrawingSvg => self.browse(FilePurpose::ExportDrawingSvg),
-            Command::ExportDrawingDxf => self.browse(FilePurpose::ExportDrawingDxf),
-            Command::ExportCutList => self.browse(FilePurpose::ExportCutList),
-            Command::ExportReport => self.browse(FilePurpose::ExportReport),
+            Command::SaveAs => self.browse(FilePurpose::SAVE_PROJECT),
+            Command::ExportDrawingSvg => self.browse(export::SVG),
+            Command::ExportDrawingDxf => self.browse(export::DXF),
+            Command::ExportCutList => self.browse(export::CUT_LIST),
+            Command::ExportReport => self.browse(export::REPORT),
             Command::Quit => self.guarded(Pending::Close),
             Command::Undo => {
                 let label = self.doc.undo_stack().next_undo().map(Edit::label);
@@ -63,7 +66,7 @@ impl Workbench {
                 Some(j) => self.grow_from_spring(j),
                 None => self.info("Select a spring first (from the world to the last link's distal joint)"),
             },
-            Command::ShowRelations => self.relations.open = !self.relations.open,
+            Command::ShowRelations => self.apply(RelationsAction::Show(!self.tools.relations.open)),
             Command::ToggleKeepBalanced => {
                 self.view.keep_balanced = !self.view.keep_balanced;
                 self.info(if self.view.keep_balanced {
@@ -87,7 +90,7 @@ impl Workbench {
             Command::ToggleTheme => self.prefs.dark_mode = !self.prefs.dark_mode,
             Command::ShowHelp => self.view.show_help = !self.view.show_help,
             Command::ShowAbout => self.view.show_about = !self.view.show_about,
-            Command::ShowOptimise => self.open_optimise(),
+            Command::ShowOptimise => self.apply(OptimiseAction::Show(true)),
             Command::ViewLinkage
             | Command::ViewBands
             | Command::ViewMeasurements
@@ -101,8 +104,8 @@ impl Workbench {
         self.refresh();
     }
 
-    pub fn apply(&mut self, action: Action) {
-        match action {
+    pub fn apply(&mut self, action: impl Into<Action>) {
+        match action.into() {
             Action::Command(c) => self.run(c),
             Action::SetParam(p, v) => self.doc.set_param(p, v),
             Action::Preview(p, v) => self.doc.preview(p, v),
@@ -142,54 +145,15 @@ impl Workbench {
                 Err(e) => self.error(format!("Cannot remove spring {j}: {e}")),
             },
             Action::OpenPath(p) => self.guarded(Pending::Open(p)),
-            Action::BandsImport(p) => self.bands_import(&p),
-            Action::BandsFit => self.bands_fit(),
-            Action::BandsAssign(sb) => {
-                let mut bands: Vec<_> =
-                    self.doc.spring_bands().iter().filter(|b| b.spring != sb.spring).cloned().collect();
-                let label = format!("make spring {} of {} × {}", sb.spring, sb.bands, sb.material);
-                bands.push(sb);
-                bands.sort_by_key(|b| b.spring);
-                self.doc.set_bands(&label, self.doc.materials().to_vec(), bands);
+            Action::SaveTo(p) => {
+                let _ = self.save_to(&p);
             }
-            Action::BandsRemoveMaterial(i) => {
-                let mut mats = self.doc.materials().to_vec();
-                let used = mats.get(i).and_then(|m| {
-                    self.doc.subdivisions().iter().find(|s| s.material.as_deref() == Some(&m.name)).map(|s| s.spring)
-                });
-                if let Some(j) = used {
-                    self.error(format!(
-                        "Cannot remove material {}: the subdivision of spring {j} is made of it",
-                        mats[i].name
-                    ));
-                } else if i < mats.len() {
-                    let name = mats.remove(i).name;
-                    let bands = self.doc.spring_bands().iter().filter(|b| b.material != name).cloned().collect();
-                    self.doc.set_bands(&format!("remove material {name}"), mats, bands);
-                }
-            }
-            Action::BandsRemoveAssignment(i) => {
-                let mut bands = self.doc.spring_bands().to_vec();
-                if i < bands.len() {
-                    let b = bands.remove(i);
-                    self.doc.set_bands(
-                        &format!("make spring {} ideal", b.spring),
-                        self.doc.materials().to_vec(),
-                        bands,
-                    );
-                }
-            }
-            Action::BandsExportCsv => self.browse(FilePurpose::ExportBandsCsv),
-            Action::BandsExportPng => self.browse(FilePurpose::ExportBandsPng),
             Action::SetArm(p, v) => self.set_arm_param(p, v),
             Action::SolveArm(unknowns) => self.solve_arm(&unknowns),
-            Action::MeasureImport(p) if p.as_os_str().is_empty() => {
-                self.error("Type the path of the rig table to import")
+            Action::ExportPanelPng(panel, p) => {
+                let _ = self.export_panel_png(&p, panel);
             }
-            Action::MeasureImport(p) => self.measure_import(p),
-            Action::MeasureRecompute => self.recompute_measurements(),
-            Action::MeasureExportCsv => self.browse(FilePurpose::ExportMeasureCsv),
-            Action::MeasureExportPng => self.browse(FilePurpose::ExportMeasurePng),
+            Action::Tool(a) => self.with_tools(|tools, cx| tools.apply(a, cx)),
             Action::Browse(purpose) => self.browse(purpose),
             Action::FileChosen(purpose, p) => self.file_chosen(purpose, p),
             Action::FileCancelled => self.files = None,
@@ -205,22 +169,6 @@ impl Workbench {
                     PanelToggle::Grid => &mut p.show_grid,
                 } = on;
             }
-            Action::ShowRelations(open) => self.relations.open = open,
-            Action::ComputeRelations => self.start_relations(),
-            Action::ToggleFollower(p) => self.toggle_follower(p),
-            Action::DragBalanced(point, target) => self.drag_balanced(point, target),
-            Action::PickRelation(i) => self.relations.picked = i,
-            Action::ShowOptimise(open) => self.optimise.open = open,
-            Action::OptimiseRun => self.start_optimise(),
-            Action::OptimiseCancel => self.optimise.run.cancel(),
-            Action::OptimiseApply => self.apply_optimised(),
-            Action::ToleranceRun => self.start_tolerance(),
-            Action::ToleranceCancel => self.tolerance.run.cancel(),
-            Action::PayloadRun => self.start_payload(),
-            Action::IdentifyRun => self.start_identify(),
-            Action::IdentifyCancel => self.identify.run.cancel(),
-            Action::IdentifyApply => self.apply_identified(),
-            Action::PayloadCancel => self.payload.run.cancel(),
             Action::CloseWindow(about) => {
                 if about {
                     self.view.show_about = false;
@@ -228,7 +176,6 @@ impl Workbench {
                     self.view.show_help = false;
                 }
             }
-            Action::SetSubdivision(label, state) => self.set_subdivision(&label, *state),
         }
         self.refresh();
     }
@@ -261,72 +208,5 @@ impl Workbench {
             // The core's message starts "grow: " already.
             Err(e) => self.error(format!("Cannot {e}")),
         }
-    }
-
-    /// Starts eliminating the document's unknowns on a worker thread.
-    pub fn start_relations(&mut self) {
-        if self.relations.run.is_running() {
-            return;
-        }
-        let unknowns = self.doc.unknowns().to_vec();
-        if unknowns.is_empty() {
-            self.error("No unknowns: tick the parameters to eliminate in the Parameters panel");
-            return;
-        }
-        let design = self.doc.design().clone();
-        self.relations.run.start("eliminating the unknowns", self.doc.revision(), 0, move |_| {
-            let eqs = poise_core::DesignEquations::derive(design.linkage());
-            // An elimination that is not 0/0 at the design's values, where one is open.
-            poise_core::linkage::relations::relations_at(&eqs, &unknowns, &[], Some(design.values()))
-                .map_err(|e| e.to_string())
-        });
-    }
-
-    /// Takes a finished elimination (it depends on the linkage and the unknowns only).
-    pub fn poll_relations(&mut self) {
-        if self.relations.run.poll() {
-            self.relations_answered();
-        }
-    }
-
-    fn relations_answered(&mut self) {
-        let Some(r) = self.relations.run.take_result() else { return };
-        let names: Vec<String> = self.doc.unknowns().iter().map(|p| p.to_string()).collect();
-        self.relations.result = Some((names, r));
-        self.relations.picked = None;
-        self.relations.values_revision = 0;
-        self.refresh_relation_values();
-    }
-
-    /// Waits for the elimination (tests).
-    pub fn relations_wait(&mut self) {
-        if self.relations.run.wait() {
-            self.relations_answered();
-        }
-    }
-
-    pub fn relations_busy(&self) -> Option<f64> {
-        self.relations.run.progress().map(|p| p.2)
-    }
-
-    /// Each relation's value at the current design, once per document revision. The symbols are
-    /// looked up by name, so a relation whose symbols the design no longer has (a spring or link
-    /// removed since) has no value rather than another parameter's.
-    pub(super) fn refresh_relation_values(&mut self) {
-        if self.relations.values_revision == self.doc.revision() {
-            return;
-        }
-        self.relations.values_revision = self.doc.revision();
-        let d = self.doc.design();
-        let value_of = |n: &str| d.linkage().parse_param(n).ok().map(|p| d.get(p));
-        let named = |n: &str| value_of(n).unwrap_or(f64::NAN);
-        let rels = match &self.relations.result {
-            Some((_, Ok(r))) => r.relations.as_slice(),
-            _ => &[],
-        };
-        self.relations.values = rels.iter().map(|rel| rel.value_by_name(value_of).map_err(|e| e.to_string())).collect();
-        self.relations.current = rels.iter().map(|rel| named(&rel.unknown)).collect();
-        self.relations.inputs =
-            rels.iter().map(|rel| rel.depends_on.iter().map(|n| (n.clone(), named(n))).collect()).collect();
     }
 }

@@ -31,7 +31,6 @@ impl Workbench {
         // A new document starts its revisions afresh: drop every cached analysis (the
         // subdivisions' too, or the old project's springs would be drawn on the new one).
         self.live = LiveAnalysis::default();
-        self.sub_live = Default::default();
         let links = self.doc.design().linkage().links();
         self.view = ViewState::new(links);
         self.diagnosis.clear();
@@ -45,16 +44,7 @@ impl Workbench {
     /// replaced, and must never be shown, or evaluated, against another one. The tools' settings
     /// (sample counts, objectives, ranges) stay.
     fn clear_results(&mut self) {
-        self.relations = crate::panels::relations::RelationsView { open: self.relations.open, ..Default::default() };
-        self.locus = Default::default();
-        self.tracker = None;
-        self.drag_start = None;
-        self.optimise.run.clear();
-        self.optimise.sketches = None;
-        self.tolerance.run.clear();
-        self.payload.run.clear();
-        self.identify.run.clear();
-        self.export.clear();
+        self.tools.forget();
     }
 
     /// Saves to `path` atomically; on failure the file on disk and the document stay as they were.
@@ -123,28 +113,19 @@ impl Workbench {
     /// returns at once without asking: no portal, a bare X server) Poise's own browser, with one
     /// message saying so. The choice arrives through [`Workbench::file_chosen`].
     pub fn browse(&mut self, purpose: FilePurpose) {
-        let name = match purpose {
-            FilePurpose::SaveProject => {
-                format!("{}.poise.json", self.doc.name().trim_end_matches(".json").trim_end_matches(".poise"))
-            }
-            FilePurpose::ExportBandsCsv => "band-fit.csv".into(),
-            FilePurpose::ExportBandsPng => "band-fit.png".into(),
-            FilePurpose::ExportMeasureCsv => "rig-comparison.csv".into(),
-            FilePurpose::ExportMeasurePng => "rig-comparison.png".into(),
-            FilePurpose::ExportDrawingSvg => "drawing.svg".into(),
-            FilePurpose::ExportDrawingDxf => "drawing.dxf".into(),
-            FilePurpose::ExportCutList => "cut-list.csv".into(),
-            FilePurpose::ExportReport => "report.html".into(),
-            _ => String::new(),
+        let name = if purpose == FilePurpose::SAVE_PROJECT {
+            format!("{}.poise.json", self.doc.name().trim_end_matches(".json").trim_end_matches(".poise"))
+        } else {
+            purpose.file_name.to_string()
         };
         let dir = self.doc.path().and_then(Path::parent).filter(|d| !d.as_os_str().is_empty()).map(Path::to_path_buf);
         if self.native_dialogs {
             let started = std::time::Instant::now();
-            let mut d = rfd::FileDialog::new().add_filter(purpose.title(), purpose.extensions());
+            let mut d = rfd::FileDialog::new().add_filter(purpose.title, purpose.extensions);
             if let Some(dir) = &dir {
                 d = d.set_directory(dir);
             }
-            let picked = if purpose.writes() { d.set_file_name(&name).save_file() } else { d.pick_file() };
+            let picked = if purpose.writes { d.set_file_name(&name).save_file() } else { d.pick_file() };
             match picked {
                 Some(p) => return self.file_chosen(purpose, p),
                 // A person takes longer than this to cancel: no dialog was shown.
@@ -161,29 +142,24 @@ impl Workbench {
     /// Carries out what a file was picked for.
     pub fn file_chosen(&mut self, purpose: FilePurpose, p: PathBuf) {
         self.files = None;
-        match purpose {
-            FilePurpose::OpenProject => self.guarded(Pending::Open(p)),
-            FilePurpose::SaveProject => {
-                let _ = self.save_to(&p);
-            }
-            FilePurpose::ImportBands => self.bands_import(&p),
-            FilePurpose::ImportRig => self.apply(Action::MeasureImport(p)),
-            FilePurpose::ExportBandsCsv => {
-                let _ = self.export_curve_csv(&p);
-            }
-            FilePurpose::ExportBandsPng => {
-                let _ = self.export_bands_png(&p);
-            }
-            FilePurpose::ExportMeasureCsv => {
-                let _ = self.export_measurements_csv(&p);
-            }
-            FilePurpose::ExportMeasurePng => {
-                let _ = self.export_panel_png(&p, PanelKind::Measurements);
-            }
-            FilePurpose::ExportDrawingSvg => self.start_export(super::export::ExportKind::Svg, p),
-            FilePurpose::ExportDrawingDxf => self.start_export(super::export::ExportKind::Dxf, p),
-            FilePurpose::ExportCutList => self.start_export(super::export::ExportKind::CutList, p),
-            FilePurpose::ExportReport => self.start_export(super::export::ExportKind::Report, p),
+        self.apply((purpose.then)(p));
+    }
+
+    /// Draws one panel of this workbench offscreen into a PNG.
+    pub fn export_panel_png(&mut self, path: &Path, panel: PanelKind) -> Result<()> {
+        let r = Document::from_project(self.doc.to_project(), None).and_then(|doc| {
+            let mut wb = Workbench::new(doc, self.prefs.clone());
+            wb.tools = self.tools.copy_view();
+            let mut h = crate::render::harness(wb, [1200.0, 800.0], panel, false);
+            h.run_ok();
+            let img = h.render().map_err(|e| anyhow::anyhow!("headless rendering failed: {e}"))?;
+            img.save_with_format(path, image::ImageFormat::Png)
+                .with_context(|| format!("could not write {}", path.display()))
+        });
+        match &r {
+            Ok(()) => self.info(format!("Wrote {}", path.display())),
+            Err(e) => self.error(format!("Could not export the plots: {e:#}")),
         }
+        r
     }
 }

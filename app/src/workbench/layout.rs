@@ -1,6 +1,7 @@
 //! Drawing: the window's layout, each panel given its plain data, actions collected.
 
 use super::*;
+use crate::tools::Show;
 
 impl Workbench {
     /// Draws the whole workbench window.
@@ -9,13 +10,7 @@ impl Workbench {
         let ctx = ui.ctx().clone();
         ctx.set_visuals(if self.prefs.dark_mode { egui::Visuals::dark() } else { egui::Visuals::light() });
         self.poll_solve();
-        self.poll_band_job();
-        self.poll_rig_job();
-        self.poll_relations();
-        self.update_locus();
-        self.poll_robust();
-        self.poll_identify();
-        self.poll_export();
+        self.with_tools(|tools, cx| tools.poll(cx));
         // A click anywhere but the canvas takes its keys away.
         if let Some(r) = self.view.editor_rect
             && ctx.input(|i| i.pointer.any_pressed() && i.pointer.interact_pos().is_some_and(|p| !r.contains(p)))
@@ -85,22 +80,18 @@ impl Workbench {
                             doc: &self.doc,
                             live: &self.live,
                             view: &self.view,
-                            sub: self.view.selection.spring().and_then(|j| self.sub_live.scene(j)),
+                            sub: self.view.selection.spring().and_then(|j| self.tools.subdivision.live.scene(j)),
                             actions: &mut actions,
                         }
                         .ui(ui);
-                        if let Some(point) = self.selected_point() {
-                            ui.separator();
-                            panels::locus::LocusSection {
-                                point,
-                                candidates: self.follower_candidates(point),
-                                followers: &self.view.followers,
-                                keep_balanced: self.view.keep_balanced,
-                                view: &self.locus,
-                                actions: &mut actions,
-                            }
-                            .ui(ui);
-                        }
+                        let show = Show {
+                            doc: &self.doc,
+                            live: &self.live,
+                            view: &self.view,
+                            prefs: &self.prefs,
+                            gpu_3d: self.gpu_3d,
+                        };
+                        self.tools.inspector_ui(ui, &show, &mut actions);
                     });
                 });
         }
@@ -123,58 +114,11 @@ impl Workbench {
                     });
                 });
         }
-        egui::CentralPanel::default().frame(crate::panels::bare_central(ui)).show(ui, |ui| match self.tab {
-            Tab::Linkage => self.editor_panel(ui, &mut actions),
-            Tab::Bands => self.bands_panel(ui, &mut actions),
-            Tab::Measurements => self.measurements_panel(ui, &mut actions),
-            Tab::Subdivision => self.subdivision_tab(ui, &mut actions),
-            Tab::Robustness => self.robustness_tab(ui, &mut actions),
-        });
-        if self.optimise.open {
-            let candidates = self.optimise_candidates();
-            let current = candidates.iter().map(|p| self.doc.design().get(*p)).collect();
-            let followers = self.doc.unknowns().iter().map(|p| p.to_string()).collect();
-            let busy = self.optimise.run.progress();
-            // Objectives and constraints the project cannot have, with the reason, before a search.
-            let offers = poise_core::robust::optimise::Offers::of(self.doc.project());
-            let unavailable = poise_core::robust::optimise::Objective::ALL.map(|o| o.unavailable(offers));
-            let stretch_unavailable = (!offers.banded_springs).then(|| "needs banded springs".to_string());
-            let clearance_unavailable =
-                (!offers.limb_clearance).then(|| "needs subdivided springs and limbs".to_string());
-            // An error of a search for an earlier design, or another form, no longer applies.
-            if matches!(self.optimise.run.result(), Some(Err(_))) && self.optimise.run.is_stale(self.doc.revision()) {
-                self.optimise.run.take_result();
-            }
-            let stale = self.optimise.run.is_stale(self.doc.revision());
-            panels::optimise::OptimiseWindow {
-                view: &mut self.optimise,
-                candidates,
-                current,
-                followers,
-                busy,
-                unavailable,
-                stretch_unavailable,
-                clearance_unavailable,
-                stale,
-                actions: &mut actions,
-            }
-            .show(&ctx);
-        }
-        if self.relations.open {
-            let unknowns: Vec<String> = self.doc.unknowns().iter().map(|p| p.to_string()).collect();
-            let busy = self.relations_busy();
-            // For an earlier design when the unknowns or the linkage's parameters changed since.
-            let names: Vec<String> = self.doc.design().linkage().params().iter().map(|p| p.to_string()).collect();
-            let stale = match &self.relations.result {
-                Some((for_unknowns, Ok(r))) => {
-                    *for_unknowns != unknowns || r.relations.first().is_some_and(|x| x.variables != names)
-                }
-                Some((for_unknowns, Err(_))) => *for_unknowns != unknowns,
-                None => false,
-            };
-            panels::relations::RelationsWindow { view: &self.relations, unknowns, busy, stale, actions: &mut actions }
-                .show(&ctx);
-        }
+        egui::CentralPanel::default()
+            .frame(crate::panels::bare_central(ui))
+            .show(ui, |ui| self.tab_ui(ui, &mut actions));
+        let show = Show { doc: &self.doc, live: &self.live, view: &self.view, prefs: &self.prefs, gpu_3d: self.gpu_3d };
+        self.tools.windows(&ctx, &show, &mut actions);
         panels::dialogs::Dialogs {
             doc: &self.doc,
             pending: self.pending.as_ref(),
@@ -189,44 +133,29 @@ impl Workbench {
         self.end_frame(&ctx);
     }
 
-    /// The Robustness tab: the tolerance analysis beside the payload range.
-    pub(super) fn robustness_tab(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        ui.horizontal(|ui| {
-            let cmd = Command::ShowOptimise;
-            if ui.button(cmd.label()).on_hover_text(cmd.tooltip()).clicked() {
-                actions.push(Action::Command(cmd));
+    /// A view tab: the Linkage tab's editor, or the tools placed in the tab (beside the editor
+    /// where the tab has one).
+    pub(super) fn tab_ui(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        if self.tab == Tab::Robustness {
+            ui.horizontal(|ui| {
+                let cmd = Command::ShowOptimise;
+                if ui.button(cmd.label()).on_hover_text(cmd.tooltip()).clicked() {
+                    actions.push(Action::Command(cmd));
+                }
+                ui.label(egui::RichText::new("the workspace is the project's (full turns where it sets none)").small());
+            });
+        }
+        let show = Show { doc: &self.doc, live: &self.live, view: &self.view, prefs: &self.prefs, gpu_3d: self.gpu_3d };
+        let tools_drew = self.tools.tab_ui(self.tab, ui, &show, actions);
+        match (self.tab.has_editor(), tools_drew) {
+            (true, true) => {
+                egui::CentralPanel::default()
+                    .frame(crate::panels::bare_central(ui))
+                    .show(ui, |ui| self.editor_panel(ui, actions));
             }
-            ui.label(egui::RichText::new("the workspace is the project's (full turns where it sets none)").small());
-        });
-        let candidates: Vec<Param> =
-            self.doc.design().linkage().params().into_iter().filter(|p| *p != Param::G).collect();
-        let busy = self.tolerance.run.progress();
-        let default_adjust = self.payload_default_adjust();
-        let payload_busy = self.payload.run.progress();
-        let rev = self.doc.revision();
-        let (tol_stale, pay_stale) = (self.tolerance.run.is_stale(rev), self.payload.run.is_stale(rev));
-        ui.columns(2, |cols| {
-            egui::ScrollArea::vertical().id_salt("tolerance_scroll").show(&mut cols[0], |ui| {
-                panels::tolerance::TolerancePanel {
-                    view: &mut self.tolerance,
-                    candidates,
-                    busy,
-                    stale: tol_stale,
-                    actions,
-                }
-                .ui(ui);
-            });
-            egui::ScrollArea::vertical().id_salt("payload_scroll").show(&mut cols[1], |ui| {
-                panels::payload::PayloadPanel {
-                    view: &mut self.payload,
-                    default_adjust,
-                    busy: payload_busy,
-                    stale: pay_stale,
-                    actions,
-                }
-                .ui(ui);
-            });
-        });
+            (true, false) => self.editor_panel(ui, actions),
+            (false, _) => {}
+        }
     }
 
     pub(super) fn parameters_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
@@ -240,93 +169,16 @@ impl Workbench {
         .ui(ui);
     }
 
-    pub(super) fn measurements_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        let busy = self.rig_busy();
-        let is_arm = self.doc.arm().is_some();
-        let identify_busy = self.identify_busy();
-        let identify_stale = self.identify.run.is_stale(self.doc.revision());
-        let banded = self.banded_springs();
-        panels::measurements::MeasurementsPanel {
-            view: &mut self.measure,
-            is_arm,
-            busy,
-            identify: &mut self.identify,
-            identify_busy,
-            identify_stale,
-            banded,
-            actions,
-        }
-        .ui(ui);
-    }
-
-    /// The Subdivision tab: the panel on the left; the editor with the scheme drawn, the
-    /// cross-section and the 3D view on the right.
-    pub(super) fn subdivision_tab(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        egui::Panel::left("subdivision_panel")
-            .frame(crate::panels::bare_side(ui))
-            .resizable(true)
-            .default_size(440.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| self.subdivision_panel(ui, actions));
-            });
-        let h = ui.available_height();
-        egui::Panel::bottom("subdivision_views")
-            .frame(crate::panels::bare_side(ui))
-            .resizable(true)
-            .default_size(0.45 * h)
-            .show(ui, |ui| {
-                ui.columns(2, |cols| {
-                    self.section_panel(&mut cols[0]);
-                    self.view3d_panel(&mut cols[1]);
-                });
-            });
-        egui::CentralPanel::default()
-            .frame(crate::panels::bare_central(ui))
-            .show(ui, |ui| self.editor_panel(ui, actions));
-    }
-
-    pub(super) fn subdivision_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        let selected_link = match self.view.selection {
-            crate::view::Selection::Link(u) | crate::view::Selection::Com(u) => Some(u),
-            _ => None,
-        };
-        panels::subdivision::SubdivisionPanel {
-            doc: &self.doc,
-            selected_link,
-            live: &self.sub_live,
-            view: &mut self.sub_view,
-            actions,
-        }
-        .ui(ui);
-    }
-
-    pub(super) fn section_panel(&mut self, ui: &mut egui::Ui) {
-        let section = self.sub_live.scene(self.sub_view.spring).map(|s| s.section(self.sub_view.section_fraction));
-        panels::section::SectionPanel { section: section.as_ref(), fraction: &mut self.sub_view.section_fraction }
-            .ui(ui);
-    }
-
-    pub(super) fn view3d_panel(&mut self, ui: &mut egui::Ui) {
-        let scene = self.sub_live.scene(self.sub_view.spring);
-        panels::view3d::View3dPanel { scene, camera: &mut self.sub_view.camera, gpu: self.gpu_3d }.ui(ui);
-    }
-
-    pub(super) fn bands_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        let busy = self.band_busy();
-        self.bands.refresh_plots(&self.doc);
-        panels::bands::BandsPanel { doc: &self.doc, live: &self.live, view: &mut self.bands, busy, actions }.ui(ui);
-    }
-
     pub(super) fn editor_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         let point = self.view.selection.point();
-        let locus = point.and_then(|p| Some((self.locus.shown_for(p)?, p.link(self.doc.design().linkage())?)));
+        let locus = point.and_then(|p| Some((self.tools.locus.shown_for(p)?, p.link(self.doc.design().linkage())?)));
         panels::editor::EditorPanel {
             locus,
             doc: &self.doc,
             live: &self.live,
             view: &mut self.view,
             prefs: &self.prefs,
-            subdivisions: &self.sub_live.scenes,
+            subdivisions: &self.tools.subdivision.live.scenes,
             actions,
         }
         .ui(ui);
@@ -349,16 +201,23 @@ impl Workbench {
                 panels::energy::EnergyPanel { live: &self.live, view: &self.view, actions: &mut actions }.ui(ui)
             }
             PanelKind::Parameters => self.parameters_panel(ui, &mut actions),
-            PanelKind::Bands => self.bands_panel(ui, &mut actions),
-            PanelKind::Measurements => self.measurements_panel(ui, &mut actions),
-            PanelKind::Subdivision => self.subdivision_tab(ui, &mut actions),
-            PanelKind::Section => self.section_panel(ui),
-            PanelKind::View3d => self.view3d_panel(ui),
+            PanelKind::Bands => self.tab_ui_of(Tab::Bands, ui, &mut actions),
+            PanelKind::Measurements => self.tab_ui_of(Tab::Measurements, ui, &mut actions),
+            PanelKind::Subdivision => self.tab_ui_of(Tab::Subdivision, ui, &mut actions),
+            PanelKind::Section => self.tools.subdivision.section_ui(ui),
+            PanelKind::View3d => self.tools.subdivision.view3d_ui(ui, self.gpu_3d),
             PanelKind::All => {}
         });
         for a in actions {
             self.apply(a);
         }
+    }
+
+    /// Tab `tab` drawn, whichever tab is shown.
+    fn tab_ui_of(&mut self, tab: Tab, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        let shown = std::mem::replace(&mut self.tab, tab);
+        self.tab_ui(ui, actions);
+        self.tab = shown;
     }
 
     pub(super) fn handle_dropped_files(&mut self, ctx: &egui::Context) {
@@ -399,15 +258,7 @@ impl Workbench {
         if !held {
             self.doc.end_form_drag();
         }
-        let busy = self.solve.is_running()
-            || self.band_work.is_running()
-            || self.rig_import.is_running()
-            || self.locus.run.is_running()
-            || self.relations.run.is_running()
-            || self.robust_busy()
-            || self.identify.run.is_running()
-            || self.export.is_running();
-        if busy || self.sub_live.progress().is_some() {
+        if self.busy() {
             ctx.request_repaint_after(std::time::Duration::from_millis(16));
         }
         let title = self.window_title();

@@ -2,18 +2,12 @@
 //! the whole window. Panels only draw and report [`Action`]s; the workbench applies them.
 
 mod actions;
-mod bands;
-pub mod export;
+mod arm;
 mod files;
 mod layout;
-mod locus;
-mod measure;
-mod robust;
 mod solve;
-mod subdivision;
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use anyhow::{Context, Result};
 use poise_core::io::examples;
@@ -25,27 +19,13 @@ use crate::live::LiveAnalysis;
 use crate::panels;
 use crate::panels::files::{FileBrowser, FilePurpose};
 use crate::prefs::Preferences;
-use crate::undo::{Edit, ParamChange};
+use crate::tools::{Cx, Tools};
+use crate::undo::Edit;
 use crate::view::ViewState;
 
 pub use crate::action::{Action, PanelKind, PanelToggle, Pending, Tab, UnsavedAnswer};
 
-/// What a background band job returns.
-#[derive(Debug)]
-enum BandJobResult {
-    Imported(poise_core::io::import::Table),
-    Fitted(Box<poise_core::bands::material::Material>),
-}
-
-/// A message in the status bar.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Message {
-    pub text: String,
-    pub is_error: bool,
-    /// The design revision a message about a result is for (a solve's outcome): it goes once
-    /// the design changes. `None`: a message about an action, which stays until the next.
-    pub for_revision: Option<u64>,
-}
+pub use crate::message::Message;
 
 /// The embedded default project: the reference arm support, balanced.
 pub fn default_project() -> Project {
@@ -100,34 +80,9 @@ pub struct Workbench {
     /// Close without asking again (after the user said so).
     pub close_confirmed: bool,
     pub tab: Tab,
-    pub bands: crate::panels::bands::BandsView,
-    /// A band import or fit (one at a time; a second asks to wait, by name).
-    band_work: crate::job::JobSlot<BandJobResult>,
-    /// The Relations window and its last elimination.
-    pub relations: crate::panels::relations::RelationsView,
-    /// An elimination on a worker thread (it may take up to the core's time budget).
-    /// The selected point's locus, drawn on the canvas.
-    pub locus: crate::panels::locus::LocusView,
-    /// The locus on a worker thread.
-    /// The keep-balanced drag's prepared equations (for a point, its followers and the linkage).
-    tracker: Option<poise_core::linkage::track::Tracker>,
-    /// The design when the current keep-balanced drag began.
-    drag_start: Option<Design>,
-    /// The Optimise window, its search, and the revision its answer is for.
-    pub optimise: crate::panels::optimise::OptimiseView,
-    /// The Robustness tab: the tolerance analysis and the payload range.
-    pub tolerance: crate::panels::tolerance::ToleranceView,
-    pub payload: crate::panels::payload::PayloadView,
-    /// The Measurements tab's identification and its job.
-    pub identify: crate::panels::identify::IdentifyView,
-    /// A File › Export being written.
-    export: crate::job::JobSlot<String>,
-    /// A rig import for the Measurements tab, beside any band job.
-    rig_import: crate::job::JobSlot<poise_core::io::import::Table>,
+    /// Every tool: its settings, job, cache and panels ([`crate::tools`]).
+    pub tools: Tools,
     pub arm_view: crate::panels::arm::ArmView,
-    pub measure: crate::panels::measurements::MeasureView,
-    pub sub_view: crate::panels::subdivision::SubView,
-    pub sub_live: crate::sublive::SubdivisionLive,
     /// The wgpu 3D renderer is installed in the renderer that draws this workbench.
     pub gpu_3d: bool,
     title: String,
@@ -151,22 +106,8 @@ impl Workbench {
             files: None,
             close_confirmed: false,
             tab: Tab::Linkage,
-            bands: Default::default(),
-            band_work: Default::default(),
-            rig_import: Default::default(),
-            relations: Default::default(),
-            locus: Default::default(),
-            tracker: None,
-            drag_start: None,
-            optimise: Default::default(),
-            tolerance: Default::default(),
-            payload: Default::default(),
-            identify: Default::default(),
-            export: Default::default(),
+            tools: Tools::default(),
             arm_view: Default::default(),
-            measure: Default::default(),
-            sub_view: Default::default(),
-            sub_live: Default::default(),
             gpu_3d: false,
             title: String::new(),
         };
@@ -198,22 +139,43 @@ impl Workbench {
         self.view.fit_to_linkage(l.links(), l.springs().len());
         let angles = self.view.joint_rad();
         self.live.update(&self.doc, &angles, self.view.sweep_joint);
-        self.sub_live.update(&self.doc, &self.live.pose_rad, (self.sub_view.spring, &self.sub_view.path));
-        let key = self.measure.key(self.doc.revision());
-        if key.is_some() && self.measure.computed_for != key {
-            self.recompute_measurements();
-        }
-        self.refresh_relation_values();
+        self.with_tools(|tools, cx| tools.refresh(cx));
     }
 
-    /// Waits for the subdivisions' workspace check (tests and headless rendering).
-    pub fn subdivisions_wait(&mut self) {
-        self.sub_live.wait(&self.doc);
+    /// Runs `f` on the tools with what they act on; then applies what they asked for next.
+    pub(crate) fn with_tools<R>(&mut self, f: impl FnOnce(&mut Tools, &mut Cx) -> R) -> R {
+        let mut then = Vec::new();
+        let r = {
+            let mut cx = Cx {
+                doc: &mut self.doc,
+                live: &self.live,
+                view: &mut self.view,
+                message: &mut self.message,
+                then: &mut then,
+            };
+            f(&mut self.tools, &mut cx)
+        };
+        for a in then {
+            self.apply(a);
+        }
+        r
+    }
+
+    /// Waits for every background job, the solve's and the tools' (tests, headless rendering,
+    /// scripts), and takes their answers.
+    pub fn wait(&mut self) {
+        self.solve_wait();
+        self.with_tools(|tools, cx| tools.wait(cx));
         self.refresh();
     }
 
+    /// Whether any background job runs.
+    pub fn busy(&self) -> bool {
+        self.solve.is_running() || self.tools.busy()
+    }
+
     pub fn info(&mut self, text: impl Into<String>) {
-        self.message = Message { text: text.into(), is_error: false, for_revision: None };
+        self.message = Message::info(text);
     }
 
     /// A message about the design as it is now (it goes when the design changes).
@@ -222,7 +184,7 @@ impl Workbench {
     }
 
     pub fn error(&mut self, text: impl Into<String>) {
-        self.message = Message { text: text.into(), is_error: true, for_revision: None };
+        self.message = Message::error(text);
     }
 
     pub fn is_solving(&self) -> bool {

@@ -1,6 +1,7 @@
 //! Solving on a worker thread, its result applied or dropped.
 
 use super::*;
+use crate::undo::ParamChange;
 
 impl Workbench {
     /// Starts solving the design equations for the unknowns on a worker thread.
@@ -86,6 +87,11 @@ impl Workbench {
     /// Solves and waits (scripts and tests).
     pub fn solve_now(&mut self) {
         self.start_solve();
+        self.solve_wait();
+    }
+
+    /// Waits for a running solve and takes its answer.
+    pub(super) fn solve_wait(&mut self) {
         if self.solve.wait() {
             self.solve_answered();
         }

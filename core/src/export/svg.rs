@@ -251,9 +251,36 @@ fn dimension(g: Group, placer: &mut Placer, a: [f64; 2], b: [f64; 2], offset: f6
 pub fn to_svg(sheet: &Sheet) -> String {
     let lay = layout(sheet);
     let k = lay.scale;
-    let (width, height) = (lay.width_mm, lay.height_mm);
     let rows: Vec<&Attachment> = sheet.springs.iter().chain(&sheet.physical).flat_map(|s| [&s.p, &s.q]).collect();
-    let mut doc = Document::new()
+    let mut placer = Placer { boxes: Vec::new(), segments: Vec::new() };
+    let parts = geometry(sheet, k, &rows, &mut placer);
+    // The scale bar's place (drawn below), kept clear of every label.
+    let b = bounds(sheet);
+    let sb = [b[0], -b[1] + 9.0 * k];
+    let bar_text = format!("100 mm (1:{})", n(k));
+    placer.boxes.push([
+        sb[0],
+        sb[1] - 2.0 * k,
+        sb[0] + 100.0 + 2.0 * k + 0.6 * 2.5 * k * bar_text.len() as f64,
+        sb[1] + k,
+    ]);
+    let dims = dimensions(sheet, k, &mut placer);
+    let labels = labels(sheet, k, &mut placer);
+    let scale = scale_bar(sb, k);
+    let mut drawing = Group::new()
+        .set("id", "drawing")
+        .set("transform", format!("translate({} {}) scale({})", n(lay.origin_mm[0]), n(lay.origin_mm[1]), n(1.0 / k)));
+    for g in parts.into_iter().chain([dims, labels, scale]) {
+        drawing = drawing.add(g);
+    }
+    page(&lay).add(drawing).add(coordinate_table(&rows, &lay)).add(title_block(sheet, &lay)).to_string()
+}
+
+/// The sheet: white, with its frame.
+fn page(lay: &Layout) -> Document {
+    let (width, height) = (lay.width_mm, lay.height_mm);
+    let k = lay.scale;
+    Document::new()
         .set("xmlns", "http://www.w3.org/2000/svg")
         .set("viewBox", format!("0 0 {} {}", n(width), n(height)))
         .set("width", format!("{}mm", n(width)))
@@ -278,22 +305,30 @@ pub fn to_svg(sheet: &Sheet) -> String {
                 .set("fill", "none")
                 .set("stroke", "#222")
                 .set("stroke-width", "0.7"),
-        );
-    let stroke = |g: Group, c: &str, w: f64| g.set("stroke", c).set("stroke-width", n(w * k)).set("fill", "none");
-    let mut placer = Placer { boxes: Vec::new(), segments: Vec::new() };
+        )
+}
+
+/// A group stroked in colour `c`, `w` model millimetres wide (at scale `k`), unfilled.
+fn stroke(g: Group, c: &str, w: f64, k: f64) -> Group {
+    g.set("stroke", c).set("stroke-width", n(w * k)).set("fill", "none")
+}
+
+/// What the drawing shows, in drawing order: limbs, links, ground, springs, physical springs,
+/// joints, centres, attachments; each kept clear of the labels placed after.
+fn geometry(sheet: &Sheet, k: f64, rows: &[&Attachment], placer: &mut Placer) -> Vec<Group> {
     let mut limbs =
-        stroke(Group::new().set("id", "limbs"), "#c9a27e", 0.3).set("fill", "#f3e3d3").set("fill-opacity", "0.6");
+        stroke(Group::new().set("id", "limbs"), "#c9a27e", 0.3, k).set("fill", "#f3e3d3").set("fill-opacity", "0.6");
     for c in &sheet.limbs {
         limbs = limbs
             .add(Path::new().set("d", capsule_path(c.from_mm, c.to_mm, c.radius_mm)).add(Title::new(c.name.clone())));
     }
-    let mut links = stroke(Group::new().set("id", "links"), "#1f3d99", 0.7).set("stroke-linecap", "round");
+    let mut links = stroke(Group::new().set("id", "links"), "#1f3d99", 0.7, k).set("stroke-linecap", "round");
     for l in &sheet.links {
         links = links.add(line(l.from_mm, l.to_mm).set("data-link", l.link));
         placer.avoid_segment(l.from_mm, l.to_mm, 0.6 * k);
     }
     // The fixed world: a hatched ground under J1.
-    let mut ground = stroke(Group::new().set("id", "ground"), "#333", 0.25);
+    let mut ground = stroke(Group::new().set("id", "ground"), "#333", 0.25, k);
     let gk = |x: f64, y: f64| [x * k, y * k];
     ground = ground.add(line(gk(-4.0, -1.5), gk(4.0, -1.5)));
     for i in 0..5 {
@@ -323,7 +358,7 @@ pub fn to_svg(sheet: &Sheet) -> String {
             .add(line([x, y - r], [x, y + r]));
         placer.avoid_segment(c.at_mm, c.at_mm, 1.6 * k);
     }
-    let mut springs = stroke(Group::new().set("id", "springs"), "#d9822b", 0.4);
+    let mut springs = stroke(Group::new().set("id", "springs"), "#d9822b", 0.4, k);
     for s in &sheet.springs {
         let (a, b) = ([s.p.world_mm[0], s.p.world_mm[1]], [s.q.world_mm[0], s.q.world_mm[1]]);
         let l = line(a, b).set("data-spring", s.label.clone());
@@ -335,35 +370,29 @@ pub fn to_svg(sheet: &Sheet) -> String {
         placer.avoid_segment(a, b, 0.4 * k);
     }
     // Brown, not red: red is what the workbench marks an unmet equation with.
-    let mut physical = stroke(Group::new().set("id", "physical-springs"), "#8c564b", 0.3);
+    let mut physical = stroke(Group::new().set("id", "physical-springs"), "#8c564b", 0.3, k);
     for s in &sheet.physical {
         let (a, b) = ([s.p.world_mm[0], s.p.world_mm[1]], [s.q.world_mm[0], s.q.world_mm[1]]);
         physical = physical.add(line(a, b).set("data-spring", s.label.clone()));
         placer.avoid_segment(a, b, 0.3 * k);
     }
     let mut atts = Group::new().set("id", "attachments").set("fill", "#d9822b").set("stroke", "none");
-    for a in &rows {
+    for a in rows {
         atts = atts.add(attachment(a).set("r", n(0.7 * k)));
         placer.avoid_segment([a.world_mm[0], a.world_mm[1]], [a.world_mm[0], a.world_mm[1]], 0.9 * k);
     }
-    // The scale bar's place (drawn below), kept clear of every label.
-    let b = bounds(sheet);
-    let sb = [b[0], -b[1] + 9.0 * k];
-    let bar_text = format!("100 mm (1:{})", n(k));
-    placer.boxes.push([
-        sb[0],
-        sb[1] - 2.0 * k,
-        sb[0] + 100.0 + 2.0 * k + 0.6 * 2.5 * k * bar_text.len() as f64,
-        sb[1] + k,
-    ]);
-    // Dimensions: each link's length beside it, and each design attachment's position from its
-    // link's joint (along the link and across it; from J1 for the fixed world's).
-    let mut dims = stroke(Group::new().set("id", "dimensions"), "#333", 0.18);
+    vec![limbs, links, ground, springs, physical, joints, centres, atts]
+}
+
+/// Dimensions: each link's length beside it, and each design attachment's position from its
+/// link's joint (along the link and across it; from J1 for the fixed world's).
+fn dimensions(sheet: &Sheet, k: f64, placer: &mut Placer) -> Group {
+    let mut dims = stroke(Group::new().set("id", "dimensions"), "#333", 0.18, k);
     for l in &sheet.links {
         let len = (l.to_mm[0] - l.from_mm[0]).hypot(l.to_mm[1] - l.from_mm[1]);
         dims = dimension(
             dims,
-            &mut placer,
+            placer,
             l.from_mm,
             l.to_mm,
             6.0 * k,
@@ -392,7 +421,7 @@ pub fn to_svg(sheet: &Sheet) -> String {
             let w = [a.world_mm[0], a.world_mm[1]];
             dims = dimension(
                 dims,
-                &mut placer,
+                placer,
                 joint,
                 foot,
                 -stagger,
@@ -402,7 +431,7 @@ pub fn to_svg(sheet: &Sheet) -> String {
             if y.abs() >= 0.5 {
                 dims = dimension(
                     dims,
-                    &mut placer,
+                    placer,
                     foot,
                     w,
                     if y > 0.0 { -2.0 * k } else { 2.0 * k },
@@ -412,6 +441,11 @@ pub fn to_svg(sheet: &Sheet) -> String {
             }
         }
     }
+    dims
+}
+
+/// The points' and the joints' and centres' labels, placed clear of the drawing and each other.
+fn labels(sheet: &Sheet, k: f64, placer: &mut Placer) -> Group {
     let mut labels = Group::new().set("id", "labels").set("fill", "#222");
     let size = 2.5 * k;
     for (w, l) in &super::point_labels(sheet) {
@@ -422,8 +456,12 @@ pub fn to_svg(sheet: &Sheet) -> String {
         let at = placer.place(m.at_mm, &m.label, size);
         labels = labels.add(text(at, &m.label, size));
     }
-    // Scale bar: 100 mm of the model with 10 mm ticks, under the drawing.
-    let mut scale = stroke(Group::new().set("id", "scale-bar"), "#222", 0.25);
+    labels
+}
+
+/// Scale bar: 100 mm of the model with 10 mm ticks, under the drawing.
+fn scale_bar(sb: [f64; 2], k: f64) -> Group {
+    let mut scale = stroke(Group::new().set("id", "scale-bar"), "#222", 0.25, k);
     scale =
         scale.add(Line::new().set("x1", n(sb[0])).set("y1", n(sb[1])).set("x2", n(sb[0] + 100.0)).set("y2", n(sb[1])));
     for i in 0..=10 {
@@ -436,21 +474,12 @@ pub fn to_svg(sheet: &Sheet) -> String {
             .set("stroke", "none")
             .set("fill", "#222"),
     );
-    let drawing = Group::new()
-        .set("id", "drawing")
-        .set("transform", format!("translate({} {}) scale({})", n(lay.origin_mm[0]), n(lay.origin_mm[1]), n(1.0 / k)))
-        .add(limbs)
-        .add(links)
-        .add(ground)
-        .add(springs)
-        .add(physical)
-        .add(joints)
-        .add(centres)
-        .add(atts)
-        .add(dims)
-        .add(labels)
-        .add(scale);
-    // The attachments' coordinates: a ruled table at the foot, left, to 0.1 mm.
+    scale
+}
+
+/// The attachments' coordinates: a ruled table at the foot, left, to 0.1 mm.
+fn coordinate_table(rows: &[&Attachment], lay: &Layout) -> Group {
+    let height = lay.height_mm;
     let row_h = lay.row_mm;
     let table_h = row_h * (rows.len() as f64 + 1.0);
     let (tx, ty) = (FRAME[0] + 2.0, height - FRAME[3] - 2.0 - table_h);
@@ -501,7 +530,12 @@ pub fn to_svg(sheet: &Sheet) -> String {
         }
         table = table.add(row);
     }
-    // Title block, bottom right inside the frame.
+    table
+}
+
+/// Title block, bottom right inside the frame.
+fn title_block(sheet: &Sheet, lay: &Layout) -> Group {
+    let (width, height, k) = (lay.width_mm, lay.height_mm, lay.scale);
     let (bx, by) = (width - FRAME[2] - TITLE_W, height - FRAME[3] - TITLE_H);
     let pose: Vec<String> = sheet.pose_deg.iter().map(|a| format!("{a:.1}")).collect();
     let scale_text = if k == 1.0 {
@@ -509,7 +543,7 @@ pub fn to_svg(sheet: &Sheet) -> String {
     } else {
         format!("scale 1:{} (not 1:1: measure with the scale bar)", n(k))
     };
-    let title = Group::new()
+    Group::new()
         .set("id", "title-block")
         .add(
             Rectangle::new()
@@ -525,7 +559,5 @@ pub fn to_svg(sheet: &Sheet) -> String {
         .add(text([bx + 3.0, by + 12.0], &format!("pose: joint angles {} deg", pose.join(", ")), TEXT_MM))
         .add(text([bx + 3.0, by + 17.0], &format!("{scale_text}; millimetres"), TEXT_MM))
         .add(text([bx + 3.0, by + 22.0], &format!("{} landscape; {}", lay.paper, sheet.date), TEXT_MM))
-        .add(text([bx + 3.0, by + 27.0], &format!("Poise {}", sheet.version), TEXT_MM));
-    doc = doc.add(drawing).add(table).add(title);
-    doc.to_string()
+        .add(text([bx + 3.0, by + 27.0], &format!("Poise {}", sheet.version), TEXT_MM))
 }

@@ -234,34 +234,8 @@ pub fn relations_at(
 }
 
 fn eliminate(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)], at: Option<&[f64]>) -> Result<Relations> {
-    let linkage = eqs.linkage();
     let names = eqs.var_names().to_vec();
-    let n = names.len();
-    if unknowns.is_empty() {
-        return Err(CoreError::NoUnknowns);
-    }
-    let mut uvars: Vec<usize> = Vec::new();
-    for u in unknowns {
-        let v = linkage.require_var(*u)?;
-        if uvars.contains(&v) {
-            return Err(CoreError::DuplicateUnknown(u.to_string()));
-        }
-        uvars.push(v);
-    }
-    let mut list: Vec<Eq> =
-        eqs.equations().iter().map(|e| Eq { name: e.name(), poly: SPoly::from_poly(&e.poly, n) }).collect();
-    for (p, value) in set {
-        let v = linkage.require_var(*p)?;
-        if uvars.contains(&v) {
-            return Err(CoreError::SetUnknown(p.to_string()));
-        }
-        let c = exact(*value)?;
-        for e in &mut list {
-            e.poly = e.poly.substitute(v, &c);
-        }
-    }
-    list.retain(|e| !e.poly.is_zero());
-
+    let (uvars, mut list) = equations_with_values(eqs, unknowns, set)?;
     let mut remaining_u: Vec<usize> = uvars.clone();
     let mut solved: Vec<(usize, RatFunc)> = Vec::new();
     let mut blocks: Vec<Block> = Vec::new();
@@ -274,63 +248,11 @@ fn eliminate(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)], at
         if with.is_empty() || remaining_u.is_empty() {
             break;
         }
-        let mut found: Option<(Vec<usize>, Vec<usize>, Vec<RatFunc>)> = None;
-        // The first elimination found whose denominator vanishes at the design, kept in case
-        // no other is open.
-        let mut degenerate: Option<(Vec<usize>, Vec<usize>, Vec<RatFunc>)> = None;
-        let sizes: Vec<usize> = (1..=MAX_BLOCK.min(with.len())).chain([with.len()]).collect();
-        'search: for k in sizes {
-            for s in combinations(&with, k) {
-                if crate::math::symbolic::charge_work(1 + s.len() as u64) {
-                    break 'search;
-                }
-                let ys: Vec<usize> =
-                    remaining_u.iter().copied().filter(|u| s.iter().any(|i| list[*i].poly.contains_var(*u))).collect();
-                if ys.len() != k {
-                    continue;
-                }
-                let others: Vec<usize> = remaining_u.iter().copied().filter(|u| !ys.contains(u)).collect();
-                if !s.iter().all(|i| linear_in(&list[*i].poly, &ys, &others)) {
-                    continue;
-                }
-                let a: Vec<Vec<SPoly>> =
-                    s.iter().map(|i| ys.iter().map(|y| list[*i].poly.coeff_in(*y, 1)).collect()).collect();
-                let b: Vec<SPoly> = s
-                    .iter()
-                    .map(|i| {
-                        let mut p = list[*i].poly.clone();
-                        for y in &ys {
-                            p = p.coeff_in(*y, 0);
-                        }
-                        p
-                    })
-                    .collect();
-                if let Some(x) = solve_linear(a, b, &denominators) {
-                    if at.is_some_and(|v| x.iter().any(|r| r.den.vanishes_at(v))) {
-                        degenerate.get_or_insert((s, ys, x));
-                        continue;
-                    }
-                    found = Some((s, ys, x));
-                    break 'search;
-                }
-            }
-        }
+        let (mut found, degenerate) = find_block(&list, &with, &remaining_u, &denominators, at);
         if found.is_none()
             && let Some((s, ys, x)) = degenerate
         {
-            let dens: Vec<String> =
-                x.iter().filter(|r| at.is_some_and(|v| r.den.vanishes_at(v))).map(|r| r.den.to_text(&names)).collect();
-            let mut vars: Vec<String> =
-                x.iter().flat_map(|r| r.den.vars()).filter(|v| !uvars.contains(v)).map(|v| names[v].clone()).collect();
-            vars.dedup();
-            degenerate_at_design.push(format!(
-                "{} from {}: {} vanishes at the design's values (0/0), so the formula is undefined there; \
-                 change {} so that it does not vanish, or choose other unknowns",
-                ys.iter().map(|u| names[*u].clone()).collect::<Vec<_>>().join(", "),
-                s.iter().map(|i| list[*i].name.clone()).collect::<Vec<_>>().join(", "),
-                dens.join(", "),
-                if vars.is_empty() { "the known parameters".to_string() } else { vars.join(", ") }
-            ));
+            degenerate_at_design.push(degenerate_note(&list, (&s, &ys, &x), &uvars, &names, at));
             found = Some((s, ys, x));
         }
         let Some((s, ys, x)) = found else {
@@ -352,20 +274,7 @@ fn eliminate(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)], at
             list.remove(i);
         }
         for (y, r) in ys.iter().zip(x) {
-            if !r.den.is_constant() {
-                denominators.push(r.den.clone());
-            }
-            for e in &mut list {
-                e.poly = substitute_rat(&e.poly, *y, &r);
-                // Factors of the denominator brought in by the substitution are not conditions.
-                if !r.den.is_constant() {
-                    while !e.poly.is_zero()
-                        && let Some(q) = e.poly.div_exact(&r.den)
-                    {
-                        e.poly = q;
-                    }
-                }
-            }
+            substitute_solution(&mut list, *y, &r, &mut denominators);
             // Earlier solutions do not contain later unknowns (each block's coefficients are free
             // of the unknowns still to solve), so nothing else changes.
             solved.push((*y, r));
@@ -393,30 +302,7 @@ fn eliminate(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)], at
         remaining_eqs.iter().map(|e| format!("{}: {} = 0", e.name, e.poly.normalized().to_text(&names))).collect();
     let mut order: Vec<(usize, RatFunc)> = solved;
     order.sort_by_key(|(v, _)| uvars.iter().position(|u| u == v));
-    let relations: Vec<Relation> = order
-        .into_iter()
-        .map(|(v, r)| {
-            let (num, den) = (r.num.to_sympy(&names), r.den.to_sympy(&names));
-            let expr = if den == "1" { num.clone() } else { format!("({num})/({den})") };
-            let text = if den == "1" {
-                format!("{} = {}", names[v], r.num.to_text(&names))
-            } else {
-                format!("{} = ({}) / ({})", names[v], r.num.to_text(&names), r.den.to_text(&names))
-            };
-            Relation {
-                unknown: names[v].clone(),
-                expr,
-                numerator: num,
-                denominator: den,
-                depends_on: r.vars().into_iter().map(|i| names[i].clone()).collect(),
-                text,
-                numerator_text: r.num.to_text(&names),
-                denominator_text: r.den.to_text(&names),
-                value: r,
-                variables: names.clone(),
-            }
-        })
-        .collect();
+    let relations: Vec<Relation> = order.into_iter().map(|(v, r)| relation(v, r, &names)).collect();
     let mut conditions: Vec<String> = Vec::new();
     for d in denominators {
         let c = format!("{} != 0", d.to_sympy(&names));
@@ -432,6 +318,159 @@ fn eliminate(eqs: &DesignEquations, unknowns: &[Param], set: &[(Param, f64)], at
         RelationStatus::ClosedForm
     };
     Ok(Relations { status, relations, blocks, conditions, remaining, free, degenerate_at_design, remaining_text })
+}
+
+/// The design equations as sparse polynomials with `set`'s values put in, and the unknowns'
+/// variables (each once, none of them set).
+fn equations_with_values(
+    eqs: &DesignEquations,
+    unknowns: &[Param],
+    set: &[(Param, f64)],
+) -> Result<(Vec<usize>, Vec<Eq>)> {
+    let linkage = eqs.linkage();
+    let n = eqs.var_names().len();
+    if unknowns.is_empty() {
+        return Err(CoreError::NoUnknowns);
+    }
+    let mut uvars: Vec<usize> = Vec::new();
+    for u in unknowns {
+        let v = linkage.require_var(*u)?;
+        if uvars.contains(&v) {
+            return Err(CoreError::DuplicateUnknown(u.to_string()));
+        }
+        uvars.push(v);
+    }
+    let mut list: Vec<Eq> =
+        eqs.equations().iter().map(|e| Eq { name: e.name(), poly: SPoly::from_poly(&e.poly, n) }).collect();
+    for (p, value) in set {
+        let v = linkage.require_var(*p)?;
+        if uvars.contains(&v) {
+            return Err(CoreError::SetUnknown(p.to_string()));
+        }
+        let c = exact(*value)?;
+        for e in &mut list {
+            e.poly = e.poly.substitute(v, &c);
+        }
+    }
+    list.retain(|e| !e.poly.is_zero());
+    Ok((uvars, list))
+}
+
+/// An elimination found: the equations, the unknowns they are solved for, the solutions.
+type Found = (Vec<usize>, Vec<usize>, Vec<RatFunc>);
+
+/// The smallest block of equations (among `with`) linear in as many of the unknowns left as it
+/// has equations, solved; and the first one found whose denominator vanishes at the design `at`
+/// (kept in case no other is open).
+fn find_block(
+    list: &[Eq],
+    with: &[usize],
+    remaining_u: &[usize],
+    denominators: &[SPoly],
+    at: Option<&[f64]>,
+) -> (Option<Found>, Option<Found>) {
+    let mut degenerate: Option<Found> = None;
+    let sizes: Vec<usize> = (1..=MAX_BLOCK.min(with.len())).chain([with.len()]).collect();
+    for k in sizes {
+        for s in combinations(with, k) {
+            if crate::math::symbolic::charge_work(1 + s.len() as u64) {
+                return (None, degenerate);
+            }
+            let ys: Vec<usize> =
+                remaining_u.iter().copied().filter(|u| s.iter().any(|i| list[*i].poly.contains_var(*u))).collect();
+            if ys.len() != k {
+                continue;
+            }
+            let others: Vec<usize> = remaining_u.iter().copied().filter(|u| !ys.contains(u)).collect();
+            if !s.iter().all(|i| linear_in(&list[*i].poly, &ys, &others)) {
+                continue;
+            }
+            let a: Vec<Vec<SPoly>> =
+                s.iter().map(|i| ys.iter().map(|y| list[*i].poly.coeff_in(*y, 1)).collect()).collect();
+            let b: Vec<SPoly> = s
+                .iter()
+                .map(|i| {
+                    let mut p = list[*i].poly.clone();
+                    for y in &ys {
+                        p = p.coeff_in(*y, 0);
+                    }
+                    p
+                })
+                .collect();
+            if let Some(x) = solve_linear(a, b, denominators) {
+                if at.is_some_and(|v| x.iter().any(|r| r.den.vanishes_at(v))) {
+                    degenerate.get_or_insert((s, ys, x));
+                    continue;
+                }
+                return (Some((s, ys, x)), degenerate);
+            }
+        }
+    }
+    (None, degenerate)
+}
+
+/// Why a formula is undefined at the design: its denominator vanishes there.
+fn degenerate_note(
+    list: &[Eq],
+    (s, ys, x): (&[usize], &[usize], &[RatFunc]),
+    uvars: &[usize],
+    names: &[String],
+    at: Option<&[f64]>,
+) -> String {
+    let dens: Vec<String> =
+        x.iter().filter(|r| at.is_some_and(|v| r.den.vanishes_at(v))).map(|r| r.den.to_text(names)).collect();
+    let mut vars: Vec<String> =
+        x.iter().flat_map(|r| r.den.vars()).filter(|v| !uvars.contains(v)).map(|v| names[v].clone()).collect();
+    vars.dedup();
+    format!(
+        "{} from {}: {} vanishes at the design's values (0/0), so the formula is undefined there; \
+         change {} so that it does not vanish, or choose other unknowns",
+        ys.iter().map(|u| names[*u].clone()).collect::<Vec<_>>().join(", "),
+        s.iter().map(|i| list[*i].name.clone()).collect::<Vec<_>>().join(", "),
+        dens.join(", "),
+        if vars.is_empty() { "the known parameters".to_string() } else { vars.join(", ") }
+    )
+}
+
+/// Unknown `y` replaced by its solution `r` in every equation left.
+fn substitute_solution(list: &mut [Eq], y: usize, r: &RatFunc, denominators: &mut Vec<SPoly>) {
+    if !r.den.is_constant() {
+        denominators.push(r.den.clone());
+    }
+    for e in list {
+        e.poly = substitute_rat(&e.poly, y, r);
+        // Factors of the denominator brought in by the substitution are not conditions.
+        if !r.den.is_constant() {
+            while !e.poly.is_zero()
+                && let Some(q) = e.poly.div_exact(&r.den)
+            {
+                e.poly = q;
+            }
+        }
+    }
+}
+
+/// Variable `v`'s closed form `r`, in every notation a relation has.
+fn relation(v: usize, r: RatFunc, names: &[String]) -> Relation {
+    let (num, den) = (r.num.to_sympy(names), r.den.to_sympy(names));
+    let expr = if den == "1" { num.clone() } else { format!("({num})/({den})") };
+    let text = if den == "1" {
+        format!("{} = {}", names[v], r.num.to_text(names))
+    } else {
+        format!("{} = ({}) / ({})", names[v], r.num.to_text(names), r.den.to_text(names))
+    };
+    Relation {
+        unknown: names[v].clone(),
+        expr,
+        numerator: num,
+        denominator: den,
+        depends_on: r.vars().into_iter().map(|i| names[i].clone()).collect(),
+        text,
+        numerator_text: r.num.to_text(names),
+        denominator_text: r.den.to_text(names),
+        value: r,
+        variables: names.to_vec(),
+    }
 }
 
 impl Relation {

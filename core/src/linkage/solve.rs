@@ -639,6 +639,69 @@ pub fn solve(eqs: &DesignEquations, design: &Design, unknowns: &[Param], opts: &
     if eqs.linkage() != linkage {
         return Err(CoreError::Project("the design equations were derived for another linkage".into()));
     }
+    let (unknown_of, mut x) = start(design, unknowns, opts)?;
+    let values = design.values();
+    let n = unknowns.len();
+    let tol = opts.residual_rel_tol;
+    let scales = Scales::of(design, &unknown_of);
+    let typical: Vec<f64> = unknowns.iter().zip(&x).map(|(&p, v)| v.abs().max(scales.of_param(p))).collect();
+    // The rounding level of the whole system: terms far below the largest are zero.
+    let mut at_typical = values.to_vec();
+    for (i, &p) in unknowns.iter().enumerate() {
+        at_typical[linkage.require_var(p)?] = typical[i];
+    }
+    let floor = 1e-13 * eqs.equations().iter().map(|e| e.poly.eval_abs(&at_typical)).fold(0.0, f64::max);
+    let compiled = Compiled::of(eqs, values, &unknown_of, &typical, floor);
+    let mut groups = solve_groups(eqs, &compiled, unknowns, &mut x, &scales, opts);
+    let mut inconsistent = compiled.inconsistent;
+    inconsistent.append(&mut groups.inconsistent);
+    let mut dependent = std::mem::take(&mut groups.dependent);
+    in_model_order(eqs, &mut dependent);
+    in_model_order(eqs, &mut inconsistent);
+    // Verification on the full design, from the exact polynomials and from the geometry.
+    let (vals, check) = exact_zeros(eqs, design, unknowns, &mut x, &typical, tol)?;
+    let solved_design = design.with_values(vals);
+    let (max_residual, max_relative_residual, residual_ok) = check;
+    let energy = solved_design.energy_check_with(opts.energy_poses, 0x005e_edb4_1ace);
+    let free: Vec<Param> = (0..n).filter(|&i| groups.free[i]).map(|i| unknowns[i]).collect();
+    let status = if !inconsistent.is_empty() {
+        SolveStatus::Inconsistent
+    } else if !groups.converged {
+        SolveStatus::NotConverged
+    } else if !free.is_empty() {
+        SolveStatus::Underdetermined
+    } else if !(residual_ok && energy.balanced) {
+        SolveStatus::Unverified
+    } else {
+        SolveStatus::Solved
+    };
+    let warnings = physical_warnings(&solved_design);
+    Ok(SolveReport {
+        status,
+        method: groups.method,
+        unknowns: unknowns.to_vec(),
+        solution: unknowns.iter().copied().zip(x.iter().copied()).collect(),
+        design: solved_design,
+        max_residual,
+        max_relative_residual,
+        energy,
+        rank: groups.rank,
+        equations: compiled.polys.len(),
+        total_equations: eqs.len(),
+        dropped: compiled.dropped,
+        dependent,
+        free,
+        inconsistent,
+        warnings,
+        starts: groups.starts,
+        iterations: groups.iterations,
+    })
+}
+
+/// Each variable's unknown index (`None`: known) and the start: the design's values, with the
+/// guesses put in.
+fn start(design: &Design, unknowns: &[Param], opts: &SolveOptions) -> Result<(Vec<Option<usize>>, Vec<f64>)> {
+    let linkage = design.linkage();
     if unknowns.is_empty() {
         return Err(CoreError::NoUnknowns);
     }
@@ -664,44 +727,82 @@ pub fn solve(eqs: &DesignEquations, design: &Design, unknowns: &[Param], opts: &
         }
         x[i] = v;
     }
+    Ok((unknown_of, x))
+}
 
-    let values = design.values();
+/// The design equations at the known values, in the unknowns: those left to solve, and the names
+/// of those that vanished (dropped) or hold no unknown but are not met (inconsistent).
+struct Compiled {
+    polys: Vec<NumPoly>,
+    /// Per polynomial: its equation's index.
+    index: Vec<usize>,
+    dropped: Vec<String>,
+    inconsistent: Vec<String>,
+}
+
+impl Compiled {
+    fn of(
+        eqs: &DesignEquations,
+        values: &[f64],
+        unknown_of: &[Option<usize>],
+        typical: &[f64],
+        floor: f64,
+    ) -> Compiled {
+        let mut c = Compiled { polys: Vec::new(), index: Vec::new(), dropped: Vec::new(), inconsistent: Vec::new() };
+        for (i, e) in eqs.equations().iter().enumerate() {
+            let p = e.poly.compile(values, unknown_of, typical, floor);
+            if p.is_zero() {
+                c.dropped.push(e.name());
+            } else if !p.has_unknowns() {
+                c.inconsistent.push(e.name());
+            } else {
+                c.polys.push(p);
+                c.index.push(i);
+            }
+        }
+        c
+    }
+}
+
+/// What solving every independent group of equations found.
+struct Groups {
+    converged: bool,
+    rank: usize,
+    /// Per unknown: left free.
+    free: Vec<bool>,
+    dependent: Vec<String>,
+    inconsistent: Vec<String>,
+    starts: usize,
+    iterations: usize,
+    method: SolveMethod,
+}
+
+/// Solves each group of equations that shares no unknown with the others on its own: linear
+/// ones directly, the others by Levenberg–Marquardt; `x` becomes the solution.
+fn solve_groups(
+    eqs: &DesignEquations,
+    compiled: &Compiled,
+    unknowns: &[Param],
+    x: &mut [f64],
+    scales: &Scales,
+    opts: &SolveOptions,
+) -> Groups {
+    let (polys, index) = (&compiled.polys, &compiled.index);
     let n = unknowns.len();
     let tol = opts.residual_rel_tol;
-    let scales = Scales::of(design, &unknown_of);
-    let typical: Vec<f64> = unknowns.iter().zip(&x).map(|(&p, v)| v.abs().max(scales.of_param(p))).collect();
-    // The rounding level of the whole system: terms far below the largest are zero.
-    let mut at_typical = values.to_vec();
-    for (i, &p) in unknowns.iter().enumerate() {
-        at_typical[linkage.require_var(p)?] = typical[i];
-    }
-    let floor = 1e-13 * eqs.equations().iter().map(|e| e.poly.eval_abs(&at_typical)).fold(0.0, f64::max);
-
-    let mut dropped = Vec::new();
-    let mut inconsistent = Vec::new();
-    let mut polys = Vec::new();
-    let mut index = Vec::new();
-    for (i, e) in eqs.equations().iter().enumerate() {
-        let p = e.poly.compile(values, &unknown_of, &typical, floor);
-        if p.is_zero() {
-            dropped.push(e.name());
-        } else if !p.has_unknowns() {
-            inconsistent.push(e.name());
-        } else {
-            polys.push(p);
-            index.push(i);
-        }
-    }
-
-    let mut dependent = Vec::new();
-    let mut free_mask = vec![true; n];
-    let (mut rank, mut starts, mut iterations) = (0, 0, 0);
-    let mut converged = true;
-    let mut any_linear = false;
-    let mut any_nonlinear = false;
+    let mut out = Groups {
+        converged: true,
+        rank: 0,
+        free: vec![true; n],
+        dependent: Vec::new(),
+        inconsistent: Vec::new(),
+        starts: 0,
+        iterations: 0,
+        method: SolveMethod::None,
+    };
+    let (mut any_linear, mut any_nonlinear) = (false, false);
     let mut rng = Rng::new(0xba1a_4ce5);
-    let groups = components(&polys, n);
-    for (rows, unk) in &groups {
+    for (rows, unk) in &components(polys, n) {
         // Re-index the group's unknowns locally.
         let mut local = vec![usize::MAX; n];
         for (l, &u) in unk.iter().enumerate() {
@@ -720,46 +821,56 @@ pub fn solve(eqs: &DesignEquations, design: &Design, unknowns: &[Param], opts: &
         } else {
             any_nonlinear = true;
             let params: Vec<Param> = unk.iter().map(|&u| unknowns[u]).collect();
-            solve_nonlinear(&sys, &mut xl, &params, &scales, opts, &mut rng)
+            solve_nonlinear(&sys, &mut xl, &params, scales, opts, &mut rng)
         };
         for (l, &u) in unk.iter().enumerate() {
             x[u] = xl[l];
-            free_mask[u] = res.free[l];
+            out.free[u] = res.free[l];
         }
-        converged &= res.converged;
-        rank += res.rank;
-        starts += res.starts;
-        iterations += res.iterations;
-        dependent.extend(res.dependent);
-        inconsistent.extend(res.inconsistent);
+        out.converged &= res.converged;
+        out.rank += res.rank;
+        out.starts += res.starts;
+        out.iterations += res.iterations;
+        out.dependent.extend(res.dependent);
+        out.inconsistent.extend(res.inconsistent);
     }
-    let method = if any_nonlinear {
+    out.method = if any_nonlinear {
         SolveMethod::LevenbergMarquardt
     } else if any_linear {
         SolveMethod::Linear
     } else {
         SolveMethod::None
     };
-    // Report equations in the model's order, whatever group found them.
-    // Each name formatted once (not on every comparison: long chains report thousands).
-    let position: std::collections::HashMap<String, usize> = if dependent.len() + inconsistent.len() > 1 {
-        eqs.equations().iter().enumerate().map(|(i, e)| (e.name(), i)).collect()
-    } else {
-        Default::default()
-    };
-    let order = |names: &mut Vec<String>| {
-        names.sort_by_cached_key(|n| position.get(n).copied().unwrap_or(usize::MAX));
-    };
-    order(&mut dependent);
-    order(&mut inconsistent);
+    out
+}
 
-    // Verification on the full design, from the exact polynomials and from the geometry.
-    let mut vals = values.to_vec();
+/// Equation names in the model's order, whatever group found them.
+fn in_model_order(eqs: &DesignEquations, names: &mut [String]) {
+    if names.len() < 2 {
+        return;
+    }
+    // Each name formatted once (not on every comparison: long chains report thousands).
+    let position: std::collections::HashMap<String, usize> =
+        eqs.equations().iter().enumerate().map(|(i, e)| (e.name(), i)).collect();
+    names.sort_by_cached_key(|n| position.get(n).copied().unwrap_or(usize::MAX));
+}
+
+/// The design's values with the solution `x` put in, and their residual check. Values at the
+/// rounding level (say 1e-47 m) are zeros the arithmetic did not hit exactly: they become exact
+/// (in `x` too) where that keeps every equation within its tolerance.
+fn exact_zeros(
+    eqs: &DesignEquations,
+    design: &Design,
+    unknowns: &[Param],
+    x: &mut [f64],
+    typical: &[f64],
+    tol: f64,
+) -> Result<(Vec<f64>, (f64, f64, bool))> {
+    let linkage = design.linkage();
+    let mut vals = design.values().to_vec();
     for (i, &p) in unknowns.iter().enumerate() {
         vals[linkage.require_var(p)?] = x[i];
     }
-    // Values at the rounding level (say 1e-47 m) are zeros the arithmetic did not hit exactly:
-    // make them exact where that keeps every equation within its tolerance.
     let mut check = residual_check(eqs, &vals, tol);
     for (i, &p) in unknowns.iter().enumerate() {
         if x[i] != 0.0 && x[i].abs() <= 1e-12 * typical[i] {
@@ -775,42 +886,7 @@ pub fn solve(eqs: &DesignEquations, design: &Design, unknowns: &[Param], opts: &
             }
         }
     }
-    let solved_design = design.with_values(vals);
-    let (max_residual, max_relative_residual, residual_ok) = check;
-    let energy = solved_design.energy_check_with(opts.energy_poses, 0x005e_edb4_1ace);
-    let free: Vec<Param> = (0..n).filter(|&i| free_mask[i]).map(|i| unknowns[i]).collect();
-    let status = if !inconsistent.is_empty() {
-        SolveStatus::Inconsistent
-    } else if !converged {
-        SolveStatus::NotConverged
-    } else if !free.is_empty() {
-        SolveStatus::Underdetermined
-    } else if !(residual_ok && energy.balanced) {
-        SolveStatus::Unverified
-    } else {
-        SolveStatus::Solved
-    };
-    let warnings = physical_warnings(&solved_design);
-    Ok(SolveReport {
-        status,
-        method,
-        unknowns: unknowns.to_vec(),
-        solution: unknowns.iter().copied().zip(x.iter().copied()).collect(),
-        design: solved_design,
-        max_residual,
-        max_relative_residual,
-        energy,
-        rank,
-        equations: polys.len(),
-        total_equations: eqs.len(),
-        dropped,
-        dependent,
-        free,
-        inconsistent,
-        warnings,
-        starts,
-        iterations,
-    })
+    Ok((vals, check))
 }
 
 /// (largest |residual|, largest relative residual, all within tolerance) over all equations.

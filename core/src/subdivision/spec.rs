@@ -287,62 +287,8 @@ pub fn analyse_with_progress(
     let joints = design.linkage().links() - 1;
     let leaves = tree.leaves();
     let reference = workspace.reference_pose(joints);
-    let top = &tree.spring;
-    let size = reach(top, &leaves);
     let sweep = workspace.poses(joints);
-    let mut ranges = vec![[f64::INFINITY, f64::NEG_INFINITY]; leaves.len()];
-    let mut leaf_clear = vec![f64::INFINITY; leaves.len()];
-    let mut clear: Vec<ClearanceReport> = limbs
-        .iter()
-        .map(|l| ClearanceReport {
-            limb: l.name.clone(),
-            min_clearance_m: f64::INFINITY,
-            leaf: 0,
-            joints_rad: Vec::new(),
-            poses_cutting: 0,
-            poses: sweep.len(),
-        })
-        .collect();
-    let (mut wfe, mut wme) = (0.0f64, 0.0f64);
-    let (mut e_lo, mut e_hi, mut e_scale) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
-    for (n, pose) in sweep.iter().enumerate() {
-        if n % 64 == 0 && !progress(n, sweep.len()) {
-            return Err(CoreError::Subdivision("the workspace sweep was cancelled".into()));
-        }
-        let (motion, iso) = end_motion(design, (from, to), &iso_ref, pose);
-        let posed = pose_leaves(&leaves, &motion)?;
-        let virt = pose_leaves(&[top], &motion)?;
-        let (fe, me) = wrench_errors_between(top, &virt, &posed, size);
-        wfe = worse(wfe, fe);
-        wme = worse(wme, me);
-        let energy = |s: &[crate::subdivision::scheme::PosedSpring]| {
-            s.iter().map(|(p, q, k, ..)| 0.5 * k * (q - p).norm_squared()).sum::<f64>()
-        };
-        let virt_j = energy(&virt);
-        let offset = energy(&posed) - virt_j;
-        e_lo = e_lo.min(offset);
-        e_hi = e_hi.max(offset);
-        e_scale = e_scale.max(virt_j.abs());
-        for (i, (p, q, ..)) in posed.iter().enumerate() {
-            let l = (q - p).norm();
-            ranges[i] = [ranges[i][0].min(l), ranges[i][1].max(l)];
-        }
-        for (limb, c) in limbs.iter().zip(clear.iter_mut()) {
-            let (a, b) = limb_axis(limb, &iso);
-            let mut cut = false;
-            for (i, (p, q, ..)) in posed.iter().enumerate() {
-                let d = capsule_clearance([p.x, p.y, p.z], [q.x, q.y, q.z], a, b, limb.radius_m);
-                cut |= d < 0.0;
-                leaf_clear[i] = leaf_clear[i].min(d);
-                if d < c.min_clearance_m {
-                    c.min_clearance_m = d;
-                    c.leaf = i;
-                    c.joints_rad = crate::linkage::pose::joint_angles(pose);
-                }
-            }
-            c.poses_cutting += usize::from(cut);
-        }
-    }
+    let swept = sweep_workspace(design, &tree, (from, to), &iso_ref, limbs, &sweep, progress)?;
     let here = pose.map_or_else(|| reference.clone(), <[f64]>::to_vec);
     let (motion, _) = end_motion(design, (from, to), &iso_ref, &here);
     let posed = pose_leaves(&leaves, &motion)?;
@@ -357,94 +303,28 @@ pub fn analyse_with_progress(
             }
         }
     };
-    let material = match &spec.material {
-        Some(name) => Some(
-            materials
-                .iter()
-                .find(|m| &m.name == name)
-                .ok_or_else(|| CoreError::Subdivision(format!("no material named `{name}`")))?,
-        ),
-        None => None,
-    };
-    let zfls = match material {
-        Some(m) => {
-            let c = m
-                .result
-                .as_ref()
-                .ok_or_else(|| CoreError::Subdivision(format!("material `{}` is not fitted", m.name)))?;
-            Some(c.zfls.clone().ok_or_else(|| {
-                CoreError::Subdivision(format!("material `{}` has no zero-free-length range", m.name))
-            })?)
-        }
-        None => None,
-    };
+    let zfls = band_range(spec, materials)?;
     let mut warnings = Vec::new();
     let leaves_out: Vec<LeafReport> = leaves
         .iter()
         .zip(&posed)
         .enumerate()
-        .map(|(i, (e, (p, q, ..)))| {
-            let bands = zfls.as_ref().map(|z| {
-                let n = (e.k / z.zfls_k).round().max(1.0).min(u32::MAX as f64) as u32;
-                let band = [ranges[i][0] + spec.mount_offset_m, ranges[i][1] + spec.mount_offset_m];
-                let within = band[0] >= z.range[0] && band[1] <= z.range[1];
-                let ratio = n as f64 * z.zfls_k / e.k;
-                if !within {
-                    warnings.push(format!(
-                        "spring {}: band length {:.1}–{:.1} mm leaves the band's linear range {:.1}–{:.1} mm",
-                        i + 1,
-                        band[0] * 1e3,
-                        band[1] * 1e3,
-                        z.range[0] * 1e3,
-                        z.range[1] * 1e3
-                    ));
-                }
-                if (ratio - 1.0).abs() > 0.1 {
-                    warnings.push(format!(
-                        "spring {}: {n} band(s) give {:.0} % of its stiffness {:.1} N/m",
-                        i + 1,
-                        ratio * 100.0,
-                        e.k
-                    ));
-                }
-                LeafBands {
-                    bands: n,
-                    stiffness_ratio: ratio,
-                    band_length_range_m: band,
-                    zfls_range_m: z.range,
-                    within_zfls_range: within,
-                }
-            });
-            LeafReport {
-                k_n_per_m: e.k,
-                p_body: body_label(e.p_body, from, to),
-                q_body: body_label(e.q_body, from, to),
-                p_local_m: local(e.p_body, e.p),
-                q_local_m: local(e.q_body, e.q),
-                p_world_m: [p.x, p.y, p.z],
-                q_world_m: [q.x, q.y, q.z],
-                length_range_m: ranges[i],
-                bands,
-                min_clearance_m: (!limbs.is_empty()).then_some(leaf_clear[i]),
-            }
+        .map(|(i, (e, (p, q, ..)))| LeafReport {
+            k_n_per_m: e.k,
+            p_body: body_label(e.p_body, from, to),
+            q_body: body_label(e.q_body, from, to),
+            p_local_m: local(e.p_body, e.p),
+            q_local_m: local(e.q_body, e.q),
+            p_world_m: [p.x, p.y, p.z],
+            q_world_m: [q.x, q.y, q.z],
+            length_range_m: swept.ranges[i],
+            bands: zfls.as_ref().map(|z| leaf_bands(i, e.k, swept.ranges[i], spec.mount_offset_m, z, &mut warnings)),
+            min_clearance_m: (!limbs.is_empty()).then_some(swept.leaf_clear[i]),
         })
         .collect();
-    for c in &clear {
-        if c.min_clearance_m < 0.0 {
-            let at: Vec<String> =
-                c.joints_rad.iter().enumerate().map(|(j, a)| format!("J{} {:.0}°", j + 1, a.to_degrees())).collect();
-            warnings.push(format!(
-                "spring {} cuts through the {} by {:.1} mm (at {}); {} of {} poses cut it",
-                c.leaf + 1,
-                c.limb,
-                -c.min_clearance_m * 1e3,
-                at.join(", "),
-                c.poses_cutting,
-                c.poses
-            ));
-        }
-    }
+    clearance_warnings(&swept.clear, &mut warnings);
     let check = verify(&tree, 200, 0x5ab)?;
+    let (wfe, wme) = (swept.force_error, swept.moment_error);
     // The random motions are 3D where the tree is: a scheme exact only without relative turns
     // may still be exact for the linkage's planar motion (a parallel pair stacked out of the
     // plane); what the workspace shows decides the warning.
@@ -454,9 +334,9 @@ pub fn analyse_with_progress(
             check.exact_when
         ));
     }
-    let spread = e_hi - e_lo;
+    let spread = swept.energy_offset[1] - swept.energy_offset[0];
     let energy_offset_spread_j = if spread.is_finite() { spread.max(0.0) } else { f64::INFINITY };
-    if energy_offset_spread_j > EXACT_TOL * e_scale.max(1e-300) {
+    if energy_offset_spread_j > EXACT_TOL * swept.energy_scale.max(1e-300) {
         warnings.push(format!(
             "over the workspace the physical springs' energy departs from the virtual spring's by up to {energy_offset_spread_j:.2e} J: they do not act as one"
         ));
@@ -486,11 +366,176 @@ pub fn analyse_with_progress(
         workspace_max_force_error: wfe,
         workspace_max_moment_error: wme,
         energy_offset_spread_j,
-        energy_scale_j: e_scale,
-        clearance: clear,
+        energy_scale_j: swept.energy_scale,
+        clearance: swept.clear,
         poses: sweep.len(),
         warnings,
     })
+}
+
+/// What the physical springs do over the workspace's poses.
+struct Swept {
+    /// Per physical spring: its shortest and longest length (m).
+    ranges: Vec<[f64; 2]>,
+    /// Per physical spring: its least clearance to any limb (m).
+    leaf_clear: Vec<f64>,
+    /// Per limb: its least clearance, where, and how many poses cut it.
+    clear: Vec<ClearanceReport>,
+    /// The worst force and moment errors against the virtual spring.
+    force_error: f64,
+    moment_error: f64,
+    /// The least and greatest energy of the physical springs less the virtual one's (J).
+    energy_offset: [f64; 2],
+    /// The virtual spring's largest energy (J): the scale the offset is judged against.
+    energy_scale: f64,
+}
+
+/// Sweeps the tree's physical springs over the workspace `sweep` (asking `progress` every 64
+/// poses whether to go on).
+fn sweep_workspace(
+    design: &Design,
+    tree: &Node,
+    ends: (usize, usize),
+    iso_ref: &[Isometry3<f64>],
+    limbs: &[Limb],
+    sweep: &[Vec<f64>],
+    progress: &dyn Fn(usize, usize) -> bool,
+) -> Result<Swept> {
+    let leaves = tree.leaves();
+    let top = &tree.spring;
+    let size = reach(top, &leaves);
+    let mut out = Swept {
+        ranges: vec![[f64::INFINITY, f64::NEG_INFINITY]; leaves.len()],
+        leaf_clear: vec![f64::INFINITY; leaves.len()],
+        clear: limbs
+            .iter()
+            .map(|l| ClearanceReport {
+                limb: l.name.clone(),
+                min_clearance_m: f64::INFINITY,
+                leaf: 0,
+                joints_rad: Vec::new(),
+                poses_cutting: 0,
+                poses: sweep.len(),
+            })
+            .collect(),
+        force_error: 0.0,
+        moment_error: 0.0,
+        energy_offset: [f64::INFINITY, f64::NEG_INFINITY],
+        energy_scale: 0.0,
+    };
+    let energy = |s: &[crate::subdivision::scheme::PosedSpring]| {
+        s.iter().map(|(p, q, k, ..)| 0.5 * k * (q - p).norm_squared()).sum::<f64>()
+    };
+    for (n, pose) in sweep.iter().enumerate() {
+        if n % 64 == 0 && !progress(n, sweep.len()) {
+            return Err(CoreError::Subdivision("the workspace sweep was cancelled".into()));
+        }
+        let (motion, iso) = end_motion(design, ends, iso_ref, pose);
+        let posed = pose_leaves(&leaves, &motion)?;
+        let virt = pose_leaves(&[top], &motion)?;
+        let (fe, me) = wrench_errors_between(top, &virt, &posed, size);
+        out.force_error = worse(out.force_error, fe);
+        out.moment_error = worse(out.moment_error, me);
+        let virt_j = energy(&virt);
+        let offset = energy(&posed) - virt_j;
+        out.energy_offset = [out.energy_offset[0].min(offset), out.energy_offset[1].max(offset)];
+        out.energy_scale = out.energy_scale.max(virt_j.abs());
+        for (i, (p, q, ..)) in posed.iter().enumerate() {
+            let l = (q - p).norm();
+            out.ranges[i] = [out.ranges[i][0].min(l), out.ranges[i][1].max(l)];
+        }
+        for (limb, c) in limbs.iter().zip(out.clear.iter_mut()) {
+            let (a, b) = limb_axis(limb, &iso);
+            let mut cut = false;
+            for (i, (p, q, ..)) in posed.iter().enumerate() {
+                let d = capsule_clearance([p.x, p.y, p.z], [q.x, q.y, q.z], a, b, limb.radius_m);
+                cut |= d < 0.0;
+                out.leaf_clear[i] = out.leaf_clear[i].min(d);
+                if d < c.min_clearance_m {
+                    c.min_clearance_m = d;
+                    c.leaf = i;
+                    c.joints_rad = crate::linkage::pose::joint_angles(pose);
+                }
+            }
+            c.poses_cutting += usize::from(cut);
+        }
+    }
+    Ok(out)
+}
+
+/// The zero-free-length range of the subdivision's band material, if it is made of one.
+fn band_range(spec: &SubdivisionSpec, materials: &[Material]) -> Result<Option<crate::bands::zfls::ZflsView>> {
+    let Some(name) = &spec.material else { return Ok(None) };
+    let m = materials
+        .iter()
+        .find(|m| &m.name == name)
+        .ok_or_else(|| CoreError::Subdivision(format!("no material named `{name}`")))?;
+    let c = m.result.as_ref().ok_or_else(|| CoreError::Subdivision(format!("material `{}` is not fitted", m.name)))?;
+    let z = c
+        .zfls
+        .clone()
+        .ok_or_else(|| CoreError::Subdivision(format!("material `{}` has no zero-free-length range", m.name)))?;
+    Ok(Some(z))
+}
+
+/// Physical spring `i` (stiffness `k`, lengths `range_m`) made of bands of `z`: how many, and
+/// whether they stay in their range; what does not is said in `warnings`.
+fn leaf_bands(
+    i: usize,
+    k: f64,
+    range_m: [f64; 2],
+    mount_offset_m: f64,
+    z: &crate::bands::zfls::ZflsView,
+    warnings: &mut Vec<String>,
+) -> LeafBands {
+    let n = (k / z.zfls_k).round().max(1.0).min(u32::MAX as f64) as u32;
+    let band = [range_m[0] + mount_offset_m, range_m[1] + mount_offset_m];
+    let within = band[0] >= z.range[0] && band[1] <= z.range[1];
+    let ratio = n as f64 * z.zfls_k / k;
+    if !within {
+        warnings.push(format!(
+            "spring {}: band length {:.1}–{:.1} mm leaves the band's linear range {:.1}–{:.1} mm",
+            i + 1,
+            band[0] * 1e3,
+            band[1] * 1e3,
+            z.range[0] * 1e3,
+            z.range[1] * 1e3
+        ));
+    }
+    if (ratio - 1.0).abs() > 0.1 {
+        warnings.push(format!(
+            "spring {}: {n} band(s) give {:.0} % of its stiffness {:.1} N/m",
+            i + 1,
+            ratio * 100.0,
+            k
+        ));
+    }
+    LeafBands {
+        bands: n,
+        stiffness_ratio: ratio,
+        band_length_range_m: band,
+        zfls_range_m: z.range,
+        within_zfls_range: within,
+    }
+}
+
+/// A warning for each limb a physical spring cuts through.
+fn clearance_warnings(clear: &[ClearanceReport], warnings: &mut Vec<String>) {
+    for c in clear {
+        if c.min_clearance_m < 0.0 {
+            let at: Vec<String> =
+                c.joints_rad.iter().enumerate().map(|(j, a)| format!("J{} {:.0}°", j + 1, a.to_degrees())).collect();
+            warnings.push(format!(
+                "spring {} cuts through the {} by {:.1} mm (at {}); {} of {} poses cut it",
+                c.leaf + 1,
+                c.limb,
+                -c.min_clearance_m * 1e3,
+                at.join(", "),
+                c.poses_cutting,
+                c.poses
+            ));
+        }
+    }
 }
 
 /// Every physical spring and the virtual one in the world at a pose.

@@ -4,59 +4,20 @@
 use egui::{Color32, Sense, Vec2};
 use egui_plot::{Legend, Line, Plot, PlotPoints};
 use poise_core::Param;
-use poise_core::robust::tolerance::ToleranceReport;
 
+use super::{TolRow, ToleranceAction, ToleranceView};
 use crate::action::Action;
 use crate::panels::display_unit;
+use crate::tools::Show;
 
-/// One tolerance: absolute (SI) or relative (a fraction).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TolRow {
-    pub param: Param,
-    pub value: f64,
-    pub relative: bool,
-}
-
-impl TolRow {
-    /// A workshop's usual tolerance: ±1 mm on a length, ±5 % otherwise; absolute ones of other
-    /// quantities start at 10 g, 1 N/m or 0.01 m/s².
-    pub fn typical(param: Param, relative: bool) -> TolRow {
-        use poise_core::Dimension;
-        let value = match (relative, param.dimension()) {
-            (true, _) => 0.05,
-            (false, Dimension::Length) => 0.001,
-            (false, Dimension::Mass) => 0.01,
-            (false, Dimension::Stiffness) => 1.0,
-            (false, Dimension::Acceleration) => 0.01,
-        };
-        TolRow { param, value, relative }
-    }
-}
-
-#[derive(Debug)]
-pub struct ToleranceView {
-    pub rows: Vec<TolRow>,
-    pub normal: bool,
-    pub samples: usize,
-    pub seed: u64,
-    pub band_scatter: bool,
-    /// The joint whose fan is drawn (1-based).
-    pub fan_joint: usize,
-    /// The Monte Carlo on a worker thread and its last answer, with the revision it is for.
-    pub run: crate::job::JobSlot<ToleranceReport>,
-}
-
-impl Default for ToleranceView {
-    fn default() -> Self {
-        ToleranceView {
-            rows: Vec::new(),
-            normal: false,
-            samples: 2000,
-            seed: 1,
-            band_scatter: true,
-            fan_joint: 1,
-            run: Default::default(),
-        }
+impl ToleranceView {
+    /// The panel, given what it shows.
+    pub(super) fn panel(&mut self, ui: &mut egui::Ui, show: &Show, actions: &mut Vec<Action>) {
+        let candidates: Vec<Param> =
+            show.doc.design().linkage().params().into_iter().filter(|p| *p != Param::G).collect();
+        let busy = self.run.progress();
+        let stale = self.run.is_stale(show.doc.revision());
+        TolerancePanel { view: self, candidates, busy, stale, actions }.ui(ui);
     }
 }
 
@@ -141,7 +102,7 @@ impl TolerancePanel<'_> {
         });
         ui.checkbox(&mut v.band_scatter, "bands' scatter (their fits' standard errors)");
         let ready = ("Run", "Monte Carlo on a worker thread", !v.rows.is_empty());
-        let actions = (Action::ToleranceRun, Action::ToleranceCancel);
+        let actions = (ToleranceAction::Run.into(), ToleranceAction::Cancel.into());
         crate::panels::run_row(ui, ready, self.busy, "samples", actions, self.actions);
         let Some(r) = crate::panels::outcome(ui, v.run.result()) else { return };
         ui.separator();

@@ -2,27 +2,27 @@
 //! their parameters, the Keep balanced toggle, and what the locus is (drawn on the canvas).
 
 use poise_core::Param;
-use poise_core::linkage::locus::{Locus, LocusKind, LocusPoint};
+use poise_core::linkage::locus::{LocusKind, LocusPoint};
 
+use super::{LocusAction, LocusView};
 use crate::action::Action;
 use crate::commands::Command;
-
-/// The locus shown on the canvas and how it came about.
-#[derive(Debug, Default)]
-pub struct LocusView {
-    /// The point, followers and document revision the result is for.
-    pub key: Option<(LocusPoint, Vec<Param>, u64)>,
-    /// The locus traced on a worker thread, and the last one found.
-    pub run: crate::job::JobSlot<Locus>,
-}
+use crate::tools::Show;
 
 impl LocusView {
-    /// The locus to draw for `point`: the last one found for it, whatever the followers' values.
-    pub fn shown_for(&self, point: LocusPoint) -> Option<&Locus> {
-        match (&self.key, self.run.result()) {
-            (Some((p, _, _)), Some(Ok(l))) if *p == point => Some(l),
-            _ => None,
+    /// The section for the selected point, if one is.
+    pub(super) fn section(&self, ui: &mut egui::Ui, show: &Show, actions: &mut Vec<Action>) {
+        let Some(point) = super::selected_point(show.doc, show.view) else { return };
+        ui.separator();
+        LocusSection {
+            point,
+            candidates: super::follower_candidates(show.doc, point),
+            followers: &show.view.followers,
+            keep_balanced: show.view.keep_balanced,
+            view: self,
+            actions,
         }
+        .ui(ui);
     }
 }
 
@@ -56,7 +56,7 @@ impl LocusSection<'_> {
                 let r = ui.selectable_label(on, p.to_string());
                 r.widget_info(|| egui::WidgetInfo::selected(egui::Role::Button, true, on, format!("follower {p}")));
                 if r.on_hover_text(tip).clicked() {
-                    self.actions.push(Action::ToggleFollower(p));
+                    self.actions.push(LocusAction::ToggleFollower(p).into());
                 }
             }
         });

@@ -6,11 +6,19 @@
 
 use egui::{Align2, Color32, FontId, Pos2, Sense, Shape, Stroke, Vec2};
 
+use super::live::{SceneLeaf, SubScene};
+use super::{Orbit, SubdivisionTool};
 use crate::gpu3d::{Mesh, View3dCallback};
-use crate::panels::subdivision::Orbit;
 use crate::panels::{SELECT, SPRING, capsule, leaf_flag};
-use crate::sublive::{SceneLeaf, SubScene};
 use nalgebra::Vector3;
+
+impl SubdivisionTool {
+    /// The shown spring's physical springs in 3D (`gpu`: the wgpu renderer is installed).
+    pub fn view3d_ui(&mut self, ui: &mut egui::Ui, gpu: bool) {
+        let scene = self.live.scene(self.view.spring);
+        View3dPanel { scene, camera: &mut self.view.camera, gpu }.ui(ui);
+    }
+}
 
 #[derive(Debug)]
 pub struct View3dPanel<'a> {

@@ -4,72 +4,44 @@
 
 use egui::{Color32, Pos2, Sense, Stroke, Vec2};
 use poise_core::Param;
-use poise_core::robust::optimise::{Objective, OptimiseReport, OptimiseStatus};
+use poise_core::robust::optimise::{Objective, OptimiseStatus};
 
+use super::{OptimiseAction, OptimiseView, Sketch};
 use crate::action::Action;
 use crate::panels::{BAD, GOOD, RangeRow, range_row};
+use crate::tools::Show;
 
-/// A linkage drawn small: links, springs and centres of mass in world coordinates (m).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Sketch {
-    pub links: Vec<[[f64; 2]; 2]>,
-    pub springs: Vec<[[f64; 2]; 2]>,
-    pub coms: Vec<[f64; 2]>,
-}
-
-impl Sketch {
-    /// The design at a pose (absolute link angles).
-    pub fn of(design: &poise_core::Design, pose: &[f64]) -> Sketch {
-        let g = design.geometry(pose);
-        let mut pts = g.joints.clone();
-        pts.push(g.tip);
-        Sketch {
-            links: pts.windows(2).map(|w| [w[0], w[1]]).collect(),
-            springs: g.springs.iter().map(|(a, b)| [*a, *b]).collect(),
-            coms: g.centres.clone(),
+impl OptimiseView {
+    /// The window, given what it shows.
+    pub(super) fn show_window(&mut self, ctx: &egui::Context, show: &Show, actions: &mut Vec<Action>) {
+        let doc = show.doc;
+        let candidates = super::candidates(doc);
+        let current = candidates.iter().map(|p| doc.design().get(*p)).collect();
+        let followers = doc.unknowns().iter().map(|p| p.to_string()).collect();
+        let busy = self.run.progress();
+        // Objectives and constraints the project cannot have, with the reason, before a search.
+        let offers = poise_core::robust::optimise::Offers::of(doc.project());
+        let unavailable = Objective::ALL.map(|o| o.unavailable(offers));
+        let stretch_unavailable = (!offers.banded_springs).then(|| "needs banded springs".to_string());
+        let clearance_unavailable = (!offers.limb_clearance).then(|| "needs subdivided springs and limbs".to_string());
+        // An error of a search for an earlier design, or another form, no longer applies.
+        if matches!(self.run.result(), Some(Err(_))) && self.run.is_stale(doc.revision()) {
+            self.run.take_result();
         }
-    }
-
-    fn points(&self) -> impl Iterator<Item = [f64; 2]> + '_ {
-        self.links.iter().chain(&self.springs).flat_map(|s| s.iter().copied()).chain(self.coms.iter().copied())
-    }
-}
-
-/// The form and the last answer.
-#[derive(Debug)]
-pub struct OptimiseView {
-    pub open: bool,
-    pub vars: Vec<RangeRow>,
-    /// Per [`Objective::ALL`]: on, and its weight.
-    pub objectives: [(bool, f64); 5],
-    pub k_positive: bool,
-    pub stretch: (bool, [f64; 2]),
-    /// Clearance to the limbs (m).
-    pub clearance: (bool, f64),
-    pub boxes: Vec<RangeRow>,
-    pub starts: usize,
-    pub seed: u64,
-    /// The search on a worker thread and its last answer, with the revision it is for.
-    pub run: crate::job::JobSlot<OptimiseReport>,
-    /// The start and the answer at the current pose, side by side.
-    pub sketches: Option<(Sketch, Sketch)>,
-}
-
-impl Default for OptimiseView {
-    fn default() -> Self {
-        OptimiseView {
-            open: false,
-            vars: Vec::new(),
-            objectives: [(false, 1.0), (false, 1.0), (true, 1.0), (false, 1.0), (false, 1.0)],
-            k_positive: true,
-            stretch: (false, [1.5, 3.5]),
-            clearance: (false, 0.005),
-            boxes: Vec::new(),
-            starts: 8,
-            seed: 1,
-            run: Default::default(),
-            sketches: None,
+        let stale = self.run.is_stale(doc.revision());
+        OptimiseWindow {
+            view: self,
+            candidates,
+            current,
+            followers,
+            busy,
+            unavailable,
+            stretch_unavailable,
+            clearance_unavailable,
+            stale,
+            actions,
         }
+        .show(ctx);
     }
 }
 
@@ -103,7 +75,7 @@ impl OptimiseWindow<'_> {
             .vscroll(true)
             .show(ctx, |ui| self.ui(ui));
         if !open {
-            self.actions.push(Action::ShowOptimise(false));
+            self.actions.push(OptimiseAction::Show(false).into());
         }
     }
 
@@ -244,7 +216,7 @@ impl OptimiseWindow<'_> {
         }
         let ready =
             ("Optimise", "Search on a worker thread", !v.vars.is_empty() && v.objectives.iter().any(|(on, _)| *on));
-        let actions = (Action::OptimiseRun, Action::OptimiseCancel);
+        let actions = (OptimiseAction::Run.into(), OptimiseAction::Cancel.into());
         crate::panels::run_row(ui, ready, self.busy, "candidates", actions, self.actions);
     }
 
@@ -328,7 +300,7 @@ impl OptimiseWindow<'_> {
             .on_hover_text("Make the design the optimised one (one undo step)")
             .clicked()
         {
-            self.actions.push(Action::OptimiseApply);
+            self.actions.push(OptimiseAction::Apply.into());
         }
     }
 }

@@ -3,101 +3,22 @@
 //! bars) against the dashed ideal line and the predicted line of banded springs, the deviations,
 //! and the statistics.
 
-use std::sync::Arc;
-
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points};
-use poise_core::arm::rig::{Convention, SetComparison, Site};
-use poise_core::io::import::Table;
+use poise_core::arm::rig::{Convention, Site};
 
+use super::{MeasureAction, MeasureView, SCALE_HALF_RESOLUTION_N, keys};
 use crate::action::Action;
 use crate::panels::printable;
-
-/// The expected column keys of each convention.
-pub fn keys(c: Convention) -> &'static [&'static str] {
-    match c {
-        Convention::PaperStates => &["phi1", "phi2", "phi3", "phi4", "type", "sequence", "elbow", "wrist"],
-        Convention::RawTable => &["plane", "alpha", "x", "y", "e", "w", "run"],
-    }
-}
-
-/// Half the spring scales' 0.5 N resolution: the error bar of a reading (N).
-pub const SCALE_HALF_RESOLUTION_N: f64 = 0.25;
-
-#[derive(Debug, Clone, PartialEq)]
-pub struct MeasureView {
-    pub path: String,
-    pub table: Option<Arc<Table>>,
-    pub convention: Convention,
-    /// Column index for each key of the convention.
-    pub mapping: Vec<usize>,
-    pub sets: Vec<SetComparison>,
-    pub error: Option<String>,
-    pub selected: usize,
-    /// What `sets` were computed for: the document revision, the mapping and the table (its
-    /// import number); the workbench recomputes when any of them changed (an undone arm edit too).
-    pub computed_for: Option<(u64, Vec<usize>, u64)>,
-    /// Counts the tables imported, so a new table is told from the old one by number.
-    pub table_number: u64,
-}
-
-impl Default for MeasureView {
-    fn default() -> Self {
-        MeasureView {
-            path: String::new(),
-            table: None,
-            convention: Convention::PaperStates,
-            mapping: Vec::new(),
-            sets: Vec::new(),
-            error: None,
-            selected: 0,
-            computed_for: None,
-            table_number: 0,
-        }
-    }
-}
+use crate::tools::Show;
 
 impl MeasureView {
-    /// The key of a comparison of this table and mapping at document revision `revision`.
-    pub fn key(&self, revision: u64) -> Option<(u64, Vec<usize>, u64)> {
-        self.table.as_ref()?;
-        Some((revision, self.mapping.clone(), self.table_number))
-    }
-
-    /// Takes a newly imported table.
-    pub fn set_table(&mut self, table: Table) {
-        self.table = Some(Arc::new(table));
-        self.table_number += 1;
-    }
-
-    /// The table with the mapped columns renamed to the expected keys.
-    pub fn mapped_table(&self) -> Option<Table> {
-        let t = self.table.as_ref()?;
-        let mut out = (**t).clone();
-        for c in &mut out.columns {
-            c.name = format!("_{}", c.name);
-        }
-        for (k, &i) in keys(self.convention).iter().zip(&self.mapping) {
-            if let Some(c) = out.columns.get_mut(i) {
-                c.name = (*k).to_string();
-            }
-        }
-        Some(out)
-    }
-
-    /// Guesses the convention and the mapping from the column names.
-    pub fn auto_map(&mut self) {
-        let Some(t) = &self.table else { return };
-        let find = |k: &str| t.columns.iter().position(|c| c.name.trim().to_lowercase().starts_with(k));
-        self.convention = if find("phi1").is_some() || find("φ1").is_some() {
-            Convention::PaperStates
-        } else {
-            Convention::RawTable
-        };
-        self.mapping = keys(self.convention)
-            .iter()
-            .enumerate()
-            .map(|(i, k)| find(k).unwrap_or(i.min(t.columns.len().saturating_sub(1))))
-            .collect();
+    /// The panel, given what it shows.
+    pub(super) fn panel(&mut self, ui: &mut egui::Ui, show: &Show, actions: &mut Vec<Action>) {
+        let busy = self.import.status().map(|s| (s.label, s.elapsed_s));
+        let is_arm = show.doc.arm().is_some();
+        let identify_stale = self.identify.run.is_stale(show.doc.revision());
+        let banded = super::banded_springs(show.doc);
+        MeasurementsPanel { view: self, is_arm, busy, identify_stale, banded, actions }.ui(ui);
     }
 }
 
@@ -106,10 +27,7 @@ pub struct MeasurementsPanel<'a> {
     pub view: &'a mut MeasureView,
     pub is_arm: bool,
     pub busy: Option<(String, f64)>,
-    /// The Identify section's form and result, its job's progress, and whether the design
-    /// changed since.
-    pub identify: &'a mut super::identify::IdentifyView,
-    pub identify_busy: Option<(usize, usize, f64)>,
+    /// The design changed since the identification.
     pub identify_stale: bool,
     /// Which springs (top, bottom) are made of bands.
     pub banded: [bool; 2],
@@ -118,20 +36,24 @@ pub struct MeasurementsPanel<'a> {
 
 impl MeasurementsPanel<'_> {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
-        egui::Panel::left("measure_controls").frame(super::bare_side(ui)).resizable(true).default_size(320.0).show(
-            ui,
-            |ui| {
+        egui::Panel::left("measure_controls")
+            .frame(crate::panels::bare_side(ui))
+            .resizable(true)
+            .default_size(320.0)
+            .show(ui, |ui| {
                 if !self.view.sets.is_empty() {
-                    egui::Panel::bottom("measure_exports").frame(super::bare_side(ui)).show(ui, |ui| self.exports(ui));
+                    egui::Panel::bottom("measure_exports")
+                        .frame(crate::panels::bare_side(ui))
+                        .show(ui, |ui| self.exports(ui));
                 }
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     self.controls(ui);
                     if self.is_arm {
                         ui.separator();
-                        super::identify::IdentifyPanel {
-                            view: self.identify,
-                            busy: self.identify_busy,
+                        super::identify_panel::IdentifyPanel {
+                            busy: self.view.identify.run.progress(),
                             stale: self.identify_stale,
+                            view: &mut self.view.identify,
                             banded: self.banded,
                             ready: !self.view.sets.is_empty(),
                             actions: self.actions,
@@ -139,9 +61,8 @@ impl MeasurementsPanel<'_> {
                         .ui(ui);
                     }
                 });
-            },
-        );
-        egui::CentralPanel::default().frame(super::bare_central(ui)).show(ui, |ui| self.plots(ui));
+            });
+        egui::CentralPanel::default().frame(crate::panels::bare_central(ui)).show(ui, |ui| self.plots(ui));
     }
 
     fn controls(&mut self, ui: &mut egui::Ui) {
@@ -149,18 +70,20 @@ impl MeasurementsPanel<'_> {
         if !self.is_arm {
             ui.label("Open an arm-support project (it has arm parameters and a rig) to compare rig readings.");
         }
-        match super::import_row(
+        match crate::panels::import_row(
             ui,
             &mut self.view.path,
             "A rig table: the paper's states or the rig's raw table",
             &self.busy,
         ) {
-            super::ImportRow::Import => self.actions.push(Action::MeasureImport(self.view.path.clone().into())),
-            super::ImportRow::Browse => self.actions.push(Action::Browse(super::files::FilePurpose::ImportRig)),
-            super::ImportRow::None => {}
+            crate::panels::ImportRow::Import => {
+                self.actions.push(MeasureAction::Import(self.view.path.clone().into()).into())
+            }
+            crate::panels::ImportRow::Browse => self.actions.push(Action::Browse(super::IMPORT_RIG)),
+            crate::panels::ImportRow::None => {}
         }
         if let Some(e) = &self.view.error {
-            ui.colored_label(super::BAD, e);
+            ui.colored_label(crate::panels::BAD, e);
         }
         let Some(t) = self.view.table.clone() else { return };
         ui.label(format!("{} rows ({} unreadable)", t.rows(), t.rows_skipped_count));
@@ -178,7 +101,7 @@ impl MeasurementsPanel<'_> {
         .default_open(self.view.sets.is_empty())
         .show(ui, |ui| changed = self.columns(ui, &t));
         if changed {
-            self.actions.push(Action::MeasureRecompute);
+            self.actions.push(MeasureAction::Recompute.into());
         }
         self.statistics(ui);
     }
@@ -293,10 +216,10 @@ impl MeasurementsPanel<'_> {
                 .on_hover_text("Every compared reading: measured, ideal, predicted, deviation")
                 .clicked()
             {
-                self.actions.push(Action::MeasureExportCsv);
+                self.actions.push(MeasureAction::ExportCsv.into());
             }
             if ui.button("Export PNG").on_hover_text("This panel drawn offscreen to a PNG").clicked() {
-                self.actions.push(Action::MeasureExportPng);
+                self.actions.push(MeasureAction::ExportPng.into());
             }
         });
     }
@@ -327,7 +250,7 @@ impl MeasurementsPanel<'_> {
         };
         // The identified model over this set (readings of the same set index).
         let set_index = self.view.selected;
-        let result = self.identify.run.ok();
+        let result = self.view.identify.run.ok();
         let identified = |site: Site, f: &dyn Fn(&poise_core::arm::identify::Residual) -> f64| -> Vec<[f64; 2]> {
             let want = if site == Site::Elbow { "elbow" } else { "wrist" };
             let mut v: Vec<[f64; 2]> = result
@@ -343,7 +266,7 @@ impl MeasurementsPanel<'_> {
             v.dedup_by(|a, b| a[0] == b[0]);
             v
         };
-        let top = super::legend_headroom(s.points.iter().flat_map(|p| [p.measured_n, p.ideal_n]));
+        let top = crate::panels::legend_headroom(s.points.iter().flat_map(|p| [p.measured_n, p.ideal_n]));
         Plot::new("rig_forces")
             .height(h * 0.62 - 20.0)
             .include_y(top.unwrap_or(0.0))
@@ -408,30 +331,4 @@ impl MeasurementsPanel<'_> {
                 }
             });
     }
-}
-
-/// The comparison as CSV.
-pub fn comparison_csv(sets: &[SetComparison]) -> String {
-    let mut s = String::from(
-        "phi1_deg,phi2_deg,phi4_deg,type,phi3_deg,sequence,site,measured_N,ideal_N,predicted_N,deviation_N\n",
-    );
-    for set in sets {
-        for p in &set.points {
-            s.push_str(&format!(
-                "{},{},{},{},{},{},{},{},{},{},{}\n",
-                set.phi1_deg,
-                set.phi2_deg,
-                set.phi4_deg,
-                set.kind,
-                p.phi3_deg,
-                p.sequence,
-                if p.site == Site::Elbow { "elbow" } else { "wrist" },
-                p.measured_n,
-                p.ideal_n,
-                p.predicted_n.map_or(String::new(), |v| v.to_string()),
-                p.deviation_n
-            ));
-        }
-    }
-    s
 }

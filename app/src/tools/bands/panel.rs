@@ -3,102 +3,25 @@
 //! curve, the residuals, the softening per cycle and the zero-free-length range; assign bands to
 //! the design's springs and see whether they stay in range over the workspace.
 
-use std::sync::Arc;
-
 use egui_plot::{Legend, Line, Plot, PlotPoints, Points, Polygon};
 use poise_core::bands::hyperelastic::Model;
-use poise_core::bands::material::{FitSettings, SpringBands};
-use poise_core::io::import::Table;
+use poise_core::bands::material::SpringBands;
 
+use super::{BandsAction, BandsView, LENGTH_MM, thin};
 use crate::action::Action;
 use crate::document::Document;
 use crate::live::LiveAnalysis;
 use crate::panels::{BAD, GOOD, printable};
-
-/// The panel's own state (not saved in projects).
-#[derive(Debug, Clone, PartialEq)]
-pub struct BandsView {
-    /// The file to import.
-    pub path: String,
-    /// The last import, for the preview and the column mapping.
-    pub table: Option<Arc<Table>>,
-    /// Columns for time, extension and force.
-    pub mapping: [usize; 3],
-    /// Units chosen for those columns instead of the detected ones (`None`: as detected).
-    pub units: [Option<String>; 3],
-    pub length0_mm: f64,
-    pub area_mm2: f64,
-    pub strands: u32,
-    pub settings: FitSettings,
-    /// The material shown.
-    pub selected: usize,
-    /// The assignment being edited: spring, material, bands, mount offset (mm).
-    pub assign: (usize, usize, u32, f64),
-    /// The plots of the material shown, for (document revision, material): computed by
-    /// [`BandsView::refresh_plots`] once per change, before the panel draws, never by it.
-    pub plots: Option<(u64, usize, Arc<BandPlots>)>,
-}
+use crate::tools::Show;
 
 impl BandsView {
-    /// Brings the shown material's plots up to date with the document (none without a material).
-    pub fn refresh_plots(&mut self, doc: &Document) {
-        let key = (doc.revision(), self.selected);
-        match doc.materials().get(self.selected) {
-            None => self.plots = None,
-            Some(_) if self.plots.as_ref().is_some_and(|(r, s, _)| (*r, *s) == key) => {}
-            Some(m) => self.plots = Some((key.0, key.1, Arc::new(BandPlots::of(m)))),
-        }
+    /// The panel, given what it shows (its plots brought up to date first).
+    pub(super) fn panel(&mut self, ui: &mut egui::Ui, show: &Show, actions: &mut Vec<Action>) {
+        self.refresh_plots(show.doc);
+        let busy = self.status();
+        BandsPanel { doc: show.doc, live: show.live, view: self, busy, actions }.ui(ui);
     }
 }
-
-impl Default for BandsView {
-    fn default() -> Self {
-        // The reference arm support's bands: 88 mm long, 26 mm² in section.
-        BandsView {
-            path: String::new(),
-            table: None,
-            mapping: [0, 1, 2],
-            units: [None, None, None],
-            length0_mm: 88.0,
-            area_mm2: 26.0,
-            strands: 1,
-            settings: FitSettings::default(),
-            plots: None,
-            selected: 0,
-            assign: (1, 0, 1, 0.0),
-        }
-    }
-}
-
-/// The unit choice for an absolute length column (band length, not extension).
-pub const LENGTH_MM: &str = "mm (band length)";
-
-/// The table with the chosen units applied to the mapped columns (values rescaled to SI).
-pub fn with_units(t: &Table, mapping: [usize; 3], units: &[Option<String>; 3]) -> Table {
-    let mut out = t.clone();
-    for (k, u) in units.iter().enumerate() {
-        let (Some(u), Some(c)) = (u, out.columns.get_mut(mapping[k])) else { continue };
-        let new = if u == LENGTH_MM {
-            poise_core::io::import::parse_unit("mm").map(|mut n| {
-                n.quantity = poise_core::io::import::Quantity::Length;
-                n.symbol = u.clone();
-                n
-            })
-        } else {
-            poise_core::io::import::parse_unit(u)
-        };
-        let Some(new) = new else { continue };
-        let old = c.unit.as_ref().map_or(1.0, |o| o.to_si);
-        for v in &mut c.values {
-            *v = *v / old * new.to_si;
-        }
-        c.quantity = new.quantity;
-        c.unit = Some(new);
-    }
-    out
-}
-
-pub use poise_core::bands::plots::{BandPlots, curve_csv, thin};
 
 #[derive(Debug)]
 pub struct BandsPanel<'a> {
@@ -119,25 +42,35 @@ fn number(ui: &mut egui::Ui, label: &str, v: &mut f64, suffix: &str, range: std:
 
 impl BandsPanel<'_> {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
-        egui::Panel::left("bands_controls").frame(super::bare_side(ui)).resizable(true).default_size(330.0).show(
-            ui,
-            |ui| {
+        egui::Panel::left("bands_controls")
+            .frame(crate::panels::bare_side(ui))
+            .resizable(true)
+            .default_size(330.0)
+            .show(ui, |ui| {
                 if self.doc.materials().get(self.view.selected).is_some_and(|m| m.result.is_some()) {
-                    egui::Panel::bottom("bands_exports").frame(super::bare_side(ui)).show(ui, |ui| self.exports(ui));
+                    egui::Panel::bottom("bands_exports")
+                        .frame(crate::panels::bare_side(ui))
+                        .show(ui, |ui| self.exports(ui));
                 }
                 egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
-            },
-        );
-        egui::CentralPanel::default().frame(super::bare_central(ui)).show(ui, |ui| self.plots(ui));
+            });
+        egui::CentralPanel::default().frame(crate::panels::bare_central(ui)).show(ui, |ui| self.plots(ui));
     }
 
     fn controls(&mut self, ui: &mut egui::Ui) {
         ui.heading("Bands");
         ui.label(egui::RichText::new("Tensile-test export").strong());
-        match super::import_row(ui, &mut self.view.path, "Path of the CSV as the tester exported it", &self.busy) {
-            super::ImportRow::Import => self.actions.push(Action::BandsImport(self.view.path.clone().into())),
-            super::ImportRow::Browse => self.actions.push(Action::Browse(super::files::FilePurpose::ImportBands)),
-            super::ImportRow::None => {}
+        match crate::panels::import_row(
+            ui,
+            &mut self.view.path,
+            "Path of the CSV as the tester exported it",
+            &self.busy,
+        ) {
+            crate::panels::ImportRow::Import => {
+                self.actions.push(BandsAction::Import(self.view.path.clone().into()).into())
+            }
+            crate::panels::ImportRow::Browse => self.actions.push(Action::Browse(super::IMPORT)),
+            crate::panels::ImportRow::None => {}
         }
         if let Some(t) = self.view.table.clone() {
             self.preview(ui, &t);
@@ -208,7 +141,7 @@ impl BandsPanel<'_> {
             .on_hover_text("Fit the band in the background and add it as a material")
             .clicked()
         {
-            self.actions.push(Action::BandsFit);
+            self.actions.push(BandsAction::Fit.into());
         }
         ui.separator();
         self.materials(ui);
@@ -216,7 +149,7 @@ impl BandsPanel<'_> {
         self.assignments(ui);
     }
 
-    fn preview(&mut self, ui: &mut egui::Ui, t: &Table) {
+    fn preview(&mut self, ui: &mut egui::Ui, t: &poise_core::io::import::Table) {
         ui.label(format!(
             "{} rows ({} unreadable), delimiter {:?}, {}{}",
             t.rows(),
@@ -305,7 +238,7 @@ impl BandsPanel<'_> {
             ui.horizontal(|ui| {
                 ui.selectable_value(&mut self.view.selected, i, printable(&m.name)).on_hover_text(printable(&m.source));
                 if ui.small_button("remove").on_hover_text("Remove this material (undoable)").clicked() {
-                    self.actions.push(Action::BandsRemoveMaterial(i));
+                    self.actions.push(BandsAction::RemoveMaterial(i).into());
                 }
             });
         }
@@ -391,10 +324,10 @@ impl BandsPanel<'_> {
     fn exports(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
             if ui.button("Export curve CSV").on_hover_text("The fitted curve: stretch, length, force").clicked() {
-                self.actions.push(Action::BandsExportCsv);
+                self.actions.push(BandsAction::ExportCsv.into());
             }
             if ui.button("Export plots PNG").on_hover_text("This panel drawn offscreen to a PNG").clicked() {
-                self.actions.push(Action::BandsExportPng);
+                self.actions.push(BandsAction::ExportPng.into());
             }
         });
     }
@@ -408,7 +341,7 @@ impl BandsPanel<'_> {
             ui.horizontal(|ui| {
                 ui.label(format!("spring {}: {} × {}", sb.spring, sb.bands, printable(&sb.material)));
                 if ui.small_button("remove").on_hover_text("Make it an ideal spring again (undoable)").clicked() {
-                    self.actions.push(Action::BandsRemoveAssignment(i));
+                    self.actions.push(BandsAction::RemoveAssignment(i).into());
                 }
             });
             if let Some(c) = check {
@@ -502,12 +435,15 @@ impl BandsPanel<'_> {
             .on_hover_text("Check this spring against the band over the workspace")
             .clicked()
         {
-            self.actions.push(Action::BandsAssign(SpringBands {
-                spring: j,
-                material: mats[mi].name.clone(),
-                bands: n,
-                mount_offset_m: off / 1000.0,
-            }));
+            self.actions.push(
+                BandsAction::Assign(SpringBands {
+                    spring: j,
+                    material: mats[mi].name.clone(),
+                    bands: n,
+                    mount_offset_m: off / 1000.0,
+                })
+                .into(),
+            );
         }
     }
 
@@ -530,7 +466,8 @@ impl BandsPanel<'_> {
         ui.horizontal(|ui| {
             ui.vertical(|ui| {
                 ui.set_width(w * 0.5 - 6.0);
-                let top = super::legend_headroom(p.branches.iter().flat_map(|(_, pts)| pts.iter().map(|q| q[1])));
+                let top =
+                    crate::panels::legend_headroom(p.branches.iter().flat_map(|(_, pts)| pts.iter().map(|q| q[1])));
                 Plot::new("band_force")
                     .height(h * 0.5 - 12.0)
                     .include_y(top.unwrap_or(0.0))

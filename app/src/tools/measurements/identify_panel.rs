@@ -2,71 +2,10 @@
 //! and the orientation option; the identified values with their intervals, what the readings
 //! cannot tell apart (in words), the fit's RMS, and "Apply adjustment".
 
-use poise_core::arm::identify::Identified;
-
+use super::MeasureAction;
+use super::identify::{BAND_FITTABLE, FITTABLE, IdentifyView};
 use crate::action::Action;
 use crate::panels::BAD;
-
-/// What may be fitted of a banded spring: the band law's scale and the mount offset, top and
-/// bottom.
-pub const BAND_FITTABLE: [(&str, usize); 4] =
-    [("band_scale_top", 1), ("band_scale_bottom", 2), ("mount_offset_top", 1), ("mount_offset_bottom", 2)];
-
-/// What may be fitted, in the form's order.
-pub const FITTABLE: [&str; 12] = ["d", "b", "c", "f", "k", "L", "s1", "s2", "m1", "m2", "ms", "ss"];
-
-#[derive(Debug)]
-pub struct IdentifyView {
-    /// Per [`FITTABLE`]: fitted or not.
-    pub fit: [bool; 12],
-    pub friction: bool,
-    /// 0: no orientation option; 1: the top spring's attachment; 2: the bottom one's.
-    pub shift: usize,
-    /// Per [`BAND_FITTABLE`] (used where that spring is banded).
-    pub band: [bool; 4],
-    /// Spring parameters of the arm-as-linkage to fit apart from the arm's, comma-separated
-    /// (`ay1, bx2`).
-    pub linkage: String,
-    /// The identification on a worker thread and its last answer, with the revision it is for.
-    pub run: crate::job::JobSlot<Identified>,
-}
-
-impl Default for IdentifyView {
-    fn default() -> Self {
-        let mut fit = [false; 12];
-        fit[0] = true;
-        fit[4] = true;
-        IdentifyView {
-            fit,
-            friction: true,
-            shift: 0,
-            band: [false; 4],
-            linkage: String::new(),
-            run: Default::default(),
-        }
-    }
-}
-
-impl IdentifyView {
-    /// The names ticked, with the orientation option's parameter and, of the springs that are
-    /// banded (`banded`: top, bottom), the band parameters ticked.
-    pub fn targets(&self, banded: [bool; 2]) -> Vec<String> {
-        let mut v: Vec<String> =
-            FITTABLE.iter().zip(&self.fit).filter(|(_, on)| **on).map(|(n, _)| n.to_string()).collect();
-        for ((name, spring), on) in BAND_FITTABLE.iter().zip(&self.band) {
-            if *on && banded[spring - 1] {
-                v.push(name.to_string());
-            }
-        }
-        v.extend(self.linkage.split(',').map(str::trim).filter(|n| !n.is_empty()).map(String::from));
-        match self.shift {
-            1 => v.push("shift_top".into()),
-            2 => v.push("shift_bottom".into()),
-            _ => {}
-        }
-        v
-    }
-}
 
 /// Lengths (and the shift, m/rad) show in mm; the rest in SI.
 fn shown(name: &str, v: f64) -> String {
@@ -144,7 +83,14 @@ impl IdentifyPanel<'_> {
         });
         let ready =
             ("Identify", "Least squares over every set at once", self.ready && !v.targets(self.banded).is_empty());
-        crate::panels::run_row(ui, ready, self.busy, "", (Action::IdentifyRun, Action::IdentifyCancel), self.actions);
+        crate::panels::run_row(
+            ui,
+            ready,
+            self.busy,
+            "",
+            (MeasureAction::IdentifyRun.into(), MeasureAction::IdentifyCancel.into()),
+            self.actions,
+        );
         let Some(r) = crate::panels::outcome(ui, v.run.result()) else { return };
         if self.stale {
             ui.colored_label(BAD, "for the design before the last edit: Identify again");
@@ -229,7 +175,7 @@ impl IdentifyPanel<'_> {
             )
             .clicked()
         {
-            self.actions.push(Action::IdentifyApply);
+            self.actions.push(MeasureAction::IdentifyApply.into());
         }
     }
 }

@@ -1,39 +1,12 @@
 //! The Payload panel: the payload range, the adjustments that re-balance each payload with their
 //! travel, as a table and a plot against the payload.
 
-use std::collections::BTreeMap;
-
 use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
-use poise_core::robust::payload::PayloadReport;
 
+use super::{PayloadAction, PayloadView};
 use crate::action::Action;
 use crate::panels::{BAD, GOOD};
-
-#[derive(Debug)]
-pub struct PayloadView {
-    pub from_kg: f64,
-    pub to_kg: f64,
-    pub step_kg: f64,
-    /// What re-balances: the arm's `d,b` or `d,c`, or linkage parameters (empty: the default).
-    pub adjust: String,
-    /// Per adjusted name: its travel is limited, and the limits (SI).
-    pub travel: BTreeMap<String, (bool, [f64; 2])>,
-    /// The payload range on a worker thread and its last answer, with the revision it is for.
-    pub run: crate::job::JobSlot<PayloadReport>,
-}
-
-impl Default for PayloadView {
-    fn default() -> Self {
-        PayloadView {
-            from_kg: 0.0,
-            to_kg: 2.0,
-            step_kg: 0.25,
-            adjust: String::new(),
-            travel: BTreeMap::new(),
-            run: Default::default(),
-        }
-    }
-}
+use crate::tools::Show;
 
 /// Lengths show in mm: every arm adjustment is one, and so are the linkage's but k, m and g.
 fn is_length(name: &str) -> bool {
@@ -47,6 +20,16 @@ fn unit_of(name: &str) -> (f64, &'static str) {
     match name.parse::<poise_core::Param>() {
         Ok(p) => crate::panels::display_unit(p),
         Err(_) => (1000.0, "mm"),
+    }
+}
+
+impl PayloadView {
+    /// The panel, given what it shows.
+    pub(super) fn panel(&mut self, ui: &mut egui::Ui, show: &Show, actions: &mut Vec<Action>) {
+        let default_adjust = super::default_adjust(show.doc);
+        let busy = self.run.progress();
+        let stale = self.run.is_stale(show.doc.revision());
+        PayloadPanel { view: self, default_adjust, busy, stale, actions }.ui(ui);
     }
 }
 
@@ -119,7 +102,7 @@ impl PayloadPanel<'_> {
             }
         });
         let ready = ("Compute", "Re-balance each payload (on a worker thread)", true);
-        let actions = (Action::PayloadRun, Action::PayloadCancel);
+        let actions = (PayloadAction::Run.into(), PayloadAction::Cancel.into());
         crate::panels::run_row(ui, ready, self.busy, "payloads", actions, self.actions);
         let Some(r) = crate::panels::outcome(ui, v.run.result()) else { return };
         ui.separator();

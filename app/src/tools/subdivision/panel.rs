@@ -7,44 +7,13 @@ use egui::{DragValue, RichText};
 use poise_core::subdivision::scheme::{Node, Plan, Scheme};
 use poise_core::subdivision::spec::{Limb, SubdivisionReport, SubdivisionSpec, body_label};
 
+use super::live::SubdivisionLive;
+use super::{SubView, SubdivisionAction, SubdivisionTool};
 use crate::action::Action;
 use crate::document::Document;
 use crate::panels::{BAD, GOOD};
-use crate::sublive::SubdivisionLive;
+use crate::tools::Show;
 use crate::undo::SubdivisionState;
-
-/// What the Subdivision tab shows (not part of the project).
-#[derive(Debug, Clone, PartialEq)]
-pub struct SubView {
-    /// The spring being subdivided (1-based).
-    pub spring: usize,
-    /// The selected node of its tree (element indices from the root).
-    pub path: Vec<usize>,
-    /// Where along the working line the cross-section is taken (0 at P, 1 at Q).
-    pub section_fraction: f64,
-    pub camera: Orbit,
-}
-
-impl Default for SubView {
-    fn default() -> Self {
-        SubView { spring: 1, path: Vec::new(), section_fraction: 0.3, camera: Orbit::default() }
-    }
-}
-
-/// The 3D view's orbit camera.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Orbit {
-    pub yaw_rad: f64,
-    pub pitch_rad: f64,
-    /// Pixels per metre relative to the fitted view.
-    pub zoom: f64,
-}
-
-impl Default for Orbit {
-    fn default() -> Self {
-        Orbit { yaw_rad: 0.9, pitch_rad: 0.45, zoom: 1.0 }
-    }
-}
 
 /// A scheme with the defaults an engineer starts from (mm-sized links around a 50 mm offset).
 pub fn default_scheme(name: &str) -> Scheme {
@@ -60,6 +29,17 @@ pub const SCHEMES: [(&str, &str); 6] = [
     ("hollow", "Hollow ring: N springs on a cone around the working line"),
 ];
 
+impl SubdivisionTool {
+    /// The panel, given what it shows.
+    pub(super) fn panel(&mut self, ui: &mut egui::Ui, show: &Show, actions: &mut Vec<Action>) {
+        let selected_link = match show.view.selection {
+            crate::view::Selection::Link(u) | crate::view::Selection::Com(u) => Some(u),
+            _ => None,
+        };
+        SubdivisionPanel { doc: show.doc, selected_link, live: &self.live, view: &mut self.view, actions }.ui(ui);
+    }
+}
+
 #[derive(Debug)]
 pub struct SubdivisionPanel<'a> {
     pub doc: &'a Document,
@@ -72,7 +52,7 @@ pub struct SubdivisionPanel<'a> {
 
 impl SubdivisionPanel<'_> {
     fn push(&mut self, label: impl Into<String>, state: SubdivisionState) {
-        self.actions.push(Action::SetSubdivision(label.into(), Box::new(state)));
+        self.actions.push(SubdivisionAction::Set(label.into(), Box::new(state)).into());
     }
 
     /// The state with spring `j`'s subdivision changed by `f` (created when missing).
@@ -477,7 +457,7 @@ impl SubdivisionPanel<'_> {
 }
 
 /// The report of one subdivided spring.
-fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Option<&crate::sublive::SubScene>) {
+fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Option<&super::live::SubScene>) {
     ui.label(RichText::new("Check").strong());
     if !current {
         ui.weak("(for the previous edit; updating)");

@@ -5,9 +5,18 @@
 
 use egui::{Align2, Color32, FontId, Pos2, Sense, Shape, Stroke, Vec2};
 
+use super::SubdivisionTool;
+use super::live::Section;
 use crate::panels::{BAD, SELECT, SPRING};
-use crate::sublive::Section;
 use poise_core::units::nice_step;
+
+impl SubdivisionTool {
+    /// The cross-section of the shown spring's physical springs.
+    pub fn section_ui(&mut self, ui: &mut egui::Ui) {
+        let section = self.live.scene(self.view.spring).map(|s| s.section(self.view.section_fraction));
+        SectionPanel { section: section.as_ref(), fraction: &mut self.view.section_fraction }.ui(ui);
+    }
+}
 
 #[derive(Debug)]
 pub struct SectionPanel<'a> {

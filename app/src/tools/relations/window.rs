@@ -1,35 +1,35 @@
 //! Relations window: the unknowns ticked in the Parameters panel eliminated exactly, each as a
 //! formula in the other parameters, with its value at the current design.
 
-use poise_core::linkage::relations::{RelationStatus, Relations};
+use poise_core::linkage::relations::RelationStatus;
 
 use poise_core::units::Unit;
 
+use super::{RelationsAction, RelationsView};
 use crate::action::Action;
+use crate::tools::Show;
 
 /// The unit a symbol is shown in (millimetres for lengths), from its name.
 fn unit_of(name: &str) -> Unit {
     name.parse::<poise_core::Param>().map_or(Unit::Plain, Unit::of_param)
 }
 
-/// The last elimination and what the window shows of it.
-#[derive(Debug, Default)]
-pub struct RelationsView {
-    pub open: bool,
-    /// The unknowns it was for, its outcome, and each relation's value at the design (by the
-    /// document revision `values_revision`).
-    pub result: Option<(Vec<String>, Result<Relations, String>)>,
-    /// Per relation: its value at the current design, or why it has none (a symbol the design
-    /// no longer has).
-    pub values: Vec<Result<f64, String>>,
-    /// Per relation: the design's current value of its unknown, and of each symbol it depends on.
-    pub current: Vec<f64>,
-    pub inputs: Vec<Vec<(String, f64)>>,
-    pub values_revision: u64,
-    /// The relation whose symbol was clicked: its inputs shown.
-    pub picked: Option<usize>,
-    /// The elimination on a worker thread (its answer moves into `result`).
-    pub run: crate::job::JobSlot<Relations>,
+impl RelationsView {
+    /// The window, given what it shows.
+    pub(super) fn show_window(&self, ctx: &egui::Context, show: &Show, actions: &mut Vec<Action>) {
+        let unknowns: Vec<String> = show.doc.unknowns().iter().map(|p| p.to_string()).collect();
+        let busy = self.run.progress().map(|p| p.2);
+        // For an earlier design when the unknowns or the linkage's parameters changed since.
+        let names: Vec<String> = show.doc.design().linkage().params().iter().map(|p| p.to_string()).collect();
+        let stale = match &self.result {
+            Some((for_unknowns, Ok(r))) => {
+                *for_unknowns != unknowns || r.relations.first().is_some_and(|x| x.variables != names)
+            }
+            Some((for_unknowns, Err(_))) => *for_unknowns != unknowns,
+            None => false,
+        };
+        RelationsWindow { view: self, unknowns, busy, stale, actions }.show(ctx);
+    }
 }
 
 #[derive(Debug)]
@@ -55,7 +55,7 @@ impl RelationsWindow<'_> {
             .vscroll(true)
             .show(ctx, |ui| self.ui(ui));
         if !open {
-            self.actions.push(Action::ShowRelations(false));
+            self.actions.push(RelationsAction::Show(false).into());
         }
     }
 
@@ -71,7 +71,7 @@ impl RelationsWindow<'_> {
                 .on_hover_text("Each unknown as a formula in the other parameters, all kept symbolic")
                 .clicked()
             {
-                self.actions.push(Action::ComputeRelations);
+                self.actions.push(RelationsAction::Compute.into());
             }
             if let Some(s) = self.busy {
                 ui.spinner();
@@ -141,7 +141,7 @@ impl RelationsWindow<'_> {
                         let symbol =
                             symbol.on_hover_text(format!("{}: click for its value at the current design", rel.unknown));
                         if symbol.clicked() {
-                            self.actions.push(Action::PickRelation(if picked { None } else { Some(i) }));
+                            self.actions.push(RelationsAction::Pick(if picked { None } else { Some(i) }).into());
                         }
                         let body = match named.iter().find(|(_, d)| *d == rel.denominator_text) {
                             Some((name, _)) => format!("({}) / {name}", rel.numerator_text),

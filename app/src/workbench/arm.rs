@@ -1,0 +1,39 @@
+//! The arm support's form (in the inspector): an arm parameter set or solved for, the linkage
+//! following.
+
+use super::*;
+
+impl Workbench {
+    pub(super) fn set_arm_param(&mut self, p: poise_core::arm::design::ArmParam, v: f64) {
+        let Some(spec) = self.doc.arm().cloned() else { return };
+        let Ok(arm) = spec.design() else { return };
+        let Some(new) = crate::panels::arm::with_param(&arm, p, v) else { return };
+        self.apply_arm(&format!("change arm {p}"), &spec, new);
+    }
+
+    pub(super) fn apply_arm(
+        &mut self,
+        label: &str,
+        spec: &poise_core::io::project::ArmSpec,
+        arm: poise_core::arm::design::ArmDesign,
+    ) {
+        let bands = self.doc.spring_bands().to_vec();
+        if let Err(e) = self.doc.set_arm_design(label, spec, &arm, bands) {
+            self.error(e);
+        }
+    }
+
+    /// Solves the arm's design equations for one or two parameters; a failure changes nothing.
+    pub fn solve_arm(&mut self, unknowns: &[poise_core::arm::design::ArmParam]) {
+        let Some(spec) = self.doc.arm().cloned() else { return };
+        let Ok(mut arm) = spec.design() else { return };
+        let u: Vec<&str> = unknowns.iter().map(|p| p.name()).collect();
+        match arm.solve(unknowns) {
+            Ok(()) => {
+                self.apply_arm(&format!("solve arm for {}", u.join(", ")), &spec, arm);
+                self.info(format!("Solved the arm for {}", u.join(", ")));
+            }
+            Err(e) => self.error(format!("Not solved, nothing changed: {e}")),
+        }
+    }
+}
