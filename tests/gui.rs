@@ -517,6 +517,56 @@ fn arm_form_edits_the_linkage_and_solves_masses() {
     h.get_by_label("Solve masses");
 }
 
+/// A table that reads but is no rig table leaves the readings there were; a new project that is
+/// no arm support draws, and exports, nothing of the old comparison.
+#[test]
+fn rig_readings_survive_a_wrong_table_and_go_with_the_project() {
+    use poise_app::tools::measurements::MeasureAction;
+    let mut wb = arm_workbench();
+    let assets = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets");
+    wb.apply(MeasureAction::Import(assets.join("rig-sample-raw.csv")));
+    wb.wait();
+    assert_eq!(wb.tools.measurements.sets.len(), 12);
+    let path = wb.tools.measurements.path.clone();
+    // A tensile-test export: it reads as a table, but has no rig columns.
+    let dir = temp("wrong-rig");
+    std::fs::write(dir.join("tensile.csv"), "time_s,extension_mm,force_N\n0,0,0\n1,1,0.5\n2,2,1.1\n").unwrap();
+    wb.apply(MeasureAction::Import(dir.join("tensile.csv")));
+    wb.wait();
+    assert!(wb.message.is_error && wb.message.text.contains("nothing changed"), "{}", wb.message.text);
+    assert_eq!(wb.tools.measurements.sets.len(), 12, "the readings there were stay");
+    assert_eq!(wb.tools.measurements.path, path);
+    assert!(wb.tools.measurements.error.is_none());
+    // File › New: a pendulum, no arm support.
+    wb.doc.end_form_drag();
+    wb.guarded(poise_app::workbench::Pending::New);
+    wb.answer_unsaved(poise_app::workbench::UnsavedAnswer::Discard);
+    assert!(wb.doc.arm().is_none());
+    assert!(wb.tools.measurements.sets.is_empty(), "no old comparison after New");
+    assert!(wb.tools.measurements.error.is_some());
+}
+
+/// The offscreen copy a PNG export draws carries the identification's answer.
+#[test]
+fn the_measurements_png_copy_keeps_the_identification() {
+    use poise_app::tools::Tool;
+    use poise_app::tools::measurements::MeasureAction;
+    let mut wb = arm_workbench();
+    let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-paper-states.csv");
+    wb.apply(MeasureAction::Import(rig));
+    wb.wait();
+    wb.apply(MeasureAction::IdentifyRun);
+    wb.wait();
+    assert!(wb.tools.measurements.identify.run.ok().is_some(), "{:?}", wb.tools.measurements.identify.run.result());
+    let copy = wb.tools.measurements.copy_view();
+    assert_eq!(
+        copy.identify.run.ok().map(|r| r.residuals.len()),
+        wb.tools.measurements.identify.run.ok().map(|r| r.residuals.len())
+    );
+    assert_eq!(copy.sets.len(), wb.tools.measurements.sets.len());
+    assert!(!copy.identify.run.is_running());
+}
+
 #[test]
 fn measurements_compare_and_export() {
     let mut wb = arm_workbench();

@@ -8,7 +8,7 @@ use crate::action::{Action, FilePurpose};
 use crate::tools::{Cx, IsToolAction, Peers, Place, Session, Tool};
 
 pub const SVG: FilePurpose = FilePurpose {
-    title: "Export the drawing (SVG, 1:1)",
+    title: "Export the drawing (SVG, ISO sheet)",
     verb: "Export",
     extensions: &["svg"],
     writes: true,

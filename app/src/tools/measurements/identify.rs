@@ -63,3 +63,14 @@ impl IdentifyView {
         v
     }
 }
+
+impl IdentifyView {
+    /// The form and the last answer, without the job (an offscreen copy draws the answer).
+    pub fn copy_view(&self) -> IdentifyView {
+        let mut run = crate::job::JobSlot::default();
+        if let Some(r) = self.run.result() {
+            run.set_result(r.clone(), self.run.revision());
+        }
+        IdentifyView { linkage: self.linkage.clone(), run, ..*self }
+    }
+}

@@ -70,7 +70,8 @@ pub struct MeasureView {
     /// Counts the tables imported, so a new table is told from the old one by number.
     pub table_number: u64,
     /// A rig import on a worker thread (beside any band job).
-    import: JobSlot<Table>,
+    /// (the path, as shown, and the table read).
+    import: JobSlot<(String, Table)>,
     /// The Identify section's form, its job and its answer.
     pub identify: IdentifyView,
 }
@@ -232,6 +233,7 @@ impl Tool for MeasureView {
             selected: self.selected,
             computed_for: self.computed_for.clone(),
             table_number: self.table_number,
+            identify: self.identify.copy_view(),
             ..Default::default()
         }
     }
@@ -248,20 +250,38 @@ impl MeasureView {
             cx.error(format!("Busy {} ({:.0} s so far): wait for it to finish", s.label, s.elapsed_s));
             return;
         }
-        self.path = p.display().to_string();
+        // The path becomes the readings' once they are in (a failed import changes nothing).
         self.import.start(format!("importing {}", p.display()), cx.doc.revision(), 0, move |_| {
-            poise_core::io::import::import_file(&p, &Default::default()).map_err(|e| e.to_string())
+            let t = poise_core::io::import::import_file(&p, &Default::default()).map_err(|e| e.to_string())?;
+            Ok((p.display().to_string(), t))
         });
     }
 
     fn imported(&mut self, cx: &mut Cx) {
         let Some(r) = self.import.take_result() else { return };
         match r {
-            Ok(t) => {
-                cx.info(format!("Imported {} rig rows ({} unreadable)", t.rows(), t.rows_skipped_count));
+            Ok((path, t)) => {
+                let (rows, skipped) = (t.rows(), t.rows_skipped_count);
+                // A table that reads but cannot be compared (not a rig table) leaves the readings
+                // there were, as a file that cannot be read does.
+                let before = self.copy_view();
+                self.path = path;
                 self.set_table(t);
                 self.auto_map();
                 self.recompute(cx.doc);
+                match self.error.take() {
+                    Some(e) if cx.doc.arm().is_some() => {
+                        let number = self.table_number;
+                        let identify = std::mem::take(&mut self.identify);
+                        let import = std::mem::take(&mut self.import);
+                        *self = MeasureView { table_number: number, identify, import, ..before };
+                        cx.error(format!("Rig import failed, nothing changed: {e}"));
+                    }
+                    e => {
+                        self.error = e;
+                        cx.info(format!("Imported {rows} rig rows ({skipped} unreadable)"));
+                    }
+                }
             }
             Err(e) => cx.error(format!("Rig import failed, nothing changed: {e}")),
         }
@@ -341,6 +361,8 @@ impl MeasureView {
         let Some(t) = self.mapped_table() else { return };
         self.computed_for = self.key(doc.revision());
         let Some(spec) = doc.arm() else {
+            // Nothing of another project's comparison stays drawn or exported.
+            self.sets.clear();
             self.error = Some("not an arm-support project: no arm parameters or rig to compare with".into());
             return;
         };
