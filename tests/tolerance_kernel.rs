@@ -1,0 +1,113 @@
+//! Issue 24: the tolerance analysis on the trigonometric workspace kernel gives what the
+//! geometric evaluation gave, to 1e-9 relative, on every bundled project and the banded arm
+//! support; and a seeded run is the same whatever the threads. `tests/data/tolerance_reference.json`
+//! holds the reports of the implementation before the kernel (written once, with
+//! `POISE_WRITE_REFERENCE=1`, by the commit that introduced this test, before the kernel).
+
+#![allow(clippy::unwrap_used, clippy::panic)]
+
+mod support {
+    pub mod shared_data;
+}
+use support::shared_data;
+
+use poise_core::bands::material::{FitSettings, Material, SpringBands};
+use poise_core::bands::record::BandGeometry;
+use poise_core::robust::Scenario;
+use poise_core::robust::tolerance::{Spread, Tolerance, ToleranceOptions, tolerance};
+
+fn scenario(name: &str) -> Scenario {
+    let project = poise_core::examples::example(name).unwrap();
+    Scenario::from_balanced(&poise_core::Balanced::from_project(&project).unwrap()).unwrap()
+}
+
+/// The reference arm support with both springs made of bands of VHB 4910 fitted from the real
+/// export, as the robustness benchmarks have it.
+fn banded_arm() -> Scenario {
+    let path = shared_data::shared_data("vhb4910/loading-unloading_rate0.01_stretch3.0.csv");
+    let geometry = BandGeometry { length0_m: 0.08, area_m2: 1e-5, strands: 1 };
+    let m = Material::from_export("vhb4910", &path, geometry, FitSettings::default()).unwrap();
+    let sc = scenario("arm-support");
+    let bands: Vec<SpringBands> =
+        (1..=2).map(|j| poise_core::robust::size_bands(&sc.design, &sc.workspace, j, &m, 0.05).unwrap()).collect();
+    sc.with_bands(vec![m], bands)
+}
+
+fn tols(sc: &Scenario, spec: &[(&str, Spread)]) -> Vec<Tolerance> {
+    spec.iter().map(|(n, s)| Tolerance { param: sc.design.linkage().parse_param(n).unwrap(), spread: *s }).collect()
+}
+
+/// Every case: its name and its report as JSON (without the time it took).
+fn reports() -> Vec<(String, serde_json::Value)> {
+    use Spread::{Absolute, Relative};
+    let mut cases: Vec<(String, Scenario, Vec<(&str, Spread)>)> = Vec::new();
+    for name in ["paper1-ex2-case1", "paper1-ex2-case2", "paper1-ex2-case3", "paper1-ex2-case4"] {
+        cases.push((name.into(), scenario(name), vec![("k1", Relative(0.10)), ("ax1", Absolute(0.0005))]));
+    }
+    let arm = vec![("ax1", Absolute(0.001)), ("bx1", Absolute(0.001)), ("k1", Relative(0.05)), ("m3", Relative(0.10))];
+    cases.push(("arm-support".into(), scenario("arm-support"), arm.clone()));
+    cases.push(("arm-support-banded".into(), banded_arm(), arm));
+    cases
+        .into_iter()
+        .map(|(name, sc, spec)| {
+            let opts = ToleranceOptions { samples: 300, seed: 7, ..Default::default() };
+            let r = tolerance(&sc, &tols(&sc, &spec), &opts).unwrap();
+            let mut v = serde_json::to_value(&r).unwrap();
+            v.as_object_mut().unwrap().remove("seconds");
+            (name, v)
+        })
+        .collect()
+}
+
+/// Whether two reports agree: the same shape and text, every number within 1e-9 relative (an
+/// absolute floor of 1e-12 for the near-zero residuals of a balanced design).
+fn agree(a: &serde_json::Value, b: &serde_json::Value, at: &str) -> Result<(), String> {
+    use serde_json::Value::*;
+    match (a, b) {
+        (Number(x), Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            if (x - y).abs() <= 1e-9 * x.abs().max(y.abs()) + 1e-12 {
+                Ok(())
+            } else {
+                Err(format!("{at}: {x} vs {y}"))
+            }
+        }
+        (Array(x), Array(y)) if x.len() == y.len() => {
+            x.iter().zip(y).enumerate().try_for_each(|(i, (p, q))| agree(p, q, &format!("{at}[{i}]")))
+        }
+        (Object(x), Object(y)) if x.len() == y.len() => x.iter().try_for_each(|(k, p)| {
+            y.get(k).ok_or_else(|| format!("{at}.{k} missing")).and_then(|q| agree(p, q, &format!("{at}.{k}")))
+        }),
+        _ if a == b => Ok(()),
+        _ => Err(format!("{at}: {a} vs {b}")),
+    }
+}
+
+#[test]
+fn the_kernel_gives_what_the_geometry_gave() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/tolerance_reference.json");
+    let now = reports();
+    if std::env::var_os("POISE_WRITE_REFERENCE").is_some() {
+        let map: serde_json::Map<String, serde_json::Value> = now.into_iter().collect();
+        std::fs::write(&path, serde_json::to_string_pretty(&map).unwrap()).unwrap();
+        return;
+    }
+    let reference: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    for (name, r) in &now {
+        agree(&reference[name.as_str()], r, name).unwrap();
+    }
+}
+
+/// A seeded run is the same on one thread as on the pool.
+#[test]
+fn a_seeded_run_is_the_same_whatever_the_threads() {
+    let sc = banded_arm();
+    let t = tols(&sc, &[("k1", Spread::Relative(0.05)), ("ax1", Spread::Absolute(0.001))]);
+    let opts = ToleranceOptions { samples: 200, seed: 3, ..Default::default() };
+    let pool = tolerance(&sc, &t, &opts).unwrap();
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| tolerance(&sc, &t, &opts).unwrap());
+    let (mut a, mut b) = (serde_json::to_value(&pool).unwrap(), serde_json::to_value(&one).unwrap());
+    a.as_object_mut().unwrap().remove("seconds");
+    b.as_object_mut().unwrap().remove("seconds");
+    assert_eq!(a, b);
+}
