@@ -1468,7 +1468,9 @@ fn the_robustness_tab_runs_tolerances_and_the_payload_range() {
     h.key_press_modifiers(Modifiers::COMMAND, Key::Num5);
     h.run_ok();
     assert_eq!(h.state().tab, poise_app::workbench::Tab::Robustness);
-    // An edit makes both results stale, and they say so.
+    // With live off, an edit makes both results stale, and they say so (live: see
+    // `the_tolerance_analysis_follows_a_drag_live`).
+    h.state_mut().tools.tolerance.live = false;
     h.state_mut().doc.set_param(Param::K(1), 330.0);
     h.run_ok();
     h.get_by_label("for the design before the last edit: Run again");
@@ -1949,4 +1951,46 @@ fn a_typed_workspace_range_applies_on_enter() {
     assert!((after[1].to_degrees() - 150.0).abs() < 1e-9, "{:?}", after.map(f64::to_degrees));
     assert!((after[0] - before[0]).abs() < 1e-12, "from changed: {:?}", after.map(f64::to_degrees));
     assert_eq!(h.state().doc.undo_stack().len(), steps + 1);
+}
+
+/// Issue 24: once run, the tolerance analysis follows an edit: with `LIVE_SAMPLES` while the drag
+/// is on, with all the form's samples once it ends; the result is never for an earlier design.
+#[test]
+fn the_tolerance_analysis_follows_a_drag_live() {
+    use poise_app::tools::tolerance::{LIVE_SAMPLES, TolRow, ToleranceAction};
+    let mut wb = solved_example("paper1-ex2-case1");
+    let ax1 = wb.doc.design().linkage().parse_param("ax1").unwrap();
+    wb.tools.tolerance.rows = vec![TolRow::typical(Param::K(1), true), TolRow::typical(ax1, false)];
+    wb.tools.tolerance.samples = 300;
+    // Nothing runs before the user asks.
+    wb.doc.preview(ax1, wb.doc.design().get(ax1) + 0.001);
+    wb.doc.commit_preview();
+    wb.refresh();
+    assert!(!wb.busy() && wb.tools.tolerance.run.result().is_none());
+    wb.apply(ToleranceAction::Run);
+    wb.wait();
+    let first = wb.tools.tolerance.run.ok().unwrap().clone();
+    assert_eq!(first.samples, 300);
+    // A drag of ax1 by 10 mm: the reduced count, for the design being dragged.
+    let v = wb.doc.design().get(ax1);
+    wb.doc.preview(ax1, v + 0.01);
+    wb.refresh();
+    wb.wait();
+    let live = wb.tools.tolerance.run.ok().unwrap().clone();
+    assert_eq!(live.samples, LIVE_SAMPLES);
+    assert!(!wb.tools.tolerance.run.is_stale(wb.doc.revision()));
+    assert!(
+        live.joint_torque_nm[0].p50 != first.joint_torque_nm[0].p50,
+        "the spread moved with the attachment: {} vs {}",
+        live.joint_torque_nm[0].p50,
+        first.joint_torque_nm[0].p50
+    );
+    // The drag ends: the whole count, for the design as it now is.
+    wb.doc.commit_preview();
+    wb.refresh();
+    wb.wait();
+    let full = wb.tools.tolerance.run.ok().unwrap();
+    assert_eq!(full.samples, 300);
+    assert!(!wb.tools.tolerance.run.is_stale(wb.doc.revision()));
+    assert!(!wb.busy());
 }

@@ -37,10 +37,13 @@ fn tols(sc: &Scenario, spec: &[(&str, Spread)]) -> Vec<Tolerance> {
     spec.iter().map(|(n, s)| Tolerance { param: sc.design.linkage().parse_param(n).unwrap(), spread: *s }).collect()
 }
 
+/// A case: its name, its scenario and its tolerances.
+type Case = (String, Scenario, Vec<(&'static str, Spread)>);
+
 /// Every case: its name and its report as JSON (without the time it took).
 fn reports() -> Vec<(String, serde_json::Value)> {
     use Spread::{Absolute, Relative};
-    let mut cases: Vec<(String, Scenario, Vec<(&str, Spread)>)> = Vec::new();
+    let mut cases: Vec<Case> = Vec::new();
     for name in ["paper1-ex2-case1", "paper1-ex2-case2", "paper1-ex2-case3", "paper1-ex2-case4"] {
         cases.push((name.into(), scenario(name), vec![("k1", Relative(0.10)), ("ax1", Absolute(0.0005))]));
     }
@@ -60,17 +63,17 @@ fn reports() -> Vec<(String, serde_json::Value)> {
 }
 
 /// Whether two reports agree: the same shape and text, every number within 1e-9 relative (an
-/// absolute floor of 1e-12 for the near-zero residuals of a balanced design).
+/// absolute floor of 1e-12 for the near-zero residuals of a balanced design). A sensitivity share
+/// is a fraction of the whole (the shares sum to 1) made of central differences, whose smallest
+/// members carry the rounding of the differences amplified by 1/h = 10⁶: shares agree to 1e-9
+/// of the whole.
 fn agree(a: &serde_json::Value, b: &serde_json::Value, at: &str) -> Result<(), String> {
     use serde_json::Value::*;
     match (a, b) {
         (Number(x), Number(y)) => {
             let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
-            if (x - y).abs() <= 1e-9 * x.abs().max(y.abs()) + 1e-12 {
-                Ok(())
-            } else {
-                Err(format!("{at}: {x} vs {y}"))
-            }
+            let scale = if at.ends_with(".share") { 1.0 } else { x.abs().max(y.abs()) };
+            if (x - y).abs() <= 1e-9 * scale + 1e-12 { Ok(()) } else { Err(format!("{at}: {x} vs {y}")) }
         }
         (Array(x), Array(y)) if x.len() == y.len() => {
             x.iter().zip(y).enumerate().try_for_each(|(i, (p, q))| agree(p, q, &format!("{at}[{i}]")))
@@ -105,7 +108,8 @@ fn a_seeded_run_is_the_same_whatever_the_threads() {
     let t = tols(&sc, &[("k1", Spread::Relative(0.05)), ("ax1", Spread::Absolute(0.001))]);
     let opts = ToleranceOptions { samples: 200, seed: 3, ..Default::default() };
     let pool = tolerance(&sc, &t, &opts).unwrap();
-    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| tolerance(&sc, &t, &opts).unwrap());
+    let one =
+        rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(|| tolerance(&sc, &t, &opts).unwrap());
     let (mut a, mut b) = (serde_json::to_value(&pool).unwrap(), serde_json::to_value(&one).unwrap());
     a.as_object_mut().unwrap().remove("seconds");
     b.as_object_mut().unwrap().remove("seconds");

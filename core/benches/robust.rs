@@ -27,6 +27,30 @@ fn banded_arm() -> Scenario {
     sc.with_bands(vec![m], bands)
 }
 
+/// Issue 24: the tolerance analysis of Example 2, case 1 (solved), k1 ±10 % and ax1 ±0.5 mm
+/// uniform, 2 000 samples over its 25 × 25 full-turn grid; with the sensitivity, worst case and
+/// fans it always computes (the numpy peer in `tests/peers/` does the Monte Carlo alone).
+fn tolerance_example2(c: &mut Criterion) {
+    let project = poise_core::examples::example("paper1-ex2-case1").expect("bundled");
+    let sc = Scenario::from_balanced(&poise_core::Balanced::from_project(&project).expect("balanced")).expect("valid");
+    let d = &sc.design;
+    use tolerance::Spread::{Absolute, Relative};
+    let tols = vec![
+        tolerance::Tolerance { param: Param::K(1), spread: Relative(0.10) },
+        tolerance::Tolerance { param: d.linkage().parse_param("ax1").expect("valid"), spread: Absolute(0.0005) },
+    ];
+    let mut g = c.benchmark_group("robust");
+    g.sample_size(20).measurement_time(Duration::from_secs(6));
+    g.bench_function("tolerance_2000x625/paper1-ex2-case1", |b| {
+        b.iter(|| {
+            let r = tolerance::tolerance(&sc, &tols, &tolerance::ToleranceOptions::default()).expect("runs");
+            assert_eq!(r.samples * r.poses, 2000 * 625);
+            r
+        })
+    });
+    g.finish();
+}
+
 fn robust(c: &mut Criterion) {
     let sc = banded_arm();
     let d = sc.design.clone();
@@ -89,5 +113,5 @@ fn identify(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, robust, identify);
+criterion_group!(benches, tolerance_example2, robust, identify);
 criterion_main!(benches);

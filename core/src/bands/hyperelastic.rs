@@ -104,12 +104,37 @@ impl Model {
                 let mut s = 0.0;
                 for k in 0..self.ogden_terms() {
                     let (mu, al) = (p[2 * k], p[2 * k + 1]);
-                    // λ^(α−1) and λ^(−α/2−1) from one exponential.
-                    let e = (al * ln_lambda).exp();
-                    let a = e / lambda;
-                    let b = 1.0 / (lambda * e.sqrt());
+                    let (a, b) = ogden_powers(al, lambda, ln_lambda);
                     grad[2 * k] = a - b;
                     grad[2 * k + 1] = mu * ln_lambda * (a + 0.5 * b);
+                    s += mu * (a - b);
+                }
+                s
+            }
+        }
+    }
+
+    /// P(λ) alone, as [`Model::stress`] computes it (to the last bit), without the gradient: the
+    /// band law over a workspace evaluates it millions of times.
+    pub fn stress_value(self, p: &[f64], lambda: f64, ln_lambda: f64) -> f64 {
+        let l2 = lambda * lambda;
+        let geo = lambda - 1.0 / l2; // λ − λ⁻²
+        let i1m3 = l2 + 2.0 / lambda - 3.0;
+        match self {
+            Model::NeoHookean => p[0] * geo,
+            Model::MooneyRivlin => 2.0 * (p[0] + p[1] / lambda) * geo,
+            Model::Yeoh => {
+                (2.0 * geo) * p[0] + (2.0 * geo * 2.0 * i1m3) * p[1] + (2.0 * geo * 3.0 * i1m3 * i1m3) * p[2]
+            }
+            Model::Gent => {
+                let d = p[1] - i1m3;
+                p[0] * (p[1] / d) * geo
+            }
+            _ => {
+                let mut s = 0.0;
+                for k in 0..self.ogden_terms() {
+                    let (mu, al) = (p[2 * k], p[2 * k + 1]);
+                    let (a, b) = ogden_powers(al, lambda, ln_lambda);
                     s += mu * (a - b);
                 }
                 s
@@ -419,4 +444,10 @@ pub fn fit_hyperelastic(
         iterations: r.iterations,
         correlations: r.correlations,
     })
+}
+
+/// λ^(α−1) and λ^(−α/2−1), an Ogden term's two powers, from one exponential.
+fn ogden_powers(alpha: f64, lambda: f64, ln_lambda: f64) -> (f64, f64) {
+    let e = (alpha * ln_lambda).exp();
+    (e / lambda, 1.0 / (lambda * e.sqrt()))
 }

@@ -5,6 +5,7 @@
 //! [`Scenario`] (the design, its followers, bands, subdivisions, limbs and workspace) and its
 //! workspace [`metrics`].
 
+pub mod kernel;
 pub mod metrics;
 pub mod optimise;
 pub mod payload;

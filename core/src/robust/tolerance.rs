@@ -26,6 +26,7 @@ use crate::linkage::model::Design;
 use crate::linkage::param::Param;
 use crate::math::rng::Rng;
 use crate::robust::Scenario;
+use crate::robust::kernel::{BandLaw, Bulk, LinkPoint, PoseTable, TrigLaw};
 
 /// Most samples, and samples times poses, of one analysis (it stays within seconds).
 pub const MAX_SAMPLES: usize = 50_000;
@@ -271,17 +272,12 @@ pub struct ToleranceReport {
     pub seconds: f64,
 }
 
-/// A perturbation: parameter values and, per material, fit parameters.
+/// A perturbation: parameter values and, per material (the scenario's order), its fit
+/// parameters' offsets in standard errors (`None`: as fitted).
 #[derive(Debug, Clone)]
 struct Sample {
     values: Vec<(Param, f64)>,
-    materials: Vec<Material>,
-}
-
-/// The evaluator of one design (its band law) over poses.
-struct Law<'a> {
-    design: Design,
-    bands: Vec<Option<(&'a Material, u32, f64)>>,
+    materials: Vec<Option<Vec<f64>>>,
 }
 
 struct Evaluator<'a> {
@@ -290,35 +286,217 @@ struct Evaluator<'a> {
 }
 
 impl Evaluator<'_> {
-    fn law<'m>(&self, design: Design, materials: &'m [Material]) -> Law<'m> {
-        let mut bands = vec![None; design.linkage().springs().len()];
+    /// The design with its banded springs' laws, each material's fit parameters moved by `z`
+    /// standard errors (per material in the scenario's order; `None` or missing: as fitted).
+    fn law(&self, design: &Design, z: &[Option<Vec<f64>>]) -> TrigLaw {
+        let mut bands: Vec<Option<BandLaw>> = vec![None; design.linkage().springs().len()];
         for sb in &self.sc.spring_bands {
-            if let (Some(slot), Some(m)) =
-                (bands.get_mut(sb.spring.wrapping_sub(1)), materials.iter().find(|m| m.name == sb.material))
-            {
-                *slot = Some((m, sb.bands, sb.mount_offset_m));
+            let Some(mi) = self.sc.materials.iter().position(|m| m.name == sb.material) else { continue };
+            let m = &self.sc.materials[mi];
+            if let Some(slot) = bands.get_mut(sb.spring.wrapping_sub(1)) {
+                *slot = BandLaw::of(m, sb.bands, sb.mount_offset_m).map(|mut law| {
+                    if let (Some(Some(z)), Some(c)) = (z.get(mi), m.result.as_ref()) {
+                        for ((p, se), zi) in law.parameters.iter_mut().zip(&c.fit.std_errors).zip(z) {
+                            if se.is_finite() {
+                                *p += zi * se;
+                            }
+                        }
+                    }
+                    law
+                });
             }
         }
-        Law { design, bands }
+        TrigLaw::new(design, &bands)
     }
 
-    /// Per pose: (|τ| per joint, vertical force error at the point), into `out`.
-    /// The force error is `None` where it is undefined (see [`point_force`]).
-    fn over(&self, law: &Law<'_>, poses: &[Vec<f64>], mut each: impl FnMut(&[f64], Option<f64>)) {
-        let d = &law.design;
-        let tension = |j: usize, l: f64| match law.bands[j - 1] {
-            Some((m, n, off)) => n as f64 * m.band_force(l + off).unwrap_or(0.0),
-            None => d.get(Param::K(j)) * l,
+    /// Per pose of `table`: (τ per joint, vertical force error at the point), into `each`.
+    /// The force error is `None` where it is undefined (see [`point_force`]). `levers` are the
+    /// point's lever arms over `table`, used where `law` has their link lengths.
+    fn over(
+        &self,
+        law: &TrigLaw,
+        table: &PoseTable,
+        levers: Option<&Levers>,
+        mut each: impl FnMut(&[f64], Option<f64>),
+    ) {
+        let mut out = Swept::default();
+        self.sweep(law, table, levers, &mut out);
+        let mut tau = vec![0.0; out.tau.len()];
+        for p in 0..table.len() {
+            for (t, col) in tau.iter_mut().zip(&out.tau) {
+                *t = col[p];
+            }
+            each(&tau, out.fy[p].is_finite().then_some(out.fy[p]));
+        }
+    }
+
+    /// Every pose of `table` at once, into `out`: τ per joint and pose, and the vertical force
+    /// error (NaN where it is undefined, see [`point_force`]).
+    fn sweep(&self, law: &TrigLaw, table: &PoseTable, levers: Option<&Levers>, out: &mut Swept) {
+        law.torques_all(table, &mut out.bulk, &mut out.tau);
+        out.fy.clear();
+        match levers.filter(|l| l.lengths == law.lengths() && l.len() == table.len()) {
+            Some(l) => l.vertical_forces(&out.tau, &mut out.fy),
+            None => {
+                let point = LinkPoint { link: self.point.link, local_m: self.point.local_m };
+                let (mut joints, mut tau) = (Vec::new(), vec![0.0; out.tau.len()]);
+                for p in 0..table.len() {
+                    for (t, col) in tau.iter_mut().zip(&out.tau) {
+                        *t = col[p];
+                    }
+                    let at = law.point_and_joints(table, p, point, &mut joints);
+                    let f = Lever::of(&joints, at, self.point.link, tau.len()).force(&tau);
+                    out.fy.push(f.map_or(f64::NAN, |f| f[1]));
+                }
+            }
+        }
+    }
+
+    /// The point's lever arms at every pose of `table` for `law`'s link lengths.
+    fn levers(&self, law: &TrigLaw, table: &PoseTable) -> Levers {
+        let point = LinkPoint { link: self.point.link, local_m: self.point.local_m };
+        let mut joints = Vec::new();
+        let stride = (self.point.link - 1).min(law.joints());
+        let mut out = Levers {
+            lengths: law.lengths().to_vec(),
+            stride,
+            rows: Vec::with_capacity(stride * table.len()),
+            normal: Vec::with_capacity(table.len()),
         };
-        let mut geo = PoseGeometry::default();
-        let mut scratch = (Vec::new(), Vec::new());
-        let mut tau = Vec::new();
-        for pose in poses {
-            d.geometry_into(pose, &mut geo);
-            d.joint_torques_at_with(&geo, tension, &mut scratch, &mut tau);
-            // Where the point cannot resist a general force (see [`point_force`]) the force
-            // error is undefined: the callers leave it out of every maximum and sensitivity.
-            each(&tau, point_force(&geo, pose, &tau, self.point).map(|f| f[1]));
+        for p in 0..table.len() {
+            let at = law.point_and_joints(table, p, point, &mut joints);
+            let l = Lever::of(&joints, at, self.point.link, law.joints());
+            out.rows.extend(&l.rows);
+            out.normal.push(([l.aa, l.ab, l.bb, l.det], l.defined));
+        }
+        out
+    }
+}
+
+/// The point's lever arms over a pose table, for one set of link lengths: per pose its
+/// [`Lever`], the rows of all poses in one array.
+struct Levers {
+    lengths: Vec<f64>,
+    /// Rows per pose (the joints proximal to the point).
+    stride: usize,
+    rows: Vec<[f64; 2]>,
+    /// Per pose: aa, ab, bb, det of the normal matrix, and whether the force is defined.
+    normal: Vec<([f64; 4], bool)>,
+}
+
+/// What [`Evaluator::sweep`] finds, with its buffers.
+#[derive(Debug, Default)]
+struct Swept {
+    /// τ_i at pose p: `tau[i][p]`.
+    tau: Vec<Vec<f64>>,
+    /// The vertical force error per pose (NaN where undefined).
+    fy: Vec<f64>,
+    bulk: Bulk,
+}
+
+impl Swept {
+    /// Per joint, the largest |τ| over the poses.
+    fn max_torques(&self) -> Vec<f64> {
+        self.tau.iter().map(|col| col.iter().fold(0.0f64, |m, t| m.max(t.abs()))).collect()
+    }
+
+    /// The largest |force error| over the poses where it is defined.
+    fn max_force(&self) -> f64 {
+        self.fy.iter().filter(|f| f.is_finite()).fold(0.0f64, |m, f| m.max(f.abs()))
+    }
+}
+
+impl Levers {
+    fn len(&self) -> usize {
+        self.normal.len()
+    }
+
+    /// The vertical force at every pose against the torques `tau[i][p]`, into `fy` (NaN where
+    /// undefined), as [`Levers::force`] pose by pose.
+    fn vertical_forces(&self, tau: &[Vec<f64>], fy: &mut Vec<f64>) {
+        fy.clear();
+        for p in 0..self.len() {
+            let ([aa, ab, _, det], defined) = self.normal[p];
+            if !defined {
+                fy.push(f64::NAN);
+                continue;
+            }
+            let rows = &self.rows[p * self.stride..(p + 1) * self.stride];
+            if rows.len() >= 2 {
+                let (mut ra, mut rb) = (0.0, 0.0);
+                for (a, col) in rows.iter().zip(tau) {
+                    let b = -col[p];
+                    ra += a[0] * b;
+                    rb += a[1] * b;
+                }
+                fy.push((aa * rb - ab * ra) / det);
+            } else {
+                let (a, b) = (rows[0], -tau[0][p]);
+                let n2 = a[0] * a[0] + a[1] * a[1];
+                fy.push(a[1] * b / n2);
+            }
+        }
+    }
+}
+
+/// The point's lever arm about each joint proximal to it at one pose, and its normal matrix:
+/// what the force at the point needs besides the torques.
+#[derive(Debug, Clone)]
+struct Lever {
+    /// Per joint proximal to the point: a_i = (−r_y, r_x), r from the joint to the point.
+    rows: Vec<[f64; 2]>,
+    aa: f64,
+    ab: f64,
+    bb: f64,
+    det: f64,
+    /// Two rows or more: the Jacobian is conditioned well enough (see [`point_force`]).
+    defined: bool,
+}
+
+impl Lever {
+    fn of(joints: &[[f64; 2]], p: [f64; 2], u: usize, joints_in_tau: usize) -> Lever {
+        let (mut aa, mut ab, mut bb) = (0.0, 0.0, 0.0);
+        let mut rows = Vec::with_capacity(u - 1);
+        for j in joints.iter().take((u - 1).min(joints_in_tau)) {
+            let r = [p[0] - j[0], p[1] - j[1]];
+            let a = [-r[1], r[0]];
+            aa += a[0] * a[0];
+            ab += a[0] * a[1];
+            bb += a[1] * a[1];
+            rows.push(a);
+        }
+        let det = aa * bb - ab * ab;
+        let defined = if rows.len() >= 2 {
+            // The normal matrix's eigenvalues are the Jacobian's squared singular values.
+            let (tr, disc) = (aa + bb, ((aa - bb).powi(2) + 4.0 * ab * ab).sqrt());
+            let (lmax, lmin) = (0.5 * (tr + disc), 0.5 * (tr - disc));
+            let r = POINT_FORCE_MIN_SINGULAR_RATIO;
+            lmax > 0.0 && lmin >= r * r * lmax && det > 0.0
+        } else {
+            rows.first().is_some_and(|a| a[0] * a[0] + a[1] * a[1] > 0.0)
+        };
+        Lever { rows, aa, ab, bb, det, defined }
+    }
+
+    /// The force at the point that holds the pose against the torques `tau`: least squares of
+    /// (P − J_i) × F = −τ_i (minimum norm where one joint); `None` where undefined.
+    fn force(&self, tau: &[f64]) -> Option<[f64; 2]> {
+        if !self.defined {
+            return None;
+        }
+        if self.rows.len() >= 2 {
+            let (mut ra, mut rb) = (0.0, 0.0);
+            for (a, t) in self.rows.iter().zip(tau) {
+                let b = -t;
+                ra += a[0] * b;
+                rb += a[1] * b;
+            }
+            let (aa, ab, bb, det) = (self.aa, self.ab, self.bb, self.det);
+            Some([(bb * ra - ab * rb) / det, (aa * rb - ab * ra) / det])
+        } else {
+            let (a, b) = (self.rows[0], -tau[0]);
+            let n2 = a[0] * a[0] + a[1] * a[1];
+            Some([a[0] * b / n2, a[1] * b / n2])
         }
     }
 }
@@ -342,50 +520,7 @@ fn point_force_defined(geo: &PoseGeometry, pose: &[f64], point: Point) -> bool {
 fn point_force(geo: &PoseGeometry, pose: &[f64], tau: &[f64], point: Point) -> Option<[f64; 2]> {
     let u = point.link;
     let p = crate::linkage::energy::Frame::at(geo.joints[u - 2], pose[u - 2]).to_world(point.local_m);
-    // Rows a_i = (−r_y, r_x), right side −τ_i.
-    let (mut aa, mut ab, mut bb, mut ra, mut rb) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    let mut first = None;
-    for i in 0..(u - 1).min(tau.len()) {
-        let j = geo.joints[i];
-        let r = [p[0] - j[0], p[1] - j[1]];
-        let a = [-r[1], r[0]];
-        let b = -tau[i];
-        aa += a[0] * a[0];
-        ab += a[0] * a[1];
-        bb += a[1] * a[1];
-        ra += a[0] * b;
-        rb += a[1] * b;
-        first.get_or_insert((a, b));
-    }
-    let det = aa * bb - ab * ab;
-    let rows = (u - 1).min(tau.len());
-    if rows >= 2 {
-        // The normal matrix's eigenvalues are the Jacobian's squared singular values.
-        let (tr, disc) = (aa + bb, ((aa - bb).powi(2) + 4.0 * ab * ab).sqrt());
-        let (lmax, lmin) = (0.5 * (tr + disc), 0.5 * (tr - disc));
-        let r = POINT_FORCE_MIN_SINGULAR_RATIO;
-        if !(lmax > 0.0 && lmin >= r * r * lmax && det > 0.0) {
-            return None;
-        }
-        Some([(bb * ra - ab * rb) / det, (aa * rb - ab * ra) / det])
-    } else {
-        let (a, b) = first?;
-        let n2 = a[0] * a[0] + a[1] * a[1];
-        (n2 > 0.0).then(|| [a[0] * b / n2, a[1] * b / n2])
-    }
-}
-
-/// Perturbs a material's fit parameters by `z` standard errors each (NaN errors: unchanged).
-fn perturb_material(m: &Material, z: &[f64]) -> Material {
-    let mut m = m.clone();
-    if let Some(c) = m.result.as_mut() {
-        for ((p, se), zi) in c.fit.parameters.iter_mut().zip(&c.fit.std_errors).zip(z) {
-            if se.is_finite() {
-                *p += zi * se;
-            }
-        }
-    }
-    m
+    Lever::of(&geo.joints, p, u, tau.len()).force(tau)
 }
 
 /// Runs the analysis.
@@ -400,6 +535,10 @@ struct Run<'a> {
     nominal_values: Vec<f64>,
     widths: Vec<f64>,
     poses: Vec<Vec<f64>>,
+    /// The poses' sines and cosines, for every design evaluated.
+    table: PoseTable,
+    /// The point's lever arms over `table` at the nominal link lengths.
+    levers: Levers,
     joints: usize,
 }
 
@@ -429,10 +568,9 @@ impl Run<'_> {
             .map(|m| {
                 if self.banded.iter().any(|b| b.name == m.name) {
                     let k = m.result.as_ref().map_or(0, |c| c.fit.parameters.len());
-                    let z: Vec<f64> = (0..k).map(|_| rng.normal()).collect();
-                    perturb_material(m, &z)
+                    Some((0..k).map(|_| rng.normal()).collect())
                 } else {
-                    m.clone()
+                    None
                 }
             })
             .collect();
@@ -444,7 +582,8 @@ impl Run<'_> {
         let cancelled = || self.opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed));
         let per_sample: Vec<Option<(Vec<f64>, f64)>> = (0..self.opts.samples)
             .into_par_iter()
-            .map(|i| {
+            // Each worker's buffers serve all its samples (the results do not depend on which).
+            .map_init(Swept::default, |swept, i| {
                 if cancelled() {
                     return None;
                 }
@@ -453,15 +592,9 @@ impl Run<'_> {
                 for (p, v) in &s.values {
                     d.set(*p, *v).ok()?;
                 }
-                let law = self.ev.law(d, &s.materials);
-                let mut tmax = vec![0.0f64; self.joints];
-                let mut fmax = 0.0f64;
-                self.ev.over(&law, &self.poses, |tau, fy| {
-                    for (m, t) in tmax.iter_mut().zip(tau) {
-                        *m = m.max(t.abs());
-                    }
-                    fmax = fmax.max(fy.map_or(0.0, f64::abs));
-                });
+                let law = self.ev.law(&d, &s.materials);
+                self.ev.sweep(&law, &self.table, Some(&self.levers), swept);
+                let (tmax, fmax) = (swept.max_torques(), swept.max_force());
                 if let Some(p) = &self.opts.progress {
                     p.fetch_add(1, Ordering::Relaxed);
                 }
@@ -493,10 +626,10 @@ impl Run<'_> {
     /// error's variance, and the variances themselves (tolerances first, in order).
     fn sensitivity(&self) -> Result<(Vec<Share>, Vec<f64>)> {
         // First-order sensitivity: Σ over poses of (∂F_y/∂p · σ)² per tolerance (and per material).
-        let fy_at = |d: &Design, materials: &[Material]| -> Vec<f64> {
-            let law = self.ev.law(d.clone(), materials);
-            let mut out = Vec::with_capacity(self.poses.len());
-            self.ev.over(&law, &self.poses, |_, fy| out.push(fy.unwrap_or(0.0)));
+        let fy_at = |d: &Design, z: &[Option<Vec<f64>>]| -> Vec<f64> {
+            let law = self.ev.law(d, z);
+            let mut out = Vec::with_capacity(self.table.len());
+            self.ev.over(&law, &self.table, Some(&self.levers), |_, fy| out.push(fy.unwrap_or(0.0)));
             out
         };
         let sigma = self.opts.distribution.sigma();
@@ -506,7 +639,7 @@ impl Run<'_> {
             let (mut up, mut dn) = (self.sc.design.clone(), self.sc.design.clone());
             up.set(t.param, v + h)?;
             dn.set(t.param, v - h)?;
-            let (fu, fd) = (fy_at(&up, &self.sc.materials), fy_at(&dn, &self.sc.materials));
+            let (fu, fd) = (fy_at(&up, &[]), fy_at(&dn, &[]));
             let slope: Vec<f64> = fu.iter().zip(&fd).map(|(a, b)| (a - b) / (2.0 * h)).collect();
             let var: f64 = slope.iter().map(|s| (s * w * sigma).powi(2)).sum();
             contributions.push((t.param.to_string(), var, slope));
@@ -519,14 +652,10 @@ impl Run<'_> {
                     continue;
                 }
                 // The materials with this one's parameter k moved by ±δ standard errors.
-                let moved = |delta: f64| -> Vec<Material> {
+                let moved = |delta: f64| -> Vec<Option<Vec<f64>>> {
                     let mut z = vec![0.0; c.fit.parameters.len()];
                     z[k] = delta;
-                    self.sc
-                        .materials
-                        .iter()
-                        .map(|x| if x.name == m.name { perturb_material(x, &z) } else { x.clone() })
-                        .collect()
+                    self.sc.materials.iter().map(|x| (x.name == m.name).then(|| z.clone())).collect()
                 };
                 let (up, dn) = (moved(1e-3), moved(-1e-3));
                 let (fu, fd) = (fy_at(&self.sc.design, &up), fy_at(&self.sc.design, &dn));
@@ -566,9 +695,9 @@ impl Run<'_> {
                     d.set(self.tols[i].param, v).ok()?;
                     set.push((self.tols[i].param, v));
                 }
-                let law = self.ev.law(d, &self.sc.materials);
+                let law = self.ev.law(&d, &[]);
                 let mut fmax = 0.0f64;
-                self.ev.over(&law, &self.poses, |_, fy| fmax = fmax.max(fy.map_or(0.0, f64::abs)));
+                self.ev.over(&law, &self.table, Some(&self.levers), |_, fy| fmax = fmax.max(fy.map_or(0.0, f64::abs)));
                 Some((fmax, set))
             })
             .collect();
@@ -581,7 +710,7 @@ impl Run<'_> {
     }
 
     /// Fans: each joint swept over its range, the others at the reference pose.
-    fn fans(&self, nominal_law: &Law<'_>) -> Vec<Fan> {
+    fn fans(&self, nominal_law: &TrigLaw) -> Vec<Fan> {
         // Fans: each joint swept over its range, the others at the reference pose.
         let reference = crate::linkage::pose::joint_angles(&self.sc.workspace.reference_pose(self.joints));
         let steps = self.sc.workspace.steps.clamp(2, 200);
@@ -598,6 +727,8 @@ impl Run<'_> {
                     crate::linkage::pose::pose_from_joint_angles(&rel)
                 })
                 .collect();
+            let line = PoseTable::new(&line, self.joints);
+            let line_levers = self.ev.levers(nominal_law, &line);
             let rows: Vec<Vec<f64>> = (0..fan_samples)
                 .into_par_iter()
                 .filter_map(|i| {
@@ -606,9 +737,9 @@ impl Run<'_> {
                     for (p, v) in &s.values {
                         d.set(*p, *v).ok()?;
                     }
-                    let law = self.ev.law(d, &s.materials);
+                    let law = self.ev.law(&d, &s.materials);
                     let mut out = Vec::with_capacity(line.len());
-                    self.ev.over(&law, &line, |_, fy| out.push(fy.map_or(f64::NAN, f64::abs)));
+                    self.ev.over(&law, &line, Some(&line_levers), |_, fy| out.push(fy.map_or(f64::NAN, f64::abs)));
                     Some(out)
                 })
                 .collect();
@@ -620,7 +751,8 @@ impl Run<'_> {
                 max: Vec::new(),
                 nominal: Vec::new(),
             };
-            self.ev.over(nominal_law, &line, |_, fy| fan.nominal.push(fy.map_or(f64::NAN, f64::abs)));
+            self.ev
+                .over(nominal_law, &line, Some(&line_levers), |_, fy| fan.nominal.push(fy.map_or(f64::NAN, f64::abs)));
             for a in 0..line.len() {
                 // Where the force error is undefined (the arm straight or folded), the fan has no
                 // value: null in JSON, a gap in the plot.
@@ -699,11 +831,13 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
     let widths: Vec<f64> = tols.iter().zip(&nominal_values).map(|(t, v)| t.width(*v)).collect();
 
     // The nominal design.
-    let nominal_law = ev.law(design.clone(), &sc.materials);
+    let table = PoseTable::new(&poses, joints);
+    let nominal_law = ev.law(design, &[]);
+    let levers = ev.levers(&nominal_law, &table);
     let mut nominal_err = 0.0f64;
-    ev.over(&nominal_law, &poses, |_, fy| nominal_err = nominal_err.max(fy.map_or(0.0, f64::abs)));
+    ev.over(&nominal_law, &table, Some(&levers), |_, fy| nominal_err = nominal_err.max(fy.map_or(0.0, f64::abs)));
 
-    let run = Run { sc, ev, tols, opts, banded, nominal_values, widths, poses, joints };
+    let run = Run { sc, ev, tols, opts, banded, nominal_values, widths, poses, table, levers, joints };
     let spread = run.monte_carlo()?;
     let (sensitivity, variances) = run.sensitivity()?;
     let worst_case = run.worst_case(&variances, nominal_err);

@@ -43,7 +43,18 @@ pub struct ToleranceView {
     pub fan_joint: usize,
     /// The Monte Carlo on a worker thread and its last answer, with the revision it is for.
     pub run: crate::job::JobSlot<ToleranceReport>,
+    /// Once run, the analysis follows every edit: with [`LIVE_SAMPLES`] while a drag is on,
+    /// with `samples` once it ends.
+    pub live: bool,
+    /// The user has run it on this document (live follows an analysis, it never starts one).
+    following: bool,
+    /// The samples the last run started was asked for.
+    requested: usize,
 }
+
+/// Samples of the analysis while a drag is on: within a frame's CPU budget on the workspace
+/// kernel (about 2 ms for Example 2's 625 poses, 6 ms for the banded arm support; see the README).
+pub const LIVE_SAMPLES: usize = 100;
 
 impl Default for ToleranceView {
     fn default() -> Self {
@@ -55,6 +66,9 @@ impl Default for ToleranceView {
             band_scatter: true,
             fan_joint: 1,
             run: Default::default(),
+            live: true,
+            following: false,
+            requested: 0,
         }
     }
 }
@@ -75,7 +89,10 @@ impl Tool for ToleranceView {
 
     fn apply(&mut self, action: ToleranceAction, cx: &mut Cx, _: &dyn Peers) {
         match action {
-            ToleranceAction::Run => self.start(cx),
+            ToleranceAction::Run => {
+                self.following = true;
+                self.start(cx, self.samples);
+            }
             ToleranceAction::Cancel => self.run.cancel(),
         }
     }
@@ -88,12 +105,37 @@ impl Tool for ToleranceView {
         self.run.wait();
     }
 
+    /// Live: a result for an earlier design is recomputed, with fewer samples while a drag is
+    /// on; a reduced result is completed once the drag ends.
+    fn refresh(&mut self, cx: &mut Cx) {
+        if !(self.live && self.following) || self.rows.is_empty() {
+            return;
+        }
+        let rev = cx.doc.revision();
+        let dragging = cx.doc.has_preview();
+        let want = if dragging { LIVE_SAMPLES.min(self.samples) } else { self.samples };
+        let computing = self.run.job().map(|j| (j.revision(), j.progress().1));
+        if computing == Some((rev, want)) {
+            return;
+        }
+        // While a drag is on, a run goes to its end (the next one follows it): restarting on
+        // every frame would never show one.
+        if dragging && computing.is_some() {
+            return;
+        }
+        let reduced = !dragging && self.requested < want;
+        if self.run.result().is_none() || self.run.is_stale(rev) || reduced || computing.is_some() {
+            self.start(cx, want);
+        }
+    }
+
     fn busy(&self) -> bool {
         self.run.is_running()
     }
 
     fn forget(&mut self) {
         self.run.clear();
+        self.following = false;
     }
 
     fn session(&self, revision: u64, into: &mut Session) {
@@ -101,7 +143,7 @@ impl Tool for ToleranceView {
     }
 
     fn copy_view(&self) -> Self {
-        ToleranceView { rows: self.rows.clone(), run: Default::default(), ..*self }
+        ToleranceView { rows: self.rows.clone(), run: Default::default(), following: false, requested: 0, ..*self }
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, show: &Show, actions: &mut Vec<crate::action::Action>) {
@@ -110,8 +152,9 @@ impl Tool for ToleranceView {
 }
 
 impl ToleranceView {
-    fn start(&mut self, cx: &mut Cx) {
-        if self.run.is_running() {
+    /// Starts the analysis with `samples` (a run for an earlier design is dropped).
+    fn start(&mut self, cx: &mut Cx, samples: usize) {
+        if self.run.job().is_some_and(|j| j.revision() == cx.doc.revision() && j.progress().1 == samples) {
             return;
         }
         let tols: Vec<tolerance::Tolerance> = self
@@ -131,8 +174,9 @@ impl ToleranceView {
             return;
         }
         let project = cx.doc.project().clone();
-        let (samples, seed, normal, band_scatter) = (self.samples, self.seed, self.normal, self.band_scatter);
-        self.run.clear();
+        let (seed, normal, band_scatter) = (self.seed, self.normal, self.band_scatter);
+        // The last answer stays shown (marked stale) until the new one.
+        self.requested = samples;
         self.run.start_stoppable("tolerance analysis", cx.doc.revision(), samples, move |ctx| {
             let opts = tolerance::ToleranceOptions {
                 samples,

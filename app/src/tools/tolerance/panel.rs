@@ -17,12 +17,13 @@ impl ToleranceView {
             show.doc.design().linkage().params().into_iter().filter(|p| *p != Param::G).collect();
         let busy = self.run.progress();
         let stale = self.run.is_stale(show.doc.revision());
-        TolerancePanel { view: self, candidates, busy, stale, actions }.ui(ui);
+        TolerancePanel { doc: show.doc, view: self, candidates, busy, stale, actions }.ui(ui);
     }
 }
 
 #[derive(Debug)]
 pub struct TolerancePanel<'a> {
+    pub doc: &'a crate::document::Document,
     pub view: &'a mut ToleranceView,
     pub candidates: Vec<Param>,
     /// Samples done and in all, seconds, while it runs.
@@ -101,6 +102,18 @@ impl TolerancePanel<'_> {
                 .on_hover_text("The same seed gives the same samples");
         });
         ui.checkbox(&mut v.band_scatter, "bands' scatter (their fits' standard errors)");
+        ui.checkbox(&mut v.live, format!("follow every edit ({} samples while dragging)", super::LIVE_SAMPLES))
+            .on_hover_text("Once run, the analysis is recomputed after each edit: with fewer samples while a value is dragged, with all of them when the drag ends");
+        if !v.rows.is_empty() {
+            // The toleranced parameters' values, to drag here: the fan and P95 follow.
+            egui::CollapsingHeader::new("nominal values").id_salt("tol_nominal").default_open(true).show(ui, |ui| {
+                egui::Grid::new("tol_nominal_grid").num_columns(2).show(ui, |ui| {
+                    for row in &v.rows {
+                        crate::panels::param_row(ui, self.doc, row.param, false, self.actions);
+                    }
+                });
+            });
+        }
         let ready = ("Run", "Monte Carlo on a worker thread", !v.rows.is_empty());
         let actions = (ToleranceAction::Run.into(), ToleranceAction::Cancel.into());
         crate::panels::run_row(ui, ready, self.busy, "samples", actions, self.actions);

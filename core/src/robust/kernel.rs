@@ -1,0 +1,594 @@
+//! The workspace kernel: a design's residual joint torques over many poses, fast. A
+//! zero-free-length linkage's potential energy is a trigonometric polynomial in the absolute
+//! link angles θ_u whose coefficients are the entries of K_t (the method's own form):
+//!
+//! U = K + Σ_u (C_u cos θ_u + S_u sin θ_u) + Σ_{u<v} (A_uv cos(θ_u − θ_v) + B_uv sin(θ_u − θ_v)).
+//!
+//! [`PoseTable`] holds the sines and cosines of a pose list once, for every design evaluated
+//! over it; [`TrigLaw`] holds one design's coefficients (a few dozen multiply-adds to form), so
+//! that the torques at a pose are a handful of multiply-adds. A banded spring is not
+//! zero-free-length: its length at a pose is the square root of a trigonometric polynomial of
+//! the same kind, and its tension comes from its band law. The point force (what a hand at a
+//! point must add to hold the pose) needs the joints' positions, sums of the same sines and
+//! cosines. [`crate::linkage::energy`] stays the independent check: the tests hold the two
+//! together to 1e-9.
+
+use crate::bands::hyperelastic::Model;
+use crate::bands::material::Material;
+use crate::linkage::model::Design;
+use crate::linkage::param::Param;
+
+/// The sines and cosines of a list of poses (absolute link angles θ_2..θ_n).
+#[derive(Debug, Clone)]
+pub struct PoseTable {
+    /// Moving links.
+    m: usize,
+    poses: usize,
+    /// Per pose: cos θ_u, sin θ_u (u = 2..n), then cos(θ_u − θ_v), sin(θ_u − θ_v) (u < v).
+    cs: Vec<f64>,
+    stride: usize,
+    /// The same by column: `cols[k][p]` is entry k of pose p (for the bulk evaluations, which
+    /// the compiler vectorises).
+    cols: Vec<Vec<f64>>,
+}
+
+impl PoseTable {
+    pub fn new(poses: &[Vec<f64>], moving_links: usize) -> PoseTable {
+        let m = moving_links;
+        let pairs = m * m.saturating_sub(1) / 2;
+        let stride = 2 * m + 2 * pairs;
+        let mut cs = Vec::with_capacity(stride * poses.len());
+        for pose in poses {
+            for u in 0..m {
+                let t = pose.get(u).copied().unwrap_or(0.0);
+                cs.push(t.cos());
+                cs.push(t.sin());
+            }
+            for u in 0..m {
+                for v in u + 1..m {
+                    let t = pose.get(u).copied().unwrap_or(0.0) - pose.get(v).copied().unwrap_or(0.0);
+                    cs.push(t.cos());
+                    cs.push(t.sin());
+                }
+            }
+        }
+        let cols = (0..stride).map(|k| (0..poses.len()).map(|p| cs[p * stride + k]).collect()).collect();
+        PoseTable { m, poses: poses.len(), cs, stride, cols }
+    }
+
+    pub fn len(&self) -> usize {
+        self.poses
+    }
+
+    /// The moving links of its poses.
+    pub fn moving_links(&self) -> usize {
+        self.m
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.poses == 0
+    }
+
+    fn row(&self, p: usize) -> &[f64] {
+        &self.cs[p * self.stride..(p + 1) * self.stride]
+    }
+}
+
+/// A point as a combination of the moving links' unit vectors e_u, e_u⊥ and the world's x̂, ŷ
+/// (constant coefficients: the design's lengths and attachment coordinates).
+#[derive(Debug, Clone)]
+struct Combo(Vec<f64>);
+
+impl Combo {
+    fn zero(m: usize) -> Combo {
+        Combo(vec![0.0; 2 * m + 2])
+    }
+}
+
+/// A quadratic form Σ w_ij (v_i · v_j) over the basis, collapsed into trigonometric coefficients.
+#[derive(Debug, Clone, Default)]
+struct Trig {
+    /// Per moving link: C_u (cos θ_u), S_u (sin θ_u).
+    c: Vec<f64>,
+    s: Vec<f64>,
+    /// Per pair u < v (row order of [`PoseTable`]): A_uv, B_uv.
+    a: Vec<f64>,
+    b: Vec<f64>,
+    /// The constant.
+    k: f64,
+}
+
+impl Trig {
+    fn new(m: usize) -> Trig {
+        let pairs = m * m.saturating_sub(1) / 2;
+        Trig { c: vec![0.0; m], s: vec![0.0; m], a: vec![0.0; pairs], b: vec![0.0; pairs], k: 0.0 }
+    }
+
+    fn pair(m: usize, u: usize, v: usize) -> usize {
+        // Index of (u, v), u < v, in row order.
+        u * m - u * (u + 1) / 2 + (v - u - 1)
+    }
+
+    /// Adds w (x · y) for two combinations.
+    fn add_dot(&mut self, w: f64, x: &Combo, y: &Combo) {
+        let m = self.c.len();
+        let n = 2 * m + 2;
+        for i in 0..n {
+            if x.0[i] == 0.0 {
+                continue;
+            }
+            for j in 0..n {
+                if y.0[j] != 0.0 {
+                    self.add_basis(w * x.0[i] * y.0[j], i, j, m);
+                }
+            }
+        }
+    }
+
+    /// Adds w (v_i · v_j) for basis vectors i, j.
+    fn add_basis(&mut self, w: f64, i: usize, j: usize, m: usize) {
+        let world = |k: usize| k >= 2 * m;
+        match (world(i), world(j)) {
+            (true, true) => {
+                if i == j {
+                    self.k += w;
+                }
+            }
+            (false, true) | (true, false) => {
+                let (l, wd) = if world(j) { (i, j) } else { (j, i) };
+                let (u, perp) = (l / 2, l % 2 == 1);
+                let y = wd == 2 * m + 1;
+                // e·x̂ = cos, e·ŷ = sin, e⊥·x̂ = −sin, e⊥·ŷ = cos.
+                match (perp, y) {
+                    (false, false) | (true, true) => self.c[u] += w,
+                    (false, true) => self.s[u] += w,
+                    (true, false) => self.s[u] -= w,
+                }
+            }
+            (false, false) => {
+                let (u, pu, v, pv) = (i / 2, i % 2 == 1, j / 2, j % 2 == 1);
+                if u == v {
+                    if pu == pv {
+                        self.k += w;
+                    }
+                    return;
+                }
+                // e_u·e_v = e_u⊥·e_v⊥ = cos(θu − θv); e_u·e_v⊥ = sin(θu − θv); e_u⊥·e_v = −sin(θu − θv).
+                let (lo, hi, flip) = if u < v { (u, v, 1.0) } else { (v, u, -1.0) };
+                let p = Trig::pair(m, lo, hi);
+                match (pu, pv) {
+                    (false, false) | (true, true) => self.a[p] += w,
+                    (false, true) => self.b[p] += flip * w,
+                    (true, false) => self.b[p] -= flip * w,
+                }
+            }
+        }
+    }
+
+    /// The value at a pose row.
+    fn value(&self, row: &[f64]) -> f64 {
+        let m = self.c.len();
+        let mut x = self.k;
+        for u in 0..m {
+            x += self.c[u] * row[2 * u] + self.s[u] * row[2 * u + 1];
+        }
+        for (p, (a, b)) in self.a.iter().zip(&self.b).enumerate() {
+            x += a * row[2 * m + 2 * p] + b * row[2 * m + 2 * p + 1];
+        }
+        x
+    }
+
+    /// Adds `scale` ∂/∂θ_u of the form at a pose row into `grad` (per moving link).
+    fn add_gradient(&self, row: &[f64], scale: f64, grad: &mut [f64]) {
+        let m = self.c.len();
+        let (single, pairs) = row.split_at(2 * m);
+        for ((g, cs), (c, s)) in grad.iter_mut().zip(single.chunks_exact(2)).zip(self.c.iter().zip(&self.s)) {
+            *g += scale * (-c * cs[1] + s * cs[0]);
+        }
+        let mut pair = pairs.chunks_exact(2).zip(self.a.iter().zip(&self.b));
+        for u in 0..m {
+            for v in u + 1..m {
+                let Some((cs, (a, b))) = pair.next() else { return };
+                // d/dθu [A cos(θu−θv) + B sin(θu−θv)] = −A sin + B cos; d/dθv the opposite.
+                let d = scale * (-a * cs[1] + b * cs[0]);
+                grad[u] += d;
+                grad[v] -= d;
+            }
+        }
+    }
+}
+
+impl Trig {
+    /// The value at every pose of the columns `cols`, into `out`.
+    fn values(&self, cols: &[Vec<f64>], out: &mut Vec<f64>) {
+        let m = self.c.len();
+        let n = cols.first().map_or(0, Vec::len);
+        out.clear();
+        out.resize(n, self.k);
+        for u in 0..m {
+            let (cc, ss, c, s) = (&cols[2 * u], &cols[2 * u + 1], self.c[u], self.s[u]);
+            for ((x, cv), sv) in out.iter_mut().zip(cc).zip(ss) {
+                *x += c * cv + s * sv;
+            }
+        }
+        for (q, (a, b)) in self.a.iter().zip(&self.b).enumerate() {
+            let (cc, ss) = (&cols[2 * m + 2 * q], &cols[2 * m + 2 * q + 1]);
+            for ((x, cv), sv) in out.iter_mut().zip(cc).zip(ss) {
+                *x += a * cv + b * sv;
+            }
+        }
+    }
+
+    /// Adds ∂/∂θ_u of the form, times `scale[p]` (1 where `None`), at every pose into `grad[u]`.
+    fn add_gradients(&self, cols: &[Vec<f64>], scale: Option<&[f64]>, grad: &mut [Vec<f64>]) {
+        let m = self.c.len();
+        for u in 0..m {
+            let (cc, ss, c, s) = (&cols[2 * u], &cols[2 * u + 1], self.c[u], self.s[u]);
+            let g = &mut grad[u];
+            match scale {
+                None => {
+                    for ((x, cv), sv) in g.iter_mut().zip(cc).zip(ss) {
+                        *x += 1.0 * (-c * sv + s * cv);
+                    }
+                }
+                Some(w) => {
+                    for (((x, cv), sv), w) in g.iter_mut().zip(cc).zip(ss).zip(w) {
+                        *x += w * (-c * sv + s * cv);
+                    }
+                }
+            }
+        }
+        let mut q = 0;
+        for u in 0..m {
+            for v in u + 1..m {
+                let (cc, ss, a, b) = (&cols[2 * m + 2 * q], &cols[2 * m + 2 * q + 1], self.a[q], self.b[q]);
+                let (lo, hi) = grad.split_at_mut(v);
+                let (gu, gv) = (&mut lo[u], &mut hi[0]);
+                for p in 0..gu.len() {
+                    let d = scale.map_or(1.0, |w| w[p]) * (-a * ss[p] + b * cc[p]);
+                    gu[p] += d;
+                    gv[p] -= d;
+                }
+                q += 1;
+            }
+        }
+    }
+}
+
+/// A banded spring: the half square of its length as a form, and its band law.
+#[derive(Debug, Clone)]
+struct BandedSpring {
+    half_length2: Trig,
+    law: BandLaw,
+}
+
+/// A band material's force law: the fitted hyperelastic model, its unloaded length and section.
+#[derive(Debug, Clone)]
+pub struct BandLaw {
+    model: Model,
+    pub parameters: Vec<f64>,
+    length0_m: f64,
+    area_m2: f64,
+    bands: f64,
+    mount_offset_m: f64,
+}
+
+impl BandLaw {
+    /// The law of `bands` bands of `m` in parallel, `mount_offset_m` added to the spring's length.
+    pub fn of(m: &Material, bands: u32, mount_offset_m: f64) -> Option<BandLaw> {
+        let c = m.result.as_ref()?;
+        Some(BandLaw {
+            model: c.fit.model,
+            parameters: c.fit.parameters.clone(),
+            length0_m: m.geometry.length0_m,
+            area_m2: m.geometry.strands as f64 * m.geometry.area_m2,
+            bands: bands as f64,
+            mount_offset_m,
+        })
+    }
+
+    /// The spring's tension at length `l` (as [`Material::band_force`] times the bands).
+    fn tension(&self, l: f64) -> f64 {
+        let lambda = (l + self.mount_offset_m) / self.length0_m;
+        if lambda <= 1.0 {
+            return 0.0;
+        }
+        self.bands * (self.area_m2 * self.model.stress_value(&self.parameters, lambda, lambda.ln()))
+    }
+}
+
+/// One design over a [`PoseTable`]: its zero-free-length springs and weights as one form, its
+/// banded springs each as a form and a law, its joints and a point for the point force.
+#[derive(Debug, Clone)]
+pub struct TrigLaw {
+    m: usize,
+    energy: Trig,
+    banded: Vec<BandedSpring>,
+    /// Link lengths L_2..L_n.
+    lengths: Vec<f64>,
+}
+
+/// Where a point sits: its link and its coordinates in the link's frame.
+#[derive(Debug, Clone, Copy)]
+pub struct LinkPoint {
+    pub link: usize,
+    pub local_m: [f64; 2],
+}
+
+impl TrigLaw {
+    /// `design` with its springs made of bands where `bands` says (per spring, 1-based index − 1).
+    pub fn new(design: &Design, bands: &[Option<BandLaw>]) -> TrigLaw {
+        let n = design.linkage().links();
+        let m = n - 1;
+        let lengths: Vec<f64> = (2..=n).map(|u| design.get(Param::L(u))).collect();
+        let g = design.get(Param::G);
+        // A point on link u at (x, y): J_{u−1} + x e_u + y e_u⊥; on link 1, fixed world coordinates.
+        let point = |u: usize, x: f64, y: f64| -> Combo {
+            let mut c = Combo::zero(m);
+            if u == 1 {
+                c.0[2 * m] = x;
+                c.0[2 * m + 1] = y;
+                return c;
+            }
+            for w in 2..u {
+                c.0[2 * (w - 2)] += lengths[w - 2];
+            }
+            c.0[2 * (u - 2)] += x;
+            c.0[2 * (u - 2) + 1] += y;
+            c
+        };
+        let mut energy = Trig::new(m);
+        let mut banded = Vec::new();
+        let yhat = {
+            let mut c = Combo::zero(m);
+            c.0[2 * m + 1] = 1.0;
+            c
+        };
+        for u in 2..=n {
+            let com = point(u, design.get(Param::Sx(u)), design.get(Param::Sy(u)));
+            energy.add_dot(design.get(Param::M(u)) * g, &com, &yhat);
+        }
+        for (i, s) in design.linkage().springs().iter().enumerate() {
+            let j = i + 1;
+            let a = point(s.from, design.get(Param::Ax(j)), design.get(Param::Ay(j)));
+            let b = point(s.to, design.get(Param::Bx(j)), design.get(Param::By(j)));
+            let d = Combo(b.0.iter().zip(&a.0).map(|(x, y)| x - y).collect());
+            match bands.get(i).and_then(Option::as_ref) {
+                Some(law) => {
+                    let mut half = Trig::new(m);
+                    half.add_dot(0.5, &d, &d);
+                    banded.push(BandedSpring { half_length2: half, law: law.clone() });
+                }
+                None => energy.add_dot(0.5 * design.get(Param::K(j)), &d, &d),
+            }
+        }
+        TrigLaw { m, energy, banded, lengths }
+    }
+
+    /// The residual torque about every joint at pose `p` of `table` (as
+    /// [`Design::joint_torques_at_with`]: the moment about joint i of the weights and spring
+    /// forces on the links beyond it, −∂U/∂φ_i), into `tau`; `scratch` is reused.
+    pub fn torques(&self, table: &PoseTable, p: usize, scratch: &mut Scratch, tau: &mut Vec<f64>) {
+        debug_assert_eq!(table.m, self.m, "a pose table of another linkage");
+        let row = table.row(p);
+        let m = self.m;
+        let grad = &mut scratch.grad;
+        grad.resize(m, 0.0);
+        grad.fill(0.0);
+        self.energy.add_gradient(row, 1.0, grad);
+        for s in &self.banded {
+            let q = s.half_length2.value(row).max(0.0);
+            let l = (2.0 * q).sqrt();
+            if l > 0.0 {
+                let t = s.law.tension(l);
+                // U_j' = T dl = (T / l) d(½ l²).
+                s.half_length2.add_gradient(row, t / l, grad);
+            }
+        }
+        // φ_i turns links i+1..n: τ_i = −Σ_{w ≥ i+1} ∂U/∂θ_w.
+        tau.resize(m, 0.0);
+        let mut acc = 0.0;
+        for i in (0..m).rev() {
+            acc += grad[i];
+            tau[i] = -acc;
+        }
+    }
+
+    /// The residual torques at every pose of `table`: `tau[i][p]` for joint i + 1 at pose p
+    /// (as [`TrigLaw::torques`], pose by pose, to the last bit).
+    pub fn torques_all(&self, table: &PoseTable, scratch: &mut Bulk, tau: &mut Vec<Vec<f64>>) {
+        debug_assert_eq!(table.m, self.m, "a pose table of another linkage");
+        let (m, n) = (self.m, table.len());
+        let grad = &mut scratch.grad;
+        grad.resize_with(m, Vec::new);
+        for g in grad.iter_mut() {
+            g.clear();
+            g.resize(n, 0.0);
+        }
+        self.energy.add_gradients(&table.cols, None, grad);
+        for s in &self.banded {
+            s.half_length2.values(&table.cols, &mut scratch.q);
+            scratch.w.clear();
+            for &q in &scratch.q {
+                let l = (2.0 * q.max(0.0)).sqrt();
+                scratch.w.push(if l > 0.0 { s.law.tension(l) / l } else { 0.0 });
+            }
+            s.half_length2.add_gradients(&table.cols, Some(&scratch.w), grad);
+        }
+        // φ_i turns links i+1..n: τ_i = −Σ_{w ≥ i+1} ∂U/∂θ_w.
+        tau.resize_with(m, Vec::new);
+        let mut acc = vec![0.0; n];
+        for i in (0..m).rev() {
+            for (a, g) in acc.iter_mut().zip(&grad[i]) {
+                *a += g;
+            }
+            tau[i].clear();
+            tau[i].extend(acc.iter().map(|a| -a));
+        }
+    }
+
+    /// The link lengths L_2..L_n.
+    pub fn lengths(&self) -> &[f64] {
+        &self.lengths
+    }
+
+    /// The joints (the moving links).
+    pub fn joints(&self) -> usize {
+        self.m
+    }
+
+    /// The joints J_1..J_{n−1} and `point` in the world at pose `p`, into `joints` and returned.
+    pub fn point_and_joints(
+        &self,
+        table: &PoseTable,
+        p: usize,
+        point: LinkPoint,
+        joints: &mut Vec<[f64; 2]>,
+    ) -> [f64; 2] {
+        let row = table.row(p);
+        joints.clear();
+        let mut j = [0.0, 0.0];
+        joints.push(j);
+        for u in 0..self.m.saturating_sub(1) {
+            j = [j[0] + self.lengths[u] * row[2 * u], j[1] + self.lengths[u] * row[2 * u + 1]];
+            joints.push(j);
+        }
+        let u = point.link;
+        let (c, s) = (row[2 * (u - 2)], row[2 * (u - 2) + 1]);
+        let o = joints[u - 2];
+        let [x, y] = point.local_m;
+        [o[0] + x * c - y * s, o[1] + x * s + y * c]
+    }
+}
+
+/// Buffers [`TrigLaw::torques_all`] reuses.
+#[derive(Debug, Default)]
+pub struct Bulk {
+    grad: Vec<Vec<f64>>,
+    q: Vec<f64>,
+    w: Vec<f64>,
+}
+
+/// Buffers [`TrigLaw::torques`] reuses.
+#[derive(Debug, Default)]
+pub struct Scratch {
+    grad: Vec<f64>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linkage::energy::PoseGeometry;
+
+    /// A bundled project's name, balanced design, band laws, materials and banded springs.
+    type Case = (String, Design, Vec<Option<BandLaw>>, Vec<Material>, Vec<crate::bands::material::SpringBands>);
+
+    /// Every bundled project, balanced, with its band laws.
+    fn designs() -> Vec<Case> {
+        let mut out = Vec::new();
+        for name in ["paper1-ex2-case1", "paper1-ex2-case2", "paper1-ex2-case3", "paper1-ex2-case4", "arm-support"] {
+            let p = crate::io::examples::example(name).expect("example");
+            let b = crate::balanced::Balanced::from_project(&p).expect("balanced");
+            let d = b.design().clone();
+            let mut laws = vec![None; d.linkage().springs().len()];
+            for sb in &p.spring_bands {
+                let m = p.materials.iter().find(|m| m.name == sb.material).expect("material");
+                laws[sb.spring - 1] = BandLaw::of(m, sb.bands, sb.mount_offset_m);
+            }
+            out.push((name.to_string(), d, laws, p.materials.clone(), p.spring_bands.clone()));
+        }
+        out
+    }
+
+    fn random_poses(joints: usize, n: usize, seed: u64) -> Vec<Vec<f64>> {
+        let mut rng = crate::math::rng::Rng::new(seed);
+        (0..n).map(|_| (0..joints).map(|_| (rng.uniform() - 0.5) * 4.0 * std::f64::consts::PI).collect()).collect()
+    }
+
+    /// The kernel's torques are the geometric ones (the independent check), to 1e-9 of the
+    /// torques' scale, with and without bands, on every bundled project and on perturbed ones.
+    #[test]
+    fn torques_agree_with_the_geometry() {
+        for (name, design, laws, materials, spring_bands) in designs() {
+            for perturb in [0.0, 0.03] {
+                let mut d = design.clone();
+                for (i, p) in d.linkage().params().into_iter().enumerate() {
+                    if p != Param::G {
+                        let v = d.get(p);
+                        let _ = d.set(p, v * (1.0 + perturb * ((i as f64 * 0.7).sin())));
+                    }
+                }
+                let joints = d.linkage().links() - 1;
+                let poses = random_poses(joints, 200, 7);
+                let table = PoseTable::new(&poses, joints);
+                let law = TrigLaw::new(&d, &laws);
+                let tension = |j: usize, l: f64| match spring_bands.iter().find(|b| b.spring == j) {
+                    Some(sb) => {
+                        let m = materials.iter().find(|m| m.name == sb.material).expect("material");
+                        sb.bands as f64 * m.band_force(l + sb.mount_offset_m).unwrap_or(0.0)
+                    }
+                    None => d.get(Param::K(j)) * l,
+                };
+                let (mut geo, mut scratch, mut want) = (PoseGeometry::default(), (Vec::new(), Vec::new()), Vec::new());
+                let (mut ks, mut got) = (Scratch::default(), Vec::new());
+                let scale = d.energy_check().energy_scale;
+                for (p, pose) in poses.iter().enumerate() {
+                    d.geometry_into(pose, &mut geo);
+                    d.joint_torques_at_with(&geo, tension, &mut scratch, &mut want);
+                    law.torques(&table, p, &mut ks, &mut got);
+                    for (a, b) in want.iter().zip(&got) {
+                        assert!((a - b).abs() <= 1e-9 * scale.max(1.0), "{name} ({perturb}): {a} vs {b} at {pose:?}");
+                    }
+                    let mut joints_k = Vec::new();
+                    let point = LinkPoint { link: d.linkage().links(), local_m: [0.1, 0.02] };
+                    let pk = law.point_and_joints(&table, p, point, &mut joints_k);
+                    let f = crate::linkage::energy::Frame::at(geo.joints[point.link - 2], pose[point.link - 2]);
+                    let pw = f.to_world(point.local_m);
+                    assert!((pk[0] - pw[0]).abs() < 1e-12 && (pk[1] - pw[1]).abs() < 1e-12, "{name}: point");
+                    for (a, b) in joints_k.iter().zip(&geo.joints) {
+                        assert!((a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12, "{name}: joints");
+                    }
+                }
+            }
+        }
+    }
+
+    /// The bulk evaluation is the pose-by-pose one, to the last bit.
+    #[test]
+    fn the_bulk_torques_are_the_pose_by_pose_ones() {
+        for (name, design, laws, ..) in designs() {
+            let joints = design.linkage().links() - 1;
+            let poses = random_poses(joints, 97, 11);
+            let table = PoseTable::new(&poses, joints);
+            let law = TrigLaw::new(&design, &laws);
+            let (mut bulk, mut all) = (Bulk::default(), Vec::new());
+            law.torques_all(&table, &mut bulk, &mut all);
+            let (mut scratch, mut one) = (Scratch::default(), Vec::new());
+            for p in 0..table.len() {
+                law.torques(&table, p, &mut scratch, &mut one);
+                for (i, t) in one.iter().enumerate() {
+                    assert_eq!(t.to_bits(), all[i][p].to_bits(), "{name}: joint {} pose {p}", i + 1);
+                }
+            }
+        }
+    }
+
+    /// The band law without its gradient is the law with it, to the last bit, for every model.
+    #[test]
+    fn the_stress_alone_is_the_stress() {
+        let mut rng = crate::math::rng::Rng::new(5);
+        for model in Model::ALL {
+            let n = model.param_names().len();
+            for _ in 0..200 {
+                let p: Vec<f64> =
+                    (0..n).map(|i| if i % 2 == 1 { 4.0 * rng.uniform() - 2.0 } else { 1e5 * rng.uniform() }).collect();
+                let p: Vec<f64> = if model == Model::Gent { vec![p[0], 50.0 + 100.0 * rng.uniform()] } else { p };
+                let lambda = 1.0 + 3.0 * rng.uniform();
+                let mut g = vec![0.0; n];
+                let a = model.stress(&p, lambda, lambda.ln(), &mut g);
+                let b = model.stress_value(&p, lambda, lambda.ln());
+                assert_eq!(a.to_bits(), b.to_bits(), "{}: {a} vs {b}", model.name());
+            }
+        }
+    }
+}
