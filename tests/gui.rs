@@ -1994,3 +1994,41 @@ fn the_tolerance_analysis_follows_a_drag_live() {
     assert!(!wb.tools.tolerance.run.is_stale(wb.doc.revision()));
     assert!(!wb.busy());
 }
+
+/// Live, a form edit is followed too; an edit that unbalances a design without unknowns leaves
+/// the last answer shown (stale) and says why; undoing it brings the analysis back.
+#[test]
+fn live_tolerance_follows_the_form_and_survives_an_unbalancing_edit() {
+    use poise_app::commands::Command;
+    use poise_app::tools::tolerance::{TolRow, ToleranceAction};
+    let mut wb = arm_workbench();
+    assert!(wb.doc.unknowns().is_empty(), "the arm support as stored has no unknowns");
+    wb.tools.tolerance.rows = vec![TolRow::typical(Param::K(1), true)];
+    wb.tools.tolerance.samples = 200;
+    wb.apply(ToleranceAction::Run);
+    wb.wait();
+    assert_eq!(wb.tools.tolerance.run.ok().unwrap().samples, 200);
+    // The form: another sample count is followed (no drag: the whole count).
+    wb.tools.tolerance.samples = 250;
+    wb.refresh();
+    wb.wait();
+    assert_eq!(wb.tools.tolerance.run.ok().unwrap().samples, 250);
+    assert!(!wb.tools.tolerance.form_changed());
+    // k1 off its balanced value: the edited design does not balance.
+    wb.doc.preview(Param::K(1), 345.0);
+    wb.refresh();
+    wb.wait();
+    wb.doc.commit_preview();
+    wb.refresh();
+    wb.wait();
+    let note = wb.tools.tolerance.live_note.clone().expect("says why it does not follow");
+    assert!(note.contains("balanced"), "{note}");
+    assert_eq!(wb.tools.tolerance.run.ok().unwrap().samples, 250, "the last answer stays");
+    assert!(wb.tools.tolerance.run.is_stale(wb.doc.revision()));
+    assert!(!wb.busy(), "no run again and again for the same failing design");
+    // Undo: balanced again, followed again.
+    wb.run(Command::Undo);
+    wb.wait();
+    assert!(wb.tools.tolerance.live_note.is_none());
+    assert!(!wb.tools.tolerance.run.is_stale(wb.doc.revision()));
+}

@@ -50,6 +50,25 @@ pub struct ToleranceView {
     following: bool,
     /// The samples the last run started was asked for.
     requested: usize,
+    /// The form the last run was started with (its result is stale once the form changes).
+    form_run: Option<Form>,
+    /// The last run was started by an edit (live), not by Run, and the answer it replaces.
+    live_run: Option<Option<(ToleranceReport, u64)>>,
+    /// Why the last live run has no answer (the edited design did not balance): its previous
+    /// answer stays shown, marked stale.
+    pub live_note: Option<String>,
+    /// The revision that live run failed for (not tried again until something changes).
+    live_failed: Option<u64>,
+}
+
+/// What a run is asked for: the tolerances and the options.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Form {
+    rows: Vec<TolRow>,
+    normal: bool,
+    samples: usize,
+    seed: u64,
+    band_scatter: bool,
 }
 
 /// Samples of the analysis while a drag is on: within a frame's CPU budget on the workspace
@@ -69,6 +88,10 @@ impl Default for ToleranceView {
             live: true,
             following: false,
             requested: 0,
+            form_run: None,
+            live_run: None,
+            live_note: None,
+            live_failed: None,
         }
     }
 }
@@ -91,6 +114,7 @@ impl Tool for ToleranceView {
         match action {
             ToleranceAction::Run => {
                 self.following = true;
+                self.live_run = None;
                 self.start(cx, self.samples);
             }
             ToleranceAction::Cancel => self.run.cancel(),
@@ -98,11 +122,15 @@ impl Tool for ToleranceView {
     }
 
     fn poll(&mut self, _: &mut Cx) {
-        self.run.poll();
+        if self.run.poll() {
+            self.answered();
+        }
     }
 
     fn wait(&mut self, _: &mut Cx) {
-        self.run.wait();
+        if self.run.wait() {
+            self.answered();
+        }
     }
 
     /// Live: a result for an earlier design is recomputed, with fewer samples while a drag is
@@ -124,7 +152,17 @@ impl Tool for ToleranceView {
             return;
         }
         let reduced = !dragging && self.requested < want;
-        if self.run.result().is_none() || self.run.is_stale(rev) || reduced || computing.is_some() {
+        let failed_here = self.live_failed == Some(rev) && !self.form_changed();
+        if failed_here {
+            return;
+        }
+        if self.run.result().is_none()
+            || self.run.is_stale(rev)
+            || self.form_changed()
+            || reduced
+            || computing.is_some()
+        {
+            self.live_run = Some(self.run.ok().cloned().map(|r| (r, self.run.revision())));
             self.start(cx, want);
         }
     }
@@ -136,6 +174,10 @@ impl Tool for ToleranceView {
     fn forget(&mut self) {
         self.run.clear();
         self.following = false;
+        self.form_run = None;
+        self.live_run = None;
+        self.live_note = None;
+        self.live_failed = None;
     }
 
     fn session(&self, revision: u64, into: &mut Session) {
@@ -143,7 +185,16 @@ impl Tool for ToleranceView {
     }
 
     fn copy_view(&self) -> Self {
-        ToleranceView { rows: self.rows.clone(), run: Default::default(), following: false, requested: 0, ..*self }
+        ToleranceView {
+            rows: self.rows.clone(),
+            normal: self.normal,
+            samples: self.samples,
+            seed: self.seed,
+            band_scatter: self.band_scatter,
+            fan_joint: self.fan_joint,
+            live: self.live,
+            ..Default::default()
+        }
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, show: &Show, actions: &mut Vec<crate::action::Action>) {
@@ -152,6 +203,41 @@ impl Tool for ToleranceView {
 }
 
 impl ToleranceView {
+    /// The form as it is now.
+    pub fn form(&self) -> Form {
+        Form {
+            rows: self.rows.clone(),
+            normal: self.normal,
+            samples: self.samples,
+            seed: self.seed,
+            band_scatter: self.band_scatter,
+        }
+    }
+
+    /// The form changed since the last run started: its answer is for other tolerances.
+    pub fn form_changed(&self) -> bool {
+        self.form_run.as_ref().is_some_and(|f| *f != self.form())
+    }
+
+    /// A run answered. A live run that failed (the edited design does not balance, say) leaves
+    /// the answer there was, marked stale, and says why.
+    fn answered(&mut self) {
+        let Some(previous) = self.live_run.take() else {
+            (self.live_note, self.live_failed) = (None, None);
+            return;
+        };
+        match self.run.result() {
+            Some(Err(e)) if !e.contains("cancelled") => {
+                self.live_note = Some(e.clone());
+                self.live_failed = Some(self.run.revision());
+                if let Some((r, revision)) = previous {
+                    self.run.set_result(Ok(r), revision);
+                }
+            }
+            _ => (self.live_note, self.live_failed) = (None, None),
+        }
+    }
+
     /// Starts the analysis with `samples` (a run for an earlier design is dropped).
     fn start(&mut self, cx: &mut Cx, samples: usize) {
         if self.run.job().is_some_and(|j| j.revision() == cx.doc.revision() && j.progress().1 == samples) {
@@ -177,6 +263,7 @@ impl ToleranceView {
         let (seed, normal, band_scatter) = (self.seed, self.normal, self.band_scatter);
         // The last answer stays shown (marked stale) until the new one.
         self.requested = samples;
+        self.form_run = Some(self.form());
         self.run.start_stoppable("tolerance analysis", cx.doc.revision(), samples, move |ctx| {
             let opts = tolerance::ToleranceOptions {
                 samples,

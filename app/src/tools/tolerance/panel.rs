@@ -16,7 +16,7 @@ impl ToleranceView {
         let candidates: Vec<Param> =
             show.doc.design().linkage().params().into_iter().filter(|p| *p != Param::G).collect();
         let busy = self.run.progress();
-        let stale = self.run.is_stale(show.doc.revision());
+        let stale = self.run.is_stale(show.doc.revision()) || self.form_changed();
         TolerancePanel { doc: show.doc, view: self, candidates, busy, stale, actions }.ui(ui);
     }
 }
@@ -119,7 +119,9 @@ impl TolerancePanel<'_> {
         crate::panels::run_row(ui, ready, self.busy, "samples", actions, self.actions);
         let Some(r) = crate::panels::outcome(ui, v.run.result()) else { return };
         ui.separator();
-        if self.stale {
+        if let Some(n) = &v.live_note {
+            ui.colored_label(crate::panels::WARN, format!("not following the last edit: {n}"));
+        } else if self.stale {
             ui.colored_label(crate::panels::BAD, "for the design before the last edit: Run again");
         }
         ui.label(format!(
