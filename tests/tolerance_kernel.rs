@@ -115,3 +115,72 @@ fn a_seeded_run_is_the_same_whatever_the_threads() {
     b.as_object_mut().unwrap().remove("seconds");
     assert_eq!(a, b);
 }
+
+/// The optimiser's workspace metrics on the kernel are the geometric evaluation's: every
+/// spring's length range to 1e-12 m, the peak spring force and the largest residual joint torque
+/// to 1e-9 relative, on every bundled project (balanced and moved off balance) and the banded
+/// arm support.
+#[test]
+fn the_metrics_on_the_kernel_are_the_geometric_ones() {
+    use poise_core::linkage::energy::PoseGeometry;
+    use poise_core::robust::metrics::evaluate;
+    let mut cases: Vec<(String, Scenario)> =
+        ["paper1-ex2-case1", "paper1-ex2-case2", "paper1-ex2-case3", "paper1-ex2-case4", "arm-support"]
+            .iter()
+            .map(|n| (n.to_string(), scenario(n)))
+            .collect();
+    cases.push(("arm-support-banded".into(), banded_arm()));
+    for (name, sc) in cases {
+        for shift in [0.0, 0.004] {
+            let mut d = sc.design.clone();
+            let ay1 = d.linkage().parse_param("ay1").unwrap();
+            d.set(ay1, d.get(ay1) + shift).unwrap();
+            let got = evaluate(&sc, &d, &sc.workspace).unwrap();
+            // The geometric evaluation, pose by pose.
+            let tension = |j: usize, l: f64| match sc.spring_bands.iter().find(|b| b.spring == j) {
+                Some(sb) => {
+                    let m = sc.materials.iter().find(|m| m.name == sb.material).unwrap();
+                    sb.bands as f64 * m.band_force(l + sb.mount_offset_m).unwrap()
+                }
+                None => d.get(poise_core::Param::K(j)) * l,
+            };
+            let joints = d.linkage().links() - 1;
+            let (mut geo, mut scratch, mut tau) = (PoseGeometry::default(), (Vec::new(), Vec::new()), Vec::new());
+            let (mut peak, mut torque) = (0.0f64, 0.0f64);
+            let mut ranges = vec![[f64::INFINITY, f64::NEG_INFINITY]; d.linkage().springs().len()];
+            for pose in sc.workspace.poses(joints) {
+                d.geometry_into(&pose, &mut geo);
+                for (j, (r, (a, b))) in ranges.iter_mut().zip(&geo.springs).enumerate() {
+                    let l = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+                    r[0] = r[0].min(l);
+                    r[1] = r[1].max(l);
+                    peak = peak.max(tension(j + 1, l).abs());
+                }
+                d.joint_torques_at_with(&geo, tension, &mut scratch, &mut tau);
+                torque = tau.iter().fold(torque, |t, x| t.max(x.abs()));
+            }
+            let close = |a: f64, b: f64, what: &str| {
+                assert!((a - b).abs() <= 1e-9 * b.abs().max(1e-9), "{name} (+{shift} m): {what} {a} vs {b}");
+            };
+            close(got.peak_force_n, peak, "peak force");
+            // Balanced, the torque is round-off: held to 1e-9 of the peak force's moment.
+            let arm_m = d.get(poise_core::Param::L(2));
+            assert!(
+                (got.max_joint_torque_nm - torque).abs() <= 1e-9 * torque.max(peak * arm_m),
+                "{name} (+{shift} m): torque {} vs {torque}",
+                got.max_joint_torque_nm
+            );
+            for s in &got.stretch {
+                let j: usize = s.name.trim_start_matches("spring ").parse().unwrap_or(0);
+                if let (Some(sb), Some(r)) =
+                    (sc.spring_bands.iter().find(|b| b.spring == j), ranges.get(j.wrapping_sub(1)))
+                {
+                    let l0 = sc.materials.iter().find(|m| m.name == sb.material).unwrap().geometry.length0_m;
+                    for (x, l) in s.stretch.iter().zip(r) {
+                        assert!((x - (l + sb.mount_offset_m) / l0).abs() < 1e-12, "{name}: stretch of spring {j}");
+                    }
+                }
+            }
+        }
+    }
+}

@@ -68,6 +68,11 @@ fn robust(c: &mut Criterion) {
             evaluate(&sc, &solved, &search).expect("evaluates")
         })
     });
+    // The optimiser's re-check of a candidate on the project's own 25 × 25 grid: the metrics
+    // alone (issue 24: on the workspace kernel).
+    g.bench_function("metrics_625/arm-support-banded", |b| {
+        b.iter(|| evaluate(&sc, black_box(&d), &sc.workspace).expect("evaluates"))
+    });
     let tol = |n: &str, spread| tolerance::Tolerance { param: d.linkage().parse_param(n).expect("valid"), spread };
     use tolerance::Spread::{Absolute, Relative};
     let tols = vec![
@@ -113,5 +118,33 @@ fn identify(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, tolerance_example2, robust, identify);
+/// Issue 24: the workspace kernel alone, the residual torques of the banded arm support at its
+/// 625 poses (both springs through the Ogden-3 law), and of its zero-free-length design.
+fn kernel(c: &mut Criterion) {
+    use poise_core::robust::kernel::{BandLaw, Bulk, PoseTable, TrigLaw};
+    let sc = banded_arm();
+    let joints = sc.design.linkage().links() - 1;
+    let table = PoseTable::new(&sc.workspace.poses(joints), joints);
+    let laws: Vec<Option<BandLaw>> =
+        sc.spring_bands.iter().map(|b| BandLaw::of(&sc.materials[0], b.bands, b.mount_offset_m)).collect();
+    let banded = TrigLaw::new(&sc.design, &laws);
+    let zfl = TrigLaw::new(&sc.design, &[]);
+    let (mut bulk, mut tau) = (Bulk::default(), Vec::new());
+    let mut g = c.benchmark_group("kernel");
+    g.bench_function("torques_625/arm-support-banded", |b| {
+        b.iter(|| {
+            banded.torques_all(black_box(&table), &mut bulk, &mut tau);
+            tau[0][7]
+        })
+    });
+    g.bench_function("torques_625/arm-support-zfl", |b| {
+        b.iter(|| {
+            zfl.torques_all(black_box(&table), &mut bulk, &mut tau);
+            tau[0][7]
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, tolerance_example2, robust, identify, kernel);
 criterion_main!(benches);

@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::bands::record::BandGeometry;
 use crate::error::{CoreError, Result};
+use crate::math::lanes;
 use crate::math::lsq::{Residuals, least_squares};
 
 /// The largest stretch a band fit accepts: no rubber band stretches a hundredfold.
@@ -139,6 +140,67 @@ impl Model {
                 }
                 s
             }
+        }
+    }
+
+    /// P(λ) at every stretch of `lambda`, into `out`, for the workspace kernel's sweeps: the
+    /// formulas of [`Model::stress_value`] in plain arithmetic ([`crate::math::lanes`]), so that
+    /// the loop vectorises in the caller (inlined, it takes the caller's target features). They
+    /// agree with `stress_value` to about 1e-15 of the terms' size (a unit test holds 1e-13).
+    #[inline(always)]
+    pub fn stress_many(self, p: &[f64], lambda: &[f64], out: &mut [f64]) {
+        // Named functions, not closures: `inline(always)` reaches them (a closure may stay a
+        // call, compiled without the caller's vector features).
+        #[inline(always)]
+        fn geo(l: f64) -> f64 {
+            l - 1.0 / (l * l)
+        }
+        #[inline(always)]
+        fn i1m3(l: f64) -> f64 {
+            l * l + 2.0 / l - 3.0
+        }
+        #[inline(always)]
+        fn ogden<const K: usize>(p: &[f64], lambda: &[f64], out: &mut [f64]) {
+            // Σ_k μ_k (λ^(α_k−1) − λ^(−α_k/2−1)) = Σ_k μ_k (x_k³ − 1) / (x_k λ) with
+            // x_k = λ^(α_k/2): one exponential per term, and the terms over one denominator
+            // Π x_k · λ, so one division (|α| ≤ 30 and λ ≤ 100 keep every product in range).
+            // Term by term over a chunk of stretches: one exponential per pass keeps the
+            // registers free.
+            const CHUNK: usize = 64;
+            let (mut ln, mut den) = ([0.0; CHUNK], [0.0; CHUNK]);
+            for (lambda, out) in lambda.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
+                let n = lambda.len();
+                for (t, &l) in ln[..n].iter_mut().zip(lambda) {
+                    *t = lanes::ln(l);
+                }
+                out.fill(0.0);
+                den[..n].fill(1.0);
+                for k in 0..K {
+                    let (mu, half) = (p[2 * k], 0.5 * p[2 * k + 1]);
+                    for ((num, d), &t) in out.iter_mut().zip(den[..n].iter_mut()).zip(&ln[..n]) {
+                        // num/d + μ (x³ − 1)/x = (num x + μ (x³ − 1) d) / (d x)
+                        let x = lanes::exp(half * t);
+                        *num = *num * x + mu * (x * x * x - 1.0) * *d;
+                        *d *= x;
+                    }
+                }
+                for ((o, d), &l) in out.iter_mut().zip(&den[..n]).zip(lambda) {
+                    *o /= d * l;
+                }
+            }
+        }
+        let pairs = out.iter_mut().zip(lambda);
+        match self {
+            Model::NeoHookean => pairs.for_each(|(o, &l)| *o = p[0] * geo(l)),
+            Model::MooneyRivlin => pairs.for_each(|(o, &l)| *o = 2.0 * (p[0] + p[1] / l) * geo(l)),
+            Model::Yeoh => pairs.for_each(|(o, &l)| {
+                let i = i1m3(l);
+                *o = 2.0 * geo(l) * (p[0] + i * (2.0 * p[1] + 3.0 * p[2] * i));
+            }),
+            Model::Gent => pairs.for_each(|(o, &l)| *o = p[0] * (p[1] / (p[1] - i1m3(l))) * geo(l)),
+            Model::Ogden1 => ogden::<1>(p, lambda, out),
+            Model::Ogden2 => ogden::<2>(p, lambda, out),
+            Model::Ogden3 => ogden::<3>(p, lambda, out),
         }
     }
 

@@ -227,15 +227,14 @@ impl Project {
     /// Parses and validates a project document, migrating older versions.
     pub fn from_json_str(text: &str) -> Result<Project> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        // Parsed strictly: a key given twice in one object is refused with the key and its line
-        // (a plain parse lets the last one silently win).
-        let value: Value = serde_json::from_str::<StrictValue>(text)
-            .map(|v| v.0)
-            .map_err(|e| CoreError::Project(format!("not valid JSON: {e}")))?;
-        let Some(obj) = value.as_object() else {
+        // Read strictly: a key given twice in one object is refused with the key and its line (a
+        // plain parse lets the last one silently win). A streaming pass, nothing kept.
+        let header =
+            serde_json::from_str::<Header>(text).map_err(|e| CoreError::Project(format!("not valid JSON: {e}")))?;
+        if !header.object {
             return Err(CoreError::Project("expected a JSON object".into()));
-        };
-        match obj.get("format").and_then(Value::as_str) {
+        }
+        match header.format.as_ref().and_then(Value::as_str) {
             Some(PROJECT_FORMAT) => {}
             Some(other) => {
                 return Err(CoreError::Project(format!("format is \"{other}\", expected \"{PROJECT_FORMAT}\"")));
@@ -244,14 +243,23 @@ impl Project {
                 return Err(CoreError::Project(format!("not a Poise project (no \"format\": \"{PROJECT_FORMAT}\")")));
             }
         }
-        let version = obj
-            .get("version")
+        let version = header
+            .version
+            .as_ref()
             .and_then(Value::as_u64)
             .ok_or_else(|| CoreError::Project("missing or malformed \"version\" (a positive integer)".into()))?;
-        let value = migrate(value, version)?;
-        let value = drop_measurements(value)?;
-        let project: Project =
-            serde_json::from_value(value).map_err(|e| CoreError::Project(format!("malformed project: {e}")))?;
+        let malformed = |e: serde_json::Error| CoreError::Project(format!("malformed project: {e}"));
+        let project: Project = if version == PROJECT_VERSION as u64 && !header.measurements {
+            // The current format, read straight into the project (a project embeds its bands'
+            // test data: no tree of values on the way).
+            serde_json::from_str(text).map_err(malformed)?
+        } else {
+            let value: Value =
+                serde_json::from_str(text).map_err(|e| CoreError::Project(format!("not valid JSON: {e}")))?;
+            let value = migrate(value, version)?;
+            let value = drop_measurements(value)?;
+            serde_json::from_value(value).map_err(malformed)?
+        };
         project.design()?;
         project.unknowns()?;
         project.validate_bands()?;
@@ -374,67 +382,128 @@ fn migrate(value: Value, version: u64) -> Result<Value> {
     }
 }
 
-/// A JSON value parsed with every object's keys checked for repeats.
-struct StrictValue(Value);
+/// What a project file says of itself before it is read (its format, its version, and whether
+/// it has the old `measurements` field, which only the migration path removes), found in the
+/// pass that checks every object's keys for repeats.
+#[derive(Default)]
+struct Header {
+    object: bool,
+    format: Option<Value>,
+    version: Option<Value>,
+    measurements: bool,
+}
 
-impl<'de> Deserialize<'de> for StrictValue {
+impl<'de> Deserialize<'de> for Header {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
-        d.deserialize_any(StrictVisitor).map(StrictValue)
+        struct Top;
+        impl<'de> serde::de::Visitor<'de> for Top {
+            type Value = Header;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a JSON value")
+            }
+            fn visit_bool<E>(self, _: bool) -> std::result::Result<Header, E> {
+                Ok(Header::default())
+            }
+            fn visit_i64<E>(self, _: i64) -> std::result::Result<Header, E> {
+                Ok(Header::default())
+            }
+            fn visit_u64<E>(self, _: u64) -> std::result::Result<Header, E> {
+                Ok(Header::default())
+            }
+            fn visit_f64<E>(self, _: f64) -> std::result::Result<Header, E> {
+                Ok(Header::default())
+            }
+            fn visit_str<E>(self, _: &str) -> std::result::Result<Header, E> {
+                Ok(Header::default())
+            }
+            fn visit_unit<E>(self) -> std::result::Result<Header, E> {
+                Ok(Header::default())
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, seq: A) -> std::result::Result<Header, A::Error> {
+                serde::de::Visitor::visit_seq(NoRepeatsVisitor, seq).map(|_| Header::default())
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> std::result::Result<Header, A::Error> {
+                let mut h = Header { object: true, ..Header::default() };
+                let mut keys = std::collections::HashSet::new();
+                while let Some(k) = map.next_key::<String>()? {
+                    if keys.contains(&k) {
+                        return Err(serde::de::Error::custom(format!("the key \"{k}\" is given twice in one object")));
+                    }
+                    match k.as_str() {
+                        "format" => h.format = Some(map.next_value()?),
+                        "version" => h.version = Some(map.next_value()?),
+                        "measurements" => {
+                            map.next_value::<NoRepeats>()?;
+                            h.measurements = true;
+                        }
+                        _ => {
+                            map.next_value::<NoRepeats>()?;
+                        }
+                    }
+                    keys.insert(k);
+                }
+                Ok(h)
+            }
+        }
+        d.deserialize_any(Top)
     }
 }
 
-struct StrictVisitor;
+/// A JSON value read with every object's keys checked for repeats, and nothing kept.
+struct NoRepeats;
 
-impl<'de> serde::de::Visitor<'de> for StrictVisitor {
-    type Value = Value;
+impl<'de> Deserialize<'de> for NoRepeats {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        d.deserialize_any(NoRepeatsVisitor)
+    }
+}
+
+struct NoRepeatsVisitor;
+
+impl<'de> serde::de::Visitor<'de> for NoRepeatsVisitor {
+    type Value = NoRepeats;
 
     fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
         f.write_str("a JSON value")
     }
-    fn visit_bool<E>(self, v: bool) -> std::result::Result<Value, E> {
-        Ok(Value::Bool(v))
+    fn visit_bool<E>(self, _: bool) -> std::result::Result<NoRepeats, E> {
+        Ok(NoRepeats)
     }
-    fn visit_i64<E>(self, v: i64) -> std::result::Result<Value, E> {
-        Ok(Value::from(v))
+    fn visit_i64<E>(self, _: i64) -> std::result::Result<NoRepeats, E> {
+        Ok(NoRepeats)
     }
-    fn visit_u64<E>(self, v: u64) -> std::result::Result<Value, E> {
-        Ok(Value::from(v))
+    fn visit_u64<E>(self, _: u64) -> std::result::Result<NoRepeats, E> {
+        Ok(NoRepeats)
     }
-    fn visit_f64<E>(self, v: f64) -> std::result::Result<Value, E> {
-        Ok(Value::from(v))
+    fn visit_f64<E>(self, _: f64) -> std::result::Result<NoRepeats, E> {
+        Ok(NoRepeats)
     }
-    fn visit_str<E>(self, v: &str) -> std::result::Result<Value, E> {
-        Ok(Value::String(v.to_string()))
+    fn visit_str<E>(self, _: &str) -> std::result::Result<NoRepeats, E> {
+        Ok(NoRepeats)
     }
-    fn visit_string<E>(self, v: String) -> std::result::Result<Value, E> {
-        Ok(Value::String(v))
+    fn visit_unit<E>(self) -> std::result::Result<NoRepeats, E> {
+        Ok(NoRepeats)
     }
-    fn visit_unit<E>(self) -> std::result::Result<Value, E> {
-        Ok(Value::Null)
+    fn visit_none<E>(self) -> std::result::Result<NoRepeats, E> {
+        Ok(NoRepeats)
     }
-    fn visit_none<E>(self) -> std::result::Result<Value, E> {
-        Ok(Value::Null)
+    fn visit_some<D: serde::Deserializer<'de>>(self, d: D) -> std::result::Result<NoRepeats, D::Error> {
+        NoRepeats::deserialize(d)
     }
-    fn visit_some<D: serde::Deserializer<'de>>(self, d: D) -> std::result::Result<Value, D::Error> {
-        StrictValue::deserialize(d).map(|v| v.0)
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<NoRepeats, A::Error> {
+        while seq.next_element::<NoRepeats>()?.is_some() {}
+        Ok(NoRepeats)
     }
-    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<Value, A::Error> {
-        let mut out = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(1 << 16));
-        while let Some(v) = seq.next_element::<StrictValue>()? {
-            out.push(v.0);
-        }
-        Ok(Value::Array(out))
-    }
-    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> std::result::Result<Value, A::Error> {
-        let mut out = serde_json::Map::new();
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> std::result::Result<NoRepeats, A::Error> {
+        let mut keys = std::collections::HashSet::new();
         while let Some(k) = map.next_key::<String>()? {
-            if out.contains_key(&k) {
+            if keys.contains(&k) {
                 return Err(serde::de::Error::custom(format!("the key \"{k}\" is given twice in one object")));
             }
-            let v = map.next_value::<StrictValue>()?;
-            out.insert(k, v.0);
+            map.next_value::<NoRepeats>()?;
+            keys.insert(k);
         }
-        Ok(Value::Object(out))
+        Ok(NoRepeats)
     }
 }
 
@@ -460,6 +529,35 @@ mod tests {
         assert!(e.contains("\"links\" is given twice"), "{e}");
         // The same key in two objects is fine.
         assert!(Project::from_json_str(&example_text()).is_ok());
+    }
+
+    /// Issue 24: the streaming reader (repeated keys checked in one pass, the current format read
+    /// straight into the project) refuses and accepts what the reader through a tree of values
+    /// did, and reads the same project.
+    #[test]
+    fn the_streaming_reader_reads_what_the_tree_read() {
+        let text = example_text();
+        let via_tree: Project = serde_json::from_value(serde_json::from_str::<Value>(&text).unwrap()).unwrap();
+        assert_eq!(Project::from_json_str(&text).unwrap(), via_tree);
+        // A top-level array would deserialise a struct field by field: still not a project.
+        let e = Project::from_json_str(&format!("[\"{PROJECT_FORMAT}\", 1]")).unwrap_err().to_string();
+        assert!(e.contains("expected a JSON object"), "{e}");
+        let e = Project::from_json_str("42").unwrap_err().to_string();
+        assert!(e.contains("expected a JSON object"), "{e}");
+        // The header's own keys given twice.
+        let twice = text.replacen("\"version\": 1,", "\"version\": 1,\n  \"version\": 1,", 1);
+        let e = Project::from_json_str(&twice).unwrap_err().to_string();
+        assert!(e.contains("\"version\" is given twice"), "{e}");
+        // The old, empty `measurements` field goes the migration path and loads; a full one is refused.
+        let old = text.replacen("\"version\": 1,", "\"version\": 1,\n  \"measurements\": [],", 1);
+        assert_eq!(Project::from_json_str(&old).unwrap(), via_tree);
+        let full = text.replacen("\"version\": 1,", "\"version\": 1,\n  \"measurements\": [{\"x\": 1}],", 1);
+        let e = Project::from_json_str(&full).unwrap_err().to_string();
+        assert!(e.contains("rig readings"), "{e}");
+        // An unknown field is still refused, now with its line.
+        let unknown = text.replacen("\"version\": 1,", "\"version\": 1,\n  \"colour\": 3,", 1);
+        let e = Project::from_json_str(&unknown).unwrap_err().to_string();
+        assert!(e.contains("unknown field `colour`") && e.contains("line"), "{e}");
     }
 
     /// Issue 21 §4: an arm support without L is an error naming L, not L = 0.

@@ -17,6 +17,7 @@ use crate::bands::hyperelastic::Model;
 use crate::bands::material::Material;
 use crate::linkage::model::Design;
 use crate::linkage::param::Param;
+use multiversion::multiversion;
 
 /// The sines and cosines of a list of poses (absolute link angles θ_2..θ_n).
 #[derive(Debug, Clone)]
@@ -58,11 +59,6 @@ impl PoseTable {
 
     pub fn len(&self) -> usize {
         self.poses
-    }
-
-    /// The moving links of its poses.
-    pub fn moving_links(&self) -> usize {
-        self.m
     }
 
     pub fn is_empty(&self) -> bool {
@@ -164,90 +160,63 @@ impl Trig {
             }
         }
     }
-
-    /// The value at a pose row.
-    fn value(&self, row: &[f64]) -> f64 {
-        let m = self.c.len();
-        let mut x = self.k;
-        for u in 0..m {
-            x += self.c[u] * row[2 * u] + self.s[u] * row[2 * u + 1];
-        }
-        for (p, (a, b)) in self.a.iter().zip(&self.b).enumerate() {
-            x += a * row[2 * m + 2 * p] + b * row[2 * m + 2 * p + 1];
-        }
-        x
-    }
-
-    /// Adds `scale` ∂/∂θ_u of the form at a pose row into `grad` (per moving link).
-    fn add_gradient(&self, row: &[f64], scale: f64, grad: &mut [f64]) {
-        let m = self.c.len();
-        let (single, pairs) = row.split_at(2 * m);
-        for ((g, cs), (c, s)) in grad.iter_mut().zip(single.chunks_exact(2)).zip(self.c.iter().zip(&self.s)) {
-            *g += scale * (-c * cs[1] + s * cs[0]);
-        }
-        let mut pair = pairs.chunks_exact(2).zip(self.a.iter().zip(&self.b));
-        for u in 0..m {
-            for v in u + 1..m {
-                let Some((cs, (a, b))) = pair.next() else { return };
-                // d/dθu [A cos(θu−θv) + B sin(θu−θv)] = −A sin + B cos; d/dθv the opposite.
-                let d = scale * (-a * cs[1] + b * cs[0]);
-                grad[u] += d;
-                grad[v] -= d;
-            }
-        }
-    }
 }
 
+/// Poses per block of [`TrigLaw::torques_all`]: a block's columns and buffers stay in the
+/// first-level cache.
+const BLOCK: usize = 128;
+
 impl Trig {
-    /// The value at every pose of the columns `cols`, into `out`.
-    fn values(&self, cols: &[Vec<f64>], out: &mut Vec<f64>) {
+    /// The value at poses `at` of the columns `cols`, into `out` (`at.len()` values).
+    #[inline(always)]
+    fn values(&self, cols: &[Vec<f64>], at: std::ops::Range<usize>, out: &mut [f64]) {
         let m = self.c.len();
-        let n = cols.first().map_or(0, Vec::len);
-        out.clear();
-        out.resize(n, self.k);
+        let out = &mut out[..at.len()];
+        out.fill(self.k);
         for u in 0..m {
-            let (cc, ss, c, s) = (&cols[2 * u], &cols[2 * u + 1], self.c[u], self.s[u]);
+            let (cc, ss, c, s) = (&cols[2 * u][at.clone()], &cols[2 * u + 1][at.clone()], self.c[u], self.s[u]);
             for ((x, cv), sv) in out.iter_mut().zip(cc).zip(ss) {
                 *x += c * cv + s * sv;
             }
         }
         for (q, (a, b)) in self.a.iter().zip(&self.b).enumerate() {
-            let (cc, ss) = (&cols[2 * m + 2 * q], &cols[2 * m + 2 * q + 1]);
+            let (cc, ss) = (&cols[2 * m + 2 * q][at.clone()], &cols[2 * m + 2 * q + 1][at.clone()]);
             for ((x, cv), sv) in out.iter_mut().zip(cc).zip(ss) {
                 *x += a * cv + b * sv;
             }
         }
     }
 
-    /// Adds ∂/∂θ_u of the form, times `scale[p]` (1 where `None`), at every pose into `grad[u]`.
-    fn add_gradients(&self, cols: &[Vec<f64>], scale: Option<&[f64]>, grad: &mut [Vec<f64>]) {
-        let m = self.c.len();
+    /// Adds ∂/∂θ_u of the form at poses `at`, times `scale[p]` (1 where `None`), into `grad[u]`.
+    #[inline(always)]
+    fn add_gradients(
+        &self,
+        cols: &[Vec<f64>],
+        at: std::ops::Range<usize>,
+        scale: Option<&[f64]>,
+        grad: &mut [[f64; BLOCK]],
+    ) {
+        let (m, n) = (self.c.len(), at.len());
+        let ones = [1.0; BLOCK];
+        let w = &scale.unwrap_or(&ones)[..n];
         for u in 0..m {
-            let (cc, ss, c, s) = (&cols[2 * u], &cols[2 * u + 1], self.c[u], self.s[u]);
-            let g = &mut grad[u];
-            match scale {
-                None => {
-                    for ((x, cv), sv) in g.iter_mut().zip(cc).zip(ss) {
-                        *x += 1.0 * (-c * sv + s * cv);
-                    }
-                }
-                Some(w) => {
-                    for (((x, cv), sv), w) in g.iter_mut().zip(cc).zip(ss).zip(w) {
-                        *x += w * (-c * sv + s * cv);
-                    }
-                }
+            let (cc, ss, c, s) = (&cols[2 * u][at.clone()], &cols[2 * u + 1][at.clone()], self.c[u], self.s[u]);
+            for (((x, cv), sv), w) in grad[u][..n].iter_mut().zip(cc).zip(ss).zip(w) {
+                *x += w * (-c * sv + s * cv);
             }
         }
         let mut q = 0;
         for u in 0..m {
             for v in u + 1..m {
-                let (cc, ss, a, b) = (&cols[2 * m + 2 * q], &cols[2 * m + 2 * q + 1], self.a[q], self.b[q]);
+                let (cc, ss) = (&cols[2 * m + 2 * q][at.clone()], &cols[2 * m + 2 * q + 1][at.clone()]);
+                let (a, b) = (self.a[q], self.b[q]);
                 let (lo, hi) = grad.split_at_mut(v);
-                let (gu, gv) = (&mut lo[u], &mut hi[0]);
-                for p in 0..gu.len() {
-                    let d = scale.map_or(1.0, |w| w[p]) * (-a * ss[p] + b * cc[p]);
-                    gu[p] += d;
-                    gv[p] -= d;
+                let (gu, gv) = (&mut lo[u][..n], &mut hi[0][..n]);
+                for ((((xu, xv), cv), sv), w) in gu.iter_mut().zip(gv.iter_mut()).zip(cc).zip(ss).zip(w) {
+                    // d/dθu [A cos(θu−θv) + B sin(θu−θv)] = −A sin + B cos; d/dθv the opposite.
+                    let d = w * (-a * sv + b * cv);
+                    *xu += d;
+                    *xv -= d;
                 }
                 q += 1;
             }
@@ -287,13 +256,25 @@ impl BandLaw {
         })
     }
 
-    /// The spring's tension at length `l` (as [`Material::band_force`] times the bands).
-    fn tension(&self, l: f64) -> f64 {
-        let lambda = (l + self.mount_offset_m) / self.length0_m;
-        if lambda <= 1.0 {
-            return 0.0;
+    /// The spring's tension over its length, divided by the length, at every pose whose half
+    /// squared length is in `q`, into `w` (0 where the bands are slack): the tension is
+    /// [`Material::band_force`] times the bands. `lambda` and `stress` are buffers.
+    #[inline(always)]
+    fn weights(&self, q: &[f64], w: &mut [f64], lambda: &mut [f64], stress: &mut [f64]) {
+        let n = q.len();
+        let (off, inv_l0, scale) = (self.mount_offset_m, 1.0 / self.length0_m, self.bands * self.area_m2);
+        for ((lam, wl), &q) in lambda[..n].iter_mut().zip(w.iter_mut()).zip(q) {
+            let l = (2.0 * if q > 0.0 { q } else { 0.0 }).sqrt();
+            let x = (l + off) * inv_l0;
+            // Slack poses evaluate the law at a harmless stretch; their weight is 0.
+            let taut = x > 1.0 && l > 0.0;
+            *lam = if taut { x } else { 2.0 };
+            *wl = if taut { l } else { 0.0 };
         }
-        self.bands * (self.area_m2 * self.model.stress_value(&self.parameters, lambda, lambda.ln()))
+        self.model.stress_many(&self.parameters, &lambda[..n], &mut stress[..n]);
+        for (wl, s) in w[..n].iter_mut().zip(&stress[..n]) {
+            *wl = if *wl > 0.0 { scale * s / *wl } else { 0.0 };
+        }
     }
 }
 
@@ -322,21 +303,6 @@ impl TrigLaw {
         let m = n - 1;
         let lengths: Vec<f64> = (2..=n).map(|u| design.get(Param::L(u))).collect();
         let g = design.get(Param::G);
-        // A point on link u at (x, y): J_{u−1} + x e_u + y e_u⊥; on link 1, fixed world coordinates.
-        let point = |u: usize, x: f64, y: f64| -> Combo {
-            let mut c = Combo::zero(m);
-            if u == 1 {
-                c.0[2 * m] = x;
-                c.0[2 * m + 1] = y;
-                return c;
-            }
-            for w in 2..u {
-                c.0[2 * (w - 2)] += lengths[w - 2];
-            }
-            c.0[2 * (u - 2)] += x;
-            c.0[2 * (u - 2) + 1] += y;
-            c
-        };
         let mut energy = Trig::new(m);
         let mut banded = Vec::new();
         let yhat = {
@@ -345,85 +311,37 @@ impl TrigLaw {
             c
         };
         for u in 2..=n {
-            let com = point(u, design.get(Param::Sx(u)), design.get(Param::Sy(u)));
+            let com = link_point(m, &lengths, u, design.get(Param::Sx(u)), design.get(Param::Sy(u)));
             energy.add_dot(design.get(Param::M(u)) * g, &com, &yhat);
         }
-        for (i, s) in design.linkage().springs().iter().enumerate() {
-            let j = i + 1;
-            let a = point(s.from, design.get(Param::Ax(j)), design.get(Param::Ay(j)));
-            let b = point(s.to, design.get(Param::Bx(j)), design.get(Param::By(j)));
-            let d = Combo(b.0.iter().zip(&a.0).map(|(x, y)| x - y).collect());
+        for (i, d) in spring_vectors(design, &lengths).iter().enumerate() {
             match bands.get(i).and_then(Option::as_ref) {
                 Some(law) => {
                     let mut half = Trig::new(m);
-                    half.add_dot(0.5, &d, &d);
+                    half.add_dot(0.5, d, d);
                     banded.push(BandedSpring { half_length2: half, law: law.clone() });
                 }
-                None => energy.add_dot(0.5 * design.get(Param::K(j)), &d, &d),
+                None => energy.add_dot(0.5 * design.get(Param::K(i + 1)), d, d),
             }
         }
         TrigLaw { m, energy, banded, lengths }
     }
 
-    /// The residual torque about every joint at pose `p` of `table` (as
+    /// The residual torque about every joint at every pose of `table` (as
     /// [`Design::joint_torques_at_with`]: the moment about joint i of the weights and spring
-    /// forces on the links beyond it, −∂U/∂φ_i), into `tau`; `scratch` is reused.
-    pub fn torques(&self, table: &PoseTable, p: usize, scratch: &mut Scratch, tau: &mut Vec<f64>) {
-        debug_assert_eq!(table.m, self.m, "a pose table of another linkage");
-        let row = table.row(p);
-        let m = self.m;
-        let grad = &mut scratch.grad;
-        grad.resize(m, 0.0);
-        grad.fill(0.0);
-        self.energy.add_gradient(row, 1.0, grad);
-        for s in &self.banded {
-            let q = s.half_length2.value(row).max(0.0);
-            let l = (2.0 * q).sqrt();
-            if l > 0.0 {
-                let t = s.law.tension(l);
-                // U_j' = T dl = (T / l) d(½ l²).
-                s.half_length2.add_gradient(row, t / l, grad);
-            }
-        }
-        // φ_i turns links i+1..n: τ_i = −Σ_{w ≥ i+1} ∂U/∂θ_w.
-        tau.resize(m, 0.0);
-        let mut acc = 0.0;
-        for i in (0..m).rev() {
-            acc += grad[i];
-            tau[i] = -acc;
-        }
-    }
-
-    /// The residual torques at every pose of `table`: `tau[i][p]` for joint i + 1 at pose p
-    /// (as [`TrigLaw::torques`], pose by pose, to the last bit).
-    pub fn torques_all(&self, table: &PoseTable, scratch: &mut Bulk, tau: &mut Vec<Vec<f64>>) {
+    /// forces on the links beyond it, −∂U/∂φ_i): `tau[i][p]` for joint i + 1 at pose p. A pose's
+    /// torques do not depend on the other poses of the table, to the last bit.
+    pub fn torques_all(&self, table: &PoseTable, bulk: &mut Bulk, tau: &mut Vec<Vec<f64>>) {
         debug_assert_eq!(table.m, self.m, "a pose table of another linkage");
         let (m, n) = (self.m, table.len());
-        let grad = &mut scratch.grad;
-        grad.resize_with(m, Vec::new);
-        for g in grad.iter_mut() {
-            g.clear();
-            g.resize(n, 0.0);
-        }
-        self.energy.add_gradients(&table.cols, None, grad);
-        for s in &self.banded {
-            s.half_length2.values(&table.cols, &mut scratch.q);
-            scratch.w.clear();
-            for &q in &scratch.q {
-                let l = (2.0 * q.max(0.0)).sqrt();
-                scratch.w.push(if l > 0.0 { s.law.tension(l) / l } else { 0.0 });
-            }
-            s.half_length2.add_gradients(&table.cols, Some(&scratch.w), grad);
-        }
-        // φ_i turns links i+1..n: τ_i = −Σ_{w ≥ i+1} ∂U/∂θ_w.
         tau.resize_with(m, Vec::new);
-        let mut acc = vec![0.0; n];
-        for i in (0..m).rev() {
-            for (a, g) in acc.iter_mut().zip(&grad[i]) {
-                *a += g;
-            }
-            tau[i].clear();
-            tau[i].extend(acc.iter().map(|a| -a));
+        for t in tau.iter_mut() {
+            t.clear();
+            t.resize(n, 0.0);
+        }
+        bulk.grad.resize(m, [0.0; BLOCK]);
+        for start in (0..n).step_by(BLOCK) {
+            torques_block(self, &table.cols, start..(start + BLOCK).min(n), bulk, tau);
         }
     }
 
@@ -461,18 +379,134 @@ impl TrigLaw {
     }
 }
 
-/// Buffers [`TrigLaw::torques_all`] reuses.
-#[derive(Debug, Default)]
-pub struct Bulk {
-    grad: Vec<Vec<f64>>,
-    q: Vec<f64>,
-    w: Vec<f64>,
+/// A point on link `u` at (x, y) in its frame: J_{u−1} + x e_u + y e_u⊥; on link 1, the fixed
+/// world coordinates.
+fn link_point(m: usize, lengths: &[f64], u: usize, x: f64, y: f64) -> Combo {
+    let mut c = Combo::zero(m);
+    if u == 1 {
+        c.0[2 * m] = x;
+        c.0[2 * m + 1] = y;
+        return c;
+    }
+    for w in 2..u {
+        c.0[2 * (w - 2)] += lengths[w - 2];
+    }
+    c.0[2 * (u - 2)] += x;
+    c.0[2 * (u - 2) + 1] += y;
+    c
 }
 
-/// Buffers [`TrigLaw::torques`] reuses.
+/// Every spring's vector B − A (attachment to attachment) as a combination.
+fn spring_vectors(design: &Design, lengths: &[f64]) -> Vec<Combo> {
+    let m = design.linkage().links() - 1;
+    design
+        .linkage()
+        .springs()
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let j = i + 1;
+            let a = link_point(m, lengths, s.from, design.get(Param::Ax(j)), design.get(Param::Ay(j)));
+            let b = link_point(m, lengths, s.to, design.get(Param::Bx(j)), design.get(Param::By(j)));
+            Combo(b.0.iter().zip(&a.0).map(|(x, y)| x - y).collect())
+        })
+        .collect()
+}
+
+/// Every spring's length over a [`PoseTable`]: the square root of its half squared length, a
+/// form like the energy's.
+#[derive(Debug, Clone)]
+pub struct SpringLengths {
+    half_length2: Vec<Trig>,
+}
+
+impl SpringLengths {
+    pub fn new(design: &Design) -> SpringLengths {
+        let n = design.linkage().links();
+        let lengths: Vec<f64> = (2..=n).map(|u| design.get(Param::L(u))).collect();
+        let half_length2 = spring_vectors(design, &lengths)
+            .iter()
+            .map(|d| {
+                let mut t = Trig::new(n - 1);
+                t.add_dot(0.5, d, d);
+                t
+            })
+            .collect();
+        SpringLengths { half_length2 }
+    }
+
+    /// The length of spring `spring` (1-based) at every pose of `table`, into `out`.
+    pub fn lengths(&self, table: &PoseTable, spring: usize, out: &mut Vec<f64>) {
+        out.clear();
+        out.resize(table.len(), 0.0);
+        if let Some(form) = self.half_length2.get(spring.wrapping_sub(1)) {
+            form.values(&table.cols, 0..table.len(), out);
+            for l in out.iter_mut() {
+                *l = (2.0 * l.max(0.0)).sqrt();
+            }
+        }
+    }
+}
+
+impl BandLaw {
+    /// The spring's tension at every length of `lengths_m`, into `out` (as [`BandLaw::weights`]
+    /// times the length: [`Material::band_force`] of the band's length, times the bands).
+    pub fn tensions(&self, lengths_m: &[f64], out: &mut Vec<f64>) {
+        let n = lengths_m.len();
+        let (mut lambda, mut stress) = (vec![0.0; n], vec![0.0; n]);
+        for (lam, &l) in lambda.iter_mut().zip(lengths_m) {
+            let x = (l + self.mount_offset_m) / self.length0_m;
+            *lam = if x > 1.0 { x } else { 2.0 };
+        }
+        self.model.stress_many(&self.parameters, &lambda, &mut stress);
+        out.clear();
+        let scale = self.bands * self.area_m2;
+        out.extend(
+            lengths_m
+                .iter()
+                .zip(&stress)
+                .map(|(&l, s)| if (l + self.mount_offset_m) / self.length0_m > 1.0 { scale * s } else { 0.0 }),
+        );
+    }
+}
+
+/// Buffers [`TrigLaw::torques_all`] reuses (one block's).
 #[derive(Debug, Default)]
-pub struct Scratch {
-    grad: Vec<f64>,
+pub struct Bulk {
+    grad: Vec<[f64; BLOCK]>,
+    q: Vec<f64>,
+    w: Vec<f64>,
+    lambda: Vec<f64>,
+    stress: Vec<f64>,
+}
+
+/// One block of [`TrigLaw::torques_all`], compiled for AVX2 as well as the baseline and chosen
+/// at run time: the same operations in the same order either way (no fused multiply-add), so
+/// the same bits.
+#[multiversion(targets("x86_64+avx2"))]
+fn torques_block(law: &TrigLaw, cols: &[Vec<f64>], at: std::ops::Range<usize>, bulk: &mut Bulk, tau: &mut [Vec<f64>]) {
+    let (m, n) = (law.m, at.len());
+    for g in bulk.grad.iter_mut() {
+        g[..n].fill(0.0);
+    }
+    for b in [&mut bulk.q, &mut bulk.w, &mut bulk.lambda, &mut bulk.stress] {
+        b.resize(BLOCK, 0.0);
+    }
+    law.energy.add_gradients(cols, at.clone(), None, &mut bulk.grad);
+    for s in &law.banded {
+        s.half_length2.values(cols, at.clone(), &mut bulk.q);
+        // U_j' = T dl = (T / l) d(½ l²).
+        s.law.weights(&bulk.q[..n], &mut bulk.w[..n], &mut bulk.lambda, &mut bulk.stress);
+        s.half_length2.add_gradients(cols, at.clone(), Some(&bulk.w), &mut bulk.grad);
+    }
+    // φ_i turns links i+1..n: τ_i = −Σ_{w ≥ i+1} ∂U/∂θ_w.
+    let mut acc = [0.0; BLOCK];
+    for i in (0..m).rev() {
+        for ((a, g), t) in acc[..n].iter_mut().zip(&bulk.grad[i][..n]).zip(&mut tau[i][at.clone()]) {
+            *a += g;
+            *t = -*a;
+        }
+    }
 }
 
 #[cfg(test)]
@@ -530,12 +564,13 @@ mod tests {
                     None => d.get(Param::K(j)) * l,
                 };
                 let (mut geo, mut scratch, mut want) = (PoseGeometry::default(), (Vec::new(), Vec::new()), Vec::new());
-                let (mut ks, mut got) = (Scratch::default(), Vec::new());
+                let (mut bulk, mut all) = (Bulk::default(), Vec::new());
+                law.torques_all(&table, &mut bulk, &mut all);
                 let scale = d.energy_check().energy_scale;
                 for (p, pose) in poses.iter().enumerate() {
                     d.geometry_into(pose, &mut geo);
                     d.joint_torques_at_with(&geo, tension, &mut scratch, &mut want);
-                    law.torques(&table, p, &mut ks, &mut got);
+                    let got: Vec<f64> = all.iter().map(|col| col[p]).collect();
                     for (a, b) in want.iter().zip(&got) {
                         assert!((a - b).abs() <= 1e-9 * scale.max(1.0), "{name} ({perturb}): {a} vs {b} at {pose:?}");
                     }
@@ -553,7 +588,8 @@ mod tests {
         }
     }
 
-    /// The bulk evaluation is the pose-by-pose one, to the last bit.
+    /// A pose's torques are the same, to the last bit, in a table of many poses as alone (the
+    /// band law runs four poses at a time; where a pose falls among them does not matter).
     #[test]
     fn the_bulk_torques_are_the_pose_by_pose_ones() {
         for (name, design, laws, ..) in designs() {
@@ -563,11 +599,47 @@ mod tests {
             let law = TrigLaw::new(&design, &laws);
             let (mut bulk, mut all) = (Bulk::default(), Vec::new());
             law.torques_all(&table, &mut bulk, &mut all);
-            let (mut scratch, mut one) = (Scratch::default(), Vec::new());
-            for p in 0..table.len() {
-                law.torques(&table, p, &mut scratch, &mut one);
+            let mut one = Vec::new();
+            for (p, pose) in poses.iter().enumerate() {
+                law.torques_all(&PoseTable::new(std::slice::from_ref(pose), joints), &mut bulk, &mut one);
                 for (i, t) in one.iter().enumerate() {
-                    assert_eq!(t.to_bits(), all[i][p].to_bits(), "{name}: joint {} pose {p}", i + 1);
+                    assert_eq!(t[0].to_bits(), all[i][p].to_bits(), "{name}: joint {} pose {p}", i + 1);
+                }
+            }
+        }
+    }
+
+    /// The vector band law is the scalar one to 1e-13 of the terms' size, for every model, over
+    /// stretches from just taut to far (the Ogden exponents over their whole fitted range).
+    #[test]
+    fn the_vector_stress_is_the_stress() {
+        let mut rng = crate::math::rng::Rng::new(9);
+        for model in Model::ALL {
+            let n = model.param_names().len();
+            for _ in 0..400 {
+                let mut p: Vec<f64> = (0..n)
+                    .map(|i| if i % 2 == 1 { 60.0 * rng.uniform() - 30.0 } else { 2e5 * rng.uniform() - 5e4 })
+                    .collect();
+                if model == Model::Gent {
+                    p = vec![p[0].abs(), 50.0 + 100.0 * rng.uniform()];
+                }
+                let lambdas: [f64; 4] = std::array::from_fn(|_| 1.0 + 1e-6 + 5.0 * rng.uniform().powi(2));
+                let mut got = [0.0; 4];
+                model.stress_many(&p, &lambdas, &mut got);
+                for (l, g) in lambdas.iter().zip(got) {
+                    let want = model.stress_value(&p, *l, l.ln());
+                    // The size of the terms the stress is a difference of.
+                    let (span, i) = (l + 1.0 / (l * l), l * l + 2.0 / l - 3.0); // |λ| + |λ⁻²|, I1 − 3
+                    let size: f64 = match model {
+                        Model::NeoHookean => p[0].abs() * span,
+                        Model::MooneyRivlin => 2.0 * (p[0].abs() + p[1].abs() / l) * span,
+                        Model::Yeoh => 2.0 * span * (p[0].abs() + i * (2.0 * p[1].abs() + 3.0 * p[2].abs() * i)),
+                        Model::Gent => p[0] * p[1] / (p[1] - i).abs() * span,
+                        _ => (0..n / 2)
+                            .map(|k| p[2 * k].abs() * (l.powf(p[2 * k + 1] - 1.0) + l.powf(-p[2 * k + 1] / 2.0 - 1.0)))
+                            .sum::<f64>(),
+                    };
+                    assert!((g - want).abs() <= 1e-13 * size.max(1e-300), "{} at {l}: {g} vs {want}", model.name());
                 }
             }
         }

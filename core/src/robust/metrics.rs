@@ -7,11 +7,11 @@ use serde::Serialize;
 
 use crate::bands::material::Material;
 use crate::error::{CoreError, Result};
-use crate::linkage::energy::PoseGeometry;
 use crate::linkage::model::Design;
 use crate::linkage::param::Param;
 use crate::linkage::pose::Workspace;
 use crate::robust::Scenario;
+use crate::robust::kernel::{BandLaw, Bulk, PoseTable, SpringLengths, TrigLaw};
 use crate::subdivision::spec::leaf_sweep;
 
 /// One banded physical spring's stretch over the workspace.
@@ -88,28 +88,33 @@ pub fn evaluate(sc: &Scenario, design: &Design, workspace: &Workspace) -> Result
         })?;
         *slot = Some((m, sb.bands, sb.mount_offset_m));
     }
-    let tension = |j: usize, l: f64| -> f64 {
-        match law[j - 1] {
-            Some((m, n, off)) => n as f64 * m.band_force(l + off).unwrap_or(0.0),
-            None => design.get(Param::K(j)) * l,
-        }
-    };
+    // On the workspace kernel: the lengths and the torques from forms in the link angles, the
+    // bands' law four poses at a time (the geometric evaluation, `linkage::energy`, is its check).
+    let table = PoseTable::new(&poses, joints);
+    let laws: Vec<Option<BandLaw>> = law.iter().map(|l| l.and_then(|(m, n, off)| BandLaw::of(m, n, off))).collect();
+    let lengths = SpringLengths::new(design);
     let mut ranges = vec![[f64::INFINITY, f64::NEG_INFINITY]; springs];
-    let (mut peak, mut torque) = (0.0f64, 0.0f64);
-    let mut geo = PoseGeometry::default();
-    let mut scratch = (Vec::new(), Vec::new());
-    let mut tau = Vec::new();
-    for pose in &poses {
-        design.geometry_into(pose, &mut geo);
-        for (j, (r, (a, b))) in ranges.iter_mut().zip(&geo.springs).enumerate() {
-            let l = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
-            r[0] = r[0].min(l);
-            r[1] = r[1].max(l);
-            peak = peak.max(tension(j + 1, l).abs());
+    let mut peak = 0.0f64;
+    let (mut l, mut t) = (Vec::new(), Vec::new());
+    for (j, r) in ranges.iter_mut().enumerate() {
+        lengths.lengths(&table, j + 1, &mut l);
+        for &x in &l {
+            r[0] = r[0].min(x);
+            r[1] = r[1].max(x);
         }
-        design.joint_torques_at_with(&geo, tension, &mut scratch, &mut tau);
-        torque = tau.iter().fold(torque, |t, x| t.max(x.abs()));
+        match &laws[j] {
+            Some(b) => b.tensions(&l, &mut t),
+            None => {
+                let k = design.get(Param::K(j + 1));
+                t.clear();
+                t.extend(l.iter().map(|x| k * x));
+            }
+        }
+        peak = t.iter().fold(peak, |p, x| p.max(x.abs()));
     }
+    let mut tau = Vec::new();
+    TrigLaw::new(design, &laws).torques_all(&table, &mut Bulk::default(), &mut tau);
+    let torque = tau.iter().flatten().fold(0.0f64, |t, x| t.max(x.abs()));
     let mut stretch = Vec::new();
     let mut bands = 0u32;
     for sb in &sc.spring_bands {

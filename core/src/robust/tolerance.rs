@@ -356,32 +356,36 @@ impl Evaluator<'_> {
     fn levers(&self, law: &TrigLaw, table: &PoseTable) -> Levers {
         let point = LinkPoint { link: self.point.link, local_m: self.point.local_m };
         let mut joints = Vec::new();
-        let stride = (self.point.link - 1).min(law.joints());
         let mut out = Levers {
             lengths: law.lengths().to_vec(),
-            stride,
-            rows: Vec::with_capacity(stride * table.len()),
-            normal: Vec::with_capacity(table.len()),
+            gains: vec![Vec::with_capacity(table.len()); law.joints()],
+            defined: Vec::with_capacity(table.len()),
         };
+        let mut tau = vec![0.0; law.joints()];
         for p in 0..table.len() {
             let at = law.point_and_joints(table, p, point, &mut joints);
             let l = Lever::of(&joints, at, self.point.link, law.joints());
-            out.rows.extend(&l.rows);
-            out.normal.push(([l.aa, l.ab, l.bb, l.det], l.defined));
+            // F_y is linear in the torques: its gain on τ_i is F_y at the unit torque about i.
+            for (i, g) in out.gains.iter_mut().enumerate() {
+                tau.fill(0.0);
+                tau[i] = 1.0;
+                g.push(l.force(&tau).map_or(0.0, |f| f[1]));
+            }
+            out.defined.push(l.defined);
         }
         out
     }
 }
 
-/// The point's lever arms over a pose table, for one set of link lengths: per pose its
-/// [`Lever`], the rows of all poses in one array.
+/// The point's lever arms over a pose table, for one set of link lengths: the vertical force
+/// error is linear in the joint torques, F_y = Σ_i g_i τ_i, with gains g_i per pose from the
+/// lever arms (see [`Lever::force`]).
 struct Levers {
     lengths: Vec<f64>,
-    /// Rows per pose (the joints proximal to the point).
-    stride: usize,
-    rows: Vec<[f64; 2]>,
-    /// Per pose: aa, ab, bb, det of the normal matrix, and whether the force is defined.
-    normal: Vec<([f64; 4], bool)>,
+    /// `gains[i][p]`: ∂F_y/∂τ_i at pose p (0 where undefined).
+    gains: Vec<Vec<f64>>,
+    /// Per pose: whether the force is defined there.
+    defined: Vec<bool>,
 }
 
 /// What [`Evaluator::sweep`] finds, with its buffers.
@@ -397,46 +401,54 @@ struct Swept {
 impl Swept {
     /// Per joint, the largest |τ| over the poses.
     fn max_torques(&self) -> Vec<f64> {
-        self.tau.iter().map(|col| col.iter().fold(0.0f64, |m, t| m.max(t.abs()))).collect()
+        self.tau.iter().map(|col| max_abs(col)).collect()
     }
 
     /// The largest |force error| over the poses where it is defined.
     fn max_force(&self) -> f64 {
-        self.fy.iter().filter(|f| f.is_finite()).fold(0.0f64, |m, f| m.max(f.abs()))
+        max_abs(&self.fy)
     }
 }
 
 impl Levers {
     fn len(&self) -> usize {
-        self.normal.len()
+        self.defined.len()
     }
 
     /// The vertical force at every pose against the torques `tau[i][p]`, into `fy` (NaN where
-    /// undefined), as [`Levers::force`] pose by pose.
+    /// undefined), as [`Lever::force`] pose by pose.
     fn vertical_forces(&self, tau: &[Vec<f64>], fy: &mut Vec<f64>) {
         fy.clear();
-        for p in 0..self.len() {
-            let ([aa, ab, _, det], defined) = self.normal[p];
-            if !defined {
-                fy.push(f64::NAN);
-                continue;
+        fy.resize(self.len(), 0.0);
+        for (g, t) in self.gains.iter().zip(tau) {
+            for ((f, g), t) in fy.iter_mut().zip(g).zip(t) {
+                *f += g * t;
             }
-            let rows = &self.rows[p * self.stride..(p + 1) * self.stride];
-            if rows.len() >= 2 {
-                let (mut ra, mut rb) = (0.0, 0.0);
-                for (a, col) in rows.iter().zip(tau) {
-                    let b = -col[p];
-                    ra += a[0] * b;
-                    rb += a[1] * b;
-                }
-                fy.push((aa * rb - ab * ra) / det);
-            } else {
-                let (a, b) = (rows[0], -tau[0][p]);
-                let n2 = a[0] * a[0] + a[1] * a[1];
-                fy.push(a[1] * b / n2);
+        }
+        for (f, d) in fy.iter_mut().zip(&self.defined) {
+            if !d {
+                *f = f64::NAN;
             }
         }
     }
+}
+
+/// The largest |x| of `xs`, NaN skipped (in four lanes, so that it vectorises).
+fn max_abs(xs: &[f64]) -> f64 {
+    let mut m = [0.0f64; 4];
+    let chunks = xs.chunks_exact(4);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for (m, x) in m.iter_mut().zip(c) {
+            // A NaN compares false and is skipped.
+            *m = if x.abs() > *m { x.abs() } else { *m };
+        }
+    }
+    let mut out = m.iter().fold(0.0f64, |a, &b| a.max(b));
+    for x in rest {
+        out = if x.abs() > out { x.abs() } else { out };
+    }
+    out
 }
 
 /// The point's lever arm about each joint proximal to it at one pose, and its normal matrix:
@@ -547,6 +559,15 @@ struct MonteCarlo {
     samples: usize,
     joint_torque_nm: Vec<JointStats>,
     point_force_error_n: Stats,
+    /// Per fan line, per sample of the fans (the first samples): |F_y| at each of its poses.
+    fan_rows: Vec<Vec<Vec<f64>>>,
+}
+
+/// One joint swept over its range, the others at the reference pose: the line the fans follow.
+struct FanLine {
+    angles: Vec<f64>,
+    table: PoseTable,
+    levers: Levers,
 }
 
 impl Run<'_> {
@@ -578,9 +599,11 @@ impl Run<'_> {
     }
 
     /// The Monte Carlo: every sample over every pose, the joints' torques and the point's force.
-    fn monte_carlo(&self) -> Result<MonteCarlo> {
+    fn monte_carlo(&self, lines: &[FanLine]) -> Result<MonteCarlo> {
         let cancelled = || self.opts.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed));
-        let per_sample: Vec<Option<(Vec<f64>, f64)>> = (0..self.opts.samples)
+        let fan_samples = self.fan_samples();
+        type Row = (Vec<f64>, f64, Vec<Vec<f64>>);
+        let per_sample: Vec<Option<Row>> = (0..self.opts.samples)
             .into_par_iter()
             // Each worker's buffers serve all its samples (the results do not depend on which).
             .map_init(Swept::default, |swept, i| {
@@ -595,16 +618,37 @@ impl Run<'_> {
                 let law = self.ev.law(&d, &s.materials);
                 self.ev.sweep(&law, &self.table, Some(&self.levers), swept);
                 let (tmax, fmax) = (swept.max_torques(), swept.max_force());
+                // The fans' samples are the first ones: their lines with the same law.
+                let fans = if i < fan_samples {
+                    lines
+                        .iter()
+                        .map(|line| {
+                            let mut out = Vec::with_capacity(line.table.len());
+                            self.ev.over(&law, &line.table, Some(&line.levers), |_, fy| {
+                                out.push(fy.map_or(f64::NAN, f64::abs))
+                            });
+                            out
+                        })
+                        .collect()
+                } else {
+                    Vec::new()
+                };
                 if let Some(p) = &self.opts.progress {
                     p.fetch_add(1, Ordering::Relaxed);
                 }
-                Some((tmax, fmax))
+                Some((tmax, fmax, fans))
             })
             .collect();
         if cancelled() {
             return Err(CoreError::Tolerance("cancelled".into()));
         }
-        let done: Vec<(Vec<f64>, f64)> = per_sample.into_iter().flatten().collect();
+        let mut done: Vec<Row> = per_sample.into_iter().flatten().collect();
+        let mut fan_rows = vec![Vec::new(); lines.len()];
+        for d in done.iter_mut().filter(|d| !d.2.is_empty()) {
+            for (rows, row) in fan_rows.iter_mut().zip(std::mem::take(&mut d.2)) {
+                rows.push(row);
+            }
+        }
         if done.is_empty() {
             return Err(CoreError::Tolerance(
                 "no sample could be evaluated (a tolerance takes a value out of range)".into(),
@@ -619,7 +663,7 @@ impl Run<'_> {
             .collect();
         let mut f: Vec<f64> = done.iter().map(|d| d.1).collect();
         let point_force_error_n = Stats::of(&mut f);
-        Ok(MonteCarlo { samples: done.len(), joint_torque_nm, point_force_error_n })
+        Ok(MonteCarlo { samples: done.len(), joint_torque_nm, point_force_error_n, fan_rows })
     }
 
     /// First-order sensitivity: each tolerance's (and banded material's) share of the force
@@ -709,40 +753,41 @@ impl Run<'_> {
         }
     }
 
-    /// Fans: each joint swept over its range, the others at the reference pose.
-    fn fans(&self, nominal_law: &TrigLaw) -> Vec<Fan> {
-        // Fans: each joint swept over its range, the others at the reference pose.
+    /// The samples the fans draw (the first ones of the Monte Carlo).
+    fn fan_samples(&self) -> usize {
+        self.opts.samples.min(400)
+    }
+
+    /// The fans' lines: each joint swept over its range, the others at the reference pose.
+    fn fan_lines(&self, nominal_law: &TrigLaw) -> Vec<FanLine> {
         let reference = crate::linkage::pose::joint_angles(&self.sc.workspace.reference_pose(self.joints));
         let steps = self.sc.workspace.steps.clamp(2, 200);
-        let fan_samples = self.opts.samples.min(400);
+        (0..self.joints)
+            .map(|j| {
+                let r = self.sc.workspace.range(j);
+                let angles: Vec<f64> =
+                    (0..steps).map(|i| r[0] + (r[1] - r[0]) * i as f64 / (steps - 1) as f64).collect();
+                let line: Vec<Vec<f64>> = angles
+                    .iter()
+                    .map(|a| {
+                        let mut rel = reference.clone();
+                        rel[j] = *a;
+                        crate::linkage::pose::pose_from_joint_angles(&rel)
+                    })
+                    .collect();
+                let table = PoseTable::new(&line, self.joints);
+                let levers = self.ev.levers(nominal_law, &table);
+                FanLine { angles, table, levers }
+            })
+            .collect()
+    }
+
+    /// Fans: per line, the spread of |F_y| over the fans' samples (`rows`, from the Monte
+    /// Carlo) at each pose, and the nominal design's.
+    fn fans(&self, nominal_law: &TrigLaw, lines: Vec<FanLine>, rows: Vec<Vec<Vec<f64>>>) -> Vec<Fan> {
         let mut fans = Vec::new();
-        for j in 0..self.joints {
-            let r = self.sc.workspace.range(j);
-            let angles: Vec<f64> = (0..steps).map(|i| r[0] + (r[1] - r[0]) * i as f64 / (steps - 1) as f64).collect();
-            let line: Vec<Vec<f64>> = angles
-                .iter()
-                .map(|a| {
-                    let mut rel = reference.clone();
-                    rel[j] = *a;
-                    crate::linkage::pose::pose_from_joint_angles(&rel)
-                })
-                .collect();
-            let line = PoseTable::new(&line, self.joints);
-            let line_levers = self.ev.levers(nominal_law, &line);
-            let rows: Vec<Vec<f64>> = (0..fan_samples)
-                .into_par_iter()
-                .filter_map(|i| {
-                    let s = self.draw(i);
-                    let mut d = self.sc.design.clone();
-                    for (p, v) in &s.values {
-                        d.set(*p, *v).ok()?;
-                    }
-                    let law = self.ev.law(&d, &s.materials);
-                    let mut out = Vec::with_capacity(line.len());
-                    self.ev.over(&law, &line, Some(&line_levers), |_, fy| out.push(fy.map_or(f64::NAN, f64::abs)));
-                    Some(out)
-                })
-                .collect();
+        for (j, (FanLine { angles, table: line, levers: line_levers }, rows)) in lines.into_iter().zip(rows).enumerate()
+        {
             let mut fan = Fan {
                 joint: j + 1,
                 angle_rad: angles,
@@ -838,11 +883,12 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
     ev.over(&nominal_law, &table, Some(&levers), |_, fy| nominal_err = nominal_err.max(fy.map_or(0.0, f64::abs)));
 
     let run = Run { sc, ev, tols, opts, banded, nominal_values, widths, poses, table, levers, joints };
-    let spread = run.monte_carlo()?;
+    let lines = run.fan_lines(&nominal_law);
+    let spread = run.monte_carlo(&lines)?;
     let (sensitivity, variances) = run.sensitivity()?;
     let worst_case = run.worst_case(&variances, nominal_err);
-    let fans = run.fans(&nominal_law);
-    let MonteCarlo { samples, joint_torque_nm, point_force_error_n } = spread;
+    let MonteCarlo { samples, joint_torque_nm, point_force_error_n, fan_rows } = spread;
+    let fans = run.fans(&nominal_law, lines, fan_rows);
     let poses = run.poses.len();
     let report = ToleranceReport {
         samples,
