@@ -364,3 +364,41 @@ fn a_band_law_beyond_its_fitted_stretch_is_named_and_refused_by_tolerance() {
     let r = tolerance(&sc, &tols, &ToleranceOptions { samples: 20, ..Default::default() }).unwrap();
     assert_eq!(r.band_extrapolation, words, "the tolerance analysis says so");
 }
+
+/// Tolerances whose draws cannot be are refused with the reason: a negative stiffness, mass or
+/// link length; a relative tolerance of a value of 0; a point whose force is undefined at every
+/// pose; more samples than the workspace allows (the message gives the real bound).
+#[test]
+fn tolerances_that_cannot_be_are_refused_with_the_reason() {
+    use poise_core::robust::tolerance::*;
+    let project = poise_core::examples::example("paper1-ex2-case1").unwrap();
+    let sc = Scenario::from_balanced(&poise_core::Balanced::from_project(&project).unwrap()).unwrap();
+    let d = sc.design.clone();
+    let err = |items: &[(&str, f64, bool)], opts: &ToleranceOptions| {
+        tolerance(&sc, &tols_of(&d, items), opts).unwrap_err().to_string()
+    };
+    let opts = ToleranceOptions { samples: 50, ..Default::default() };
+    let k1 = d.get(Param::K(1));
+    let e = err(&[("k1", 2.0 * k1, false)], &opts);
+    assert!(e.contains("negative stiffness") && e.contains("k1"), "{e}");
+    let e = err(&[("L2", 2.0 * d.get(Param::L(2)), false)], &opts);
+    assert!(e.contains("length"), "{e}");
+    // Normal: the worst case's 3σ must stay physical too.
+    let normal = ToleranceOptions { distribution: Distribution::Normal, ..opts.clone() };
+    let e = err(&[("k1", 0.5, true)], &normal);
+    assert!(e.contains("negative stiffness"), "{e}");
+    let ax1 = d.linkage().parse_param("ax1").unwrap();
+    if d.get(ax1) == 0.0 {
+        let e = err(&[("ax1", 0.05, true)], &opts);
+        assert!(e.contains("value of 0"), "{e}");
+    }
+    let on_joint = ToleranceOptions { point: Some(Point { link: 2, local_m: [0.0, 0.0] }), ..opts.clone() };
+    let e = err(&[("k1", 0.05, true)], &on_joint);
+    assert!(e.contains("undefined at every pose"), "{e}");
+    let many = ToleranceOptions { samples: 50_000, ..opts.clone() };
+    let e = err(&[("k1", 0.05, true)], &many);
+    assert!(e.contains("1 to 48000"), "{e}");
+    let ok = tolerance(&sc, &tols_of(&d, &[("k1", 0.05, true)]), &opts).unwrap();
+    let sum: f64 = ok.sensitivity.iter().map(|s| s.share).sum();
+    assert!((sum - 1.0).abs() < 1e-12, "{sum}");
+}

@@ -59,6 +59,8 @@ pub enum CoreError {
     Subdivision(String),
     #[error("export: {0}")]
     Export(String),
+    #[error("steel spring: {0}")]
+    Coil(String),
     #[error(
         "{what}: {field} came out as {value}, not a finite number: an input is too large or too small for the computation"
     )]

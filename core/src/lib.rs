@@ -11,6 +11,8 @@
 //! - [`bands`]: rubber bands from tensile record to material ([`bands::record`],
 //!   [`bands::hyperelastic`], [`bands::cycles`], [`bands::zfls`], [`bands::characterise`],
 //!   [`bands::material`]).
+//! - [`coil`]: steel extension springs made zero-free-length by a wire and pulley: the
+//!   textbook law, stresses and allowables.
 //! - [`arm`]: the reference arm support ([`arm::design`]) and its test rig ([`arm::rig`]).
 //! - [`subdivision`]: the schemes and their equivalence check ([`subdivision::scheme`]) and what
 //!   a project stores, checked over the workspace ([`subdivision::spec`]).
@@ -29,6 +31,7 @@
 pub mod arm;
 pub mod balanced;
 pub mod bands;
+pub mod coil;
 pub mod error;
 pub mod export;
 pub mod finite;

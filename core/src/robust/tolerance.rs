@@ -87,6 +87,17 @@ pub fn check_tolerances(design: &Design, tolerances: &[Tolerance]) -> Result<()>
     Ok(())
 }
 
+/// The smallest physical value of a parameter, and what lies below it: a stiffness or a mass
+/// is not negative, a link has a length. `None`: any value (coordinates).
+fn physical_floor(p: Param) -> Option<(f64, &'static str)> {
+    match p {
+        Param::K(_) => Some((0.0, "a negative stiffness")),
+        Param::M(_) => Some((0.0, "a negative mass")),
+        Param::L(_) => Some((f64::MIN_POSITIVE, "a link of no or negative length")),
+        _ => None,
+    }
+}
+
 /// Uniform within ± the tolerance, or normal with σ the tolerance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -613,6 +624,11 @@ impl Run<'_> {
                 let s = self.draw(i);
                 let mut d = self.sc.design.clone();
                 for (p, v) in &s.values {
+                    // A normal draw beyond 3σ may leave the physical range: that sample is left
+                    // out (the report's `samples` counts those evaluated).
+                    if physical_floor(*p).is_some_and(|(floor, _)| *v < floor) {
+                        return None;
+                    }
                     d.set(*p, *v).ok()?;
                 }
                 let law = self.ev.law(&d, &s.materials);
@@ -713,7 +729,8 @@ impl Run<'_> {
             .iter()
             .map(|c| Share {
                 param: c.0.clone(),
-                share: if total > 0.0 { c.1 / total } else { 1.0 / contributions.len() as f64 },
+                // No variance at all (no tolerance moves the force): nothing to share.
+                share: if total > 0.0 { c.1 / total } else { 0.0 },
             })
             .collect();
         sensitivity.sort_by(|a, b| b.share.total_cmp(&a.share).then(a.param.cmp(&b.param)));
@@ -823,8 +840,8 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
     let started = std::time::Instant::now();
     let design = &sc.design;
     check_tolerances(design, tols)?;
-    if !(1..=MAX_SAMPLES).contains(&opts.samples) {
-        return Err(CoreError::Tolerance(format!("samples must be 1 to {MAX_SAMPLES}, got {}", opts.samples)));
+    if opts.samples == 0 {
+        return Err(CoreError::Tolerance("samples must be at least 1".into()));
     }
     let point = opts.point.unwrap_or_else(|| hand(design));
     point.check(design).map_err(CoreError::Tolerance)?;
@@ -838,11 +855,14 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
         crate::bands::material::extrapolations(&checks)
     };
     let poses = sc.workspace.poses(joints);
-    if opts.samples * poses.len() > MAX_SAMPLE_POSES {
+    // The most samples this workspace allows: the sample count's own bound and the sample-poses'.
+    let most = MAX_SAMPLES.min(MAX_SAMPLE_POSES / poses.len().max(1));
+    if opts.samples > most {
         return Err(CoreError::Tolerance(format!(
-            "{} samples over {} poses: at most {MAX_SAMPLE_POSES} sample-poses (fewer samples, or a coarser workspace)",
-            opts.samples,
-            poses.len()
+            "samples must be 1 to {most} over this workspace's {} poses, got {} (at most {MAX_SAMPLES} samples \
+             and {MAX_SAMPLE_POSES} sample-poses; a coarser workspace allows more)",
+            poses.len(),
+            opts.samples
         )));
     }
     let ev = Evaluator { sc, point };
@@ -871,9 +891,37 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
     } else {
         Vec::new()
     };
+    if point_force_excluded_poses == poses.len() {
+        return Err(CoreError::Tolerance(format!(
+            "the force at link {}'s point ({:.1}, {:.1}) mm is undefined at every pose of the workspace: the point \
+             cannot resist a force there (it sits on a joint's axis, or the joints before it line up with it); \
+             choose another point",
+            point.link,
+            point.local_m[0] * 1e3,
+            point.local_m[1] * 1e3
+        )));
+    }
     let dist = opts.distribution;
     let nominal_values: Vec<f64> = tols.iter().map(|t| design.get(t.param)).collect();
     let widths: Vec<f64> = tols.iter().zip(&nominal_values).map(|(t, v)| t.width(*v)).collect();
+    for ((t, v), w) in tols.iter().zip(&nominal_values).zip(&widths) {
+        if *w == 0.0 {
+            return Err(CoreError::Tolerance(format!(
+                "{}: a relative tolerance of a value of 0 is 0; give it in SI units (e.g. {}=0.001)",
+                t.param, t.param
+            )));
+        }
+        // The draws (uniform: ± the tolerance; normal: the worst case's 3σ) stay physical.
+        if let Some((floor, what)) = physical_floor(t.param) {
+            let reach = v - dist.extreme() * w;
+            if reach < floor {
+                return Err(CoreError::Tolerance(format!(
+                    "{} = {v} with a tolerance of {w}: the draws reach {reach}, {what}; narrow the tolerance",
+                    t.param
+                )));
+            }
+        }
+    }
 
     // The nominal design.
     let table = PoseTable::new(&poses, joints);
