@@ -585,3 +585,47 @@ fn subdivide_json_contract() {
         assert_refused(&args, needle);
     }
 }
+
+/// Issue 25: `poise spring size` lists candidates with the contract's fields, each with the asked
+/// rate and within its allowables; a request nothing can meet says why and fails.
+#[test]
+fn spring_size_lists_candidates_with_the_contracts_fields() {
+    let out = poise(&["spring", "size", "--k", "320", "--length", "0.06:0.3", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    let cands = v["candidates"].as_array().unwrap();
+    assert!(!cands.is_empty());
+    for c in cands {
+        for f in [
+            "wire_d_m",
+            "mean_d_m",
+            "index",
+            "active_coils",
+            "k_n_per_m",
+            "initial_tension_n",
+            "free_length_m",
+            "zero_force_length_m",
+            "max_length_m",
+            "max_stress_pa",
+            "allowable_pa",
+            "utilisation",
+            "mass_kg",
+        ] {
+            assert!(c[f].is_number(), "{f} in {c}");
+        }
+        assert!((c["k_n_per_m"].as_f64().unwrap() - 320.0).abs() < 1e-6);
+        assert!(c["utilisation"].as_f64().unwrap() <= 1.0);
+        assert!(c["max_stress_pa"].as_f64().unwrap() <= c["allowable_pa"].as_f64().unwrap() * (1.0 + 1e-12));
+    }
+    let text = poise(&["spring", "size", "--k", "320", "--length", "0.06:0.3", "--material", "stainless-302"]);
+    assert!(text.status.success() && String::from_utf8_lossy(&text.stdout).contains("stainless steel 302"));
+    let none = poise(&["spring", "size", "--k", "320", "--length", "0:0.3"]);
+    assert_eq!(none.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&none.stderr).contains("initial tension"),
+        "{}",
+        String::from_utf8_lossy(&none.stderr)
+    );
+    let bad = poise(&["spring", "size", "--k", "320", "--length", "0.06:0.3", "--material", "gold"]);
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("music-wire"));
+}

@@ -5,7 +5,7 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use poise_core::coil::{SizeRequest, Wire, size};
+use poise_core::coil::{Rank, SizeRequest, Wire, size};
 
 fn sizing(c: &mut Criterion) {
     let req = SizeRequest {
@@ -13,6 +13,8 @@ fn sizing(c: &mut Criterion) {
         ab_range_m: [0.06, 0.30],
         wire: Wire::find("music-wire", &[]).expect("bundled"),
         index_range: [4.0, 12.0],
+        max_utilisation: 1.0,
+        rank: Rank::Mass,
     };
     c.bench_function("coil/size_all_standard_wires", |b| b.iter(|| size(black_box(&req)).expect("sizes")));
 }

@@ -75,6 +75,7 @@ pub mod export;
 pub mod parse;
 pub mod render;
 pub mod robust;
+pub mod spring;
 pub mod subdivide;
 
 use std::ffi::OsString;
@@ -164,6 +165,9 @@ enum Command {
     /// Draw the real workbench offscreen (wgpu, no window) and write a PNG.
     #[command(allow_negative_numbers = true)]
     Render(render::RenderArgs),
+    /// Steel extension springs made zero-free-length by a wire and pulley: `size` lists
+    /// candidates for a rate over an |AB| range.
+    Spring(spring::SpringArgs),
 }
 
 /// Whether a first argument is a subcommand or a flag (so not a project file to open in the GUI).
@@ -240,6 +244,7 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
         Command::Optimise(a) => a.run(),
         Command::Tolerance(a) => a.run(),
         Command::Payload(a) => a.run(),
+        Command::Spring(a) => a.run(),
     };
     match result {
         Ok(code) => code,

@@ -22,6 +22,11 @@ fn range(s: &str, example: &str) -> Result<[f64; 2], String> {
     if lo < hi { Ok([lo, hi]) } else { Err(format!("`{s}`: the bounds must be finite with LO < HI")) }
 }
 
+/// `LO:HI`, finite, LO < HI.
+pub fn span(s: &str) -> Result<[f64; 2], String> {
+    range(s, "0.06:0.3")
+}
+
 /// A parameter's name as the method writes it (`ax1`, `k2`, `L3`, `g`).
 pub fn param(s: &str) -> Result<Param, String> {
     s.trim().parse().map_err(|e: poise_core::CoreError| e.to_string())

@@ -9,7 +9,8 @@
 //! ch. 10: the rate k = G d⁴ / (8 D³ N_a) (eq. 10-9), the Bergsträsser factor
 //! K_B = (4C + 2)/(4C − 3) (eq. 10-5) and the body stress τ = K_B 8 F D / (π d³) (eq. 10-7), the
 //! minimum tensile strength S_ut = A / d^m (eq. 10-14, Table 10-4), the preferred range of the
-//! initial-tension stress τ_i = 231 / e^(0.105 C) ± 6.9 (4 − (C − 3)/6.5) MPa (eq. 10-46), the
+//! (uncorrected) initial-tension stress τ_i = 8 F_i D/(π d³) = 231 / e^(0.105 C) ± 6.9 (4 − (C − 3)/6.5)
+//! MPa (eq. 10-46, Fig. 10-7), the
 //! hooks' bending σ_A = F [(K)_A 16 D/(π d³) + 4/(π d²)] with (K)_A = (4C₁² − C₁ − 1)/(4C₁ (C₁ − 1)),
 //! C₁ = 2 r₁/d (eqs. 10-34, 10-35), and torsion τ_B = (K)_B 8 F D/(π d³) with
 //! (K)_B = (4C₂ − 1)/(4C₂ − 4), C₂ = 2 r₂/d (eqs. 10-36, 10-37), the free length of a spring
@@ -193,16 +194,23 @@ impl Coil {
         self.wire.body * self.tensile_strength_pa()
     }
 
-    /// The preferred range of the initial-tension stress, [lo, hi] (Pa).
+    /// The preferred range of the uncorrected initial-tension stress, [lo, hi] (Pa).
     pub fn preferred_initial_stress_pa(&self) -> [f64; 2] {
         preferred_initial_stress_pa(self.index())
     }
 
-    /// The preferred range of the initial tension, [lo, hi] (N): the stress range as force.
+    /// The initial-tension stress as the preferred range states it: uncorrected,
+    /// τ_i = 8 F_i D / (π d³) (Shigley Fig. 10-7 and Example 10-7) (Pa).
+    pub fn initial_stress_uncorrected_pa(&self) -> f64 {
+        8.0 * self.initial_tension_n * self.mean_d_m / (std::f64::consts::PI * self.wire_d_m.powi(3))
+    }
+
+    /// The preferred range of the initial tension, [lo, hi] (N): the preferred (uncorrected)
+    /// stress range as force, F_i = τ_i π d³ / (8 D).
     pub fn preferred_initial_tension_n(&self) -> [f64; 2] {
-        let per_n = self.shear_stress_pa(1.0);
+        let per_n = 8.0 * self.mean_d_m / (std::f64::consts::PI * self.wire_d_m.powi(3));
         let [lo, hi] = self.preferred_initial_stress_pa();
-        [lo / per_n, hi / per_n]
+        [lo.max(0.0) / per_n, hi / per_n]
     }
 
     /// The hook's bending stress at A at load `force_n` (Pa).
@@ -308,6 +316,20 @@ pub struct SizeRequest {
     pub ab_range_m: [f64; 2],
     pub wire: Wire,
     pub index_range: [f64; 2],
+    /// The largest utilisation accepted at the longest |AB| (1: up to the allowables; 0.8
+    /// keeps a 25 % margin).
+    pub max_utilisation: f64,
+    pub rank: Rank,
+}
+
+/// How candidates are ordered.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Rank {
+    /// Lightest first.
+    Mass,
+    /// Shortest free length first (the space it takes).
+    Length,
 }
 
 /// The coil of wire `d_m` at index `c` for rate `k`, with full-loop hooks and the initial
@@ -327,9 +349,10 @@ fn coil_at(wire: &Wire, d_m: f64, c: f64, k: f64, f_i: f64) -> Coil {
     }
 }
 
-/// Candidate springs for `req` over the standard wire diameters, lightest first: per
+/// Candidate springs for `req` over the standard wire diameters, ranked as it asks: per
 /// diameter, the index (in steps of 1/200 of the asked range) that gives the lightest spring
-/// with at least [`MIN_ACTIVE_COILS`], every stress allowable at the longest |AB|, and an initial
+/// with at least [`MIN_ACTIVE_COILS`], every stress within `max_utilisation` of its allowable at
+/// the longest |AB|, and an initial
 /// tension in the preferred range no larger than k · |AB|_min (so it is zero-free-length from
 /// the shortest |AB|). Its initial tension is the preferred midpoint, capped there.
 pub fn size(req: &SizeRequest) -> Result<Vec<Candidate>> {
@@ -340,10 +363,20 @@ pub fn size(req: &SizeRequest) -> Result<Vec<Candidate>> {
     if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi && hi > 0.0) {
         return Err(CoreError::Coil(format!("the |AB| range must be 0 ≤ LO ≤ HI, HI > 0, got {lo} to {hi} m")));
     }
-    if !(c_lo.is_finite() && c_hi.is_finite() && 1.5 < c_lo && c_lo <= c_hi && c_hi <= 30.0) {
+    if lo <= 0.0 {
         return Err(CoreError::Coil(format!(
-            "the index range must be within 1.5 to 30, LO ≤ HI, got {c_lo} to {c_hi}"
+            "the |AB| range starts at {lo} m: it must start above 0 (behind its wire a steel spring is \
+             zero-free-length only from |AB| = F_i/k, and every spring has an initial tension)"
         )));
+    }
+    if !(c_lo.is_finite() && c_hi.is_finite() && 2.0 <= c_lo && c_lo <= c_hi && c_hi <= 30.0) {
+        return Err(CoreError::Coil(format!(
+            "the index range must lie within 2 to 30 (4 to 12 is the usual), LO ≤ HI, got {c_lo} to {c_hi}"
+        )));
+    }
+    let u_max = req.max_utilisation;
+    if !(u_max.is_finite() && u_max > 0.0 && u_max <= 1.0) {
+        return Err(CoreError::Coil(format!("the largest utilisation must be above 0 and at most 1, got {u_max}")));
     }
     let mut out = Vec::new();
     for d_mm in STANDARD_WIRE_MM {
@@ -366,7 +399,7 @@ pub fn size(req: &SizeRequest) -> Result<Vec<Candidate>> {
             let (f_max, limit) = coil.max_load_n();
             let f_hi = k * hi;
             let utilisation = f_hi / f_max;
-            if utilisation > 1.0 {
+            if utilisation > u_max {
                 continue;
             }
             let sut = coil.tensile_strength_pa();
@@ -399,7 +432,10 @@ pub fn size(req: &SizeRequest) -> Result<Vec<Candidate>> {
         }
         out.extend(best);
     }
-    out.sort_by(|a, b| a.mass_kg.total_cmp(&b.mass_kg));
+    match req.rank {
+        Rank::Mass => out.sort_by(|a, b| a.mass_kg.total_cmp(&b.mass_kg)),
+        Rank::Length => out.sort_by(|a, b| a.free_length_m.total_cmp(&b.free_length_m)),
+    }
     Ok(out)
 }
 
@@ -458,7 +494,9 @@ mod tests {
         near(c.bergstrasser(), 1.234, 1e-3, "K_B");
         near(c.rate_n_per_m() / (LBF / IN), 17.91, 2e-3, "k");
         near(c.tensile_strength_pa() / KPSI, 264.7, 2e-3, "S_ut");
-        near(c.shear_stress_pa(c.initial_tension_n) / KPSI, 18.58, 2e-3, "tau_i");
+        near(c.initial_stress_uncorrected_pa() / KPSI, 15.1, 4e-3, "uncorrected tau_i");
+        let [f_lo, f_hi] = c.preferred_initial_tension_n();
+        assert!(f_lo < c.initial_tension_n && c.initial_tension_n < f_hi, "F_i within the preferred range");
         let [lo, hi] = c.preferred_initial_stress_pa();
         near(lo / KPSI, 14.2, 5e-3, "preferred tau_i, low");
         near(hi / KPSI, 21.2, 5e-3, "preferred tau_i, high");
@@ -515,6 +553,8 @@ mod tests {
                 ab_range_m: [0.06, 0.30],
                 wire: wire.clone(),
                 index_range: [4.0, 12.0],
+                max_utilisation: 1.0,
+                rank: Rank::Mass,
             };
             let found = size(&req).unwrap();
             assert!(!found.is_empty(), "{}: no candidate", wire.name);
@@ -536,7 +576,8 @@ mod tests {
                 assert!(c.initial_tension_n <= 320.0 * 0.06 + 1e-12);
                 let [z_lo, z_hi] = coil.zfl_range_m();
                 assert!(z_lo <= 0.06 + 1e-12 && z_hi >= 0.30 - 1e-12, "{}: {z_lo}..{z_hi}", wire.name);
-                for ab in [0.06, 0.18, 0.30] {
+                // From just above the shortest |AB| (at it, F_i may equal k |AB|: the coils just open).
+                for ab in [0.06 * (1.0 + 1e-9), 0.18, 0.30] {
                     let f = coil.force_n(ab + c.zero_force_length_m).unwrap();
                     assert!((f - 320.0 * ab).abs() <= 1e-9 * f);
                 }
@@ -553,12 +594,21 @@ mod tests {
             ab_range_m: ab,
             wire: wire.clone(),
             index_range: c,
+            max_utilisation: 1.0,
+            rank: Rank::Mass,
         };
         assert!(size(&req(-1.0, [0.1, 0.2], [4.0, 12.0])).unwrap_err().to_string().contains("rate"));
         assert!(size(&req(100.0, [0.3, 0.2], [4.0, 12.0])).unwrap_err().to_string().contains("|AB| range"));
         assert!(size(&req(100.0, [0.1, 0.2], [12.0, 4.0])).unwrap_err().to_string().contains("index range"));
-        // A zero-free-length range from |AB| = 0 needs no initial tension, below every
-        // preferred range: nothing qualifies, an empty list rather than a wrong spring.
-        assert!(size(&req(100.0, [0.0, 0.2], [4.0, 12.0])).unwrap().is_empty());
+        // A zero-free-length range from |AB| = 0 would need no initial tension.
+        assert!(size(&req(100.0, [0.0, 0.2], [4.0, 12.0])).unwrap_err().to_string().contains("above 0"));
+        // A margin is kept, and the length ranking orders by free length.
+        let mut r = req(320.0, [0.06, 0.3], [4.0, 12.0]);
+        r.max_utilisation = 0.8;
+        let with_margin = size(&r).unwrap();
+        assert!(!with_margin.is_empty() && with_margin.iter().all(|c| c.utilisation <= 0.8));
+        r.rank = Rank::Length;
+        let by_length = size(&r).unwrap();
+        assert!(by_length.windows(2).all(|w| w[0].free_length_m <= w[1].free_length_m));
     }
 }
