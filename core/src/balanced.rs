@@ -160,16 +160,26 @@ fn residual_met(design: &Design) -> bool {
     residual_check(&eqs, design.values(), SolveOptions::default().residual_rel_tol).2
 }
 
-/// What of `design` cannot be built: a spring of stiffness ≤ 0 (`k2 = -176.6 N/m`) or a link of
-/// negative mass (`m2 = -2 kg`).
+/// Whether a value of `p` cannot be built, and why: a spring of stiffness ≤ 0 (or NaN), a link of
+/// negative mass.
+pub fn unbuildable(p: Param, v: f64) -> Option<&'static str> {
+    match p {
+        Param::K(_) if v.is_nan() || v <= 0.0 => Some("a zero or negative stiffness"),
+        Param::M(_) if v < 0.0 => Some("a negative mass"),
+        _ => None,
+    }
+}
+
+/// What of `design` cannot be built ([`unbuildable`]): a spring of stiffness ≤ 0
+/// (`k2 = -176.6 N/m`) or a link of negative mass (`m2 = -2 kg`).
 pub fn not_realisable(design: &Design) -> Vec<String> {
     design
         .named_values()
         .into_iter()
-        .filter_map(|(p, v)| match p {
-            Param::K(_) if v.is_nan() || v <= 0.0 => Some(format!("{p} = {} N/m", crate::limits::show_rounded(v, 4))),
-            Param::M(_) if v < 0.0 => Some(format!("{p} = {} kg", crate::limits::show_rounded(v, 4))),
-            _ => None,
+        .filter(|(p, v)| unbuildable(*p, *v).is_some())
+        .map(|(p, v)| {
+            let unit = if matches!(p, Param::K(_)) { "N/m" } else { "kg" };
+            format!("{p} = {} {unit}", crate::limits::show_rounded(v, 4))
         })
         .collect()
 }

@@ -256,19 +256,28 @@ impl BandLaw {
         })
     }
 
+    /// The bands' stretch at spring length `l`, and whether they are taut there; slack, the law is
+    /// evaluated at a harmless stretch (2) whose result is not used.
+    #[inline(always)]
+    fn stretch(&self, l: f64) -> (f64, bool) {
+        // Times the reciprocal (a loop-invariant the compiler hoists), not a division per pose.
+        let x = (l + self.mount_offset_m) * (1.0 / self.length0_m);
+        if x > 1.0 { (x, true) } else { (2.0, false) }
+    }
+
     /// The spring's tension over its length, divided by the length, at every pose whose half
     /// squared length is in `q`, into `w` (0 where the bands are slack): the tension is
     /// [`Material::band_force`] times the bands. `lambda` and `stress` are buffers.
     #[inline(always)]
     fn weights(&self, q: &[f64], w: &mut [f64], lambda: &mut [f64], stress: &mut [f64]) {
         let n = q.len();
-        let (off, inv_l0, scale) = (self.mount_offset_m, 1.0 / self.length0_m, self.bands * self.area_m2);
+        let scale = self.bands * self.area_m2;
         for ((lam, wl), &q) in lambda[..n].iter_mut().zip(w.iter_mut()).zip(q) {
             let l = (2.0 * if q > 0.0 { q } else { 0.0 }).sqrt();
-            let x = (l + off) * inv_l0;
-            // Slack poses evaluate the law at a harmless stretch; their weight is 0.
-            let taut = x > 1.0 && l > 0.0;
-            *lam = if taut { x } else { 2.0 };
+            let (x, taut) = self.stretch(l);
+            // A pose of no length has no weight (T / l) to give.
+            let taut = taut && l > 0.0;
+            *lam = x;
             *wl = if taut { l } else { 0.0 };
         }
         self.model.stress_many(&self.parameters, &lambda[..n], &mut stress[..n]);
@@ -452,21 +461,12 @@ impl BandLaw {
     /// The spring's tension at every length of `lengths_m`, into `out` (as [`BandLaw::weights`]
     /// times the length: [`Material::band_force`] of the band's length, times the bands).
     pub fn tensions(&self, lengths_m: &[f64], out: &mut Vec<f64>) {
-        let n = lengths_m.len();
-        let (mut lambda, mut stress) = (vec![0.0; n], vec![0.0; n]);
-        for (lam, &l) in lambda.iter_mut().zip(lengths_m) {
-            let x = (l + self.mount_offset_m) / self.length0_m;
-            *lam = if x > 1.0 { x } else { 2.0 };
-        }
-        self.model.stress_many(&self.parameters, &lambda, &mut stress);
+        let (stretch, taut): (Vec<f64>, Vec<bool>) = lengths_m.iter().map(|&l| self.stretch(l)).unzip();
+        let mut stress = vec![0.0; stretch.len()];
+        self.model.stress_many(&self.parameters, &stretch, &mut stress);
         out.clear();
         let scale = self.bands * self.area_m2;
-        out.extend(
-            lengths_m
-                .iter()
-                .zip(&stress)
-                .map(|(&l, s)| if (l + self.mount_offset_m) / self.length0_m > 1.0 { scale * s } else { 0.0 }),
-        );
+        out.extend(stress.iter().zip(&taut).map(|(s, &t)| if t { scale * s } else { 0.0 }));
     }
 }
 

@@ -87,15 +87,13 @@ pub fn check_tolerances(design: &Design, tolerances: &[Tolerance]) -> Result<()>
     Ok(())
 }
 
-/// The smallest physical value of a parameter, and what lies below it: a stiffness or a mass
-/// is not negative, a link has a length. `None`: any value (coordinates).
-fn physical_floor(p: Param) -> Option<(f64, &'static str)> {
-    match p {
-        Param::K(_) => Some((0.0, "a negative stiffness")),
-        Param::M(_) => Some((0.0, "a negative mass")),
-        Param::L(_) => Some((f64::MIN_POSITIVE, "a link of no or negative length")),
+/// What a drawn value of `p` cannot be: what cannot be built ([`crate::balanced::unbuildable`]),
+/// or a link of no or negative length.
+fn unphysical(p: Param, v: f64) -> Option<&'static str> {
+    crate::balanced::unbuildable(p, v).or(match p {
+        Param::L(_) if v <= 0.0 => Some("a link of no or negative length"),
         _ => None,
-    }
+    })
 }
 
 /// Uniform within ± the tolerance, or normal with σ the tolerance.
@@ -626,7 +624,7 @@ impl Run<'_> {
                 for (p, v) in &s.values {
                     // A normal draw beyond 3σ may leave the physical range: that sample is left
                     // out (the report's `samples` counts those evaluated).
-                    if physical_floor(*p).is_some_and(|(floor, _)| *v < floor) {
+                    if unphysical(*p, *v).is_some() {
                         return None;
                     }
                     d.set(*p, *v).ok()?;
@@ -912,14 +910,12 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
             )));
         }
         // The draws (uniform: ± the tolerance; normal: the worst case's 3σ) stay physical.
-        if let Some((floor, what)) = physical_floor(t.param) {
-            let reach = v - dist.extreme() * w;
-            if reach < floor {
-                return Err(CoreError::Tolerance(format!(
-                    "{} = {v} with a tolerance of {w}: the draws reach {reach}, {what}; narrow the tolerance",
-                    t.param
-                )));
-            }
+        let reach = v - dist.extreme() * w;
+        if let Some(what) = unphysical(t.param, reach) {
+            return Err(CoreError::Tolerance(format!(
+                "{} = {v} with a tolerance of {w}: the draws reach {reach}, {what}; narrow the tolerance",
+                t.param
+            )));
         }
     }
 
