@@ -181,6 +181,7 @@ pub struct ArmDesign {
 /// parameter is refused; a missing one is 0, g the standard gravity).
 #[derive(Serialize, Deserialize)]
 struct ArmValues {
+    #[serde(deserialize_with = "crate::io::project::strict_map")]
     values: BTreeMap<String, f64>,
 }
 

@@ -62,6 +62,7 @@ pub struct Project {
 #[serde(deny_unknown_fields)]
 pub struct ArmSpec {
     /// `f`, `k`, `b`, `c`, `d`, `L`, `s1`, `s2`, `m1`, `m2`, `g`, `alpha` (SI, rad).
+    #[serde(deserialize_with = "strict_map")]
     pub parameters: BTreeMap<String, f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rig: Option<crate::arm::design::Rig>,
@@ -98,7 +99,7 @@ pub struct LinkageSpec {
     pub links: usize,
     pub springs: Vec<SpringSpec>,
     /// Parameter values by name (SI). Parameters not listed are 0, except `g` = 9.81.
-    #[serde(default, alias = "values")]
+    #[serde(default, alias = "values", deserialize_with = "strict_map")]
     pub parameters: BTreeMap<String, f64>,
     /// The parameters the design solves for.
     #[serde(default)]
@@ -227,6 +228,17 @@ impl Project {
     /// Parses and validates a project document, migrating older versions.
     pub fn from_json_str(text: &str) -> Result<Project> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        // One pass for a well-formed file of this version: an object read straight into the
+        // project, which refuses a field given twice (serde's derived structs, and the maps'
+        // `strict_map`) and an unknown one. Whatever it refuses, and every other version, goes
+        // the full way below, whose messages name the problem.
+        if text.trim_start().starts_with('{')
+            && let Ok(project) = serde_json::from_str::<Project>(text)
+            && project.format == PROJECT_FORMAT
+            && project.version == PROJECT_VERSION
+        {
+            return project.validated();
+        }
         // Read strictly: a key given twice in one object is refused with the key and its line (a
         // plain parse lets the last one silently win). A streaming pass, nothing kept.
         let header =
@@ -260,6 +272,12 @@ impl Project {
             let value = drop_measurements(value)?;
             serde_json::from_value(value).map_err(malformed)?
         };
+        project.validated()
+    }
+
+    /// The project once its parts are checked against each other.
+    fn validated(self) -> Result<Project> {
+        let project = self;
         project.design()?;
         project.unknowns()?;
         project.validate_bands()?;
@@ -380,6 +398,34 @@ fn migrate(value: Value, version: u64) -> Result<Value> {
         ))),
         v => Err(CoreError::Project(format!("version {v} is not a Poise project version (versions start at 1)"))),
     }
+}
+
+/// A map of a project file read strictly: a key given twice is refused (a plain map lets the
+/// last one win), for `#[serde(deserialize_with)]`.
+pub(crate) fn strict_map<'de, D, V>(d: D) -> std::result::Result<BTreeMap<String, V>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    V: Deserialize<'de>,
+{
+    struct Strict<V>(std::marker::PhantomData<V>);
+    impl<'de, V: Deserialize<'de>> serde::de::Visitor<'de> for Strict<V> {
+        type Value = BTreeMap<String, V>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("an object")
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> std::result::Result<Self::Value, A::Error> {
+            let mut out = BTreeMap::new();
+            while let Some(k) = map.next_key::<String>()? {
+                let v = map.next_value()?;
+                if out.contains_key(&k) {
+                    return Err(serde::de::Error::custom(format!("the key \"{k}\" is given twice in one object")));
+                }
+                out.insert(k, v);
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_map(Strict(std::marker::PhantomData))
 }
 
 /// What a project file says of itself before it is read (its format, its version, and whether
@@ -527,6 +573,12 @@ mod tests {
         let text = example_text().replacen("\"links\": 3,", "\"links\": 3,\n    \"links\": 4,", 1);
         let e = Project::from_json_str(&text).unwrap_err().to_string();
         assert!(e.contains("\"links\" is given twice"), "{e}");
+        // In the arm's parameters, a map (the one-pass reader's strict map refuses it too).
+        let text = example_text().replacen("\"k\": 480.0,", "\"k\": 480.0,\n      \"k\": 1.0,", 1);
+        assert_ne!(text, example_text());
+        let e = Project::from_json_str(&text).unwrap_err().to_string();
+        assert!(e.contains("\"k\" is given twice"), "{e}");
+        assert!(serde_json::from_str::<Project>(&text).unwrap_err().to_string().contains("\"k\" is given twice"));
         // The same key in two objects is fine.
         assert!(Project::from_json_str(&example_text()).is_ok());
     }
