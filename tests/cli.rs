@@ -179,7 +179,7 @@ fn bad_input_is_refused_with_one_line() {
         poise_core::examples::example("paper1-ex2-case1")
             .unwrap()
             .to_json_string()
-            .replace("\"version\": 1", "\"version\": 7"),
+            .replace("\"version\": 2", "\"version\": 7"),
     )
     .unwrap();
     let binary = dir.join("binary.poise.json");
@@ -628,4 +628,76 @@ fn spring_size_lists_candidates_with_the_contracts_fields() {
     );
     let bad = poise(&["spring", "size", "--k", "320", "--length", "0.06:0.3", "--material", "gold"]);
     assert!(String::from_utf8_lossy(&bad.stderr).contains("music-wire"));
+}
+
+/// Issue 25: `spring fit` realises a spring of the bundled arm support (sized and from the
+/// sample catalogue) with the contract's fields; `--out` writes a project that loads with the
+/// spring realised, and `energy` then checks it by the coil law too.
+#[test]
+fn spring_fit_realises_a_spring_and_writes_a_project_that_says_so() {
+    let out = poise(&["spring", "fit", "--example", "arm-support", "--spring", "1", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    assert_eq!(v["spring"], 1);
+    assert!((v["k_n_per_m"].as_f64().unwrap() - 320.0).abs() < 1e-9);
+    let ab = v["ab_range_m"].as_array().unwrap();
+    let zfl = v["zfl_range_m"].as_array().unwrap();
+    assert!(zfl[0].as_f64().unwrap() <= ab[0].as_f64().unwrap() && ab[1].as_f64().unwrap() <= zfl[1].as_f64().unwrap());
+    assert_eq!(v["in_range"], true);
+    for f in ["anchor_m", "pulley_centre_m", "wire_entry_m", "wire_length_m", "spring_length_range_m"] {
+        assert!(!v["layout"][f].is_null(), "layout.{f} in {}", v["layout"]);
+    }
+    for f in ["torque_error_nm", "offset_m", "wrap_range_rad", "ideal_torque_nm"] {
+        assert!(!v["pulley"][f].is_null(), "pulley.{f}");
+    }
+    // Sized to the rate, no pulley radius: balanced by the coil law.
+    assert_eq!(v["balance"]["balanced"], true, "{}", v["balance"]);
+    let dir = temp_dir("spring-fit");
+    let path = dir.join("coil.poise.json");
+    let p = path.to_str().unwrap();
+    let out = poise(&[
+        "spring",
+        "fit",
+        "--example",
+        "arm-support",
+        "--spring",
+        "2",
+        "--catalogue",
+        "sample",
+        "--pulley-radius",
+        "0.01",
+        "--out",
+        p,
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    assert!(v["realised"]["coil"]["part"].is_string());
+    let err = v["pulley"]["torque_error_nm"].as_array().unwrap();
+    assert!(err.iter().all(|e| e.as_f64().unwrap() > 0.0));
+    assert_eq!(v["balance"]["balanced"], false);
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("\"version\": 2") && text.contains("\"spring_coils\""), "{text}");
+    let e = json_of(&poise(&["energy", p, "--json"]));
+    assert_eq!(e["balanced"], true);
+    let steel = &e["steel_springs"];
+    assert_eq!(steel["balanced"], false);
+    let t = steel["joint_torque_nm"].as_array().unwrap();
+    for (a, b) in t.iter().zip(err) {
+        assert!((a.as_f64().unwrap() - b.as_f64().unwrap()).abs() < 1e-9, "{t:?} vs {err:?}");
+    }
+    // A spring that does not exist, and a catalogue that is not one, are refused by name.
+    let bad = poise(&["spring", "fit", "--example", "arm-support", "--spring", "3"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("spring 3 does not exist"));
+    let not = dir.join("not.csv");
+    std::fs::write(&not, "a,b\n1,2\n").unwrap();
+    let bad =
+        poise(&["spring", "fit", "--example", "arm-support", "--spring", "1", "--catalogue", not.to_str().unwrap()]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(
+        String::from_utf8_lossy(&bad.stderr).contains("no rate column"),
+        "{}",
+        String::from_utf8_lossy(&bad.stderr)
+    );
 }

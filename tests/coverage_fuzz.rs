@@ -32,3 +32,4 @@ target!(project, Target::Project, 300);
 target!(rig, Target::Rig, 300);
 target!(cli, Target::Cli, 100);
 target!(fit, Target::Fit, 100);
+target!(catalogue, Target::Catalogue, 300);

@@ -195,6 +195,7 @@ impl Document {
             subdivisions: self.project.subdivisions.clone(),
             limbs: self.project.limbs.clone(),
             workspace: self.project.workspace.clone(),
+            spring_coils: self.project.spring_coils.clone(),
         }
     }
 
@@ -336,6 +337,7 @@ impl Document {
         self.project.subdivisions = s.subdivisions.clone();
         self.project.limbs = s.limbs.clone();
         self.project.workspace = s.workspace.clone();
+        self.project.spring_coils = s.spring_coils.clone();
     }
 
     /// Replaces the design (links or springs added or removed) as one undo step. Banded and
@@ -347,7 +349,12 @@ impl Document {
         // The bands, subdivisions, limbs and workspace follow their springs and links (core).
         let f = self.project.follow_structure(self.design.linkage(), design.linkage(), removed);
         let spring_bands = f.spring_bands;
-        let sub = SubdivisionState { subdivisions: f.subdivisions, limbs: f.limbs, workspace: f.workspace };
+        let sub = SubdivisionState {
+            subdivisions: f.subdivisions,
+            limbs: f.limbs,
+            workspace: f.workspace,
+            spring_coils: f.spring_coils,
+        };
         // The unknowns follow their springs too: a removed spring's go, later ones move down.
         let unknowns: Vec<Param> = self
             .unknowns

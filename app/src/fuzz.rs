@@ -24,10 +24,13 @@ pub enum Target {
     Cli,
     /// A band record: import, then the hyperelastic fit and the rest of the characterisation.
     Fit,
+    /// A spring catalogue: import, then a search for the arm support's first spring.
+    Catalogue,
 }
 
 impl Target {
-    pub const ALL: [Target; 5] = [Target::Import, Target::Project, Target::Rig, Target::Cli, Target::Fit];
+    pub const ALL: [Target; 6] =
+        [Target::Import, Target::Project, Target::Rig, Target::Cli, Target::Fit, Target::Catalogue];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -36,6 +39,7 @@ impl Target {
             Target::Rig => "rig",
             Target::Cli => "cli",
             Target::Fit => "fit",
+            Target::Catalogue => "catalogue",
         }
     }
 
@@ -52,6 +56,7 @@ impl Target {
             Target::Rig => rig(input),
             Target::Cli => cli(input),
             Target::Fit => fit(input),
+            Target::Catalogue => catalogue(input),
         }
     }
 }
@@ -69,6 +74,42 @@ fn import(input: &[u8]) -> Result<(), String> {
     }
     if t.lines.len() != t.rows() {
         return Err(format!("{} line numbers for {} rows", t.lines.len(), t.rows()));
+    }
+    Ok(())
+}
+
+/// Whatever a catalogue keeps is a spring, and every candidate of a search is what it says.
+fn catalogue(input: &[u8]) -> Result<(), String> {
+    use poise_core::coil::catalogue::{Catalogue, StockRequest, search};
+    let Ok(c) = Catalogue::from_reader(input, "fuzz") else { return Ok(()) };
+    for s in &c.springs {
+        let ok = s.rate_n_per_m > 0.0
+            && s.initial_tension_n >= 0.0
+            && s.free_length_m > 0.0
+            && s.max_load_n > s.initial_tension_n
+            && s.max_length_m > s.free_length_m
+            && [s.rate_n_per_m, s.max_load_n, s.max_length_m].iter().all(|v| v.is_finite());
+        if !ok {
+            return Err(format!("line {}: kept a spring that is none: {s:?}", s.line));
+        }
+    }
+    let wire = poise_core::coil::Wire::find("music-wire", &[]).map_err(|e| e.to_string())?;
+    let req = StockRequest {
+        k_n_per_m: 320.0,
+        ab_range_m: [0.23, 0.36],
+        max_parallel: 4,
+        max_utilisation: 1.0,
+        rank: poise_core::coil::Rank::Mass,
+        wire,
+        extra_wires: Vec::new(),
+    };
+    for f in search(&c, &req).map_err(|e| e.to_string())? {
+        if !(f.zfl_range_m[0] <= 0.23 && f.utilisation <= 1.0 && f.k_n_per_m.is_finite() && f.rate_error.is_finite()) {
+            return Err(format!("a candidate that does not realise the request: {f:?}"));
+        }
+        if f.mass_kg.is_some_and(|m| !(m.is_finite() && m > 0.0)) {
+            return Err(format!("a candidate of mass {:?}", f.mass_kg));
+        }
     }
     Ok(())
 }

@@ -31,6 +31,8 @@ pub struct SubdivisionState {
     pub subdivisions: Vec<SubdivisionSpec>,
     pub limbs: Vec<Limb>,
     pub workspace: Option<Workspace>,
+    /// The steel springs, which hang on springs as subdivisions do.
+    pub spring_coils: Vec<poise_core::coil::fit::SpringCoil>,
 }
 
 /// One undoable step.

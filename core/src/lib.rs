@@ -12,7 +12,8 @@
 //!   [`bands::hyperelastic`], [`bands::cycles`], [`bands::zfls`], [`bands::characterise`],
 //!   [`bands::material`]).
 //! - [`coil`]: steel extension springs made zero-free-length by a wire and pulley: the
-//!   textbook law, stresses and allowables.
+//!   textbook law, stresses and allowables, sizing, catalogues, the pulley's exact geometry and
+//!   a design's spring realised ([`coil::fit`]).
 //! - [`arm`]: the reference arm support ([`arm::design`]) and its test rig ([`arm::rig`]).
 //! - [`subdivision`]: the schemes and their equivalence check ([`subdivision::scheme`]) and what
 //!   a project stores, checked over the workspace ([`subdivision::spec`]).

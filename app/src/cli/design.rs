@@ -325,6 +325,10 @@ pub struct EnergyOutput {
     solved_design: bool,
     /// What differs from the solved design, when it does.
     note: Option<String>,
+    /// Where the project realises springs as steel springs behind wires and pulleys: the same
+    /// design by the energy check with the coil law over its workspace (the check above is of
+    /// the ideal springs).
+    steel_springs: Option<poise_core::coil::fit::RealisedCheck>,
     #[serde(skip)]
     source: String,
 }
@@ -347,6 +351,23 @@ impl Report for EnergyOutput {
         if let Some(n) = &self.note {
             say!("  note: {n}");
         }
+        if let Some(c) = &self.steel_springs {
+            let springs: Vec<String> = c.out_of_range_poses.iter().map(|(j, _)| j.to_string()).collect();
+            let t = c.joint_torque_nm.iter().copied().fold(0.0, f64::max);
+            say!(
+                "  with {} {} as steel springs behind their wires (the coil law, over the workspace): energy spread \
+                 {} of {}, residual torque up to {}: {}",
+                if springs.len() == 1 { "spring" } else { "springs" },
+                springs.join(", "),
+                Unit::Energy.residual(c.energy_spread_j),
+                Unit::Energy.show(c.energy_scale_j),
+                Unit::Torque.residual(t),
+                if c.balanced { "balanced" } else { "not balanced" }
+            );
+            for (j, n) in c.out_of_range_poses.iter().filter(|(_, n)| *n > 0) {
+                say!("    spring {j} leaves its zero-free-length range at {n} poses");
+            }
+        }
     }
 }
 
@@ -357,7 +378,15 @@ impl EnergyArgs {
         let eqs = DesignEquations::derive(m.design.linkage());
         let (max_residual, _, _) = residual_check(&eqs, m.design.values(), SolveOptions::default().residual_rel_tol);
         let (solved_design, note) = poise_core::balanced::as_given(&m.design, &m.unknowns);
+        let steel_springs = match self.model.load_project_set()? {
+            (p, _) if !p.spring_coils.is_empty() => {
+                let poses = p.workspace.clone().unwrap_or_default().poses(m.design.linkage().links() - 1);
+                Some(poise_core::coil::fit::realised_check(&m.design, &p.spring_coils, &poses)?)
+            }
+            _ => None,
+        };
         let out = EnergyOutput {
+            steel_springs,
             parameters: named(m.design.named_values()),
             verification: poise_core::Verification::of(&m.design),
             solved_design,

@@ -1,12 +1,19 @@
 //! `poise spring`: steel extension springs made zero-free-length by a wire and pulley (issue 25).
-//! `size` lists candidate springs for a rate over an |AB| range.
+//! `size` lists candidate springs for a rate over an |AB| range; `fit` realises a spring of a
+//! project (sized or from a catalogue) with its wire-and-pulley layout, the pulley's torque
+//! error and the balance by the coil law.
 
-use anyhow::{Result, bail};
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
 use clap::{Args, Subcommand};
+use poise_core::coil::catalogue::{Catalogue, MAX_PARALLEL};
+use poise_core::coil::fit::{Fit, RealisedCheck, Source, fit, realised_check};
+use poise_core::coil::pulley::{Pulley, Wrap};
 use poise_core::coil::{Candidate, MIN_ACTIVE_COILS, Rank, SizeRequest, Wire, size};
 use serde::Serialize;
 
-use super::common::{Report, print_report};
+use super::common::{ModelArgs, Report, print_report};
 
 #[derive(Debug, Args)]
 pub struct SpringArgs {
@@ -22,6 +29,219 @@ enum SpringCommand {
     /// spring behind its wire is zero-free-length from the shortest.
     #[command(allow_negative_numbers = true)]
     Size(SizeArgs),
+    /// Realise spring J of a project as a steel spring behind a wire and pulley: sized (or the
+    /// closest of a catalogue, several in parallel where one is too weak) for its rate and the
+    /// workspace's |AB| range; its layout, its zero-free-length range against the workspace, the
+    /// pulley's torque error (exact geometry) and the design's balance by the coil law.
+    #[command(allow_negative_numbers = true)]
+    Fit(FitArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct FitArgs {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// The spring to realise (1-based, as `poise equations` numbers them).
+    #[arg(long)]
+    spring: usize,
+    /// A catalogue of stock springs (CSV with part, k, F_i, L_f, L_max or F_max, d, D or OD), or
+    /// `sample` for the bundled one; without it the spring is sized over standard wires.
+    #[arg(long)]
+    catalogue: Option<String>,
+    /// The pulley's radius at A (m).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pulley_radius: f64,
+    /// The capstan friction coefficient of the wire on the pulley (0: a free pulley).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    friction: f64,
+    /// The spring's axis from the pulley towards its anchor, in A's link (degrees; default:
+    /// towards B's mean direction, so the wire turns back half a turn).
+    #[arg(long, allow_negative_numbers = true)]
+    axis_deg: Option<f64>,
+    /// The wire: music-wire, hard-drawn or stainless-302 (sizing, and catalogue rows that name none).
+    #[arg(long, default_value = "music-wire")]
+    material: String,
+    /// The spring index range when sizing, LO:HI.
+    #[arg(long, default_value = "4:12", value_parser = super::parse::span)]
+    index: [f64; 2],
+    /// The largest utilisation at the longest |AB|.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    max_utilisation: f64,
+    /// Among equal candidates: `mass` or `length` first.
+    #[arg(long, default_value = "mass", value_parser = ["mass", "length"])]
+    rank: String,
+    /// The most catalogue springs in parallel.
+    #[arg(long, default_value_t = 4)]
+    max_parallel: u32,
+    /// Write the project with the spring so realised (replacing its bands, if it had any).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    #[arg(long)]
+    json: bool,
+}
+
+/// What `spring fit` writes.
+#[derive(Debug, Serialize)]
+struct FitOut {
+    source: String,
+    #[serde(flatten)]
+    fit: Fit,
+    /// The design with this spring (and the project's other steel springs) realised, by the
+    /// energy check with the coil law over the workspace.
+    balance: RealisedCheck,
+    /// Where the realised project was written.
+    written: Option<String>,
+    /// Bands the spring had, which the written project no longer has.
+    replaced_bands: bool,
+}
+
+impl Report for FitOut {
+    const WHAT: &'static str = "spring fit";
+    fn text(&self) {
+        let f = &self.fit;
+        let c = &f.realised.coil;
+        say!(
+            "Spring {} of {}: k{} = {:.2} N/m, |AB| {:.1}–{:.1} mm over the workspace.",
+            f.spring,
+            self.source,
+            f.spring,
+            f.k_n_per_m,
+            f.ab_range_m[0] * 1e3,
+            f.ab_range_m[1] * 1e3
+        );
+        let what = match &c.part {
+            Some(p) => format!("{} × {p}", f.realised.parallel),
+            None => format!(
+                "sized: d = {:.2} mm, D = {:.2} mm, {:.1} active coils",
+                c.wire_d_m.unwrap_or(f64::NAN) * 1e3,
+                c.mean_d_m.unwrap_or(f64::NAN) * 1e3,
+                c.active_coils.unwrap_or(f64::NAN)
+            ),
+        };
+        say!(
+            "  {what} ({}): rate {:.2} N/m ({:+.2} %), F_i {:.2} N, L_f {:.1} mm, F_max {:.1} N, use {:.0} %{}",
+            c.material,
+            f.rate_n_per_m,
+            100.0 * f.rate_error,
+            c.initial_tension_n,
+            c.free_length_m * 1e3,
+            c.max_load_n,
+            100.0 * f.utilisation,
+            f.mass_kg.map_or(String::new(), |m| format!(", {:.1} g", m * 1e3))
+        );
+        say!(
+            "  Zero-free-length for |AB| {:.1}–{:.1} mm: {}",
+            f.zfl_range_m[0] * 1e3,
+            f.zfl_range_m[1] * 1e3,
+            if f.in_range { "the whole workspace is inside" } else { "the workspace leaves it" }
+        );
+        let l = &f.layout;
+        say!(
+            "  Layout on link {}: pulley r = {:.1} mm at ({:.1}, {:.1}) mm, anchor at ({:.1}, {:.1}) mm, wire {:.1} mm, spring {:.1}–{:.1} mm long",
+            l.link,
+            f.pulley.radius_m * 1e3,
+            l.pulley_centre_m[0] * 1e3,
+            l.pulley_centre_m[1] * 1e3,
+            l.anchor_m[0] * 1e3,
+            l.anchor_m[1] * 1e3,
+            l.wire_length_m * 1e3,
+            l.spring_length_range_m[0] * 1e3,
+            l.spring_length_range_m[1] * 1e3
+        );
+        let errs: Vec<String> = f.pulley.torque_error_nm.iter().map(|e| format!("{e:.4}")).collect();
+        say!(
+            "  Pulley error over {} poses: |Δτ| ≤ [{}] N·m (wrap {:.0}–{:.0}°, wire offset {:.2} mm)",
+            f.pulley.poses,
+            errs.join(", "),
+            f.pulley.wrap_range_rad[0].to_degrees(),
+            f.pulley.wrap_range_rad[1].to_degrees(),
+            f.pulley.offset_m * 1e3
+        );
+        let b = &self.balance;
+        let t: Vec<String> = b.joint_torque_nm.iter().map(|e| format!("{e:.4}")).collect();
+        say!(
+            "  Realised design: energy spread {:.3e} J of {:.3e} J ({}), residual torque ≤ [{}] N·m",
+            b.energy_spread_j,
+            b.energy_scale_j,
+            if b.balanced { "balanced" } else { "not balanced" },
+            t.join(", ")
+        );
+        if let Some(w) = &self.written {
+            say!("Wrote {w}{}.", if self.replaced_bands { " (the spring's bands replaced)" } else { "" });
+        }
+    }
+}
+
+impl FitArgs {
+    fn run(&self) -> Result<i32> {
+        let (b, source) = self.model.load_balanced()?;
+        let project = b.project();
+        let design = b.design();
+        let ws = project.workspace.clone().unwrap_or_default();
+        let poses = ws.poses(design.linkage().links() - 1);
+        let wire = Wire::find(&self.material, &[])?;
+        let rank = match self.rank.as_str() {
+            "mass" => Rank::Mass,
+            "length" => Rank::Length,
+            other => bail!("--rank {other}: mass or length"),
+        };
+        if !(1..=MAX_PARALLEL).contains(&self.max_parallel) {
+            bail!("--max-parallel {}: 1 to {MAX_PARALLEL}", self.max_parallel);
+        }
+        let src = match self.catalogue.as_deref() {
+            None => Source::Size { wire, index_range: self.index, max_utilisation: self.max_utilisation, rank },
+            Some(c) => {
+                let catalogue = if c == "sample" {
+                    Catalogue::sample()?
+                } else {
+                    Catalogue::from_file(std::path::Path::new(c)).with_context(|| format!("--catalogue {c}"))?
+                };
+                Source::Catalogue {
+                    catalogue,
+                    max_parallel: self.max_parallel,
+                    max_utilisation: self.max_utilisation,
+                    rank,
+                    wire,
+                }
+            }
+        };
+        let pulley = match self.axis_deg {
+            Some(a) if !a.is_finite() => bail!("--axis-deg must be a number"),
+            Some(a) => Some(Pulley {
+                radius_m: self.pulley_radius,
+                axis_rad: a.to_radians(),
+                wrap: Wrap::Anticlockwise,
+                friction: self.friction,
+            }),
+            None => None,
+        };
+        let mut f = fit(design, &poses, self.spring, &src, pulley, self.pulley_radius)?;
+        if pulley.is_none() && self.friction != 0.0 {
+            // The default axis, with the friction asked: the error with friction again.
+            let p = Pulley { friction: self.friction, ..f.realised.pulley };
+            f = fit(design, &poses, self.spring, &src, Some(p), self.pulley_radius)?;
+        }
+        let mut coils: Vec<_> = project.spring_coils.iter().filter(|c| c.spring != self.spring).cloned().collect();
+        coils.push(f.realised.clone());
+        coils.sort_by_key(|c| c.spring);
+        let balance = realised_check(design, &coils, &poses)?;
+        let replaced_bands = project.spring_bands.iter().any(|sb| sb.spring == self.spring);
+        let written = match &self.out {
+            Some(path) => {
+                let mut p = project.clone();
+                p.set_design(design, b.unknowns());
+                p.spring_bands.retain(|sb| sb.spring != self.spring);
+                p.spring_coils = coils;
+                // Checked as a load would check it, before it is written.
+                poise_core::Project::from_json_str(&p.to_json_string()).context("the realised project")?;
+                p.save(path)?;
+                Some(path.display().to_string())
+            }
+            None => None,
+        };
+        print_report(&FitOut { source, fit: f, balance, written, replaced_bands }, self.json)?;
+        Ok(0)
+    }
 }
 
 #[derive(Debug, Args)]
@@ -54,6 +274,7 @@ impl SpringArgs {
     pub fn run(&self) -> Result<i32> {
         match &self.command {
             SpringCommand::Size(a) => a.run(),
+            SpringCommand::Fit(a) => a.run(),
         }
     }
 }

@@ -20,6 +20,10 @@
 
 use serde::{Deserialize, Serialize};
 
+pub mod catalogue;
+pub mod fit;
+pub mod pulley;
+
 use crate::error::{CoreError, Result};
 
 /// A spring wire's material: its tensile strength law, shear modulus, density and static

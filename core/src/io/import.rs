@@ -31,6 +31,8 @@ pub enum Quantity {
     Force,
     /// Engineering strain (fraction; `%` columns are converted).
     Strain,
+    /// A spring rate (N/m), as spring catalogues give it.
+    Rate,
     /// Anything else (angles, channel counts, …): kept, unconverted.
     Other,
     /// A column of labels (`A`, `D1`, `P2`): its cells are in [`Column::text`].
@@ -67,6 +69,10 @@ pub fn parse_unit(token: &str) -> Option<Unit> {
         "lbf" => (Quantity::Force, 4.448_221_615_260_5),
         "kgf" => (Quantity::Force, 9.806_65),
         "%" => (Quantity::Strain, 1e-2),
+        "N/m" | "n/m" => (Quantity::Rate, 1.0),
+        "N/mm" | "n/mm" | "kN/m" => (Quantity::Rate, 1e3),
+        "N/cm" => (Quantity::Rate, 1e2),
+        "lbf/in" | "lb/in" => (Quantity::Rate, 4.448_221_615_260_5 / 0.0254),
         "mm/mm" | "m/m" | "-" => (Quantity::Strain, 1.0),
         // Angles stay in degrees: rig tables are read at the UI edge.
         "deg" | "°" | "degree" | "degrees" => (Quantity::Other, 1.0),
@@ -182,6 +188,9 @@ fn quantity_of_name(name: &str) -> Option<Quantity> {
         "变形",
     ]) {
         Some(Quantity::Extension)
+    } else if has(&["rate", "stiffness", "federrate", "steifigkeit", "raideur", "rigidez", "rigidezza", "刚度"]) {
+        // Last: a "strain rate" or a "load rate" stays what it was.
+        Some(Quantity::Rate)
     } else {
         None
     }
@@ -300,6 +309,7 @@ impl Quantity {
             Quantity::Length => "length",
             Quantity::Force => "force",
             Quantity::Strain => "strain",
+            Quantity::Rate => "rate",
             Quantity::Other => "other",
             Quantity::Text => "text",
         }
@@ -313,6 +323,7 @@ impl Quantity {
             Quantity::Extension | Quantity::Length => Some(Kind::Length),
             Quantity::Force => Some(Kind::Force),
             Quantity::Strain => Some(Kind::Ratio),
+            Quantity::Rate => Some(Kind::Stiffness),
             Quantity::Other => Some(Kind::Large),
             Quantity::Text => None,
         }

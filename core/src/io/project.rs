@@ -1,5 +1,5 @@
 //! The project file: one pretty-printed JSON document `*.poise.json`,
-//! `{"format": "poise-project", "version": 1, ...}`.
+//! `{"format": "poise-project", "version": 2, ...}` (version 1 lacked `spring_coils`; it loads).
 //!
 //! Loading checks the format tag and the version first: files from a newer Poise are refused
 //! with a message saying so, older versions are migrated step by step. Field names that were
@@ -23,7 +23,7 @@ use crate::subdivision::spec::{Limb, SubdivisionSpec};
 /// The `format` tag of a project file.
 pub const PROJECT_FORMAT: &str = "poise-project";
 /// The version this build writes.
-pub const PROJECT_VERSION: u32 = 1;
+pub const PROJECT_VERSION: u32 = 2;
 
 /// A Poise project, as stored on disk.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -42,6 +42,10 @@ pub struct Project {
     /// Springs of the linkage made of band materials.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub spring_bands: Vec<SpringBands>,
+    /// Springs of the linkage made of steel springs behind a wire and pulley (version 2). A
+    /// spring is realised as bands or as a steel spring, not both.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub spring_coils: Vec<crate::coil::fit::SpringCoil>,
     /// An arm-support project: the arm's own parameters and the test rig (the linkage above is
     /// the same design as a general linkage).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -139,6 +143,7 @@ impl Project {
             },
             materials: Vec::new(),
             spring_bands: Vec::new(),
+            spring_coils: Vec::new(),
             arm: None,
             subdivisions: Vec::new(),
             limbs: Vec::new(),
@@ -187,7 +192,8 @@ impl Project {
         }
     }
 
-    /// Banded springs name existing springs and materials, with at least one band each.
+    /// Banded springs name existing springs and materials, with at least one band each; steel
+    /// springs name existing springs, once each, and none that is banded.
     pub fn validate_bands(&self) -> Result<()> {
         let springs = self.linkage.springs.len();
         for sb in &self.spring_bands {
@@ -201,6 +207,20 @@ impl Project {
             if sb.bands == 0 || !sb.mount_offset_m.is_finite() {
                 return bad("needs at least one band and a finite mount offset".into());
             }
+        }
+        let mut seen = Vec::new();
+        for c in &self.spring_coils {
+            c.validate(springs).map_err(|e| CoreError::Project(format!("spring_coils: {e}")))?;
+            if seen.contains(&c.spring) {
+                return Err(CoreError::Project(format!("spring_coils: spring {} is given twice", c.spring)));
+            }
+            if self.spring_bands.iter().any(|b| b.spring == c.spring) {
+                return Err(CoreError::Project(format!(
+                    "spring {} is realised both as bands and as a steel spring: keep one",
+                    c.spring
+                )));
+            }
+            seen.push(c.spring);
         }
         for m in &self.materials {
             m.geometry.validate().map_err(|e| CoreError::Project(format!("material `{}`: {e}", m.name)))?;
@@ -235,9 +255,10 @@ impl Project {
         if text.trim_start().starts_with('{')
             && let Ok(project) = serde_json::from_str::<Project>(text)
             && project.format == PROJECT_FORMAT
-            && project.version == PROJECT_VERSION
+            && (project.version == PROJECT_VERSION || project.version == 1 && project.spring_coils.is_empty())
         {
-            return project.validated();
+            // Version 1 differs only by lacking `spring_coils`: read as it is, it is migrated.
+            return Project { version: PROJECT_VERSION, ..project }.validated();
         }
         // Read strictly: a key given twice in one object is refused with the key and its line (a
         // plain parse lets the last one silently win). A streaming pass, nothing kept.
@@ -321,6 +342,7 @@ impl Project {
 #[derive(Debug, Clone, PartialEq)]
 pub struct FollowedParts {
     pub spring_bands: Vec<SpringBands>,
+    pub spring_coils: Vec<crate::coil::fit::SpringCoil>,
     pub subdivisions: Vec<SubdivisionSpec>,
     pub limbs: Vec<Limb>,
     pub workspace: Option<Workspace>,
@@ -358,6 +380,11 @@ impl Project {
                 .iter()
                 .filter_map(|b| follow(b.spring).map(|spring| SpringBands { spring, ..b.clone() }))
                 .collect(),
+            spring_coils: self
+                .spring_coils
+                .iter()
+                .filter_map(|c| follow(c.spring).map(|spring| crate::coil::fit::SpringCoil { spring, ..c.clone() }))
+                .collect(),
             subdivisions: self
                 .subdivisions
                 .iter()
@@ -389,10 +416,17 @@ fn drop_measurements(mut value: Value) -> Result<Value> {
 }
 
 /// Brings an older document up to [`PROJECT_VERSION`]. Each step rewrites one version into the
-/// next; version 1 is the first released format, so there is no step yet.
-fn migrate(value: Value, version: u64) -> Result<Value> {
+/// next.
+fn migrate(mut value: Value, version: u64) -> Result<Value> {
     match version {
         v if v == PROJECT_VERSION as u64 => Ok(value),
+        // Version 2 added `spring_coils` (steel springs); a version-1 file has none.
+        1 => {
+            if let Some(o) = value.as_object_mut() {
+                o.insert("version".into(), Value::from(2));
+            }
+            migrate(value, 2)
+        }
         v if v > PROJECT_VERSION as u64 => Err(CoreError::Project(format!(
             "version {v} was written by a newer Poise; this build reads versions up to {PROJECT_VERSION}"
         ))),
@@ -597,17 +631,17 @@ mod tests {
         let e = Project::from_json_str("42").unwrap_err().to_string();
         assert!(e.contains("expected a JSON object"), "{e}");
         // The header's own keys given twice.
-        let twice = text.replacen("\"version\": 1,", "\"version\": 1,\n  \"version\": 1,", 1);
+        let twice = text.replacen("\"version\": 2,", "\"version\": 2,\n  \"version\": 1,", 1);
         let e = Project::from_json_str(&twice).unwrap_err().to_string();
         assert!(e.contains("\"version\" is given twice"), "{e}");
         // The old, empty `measurements` field goes the migration path and loads; a full one is refused.
-        let old = text.replacen("\"version\": 1,", "\"version\": 1,\n  \"measurements\": [],", 1);
+        let old = text.replacen("\"version\": 2,", "\"version\": 2,\n  \"measurements\": [],", 1);
         assert_eq!(Project::from_json_str(&old).unwrap(), via_tree);
-        let full = text.replacen("\"version\": 1,", "\"version\": 1,\n  \"measurements\": [{\"x\": 1}],", 1);
+        let full = text.replacen("\"version\": 2,", "\"version\": 2,\n  \"measurements\": [{\"x\": 1}],", 1);
         let e = Project::from_json_str(&full).unwrap_err().to_string();
         assert!(e.contains("rig readings"), "{e}");
         // An unknown field is still refused, now with its line.
-        let unknown = text.replacen("\"version\": 1,", "\"version\": 1,\n  \"colour\": 3,", 1);
+        let unknown = text.replacen("\"version\": 2,", "\"version\": 2,\n  \"colour\": 3,", 1);
         let e = Project::from_json_str(&unknown).unwrap_err().to_string();
         assert!(e.contains("unknown field `colour`") && e.contains("line"), "{e}");
     }
@@ -630,7 +664,10 @@ mod tests {
         let back = Project::from_json_str(&p.to_json_string()).unwrap();
         assert_eq!(back, p);
         assert_eq!(back.design().unwrap(), d);
-        let newer = p.to_json_string().replace("\"version\": 1", "\"version\": 2");
+        // Version 1 (no steel springs) loads as version 2.
+        let v1 = p.to_json_string().replace("\"version\": 2", "\"version\": 1");
+        assert_eq!(Project::from_json_str(&v1).unwrap(), p);
+        let newer = p.to_json_string().replace("\"version\": 2", "\"version\": 3");
         let e = Project::from_json_str(&newer).unwrap_err().to_string();
         assert!(e.contains("newer Poise"), "{e}");
         let old_names = p.to_json_string().replace("\"links\"", "\"n_links\"").replace("\"parameters\"", "\"values\"");
@@ -689,7 +726,7 @@ mod tests {
         let l = Linkage::from_pairs(None, &[(1, 3), (2, 3)]).unwrap();
         let p = Project::from_design("t", &Design::new(l), &[Param::K(1)]);
         let text = p.to_json_string();
-        let with = |m: &str| text.replacen("\"version\": 1,", &format!("\"version\": 1, \"measurements\": {m},"), 1);
+        let with = |m: &str| text.replacen("\"version\": 2,", &format!("\"version\": 1, \"measurements\": {m},"), 1);
         assert_eq!(Project::from_json_str(&with("[]")).unwrap(), p);
         let e = Project::from_json_str(&with(r#"[{"phi1": 1}]"#)).unwrap_err().to_string();
         assert!(e.contains("\"measurements\" holds entries") && e.contains("Measurements tab"), "{e}");

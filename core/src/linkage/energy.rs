@@ -16,7 +16,7 @@ pub const DEFAULT_POSES: usize = 512;
 
 /// A spread below `ENERGY_REL_TOL · energy_scale` (plus a femtojoule floor) counts as balanced.
 pub const ENERGY_REL_TOL: f64 = 1e-9;
-const ENERGY_ABS_TOL_J: f64 = 1e-15;
+pub const ENERGY_ABS_TOL_J: f64 = 1e-15;
 
 /// A pose: the absolute angle (rad) of every moving link 2..n, measured from global x.
 pub type Pose = [f64];

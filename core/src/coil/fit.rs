@@ -1,0 +1,431 @@
+//! A virtual spring of a design realised as a steel spring behind a wire and pulley: the spring
+//! chosen (sized, or from a catalogue, several in parallel where one is too weak), its layout
+//! (pulley, wire length, anchor), its zero-free-length range against the workspace's |AB|
+//! range, the pulley's torque error, and the balance of the design so realised by the energy
+//! check with the coil law.
+//!
+//! The energy of a steel spring opened by x = L − L_f ≥ 0 is F_i x + ½ k x²; behind its wire,
+//! with e = s − δ its extension from the zero-force intercept (x = e − F_i/k), that is
+//! ½ k e² − ½ F_i²/k while the coils are open and 0 once they close (e < F_i/k): a constant
+//! away from the ideal ½ k |AB|² wherever it is zero-free-length and r = 0.
+
+use serde::{Deserialize, Serialize};
+
+use super::catalogue::{Catalogue, StockRequest, search};
+use super::pulley::{Pulley, PulleyReport, WireSpring, pulley_error};
+use super::{Rank, SizeRequest, Wire, size};
+use crate::error::{CoreError, Result};
+use crate::linkage::energy::PoseGeometry;
+use crate::linkage::model::Design;
+use crate::linkage::param::Param;
+
+/// A steel spring as bought or sized: what the analysis needs of it, and what identifies it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CoilSpec {
+    /// The catalogue's part number (none for a sized spring).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub part: Option<String>,
+    /// The wire material's name (`music-wire`).
+    pub material: String,
+    pub rate_n_per_m: f64,
+    pub initial_tension_n: f64,
+    pub free_length_m: f64,
+    pub max_load_n: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wire_d_m: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mean_d_m: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub active_coils: Option<f64>,
+}
+
+impl CoilSpec {
+    /// Checks the numbers are a spring's.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |what: &str, v: f64| {
+            CoreError::Coil(format!("the steel spring's {what} must be a positive number, got {v}"))
+        };
+        for (what, v) in
+            [("rate", self.rate_n_per_m), ("free length", self.free_length_m), ("largest load", self.max_load_n)]
+        {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(what, v));
+            }
+        }
+        if !(self.initial_tension_n.is_finite() && self.initial_tension_n >= 0.0) {
+            return Err(CoreError::Coil(format!(
+                "the initial tension must be 0 or more, got {} N",
+                self.initial_tension_n
+            )));
+        }
+        if self.max_load_n <= self.initial_tension_n {
+            return Err(CoreError::Coil(format!(
+                "the largest load {} N is not above the initial tension {} N",
+                self.max_load_n, self.initial_tension_n
+            )));
+        }
+        for (what, v) in
+            [("wire diameter", self.wire_d_m), ("mean diameter", self.mean_d_m), ("active coils", self.active_coils)]
+        {
+            if let Some(v) = v
+                && !(v.is_finite() && v > 0.0)
+            {
+                return Err(bad(what, v));
+            }
+        }
+        Ok(())
+    }
+
+    /// [F_i/k, F_max/k].
+    pub fn zfl_range_m(&self) -> [f64; 2] {
+        [self.initial_tension_n / self.rate_n_per_m, self.max_load_n / self.rate_n_per_m]
+    }
+
+    /// L₀* = L_f − F_i/k.
+    pub fn zero_force_length_m(&self) -> f64 {
+        self.free_length_m - self.initial_tension_n / self.rate_n_per_m
+    }
+}
+
+/// A spring of the design made of `parallel` steel springs behind one wire over a pulley at its
+/// attachment A. Stored in a project's `spring_coils`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpringCoil {
+    /// The design's spring (1-based).
+    pub spring: usize,
+    pub coil: CoilSpec,
+    #[serde(default = "one")]
+    pub parallel: u32,
+    pub pulley: Pulley,
+    /// δ: the wire makes the spring's length L₀* + s − δ (s the wire's path from the pulley to B).
+    #[serde(default)]
+    pub offset_m: f64,
+}
+
+fn one() -> u32 {
+    1
+}
+
+impl SpringCoil {
+    /// The group's rate n k.
+    pub fn rate_n_per_m(&self) -> f64 {
+        self.parallel as f64 * self.coil.rate_n_per_m
+    }
+
+    /// As the pulley analysis takes it.
+    pub fn wire_spring(&self) -> WireSpring {
+        WireSpring {
+            rate_n_per_m: self.rate_n_per_m(),
+            zfl_range_m: self.coil.zfl_range_m(),
+            pulley: self.pulley,
+            offset_m: Some(self.offset_m),
+        }
+    }
+
+    /// Checks the spring, the count and the pulley.
+    pub fn validate(&self, springs: usize) -> Result<()> {
+        if self.spring == 0 || self.spring > springs {
+            return Err(CoreError::Coil(format!("spring {} does not exist (the design has {springs})", self.spring)));
+        }
+        if !(1..=super::catalogue::MAX_PARALLEL).contains(&self.parallel) {
+            return Err(CoreError::Coil(format!(
+                "spring {}: {} steel springs in parallel; 1 to {} are allowed",
+                self.spring,
+                self.parallel,
+                super::catalogue::MAX_PARALLEL
+            )));
+        }
+        if !self.offset_m.is_finite() {
+            return Err(CoreError::Coil(format!("spring {}: the wire's offset must be a number", self.spring)));
+        }
+        self.coil.validate().and_then(|()| self.pulley.validate()).map_err(|e| match e {
+            CoreError::Coil(m) => CoreError::Coil(format!("spring {}: {m}", self.spring)),
+            e => e,
+        })
+    }
+}
+
+/// Where the spring comes from.
+#[derive(Debug, Clone)]
+pub enum Source {
+    /// Sized over the standard wire diameters.
+    Size { wire: Wire, index_range: [f64; 2], max_utilisation: f64, rank: Rank },
+    /// The closest stock spring(s) of a catalogue.
+    Catalogue { catalogue: Catalogue, max_parallel: u32, max_utilisation: f64, rank: Rank, wire: Wire },
+}
+
+/// What [`fit`] reports.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Fit {
+    pub spring: usize,
+    /// The virtual spring's rate in the design.
+    pub k_n_per_m: f64,
+    /// |AB| over the workspace.
+    pub ab_range_m: [f64; 2],
+    pub realised: SpringCoil,
+    /// The group's rate and its relative difference from k.
+    pub rate_n_per_m: f64,
+    pub rate_error: f64,
+    pub zfl_range_m: [f64; 2],
+    /// Whether the zero-free-length range holds the wire's extension s − δ at every pose.
+    pub in_range: bool,
+    pub utilisation: f64,
+    pub mass_kg: Option<f64>,
+    pub layout: Layout,
+    pub pulley: PulleyReport,
+    /// How many candidates the source offered.
+    pub candidates: usize,
+}
+
+/// Where the parts go, in the frame of A's link.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Layout {
+    /// A's link.
+    pub link: usize,
+    /// The pulley's centre (A) and where the wire meets it from the spring.
+    pub pulley_centre_m: [f64; 2],
+    pub wire_entry_m: [f64; 2],
+    /// The spring's fixed end, on its axis from the pulley.
+    pub anchor_m: [f64; 2],
+    /// The wire from the spring's moving end over the pulley to B.
+    pub wire_length_m: f64,
+    /// The spring's length inside its hooks over the workspace.
+    pub spring_length_range_m: [f64; 2],
+}
+
+/// The wire left between the spring's end and the pulley at the spring's longest.
+pub const WIRE_CLEARANCE_M: f64 = 0.01;
+
+/// Realises spring `spring` (1-based) of `design` over `poses` from `source` behind a pulley of
+/// `pulley` (its axis chosen by [`super::pulley::default_pulley`] when `None` is given with the
+/// radius): the best candidate whose zero-free-length range holds the workspace's |AB| range,
+/// the wire's offset with the least torque error, and the layout.
+pub fn fit(
+    design: &Design,
+    poses: &[Vec<f64>],
+    spring: usize,
+    source: &Source,
+    pulley: Option<Pulley>,
+    radius_m: f64,
+) -> Result<Fit> {
+    let springs = design.linkage().springs();
+    let (from, _) = springs
+        .get(spring.wrapping_sub(1))
+        .map(|s| (s.from, s.to))
+        .ok_or_else(|| CoreError::Coil(format!("spring {spring} does not exist (the design has {})", springs.len())))?;
+    let k = design.get(Param::K(spring));
+    if !(k.is_finite() && k > 0.0) {
+        return Err(CoreError::Coil(format!("spring {spring}'s rate k{spring} = {k} N/m: a steel spring needs k > 0")));
+    }
+    let mut geo = PoseGeometry::default();
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for p in poses {
+        design.geometry_into(p, &mut geo);
+        let (a, b) = geo.springs[spring - 1];
+        let l = (b[0] - a[0]).hypot(b[1] - a[1]);
+        lo = lo.min(l);
+        hi = hi.max(l);
+    }
+    if !(lo > 0.0 && lo.is_finite()) {
+        return Err(CoreError::Coil(format!(
+            "spring {spring}'s |AB| reaches {lo} m over the workspace: a wire cannot be zero-free-length there"
+        )));
+    }
+    let pulley = match pulley {
+        Some(p) => p,
+        None => super::pulley::default_pulley(design, spring, poses, radius_m)?,
+    };
+    pulley.validate()?;
+    // The wire's path is longer than |AB| by at most r·2π: the range asked of the spring covers it.
+    let ab = [lo, hi + pulley.radius_m * std::f64::consts::TAU];
+    let (spec, parallel, candidates, utilisation, mass) = match source {
+        Source::Size { wire, index_range, max_utilisation, rank } => {
+            let req = SizeRequest {
+                k_n_per_m: k,
+                ab_range_m: ab,
+                wire: wire.clone(),
+                index_range: *index_range,
+                max_utilisation: *max_utilisation,
+                rank: *rank,
+            };
+            let all = size(&req)?;
+            let best = all.first().ok_or_else(|| {
+                CoreError::Coil(format!(
+                    "no standard wire makes a spring of {k:.1} N/m zero-free-length over |AB| {:.1} to {:.1} mm within \
+                     a utilisation of {max_utilisation}",
+                    ab[0] * 1e3,
+                    ab[1] * 1e3
+                ))
+            })?;
+            let spec = CoilSpec {
+                part: None,
+                material: wire.name.clone(),
+                rate_n_per_m: best.k_n_per_m,
+                initial_tension_n: best.initial_tension_n,
+                free_length_m: best.free_length_m,
+                max_load_n: best.coil.max_load_n().0,
+                wire_d_m: Some(best.wire_d_m),
+                mean_d_m: Some(best.mean_d_m),
+                active_coils: Some(best.active_coils),
+            };
+            (spec, 1, all.len(), best.utilisation, Some(best.mass_kg))
+        }
+        Source::Catalogue { catalogue, max_parallel, max_utilisation, rank, wire } => {
+            let req = StockRequest {
+                k_n_per_m: k,
+                ab_range_m: ab,
+                max_parallel: *max_parallel,
+                max_utilisation: *max_utilisation,
+                rank: *rank,
+                wire: wire.clone(),
+                extra_wires: Vec::new(),
+            };
+            let all = search(catalogue, &req)?;
+            let best = all.first().ok_or_else(|| {
+                CoreError::Coil(format!(
+                    "no spring of the catalogue ({} springs), up to {max_parallel} in parallel, is zero-free-length \
+                     over |AB| {:.1} to {:.1} mm within a utilisation of {max_utilisation}",
+                    catalogue.springs.len(),
+                    ab[0] * 1e3,
+                    ab[1] * 1e3
+                ))
+            })?;
+            let spec = CoilSpec {
+                part: Some(best.part.clone()),
+                material: best.material.clone(),
+                rate_n_per_m: best.rate_each_n_per_m,
+                initial_tension_n: best.initial_tension_n,
+                free_length_m: best.free_length_m,
+                max_load_n: best.max_load_n,
+                wire_d_m: best.wire_d_m,
+                mean_d_m: best.mean_d_m,
+                active_coils: best.active_coils,
+            };
+            (spec, best.parallel, all.len(), best.utilisation, best.mass_kg)
+        }
+    };
+    let mut realised = SpringCoil { spring, coil: spec, parallel, pulley, offset_m: 0.0 };
+    let report = pulley_error(design, spring, &WireSpring { offset_m: None, ..realised.wire_spring() }, poses)?;
+    realised.offset_m = report.offset_m;
+    let ext = [report.path_range_m[0] - report.offset_m, report.path_range_m[1] - report.offset_m];
+    let zfl = realised.coil.zfl_range_m();
+    let l0 = realised.coil.zero_force_length_m();
+    let spring_length_range_m = [l0 + ext[0], l0 + ext[1]];
+    let e = pulley.axis();
+    let entry = pulley.entry_m();
+    let reach = spring_length_range_m[1] + WIRE_CLEARANCE_M;
+    let a = [design.get(Param::Ax(spring)), design.get(Param::Ay(spring))];
+    let layout = Layout {
+        link: from,
+        pulley_centre_m: a,
+        wire_entry_m: [a[0] + entry[0], a[1] + entry[1]],
+        anchor_m: [a[0] + entry[0] + reach * e[0], a[1] + entry[1] + reach * e[1]],
+        // From the spring's end to the pulley, then to B: the same at every pose (D_P − L₀* + δ).
+        wire_length_m: report.path_range_m[1] + WIRE_CLEARANCE_M,
+        spring_length_range_m,
+    };
+    let rate = realised.rate_n_per_m();
+    Ok(Fit {
+        spring,
+        k_n_per_m: k,
+        ab_range_m: [lo, hi],
+        rate_n_per_m: rate,
+        rate_error: (rate - k) / k,
+        zfl_range_m: zfl,
+        in_range: report.slack_poses == 0 && report.overloaded_poses == 0 && zfl[0] <= ext[0] && ext[1] <= zfl[1],
+        utilisation,
+        mass_kg: mass,
+        layout,
+        pulley: report,
+        candidates,
+        realised,
+    })
+}
+
+/// The balance of `design` with some springs realised as steel springs behind wires
+/// (`coils`), the rest ideal: the energy check with the coil law over `poses`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RealisedCheck {
+    /// max − min of the total potential energy (J), and the energy terms' size.
+    pub energy_spread_j: f64,
+    pub energy_scale_j: f64,
+    /// Largest residual torque per joint (N·m).
+    pub joint_torque_nm: Vec<f64>,
+    /// Per realised spring: whether its wire's extension stays in its zero-free-length range
+    /// at every pose, and the poses where it does not.
+    pub out_of_range_poses: Vec<(usize, usize)>,
+    pub balanced: bool,
+}
+
+/// The energy check of `design` with `coils` realised (the others ideal) over `poses`.
+pub fn realised_check(design: &Design, coils: &[SpringCoil], poses: &[Vec<f64>]) -> Result<RealisedCheck> {
+    let n_springs = design.linkage().springs().len();
+    for c in coils {
+        c.validate(n_springs)?;
+    }
+    let joints = design.linkage().links() - 1;
+    let g = design.get(Param::G);
+    let mut geo = PoseGeometry::default();
+    let mut scratch = (Vec::new(), Vec::new());
+    let mut tau = Vec::new();
+    let (mut lo, mut hi, mut scale) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    let mut worst = vec![0.0f64; joints];
+    let mut out: Vec<(usize, usize)> = coils.iter().map(|c| (c.spring, 0)).collect();
+    for pose in poses {
+        design.geometry_into(pose, &mut geo);
+        let mut u = 0.0;
+        let mut size = 0.0;
+        for (i, c) in geo.centres.iter().enumerate() {
+            let e = design.get(Param::M(i + 2)) * g * c[1];
+            u += e;
+            size += e.abs();
+        }
+        for (j, (a, b)) in geo.springs.iter().enumerate() {
+            if coils.iter().any(|c| c.spring == j + 1) {
+                continue;
+            }
+            let e = 0.5 * design.get(Param::K(j + 1)) * ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2));
+            u += e;
+            size += e.abs();
+        }
+        // The ideal springs and gravity; then each wire's own torques.
+        design.joint_torques_at_with(
+            &geo,
+            |j, l| if coils.iter().any(|c| c.spring == j) { 0.0 } else { design.get(Param::K(j)) * l },
+            &mut scratch,
+            &mut tau,
+        );
+        for (c, o) in coils.iter().zip(out.iter_mut()) {
+            let w = super::pulley::wire_at(design, c.spring, &c.wire_spring(), &geo)?;
+            let k = c.rate_n_per_m();
+            let fi = c.parallel as f64 * c.coil.initial_tension_n;
+            let [zlo, zhi] = c.coil.zfl_range_m();
+            if w.extension_m < zlo || w.extension_m > zhi {
+                o.1 += 1;
+            }
+            let e = if w.extension_m >= zlo { 0.5 * k * w.extension_m.powi(2) - 0.5 * fi * fi / k } else { 0.0 };
+            u += e;
+            size += e.abs();
+            for (t, wt) in tau.iter_mut().zip(&w.torques_nm) {
+                *t += wt;
+            }
+        }
+        lo = lo.min(u);
+        hi = hi.max(u);
+        scale = scale.max(size);
+        for (w, t) in worst.iter_mut().zip(&tau) {
+            *w = w.max(t.abs());
+        }
+    }
+    let spread = hi - lo;
+    Ok(RealisedCheck {
+        energy_spread_j: spread,
+        energy_scale_j: scale,
+        balanced: spread.is_finite()
+            && spread <= crate::linkage::energy::ENERGY_REL_TOL * scale + crate::linkage::energy::ENERGY_ABS_TOL_J,
+        joint_torque_nm: worst,
+        out_of_range_poses: out,
+    })
+}
