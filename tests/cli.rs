@@ -673,11 +673,27 @@ fn spring_fit_realises_a_spring_and_writes_a_project_that_says_so() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v = json_of(&out);
     assert!(v["realised"]["coil"]["part"].is_string());
+    // The arm support's spring 2 was subdivided: the steel spring realises it whole instead.
+    assert_eq!(v["replaced"], serde_json::json!(["subdivision"]));
     let err = v["pulley"]["torque_error_nm"].as_array().unwrap();
     assert!(err.iter().all(|e| e.as_f64().unwrap() > 0.0));
     assert_eq!(v["balance"]["balanced"], false);
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("\"version\": 2") && text.contains("\"spring_coils\""), "{text}");
+    // The cut list names what to buy and where the pulley and anchor go.
+    let bom = json_of(&poise(&["bom", p, "--json"]));
+    let steel = &bom["steel"][0];
+    assert_eq!(steel["spring"], 2);
+    assert_eq!(steel["part"], v["realised"]["coil"]["part"]);
+    assert!((steel["pulley_radius_m"].as_f64().unwrap() - 0.01).abs() < 1e-15);
+    assert!(steel["wire_length_m"].as_f64().unwrap() > 0.0 && steel["in_range"] == true);
+    // The report: the steel spring in the cut list, the design's balance by the coil law.
+    let html = dir.join("coil.html");
+    let rep = poise(&["report", p, "--out", html.to_str().unwrap()]);
+    assert!(rep.status.success(), "{}", String::from_utf8_lossy(&rep.stderr));
+    let html = std::fs::read_to_string(&html).unwrap();
+    assert!(html.contains("With spring 2 as steel springs behind their wires"), "no steel check in the report");
+    assert!(html.contains(v["realised"]["coil"]["part"].as_str().unwrap()));
     let e = json_of(&poise(&["energy", p, "--json"]));
     assert_eq!(e["balanced"], true);
     let steel = &e["steel_springs"];

@@ -250,6 +250,10 @@ impl Document {
                 .map(|f| f.to_string_lossy().trim_end_matches(".json").trim_end_matches(".poise").to_string())
                 .unwrap_or_default();
         }
+        // Never a file that would not load: the project is read back as a load reads it first
+        // (a steel spring that has since been given bands or a subdivision, say).
+        Project::from_json_str(&project.to_json_string())
+            .with_context(|| format!("not saved to {}: the project would not load", path.display()))?;
         project.save(path).with_context(|| format!("could not save {}", path.display()))?;
         self.project = project;
         self.path = Some(path.to_path_buf());
@@ -464,5 +468,37 @@ mod tests {
             agrees(&doc);
         }
         assert_eq!(doc.to_project(), *doc.project());
+    }
+
+    /// A steel spring given a subdivision since (the workbench has no steel-spring editor yet)
+    /// is not saved as a file that would not load; the file on disk is left as it was.
+    #[test]
+    fn a_project_that_would_not_load_is_not_saved() {
+        let mut project = poise_core::examples::example("arm-support").unwrap();
+        let sub = project.subdivisions.clone();
+        project.subdivisions.clear();
+        let d = project.design().unwrap();
+        let ws = project.workspace.clone().unwrap();
+        let src = poise_core::coil::fit::Source::Size {
+            wire: poise_core::coil::Wire::find("music-wire", &[]).unwrap(),
+            index_range: [4.0, 12.0],
+            max_utilisation: 1.0,
+            rank: poise_core::coil::Rank::Mass,
+        };
+        let f = poise_core::coil::fit::fit(&d, &ws.poses(2), 1, &src, None, 0.0).unwrap();
+        project.spring_coils = vec![f.realised];
+        let mut doc = Document::from_project(project, None).unwrap();
+        let dir = std::env::temp_dir().join(format!("poise-doc-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("steel.poise.json");
+        doc.save_as(&path).unwrap();
+        let before = std::fs::read(&path).unwrap();
+        let mut state = doc.subdivision_state();
+        state.subdivisions = sub;
+        doc.set_subdivision("subdivide", state);
+        let e = format!("{:#}", doc.save_as(&path).unwrap_err());
+        assert!(e.contains("would not load") && e.contains("steel spring"), "{e}");
+        assert_eq!(std::fs::read(&path).unwrap(), before);
+        assert!(doc.is_dirty());
     }
 }

@@ -183,9 +183,11 @@ impl Report for BomOutput {
         say!("Cut list: {} physical springs, {} parts", b.springs.len(), b.parts.len());
         self.design.say_solved();
         for s in &b.springs {
-            let bands = match (&s.material, s.bands) {
-                (Some(m), Some(n)) => format!("{n} x {m}"),
-                (Some(m), None) => m.clone(),
+            let steel = b.steel.iter().find(|t| t.spring == s.spring);
+            let bands = match (&s.material, s.bands, steel) {
+                (_, _, Some(t)) => format!("steel, {} x {}", t.parallel, t.part.as_deref().unwrap_or("sized spring")),
+                (Some(m), Some(n), _) => format!("{n} x {m}"),
+                (Some(m), None, _) => m.clone(),
                 _ => "ideal".into(),
             };
             let stretch = s.stretch_range.map_or(String::new(), |r| format!(", stretch {:.2}-{:.2}", r[0], r[1]));
@@ -204,6 +206,34 @@ impl Report for BomOutput {
                 mm3(s.p_local_m),
                 s.q_body,
                 mm3(s.q_local_m)
+            );
+        }
+        use poise_core::units::Unit;
+        for t in &b.steel {
+            let wound = match (t.wire_d_m, t.mean_d_m, t.active_coils) {
+                (Some(d), Some(dm), Some(n)) => {
+                    format!(", d {} D {} {n:.1} active coils", Unit::Length.show(d), Unit::Length.show(dm))
+                }
+                _ => String::new(),
+            };
+            say!(
+                "  steel spring {}: {} x {} ({}{wound}), {} each, F_i {}, L_f {}, F_max {}; wire {}, pulley r {} at {} on link {}, anchor {}, spring {}-{} long{}",
+                t.spring,
+                t.parallel,
+                t.part.as_deref().unwrap_or("sized spring"),
+                t.material,
+                Unit::Stiffness.show(t.rate_each_n_per_m),
+                Unit::Force.show(t.initial_tension_n),
+                Unit::Length.show(t.free_length_m),
+                Unit::Force.show(t.max_load_n),
+                Unit::Length.show(t.wire_length_m),
+                Unit::Length.show(t.pulley_radius_m),
+                mm3([t.pulley_centre_m[0], t.pulley_centre_m[1], 0.0]),
+                t.link,
+                mm3([t.anchor_m[0], t.anchor_m[1], 0.0]),
+                Unit::Length.show(t.spring_length_range_m[0]),
+                Unit::Length.show(t.spring_length_range_m[1]),
+                if t.in_range { ", in range" } else { ", OUT OF RANGE" }
             );
         }
         for p in &b.parts {

@@ -73,7 +73,8 @@ pub struct FitArgs {
     /// The most catalogue springs in parallel.
     #[arg(long, default_value_t = 4)]
     max_parallel: u32,
-    /// Write the project with the spring so realised (replacing its bands, if it had any).
+    /// Write the project with the spring so realised (replacing its bands or subdivision, if it
+    /// had any: a steel spring realises the spring whole).
     #[arg(long)]
     out: Option<PathBuf>,
     #[arg(long)]
@@ -91,8 +92,9 @@ struct FitOut {
     balance: RealisedCheck,
     /// Where the realised project was written.
     written: Option<String>,
-    /// Bands the spring had, which the written project no longer has.
-    replaced_bands: bool,
+    /// What realised the spring before (`bands`, `subdivision`), which the written project no
+    /// longer has: a steel spring realises the spring whole.
+    replaced: Vec<&'static str>,
 }
 
 impl Report for FitOut {
@@ -167,7 +169,12 @@ impl Report for FitOut {
             t.join(", ")
         );
         if let Some(w) = &self.written {
-            say!("Wrote {w}{}.", if self.replaced_bands { " (the spring's bands replaced)" } else { "" });
+            let replaced = if self.replaced.is_empty() {
+                String::new()
+            } else {
+                format!(" (the spring's {} replaced by the steel spring)", self.replaced.join(" and "))
+            };
+            say!("Wrote {w}{replaced}.");
         }
     }
 }
@@ -225,12 +232,19 @@ impl FitArgs {
         coils.push(f.realised.clone());
         coils.sort_by_key(|c| c.spring);
         let balance = realised_check(design, &coils, &poses)?;
-        let replaced_bands = project.spring_bands.iter().any(|sb| sb.spring == self.spring);
+        let mut replaced = Vec::new();
+        if project.spring_bands.iter().any(|sb| sb.spring == self.spring) {
+            replaced.push("bands");
+        }
+        if project.subdivisions.iter().any(|d| d.spring == self.spring) {
+            replaced.push("subdivision");
+        }
         let written = match &self.out {
             Some(path) => {
                 let mut p = project.clone();
                 p.set_design(design, b.unknowns());
                 p.spring_bands.retain(|sb| sb.spring != self.spring);
+                p.subdivisions.retain(|d| d.spring != self.spring);
                 p.spring_coils = coils;
                 // Checked as a load would check it, before it is written.
                 poise_core::Project::from_json_str(&p.to_json_string()).context("the realised project")?;
@@ -239,7 +253,10 @@ impl FitArgs {
             }
             None => None,
         };
-        print_report(&FitOut { source, fit: f, balance, written, replaced_bands }, self.json)?;
+        if written.is_none() {
+            replaced.clear();
+        }
+        print_report(&FitOut { source, fit: f, balance, written, replaced }, self.json)?;
         Ok(0)
     }
 }

@@ -211,10 +211,9 @@ pub fn fit(
     radius_m: f64,
 ) -> Result<Fit> {
     let springs = design.linkage().springs();
-    let (from, _) = springs
-        .get(spring.wrapping_sub(1))
-        .map(|s| (s.from, s.to))
-        .ok_or_else(|| CoreError::Coil(format!("spring {spring} does not exist (the design has {})", springs.len())))?;
+    if spring == 0 || spring > springs.len() {
+        return Err(CoreError::Coil(format!("spring {spring} does not exist (the design has {})", springs.len())));
+    }
     let k = design.get(Param::K(spring));
     if !(k.is_finite() && k > 0.0) {
         return Err(CoreError::Coil(format!("spring {spring}'s rate k{spring} = {k} N/m: a steel spring needs k > 0")));
@@ -309,14 +308,40 @@ pub fn fit(
     let mut realised = SpringCoil { spring, coil: spec, parallel, pulley, offset_m: 0.0 };
     let report = pulley_error(design, spring, &WireSpring { offset_m: None, ..realised.wire_spring() }, poses)?;
     realised.offset_m = report.offset_m;
-    let ext = [report.path_range_m[0] - report.offset_m, report.path_range_m[1] - report.offset_m];
     let zfl = realised.coil.zfl_range_m();
-    let l0 = realised.coil.zero_force_length_m();
+    let (layout, in_range) = layout(design, &realised, &report)?;
+    let rate = realised.rate_n_per_m();
+    Ok(Fit {
+        spring,
+        k_n_per_m: k,
+        ab_range_m: [lo, hi],
+        rate_n_per_m: rate,
+        rate_error: (rate - k) / k,
+        zfl_range_m: zfl,
+        in_range,
+        utilisation,
+        mass_kg: mass,
+        layout,
+        pulley: report,
+        candidates,
+        realised,
+    })
+}
+
+/// Where the parts of `coil` go on `design`, from its pulley report over the workspace (with the
+/// coil's own offset), and whether its extension stays in its zero-free-length range there.
+pub fn layout(design: &Design, coil: &SpringCoil, report: &PulleyReport) -> Result<(Layout, bool)> {
+    let springs = design.linkage().springs();
+    let from = springs.get(coil.spring.wrapping_sub(1)).map(|s| s.from).ok_or_else(|| {
+        CoreError::Coil(format!("spring {} does not exist (the design has {})", coil.spring, springs.len()))
+    })?;
+    let ext = [report.path_range_m[0] - coil.offset_m, report.path_range_m[1] - coil.offset_m];
+    let zfl = coil.coil.zfl_range_m();
+    let l0 = coil.coil.zero_force_length_m();
     let spring_length_range_m = [l0 + ext[0], l0 + ext[1]];
-    let e = pulley.axis();
-    let entry = pulley.entry_m();
+    let (e, entry) = (coil.pulley.axis(), coil.pulley.entry_m());
     let reach = spring_length_range_m[1] + WIRE_CLEARANCE_M;
-    let a = [design.get(Param::Ax(spring)), design.get(Param::Ay(spring))];
+    let a = [design.get(Param::Ax(coil.spring)), design.get(Param::Ay(coil.spring))];
     let layout = Layout {
         link: from,
         pulley_centre_m: a,
@@ -326,22 +351,16 @@ pub fn fit(
         wire_length_m: report.path_range_m[1] + WIRE_CLEARANCE_M,
         spring_length_range_m,
     };
-    let rate = realised.rate_n_per_m();
-    Ok(Fit {
-        spring,
-        k_n_per_m: k,
-        ab_range_m: [lo, hi],
-        rate_n_per_m: rate,
-        rate_error: (rate - k) / k,
-        zfl_range_m: zfl,
-        in_range: report.slack_poses == 0 && report.overloaded_poses == 0 && zfl[0] <= ext[0] && ext[1] <= zfl[1],
-        utilisation,
-        mass_kg: mass,
-        layout,
-        pulley: report,
-        candidates,
-        realised,
-    })
+    let in_range = report.slack_poses == 0 && report.overloaded_poses == 0 && zfl[0] <= ext[0] && ext[1] <= zfl[1];
+    Ok((layout, in_range))
+}
+
+/// A project's steel spring over its workspace: its pulley report (with its own offset), its
+/// layout and whether it stays zero-free-length.
+pub fn placed(design: &Design, coil: &SpringCoil, poses: &[Vec<f64>]) -> Result<(PulleyReport, Layout, bool)> {
+    let report = pulley_error(design, coil.spring, &coil.wire_spring(), poses)?;
+    let (layout, in_range) = layout(design, coil, &report)?;
+    Ok((report, layout, in_range))
 }
 
 /// The balance of `design` with some springs realised as steel springs behind wires

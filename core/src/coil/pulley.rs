@@ -142,6 +142,16 @@ pub fn default_pulley(design: &Design, spring: usize, poses: &[Vec<f64>], radius
     Ok(Pulley { radius_m, axis_rad, wrap: Wrap::Anticlockwise, friction: 0.0 })
 }
 
+/// A world vector in the frame of a link whose x axis is `axis` (rotated by −its angle).
+fn to_link(axis: [f64; 2], v: [f64; 2]) -> [f64; 2] {
+    [axis[0] * v[0] + axis[1] * v[1], -axis[1] * v[0] + axis[0] * v[1]]
+}
+
+/// A link's vector in the world (rotated by its angle).
+fn to_world(axis: [f64; 2], v: [f64; 2]) -> [f64; 2] {
+    [axis[0] * v[0] - axis[1] * v[1], axis[1] * v[0] + axis[0] * v[1]]
+}
+
 /// Calls `f(geometry, B − A in A's link frame, world rotation of A's link)` at every pose.
 fn each_pose(
     design: &Design,
@@ -161,7 +171,7 @@ fn each_pose(
         let axis = geo.frames[from - 1].axis;
         let d = [b[0] - a[0], b[1] - a[1]];
         // World → link: rotate by −(link angle).
-        let rel = [axis[0] * d[0] + axis[1] * d[1], -axis[1] * d[0] + axis[0] * d[1]];
+        let rel = to_link(axis, d);
         f(&geo, rel, axis);
     }
     Ok(())
@@ -202,12 +212,11 @@ pub fn wire_at(design: &Design, spring: usize, ws: &WireSpring, geo: &PoseGeomet
     let (a, b) = geo.springs[spring - 1];
     let axis = geo.frames[from - 1].axis;
     let d = [b[0] - a[0], b[1] - a[1]];
-    let rel = [axis[0] * d[0] + axis[1] * d[1], -axis[1] * d[0] + axis[0] * d[1]];
+    let rel = to_link(axis, d);
     let p = ws.pulley.path(rel).ok_or_else(|| {
         CoreError::Coil(format!("spring {spring}: B is within the pulley's radius {:.1} mm", ws.pulley.radius_m * 1e3))
     })?;
-    let t_w =
-        [axis[0] * p.direction[0] - axis[1] * p.direction[1], axis[1] * p.direction[0] + axis[0] * p.direction[1]];
+    let t_w = to_world(axis, p.direction);
     let extension_m = p.length_m - ws.offset_m.unwrap_or(0.0);
     let tension_n = if extension_m >= ws.zfl_range_m[0] { ws.rate_n_per_m * extension_m } else { 0.0 };
     let torques_nm = (1..design.linkage().links())
@@ -302,8 +311,7 @@ pub fn pulley_error(design: &Design, spring: usize, ws: &WireSpring, poses: &[Ve
             return;
         }
         let (a, b) = geo.springs[spring - 1];
-        let t_w =
-            [axis[0] * p.direction[0] - axis[1] * p.direction[1], axis[1] * p.direction[0] + axis[0] * p.direction[1]];
+        let t_w = to_world(axis, p.direction);
         let arms = (1..=joints)
             .map(|i| {
                 if from <= i && i < to { [b[0] - geo.joints[i - 1][0], b[1] - geo.joints[i - 1][1]] } else { [0.0; 2] }

@@ -7,7 +7,9 @@
 //! A subdivided spring's physical springs come from the subdivision check itself
 //! ([`crate::subdivision::spec::analyse`]), so the list and the check cannot disagree; a spring
 //! made of bands as a whole from the band check ([`crate::bands::material::check_bands_in`]);
-//! an ideal spring is listed with its stiffness and attachments only.
+//! an ideal spring is listed with its stiffness and attachments only; a steel spring behind a
+//! wire and pulley with what to buy or wind, the wire to cut and where its pulley and anchor go
+//! ([`crate::coil::fit::placed`]).
 
 use serde::Serialize;
 
@@ -60,10 +62,46 @@ pub struct BomPart {
     pub holes: usize,
 }
 
+/// A spring realised as steel springs behind a wire and pulley: what to buy (or wind), the
+/// wire to cut and where the pulley and the spring's anchor go (SI, in A's link).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BomSteel {
+    pub spring: usize,
+    /// The catalogue's part number, or none for a sized spring (wound to `wire_d_m`, `mean_d_m`,
+    /// `active_coils`).
+    pub part: Option<String>,
+    pub material: String,
+    pub parallel: u32,
+    pub rate_each_n_per_m: f64,
+    pub k_n_per_m: f64,
+    pub initial_tension_n: f64,
+    pub free_length_m: f64,
+    pub max_load_n: f64,
+    pub wire_d_m: Option<f64>,
+    pub mean_d_m: Option<f64>,
+    pub active_coils: Option<f64>,
+    /// The wire from the spring's end over the pulley to B.
+    pub wire_length_m: f64,
+    pub pulley_radius_m: f64,
+    /// A's link, and the pulley's centre, the spring's anchor and B in their links.
+    pub link: usize,
+    pub pulley_centre_m: [f64; 2],
+    pub anchor_m: [f64; 2],
+    pub b_body: String,
+    pub b_local_m: [f64; 2],
+    /// The spring's length inside its hooks over the workspace.
+    pub spring_length_range_m: [f64; 2],
+    /// Its extension stays in its zero-free-length range over the workspace.
+    pub in_range: bool,
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Bom {
     pub springs: Vec<BomSpring>,
     pub parts: Vec<BomPart>,
+    /// The springs realised as steel springs (listed among `springs` too, as ideal springs).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub steel: Vec<BomSteel>,
 }
 
 fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -159,7 +197,36 @@ pub fn bom_with(project: &Project, reports: &[SubdivisionReport]) -> Result<Bom>
             holes: p.holes_mm.len(),
         })
         .collect();
-    let bom = Bom { springs, parts };
+    let poses = ws.poses(joints);
+    let mut steel = Vec::new();
+    for c in &project.spring_coils {
+        let (_, layout, in_range) = crate::coil::fit::placed(&design, c, &poses)?;
+        let s = &design.linkage().springs()[c.spring - 1];
+        steel.push(BomSteel {
+            spring: c.spring,
+            part: c.coil.part.clone(),
+            material: c.coil.material.clone(),
+            parallel: c.parallel,
+            rate_each_n_per_m: c.coil.rate_n_per_m,
+            k_n_per_m: c.rate_n_per_m(),
+            initial_tension_n: c.coil.initial_tension_n,
+            free_length_m: c.coil.free_length_m,
+            max_load_n: c.coil.max_load_n,
+            wire_d_m: c.coil.wire_d_m,
+            mean_d_m: c.coil.mean_d_m,
+            active_coils: c.coil.active_coils,
+            wire_length_m: layout.wire_length_m,
+            pulley_radius_m: c.pulley.radius_m,
+            link: layout.link,
+            pulley_centre_m: layout.pulley_centre_m,
+            anchor_m: layout.anchor_m,
+            b_body: format!("link {}", s.to),
+            b_local_m: [design.get(Param::Bx(c.spring)), design.get(Param::By(c.spring))],
+            spring_length_range_m: layout.spring_length_range_m,
+            in_range,
+        });
+    }
+    let bom = Bom { springs, parts, steel };
     crate::finite::check(&bom, "cut list")?;
     Ok(bom)
 }
@@ -180,12 +247,12 @@ fn cell(s: &str) -> String {
 
 /// The cut list's springs as CSV for the workshop (one header row; the unit in each column's
 /// name; one precision per unit, as a person reads it: millimetres to 0.01, N/m to 0.01,
-/// stretches to 0.001; empty cells where a spring has no bands). The JSON keeps full precision
-/// in SI.
+/// stretches to 0.001; empty cells where a spring has no bands, and where it is not a steel
+/// spring behind a wire). The JSON keeps full precision in SI.
 pub fn to_csv(bom: &Bom) -> String {
     use crate::units::Unit;
     let mut out = String::from(
-        "spring,leaf,material,bands,bands_exact,bands_k_n_per_m,k_n_per_m,unloaded_length_mm,mount_length_mm,length_min_mm,length_max_mm,stretch_min,stretch_max,in_range,p_body,p_x_mm,p_y_mm,p_z_mm,q_body,q_x_mm,q_y_mm,q_z_mm\n",
+        "spring,leaf,material,bands,bands_exact,bands_k_n_per_m,k_n_per_m,unloaded_length_mm,mount_length_mm,length_min_mm,length_max_mm,stretch_min,stretch_max,in_range,p_body,p_x_mm,p_y_mm,p_z_mm,q_body,q_x_mm,q_y_mm,q_z_mm,steel_part,steel_parallel,steel_k_each_n_per_m,wire_length_mm,pulley_radius_mm,anchor_x_mm,anchor_y_mm\n",
     );
     let mm = |v: f64| Unit::Length.number(v);
     let o = |x: Option<f64>, u: Unit| x.map_or(String::new(), |v| u.number(v));
@@ -214,7 +281,23 @@ pub fn to_csv(bom: &Bom) -> String {
             mm(s.q_local_m[1]),
             mm(s.q_local_m[2]),
         ];
+        // A steel spring's purchase and layout on its row (empty for the others).
+        let steel = bom.steel.iter().find(|t| t.spring == s.spring && s.leaf == 1);
+        let extra = match steel {
+            Some(t) => [
+                cell(t.part.as_deref().unwrap_or("sized")),
+                t.parallel.to_string(),
+                Unit::Stiffness.number(t.rate_each_n_per_m),
+                mm(t.wire_length_m),
+                mm(t.pulley_radius_m),
+                mm(t.anchor_m[0]),
+                mm(t.anchor_m[1]),
+            ],
+            None => Default::default(),
+        };
         out.push_str(&row.join(","));
+        out.push(',');
+        out.push_str(&extra.join(","));
         out.push('\n');
     }
     out

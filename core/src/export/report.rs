@@ -123,6 +123,9 @@ pub struct ReportData {
     pub equations: Vec<EquationRow>,
     /// The energy check over the workspace.
     pub energy: EnergyReport,
+    /// Where springs are steel springs behind wires and pulleys: the energy check with the coil
+    /// law over the workspace (the check above is of the ideal springs).
+    pub steel: Option<crate::coil::fit::RealisedCheck>,
     /// Energy and residual torque along each joint's full turn, the others at the drawn pose.
     pub joints: Vec<JointSweep>,
     pub materials: Vec<MaterialData>,
@@ -304,6 +307,12 @@ pub fn data(balanced: &Balanced, inputs: &ReportInputs) -> Result<ReportData> {
         },
         equations,
         energy: summary.energy,
+        steel: if project.spring_coils.is_empty() {
+            None
+        } else {
+            let ws = project.workspace.clone().unwrap_or_default();
+            Some(crate::coil::fit::realised_check(&design, &project.spring_coils, &ws.poses(linkage.links() - 1))?)
+        },
         joints,
         materials,
         sheet,
@@ -445,7 +454,12 @@ pub fn render(d: &ReportData) -> String {
     h.0.push_str(&format!("Design report, {}; Poise {}.</p></header>\n", esc(&d.date), esc(&d.version)));
     section(&mut h, "summary", SECTIONS[0], |h| summary(h, d));
     section(&mut h, "equations", SECTIONS[1], |h| equations(h, d));
-    section(&mut h, "verification", SECTIONS[2], |h| verification(h, &d.energy));
+    section(&mut h, "verification", SECTIONS[2], |h| {
+        verification(h, &d.energy);
+        if let Some(c) = &d.steel {
+            steel_check(h, c);
+        }
+    });
     section(&mut h, "plots", SECTIONS[3], |h| d.joints.iter().for_each(|j| joint_plots(h, j)));
     section(&mut h, "bands", SECTIONS[4], |h| bands(h, &d.materials));
     section(&mut h, "subdivisions", SECTIONS[5], |h| subdivisions(h, d));
@@ -554,6 +568,30 @@ fn verification(h: &mut Html, e: &EnergyReport) {
         .map(|(i, tq)| vec![vec![t(format!("J{}", i + 1))], vec![t(Unit::Torque.residual(*tq))]])
         .collect();
     h.table(&["joint", "largest residual torque"], &rows);
+}
+
+/// The design with its steel springs behind their wires and pulleys, by the coil law.
+fn steel_check(h: &mut Html, c: &crate::coil::fit::RealisedCheck) {
+    let springs: Vec<String> = c.out_of_range_poses.iter().map(|(j, _)| j.to_string()).collect();
+    let worst = c.joint_torque_nm.iter().copied().fold(0.0, f64::max);
+    h.p(
+        None,
+        &[
+            t(format!(
+                "With {} {} as steel springs behind their wires and pulleys (the coil law, over the workspace): \
+                 the energy varies by {} against {} (",
+                if springs.len() == 1 { "spring" } else { "springs" },
+                springs.join(", "),
+                Unit::Energy.residual(c.energy_spread_j),
+                Unit::Energy.show(c.energy_scale_j)
+            )),
+            verdict(c.balanced, "balanced", "not balanced"),
+            t(format!("); the largest residual joint torque is {}.", Unit::Torque.residual(worst))),
+        ],
+    );
+    for (j, n) in c.out_of_range_poses.iter().filter(|(_, n)| *n > 0) {
+        h.p(Some("bad"), &[t(format!("Spring {j} leaves its zero-free-length range at {n} poses."))]);
+    }
 }
 
 fn joint_plots(h: &mut Html, s: &JointSweep) {
@@ -938,6 +976,52 @@ fn cut_list(h: &mut Html, bom: &Bom) {
         ],
         &rows,
     );
+    if !bom.steel.is_empty() {
+        // Steel springs behind a wire and pulley: what to buy or wind, and where things go.
+        let xy = |p: [f64; 2]| format!("{}, {}", mm(p[0]), mm(p[1]));
+        let rows: Vec<Vec<Vec<Inline>>> = bom
+            .steel
+            .iter()
+            .map(|c| {
+                let wound = match (c.wire_d_m, c.mean_d_m, c.active_coils) {
+                    (Some(d), Some(dm), Some(n)) => format!("d {} D {} mm, {} coils", mm(d), mm(dm), num(n)),
+                    _ => String::new(),
+                };
+                vec![
+                    vec![t(c.spring.to_string())],
+                    vec![t(format!("{} × {}", c.parallel, c.part.as_deref().unwrap_or("sized")))],
+                    vec![t(format!("{}; {wound}", c.material))],
+                    vec![t(Unit::Stiffness.number(c.rate_each_n_per_m))],
+                    vec![t(format!(
+                        "{} / {} / {}",
+                        Unit::Force.number(c.initial_tension_n),
+                        mm(c.free_length_m),
+                        Unit::Force.number(c.max_load_n)
+                    ))],
+                    vec![t(mm(c.wire_length_m))],
+                    vec![t(format!("r {} at {}", mm(c.pulley_radius_m), xy(c.pulley_centre_m)))],
+                    vec![t(xy(c.anchor_m))],
+                    vec![t(format!("{}–{}", mm(c.spring_length_range_m[0]), mm(c.spring_length_range_m[1])))],
+                    vec![verdict(c.in_range, "yes", "no")],
+                ]
+            })
+            .collect();
+        h.table(
+            &[
+                "steel spring",
+                "part",
+                "wire",
+                "k each (N/m)",
+                "F_i (N) / L_f (mm) / F_max (N)",
+                "wire (mm)",
+                "pulley (link of A, mm)",
+                "anchor (mm)",
+                "length (mm)",
+                "zero-free-length",
+            ],
+            &rows,
+        );
+    }
     if !bom.parts.is_empty() {
         let rows: Vec<Vec<Vec<Inline>>> = bom
             .parts

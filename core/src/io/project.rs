@@ -220,6 +220,13 @@ impl Project {
                     c.spring
                 )));
             }
+            if self.subdivisions.iter().any(|d| d.spring == c.spring) {
+                return Err(CoreError::Project(format!(
+                    "spring {} is subdivided and realised as one steel spring behind a wire: keep one (a steel \
+                     spring realises the spring whole)",
+                    c.spring
+                )));
+            }
             seen.push(c.spring);
         }
         for m in &self.materials {
