@@ -692,15 +692,22 @@ fn spring_fit_realises_a_spring_and_writes_a_project_that_says_so() {
     let rep = poise(&["report", p, "--out", html.to_str().unwrap()]);
     assert!(rep.status.success(), "{}", String::from_utf8_lossy(&rep.stderr));
     let html = std::fs::read_to_string(&html).unwrap();
-    assert!(html.contains("With spring 2 as steel springs behind their wires"), "no steel check in the report");
+    assert!(
+        html.contains("With spring 2 realised as a steel spring behind wires and pulleys"),
+        "no steel check in the report"
+    );
     assert!(html.contains(v["realised"]["coil"]["part"].as_str().unwrap()));
     let e = json_of(&poise(&["energy", p, "--json"]));
     assert_eq!(e["balanced"], true);
     let steel = &e["steel_springs"];
     assert_eq!(steel["balanced"], false);
     let t = steel["joint_torque_nm"].as_array().unwrap();
+    // The residual is the pulley's error (against an ideal spring of the stock rate) plus what
+    // the stock rate's difference from k2 leaves: within that difference's share.
+    let rate_error = v["rate_error"].as_f64().unwrap().abs();
     for (a, b) in t.iter().zip(err) {
-        assert!((a.as_f64().unwrap() - b.as_f64().unwrap()).abs() < 1e-9, "{t:?} vs {err:?}");
+        let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+        assert!((a - b).abs() <= 0.02 * b + rate_error * 100.0, "{t:?} vs {err:?}");
     }
     // A spring that does not exist, and a catalogue that is not one, are refused by name.
     let bad = poise(&["spring", "fit", "--example", "arm-support", "--spring", "3"]);

@@ -37,7 +37,12 @@ fn realise(d: &poise_core::linkage::model::Design, poses: &[Vec<f64>], src: &Sou
         .map(|j| {
             let f = fit(d, poses, j, src, None, r).unwrap();
             assert!(f.in_range, "spring {j}: {f:?}");
-            assert!(f.zfl_range_m[0] <= f.ab_range_m[0] && f.ab_range_m[1] <= f.zfl_range_m[1]);
+            // The range holds the wire's extensions s − δ over the workspace (|AB| itself at r = 0).
+            let ext = [f.pulley.path_range_m[0] - f.pulley.offset_m, f.pulley.path_range_m[1] - f.pulley.offset_m];
+            assert!(f.zfl_range_m[0] <= ext[0] && ext[1] <= f.zfl_range_m[1], "{:?} vs {ext:?}", f.zfl_range_m);
+            if r == 0.0 {
+                assert!((ext[0] - f.ab_range_m[0]).abs() < 1e-12 && (ext[1] - f.ab_range_m[1]).abs() < 1e-12);
+            }
             f.realised
         })
         .collect()

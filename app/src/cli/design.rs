@@ -355,10 +355,11 @@ impl Report for EnergyOutput {
             let springs: Vec<String> = c.out_of_range_poses.iter().map(|(j, _)| j.to_string()).collect();
             let t = c.joint_torque_nm.iter().copied().fold(0.0, f64::max);
             say!(
-                "  with {} {} as steel springs behind their wires (the coil law, over the workspace): energy spread \
+                "  with {} {} realised as {} behind wires and pulleys (the coil law, over the workspace): energy spread \
                  {} of {}, residual torque up to {}: {}",
                 if springs.len() == 1 { "spring" } else { "springs" },
                 springs.join(", "),
+                if springs.len() == 1 { "a steel spring" } else { "steel springs" },
                 Unit::Energy.residual(c.energy_spread_j),
                 Unit::Energy.show(c.energy_scale_j),
                 Unit::Torque.residual(t),

@@ -123,6 +123,9 @@ impl ExportArgs {
             bail!("--parts {}: is a file, not a folder to write the parts' sheets into", dir.display());
         }
         let (b, _) = self.model.load_balanced()?;
+        if let Some(n) = poise_core::coil::fit::ideal_note(&b.project().spring_coils, "the drawing") {
+            warn!("poise: note: {n}");
+        }
         let sheet = export::sheet(&b, self.pose.as_ref().map(|p| p.0.as_slice()), &export::today())?;
         let mut written = Vec::new();
         if let Some(p) = &self.svg {

@@ -15,6 +15,9 @@ use poise_core::Balanced;
 /// The scenario of a project, its followers the project's unknowns or `--follow`.
 fn scenario(model: &ModelArgs, follow: &Option<Vec<String>>) -> Result<(Balanced, Scenario, String)> {
     let (b, source) = model.load_balanced()?;
+    if let Some(n) = poise_core::coil::fit::ideal_note(&b.project().spring_coils, "this analysis") {
+        warn!("poise: note: {n}");
+    }
     let mut sc = Scenario::from_balanced(&b).with_context(|| format!("the scenario of {source}"))?;
     if let Some(names) = follow {
         let ps: Vec<Param> =
@@ -168,6 +171,13 @@ impl OptimiseArgs {
             }
             _ => None,
         };
+        // A steel spring fitted to the old k no longer realises the optimised one.
+        for (j, rate, k) in poise_core::coil::fit::rate_mismatches(answer.design(), &answer.project().spring_coils) {
+            warn!(
+                "poise: note: spring {j}'s steel spring has a rate of {rate:.2} N/m, the optimised k{j} is {k:.2} N/m: \
+                 fit it again (poise spring fit … --spring {j})"
+            );
+        }
         let parameters = DesignOut::of(&answer).parameters;
         print_report(&OptimiseOutput { report, parameters, written }, self.json)?;
         Ok(if feasible { 0 } else { 1 })

@@ -70,13 +70,14 @@ pub struct FitArgs {
     /// Among equal candidates: `mass` or `length` first.
     #[arg(long, default_value = "mass", value_parser = ["mass", "length"])]
     rank: String,
-    /// The most catalogue springs in parallel.
+    /// The most catalogue springs in parallel (1 to 6).
     #[arg(long, default_value_t = 4)]
     max_parallel: u32,
     /// Write the project with the spring so realised (replacing its bands or subdivision, if it
     /// had any: a steel spring realises the spring whole).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Write the result as JSON.
     #[arg(long)]
     json: bool,
 }
@@ -92,9 +93,12 @@ struct FitOut {
     balance: RealisedCheck,
     /// Where the realised project was written.
     written: Option<String>,
-    /// What realised the spring before (`bands`, `subdivision`), which the written project no
-    /// longer has: a steel spring realises the spring whole.
+    /// What realised the spring before (`bands`, `subdivision`, `steel spring`), which the
+    /// written project no longer has: a steel spring realises the spring whole.
     replaced: Vec<&'static str>,
+    /// The catalogue's rows left out, with their reason (the first 100), and how many in all.
+    left_out: Vec<poise_core::coil::catalogue::LeftOut>,
+    left_out_count: usize,
 }
 
 impl Report for FitOut {
@@ -150,15 +154,41 @@ impl Report for FitOut {
             l.spring_length_range_m[0] * 1e3,
             l.spring_length_range_m[1] * 1e3
         );
-        let errs: Vec<String> = f.pulley.torque_error_nm.iter().map(|e| format!("{e:.4}")).collect();
+        let list = |v: &[f64]| v.iter().map(|e| format!("{e:.4}")).collect::<Vec<_>>().join(", ");
         say!(
-            "  Pulley error over {} poses: |Δτ| ≤ [{}] N·m (wrap {:.0}–{:.0}°, wire offset {:.2} mm)",
+            "  Pulley error over {} poses: |Δτ| ≤ [{}] N·m (wrap {:.0}–{:.0}°; the wire is {:.2} mm {} than one \
+             making the tension k·s: the offset with the least torque error)",
             f.pulley.poses,
-            errs.join(", "),
+            list(&f.pulley.torque_error_nm),
             f.pulley.wrap_range_rad[0].to_degrees(),
             f.pulley.wrap_range_rad[1].to_degrees(),
-            f.pulley.offset_m * 1e3
+            f.pulley.offset_m.abs() * 1e3,
+            if f.pulley.offset_m >= 0.0 { "shorter" } else { "longer" }
         );
+        if f.realised.pulley.friction > 0.0 {
+            say!(
+                "  With the pulley's friction μ = {}: |Δτ| ≤ [{}] N·m, moving either way",
+                f.realised.pulley.friction,
+                list(&f.pulley.torque_error_with_friction_nm)
+            );
+        }
+        if f.pulley.slack_poses > 0 || f.pulley.overloaded_poses > 0 {
+            say!(
+                "  The spring is closed (its wire slack) at {} poses and past its largest load at {} poses",
+                f.pulley.slack_poses,
+                f.pulley.overloaded_poses
+            );
+        }
+        if self.left_out_count > 0 {
+            let first: Vec<String> =
+                self.left_out.iter().take(3).map(|l| format!("line {}: {}", l.line, l.reason)).collect();
+            say!(
+                "  The catalogue left out {} rows ({}{})",
+                self.left_out_count,
+                first.join("; "),
+                if self.left_out_count > 3 { "; …" } else { "" }
+            );
+        }
         let b = &self.balance;
         let t: Vec<String> = b.joint_torque_nm.iter().map(|e| format!("{e:.4}")).collect();
         say!(
@@ -239,6 +269,13 @@ impl FitArgs {
         if project.subdivisions.iter().any(|d| d.spring == self.spring) {
             replaced.push("subdivision");
         }
+        if project.spring_coils.iter().any(|c| c.spring == self.spring) {
+            replaced.push("steel spring");
+        }
+        let (left_out, left_out_count) = match &src {
+            Source::Catalogue { catalogue, .. } => (catalogue.left_out.clone(), catalogue.left_out_count),
+            Source::Size { .. } => (Vec::new(), 0),
+        };
         let written = match &self.out {
             Some(path) => {
                 let mut p = project.clone();
@@ -256,7 +293,7 @@ impl FitArgs {
         if written.is_none() {
             replaced.clear();
         }
-        print_report(&FitOut { source, fit: f, balance, written, replaced }, self.json)?;
+        print_report(&FitOut { source, fit: f, balance, written, replaced, left_out, left_out_count }, self.json)?;
         Ok(0)
     }
 }

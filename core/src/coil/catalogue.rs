@@ -259,14 +259,23 @@ impl Columns {
             }
         };
         let (k, f_i, l_f) = (value(rate, r), value(initial, r), value(free, r));
-        let positive = |what: &str, v: f64| {
-            if v.is_finite() && v > 0.0 { Ok(v) } else { Err(format!("its {what} is {v}, not a positive number")) }
+        let positive = |what: &str, v: f64, unit: &str| {
+            if v.is_finite() && v > 0.0 {
+                Ok(v)
+            } else if v.is_nan() {
+                Err(format!("its {what} is empty or not a number"))
+            } else {
+                Err(format!("its {what} is {v} {unit}, not a positive number"))
+            }
         };
-        let k = positive("rate", k)?;
+        let k = positive("rate", k, "N/m")?;
         if k < MIN_RATE_N_PER_M {
             return Err(format!("its rate {k:e} N/m is below {MIN_RATE_N_PER_M} N/m: not a spring"));
         }
-        let l_f = positive("free length", l_f)?;
+        let l_f = positive("free length", l_f, "m")?;
+        if f_i.is_nan() {
+            return Err("its initial tension is empty or not a number".into());
+        }
         if !(f_i.is_finite() && f_i >= 0.0) {
             return Err(format!("its initial tension is {f_i} N, not zero or more"));
         }

@@ -200,8 +200,8 @@ pub const WIRE_CLEARANCE_M: f64 = 0.01;
 
 /// Realises spring `spring` (1-based) of `design` over `poses` from `source` behind a pulley of
 /// `pulley` (its axis chosen by [`super::pulley::default_pulley`] when `None` is given with the
-/// radius): the best candidate whose zero-free-length range holds the workspace's |AB| range,
-/// the wire's offset with the least torque error, and the layout.
+/// radius): the wire and its offset (the tension k |AB| on average), then the best candidate whose
+/// zero-free-length range holds the extensions that wire gives over the workspace, and the layout.
 pub fn fit(
     design: &Design,
     poses: &[Vec<f64>],
@@ -237,8 +237,19 @@ pub fn fit(
         None => super::pulley::default_pulley(design, spring, poses, radius_m)?,
     };
     pulley.validate()?;
-    // The wire's path is longer than |AB| by at most r·2π: the range asked of the spring covers it.
-    let ab = [lo, hi + pulley.radius_m * std::f64::consts::TAU];
+    // The wire and its offset first (they do not depend on the spring): the spring is then asked
+    // for the extensions s − δ that wire gives over the workspace.
+    let probe = WireSpring { rate_n_per_m: k, zfl_range_m: [0.0, f64::INFINITY], pulley, offset_m: None };
+    let wire = pulley_error(design, spring, &probe, poses)?;
+    let ab = [wire.path_range_m[0] - wire.offset_m, wire.path_range_m[1] - wire.offset_m];
+    if ab[0].is_nan() || ab[0] <= 0.0 {
+        return Err(CoreError::Coil(format!(
+            "spring {spring}: behind a pulley of radius {:.1} mm the wire's extension reaches {:.1} mm: no spring \
+             is zero-free-length there (a smaller pulley)",
+            pulley.radius_m * 1e3,
+            ab[0] * 1e3
+        )));
+    }
     let (spec, parallel, candidates, utilisation, mass) = match source {
         Source::Size { wire, index_range, max_utilisation, rank } => {
             let req = SizeRequest {
@@ -305,9 +316,8 @@ pub fn fit(
             (spec, best.parallel, all.len(), best.utilisation, best.mass_kg)
         }
     };
-    let mut realised = SpringCoil { spring, coil: spec, parallel, pulley, offset_m: 0.0 };
-    let report = pulley_error(design, spring, &WireSpring { offset_m: None, ..realised.wire_spring() }, poses)?;
-    realised.offset_m = report.offset_m;
+    let realised = SpringCoil { spring, coil: spec, parallel, pulley, offset_m: wire.offset_m };
+    let report = pulley_error(design, spring, &realised.wire_spring(), poses)?;
     let zfl = realised.coil.zfl_range_m();
     let (layout, in_range) = layout(design, &realised, &report)?;
     let rate = realised.rate_n_per_m();
@@ -361,6 +371,37 @@ pub fn placed(design: &Design, coil: &SpringCoil, poses: &[Vec<f64>]) -> Result<
     let report = pulley_error(design, coil.spring, &coil.wire_spring(), poses)?;
     let (layout, in_range) = layout(design, coil, &report)?;
     Ok((report, layout, in_range))
+}
+
+/// The steel springs whose group rate is no longer the design's k (an edit or an optimisation
+/// since they were fitted): (spring, the group's rate, k), to 1e-9 relative.
+pub fn rate_mismatches(design: &Design, coils: &[SpringCoil]) -> Vec<(usize, f64, f64)> {
+    coils
+        .iter()
+        .filter_map(|c| {
+            let k = design.get(Param::K(c.spring));
+            let rate = c.rate_n_per_m();
+            ((rate - k).abs() > 1e-9 * k.abs().max(rate.abs())).then_some((c.spring, rate, k))
+        })
+        .collect()
+}
+
+/// What a tool that takes every spring as ideal says of a project's steel springs: `None` when
+/// it has none.
+pub fn ideal_note(coils: &[SpringCoil], tool: &str) -> Option<String> {
+    if coils.is_empty() {
+        return None;
+    }
+    let springs: Vec<String> = coils.iter().map(|c| c.spring.to_string()).collect();
+    let (what, takes) = if coils.len() == 1 {
+        (format!("spring {} is a steel spring", springs[0]), "it as the ideal zero-free-length spring")
+    } else {
+        (format!("springs {} are steel springs", springs.join(", ")), "them as the ideal zero-free-length springs")
+    };
+    Some(format!(
+        "{what} behind a wire and pulley; {tool} takes {takes} of the design's k (`poise energy` and \
+         `poise spring fit` check the steel springs by their own law)"
+    ))
 }
 
 /// The balance of `design` with some springs realised as steel springs behind wires

@@ -12,7 +12,8 @@
 //! point to B), not along AB: B's link feels −T t at B (the moment about every joint between the
 //! two links is (B − J) × (−T t)); about the joints proximal to A's link the wire's forces are
 //! internal and cancel. The offset δ (the wire's length) is chosen to make the joint-torque error
-//! smallest in least squares over the workspace: the error is affine in δ.
+//! smallest in least squares over the workspace (the error is affine in δ). It may be negative
+//! or larger than the wrap: it trades the tension against the force line's offset.
 //!
 //! A pulley with friction (a capstan coefficient μ) passes T e^(±μφ) to B, the sign by the
 //! direction of motion: both are reported, as the band the rig would show going up and down.
@@ -126,9 +127,9 @@ impl Pulley {
 /// outwards, which a pulley cannot hold, and near a whole turn it crosses its own run).
 pub const WRAP_RANGE_RAD: [f64; 2] = [0.05, 1.75 * std::f64::consts::PI];
 
-/// The pulley for spring `spring` (1-based) whose wire turns back half a turn at the
-/// workspace's mean direction of B from A: the spring lies towards B, so the wrap stays away
-/// from none and a whole turn as the linkage moves.
+/// The pulley for spring `spring` (1-based) whose wire turns a quarter turn at the workspace's
+/// mean direction of B from A: the spring lies across AB (not along it, where it would run
+/// through B's link), and the wrap stays away from none and a whole turn as the linkage moves.
 pub fn default_pulley(design: &Design, spring: usize, poses: &[Vec<f64>], radius_m: f64) -> Result<Pulley> {
     let (mut sx, mut sy) = (0.0, 0.0);
     each_pose(design, spring, poses, |_, rel, _| {
@@ -138,8 +139,10 @@ pub fn default_pulley(design: &Design, spring: usize, poses: &[Vec<f64>], radius
             sy += rel[1] / n;
         }
     })?;
-    let axis_rad = if sx == 0.0 && sy == 0.0 { 0.0 } else { sy.atan2(sx) };
-    Ok(Pulley { radius_m, axis_rad, wrap: Wrap::Anticlockwise, friction: 0.0 })
+    let mean = if sx == 0.0 && sy == 0.0 { 0.0 } else { sy.atan2(sx) };
+    // The wire runs in along −axis and wraps anticlockwise: with the axis a quarter turn
+    // anticlockwise from B's direction it turns a quarter turn to leave towards B.
+    Ok(Pulley { radius_m, axis_rad: mean + std::f64::consts::FRAC_PI_2, wrap: Wrap::Anticlockwise, friction: 0.0 })
 }
 
 /// A world vector in the frame of a link whose x axis is `axis` (rotated by −its angle).
@@ -237,7 +240,8 @@ pub fn wire_at(design: &Design, spring: usize, ws: &WireSpring, geo: &PoseGeomet
 pub struct PulleyReport {
     pub spring: usize,
     pub radius_m: f64,
-    /// δ: the wire is shorter by this than the one that would make T = k s.
+    /// δ, the least-squares one (or the coil's own): the wire is shorter by this than the one that
+    /// would make T = k s.
     pub offset_m: f64,
     /// Per joint, the largest |τ_pulley − τ_ideal| over the workspace (N·m).
     pub torque_error_nm: Vec<f64>,
@@ -256,6 +260,20 @@ pub struct PulleyReport {
     pub poses: usize,
 }
 
+/// How far B's direction from A (in A's link) turns over `poses`: a full turn less the widest
+/// gap between the directions met (rad).
+fn direction_sweep(design: &Design, spring: usize, poses: &[Vec<f64>]) -> Result<f64> {
+    let mut angles = Vec::with_capacity(poses.len());
+    each_pose(design, spring, poses, |_, rel, _| angles.push(rel[1].atan2(rel[0])))?;
+    angles.sort_by(f64::total_cmp);
+    let gap = angles
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .chain(angles.first().zip(angles.last()).map(|(a, b)| a + std::f64::consts::TAU - b))
+        .fold(0.0, f64::max);
+    Ok(std::f64::consts::TAU - gap)
+}
+
 /// The torque error of `spring` (1-based) of `design` made of `ws` over `poses`: the offset δ
 /// that makes it least, and the largest error per joint. Refused where the wire has no path at
 /// some pose (B on the pulley) or wraps outside [`WRAP_RANGE_RAD`].
@@ -272,10 +290,11 @@ pub fn pulley_error(design: &Design, spring: usize, ws: &WireSpring, poses: &[Ve
     let joints = design.linkage().links() - 1;
     let k = ws.rate_n_per_m;
     let cross = |r: [f64; 2], f: [f64; 2]| r[0] * f[1] - r[1] * f[0];
-    // Per pose: the moment arms' factors of the affine error a + δ b (per joint), the ideal
-    // torques, the path and the wrap.
+    // Per pose: the path, |AB|, the wrap, the ideal force and the wire's direction, and the moment
+    // arms about the joints between the links.
     struct At {
         s: f64,
+        ab: f64,
         wrap: f64,
         /// k (B − A) and −k t (world), and B − J_i per joint.
         ideal_f: [f64; 2],
@@ -285,6 +304,19 @@ pub fn pulley_error(design: &Design, spring: usize, ws: &WireSpring, poses: &[Ve
     let mut at = Vec::with_capacity(poses.len());
     let mut bad: Option<String> = None;
     let (mut ab_lo, mut ab_hi) = (f64::INFINITY, 0.0f64);
+    if ws.pulley.radius_m > 0.0 {
+        let sweep = direction_sweep(design, spring, poses)?;
+        if sweep > WRAP_RANGE_RAD[1] - WRAP_RANGE_RAD[0] {
+            return Err(CoreError::Coil(format!(
+                "spring {spring}: B turns {:.0}° about A over the workspace, more than a wire over a pulley can follow \
+                 ({:.0}° to {:.0}° of wrap): no axis of the spring serves; a narrower workspace, or a pulley of \
+                 radius 0 (the ideal)",
+                sweep.to_degrees(),
+                WRAP_RANGE_RAD[0].to_degrees(),
+                WRAP_RANGE_RAD[1].to_degrees()
+            )));
+        }
+    }
     each_pose(design, spring, poses, |geo, rel, axis| {
         if bad.is_some() {
             return;
@@ -317,7 +349,14 @@ pub fn pulley_error(design: &Design, spring: usize, ws: &WireSpring, poses: &[Ve
                 if from <= i && i < to { [b[0] - geo.joints[i - 1][0], b[1] - geo.joints[i - 1][1]] } else { [0.0; 2] }
             })
             .collect();
-        at.push(At { s: p.length_m, wrap: p.wrap_rad, ideal_f: [-k * (b[0] - a[0]), -k * (b[1] - a[1])], t_w, arms });
+        at.push(At {
+            s: p.length_m,
+            ab,
+            wrap: p.wrap_rad,
+            ideal_f: [-k * (b[0] - a[0]), -k * (b[1] - a[1])],
+            t_w,
+            arms,
+        });
     })?;
     if let Some(why) = bad {
         return Err(CoreError::Coil(format!("spring {spring}: {why}")));
@@ -325,7 +364,8 @@ pub fn pulley_error(design: &Design, spring: usize, ws: &WireSpring, poses: &[Ve
     if at.is_empty() {
         return Err(CoreError::Coil("no pose to evaluate".into()));
     }
-    // Δτ_i = (B − J_i) × (−k (s − δ) t + k (B − A)) = a_i + δ b_i.
+    // The wire's offset δ with the least torque error in least squares over the workspace:
+    // Δτ_i = (B − J_i) × (−k (s − δ) t + k (B − A)) = a_i + δ b_i is affine in δ.
     let (mut num, mut den) = (0.0, 0.0);
     for p in &at {
         for r in &p.arms {
@@ -335,7 +375,8 @@ pub fn pulley_error(design: &Design, spring: usize, ws: &WireSpring, poses: &[Ve
             den += b * b;
         }
     }
-    let offset_m = ws.offset_m.unwrap_or(if den > 0.0 { -num / den } else { 0.0 });
+    let mean_wrap = at.iter().map(|p| p.s - p.ab).sum::<f64>() / at.len() as f64;
+    let offset_m = ws.offset_m.unwrap_or(if den > 0.0 { -num / den } else { mean_wrap });
     let [zlo, zhi] = ws.zfl_range_m;
     let mu = ws.pulley.friction;
     let mut err = vec![0.0f64; joints];
@@ -461,8 +502,9 @@ mod tests {
         let spring = WireSpring { rate_n_per_m: k, zfl_range_m: [0.0, 10.0], pulley, offset_m: None };
         let rep = pulley_error(&d, 1, &spring, &poses).unwrap();
         assert_eq!(rep.slack_poses + rep.overloaded_poses, 0);
-        // The wrap is about half a turn, as the default layout intends.
-        assert!(rep.wrap_range_rad[0] > 2.0 && rep.wrap_range_rad[1] < 4.3, "{:?}", rep.wrap_range_rad);
+        // The wrap is about a quarter turn, as the default layout intends.
+        let q = std::f64::consts::FRAC_PI_2;
+        assert!(rep.wrap_range_rad[0] > q - 0.7 && rep.wrap_range_rad[1] < q + 0.7, "{:?}", rep.wrap_range_rad);
         // Brute force: τ_i = −∂U/∂φ_i, U = ½ k (s − δ)² with s the brute-force path; the error
         // is the difference from the ideal spring's −∂(½ k |AB|²)/∂φ_i. Pose by pose, with the
         // report's δ, against the report of that pose alone.

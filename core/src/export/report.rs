@@ -578,10 +578,11 @@ fn steel_check(h: &mut Html, c: &crate::coil::fit::RealisedCheck) {
         None,
         &[
             t(format!(
-                "With {} {} as steel springs behind their wires and pulleys (the coil law, over the workspace): \
+                "With {} {} realised as {} behind wires and pulleys (the coil law, over the workspace): \
                  the energy varies by {} against {} (",
                 if springs.len() == 1 { "spring" } else { "springs" },
                 springs.join(", "),
+                if springs.len() == 1 { "a steel spring" } else { "steel springs" },
                 Unit::Energy.residual(c.energy_spread_j),
                 Unit::Energy.show(c.energy_scale_j)
             )),
@@ -943,7 +944,11 @@ fn cut_list(h: &mut Html, bom: &Bom) {
         .map(|s| {
             vec![
                 vec![t(format!("{}.{}", s.spring, s.leaf))],
-                vec![t(s.material.as_deref().unwrap_or("ideal"))],
+                vec![t(if bom.steel.iter().any(|c| c.spring == s.spring) {
+                    "steel (below)"
+                } else {
+                    s.material.as_deref().unwrap_or("ideal")
+                })],
                 vec![t(match (s.bands, s.bands_exact) {
                     (Some(b), Some(x)) => format!("{b} ({})", num(x)),
                     (Some(b), None) => b.to_string(),
