@@ -264,6 +264,36 @@ fn every_dxf_opens_in_ezdxf_and_librecad() {
             files.push(e.unwrap().path());
         }
     }
+    // The arm support with a steel spring behind a 10 mm pulley: its wire, pulley and spring
+    // on their own layers.
+    let steel = dir.join("steel.poise.json");
+    let fit = poise(&[
+        "spring",
+        "fit",
+        "--example",
+        "arm-support",
+        "--spring",
+        "1",
+        "--pulley-radius",
+        "0.01",
+        "--out",
+        steel.to_str().unwrap(),
+    ]);
+    assert!(fit.status.success(), "{}", String::from_utf8_lossy(&fit.stderr));
+    let (d, svg) = (dir.join("steel.dxf"), dir.join("steel.svg"));
+    ok(&poise(&[
+        "export",
+        steel.to_str().unwrap(),
+        "--dxf",
+        d.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+        "--json",
+    ]));
+    let drawn = std::fs::read_to_string(&svg).unwrap();
+    assert!(drawn.contains("id=\"steel-springs\"") && drawn.contains("data-spring=\"1\""), "no steel spring drawn");
+    let steel_dxf = d.clone();
+    files.push(d);
     assert!(files.len() >= 5, "{files:?}");
     for f in &files {
         let out = Command::new("python3").args(["-c", EZDXF_CHECK, f.to_str().unwrap()]).output().expect("python3");
@@ -295,6 +325,11 @@ fn every_dxf_opens_in_ezdxf_and_librecad() {
         assert_eq!(theirs, counts, "{}", f.display());
         for (name, _) in poise_core::export::dxf::LAYERS {
             assert!(v["layers"].as_array().unwrap().iter().any(|l| l == name), "{}: layer {name}", f.display());
+        }
+        if *f == steel_dxf {
+            for key in ["WIRES/CIRCLE", "WIRES/LINE", "STEEL_SPRINGS/LINE", "STEEL_SPRINGS/CIRCLE"] {
+                assert!(counts.get(key).is_some_and(|n| *n > 0), "{key} in {counts:?}");
+            }
         }
         // The header's extents hold every entity.
         let (lo, hi) = (&v["extmin"], &v["extmax"]);

@@ -1,5 +1,6 @@
 //! The drawing sheet as DXF R12 (AC1009) in millimetres, one layer per kind: LINKS, JOINTS,
-//! CENTRES, SPRINGS (a subdivided one on VIRTUAL_SPRINGS), PHYSICAL_SPRINGS, ATTACHMENTS (a
+//! CENTRES, SPRINGS (a subdivided one on VIRTUAL_SPRINGS), PHYSICAL_SPRINGS, STEEL_SPRINGS and WIRES
+//! (a steel spring's body and anchor; its wire and pulley), ATTACHMENTS (a
 //! circle around every attachment point), LIMBS, TEXT, and for the subdivisions' rigid parts
 //! PARTS (closed outlines) and HOLES. The parts lie in a row under the drawing; [`part_to_dxf`]
 //! puts one on a sheet of its own.
@@ -18,7 +19,7 @@ use super::{Outline, Part, Sheet, bounds};
 use crate::error::Result;
 
 /// The layers, with their AutoCAD colour indices.
-pub const LAYERS: [(&str, u8); 12] = [
+pub const LAYERS: [(&str, u8); 14] = [
     ("LINKS", 5),
     ("JOINTS", 5),
     ("CENTRES", 7),
@@ -31,6 +32,8 @@ pub const LAYERS: [(&str, u8); 12] = [
     ("PARTS", 7),
     ("HOLES", 1),
     ("GROUND", 8),
+    ("STEEL_SPRINGS", 4),
+    ("WIRES", 3),
 ];
 
 /// ISO 216 A sheets, smallest first (mm, portrait).
@@ -383,6 +386,16 @@ pub fn to_dxf(sheet: &Sheet) -> Result<String> {
     }
     for a in sheet.springs.iter().chain(&sheet.physical).flat_map(|s| [&s.p, &s.q]) {
         o.circle("ATTACHMENTS", [a.world_mm[0], a.world_mm[1]], 1.2);
+    }
+    for s in &sheet.steel {
+        if s.pulley_radius_mm > 0.0 {
+            o.circle("WIRES", s.pulley_centre_mm, s.pulley_radius_mm);
+        }
+        for w in s.wire_mm.windows(2) {
+            o.line("WIRES", w[0], w[1]);
+        }
+        o.line("STEEL_SPRINGS", s.anchor_mm, s.spring_end_mm);
+        o.circle("STEEL_SPRINGS", s.anchor_mm, 1.2);
     }
     for (w, l) in &super::point_labels(sheet) {
         o.text([w[0] + 2.0, w[1] + 1.5], l, 2.5);

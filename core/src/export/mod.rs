@@ -110,6 +110,81 @@ pub struct Sheet {
     pub physical: Vec<SpringLine>,
     pub limbs: Vec<Capsule>,
     pub parts: Vec<Part>,
+    /// The springs realised as steel springs behind a wire and pulley, at the drawn pose.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub steel: Vec<SteelDrawing>,
+}
+
+/// A steel spring behind its wire and pulley at the drawn pose (mm, world): the pulley, the
+/// spring's body from its anchor to its moving end, and the wire from that end over the pulley
+/// to B.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SteelDrawing {
+    pub spring: usize,
+    pub label: String,
+    pub pulley_centre_mm: [f64; 2],
+    pub pulley_radius_mm: f64,
+    pub anchor_mm: [f64; 2],
+    pub spring_end_mm: [f64; 2],
+    /// The wire: the spring's end, where it meets the pulley, its wrap (every 10° at most),
+    /// where it leaves, and B.
+    pub wire_mm: Vec<[f64; 2]>,
+}
+
+/// The steel springs of `project` at the computed geometry `geo` (its layout over the
+/// workspace, then this pose's wire).
+fn steel_drawings(
+    project: &Project,
+    design: &Design,
+    geo: &crate::linkage::energy::PoseGeometry,
+) -> Result<Vec<SteelDrawing>> {
+    let ws = project.workspace.clone().unwrap_or_default();
+    let poses = ws.poses(design.linkage().links() - 1);
+    let mut out = Vec::new();
+    for c in &project.spring_coils {
+        let (_, layout, _) = crate::coil::fit::placed(design, c, &poses)?;
+        let from = layout.link;
+        let frame = geo.frames[from - 1];
+        let world = |p: [f64; 2]| frame.to_world(p);
+        let turn =
+            |v: [f64; 2]| [frame.axis[0] * v[0] - frame.axis[1] * v[1], frame.axis[1] * v[0] + frame.axis[0] * v[1]];
+        let at = crate::coil::pulley::wire_at(design, c.spring, &c.wire_spring(), geo)?;
+        let (a, b) = geo.springs[c.spring - 1];
+        let rel = {
+            let d = [b[0] - a[0], b[1] - a[1]];
+            [frame.axis[0] * d[0] + frame.axis[1] * d[1], -frame.axis[1] * d[0] + frame.axis[0] * d[1]]
+        };
+        let path = c.pulley.path(rel).ok_or_else(|| {
+            crate::error::CoreError::Coil(format!("spring {}: B is on its pulley at the drawn pose", c.spring))
+        })?;
+        let e = turn(c.pulley.axis());
+        let length = c.coil.zero_force_length_m() + at.extension_m;
+        let anchor = world(layout.anchor_m);
+        let end = [anchor[0] - e[0] * length, anchor[1] - e[1] * length];
+        let centre = world(layout.pulley_centre_m);
+        let entry = c.pulley.entry_m();
+        let beta_in = entry[1].atan2(entry[0]);
+        let sign = if c.pulley.wrap == crate::coil::pulley::Wrap::Anticlockwise { 1.0 } else { -1.0 };
+        let steps = ((path.wrap_rad / 10f64.to_radians()).ceil() as usize).clamp(1, 72);
+        let r = c.pulley.radius_m;
+        let mut wire = vec![mm2(end)];
+        for i in 0..=steps {
+            let beta = beta_in + sign * path.wrap_rad * i as f64 / steps as f64;
+            let p = turn([r * beta.cos(), r * beta.sin()]);
+            wire.push(mm2([a[0] + p[0], a[1] + p[1]]));
+        }
+        wire.push(mm2(b));
+        out.push(SteelDrawing {
+            spring: c.spring,
+            label: format!("{} × {}", c.parallel, c.coil.part.as_deref().unwrap_or("steel spring")),
+            pulley_centre_mm: mm2(centre),
+            pulley_radius_mm: r * 1e3,
+            anchor_mm: mm2(anchor),
+            spring_end_mm: mm2(end),
+            wire_mm: wire,
+        });
+    }
+    Ok(out)
 }
 
 /// Holes' diameter on the parts (mm): an M4 clearance hole.
@@ -271,6 +346,7 @@ pub fn sheet_with(
         physical,
         limbs,
         parts: parts_of(reports),
+        steel: steel_drawings(project, design, &geo)?,
     };
     crate::finite::check(&sheet, "drawing")?;
     Ok(sheet)
@@ -454,6 +530,11 @@ pub fn bounds(sheet: &Sheet) -> [f64; 4] {
     for c in &sheet.limbs {
         add(c.from_mm, c.radius_mm);
         add(c.to_mm, c.radius_mm);
+    }
+    for s in &sheet.steel {
+        add(s.pulley_centre_mm, s.pulley_radius_mm);
+        add(s.anchor_mm, 0.0);
+        s.wire_mm.iter().for_each(|p| add(*p, 0.0));
     }
     add([0.0, 0.0], 0.0);
     b

@@ -376,12 +376,38 @@ fn geometry(sheet: &Sheet, k: f64, rows: &[&Attachment], placer: &mut Placer) ->
         physical = physical.add(line(a, b).set("data-spring", s.label.clone()));
         placer.avoid_segment(a, b, 0.3 * k);
     }
+    // Steel springs behind wires: the pulley, the wire over it, the spring's body and its anchor.
+    let mut steel = stroke(Group::new().set("id", "steel-springs"), "#2c6e9b", 0.3, k);
+    for s in &sheet.steel {
+        let (c, r) = (s.pulley_centre_mm, s.pulley_radius_mm.max(0.5 * k));
+        steel = steel.add(
+            Circle::new()
+                .set("cx", n(c[0]))
+                .set("cy", n(-c[1]))
+                .set("r", n(r))
+                .set("fill", "none")
+                .set("data-spring", s.spring.to_string()),
+        );
+        for w in s.wire_mm.windows(2) {
+            steel = steel.add(line(w[0], w[1]));
+        }
+        steel = steel
+            .add(line(s.anchor_mm, s.spring_end_mm).set("stroke-width", n(1.2 * k)).set("data-label", s.label.clone()));
+        steel = steel.add(line([s.anchor_mm[0] - k, s.anchor_mm[1]], [s.anchor_mm[0] + k, s.anchor_mm[1]]));
+        placer.avoid_segment(s.anchor_mm, s.spring_end_mm, 1.2 * k);
+    }
     let mut atts = Group::new().set("id", "attachments").set("fill", "#d9822b").set("stroke", "none");
     for a in rows {
         atts = atts.add(attachment(a).set("r", n(0.7 * k)));
         placer.avoid_segment([a.world_mm[0], a.world_mm[1]], [a.world_mm[0], a.world_mm[1]], 0.9 * k);
     }
-    vec![limbs, links, ground, springs, physical, joints, centres, atts]
+    let mut groups = vec![limbs, links, ground, springs, physical];
+    // Only a drawing with steel springs has their group (the others stay as they were).
+    if !sheet.steel.is_empty() {
+        groups.push(steel);
+    }
+    groups.extend([joints, centres, atts]);
+    groups
 }
 
 /// Dimensions: each link's length beside it, and each design attachment's position from its
