@@ -283,6 +283,12 @@ pub fn to_csv(bom: &Bom) -> String {
         ];
         // A steel spring's purchase and layout on its row (empty for the others).
         let steel = bom.steel.iter().find(|t| t.spring == s.spring && s.leaf == 1);
+        let mut row = row;
+        if let Some(t) = steel {
+            // Its wire material, and whether it stays zero-free-length behind its wire.
+            row[2] = cell(&t.material);
+            row[13] = t.in_range.to_string();
+        }
         let extra = match steel {
             Some(t) => [
                 cell(t.part.as_deref().unwrap_or("sized")),

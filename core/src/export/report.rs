@@ -492,8 +492,14 @@ fn summary(h: &mut Html, d: &ReportData) {
                 s.equations
             )),
             verdict(s.balanced, "balanced", "not balanced"),
-            t("."),
-        ],
+            t(if d.steel.is_some() { " with ideal springs" } else { "" }),
+        ]
+        .into_iter()
+        .chain(d.steel.iter().flat_map(|c| {
+            [t("; with its steel springs behind their wires, "), verdict(c.balanced, "balanced", "not balanced")]
+        }))
+        .chain([t(".")])
+        .collect::<Vec<_>>(),
     );
     let springs: Vec<String> =
         s.springs.iter().enumerate().map(|(i, [a, b])| format!("spring {}: link {a} to link {b}", i + 1)).collect();
