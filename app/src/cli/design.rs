@@ -152,6 +152,12 @@ impl SolveArgs {
 
     pub fn run(&self) -> Result<i32> {
         let m = self.model.load()?;
+        if self.model.project.is_some() {
+            let (p, _) = self.model.load_project_set()?;
+            if let Some(n) = poise_core::coil::fit::ideal_note(&p.spring_coils, "the solve") {
+                warn!("poise: note: {n}");
+            }
+        }
         let linkage = m.design.linkage();
         let unknowns: Vec<Param> = if self.unknowns.is_empty() {
             m.unknowns.clone()
