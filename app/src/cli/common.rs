@@ -113,11 +113,17 @@ impl ModelArgs {
     /// The whole project (bands, subdivisions, workspace, arm) with `--set` applied to its
     /// design, and where it came from.
     pub fn load_project_set(&self) -> Result<(Project, String)> {
+        let (m, project) = self.load_with_project()?;
+        Ok((project, m.source))
+    }
+
+    /// [`Self::load`] and [`Self::load_project_set`] from one read of the source.
+    pub fn load_with_project(&self) -> Result<(Model, Project)> {
         let (mut project, source) = self.load_project()?;
-        let mut m = Model { unknowns: project.unknowns()?, design: project.design()?, source: source.clone() };
+        let mut m = Model { unknowns: project.unknowns()?, design: project.design()?, source };
         m.set_inputs(&parse_assignments(&self.set, "--set")?)?;
         project.set_design(&m.design, &m.unknowns);
-        Ok((project, source))
+        Ok((m, project))
     }
 
     /// The balanced design of the source with `--set` applied: its unknowns solved and

@@ -151,12 +151,9 @@ impl SolveArgs {
     }
 
     pub fn run(&self) -> Result<i32> {
-        let m = self.model.load()?;
-        if self.model.project.is_some() {
-            let (p, _) = self.model.load_project_set()?;
-            if let Some(n) = poise_core::coil::fit::ideal_note(&p.spring_coils, "the solve") {
-                warn!("poise: note: {n}");
-            }
+        let (m, p) = self.model.load_with_project()?;
+        if let Some(n) = poise_core::coil::fit::ideal_note(&p.spring_coils, "the solve") {
+            warn!("poise: note: {n}");
         }
         let linkage = m.design.linkage();
         let unknowns: Vec<Param> = if self.unknowns.is_empty() {
@@ -380,17 +377,16 @@ impl Report for EnergyOutput {
 
 impl EnergyArgs {
     pub fn run(&self) -> Result<i32> {
-        let m = self.model.load()?;
+        let (m, project) = self.model.load_with_project()?;
         let e = m.design.energy_check();
         let eqs = DesignEquations::derive(m.design.linkage());
         let (max_residual, _, _) = residual_check(&eqs, m.design.values(), SolveOptions::default().residual_rel_tol);
         let (solved_design, note) = poise_core::balanced::as_given(&m.design, &m.unknowns);
-        let steel_springs = match self.model.load_project_set()? {
-            (p, _) if !p.spring_coils.is_empty() => {
-                let poses = p.workspace.clone().unwrap_or_default().poses(m.design.linkage().links() - 1);
-                Some(poise_core::coil::fit::realised_check(&m.design, &p.spring_coils, &poses)?)
-            }
-            _ => None,
+        let steel_springs = if project.spring_coils.is_empty() {
+            None
+        } else {
+            let poses = project.workspace.clone().unwrap_or_default().poses(m.design.linkage().links() - 1);
+            Some(poise_core::coil::fit::realised_check(&m.design, &project.spring_coils, &poses)?)
         };
         let out = EnergyOutput {
             steel_springs,

@@ -54,8 +54,8 @@ pub struct FitArgs {
     /// The capstan friction coefficient of the wire on the pulley (0: a free pulley).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     friction: f64,
-    /// The spring's axis from the pulley towards its anchor, in A's link (degrees; default:
-    /// towards B's mean direction, so the wire turns back half a turn).
+    /// The spring's axis from the pulley towards its anchor, in A's link (degrees; default: a
+    /// quarter turn from B's mean direction, across AB, so the wire turns about 90°).
     #[arg(long, allow_negative_numbers = true)]
     axis_deg: Option<f64>,
     /// The wire: music-wire, hard-drawn or stainless-302 (sizing, and catalogue rows that name none).
@@ -217,11 +217,7 @@ impl FitArgs {
         let ws = project.workspace.clone().unwrap_or_default();
         let poses = ws.poses(design.linkage().links() - 1);
         let wire = Wire::find(&self.material, &[])?;
-        let rank = match self.rank.as_str() {
-            "mass" => Rank::Mass,
-            "length" => Rank::Length,
-            other => bail!("--rank {other}: mass or length"),
-        };
+        let rank = rank_of(&self.rank)?;
         if !(1..=MAX_PARALLEL).contains(&self.max_parallel) {
             bail!("--max-parallel {}: 1 to {MAX_PARALLEL}", self.max_parallel);
         }
@@ -244,20 +240,18 @@ impl FitArgs {
         };
         let pulley = match self.axis_deg {
             Some(a) if !a.is_finite() => bail!("--axis-deg must be a number"),
-            Some(a) => Some(Pulley {
+            Some(a) => Pulley {
                 radius_m: self.pulley_radius,
                 axis_rad: a.to_radians(),
                 wrap: Wrap::Anticlockwise,
                 friction: self.friction,
-            }),
-            None => None,
+            },
+            None => Pulley {
+                friction: self.friction,
+                ..poise_core::coil::pulley::default_pulley(design, self.spring, &poses, self.pulley_radius)?
+            },
         };
-        let mut f = fit(design, &poses, self.spring, &src, pulley, self.pulley_radius)?;
-        if pulley.is_none() && self.friction != 0.0 {
-            // The default axis, with the friction asked: the error with friction again.
-            let p = Pulley { friction: self.friction, ..f.realised.pulley };
-            f = fit(design, &poses, self.spring, &src, Some(p), self.pulley_radius)?;
-        }
+        let f = fit(design, &poses, self.spring, &src, Some(pulley), self.pulley_radius)?;
         let mut coils: Vec<_> = project.spring_coils.iter().filter(|c| c.spring != self.spring).cloned().collect();
         coils.push(f.realised.clone());
         coils.sort_by_key(|c| c.spring);
@@ -322,6 +316,15 @@ pub struct SizeArgs {
     /// Write the candidates as JSON.
     #[arg(long)]
     json: bool,
+}
+
+/// `--rank`: mass or length.
+fn rank_of(name: &str) -> Result<Rank> {
+    Ok(match name {
+        "mass" => Rank::Mass,
+        "length" => Rank::Length,
+        other => bail!("--rank {other}: mass or length"),
+    })
 }
 
 impl SpringArgs {
@@ -409,11 +412,7 @@ impl SizeArgs {
             wire: wire.clone(),
             index_range: self.index,
             max_utilisation: self.max_utilisation,
-            rank: match self.rank.as_str() {
-                "mass" => Rank::Mass,
-                "length" => Rank::Length,
-                other => bail!("--rank {other}: mass or length"),
-            },
+            rank: rank_of(&self.rank)?,
         };
         let candidates = size(&req)?;
         if candidates.is_empty() {

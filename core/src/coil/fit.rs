@@ -210,10 +210,7 @@ pub fn fit(
     pulley: Option<Pulley>,
     radius_m: f64,
 ) -> Result<Fit> {
-    let springs = design.linkage().springs();
-    if spring == 0 || spring > springs.len() {
-        return Err(CoreError::Coil(format!("spring {spring} does not exist (the design has {})", springs.len())));
-    }
+    super::pulley::spring_links(design, spring)?;
     let k = design.get(Param::K(spring));
     if !(k.is_finite() && k > 0.0) {
         return Err(CoreError::Coil(format!("spring {spring}'s rate k{spring} = {k} N/m: a steel spring needs k > 0")));
@@ -341,10 +338,7 @@ pub fn fit(
 /// Where the parts of `coil` go on `design`, from its pulley report over the workspace (with the
 /// coil's own offset), and whether its extension stays in its zero-free-length range there.
 pub fn layout(design: &Design, coil: &SpringCoil, report: &PulleyReport) -> Result<(Layout, bool)> {
-    let springs = design.linkage().springs();
-    let from = springs.get(coil.spring.wrapping_sub(1)).map(|s| s.from).ok_or_else(|| {
-        CoreError::Coil(format!("spring {} does not exist (the design has {})", coil.spring, springs.len()))
-    })?;
+    let (from, _) = super::pulley::spring_links(design, coil.spring)?;
     let ext = [report.path_range_m[0] - coil.offset_m, report.path_range_m[1] - coil.offset_m];
     let zfl = coil.coil.zfl_range_m();
     let l0 = coil.coil.zero_force_length_m();

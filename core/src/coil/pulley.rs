@@ -145,6 +145,14 @@ pub fn default_pulley(design: &Design, spring: usize, poses: &[Vec<f64>], radius
     Ok(Pulley { radius_m, axis_rad: mean + std::f64::consts::FRAC_PI_2, wrap: Wrap::Anticlockwise, friction: 0.0 })
 }
 
+/// The links spring `spring` (1-based) of `design` joins, (from, to), or why there is none.
+pub(crate) fn spring_links(design: &Design, spring: usize) -> Result<(usize, usize)> {
+    let s = design.linkage().springs();
+    s.get(spring.wrapping_sub(1))
+        .map(|s| (s.from, s.to))
+        .ok_or_else(|| CoreError::Coil(format!("spring {spring} does not exist (the design has {})", s.len())))
+}
+
 /// A world vector in the frame of a link whose x axis is `axis` (rotated by −its angle).
 fn to_link(axis: [f64; 2], v: [f64; 2]) -> [f64; 2] {
     [axis[0] * v[0] + axis[1] * v[1], -axis[1] * v[0] + axis[0] * v[1]]
@@ -162,11 +170,7 @@ fn each_pose(
     poses: &[Vec<f64>],
     mut f: impl FnMut(&PoseGeometry, [f64; 2], [f64; 2]),
 ) -> Result<()> {
-    let springs = design.linkage().springs();
-    if spring == 0 || spring > springs.len() {
-        return Err(CoreError::Coil(format!("spring {spring} does not exist (the design has {})", springs.len())));
-    }
-    let from = springs[spring - 1].from;
+    let (from, _) = spring_links(design, spring)?;
     let mut geo = PoseGeometry::default();
     for pose in poses {
         design.geometry_into(pose, &mut geo);
@@ -199,7 +203,8 @@ pub struct WireAt {
     pub extension_m: f64,
     /// The tension passed to B (0 where the coils are closed).
     pub tension_n: f64,
-    pub wrap_rad: f64,
+    /// The wire's path from the pulley to B (in A's link).
+    pub path: WirePath,
     /// Its moments about the joints, as [`Design::joint_torques_at_with`] counts them (N·m).
     pub torques_nm: Vec<f64>,
 }
@@ -207,11 +212,7 @@ pub struct WireAt {
 /// Spring `spring` (1-based) of `design` made of `ws` (its offset given; `None` is 0) at the
 /// computed geometry `geo`. Refused where B is on the pulley.
 pub fn wire_at(design: &Design, spring: usize, ws: &WireSpring, geo: &PoseGeometry) -> Result<WireAt> {
-    let s = design.linkage().springs();
-    let (from, to) = s
-        .get(spring.wrapping_sub(1))
-        .map(|s| (s.from, s.to))
-        .ok_or_else(|| CoreError::Coil(format!("spring {spring} does not exist (the design has {})", s.len())))?;
+    let (from, to) = spring_links(design, spring)?;
     let (a, b) = geo.springs[spring - 1];
     let axis = geo.frames[from - 1].axis;
     let d = [b[0] - a[0], b[1] - a[1]];
@@ -232,7 +233,7 @@ pub fn wire_at(design: &Design, spring: usize, ws: &WireSpring, geo: &PoseGeomet
             }
         })
         .collect();
-    Ok(WireAt { extension_m, tension_n, wrap_rad: p.wrap_rad, torques_nm })
+    Ok(WireAt { extension_m, tension_n, path: p, torques_nm })
 }
 
 /// The pulley's effect on one spring over the workspace.
@@ -282,11 +283,7 @@ pub fn pulley_error(design: &Design, spring: usize, ws: &WireSpring, poses: &[Ve
     if !(ws.rate_n_per_m.is_finite() && ws.rate_n_per_m > 0.0) {
         return Err(CoreError::Coil(format!("the rate must be a positive number, got {} N/m", ws.rate_n_per_m)));
     }
-    let s = &design.linkage().springs();
-    let (from, to) = s
-        .get(spring.wrapping_sub(1))
-        .map(|s| (s.from, s.to))
-        .ok_or_else(|| CoreError::Coil(format!("spring {spring} does not exist (the design has {})", s.len())))?;
+    let (from, to) = spring_links(design, spring)?;
     let joints = design.linkage().links() - 1;
     let k = ws.rate_n_per_m;
     let cross = |r: [f64; 2], f: [f64; 2]| r[0] * f[1] - r[1] * f[0];

@@ -149,14 +149,8 @@ fn steel_drawings(
         let turn =
             |v: [f64; 2]| [frame.axis[0] * v[0] - frame.axis[1] * v[1], frame.axis[1] * v[0] + frame.axis[0] * v[1]];
         let at = crate::coil::pulley::wire_at(design, c.spring, &c.wire_spring(), geo)?;
+        let path = at.path;
         let (a, b) = geo.springs[c.spring - 1];
-        let rel = {
-            let d = [b[0] - a[0], b[1] - a[1]];
-            [frame.axis[0] * d[0] + frame.axis[1] * d[1], -frame.axis[1] * d[0] + frame.axis[0] * d[1]]
-        };
-        let path = c.pulley.path(rel).ok_or_else(|| {
-            crate::error::CoreError::Coil(format!("spring {}: B is on its pulley at the drawn pose", c.spring))
-        })?;
         let e = turn(c.pulley.axis());
         let length = c.coil.zero_force_length_m() + at.extension_m;
         let anchor = world(layout.anchor_m);
