@@ -709,6 +709,26 @@ fn spring_fit_realises_a_spring_and_writes_a_project_that_says_so() {
         let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
         assert!((a - b).abs() <= 0.02 * b + rate_error * 100.0, "{t:?} vs {err:?}");
     }
+    // The tolerance analysis takes the steel spring by its law, with its own tolerances (and
+    // says nothing of ideal springs); a pulley radius of 0 cannot scatter below 0, and a spring
+    // that is not steel has none.
+    let tol = poise(&["tolerance", p, "--tol", "fi2=15%,r2=0.0005,k2=5%", "--samples", "200", "--json"]);
+    assert!(tol.status.success(), "{}", String::from_utf8_lossy(&tol.stderr));
+    assert!(!String::from_utf8_lossy(&tol.stderr).contains("ideal"), "{}", String::from_utf8_lossy(&tol.stderr));
+    let t = json_of(&tol);
+    let names: Vec<&str> = t["sensitivity"].as_array().unwrap().iter().map(|s| s["param"].as_str().unwrap()).collect();
+    for n in ["fi2", "r2", "k2"] {
+        assert!(names.contains(&n), "{n} in {names:?}");
+    }
+    // The nominal force error is the pulley's and the stock rate's, not zero.
+    assert!(t["nominal_point_force_error_n"].as_f64().unwrap() > 0.01, "{}", t["nominal_point_force_error_n"]);
+    assert_refused(&["tolerance", p, "--tol", "fi1=15%"], "fi1: spring 1 is not a steel spring (the steel springs: 2)");
+    assert_refused(
+        &["tolerance", "--example", "arm-support", "--tol", "r1=0.001"],
+        "r1: the design has no steel spring",
+    );
+    assert_refused(&["tolerance", p, "--tol", "fi2=150%"], "fi2: a relative tolerance is above 0 and at most 100 %");
+    assert_refused(&["tolerance", p, "--tol", "zz2=1%"], "fiJ (its initial tension");
     // A spring that does not exist, and a catalogue that is not one, are refused by name.
     let bad = poise(&["spring", "fit", "--example", "arm-support", "--spring", "3"]);
     assert_eq!(bad.status.code(), Some(2));

@@ -96,3 +96,66 @@ fn catalogue_springs_balance_the_arm_support_once_it_is_re_solved_for_their_rate
     assert!(check.balanced, "{check:?}");
     assert!(check.out_of_range_poses.iter().all(|(_, n)| *n == 0), "{check:?}");
 }
+
+/// The vertical force at the hand (link 3's distal end) that holds a pose of the arm support
+/// against residual torques τ: (P − J_i) × F = −τ_i for its two joints, solved exactly.
+fn hand_force_y(joints: &[[f64; 2]], hand: [f64; 2], tau: &[f64]) -> f64 {
+    let r: Vec<[f64; 2]> = joints.iter().take(2).map(|j| [hand[0] - j[0], hand[1] - j[1]]).collect();
+    // Rows a_i = (−r_y, r_x): a_i · F = −τ_i.
+    let (a, b) = ([-r[0][1], r[0][0]], [-r[1][1], r[1][0]]);
+    let det = a[0] * b[1] - a[1] * b[0];
+    (a[0] * -tau[1] - b[0] * -tau[0]) / det
+}
+
+/// The tolerance analysis takes a steel spring by its own law: at the worst case of one
+/// tolerance on spring 1's initial tension (±15 %, its two corners) the force error at the hand
+/// is what an independent evaluation finds from the wires' geometry with the built spring's
+/// tension F_i′ + k (L − L_f) behind a wire cut for the specified one. The nominal design, sized
+/// to its rates, is balanced (no force error).
+#[test]
+fn tolerance_takes_steel_springs_by_their_own_law() {
+    use poise_core::robust::tolerance::{Spread, SteelQuantity, SteelTolerance, ToleranceOptions, tolerance};
+    let p = poise_core::examples::example("arm-support").unwrap();
+    let b = poise_core::Balanced::from_project(&p).unwrap();
+    let (d, poses) = arm();
+    let coils = realise(&d, &poses, &sizing(), 0.0);
+    let sc = poise_core::robust::Scenario::from_balanced(&b).unwrap().with_coils(coils.clone());
+    let steel =
+        vec![SteelTolerance { spring: 1, quantity: SteelQuantity::InitialTension, spread: Spread::Relative(0.15) }];
+    let opts = ToleranceOptions { samples: 200, steel, band_scatter: false, ..Default::default() };
+    let r = tolerance(&sc, &[], &opts).unwrap();
+    assert!(r.nominal_point_force_error_n < 1e-9, "nominal {}", r.nominal_point_force_error_n);
+    assert_eq!(r.point_force_excluded_poses, 0);
+    assert_eq!(r.worst_case.corners, 2);
+    assert_eq!(r.sensitivity[0].param, "fi1");
+    // The independent evaluation at both corners.
+    let fi = coils[0].coil.initial_tension_n;
+    let mut worst = 0.0f64;
+    for fi_built in [0.85 * fi, 1.15 * fi] {
+        let mut geo = poise_core::PoseGeometry::default();
+        let (mut scratch, mut tau) = ((Vec::new(), Vec::new()), Vec::new());
+        for pose in &poses {
+            d.geometry_into(pose, &mut geo);
+            d.joint_torques_at_with(&geo, |_, _| 0.0, &mut scratch, &mut tau);
+            for c in &coils {
+                let w = poise_core::coil::pulley::wire_at(&d, c.spring, &c.wire_spring(), &geo).unwrap();
+                // The spring's length behind the wire, and the built spring's pull.
+                let length = c.coil.zero_force_length_m() + w.extension_m;
+                let built = if c.spring == 1 { fi_built } else { c.coil.initial_tension_n };
+                let pull = c.parallel as f64 * (built + c.coil.rate_n_per_m * (length - c.coil.free_length_m));
+                assert!(length >= c.coil.free_length_m, "the coils stay open over the workspace");
+                for (t, wt) in tau.iter_mut().zip(&w.torques_nm) {
+                    *t += wt * pull / w.tension_n;
+                }
+            }
+            let hand = geo.frames[2].to_world([d.get(Param::L(3)), 0.0]);
+            worst = worst.max(hand_force_y(&geo.joints, hand, &tau).abs());
+        }
+    }
+    assert!(worst > 0.1, "an initial tension 15 % off moves the hand's force: {worst} N");
+    assert!(
+        (r.worst_case.point_force_error_n - worst).abs() < 1e-6 * worst,
+        "worst case {} N against the independent {worst} N",
+        r.worst_case.point_force_error_n
+    );
+}

@@ -1079,7 +1079,7 @@ fn the_inspector_says_why_a_spring_is_red() {
     h.run_ok();
     h.get_by_label_contains("red: in the unmet design equations K[");
     let marks = h.state().live.marks(2, false);
-    assert!(marks.iter().all(|m| !m.bands) && marks.len() == 1, "{marks:?}");
+    assert!(marks.iter().all(|m| m.kind == poise_app::live::MarkKind::Unmet) && marks.len() == 1, "{marks:?}");
 }
 
 /// The View menu's panel switches and the unsaved-changes answers go through actions.
@@ -2031,4 +2031,116 @@ fn live_tolerance_follows_the_form_and_survives_an_unbalancing_edit() {
     wb.wait();
     assert!(wb.tools.tolerance.live_note.is_none());
     assert!(!wb.tools.tolerance.run.is_stale(wb.doc.revision()));
+}
+
+/// The arm support with both springs realised as steel springs from the workbench: spring 1
+/// sized, spring 2 from the sample catalogue.
+fn arm_with_steel_springs() -> Workbench {
+    use poise_app::tools::steel::{SourceChoice, SteelAction};
+    let mut wb = Workbench::with_default_project(prefs());
+    wb.apply(SteelAction::RealiseAsSteel(1));
+    wb.wait();
+    wb.apply(SteelAction::Pick(0));
+    wb.tools.steel.settings.source = SourceChoice::Sample;
+    wb.apply(SteelAction::RealiseAsSteel(2));
+    wb.wait();
+    wb.apply(SteelAction::Pick(0));
+    wb.refresh();
+    wb
+}
+
+/// Realise as steel spring from the workbench: the candidates are found in the background, a
+/// pick realises the spring (its bands go, one undo step), the live analysis lays it out and
+/// checks the balance by the steel law, and undo brings the bands back.
+#[test]
+fn a_spring_realised_as_a_steel_spring_from_the_workbench() {
+    use poise_app::tools::steel::SteelAction;
+    let mut wb = Workbench::with_default_project(prefs());
+    let bands_before = wb.doc.spring_bands().to_vec();
+    wb.apply(SteelAction::RealiseAsSteel(1));
+    wb.wait();
+    let found = wb.tools.steel.found_now(&wb.doc).expect("a search for spring 1").as_ref().expect("candidates");
+    assert!(found.candidates.len() > 3, "{} candidates", found.candidates.len());
+    let best = found.candidates[0].clone();
+    // Ranked by mass, each zero-free-length over the extensions asked.
+    for w in found.candidates.windows(2) {
+        assert!(w[0].mass_kg.unwrap() <= w[1].mass_kg.unwrap());
+    }
+    wb.apply(SteelAction::Pick(0));
+    wb.refresh();
+    let c = wb.doc.spring_coil(1).expect("spring 1 is a steel spring");
+    assert_eq!(c.coil, best.coil);
+    assert!(wb.doc.spring_bands().iter().all(|b| b.spring != 1), "its bands went");
+    let check = wb.live.steel.iter().find(|s| s.spring == 1).expect("laid out");
+    assert!(check.in_range(), "{:?}", check.placed);
+    let balance = wb.live.steel_balance.as_ref().unwrap().as_ref().unwrap();
+    assert!(balance.balanced, "{balance:?}");
+    assert_eq!(wb.live.steel_shapes.len(), 1);
+    // The project saves and loads with it.
+    let path = temp("steel").join("steel-from-workbench.poise.json");
+    wb.doc.save_as(&path).unwrap();
+    let back = poise_core::Project::load(&path).unwrap();
+    assert_eq!(back.spring_coils.len(), 1);
+    let _ = std::fs::remove_file(&path);
+    // One undo step brings the bands back; redo the steel spring.
+    assert!(wb.doc.undo());
+    assert!(wb.doc.spring_coil(1).is_none());
+    assert_eq!(wb.doc.spring_bands(), &bands_before[..]);
+    assert!(wb.doc.redo());
+    assert!(wb.doc.spring_coil(1).is_some());
+    // Made ideal: the steel spring goes; a changed k marks it.
+    wb.doc.set_param(Param::K(1), 1.2 * wb.doc.design().get(Param::K(1)));
+    wb.refresh();
+    assert!(wb.live.marks(1, false).iter().any(|m| m.text.contains("not k1")), "{:?}", wb.live.marks(1, false));
+    wb.apply(SteelAction::MakeIdeal(1));
+    assert!(wb.doc.spring_coil(1).is_none());
+}
+
+/// The inspector's "Realise as" for a steel spring, the editor's pulley and wire, and the Steel
+/// springs tab, at the smallest supported window and at full HD.
+#[test]
+fn snapshots_of_steel_springs_at_two_sizes() {
+    let mut results = SnapshotResults::new();
+    for (size, tag) in [([1024.0, 700.0], "1024x700"), ([1920.0, 1080.0], "1920x1080")] {
+        let mut wb = arm_with_steel_springs();
+        wb.view.selection = Selection::Spring(2);
+        wb.message = Default::default();
+        let mut h = harness(wb, size, PanelKind::All);
+        h.run_ok();
+        h.get_by_label("steel spring").scroll_to_me();
+        h.run_ok();
+        snapshot(&mut h, &format!("window_steel_springs_{tag}"));
+        results.extend_harness(&mut h);
+        let mut wb = arm_with_steel_springs();
+        wb.apply(poise_app::tools::steel::SteelAction::Show(1));
+        wb.apply(poise_app::tools::steel::SteelAction::Search);
+        wb.wait();
+        wb.tab = poise_app::workbench::Tab::Steel;
+        wb.message = Default::default();
+        let mut h = harness(wb, size, PanelKind::All);
+        h.run_ok();
+        snapshot(&mut h, &format!("tab_steel_{tag}"));
+        results.extend_harness(&mut h);
+    }
+    results.unwrap();
+}
+
+/// The Robustness tab's tolerance analysis takes the steel springs by their own law, with
+/// tolerances on their initial tension.
+#[test]
+fn tolerance_of_steel_springs_from_the_workbench() {
+    use poise_app::tools::tolerance::{SteelRow, ToleranceAction};
+    use poise_core::robust::tolerance::SteelQuantity;
+    let mut wb = arm_with_steel_springs();
+    wb.tools.tolerance.steel_rows = vec![SteelRow::typical(1, SteelQuantity::InitialTension)];
+    wb.tools.tolerance.samples = 200;
+    wb.apply(ToleranceAction::Run);
+    wb.wait();
+    let r = wb.tools.tolerance.run.ok().expect("a tolerance report");
+    assert_eq!(r.sensitivity[0].param, "fi1");
+    assert!(r.point_force_error_n.max > 0.1, "{:?}", r.point_force_error_n);
+    // A row for a spring that is no longer steel is said, not dropped.
+    wb.apply(poise_app::tools::steel::SteelAction::MakeIdeal(1));
+    wb.apply(ToleranceAction::Run);
+    assert!(wb.message.text.contains("fi1: spring 1 is not a steel spring"), "{}", wb.message.text);
 }

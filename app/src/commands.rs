@@ -35,10 +35,11 @@ pub enum Command {
     ViewMeasurements,
     ViewSubdivision,
     ViewRobustness,
+    ViewSteel,
 }
 
 impl Command {
-    pub const ALL: [Command; 30] = [
+    pub const ALL: [Command; 31] = [
         Command::New,
         Command::Open,
         Command::Save,
@@ -69,6 +70,7 @@ impl Command {
         Command::ViewMeasurements,
         Command::ViewSubdivision,
         Command::ViewRobustness,
+        Command::ViewSteel,
     ];
 
     pub fn label(self) -> &'static str {
@@ -103,6 +105,7 @@ impl Command {
             Command::ViewMeasurements => "Measurements",
             Command::ViewSubdivision => "Subdivision",
             Command::ViewRobustness => "Robustness",
+            Command::ViewSteel => "Steel springs",
         }
     }
 
@@ -152,6 +155,9 @@ impl Command {
             Command::ViewMeasurements => "Compare test-rig readings with the ideal lines",
             Command::ViewSubdivision => "Make a spring of several physical springs around the body",
             Command::ViewRobustness => "Tolerances and the payload range of the design",
+            Command::ViewSteel => {
+                "Realise springs as steel springs behind a wire and pulley: size them or pick stock ones"
+            }
         }
     }
 
@@ -186,6 +192,7 @@ impl Command {
             Command::ViewMeasurements => cmd(Key::Num3),
             Command::ViewSubdivision => cmd(Key::Num4),
             Command::ViewRobustness => cmd(Key::Num5),
+            Command::ViewSteel => cmd(Key::Num6),
         }
     }
 
@@ -229,6 +236,7 @@ impl Command {
             Command::ViewMeasurements => Some(Tab::Measurements),
             Command::ViewSubdivision => Some(Tab::Subdivision),
             Command::ViewRobustness => Some(Tab::Robustness),
+            Command::ViewSteel => Some(Tab::Steel),
             _ => None,
         }
     }
@@ -269,6 +277,7 @@ impl Command {
                 Command::ViewMeasurements,
                 Command::ViewSubdivision,
                 Command::ViewRobustness,
+                Command::ViewSteel,
                 Command::FitView,
                 Command::ToggleAnimate,
                 Command::ToggleTheme,
@@ -288,12 +297,13 @@ impl Command {
     ];
 
     /// The view commands, in tab order.
-    pub const VIEWS: [Command; 5] = [
+    pub const VIEWS: [Command; 6] = [
         Command::ViewLinkage,
         Command::ViewBands,
         Command::ViewMeasurements,
         Command::ViewSubdivision,
         Command::ViewRobustness,
+        Command::ViewSteel,
     ];
 
     /// A menu entry for this command; returns whether it was chosen.

@@ -210,8 +210,55 @@ impl Document {
         self.apply_form(Edit::Subdivision { label: label.to_string(), before, after: Box::new(state) });
     }
 
+    /// Replaces the banded springs and the subdivision state (steel springs among them) as one
+    /// undo step: a spring realised one way instead of another.
+    pub fn set_realisations(&mut self, label: &str, spring_bands: Vec<SpringBands>, state: SubdivisionState) {
+        self.commit_preview();
+        let bands_same = self.project.spring_bands == spring_bands;
+        if bands_same {
+            self.set_subdivision(label, state);
+            return;
+        }
+        if self.subdivision_state() == state {
+            self.set_bands(label, self.project.materials.clone(), spring_bands);
+            return;
+        }
+        let before = Box::new(Snapshot {
+            design: self.design.clone(),
+            unknowns: self.unknowns.clone(),
+            spring_bands: self.project.spring_bands.clone(),
+            subdivision: self.subdivision_state(),
+        });
+        let after = Box::new(Snapshot {
+            design: self.design.clone(),
+            unknowns: self.unknowns.clone(),
+            spring_bands,
+            subdivision: state,
+        });
+        self.apply(Edit::Structure { label: label.to_string(), before, after });
+    }
+
+    /// Realises spring `spring` as the steel spring `coil`, instead of its bands, its
+    /// subdivision or an earlier steel spring; with `None`, makes it ideal (all of those go).
+    /// One undo step.
+    pub fn realise_spring(&mut self, label: &str, spring: usize, coil: Option<poise_core::coil::fit::SpringCoil>) {
+        let bands: Vec<SpringBands> =
+            self.project.spring_bands.iter().filter(|b| b.spring != spring).cloned().collect();
+        let mut state = self.subdivision_state();
+        state.subdivisions.retain(|d| d.spring != spring);
+        state.spring_coils.retain(|c| c.spring != spring);
+        state.spring_coils.extend(coil);
+        state.spring_coils.sort_by_key(|c| c.spring);
+        self.set_realisations(label, bands, state);
+    }
+
     pub fn materials(&self) -> &[Material] {
         &self.project.materials
+    }
+
+    /// Spring `j`'s steel spring, if it is realised as one.
+    pub fn spring_coil(&self, j: usize) -> Option<&poise_core::coil::fit::SpringCoil> {
+        self.project.spring_coils.iter().find(|c| c.spring == j)
     }
 
     pub fn spring_bands(&self) -> &[SpringBands] {

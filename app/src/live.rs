@@ -3,6 +3,8 @@
 
 use std::time::{Duration, Instant};
 
+use poise_core::coil::fit::Layout;
+use poise_core::coil::pulley::PulleyReport;
 use poise_core::linkage::analysis::{BalanceSummary, EnergySweep, balance_summary, energy_sweep};
 use poise_core::linkage::pose::pose_from_joint_angles;
 use poise_core::{DesignEquations, Linkage, PoseGeometry, SolveOptions};
@@ -33,6 +35,12 @@ pub struct LiveAnalysis {
     pub band_checks: Vec<poise_core::bands::material::BandCheck>,
     /// Why the band check could not run.
     pub band_error: Option<String>,
+    /// Steel springs laid out and checked over the workspace.
+    pub steel: Vec<SteelCheck>,
+    /// The energy check with the steel springs' own law over the workspace (none without them).
+    pub steel_balance: Option<Result<poise_core::coil::fit::RealisedCheck, String>>,
+    /// The steel springs at the current pose (those that could be laid out).
+    pub steel_shapes: Vec<poise_core::coil::fit::SteelShape>,
     /// Time the last update took.
     pub compute_time: Duration,
 }
@@ -52,6 +60,9 @@ impl Default for LiveAnalysis {
             geometry: PoseGeometry::default(),
             band_checks: Vec::new(),
             band_error: None,
+            steel: Vec::new(),
+            steel_balance: None,
+            steel_shapes: Vec::new(),
             compute_time: Duration::ZERO,
         }
     }
@@ -100,8 +111,24 @@ impl LiveAnalysis {
                 })
             };
         }
+        if design_changed {
+            self.steel = steel_checks(doc);
+            self.steel_balance = (!doc.project().spring_coils.is_empty()).then(|| {
+                let poses = doc.workspace().poses(design.linkage().links() - 1);
+                poise_core::coil::fit::realised_check(design, &doc.project().spring_coils, &poses)
+                    .map_err(|e| e.to_string())
+            });
+        }
         self.pose_rad = pose_from_joint_angles(joint_angles_rad);
         self.geometry = design.geometry(&self.pose_rad);
+        self.steel_shapes = self
+            .steel
+            .iter()
+            .filter_map(|c| {
+                let (coil, (_, layout, _)) = (doc.spring_coil(c.spring)?, c.placed.as_ref().ok()?);
+                poise_core::coil::fit::shape(design, coil, layout, &self.geometry).ok()
+            })
+            .collect();
         self.sweep_joint = sweep_joint;
         self.sweep = energy_sweep(design, joint_angles_rad, sweep_joint, SWEEP_SAMPLES);
         self.compute_time = t0.elapsed();
@@ -113,13 +140,63 @@ impl LiveAnalysis {
     }
 }
 
+/// A steel spring of the project over the workspace.
+#[derive(Debug, Clone)]
+pub struct SteelCheck {
+    pub spring: usize,
+    /// Its wire over the workspace, its layout, and whether it stays zero-free-length; or why
+    /// it cannot be laid out.
+    pub placed: Result<(PulleyReport, Layout, bool), String>,
+    /// The group's rate and the design's k, where they differ (an edit since it was fitted).
+    pub rate_mismatch: Option<(f64, f64)>,
+    /// Its zero-free-length range [F_i/k, F_max/k].
+    pub zfl_range_m: [f64; 2],
+}
+
+impl SteelCheck {
+    /// Laid out, and zero-free-length over the whole workspace.
+    pub fn in_range(&self) -> bool {
+        matches!(self.placed, Ok((_, _, true)))
+    }
+}
+
+/// Every steel spring of `doc` laid out over its workspace.
+pub fn steel_checks(doc: &Document) -> Vec<SteelCheck> {
+    let design = doc.design();
+    let coils = &doc.project().spring_coils;
+    if coils.is_empty() {
+        return Vec::new();
+    }
+    let poses = doc.workspace().poses(design.linkage().links() - 1);
+    let mismatches = poise_core::coil::fit::rate_mismatches(design, coils);
+    coils
+        .iter()
+        .map(|c| SteelCheck {
+            spring: c.spring,
+            placed: poise_core::coil::fit::placed(design, c, &poses).map_err(|e| e.to_string()),
+            rate_mismatch: mismatches.iter().find(|m| m.0 == c.spring).map(|m| (m.1, m.2)),
+            zfl_range_m: c.coil.zfl_range_m(),
+        })
+        .collect()
+}
+
 /// Why the editor marks an element, in words: red for the unmet design equations it takes part
 /// in, purple for bands that leave their zero-free-length range.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mark {
-    /// `true`: bands out of range (purple); `false`: unmet equations (red).
-    pub bands: bool,
+    pub kind: MarkKind,
     pub text: String,
+}
+
+/// What a mark says.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MarkKind {
+    /// In an unmet design equation (red).
+    Unmet,
+    /// Bands or a steel spring out of range (purple).
+    OutOfRange,
+    /// Worth knowing, not out of range: a stock spring's rate beside the design's k.
+    Note,
 }
 
 impl LiveAnalysis {
@@ -144,11 +221,14 @@ impl LiveAnalysis {
             .map(|(e, _)| e.name())
             .collect();
         if !unmet.is_empty() {
-            out.push(Mark { bands: false, text: format!("red: in the unmet design equations {}", unmet.join(", ")) });
+            out.push(Mark {
+                kind: MarkKind::Unmet,
+                text: format!("red: in the unmet design equations {}", unmet.join(", ")),
+            });
         }
         if !link && let Some(c) = self.band_checks.iter().find(|c| c.spring == index && !c.within_zfls_range) {
             out.push(Mark {
-                bands: true,
+                kind: MarkKind::OutOfRange,
                 text: format!(
                     "purple: its bands stretch to {:.1}–{:.1} mm over the workspace, outside their zero-free-length range {:.1}–{:.1} mm",
                     c.band_length_range_m[0] * 1e3,
@@ -158,6 +238,50 @@ impl LiveAnalysis {
                 ),
             });
         }
+        if !link && let Some(c) = self.steel.iter().find(|c| c.spring == index) {
+            out.extend(steel_marks(c));
+        }
         out
     }
+}
+
+/// Why a steel spring is marked, in words (nothing when it is in range at the design's rate).
+pub fn steel_marks(c: &SteelCheck) -> Vec<Mark> {
+    let mut out = Vec::new();
+    let purple = |text| Mark { kind: MarkKind::OutOfRange, text };
+    match &c.placed {
+        Err(e) => out.push(purple(format!("purple: its steel spring cannot be laid out over the workspace: {e}"))),
+        Ok((r, _, false)) => {
+            let ext = [r.path_range_m[0] - r.offset_m, r.path_range_m[1] - r.offset_m];
+            let mut why = Vec::new();
+            if r.slack_poses > 0 {
+                why.push(format!("its wire slackens at {} of {} poses", r.slack_poses, r.poses));
+            }
+            if r.overloaded_poses > 0 {
+                why.push(format!("it is overloaded at {} of {} poses", r.overloaded_poses, r.poses));
+            }
+            let why = if why.is_empty() { String::new() } else { format!(": {}", why.join(", ")) };
+            out.push(purple(format!(
+                "purple: its steel spring's wire extends {:.1}–{:.1} mm over the workspace, outside its zero-free-length range {:.1}–{:.1} mm{why}",
+                ext[0] * 1e3,
+                ext[1] * 1e3,
+                c.zfl_range_m[0] * 1e3,
+                c.zfl_range_m[1] * 1e3
+            )));
+        }
+        Ok(_) => {}
+    }
+    if let Some((rate, k)) = c.rate_mismatch {
+        out.push(Mark {
+            kind: MarkKind::Note,
+            text: format!(
+                "note: its steel springs give {rate:.2} N/m, not k{} = {k:.2} N/m ({:+.2} %): the design is balanced for k{}; take their rate as k{} and solve again, or pick a closer spring",
+                c.spring,
+                100.0 * (rate - k) / k,
+                c.spring,
+                c.spring
+            ),
+        });
+    }
+    out
 }

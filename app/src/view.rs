@@ -11,6 +11,7 @@ pub enum Tab {
     Measurements,
     Subdivision,
     Robustness,
+    Steel,
 }
 
 impl Tab {

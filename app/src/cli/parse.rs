@@ -84,6 +84,33 @@ pub fn tolerance(s: &str) -> Result<Tolerance, String> {
     Ok(Tolerance { param: param(name)?, spread })
 }
 
+/// A tolerance on a design parameter or on a steel spring.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AnyTolerance {
+    Param(Tolerance),
+    Steel(poise_core::robust::tolerance::SteelTolerance),
+}
+
+/// `NAME=VALUE` or `NAME=PERCENT%` for a design parameter (`k1`), or a steel spring's initial
+/// tension (`fi1`) or pulley radius (`r1`).
+pub fn any_tolerance(s: &str) -> Result<AnyTolerance, String> {
+    use poise_core::robust::tolerance::SteelTolerance;
+    let name = s.split_once('=').map_or(s, |(n, _)| n).trim();
+    match SteelTolerance::parse_name(name) {
+        Some((spring, quantity)) => {
+            // The value as a parameter's, under a stand-in name.
+            let t = tolerance(&format!("k1={}", s.split_once('=').map_or("", |(_, v)| v)))
+                .map_err(|e| e.replace("`k1=", &format!("`{name}=")))?;
+            Ok(AnyTolerance::Steel(SteelTolerance { spring, quantity, spread: t.spread }))
+        }
+        None => tolerance(s).map(AnyTolerance::Param).map_err(|e| {
+            format!(
+                "{e}; a steel spring's tolerances are fiJ (its initial tension, N or %) and rJ (its pulley's radius, m)"
+            )
+        }),
+    }
+}
+
 /// `LINK:X,Y`: a point in link LINK's coordinates (m).
 pub fn link_point(s: &str) -> Result<Point, String> {
     let bad = || format!("`{s}` is not LINK:X,Y (e.g. 3:0.254,0)");

@@ -13,9 +13,10 @@ use super::parse;
 use poise_core::Balanced;
 
 /// The scenario of a project, its followers the project's unknowns or `--follow`.
-fn scenario(model: &ModelArgs, follow: &Option<Vec<String>>) -> Result<(Balanced, Scenario, String)> {
+/// `ideal`: the analysis takes steel springs as ideal ones (said on stderr).
+fn scenario(model: &ModelArgs, follow: &Option<Vec<String>>, ideal: bool) -> Result<(Balanced, Scenario, String)> {
     let (b, source) = model.load_balanced()?;
-    if let Some(n) = poise_core::coil::fit::ideal_note(&b.project().spring_coils, "this analysis") {
+    if ideal && let Some(n) = poise_core::coil::fit::ideal_note(&b.project().spring_coils, "this analysis") {
         warn!("poise: note: {n}");
     }
     let mut sc = Scenario::from_balanced(&b).with_context(|| format!("the scenario of {source}"))?;
@@ -114,7 +115,7 @@ impl Report for OptimiseOutput {
 
 impl OptimiseArgs {
     pub fn run(&self) -> Result<i32> {
-        let (b, sc, _) = scenario(&self.model, &self.follow)?;
+        let (b, sc, _) = scenario(&self.model, &self.follow, true)?;
         let d = &sc.design;
         let bounds = &self.bounds;
         for (i, (p, b)) in bounds.iter().enumerate() {
@@ -194,9 +195,10 @@ enum Dist {
 pub struct ToleranceArgs {
     #[command(flatten)]
     model: ModelArgs,
-    /// Tolerances: absolute (SI) or relative (%), e.g. `ax1=0.001,bx1=0.001,k1=5%,m3=10%`.
-    #[arg(long, required = true, value_delimiter = ',', value_parser = parse::tolerance)]
-    tol: Vec<tolerance::Tolerance>,
+    /// Tolerances: absolute (SI) or relative (%), e.g. `ax1=0.001,bx1=0.001,k1=5%,m3=10%`; a
+    /// steel spring's initial tension `fi1=15%` and pulley radius `r1=0.0005` (its rate: `k1`).
+    #[arg(long, required = true, value_delimiter = ',', value_parser = parse::any_tolerance)]
+    tol: Vec<parse::AnyTolerance>,
     /// Uniform within ± each tolerance, or normal with σ the tolerance.
     #[arg(long, value_enum, default_value_t = Dist::Uniform)]
     dist: Dist,
@@ -268,9 +270,19 @@ impl Report for ToleranceOutput {
 
 impl ToleranceArgs {
     pub fn run(&self) -> Result<i32> {
-        let (b, sc, _) = scenario(&self.model, &None)?;
-        let tols = self.tol.clone();
-        tolerance::check_tolerances(&sc.design, &tols).context("--tol")?;
+        // Steel springs are taken by their own law here: no note.
+        let (b, sc, _) = scenario(&self.model, &None, false)?;
+        let (mut tols, mut steel) = (Vec::new(), Vec::new());
+        for t in &self.tol {
+            match t {
+                parse::AnyTolerance::Param(t) => tols.push(*t),
+                parse::AnyTolerance::Steel(t) => steel.push(*t),
+            }
+        }
+        if !tols.is_empty() || steel.is_empty() {
+            tolerance::check_tolerances(&sc.design, &tols).context("--tol")?;
+        }
+        tolerance::check_steel_tolerances(&sc, &steel).context("--tol")?;
         let point = self.point;
         if let Some(p) = point {
             p.check(&sc.design).map_err(anyhow::Error::msg).context("--point")?;
@@ -284,6 +296,7 @@ impl ToleranceArgs {
             },
             point,
             band_scatter: !self.no_band_scatter,
+            steel,
             ..Default::default()
         };
         let report = tolerance::tolerance(&sc, &tols, &opts)?;
@@ -393,6 +406,9 @@ pub fn adjust_of(
 impl PayloadArgs {
     pub fn run(&self) -> Result<i32> {
         let (b, source) = self.model.load_balanced()?;
+        if let Some(n) = poise_core::coil::fit::ideal_note(&b.project().spring_coils, "this analysis") {
+            warn!("poise: note: {n}");
+        }
         let project = b.project();
         let design = b.design().clone();
         let arm =

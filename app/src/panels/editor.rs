@@ -8,7 +8,7 @@ use poise_core::linkage::locus::{LocusKind, LocusPoint};
 use crate::action::Action;
 use crate::document::Document;
 use crate::live::LiveAnalysis;
-use crate::panels::{BAD, LOCUS, OUT_OF_RANGE, SELECT, SPRING, capsule, leaf_flag};
+use crate::panels::{BAD, LOCUS, OUT_OF_RANGE, SELECT, SPRING, STEEL, capsule, leaf_flag};
 use crate::prefs::Preferences;
 use crate::tools::subdivision::live::SubScene;
 use crate::view::{End, Handle, Selection, ViewState};
@@ -38,6 +38,8 @@ struct Scene {
     coms: Vec<[f64; 2]>,
     /// Per spring: A, B, foot of A and of B on their link axes.
     springs: Vec<(World, World, World, World)>,
+    /// Steel springs' anchors and pulley centres.
+    steel: Vec<World>,
 }
 
 fn add(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
@@ -77,7 +79,9 @@ impl Scene {
                 )
             })
             .collect();
-        Scene { links, coms: g.centres.clone(), springs }
+        // Steel springs' anchors and pulleys, so that fitting the view keeps them in sight.
+        let steel = live.steel_shapes.iter().flat_map(|x| [x.anchor_m, x.pulley_centre_m]).collect();
+        Scene { links, coms: g.centres.clone(), springs, steel }
     }
 
     /// Link u's frame (link 1: the world).
@@ -107,6 +111,9 @@ impl Scene {
         for s in &self.springs {
             take(s.0);
             take(s.1);
+        }
+        for p in &self.steel {
+            take(*p);
         }
         (lo, hi)
     }
@@ -628,9 +635,11 @@ impl EditorPanel<'_> {
         let any_band = self.live.band_checks.iter().any(|c| !c.within_zfls_range)
             || self.subdivisions.iter().flat_map(|x| &x.leaves).any(|l| l.out_of_band_range);
         let any_cut = self.subdivisions.iter().flat_map(|x| &x.leaves).any(crate::panels::leaf_cuts);
+        let any_steel = self.live.steel.iter().any(|c| !c.in_range());
         let mut corner = rect.right_bottom() + Vec2::new(-10.0, -8.0);
         for (on, text, color) in [
             (any_band, "purple: bands out of range", OUT_OF_RANGE),
+            (any_steel, "purple: a steel spring out of range (select it: the inspector says why)", OUT_OF_RANGE),
             (any_unmet, "red: in an unmet equation (select it: the inspector says which)", BAD),
             (any_cut, "magenta dots: a physical spring cuts the limb (see the inspector)", crate::panels::CUTS_LIMB),
         ] {
@@ -717,6 +726,21 @@ impl EditorPanel<'_> {
                     (format!("{} springs", sub.leaves.len()), color)
                 };
                 labels.place(&painter, mid, Vec2::new(8.0, 8.0), Align2::LEFT_TOP, text, small.clone(), tc);
+            } else if let Some(shape) = self.live.steel_shapes.iter().find(|x| x.spring == j) {
+                // A steel spring behind its wire and pulley: the virtual spring dashed, the pulley
+                // at A, the wire over it to B and the coil body from its anchor.
+                let in_range = self.live.steel.iter().find(|c| c.spring == j).is_some_and(|c| c.in_range());
+                let sc = if in_range { STEEL } else { OUT_OF_RANGE };
+                painter.add(Shape::dashed_line(&[a, b], Stroke::new(1.5, color), 7.0, 4.0));
+                let r_px = (shape.pulley_radius_m * c.px_per_m) as f32;
+                painter.circle_stroke(s(shape.pulley_centre_m), r_px.max(2.0), Stroke::new(2.0, sc));
+                let wire: Vec<Pos2> = shape.wire_m.iter().map(|p| s(*p)).collect();
+                painter.add(Shape::line(wire, Stroke::new(1.2, ink)));
+                let (anchor, end) = (s(shape.anchor_m), s(shape.spring_end_m));
+                painter.add(Shape::line(zigzag(anchor, end, 5.0), Stroke::new(2.5, sc)));
+                painter.rect_filled(Rect::from_center_size(anchor, Vec2::splat(7.0)), 1.0, sc);
+                let text = format!("steel {j}: {}", if in_range { "in range" } else { "out of range" });
+                labels.place(&painter, end, Vec2::new(8.0, 6.0), Align2::LEFT_TOP, text, small.clone(), sc);
             } else {
                 painter.add(Shape::line(zigzag(a, b, 6.0), Stroke::new(2.0, color)));
             }

@@ -52,7 +52,13 @@ impl Inspector<'_> {
             _ => Vec::new(),
         };
         for m in marks {
-            ui.colored_label(if m.bands { crate::panels::OUT_OF_RANGE } else { crate::panels::BAD }, m.text);
+            use crate::live::MarkKind;
+            let color = match m.kind {
+                MarkKind::Unmet => crate::panels::BAD,
+                MarkKind::OutOfRange => crate::panels::OUT_OF_RANGE,
+                MarkKind::Note => crate::panels::WARN,
+            };
+            ui.colored_label(color, m.text);
         }
         if let Some(sub) = self.sub {
             for line in limb_cuts(sub) {
@@ -64,6 +70,9 @@ impl Inspector<'_> {
                 param_row(ui, self.doc, p, true, self.actions);
             }
         });
+        if let Some(j) = self.view.selection.spring() {
+            realise_as(ui, self.doc, j, self.actions);
+        }
         if let Some(j) = self.view.selection.spring()
             && ui.button(format!("Remove spring {j}")).on_hover_text("Remove this spring (undoable)").clicked()
         {
@@ -102,4 +111,54 @@ pub fn limb_cuts(sub: &crate::tools::subdivision::live::SubScene) -> Vec<String>
         }
     }
     out
+}
+
+/// "Realise as": how spring `j` is made (ideal, bands, a steel spring, or subdivided), the
+/// choice of another, and the steel spring's numbers when it is one.
+fn realise_as(ui: &mut egui::Ui, doc: &Document, j: usize, actions: &mut Vec<Action>) {
+    use crate::commands::Command;
+    use crate::tools::bands::BandsAction;
+    use crate::tools::steel::SteelAction;
+    use crate::tools::steel::{coil_lines, coil_name, realisation};
+    ui.add_space(4.0);
+    let now = realisation(doc, j);
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Realise as");
+        if ui
+            .selectable_label(now == "ideal", "ideal")
+            .on_hover_text("An ideal zero-free-length spring of rate k (what the design equations assume)")
+            .clicked()
+            && now != "ideal"
+        {
+            actions.push(SteelAction::MakeIdeal(j).into());
+        }
+        if ui
+            .selectable_label(now == "bands", "bands")
+            .on_hover_text("Rubber bands of a fitted material: the Bands tab assigns them")
+            .clicked()
+        {
+            actions.push(BandsAction::ForSpring(j).into());
+            actions.push(Action::Command(Command::ViewBands));
+        }
+        if ui
+            .selectable_label(now == "steel spring", "steel spring")
+            .on_hover_text(
+                "A helical extension spring behind a wire and pulley: the Steel springs tab sizes or picks one",
+            )
+            .clicked()
+        {
+            actions.push(SteelAction::RealiseAsSteel(j).into());
+            actions.push(Action::Command(Command::ViewSteel));
+        }
+        if now == "subdivided" {
+            ui.label(egui::RichText::new("subdivided").strong())
+                .on_hover_text("Several physical springs: the Subdivision tab");
+        }
+    });
+    if let Some(c) = doc.spring_coil(j) {
+        ui.label(egui::RichText::new(coil_name(c)).strong());
+        for line in coil_lines(c) {
+            ui.label(line);
+        }
+    }
 }

@@ -37,6 +37,8 @@ pub const SELECT: Color32 = Color32::from_rgb(250, 200, 0);
 /// A physical spring that cuts through the limb: its own colour (never the red of an unmet
 /// equation), drawn dotted.
 pub const CUTS_LIMB: Color32 = Color32::from_rgb(210, 0, 150);
+/// A steel spring, its pulley and anchor (in range).
+pub const STEEL: Color32 = Color32::from_rgb(70, 110, 170);
 
 /// Whether a physical spring cuts the limb, now or somewhere in the workspace.
 pub fn leaf_cuts(l: &crate::tools::subdivision::live::SceneLeaf) -> bool {

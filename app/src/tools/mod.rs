@@ -11,6 +11,7 @@ pub mod measurements;
 pub mod optimise;
 pub mod payload;
 pub mod relations;
+pub mod steel;
 pub mod subdivision;
 pub mod tolerance;
 pub mod unit;
@@ -130,6 +131,7 @@ tools! {
     tolerance: tolerance::ToleranceView,
     payload: payload::PayloadView,
     export: export::Export,
+    steel: steel::SteelView,
 }
 
 impl Tools {

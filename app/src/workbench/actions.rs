@@ -95,7 +95,8 @@ impl Workbench {
             | Command::ViewBands
             | Command::ViewMeasurements
             | Command::ViewSubdivision
-            | Command::ViewRobustness => {
+            | Command::ViewRobustness
+            | Command::ViewSteel => {
                 if let Some(t) = cmd.tab() {
                     self.tab = t;
                 }

@@ -198,18 +198,41 @@ pub struct Layout {
 /// The wire left between the spring's end and the pulley at the spring's longest.
 pub const WIRE_CLEARANCE_M: f64 = 0.01;
 
-/// Realises spring `spring` (1-based) of `design` over `poses` from `source` behind a pulley of
-/// `pulley` (its axis chosen by [`super::pulley::default_pulley`] when `None` is given with the
-/// radius): the wire and its offset (the tension k |AB| on average), then the best candidate whose
-/// zero-free-length range holds the extensions that wire gives over the workspace, and the layout.
-pub fn fit(
+/// A spring of the design made ready for a steel spring: its rate, its |AB| over the workspace,
+/// its pulley and the wire's offset, and the extensions s − δ that wire gives (what the steel
+/// spring must be zero-free-length over).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Prepared {
+    pub spring: usize,
+    pub k_n_per_m: f64,
+    pub ab_range_m: [f64; 2],
+    pub pulley: Pulley,
+    pub offset_m: f64,
+    pub extension_range_m: [f64; 2],
+}
+
+/// One steel spring (or several alike in parallel) that could realise a prepared spring.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Candidate {
+    pub coil: CoilSpec,
+    pub parallel: u32,
+    /// The group's rate and its relative difference from k.
+    pub rate_n_per_m: f64,
+    pub rate_error: f64,
+    pub utilisation: f64,
+    pub mass_kg: Option<f64>,
+}
+
+/// Spring `spring` (1-based) of `design` over `poses` behind `pulley` (its axis chosen by
+/// [`super::pulley::default_pulley`] when `None` is given with the radius): the wire and its
+/// offset (the tension k |AB| on average), which do not depend on the spring.
+pub fn prepare(
     design: &Design,
     poses: &[Vec<f64>],
     spring: usize,
-    source: &Source,
     pulley: Option<Pulley>,
     radius_m: f64,
-) -> Result<Fit> {
+) -> Result<Prepared> {
     super::pulley::spring_links(design, spring)?;
     let k = design.get(Param::K(spring));
     if !(k.is_finite() && k > 0.0) {
@@ -234,20 +257,30 @@ pub fn fit(
         None => super::pulley::default_pulley(design, spring, poses, radius_m)?,
     };
     pulley.validate()?;
-    // The wire and its offset first (they do not depend on the spring): the spring is then asked
-    // for the extensions s − δ that wire gives over the workspace.
     let probe = WireSpring { rate_n_per_m: k, zfl_range_m: [0.0, f64::INFINITY], pulley, offset_m: None };
     let wire = pulley_error(design, spring, &probe, poses)?;
-    let ab = [wire.path_range_m[0] - wire.offset_m, wire.path_range_m[1] - wire.offset_m];
-    if ab[0].is_nan() || ab[0] <= 0.0 {
+    let ext = [wire.path_range_m[0] - wire.offset_m, wire.path_range_m[1] - wire.offset_m];
+    if ext[0].is_nan() || ext[0] <= 0.0 {
         return Err(CoreError::Coil(format!(
             "spring {spring}: behind a pulley of radius {:.1} mm the wire's extension reaches {:.1} mm: no spring \
              is zero-free-length there (a smaller pulley)",
             pulley.radius_m * 1e3,
-            ab[0] * 1e3
+            ext[0] * 1e3
         )));
     }
-    let (spec, parallel, candidates, utilisation, mass) = match source {
+    Ok(Prepared { spring, k_n_per_m: k, ab_range_m: [lo, hi], pulley, offset_m: wire.offset_m, extension_range_m: ext })
+}
+
+/// The steel springs from `source` that are zero-free-length over the prepared spring's
+/// extensions within the utilisation, best first (an empty list: none).
+pub fn candidates(prep: &Prepared, source: &Source) -> Result<Vec<Candidate>> {
+    let k = prep.k_n_per_m;
+    let ab = prep.extension_range_m;
+    let with_rate = |coil: CoilSpec, parallel: u32, utilisation: f64, mass_kg: Option<f64>| {
+        let rate = parallel as f64 * coil.rate_n_per_m;
+        Candidate { coil, parallel, rate_n_per_m: rate, rate_error: (rate - k) / k, utilisation, mass_kg }
+    };
+    Ok(match source {
         Source::Size { wire, index_range, max_utilisation, rank } => {
             let req = SizeRequest {
                 k_n_per_m: k,
@@ -257,27 +290,23 @@ pub fn fit(
                 max_utilisation: *max_utilisation,
                 rank: *rank,
             };
-            let all = size(&req)?;
-            let best = all.first().ok_or_else(|| {
-                CoreError::Coil(format!(
-                    "no standard wire makes a spring of {k:.1} N/m zero-free-length over |AB| {:.1} to {:.1} mm within \
-                     a utilisation of {max_utilisation}",
-                    ab[0] * 1e3,
-                    ab[1] * 1e3
-                ))
-            })?;
-            let spec = CoilSpec {
-                part: None,
-                material: wire.name.clone(),
-                rate_n_per_m: best.k_n_per_m,
-                initial_tension_n: best.initial_tension_n,
-                free_length_m: best.free_length_m,
-                max_load_n: best.coil.max_load_n().0,
-                wire_d_m: Some(best.wire_d_m),
-                mean_d_m: Some(best.mean_d_m),
-                active_coils: Some(best.active_coils),
-            };
-            (spec, 1, all.len(), best.utilisation, Some(best.mass_kg))
+            size(&req)?
+                .into_iter()
+                .map(|c| {
+                    let spec = CoilSpec {
+                        part: None,
+                        material: wire.name.clone(),
+                        rate_n_per_m: c.k_n_per_m,
+                        initial_tension_n: c.initial_tension_n,
+                        free_length_m: c.free_length_m,
+                        max_load_n: c.coil.max_load_n().0,
+                        wire_d_m: Some(c.wire_d_m),
+                        mean_d_m: Some(c.mean_d_m),
+                        active_coils: Some(c.active_coils),
+                    };
+                    with_rate(spec, 1, c.utilisation, Some(c.mass_kg))
+                })
+                .collect()
         }
         Source::Catalogue { catalogue, max_parallel, max_utilisation, rank, wire } => {
             let req = StockRequest {
@@ -289,50 +318,100 @@ pub fn fit(
                 wire: wire.clone(),
                 extra_wires: Vec::new(),
             };
-            let all = search(catalogue, &req)?;
-            let best = all.first().ok_or_else(|| {
-                CoreError::Coil(format!(
-                    "no spring of the catalogue ({} springs), up to {max_parallel} in parallel, is zero-free-length \
-                     over |AB| {:.1} to {:.1} mm within a utilisation of {max_utilisation}",
-                    catalogue.springs.len(),
-                    ab[0] * 1e3,
-                    ab[1] * 1e3
-                ))
-            })?;
-            let spec = CoilSpec {
-                part: Some(best.part.clone()),
-                material: best.material.clone(),
-                rate_n_per_m: best.rate_each_n_per_m,
-                initial_tension_n: best.initial_tension_n,
-                free_length_m: best.free_length_m,
-                max_load_n: best.max_load_n,
-                wire_d_m: best.wire_d_m,
-                mean_d_m: best.mean_d_m,
-                active_coils: best.active_coils,
-            };
-            (spec, best.parallel, all.len(), best.utilisation, best.mass_kg)
+            search(catalogue, &req)?
+                .into_iter()
+                .map(|c| {
+                    let spec = CoilSpec {
+                        part: Some(c.part.clone()),
+                        material: c.material.clone(),
+                        rate_n_per_m: c.rate_each_n_per_m,
+                        initial_tension_n: c.initial_tension_n,
+                        free_length_m: c.free_length_m,
+                        max_load_n: c.max_load_n,
+                        wire_d_m: c.wire_d_m,
+                        mean_d_m: c.mean_d_m,
+                        active_coils: c.active_coils,
+                    };
+                    with_rate(spec, c.parallel, c.utilisation, c.mass_kg)
+                })
+                .collect()
         }
+    })
+}
+
+/// Why `source` offered no candidate for `prep`.
+pub fn no_candidate(prep: &Prepared, source: &Source) -> CoreError {
+    let [lo, hi] = prep.extension_range_m;
+    CoreError::Coil(match source {
+        Source::Size { max_utilisation, .. } => format!(
+            "no standard wire makes a spring of {:.1} N/m zero-free-length over |AB| {:.1} to {:.1} mm within a \
+             utilisation of {max_utilisation}",
+            prep.k_n_per_m,
+            lo * 1e3,
+            hi * 1e3
+        ),
+        Source::Catalogue { catalogue, max_parallel, max_utilisation, .. } => format!(
+            "no spring of the catalogue ({} springs), up to {max_parallel} in parallel, is zero-free-length over \
+             |AB| {:.1} to {:.1} mm within a utilisation of {max_utilisation}",
+            catalogue.springs.len(),
+            lo * 1e3,
+            hi * 1e3
+        ),
+    })
+}
+
+/// The prepared spring realised by `candidate` over `poses`: its pulley report with the
+/// candidate's own rate, its layout and whether it stays zero-free-length (`candidates`: how
+/// many the source offered).
+pub fn realise(
+    design: &Design,
+    poses: &[Vec<f64>],
+    prep: &Prepared,
+    candidate: &Candidate,
+    candidates: usize,
+) -> Result<Fit> {
+    let realised = SpringCoil {
+        spring: prep.spring,
+        coil: candidate.coil.clone(),
+        parallel: candidate.parallel,
+        pulley: prep.pulley,
+        offset_m: prep.offset_m,
     };
-    let realised = SpringCoil { spring, coil: spec, parallel, pulley, offset_m: wire.offset_m };
-    let report = pulley_error(design, spring, &realised.wire_spring(), poses)?;
-    let zfl = realised.coil.zfl_range_m();
-    let (layout, in_range) = layout(design, &realised, &report)?;
-    let rate = realised.rate_n_per_m();
+    let (report, layout, in_range) = placed(design, &realised, poses)?;
     Ok(Fit {
-        spring,
-        k_n_per_m: k,
-        ab_range_m: [lo, hi],
-        rate_n_per_m: rate,
-        rate_error: (rate - k) / k,
-        zfl_range_m: zfl,
+        spring: prep.spring,
+        k_n_per_m: prep.k_n_per_m,
+        ab_range_m: prep.ab_range_m,
+        rate_n_per_m: candidate.rate_n_per_m,
+        rate_error: candidate.rate_error,
+        zfl_range_m: realised.coil.zfl_range_m(),
         in_range,
-        utilisation,
-        mass_kg: mass,
+        utilisation: candidate.utilisation,
+        mass_kg: candidate.mass_kg,
         layout,
         pulley: report,
         candidates,
         realised,
     })
+}
+
+/// Realises spring `spring` (1-based) of `design` over `poses` from `source` behind a pulley of
+/// `pulley` (its axis chosen by [`super::pulley::default_pulley`] when `None` is given with the
+/// radius): the wire and its offset ([`prepare`]), then the best candidate whose
+/// zero-free-length range holds the extensions that wire gives over the workspace
+/// ([`candidates`]), and the layout ([`realise`]).
+pub fn fit(
+    design: &Design,
+    poses: &[Vec<f64>],
+    spring: usize,
+    source: &Source,
+    pulley: Option<Pulley>,
+    radius_m: f64,
+) -> Result<Fit> {
+    let prep = prepare(design, poses, spring, pulley, radius_m)?;
+    let all = candidates(&prep, source)?;
+    let best = all.first().ok_or_else(|| no_candidate(&prep, source))?;
+    realise(design, poses, &prep, best, all.len())
 }
 
 /// Where the parts of `coil` go on `design`, from its pulley report over the workspace (with the
@@ -365,6 +444,98 @@ pub fn placed(design: &Design, coil: &SpringCoil, poses: &[Vec<f64>]) -> Result<
     let report = pulley_error(design, coil.spring, &coil.wire_spring(), poses)?;
     let (layout, in_range) = layout(design, coil, &report)?;
     Ok((report, layout, in_range))
+}
+
+/// A steel spring behind its wire and pulley at one pose (m, world): what the editor and the
+/// drawing show.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SteelShape {
+    pub spring: usize,
+    /// `2 × SP-12` (the count and the part, or "steel spring" for a sized one).
+    pub label: String,
+    pub pulley_centre_m: [f64; 2],
+    pub pulley_radius_m: f64,
+    /// The spring's fixed end and its moving end (where the wire starts).
+    pub anchor_m: [f64; 2],
+    pub spring_end_m: [f64; 2],
+    /// The wire: the spring's end, where it meets the pulley, its wrap (every 10° at most),
+    /// where it leaves, and B.
+    pub wire_m: Vec<[f64; 2]>,
+    /// s − δ at this pose, and whether it lies in the zero-free-length range.
+    pub extension_m: f64,
+    pub in_range: bool,
+}
+
+/// `coil` of `design` (laid out as `layout`, from [`placed`]) at the computed geometry `geo`.
+pub fn shape(design: &Design, coil: &SpringCoil, layout: &Layout, geo: &PoseGeometry) -> Result<SteelShape> {
+    let frame = geo.frames[layout.link - 1];
+    let turn = |v: [f64; 2]| super::pulley::to_world(frame.axis, v);
+    let at = super::pulley::wire_at(design, coil.spring, &coil.wire_spring(), geo)?;
+    let (a, b) = geo.springs[coil.spring - 1];
+    let e = turn(coil.pulley.axis());
+    let length = coil.coil.zero_force_length_m() + at.extension_m;
+    let anchor = frame.to_world(layout.anchor_m);
+    let end = [anchor[0] - e[0] * length, anchor[1] - e[1] * length];
+    let entry = coil.pulley.entry_m();
+    let beta_in = entry[1].atan2(entry[0]);
+    let sign = coil.pulley.wrap.sign();
+    let steps = ((at.path.wrap_rad / 10f64.to_radians()).ceil() as usize).clamp(1, 72);
+    let r = coil.pulley.radius_m;
+    let mut wire = vec![end];
+    for i in 0..=steps {
+        let beta = beta_in + sign * at.path.wrap_rad * i as f64 / steps as f64;
+        let p = turn([r * beta.cos(), r * beta.sin()]);
+        wire.push([a[0] + p[0], a[1] + p[1]]);
+    }
+    wire.push(b);
+    let [lo, hi] = coil.coil.zfl_range_m();
+    Ok(SteelShape {
+        spring: coil.spring,
+        label: format!("{} × {}", coil.parallel, coil.coil.part.as_deref().unwrap_or("steel spring")),
+        pulley_centre_m: frame.to_world(layout.pulley_centre_m),
+        pulley_radius_m: r,
+        anchor_m: anchor,
+        spring_end_m: end,
+        wire_m: wire,
+        extension_m: at.extension_m,
+        in_range: (lo..=hi).contains(&at.extension_m),
+    })
+}
+
+/// A steel spring's law against the wire's extension e = s − δ, for plots (m, N): the ideal
+/// spring's line, the steel springs' tension (nothing while the coils are closed, then n k e up
+/// to their largest load), their zero-free-length range and the extensions the workspace asks.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LawPlot {
+    pub spring: usize,
+    /// F = k e for the design's k.
+    pub ideal: Vec<[f64; 2]>,
+    /// The group's tension over e.
+    pub law: Vec<[f64; 2]>,
+    pub zfl_range_m: [f64; 2],
+    pub workspace_extension_m: [f64; 2],
+    /// The group's largest load n F_max and its utilisation at the longest extension.
+    pub max_load_n: f64,
+    pub utilisation: f64,
+}
+
+/// The plot of `coil` of `design` over the workspace that `report` ([`placed`]) covers.
+pub fn law_plot(design: &Design, coil: &SpringCoil, report: &PulleyReport) -> LawPlot {
+    let n = coil.parallel as f64;
+    let k = design.get(Param::K(coil.spring));
+    let rate = coil.rate_n_per_m();
+    let zfl = coil.coil.zfl_range_m();
+    let ext = [report.path_range_m[0] - coil.offset_m, report.path_range_m[1] - coil.offset_m];
+    let top = (1.1 * zfl[1].max(ext[1])).max(1e-3);
+    LawPlot {
+        spring: coil.spring,
+        ideal: vec![[0.0, 0.0], [top, k * top]],
+        law: vec![[0.0, 0.0], [zfl[0], 0.0], [zfl[0], rate * zfl[0]], [zfl[1], rate * zfl[1]]],
+        zfl_range_m: zfl,
+        workspace_extension_m: ext,
+        max_load_n: n * coil.coil.max_load_n,
+        utilisation: coil.coil.rate_n_per_m * ext[1] / coil.coil.max_load_n,
+    }
 }
 
 /// The steel springs whose group rate is no longer the design's k (an edit or an optimisation

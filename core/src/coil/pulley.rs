@@ -34,7 +34,7 @@ pub enum Wrap {
 }
 
 impl Wrap {
-    fn sign(self) -> f64 {
+    pub(crate) fn sign(self) -> f64 {
         match self {
             Wrap::Anticlockwise => 1.0,
             Wrap::Clockwise => -1.0,
@@ -159,7 +159,7 @@ fn to_link(axis: [f64; 2], v: [f64; 2]) -> [f64; 2] {
 }
 
 /// A link's vector in the world (rotated by its angle).
-fn to_world(axis: [f64; 2], v: [f64; 2]) -> [f64; 2] {
+pub(crate) fn to_world(axis: [f64; 2], v: [f64; 2]) -> [f64; 2] {
     [axis[0] * v[0] - axis[1] * v[1], axis[1] * v[0] + axis[0] * v[1]]
 }
 

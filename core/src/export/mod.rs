@@ -132,7 +132,7 @@ pub struct SteelDrawing {
 }
 
 /// The steel springs of `project` at the computed geometry `geo` (its layout over the
-/// workspace, then this pose's wire).
+/// workspace, then this pose's wire), in millimetres.
 fn steel_drawings(
     project: &Project,
     design: &Design,
@@ -143,39 +143,15 @@ fn steel_drawings(
     let mut out = Vec::new();
     for c in &project.spring_coils {
         let (_, layout, _) = crate::coil::fit::placed(design, c, &poses)?;
-        let from = layout.link;
-        let frame = geo.frames[from - 1];
-        let world = |p: [f64; 2]| frame.to_world(p);
-        let turn =
-            |v: [f64; 2]| [frame.axis[0] * v[0] - frame.axis[1] * v[1], frame.axis[1] * v[0] + frame.axis[0] * v[1]];
-        let at = crate::coil::pulley::wire_at(design, c.spring, &c.wire_spring(), geo)?;
-        let path = at.path;
-        let (a, b) = geo.springs[c.spring - 1];
-        let e = turn(c.pulley.axis());
-        let length = c.coil.zero_force_length_m() + at.extension_m;
-        let anchor = world(layout.anchor_m);
-        let end = [anchor[0] - e[0] * length, anchor[1] - e[1] * length];
-        let centre = world(layout.pulley_centre_m);
-        let entry = c.pulley.entry_m();
-        let beta_in = entry[1].atan2(entry[0]);
-        let sign = if c.pulley.wrap == crate::coil::pulley::Wrap::Anticlockwise { 1.0 } else { -1.0 };
-        let steps = ((path.wrap_rad / 10f64.to_radians()).ceil() as usize).clamp(1, 72);
-        let r = c.pulley.radius_m;
-        let mut wire = vec![mm2(end)];
-        for i in 0..=steps {
-            let beta = beta_in + sign * path.wrap_rad * i as f64 / steps as f64;
-            let p = turn([r * beta.cos(), r * beta.sin()]);
-            wire.push(mm2([a[0] + p[0], a[1] + p[1]]));
-        }
-        wire.push(mm2(b));
+        let shape = crate::coil::fit::shape(design, c, &layout, geo)?;
         out.push(SteelDrawing {
             spring: c.spring,
-            label: format!("{} × {}", c.parallel, c.coil.part.as_deref().unwrap_or("steel spring")),
-            pulley_centre_mm: mm2(centre),
-            pulley_radius_mm: r * 1e3,
-            anchor_mm: mm2(anchor),
-            spring_end_mm: mm2(end),
-            wire_mm: wire,
+            label: shape.label,
+            pulley_centre_mm: mm2(shape.pulley_centre_m),
+            pulley_radius_mm: shape.pulley_radius_m * 1e3,
+            anchor_mm: mm2(shape.anchor_m),
+            spring_end_mm: mm2(shape.spring_end_m),
+            wire_mm: shape.wire_m.into_iter().map(mm2).collect(),
         });
     }
     Ok(out)

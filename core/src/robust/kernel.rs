@@ -294,6 +294,8 @@ pub struct TrigLaw {
     m: usize,
     energy: Trig,
     banded: Vec<BandedSpring>,
+    /// Springs realised as steel springs behind a wire and pulley.
+    wired: Vec<WiredSpring>,
     /// Link lengths L_2..L_n.
     lengths: Vec<f64>,
 }
@@ -308,6 +310,12 @@ pub struct LinkPoint {
 impl TrigLaw {
     /// `design` with its springs made of bands where `bands` says (per spring, 1-based index − 1).
     pub fn new(design: &Design, bands: &[Option<BandLaw>]) -> TrigLaw {
+        TrigLaw::with_wires(design, bands, &[])
+    }
+
+    /// [`TrigLaw::new`] with the springs of `wires` realised as steel springs behind a wire and
+    /// pulley (their torques from the wire's exact path at every pose).
+    pub fn with_wires(design: &Design, bands: &[Option<BandLaw>], wires: &[WireLaw]) -> TrigLaw {
         let n = design.linkage().links();
         let m = n - 1;
         let lengths: Vec<f64> = (2..=n).map(|u| design.get(Param::L(u))).collect();
@@ -323,7 +331,12 @@ impl TrigLaw {
             let com = link_point(m, &lengths, u, design.get(Param::Sx(u)), design.get(Param::Sy(u)));
             energy.add_dot(design.get(Param::M(u)) * g, &com, &yhat);
         }
+        let mut wired = Vec::new();
         for (i, d) in spring_vectors(design, &lengths).iter().enumerate() {
+            if let Some(w) = wires.iter().find(|w| w.spring == i + 1) {
+                wired.push(WiredSpring::of(design, &lengths, w));
+                continue;
+            }
             match bands.get(i).and_then(Option::as_ref) {
                 Some(law) => {
                     let mut half = Trig::new(m);
@@ -333,7 +346,7 @@ impl TrigLaw {
                 None => energy.add_dot(0.5 * design.get(Param::K(i + 1)), d, d),
             }
         }
-        TrigLaw { m, energy, banded, lengths }
+        TrigLaw { m, energy, banded, wired, lengths }
     }
 
     /// The residual torque about every joint at every pose of `table` (as
@@ -507,6 +520,118 @@ fn torques_block(law: &TrigLaw, cols: &[Vec<f64>], at: std::ops::Range<usize>, b
             *t = -*a;
         }
     }
+    for w in &law.wired {
+        for p in at.clone() {
+            w.add_torques(cols, p, tau);
+        }
+    }
+}
+
+/// A steel spring behind a wire and pulley, as the kernel takes it. The wire is cut for the
+/// spring as specified, so that its length is L = L₀* + e (e = s − δ the wire's extension,
+/// L₀* = L_f − F_i/k of the specification): the coils open at e = F_i/k, and a spring as built
+/// (rate k′, initial tension F_i′) pulls T = F_i′ + k′ (e − F_i/k) beyond, none before (the wire
+/// slack). As specified, T = k e: a zero-free-length spring.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WireLaw {
+    /// The design's spring (1-based).
+    pub spring: usize,
+    /// The group's rate n k′.
+    pub rate_n_per_m: f64,
+    /// The extension at which the coils open: F_i/k of the specification.
+    pub open_at_m: f64,
+    /// The group's tension there, n F_i′.
+    pub tension_at_open_n: f64,
+    pub offset_m: f64,
+    pub pulley: crate::coil::pulley::Pulley,
+}
+
+impl WireLaw {
+    /// The law of a project's steel spring `c` as specified (its group's rate, initial tension,
+    /// offset and pulley).
+    pub fn of(c: &crate::coil::fit::SpringCoil) -> WireLaw {
+        let n = c.parallel as f64;
+        WireLaw {
+            spring: c.spring,
+            rate_n_per_m: c.rate_n_per_m(),
+            open_at_m: c.coil.zfl_range_m()[0],
+            tension_at_open_n: n * c.coil.initial_tension_n,
+            offset_m: c.offset_m,
+            pulley: c.pulley,
+        }
+    }
+
+    /// The wire's tension at extension `e` (0 while the coils are closed).
+    #[inline]
+    pub fn tension(&self, e: f64) -> f64 {
+        if e < self.open_at_m { 0.0 } else { self.tension_at_open_n + self.rate_n_per_m * (e - self.open_at_m) }
+    }
+}
+
+/// A [`WireLaw`] on its links: A and B as combinations, the joints between its links and the
+/// link A rides on.
+#[derive(Debug, Clone)]
+struct WiredSpring {
+    law: WireLaw,
+    a: Combo,
+    b: Combo,
+    /// A's link (1: the world).
+    from: usize,
+    /// (joint index, its position) for the joints between A's link and B's.
+    joints: Vec<(usize, Combo)>,
+    m: usize,
+}
+
+impl WiredSpring {
+    fn of(design: &Design, lengths: &[f64], w: &WireLaw) -> WiredSpring {
+        let m = design.linkage().links() - 1;
+        let s = design.linkage().springs()[w.spring - 1];
+        let j = w.spring;
+        WiredSpring {
+            law: w.clone(),
+            a: link_point(m, lengths, s.from, design.get(Param::Ax(j)), design.get(Param::Ay(j))),
+            b: link_point(m, lengths, s.to, design.get(Param::Bx(j)), design.get(Param::By(j))),
+            from: s.from,
+            // Joint i turns links i+1..n; it sits at link i+1's proximal end.
+            joints: (s.from..s.to).map(|i| (i, link_point(m, lengths, i + 1, 0.0, 0.0))).collect(),
+            m,
+        }
+    }
+
+    /// A combination's point at pose `p` of the columns.
+    fn at(&self, c: &Combo, cols: &[Vec<f64>], p: usize) -> [f64; 2] {
+        let m = self.m;
+        let (mut x, mut y) = (c.0[2 * m], c.0[2 * m + 1]);
+        for u in 0..m {
+            let (cu, su) = (cols[2 * u][p], cols[2 * u + 1][p]);
+            let (a, b) = (c.0[2 * u], c.0[2 * u + 1]);
+            x += a * cu - b * su;
+            y += a * su + b * cu;
+        }
+        [x, y]
+    }
+
+    /// Adds its wire's moments about the joints between its links at pose `p` (as
+    /// [`crate::coil::pulley::wire_at`] counts them): (B − J_i) × (−T t), T = n k (s − δ) while the
+    /// coils are open, none where the wire is slack (or B on the pulley).
+    fn add_torques(&self, cols: &[Vec<f64>], p: usize, tau: &mut [Vec<f64>]) {
+        let (a, b) = (self.at(&self.a, cols, p), self.at(&self.b, cols, p));
+        let axis =
+            if self.from >= 2 { [cols[2 * (self.from - 2)][p], cols[2 * (self.from - 2) + 1][p]] } else { [1.0, 0.0] };
+        let d = [b[0] - a[0], b[1] - a[1]];
+        let rel = [axis[0] * d[0] + axis[1] * d[1], -axis[1] * d[0] + axis[0] * d[1]];
+        let Some(path) = self.law.pulley.path(rel) else { return };
+        let tension = self.law.tension(path.length_m - self.law.offset_m);
+        if tension == 0.0 {
+            return;
+        }
+        let t = crate::coil::pulley::to_world(axis, path.direction);
+        for (i, jc) in &self.joints {
+            let j = self.at(jc, cols, p);
+            let r = [b[0] - j[0], b[1] - j[1]];
+            tau[i - 1][p] -= tension * (r[0] * t[1] - r[1] * t[0]);
+        }
+    }
 }
 
 #[cfg(test)]
@@ -590,6 +715,94 @@ mod tests {
 
     /// A pose's torques are the same, to the last bit, in a table of many poses as alone (the
     /// band law runs four poses at a time; where a pose falls among them does not matter).
+    /// With steel springs behind wires (sized on the arm support, with and without a pulley's
+    /// radius, and a spring's coils closing at some poses), the kernel's torques are the ideal
+    /// springs' and gravity's plus each wire's moments as [`crate::coil::pulley::wire_at`] finds
+    /// them from the geometry, pose by pose, to 1e-9 of their scale.
+    #[test]
+    fn wired_torques_agree_with_the_wire_geometry() {
+        use crate::coil::fit::{Source, fit};
+        let p = crate::io::examples::example("arm-support").expect("example");
+        let b = crate::balanced::Balanced::from_project(&p).expect("balanced");
+        let d = b.design().clone();
+        let ws = p.workspace.clone().unwrap_or_default();
+        let poses = ws.poses(2);
+        let source = Source::Size {
+            wire: crate::coil::wires()[0].clone(),
+            index_range: [4.0, 12.0],
+            max_utilisation: 1.0,
+            rank: crate::coil::Rank::Mass,
+        };
+        for radius in [0.0, 0.012] {
+            let mut coils: Vec<_> =
+                (1..=2).map(|j| fit(&d, &poses, j, &source, None, radius).expect("fit").realised).collect();
+            // A larger initial tension on spring 2: its wire slackens over part of a wider sweep.
+            coils[1].coil.initial_tension_n *= 8.0;
+            coils[1].coil.max_load_n *= 8.0;
+            let wires: Vec<WireLaw> = coils.iter().map(WireLaw::of).collect();
+            let wide = random_poses(2, 300, 11);
+            let table = PoseTable::new(&wide, 2);
+            let law = TrigLaw::with_wires(&d, &[None, None], &wires);
+            let (mut bulk, mut all) = (Bulk::default(), Vec::new());
+            law.torques_all(&table, &mut bulk, &mut all);
+            let (mut geo, mut scratch, mut want) = (PoseGeometry::default(), (Vec::new(), Vec::new()), Vec::new());
+            let (mut slack, mut scale) = (0, 1e-12f64);
+            for (pi, pose) in wide.iter().enumerate() {
+                d.geometry_into(pose, &mut geo);
+                // Gravity alone (both springs are wired), then each wire's moments.
+                d.joint_torques_at_with(&geo, |_, _| 0.0, &mut scratch, &mut want);
+                for c in &coils {
+                    let w = crate::coil::pulley::wire_at(&d, c.spring, &c.wire_spring(), &geo).expect("wire");
+                    slack += usize::from(w.tension_n == 0.0);
+                    for (t, wt) in want.iter_mut().zip(&w.torques_nm) {
+                        *t += wt;
+                    }
+                }
+                for (i, t) in want.iter().enumerate() {
+                    scale = scale.max(t.abs());
+                    assert!(
+                        (all[i][pi] - t).abs() <= 1e-9 * scale.max(1.0),
+                        "r = {radius}: pose {pi} joint {}: kernel {} against the wire's {t}",
+                        i + 1,
+                        all[i][pi]
+                    );
+                }
+            }
+            assert!(slack > 0, "r = {radius}: no pose where a wire is slack: the test misses that case");
+        }
+    }
+
+    /// A built spring whose F_i and k are off the specification behind a wire cut for the
+    /// specification pulls F_i′ + k′ (L − L_f), L = L₀* + e with L₀* = L_f − F_i/k specified:
+    /// the law's tension, and none while the coils are closed (L < L_f).
+    #[test]
+    fn a_built_spring_off_its_specification_pulls_by_its_own_numbers() {
+        let (k, fi, lf) = (320.0, 20.0, 0.35);
+        let l0 = lf - fi / k;
+        let (k_built, fi_built) = (1.07 * k, 0.85 * fi);
+        let law = WireLaw {
+            spring: 1,
+            rate_n_per_m: 2.0 * k_built,
+            open_at_m: fi / k,
+            tension_at_open_n: 2.0 * fi_built,
+            offset_m: 0.0,
+            pulley: crate::coil::pulley::Pulley {
+                radius_m: 0.0,
+                axis_rad: 0.0,
+                wrap: crate::coil::pulley::Wrap::Anticlockwise,
+                friction: 0.0,
+            },
+        };
+        for e in [0.0, 0.03, 0.0624, 0.0626, 0.1, 0.25, 0.4] {
+            let length = l0 + e;
+            let want = if length < lf { 0.0 } else { 2.0 * (fi_built + k_built * (length - lf)) };
+            assert!((law.tension(e) - want).abs() < 1e-9, "e = {e}: {} against {want}", law.tension(e));
+        }
+        // As specified, a zero-free-length spring.
+        let spec = WireLaw { rate_n_per_m: 2.0 * k, tension_at_open_n: 2.0 * fi, ..law };
+        assert!((spec.tension(0.2) - 2.0 * k * 0.2).abs() < 1e-9);
+    }
+
     #[test]
     fn the_bulk_torques_are_the_pose_by_pose_ones() {
         for (name, design, laws, ..) in designs() {

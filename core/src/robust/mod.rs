@@ -37,6 +37,8 @@ pub struct Scenario {
     pub subdivisions: Vec<SubdivisionSpec>,
     pub limbs: Vec<Limb>,
     pub workspace: Workspace,
+    /// Springs realised as steel springs behind a wire and pulley (their own law).
+    pub spring_coils: Vec<crate::coil::fit::SpringCoil>,
     eqs: DesignEquations,
 }
 
@@ -54,6 +56,7 @@ impl Scenario {
         Ok(Scenario::new(design, followers)
             .with_bands(p.materials.clone(), p.spring_bands.clone())
             .with_subdivisions(p.subdivisions.clone(), p.limbs.clone())
+            .with_coils(p.spring_coils.clone())
             .with_workspace(workspace))
     }
 
@@ -68,6 +71,7 @@ impl Scenario {
             subdivisions: Vec::new(),
             limbs: Vec::new(),
             workspace: Workspace::default(),
+            spring_coils: Vec::new(),
             eqs,
         }
     }
@@ -81,6 +85,11 @@ impl Scenario {
     pub fn with_subdivisions(mut self, subdivisions: Vec<SubdivisionSpec>, limbs: Vec<Limb>) -> Scenario {
         self.subdivisions = subdivisions;
         self.limbs = limbs;
+        self
+    }
+
+    pub fn with_coils(mut self, spring_coils: Vec<crate::coil::fit::SpringCoil>) -> Scenario {
+        self.spring_coils = spring_coils;
         self
     }
 

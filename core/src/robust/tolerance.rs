@@ -26,7 +26,7 @@ use crate::linkage::model::Design;
 use crate::linkage::param::Param;
 use crate::math::rng::Rng;
 use crate::robust::Scenario;
-use crate::robust::kernel::{BandLaw, Bulk, LinkPoint, PoseTable, TrigLaw};
+use crate::robust::kernel::{BandLaw, Bulk, LinkPoint, PoseTable, TrigLaw, WireLaw};
 
 /// Most samples, and samples times poses, of one analysis (it stays within seconds).
 pub const MAX_SAMPLES: usize = 50_000;
@@ -54,6 +54,91 @@ impl Tolerance {
             Spread::Relative(r) => r * nominal.abs(),
         }
     }
+}
+
+/// A steel spring's quantity that a stock spring or its mounting scatters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SteelQuantity {
+    /// F_i, the initial tension (±10–20 % is typical of stock springs).
+    InitialTension,
+    /// The pulley's radius.
+    PulleyRadius,
+}
+
+/// A tolerance on a steel spring of the scenario (`fi1`, `r1`): the design's `k` of a spring so
+/// realised scatters its steel springs' rate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteelTolerance {
+    /// The design's spring (1-based) realised as a steel spring.
+    pub spring: usize,
+    pub quantity: SteelQuantity,
+    pub spread: Spread,
+}
+
+impl SteelTolerance {
+    /// `fi1`, `r1`.
+    pub fn name(&self) -> String {
+        match self.quantity {
+            SteelQuantity::InitialTension => format!("fi{}", self.spring),
+            SteelQuantity::PulleyRadius => format!("r{}", self.spring),
+        }
+    }
+
+    /// Its nominal value on `coil` (SI).
+    pub fn nominal(&self, coil: &crate::coil::fit::SpringCoil) -> f64 {
+        match self.quantity {
+            SteelQuantity::InitialTension => coil.coil.initial_tension_n,
+            SteelQuantity::PulleyRadius => coil.pulley.radius_m,
+        }
+    }
+
+    /// The name parsed (`fi2`, `r1`), or `None` where it is not a steel spring's.
+    pub fn parse_name(name: &str) -> Option<(usize, SteelQuantity)> {
+        let (q, rest) = if let Some(r) = name.strip_prefix("fi") {
+            (SteelQuantity::InitialTension, r)
+        } else if let Some(r) = name.strip_prefix('r') {
+            (SteelQuantity::PulleyRadius, r)
+        } else {
+            return None;
+        };
+        let j: usize = rest.parse().ok().filter(|j| *j >= 1)?;
+        Some((j, q))
+    }
+}
+
+/// Whether the steel tolerances suit `sc`: each on a spring realised as a steel spring, named
+/// once, a relative one above 0 and at most 100 %, an absolute one positive.
+pub fn check_steel_tolerances(sc: &Scenario, steel: &[SteelTolerance]) -> Result<()> {
+    for (i, t) in steel.iter().enumerate() {
+        let name = t.name();
+        let bad = |why: String| Err(CoreError::Tolerance(format!("{name}: {why}")));
+        if !sc.spring_coils.iter().any(|c| c.spring == t.spring) {
+            let realised: Vec<String> = sc.spring_coils.iter().map(|c| c.spring.to_string()).collect();
+            return bad(if realised.is_empty() {
+                "the design has no steel spring (realise one with `poise spring fit … --out`)".into()
+            } else {
+                format!("spring {} is not a steel spring (the steel springs: {})", t.spring, realised.join(", "))
+            });
+        }
+        match t.spread {
+            Spread::Relative(r) if !(r.is_finite() && r > 0.0 && r <= 1.0) => {
+                return bad("a relative tolerance is above 0 and at most 100 %".into());
+            }
+            Spread::Absolute(a) if !(a.is_finite() && a > 0.0) => return bad("a tolerance is a positive number".into()),
+            Spread::Absolute(a) => {
+                let kind = match t.quantity {
+                    SteelQuantity::InitialTension => crate::limits::Kind::Force,
+                    SteelQuantity::PulleyRadius => crate::limits::Kind::Length,
+                };
+                crate::limits::check_magnitude(&name, a, kind)?;
+            }
+            Spread::Relative(_) => {}
+        }
+        if steel[..i].iter().any(|u| u.spring == t.spring && u.quantity == t.quantity) {
+            return bad("its tolerance is given twice".into());
+        }
+    }
+    Ok(())
 }
 
 /// Whether the tolerances suit `design`: at least one, each on one of its parameters, named
@@ -167,6 +252,8 @@ pub struct ToleranceOptions {
     pub band_scatter: bool,
     /// Largest first-order contributors whose corners the worst case searches (2^n corners).
     pub corners: usize,
+    /// Tolerances on the scenario's steel springs (F_i, the pulley's radius).
+    pub steel: Vec<SteelTolerance>,
     pub progress: Option<Arc<AtomicUsize>>,
     pub cancel: Option<Arc<AtomicBool>>,
 }
@@ -180,6 +267,7 @@ impl Default for ToleranceOptions {
             point: None,
             band_scatter: true,
             corners: 8,
+            steel: Vec::new(),
             progress: None,
             cancel: None,
         }
@@ -287,17 +375,22 @@ pub struct ToleranceReport {
 struct Sample {
     values: Vec<(Param, f64)>,
     materials: Vec<Option<Vec<f64>>>,
+    /// The steel tolerances' values (the options' order).
+    steel: Vec<f64>,
 }
 
 struct Evaluator<'a> {
     sc: &'a Scenario,
     point: Point,
+    steel: &'a [SteelTolerance],
 }
 
 impl Evaluator<'_> {
     /// The design with its banded springs' laws, each material's fit parameters moved by `z`
-    /// standard errors (per material in the scenario's order; `None` or missing: as fitted).
-    fn law(&self, design: &Design, z: &[Option<Vec<f64>>]) -> TrigLaw {
+    /// standard errors (per material in the scenario's order; `None` or missing: as fitted), and
+    /// its steel springs' laws with the steel tolerances at `steel` (empty: nominal); a steel
+    /// spring's rate scales with its spring's k in `design`.
+    fn law(&self, design: &Design, z: &[Option<Vec<f64>>], steel: &[f64]) -> TrigLaw {
         let mut bands: Vec<Option<BandLaw>> = vec![None; design.linkage().springs().len()];
         for sb in &self.sc.spring_bands {
             let Some(mi) = self.sc.materials.iter().position(|m| m.name == sb.material) else { continue };
@@ -315,7 +408,28 @@ impl Evaluator<'_> {
                 });
             }
         }
-        TrigLaw::new(design, &bands)
+        let wires: Vec<WireLaw> = self
+            .sc
+            .spring_coils
+            .iter()
+            .map(|c| {
+                let mut w = WireLaw::of(c);
+                let (k0, k) = (self.sc.design.get(Param::K(c.spring)), design.get(Param::K(c.spring)));
+                if k0 != 0.0 && k != k0 {
+                    w.rate_n_per_m *= k / k0;
+                }
+                // The wire stays cut for the spring as specified: a built spring's other F_i
+                // and k shift its tension (see [`WireLaw`]).
+                for (t, v) in self.steel.iter().zip(steel).filter(|(t, _)| t.spring == c.spring) {
+                    match t.quantity {
+                        SteelQuantity::InitialTension => w.tension_at_open_n = c.parallel as f64 * v,
+                        SteelQuantity::PulleyRadius => w.pulley.radius_m = *v,
+                    }
+                }
+                w
+            })
+            .collect();
+        TrigLaw::with_wires(design, &bands, &wires)
     }
 
     /// Per pose of `table`: (τ per joint, vertical force error at the point), into `each`.
@@ -555,6 +669,9 @@ struct Run<'a> {
     banded: Vec<&'a Material>,
     nominal_values: Vec<f64>,
     widths: Vec<f64>,
+    /// The steel tolerances' nominal values and widths (the options' order).
+    steel_nominal: Vec<f64>,
+    steel_widths: Vec<f64>,
     poses: Vec<Vec<f64>>,
     /// The poses' sines and cosines, for every design evaluated.
     table: PoseTable,
@@ -604,7 +721,14 @@ impl Run<'_> {
                 }
             })
             .collect();
-        Sample { values, materials }
+        // Drawn last, so that a run without them draws what it always drew.
+        let steel = self
+            .steel_nominal
+            .iter()
+            .zip(&self.steel_widths)
+            .map(|(v, w)| v + w * self.opts.distribution.draw(&mut rng))
+            .collect();
+        Sample { values, materials, steel }
     }
 
     /// The Monte Carlo: every sample over every pose, the joints' torques and the point's force.
@@ -629,7 +753,11 @@ impl Run<'_> {
                     }
                     d.set(*p, *v).ok()?;
                 }
-                let law = self.ev.law(&d, &s.materials);
+                // No negative initial tension or pulley radius either.
+                if s.steel.iter().any(|v| *v < 0.0) {
+                    return None;
+                }
+                let law = self.ev.law(&d, &s.materials, &s.steel);
                 self.ev.sweep(&law, &self.table, Some(&self.levers), swept);
                 let (tmax, fmax) = (swept.max_torques(), swept.max_force());
                 // The fans' samples are the first ones: their lines with the same law.
@@ -684,8 +812,8 @@ impl Run<'_> {
     /// error's variance, and the variances themselves (tolerances first, in order).
     fn sensitivity(&self) -> Result<(Vec<Share>, Vec<f64>)> {
         // First-order sensitivity: Σ over poses of (∂F_y/∂p · σ)² per tolerance (and per material).
-        let fy_at = |d: &Design, z: &[Option<Vec<f64>>]| -> Vec<f64> {
-            let law = self.ev.law(d, z);
+        let fy_at = |d: &Design, z: &[Option<Vec<f64>>], steel: &[f64]| -> Vec<f64> {
+            let law = self.ev.law(d, z, steel);
             let mut out = Vec::with_capacity(self.table.len());
             self.ev.over(&law, &self.table, Some(&self.levers), |_, fy| out.push(fy.unwrap_or(0.0)));
             out
@@ -697,10 +825,22 @@ impl Run<'_> {
             let (mut up, mut dn) = (self.sc.design.clone(), self.sc.design.clone());
             up.set(t.param, v + h)?;
             dn.set(t.param, v - h)?;
-            let (fu, fd) = (fy_at(&up, &[]), fy_at(&dn, &[]));
+            let (fu, fd) = (fy_at(&up, &[], &[]), fy_at(&dn, &[], &[]));
             let slope: Vec<f64> = fu.iter().zip(&fd).map(|(a, b)| (a - b) / (2.0 * h)).collect();
             let var: f64 = slope.iter().map(|s| (s * w * sigma).powi(2)).sum();
             contributions.push((t.param.to_string(), var, slope));
+        }
+        for (i, t) in self.opts.steel.iter().enumerate() {
+            let (v, w) = (self.steel_nominal[i], self.steel_widths[i]);
+            let h = 1e-6 * v.abs().max(w.abs()).max(1e-9);
+            let moved = |d: f64| -> Vec<f64> {
+                let mut x = self.steel_nominal.clone();
+                x[i] += d;
+                x
+            };
+            let (fu, fd) = (fy_at(&self.sc.design, &[], &moved(h)), fy_at(&self.sc.design, &[], &moved(-h)));
+            let var: f64 = fu.iter().zip(&fd).map(|(a, b)| ((a - b) / (2.0 * h) * w * sigma).powi(2)).sum();
+            contributions.push((t.name(), var, Vec::new()));
         }
         for m in &self.banded {
             let Some(c) = m.result.as_ref() else { continue };
@@ -716,7 +856,7 @@ impl Run<'_> {
                     self.sc.materials.iter().map(|x| (x.name == m.name).then(|| z.clone())).collect()
                 };
                 let (up, dn) = (moved(1e-3), moved(-1e-3));
-                let (fu, fd) = (fy_at(&self.sc.design, &up), fy_at(&self.sc.design, &dn));
+                let (fu, fd) = (fy_at(&self.sc.design, &up, &[]), fy_at(&self.sc.design, &dn, &[]));
                 // Per standard error: (f(+δ) − f(−δ)) / 2δ with δ = 10⁻³ standard errors.
                 var += fu.iter().zip(&fd).map(|(a, b)| ((a - b) / 2e-3).powi(2)).sum::<f64>();
             }
@@ -739,22 +879,33 @@ impl Run<'_> {
     /// tolerance), the others nominal.
     fn worst_case(&self, variances: &[f64], nominal_err: f64) -> WorstCase {
         // Worst case: the corners of the largest parameter contributors, the others nominal.
-        let mut ranked: Vec<usize> = (0..self.tols.len()).collect();
+        // The parameters' tolerances first, then the steel ones (as `variances` lists them).
+        let n_params = self.tols.len();
+        let mut ranked: Vec<usize> = (0..n_params + self.opts.steel.len()).collect();
         ranked.sort_by(|a, b| variances[*b].total_cmp(&variances[*a]));
         let k = ranked.len().min(self.opts.corners.clamp(1, 12));
         let top = &ranked[..k];
-        let corner_results: Vec<(f64, Vec<(Param, f64)>)> = (0..(1usize << k))
+        let corner_results: Vec<(f64, Vec<(String, f64)>)> = (0..(1usize << k))
             .into_par_iter()
             .filter_map(|mask| {
                 let mut d = self.sc.design.clone();
+                let mut steel = self.steel_nominal.clone();
                 let mut set = Vec::new();
                 for (b, &i) in top.iter().enumerate() {
                     let sign = if mask >> b & 1 == 1 { 1.0 } else { -1.0 };
-                    let v = self.nominal_values[i] + sign * self.opts.distribution.extreme() * self.widths[i];
-                    d.set(self.tols[i].param, v).ok()?;
-                    set.push((self.tols[i].param, v));
+                    let extreme = sign * self.opts.distribution.extreme();
+                    if i < n_params {
+                        let v = self.nominal_values[i] + extreme * self.widths[i];
+                        d.set(self.tols[i].param, v).ok()?;
+                        set.push((self.tols[i].param.to_string(), v));
+                    } else {
+                        let s = i - n_params;
+                        let v = self.steel_nominal[s] + extreme * self.steel_widths[s];
+                        steel[s] = v;
+                        set.push((self.opts.steel[s].name(), v));
+                    }
                 }
-                let law = self.ev.law(&d, &[]);
+                let law = self.ev.law(&d, &[], &steel);
                 let mut fmax = 0.0f64;
                 self.ev.over(&law, &self.table, Some(&self.levers), |_, fy| fmax = fmax.max(fy.map_or(0.0, f64::abs)));
                 Some((fmax, set))
@@ -763,7 +914,7 @@ impl Run<'_> {
         let worst = corner_results.iter().max_by(|a, b| a.0.total_cmp(&b.0));
         WorstCase {
             point_force_error_n: worst.map_or(nominal_err, |w| w.0),
-            parameters: worst.map(|w| w.1.iter().map(|(p, v)| (p.to_string(), *v)).collect()).unwrap_or_default(),
+            parameters: worst.map(|w| w.1.iter().map(|(p, v)| (p.clone(), *v)).collect()).unwrap_or_default(),
             corners: corner_results.len(),
         }
     }
@@ -837,7 +988,10 @@ impl Run<'_> {
 pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> Result<ToleranceReport> {
     let started = std::time::Instant::now();
     let design = &sc.design;
-    check_tolerances(design, tols)?;
+    if !tols.is_empty() || opts.steel.is_empty() {
+        check_tolerances(design, tols)?;
+    }
+    check_steel_tolerances(sc, &opts.steel)?;
     if opts.samples == 0 {
         return Err(CoreError::Tolerance("samples must be at least 1".into()));
     }
@@ -863,7 +1017,7 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
             opts.samples
         )));
     }
-    let ev = Evaluator { sc, point };
+    let ev = Evaluator { sc, point, steel: &opts.steel };
     let point_force_excluded_poses = {
         let mut geo = PoseGeometry::default();
         poses
@@ -919,14 +1073,30 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
         }
     }
 
+    let (steel_nominal, steel_widths) = steel_spreads(sc, &opts.steel, dist)?;
+
     // The nominal design.
     let table = PoseTable::new(&poses, joints);
-    let nominal_law = ev.law(design, &[]);
+    let nominal_law = ev.law(design, &[], &[]);
     let levers = ev.levers(&nominal_law, &table);
     let mut nominal_err = 0.0f64;
     ev.over(&nominal_law, &table, Some(&levers), |_, fy| nominal_err = nominal_err.max(fy.map_or(0.0, f64::abs)));
 
-    let run = Run { sc, ev, tols, opts, banded, nominal_values, widths, poses, table, levers, joints };
+    let run = Run {
+        sc,
+        ev,
+        tols,
+        opts,
+        banded,
+        nominal_values,
+        widths,
+        steel_nominal,
+        steel_widths,
+        poses,
+        table,
+        levers,
+        joints,
+    };
     let lines = run.fan_lines(&nominal_law);
     let spread = run.monte_carlo(&lines)?;
     let (sensitivity, variances) = run.sensitivity()?;
@@ -950,4 +1120,33 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
         seconds: started.elapsed().as_secs_f64(),
     };
     Ok(report)
+}
+
+/// The steel tolerances' nominal values and widths, each checked to keep its draws physical (no
+/// negative initial tension or radius, and a width that is not 0).
+fn steel_spreads(sc: &Scenario, steel: &[SteelTolerance], dist: Distribution) -> Result<(Vec<f64>, Vec<f64>)> {
+    let (mut nominal, mut widths) = (Vec::new(), Vec::new());
+    for t in steel {
+        let Some(c) = sc.spring_coils.iter().find(|c| c.spring == t.spring) else { continue };
+        let v = t.nominal(c);
+        let w = match t.spread {
+            Spread::Absolute(a) => a,
+            Spread::Relative(r) => r * v.abs(),
+        };
+        let name = t.name();
+        if w == 0.0 {
+            return Err(CoreError::Tolerance(format!(
+                "{name}: a relative tolerance of a value of 0 is 0; give it in SI units (e.g. {name}=0.0005)"
+            )));
+        }
+        let reach = v - dist.extreme() * w;
+        if reach < 0.0 {
+            return Err(CoreError::Tolerance(format!(
+                "{name} = {v} with a tolerance of {w}: the draws reach {reach}, below 0; narrow the tolerance"
+            )));
+        }
+        nominal.push(v);
+        widths.push(w);
+    }
+    Ok((nominal, widths))
 }

@@ -137,6 +137,8 @@ pub fn with_units(t: &Table, mapping: [usize; 3], units: &[Option<String>; 3]) -
 /// What the Bands tab asks for.
 #[derive(Debug, Clone, PartialEq)]
 pub enum BandsAction {
+    /// Make the assignment being edited for spring j (from the inspector).
+    ForSpring(usize),
     Import(PathBuf),
     Fit,
     Assign(SpringBands),
@@ -164,10 +166,14 @@ impl Tool for BandsView {
                 let mut bands: Vec<_> =
                     cx.doc.spring_bands().iter().filter(|b| b.spring != sb.spring).cloned().collect();
                 let label = format!("make spring {} of {} × {}", sb.spring, sb.bands, sb.material);
+                // Bands take the place of a steel spring (a spring is made one way).
+                let mut state = cx.doc.subdivision_state();
+                state.spring_coils.retain(|c| c.spring != sb.spring);
                 bands.push(sb);
                 bands.sort_by_key(|b| b.spring);
-                cx.doc.set_bands(&label, cx.doc.materials().to_vec(), bands);
+                cx.doc.set_realisations(&label, bands, state);
             }
+            BandsAction::ForSpring(j) => self.assign.0 = j,
             BandsAction::RemoveMaterial(i) => remove_material(i, cx),
             BandsAction::RemoveAssignment(i) => {
                 let mut bands = cx.doc.spring_bands().to_vec();

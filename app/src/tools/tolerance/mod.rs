@@ -32,9 +32,43 @@ impl TolRow {
     }
 }
 
+/// A steel spring's tolerance: its initial tension (relative or N) or its pulley's radius (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteelRow {
+    pub spring: usize,
+    pub quantity: tolerance::SteelQuantity,
+    pub value: f64,
+    pub relative: bool,
+}
+
+impl SteelRow {
+    /// F_i ± 15 % (stock springs' initial tension scatters by 10–20 %), or the radius ± 0.5 mm.
+    pub fn typical(spring: usize, quantity: tolerance::SteelQuantity) -> SteelRow {
+        match quantity {
+            tolerance::SteelQuantity::InitialTension => SteelRow { spring, quantity, value: 0.15, relative: true },
+            tolerance::SteelQuantity::PulleyRadius => SteelRow { spring, quantity, value: 0.0005, relative: false },
+        }
+    }
+
+    /// As the analysis takes it.
+    pub fn tolerance(&self) -> tolerance::SteelTolerance {
+        tolerance::SteelTolerance {
+            spring: self.spring,
+            quantity: self.quantity,
+            spread: if self.relative {
+                tolerance::Spread::Relative(self.value)
+            } else {
+                tolerance::Spread::Absolute(self.value)
+            },
+        }
+    }
+}
+
 #[derive(Debug)]
 pub struct ToleranceView {
     pub rows: Vec<TolRow>,
+    /// Tolerances on the steel springs (shown when the design has some).
+    pub steel_rows: Vec<SteelRow>,
     pub normal: bool,
     pub samples: usize,
     pub seed: u64,
@@ -65,6 +99,7 @@ pub struct ToleranceView {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Form {
     rows: Vec<TolRow>,
+    steel_rows: Vec<SteelRow>,
     normal: bool,
     samples: usize,
     seed: u64,
@@ -79,6 +114,7 @@ impl Default for ToleranceView {
     fn default() -> Self {
         ToleranceView {
             rows: Vec::new(),
+            steel_rows: Vec::new(),
             normal: false,
             samples: 2000,
             seed: 1,
@@ -207,6 +243,7 @@ impl ToleranceView {
     pub fn form(&self) -> Form {
         Form {
             rows: self.rows.clone(),
+            steel_rows: self.steel_rows.clone(),
             normal: self.normal,
             samples: self.samples,
             seed: self.seed,
@@ -259,6 +296,13 @@ impl ToleranceView {
             cx.error(format!("Tolerance: {}'s tolerance must be above zero", r.param));
             return;
         }
+        // Steel tolerances on springs that are still steel springs (a row for one that is no
+        // longer one is said, not dropped).
+        let steel: Vec<tolerance::SteelTolerance> = self.steel_rows.iter().map(SteelRow::tolerance).collect();
+        if let Some(t) = steel.iter().find(|t| cx.doc.spring_coil(t.spring).is_none()) {
+            cx.error(format!("Tolerance: {}: spring {} is not a steel spring; remove the row", t.name(), t.spring));
+            return;
+        }
         let project = cx.doc.project().clone();
         let (seed, normal, band_scatter) = (self.seed, self.normal, self.band_scatter);
         // The last answer stays shown (marked stale) until the new one.
@@ -270,6 +314,7 @@ impl ToleranceView {
                 seed,
                 distribution: if normal { tolerance::Distribution::Normal } else { tolerance::Distribution::Uniform },
                 band_scatter,
+                steel,
                 progress: Some(ctx.progress_counter()),
                 cancel: Some(ctx.cancel_flag()),
                 ..Default::default()

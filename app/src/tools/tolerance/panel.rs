@@ -5,7 +5,7 @@ use egui::{Color32, Sense, Vec2};
 use egui_plot::{Legend, Line, Plot, PlotPoints};
 use poise_core::Param;
 
-use super::{TolRow, ToleranceAction, ToleranceView};
+use super::{SteelRow, TolRow, ToleranceAction, ToleranceView};
 use crate::action::Action;
 use crate::panels::display_unit;
 use crate::tools::Show;
@@ -54,21 +54,7 @@ impl TolerancePanel<'_> {
                     .labelled_by(l.id)
                     .on_hover_text("The parameter");
                 let (factor, unit) = if row.relative { (100.0, "%") } else { display_unit(row.param) };
-                let mut shown = row.value * factor;
-                if ui
-                    .add(
-                        egui::DragValue::new(&mut shown)
-                            .update_while_editing(false)
-                            .speed(0.01)
-                            .range(0.0..=1e6)
-                            .suffix(format!(" {unit}")),
-                    )
-                    .labelled_by(l.id)
-                    .on_hover_text(format!("± {} ({unit})", row.param))
-                    .changed()
-                {
-                    row.value = shown / factor;
-                }
+                spread_value(ui, &mut row.value, (factor, unit), l.id, &row.param.to_string());
                 let was = row.relative;
                 ui.toggle_value(&mut row.relative, "%").labelled_by(l.id).on_hover_text("Relative (% of the value)");
                 if row.relative != was {
@@ -88,6 +74,9 @@ impl TolerancePanel<'_> {
         {
             let relative = p.dimension() != poise_core::Dimension::Length;
             v.rows.push(TolRow::typical(p, relative));
+        }
+        if !self.doc.project().spring_coils.is_empty() {
+            steel_rows(ui, self.doc, v);
         }
         ui.horizontal(|ui| {
             ui.radio_value(&mut v.normal, false, "uniform").on_hover_text("Uniform within ± each tolerance");
@@ -114,7 +103,7 @@ impl TolerancePanel<'_> {
                 });
             });
         }
-        let ready = ("Run", "Monte Carlo on a worker thread", !v.rows.is_empty());
+        let ready = ("Run", "Monte Carlo on a worker thread", !v.rows.is_empty() || !v.steel_rows.is_empty());
         let actions = (ToleranceAction::Run.into(), ToleranceAction::Cancel.into());
         crate::panels::run_row(ui, ready, self.busy, "samples", actions, self.actions);
         let Some(r) = crate::panels::outcome(ui, v.run.result()) else { return };
@@ -218,5 +207,92 @@ impl TolerancePanel<'_> {
                 ui.label(format!("{:.1} %", 100.0 * s.share));
             });
         }
+    }
+}
+
+/// The steel springs' tolerances: a spring's initial tension (% or N) or its pulley's radius
+/// (mm); their rate scatters with the spring's k above.
+fn steel_rows(ui: &mut egui::Ui, doc: &crate::document::Document, v: &mut ToleranceView) {
+    use poise_core::robust::tolerance::SteelQuantity;
+    let springs: Vec<usize> = doc.project().spring_coils.iter().map(|c| c.spring).collect();
+    ui.label(egui::RichText::new("steel springs (their rate: the spring's k above)").small());
+    let mut remove = None;
+    egui::Grid::new("tol_steel_rows").num_columns(5).show(ui, |ui| {
+        for (i, row) in v.steel_rows.iter_mut().enumerate() {
+            let l = ui.label(egui::RichText::new(format!("steel {}", i + 1)).small());
+            let name = |r: &SteelRow| r.tolerance().name();
+            egui::ComboBox::from_id_salt(format!("tol_steel_{i}"))
+                .selected_text(name(row))
+                .width(60.0)
+                .show_ui(ui, |ui| {
+                    for &j in &springs {
+                        for q in [SteelQuantity::InitialTension, SteelQuantity::PulleyRadius] {
+                            let pick = SteelRow::typical(j, q);
+                            if ui.selectable_label(row.spring == j && row.quantity == q, name(&pick)).clicked() {
+                                *row = pick;
+                            }
+                        }
+                    }
+                })
+                .response
+                .labelled_by(l.id)
+                .on_hover_text("fiJ: spring J's initial tension; rJ: its pulley's radius");
+            let (factor, unit) = match (row.relative, row.quantity) {
+                (true, _) => (100.0, "%"),
+                (false, SteelQuantity::InitialTension) => (1.0, "N"),
+                (false, SteelQuantity::PulleyRadius) => (1e3, "mm"),
+            };
+            let n = name(row);
+            spread_value(ui, &mut row.value, (factor, unit), l.id, &n);
+            let was = row.relative;
+            ui.toggle_value(&mut row.relative, "%").labelled_by(l.id).on_hover_text("Relative (% of the value)");
+            if row.relative != was {
+                // A usual value of the new kind: 15 % or 1 N of tension, 5 % or 0.5 mm of radius.
+                row.value = match (row.relative, row.quantity) {
+                    (true, SteelQuantity::InitialTension) => 0.15,
+                    (false, SteelQuantity::InitialTension) => 1.0,
+                    (true, SteelQuantity::PulleyRadius) => 0.05,
+                    (false, SteelQuantity::PulleyRadius) => 0.0005,
+                };
+            }
+            if ui.small_button("remove").on_hover_text("Remove this tolerance").clicked() {
+                remove = Some(i);
+            }
+            ui.end_row();
+        }
+    });
+    if let Some(i) = remove {
+        v.steel_rows.remove(i);
+    }
+    let free = springs
+        .iter()
+        .flat_map(|&j| [SteelQuantity::InitialTension, SteelQuantity::PulleyRadius].map(|q| (j, q)))
+        .find(|(j, q)| !v.steel_rows.iter().any(|r| r.spring == *j && r.quantity == *q));
+    if let Some((j, q)) = free
+        && ui
+            .button("+ steel tolerance")
+            .on_hover_text("Add a steel spring's initial tension or pulley radius tolerance")
+            .clicked()
+    {
+        v.steel_rows.push(SteelRow::typical(j, q));
+    }
+}
+
+/// A tolerance's ± value shown in `unit` (`factor` times SI), labelled by `label`.
+fn spread_value(ui: &mut egui::Ui, value: &mut f64, (factor, unit): (f64, &str), label: egui::Id, name: &str) {
+    let mut shown = *value * factor;
+    if ui
+        .add(
+            egui::DragValue::new(&mut shown)
+                .update_while_editing(false)
+                .speed(0.01)
+                .range(0.0..=1e6)
+                .suffix(format!(" {unit}")),
+        )
+        .labelled_by(label)
+        .on_hover_text(format!("± {name} ({unit})"))
+        .changed()
+    {
+        *value = shown / factor;
     }
 }

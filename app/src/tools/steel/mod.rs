@@ -1,0 +1,418 @@
+//! The Steel springs tab: a spring of the design realised as a helical extension spring behind a
+//! wire and pulley. The candidates (sized over the standard wires, or the closest stock springs
+//! of a catalogue) are found on a worker thread and listed for a pick; the pick is laid out and
+//! becomes the spring's realisation (one undo step). The realised spring's law against the
+//! wire's extension, its range and the design's balance by the steel law are shown.
+
+mod panel;
+
+use std::sync::Arc;
+
+use poise_core::coil::catalogue::Catalogue;
+use poise_core::coil::fit::{Candidate, LawPlot, Prepared, Source, candidates, law_plot, prepare, realise};
+use poise_core::coil::pulley::Pulley;
+use poise_core::coil::{Rank, Wire};
+
+use crate::action::{Action, FilePurpose};
+use crate::document::Document;
+use crate::job::JobSlot;
+use crate::tools::{Cx, IsToolAction, Peers, Place, Show, Tool};
+
+pub const OPEN_CATALOGUE: FilePurpose = FilePurpose {
+    title: "Open a spring catalogue (CSV)",
+    verb: "Open",
+    extensions: &["csv", "txt", "tsv"],
+    writes: false,
+    file_name: "",
+    then: |p| SteelAction::Catalogue(p.display().to_string()).into(),
+};
+
+/// Where the candidates come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SourceChoice {
+    /// Sized over the standard wire diameters.
+    #[default]
+    Size,
+    /// The bundled sample catalogue.
+    Sample,
+    /// The catalogue file named in the settings.
+    File,
+}
+
+/// What the search is asked (the panel edits it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SteelSettings {
+    pub source: SourceChoice,
+    pub catalogue_path: String,
+    /// The wire material's name (`music-wire`).
+    pub material: String,
+    /// The spring index range C = D/d for sizing.
+    pub index: [f64; 2],
+    pub max_utilisation: f64,
+    pub rank: Rank,
+    /// Up to this many stock springs side by side.
+    pub max_parallel: u32,
+    pub pulley_radius_mm: f64,
+    pub friction: f64,
+    /// The spring's axis from the pulley towards its anchor, in A's link (degrees); `None`:
+    /// B's mean direction turned by 90°.
+    pub axis_deg: Option<f64>,
+}
+
+impl Default for SteelSettings {
+    fn default() -> Self {
+        SteelSettings {
+            source: SourceChoice::Size,
+            catalogue_path: String::new(),
+            material: "music-wire".into(),
+            index: [4.0, 12.0],
+            max_utilisation: 1.0,
+            rank: Rank::Mass,
+            max_parallel: 4,
+            pulley_radius_mm: 0.0,
+            friction: 0.0,
+            axis_deg: None,
+        }
+    }
+}
+
+/// What a search found: the spring made ready (its wire and extensions), the candidates best
+/// first, and what the catalogue left out.
+#[derive(Debug, Clone)]
+pub struct Found {
+    pub prep: Prepared,
+    pub candidates: Vec<Candidate>,
+    /// Where they came from, in words (`sized over music wire`, `the sample catalogue`).
+    pub source: String,
+    pub left_out: usize,
+    /// The poses searched over, for the pick's layout.
+    poses: Arc<Vec<Vec<f64>>>,
+}
+
+/// What is shown of the selected spring's steel spring: its law (computed in `refresh`, never
+/// while drawing).
+#[derive(Debug, Clone)]
+pub struct Shown {
+    pub revision: u64,
+    pub spring: usize,
+    pub law: Option<LawPlot>,
+}
+
+#[derive(Debug, Default)]
+pub struct SteelView {
+    /// The spring shown (1-based).
+    pub spring: usize,
+    pub settings: SteelSettings,
+    /// The last search, with the revision and spring it is for.
+    pub found: JobSlot<Found>,
+    found_for: Option<(u64, usize)>,
+    pub shown: Option<Shown>,
+}
+
+/// What the Steel springs tab and the inspector ask for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SteelAction {
+    /// Show spring j.
+    Show(usize),
+    /// Find candidates for the shown spring.
+    Search,
+    /// Realise the shown spring by candidate i of the last search.
+    Pick(usize),
+    /// Make spring j ideal again (its steel spring, bands or subdivision go).
+    MakeIdeal(usize),
+    /// Browse for a catalogue file.
+    BrowseCatalogue,
+    /// Use this catalogue file.
+    Catalogue(String),
+    /// From the inspector: realise spring j as a steel spring (show it and search).
+    RealiseAsSteel(usize),
+}
+
+impl IsToolAction for SteelAction {}
+
+impl Tool for SteelView {
+    type Action = SteelAction;
+    const NAME: &'static str = "steel springs";
+    const PLACE: Place = Place::Tab(crate::view::Tab::Steel);
+
+    fn apply(&mut self, action: SteelAction, cx: &mut Cx, _: &dyn Peers) {
+        match action {
+            SteelAction::Show(j) => self.spring = j,
+            SteelAction::Search => self.search(cx),
+            SteelAction::Pick(i) => self.pick(i, cx),
+            SteelAction::MakeIdeal(j) => {
+                let was = realisation(cx.doc, j);
+                if was != "ideal" {
+                    cx.doc.realise_spring(&format!("make spring {j} ideal"), j, None);
+                    cx.info(format!("Spring {j} is ideal again (undo brings its {was} back)"));
+                }
+            }
+            SteelAction::BrowseCatalogue => cx.then.push(Action::Browse(OPEN_CATALOGUE)),
+            SteelAction::Catalogue(p) => {
+                self.settings.catalogue_path = p;
+                self.settings.source = SourceChoice::File;
+            }
+            SteelAction::RealiseAsSteel(j) => {
+                self.spring = j;
+                self.search(cx);
+            }
+        }
+    }
+
+    fn poll(&mut self, cx: &mut Cx) {
+        if self.found.poll() {
+            self.answered(cx);
+        }
+    }
+
+    fn wait(&mut self, cx: &mut Cx) {
+        if self.found.wait() {
+            self.answered(cx);
+        }
+    }
+
+    fn busy(&self) -> bool {
+        self.found.is_running()
+    }
+
+    fn forget(&mut self) {
+        self.found.clear();
+        self.found_for = None;
+        self.shown = None;
+    }
+
+    fn refresh(&mut self, cx: &mut Cx) {
+        self.refresh_shown(cx.doc, cx.live);
+    }
+
+    fn copy_view(&self) -> Self {
+        let mut found = JobSlot::default();
+        if let Some(Ok(f)) = self.found.result() {
+            found.set_result(Ok(f.clone()), self.found.revision());
+        }
+        SteelView {
+            spring: self.spring,
+            settings: self.settings.clone(),
+            found,
+            found_for: self.found_for,
+            shown: self.shown.clone(),
+        }
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, show: &Show, actions: &mut Vec<Action>) {
+        self.refresh_shown(show.doc, show.live);
+        self.panel(ui, show, actions);
+    }
+}
+
+impl SteelView {
+    /// The spring shown: the one chosen, else the first steel spring, else spring 1.
+    pub fn shown_spring(&self, doc: &Document) -> usize {
+        let n = doc.design().linkage().springs().len();
+        if (1..=n).contains(&self.spring) {
+            self.spring
+        } else {
+            doc.project().spring_coils.first().map_or(1, |c| c.spring).min(n.max(1))
+        }
+    }
+
+    /// The last search's answer where it is for the shown spring and the current design.
+    pub fn found_now(&self, doc: &Document) -> Option<&Result<Found, String>> {
+        let key = (doc.revision(), self.shown_spring(doc));
+        (self.found_for == Some(key)).then(|| self.found.result()).flatten()
+    }
+
+    /// Brings the shown spring's law plot up to date with the document.
+    fn refresh_shown(&mut self, doc: &Document, live: &crate::live::LiveAnalysis) {
+        let spring = self.shown_spring(doc);
+        if self.shown.as_ref().is_some_and(|s| s.revision == doc.revision() && s.spring == spring) {
+            return;
+        }
+        let law = doc.spring_coil(spring).and_then(|c| {
+            let check = live.steel.iter().find(|s| s.spring == spring)?;
+            let (report, _, _) = check.placed.as_ref().ok()?;
+            Some(law_plot(doc.design(), c, report))
+        });
+        self.shown = Some(Shown { revision: doc.revision(), spring, law });
+    }
+
+    /// The search the settings ask for, in words, and the source it needs (the catalogue is read
+    /// on the worker).
+    fn source_of(&self) -> Result<(String, SourceSpec), String> {
+        let s = &self.settings;
+        let wire = Wire::find(&s.material, &[]).map_err(|e| e.to_string())?;
+        Ok(match s.source {
+            SourceChoice::Size => (format!("sized over {}", wire.label), SourceSpec::Size(wire)),
+            SourceChoice::Sample => ("the sample catalogue".into(), SourceSpec::Catalogue(None, wire)),
+            SourceChoice::File if s.catalogue_path.trim().is_empty() => {
+                return Err("choose a catalogue file first (Browse…)".into());
+            }
+            SourceChoice::File => {
+                let p = s.catalogue_path.trim().to_string();
+                (format!("the catalogue {p}"), SourceSpec::Catalogue(Some(p), wire))
+            }
+        })
+    }
+
+    /// Starts the search for the shown spring's candidates on a worker thread.
+    fn search(&mut self, cx: &mut Cx) {
+        let spring = self.shown_spring(cx.doc);
+        if cx.doc.design().linkage().springs().is_empty() {
+            cx.error("The design has no spring to realise");
+            return;
+        }
+        let (what, spec) = match self.source_of() {
+            Ok(x) => x,
+            Err(e) => {
+                cx.error(format!("Steel springs: {e}"));
+                return;
+            }
+        };
+        let s = self.settings.clone();
+        if !(s.pulley_radius_mm.is_finite() && s.pulley_radius_mm >= 0.0) {
+            cx.error("Steel springs: the pulley's radius must be 0 mm or more");
+            return;
+        }
+        let design = cx.doc.design().clone();
+        let poses = Arc::new(cx.doc.workspace().poses(design.linkage().links() - 1));
+        self.found_for = Some((cx.doc.revision(), spring));
+        self.found.start(format!("finding steel springs for spring {spring}"), cx.doc.revision(), 0, move |_| {
+            let radius_m = s.pulley_radius_mm / 1e3;
+            let pulley = match s.axis_deg {
+                Some(a) => Pulley {
+                    radius_m,
+                    axis_rad: a.to_radians(),
+                    wrap: poise_core::coil::pulley::Wrap::Anticlockwise,
+                    friction: s.friction,
+                },
+                None => poise_core::coil::pulley::default_pulley(&design, spring, &poses, radius_m)
+                    .map(|p| Pulley { friction: s.friction, ..p })
+                    .map_err(|e| e.to_string())?,
+            };
+            let prep = prepare(&design, &poses, spring, Some(pulley), radius_m).map_err(|e| e.to_string())?;
+            let (source, left_out) = match spec {
+                SourceSpec::Size(wire) => {
+                    (Source::Size { wire, index_range: s.index, max_utilisation: s.max_utilisation, rank: s.rank }, 0)
+                }
+                SourceSpec::Catalogue(path, wire) => {
+                    let catalogue = match &path {
+                        None => Catalogue::sample(),
+                        Some(p) => Catalogue::from_file(std::path::Path::new(p)),
+                    }
+                    .map_err(|e| e.to_string())?;
+                    let left = catalogue.left_out_count;
+                    let source = Source::Catalogue {
+                        catalogue,
+                        max_parallel: s.max_parallel,
+                        max_utilisation: s.max_utilisation,
+                        rank: s.rank,
+                        wire,
+                    };
+                    (source, left)
+                }
+            };
+            let list = candidates(&prep, &source).map_err(|e| e.to_string())?;
+            if list.is_empty() {
+                return Err(poise_core::coil::fit::no_candidate(&prep, &source).to_string());
+            }
+            Ok(Found { prep, candidates: list, source: what, left_out, poses })
+        });
+    }
+
+    fn answered(&mut self, cx: &mut Cx) {
+        match self.found.result() {
+            Some(Ok(f)) => cx.info(format!(
+                "Spring {}: {} steel springs from {} (the best first: pick one)",
+                f.prep.spring,
+                f.candidates.len(),
+                f.source
+            )),
+            Some(Err(e)) => cx.error(format!("No steel spring found, nothing changed: {e}")),
+            None => {}
+        }
+    }
+
+    /// Realises the shown spring by candidate `i`: laid out over the workspace, it replaces the
+    /// spring's bands, subdivision or earlier steel spring (one undo step).
+    fn pick(&mut self, i: usize, cx: &mut Cx) {
+        let Some(Ok(found)) = self.found_now(cx.doc) else {
+            cx.error("The design changed since the search: search again");
+            return;
+        };
+        let Some(c) = found.candidates.get(i) else { return };
+        match realise(cx.doc.design(), &found.poses, &found.prep, c, found.candidates.len()) {
+            Ok(fit) => {
+                let spring = fit.spring;
+                let what = fit
+                    .realised
+                    .coil
+                    .part
+                    .clone()
+                    .unwrap_or_else(|| format!("a sized {} spring", fit.realised.coil.material.replace('-', " ")));
+                let n = fit.realised.parallel;
+                cx.doc.realise_spring(&format!("realise spring {spring} as {n} × {what}"), spring, Some(fit.realised));
+                self.found.renew(cx.doc.revision());
+                self.found_for = Some((cx.doc.revision(), spring));
+                let range =
+                    if fit.in_range { "in its zero-free-length range" } else { "OUT of its zero-free-length range" };
+                cx.info(format!("Spring {spring} is now {n} × {what}, {range} over the workspace"));
+            }
+            Err(e) => cx.error(format!("Could not lay out that spring, nothing changed: {e}")),
+        }
+    }
+}
+
+/// The source a search needs, read on the worker.
+enum SourceSpec {
+    Size(Wire),
+    /// A catalogue file, or the sample (`None`).
+    Catalogue(Option<String>, Wire),
+}
+
+/// How spring `j` of `doc` is made, in words.
+pub fn realisation(doc: &Document, j: usize) -> &'static str {
+    if doc.spring_coil(j).is_some() {
+        "steel spring"
+    } else if doc.spring_bands().iter().any(|b| b.spring == j) {
+        "bands"
+    } else if doc.subdivisions().iter().any(|d| d.spring == j) {
+        "subdivided"
+    } else {
+        "ideal"
+    }
+}
+
+/// A candidate's name: its part number, else its wire and coil.
+pub fn candidate_name(c: &poise_core::coil::fit::CoilSpec) -> String {
+    match (&c.part, c.wire_d_m, c.mean_d_m, c.active_coils) {
+        (Some(p), ..) => p.clone(),
+        (None, Some(d), Some(dm), Some(n)) => format!("d {:.2} × D {:.1} mm, {n:.1} coils", d * 1e3, dm * 1e3),
+        _ => "steel spring".into(),
+    }
+}
+
+/// `2 × SP-12 (music-wire)`.
+pub fn coil_name(c: &poise_core::coil::fit::SpringCoil) -> String {
+    format!("{} × {} ({})", c.parallel, candidate_name(&c.coil), c.coil.material)
+}
+
+/// The steel spring's numbers, a line each.
+pub fn coil_lines(c: &poise_core::coil::fit::SpringCoil) -> Vec<String> {
+    let z = c.coil.zfl_range_m();
+    vec![
+        format!(
+            "k = {:.1} N/m each ({:.1} N/m in all), F_i = {:.2} N, L_f = {:.1} mm",
+            c.coil.rate_n_per_m,
+            c.rate_n_per_m(),
+            c.coil.initial_tension_n,
+            c.coil.free_length_m * 1e3
+        ),
+        format!("zero-free-length range {:.1}–{:.1} mm of wire extension", z[0] * 1e3, z[1] * 1e3),
+        format!(
+            "pulley r = {:.1} mm, axis {:.0}°, μ = {}",
+            c.pulley.radius_m * 1e3,
+            c.pulley.axis_rad.to_degrees(),
+            c.pulley.friction
+        ),
+    ]
+}
