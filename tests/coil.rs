@@ -159,3 +159,139 @@ fn tolerance_takes_steel_springs_by_their_own_law() {
         r.worst_case.point_force_error_n
     );
 }
+
+/// The rig's predicted line with steel springs: sized to the rates with no pulley radius it is
+/// the ideal line; with 10 mm pulleys it is what the wires' energy ½ k (s − δ)² gives, its torques
+/// differentiated numerically over the joint angles and turned into the rig's forces.
+#[test]
+fn the_rig_line_of_steel_springs_is_their_energys() {
+    use poise_core::arm::rig::{SpringLaws, forces_from_torques, linkage_pose, supplied_forces};
+    let p = poise_core::examples::example("arm-support").unwrap();
+    let spec = p.arm.clone().unwrap();
+    let (d, poses) = arm();
+    let (arm, rig) = (spec.design().unwrap(), spec.rig.unwrap());
+    for r in [0.0, 0.01] {
+        let coils = realise(&d, &poses, &sizing(), r);
+        let laws = SpringLaws { coils: &coils, ..SpringLaws::ideal() };
+        let (linkage, _) = arm.as_linkage().unwrap();
+        for (phi1, phi3) in [(60.0, 30.0), (90.0, 70.0), (120.0, 110.0), (45.0, 150.0)] {
+            let got = supplied_forces(&arm, &rig, phi1, phi3, &laws).unwrap();
+            let ideal = supplied_forces(&arm, &rig, phi1, phi3, &SpringLaws::ideal()).unwrap();
+            let th = linkage_pose(phi1, phi3);
+            let joints = [th[0], th[1] - th[0]];
+            // The wires' energy at joint angles q (their coils stay open over the workspace).
+            let energy = |q: [f64; 2]| -> f64 {
+                let geo = linkage.geometry(&poise_core::linkage::pose::pose_from_joint_angles(&q));
+                coils
+                    .iter()
+                    .map(|c| {
+                        let w = poise_core::coil::pulley::wire_at(&linkage, c.spring, &c.wire_spring(), &geo).unwrap();
+                        0.5 * c.rate_n_per_m() * w.extension_m.powi(2)
+                    })
+                    .sum()
+            };
+            let h = 1e-6;
+            let tau: Vec<f64> = (0..2)
+                .map(|i| {
+                    let (mut up, mut dn) = (joints, joints);
+                    up[i] += h;
+                    dn[i] -= h;
+                    -(energy(up) - energy(dn)) / (2.0 * h)
+                })
+                .collect();
+            let want = forces_from_torques(&arm, &rig, phi1, phi3, tau[0], tau[1]);
+            for (g, w) in [(got.0, want.0), (got.1, want.1), (got.2, want.2)] {
+                assert!((g - w).abs() < 1e-5 * w.abs().max(1.0), "r = {r}, φ1 {phi1}, φ3 {phi3}: {got:?} vs {want:?}");
+            }
+            if r == 0.0 {
+                for (g, i) in [(got.0, ideal.0), (got.1, ideal.1), (got.2, ideal.2)] {
+                    assert!((g - i).abs() < 1e-9 * i.abs().max(1.0), "r = 0: {got:?} vs the ideal {ideal:?}");
+                }
+            } else {
+                assert!((got.0 - ideal.0).abs() > 1e-3, "a 10 mm pulley moves the line: {got:?} vs {ideal:?}");
+            }
+        }
+    }
+}
+
+/// The default pulley lays each spring's body clear of what the frame carries: on the arm
+/// support, spring 2's body (from A2 below the shoulder) does not run up through the shoulder's
+/// axle and spring 1's pulley, and spring 1's does not run down through them.
+#[test]
+fn the_default_spring_body_keeps_clear_of_the_frames_axles_and_pulleys() {
+    let (d, poses) = arm();
+    let a = |j: usize| [d.get(Param::Ax(j)), d.get(Param::Ay(j))];
+    for (j, other) in [(1, 2), (2, 1)] {
+        let p = poise_core::coil::pulley::default_pulley(&d, j, &poses, 0.0).unwrap();
+        let e = p.axis();
+        // Distance from a point to the body's ray from A_j.
+        let dist = |q: [f64; 2]| {
+            let v = [q[0] - a(j)[0], q[1] - a(j)[1]];
+            let t = (v[0] * e[0] + v[1] * e[1]).max(0.0);
+            (v[0] - t * e[0]).hypot(v[1] - t * e[1])
+        };
+        assert!(dist([0.0, 0.0]) > 0.02, "spring {j}'s body passes {:.1} mm from the shoulder", dist([0.0, 0.0]) * 1e3);
+        assert!(dist(a(other)) > 0.02, "spring {j}'s body passes {:.1} mm from A{other}", dist(a(other)) * 1e3);
+    }
+}
+
+/// Optimise with steel springs: the steel-mass objective sizes each steel spring anew for every
+/// candidate (its mass at the answer is what sizing finds for the answer's k and extensions), the
+/// utilisation objective and the zfl constraint read the steel springs bought (their range holds
+/// at the answer, by an independent pulley analysis over the whole workspace).
+#[test]
+fn optimise_weighs_and_keeps_steel_springs_in_range() {
+    use poise_core::robust::optimise::{Constraint, Objective, OptimiseOptions, Term, Variable, optimise};
+    let p = poise_core::examples::example("arm-support").unwrap();
+    let b = poise_core::Balanced::from_project(&p).unwrap();
+    let (d, poses) = arm();
+    let coils = realise(&d, &poses, &sizing(), 0.0);
+    let sc = poise_core::robust::Scenario::from_balanced(&b)
+        .unwrap()
+        .with_coils(coils.clone())
+        .with_followers(vec![Param::K(1), Param::Ay(2), Param::Bx(2)])
+        .unwrap();
+    let vars = [
+        Variable { param: Param::Ay(1), bounds: [0.06, 0.14] },
+        Variable { param: Param::Bx(1), bounds: [0.015, 0.045] },
+    ];
+    let opts = OptimiseOptions { starts: 3, ..Default::default() };
+    let mass = optimise(&sc, &vars, &[Term { objective: Objective::SteelMass, weight: 1.0 }], &[], &opts).unwrap();
+    let (before, after) = (mass.objective.before.unwrap(), mass.objective.after.unwrap());
+    assert!(after < 0.9 * before, "steel mass {before} -> {after} kg");
+    let sized: f64 = mass
+        .after
+        .steel
+        .iter()
+        .map(|s| {
+            let req = poise_core::coil::SizeRequest {
+                k_n_per_m: mass.design.get(Param::K(s.spring)),
+                ab_range_m: s.extension_m,
+                wire: music_wire(),
+                index_range: [4.0, 12.0],
+                max_utilisation: 1.0,
+                rank: Rank::Mass,
+            };
+            poise_core::coil::size(&req).unwrap()[0].mass_kg
+        })
+        .sum();
+    assert!((sized - after).abs() < 1e-12, "{sized} vs {after}");
+    // The bought springs kept in range while their utilisation falls.
+    let util = optimise(
+        &sc,
+        &vars,
+        &[Term { objective: Objective::Utilisation, weight: 1.0 }],
+        &[Constraint::SteelRange],
+        &opts,
+    )
+    .unwrap();
+    let (u0, u1) = (util.objective.before.unwrap(), util.objective.after.unwrap());
+    assert!(u1 <= u0, "{:?}", util.objective);
+    for c in &coils {
+        let r = poise_core::coil::pulley::pulley_error(&util.design, c.spring, &c.wire_spring(), &poses).unwrap();
+        let [lo, hi] = c.coil.zfl_range_m();
+        let ext = [r.path_range_m[0] - c.offset_m, r.path_range_m[1] - c.offset_m];
+        assert!(lo <= ext[0] && ext[1] <= hi, "spring {}: {ext:?} outside [{lo}, {hi}]", c.spring);
+        assert!(c.coil.rate_n_per_m * ext[1] / c.coil.max_load_n <= u1 + 1e-9);
+    }
+}

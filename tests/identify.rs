@@ -5,7 +5,7 @@
 
 use poise_core::arm::design::{ArmDesign, ArmParam, Rig};
 use poise_core::arm::identify::{IdentifyOptions, Target, identify};
-use poise_core::arm::rig::{RigPoint, rig_points, supplied_forces};
+use poise_core::arm::rig::{RigPoint, SpringLaws, rig_points, supplied_forces};
 
 fn reference() -> (ArmDesign, Rig) {
     let p = poise_core::examples::example("arm-support").unwrap();
@@ -42,7 +42,9 @@ impl Noise {
 /// The readings of `truth` at the protocol's poses: friction (low down, high up), Gaussian
 /// noise σ = 0.25 N, then the scales' 0.5 N resolution.
 fn readings(truth: &ArmDesign, rig: &Rig, protocol: &[RigPoint], friction_n: f64, seed: u64) -> Vec<RigPoint> {
-    read_protocol(protocol, friction_n, seed, |phi1, phi3| supplied_forces(truth, rig, phi1, phi3, &[], &[]).unwrap())
+    read_protocol(protocol, friction_n, seed, |phi1, phi3| {
+        supplied_forces(truth, rig, phi1, phi3, &SpringLaws::ideal()).unwrap()
+    })
 }
 
 /// The readings at the protocol's poses of a prototype whose rig forces (type A elbow, type B
@@ -237,6 +239,7 @@ fn a_band_law_scale_and_a_mount_offset_are_identified_for_banded_springs() {
     let opts = IdentifyOptions {
         friction: true,
         bands: BandedSpring::from_project(std::slice::from_ref(&m), &bands).unwrap(),
+        coils: Vec::new(),
     };
     let names = ["band_scale_top", "mount_offset_bottom"];
     let (mut hits, mut events) = (0, 0);
@@ -264,8 +267,14 @@ fn a_band_law_scale_and_a_mount_offset_are_identified_for_banded_springs() {
     let exact: Vec<RigPoint> = protocol
         .iter()
         .map(|p| {
-            let (fa, fb1, fb2) =
-                supplied_forces(&arm, &rig, p.phi1_deg, p.phi3_deg, std::slice::from_ref(&m), &bands).unwrap();
+            let (fa, fb1, fb2) = supplied_forces(
+                &arm,
+                &rig,
+                p.phi1_deg,
+                p.phi3_deg,
+                &SpringLaws { materials: std::slice::from_ref(&m), bands: &bands, coils: &[] },
+            )
+            .unwrap();
             let mut q = p.clone();
             q.f_elbow_n = if p.kind == 'A' { fa } else { fb1 };
             q.f_wrist_n = p.f_wrist_n.map(|_| fb2);
@@ -279,8 +288,11 @@ fn a_band_law_scale_and_a_mount_offset_are_identified_for_banded_springs() {
     // (issue 21 §3): with a mount offset 0.2 m longer, spring 2's bands reach past stretch 3.
     let mut far = bands.clone();
     far[1].mount_offset_m += 0.2;
-    let far_opts =
-        IdentifyOptions { friction: false, bands: BandedSpring::from_project(std::slice::from_ref(&m), &far).unwrap() };
+    let far_opts = IdentifyOptions {
+        friction: false,
+        bands: BandedSpring::from_project(std::slice::from_ref(&m), &far).unwrap(),
+        coils: Vec::new(),
+    };
     // (The offset is not identified here, or the fit would move it back.)
     let fr = identify(&arm, &rig, &exact, &targets(&["band_scale_top"]), &far_opts).unwrap();
     assert!(fr.band_extrapolation.iter().any(|w| w.starts_with("spring 2 (")), "{:?}", fr.band_extrapolation);
@@ -373,4 +385,48 @@ fn a_linkage_parameter_is_identified_and_the_adjustment_follows_it() {
     for bad in ["L2", "ay3", "sx3"] {
         assert!(Target::parse(bad).is_err(), "{bad}");
     }
+}
+
+/// A steel spring's initial tension and rate as built are identified from the rig: the readings
+/// of a prototype whose top spring pulls F_i′ = 0.85 F_i and k′ = 1.03 k behind the wire cut for
+/// its specification (T = F_i′ + k′ (e − F_i/k)), recovered within their intervals; a target on
+/// a spring that is not steel is refused by name.
+#[test]
+fn a_steel_springs_initial_tension_and_rate_are_identified() {
+    use poise_core::coil::fit::{Source, fit};
+    let (arm, rig) = reference();
+    let project = poise_core::examples::example("arm-support").unwrap();
+    let (d, _) = arm.as_linkage().unwrap();
+    let poses = project.workspace.clone().unwrap().poses(2);
+    let source = Source::Size {
+        wire: poise_core::coil::Wire::find("music-wire", &[]).unwrap(),
+        index_range: [4.0, 12.0],
+        max_utilisation: 1.0,
+        rank: poise_core::coil::Rank::Mass,
+    };
+    let spec = fit(&d, &poses, 1, &source, None, 0.01).unwrap().realised;
+    // As built: the same pull as a spring of rate k′ behind a wire whose offset is longer by
+    // F_i/k − F_i′/k′ (T = k′ (e + F_i/k − F_i′/k′) = F_i′ + k′ (e − F_i/k)).
+    let (fi, k) = (spec.coil.initial_tension_n, spec.coil.rate_n_per_m);
+    let (fi_true, k_true) = (0.85 * fi, 1.03 * k);
+    let mut truth = spec.clone();
+    truth.coil.initial_tension_n = fi_true;
+    truth.coil.rate_n_per_m = k_true;
+    truth.coil.max_load_n *= 2.0;
+    truth.offset_m = spec.offset_m + fi / k - fi_true / k_true;
+    let laws = SpringLaws { coils: std::slice::from_ref(&truth), ..SpringLaws::ideal() };
+    let protocol = asset("rig-sample-raw.csv");
+    let pts = read_protocol(&protocol, 0.4, 5, |phi1, phi3| supplied_forces(&arm, &rig, phi1, phi3, &laws).unwrap());
+    let opts = IdentifyOptions { friction: true, coils: vec![spec.clone()], ..Default::default() };
+    let got = identify(&arm, &rig, &pts, &targets(&["initial_tension_top", "coil_rate_top"]), &opts).unwrap();
+    for (name, want) in [("initial_tension_top", fi_true), ("coil_rate_top", k_true)] {
+        let e = &got.parameters[name];
+        let ci = e.ci95.unwrap();
+        assert!(ci[0] <= want && want <= ci[1], "{name}: {e:?} against {want}");
+    }
+    assert!(got.rms_after_n < 0.5, "rms {} N", got.rms_after_n);
+    // The spec's F_i and k are seen as wrong before the fit.
+    assert!(got.rms_before_n > 2.0 * got.rms_after_n, "{} vs {}", got.rms_before_n, got.rms_after_n);
+    let e = identify(&arm, &rig, &pts, &targets(&["initial_tension_bottom"]), &opts).unwrap_err().to_string();
+    assert!(e.contains("initial_tension_bottom: the bottom spring is not a steel spring"), "{e}");
 }

@@ -3,7 +3,7 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-use poise_core::arm::rig::{Convention, Site, compare, rig_points, supplied_forces};
+use poise_core::arm::rig::{Convention, Site, SpringLaws, compare, rig_points, supplied_forces};
 use poise_core::io::import::{ImportOptions, import_file, import_reader};
 
 fn asset(name: &str) -> std::path::PathBuf {
@@ -28,8 +28,8 @@ fn both_conventions_give_the_same_comparison() {
     assert_eq!((ca, cb), (Convention::PaperStates, Convention::RawTable));
     assert_eq!(pa.len(), 240);
     assert_eq!(pa, pb);
-    let sa = compare(&arm, &rig, &pa, &[], &[]).unwrap();
-    let sb = compare(&arm, &rig, &pb, &[], &[]).unwrap();
+    let sa = compare(&arm, &rig, &pa, &SpringLaws::ideal()).unwrap();
+    let sb = compare(&arm, &rig, &pb, &SpringLaws::ideal()).unwrap();
     assert_eq!(sa, sb);
     // 3 flexions × 2 types × 2 elevation planes.
     assert_eq!(sa.len(), 12);
@@ -54,7 +54,7 @@ fn ideal_springs_supply_exactly_the_ideal_lines() {
     let (arm, rig) = arm();
     for phi1 in [45.0, 90.0, 120.0] {
         for phi3 in [30.0, 50.0, 70.0, 90.0, 110.0] {
-            let (fa, fb1, fb2) = supplied_forces(&arm, &rig, phi1, phi3, &[], &[]).unwrap();
+            let (fa, fb1, fb2) = supplied_forces(&arm, &rig, phi1, phi3, &SpringLaws::ideal()).unwrap();
             let i = arm.ideal(&rig, phi1, phi3);
             assert!((fa - i.f_a).abs() < 1e-9, "{phi1} {phi3}: {fa} vs {}", i.f_a);
             assert!(
@@ -97,13 +97,21 @@ fn banded_springs_give_a_predicted_line() {
     let bands = [SpringBands { spring: 1, material: "b".into(), bands: 20, mount_offset_m: 0.0 }];
     let pts =
         rig_points(&import_file(&asset("rig-sample-paper-states.csv"), &ImportOptions::default()).unwrap()).unwrap().1;
-    let sets = compare(&arm, &rig, &pts, std::slice::from_ref(&m), &bands).unwrap();
+    let sets =
+        compare(&arm, &rig, &pts, &SpringLaws { materials: std::slice::from_ref(&m), bands: &bands, coils: &[] })
+            .unwrap();
     let p = &sets[0].points[0];
     let predicted = p.predicted_n.unwrap();
     assert!(predicted.is_finite() && (predicted - p.ideal_n).abs() > 1e-3);
     // The same value from the supplied-force function directly.
-    let (fa, _, _) =
-        supplied_forces(&arm, &rig, pts[0].phi1_deg, pts[0].phi3_deg, std::slice::from_ref(&m), &bands).unwrap();
+    let (fa, _, _) = supplied_forces(
+        &arm,
+        &rig,
+        pts[0].phi1_deg,
+        pts[0].phi3_deg,
+        &SpringLaws { materials: std::slice::from_ref(&m), bands: &bands, coils: &[] },
+    )
+    .unwrap();
     assert!((fa - predicted).abs() < 1e-12);
 }
 

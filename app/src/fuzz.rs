@@ -146,7 +146,8 @@ fn rig(input: &[u8]) -> Result<(), String> {
     let spec = proj.arm.clone().ok_or("the reference project has no arm")?;
     let arm = spec.design().map_err(|e| e.to_string())?;
     let rig = spec.rig.unwrap_or(poise_core::arm::design::Rig { ms_kg: 0.0, ss_m: 0.0 });
-    let Ok(sets) = poise_core::arm::rig::compare(&arm, &rig, &points, &proj.materials, &proj.spring_bands) else {
+    let Ok(sets) = poise_core::arm::rig::compare(&arm, &rig, &points, &poise_core::arm::rig::SpringLaws::of(&proj))
+    else {
         return Ok(());
     };
     finite::check(&sets, "compare").map_err(|e| e.to_string())

@@ -271,7 +271,15 @@ pub fn steel_marks(c: &SteelCheck) -> Vec<Mark> {
         }
         Ok(_) => {}
     }
-    if let Some((rate, k)) = c.rate_mismatch {
+    if let Some((rate, k)) = c.rate_mismatch.filter(|(_, k)| *k <= 0.0) {
+        out.push(Mark {
+            kind: MarkKind::OutOfRange,
+            text: format!(
+                "purple: k{} = {k:.2} N/m, but its steel springs give {rate:.2} N/m: a steel spring needs k > 0 (make it ideal, or set k again)",
+                c.spring
+            ),
+        });
+    } else if let Some((rate, k)) = c.rate_mismatch {
         out.push(Mark {
             kind: MarkKind::Note,
             text: format!(

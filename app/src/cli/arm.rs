@@ -401,7 +401,7 @@ impl CompareArgs {
     pub fn run(&self) -> Result<i32> {
         let RigInput { proj, design, arm, rig, convention, points, table } =
             rig_input(&self.rig, &self.project, &self.columns)?;
-        let sets = poise_core::arm::rig::compare(&arm, &rig, &points, &proj.materials, &proj.spring_bands)?;
+        let sets = poise_core::arm::rig::compare(&arm, &rig, &points, &poise_core::arm::rig::SpringLaws::of(&proj))?;
         let out = CompareOutput {
             convention,
             rows_skipped: table.rows_skipped.clone(),
@@ -423,8 +423,8 @@ pub struct IdentifyArgs {
     project: Option<PathBuf>,
     /// The parameters to identify: the arm's d, b, c, f, k, L, s1, s2, m1, m2, the rig's ms, ss,
     /// a spring parameter of the arm-as-linkage apart from the arm's (ax1, ay2, bx1, by2, k1, …;
-    /// 1 top, 2 bottom) and, for banded springs, band_scale_top|bottom and
-    /// mount_offset_top|bottom.
+    /// 1 top, 2 bottom), for banded springs band_scale_top|bottom and mount_offset_top|bottom, and
+    /// for steel springs initial_tension_top|bottom (N) and coil_rate_top|bottom (N/m), as built.
     #[arg(long, value_delimiter = ',')]
     fit: Vec<String>,
     /// Fit a friction force per measurement set (down runs read low, up runs high).
@@ -539,7 +539,13 @@ impl IdentifyArgs {
             None => {}
         }
         let bands = BandedSpring::from_project(&proj.materials, &proj.spring_bands)?;
-        let identified = identify(&arm, &rig, &points, &targets, &IdentifyOptions { friction: self.friction, bands })?;
+        let identified = identify(
+            &arm,
+            &rig,
+            &points,
+            &targets,
+            &IdentifyOptions { friction: self.friction, bands, coils: proj.spring_coils.clone() },
+        )?;
         let written = match &self.out {
             Some(path) => {
                 let (design, _) = identified.arm.as_linkage()?;

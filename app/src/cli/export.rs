@@ -56,6 +56,8 @@ pub struct ExportOutput {
     pose_deg: Vec<f64>,
     springs: usize,
     physical_springs: usize,
+    /// Springs realised as steel springs behind wires and pulleys (drawn with them).
+    steel_springs: usize,
     parts: usize,
     /// The balanced design drawn.
     #[serde(flatten)]
@@ -67,10 +69,11 @@ impl Report for ExportOutput {
     fn text(&self) {
         let pose: Vec<String> = self.pose_deg.iter().map(|a| format!("{a:.1}")).collect();
         say!(
-            "Drawing at joint angles {} deg: {} springs, {} physical springs, {} parts",
+            "Drawing at joint angles {} deg: {} springs, {} physical springs, {} steel springs, {} parts",
             pose.join(", "),
             self.springs,
             self.physical_springs,
+            self.steel_springs,
             self.parts
         );
         self.design.say_solved();
@@ -123,8 +126,11 @@ impl ExportArgs {
             bail!("--parts {}: is a file, not a folder to write the parts' sheets into", dir.display());
         }
         let (b, _) = self.model.load_balanced()?;
-        if let Some(n) = poise_core::coil::fit::ideal_note(&b.project().spring_coils, "the drawing") {
-            warn!("poise: note: {n}");
+        if !b.project().spring_coils.is_empty() {
+            warn!(
+                "poise: note: the drawing shows each steel spring with its pulley (centred at A) and wire at the drawn \
+                 pose; the anchor's position and the wire's length are on the cut list (`poise bom`)"
+            );
         }
         let sheet = export::sheet(&b, self.pose.as_ref().map(|p| p.0.as_slice()), &export::today())?;
         let mut written = Vec::new();
@@ -150,6 +156,7 @@ impl ExportArgs {
                 pose_deg: sheet.pose_deg.clone(),
                 springs: sheet.springs.len(),
                 physical_springs: sheet.physical.len(),
+                steel_springs: sheet.steel.len(),
                 parts: sheet.parts.len(),
                 design: DesignOut::of(&b),
             },
@@ -183,7 +190,12 @@ impl Report for BomOutput {
     const WHAT: &'static str = "bom";
     fn text(&self) {
         let b = &self.bom;
-        say!("Cut list: {} physical springs, {} parts", b.springs.len(), b.parts.len());
+        say!(
+            "Cut list: {} physical springs, {} part{}",
+            b.springs.len(),
+            b.parts.len(),
+            if b.parts.len() == 1 { "" } else { "s" }
+        );
         self.design.say_solved();
         for s in &b.springs {
             let steel = b.steel.iter().find(|t| t.spring == s.spring);
@@ -199,11 +211,16 @@ impl Report for BomOutput {
                 Some(false) => ", OUT OF RANGE",
                 None => "",
             };
+            // A steel spring's row: its group's own rate, and |AB| (its length is on its line below).
+            let (k, mounted) = match steel {
+                Some(t) => (t.rate_each_n_per_m * t.parallel as f64, "|AB|"),
+                None => (s.k_n_per_m, "mounted"),
+            };
             say!(
-                "  {}.{}: {bands}, k {}, mounted {}{stretch}{range}; P on {} {} mm, Q on {} {} mm",
+                "  {}.{}: {bands}, k {}, {mounted} {}{stretch}{range}; P on {} {} mm, Q on {} {} mm",
                 s.spring,
                 s.leaf,
-                poise_core::units::Unit::Stiffness.show(s.k_n_per_m),
+                poise_core::units::Unit::Stiffness.show(k),
                 poise_core::units::Unit::Length.show(s.mount_length_m),
                 s.p_body,
                 mm3(s.p_local_m),
@@ -329,8 +346,7 @@ impl ReportArgs {
                 &input.arm,
                 &input.rig,
                 &input.points,
-                &project.materials,
-                &project.spring_bands,
+                &poise_core::arm::rig::SpringLaws::of(&project),
             )?;
             rig_name = path.display().to_string();
             inputs.rig = Some((rig_name.as_str(), rig_sets.as_slice()));
@@ -344,7 +360,7 @@ impl ReportArgs {
                     &input.rig,
                     &input.points,
                     &targets,
-                    &IdentifyOptions { friction: true, bands },
+                    &IdentifyOptions { friction: true, bands, coils: project.spring_coils.clone() },
                 )?;
                 inputs.identified = Some(&identified);
             }

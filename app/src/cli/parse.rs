@@ -56,10 +56,12 @@ pub fn constraint(s: &str) -> Result<Constraint, String> {
         Constraint::Stiffness { min_n_per_m: number(rest, "the least stiffness, N/m")?, strict: false }
     } else if let Some(rest) = t.strip_prefix("k>") {
         Constraint::Stiffness { min_n_per_m: number(rest, "the least stiffness, N/m")?, strict: true }
+    } else if t == "zfl" {
+        Constraint::SteelRange
     } else {
-        let (name, value) = t
-            .split_once('=')
-            .ok_or_else(|| format!("`{t}`: expected stretch=LO:HI, clearance=METRES, k>0, k>=MIN or PARAM=LO:HI"))?;
+        let (name, value) = t.split_once('=').ok_or_else(|| {
+            format!("`{t}`: expected stretch=LO:HI, clearance=METRES, k>0, k>=MIN, zfl or PARAM=LO:HI")
+        })?;
         match name.trim() {
             "stretch" => Constraint::Stretch(range(value, "stretch=1.5:3.5")?),
             "clearance" => Constraint::Clearance(number(value, "the clearance, m")?),

@@ -38,13 +38,14 @@ pub struct OptimiseArgs {
     /// Each variable's bounds (SI), e.g. `ay1=0.05:0.15,bx1=0.01:0.05`.
     #[arg(long, value_delimiter = ',', value_parser = parse::bounds)]
     bounds: Vec<(Param, [f64; 2])>,
-    /// The objective, or a weighted sum: stretch-margin, clearance, peak-force, bands, torque
-    /// (e.g. `stretch-margin=1,torque=0.2`); default: stretch-margin where the project has banded
+    /// The objective, or a weighted sum: stretch-margin, clearance, peak-force, bands, torque,
+    /// and for steel springs utilisation and steel-mass (each sized anew for the candidate), e.g.
+    /// `stretch-margin=1,torque=0.2`; default: stretch-margin where the project has banded
     /// springs, else peak-force.
     #[arg(long, value_delimiter = ',', value_parser = parse::term)]
     objective: Option<Vec<optimise::Term>>,
     /// A constraint (repeatable): `stretch=LO:HI`, `clearance=METRES`, `k>0`, `k>=MIN`,
-    /// `PARAM=LO:HI`.
+    /// `PARAM=LO:HI`, and `zfl` (every steel spring's wire extension in its zero-free-length range).
     #[arg(long, value_parser = parse::constraint)]
     constraint: Vec<optimise::Constraint>,
     /// The parameters re-solved for every candidate (default: the project's unknowns).
@@ -115,7 +116,14 @@ impl Report for OptimiseOutput {
 
 impl OptimiseArgs {
     pub fn run(&self) -> Result<i32> {
-        let (b, sc, _) = scenario(&self.model, &self.follow, true)?;
+        let (b, sc, _) = scenario(&self.model, &self.follow, false)?;
+        if !sc.spring_coils.is_empty() {
+            warn!(
+                "poise: note: the followers balance the design's ideal springs; the steel springs count by their own law \
+                 in torque, peak-force, utilisation, steel-mass and zfl (a k that moves no longer matches a steel spring \
+                 fitted before)"
+            );
+        }
         let d = &sc.design;
         let bounds = &self.bounds;
         for (i, (p, b)) in bounds.iter().enumerate() {

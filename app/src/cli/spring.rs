@@ -135,11 +135,14 @@ impl Report for FitOut {
             100.0 * f.utilisation,
             f.mass_kg.map_or(String::new(), |m| format!(", {:.1} g", m * 1e3))
         );
+        let ext = [f.pulley.path_range_m[0] - f.pulley.offset_m, f.pulley.path_range_m[1] - f.pulley.offset_m];
         say!(
-            "  Zero-free-length for |AB| {:.1}–{:.1} mm: {}",
+            "  Zero-free-length for a wire extension s − δ of {:.1}–{:.1} mm; the workspace asks {:.1}–{:.1} mm: {}",
             f.zfl_range_m[0] * 1e3,
             f.zfl_range_m[1] * 1e3,
-            if f.in_range { "the whole workspace is inside" } else { "the workspace leaves it" }
+            ext[0] * 1e3,
+            ext[1] * 1e3,
+            if f.in_range { "inside" } else { "outside" }
         );
         let l = &f.layout;
         say!(

@@ -122,8 +122,8 @@ fn realise_as(ui: &mut egui::Ui, doc: &Document, j: usize, actions: &mut Vec<Act
     use crate::tools::steel::{coil_lines, coil_name, realisation};
     ui.add_space(4.0);
     let now = realisation(doc, j);
+    ui.label("Realise as");
     ui.horizontal_wrapped(|ui| {
-        ui.label("Realise as");
         if ui
             .selectable_label(now == "ideal", "ideal")
             .on_hover_text("An ideal zero-free-length spring of rate k (what the design equations assume)")

@@ -32,11 +32,19 @@ impl StatusBar<'_> {
                         out_of_range.push(format!("spring {} (physical springs)", sc.spring));
                     }
                 }
+                let steel_out: Vec<String> =
+                    self.wb.live.steel.iter().filter(|c| !c.in_range()).map(|c| format!("spring {}", c.spring)).collect();
+                // Steel springs by their own law: the design may balance with ideal springs and
+                // not with them (a pulley's radius, a stock rate).
+                let steel_off = matches!(&self.wb.live.steel_balance, Some(Ok(b)) if !b.balanced)
+                    || matches!(&self.wb.live.steel_balance, Some(Err(_)));
                 let (text, color) = match (s.balanced, not_realisable.is_empty(), beyond.is_empty(), out_of_range.is_empty()) {
                     (false, ..) => ("UNBALANCED", BAD),
                     (true, false, ..) => ("NOT REALISABLE", WARN),
                     (true, true, false, _) => ("BALANCED · BANDS EXTRAPOLATED", WARN),
                     (true, true, true, false) => ("BALANCED · BANDS OUT OF RANGE", WARN),
+                    (true, true, true, true) if !steel_out.is_empty() => ("BALANCED · STEEL SPRING OUT OF RANGE", WARN),
+                    (true, true, true, true) if steel_off => ("BALANCED IDEALLY · NOT WITH ITS STEEL SPRINGS", WARN),
                     (true, true, true, true) => ("BALANCED", GOOD),
                 };
                 let badge = egui::RichText::new(text).strong().color(egui::Color32::WHITE);
@@ -66,6 +74,21 @@ impl StatusBar<'_> {
                         WARN,
                         format!("bands leave their zero-free-length range: {}", out_of_range.join(", ")),
                     );
+                } else if s.balanced && !steel_out.is_empty() {
+                    ui.colored_label(
+                        WARN,
+                        format!("steel springs leave their zero-free-length range: {}", steel_out.join(", ")),
+                    );
+                } else if s.balanced && steel_off {
+                    let why = match &self.wb.live.steel_balance {
+                        Some(Ok(b)) => format!(
+                            "with its steel springs: energy spread {} (the Steel springs tab says why)",
+                            Unit::Energy.residual(b.energy_spread_j)
+                        ),
+                        Some(Err(e)) => format!("the steel check could not run: {e}"),
+                        None => String::new(),
+                    };
+                    ui.colored_label(WARN, why);
                 }
             }
             // The message takes the room that is left, elided, with the whole text on hover: it

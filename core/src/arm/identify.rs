@@ -19,6 +19,7 @@ use serde::Serialize;
 use crate::arm::design::{ArmDesign, ArmParam, Rig};
 use crate::arm::rig::{RigPoint, forces_from_torques, linkage_pose};
 use crate::bands::material::{Material, SpringBands};
+use crate::coil::pulley::WireLaw;
 use crate::error::{CoreError, Result};
 use crate::linkage::model::Design;
 use crate::linkage::param::Param;
@@ -39,6 +40,10 @@ pub enum Target {
     Shift(usize),
     BandScale(usize),
     MountOffset(usize),
+    /// A steel spring's initial tension F_i (each spring of its group, N; `initial_tension_top`)
+    /// and rate k (`coil_rate_top`, N/m), as built, behind the wire cut for its specification.
+    InitialTension(usize),
+    CoilRate(usize),
     /// A spring parameter of the arm-as-linkage itself (`ax1`, `ay2`, `bx1`, `by2`, `k1`, …): one
     /// attachment or one spring's stiffness apart from the arm's parameterisation.
     Linkage(Param),
@@ -94,9 +99,20 @@ struct Built {
     mount_offset_m: [f64; 2],
     /// Linkage parameters set apart from the arm's (targets of [`Target::Linkage`]).
     linkage: Vec<(Param, f64)>,
+    /// The steel springs as built: each one's law and how many pull side by side.
+    wires: Vec<(WireLaw, f64)>,
 }
 
 impl Built {
+    /// Spring `j`'s steel spring as built.
+    fn wire(&self, j: usize) -> Result<&(WireLaw, f64)> {
+        self.wires.iter().find(|(w, _)| w.spring == j).ok_or_else(|| not_steel(j))
+    }
+
+    fn wire_mut(&mut self, j: usize) -> Result<&mut (WireLaw, f64)> {
+        self.wires.iter_mut().find(|(w, _)| w.spring == j).ok_or_else(|| not_steel(j))
+    }
+
     /// The arm-as-linkage with the linkage parameters set apart.
     fn linkage(&self) -> Result<Design> {
         let (mut d, _) = self.arm.as_linkage()?;
@@ -105,6 +121,10 @@ impl Built {
         }
         Ok(d)
     }
+}
+
+fn not_steel(j: usize) -> CoreError {
+    CoreError::Arm(format!("the {} spring is not a steel spring in the project", spring_name(j)))
 }
 
 /// The arm's spring `j` in words: 1 is the top spring, 2 the bottom one.
@@ -123,6 +143,10 @@ impl Target {
             "band_scale_bottom" => Ok(Target::BandScale(2)),
             "mount_offset_top" => Ok(Target::MountOffset(1)),
             "mount_offset_bottom" => Ok(Target::MountOffset(2)),
+            "initial_tension_top" => Ok(Target::InitialTension(1)),
+            "initial_tension_bottom" => Ok(Target::InitialTension(2)),
+            "coil_rate_top" => Ok(Target::CoilRate(1)),
+            "coil_rate_bottom" => Ok(Target::CoilRate(2)),
             n if n.parse::<ArmParam>().is_err() && n.parse::<Param>().is_ok() => {
                 let p: Param = n.parse()?;
                 match p {
@@ -154,6 +178,8 @@ impl Target {
             Target::Shift(j) => format!("shift_{}", spring_name(j)),
             Target::BandScale(j) => format!("band_scale_{}", spring_name(j)),
             Target::MountOffset(j) => format!("mount_offset_{}", spring_name(j)),
+            Target::InitialTension(j) => format!("initial_tension_{}", spring_name(j)),
+            Target::CoilRate(j) => format!("coil_rate_{}", spring_name(j)),
             Target::Linkage(p) => p.to_string(),
         }
     }
@@ -162,7 +188,14 @@ impl Target {
     /// offsets do; a band-law scale, an attachment's shift or a linkage parameter set apart from
     /// the arm's do not).
     pub fn is_project_field(self) -> bool {
-        !matches!(self, Target::Shift(_) | Target::BandScale(_) | Target::Linkage(_))
+        !matches!(
+            self,
+            Target::Shift(_)
+                | Target::BandScale(_)
+                | Target::Linkage(_)
+                | Target::InitialTension(_)
+                | Target::CoilRate(_)
+        )
     }
 
     fn get(self, b: &Built) -> Result<f64> {
@@ -173,6 +206,8 @@ impl Target {
             Target::Shift(j) => b.shift[j - 1],
             Target::BandScale(j) => b.band_scale[j - 1],
             Target::MountOffset(j) => b.mount_offset_m[j - 1],
+            Target::InitialTension(j) => b.wire(j)?.0.tension_at_open_n / b.wire(j)?.1,
+            Target::CoilRate(j) => b.wire(j)?.0.rate_n_per_m / b.wire(j)?.1,
             Target::Linkage(p) => match b.linkage.iter().find(|(q, _)| *q == p) {
                 Some((_, v)) => *v,
                 None => b.linkage()?.get(p),
@@ -188,6 +223,14 @@ impl Target {
             Target::Shift(j) => b.shift[j - 1] = v,
             Target::BandScale(j) => b.band_scale[j - 1] = v,
             Target::MountOffset(j) => b.mount_offset_m[j - 1] = v,
+            Target::InitialTension(j) => {
+                let (law, n) = b.wire_mut(j)?;
+                law.tension_at_open_n = *n * v;
+            }
+            Target::CoilRate(j) => {
+                let (law, n) = b.wire_mut(j)?;
+                law.rate_n_per_m = *n * v;
+            }
             Target::Linkage(p) => match b.linkage.iter_mut().find(|(q, _)| *q == p) {
                 Some(e) => e.1 = v,
                 None => b.linkage.push((p, v)),
@@ -204,6 +247,9 @@ pub struct IdentifyOptions {
     /// The springs made of bands (the model then uses their law, as the predicted line does;
     /// see [`BandedSpring::from_project`]). Empty: ideal zero-free-length springs.
     pub bands: Vec<BandedSpring>,
+    /// The springs realised as steel springs behind wires and pulleys (the model then uses the
+    /// wire's pull, as the predicted line does).
+    pub coils: Vec<crate::coil::fit::SpringCoil>,
 }
 
 /// One identified parameter. `value`, `std_error` and `ci95` are `null` for a parameter the
@@ -346,7 +392,8 @@ pub struct Identified {
     pub adjustment: Readjust,
     /// Where springs are banded: the top and bottom springs' effective stiffness (N/m, the slope
     /// of the least-squares line through the bands' forces at the lengths the rig visited), with
-    /// which the adjustment is computed; `null` for ideal springs.
+    /// which the adjustment is computed; a steel spring's is its group's rate as built; `null`
+    /// for ideal springs.
     pub effective_k_n_per_m: Option<[f64; 2]>,
     /// What the adjustment cannot do (springs that no longer cancel along the lower arm) or rests
     /// on (the fit's split of confounded parameters).
@@ -438,12 +485,25 @@ fn model(
                 let _ = d.set(Param::Ay(j + 1), y);
             }
         }
-        let t = design.spring_torques_with(&linkage_pose(phi1, phi3), |j, l| {
+        let pose = linkage_pose(phi1, phi3);
+        let mut t = design.spring_torques_with(&pose, |j, l| {
+            if b.wires.iter().any(|(w, _)| w.spring == j) {
+                return Ok(0.0);
+            }
             if let Some(r) = lengths {
                 r.borrow_mut().push((j, l));
             }
             tension(b, design.get(Param::K(j)), bands, j, l)
         })?;
+        if !b.wires.is_empty() {
+            let geo = design.geometry(&pose);
+            for (law, _) in &b.wires {
+                let w = crate::coil::pulley::wire_at_law(&design, law, &geo)?;
+                for (t, wt) in t.iter_mut().zip(&w.torques_nm) {
+                    *t += wt;
+                }
+            }
+        }
         Ok::<_, CoreError>(forces_from_torques(arm, rig, phi1, phi3, t[0], t[1]))
     };
     for o in obs {
@@ -471,6 +531,7 @@ struct Problem<'a> {
     arm: &'a ArmDesign,
     rig: &'a Rig,
     bands: &'a [BandedSpring],
+    coils: &'a [crate::coil::fit::SpringCoil],
     targets: &'a [Target],
     scale: Vec<f64>,
     obs: Vec<Obs>,
@@ -485,7 +546,7 @@ impl Problem<'_> {
 
     /// The prototype at scaled unknowns `u` (u = start / scale: the start).
     fn at(&self, u: &[f64]) -> Result<Built> {
-        let mut b = built(self.arm, self.rig, self.bands);
+        let mut b = built(self.arm, self.rig, self.bands, self.coils);
         for (i, t) in self.targets.iter().enumerate() {
             t.set(&mut b, u[i] * self.scale[i])?;
         }
@@ -639,7 +700,7 @@ pub fn rebalance_at(arm: &ArmDesign, ks: [f64; 2], dy: [f64; 2], dbx: [f64; 2]) 
 }
 
 /// The prototype as designed: no shifts, the bands at their characterised law and mount offsets.
-fn built(arm: &ArmDesign, rig: &Rig, bands: &[BandedSpring]) -> Built {
+fn built(arm: &ArmDesign, rig: &Rig, bands: &[BandedSpring], coils: &[crate::coil::fit::SpringCoil]) -> Built {
     let mut b = Built {
         arm: arm.clone(),
         rig: *rig,
@@ -647,6 +708,7 @@ fn built(arm: &ArmDesign, rig: &Rig, bands: &[BandedSpring]) -> Built {
         band_scale: [1.0; 2],
         mount_offset_m: [0.0; 2],
         linkage: Vec::new(),
+        wires: coils.iter().map(|c| (c.wire_law(), c.parallel as f64)).collect(),
     };
     for s in bands {
         b.mount_offset_m[s.spring - 1] = s.mount_offset_m;
@@ -701,21 +763,38 @@ fn check_request(targets: &[Target], opts: &IdentifyOptions) -> Result<()> {
             return Err(CoreError::Fit(format!("material `{}` is not fitted", s.material.name)));
         }
     }
+    for (i, c) in opts.coils.iter().enumerate() {
+        if !(1..=2).contains(&c.spring) {
+            return Err(CoreError::Arm(format!("the arm has springs 1 and 2, not {}", c.spring)));
+        }
+        if opts.coils[..i].iter().any(|o| o.spring == c.spring) || bands.iter().any(|s| s.spring == c.spring) {
+            return Err(CoreError::Arm(format!("the {} spring is given two realisations", spring_name(c.spring))));
+        }
+        c.validate(2)?;
+    }
     let banded = |j: usize| bands.iter().any(|s| s.spring == j);
+    let steel = |j: usize| opts.coils.iter().any(|c| c.spring == j);
     for t in targets {
         match *t {
+            Target::InitialTension(j) | Target::CoilRate(j) if !steel(j) => {
+                return Err(CoreError::Arm(format!(
+                    "{}: the {} spring is not a steel spring in the project",
+                    t.name(),
+                    spring_name(j)
+                )));
+            }
+            Target::Arm(ArmParam::K) if (banded(1) || steel(1)) && (banded(2) || steel(2)) => {
+                return Err(CoreError::Arm(
+                    "k: both springs are made of bands or steel springs, so k does not enter the model (fit band_scale_… or coil_rate_…)"
+                        .into(),
+                ));
+            }
             Target::BandScale(j) | Target::MountOffset(j) if !banded(j) => {
                 return Err(CoreError::Arm(format!(
                     "{}: the {} spring is not made of bands in the project",
                     t.name(),
                     spring_name(j)
                 )));
-            }
-            Target::Arm(ArmParam::K) if banded(1) && banded(2) => {
-                return Err(CoreError::Arm(
-                    "k: both springs are made of bands, so k does not enter the model (fit band_scale_top, band_scale_bottom)"
-                        .into(),
-                ));
             }
             _ => {}
         }
@@ -957,10 +1036,11 @@ pub fn identify(
     check_request(targets, opts)?;
     let bands = opts.bands.as_slice();
     let (obs, sets) = observations(points);
-    let start_built = built(arm, rig, bands);
+    let start_built = built(arm, rig, bands, &opts.coils);
     let starts: Vec<f64> = targets.iter().map(|t| t.get(&start_built)).collect::<Result<_>>()?;
     let scale: Vec<f64> = starts.iter().map(|v| if *v != 0.0 { *v } else { 1e-3 }).collect();
-    let p = Problem { arm, rig, bands, targets, scale, obs, sets: sets.len(), friction: opts.friction };
+    let p =
+        Problem { arm, rig, bands, coils: &opts.coils, targets, scale, obs, sets: sets.len(), friction: opts.friction };
     let n = p.unknowns();
     if p.obs.len() <= n {
         return Err(CoreError::Arm(format!("{} readings for {n} unknowns: too few", p.obs.len())));
@@ -1009,11 +1089,16 @@ pub fn identify(
     // adjustment; a banded spring counts with its effective stiffness over the rig's lengths.
     let base = built.linkage()?;
     let (nominal, _) = arm_fit.as_linkage()?;
-    let ks = if bands.is_empty() {
+    let mut ks = if bands.is_empty() {
         [base.get(Param::K(1)), base.get(Param::K(2))]
     } else {
         effective_stiffness(&built, bands, &p.obs)?
     };
+    // A steel spring's stiffness is its group's rate as built (behind its wire, a zero-free-length
+    // spring of that rate and a constant offset of F_i′ − F_i).
+    for (law, _) in &built.wires {
+        ks[law.spring - 1] = law.rate_n_per_m;
+    }
     let apart = |q: fn(usize) -> Param| [1, 2].map(|j| base.get(q(j)) - nominal.get(q(j)));
     let (adjustment, mut adjustment_note) = rebalance_at(&arm_fit, ks, apart(Param::Ay), apart(Param::Bx));
     if !confounded.is_empty() {
@@ -1027,7 +1112,7 @@ pub fn identify(
             None => split,
         });
     }
-    let effective_k_n_per_m = (!bands.is_empty()).then_some(ks);
+    let effective_k_n_per_m = (!bands.is_empty() || !built.wires.is_empty()).then_some(ks);
     let band_extrapolation = if bands.is_empty() { Vec::new() } else { extrapolation(&built, bands, &p.obs)? };
     Ok(Identified {
         parameters,

@@ -227,7 +227,7 @@ pub struct Compared {
     pub site: Site,
     pub measured_n: f64,
     pub ideal_n: f64,
-    /// With the springs' real band law (where the project has band materials).
+    /// With the springs' real laws (where the project has bands or steel springs).
     pub predicted_n: Option<f64>,
     pub deviation_n: f64,
 }
@@ -271,17 +271,43 @@ pub struct SetComparison {
     pub repeatability_n: Option<f64>,
 }
 
+/// How the arm's springs are made, for the line the rig should read: ideal, bands of fitted
+/// materials, or steel springs behind wires and pulleys.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SpringLaws<'a> {
+    pub materials: &'a [Material],
+    pub bands: &'a [SpringBands],
+    pub coils: &'a [crate::coil::fit::SpringCoil],
+}
+
+impl<'a> SpringLaws<'a> {
+    /// Every spring ideal (the ideal lines).
+    pub fn ideal() -> SpringLaws<'static> {
+        SpringLaws::default()
+    }
+
+    /// A project's springs as it makes them.
+    pub fn of(p: &'a crate::io::project::Project) -> SpringLaws<'a> {
+        SpringLaws { materials: &p.materials, bands: &p.spring_bands, coils: &p.spring_coils }
+    }
+
+    /// Whether any spring is made of something (a predicted line differs from the ideal).
+    pub fn any_real(&self) -> bool {
+        !self.bands.is_empty() || !self.coils.is_empty()
+    }
+}
+
 /// Spring torques (N·m) about the shoulder and the elbow of the arm-as-linkage at a rig pose,
-/// from each spring's tension: ideal ZFLS k·L, or the bands' law where the spring is banded.
-fn spring_torques(
-    arm: &ArmDesign,
-    phi1_deg: f64,
-    phi3_deg: f64,
-    materials: &[Material],
-    bands: &[SpringBands],
-) -> Result<(f64, f64)> {
+/// from each spring's tension: ideal ZFLS k·L, the bands' law where the spring is banded, or the
+/// wire's pull along its path from the pulley where it is a steel spring.
+fn spring_torques(arm: &ArmDesign, phi1_deg: f64, phi3_deg: f64, laws: &SpringLaws) -> Result<(f64, f64)> {
     let (design, _) = arm.as_linkage()?;
-    let t = design.spring_torques_with(&linkage_pose(phi1_deg, phi3_deg), |j, l| {
+    let (materials, bands, coils) = (laws.materials, laws.bands, laws.coils);
+    let pose = linkage_pose(phi1_deg, phi3_deg);
+    let mut t = design.spring_torques_with(&pose, |j, l| {
+        if coils.iter().any(|c| c.spring == j) {
+            return Ok(0.0);
+        }
         match bands.iter().find(|s| s.spring == j) {
             Some(sb) => {
                 let m = materials
@@ -295,6 +321,15 @@ fn spring_torques(
             None => Ok(design.get(crate::linkage::param::Param::K(j)) * l),
         }
     })?;
+    if !coils.is_empty() {
+        let geo = design.geometry(&pose);
+        for c in coils {
+            let w = crate::coil::pulley::wire_at(&design, c.spring, &c.wire_spring(), &geo)?;
+            for (t, wt) in t.iter_mut().zip(&w.torques_nm) {
+                *t += wt;
+            }
+        }
+    }
     Ok((t[0], t[1]))
 }
 
@@ -305,17 +340,16 @@ pub fn supplied_forces(
     rig: &Rig,
     phi1_deg: f64,
     phi3_deg: f64,
-    materials: &[Material],
-    bands: &[SpringBands],
+    laws: &SpringLaws,
 ) -> Result<(f64, f64, f64)> {
     // With the lower arm vertical its weight has no lever about the elbow and the wrist force
     // is 0/0: take the limit from both sides.
     if (phi1_deg + phi3_deg).to_radians().sin().abs() < 1e-9 {
-        let a = supplied_forces(arm, rig, phi1_deg, phi3_deg - 1e-3, materials, bands)?;
-        let b = supplied_forces(arm, rig, phi1_deg, phi3_deg + 1e-3, materials, bands)?;
+        let a = supplied_forces(arm, rig, phi1_deg, phi3_deg - 1e-3, laws)?;
+        let b = supplied_forces(arm, rig, phi1_deg, phi3_deg + 1e-3, laws)?;
         return Ok(((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0, (a.2 + b.2) / 2.0));
     }
-    let (ts, te) = spring_torques(arm, phi1_deg, phi3_deg, materials, bands)?;
+    let (ts, te) = spring_torques(arm, phi1_deg, phi3_deg, laws)?;
     Ok(forces_from_torques(arm, rig, phi1_deg, phi3_deg, ts, te))
 }
 
@@ -344,14 +378,9 @@ pub fn linkage_pose(phi1_deg: f64, phi3_deg: f64) -> [f64; 2] {
     [th2, th2 + phi1_deg.to_radians()]
 }
 
-/// Compares rig points with the ideal lines (and the predicted line when springs are banded).
-pub fn compare(
-    arm: &ArmDesign,
-    rig: &Rig,
-    points: &[RigPoint],
-    materials: &[Material],
-    bands: &[SpringBands],
-) -> Result<Vec<SetComparison>> {
+/// Compares rig points with the ideal lines (and the predicted line when springs are bands or
+/// steel springs).
+pub fn compare(arm: &ArmDesign, rig: &Rig, points: &[RigPoint], laws: &SpringLaws) -> Result<Vec<SetComparison>> {
     let mut sets: Vec<SetComparison> = Vec::new();
     for p in points {
         let key = |s: &SetComparison| {
@@ -382,11 +411,8 @@ pub fn compare(
                 p.phi1_deg, p.phi3_deg, p.kind, p.sequence
             )));
         }
-        let predicted = if bands.is_empty() {
-            None
-        } else {
-            Some(supplied_forces(arm, rig, p.phi1_deg, p.phi3_deg, materials, bands)?)
-        };
+        let predicted =
+            if laws.any_real() { Some(supplied_forces(arm, rig, p.phi1_deg, p.phi3_deg, laws)?) } else { None };
         let mut push = |site: Site, measured: f64, ideal: f64, predicted: Option<f64>| {
             sets[idx].points.push(Compared {
                 phi3_deg: p.phi3_deg,

@@ -114,6 +114,18 @@ impl SpringCoil {
         self.parallel as f64 * self.coil.rate_n_per_m
     }
 
+    /// How it pulls as specified (the kernel's, the rig's and the identification's law).
+    pub fn wire_law(&self) -> super::pulley::WireLaw {
+        super::pulley::WireLaw {
+            spring: self.spring,
+            rate_n_per_m: self.rate_n_per_m(),
+            open_at_m: self.coil.zfl_range_m()[0],
+            tension_at_open_n: self.parallel as f64 * self.coil.initial_tension_n,
+            offset_m: self.offset_m,
+            pulley: self.pulley,
+        }
+    }
+
     /// As the pulley analysis takes it.
     pub fn wire_spring(&self) -> WireSpring {
         WireSpring {

@@ -23,6 +23,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{CoreError, Result};
 use crate::linkage::energy::PoseGeometry;
 use crate::linkage::model::Design;
+use crate::linkage::param::Param;
 
 /// The sense in which the wire wraps the pulley (seen with the link's y axis a quarter turn
 /// anticlockwise from its x axis).
@@ -32,6 +33,9 @@ pub enum Wrap {
     Anticlockwise,
     Clockwise,
 }
+
+/// The largest pulley radius taken (m).
+pub const MAX_RADIUS_M: f64 = 1.0;
 
 impl Wrap {
     pub(crate) fn sign(self) -> f64 {
@@ -73,8 +77,17 @@ impl Pulley {
         if !(self.radius_m.is_finite() && self.radius_m >= 0.0) {
             return Err(CoreError::Coil(format!("the pulley radius must be 0 or more, got {} m", self.radius_m)));
         }
-        if !self.axis_rad.is_finite() {
-            return Err(CoreError::Coil("the spring's axis angle must be a number".into()));
+        if self.radius_m > MAX_RADIUS_M {
+            return Err(CoreError::Coil(format!(
+                "the pulley radius {} m is above {MAX_RADIUS_M} m: no spring's pulley is that large (the radius is in metres)",
+                self.radius_m
+            )));
+        }
+        if !(self.axis_rad.is_finite() && self.axis_rad.abs() <= 4.0 * std::f64::consts::PI) {
+            return Err(CoreError::Coil(format!(
+                "the spring's axis angle must be a number within ±720°, got {}°",
+                self.axis_rad.to_degrees()
+            )));
         }
         if !(self.friction.is_finite() && (0.0..=1.0).contains(&self.friction)) {
             return Err(CoreError::Coil(format!("the pulley friction must be 0 to 1, got {}", self.friction)));
@@ -141,8 +154,64 @@ pub fn default_pulley(design: &Design, spring: usize, poses: &[Vec<f64>], radius
     })?;
     let mean = if sx == 0.0 && sy == 0.0 { 0.0 } else { sy.atan2(sx) };
     // The wire runs in along −axis and wraps anticlockwise: with the axis a quarter turn
-    // anticlockwise from B's direction it turns a quarter turn to leave towards B.
-    Ok(Pulley { radius_m, axis_rad: mean + std::f64::consts::FRAC_PI_2, wrap: Wrap::Anticlockwise, friction: 0.0 })
+    // anticlockwise from B's direction it turns a quarter turn to leave towards B. Its mirror (a
+    // quarter turn clockwise, wrapping clockwise) does the same on the other side of AB: of the
+    // two, the one whose body keeps further from the linkage's joints, links and other
+    // attachments over the workspace.
+    let half = std::f64::consts::FRAC_PI_2;
+    let candidates = [(mean + half, Wrap::Anticlockwise), (mean - half, Wrap::Clockwise)];
+    let clear: Vec<f64> =
+        candidates.iter().map(|(axis, _)| body_clearance(design, spring, poses, *axis)).collect::<Result<_>>()?;
+    let (axis_rad, wrap) = if clear[1] > clear[0] + 1e-9 { candidates[1] } else { candidates[0] };
+    Ok(Pulley { radius_m, axis_rad, wrap, friction: 0.0 })
+}
+
+/// The least distance between a spring's body laid from A along `axis_rad` (in A's link) and
+/// what A's link carries that it could hit: the link's joints (their axles) and the other
+/// springs' attachments on it (their pulleys and pins). Moving links are left out: they work in
+/// planes of their own beside the springs. The body is taken from 30 mm past A (its hook and the
+/// pulley) to 1.5 |AB|max, about a stock spring's length at its longest.
+fn body_clearance(design: &Design, spring: usize, poses: &[Vec<f64>], axis_rad: f64) -> Result<f64> {
+    let mut longest = 0.0f64;
+    each_pose(design, spring, poses, |_, rel, _| longest = longest.max(rel[0].hypot(rel[1])))?;
+    let (from, _) = spring_links(design, spring)?;
+    let e = [axis_rad.cos(), axis_rad.sin()];
+    let a = [design.get(Param::Ax(spring)), design.get(Param::Ay(spring))];
+    let body = [[a[0] + 0.03 * e[0], a[1] + 0.03 * e[1]], [a[0] + 1.5 * longest * e[0], a[1] + 1.5 * longest * e[1]]];
+    // In A's link: its proximal joint at the origin, its distal joint at (L, 0) (link 1, the
+    // world: the first joint at the origin).
+    let mut fixed = vec![[0.0, 0.0]];
+    if from >= 2 {
+        fixed.push([design.get(Param::L(from)), 0.0]);
+    }
+    for (i, s) in design.linkage().springs().iter().enumerate() {
+        let j = i + 1;
+        if j != spring && s.from == from {
+            fixed.push([design.get(Param::Ax(j)), design.get(Param::Ay(j))]);
+        }
+        if s.to == from {
+            fixed.push([design.get(Param::Bx(j)), design.get(Param::By(j))]);
+        }
+    }
+    Ok(fixed.iter().map(|p| segment_distance(body, [*p, *p])).fold(f64::INFINITY, f64::min))
+}
+
+/// The least distance between two segments of the plane (0 where they cross).
+fn segment_distance(s: [[f64; 2]; 2], t: [[f64; 2]; 2]) -> f64 {
+    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+    let (d1, d2) = (cross(t[0], t[1], s[0]), cross(t[0], t[1], s[1]));
+    let (d3, d4) = (cross(s[0], s[1], t[0]), cross(s[0], s[1], t[1]));
+    if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
+        return 0.0;
+    }
+    let to_segment = |p: [f64; 2], q: [[f64; 2]; 2]| {
+        let d = [q[1][0] - q[0][0], q[1][1] - q[0][1]];
+        let len2 = d[0] * d[0] + d[1] * d[1];
+        let u =
+            if len2 > 0.0 { (((p[0] - q[0][0]) * d[0] + (p[1] - q[0][1]) * d[1]) / len2).clamp(0.0, 1.0) } else { 0.0 };
+        (p[0] - q[0][0] - u * d[0]).hypot(p[1] - q[0][1] - u * d[1])
+    };
+    to_segment(s[0], t).min(to_segment(s[1], t)).min(to_segment(t[0], s)).min(to_segment(t[1], s))
 }
 
 /// The links spring `spring` (1-based) of `design` joins, (from, to), or why there is none.
@@ -196,6 +265,34 @@ pub struct WireSpring {
     pub offset_m: Option<f64>,
 }
 
+/// How a steel spring behind a wire and pulley pulls (the kernel, the rig and the identification
+/// take it so). The wire is cut for the
+/// spring as specified, so that its length is L = L₀* + e (e = s − δ the wire's extension,
+/// L₀* = L_f − F_i/k of the specification): the coils open at e = F_i/k, and a spring as built
+/// (rate k′, initial tension F_i′) pulls T = F_i′ + k′ (e − F_i/k) beyond, none before (the wire
+/// slack). As specified, T = k e: a zero-free-length spring.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WireLaw {
+    /// The design's spring (1-based).
+    pub spring: usize,
+    /// The group's rate n k′.
+    pub rate_n_per_m: f64,
+    /// The extension at which the coils open: F_i/k of the specification.
+    pub open_at_m: f64,
+    /// The group's tension there, n F_i′.
+    pub tension_at_open_n: f64,
+    pub offset_m: f64,
+    pub pulley: Pulley,
+}
+
+impl WireLaw {
+    /// The wire's tension at extension `e` (0 while the coils are closed).
+    #[inline]
+    pub fn tension(&self, e: f64) -> f64 {
+        if e < self.open_at_m { 0.0 } else { self.tension_at_open_n + self.rate_n_per_m * (e - self.open_at_m) }
+    }
+}
+
 /// A wire spring at one pose.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WireAt {
@@ -212,17 +309,32 @@ pub struct WireAt {
 /// Spring `spring` (1-based) of `design` made of `ws` (its offset given; `None` is 0) at the
 /// computed geometry `geo`. Refused where B is on the pulley.
 pub fn wire_at(design: &Design, spring: usize, ws: &WireSpring, geo: &PoseGeometry) -> Result<WireAt> {
+    let law = WireLaw {
+        spring,
+        rate_n_per_m: ws.rate_n_per_m,
+        open_at_m: ws.zfl_range_m[0],
+        tension_at_open_n: ws.rate_n_per_m * ws.zfl_range_m[0],
+        offset_m: ws.offset_m.unwrap_or(0.0),
+        pulley: ws.pulley,
+    };
+    wire_at_law(design, &law, geo)
+}
+
+/// [`wire_at`] for a spring that pulls by `law` (a spring as built, its F_i or k off the
+/// specification its wire was cut for).
+pub fn wire_at_law(design: &Design, law: &WireLaw, geo: &PoseGeometry) -> Result<WireAt> {
+    let spring = law.spring;
     let (from, to) = spring_links(design, spring)?;
     let (a, b) = geo.springs[spring - 1];
     let axis = geo.frames[from - 1].axis;
     let d = [b[0] - a[0], b[1] - a[1]];
     let rel = to_link(axis, d);
-    let p = ws.pulley.path(rel).ok_or_else(|| {
-        CoreError::Coil(format!("spring {spring}: B is within the pulley's radius {:.1} mm", ws.pulley.radius_m * 1e3))
+    let p = law.pulley.path(rel).ok_or_else(|| {
+        CoreError::Coil(format!("spring {spring}: B is within the pulley's radius {:.1} mm", law.pulley.radius_m * 1e3))
     })?;
     let t_w = to_world(axis, p.direction);
-    let extension_m = p.length_m - ws.offset_m.unwrap_or(0.0);
-    let tension_n = if extension_m >= ws.zfl_range_m[0] { ws.rate_n_per_m * extension_m } else { 0.0 };
+    let extension_m = p.length_m - law.offset_m;
+    let tension_n = law.tension(extension_m);
     let torques_nm = (1..design.linkage().links())
         .map(|i| {
             if from <= i && i < to {

@@ -19,6 +19,8 @@ use crate::linkage::model::Design;
 use crate::linkage::param::Param;
 use multiversion::multiversion;
 
+pub use crate::coil::pulley::WireLaw;
+
 /// The sines and cosines of a list of poses (absolute link angles θ_2..θ_n).
 #[derive(Debug, Clone)]
 pub struct PoseTable {
@@ -527,47 +529,6 @@ fn torques_block(law: &TrigLaw, cols: &[Vec<f64>], at: std::ops::Range<usize>, b
     }
 }
 
-/// A steel spring behind a wire and pulley, as the kernel takes it. The wire is cut for the
-/// spring as specified, so that its length is L = L₀* + e (e = s − δ the wire's extension,
-/// L₀* = L_f − F_i/k of the specification): the coils open at e = F_i/k, and a spring as built
-/// (rate k′, initial tension F_i′) pulls T = F_i′ + k′ (e − F_i/k) beyond, none before (the wire
-/// slack). As specified, T = k e: a zero-free-length spring.
-#[derive(Debug, Clone, PartialEq)]
-pub struct WireLaw {
-    /// The design's spring (1-based).
-    pub spring: usize,
-    /// The group's rate n k′.
-    pub rate_n_per_m: f64,
-    /// The extension at which the coils open: F_i/k of the specification.
-    pub open_at_m: f64,
-    /// The group's tension there, n F_i′.
-    pub tension_at_open_n: f64,
-    pub offset_m: f64,
-    pub pulley: crate::coil::pulley::Pulley,
-}
-
-impl WireLaw {
-    /// The law of a project's steel spring `c` as specified (its group's rate, initial tension,
-    /// offset and pulley).
-    pub fn of(c: &crate::coil::fit::SpringCoil) -> WireLaw {
-        let n = c.parallel as f64;
-        WireLaw {
-            spring: c.spring,
-            rate_n_per_m: c.rate_n_per_m(),
-            open_at_m: c.coil.zfl_range_m()[0],
-            tension_at_open_n: n * c.coil.initial_tension_n,
-            offset_m: c.offset_m,
-            pulley: c.pulley,
-        }
-    }
-
-    /// The wire's tension at extension `e` (0 while the coils are closed).
-    #[inline]
-    pub fn tension(&self, e: f64) -> f64 {
-        if e < self.open_at_m { 0.0 } else { self.tension_at_open_n + self.rate_n_per_m * (e - self.open_at_m) }
-    }
-}
-
 /// A [`WireLaw`] on its links: A and B as combinations, the joints between its links and the
 /// link A rides on.
 #[derive(Debug, Clone)]
@@ -739,7 +700,7 @@ mod tests {
             // A larger initial tension on spring 2: its wire slackens over part of a wider sweep.
             coils[1].coil.initial_tension_n *= 8.0;
             coils[1].coil.max_load_n *= 8.0;
-            let wires: Vec<WireLaw> = coils.iter().map(WireLaw::of).collect();
+            let wires: Vec<WireLaw> = coils.iter().map(|c| c.wire_law()).collect();
             let wide = random_poses(2, 300, 11);
             let table = PoseTable::new(&wide, 2);
             let law = TrigLaw::with_wires(&d, &[None, None], &wires);

@@ -35,6 +35,42 @@ impl Stretch {
     }
 }
 
+/// A steel spring over the workspace: its wire's extension against its zero-free-length range,
+/// and its utilisation at the longest extension.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SteelFigure {
+    pub spring: usize,
+    /// s − δ, smallest and largest over the workspace.
+    pub extension_m: [f64; 2],
+    pub zfl_range_m: [f64; 2],
+    /// The smaller distance of the extension from the range's bounds, relative to the range
+    /// (negative: outside).
+    pub margin: f64,
+    /// The load at the longest extension over the largest load.
+    pub utilisation: f64,
+    /// The design's k for it, and its wire's material: what a spring sized for this design
+    /// would be made of ([`SteelFigure::resized_mass_kg`]).
+    pub k_n_per_m: f64,
+    pub material: String,
+}
+
+impl SteelFigure {
+    /// The lightest spring of its wire sized for the design's k over these extensions (index 4
+    /// to 12, within the allowable stresses); `None` where none is.
+    pub fn resized_mass_kg(&self) -> Option<f64> {
+        let wire = crate::coil::Wire::find(&self.material, &[]).ok()?;
+        let req = crate::coil::SizeRequest {
+            k_n_per_m: self.k_n_per_m,
+            ab_range_m: self.extension_m,
+            wire,
+            index_range: [4.0, 12.0],
+            max_utilisation: 1.0,
+            rank: crate::coil::Rank::Mass,
+        };
+        crate::coil::size(&req).ok()?.first().map(|c| c.mass_kg)
+    }
+}
+
 /// A design's workspace figures.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
@@ -50,8 +86,15 @@ pub struct Metrics {
     pub peak_force_n: f64,
     /// Bands in all (banded springs and the subdivided springs' physical springs).
     pub bands: u32,
-    /// The largest residual joint torque over the workspace with the bands' real law (N·m).
+    /// The largest residual joint torque over the workspace with the bands' and steel springs'
+    /// real laws (N·m).
     pub max_joint_torque_nm: f64,
+    /// The steel springs.
+    pub steel: Vec<SteelFigure>,
+    /// The smallest [`SteelFigure::margin`] and the largest utilisation (`None` without steel
+    /// springs).
+    pub steel_margin: Option<f64>,
+    pub steel_utilisation: Option<f64>,
     pub poses: usize,
 }
 
@@ -102,6 +145,10 @@ pub fn evaluate(sc: &Scenario, design: &Design, workspace: &Workspace) -> Result
             r[0] = r[0].min(x);
             r[1] = r[1].max(x);
         }
+        // A steel spring's tension is its wire's (below, along the pulley's path).
+        if sc.spring_coils.iter().any(|c| c.spring == j + 1) {
+            continue;
+        }
         match &laws[j] {
             Some(b) => b.tensions(&l, &mut t),
             None => {
@@ -112,8 +159,25 @@ pub fn evaluate(sc: &Scenario, design: &Design, workspace: &Workspace) -> Result
         }
         peak = t.iter().fold(peak, |p, x| p.max(x.abs()));
     }
+    let mut steel = Vec::new();
+    for c in &sc.spring_coils {
+        let report = crate::coil::pulley::pulley_error(design, c.spring, &c.wire_spring(), &poses)?;
+        let ext = [report.path_range_m[0] - c.offset_m, report.path_range_m[1] - c.offset_m];
+        let z = c.coil.zfl_range_m();
+        peak = peak.max(c.wire_law().tension(ext[1]));
+        steel.push(SteelFigure {
+            spring: c.spring,
+            extension_m: ext,
+            zfl_range_m: z,
+            margin: (ext[0] - z[0]).min(z[1] - ext[1]) / (z[1] - z[0]),
+            utilisation: c.coil.rate_n_per_m * ext[1] / c.coil.max_load_n,
+            k_n_per_m: design.get(Param::K(c.spring)),
+            material: c.coil.material.clone(),
+        });
+    }
+    let wires: Vec<crate::coil::pulley::WireLaw> = sc.spring_coils.iter().map(|c| c.wire_law()).collect();
     let mut tau = Vec::new();
-    TrigLaw::new(design, &laws).torques_all(&table, &mut Bulk::default(), &mut tau);
+    TrigLaw::with_wires(design, &laws, &wires).torques_all(&table, &mut Bulk::default(), &mut tau);
     let torque = tau.iter().flatten().fold(0.0f64, |t, x| t.max(x.abs()));
     let mut stretch = Vec::new();
     let mut bands = 0u32;
@@ -164,6 +228,9 @@ pub fn evaluate(sc: &Scenario, design: &Design, workspace: &Workspace) -> Result
         peak_force_n: peak,
         bands,
         max_joint_torque_nm: torque,
+        steel_margin: steel.iter().map(|s| s.margin).reduce(f64::min),
+        steel_utilisation: steel.iter().map(|s| s.utilisation).reduce(f64::max),
+        steel,
         poses: poses.len(),
     })
 }

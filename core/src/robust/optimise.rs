@@ -41,11 +41,23 @@ pub enum Objective {
     Bands,
     /// Minimise the largest residual joint torque with the bands' real law.
     Torque,
+    /// Minimise the steel springs' largest utilisation of their allowable load.
+    Utilisation,
+    /// Minimise the steel springs' mass, each sized anew for the candidate (its k and its wire's
+    /// extensions).
+    SteelMass,
 }
 
 impl Objective {
-    pub const ALL: [Objective; 5] =
-        [Objective::StretchMargin, Objective::Clearance, Objective::PeakForce, Objective::Bands, Objective::Torque];
+    pub const ALL: [Objective; 7] = [
+        Objective::StretchMargin,
+        Objective::Clearance,
+        Objective::PeakForce,
+        Objective::Bands,
+        Objective::Torque,
+        Objective::Utilisation,
+        Objective::SteelMass,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -54,6 +66,8 @@ impl Objective {
             Objective::PeakForce => "peak-force",
             Objective::Bands => "bands",
             Objective::Torque => "torque",
+            Objective::Utilisation => "utilisation",
+            Objective::SteelMass => "steel-mass",
         }
     }
 
@@ -66,6 +80,8 @@ impl Objective {
             Objective::PeakForce => Unit::Force,
             Objective::Bands => Unit::Count,
             Objective::Torque => Unit::Torque,
+            Objective::Utilisation => Unit::Ratio,
+            Objective::SteelMass => Unit::Mass,
         }
     }
 
@@ -92,6 +108,11 @@ impl Objective {
             Objective::PeakForce => Some(m.peak_force_n),
             Objective::Bands => (m.bands > 0).then_some(m.bands as f64),
             Objective::Torque => Some(m.max_joint_torque_nm),
+            Objective::Utilisation => m.steel_utilisation,
+            // Every steel spring sized anew: none where one of them cannot be.
+            Objective::SteelMass => (!m.steel.is_empty())
+                .then(|| m.steel.iter().map(|s| s.resized_mass_kg()).sum::<Option<f64>>())
+                .flatten(),
         }
     }
 
@@ -103,6 +124,7 @@ impl Objective {
             Objective::StretchMargin | Objective::Bands => offers.banded_springs,
             Objective::Clearance => offers.limb_clearance,
             Objective::PeakForce | Objective::Torque => true,
+            Objective::Utilisation | Objective::SteelMass => offers.steel_springs,
         };
         (!ok).then(|| format!("{} needs {}", self.name(), self.needs()))
     }
@@ -112,6 +134,9 @@ impl Objective {
             Objective::StretchMargin => "banded springs (springs made of a fitted band material)",
             Objective::Clearance => "subdivided springs and limbs",
             Objective::Bands => "banded springs",
+            Objective::Utilisation | Objective::SteelMass => {
+                "steel springs (springs realised by `poise spring fit … --out`)"
+            }
             _ => "",
         }
     }
@@ -124,6 +149,8 @@ pub struct Offers {
     pub banded_springs: bool,
     /// Subdivided springs and limbs to keep clear of.
     pub limb_clearance: bool,
+    /// Springs realised as steel springs behind wires and pulleys.
+    pub steel_springs: bool,
 }
 
 impl Offers {
@@ -132,6 +159,7 @@ impl Offers {
             banded_springs: !project.spring_bands.is_empty()
                 || project.subdivisions.iter().any(|s| s.material.is_some()),
             limb_clearance: !project.subdivisions.is_empty() && !project.limbs.is_empty(),
+            steel_springs: !project.spring_coils.is_empty(),
         }
     }
 }
@@ -186,6 +214,8 @@ pub enum Constraint {
     Stiffness { min_n_per_m: f64, strict: bool },
     /// A parameter within a box.
     Box { param: Param, bounds: [f64; 2] },
+    /// Every steel spring's wire extension within its zero-free-length range over the workspace.
+    SteelRange,
 }
 
 impl Constraint {
@@ -195,6 +225,7 @@ impl Constraint {
             Constraint::Clearance(_) => "clearance".into(),
             Constraint::Stiffness { .. } => "k".into(),
             Constraint::Box { param, .. } => param.to_string(),
+            Constraint::SteelRange => "zfl".into(),
         }
     }
 
@@ -206,6 +237,7 @@ impl Constraint {
             Constraint::Clearance(_) => Unit::Length,
             Constraint::Stiffness { .. } => Unit::Stiffness,
             Constraint::Box { param, .. } => Unit::of_param(*param),
+            Constraint::SteelRange => Unit::Ratio,
         }
     }
 
@@ -231,6 +263,10 @@ impl Constraint {
                 let v = design.get(param);
                 ((v - bounds[0]).min(bounds[1] - v), json!(v))
             }
+            Constraint::SteelRange => match m.steel_margin {
+                Some(v) => (v, json!(v)),
+                None => (f64::NEG_INFINITY, serde_json::Value::Null),
+            },
         }
     }
 
@@ -243,6 +279,7 @@ impl Constraint {
                 json!(format!("{} {min_n_per_m}", if strict { ">" } else { ">=" }))
             }
             Constraint::Box { bounds, .. } => json!(bounds),
+            Constraint::SteelRange => json!("margin >= 0"),
         }
     }
 
@@ -297,6 +334,7 @@ impl Constraint {
                 }
                 Ok(())
             }
+            Constraint::SteelRange => Ok(()),
         }
     }
 }
@@ -605,6 +643,11 @@ pub fn optimise(
     })?;
     let before = evaluate(sc, &base, &fine)?;
     for t in terms {
+        if t.objective == Objective::SteelMass && !before.steel.is_empty() && t.objective.value(&before).is_none() {
+            return Err(CoreError::Optimise(
+                "steel-mass: no standard wire sizes a steel spring for the starting design's k and extensions".into(),
+            ));
+        }
         if t.objective.value(&before).is_none() {
             return Err(CoreError::Optimise(format!("{} needs {}", t.objective.name(), t.objective.needs())));
         }
@@ -615,6 +658,9 @@ pub fn optimise(
         }
         if let (Constraint::Clearance(_), None) = (c, before.clearance_m) {
             return Err(CoreError::Optimise("the clearance constraint needs subdivided springs and limbs".into()));
+        }
+        if let (Constraint::SteelRange, None) = (c, before.steel_margin) {
+            return Err(CoreError::Optimise("the zfl constraint needs steel springs".into()));
         }
         if let Constraint::Box { param, .. } = c {
             linkage.require_var(*param)?;

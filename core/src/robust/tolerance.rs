@@ -112,6 +112,10 @@ pub fn check_steel_tolerances(sc: &Scenario, steel: &[SteelTolerance]) -> Result
     for (i, t) in steel.iter().enumerate() {
         let name = t.name();
         let bad = |why: String| Err(CoreError::Tolerance(format!("{name}: {why}")));
+        let springs = sc.design.linkage().springs().len();
+        if t.spring > springs {
+            return bad(format!("spring {} does not exist (the design has {springs})", t.spring));
+        }
         if !sc.spring_coils.iter().any(|c| c.spring == t.spring) {
             let realised: Vec<String> = sc.spring_coils.iter().map(|c| c.spring.to_string()).collect();
             return bad(if realised.is_empty() {
@@ -130,7 +134,7 @@ pub fn check_steel_tolerances(sc: &Scenario, steel: &[SteelTolerance]) -> Result
                     SteelQuantity::InitialTension => crate::limits::Kind::Force,
                     SteelQuantity::PulleyRadius => crate::limits::Kind::Length,
                 };
-                crate::limits::check_magnitude(&name, a, kind)?;
+                crate::limits::check_magnitude(&format!("{name}'s tolerance"), a, kind)?;
             }
             Spread::Relative(_) => {}
         }
@@ -413,7 +417,7 @@ impl Evaluator<'_> {
             .spring_coils
             .iter()
             .map(|c| {
-                let mut w = WireLaw::of(c);
+                let mut w = c.wire_law();
                 let (k0, k) = (self.sc.design.get(Param::K(c.spring)), design.get(Param::K(c.spring)));
                 if k0 != 0.0 && k != k0 {
                     w.rate_n_per_m *= k / k0;
@@ -1139,10 +1143,27 @@ fn steel_spreads(sc: &Scenario, steel: &[SteelTolerance], dist: Distribution) ->
                 "{name}: a relative tolerance of a value of 0 is 0; give it in SI units (e.g. {name}=0.0005)"
             )));
         }
+        let (unit, scale) = match t.quantity {
+            SteelQuantity::InitialTension => ("N", 1.0),
+            SteelQuantity::PulleyRadius => ("mm", 1e3),
+        };
+        if t.quantity == SteelQuantity::PulleyRadius && v == 0.0 {
+            return Err(CoreError::Tolerance(format!(
+                "{name}: spring {}'s pulley is a pin (r = 0), whose radius cannot scatter; give it a pulley first \
+                 (`poise spring fit … --pulley-radius`)",
+                t.spring
+            )));
+        }
         let reach = v - dist.extreme() * w;
         if reach < 0.0 {
+            let how = if dist == Distribution::Normal { " (3σ of a normal draw)" } else { "" };
             return Err(CoreError::Tolerance(format!(
-                "{name} = {v} with a tolerance of {w}: the draws reach {reach}, below 0; narrow the tolerance"
+                "{name} = {:.3} {unit} with a tolerance of {:.3} {unit}: the draws reach {:.3} {unit}{how}, below 0; \
+                 narrow the tolerance below {:.3} {unit}",
+                v * scale,
+                w * scale,
+                reach * scale,
+                v * scale / dist.extreme()
             )));
         }
         nominal.push(v);

@@ -3,7 +3,7 @@
 //! cannot tell apart (in words), the fit's RMS, and "Apply adjustment".
 
 use super::MeasureAction;
-use super::identify::{BAND_FITTABLE, FITTABLE, IdentifyView};
+use super::identify::{BAND_FITTABLE, FITTABLE, IdentifyView, STEEL_FITTABLE};
 use crate::action::Action;
 use crate::panels::BAD;
 
@@ -14,6 +14,8 @@ fn shown(name: &str, v: f64) -> String {
         "shift_top" | "shift_bottom" => format!("{:.2} mm/rad", v * 1e3),
         "mount_offset_top" | "mount_offset_bottom" => format!("{:.2} mm", v * 1e3),
         "band_scale_top" | "band_scale_bottom" => format!("{v:.4}x"),
+        "initial_tension_top" | "initial_tension_bottom" => format!("{v:.3} N"),
+        "coil_rate_top" | "coil_rate_bottom" => format!("{v:.2} N/m"),
         "k" => format!("{v:.2} N/m"),
         "m1" | "m2" | "ms" => format!("{v:.3} kg"),
         n if n.starts_with('k') => format!("{v:.2} N/m"),
@@ -32,6 +34,8 @@ pub struct IdentifyPanel<'a> {
     pub ready: bool,
     /// Which springs (top, bottom) are made of bands.
     pub banded: [bool; 2],
+    /// Which springs (top, bottom) are steel springs.
+    pub steel: [bool; 2],
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -47,24 +51,22 @@ impl IdentifyPanel<'_> {
                 }
             });
         }
-        if self.banded.iter().any(|b| *b) {
-            ui.label("bands:");
-            for (pair, ons) in BAND_FITTABLE.chunks(2).zip(v.band.chunks_mut(2)) {
-                ui.horizontal(|ui| {
-                    for ((name, spring), on) in pair.iter().zip(ons) {
-                        if !self.banded[spring - 1] {
-                            continue;
-                        }
-                        let what = if name.starts_with("band_scale") {
-                            "Fit a scale on this spring's band law (the bands pull that many times their characterised force)"
-                        } else {
-                            "Fit this band's mount offset (its length = the spring's + the offset)"
-                        };
-                        ui.checkbox(on, *name).on_hover_text(what);
-                    }
-                });
+        let band_tip = |name: &str| {
+            if name.starts_with("band_scale") {
+                "Fit a scale on this spring's band law (the bands pull that many times their characterised force)"
+            } else {
+                "Fit this band's mount offset (its length = the spring's + the offset)"
             }
-        }
+        };
+        spring_rows(ui, "bands:", &BAND_FITTABLE, &mut v.band, self.banded, band_tip);
+        let steel_tip = |name: &str| {
+            if name.starts_with("initial_tension") {
+                "Fit this steel spring's initial tension as built (each spring, N)"
+            } else {
+                "Fit this steel spring's rate as built (each spring, N/m)"
+            }
+        };
+        spring_rows(ui, "steel springs:", &STEEL_FITTABLE, &mut v.steel, self.steel, steel_tip);
         ui.horizontal(|ui| {
             let l = ui.label("linkage:");
             ui.add(egui::TextEdit::singleline(&mut v.linkage).hint_text("ay1, bx2").desired_width(120.0))
@@ -81,8 +83,11 @@ impl IdentifyPanel<'_> {
                     .on_hover_text("Its height = nominal + a·(90° − φ3), a identified");
             }
         });
-        let ready =
-            ("Identify", "Least squares over every set at once", self.ready && !v.targets(self.banded).is_empty());
+        let ready = (
+            "Identify",
+            "Least squares over every set at once",
+            self.ready && !v.targets(self.banded, self.steel).is_empty(),
+        );
         crate::panels::run_row(
             ui,
             ready,
@@ -177,5 +182,30 @@ impl IdentifyPanel<'_> {
         {
             self.actions.push(MeasureAction::IdentifyApply.into());
         }
+    }
+}
+
+/// The checkboxes of the parameters `list` names for the springs (top, bottom) that `has` them,
+/// two to a row, under `title`; none when neither spring has them.
+fn spring_rows(
+    ui: &mut egui::Ui,
+    title: &str,
+    list: &[(&str, usize); 4],
+    ons: &mut [bool; 4],
+    has: [bool; 2],
+    tip: impl Fn(&str) -> &'static str,
+) {
+    if !has.iter().any(|b| *b) {
+        return;
+    }
+    ui.label(title);
+    for (pair, ons) in list.chunks(2).zip(ons.chunks_mut(2)) {
+        ui.horizontal(|ui| {
+            for ((name, spring), on) in pair.iter().zip(ons) {
+                if has[spring - 1] {
+                    ui.checkbox(on, *name).on_hover_text(tip(name));
+                }
+            }
+        });
     }
 }

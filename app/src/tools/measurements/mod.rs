@@ -11,7 +11,7 @@ use std::sync::Arc;
 use poise_core::arm::rig::{Convention, SetComparison, Site};
 use poise_core::io::import::Table;
 
-pub use identify::{BAND_FITTABLE, FITTABLE, IdentifyView};
+pub use identify::{BAND_FITTABLE, FITTABLE, IdentifyView, STEEL_FITTABLE};
 
 use crate::action::{Action, FilePurpose, PanelKind};
 use crate::document::Document;
@@ -164,6 +164,11 @@ pub fn banded_springs(doc: &Document) -> [bool; 2] {
     [b(1), b(2)]
 }
 
+/// Which of the arm's springs (top, bottom) are steel springs.
+pub fn steel_springs(doc: &Document) -> [bool; 2] {
+    [doc.spring_coil(1).is_some(), doc.spring_coil(2).is_some()]
+}
+
 impl Tool for MeasureView {
     type Action = MeasureAction;
     const NAME: &'static str = "measurements";
@@ -308,8 +313,9 @@ impl MeasureView {
                     return;
                 }
             };
-        let names = self.identify.targets(banded_springs(cx.doc));
+        let names = self.identify.targets(banded_springs(cx.doc), steel_springs(cx.doc));
         let friction = self.identify.friction;
+        let coils = cx.doc.project().spring_coils.clone();
         self.identify.run.clear();
         self.identify.run.start("identifying", cx.doc.revision(), 0, move |_| {
             use poise_core::arm::identify::{IdentifyOptions, Target, identify};
@@ -318,7 +324,7 @@ impl MeasureView {
             let (_, pts) = poise_core::arm::rig::rig_points(&t).map_err(|e| e.to_string())?;
             let targets: Vec<Target> =
                 names.iter().map(|n| Target::parse(n)).collect::<poise_core::Result<_>>().map_err(|e| e.to_string())?;
-            identify(&arm, &rig, &pts, &targets, &IdentifyOptions { friction, bands }).map_err(|e| e.to_string())
+            identify(&arm, &rig, &pts, &targets, &IdentifyOptions { friction, bands, coils }).map_err(|e| e.to_string())
         });
     }
 
@@ -369,7 +375,7 @@ impl MeasureView {
         let r = spec.design().and_then(|arm| {
             let rig = spec.rig.unwrap_or(poise_core::arm::design::Rig { ms_kg: 0.0, ss_m: 0.0 });
             let (_, pts) = poise_core::arm::rig::rig_points(&t)?;
-            poise_core::arm::rig::compare(&arm, &rig, &pts, doc.materials(), doc.spring_bands())
+            poise_core::arm::rig::compare(&arm, &rig, &pts, &poise_core::arm::rig::SpringLaws::of(doc.project()))
         });
         match r {
             Ok(sets) => {

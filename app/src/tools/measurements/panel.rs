@@ -1,6 +1,6 @@
 //! Measurements panel: import rig readings (either convention, columns remappable), and per
 //! measurement set the measured points (down and up runs apart, the scales' resolution as error
-//! bars) against the dashed ideal line and the predicted line of banded springs, the deviations,
+//! bars) against the dashed ideal line and the predicted line of bands or steel springs, the deviations,
 //! and the statistics.
 
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points};
@@ -18,7 +18,8 @@ impl MeasureView {
         let is_arm = show.doc.arm().is_some();
         let identify_stale = self.identify.run.is_stale(show.doc.revision());
         let banded = super::banded_springs(show.doc);
-        MeasurementsPanel { view: self, is_arm, busy, identify_stale, banded, actions }.ui(ui);
+        let steel = super::steel_springs(show.doc);
+        MeasurementsPanel { view: self, is_arm, busy, identify_stale, banded, steel, actions }.ui(ui);
     }
 }
 
@@ -31,6 +32,8 @@ pub struct MeasurementsPanel<'a> {
     pub identify_stale: bool,
     /// Which springs (top, bottom) are made of bands.
     pub banded: [bool; 2],
+    /// Which springs (top, bottom) are steel springs.
+    pub steel: [bool; 2],
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -55,6 +58,7 @@ impl MeasurementsPanel<'_> {
                             stale: self.identify_stale,
                             view: &mut self.view.identify,
                             banded: self.banded,
+                            steel: self.steel,
                             ready: !self.view.sets.is_empty(),
                             actions: self.actions,
                         }

@@ -45,8 +45,10 @@ pub struct OptimiseView {
     pub open: bool,
     pub vars: Vec<RangeRow>,
     /// Per [`Objective::ALL`]: on, and its weight.
-    pub objectives: [(bool, f64); 5],
+    pub objectives: [(bool, f64); 7],
     pub k_positive: bool,
+    /// Every steel spring's wire extension within its zero-free-length range.
+    pub steel_range: bool,
     pub stretch: (bool, [f64; 2]),
     /// Clearance to the limbs (m).
     pub clearance: (bool, f64),
@@ -64,8 +66,17 @@ impl Default for OptimiseView {
         OptimiseView {
             open: false,
             vars: Vec::new(),
-            objectives: [(false, 1.0), (false, 1.0), (true, 1.0), (false, 1.0), (false, 1.0)],
+            objectives: [
+                (false, 1.0),
+                (false, 1.0),
+                (true, 1.0),
+                (false, 1.0),
+                (false, 1.0),
+                (false, 1.0),
+                (false, 1.0),
+            ],
             k_positive: true,
+            steel_range: true,
             stretch: (false, [1.5, 3.5]),
             clearance: (false, 0.005),
             boxes: Vec::new(),
@@ -107,7 +118,15 @@ impl Tool for OptimiseView {
                 self.open = true;
                 // A first objective the project can measure: the bands' stretch where it has bands.
                 if self.run.result().is_none() && !cx.doc.spring_bands().is_empty() {
-                    self.objectives = [(true, 1.0), (false, 1.0), (false, 1.0), (false, 1.0), (false, 1.0)];
+                    self.objectives = [
+                        (true, 1.0),
+                        (false, 1.0),
+                        (false, 1.0),
+                        (false, 1.0),
+                        (false, 1.0),
+                        (false, 1.0),
+                        (false, 1.0),
+                    ];
                 }
             }
             OptimiseAction::Show(false) => self.open = false,
@@ -178,6 +197,9 @@ impl OptimiseView {
         }
         if v.clearance.0 {
             constraints.push(Constraint::Clearance(v.clearance.1));
+        }
+        if v.steel_range && !cx.doc.project().spring_coils.is_empty() {
+            constraints.push(Constraint::SteelRange);
         }
         for b in &v.boxes {
             constraints.push(Constraint::Box { param: b.param, bounds: [b.lo, b.hi] });

@@ -36,6 +36,7 @@ impl OptimiseView {
             followers,
             busy,
             unavailable,
+            has_steel: offers.steel_springs,
             stretch_unavailable,
             clearance_unavailable,
             stale,
@@ -56,7 +57,9 @@ pub struct OptimiseWindow<'a> {
     /// Evaluations done and in all, seconds, while the search runs.
     pub busy: Option<(usize, usize, f64)>,
     /// Per objective (as [`Objective::ALL`]): why it cannot apply to this project, if it cannot.
-    pub unavailable: [Option<String>; 5],
+    pub unavailable: [Option<String>; 7],
+    /// The project has steel springs (their range constraint is offered).
+    pub has_steel: bool,
     /// Why the stretch and the clearance constraints cannot apply, if they cannot.
     pub stretch_unavailable: Option<String>,
     pub clearance_unavailable: Option<String>,
@@ -143,6 +146,10 @@ impl OptimiseWindow<'_> {
         ui.separator();
         ui.label(egui::RichText::new("Constraints").strong());
         ui.checkbox(&mut v.k_positive, "every stiffness k > 0");
+        if self.has_steel {
+            ui.checkbox(&mut v.steel_range, "steel springs within their zero-free-length range")
+                .on_hover_text("Every steel spring's wire extension within [F_i/k, F_max/k] at every pose");
+        }
         ui.horizontal(|ui| {
             if !constraint_checkbox(ui, &mut v.stretch.0, "band stretch within", self.stretch_unavailable.as_deref()) {
                 return;
@@ -327,7 +334,7 @@ fn form_state(v: &OptimiseView) -> String {
     format!(
         "{:?}{:?}{}{:?}{:?}{:?}{}{}",
         v.vars, v.objectives, v.k_positive, v.stretch, v.clearance, v.boxes, v.starts, v.seed
-    )
+    ) + if v.steel_range { "zfl" } else { "" }
 }
 
 /// Rows whose parameter was just chosen anew start ±25 % around its value.

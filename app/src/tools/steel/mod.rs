@@ -82,7 +82,7 @@ impl Default for SteelSettings {
 pub struct Found {
     pub prep: Prepared,
     pub candidates: Vec<Candidate>,
-    /// Where they came from, in words (`sized over music wire`, `the sample catalogue`).
+    /// Where they came from, in words (`sized over music wire`, `from the sample catalogue`).
     pub source: String,
     pub left_out: usize,
     /// The poses searched over, for the pick's layout.
@@ -243,13 +243,13 @@ impl SteelView {
         let wire = Wire::find(&s.material, &[]).map_err(|e| e.to_string())?;
         Ok(match s.source {
             SourceChoice::Size => (format!("sized over {}", wire.label), SourceSpec::Size(wire)),
-            SourceChoice::Sample => ("the sample catalogue".into(), SourceSpec::Catalogue(None, wire)),
+            SourceChoice::Sample => ("from the sample catalogue".into(), SourceSpec::Catalogue(None, wire)),
             SourceChoice::File if s.catalogue_path.trim().is_empty() => {
                 return Err("choose a catalogue file first (Browse…)".into());
             }
             SourceChoice::File => {
                 let p = s.catalogue_path.trim().to_string();
-                (format!("the catalogue {p}"), SourceSpec::Catalogue(Some(p), wire))
+                (format!("from the catalogue {p}"), SourceSpec::Catalogue(Some(p), wire))
             }
         })
     }
@@ -322,12 +322,12 @@ impl SteelView {
     fn answered(&mut self, cx: &mut Cx) {
         match self.found.result() {
             Some(Ok(f)) => cx.info(format!(
-                "Spring {}: {} steel springs from {} (the best first: pick one)",
+                "Spring {}: {} steel springs {} (the best first: pick one)",
                 f.prep.spring,
                 f.candidates.len(),
                 f.source
             )),
-            Some(Err(e)) => cx.error(format!("No steel spring found, nothing changed: {e}")),
+            Some(Err(e)) => cx.error(format!("Nothing found, nothing changed: {e}")),
             None => {}
         }
     }

@@ -226,6 +226,17 @@ impl SteelPanel<'_> {
         for line in coil_lines(c) {
             ui.label(line);
         }
+        // The settings are for the next search: say so where they differ from the spring in use.
+        let s = &self.view.settings;
+        let differs = (s.pulley_radius_mm / 1e3 - c.pulley.radius_m).abs() > 1e-12
+            || s.friction != c.pulley.friction
+            || s.axis_deg.is_some_and(|a| (a.to_radians() - c.pulley.axis_rad).abs() > 1e-9);
+        if differs {
+            ui.colored_label(
+                WARN,
+                "The pulley settings above differ from this spring's: find springs and use one to apply them",
+            );
+        }
         if let Some(check) = self.live.steel.iter().find(|s| s.spring == j) {
             match &check.placed {
                 Ok((r, layout, in_range)) => {
@@ -302,7 +313,7 @@ impl SteelPanel<'_> {
                 return;
             }
             Some(Err(e)) => {
-                ui.colored_label(BAD, format!("No steel spring: {e}"));
+                ui.colored_label(BAD, format!("Nothing found: {e}"));
                 return;
             }
             Some(Ok(f)) => f,
@@ -310,7 +321,7 @@ impl SteelPanel<'_> {
         let p = &found.prep;
         ui.label(
             RichText::new(format!(
-                "{} candidates from {} for spring {}: k = {:.1} N/m, wire extension {:.1}–{:.1} mm{}",
+                "{} candidates {} for spring {}: k = {:.1} N/m, wire extension {:.1}–{:.1} mm{}",
                 found.candidates.len(),
                 found.source,
                 p.spring,
@@ -348,7 +359,9 @@ impl SteelPanel<'_> {
                 ui.label(candidate_name(&c.coil));
                 ui.label(c.parallel.to_string());
                 ui.label(format!("{:.1}", c.rate_n_per_m));
-                ui.label(format!("{:+.2} %", 100.0 * c.rate_error));
+                // Rounded first, so that a tiny error reads 0.00 %, not −0.00 %.
+                let pct = (1e4 * c.rate_error).round() / 100.0;
+                ui.label(if pct == 0.0 { "0.00 %".to_string() } else { format!("{pct:+.2} %") });
                 ui.label(format!("{:.2}", c.coil.initial_tension_n));
                 ui.label(format!("{:.1}", c.coil.free_length_m * 1e3));
                 let z = c.coil.zfl_range_m();

@@ -219,7 +219,7 @@ fn steel_rows(ui: &mut egui::Ui, doc: &crate::document::Document, v: &mut Tolera
     let mut remove = None;
     egui::Grid::new("tol_steel_rows").num_columns(5).show(ui, |ui| {
         for (i, row) in v.steel_rows.iter_mut().enumerate() {
-            let l = ui.label(egui::RichText::new(format!("steel {}", i + 1)).small());
+            let l = ui.label(egui::RichText::new(format!("steel tolerance {}", i + 1)).small());
             let name = |r: &SteelRow| r.tolerance().name();
             egui::ComboBox::from_id_salt(format!("tol_steel_{i}"))
                 .selected_text(name(row))
