@@ -471,3 +471,150 @@ impl CallbackTrait for View3dCallback {
         render_pass.draw(0..3, 0..1);
     }
 }
+
+/// The 3D views' orbit camera: turned about the vertical, then tilted, and zoomed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Orbit {
+    pub yaw_rad: f64,
+    pub pitch_rad: f64,
+    /// Pixels per metre relative to the fitted view.
+    pub zoom: f64,
+}
+
+impl Default for Orbit {
+    fn default() -> Self {
+        Orbit { yaw_rad: 0.9, pitch_rad: 0.45, zoom: 1.0 }
+    }
+}
+
+impl Orbit {
+    /// Turned by a drag, zoomed by the wheel over the view, reset by a double click.
+    pub fn follow(&mut self, ui: &egui::Ui, response: &egui::Response) {
+        if response.dragged() {
+            let d = response.drag_delta();
+            self.yaw_rad += 0.01 * d.x as f64;
+            self.pitch_rad = (self.pitch_rad + 0.01 * d.y as f64).clamp(-1.5, 1.5);
+        }
+        if response.double_clicked() {
+            *self = Orbit::default();
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                self.zoom = (self.zoom * (1.0 + 0.002 * scroll as f64)).clamp(0.05, 50.0);
+            }
+        }
+    }
+
+    /// The corner axes (x, y, z) and the hint, over a view drawn with `cam` in `rect`.
+    pub fn decorate(painter: &egui::Painter, cam: &Camera, rect: egui::Rect, ink: egui::Color32) {
+        use egui::{Align2, Color32, FontId, Stroke, Vec2};
+        let small = FontId::proportional(11.0);
+        let o = rect.left_bottom() + Vec2::new(34.0, -30.0);
+        for (axis, name, color) in [
+            ([1.0, 0.0, 0.0], "x", Color32::from_rgb(200, 60, 60)),
+            ([0.0, 1.0, 0.0], "y", Color32::from_rgb(60, 160, 60)),
+            ([0.0, 0.0, 1.0], "z", Color32::from_rgb(60, 90, 210)),
+        ] {
+            let c = cam.centre;
+            let (a, _) = cam.project(c);
+            let (b, _) = cam.project((Vector3::from(c) + Vector3::from(axis)).into());
+            let d = (b - a).normalized() * 20.0;
+            painter.arrow(o, d, Stroke::new(1.5, color));
+            painter.text(o + d * 1.2, Align2::CENTER_CENTER, name, small.clone(), color);
+        }
+        // Wrapped to the view's width: a narrow view keeps the whole hint.
+        let hint = painter.layout(
+            "drag to turn · wheel to zoom · double-click to reset".to_string(),
+            small,
+            ink.gamma_multiply(0.7),
+            (rect.width() - 12.0).max(40.0),
+        );
+        painter.galley(rect.left_top() + Vec2::new(6.0, 4.0), hint, ink);
+    }
+}
+
+/// An sRGB colour as the renderer takes it (0..1).
+pub fn rgba(c: egui::Color32) -> [f32; 4] {
+    let [r, g, b, a] = c.to_srgba_unmultiplied();
+    [r as f32 / 255.0, g as f32 / 255.0, b as f32 / 255.0, a as f32 / 255.0]
+}
+
+/// An orbit camera fitted to a scene in a rectangle: world y up, turned about it (yaw), then
+/// tilted (pitch); orthographic.
+#[derive(Debug, Clone, Copy)]
+pub struct Camera {
+    pub centre: [f64; 3],
+    pub px_per_m: f64,
+    /// Half the depth range (m).
+    depth_m: f64,
+    yaw: (f64, f64),
+    pitch: (f64, f64),
+    rect: egui::Rect,
+}
+
+impl Camera {
+    /// Fitted on `pts` (at least one), with `extra` points and their radii taken into the depth
+    /// only (what may reach out of view).
+    pub fn fit(pts: &[[f64; 3]], extra: &[([f64; 3], f64)], orbit: &Orbit, rect: egui::Rect) -> Camera {
+        let n = pts.len().max(1) as f64;
+        let centre: [f64; 3] = (pts.iter().map(|p| Vector3::from(*p)).sum::<Vector3<f64>>() / n).into();
+        let dist = |p: &[f64; 3]| (Vector3::from(*p) - Vector3::from(centre)).norm();
+        let size = pts.iter().map(dist).fold(0.05f64, f64::max);
+        let reach = extra.iter().map(|(p, r)| dist(p) + r).fold(size, f64::max);
+        Camera {
+            centre,
+            px_per_m: orbit.zoom * 0.42 * rect.width().min(rect.height()) as f64 / size,
+            depth_m: 1.2 * reach,
+            yaw: (orbit.yaw_rad.cos(), orbit.yaw_rad.sin()),
+            pitch: (orbit.pitch_rad.cos(), orbit.pitch_rad.sin()),
+            rect,
+        }
+    }
+
+    /// The view axes: rows taking world offsets to (right, up, towards the viewer).
+    pub fn rows(&self) -> [[f64; 3]; 3] {
+        let ((cy, sy), (cp, sp)) = (self.yaw, self.pitch);
+        [[cy, 0.0, sy], [sp * sy, cp, -sp * cy], [-cp * sy, sp, cp * cy]]
+    }
+
+    /// Screen point and depth (larger is nearer).
+    pub fn project(&self, p: [f64; 3]) -> (egui::Pos2, f64) {
+        let d = [p[0] - self.centre[0], p[1] - self.centre[1], p[2] - self.centre[2]];
+        let r = self.rows();
+        let v = |k: usize| r[k][0] * d[0] + r[k][1] * d[1] + r[k][2] * d[2];
+        (self.rect.center() + egui::Vec2::new((v(0) * self.px_per_m) as f32, -(v(1) * self.px_per_m) as f32), v(2))
+    }
+
+    /// World to clip (column-major) for the wgpu renderer: x and y as [`Camera::project`], depth
+    /// 0 (near) to 1 (far).
+    pub fn view_proj(&self) -> [[f32; 4]; 4] {
+        let r = self.rows();
+        let sx = self.px_per_m / (0.5 * self.rect.width() as f64);
+        let sy = self.px_per_m / (0.5 * self.rect.height() as f64);
+        let sz = -0.5 / self.depth_m;
+        let rows = [
+            [r[0][0] * sx, r[0][1] * sx, r[0][2] * sx],
+            [r[1][0] * sy, r[1][1] * sy, r[1][2] * sy],
+            [r[2][0] * sz, r[2][1] * sz, r[2][2] * sz],
+        ];
+        let t = |k: usize, off: f64| {
+            off - (rows[k][0] * self.centre[0] + rows[k][1] * self.centre[1] + rows[k][2] * self.centre[2])
+        };
+        let c = |v: f64| v as f32;
+        [
+            [c(rows[0][0]), c(rows[1][0]), c(rows[2][0]), 0.0],
+            [c(rows[0][1]), c(rows[1][1]), c(rows[2][1]), 0.0],
+            [c(rows[0][2]), c(rows[1][2]), c(rows[2][2]), 0.0],
+            [c(t(0, 0.0)), c(t(1, 0.0)), c(t(2, 0.5)), 1.0],
+        ]
+    }
+
+    /// Direction towards the light (world): from over the viewer's right shoulder.
+    pub fn light(&self) -> [f32; 3] {
+        let r = self.rows();
+        let v = [0.4, 0.6, 1.0];
+        let w = |k: usize| (r[0][k] * v[0] + r[1][k] * v[1] + r[2][k] * v[2]) as f32;
+        [w(0), w(1), w(2)]
+    }
+}

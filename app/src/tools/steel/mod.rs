@@ -5,6 +5,7 @@
 //! wire's extension, its range and the design's balance by the steel law are shown.
 
 mod panel;
+pub mod view3d;
 
 use std::sync::Arc;
 
@@ -107,6 +108,8 @@ pub struct SteelView {
     pub found: JobSlot<Found>,
     found_for: Option<(u64, usize)>,
     pub shown: Option<Shown>,
+    /// The 3D view's camera.
+    pub camera: crate::gpu3d::Orbit,
 }
 
 /// What the Steel springs tab and the inspector ask for.
@@ -196,6 +199,7 @@ impl Tool for SteelView {
             found,
             found_for: self.found_for,
             shown: self.shown.clone(),
+            camera: self.camera,
         }
     }
 

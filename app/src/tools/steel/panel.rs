@@ -24,7 +24,8 @@ impl SteelView {
         let found = self.found_now(show.doc).cloned();
         let stale = found.is_none() && self.found.result().is_some();
         let law = self.shown.as_ref().filter(|s| s.spring == spring).and_then(|s| s.law.clone());
-        SteelPanel { doc: show.doc, live: show.live, view: self, spring, busy, found, stale, law, actions }.ui(ui);
+        let gpu = show.gpu_3d;
+        SteelPanel { doc: show.doc, live: show.live, view: self, spring, busy, found, stale, law, gpu, actions }.ui(ui);
     }
 }
 
@@ -40,6 +41,8 @@ pub struct SteelPanel<'a> {
     /// A search was made for another spring or an earlier design.
     pub stale: bool,
     pub law: Option<poise_core::coil::fit::LawPlot>,
+    /// The wgpu 3D renderer is installed.
+    pub gpu: bool,
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -74,7 +77,18 @@ impl SteelPanel<'_> {
                 .frame(crate::panels::bare_side(ui))
                 .resizable(true)
                 .default_size((0.45 * h).max(160.0))
-                .show(ui, |ui| self.law_plot(ui));
+                .show(ui, |ui| {
+                    ui.columns(2, |cols| {
+                        self.law_plot(&mut cols[0]);
+                        super::view3d::Steel3dPanel {
+                            doc: self.doc,
+                            live: self.live,
+                            camera: &mut self.view.camera,
+                            gpu: self.gpu,
+                        }
+                        .ui(&mut cols[1]);
+                    })
+                });
             egui::ScrollArea::vertical().id_salt("steel_candidates").show(ui, |ui| self.candidates(ui));
         });
     }

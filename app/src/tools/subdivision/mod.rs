@@ -30,20 +30,7 @@ impl Default for SubView {
     }
 }
 
-/// The 3D view's orbit camera.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Orbit {
-    pub yaw_rad: f64,
-    pub pitch_rad: f64,
-    /// Pixels per metre relative to the fitted view.
-    pub zoom: f64,
-}
-
-impl Default for Orbit {
-    fn default() -> Self {
-        Orbit { yaw_rad: 0.9, pitch_rad: 0.45, zoom: 1.0 }
-    }
-}
+pub use crate::gpu3d::Orbit;
 
 /// The Subdivision tool: what the tab shows and the live workspace check.
 #[derive(Debug, Default)]
