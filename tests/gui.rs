@@ -1546,7 +1546,7 @@ fn the_identify_section_fits_band_parameters_of_banded_springs() {
     let mut h = harness(wb, [1400.0, 900.0], PanelKind::All);
     h.run_ok();
     h.get_by_label("band_scale_bottom");
-    h.get_by_label_contains("the bands' effective stiffness: top ");
+    h.get_by_label_contains("the springs' effective stiffness (bands, steel as built): top ");
     h.state_mut().apply(poise_app::tools::measurements::MeasureAction::IdentifyApply);
     h.run_ok();
     let wb = h.state();

@@ -427,6 +427,20 @@ fn a_steel_springs_initial_tension_and_rate_are_identified() {
     assert!(got.rms_after_n < 0.5, "rms {} N", got.rms_after_n);
     // The spec's F_i and k are seen as wrong before the fit.
     assert!(got.rms_before_n > 2.0 * got.rms_after_n, "{} vs {}", got.rms_before_n, got.rms_after_n);
+    // Written into the project, the steel spring pulls as identified behind the wire it has.
+    let mut written = vec![spec.clone()];
+    got.write_steel(&mut written);
+    assert!((written[0].coil.initial_tension_n - got.parameters["initial_tension_top"].fitted).abs() < 1e-12);
+    let as_written = SpringLaws { coils: &written, ..SpringLaws::ideal() };
+    for (phi1, phi3) in [(60.0, 30.0), (90.0, 70.0), (120.0, 110.0)] {
+        let (w, t) = (
+            supplied_forces(&arm, &rig, phi1, phi3, &as_written).unwrap(),
+            supplied_forces(&arm, &rig, phi1, phi3, &laws).unwrap(),
+        );
+        for (a, b) in [(w.0, t.0), (w.1, t.1), (w.2, t.2)] {
+            assert!((a - b).abs() < 0.3, "φ1 {phi1} φ3 {phi3}: written {w:?} vs the prototype {t:?}");
+        }
+    }
     let e = identify(&arm, &rig, &pts, &targets(&["initial_tension_bottom"]), &opts).unwrap_err().to_string();
     assert!(e.contains("initial_tension_bottom: the bottom spring is not a steel spring"), "{e}");
 }

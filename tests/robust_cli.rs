@@ -297,7 +297,7 @@ fn identify_json_contract_and_out_file() {
     let sb = written.spring_bands.iter().find(|s| s.spring == 2).unwrap();
     assert!((sb.mount_offset_m - offset).abs() < 1e-12);
     let text = poise(&args);
-    assert!(String::from_utf8_lossy(&text.stdout).contains("effective stiffness of the bands"));
+    assert!(String::from_utf8_lossy(&text.stdout).contains("the springs' effective stiffness (bands, steel as built)"));
     for (bad, says) in [
         (vec!["--fit", "band_scale_top"], "not made of bands"),
         (vec!["--fit", "alpha"], "not identified"),
@@ -338,4 +338,43 @@ fn payload_travel_comes_from_the_design_and_nothing_covered_exits_1() {
     let v = json_of(&out);
     assert_eq!(v["status"], "not_covered");
     assert!(v["covered_kg"].is_null());
+}
+
+/// `optimise --out` on a project with a sized steel spring whose k the optimisation moves: the
+/// written project has the spring sized again, so that it balances by the steel law too; the
+/// objectives and the constraint for steel springs are taken.
+#[test]
+fn optimise_sizes_a_moved_steel_spring_again_on_out() {
+    let a = temp("steel-a.poise.json");
+    let out = poise(&["spring", "fit", "--example", "arm-support", "--spring", "1", "--out", a.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let b = temp("steel-b.poise.json");
+    let args = [
+        "optimise",
+        a.to_str().unwrap(),
+        "--vary",
+        "ay1,bx1",
+        "--bounds",
+        "ay1=0.06:0.14,bx1=0.015:0.045",
+        "--objective",
+        "steel-mass",
+        "--constraint",
+        "zfl",
+        "--follow",
+        "k1,ay2,bx2",
+        "--starts",
+        "3",
+        "--out",
+        b.to_str().unwrap(),
+        "--json",
+    ];
+    let out = poise(&args);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json_of(&out);
+    let (before, after) = (v["objective"]["before"].as_f64().unwrap(), v["objective"]["after"].as_f64().unwrap());
+    assert!(after < before, "steel mass {before} -> {after} kg");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("sized again for k1"), "{}", String::from_utf8_lossy(&out.stderr));
+    let e = json_of(&poise(&["energy", b.to_str().unwrap(), "--json"]));
+    assert_eq!(e["steel_springs"]["balanced"], true, "{}", e["steel_springs"]);
+    let _ = (std::fs::remove_file(&a), std::fs::remove_file(&b));
 }

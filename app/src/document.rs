@@ -124,10 +124,28 @@ impl Document {
         arm: &poise_core::arm::design::ArmDesign,
         spring_bands: Vec<SpringBands>,
     ) -> Result<(), String> {
+        let coils = self.project.spring_coils.clone();
+        self.set_arm_design_with(label, spec, arm, spring_bands, coils)
+    }
+
+    /// [`Document::set_arm_design`] with the steel springs as `coils` too (the prototype as
+    /// identified), in the same undo step.
+    pub fn set_arm_design_with(
+        &mut self,
+        label: &str,
+        spec: &poise_core::io::project::ArmSpec,
+        arm: &poise_core::arm::design::ArmDesign,
+        spring_bands: Vec<SpringBands>,
+        coils: Vec<poise_core::coil::fit::SpringCoil>,
+    ) -> Result<(), String> {
         let (design, _) = arm.as_linkage().map_err(|e| format!("Cannot build the linkage: {e}"))?;
         let mut spec = spec.clone();
         spec.parameters = arm.by_name();
-        self.set_arm_and_bands(label, spec, design, spring_bands);
+        let before = self.project.spring_coils.clone();
+        self.project.spring_coils = coils;
+        let after_sub = self.subdivision_state();
+        self.project.spring_coils = before;
+        self.set_arm_and_bands_with(label, spec, design, spring_bands, after_sub);
         Ok(())
     }
 
@@ -137,6 +155,20 @@ impl Document {
         arm: poise_core::io::project::ArmSpec,
         design: Design,
         spring_bands: Vec<SpringBands>,
+    ) {
+        let sub = self.subdivision_state();
+        self.set_arm_and_bands_with(label, arm, design, spring_bands, sub);
+    }
+
+    /// [`Document::set_arm_and_bands`] with the subdivision state (steel springs among it) after
+    /// as `after_sub`.
+    fn set_arm_and_bands_with(
+        &mut self,
+        label: &str,
+        arm: poise_core::io::project::ArmSpec,
+        design: Design,
+        spring_bands: Vec<SpringBands>,
+        after_sub: SubdivisionState,
     ) {
         self.commit_preview();
         let sub = self.subdivision_state();
@@ -148,7 +180,9 @@ impl Document {
         };
         let before =
             Box::new((self.project.arm.clone(), snap(&self.design, &self.unknowns, &self.project.spring_bands)));
-        let after = Box::new((Some(arm), snap(&design, &[], &spring_bands)));
+        let mut after_snap = snap(&design, &[], &spring_bands);
+        after_snap.subdivision = after_sub;
+        let after = Box::new((Some(arm), after_snap));
         self.apply_form(Edit::Arm { label: label.to_string(), before, after });
     }
 

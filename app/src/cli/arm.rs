@@ -509,7 +509,11 @@ impl Report for IdentifyOutput {
             mm(r.adjustment.c_mm)
         );
         if let Some(k) = r.effective_k_n_per_m {
-            say!("  effective stiffness of the bands: top {:.1} N/m, bottom {:.1} N/m", k[0], k[1]);
+            say!(
+                "  the springs' effective stiffness (bands, steel as built): top {:.1} N/m, bottom {:.1} N/m",
+                k[0],
+                k[1]
+            );
         }
         if let Some(n) = &r.adjustment_note {
             say!("  note: {n}");
@@ -558,6 +562,7 @@ impl IdentifyArgs {
                 // The identified mount offsets are the project's; what has no field there the
                 // text report names.
                 identified.write_mount_offsets(&mut proj.spring_bands);
+                identified.write_steel(&mut proj.spring_coils);
                 proj.name = format!("{} (identified from {})", proj.name, self.rig.display());
                 proj.save(path)?;
                 Some(path.display().to_string())

@@ -171,26 +171,70 @@ impl OptimiseArgs {
         let report = optimise::optimise(&sc, &vars, &terms, &constraints, &opts)?;
         let feasible = report.status != optimise::OptimiseStatus::Infeasible;
         let answer = b.with_design(&report.design).context("the optimised design")?;
+        // A steel spring fitted to a k the optimisation moved no longer realises it: a sized one
+        // is sized again for the written design (its wire, pulley and axis kept); a stock one is
+        // kept, and said.
+        let moved: Vec<usize> = answer
+            .project()
+            .spring_coils
+            .iter()
+            .map(|c| c.spring)
+            .filter(|j| b.design().get(Param::K(*j)) != answer.design().get(Param::K(*j)))
+            .collect();
+        let mut coils = answer.project().spring_coils.clone();
+        let poses = sc.workspace.poses(answer.design().linkage().links() - 1);
+        for c in coils.iter_mut().filter(|c| moved.contains(&c.spring)) {
+            let (j, k) = (c.spring, answer.design().get(Param::K(c.spring)));
+            if c.coil.part.is_some() || self.out.is_none() {
+                warn!(
+                    "poise: note: spring {j}'s steel spring has a rate of {:.2} N/m, the optimised k{j} is {k:.2} N/m: \
+                     fit it again (poise spring fit … --spring {j})",
+                    c.rate_n_per_m()
+                );
+                continue;
+            }
+            match refit_sized(answer.design(), &poses, c) {
+                Ok(new) => {
+                    let (d, dm, n) = (new.coil.wire_d_m, new.coil.mean_d_m, new.coil.active_coils);
+                    warn!(
+                        "poise: note: spring {j}'s steel spring sized again for k{j} = {k:.2} N/m: d {:.2} mm, D {:.2} mm, \
+                         {:.1} coils",
+                        d.unwrap_or(0.0) * 1e3,
+                        dm.unwrap_or(0.0) * 1e3,
+                        n.unwrap_or(0.0)
+                    );
+                    *c = new;
+                }
+                Err(e) => warn!("poise: note: spring {j}'s steel spring could not be sized again ({e}): fit it again"),
+            }
+        }
         let written = match (&self.out, feasible) {
             (Some(path), true) => {
                 let mut project = answer.project().clone();
                 project.set_design(answer.design(), &sc.followers);
+                project.spring_coils = coils;
                 project.save(path)?;
                 Some(path.display().to_string())
             }
             _ => None,
         };
-        // A steel spring fitted to the old k no longer realises the optimised one.
-        for (j, rate, k) in poise_core::coil::fit::rate_mismatches(answer.design(), &answer.project().spring_coils) {
-            warn!(
-                "poise: note: spring {j}'s steel spring has a rate of {rate:.2} N/m, the optimised k{j} is {k:.2} N/m: \
-                 fit it again (poise spring fit … --spring {j})"
-            );
-        }
         let parameters = DesignOut::of(&answer).parameters;
         print_report(&OptimiseOutput { report, parameters, written }, self.json)?;
         Ok(if feasible { 0 } else { 1 })
     }
+}
+
+/// A sized steel spring `c` sized again for `design` over `poses`: the same wire, pulley and axis.
+fn refit_sized(
+    design: &poise_core::Design,
+    poses: &[Vec<f64>],
+    c: &poise_core::coil::fit::SpringCoil,
+) -> Result<poise_core::coil::fit::SpringCoil> {
+    use poise_core::coil::fit::{Source, fit};
+    let wire = poise_core::coil::Wire::find(&c.coil.material, &[])?;
+    let source =
+        Source::Size { wire, index_range: [4.0, 12.0], max_utilisation: 1.0, rank: poise_core::coil::Rank::Mass };
+    Ok(fit(design, poses, c.spring, &source, Some(c.pulley), c.pulley.radius_m)?.realised)
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]

@@ -188,14 +188,7 @@ impl Target {
     /// offsets do; a band-law scale, an attachment's shift or a linkage parameter set apart from
     /// the arm's do not).
     pub fn is_project_field(self) -> bool {
-        !matches!(
-            self,
-            Target::Shift(_)
-                | Target::BandScale(_)
-                | Target::Linkage(_)
-                | Target::InitialTension(_)
-                | Target::CoilRate(_)
-        )
+        !matches!(self, Target::Shift(_) | Target::BandScale(_) | Target::Linkage(_))
     }
 
     fn get(self, b: &Built) -> Result<f64> {
@@ -608,6 +601,25 @@ impl Identified {
             if let Some(e) = self.parameters.get(&Target::MountOffset(sb.spring).name()) {
                 sb.mount_offset_m = e.fitted;
             }
+        }
+    }
+
+    /// The identified initial tensions and rates written into the steel springs as built: the
+    /// spring's numbers become F_i′ and k′, and its wire's offset moves by F_i/k − F_i′/k′, so
+    /// that it pulls as identified behind the wire it has (T = F_i′ + k′ (e − F_i/k)).
+    pub fn write_steel(&self, coils: &mut [crate::coil::fit::SpringCoil]) {
+        for c in coils {
+            let get = |t: Target| self.parameters.get(&t.name()).map(|e| e.fitted);
+            let (fi, k) = (c.coil.initial_tension_n, c.coil.rate_n_per_m);
+            let fi_new = get(Target::InitialTension(c.spring)).unwrap_or(fi);
+            let k_new = get(Target::CoilRate(c.spring)).unwrap_or(k);
+            if (fi_new, k_new) == (fi, k) || !(k_new > 0.0 && fi_new >= 0.0 && fi_new < c.coil.max_load_n) {
+                continue;
+            }
+            c.offset_m += fi / k - fi_new / k_new;
+            // The largest load stays the spring's: its stress limit does not move with F_i.
+            c.coil.initial_tension_n = fi_new;
+            c.coil.rate_n_per_m = k_new;
         }
     }
 }

@@ -163,7 +163,10 @@ impl IdentifyPanel<'_> {
             mm(r.adjustment.c_mm)
         ));
         if let Some(k) = r.effective_k_n_per_m {
-            ui.label(format!("the bands' effective stiffness: top {:.1} N/m, bottom {:.1} N/m", k[0], k[1]));
+            ui.label(format!(
+                "the springs' effective stiffness (bands, steel as built): top {:.1} N/m, bottom {:.1} N/m",
+                k[0], k[1]
+            ));
         }
         if let Some(n) = &r.adjustment_note {
             ui.colored_label(BAD, n);

@@ -355,7 +355,11 @@ impl MeasureView {
         // Identified mount offsets are the prototype's too.
         let mut bands = cx.doc.spring_bands().to_vec();
         r.write_mount_offsets(&mut bands);
-        if let Err(e) = cx.doc.set_arm_design("apply the identified prototype's adjustment", &spec, &arm, bands) {
+        // So are identified steel springs (their F_i and rate as built).
+        let mut coils = cx.doc.project().spring_coils.clone();
+        r.write_steel(&mut coils);
+        let label = "apply the identified prototype's adjustment";
+        if let Err(e) = cx.doc.set_arm_design_with(label, &spec, &arm, bands, coils) {
             cx.error(e);
             return;
         }

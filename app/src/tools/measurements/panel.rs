@@ -310,7 +310,9 @@ impl MeasurementsPanel<'_> {
                     );
                     let pred = line(site, &|p| p.predicted_n);
                     if !pred.is_empty() {
-                        pu.line(Line::new(format!("{tag}, predicted (bands)"), PlotPoints::from(pred)).width(2.0));
+                        pu.line(
+                            Line::new(format!("{tag}, predicted (real springs)"), PlotPoints::from(pred)).width(2.0),
+                        );
                     }
                     let fitted = identified(site, &|r| r.model_n);
                     if !fitted.is_empty() {

@@ -140,7 +140,7 @@ impl Tool for SteelView {
 
     fn apply(&mut self, action: SteelAction, cx: &mut Cx, _: &dyn Peers) {
         match action {
-            SteelAction::Show(j) => self.spring = j,
+            SteelAction::Show(j) => self.show(j, cx.doc),
             SteelAction::Search => self.search(cx),
             SteelAction::Pick(i) => self.pick(i, cx),
             SteelAction::MakeIdeal(j) => {
@@ -156,7 +156,7 @@ impl Tool for SteelView {
                 self.settings.source = SourceChoice::File;
             }
             SteelAction::RealiseAsSteel(j) => {
-                self.spring = j;
+                self.show(j, cx.doc);
                 self.search(cx);
             }
         }
@@ -210,6 +210,17 @@ impl Tool for SteelView {
 }
 
 impl SteelView {
+    /// Shows spring `j`: a steel spring's own pulley in the settings, so that a search starts
+    /// from what it has.
+    fn show(&mut self, j: usize, doc: &Document) {
+        self.spring = j;
+        if let Some(c) = doc.spring_coil(j) {
+            self.settings.pulley_radius_mm = c.pulley.radius_m * 1e3;
+            self.settings.friction = c.pulley.friction;
+            self.settings.axis_deg = Some(c.pulley.axis_rad.to_degrees());
+        }
+    }
+
     /// The spring shown: the one chosen, else the first steel spring, else spring 1.
     pub fn shown_spring(&self, doc: &Document) -> usize {
         let n = doc.design().linkage().springs().len();

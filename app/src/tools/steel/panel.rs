@@ -76,6 +76,7 @@ impl SteelPanel<'_> {
             egui::Panel::bottom("steel_law")
                 .frame(crate::panels::bare_side(ui))
                 .resizable(true)
+                .min_size(160.0)
                 .default_size((0.45 * h).max(160.0))
                 .show(ui, |ui| {
                     ui.columns(2, |cols| {
@@ -89,7 +90,7 @@ impl SteelPanel<'_> {
                         .ui(&mut cols[1]);
                     })
                 });
-            egui::ScrollArea::vertical().id_salt("steel_candidates").show(ui, |ui| self.candidates(ui));
+            egui::ScrollArea::both().id_salt("steel_candidates").show(ui, |ui| self.candidates(ui));
         });
     }
 

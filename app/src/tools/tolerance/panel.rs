@@ -264,9 +264,12 @@ fn steel_rows(ui: &mut egui::Ui, doc: &crate::document::Document, v: &mut Tolera
     if let Some(i) = remove {
         v.steel_rows.remove(i);
     }
+    // Initial tensions first, then the radii of pulleys that have one (a pin cannot scatter).
+    let pulleyed = |j: usize| doc.spring_coil(j).is_some_and(|c| c.pulley.radius_m > 0.0);
     let free = springs
         .iter()
-        .flat_map(|&j| [SteelQuantity::InitialTension, SteelQuantity::PulleyRadius].map(|q| (j, q)))
+        .map(|&j| (j, SteelQuantity::InitialTension))
+        .chain(springs.iter().filter(|j| pulleyed(**j)).map(|&j| (j, SteelQuantity::PulleyRadius)))
         .find(|(j, q)| !v.steel_rows.iter().any(|r| r.spring == *j && r.quantity == *q));
     if let Some((j, q)) = free
         && ui
