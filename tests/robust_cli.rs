@@ -373,7 +373,11 @@ fn optimise_sizes_a_moved_steel_spring_again_on_out() {
     let v = json_of(&out);
     let (before, after) = (v["objective"]["before"].as_f64().unwrap(), v["objective"]["after"].as_f64().unwrap());
     assert!(after < before, "steel mass {before} -> {after} kg");
-    assert!(String::from_utf8_lossy(&out.stderr).contains("sized again for k1"), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("sized again for k1"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let e = json_of(&poise(&["energy", b.to_str().unwrap(), "--json"]));
     assert_eq!(e["steel_springs"]["balanced"], true, "{}", e["steel_springs"]);
     let _ = (std::fs::remove_file(&a), std::fs::remove_file(&b));
