@@ -141,10 +141,7 @@ impl Document {
         let (design, _) = arm.as_linkage().map_err(|e| format!("Cannot build the linkage: {e}"))?;
         let mut spec = spec.clone();
         spec.parameters = arm.by_name();
-        let before = self.project.spring_coils.clone();
-        self.project.spring_coils = coils;
-        let after_sub = self.subdivision_state();
-        self.project.spring_coils = before;
+        let after_sub = SubdivisionState { spring_coils: coils, ..self.subdivision_state() };
         self.set_arm_and_bands_with(label, spec, design, spring_bands, after_sub);
         Ok(())
     }

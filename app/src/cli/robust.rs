@@ -331,10 +331,7 @@ impl ToleranceArgs {
                 parse::AnyTolerance::Steel(t) => steel.push(*t),
             }
         }
-        if !tols.is_empty() || steel.is_empty() {
-            tolerance::check_tolerances(&sc.design, &tols).context("--tol")?;
-        }
-        tolerance::check_steel_tolerances(&sc, &steel).context("--tol")?;
+        tolerance::check_request(&sc, &tols, &steel).context("--tol")?;
         let point = self.point;
         if let Some(p) = point {
             p.check(&sc.design).map_err(anyhow::Error::msg).context("--point")?;

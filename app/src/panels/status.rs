@@ -36,8 +36,8 @@ impl StatusBar<'_> {
                     self.wb.live.steel.iter().filter(|c| !c.in_range()).map(|c| format!("spring {}", c.spring)).collect();
                 // Steel springs by their own law: the design may balance with ideal springs and
                 // not with them (a pulley's radius, a stock rate).
-                let steel_off = matches!(&self.wb.live.steel_balance, Some(Ok(b)) if !b.balanced)
-                    || matches!(&self.wb.live.steel_balance, Some(Err(_)));
+                let steel_off =
+                    self.wb.live.steel_balance.as_ref().is_some_and(|r| !r.as_ref().is_ok_and(|b| b.balanced));
                 let (text, color) = match (s.balanced, not_realisable.is_empty(), beyond.is_empty(), out_of_range.is_empty()) {
                     (false, ..) => ("UNBALANCED", BAD),
                     (true, false, ..) => ("NOT REALISABLE", WARN),

@@ -490,12 +490,7 @@ fn model(
         })?;
         if !b.wires.is_empty() {
             let geo = design.geometry(&pose);
-            for (law, _) in &b.wires {
-                let w = crate::coil::pulley::wire_at_law(&design, law, &geo)?;
-                for (t, wt) in t.iter_mut().zip(&w.torques_nm) {
-                    *t += wt;
-                }
-            }
+            crate::coil::pulley::add_wire_torques(&design, b.wires.iter().map(|(w, _)| w), &geo, &mut t)?;
         }
         Ok::<_, CoreError>(forces_from_torques(arm, rig, phi1, phi3, t[0], t[1]))
     };

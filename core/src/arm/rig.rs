@@ -323,12 +323,8 @@ fn spring_torques(arm: &ArmDesign, phi1_deg: f64, phi3_deg: f64, laws: &SpringLa
     })?;
     if !coils.is_empty() {
         let geo = design.geometry(&pose);
-        for c in coils {
-            let w = crate::coil::pulley::wire_at(&design, c.spring, &c.wire_spring(), &geo)?;
-            for (t, wt) in t.iter_mut().zip(&w.torques_nm) {
-                *t += wt;
-            }
-        }
+        let laws: Vec<_> = coils.iter().map(|c| c.wire_law()).collect();
+        crate::coil::pulley::add_wire_torques(&design, &laws, &geo, &mut t)?;
     }
     Ok((t[0], t[1]))
 }

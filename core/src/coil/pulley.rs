@@ -348,6 +348,24 @@ pub fn wire_at_law(design: &Design, law: &WireLaw, geo: &PoseGeometry) -> Result
     Ok(WireAt { extension_m, tension_n, path: p, torques_nm })
 }
 
+/// Adds the moments of every wire of `laws` at the pose of `geo` to `tau` (per joint, as
+/// [`wire_at`] counts them): what the springs realised as steel springs contribute beside the
+/// ideal ones and the bands.
+pub fn add_wire_torques<'a>(
+    design: &Design,
+    laws: impl IntoIterator<Item = &'a WireLaw>,
+    geo: &PoseGeometry,
+    tau: &mut [f64],
+) -> Result<()> {
+    for law in laws {
+        let w = wire_at_law(design, law, geo)?;
+        for (t, wt) in tau.iter_mut().zip(&w.torques_nm) {
+            *t += wt;
+        }
+    }
+    Ok(())
+}
+
 /// The pulley's effect on one spring over the workspace.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PulleyReport {

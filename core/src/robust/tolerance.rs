@@ -989,13 +989,19 @@ impl Run<'_> {
     }
 }
 
+/// Whether the parameters' tolerances and the steel ones suit `sc`: at least one of either, each
+/// as [`check_tolerances`] and [`check_steel_tolerances`] ask.
+pub fn check_request(sc: &Scenario, tols: &[Tolerance], steel: &[SteelTolerance]) -> Result<()> {
+    if !tols.is_empty() || steel.is_empty() {
+        check_tolerances(&sc.design, tols)?;
+    }
+    check_steel_tolerances(sc, steel)
+}
+
 pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> Result<ToleranceReport> {
     let started = std::time::Instant::now();
     let design = &sc.design;
-    if !tols.is_empty() || opts.steel.is_empty() {
-        check_tolerances(design, tols)?;
-    }
-    check_steel_tolerances(sc, &opts.steel)?;
+    check_request(sc, tols, &opts.steel)?;
     if opts.samples == 0 {
         return Err(CoreError::Tolerance("samples must be at least 1".into()));
     }
