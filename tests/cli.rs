@@ -744,3 +744,53 @@ fn spring_fit_realises_a_spring_and_writes_a_project_that_says_so() {
         String::from_utf8_lossy(&bad.stderr)
     );
 }
+
+/// `subdivide --steel WIRE`: a project's physical springs realised as steel springs, each sized
+/// (its rate the physical spring's, zero-free-length over its lengths); the cut list of a project
+/// whose subdivision stores it lists them; bad wires and a missing project are refused.
+#[test]
+fn subdivide_with_steel_physical_springs() {
+    let arm = format!("{}/../assets/arm-support.poise.json", env!("CARGO_MANIFEST_DIR"));
+    let v = json_of(&poise(&["subdivide", &arm, "--spring", "2", "--steel", "stainless-302", "--json"]));
+    let leaves = v["leaves"].as_array().unwrap();
+    assert!(!leaves.is_empty());
+    for l in leaves {
+        let s = &l["steel"];
+        assert_eq!(s["material"], "stainless-302");
+        assert_eq!(s["within_zfl_range"], true);
+        let c = &s["spring"];
+        let k = l["k_n_per_m"].as_f64().unwrap();
+        assert!((c["k_n_per_m"].as_f64().unwrap() / k - 1.0).abs() < 1e-9);
+        let (lo, hi) = (l["length_range_m"][0].as_f64().unwrap(), l["length_range_m"][1].as_f64().unwrap());
+        assert!(
+            c["zfl_range_m"][0].as_f64().unwrap() <= lo && hi <= c["zfl_range_m"][1].as_f64().unwrap() * (1.0 + 1e-12)
+        );
+        for f in
+            ["wire_d_m", "mean_d_m", "active_coils", "initial_tension_n", "free_length_m", "mass_kg", "wire_length_m"]
+        {
+            assert!(c[f].as_f64().unwrap() > 0.0, "{f}");
+        }
+    }
+    let text = String::from_utf8_lossy(&poise(&["subdivide", &arm, "--spring", "2", "--steel", "music-wire"]).stdout)
+        .to_string();
+    assert!(text.contains("steel music-wire: d "), "{text}");
+    assert_refused(&["subdivide", &arm, "--spring", "2", "--steel", "unobtainium"], "music-wire");
+    assert_refused(
+        &["subdivide", "--p", "0,0", "--q", "0.3,0", "--k", "100", "--scheme", "v", "--steel", "music-wire"],
+        "--steel",
+    );
+
+    let mut p: Value = serde_json::from_str(&std::fs::read_to_string(&arm).unwrap()).unwrap();
+    p["subdivisions"][0]["steel"] = "music-wire".into();
+    let dir = temp_dir("steel-leaves");
+    let path = dir.join("steel.poise.json");
+    std::fs::write(&path, serde_json::to_string(&p).unwrap()).unwrap();
+    let bom = json_of(&poise(&["bom", path.to_str().unwrap(), "--json"]));
+    let rows: Vec<&Value> = bom["springs"].as_array().unwrap().iter().filter(|s| s["spring"] == 1).collect();
+    assert!(!rows.is_empty() && rows.iter().all(|s| s["steel"]["within_zfl_range"] == true && s["in_range"] == true));
+    let text = String::from_utf8_lossy(&poise(&["bom", path.to_str().unwrap()]).stdout).to_string();
+    assert!(text.contains("steel 1.1: music-wire sized spring"), "{text}");
+    p["subdivisions"][0]["material"] = "band A".into();
+    std::fs::write(&path, serde_json::to_string(&p).unwrap()).unwrap();
+    assert_refused(&["bom", path.to_str().unwrap()], "subdivisions");
+}

@@ -8,6 +8,10 @@ use poise_core::coil::catalogue::Catalogue;
 use poise_core::coil::fit::{Source, SpringCoil, fit, realised_check};
 use poise_core::coil::{Rank, Wire};
 
+mod support {
+    pub mod band_records;
+}
+
 fn arm() -> (poise_core::linkage::model::Design, Vec<Vec<f64>>) {
     let p = poise_core::examples::example("arm-support").unwrap();
     let d = poise_core::Balanced::from_project(&p).unwrap().design().clone();
@@ -29,6 +33,7 @@ fn catalogue() -> Source {
         max_utilisation: 1.0,
         rank: Rank::Mass,
         wire: music_wire(),
+        extra_wires: Vec::new(),
     }
 }
 
@@ -294,4 +299,176 @@ fn optimise_weighs_and_keeps_steel_springs_in_range() {
         assert!(lo <= ext[0] && ext[1] <= hi, "spring {}: {ext:?} outside [{lo}, {hi}]", c.spring);
         assert!(c.coil.rate_n_per_m * ext[1] / c.coil.max_load_n <= u1 + 1e-9);
     }
+}
+
+/// A subdivided spring's physical springs realised as steel springs behind wires through their
+/// P: each sized for its stiffness over its length range, and, with the coil law at every pose
+/// of the workspace, pulling k |PQ|; their energy by the coil law minus the virtual spring's is
+/// the same in every pose (the energy check of the subdivision with the coil law).
+#[test]
+fn a_subdivision_of_steel_springs_acts_as_its_virtual_spring() {
+    use poise_core::subdivision::spec::{analyse, posed_springs, tree_of};
+    let mut p = poise_core::examples::example("arm-support").unwrap();
+    p.subdivisions[0].steel = Some("music-wire".into());
+    let back = poise_core::Project::from_json_str(&p.to_json_string()).unwrap();
+    assert_eq!(back.subdivisions, p.subdivisions);
+    let b = poise_core::Balanced::from_project(&p).unwrap();
+    let d = b.design();
+    let ws = p.workspace.clone().unwrap();
+    let r = analyse(d, &p.subdivisions[0], &p.limbs, &ws, p.stock(), None).unwrap();
+    let g = music_wire().shear_modulus_pa;
+    let coils: Vec<_> = r
+        .leaves
+        .iter()
+        .map(|l| {
+            let s = l.steel.as_ref().unwrap();
+            assert_eq!(s.material, "music-wire");
+            let c = s.spring.clone().unwrap();
+            // The rate from the wire (Shigley eq. 10-9, with the hooks' share in N_a), the leaf's.
+            let k = g * c.sized.wire_d_m.powi(4) / (8.0 * c.sized.mean_d_m.powi(3) * c.sized.active_coils);
+            assert!((k / l.k_n_per_m - 1.0).abs() < 1e-9, "{k} vs {}", l.k_n_per_m);
+            assert!((c.sized.k_n_per_m / l.k_n_per_m - 1.0).abs() < 1e-9);
+            assert!((4.0..=12.0).contains(&c.sized.index) && c.sized.utilisation <= 1.0 + 1e-12);
+            assert!(c.zfl_range_m[0] <= l.length_range_m[0] && l.length_range_m[1] <= c.zfl_range_m[1] * (1.0 + 1e-12));
+            assert!(s.within_zfl_range);
+            assert!(
+                (c.sized.zero_force_length_m - (c.sized.free_length_m - c.sized.initial_tension_n / c.sized.k_n_per_m))
+                    .abs()
+                    < 1e-12
+            );
+            assert!(c.anchor_distance_m > c.spring_length_range_m[1]);
+            c
+        })
+        .collect();
+    assert!(!r.warnings.iter().any(|w| w.contains("steel")), "{:?}", r.warnings);
+    let (tree, from, to) = tree_of(d, &p.subdivisions[0], &ws).unwrap();
+    let mut offsets = Vec::new();
+    for pose in ws.poses(2) {
+        let posed = posed_springs(d, &tree, from, to, &ws, &pose).unwrap();
+        let mut e_coil = 0.0;
+        for ((pp, q, k), c) in posed.leaves.iter().zip(&coils) {
+            let pq = ((q[0] - pp[0]).powi(2) + (q[1] - pp[1]).powi(2) + (q[2] - pp[2]).powi(2)).sqrt();
+            // Behind its wire the spring is |PQ| + L₀* long: F = F_i + k (L − L_f) = k |PQ|.
+            let len = pq + c.sized.zero_force_length_m;
+            let f = c.sized.initial_tension_n + c.sized.k_n_per_m * (len - c.sized.free_length_m);
+            assert!((f - k * pq).abs() < 1e-9 * k * pq, "{f} vs {}", k * pq);
+            e_coil += c.sized.initial_tension_n * (len - c.sized.free_length_m)
+                + 0.5 * c.sized.k_n_per_m * (len - c.sized.free_length_m).powi(2);
+        }
+        let (vp, vq) = posed.virtual_spring;
+        let v2 = (vq[0] - vp[0]).powi(2) + (vq[1] - vp[1]).powi(2) + (vq[2] - vp[2]).powi(2);
+        offsets.push(e_coil - 0.5 * d.get(Param::K(1)) * v2);
+    }
+    let spread = offsets.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+        - offsets.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(spread < 1e-9 * r.energy_scale_j, "energy offset spread {spread} J");
+    // The cut list and the report carry them.
+    let bom = poise_core::export::bom::bom(&b).unwrap();
+    let steel: Vec<_> = bom.springs.iter().filter(|s| s.spring == 1).collect();
+    assert_eq!(steel.len(), r.leaves.len());
+    assert!(steel.iter().all(|s| s.steel.is_some() && s.in_range == Some(true)));
+    let inputs = poise_core::export::report::ReportInputs { date: "2026-12-18".into(), ..Default::default() };
+    let html = poise_core::export::report::report(&b, &inputs).unwrap();
+    assert!(html.contains("steel physical spring"));
+}
+
+/// A physical spring no standard wire can make is said so, and flagged out of range; bands and
+/// steel at once, an unknown wire and a project wire with a bundled name are refused on load; a
+/// project's own wire is found.
+#[test]
+fn steel_physical_springs_that_cannot_be_made_and_bad_wires() {
+    use poise_core::subdivision::spec::analyse;
+    let mut p = poise_core::examples::example("arm-support").unwrap();
+    let d = poise_core::Balanced::from_project(&p).unwrap().design().clone();
+    let ws = p.workspace.clone().unwrap();
+    let mut spec = p.subdivisions[0].clone();
+    spec.steel = Some("hard-drawn".into());
+    let mut d2 = d.clone();
+    d2.set(Param::K(1), 5.0e6).unwrap();
+    let r = analyse(&d2, &spec, &p.limbs, &ws, p.stock(), None).unwrap();
+    for l in &r.leaves {
+        let s = l.steel.as_ref().unwrap();
+        assert!(s.spring.is_none() && !s.within_zfl_range);
+    }
+    assert!(
+        r.warnings.iter().any(|w| w.contains("no hard-drawn wire") || w.contains("hard-drawn wire, ASTM A227")),
+        "{:?}",
+        r.warnings
+    );
+
+    let load = |p: &poise_core::Project| poise_core::Project::from_json_str(&p.to_json_string());
+    let mut both = p.clone();
+    both.subdivisions[0].steel = Some("music-wire".into());
+    both.subdivisions[0].material = Some("band A".into());
+    both.materials.push(support::band_records::band_a());
+    let e = load(&both).unwrap_err().to_string();
+    assert!(e.contains("keep one"), "{e}");
+    let mut unknown = p.clone();
+    unknown.subdivisions[0].steel = Some("unobtainium".into());
+    let e = load(&unknown).unwrap_err().to_string();
+    assert!(e.contains("unobtainium") && e.contains("music-wire"), "{e}");
+
+    let mut own = music_wire();
+    own.name = "shop-wire".into();
+    own.a_mpa_mm_m = 2000.0;
+    let mut taken = p.clone();
+    taken.wires.push(music_wire());
+    assert!(load(&taken).unwrap_err().to_string().contains("taken"));
+    let mut bad = p.clone();
+    bad.wires.push(poise_core::coil::Wire { body: 1.5, ..own.clone() });
+    assert!(load(&bad).unwrap_err().to_string().contains("allowable"));
+    p.wires.push(own);
+    p.subdivisions[0].steel = Some("shop-wire".into());
+    let back = load(&p).unwrap();
+    let r = analyse(&d, &back.subdivisions[0], &back.limbs, &ws, back.stock(), None).unwrap();
+    assert!(r.leaves.iter().all(|l| l.steel.as_ref().is_some_and(|s| s.material == "shop-wire" && s.within_zfl_range)));
+}
+
+/// Optimise weighs a subdivision's steel physical springs as the subdivision check sizes them:
+/// one figure per physical spring, its mass the check's; the zero-free-length constraint holds
+/// them, and refuses a design where one cannot be made.
+#[test]
+fn optimise_sees_a_subdivisions_steel_physical_springs() {
+    use poise_core::robust::metrics::evaluate;
+    use poise_core::robust::optimise::{Constraint, Objective, OptimiseOptions, Term, Variable, optimise};
+    let mut p = poise_core::examples::example("arm-support").unwrap();
+    p.subdivisions[0].steel = Some("music-wire".into());
+    let b = poise_core::Balanced::from_project(&p).unwrap();
+    let sc = poise_core::robust::Scenario::from_balanced(&b).unwrap();
+    assert!(poise_core::robust::optimise::Offers::of(&p).steel_springs);
+    let m = evaluate(&sc, &sc.design, &sc.workspace).unwrap();
+    let r = poise_core::subdivision::spec::analyse(
+        &sc.design,
+        &p.subdivisions[0],
+        &p.limbs,
+        &sc.workspace,
+        p.stock(),
+        None,
+    )
+    .unwrap();
+    assert_eq!(m.steel.len(), r.leaves.len());
+    assert_eq!(m.steel_unmade, 0);
+    let mass: f64 = r.leaves.iter().map(|l| l.steel.as_ref().unwrap().spring.as_ref().unwrap().sized.mass_kg).sum();
+    assert!((Objective::SteelMass.value(&m).unwrap() - mass).abs() < 1e-12);
+    for (f, l) in m.steel.iter().zip(&r.leaves) {
+        assert_eq!(f.extension_m, l.length_range_m);
+        assert!(f.margin >= 0.0 && f.leaf.is_some());
+    }
+    let vars = [Variable { param: Param::Ay(1), bounds: [0.06, 0.14] }];
+    let opts = OptimiseOptions { starts: 2, ..Default::default() };
+    let o = optimise(
+        &sc,
+        &vars,
+        &[Term { objective: Objective::SteelMass, weight: 1.0 }],
+        &[Constraint::SteelRange],
+        &opts,
+    )
+    .unwrap();
+    assert!(o.objective.after.unwrap() <= o.objective.before.unwrap() + 1e-12);
+    assert!(o.after.steel_margin.unwrap() >= 0.0 && o.after.steel_unmade == 0);
+    // A stiffness no wire can give over these lengths: nothing to make, the constraint broken.
+    let mut stiff = sc.design.clone();
+    stiff.set(Param::K(1), 5.0e6).unwrap();
+    let m = evaluate(&sc, &stiff, &sc.workspace).unwrap();
+    assert!(m.steel_unmade > 0 && Objective::SteelMass.value(&m).is_none());
 }

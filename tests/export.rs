@@ -37,7 +37,7 @@ fn expected_attachments(p: &Project, joint_angles: &[f64]) -> Vec<(String, [f64;
     }
     let ws = p.workspace.clone().unwrap_or_default();
     for s in &p.subdivisions {
-        let r = analyse(&design, s, &p.limbs, &ws, &p.materials, Some(&pose)).unwrap();
+        let r = analyse(&design, s, &p.limbs, &ws, p.stock(), Some(&pose)).unwrap();
         for (i, l) in r.leaves.iter().enumerate() {
             let m = |v: [f64; 3]| [v[0] * 1e3, v[1] * 1e3, v[2] * 1e3];
             out.push((format!("{}.{}P", s.spring, i + 1), m(l.p_world_m)));
@@ -337,7 +337,7 @@ fn a_floating_link_is_laid_flat_at_its_true_size() {
     let p = reference();
     let design = p.design().unwrap();
     let ws = p.workspace.clone().unwrap();
-    let r = analyse(&design, &p.subdivisions[0], &p.limbs, &ws, &p.materials, None).unwrap();
+    let r = analyse(&design, &p.subdivisions[0], &p.limbs, &ws, p.stock(), None).unwrap();
     let knot = r.parts.iter().find(|q| q.kind == "floating").unwrap();
     let [a, b] = [knot.points_local_m[0], knot.points_local_m[1]];
     let true_mm = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt() * 1e3;
@@ -360,7 +360,7 @@ fn the_cut_list_matches_the_subdivision_check() {
     let reference = ws.reference_pose(2);
     let mut rows = bom.springs.iter();
     for s in &p.subdivisions {
-        let r = analyse(&design, s, &p.limbs, &ws, &p.materials, Some(&reference)).unwrap();
+        let r = analyse(&design, s, &p.limbs, &ws, p.stock(), Some(&reference)).unwrap();
         for (i, l) in r.leaves.iter().enumerate() {
             let row = rows.next().unwrap();
             assert_eq!((row.spring, row.leaf), (s.spring, i + 1));

@@ -695,6 +695,7 @@ fn subdivision_edits_undo_save_and_follow_springs() {
             name: String::new(),
             plan: Some(Plan::new(Scheme::Serial { ratio: 0.4 })),
             material: None,
+            steel: None,
             mount_offset_m: 0.0,
         });
     }
@@ -800,12 +801,41 @@ fn subdivision_band_counts_reach_the_drawing() {
     for (l, s) in r.leaves.iter().zip(&scene.leaves) {
         let b = l.bands.as_ref().expect("a band count per physical spring");
         assert!(b.bands >= 1);
-        assert_eq!(s.out_of_band_range, !b.within_zfls_range);
+        assert_eq!(s.out_of_range, !b.within_zfls_range);
     }
     // Removing the material the subdivision is made of is refused, naming why.
     wb.apply(poise_app::tools::bands::BandsAction::RemoveMaterial(0));
     assert_eq!(wb.doc.materials().len(), 1);
     assert!(wb.message.is_error && wb.message.text.contains("spring 1"), "{}", wb.message.text);
+}
+
+/// Physical springs made of steel springs, picked in the Subdivision tab's "made of" list: each
+/// sized in the report, listed in the physical springs' table, and the scene knows them steel.
+#[test]
+fn subdivision_steel_springs_from_the_made_of_list() {
+    let wb = Workbench::with_default_project(prefs());
+    let mut h = harness(wb, [1400.0, 900.0], PanelKind::All);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::Num4);
+    h.run_ok();
+    h.get_by_label("made of").click();
+    h.run_ok();
+    h.get_by_label("steel springs of music-wire").click();
+    h.run_ok();
+    h.state_mut().wait();
+    h.run_ok();
+    let wb = h.state();
+    assert!(!wb.message.is_error, "{}", wb.message.text);
+    assert_eq!(wb.doc.subdivisions()[0].steel.as_deref(), Some("music-wire"));
+    assert_eq!(wb.doc.subdivisions()[0].material, None);
+    let r = wb.tools.subdivision.live.report(1).unwrap().as_ref().unwrap();
+    assert!(r.leaves.iter().all(|l| l.steel.as_ref().is_some_and(|s| s.within_zfl_range)));
+    let scene = wb.tools.subdivision.live.scene(1).unwrap();
+    assert!(scene.steel && scene.leaves.iter().all(|l| !l.out_of_range));
+    let n = r.leaves.len();
+    assert_eq!(h.query_all_by_label_contains("steel d ").count(), n, "a row per physical spring");
+    // One undo step puts the ideal springs back.
+    assert!(h.state_mut().doc.undo());
+    assert_eq!(h.state().doc.subdivisions()[0].steel, None);
 }
 
 #[test]

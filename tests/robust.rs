@@ -11,6 +11,7 @@ use support::shared_data;
 use poise_core::bands::material::{FitSettings, Material, SpringBands};
 use poise_core::bands::record::BandGeometry;
 use poise_core::robust::Scenario;
+use poise_core::subdivision::spec::Stock;
 use poise_core::{Design, Param};
 
 /// The reference arm support with both springs made of bands of VHB 4910 fitted from the real
@@ -98,7 +99,8 @@ fn an_optimised_design_is_balanced_and_meets_every_constraint_on_the_fine_grid()
     let project = poise_core::examples::example("arm-support").unwrap();
     let ws = project.workspace.clone().unwrap();
     for spec in &project.subdivisions {
-        let rep = poise_core::subdivision::spec::analyse(&r.design, spec, &project.limbs, &ws, &[], None).unwrap();
+        let rep = poise_core::subdivision::spec::analyse(&r.design, spec, &project.limbs, &ws, Stock::default(), None)
+            .unwrap();
         for c in &rep.clearance {
             assert!(c.min_clearance_m >= 0.0, "{}: {} m", c.limb, c.min_clearance_m);
         }
@@ -325,7 +327,8 @@ fn the_candidate_sweep_agrees_with_the_full_subdivision_analysis() {
     let mut full = f64::INFINITY;
     for spec in &sc.subdivisions {
         let rep =
-            poise_core::subdivision::spec::analyse(&sc.design, spec, &sc.limbs, &sc.workspace, &[], None).unwrap();
+            poise_core::subdivision::spec::analyse(&sc.design, spec, &sc.limbs, &sc.workspace, Stock::default(), None)
+                .unwrap();
         for c in &rep.clearance {
             full = full.min(c.min_clearance_m);
         }

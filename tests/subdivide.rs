@@ -7,7 +7,7 @@ use poise_core::linkage::pose::{joint_angles, pose_from_joint_angles as absolute
 use poise_core::subdivision::scheme::{
     Body, Element, Plan, Scheme, bodies, build, build_plan, clearance, part_kind, segment_distance, verify,
 };
-use poise_core::subdivision::spec::{analyse, limb_axes, posed_springs, tree_of};
+use poise_core::subdivision::spec::{Stock, analyse, limb_axes, posed_springs, tree_of};
 
 mod support {
     pub mod band_records;
@@ -218,7 +218,7 @@ fn reference_arm_support_subdivisions_are_exact_and_clear_the_arm() {
     let ws = p.workspace.clone().unwrap();
     assert_eq!(p.subdivisions.len(), 2);
     let reports: Vec<_> =
-        p.subdivisions.iter().map(|s| analyse(&d, s, &p.limbs, &ws, &p.materials, None).unwrap()).collect();
+        p.subdivisions.iter().map(|s| analyse(&d, s, &p.limbs, &ws, p.stock(), None).unwrap()).collect();
     for r in &reports {
         assert!(r.check.exact(), "{:?}", r.check);
         assert!(r.workspace_max_force_error < 1e-9 && r.workspace_max_moment_error < 1e-9, "{r:?}");
@@ -260,14 +260,14 @@ fn reference_arm_support_subdivisions_are_exact_and_clear_the_arm() {
     // when they turn: the force check, the energy check and the warnings say so.
     let mut par = p.subdivisions[0].clone();
     par.plan = Some(Plan::new(parallel(0.5, 0.12, 0.0)));
-    let r = analyse(&d, &par, &p.limbs, &ws, &p.materials, None).unwrap();
+    let r = analyse(&d, &par, &p.limbs, &ws, p.stock(), None).unwrap();
     assert!(r.check.exact_when.contains("parallel") && r.workspace_max_moment_error > 1e-6);
     assert!(r.energy_offset_spread_j > 1e-6 * r.energy_scale_j, "{r:?}");
     assert!(r.warnings.iter().any(|w| w.contains("energy")) && r.warnings.iter().any(|w| w.contains("parallel")));
     // Stacked out of the plane, the same pair is exact for the planar linkage (a turn about z
     // leaves the z offsets alone), though not under a general 3D turn.
     par.plan = Some(Plan::new(parallel(0.5, 0.12, std::f64::consts::FRAC_PI_2)));
-    let r = analyse(&d, &par, &p.limbs, &ws, &p.materials, None).unwrap();
+    let r = analyse(&d, &par, &p.limbs, &ws, p.stock(), None).unwrap();
     assert!(r.check.exact_when.contains("parallel"));
     assert!(r.workspace_max_force_error < 1e-9 && r.workspace_max_moment_error < 1e-9);
     assert!(r.energy_offset_spread_j <= 1e-12 * r.energy_scale_j);
@@ -276,7 +276,7 @@ fn reference_arm_support_subdivisions_are_exact_and_clear_the_arm() {
     for s in &p.subdivisions {
         let mut plain = s.clone();
         plain.plan = None;
-        let r = analyse(&d, &plain, &p.limbs, &ws, &p.materials, None).unwrap();
+        let r = analyse(&d, &plain, &p.limbs, &ws, p.stock(), None).unwrap();
         assert!(r.clearance.iter().any(|c| c.min_clearance_m < 0.0), "{:?}", r.clearance);
         assert!(!r.warnings.is_empty());
     }
@@ -289,7 +289,7 @@ fn workspace_sweep_matches_direct_geometry() {
     let d = p.design().unwrap();
     let ws = p.workspace.clone().unwrap();
     let spec = &p.subdivisions[1];
-    let r = analyse(&d, spec, &p.limbs, &ws, &[], None).unwrap();
+    let r = analyse(&d, spec, &p.limbs, &ws, Stock::default(), None).unwrap();
     let (tree, from, to) = tree_of(&d, spec, &ws).unwrap();
     assert_eq!((from, to), (1, 3));
     for joints in [[-0.5, 0.8], [0.2, 2.0], [0.52, 0.79]] {
@@ -345,7 +345,7 @@ fn band_counts_per_physical_spring() {
     let back = poise_core::Project::from_json_str(&p.to_json_string()).unwrap();
     assert_eq!(back.subdivisions, p.subdivisions);
     let d = p.design().unwrap();
-    let r = analyse(&d, &p.subdivisions[0], &p.limbs, p.workspace.as_ref().unwrap(), &p.materials, None).unwrap();
+    let r = analyse(&d, &p.subdivisions[0], &p.limbs, p.workspace.as_ref().unwrap(), p.stock(), None).unwrap();
     for l in &r.leaves {
         let b = l.bands.as_ref().unwrap();
         assert_eq!(b.bands, (l.k_n_per_m / z.zfls_k).round().max(1.0) as u32);

@@ -287,6 +287,11 @@ impl Document {
         &self.project.materials
     }
 
+    /// The project's own wire materials (beside the bundled ones).
+    pub fn wires(&self) -> &[poise_core::coil::Wire] {
+        &self.project.wires
+    }
+
     /// Spring `j`'s steel spring, if it is realised as one.
     pub fn spring_coil(&self, j: usize) -> Option<&poise_core::coil::fit::SpringCoil> {
         self.project.spring_coils.iter().find(|c| c.spring == j)

@@ -16,7 +16,7 @@ fn workspace(c: &mut Criterion) {
     let mut g = c.benchmark_group("subdivision_workspace");
     for spec in &p.subdivisions {
         g.bench_function(format!("arm_spring_{}", spec.spring), |b| {
-            b.iter(|| analyse(&d, black_box(spec), &p.limbs, &ws, &p.materials, None).expect("analyses"))
+            b.iter(|| analyse(&d, black_box(spec), &p.limbs, &ws, p.stock(), None).expect("analyses"))
         });
     }
     g.finish();

@@ -201,6 +201,7 @@ impl Report for BomOutput {
             let steel = b.steel.iter().find(|t| t.spring == s.spring);
             let bands = match (&s.material, s.bands, steel) {
                 (_, _, Some(t)) => format!("steel, {} x {}", t.parallel, t.part.as_deref().unwrap_or("sized spring")),
+                _ if s.steel.is_some() => "steel (below)".into(),
                 (Some(m), Some(n), _) => format!("{n} x {m}"),
                 (Some(m), None, _) => m.clone(),
                 _ => "ideal".into(),
@@ -214,6 +215,7 @@ impl Report for BomOutput {
             // A steel spring's row: its group's own rate, and |AB| (its length is on its line below).
             let (k, mounted) = match steel {
                 Some(t) => (t.rate_each_n_per_m * t.parallel as f64, "|AB|"),
+                None if s.steel.is_some() => (s.k_n_per_m, "|PQ|"),
                 None => (s.k_n_per_m, "mounted"),
             };
             say!(
@@ -255,6 +257,32 @@ impl Report for BomOutput {
                 Unit::Length.show(t.spring_length_range_m[1]),
                 if t.in_range { ", in range" } else { ", OUT OF RANGE" }
             );
+        }
+        for s in &b.springs {
+            let Some(st) = &s.steel else { continue };
+            match &st.spring {
+                Some(c) => say!(
+                    "  steel {}.{}: {} sized spring, d {} D {} {:.1} active coils, k {}, F_i {}, L_f {}, ZFL {}-{}, utilisation {:.2}; anchor {} from P, wire {} through P, spring {}-{} long{}",
+                    s.spring,
+                    s.leaf,
+                    st.material,
+                    Unit::Length.show(c.sized.wire_d_m),
+                    Unit::Length.show(c.sized.mean_d_m),
+                    c.sized.active_coils,
+                    Unit::Stiffness.show(c.sized.k_n_per_m),
+                    Unit::Force.show(c.sized.initial_tension_n),
+                    Unit::Length.show(c.sized.free_length_m),
+                    Unit::Length.show(c.zfl_range_m[0]),
+                    Unit::Length.show(c.zfl_range_m[1]),
+                    c.sized.utilisation,
+                    Unit::Length.show(c.anchor_distance_m),
+                    Unit::Length.show(c.wire_length_m),
+                    Unit::Length.show(c.spring_length_range_m[0]),
+                    Unit::Length.show(c.spring_length_range_m[1]),
+                    if st.within_zfl_range { ", in range" } else { ", OUT OF RANGE" }
+                ),
+                None => say!("  steel {}.{}: no {} spring fits (see `poise subdivide`)", s.spring, s.leaf, st.material),
+            }
         }
         for p in &b.parts {
             let holes = if p.holes == 1 { "1 hole".to_string() } else { format!("{} holes", p.holes) };

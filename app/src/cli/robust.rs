@@ -193,7 +193,7 @@ impl OptimiseArgs {
                 );
                 continue;
             }
-            match refit_sized(answer.design(), &poses, c) {
+            match refit_sized(answer.design(), &poses, c, &sc.wires) {
                 Ok(new) => {
                     let (d, dm, n) = (new.coil.wire_d_m, new.coil.mean_d_m, new.coil.active_coils);
                     warn!(
@@ -229,9 +229,10 @@ fn refit_sized(
     design: &poise_core::Design,
     poses: &[Vec<f64>],
     c: &poise_core::coil::fit::SpringCoil,
+    wires: &[poise_core::coil::Wire],
 ) -> Result<poise_core::coil::fit::SpringCoil> {
     use poise_core::coil::fit::{Source, fit};
-    let wire = poise_core::coil::Wire::find(&c.coil.material, &[])?;
+    let wire = poise_core::coil::Wire::find(&c.coil.material, wires)?;
     let source =
         Source::Size { wire, index_range: [4.0, 12.0], max_utilisation: 1.0, rank: poise_core::coil::Rank::Mass };
     Ok(fit(design, poses, c.spring, &source, Some(c.pulley), c.pulley.radius_m)?.realised)

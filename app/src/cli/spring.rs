@@ -219,7 +219,7 @@ impl FitArgs {
         let design = b.design();
         let ws = project.workspace.clone().unwrap_or_default();
         let poses = ws.poses(design.linkage().links() - 1);
-        let wire = Wire::find(&self.material, &[])?;
+        let wire = Wire::find(&self.material, &project.wires)?;
         let rank = rank_of(&self.rank)?;
         if !(1..=MAX_PARALLEL).contains(&self.max_parallel) {
             bail!("--max-parallel {}: 1 to {MAX_PARALLEL}", self.max_parallel);
@@ -238,6 +238,7 @@ impl FitArgs {
                     max_utilisation: self.max_utilisation,
                     rank,
                     wire,
+                    extra_wires: project.wires.clone(),
                 }
             }
         };

@@ -53,6 +53,11 @@ pub struct SubdivideArgs {
     /// Radius of the hollow ring around P (m): 0 a cone from P, equal to --radius a cylinder.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     p_radius: f64,
+    /// With a project: make its physical springs steel springs of this wire material
+    /// (music-wire, hard-drawn, stainless-302 or one of the project's wires), each sized for its
+    /// stiffness over its length range and set behind a wire through its P.
+    #[arg(long, value_name = "WIRE")]
+    steel: Option<String>,
     #[arg(long)]
     json: bool,
 }
@@ -129,9 +134,26 @@ impl Report for SubdivideOutput {
         match (&self.leaves, &self.workspace) {
             (Some(leaves), Some(ws)) => {
                 for (i, l) in leaves.iter().enumerate() {
-                    let bands = l.bands.as_ref().map_or(String::new(), |b| {
+                    let mut bands = l.bands.as_ref().map_or(String::new(), |b| {
                         format!("  {} band(s){}", b.bands, if b.within_zfls_range { "" } else { " OUT OF RANGE" })
                     });
+                    if let Some(s) = &l.steel {
+                        bands = match &s.spring {
+                            Some(c) => format!(
+                                "  steel {}: d {:.2} D {:.1} mm, {:.1} coils, F_i {:.2} N, ZFL {:.1}–{:.1} mm, utilisation {:.2}{}",
+                                s.material,
+                                c.sized.wire_d_m * 1e3,
+                                c.sized.mean_d_m * 1e3,
+                                c.sized.active_coils,
+                                c.sized.initial_tension_n,
+                                c.zfl_range_m[0] * 1e3,
+                                c.zfl_range_m[1] * 1e3,
+                                c.sized.utilisation,
+                                if s.within_zfl_range { "" } else { " OUT OF RANGE" }
+                            ),
+                            None => format!("  steel {}: NONE FITS", s.material),
+                        };
+                    }
                     say!(
                         "  {:>2}  k = {:>9.3} N/m  {} {} → {} {}  length {:.1}–{:.1} mm{bands}",
                         i + 1,
@@ -221,19 +243,25 @@ impl SubdivideArgs {
             bail!("--spring {j}: the project has springs 1..{n}");
         }
         let stored = proj.subdivisions.iter().find(|s| s.spring == j);
-        let spec = match (plan, stored) {
+        let mut spec = match (plan, stored) {
             (Some(plan), _) => SubdivisionSpec {
                 spring: j,
                 name: String::new(),
                 plan: Some(plan),
                 material: stored.and_then(|s| s.material.clone()),
+                steel: stored.and_then(|s| s.steel.clone()),
                 mount_offset_m: stored.map_or(0.0, |s| s.mount_offset_m),
             },
             (None, Some(s)) => s.clone(),
             (None, None) => bail!("spring {j} of {} has no stored subdivision: give --scheme", path.display()),
         };
+        if let Some(w) = &self.steel {
+            poise_core::coil::Wire::find(w, &proj.wires).context("--steel")?;
+            spec.material = None;
+            spec.steel = Some(w.clone());
+        }
         let ws = proj.workspace.clone().unwrap_or_default();
-        Ok((analyse(d, &spec, &proj.limbs, &ws, &proj.materials, None)?, super::common::DesignOut::of(&b)))
+        Ok((analyse(d, &spec, &proj.limbs, &ws, proj.stock(), None)?, super::common::DesignOut::of(&b)))
     }
 
     /// A virtual spring from the flags, subdivided.
@@ -265,6 +293,11 @@ impl SubdivideArgs {
             }
             (Some(_), None) => bail!("a project needs --spring J"),
             (None, Some(_)) => bail!("--spring needs a project file"),
+            (None, None) if self.steel.is_some() => {
+                bail!(
+                    "--steel needs a project with --spring J (the physical springs' length ranges come from its workspace)"
+                )
+            }
             (None, None) => (self.flag_spring(plan)?, None, None),
         };
         let check = match &report {

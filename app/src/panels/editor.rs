@@ -633,7 +633,7 @@ impl EditorPanel<'_> {
         // A legend for what the colours mark, while something is marked (bottom right).
         let any_unmet = summary.is_some_and(|s| s.unbalanced_springs.iter().chain(&s.unbalanced_links).any(|b| *b));
         let any_band = self.live.band_checks.iter().any(|c| !c.within_zfls_range)
-            || self.subdivisions.iter().flat_map(|x| &x.leaves).any(|l| l.out_of_band_range);
+            || self.subdivisions.iter().flat_map(|x| &x.leaves).any(|l| l.out_of_range);
         let any_cut = self.subdivisions.iter().flat_map(|x| &x.leaves).any(crate::panels::leaf_cuts);
         let any_steel = self.live.steel.iter().any(|c| !c.in_range());
         let mut corner = rect.right_bottom() + Vec2::new(-10.0, -8.0);
@@ -716,12 +716,13 @@ impl EditorPanel<'_> {
                     painter.circle_filled(q, 2.5, lc);
                 }
                 let cutting = sub.leaves.iter().filter(|l| crate::panels::leaf_cuts(l)).count();
-                let out = sub.leaves.iter().filter(|l| l.out_of_band_range).count();
+                let out = sub.leaves.iter().filter(|l| l.out_of_range).count();
                 let mid = a + (b - a) * 0.5;
                 let (text, tc) = if cutting > 0 {
                     (format!("{} springs, {cutting} cut the limb", sub.leaves.len()), crate::panels::CUTS_LIMB)
                 } else if out > 0 {
-                    (format!("{} springs, {out} out of band range", sub.leaves.len()), OUT_OF_RANGE)
+                    let what = if sub.steel { "out of their steel springs' range" } else { "out of band range" };
+                    (format!("{} springs, {out} {what}", sub.leaves.len()), OUT_OF_RANGE)
                 } else {
                     (format!("{} springs", sub.leaves.len()), color)
                 };

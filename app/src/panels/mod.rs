@@ -46,11 +46,11 @@ pub fn leaf_cuts(l: &crate::tools::subdivision::live::SceneLeaf) -> bool {
 }
 
 /// A physical spring's warning colour: magenta where it cuts the limb (now or somewhere in the
-/// workspace), purple where its bands leave their range; None when all is well.
+/// workspace), purple where it leaves its bands' or steel spring's range; None when all is well.
 pub fn leaf_flag(l: &crate::tools::subdivision::live::SceneLeaf) -> Option<Color32> {
     if leaf_cuts(l) {
         Some(CUTS_LIMB)
-    } else if l.out_of_band_range {
+    } else if l.out_of_range {
         Some(OUT_OF_RANGE)
     } else {
         None

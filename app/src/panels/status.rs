@@ -27,13 +27,14 @@ impl StatusBar<'_> {
                     .filter(|c| !c.within_zfls_range)
                     .map(|c| format!("spring {}", c.spring))
                     .collect();
+                let mut steel_out: Vec<String> =
+                    self.wb.live.steel.iter().filter(|c| !c.in_range()).map(|c| format!("spring {}", c.spring)).collect();
                 for sc in &self.wb.tools.subdivision.live.scenes {
-                    if sc.leaves.iter().any(|l| l.out_of_band_range) {
-                        out_of_range.push(format!("spring {} (physical springs)", sc.spring));
+                    if sc.leaves.iter().any(|l| l.out_of_range) {
+                        let list = if sc.steel { &mut steel_out } else { &mut out_of_range };
+                        list.push(format!("spring {} (physical springs)", sc.spring));
                     }
                 }
-                let steel_out: Vec<String> =
-                    self.wb.live.steel.iter().filter(|c| !c.in_range()).map(|c| format!("spring {}", c.spring)).collect();
                 // Steel springs by their own law: the design may balance with ideal springs and
                 // not with them (a pulley's radius, a stock rate).
                 let steel_off =

@@ -165,7 +165,16 @@ pub enum Source {
     /// Sized over the standard wire diameters.
     Size { wire: Wire, index_range: [f64; 2], max_utilisation: f64, rank: Rank },
     /// The closest stock spring(s) of a catalogue.
-    Catalogue { catalogue: Catalogue, max_parallel: u32, max_utilisation: f64, rank: Rank, wire: Wire },
+    /// `wire` for the rows that name no material, `extra_wires` (a project's own) beside the
+    /// bundled ones for the rows that do.
+    Catalogue {
+        catalogue: Catalogue,
+        max_parallel: u32,
+        max_utilisation: f64,
+        rank: Rank,
+        wire: Wire,
+        extra_wires: Vec<Wire>,
+    },
 }
 
 /// What [`fit`] reports.
@@ -320,7 +329,7 @@ pub fn candidates(prep: &Prepared, source: &Source) -> Result<Vec<Candidate>> {
                 })
                 .collect()
         }
-        Source::Catalogue { catalogue, max_parallel, max_utilisation, rank, wire } => {
+        Source::Catalogue { catalogue, max_parallel, max_utilisation, rank, wire, extra_wires } => {
             let req = StockRequest {
                 k_n_per_m: k,
                 ab_range_m: ab,
@@ -328,7 +337,7 @@ pub fn candidates(prep: &Prepared, source: &Source) -> Result<Vec<Candidate>> {
                 max_utilisation: *max_utilisation,
                 rank: *rank,
                 wire: wire.clone(),
-                extra_wires: Vec::new(),
+                extra_wires: extra_wires.clone(),
             };
             search(catalogue, &req)?
                 .into_iter()

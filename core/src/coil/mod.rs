@@ -29,6 +29,7 @@ use crate::error::{CoreError, Result};
 /// A spring wire's material: its tensile strength law, shear modulus, density and static
 /// allowables (fractions of S_ut).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Wire {
     /// The name the CLI and the project use (`music-wire`).
     pub name: String,
@@ -87,6 +88,39 @@ impl Wire {
             let names: Vec<String> = extra.iter().chain(wires().iter()).map(|w| w.name.clone()).collect();
             CoreError::Coil(format!("no wire material `{name}` (expected one of {})", names.join(", ")))
         })
+    }
+
+    /// Checks a wire material of a project's own: a name of its own (not a bundled wire's, not
+    /// `extra`'s before it), positive moduli, strength law and density, allowables between 0
+    /// and 1 of S_ut.
+    pub fn validate(&self, earlier: &[Wire]) -> Result<()> {
+        let bad = |why: String| Err(CoreError::Coil(format!("wire material `{}`: {why}", self.name)));
+        if self.name.trim().is_empty() {
+            return Err(CoreError::Coil("a wire material needs a name".into()));
+        }
+        if wires().iter().chain(earlier).any(|w| w.name == self.name) {
+            return bad("the name is taken (by a bundled wire or one given before): give it another".into());
+        }
+        for (what, v) in [
+            ("A (MPa·mm^m)", self.a_mpa_mm_m),
+            ("shear modulus", self.shear_modulus_pa),
+            ("Young's modulus", self.elastic_modulus_pa),
+            ("density", self.density_kg_m3),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(format!("its {what} must be a positive number, got {v}"));
+            }
+        }
+        if !(self.m.is_finite() && (0.0..1.0).contains(&self.m)) {
+            return bad(format!("the exponent m must be at least 0 and below 1, got {}", self.m));
+        }
+        for (what, v) in [("body", self.body), ("hook bending", self.hook_bending), ("hook torsion", self.hook_torsion)]
+        {
+            if !(v.is_finite() && v > 0.0 && v <= 1.0) {
+                return bad(format!("the {what} allowable must be above 0 and at most 1 (of S_ut), got {v}"));
+            }
+        }
+        Ok(())
     }
 
     /// The minimum tensile strength of wire of diameter `d_m` (Pa).
@@ -324,6 +358,14 @@ pub struct SizeRequest {
     /// keeps a 25 % margin).
     pub max_utilisation: f64,
     pub rank: Rank,
+}
+
+impl SizeRequest {
+    /// The usual request: index 4 to 12, up to the allowables, lightest first (what a spring
+    /// sized anew for a changed design, and a subdivision's steel physical spring, are sized by).
+    pub fn lightest(k_n_per_m: f64, ab_range_m: [f64; 2], wire: Wire) -> SizeRequest {
+        SizeRequest { k_n_per_m, ab_range_m, wire, index_range: [4.0, 12.0], max_utilisation: 1.0, rank: Rank::Mass }
+    }
 }
 
 /// How candidates are ordered.

@@ -9,7 +9,8 @@
 //! made of bands as a whole from the band check ([`crate::bands::material::check_bands_in`]);
 //! an ideal spring is listed with its stiffness and attachments only; a steel spring behind a
 //! wire and pulley with what to buy or wind, the wire to cut and where its pulley and anchor go
-//! ([`crate::coil::fit::placed`]).
+//! ([`crate::coil::fit::placed`]); a subdivision's steel physical spring with the spring sized
+//! for it, its anchor distance and its wire ([`crate::subdivision::spec::LeafSteel`]).
 
 use serde::Serialize;
 
@@ -50,6 +51,10 @@ pub struct BomSpring {
     pub p_local_m: [f64; 3],
     pub q_body: String,
     pub q_local_m: [f64; 3],
+    /// A subdivision's physical spring made of a steel spring behind a wire through P: the
+    /// spring sized for it, its anchor and its wire (`in_range` is then its own).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steel: Option<crate::subdivision::spec::LeafSteel>,
 }
 
 /// A rigid part to be cut.
@@ -147,11 +152,12 @@ pub fn bom_with(project: &Project, reports: &[SubdivisionReport]) -> Result<Bom>
                     stretch_range: b
                         .zip(l0)
                         .map(|(b, l0)| [b.band_length_range_m[0] / l0, b.band_length_range_m[1] / l0]),
-                    in_range: b.map(|b| b.within_zfls_range),
+                    in_range: b.map(|b| b.within_zfls_range).or(leaf.steel.as_ref().map(|s| s.within_zfl_range)),
                     p_body: leaf.p_body.clone(),
                     p_local_m: leaf.p_local_m,
                     q_body: leaf.q_body.clone(),
                     q_local_m: leaf.q_local_m,
+                    steel: leaf.steel.clone(),
                 });
             }
             continue;
@@ -185,6 +191,7 @@ pub fn bom_with(project: &Project, reports: &[SubdivisionReport]) -> Result<Bom>
             p_local_m: [design.get(Param::Ax(j)), design.get(Param::Ay(j)), 0.0],
             q_body: format!("link {}", s.to),
             q_local_m: [design.get(Param::Bx(j)), design.get(Param::By(j)), 0.0],
+            steel: None,
         });
     }
     let parts = super::parts_of(reports)

@@ -214,7 +214,7 @@ pub fn subdivision_reports(project: &Project, design: &Design, pose: &[f64]) -> 
                 }
                 _ => std::borrow::Cow::Borrowed(s),
             };
-            analyse(design, &spec, &project.limbs, &ws, &project.materials, Some(pose))
+            analyse(design, &spec, &project.limbs, &ws, project.stock(), Some(pose))
         })
         .collect()
 }

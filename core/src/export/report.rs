@@ -941,6 +941,56 @@ fn identification(h: &mut Html, s: &Stamped<Identified>) {
     }
 }
 
+/// The subdivisions' physical springs made of steel springs behind a wire through P.
+fn steel_leaves(h: &mut Html, bom: &Bom) {
+    let mm = |v: f64| Unit::Length.number(v);
+    let rows: Vec<Vec<Vec<Inline>>> = bom
+        .springs
+        .iter()
+        .filter_map(|s| Some((s, s.steel.as_ref()?)))
+        .map(|(s, st)| {
+            let id = vec![t(format!("{}.{}", s.spring, s.leaf))];
+            let Some(c) = &st.spring else {
+                return vec![id, vec![t(format!("{}: none fits", st.material))], vec![verdict(false, "yes", "no")]];
+            };
+            vec![
+                id,
+                vec![t(format!(
+                    "{}; d {} D {} mm, {} coils",
+                    st.material,
+                    mm(c.sized.wire_d_m),
+                    mm(c.sized.mean_d_m),
+                    num(c.sized.active_coils)
+                ))],
+                vec![t(Unit::Stiffness.number(c.sized.k_n_per_m))],
+                vec![t(format!("{} / {}", Unit::Force.number(c.sized.initial_tension_n), mm(c.sized.free_length_m)))],
+                vec![t(format!("{}–{}", mm(c.zfl_range_m[0]), mm(c.zfl_range_m[1])))],
+                vec![t(num(c.sized.utilisation))],
+                vec![t(mm(c.anchor_distance_m))],
+                vec![t(mm(c.wire_length_m))],
+                vec![verdict(st.within_zfl_range, "yes", "no")],
+            ]
+        })
+        .collect();
+    if rows.is_empty() {
+        return;
+    }
+    h.table(
+        &[
+            "steel physical spring",
+            "wire; coil",
+            "k (N/m)",
+            "F_i (N) / L_f (mm)",
+            "zero-free-length |PQ| (mm)",
+            "utilisation",
+            "anchor from P (mm)",
+            "wire through P (mm)",
+            "zero-free-length",
+        ],
+        &rows,
+    );
+}
+
 fn cut_list(h: &mut Html, bom: &Bom) {
     let mm = |v: f64| Unit::Length.number(v);
     let pt = |b: &str, p: [f64; 3]| format!("{b}: {}, {}, {}", mm(p[0]), mm(p[1]), mm(p[2]));
@@ -950,7 +1000,7 @@ fn cut_list(h: &mut Html, bom: &Bom) {
         .map(|s| {
             vec![
                 vec![t(format!("{}.{}", s.spring, s.leaf))],
-                vec![t(if bom.steel.iter().any(|c| c.spring == s.spring) {
+                vec![t(if bom.steel.iter().any(|c| c.spring == s.spring) || s.steel.is_some() {
                     "steel (below)"
                 } else {
                     s.material.as_deref().unwrap_or("ideal")
@@ -1033,6 +1083,7 @@ fn cut_list(h: &mut Html, bom: &Bom) {
             &rows,
         );
     }
+    steel_leaves(h, bom);
     if !bom.parts.is_empty() {
         let rows: Vec<Vec<Vec<Inline>>> = bom
             .parts

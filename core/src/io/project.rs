@@ -46,6 +46,10 @@ pub struct Project {
     /// spring is realised as bands or as a steel spring, not both.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub spring_coils: Vec<crate::coil::fit::SpringCoil>,
+    /// Wire materials of the project's own, beside the bundled ones ([`crate::coil::wires`]),
+    /// for its steel springs and its subdivisions' steel physical springs (version 2).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub wires: Vec<crate::coil::Wire>,
     /// An arm-support project: the arm's own parameters and the test rig (the linkage above is
     /// the same design as a general linkage).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -144,6 +148,7 @@ impl Project {
             materials: Vec::new(),
             spring_bands: Vec::new(),
             spring_coils: Vec::new(),
+            wires: Vec::new(),
             arm: None,
             subdivisions: Vec::new(),
             limbs: Vec::new(),
@@ -208,6 +213,9 @@ impl Project {
                 return bad("needs at least one band and a finite mount offset".into());
             }
         }
+        for (i, w) in self.wires.iter().enumerate() {
+            w.validate(&self.wires[..i]).map_err(|e| CoreError::Project(format!("wires: {e}")))?;
+        }
         let mut seen = Vec::new();
         for c in &self.spring_coils {
             c.validate(springs).map_err(|e| CoreError::Project(format!("spring_coils: {e}")))?;
@@ -248,8 +256,13 @@ impl Project {
             self.workspace.as_ref(),
             self.linkage.links,
             self.linkage.springs.len(),
-            &self.materials,
+            self.stock(),
         )
+    }
+
+    /// What its subdivisions' physical springs may be made of: its band materials and its wires.
+    pub fn stock(&self) -> crate::subdivision::spec::Stock<'_> {
+        crate::subdivision::spec::Stock { materials: &self.materials, wires: &self.wires }
     }
 
     /// Parses and validates a project document, migrating older versions.

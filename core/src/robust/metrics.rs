@@ -40,6 +40,10 @@ impl Stretch {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SteelFigure {
     pub spring: usize,
+    /// A subdivision's physical spring (1-based) made of a steel spring, sized for the design
+    /// (its extension is then |PQ|); `None` for a spring realised as a steel spring whole.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub leaf: Option<usize>,
     /// s − δ, smallest and largest over the workspace.
     pub extension_m: [f64; 2],
     pub zfl_range_m: [f64; 2],
@@ -52,21 +56,17 @@ pub struct SteelFigure {
     /// would be made of ([`SteelFigure::resized_mass_kg`]).
     pub k_n_per_m: f64,
     pub material: String,
+    /// That material (a project's own wire, or a bundled one); `None` where it names neither.
+    #[serde(skip)]
+    pub wire: Option<crate::coil::Wire>,
 }
 
 impl SteelFigure {
     /// The lightest spring of its wire sized for the design's k over these extensions (index 4
     /// to 12, within the allowable stresses); `None` where none is.
     pub fn resized_mass_kg(&self) -> Option<f64> {
-        let wire = crate::coil::Wire::find(&self.material, &[]).ok()?;
-        let req = crate::coil::SizeRequest {
-            k_n_per_m: self.k_n_per_m,
-            ab_range_m: self.extension_m,
-            wire,
-            index_range: [4.0, 12.0],
-            max_utilisation: 1.0,
-            rank: crate::coil::Rank::Mass,
-        };
+        let wire = self.wire.clone()?;
+        let req = crate::coil::SizeRequest::lightest(self.k_n_per_m, self.extension_m, wire);
         crate::coil::size(&req).ok()?.first().map(|c| c.mass_kg)
     }
 }
@@ -94,6 +94,8 @@ pub struct Metrics {
     /// The smallest [`SteelFigure::margin`] and the largest utilisation (`None` without steel
     /// springs).
     pub steel_margin: Option<f64>,
+    /// A subdivision's steel physical springs no standard wire can make for the design.
+    pub steel_unmade: usize,
     pub steel_utilisation: Option<f64>,
     pub poses: usize,
 }
@@ -173,6 +175,8 @@ pub fn evaluate(sc: &Scenario, design: &Design, workspace: &Workspace) -> Result
             utilisation: c.coil.rate_n_per_m * ext[1] / c.coil.max_load_n,
             k_n_per_m: design.get(Param::K(c.spring)),
             material: c.coil.material.clone(),
+            wire: crate::coil::Wire::find(&c.coil.material, &sc.wires).ok(),
+            leaf: None,
         });
     }
     let wires: Vec<crate::coil::pulley::WireLaw> = sc.spring_coils.iter().map(|c| c.wire_law()).collect();
@@ -194,10 +198,19 @@ pub fn evaluate(sc: &Scenario, design: &Design, workspace: &Workspace) -> Result
         bands += n;
     }
     let mut clearance: Option<f64> = None;
+    let mut steel_unmade = 0;
     for spec in &sc.subdivisions {
         let sweep = leaf_sweep(design, spec, &sc.limbs, workspace)?;
         let mat = spec.material.as_deref().map(|n| material(&sc.materials, n)).transpose()?;
+        let wire = spec.steel.as_deref().map(|n| crate::coil::Wire::find(n, &sc.wires)).transpose()?;
         for (i, (k, r)) in sweep.k_n_per_m.iter().zip(&sweep.length_range_m).enumerate() {
+            if let Some(w) = &wire {
+                // As the subdivision's report sizes it: the lightest spring for k over |PQ|.
+                match steel_leaf(spec.spring, i + 1, *k, *r, w) {
+                    Some(f) => steel.push(f),
+                    None => steel_unmade += 1,
+                }
+            }
             if !sc.limbs.is_empty() {
                 let c = sweep.min_clearance_m[i];
                 clearance = Some(clearance.map_or(c, |x| x.min(c)));
@@ -229,8 +242,29 @@ pub fn evaluate(sc: &Scenario, design: &Design, workspace: &Workspace) -> Result
         bands,
         max_joint_torque_nm: torque,
         steel_margin: steel.iter().map(|s| s.margin).reduce(f64::min),
+        steel_unmade,
         steel_utilisation: steel.iter().map(|s| s.utilisation).reduce(f64::max),
         steel,
         poses: poses.len(),
+    })
+}
+
+/// Physical spring `leaf` of spring `spring`'s subdivision (stiffness `k`, |PQ| over `range_m`)
+/// as a steel spring of `wire`, sized as [`crate::subdivision::spec::analyse`] sizes it; `None`
+/// where none can be.
+fn steel_leaf(spring: usize, leaf: usize, k: f64, range_m: [f64; 2], wire: &crate::coil::Wire) -> Option<SteelFigure> {
+    let req = crate::coil::SizeRequest::lightest(k, range_m, wire.clone());
+    let c = crate::coil::size(&req).ok()?.into_iter().next()?;
+    let z = c.coil.zfl_range_m();
+    Some(SteelFigure {
+        spring,
+        leaf: Some(leaf),
+        extension_m: range_m,
+        zfl_range_m: z,
+        margin: (range_m[0] - z[0]).min(z[1] - range_m[1]) / (z[1] - z[0]),
+        utilisation: c.utilisation,
+        k_n_per_m: k,
+        material: wire.name.clone(),
+        wire: Some(wire.clone()),
     })
 }

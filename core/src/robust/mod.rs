@@ -39,6 +39,8 @@ pub struct Scenario {
     pub workspace: Workspace,
     /// Springs realised as steel springs behind a wire and pulley (their own law).
     pub spring_coils: Vec<crate::coil::fit::SpringCoil>,
+    /// The project's own wire materials (beside the bundled ones).
+    pub wires: Vec<crate::coil::Wire>,
     eqs: DesignEquations,
 }
 
@@ -57,6 +59,7 @@ impl Scenario {
             .with_bands(p.materials.clone(), p.spring_bands.clone())
             .with_subdivisions(p.subdivisions.clone(), p.limbs.clone())
             .with_coils(p.spring_coils.clone())
+            .with_wires(p.wires.clone())
             .with_workspace(workspace))
     }
 
@@ -72,6 +75,7 @@ impl Scenario {
             limbs: Vec::new(),
             workspace: Workspace::default(),
             spring_coils: Vec::new(),
+            wires: Vec::new(),
             eqs,
         }
     }
@@ -90,6 +94,11 @@ impl Scenario {
 
     pub fn with_coils(mut self, spring_coils: Vec<crate::coil::fit::SpringCoil>) -> Scenario {
         self.spring_coils = spring_coils;
+        self
+    }
+
+    pub fn with_wires(mut self, wires: Vec<crate::coil::Wire>) -> Scenario {
+        self.wires = wires;
         self
     }
 

@@ -108,9 +108,10 @@ impl Objective {
             Objective::PeakForce => Some(m.peak_force_n),
             Objective::Bands => (m.bands > 0).then_some(m.bands as f64),
             Objective::Torque => Some(m.max_joint_torque_nm),
-            Objective::Utilisation => m.steel_utilisation,
+            // None where a subdivision's steel physical spring cannot be made at all.
+            Objective::Utilisation => m.steel_utilisation.filter(|_| m.steel_unmade == 0),
             // Every steel spring sized anew: none where one of them cannot be.
-            Objective::SteelMass => (!m.steel.is_empty())
+            Objective::SteelMass => (!m.steel.is_empty() && m.steel_unmade == 0)
                 .then(|| m.steel.iter().map(|s| s.resized_mass_kg()).sum::<Option<f64>>())
                 .flatten(),
         }
@@ -135,7 +136,7 @@ impl Objective {
             Objective::Clearance => "subdivided springs and limbs",
             Objective::Bands => "banded springs",
             Objective::Utilisation | Objective::SteelMass => {
-                "steel springs (springs realised by `poise spring fit … --out`)"
+                "steel springs (by `spring fit … --out` or a steel subdivision)"
             }
             _ => "",
         }
@@ -149,7 +150,8 @@ pub struct Offers {
     pub banded_springs: bool,
     /// Subdivided springs and limbs to keep clear of.
     pub limb_clearance: bool,
-    /// Springs realised as steel springs behind wires and pulleys.
+    /// Springs realised as steel springs behind wires and pulleys (whole, or a subdivision's
+    /// physical springs).
     pub steel_springs: bool,
 }
 
@@ -159,7 +161,7 @@ impl Offers {
             banded_springs: !project.spring_bands.is_empty()
                 || project.subdivisions.iter().any(|s| s.material.is_some()),
             limb_clearance: !project.subdivisions.is_empty() && !project.limbs.is_empty(),
-            steel_springs: !project.spring_coils.is_empty(),
+            steel_springs: !project.spring_coils.is_empty() || project.subdivisions.iter().any(|s| s.steel.is_some()),
         }
     }
 }
@@ -263,7 +265,9 @@ impl Constraint {
                 let v = design.get(param);
                 ((v - bounds[0]).min(bounds[1] - v), json!(v))
             }
+            // A subdivision's steel physical spring that no wire can make breaks it outright.
             Constraint::SteelRange => match m.steel_margin {
+                _ if m.steel_unmade > 0 => (f64::NEG_INFINITY, serde_json::Value::Null),
                 Some(v) => (v, json!(v)),
                 None => (f64::NEG_INFINITY, serde_json::Value::Null),
             },
@@ -659,7 +663,7 @@ pub fn optimise(
         if let (Constraint::Clearance(_), None) = (c, before.clearance_m) {
             return Err(CoreError::Optimise("the clearance constraint needs subdivided springs and limbs".into()));
         }
-        if let (Constraint::SteelRange, None) = (c, before.steel_margin) {
+        if let (Constraint::SteelRange, None, 0) = (c, before.steel_margin, before.steel_unmade) {
             return Err(CoreError::Optimise("the zfl constraint needs steel springs".into()));
         }
         if let Constraint::Box { param, .. } = c {

@@ -11,6 +11,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::bands::material::Material;
+use crate::coil::Wire;
 use crate::error::{CoreError, Result};
 use crate::linkage::model::Design;
 use crate::linkage::param::Param;
@@ -46,7 +47,12 @@ pub struct SubdivisionSpec {
     /// The band material its physical springs are made of (a material of the project).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<String>,
-    /// Added to every physical spring's length to get its band length (hooks, cables).
+    /// Or the wire material (`music-wire`, or one of the project's `wires`) of the steel springs
+    /// its physical springs are made of, each behind a wire over a pulley at its P (issue 25).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steel: Option<String>,
+    /// Added to every physical spring's length to get its band length (hooks, cables; a steel
+    /// physical spring's wire takes up its length instead).
     #[serde(default)]
     pub mount_offset_m: f64,
 }
@@ -84,8 +90,23 @@ fn end_motion(
     (motion, iso)
 }
 
+/// What a subdivision's physical springs may be made of: a project's band materials and its
+/// own wire materials (beside the bundled wires).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Stock<'a> {
+    pub materials: &'a [Material],
+    pub wires: &'a [Wire],
+}
+
+impl<'a> Stock<'a> {
+    /// Band materials only (the bundled wires for steel).
+    pub fn bands(materials: &'a [Material]) -> Stock<'a> {
+        Stock { materials, wires: &[] }
+    }
+}
+
 /// A physical spring of a subdivision.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LeafReport {
     pub k_n_per_m: f64,
     pub p_body: String,
@@ -101,6 +122,9 @@ pub struct LeafReport {
     /// Its bands, with a band material.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bands: Option<LeafBands>,
+    /// Its steel spring, with a wire material.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steel: Option<LeafSteel>,
     /// Smallest clearance to any limb over the workspace (m; negative: it cuts through).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min_clearance_m: Option<f64>,
@@ -115,6 +139,42 @@ pub struct LeafBands {
     pub band_length_range_m: [f64; 2],
     pub zfls_range_m: [f64; 2],
     pub within_zfls_range: bool,
+}
+
+/// A physical spring made of a steel spring behind a wire over a pulley at P: the lightest one
+/// sized for its stiffness over its length range, and where its anchor and wire go.
+///
+/// With the wire's length chosen so, the spring's length is |PQ| + L₀* and its tension k |PQ|:
+/// the physical spring acts as the zero-free-length spring the check asks for while |PQ| stays
+/// in [F_i/k, F_max/k], which sizing makes sure of. The pulley is taken small against |PQ| (an
+/// eyelet or a small sheave at P): a subdivision's physical springs leave P in any direction, so
+/// a sheave of finite radius has no one plane to turn in.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LeafSteel {
+    pub material: String,
+    /// The sized spring; `None` where no standard wire gives one (said in the warnings).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub spring: Option<LeafCoil>,
+    /// Its |PQ| over the workspace stays in its zero-free-length range, within the allowables.
+    pub within_zfl_range: bool,
+}
+
+/// A sized steel spring of a physical spring (SI): the sizing's candidate (the fields
+/// `poise spring size` lists), its zero-free-length range and where it goes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LeafCoil {
+    #[serde(flatten)]
+    pub sized: crate::coil::Candidate,
+    /// [F_i/k, F_max/k]: the |PQ| it is zero-free-length over.
+    pub zfl_range_m: [f64; 2],
+    /// The spring's length inside its hooks over the workspace (|PQ| + L₀*).
+    pub spring_length_range_m: [f64; 2],
+    /// Its anchor on P's body this far from P, in a direction the maker picks clear of the parts
+    /// (the spring's longest length plus the wire's clearance,
+    /// [`crate::coil::fit::WIRE_CLEARANCE_M`]), and the wire from the spring's end through P to Q
+    /// (the same length in every pose).
+    pub anchor_distance_m: f64,
+    pub wire_length_m: f64,
 }
 
 /// A rigid part: the attachment points one body carries.
@@ -145,7 +205,7 @@ pub struct ClearanceReport {
 }
 
 /// Everything about one subdivided spring.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SubdivisionReport {
     pub spring: usize,
     pub name: String,
@@ -266,10 +326,10 @@ pub fn analyse(
     spec: &SubdivisionSpec,
     limbs: &[Limb],
     workspace: &Workspace,
-    materials: &[Material],
+    stock: Stock<'_>,
     pose: Option<&[f64]>,
 ) -> Result<SubdivisionReport> {
-    analyse_with_progress(design, spec, limbs, workspace, materials, pose, &|_, _| true)
+    analyse_with_progress(design, spec, limbs, workspace, stock, pose, &|_, _| true)
 }
 
 /// [`analyse`], calling `progress(done, total)` every 64 poses of the sweep; it returns `false`
@@ -279,7 +339,7 @@ pub fn analyse_with_progress(
     spec: &SubdivisionSpec,
     limbs: &[Limb],
     workspace: &Workspace,
-    materials: &[Material],
+    stock: Stock<'_>,
     pose: Option<&[f64]>,
     progress: &dyn Fn(usize, usize) -> bool,
 ) -> Result<SubdivisionReport> {
@@ -303,7 +363,8 @@ pub fn analyse_with_progress(
             }
         }
     };
-    let zfls = band_range(spec, materials)?;
+    let zfls = band_range(spec, stock.materials)?;
+    let wire = spec.steel.as_deref().map(|n| Wire::find(n, stock.wires)).transpose()?;
     let mut warnings = Vec::new();
     let leaves_out: Vec<LeafReport> = leaves
         .iter()
@@ -319,6 +380,7 @@ pub fn analyse_with_progress(
             q_world_m: [q.x, q.y, q.z],
             length_range_m: swept.ranges[i],
             bands: zfls.as_ref().map(|z| leaf_bands(i, e.k, swept.ranges[i], spec.mount_offset_m, z, &mut warnings)),
+            steel: wire.as_ref().map(|w| leaf_steel(i, e.k, swept.ranges[i], w, &mut warnings)),
             min_clearance_m: (!limbs.is_empty()).then_some(swept.leaf_clear[i]),
         })
         .collect();
@@ -519,6 +581,40 @@ fn leaf_bands(
     }
 }
 
+/// Physical spring `i` (stiffness `k`, lengths `range_m`) made of a steel spring of `wire`: the
+/// lightest sized over the standard wires (index 4 to 12, within the allowables at the longest
+/// length); what none fits is said in `warnings`.
+fn leaf_steel(i: usize, k: f64, range_m: [f64; 2], wire: &Wire, warnings: &mut Vec<String>) -> LeafSteel {
+    let req = crate::coil::SizeRequest::lightest(k, range_m, wire.clone());
+    let sized = crate::coil::size(&req);
+    let spring = sized.as_ref().ok().and_then(|c| c.first()).map(|c| {
+        let reach = c.zero_force_length_m + range_m[1];
+        LeafCoil {
+            zfl_range_m: c.coil.zfl_range_m(),
+            spring_length_range_m: [c.zero_force_length_m + range_m[0], reach],
+            anchor_distance_m: reach + crate::coil::fit::WIRE_CLEARANCE_M,
+            wire_length_m: range_m[1] + crate::coil::fit::WIRE_CLEARANCE_M,
+            sized: c.clone(),
+        }
+    });
+    if spring.is_none() {
+        warnings.push(match &sized {
+            Err(e) => format!("spring {}: no steel spring: {e}", i + 1),
+            Ok(_) => format!(
+                "spring {}: no {} spring of index 4 to 12 gives {k:.1} N/m over {:.1}–{:.1} mm within its allowables",
+                i + 1,
+                wire.label,
+                range_m[0] * 1e3,
+                range_m[1] * 1e3
+            ),
+        });
+    }
+    let within_zfl_range = spring.as_ref().is_some_and(|c| {
+        c.zfl_range_m[0] <= range_m[0] * (1.0 + 1e-12) && range_m[1] <= c.zfl_range_m[1] * (1.0 + 1e-12)
+    });
+    LeafSteel { material: wire.name.clone(), spring, within_zfl_range }
+}
+
 /// A warning for each limb a physical spring cuts through.
 fn clearance_warnings(clear: &[ClearanceReport], warnings: &mut Vec<String>) {
     for c in clear {
@@ -615,7 +711,7 @@ pub fn validate_subdivisions(
     workspace: Option<&Workspace>,
     links: usize,
     springs: usize,
-    materials: &[Material],
+    stock: Stock<'_>,
 ) -> Result<()> {
     let err = CoreError::Project;
     workspace.cloned().unwrap_or_default().validate(links.saturating_sub(1)).map_err(|e| err(e.to_string()))?;
@@ -630,9 +726,19 @@ pub fn validate_subdivisions(
             return Err(err(format!("subdivisions: spring {} is subdivided twice", s.spring)));
         }
         if let Some(m) = &s.material
-            && !materials.iter().any(|x| &x.name == m)
+            && !stock.materials.iter().any(|x| &x.name == m)
         {
             return Err(err(format!("subdivisions: spring {}: no material named `{m}`", s.spring)));
+        }
+        if let Some(w) = &s.steel {
+            if s.material.is_some() {
+                return Err(err(format!(
+                    "subdivisions: spring {}: its physical springs are made of bands (`material`) or steel \
+                     springs (`steel`): keep one",
+                    s.spring
+                )));
+            }
+            Wire::find(w, stock.wires).map_err(|e| err(format!("subdivisions: spring {}: {e}", s.spring)))?;
         }
         if !s.mount_offset_m.is_finite() {
             return Err(err(format!("subdivisions: spring {}: the mount offset must be finite", s.spring)));

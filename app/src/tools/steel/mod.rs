@@ -253,9 +253,9 @@ impl SteelView {
 
     /// The search the settings ask for, in words, and the source it needs (the catalogue is read
     /// on the worker).
-    fn source_of(&self) -> Result<(String, SourceSpec), String> {
+    fn source_of(&self, doc: &Document) -> Result<(String, SourceSpec), String> {
         let s = &self.settings;
-        let wire = Wire::find(&s.material, &[]).map_err(|e| e.to_string())?;
+        let wire = Wire::find(&s.material, doc.wires()).map_err(|e| e.to_string())?;
         Ok(match s.source {
             SourceChoice::Size => (format!("sized over {}", wire.label), SourceSpec::Size(wire)),
             SourceChoice::Sample => ("from the sample catalogue".into(), SourceSpec::Catalogue(None, wire)),
@@ -276,7 +276,7 @@ impl SteelView {
             cx.error("The design has no spring to realise");
             return;
         }
-        let (what, spec) = match self.source_of() {
+        let (what, spec) = match self.source_of(cx.doc) {
             Ok(x) => x,
             Err(e) => {
                 cx.error(format!("Steel springs: {e}"));
@@ -289,6 +289,7 @@ impl SteelView {
             return;
         }
         let design = cx.doc.design().clone();
+        let extra_wires = cx.doc.wires().to_vec();
         let poses = Arc::new(cx.doc.workspace().poses(design.linkage().links() - 1));
         self.found_for = Some((cx.doc.revision(), spring));
         self.found.start(format!("finding steel springs for spring {spring}"), cx.doc.revision(), 0, move |_| {
@@ -322,6 +323,7 @@ impl SteelView {
                         max_utilisation: s.max_utilisation,
                         rank: s.rank,
                         wire,
+                        extra_wires: extra_wires.clone(),
                     };
                     (source, left)
                 }

@@ -161,7 +161,7 @@ impl SteelPanel<'_> {
             egui::ComboBox::from_id_salt("steel_wire")
                 .selected_text(s.material.clone())
                 .show_ui(ui, |ui| {
-                    for w in poise_core::coil::wires() {
+                    for w in self.doc.wires().iter().cloned().chain(poise_core::coil::wires()) {
                         ui.selectable_value(&mut s.material, w.name.clone(), &w.name).on_hover_text(&w.label);
                     }
                 })

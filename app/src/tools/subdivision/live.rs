@@ -5,7 +5,7 @@
 
 use poise_core::subdivision::scheme::{capsule_clearance, group_by_body};
 use poise_core::subdivision::spec::{
-    SubdivisionReport, SubdivisionSpec, analyse_with_progress, limb_axes, posed_springs, tree_of,
+    Stock, SubdivisionReport, SubdivisionSpec, analyse_with_progress, limb_axes, posed_springs, tree_of,
 };
 
 use crate::document::Document;
@@ -28,8 +28,9 @@ pub struct SceneLeaf {
     /// inside a limb cuts it in every pose: the attachment must move).
     pub nearest_limb: Option<String>,
     pub ends_inside: [bool; 2],
-    /// Its bands leave their linear range somewhere in the workspace (from the report).
-    pub out_of_band_range: bool,
+    /// Its bands leave their linear range somewhere in the workspace, or no steel spring keeps it
+    /// zero-free-length there (from the report).
+    pub out_of_range: bool,
     /// Under the node selected in the outline.
     pub selected: bool,
 }
@@ -55,6 +56,8 @@ pub struct SubScene {
     pub virtual_spring: ([f64; 3], [f64; 3]),
     pub virtual_k: f64,
     pub leaves: Vec<SceneLeaf>,
+    /// Its physical springs are steel springs (not bands or ideal springs).
+    pub steel: bool,
     /// The attachment points each rigid part carries (two or more), in order around the part.
     pub parts: Vec<Vec<[f64; 3]>>,
     pub limbs: Vec<SceneLimb>,
@@ -150,7 +153,7 @@ impl SubScene {
                     u_m: r.dot(&u),
                     v_m: r.dot(&v),
                     k: l.k,
-                    flagged: l.cuts_in_workspace || l.out_of_band_range,
+                    flagged: l.cuts_in_workspace || l.out_of_range,
                     selected: l.selected,
                 });
                 out.crossing_k += l.k;
@@ -277,6 +280,7 @@ impl SubdivisionLive {
         let limbs = doc.limbs().to_vec();
         let ws = doc.workspace();
         let materials = doc.materials().to_vec();
+        let wires = doc.wires().to_vec();
         let joints = design.linkage().links() - 1;
         let per = ws.poses(joints).len();
         let total = per * specs.len();
@@ -290,8 +294,16 @@ impl SubdivisionLive {
                             ctx.set_progress(i * per + done);
                             !ctx.is_cancelled()
                         };
-                        let r = analyse_with_progress(&design, spec, &limbs, &ws, &materials, None, &tick)
-                            .map_err(|e| e.to_string());
+                        let r = analyse_with_progress(
+                            &design,
+                            spec,
+                            &limbs,
+                            &ws,
+                            Stock { materials: &materials, wires: &wires },
+                            None,
+                            &tick,
+                        )
+                        .map_err(|e| e.to_string());
                         (spec.spring, r)
                     })
                     .collect())
@@ -355,7 +367,8 @@ impl SubdivisionLive {
                         ends_inside: nearest.map_or([false; 2], |(l, _)| {
                             [p, q].map(|e| capsule_clearance(*e, *e, l.a, l.b, l.radius_m) < 0.0)
                         }),
-                        out_of_band_range: lr.and_then(|l| l.bands.as_ref()).is_some_and(|b| !b.within_zfls_range),
+                        out_of_range: lr.and_then(|l| l.bands.as_ref()).is_some_and(|b| !b.within_zfls_range)
+                            || lr.and_then(|l| l.steel.as_ref()).is_some_and(|s| !s.within_zfl_range),
                         selected: chosen[i],
                     }
                 })
@@ -373,6 +386,7 @@ impl SubdivisionLive {
                 .collect();
             self.scenes.push(SubScene {
                 spring: spec.spring,
+                steel: spec.steel.is_some(),
                 from,
                 to,
                 virtual_spring: posed.virtual_spring,

@@ -113,7 +113,7 @@ fn set_subdivision(label: &str, state: SubdivisionState, cx: &mut Cx) {
         state.workspace.as_ref(),
         linkage.links(),
         linkage.springs().len(),
-        cx.doc.materials(),
+        cx.doc.project().stock(),
     );
     match valid {
         Ok(()) => cx.doc.set_subdivision(label, state),

@@ -64,6 +64,7 @@ impl SubdivisionPanel<'_> {
                 name: String::new(),
                 plan: None,
                 material: None,
+                steel: None,
                 mount_offset_m: 0.0,
             });
             s.subdivisions.sort_by_key(|x| x.spring);
@@ -225,27 +226,51 @@ impl SubdivisionPanel<'_> {
     fn bands_form(&mut self, ui: &mut egui::Ui, spec: &SubdivisionSpec) {
         let j = spec.spring;
         ui.horizontal(|ui| {
-            let l = ui.label("bands of");
-            let current = spec.material.clone().unwrap_or_else(|| "(ideal springs)".into());
-            let mut pick: Option<Option<String>> = None;
+            let l = ui.label("made of");
+            let current = match (&spec.material, &spec.steel) {
+                (Some(m), _) => format!("bands of {m}"),
+                (None, Some(w)) => format!("steel springs of {w}"),
+                (None, None) => "(ideal springs)".into(),
+            };
+            // (band material, wire material): at most one set.
+            let mut pick: Option<(Option<String>, Option<String>)> = None;
             egui::ComboBox::from_id_salt("sub_material")
                 .selected_text(current)
                 .show_ui(ui, |ui| {
-                    if ui.selectable_label(spec.material.is_none(), "(ideal springs)").clicked() {
-                        pick = Some(None);
+                    let none = spec.material.is_none() && spec.steel.is_none();
+                    if ui.selectable_label(none, "(ideal springs)").clicked() {
+                        pick = Some((None, None));
                     }
                     for m in self.doc.materials() {
-                        if ui.selectable_label(spec.material.as_deref() == Some(&m.name), &m.name).clicked() {
-                            pick = Some(Some(m.name.clone()));
+                        let on = spec.material.as_deref() == Some(&m.name);
+                        if ui.selectable_label(on, format!("bands of {}", m.name)).clicked() {
+                            pick = Some((Some(m.name.clone()), None));
+                        }
+                    }
+                    let wires = self.doc.wires().iter().cloned().chain(poise_core::coil::wires());
+                    for w in wires {
+                        let on = spec.material.is_none() && spec.steel.as_deref() == Some(&w.name);
+                        if ui
+                            .selectable_label(on, format!("steel springs of {}", w.name))
+                            .on_hover_text(format!("{}: each physical spring a steel spring sized for it", w.label))
+                            .clicked()
+                        {
+                            pick = Some((None, Some(w.name.clone())));
                         }
                     }
                 })
                 .response
                 .labelled_by(l.id)
-                .on_hover_text("The band material the physical springs are made of (Bands tab)");
-            if let Some(m) = pick {
-                let state = self.with_spec(j, |s| s.material = m);
-                self.push(format!("band material of spring {j}"), state);
+                .on_hover_text(
+                    "What the physical springs are made of: bands of a material (Bands tab), or steel springs \
+                     of a wire, each sized for its stiffness over its length range behind a wire through its P",
+                );
+            if let Some((m, w)) = pick {
+                let state = self.with_spec(j, |s| {
+                    s.material = m;
+                    s.steel = w;
+                });
+                self.push(format!("material of spring {j}'s physical springs"), state);
             }
         });
         ui.horizontal(|ui| {
@@ -514,7 +539,7 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
     }
     ui.label(RichText::new("Physical springs").strong());
     egui::Grid::new("sub_leaves").num_columns(6).striped(true).show(ui, |ui| {
-        for h in ["#", "k (N/m)", "from (mm)", "to (mm)", "length (mm)", "bands · clearance"] {
+        for h in ["#", "k (N/m)", "from (mm)", "to (mm)", "length (mm)", "made of · clearance"] {
             ui.label(RichText::new(h).size(11.0).strong());
         }
         ui.end_row();
@@ -535,6 +560,21 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
             if let Some(b) = &l.bands {
                 notes.push(format!("{} band(s){}", b.bands, if b.within_zfls_range { "" } else { ", out of range" }));
                 bad |= !b.within_zfls_range;
+            }
+            if let Some(s) = &l.steel {
+                notes.push(match &s.spring {
+                    Some(c) => format!(
+                        "steel d {:.2} D {:.1} mm, {:.1} coils, F_i {:.1} N, u {:.2}{}",
+                        c.sized.wire_d_m * 1e3,
+                        c.sized.mean_d_m * 1e3,
+                        c.sized.active_coils,
+                        c.sized.initial_tension_n,
+                        c.sized.utilisation,
+                        if s.within_zfl_range { "" } else { ", out of range" }
+                    ),
+                    None => "no steel spring fits".into(),
+                });
+                bad |= !s.within_zfl_range;
             }
             if let Some(c) = l.min_clearance_m {
                 notes.push(poise_core::units::Unit::Length.show(c));

@@ -39,8 +39,8 @@ fn camera(scene: &SubScene, orbit: &Orbit, rect: egui::Rect) -> Camera {
     Camera::fit(&pts, &extra, orbit, rect)
 }
 
-/// The colour of a physical spring: red where it cuts the limb, purple where its bands leave
-/// their range, yellow when selected.
+/// The colour of a physical spring: red where it cuts the limb, purple where it leaves its
+/// bands' or steel spring's range, yellow when selected.
 fn leaf_color(l: &SceneLeaf) -> Color32 {
     leaf_flag(l).unwrap_or(if l.selected { SELECT } else { SPRING })
 }
