@@ -790,6 +790,22 @@ fn subdivide_with_steel_physical_springs() {
     assert!(!rows.is_empty() && rows.iter().all(|s| s["steel"]["within_zfl_range"] == true && s["in_range"] == true));
     let text = String::from_utf8_lossy(&poise(&["bom", path.to_str().unwrap()]).stdout).to_string();
     assert!(text.contains("steel 1.1: music-wire sized spring"), "{text}");
+    // The CSV's steel columns on the physical springs' rows; the drawing draws them.
+    let csv = String::from_utf8_lossy(&poise(&["bom", path.to_str().unwrap(), "--csv"]).stdout).to_string();
+    let head: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n).unwrap();
+    let row: Vec<&str> = csv.lines().nth(3).unwrap().split(',').collect();
+    assert_eq!((row[0], row[1], row[col("material")]), ("1", "3", "music-wire"));
+    assert_eq!((row[col("steel_part")], row[col("anchor_body")]), ("sized", "link 3"));
+    assert!(row[col("wire_d_mm")].parse::<f64>().unwrap() > 0.0);
+    let svg = dir.join("steel.svg");
+    let out = poise(&["export", path.to_str().unwrap(), "--svg", svg.to_str().unwrap()]);
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("4 steel springs"),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("1.3 steel"));
     p["subdivisions"][0]["material"] = "band A".into();
     std::fs::write(&path, serde_json::to_string(&p).unwrap()).unwrap();
     assert_refused(&["bom", path.to_str().unwrap()], "subdivisions");

@@ -337,6 +337,19 @@ fn a_subdivision_of_steel_springs_acts_as_its_virtual_spring() {
                     < 1e-12
             );
             assert!(c.anchor_distance_m > c.spring_length_range_m[1]);
+            // The eyelet on the end that is a link (P first), the anchor that far from it in its
+            // body, on the line from the other end at the reference pose.
+            let a = c.anchor.as_ref().unwrap();
+            let p_floats = l.p_body.starts_with("floating");
+            assert_eq!(a.end, if p_floats { "Q" } else { "P" });
+            let (eyelet, body) = if p_floats { (l.q_local_m, &l.q_body) } else { (l.p_local_m, &l.p_body) };
+            assert_eq!(&a.body, body);
+            let d = ((a.anchor_local_m[0] - eyelet[0]).powi(2)
+                + (a.anchor_local_m[1] - eyelet[1]).powi(2)
+                + (a.anchor_local_m[2] - eyelet[2]).powi(2))
+            .sqrt();
+            assert!((d - c.anchor_distance_m).abs() < 1e-9, "{d} vs {}", c.anchor_distance_m);
+            assert!(s.buildable());
             c
         })
         .collect();
@@ -390,11 +403,7 @@ fn steel_physical_springs_that_cannot_be_made_and_bad_wires() {
         let s = l.steel.as_ref().unwrap();
         assert!(s.spring.is_none() && !s.within_zfl_range);
     }
-    assert!(
-        r.warnings.iter().any(|w| w.contains("no hard-drawn wire") || w.contains("hard-drawn wire, ASTM A227")),
-        "{:?}",
-        r.warnings
-    );
+    assert!(r.warnings.iter().any(|w| w.starts_with("physical spring 1.1: no hard-drawn spring")), "{:?}", r.warnings);
 
     let load = |p: &poise_core::Project| poise_core::Project::from_json_str(&p.to_json_string());
     let mut both = p.clone();
@@ -414,6 +423,11 @@ fn steel_physical_springs_that_cannot_be_made_and_bad_wires() {
     let mut taken = p.clone();
     taken.wires.push(music_wire());
     assert!(load(&taken).unwrap_err().to_string().contains("taken"));
+    taken.wires[0].name = "Music-Wire".into();
+    assert!(load(&taken).unwrap_err().to_string().contains("taken"), "names are told apart without case");
+    let mut absurd = p.clone();
+    absurd.wires.push(poise_core::coil::Wire { a_mpa_mm_m: 1e300, ..own.clone() });
+    assert!(load(&absurd).unwrap_err().to_string().contains("its A must lie"));
     let mut bad = p.clone();
     bad.wires.push(poise_core::coil::Wire { body: 1.5, ..own.clone() });
     assert!(load(&bad).unwrap_err().to_string().contains("allowable"));

@@ -836,6 +836,17 @@ fn subdivision_steel_springs_from_the_made_of_list() {
     // One undo step puts the ideal springs back.
     assert!(h.state_mut().doc.undo());
     assert_eq!(h.state().doc.subdivisions()[0].steel, None);
+    assert!(h.state_mut().doc.redo());
+    // At the small window the physical springs' table keeps the views their room.
+    let mut wb = Workbench::with_default_project(prefs());
+    let mut state = wb.doc.subdivision_state();
+    state.subdivisions[0].steel = Some("music-wire".into());
+    wb.apply(poise_app::tools::subdivision::SubdivisionAction::Set("steel".into(), Box::new(state)));
+    wb.wait();
+    wb.tab = poise_app::workbench::Tab::Subdivision;
+    let mut h = harness(wb, [1024.0, 700.0], PanelKind::All);
+    h.run_ok();
+    snapshot(&mut h, "tab_subdivision_steel_1024x700");
 }
 
 #[test]

@@ -262,7 +262,7 @@ impl Report for BomOutput {
             let Some(st) = &s.steel else { continue };
             match &st.spring {
                 Some(c) => say!(
-                    "  steel {}.{}: {} sized spring, d {} D {} {:.1} active coils, k {}, F_i {}, L_f {}, ZFL {}-{}, utilisation {:.2}; anchor {} from P, wire {} through P, spring {}-{} long{}",
+                    "  steel {}.{}: {} sized spring, d {} D {} {:.1} active coils, k {}, F_i {}, L_f {}, ZFL {}-{}, utilisation {:.2}, {}; {}, wire {}, spring {}-{} long{}",
                     s.spring,
                     s.leaf,
                     st.material,
@@ -275,7 +275,17 @@ impl Report for BomOutput {
                     Unit::Length.show(c.zfl_range_m[0]),
                     Unit::Length.show(c.zfl_range_m[1]),
                     c.sized.utilisation,
-                    Unit::Length.show(c.anchor_distance_m),
+                    Unit::Mass.show(c.sized.mass_kg),
+                    match &c.anchor {
+                        Some(a) => format!(
+                            "eyelet at {} on {}, anchor {} from it at {} mm",
+                            a.end,
+                            a.body,
+                            Unit::Length.show(c.anchor_distance_m),
+                            mm3(a.anchor_local_m)
+                        ),
+                        None => "NO LINK TO ANCHOR ON (both ends float)".into(),
+                    },
                     Unit::Length.show(c.wire_length_m),
                     Unit::Length.show(c.spring_length_range_m[0]),
                     Unit::Length.show(c.spring_length_range_m[1]),

@@ -633,13 +633,18 @@ impl EditorPanel<'_> {
         // A legend for what the colours mark, while something is marked (bottom right).
         let any_unmet = summary.is_some_and(|s| s.unbalanced_springs.iter().chain(&s.unbalanced_links).any(|b| *b));
         let any_band = self.live.band_checks.iter().any(|c| !c.within_zfls_range)
-            || self.subdivisions.iter().flat_map(|x| &x.leaves).any(|l| l.out_of_range);
+            || self.subdivisions.iter().filter(|x| !x.steel).flat_map(|x| &x.leaves).any(|l| l.out_of_range);
         let any_cut = self.subdivisions.iter().flat_map(|x| &x.leaves).any(crate::panels::leaf_cuts);
-        let any_steel = self.live.steel.iter().any(|c| !c.in_range());
+        let any_steel = self.live.steel.iter().any(|c| !c.in_range())
+            || self.subdivisions.iter().filter(|x| x.steel).flat_map(|x| &x.leaves).any(|l| l.out_of_range);
         let mut corner = rect.right_bottom() + Vec2::new(-10.0, -8.0);
         for (on, text, color) in [
             (any_band, "purple: bands out of range", OUT_OF_RANGE),
-            (any_steel, "purple: a steel spring out of range (select it: the inspector says why)", OUT_OF_RANGE),
+            (
+                any_steel,
+                "purple: a steel spring out of range or none fits (select it: the inspector says why)",
+                OUT_OF_RANGE,
+            ),
             (any_unmet, "red: in an unmet equation (select it: the inspector says which)", BAD),
             (any_cut, "magenta dots: a physical spring cuts the limb (see the inspector)", crate::panels::CUTS_LIMB),
         ] {

@@ -78,7 +78,10 @@ impl StatusBar<'_> {
                 } else if s.balanced && !steel_out.is_empty() {
                     ui.colored_label(
                         WARN,
-                        format!("steel springs leave their zero-free-length range: {}", steel_out.join(", ")),
+                        format!(
+                            "steel springs leave their zero-free-length range, or none can be made: {}",
+                            steel_out.join(", ")
+                        ),
                     );
                 } else if s.balanced && steel_off {
                     let why = match &self.wb.live.steel_balance {

@@ -533,6 +533,36 @@ impl ArmDesign {
     }
 }
 
+impl ArmDesign {
+    /// The travel of adjustment `p` (d, b or c) on this frame, whose lower arm is
+    /// `lower_arm_length_m` long, and the rule in words; `None` for another parameter.
+    ///
+    /// The lower-arm attachments sit (1 − f)·b ahead of and f·b behind the elbow, both within the
+    /// lower arm: 0 ≤ b ≤ L3 / max(f, 1 − f). The world attachments sit d + (1 − f)·c above and
+    /// f·c − d below the shoulder, both within the upper arm's length L (the project sets no
+    /// frame): f·c − L ≤ d ≤ L − (1 − f)·c, and 0 ≤ c ≤ min((L − d)/(1 − f), (L + d)/f).
+    pub fn travel(&self, p: ArmParam, lower_arm_length_m: f64) -> Option<([f64; 2], String)> {
+        let show = |v: f64| format!("{:.1} mm", v * 1e3);
+        let (f, c, d, l) = (self.get(ArmParam::F), self.get(ArmParam::C), self.get(ArmParam::D), self.get(ArmParam::L));
+        let world = || format!("both world attachments within the upper arm's {} of the shoulder", show(l));
+        match p {
+            ArmParam::B => {
+                let hi = lower_arm_length_m / f.max(1.0 - f).max(1e-9);
+                Some((
+                    [0.0, hi],
+                    format!("both lower-arm attachments within the lower arm's {}", show(lower_arm_length_m)),
+                ))
+            }
+            ArmParam::D => Some(([f * c - l, l - (1.0 - f) * c], world())),
+            ArmParam::C => {
+                let hi = ((l - d) / (1.0 - f).max(1e-9)).min((l + d) / f.max(1e-9)).max(0.0);
+                Some(([0.0, hi], world()))
+            }
+            _ => None,
+        }
+    }
+}
+
 /// Adjustments in millimetres (UI edge): change d for the upper arm, b or c for the lower arm.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Adjustment {

@@ -91,24 +91,25 @@ impl Wire {
     }
 
     /// Checks a wire material of a project's own: a name of its own (not a bundled wire's, not
-    /// `extra`'s before it), positive moduli, strength law and density, allowables between 0
-    /// and 1 of S_ut.
+    /// `earlier`'s, in any case), a spring wire's numbers (A up to 10 000 MPa·mm^m, moduli from
+    /// 1 to 1 000 GPa, a density from 1 000 to 25 000 kg/m³: what metals and fibres span),
+    /// allowables between 0 and 1 of S_ut.
     pub fn validate(&self, earlier: &[Wire]) -> Result<()> {
         let bad = |why: String| Err(CoreError::Coil(format!("wire material `{}`: {why}", self.name)));
         if self.name.trim().is_empty() {
             return Err(CoreError::Coil("a wire material needs a name".into()));
         }
-        if wires().iter().chain(earlier).any(|w| w.name == self.name) {
+        if wires().iter().chain(earlier).any(|w| w.name.eq_ignore_ascii_case(self.name.trim())) {
             return bad("the name is taken (by a bundled wire or one given before): give it another".into());
         }
-        for (what, v) in [
-            ("A (MPa·mm^m)", self.a_mpa_mm_m),
-            ("shear modulus", self.shear_modulus_pa),
-            ("Young's modulus", self.elastic_modulus_pa),
-            ("density", self.density_kg_m3),
+        for (what, v, lo, hi, unit) in [
+            ("A", self.a_mpa_mm_m, 0.0, 1e4, "MPa·mm^m"),
+            ("shear modulus", self.shear_modulus_pa, 1e9, 1e12, "Pa"),
+            ("Young's modulus", self.elastic_modulus_pa, 1e9, 1e12, "Pa"),
+            ("density", self.density_kg_m3, 1e3, 2.5e4, "kg/m³"),
         ] {
-            if !(v.is_finite() && v > 0.0) {
-                return bad(format!("its {what} must be a positive number, got {v}"));
+            if !(v.is_finite() && v > lo && v <= hi) {
+                return bad(format!("its {what} must lie above {lo:e} and up to {hi:e} {unit}, got {v}"));
             }
         }
         if !(self.m.is_finite() && (0.0..1.0).contains(&self.m)) {

@@ -152,7 +152,7 @@ pub fn bom_with(project: &Project, reports: &[SubdivisionReport]) -> Result<Bom>
                     stretch_range: b
                         .zip(l0)
                         .map(|(b, l0)| [b.band_length_range_m[0] / l0, b.band_length_range_m[1] / l0]),
-                    in_range: b.map(|b| b.within_zfls_range).or(leaf.steel.as_ref().map(|s| s.within_zfl_range)),
+                    in_range: b.map(|b| b.within_zfls_range).or(leaf.steel.as_ref().map(|s| s.buildable())),
                     p_body: leaf.p_body.clone(),
                     p_local_m: leaf.p_local_m,
                     q_body: leaf.q_body.clone(),
@@ -259,7 +259,7 @@ fn cell(s: &str) -> String {
 pub fn to_csv(bom: &Bom) -> String {
     use crate::units::Unit;
     let mut out = String::from(
-        "spring,leaf,material,bands,bands_exact,bands_k_n_per_m,k_n_per_m,unloaded_length_mm,mount_length_mm,length_min_mm,length_max_mm,stretch_min,stretch_max,in_range,p_body,p_x_mm,p_y_mm,p_z_mm,q_body,q_x_mm,q_y_mm,q_z_mm,steel_part,steel_parallel,steel_k_each_n_per_m,wire_length_mm,pulley_radius_mm,anchor_x_mm,anchor_y_mm\n",
+        "spring,leaf,material,bands,bands_exact,bands_k_n_per_m,k_n_per_m,unloaded_length_mm,mount_length_mm,length_min_mm,length_max_mm,stretch_min,stretch_max,in_range,p_body,p_x_mm,p_y_mm,p_z_mm,q_body,q_x_mm,q_y_mm,q_z_mm,steel_part,steel_parallel,steel_k_each_n_per_m,wire_length_mm,pulley_radius_mm,anchor_x_mm,anchor_y_mm,anchor_z_mm,anchor_body,wire_d_mm,mean_d_mm,active_coils,initial_tension_n,free_length_mm\n",
     );
     let mm = |v: f64| Unit::Length.number(v);
     let o = |x: Option<f64>, u: Unit| x.map_or(String::new(), |v| u.number(v));
@@ -296,8 +296,18 @@ pub fn to_csv(bom: &Bom) -> String {
             row[2] = cell(&t.material);
             row[13] = t.in_range.to_string();
         }
-        let extra = match steel {
-            Some(t) => [
+        let coil = |d: Option<f64>, dm: Option<f64>, n: Option<f64>, fi: f64, lf: f64| {
+            [
+                o(d, Unit::Length),
+                o(dm, Unit::Length),
+                n.map_or(String::new(), |n| crate::units::fixed(n, 2)),
+                Unit::Force.number(fi),
+                mm(lf),
+            ]
+        };
+        let leaf = s.steel.as_ref().and_then(|st| Some((st, st.spring.as_ref()?)));
+        let extra: Vec<String> = match (steel, leaf) {
+            (Some(t), _) => [
                 cell(t.part.as_deref().unwrap_or("sized")),
                 t.parallel.to_string(),
                 Unit::Stiffness.number(t.rate_each_n_per_m),
@@ -305,8 +315,40 @@ pub fn to_csv(bom: &Bom) -> String {
                 mm(t.pulley_radius_m),
                 mm(t.anchor_m[0]),
                 mm(t.anchor_m[1]),
-            ],
-            None => Default::default(),
+                mm(0.0),
+                cell(&format!("link {}", t.link)),
+            ]
+            .into_iter()
+            .chain(coil(t.wire_d_m, t.mean_d_m, t.active_coils, t.initial_tension_n, t.free_length_m))
+            .collect(),
+            // A subdivision's steel physical spring: sized, one, behind an eyelet (r = 0).
+            (None, Some((st, c))) => {
+                row[2] = cell(&st.material);
+                let a = c.anchor.as_ref();
+                let at = |i: usize| a.map_or(String::new(), |a| mm(a.anchor_local_m[i]));
+                let z = &c.sized;
+                [
+                    "sized".to_string(),
+                    "1".into(),
+                    Unit::Stiffness.number(z.k_n_per_m),
+                    mm(c.wire_length_m),
+                    mm(0.0),
+                    at(0),
+                    at(1),
+                    at(2),
+                    a.map_or(String::new(), |a| cell(&a.body)),
+                ]
+                .into_iter()
+                .chain(coil(
+                    Some(z.wire_d_m),
+                    Some(z.mean_d_m),
+                    Some(z.active_coils),
+                    z.initial_tension_n,
+                    z.free_length_m,
+                ))
+                .collect()
+            }
+            (None, None) => vec![String::new(); 14],
         };
         out.push_str(&row.join(","));
         out.push(',');

@@ -157,6 +157,41 @@ fn steel_drawings(
     Ok(out)
 }
 
+/// The subdivisions' steel physical springs at the absolute pose `pose` (mm, world, drawn in
+/// the plane): the eyelet at the end that anchors it, the spring's body from its anchor towards
+/// the eyelet, and the wire from the spring's end through the eyelet to the other end.
+fn leaf_steel_drawings(design: &Design, reports: &[SubdivisionReport], pose: &[f64]) -> Vec<SteelDrawing> {
+    let iso = crate::subdivision::spec::link_isometries(design, pose);
+    let mut out = Vec::new();
+    for r in reports {
+        for (i, l) in r.leaves.iter().enumerate() {
+            let Some((c, a)) =
+                l.steel.as_ref().and_then(|s| s.spring.as_ref()).and_then(|c| Some((c, c.anchor.as_ref()?)))
+            else {
+                continue;
+            };
+            let Some(m) = iso.get(a.link.wrapping_sub(1)) else { continue };
+            let (eyelet, other) = if a.end == "P" { (l.p_world_m, l.q_world_m) } else { (l.q_world_m, l.p_world_m) };
+            let v = |x: [f64; 3]| nalgebra::Vector3::new(x[0], x[1], x[2]);
+            let anchor = m * nalgebra::Point3::new(a.anchor_local_m[0], a.anchor_local_m[1], a.anchor_local_m[2]);
+            let (anchor, eyelet, other) = (anchor.coords, v(eyelet), v(other));
+            let length = (other - eyelet).norm() + c.sized.zero_force_length_m;
+            let end = anchor + (eyelet - anchor).normalize() * length;
+            let xy = |p: nalgebra::Vector3<f64>| [p.x * 1e3, p.y * 1e3];
+            out.push(SteelDrawing {
+                spring: r.spring,
+                label: format!("{}.{} steel", r.spring, i + 1),
+                pulley_centre_mm: xy(eyelet),
+                pulley_radius_mm: 0.0,
+                anchor_mm: xy(anchor),
+                spring_end_mm: xy(end),
+                wire_mm: vec![xy(end), xy(eyelet), xy(other)],
+            });
+        }
+    }
+    out
+}
+
 /// Holes' diameter on the parts (mm): an M4 clearance hole.
 pub const HOLE_DIAMETER_MM: f64 = 4.5;
 /// Material left around a hole's centre on a part (mm).
@@ -316,7 +351,10 @@ pub fn sheet_with(
         physical,
         limbs,
         parts: parts_of(reports),
-        steel: steel_drawings(project, design, &geo)?,
+        steel: steel_drawings(project, design, &geo)?
+            .into_iter()
+            .chain(leaf_steel_drawings(design, reports, &pose))
+            .collect(),
     };
     crate::finite::check(&sheet, "drawing")?;
     Ok(sheet)

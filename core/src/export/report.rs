@@ -953,6 +953,21 @@ fn steel_leaves(h: &mut Html, bom: &Bom) {
             let Some(c) = &st.spring else {
                 return vec![id, vec![t(format!("{}: none fits", st.material))], vec![verdict(false, "yes", "no")]];
             };
+            let anchor = c.anchor.as_ref().map_or_else(
+                || "none: both ends float".to_string(),
+                |a| {
+                    let p = a.anchor_local_m;
+                    format!(
+                        "{} from {} on {}: {}, {}, {}",
+                        mm(c.anchor_distance_m),
+                        a.end,
+                        a.body,
+                        mm(p[0]),
+                        mm(p[1]),
+                        mm(p[2])
+                    )
+                },
+            );
             vec![
                 id,
                 vec![t(format!(
@@ -966,9 +981,10 @@ fn steel_leaves(h: &mut Html, bom: &Bom) {
                 vec![t(format!("{} / {}", Unit::Force.number(c.sized.initial_tension_n), mm(c.sized.free_length_m)))],
                 vec![t(format!("{}–{}", mm(c.zfl_range_m[0]), mm(c.zfl_range_m[1])))],
                 vec![t(num(c.sized.utilisation))],
-                vec![t(mm(c.anchor_distance_m))],
+                vec![t(crate::units::fixed(c.sized.mass_kg * 1e3, 1))],
+                vec![t(anchor)],
                 vec![t(mm(c.wire_length_m))],
-                vec![verdict(st.within_zfl_range, "yes", "no")],
+                vec![verdict(st.buildable(), "yes", "no")],
             ]
         })
         .collect();
@@ -983,9 +999,10 @@ fn steel_leaves(h: &mut Html, bom: &Bom) {
             "F_i (N) / L_f (mm)",
             "zero-free-length |PQ| (mm)",
             "utilisation",
-            "anchor from P (mm)",
-            "wire through P (mm)",
-            "zero-free-length",
+            "mass (g)",
+            "anchor (mm; from the eyelet's end, in its body)",
+            "wire (mm)",
+            "buildable",
         ],
         &rows,
     );

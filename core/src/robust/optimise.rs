@@ -646,30 +646,7 @@ pub fn optimise(
         )
     })?;
     let before = evaluate(sc, &base, &fine)?;
-    for t in terms {
-        if t.objective == Objective::SteelMass && !before.steel.is_empty() && t.objective.value(&before).is_none() {
-            return Err(CoreError::Optimise(
-                "steel-mass: no standard wire sizes a steel spring for the starting design's k and extensions".into(),
-            ));
-        }
-        if t.objective.value(&before).is_none() {
-            return Err(CoreError::Optimise(format!("{} needs {}", t.objective.name(), t.objective.needs())));
-        }
-    }
-    for c in constraints {
-        if let (Constraint::Stretch(_), None) = (c, before.stretch_range) {
-            return Err(CoreError::Optimise("the stretch constraint needs banded springs".into()));
-        }
-        if let (Constraint::Clearance(_), None) = (c, before.clearance_m) {
-            return Err(CoreError::Optimise("the clearance constraint needs subdivided springs and limbs".into()));
-        }
-        if let (Constraint::SteelRange, None, 0) = (c, before.steel_margin, before.steel_unmade) {
-            return Err(CoreError::Optimise("the zfl constraint needs steel springs".into()));
-        }
-        if let Constraint::Box { param, .. } = c {
-            linkage.require_var(*param)?;
-        }
-    }
+    check_at_start(terms, constraints, &before, linkage)?;
 
     // The starts: the current design, then seeded random points (each start its own stream).
     let unit = |p: Param, b: [f64; 2]| ((base.get(p) - b[0]) / (b[1] - b[0])).clamp(0.0, 1.0);
@@ -730,6 +707,9 @@ pub fn optimise(
             for w in crate::bands::material::extrapolations(&checks) {
                 notes.push(format!("the answer's band law is extrapolated: {w}"));
             }
+        }
+        for w in beyond_links(&d) {
+            notes.push(format!("the answer puts {w}: bound it (a constraint PARAM=LO:HI) or do not let it follow"));
         }
         let status =
             if results[*i].converged && !cancelled { OptimiseStatus::Optimal } else { OptimiseStatus::Feasible };
@@ -835,4 +815,66 @@ fn constraint_reports(constraints: &[Constraint], d: &Design, m: &Metrics) -> Ve
 
 fn parameters(vars: &[Variable], followers: &[Param], d: &Design) -> BTreeMap<String, f64> {
     vars.iter().map(|v| v.param).chain(followers.iter().copied()).map(|p| (p.to_string(), d.get(p))).collect()
+}
+
+/// The attachments of `design` farther along their moving link than the link is long (`bx2 =
+/// -4020 mm on link 3, 254 mm long`): a balanced answer a workshop cannot build as drawn.
+fn beyond_links(design: &Design) -> Vec<String> {
+    let mut out = Vec::new();
+    for (i, s) in design.linkage().springs().iter().enumerate() {
+        let j = i + 1;
+        for (p, u) in [(Param::Ax(j), s.from), (Param::Bx(j), s.to)] {
+            if u < 2 {
+                continue;
+            }
+            let (x, l) = (design.get(p), design.get(Param::L(u)).abs());
+            if x.abs() > l * (1.0 + 1e-9) + 1e-9 {
+                out.push(format!("{p} = {:.1} mm on link {u}, {:.1} mm long", x * 1e3, l * 1e3));
+            }
+        }
+    }
+    out
+}
+
+/// Every objective and constraint defined at the starting design's metrics `before` (what they
+/// need is there), and every boxed parameter a variable of `linkage`.
+fn check_at_start(
+    terms: &[Term],
+    constraints: &[Constraint],
+    before: &Metrics,
+    linkage: &crate::linkage::model::Linkage,
+) -> Result<()> {
+    for t in terms {
+        if matches!(t.objective, Objective::SteelMass | Objective::Utilisation) && before.steel_unmade > 0 {
+            return Err(CoreError::Optimise(format!(
+                "{}: {} of the subdivisions' steel physical springs cannot be made for the starting design \
+                 (no standard wire sizes one for its k over its lengths: see `poise subdivide`)",
+                t.objective.name(),
+                before.steel_unmade
+            )));
+        }
+        if t.objective == Objective::SteelMass && !before.steel.is_empty() && t.objective.value(before).is_none() {
+            return Err(CoreError::Optimise(
+                "steel-mass: no standard wire sizes a steel spring for the starting design's k and extensions".into(),
+            ));
+        }
+        if t.objective.value(before).is_none() {
+            return Err(CoreError::Optimise(format!("{} needs {}", t.objective.name(), t.objective.needs())));
+        }
+    }
+    for c in constraints {
+        if let (Constraint::Stretch(_), None) = (c, before.stretch_range) {
+            return Err(CoreError::Optimise("the stretch constraint needs banded springs".into()));
+        }
+        if let (Constraint::Clearance(_), None) = (c, before.clearance_m) {
+            return Err(CoreError::Optimise("the clearance constraint needs subdivided springs and limbs".into()));
+        }
+        if let (Constraint::SteelRange, None, 0) = (c, before.steel_margin, before.steel_unmade) {
+            return Err(CoreError::Optimise("the zfl constraint needs steel springs".into()));
+        }
+        if let Constraint::Box { param, .. } = c {
+            linkage.require_var(*param)?;
+        }
+    }
+    Ok(())
 }

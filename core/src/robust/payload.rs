@@ -146,38 +146,12 @@ impl Adjust {
 /// The travel an adjustment has on this design, and the rule in words; `None` where the design
 /// sets no bound (a mass, a length, a stiffness: k > 0 is checked apart).
 ///
-/// The arm support's lower-arm attachments sit (1 − f)·b ahead of and f·b behind the elbow, both
-/// within the lower arm's length L3: 0 ≤ b ≤ L3 / max(f, 1 − f). Its world attachments sit
-/// d + (1 − f)·c above and f·c − d below the shoulder, both within the upper arm's length L (the
-/// project sets no frame): f·c − L ≤ d ≤ L − (1 − f)·c, and 0 ≤ c ≤ min((L − d)/(1 − f), (L + d)/f).
-/// A linkage's attachment coordinate stays within its link's length (the world's: the reach,
+/// The arm support's by [`ArmDesign::travel`]. A linkage's attachment coordinate stays within its link's length (the world's: the reach,
 /// the sum of the moving links' lengths).
 fn default_travel(design: &Design, arm: Option<&ArmDesign>, adjust: &Adjust, name: &str) -> Option<([f64; 2], String)> {
     let show = |v: f64| format!("{:.1} mm", v * 1e3);
     match adjust {
-        Adjust::Arm(_) => {
-            let a = arm?;
-            let (f, c, d, l) = (a.get(ArmParam::F), a.get(ArmParam::C), a.get(ArmParam::D), a.get(ArmParam::L));
-            match name {
-                "b" => {
-                    let l3 = design.get(Param::L(3));
-                    let hi = l3 / f.max(1.0 - f).max(1e-9);
-                    Some(([0.0, hi], format!("both lower-arm attachments within the lower arm's {}", show(l3))))
-                }
-                "d" => Some((
-                    [f * c - l, l - (1.0 - f) * c],
-                    format!("both world attachments within the upper arm's {} of the shoulder", show(l)),
-                )),
-                "c" => {
-                    let hi = ((l - d) / (1.0 - f).max(1e-9)).min((l + d) / f.max(1e-9)).max(0.0);
-                    Some((
-                        [0.0, hi],
-                        format!("both world attachments within the upper arm's {} of the shoulder", show(l)),
-                    ))
-                }
-                _ => None,
-            }
-        }
+        Adjust::Arm(_) => arm?.travel(name.parse().ok()?, design.get(Param::L(3))),
         Adjust::Params(_) => {
             let p: Param = name.parse().ok()?;
             let linkage = design.linkage();

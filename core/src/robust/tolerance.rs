@@ -118,6 +118,14 @@ pub fn check_steel_tolerances(sc: &Scenario, steel: &[SteelTolerance]) -> Result
         }
         if !sc.spring_coils.iter().any(|c| c.spring == t.spring) {
             let realised: Vec<String> = sc.spring_coils.iter().map(|c| c.spring.to_string()).collect();
+            if sc.subdivisions.iter().any(|s| s.spring == t.spring && s.steel.is_some()) {
+                return bad(format!(
+                    "spring {} is subdivided into steel physical springs, which act as ideal springs within their \
+                     range (their wires through eyelets, no pulley): scatter its k{} instead; F_i and pulley \
+                     tolerances are for a spring realised as one steel spring",
+                    t.spring, t.spring
+                ));
+            }
             return bad(if realised.is_empty() {
                 "the design has no steel spring (realise one with `poise spring fit … --out`)".into()
             } else {

@@ -141,14 +141,15 @@ pub struct LeafBands {
     pub within_zfls_range: bool,
 }
 
-/// A physical spring made of a steel spring behind a wire over a pulley at P: the lightest one
-/// sized for its stiffness over its length range, and where its anchor and wire go.
+/// A physical spring made of a steel spring behind a wire through an eyelet at one end (P, or Q
+/// where P is on a floating part): the lightest one sized for its stiffness over its length
+/// range, and where its anchor and wire go.
 ///
 /// With the wire's length chosen so, the spring's length is |PQ| + L₀* and its tension k |PQ|:
 /// the physical spring acts as the zero-free-length spring the check asks for while |PQ| stays
 /// in [F_i/k, F_max/k], which sizing makes sure of. The pulley is taken small against |PQ| (an
-/// eyelet or a small sheave at P): a subdivision's physical springs leave P in any direction, so
-/// a sheave of finite radius has no one plane to turn in.
+/// eyelet or a small sheave): a subdivision's physical springs leave their ends in any
+/// direction, so a sheave of finite radius has no one plane to turn in.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LeafSteel {
     pub material: String,
@@ -175,6 +176,8 @@ pub struct LeafCoil {
     /// (the same length in every pose).
     pub anchor_distance_m: f64,
     pub wire_length_m: f64,
+    /// Where it is anchored; `None` where both ends are on floating parts.
+    pub anchor: Option<LeafAnchor>,
 }
 
 /// A rigid part: the attachment points one body carries.
@@ -379,12 +382,17 @@ pub fn analyse_with_progress(
             p_world_m: [p.x, p.y, p.z],
             q_world_m: [q.x, q.y, q.z],
             length_range_m: swept.ranges[i],
-            bands: zfls.as_ref().map(|z| leaf_bands(i, e.k, swept.ranges[i], spec.mount_offset_m, z, &mut warnings)),
-            steel: wire.as_ref().map(|w| leaf_steel(i, e.k, swept.ranges[i], w, &mut warnings)),
+            bands: zfls
+                .as_ref()
+                .map(|z| leaf_bands((spec.spring, i), e.k, swept.ranges[i], spec.mount_offset_m, z, &mut warnings)),
+            steel: wire.as_ref().map(|w| {
+                let label = format!("{}.{}", spec.spring, i + 1);
+                leaf_steel((&label, from, to), e, swept.ranges[i], w, &local, &mut warnings)
+            }),
             min_clearance_m: (!limbs.is_empty()).then_some(swept.leaf_clear[i]),
         })
         .collect();
-    clearance_warnings(&swept.clear, &mut warnings);
+    clearance_warnings(spec.spring, &swept.clear, &mut warnings);
     let check = verify(&tree, 200, 0x5ab)?;
     let (wfe, wme) = (swept.force_error, swept.moment_error);
     // The random motions are 3D where the tree is: a scheme exact only without relative turns
@@ -540,10 +548,11 @@ fn band_range(spec: &SubdivisionSpec, materials: &[Material]) -> Result<Option<c
     Ok(Some(z))
 }
 
-/// Physical spring `i` (stiffness `k`, lengths `range_m`) made of bands of `z`: how many, and
-/// whether they stay in their range; what does not is said in `warnings`.
+/// Physical spring `i` (0-based) of spring `j`'s subdivision (stiffness `k`, lengths `range_m`)
+/// made of bands of `z`: how many, and whether they stay in their range; what does not is said
+/// in `warnings`.
 fn leaf_bands(
-    i: usize,
+    (j, i): (usize, usize),
     k: f64,
     range_m: [f64; 2],
     mount_offset_m: f64,
@@ -556,7 +565,7 @@ fn leaf_bands(
     let ratio = n as f64 * z.zfls_k / k;
     if !within {
         warnings.push(format!(
-            "spring {}: band length {:.1}–{:.1} mm leaves the band's linear range {:.1}–{:.1} mm",
+            "physical spring {j}.{}: band length {:.1}–{:.1} mm leaves the band's linear range {:.1}–{:.1} mm",
             i + 1,
             band[0] * 1e3,
             band[1] * 1e3,
@@ -566,7 +575,7 @@ fn leaf_bands(
     }
     if (ratio - 1.0).abs() > 0.1 {
         warnings.push(format!(
-            "spring {}: {n} band(s) give {:.0} % of its stiffness {:.1} N/m",
+            "physical spring {j}.{}: {n} band(s) give {:.0} % of its stiffness {:.1} N/m",
             i + 1,
             ratio * 100.0,
             k
@@ -581,33 +590,86 @@ fn leaf_bands(
     }
 }
 
-/// Physical spring `i` (stiffness `k`, lengths `range_m`) made of a steel spring of `wire`: the
-/// lightest sized over the standard wires (index 4 to 12, within the allowables at the longest
-/// length); what none fits is said in `warnings`.
-fn leaf_steel(i: usize, k: f64, range_m: [f64; 2], wire: &Wire, warnings: &mut Vec<String>) -> LeafSteel {
-    let req = crate::coil::SizeRequest::lightest(k, range_m, wire.clone());
+/// Where a physical spring's steel spring and eyelet go, on one of the links it joins.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LeafAnchor {
+    /// `P` or `Q`: the end whose body carries the eyelet and the spring (a link of the design;
+    /// a floating part carries no spring body).
+    pub end: &'static str,
+    pub body: String,
+    /// That body's link of the design.
+    pub link: usize,
+    /// The spring's fixed end in that body's coordinates, [`LeafCoil::anchor_distance_m`] from
+    /// the eyelet: on a moving link along the link's axis towards its joint (away from it when
+    /// the eyelet is behind the joint); on the world's frame on the line from the other end
+    /// through the eyelet at the reference pose (the wire runs straight through it there).
+    pub anchor_local_m: [f64; 3],
+}
+
+/// Physical spring `label` (the tree's element `e`, lengths `range_m`) made of a steel spring of
+/// `wire`: the lightest sized over the standard wires (index 4 to 12, within the allowables at
+/// the longest length), anchored on the end that is a link (P first); what does not work is said
+/// in `warnings`. `local` turns a world point at the reference pose into a body's coordinates.
+fn leaf_steel(
+    (label, from, to): (&str, usize, usize),
+    e: &Element,
+    range_m: [f64; 2],
+    wire: &Wire,
+    local: &dyn Fn(Body, [f64; 3]) -> [f64; 3],
+    warnings: &mut Vec<String>,
+) -> LeafSteel {
+    let req = crate::coil::SizeRequest::lightest(e.k, range_m, wire.clone());
     let sized = crate::coil::size(&req);
+    let on_link = |b: Body| !matches!(b, Body::Knot(_));
+    let end = if on_link(e.p_body) {
+        Some(("P", e.p_body, e.p, e.q))
+    } else if on_link(e.q_body) {
+        Some(("Q", e.q_body, e.q, e.p))
+    } else {
+        None
+    };
     let spring = sized.as_ref().ok().and_then(|c| c.first()).map(|c| {
         let reach = c.zero_force_length_m + range_m[1];
+        let anchor_distance_m = reach + crate::coil::fit::WIRE_CLEARANCE_M;
+        let anchor = end.map(|(end, body, at, other)| {
+            let link = if body == Body::Fixed { from } else { to };
+            let eyelet = local(body, at);
+            let anchor_local_m = if link >= 2 {
+                // Along its link, towards the link's joint (away from it when the eyelet is
+                // behind the joint): where an arm support's tube carries its springs.
+                let dir = if eyelet[0] > 0.0 { -1.0 } else { 1.0 };
+                [eyelet[0] + dir * anchor_distance_m, eyelet[1], eyelet[2]]
+            } else {
+                // On the world's frame: straight on from the other end through the eyelet.
+                let d = [at[0] - other[0], at[1] - other[1], at[2] - other[2]];
+                let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt().max(1e-300);
+                local(body, [0, 1, 2].map(|i| at[i] + d[i] / n * anchor_distance_m))
+            };
+            LeafAnchor { end, body: body_label(body, from, to), link, anchor_local_m }
+        });
         LeafCoil {
             zfl_range_m: c.coil.zfl_range_m(),
             spring_length_range_m: [c.zero_force_length_m + range_m[0], reach],
-            anchor_distance_m: reach + crate::coil::fit::WIRE_CLEARANCE_M,
+            anchor_distance_m,
             wire_length_m: range_m[1] + crate::coil::fit::WIRE_CLEARANCE_M,
+            anchor,
             sized: c.clone(),
         }
     });
-    if spring.is_none() {
-        warnings.push(match &sized {
-            Err(e) => format!("spring {}: no steel spring: {e}", i + 1),
-            Ok(_) => format!(
-                "spring {}: no {} spring of index 4 to 12 gives {k:.1} N/m over {:.1}–{:.1} mm within its allowables",
-                i + 1,
-                wire.label,
-                range_m[0] * 1e3,
-                range_m[1] * 1e3
-            ),
-        });
+    match (&spring, &sized) {
+        (None, Err(err)) => warnings.push(format!("physical spring {label}: no steel spring: {err}")),
+        (None, Ok(_)) => warnings.push(format!(
+            "physical spring {label}: no {} spring of index 4 to 12 gives {:.1} N/m over {:.1}–{:.1} mm within its allowables",
+            wire.name,
+            e.k,
+            range_m[0] * 1e3,
+            range_m[1] * 1e3
+        )),
+        (Some(_), _) if end.is_none() => warnings.push(format!(
+            "physical spring {label}: both its ends are on floating parts, which cannot carry a steel spring's body: \
+             subdivide so that one end is on a link"
+        )),
+        _ => {}
     }
     let within_zfl_range = spring.as_ref().is_some_and(|c| {
         c.zfl_range_m[0] <= range_m[0] * (1.0 + 1e-12) && range_m[1] <= c.zfl_range_m[1] * (1.0 + 1e-12)
@@ -615,14 +677,21 @@ fn leaf_steel(i: usize, k: f64, range_m: [f64; 2], wire: &Wire, warnings: &mut V
     LeafSteel { material: wire.name.clone(), spring, within_zfl_range }
 }
 
+impl LeafSteel {
+    /// It can be built: sized, zero-free-length over its lengths, and anchored on a link.
+    pub fn buildable(&self) -> bool {
+        self.within_zfl_range && self.spring.as_ref().is_some_and(|c| c.anchor.is_some())
+    }
+}
+
 /// A warning for each limb a physical spring cuts through.
-fn clearance_warnings(clear: &[ClearanceReport], warnings: &mut Vec<String>) {
+fn clearance_warnings(j: usize, clear: &[ClearanceReport], warnings: &mut Vec<String>) {
     for c in clear {
         if c.min_clearance_m < 0.0 {
             let at: Vec<String> =
                 c.joints_rad.iter().enumerate().map(|(j, a)| format!("J{} {:.0}°", j + 1, a.to_degrees())).collect();
             warnings.push(format!(
-                "spring {} cuts through the {} by {:.1} mm (at {}); {} of {} poses cut it",
+                "physical spring {j}.{} cuts through the {} by {:.1} mm (at {}); {} of {} poses cut it",
                 c.leaf + 1,
                 c.limb,
                 -c.min_clearance_m * 1e3,

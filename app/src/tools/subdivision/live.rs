@@ -368,7 +368,7 @@ impl SubdivisionLive {
                             [p, q].map(|e| capsule_clearance(*e, *e, l.a, l.b, l.radius_m) < 0.0)
                         }),
                         out_of_range: lr.and_then(|l| l.bands.as_ref()).is_some_and(|b| !b.within_zfls_range)
-                            || lr.and_then(|l| l.steel.as_ref()).is_some_and(|s| !s.within_zfl_range),
+                            || lr.and_then(|l| l.steel.as_ref()).is_some_and(|s| !s.buildable()),
                         selected: chosen[i],
                     }
                 })

@@ -273,18 +273,21 @@ impl SubdivisionPanel<'_> {
                 self.push(format!("material of spring {j}'s physical springs"), state);
             }
         });
-        ui.horizontal(|ui| {
-            let l = ui.label("mount offset");
-            let mut mm = spec.mount_offset_m * 1e3;
-            let r = ui
-                .add(DragValue::new(&mut mm).update_while_editing(false).speed(0.5).range(-1e4..=1e4).suffix(" mm"))
-                .labelled_by(l.id)
-                .on_hover_text("Added to every physical spring's length for its band length (hooks, cables)");
-            if r.changed() && mm.is_finite() {
-                let state = self.with_spec(j, |s| s.mount_offset_m = mm * 1e-3);
-                self.push(format!("mount offset of spring {j}"), state);
-            }
-        });
+        // A steel physical spring's wire takes up its length: no mount offset.
+        if spec.steel.is_none() {
+            ui.horizontal(|ui| {
+                let l = ui.label("mount offset");
+                let mut mm = spec.mount_offset_m * 1e3;
+                let r = ui
+                    .add(DragValue::new(&mut mm).update_while_editing(false).speed(0.5).range(-1e4..=1e4).suffix(" mm"))
+                    .labelled_by(l.id)
+                    .on_hover_text("Added to every physical spring's length for its band length (hooks, cables)");
+                if r.changed() && mm.is_finite() {
+                    let state = self.with_spec(j, |s| s.mount_offset_m = mm * 1e-3);
+                    self.push(format!("mount offset of spring {j}"), state);
+                }
+            });
+        }
         if ui.button("Remove subdivision").on_hover_text("Keep this spring as one physical spring").clicked() {
             let mut state = self.doc.subdivision_state();
             state.subdivisions.retain(|s| s.spring != j);
@@ -561,26 +564,33 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
                 notes.push(format!("{} band(s){}", b.bands, if b.within_zfls_range { "" } else { ", out of range" }));
                 bad |= !b.within_zfls_range;
             }
+            let mut hover = String::new();
             if let Some(s) = &l.steel {
                 notes.push(match &s.spring {
                     Some(c) => format!(
-                        "steel d {:.2} D {:.1} mm, {:.1} coils, F_i {:.1} N, u {:.2}{}",
+                        "steel d {:.2}{}",
                         c.sized.wire_d_m * 1e3,
-                        c.sized.mean_d_m * 1e3,
-                        c.sized.active_coils,
-                        c.sized.initial_tension_n,
-                        c.sized.utilisation,
-                        if s.within_zfl_range { "" } else { ", out of range" }
+                        match (&c.anchor, s.within_zfl_range) {
+                            (None, _) => ", no link to anchor on",
+                            (_, false) => ", out of range",
+                            _ => "",
+                        }
                     ),
                     None => "no steel spring fits".into(),
                 });
-                bad |= !s.within_zfl_range;
+                if let Some(c) = &s.spring {
+                    hover = steel_hover(&s.material, c);
+                }
+                bad |= !s.buildable();
             }
             if let Some(c) = l.min_clearance_m {
                 notes.push(poise_core::units::Unit::Length.show(c));
                 bad |= c < 0.0;
             }
-            ui.colored_label(if bad { BAD } else { ui.visuals().text_color() }, notes.join(" · "));
+            let r = ui.colored_label(if bad { BAD } else { ui.visuals().text_color() }, notes.join(" · "));
+            if !hover.is_empty() {
+                r.on_hover_text(hover);
+            }
             ui.end_row();
         }
     });
@@ -750,4 +760,34 @@ fn convert(s: Scheme, name: &str) -> Scheme {
         Scheme::ParallelV { .. } => Scheme::ParallelV { ratio, offset, plane_rad },
         Scheme::Hollow { ring, .. } => Scheme::Hollow { ring, radius: offset.abs().max(1e-3), p_radius: 0.0 },
     }
+}
+
+/// A steel physical spring in full, for the hover of its row.
+fn steel_hover(material: &str, c: &poise_core::subdivision::spec::LeafCoil) -> String {
+    use poise_core::units::Unit;
+    let s = &c.sized;
+    let anchor = match &c.anchor {
+        Some(a) => format!(
+            "eyelet at {} on {}; anchor {} from it, at ({}) mm",
+            a.end,
+            a.body,
+            Unit::Length.show(c.anchor_distance_m),
+            a.anchor_local_m.map(|v| Unit::Length.number(v)).join(", ")
+        ),
+        None => "both ends on floating parts: no link to anchor it on".into(),
+    };
+    format!(
+        "{material}: wire d {}, mean D {}, {:.1} active coils, k {}, F_i {}, L_f {}\nzero-free-length over |PQ| {}–{}, utilisation {:.2}, mass {}\n{anchor}; wire {}",
+        Unit::Length.show(s.wire_d_m),
+        Unit::Length.show(s.mean_d_m),
+        s.active_coils,
+        Unit::Stiffness.show(s.k_n_per_m),
+        Unit::Force.show(s.initial_tension_n),
+        Unit::Length.show(s.free_length_m),
+        Unit::Length.show(c.zfl_range_m[0]),
+        Unit::Length.show(c.zfl_range_m[1]),
+        s.utilisation,
+        Unit::Mass.show(s.mass_kg),
+        Unit::Length.show(c.wire_length_m),
+    )
 }
