@@ -787,7 +787,13 @@ fn subdivide_with_steel_physical_springs() {
     std::fs::write(&path, serde_json::to_string(&p).unwrap()).unwrap();
     let bom = json_of(&poise(&["bom", path.to_str().unwrap(), "--json"]));
     let rows: Vec<&Value> = bom["springs"].as_array().unwrap().iter().filter(|s| s["spring"] == 1).collect();
-    assert!(!rows.is_empty() && rows.iter().all(|s| s["steel"]["within_zfl_range"] == true && s["in_range"] == true));
+    assert!(!rows.is_empty() && rows.iter().all(|s| s["steel"]["within_zfl_range"] == true));
+    // Anchored on the world's frame it can be built; along the short lower arm it does not fit.
+    for s in &rows {
+        let on_link = s["steel"]["spring"]["anchor"]["on_link"] == true;
+        assert_eq!(s["in_range"] == true, on_link, "{s}");
+        assert_eq!(on_link, s["steel"]["spring"]["anchor"]["link"] == 1);
+    }
     let text = String::from_utf8_lossy(&poise(&["bom", path.to_str().unwrap()]).stdout).to_string();
     assert!(text.contains("steel 1.1: music-wire sized spring"), "{text}");
     // The CSV's steel columns on the physical springs' rows; the drawing draws them.

@@ -349,11 +349,17 @@ fn a_subdivision_of_steel_springs_acts_as_its_virtual_spring() {
                 + (a.anchor_local_m[2] - eyelet[2]).powi(2))
             .sqrt();
             assert!((d - c.anchor_distance_m).abs() < 1e-9, "{d} vs {}", c.anchor_distance_m);
-            assert!(s.buildable());
+            // On the world's frame it fits; along the 254 mm lower arm a 0.3 m spring does not,
+            // and the check says so.
+            assert_eq!(a.on_link, a.link == 1);
+            assert_eq!(s.buildable(), a.link == 1);
+            if a.link != 1 {
+                assert_eq!(s.fault(), Some("too long for its link"));
+            }
             c
         })
         .collect();
-    assert!(!r.warnings.iter().any(|w| w.contains("steel")), "{:?}", r.warnings);
+    assert!(r.warnings.iter().all(|w| w.contains("does not fit along the link")), "{:?}", r.warnings);
     let (tree, from, to) = tree_of(d, &p.subdivisions[0], &ws).unwrap();
     let mut offsets = Vec::new();
     for pose in ws.poses(2) {
@@ -379,7 +385,7 @@ fn a_subdivision_of_steel_springs_acts_as_its_virtual_spring() {
     let bom = poise_core::export::bom::bom(&b).unwrap();
     let steel: Vec<_> = bom.springs.iter().filter(|s| s.spring == 1).collect();
     assert_eq!(steel.len(), r.leaves.len());
-    assert!(steel.iter().all(|s| s.steel.is_some() && s.in_range == Some(true)));
+    assert!(steel.iter().all(|s| s.steel.as_ref().is_some_and(|st| s.in_range == Some(st.buildable()))));
     let inputs = poise_core::export::report::ReportInputs { date: "2026-12-18".into(), ..Default::default() };
     let html = poise_core::export::report::report(&b, &inputs).unwrap();
     assert!(html.contains("steel physical spring"));
@@ -436,6 +442,7 @@ fn steel_physical_springs_that_cannot_be_made_and_bad_wires() {
     let back = load(&p).unwrap();
     let r = analyse(&d, &back.subdivisions[0], &back.limbs, &ws, back.stock(), None).unwrap();
     assert!(r.leaves.iter().all(|l| l.steel.as_ref().is_some_and(|s| s.material == "shop-wire" && s.within_zfl_range)));
+    assert!(r.leaves.iter().any(|l| l.steel.as_ref().is_some_and(|s| s.buildable())));
 }
 
 /// Optimise weighs a subdivision's steel physical springs as the subdivision check sizes them:

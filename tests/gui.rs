@@ -830,7 +830,10 @@ fn subdivision_steel_springs_from_the_made_of_list() {
     let r = wb.tools.subdivision.live.report(1).unwrap().as_ref().unwrap();
     assert!(r.leaves.iter().all(|l| l.steel.as_ref().is_some_and(|s| s.within_zfl_range)));
     let scene = wb.tools.subdivision.live.scene(1).unwrap();
-    assert!(scene.steel && scene.leaves.iter().all(|l| !l.out_of_range));
+    assert!(scene.steel);
+    for (l, s) in r.leaves.iter().zip(&scene.leaves) {
+        assert_eq!(s.out_of_range, !l.steel.as_ref().unwrap().buildable(), "flagged where it cannot be built");
+    }
     let n = r.leaves.len();
     assert_eq!(h.query_all_by_label_contains("steel d ").count(), n, "a row per physical spring");
     // One undo step puts the ideal springs back.

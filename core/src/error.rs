@@ -61,6 +61,8 @@ pub enum CoreError {
     Export(String),
     #[error("steel spring: {0}")]
     Coil(String),
+    #[error("patient: {0}")]
+    Patient(String),
     #[error(
         "{what}: {field} came out as {value}, not a finite number: an input is too large or too small for the computation"
     )]

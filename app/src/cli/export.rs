@@ -284,12 +284,12 @@ impl Report for BomOutput {
                             Unit::Length.show(c.anchor_distance_m),
                             mm3(a.anchor_local_m)
                         ),
-                        None => "NO LINK TO ANCHOR ON (both ends float)".into(),
+                        None => "no link to anchor on".into(),
                     },
                     Unit::Length.show(c.wire_length_m),
                     Unit::Length.show(c.spring_length_range_m[0]),
                     Unit::Length.show(c.spring_length_range_m[1]),
-                    if st.within_zfl_range { ", in range" } else { ", OUT OF RANGE" }
+                    st.fault().map_or(", buildable".to_string(), |f| format!(", {}", f.to_uppercase()))
                 ),
                 None => say!("  steel {}.{}: no {} spring fits (see `poise subdivide`)", s.spring, s.leaf, st.material),
             }

@@ -149,7 +149,7 @@ impl Report for SubdivideOutput {
                                 c.zfl_range_m[0] * 1e3,
                                 c.zfl_range_m[1] * 1e3,
                                 c.sized.utilisation,
-                                if s.within_zfl_range { "" } else { " OUT OF RANGE" }
+                                s.fault().map_or(String::new(), |f| format!(" — {}", f.to_uppercase()))
                             ),
                             None => format!("  steel {}: NONE FITS", s.material),
                         };

@@ -642,7 +642,7 @@ impl EditorPanel<'_> {
             (any_band, "purple: bands out of range", OUT_OF_RANGE),
             (
                 any_steel,
-                "purple: a steel spring out of range or none fits (select it: the inspector says why)",
+                "purple: a steel spring out of range or not buildable (the inspector or the Subdivision tab says why)",
                 OUT_OF_RANGE,
             ),
             (any_unmet, "red: in an unmet equation (select it: the inspector says which)", BAD),

@@ -79,7 +79,7 @@ impl StatusBar<'_> {
                     ui.colored_label(
                         WARN,
                         format!(
-                            "steel springs leave their zero-free-length range, or none can be made: {}",
+                            "steel springs out of their zero-free-length range or not buildable (the Subdivision tab says why): {}",
                             steel_out.join(", ")
                         ),
                     );

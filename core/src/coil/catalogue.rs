@@ -22,7 +22,7 @@ use serde::Serialize;
 
 use super::{Rank, Wire};
 use crate::error::{CoreError, Result};
-use crate::io::import::{ImportOptions, Quantity, Table, import_file, import_reader};
+use crate::io::import::{Field, ImportOptions, Quantity, Table, import_file, import_reader};
 
 /// The sample catalogue bundled with Poise (a small stock range for the examples).
 pub const SAMPLE: &str = include_str!("../../../assets/springs/sample-catalogue.csv");
@@ -71,14 +71,6 @@ pub struct Catalogue {
     pub source: String,
 }
 
-/// The column a catalogue field comes from: names it is known by (compared without the unit
-/// part, case-insensitively; a one-letter name is compared as written, so `d` is the wire and
-/// `D` the coil).
-struct Field {
-    what: &'static str,
-    names: &'static [&'static str],
-}
-
 const PART: Field = Field {
     what: "part number",
     names: &["part", "part number", "part no", "item", "catalog number", "article", "artikel", "ref", "reference"],
@@ -103,23 +95,6 @@ const OUTER: Field =
     Field { what: "outer diameter", names: &["OD", "outer diameter", "outside diameter", "de", "d_e", "d_o"] };
 const MATERIAL: Field = Field { what: "material", names: &["material", "werkstoff", "matériau", "wire material"] };
 
-/// A column's name without its unit: `Free length (mm)` → `Free length`.
-fn bare(name: &str) -> &str {
-    name.find(['(', '[']).map_or(name, |i| &name[..i]).trim()
-}
-
-impl Field {
-    fn matches(&self, name: &str) -> bool {
-        let b = bare(name);
-        self.names.iter().any(|n| if n.chars().count() == 1 { b == *n } else { b.to_lowercase() == n.to_lowercase() })
-    }
-
-    /// The table's column for this field, if it has one.
-    fn find(&self, t: &Table) -> Option<usize> {
-        t.columns.iter().position(|c| self.matches(&c.name))
-    }
-}
-
 impl Catalogue {
     /// The bundled sample.
     pub fn sample() -> Result<Catalogue> {
@@ -143,51 +118,8 @@ impl Catalogue {
     /// The springs of an imported table.
     pub fn from_table(t: &Table) -> Result<Catalogue> {
         let origin = t.origin();
-        let column = |f: &Field, want: Option<Quantity>| -> Result<Option<usize>> {
-            let Some(i) = f.find(t) else { return Ok(None) };
-            let c = &t.columns[i];
-            if let Some(q) = want {
-                match &c.unit {
-                    None => {
-                        return Err(CoreError::Import(format!(
-                            "{origin}the {} column \"{}\" has no unit: give it in the header, e.g. \"{} ({})\"",
-                            f.what,
-                            c.name,
-                            bare(&c.name),
-                            match q {
-                                Quantity::Rate => "N/mm",
-                                Quantity::Force => "N",
-                                _ => "mm",
-                            }
-                        )));
-                    }
-                    Some(u) => {
-                        let ok = u.quantity == q
-                            || (q == Quantity::Length && matches!(u.quantity, Quantity::Extension | Quantity::Length));
-                        if !ok {
-                            return Err(CoreError::Import(format!(
-                                "{origin}the {} column \"{}\" is in {}, not a unit of {}",
-                                f.what,
-                                c.name,
-                                u.symbol,
-                                q.name()
-                            )));
-                        }
-                    }
-                }
-            }
-            Ok(Some(i))
-        };
-        let need = |f: &Field, q: Quantity| -> Result<usize> {
-            column(f, Some(q))?.ok_or_else(|| {
-                CoreError::Import(format!(
-                    "{origin}no {} column (named {}); the columns are {}",
-                    f.what,
-                    f.names.iter().take(3).map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", "),
-                    t.describe_columns()
-                ))
-            })
-        };
+        let column = |f: &Field, want: Option<Quantity>| t.field(f, want);
+        let need = |f: &Field, q: Quantity| t.need(f, q);
         let part = PART.find(t);
         let rate = need(&RATE, Quantity::Rate)?;
         let initial = need(&INITIAL, Quantity::Force)?;

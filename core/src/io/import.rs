@@ -33,6 +33,8 @@ pub enum Quantity {
     Strain,
     /// A spring rate (N/m), as spring catalogues give it.
     Rate,
+    /// A mass (kg), as patient tables give body mass.
+    Mass,
     /// Anything else (angles, channel counts, …): kept, unconverted.
     Other,
     /// A column of labels (`A`, `D1`, `P2`): its cells are in [`Column::text`].
@@ -70,6 +72,8 @@ pub fn parse_unit(token: &str) -> Option<Unit> {
         "kgf" => (Quantity::Force, 9.806_65),
         "%" => (Quantity::Strain, 1e-2),
         "N/m" | "n/m" => (Quantity::Rate, 1.0),
+        "kg" => (Quantity::Mass, 1.0),
+        "g" => (Quantity::Mass, 1e-3),
         "N/mm" | "n/mm" | "kN/m" => (Quantity::Rate, 1e3),
         "N/cm" => (Quantity::Rate, 1e2),
         "lbf/in" | "lb/in" => (Quantity::Rate, 4.448_221_615_260_5 / 0.0254),
@@ -242,6 +246,86 @@ pub struct Table {
     pub source: String,
 }
 
+/// A column a reader of tables looks for (a catalogue's rate, a patient table's body mass): the
+/// names it is known by (compared without the unit part, case-insensitively; a one-letter name
+/// is compared as written, so `d` is a wire and `D` a coil).
+pub(crate) struct Field {
+    pub what: &'static str,
+    pub names: &'static [&'static str],
+}
+
+/// A column's name without its unit: `Free length (mm)` → `Free length`.
+pub(crate) fn bare(name: &str) -> &str {
+    name.find(['(', '[']).map_or(name, |i| &name[..i]).trim()
+}
+
+impl Field {
+    fn matches(&self, name: &str) -> bool {
+        let b = bare(name);
+        self.names.iter().any(|n| if n.chars().count() == 1 { b == *n } else { b.to_lowercase() == n.to_lowercase() })
+    }
+
+    /// The table's column for this field, if it has one.
+    pub fn find(&self, t: &Table) -> Option<usize> {
+        t.columns.iter().position(|c| self.matches(&c.name))
+    }
+}
+
+impl Table {
+    /// The column of field `f`, if the table has one; with `want`, its unit must be one of that
+    /// quantity (a column without a unit is refused, naming the unit to add).
+    pub(crate) fn field(&self, f: &Field, want: Option<Quantity>) -> Result<Option<usize>> {
+        let origin = self.origin();
+        let Some(i) = f.find(self) else { return Ok(None) };
+        let c = &self.columns[i];
+        if let Some(q) = want {
+            match &c.unit {
+                None => {
+                    return Err(CoreError::Import(format!(
+                        "{origin}the {} column \"{}\" has no unit: give it in the header, e.g. \"{} ({})\"",
+                        f.what,
+                        c.name,
+                        bare(&c.name),
+                        match q {
+                            Quantity::Rate => "N/mm",
+                            Quantity::Force => "N",
+                            Quantity::Mass => "kg",
+                            _ => "mm",
+                        }
+                    )));
+                }
+                Some(u) => {
+                    let ok = u.quantity == q
+                        || (q == Quantity::Length && matches!(u.quantity, Quantity::Extension | Quantity::Length));
+                    if !ok {
+                        return Err(CoreError::Import(format!(
+                            "{origin}the {} column \"{}\" is in {}, not a unit of {}",
+                            f.what,
+                            c.name,
+                            u.symbol,
+                            q.name()
+                        )));
+                    }
+                }
+            }
+        }
+        Ok(Some(i))
+    }
+
+    /// [`Table::field`] for a column the reader cannot do without.
+    pub(crate) fn need(&self, f: &Field, want: Quantity) -> Result<usize> {
+        self.field(f, Some(want))?.ok_or_else(|| {
+            CoreError::Import(format!(
+                "{}no {} column (named {}); the columns are {}",
+                self.origin(),
+                f.what,
+                f.names.iter().take(3).map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", "),
+                self.describe_columns()
+            ))
+        })
+    }
+}
+
 impl Table {
     pub fn rows(&self) -> usize {
         self.columns.first().map_or(0, |c| c.values.len())
@@ -310,6 +394,7 @@ impl Quantity {
             Quantity::Force => "force",
             Quantity::Strain => "strain",
             Quantity::Rate => "rate",
+            Quantity::Mass => "mass",
             Quantity::Other => "other",
             Quantity::Text => "text",
         }
@@ -324,6 +409,7 @@ impl Quantity {
             Quantity::Force => Some(Kind::Force),
             Quantity::Strain => Some(Kind::Ratio),
             Quantity::Rate => Some(Kind::Stiffness),
+            Quantity::Mass => Some(Kind::Mass),
             Quantity::Other => Some(Kind::Large),
             Quantity::Text => None,
         }

@@ -120,9 +120,10 @@ pub fn check_steel_tolerances(sc: &Scenario, steel: &[SteelTolerance]) -> Result
             let realised: Vec<String> = sc.spring_coils.iter().map(|c| c.spring.to_string()).collect();
             if sc.subdivisions.iter().any(|s| s.spring == t.spring && s.steel.is_some()) {
                 return bad(format!(
-                    "spring {} is subdivided into steel physical springs, which act as ideal springs within their \
-                     range (their wires through eyelets, no pulley): scatter its k{} instead; F_i and pulley \
-                     tolerances are for a spring realised as one steel spring",
+                    "spring {} is subdivided into steel physical springs, which the tolerance analysis takes as \
+                     ideal springs (scatter its k{}): their initial tensions' scatter is not modelled (each would \
+                     pull k |PQ| plus its F_i error); fi and r tolerances are for a spring realised as one steel \
+                     spring",
                     t.spring, t.spring
                 ));
             }

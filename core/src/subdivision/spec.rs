@@ -387,7 +387,8 @@ pub fn analyse_with_progress(
                 .map(|z| leaf_bands((spec.spring, i), e.k, swept.ranges[i], spec.mount_offset_m, z, &mut warnings)),
             steel: wire.as_ref().map(|w| {
                 let label = format!("{}.{}", spec.spring, i + 1);
-                leaf_steel((&label, from, to), e, swept.ranges[i], w, &local, &mut warnings)
+                let link_length = |u: usize| design.get(crate::linkage::param::Param::L(u)).abs();
+                leaf_steel((&label, from, to), e, swept.ranges[i], w, &local, &link_length, &mut warnings)
             }),
             min_clearance_m: (!limbs.is_empty()).then_some(swept.leaf_clear[i]),
         })
@@ -599,6 +600,9 @@ pub struct LeafAnchor {
     pub body: String,
     /// That body's link of the design.
     pub link: usize,
+    /// The anchor lies on the link (0 ≤ x ≤ its length; always on the world's frame): the
+    /// spring's body fits along it.
+    pub on_link: bool,
     /// The spring's fixed end in that body's coordinates, [`LeafCoil::anchor_distance_m`] from
     /// the eyelet: on a moving link along the link's axis towards its joint (away from it when
     /// the eyelet is behind the joint); on the world's frame on the line from the other end
@@ -616,6 +620,7 @@ fn leaf_steel(
     range_m: [f64; 2],
     wire: &Wire,
     local: &dyn Fn(Body, [f64; 3]) -> [f64; 3],
+    link_length: &dyn Fn(usize) -> f64,
     warnings: &mut Vec<String>,
 ) -> LeafSteel {
     let req = crate::coil::SizeRequest::lightest(e.k, range_m, wire.clone());
@@ -634,18 +639,22 @@ fn leaf_steel(
         let anchor = end.map(|(end, body, at, other)| {
             let link = if body == Body::Fixed { from } else { to };
             let eyelet = local(body, at);
-            let anchor_local_m = if link >= 2 {
-                // Along its link, towards the link's joint (away from it when the eyelet is
-                // behind the joint): where an arm support's tube carries its springs.
-                let dir = if eyelet[0] > 0.0 { -1.0 } else { 1.0 };
-                [eyelet[0] + dir * anchor_distance_m, eyelet[1], eyelet[2]]
+            let (anchor_local_m, on_link) = if link >= 2 {
+                // Along its link, towards the link's joint or away from it, whichever keeps the
+                // anchor on the link (towards the joint where both do, or neither): where an arm
+                // support's tube carries its springs.
+                let l = link_length(link);
+                let fits = |x: f64| (-1e-9..=l + 1e-9).contains(&x);
+                let (back, ahead) = (eyelet[0] - anchor_distance_m, eyelet[0] + anchor_distance_m);
+                let x = if fits(back) || !fits(ahead) { back } else { ahead };
+                ([x, eyelet[1], eyelet[2]], fits(x))
             } else {
                 // On the world's frame: straight on from the other end through the eyelet.
                 let d = [at[0] - other[0], at[1] - other[1], at[2] - other[2]];
                 let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt().max(1e-300);
-                local(body, [0, 1, 2].map(|i| at[i] + d[i] / n * anchor_distance_m))
+                (local(body, [0, 1, 2].map(|i| at[i] + d[i] / n * anchor_distance_m)), true)
             };
-            LeafAnchor { end, body: body_label(body, from, to), link, anchor_local_m }
+            LeafAnchor { end, body: body_label(body, from, to), link, anchor_local_m, on_link }
         });
         LeafCoil {
             zfl_range_m: c.coil.zfl_range_m(),
@@ -669,7 +678,18 @@ fn leaf_steel(
             "physical spring {label}: both its ends are on floating parts, which cannot carry a steel spring's body: \
              subdivide so that one end is on a link"
         )),
-        _ => {}
+        (Some(c), _) => {
+            if let Some(a) = c.anchor.as_ref().filter(|a| !a.on_link) {
+                warnings.push(format!(
+                    "physical spring {label}: its steel spring is {:.0} mm long at most and its anchor would lie at x = \
+                     {:.0} mm, off link {} ({:.0} mm long): it does not fit along the link",
+                    c.spring_length_range_m[1] * 1e3,
+                    a.anchor_local_m[0] * 1e3,
+                    a.link,
+                    link_length(a.link) * 1e3
+                ));
+            }
+        }
     }
     let within_zfl_range = spring.as_ref().is_some_and(|c| {
         c.zfl_range_m[0] <= range_m[0] * (1.0 + 1e-12) && range_m[1] <= c.zfl_range_m[1] * (1.0 + 1e-12)
@@ -680,7 +700,20 @@ fn leaf_steel(
 impl LeafSteel {
     /// It can be built: sized, zero-free-length over its lengths, and anchored on a link.
     pub fn buildable(&self) -> bool {
-        self.within_zfl_range && self.spring.as_ref().is_some_and(|c| c.anchor.is_some())
+        self.within_zfl_range && self.spring.as_ref().is_some_and(|c| c.anchor.as_ref().is_some_and(|a| a.on_link))
+    }
+
+    /// Why it cannot be built, in a few words (`None` where it can).
+    pub fn fault(&self) -> Option<&'static str> {
+        match &self.spring {
+            None => Some("no steel spring fits"),
+            Some(c) => match &c.anchor {
+                None => Some("no link to anchor on (both ends float)"),
+                Some(a) if !a.on_link => Some("too long for its link"),
+                Some(_) if !self.within_zfl_range => Some("out of its zero-free-length range"),
+                Some(_) => None,
+            },
+        }
     }
 }
 

@@ -570,11 +570,7 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
                     Some(c) => format!(
                         "steel d {:.2}{}",
                         c.sized.wire_d_m * 1e3,
-                        match (&c.anchor, s.within_zfl_range) {
-                            (None, _) => ", no link to anchor on",
-                            (_, false) => ", out of range",
-                            _ => "",
-                        }
+                        s.fault().map_or(String::new(), |f| format!(", {f}"))
                     ),
                     None => "no steel spring fits".into(),
                 });

@@ -1,0 +1,216 @@
+//! A table of people against one arm-support frame: per person the adjustment that balances
+//! them and whether it lies within travel, the share covered, the ranges needed, and who is not
+//! covered and why (issue 26). Each person is [`super::patient::adjust`]ed on its own, on all
+//! cores.
+//!
+//! The table is read by the same importer as the tensile exports (`io::import`): a CSV with a
+//! header naming `id`, `sex`, `body mass (kg)`, and optionally `upper arm (mm)`, `forearm (mm)`,
+//! `hand (mm)`, `upper arm mass (kg)`, `forearm mass (kg)`, `hand mass (kg)` and `mass factor`.
+//! A length or mass column without its unit is refused by name; a row that is not a person (a
+//! sex that is neither, a body mass out of range, …) is left out with its line and the reason.
+
+use std::collections::BTreeMap;
+use std::io::Read;
+use std::path::Path;
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::design::ArmDesign;
+use super::patient::{AdjustPair, DeviceMass, Patient, Sex, adjust, arm_of, segments};
+use crate::error::{CoreError, Result};
+use crate::io::import::{Field, ImportOptions, Quantity, Table, import_file, import_reader};
+
+/// Most rows a cohort's result lists as left out (the count is kept).
+pub const MAX_LISTED: usize = 200;
+
+const ID: Field = Field { what: "id", names: &["id", "patient", "subject", "name", "code"] };
+const SEX: Field = Field { what: "sex", names: &["sex", "gender"] };
+const BODY_MASS: Field =
+    Field { what: "body mass", names: &["body mass", "mass", "weight", "body weight", "body_mass", "bm"] };
+const LENGTHS: [Field; 3] = [
+    Field { what: "upper arm", names: &["upper arm", "upper arm length", "upper_arm", "upperarm"] },
+    Field { what: "forearm", names: &["forearm", "forearm length", "lower arm", "fore arm"] },
+    Field { what: "hand", names: &["hand", "hand length"] },
+];
+const MASSES: [Field; 3] = [
+    Field { what: "upper arm mass", names: &["upper arm mass", "upper_arm_mass", "upperarm mass"] },
+    Field { what: "forearm mass", names: &["forearm mass", "forearm_mass", "lower arm mass"] },
+    Field { what: "hand mass", names: &["hand mass", "hand_mass"] },
+];
+const FACTOR: Field = Field { what: "mass factor", names: &["mass factor", "mass_factor", "factor"] };
+
+/// A row of the table that is not a person, and why.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LeftOut {
+    pub line: usize,
+    pub reason: String,
+}
+
+/// The people of a table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cohort {
+    /// Each with the table's line it came from.
+    pub patients: Vec<(usize, Patient)>,
+    pub left_out: Vec<LeftOut>,
+    pub left_out_count: usize,
+    pub source: String,
+}
+
+impl Cohort {
+    pub fn from_file(path: &Path) -> Result<Cohort> {
+        let mut t = import_file(path, &ImportOptions::default())?;
+        t.source = path.display().to_string();
+        Cohort::from_table(&t)
+    }
+
+    pub fn from_reader<R: Read>(r: R, source: &str) -> Result<Cohort> {
+        let mut t = import_reader(r, &ImportOptions::default())?;
+        t.source = source.to_string();
+        Cohort::from_table(&t)
+    }
+
+    /// The people of an imported table.
+    pub fn from_table(t: &Table) -> Result<Cohort> {
+        let id = ID.find(t);
+        let sex = SEX.find(t).ok_or_else(|| {
+            CoreError::Import(format!(
+                "{}no sex column (named `sex`); the columns are {}",
+                t.origin(),
+                t.describe_columns()
+            ))
+        })?;
+        let mass = t.need(&BODY_MASS, Quantity::Mass)?;
+        let lengths = [0, 1, 2].map(|i| t.field(&LENGTHS[i], Some(Quantity::Length)));
+        let masses = [0, 1, 2].map(|i| t.field(&MASSES[i], Some(Quantity::Mass)));
+        let lengths = [lengths[0].clone()?, lengths[1].clone()?, lengths[2].clone()?];
+        let masses = [masses[0].clone()?, masses[1].clone()?, masses[2].clone()?];
+        let factor = FACTOR.find(t);
+        let cell = |c: usize, r: usize| -> Option<f64> { t.columns[c].values.get(r).copied().filter(|v| !v.is_nan()) };
+        let text = |c: usize, r: usize| -> String {
+            let col = &t.columns[c];
+            match col.text.get(r) {
+                Some(s) => s.trim().to_string(),
+                None => col.values.get(r).filter(|v| v.is_finite()).map_or(String::new(), |v| format!("{v}")),
+            }
+        };
+        let mut patients = Vec::new();
+        let mut left_out: Vec<LeftOut> =
+            t.rows_skipped.iter().map(|&line| LeftOut { line, reason: "the row could not be read".into() }).collect();
+        let mut left_out_count = t.rows_skipped_count;
+        for r in 0..t.rows() {
+            let line = t.line_of(r);
+            let row = (|| -> std::result::Result<Patient, String> {
+                let s: Sex = text(sex, r).parse().map_err(|e: CoreError| e.to_string())?;
+                let m = cell(mass, r).ok_or("no body mass")?;
+                let p = Patient {
+                    id: id.map(|c| text(c, r)).filter(|s| !s.is_empty()).unwrap_or_else(|| format!("line {line}")),
+                    sex: s,
+                    body_mass_kg: m,
+                    lengths_m: lengths.map(|c| c.and_then(|c| cell(c, r))),
+                    masses_kg: masses.map(|c| c.and_then(|c| cell(c, r))),
+                    mass_factor: factor.and_then(|c| cell(c, r)).unwrap_or(1.0),
+                };
+                p.validate().map_err(|e| e.to_string())?;
+                Ok(p)
+            })();
+            match row {
+                Ok(p) => patients.push((line, p)),
+                Err(reason) => {
+                    left_out_count += 1;
+                    left_out.push(LeftOut { line, reason });
+                }
+            }
+        }
+        left_out.sort_by_key(|l| l.line);
+        left_out.truncate(MAX_LISTED);
+        if patients.is_empty() {
+            let first = left_out.first().map_or(String::new(), |l| format!(" (line {}: {})", l.line, l.reason));
+            return Err(CoreError::Import(format!("{}no row of the table is a patient{first}", t.origin())));
+        }
+        Ok(Cohort { patients, left_out, left_out_count, source: t.source.clone() })
+    }
+}
+
+/// One person of a cohort on the frame.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CohortRow {
+    pub id: String,
+    pub line: usize,
+    pub body_mass_kg: f64,
+    /// d and b (or c), SI; absent where no adjustment balances the person.
+    #[serde(flatten)]
+    pub adjustment: BTreeMap<String, f64>,
+    pub covered: bool,
+    /// Which limit the adjustment passes, or why there is none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+}
+
+/// A cohort against one frame.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CohortReport {
+    pub patients: usize,
+    pub covered: usize,
+    pub share_covered: f64,
+    /// The range of each adjustment the people need (`null` where none could be adjusted).
+    pub needed: BTreeMap<String, Option<[f64; 2]>>,
+    pub travel: BTreeMap<String, [f64; 2]>,
+    pub rows: Vec<CohortRow>,
+    pub left_out: Vec<LeftOut>,
+    pub left_out_count: usize,
+}
+
+/// Every person of `cohort` on `frame` with the device's parts `device`, adjusted by `pair`
+/// within `travel` (SI, in the pair's order), in parallel.
+pub fn check(
+    frame: &ArmDesign,
+    device: &[DeviceMass],
+    cohort: &Cohort,
+    pair: AdjustPair,
+    travel: &[[f64; 2]; 2],
+) -> Result<CohortReport> {
+    for d in device {
+        d.validate()?;
+    }
+    let names = pair.names();
+    let rows: Vec<CohortRow> = cohort
+        .patients
+        .par_iter()
+        .map(|(line, p)| {
+            let fitted = segments(p).and_then(|s| adjust(frame, &arm_of(&s, device), pair, travel));
+            let (adjustment, covered, reason) = match fitted {
+                Ok(f) => (
+                    names.iter().map(|n| n.to_string()).zip(f.adjustment).collect(),
+                    f.within_travel,
+                    (!f.reasons.is_empty()).then(|| f.reasons.join("; ")),
+                ),
+                Err(e) => (BTreeMap::new(), false, Some(e.to_string())),
+            };
+            CohortRow { id: p.id.clone(), line: *line, body_mass_kg: p.body_mass_kg, adjustment, covered, reason }
+        })
+        .collect();
+    let covered = rows.iter().filter(|r| r.covered).count();
+    let needed = names
+        .iter()
+        .map(|n| {
+            let range = rows
+                .iter()
+                .filter_map(|r| r.adjustment.get(*n).copied())
+                .fold(None, |acc: Option<[f64; 2]>, v| Some(acc.map_or([v, v], |[lo, hi]| [lo.min(v), hi.max(v)])));
+            (n.to_string(), range)
+        })
+        .collect();
+    let report = CohortReport {
+        patients: rows.len(),
+        covered,
+        share_covered: covered as f64 / rows.len().max(1) as f64,
+        needed,
+        travel: names.iter().map(|n| n.to_string()).zip(*travel).collect(),
+        rows,
+        left_out: cohort.left_out.clone(),
+        left_out_count: cohort.left_out_count,
+    };
+    crate::finite::check(&report, "cohort")?;
+    Ok(report)
+}
