@@ -816,3 +816,67 @@ fn subdivide_with_steel_physical_springs() {
     std::fs::write(&path, serde_json::to_string(&p).unwrap()).unwrap();
     assert_refused(&["bom", path.to_str().unwrap()], "subdivisions");
 }
+
+/// `poise patient` (the JSON contract, `--out` balanced and fitted again to the same numbers)
+/// and `poise cohort` (the contract, the share against its rows, bad tables and flags).
+#[test]
+fn patient_and_cohort_contracts() {
+    let arm = format!("{}/../assets/arm-support.poise.json", env!("CARGO_MANIFEST_DIR"));
+    let dir = temp_dir("patient");
+    let out = dir.join("fitted.poise.json");
+    let args = ["patient", &arm, "--sex", "female", "--body-mass", "42", "--forearm", "0.22", "--hand-mass", "0.2"];
+    let v = json_of(&poise(&[&args[..], &["--out", out.to_str().unwrap(), "--json"]].concat()));
+    for s in ["upper_arm", "forearm", "hand"] {
+        for f in ["mass_kg", "com_m", "length_m"] {
+            assert!(v["segments"][s][f].as_f64().unwrap() > 0.0, "{s}.{f}");
+        }
+    }
+    assert_eq!(v["segments"]["forearm"]["estimated"], false);
+    assert_eq!(v["segments"]["upper_arm"]["estimated"], true);
+    assert!((v["segments"]["hand"]["mass_kg"].as_f64().unwrap() - 0.2).abs() < 1e-12);
+    assert!((v["segments"]["forearm"]["mass_kg"].as_f64().unwrap() - 0.0138 * 42.0).abs() < 1e-12);
+    for f in ["m1", "m2", "s1", "s2", "L"] {
+        assert!(v["arm"][f].as_f64().unwrap() > 0.0, "{f}");
+    }
+    let (d, b) = (v["adjustment"]["d"].as_f64().unwrap(), v["adjustment"]["b"].as_f64().unwrap());
+    assert_eq!(v["balanced"], true);
+    assert!(v["within_travel"].is_boolean() && v["notes"].as_array().unwrap().len() >= 2);
+    // The written project: the arm's own equations balanced, the energy check too, and the same
+    // patient fitted to it again needs no further adjustment.
+    let e = json_of(&poise(&["energy", out.to_str().unwrap(), "--json"]));
+    assert_eq!(e["balanced"], true, "{e}");
+    let a = json_of(&poise(&["arm", out.to_str().unwrap(), "--json"]));
+    assert!(
+        (a["parameters"]["d"].as_f64().unwrap() - d).abs() < 1e-12
+            && a["balance_error"]["upper"].as_f64().unwrap().abs() < 1e-9
+    );
+    let mut again_args = args.to_vec();
+    again_args[1] = out.to_str().unwrap();
+    again_args.push("--json");
+    let again = json_of(&poise(&again_args));
+    assert!((again["adjustment"]["b"].as_f64().unwrap() - b).abs() < 1e-12);
+    assert_refused(&["patient", &arm, "--sex", "x", "--body-mass", "40"], "sex");
+    assert_refused(&["patient", &arm, "--sex", "m", "--body-mass", "4000"], "body mass");
+    assert_refused(&["patient", &arm, "--sex", "m", "--body-mass", "40", "--adjust", "b,c"], "d,b");
+    assert_refused(&["patient", &arm, "--sex", "m", "--body-mass", "40", "--travel", "k=0:1"], "not adjusted");
+
+    let csv = format!("{}/../assets/patients/sample-cohort.csv", env!("CARGO_MANIFEST_DIR"));
+    let v = json_of(&poise(&["cohort", &arm, "--patients", &csv, "--travel", "d=0.01:0.05,b=0:0.1", "--json"]));
+    let rows = v["rows"].as_array().unwrap();
+    let covered = rows.iter().filter(|r| r["covered"] == true).count();
+    assert_eq!(v["patients"].as_u64().unwrap() as usize, rows.len());
+    assert_eq!(v["covered"].as_u64().unwrap() as usize, covered);
+    assert!((v["share_covered"].as_f64().unwrap() - covered as f64 / rows.len() as f64).abs() < 1e-15);
+    for r in rows {
+        assert!(r["id"].is_string() && r["d"].is_number() && r["b"].is_number());
+        assert_eq!(r["covered"] == false, r["reason"].is_string(), "{r}");
+    }
+    let [lo, hi] = [v["needed"]["d"][0].as_f64().unwrap(), v["needed"]["d"][1].as_f64().unwrap()];
+    assert!(lo <= hi && rows.iter().all(|r| (lo..=hi).contains(&r["d"].as_f64().unwrap())));
+    let text = String::from_utf8_lossy(&poise(&["cohort", &arm, "--patients", &csv]).stdout).to_string();
+    assert!(text.starts_with("Cohort: ") && text.contains("DMD01"), "{text}");
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "id,sex,weight\n1,m,40\n").unwrap();
+    assert_refused(&["cohort", &arm, "--patients", bad.to_str().unwrap()], "no unit");
+    assert_refused(&["cohort", &arm, "--patients", dir.join("none.csv").to_str().unwrap()], "none.csv");
+}

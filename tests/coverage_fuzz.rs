@@ -33,3 +33,4 @@ target!(rig, Target::Rig, 300);
 target!(cli, Target::Cli, 100);
 target!(fit, Target::Fit, 100);
 target!(catalogue, Target::Catalogue, 300);
+target!(patients, Target::Patients, 300);

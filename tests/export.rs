@@ -462,7 +462,8 @@ fn the_report_draws_a_band_material_and_leaves_out_what_was_not_computed() {
     )
     .unwrap();
     for s in export::report::SECTIONS {
-        let want = !matches!(s, "Rig comparison" | "Tolerance analysis" | "Payload range" | "Identification");
+        let want =
+            !matches!(s, "Rig comparison" | "Tolerance analysis" | "Payload range" | "Identification" | "Patient");
         assert_eq!(html.contains(&format!("<h2>{s}</h2>")), want, "{s}");
     }
     for t in ["<h3>vhb4910</h3>", "Force against stretch", "Fit residuals", "Zero-free-length view"] {

@@ -173,7 +173,8 @@ fn the_report_renders_in_a_real_browser() {
         "--json",
     ]));
     let sections: Vec<&str> = v["sections"].as_array().unwrap().iter().map(|s| s.as_str().unwrap()).collect();
-    assert_eq!(sections, poise_core::export::report::SECTIONS.to_vec());
+    let all: Vec<&str> = poise_core::export::report::SECTIONS.into_iter().filter(|s| *s != "Patient").collect();
+    assert_eq!(sections, all, "every section but the patient's (the project is fitted to none)");
     let text = std::fs::read_to_string(&html).unwrap();
     for external in ["<script", "<link", "src=\"http", "href=\"http", "url(http", "@import"] {
         assert!(!text.contains(external), "the report refers outside itself: {external}");
@@ -182,7 +183,7 @@ fn the_report_renders_in_a_real_browser() {
     let url = format!("file://{}", html.display());
     let dom = browse(&["--dump-dom".into(), url.clone()]);
     let dom = String::from_utf8_lossy(&dom.stdout);
-    for s in poise_core::export::report::SECTIONS {
+    for s in all {
         assert!(dom.contains(&format!("<h2>{s}</h2>")), "the rendered DOM lacks the section {s}");
     }
     let pdf = temp("report.pdf");

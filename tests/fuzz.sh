@@ -14,6 +14,7 @@ seeds_of() {
   case "$1" in
     import|fit) echo tests/fuzz-seeds/import ;;
     catalogue) echo assets/springs ;;
+    patients) echo assets/patients ;;
     project) echo assets ;;
     rig) echo assets/rig-sample-raw.csv assets/rig-sample-paper-states.csv ;;
     cli) echo tests/fuzz-seeds/cli ;;
@@ -36,7 +37,7 @@ fi
 inputs="${1:-1000000}"
 seed="${2:-1}"
 shift $(( $# > 2 ? 2 : $# ))
-targets=("${@:-import project rig cli fit catalogue}")
+targets=("${@:-import project rig cli fit catalogue patients}")
 data="${POISE_SHARED_DATA:-}"
 for d in ../shared/data shared/data ../../shared/data; do
   [ -z "$data" ] && [ -d "$d/vhb4910" ] && data="$d"
@@ -51,6 +52,7 @@ for t in ${targets[*]}; do
     cli) seeds=(--seeds tests/fuzz-seeds/cli) ;;
     fit) seeds=(--seeds tests/fuzz-seeds/import) ;;
     catalogue) seeds=(--seeds assets/springs) ;;
+    patients) seeds=(--seeds assets/patients) ;;
     *) echo "tests/fuzz.sh: unknown target $t" >&2; exit 2 ;;
   esac
   # The real tensile exports (their first 16 KiB) seed the importer and the fit where present.

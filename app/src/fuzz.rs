@@ -26,11 +26,13 @@ pub enum Target {
     Fit,
     /// A spring catalogue: import, then a search for the arm support's first spring.
     Catalogue,
+    /// A patient table: import, then the cohort against the arm support's frame.
+    Patients,
 }
 
 impl Target {
-    pub const ALL: [Target; 6] =
-        [Target::Import, Target::Project, Target::Rig, Target::Cli, Target::Fit, Target::Catalogue];
+    pub const ALL: [Target; 7] =
+        [Target::Import, Target::Project, Target::Rig, Target::Cli, Target::Fit, Target::Catalogue, Target::Patients];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -40,6 +42,7 @@ impl Target {
             Target::Cli => "cli",
             Target::Fit => "fit",
             Target::Catalogue => "catalogue",
+            Target::Patients => "patients",
         }
     }
 
@@ -57,6 +60,7 @@ impl Target {
             Target::Cli => cli(input),
             Target::Fit => fit(input),
             Target::Catalogue => catalogue(input),
+            Target::Patients => patients(input),
         }
     }
 }
@@ -112,6 +116,27 @@ fn catalogue(input: &[u8]) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// Whatever a patient table keeps is a person, and the cohort's counts are its rows'.
+fn patients(input: &[u8]) -> Result<(), String> {
+    use poise_core::arm::cohort::{Cohort, check};
+    use poise_core::arm::patient::{AdjustPair, travel};
+    let Ok(c) = Cohort::from_reader(input, "fuzz") else { return Ok(()) };
+    for (line, p) in &c.patients {
+        p.validate().map_err(|e| format!("line {line}: kept a row that is no patient: {e}"))?;
+    }
+    let project = poise_core::examples::example("arm-support").map_err(|e| e.to_string())?;
+    let arm = project.arm.as_ref().ok_or("no arm")?.design().map_err(|e| e.to_string())?;
+    let l3 = project.design().map_err(|e| e.to_string())?.get(poise_core::Param::L(3));
+    let pair = AdjustPair::default();
+    let (tr, _) = travel(&arm, l3, pair, &Default::default()).map_err(|e| e.to_string())?;
+    let r = check(&arm, &[], &c, pair, &tr).map_err(|e| e.to_string())?;
+    let covered = r.rows.iter().filter(|x| x.covered).count();
+    if r.patients != c.patients.len() || r.covered != covered || !(0.0..=1.0).contains(&r.share_covered) {
+        return Err(format!("counts disagree: {} patients, {} covered of {} rows", r.patients, r.covered, covered));
+    }
+    finite::check(&r, "cohort").map_err(|e| e.to_string())
 }
 
 fn project(input: &[u8]) -> Result<(), String> {

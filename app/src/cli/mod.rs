@@ -7,6 +7,7 @@
 //! - [`bands`]: `fit-band` — a band characterised from a tensile-test export.
 //! - [`arm`]: `arm`, `ideal`, `compare`, `identify` — the arm support, its rig's ideal lines and
 //!   measurements, and the prototype identified from them.
+//! - [`patient`]: `patient`, `cohort` — an arm support fitted to a person, and a table of people against one frame.
 //! - [`subdivide`]: `subdivide` — a virtual spring split into physical ones, verified.
 //! - [`robust`]: `optimise`, `tolerance`, `payload` — designs that survive reality.
 //! - [`export`]: `export`, `bom`, `report` — the drawings, the cut list, the design report.
@@ -73,6 +74,7 @@ mod common;
 pub mod design;
 pub mod export;
 pub mod parse;
+pub mod patient;
 pub mod render;
 pub mod robust;
 pub mod spring;
@@ -168,6 +170,13 @@ enum Command {
     /// Steel extension springs made zero-free-length by a wire and pulley: `size` lists
     /// candidates for a rate over an |AB| range.
     Spring(spring::SpringArgs),
+    /// Fit an arm support to a person: the arm's masses and centres of mass from de Leva's
+    /// anthropometric table (lengths measured or estimated), and the adjustment (d with b or c)
+    /// that balances them, within its travel; `--out` writes the fitted project.
+    Patient(patient::PatientArgs),
+    /// Which patients of a table one arm-support frame fits: per patient the adjustment and
+    /// whether it is within travel, the share covered, the ranges needed.
+    Cohort(patient::CohortArgs),
 }
 
 /// Whether a first argument is a subcommand or a flag (so not a project file to open in the GUI).
@@ -245,6 +254,8 @@ pub fn main_with_args<I: IntoIterator<Item = OsString>>(args: I) -> i32 {
         Command::Tolerance(a) => a.run(),
         Command::Payload(a) => a.run(),
         Command::Spring(a) => a.run(),
+        Command::Patient(a) => a.run(),
+        Command::Cohort(a) => a.run(),
     };
     match result {
         Ok(code) => code,

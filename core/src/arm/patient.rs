@@ -508,3 +508,19 @@ pub fn fit(
     crate::finite::check(&report, "patient")?;
     Ok(report)
 }
+
+/// The person an arm-support project was fitted to, as the project stores it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FittedTo {
+    pub patient: Patient,
+    /// The adjustments used: `["d", "b"]` or `["d", "c"]`.
+    pub adjust: Vec<String>,
+}
+
+impl FittedTo {
+    pub fn pair(&self) -> Result<AdjustPair> {
+        let params: Vec<ArmParam> = self.adjust.iter().map(|n| n.parse()).collect::<Result<_>>()?;
+        AdjustPair::from_params(&params)
+    }
+}

@@ -50,7 +50,7 @@ pub struct Stale {
 }
 
 /// The section headings, in order (the ones without data are left out).
-pub const SECTIONS: [&str; 11] = [
+pub const SECTIONS: [&str; 12] = [
     "Design summary",
     "Design equations",
     "Verification",
@@ -61,6 +61,7 @@ pub const SECTIONS: [&str; 11] = [
     "Tolerance analysis",
     "Payload range",
     "Identification",
+    "Patient",
     "Cut list",
 ];
 
@@ -138,6 +139,8 @@ pub struct ReportData {
     pub identified: Option<Stamped<Identified>>,
     /// The cut list at the reference pose.
     pub bom: Bom,
+    /// The person an arm-support project was fitted to, fitted again from the stored patient.
+    pub patient: Option<crate::arm::patient::PatientReport>,
 }
 
 /// A session result, and whether it was computed for an earlier version of the design.
@@ -326,7 +329,18 @@ pub fn data(balanced: &Balanced, inputs: &ReportInputs) -> Result<ReportData> {
         payload: inputs.payload.map(|r| Stamped { result: r.clone(), stale: inputs.stale.payload }),
         identified: inputs.identified.map(|r| Stamped { result: r.clone(), stale: inputs.stale.identified }),
         bom,
+        patient: patient_of(project)?,
     })
+}
+
+/// The stored patient of an arm-support project fitted again on its frame (its adjustment is
+/// then the project's own d and b, or c).
+fn patient_of(project: &crate::io::project::Project) -> Result<Option<crate::arm::patient::PatientReport>> {
+    let Some(spec) = &project.arm else { return Ok(None) };
+    let Some(f) = &spec.patient else { return Ok(None) };
+    let arm = spec.design()?;
+    let l3 = project.design()?.get(crate::linkage::param::Param::L(3));
+    Ok(Some(crate::arm::patient::fit(&arm, l3, &spec.device, &f.patient, f.pair()?, &Default::default())?))
 }
 
 /// The report of `balanced` as one HTML document: [`data`], then [`render`].
@@ -475,7 +489,10 @@ pub fn render(d: &ReportData) -> String {
     if let Some(r) = &d.identified {
         section(&mut h, "identification", SECTIONS[9], |h| identification(h, r));
     }
-    section(&mut h, "cut-list", SECTIONS[10], |h| cut_list(h, &d.bom));
+    if let Some(p) = &d.patient {
+        section(&mut h, "patient", SECTIONS[10], |h| patient(h, p));
+    }
+    section(&mut h, "cut-list", SECTIONS[11], |h| cut_list(h, &d.bom));
     h.0.push_str("</body></html>\n");
     h.0
 }
@@ -887,6 +904,76 @@ fn payload(h: &mut Html, s: &Stamped<PayloadReport>) {
                 r.travel_from.get(n).map_or("given", String::as_str)
             ))],
         );
+    }
+}
+
+fn patient(h: &mut Html, r: &crate::arm::patient::PatientReport) {
+    use crate::arm::patient::Segment;
+    let mm = |v: f64| Unit::Length.number(v);
+    let p = &r.patient;
+    h.p(
+        None,
+        &[t(format!(
+            "Fitted to {}{}, body mass {} kg; mass factor {}.",
+            p.sex.name(),
+            if p.id.is_empty() { String::new() } else { format!(" {}", p.id) },
+            Unit::Mass.number(p.body_mass_kg),
+            num(p.mass_factor)
+        ))],
+    );
+    let rows: Vec<Vec<Vec<Inline>>> = Segment::ALL
+        .iter()
+        .map(|s| {
+            let v = r.segments.get(*s);
+            vec![
+                vec![t(s.name().replace('_', " "))],
+                vec![t(format!("{}{}", mm(v.length_m), if v.estimated { " (estimated)" } else { "" }))],
+                vec![t(format!(
+                    "{}{}",
+                    Unit::Mass.number(v.mass_kg),
+                    if v.mass_measured { " (measured)" } else { "" }
+                ))],
+                vec![t(mm(v.com_m))],
+                vec![t(format!("{} % / {} %", num(v.table.mass_fraction * 100.0), num(v.table.com_fraction * 100.0)))],
+            ]
+        })
+        .collect();
+    h.table(&["segment", "length (mm)", "mass (kg)", "centre of mass (mm)", "de Leva: mass / centre"], &rows);
+    let a = &r.arm;
+    h.p(
+        None,
+        &[t(format!(
+            "Arm: m1 {} kg, s1 {} mm, m2 {} kg, s2 {} mm, L {} mm.",
+            Unit::Mass.number(a.m1),
+            mm(a.s1),
+            Unit::Mass.number(a.m2),
+            mm(a.s2),
+            mm(a.l)
+        ))],
+    );
+    let adj: Vec<String> = r
+        .adjustment
+        .iter()
+        .map(|(n, v)| {
+            let [lo, hi] = r.travel[n];
+            format!("{n} = {} mm (travel {} to {} mm)", mm(*v), mm(lo), mm(hi))
+        })
+        .collect();
+    h.p(None, &[t(format!("Adjustment: {}.", adj.join("; ")))]);
+    h.p(
+        Some(if r.within_travel && r.balanced { "ok" } else { "bad" }),
+        &[t(format!(
+            "{}; {} by the energy check.",
+            if r.within_travel {
+                "Within travel".to_string()
+            } else {
+                format!("Not within travel: {}", r.reasons.join("; "))
+            },
+            if r.balanced { "balanced" } else { "not balanced" }
+        ))],
+    );
+    for n in &r.notes {
+        h.p(None, &[t(n.as_str())]);
     }
 }
 

@@ -74,6 +74,13 @@ pub struct ArmSpec {
     pub parameters: BTreeMap<String, f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rig: Option<crate::arm::design::Rig>,
+    /// The device's own parts that ride on the arm's segments (cuffs, links): added to the
+    /// patient's segments when the arm is fitted to a person (issue 26).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub device: Vec<crate::arm::patient::DeviceMass>,
+    /// The person the arm was fitted to (`poise patient --out`), and the adjustments used.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub patient: Option<crate::arm::patient::FittedTo>,
 }
 
 impl ArmSpec {
@@ -327,6 +334,13 @@ impl Project {
             a.design().map_err(|e| CoreError::Project(format!("arm: {e}")))?;
             if let Some(r) = &a.rig {
                 r.validate().map_err(|e| CoreError::Project(format!("arm.rig: {e}")))?;
+            }
+            for d in &a.device {
+                d.validate().map_err(|e| CoreError::Project(format!("arm.device: {e}")))?;
+            }
+            if let Some(f) = &a.patient {
+                f.patient.validate().map_err(|e| CoreError::Project(format!("arm.patient: {e}")))?;
+                f.pair().map_err(|e| CoreError::Project(format!("arm.patient: {e}")))?;
             }
         }
         Ok(project)
