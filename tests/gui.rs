@@ -2188,3 +2188,43 @@ fn tolerance_of_steel_springs_from_the_workbench() {
     wb.apply(ToleranceAction::Run);
     assert!(wb.message.text.contains("fi1: spring 1 is not a steel spring"), "{}", wb.message.text);
 }
+
+/// The Arm form's Patient section: the person's table values, arm and adjustment shown; "Fit the
+/// arm to this patient" sets the arm from them in one undo step and stores the person; at the
+/// smallest supported window and at full HD.
+#[test]
+fn the_patient_section_fits_the_arm() {
+    let mut results = SnapshotResults::new();
+    for (size, tag) in [([1024.0, 700.0], "1024x700"), ([1920.0, 1080.0], "1920x1080")] {
+        let mut wb = Workbench::with_default_project(prefs());
+        wb.arm_view.patient.open = true;
+        wb.arm_view.patient.form.body_mass_kg = 35.0;
+        wb.arm_view.patient.form.lengths_mm = [Some(250.0), Some(210.0), None];
+        wb.arm_view.patient.form.mass_factor = 0.9;
+        let mut h = harness(wb, size, PanelKind::All);
+        h.run_ok();
+        h.get_by_label("Fit the arm to this patient").scroll_to_me();
+        h.run_ok();
+        snapshot(&mut h, &format!("section_patient_{tag}"));
+        results.extend_harness(&mut h);
+        if tag == "1024x700" {
+            let report = match &h.state().arm_view.patient.preview {
+                Some((_, _, Ok(r))) => r.clone(),
+                other => panic!("no fit: {other:?}"),
+            };
+            h.get_by_label("Fit the arm to this patient").click();
+            h.run_ok();
+            let wb = h.state();
+            assert!(!wb.message.is_error, "{}", wb.message.text);
+            let spec = wb.doc.arm().unwrap();
+            let arm = spec.design().unwrap();
+            assert!((arm.get(poise_core::arm::design::ArmParam::M1) - report.arm.m1).abs() < 1e-12);
+            assert!((arm.get(poise_core::arm::design::ArmParam::D) - report.adjustment["d"]).abs() < 1e-12);
+            assert!((arm.get(poise_core::arm::design::ArmParam::B) - report.adjustment["b"]).abs() < 1e-12);
+            assert_eq!(spec.patient.as_ref().unwrap().patient.body_mass_kg, 35.0);
+            assert!(wb.live.summary.as_ref().unwrap().balanced);
+            assert!(h.state_mut().doc.undo());
+            assert!(h.state().doc.arm().unwrap().patient.is_none());
+        }
+    }
+}

@@ -31,6 +31,8 @@ pub enum Action {
     /// An arm parameter (SI) changed in the arm form: the linkage follows.
     SetArm(poise_core::arm::design::ArmParam, f64),
     SolveArm(Vec<poise_core::arm::design::ArmParam>),
+    /// Fit the arm support to a person, adjusting d with b or c (one undo step).
+    FitPatient(Box<(poise_core::arm::patient::Patient, poise_core::arm::patient::AdjustPair)>),
     /// Draw a panel offscreen into a PNG file.
     ExportPanelPng(PanelKind, PathBuf),
     /// A tool's own action (see [`crate::tools`]).

@@ -8,10 +8,12 @@ use crate::document::Document;
 use crate::panels::{BAD, GOOD};
 
 /// Lift errors typed by the engineer (N), for the adjustment rule.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct ArmView {
     pub lift_error_upper_n: f64,
     pub lift_error_lower_n: f64,
+    /// The Patient section (issue 26).
+    pub patient: crate::panels::patient::PatientView,
 }
 
 #[derive(Debug)]
@@ -146,6 +148,14 @@ impl ArmPanel<'_> {
         if arm.get(ArmParam::Alpha) != 0.0 {
             ui.colored_label(BAD, "α ≠ 0: balanced in the plane only, not out of it");
         }
+        ui.separator();
+        let open = egui::CollapsingHeader::new(egui::RichText::new("Patient").strong())
+            .id_salt("patient_section")
+            .default_open(self.view.patient.open)
+            .show(ui, |ui| {
+                crate::panels::patient::PatientSection { view: &mut self.view.patient, actions: self.actions }.ui(ui)
+            });
+        self.view.patient.open = !open.fully_closed();
     }
 }
 

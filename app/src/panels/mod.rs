@@ -10,6 +10,7 @@ pub mod files;
 pub mod inspector;
 pub mod menu;
 pub mod parameters;
+pub mod patient;
 pub mod pose;
 pub mod status;
 

@@ -151,6 +151,7 @@ impl Workbench {
             }
             Action::SetArm(p, v) => self.set_arm_param(p, v),
             Action::SolveArm(unknowns) => self.solve_arm(&unknowns),
+            Action::FitPatient(p) => self.fit_patient(&p.0, p.1),
             Action::ExportPanelPng(panel, p) => {
                 let _ = self.export_panel_png(&p, panel);
             }

@@ -23,6 +23,36 @@ impl Workbench {
         }
     }
 
+    /// Fits the arm support to `patient` (its arm parameters from the person, d and b or c from
+    /// the design equations) and stores the person in the project; a failure changes nothing.
+    pub fn fit_patient(
+        &mut self,
+        patient: &poise_core::arm::patient::Patient,
+        pair: poise_core::arm::patient::AdjustPair,
+    ) {
+        let Some(mut spec) = self.doc.arm().cloned() else { return };
+        let fitted = (|| -> poise_core::Result<poise_core::arm::design::ArmDesign> {
+            let mut arm = spec.design()?;
+            let l3 = self.doc.design().get(poise_core::Param::L(3));
+            let r = poise_core::arm::patient::fit(&arm, l3, &spec.device, patient, pair, &Default::default())?;
+            for (n, v) in &r.parameters {
+                arm.set(n.parse()?, *v)?;
+            }
+            Ok(arm)
+        })();
+        match fitted {
+            Ok(arm) => {
+                spec.patient = Some(poise_core::arm::patient::FittedTo {
+                    patient: patient.clone(),
+                    adjust: pair.names().iter().map(|n| n.to_string()).collect(),
+                });
+                self.apply_arm("fit the arm to the patient", &spec, arm);
+                self.info(format!("Fitted the arm to the patient: {} and d adjusted", pair.lower.name()));
+            }
+            Err(e) => self.error(format!("Not fitted, nothing changed: {e}")),
+        }
+    }
+
     /// Solves the arm's design equations for one or two parameters; a failure changes nothing.
     pub fn solve_arm(&mut self, unknowns: &[poise_core::arm::design::ArmParam]) {
         let Some(spec) = self.doc.arm().cloned() else { return };

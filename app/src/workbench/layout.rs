@@ -67,6 +67,9 @@ impl Workbench {
                     });
                     egui::ScrollArea::vertical().show(ui, |ui| {
                         if self.doc.arm().is_some() {
+                            if self.arm_view.patient.open {
+                                self.arm_view.patient.refresh(&self.doc);
+                            }
                             panels::arm::ArmPanel {
                                 doc: &self.doc,
                                 live: &self.live,
