@@ -2228,3 +2228,32 @@ fn the_patient_section_fits_the_arm() {
         }
     }
 }
+
+/// The Cohort window: the sample patient table checked against the frame on a worker, its share
+/// the core's, the coverage plots and the patients not covered; at both sizes.
+#[test]
+fn the_cohort_window_at_two_sizes() {
+    use poise_app::tools::cohort::CohortAction;
+    // Relative to the package (the tests' working directory), so the snapshot shows the same path
+    // in every checkout.
+    let csv = "../assets/patients/sample-cohort.csv".to_string();
+    assert!(std::path::Path::new(&csv).exists(), "run from app/");
+    let mut results = SnapshotResults::new();
+    for (size, tag) in [([1024.0, 700.0], "1024x700"), ([1920.0, 1080.0], "1920x1080")] {
+        let mut wb = Workbench::with_default_project(prefs());
+        wb.run(poise_app::commands::Command::ShowCohort);
+        wb.tools.cohort.travel_mm = [(true, [10.0, 50.0]), (true, [0.0, 100.0])];
+        wb.apply(CohortAction::File(csv.clone()));
+        wb.wait();
+        let r = wb.tools.cohort.run.ok().cloned().expect("checked");
+        let cohort = poise_core::arm::cohort::Cohort::from_file(std::path::Path::new(&csv)).unwrap();
+        assert_eq!(r.patients, cohort.patients.len());
+        assert!(r.covered > 0 && r.covered < r.patients, "{} of {}", r.covered, r.patients);
+        assert_eq!(r.travel["d"], [0.01, 0.05]);
+        let mut h = harness(wb, size, PanelKind::All);
+        h.run_ok();
+        h.get_by_label(&format!("{} of {} patients covered ({:.1} %)", r.covered, r.patients, 100.0 * r.share_covered));
+        snapshot(&mut h, &format!("window_cohort_{tag}"));
+        results.extend_harness(&mut h);
+    }
+}

@@ -25,6 +25,7 @@ pub enum Command {
     ShowRelations,
     ToggleKeepBalanced,
     ShowOptimise,
+    ShowCohort,
     FitView,
     ToggleAnimate,
     ToggleTheme,
@@ -39,7 +40,7 @@ pub enum Command {
 }
 
 impl Command {
-    pub const ALL: [Command; 31] = [
+    pub const ALL: [Command; 32] = [
         Command::New,
         Command::Open,
         Command::Save,
@@ -60,6 +61,7 @@ impl Command {
         Command::ShowRelations,
         Command::ToggleKeepBalanced,
         Command::ShowOptimise,
+        Command::ShowCohort,
         Command::FitView,
         Command::ToggleAnimate,
         Command::ToggleTheme,
@@ -95,6 +97,7 @@ impl Command {
             Command::ShowRelations => "Relations…",
             Command::ToggleKeepBalanced => "Keep balanced",
             Command::ShowOptimise => "Optimise…",
+            Command::ShowCohort => "Cohort…",
             Command::FitView => "Fit to view",
             Command::ToggleAnimate => "Animate",
             Command::ToggleTheme => "Dark / light theme",
@@ -136,6 +139,9 @@ impl Command {
             Command::AddSpring => "Add a zero-free-length spring between two links",
             Command::RemoveSelectedSpring => "Remove the selected spring",
             Command::ShowRelations => "The unknowns as formulas in the other parameters (exact elimination)",
+            Command::ShowCohort => {
+                "Which patients of a table this arm-support frame fits: each one's adjustment against its travel"
+            }
             Command::ShowOptimise => {
                 "Search the balanced family: vary parameters within bounds, the unknowns re-solved, for an objective under constraints"
             }
@@ -182,6 +188,7 @@ impl Command {
             Command::ShowRelations => None,
             Command::ToggleKeepBalanced => Some(KeyboardShortcut::new(Modifiers::NONE, Key::B)),
             Command::ShowOptimise => None,
+            Command::ShowCohort => None,
             Command::FitView => Some(KeyboardShortcut::new(Modifiers::NONE, Key::F)),
             Command::ToggleAnimate => Some(KeyboardShortcut::new(Modifiers::NONE, Key::A)),
             Command::ToggleTheme => None,
@@ -291,6 +298,7 @@ impl Command {
                 Command::ToggleKeepBalanced,
                 Command::GrowFromSpring,
                 Command::ShowOptimise,
+                Command::ShowCohort,
             ],
         ),
         ("Help", &[Command::ShowHelp, Command::ShowAbout]),

@@ -98,6 +98,7 @@ impl MenuBar<'_> {
                 self.item(ui, Command::GrowFromSpring, self.wb.view.selection.spring().is_some());
                 ui.separator();
                 self.item(ui, Command::ShowOptimise, true);
+                self.item(ui, Command::ShowCohort, self.wb.doc.arm().is_some());
             });
             ui.menu_button("Help", |ui| {
                 self.item(ui, Command::ShowHelp, true);

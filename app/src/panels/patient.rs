@@ -180,15 +180,7 @@ impl PatientSection<'_> {
             );
             ui.add(egui::DragValue::new(&mut f.mass_factor).speed(0.01).range(0.2..=3.0)).labelled_by(l.id);
             ui.end_row();
-            let l = ui.label("adjust");
-            egui::ComboBox::from_id_salt("patient_adjust")
-                .selected_text(format!("d and {}", f.lower.name()))
-                .show_ui(ui, |ui| {
-                    ui.selectable_value(&mut f.lower, ArmParam::B, "d and b");
-                    ui.selectable_value(&mut f.lower, ArmParam::C, "d and c");
-                })
-                .response
-                .labelled_by(l.id);
+            adjust_combo(ui, "patient_adjust", &mut f.lower);
             ui.end_row();
         });
         let Some((_, form, fit)) = &self.view.preview else { return };
@@ -253,4 +245,18 @@ fn report_ui(ui: &mut egui::Ui, r: &PatientReport) {
     for n in &r.notes {
         ui.label(egui::RichText::new(n).size(11.0).weak());
     }
+}
+
+/// "adjust: d and b | d and c" (a grid row's two cells): the lower arm's adjustment beside d.
+pub fn adjust_combo(ui: &mut egui::Ui, id: &str, lower: &mut ArmParam) {
+    let l = ui.label("adjust");
+    egui::ComboBox::from_id_salt(id)
+        .selected_text(format!("d and {}", lower.name()))
+        .show_ui(ui, |ui| {
+            ui.selectable_value(lower, ArmParam::B, "d and b");
+            ui.selectable_value(lower, ArmParam::C, "d and c");
+        })
+        .response
+        .labelled_by(l.id)
+        .on_hover_text("d moves the world attachments' point (the upper arm); b or c the lower arm's balance");
 }

@@ -5,6 +5,7 @@
 
 pub mod bands;
 pub mod boxed;
+pub mod cohort;
 pub mod export;
 pub mod locus;
 pub mod measurements;
@@ -132,6 +133,7 @@ tools! {
     payload: payload::PayloadView,
     export: export::Export,
     steel: steel::SteelView,
+    cohort: cohort::CohortView,
 }
 
 impl Tools {

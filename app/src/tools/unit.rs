@@ -82,6 +82,29 @@ pub struct Show<'a> {
 }
 
 /// One tool of the workbench.
+/// A tool's [`Tool::poll`], [`Tool::wait`], [`Tool::busy`] and [`Tool::forget`] for one
+/// [`crate::job::JobSlot`] field that holds its background work and nothing else to update.
+macro_rules! job_slot_hooks {
+    ($field:ident) => {
+        fn poll(&mut self, _: &mut $crate::tools::Cx) {
+            self.$field.poll();
+        }
+
+        fn wait(&mut self, _: &mut $crate::tools::Cx) {
+            self.$field.wait();
+        }
+
+        fn busy(&self) -> bool {
+            self.$field.is_running()
+        }
+
+        fn forget(&mut self) {
+            self.$field.clear();
+        }
+    };
+}
+pub(crate) use job_slot_hooks;
+
 pub trait Tool: Default + Debug + 'static {
     /// What its panels ask of it.
     type Action: IsToolAction;

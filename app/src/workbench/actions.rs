@@ -91,6 +91,7 @@ impl Workbench {
             Command::ShowHelp => self.view.show_help = !self.view.show_help,
             Command::ShowAbout => self.view.show_about = !self.view.show_about,
             Command::ShowOptimise => self.apply(OptimiseAction::Show(true)),
+            Command::ShowCohort => self.apply(crate::tools::cohort::CohortAction::Show(true)),
             Command::ViewLinkage
             | Command::ViewBands
             | Command::ViewMeasurements

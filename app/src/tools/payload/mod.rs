@@ -59,21 +59,7 @@ impl Tool for PayloadView {
         }
     }
 
-    fn poll(&mut self, _: &mut Cx) {
-        self.run.poll();
-    }
-
-    fn wait(&mut self, _: &mut Cx) {
-        self.run.wait();
-    }
-
-    fn busy(&self) -> bool {
-        self.run.is_running()
-    }
-
-    fn forget(&mut self) {
-        self.run.clear();
-    }
+    crate::tools::unit::job_slot_hooks!(run);
 
     fn session(&self, revision: u64, into: &mut Session) {
         into.payload = self.run.ok().map(|r| (r.clone(), self.run.is_stale(revision)));
