@@ -855,6 +855,15 @@ fn patient_and_cohort_contracts() {
     again_args.push("--json");
     let again = json_of(&poise(&again_args));
     assert!((again["adjustment"]["b"].as_f64().unwrap() - b).abs() < 1e-12);
+    // The travel checked against is the frame's, stored with the fit: fitting moved L and the
+    // lower arm's drawn length, which must not move it.
+    assert_eq!(again["travel"], v["travel"]);
+    // A person beyond the travel is not written.
+    let far = dir.join("far.poise.json");
+    let far_args =
+        ["patient", &arm, "--sex", "m", "--body-mass", "60", "--travel", "b=0:0.05", "--out", far.to_str().unwrap()];
+    assert_refused(&far_args, "not written");
+    assert!(!far.exists());
     assert_refused(&["patient", &arm, "--sex", "x", "--body-mass", "40"], "sex");
     assert_refused(&["patient", &arm, "--sex", "m", "--body-mass", "4000"], "body mass");
     assert_refused(&["patient", &arm, "--sex", "m", "--body-mass", "40", "--adjust", "b,c"], "d,b");
@@ -875,6 +884,14 @@ fn patient_and_cohort_contracts() {
     assert!(lo <= hi && rows.iter().all(|r| (lo..=hi).contains(&r["d"].as_f64().unwrap())));
     let text = String::from_utf8_lossy(&poise(&["cohort", &arm, "--patients", &csv]).stdout).to_string();
     assert!(text.starts_with("Cohort: ") && text.contains("DMD01"), "{text}");
+    // A column of another name is said to be unread; two columns for one field are refused.
+    let odd = dir.join("odd.csv");
+    std::fs::write(&odd, "id,sex,body mass (kg),forarm (mm),upper arm (mm)\n1,m,40,250,260\n1,f,45,240,250\n").unwrap();
+    let v = json_of(&poise(&["cohort", &arm, "--patients", odd.to_str().unwrap(), "--json"]));
+    let notes: Vec<&str> = v["notes"].as_array().unwrap().iter().map(|n| n.as_str().unwrap()).collect();
+    assert!(notes.iter().any(|n| n.contains("forarm")) && notes.iter().any(|n| n.contains("id `1`")), "{notes:?}");
+    std::fs::write(&odd, "id,sex,body mass (kg),upper arm (mm),upper arm (mm)\n1,m,40,250,260\n").unwrap();
+    assert_refused(&["cohort", &arm, "--patients", odd.to_str().unwrap()], "two columns");
     let bad = dir.join("bad.csv");
     std::fs::write(&bad, "id,sex,weight\n1,m,40\n").unwrap();
     assert_refused(&["cohort", &arm, "--patients", bad.to_str().unwrap()], "no unit");

@@ -158,7 +158,7 @@ fn a_cohort_is_each_patient_checked() {
     // A frame's real travel: d from 10 to 50 mm, b up to 100 mm.
     let given: BTreeMap<String, [f64; 2]> = [("d".to_string(), [0.01, 0.05]), ("b".to_string(), [0.0, 0.1])].into();
     let (tr, from) = travel(&arm, l3, pair, &given).unwrap();
-    assert_eq!(from, ["given".to_string(), "given".to_string()]);
+    assert!(from.iter().all(|f| f.ends_with("given")), "{from:?}");
     let r = check(&arm, &[], &cohort, pair, &tr).unwrap();
     let mut covered = 0;
     for ((_, p), row) in cohort.patients.iter().zip(&r.rows) {

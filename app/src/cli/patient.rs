@@ -62,10 +62,11 @@ fn frame_of(path: &Path) -> Result<(Project, ArmDesign, f64)> {
 pub struct PatientArgs {
     /// An arm-support project (or a bundled example's name, e.g. `arm-support`).
     project: PathBuf,
+    /// `male` or `female` (`m`, `f`): the table's column.
     #[arg(long, value_parser = sex)]
     sex: Sex,
     /// Body mass (kg).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     body_mass: f64,
     /// Upper-arm length, shoulder to elbow joint centre (m); estimated from the table if absent.
     #[arg(long)]
@@ -175,10 +176,16 @@ impl PatientArgs {
             masses_kg: [self.upper_arm_mass, self.forearm_mass, self.hand_mass],
             mass_factor: self.mass_factor,
         };
-        let given: BTreeMap<String, [f64; 2]> = self.travel.iter().cloned().collect();
+        // The frame's stored travel, then what is given here.
+        let mut given: BTreeMap<String, [f64; 2]> = project.arm.as_ref().map(|a| a.travel.clone()).unwrap_or_default();
+        given.extend(self.travel.iter().cloned());
         let device = project.arm.as_ref().map(|a| a.device.clone()).unwrap_or_default();
         let report = fit(&arm, l3, &device, &patient, self.adjust, &given)?;
         let written = match &self.out {
+            Some(_) if !report.within_travel => bail!(
+                "not written: the adjustment is beyond the frame's travel ({}); if the frame allows more, give it with --travel",
+                report.reasons.join("; ")
+            ),
             Some(path) => {
                 let fitted: ArmDesign = {
                     let mut a = arm.clone();
@@ -196,6 +203,9 @@ impl PatientArgs {
                         patient: patient.clone(),
                         adjust: self.adjust.names().iter().map(|n| n.to_string()).collect(),
                     });
+                    // The travel checked against stays the frame's: fitting moves L and the
+                    // lower arm's drawn length, from which the frame's rule would take it.
+                    a.travel.extend(report.travel.clone());
                 }
                 // Bands and steel springs were sized for the frame's old springs: kept, and
                 // checked by the analyses as they are.
@@ -279,6 +289,9 @@ impl Report for CohortOutput {
         for l in &r.left_out {
             say!("  left out: line {}: {}", l.line, l.reason);
         }
+        for n in &r.notes {
+            say!("  note: {n}");
+        }
     }
 }
 
@@ -286,7 +299,8 @@ impl CohortArgs {
     pub fn run(&self) -> Result<i32> {
         let (project, arm, l3) = frame_of(&self.project)?;
         let cohort = Cohort::from_file(&self.patients)?;
-        let given: BTreeMap<String, [f64; 2]> = self.travel.iter().cloned().collect();
+        let mut given: BTreeMap<String, [f64; 2]> = project.arm.as_ref().map(|a| a.travel.clone()).unwrap_or_default();
+        given.extend(self.travel.iter().cloned());
         let (tr, from) = travel(&arm, l3, self.adjust, &given)?;
         let device = project.arm.as_ref().map_or(&[][..], |a| &a.device[..]);
         let report = check(&arm, device, &cohort, self.adjust, &tr)?;

@@ -97,15 +97,8 @@ impl PatientView {
             let spec = doc.arm().ok_or("not an arm-support project")?;
             let arm = spec.design().map_err(|e| e.to_string())?;
             let l3 = doc.design().get(poise_core::Param::L(3));
-            poise_core::arm::patient::fit(
-                &arm,
-                l3,
-                &spec.device,
-                &self.form.patient(),
-                self.form.pair(),
-                &Default::default(),
-            )
-            .map_err(|e| e.to_string())
+            poise_core::arm::patient::fit(&arm, l3, &spec.device, &self.form.patient(), self.form.pair(), &spec.travel)
+                .map_err(|e| e.to_string())
         })();
         self.preview = Some((doc.revision(), self.form.clone(), fit));
     }
@@ -190,9 +183,12 @@ impl PatientSection<'_> {
             }
             Ok(r) => {
                 report_ui(ui, r);
-                let b = ui.add_enabled(r.balanced, egui::Button::new("Fit the arm to this patient")).on_hover_text(
-                    "Sets m1, s1, m2, s2, L from the person and d and b (or c) from the design equations, in one undo step",
-                );
+                let b = ui
+                    .add_enabled(r.balanced && r.within_travel, egui::Button::new("Fit the arm to this patient"))
+                    .on_hover_text(
+                        "Sets m1, s1, m2, s2, L from the person and d and b (or c) from the design equations, in one undo step",
+                    )
+                    .on_disabled_hover_text("The adjustment is beyond the frame's travel: this frame does not fit the person");
                 if b.clicked() {
                     self.actions.push(Action::FitPatient(Box::new((form.patient(), form.pair()))));
                 }
@@ -222,14 +218,17 @@ fn report_ui(ui: &mut egui::Ui, r: &PatientReport) {
         }
     });
     let a = &r.arm;
-    ui.label(format!(
-        "m1 {} · s1 {} · m2 {} · s2 {} · L {}",
-        Unit::Mass.show(a.m1),
-        Unit::Length.show(a.s1),
-        Unit::Mass.show(a.m2),
-        Unit::Length.show(a.s2),
-        Unit::Length.show(a.l)
-    ));
+    ui.add(
+        egui::Label::new(format!(
+            "m1 {} · s1 {} · m2 {} · s2 {} · L {}",
+            Unit::Mass.show(a.m1),
+            Unit::Length.show(a.s1),
+            Unit::Mass.show(a.m2),
+            Unit::Length.show(a.s2),
+            Unit::Length.show(a.l)
+        ))
+        .wrap(),
+    );
     for (n, v) in &r.adjustment {
         let [lo, hi] = r.travel[n];
         let ok = (lo..=hi).contains(v);
@@ -243,7 +242,7 @@ fn report_ui(ui: &mut egui::Ui, r: &PatientReport) {
         ui.colored_label(BAD, format!("not within travel: {}", r.reasons.join("; ")));
     }
     for n in &r.notes {
-        ui.label(egui::RichText::new(n).size(11.0).weak());
+        ui.add(egui::Label::new(egui::RichText::new(n).size(11.0).weak()).wrap());
     }
 }
 

@@ -31,17 +31,27 @@ impl Workbench {
         pair: poise_core::arm::patient::AdjustPair,
     ) {
         let Some(mut spec) = self.doc.arm().cloned() else { return };
-        let fitted = (|| -> poise_core::Result<poise_core::arm::design::ArmDesign> {
+        type Fitted = (poise_core::arm::design::ArmDesign, std::collections::BTreeMap<String, [f64; 2]>);
+        let fitted = (|| -> poise_core::Result<Fitted> {
             let mut arm = spec.design()?;
             let l3 = self.doc.design().get(poise_core::Param::L(3));
-            let r = poise_core::arm::patient::fit(&arm, l3, &spec.device, patient, pair, &Default::default())?;
+            let r = poise_core::arm::patient::fit(&arm, l3, &spec.device, patient, pair, &spec.travel)?;
+            if !r.within_travel {
+                return Err(poise_core::CoreError::Patient(format!(
+                    "beyond the frame's travel: {}",
+                    r.reasons.join("; ")
+                )));
+            }
             for (n, v) in &r.parameters {
                 arm.set(n.parse()?, *v)?;
             }
-            Ok(arm)
+            Ok((arm, r.travel))
         })();
         match fitted {
-            Ok(arm) => {
+            Ok((arm, travel)) => {
+                // The travel checked against stays the frame's (fitting moves L and the lower
+                // arm's drawn length, from which the frame's rule would take it).
+                spec.travel.extend(travel);
                 spec.patient = Some(poise_core::arm::patient::FittedTo {
                     patient: patient.clone(),
                     adjust: pair.names().iter().map(|n| n.to_string()).collect(),

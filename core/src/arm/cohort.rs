@@ -55,6 +55,8 @@ pub struct Cohort {
     pub left_out: Vec<LeftOut>,
     pub left_out_count: usize,
     pub source: String,
+    /// What the table has that is not read (a column of another name, an id given twice).
+    pub notes: Vec<String>,
 }
 
 impl Cohort {
@@ -72,6 +74,26 @@ impl Cohort {
 
     /// The people of an imported table.
     pub fn from_table(t: &Table) -> Result<Cohort> {
+        // A field that two columns name is ambiguous: refused, with both.
+        let all =
+            [&ID, &SEX, &BODY_MASS, &LENGTHS[0], &LENGTHS[1], &LENGTHS[2], &MASSES[0], &MASSES[1], &MASSES[2], &FACTOR];
+        for f in all {
+            let named: Vec<&str> = t.columns.iter().filter(|c| f.matches(&c.name)).map(|c| c.name.as_str()).collect();
+            if named.len() > 1 {
+                return Err(CoreError::Import(format!(
+                    "{}two columns give the {}: \"{}\": keep one",
+                    t.origin(),
+                    f.what,
+                    named.join("\", \"")
+                )));
+            }
+        }
+        let mut notes: Vec<String> = t
+            .columns
+            .iter()
+            .filter(|c| !all.iter().any(|f| f.matches(&c.name)))
+            .map(|c| format!("column \"{}\" is not read (not a column of a patient table)", c.name))
+            .collect();
         let id = ID.find(t);
         let sex = SEX.find(t).ok_or_else(|| {
             CoreError::Import(format!(
@@ -122,13 +144,19 @@ impl Cohort {
                 }
             }
         }
+        let mut seen = std::collections::BTreeMap::new();
+        for (line, p) in &patients {
+            if let Some(first) = seen.insert(p.id.clone(), *line) {
+                notes.push(format!("id `{}` is given on lines {first} and {line}", p.id));
+            }
+        }
         left_out.sort_by_key(|l| l.line);
         left_out.truncate(MAX_LISTED);
         if patients.is_empty() {
             let first = left_out.first().map_or(String::new(), |l| format!(" (line {}: {})", l.line, l.reason));
             return Err(CoreError::Import(format!("{}no row of the table is a patient{first}", t.origin())));
         }
-        Ok(Cohort { patients, left_out, left_out_count, source: t.source.clone() })
+        Ok(Cohort { patients, left_out, left_out_count, source: t.source.clone(), notes })
     }
 }
 
@@ -142,8 +170,7 @@ pub struct CohortRow {
     #[serde(flatten)]
     pub adjustment: BTreeMap<String, f64>,
     pub covered: bool,
-    /// Which limit the adjustment passes, or why there is none.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    /// Which limit the adjustment passes, or why there is none (`null` where covered).
     pub reason: Option<String>,
 }
 
@@ -159,6 +186,8 @@ pub struct CohortReport {
     pub rows: Vec<CohortRow>,
     pub left_out: Vec<LeftOut>,
     pub left_out_count: usize,
+    /// What the table has that is not read.
+    pub notes: Vec<String>,
 }
 
 /// Every person of `cohort` on `frame` with the device's parts `device`, adjusted by `pair`
@@ -210,6 +239,7 @@ pub fn check(
         rows,
         left_out: cohort.left_out.clone(),
         left_out_count: cohort.left_out_count,
+        notes: cohort.notes.clone(),
     };
     crate::finite::check(&report, "cohort")?;
     Ok(report)

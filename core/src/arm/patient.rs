@@ -147,23 +147,31 @@ impl Patient {
         let bad = |m: String| Err(CoreError::Patient(format!("{who}{m}")));
         let m = self.body_mass_kg;
         if !(m.is_finite() && (5.0..=300.0).contains(&m)) {
-            return bad(format!("body mass {m} kg: expected 5 to 300 kg"));
+            return bad(format!("body mass {} kg: expected 5 to 300 kg", crate::limits::show(m)));
         }
         for s in Segment::ALL {
             if let Some(l) = self.lengths_m[s.index()]
                 && !(l.is_finite() && (0.02..=1.0).contains(&l))
             {
-                return bad(format!("{} length {} m: expected 0.02 to 1 m (in metres)", s.name(), l));
+                return bad(format!("{} length {} mm: expected 20 to 1000 mm", s.name(), crate::limits::show(l * 1e3)));
             }
             if let Some(x) = self.masses_kg[s.index()]
                 && !(x.is_finite() && x > 0.0 && x < m)
             {
-                return bad(format!("{} mass {x} kg: expected above 0 and below the body mass {m} kg", s.name()));
+                return bad(format!(
+                    "{} mass {} kg: expected above 0 and below the body mass {} kg",
+                    s.name(),
+                    crate::limits::show(x),
+                    crate::limits::show(m)
+                ));
             }
         }
         let f = self.mass_factor;
         if !(f.is_finite() && (0.2..=3.0).contains(&f)) {
-            return bad(format!("mass factor {f}: expected 0.2 to 3 (1 for the table's healthy adults)"));
+            return bad(format!(
+                "mass factor {}: expected 0.2 to 3 (1 for the table's healthy adults)",
+                crate::limits::show(f)
+            ));
         }
         Ok(())
     }
@@ -421,7 +429,7 @@ pub fn travel(
     given: &std::collections::BTreeMap<String, [f64; 2]>,
 ) -> Result<([[f64; 2]; 2], [String; 2])> {
     for (n, r) in given {
-        if !pair.names().contains(&n.as_str()) {
+        if !["d", "b", "c"].contains(&n.as_str()) {
             return Err(CoreError::Patient(format!(
                 "travel for `{n}`, which is not adjusted (the adjustments: {})",
                 pair.names().join(", ")
@@ -436,7 +444,7 @@ pub fn travel(
     }
     let one = |p: ArmParam| -> Result<([f64; 2], String)> {
         match given.get(p.name()) {
-            Some(r) => Ok((*r, "given".into())),
+            Some(r) => Ok((*r, "the frame's, given".into())),
             None => frame
                 .travel(p, lower_arm_length_m)
                 .ok_or_else(|| CoreError::Patient(format!("{p} has no travel on this frame: give it"))),

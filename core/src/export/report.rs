@@ -340,7 +340,7 @@ fn patient_of(project: &crate::io::project::Project) -> Result<Option<crate::arm
     let Some(f) = &spec.patient else { return Ok(None) };
     let arm = spec.design()?;
     let l3 = project.design()?.get(crate::linkage::param::Param::L(3));
-    Ok(Some(crate::arm::patient::fit(&arm, l3, &spec.device, &f.patient, f.pair()?, &Default::default())?))
+    Ok(Some(crate::arm::patient::fit(&arm, l3, &spec.device, &f.patient, f.pair()?, &spec.travel)?))
 }
 
 /// The report of `balanced` as one HTML document: [`data`], then [`render`].

@@ -260,7 +260,7 @@ pub(crate) fn bare(name: &str) -> &str {
 }
 
 impl Field {
-    fn matches(&self, name: &str) -> bool {
+    pub fn matches(&self, name: &str) -> bool {
         let b = bare(name);
         self.names.iter().any(|n| if n.chars().count() == 1 { b == *n } else { b.to_lowercase() == n.to_lowercase() })
     }

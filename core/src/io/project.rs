@@ -81,6 +81,11 @@ pub struct ArmSpec {
     /// The person the arm was fitted to (`poise patient --out`), and the adjustments used.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub patient: Option<crate::arm::patient::FittedTo>,
+    /// The frame's travel of its adjustments (d, b, c; SI): given, or written with the first
+    /// fit to a patient, so that fitting (which moves L and the lower arm's drawn length) never
+    /// moves the travel a later fit is checked against.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty", deserialize_with = "strict_map")]
+    pub travel: BTreeMap<String, [f64; 2]>,
 }
 
 impl ArmSpec {
@@ -341,6 +346,13 @@ impl Project {
             if let Some(f) = &a.patient {
                 f.patient.validate().map_err(|e| CoreError::Project(format!("arm.patient: {e}")))?;
                 f.pair().map_err(|e| CoreError::Project(format!("arm.patient: {e}")))?;
+            }
+            for (n, r) in &a.travel {
+                if !(matches!(n.as_str(), "d" | "b" | "c") && r[0].is_finite() && r[1].is_finite() && r[0] <= r[1]) {
+                    return Err(CoreError::Project(format!(
+                        "arm.travel: `{n}` {r:?}: the adjustments are d, b and c, each [LO, HI] finite with LO ≤ HI"
+                    )));
+                }
             }
         }
         Ok(project)

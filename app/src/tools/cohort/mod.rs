@@ -100,13 +100,15 @@ impl CohortView {
         }
         let path = std::path::PathBuf::from(self.path.trim());
         let pair = poise_core::arm::patient::AdjustPair { lower: self.lower };
-        let given: std::collections::BTreeMap<String, [f64; 2]> = pair
-            .names()
-            .iter()
-            .zip(&self.travel_mm)
-            .filter(|(_, (on, _))| *on)
-            .map(|(n, (_, r))| (n.to_string(), [r[0] * 1e-3, r[1] * 1e-3]))
-            .collect();
+        // The frame's stored travel, then the one ticked here.
+        let mut given = spec.travel.clone();
+        given.extend(
+            pair.names()
+                .iter()
+                .zip(&self.travel_mm)
+                .filter(|(_, (on, _))| *on)
+                .map(|(n, (_, r))| (n.to_string(), [r[0] * 1e-3, r[1] * 1e-3])),
+        );
         let l3 = cx.doc.design().get(poise_core::Param::L(3));
         self.run.clear();
         self.run.start("checking the patients against the frame", cx.doc.revision(), 0, move |_| {

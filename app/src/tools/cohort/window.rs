@@ -87,16 +87,25 @@ fn answer_ui(ui: &mut egui::Ui, r: &CohortReport) {
     ui.columns(names.len().max(1), |cols| {
         for (col, n) in cols.iter_mut().zip(&names) {
             let travel = r.travel[n];
-            let pts = |covered: bool| -> Vec<[f64; 2]> {
+            // Coloured by this adjustment's own travel (a patient may need the other beyond its).
+            let within = |v: f64| v >= travel[0] - 1e-12 && v <= travel[1] + 1e-12;
+            let pts = |inside: bool| -> Vec<[f64; 2]> {
                 r.rows
                     .iter()
-                    .filter(|x| x.covered == covered)
-                    .filter_map(|x| x.adjustment.get(n).map(|v| [x.body_mass_kg, v * 1e3]))
+                    .filter_map(|x| x.adjustment.get(n).copied().map(|v| (x.body_mass_kg, v)))
+                    .filter(|(_, v)| within(*v) == inside)
+                    .map(|(m, v)| [m, v * 1e3])
                     .collect()
             };
             col.label(match r.needed.get(n).copied().flatten() {
-                Some([lo, hi]) => format!("{n} needed {:.1} to {:.1} mm", lo * 1e3, hi * 1e3),
-                None => format!("{n}: none"),
+                Some([lo, hi]) => format!(
+                    "{n} needed {:.1} to {:.1} mm; travel {:.1} to {:.1} mm",
+                    lo * 1e3,
+                    hi * 1e3,
+                    travel[0] * 1e3,
+                    travel[1] * 1e3
+                ),
+                None => format!("{n}: none; travel {:.1} to {:.1} mm", travel[0] * 1e3, travel[1] * 1e3),
             });
             Plot::new(format!("cohort_{n}"))
                 .height(220.0)
@@ -105,10 +114,21 @@ fn answer_ui(ui: &mut egui::Ui, r: &CohortReport) {
                 .y_axis_label(format!("{n} (mm)"))
                 .allow_scroll(false)
                 .show(col, |plot| {
-                    plot.points(Points::new("covered", PlotPoints::from(pts(true))).radius(2.5).color(GOOD));
-                    plot.points(Points::new("not covered", PlotPoints::from(pts(false))).radius(2.5).color(BAD));
+                    plot.points(
+                        Points::new(format!("{n} within its travel"), PlotPoints::from(pts(true)))
+                            .radius(2.5)
+                            .color(GOOD),
+                    );
+                    plot.points(
+                        Points::new(format!("{n} beyond it"), PlotPoints::from(pts(false))).radius(2.5).color(BAD),
+                    );
                     for v in travel {
-                        plot.hline(HLine::new("travel", v * 1e3).color(egui::Color32::GRAY));
+                        plot.hline(
+                            HLine::new(format!("{n}'s travel"), v * 1e3)
+                                .color(egui::Color32::from_rgb(217, 130, 43))
+                                .width(2.0)
+                                .style(egui_plot::LineStyle::dashed_loose()),
+                        );
                     }
                 });
         }
@@ -130,5 +150,8 @@ fn answer_ui(ui: &mut egui::Ui, r: &CohortReport) {
     }
     for l in &r.left_out {
         ui.colored_label(BAD, format!("left out: line {}: {}", l.line, l.reason));
+    }
+    for n in &r.notes {
+        ui.colored_label(BAD, format!("note: {n}"));
     }
 }
