@@ -187,13 +187,7 @@ impl PatientArgs {
                 report.reasons.join("; ")
             ),
             Some(path) => {
-                let fitted: ArmDesign = {
-                    let mut a = arm.clone();
-                    for (n, v) in &report.parameters {
-                        a.set(n.parse()?, *v)?;
-                    }
-                    a
-                };
+                let fitted = &report.design;
                 let (design, _) = fitted.as_linkage()?;
                 let unknowns = project.unknowns()?;
                 project.set_design(&design, &unknowns);

@@ -33,7 +33,7 @@ impl Workbench {
         let Some(mut spec) = self.doc.arm().cloned() else { return };
         type Fitted = (poise_core::arm::design::ArmDesign, std::collections::BTreeMap<String, [f64; 2]>);
         let fitted = (|| -> poise_core::Result<Fitted> {
-            let mut arm = spec.design()?;
+            let arm = spec.design()?;
             let l3 = self.doc.design().get(poise_core::Param::L(3));
             let r = poise_core::arm::patient::fit(&arm, l3, &spec.device, patient, pair, &spec.travel)?;
             if !r.within_travel {
@@ -42,10 +42,7 @@ impl Workbench {
                     r.reasons.join("; ")
                 )));
             }
-            for (n, v) in &r.parameters {
-                arm.set(n.parse()?, *v)?;
-            }
-            Ok((arm, r.travel))
+            Ok((r.design, r.travel))
         })();
         match fitted {
             Ok((arm, travel)) => {

@@ -475,6 +475,9 @@ pub struct PatientReport {
     pub notes: Vec<String>,
     /// The frame's arm parameters fitted to the person (SI, rad).
     pub parameters: std::collections::BTreeMap<String, f64>,
+    /// The same, as the design the project takes.
+    #[serde(skip)]
+    pub design: ArmDesign,
 }
 
 /// `patient` on `frame` (its lower arm `lower_arm_length_m` long) with the device's parts
@@ -512,6 +515,7 @@ pub fn fit(
         energy_scale_j: e.energy_scale,
         notes: notes(patient),
         parameters: fitted.design.by_name(),
+        design: fitted.design,
     };
     crate::finite::check(&report, "patient")?;
     Ok(report)
