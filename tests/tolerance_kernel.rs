@@ -116,6 +116,52 @@ fn a_seeded_run_is_the_same_whatever_the_threads() {
     assert_eq!(a, b);
 }
 
+/// The stretches kept from the nominal design serve the springs a design leaves where they are,
+/// to the same bits as evaluating them again, and no other: spring 1 moved (its attachments and
+/// law), spring 2 left with its law's parameters moved, the kept stretches of another table
+/// ignored.
+#[test]
+fn kept_stretches_give_the_same_bits() {
+    use poise_core::linkage::param::Param;
+    use poise_core::robust::kernel::{BandLaw, Bulk, PoseTable, TrigLaw};
+    let sc = banded_arm();
+    let joints = sc.design.linkage().links() - 1;
+    let laws = |scale: f64| -> Vec<Option<BandLaw>> {
+        sc.spring_bands
+            .iter()
+            .map(|b| {
+                let mut law = BandLaw::of(&sc.materials[0], b.bands, b.mount_offset_m).unwrap();
+                law.parameters.iter_mut().for_each(|p| *p *= scale);
+                Some(law)
+            })
+            .collect()
+    };
+    let poses = sc.workspace.poses(joints);
+    let table = PoseTable::new(&poses, joints);
+    let kept = TrigLaw::new(&sc.design, &laws(1.0)).keep(&table);
+    let other = PoseTable::new(&poses[..100], joints);
+    let kept_other = TrigLaw::new(&sc.design, &laws(1.0)).keep(&other);
+    let mut moved = sc.design.clone();
+    moved.set(Param::Ax(1), moved.get(Param::Ax(1)) + 0.001).unwrap();
+    for (d, scale, served) in
+        [(&sc.design, 1.0, vec![1, 2]), (&sc.design, 1.01, vec![1, 2]), (&moved, 1.0, vec![2]), (&moved, 0.99, vec![2])]
+    {
+        let law = TrigLaw::new(d, &laws(scale));
+        assert_eq!(law.kept_springs(&table, &kept), served);
+        assert!(law.kept_springs(&table, &kept_other).is_empty());
+        let (mut bulk, mut want, mut got, mut ignored) = (Bulk::default(), Vec::new(), Vec::new(), Vec::new());
+        law.torques_all(&table, &mut bulk, &mut want);
+        law.torques_all_kept(&table, &kept, &mut bulk, &mut got);
+        law.torques_all_kept(&table, &kept_other, &mut bulk, &mut ignored);
+        for (i, (w, g)) in want.iter().zip(&got).enumerate() {
+            for (p, (a, b)) in w.iter().zip(g).enumerate() {
+                assert_eq!(a.to_bits(), b.to_bits(), "joint {} pose {p} (scale {scale}): {a} vs {b}", i + 1);
+                assert_eq!(a.to_bits(), ignored[i][p].to_bits(), "another table's stretches were used");
+            }
+        }
+    }
+}
+
 /// The optimiser's workspace metrics on the kernel are the geometric evaluation's: every
 /// spring's length range to 1e-12 m, the peak spring force and the largest residual joint torque
 /// to 1e-9 relative, on every bundled project (balanced and moved off balance) and the banded

@@ -119,7 +119,8 @@ fn identify(c: &mut Criterion) {
 }
 
 /// Issue 24: the workspace kernel alone, the residual torques of the banded arm support at its
-/// 625 poses (both springs through the Ogden-3 law), and of its zero-free-length design.
+/// 625 poses (both springs through the Ogden-3 law; with spring 2's stretches kept, as a Monte
+/// Carlo sample that moves spring 1 only has them), and of its zero-free-length design.
 fn kernel(c: &mut Criterion) {
     use poise_core::robust::kernel::{BandLaw, Bulk, PoseTable, TrigLaw};
     let sc = banded_arm();
@@ -134,6 +135,19 @@ fn kernel(c: &mut Criterion) {
     g.bench_function("torques_625/arm-support-banded", |b| {
         b.iter(|| {
             banded.torques_all(black_box(&table), &mut bulk, &mut tau);
+            tau[0][7]
+        })
+    });
+    // As the Monte Carlo has it when a sample moves spring 1 only: spring 2's stretches kept.
+    let kept = banded.keep(&table);
+    let mut d = sc.design.clone();
+    let ax1 = d.linkage().parse_param("ax1").expect("valid");
+    d.set(ax1, d.get(ax1) + 0.001).expect("settable");
+    let moved = TrigLaw::new(&d, &laws);
+    assert_eq!(moved.kept_springs(&table, &kept), vec![2]);
+    g.bench_function("torques_625/arm-support-banded-spring2-kept", |b| {
+        b.iter(|| {
+            moved.torques_all_kept(black_box(&table), &kept, &mut bulk, &mut tau);
             tau[0][7]
         })
     });

@@ -97,12 +97,17 @@ pub fn check(name: &str, v: f64, kind: Kind) -> Result<f64> {
 /// Like [`check`], but for the magnitude alone (a negative value of a kind that cannot be
 /// negative passes): for values a computation may produce, such as a solved negative mass.
 pub fn check_magnitude(name: &str, v: f64, kind: Kind) -> Result<f64> {
-    let (lo, hi, unit, _) = kind.range();
-    let max = hi.max(-lo);
-    if v.is_finite() && v.abs() <= max {
+    if within_magnitude(v, kind) {
         return Ok(v);
     }
-    Err(refusal(name, v, kind, format!("at most {} in magnitude", bound(max, unit))))
+    let (lo, hi, unit, _) = kind.range();
+    Err(refusal(name, v, kind, format!("at most {} in magnitude", bound(hi.max(-lo), unit))))
+}
+
+/// Whether [`check_magnitude`] accepts `v` (without a name to format).
+pub fn within_magnitude(v: f64, kind: Kind) -> bool {
+    let (lo, hi, _, _) = kind.range();
+    v.is_finite() && v.abs() <= hi.max(-lo)
 }
 
 /// The error for a value outside `range` (or not a number at all).

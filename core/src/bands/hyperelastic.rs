@@ -149,6 +149,27 @@ impl Model {
     /// agree with `stress_value` to about 1e-15 of the terms' size (a unit test holds 1e-13).
     #[inline(always)]
     pub fn stress_many(self, p: &[f64], lambda: &[f64], out: &mut [f64]) {
+        if self.ogden_terms() == 0 {
+            return self.stress_many_ln(p, lambda, &[], out);
+        }
+        // The Ogden laws take ln λ: computed here a chunk at a time.
+        let mut ln = [0.0; CHUNK];
+        for (lambda, out) in lambda.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
+            let ln = &mut ln[..lambda.len()];
+            ln_many(lambda, ln);
+            self.stress_many_ln(p, lambda, ln, out);
+        }
+    }
+
+    /// Whether [`Model::stress_many_ln`] reads ln λ (the Ogden laws).
+    pub fn uses_ln(self) -> bool {
+        self.ogden_terms() > 0
+    }
+
+    /// [`Model::stress_many`] with ln λ given (`ln_lambda[i]` = [`ln_many`] of `lambda[i]`; read
+    /// only where [`Model::uses_ln`]): a sweep whose stretches repeat keeps their logarithms.
+    #[inline(always)]
+    pub fn stress_many_ln(self, p: &[f64], lambda: &[f64], ln_lambda: &[f64], out: &mut [f64]) {
         // Named functions, not closures: `inline(always)` reaches them (a closure may stay a
         // call, compiled without the caller's vector features).
         #[inline(always)]
@@ -160,28 +181,24 @@ impl Model {
             l * l + 2.0 / l - 3.0
         }
         #[inline(always)]
-        fn ogden<const K: usize>(p: &[f64], lambda: &[f64], out: &mut [f64]) {
+        fn ogden<const K: usize>(p: &[f64], lambda: &[f64], ln: &[f64], out: &mut [f64]) {
             // Σ_k μ_k (λ^(α_k−1) − λ^(−α_k/2−1)) = Σ_k μ_k (x_k³ − 1) / (x_k λ) with
             // x_k = λ^(α_k/2): one exponential per term, and the terms over one denominator
             // Π x_k · λ, so one division (|α| ≤ 30 and λ ≤ 100 keep every product in range).
-            // Term by term over a chunk of stretches: one exponential per pass keeps the
-            // registers free.
-            const CHUNK: usize = 64;
-            let (mut ln, mut den) = ([0.0; CHUNK], [0.0; CHUNK]);
-            for (lambda, out) in lambda.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
+            let mut den = [0.0; CHUNK];
+            let mu: [f64; K] = std::array::from_fn(|k| p[2 * k]);
+            let half: [f64; K] = std::array::from_fn(|k| 0.5 * p[2 * k + 1]);
+            for ((lambda, ln), out) in lambda.chunks(CHUNK).zip(ln.chunks(CHUNK)).zip(out.chunks_mut(CHUNK)) {
                 let n = lambda.len();
-                for (t, &l) in ln[..n].iter_mut().zip(lambda) {
-                    *t = lanes::ln(l);
-                }
                 out.fill(0.0);
                 den[..n].fill(1.0);
-                for k in 0..K {
-                    let (mu, half) = (p[2 * k], 0.5 * p[2 * k + 1]);
-                    for ((num, d), &t) in out.iter_mut().zip(den[..n].iter_mut()).zip(&ln[..n]) {
+                for ((num, d), &t) in out.iter_mut().zip(den[..n].iter_mut()).zip(ln) {
+                    // The terms' exponentials are independent: one pass has them all in flight.
+                    let x: [f64; K] = std::array::from_fn(|k| lanes::exp(half[k] * t));
+                    for k in 0..K {
                         // num/d + μ (x³ − 1)/x = (num x + μ (x³ − 1) d) / (d x)
-                        let x = lanes::exp(half * t);
-                        *num = *num * x + mu * (x * x * x - 1.0) * *d;
-                        *d *= x;
+                        *num = *num * x[k] + mu[k] * (x[k] * x[k] * x[k] - 1.0) * *d;
+                        *d *= x[k];
                     }
                 }
                 for ((o, d), &l) in out.iter_mut().zip(&den[..n]).zip(lambda) {
@@ -198,9 +215,9 @@ impl Model {
                 *o = 2.0 * geo(l) * (p[0] + i * (2.0 * p[1] + 3.0 * p[2] * i));
             }),
             Model::Gent => pairs.for_each(|(o, &l)| *o = p[0] * (p[1] / (p[1] - i1m3(l))) * geo(l)),
-            Model::Ogden1 => ogden::<1>(p, lambda, out),
-            Model::Ogden2 => ogden::<2>(p, lambda, out),
-            Model::Ogden3 => ogden::<3>(p, lambda, out),
+            Model::Ogden1 => ogden::<1>(p, lambda, ln_lambda, out),
+            Model::Ogden2 => ogden::<2>(p, lambda, ln_lambda, out),
+            Model::Ogden3 => ogden::<3>(p, lambda, ln_lambda, out),
         }
     }
 
@@ -223,6 +240,18 @@ impl Model {
                 (lo, hi)
             }
         }
+    }
+}
+
+/// Stretches per pass of [`Model::stress_many`]: a chunk's buffers stay in registers and the
+/// first-level cache.
+const CHUNK: usize = 64;
+
+/// ln λ at every stretch of `lambda`, into `out` ([`lanes::ln`], vectorised in the caller).
+#[inline(always)]
+pub fn ln_many(lambda: &[f64], out: &mut [f64]) {
+    for (t, &l) in out.iter_mut().zip(lambda) {
+        *t = lanes::ln(l);
     }
 }
 

@@ -18,10 +18,21 @@ pub struct SpringPair {
 }
 
 /// Topology of a planar serial linkage: `links` links (link 1 the fixed world) and the springs.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, PartialEq, Eq)]
 pub struct Linkage {
     links: usize,
     springs: Vec<SpringPair>,
+}
+
+impl Clone for Linkage {
+    fn clone(&self) -> Linkage {
+        Linkage { links: self.links, springs: self.springs.clone() }
+    }
+
+    fn clone_from(&mut self, source: &Linkage) {
+        self.links = source.links;
+        self.springs.clone_from(&source.springs);
+    }
 }
 
 impl Linkage {
@@ -143,10 +154,23 @@ impl Linkage {
 }
 
 /// A linkage together with a value for every parameter: one complete design.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct Design {
     linkage: Linkage,
     values: Vec<f64>,
+}
+
+impl Clone for Design {
+    fn clone(&self) -> Design {
+        Design { linkage: self.linkage.clone(), values: self.values.clone() }
+    }
+
+    /// Into the vectors already held (a Monte Carlo worker resets its design per sample without
+    /// allocating).
+    fn clone_from(&mut self, source: &Design) {
+        self.linkage.clone_from(&source.linkage);
+        self.values.clone_from(&source.values);
+    }
 }
 
 impl Design {
@@ -178,7 +202,10 @@ impl Design {
         }
         // Magnitudes only: a solve may legitimately give a negative mass (it warns), and a saved
         // design must load again. Negative lengths and masses are refused at the input edge.
-        crate::limits::check_magnitude(&p.to_string(), value, p.dimension().into())?;
+        // The name is formatted only for a refusal (a Monte Carlo sets values by the million).
+        if !crate::limits::within_magnitude(value, p.dimension().into()) {
+            crate::limits::check_magnitude(&p.to_string(), value, p.dimension().into())?;
+        }
         self.values[i] = value;
         Ok(())
     }

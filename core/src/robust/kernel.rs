@@ -10,10 +10,12 @@
 //! zero-free-length: its length at a pose is the square root of a trigonometric polynomial of
 //! the same kind, and its tension comes from its band law. The point force (what a hand at a
 //! point must add to hold the pose) needs the joints' positions, sums of the same sines and
-//! cosines. [`crate::linkage::energy`] stays the independent check: the tests hold the two
-//! together to 1e-9.
+//! cosines. A banded spring that a family of designs leaves where it is (in a Monte Carlo, the
+//! springs no tolerance moves) has its stretches and their logarithms [`Kept`] over the table:
+//! only its law is evaluated again, to the same bits. [`crate::linkage::energy`] stays the
+//! independent check: the tests hold the two together to 1e-9.
 
-use crate::bands::hyperelastic::Model;
+use crate::bands::hyperelastic::{Model, ln_many};
 use crate::bands::material::Material;
 use crate::linkage::model::Design;
 use crate::linkage::param::Param;
@@ -84,7 +86,7 @@ impl Combo {
 }
 
 /// A quadratic form Σ w_ij (v_i · v_j) over the basis, collapsed into trigonometric coefficients.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 struct Trig {
     /// Per moving link: C_u (cos θ_u), S_u (sin θ_u).
     c: Vec<f64>,
@@ -229,8 +231,42 @@ impl Trig {
 /// A banded spring: the half square of its length as a form, and its band law.
 #[derive(Debug, Clone)]
 struct BandedSpring {
+    /// Its number (1-based).
+    spring: usize,
     half_length2: Trig,
     law: BandLaw,
+}
+
+impl BandedSpring {
+    /// Whether `kept` holds this spring's stretches: the same form and bands' geometry.
+    fn is(&self, kept: &KeptSpring) -> bool {
+        kept.spring == self.spring
+            && kept.half_length2 == self.half_length2
+            && kept.length0_m == self.law.length0_m
+            && kept.mount_offset_m == self.law.mount_offset_m
+    }
+}
+
+/// A banded spring's stretches over a pose table ([`BandLaw::stretches`]), kept for every
+/// design evaluated over it that leaves the spring where it is (in a Monte Carlo, the springs
+/// that no tolerance moves): only its law is evaluated again, to the same bits.
+#[derive(Debug, Clone)]
+struct KeptSpring {
+    spring: usize,
+    half_length2: Trig,
+    length0_m: f64,
+    mount_offset_m: f64,
+    taut_l: Vec<f64>,
+    lambda: Vec<f64>,
+    ln: Vec<f64>,
+}
+
+/// The banded springs' stretches of one design over one [`PoseTable`] (see
+/// [`TrigLaw::keep`]).
+#[derive(Debug, Clone, Default)]
+pub struct Kept {
+    poses: usize,
+    springs: Vec<KeptSpring>,
 }
 
 /// A band material's force law: the fitted hyperelastic model, its unloaded length and section.
@@ -259,32 +295,44 @@ impl BandLaw {
     }
 
     /// The bands' stretch at spring length `l`, and whether they are taut there; slack, the law is
-    /// evaluated at a harmless stretch (2) whose result is not used.
+    /// evaluated at a harmless stretch (1, where every law gives 0) whose result is not used.
     #[inline(always)]
     fn stretch(&self, l: f64) -> (f64, bool) {
         // Times the reciprocal (a loop-invariant the compiler hoists), not a division per pose.
         let x = (l + self.mount_offset_m) * (1.0 / self.length0_m);
-        if x > 1.0 { (x, true) } else { (2.0, false) }
+        // A maximum, not a branch: the loop stores every stretch (no masked stores).
+        (x.max(1.0), x > 1.0)
     }
 
-    /// The spring's tension over its length, divided by the length, at every pose whose half
-    /// squared length is in `q`, into `w` (0 where the bands are slack): the tension is
-    /// [`Material::band_force`] times the bands. `lambda` and `stress` are buffers.
+    /// Per pose whose half squared length is in `q`: the spring's length where the bands are
+    /// taut (0 where slack or of no length) into `taut_l`, the stretch into `lambda` (see
+    /// [`BandLaw::stretch`]) and, for a law that reads it, ln stretch into `ln`.
     #[inline(always)]
-    fn weights(&self, q: &[f64], w: &mut [f64], lambda: &mut [f64], stress: &mut [f64]) {
+    fn stretches(&self, q: &[f64], taut_l: &mut [f64], lambda: &mut [f64], ln: &mut [f64]) {
         let n = q.len();
-        let scale = self.bands * self.area_m2;
-        for ((lam, wl), &q) in lambda[..n].iter_mut().zip(w.iter_mut()).zip(q) {
+        for ((lam, wl), &q) in lambda[..n].iter_mut().zip(taut_l.iter_mut()).zip(q) {
             let l = (2.0 * if q > 0.0 { q } else { 0.0 }).sqrt();
             let (x, taut) = self.stretch(l);
             // A pose of no length has no weight (T / l) to give.
-            let taut = taut && l > 0.0;
+            let taut = taut & (l > 0.0);
             *lam = x;
             *wl = if taut { l } else { 0.0 };
         }
-        self.model.stress_many(&self.parameters, &lambda[..n], &mut stress[..n]);
-        for (wl, s) in w[..n].iter_mut().zip(&stress[..n]) {
-            *wl = if *wl > 0.0 { scale * s / *wl } else { 0.0 };
+        if self.model.uses_ln() {
+            ln_many(&lambda[..n], &mut ln[..n]);
+        }
+    }
+
+    /// The spring's tension over its length at every pose of [`BandLaw::stretches`]' values, into
+    /// `w` (0 where the bands are slack): the tension is [`Material::band_force`] times the
+    /// bands. `stress` is a buffer.
+    #[inline(always)]
+    fn weights(&self, taut_l: &[f64], lambda: &[f64], ln: &[f64], w: &mut [f64], stress: &mut [f64]) {
+        let n = taut_l.len();
+        let scale = self.bands * self.area_m2;
+        self.model.stress_many_ln(&self.parameters, &lambda[..n], ln, &mut stress[..n]);
+        for ((w, &l), s) in w[..n].iter_mut().zip(taut_l).zip(&stress[..n]) {
+            *w = if l > 0.0 { scale * s / l } else { 0.0 };
         }
     }
 }
@@ -318,6 +366,17 @@ impl TrigLaw {
     /// [`TrigLaw::new`] with the springs of `wires` realised as steel springs behind a wire and
     /// pulley (their torques from the wire's exact path at every pose).
     pub fn with_wires(design: &Design, bands: &[Option<BandLaw>], wires: &[WireLaw]) -> TrigLaw {
+        TrigLaw::build(design, |i| bands.get(i).and_then(Option::clone), wires)
+    }
+
+    /// [`TrigLaw::with_wires`] taking its band laws (no copies: a Monte Carlo builds one law per
+    /// sample).
+    pub fn with_laws(design: &Design, mut bands: Vec<Option<BandLaw>>, wires: &[WireLaw]) -> TrigLaw {
+        TrigLaw::build(design, |i| bands.get_mut(i).and_then(Option::take), wires)
+    }
+
+    /// The law, spring i + 1's band law from `band(i)` (`None`: zero-free-length).
+    fn build(design: &Design, mut band: impl FnMut(usize) -> Option<BandLaw>, wires: &[WireLaw]) -> TrigLaw {
         let n = design.linkage().links();
         let m = n - 1;
         let lengths: Vec<f64> = (2..=n).map(|u| design.get(Param::L(u))).collect();
@@ -329,23 +388,26 @@ impl TrigLaw {
             c.0[2 * m + 1] = 1.0;
             c
         };
+        // Two buffers serve every point and spring vector.
+        let (mut a, mut d) = (Combo::zero(m), Combo::zero(m));
         for u in 2..=n {
-            let com = link_point(m, &lengths, u, design.get(Param::Sx(u)), design.get(Param::Sy(u)));
-            energy.add_dot(design.get(Param::M(u)) * g, &com, &yhat);
+            link_point_into(m, &lengths, u, design.get(Param::Sx(u)), design.get(Param::Sy(u)), &mut a);
+            energy.add_dot(design.get(Param::M(u)) * g, &a, &yhat);
         }
         let mut wired = Vec::new();
-        for (i, d) in spring_vectors(design, &lengths).iter().enumerate() {
+        for i in 0..design.linkage().springs().len() {
             if let Some(w) = wires.iter().find(|w| w.spring == i + 1) {
                 wired.push(WiredSpring::of(design, &lengths, w));
                 continue;
             }
-            match bands.get(i).and_then(Option::as_ref) {
+            spring_vector_into(design, &lengths, i + 1, &mut a, &mut d);
+            match band(i) {
                 Some(law) => {
                     let mut half = Trig::new(m);
-                    half.add_dot(0.5, d, d);
-                    banded.push(BandedSpring { half_length2: half, law: law.clone() });
+                    half.add_dot(0.5, &d, &d);
+                    banded.push(BandedSpring { spring: i + 1, half_length2: half, law });
                 }
-                None => energy.add_dot(0.5 * design.get(Param::K(i + 1)), d, d),
+                None => energy.add_dot(0.5 * design.get(Param::K(i + 1)), &d, &d),
             }
         }
         TrigLaw { m, energy, banded, wired, lengths }
@@ -356,16 +418,59 @@ impl TrigLaw {
     /// forces on the links beyond it, −∂U/∂φ_i): `tau[i][p]` for joint i + 1 at pose p. A pose's
     /// torques do not depend on the other poses of the table, to the last bit.
     pub fn torques_all(&self, table: &PoseTable, bulk: &mut Bulk, tau: &mut Vec<Vec<f64>>) {
+        self.torques_all_kept(table, &Kept::default(), bulk, tau);
+    }
+
+    /// Its banded springs' stretches over `table`, for [`TrigLaw::torques_all_kept`] of the
+    /// designs that leave some of them where they are.
+    pub fn keep(&self, table: &PoseTable) -> Kept {
+        let n = table.len();
+        let mut q = vec![0.0; n];
+        let springs = self
+            .banded
+            .iter()
+            .map(|s| {
+                s.half_length2.values(&table.cols, 0..n, &mut q);
+                let (mut taut_l, mut lambda, mut ln) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+                s.law.stretches(&q, &mut taut_l, &mut lambda, &mut ln);
+                KeptSpring {
+                    spring: s.spring,
+                    half_length2: s.half_length2.clone(),
+                    length0_m: s.law.length0_m,
+                    mount_offset_m: s.law.mount_offset_m,
+                    taut_l,
+                    lambda,
+                    ln,
+                }
+            })
+            .collect();
+        Kept { poses: n, springs }
+    }
+
+    /// Per banded spring, its stretches in `kept` where they are its own over `table`.
+    fn kept_of<'k>(&self, table: &PoseTable, kept: &'k Kept) -> Vec<Option<&'k KeptSpring>> {
+        self.banded.iter().map(|s| kept.springs.iter().find(|k| kept.poses == table.len() && s.is(k))).collect()
+    }
+
+    /// The banded springs (their numbers) whose stretches `kept` serves over `table`.
+    pub fn kept_springs(&self, table: &PoseTable, kept: &Kept) -> Vec<usize> {
+        self.banded.iter().zip(self.kept_of(table, kept)).filter(|(_, k)| k.is_some()).map(|(s, _)| s.spring).collect()
+    }
+
+    /// [`TrigLaw::torques_all`] with the stretches of `kept` (of the same table) for the banded
+    /// springs it holds unmoved: the same bits, without their lengths and logarithms.
+    pub fn torques_all_kept(&self, table: &PoseTable, kept: &Kept, bulk: &mut Bulk, tau: &mut Vec<Vec<f64>>) {
         debug_assert_eq!(table.m, self.m, "a pose table of another linkage");
+        let kept = self.kept_of(table, kept);
         let (m, n) = (self.m, table.len());
         tau.resize_with(m, Vec::new);
         for t in tau.iter_mut() {
-            t.clear();
+            // Every entry is written below (no zeros to fill first).
             t.resize(n, 0.0);
         }
         bulk.grad.resize(m, [0.0; BLOCK]);
         for start in (0..n).step_by(BLOCK) {
-            torques_block(self, &table.cols, start..(start + BLOCK).min(n), bulk, tau);
+            torques_block(self, &table.cols, start..(start + BLOCK).min(n), &kept, bulk, tau);
         }
     }
 
@@ -407,32 +512,46 @@ impl TrigLaw {
 /// world coordinates.
 fn link_point(m: usize, lengths: &[f64], u: usize, x: f64, y: f64) -> Combo {
     let mut c = Combo::zero(m);
+    link_point_into(m, lengths, u, x, y, &mut c);
+    c
+}
+
+/// [`link_point`] into `c`.
+fn link_point_into(m: usize, lengths: &[f64], u: usize, x: f64, y: f64, c: &mut Combo) {
+    c.0.clear();
+    c.0.resize(2 * m + 2, 0.0);
     if u == 1 {
         c.0[2 * m] = x;
         c.0[2 * m + 1] = y;
-        return c;
+        return;
     }
     for w in 2..u {
         c.0[2 * (w - 2)] += lengths[w - 2];
     }
     c.0[2 * (u - 2)] += x;
     c.0[2 * (u - 2) + 1] += y;
-    c
+}
+
+/// Spring `j`'s vector B − A (attachment to attachment) into `out`; `a` is a buffer.
+fn spring_vector_into(design: &Design, lengths: &[f64], j: usize, a: &mut Combo, out: &mut Combo) {
+    let m = design.linkage().links() - 1;
+    let s = design.linkage().springs()[j - 1];
+    link_point_into(m, lengths, s.from, design.get(Param::Ax(j)), design.get(Param::Ay(j)), a);
+    link_point_into(m, lengths, s.to, design.get(Param::Bx(j)), design.get(Param::By(j)), out);
+    for (x, y) in out.0.iter_mut().zip(&a.0) {
+        *x -= y;
+    }
 }
 
 /// Every spring's vector B − A (attachment to attachment) as a combination.
 fn spring_vectors(design: &Design, lengths: &[f64]) -> Vec<Combo> {
     let m = design.linkage().links() - 1;
-    design
-        .linkage()
-        .springs()
-        .iter()
-        .enumerate()
-        .map(|(i, s)| {
-            let j = i + 1;
-            let a = link_point(m, lengths, s.from, design.get(Param::Ax(j)), design.get(Param::Ay(j)));
-            let b = link_point(m, lengths, s.to, design.get(Param::Bx(j)), design.get(Param::By(j)));
-            Combo(b.0.iter().zip(&a.0).map(|(x, y)| x - y).collect())
+    let mut a = Combo::zero(m);
+    (1..=design.linkage().springs().len())
+        .map(|j| {
+            let mut d = Combo::zero(m);
+            spring_vector_into(design, lengths, j, &mut a, &mut d);
+            d
         })
         .collect()
 }
@@ -491,7 +610,9 @@ pub struct Bulk {
     grad: Vec<[f64; BLOCK]>,
     q: Vec<f64>,
     w: Vec<f64>,
+    taut_l: Vec<f64>,
     lambda: Vec<f64>,
+    ln: Vec<f64>,
     stress: Vec<f64>,
 }
 
@@ -499,19 +620,38 @@ pub struct Bulk {
 /// at run time: the same operations in the same order either way (no fused multiply-add), so
 /// the same bits.
 #[multiversion(targets("x86_64+avx2"))]
-fn torques_block(law: &TrigLaw, cols: &[Vec<f64>], at: std::ops::Range<usize>, bulk: &mut Bulk, tau: &mut [Vec<f64>]) {
+fn torques_block(
+    law: &TrigLaw,
+    cols: &[Vec<f64>],
+    at: std::ops::Range<usize>,
+    kept: &[Option<&KeptSpring>],
+    bulk: &mut Bulk,
+    tau: &mut [Vec<f64>],
+) {
     let (m, n) = (law.m, at.len());
     for g in bulk.grad.iter_mut() {
         g[..n].fill(0.0);
     }
-    for b in [&mut bulk.q, &mut bulk.w, &mut bulk.lambda, &mut bulk.stress] {
+    for b in [&mut bulk.q, &mut bulk.w, &mut bulk.taut_l, &mut bulk.lambda, &mut bulk.ln, &mut bulk.stress] {
         b.resize(BLOCK, 0.0);
     }
     law.energy.add_gradients(cols, at.clone(), None, &mut bulk.grad);
-    for s in &law.banded {
-        s.half_length2.values(cols, at.clone(), &mut bulk.q);
+    for (s, kept) in law.banded.iter().zip(kept) {
         // U_j' = T dl = (T / l) d(½ l²).
-        s.law.weights(&bulk.q[..n], &mut bulk.w[..n], &mut bulk.lambda, &mut bulk.stress);
+        match kept {
+            Some(k) => s.law.weights(
+                &k.taut_l[at.clone()],
+                &k.lambda[at.clone()],
+                &k.ln[at.clone()],
+                &mut bulk.w,
+                &mut bulk.stress,
+            ),
+            None => {
+                s.half_length2.values(cols, at.clone(), &mut bulk.q);
+                s.law.stretches(&bulk.q[..n], &mut bulk.taut_l, &mut bulk.lambda, &mut bulk.ln);
+                s.law.weights(&bulk.taut_l[..n], &bulk.lambda[..n], &bulk.ln[..n], &mut bulk.w, &mut bulk.stress);
+            }
+        }
         s.half_length2.add_gradients(cols, at.clone(), Some(&bulk.w), &mut bulk.grad);
     }
     // φ_i turns links i+1..n: τ_i = −Σ_{w ≥ i+1} ∂U/∂θ_w.

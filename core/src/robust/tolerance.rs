@@ -26,7 +26,7 @@ use crate::linkage::model::Design;
 use crate::linkage::param::Param;
 use crate::math::rng::Rng;
 use crate::robust::Scenario;
-use crate::robust::kernel::{BandLaw, Bulk, LinkPoint, PoseTable, TrigLaw, WireLaw};
+use crate::robust::kernel::{BandLaw, Bulk, Kept, LinkPoint, PoseTable, TrigLaw, WireLaw};
 
 /// Most samples, and samples times poses, of one analysis (it stays within seconds).
 pub const MAX_SAMPLES: usize = 50_000;
@@ -384,7 +384,7 @@ pub struct ToleranceReport {
 
 /// A perturbation: parameter values and, per material (the scenario's order), its fit
 /// parameters' offsets in standard errors (`None`: as fitted).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 struct Sample {
     values: Vec<(Param, f64)>,
     materials: Vec<Option<Vec<f64>>>,
@@ -442,7 +442,7 @@ impl Evaluator<'_> {
                 w
             })
             .collect();
-        TrigLaw::with_wires(design, &bands, &wires)
+        TrigLaw::with_laws(design, bands, &wires)
     }
 
     /// Per pose of `table`: (τ per joint, vertical force error at the point), into `each`.
@@ -469,7 +469,10 @@ impl Evaluator<'_> {
     /// Every pose of `table` at once, into `out`: τ per joint and pose, and the vertical force
     /// error (NaN where it is undefined, see [`point_force`]).
     fn sweep(&self, law: &TrigLaw, table: &PoseTable, levers: Option<&Levers>, out: &mut Swept) {
-        law.torques_all(table, &mut out.bulk, &mut out.tau);
+        match levers {
+            Some(l) => law.torques_all_kept(table, &l.kept, &mut out.bulk, &mut out.tau),
+            None => law.torques_all(table, &mut out.bulk, &mut out.tau),
+        }
         out.fy.clear();
         match levers.filter(|l| l.lengths == law.lengths() && l.len() == table.len()) {
             Some(l) => l.vertical_forces(&out.tau, &mut out.fy),
@@ -496,6 +499,7 @@ impl Evaluator<'_> {
             lengths: law.lengths().to_vec(),
             gains: vec![Vec::with_capacity(table.len()); law.joints()],
             defined: Vec::with_capacity(table.len()),
+            kept: law.keep(table),
         };
         let mut tau = vec![0.0; law.joints()];
         for p in 0..table.len() {
@@ -515,13 +519,15 @@ impl Evaluator<'_> {
 
 /// The point's lever arms over a pose table, for one set of link lengths: the vertical force
 /// error is linear in the joint torques, F_y = Σ_i g_i τ_i, with gains g_i per pose from the
-/// lever arms (see [`Lever::force`]).
+/// lever arms (see [`Lever::force`]). With them, the nominal design's banded springs'
+/// stretches over the table, for the samples that leave a spring where it is.
 struct Levers {
     lengths: Vec<f64>,
     /// `gains[i][p]`: ∂F_y/∂τ_i at pose p (0 where undefined).
     gains: Vec<Vec<f64>>,
     /// Per pose: whether the force is defined there.
     defined: Vec<bool>,
+    kept: Kept,
 }
 
 /// What [`Evaluator::sweep`] finds, with its buffers.
@@ -710,38 +716,38 @@ struct FanLine {
 }
 
 impl Run<'_> {
-    /// Sample `i`: each its own stream (deterministic whatever the threads).
-    fn draw(&self, i: usize) -> Sample {
+    /// Sample `i` into `s` (its vectors reused): each its own stream (deterministic whatever the
+    /// threads).
+    fn draw_into(&self, i: usize, s: &mut Sample) {
         let mut rng =
             Rng::new(self.opts.seed.wrapping_mul(0xa076_1d64_78bd_642f) ^ (i as u64).wrapping_mul(0x9e37_79b9));
-        let values = self
-            .tols
-            .iter()
-            .zip(&self.nominal_values)
-            .zip(&self.widths)
-            .map(|((t, v), w)| (t.param, v + w * self.opts.distribution.draw(&mut rng)))
-            .collect();
-        let materials = self
-            .sc
-            .materials
-            .iter()
-            .map(|m| {
-                if self.banded.iter().any(|b| b.name == m.name) {
-                    let k = m.result.as_ref().map_or(0, |c| c.fit.parameters.len());
-                    Some((0..k).map(|_| rng.normal()).collect())
-                } else {
-                    None
-                }
-            })
-            .collect();
+        s.values.clear();
+        s.values.extend(
+            self.tols
+                .iter()
+                .zip(&self.nominal_values)
+                .zip(&self.widths)
+                .map(|((t, v), w)| (t.param, v + w * self.opts.distribution.draw(&mut rng))),
+        );
+        s.materials.resize(self.sc.materials.len(), None);
+        for (m, z) in self.sc.materials.iter().zip(s.materials.iter_mut()) {
+            if self.banded.iter().any(|b| b.name == m.name) {
+                let k = m.result.as_ref().map_or(0, |c| c.fit.parameters.len());
+                let z = z.get_or_insert_with(Vec::new);
+                z.clear();
+                z.extend((0..k).map(|_| rng.normal()));
+            } else {
+                *z = None;
+            }
+        }
         // Drawn last, so that a run without them draws what it always drew.
-        let steel = self
-            .steel_nominal
-            .iter()
-            .zip(&self.steel_widths)
-            .map(|(v, w)| v + w * self.opts.distribution.draw(&mut rng))
-            .collect();
-        Sample { values, materials, steel }
+        s.steel.clear();
+        s.steel.extend(
+            self.steel_nominal
+                .iter()
+                .zip(&self.steel_widths)
+                .map(|(v, w)| v + w * self.opts.distribution.draw(&mut rng)),
+        );
     }
 
     /// The Monte Carlo: every sample over every pose, the joints' torques and the point's force.
@@ -752,47 +758,48 @@ impl Run<'_> {
         let per_sample: Vec<Option<Row>> = (0..self.opts.samples)
             .into_par_iter()
             // Each worker's buffers serve all its samples (the results do not depend on which).
-            .map_init(Swept::default, |swept, i| {
-                if cancelled() {
-                    return None;
-                }
-                let s = self.draw(i);
-                let mut d = self.sc.design.clone();
-                for (p, v) in &s.values {
-                    // A normal draw beyond 3σ may leave the physical range: that sample is left
-                    // out (the report's `samples` counts those evaluated).
-                    if unphysical(*p, *v).is_some() {
+            .map_init(
+                || (Swept::default(), Sample::default(), self.sc.design.clone()),
+                |(swept, s, d), i| {
+                    if cancelled() {
                         return None;
                     }
-                    d.set(*p, *v).ok()?;
-                }
-                // No negative initial tension or pulley radius either.
-                if s.steel.iter().any(|v| *v < 0.0) {
-                    return None;
-                }
-                let law = self.ev.law(&d, &s.materials, &s.steel);
-                self.ev.sweep(&law, &self.table, Some(&self.levers), swept);
-                let (tmax, fmax) = (swept.max_torques(), swept.max_force());
-                // The fans' samples are the first ones: their lines with the same law.
-                let fans = if i < fan_samples {
-                    lines
-                        .iter()
-                        .map(|line| {
-                            let mut out = Vec::with_capacity(line.table.len());
-                            self.ev.over(&law, &line.table, Some(&line.levers), |_, fy| {
-                                out.push(fy.map_or(f64::NAN, f64::abs))
-                            });
-                            out
-                        })
-                        .collect()
-                } else {
-                    Vec::new()
-                };
-                if let Some(p) = &self.opts.progress {
-                    p.fetch_add(1, Ordering::Relaxed);
-                }
-                Some((tmax, fmax, fans))
-            })
+                    self.draw_into(i, s);
+                    d.clone_from(&self.sc.design);
+                    for (p, v) in &s.values {
+                        // A normal draw beyond 3σ may leave the physical range: that sample is left
+                        // out (the report's `samples` counts those evaluated).
+                        if unphysical(*p, *v).is_some() {
+                            return None;
+                        }
+                        d.set(*p, *v).ok()?;
+                    }
+                    // No negative initial tension or pulley radius either.
+                    if s.steel.iter().any(|v| *v < 0.0) {
+                        return None;
+                    }
+                    let law = self.ev.law(d, &s.materials, &s.steel);
+                    self.ev.sweep(&law, &self.table, Some(&self.levers), swept);
+                    let (tmax, fmax) = (swept.max_torques(), swept.max_force());
+                    // The fans' samples are the first ones: their lines with the same law.
+                    let fans = if i < fan_samples {
+                        lines
+                            .iter()
+                            .map(|line| {
+                                // The worker's buffers again (the sample's own sweep is read).
+                                self.ev.sweep(&law, &line.table, Some(&line.levers), swept);
+                                swept.fy.iter().map(|f| if f.is_finite() { f.abs() } else { f64::NAN }).collect()
+                            })
+                            .collect()
+                    } else {
+                        Vec::new()
+                    };
+                    if let Some(p) = &self.opts.progress {
+                        p.fetch_add(1, Ordering::Relaxed);
+                    }
+                    Some((tmax, fmax, fans))
+                },
+            )
             .collect();
         if cancelled() {
             return Err(CoreError::Tolerance("cancelled".into()));
