@@ -2039,6 +2039,36 @@ fn the_tolerance_analysis_follows_a_drag_live() {
     assert!(!wb.busy());
 }
 
+/// The Robustness tab says what it analyses (the balanced design, its unknowns re-solved), which
+/// dragged values are unknowns (solved away), where a fan is held off the reference pose; its
+/// sample count stays within what the workspace allows; a tolerance moved to a quantity of another
+/// kind starts at that kind's usual value.
+#[test]
+fn the_tolerance_panel_says_what_it_analyses() {
+    use poise_app::tools::tolerance::{TolRow, ToleranceAction};
+    let mut wb = solved_example("paper1-ex2-case1");
+    wb.tab = poise_app::workbench::Tab::Robustness;
+    let ax1 = wb.doc.design().linkage().parse_param("ax1").unwrap();
+    wb.tools.tolerance.rows = vec![TolRow::typical(Param::K(1), true), TolRow::typical(ax1, false)];
+    wb.tools.tolerance.samples = 200;
+    wb.apply(ToleranceAction::Run);
+    wb.wait();
+    let mut h = harness(wb, [1920.0, 1080.0], PanelKind::All);
+    h.run_ok();
+    h.get_by_label_contains("solved for the values as edited");
+    h.get_by_label_contains("k1, ax1 are unknowns: the analysis re-solves them for balance");
+    h.get_by_label_contains("this fan holds J2 at -15°");
+    // 48 000 over the 625 poses (30 million sample-poses).
+    h.state_mut().tools.tolerance.samples = 50_000;
+    h.run_ok();
+    assert_eq!(h.state().tools.tolerance.samples, 48_000);
+    let row = TolRow { param: ax1, value: 0.002, relative: false };
+    assert_eq!(row.with_param(Param::M(3)), TolRow::typical(Param::M(3), false));
+    assert_eq!(row.with_param(Param::Bx(1)).value, 0.002);
+    let rel = TolRow { param: Param::K(1), value: 0.07, relative: true };
+    assert_eq!(rel.with_param(Param::M(3)).value, 0.07);
+}
+
 /// Live, a form edit is followed too; an edit that unbalances a design without unknowns leaves
 /// the last answer shown (stale) and says why; undoing it brings the analysis back.
 #[test]

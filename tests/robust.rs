@@ -368,6 +368,51 @@ fn a_band_law_beyond_its_fitted_stretch_is_named_and_refused_by_tolerance() {
     assert_eq!(r.band_extrapolation, words, "the tolerance analysis says so");
 }
 
+/// Issue 24's trial, as an engineer reads the report: a fan undefined all along its line at the
+/// reference pose (Example 2's J1 with J2 = 0, the arm straight) is held at the nearest grid angle
+/// where it is defined, and says so; normal draws are truncated at the 3σ the checks keep
+/// physical, so that every sample is evaluated; a reach within rounding of 0 is 0 (a mass of 0 is
+/// buildable, a stiffness of 0 is refused with rounded figures).
+#[test]
+fn fans_normal_draws_and_reaches_as_an_engineer_reads_them() {
+    use poise_core::robust::tolerance::*;
+    let project = poise_core::examples::example("paper1-ex2-case1").unwrap();
+    let sc = Scenario::from_balanced(&poise_core::Balanced::from_project(&project).unwrap()).unwrap();
+    let d = sc.design.clone();
+    let opts = ToleranceOptions { samples: 200, ..Default::default() };
+    let r = tolerance(&sc, &tols_of(&d, &[("k1", 0.10, true), ("ax1", 0.0005, false)]), &opts).unwrap();
+    let (j1, j2) = (&r.fans[0], &r.fans[1]);
+    // J2's fan is defined at the reference (J1 = 0): held there.
+    assert!(!j2.reference_moved && j2.reference_rad == vec![0.0, 0.0], "{:?}", j2.reference_rad);
+    // J1's: the 25-step full-turn grid's nearest J2 to 0 is 15°.
+    assert!(j1.reference_moved);
+    assert_eq!(j1.reference_rad[0], 0.0);
+    assert!((j1.reference_rad[1].abs() - 15f64.to_radians()).abs() < 1e-12, "{:?}", j1.reference_rad);
+    let defined = j1.p50.iter().filter(|x| x.is_finite()).count();
+    assert_eq!(defined, j1.p50.len(), "J2 at 15° leaves the arm bent at every J1");
+    for a in 0..j1.p50.len() {
+        assert!(j1.p50[a] <= j1.p95[a] && j1.p95[a] <= j1.max[a] && j1.nominal[a] < 1e-6, "{a}");
+    }
+    // Where the fan's pose is also one of the workspace's, its spread is within the table's
+    // workspace-wide one.
+    assert!(j1.max.iter().all(|m| *m <= r.point_force_error_n.max * (1.0 + 1e-12)));
+
+    // k1 ± 33 % (σ): 3σ reaches 1 % of k1, physical. Untruncated, about 4 of 3000 draws would
+    // fall below −3σ and leave k1 negative, silently not evaluated.
+    let normal = ToleranceOptions { samples: 3000, distribution: Distribution::Normal, ..Default::default() };
+    let r = tolerance(&sc, &tols_of(&d, &[("k1", 0.33, true)]), &normal).unwrap();
+    assert_eq!(r.samples, 3000);
+
+    // A tolerance of exactly a third of the value, normal: the reach is 0.
+    let k1 = d.get(Param::K(1));
+    let e = tolerance(&sc, &tols_of(&d, &[("k1", k1 / 3.0, false)]), &normal).unwrap_err().to_string();
+    assert!(e.contains("the draws reach 0 N/m (3σ of a normal draw)") && !e.contains("e-"), "{e}");
+    assert!(e.contains("narrow the tolerance below"), "{e}");
+    let m3 = d.get(Param::M(3));
+    let ok = tolerance(&sc, &tols_of(&d, &[("m3", m3 / 3.0, false)]), &ToleranceOptions { samples: 50, ..normal });
+    assert!(ok.is_ok(), "a mass drawn down to 0 is buildable: {:?}", ok.err());
+}
+
 /// Tolerances whose draws cannot be are refused with the reason: a negative stiffness, mass or
 /// link length; a relative tolerance of a value of 0; a point whose force is undefined at every
 /// pose; more samples than the workspace allows (the message gives the real bound).

@@ -154,6 +154,40 @@ fn optimise_json_contract_out_file_and_infeasible() {
     }
 }
 
+/// Issue 24's trial on the command line: a value set for an unknown is refused (it would be
+/// solved away), a trailing comma in `--tol` is named, a fan held off the reference pose and a
+/// tolerance that acts on nothing are said.
+#[test]
+fn tolerance_says_what_it_cannot_take_and_what_it_moved() {
+    let text = |o: &std::process::Output| String::from_utf8_lossy(&o.stderr).to_string();
+    let out = poise(&["tolerance", "--example", "paper1-ex2-case1", "--tol", "k1=5%", "--set", "k1=300"]);
+    assert!(!out.status.success());
+    assert!(text(&out).contains("--set k1=300: k1 is one of the unknowns"), "{}", text(&out));
+    let out = poise(&["tolerance", "--example", "paper1-ex2-case1", "--tol", "k1=5%,"]);
+    assert!(!out.status.success());
+    assert!(text(&out).contains("trailing or doubled comma"), "{}", text(&out));
+    let out = poise(&["tolerance", "--example", "paper1-ex2-case1", "--tol", "k1=10%,ax1=0.0005", "--samples", "200"]);
+    assert!(out.status.success(), "{}", text(&out));
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(said.contains("J1's fan holds J2 at -15°"), "{said}");
+    let out = poise(&[
+        "tolerance",
+        banded_arm_project().to_str().unwrap(),
+        "--tol",
+        "ax1=0.001,k2=5%",
+        "--samples",
+        "100",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", text(&out));
+    let v = json_of(&out);
+    // Spring 2 is made of bands: its k moves no force, and its share says so.
+    assert_eq!(v["inert_tolerances"], serde_json::json!(["k2"]));
+    let k2 = v["sensitivity"].as_array().unwrap().iter().find(|s| s["param"] == "k2").unwrap().clone();
+    assert_eq!(k2["share"], 0.0);
+    assert_eq!(v["worst_case"]["band_scatter_left_out"], true);
+}
+
 #[test]
 fn tolerance_and_payload_json_contracts() {
     let out = poise(&[

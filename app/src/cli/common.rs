@@ -129,8 +129,26 @@ impl ModelArgs {
     /// The balanced design of the source with `--set` applied: its unknowns solved and
     /// verified (a project without unknowns verified as stored). Every analysis starts here.
     pub fn load_balanced(&self) -> Result<(Balanced, String)> {
-        let (project, source) = self.load_project_set()?;
+        let (m, project) = self.load_with_project()?;
+        let source = m.source;
         let b = Balanced::from_project(&project).with_context(|| format!("no balanced design of {source}"))?;
+        // A value set for an unknown is the solver's start: where the solve moved it, the design
+        // analysed is not the one asked for, which is refused, not passed over.
+        for (name, v) in parse_assignments(&self.set, "--set")? {
+            let p = m.design.linkage().parse_param(&name).context("--set")?;
+            let solved = b.design().get(p);
+            if m.unknowns.contains(&p) && (solved - v).abs() > 1e-9 * v.abs().max(solved.abs()) + 1e-12 {
+                let all: Vec<String> = m.unknowns.iter().map(|u| u.to_string()).collect();
+                let unit = p.dimension().unit();
+                bail!(
+                    "--set {name}={v}: {p} is one of the unknowns of {source} ({}), which every analysis solves for \
+                     balance, and the balanced design has {p} = {} {unit}; to analyse it at a value of your own, take it \
+                     out of the project's `unknowns` (the workbench's Parameters panel ticks them)",
+                    all.join(", "),
+                    poise_core::limits::show_rounded(solved, 6)
+                );
+            }
+        }
         Ok((b, source))
     }
 

@@ -97,6 +97,11 @@ pub enum AnyTolerance {
 /// tension (`fi1`) or pulley radius (`r1`).
 pub fn any_tolerance(s: &str) -> Result<AnyTolerance, String> {
     use poise_core::robust::tolerance::SteelTolerance;
+    if s.trim().is_empty() {
+        return Err(
+            "an empty entry (a trailing or doubled comma?): give NAME=VALUE,NAME=VALUE (e.g. ax1=0.001,k1=5%)".into()
+        );
+    }
     let name = s.split_once('=').map_or(s, |(n, _)| n).trim();
     match SteelTolerance::parse_name(name) {
         Some((spring, quantity)) => {

@@ -313,10 +313,33 @@ impl Report for ToleranceOutput {
         for w in &r.band_extrapolation {
             say!("  warning: the band law is extrapolated: {w}");
         }
-        say!("  worst case ({} corners): {:.4} N", r.worst_case.corners, r.worst_case.point_force_error_n);
+        for p in &r.inert_tolerances {
+            say!(
+                "  note: the {p} tolerance acts on nothing: its spring is made of bands, whose force is their law \
+                 (their scatter is the bands: share)"
+            );
+        }
+        for f in r.fans.iter().filter(|f| f.reference_moved) {
+            let held: Vec<String> = (0..f.reference_rad.len())
+                .filter(|k| k + 1 != f.joint)
+                .map(|k| format!("J{} at {:.0}°", k + 1, f.reference_rad[k].to_degrees()))
+                .collect();
+            say!(
+                "  note: J{}'s fan holds {}: at the reference pose the force error is undefined all along it \
+                 (the arm straight or folded)",
+                f.joint,
+                held.join(", ")
+            );
+        }
+        let scatter = if r.worst_case.band_scatter_left_out { "; the bands' scatter is not among them" } else { "" };
+        say!("  worst case ({} corners{scatter}): {:.4} N", r.worst_case.corners, r.worst_case.point_force_error_n);
         say!("  sensitivity (share of the variance):");
         for s in &r.sensitivity {
-            say!("    {:<12} {:6.2} %", s.param, 100.0 * s.share);
+            if s.share == 0.0 {
+                say!("    {:<12}   none (moves no force)", s.param);
+            } else {
+                say!("    {:<12} {:6.2} %", s.param, 100.0 * s.share);
+            }
         }
     }
 }

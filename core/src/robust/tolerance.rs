@@ -32,6 +32,12 @@ use crate::robust::kernel::{BandLaw, Bulk, Kept, LinkPoint, PoseTable, TrigLaw, 
 pub const MAX_SAMPLES: usize = 50_000;
 pub const MAX_SAMPLE_POSES: usize = 30_000_000;
 
+/// The most samples a workspace of `poses` poses allows: the sample count's own bound and the
+/// sample-poses'.
+pub fn max_samples(poses: usize) -> usize {
+    MAX_SAMPLES.min(MAX_SAMPLE_POSES / poses.max(1))
+}
+
 /// How far a parameter may be off: ± an absolute amount (SI) or ± a fraction of its value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Spread {
@@ -194,7 +200,8 @@ fn unphysical(p: Param, v: f64) -> Option<&'static str> {
     })
 }
 
-/// Uniform within ± the tolerance, or normal with σ the tolerance.
+/// Uniform within ± the tolerance, or normal with σ the tolerance truncated at ±3σ (the worst
+/// case's corners, which the checks keep physical: no draw leaves the buildable range).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Distribution {
@@ -206,7 +213,13 @@ impl Distribution {
     fn draw(self, rng: &mut Rng) -> f64 {
         match self {
             Distribution::Uniform => rng.range(-1.0, 1.0),
-            Distribution::Normal => rng.normal(),
+            // Truncated at the worst case's 3σ (redrawn beyond it), which the checks keep physical.
+            Distribution::Normal => loop {
+                let z = rng.normal();
+                if z.abs() <= 3.0 {
+                    break z;
+                }
+            },
         }
     }
 
@@ -214,7 +227,8 @@ impl Distribution {
     fn sigma(self) -> f64 {
         match self {
             Distribution::Uniform => 1.0 / 3f64.sqrt(),
-            Distribution::Normal => 1.0,
+            // A unit normal truncated at ±3: √(1 − 6φ(3)/(2Φ(3) − 1)).
+            Distribution::Normal => 0.986_578_392_558_108_6,
         }
     }
 
@@ -336,12 +350,22 @@ pub struct WorstCase {
     /// The parameters at that corner (the others nominal).
     pub parameters: BTreeMap<String, f64>,
     pub corners: usize,
+    /// Whether the band materials' scatter is left out of the corners while the Monte Carlo and
+    /// the sensitivity have it: their fits' parameters are correlated, so that each at its own
+    /// extreme is no material that was measured.
+    pub band_scatter_left_out: bool,
 }
 
-/// The force error along one joint's range (the other joints at the reference pose).
+/// The force error along one joint's range (the other joints at the reference pose, or near it
+/// where the force error is undefined all along the line there).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Fan {
     pub joint: usize,
+    /// The joint angles the other joints are held at (rad; this joint's entry is the reference's).
+    pub reference_rad: Vec<f64>,
+    /// Whether another joint was moved off the reference pose: at the reference the point's
+    /// force error is undefined at every angle of this joint (the arm straight or folded).
+    pub reference_moved: bool,
     pub angle_rad: Vec<f64>,
     /// NaN (written `null`) at angles where the force error is undefined.
     #[serde(serialize_with = "crate::finite::nans_as_null")]
@@ -375,6 +399,9 @@ pub struct ToleranceReport {
     /// Banded springs the workspace stretches beyond what their law was fitted to (spring,
     /// bands, stretch reached, stretch fitted): the figures rest on an extrapolated law there.
     pub band_extrapolation: Vec<String>,
+    /// The tolerances that do not act on this design: a banded spring's stiffness `k` (its force
+    /// is its bands' law, whose scatter is the `bands:` share). Their draws change nothing.
+    pub inert_tolerances: Vec<String>,
     /// First-order shares of the variance of the force error, largest first (they sum to 1).
     pub sensitivity: Vec<Share>,
     pub worst_case: WorstCase,
@@ -399,6 +426,17 @@ struct Evaluator<'a> {
 }
 
 impl Evaluator<'_> {
+    /// Whether spring `j` (1-based) takes its force from its bands' law, not from its `k`.
+    fn banded(&self, j: usize) -> bool {
+        self.sc.spring_bands.iter().filter(|sb| sb.spring == j).any(|sb| {
+            self.sc
+                .materials
+                .iter()
+                .find(|m| m.name == sb.material)
+                .is_some_and(|m| BandLaw::of(m, sb.bands, sb.mount_offset_m).is_some())
+        })
+    }
+
     /// The design with its banded springs' laws, each material's fit parameters moved by `z`
     /// standard errors (per material in the scenario's order; `None` or missing: as fitted), and
     /// its steel springs' laws with the steel tolerances at `steel` (empty: nominal); a steel
@@ -713,6 +751,8 @@ struct FanLine {
     angles: Vec<f64>,
     table: PoseTable,
     levers: Levers,
+    /// The joint angles the line holds the other joints at.
+    reference_rad: Vec<f64>,
 }
 
 impl Run<'_> {
@@ -936,6 +976,7 @@ impl Run<'_> {
             point_force_error_n: worst.map_or(nominal_err, |w| w.0),
             parameters: worst.map(|w| w.1.iter().map(|(p, v)| (p.clone(), *v)).collect()).unwrap_or_default(),
             corners: corner_results.len(),
+            band_scatter_left_out: !self.banded.is_empty(),
         }
     }
 
@@ -944,26 +985,60 @@ impl Run<'_> {
         self.opts.samples.min(400)
     }
 
-    /// The fans' lines: each joint swept over its range, the others at the reference pose.
+    /// The fans' lines: each joint swept over its range, the others at the reference pose; where
+    /// the force error is undefined all along that line (the arm straight or folded at the
+    /// reference, as with J2 = 0), one other joint moves to the nearest angle of its grid where the
+    /// line has the most defined poses (see [`Fan::reference_rad`]).
     fn fan_lines(&self, nominal_law: &TrigLaw) -> Vec<FanLine> {
         let reference = crate::linkage::pose::joint_angles(&self.sc.workspace.reference_pose(self.joints));
         let steps = self.sc.workspace.steps.clamp(2, 200);
+        let grid = |j: usize| -> Vec<f64> {
+            let r = self.sc.workspace.range(j);
+            (0..steps).map(|i| r[0] + (r[1] - r[0]) * i as f64 / (steps - 1) as f64).collect()
+        };
+        let line_at = |j: usize, held: &[f64]| -> FanLine {
+            let angles = grid(j);
+            let line: Vec<Vec<f64>> = angles
+                .iter()
+                .map(|a| {
+                    let mut rel = held.to_vec();
+                    rel[j] = *a;
+                    crate::linkage::pose::pose_from_joint_angles(&rel)
+                })
+                .collect();
+            let table = PoseTable::new(&line, self.joints);
+            let levers = self.ev.levers(nominal_law, &table);
+            FanLine { angles, table, levers, reference_rad: held.to_vec() }
+        };
+        let defined = |l: &FanLine| l.levers.defined.iter().filter(|d| **d).count();
         (0..self.joints)
             .map(|j| {
-                let r = self.sc.workspace.range(j);
-                let angles: Vec<f64> =
-                    (0..steps).map(|i| r[0] + (r[1] - r[0]) * i as f64 / (steps - 1) as f64).collect();
-                let line: Vec<Vec<f64>> = angles
-                    .iter()
-                    .map(|a| {
-                        let mut rel = reference.clone();
-                        rel[j] = *a;
-                        crate::linkage::pose::pose_from_joint_angles(&rel)
+                let mut best = line_at(j, &reference);
+                if defined(&best) > 0 {
+                    return best;
+                }
+                // Nearest first: the first line found with every pose defined ends the search.
+                let mut held: Vec<(f64, usize, f64)> = (0..self.joints)
+                    .filter(|k| *k != j)
+                    .flat_map(|k| {
+                        let r = reference[k];
+                        grid(k).into_iter().map(move |a| ((a - r).abs(), k, a))
                     })
+                    .filter(|(d, _, _)| *d > 0.0)
                     .collect();
-                let table = PoseTable::new(&line, self.joints);
-                let levers = self.ev.levers(nominal_law, &table);
-                FanLine { angles, table, levers }
+                held.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                for (_, k, a) in held {
+                    let mut rel = reference.clone();
+                    rel[k] = a;
+                    let line = line_at(j, &rel);
+                    if defined(&line) > defined(&best) {
+                        best = line;
+                        if defined(&best) == best.angles.len() {
+                            break;
+                        }
+                    }
+                }
+                best
             })
             .collect()
     }
@@ -972,10 +1047,14 @@ impl Run<'_> {
     /// Carlo) at each pose, and the nominal design's.
     fn fans(&self, nominal_law: &TrigLaw, lines: Vec<FanLine>, rows: Vec<Vec<Vec<f64>>>) -> Vec<Fan> {
         let mut fans = Vec::new();
-        for (j, (FanLine { angles, table: line, levers: line_levers }, rows)) in lines.into_iter().zip(rows).enumerate()
+        let reference = crate::linkage::pose::joint_angles(&self.sc.workspace.reference_pose(self.joints));
+        for (j, (FanLine { angles, table: line, levers: line_levers, reference_rad }, rows)) in
+            lines.into_iter().zip(rows).enumerate()
         {
             let mut fan = Fan {
                 joint: j + 1,
+                reference_moved: reference_rad.iter().zip(&reference).enumerate().any(|(k, (a, b))| k != j && a != b),
+                reference_rad,
                 angle_rad: angles,
                 p50: Vec::new(),
                 p95: Vec::new(),
@@ -1033,8 +1112,7 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
         crate::bands::material::extrapolations(&checks)
     };
     let poses = sc.workspace.poses(joints);
-    // The most samples this workspace allows: the sample count's own bound and the sample-poses'.
-    let most = MAX_SAMPLES.min(MAX_SAMPLE_POSES / poses.len().max(1));
+    let most = max_samples(poses.len());
     if opts.samples > most {
         return Err(CoreError::Tolerance(format!(
             "samples must be 1 to {most} over this workspace's {} poses, got {} (at most {MAX_SAMPLES} samples \
@@ -1090,16 +1168,26 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
             )));
         }
         // The draws (uniform: ± the tolerance; normal: the worst case's 3σ) stay physical.
-        let reach = v - dist.extreme() * w;
+        // (A reach within rounding of 0 is 0: 0.3 − 3 × 0.1 is no negative mass.)
+        let reach = Some(v - dist.extreme() * w).filter(|r| r.abs() > 1e-12 * v.abs()).unwrap_or(0.0);
         if let Some(what) = unphysical(t.param, reach) {
+            let (unit, show) = (t.param.dimension().unit(), |x: f64| crate::limits::show_rounded(x, 4));
+            let how = if dist == Distribution::Normal { " (3σ of a normal draw)" } else { "" };
             return Err(CoreError::Tolerance(format!(
-                "{} = {v} with a tolerance of {w}: the draws reach {reach}, {what}; narrow the tolerance",
-                t.param
+                "{} = {} {unit} with a tolerance of {} {unit}: the draws reach {} {unit}{how}, {what}; narrow the \
+                 tolerance below {} {unit}",
+                t.param,
+                show(*v),
+                show(*w),
+                show(reach),
+                show(v.abs() / dist.extreme()),
             )));
         }
     }
 
     let (steel_nominal, steel_widths) = steel_spreads(sc, &opts.steel, dist)?;
+    let inert_tolerances: Vec<String> =
+        tols.iter().filter(|t| matches!(t.param, Param::K(j) if ev.banded(j))).map(|t| t.param.to_string()).collect();
 
     // The nominal design.
     let table = PoseTable::new(&poses, joints);
@@ -1140,6 +1228,7 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
         nominal_point_force_error_n: nominal_err,
         point_force_excluded_poses,
         band_extrapolation,
+        inert_tolerances,
         sensitivity,
         worst_case,
         fans,

@@ -30,6 +30,17 @@ impl TolRow {
         };
         TolRow { param, value, relative }
     }
+
+    /// This tolerance moved to `param`: its value kept where it still means the same (relative,
+    /// or the same quantity), else the new quantity's usual one (1 mm of a length is no 0.001 kg
+    /// of a mass).
+    pub fn with_param(self, param: Param) -> TolRow {
+        if self.relative || param.dimension() == self.param.dimension() {
+            TolRow { param, ..self }
+        } else {
+            TolRow::typical(param, false)
+        }
+    }
 }
 
 /// A steel spring's tolerance: its initial tension (relative or N) or its pulley's radius (m).

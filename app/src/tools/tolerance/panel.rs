@@ -17,7 +17,9 @@ impl ToleranceView {
             show.doc.design().linkage().params().into_iter().filter(|p| *p != Param::G).collect();
         let busy = self.run.progress();
         let stale = self.run.is_stale(show.doc.revision()) || self.form_changed();
-        TolerancePanel { doc: show.doc, view: self, candidates, busy, stale, actions }.ui(ui);
+        let joints = show.doc.design().linkage().links().saturating_sub(1);
+        let max_samples = poise_core::robust::tolerance::max_samples(show.doc.workspace().poses(joints).len());
+        TolerancePanel { doc: show.doc, view: self, candidates, busy, stale, max_samples, actions }.ui(ui);
     }
 }
 
@@ -30,6 +32,8 @@ pub struct TolerancePanel<'a> {
     pub busy: Option<(usize, usize, f64)>,
     /// The design changed since the result.
     pub stale: bool,
+    /// The most samples the workspace allows.
+    pub max_samples: usize,
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -42,6 +46,7 @@ impl TolerancePanel<'_> {
         egui::Grid::new("tol_rows").num_columns(5).show(ui, |ui| {
             for (i, row) in v.rows.iter_mut().enumerate() {
                 let l = ui.label(egui::RichText::new(format!("tolerance {}", i + 1)).small());
+                let before = *row;
                 egui::ComboBox::from_id_salt(format!("tol_param_{i}"))
                     .selected_text(row.param.to_string())
                     .width(60.0)
@@ -53,6 +58,9 @@ impl TolerancePanel<'_> {
                     .response
                     .labelled_by(l.id)
                     .on_hover_text("The parameter");
+                if row.param != before.param {
+                    *row = before.with_param(row.param);
+                }
                 let (factor, unit) = if row.relative { (100.0, "%") } else { display_unit(row.param) };
                 spread_value(ui, &mut row.value, (factor, unit), l.id, &row.param.to_string());
                 let was = row.relative;
@@ -78,13 +86,23 @@ impl TolerancePanel<'_> {
         if !self.doc.project().spring_coils.is_empty() {
             steel_rows(ui, self.doc, v);
         }
+        // A count the workspace does not allow (a file's, or before the workspace grew) is brought within it.
+        v.samples = v.samples.min(self.max_samples.max(10));
         ui.horizontal(|ui| {
             ui.radio_value(&mut v.normal, false, "uniform").on_hover_text("Uniform within ± each tolerance");
             ui.radio_value(&mut v.normal, true, "normal").on_hover_text("Normal with σ the tolerance");
             let l = ui.label("samples");
-            ui.add(egui::DragValue::new(&mut v.samples).update_while_editing(false).range(10..=50_000).speed(10))
-                .labelled_by(l.id)
-                .on_hover_text("Monte Carlo samples, each over the whole workspace");
+            ui.add(
+                egui::DragValue::new(&mut v.samples)
+                    .update_while_editing(false)
+                    .range(10..=self.max_samples.max(10))
+                    .speed(10),
+            )
+            .labelled_by(l.id)
+            .on_hover_text(format!(
+                "Monte Carlo samples, each over the whole workspace (at most {} over its poses)",
+                self.max_samples
+            ));
             let l = ui.label("seed");
             ui.add(egui::DragValue::new(&mut v.seed).update_while_editing(false).range(0..=1_000_000))
                 .labelled_by(l.id)
@@ -96,11 +114,26 @@ impl TolerancePanel<'_> {
         if !v.rows.is_empty() {
             // The toleranced parameters' values, to drag here: the fan and P95 follow.
             egui::CollapsingHeader::new("nominal values").id_salt("tol_nominal").default_open(true).show(ui, |ui| {
-                egui::Grid::new("tol_nominal_grid").num_columns(2).show(ui, |ui| {
+                egui::Grid::new("tol_nominal_grid").num_columns(3).show(ui, |ui| {
                     for row in &v.rows {
-                        crate::panels::param_row(ui, self.doc, row.param, false, self.actions);
+                        crate::panels::param_row(ui, self.doc, row.param, true, self.actions);
                     }
                 });
+                let solved: Vec<String> =
+                    v.rows.iter().filter(|r| self.doc.is_unknown(r.param)).map(|r| r.param.to_string()).collect();
+                if !solved.is_empty() {
+                    ui.colored_label(
+                        crate::panels::WARN,
+                        format!(
+                            "{} {}: the analysis re-solves {} for balance, from the value{} shown as a start; mark one \
+                             known to hold it where you drag it",
+                            solved.join(", "),
+                            if solved.len() == 1 { "is an unknown" } else { "are unknowns" },
+                            if solved.len() == 1 { "it" } else { "them" },
+                            if solved.len() == 1 { "" } else { "s" },
+                        ),
+                    );
+                }
             });
         }
         let ready = ("Run", "Monte Carlo on a worker thread", !v.rows.is_empty() || !v.steel_rows.is_empty());
@@ -121,6 +154,26 @@ impl TolerancePanel<'_> {
             r.point.local_m[0] * 1e3,
             r.point.local_m[1] * 1e3
         ));
+        // Which design: the balanced one (the unknowns re-solved for the values as edited), or
+        // the stored one where the project names no unknowns.
+        let unknowns: Vec<String> = self.doc.unknowns().iter().map(|p| p.to_string()).collect();
+        ui.label(
+            egui::RichText::new(if unknowns.is_empty() {
+                "the design as stored (it names no unknowns to re-solve)".to_string()
+            } else {
+                format!("the balanced design: {} solved for the values as edited", unknowns.join(", "))
+            })
+            .small()
+            .weak(),
+        );
+        for p in &r.inert_tolerances {
+            ui.colored_label(
+                crate::panels::WARN,
+                format!(
+                    "{p}'s tolerance acts on nothing: its spring is made of bands, whose scatter is the bands: share"
+                ),
+            );
+        }
         egui::Grid::new("tol_stats").num_columns(4).striped(true).show(ui, |ui| {
             for h in ["", "P50", "P95", "max"] {
                 ui.label(egui::RichText::new(h).strong());
@@ -141,8 +194,11 @@ impl TolerancePanel<'_> {
             ui.end_row();
         });
         ui.label(format!(
-            "worst case {:.3} N ({} corners); the nominal design {:.3} N",
-            r.worst_case.point_force_error_n, r.worst_case.corners, r.nominal_point_force_error_n
+            "worst case {:.3} N ({} corners{}); the nominal design {:.3} N",
+            r.worst_case.point_force_error_n,
+            r.worst_case.corners,
+            if r.worst_case.band_scatter_left_out { ", without the bands' scatter" } else { "" },
+            r.nominal_point_force_error_n
         ));
         if r.point_force_excluded_poses > 0 {
             ui.label(format!(
@@ -166,6 +222,19 @@ impl TolerancePanel<'_> {
             );
         });
         if let Some(f) = r.fans.iter().find(|f| f.joint == v.fan_joint) {
+            if f.reference_moved {
+                let held: Vec<String> = (0..f.reference_rad.len())
+                    .filter(|k| k + 1 != f.joint)
+                    .map(|k| format!("J{} at {:.0}°", k + 1, f.reference_rad[k].to_degrees()))
+                    .collect();
+                ui.label(
+                    egui::RichText::new(format!(
+                        "this fan holds {}: at the reference pose the arm is straight or folded all along it, where the hand force is undefined",
+                        held.join(", ")
+                    ))
+                    .small(),
+                );
+            }
             let pts = |y: &[f64]| {
                 // Angles where the force error is undefined are left out.
                 PlotPoints::from(
@@ -196,17 +265,19 @@ impl TolerancePanel<'_> {
         ui.label(egui::RichText::new("Each tolerance's share of the variance (first order)").strong());
         let dark = ui.visuals().dark_mode;
         let bar = if dark { Color32::from_rgb(120, 160, 220) } else { Color32::from_rgb(45, 85, 150) };
-        for s in &r.sensitivity {
-            ui.horizontal(|ui| {
-                ui.add_sized([90.0, 16.0], egui::Label::new(egui::RichText::new(&s.param).monospace()));
+        // A grid, so that the bars line up whatever the names' widths (`bands:vhb4910`).
+        egui::Grid::new("tol_shares").num_columns(3).show(ui, |ui| {
+            for s in &r.sensitivity {
+                ui.label(egui::RichText::new(&s.param).monospace());
                 let (rect, _) = ui.allocate_exact_size(Vec2::new(160.0, 12.0), Sense::hover());
                 ui.painter().rect_filled(rect, 2.0, ui.visuals().faint_bg_color);
                 let mut filled = rect;
                 filled.set_width(rect.width() * s.share.clamp(0.0, 1.0) as f32);
                 ui.painter().rect_filled(filled, 2.0, bar);
-                ui.label(format!("{:.1} %", 100.0 * s.share));
-            });
-        }
+                ui.label(if s.share == 0.0 { "none".to_string() } else { format!("{:.1} %", 100.0 * s.share) });
+                ui.end_row();
+            }
+        });
     }
 }
 
