@@ -185,7 +185,16 @@ fn tolerance_says_what_it_cannot_take_and_what_it_moved() {
     assert_eq!(v["inert_tolerances"], serde_json::json!(["k2"]));
     let k2 = v["sensitivity"].as_array().unwrap().iter().find(|s| s["param"] == "k2").unwrap().clone();
     assert_eq!(k2["share"], 0.0);
+    assert!(v["worst_case"]["parameters"].get("k2").is_none(), "{}", v["worst_case"]);
     assert_eq!(v["worst_case"]["band_scatter_left_out"], true);
+    // Any tolerance that moves nothing: the last link's length, the hand given on that link.
+    let out = poise(&["tolerance", "--example", "arm-support", "--tol", "L3=0.01,k1=5%", "--samples", "100", "--json"]);
+    assert!(out.status.success(), "{}", text(&out));
+    let v = json_of(&out);
+    assert_eq!(v["inert_tolerances"], serde_json::json!(["L3"]));
+    assert_eq!(v["worst_case"]["corners"], 2);
+    assert_eq!(v["worst_case"]["parameters"].as_object().unwrap().keys().collect::<Vec<_>>(), vec!["k1"]);
+    assert_eq!(v["worst_case"]["band_scatter_left_out"], false);
 }
 
 #[test]

@@ -97,22 +97,30 @@ fn the_kernel_gives_what_the_geometry_gave() {
     }
     let reference: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     for (name, mut r) in now {
-        let was = &reference[name.as_str()];
-        since_the_reference(&mut r, was, &name);
-        agree(was, &r, &name).unwrap();
+        let mut was = reference[name.as_str()].clone();
+        since_the_reference(&mut r, &mut was, &name);
+        agree(&was, &r, &name).unwrap();
     }
 }
 
 /// What the report says since the reference was written, checked and taken out: the tolerances
 /// that do not act, whether the worst case leaves out the band scatter, each fan's held pose;
-/// and a fan that was undefined all along its line at the reference pose (J2 = 0: the arm
-/// straight), now held at the nearest pose where it is defined, in place of the reference's.
-fn since_the_reference(r: &mut serde_json::Value, was: &serde_json::Value, name: &str) {
+/// a fan that was undefined all along its line at the reference pose (J2 = 0: the arm
+/// straight), now held at the nearest pose where it is defined, in place of the reference's; and
+/// the worst case's corners without those of a tolerance that acts on nothing (the same worst
+/// value: such a corner moved nothing).
+fn since_the_reference(r: &mut serde_json::Value, was: &mut serde_json::Value, name: &str) {
     let o = r.as_object_mut().unwrap();
     let inert = o.remove("inert_tolerances").unwrap();
     // The banded arm's k1 tolerance acts on no force: its spring is made of bands.
     let expect: &[&str] = if name == "arm-support-banded" { &["k1"] } else { &[] };
     assert_eq!(inert, serde_json::json!(expect), "{name}");
+    let w = was["worst_case"].as_object_mut().unwrap();
+    for p in expect {
+        w["parameters"].as_object_mut().unwrap().remove(*p).unwrap();
+        let corners = w["corners"].as_u64().unwrap();
+        w["corners"] = serde_json::json!(corners / 2);
+    }
     let left_out = o["worst_case"].as_object_mut().unwrap().remove("band_scatter_left_out").unwrap();
     assert_eq!(left_out, serde_json::json!(name == "arm-support-banded"), "{name}");
     for (i, fan) in o["fans"].as_array_mut().unwrap().iter_mut().enumerate() {

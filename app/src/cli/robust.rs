@@ -315,8 +315,8 @@ impl Report for ToleranceOutput {
         }
         for p in &r.inert_tolerances {
             say!(
-                "  note: the {p} tolerance acts on nothing: its spring is made of bands, whose force is their law \
-                 (their scatter is the bands: share)"
+                "  note: the {p} tolerance acts on nothing over this workspace (a banded spring's k: its force is its \
+                 bands' law, whose scatter is the bands: share); the worst case leaves it out"
             );
         }
         for f in r.fans.iter().filter(|f| f.reference_moved) {
@@ -331,7 +331,11 @@ impl Report for ToleranceOutput {
                 held.join(", ")
             );
         }
-        let scatter = if r.worst_case.band_scatter_left_out { "; the bands' scatter is not among them" } else { "" };
+        let scatter = if r.worst_case.band_scatter_left_out {
+            format!("; the bands' scatter is not among them: with it the Monte Carlo's max is {:.4} N", f.max)
+        } else {
+            String::new()
+        };
         say!("  worst case ({} corners{scatter}): {:.4} N", r.worst_case.corners, r.worst_case.point_force_error_n);
         say!("  sensitivity (share of the variance):");
         for s in &r.sensitivity {

@@ -399,8 +399,10 @@ pub struct ToleranceReport {
     /// Banded springs the workspace stretches beyond what their law was fitted to (spring,
     /// bands, stretch reached, stretch fitted): the figures rest on an extrapolated law there.
     pub band_extrapolation: Vec<String>,
-    /// The tolerances that do not act on this design: a banded spring's stiffness `k` (its force
-    /// is its bands' law, whose scatter is the `bands:` share). Their draws change nothing.
+    /// The tolerances that act on nothing over this workspace: at either extreme of its draws no
+    /// joint torque moves by 1 nN·m and the force error by 1 nN at any pose (a banded spring's
+    /// stiffness `k`: its force is its bands' law, whose scatter is the `bands:` share). They are
+    /// left out of the worst case's corners.
     pub inert_tolerances: Vec<String>,
     /// First-order shares of the variance of the force error, largest first (they sum to 1).
     pub sensitivity: Vec<Share>,
@@ -426,17 +428,6 @@ struct Evaluator<'a> {
 }
 
 impl Evaluator<'_> {
-    /// Whether spring `j` (1-based) takes its force from its bands' law, not from its `k`.
-    fn banded(&self, j: usize) -> bool {
-        self.sc.spring_bands.iter().filter(|sb| sb.spring == j).any(|sb| {
-            self.sc
-                .materials
-                .iter()
-                .find(|m| m.name == sb.material)
-                .is_some_and(|m| BandLaw::of(m, sb.bands, sb.mount_offset_m).is_some())
-        })
-    }
-
     /// The design with its banded springs' laws, each material's fit parameters moved by `z`
     /// standard errors (per material in the scenario's order; `None` or missing: as fitted), and
     /// its steel springs' laws with the steel tolerances at `steel` (empty: nominal); a steel
@@ -935,13 +926,40 @@ impl Run<'_> {
         Ok((sensitivity, contributions.iter().map(|c| c.1).collect()))
     }
 
+    /// Per parameter tolerance: whether it acts on nothing (see
+    /// [`ToleranceReport::inert_tolerances`]), from the sweeps at its two extremes.
+    fn inert(&self, nominal_law: &TrigLaw) -> Vec<bool> {
+        let (mut base, mut moved) = (Swept::default(), Swept::default());
+        self.ev.sweep(nominal_law, &self.table, Some(&self.levers), &mut base);
+        let close =
+            |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-9 || x.is_nan() && y.is_nan());
+        let mut d = self.sc.design.clone();
+        self.tols
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                [-1.0, 1.0].iter().all(|sign| {
+                    d.clone_from(&self.sc.design);
+                    let v = self.nominal_values[i] + sign * self.opts.distribution.extreme() * self.widths[i];
+                    if d.set(t.param, v).is_err() {
+                        return false;
+                    }
+                    self.ev.sweep(&self.ev.law(&d, &[], &[]), &self.table, Some(&self.levers), &mut moved);
+                    close(&moved.fy, &base.fy) && moved.tau.iter().zip(&base.tau).all(|(a, b)| close(a, b))
+                })
+            })
+            .collect()
+    }
+
     /// The worst case over the corners of the largest parameter contributors (`variances` by
     /// tolerance), the others nominal.
-    fn worst_case(&self, variances: &[f64], nominal_err: f64) -> WorstCase {
+    fn worst_case(&self, variances: &[f64], inert: &[bool], nominal_err: f64) -> WorstCase {
         // Worst case: the corners of the largest parameter contributors, the others nominal.
         // The parameters' tolerances first, then the steel ones (as `variances` lists them).
         let n_params = self.tols.len();
-        let mut ranked: Vec<usize> = (0..n_params + self.opts.steel.len()).collect();
+        // A tolerance that acts on nothing spends no corner.
+        let mut ranked: Vec<usize> =
+            (0..n_params + self.opts.steel.len()).filter(|i| !inert.get(*i).copied().unwrap_or(false)).collect();
         ranked.sort_by(|a, b| variances[*b].total_cmp(&variances[*a]));
         let k = ranked.len().min(self.opts.corners.clamp(1, 12));
         let top = &ranked[..k];
@@ -1175,19 +1193,18 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
             let how = if dist == Distribution::Normal { " (3σ of a normal draw)" } else { "" };
             return Err(CoreError::Tolerance(format!(
                 "{} = {} {unit} with a tolerance of {} {unit}: the draws reach {} {unit}{how}, {what}; narrow the \
-                 tolerance below {} {unit}",
+                 tolerance below {} {unit} ({} % of the value)",
                 t.param,
                 show(*v),
                 show(*w),
                 show(reach),
                 show(v.abs() / dist.extreme()),
+                show(100.0 / dist.extreme()),
             )));
         }
     }
 
     let (steel_nominal, steel_widths) = steel_spreads(sc, &opts.steel, dist)?;
-    let inert_tolerances: Vec<String> =
-        tols.iter().filter(|t| matches!(t.param, Param::K(j) if ev.banded(j))).map(|t| t.param.to_string()).collect();
 
     // The nominal design.
     let table = PoseTable::new(&poses, joints);
@@ -1214,7 +1231,9 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
     let lines = run.fan_lines(&nominal_law);
     let spread = run.monte_carlo(&lines)?;
     let (sensitivity, variances) = run.sensitivity()?;
-    let worst_case = run.worst_case(&variances, nominal_err);
+    let inert = run.inert(&nominal_law);
+    let worst_case = run.worst_case(&variances, &inert, nominal_err);
+    let inert_tolerances = run.tols.iter().zip(&inert).filter(|(_, i)| **i).map(|(t, _)| t.param.to_string()).collect();
     let MonteCarlo { samples, joint_torque_nm, point_force_error_n, fan_rows } = spread;
     let fans = run.fans(&nominal_law, lines, fan_rows);
     let poses = run.poses.len();

@@ -170,7 +170,7 @@ impl TolerancePanel<'_> {
             ui.colored_label(
                 crate::panels::WARN,
                 format!(
-                    "{p}'s tolerance acts on nothing: its spring is made of bands, whose scatter is the bands: share"
+                    "{p}'s tolerance acts on nothing over this workspace (a banded spring's k: its force is its bands' law, whose scatter is the bands: share); the worst case leaves it out"
                 ),
             );
         }
@@ -197,7 +197,11 @@ impl TolerancePanel<'_> {
             "worst case {:.3} N ({} corners{}); the nominal design {:.3} N",
             r.worst_case.point_force_error_n,
             r.worst_case.corners,
-            if r.worst_case.band_scatter_left_out { ", without the bands' scatter" } else { "" },
+            if r.worst_case.band_scatter_left_out {
+                ", without the bands' scatter, which the max above has"
+            } else {
+                ""
+            },
             r.nominal_point_force_error_n
         ));
         if r.point_force_excluded_poses > 0 {
