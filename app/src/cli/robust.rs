@@ -320,10 +320,7 @@ impl Report for ToleranceOutput {
             );
         }
         for f in r.fans.iter().filter(|f| f.reference_moved) {
-            let held: Vec<String> = (0..f.reference_rad.len())
-                .filter(|k| k + 1 != f.joint)
-                .map(|k| format!("J{} at {:.0}°", k + 1, f.reference_rad[k].to_degrees()))
-                .collect();
+            let held: Vec<String> = f.held().iter().map(|(k, a)| format!("J{k} at {:.0}°", a.to_degrees())).collect();
             say!(
                 "  note: J{}'s fan holds {}: at the reference pose the force error is undefined all along it \
                  (the arm straight or folded)",

@@ -379,6 +379,13 @@ pub struct Fan {
     pub nominal: Vec<f64>,
 }
 
+impl Fan {
+    /// The other joints as this fan holds them: (joint, 1-based; angle, rad).
+    pub fn held(&self) -> Vec<(usize, f64)> {
+        self.reference_rad.iter().enumerate().filter(|(k, _)| k + 1 != self.joint).map(|(k, a)| (k + 1, *a)).collect()
+    }
+}
+
 /// What the analysis found.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ToleranceReport {
@@ -742,8 +749,9 @@ struct FanLine {
     angles: Vec<f64>,
     table: PoseTable,
     levers: Levers,
-    /// The joint angles the line holds the other joints at.
+    /// The joint angles the line holds the other joints at, and whether one is off the reference.
     reference_rad: Vec<f64>,
+    reference_moved: bool,
 }
 
 impl Run<'_> {
@@ -798,8 +806,8 @@ impl Run<'_> {
                     self.draw_into(i, s);
                     d.clone_from(&self.sc.design);
                     for (p, v) in &s.values {
-                        // A normal draw beyond 3σ may leave the physical range: that sample is left
-                        // out (the report's `samples` counts those evaluated).
+                        // The draws stay within the range checked physical (normal ones truncated
+                        // at 3σ); a sample outside it would be left out, not evaluated.
                         if unphysical(*p, *v).is_some() {
                             return None;
                         }
@@ -926,6 +934,11 @@ impl Run<'_> {
         Ok((sensitivity, contributions.iter().map(|c| c.1).collect()))
     }
 
+    /// Parameter tolerance `i` at its extreme on the side of `sign` (± 1): a worst-case corner's value.
+    fn extreme_value(&self, i: usize, sign: f64) -> f64 {
+        self.nominal_values[i] + sign * self.opts.distribution.extreme() * self.widths[i]
+    }
+
     /// Per parameter tolerance: whether it acts on nothing (see
     /// [`ToleranceReport::inert_tolerances`]), from the sweeps at its two extremes.
     fn inert(&self, nominal_law: &TrigLaw) -> Vec<bool> {
@@ -940,7 +953,7 @@ impl Run<'_> {
             .map(|(i, t)| {
                 [-1.0, 1.0].iter().all(|sign| {
                     d.clone_from(&self.sc.design);
-                    let v = self.nominal_values[i] + sign * self.opts.distribution.extreme() * self.widths[i];
+                    let v = self.extreme_value(i, *sign);
                     if d.set(t.param, v).is_err() {
                         return false;
                     }
@@ -971,14 +984,13 @@ impl Run<'_> {
                 let mut set = Vec::new();
                 for (b, &i) in top.iter().enumerate() {
                     let sign = if mask >> b & 1 == 1 { 1.0 } else { -1.0 };
-                    let extreme = sign * self.opts.distribution.extreme();
                     if i < n_params {
-                        let v = self.nominal_values[i] + extreme * self.widths[i];
+                        let v = self.extreme_value(i, sign);
                         d.set(self.tols[i].param, v).ok()?;
                         set.push((self.tols[i].param.to_string(), v));
                     } else {
                         let s = i - n_params;
-                        let v = self.steel_nominal[s] + extreme * self.steel_widths[s];
+                        let v = self.steel_nominal[s] + sign * self.opts.distribution.extreme() * self.steel_widths[s];
                         steel[s] = v;
                         set.push((self.opts.steel[s].name(), v));
                     }
@@ -1026,7 +1038,7 @@ impl Run<'_> {
                 .collect();
             let table = PoseTable::new(&line, self.joints);
             let levers = self.ev.levers(nominal_law, &table);
-            FanLine { angles, table, levers, reference_rad: held.to_vec() }
+            FanLine { angles, table, levers, reference_rad: held.to_vec(), reference_moved: false }
         };
         let defined = |l: &FanLine| l.levers.defined.iter().filter(|d| **d).count();
         (0..self.joints)
@@ -1050,7 +1062,7 @@ impl Run<'_> {
                     rel[k] = a;
                     let line = line_at(j, &rel);
                     if defined(&line) > defined(&best) {
-                        best = line;
+                        best = FanLine { reference_moved: true, ..line };
                         if defined(&best) == best.angles.len() {
                             break;
                         }
@@ -1065,13 +1077,12 @@ impl Run<'_> {
     /// Carlo) at each pose, and the nominal design's.
     fn fans(&self, nominal_law: &TrigLaw, lines: Vec<FanLine>, rows: Vec<Vec<Vec<f64>>>) -> Vec<Fan> {
         let mut fans = Vec::new();
-        let reference = crate::linkage::pose::joint_angles(&self.sc.workspace.reference_pose(self.joints));
-        for (j, (FanLine { angles, table: line, levers: line_levers, reference_rad }, rows)) in
+        for (j, (FanLine { angles, table: line, levers: line_levers, reference_rad, reference_moved }, rows)) in
             lines.into_iter().zip(rows).enumerate()
         {
             let mut fan = Fan {
                 joint: j + 1,
-                reference_moved: reference_rad.iter().zip(&reference).enumerate().any(|(k, (a, b))| k != j && a != b),
+                reference_moved,
                 reference_rad,
                 angle_rad: angles,
                 p50: Vec::new(),

@@ -227,10 +227,8 @@ impl TolerancePanel<'_> {
         });
         if let Some(f) = r.fans.iter().find(|f| f.joint == v.fan_joint) {
             if f.reference_moved {
-                let held: Vec<String> = (0..f.reference_rad.len())
-                    .filter(|k| k + 1 != f.joint)
-                    .map(|k| format!("J{} at {:.0}°", k + 1, f.reference_rad[k].to_degrees()))
-                    .collect();
+                let held: Vec<String> =
+                    f.held().iter().map(|(k, a)| format!("J{k} at {:.0}°", a.to_degrees())).collect();
                 ui.label(
                     egui::RichText::new(format!(
                         "this fan holds {}: at the reference pose the arm is straight or folded all along it, where the hand force is undefined",
