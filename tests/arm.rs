@@ -128,3 +128,18 @@ fn the_bundled_arm_support_is_balanced() {
     }
     assert_eq!(p.arm.as_ref().unwrap().rig, Some(Rig { ms_kg: 0.8, ss_m: 0.23 }));
 }
+
+/// L3, which the arm-support project sets only for the drawing, is no arm parameter: editing it
+/// leaves the linkage following the arm (issue 37 §4); an attachment moved does not.
+#[test]
+fn the_drawn_lower_arm_length_is_not_an_arm_parameter() {
+    let p = poise_core::io::examples::example("arm-support").unwrap();
+    let arm = p.arm.as_ref().unwrap().design().unwrap();
+    let mut d = p.design().unwrap();
+    assert!(arm.linkage_deviation(&d).unwrap().is_empty());
+    d.set(Param::L(3), 0.4).unwrap();
+    assert!(arm.linkage_deviation(&d).unwrap().is_empty(), "L3 is drawing-only");
+    assert!(d.energy_check().balanced, "and moves no balance");
+    d.set(Param::Ay(1), 0.1).unwrap();
+    assert_eq!(arm.linkage_deviation(&d).unwrap(), vec!["ay1".to_string()]);
+}

@@ -235,9 +235,18 @@ fn malformed_files_give_clear_errors() {
         assert!(e.contains(needle), "{e}");
     }
     // Truncated rows, text in number columns and a row with another delimiter are reported.
-    let t = import_reader(&b"(s),(mm),(N)\n0,0,0\n1,1\n2,x,2\n3;3;3\n4,4,4\n"[..], &opts).unwrap();
-    assert_eq!(t.rows(), 2);
-    assert_eq!(t.rows_skipped, vec![3, 4, 5]);
+    // The table keeps every line of two cells or more as a row; the record leaves out those
+    // without a time, an extension and a force, each with its line and why.
+    let t = import_reader(&b"(s),(mm),(N)\n0,0,0\n1,1\n2,x,2\n3;3;3\n4,4,4\n5,5,5\n"[..], &opts).unwrap();
+    assert_eq!(t.rows(), 5);
+    assert_eq!(t.rows_skipped, vec![5]);
+    let read = TensileRecord::read(&t, &ColumnChoice::default(), L0).unwrap();
+    assert_eq!(read.record.len(), 3);
+    let lines: Vec<usize> = read.left_out.iter().map(|l| l.line).collect();
+    assert_eq!(lines, vec![3, 4, 5]);
+    assert!(read.left_out[0].reason.contains("no force"), "{:?}", read.left_out);
+    assert!(read.left_out[1].reason.contains("`x` is not a number"), "{:?}", read.left_out);
+    assert_eq!(read.left_out_count, 3);
     // Too few rows for a record; no force column.
     let t = import_reader(&b"(s),(mm),(N)\n0,0,0\n1,1,1\n"[..], &opts).unwrap();
     assert!(TensileRecord::from_table(&t, &ColumnChoice::default(), L0).is_err());

@@ -862,7 +862,7 @@ fn patient_and_cohort_contracts() {
     let far = dir.join("far.poise.json");
     let far_args =
         ["patient", &arm, "--sex", "m", "--body-mass", "60", "--travel", "b=0:0.05", "--out", far.to_str().unwrap()];
-    assert_refused(&far_args, "not written");
+    assert_refused(&far_args, "nothing written to");
     assert!(!far.exists());
     assert_refused(&["patient", &arm, "--sex", "x", "--body-mass", "40"], "sex");
     assert_refused(&["patient", &arm, "--sex", "m", "--body-mass", "4000"], "body mass");

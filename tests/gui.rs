@@ -543,7 +543,10 @@ fn rig_readings_survive_a_wrong_table_and_go_with_the_project() {
     wb.answer_unsaved(poise_app::workbench::UnsavedAnswer::Discard);
     assert!(wb.doc.arm().is_none());
     assert!(wb.tools.measurements.sets.is_empty(), "no old comparison after New");
-    assert!(wb.tools.measurements.error.is_some());
+    // Nor the old table, its rows or its path (issue 37 §4).
+    assert!(wb.tools.measurements.table.is_none(), "the old table after New");
+    assert!(wb.tools.measurements.path.is_empty(), "the old path after New");
+    assert!(wb.tools.measurements.error.is_none());
 }
 
 /// The offscreen copy a PNG export draws carries the identification's answer.
@@ -1638,6 +1641,16 @@ fn file_export_writes_the_drawing_the_cut_list_and_the_report() {
     wb.file_chosen(poise_app::tools::export::SVG, dir.join("no-such-dir/d.svg"));
     wb.wait();
     assert!(wb.message.is_error && wb.message.text.contains("Could not export"), "{}", wb.message.text);
+    // A design as built that is not balanced and names no unknowns: refused before the file
+    // dialog opens (issue 37 §4), naming why.
+    wb.files = None;
+    wb.doc.set_param(poise_core::Param::K(2), 450.0);
+    for cmd in [Command::ExportDrawingSvg, Command::ExportDrawingDxf, Command::ExportCutList, Command::ExportReport] {
+        wb.run(cmd);
+        assert!(wb.files.is_none(), "{cmd:?} opened the file dialog");
+        assert!(wb.message.is_error && wb.message.text.contains("Cannot export"), "{}", wb.message.text);
+        assert!(wb.message.text.contains("not balanced"), "{}", wb.message.text);
+    }
 }
 
 /// Every menu shows the commands the README's menu table lists for it, and Help › About Poise

@@ -85,7 +85,7 @@ fn import(input: &[u8]) -> Result<(), String> {
 /// Whatever a catalogue keeps is a spring, and every candidate of a search is what it says.
 fn catalogue(input: &[u8]) -> Result<(), String> {
     use poise_core::coil::catalogue::{Catalogue, StockRequest, search};
-    let Ok(c) = Catalogue::from_reader(input, "fuzz") else { return Ok(()) };
+    let Ok(c) = Catalogue::from_reader(input, "fuzz", &[]) else { return Ok(()) };
     for s in &c.springs {
         let ok = s.rate_n_per_m > 0.0
             && s.initial_tension_n >= 0.0

@@ -62,12 +62,12 @@ fn catalogue(c: &mut Criterion) {
         wire: Wire::find("music-wire", &[]).expect("bundled"),
         extra_wires: Vec::new(),
     };
-    let cat = Catalogue::from_reader(text.as_bytes(), "bench").expect("reads");
+    let cat = Catalogue::from_reader(text.as_bytes(), "bench", &[]).expect("reads");
     assert_eq!(cat.springs.len(), 10_000);
     assert!(!search(&cat, &req).expect("searches").is_empty());
     c.bench_function("coil/catalogue_10000_import_and_search", |b| {
         b.iter(|| {
-            let cat = Catalogue::from_reader(black_box(text.as_bytes()), "bench").expect("reads");
+            let cat = Catalogue::from_reader(black_box(text.as_bytes()), "bench", &[]).expect("reads");
             search(&cat, &req).expect("searches").len()
         })
     });

@@ -37,6 +37,11 @@ pub enum CoreError {
     UnknownExample { name: String, available: String },
     #[error("import: {0}")]
     Import(String),
+    /// A column a reader needs has no unit in its header: never assumed without a word.
+    #[error(
+        "import: {origin}the {what} column \"{column}\" has no unit: give it in the header, e.g. \"{example}\" ({units})"
+    )]
+    NoUnit { origin: String, what: String, column: String, example: String, units: String },
     #[error("fit: {0}")]
     Fit(String),
     #[error("arm support: {0}")]

@@ -13,7 +13,10 @@ use poise_core::io::examples;
 use poise_core::limits::{self, Kind};
 use serde::Serialize;
 
-use super::common::{DesignOut, Names, Report, fmt_num, parse_assignments, parse_pair, print_report};
+use super::common::{
+    DesignOut, Names, Report, TableArgs, fmt_num, parse_assignments, parse_pair, print_report, say_units_assumed,
+    units_hint,
+};
 
 /// The two design equations by name (`upper`, `lower`).
 const EQUATIONS: Names<ArmEquation> = Names::new(&ArmEquation::ALL, |e| e.name(), str::parse);
@@ -288,6 +291,8 @@ pub struct CompareArgs {
     /// sequence elbow wrist, or plane alpha x y e w run).
     #[arg(long, value_delimiter = ',', value_parser = parse_key_name)]
     columns: Vec<(String, String)>,
+    #[command(flatten)]
+    table: TableArgs,
     #[arg(long)]
     json: bool,
 }
@@ -297,6 +302,8 @@ pub struct CompareArgs {
 pub struct CompareOutput {
     convention: Convention,
     rows_skipped: Vec<usize>,
+    /// The units taken where the rig table's header gives none, and why.
+    units_assumed: Vec<poise_core::io::import::UnitAssumed>,
     sets: Vec<SetComparison>,
     /// The balanced design the readings are compared with.
     #[serde(flatten)]
@@ -311,6 +318,7 @@ impl Report for CompareOutput {
     const WHAT: &'static str = "compare";
     fn text(&self) {
         say!("Rig comparison — {} ({:?}, {} readings)", self.source, self.convention, self.readings);
+        say_units_assumed(&self.units_assumed);
         say!(
             "  {:>5} {:>5} {:>5} {:>4}  {:>9} {:>9} {:>9} {:>9} {:>11} {:>13}",
             "φ1",
@@ -352,16 +360,22 @@ pub(super) struct RigInput {
     pub(super) rig: Rig,
     pub(super) convention: Convention,
     pub(super) points: Vec<poise_core::arm::rig::RigPoint>,
+    pub(super) units_assumed: Vec<poise_core::io::import::UnitAssumed>,
     pub(super) table: poise_core::io::import::Table,
 }
 
-fn rig_input(rig_path: &std::path::Path, project: &Option<PathBuf>, columns: &[(String, String)]) -> Result<RigInput> {
+fn rig_input(
+    rig_path: &std::path::Path,
+    project: &Option<PathBuf>,
+    columns: &[(String, String)],
+    units: &TableArgs,
+) -> Result<RigInput> {
     let proj = match project {
         Some(p) => Project::load(p)?,
         None => examples::example("arm-support")?,
     };
     let name = project.as_ref().map_or("the project".into(), |p| p.display().to_string());
-    rig_input_from(proj, &name, rig_path, columns)
+    rig_input_from(proj, &name, rig_path, columns, units)
 }
 
 /// [`rig_input`] for a project already loaded (`name` says which, in errors).
@@ -370,6 +384,7 @@ pub(super) fn rig_input_from(
     name: &str,
     rig_path: &std::path::Path,
     columns: &[(String, String)],
+    units: &TableArgs,
 ) -> Result<RigInput> {
     let spec = proj.arm.clone().ok_or_else(|| anyhow!("{name} is not an arm-support project (no \"arm\" section)"))?;
     // The prototype is compared with (and identified against) the balanced design; a project
@@ -388,23 +403,33 @@ pub(super) fn rig_input_from(
     };
     let arm = spec.design()?;
     let rig = spec.rig.unwrap_or(Rig { ms_kg: 0.0, ss_m: 0.0 });
-    let mut table = poise_core::io::import::import_file(rig_path, &poise_core::io::import::ImportOptions::default())?;
+    let mut table = units.import(rig_path)?;
     for (key, name) in columns {
         let i = table.column(name).context("--columns")?;
-        table.columns[i].name = key.clone();
+        table.columns[i].rename(key);
     }
-    let (convention, points) = poise_core::arm::rig::rig_points(&table)?;
-    Ok(RigInput { proj, design, arm, rig, convention, points, table })
+    let reading = poise_core::arm::rig::rig_reading(&table).map_err(units_hint)?;
+    Ok(RigInput {
+        proj,
+        design,
+        arm,
+        rig,
+        convention: reading.convention,
+        points: reading.points,
+        units_assumed: reading.units_assumed,
+        table,
+    })
 }
 
 impl CompareArgs {
     pub fn run(&self) -> Result<i32> {
-        let RigInput { proj, design, arm, rig, convention, points, table } =
-            rig_input(&self.rig, &self.project, &self.columns)?;
+        let RigInput { proj, design, arm, rig, convention, points, units_assumed, table } =
+            rig_input(&self.rig, &self.project, &self.columns, &self.table)?;
         let sets = poise_core::arm::rig::compare(&arm, &rig, &points, &poise_core::arm::rig::SpringLaws::of(&proj))?;
         let out = CompareOutput {
             convention,
             rows_skipped: table.rows_skipped.clone(),
+            units_assumed,
             sets,
             source: self.rig.display().to_string(),
             readings: points.len(),
@@ -437,6 +462,8 @@ pub struct IdentifyArgs {
     /// Column names to use for the expected ones, `KEY=NAME,…` (as for `compare`).
     #[arg(long, value_delimiter = ',', value_parser = parse_key_name)]
     columns: Vec<(String, String)>,
+    #[command(flatten)]
+    table: TableArgs,
     /// Write the identified design as a new project (the original untouched).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -447,6 +474,8 @@ pub struct IdentifyArgs {
 #[derive(Debug, Serialize)]
 pub struct IdentifyOutput {
     convention: Convention,
+    /// The units taken where the rig table's header gives none, and why.
+    units_assumed: Vec<poise_core::io::import::UnitAssumed>,
     #[serde(flatten)]
     identified: poise_core::arm::identify::Identified,
     /// The balanced design identified against.
@@ -533,8 +562,8 @@ impl Report for IdentifyOutput {
 impl IdentifyArgs {
     pub fn run(&self) -> Result<i32> {
         use poise_core::arm::identify::{BandedSpring, IdentifyOptions, Target, identify};
-        let RigInput { mut proj, design, arm, rig, convention, points, .. } =
-            rig_input(&self.rig, &self.project, &self.columns)?;
+        let RigInput { mut proj, design, arm, rig, convention, points, units_assumed, .. } =
+            rig_input(&self.rig, &self.project, &self.columns, &self.table)?;
         let mut targets: Vec<Target> =
             self.fit.iter().map(|n| Target::parse(n).context("--fit")).collect::<Result<_>>()?;
         match self.orientation_shift.as_deref() {
@@ -550,28 +579,28 @@ impl IdentifyArgs {
             &targets,
             &IdentifyOptions { friction: self.friction, bands, coils: proj.spring_coils.clone() },
         )?;
-        let written = match &self.out {
-            Some(path) => {
-                let (design, _) = identified.arm.as_linkage()?;
-                let unknowns = proj.unknowns()?;
-                proj.set_design(&design, &unknowns);
-                if let Some(spec) = proj.arm.as_mut() {
-                    spec.parameters = identified.arm.by_name();
-                    spec.rig = Some(identified.rig);
-                }
-                // The identified mount offsets are the project's; what has no field there the
-                // text report names.
-                identified.write_mount_offsets(&mut proj.spring_bands);
-                identified.write_steel(&mut proj.spring_coils);
-                proj.name = format!("{} (identified from {})", proj.name, self.rig.display());
-                proj.save(path)?;
-                Some(path.display().to_string())
-            }
-            None => None,
-        };
         let mut not_written: Vec<String> = targets.iter().filter(|t| !t.is_project_field()).map(|t| t.name()).collect();
         not_written.sort();
-        print_report(&IdentifyOutput { convention, identified, design, written, not_written }, self.json)?;
+        let mut out = IdentifyOutput { convention, units_assumed, identified, design, written: None, not_written };
+        super::common::check_report(&out)?;
+        let identified = &out.identified;
+        let written = super::common::write_out(self.out.as_deref(), None, |path| {
+            let (design, _) = identified.arm.as_linkage()?;
+            let unknowns = proj.unknowns()?;
+            proj.set_design(&design, &unknowns);
+            if let Some(spec) = proj.arm.as_mut() {
+                spec.parameters = identified.arm.by_name();
+                spec.rig = Some(identified.rig);
+            }
+            // The identified mount offsets are the project's; what has no field there the
+            // text report names.
+            identified.write_mount_offsets(&mut proj.spring_bands);
+            identified.write_steel(&mut proj.spring_coils);
+            proj.name = format!("{} (identified from {})", proj.name, self.rig.display());
+            Ok(proj.save(path)?)
+        })?;
+        out.written = written;
+        print_report(&out, self.json)?;
         Ok(0)
     }
 }

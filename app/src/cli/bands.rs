@@ -12,7 +12,7 @@ use poise_core::bands::record::{BandGeometry, ColumnChoice, TensileRecord};
 use poise_core::limits;
 use serde::Serialize;
 
-use super::common::{Names, Report, print_report};
+use super::common::{Names, Report, TableArgs, print_report, say_units_assumed, units_hint};
 
 /// The hyperelastic models by the core's names.
 const MODELS: Names<Model> = Names::new(&Model::ALL, |m| m.name(), Model::parse);
@@ -58,6 +58,8 @@ pub struct FitBandArgs {
     /// Relative tolerance of the zero-free-length range.
     #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
     tol: f64,
+    #[command(flatten)]
+    table: TableArgs,
     #[arg(long)]
     json: bool,
 }
@@ -118,9 +120,15 @@ pub struct FitBandOutput {
     zfls: Option<ZflsOut>,
     /// Null when the record has no hold.
     relaxation: Option<Vec<Prony>>,
+    /// The first lines of the table left out (no row, or a row without a time, an extension
+    /// and a force), by line.
     rows_skipped: Vec<usize>,
     rows_skipped_count: usize,
+    /// Why each of `rows_skipped` was left out.
+    left_out: Vec<poise_core::io::import::LeftOut>,
     rows: usize,
+    /// The units taken where the header gives none, and why.
+    units_assumed: Vec<poise_core::io::import::UnitAssumed>,
     #[serde(skip)]
     source: String,
     /// Parameter names, values and standard errors in the model's order.
@@ -136,7 +144,11 @@ fn known(v: f64) -> Option<f64> {
 impl Report for FitBandOutput {
     const WHAT: &'static str = "fit-band";
     fn text(&self) {
-        say!("Poise fit-band — {} ({} rows, {} unreadable)", self.source, self.rows, self.rows_skipped_count);
+        say!("Poise fit-band — {} ({} rows, {} left out)", self.source, self.rows, self.rows_skipped_count);
+        if let Some(first) = self.left_out.first() {
+            say!("  first left out: line {}: {}", first.line, first.reason);
+        }
+        say_units_assumed(&self.units_assumed);
         say!(
             "{} on {} points, stretch {:.3}–{:.3}: RMS relative error {:.3} %, max {:.3} %{}",
             self.model,
@@ -223,12 +235,13 @@ impl FitBandArgs {
             Some(c) => ColumnChoice::parse(c)?,
             None => ColumnChoice::default(),
         };
-        let table = poise_core::io::import::import_file(&self.data, &poise_core::io::import::ImportOptions::default())?;
-        let rec = TensileRecord::from_table(&table, &choice, self.length0)?;
+        let table = self.table.import(&self.data)?;
+        let read = TensileRecord::read(&table, &choice, self.length0).map_err(units_hint)?;
+        let rec = &read.record;
         let geometry = BandGeometry { length0_m: self.length0, area_m2: self.area, strands: self.strands };
         let options =
             BandFitOptions { model: self.model, cycle: self.cycle, min_stretch: self.min_stretch, tol: self.tol };
-        let c = characterise(&rec, &geometry, &options)?;
+        let c = characterise(rec, &geometry, &options)?;
         let fit = &c.fit;
         let out = FitBandOutput {
             model: fit.model.name(),
@@ -264,9 +277,11 @@ impl FitBandArgs {
                 tol: z.tol,
             }),
             relaxation: (!c.relaxation.is_empty()).then(|| c.relaxation.clone()),
-            rows_skipped: table.rows_skipped.clone(),
-            rows_skipped_count: table.rows_skipped_count,
+            rows_skipped: read.left_out.iter().map(|l| l.line).collect(),
+            rows_skipped_count: read.left_out_count,
+            left_out: read.left_out.clone(),
             rows: table.rows(),
+            units_assumed: read.units_assumed.clone(),
             source: self.data.display().to_string(),
             in_order: fit
                 .names

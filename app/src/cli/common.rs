@@ -18,13 +18,36 @@ pub trait Report: Serialize {
     fn text(&self);
 }
 
+/// Checks that `report` holds only finite numbers, every force, torque, length, stiffness and
+/// mass within what a mechanism can have (a success reports nothing else).
+pub fn check_report<R: Report>(report: &R) -> Result<()> {
+    finite::check(report, R::WHAT)?;
+    let value = serde_json::to_value(report).context("the output as JSON")?;
+    poise_core::limits::check_result(&value, R::WHAT)?;
+    Ok(())
+}
+
+/// Writes a command's `--out` only where its report passed [`check_report`] (call it first) and
+/// its verdict is a success (`failed` is `None`); otherwise nothing is written, an old file stays
+/// as it was, and stderr says so. The path written, for the report.
+pub fn write_out(
+    out: Option<&std::path::Path>,
+    failed: Option<&str>,
+    write: impl FnOnce(&std::path::Path) -> Result<()>,
+) -> Result<Option<String>> {
+    let Some(path) = out else { return Ok(None) };
+    if let Some(why) = failed {
+        warn!("poise: nothing written to {}: {why}", path.display());
+        return Ok(None);
+    }
+    write(path)?;
+    Ok(Some(path.display().to_string()))
+}
+
 /// Checks that `report` holds only finite numbers (a success prints nothing else), then prints
 /// it as pretty JSON or as text.
 pub fn print_report<R: Report>(report: &R, as_json: bool) -> Result<()> {
-    finite::check(report, R::WHAT)?;
-    // Every force, torque, length, stiffness and mass within what a mechanism can have.
-    let value = serde_json::to_value(report).context("the output as JSON")?;
-    poise_core::limits::check_result(&value, R::WHAT)?;
+    check_report(report)?;
     if as_json {
         say!("{}", serde_json::to_string_pretty(report).context("the output as JSON")?);
     } else {
@@ -119,9 +142,13 @@ impl ModelArgs {
 
     /// [`Self::load`] and [`Self::load_project_set`] from one read of the source.
     pub fn load_with_project(&self) -> Result<(Model, Project)> {
+        self.load_with_project_set(&parse_assignments(&self.set, "--set")?)
+    }
+
+    fn load_with_project_set(&self, set: &[(String, f64)]) -> Result<(Model, Project)> {
         let (mut project, source) = self.load_project()?;
         let mut m = Model { unknowns: project.unknowns()?, design: project.design()?, source };
-        m.set_inputs(&parse_assignments(&self.set, "--set")?)?;
+        m.set_inputs(set)?;
         project.set_design(&m.design, &m.unknowns);
         Ok((m, project))
     }
@@ -129,12 +156,18 @@ impl ModelArgs {
     /// The balanced design of the source with `--set` applied: its unknowns solved and
     /// verified (a project without unknowns verified as stored). Every analysis starts here.
     pub fn load_balanced(&self) -> Result<(Balanced, String)> {
-        let (m, project) = self.load_with_project()?;
+        self.load_balanced_set(&parse_assignments(&self.set, "--set")?)
+    }
+
+    /// [`Self::load_balanced`] with `set` in place of `--set` (a command that takes some of its
+    /// `--set` values for itself, as `grow` its new link's).
+    pub fn load_balanced_set(&self, set: &[(String, f64)]) -> Result<(Balanced, String)> {
+        let (m, project) = self.load_with_project_set(set)?;
         let source = m.source;
         let b = Balanced::from_project(&project).with_context(|| format!("no balanced design of {source}"))?;
         // A value set for an unknown is the solver's start: where the solve moved it, the design
         // analysed is not the one asked for, which is refused, not passed over.
-        for (name, v) in parse_assignments(&self.set, "--set")? {
+        for (name, v) in set.iter().cloned() {
             let p = m.design.linkage().parse_param(&name).context("--set")?;
             let solved = b.design().get(p);
             if m.unknowns.contains(&p) && (solved - v).abs() > 1e-9 * v.abs().max(solved.abs()) + 1e-12 {
@@ -296,5 +329,62 @@ impl<T: Clone + Send + Sync + 'static> clap::builder::TypedValueParser for Names
 
     fn possible_values(&self) -> Option<Box<dyn Iterator<Item = clap::builder::PossibleValue> + '_>> {
         Some(Box::new(self.all.iter().map(|v| clap::builder::PossibleValue::new((self.name)(v)))))
+    }
+}
+
+/// `--units NAME=UNIT`: the unit of a table's column where its header gives none. Every command
+/// that reads a table takes it, and every table is read through [`TableArgs::import`].
+#[derive(Debug, Clone, Default, Args)]
+pub struct TableArgs {
+    /// The unit of a column whose header gives none: `NAME=UNIT`, the column's name (`F_i=N`,
+    /// `"body mass=kg"`) or what it measures (`extension=mm`, `force=N`); comma-separated or
+    /// repeated. A column whose header gives a unit keeps it (correct the header instead).
+    #[arg(long = "units", value_name = "NAME=UNIT")]
+    pub units: Vec<String>,
+}
+
+impl TableArgs {
+    /// The units given, as the importer takes them.
+    pub fn options(&self) -> Result<poise_core::io::import::ImportOptions> {
+        let mut units = Vec::new();
+        for spec in &self.units {
+            for item in spec.split(',').map(str::trim) {
+                let (name, unit) =
+                    item.split_once('=')
+                        .filter(|(n, u)| !n.trim().is_empty() && !u.trim().is_empty())
+                        .ok_or_else(|| anyhow!("--units: `{item}` is not NAME=UNIT (e.g. `extension=mm`)"))?;
+                if units.iter().any(|(n, _): &(String, String)| n == name.trim()) {
+                    bail!("--units: `{}` is given twice; give each column's unit once", name.trim());
+                }
+                units.push((name.trim().to_string(), unit.trim().to_string()));
+            }
+        }
+        Ok(poise_core::io::import::ImportOptions { units, ..Default::default() })
+    }
+
+    /// The table at `path`, with the units given.
+    pub fn import(&self, path: &std::path::Path) -> Result<poise_core::io::import::Table> {
+        poise_core::io::import::import_file(path, &self.options()?).map_err(units_hint)
+    }
+}
+
+/// The core's error, with the command line's way to give a column's unit where the header has
+/// none.
+pub fn units_hint(e: poise_core::CoreError) -> anyhow::Error {
+    match &e {
+        poise_core::CoreError::NoUnit { column, example, .. } => {
+            let unit = example.rsplit_once('(').map_or("mm", |(_, u)| u.trim_end_matches(')'));
+            let given = format!("{column}={unit}");
+            let given = if given.contains(char::is_whitespace) { format!("\"{given}\"") } else { given };
+            anyhow!("{e}, or on the command line with `--units {given}`")
+        }
+        _ => e.into(),
+    }
+}
+
+/// The units a reader took where a header gives none, said in the text output.
+pub fn say_units_assumed(assumed: &[poise_core::io::import::UnitAssumed]) {
+    for u in assumed {
+        say!("unit assumed: \"{}\" in {} ({}); say otherwise with --units", u.column, u.unit, u.why);
     }
 }

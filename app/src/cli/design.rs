@@ -2,6 +2,7 @@
 //! them for chosen unknowns, and the independent energy check.
 
 use std::collections::BTreeMap;
+use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
@@ -12,7 +13,7 @@ use serde::Serialize;
 
 use poise_core::units::Unit;
 
-use super::common::{ModelArgs, Report, fmt_num, named, parse_assignments, print_report};
+use super::common::{ModelArgs, Report, check_report, fmt_num, named, parse_assignments, print_report, write_out};
 
 #[derive(Debug, Args)]
 pub struct SolveArgs {
@@ -24,6 +25,11 @@ pub struct SolveArgs {
     /// Starting values for unknowns, `NAME=VALUE,...`.
     #[arg(long)]
     guess: Vec<String>,
+    /// Write the solved project: the unknowns replaced by their solved values and no longer
+    /// listed as unknowns (later commands verify it as stored), everything else as it was;
+    /// written atomically, and only when the solve is solved and verified.
+    #[arg(long)]
+    out: Option<PathBuf>,
     #[arg(long)]
     json: bool,
 }
@@ -59,6 +65,9 @@ pub struct SolveOutput {
     #[serde(skip_serializing_if = "Option::is_none")]
     family: Option<poise_core::linkage::solve::Family>,
     /// For the text: where the model came from, and the solution in order with units.
+    /// The project written by `--out`, with the solved values in place of its unknowns.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    written: Option<String>,
     #[serde(skip)]
     source: String,
     #[serde(skip)]
@@ -95,13 +104,35 @@ impl Report for SolveOutput {
                 say!("    {}", parts.join(" "));
             }
         }
+        if let Some(w) = &self.written {
+            if self.unknowns.is_empty() {
+                say!("wrote {w}");
+            } else {
+                let (they, verb) = if self.unknowns.len() == 1 { ("it", "holds") } else { ("they", "hold") };
+                say!(
+                    "wrote {w}: {} {verb} the solved value{} there, and {they} {} no longer unknown{}",
+                    self.unknowns.join(", "),
+                    if self.unknowns.len() == 1 { "" } else { "s" },
+                    if self.unknowns.len() == 1 { "is" } else { "are" },
+                    if self.unknowns.len() == 1 { "" } else { "s" },
+                );
+            }
+        }
     }
+}
+
+/// The project as `solve --out` writes it: the design solved, its unknowns no longer unknowns.
+fn solved_project(mut p: poise_core::Project, design: &poise_core::Design, path: &std::path::Path) -> Result<()> {
+    p.set_design(design, &[]);
+    // Checked as a load would check it, before it is written.
+    poise_core::Project::from_json_str(&p.to_json_string()).context("the solved project")?;
+    Ok(p.save(path)?)
 }
 
 impl SolveArgs {
     /// A project that names no unknowns: nothing to solve, so its stored design is verified
     /// (status `verified`, or `not_balanced`), reported under the same keys as a solve.
-    fn verify_as_stored(&self, m: super::common::Model) -> Result<i32> {
+    fn verify_as_stored(&self, m: super::common::Model, p: poise_core::Project) -> Result<i32> {
         let v = poise_core::Verification::of(&m.design);
         if !v.is_success() {
             anyhow::bail!(
@@ -118,7 +149,7 @@ impl SolveArgs {
             Unit::Energy.residual(v.energy_spread),
             v.poses
         )];
-        let out = SolveOutput {
+        let mut out = SolveOutput {
             status,
             solution: BTreeMap::new(),
             parameters: named(m.design.named_values()),
@@ -143,9 +174,12 @@ impl SolveArgs {
             diagnosis: diagnosis.clone(),
             verification: v.clone(),
             family: None,
+            written: None,
             source: m.source,
             solution_in_order: Vec::new(),
         };
+        check_report(&out)?;
+        out.written = write_out(self.out.as_deref(), None, |path| solved_project(p, &m.design, path))?;
         print_report(&out, self.json)?;
         Ok(0)
     }
@@ -162,7 +196,7 @@ impl SolveArgs {
             self.unknowns.iter().map(|n| linkage.parse_param(n).context("--unknowns")).collect::<Result<_>>()?
         };
         if unknowns.is_empty() {
-            return self.verify_as_stored(m);
+            return self.verify_as_stored(m, p);
         }
         let mut opts = SolveOptions::default();
         for (name, v) in parse_assignments(&self.guess, "--guess")? {
@@ -189,7 +223,7 @@ impl SolveArgs {
             let eqs = DesignEquations::derive(r.design.linkage());
             poise_core::linkage::solve::family(&eqs, &r.design, &unknowns, &r.free)
         });
-        let out = SolveOutput {
+        let mut out = SolveOutput {
             status: r.status.as_str(),
             solution: named(r.solution.iter().copied()),
             parameters: named(r.design.named_values()),
@@ -214,11 +248,17 @@ impl SolveArgs {
             diagnosis: diagnosis.clone(),
             verification: verification.clone(),
             family,
+            written: None,
             source: m.source,
             solution_in_order: r.solution.clone(),
         };
+        check_report(&out)?;
+        let solved = r.is_solved() && verification.is_success();
+        let failed =
+            (!solved).then(|| format!("the solve is {} and the design {}", r.status.as_str(), verification.words()));
+        out.written = write_out(self.out.as_deref(), failed.as_deref(), |path| solved_project(p, &r.design, path))?;
         print_report(&out, self.json)?;
-        if r.is_solved() && verification.is_success() {
+        if solved {
             Ok(0)
         } else {
             for line in &diagnosis {
@@ -580,16 +620,18 @@ impl GrowArgs {
     pub fn run(&self) -> Result<i32> {
         // --set may name the new link's L, m, sx, sy (link n + 1, not in the model yet).
         let assignments = parse_assignments(&self.model.set, "--set")?;
-        let mut m = self.model.load_unset()?;
-        let u = m.design.linkage().links() + 1;
+        let links = self.model.load_unset()?.design.linkage().links();
+        let u = links + 1;
         let is_new = |name: &str| matches!(name.parse::<Param>(), Ok(Param::L(i) | Param::M(i) | Param::Sx(i) | Param::Sy(i)) if i == u);
         let (new, old): (Vec<_>, Vec<_>) = assignments.into_iter().partition(|(n, _)| is_new(n));
-        m.set_inputs(&old)?;
+        // Grown from the balanced design: the project's unknowns solved and verified first.
+        let (b, source) = self.model.load_balanced_set(&old)?;
+        let design = b.design();
         let last = u - 1;
         let mut link = poise_core::linkage::grow::NewLink {
-            length_m: m.design.get(Param::L(last)),
-            mass_kg: m.design.get(Param::M(last)),
-            com_m: [m.design.get(Param::L(last)) / 2.0, 0.0],
+            length_m: design.get(Param::L(last)),
+            mass_kg: design.get(Param::M(last)),
+            com_m: [design.get(Param::L(last)) / 2.0, 0.0],
         };
         for (name, v) in &new {
             poise_core::limits::check(name, *v, poise_core::limits::Kind::Length)?;
@@ -601,21 +643,39 @@ impl GrowArgs {
                 _ => {}
             }
         }
-        let d = poise_core::linkage::grow::grow(&m.design, self.spring, link, self.split)?;
-        let written = match &self.out {
-            Some(path) => {
-                let name = format!("{} grown from spring {}", m.source, self.spring);
-                poise_core::Project::from_design(&name, &d, &[]).save(path)?;
-                Some(path.display().to_string())
+        let d = poise_core::linkage::grow::grow(design, self.spring, link, self.split).map_err(|e| {
+            // The spring's end is where the solve put it: set it, as the core asks, only once it
+            // is no longer an unknown.
+            let end = [Param::Bx(self.spring), Param::By(self.spring)];
+            let solved: Vec<String> = end.iter().filter(|p| b.unknowns().contains(p)).map(|p| p.to_string()).collect();
+            if solved.is_empty() {
+                anyhow::Error::new(e)
+            } else {
+                anyhow::anyhow!(
+                    "{e} — but {} {} of {source}, which the solve puts there: take {} out of the \
+                     project's unknowns to set {} (and check with `poise solve` that the rest still balances)",
+                    solved.join(" and "),
+                    if solved.len() == 1 { "is an unknown" } else { "are unknowns" },
+                    if solved.len() == 1 { "it" } else { "them" },
+                    if solved.len() == 1 { "it" } else { "them" },
+                )
             }
-            None => None,
-        };
-        let out = GrowOutput {
+        })?;
+        let mut grown = super::common::DesignOut::given(&d);
+        grown.solved = super::common::DesignOut::of(&b).solved;
+        let mut out = GrowOutput {
             links: d.linkage().links(),
             springs: d.linkage().springs().iter().map(|s| format!("{}-{}", s.from, s.to)).collect(),
-            design: super::common::DesignOut::given(&d),
-            written,
+            design: grown,
+            written: None,
         };
+        check_report(&out)?;
+        let v = &out.design.verification;
+        let failed = (!v.is_success()).then(|| format!("the grown design is {}", v.words()));
+        out.written = write_out(self.out.as_deref(), failed.as_deref(), |path| {
+            let name = format!("{source} grown from spring {}", self.spring);
+            Ok(poise_core::Project::from_design(&name, &d, &[]).save(path)?)
+        })?;
         print_report(&out, self.json)?;
         Ok(if out.design.verification.is_success() { 0 } else { 1 })
     }

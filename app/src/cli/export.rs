@@ -331,6 +331,9 @@ pub struct ReportArgs {
     /// Rig readings to compare with the ideal lines (a section of the report).
     #[arg(long)]
     rig: Option<PathBuf>,
+    /// The units of the rig table's columns its header gives none (as `compare --units`).
+    #[command(flatten)]
+    table: super::common::TableArgs,
     /// With --rig: identify these parameters from the readings (with friction), as `identify`.
     #[arg(long, value_delimiter = ',', requires = "rig")]
     identify: Vec<String>,
@@ -379,7 +382,7 @@ impl ReportArgs {
         let identified;
         let rig_name;
         if let Some(path) = &self.rig {
-            let input = super::arm::rig_input_from(project.clone(), "the project", path, &[])?;
+            let input = super::arm::rig_input_from(project.clone(), "the project", path, &[], &self.table)?;
             rig_sets = poise_core::arm::rig::compare(
                 &input.arm,
                 &input.rig,

@@ -13,7 +13,7 @@ use poise_core::arm::patient::{AdjustPair, FittedTo, Patient, PatientReport, Seg
 use poise_core::units::Unit;
 use serde::Serialize;
 
-use super::common::{Report, print_report};
+use super::common::{Report, TableArgs, check_report, print_report, units_hint, write_out};
 
 /// `male` or `female` (`m`, `f`).
 fn sex(s: &str) -> Result<Sex, String> {
@@ -56,6 +56,32 @@ fn frame_of(path: &Path) -> Result<(Project, ArmDesign, f64)> {
     let arm = spec.design()?;
     let l3 = p.design()?.get(poise_core::Param::L(3));
     Ok((p, arm, l3))
+}
+
+/// The frame's stored travel, then what `--travel` gives: each adjustment once, and only for
+/// the adjustments made.
+fn given_travel(
+    project: &Project,
+    travel: &[(String, [f64; 2])],
+    adjust: AdjustPair,
+) -> Result<BTreeMap<String, [f64; 2]>> {
+    let mut given: BTreeMap<String, [f64; 2]> = project.arm.as_ref().map(|a| a.travel.clone()).unwrap_or_default();
+    let mut seen = Vec::new();
+    for (name, range) in travel {
+        if seen.contains(name) {
+            bail!("--travel: the travel of `{name}` is given twice; give each adjustment's travel once");
+        }
+        if !adjust.names().contains(&name.as_str()) {
+            bail!(
+                "--travel: `{name}` is not adjusted here (the adjustments are {}): give the travel of those, or \
+                 adjust `{name}` with --adjust",
+                adjust.names().join(", ")
+            );
+        }
+        seen.push(name.clone());
+        given.insert(name.clone(), *range);
+    }
+    Ok(given)
 }
 
 #[derive(Debug, Args)]
@@ -176,39 +202,47 @@ impl PatientArgs {
             masses_kg: [self.upper_arm_mass, self.forearm_mass, self.hand_mass],
             mass_factor: self.mass_factor,
         };
-        // The frame's stored travel, then what is given here.
-        let mut given: BTreeMap<String, [f64; 2]> = project.arm.as_ref().map(|a| a.travel.clone()).unwrap_or_default();
-        given.extend(self.travel.iter().cloned());
+        let given = given_travel(&project, &self.travel, self.adjust)?;
         let device = project.arm.as_ref().map(|a| a.device.clone()).unwrap_or_default();
         let report = fit(&arm, l3, &device, &patient, self.adjust, &given)?;
-        let written = match &self.out {
-            Some(_) if !report.within_travel => bail!(
-                "not written: the adjustment is beyond the frame's travel ({}); if the frame allows more, give it with --travel",
+        let failed = if !report.within_travel {
+            Some(format!(
+                "the adjustment is beyond the frame's travel ({}); if the frame allows more, give it with --travel",
                 report.reasons.join("; ")
-            ),
-            Some(path) => {
-                let fitted = &report.design;
-                let (design, _) = fitted.as_linkage()?;
-                let unknowns = project.unknowns()?;
-                project.set_design(&design, &unknowns);
-                if let Some(a) = project.arm.as_mut() {
-                    a.parameters = fitted.by_name();
-                    a.patient = Some(FittedTo {
-                        patient: patient.clone(),
-                        adjust: self.adjust.names().iter().map(|n| n.to_string()).collect(),
-                    });
-                    // The travel checked against stays the frame's: fitting moves L and the
-                    // lower arm's drawn length, from which the frame's rule would take it.
-                    a.travel.extend(report.travel.clone());
-                }
-                // Bands and steel springs were sized for the frame's old springs: kept, and
-                // checked by the analyses as they are.
-                project.save(path).with_context(|| format!("writing {}", path.display()))?;
-                Some(path.display().to_string())
-            }
-            None => None,
+            ))
+        } else if !report.balanced {
+            Some("the adjusted frame is not balanced by the energy check".to_string())
+        } else {
+            None
         };
-        print_report(&PatientOutput { report, written }, self.json)?;
+        // A person the frame does not fit is refused with --out (the contract: exit 2, nothing
+        // written); without it, the report says so.
+        if let (Some(path), Some(why)) = (&self.out, &failed) {
+            bail!("nothing written to {}: {why}", path.display());
+        }
+        let mut out = PatientOutput { report, written: None };
+        check_report(&out)?;
+        let report = &out.report;
+        out.written = write_out(self.out.as_deref(), failed.as_deref(), |path| {
+            let fitted = &report.design;
+            let (design, _) = fitted.as_linkage()?;
+            let unknowns = project.unknowns()?;
+            project.set_design(&design, &unknowns);
+            if let Some(a) = project.arm.as_mut() {
+                a.parameters = fitted.by_name();
+                a.patient = Some(FittedTo {
+                    patient: patient.clone(),
+                    adjust: self.adjust.names().iter().map(|n| n.to_string()).collect(),
+                });
+                // The travel checked against stays the frame's: fitting moves L and the
+                // lower arm's drawn length, from which the frame's rule would take it.
+                a.travel.extend(report.travel.clone());
+            }
+            // Bands and steel springs were sized for the frame's old springs: kept, and
+            // checked by the analyses as they are.
+            project.save(path).with_context(|| format!("writing {}", path.display()))
+        })?;
+        print_report(&out, self.json)?;
         Ok(0)
     }
 }
@@ -227,6 +261,8 @@ pub struct CohortArgs {
     /// Each adjustment's travel, e.g. `d=0.01:0.05,b=0:0.1` (m; default: the frame's own).
     #[arg(long, value_delimiter = ',', value_parser = travel_range, allow_negative_numbers = true)]
     travel: Vec<(String, [f64; 2])>,
+    #[command(flatten)]
+    table: TableArgs,
     #[arg(long)]
     json: bool,
 }
@@ -292,9 +328,9 @@ impl Report for CohortOutput {
 impl CohortArgs {
     pub fn run(&self) -> Result<i32> {
         let (project, arm, l3) = frame_of(&self.project)?;
-        let cohort = Cohort::from_file(&self.patients)?;
-        let mut given: BTreeMap<String, [f64; 2]> = project.arm.as_ref().map(|a| a.travel.clone()).unwrap_or_default();
-        given.extend(self.travel.iter().cloned());
+        let table = self.table.import(&self.patients)?;
+        let cohort = Cohort::from_table(&table).map_err(units_hint)?;
+        let given = given_travel(&project, &self.travel, self.adjust)?;
         let (tr, from) = travel(&arm, l3, self.adjust, &given)?;
         let device = project.arm.as_ref().map_or(&[][..], |a| &a.device[..]);
         let report = check(&arm, device, &cohort, self.adjust, &tr)?;

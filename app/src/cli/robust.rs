@@ -208,18 +208,17 @@ impl OptimiseArgs {
                 Err(e) => warn!("poise: note: spring {j}'s steel spring could not be sized again ({e}): fit it again"),
             }
         }
-        let written = match (&self.out, feasible) {
-            (Some(path), true) => {
-                let mut project = answer.project().clone();
-                project.set_design(answer.design(), &sc.followers);
-                project.spring_coils = coils;
-                project.save(path)?;
-                Some(path.display().to_string())
-            }
-            _ => None,
-        };
         let parameters = DesignOut::of(&answer).parameters;
-        print_report(&OptimiseOutput { report, parameters, written }, self.json)?;
+        let mut out = OptimiseOutput { report, parameters, written: None };
+        super::common::check_report(&out)?;
+        let failed = (!feasible).then_some("no candidate meets every constraint (the best one found is reported)");
+        out.written = super::common::write_out(self.out.as_deref(), failed, |path| {
+            let mut project = answer.project().clone();
+            project.set_design(answer.design(), &sc.followers);
+            project.spring_coils = coils;
+            Ok(project.save(path)?)
+        })?;
+        print_report(&out, self.json)?;
         Ok(if feasible { 0 } else { 1 })
     }
 }

@@ -48,6 +48,9 @@ pub struct FitArgs {
     /// `sample` for the bundled one; without it the spring is sized over standard wires.
     #[arg(long)]
     catalogue: Option<String>,
+    /// The units of the catalogue's columns its header gives none.
+    #[command(flatten)]
+    table: super::common::TableArgs,
     /// The pulley's radius at A (m).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pulley_radius: f64,
@@ -230,7 +233,10 @@ impl FitArgs {
                 let catalogue = if c == "sample" {
                     Catalogue::sample()?
                 } else {
-                    Catalogue::from_file(std::path::Path::new(c)).with_context(|| format!("--catalogue {c}"))?
+                    let t = self.table.import(std::path::Path::new(c)).with_context(|| format!("--catalogue {c}"))?;
+                    Catalogue::from_table(&t, &project.wires)
+                        .map_err(super::common::units_hint)
+                        .with_context(|| format!("--catalogue {c}"))?
                 };
                 Source::Catalogue {
                     catalogue,
@@ -274,24 +280,24 @@ impl FitArgs {
             Source::Catalogue { catalogue, .. } => (catalogue.left_out.clone(), catalogue.left_out_count),
             Source::Size { .. } => (Vec::new(), 0),
         };
-        let written = match &self.out {
-            Some(path) => {
-                let mut p = project.clone();
-                p.set_design(design, b.unknowns());
-                p.spring_bands.retain(|sb| sb.spring != self.spring);
-                p.subdivisions.retain(|d| d.spring != self.spring);
-                p.spring_coils = coils;
-                // Checked as a load would check it, before it is written.
-                poise_core::Project::from_json_str(&p.to_json_string()).context("the realised project")?;
-                p.save(path)?;
-                Some(path.display().to_string())
-            }
-            None => None,
-        };
-        if written.is_none() {
-            replaced.clear();
+        let mut out = FitOut { source, fit: f, balance, written: None, replaced, left_out, left_out_count };
+        super::common::check_report(&out)?;
+        // The coil law's balance is reported with the fit (the steel law's imbalance is the
+        // realisation's, to be judged by the engineer), not a failure of the command.
+        out.written = super::common::write_out(self.out.as_deref(), None, |path| {
+            let mut p = project.clone();
+            p.set_design(design, b.unknowns());
+            p.spring_bands.retain(|sb| sb.spring != self.spring);
+            p.subdivisions.retain(|d| d.spring != self.spring);
+            p.spring_coils = coils;
+            // Checked as a load would check it, before it is written.
+            poise_core::Project::from_json_str(&p.to_json_string()).context("the realised project")?;
+            Ok(p.save(path)?)
+        })?;
+        if out.written.is_none() {
+            out.replaced.clear();
         }
-        print_report(&FitOut { source, fit: f, balance, written, replaced, left_out, left_out_count }, self.json)?;
+        print_report(&out, self.json)?;
         Ok(0)
     }
 }

@@ -18,10 +18,11 @@ impl Workbench {
                 None => self.run(Command::SaveAs),
             },
             Command::SaveAs => self.browse(FilePurpose::SAVE_PROJECT),
-            Command::ExportDrawingSvg => self.browse(export::SVG),
-            Command::ExportDrawingDxf => self.browse(export::DXF),
-            Command::ExportCutList => self.browse(export::CUT_LIST),
-            Command::ExportReport => self.browse(export::REPORT),
+            // The export asks where to write only where it can write (its tool says why not).
+            Command::ExportDrawingSvg => self.apply(export::ExportAction::Ask(export::ExportKind::Svg)),
+            Command::ExportDrawingDxf => self.apply(export::ExportAction::Ask(export::ExportKind::Dxf)),
+            Command::ExportCutList => self.apply(export::ExportAction::Ask(export::ExportKind::CutList)),
+            Command::ExportReport => self.apply(export::ExportAction::Ask(export::ExportKind::Report)),
             Command::Quit => self.guarded(Pending::Close),
             Command::Undo => {
                 let label = self.doc.undo_stack().next_undo().map(Edit::label);

@@ -41,11 +41,7 @@ const MASSES: [Field; 3] = [
 const FACTOR: Field = Field { what: "mass factor", names: &["mass factor", "mass_factor", "factor"] };
 
 /// A row of the table that is not a person, and why.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct LeftOut {
-    pub line: usize,
-    pub reason: String,
-}
+pub use crate::io::import::LeftOut;
 
 /// The people of a table.
 #[derive(Debug, Clone, PartialEq)]
@@ -74,28 +70,20 @@ impl Cohort {
 
     /// The people of an imported table.
     pub fn from_table(t: &Table) -> Result<Cohort> {
-        // A field that two columns name is ambiguous: refused, with both.
         let all =
             [&ID, &SEX, &BODY_MASS, &LENGTHS[0], &LENGTHS[1], &LENGTHS[2], &MASSES[0], &MASSES[1], &MASSES[2], &FACTOR];
+        // A field that two columns name is ambiguous: refused, with both.
         for f in all {
-            let named: Vec<&str> = t.columns.iter().filter(|c| f.matches(&c.name)).map(|c| c.name.as_str()).collect();
-            if named.len() > 1 {
-                return Err(CoreError::Import(format!(
-                    "{}two columns give the {}: \"{}\": keep one",
-                    t.origin(),
-                    f.what,
-                    named.join("\", \"")
-                )));
-            }
+            t.field(f, None)?;
         }
         let mut notes: Vec<String> = t
             .columns
             .iter()
-            .filter(|c| !all.iter().any(|f| f.matches(&c.name)))
+            .filter(|c| !all.iter().any(|f| f.matches(c)))
             .map(|c| format!("column \"{}\" is not read (not a column of a patient table)", c.name))
             .collect();
-        let id = ID.find(t);
-        let sex = SEX.find(t).ok_or_else(|| {
+        let id = t.field(&ID, None)?;
+        let sex = t.field(&SEX, None)?.ok_or_else(|| {
             CoreError::Import(format!(
                 "{}no sex column (named `sex`); the columns are {}",
                 t.origin(),
@@ -103,35 +91,50 @@ impl Cohort {
             ))
         })?;
         let mass = t.need(&BODY_MASS, Quantity::Mass)?;
-        let lengths = [0, 1, 2].map(|i| t.field(&LENGTHS[i], Some(Quantity::Length)));
-        let masses = [0, 1, 2].map(|i| t.field(&MASSES[i], Some(Quantity::Mass)));
-        let lengths = [lengths[0].clone()?, lengths[1].clone()?, lengths[2].clone()?];
-        let masses = [masses[0].clone()?, masses[1].clone()?, masses[2].clone()?];
-        let factor = FACTOR.find(t);
-        let cell = |c: usize, r: usize| -> Option<f64> { t.columns[c].values.get(r).copied().filter(|v| !v.is_nan()) };
-        let text = |c: usize, r: usize| -> String {
-            let col = &t.columns[c];
-            match col.text.get(r) {
-                Some(s) => s.trim().to_string(),
-                None => col.values.get(r).filter(|v| v.is_finite()).map_or(String::new(), |v| format!("{v}")),
-            }
+        let lengths = [
+            t.field(&LENGTHS[0], Some(Quantity::Length))?,
+            t.field(&LENGTHS[1], Some(Quantity::Length))?,
+            t.field(&LENGTHS[2], Some(Quantity::Length))?,
+        ];
+        let masses = [
+            t.field(&MASSES[0], Some(Quantity::Mass))?,
+            t.field(&MASSES[1], Some(Quantity::Mass))?,
+            t.field(&MASSES[2], Some(Quantity::Mass))?,
+        ];
+        let factor = t.field(&FACTOR, None)?;
+        // An optional cell may be empty; one that is not a number is named with its column.
+        let cell = |f: &Field, c: usize, r: usize| -> std::result::Result<Option<f64>, String> {
+            t.columns[c].number(r).map_err(|why| format!("{}: {why}", f.what))
         };
         let mut patients = Vec::new();
-        let mut left_out: Vec<LeftOut> =
-            t.rows_skipped.iter().map(|&line| LeftOut { line, reason: "the row could not be read".into() }).collect();
+        let mut left_out: Vec<LeftOut> = t.skipped();
         let mut left_out_count = t.rows_skipped_count;
         for r in 0..t.rows() {
             let line = t.line_of(r);
             let row = (|| -> std::result::Result<Patient, String> {
-                let s: Sex = text(sex, r).parse().map_err(|e: CoreError| e.to_string())?;
-                let m = cell(mass, r).ok_or("no body mass")?;
+                let s = t.columns[sex].label(r).ok_or("no sex given")?;
+                let s: Sex = s.parse().map_err(|e: CoreError| e.to_string())?;
+                let m = cell(&BODY_MASS, mass, r)?.ok_or("no body mass given")?;
+                let mut lengths_m = [None; 3];
+                let mut masses_kg = [None; 3];
+                for k in 0..3 {
+                    if let Some(c) = lengths[k] {
+                        lengths_m[k] = cell(&LENGTHS[k], c, r)?;
+                    }
+                    if let Some(c) = masses[k] {
+                        masses_kg[k] = cell(&MASSES[k], c, r)?;
+                    }
+                }
                 let p = Patient {
-                    id: id.map(|c| text(c, r)).filter(|s| !s.is_empty()).unwrap_or_else(|| format!("line {line}")),
+                    id: id.and_then(|c| t.columns[c].label(r)).unwrap_or_else(|| format!("line {line}")),
                     sex: s,
                     body_mass_kg: m,
-                    lengths_m: lengths.map(|c| c.and_then(|c| cell(c, r))),
-                    masses_kg: masses.map(|c| c.and_then(|c| cell(c, r))),
-                    mass_factor: factor.and_then(|c| cell(c, r)).unwrap_or(1.0),
+                    lengths_m,
+                    masses_kg,
+                    mass_factor: match factor {
+                        Some(c) => cell(&FACTOR, c, r)?.unwrap_or(1.0),
+                        None => 1.0,
+                    },
                 };
                 p.validate().map_err(|e| e.to_string())?;
                 Ok(p)

@@ -478,10 +478,13 @@ impl ArmDesign {
         if mine.linkage() != design.linkage() {
             return Ok(vec!["the links and springs".to_string()]);
         }
+        // L3, the lower arm's drawn length, is no arm parameter: the balance and the form do not
+        // depend on it (the project sets it for the drawing), so an edit of it departs from nothing.
         Ok(mine
             .named_values()
             .into_iter()
             .zip(design.values())
+            .filter(|((p, _), _)| *p != Param::L(3))
             .filter(|((_, a), b)| (a - *b).abs() > 1e-12 * (1.0 + a.abs().max(b.abs())))
             .map(|((p, _), _)| p.to_string())
             .collect())

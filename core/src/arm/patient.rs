@@ -71,7 +71,23 @@ impl Segment {
     fn index(self) -> usize {
         self as usize
     }
+
+    /// The lengths this segment has in people, from a newborn's to the tallest adults' (m): an
+    /// upper arm of 80 to 500 mm, a forearm of 60 to 450 mm, a hand of 30 to 250 mm (de Leva's
+    /// adult means are 282, 269 and 86 mm for men; a newborn's upper arm is about 90 mm). A length
+    /// outside is a wrong unit or a typing error.
+    pub fn length_range_m(self) -> [f64; 2] {
+        match self {
+            Segment::UpperArm => [0.08, 0.5],
+            Segment::Forearm => [0.06, 0.45],
+            Segment::Hand => [0.03, 0.25],
+        }
+    }
 }
+
+/// A measured segment mass lies within this factor of the table's share of the body mass, either
+/// way (the mass factor's range): beyond it, the mass is not this person's segment.
+pub const SEGMENT_MASS_FACTOR: [f64; 2] = [0.2, 3.0];
 
 /// A segment's row of de Leva's Table 4.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -140,8 +156,9 @@ impl Patient {
         Patient { id: String::new(), sex, body_mass_kg, lengths_m: [None; 3], masses_kg: [None; 3], mass_factor: 1.0 }
     }
 
-    /// Plausible numbers: a body mass of 5 to 300 kg, segment lengths of 2 cm to 1 m, measured
-    /// masses above 0 and below the body mass, a factor of 0.2 to 3.
+    /// Plausible numbers: a body mass of 5 to 300 kg, segment lengths within
+    /// [`Segment::length_range_m`], measured masses within [`SEGMENT_MASS_FACTOR`] of the table's
+    /// share of the body mass (so the arm never outweighs the person), a factor of 0.2 to 3.
     pub fn validate(&self) -> Result<()> {
         let who = if self.id.is_empty() { String::new() } else { format!("patient `{}`: ", self.id) };
         let bad = |m: String| Err(CoreError::Patient(format!("{who}{m}")));
@@ -150,19 +167,33 @@ impl Patient {
             return bad(format!("body mass {} kg: expected 5 to 300 kg", crate::limits::show(m)));
         }
         for s in Segment::ALL {
+            let [lo, hi] = s.length_range_m();
             if let Some(l) = self.lengths_m[s.index()]
-                && !(l.is_finite() && (0.02..=1.0).contains(&l))
-            {
-                return bad(format!("{} length {} mm: expected 20 to 1000 mm", s.name(), crate::limits::show(l * 1e3)));
-            }
-            if let Some(x) = self.masses_kg[s.index()]
-                && !(x.is_finite() && x > 0.0 && x < m)
+                && !(l.is_finite() && (lo..=hi).contains(&l))
             {
                 return bad(format!(
-                    "{} mass {} kg: expected above 0 and below the body mass {} kg",
+                    "{} length {} mm is not a person's: expected {} to {} mm (a length in another unit?)",
                     s.name(),
-                    crate::limits::show(x),
-                    crate::limits::show(m)
+                    crate::limits::show_rounded(l * 1e3, 6),
+                    lo * 1e3,
+                    hi * 1e3
+                ));
+            }
+            let share = de_leva(self.sex, s).mass_fraction * m;
+            let [f_lo, f_hi] = SEGMENT_MASS_FACTOR;
+            if let Some(x) = self.masses_kg[s.index()]
+                && !(x.is_finite() && (f_lo * share..=f_hi * share).contains(&x))
+            {
+                let kg = |v: f64| crate::limits::show_rounded(v, 3);
+                return bad(format!(
+                    "{} mass {} kg is not the segment of a {} kg person: de Leva's table gives {} kg, and a measured \
+                     mass lies within {f_lo} to {f_hi} times that ({} to {} kg)",
+                    s.name(),
+                    kg(x),
+                    kg(m),
+                    kg(share),
+                    kg(f_lo * share),
+                    kg(f_hi * share)
                 ));
             }
         }
@@ -451,6 +482,21 @@ pub fn travel(
         }
     };
     let [ra, rb] = [one(pair.params()[0])?, one(pair.params()[1])?];
+    for (p, (r, rule)) in pair.params().into_iter().zip([&ra, &rb]) {
+        if r[0] > r[1] {
+            let mm = |v: f64| format!("{} mm", crate::limits::show_rounded(v * 1e3, 4));
+            return Err(CoreError::Patient(format!(
+                "no travel of {p} exists on this frame: {rule} needs {} ≤ {p} ≤ {}, which no {p} meets (the frame has \
+                 c = {}, d = {}, f = {}, L = {}); shorten c, or give the adjustment's travel",
+                mm(r[0]),
+                mm(r[1]),
+                mm(frame.get(ArmParam::C)),
+                mm(frame.get(ArmParam::D)),
+                crate::limits::show_rounded(frame.get(ArmParam::F), 4),
+                mm(frame.get(ArmParam::L)),
+            )));
+        }
+    }
     Ok(([ra.0, rb.0], [ra.1, rb.1]))
 }
 

@@ -14,7 +14,7 @@ use crate::arm::design::ArmParam;
 use crate::arm::design::{ArmDesign, Rig};
 use crate::bands::material::{Material, SpringBands};
 use crate::error::{CoreError, Result};
-use crate::io::import::{Quantity, Table};
+use crate::io::import::{Field, Quantity, Table, UnitAssumed};
 
 /// One rig reading.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -42,71 +42,190 @@ pub enum Convention {
     RawTable,
 }
 
-fn col(t: &Table, names: &[&str]) -> Option<usize> {
-    t.columns.iter().position(|c| {
-        let n = c.name.trim().to_lowercase();
-        names.iter().any(|k| {
-            n == *k
-                || n.starts_with(&format!("{k} "))
-                || n.starts_with(&format!("{k}("))
-                || n.starts_with(&format!("{k} ["))
-        })
-    })
+const PHI: [Field; 4] = [
+    Field { what: "φ1", names: &["phi1", "φ1"] },
+    Field { what: "φ2", names: &["phi2", "φ2"] },
+    Field { what: "φ3", names: &["phi3", "φ3"] },
+    Field { what: "φ4", names: &["phi4", "φ4"] },
+];
+const TYPE: Field = Field { what: "type", names: &["type"] };
+const SEQUENCE: Field = Field { what: "sequence", names: &["sequence", "seq"] };
+const ELBOW: Field =
+    Field { what: "elbow force", names: &["f_elbow", "elbow", "force at elbow", "elbow force", "f elbow"] };
+const WRIST: Field =
+    Field { what: "wrist force", names: &["f_wrist", "wrist", "force at wrist", "wrist force", "f wrist"] };
+const PLANE: Field = Field { what: "plane", names: &["plane"] };
+const ALPHA: Field = Field { what: "elbow angle α", names: &["alpha", "α", "elbow angle"] };
+const X: Field = Field { what: "x", names: &["x"] };
+const Y: Field = Field { what: "y", names: &["y"] };
+const E: Field = Field { what: "e", names: &["e"] };
+const W: Field = Field { what: "w", names: &["w"] };
+const RUN: Field = Field { what: "run label", names: &["run", "sequence", "seq", "label"] };
+
+/// A rig table read: its convention, its readings, and the units taken for columns whose
+/// header gives none.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigReading {
+    pub convention: Convention,
+    pub points: Vec<RigPoint>,
+    pub units_assumed: Vec<UnitAssumed>,
 }
 
-fn need(t: &Table, names: &[&str], what: &str) -> Result<usize> {
-    col(t, names)
-        .ok_or_else(|| CoreError::Import(format!("rig table: no {what} column (looked for {})", names.join(", "))))
+/// The largest force a rig reading of an arm support may have: its spring scales read 0 to 25 N
+/// (an arm weighs about 20 N); a reading beyond is in another unit.
+pub const RIG_MAX_FORCE_N: f64 = 100.0;
+
+/// The column of field `f` (`None` where it is optional and absent), checked for its unit:
+/// angles in degrees, forces in a unit of force; a column without a unit is taken in the rig's
+/// units (degrees; newtons, which its spring scales read) and said so in `assumed`. A column of
+/// labels (a type, a run, a plane) has no unit.
+fn rig_column(
+    t: &Table,
+    f: &Field,
+    force: bool,
+    required: bool,
+    assumed: &mut Vec<UnitAssumed>,
+) -> Result<Option<usize>> {
+    column_of(t, f, force, required, false, assumed)
 }
 
-fn text_or_number(t: &Table, c: usize, r: usize) -> String {
-    let col = &t.columns[c];
-    match col.text.get(r) {
-        Some(t) if col.quantity == Quantity::Text => t.trim().to_string(),
-        _ => format!("{}", col.values[r]),
+/// [`rig_column`] for a column of labels.
+fn rig_labels(t: &Table, f: &Field, required: bool) -> Result<Option<usize>> {
+    column_of(t, f, false, required, true, &mut Vec::new())
+}
+
+fn column_of(
+    t: &Table,
+    f: &Field,
+    force: bool,
+    required: bool,
+    label: bool,
+    assumed: &mut Vec<UnitAssumed>,
+) -> Result<Option<usize>> {
+    let Some(i) = t.field(f, None)? else {
+        return if required {
+            Err(CoreError::Import(format!(
+                "{}rig table: no {} column (looked for {})",
+                t.origin(),
+                f.what,
+                f.names.join(", ")
+            )))
+        } else {
+            Ok(None)
+        };
+    };
+    let c = &t.columns[i];
+    if label {
+        return Ok(Some(i));
     }
+    match (&c.unit, force) {
+        (None, _) if c.unit_written.is_some() || c.quantity == Quantity::Text => {
+            let q = if force { Quantity::Force } else { Quantity::Other };
+            t.check_unit(i, f.what, q)?;
+        }
+        (None, true) => assumed.push(UnitAssumed {
+            column: c.name.clone(),
+            unit: "N".into(),
+            why: "the rig's forces are read in newtons (its spring scales read 0 to 25 N)".into(),
+        }),
+        (None, false) => assumed.push(UnitAssumed {
+            column: c.name.clone(),
+            unit: "deg".into(),
+            why: "the rig's angles are read in degrees".into(),
+        }),
+        (Some(_), true) => t.check_unit(i, f.what, Quantity::Force)?,
+        (Some(u), false) if u.symbol.to_lowercase().starts_with("deg") || u.symbol == "°" => {}
+        (Some(u), false) => {
+            return Err(CoreError::Import(format!(
+                "{}rig table: the {} column \"{}\" is in {}: the rig's angles are read in degrees (deg)",
+                t.origin(),
+                f.what,
+                c.name,
+                u.symbol
+            )));
+        }
+    }
+    Ok(Some(i))
+}
+
+/// Cell `r` of column `c` as a number, or an error naming the file, the line and the column.
+fn rig_number(t: &Table, c: usize, r: usize, what: &str) -> Result<f64> {
+    let at = || format!("{}rig table line {}, column `{}`", t.origin(), t.line_of(r), t.columns[c].name);
+    match t.columns[c].number(r) {
+        Ok(Some(v)) => Ok(v),
+        Ok(None) => {
+            Err(CoreError::Import(format!("{}: the cell is empty (a row cut short?) where {what} belongs", at())))
+        }
+        Err(why) => Err(CoreError::Import(format!("{}: {why} where {what} belongs", at()))),
+    }
+}
+
+fn rig_label(t: &Table, c: usize, r: usize) -> String {
+    t.columns[c].label(r).map_or(String::new(), |s| s.trim().to_string())
+}
+
+/// The run of row `r` (`D1`, `U2`, …), upper case; an empty cell names the line and the column.
+fn rig_run(t: &Table, c: usize, r: usize) -> Result<String> {
+    let run = rig_label(t, c, r).to_uppercase();
+    if run.is_empty() {
+        return Err(CoreError::Import(format!(
+            "{}rig table line {}, column `{}`: the cell is empty (a row cut short?) where the run (D1, U1, D2 or U2) belongs",
+            t.origin(),
+            t.line_of(r),
+            t.columns[c].name
+        )));
+    }
+    Ok(run)
 }
 
 /// Reads rig points from an imported table in either convention (recognised by its column names).
 pub fn rig_points(t: &Table) -> Result<(Convention, Vec<RigPoint>)> {
-    let num = |c: usize, r: usize| t.columns[c].values[r];
+    rig_reading(t).map(|r| (r.convention, r.points))
+}
+
+/// [`rig_points`] with the units taken for columns whose header gives none.
+pub fn rig_reading(t: &Table) -> Result<RigReading> {
+    let mut assumed = Vec::new();
     let mut out = Vec::new();
-    if col(t, &["phi1", "φ1"]).is_some() {
-        let (p1, p2, p3, p4) = (
-            need(t, &["phi1", "φ1"], "φ1")?,
-            need(t, &["phi2", "φ2"], "φ2")?,
-            need(t, &["phi3", "φ3"], "φ3")?,
-            need(t, &["phi4", "φ4"], "φ4")?,
-        );
-        let (ty, seq) = (need(t, &["type"], "type")?, need(t, &["sequence", "seq"], "sequence")?);
-        let (fe, fw) = (
-            need(t, &["f_elbow", "elbow", "force at elbow"], "elbow force")?,
-            col(t, &["f_wrist", "wrist", "force at wrist"]),
-        );
+    if PHI[0].find(t).is_some() {
+        let mut phi = [0usize; 4];
+        for k in 0..4 {
+            phi[k] = rig_column(t, &PHI[k], false, true, &mut assumed)?.unwrap_or(0);
+        }
+        let ty = rig_labels(t, &TYPE, true)?.unwrap_or(0);
+        let seq = rig_labels(t, &SEQUENCE, true)?.unwrap_or(0);
+        let fe = rig_column(t, &ELBOW, true, true, &mut assumed)?.unwrap_or(0);
+        let fw = rig_column(t, &WRIST, true, false, &mut assumed)?;
         for r in 0..t.rows() {
-            let kind = text_or_number(t, ty, r).chars().next().unwrap_or('A').to_ascii_uppercase();
-            let w = fw.map(|c| num(c, r)).filter(|v| v.is_finite());
+            let kind = rig_label(t, ty, r).chars().next().unwrap_or('A').to_ascii_uppercase();
+            let w = match fw {
+                Some(c) if kind == 'B' => Some(rig_number(t, c, r, "the wrist force")?),
+                _ => None,
+            };
             out.push(RigPoint {
-                phi1_deg: num(p1, r),
-                phi2_deg: num(p2, r),
-                phi3_deg: num(p3, r),
-                phi4_deg: num(p4, r),
+                phi1_deg: rig_number(t, phi[0], r, "an angle")?,
+                phi2_deg: rig_number(t, phi[1], r, "an angle")?,
+                phi3_deg: rig_number(t, phi[2], r, "an angle")?,
+                phi4_deg: rig_number(t, phi[3], r, "an angle")?,
                 kind,
-                sequence: text_or_number(t, seq, r).to_uppercase(),
-                f_elbow_n: num(fe, r),
-                f_wrist_n: if kind == 'B' { w } else { None },
+                sequence: rig_run(t, seq, r)?,
+                f_elbow_n: rig_number(t, fe, r, "a force")?,
+                f_wrist_n: w,
             });
         }
-        return check(t, Convention::PaperStates, out, [Some(p1), Some(p2), Some(p3), Some(p4), Some(fe)]);
+        let pts = check(t, out, [Some(phi[0]), Some(phi[1]), Some(phi[2]), Some(phi[3]), Some(fe)])?;
+        return Ok(RigReading { convention: Convention::PaperStates, points: pts, units_assumed: assumed });
     }
-    if col(t, &["plane"]).is_some() {
-        let plane = need(t, &["plane"], "plane")?;
-        let alpha = need(t, &["alpha", "α", "elbow angle"], "elbow angle α")?;
-        let (x, y) = (need(t, &["x"], "x")?, need(t, &["y"], "y")?);
-        let (e, w) = (need(t, &["e"], "e")?, col(t, &["w"]));
-        let seq = need(t, &["run", "sequence", "seq", "label"], "run label")?;
+    if PLANE.find(t).is_some() {
+        let plane = rig_labels(t, &PLANE, true)?.unwrap_or(0);
+        let alpha = rig_column(t, &ALPHA, false, true, &mut assumed)?.unwrap_or(0);
+        let x = rig_column(t, &X, false, true, &mut assumed)?.unwrap_or(0);
+        let y = rig_column(t, &Y, false, true, &mut assumed)?.unwrap_or(0);
+        let e = rig_column(t, &E, true, true, &mut assumed)?.unwrap_or(0);
+        let w = rig_column(t, &W, true, false, &mut assumed)?;
+        let seq = rig_labels(t, &RUN, true)?.unwrap_or(0);
         for r in 0..t.rows() {
-            let p = text_or_number(t, plane, r).to_uppercase();
+            let p = rig_label(t, plane, r).to_uppercase();
             let phi4 = match p.as_str() {
                 "P1" => 90.0,
                 "P2" => 45.0,
@@ -119,51 +238,58 @@ pub fn rig_points(t: &Table) -> Result<(Convention, Vec<RigPoint>)> {
                     )));
                 }
             };
-            let wv = w.map(|c| num(c, r)).filter(|v| v.is_finite() && *v != 0.0);
+            let wv = match w {
+                Some(c) => t.columns[c]
+                    .number(r)
+                    .map_err(|why| {
+                        CoreError::Import(format!(
+                            "{}rig table line {}, column `{}`: {why} where a force belongs",
+                            t.origin(),
+                            t.line_of(r),
+                            t.columns[c].name
+                        ))
+                    })?
+                    .filter(|v| *v != 0.0),
+                None => None,
+            };
             out.push(RigPoint {
-                phi1_deg: 180.0 - num(alpha, r),
-                phi2_deg: num(x, r),
-                phi3_deg: 90.0 - num(y, r),
+                phi1_deg: 180.0 - rig_number(t, alpha, r, "an angle")?,
+                phi2_deg: rig_number(t, x, r, "an angle")?,
+                phi3_deg: 90.0 - rig_number(t, y, r, "an angle")?,
                 phi4_deg: phi4,
                 kind: if wv.is_some() { 'B' } else { 'A' },
-                sequence: text_or_number(t, seq, r).to_uppercase(),
-                f_elbow_n: num(e, r),
+                sequence: rig_run(t, seq, r)?,
+                f_elbow_n: rig_number(t, e, r, "a force")?,
                 f_wrist_n: wv,
             });
         }
-        return check(t, Convention::RawTable, out, [Some(alpha), Some(x), Some(y), None, Some(e)]);
+        let pts = check(t, out, [Some(alpha), Some(x), Some(y), None, Some(e)])?;
+        return Ok(RigReading { convention: Convention::RawTable, points: pts, units_assumed: assumed });
     }
     Err(CoreError::Import(
         "not a rig table: expected the paper's states (phi1…phi4, type, sequence, elbow, wrist) or the rig's raw table (plane, alpha, x, y, e, w, run)".into(),
     ))
 }
 
-/// Every reading has its angles and force, a type and a run label; a message names the file,
-/// the line and the column. `numeric`: the columns φ1, φ2, φ3, φ4 and the elbow force are read
-/// from (`None`: derived from a label, as a raw table's φ4 from its plane).
-fn check(
-    t: &Table,
-    c: Convention,
-    pts: Vec<RigPoint>,
-    numeric: [Option<usize>; 5],
-) -> Result<(Convention, Vec<RigPoint>)> {
+/// Every reading has plausible angles and force, a type and a run label; a message names the
+/// file, the line and the column. `numeric`: the columns φ1, φ2, φ3, φ4 and the elbow force are
+/// read from (`None`: derived from a label, as a raw table's φ4 from its plane).
+fn check(t: &Table, pts: Vec<RigPoint>, numeric: [Option<usize>; 5]) -> Result<Vec<RigPoint>> {
     let at = |i: usize, col: usize| {
         format!("{}rig table line {}, column `{}`", t.origin(), t.line_of(i), t.columns[col].name)
     };
-    // A column of labels where numbers belong fails on its first row already.
-    if let Some(&col) = numeric.iter().flatten().find(|&&col| t.columns[col].quantity == Quantity::Text) {
-        return Err(CoreError::Import(format!(
-            "{}: `{}` is text where an angle or force belongs",
-            at(0, col),
-            t.columns[col].text.first().map_or("", |s| s.as_str())
-        )));
-    }
     for (i, p) in pts.iter().enumerate() {
-        if let Some(&col) = numeric.iter().flatten().find(|&&col| !t.columns[col].values[i].is_finite()) {
-            return Err(CoreError::Import(format!(
-                "{}: the cell is empty (a row cut short?) where an angle or force belongs",
-                at(i, col)
-            )));
+        for (v, col) in [(Some(p.f_elbow_n), numeric[4]), (p.f_wrist_n, None)] {
+            if let Some(v) = v
+                && v.abs() > RIG_MAX_FORCE_N
+            {
+                let at = col.map_or(format!("{}rig table line {}", t.origin(), t.line_of(i)), |c| at(i, c));
+                return Err(CoreError::Import(format!(
+                    "{at}: a force of {} N is beyond what the rig's scales read for an arm support ({RIG_MAX_FORCE_N} N \
+                     at most; its scales read 0 to 25 N): a force in another unit?",
+                    crate::limits::show_rounded(v, 6)
+                )));
+            }
         }
         let values = [p.phi1_deg, p.phi2_deg, p.phi3_deg, p.phi4_deg, p.f_elbow_n];
         for (k, (col, v)) in numeric.iter().zip(values).enumerate() {
@@ -208,7 +334,7 @@ fn check(
     if pts.is_empty() {
         return Err(CoreError::Import(format!("{}the rig table has no readings", t.origin())));
     }
-    Ok((c, pts))
+    Ok(pts)
 }
 
 /// The force a compared reading stands for: at the elbow, or at the wrist (type B).

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{CoreError, Result};
-use crate::io::import::{Quantity, Table};
+use crate::io::import::{LeftOut, Quantity, Table, UnitAssumed};
 
 /// The band as tested: unloaded length, cross-section and strands (a looped band is two).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -68,24 +68,101 @@ impl ColumnChoice {
     }
 }
 
+/// The largest stretch any elastomer survives: the most extensible common rubbers break at
+/// about 1000 % elongation (Smooth-On, Dragon Skin 10 technical bulletin: 1000 %; Ecoflex 00-30:
+/// 900 %; natural rubber gum about 700 %), a stretch λ of 11. A record beyond it is a wrong unit
+/// or a wrong unloaded length, never a band.
+pub const MAX_STRETCH: f64 = 11.0;
+/// A band cannot be pushed shorter than about half its length (it buckles and goes slack):
+/// a record below it is a wrong unit or unloaded length too.
+pub const MIN_STRETCH: f64 = 0.5;
+/// An extension column without a unit is taken in the one unit of m, cm, mm and in that keeps the
+/// record's largest stretch within what a rubber band reaches before it breaks (natural rubber's
+/// 700 % elongation at break, λ = 8), where only one does.
+pub const INFERRED_STRETCH: f64 = 8.0;
+
+/// A tensile record read from a table: the record, the rows left out (the table's lines that are
+/// no row and the rows without a time, an extension and a force), and the units taken where the
+/// header gives none.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TensileRead {
+    pub record: TensileRecord,
+    /// The first [`crate::io::import::MAX_LISTED_SKIPS`] rows left out, by line.
+    pub left_out: Vec<LeftOut>,
+    pub left_out_count: usize,
+    pub units_assumed: Vec<UnitAssumed>,
+}
+
+/// The column of a role: chosen, or the one column of the first quantity in `qs` the table has
+/// (two such columns are refused: which one is meant is the user's choice).
+fn pick(t: &Table, sel: &Option<String>, qs: &[Quantity], what: &str) -> Result<usize> {
+    if let Some(s) = sel {
+        return t.column(s);
+    }
+    let Some(all) = qs.iter().map(|q| t.find_all(*q)).find(|a| !a.is_empty()) else {
+        return Err(CoreError::Import(format!(
+            "{}no {what} column recognised among the columns {}; choose the time, extension and force columns by name or index",
+            t.origin(),
+            t.describe_columns()
+        )));
+    };
+    if all.len() > 1 {
+        let names: Vec<&str> = all.iter().map(|&i| t.columns[i].name.as_str()).collect();
+        return Err(CoreError::Import(format!(
+            "{}two {what} columns, \"{}\": choose the time, extension and force columns by name or index",
+            t.origin(),
+            names.join("\", \"")
+        )));
+    }
+    Ok(all[0])
+}
+
+/// The factor to SI of an extension (or length, or strain) column without a unit, where exactly
+/// one of the candidate units keeps the record's stretch within what a band reaches; `None`
+/// where none or several do.
+fn infer_extension(values: &[f64], quantity: Quantity, length0_m: f64) -> Option<(&'static str, f64)> {
+    let (lo, hi) = values
+        .iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    if !(lo.is_finite() && hi.is_finite()) {
+        return None;
+    }
+    let stretch = |v: f64, f: f64| match quantity {
+        Quantity::Length => v * f / length0_m,
+        Quantity::Strain => 1.0 + v * f,
+        _ => 1.0 + v * f / length0_m,
+    };
+    let candidates: &[(&str, f64)] = match quantity {
+        Quantity::Strain => &[("fraction", 1.0), ("%", 1e-2)],
+        _ => &[("m", 1.0), ("cm", 1e-2), ("mm", 1e-3), ("in", 0.0254)],
+    };
+    let fits: Vec<(&'static str, f64)> = candidates
+        .iter()
+        .copied()
+        .filter(|(_, f)| {
+            let (a, b) = (stretch(lo, *f), stretch(hi, *f));
+            a >= MIN_STRETCH && b <= INFERRED_STRETCH && b > 1.0
+        })
+        .collect();
+    (fits.len() == 1).then(|| fits[0])
+}
+
 impl TensileRecord {
     /// The record from an imported table, recognising columns by unit and name unless chosen.
     pub fn from_table(t: &Table, choice: &ColumnChoice, length0_m: f64) -> Result<TensileRecord> {
-        let pick = |sel: &Option<String>, qs: &[Quantity], what: &str| -> Result<usize> {
-            match sel {
-                Some(s) => t.column(s),
-                None => qs.iter().find_map(|q| t.find(*q)).ok_or_else(|| {
-                    CoreError::Import(format!(
-                        "{}no {what} column recognised among the columns {}; choose the time, extension and force columns by name or index",
-                        t.origin(),
-                        t.describe_columns()
-                    ))
-                }),
-            }
-        };
-        let ti = pick(&choice.time, &[Quantity::Time], "time")?;
-        let xi = pick(&choice.extension, &[Quantity::Extension, Quantity::Length, Quantity::Strain], "extension")?;
-        let fi = pick(&choice.force, &[Quantity::Force], "force")?;
+        Ok(TensileRecord::read(t, choice, length0_m)?.record)
+    }
+
+    /// [`TensileRecord::from_table`] with the rows left out and the units assumed. A force
+    /// column without a unit is refused; an extension column without one takes the unit its
+    /// magnitudes leave no doubt about (said in `units_assumed`) or is refused; a time column
+    /// without one is in seconds (said too). A record stretched beyond [`MAX_STRETCH`] or below
+    /// [`MIN_STRETCH`] is refused.
+    pub fn read(t: &Table, choice: &ColumnChoice, length0_m: f64) -> Result<TensileRead> {
+        let ti = pick(t, &choice.time, &[Quantity::Time], "time")?;
+        let xi = pick(t, &choice.extension, &[Quantity::Extension, Quantity::Length, Quantity::Strain], "extension")?;
+        let fi = pick(t, &choice.force, &[Quantity::Force], "force")?;
         if ti == xi || xi == fi || ti == fi {
             return Err(CoreError::Import(format!(
                 "{}time, extension and force must be three different columns (columns {})",
@@ -93,35 +170,128 @@ impl TensileRecord {
                 t.describe_columns()
             )));
         }
-        let x = &t.columns[xi];
-        let length_m = match x.quantity {
-            Quantity::Length => x.values.clone(),
-            Quantity::Strain => x.values.iter().map(|e| length0_m * (1.0 + e)).collect(),
-            _ => x.values.iter().map(|d| length0_m + d).collect(),
+        let mut units_assumed = Vec::new();
+        let (tc, xc) = (&t.columns[ti], &t.columns[xi]);
+        if tc.unit.is_some() || tc.unit_written.is_some() {
+            t.check_unit(ti, "time", Quantity::Time)?;
+        } else {
+            units_assumed.push(UnitAssumed {
+                column: tc.name.clone(),
+                unit: "s".into(),
+                why: "a time column without a unit is in seconds, as tensile testers write it".into(),
+            });
+        }
+        t.check_unit(fi, "force", Quantity::Force)?;
+        // The extension: a length, or a strain.
+        let quantity = match &xc.unit {
+            Some(u) if u.quantity == Quantity::Strain => Quantity::Strain,
+            _ if xc.quantity == Quantity::Strain => Quantity::Strain,
+            _ if xc.quantity == Quantity::Length => Quantity::Length,
+            _ => Quantity::Extension,
         };
-        // A row with an empty cell in one of the three columns is incomplete: left out.
-        let mut rec = TensileRecord::default();
-        let time = &t.columns[ti].values;
-        let force = &t.columns[fi].values;
-        for r in 0..time.len() {
-            if time[r].is_finite() && length_m[r].is_finite() && force[r].is_finite() {
-                rec.time_s.push(time[r]);
-                rec.length_m.push(length_m[r]);
-                rec.force_n.push(force[r]);
+        let mut x_factor = 1.0;
+        if xc.unit.is_some() || xc.unit_written.is_some() {
+            t.check_unit(
+                xi,
+                "extension",
+                if quantity == Quantity::Strain { Quantity::Strain } else { Quantity::Extension },
+            )?;
+        } else {
+            match infer_extension(&xc.values, quantity, length0_m) {
+                Some((unit, f)) => {
+                    x_factor = f;
+                    units_assumed.push(UnitAssumed {
+                        column: xc.name.clone(),
+                        unit: unit.into(),
+                        why: format!(
+                            "the header gives no unit, and only {unit} keeps the record's stretch within what a band reaches \
+                             ({MIN_STRETCH} to {INFERRED_STRETCH}) on an unloaded length of {} mm",
+                            crate::limits::show_rounded(length0_m * 1e3, 6)
+                        ),
+                    });
+                }
+                None => {
+                    return Err(CoreError::NoUnit {
+                        origin: t.origin(),
+                        what: quantity.name().to_string(),
+                        column: xc.name.clone(),
+                        example: format!("{} ({})", xc.bare, if quantity == Quantity::Strain { "%" } else { "mm" }),
+                        units: if quantity == Quantity::Strain { "%, mm/mm".into() } else { "m, cm, mm, in".into() },
+                    });
+                }
             }
         }
+        let mut rec = TensileRecord::default();
+        let mut left_out = t.skipped();
+        let mut left_out_count = t.rows_skipped_count;
+        for r in 0..t.rows() {
+            let mut cells = [0.0; 3];
+            let mut why = None;
+            for (k, (c, what)) in [(ti, "time"), (xi, "extension"), (fi, "force")].into_iter().enumerate() {
+                match t.columns[c].number(r) {
+                    Ok(Some(v)) => cells[k] = v,
+                    Ok(None) => {
+                        why = why.or(Some(format!("no {what} (the cell of \"{}\" is empty)", t.columns[c].name)))
+                    }
+                    Err(e) => why = why.or(Some(format!("{what} column \"{}\": {e}", t.columns[c].name))),
+                }
+            }
+            if let Some(reason) = why {
+                left_out_count += 1;
+                if left_out.len() < crate::io::import::MAX_LISTED_SKIPS {
+                    left_out.push(LeftOut { line: t.line_of(r), reason });
+                }
+                continue;
+            }
+            let x = cells[1] * x_factor;
+            let length = match quantity {
+                Quantity::Length => x,
+                Quantity::Strain => length0_m * (1.0 + x),
+                _ => length0_m + x,
+            };
+            rec.time_s.push(cells[0]);
+            rec.length_m.push(length);
+            rec.force_n.push(cells[2]);
+        }
+        left_out.sort_by_key(|l| l.line);
         if rec.time_s.len() < 3 {
             return Err(CoreError::Import(format!(
                 "{}only {} complete data rows (of {}) in the columns {}, {} and {}: too few for a tensile record",
                 t.origin(),
                 rec.time_s.len(),
-                time.len(),
+                t.rows(),
                 t.columns[ti].name,
-                x.name,
+                xc.name,
                 t.columns[fi].name
             )));
         }
-        Ok(rec)
+        rec.check_stretch(length0_m, &xc.name)?;
+        Ok(TensileRead { record: rec, left_out, left_out_count, units_assumed })
+    }
+
+    /// The record's stretch lies within what a band can take ([`MIN_STRETCH`] to [`MAX_STRETCH`]).
+    pub fn check_stretch(&self, length0_m: f64, column: &str) -> Result<()> {
+        let (lo, hi) = self
+            .length_m
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), l| (a.min(*l / length0_m), b.max(*l / length0_m)));
+        let l0 = crate::limits::show_rounded(length0_m * 1e3, 6);
+        if hi > MAX_STRETCH {
+            return Err(CoreError::Import(format!(
+                "a stretch of {} (the column \"{column}\" on an unloaded length of {l0} mm) is beyond what any \
+                 elastomer survives: the most extensible rubbers break near a stretch of {MAX_STRETCH} (1000 % \
+                 elongation, Smooth-On Dragon Skin 10); check the column's unit and the unloaded length",
+                crate::limits::show_rounded(hi, 4)
+            )));
+        }
+        if lo < MIN_STRETCH {
+            return Err(CoreError::Import(format!(
+                "a stretch of {} (the column \"{column}\" on an unloaded length of {l0} mm) is below {MIN_STRETCH}: a band \
+                 cannot be pushed to less than half its length; check the column's unit and the unloaded length",
+                crate::limits::show_rounded(lo, 4)
+            )));
+        }
+        Ok(())
     }
 
     pub fn len(&self) -> usize {

@@ -53,11 +53,7 @@ pub struct StockSpring {
 }
 
 /// A row left out, and why.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct LeftOut {
-    pub line: usize,
-    pub reason: String,
-}
+pub use crate::io::import::LeftOut;
 
 /// A catalogue read from a table.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -95,32 +91,41 @@ const OUTER: Field =
     Field { what: "outer diameter", names: &["OD", "outer diameter", "outside diameter", "de", "d_e", "d_o"] };
 const MATERIAL: Field = Field { what: "material", names: &["material", "werkstoff", "matériau", "wire material"] };
 
+/// The longest free length a stock extension spring has (catalogues stop well below 1 m): a
+/// row beyond it is in another unit.
+pub const MAX_FREE_LENGTH_M: f64 = 2.0;
+/// The most an extension spring is drawn out, as its max length over its free length.
+pub const MAX_STRETCH_RATIO: f64 = 10.0;
+/// The spring indices D/d coils are wound to (2 to 30; 4 to 12 is usual).
+pub const INDEX_RANGE: [f64; 2] = [2.0, 30.0];
+
 impl Catalogue {
     /// The bundled sample.
     pub fn sample() -> Result<Catalogue> {
-        Catalogue::from_reader(SAMPLE.as_bytes(), "the sample catalogue")
+        Catalogue::from_reader(SAMPLE.as_bytes(), "the sample catalogue", &[])
     }
 
-    /// A catalogue file as a spring maker exports it.
-    pub fn from_file(path: &Path) -> Result<Catalogue> {
+    /// A catalogue file as a spring maker exports it; `wires` are a project's own wire
+    /// materials (the bundled ones are always known).
+    pub fn from_file(path: &Path, wires: &[Wire]) -> Result<Catalogue> {
         let mut t = import_file(path, &ImportOptions::default())?;
         t.source = path.display().to_string();
-        Catalogue::from_table(&t)
+        Catalogue::from_table(&t, wires)
     }
 
     /// A catalogue from any reader; `source` names it in messages.
-    pub fn from_reader<R: Read>(r: R, source: &str) -> Result<Catalogue> {
+    pub fn from_reader<R: Read>(r: R, source: &str, wires: &[Wire]) -> Result<Catalogue> {
         let mut t = import_reader(r, &ImportOptions::default())?;
         t.source = source.to_string();
-        Catalogue::from_table(&t)
+        Catalogue::from_table(&t, wires)
     }
 
-    /// The springs of an imported table.
-    pub fn from_table(t: &Table) -> Result<Catalogue> {
+    /// The springs of an imported table. A row naming a wire material that is neither bundled
+    /// nor one of `wires` is left out (its mass and coils could not be computed).
+    pub fn from_table(t: &Table, wires: &[Wire]) -> Result<Catalogue> {
         let origin = t.origin();
         let column = |f: &Field, want: Option<Quantity>| t.field(f, want);
         let need = |f: &Field, q: Quantity| t.need(f, q);
-        let part = PART.find(t);
         let rate = need(&RATE, Quantity::Rate)?;
         let initial = need(&INITIAL, Quantity::Force)?;
         let free = need(&FREE, Quantity::Length)?;
@@ -134,16 +139,24 @@ impl Catalogue {
         let wire = column(&WIRE, Some(Quantity::Length))?;
         let mean = column(&MEAN, Some(Quantity::Length))?;
         let outer = column(&OUTER, Some(Quantity::Length))?;
-        let material = MATERIAL.find(t);
+        let material = column(&MATERIAL, None)?;
+        let part = column(&PART, None)?;
 
         let cols = Columns { part, rate, initial, free, max_length, max_load, wire, mean, outer, material };
         let mut springs = Vec::new();
-        let mut left_out: Vec<LeftOut> =
-            t.rows_skipped.iter().map(|&line| LeftOut { line, reason: "the row could not be read".into() }).collect();
+        let mut left_out: Vec<LeftOut> = t.skipped();
         let mut left_out_count = t.rows_skipped_count;
+        let known: Vec<String> = wires.iter().cloned().chain(super::wires()).map(|w| w.name).collect();
         for r in 0..t.rows() {
             let line = t.line_of(r);
-            let row = cols.row(t, r, line);
+            let row = cols.row(t, r, line).and_then(|s| match &s.material {
+                Some(m) if !known.contains(m) => Err(format!(
+                    "its material `{m}` is not a known wire material ({}): its mass and coils cannot be computed; \
+                     name one of those, or add the wire to the project's wire materials",
+                    known.join(", ")
+                )),
+                _ => Ok(s),
+            });
             match row {
                 Ok(s) => springs.push(s),
                 Err(reason) => {
@@ -181,16 +194,15 @@ impl Columns {
     /// Row `r` (from file line `line`) as a spring, or why it is none.
     fn row(&self, t: &Table, r: usize, line: usize) -> std::result::Result<StockSpring, String> {
         let Columns { part, rate, initial, free, max_length, max_load, wire, mean, outer, material } = *self;
-        let value = |i: usize, r: usize| t.columns[i].values.get(r).copied().unwrap_or(f64::NAN);
-        let text = |i: usize, r: usize| -> Option<String> {
-            let c = &t.columns[i];
-            match c.text.get(r) {
-                Some(s) if !s.trim().is_empty() => Some(s.trim().to_string()),
-                // A part number written as a number.
-                _ => c.values.get(r).filter(|v| v.is_finite()).map(|v| format!("{v}")),
-            }
+        // A cell that is not a number is named; an empty one reads as missing (NaN).
+        let value = |i: usize, r: usize| -> std::result::Result<f64, String> {
+            t.columns[i]
+                .number(r)
+                .map(|v| v.unwrap_or(f64::NAN))
+                .map_err(|why| format!("its {}: {why}", t.columns[i].bare))
         };
-        let (k, f_i, l_f) = (value(rate, r), value(initial, r), value(free, r));
+        let text = |i: usize, r: usize| -> Option<String> { t.columns[i].label(r).map(|s| s.trim().to_string()) };
+        let (k, f_i, l_f) = (value(rate, r)?, value(initial, r)?, value(free, r)?);
         let positive = |what: &str, v: f64, unit: &str| {
             if v.is_finite() && v > 0.0 {
                 Ok(v)
@@ -205,19 +217,35 @@ impl Columns {
             return Err(format!("its rate {k:e} N/m is below {MIN_RATE_N_PER_M} N/m: not a spring"));
         }
         let l_f = positive("free length", l_f, "m")?;
+        if l_f > MAX_FREE_LENGTH_M {
+            return Err(format!(
+                "its free length {} mm is beyond any stock extension spring's ({} m at most): a length in another unit?",
+                crate::limits::show_rounded(l_f * 1e3, 6),
+                MAX_FREE_LENGTH_M
+            ));
+        }
         if f_i.is_nan() {
             return Err("its initial tension is empty or not a number".into());
         }
         if !(f_i.is_finite() && f_i >= 0.0) {
             return Err(format!("its initial tension is {f_i} N, not zero or more"));
         }
-        let (max_load_n, max_length_m) = match (max_load.map(|i| value(i, r)), max_length.map(|i| value(i, r))) {
+        let opt = |c: Option<usize>| -> std::result::Result<Option<f64>, String> { c.map(|i| value(i, r)).transpose() };
+        let (max_load_n, max_length_m) = match (opt(max_load)?, opt(max_length)?) {
             (Some(f), _) if f.is_finite() => (f, l_f + (f - f_i) / k),
             (_, Some(l)) if l.is_finite() => (f_i + k * (l - l_f), l),
             _ => return Err("it has neither a max load nor a max length".into()),
         };
         if !(max_load_n.is_finite() && max_length_m.is_finite()) {
             return Err(format!("its max load and length are {max_load_n} N and {max_length_m} m"));
+        }
+        if max_length_m > MAX_STRETCH_RATIO * l_f {
+            return Err(format!(
+                "its max length {} mm is more than {MAX_STRETCH_RATIO} times its free length {} mm, beyond what an \
+                 extension spring reaches: a length in another unit?",
+                crate::limits::show_rounded(max_length_m * 1e3, 6),
+                crate::limits::show_rounded(l_f * 1e3, 6)
+            ));
         }
         if max_load_n <= f_i || max_length_m <= l_f {
             return Err(format!(
@@ -227,8 +255,8 @@ impl Columns {
                 l_f * 1e3
             ));
         }
-        let d = wire.map(|i| value(i, r)).filter(|v| v.is_finite());
-        let mean_d = match (mean.map(|i| value(i, r)).filter(|v| v.is_finite()), outer.map(|i| value(i, r))) {
+        let d = opt(wire)?.filter(|v| v.is_finite());
+        let mean_d = match (opt(mean)?.filter(|v| v.is_finite()), opt(outer)?) {
             (Some(m), _) => Some(m),
             (None, Some(od)) if od.is_finite() => d.map(|d| od - d),
             _ => None,
@@ -244,6 +272,19 @@ impl Columns {
                     "its mean coil diameter {:.3} mm is not larger than its wire {:.3} mm (nor at most 1 m)",
                     m * 1e3,
                     d * 1e3
+                ));
+            }
+            if let Some(m) = mean_d
+                && !(INDEX_RANGE[0]..=INDEX_RANGE[1]).contains(&(m / d))
+            {
+                return Err(format!(
+                    "its spring index D/d = {} ({:.3} mm over {:.3} mm wire) is not {} to {}, what a coil can be wound to: \
+                     a diameter in another unit?",
+                    crate::limits::show_rounded(m / d, 3),
+                    m * 1e3,
+                    d * 1e3,
+                    INDEX_RANGE[0],
+                    INDEX_RANGE[1]
                 ));
             }
         }
@@ -436,7 +477,7 @@ mod tests {
                    A2;-1;2;40;60;1,0;10;music-wire\n\
                    A3;0,5;2;40;1;1,0;10;music-wire\n\
                    A4;0,5;2;40;60;1,0;0,8;music-wire\n";
-        let c = Catalogue::from_reader(csv.as_bytes(), "t").unwrap();
+        let c = Catalogue::from_reader(csv.as_bytes(), "t", &[]).unwrap();
         assert_eq!(c.springs.len(), 1);
         let s = &c.springs[0];
         assert_eq!(s.part, "A1");
@@ -449,15 +490,15 @@ mod tests {
         assert!(c.left_out[1].reason.contains("max load"), "{:?}", c.left_out);
         assert!(c.left_out[2].reason.contains("mean coil diameter"), "{:?}", c.left_out);
         // A column without its unit, and a table without a rate, are refused by name.
-        let e = Catalogue::from_reader("part,k,F_i (N),L_f (mm),F_max (N)\nA,1,1,1,2\n".as_bytes(), "t")
+        let e = Catalogue::from_reader("part,k,F_i (N),L_f (mm),F_max (N)\nA,1,1,1,2\n".as_bytes(), "t", &[])
             .unwrap_err()
             .to_string();
         assert!(e.contains("rate column \"k\" has no unit"), "{e}");
-        let e = Catalogue::from_reader("part,F_i (N),L_f (mm),F_max (N)\nA,1,1,2\n".as_bytes(), "t")
+        let e = Catalogue::from_reader("part,F_i (N),L_f (mm),F_max (N)\nA,1,1,2\n".as_bytes(), "t", &[])
             .unwrap_err()
             .to_string();
         assert!(e.contains("no rate column"), "{e}");
-        let e = Catalogue::from_reader("part,k (N/mm),F_i (N),L_f (mm),F_max (N)\nA,-1,1,1,2\n".as_bytes(), "t")
+        let e = Catalogue::from_reader("part,k (N/mm),F_i (N),L_f (mm),F_max (N)\nA,-1,1,1,2\n".as_bytes(), "t", &[])
             .unwrap_err()
             .to_string();
         assert!(e.contains("no row") && e.contains("line 2"), "{e}");

@@ -124,12 +124,7 @@ pub fn with_units(t: &Table, mapping: [usize; 3], units: &[Option<String>; 3]) -
             poise_core::io::import::parse_unit(u)
         };
         let Some(new) = new else { continue };
-        let old = c.unit.as_ref().map_or(1.0, |o| o.to_si);
-        for v in &mut c.values {
-            *v = *v / old * new.to_si;
-        }
-        c.quantity = new.quantity;
-        c.unit = Some(new);
+        c.set_unit(new);
     }
     out
 }
@@ -326,7 +321,10 @@ impl BandsView {
                 extension: Some(xi.to_string()),
                 force: Some(fi.to_string()),
             };
-            let record = TensileRecord::from_table(&table, &choice, geometry.length0_m).map_err(|e| e.to_string())?;
+            let record = TensileRecord::from_table(&table, &choice, geometry.length0_m).map_err(|e| match e {
+                poise_core::CoreError::NoUnit { .. } => format!("{e}, or choose its unit beside the column above"),
+                e => e.to_string(),
+            })?;
             let mut m = poise_core::bands::material::Material {
                 name,
                 source: v.path.clone(),

@@ -132,7 +132,23 @@ impl Tool for Export {
 
     fn apply(&mut self, action: ExportAction, cx: &mut Cx, peers: &dyn Peers) {
         match action {
-            ExportAction::Ask(kind) => cx.then.push(Action::Browse(kind.purpose())),
+            ExportAction::Ask(kind) => {
+                // A design that names no unknowns is exported as stored: where it is not
+                // balanced, the refusal comes before the file dialog, not after it.
+                if cx.doc.unknowns().is_empty() {
+                    let v = poise_core::Verification::of(cx.doc.design());
+                    if !v.is_success() {
+                        cx.error(format!(
+                            "Cannot export {}: the design as it stands is {} and names no unknowns to solve for, so \
+                             nothing is written (mark the parameters to solve for as unknowns and Solve, or undo the edit)",
+                            kind.what(),
+                            v.words()
+                        ));
+                        return;
+                    }
+                }
+                cx.then.push(Action::Browse(kind.purpose()))
+            }
             ExportAction::Write(kind, path) => self.start(kind, path, cx, peers),
         }
     }

@@ -112,11 +112,12 @@ impl MeasureView {
         let t = self.table.as_ref()?;
         let mut out = (**t).clone();
         for c in &mut out.columns {
-            c.name = format!("_{}", c.name);
+            let hidden = format!("_{}", c.name);
+            c.rename(&hidden);
         }
         for (k, &i) in keys(self.convention).iter().zip(&self.mapping) {
             if let Some(c) = out.columns.get_mut(i) {
-                c.name = (*k).to_string();
+                c.rename(k);
             }
         }
         Some(out)
@@ -218,8 +219,18 @@ impl Tool for MeasureView {
         self.import.is_running() || self.identify.run.is_running()
     }
 
+    /// The readings were of the replaced project's prototype: a new or another project starts
+    /// without them (the Identify form's choices stay).
     fn forget(&mut self) {
+        self.import.clear();
         self.identify.run.clear();
+        self.path.clear();
+        self.table = None;
+        self.mapping.clear();
+        self.sets.clear();
+        self.error = None;
+        self.selected = 0;
+        self.computed_for = None;
     }
 
     fn session(&self, revision: u64, into: &mut Session) {

@@ -121,7 +121,7 @@ impl MeasurementsPanel<'_> {
                 ui.end_row();
                 for r in 0..t.rows().min(4) {
                     for c in &t.columns {
-                        let cell = if c.text.is_empty() { format!("{}", c.values[r]) } else { printable(&c.text[r]) };
+                        let cell = printable(&c.label(r).unwrap_or_default());
                         ui.label(cell);
                     }
                     ui.end_row();

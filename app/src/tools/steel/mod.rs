@@ -313,7 +313,7 @@ impl SteelView {
                 SourceSpec::Catalogue(path, wire) => {
                     let catalogue = match &path {
                         None => Catalogue::sample(),
-                        Some(p) => Catalogue::from_file(std::path::Path::new(p)),
+                        Some(p) => Catalogue::from_file(std::path::Path::new(p), &extra_wires),
                     }
                     .map_err(|e| e.to_string())?;
                     let left = catalogue.left_out_count;
