@@ -397,3 +397,68 @@ fn every_dxf_opens_in_ezdxf_and_librecad() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `--as-built` (issue 37 §4): a prototype is documented as it stands. The arm support with
+/// k2 changed is not balanced: without `--as-built` every document is refused and nothing is
+/// written; with it the drawing says "AS BUILT: not balanced" by its title block, the cut list
+/// lists the edited stiffness, the report says the verdict at its head, and `--tolerances`
+/// (an analysis of the balanced design) is refused with it.
+#[test]
+fn as_built_documents_a_design_that_is_not_balanced() {
+    let (svg, dxf, html) = (temp("built.svg"), temp("built.dxf"), temp("built.html"));
+    for p in [&svg, &dxf, &html] {
+        let _ = std::fs::remove_file(p);
+    }
+    let set = ["--example", "arm-support", "--set", "k2=450"];
+    let export = |extra: &[&str]| {
+        let mut a = vec!["export"];
+        a.extend(set);
+        a.extend(["--svg", svg.to_str().unwrap(), "--dxf", dxf.to_str().unwrap(), "--json"]);
+        a.extend(extra);
+        poise(&a)
+    };
+    let refused = export(&[]);
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("not balanced"));
+    assert!(!svg.exists() && !dxf.exists());
+    let v = ok(&export(&["--as-built"]));
+    assert_eq!(v["verification"]["balanced"], false, "{v}");
+    assert_eq!(v["parameters"]["k2"], 450.0, "{v}");
+    for p in [&svg, &dxf] {
+        let text = std::fs::read_to_string(p).unwrap();
+        assert!(text.contains("AS BUILT: not balanced (largest residual"), "{}", p.display());
+    }
+    let mut bom = vec!["bom"];
+    bom.extend(set);
+    bom.extend(["--json", "--as-built"]);
+    let b = ok(&poise(&bom));
+    // Spring 2's leaves scale with its stiffness: 450 / 160 N/m of the balanced design's.
+    let leaves = |v: &serde_json::Value| -> Vec<f64> {
+        v["springs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|s| s["spring"] == 2)
+            .map(|s| s["k_n_per_m"].as_f64().unwrap())
+            .collect()
+    };
+    let balanced = ok(&poise(&["bom", "--example", "arm-support", "--json"]));
+    let k2 = balanced["parameters"]["k2"].as_f64().unwrap();
+    let (built, nominal) = (leaves(&b), leaves(&balanced));
+    assert_eq!(built.len(), nominal.len());
+    for (a, n) in built.iter().zip(&nominal) {
+        assert!((a - n * 450.0 / k2).abs() < 1e-9 * a, "{a} vs {n} × 450/{k2}");
+    }
+    let mut report = vec!["report"];
+    report.extend(set);
+    report.extend(["--out", html.to_str().unwrap(), "--json", "--as-built"]);
+    ok(&poise(&report));
+    let text = std::fs::read_to_string(&html).unwrap();
+    let head = &text[..text.find("<h2>").unwrap()];
+    assert!(head.contains("The design as built is not balanced (largest residual"), "{head}");
+    std::fs::remove_file(&html).unwrap();
+    report.extend(["--tolerances", "k1=5%"]);
+    let r = poise(&report);
+    assert!(!r.status.success() && String::from_utf8_lossy(&r.stderr).contains("--as-built"));
+    assert!(!html.exists());
+}

@@ -1641,16 +1641,31 @@ fn file_export_writes_the_drawing_the_cut_list_and_the_report() {
     wb.file_chosen(poise_app::tools::export::SVG, dir.join("no-such-dir/d.svg"));
     wb.wait();
     assert!(wb.message.is_error && wb.message.text.contains("Could not export"), "{}", wb.message.text);
-    // A design as built that is not balanced and names no unknowns: refused before the file
-    // dialog opens (issue 37 §4), naming why.
+    // A design as built that is not balanced and names no unknowns (issue 37 §4): written as it
+    // stands, the report with its verdict at its head, the drawing with it by its title block,
+    // and the status line says so.
     wb.files = None;
     wb.doc.set_param(poise_core::Param::K(2), 450.0);
-    for cmd in [Command::ExportDrawingSvg, Command::ExportDrawingDxf, Command::ExportCutList, Command::ExportReport] {
-        wb.run(cmd);
-        assert!(wb.files.is_none(), "{cmd:?} opened the file dialog");
-        assert!(wb.message.is_error && wb.message.text.contains("Cannot export"), "{}", wb.message.text);
-        assert!(wb.message.text.contains("not balanced"), "{}", wb.message.text);
+    wb.run(Command::ExportReport);
+    assert!(wb.files.is_some(), "the report's file dialog did not open");
+    for (purpose, name, expect) in [
+        (poise_app::tools::export::SVG, "b.svg", "AS BUILT: not balanced"),
+        (poise_app::tools::export::DXF, "b.dxf", "AS BUILT: not balanced"),
+        (poise_app::tools::export::CUT_LIST, "b.csv", "spring,leaf,material"),
+        (poise_app::tools::export::REPORT, "b.html", "The design as built is not balanced"),
+    ] {
+        wb.file_chosen(purpose, dir.join(name));
+        wb.wait();
+        assert!(!wb.message.is_error, "{}", wb.message.text);
+        assert!(wb.message.text.contains("of the design as built, which is not balanced"), "{}", wb.message.text);
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
+        assert!(text.contains(expect), "{name} lacks {expect}");
     }
+    // The cut list is of the design as it stands: spring 2's first leaf 400 N/m of the balanced
+    // k2 = 160 N/m scales to 1125 N/m at the edited 450 N/m.
+    let csv = std::fs::read_to_string(dir.join("b.csv")).unwrap();
+    assert!(csv.lines().any(|l| l.starts_with("2,1,") && l.contains(",1125.00,")), "{csv}");
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// Every menu shows the commands the README's menu table lists for it, and Help › About Poise
@@ -2082,10 +2097,12 @@ fn the_tolerance_panel_says_what_it_analyses() {
     assert_eq!(rel.with_param(Param::M(3)).value, 0.07);
 }
 
-/// Live, a form edit is followed too; an edit that unbalances a design without unknowns leaves
-/// the last answer shown (stale) and says why; undoing it brings the analysis back.
+/// Live, a form edit is followed too; an edit that unbalances a design without unknowns is
+/// followed as well (issue 37 §4): the design as it stands is analysed, the report says it is
+/// not balanced, the panel says so, and its spread grows with the imbalance; undoing it brings
+/// back the balanced answer.
 #[test]
-fn live_tolerance_follows_the_form_and_survives_an_unbalancing_edit() {
+fn live_tolerance_follows_the_form_and_a_design_as_built() {
     use poise_app::commands::Command;
     use poise_app::tools::tolerance::{TolRow, ToleranceAction};
     let mut wb = arm_workbench();
@@ -2094,30 +2111,46 @@ fn live_tolerance_follows_the_form_and_survives_an_unbalancing_edit() {
     wb.tools.tolerance.samples = 200;
     wb.apply(ToleranceAction::Run);
     wb.wait();
-    assert_eq!(wb.tools.tolerance.run.ok().unwrap().samples, 200);
+    let balanced = wb.tools.tolerance.run.ok().unwrap().clone();
+    assert_eq!(balanced.samples, 200);
+    assert!(balanced.nominal_not_balanced.is_none());
     // The form: another sample count is followed (no drag: the whole count).
     wb.tools.tolerance.samples = 250;
     wb.refresh();
     wb.wait();
     assert_eq!(wb.tools.tolerance.run.ok().unwrap().samples, 250);
     assert!(!wb.tools.tolerance.form_changed());
-    // k1 off its balanced value: the edited design does not balance.
+    // k1 off its balanced value: the edited design does not balance, and is analysed as it is.
     wb.doc.preview(Param::K(1), 345.0);
     wb.refresh();
     wb.wait();
     wb.doc.commit_preview();
     wb.refresh();
     wb.wait();
-    let note = wb.tools.tolerance.live_note.clone().expect("says why it does not follow");
-    assert!(note.contains("balanced"), "{note}");
-    assert_eq!(wb.tools.tolerance.run.ok().unwrap().samples, 250, "the last answer stays");
-    assert!(wb.tools.tolerance.run.is_stale(wb.doc.revision()));
-    assert!(!wb.busy(), "no run again and again for the same failing design");
+    assert!(wb.tools.tolerance.live_note.is_none(), "{:?}", wb.tools.tolerance.live_note);
+    assert!(!wb.tools.tolerance.run.is_stale(wb.doc.revision()));
+    let built = wb.tools.tolerance.run.ok().unwrap().clone();
+    assert_eq!(built.samples, 250);
+    let w = built.nominal_not_balanced.clone().expect("says the nominal is off balance");
+    assert!(w.starts_with("not balanced (largest residual"), "{w}");
+    assert!(built.nominal_point_force_error_n > 0.1, "{}", built.nominal_point_force_error_n);
+    assert!(
+        built.point_force_error_n.p50 > balanced.point_force_error_n.p50,
+        "off balance, the median force error grows: {} vs {}",
+        built.point_force_error_n.p50,
+        balanced.point_force_error_n.p50
+    );
+    wb.tab = poise_app::workbench::Tab::Robustness;
+    let mut h = harness(wb, [1920.0, 1080.0], PanelKind::All);
+    h.run_ok();
+    h.get_by_label_contains("the design as it stands is not balanced (largest residual");
     // Undo: balanced again, followed again.
+    let mut wb = h.into_state();
     wb.run(Command::Undo);
     wb.wait();
     assert!(wb.tools.tolerance.live_note.is_none());
     assert!(!wb.tools.tolerance.run.is_stale(wb.doc.revision()));
+    assert!(wb.tools.tolerance.run.ok().unwrap().nominal_not_balanced.is_none());
 }
 
 /// The arm support with both springs realised as steel springs from the workbench: spring 1

@@ -144,6 +144,20 @@ impl Verification {
         self.verdict == Verdict::Balanced
     }
 
+    /// Where the design is not a success, its verdict with its figures, as a document's head
+    /// says it: `not balanced (largest residual 0.42 N·m, energy spread 0.31 J of 25.9 J)`.
+    pub fn warning(&self) -> Option<String> {
+        (!self.is_success()).then(|| {
+            format!(
+                "{} (largest residual {} N·m, energy spread {} J of {} J)",
+                self.words(),
+                crate::limits::show_rounded(self.max_residual, 3),
+                crate::limits::show_rounded(self.energy_spread, 3),
+                crate::limits::show_rounded(self.energy_scale, 3),
+            )
+        })
+    }
+
     /// The verdict with its reason, e.g. `balanced but not realisable: k2 = -176.6 N/m`.
     pub fn words(&self) -> String {
         match self.verdict {
@@ -188,7 +202,14 @@ pub fn not_realisable(design: &Design) -> Vec<String> {
 /// stored values), verified by the design equations and the energy check, every spring k > 0.
 /// Built only by [`Balanced::from_project`]; every analysis of the design's behaviour takes one.
 #[derive(Debug, Clone)]
-pub struct Balanced {
+pub struct Balanced(Built);
+
+/// A design as it is documented: the project and its design with the one verdict. A
+/// [`Balanced`] is one that passed; [`Built::as_stored`] is the design as it stands, balanced or
+/// not — a prototype documented as built (its drawing, cut list and report, which says its
+/// verdict at its head). Nothing that analyses the design's behaviour takes a `Built`.
+#[derive(Debug, Clone)]
+pub struct Built {
     project: Project,
     design: Design,
     unknowns: Vec<Param>,
@@ -197,7 +218,62 @@ pub struct Balanced {
     verification: Verification,
 }
 
+impl std::ops::Deref for Balanced {
+    type Target = Built;
+    fn deref(&self) -> &Built {
+        &self.0
+    }
+}
+
+impl Built {
+    /// The design as stored, its unknowns at their stored values (not solved), with its verdict.
+    pub fn as_stored(project: &Project) -> Result<Built> {
+        let design = project.design()?;
+        let verification = Verification::of(&design);
+        Ok(Built { project: project.clone(), design, unknowns: Vec::new(), solved: Vec::new(), verification })
+    }
+
+    /// The project with its design (the balanced one, for a [`Balanced`]).
+    pub fn project(&self) -> &Project {
+        &self.project
+    }
+
+    /// The design.
+    pub fn design(&self) -> &Design {
+        &self.design
+    }
+
+    /// The unknowns it was solved for (empty: as stored).
+    pub fn unknowns(&self) -> &[Param] {
+        &self.unknowns
+    }
+
+    /// Each unknown's value as stored and as solved.
+    pub fn solved(&self) -> &[(Param, f64, f64)] {
+        &self.solved
+    }
+
+    pub fn verification(&self) -> &Verification {
+        &self.verification
+    }
+
+    /// Balanced and realisable.
+    pub fn is_balanced(&self) -> bool {
+        self.verification.is_success()
+    }
+
+    /// Where the design is not balanced, its verdict ([`Verification::warning`]).
+    pub fn warning(&self) -> Option<String> {
+        self.verification.warning()
+    }
+}
+
 impl Balanced {
+    /// The balanced design as a document of it.
+    pub fn into_built(self) -> Built {
+        self.0
+    }
+
     /// Solves `project`'s unknowns and verifies the answer; a project without unknowns is
     /// verified as stored. Refused, with the solver's diagnosis in words, when the design is
     /// under-determined, inconsistent, not converged, unverified, or not realisable.
@@ -210,17 +286,15 @@ impl Balanced {
         let design = project.design()?;
         let unknowns = project.unknowns()?;
         let (solved_design, verification, solved) = if unknowns.is_empty() {
-            let v = Verification::of(&design);
-            if !v.balanced {
+            let b = Built::as_stored(project)?;
+            if !b.verification.balanced {
                 return Err(CoreError::NotBalanced(format!(
-                    "the design as stored is not balanced (largest residual {} N·m, energy spread {} J of {} J) \
-                     and the project names no unknowns to solve for: mark the parameters to solve for as unknowns",
-                    crate::limits::show_rounded(v.max_residual, 3),
-                    crate::limits::show_rounded(v.energy_spread, 3),
-                    crate::limits::show_rounded(v.energy_scale, 3),
+                    "the design as stored is {} and the project names no unknowns to solve for: mark the \
+                     parameters to solve for as unknowns",
+                    b.warning().unwrap_or_default()
                 )));
             }
-            (design, v, Vec::new())
+            (b.design, b.verification, Vec::new())
         } else {
             let eqs = DesignEquations::derive(design.linkage());
             let r = solve(&eqs, &design, &unknowns, opts)?;
@@ -239,32 +313,7 @@ impl Balanced {
         }
         let mut project = project.clone();
         project.set_design(&solved_design, &unknowns);
-        Ok(Balanced { project, design: solved_design, unknowns, solved, verification })
-    }
-
-    /// The project with its design replaced by the balanced one (bands, subdivisions, arm,
-    /// workspace as stored).
-    pub fn project(&self) -> &Project {
-        &self.project
-    }
-
-    /// The balanced design.
-    pub fn design(&self) -> &Design {
-        &self.design
-    }
-
-    /// The unknowns it was solved for (empty: verified as stored).
-    pub fn unknowns(&self) -> &[Param] {
-        &self.unknowns
-    }
-
-    /// Each unknown's value as stored and as solved.
-    pub fn solved(&self) -> &[(Param, f64, f64)] {
-        &self.solved
-    }
-
-    pub fn verification(&self) -> &Verification {
-        &self.verification
+        Ok(Balanced(Built { project, design: solved_design, unknowns, solved, verification }))
     }
 
     /// Whether the stored values differ from the balanced design's (the file holds starting
@@ -302,7 +351,13 @@ impl Balanced {
         let mut project = self.project.clone();
         project.set_design(design, &self.unknowns);
         let solved = self.unknowns.iter().map(|&p| (p, self.design.get(p), design.get(p))).collect();
-        Ok(Balanced { project, design: design.clone(), unknowns: self.unknowns.clone(), solved, verification: v })
+        Ok(Balanced(Built {
+            project,
+            design: design.clone(),
+            unknowns: self.unknowns.clone(),
+            solved,
+            verification: v,
+        }))
     }
 }
 

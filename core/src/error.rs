@@ -42,6 +42,10 @@ pub enum CoreError {
         "import: {origin}the {what} column \"{column}\" has no unit: give it in the header, e.g. \"{example}\" ({units})"
     )]
     NoUnit { origin: String, what: String, column: String, example: String, units: String },
+    /// The reader could not tell which column is which: the caller names them (`table` says
+    /// which reader: "tensile record" or "rig table").
+    #[error("import: {detail}")]
+    ChooseColumns { table: &'static str, detail: String },
     #[error("fit: {0}")]
     Fit(String),
     #[error("arm support: {0}")]

@@ -44,7 +44,7 @@ pub mod robust;
 pub mod subdivision;
 pub mod units;
 
-pub use balanced::{Balanced, Verdict, Verification};
+pub use balanced::{Balanced, Built, Verdict, Verification};
 pub use error::{CoreError, Result};
 pub use io::examples;
 pub use io::project::Project;

@@ -5,7 +5,7 @@
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
 use poise_core::io::examples;
-use poise_core::{Balanced, Verification};
+use poise_core::{Balanced, Built, Verification};
 use poise_core::{Design, Param, Project, finite};
 use serde::Serialize;
 use std::path::PathBuf;
@@ -76,6 +76,16 @@ pub struct ModelArgs {
 }
 
 /// A model as the subcommands use it.
+/// `--as-built`: document the design as it stands, balanced or not (a prototype as built).
+#[derive(Debug, Args)]
+pub struct AsBuiltArg {
+    /// Write the design as it stands, its unknowns at their stored values, balanced or not (a
+    /// prototype documented as built); the report says its verdict at its head, the drawing
+    /// above its title block. Without it, the balanced design is written or the command refuses.
+    #[arg(long)]
+    pub as_built: bool,
+}
+
 #[derive(Debug)]
 pub struct Model {
     pub design: Design,
@@ -159,6 +169,21 @@ impl ModelArgs {
         self.load_balanced_set(&parse_assignments(&self.set, "--set")?)
     }
 
+    /// The design documented: the balanced one, or with `as_built` the design as it stands,
+    /// balanced or not (said on stderr where it is not).
+    pub fn load_built(&self, as_built: bool) -> Result<(Built, String)> {
+        if !as_built {
+            let (b, source) = self.load_balanced()?;
+            return Ok((b.into_built(), source));
+        }
+        let (m, project) = self.load_with_project_set(&parse_assignments(&self.set, "--set")?)?;
+        let b = Built::as_stored(&project).with_context(|| format!("the design of {}", m.source))?;
+        if let Some(w) = b.warning() {
+            warn!("poise: note: the design as built is {w}: written as it stands, not solved (--as-built)");
+        }
+        Ok((b, m.source))
+    }
+
     /// [`Self::load_balanced`] with `set` in place of `--set` (a command that takes some of its
     /// `--set` values for itself, as `grow` its new link's).
     pub fn load_balanced_set(&self, set: &[(String, f64)]) -> Result<(Balanced, String)> {
@@ -224,8 +249,8 @@ pub struct DesignOut {
 }
 
 impl DesignOut {
-    /// The balanced design a command started from.
-    pub fn of(b: &Balanced) -> DesignOut {
+    /// The design a command started from (the balanced one, or as built).
+    pub fn of(b: &Built) -> DesignOut {
         DesignOut {
             parameters: named(b.design().named_values()),
             solved: b.solved().iter().map(|(p, _, v)| (p.to_string(), *v)).collect(),
@@ -377,6 +402,12 @@ pub fn units_hint(e: poise_core::CoreError) -> anyhow::Error {
             let given = format!("{column}={unit}");
             let given = if given.contains(char::is_whitespace) { format!("\"{given}\"") } else { given };
             anyhow!("{e}, or on the command line with `--units {given}`")
+        }
+        poise_core::CoreError::ChooseColumns { table: "tensile record", .. } => {
+            anyhow!("{e} (on the command line: --columns TIME,EXTENSION,FORCE)")
+        }
+        poise_core::CoreError::ChooseColumns { .. } => {
+            anyhow!("{e}; name the columns of yours with --columns KEY=NAME,… (e.g. phi1=phi_1_deg)")
         }
         _ => e.into(),
     }

@@ -46,6 +46,8 @@ pub struct ExportArgs {
     /// Joint angles φ1,φ2,… in degrees (default: the workspace's reference pose).
     #[arg(long, value_parser = parse_pose, allow_negative_numbers = true)]
     pose: Option<Pose>,
+    #[command(flatten)]
+    built: super::common::AsBuiltArg,
     #[arg(long)]
     json: bool,
 }
@@ -125,7 +127,7 @@ impl ExportArgs {
         {
             bail!("--parts {}: is a file, not a folder to write the parts' sheets into", dir.display());
         }
-        let (b, _) = self.model.load_balanced()?;
+        let (b, _) = self.model.load_built(self.built.as_built)?;
         if !b.project().spring_coils.is_empty() {
             warn!(
                 "poise: note: the drawing shows each steel spring with its pulley (centred at A) and wire at the drawn \
@@ -173,6 +175,8 @@ pub struct BomArgs {
     /// Print the cut list as CSV (one row per physical spring).
     #[arg(long, conflicts_with = "json")]
     csv: bool,
+    #[command(flatten)]
+    built: super::common::AsBuiltArg,
     #[arg(long)]
     json: bool,
 }
@@ -309,7 +313,7 @@ fn mm3(p: [f64; 3]) -> String {
 
 impl BomArgs {
     pub fn run(&self) -> Result<i32> {
-        let (b, _) = self.model.load_balanced()?;
+        let (b, _) = self.model.load_built(self.built.as_built)?;
         let bom = export::bom::bom(&b)?;
         if self.csv {
             poise_core::finite::check(&bom, "bom")?;
@@ -347,6 +351,8 @@ pub struct ReportArgs {
     /// Joint angles φ1,φ2,… in degrees for the drawing (default: the reference pose).
     #[arg(long, value_parser = parse_pose, allow_negative_numbers = true)]
     pose: Option<Pose>,
+    #[command(flatten)]
+    built: super::common::AsBuiltArg,
     #[arg(long)]
     json: bool,
 }
@@ -371,7 +377,17 @@ impl Report for ReportOutput {
 
 impl ReportArgs {
     pub fn run(&self) -> Result<i32> {
-        let (b, _) = self.model.load_balanced()?;
+        if self.built.as_built && (self.tolerances.is_some() || self.payload.is_some()) {
+            bail!(
+                "--tolerances and --payload analyse the balanced design, not one as built: leave them out with \
+                 --as-built, or leave out --as-built"
+            );
+        }
+        let balanced = if self.built.as_built { None } else { Some(self.model.load_balanced()?.0) };
+        let b = match &balanced {
+            Some(b) => (**b).clone(),
+            None => self.model.load_built(true)?.0,
+        };
         let project = b.project().clone();
         let mut inputs = export::report::ReportInputs {
             date: export::today(),
@@ -407,20 +423,20 @@ impl ReportArgs {
             }
         }
         let tolerance;
-        if let Some(tols) = &self.tolerances {
-            let sc = poise_core::robust::Scenario::from_balanced(&b)?;
+        if let (Some(tols), Some(b)) = (&self.tolerances, &balanced) {
+            let sc = poise_core::robust::Scenario::from_balanced(b)?;
             poise_core::robust::tolerance::check_tolerances(&sc.design, tols).context("--tolerances")?;
             tolerance = poise_core::robust::tolerance::tolerance(&sc, tols, &Default::default())?;
             inputs.tolerance = Some(&tolerance);
         }
         let payload;
-        if let Some(mass) = &self.payload {
+        if let (Some(mass), Some(b)) = (&self.payload, &balanced) {
             use poise_core::robust::{payload as pl, tolerance as tl};
             let masses = mass.masses().context("--payload")?;
             let arm = project.arm.as_ref().map(|a| a.design()).transpose().context("the project's arm")?;
-            let adjust = super::robust::adjust_of(&b, arm.as_ref(), None)?;
+            let adjust = super::robust::adjust_of(b, arm.as_ref(), None)?;
             payload = pl::payload(
-                &b,
+                b,
                 arm.as_ref(),
                 tl::hand(b.design()),
                 &masses,

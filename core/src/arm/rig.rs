@@ -266,9 +266,10 @@ pub fn rig_reading(t: &Table) -> Result<RigReading> {
         let pts = check(t, out, [Some(alpha), Some(x), Some(y), None, Some(e)])?;
         return Ok(RigReading { convention: Convention::RawTable, points: pts, units_assumed: assumed });
     }
-    Err(CoreError::Import(
-        "not a rig table: expected the paper's states (phi1…phi4, type, sequence, elbow, wrist) or the rig's raw table (plane, alpha, x, y, e, w, run)".into(),
-    ))
+    Err(CoreError::ChooseColumns {
+        table: "rig table",
+        detail: "not a rig table: expected the paper's states (phi1…phi4, type, sequence, elbow, wrist) or the rig's raw table (plane, alpha, x, y, e, w, run)".into(),
+    })
 }
 
 /// Every reading has plausible angles and force, a type and a run label; a message names the

@@ -100,19 +100,25 @@ fn pick(t: &Table, sel: &Option<String>, qs: &[Quantity], what: &str) -> Result<
         return t.column(s);
     }
     let Some(all) = qs.iter().map(|q| t.find_all(*q)).find(|a| !a.is_empty()) else {
-        return Err(CoreError::Import(format!(
-            "{}no {what} column recognised among the columns {}; choose the time, extension and force columns by name or index",
-            t.origin(),
-            t.describe_columns()
-        )));
+        return Err(CoreError::ChooseColumns {
+            table: "tensile record",
+            detail: format!(
+                "{}no {what} column recognised among the columns {}; choose the time, extension and force columns by name or index",
+                t.origin(),
+                t.describe_columns()
+            ),
+        });
     };
     if all.len() > 1 {
         let names: Vec<&str> = all.iter().map(|&i| t.columns[i].name.as_str()).collect();
-        return Err(CoreError::Import(format!(
-            "{}two {what} columns, \"{}\": choose the time, extension and force columns by name or index",
-            t.origin(),
-            names.join("\", \"")
-        )));
+        return Err(CoreError::ChooseColumns {
+            table: "tensile record",
+            detail: format!(
+                "{}two {what} columns, \"{}\": choose the time, extension and force columns by name or index",
+                t.origin(),
+                names.join("\", \"")
+            ),
+        });
     }
     Ok(all[0])
 }

@@ -14,7 +14,7 @@
 
 use serde::Serialize;
 
-use crate::balanced::Balanced;
+use crate::balanced::Built;
 use crate::bands::material::check_bands_in;
 use crate::error::Result;
 use crate::io::project::Project;
@@ -239,8 +239,8 @@ pub fn bom_with(project: &Project, reports: &[SubdivisionReport]) -> Result<Bom>
 }
 
 /// The cut list of `project` (its subdivisions checked at the reference pose).
-pub fn bom(balanced: &Balanced) -> Result<Bom> {
-    let (project, design) = (balanced.project(), balanced.design());
+pub fn bom(built: &Built) -> Result<Bom> {
+    let (project, design) = (built.project(), built.design());
     let phi = super::drawing_pose(project, design, None)?;
     let pose = crate::linkage::pose::pose_from_joint_angles(&phi);
     let reports = super::subdivision_reports(project, design, &pose)?;

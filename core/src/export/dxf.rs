@@ -430,6 +430,9 @@ pub fn to_dxf(sheet: &Sheet) -> Result<String> {
         &format!("pose: joint angles {} deg; scale 1:1, mm; {}; Poise {}", pose.join(", "), sheet.date, sheet.version),
         3.0,
     );
+    if let Some(w) = &sheet.warning {
+        o.text([b[0], ty - 12.0], &format!("AS BUILT: {w}"), 3.0);
+    }
     o.finish()
 }
 

@@ -14,7 +14,7 @@ pub mod svg;
 use nalgebra::{DMatrix, Vector3};
 use serde::Serialize;
 
-use crate::balanced::Balanced;
+use crate::balanced::Built;
 use crate::error::{CoreError, Result};
 use crate::io::project::Project;
 use crate::linkage::model::Design;
@@ -113,6 +113,10 @@ pub struct Sheet {
     /// The springs realised as steel springs behind a wire and pulley, at the drawn pose.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub steel: Vec<SteelDrawing>,
+    /// Where the design drawn is not balanced (drawn as built), its verdict: the title block
+    /// says it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub warning: Option<String>,
 }
 
 /// A steel spring behind its wire and pulley at the drawn pose (mm, world): the pulley, the
@@ -256,12 +260,15 @@ pub fn subdivision_reports(project: &Project, design: &Design, pose: &[f64]) -> 
 
 /// The drawing sheet of `project` at joint angles `joint_angles_rad` (the workspace's reference
 /// pose when `None`), dated `date`.
-pub fn sheet(balanced: &Balanced, joint_angles_rad: Option<&[f64]>, date: &str) -> Result<Sheet> {
-    let (project, design) = (balanced.project(), balanced.design());
+/// A design that is not balanced (drawn as built) says so in its title block.
+pub fn sheet(built: &Built, joint_angles_rad: Option<&[f64]>, date: &str) -> Result<Sheet> {
+    let (project, design) = (built.project(), built.design());
     let phi = drawing_pose(project, design, joint_angles_rad)?;
     let pose = pose_from_joint_angles(&phi);
     let reports = subdivision_reports(project, design, &pose)?;
-    sheet_with(project, design, &phi, &reports, date)
+    let mut sheet = sheet_with(project, design, &phi, &reports, date)?;
+    sheet.warning = built.warning();
+    Ok(sheet)
 }
 
 /// [`sheet`] from a design, its joint angles and its subdivision reports at that pose.
@@ -355,6 +362,7 @@ pub fn sheet_with(
             .into_iter()
             .chain(leaf_steel_drawings(design, reports, &pose))
             .collect(),
+        warning: None,
     };
     crate::finite::check(&sheet, "drawing")?;
     Ok(sheet)

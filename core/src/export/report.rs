@@ -12,7 +12,7 @@ use super::esc;
 use super::plot::{BLUE, GREEN, GREY, ORANGE, PURPLE, Plot, RED, Series, Style};
 use crate::arm::identify::Identified;
 use crate::arm::rig::{SetComparison, Site};
-use crate::balanced::Balanced;
+use crate::balanced::Built;
 use crate::bands::plots::BandPlots;
 use crate::error::Result;
 use crate::linkage::analysis::{balance_summary, energy_sweep};
@@ -117,6 +117,9 @@ fn num(x: f64) -> String {
 #[derive(Debug, Clone, Serialize)]
 pub struct ReportData {
     pub title: String,
+    /// Where the design reported is not balanced (a prototype documented as built), its verdict,
+    /// at the report's head.
+    pub warning: Option<String>,
     pub description: String,
     pub date: String,
     pub version: String,
@@ -218,9 +221,9 @@ pub struct RigData {
 }
 
 /// The report's data for `balanced` with the session's `inputs`.
-pub fn data(balanced: &Balanced, inputs: &ReportInputs) -> Result<ReportData> {
-    let project = balanced.project();
-    let design = balanced.design().clone();
+pub fn data(built: &Built, inputs: &ReportInputs) -> Result<ReportData> {
+    let project = built.project();
+    let design = built.design().clone();
     let linkage = design.linkage();
     let eqs = DesignEquations::derive(linkage);
     // The equations judged as the solver and the verification judge them.
@@ -228,12 +231,13 @@ pub fn data(balanced: &Balanced, inputs: &ReportInputs) -> Result<ReportData> {
     let phi = super::drawing_pose(project, &design, inputs.pose_rad.as_deref())?;
     let pose = crate::linkage::pose::pose_from_joint_angles(&phi);
     let subdivisions = super::subdivision_reports(project, &design, &pose)?;
-    let sheet = super::sheet_with(project, &design, &phi, &subdivisions, &inputs.date)?;
+    let mut sheet = super::sheet_with(project, &design, &phi, &subdivisions, &inputs.date)?;
+    sheet.warning = built.warning();
     // The cut list is of the reference pose: the drawing's reports serve when it is drawn there.
     let bom = if phi == super::drawing_pose(project, &design, None)? {
         super::bom::bom_with(project, &subdivisions)?
     } else {
-        super::bom::bom(balanced)?
+        super::bom::bom(built)?
     };
     let unknowns = project.unknowns()?;
     let mut extrapolations = Vec::new();
@@ -297,6 +301,7 @@ pub fn data(balanced: &Balanced, inputs: &ReportInputs) -> Result<ReportData> {
         .collect();
     Ok(ReportData {
         title: if project.name.is_empty() { "Poise design".to_string() } else { project.name.clone() },
+        warning: built.warning(),
         description: project.description.clone(),
         date: inputs.date.clone(),
         version: env!("CARGO_PKG_VERSION").to_string(),
@@ -304,7 +309,7 @@ pub fn data(balanced: &Balanced, inputs: &ReportInputs) -> Result<ReportData> {
             links: linkage.links(),
             springs: linkage.springs().iter().map(|s| [s.from, s.to]).collect(),
             equations: eqs.len(),
-            balanced: balanced.verification().balanced,
+            balanced: built.verification().balanced,
             extrapolations,
             parameters,
         },
@@ -344,8 +349,8 @@ fn patient_of(project: &crate::io::project::Project) -> Result<Option<crate::arm
 }
 
 /// The report of `balanced` as one HTML document: [`data`], then [`render`].
-pub fn report(balanced: &Balanced, inputs: &ReportInputs) -> Result<String> {
-    Ok(render(&data(balanced, inputs)?))
+pub fn report(built: &Built, inputs: &ReportInputs) -> Result<String> {
+    Ok(render(&data(built, inputs)?))
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -465,7 +470,14 @@ pub fn render(d: &ReportData) -> String {
     if !d.description.is_empty() {
         h.0.push_str(&format!("{}<br>", esc(&d.description)));
     }
-    h.0.push_str(&format!("Design report, {}; Poise {}.</p></header>\n", esc(&d.date), esc(&d.version)));
+    h.0.push_str(&format!("Design report, {}; Poise {}.</p>", esc(&d.date), esc(&d.version)));
+    if let Some(w) = &d.warning {
+        h.p(
+            Some("as-built"),
+            &[Inline::Bad(format!("The design as built is {w}").into()), t(": reported as it stands, not solved.")],
+        );
+    }
+    h.0.push_str("</header>\n");
     section(&mut h, "summary", SECTIONS[0], |h| summary(h, d));
     section(&mut h, "equations", SECTIONS[1], |h| equations(h, d));
     section(&mut h, "verification", SECTIONS[2], |h| {

@@ -569,7 +569,7 @@ fn title_block(sheet: &Sheet, lay: &Layout) -> Group {
     } else {
         format!("scale 1:{} (not 1:1: measure with the scale bar)", n(k))
     };
-    Group::new()
+    let group = Group::new()
         .set("id", "title-block")
         .add(
             Rectangle::new()
@@ -585,5 +585,14 @@ fn title_block(sheet: &Sheet, lay: &Layout) -> Group {
         .add(text([bx + 3.0, by + 12.0], &format!("pose: joint angles {} deg", pose.join(", ")), TEXT_MM))
         .add(text([bx + 3.0, by + 17.0], &format!("{scale_text}; millimetres"), TEXT_MM))
         .add(text([bx + 3.0, by + 22.0], &format!("{} landscape; {}", lay.paper, sheet.date), TEXT_MM))
-        .add(text([bx + 3.0, by + 27.0], &format!("Poise {}", sheet.version), TEXT_MM))
+        .add(text([bx + 3.0, by + 27.0], &format!("Poise {}", sheet.version), TEXT_MM));
+    // A design drawn as built that is not balanced says so above the title block.
+    match &sheet.warning {
+        Some(w) => group.add(
+            text([bx + TITLE_W - 3.0, by - 3.0], &format!("AS BUILT: {w}"), TEXT_MM)
+                .set("text-anchor", "end")
+                .set("fill", "#b00"),
+        ),
+        None => group,
+    }
 }

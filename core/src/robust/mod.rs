@@ -11,7 +11,7 @@ pub mod optimise;
 pub mod payload;
 pub mod tolerance;
 
-use crate::balanced::Balanced;
+use crate::balanced::{Balanced, Built};
 use crate::bands::material::{Material, SpringBands};
 use crate::error::{CoreError, Result};
 use crate::linkage::model::Design;
@@ -48,6 +48,13 @@ impl Scenario {
     /// The scenario of a balanced project: its balanced design, its unknowns as the followers,
     /// its workspace (or full turns of every joint where it sets none).
     pub fn from_balanced(b: &Balanced) -> Result<Scenario> {
+        Scenario::from_built(b)
+    }
+
+    /// [`Scenario::from_balanced`] of a design as documented: a design as built
+    /// ([`Built::as_stored`]) has no followers, and its spread is about its own imbalance (a
+    /// tolerance report says so: `nominal_not_balanced`).
+    pub fn from_built(b: &Built) -> Result<Scenario> {
         let p = b.project();
         let design = b.design().clone();
         let followers = b.unknowns().to_vec();

@@ -399,6 +399,10 @@ pub struct ToleranceReport {
     pub point_force_error_n: Stats,
     /// The nominal design's largest force error (N; zero for an ideal balanced design).
     pub nominal_point_force_error_n: f64,
+    /// Where the nominal design is not balanced (one as built, with no unknowns to re-solve),
+    /// its verdict: every figure is about a design that is off balance before any tolerance.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nominal_not_balanced: Option<String>,
     /// Poses of the workspace where the force error is undefined and left out of every force
     /// figure: the point's Jacobian has a condition number above 20 (the arm within about 3° of
     /// straight or folded), where it cannot resist a force along the arm.
@@ -1256,6 +1260,11 @@ pub fn tolerance(sc: &Scenario, tols: &[Tolerance], opts: &ToleranceOptions) -> 
         joint_torque_nm,
         point_force_error_n,
         nominal_point_force_error_n: nominal_err,
+        nominal_not_balanced: if sc.followers.is_empty() {
+            crate::balanced::Verification::of(&sc.design).warning()
+        } else {
+            None
+        },
         point_force_excluded_poses,
         band_extrapolation,
         inert_tolerances,

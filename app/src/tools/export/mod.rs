@@ -70,18 +70,35 @@ impl ExportKind {
     }
 }
 
-/// Builds what `kind` writes (text) from the project and the session's results.
+/// Builds what `kind` writes (text) from the project and the session's results, and where the
+/// design written is not balanced, its verdict.
 fn build(
     kind: ExportKind,
     project: &poise_core::Project,
     joint_angles: &[f64],
     session: Session,
+) -> poise_core::Result<(String, Option<String>)> {
+    let built = if project.unknowns()?.is_empty() {
+        // A design that names no unknowns is documented as it stands, balanced or not (a
+        // prototype as built): the report says its verdict at its head, the drawing by its
+        // title block.
+        poise_core::Built::as_stored(project)?
+    } else {
+        // One that names unknowns is documented solved and verified.
+        poise_core::Balanced::from_project(project)?.into_built()
+    };
+    Ok((write_of(kind, &built, joint_angles, session)?, built.warning()))
+}
+
+/// What `kind` writes of `project`.
+fn write_of(
+    kind: ExportKind,
+    project: &poise_core::Built,
+    joint_angles: &[f64],
+    session: Session,
 ) -> poise_core::Result<String> {
     use poise_core::export;
     let date = export::today();
-    // Every export is of the balanced design: the project's unknowns solved and verified.
-    let balanced = poise_core::Balanced::from_project(project)?;
-    let project = &balanced;
     match kind {
         ExportKind::Svg => Ok(export::svg::to_svg(&export::sheet(project, Some(joint_angles), &date)?)),
         ExportKind::Dxf => export::dxf::to_dxf(&export::sheet(project, Some(joint_angles), &date)?),
@@ -132,23 +149,7 @@ impl Tool for Export {
 
     fn apply(&mut self, action: ExportAction, cx: &mut Cx, peers: &dyn Peers) {
         match action {
-            ExportAction::Ask(kind) => {
-                // A design that names no unknowns is exported as stored: where it is not
-                // balanced, the refusal comes before the file dialog, not after it.
-                if cx.doc.unknowns().is_empty() {
-                    let v = poise_core::Verification::of(cx.doc.design());
-                    if !v.is_success() {
-                        cx.error(format!(
-                            "Cannot export {}: the design as it stands is {} and names no unknowns to solve for, so \
-                             nothing is written (mark the parameters to solve for as unknowns and Solve, or undo the edit)",
-                            kind.what(),
-                            v.words()
-                        ));
-                        return;
-                    }
-                }
-                cx.then.push(Action::Browse(kind.purpose()))
-            }
+            ExportAction::Ask(kind) => cx.then.push(Action::Browse(kind.purpose())),
             ExportAction::Write(kind, path) => self.start(kind, path, cx, peers),
         }
     }
@@ -194,9 +195,12 @@ impl Export {
         let session = peers.session(cx.doc.revision());
         cx.info(format!("Exporting {} to {}…", kind.what(), path.display()));
         self.run.start(format!("exporting {}", kind.what()), cx.doc.revision(), 0, move |_| {
-            let text = build(kind, &project, &joint_angles, session).map_err(|e| e.to_string())?;
+            let (text, warning) = build(kind, &project, &joint_angles, session).map_err(|e| e.to_string())?;
             poise_core::io::fs::atomic_write(&path, text.as_bytes()).map_err(|e| e.to_string())?;
-            Ok(format!("Wrote {} to {}", kind.what(), path.display()))
+            Ok(match warning {
+                None => format!("Wrote {} to {}", kind.what(), path.display()),
+                Some(w) => format!("Wrote {} of the design as built, which is {w}, to {}", kind.what(), path.display()),
+            })
         });
     }
 

@@ -166,6 +166,14 @@ impl TolerancePanel<'_> {
             .small()
             .weak(),
         );
+        if let Some(w) = &r.nominal_not_balanced {
+            ui.colored_label(
+                crate::panels::WARN,
+                format!(
+                    "the design as it stands is {w}: the spread is about a design off balance before any tolerance"
+                ),
+            );
+        }
         for p in &r.inert_tolerances {
             ui.colored_label(
                 crate::panels::WARN,
