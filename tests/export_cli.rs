@@ -419,7 +419,8 @@ fn as_built_documents_a_design_that_is_not_balanced() {
     };
     let refused = export(&[]);
     assert!(!refused.status.success());
-    assert!(String::from_utf8_lossy(&refused.stderr).contains("not balanced"));
+    let why = String::from_utf8_lossy(&refused.stderr);
+    assert!(why.contains("not balanced") && why.contains("add --as-built"), "{why}");
     assert!(!svg.exists() && !dxf.exists());
     let v = ok(&export(&["--as-built"]));
     assert_eq!(v["verification"]["balanced"], false, "{v}");
@@ -461,4 +462,28 @@ fn as_built_documents_a_design_that_is_not_balanced() {
     let r = poise(&report);
     assert!(!r.status.success() && String::from_utf8_lossy(&r.stderr).contains("--as-built"));
     assert!(!html.exists());
+    // A design as built that is the balanced one is analysed as such: --tolerances runs.
+    let balanced_html = temp("built-balanced.html");
+    ok(&poise(&[
+        "report",
+        "--example",
+        "arm-support",
+        "--out",
+        balanced_html.to_str().unwrap(),
+        "--as-built",
+        "--tolerances",
+        "k1=5%",
+        "--json",
+    ]));
+    let text = std::fs::read_to_string(&balanced_html).unwrap();
+    assert!(text.contains("<h2>Tolerance analysis</h2>"), "no tolerance section");
+    assert!(!text.contains("The design as built is"), "a balanced design carries no as-built verdict");
+    std::fs::remove_file(&balanced_html).unwrap();
+    // Not balanced and a spring that cannot be built: both said (a paper project's stored
+    // starting points, k1 = 0).
+    let case3 = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/paper1-ex2-case3.poise.json");
+    let out = poise(&["export", case3.to_str().unwrap(), "--svg", svg.to_str().unwrap(), "--as-built"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let drawn = std::fs::read_to_string(&svg).unwrap();
+    assert!(drawn.contains("and not realisable: k1 = 0"), "the drawing hides that k1 = 0 cannot be built");
 }

@@ -2333,3 +2333,156 @@ fn the_cohort_window_at_two_sizes() {
         results.extend_harness(&mut h);
     }
 }
+
+/// Issue 37 §4: the status bar states every failing check, not the first one: the badge is the
+/// worst, the line lists each (elided at the room it has, the whole text on hover), and the
+/// message keeps room of its own at the smallest window.
+#[test]
+fn the_status_bar_states_every_failing_check() {
+    use poise_app::panels::status::{Level, StatusView};
+    let mut wb = arm_with_steel_springs();
+    let v = StatusView::of(&wb).unwrap();
+    // Each check computed independently of the status bar.
+    let steel_off = wb.live.steel_balance.as_ref().is_some_and(|r| !r.as_ref().is_ok_and(|b| b.balanced));
+    let steel_out = wb.live.steel.iter().any(|c| !c.in_range())
+        || wb.tools.subdivision.live.scenes.iter().any(|s| s.steel && s.leaves.iter().any(|l| l.out_of_range));
+    assert_eq!(v.checks.iter().any(|c| c.starts_with("not balanced with its steel springs")), steel_off, "{v:?}");
+    assert_eq!(v.checks.iter().any(|c| c.starts_with("steel springs out of")), steel_out, "{v:?}");
+    // k1 off balance: the imbalance and every steel verdict, the badge the worst.
+    wb.doc.set_param(Param::K(1), 1.3 * wb.doc.design().get(Param::K(1)));
+    wb.refresh();
+    wb.wait();
+    let v = StatusView::of(&wb).unwrap();
+    assert_eq!((v.badge, v.level), ("UNBALANCED", Level::Bad));
+    assert!(v.checks.len() >= 2, "{v:?}");
+    assert!(v.checks[0].starts_with("not balanced"), "{v:?}");
+    // The steel check is of the coils' own rates, which k1 does not change: still stated
+    // beside the imbalance (before, one verdict hid the other).
+    assert!(steel_off, "the sample catalogue's stock spring 2 is off its ideal law");
+    assert!(v.checks.iter().any(|c| c.starts_with("not balanced with its steel springs")), "{v:?}");
+    // At 1024×700 with a long message: the checks and the message each stay inside the window.
+    wb.message =
+        poise_app::message::Message::info("x".repeat(40) + " a long message that needs eliding " + &"y".repeat(120));
+    let mut h = harness(wb, [1024.0, 700.0], PanelKind::All);
+    h.run_ok();
+    let checks = h.get_by_label_contains("not balanced with its steel springs").rect();
+    let message = h.get_by_label_contains("a long message that needs eliding").rect();
+    assert!(checks.right() <= 1024.5 && message.right() <= 1024.5, "{checks:?} {message:?}");
+    assert!(checks.right() <= message.left() + 0.5, "the checks run into the message: {checks:?} {message:?}");
+    assert!(message.width() > 100.0, "the message keeps room: {message:?}");
+}
+
+/// Every text the workbench shows, tab by tab, on the arm support with the session's analyses
+/// run (tolerance, payload, rig readings identified, steel springs, the cohort window).
+fn every_shown_text() -> Vec<(String, String)> {
+    use poise_app::tools::tolerance::TolRow;
+    use poise_app::workbench::Tab;
+    let mut out = Vec::new();
+    for (tab, steel) in [
+        (Tab::Linkage, false),
+        (Tab::Linkage, true),
+        (Tab::Bands, false),
+        (Tab::Measurements, false),
+        (Tab::Subdivision, false),
+        (Tab::Subdivision, true),
+        (Tab::Robustness, false),
+        (Tab::Steel, true),
+    ] {
+        let mut wb = if steel { arm_with_steel_springs() } else { with_sample_readings(arm_workbench()) };
+        if !steel {
+            wb.apply(poise_app::tools::measurements::MeasureAction::IdentifyRun);
+        }
+        wb.tools.tolerance.rows = vec![
+            TolRow { param: Param::Ax(1), value: 0.001, relative: false },
+            TolRow { param: Param::K(1), value: 0.05, relative: true },
+        ];
+        wb.tools.tolerance.samples = 200;
+        wb.apply(poise_app::tools::tolerance::ToleranceAction::Run);
+        wb.apply(poise_app::tools::payload::PayloadAction::Run);
+        if tab == Tab::Linkage && !steel {
+            wb.run(poise_app::commands::Command::ShowCohort);
+            wb.apply(poise_app::tools::cohort::CohortAction::File("../assets/patients/sample-cohort.csv".into()));
+        }
+        if tab == Tab::Steel {
+            wb.apply(poise_app::tools::steel::SteelAction::Show(1));
+            wb.apply(poise_app::tools::steel::SteelAction::Search);
+        }
+        wb.wait();
+        wb.tab = tab;
+        let mut h = harness(wb, [1920.0, 1080.0], PanelKind::All);
+        h.run_ok();
+        for n in h.query_all_by(|_| true) {
+            let node = egui_kittest::kittest::NodeT::accesskit_node(&n);
+            for t in [node.label(), node.value()].into_iter().flatten() {
+                if !t.trim().is_empty() {
+                    out.push((format!("{tab:?}{}", if steel { " (steel)" } else { "" }), t));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Issue 37 §4: no number in the window is in e-notation (`2.590e1 J`, `5.41985e0`).
+#[test]
+fn no_shown_number_is_in_e_notation() {
+    let e = |t: &str| {
+        let b = t.as_bytes();
+        (1..b.len().saturating_sub(1)).any(|i| {
+            b[i] == b'e'
+                && b[i - 1].is_ascii_digit()
+                && (b[i + 1].is_ascii_digit() || (b[i + 1] == b'-' && b.get(i + 2).is_some_and(u8::is_ascii_digit)))
+        })
+    };
+    // `< 1e-12` is the one bound below which a residual is round-off, said as such.
+    let bad: Vec<_> = every_shown_text().into_iter().filter(|(_, t)| e(&t.replace("< 1e-12", "< tiny"))).collect();
+    assert!(
+        bad.is_empty(),
+        "{} texts in e-notation:\n{}",
+        bad.len(),
+        bad.iter().map(|(w, t)| format!("{w}: {t}")).collect::<Vec<_>>().join("\n")
+    );
+}
+
+/// Issue 37 §4: no number in the design report is in e-notation either (its text, the plots'
+/// labels); `< 1e-12` is the one bound said as such.
+#[test]
+fn no_number_in_the_report_is_in_e_notation() {
+    let dir = temp("report-numbers");
+    let html = dir.join("r.html");
+    let mut wb = with_sample_readings(arm_workbench());
+    wb.apply(poise_app::tools::measurements::MeasureAction::IdentifyRun);
+    wb.tools.tolerance.rows =
+        vec![poise_app::tools::tolerance::TolRow { param: Param::K(1), value: 0.05, relative: true }];
+    wb.tools.tolerance.samples = 200;
+    wb.apply(poise_app::tools::tolerance::ToleranceAction::Run);
+    wb.apply(poise_app::tools::payload::PayloadAction::Run);
+    wb.wait();
+    wb.file_chosen(poise_app::tools::export::REPORT, html.clone());
+    wb.wait();
+    assert!(!wb.message.is_error, "{}", wb.message.text);
+    let text = std::fs::read_to_string(&html).unwrap();
+    let body = &text[text.find("</style>").unwrap()..];
+    let mut bad = Vec::new();
+    let (mut in_tag, mut word) = (false, String::new());
+    for c in body.chars() {
+        match c {
+            '<' => in_tag = true,
+            '>' => in_tag = false,
+            _ if in_tag => {}
+            c if c.is_whitespace() => {
+                let b = word.as_bytes();
+                if (1..b.len().saturating_sub(1)).any(|i| {
+                    b[i] == b'e' && b[i - 1].is_ascii_digit() && (b[i + 1].is_ascii_digit() || b[i + 1] == b'-')
+                }) && word != "1e-12"
+                {
+                    bad.push(word.clone());
+                }
+                word.clear();
+            }
+            c => word.push(c),
+        }
+    }
+    assert!(bad.is_empty(), "e-notation in the report: {bad:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -20,6 +20,7 @@ use crate::linkage::model::Design;
 use crate::linkage::param::Param;
 use crate::linkage::solve::{SolveOptions, SolveReport, SolveStatus, residual_check, solve};
 use crate::linkage::stiffness::DesignEquations;
+use crate::units::Unit;
 
 /// What a design is, in one word.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -148,13 +149,19 @@ impl Verification {
     /// says it: `not balanced (largest residual 0.42 N·m, energy spread 0.31 J of 25.9 J)`.
     pub fn warning(&self) -> Option<String> {
         (!self.is_success()).then(|| {
-            format!(
-                "{} (largest residual {} N·m, energy spread {} J of {} J)",
-                self.words(),
-                crate::limits::show_rounded(self.max_residual, 3),
-                crate::limits::show_rounded(self.energy_spread, 3),
-                crate::limits::show_rounded(self.energy_scale, 3),
-            )
+            let figures = format!(
+                "largest residual {}, energy spread {} of {}",
+                Unit::Torque.residual(self.max_residual),
+                Unit::Energy.residual(self.energy_spread),
+                Unit::Energy.residual(self.energy_scale),
+            );
+            match self.verdict {
+                // Not balanced and a spring that cannot be built either: both said.
+                Verdict::NotBalanced if !self.not_realisable.is_empty() => {
+                    format!("{} ({figures}) and not realisable: {}", self.words(), self.not_realisable.join(", "))
+                }
+                _ => format!("{} ({figures})", self.words()),
+            }
         })
     }
 

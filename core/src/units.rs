@@ -131,9 +131,59 @@ impl Unit {
         let sep = if sym.is_empty() || sym == "°" || sym == "%" { "" } else { " " };
         if v.abs() < ROUND_OFF {
             format!("< 1e-12{sep}{sym}")
+        } else if v.abs() < 1e-3 && !sym.is_empty() && sym != "°" && sym != "%" {
+            // Small, with an SI prefix on the unit rather than an exponent (`2.41 µN·m`).
+            prefixed(v, sym, 3)
         } else {
-            format!("{}{sep}{sym}", crate::limits::show_rounded(v, 3))
+            format!("{}{sep}{sym}", plain(v, 3))
         }
+    }
+}
+
+/// `v` (in `symbol`) to `sig` significant figures with an SI prefix on the symbol, so that the
+/// number reads between 1 and 1000: `35.0 nN·m` for 3.5e-8 N·m, `3.52 fN` for 3.52e-15 N.
+pub fn prefixed(v: f64, symbol: &str, sig: usize) -> String {
+    if !v.is_finite() {
+        return "undefined".to_string();
+    }
+    if v == 0.0 {
+        return format!("0 {symbol}");
+    }
+    const PREFIXES: [(i32, &str); 9] =
+        [(9, "G"), (6, "M"), (3, "k"), (0, ""), (-3, "m"), (-6, "µ"), (-9, "n"), (-12, "p"), (-15, "f")];
+    let e = ((v.abs().log10().floor() as i32).div_euclid(3) * 3).clamp(-15, 9);
+    match PREFIXES.iter().find(|(p, _)| *p == e) {
+        Some((p, name)) => format!("{} {name}{symbol}", plain(v / 10f64.powi(*p), sig)),
+        None => format!("{} {symbol}", plain(v, sig)),
+    }
+}
+
+/// `v` to `sig` significant figures as a person reads it, never in e-notation: plain between
+/// 1e-4 and 1e9, otherwise `3.52 × 10⁻¹⁶`.
+pub fn plain(v: f64, sig: usize) -> String {
+    let s = crate::limits::show_rounded(v, sig);
+    match s.split_once('e') {
+        Some((m, e)) => {
+            let sup: String = e
+                .chars()
+                .map(|c| match c {
+                    '-' => '⁻',
+                    '0' => '⁰',
+                    '1' => '¹',
+                    '2' => '²',
+                    '3' => '³',
+                    '4' => '⁴',
+                    '5' => '⁵',
+                    '6' => '⁶',
+                    '7' => '⁷',
+                    '8' => '⁸',
+                    '9' => '⁹',
+                    c => c,
+                })
+                .collect();
+            format!("{m} × 10{sup}")
+        }
+        None => s,
     }
 }
 
@@ -212,7 +262,14 @@ mod tests {
     fn residuals_zero_to_round_off_say_so() {
         assert_eq!(Unit::Torque.residual(5e-15), "< 1e-12 N·m");
         assert_eq!(Unit::Torque.residual(-5e-15), "< 1e-12 N·m");
-        assert_eq!(Unit::Torque.residual(2.4137e-6), "2.41e-6 N·m");
+        assert_eq!(Unit::Torque.residual(2.4137e-6), "2.41 µN·m");
+        assert_eq!(Unit::Torque.residual(3.5e-8), "35 nN·m");
+        assert_eq!(Unit::Energy.residual(0.003887), "0.00389 J");
+        assert_eq!(Unit::Energy.residual(0.0003887), "389 µJ");
         assert_eq!(Unit::Force.residual(0.5), "0.5 N");
+        assert_eq!(Unit::Plain.residual(3.5e-8), "3.5 × 10⁻⁸");
+        assert_eq!(plain(1.25e17, 3), "1.25 × 10¹⁷");
+        assert_eq!(plain(-3.515e-16, 4), "-3.515 × 10⁻¹⁶");
+        assert_eq!(prefixed(-3.515e-16, "N", 4), "-0.3515 fN");
     }
 }

@@ -105,7 +105,11 @@ impl Report for ArmOutput {
     const WHAT: &'static str = "arm";
     fn text(&self) {
         let e = &self.balance_error;
-        say!("Arm support: balance error upper {:.3e} N·m, lower {:.3e} N·m", e.upper, e.lower);
+        say!(
+            "Arm support: balance error upper {}, lower {}",
+            poise_core::units::Unit::Torque.residual(e.upper),
+            poise_core::units::Unit::Torque.residual(e.lower)
+        );
         for (u, v) in &self.solved {
             say!("  {u} = {}", fmt_num(*v));
         }
@@ -119,9 +123,9 @@ impl Report for ArmOutput {
         }
         if let Some(l) = &self.linkage {
             say!(
-                "as a linkage (springs 1-3, 1-3): max residual {:.3e} N·m, energy spread {:.3e} J: {}",
-                l.design.verification.max_residual,
-                l.design.verification.energy_spread,
+                "as a linkage (springs 1-3, 1-3): max residual {}, energy spread {}: {}",
+                poise_core::units::Unit::Torque.residual(l.design.verification.max_residual),
+                poise_core::units::Unit::Energy.residual(l.design.verification.energy_spread),
                 l.design.verification.words()
             );
             if let Some(n) = &l.note {

@@ -162,7 +162,8 @@ impl Report for FitBandOutput {
         for (n, v, se) in &self.in_order {
             let flag =
                 if self.determined.get(n).copied().unwrap_or(true) { "" } else { "  not determined by this record" };
-            say!("  {n:<7} = {v:>14.6e} ± {se:.2e}{flag}");
+            let show = poise_core::bands::hyperelastic::Model::show_param;
+            say!("  {n:<7} = {:>14} ± {}{flag}", show(n, *v, 6), show(n, *se, 2));
         }
         for u in &self.not_determined {
             if !u.correlated_with.is_empty() {

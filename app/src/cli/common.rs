@@ -76,12 +76,18 @@ pub struct ModelArgs {
 }
 
 /// A model as the subcommands use it.
+/// A refusal of a document for want of a balanced design, with the way to document it anyway.
+pub fn as_built_hint(e: anyhow::Error) -> anyhow::Error {
+    anyhow!("{e:#}; to document the design as it stands, balanced or not, add --as-built")
+}
+
 /// `--as-built`: document the design as it stands, balanced or not (a prototype as built).
 #[derive(Debug, Args)]
 pub struct AsBuiltArg {
-    /// Write the design as it stands, its unknowns at their stored values, balanced or not (a
-    /// prototype documented as built); the report says its verdict at its head, the drawing
-    /// above its title block. Without it, the balanced design is written or the command refuses.
+    /// Document the design as it stands, balanced or not (a prototype as built): its unknowns
+    /// keep their stored values (a paper project's starting points), unsolved. A drawing says its
+    /// verdict above its title block, a report at its head, every command on stderr and in the
+    /// JSON's `verification`. Without it, the balanced design is documented or the command refuses.
     #[arg(long)]
     pub as_built: bool,
 }
@@ -173,13 +179,13 @@ impl ModelArgs {
     /// balanced or not (said on stderr where it is not).
     pub fn load_built(&self, as_built: bool) -> Result<(Built, String)> {
         if !as_built {
-            let (b, source) = self.load_balanced()?;
+            let (b, source) = self.load_balanced().map_err(as_built_hint)?;
             return Ok((b.into_built(), source));
         }
         let (m, project) = self.load_with_project_set(&parse_assignments(&self.set, "--set")?)?;
         let b = Built::as_stored(&project).with_context(|| format!("the design of {}", m.source))?;
         if let Some(w) = b.warning() {
-            warn!("poise: note: the design as built is {w}: written as it stands, not solved (--as-built)");
+            warn!("poise: note: the design as built is {w}: documented as it stands, not solved (--as-built)");
         }
         Ok((b, m.source))
     }

@@ -377,17 +377,24 @@ impl Report for ReportOutput {
 
 impl ReportArgs {
     pub fn run(&self) -> Result<i32> {
-        if self.built.as_built && (self.tolerances.is_some() || self.payload.is_some()) {
+        // As built, the design is analysed only where it is the balanced one (stored balanced,
+        // no unknowns): the tolerance and payload sections are of the balanced design.
+        let (b, balanced) = if self.built.as_built {
+            let (b, _) = self.model.load_built(true)?;
+            let same = b.is_balanced() && b.project().unknowns().is_ok_and(|u| u.is_empty());
+            let balanced = if same { Some(self.model.load_balanced()?.0) } else { None };
+            (b, balanced)
+        } else {
+            let (balanced, _) = self.model.load_balanced().map_err(super::common::as_built_hint)?;
+            ((*balanced).clone(), Some(balanced))
+        };
+        if balanced.is_none() && (self.tolerances.is_some() || self.payload.is_some()) {
             bail!(
-                "--tolerances and --payload analyse the balanced design, not one as built: leave them out with \
-                 --as-built, or leave out --as-built"
+                "--tolerances and --payload analyse the balanced design, and the design as built is {}: leave them \
+                 out with --as-built, or leave out --as-built",
+                b.verification().words()
             );
         }
-        let balanced = if self.built.as_built { None } else { Some(self.model.load_balanced()?.0) };
-        let b = match &balanced {
-            Some(b) => (**b).clone(),
-            None => self.model.load_built(true)?.0,
-        };
         let project = b.project().clone();
         let mut inputs = export::report::ReportInputs {
             date: export::today(),

@@ -172,15 +172,15 @@ impl Report for PatientOutput {
             );
         }
         say!(
-            "{}; {} by the energy check (spread {:.2e} J of {:.2e} J)",
+            "{}; {} by the energy check (spread {} of {})",
             if r.within_travel {
                 "within travel".to_string()
             } else {
                 format!("NOT within travel: {}", r.reasons.join("; "))
             },
             if r.balanced { "balanced" } else { "NOT balanced" },
-            r.energy_spread_j,
-            r.energy_scale_j
+            poise_core::units::Unit::Energy.residual(r.energy_spread_j),
+            poise_core::units::Unit::Energy.show(r.energy_scale_j)
         );
         for n in &r.notes {
             say!("note: {n}");

@@ -97,9 +97,9 @@ impl Report for OptimiseOutput {
             say!("  band stretch {:.3}..{:.3}", s[0], s[1]);
         }
         say!(
-            "  {} (energy spread {:.3e} J), {} evaluations in {:.2} s, {} poses searched, {} checked",
+            "  {} (energy spread {}), {} evaluations in {:.2} s, {} poses searched, {} checked",
             r.verification.words(),
-            r.verification.energy_spread,
+            poise_core::units::Unit::Energy.residual(r.verification.energy_spread),
             r.evaluations,
             r.seconds,
             r.search_poses,

@@ -11,6 +11,7 @@ use poise_core::coil::catalogue::{Catalogue, MAX_PARALLEL};
 use poise_core::coil::fit::{Fit, RealisedCheck, Source, fit, realised_check};
 use poise_core::coil::pulley::{Pulley, Wrap};
 use poise_core::coil::{Candidate, MIN_ACTIVE_COILS, Rank, SizeRequest, Wire, size};
+use poise_core::units::Unit;
 use serde::Serialize;
 
 use super::common::{ModelArgs, Report, print_report};
@@ -160,9 +161,9 @@ impl Report for FitOut {
             l.spring_length_range_m[0] * 1e3,
             l.spring_length_range_m[1] * 1e3
         );
-        let list = |v: &[f64]| v.iter().map(|e| format!("{e:.4}")).collect::<Vec<_>>().join(", ");
+        let list = |v: &[f64]| v.iter().map(|e| Unit::Torque.residual(*e)).collect::<Vec<_>>().join(", ");
         say!(
-            "  Pulley error over {} poses: |Δτ| ≤ [{}] N·m (wrap {:.0}–{:.0}°; the wire is {:.2} mm {} than one \
+            "  Pulley error over {} poses: |Δτ| ≤ [{}] (wrap {:.0}–{:.0}°; the wire is {:.2} mm {} than one \
              making the tension k·s: the offset with the least torque error)",
             f.pulley.poses,
             list(&f.pulley.torque_error_nm),
@@ -173,7 +174,7 @@ impl Report for FitOut {
         );
         if f.realised.pulley.friction > 0.0 {
             say!(
-                "  With the pulley's friction μ = {}: |Δτ| ≤ [{}] N·m, moving either way",
+                "  With the pulley's friction μ = {}: |Δτ| ≤ [{}], moving either way",
                 f.realised.pulley.friction,
                 list(&f.pulley.torque_error_with_friction_nm)
             );
@@ -196,11 +197,11 @@ impl Report for FitOut {
             );
         }
         let b = &self.balance;
-        let t: Vec<String> = b.joint_torque_nm.iter().map(|e| format!("{e:.4}")).collect();
+        let t: Vec<String> = b.joint_torque_nm.iter().map(|e| Unit::Torque.residual(*e)).collect();
         say!(
-            "  Realised design: energy spread {:.3e} J of {:.3e} J ({}), residual torque ≤ [{}] N·m",
-            b.energy_spread_j,
-            b.energy_scale_j,
+            "  Realised design: energy spread {} of {} ({}), residual torque ≤ [{}]",
+            Unit::Energy.residual(b.energy_spread_j),
+            Unit::Energy.residual(b.energy_scale_j),
             if b.balanced { "balanced" } else { "not balanced" },
             t.join(", ")
         );

@@ -170,12 +170,12 @@ impl Report for SubdivideOutput {
                     say!("  part {} ({}, {}): {} point(s)", p.body, p.kind, p.shape, p.points_local_m.len());
                 }
                 say!(
-                    "over {} workspace poses: force error {:.2e}, moment error {:.2e}; energy (physical − virtual) spread {:.2e} J of {:.2e} J",
+                    "over {} workspace poses: force error {}, moment error {}; energy (physical − virtual) spread {} of {}",
                     ws.poses,
-                    ws.max_force_error,
-                    ws.max_moment_error,
-                    ws.energy_offset_spread_j,
-                    ws.energy_scale_j
+                    poise_core::units::Unit::Plain.residual(ws.max_force_error),
+                    poise_core::units::Unit::Plain.residual(ws.max_moment_error),
+                    poise_core::units::Unit::Energy.residual(ws.energy_offset_spread_j),
+                    poise_core::units::Unit::Energy.show(ws.energy_scale_j)
                 );
                 for c in &ws.clearance {
                     say!(
@@ -202,10 +202,10 @@ impl Report for SubdivideOutput {
         }
         let c = &self.check;
         say!(
-            "check over {} rigid motions: force error {:.2e}, moment error {:.2e}; {}",
+            "check over {} rigid motions: force error {}, moment error {}; {}",
             c.poses,
-            c.max_force_error,
-            c.max_moment_error,
+            poise_core::units::Unit::Plain.residual(c.max_force_error),
+            poise_core::units::Unit::Plain.residual(c.max_moment_error),
             c.exactness()
         );
     }

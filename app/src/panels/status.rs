@@ -9,46 +9,113 @@ pub struct StatusBar<'a> {
     pub wb: &'a Workbench,
 }
 
+/// How bad a verdict is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Level {
+    Good,
+    Warn,
+    Bad,
+}
+
+/// What the status bar says of the live design, computed from the live analyses before it is
+/// drawn: the badge (the worst verdict) and every check that fails, each in words.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StatusView {
+    pub badge: &'static str,
+    pub level: Level,
+    /// Every failing check, worst first (none: balanced in every sense).
+    pub checks: Vec<String>,
+}
+
+impl StatusView {
+    /// The verdicts of `wb`'s live analyses; `None` before the first analysis.
+    pub fn of(wb: &Workbench) -> Option<StatusView> {
+        use poise_core::units::Unit;
+        let s = wb.live.summary.as_ref()?;
+        // Balanced is a success only when every spring can be built and every band law is
+        // used within the stretch it was fitted to.
+        let not_realisable = poise_core::balanced::not_realisable(wb.doc.design());
+        let beyond = poise_core::bands::material::extrapolations(&wb.live.band_checks);
+        // Bands that leave their zero-free-length range somewhere in the workspace (a banded
+        // spring's, or a subdivided spring's physical ones).
+        let mut out_of_range: Vec<String> = wb
+            .live
+            .band_checks
+            .iter()
+            .filter(|c| !c.within_zfls_range)
+            .map(|c| format!("spring {}", c.spring))
+            .collect();
+        let mut steel_out: Vec<String> =
+            wb.live.steel.iter().filter(|c| !c.in_range()).map(|c| format!("spring {}", c.spring)).collect();
+        for sc in &wb.tools.subdivision.live.scenes {
+            if sc.leaves.iter().any(|l| l.out_of_range) {
+                let list = if sc.steel { &mut steel_out } else { &mut out_of_range };
+                list.push(format!("spring {} (physical springs)", sc.spring));
+            }
+        }
+        // Steel springs by their own law: the design may balance with ideal springs and not
+        // with them (a pulley's radius, a stock rate).
+        let steel_off = match &wb.live.steel_balance {
+            Some(Ok(b)) if !b.balanced => Some(format!(
+                "not balanced with its steel springs: energy spread {} (the Steel springs tab says why)",
+                Unit::Energy.residual(b.energy_spread_j)
+            )),
+            Some(Err(e)) => Some(format!("the steel check could not run: {e}")),
+            _ => None,
+        };
+        let mut checks = Vec::new();
+        let mut badge = None;
+        let mut fail = |bad: bool, b: (&'static str, Level), text: String| {
+            if bad {
+                badge.get_or_insert(b);
+                checks.push(text);
+            }
+        };
+        fail(!s.balanced, ("UNBALANCED", Level::Bad), "not balanced: the design equations are not met".into());
+        fail(
+            !not_realisable.is_empty(),
+            ("NOT REALISABLE", Level::Warn),
+            format!("not realisable: {}", not_realisable.join(", ")),
+        );
+        fail(
+            !beyond.is_empty(),
+            ("BALANCED · BANDS EXTRAPOLATED", Level::Warn),
+            format!("band law extrapolated: {}", beyond.join("; ")),
+        );
+        fail(
+            !out_of_range.is_empty(),
+            ("BALANCED · BANDS OUT OF RANGE", Level::Warn),
+            format!("bands leave their zero-free-length range: {}", out_of_range.join(", ")),
+        );
+        fail(
+            !steel_out.is_empty(),
+            ("BALANCED · STEEL SPRING OUT OF RANGE", Level::Warn),
+            format!(
+                "steel springs out of their zero-free-length range or not buildable (the Subdivision tab says why): {}",
+                steel_out.join(", ")
+            ),
+        );
+        let steel_off_bad = steel_off.is_some();
+        fail(
+            steel_off_bad,
+            ("BALANCED IDEALLY · NOT WITH ITS STEEL SPRINGS", Level::Warn),
+            steel_off.unwrap_or_default(),
+        );
+        let (badge, level) = badge.unwrap_or(("BALANCED", Level::Good));
+        Some(StatusView { badge, level, checks })
+    }
+}
+
 impl StatusBar<'_> {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
-            if let Some(s) = &self.wb.live.summary {
-                // Balanced is a success only when every spring can be built and every band law is
-                // used within the stretch it was fitted to.
-                let not_realisable = poise_core::balanced::not_realisable(self.wb.doc.design());
-                let beyond = poise_core::bands::material::extrapolations(&self.wb.live.band_checks);
-                // Bands that leave their zero-free-length range somewhere in the workspace (a
-                // banded spring's, or a subdivided spring's physical ones).
-                let mut out_of_range: Vec<String> = self
-                    .wb
-                    .live
-                    .band_checks
-                    .iter()
-                    .filter(|c| !c.within_zfls_range)
-                    .map(|c| format!("spring {}", c.spring))
-                    .collect();
-                let mut steel_out: Vec<String> =
-                    self.wb.live.steel.iter().filter(|c| !c.in_range()).map(|c| format!("spring {}", c.spring)).collect();
-                for sc in &self.wb.tools.subdivision.live.scenes {
-                    if sc.leaves.iter().any(|l| l.out_of_range) {
-                        let list = if sc.steel { &mut steel_out } else { &mut out_of_range };
-                        list.push(format!("spring {} (physical springs)", sc.spring));
-                    }
-                }
-                // Steel springs by their own law: the design may balance with ideal springs and
-                // not with them (a pulley's radius, a stock rate).
-                let steel_off =
-                    self.wb.live.steel_balance.as_ref().is_some_and(|r| !r.as_ref().is_ok_and(|b| b.balanced));
-                let (text, color) = match (s.balanced, not_realisable.is_empty(), beyond.is_empty(), out_of_range.is_empty()) {
-                    (false, ..) => ("UNBALANCED", BAD),
-                    (true, false, ..) => ("NOT REALISABLE", WARN),
-                    (true, true, false, _) => ("BALANCED · BANDS EXTRAPOLATED", WARN),
-                    (true, true, true, false) => ("BALANCED · BANDS OUT OF RANGE", WARN),
-                    (true, true, true, true) if !steel_out.is_empty() => ("BALANCED · STEEL SPRING OUT OF RANGE", WARN),
-                    (true, true, true, true) if steel_off => ("BALANCED IDEALLY · NOT WITH ITS STEEL SPRINGS", WARN),
-                    (true, true, true, true) => ("BALANCED", GOOD),
+            if let (Some(s), Some(v)) = (&self.wb.live.summary, StatusView::of(self.wb)) {
+                let color = match v.level {
+                    Level::Good => GOOD,
+                    Level::Warn => WARN,
+                    Level::Bad => BAD,
                 };
-                let badge = egui::RichText::new(text).strong().color(egui::Color32::WHITE);
+                let badge = egui::RichText::new(v.badge).strong().color(egui::Color32::WHITE);
                 egui::Frame::new().fill(color).inner_margin(egui::Margin::symmetric(6, 1)).corner_radius(3).show(ui, |ui| {
                     ui.label(badge)
                 }).inner.on_hover_text(
@@ -66,33 +133,18 @@ impl StatusBar<'_> {
                     Unit::Energy.show(s.energy.energy_scale),
                     self.wb.live.compute_time.as_secs_f64() * 1e3
                 ));
-                if s.balanced && !not_realisable.is_empty() {
-                    ui.colored_label(WARN, format!("balanced but not realisable: {}", not_realisable.join(", ")));
-                } else if s.balanced && !beyond.is_empty() {
-                    ui.colored_label(WARN, format!("band law extrapolated: {}", beyond.join("; ")));
-                } else if s.balanced && !out_of_range.is_empty() {
-                    ui.colored_label(
-                        WARN,
-                        format!("bands leave their zero-free-length range: {}", out_of_range.join(", ")),
-                    );
-                } else if s.balanced && !steel_out.is_empty() {
-                    ui.colored_label(
-                        WARN,
-                        format!(
-                            "steel springs out of their zero-free-length range or not buildable (the Subdivision tab says why): {}",
-                            steel_out.join(", ")
-                        ),
-                    );
-                } else if s.balanced && steel_off {
-                    let why = match &self.wb.live.steel_balance {
-                        Some(Ok(b)) => format!(
-                            "with its steel springs: energy spread {} (the Steel springs tab says why)",
-                            Unit::Energy.residual(b.energy_spread_j)
-                        ),
-                        Some(Err(e)) => format!("the steel check could not run: {e}"),
-                        None => String::new(),
-                    };
-                    ui.colored_label(WARN, why);
+                // Every failing check but the imbalance the numbers already show, on one line
+                // elided at the room it has (half of what is left where a message shares it).
+                let shown: Vec<&str> = v.checks.iter().map(String::as_str).filter(|c| !c.starts_with("not balanced:")).collect();
+                if !shown.is_empty() {
+                    let share = if self.wb.message.text.is_empty() { 1.0 } else { 0.5 };
+                    let width = ui.available_width() * share;
+                    let size = egui::vec2(width, ui.spacing().interact_size.y);
+                    ui.allocate_ui_with_layout(size, egui::Layout::left_to_right(egui::Align::Center), |ui| {
+                        ui.set_max_width(width);
+                        // Elided, a label shows its whole text on hover by itself (one tooltip).
+                        ui.add(egui::Label::new(egui::RichText::new(shown.join(" · ")).color(WARN)).truncate());
+                    });
                 }
             }
             // The message takes the room that is left, elided, with the whole text on hover: it

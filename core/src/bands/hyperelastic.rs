@@ -50,6 +50,16 @@ impl Model {
         })
     }
 
+    /// A fitted parameter as a person reads it: a modulus (μ, C) in pascals with an SI prefix
+    /// (`25.3 kPa`), an exponent (α) or a limit (Jm) as a plain number (`5.42`).
+    pub fn show_param(name: &str, v: f64, sig: usize) -> String {
+        if name.starts_with("alpha") || name == "Jm" {
+            crate::units::plain(v, sig)
+        } else {
+            crate::units::prefixed(v, "Pa", sig)
+        }
+    }
+
     /// Parameter names (SI: Pa for moduli).
     pub fn param_names(self) -> Vec<&'static str> {
         match self {

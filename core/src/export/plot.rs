@@ -92,7 +92,7 @@ fn label(v: f64, step: f64) -> String {
         return "0".into();
     }
     if v.abs() >= 1e5 || step.abs() < 1e-3 {
-        return format!("{v:.1e}");
+        return crate::units::plain(v, 2);
     }
     let digits = if step > 0.0 { (-step.log10().floor()).max(0.0) as usize } else { 0 };
     format!("{:.*}", digits, v + 0.0)

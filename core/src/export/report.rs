@@ -105,7 +105,7 @@ fn num(x: f64) -> String {
         let digits = (3 - a.log10().floor() as i32).max(0) as usize;
         format!("{:.*}", digits, x)
     } else {
-        format!("{x:.3e}")
+        crate::units::plain(x, 4)
     }
 }
 
@@ -239,7 +239,6 @@ pub fn data(built: &Built, inputs: &ReportInputs) -> Result<ReportData> {
     } else {
         super::bom::bom(built)?
     };
-    let unknowns = project.unknowns()?;
     let mut extrapolations = Vec::new();
     if !project.spring_bands.is_empty() {
         let ws = project.workspace.clone().unwrap_or_default();
@@ -256,7 +255,8 @@ pub fn data(built: &Built, inputs: &ReportInputs) -> Result<ReportData> {
             name: p.to_string(),
             value,
             unit: Unit::of_param(p),
-            unknown: unknowns.contains(&p),
+            // Marked unknown (solved) only where it was solved: as built, the stored value.
+            unknown: built.unknowns().contains(&p),
         })
         .collect();
     let equations = eqs
@@ -648,7 +648,7 @@ fn joint_plots(h: &mut Html, s: &JointSweep) {
         format!(
             "The residual torque at J{j}: zero to round-off (largest {}; shaded: the balance tolerance ±{}).",
             Unit::Torque.residual(s.largest_nm),
-            crate::limits::show_rounded(tol, 2)
+            Unit::Torque.residual(tol)
         )
     } else {
         format!("The residual torque at J{j} (zero when balanced; largest {}).", Unit::Torque.show(s.largest_nm))
@@ -746,10 +746,10 @@ fn subdivisions(h: &mut Html, d: &ReportData) {
                 t(format!("{} physical springs; equivalence: ", r.leaves.len())),
                 verdict(r.check.exact(), "exact", "not exact"),
                 t(format!(
-                    " (largest force error {} N, moment error {} N·m over the workspace; energy offset spread {} J).",
-                    num(r.workspace_max_force_error),
-                    num(r.workspace_max_moment_error),
-                    num(r.energy_offset_spread_j)
+                    " (largest force error {}, moment error {} over the workspace; energy offset spread {}).",
+                    Unit::Force.residual(r.workspace_max_force_error),
+                    Unit::Torque.residual(r.workspace_max_moment_error),
+                    Unit::Energy.residual(r.energy_offset_spread_j)
                 )),
             ],
         );
@@ -789,7 +789,7 @@ fn rig(h: &mut Html, r: &RigData) {
         .iter()
         .map(|s| {
             vec![
-                vec![t(format!("{}°, {}°, {}°, {}", num(s.phi1_deg), num(s.phi2_deg), num(s.phi4_deg), s.kind))],
+                vec![t(format!("{:.1}°, {:.1}°, {:.1}°, {}", s.phi1_deg, s.phi2_deg, s.phi4_deg, s.kind))],
                 vec![t(num(s.all.rms))],
                 vec![t(num(s.all.max))],
                 vec![t(num(s.low.rms))],
@@ -810,7 +810,7 @@ fn rig_plot(s: &SetComparison) -> Plot {
         s.points.iter().filter(|c| c.site == site).filter_map(|c| f(c).map(|y| [c.phi3_deg, y])).collect()
     };
     let title =
-        format!("Set φ1 = {}°, φ2 = {}°, φ4 = {}°, type {}", num(s.phi1_deg), num(s.phi2_deg), num(s.phi4_deg), s.kind);
+        format!("Set φ1 = {:.1}°, φ2 = {:.1}°, φ4 = {:.1}°, type {}", s.phi1_deg, s.phi2_deg, s.phi4_deg, s.kind);
     let mut p = Plot::new(&title, "φ3 elevation (deg)", "force (N)")
         .with(Series::new("elbow, measured", pick(Site::Elbow, &|c| Some(c.measured_n)), Style::Points, RED))
         .with(Series::new("elbow, ideal", pick(Site::Elbow, &|c| Some(c.ideal_n)), Style::Dashed, GREEN));
@@ -836,24 +836,27 @@ fn tolerance(h: &mut Html, s: &Stamped<ToleranceReport>) {
     h.p(
         None,
         &[t(format!(
-            "{} samples ({:?}) over {} poses. Vertical force error at the point {} on link {}: median {} N, 95 % {} N, largest {} N (nominal {}); worst case over {} corners {} N.",
+            "{} samples ({}) over {} poses. Vertical force error at the point {} on link {}: median {}, 95 % {}, largest {} (nominal {}); worst case over {} corners {}.",
             r.samples,
-            r.distribution,
+            r.distribution.words(),
             r.poses,
             crate::units::point_mm(r.point.local_m[0], r.point.local_m[1]),
             r.point.link,
-            num(r.point_force_error_n.p50),
-            num(r.point_force_error_n.p95),
-            num(r.point_force_error_n.max),
+            Unit::Force.show(r.point_force_error_n.p50),
+            Unit::Force.show(r.point_force_error_n.p95),
+            Unit::Force.show(r.point_force_error_n.max),
             Unit::Force.residual(r.nominal_point_force_error_n),
             r.worst_case.corners,
-            num(r.worst_case.point_force_error_n)
+            Unit::Force.show(r.worst_case.point_force_error_n)
         ))],
     );
     let rows: Vec<Vec<Vec<Inline>>> = r
         .joint_torque_nm
         .iter()
-        .map(|j| vec![vec![t(format!("J{}", j.joint))], vec![t(num(j.p50))], vec![t(num(j.p95))], vec![t(num(j.max))]])
+        .map(|j| {
+            let n = |v: f64| t(Unit::Torque.number(v));
+            vec![vec![t(format!("J{}", j.joint))], vec![n(j.p50)], vec![n(j.p95)], vec![n(j.max)]]
+        })
         .collect();
     h.table(&["joint", "median (N·m)", "95 % (N·m)", "largest (N·m)"], &rows);
     let rows: Vec<Vec<Vec<Inline>>> = r

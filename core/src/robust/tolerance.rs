@@ -210,6 +210,14 @@ pub enum Distribution {
 }
 
 impl Distribution {
+    /// In words, as a report says it.
+    pub fn words(self) -> &'static str {
+        match self {
+            Distribution::Uniform => "uniform draws",
+            Distribution::Normal => "normal draws truncated at 3σ",
+        }
+    }
+
     fn draw(self, rng: &mut Rng) -> f64 {
         match self {
             Distribution::Uniform => rng.range(-1.0, 1.0),

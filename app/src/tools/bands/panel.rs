@@ -261,8 +261,9 @@ impl BandsPanel<'_> {
         egui::Grid::new("band_params").striped(true).num_columns(4).show(ui, |ui| {
             for (i, n) in f.names.iter().enumerate() {
                 ui.label(egui::RichText::new(n).monospace());
-                ui.label(format!("{:.5e}", f.parameters[i]));
-                ui.label(format!("± {:.2e}", f.std_errors[i]));
+                let show = poise_core::bands::hyperelastic::Model::show_param;
+                ui.label(show(n, f.parameters[i], 6));
+                ui.label(format!("± {}", show(n, f.std_errors[i], 2)));
                 if !determined[i] {
                     ui.colored_label(BAD, "not determined by this record")
                         .on_hover_text("Its standard error exceeds its value: the record cannot tell it apart");

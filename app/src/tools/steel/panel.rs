@@ -299,10 +299,10 @@ impl SteelPanel<'_> {
                 ui.colored_label(
                     if b.balanced { GOOD } else { WARN },
                     format!(
-                        "By the steel law the design is {}: energy spread {:.3e} J of {:.3e} J",
+                        "By the steel law the design is {}: energy spread {} of {}",
                         if b.balanced { "balanced" } else { "not balanced" },
-                        b.energy_spread_j,
-                        b.energy_scale_j
+                        poise_core::units::Unit::Energy.residual(b.energy_spread_j),
+                        poise_core::units::Unit::Energy.show(b.energy_scale_j)
                     ),
                 );
             }
