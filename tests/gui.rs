@@ -1026,18 +1026,64 @@ fn crowded_labels_do_not_collide() {
 /// No placed label covers a drawn link, spring, bracket, joint or point (overlays that keep
 /// their places, like the hint line, sit on a plate and are exempt).
 fn assert_labels_clear_of_the_drawing(h: &egui_kittest::Harness<'static, Workbench>) {
+    assert_labels_clear(h, "");
+}
+
+fn assert_labels_clear(h: &egui_kittest::Harness<'static, Workbench>, what: &str) {
     use poise_app::panels::editor::{LABEL_OBSTACLES, LABEL_RECTS, LABEL_TEXTS, Obstacle};
     let get = |k: &str| egui::Id::unique(k);
     let rects: Vec<egui::Rect> = h.ctx.data(|d| d.get_temp(get(LABEL_RECTS))).unwrap();
     let texts: Vec<(String, bool)> = h.ctx.data(|d| d.get_temp(get(LABEL_TEXTS))).unwrap();
     let obstacles: Vec<Obstacle> = h.ctx.data(|d| d.get_temp(get(LABEL_OBSTACLES))).unwrap();
     assert!(obstacles.len() >= 10, "{} obstacles", obstacles.len());
-    for (r, (text, fixed)) in rects.iter().zip(&texts) {
+    for (i, (r, (text, fixed))) in rects.iter().zip(&texts).enumerate() {
+        // No two labels overlap, overlays (the legend, the scale bar, the hint) included.
+        for (q, (other, _)) in rects.iter().zip(&texts).skip(i + 1) {
+            let o = r.intersect(*q);
+            assert!(!o.is_positive() || o.area() < 1.0, "{what}: labels {text:?} and {other:?} overlap");
+        }
         if *fixed {
             continue;
         }
         for o in &obstacles {
-            assert_eq!(o.covered_by(*r), 0.0, "label {text:?} at {r:?} covers {o:?}");
+            assert_eq!(o.covered_by(*r), 0.0, "{what}: label {text:?} at {r:?} covers {o:?}");
+        }
+    }
+}
+
+/// Issue 37 §4: every label keeps clear of what is drawn (brackets carried past a link's end,
+/// steel springs' pulleys, wires and coils, the legend and the scale bar) and of the other labels,
+/// on the default project, with steel springs and fitted to a patient with them, at the smallest
+/// window and at full HD, and while animating.
+#[test]
+fn labels_keep_clear_of_brackets_coils_and_the_legend_at_two_sizes() {
+    for size in [[1024.0, 700.0], [1920.0, 1080.0]] {
+        for case in ["default", "steel", "patient with steel"] {
+            let mut wb =
+                if case == "default" { Workbench::with_default_project(prefs()) } else { arm_with_steel_springs() };
+            wb.message = Default::default();
+            if case == "patient with steel" {
+                wb.arm_view.patient.open = true;
+                wb.arm_view.patient.form.body_mass_kg = 35.0;
+                wb.arm_view.patient.form.lengths_mm = [Some(250.0), Some(210.0), None];
+            }
+            let mut h = harness(wb, size, PanelKind::All);
+            h.run_ok();
+            if case == "patient with steel" {
+                h.get_by_label("Fit the arm to this patient").scroll_to_me();
+                h.run_ok();
+                h.get_by_label("Fit the arm to this patient").click();
+                h.run_ok();
+                h.state_mut().wait();
+                h.run_ok();
+                assert!(h.state().doc.arm().unwrap().patient.is_some(), "{case}: not fitted");
+            }
+            assert_labels_clear(&h, &format!("{case} at {size:?}"));
+            h.state_mut().run(poise_app::commands::Command::ToggleAnimate);
+            for k in 0..12 {
+                h.step();
+                assert_labels_clear(&h, &format!("{case} at {size:?}, animating, frame {k}"));
+            }
         }
     }
 }

@@ -42,6 +42,31 @@ struct Scene {
     steel: Vec<World>,
 }
 
+/// The link axes carried on to attachments whose foot lies beyond their link (behind the joint,
+/// past the end): (from the joint or end, to the foot), as drawn, so it is seen on that link.
+fn bracket_extensions(scene: &Scene, d: &poise_core::Design) -> Vec<(World, World)> {
+    let mut out = Vec::new();
+    for (i, sp) in scene.springs.iter().enumerate() {
+        let Some(pair) = d.linkage().springs().get(i) else { continue };
+        for (link, foot) in [(pair.from, sp.2), (pair.to, sp.3)] {
+            let Some(l) = scene.links.get(link.wrapping_sub(2)) else { continue };
+            let (p0, p1) = (l.0, l.1);
+            let ab = [p1[0] - p0[0], p1[1] - p0[1]];
+            let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+            if len2 <= 0.0 {
+                continue;
+            }
+            let t = ((foot[0] - p0[0]) * ab[0] + (foot[1] - p0[1]) * ab[1]) / len2;
+            if t < 0.0 {
+                out.push((p0, foot));
+            } else if t > 1.0 {
+                out.push((p1, foot));
+            }
+        }
+    }
+    out
+}
+
 fn add(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
     [a[0] + b[0], a[1] + b[1]]
 }
@@ -246,11 +271,28 @@ impl Labels {
     /// A label that keeps its place (overlays: the hint, the scale bar); others avoid it.
     fn fixed(&mut self, painter: &egui::Painter, pos: Pos2, align: Align2, text: String, font: FontId, color: Color32) {
         // Wrapped at the canvas's width, so a long hint on a narrow canvas is never cut.
-        let g = painter.layout(text.clone(), font, color, (self.bounds.width() - 8.0).max(40.0));
+        let width = self.bounds.width() - 8.0;
+        self.fixed_wrapped(painter, pos, align, text, font, color, width);
+    }
+
+    /// [`Self::fixed`] wrapped at `width`; its height.
+    #[allow(clippy::too_many_arguments)]
+    fn fixed_wrapped(
+        &mut self,
+        painter: &egui::Painter,
+        pos: Pos2,
+        align: Align2,
+        text: String,
+        font: FontId,
+        color: Color32,
+        width: f32,
+    ) -> f32 {
+        let g = painter.layout(text.clone(), font, color, width.min(self.bounds.width() - 8.0).max(40.0));
         let r = self.inside(align.anchor_size(pos, g.size()));
         self.placed.push(r);
         self.texts.push((text, true));
         self.queue.push((r.min, g));
+        r.height()
     }
 
     /// Moves a rect inside the canvas.
@@ -281,7 +323,7 @@ impl Labels {
         let flip_y = Align2([align.x(), flip(align.y())]);
         let flip_xy = Align2([flip(align.x()), flip(align.y())]);
         let len = offset.length().max(8.0);
-        let mut candidates = Vec::with_capacity(40);
+        let mut candidates = Vec::with_capacity(120);
         for scale in [1.0, 1.8, 2.8, 4.0, 5.5] {
             let o = offset * scale;
             candidates.push((o, align));
@@ -294,6 +336,20 @@ impl Labels {
             candidates.push((Vec2::new(0.0, l), Align2::CENTER_TOP));
             candidates.push((Vec2::new(l, 0.0), Align2::LEFT_CENTER));
             candidates.push((Vec2::new(-l, 0.0), Align2::RIGHT_CENTER));
+            // And every 22.5° between, the label's near side towards the anchor.
+            for k in 0..16 {
+                let dir = Vec2::angled(std::f32::consts::TAU * (k as f32 + 0.5) / 16.0);
+                let side = |c: f32| {
+                    if c > 0.3 {
+                        egui::Align::Min
+                    } else if c < -0.3 {
+                        egui::Align::Max
+                    } else {
+                        egui::Align::Center
+                    }
+                };
+                candidates.push((dir * l, Align2([side(dir.x), side(dir.y)])));
+            }
         }
         let cost = |r: &Rect| -> f32 {
             let labels: f32 = self
@@ -549,6 +605,29 @@ impl EditorPanel<'_> {
         for leaf in self.subdivisions.iter().flat_map(|x| &x.leaves) {
             labels.avoid(Obstacle::segment(s([leaf.p[0], leaf.p[1]]), s([leaf.q[0], leaf.q[1]]), 2.5));
         }
+        for part in self.subdivisions.iter().flat_map(|x| &x.parts) {
+            for w in part.windows(2) {
+                labels.avoid(Obstacle::segment(s([w[0][0], w[0][1]]), s([w[1][0], w[1][1]]), 2.5));
+            }
+        }
+        let extensions = bracket_extensions(scene, d);
+        for (from, foot) in &extensions {
+            labels.avoid(Obstacle::segment(s(*from), s(*foot), 1.5));
+        }
+        // Steel springs: the pulley (its rim as a ring of short segments), the wire, the coil.
+        for shape in &self.live.steel_shapes {
+            let centre = s(shape.pulley_centre_m);
+            let r_px = ((shape.pulley_radius_m * c.px_per_m) as f32).max(2.0);
+            let rim: Vec<Pos2> =
+                (0..=12).map(|k| centre + Vec2::angled(std::f32::consts::TAU * k as f32 / 12.0) * r_px).collect();
+            for w in rim.windows(2) {
+                labels.avoid(Obstacle::segment(w[0], w[1], 1.5));
+            }
+            for w in shape.wire_m.windows(2) {
+                labels.avoid(Obstacle::segment(s(w[0]), s(w[1]), 1.0));
+            }
+            labels.avoid(Obstacle::segment(s(shape.anchor_m), s(shape.spring_end_m), 6.0));
+        }
         labels.avoid(Obstacle::circle(s([0.0, 0.0]) + Vec2::new(0.0, 10.0), 18.0));
         let hint = match self.view.dragging.or(self.view.hovered) {
             Some(Handle::Attachment(j, End::A)) => {
@@ -614,6 +693,19 @@ impl EditorPanel<'_> {
             painter
                 .line_segment([Pos2::new(x, base.top()), Pos2::new(x - 6.0, base.top() + 7.0)], Stroke::new(1.0, ink));
         }
+        // The points' labels first: they stay by their points; what describes a spring or a
+        // link then takes the room that is left.
+        for (i, sp) in scene.springs.iter().enumerate() {
+            let j = i + 1;
+            for (w, label) in [(sp.0, format!("A{j}")), (sp.1, format!("B{j}"))] {
+                labels.place(&painter, s(w), Vec2::new(7.0, -7.0), Align2::LEFT_BOTTOM, label, font.clone(), ink);
+            }
+        }
+        for (i, com) in scene.coms.iter().enumerate() {
+            let u = i + 2;
+            let text = format!("m{u} = {}", poise_core::units::Unit::Mass.show(d.get(Param::M(u))));
+            labels.place(&painter, s(*com), Vec2::new(-11.0, 9.0), Align2::RIGHT_TOP, text, small.clone(), ink);
+        }
         labels.place(
             &painter,
             o,
@@ -649,8 +741,17 @@ impl EditorPanel<'_> {
             (any_cut, "magenta dots: a physical spring cuts the limb (see the inspector)", crate::panels::CUTS_LIMB),
         ] {
             if on {
-                labels.fixed(&painter, corner, Align2::RIGHT_BOTTOM, text.to_string(), small.clone(), color);
-                corner.y -= 15.0;
+                // Wrapped at half the canvas, so it stays clear of the scale bar on the left.
+                let h = labels.fixed_wrapped(
+                    &painter,
+                    corner,
+                    Align2::RIGHT_BOTTOM,
+                    text.to_string(),
+                    small.clone(),
+                    color,
+                    rect.width() * 0.5,
+                );
+                corner.y -= h + 3.0;
             }
         }
 
@@ -662,35 +763,16 @@ impl EditorPanel<'_> {
             }
         }
 
-        // Springs (under the links) with their rigid brackets to the link axes.
+        // Springs (under the links) with their rigid brackets to the link axes; an attachment
+        // whose foot lies beyond its link has the link's axis carried on to it.
+        for (from, foot) in &extensions {
+            painter.line_segment([s(*from), s(*foot)], Stroke::new(2.0, ink.gamma_multiply(0.6)));
+        }
         for (i, sp) in scene.springs.iter().enumerate() {
             let j = i + 1;
             let (a, b) = (s(sp.0), s(sp.1));
             painter.line_segment([s(sp.2), a], Stroke::new(2.0, ink.gamma_multiply(0.6)));
             painter.line_segment([s(sp.3), b], Stroke::new(2.0, ink.gamma_multiply(0.6)));
-            // An attachment whose foot lies beyond its link (behind the joint, past the end): the
-            // link's axis carried on to it, so it is seen to be on that link.
-            let pair = d.linkage().springs()[i];
-            for (link, foot) in [(pair.from, sp.2), (pair.to, sp.3)] {
-                let Some(l) = scene.links.get(link.wrapping_sub(2)) else { continue };
-                let (p0, p1) = (l.0, l.1);
-                let ab = [p1[0] - p0[0], p1[1] - p0[1]];
-                let len2 = ab[0] * ab[0] + ab[1] * ab[1];
-                if len2 <= 0.0 {
-                    continue;
-                }
-                let t = ((foot[0] - p0[0]) * ab[0] + (foot[1] - p0[1]) * ab[1]) / len2;
-                let from = if t < 0.0 {
-                    Some(p0)
-                } else if t > 1.0 {
-                    Some(p1)
-                } else {
-                    None
-                };
-                if let Some(from) = from {
-                    painter.line_segment([s(from), s(foot)], Stroke::new(2.0, ink.gamma_multiply(0.6)));
-                }
-            }
             let selected = self.view.selection.spring() == Some(j);
             let color = if unbalanced_spring(j) { BAD } else { spring_color };
             if selected || is_hot(Handle::Spring(j)) {
@@ -798,7 +880,6 @@ impl EditorPanel<'_> {
         // Centres of mass: the quartered circle, with the mass.
         for (i, com) in scene.coms.iter().enumerate() {
             let u = i + 2;
-            let m = d.get(Param::M(u));
             let p = s(*com);
             let r = if is_hot(Handle::Com(u)) { 9.0 } else { 7.0 };
             if self.view.selection == Selection::Com(u) {
@@ -816,15 +897,6 @@ impl EditorPanel<'_> {
                     .collect();
                 painter.add(Shape::convex_polygon(pts, ink, Stroke::NONE));
             }
-            labels.place(
-                &painter,
-                p,
-                Vec2::new(-11.0, 9.0),
-                Align2::RIGHT_TOP,
-                format!("m{u} = {m:.2} kg"),
-                small.clone(),
-                ink,
-            );
         }
 
         // The selected point's locus: where it may be while balance holds.
@@ -868,14 +940,13 @@ impl EditorPanel<'_> {
         // Attachment points with their labels.
         for (i, sp) in scene.springs.iter().enumerate() {
             let j = i + 1;
-            for (end, w, label) in [(End::A, sp.0, format!("A{j}")), (End::B, sp.1, format!("B{j}"))] {
+            for (end, w) in [(End::A, sp.0), (End::B, sp.1)] {
                 let p = s(w);
                 let h = Handle::Attachment(j, end);
                 if self.view.selection == Selection::Attachment(j, end) {
                     painter.circle_filled(p, 9.0, select.gamma_multiply(0.7));
                 }
                 painter.circle(p, if is_hot(h) { 6.0 } else { 4.5 }, spring_color, Stroke::new(1.5, ink));
-                labels.place(&painter, p, Vec2::new(7.0, -7.0), Align2::LEFT_BOTTOM, label, font.clone(), ink);
             }
         }
 
