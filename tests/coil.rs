@@ -493,3 +493,32 @@ fn optimise_sees_a_subdivisions_steel_physical_springs() {
     let m = evaluate(&sc, &stiff, &sc.workspace).unwrap();
     assert!(m.steel_unmade > 0 && Objective::SteelMass.value(&m).is_none());
 }
+
+/// A German supplier's table (`Teil;Federrate (N/mm);Vorspannkraft (N);…`, decimal commas) reads
+/// as the sample catalogue does: the same springs, the same rates.
+#[test]
+fn a_german_catalogue_reads_as_the_sample_one() {
+    use poise_core::coil::catalogue::Catalogue;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let sample = Catalogue::from_file(&root.join("assets/springs/sample-catalogue.csv"), &[]).unwrap();
+    let src = std::fs::read_to_string(root.join("assets/springs/sample-catalogue.csv")).unwrap();
+    let mut lines = src.lines().filter(|l| !l.starts_with('#'));
+    let header = lines
+        .next()
+        .unwrap()
+        .replace("part", "Teil")
+        .replace("k (N/mm)", "Federrate (N/mm)")
+        .replace("F_i (N)", "Vorspannkraft (N)");
+    let rows: Vec<String> = lines.map(|l| l.replace(',', ";").replace('.', ",")).collect();
+    let dir = std::env::temp_dir().join(format!("poise-coil-de-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join("federn.csv");
+    std::fs::write(&p, format!("{}\n{}\n", header.replace(',', ";"), rows.join("\n"))).unwrap();
+    let german = Catalogue::from_file(&p, &[]).unwrap();
+    assert_eq!(german.springs.len(), sample.springs.len(), "{:?}", german.left_out);
+    for (a, b) in german.springs.iter().zip(&sample.springs) {
+        assert_eq!(a.part, b.part);
+        assert!((a.rate_n_per_m - b.rate_n_per_m).abs() < 1e-9 * b.rate_n_per_m);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

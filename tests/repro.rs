@@ -502,3 +502,45 @@ fn values_in_another_unit_than_the_header_are_refused() {
     assert_refused(&s(&["compare", &rig.display().to_string()]), &["beyond what the rig's scales read"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A German clinic's spreadsheet export of the sample cohort: `;` delimiter, decimal commas,
+/// German headers (`Nr`, `Geschlecht`, `Körpergewicht (kg)`, `Oberarm (mm)`, `Unterarm (mm)`,
+/// `Hand (mm)`, …) and `m`/`w`: the same coverage as the bundled table.
+#[test]
+fn the_cohort_as_a_german_clinic_exports_it_gives_the_same_coverage() {
+    let src = std::fs::read_to_string(root().join("assets/patients/sample-cohort.csv")).unwrap();
+    let mut lines = src.lines().filter(|l| !l.starts_with('#'));
+    let header = lines.next().unwrap();
+    let german: Vec<&str> = header
+        .split(',')
+        .map(|c| match c.trim() {
+            "id" => "Nr",
+            "sex" => "Geschlecht",
+            "body mass (kg)" => "Körpergewicht (kg)",
+            "upper arm (mm)" => "Oberarm (mm)",
+            "forearm (mm)" => "Unterarm (mm)",
+            "hand (mm)" => "Hand (mm)",
+            other => other,
+        })
+        .collect();
+    assert!(german.contains(&"Körpergewicht (kg)") && german.contains(&"Unterarm (mm)"), "{german:?}");
+    let rows: Vec<String> = lines
+        .map(|l| {
+            l.split(',')
+                .map(|c| match c {
+                    "f" => "w".to_string(),
+                    c => c.replace('.', ","),
+                })
+                .collect::<Vec<_>>()
+                .join(";")
+        })
+        .collect();
+    let dir = temp_dir("cohort-de");
+    let p = dir.join("kohorte.csv");
+    std::fs::write(&p, format!("{}\n{}\n", german.join(";"), rows.join("\n"))).unwrap();
+    let cohort = |f: &str| -> Vec<String> {
+        ["cohort", "assets/arm-support.poise.json", "--patients", f, "--json"].iter().map(|s| s.to_string()).collect()
+    };
+    assert_same(&cohort(&p.display().to_string()), &cohort("assets/patients/sample-cohort.csv"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -14,8 +14,7 @@ use poise_core::limits::{self, Kind};
 use serde::Serialize;
 
 use super::common::{
-    DesignOut, Names, Report, TableArgs, fmt_num, parse_assignments, parse_pair, print_report, say_units_assumed,
-    units_hint,
+    DesignOut, Names, Report, TableArgs, parse_assignments, parse_pair, print_report, say_units_assumed, units_hint,
 };
 
 /// The two design equations by name (`upper`, `lower`).
@@ -111,7 +110,7 @@ impl Report for ArmOutput {
             poise_core::units::Unit::Torque.residual(e.lower)
         );
         for (u, v) in &self.solved {
-            say!("  {u} = {}", fmt_num(*v));
+            say!("  {u} = {}", u.unit().show(*v));
         }
         if let Some(adj) = &self.adjustment {
             say!(

@@ -204,15 +204,16 @@ impl Report for FitBandOutput {
                 z.range[1]
             );
         }
+        let list = |v: &[f64]| v.iter().map(|x| poise_core::units::plain(*x, 4)).collect::<Vec<_>>().join(", ");
         for p in self.relaxation.iter().flatten() {
             say!(
-                "{} hold at t = {:.1} s for {:.0} s: y∞ = {:.4}, τ = {:?} s, amplitudes {:?}",
+                "{} hold at t = {:.1} s for {:.0} s: y∞ = {:.4}, τ = [{}] s, amplitudes [{}]",
                 p.quantity,
                 p.start_time_s,
                 p.duration_s,
                 p.y_inf,
-                p.time_constants_s,
-                p.amplitudes
+                list(&p.time_constants_s),
+                list(&p.amplitudes)
             );
         }
     }

@@ -81,17 +81,36 @@ impl Report for OptimiseOutput {
     const WHAT: &'static str = "optimise";
     fn text(&self) {
         let r = &self.report;
-        let fmt = |v: Option<f64>| v.map_or("undefined".to_string(), |v| format!("{v:.6}"));
+        use poise_core::units::Unit;
+        let unit = r.objective.unit;
+        let fmt = |v: Option<f64>| v.map_or("undefined".to_string(), |v| unit.show(v));
         say!("Optimise {}: {:?}", r.objective.name, r.status);
         say!("  objective {} -> {}", fmt(r.objective.before), fmt(r.objective.after));
         for c in &r.constraints {
-            say!("  {} = {} (limit {}): {}", c.name, c.value, c.limit, if c.met { "met" } else { "NOT met" });
+            // A value is a number in the constraint's unit, or words ("> 0").
+            let shown = |v: &serde_json::Value| match v.as_f64() {
+                Some(x) => c.unit.show(x),
+                None => v.as_str().map_or_else(|| v.to_string(), str::to_string),
+            };
+            say!(
+                "  {} = {} (limit {}): {}",
+                c.name,
+                shown(&c.value),
+                shown(&c.limit),
+                if c.met { "met" } else { "NOT met" }
+            );
         }
         if let Some(s) = &r.infeasible {
-            say!("  no candidate met {}: its best margin {:.6}", s.constraint, s.best_value);
+            say!(
+                "  no candidate met {}: its best margin {}",
+                s.constraint,
+                poise_core::limits::show_rounded(s.best_value, 4)
+            );
         }
         for (p, v) in &r.changed {
-            say!("  {p} = {v:.6}");
+            let shown =
+                p.parse::<poise_core::Param>().map_or_else(|_| Unit::Plain.show(*v), |q| Unit::of_param(q).show(*v));
+            say!("  {p} = {shown}");
         }
         if let Some(s) = r.after.stretch_range {
             say!("  band stretch {:.3}..{:.3}", s[0], s[1]);
@@ -283,14 +302,16 @@ impl Report for ToleranceOutput {
     fn text(&self) {
         let r = &self.report;
         say!(
-            "Tolerance: {} samples ({:?}) over {} poses; point on link {} at ({:.4}, {:.4}) m",
+            "Tolerance: {} samples ({}) over {} poses; point on link {} at {}",
             r.samples,
-            r.distribution,
+            r.distribution.words(),
             r.poses,
             r.point.link,
-            r.point.local_m[0],
-            r.point.local_m[1]
+            poise_core::units::point_mm(r.point.local_m[0], r.point.local_m[1])
         );
+        if let Some(w) = &r.nominal_not_balanced {
+            say!("  the design analysed is {w}: every figure is about a design off balance before any tolerance");
+        }
         for j in &r.joint_torque_nm {
             say!("  J{} residual torque: P50 {:.4}  P95 {:.4}  max {:.4} N·m", j.joint, j.p50, j.p95, j.max);
         }

@@ -123,14 +123,22 @@ pub struct SubdivideOutput {
 
 /// A point in millimetres for the text output.
 fn mm3(p: [f64; 3]) -> String {
-    format!("({:.1}, {:.1}, {:.1}) mm", p[0] * 1e3, p[1] * 1e3, p[2] * 1e3)
+    let n = |v: f64| poise_core::units::fixed(v * 1e3, 1);
+    format!("({}, {}, {}) mm", n(p[0]), n(p[1]), n(p[2]))
 }
 
 impl Report for SubdivideOutput {
     const WHAT: &'static str = "subdivide";
     fn text(&self) {
         let top = &self.virtual_spring;
-        say!("Subdivision of k = {} N/m from {:?} to {:?} into {} springs", top.k, top.p, top.q, self.elements.len());
+        let k = poise_core::units::Unit::Stiffness;
+        say!(
+            "Subdivision of k = {} from {} to {} into {} springs",
+            k.show(top.k),
+            mm3(top.p),
+            mm3(top.q),
+            self.elements.len()
+        );
         match (&self.leaves, &self.workspace) {
             (Some(leaves), Some(ws)) => {
                 for (i, l) in leaves.iter().enumerate() {
@@ -196,7 +204,7 @@ impl Report for SubdivideOutput {
             }
             _ => {
                 for e in &self.elements {
-                    say!("  k = {:>10.4} N/m  {:>8} {:?} → {:>8} {:?}", e.k, e.p_body, e.p, e.q_body, e.q);
+                    say!("  k = {:>12}  {:>8} {} → {:>8} {}", k.show(e.k), e.p_body, mm3(e.p), e.q_body, mm3(e.q));
                 }
             }
         }

@@ -24,14 +24,56 @@ use crate::io::import::{Field, ImportOptions, Quantity, Table, import_file, impo
 /// Most rows a cohort's result lists as left out (the count is kept).
 pub const MAX_LISTED: usize = 200;
 
-const ID: Field = Field { what: "id", names: &["id", "patient", "subject", "name", "code"] };
-const SEX: Field = Field { what: "sex", names: &["sex", "gender"] };
-const BODY_MASS: Field =
-    Field { what: "body mass", names: &["body mass", "mass", "weight", "body weight", "body_mass", "bm"] };
+const ID: Field = Field {
+    what: "id",
+    names: &["id", "patient", "subject", "name", "code", "nr", "proband", "patient id", "patienten nr"],
+};
+const SEX: Field = Field { what: "sex", names: &["sex", "gender", "geschlecht", "sexe", "sexo"] };
+const BODY_MASS: Field = Field {
+    what: "body mass",
+    names: &[
+        "body mass",
+        "mass",
+        "weight",
+        "body weight",
+        "body_mass",
+        "bm",
+        "gewicht",
+        "körpergewicht",
+        "masse",
+        "körpermasse",
+        "poids",
+        "peso",
+    ],
+};
 const LENGTHS: [Field; 3] = [
-    Field { what: "upper arm", names: &["upper arm", "upper arm length", "upper_arm", "upperarm"] },
-    Field { what: "forearm", names: &["forearm", "forearm length", "lower arm", "fore arm"] },
-    Field { what: "hand", names: &["hand", "hand length"] },
+    Field {
+        what: "upper arm",
+        names: &[
+            "upper arm",
+            "upper arm length",
+            "upper_arm",
+            "upperarm",
+            "oberarm",
+            "oberarmlänge",
+            "oberarm länge",
+            "bras",
+        ],
+    },
+    Field {
+        what: "forearm",
+        names: &[
+            "forearm",
+            "forearm length",
+            "lower arm",
+            "fore arm",
+            "unterarm",
+            "unterarmlänge",
+            "unterarm länge",
+            "avant bras",
+        ],
+    },
+    Field { what: "hand", names: &["hand", "hand length", "handlänge", "hand länge", "main"] },
 ];
 const MASSES: [Field; 3] = [
     Field { what: "upper arm mass", names: &["upper arm mass", "upper_arm_mass", "upperarm mass"] },

@@ -97,6 +97,19 @@ impl ArmParam {
         }
     }
 
+    /// The unit it is shown in.
+    pub fn unit(self) -> crate::units::Unit {
+        use crate::units::Unit;
+        match self {
+            ArmParam::F => Unit::Ratio,
+            ArmParam::K => Unit::Stiffness,
+            ArmParam::B | ArmParam::C | ArmParam::D | ArmParam::L | ArmParam::S1 | ArmParam::S2 => Unit::Length,
+            ArmParam::M1 | ArmParam::M2 => Unit::Mass,
+            ArmParam::G => Unit::Acceleration,
+            ArmParam::Alpha => Unit::Angle,
+        }
+    }
+
     /// Which of the two design equations (upper, lower) contain the parameter.
     pub fn equations(self) -> (bool, bool) {
         match self {

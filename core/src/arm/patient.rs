@@ -39,9 +39,14 @@ impl std::str::FromStr for Sex {
     type Err = CoreError;
     fn from_str(s: &str) -> Result<Sex> {
         match s.trim().to_lowercase().as_str() {
-            "male" | "m" | "man" | "boy" => Ok(Sex::Male),
-            "female" | "f" | "woman" | "girl" => Ok(Sex::Female),
-            other => Err(CoreError::Patient(format!("sex `{other}`: expected male or female (m or f)"))),
+            // English, and the words German, French, Spanish and Dutch clinics write.
+            "male" | "m" | "man" | "boy" | "männlich" | "maennlich" | "mann" | "junge" | "masculin" | "h" | "homme"
+            | "masculino" | "hombre" | "man." | "jongen" => Ok(Sex::Male),
+            "female" | "f" | "woman" | "girl" | "weiblich" | "w" | "frau" | "mädchen" | "féminin" | "feminin"
+            | "femme" | "femenino" | "mujer" | "vrouw" | "v" | "meisje" => Ok(Sex::Female),
+            other => Err(CoreError::Patient(format!(
+                "sex `{other}`: expected male or female (m or f; männlich/weiblich, m/w also read)"
+            ))),
         }
     }
 }

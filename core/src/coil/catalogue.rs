@@ -69,7 +69,24 @@ pub struct Catalogue {
 
 const PART: Field = Field {
     what: "part number",
-    names: &["part", "part number", "part no", "item", "catalog number", "article", "artikel", "ref", "reference"],
+    names: &[
+        "part",
+        "part number",
+        "part no",
+        "item",
+        "catalog number",
+        "article",
+        "artikel",
+        "ref",
+        "reference",
+        "teil",
+        "teilenummer",
+        "teile nr",
+        "artikelnummer",
+        "artikel nr",
+        "bestellnummer",
+        "référence",
+    ],
 };
 const RATE: Field = Field { what: "rate", names: &["k", "rate", "spring rate", "stiffness", "federrate", "r"] };
 const INITIAL: Field = Field {
