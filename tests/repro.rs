@@ -544,3 +544,15 @@ fn the_cohort_as_a_german_clinic_exports_it_gives_the_same_coverage() {
     assert_same(&cohort(&p.display().to_string()), &cohort("assets/patients/sample-cohort.csv"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A band's geometry in the wrong unit (`--length0 80` for 80 mm, `--area 10` for 10 mm²) is
+/// refused by name with the metres it meant, before the record is read against it.
+#[test]
+fn a_band_geometry_in_millimetres_is_refused_with_the_metres_it_meant() {
+    let rec = shared_data("vhb4910/loading-unloading_rate0.05_stretch2.0.csv").display().to_string();
+    let args = |l: &str, a: &str| -> Vec<String> {
+        ["fit-band", rec.as_str(), "--length0", l, "--area", a, "--json"].iter().map(|s| s.to_string()).collect()
+    };
+    assert_refused(&args("80", "1e-5"), &["the unloaded length 80 is not a band's", "80 mm is 0.08"]);
+    assert_refused(&args("0.08", "10"), &["the cross-section 10 is not a band's", "10 mm² is 0.00001"]);
+}

@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use clap::Args;
 use poise_core::bands::characterise::{BandFitOptions, CycleChoice, characterise};
 use poise_core::bands::cycles::Prony;
@@ -238,9 +238,12 @@ impl FitBandArgs {
             None => ColumnChoice::default(),
         };
         let table = self.table.import(&self.data)?;
+        let geometry = BandGeometry { length0_m: self.length0, area_m2: self.area, strands: self.strands };
+        // A band someone can hold, before the record is read against it (80 for 80 mm is
+        // refused with the metres it meant).
+        geometry.validate().context("--length0, --area, --strands")?;
         let read = TensileRecord::read(&table, &choice, self.length0).map_err(units_hint)?;
         let rec = &read.record;
-        let geometry = BandGeometry { length0_m: self.length0, area_m2: self.area, strands: self.strands };
         let options =
             BandFitOptions { model: self.model, cycle: self.cycle, min_stretch: self.min_stretch, tol: self.tol };
         let c = characterise(rec, &geometry, &options)?;

@@ -14,18 +14,35 @@ pub struct BandGeometry {
     pub strands: u32,
 }
 
+/// The unloaded lengths of a band or tensile specimen (m): 1 mm to 2 m.
+pub const LENGTH0_RANGE_M: [f64; 2] = [1e-3, 2.0];
+/// Its cross-sections (m²): 0.001 mm² to 100 cm².
+pub const AREA_RANGE_M2: [f64; 2] = [1e-9, 1e-2];
+
 impl BandGeometry {
-    /// The unloaded length lies between 0.1 mm and 1 km, the cross-section between 10⁻¹² m² and
-    /// 1 m², the strands between 1 and 10 000.
+    /// A band or specimen someone can hold: the unloaded length between 1 mm and 2 m, the
+    /// cross-section between 0.001 mm² and 100 cm² (a thread of latex to a slab of VHB), the
+    /// strands between 1 and 10 000. A length of 80 "m" is refused with the millimetres it
+    /// probably meant.
     pub fn validate(&self) -> Result<()> {
-        let bad = |what: &str, v: f64, range: &str| {
-            CoreError::Fit(format!("{what} must be a positive finite number ({range}), got {}", crate::limits::show(v)))
+        let bad = |what: &str, v: f64, range: &str, hint: String| {
+            CoreError::Fit(format!("{what} {} is not a band's ({range}){hint}", crate::limits::show(v)))
         };
-        if !(self.length0_m.is_finite() && (1e-4..=1e3).contains(&self.length0_m)) {
-            return Err(bad("the unloaded length", self.length0_m, "0.1 mm to 1 km, in m"));
+        if !(self.length0_m.is_finite() && (LENGTH0_RANGE_M[0]..=LENGTH0_RANGE_M[1]).contains(&self.length0_m)) {
+            let hint = if (1.0..=2000.0).contains(&self.length0_m) {
+                format!(": in metres, {} mm is {}", self.length0_m, self.length0_m / 1e3)
+            } else {
+                String::new()
+            };
+            return Err(bad("the unloaded length", self.length0_m, "1 mm to 2 m, in m", hint));
         }
-        if !crate::limits::Kind::Area.holds(self.area_m2) {
-            return Err(bad("the cross-section", self.area_m2, "1e-12 to 1 m²"));
+        if !(self.area_m2.is_finite() && (AREA_RANGE_M2[0]..=AREA_RANGE_M2[1]).contains(&self.area_m2)) {
+            let hint = if (1e-3..=1e4).contains(&self.area_m2) {
+                format!(": in m², {} mm² is {}", self.area_m2, self.area_m2 / 1e6)
+            } else {
+                String::new()
+            };
+            return Err(bad("the cross-section", self.area_m2, "0.001 mm² to 100 cm², in m²", hint));
         }
         if !(1..=10_000).contains(&self.strands) {
             return Err(CoreError::Fit(format!("the number of strands must be 1 to 10000, got {}", self.strands)));
