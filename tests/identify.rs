@@ -444,3 +444,14 @@ fn a_steel_springs_initial_tension_and_rate_are_identified() {
     let e = identify(&arm, &rig, &pts, &targets(&["initial_tension_bottom"]), &opts).unwrap_err().to_string();
     assert!(e.contains("initial_tension_bottom: the bottom spring is not a steel spring"), "{e}");
 }
+
+/// A name `--fit` cannot take is refused with every kind of name it can (not only the arm's).
+#[test]
+fn an_unknown_target_lists_every_kind_of_target() {
+    let e = poise_core::arm::identify::Target::parse("zz").unwrap_err().to_string();
+    for kind in
+        ["d, b, c", "ms, ss", "ax1", "band_scale_top", "mount_offset_top", "initial_tension_top", "coil_rate_top"]
+    {
+        assert!(e.contains(kind), "{e}");
+    }
+}

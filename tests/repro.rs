@@ -556,3 +556,12 @@ fn a_band_geometry_in_millimetres_is_refused_with_the_metres_it_meant() {
     assert_refused(&args("80", "1e-5"), &["the unloaded length 80 is not a band's", "80 mm is 0.08"]);
     assert_refused(&args("0.08", "10"), &["the cross-section 10 is not a band's", "10 mm² is 0.00001"]);
 }
+
+/// `solve` on an arm-support project that names no unknowns and is off balance (an identified
+/// prototype, say) points to the arm's own parameters, not the linkage's it is drawn as.
+#[test]
+fn solve_on_an_unbalanced_arm_support_names_the_arm_parameters() {
+    let args: Vec<String> =
+        ["solve", "assets/arm-support.poise.json", "--set", "k2=450"].iter().map(|s| s.to_string()).collect();
+    assert_refused(&args, &["arm-support project", "poise arm FILE --solve d,b"]);
+}

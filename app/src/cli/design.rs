@@ -135,6 +135,17 @@ impl SolveArgs {
     fn verify_as_stored(&self, m: super::common::Model, p: poise_core::Project) -> Result<i32> {
         let v = poise_core::Verification::of(&m.design);
         if !v.is_success() {
+            // An arm support is re-balanced by its own parameters (d, b, c, k, …), not the
+            // linkage's it is drawn as.
+            if p.arm.is_some() {
+                anyhow::bail!(
+                    "no unknowns, and the design as given is {}: this is an arm-support project, re-balanced by its \
+                     arm's parameters: `poise arm FILE --solve d,b` (one for each of its two equations; or c, k, m1, \
+                     m2), or `poise identify RIG FILE \
+                     --fit d,k --out FILE` from rig readings",
+                    v.words()
+                );
+            }
             anyhow::bail!(
                 "no unknowns: name the parameters to solve for with --unknowns (e.g. --unknowns k1,bx1); the design as given is {}",
                 v.words()

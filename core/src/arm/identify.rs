@@ -159,7 +159,14 @@ impl Target {
                 }
             }
             n => {
-                let p: ArmParam = n.parse()?;
+                let p: ArmParam = n.parse().map_err(|_| {
+                    CoreError::Arm(format!(
+                        "`{n}` cannot be identified: expected one of the arm's d, b, c, f, k, L, s1, s2, m1, m2, the \
+                         rig's ms, ss, the arm-as-linkage springs' ax1, ay1, bx1, by1, k1 (and 2), shift_top|bottom, \
+                         band_scale_top|bottom, mount_offset_top|bottom, initial_tension_top|bottom or \
+                         coil_rate_top|bottom"
+                    ))
+                })?;
                 if matches!(p, ArmParam::G | ArmParam::Alpha) {
                     return Err(CoreError::Arm(format!(
                         "`{n}` is not identified from the rig (fix it in the project)"
