@@ -893,7 +893,12 @@ fn patient_and_cohort_contracts() {
     std::fs::write(&odd, "id,sex,body mass (kg),upper arm (mm),upper arm (mm)\n1,m,40,250,260\n").unwrap();
     assert_refused(&["cohort", &arm, "--patients", odd.to_str().unwrap()], "two columns");
     let bad = dir.join("bad.csv");
+    // A weight of 40 without a unit can only be kg (40 g is no person): taken and said; one
+    // of 40 beside one of 40000 leaves a doubt: refused by name.
     std::fs::write(&bad, "id,sex,weight\n1,m,40\n").unwrap();
+    let v = json_of(&poise(&["cohort", &arm, "--patients", bad.to_str().unwrap(), "--json"]));
+    assert_eq!(v["units_assumed"][0]["unit"], "kg", "{v}");
+    std::fs::write(&bad, "id,sex,weight\n1,m,40\n2,m,40000\n").unwrap();
     assert_refused(&["cohort", &arm, "--patients", bad.to_str().unwrap()], "no unit");
     assert_refused(&["cohort", &arm, "--patients", dir.join("none.csv").to_str().unwrap()], "none.csv");
 }

@@ -173,7 +173,12 @@ fn a_cohort_is_each_patient_checked() {
     assert!(r.covered > 0 && r.covered < 10_000, "a frame fits some, not all: {}", r.covered);
     let [lo, hi] = r.needed["d"].unwrap();
     assert!(r.rows.iter().all(|x| (lo..=hi).contains(&x.adjustment["d"])));
-    // A table without units on its lengths is refused by name.
-    let e = Cohort::from_reader("id,sex,body mass (kg),forearm\n1,m,40,0.25\n".as_bytes(), "t").unwrap_err();
+    // A length without a unit is taken in the only unit that puts it in a person's range, and
+    // said; where the values leave a doubt (25 and 250), refused by name.
+    let c = Cohort::from_reader("id,sex,body mass (kg),forearm\n1,m,40,0.25\n".as_bytes(), "t").unwrap();
+    assert_eq!(c.units_assumed.len(), 1);
+    assert_eq!((c.units_assumed[0].column.as_str(), c.units_assumed[0].unit.as_str()), ("forearm", "m"));
+    assert_eq!(c.patients[0].1.lengths_m[1], Some(0.25));
+    let e = Cohort::from_reader("id,sex,body mass (kg),forearm\n1,m,40,25\n2,m,40,250\n".as_bytes(), "t").unwrap_err();
     assert!(e.to_string().contains("forearm") && e.to_string().contains("no unit"), "{e}");
 }

@@ -565,3 +565,54 @@ fn solve_on_an_unbalanced_arm_support_names_the_arm_parameters() {
         ["solve", "assets/arm-support.poise.json", "--set", "k2=450"].iter().map(|s| s.to_string()).collect();
     assert_refused(&args, &["arm-support project", "poise arm FILE --solve d,b"]);
 }
+
+/// A clinic's table with no units in its header: where only one unit puts every value in a
+/// person's range (kg, not g; mm, cm or m), it is taken and said (`units_assumed`), and the
+/// coverage is that of the same table with its units written; where the values leave a doubt
+/// (a column mixing cm and mm), refused naming the column.
+#[test]
+fn a_cohort_without_units_takes_the_only_plausible_ones_and_says_so() {
+    let dir = temp_dir("cohort-nounits");
+    let bare = dir.join("bare.csv");
+    let cm = dir.join("cm.csv");
+    let with = dir.join("with.csv");
+    let mixed = dir.join("mixed.csv");
+    std::fs::write(&bare, "id,sex,body mass,upper arm,forearm\nP1,m,30,250,210\nP2,f,28,240,200\n").unwrap();
+    std::fs::write(&cm, "id,sex,body mass,upper arm,forearm\nP1,m,30,25,21\nP2,f,28,24,20\n").unwrap();
+    std::fs::write(&with, "id,sex,body mass (kg),upper arm (mm),forearm (mm)\nP1,m,30,250,210\nP2,f,28,240,200\n")
+        .unwrap();
+    std::fs::write(&mixed, "id,sex,body mass (kg),upper arm,forearm (mm)\nP1,m,30,25,210\nP2,f,28,240,200\n").unwrap();
+    let cohort = |f: &std::path::Path| -> Vec<String> {
+        ["cohort", "assets/arm-support.poise.json", "--patients", &f.display().to_string(), "--json"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    };
+    // As written (answer() strips how a table was read, units_assumed among it).
+    let raw = |f: &std::path::Path| -> Value {
+        let out = poise(&cohort(f));
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let v = answer(&cohort(&bare));
+    let units: Vec<(String, String)> = raw(&bare)["units_assumed"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|u| (u["column"].as_str().unwrap().to_string(), u["unit"].as_str().unwrap().to_string()))
+        .collect();
+    assert_eq!(
+        units,
+        [("body mass", "kg"), ("upper arm", "mm"), ("forearm", "mm")]
+            .map(|(a, b)| (a.to_string(), b.to_string()))
+            .to_vec()
+    );
+    let c = answer(&cohort(&cm));
+    assert_eq!(raw(&cm)["units_assumed"][1]["unit"], "cm");
+    same(&c["rows"], &v["rows"], "rows").unwrap_or_else(|e| panic!("25 cm is 250 mm: {e}"));
+    let w = answer(&cohort(&with));
+    same(&w["rows"], &v["rows"], "rows").unwrap();
+    assert_eq!(raw(&with)["units_assumed"].as_array().map_or(0, Vec::len), 0);
+    assert_refused(&cohort(&mixed), &["\"upper arm\" has no unit", "--units"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -278,6 +278,7 @@ impl Report for CohortOutput {
     const WHAT: &'static str = "cohort";
     fn text(&self) {
         let r = &self.report;
+        super::common::say_units_assumed(&r.units_assumed);
         say!(
             "Cohort: {} of {} patients covered ({:.1} %){}",
             r.covered,

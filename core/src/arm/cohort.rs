@@ -19,7 +19,7 @@ use serde::Serialize;
 use super::design::ArmDesign;
 use super::patient::{AdjustPair, DeviceMass, Patient, Sex, adjust, arm_of, segments};
 use crate::error::{CoreError, Result};
-use crate::io::import::{Field, ImportOptions, Quantity, Table, import_file, import_reader};
+use crate::io::import::{Field, ImportOptions, Quantity, Table, UnitAssumed, import_file, import_reader};
 
 /// Most rows a cohort's result lists as left out (the count is kept).
 pub const MAX_LISTED: usize = 200;
@@ -95,6 +95,54 @@ pub struct Cohort {
     pub source: String,
     /// What the table has that is not read (a column of another name, an id given twice).
     pub notes: Vec<String>,
+    /// The units taken for columns whose header gives none, where only one is plausible.
+    pub units_assumed: Vec<UnitAssumed>,
+}
+
+/// The units of the mass and length columns whose header gives none, where the magnitudes leave
+/// no doubt: every value within a person's range in exactly one of the units (body mass 5–300 kg,
+/// a segment's length in [`Segment::length_range_m`], a segment's mass 0.05–20 kg). Each is set
+/// on the column and said.
+fn assume_units(t: &mut Table) -> Vec<UnitAssumed> {
+    use crate::arm::patient::Segment;
+    let ranges: [(&Field, &[&str], [f64; 2]); 7] = [
+        (&BODY_MASS, &["kg", "g"], [5.0, 300.0]),
+        (&LENGTHS[0], &["mm", "cm", "m"], Segment::UpperArm.length_range_m()),
+        (&LENGTHS[1], &["mm", "cm", "m"], Segment::Forearm.length_range_m()),
+        (&LENGTHS[2], &["mm", "cm", "m"], Segment::Hand.length_range_m()),
+        (&MASSES[0], &["kg", "g"], [0.05, 20.0]),
+        (&MASSES[1], &["kg", "g"], [0.05, 20.0]),
+        (&MASSES[2], &["kg", "g"], [0.05, 20.0]),
+    ];
+    let mut out = Vec::new();
+    for (field, units, [lo, hi]) in ranges {
+        let Ok(Some(i)) = t.field(field, None) else { continue };
+        let c = &t.columns[i];
+        if c.unit.is_some() || c.unit_written.is_some() {
+            continue;
+        }
+        let values: Vec<f64> = c.values.iter().copied().filter(|v| v.is_finite()).collect();
+        if values.is_empty() {
+            continue;
+        }
+        let fits: Vec<crate::io::import::Unit> = units
+            .iter()
+            .filter_map(|u| crate::io::import::parse_unit(u))
+            .filter(|u| values.iter().all(|v| (lo..=hi).contains(&(v * u.to_si))))
+            .collect();
+        if let [unit] = fits.as_slice() {
+            out.push(UnitAssumed {
+                column: c.name.clone(),
+                unit: unit.symbol.clone(),
+                why: format!(
+                    "the header gives no unit, and only {} puts every {} in a person's range",
+                    unit.symbol, field.what
+                ),
+            });
+            t.columns[i].set_unit(unit.clone());
+        }
+    }
+    out
 }
 
 impl Cohort {
@@ -112,6 +160,11 @@ impl Cohort {
 
     /// The people of an imported table.
     pub fn from_table(t: &Table) -> Result<Cohort> {
+        // Where a mass or length column gives no unit and only one unit puts every value in the
+        // human range, that unit is taken and said (`units_assumed`); otherwise it is refused.
+        let mut owned = t.clone();
+        let units_assumed = assume_units(&mut owned);
+        let t = &owned;
         let all =
             [&ID, &SEX, &BODY_MASS, &LENGTHS[0], &LENGTHS[1], &LENGTHS[2], &MASSES[0], &MASSES[1], &MASSES[2], &FACTOR];
         // A field that two columns name is ambiguous: refused, with both.
@@ -201,7 +254,7 @@ impl Cohort {
             let first = left_out.first().map_or(String::new(), |l| format!(" (line {}: {})", l.line, l.reason));
             return Err(CoreError::Import(format!("{}no row of the table is a patient{first}", t.origin())));
         }
-        Ok(Cohort { patients, left_out, left_out_count, source: t.source.clone(), notes })
+        Ok(Cohort { patients, left_out, left_out_count, source: t.source.clone(), notes, units_assumed })
     }
 }
 
@@ -233,6 +286,8 @@ pub struct CohortReport {
     pub left_out_count: usize,
     /// What the table has that is not read.
     pub notes: Vec<String>,
+    /// The units taken for columns whose header gives none ([`Cohort::units_assumed`]).
+    pub units_assumed: Vec<UnitAssumed>,
 }
 
 /// Every person of `cohort` on `frame` with the device's parts `device`, adjusted by `pair`
@@ -285,6 +340,7 @@ pub fn check(
         left_out: cohort.left_out.clone(),
         left_out_count: cohort.left_out_count,
         notes: cohort.notes.clone(),
+        units_assumed: cohort.units_assumed.clone(),
     };
     crate::finite::check(&report, "cohort")?;
     Ok(report)

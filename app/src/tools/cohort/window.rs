@@ -154,4 +154,7 @@ fn answer_ui(ui: &mut egui::Ui, r: &CohortReport) {
     for n in &r.notes {
         ui.colored_label(BAD, format!("note: {n}"));
     }
+    for u in &r.units_assumed {
+        ui.colored_label(crate::panels::WARN, format!("unit assumed: \"{}\" in {} ({})", u.column, u.unit, u.why));
+    }
 }
