@@ -1553,7 +1553,7 @@ fn the_robustness_tab_runs_tolerances_and_the_payload_range() {
     assert_eq!(p.covered_kg, Some([0.0, 1.75]));
     let mut h = harness(wb, WINDOW, PanelKind::All);
     h.run_ok();
-    h.get_by_label("covers 0.00 to 1.75 kg");
+    h.get_by_label("covers 0.000 kg to 1.750 kg");
     h.get_by_label_contains("worst case ");
     snapshot(&mut h, "tab_robustness");
     // The tab through its command (Ctrl+5) from the Linkage view.

@@ -345,7 +345,7 @@ fn identify_json_contract_and_out_file() {
         (vec!["--fit", "band_scale_top"], "not made of bands"),
         (vec!["--fit", "alpha"], "not identified"),
         (vec!["--fit", "L2"], "by their arm names"),
-        (vec!["--fit", "zz"], "not an arm-support parameter"),
+        (vec!["--fit", "zz"], "`zz` cannot be identified: expected one of the arm's d, b, c"),
         (vec![], "name the parameters"),
     ] {
         let out = poise(&[&["identify", rig][..], &bad[..]].concat());

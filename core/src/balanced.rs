@@ -153,7 +153,7 @@ impl Verification {
                 "largest residual {}, energy spread {} of {}",
                 Unit::Torque.residual(self.max_residual),
                 Unit::Energy.residual(self.energy_spread),
-                Unit::Energy.residual(self.energy_scale),
+                Unit::Energy.show(self.energy_scale),
             );
             match self.verdict {
                 // Not balanced and a spring that cannot be built either: both said.

@@ -134,10 +134,25 @@ impl Unit {
         } else if v.abs() < 1e-3 && !sym.is_empty() && sym != "°" && sym != "%" {
             // Small, with an SI prefix on the unit rather than an exponent (`2.41 µN·m`).
             prefixed(v, sym, 3)
+        } else if (1e-4..1e9).contains(&v.abs()) {
+            // Three significant figures, trailing zeros kept (`2.30 N·m`, not `2.3`).
+            format!("{}{sep}{sym}", significant(v, 3))
         } else {
             format!("{}{sep}{sym}", plain(v, 3))
         }
     }
+}
+
+/// `v` to `sig` significant figures, trailing zeros kept (`2.30`, `18.8`, `0.0533`, `440`).
+pub fn significant(v: f64, sig: usize) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return fixed(v, 0);
+    }
+    let digits = (sig as i32 - 1 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = fixed(v, digits);
+    // Rounding may carry into another digit (9.995 → 10.00): one digit fewer then.
+    let whole = s.trim_start_matches('-').split('.').next().map_or(0, |w| w.trim_start_matches('0').len());
+    if digits > 0 && whole + digits > sig && whole > 0 { fixed(v, digits - 1) } else { s }
 }
 
 /// `v` (in `symbol`) to `sig` significant figures with an SI prefix on the symbol, so that the
@@ -265,8 +280,12 @@ mod tests {
         assert_eq!(Unit::Torque.residual(2.4137e-6), "2.41 µN·m");
         assert_eq!(Unit::Torque.residual(3.5e-8), "35 nN·m");
         assert_eq!(Unit::Energy.residual(0.003887), "0.00389 J");
+        assert_eq!(Unit::Torque.residual(2.3), "2.30 N·m");
+        assert_eq!(Unit::Energy.residual(18.8), "18.8 J");
+        assert_eq!(Unit::Torque.residual(9.996), "10.0 N·m");
+        assert_eq!(significant(0.05333, 3), "0.0533");
         assert_eq!(Unit::Energy.residual(0.0003887), "389 µJ");
-        assert_eq!(Unit::Force.residual(0.5), "0.5 N");
+        assert_eq!(Unit::Force.residual(0.5), "0.500 N");
         assert_eq!(Unit::Plain.residual(3.5e-8), "3.5 × 10⁻⁸");
         assert_eq!(plain(1.25e17, 3), "1.25 × 10¹⁷");
         assert_eq!(plain(-3.515e-16, 4), "-3.515 × 10⁻¹⁶");

@@ -201,7 +201,7 @@ impl Report for FitOut {
         say!(
             "  Realised design: energy spread {} of {} ({}), residual torque ≤ [{}]",
             Unit::Energy.residual(b.energy_spread_j),
-            Unit::Energy.residual(b.energy_scale_j),
+            Unit::Energy.show(b.energy_scale_j),
             if b.balanced { "balanced" } else { "not balanced" },
             t.join(", ")
         );

@@ -355,7 +355,7 @@ impl Labels {
             let labels: f32 = self
                 .placed
                 .iter()
-                .map(|p| r.expand(1.0).intersect(*p))
+                .map(|p| r.expand(3.0).intersect(*p))
                 .filter(|i| i.is_positive())
                 .map(|i| i.area())
                 .sum();
@@ -629,6 +629,9 @@ impl EditorPanel<'_> {
             labels.avoid(Obstacle::segment(s(shape.anchor_m), s(shape.spring_end_m), 6.0));
         }
         labels.avoid(Obstacle::circle(s([0.0, 0.0]) + Vec2::new(0.0, 10.0), 18.0));
+        // The world's x-axis, drawn across the canvas.
+        let axis_y = s([0.0, 0.0]).y;
+        labels.avoid(Obstacle::segment(Pos2::new(rect.left(), axis_y), Pos2::new(rect.right(), axis_y), 1.0));
         let hint = match self.view.dragging.or(self.view.hovered) {
             Some(Handle::Attachment(j, End::A)) => {
                 format!("A{j}: drag to move (ax{j}, ay{j}); Shift snaps; {keep}", keep = self.keep_hint())

@@ -137,8 +137,19 @@ impl StatusBar<'_> {
                 // elided at the room it has (half of what is left where a message shares it).
                 let shown: Vec<&str> = v.checks.iter().map(String::as_str).filter(|c| !c.starts_with("not balanced:")).collect();
                 if !shown.is_empty() {
-                    let share = if self.wb.message.text.is_empty() { 1.0 } else { 0.5 };
-                    let width = ui.available_width() * share;
+                    // The message keeps the room its text needs, up to half of what is left;
+                    // the checks take the rest.
+                    let left = ui.available_width();
+                    let message = if self.wb.message.text.is_empty() {
+                        0.0
+                    } else {
+                        let font = egui::TextStyle::Body.resolve(ui.style());
+                        let w = ui.fonts_mut(|f| {
+                            f.layout_no_wrap(self.wb.message.text.clone(), font, egui::Color32::WHITE).size().x
+                        });
+                        w.min(left * 0.5) + 2.0 * ui.spacing().item_spacing.x
+                    };
+                    let width = (left - message).max(40.0);
                     let size = egui::vec2(width, ui.spacing().interact_size.y);
                     ui.allocate_ui_with_layout(size, egui::Layout::left_to_right(egui::Align::Center), |ui| {
                         ui.set_max_width(width);

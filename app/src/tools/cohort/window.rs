@@ -139,7 +139,7 @@ fn answer_ui(ui: &mut egui::Ui, r: &CohortReport) {
         egui::Grid::new("cohort_not_covered").num_columns(3).striped(true).show(ui, |ui| {
             for x in not.iter().take(200) {
                 ui.label(&x.id);
-                ui.label(format!("{:.1} kg", x.body_mass_kg));
+                ui.label(poise_core::units::Unit::Mass.show(x.body_mass_kg));
                 ui.label(x.reason.as_deref().unwrap_or(""));
                 ui.end_row();
             }

@@ -14,10 +14,10 @@ fn shown(name: &str, v: f64) -> String {
         "shift_top" | "shift_bottom" => format!("{:.2} mm/rad", v * 1e3),
         "mount_offset_top" | "mount_offset_bottom" => format!("{:.2} mm", v * 1e3),
         "band_scale_top" | "band_scale_bottom" => format!("{v:.4}x"),
-        "initial_tension_top" | "initial_tension_bottom" => format!("{v:.3} N"),
+        "initial_tension_top" | "initial_tension_bottom" => poise_core::units::Unit::Force.show(v),
         "coil_rate_top" | "coil_rate_bottom" => format!("{v:.2} N/m"),
         "k" => format!("{v:.2} N/m"),
-        "m1" | "m2" | "ms" => format!("{v:.3} kg"),
+        "m1" | "m2" | "ms" => poise_core::units::Unit::Mass.show(v),
         n if n.starts_with('k') => format!("{v:.2} N/m"),
         n if n.starts_with('a') || n.starts_with('b') => format!("{:.2} mm", v * 1e3),
         _ => format!("{v:.4}"),
@@ -101,13 +101,20 @@ impl IdentifyPanel<'_> {
             ui.colored_label(BAD, "for the design before the last edit: Identify again");
         }
         ui.label(format!(
-            "RMS {:.3} N before, {:.3} N after, over {} forces; rank {}, condition {:.1}",
-            r.rms_before_n, r.rms_after_n, r.readings, r.rank, r.condition
+            "RMS {} before, {} after, over {} forces; rank {}, condition {:.1}",
+            poise_core::units::Unit::Force.show(r.rms_before_n),
+            poise_core::units::Unit::Force.show(r.rms_after_n),
+            r.readings,
+            r.rank,
+            r.condition
         ));
         let region = |g: poise_core::arm::identify::FitStats| {
             format!(
-                "RMS {:.3} to {:.3} N, max {:.2} to {:.2} N",
-                g.rms_before_n, g.rms_after_n, g.max_before_n, g.max_after_n
+                "RMS {} to {}, max {} to {}",
+                poise_core::units::Unit::Force.show(g.rms_before_n),
+                poise_core::units::Unit::Force.show(g.rms_after_n),
+                poise_core::units::Unit::Force.show(g.max_before_n),
+                poise_core::units::Unit::Force.show(g.max_after_n)
             )
         };
         if r.regions.low.readings > 0 {

@@ -110,7 +110,14 @@ impl PayloadPanel<'_> {
             ui.colored_label(BAD, "for the design before the last edit: Compute again");
         }
         match r.covered_kg {
-            Some([a, b]) => ui.colored_label(GOOD, format!("covers {a:.2} to {b:.2} kg")),
+            Some([a, b]) => ui.colored_label(
+                GOOD,
+                format!(
+                    "covers {} to {}",
+                    poise_core::units::Unit::Mass.show(a),
+                    poise_core::units::Unit::Mass.show(b)
+                ),
+            ),
             None => ui.colored_label(BAD, "covers no payload"),
         };
         if r.adjust.len() > 1 {
@@ -118,7 +125,11 @@ impl PayloadPanel<'_> {
                 .covered_by
                 .iter()
                 .map(|(n, c)| match c {
-                    Some([a, b]) => format!("{n} {a:.2}–{b:.2} kg"),
+                    Some([a, b]) => format!(
+                        "{n} {}–{}",
+                        poise_core::units::Unit::Mass.show(*a),
+                        poise_core::units::Unit::Mass.show(*b)
+                    ),
                     None => format!("{n} none"),
                 })
                 .collect();
@@ -150,7 +161,7 @@ impl PayloadPanel<'_> {
                 ui.label("");
                 ui.end_row();
                 for p in &r.points {
-                    ui.label(format!("{:.2} kg", p.mass_kg));
+                    ui.label(poise_core::units::Unit::Mass.show(p.mass_kg));
                     for n in &r.adjust {
                         let (f, _) = unit_of(n);
                         ui.label(p.adjustment.get(n).map_or("—".to_string(), |x| poise_core::units::fixed(x * f, 2)));

@@ -418,9 +418,9 @@ pub fn coil_lines(c: &poise_core::coil::fit::SpringCoil) -> Vec<String> {
     let z = c.coil.zfl_range_m();
     vec![
         format!(
-            "k = {:.1} N/m each ({:.1} N/m in all), F_i = {:.2} N, L_f = {:.1} mm",
-            c.coil.rate_n_per_m,
-            c.rate_n_per_m(),
+            "k = {} each ({} in all), F_i = {:.2} N, L_f = {:.1} mm",
+            poise_core::units::Unit::Stiffness.show(c.coil.rate_n_per_m),
+            poise_core::units::Unit::Stiffness.show(c.rate_n_per_m()),
             c.coil.initial_tension_n,
             c.coil.free_length_m * 1e3
         ),

@@ -266,12 +266,16 @@ impl SteelPanel<'_> {
                         ),
                     );
                     ui.label(format!(
-                        "wire {:.1} mm; anchor at ({:.1}, {:.1}) mm on link {}; pulley error ≤ {} N·m",
+                        "wire {:.1} mm; anchor at ({:.1}, {:.1}) mm on link {}; pulley error ≤ {}",
                         layout.wire_length_m * 1e3,
                         layout.anchor_m[0] * 1e3,
                         layout.anchor_m[1] * 1e3,
                         layout.link,
-                        r.torque_error_nm.iter().map(|e| format!("{e:.4}")).collect::<Vec<_>>().join(", ")
+                        r.torque_error_nm
+                            .iter()
+                            .map(|e| poise_core::units::Unit::Torque.residual(*e))
+                            .collect::<Vec<_>>()
+                            .join(", ")
                     ));
                 }
                 Err(e) => {
@@ -336,11 +340,11 @@ impl SteelPanel<'_> {
         let p = &found.prep;
         ui.label(
             RichText::new(format!(
-                "{} candidates {} for spring {}: k = {:.1} N/m, wire extension {:.1}–{:.1} mm{}",
+                "{} candidates {} for spring {}: k = {}, wire extension {:.1}–{:.1} mm{}",
                 found.candidates.len(),
                 found.source,
                 p.spring,
-                p.k_n_per_m,
+                poise_core::units::Unit::Stiffness.show(p.k_n_per_m),
                 p.extension_range_m[0] * 1e3,
                 p.extension_range_m[1] * 1e3,
                 if found.left_out > 0 {

@@ -167,8 +167,8 @@ impl SubdivisionPanel<'_> {
             ui.add_space(14.0 * path.len() as f32);
             let selected = self.view.path == path;
             let text = format!(
-                "{name} {what}  {:.1} N/m  {} to {}",
-                e.k,
+                "{name} {what}  {}  {} to {}",
+                poise_core::units::Unit::Stiffness.show(e.k),
                 body_label(e.p_body, from, to),
                 body_label(e.q_body, from, to)
             );

@@ -202,15 +202,15 @@ impl TolerancePanel<'_> {
             ui.end_row();
         });
         ui.label(format!(
-            "worst case {:.3} N ({} corners{}); the nominal design {:.3} N",
-            r.worst_case.point_force_error_n,
+            "worst case {} ({} corners{}); the nominal design {}",
+            poise_core::units::Unit::Force.show(r.worst_case.point_force_error_n),
             r.worst_case.corners,
             if r.worst_case.band_scatter_left_out {
                 ", without the bands' scatter, which the max above has"
             } else {
                 ""
             },
-            r.nominal_point_force_error_n
+            poise_core::units::Unit::Force.residual(r.nominal_point_force_error_n)
         ));
         if r.point_force_excluded_poses > 0 {
             ui.label(format!(
