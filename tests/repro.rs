@@ -85,6 +85,14 @@ fn same(a: &Value, b: &Value, at: &str) -> Result<(), String> {
     }
 }
 
+/// `poise cohort` of the bundled arm support on the patient table `patients`, as JSON.
+fn cohort(patients: &str) -> Vec<String> {
+    ["cohort", "assets/arm-support.poise.json", "--patients", patients, "--json"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+}
+
 fn answer(args: &[String]) -> Value {
     let out = poise(args);
     let err = String::from_utf8_lossy(&out.stderr);
@@ -346,9 +354,6 @@ fn the_cohort_with_snake_case_headers_gives_the_same_coverage() {
     let p = dir.join("snake.csv");
     let body: Vec<&str> = lines.collect();
     std::fs::write(&p, format!("{}\n{}\n", snake.join(","), body.join("\n"))).unwrap();
-    let cohort = |f: &str| -> Vec<String> {
-        ["cohort", "assets/arm-support.poise.json", "--patients", f, "--json"].iter().map(|s| s.to_string()).collect()
-    };
     assert!(snake.iter().any(|c| c == "body_mass_kg"), "{snake:?}");
     assert_same(&cohort(&p.display().to_string()), &cohort("assets/patients/sample-cohort.csv"));
     let _ = std::fs::remove_dir_all(&dir);
@@ -538,9 +543,6 @@ fn the_cohort_as_a_german_clinic_exports_it_gives_the_same_coverage() {
     let dir = temp_dir("cohort-de");
     let p = dir.join("kohorte.csv");
     std::fs::write(&p, format!("{}\n{}\n", german.join(";"), rows.join("\n"))).unwrap();
-    let cohort = |f: &str| -> Vec<String> {
-        ["cohort", "assets/arm-support.poise.json", "--patients", f, "--json"].iter().map(|s| s.to_string()).collect()
-    };
     assert_same(&cohort(&p.display().to_string()), &cohort("assets/patients/sample-cohort.csv"));
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -582,12 +584,7 @@ fn a_cohort_without_units_takes_the_only_plausible_ones_and_says_so() {
     std::fs::write(&with, "id,sex,body mass (kg),upper arm (mm),forearm (mm)\nP1,m,30,250,210\nP2,f,28,240,200\n")
         .unwrap();
     std::fs::write(&mixed, "id,sex,body mass (kg),upper arm,forearm (mm)\nP1,m,30,25,210\nP2,f,28,240,200\n").unwrap();
-    let cohort = |f: &std::path::Path| -> Vec<String> {
-        ["cohort", "assets/arm-support.poise.json", "--patients", &f.display().to_string(), "--json"]
-            .iter()
-            .map(|s| s.to_string())
-            .collect()
-    };
+    let cohort = |f: &std::path::Path| cohort(&f.display().to_string());
     // As written (answer() strips how a table was read, units_assumed among it).
     let raw = |f: &std::path::Path| -> Value {
         let out = poise(&cohort(f));

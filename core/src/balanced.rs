@@ -240,6 +240,17 @@ impl Built {
         Ok(Built { project: project.clone(), design, unknowns: Vec::new(), solved: Vec::new(), verification })
     }
 
+    /// The design of `project` as the workbench documents and analyses it: with no unknowns, as
+    /// stored (balanced or not); with unknowns, solved and verified ([`Balanced::from_project`],
+    /// refused where it cannot be).
+    pub fn of_project(project: &Project) -> Result<Built> {
+        if project.unknowns()?.is_empty() {
+            Built::as_stored(project)
+        } else {
+            Ok(Balanced::from_project(project)?.into_built())
+        }
+    }
+
     /// The project with its design (the balanced one, for a [`Balanced`]).
     pub fn project(&self) -> &Project {
         &self.project
@@ -293,15 +304,15 @@ impl Balanced {
         let design = project.design()?;
         let unknowns = project.unknowns()?;
         let (solved_design, verification, solved) = if unknowns.is_empty() {
-            let b = Built::as_stored(project)?;
-            if !b.verification.balanced {
+            let v = Verification::of(&design);
+            if !v.balanced {
                 return Err(CoreError::NotBalanced(format!(
                     "the design as stored is {} and the project names no unknowns to solve for: mark the \
                      parameters to solve for as unknowns",
-                    b.warning().unwrap_or_default()
+                    v.warning().unwrap_or_default()
                 )));
             }
-            (b.design, b.verification, Vec::new())
+            (design, v, Vec::new())
         } else {
             let eqs = DesignEquations::derive(design.linkage());
             let r = solve(&eqs, &design, &unknowns, opts)?;

@@ -156,7 +156,7 @@ pub fn significant(v: f64, sig: usize) -> String {
 }
 
 /// `v` (in `symbol`) to `sig` significant figures with an SI prefix on the symbol, so that the
-/// number reads between 1 and 1000: `35.0 nN·m` for 3.5e-8 N·m, `3.52 fN` for 3.52e-15 N.
+/// number reads between 1 and 1000: `35 nN·m` for 3.5e-8 N·m, `3.52 fN` for 3.52e-15 N.
 pub fn prefixed(v: f64, symbol: &str, sig: usize) -> String {
     if !v.is_finite() {
         return "undefined".to_string();

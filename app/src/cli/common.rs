@@ -75,7 +75,6 @@ pub struct ModelArgs {
     pub(super) set: Vec<String>,
 }
 
-/// A model as the subcommands use it.
 /// A refusal of a document for want of a balanced design, with the way to document it anyway.
 pub fn as_built_hint(e: anyhow::Error) -> anyhow::Error {
     anyhow!("{e:#}; to document the design as it stands, balanced or not, add --as-built")
@@ -92,6 +91,7 @@ pub struct AsBuiltArg {
     pub as_built: bool,
 }
 
+/// A model as the subcommands use it.
 #[derive(Debug)]
 pub struct Model {
     pub design: Design,

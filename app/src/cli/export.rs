@@ -382,7 +382,7 @@ impl ReportArgs {
         let (b, balanced) = if self.built.as_built {
             let (b, _) = self.model.load_built(true)?;
             let same = b.is_balanced() && b.project().unknowns().is_ok_and(|u| u.is_empty());
-            let balanced = if same { Some(self.model.load_balanced()?.0) } else { None };
+            let balanced = if same { Some(poise_core::Balanced::from_project(b.project())?) } else { None };
             (b, balanced)
         } else {
             let (balanced, _) = self.model.load_balanced().map_err(super::common::as_built_hint)?;

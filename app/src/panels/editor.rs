@@ -323,6 +323,21 @@ impl Labels {
         let flip_y = Align2([align.x(), flip(align.y())]);
         let flip_xy = Align2([flip(align.x()), flip(align.y())]);
         let len = offset.length().max(8.0);
+        let side = |c: f32| {
+            if c > 0.3 {
+                egui::Align::Min
+            } else if c < -0.3 {
+                egui::Align::Max
+            } else {
+                egui::Align::Center
+            }
+        };
+        let around: Vec<(Vec2, Align2)> = (0..16)
+            .map(|k| {
+                let dir = Vec2::angled(std::f32::consts::TAU * (k as f32 + 0.5) / 16.0);
+                (dir, Align2([side(dir.x), side(dir.y)]))
+            })
+            .collect();
         let mut candidates = Vec::with_capacity(120);
         for scale in [1.0, 1.8, 2.8, 4.0, 5.5] {
             let o = offset * scale;
@@ -337,18 +352,8 @@ impl Labels {
             candidates.push((Vec2::new(l, 0.0), Align2::LEFT_CENTER));
             candidates.push((Vec2::new(-l, 0.0), Align2::RIGHT_CENTER));
             // And every 22.5° between, the label's near side towards the anchor.
-            for k in 0..16 {
-                let dir = Vec2::angled(std::f32::consts::TAU * (k as f32 + 0.5) / 16.0);
-                let side = |c: f32| {
-                    if c > 0.3 {
-                        egui::Align::Min
-                    } else if c < -0.3 {
-                        egui::Align::Max
-                    } else {
-                        egui::Align::Center
-                    }
-                };
-                candidates.push((dir * l, Align2([side(dir.x), side(dir.y)])));
+            for (dir, a) in &around {
+                candidates.push((*dir * l, *a));
             }
         }
         let cost = |r: &Rect| -> f32 {

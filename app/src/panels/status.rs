@@ -95,9 +95,8 @@ impl StatusView {
                 steel_out.join(", ")
             ),
         );
-        let steel_off_bad = steel_off.is_some();
         fail(
-            steel_off_bad,
+            steel_off.is_some(),
             ("BALANCED IDEALLY · NOT WITH ITS STEEL SPRINGS", Level::Warn),
             steel_off.unwrap_or_default(),
         );
@@ -133,9 +132,9 @@ impl StatusBar<'_> {
                     Unit::Energy.show(s.energy.energy_scale),
                     self.wb.live.compute_time.as_secs_f64() * 1e3
                 ));
-                // Every failing check but the imbalance the numbers already show, on one line
-                // elided at the room it has (half of what is left where a message shares it).
-                let shown: Vec<&str> = v.checks.iter().map(String::as_str).filter(|c| !c.starts_with("not balanced:")).collect();
+                // Every failing check but the imbalance the numbers already show (the first
+                // check where there is one), on one line elided at the room it has.
+                let shown: Vec<&str> = v.checks.iter().skip(usize::from(!s.balanced)).map(String::as_str).collect();
                 if !shown.is_empty() {
                     // The message keeps the room its text needs, up to half of what is left;
                     // the checks take the rest.

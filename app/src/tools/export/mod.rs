@@ -78,15 +78,10 @@ fn build(
     joint_angles: &[f64],
     session: Session,
 ) -> poise_core::Result<(String, Option<String>)> {
-    let built = if project.unknowns()?.is_empty() {
-        // A design that names no unknowns is documented as it stands, balanced or not (a
-        // prototype as built): the report says its verdict at its head, the drawing by its
-        // title block.
-        poise_core::Built::as_stored(project)?
-    } else {
-        // One that names unknowns is documented solved and verified.
-        poise_core::Balanced::from_project(project)?.into_built()
-    };
+    // A design that names no unknowns is documented as it stands, balanced or not (a prototype
+    // as built): the report says its verdict at its head, the drawing by its title block. One
+    // that names unknowns is documented solved and verified.
+    let built = poise_core::Built::of_project(project)?;
     Ok((write_of(kind, &built, joint_angles, session)?, built.warning()))
 }
 

@@ -332,12 +332,8 @@ impl ToleranceView {
             };
             // A design that names no unknowns is analysed as it stands, balanced or not (the
             // report says where it is not): the spread follows every edit either way.
-            let sc = if project.unknowns().map_err(|e| e.to_string())?.is_empty() {
-                let built = poise_core::Built::as_stored(&project).map_err(|e| e.to_string())?;
-                poise_core::robust::Scenario::from_built(&built).map_err(|e| e.to_string())?
-            } else {
-                crate::tools::unit::scenario(&project)?
-            };
+            let built = poise_core::Built::of_project(&project).map_err(|e| e.to_string())?;
+            let sc = poise_core::robust::Scenario::from_built(&built).map_err(|e| e.to_string())?;
             tolerance::tolerance(&sc, &tols, &opts).map_err(|e| e.to_string())
         });
     }
