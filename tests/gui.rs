@@ -611,7 +611,7 @@ fn snapshot_subdivision_tab_and_cross_section() {
     let mut results = SnapshotResults::new();
     let mut h = harness(wb, [1500.0, 950.0], PanelKind::All);
     h.get_by_label("Tree");
-    h.get_by_label("clearance to the upper arm: 17.89 mm (physical spring 1.3, at J1 -25°, J2 135°)");
+    h.get_by_label("clearance to the upper arm: 17.89 mm (physical spring 1.3, at J1 -25.0°, J2 135.0°)");
     h.get_by_label("Cross-section");
     h.get_by_label("3D view");
     snapshot(&mut h, "window_subdivision");
@@ -1879,8 +1879,8 @@ fn the_report_has_every_session_result_marked_stale_after_an_edit() {
         "tolerance, payload, identification are stale"
     );
     let reference = wb.doc.project().workspace.clone().unwrap_or_default().reference_pose_rad;
-    let deg: Vec<String> = reference.iter().map(|a| format!("{:.1}", a.to_degrees())).collect();
-    let at = format!("The design at joint angles {} deg", deg.join(", "));
+    let deg: Vec<String> = reference.iter().map(|a| poise_core::units::Unit::Angle.show(*a)).collect();
+    let at = format!("The design at joint angles {} (scaled", deg.join(", "));
     assert!(html.contains(&at), "the report is not drawn at the reference pose: {at}");
 }
 
@@ -2131,7 +2131,7 @@ fn the_tolerance_panel_says_what_it_analyses() {
     h.run_ok();
     h.get_by_label_contains("solved for the values as edited");
     h.get_by_label_contains("k1, ax1 are unknowns: the analysis re-solves them for balance");
-    h.get_by_label_contains("this fan holds J2 at -15°");
+    h.get_by_label_contains("this fan holds J2 at -15.0°");
     // 48 000 over the 625 poses (30 million sample-poses).
     h.state_mut().tools.tolerance.samples = 50_000;
     h.run_ok();
@@ -2374,7 +2374,12 @@ fn the_cohort_window_at_two_sizes() {
         assert_eq!(r.travel["d"], [0.01, 0.05]);
         let mut h = harness(wb, size, PanelKind::All);
         h.run_ok();
-        h.get_by_label(&format!("{} of {} patients covered ({:.1} %)", r.covered, r.patients, 100.0 * r.share_covered));
+        h.get_by_label(&format!(
+            "{} of {} patients covered ({})",
+            r.covered,
+            r.patients,
+            poise_core::units::Unit::Percent.show(r.share_covered)
+        ));
         snapshot(&mut h, &format!("window_cohort_{tag}"));
         results.extend_harness(&mut h);
     }
@@ -2504,6 +2509,7 @@ fn no_number_in_the_report_is_in_e_notation() {
     wb.apply(poise_app::tools::tolerance::ToleranceAction::Run);
     wb.apply(poise_app::tools::payload::PayloadAction::Run);
     wb.wait();
+    let description = wb.doc.project().description.clone();
     wb.file_chosen(poise_app::tools::export::REPORT, html.clone());
     wb.wait();
     assert!(!wb.message.is_error, "{}", wb.message.text);
@@ -2530,5 +2536,226 @@ fn no_number_in_the_report_is_in_e_notation() {
         }
     }
     assert!(bad.is_empty(), "e-notation in the report: {bad:?}");
+    // Each text between tags (a sentence, a cell) by the window's rule for precision and units.
+    let mut chunks = Vec::new();
+    let (mut in_tag, mut chunk) = (false, String::new());
+    for c in body.chars() {
+        match c {
+            '<' => {
+                in_tag = true;
+                chunks.push(std::mem::take(&mut chunk));
+            }
+            '>' => in_tag = false,
+            _ if in_tag => {}
+            c => chunk.push(c),
+        }
+    }
+    // The project's own description is the author's text, as written.
+    let faults: Vec<String> = chunks
+        .iter()
+        .map(|c| c.replace("&lt;", "<").replace("&gt;", ">").replace("&amp;", "&"))
+        .filter(|c| !c.trim().is_empty() && c.trim() != description.trim())
+        .flat_map(|c| number_faults("report", c.trim()))
+        .collect();
+    assert!(faults.is_empty(), "{} numbers in the report:\n{}", faults.len(), faults.join("\n"));
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A number in shown text, with the unit written after it (or after the last number of its
+/// range, `12.80 to 48.50 mm`, `230.80–355.80 mm`), and what precedes it.
+struct Shown {
+    number: String,
+    unit: String,
+    before: String,
+    after: String,
+}
+
+fn numbers_in(t: &str) -> Vec<Shown> {
+    let cs: Vec<char> = t.chars().collect();
+    let word_end = |mut j: usize| {
+        while j < cs.len() && !cs[j].is_whitespace() && !",;()[]:".contains(cs[j]) {
+            j += 1;
+        }
+        j
+    };
+    let mut found: Vec<(usize, usize)> = Vec::new();
+    let mut i = 0;
+    while i < cs.len() {
+        let starts = cs[i].is_ascii_digit()
+            && (i == 0 || !(cs[i - 1].is_alphanumeric() || cs[i - 1] == '.' || cs[i - 1] == '_'));
+        if !starts {
+            i += 1;
+            continue;
+        }
+        let s = i;
+        while i < cs.len()
+            && (cs[i].is_ascii_digit() || (cs[i] == '.' && cs.get(i + 1).is_some_and(char::is_ascii_digit)))
+        {
+            i += 1;
+        }
+        found.push((s, i));
+    }
+    let mut out = Vec::new();
+    for (n, &(s, e)) in found.iter().enumerate() {
+        // The unit: after this number, or after the next where this one opens a range.
+        let mut k = n;
+        let unit = loop {
+            let end = found[k].1;
+            let rest: String = cs[end..].iter().collect();
+            let next_starts = found.get(k + 1).map(|x| x.0);
+            let joined =
+                ["–", " to ", " – ", "-", ", "].iter().find(|j| rest.starts_with(**j)).map(|j| end + j.chars().count());
+            let sign = |p: usize| if cs.get(p).is_some_and(|c| *c == '-' || *c == '+') { p + 1 } else { p };
+            match (joined, next_starts) {
+                (Some(p), Some(q)) if sign(p) == q => k += 1,
+                _ => {
+                    let mut j = end;
+                    if cs.get(j) == Some(&' ') {
+                        j += 1;
+                    }
+                    break cs[j..word_end(j)].iter().collect::<String>();
+                }
+            }
+        };
+        out.push(Shown {
+            number: cs[s..e].iter().collect(),
+            // `deg` where a drawing's text keeps to ASCII-like words.
+            unit: match unit.trim_end_matches(['.', '·']) {
+                "deg" => "°".to_string(),
+                u => u.to_string(),
+            },
+            before: cs[..s].iter().collect(),
+            after: cs[e..].iter().collect(),
+        });
+    }
+    out
+}
+
+/// Issue 37 §4: every number a panel shows with a unit has that unit's one precision (the
+/// `units` formatter's: mm to 0.01, kg to 0.001, ° to 0.1, % to 0.01, …), or is a residual at
+/// three significant figures; and no number with decimals stands bare in a sentence where a
+/// unit belongs (a table's cells take the unit from their header).
+#[test]
+fn every_shown_number_has_its_units_one_precision_and_a_unit() {
+    // The rule fails on what the issue found: a number at another precision than its unit's,
+    // a number in e-notation's place with no unit.
+    for (t, why) in [
+        ("max residual 0.3565 N·m", "4 significant figures"),
+        ("spread 0.6100 % of the total", "four decimals"),
+        ("length 209.437 mm, the other 199.92 mm", "three decimals"),
+        ("pulley error ≤ 0.0000 N·m", "zero at four decimals"),
+        ("the design: alpha1 5.41985, beta 2.0", "no unit"),
+        ("set φ1 = 45°, φ2 = 0.0°", "whole degrees"),
+    ] {
+        assert!(!number_faults("probe", t).is_empty(), "{why} passed: {t}");
+    }
+    for t in ["energy spread 0.00389 J of 25.614 J", "b needed 26.84 mm to 153.78 mm", "φ3 ≤ 70°: RMS 0.48 N"] {
+        assert!(number_faults("probe", t).is_empty(), "{t}: {:?}", number_faults("probe", t));
+    }
+    let mut bad: Vec<String> = every_shown_text().into_iter().flat_map(|(w, t)| number_faults(&w, &t)).collect();
+    bad.sort();
+    bad.dedup();
+    assert!(bad.is_empty(), "{} numbers:\n{}", bad.len(), bad.join("\n"));
+}
+
+/// What is wrong with the numbers of one shown text `t` (from `w`): see the test above.
+fn number_faults(w: &str, t: &str) -> Vec<String> {
+    use poise_core::units::Unit;
+    let units = [
+        Unit::Length,
+        Unit::Area,
+        Unit::Mass,
+        Unit::Stiffness,
+        Unit::Acceleration,
+        Unit::Force,
+        Unit::Torque,
+        Unit::Energy,
+        Unit::Angle,
+        Unit::Time,
+        Unit::Percent,
+    ];
+    let significant = |n: &str| n.trim_start_matches(['0', '.']).chars().filter(char::is_ascii_digit).count();
+    let decimals = |n: &str| n.split_once('.').map_or(0, |(_, d)| d.len());
+    // Words after which a number has no unit: ratios, stretches, indices, counts, ids.
+    let unitless = [
+        "λ",
+        "×",
+        "condition",
+        "utilisation",
+        "factor",
+        "μ =",
+        "A =",
+        "n_c =",
+        "index",
+        "rank",
+        "spring",
+        "set",
+        "k1/(k1 + k2)",
+        "stretch",
+        "at least",
+        "cycle",
+        "AIC",
+        "against",
+        "F",
+        "version",
+        "Poise",
+    ];
+    let mut bad = Vec::new();
+    {
+        let t = t.replace("< 1e-12", "< tiny");
+        for x in numbers_in(&t) {
+            let allowed: Vec<usize> = units.iter().filter(|u| u.symbol() == x.unit).map(|u| u.decimals()).collect();
+            // A whole number that names a region or a level, not a measured value: `φ3 ≤ 70°`,
+            // `95 %: 39.93 mm to 40.22 mm`.
+            let names = !x.number.contains('.')
+                && (x.before.ends_with("≤ ")
+                    || x.before.ends_with("≥ ")
+                    || (x.unit == "%" && ["50", "90", "95", "99"].contains(&x.number.as_str())));
+            // A prefixed unit (`35.3 nN·m`) is a small residual's, at three significant figures.
+            let prefixed = units.iter().any(|u| {
+                !u.symbol().is_empty()
+                    && x.unit.len() > u.symbol().len()
+                    && x.unit.ends_with(u.symbol())
+                    && ["G", "M", "k", "m", "µ", "n", "p", "f"].contains(&&x.unit[..x.unit.len() - u.symbol().len()])
+            });
+            if prefixed {
+                if significant(&x.number) > 3 {
+                    bad.push(format!("{w}: {} {} has more than 3 significant figures: {t}", x.number, x.unit));
+                }
+                continue;
+            }
+            if !allowed.is_empty() && !names {
+                let d = decimals(&x.number);
+                if !allowed.contains(&d) && significant(&x.number) != 3 && x.number != "0" {
+                    bad.push(format!(
+                        "{w}: {} {} has {d} decimals ({allowed:?} for {}): {t}",
+                        x.number, x.unit, x.unit
+                    ));
+                }
+                continue;
+            }
+            // A bare number with decimals, in a sentence (a text with words), is a defect unless
+            // a word says why it has no unit, or a header in the text gives it, `(N): 0.50 0.45`.
+            let sentence =
+                t.split_whitespace().filter(|s| s.chars().filter(|c| c.is_alphabetic()).count() > 2).count() > 1;
+            let headed = x.before.contains("):") || x.before.contains(") ");
+            // Its unit on the next line (a wrapped label is a node per line), or after the
+            // point it belongs to, `(254.00, 0.00) mm`.
+            let elsewhere = x.after.trim().is_empty()
+                || x.after.split_once(')').is_some_and(|(inside, out)| {
+                    inside.chars().all(|c| c.is_ascii_digit() || ", .-".contains(c))
+                        && units.iter().any(|u| out.trim_start().starts_with(u.symbol()) && !u.symbol().is_empty())
+                });
+            let said = unitless
+                .iter()
+                .any(|u| x.before.trim_end().trim_end_matches(['=', ' ']).ends_with(u.trim_end_matches([' ', '='])))
+                || x.after.trim_start().starts_with("coils")
+                || x.after.trim_start().starts_with("spring")
+                || x.after.starts_with('×');
+            if decimals(&x.number) > 0 && sentence && !headed && !said && !elsewhere {
+                bad.push(format!("{w}: bare {}: {t}", x.number));
+            }
+        }
+    }
+    bad
 }

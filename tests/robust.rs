@@ -283,7 +283,7 @@ fn payload_adjustments_rebalance_and_respect_travel() {
     assert_eq!(r.covered_by["d"], Some([0.0, 1.75]));
     // b's travel is the design's: both lower-arm attachments on the 254 mm lower arm, so
     // b ≤ 254 mm / max(f, 1 − f) = 381 mm, which 2 kg (b = 391.5 mm) exceeds.
-    assert_eq!(r.travel_from["b"], "both lower-arm attachments within the lower arm's 254.0 mm");
+    assert_eq!(r.travel_from["b"], "both lower-arm attachments within the lower arm's 254.00 mm");
     assert_eq!(r.covered_by["b"], Some([0.0, 1.75]), "b within the design's travel");
     let none = Hooks::default();
     assert!(payload(&b, None, at, &masses, &Adjust::Arm(vec![ArmParam::D]), &travel, &none).is_err(), "d needs an arm");

@@ -7,6 +7,7 @@ use poise_core::coil::fit::Layout;
 use poise_core::coil::pulley::PulleyReport;
 use poise_core::linkage::analysis::{BalanceSummary, EnergySweep, balance_summary, energy_sweep};
 use poise_core::linkage::pose::pose_from_joint_angles;
+use poise_core::units::Unit;
 use poise_core::{DesignEquations, Linkage, PoseGeometry, SolveOptions};
 
 use crate::document::Document;
@@ -230,11 +231,9 @@ impl LiveAnalysis {
             out.push(Mark {
                 kind: MarkKind::OutOfRange,
                 text: format!(
-                    "purple: its bands stretch to {:.1}–{:.1} mm over the workspace, outside their zero-free-length range {:.1}–{:.1} mm",
-                    c.band_length_range_m[0] * 1e3,
-                    c.band_length_range_m[1] * 1e3,
-                    c.zfls_range_m[0] * 1e3,
-                    c.zfls_range_m[1] * 1e3
+                    "purple: its bands stretch to {} over the workspace, outside their zero-free-length range {}",
+                    Unit::Length.range(c.band_length_range_m[0], c.band_length_range_m[1]),
+                    Unit::Length.range(c.zfls_range_m[0], c.zfls_range_m[1])
                 ),
             });
         }
@@ -262,11 +261,9 @@ pub fn steel_marks(c: &SteelCheck) -> Vec<Mark> {
             }
             let why = if why.is_empty() { String::new() } else { format!(": {}", why.join(", ")) };
             out.push(purple(format!(
-                "purple: its steel spring's wire extends {:.1}–{:.1} mm over the workspace, outside its zero-free-length range {:.1}–{:.1} mm{why}",
-                ext[0] * 1e3,
-                ext[1] * 1e3,
-                c.zfl_range_m[0] * 1e3,
-                c.zfl_range_m[1] * 1e3
+                "purple: its steel spring's wire extends {} over the workspace, outside its zero-free-length range {}{why}",
+                Unit::Length.range(ext[0], ext[1]),
+                Unit::Length.range(c.zfl_range_m[0], c.zfl_range_m[1])
             )));
         }
         Ok(_) => {}
@@ -275,17 +272,21 @@ pub fn steel_marks(c: &SteelCheck) -> Vec<Mark> {
         out.push(Mark {
             kind: MarkKind::OutOfRange,
             text: format!(
-                "purple: k{} = {k:.2} N/m, but its steel springs give {rate:.2} N/m: a steel spring needs k > 0 (make it ideal, or set k again)",
-                c.spring
+                "purple: k{} = {}, but its steel springs give {}: a steel spring needs k > 0 (make it ideal, or set k again)",
+                c.spring,
+                Unit::Stiffness.show(k),
+                Unit::Stiffness.show(rate)
             ),
         });
     } else if let Some((rate, k)) = c.rate_mismatch {
         out.push(Mark {
             kind: MarkKind::Note,
             text: format!(
-                "note: its steel springs give {rate:.2} N/m, not k{} = {k:.2} N/m ({:+.2} %): the design is balanced for k{}; take their rate as k{} and solve again, or pick a closer spring",
+                "note: its steel springs give {}, not k{} = {} ({}): the design is balanced for k{}; take their rate as k{} and solve again, or pick a closer spring",
+                Unit::Stiffness.show(rate),
                 c.spring,
-                100.0 * (rate - k) / k,
+                Unit::Stiffness.show(k),
+                Unit::Percent.signed((rate - k) / k),
                 c.spring,
                 c.spring
             ),

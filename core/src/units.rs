@@ -15,6 +15,8 @@ pub enum Unit {
     Length,
     /// A length on a drawing, in millimetres to 0.1.
     DrawingLength,
+    /// An area (a band's cross-section) in square millimetres to 0.001.
+    Area,
     /// A mass in kilograms to the gram.
     Mass,
     /// A stiffness in N/m to 0.01.
@@ -31,7 +33,7 @@ pub enum Unit {
     Angle,
     /// A duration in seconds to 0.01.
     Time,
-    /// A ratio shown as a percentage to 0.1.
+    /// A ratio shown as a percentage to 0.01.
     Percent,
     /// A ratio (a stretch, a margin relative to a range) to 0.001.
     Ratio,
@@ -57,6 +59,7 @@ impl Unit {
     pub fn symbol(self) -> &'static str {
         match self {
             Unit::Length | Unit::DrawingLength => "mm",
+            Unit::Area => "mm²",
             Unit::Mass => "kg",
             Unit::Stiffness => "N/m",
             Unit::Acceleration => "m/s²",
@@ -74,6 +77,7 @@ impl Unit {
     pub fn factor(self) -> f64 {
         match self {
             Unit::Length | Unit::DrawingLength => 1000.0,
+            Unit::Area => 1e6,
             Unit::Angle => 180.0 / std::f64::consts::PI,
             Unit::Percent => 100.0,
             _ => 1.0,
@@ -83,9 +87,9 @@ impl Unit {
     /// The decimals shown (the one precision of this unit).
     pub fn decimals(self) -> usize {
         match self {
-            Unit::Length | Unit::Stiffness | Unit::Force | Unit::Time => 2,
-            Unit::DrawingLength | Unit::Angle | Unit::Percent => 1,
-            Unit::Mass | Unit::Acceleration | Unit::Torque | Unit::Energy | Unit::Ratio => 3,
+            Unit::Length | Unit::Stiffness | Unit::Force | Unit::Time | Unit::Percent => 2,
+            Unit::DrawingLength | Unit::Angle => 1,
+            Unit::Area | Unit::Mass | Unit::Acceleration | Unit::Torque | Unit::Energy | Unit::Ratio => 3,
             Unit::Count => 0,
             Unit::Plain => 6,
         }
@@ -115,9 +119,21 @@ impl Unit {
         let n = self.number(v_si);
         match self.symbol() {
             "" => n,
-            "°" | "%" => format!("{n}{}", self.symbol()),
+            "°" => format!("{n}°"),
             s => format!("{n} {s}"),
         }
+    }
+
+    /// A range with its unit once (`230.80–355.80 mm`, `-30.0–60.0°`).
+    pub fn range(self, lo_si: f64, hi_si: f64) -> String {
+        let hi = self.show(hi_si);
+        format!("{}–{hi}", self.number(lo_si))
+    }
+
+    /// The number with its sign always written, and its unit (`+0.52 mm`, `-1.30 N`): a change.
+    pub fn signed(self, v_si: f64) -> String {
+        let s = self.show(v_si);
+        if s.starts_with('-') || !v_si.is_finite() { s } else { format!("+{s}") }
     }
 
     /// A residual or error that should be zero: `< 1e-12 N·m` when it is zero to round-off,
@@ -128,7 +144,7 @@ impl Unit {
         }
         let v = v_si * self.factor();
         let sym = self.symbol();
-        let sep = if sym.is_empty() || sym == "°" || sym == "%" { "" } else { " " };
+        let sep = if sym.is_empty() || sym == "°" { "" } else { " " };
         if v.abs() < ROUND_OFF {
             format!("< 1e-12{sep}{sym}")
         } else if v.abs() < 1e-3 && !sym.is_empty() && sym != "°" && sym != "%" {

@@ -2,6 +2,7 @@
 //! balance errors, solving for the masses, and the adjustment for an arm of unknown mass.
 
 use poise_core::arm::design::{ArmDesign, ArmParam};
+use poise_core::units::Unit;
 
 use crate::action::Action;
 use crate::document::Document;
@@ -25,24 +26,19 @@ pub struct ArmPanel<'a> {
     pub actions: &'a mut Vec<Action>,
 }
 
-/// (name, display factor, unit, what) of the form's fields; lengths in mm, α in degrees.
-const FIELDS: [(ArmParam, f64, &str, &str); 11] = [
-    (ArmParam::F, 1.0, "", "k1/(k1 + k2)"),
-    (ArmParam::K, 1.0, " N/m", "total stiffness"),
-    (ArmParam::B, 1e3, " mm", "distance between the lower-arm attachments"),
-    (ArmParam::C, 1e3, " mm", "distance between the fixed-world attachments"),
-    (ArmParam::D, 1e3, " mm", "height of the force-free point above the shoulder"),
-    (ArmParam::L, 1e3, " mm", "upper-arm length"),
-    (ArmParam::S1, 1e3, " mm", "upper-arm centre of mass from the shoulder"),
-    (ArmParam::S2, 1e3, " mm", "lower-arm centre of mass from the elbow"),
-    (ArmParam::M1, 1.0, " kg", "upper-arm mass"),
-    (ArmParam::M2, 1.0, " kg", "lower-arm mass"),
-    (
-        ArmParam::Alpha,
-        180.0 / std::f64::consts::PI,
-        "°",
-        "rotation of the attachments (0: balanced out of the plane too)",
-    ),
+/// (name, unit, what) of the form's fields; lengths in mm, α in degrees.
+const FIELDS: [(ArmParam, Unit, &str); 11] = [
+    (ArmParam::F, Unit::Ratio, "k1/(k1 + k2)"),
+    (ArmParam::K, Unit::Stiffness, "total stiffness"),
+    (ArmParam::B, Unit::Length, "distance between the lower-arm attachments"),
+    (ArmParam::C, Unit::Length, "distance between the fixed-world attachments"),
+    (ArmParam::D, Unit::Length, "height of the force-free point above the shoulder"),
+    (ArmParam::L, Unit::Length, "upper-arm length"),
+    (ArmParam::S1, Unit::Length, "upper-arm centre of mass from the shoulder"),
+    (ArmParam::S2, Unit::Length, "lower-arm centre of mass from the elbow"),
+    (ArmParam::M1, Unit::Mass, "upper-arm mass"),
+    (ArmParam::M2, Unit::Mass, "lower-arm mass"),
+    (ArmParam::Alpha, Unit::Angle, "rotation of the attachments (0: balanced out of the plane too)"),
 ];
 
 impl ArmPanel<'_> {
@@ -51,28 +47,17 @@ impl ArmPanel<'_> {
         let Ok(arm) = spec.design() else { return };
         ui.heading("Arm support");
         egui::Grid::new("arm_form").num_columns(2).spacing([8.0, 2.0]).show(ui, |ui| {
-            for (param, factor, unit, what) in FIELDS {
+            for (param, unit, what) in FIELDS {
                 // Where the arm's name differs from the linkage's, both are shown.
                 let text = match linkage_name(param) {
                     Some(other) => format!("{param} ({other})"),
                     None => param.to_string(),
                 };
                 let l = ui.label(egui::RichText::new(text).monospace()).on_hover_text(what);
+                let factor = unit.factor();
                 let mut v = arm.get(param) * factor;
-                // One precision per unit: mm to 0.01, kg to 0.001, N/m to 0.01, degrees to 0.1.
-                let decimals = match unit {
-                    " mm" | " N/m" => 2,
-                    "°" => 1,
-                    _ => 3,
-                };
                 let r = ui
-                    .add(
-                        egui::DragValue::new(&mut v)
-                            .update_while_editing(false)
-                            .speed(if factor > 1.0 { 0.5 } else { 0.01 })
-                            .suffix(unit)
-                            .custom_formatter(move |x, _| poise_core::units::fixed(x, decimals)),
-                    )
+                    .add(crate::panels::drag(&mut v, unit).speed(if factor > 1.0 { 0.5 } else { 0.01 }))
                     .labelled_by(l.id)
                     .on_hover_text(what);
                 if r.changed() && v.is_finite() {
@@ -134,16 +119,17 @@ impl ArmPanel<'_> {
                 ),
             ] {
                 let l = ui.label(label);
-                ui.add(egui::DragValue::new(v).update_while_editing(false).speed(0.05).suffix(" N"))
-                    .labelled_by(l.id)
-                    .on_hover_text(tip);
+                ui.add(crate::panels::drag(v, Unit::Force).speed(0.05)).labelled_by(l.id).on_hover_text(tip);
                 ui.end_row();
             }
         });
         let adj = arm.adjustments(self.view.lift_error_upper_n, self.view.lift_error_lower_n);
+        let mm = |v: f64| Unit::Length.signed(v * 1e-3);
         ui.label(format!(
-            "change d by {:+.1} mm; lower arm: b by {:+.1} mm or c by {:+.1} mm",
-            adj.delta_d_mm, adj.delta_b_mm, adj.delta_c_mm
+            "change d by {}; lower arm: b by {} or c by {}",
+            mm(adj.delta_d_mm),
+            mm(adj.delta_b_mm),
+            mm(adj.delta_c_mm)
         ));
         if arm.get(ArmParam::Alpha) != 0.0 {
             ui.colored_label(BAD, "α ≠ 0: balanced in the plane only, not out of it");

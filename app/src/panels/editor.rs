@@ -655,7 +655,7 @@ impl EditorPanel<'_> {
         let hint_pos = rect.left_top() + Vec2::new(10.0, 8.0);
         labels.fixed(&painter, hint_pos, Align2::LEFT_TOP, hint, small.clone(), ink.gamma_multiply(0.8));
         let g0 = rect.right_top() + Vec2::new(-40.0, 18.0);
-        let g_text = format!("g = {:.2} m/s²", d.get(Param::G));
+        let g_text = format!("g = {}", poise_core::units::Unit::Acceleration.show(d.get(Param::G)));
         labels.fixed(&painter, g0 + Vec2::new(-8.0, 18.0), Align2::RIGHT_CENTER, g_text, small.clone(), ink);
         let bar_m = nice_step(110.0 / c.px_per_m);
         let bar_px = (bar_m * c.px_per_m) as f32;

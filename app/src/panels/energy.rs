@@ -1,7 +1,7 @@
 //! Energy plot: spring, gravity and total potential energy against one joint's angle over a full
 //! turn (other joints at the current pose), and the residual torque at that joint.
 
-use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, VLine};
+use egui_plot::{Legend, Line, LineStyle, PlotPoints, VLine};
 
 use crate::action::Action;
 use crate::live::LiveAnalysis;
@@ -50,7 +50,7 @@ impl EnergyPanel<'_> {
         // energies (J per radian) so that a flat line looks flat.
         let torque_floor = self.live.summary.as_ref().map_or(1.0, |s| (0.05 * s.energy.energy_scale).max(1e-3));
         let top = super::legend_headroom(s.spring_j.iter().chain(&s.gravity_j).chain(&s.total_j).copied());
-        Plot::new("energy_plot")
+        crate::panels::plot("energy_plot")
             .height(h * 0.62)
             .include_y(top.unwrap_or(0.0))
             .legend(Legend::default().text_style(egui::TextStyle::Small).background_alpha(0.6))
@@ -64,7 +64,7 @@ impl EnergyPanel<'_> {
                 p.line(Line::new("total", series(&s.angle_rad, &s.total_j)).width(2.5));
                 p.vline(VLine::new("", current).style(LineStyle::dashed_loose()));
             });
-        Plot::new("torque_plot")
+        crate::panels::plot("torque_plot")
             .height(h * 0.38)
             .legend(Legend::default().text_style(egui::TextStyle::Small).background_alpha(0.6))
             .x_axis_label(format!("J{} angle (°)", self.live.sweep_joint))

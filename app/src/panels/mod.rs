@@ -15,6 +15,7 @@ pub mod pose;
 pub mod status;
 
 use egui::{Color32, DragValue};
+use poise_core::units::Unit;
 use poise_core::{Dimension, Param};
 
 use crate::action::Action;
@@ -107,17 +108,6 @@ pub fn import_row(ui: &mut egui::Ui, path: &mut String, tip: &str, busy: &Option
     pressed
 }
 
-/// Decimals shown for a parameter: one rule per unit (mm to the hundredth, kg to the gram,
-/// N/m to the hundredth, m/s² to the thousandth).
-pub fn display_decimals(p: Param) -> usize {
-    match p.dimension() {
-        Dimension::Length => 2,
-        Dimension::Mass => 3,
-        Dimension::Stiffness => 2,
-        Dimension::Acceleration => 3,
-    }
-}
-
 /// A value with a fixed number of decimals, never `-0.00` (what rounds to zero shows as zero).
 pub fn fmt_fixed(v: f64, decimals: usize) -> String {
     poise_core::units::fixed(v, decimals)
@@ -125,18 +115,35 @@ pub fn fmt_fixed(v: f64, decimals: usize) -> String {
 
 /// Display factor and unit of a parameter at the UI edge (lengths in millimetres).
 pub fn display_unit(p: Param) -> (f64, &'static str) {
-    match p.dimension() {
-        Dimension::Length => (1000.0, "mm"),
-        Dimension::Mass => (1.0, "kg"),
-        Dimension::Stiffness => (1.0, "N/m"),
-        Dimension::Acceleration => (1.0, "m/s²"),
-    }
+    let u = Unit::of_param(p);
+    (u.factor(), u.symbol())
 }
 
-/// A value formatted for display with its unit.
-pub fn format_value(p: Param, v: f64) -> String {
-    let (f, unit) = display_unit(p);
-    format!("{:.3} {unit}", v * f)
+/// A plot whose axes number every grid step there is room for: egui_plot numbers only the steps
+/// 60 points apart on x by default, which leaves a small plot with a single number on its axis.
+pub fn plot<'a>(id: impl std::hash::Hash + std::fmt::Debug) -> egui_plot::Plot<'a> {
+    egui_plot::Plot::new(id)
+        .custom_x_axes(vec![egui_plot::AxisHints::new_x().label_spacing(36.0..=50.0)])
+        .custom_y_axes(vec![egui_plot::AxisHints::new_y().label_spacing(16.0..=24.0)])
+}
+
+/// A value in `unit`'s display units (mm, °, kg, %) to drag or type, shown with the unit's
+/// symbol at its one precision ([`Unit::decimals`]), never `-0`: every number field goes
+/// through here, so a quantity reads the same in every panel.
+pub fn drag(v: &mut f64, unit: Unit) -> DragValue<'_> {
+    DragValue::new(v)
+        .update_while_editing(false)
+        .suffix(suffix(unit))
+        .custom_formatter(move |x, _| fmt_fixed(x, unit.decimals()))
+}
+
+/// The text after a number in `unit` (` mm`, `°`, ` %`), as the number fields write it.
+pub fn suffix(unit: Unit) -> String {
+    match unit.symbol() {
+        "" => String::new(),
+        "°" => "°".to_string(),
+        s => format!(" {s}"),
+    }
 }
 
 /// A parameter with a range (SI inside; display units in the row): a design variable's
@@ -173,18 +180,10 @@ pub fn range_row(ui: &mut egui::Ui, id: &str, candidates: &[Param], row: &mut Ra
         .response
         .labelled_by(l.id)
         .on_hover_text("The parameter");
-    let decimals = display_decimals(row.param);
     for (which, v) in [("from", &mut row.lo), ("to", &mut row.hi)] {
         let mut shown = *v * factor;
         let r = ui
-            .add(
-                DragValue::new(&mut shown)
-                    .update_while_editing(false)
-                    .speed(0.1)
-                    .range(-1e9..=1e9)
-                    .suffix(format!(" {unit}"))
-                    .custom_formatter(move |x, _| fmt_fixed(x, decimals)),
-            )
+            .add(drag(&mut shown, Unit::of_param(row.param)).speed(0.1).range(-1e9..=1e9))
             .labelled_by(l.id)
             .on_hover_text(format!("{} {which} ({unit})", row.param));
         if r.changed() && shown.is_finite() {
@@ -271,16 +270,8 @@ pub fn param_row(ui: &mut egui::Ui, doc: &Document, p: Param, with_unknown: bool
         Dimension::Mass => (0.01, 1e5),
         Dimension::Acceleration => (0.01, 1e3),
     };
-    let decimals = display_decimals(p);
     let resp = ui
-        .add(
-            DragValue::new(&mut shown)
-                .update_while_editing(false)
-                .speed(speed)
-                .range(-bound..=bound)
-                .suffix(format!(" {unit}"))
-                .custom_formatter(move |v, _| fmt_fixed(v, decimals)),
-        )
+        .add(drag(&mut shown, Unit::of_param(p)).speed(speed).range(-bound..=bound))
         .labelled_by(name.id)
         .on_hover_text(format!("{} ({unit}); drag or type a value", describe(p)));
     if resp.changed() && shown.is_finite() {

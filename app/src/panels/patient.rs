@@ -125,7 +125,7 @@ impl PatientSection<'_> {
                 .labelled_by(l.id);
             ui.end_row();
             let l = ui.label("body mass");
-            ui.add(egui::DragValue::new(&mut f.body_mass_kg).speed(0.2).range(5.0..=300.0).suffix(" kg"))
+            ui.add(crate::panels::drag(&mut f.body_mass_kg, Unit::Mass).speed(0.2).range(5.0..=300.0))
                 .labelled_by(l.id);
             ui.end_row();
             for s in Segment::ALL {
@@ -141,7 +141,7 @@ impl PatientSection<'_> {
                 }
                 match &mut f.lengths_mm[i] {
                     Some(v) => {
-                        ui.add(egui::DragValue::new(v).speed(0.5).range(20.0..=1000.0).suffix(" mm")).labelled_by(l.id);
+                        ui.add(crate::panels::drag(v, Unit::Length).speed(0.5).range(20.0..=1000.0)).labelled_by(l.id);
                     }
                     None => {
                         ui.label("estimated");
@@ -160,7 +160,7 @@ impl PatientSection<'_> {
                 }
                 match &mut f.masses_kg[i] {
                     Some(v) => {
-                        ui.add(egui::DragValue::new(v).speed(0.01).range(0.01..=50.0).suffix(" kg")).labelled_by(l.id);
+                        ui.add(crate::panels::drag(v, Unit::Mass).speed(0.01).range(0.01..=50.0)).labelled_by(l.id);
                     }
                     None => {
                         ui.label("from the table");
@@ -207,13 +207,13 @@ fn report_ui(ui: &mut egui::Ui, r: &PatientReport) {
         for s in Segment::ALL {
             let v = r.segments.get(s);
             ui.label(s.name().replace('_', " ")).on_hover_text(format!(
-                "de Leva (1996), Table 4: mass {:.2} % of body mass, centre of mass at {:.2} % of the length from the proximal joint",
-                v.table.mass_fraction * 100.0,
-                v.table.com_fraction * 100.0
+                "de Leva (1996), Table 4: mass {} of body mass, centre of mass at {} of the length from the proximal joint",
+                Unit::Percent.show(v.table.mass_fraction),
+                Unit::Percent.show(v.table.com_fraction)
             ));
-            ui.label(format!("{:.1}{}", v.length_m * 1e3, if v.estimated { " est." } else { "" }));
-            ui.label(format!("{:.3}{}", v.mass_kg, if v.mass_measured { " meas." } else { "" }));
-            ui.label(format!("{:.1}", v.com_m * 1e3));
+            ui.label(format!("{}{}", Unit::Length.number(v.length_m), if v.estimated { " est." } else { "" }));
+            ui.label(format!("{}{}", Unit::Mass.number(v.mass_kg), if v.mass_measured { " meas." } else { "" }));
+            ui.label(Unit::Length.number(v.com_m));
             ui.end_row();
         }
     });
@@ -234,7 +234,7 @@ fn report_ui(ui: &mut egui::Ui, r: &PatientReport) {
         let ok = (lo..=hi).contains(v);
         ui.colored_label(
             if ok { GOOD } else { BAD },
-            format!("{n} = {:.1} mm (travel {:.1} to {:.1} mm)", v * 1e3, lo * 1e3, hi * 1e3),
+            format!("{n} = {} (travel {} to {})", Unit::Length.show(*v), Unit::Length.show(lo), Unit::Length.show(hi)),
         )
         .on_hover_text(&r.travel_from[n]);
     }

@@ -22,7 +22,9 @@ impl PosePanel<'_> {
                     .on_hover_text(format!("Joint J{j}: angle of link {} relative to link {j}", j + 1));
                 let mut v = *deg;
                 let r = ui
-                    .add(egui::Slider::new(&mut v, -180.0..=180.0).suffix("°").max_decimals(1))
+                    .add(egui::Slider::new(&mut v, -180.0..=180.0).suffix("°").custom_formatter(|x, _| {
+                        poise_core::units::fixed(x, poise_core::units::Unit::Angle.decimals())
+                    }))
                     .labelled_by(name.id)
                     .on_hover_text("Drag to pose the linkage; a balanced design stays put in every pose");
                 if r.changed() {

@@ -558,7 +558,7 @@ impl ArmDesign {
     /// f·c − d below the shoulder, both within the upper arm's length L (the project sets no
     /// frame): f·c − L ≤ d ≤ L − (1 − f)·c, and 0 ≤ c ≤ min((L − d)/(1 − f), (L + d)/f).
     pub fn travel(&self, p: ArmParam, lower_arm_length_m: f64) -> Option<([f64; 2], String)> {
-        let show = |v: f64| format!("{:.1} mm", v * 1e3);
+        let show = |v: f64| crate::units::Unit::Length.show(v);
         let (f, c, d, l) = (self.get(ArmParam::F), self.get(ArmParam::C), self.get(ArmParam::D), self.get(ArmParam::L));
         let world = || format!("both world attachments within the upper arm's {} of the shoulder", show(l));
         match p {

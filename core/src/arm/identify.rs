@@ -127,6 +127,25 @@ fn not_steel(j: usize) -> CoreError {
     CoreError::Arm(format!("the {} spring is not a steel spring in the project", spring_name(j)))
 }
 
+/// An identified parameter shown as a person reads it, by its name: lengths in millimetres
+/// (the shifts per radian), masses in kilograms, stiffnesses and rates in N/m, initial tensions in
+/// newtons, α in degrees, the band scales as ratios (`×1.020`).
+pub fn show_value(name: &str, v: f64) -> String {
+    use crate::units::Unit;
+    match name {
+        "d" | "b" | "c" | "L" | "s1" | "s2" | "ss" | "mount_offset_top" | "mount_offset_bottom" => Unit::Length.show(v),
+        "shift_top" | "shift_bottom" => format!("{}/rad", Unit::Length.show(v)),
+        "band_scale_top" | "band_scale_bottom" => format!("×{}", Unit::Ratio.number(v)),
+        "initial_tension_top" | "initial_tension_bottom" => Unit::Force.show(v),
+        "m1" | "m2" | "ms" => Unit::Mass.show(v),
+        "alpha" => Unit::Angle.show(v),
+        "f" => Unit::Ratio.number(v),
+        n if n.starts_with('k') || n.starts_with("coil_rate") => Unit::Stiffness.show(v),
+        n if n.starts_with('a') || n.starts_with('b') => Unit::Length.show(v),
+        _ => Unit::Plain.show(v),
+    }
+}
+
 /// The arm's spring `j` in words: 1 is the top spring, 2 the bottom one.
 pub fn spring_name(j: usize) -> &'static str {
     if j == 1 { "top" } else { "bottom" }

@@ -10,7 +10,7 @@ use super::Sheet;
 use super::bom::Bom;
 use super::esc;
 use super::plot::{BLUE, GREEN, GREY, ORANGE, PURPLE, Plot, RED, Series, Style};
-use crate::arm::identify::Identified;
+use crate::arm::identify::{Identified, show_value};
 use crate::arm::rig::{SetComparison, Site};
 use crate::balanced::Built;
 use crate::bands::plots::BandPlots;
@@ -667,9 +667,9 @@ fn bands(h: &mut Html, materials: &[MaterialData]) {
             None,
             &[
                 t(format!(
-                    "Band {} mm long, {} mm² in section, {} strand(s); from ",
-                    num(m.length0_m * 1e3),
-                    num(m.area_m2 * 1e6),
+                    "Band {} long, {} in section, {} strand(s); from ",
+                    Unit::Length.show(m.length0_m),
+                    Unit::Area.show(m.area_m2),
                     m.strands
                 )),
                 code(m.source.as_str()),
@@ -711,10 +711,9 @@ fn bands(h: &mut Html, materials: &[MaterialData]) {
             h.p(
                 None,
                 &[t(format!(
-                    "Zero-free-length stiffness {} N/m per band over {}–{} mm of band length.",
-                    num(k),
-                    num(range[0] * 1e3),
-                    num(range[1] * 1e3)
+                    "Zero-free-length stiffness {} per band over {} of band length.",
+                    Unit::Stiffness.show(k),
+                    Unit::Length.range(range[0], range[1])
                 ))],
             );
         }
@@ -723,11 +722,11 @@ fn bands(h: &mut Html, materials: &[MaterialData]) {
 
 fn subdivisions(h: &mut Html, d: &ReportData) {
     h.0.push_str(&format!("<div class=\"drawing\">{}</div>", super::svg::to_svg(&d.sheet)));
-    let pose: Vec<String> = d.sheet.pose_deg.iter().map(|a| format!("{a:.1}")).collect();
+    let pose: Vec<String> = d.sheet.pose_deg.iter().map(|a| Unit::Angle.show(a.to_radians())).collect();
     h.p(
         Some("meta"),
         &[t(format!(
-            "The design at joint angles {} deg (scaled to the page here; the workshop drawing states its scale, and its DXF is 1:1).",
+            "The design at joint angles {} (scaled to the page here; the workshop drawing states its scale, and its DXF is 1:1).",
             pose.join(", ")
         ))],
     );
@@ -760,7 +759,7 @@ fn subdivisions(h: &mut Html, d: &ReportData) {
                 .map(|c| {
                     vec![
                         vec![t(c.limb.as_str())],
-                        vec![t(num(c.min_clearance_m * 1e3))],
+                        vec![t(Unit::Length.number(c.min_clearance_m))],
                         vec![t(format!("{}.{}", r.spring, c.leaf + 1))],
                         vec![t(format!("{} of {}", c.poses_cutting, c.poses))],
                     ]
@@ -789,12 +788,18 @@ fn rig(h: &mut Html, r: &RigData) {
         .iter()
         .map(|s| {
             vec![
-                vec![t(format!("{:.1}°, {:.1}°, {:.1}°, {}", s.phi1_deg, s.phi2_deg, s.phi4_deg, s.kind))],
-                vec![t(num(s.all.rms))],
-                vec![t(num(s.all.max))],
-                vec![t(num(s.low.rms))],
-                vec![t(num(s.high.rms))],
-                vec![t(s.hysteresis_n.map_or("n/a".into(), num))],
+                vec![t(format!(
+                    "{}, {}, {}, {}",
+                    Unit::Angle.show(s.phi1_deg.to_radians()),
+                    Unit::Angle.show(s.phi2_deg.to_radians()),
+                    Unit::Angle.show(s.phi4_deg.to_radians()),
+                    s.kind
+                ))],
+                vec![t(Unit::Force.number(s.all.rms))],
+                vec![t(Unit::Force.number(s.all.max))],
+                vec![t(Unit::Force.number(s.low.rms))],
+                vec![t(Unit::Force.number(s.high.rms))],
+                vec![t(s.hysteresis_n.map_or("n/a".into(), |x| Unit::Force.number(x)))],
             ]
         })
         .collect();
@@ -862,7 +867,7 @@ fn tolerance(h: &mut Html, s: &Stamped<ToleranceReport>) {
     let rows: Vec<Vec<Vec<Inline>>> = r
         .sensitivity
         .iter()
-        .map(|x| vec![vec![code(x.param.as_str())], vec![t(format!("{:.1} %", 100.0 * x.share))]])
+        .map(|x| vec![vec![code(x.param.as_str())], vec![t(Unit::Percent.show(x.share))]])
         .collect();
     h.table(&["tolerance", "share of the variance"], &rows);
 }
@@ -949,7 +954,11 @@ fn patient(h: &mut Html, r: &crate::arm::patient::PatientReport) {
                     if v.mass_measured { " (measured)" } else { "" }
                 ))],
                 vec![t(mm(v.com_m))],
-                vec![t(format!("{} % / {} %", num(v.table.mass_fraction * 100.0), num(v.table.com_fraction * 100.0)))],
+                vec![t(format!(
+                    "{} / {}",
+                    Unit::Percent.show(v.table.mass_fraction),
+                    Unit::Percent.show(v.table.com_fraction)
+                ))],
             ]
         })
         .collect();
@@ -998,10 +1007,10 @@ fn identification(h: &mut Html, s: &Stamped<Identified>) {
     h.p(
         None,
         &[t(format!(
-            "From {} forces: RMS {} N before, {} N after; rank {}, condition {}.",
+            "From {} forces: RMS {} before, {} after; rank {}, condition {}.",
             r.readings,
-            num(r.rms_before_n),
-            num(r.rms_after_n),
+            Unit::Force.show(r.rms_before_n),
+            Unit::Force.show(r.rms_after_n),
             r.rank,
             num(r.condition)
         ))],
@@ -1011,10 +1020,12 @@ fn identification(h: &mut Html, s: &Stamped<Identified>) {
         .iter()
         .map(|(name, e)| {
             let (v, ci) = match (e.value, e.ci95) {
-                (Some(v), Some(ci)) => (num(v), format!("{} to {}", num(ci[0]), num(ci[1]))),
+                (Some(v), Some(ci)) => {
+                    (show_value(name, v), format!("{} to {}", show_value(name, ci[0]), show_value(name, ci[1])))
+                }
                 _ => ("not identified alone".into(), String::new()),
             };
-            vec![vec![code(name.as_str())], vec![t(v)], vec![t(num(e.start))], vec![t(ci)]]
+            vec![vec![code(name.as_str())], vec![t(v)], vec![t(show_value(name, e.start))], vec![t(ci)]]
         })
         .collect();
     h.table(&["parameter", "identified", "was", "95 % interval"], &rows);
@@ -1028,7 +1039,7 @@ fn identification(h: &mut Html, s: &Stamped<Identified>) {
             ],
         );
     }
-    let mm = |x: Option<f64>| x.map_or("none".to_string(), |v| format!("{v:+.2} mm"));
+    let mm = |x: Option<f64>| x.map_or("none".to_string(), |v| Unit::Length.signed(v * 1e-3));
     h.p(
         None,
         &[t(format!(
@@ -1073,17 +1084,17 @@ fn steel_leaves(h: &mut Html, bom: &Bom) {
             vec![
                 id,
                 vec![t(format!(
-                    "{}; d {} D {} mm, {} coils",
+                    "{}; d {} × D {}, {:.1} coils",
                     st.material,
-                    mm(c.sized.wire_d_m),
-                    mm(c.sized.mean_d_m),
-                    num(c.sized.active_coils)
+                    Unit::Length.show(c.sized.wire_d_m),
+                    Unit::Length.show(c.sized.mean_d_m),
+                    c.sized.active_coils
                 ))],
                 vec![t(Unit::Stiffness.number(c.sized.k_n_per_m))],
                 vec![t(format!("{} / {}", Unit::Force.number(c.sized.initial_tension_n), mm(c.sized.free_length_m)))],
                 vec![t(format!("{}–{}", mm(c.zfl_range_m[0]), mm(c.zfl_range_m[1])))],
-                vec![t(num(c.sized.utilisation))],
-                vec![t(crate::units::fixed(c.sized.mass_kg * 1e3, 1))],
+                vec![t(Unit::Ratio.number(c.sized.utilisation))],
+                vec![t(Unit::Mass.number(c.sized.mass_kg))],
                 vec![t(anchor)],
                 vec![t(mm(c.wire_length_m))],
                 vec![verdict(st.buildable(), "yes", "no")],
@@ -1101,7 +1112,7 @@ fn steel_leaves(h: &mut Html, bom: &Bom) {
             "F_i (N) / L_f (mm)",
             "zero-free-length |PQ| (mm)",
             "utilisation",
-            "mass (g)",
+            "mass (kg)",
             "anchor (mm; from the eyelet's end, in its body)",
             "wire (mm)",
             "buildable",

@@ -360,7 +360,7 @@ impl BandsView {
                 mats.push(*m);
                 self.selected = mats.len() - 1;
                 cx.doc.set_bands(&label, mats, cx.doc.spring_bands().to_vec());
-                cx.info(format!("Fitted: RMS relative error {:.3} %", 100.0 * rms));
+                cx.info(format!("Fitted: RMS relative error {}", poise_core::units::Unit::Percent.residual(rms)));
             }
             Err(e) => cx.error(format!("Band job failed, nothing changed: {e}")),
         }

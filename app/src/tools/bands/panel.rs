@@ -3,9 +3,10 @@
 //! curve, the residuals, the softening per cycle and the zero-free-length range; assign bands to
 //! the design's springs and see whether they stay in range over the workspace.
 
-use egui_plot::{Legend, Line, Plot, PlotPoints, Points, Polygon};
+use egui_plot::{Legend, Line, PlotPoints, Points, Polygon};
 use poise_core::bands::hyperelastic::Model;
 use poise_core::bands::material::SpringBands;
+use poise_core::units::Unit;
 
 use super::{BandsAction, BandsView, LENGTH_MM, thin};
 use crate::action::Action;
@@ -33,11 +34,9 @@ pub struct BandsPanel<'a> {
     pub actions: &'a mut Vec<Action>,
 }
 
-fn number(ui: &mut egui::Ui, label: &str, v: &mut f64, suffix: &str, range: std::ops::RangeInclusive<f64>, tip: &str) {
+fn number(ui: &mut egui::Ui, label: &str, v: &mut f64, unit: Unit, range: std::ops::RangeInclusive<f64>, tip: &str) {
     let l = ui.label(label);
-    ui.add(egui::DragValue::new(v).update_while_editing(false).range(range).suffix(suffix).max_decimals(4))
-        .labelled_by(l.id)
-        .on_hover_text(tip);
+    ui.add(crate::panels::drag(v, unit).range(range)).labelled_by(l.id).on_hover_text(tip);
 }
 
 impl BandsPanel<'_> {
@@ -78,9 +77,9 @@ impl BandsPanel<'_> {
         ui.separator();
         ui.label(egui::RichText::new("Band and model").strong());
         egui::Grid::new("band_geometry").num_columns(2).show(ui, |ui| {
-            number(ui, "unloaded length", &mut self.view.length0_mm, " mm", 0.1..=1e5, "L0 of one band");
+            number(ui, "unloaded length", &mut self.view.length0_mm, Unit::Length, 0.1..=1e5, "L0 of one band");
             ui.end_row();
-            number(ui, "cross-section", &mut self.view.area_mm2, " mm²", 1e-4..=1e6, "A0 of one strand");
+            number(ui, "cross-section", &mut self.view.area_mm2, Unit::Area, 1e-4..=1e6, "A0 of one strand");
             ui.end_row();
             let l = ui.label("strands");
             ui.add(egui::DragValue::new(&mut self.view.strands).update_while_editing(false).range(1..=16))
@@ -120,19 +119,25 @@ impl BandsPanel<'_> {
                 ui,
                 "min stretch",
                 &mut self.view.settings.min_stretch,
-                "",
+                Unit::Ratio,
                 1.0..=10.0,
                 "Fit only points with at least this stretch",
             );
             ui.end_row();
+            // A share, typed as a percentage (as the fit reports it).
+            let before = self.view.settings.tol * Unit::Percent.factor();
+            let mut pct = before;
             number(
                 ui,
                 "ZFLS tolerance",
-                &mut self.view.settings.tol,
-                "",
-                0.001..=0.5,
+                &mut pct,
+                Unit::Percent,
+                0.1..=50.0,
                 "|F − k L| ≤ tol · F in the zero-free-length range",
             );
+            if pct != before {
+                self.view.settings.tol = pct / Unit::Percent.factor();
+            }
             ui.end_row();
         });
         let can_fit = self.view.table.is_some() && self.busy.is_none();
@@ -246,13 +251,13 @@ impl BandsPanel<'_> {
         let Some(c) = &m.result else { return };
         let f = &c.fit;
         ui.label(format!(
-            "{} on {} points, λ {:.3}–{:.3}: RMS {:.3} %, max {:.3} %",
+            "{} on {} points, λ {}–{}: RMS {}, max {}",
             f.model.name(),
             f.points,
-            f.stretch_range[0],
-            f.stretch_range[1],
-            100.0 * f.rms_rel_error,
-            100.0 * f.max_rel_error
+            Unit::Ratio.number(f.stretch_range[0]),
+            Unit::Ratio.number(f.stretch_range[1]),
+            Unit::Percent.residual(f.rms_rel_error),
+            Unit::Percent.residual(f.max_rel_error)
         ));
         if !f.stable {
             ui.colored_label(BAD, "not stable (dP/dλ ≤ 0) somewhere in the fitted range");
@@ -279,18 +284,18 @@ impl BandsPanel<'_> {
         if let Some(s) = &c.suggestion {
             let text = if s.fits_as_well {
                 format!(
-                    "{} fits this record as well with {} parameters (RMS {:.2} %, AIC {:.0} against {:.0}): choose it as the model",
+                    "{} fits this record as well with {} parameters (RMS {}, AIC {:.0} against {:.0}): choose it as the model",
                     s.model.name(),
                     s.parameters,
-                    100.0 * s.rms_rel_error,
+                    Unit::Percent.residual(s.rms_rel_error),
                     s.aic,
                     s.fitted_aic
                 )
             } else {
                 format!(
-                    "no model with fewer parameters fits as well: the best, {}, has RMS {:.2} % (AIC {:.0} against {:.0})",
+                    "no model with fewer parameters fits as well: the best, {}, has RMS {} (AIC {:.0} against {:.0})",
                     s.model.name(),
-                    100.0 * s.rms_rel_error,
+                    Unit::Percent.residual(s.rms_rel_error),
                     s.aic,
                     s.fitted_aic
                 )
@@ -306,18 +311,17 @@ impl BandsPanel<'_> {
         }
         if let Some(z) = &c.zfls {
             ui.label(format!(
-                "ZFLS: F = {:.3} N/m · L within {:.0} % for L = {:.1}–{:.1} mm (λ {:.2}–{:.2})",
-                z.zfls_k,
-                100.0 * z.tol,
-                1e3 * z.range[0],
-                1e3 * z.range[1],
-                z.range[0] / m.geometry.length0_m,
-                z.range[1] / m.geometry.length0_m
+                "ZFLS: F = {} · L within {} for L = {} (λ {}–{})",
+                Unit::Stiffness.show(z.zfls_k),
+                Unit::Percent.show(z.tol),
+                Unit::Length.range(z.range[0], z.range[1]),
+                Unit::Ratio.number(z.range[0] / m.geometry.length0_m),
+                Unit::Ratio.number(z.range[1] / m.geometry.length0_m)
             ));
         }
         for p in &c.relaxation {
-            let taus: Vec<String> = p.time_constants_s.iter().map(|t| format!("{t:.1}")).collect();
-            ui.label(format!("{} hold at {:.0} s: τ = {} s", p.quantity, p.start_time_s, taus.join(", ")));
+            let taus: Vec<String> = p.time_constants_s.iter().map(|t| Unit::Time.show(*t)).collect();
+            ui.label(format!("{} hold at {}: τ = {}", p.quantity, Unit::Time.show(p.start_time_s), taus.join(", ")));
         }
     }
 
@@ -350,17 +354,14 @@ impl BandsPanel<'_> {
                 ui.colored_label(
                     color,
                     format!(
-                        "length {:.1}–{:.1} mm (band {:.1}–{:.1}, range {:.1}–{:.1}): {}; force error {:+.1} % / {:+.1} %; stiffness ×{:.3}",
-                        1e3 * c.length_range_m[0],
-                        1e3 * c.length_range_m[1],
-                        1e3 * c.band_length_range_m[0],
-                        1e3 * c.band_length_range_m[1],
-                        1e3 * c.zfls_range_m[0],
-                        1e3 * c.zfls_range_m[1],
+                        "length {} (band {}, range {}): {}; force error {} / {}; stiffness ×{}",
+                        Unit::Length.range(c.length_range_m[0], c.length_range_m[1]),
+                        Unit::Length.range(c.band_length_range_m[0], c.band_length_range_m[1]),
+                        Unit::Length.range(c.zfls_range_m[0], c.zfls_range_m[1]),
                         if c.within_zfls_range { "in range" } else { "LEAVES its range" },
-                        100.0 * c.force_error_at_min,
-                        100.0 * c.force_error_at_max,
-                        c.stiffness_ratio
+                        Unit::Percent.signed(c.force_error_at_min),
+                        Unit::Percent.signed(c.force_error_at_max),
+                        Unit::Ratio.number(c.stiffness_ratio)
                     ),
                 );
                 if let Some(w) = c.extrapolation_words() {
@@ -427,7 +428,14 @@ impl BandsPanel<'_> {
                 });
                 ui.end_row();
             }
-            number(ui, "mount offset", &mut off, " mm", -1e4..=1e4, "Band length minus spring length (cables, hooks)");
+            number(
+                ui,
+                "mount offset",
+                &mut off,
+                Unit::Length,
+                -1e4..=1e4,
+                "Band length minus spring length (cables, hooks)",
+            );
             ui.end_row();
         });
         self.view.assign = (j, mi, n, off);
@@ -469,7 +477,7 @@ impl BandsPanel<'_> {
                 ui.set_width(w * 0.5 - 6.0);
                 let top =
                     crate::panels::legend_headroom(p.branches.iter().flat_map(|(_, pts)| pts.iter().map(|q| q[1])));
-                Plot::new("band_force")
+                crate::panels::plot("band_force")
                     .height(h * 0.5 - 12.0)
                     .include_y(top.unwrap_or(0.0))
                     .legend(legend())
@@ -487,7 +495,7 @@ impl BandsPanel<'_> {
                             Line::new("fit", PlotPoints::from(p.curve.clone())).width(2.0).color(egui::Color32::BLACK),
                         );
                     });
-                Plot::new("band_residuals")
+                crate::panels::plot("band_residuals")
                     .height(h * 0.5 - 12.0)
                     .legend(legend())
                     .x_axis_label("stretch λ")
@@ -505,7 +513,7 @@ impl BandsPanel<'_> {
                     );
                     h - 30.0
                 } else {
-                    Plot::new("band_softening")
+                    crate::panels::plot("band_softening")
                         .height(h * 0.5 - 12.0)
                         .legend(legend())
                         .x_axis_label("cycle")
@@ -520,7 +528,7 @@ impl BandsPanel<'_> {
                 // upper left, which the rising force leaves free, with headroom above the data.
                 let mm = |v: &[[f64; 2]]| -> Vec<[f64; 2]> { v.iter().map(|q| [q[0] * 1e3, q[1]]).collect() };
                 let top_y = crate::panels::legend_headroom(p.force_length.iter().map(|q| q[1]));
-                Plot::new("band_zfls")
+                crate::panels::plot("band_zfls")
                     .height(zfls_height)
                     .legend(legend().position(egui_plot::Corner::LeftTop))
                     .include_y(top_y.unwrap_or(0.0))

@@ -1,7 +1,8 @@
 //! The Cohort window's drawing: the table, the travel, the answer.
 
-use egui_plot::{HLine, Legend, Plot, PlotPoints, Points};
+use egui_plot::{HLine, Legend, PlotPoints, Points};
 use poise_core::arm::cohort::CohortReport;
+use poise_core::units::Unit;
 
 use super::{CohortAction, CohortView};
 use crate::action::Action;
@@ -65,9 +66,9 @@ impl CohortView {
                 let (on, r) = &mut self.travel_mm[i];
                 ui.checkbox(on, format!("{name} travel"))
                     .on_hover_text("Unticked: the frame's own rule (as the payload range's)");
-                ui.add_enabled(*on, egui::DragValue::new(&mut r[0]).speed(0.5).suffix(" mm"));
+                ui.add_enabled(*on, crate::panels::drag(&mut r[0], Unit::Length).speed(0.5));
                 ui.label("to");
-                ui.add_enabled(*on, egui::DragValue::new(&mut r[1]).speed(0.5).suffix(" mm"));
+                ui.add_enabled(*on, crate::panels::drag(&mut r[1], Unit::Length).speed(0.5));
                 ui.end_row();
             }
         });
@@ -78,7 +79,7 @@ impl CohortView {
 fn answer_ui(ui: &mut egui::Ui, r: &CohortReport) {
     ui.colored_label(
         if r.covered == r.patients { GOOD } else { BAD },
-        format!("{} of {} patients covered ({:.1} %)", r.covered, r.patients, 100.0 * r.share_covered),
+        format!("{} of {} patients covered ({})", r.covered, r.patients, Unit::Percent.show(r.share_covered)),
     );
     if r.left_out_count > 0 {
         ui.colored_label(BAD, format!("{} rows of the table left out (see below)", r.left_out_count));
@@ -99,15 +100,17 @@ fn answer_ui(ui: &mut egui::Ui, r: &CohortReport) {
             };
             col.label(match r.needed.get(n).copied().flatten() {
                 Some([lo, hi]) => format!(
-                    "{n} needed {:.1} to {:.1} mm; travel {:.1} to {:.1} mm",
-                    lo * 1e3,
-                    hi * 1e3,
-                    travel[0] * 1e3,
-                    travel[1] * 1e3
+                    "{n} needed {} to {}; travel {} to {}",
+                    Unit::Length.show(lo),
+                    Unit::Length.show(hi),
+                    Unit::Length.show(travel[0]),
+                    Unit::Length.show(travel[1])
                 ),
-                None => format!("{n}: none; travel {:.1} to {:.1} mm", travel[0] * 1e3, travel[1] * 1e3),
+                None => {
+                    format!("{n}: none; travel {} to {}", Unit::Length.show(travel[0]), Unit::Length.show(travel[1]))
+                }
             });
-            Plot::new(format!("cohort_{n}"))
+            crate::panels::plot(format!("cohort_{n}"))
                 .height(220.0)
                 .legend(Legend::default().text_style(egui::TextStyle::Small).position(egui_plot::Corner::LeftTop))
                 .x_axis_label("body mass (kg)")

@@ -2,26 +2,16 @@
 //! and the orientation option; the identified values with their intervals, what the readings
 //! cannot tell apart (in words), the fit's RMS, and "Apply adjustment".
 
+use poise_core::units::Unit;
+
 use super::MeasureAction;
 use super::identify::{BAND_FITTABLE, FITTABLE, IdentifyView, STEEL_FITTABLE};
 use crate::action::Action;
 use crate::panels::BAD;
 
-/// Lengths (and the shift, m/rad) show in mm; the rest in SI.
+/// An identified value with its unit (the core's words, as the report's).
 fn shown(name: &str, v: f64) -> String {
-    match name {
-        "d" | "b" | "c" | "L" | "s1" | "s2" | "ss" => format!("{:.2} mm", v * 1e3),
-        "shift_top" | "shift_bottom" => format!("{:.2} mm/rad", v * 1e3),
-        "mount_offset_top" | "mount_offset_bottom" => format!("{:.2} mm", v * 1e3),
-        "band_scale_top" | "band_scale_bottom" => format!("{v:.4}x"),
-        "initial_tension_top" | "initial_tension_bottom" => poise_core::units::Unit::Force.show(v),
-        "coil_rate_top" | "coil_rate_bottom" => format!("{v:.2} N/m"),
-        "k" => format!("{v:.2} N/m"),
-        "m1" | "m2" | "ms" => poise_core::units::Unit::Mass.show(v),
-        n if n.starts_with('k') => format!("{v:.2} N/m"),
-        n if n.starts_with('a') || n.starts_with('b') => format!("{:.2} mm", v * 1e3),
-        _ => format!("{v:.4}"),
-    }
+    poise_core::arm::identify::show_value(name, v)
 }
 
 #[derive(Debug)]
@@ -102,8 +92,8 @@ impl IdentifyPanel<'_> {
         }
         ui.label(format!(
             "RMS {} before, {} after, over {} forces; rank {}, condition {:.1}",
-            poise_core::units::Unit::Force.show(r.rms_before_n),
-            poise_core::units::Unit::Force.show(r.rms_after_n),
+            Unit::Force.show(r.rms_before_n),
+            Unit::Force.show(r.rms_after_n),
             r.readings,
             r.rank,
             r.condition
@@ -159,10 +149,10 @@ impl IdentifyPanel<'_> {
             ui.colored_label(BAD, format!("not determined by these readings: {}", g.join(", ")));
         }
         if let Some(f) = &r.friction_n {
-            let v: Vec<String> = f.iter().map(|x| format!("{:.2}", x.value)).collect();
+            let v: Vec<String> = f.iter().map(|x| Unit::Force.number(x.value)).collect();
             ui.label(format!("friction per set (N): {}", v.join(" ")));
         }
-        let mm = |x: Option<f64>| x.map_or("none".to_string(), |x| format!("{x:+.2} mm"));
+        let mm = |x: Option<f64>| x.map_or("none".to_string(), |x| Unit::Length.signed(x * 1e-3));
         ui.label(format!(
             "re-balance as built: d {}, and b {} (or c {})",
             mm(r.adjustment.d_mm),
@@ -171,8 +161,9 @@ impl IdentifyPanel<'_> {
         ));
         if let Some(k) = r.effective_k_n_per_m {
             ui.label(format!(
-                "the springs' effective stiffness (bands, steel as built): top {:.1} N/m, bottom {:.1} N/m",
-                k[0], k[1]
+                "the springs' effective stiffness (bands, steel as built): top {}, bottom {}",
+                Unit::Stiffness.show(k[0]),
+                Unit::Stiffness.show(k[1])
             ));
         }
         if let Some(n) = &r.adjustment_note {

@@ -374,7 +374,11 @@ impl MeasureView {
             cx.error(e);
             return;
         }
-        cx.info(format!("The prototype as identified, re-balanced: d {dd:+.2} mm, b {db:+.2} mm (one undo step)"));
+        cx.info(format!(
+            "The prototype as identified, re-balanced: d {}, b {} (one undo step)",
+            poise_core::units::Unit::Length.signed(dd * 1e-3),
+            poise_core::units::Unit::Length.signed(db * 1e-3)
+        ));
     }
 
     /// Compares the imported rig readings with the ideal and predicted lines.

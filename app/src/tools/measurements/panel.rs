@@ -3,8 +3,9 @@
 //! bars) against the dashed ideal line and the predicted line of bands or steel springs, the deviations,
 //! and the statistics.
 
-use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points};
+use egui_plot::{Legend, Line, LineStyle, PlotPoints, Points};
 use poise_core::arm::rig::{Convention, Site};
+use poise_core::units::Unit;
 
 use super::{MeasureAction, MeasureView, SCALE_HALF_RESOLUTION_N, keys};
 use crate::action::Action;
@@ -185,25 +186,30 @@ impl MeasurementsPanel<'_> {
         // At most about six sets in sight (it scrolls), so the Identify section below stays in view.
         egui::ScrollArea::vertical().id_salt("rig_stats_scroll").max_height(150.0).show(ui, |ui| {
             egui::Grid::new("rig_stats").striped(true).num_columns(8).show(ui, |ui| {
-                for h in ["φ1", "φ2", "φ4", "type", "RMS", "max", "hyst.", "repeat."] {
+                for h in ["φ1 (°)", "φ2 (°)", "φ4 (°)", "type", "RMS (N)", "max (N)", "hyst. (N)", "repeat. (N)"]
+                {
                     ui.label(egui::RichText::new(h).strong());
                 }
                 ui.end_row();
-                let opt = |v: Option<f64>| v.map_or("—".to_string(), |x| format!("{x:.2}"));
+                let opt = |v: Option<f64>| v.map_or("—".to_string(), |x| Unit::Force.number(x));
+                let deg = |d: f64| Unit::Angle.number(d.to_radians());
                 for (i, s) in self.view.sets.iter().enumerate() {
                     if ui
-                        .selectable_label(self.view.selected == i, format!("{:.0}", s.phi1_deg))
+                        .selectable_label(self.view.selected == i, deg(s.phi1_deg))
                         .on_hover_text("Show this set")
                         .clicked()
                     {
                         self.view.selected = i;
                     }
-                    ui.label(format!("{:.0}", s.phi2_deg));
-                    ui.label(format!("{:.0}", s.phi4_deg));
+                    ui.label(deg(s.phi2_deg));
+                    ui.label(deg(s.phi4_deg));
                     ui.label(s.kind.to_string());
-                    ui.label(format!("{:.2}", s.all.rms))
-                        .on_hover_text(format!("φ3 ≤ 70°: {:.2}; φ3 ≥ 90°: {:.2}", s.low.rms, s.high.rms));
-                    ui.label(format!("{:.2}", s.all.max));
+                    ui.label(Unit::Force.number(s.all.rms)).on_hover_text(format!(
+                        "φ3 ≤ 70°: {}; φ3 ≥ 90°: {}",
+                        Unit::Force.show(s.low.rms),
+                        Unit::Force.show(s.high.rms)
+                    ));
+                    ui.label(Unit::Force.number(s.all.max));
                     ui.label(opt(s.hysteresis_n));
                     ui.label(opt(s.repeatability_n));
                     ui.end_row();
@@ -235,8 +241,11 @@ impl MeasurementsPanel<'_> {
         };
         let h = ui.available_height();
         ui.label(format!(
-            "set φ1 = {:.0}°, φ2 = {:.0}°, φ4 = {:.0}°, type {}",
-            s.phi1_deg, s.phi2_deg, s.phi4_deg, s.kind
+            "set φ1 = {}, φ2 = {}, φ4 = {}, type {}",
+            Unit::Angle.show(s.phi1_deg.to_radians()),
+            Unit::Angle.show(s.phi2_deg.to_radians()),
+            Unit::Angle.show(s.phi4_deg.to_radians()),
+            s.kind
         ));
         let series = |site: Site, down: bool| -> Vec<[f64; 2]> {
             s.points
@@ -271,7 +280,7 @@ impl MeasurementsPanel<'_> {
             v
         };
         let top = crate::panels::legend_headroom(s.points.iter().flat_map(|p| [p.measured_n, p.ideal_n]));
-        Plot::new("rig_forces")
+        crate::panels::plot("rig_forces")
             .height(h * 0.62 - 20.0)
             .include_y(top.unwrap_or(0.0))
             .legend(Legend::default().text_style(egui::TextStyle::Small))
@@ -320,7 +329,7 @@ impl MeasurementsPanel<'_> {
                     }
                 }
             });
-        Plot::new("rig_deviation")
+        crate::panels::plot("rig_deviation")
             .height(h * 0.38 - 20.0)
             .legend(Legend::default().text_style(egui::TextStyle::Small))
             .x_axis_label("φ3 elevation (°)")

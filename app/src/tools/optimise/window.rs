@@ -174,13 +174,7 @@ impl OptimiseWindow<'_> {
             let mut mm = v.clearance.1 * 1e3;
             let l = ui.label("mm");
             if ui
-                .add(
-                    egui::DragValue::new(&mut mm)
-                        .update_while_editing(false)
-                        .speed(0.1)
-                        .range(-1000.0..=1000.0)
-                        .suffix(" mm"),
-                )
+                .add(crate::panels::drag(&mut mm, poise_core::units::Unit::Length).speed(0.1).range(-1000.0..=1000.0))
                 .labelled_by(l.id)
                 .on_hover_text("The subdivided springs' smallest distance to a limb")
                 .changed()
@@ -286,7 +280,8 @@ impl OptimiseWindow<'_> {
             }
         });
         if let (Some(a), Some(b)) = (r.before.stretch_range, r.after.stretch_range) {
-            ui.label(format!("band stretch {:.3}–{:.3} before, {:.3}–{:.3} after", a[0], a[1], b[0], b[1]));
+            let r = |x: [f64; 2]| poise_core::units::Unit::Ratio.range(x[0], x[1]);
+            ui.label(format!("band stretch {} before, {} after", r(a), r(b)));
         }
         egui::Grid::new("opt_parameters").num_columns(2).striped(true).show(ui, |ui| {
             for (name, x) in &r.changed {

@@ -1,7 +1,8 @@
 //! The Payload panel: the payload range, the adjustments that re-balance each payload with their
 //! travel, as a table and a plot against the payload.
 
-use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
+use egui_plot::{Legend, Line, PlotPoints, Points};
+use poise_core::units::Unit;
 
 use super::{PayloadAction, PayloadView};
 use crate::action::Action;
@@ -16,10 +17,10 @@ fn is_length(name: &str) -> bool {
     }
 }
 
-fn unit_of(name: &str) -> (f64, &'static str) {
+fn unit_of(name: &str) -> Unit {
     match name.parse::<poise_core::Param>() {
-        Ok(p) => crate::panels::display_unit(p),
-        Err(_) => (1000.0, "mm"),
+        Ok(p) => Unit::of_param(p),
+        Err(_) => Unit::Length,
     }
 }
 
@@ -52,7 +53,7 @@ impl PayloadPanel<'_> {
         ui.horizontal(|ui| {
             for (what, x) in [("from", &mut v.from_kg), ("to", &mut v.to_kg), ("step", &mut v.step_kg)] {
                 let l = ui.label(what);
-                ui.add(egui::DragValue::new(x).update_while_editing(false).speed(0.01).range(0.0..=1e4).suffix(" kg"))
+                ui.add(crate::panels::drag(x, Unit::Mass).speed(0.01).range(0.0..=1e4))
                     .labelled_by(l.id)
                     .on_hover_text(format!("Payload {what} (kg), at the hand"));
             }
@@ -73,7 +74,8 @@ impl PayloadPanel<'_> {
                 .collect();
         egui::Grid::new("payload_travel").num_columns(3).show(ui, |ui| {
             for n in &names {
-                let (factor, unit) = unit_of(n);
+                let unit = unit_of(n);
+                let factor = unit.factor();
                 let entry =
                     v.travel.entry(n.clone()).or_insert((false, [0.0, if is_length(n) { 0.1 } else { 1000.0 }]));
                 ui.checkbox(&mut entry.0, format!("{n} travel")).on_hover_text(format!("Limit {n}'s travel"));
@@ -83,16 +85,9 @@ impl PayloadPanel<'_> {
                     let mut shown = *x * factor;
                     let l = ui.label(which);
                     if ui
-                        .add_enabled(
-                            on,
-                            egui::DragValue::new(&mut shown)
-                                .update_while_editing(false)
-                                .speed(0.5)
-                                .range(-1e6..=1e6)
-                                .suffix(format!(" {unit}")),
-                        )
+                        .add_enabled(on, crate::panels::drag(&mut shown, unit).speed(0.5).range(-1e6..=1e6))
                         .labelled_by(l.id)
-                        .on_hover_text(format!("{n}'s travel {which} ({unit})"))
+                        .on_hover_text(format!("{n}'s travel {which} ({})", unit.symbol()))
                         .changed()
                     {
                         *x = shown / factor;
@@ -110,14 +105,7 @@ impl PayloadPanel<'_> {
             ui.colored_label(BAD, "for the design before the last edit: Compute again");
         }
         match r.covered_kg {
-            Some([a, b]) => ui.colored_label(
-                GOOD,
-                format!(
-                    "covers {} to {}",
-                    poise_core::units::Unit::Mass.show(a),
-                    poise_core::units::Unit::Mass.show(b)
-                ),
-            ),
+            Some([a, b]) => ui.colored_label(GOOD, format!("covers {} to {}", Unit::Mass.show(a), Unit::Mass.show(b))),
             None => ui.colored_label(BAD, "covers no payload"),
         };
         if r.adjust.len() > 1 {
@@ -125,11 +113,7 @@ impl PayloadPanel<'_> {
                 .covered_by
                 .iter()
                 .map(|(n, c)| match c {
-                    Some([a, b]) => format!(
-                        "{n} {}–{}",
-                        poise_core::units::Unit::Mass.show(*a),
-                        poise_core::units::Unit::Mass.show(*b)
-                    ),
+                    Some([a, b]) => format!("{n} {}", Unit::Mass.range(*a, *b)),
                     None => format!("{n} none"),
                 })
                 .collect();
@@ -138,14 +122,10 @@ impl PayloadPanel<'_> {
         // The travel the design gives an adjustment that was not given one, and its rule.
         for (n, t) in &r.travel {
             if let Some(rule) = r.travel_from.get(n).filter(|w| w.as_str() != "given") {
-                let (f, unit) = unit_of(n);
+                let unit = unit_of(n);
                 ui.label(
-                    egui::RichText::new(format!(
-                        "{n} travel from {} to {} {unit}: {rule}",
-                        poise_core::units::fixed(t[0] * f, 2),
-                        poise_core::units::fixed(t[1] * f, 2)
-                    ))
-                    .small(),
+                    egui::RichText::new(format!("{n} travel from {} to {}: {rule}", unit.show(t[0]), unit.show(t[1])))
+                        .small(),
                 );
             }
         }
@@ -156,15 +136,14 @@ impl PayloadPanel<'_> {
             egui::Grid::new("payload_table").num_columns(r.adjust.len() + 2).striped(true).show(ui, |ui| {
                 ui.label(egui::RichText::new("payload").strong());
                 for n in &r.adjust {
-                    ui.label(egui::RichText::new(format!("{n} ({})", unit_of(n).1)).strong());
+                    ui.label(egui::RichText::new(format!("{n} ({})", unit_of(n).symbol())).strong());
                 }
                 ui.label("");
                 ui.end_row();
                 for p in &r.points {
-                    ui.label(poise_core::units::Unit::Mass.show(p.mass_kg));
+                    ui.label(Unit::Mass.show(p.mass_kg));
                     for n in &r.adjust {
-                        let (f, _) = unit_of(n);
-                        ui.label(p.adjustment.get(n).map_or("—".to_string(), |x| poise_core::units::fixed(x * f, 2)));
+                        ui.label(p.adjustment.get(n).map_or("—".to_string(), |x| unit_of(n).number(*x)));
                     }
                     let (text, color) = match (p.balanced, p.within_travel) {
                         (true, true) => ("balanced".to_string(), GOOD),
@@ -179,9 +158,11 @@ impl PayloadPanel<'_> {
         // The legend in the upper left, which the rising curves leave free, with headroom above
         // the highest point so it never covers a curve's end.
         let top = crate::panels::legend_headroom(
-            r.points.iter().flat_map(|p| r.adjust.iter().filter_map(|n| p.adjustment.get(n).map(|x| x * unit_of(n).0))),
+            r.points
+                .iter()
+                .flat_map(|p| r.adjust.iter().filter_map(|n| p.adjustment.get(n).map(|x| x * unit_of(n).factor()))),
         );
-        Plot::new("payload_plot")
+        crate::panels::plot("payload_plot")
             .height((ui.available_height() - 8.0).clamp(150.0, 260.0))
             .include_y(top.unwrap_or(0.0))
             .legend(
@@ -191,11 +172,11 @@ impl PayloadPanel<'_> {
                     .position(egui_plot::Corner::LeftTop),
             )
             .x_axis_label("payload (kg)")
-            .y_axis_label(format!("adjustment ({})", r.adjust.first().map_or("", |n| unit_of(n).1)))
+            .y_axis_label(format!("adjustment ({})", r.adjust.first().map_or("", |n| unit_of(n).symbol())))
             .allow_scroll(false)
             .show(ui, |plot| {
                 for n in &r.adjust {
-                    let (f, unit) = unit_of(n);
+                    let (f, unit) = (unit_of(n).factor(), unit_of(n).symbol());
                     let pts: Vec<[f64; 2]> =
                         r.points.iter().filter_map(|p| p.adjustment.get(n).map(|x| [p.mass_kg, x * f])).collect();
                     // Beyond this adjustment's own travel (not another's).

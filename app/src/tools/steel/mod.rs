@@ -13,6 +13,7 @@ use poise_core::coil::catalogue::Catalogue;
 use poise_core::coil::fit::{Candidate, LawPlot, Prepared, Source, candidates, law_plot, prepare, realise};
 use poise_core::coil::pulley::Pulley;
 use poise_core::coil::{Rank, Wire};
+use poise_core::units::Unit;
 
 use crate::action::{Action, FilePurpose};
 use crate::document::Document;
@@ -403,7 +404,9 @@ pub fn realisation(doc: &Document, j: usize) -> &'static str {
 pub fn candidate_name(c: &poise_core::coil::fit::CoilSpec) -> String {
     match (&c.part, c.wire_d_m, c.mean_d_m, c.active_coils) {
         (Some(p), ..) => p.clone(),
-        (None, Some(d), Some(dm), Some(n)) => format!("d {:.2} × D {:.1} mm, {n:.1} coils", d * 1e3, dm * 1e3),
+        (None, Some(d), Some(dm), Some(n)) => {
+            format!("d {} × D {}, {n:.1} coils", Unit::Length.show(d), Unit::Length.show(dm))
+        }
         _ => "steel spring".into(),
     }
 }
@@ -418,17 +421,17 @@ pub fn coil_lines(c: &poise_core::coil::fit::SpringCoil) -> Vec<String> {
     let z = c.coil.zfl_range_m();
     vec![
         format!(
-            "k = {} each ({} in all), F_i = {:.2} N, L_f = {:.1} mm",
-            poise_core::units::Unit::Stiffness.show(c.coil.rate_n_per_m),
-            poise_core::units::Unit::Stiffness.show(c.rate_n_per_m()),
-            c.coil.initial_tension_n,
-            c.coil.free_length_m * 1e3
+            "k = {} each ({} in all), F_i = {}, L_f = {}",
+            Unit::Stiffness.show(c.coil.rate_n_per_m),
+            Unit::Stiffness.show(c.rate_n_per_m()),
+            Unit::Force.show(c.coil.initial_tension_n),
+            Unit::Length.show(c.coil.free_length_m)
         ),
-        format!("zero-free-length range {:.1}–{:.1} mm of wire extension", z[0] * 1e3, z[1] * 1e3),
+        format!("zero-free-length range {} of wire extension", Unit::Length.range(z[0], z[1])),
         format!(
-            "pulley r = {:.1} mm, axis {:.0}°, μ = {}",
-            c.pulley.radius_m * 1e3,
-            c.pulley.axis_rad.to_degrees(),
+            "pulley r = {}, axis {}, μ = {}",
+            Unit::Length.show(c.pulley.radius_m),
+            Unit::Angle.show(c.pulley.axis_rad),
             c.pulley.friction
         ),
     ]

@@ -4,8 +4,9 @@
 //! steel law.
 
 use egui::RichText;
-use egui_plot::{Legend, Line, Plot, PlotPoints, Polygon};
+use egui_plot::{Legend, Line, PlotPoints, Polygon};
 use poise_core::coil::Rank;
+use poise_core::units::Unit;
 
 use super::{Found, SourceChoice, SteelAction, SteelView, candidate_name, coil_lines, coil_name, realisation};
 use crate::action::Action;
@@ -50,17 +51,13 @@ fn number(
     ui: &mut egui::Ui,
     label: &str,
     v: &mut f64,
-    suffix: &str,
+    unit: Unit,
     range: std::ops::RangeInclusive<f64>,
     speed: f64,
     tip: &str,
 ) {
     let l = ui.label(label);
-    ui.add(
-        egui::DragValue::new(v).update_while_editing(false).range(range).speed(speed).suffix(suffix).max_decimals(3),
-    )
-    .labelled_by(l.id)
-    .on_hover_text(tip);
+    ui.add(crate::panels::drag(v, unit).range(range).speed(speed)).labelled_by(l.id).on_hover_text(tip);
     ui.end_row();
 }
 
@@ -170,8 +167,8 @@ impl SteelPanel<'_> {
                 .on_hover_text("The wire's material: its strength, shear modulus and density");
             ui.end_row();
             if s.source == SourceChoice::Size {
-                number(ui, "index from", &mut s.index[0], "", 2.0..=30.0, 0.1, "Smallest spring index C = D/d (4 is usual)");
-                number(ui, "index to", &mut s.index[1], "", 2.0..=30.0, 0.1, "Largest spring index C = D/d (12 is usual)");
+                number(ui, "index from", &mut s.index[0], Unit::Ratio, 2.0..=30.0, 0.1, "Smallest spring index C = D/d (4 is usual)");
+                number(ui, "index to", &mut s.index[1], Unit::Ratio, 2.0..=30.0, 0.1, "Largest spring index C = D/d (12 is usual)");
             } else {
                 let l = ui.label("up to");
                 ui.add(egui::DragValue::new(&mut s.max_parallel).range(1..=6).speed(0.05).suffix(" in parallel"))
@@ -183,7 +180,7 @@ impl SteelPanel<'_> {
                 ui,
                 "utilisation ≤",
                 &mut s.max_utilisation,
-                "",
+                Unit::Ratio,
                 0.05..=1.0,
                 0.01,
                 "The largest share of the allowable stresses at the longest extension (0.8 keeps a 25 % margin)",
@@ -198,7 +195,7 @@ impl SteelPanel<'_> {
                 ui,
                 "pulley radius",
                 &mut s.pulley_radius_mm,
-                " mm",
+                Unit::Length,
                 0.0..=100.0,
                 0.1,
                 "The pulley at A: 0 is a pin (exact); a real pulley moves the force line, and its torque error is computed over the workspace",
@@ -214,13 +211,13 @@ impl SteelPanel<'_> {
                     s.axis_deg = if auto { None } else { Some(90.0) };
                 }
                 if let Some(a) = &mut s.axis_deg {
-                    ui.add(egui::DragValue::new(a).range(-360.0..=360.0).speed(0.5).suffix("°").max_decimals(1))
+                    ui.add(crate::panels::drag(a, Unit::Angle).range(-360.0..=360.0).speed(0.5))
                         .labelled_by(l.id)
                         .on_hover_text("The spring's axis from the pulley towards its anchor, in A's link (0° along the link)");
                 }
             });
             ui.end_row();
-            number(ui, "friction μ", &mut s.friction, "", 0.0..=0.5, 0.005, "The pulley's friction (capstan): reported as a band of torque error");
+            number(ui, "friction μ", &mut s.friction, Unit::Ratio, 0.0..=0.5, 0.005, "The pulley's friction (capstan): reported as a band of torque error");
         });
         if s.index[0] > s.index[1] {
             s.index.swap(0, 1);
@@ -259,23 +256,17 @@ impl SteelPanel<'_> {
                     ui.colored_label(
                         if *in_range { GOOD } else { OUT_OF_RANGE },
                         format!(
-                            "wire extension {:.1}–{:.1} mm over the workspace: {}",
-                            ext[0] * 1e3,
-                            ext[1] * 1e3,
+                            "wire extension {} over the workspace: {}",
+                            Unit::Length.range(ext[0], ext[1]),
                             if *in_range { "in range" } else { "out of range" }
                         ),
                     );
                     ui.label(format!(
-                        "wire {:.1} mm; anchor at ({:.1}, {:.1}) mm on link {}; pulley error ≤ {}",
-                        layout.wire_length_m * 1e3,
-                        layout.anchor_m[0] * 1e3,
-                        layout.anchor_m[1] * 1e3,
+                        "wire {}; anchor at {} on link {}; pulley error ≤ {}",
+                        Unit::Length.show(layout.wire_length_m),
+                        poise_core::units::point_mm(layout.anchor_m[0], layout.anchor_m[1]),
                         layout.link,
-                        r.torque_error_nm
-                            .iter()
-                            .map(|e| poise_core::units::Unit::Torque.residual(*e))
-                            .collect::<Vec<_>>()
-                            .join(", ")
+                        r.torque_error_nm.iter().map(|e| Unit::Torque.residual(*e)).collect::<Vec<_>>().join(", ")
                     ));
                 }
                 Err(e) => {
@@ -289,7 +280,7 @@ impl SteelPanel<'_> {
             }
             if let Some((rate, _)) = check.rate_mismatch
                 && ui
-                    .button(format!("Take {rate:.2} N/m as k{j}"))
+                    .button(format!("Take {} as k{j}", Unit::Stiffness.show(rate)))
                     .on_hover_text(
                         "Set the design's k to the steel springs' rate (undoable), then solve the other unknowns again",
                     )
@@ -340,13 +331,12 @@ impl SteelPanel<'_> {
         let p = &found.prep;
         ui.label(
             RichText::new(format!(
-                "{} candidates {} for spring {}: k = {}, wire extension {:.1}–{:.1} mm{}",
+                "{} candidates {} for spring {}: k = {}, wire extension {}{}",
                 found.candidates.len(),
                 found.source,
                 p.spring,
-                poise_core::units::Unit::Stiffness.show(p.k_n_per_m),
-                p.extension_range_m[0] * 1e3,
-                p.extension_range_m[1] * 1e3,
+                Unit::Stiffness.show(p.k_n_per_m),
+                Unit::Length.range(p.extension_range_m[0], p.extension_range_m[1]),
                 if found.left_out > 0 {
                     format!(" ({} catalogue rows left out)", found.left_out)
                 } else {
@@ -356,49 +346,55 @@ impl SteelPanel<'_> {
             .strong(),
         );
         let current = self.doc.spring_coil(p.spring).map(|c| (c.coil.clone(), c.parallel));
-        egui::Grid::new("steel_candidates_grid").striped(true).num_columns(11).spacing([10.0, 3.0]).show(ui, |ui| {
-            for h in [
-                "",
-                "spring",
-                "n",
-                "k (N/m)",
-                "Δk",
-                "F_i (N)",
-                "L_f (mm)",
-                "ZFL range (mm)",
-                "utilisation",
-                "mass (g)",
-                "",
-            ] {
-                ui.label(RichText::new(h).small().strong());
-            }
-            ui.end_row();
-            for (i, c) in found.candidates.iter().take(LISTED).enumerate() {
-                ui.label(format!("{}", i + 1));
-                ui.label(candidate_name(&c.coil));
-                ui.label(c.parallel.to_string());
-                ui.label(format!("{:.1}", c.rate_n_per_m));
-                // Rounded first, so that a tiny error reads 0.00 %, not −0.00 %.
-                let pct = (1e4 * c.rate_error).round() / 100.0;
-                ui.label(if pct == 0.0 { "0.00 %".to_string() } else { format!("{pct:+.2} %") });
-                ui.label(format!("{:.2}", c.coil.initial_tension_n));
-                ui.label(format!("{:.1}", c.coil.free_length_m * 1e3));
-                let z = c.coil.zfl_range_m();
-                ui.label(format!("{:.1}–{:.1}", z[0] * 1e3, z[1] * 1e3));
-                ui.label(format!("{:.2}", c.utilisation));
-                ui.label(c.mass_kg.map_or("–".into(), |m| format!("{:.1}", m * 1e3)));
-                let here = current.as_ref().is_some_and(|(coil, n)| *coil == c.coil && *n == c.parallel);
-                if here {
-                    ui.colored_label(GOOD, "in use");
-                } else if ui
-                    .button("Use")
-                    .on_hover_text(format!("Realise spring {} by this spring (undoable)", p.spring))
-                    .clicked()
-                {
-                    self.actions.push(SteelAction::Pick(i).into());
-                }
-                ui.end_row();
-            }
+        // Scrolled sideways in a narrow window, so that the Use column is never cut off.
+        egui::ScrollArea::horizontal().id_salt("steel_candidates_scroll").show(ui, |ui| {
+            egui::Grid::new("steel_candidates_grid").striped(true).num_columns(11).spacing([10.0, 3.0]).show(
+                ui,
+                |ui| {
+                    for h in [
+                        "",
+                        "spring",
+                        "n",
+                        "k (N/m)",
+                        "Δk",
+                        "F_i (N)",
+                        "L_f (mm)",
+                        "ZFL range (mm)",
+                        "utilisation",
+                        "mass (kg)",
+                        "",
+                    ] {
+                        ui.label(RichText::new(h).small().strong());
+                    }
+                    ui.end_row();
+                    for (i, c) in found.candidates.iter().take(LISTED).enumerate() {
+                        ui.label(format!("{}", i + 1));
+                        ui.label(candidate_name(&c.coil));
+                        ui.label(c.parallel.to_string());
+                        ui.label(Unit::Stiffness.number(c.rate_n_per_m));
+                        // What rounds to zero reads 0.00 %, unsigned.
+                        let pct = Unit::Percent.show(c.rate_error);
+                        ui.label(if pct == Unit::Percent.show(0.0) { pct } else { Unit::Percent.signed(c.rate_error) });
+                        ui.label(Unit::Force.number(c.coil.initial_tension_n));
+                        ui.label(Unit::Length.number(c.coil.free_length_m));
+                        let z = c.coil.zfl_range_m();
+                        ui.label(format!("{}–{}", Unit::Length.number(z[0]), Unit::Length.number(z[1])));
+                        ui.label(Unit::Ratio.number(c.utilisation));
+                        ui.label(c.mass_kg.map_or("–".into(), |m| Unit::Mass.number(m)));
+                        let here = current.as_ref().is_some_and(|(coil, n)| *coil == c.coil && *n == c.parallel);
+                        if here {
+                            ui.colored_label(GOOD, "in use");
+                        } else if ui
+                            .button("Use")
+                            .on_hover_text(format!("Realise spring {} by this spring (undoable)", p.spring))
+                            .clicked()
+                        {
+                            self.actions.push(SteelAction::Pick(i).into());
+                        }
+                        ui.end_row();
+                    }
+                },
+            );
         });
         if found.candidates.len() > LISTED {
             ui.label(format!("… and {} more, worse by the ranking", found.candidates.len() - LISTED));
@@ -419,10 +415,11 @@ impl SteelPanel<'_> {
         };
         let in_range = p.zfl_range_m[0] <= p.workspace_extension_m[0] && p.workspace_extension_m[1] <= p.zfl_range_m[1];
         ui.label(format!(
-            "Spring {}: tension against the wire's extension s − δ; utilisation {:.2} at the longest",
-            p.spring, p.utilisation
+            "Spring {}: tension against the wire's extension s − δ; utilisation {} at the longest",
+            p.spring,
+            Unit::Ratio.number(p.utilisation)
         ));
-        Plot::new("steel_law")
+        crate::panels::plot("steel_law")
             .legend(
                 Legend::default()
                     .text_style(egui::TextStyle::Small)

@@ -6,6 +6,7 @@
 use egui::{DragValue, RichText};
 use poise_core::subdivision::scheme::{Node, Plan, Scheme};
 use poise_core::subdivision::spec::{Limb, SubdivisionReport, SubdivisionSpec, body_label};
+use poise_core::units::Unit;
 
 use super::live::SubdivisionLive;
 use super::{SubView, SubdivisionAction, SubdivisionTool};
@@ -168,7 +169,7 @@ impl SubdivisionPanel<'_> {
             let selected = self.view.path == path;
             let text = format!(
                 "{name} {what}  {}  {} to {}",
-                poise_core::units::Unit::Stiffness.show(e.k),
+                Unit::Stiffness.show(e.k),
                 body_label(e.p_body, from, to),
                 body_label(e.q_body, from, to)
             );
@@ -279,7 +280,7 @@ impl SubdivisionPanel<'_> {
                 let l = ui.label("mount offset");
                 let mut mm = spec.mount_offset_m * 1e3;
                 let r = ui
-                    .add(DragValue::new(&mut mm).update_while_editing(false).speed(0.5).range(-1e4..=1e4).suffix(" mm"))
+                    .add(crate::panels::drag(&mut mm, Unit::Length).speed(0.5).range(-1e4..=1e4))
                     .labelled_by(l.id)
                     .on_hover_text("Added to every physical spring's length for its band length (hooks, cables)");
                 if r.changed() && mm.is_finite() {
@@ -314,7 +315,7 @@ impl SubdivisionPanel<'_> {
                 let mut r = l.radius_m * 1e3;
                 let n = ui.label("radius");
                 if ui
-                    .add(DragValue::new(&mut r).update_while_editing(false).speed(0.5).range(0.1..=1e4).suffix(" mm"))
+                    .add(crate::panels::drag(&mut r, Unit::Length).speed(0.5).range(0.1..=1e4))
                     .labelled_by(n.id)
                     .changed()
                 {
@@ -335,12 +336,10 @@ impl SubdivisionPanel<'_> {
                         let mut mm = *c * 1e3;
                         let r = ui
                             .add(
-                                DragValue::new(&mut mm)
-                                    .update_while_editing(false)
+                                crate::panels::drag(&mut mm, Unit::Length)
                                     .speed(1.0)
                                     .range(-1e4..=1e4)
-                                    .prefix(format!("{axis} "))
-                                    .suffix(" mm"),
+                                    .prefix(format!("{axis} ")),
                             )
                             .labelled_by(n.id)
                             .on_hover_text("In the link's coordinates: x along it, y normal in the plane, z out of it");
@@ -370,7 +369,7 @@ impl SubdivisionPanel<'_> {
             .button(format!("Add limb segment on link {link}"))
             .on_hover_text(format!(
                 "A capsule of radius 40 mm along link {link}'s axis, {} long (select another link in the editor to put it there)",
-                poise_core::units::Unit::Length.show(length_m)
+                Unit::Length.show(length_m)
             ))
             .clicked()
         {
@@ -409,31 +408,13 @@ impl SubdivisionPanel<'_> {
                 let mut hi = r[1].to_degrees();
                 let mut rf = ws.reference_pose_rad.get(i).copied().unwrap_or(0.0).to_degrees();
                 let a = ui
-                    .add(
-                        DragValue::new(&mut lo)
-                            .update_while_editing(false)
-                            .speed(1.0)
-                            .range(-720.0..=720.0)
-                            .suffix("°"),
-                    )
+                    .add(crate::panels::drag(&mut lo, Unit::Angle).speed(1.0).range(-720.0..=720.0))
                     .labelled_by(n.id);
                 let b = ui
-                    .add(
-                        DragValue::new(&mut hi)
-                            .update_while_editing(false)
-                            .speed(1.0)
-                            .range(-720.0..=720.0)
-                            .suffix("°"),
-                    )
+                    .add(crate::panels::drag(&mut hi, Unit::Angle).speed(1.0).range(-720.0..=720.0))
                     .labelled_by(n.id);
                 let c = ui
-                    .add(
-                        DragValue::new(&mut rf)
-                            .update_while_editing(false)
-                            .speed(1.0)
-                            .range(-720.0..=720.0)
-                            .suffix("°"),
-                    )
+                    .add(crate::panels::drag(&mut rf, Unit::Angle).speed(1.0).range(-720.0..=720.0))
                     .labelled_by(n.id)
                     .on_hover_text("The pose the trees are built in");
                 if a.changed() || b.changed() {
@@ -497,8 +478,8 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
             "{} physical springs · {} · force error {}, moment error {} over {} motions (relative)",
             r.leaves.len(),
             r.check.exactness(),
-            poise_core::units::Unit::Plain.residual(r.check.max_force_error),
-            poise_core::units::Unit::Plain.residual(r.check.max_moment_error),
+            Unit::Plain.residual(r.check.max_force_error),
+            Unit::Plain.residual(r.check.max_moment_error),
             r.check.poses
         ),
     );
@@ -508,8 +489,8 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
         format!(
             "over the workspace ({} poses): force error {}, moment error {} (relative)",
             r.poses,
-            poise_core::units::Unit::Plain.residual(r.workspace_max_force_error),
-            poise_core::units::Unit::Plain.residual(r.workspace_max_moment_error)
+            Unit::Plain.residual(r.workspace_max_force_error),
+            Unit::Plain.residual(r.workspace_max_moment_error)
         ),
     );
     let e_ok = r.energy_offset_spread_j <= 1e-9 * r.energy_scale_j.max(1e-300);
@@ -517,20 +498,20 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
         if e_ok { GOOD } else { BAD },
         format!(
             "energy check: physical minus virtual varies by {} over the workspace (energy up to {})",
-            poise_core::units::Unit::Energy.residual(r.energy_offset_spread_j),
-            poise_core::units::Unit::Energy.show(r.energy_scale_j)
+            Unit::Energy.residual(r.energy_offset_spread_j),
+            Unit::Energy.show(r.energy_scale_j)
         ),
     );
     for c in &r.clearance {
         let ok = c.min_clearance_m >= 0.0;
         let at: Vec<String> =
-            c.joints_rad.iter().enumerate().map(|(i, a)| format!("J{} {:.0}°", i + 1, a.to_degrees())).collect();
+            c.joints_rad.iter().enumerate().map(|(i, a)| format!("J{} {}", i + 1, Unit::Angle.show(*a))).collect();
         ui.colored_label(
             if ok { GOOD } else { BAD },
             format!(
                 "clearance to the {}: {} (physical spring {}.{}, at {})",
                 c.limb,
-                poise_core::units::Unit::Length.show(c.min_clearance_m),
+                Unit::Length.show(c.min_clearance_m),
                 r.spring,
                 c.leaf + 1,
                 at.join(", ")
@@ -549,14 +530,14 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
         for (i, l) in r.leaves.iter().enumerate() {
             // Numbered as the cut list, the drawing and the report number them.
             ui.label(format!("{}.{}", r.spring, i + 1));
-            ui.label(poise_core::units::Unit::Stiffness.number(l.k_n_per_m));
+            ui.label(Unit::Stiffness.number(l.k_n_per_m));
             // World coordinates at the current pose (the scene), else at the reference pose.
             let now = scene.and_then(|s| s.leaves.get(i)).map(|x| (x.p, x.q));
             let (pw, qw) = now.unwrap_or((l.p_world_m, l.q_world_m));
             let at = if now.is_some() { "at the current pose" } else { "at the reference pose" };
             ui.label(format!("{} {}", l.p_body, mm(l.p_local_m))).on_hover_text(format!("world {} mm {at}", mm(pw)));
             ui.label(format!("{} {}", l.q_body, mm(l.q_local_m))).on_hover_text(format!("world {} mm {at}", mm(qw)));
-            let n = |v: f64| poise_core::units::Unit::Length.number(v);
+            let n = |v: f64| Unit::Length.number(v);
             ui.label(format!("{}–{}", n(l.length_range_m[0]), n(l.length_range_m[1])));
             let mut notes = Vec::new();
             let mut bad = false;
@@ -568,8 +549,8 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
             if let Some(s) = &l.steel {
                 notes.push(match &s.spring {
                     Some(c) => format!(
-                        "steel d {:.2}{}",
-                        c.sized.wire_d_m * 1e3,
+                        "steel d {}{}",
+                        Unit::Length.show(c.sized.wire_d_m),
                         s.fault().map_or(String::new(), |f| format!(", {f}"))
                     ),
                     None => "no steel spring fits".into(),
@@ -580,7 +561,7 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
                 bad |= !s.buildable();
             }
             if let Some(c) = l.min_clearance_m {
-                notes.push(poise_core::units::Unit::Length.show(c));
+                notes.push(Unit::Length.show(c));
                 bad |= c < 0.0;
             }
             let r = ui.colored_label(if bad { BAD } else { ui.visuals().text_color() }, notes.join(" · "));
@@ -599,7 +580,7 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
 
 /// A point in millimetres to 0.01 (never `-0`).
 fn mm(p: [f64; 3]) -> String {
-    let n = |v: f64| poise_core::units::Unit::Length.number(v);
+    let n = |v: f64| Unit::Length.number(v);
     format!("({}, {}, {})", n(p[0]), n(p[1]), n(p[2]))
 }
 
@@ -689,14 +670,7 @@ fn scheme_form(ui: &mut egui::Ui, scheme: Scheme, id: &str) -> Option<Scheme> {
             let l = ui.label("plane");
             let mut deg = plane_rad.to_degrees();
             let r = ui
-                .add(
-                    DragValue::new(&mut deg)
-                        .update_while_editing(false)
-                        .speed(1.0)
-                        .range(-360.0..=360.0)
-                        .suffix("°")
-                        .max_decimals(1),
-                )
+                .add(crate::panels::drag(&mut deg, Unit::Angle).speed(1.0).range(-360.0..=360.0))
                 .labelled_by(l.id)
                 .on_hover_text("Turns the scheme about the working line: 0° in the linkage's plane, 90° out of it");
             if r.changed() && deg.is_finite() {
@@ -710,7 +684,7 @@ fn scheme_form(ui: &mut egui::Ui, scheme: Scheme, id: &str) -> Option<Scheme> {
 
 fn ratio_field(ui: &mut egui::Ui, r: &mut f64, label: &str, tip: &str) -> bool {
     let l = ui.label(label);
-    ui.add(DragValue::new(r).update_while_editing(false).speed(0.005).range(0.01..=0.99).max_decimals(3))
+    ui.add(crate::panels::drag(r, Unit::Ratio).speed(0.005).range(0.01..=0.99))
         .labelled_by(l.id)
         .on_hover_text(tip)
         .changed()
@@ -721,14 +695,7 @@ fn len_field(ui: &mut egui::Ui, v: &mut f64, label: &str, tip: &str, nonzero: bo
     let l = ui.label(label);
     let mut mm = *v * 1e3;
     let r = ui
-        .add(
-            DragValue::new(&mut mm)
-                .update_while_editing(false)
-                .speed(0.5)
-                .range(-1e4..=1e4)
-                .suffix(" mm")
-                .max_decimals(1),
-        )
+        .add(crate::panels::drag(&mut mm, Unit::Length).speed(0.5).range(-1e4..=1e4))
         .labelled_by(l.id)
         .on_hover_text(tip);
     if r.changed() && mm.is_finite() && (!nonzero || mm != 0.0) {
@@ -773,7 +740,7 @@ fn steel_hover(material: &str, c: &poise_core::subdivision::spec::LeafCoil) -> S
         None => "both ends on floating parts: no link to anchor it on".into(),
     };
     format!(
-        "{material}: wire d {}, mean D {}, {:.1} active coils, k {}, F_i {}, L_f {}\nzero-free-length over |PQ| {}–{}, utilisation {:.2}, mass {}\n{anchor}; wire {}",
+        "{material}: wire d {}, mean D {}, {:.1} active coils, k {}, F_i {}, L_f {}\nzero-free-length over |PQ| {}–{}, utilisation {}, mass {}\n{anchor}; wire {}",
         Unit::Length.show(s.wire_d_m),
         Unit::Length.show(s.mean_d_m),
         s.active_coils,
@@ -782,7 +749,7 @@ fn steel_hover(material: &str, c: &poise_core::subdivision::spec::LeafCoil) -> S
         Unit::Length.show(s.free_length_m),
         Unit::Length.show(c.zfl_range_m[0]),
         Unit::Length.show(c.zfl_range_m[1]),
-        s.utilisation,
+        Unit::Ratio.number(s.utilisation),
         Unit::Mass.show(s.mass_kg),
         Unit::Length.show(c.wire_length_m),
     )

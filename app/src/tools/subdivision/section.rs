@@ -122,11 +122,11 @@ impl SectionPanel<'_> {
             painter.text(p + Vec2::new(r + 3.0, 0.0), Align2::LEFT_CENTER, format!("{:.0}", d.k), small.clone(), ink);
         }
         let note = format!(
-            "at {:.0} % of PQ: {} springs cross, Σk = {:.1} N/m\nvirtual k = {:.1} N/m (dashed); dot area proportional to k",
-            sec.fraction * 100.0,
+            "at {} of PQ: {} springs cross, Σk = {}\nvirtual k = {} (dashed); dot area proportional to k",
+            poise_core::units::Unit::Percent.show(sec.fraction),
             sec.dots.len(),
-            sec.crossing_k,
-            sec.virtual_k
+            poise_core::units::Unit::Stiffness.show(sec.crossing_k),
+            poise_core::units::Unit::Stiffness.show(sec.virtual_k)
         );
         // The caption wraps to the panel's width; the scale bar sits above it, never across it.
         let caption = painter.layout(note, small.clone(), ink, (rect.width() - 12.0).max(40.0));

@@ -2,12 +2,12 @@
 //! the force error over a joint's range (P50 / P95 / max) and the sensitivity bars.
 
 use egui::{Color32, Sense, Vec2};
-use egui_plot::{Legend, Line, Plot, PlotPoints};
+use egui_plot::{Legend, Line, PlotPoints};
 use poise_core::Param;
+use poise_core::units::Unit;
 
 use super::{SteelRow, TolRow, ToleranceAction, ToleranceView};
 use crate::action::Action;
-use crate::panels::display_unit;
 use crate::tools::Show;
 
 impl ToleranceView {
@@ -61,8 +61,8 @@ impl TolerancePanel<'_> {
                 if row.param != before.param {
                     *row = before.with_param(row.param);
                 }
-                let (factor, unit) = if row.relative { (100.0, "%") } else { display_unit(row.param) };
-                spread_value(ui, &mut row.value, (factor, unit), l.id, &row.param.to_string());
+                let unit = if row.relative { Unit::Percent } else { Unit::of_param(row.param) };
+                spread_value(ui, &mut row.value, unit, l.id, &row.param.to_string());
                 let was = row.relative;
                 ui.toggle_value(&mut row.relative, "%").labelled_by(l.id).on_hover_text("Relative (% of the value)");
                 if row.relative != was {
@@ -147,12 +147,11 @@ impl TolerancePanel<'_> {
             ui.colored_label(crate::panels::BAD, "for the design before the last edit: Run again");
         }
         ui.label(format!(
-            "{} samples over {} poses; the force a hand at link {} ({:.0}, {:.0}) mm must add",
+            "{} samples over {} poses; the force a hand at link {} {} must add",
             r.samples,
             r.poses,
             r.point.link,
-            r.point.local_m[0] * 1e3,
-            r.point.local_m[1] * 1e3
+            poise_core::units::point_mm(r.point.local_m[0], r.point.local_m[1])
         ));
         // Which design: the balanced one (the unknowns re-solved for the values as edited), or
         // the stored one where the project names no unknowns.
@@ -190,14 +189,14 @@ impl TolerancePanel<'_> {
             for j in &r.joint_torque_nm {
                 ui.label(format!("J{} torque (N·m)", j.joint));
                 for x in [j.p50, j.p95, j.max] {
-                    ui.label(format!("{x:.3}"));
+                    ui.label(Unit::Torque.number(x));
                 }
                 ui.end_row();
             }
             let f = &r.point_force_error_n;
             ui.label("hand force (N)");
             for x in [f.p50, f.p95, f.max] {
-                ui.label(format!("{x:.3}"));
+                ui.label(Unit::Force.number(x));
             }
             ui.end_row();
         });
@@ -236,7 +235,7 @@ impl TolerancePanel<'_> {
         if let Some(f) = r.fans.iter().find(|f| f.joint == v.fan_joint) {
             if f.reference_moved {
                 let held: Vec<String> =
-                    f.held().iter().map(|(k, a)| format!("J{k} at {:.0}°", a.to_degrees())).collect();
+                    f.held().iter().map(|(k, a)| format!("J{k} at {}", Unit::Angle.show(*a))).collect();
                 ui.label(
                     egui::RichText::new(format!(
                         "this fan holds {}: at the reference pose the arm is straight or folded all along it, where the hand force is undefined",
@@ -257,7 +256,7 @@ impl TolerancePanel<'_> {
                 )
             };
             let top = crate::panels::legend_headroom(f.max.iter().copied().filter(|x| x.is_finite()));
-            Plot::new("tol_fan")
+            crate::panels::plot("tol_fan")
                 .height(150.0)
                 .include_y(0.0)
                 .include_y(top.unwrap_or(1.0))
@@ -284,7 +283,7 @@ impl TolerancePanel<'_> {
                 let mut filled = rect;
                 filled.set_width(rect.width() * s.share.clamp(0.0, 1.0) as f32);
                 ui.painter().rect_filled(filled, 2.0, bar);
-                ui.label(if s.share == 0.0 { "none".to_string() } else { format!("{:.1} %", 100.0 * s.share) });
+                ui.label(if s.share == 0.0 { "none".to_string() } else { Unit::Percent.show(s.share) });
                 ui.end_row();
             }
         });
@@ -318,13 +317,13 @@ fn steel_rows(ui: &mut egui::Ui, doc: &crate::document::Document, v: &mut Tolera
                 .response
                 .labelled_by(l.id)
                 .on_hover_text("fiJ: spring J's initial tension; rJ: its pulley's radius");
-            let (factor, unit) = match (row.relative, row.quantity) {
-                (true, _) => (100.0, "%"),
-                (false, SteelQuantity::InitialTension) => (1.0, "N"),
-                (false, SteelQuantity::PulleyRadius) => (1e3, "mm"),
+            let unit = match (row.relative, row.quantity) {
+                (true, _) => Unit::Percent,
+                (false, SteelQuantity::InitialTension) => Unit::Force,
+                (false, SteelQuantity::PulleyRadius) => Unit::Length,
             };
             let n = name(row);
-            spread_value(ui, &mut row.value, (factor, unit), l.id, &n);
+            spread_value(ui, &mut row.value, unit, l.id, &n);
             let was = row.relative;
             ui.toggle_value(&mut row.relative, "%").labelled_by(l.id).on_hover_text("Relative (% of the value)");
             if row.relative != was {
@@ -362,19 +361,14 @@ fn steel_rows(ui: &mut egui::Ui, doc: &crate::document::Document, v: &mut Tolera
     }
 }
 
-/// A tolerance's ± value shown in `unit` (`factor` times SI), labelled by `label`.
-fn spread_value(ui: &mut egui::Ui, value: &mut f64, (factor, unit): (f64, &str), label: egui::Id, name: &str) {
+/// A tolerance's ± value (SI) shown in `unit`, labelled by `label`.
+fn spread_value(ui: &mut egui::Ui, value: &mut f64, unit: Unit, label: egui::Id, name: &str) {
+    let factor = unit.factor();
     let mut shown = *value * factor;
     if ui
-        .add(
-            egui::DragValue::new(&mut shown)
-                .update_while_editing(false)
-                .speed(0.01)
-                .range(0.0..=1e6)
-                .suffix(format!(" {unit}")),
-        )
+        .add(crate::panels::drag(&mut shown, unit).speed(0.01).range(0.0..=1e6))
         .labelled_by(label)
-        .on_hover_text(format!("± {name} ({unit})"))
+        .on_hover_text(format!("± {name} ({})", unit.symbol()))
         .changed()
     {
         *value = shown / factor;
