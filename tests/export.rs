@@ -75,8 +75,8 @@ fn render(svg: &str, px_per_mm: f32) -> resvg::tiny_skia::Pixmap {
 }
 
 /// What a snapshot check does: compare with the committed picture, write it (accepted with
-/// `UPDATE_SNAPSHOTS=1`, or new on a developer's machine), or fail (missing under `CI`, where
-/// writing it would pass a check that compared nothing).
+/// `UPDATE_SNAPSHOTS=1`), or fail where it is missing: on every machine, with or without `CI`
+/// set (issue 38 §2), since writing it would pass a check that compared nothing.
 #[derive(Debug, PartialEq)]
 enum SnapshotStep {
     Compare,
@@ -84,29 +84,27 @@ enum SnapshotStep {
     FailMissing,
 }
 
-fn snapshot_step(exists: bool, update: bool, ci: bool) -> SnapshotStep {
-    match (exists, update, ci) {
-        (_, true, _) => SnapshotStep::Write,
-        (true, false, _) => SnapshotStep::Compare,
-        (false, false, true) => SnapshotStep::FailMissing,
-        (false, false, false) => SnapshotStep::Write,
+fn snapshot_step(exists: bool, update: bool) -> SnapshotStep {
+    match (exists, update) {
+        (_, true) => SnapshotStep::Write,
+        (true, false) => SnapshotStep::Compare,
+        (false, false) => SnapshotStep::FailMissing,
     }
 }
 
 #[test]
-fn a_missing_snapshot_fails_under_ci() {
-    assert_eq!(snapshot_step(false, false, true), SnapshotStep::FailMissing);
-    assert_eq!(snapshot_step(false, false, false), SnapshotStep::Write);
-    assert_eq!(snapshot_step(true, false, true), SnapshotStep::Compare);
-    assert_eq!(snapshot_step(false, true, true), SnapshotStep::Write);
+fn a_missing_snapshot_fails_unless_accepted() {
+    assert_eq!(snapshot_step(false, false), SnapshotStep::FailMissing);
+    assert_eq!(snapshot_step(true, false), SnapshotStep::Compare);
+    assert_eq!(snapshot_step(false, true), SnapshotStep::Write);
 }
 
 /// Compares `pixmap` with the committed snapshot `name` (fewer than 0.5 % of pixels off by more
-/// than 16 levels), or writes it with `UPDATE_SNAPSHOTS=1` or where missing outside CI.
+/// than 16 levels), or writes it with `UPDATE_SNAPSHOTS=1`; a missing one fails.
 fn check_snapshot(pixmap: &resvg::tiny_skia::Pixmap, name: &str) {
     let path = snapshots().join(format!("{name}.png"));
     let flag = |v: &str| std::env::var(v).is_ok_and(|v| !v.is_empty() && v != "0" && v != "false");
-    match snapshot_step(path.exists(), flag("UPDATE_SNAPSHOTS"), flag("CI")) {
+    match snapshot_step(path.exists(), flag("UPDATE_SNAPSHOTS")) {
         SnapshotStep::Write => {
             pixmap.save_png(&path).unwrap();
             return;

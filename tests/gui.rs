@@ -549,10 +549,33 @@ fn rig_readings_survive_a_wrong_table_and_go_with_the_project() {
     assert!(wb.tools.measurements.error.is_none());
 }
 
+/// Issue 38 §1: the offscreen copy of the tools is every tool as it is, field for field (none
+/// forgotten), without a running job: a tool is `Clone`, and a job slot clones without its job.
+#[test]
+fn the_offscreen_copy_is_every_tool_as_it_is_without_its_jobs() {
+    use poise_app::tools::tolerance::{TolRow, ToleranceAction};
+    let mut wb = with_sample_readings(arm_workbench());
+    wb.apply(poise_app::tools::measurements::MeasureAction::IdentifyRun);
+    wb.tools.tolerance.rows = vec![TolRow::typical(Param::K(1), true)];
+    wb.tools.tolerance.samples = 100;
+    wb.apply(ToleranceAction::Run);
+    wb.apply(poise_app::tools::payload::PayloadAction::Run);
+    wb.wait();
+    assert_eq!(format!("{:?}", wb.tools.copy_view()), format!("{:?}", wb.tools));
+    // While a job runs, the copy has its last answer and no job.
+    wb.tools.tolerance.samples = 20_000;
+    wb.apply(ToleranceAction::Run);
+    assert!(wb.tools.busy());
+    let copy = wb.tools.copy_view();
+    assert!(!copy.busy());
+    assert!(copy.tolerance.run.result().is_some(), "the last answer stays in the copy");
+    wb.apply(ToleranceAction::Cancel);
+    wb.wait();
+}
+
 /// The offscreen copy a PNG export draws carries the identification's answer.
 #[test]
 fn the_measurements_png_copy_keeps_the_identification() {
-    use poise_app::tools::Tool;
     use poise_app::tools::measurements::MeasureAction;
     let mut wb = arm_workbench();
     let rig = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/rig-sample-paper-states.csv");
@@ -561,7 +584,7 @@ fn the_measurements_png_copy_keeps_the_identification() {
     wb.apply(MeasureAction::IdentifyRun);
     wb.wait();
     assert!(wb.tools.measurements.identify.run.ok().is_some(), "{:?}", wb.tools.measurements.identify.run.result());
-    let copy = wb.tools.measurements.copy_view();
+    let copy = wb.tools.copy_view().measurements;
     assert_eq!(
         copy.identify.run.ok().map(|r| r.residuals.len()),
         wb.tools.measurements.identify.run.ok().map(|r| r.residuals.len())

@@ -297,40 +297,22 @@ fn absolute(at: &[String], path: &[String], children: &BTreeSet<String>) -> Opti
 
 fn scan_crate(name: &'static str, src: &Path) -> Crate {
     let mut modules = BTreeMap::new();
-    let mut stack = vec![src.to_path_buf()];
-    while let Some(dir) = stack.pop() {
-        for entry in std::fs::read_dir(&dir).expect("source folder").flatten() {
-            let p = entry.path();
-            if p.is_dir() {
-                stack.push(p);
-                continue;
-            }
-            if p.extension().and_then(|e| e.to_str()) != Some("rs") {
-                continue;
-            }
-            let rel = p.strip_prefix(src).expect("under src");
-            let mut segs: Vec<String> = rel.iter().map(|s| s.to_string_lossy().into_owned()).collect();
-            let last = segs.pop().expect("a file name");
-            let stem = last.trim_end_matches(".rs").to_string();
-            if !(stem == "mod" || (segs.is_empty() && (stem == "lib" || stem == "main"))) {
-                segs.push(stem);
-            }
-            if segs.is_empty() && last == "main.rs" {
-                continue; // the binary: a crate of its own over the library
-            }
-            let text = std::fs::read_to_string(&p).expect("readable source");
-            let code = without_tests(&strip(&text));
-            modules.insert(
-                segs,
-                Module {
-                    file: p.clone(),
-                    code,
-                    children: BTreeSet::new(),
-                    reexports: BTreeMap::new(),
-                    paths: Vec::new(),
-                },
-            );
+    for (rel, p) in sources(src) {
+        let mut segs: Vec<String> = rel.split('/').map(str::to_string).collect();
+        let last = segs.pop().expect("a file name");
+        let stem = last.trim_end_matches(".rs").to_string();
+        if !(stem == "mod" || (segs.is_empty() && (stem == "lib" || stem == "main"))) {
+            segs.push(stem);
         }
+        if segs.is_empty() && last == "main.rs" {
+            continue; // the binary: a crate of its own over the library
+        }
+        let text = std::fs::read_to_string(&p).expect("readable source");
+        let code = without_tests(&strip(&text));
+        modules.insert(
+            segs,
+            Module { file: p.clone(), code, children: BTreeSet::new(), reexports: BTreeMap::new(), paths: Vec::new() },
+        );
     }
     let keys: Vec<Vec<String>> = modules.keys().cloned().collect();
     for key in &keys {
@@ -557,96 +539,188 @@ fn every_module_is_named_in_the_architecture() {
     assert!(missing.is_empty(), "modules ARCHITECTURE.md and lib.rs's doc do not name: {}", missing.join(", "));
 }
 
-/// The core's functions, by length in lines (from `fn` to its closing brace).
-fn function_lengths(code: &str) -> Vec<(String, usize)> {
-    let toks_lines: Vec<&str> = code.lines().collect();
-    let mut out = Vec::new();
-    for (start, line) in toks_lines.iter().enumerate() {
-        let t = line.trim_start();
-        let Some(at) = t.find("fn ") else { continue };
-        let before = &t[..at];
-        if !before
-            .split_whitespace()
-            .all(|w| matches!(w, "pub" | "pub(crate)" | "pub(super)" | "const" | "unsafe" | "async" | "extern"))
-        {
-            continue;
+/// Every function of a source file with its length in lines (from its signature to the brace
+/// that closes its body), parsed with `syn`: free functions, methods in `impl` blocks and
+/// trait methods with a default body, in every module of the file (test modules too), whatever
+/// their signature holds (`[f64; 2]`, `where` clauses, attributes). `None` where the file does
+/// not parse.
+fn function_lengths(code: &str) -> Option<Vec<(String, usize)>> {
+    use syn::visit::Visit;
+    struct Lengths(Vec<(String, usize)>);
+    fn lines(span: proc_macro2::Span) -> usize {
+        span.end().line + 1 - span.start().line
+    }
+    impl<'ast> Visit<'ast> for Lengths {
+        fn visit_item_fn(&mut self, f: &'ast syn::ItemFn) {
+            let span = syn::spanned::Spanned::span(&f.sig).join(syn::spanned::Spanned::span(&f.block));
+            self.0.push((f.sig.ident.to_string(), span.map_or(0, lines)));
+            syn::visit::visit_item_fn(self, f);
         }
-        let name: String = t[at + 3..].chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
-        // From the line of `fn` to the brace that closes its body.
-        let mut depth = 0i32;
-        let mut opened = false;
-        let mut end = None;
-        'outer: for (k, l) in toks_lines[start..].iter().enumerate() {
-            for ch in l.chars() {
-                match ch {
-                    '{' => {
-                        depth += 1;
-                        opened = true;
-                    }
-                    '}' => {
-                        depth -= 1;
-                        if opened && depth == 0 {
-                            end = Some(k + 1);
-                            break 'outer;
-                        }
-                    }
-                    ';' if !opened => break 'outer,
-                    _ => {}
-                }
+        fn visit_impl_item_fn(&mut self, f: &'ast syn::ImplItemFn) {
+            let span = syn::spanned::Spanned::span(&f.sig).join(syn::spanned::Spanned::span(&f.block));
+            self.0.push((f.sig.ident.to_string(), span.map_or(0, lines)));
+            syn::visit::visit_impl_item_fn(self, f);
+        }
+        fn visit_trait_item_fn(&mut self, f: &'ast syn::TraitItemFn) {
+            if let Some(b) = &f.default {
+                let span = syn::spanned::Spanned::span(&f.sig).join(syn::spanned::Spanned::span(b));
+                self.0.push((f.sig.ident.to_string(), span.map_or(0, lines)));
             }
-        }
-        if let Some(len) = end {
-            out.push((name, len));
+            syn::visit::visit_trait_item_fn(self, f);
         }
     }
+    let file = syn::parse_file(code).ok()?;
+    let mut v = Lengths(Vec::new());
+    v.visit_file(&file);
+    Some(v.0)
+}
+
+/// Every `.rs` file under `dir`, with its path relative to `dir` (`/` separated).
+fn sources(dir: &Path) -> Vec<(String, PathBuf)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).expect("source folder").flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "rs") {
+                let rel = p.strip_prefix(dir).expect("under the folder").to_string_lossy().replace('\\', "/");
+                out.push((rel, p));
+            }
+        }
+    }
+    out.sort();
     out
 }
 
-/// The core's functions still over 150 lines, each with the length it may not exceed while it
-/// waits to be split into phases (issue 23 §3). The list only shrinks: a function leaves it
-/// once split, and none joins it.
-const NOT_YET_SPLIT: &[(&str, &str, usize)] = &[];
-
+/// Issue 38 §2: no function in either crate over 150 lines, every function seen (a file that
+/// does not parse fails, rather than passing unseen).
 #[test]
-fn no_core_function_over_150_lines() {
-    let src = root().join("core/src");
-    let core = scan_crate("poise_core", &src);
+fn no_function_over_150_lines_in_either_crate() {
     let mut long = Vec::new();
-    let mut seen = BTreeSet::new();
-    for m in core.modules.values() {
-        let file = m.file.strip_prefix(&src).unwrap_or(&m.file).to_string_lossy().replace('\\', "/");
-        for (name, len) in function_lengths(&m.code) {
-            let allowed = NOT_YET_SPLIT.iter().find(|(f, n, _)| *f == file && *n == name).map(|(_, _, l)| *l);
-            if let Some(limit) = allowed {
-                seen.insert((file.clone(), name.clone()));
-                if len > limit {
-                    long.push(format!("{file} {name}: {len} lines, grown past {limit} (split it instead)"));
+    let mut counted = 0;
+    for krate in ["core/src", "app/src"] {
+        for (rel, path) in sources(&root().join(krate)) {
+            let code = std::fs::read_to_string(&path).expect("readable source");
+            let Some(fns) = function_lengths(&code) else {
+                long.push(format!("{krate}/{rel}: does not parse"));
+                continue;
+            };
+            counted += fns.len();
+            for (name, len) in fns {
+                if len > 150 {
+                    long.push(format!("{krate}/{rel} {name}: {len} lines"));
                 }
-            } else if len > 150 {
-                long.push(format!("{file} {name}: {len} lines"));
             }
         }
     }
-    assert!(long.is_empty(), "core functions over 150 lines:\n{}", long.join("\n"));
-    // A function that was split (or renamed) leaves the list.
-    for (f, n, _) in NOT_YET_SPLIT {
-        if let Some((_, len)) = core
-            .modules
-            .values()
-            .filter(|m| m.file.ends_with(f))
-            .flat_map(|m| function_lengths(&m.code))
-            .find(|(name, _)| name == n)
-        {
-            assert!(len > 150, "{f} {n} is {len} lines now: take it off NOT_YET_SPLIT");
-        } else {
-            panic!("{f} {n} no longer exists: take it off NOT_YET_SPLIT");
-        }
-    }
-    assert_eq!(seen.len(), NOT_YET_SPLIT.len());
+    assert!(counted > 1500, "only {counted} functions seen");
+    assert!(long.is_empty(), "functions over 150 lines (split them by what they do):\n{}", long.join("\n"));
 }
 
 #[test]
-fn function_lengths_count_a_body() {
-    let f = function_lengths("pub fn a() {\n    let x = {\n 1 };\n}\nfn b();\nfn c() { }\n");
-    assert_eq!(f, vec![("a".to_string(), 4), ("c".to_string(), 1)]);
+fn function_lengths_count_every_signature() {
+    let src = "pub fn a() {\n    let x = {\n 1 };\n}\nfn b(p: [f64; 2]) -> [f64; 2] {\n    p\n}\n\
+               impl S {\n    fn c<T>(&self) where T: Copy {\n    }\n}\ntrait T {\n    fn d();\n    fn e() {}\n}\n";
+    let f = function_lengths(src).expect("parses");
+    assert_eq!(
+        f,
+        vec![("a".into(), 4), ("b".into(), 3), ("c".into(), 2), ("e".into(), 1)],
+        "a function whose signature holds `;` is counted too"
+    );
+}
+
+/// The tools, by their folders under `app/src/tools/`.
+fn tool_names() -> BTreeSet<String> {
+    std::fs::read_dir(root().join("app/src/tools"))
+        .expect("app/src/tools")
+        .flatten()
+        .filter(|e| e.path().is_dir())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect()
+}
+
+/// Where a source names a tool: a path through `tools::NAME` (in a `use` too) or the field
+/// `tools.NAME` of the registry.
+fn tool_mentions(code: &str, tools: &BTreeSet<String>) -> Option<Vec<String>> {
+    use syn::visit::Visit;
+    struct Mentions<'a> {
+        tools: &'a BTreeSet<String>,
+        found: Vec<String>,
+    }
+    impl<'ast> Visit<'ast> for Mentions<'_> {
+        fn visit_path(&mut self, p: &'ast syn::Path) {
+            let segs: Vec<String> = p.segments.iter().map(|s| s.ident.to_string()).collect();
+            for w in segs.windows(2) {
+                if w[0] == "tools" && self.tools.contains(&w[1]) {
+                    self.found.push(format!("the path {}", segs.join("::")));
+                }
+            }
+            syn::visit::visit_path(self, p);
+        }
+        fn visit_use_path(&mut self, u: &'ast syn::UsePath) {
+            if u.ident == "tools" {
+                let mut names = Vec::new();
+                let mut stack = vec![&*u.tree];
+                while let Some(t) = stack.pop() {
+                    match t {
+                        syn::UseTree::Path(p) => names.push(p.ident.to_string()),
+                        syn::UseTree::Name(n) => names.push(n.ident.to_string()),
+                        syn::UseTree::Rename(r) => names.push(r.ident.to_string()),
+                        syn::UseTree::Group(g) => stack.extend(g.items.iter()),
+                        syn::UseTree::Glob(_) => {}
+                    }
+                }
+                for n in names.into_iter().filter(|n| self.tools.contains(n)) {
+                    self.found.push(format!("use tools::{n}"));
+                }
+            }
+            syn::visit::visit_use_path(self, u);
+        }
+        fn visit_expr_field(&mut self, f: &'ast syn::ExprField) {
+            if let (syn::Member::Named(m), syn::Expr::Field(inner)) = (&f.member, &*f.base)
+                && matches!(&inner.member, syn::Member::Named(t) if t == "tools")
+                && self.tools.contains(&m.to_string())
+            {
+                self.found.push(format!("the field tools.{m}"));
+            }
+            syn::visit::visit_expr_field(self, f);
+        }
+    }
+    let file = syn::parse_file(code).ok()?;
+    let mut v = Mentions { tools, found: Vec::new() };
+    v.visit_file(&file);
+    Some(v.found)
+}
+
+/// Issue 38 §1: a tool is its folder and one line in `tools/mod.rs`; no file of the app outside
+/// `app/src/tools/` names one (the workbench, the panels, the menus reach tools through the
+/// registry's hooks).
+#[test]
+fn no_file_outside_the_tools_names_a_tool() {
+    let tools = tool_names();
+    assert!(tools.len() >= 11, "tools found: {tools:?}");
+    let mut found = Vec::new();
+    for (rel, path) in sources(&root().join("app/src")) {
+        if rel.starts_with("tools/") {
+            continue;
+        }
+        let code = std::fs::read_to_string(&path).expect("readable source");
+        match tool_mentions(&code, &tools) {
+            None => found.push(format!("app/src/{rel}: does not parse")),
+            Some(m) => found.extend(m.into_iter().map(|m| format!("app/src/{rel}: {m}"))),
+        }
+    }
+    assert!(found.is_empty(), "files outside app/src/tools/ that name a tool:\n{}", found.join("\n"));
+}
+
+#[test]
+fn the_tool_check_sees_paths_uses_and_fields() {
+    let tools: BTreeSet<String> = ["bands", "steel"].iter().map(|s| s.to_string()).collect();
+    let code = "use crate::tools::{Tool, bands::BandsAction};\n\
+                fn f(wb: &W) { let _ = crate::tools::steel::coil_name; let _ = wb.tools.bands.view; }\n\
+                fn g(wb: &W) { wb.tools.overlay(); let bands = 1; }\n";
+    let m = tool_mentions(code, &tools).expect("parses");
+    assert_eq!(m.len(), 3, "{m:?}");
 }

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use crate::commands::Command;
-use crate::tools::boxed::{IsToolAction, ToolAction};
+use crate::tools::actions::ToolAction;
 use crate::view::Selection;
 pub use crate::view::Tab;
 use poise_core::Param;
@@ -37,6 +37,9 @@ pub enum Action {
     ExportPanelPng(PanelKind, PathBuf),
     /// A tool's own action (see [`crate::tools`]).
     Tool(ToolAction),
+    /// Part of a drag that keeps balance: the point goes to `target_m` (in its link's frame, m)
+    /// and its followers re-solve (the tool that keeps balance takes it).
+    DragBalanced(poise_core::linkage::locus::LocusPoint, [f64; 2]),
     /// Pick a file for a purpose (native dialog, else Poise's own browser).
     Browse(FilePurpose),
     /// The file browser's choice.
@@ -50,12 +53,6 @@ pub enum Action {
     ShowPanel(PanelToggle, bool),
     /// Close the help (`false`) or the About window (`true`).
     CloseWindow(bool),
-}
-
-impl<A: IsToolAction> From<A> for Action {
-    fn from(a: A) -> Action {
-        Action::Tool(ToolAction::new(a))
-    }
 }
 
 /// The answers to "save changes?".

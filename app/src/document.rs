@@ -292,6 +292,19 @@ impl Document {
         &self.project.wires
     }
 
+    /// How spring `j` is made: "ideal", "bands", "steel spring" or "subdivided".
+    pub fn realisation(&self, j: usize) -> &'static str {
+        if self.spring_coil(j).is_some() {
+            "steel spring"
+        } else if self.spring_bands().iter().any(|b| b.spring == j) {
+            "bands"
+        } else if self.subdivisions().iter().any(|d| d.spring == j) {
+            "subdivided"
+        } else {
+            "ideal"
+        }
+    }
+
     /// Spring `j`'s steel spring, if it is realised as one.
     pub fn spring_coil(&self, j: usize) -> Option<&poise_core::coil::fit::SpringCoil> {
         self.project.spring_coils.iter().find(|c| c.spring == j)

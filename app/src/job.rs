@@ -142,6 +142,14 @@ pub struct JobSlot<T> {
     stoppable: bool,
 }
 
+/// A copy holds the last answer and its revision, never the running work: an offscreen copy of
+/// the workbench draws what the window shows and starts nothing.
+impl<T: Clone> Clone for JobSlot<T> {
+    fn clone(&self) -> Self {
+        JobSlot { job: None, result: self.result.clone(), revision: self.revision, stoppable: self.stoppable }
+    }
+}
+
 impl<T> Default for JobSlot<T> {
     fn default() -> Self {
         JobSlot { job: None, result: None, revision: 0, stoppable: false }

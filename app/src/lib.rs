@@ -15,6 +15,7 @@ pub mod message;
 pub mod panels;
 pub mod prefs;
 pub mod render;
+pub mod scene;
 pub mod tools;
 pub mod undo;
 pub mod view;

@@ -340,18 +340,14 @@ impl Balanced {
         self.solved.iter().any(|(_, a, b)| a != b)
     }
 
-    /// The solved values that differ from the stored ones, in words: `k1 0 → 261.6 N/m`.
+    /// The solved values that differ from the stored ones, in words: `k1 0.00 → 261.60 N/m`.
     pub fn changes_in_words(&self) -> Vec<String> {
         self.solved
             .iter()
             .filter(|(_, a, b)| a != b)
             .map(|(p, a, b)| {
-                format!(
-                    "{p} {} → {} {}",
-                    crate::limits::show_rounded(*a, 6),
-                    crate::limits::show_rounded(*b, 6),
-                    p.dimension().unit()
-                )
+                let u = crate::units::Unit::of_param(*p);
+                format!("{p} {} → {}", u.number(*a), u.show(*b))
             })
             .collect()
     }

@@ -180,13 +180,37 @@ pub fn prefixed(v: f64, symbol: &str, sig: usize) -> String {
     if v == 0.0 {
         return format!("0 {symbol}");
     }
+    let (scale, name) = si_prefix(v);
+    format!("{} {name}{symbol}", plain(v / scale, sig))
+}
+
+/// The SI prefix that puts `v` between 1 and 1000 (from femto to giga): its factor and name
+/// (`(1e3, "k")` for 25 300; `(1.0, "")` for zero or a value that is not finite).
+pub fn si_prefix(v: f64) -> (f64, &'static str) {
+    if !(v.is_finite() && v != 0.0) {
+        return (1.0, "");
+    }
     const PREFIXES: [(i32, &str); 9] =
         [(9, "G"), (6, "M"), (3, "k"), (0, ""), (-3, "m"), (-6, "µ"), (-9, "n"), (-12, "p"), (-15, "f")];
     let e = ((v.abs().log10().floor() as i32).div_euclid(3) * 3).clamp(-15, 9);
-    match PREFIXES.iter().find(|(p, _)| *p == e) {
-        Some((p, name)) => format!("{} {name}{symbol}", plain(v / 10f64.powi(*p), sig)),
-        None => format!("{} {symbol}", plain(v, sig)),
+    PREFIXES.iter().find(|(p, _)| *p == e).map_or((1.0, ""), |(p, name)| (10f64.powi(*p), *name))
+}
+
+/// An estimate and its standard error as one reads them: both in one unit (with one SI prefix
+/// where `symbol` is given), the value to the decimal of the error's second significant figure
+/// (`-11.29 ± 0.24 kPa`, `4.191 ± 0.042`); the value alone where the error is unknown.
+pub fn estimate(v: f64, se: f64, symbol: &str) -> String {
+    if !v.is_finite() {
+        return "undefined".to_string();
     }
+    let (scale, prefix) = if symbol.is_empty() { (1.0, "") } else { si_prefix(if v != 0.0 { v } else { se }) };
+    let unit = if symbol.is_empty() { String::new() } else { format!(" {prefix}{symbol}") };
+    let (v, se) = (v / scale, se / scale);
+    if !(se.is_finite() && se > 0.0) {
+        return format!("{}{unit} (error unknown)", plain(v, 6));
+    }
+    let decimals = (1 - se.log10().floor() as i32).max(0) as usize;
+    format!("{} ± {}{unit}", fixed(v, decimals), fixed(se, decimals))
 }
 
 /// `v` to `sig` significant figures as a person reads it, never in e-notation: plain between

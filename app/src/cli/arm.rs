@@ -11,6 +11,7 @@ use poise_core::arm::design::{Adjustment, ArmDesign, ArmEquation, ArmParam, Rig}
 use poise_core::arm::rig::{Convention, SetComparison};
 use poise_core::io::examples;
 use poise_core::limits::{self, Kind};
+use poise_core::units::Unit;
 use serde::Serialize;
 
 use super::common::{
@@ -320,33 +321,35 @@ pub struct CompareOutput {
 impl Report for CompareOutput {
     const WHAT: &'static str = "compare";
     fn text(&self) {
-        say!("Rig comparison — {} ({:?}, {} readings)", self.source, self.convention, self.readings);
+        say!("Rig comparison — {} ({}, {} readings)", self.source, self.convention.words(), self.readings);
         say_units_assumed(&self.units_assumed);
         say!(
-            "  {:>5} {:>5} {:>5} {:>4}  {:>9} {:>9} {:>9} {:>9} {:>11} {:>13}",
-            "φ1",
-            "φ2",
-            "φ4",
+            "  {:>6} {:>6} {:>6} {:>4}  {:>9} {:>9} {:>11} {:>11} {:>14} {:>17}",
+            "φ1 °",
+            "φ2 °",
+            "φ4 °",
             "type",
             "RMS N",
             "max N",
-            "RMS ≤70°",
-            "RMS ≥90°",
-            "hysteresis",
-            "repeatability"
+            "RMS ≤70° N",
+            "RMS ≥90° N",
+            "hysteresis N",
+            "repeatability N"
         );
+        let n = |x: f64| Unit::Force.number(x);
+        let deg = |d: f64| Unit::Angle.number(d.to_radians());
         for s in &self.sets {
-            let opt = |v: Option<f64>| v.map_or("—".to_string(), |x| format!("{x:.3}"));
+            let opt = |v: Option<f64>| v.map_or("—".to_string(), n);
             say!(
-                "  {:>5.0} {:>5.0} {:>5.0} {:>4}  {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>11} {:>13}",
-                s.phi1_deg,
-                s.phi2_deg,
-                s.phi4_deg,
+                "  {:>6} {:>6} {:>6} {:>4}  {:>9} {:>9} {:>11} {:>11} {:>14} {:>17}",
+                deg(s.phi1_deg),
+                deg(s.phi2_deg),
+                deg(s.phi4_deg),
                 s.kind,
-                s.all.rms,
-                s.all.max,
-                s.low.rms,
-                s.high.rms,
+                n(s.all.rms),
+                n(s.all.max),
+                n(s.low.rms),
+                n(s.high.rms),
                 opt(s.hysteresis_n),
                 opt(s.repeatability_n)
             );
@@ -496,44 +499,50 @@ impl Report for IdentifyOutput {
     fn text(&self) {
         let r = &self.identified;
         say!(
-            "Identified from {} readings ({:?}), rank {} (condition {:.3e})",
+            "Identified from {} readings ({}), rank {} (condition {})",
             r.readings,
-            self.convention,
+            self.convention.words(),
             r.rank,
-            r.condition
+            Unit::Plain.residual(r.condition)
         );
         for (n, e) in &r.parameters {
+            let show = |v: f64| poise_core::arm::identify::show_value(n, v);
             match (e.value, e.std_error, e.ci95) {
-                (Some(v), Some(se), Some(ci)) => {
-                    say!("  {n:<3} = {v:.6} ± {se:.2e} (95 %: {:.6} to {:.6}; was {:.6})", ci[0], ci[1], e.start)
-                }
+                (Some(v), Some(se), Some(ci)) => say!(
+                    "  {n:<3} = {} ± {} (95 %: {} to {}; was {})",
+                    show(v),
+                    show(se),
+                    show(ci[0]),
+                    show(ci[1]),
+                    show(e.start)
+                ),
                 _ => say!("  {n:<3}: not identified alone (see the combinations)"),
             }
         }
         for c in &r.combinations {
-            say!("  {} = {:.6} (the readings see only this)", c.expr, c.value);
+            say!("  {} = {} (the readings see only this)", c.expr, Unit::Plain.show(c.value));
         }
         for g in &r.confounded {
             say!("  confounded: {}", g.join(", "));
         }
         if let Some(f) = &r.friction_n {
-            let v: Vec<String> = f.iter().map(|x| format!("{:.2}", x.value)).collect();
+            let v: Vec<String> = f.iter().map(|x| Unit::Force.number(x.value)).collect();
             say!("  friction per set (N): {}", v.join(" "));
         }
-        say!("  RMS {:.3} N -> {:.3} N", r.rms_before_n, r.rms_after_n);
+        say!("  RMS {} -> {}", Unit::Force.show(r.rms_before_n), Unit::Force.show(r.rms_after_n));
         for (what, g) in [("φ3 ≤ 70°", r.regions.low), ("φ3 ≥ 90°", r.regions.high)] {
             if g.readings > 0 {
                 say!(
-                    "    {what}: RMS {:.3} -> {:.3} N, max {:.3} -> {:.3} N ({} forces)",
-                    g.rms_before_n,
-                    g.rms_after_n,
-                    g.max_before_n,
-                    g.max_after_n,
+                    "    {what}: RMS {} -> {}, max {} -> {} ({} forces)",
+                    Unit::Force.show(g.rms_before_n),
+                    Unit::Force.show(g.rms_after_n),
+                    Unit::Force.show(g.max_before_n),
+                    Unit::Force.show(g.max_after_n),
                     g.readings
                 );
             }
         }
-        let mm = |v: Option<f64>| v.map_or("none".to_string(), |x| format!("{x:+.2} mm"));
+        let mm = |v: Option<f64>| v.map_or("none".to_string(), |x| Unit::Length.signed(x * 1e-3));
         say!(
             "  re-balance: d {}, or for the lower arm b {} or c {}",
             mm(r.adjustment.d_mm),
@@ -542,9 +551,9 @@ impl Report for IdentifyOutput {
         );
         if let Some(k) = r.effective_k_n_per_m {
             say!(
-                "  the springs' effective stiffness (bands, steel as built): top {:.1} N/m, bottom {:.1} N/m",
-                k[0],
-                k[1]
+                "  the springs' effective stiffness (bands, steel as built): top {}, bottom {}",
+                Unit::Stiffness.show(k[0]),
+                Unit::Stiffness.show(k[1])
             );
         }
         if let Some(n) = &r.adjustment_note {

@@ -10,6 +10,7 @@ use poise_core::bands::cycles::Prony;
 use poise_core::bands::hyperelastic::Model;
 use poise_core::bands::record::{BandGeometry, ColumnChoice, TensileRecord};
 use poise_core::limits;
+use poise_core::units::Unit;
 use serde::Serialize;
 
 use super::common::{Names, Report, TableArgs, print_report, say_units_assumed, units_hint};
@@ -150,20 +151,19 @@ impl Report for FitBandOutput {
         }
         say_units_assumed(&self.units_assumed);
         say!(
-            "{} on {} points, stretch {:.3}–{:.3}: RMS relative error {:.3} %, max {:.3} %{}",
+            "{} on {} points, stretch {}: RMS relative error {}, max {}{}",
             self.model,
             self.points,
-            self.stretch_range[0],
-            self.stretch_range[1],
-            100.0 * self.rms_rel_error,
-            100.0 * self.max_rel_error,
+            Unit::Ratio.range(self.stretch_range[0], self.stretch_range[1]),
+            Unit::Percent.residual(self.rms_rel_error),
+            Unit::Percent.residual(self.max_rel_error),
             if self.stable { "" } else { "  WARNING: not stable (dP/dλ ≤ 0) over the fitted range" }
         );
         for (n, v, se) in &self.in_order {
             let flag =
                 if self.determined.get(n).copied().unwrap_or(true) { "" } else { "  not determined by this record" };
-            let show = poise_core::bands::hyperelastic::Model::show_param;
-            say!("  {n:<7} = {:>14} ± {}{flag}", show(n, *v, 6), show(n, *se, 2));
+            let show = poise_core::bands::hyperelastic::Model::show_estimate;
+            say!("  {n:<7} = {:>22}{flag}", show(n, *v, *se));
         }
         for u in &self.not_determined {
             if !u.correlated_with.is_empty() {
@@ -172,11 +172,11 @@ impl Report for FitBandOutput {
         }
         if let Some(s) = &self.suggestion {
             say!(
-                "{}: {} ({} parameters, RMS {:.3} %, AIC {:.1} against {:.1}) — {}",
+                "{}: {} ({} parameters, RMS {}, AIC {:.1} against {:.1}) — {}",
                 if s.fits_as_well { "suggestion, it fits as well" } else { "no simpler model fits as well; the best" },
                 s.model.name(),
                 s.parameters,
-                100.0 * s.rms_rel_error,
+                Unit::Percent.residual(s.rms_rel_error),
                 s.aic,
                 s.fitted_aic,
                 s.rule
@@ -185,8 +185,8 @@ impl Report for FitBandOutput {
         say!("cycles: {}", self.cycles);
         if let Some(s) = &self.softening {
             say!(
-                "softening: F_n = {:.4} N (1 + {:.4} e^(-(n-1)/{:.3})); steady-state factor {:.4}, within 1 % from cycle {}",
-                s.f_inf,
+                "softening: F_n = {} (1 + {:.4} e^(-(n-1)/{:.3})); steady-state factor {:.4}, within 1 % from cycle {}",
+                Unit::Force.show(s.f_inf),
                 s.a,
                 s.n_c,
                 s.steady_state_factor,
@@ -195,22 +195,21 @@ impl Report for FitBandOutput {
         }
         if let Some(z) = &self.zfls {
             say!(
-                "zero-free-length view: best line k = {:.4} N/m, free length {:.4} m; F = {:.4}·L within {:.0} % for L = {:.4}–{:.4} m",
-                z.k,
-                z.free_length,
-                z.zfls_k,
-                100.0 * z.tol,
-                z.range[0],
-                z.range[1]
+                "zero-free-length view: best line k = {}, free length {}; F = {} · L within {} for L = {}",
+                Unit::Stiffness.show(z.k),
+                Unit::Length.show(z.free_length),
+                Unit::Stiffness.show(z.zfls_k),
+                Unit::Percent.show(z.tol),
+                Unit::Length.range(z.range[0], z.range[1])
             );
         }
         let list = |v: &[f64]| v.iter().map(|x| poise_core::units::plain(*x, 4)).collect::<Vec<_>>().join(", ");
         for p in self.relaxation.iter().flatten() {
             say!(
-                "{} hold at t = {:.1} s for {:.0} s: y∞ = {:.4}, τ = [{}] s, amplitudes [{}]",
+                "{} hold at t = {} for {}: y∞ = {:.4}, τ = [{}] s, amplitudes [{}]",
                 p.quantity,
-                p.start_time_s,
-                p.duration_s,
+                Unit::Time.show(p.start_time_s),
+                Unit::Time.show(p.duration_s),
                 p.y_inf,
                 list(&p.time_constants_s),
                 list(&p.amplitudes)

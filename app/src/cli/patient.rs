@@ -280,10 +280,10 @@ impl Report for CohortOutput {
         let r = &self.report;
         super::common::say_units_assumed(&r.units_assumed);
         say!(
-            "Cohort: {} of {} patients covered ({:.1} %){}",
+            "Cohort: {} of {} patients covered ({}){}",
             r.covered,
             r.patients,
-            100.0 * r.share_covered,
+            Unit::Percent.show(r.share_covered),
             if r.left_out_count > 0 { format!("; {} rows left out", r.left_out_count) } else { String::new() }
         );
         for (n, range) in &r.needed {
@@ -306,11 +306,11 @@ impl Report for CohortOutput {
             format!("{} (mm)", names.get(1).map_or("", |s| s.as_str()))
         );
         for row in &r.rows {
-            let v = |n: &str| row.adjustment.get(n).map_or("-".to_string(), |x| format!("{:.1}", x * 1e3));
+            let v = |n: &str| row.adjustment.get(n).map_or("-".to_string(), |x| Unit::Length.number(*x));
             say!(
-                "  {:<12} {:>9.1} {:>10} {:>10}  {:<7}  {}",
+                "  {:<12} {:>9} {:>10} {:>10}  {:<7}  {}",
                 row.id,
-                row.body_mass_kg,
+                Unit::Mass.number(row.body_mass_kg),
                 v(names[0]),
                 names.get(1).map_or("-".to_string(), |n| v(n)),
                 if row.covered { "yes" } else { "NO" },

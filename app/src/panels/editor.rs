@@ -10,7 +10,6 @@ use crate::document::Document;
 use crate::live::LiveAnalysis;
 use crate::panels::{BAD, LOCUS, OUT_OF_RANGE, SELECT, SPRING, STEEL, capsule, leaf_flag};
 use crate::prefs::Preferences;
-use crate::tools::subdivision::live::SubScene;
 use crate::view::{End, Handle, Selection, ViewState};
 use poise_core::linkage::energy::Frame;
 use poise_core::units::nice_step;
@@ -22,7 +21,7 @@ pub struct EditorPanel<'a> {
     pub view: &'a mut ViewState,
     pub prefs: &'a Preferences,
     /// Subdivided springs at the current pose: drawn as their physical springs.
-    pub subdivisions: &'a [SubScene],
+    pub subdivisions: &'a [crate::scene::SubScene],
     /// The selected point's locus (in the coordinates of the link given) to draw.
     pub locus: Option<(&'a poise_core::linkage::locus::Locus, usize)>,
     pub actions: &'a mut Vec<Action>,
@@ -417,12 +416,8 @@ impl EditorPanel<'_> {
         let scene = Scene::build(self.doc, self.live);
         // While animating, the view holds every pose the sweep can reach, so the arm never
         // leaves the canvas.
-        let (lo, hi) = if self.view.animate {
-            let r = reach_m(self.doc.design());
-            ([-r, -r], [r, r])
-        } else {
-            scene.bounds()
-        };
+        let (lo, hi) =
+            if self.view.animate { sweep_bounds(self.doc.design(), &self.view.anim_base_deg) } else { scene.bounds() };
         let canvas = &mut self.view.canvas;
         let size = [rect.width(), rect.height()];
         // A resized canvas re-fits; so does a solve that moved the linkage out of view.
@@ -525,7 +520,7 @@ impl EditorPanel<'_> {
                     };
                     let l = self.snap(scene.to_local(link, w), shift);
                     if self.view.keep_balanced || alt {
-                        self.actions.push(crate::tools::locus::LocusAction::DragBalanced(point, l).into());
+                        self.actions.push(Action::DragBalanced(point, l));
                     } else {
                         let [px, py] = point.params();
                         self.actions.push(Action::Preview(px, l[0]));
@@ -574,21 +569,52 @@ impl EditorPanel<'_> {
         }
     }
 
+    /// Draws the canvas, phase by phase, back to front; the labels are placed as the phases go
+    /// and painted last, clear of everything drawn.
     fn draw(&self, ui: &egui::Ui, rect: Rect, scene: &Scene) {
-        let painter = ui.painter_at(rect);
-        let vis = ui.visuals();
-        let dark = vis.dark_mode;
-        let c = &self.view.canvas;
-        let s = |w: [f64; 2]| c.to_screen(rect, w);
-        let ink = if dark { Color32::from_gray(220) } else { Color32::from_gray(35) };
-        let faint = if dark { Color32::from_gray(55) } else { Color32::from_gray(225) };
-        let link_color = if dark { Color32::from_rgb(120, 160, 220) } else { Color32::from_rgb(45, 85, 150) };
-        let (spring_color, select) = (SPRING, SELECT);
-        let font = FontId::proportional(13.0);
-        let small = FontId::proportional(11.0);
-        painter.rect_filled(rect, 0.0, vis.extreme_bg_color);
-        let d = self.doc.design();
+        let pen = Pen::new(ui, rect);
+        pen.painter.rect_filled(rect, 0.0, pen.bg);
+        let extensions = bracket_extensions(scene, self.doc.design());
+        let (mut labels, marks) = self.obstacles(&pen, scene, &extensions);
+        self.grid(&pen);
+        self.world(&pen);
+        self.point_labels(&pen, scene, &mut labels);
+        self.legend(&pen, &mut labels);
+        self.limbs(&pen);
+        self.springs(&pen, scene, &extensions, &mut labels);
+        self.links(&pen, scene, &mut labels);
+        self.coms(&pen, scene);
+        self.locus(&pen, scene, &mut labels);
+        self.attachments(&pen, scene);
+        self.gravity_and_scale(&pen, &marks);
+        labels.finish(ui, &pen.painter);
+    }
 
+    /// Hovered or dragged.
+    fn is_hot(&self, h: Handle) -> bool {
+        self.view.hovered == Some(h) || self.view.dragging == Some(h)
+    }
+
+    /// Link `u` is in an unmet equation.
+    fn unbalanced_link(&self, u: usize) -> bool {
+        self.live.summary.as_ref().is_some_and(|s| s.unbalanced_links.get(u - 1).copied().unwrap_or(false))
+    }
+
+    /// Spring `j` is in an unmet equation.
+    fn unbalanced_spring(&self, j: usize) -> bool {
+        self.live.summary.as_ref().is_some_and(|s| s.unbalanced_springs.get(j - 1).copied().unwrap_or(false))
+    }
+
+    /// The labels' placer, told what the drawing will cover, with the fixed texts (the hint, g,
+    /// the scale bar's length) placed; where the gravity arrow and the scale bar go.
+    fn obstacles(&self, pen: &Pen, scene: &Scene, extensions: &[(World, World)]) -> (Labels, Marks) {
+        let painter = &pen.painter;
+        let rect = pen.rect;
+        let c = &self.view.canvas;
+        let s = |w: [f64; 2]| self.view.canvas.to_screen(pen.rect, w);
+        let ink = pen.ink;
+        let small = pen.small.clone();
+        let d = self.doc.design();
         // The overlays' texts keep their places; every other label avoids them, and avoids what
         // is drawn: links, springs and their brackets, joints, centres of mass, attachments.
         let mut labels = Labels::new(rect);
@@ -615,8 +641,7 @@ impl EditorPanel<'_> {
                 labels.avoid(Obstacle::segment(s([w[0][0], w[0][1]]), s([w[1][0], w[1][1]]), 2.5));
             }
         }
-        let extensions = bracket_extensions(scene, d);
-        for (from, foot) in &extensions {
+        for (from, foot) in extensions {
             labels.avoid(Obstacle::segment(s(*from), s(*foot), 1.5));
         }
         // Steel springs: the pulley (its rim as a ring of short segments), the wire, the coil.
@@ -653,18 +678,28 @@ impl EditorPanel<'_> {
             _ => "drag links to pose · drag points to design · Shift snaps · wheel zooms · F fits".to_string(),
         };
         let hint_pos = rect.left_top() + Vec2::new(10.0, 8.0);
-        labels.fixed(&painter, hint_pos, Align2::LEFT_TOP, hint, small.clone(), ink.gamma_multiply(0.8));
+        labels.fixed(painter, hint_pos, Align2::LEFT_TOP, hint, small.clone(), ink.gamma_multiply(0.8));
         let g0 = rect.right_top() + Vec2::new(-40.0, 18.0);
         let g_text = format!("g = {}", poise_core::units::Unit::Acceleration.show(d.get(Param::G)));
-        labels.fixed(&painter, g0 + Vec2::new(-8.0, 18.0), Align2::RIGHT_CENTER, g_text, small.clone(), ink);
+        labels.fixed(painter, g0 + Vec2::new(-8.0, 18.0), Align2::RIGHT_CENTER, g_text, small.clone(), ink);
         let bar_m = nice_step(110.0 / c.px_per_m);
         let bar_px = (bar_m * c.px_per_m) as f32;
         let b0 = rect.left_bottom() + Vec2::new(16.0, -18.0);
         let bar_text = if bar_m >= 1.0 { format!("{bar_m} m") } else { format!("{} mm", (bar_m * 1000.0).round()) };
-        labels.fixed(&painter, b0 + Vec2::new(bar_px / 2.0, -6.0), Align2::CENTER_BOTTOM, bar_text, small.clone(), ink);
+        labels.fixed(painter, b0 + Vec2::new(bar_px / 2.0, -6.0), Align2::CENTER_BOTTOM, bar_text, small.clone(), ink);
         labels.avoid(Obstacle::segment(g0, g0 + Vec2::new(0.0, 40.0), 5.0));
         labels.avoid(Obstacle::segment(b0, b0 + Vec2::new(bar_px, 0.0), 5.0));
 
+        (labels, Marks { g0, b0, bar_px })
+    }
+
+    /// The grid, where shown.
+    fn grid(&self, pen: &Pen) {
+        let painter = &pen.painter;
+        let rect = pen.rect;
+        let c = &self.view.canvas;
+        let s = |w: [f64; 2]| self.view.canvas.to_screen(pen.rect, w);
+        let faint = pen.faint;
         // Grid.
         if self.prefs.show_grid {
             let step = nice_step(30.0 / c.px_per_m);
@@ -685,7 +720,14 @@ impl EditorPanel<'_> {
                 y += step;
             }
         }
+    }
 
+    /// The fixed world: its x-axis and a hatched ground at J1.
+    fn world(&self, pen: &Pen) {
+        let painter = &pen.painter;
+        let rect = pen.rect;
+        let s = |w: [f64; 2]| self.view.canvas.to_screen(pen.rect, w);
+        let ink = pen.ink;
         // The fixed world: its x-axis and a hatched ground at J1.
         let o = s([0.0, 0.0]);
         painter.line_segment(
@@ -701,36 +743,46 @@ impl EditorPanel<'_> {
             painter
                 .line_segment([Pos2::new(x, base.top()), Pos2::new(x - 6.0, base.top() + 7.0)], Stroke::new(1.0, ink));
         }
+    }
+
+    /// The points' labels, placed first so that they stay by their points.
+    fn point_labels(&self, pen: &Pen, scene: &Scene, labels: &mut Labels) {
+        let painter = &pen.painter;
+        let s = |w: [f64; 2]| self.view.canvas.to_screen(pen.rect, w);
+        let ink = pen.ink;
+        let font = pen.font.clone();
+        let small = pen.small.clone();
+        let d = self.doc.design();
         // The points' labels first: they stay by their points; what describes a spring or a
         // link then takes the room that is left.
         for (i, sp) in scene.springs.iter().enumerate() {
             let j = i + 1;
             for (w, label) in [(sp.0, format!("A{j}")), (sp.1, format!("B{j}"))] {
-                labels.place(&painter, s(w), Vec2::new(7.0, -7.0), Align2::LEFT_BOTTOM, label, font.clone(), ink);
+                labels.place(painter, s(w), Vec2::new(7.0, -7.0), Align2::LEFT_BOTTOM, label, font.clone(), ink);
             }
         }
         for (i, com) in scene.coms.iter().enumerate() {
             let u = i + 2;
             let text = format!("m{u} = {}", poise_core::units::Unit::Mass.show(d.get(Param::M(u))));
-            labels.place(&painter, s(*com), Vec2::new(-11.0, 9.0), Align2::RIGHT_TOP, text, small.clone(), ink);
+            labels.place(painter, s(*com), Vec2::new(-11.0, 9.0), Align2::RIGHT_TOP, text, small.clone(), ink);
         }
         labels.place(
-            &painter,
-            o,
+            painter,
+            s([0.0, 0.0]),
             Vec2::new(-8.0, 26.0),
             Align2::RIGHT_TOP,
             "link 1 (world)".into(),
             small.clone(),
             ink.gamma_multiply(0.7),
         );
+    }
 
+    /// A legend for what the colours mark, while something is marked (bottom right).
+    fn legend(&self, pen: &Pen, labels: &mut Labels) {
+        let painter = &pen.painter;
+        let rect = pen.rect;
+        let small = pen.small.clone();
         let summary = self.live.summary.as_ref();
-        let unbalanced_link =
-            |u: usize| summary.is_some_and(|s| s.unbalanced_links.get(u - 1).copied().unwrap_or(false));
-        let unbalanced_spring =
-            |j: usize| summary.is_some_and(|s| s.unbalanced_springs.get(j - 1).copied().unwrap_or(false));
-        let is_hot = |h: Handle| self.view.hovered == Some(h) || self.view.dragging == Some(h);
-        // A legend for what the colours mark, while something is marked (bottom right).
         let any_unmet = summary.is_some_and(|s| s.unbalanced_springs.iter().chain(&s.unbalanced_links).any(|b| *b));
         let any_band = self.live.band_checks.iter().any(|c| !c.within_zfls_range)
             || self.subdivisions.iter().filter(|x| !x.steel).flat_map(|x| &x.leaves).any(|l| l.out_of_range);
@@ -751,7 +803,7 @@ impl EditorPanel<'_> {
             if on {
                 // Wrapped at half the canvas, so it stays clear of the scale bar on the left.
                 let h = labels.fixed_wrapped(
-                    &painter,
+                    painter,
                     corner,
                     Align2::RIGHT_BOTTOM,
                     text.to_string(),
@@ -762,18 +814,35 @@ impl EditorPanel<'_> {
                 corner.y -= h + 3.0;
             }
         }
+    }
 
+    /// The limb (capsules seen from the side), under everything.
+    fn limbs(&self, pen: &Pen) {
+        let painter = &pen.painter;
+        let c = &self.view.canvas;
+        let s = |w: [f64; 2]| self.view.canvas.to_screen(pen.rect, w);
+        let dark = pen.dark;
         // The limb (capsules seen from the side) under everything.
         if let Some(sub) = self.subdivisions.first() {
             let skin = Color32::from_rgba_unmultiplied(225, 175, 145, if dark { 60 } else { 90 });
             for l in &sub.limbs {
-                capsule(&painter, s([l.a[0], l.a[1]]), s([l.b[0], l.b[1]]), (l.radius_m * c.px_per_m) as f32, skin);
+                capsule(painter, s([l.a[0], l.a[1]]), s([l.b[0], l.b[1]]), (l.radius_m * c.px_per_m) as f32, skin);
             }
         }
+    }
 
+    /// The springs (under the links) with their brackets, subdivisions, steel springs and bands.
+    fn springs(&self, pen: &Pen, scene: &Scene, extensions: &[(World, World)], labels: &mut Labels) {
+        let painter = &pen.painter;
+        let c = &self.view.canvas;
+        let s = |w: [f64; 2]| self.view.canvas.to_screen(pen.rect, w);
+        let ink = pen.ink;
+        let spring_color = SPRING;
+        let select = SELECT;
+        let small = pen.small.clone();
         // Springs (under the links) with their rigid brackets to the link axes; an attachment
         // whose foot lies beyond its link has the link's axis carried on to it.
-        for (from, foot) in &extensions {
+        for (from, foot) in extensions {
             painter.line_segment([s(*from), s(*foot)], Stroke::new(2.0, ink.gamma_multiply(0.6)));
         }
         for (i, sp) in scene.springs.iter().enumerate() {
@@ -782,8 +851,8 @@ impl EditorPanel<'_> {
             painter.line_segment([s(sp.2), a], Stroke::new(2.0, ink.gamma_multiply(0.6)));
             painter.line_segment([s(sp.3), b], Stroke::new(2.0, ink.gamma_multiply(0.6)));
             let selected = self.view.selection.spring() == Some(j);
-            let color = if unbalanced_spring(j) { BAD } else { spring_color };
-            if selected || is_hot(Handle::Spring(j)) {
+            let color = if self.unbalanced_spring(j) { BAD } else { spring_color };
+            if selected || self.is_hot(Handle::Spring(j)) {
                 painter.add(Shape::line(zigzag(a, b, 6.0), Stroke::new(6.0, select.gamma_multiply(0.6))));
             }
             if let Some(sub) = self.subdivisions.iter().find(|x| x.spring == j) {
@@ -821,7 +890,7 @@ impl EditorPanel<'_> {
                 } else {
                     (format!("{} springs", sub.leaves.len()), color)
                 };
-                labels.place(&painter, mid, Vec2::new(8.0, 8.0), Align2::LEFT_TOP, text, small.clone(), tc);
+                labels.place(painter, mid, Vec2::new(8.0, 8.0), Align2::LEFT_TOP, text, small.clone(), tc);
             } else if let Some(shape) = self.live.steel_shapes.iter().find(|x| x.spring == j) {
                 // A steel spring behind its wire and pulley: the virtual spring dashed, the pulley
                 // at A, the wire over it to B and the coil body from its anchor.
@@ -836,13 +905,13 @@ impl EditorPanel<'_> {
                 painter.add(Shape::line(zigzag(anchor, end, 5.0), Stroke::new(2.5, sc)));
                 painter.rect_filled(Rect::from_center_size(anchor, Vec2::splat(7.0)), 1.0, sc);
                 let text = format!("steel {j}: {}", if in_range { "in range" } else { "out of range" });
-                labels.place(&painter, end, Vec2::new(8.0, 6.0), Align2::LEFT_TOP, text, small.clone(), sc);
+                labels.place(painter, end, Vec2::new(8.0, 6.0), Align2::LEFT_TOP, text, small.clone(), sc);
             } else {
                 painter.add(Shape::line(zigzag(a, b, 6.0), Stroke::new(2.0, color)));
             }
             let mid = a + (b - a) * 0.5;
             labels.place(
-                &painter,
+                painter,
                 mid,
                 Vec2::new(8.0, -8.0),
                 Align2::LEFT_BOTTOM,
@@ -859,37 +928,55 @@ impl EditorPanel<'_> {
                 } else {
                     format!("bands {j}: out of range")
                 };
-                labels.place(&painter, mid, Vec2::new(8.0, 6.0), Align2::LEFT_TOP, text, small.clone(), band_color);
+                labels.place(painter, mid, Vec2::new(8.0, 6.0), Align2::LEFT_TOP, text, small.clone(), band_color);
             }
         }
+    }
 
+    /// The links, their joints and ends, with their numbers.
+    fn links(&self, pen: &Pen, scene: &Scene, labels: &mut Labels) {
+        let painter = &pen.painter;
+        let s = |w: [f64; 2]| self.view.canvas.to_screen(pen.rect, w);
+        let ink = pen.ink;
+        let link_color = pen.link_color;
+        let select = SELECT;
+        let font = pen.font.clone();
+        let bg = pen.bg;
         // Links, joints and link ends.
         for (i, l) in scene.links.iter().enumerate() {
             let u = i + 2;
             let (p0, p1) = (s(l.0), s(l.1));
             let selected = self.view.selection == Selection::Link(u);
-            if selected || is_hot(Handle::LinkBody(u)) {
+            if selected || self.is_hot(Handle::LinkBody(u)) {
                 painter.line_segment([p0, p1], Stroke::new(14.0, select.gamma_multiply(0.5)));
             }
-            if unbalanced_link(u) {
+            if self.unbalanced_link(u) {
                 painter.line_segment([p0, p1], Stroke::new(12.0, BAD.gamma_multiply(0.45)));
             }
             painter.line_segment([p0, p1], Stroke::new(8.0, link_color));
             let mid = p0 + (p1 - p0) * 0.5;
             let nrm = (p1 - p0).normalized().rot90();
-            labels.place(&painter, mid, nrm * 14.0, Align2::CENTER_CENTER, format!("{u}"), font.clone(), link_color);
-            let end_hot = is_hot(Handle::LinkEnd(u));
-            painter.circle(p1, if end_hot { 6.0 } else { 4.5 }, vis.extreme_bg_color, Stroke::new(2.0, ink));
+            labels.place(painter, mid, nrm * 14.0, Align2::CENTER_CENTER, format!("{u}"), font.clone(), link_color);
+            let end_hot = self.is_hot(Handle::LinkEnd(u));
+            painter.circle(p1, if end_hot { 6.0 } else { 4.5 }, bg, Stroke::new(2.0, ink));
         }
         for j in &scene.links {
-            painter.circle(s(j.0), 6.0, vis.extreme_bg_color, Stroke::new(2.0, ink));
+            painter.circle(s(j.0), 6.0, bg, Stroke::new(2.0, ink));
         }
+    }
 
+    /// The centres of mass: the quartered circle.
+    fn coms(&self, pen: &Pen, scene: &Scene) {
+        let painter = &pen.painter;
+        let s = |w: [f64; 2]| self.view.canvas.to_screen(pen.rect, w);
+        let dark = pen.dark;
+        let ink = pen.ink;
+        let select = SELECT;
         // Centres of mass: the quartered circle, with the mass.
         for (i, com) in scene.coms.iter().enumerate() {
             let u = i + 2;
             let p = s(*com);
-            let r = if is_hot(Handle::Com(u)) { 9.0 } else { 7.0 };
+            let r = if self.is_hot(Handle::Com(u)) { 9.0 } else { 7.0 };
             if self.view.selection == Selection::Com(u) {
                 painter.circle_filled(p, r + 4.0, select.gamma_multiply(0.6));
             }
@@ -906,7 +993,14 @@ impl EditorPanel<'_> {
                 painter.add(Shape::convex_polygon(pts, ink, Stroke::NONE));
             }
         }
+    }
 
+    /// The selected point's locus: where it may be while balance holds.
+    fn locus(&self, pen: &Pen, scene: &Scene, labels: &mut Labels) {
+        let painter = &pen.painter;
+        let rect = pen.rect;
+        let s = |w: [f64; 2]| self.view.canvas.to_screen(pen.rect, w);
+        let small = pen.small.clone();
         // The selected point's locus: where it may be while balance holds.
         if let Some((locus, link)) = self.locus {
             let Frame { origin: o, axis: e } = scene.frame(link);
@@ -941,10 +1035,18 @@ impl EditorPanel<'_> {
             let seen: Vec<Pos2> = locus.points.iter().map(world).filter(|p| rect.shrink(20.0).contains(*p)).collect();
             if let Some(p) = seen.get(seen.len() / 2) {
                 let text = format!("locus of {}", locus.point);
-                labels.place(&painter, *p, Vec2::new(8.0, 8.0), Align2::LEFT_TOP, text, small.clone(), color);
+                labels.place(painter, *p, Vec2::new(8.0, 8.0), Align2::LEFT_TOP, text, small.clone(), color);
             }
         }
+    }
 
+    /// The attachment points, over everything else.
+    fn attachments(&self, pen: &Pen, scene: &Scene) {
+        let painter = &pen.painter;
+        let s = |w: [f64; 2]| self.view.canvas.to_screen(pen.rect, w);
+        let ink = pen.ink;
+        let spring_color = SPRING;
+        let select = SELECT;
         // Attachment points with their labels.
         for (i, sp) in scene.springs.iter().enumerate() {
             let j = i + 1;
@@ -954,31 +1056,100 @@ impl EditorPanel<'_> {
                 if self.view.selection == Selection::Attachment(j, end) {
                     painter.circle_filled(p, 9.0, select.gamma_multiply(0.7));
                 }
-                painter.circle(p, if is_hot(h) { 6.0 } else { 4.5 }, spring_color, Stroke::new(1.5, ink));
+                painter.circle(p, if self.is_hot(h) { 6.0 } else { 4.5 }, spring_color, Stroke::new(1.5, ink));
             }
         }
+    }
 
+    /// The gravity arrow (top right) and the scale bar (bottom left).
+    fn gravity_and_scale(&self, pen: &Pen, m: &Marks) {
+        let painter = &pen.painter;
+        let ink = pen.ink;
         // Gravity arrow (top right) and scale bar (bottom left).
-        let g1 = g0 + Vec2::new(0.0, 40.0);
-        painter.arrow(g0, g1 - g0, Stroke::new(2.0, ink));
-        let b1 = b0 + Vec2::new(bar_px, 0.0);
-        painter.line_segment([b0, b1], Stroke::new(3.0, ink));
-        painter.line_segment([b0 + Vec2::new(0.0, -5.0), b0 + Vec2::new(0.0, 5.0)], Stroke::new(1.5, ink));
+        let g1 = m.g0 + Vec2::new(0.0, 40.0);
+        painter.arrow(m.g0, g1 - m.g0, Stroke::new(2.0, ink));
+        let b1 = m.b0 + Vec2::new(m.bar_px, 0.0);
+        painter.line_segment([m.b0, b1], Stroke::new(3.0, ink));
+        painter.line_segment([m.b0 + Vec2::new(0.0, -5.0), m.b0 + Vec2::new(0.0, 5.0)], Stroke::new(1.5, ink));
         painter.line_segment([b1 + Vec2::new(0.0, -5.0), b1 + Vec2::new(0.0, 5.0)], Stroke::new(1.5, ink));
-        labels.finish(ui, &painter);
     }
 }
 
 /// How far from the first joint any point of the linkage can get, in any pose: the links'
 /// lengths end to end, plus the farthest a centre of mass or an attachment sits from its link's
 /// joint.
-fn reach_m(d: &poise_core::Design) -> f64 {
-    let l = d.linkage();
-    let lengths: f64 = (2..=l.links()).map(|u| d.get(Param::L(u)).abs()).sum();
-    let norm = |x: f64, y: f64| (x * x + y * y).sqrt();
-    let coms = (2..=l.links()).map(|u| norm(d.get(Param::Sx(u)), d.get(Param::Sy(u))));
-    let ends = (1..=l.springs().len())
-        .flat_map(|j| [norm(d.get(Param::Ax(j)), d.get(Param::Ay(j))), norm(d.get(Param::Bx(j)), d.get(Param::By(j)))]);
-    let extra = coms.chain(ends).fold(0.0f64, f64::max);
-    (lengths + extra).max(0.05)
+/// The box that holds the linkage in every pose Animate visits (each joint ±60° about its pose
+/// when Animate began, `base_deg`): the joints, the tip, the centres of mass and the springs'
+/// ends at the sweep's corners and midpoints, so the view stays as close as the sweep allows.
+fn sweep_bounds(d: &poise_core::Design, base_deg: &[f64]) -> ([f64; 2], [f64; 2]) {
+    let joints = d.linkage().links().saturating_sub(1);
+    let steps: &[f64] = if joints <= 3 { &[-60.0, -30.0, 0.0, 30.0, 60.0] } else { &[-60.0, 0.0, 60.0] };
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    let mut add = |p: [f64; 2]| {
+        if p[0].is_finite() && p[1].is_finite() {
+            lo = [lo[0].min(p[0]), lo[1].min(p[1])];
+            hi = [hi[0].max(p[0]), hi[1].max(p[1])];
+        }
+    };
+    add([0.0, 0.0]);
+    let total = steps.len().pow(joints as u32);
+    for mut k in 0..total {
+        let angles: Vec<f64> = (0..joints)
+            .map(|i| {
+                let step = steps[k % steps.len()];
+                k /= steps.len();
+                (base_deg.get(i).copied().unwrap_or(0.0) + step).to_radians()
+            })
+            .collect();
+        let g = d.geometry(&poise_core::linkage::pose::pose_from_joint_angles(&angles));
+        g.joints.iter().chain(&g.centres).copied().chain([g.tip]).for_each(&mut add);
+        g.springs.iter().for_each(|(a, b)| {
+            add(*a);
+            add(*b);
+        });
+    }
+    if !(lo[0].is_finite() && hi[0].is_finite()) {
+        return ([-0.5, -0.5], [0.5, 0.5]);
+    }
+    // A margin for the labels and the attachments' brackets.
+    let m = 0.05 * (hi[0] - lo[0]).max(hi[1] - lo[1]).max(0.05);
+    ([lo[0] - m, lo[1] - m], [hi[0] + m, hi[1] + m])
+}
+
+/// What every phase of the canvas draws with: the painter, the area and the theme's inks.
+struct Pen {
+    painter: egui::Painter,
+    rect: Rect,
+    dark: bool,
+    bg: Color32,
+    ink: Color32,
+    faint: Color32,
+    link_color: Color32,
+    font: FontId,
+    small: FontId,
+}
+
+impl Pen {
+    fn new(ui: &egui::Ui, rect: Rect) -> Pen {
+        let vis = ui.visuals();
+        let dark = vis.dark_mode;
+        Pen {
+            painter: ui.painter_at(rect),
+            rect,
+            dark,
+            bg: vis.extreme_bg_color,
+            ink: if dark { Color32::from_gray(220) } else { Color32::from_gray(35) },
+            faint: if dark { Color32::from_gray(55) } else { Color32::from_gray(225) },
+            link_color: if dark { Color32::from_rgb(120, 160, 220) } else { Color32::from_rgb(45, 85, 150) },
+            font: FontId::proportional(13.0),
+            small: FontId::proportional(11.0),
+        }
+    }
+}
+
+/// Where the gravity arrow starts and the scale bar lies (their texts are placed first).
+struct Marks {
+    g0: Pos2,
+    b0: Pos2,
+    bar_px: f32,
 }

@@ -267,7 +267,16 @@ mod tests {
         assert_eq!(b.dir, d.join("sub"));
         b.enter("..");
         assert_eq!(b.dir, d);
-        let mut s = FileBrowser::new(crate::tools::bands::EXPORT_CSV, Some(d.clone()), "fit");
+        // A file written: its extension is added to the name typed.
+        const WRITE_CSV: crate::action::FilePurpose = crate::action::FilePurpose {
+            title: "Write a table",
+            verb: "Write",
+            extensions: &["csv"],
+            writes: true,
+            file_name: "table.csv",
+            then: |p| crate::action::Action::SaveTo(p),
+        };
+        let mut s = FileBrowser::new(WRITE_CSV, Some(d.clone()), "fit");
         assert_eq!(s.choose(), Some(d.join("fit.csv")));
         s.input = "nowhere/fit.csv".into();
         assert_eq!(s.choose(), None);

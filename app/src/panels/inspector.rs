@@ -13,7 +13,9 @@ pub struct Inspector<'a> {
     pub live: &'a crate::live::LiveAnalysis,
     pub view: &'a ViewState,
     /// The selected spring's subdivision at this pose, when it is subdivided.
-    pub sub: Option<&'a crate::tools::subdivision::live::SubScene>,
+    pub sub: Option<&'a crate::scene::SubScene>,
+    /// The ways the tools offer to make the selected spring.
+    pub realisations: Vec<crate::tools::Realisation>,
     pub actions: &'a mut Vec<Action>,
 }
 
@@ -70,8 +72,8 @@ impl Inspector<'_> {
                 param_row(ui, self.doc, p, true, self.actions);
             }
         });
-        if let Some(j) = self.view.selection.spring() {
-            realise_as(ui, self.doc, j, self.actions);
+        if self.view.selection.spring().is_some() {
+            realise_as(ui, &self.realisations, self.actions);
         }
         if let Some(j) = self.view.selection.spring()
             && ui.button(format!("Remove spring {j}")).on_hover_text("Remove this spring (undoable)").clicked()
@@ -83,7 +85,7 @@ impl Inspector<'_> {
 
 /// Why a subdivided spring's physical springs are drawn magenta: which leaf, which limb, by how
 /// much (here and at worst over the workspace), and what to do when an end lies inside the limb.
-pub fn limb_cuts(sub: &crate::tools::subdivision::live::SubScene) -> Vec<String> {
+pub fn limb_cuts(sub: &crate::scene::SubScene) -> Vec<String> {
     use poise_core::units::Unit;
     let mut out = Vec::new();
     for (i, l) in sub.leaves.iter().enumerate() {
@@ -113,52 +115,16 @@ pub fn limb_cuts(sub: &crate::tools::subdivision::live::SubScene) -> Vec<String>
     out
 }
 
-/// "Realise as": how spring `j` is made (ideal, bands, a steel spring, or subdivided), the
-/// choice of another, and the steel spring's numbers when it is one.
-fn realise_as(ui: &mut egui::Ui, doc: &Document, j: usize, actions: &mut Vec<Action>) {
-    use crate::commands::Command;
-    use crate::tools::bands::BandsAction;
-    use crate::tools::steel::SteelAction;
-    use crate::tools::steel::{coil_lines, coil_name, realisation};
+/// "Realise as": how the selected spring is made (ideal, bands, a steel spring, or subdivided)
+/// and the choice of another, as the tools offer them.
+fn realise_as(ui: &mut egui::Ui, choices: &[crate::tools::Realisation], actions: &mut Vec<Action>) {
     ui.add_space(4.0);
-    let now = realisation(doc, j);
     ui.label("Realise as");
     ui.horizontal_wrapped(|ui| {
-        if ui
-            .selectable_label(now == "ideal", "ideal")
-            .on_hover_text("An ideal zero-free-length spring of rate k (what the design equations assume)")
-            .clicked()
-            && now != "ideal"
-        {
-            actions.push(SteelAction::MakeIdeal(j).into());
-        }
-        if ui
-            .selectable_label(now == "bands", "bands")
-            .on_hover_text("Rubber bands of a fitted material: the Bands tab assigns them")
-            .clicked()
-        {
-            actions.push(BandsAction::ForSpring(j).into());
-            actions.push(Action::Command(Command::ViewBands));
-        }
-        if ui
-            .selectable_label(now == "steel spring", "steel spring")
-            .on_hover_text(
-                "A helical extension spring behind a wire and pulley: the Steel springs tab sizes or picks one",
-            )
-            .clicked()
-        {
-            actions.push(SteelAction::RealiseAsSteel(j).into());
-            actions.push(Action::Command(Command::ViewSteel));
-        }
-        if now == "subdivided" {
-            ui.label(egui::RichText::new("subdivided").strong())
-                .on_hover_text("Several physical springs: the Subdivision tab");
+        for c in choices {
+            if ui.selectable_label(c.chosen, c.label).on_hover_text(c.tip).clicked() {
+                actions.extend(c.then.iter().cloned());
+            }
         }
     });
-    if let Some(c) = doc.spring_coil(j) {
-        ui.label(egui::RichText::new(coil_name(c)).strong());
-        for line in coil_lines(c) {
-            ui.label(line);
-        }
-    }
 }

@@ -38,14 +38,13 @@ impl MenuBar<'_> {
                 self.item(ui, Command::SaveAs, true);
                 ui.separator();
                 ui.menu_button("Export", |ui| {
-                    let idle = !crate::tools::Tool::busy(&self.wb.tools.export);
                     for cmd in [
                         Command::ExportDrawingSvg,
                         Command::ExportDrawingDxf,
                         Command::ExportCutList,
                         Command::ExportReport,
                     ] {
-                        self.item(ui, cmd, idle);
+                        self.item(ui, cmd, self.wb.tools.can_run(cmd));
                     }
                 });
                 ui.separator();

@@ -43,13 +43,13 @@ pub const CUTS_LIMB: Color32 = Color32::from_rgb(210, 0, 150);
 pub const STEEL: Color32 = Color32::from_rgb(70, 110, 170);
 
 /// Whether a physical spring cuts the limb, now or somewhere in the workspace.
-pub fn leaf_cuts(l: &crate::tools::subdivision::live::SceneLeaf) -> bool {
+pub fn leaf_cuts(l: &crate::scene::SceneLeaf) -> bool {
     l.cuts_in_workspace || l.clearance_now_m.is_some_and(|c| c < 0.0)
 }
 
 /// A physical spring's warning colour: magenta where it cuts the limb (now or somewhere in the
 /// workspace), purple where it leaves its bands' or steel spring's range; None when all is well.
-pub fn leaf_flag(l: &crate::tools::subdivision::live::SceneLeaf) -> Option<Color32> {
+pub fn leaf_flag(l: &crate::scene::SceneLeaf) -> Option<Color32> {
     if leaf_cuts(l) {
         Some(CUTS_LIMB)
     } else if l.out_of_range {

@@ -47,7 +47,7 @@ impl StatusView {
             .collect();
         let mut steel_out: Vec<String> =
             wb.live.steel.iter().filter(|c| !c.in_range()).map(|c| format!("spring {}", c.spring)).collect();
-        for sc in &wb.tools.subdivision.live.scenes {
+        for sc in wb.tools.overlay(&wb.doc, &wb.view).subdivisions {
             if sc.leaves.iter().any(|l| l.out_of_range) {
                 let list = if sc.steel { &mut steel_out } else { &mut out_of_range };
                 list.push(format!("spring {} (physical springs)", sc.spring));

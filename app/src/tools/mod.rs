@@ -4,7 +4,6 @@
 //! type that implements `Tool`, its `mod` line and its line in the list.
 
 pub mod bands;
-pub mod boxed;
 pub mod cohort;
 pub mod export;
 pub mod locus;
@@ -17,7 +16,8 @@ pub mod subdivision;
 pub mod tolerance;
 pub mod unit;
 
-pub use unit::{Cx, IsToolAction, Peers, Place, Session, Show, Tool, ToolAction};
+pub use actions::ToolAction;
+pub use unit::{Cx, IsToolAction, Overlay, Place, Realisation, Session, Show, Tool};
 
 use crate::action::Action;
 
@@ -36,31 +36,96 @@ impl<T: Tool> Drawn for T {
     }
 }
 
-/// Declares [`Tools`] and its dispatch over the tools listed.
+/// Declares [`Tools`], the closed [`ToolAction`] enum (one variant per tool) and their dispatch
+/// over the tools listed: an action reaches its tool by a `match` the compiler checks.
 macro_rules! tools {
-    ($($field:ident: $ty:ty),* $(,)?) => {
+    ($($field:ident: $ty:ident, $act:path => $variant:ident),* $(,)?) => {
         /// Every tool of the workbench, by name.
         #[derive(Debug, Default)]
         pub struct Tools {
-            $(pub $field: $ty,)*
+            $(pub $field: $field::$ty,)*
         }
+
+        $(
+            impl From<$act> for Action {
+                fn from(a: $act) -> Action {
+                    Action::Tool(ToolAction::$variant(a))
+                }
+            }
+        )*
 
         impl Tools {
             /// The tools' names, in the order they are listed.
-            pub const NAMES: &[&str] = &[$(<$ty as Tool>::NAME),*];
+            pub const NAMES: &[&str] = &[$(<$field::$ty as Tool>::NAME),*];
 
-            /// Applies a tool's action to the tool it belongs to. The tool is taken out while it
-            /// acts, so that it sees the others (as [`Peers`]) but never itself.
+            /// Applies a tool's action to the tool it belongs to; an action that asks for the
+            /// session's results ([`Tool::needs_session`]) finds them in `cx.session`.
             pub fn apply(&mut self, action: ToolAction, cx: &mut Cx) {
+                match action {
+                    $(
+                        ToolAction::$variant(a) => {
+                            if <$field::$ty as Tool>::needs_session(&a) {
+                                cx.session = Some(self.session(cx.doc.revision()));
+                            }
+                            self.$field.apply(a, cx);
+                            cx.session = None;
+                        }
+                    )*
+                }
+            }
+
+            /// The action of the tool that owns command `cmd` (see [`Tool::command`]).
+            pub fn command(&self, cmd: crate::commands::Command) -> Option<ToolAction> {
                 $(
-                    if action.is::<<$ty as Tool>::Action>() {
-                        let Some(a) = action.downcast::<<$ty as Tool>::Action>() else { return };
-                        let mut tool = std::mem::take(&mut self.$field);
-                        tool.apply(a, cx, self);
-                        self.$field = tool;
-                        return;
+                    if let Some(a) = self.$field.command(cmd) {
+                        return Some(ToolAction::$variant(a));
                     }
                 )*
+                None
+            }
+
+            /// Whether command `cmd` can run now (every tool that owns it agrees).
+            pub fn can_run(&self, cmd: crate::commands::Command) -> bool {
+                true $(&& self.$field.can_run(cmd))*
+            }
+
+            /// What the tools draw on the linkage canvas.
+            pub fn overlay(&self, doc: &crate::document::Document, view: &crate::view::ViewState) -> Overlay<'_> {
+                let mut o = Overlay::default();
+                $(self.$field.overlay(doc, view, &mut o);)*
+                o
+            }
+
+            /// The action of the tool that keeps balance while `point` is dragged to `target_m`.
+            pub fn drag_balanced(
+                &self,
+                point: poise_core::linkage::locus::LocusPoint,
+                target_m: [f64; 2],
+            ) -> Option<ToolAction> {
+                $(
+                    if let Some(a) = self.$field.drag_balanced(point, target_m) {
+                        return Some(ToolAction::$variant(a));
+                    }
+                )*
+                None
+            }
+
+            /// The ways the tools offer to make spring `spring`, in their order.
+            pub fn realisations(&self, doc: &crate::document::Document, spring: usize) -> Vec<Realisation> {
+                let mut all = Vec::new();
+                $(self.$field.realisations(doc, spring, &mut all);)*
+                all.sort_by_key(|r| r.order);
+                all
+            }
+
+            /// Draws the tools' inspector sections under the selection.
+            pub fn inspector_sections(&mut self, ui: &mut egui::Ui, show: &Show, actions: &mut Vec<Action>) {
+                $(self.$field.inspector_section(ui, show, actions);)*
+            }
+
+            /// Draws panel `panel` where a tool owns it; whether one did.
+            pub fn panel_ui(&mut self, panel: crate::action::PanelKind, ui: &mut egui::Ui, gpu_3d: bool) -> bool {
+                false $(|| self.$field.panel_ui(panel, ui, gpu_3d))*
             }
 
             /// Takes finished background work.
@@ -87,15 +152,16 @@ macro_rules! tools {
                 $(self.$field.forget();)*
             }
 
-            /// The tools' state for an offscreen copy of the workbench.
+            /// The tools' state for an offscreen copy of the workbench: settings and results,
+            /// never a running job.
             pub fn copy_view(&self) -> Tools {
-                Tools { $($field: self.$field.copy_view(),)* }
+                Tools { $($field: self.$field.clone(),)* }
             }
 
             /// Draws the windows of the tools that have one.
             pub fn windows(&mut self, ctx: &egui::Context, show: &Show, actions: &mut Vec<Action>) {
                 $(
-                    if <$ty as Tool>::PLACE == Place::Window {
+                    if <$field::$ty as Tool>::PLACE == Place::Window {
                         self.$field.window(ctx, show, actions);
                     }
                 )*
@@ -104,7 +170,7 @@ macro_rules! tools {
             fn at(&mut self, place: Place) -> Vec<&mut dyn Drawn> {
                 let mut here: Vec<&mut dyn Drawn> = Vec::new();
                 $(
-                    if <$ty as Tool>::PLACE == place {
+                    if <$field::$ty as Tool>::PLACE == place {
                         here.push(&mut self.$field);
                     }
                 )*
@@ -112,8 +178,9 @@ macro_rules! tools {
             }
         }
 
-        impl Peers for Tools {
-            fn session(&self, revision: u64) -> Session {
+        impl Tools {
+            /// Every tool's results for the report, at document revision `revision`.
+            pub fn session(&self, revision: u64) -> Session {
                 let mut s = Session::default();
                 $(self.$field.session(revision, &mut s);)*
                 s
@@ -122,19 +189,31 @@ macro_rules! tools {
     };
 }
 
-tools! {
-    bands: bands::BandsView,
-    measurements: measurements::MeasureView,
-    subdivision: subdivision::SubdivisionTool,
-    relations: relations::RelationsView,
-    locus: locus::LocusView,
-    optimise: optimise::OptimiseView,
-    tolerance: tolerance::ToleranceView,
-    payload: payload::PayloadView,
-    export: export::Export,
-    steel: steel::SteelView,
-    cohort: cohort::CohortView,
+/// The registry: every tool, one line each (its folder, its type, its action type, the
+/// [`ToolAction`] variant that carries that action). It feeds [`tools!`] here and the
+/// [`actions::ToolAction`] enum, which the workbench's `Action` holds without depending on the
+/// tools.
+macro_rules! registry {
+    ($then:ident) => {
+        $then! {
+            bands: BandsView, crate::tools::bands::action::BandsAction => Bands,
+            measurements: MeasureView, crate::tools::measurements::action::MeasureAction => Measurements,
+            subdivision: SubdivisionTool, crate::tools::subdivision::action::SubdivisionAction => Subdivision,
+            relations: RelationsView, crate::tools::relations::action::RelationsAction => Relations,
+            locus: LocusView, crate::tools::locus::action::LocusAction => Locus,
+            optimise: OptimiseView, crate::tools::optimise::action::OptimiseAction => Optimise,
+            tolerance: ToleranceView, crate::tools::tolerance::action::ToleranceAction => Tolerance,
+            payload: PayloadView, crate::tools::payload::action::PayloadAction => Payload,
+            export: Export, crate::tools::export::action::ExportAction => Export,
+            steel: SteelView, crate::tools::steel::action::SteelAction => Steel,
+            cohort: CohortView, crate::tools::cohort::action::CohortAction => Cohort,
+        }
+    };
 }
+
+pub mod actions;
+
+registry!(tools);
 
 impl Tools {
     /// Draws the tools placed in `tab`, side by side, each scrolling on its own; whether any

@@ -1,7 +1,7 @@
 //! What a tool is: a [`Tool`] owns its settings, its background job, its cache and its own
 //! actions; the workbench hands it a [`Cx`] (the document, the view, the status line) to act on
 //! and a [`Show`] (plain data) to draw from. Tools never name the workbench or each other: what
-//! one needs from another goes through [`Peers`].
+//! one needs of the others' results comes as the [`Session`] in [`Cx::session`].
 
 use std::fmt::Debug;
 
@@ -10,7 +10,6 @@ use crate::document::Document;
 use crate::live::LiveAnalysis;
 use crate::message::Message;
 use crate::prefs::Preferences;
-pub use crate::tools::boxed::{IsToolAction, ToolAction};
 use crate::view::{Tab, ViewState};
 
 /// Where a tool draws itself.
@@ -36,18 +35,11 @@ pub struct Session {
     pub payload: Option<(poise_core::robust::payload::PayloadReport, bool)>,
 }
 
-/// What a tool may ask of the others.
-pub trait Peers {
-    /// Every tool's results for the report, at document revision `revision`.
-    fn session(&self, revision: u64) -> Session;
-}
+/// What a tool's action type is: plain data the workbench's `Action` carries (every such type
+/// is one, nothing to declare).
+pub trait IsToolAction: Debug + Clone + PartialEq + Send + 'static {}
 
-/// No peers (a tool on its own, in tests).
-impl Peers for () {
-    fn session(&self, _: u64) -> Session {
-        Session::default()
-    }
-}
+impl<A: Debug + Clone + PartialEq + Send + 'static> IsToolAction for A {}
 
 /// What a tool acts on.
 #[derive(Debug)]
@@ -58,6 +50,9 @@ pub struct Cx<'a> {
     pub message: &'a mut Message,
     /// Actions for the workbench to apply after this one (a file dialog, another tool's).
     pub then: &'a mut Vec<Action>,
+    /// The other tools' results, while an action that asked for them ([`Tool::needs_session`])
+    /// is applied; `None` otherwise.
+    pub session: Option<Session>,
 }
 
 impl Cx<'_> {
@@ -105,15 +100,90 @@ macro_rules! job_slot_hooks {
 }
 pub(crate) use job_slot_hooks;
 
-pub trait Tool: Default + Debug + 'static {
+/// What the tools put on the linkage canvas, as plain data the editor draws (and the inspector
+/// and the status bar read): filled by [`Tool::overlay`].
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Overlay<'a> {
+    /// Every subdivided spring at the current pose.
+    pub subdivisions: &'a [crate::scene::SubScene],
+    /// The selected point's locus (where it may be while balance holds), in the coordinates of
+    /// the link given.
+    pub locus: Option<(&'a poise_core::linkage::locus::Locus, usize)>,
+}
+
+impl<'a> Overlay<'a> {
+    /// Spring `j`'s subdivision at this pose, where it is subdivided.
+    pub fn subdivision(&self, j: usize) -> Option<&'a crate::scene::SubScene> {
+        self.subdivisions.iter().find(|s| s.spring == j)
+    }
+}
+
+/// One way a tool offers to make the selected spring (the inspector's "Realise as").
+#[derive(Debug, Clone, PartialEq)]
+pub struct Realisation {
+    /// Its place among the choices (ideal first).
+    pub order: u8,
+    pub label: &'static str,
+    pub tip: &'static str,
+    /// The spring is made this way now.
+    pub chosen: bool,
+    /// What choosing it does (nothing where it is chosen already or made elsewhere).
+    pub then: Vec<Action>,
+}
+
+/// A tool is `Clone` for an offscreen copy of the workbench (a panel drawn to a PNG): its
+/// settings and results, never a running job ([`crate::job::JobSlot`] clones empty).
+pub trait Tool: Default + Clone + Debug + 'static {
     /// What its panels ask of it.
     type Action: IsToolAction;
     /// Its name (in messages and the registry).
     const NAME: &'static str;
     const PLACE: Place;
 
-    /// Applies one of its actions; `peers` are the other tools.
-    fn apply(&mut self, action: Self::Action, cx: &mut Cx, peers: &dyn Peers);
+    /// Applies one of its actions.
+    fn apply(&mut self, action: Self::Action, cx: &mut Cx);
+
+    /// Whether `action` needs the other tools' results ([`Cx::session`]: the report's export).
+    fn needs_session(_action: &Self::Action) -> bool {
+        false
+    }
+
+    /// Its action for a workbench command it owns (a menu item that opens its window or asks
+    /// for a file), given its state; `None` for the others.
+    fn command(&self, _cmd: crate::commands::Command) -> Option<Self::Action> {
+        None
+    }
+
+    /// Whether command `cmd`, where it owns it, can run now (its menu item is greyed otherwise).
+    fn can_run(&self, _cmd: crate::commands::Command) -> bool {
+        true
+    }
+
+    /// What it draws on the linkage canvas (see [`Overlay`]).
+    fn overlay<'a>(&'a self, _doc: &Document, _view: &ViewState, _into: &mut Overlay<'a>) {}
+
+    /// Its action for a point dragged on the canvas with balance kept (the followers re-solve);
+    /// `target_m` in the point's link frame.
+    fn drag_balanced(
+        &self,
+        _point: poise_core::linkage::locus::LocusPoint,
+        _target_m: [f64; 2],
+    ) -> Option<Self::Action> {
+        None
+    }
+
+    /// The ways it offers to make spring `spring` (the inspector's "Realise as").
+    fn realisations(&self, _doc: &Document, _spring: usize, _into: &mut Vec<Realisation>) {}
+
+    /// Its section in the inspector under the selection (drawn for every selection; most tools
+    /// draw nothing).
+    fn inspector_section(&mut self, _ui: &mut egui::Ui, _show: &Show, _actions: &mut Vec<Action>) {}
+
+    /// Draws panel `panel` where it is this tool's (headless rendering of one panel); whether it
+    /// was.
+    fn panel_ui(&mut self, _panel: crate::action::PanelKind, _ui: &mut egui::Ui, _gpu_3d: bool) -> bool {
+        false
+    }
 
     /// Takes finished background work (every frame).
     fn poll(&mut self, _cx: &mut Cx) {}
@@ -136,12 +206,6 @@ pub trait Tool: Default + Debug + 'static {
 
     /// What it adds to the design report.
     fn session(&self, _revision: u64, _into: &mut Session) {}
-
-    /// Its state for an offscreen copy of the workbench (a panel exported as PNG): settings and
-    /// results, never a running job.
-    fn copy_view(&self) -> Self {
-        Self::default()
-    }
 
     /// Draws it in its place ([`Place::Tab`], [`Place::Inspector`]).
     fn ui(&mut self, _ui: &mut egui::Ui, _show: &Show, _actions: &mut Vec<Action>) {}

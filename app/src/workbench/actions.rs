@@ -1,9 +1,6 @@
 //! Commands and actions: what a menu, a key or a panel asks for, applied to the document.
 
 use super::*;
-use crate::tools::export;
-use crate::tools::optimise::OptimiseAction;
-use crate::tools::relations::RelationsAction;
 use crate::view::Selection;
 
 impl Workbench {
@@ -18,11 +15,17 @@ impl Workbench {
                 None => self.run(Command::SaveAs),
             },
             Command::SaveAs => self.browse(FilePurpose::SAVE_PROJECT),
-            // The export asks where to write only where it can write (its tool says why not).
-            Command::ExportDrawingSvg => self.apply(export::ExportAction::Ask(export::ExportKind::Svg)),
-            Command::ExportDrawingDxf => self.apply(export::ExportAction::Ask(export::ExportKind::Dxf)),
-            Command::ExportCutList => self.apply(export::ExportAction::Ask(export::ExportKind::CutList)),
-            Command::ExportReport => self.apply(export::ExportAction::Ask(export::ExportKind::Report)),
+            // The tools' own commands reach them through the registry, never by name.
+            Command::ExportDrawingSvg
+            | Command::ExportDrawingDxf
+            | Command::ExportCutList
+            | Command::ExportReport
+            | Command::ShowRelations
+            | Command::ShowOptimise
+            | Command::ShowCohort => match self.tools.command(cmd) {
+                Some(a) => self.apply(Action::Tool(a)),
+                None => self.error(format!("No tool takes the command {}", cmd.label())),
+            },
             Command::Quit => self.guarded(Pending::Close),
             Command::Undo => {
                 let label = self.doc.undo_stack().next_undo().map(Edit::label);
@@ -67,7 +70,6 @@ impl Workbench {
                 Some(j) => self.grow_from_spring(j),
                 None => self.info("Select a spring first (from the world to the last link's distal joint)"),
             },
-            Command::ShowRelations => self.apply(RelationsAction::Show(!self.tools.relations.open)),
             Command::ToggleKeepBalanced => {
                 self.view.keep_balanced = !self.view.keep_balanced;
                 self.info(if self.view.keep_balanced {
@@ -91,8 +93,6 @@ impl Workbench {
             Command::ToggleTheme => self.prefs.dark_mode = !self.prefs.dark_mode,
             Command::ShowHelp => self.view.show_help = !self.view.show_help,
             Command::ShowAbout => self.view.show_about = !self.view.show_about,
-            Command::ShowOptimise => self.apply(OptimiseAction::Show(true)),
-            Command::ShowCohort => self.apply(crate::tools::cohort::CohortAction::Show(true)),
             Command::ViewLinkage
             | Command::ViewBands
             | Command::ViewMeasurements
@@ -158,6 +158,10 @@ impl Workbench {
                 let _ = self.export_panel_png(&p, panel);
             }
             Action::Tool(a) => self.with_tools(|tools, cx| tools.apply(a, cx)),
+            Action::DragBalanced(point, target_m) => match self.tools.drag_balanced(point, target_m) {
+                Some(a) => self.with_tools(|tools, cx| tools.apply(a, cx)),
+                None => self.error("No tool keeps balance while dragging"),
+            },
             Action::Browse(purpose) => self.browse(purpose),
             Action::FileChosen(purpose, p) => self.file_chosen(purpose, p),
             Action::FileCancelled => self.files = None,

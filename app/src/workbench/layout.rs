@@ -83,7 +83,17 @@ impl Workbench {
                             doc: &self.doc,
                             live: &self.live,
                             view: &self.view,
-                            sub: self.view.selection.spring().and_then(|j| self.tools.subdivision.live.scene(j)),
+                            sub: self
+                                .view
+                                .selection
+                                .spring()
+                                .and_then(|j| self.tools.overlay(&self.doc, &self.view).subdivision(j)),
+                            realisations: self
+                                .view
+                                .selection
+                                .spring()
+                                .map(|j| self.tools.realisations(&self.doc, j))
+                                .unwrap_or_default(),
                             actions: &mut actions,
                         }
                         .ui(ui);
@@ -94,6 +104,7 @@ impl Workbench {
                             prefs: &self.prefs,
                             gpu_3d: self.gpu_3d,
                         };
+                        self.tools.inspector_sections(ui, &show, &mut actions);
                         self.tools.inspector_ui(ui, &show, &mut actions);
                     });
                 });
@@ -173,15 +184,14 @@ impl Workbench {
     }
 
     pub(super) fn editor_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        let point = self.view.selection.point();
-        let locus = point.and_then(|p| Some((self.tools.locus.shown_for(p)?, p.link(self.doc.design().linkage())?)));
+        let overlay = self.tools.overlay(&self.doc, &self.view);
         panels::editor::EditorPanel {
-            locus,
+            locus: overlay.locus,
             doc: &self.doc,
             live: &self.live,
             view: &mut self.view,
             prefs: &self.prefs,
-            subdivisions: &self.tools.subdivision.live.scenes,
+            subdivisions: overlay.subdivisions,
             actions,
         }
         .ui(ui);
@@ -207,8 +217,9 @@ impl Workbench {
             PanelKind::Bands => self.tab_ui_of(Tab::Bands, ui, &mut actions),
             PanelKind::Measurements => self.tab_ui_of(Tab::Measurements, ui, &mut actions),
             PanelKind::Subdivision => self.tab_ui_of(Tab::Subdivision, ui, &mut actions),
-            PanelKind::Section => self.tools.subdivision.section_ui(ui),
-            PanelKind::View3d => self.tools.subdivision.view3d_ui(ui, self.gpu_3d),
+            PanelKind::Section | PanelKind::View3d => {
+                self.tools.panel_ui(panel, ui, self.gpu_3d);
+            }
             PanelKind::All => {}
         });
         for a in actions {

@@ -152,6 +152,7 @@ impl Workbench {
                 view: &mut self.view,
                 message: &mut self.message,
                 then: &mut then,
+                session: None,
             };
             f(&mut self.tools, &mut cx)
         };

@@ -449,8 +449,9 @@ impl ArmDesign {
                 Ok(())
             }
             Some((w, _)) => Err(CoreError::Arm(format!(
-                "no solution for {}: the best attempt leaves a relative balance error of {w:.2e}",
-                unknowns.iter().map(|u| u.name()).collect::<Vec<_>>().join(", ")
+                "no solution for {}: the best attempt leaves a relative balance error of {}",
+                unknowns.iter().map(|u| u.name()).collect::<Vec<_>>().join(", "),
+                crate::units::Unit::Plain.residual(w)
             ))),
             None => Err(CoreError::Arm("no solution found".into())),
         }

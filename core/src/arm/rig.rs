@@ -42,6 +42,16 @@ pub enum Convention {
     RawTable,
 }
 
+impl Convention {
+    /// The convention in words (`the rig's raw table`).
+    pub fn words(self) -> &'static str {
+        match self {
+            Convention::PaperStates => "the paper's states table",
+            Convention::RawTable => "the rig's raw table",
+        }
+    }
+}
+
 const PHI: [Field; 4] = [
     Field { what: "φ1", names: &["phi1", "φ1"] },
     Field { what: "φ2", names: &["phi2", "φ2"] },

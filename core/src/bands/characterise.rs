@@ -143,12 +143,13 @@ fn branch_points(
         return Err(CoreError::Fit(format!(
             "only {} of the {} points of loading branch {} can be fitted: {low} below the minimum stretch {min_stretch} \
              (--min-stretch; the branch reaches λ = {:.4} with L0 = {} m), {high} beyond λ = {MAX_STRETCH}, \
-             {weak} with a force at or below {floor:.3e} N (zero or negative)",
+             {weak} with a force at or below {} (zero or negative)",
             fl.len(),
             seg.end - seg.start,
             seg.cycle,
             lambda[seg.start..seg.end].iter().copied().filter(|l| l.is_finite()).fold(f64::NEG_INFINITY, f64::max),
             length0_m,
+            crate::units::prefixed(floor, "N", 3),
         )));
     }
     Ok((fl, ff, len))

@@ -60,6 +60,13 @@ impl Model {
         }
     }
 
+    /// A fitted parameter with its standard error, in one unit and at the error's precision
+    /// (`-11.29 ± 0.24 kPa`, `4.191 ± 0.042`).
+    pub fn show_estimate(name: &str, v: f64, se: f64) -> String {
+        let symbol = if name.starts_with("alpha") || name == "Jm" { "" } else { "Pa" };
+        crate::units::estimate(v, se, symbol)
+    }
+
     /// Parameter names (SI: Pa for moduli).
     pub fn param_names(self) -> Vec<&'static str> {
         match self {
@@ -498,12 +505,16 @@ pub fn fit_hyperelastic(
         let (fmin, fmax) = force.iter().fold((f64::INFINITY, 0.0f64), |(a, b), f| (a.min(*f), b.max(*f)));
         CoreError::Fit(format!(
             "the {} fit failed from every starting point: the cost was not finite at any of them \
-             ({} points, stretch {:.4}–{:.4}, force {fmin:.3e}–{fmax:.3e} N, cross-section {:e} m² × {} strands)",
+             ({} points, stretch {}, force {}–{}, cross-section {} × {} strands)",
             model.name(),
             lambda.len(),
-            lambda.iter().copied().fold(f64::INFINITY, f64::min),
-            lambda.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-            geometry.area_m2,
+            crate::units::Unit::Ratio.range(
+                lambda.iter().copied().fold(f64::INFINITY, f64::min),
+                lambda.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+            ),
+            crate::units::prefixed(fmin, "N", 3),
+            crate::units::prefixed(fmax, "N", 3),
+            crate::units::Unit::Area.show(geometry.area_m2),
             geometry.strands
         ))
     })?;
@@ -513,11 +524,11 @@ pub fn fit_hyperelastic(
     }
     if !(r.ssr.is_finite() && r.x.iter().all(|v| v.is_finite())) {
         return Err(CoreError::Fit(format!(
-            "the {} fit did not reach a finite answer on these data (forces up to {:.3e} N on {:e} m²): \
+            "the {} fit did not reach a finite answer on these data (forces up to {} on {}): \
              check the units of the columns and the band geometry",
             model.name(),
-            force.iter().copied().fold(0.0, f64::max),
-            scale
+            crate::units::prefixed(force.iter().copied().fold(0.0, f64::max), "N", 3),
+            crate::units::Unit::Area.show(scale)
         )));
     }
     let mut g = vec![0.0; np];

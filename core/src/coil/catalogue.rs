@@ -280,7 +280,7 @@ impl Columns {
         };
         if let Some(d) = d {
             if !(1e-5..=0.1).contains(&d) {
-                return Err(format!("its wire diameter {:e} mm is not 0.01 to 100 mm", d * 1e3));
+                return Err(format!("its wire diameter {} is not 0.01 to 100 mm", crate::units::prefixed(d, "m", 3)));
             }
             if let Some(m) = mean_d
                 && !(m > d && m <= 1.0)

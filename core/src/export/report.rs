@@ -651,7 +651,12 @@ fn joint_plots(h: &mut Html, s: &JointSweep) {
             Unit::Torque.residual(tol)
         )
     } else {
-        format!("The residual torque at J{j} (zero when balanced; largest {}).", Unit::Torque.show(s.largest_nm))
+        // Along this one turn from the drawing's pose: the verification's largest residual is
+        // over the random poses of the whole workspace, and may be larger.
+        format!(
+            "The residual torque at J{j} along this turn from the drawing's pose (zero when balanced; largest along it {}; the verification's largest is over random poses of the whole workspace).",
+            Unit::Torque.residual(s.largest_nm)
+        )
     };
     h.figure(&energy.to_svg(), &format!("Spring, gravity and total energy along a full turn of J{j}."));
     h.figure(&torque.to_svg(), &caption);

@@ -64,7 +64,14 @@ fn attachment(a: &Attachment) -> Circle {
         .set("cx", n(a.world_mm[0]))
         .set("cy", n(-a.world_mm[1]))
         .set("r", "1.2")
-        .add(Title::new(format!("{} on {}: ({}, {}) mm", a.label, a.body, n(a.local_mm[0]), n(a.local_mm[1]))))
+        // The hover text at the drawing's precision (0.1 mm), as its coordinate table.
+        .add(Title::new(format!(
+            "{} on {}: ({}, {}) mm",
+            a.label,
+            a.body,
+            crate::units::Unit::DrawingLength.number(a.local_mm[0] * 1e-3),
+            crate::units::Unit::DrawingLength.number(a.local_mm[1] * 1e-3)
+        )))
 }
 
 /// The paper and the scale a drawing is laid out on.

@@ -170,12 +170,15 @@ impl SolveReport {
                 names(&self.inconsistent)
             ),
             SolveStatus::NotConverged => format!(
-                "not converged: no solution found from {} starting points (largest relative residual {:.3e}); a starting guess near an expected answer may help",
-                self.starts, self.max_relative_residual
+                "not converged: no solution found from {} starting points (largest relative residual {}); a starting guess near an expected answer may help",
+                self.starts,
+                crate::units::Unit::Plain.residual(self.max_relative_residual)
             ),
             SolveStatus::Unverified => format!(
-                "unverified: the equations are met (residual {:.3e} N·m) but the energy check reports a spread of {:.3e} J (scale {:.3e} J)",
-                self.max_residual, self.energy.energy_spread, self.energy.energy_scale
+                "unverified: the equations are met (residual {}) but the energy check reports a spread of {} (scale {})",
+                crate::units::Unit::Torque.residual(self.max_residual),
+                crate::units::Unit::Energy.residual(self.energy.energy_spread),
+                crate::units::Unit::Energy.show(self.energy.energy_scale)
             ),
         });
         if !self.dropped.is_empty() {
@@ -346,7 +349,7 @@ impl System<'_> {
                 }
                 (self.met(rows, x, tol).0, out.iterations)
             }
-            Stop::MaxIterations | Stop::NonFinite => (self.met(rows, x, tol).0, out.iterations),
+            Stop::MaxIterations | Stop::NonFinite | Stop::Singular => (self.met(rows, x, tol).0, out.iterations),
         }
     }
 }

@@ -62,7 +62,11 @@ impl std::fmt::Display for Stop {
             Stop::NoBalance => write!(f, "no balanced design there with these followers"),
             Stop::StiffnessSign(k) => write!(f, "{k} would reach zero: the balanced positions end here"),
             Stop::Unverified { energy_spread_j } => {
-                write!(f, "the equations are met but the energy check spreads {energy_spread_j:.3e} J")
+                write!(
+                    f,
+                    "the equations are met but the energy check spreads {}",
+                    crate::units::Unit::Energy.residual(*energy_spread_j)
+                )
             }
             Stop::OutOfRange(why) => write!(f, "{why}"),
             Stop::StiffnessGrowth(k) => write!(

@@ -179,6 +179,9 @@ pub enum Stop {
     MaxIterations,
     /// The cost or its derivatives are not finite (at the start, or after a step).
     NonFinite,
+    /// The damped normal equations could not be factorised at any damping tried: no step was
+    /// taken from this point, which is therefore not known to be a minimum.
+    Singular,
 }
 
 /// The damping schedule and the stop rule.
@@ -300,11 +303,13 @@ pub fn levenberg_marquardt(
             return done(x, lin, it, Stop::Done);
         }
         let mut accepted = None;
+        let mut factorised = false;
         for _ in 0..opts.tries {
             let Some(step) = damped_step(opts.step, &lin, lambda) else {
                 lambda *= 10.0;
                 continue;
             };
+            factorised = true;
             for d in 0..n {
                 trial[d] = x[d] + step[d];
             }
@@ -319,12 +324,16 @@ pub fn levenberg_marquardt(
         }
         let Some(st) = accepted else {
             // No damped step lowers the cost. A minimum when even the undamped model predicts no
-            // worthwhile decrease (within the box); else a stall.
+            // worthwhile decrease (within the box); else a stall; and nothing is known where no
+            // damping could be factorised.
             let worth = opts.ftol.max(1e-12) * lin.ssr + 1e-300;
-            let stop = if predicted_decrease(opts.step, &lin, &x, &project) <= worth {
-                Stop::Converged
+            let stop = if !factorised {
+                Stop::Singular
             } else {
-                Stop::Stalled
+                match predicted_decrease(opts.step, &lin, &x, &project) {
+                    Some(d) if d <= worth => Stop::Converged,
+                    _ => Stop::Stalled,
+                }
             };
             return done(x, lin, it + 1, stop);
         };
@@ -348,14 +357,15 @@ pub fn levenberg_marquardt(
 }
 
 /// ‖r‖² − ‖r + J δ‖² = −(2 δᵀJᵀr + δᵀJᵀJ δ) for the (nearly) undamped step δ, projected onto
-/// the box.
-fn predicted_decrease(step: StepRule, lin: &Linearisation, x: &[f64], project: &dyn Fn(&mut [f64])) -> f64 {
-    let Some(d) = damped_step(step, lin, 1e-12) else { return 0.0 };
+/// the box; `None` where the nearly undamped system cannot be factorised (then no decrease is
+/// known, and the point is not called a minimum).
+fn predicted_decrease(step: StepRule, lin: &Linearisation, x: &[f64], project: &dyn Fn(&mut [f64])) -> Option<f64> {
+    let d = damped_step(step, lin, 1e-12)?;
     let mut moved: Vec<f64> = x.iter().zip(d.iter()).map(|(a, b)| a + b).collect();
     project(&mut moved);
     let d = DVector::from_iterator(x.len(), moved.iter().zip(x).map(|(a, b)| a - b));
     let decrease = -(2.0 * d.dot(&lin.jtr) + d.dot(&(&lin.jtj * &d)));
-    if decrease.is_finite() { decrease.max(0.0) } else { 0.0 }
+    decrease.is_finite().then_some(decrease.max(0.0))
 }
 
 /// Linear least squares `min ‖A c − y‖` (small dense problems), `None` when singular.
@@ -438,6 +448,35 @@ mod tests {
         let few = least_squares(&r_problem(), &[1.0, 3.0], &[0.0, -5.0], &[10.0, 5.0], 1);
         assert_eq!(few.stop, Stop::MaxIterations);
         assert!(!few.converged);
+    }
+
+    /// A system whose normal matrix is indefinite (a caller's hand-made JᵀJ gone wrong): no
+    /// damping tried makes it factorisable, so no step is taken.
+    struct Indefinite;
+
+    impl System for Indefinite {
+        fn cols(&self) -> usize {
+            2
+        }
+        fn cost(&self, x: &[f64]) -> Option<f64> {
+            Some(x[0] * x[0] + x[1] * x[1] + 1.0)
+        }
+        fn linearise(&self, x: &[f64]) -> Option<Linearisation> {
+            Some(Linearisation {
+                ssr: self.cost(x)?,
+                jtj: DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, -1e300]),
+                jtr: DVector::from_column_slice(&[x[0], x[1]]),
+                jacobian: None,
+            })
+        }
+    }
+
+    /// Issue 38 §3: a failed factorisation is not reported as converged.
+    #[test]
+    fn a_factorisation_that_fails_is_not_converged() {
+        let out = levenberg_marquardt(&Indefinite, &[1.0, 1.0], None, &LmOptions::default());
+        assert_eq!(out.stop, Stop::Singular);
+        assert!(!out.converged());
     }
 
     fn r_problem() -> Exp {

@@ -191,22 +191,15 @@ pub struct Hooks {
     pub cancel: Option<Arc<AtomicBool>>,
 }
 
-/// The payload range of `design` (with `arm` for an arm support), each payload re-balanced on
-/// its own (in parallel).
-pub fn payload(
-    balanced: &Balanced,
+/// The names of the adjustments `adjust` makes (`d`, `b`; `ay1`), checked against the design,
+/// the arm and the payload's point, and the travels given checked against them.
+fn adjusted_names(
+    design: &crate::Design,
     arm: Option<&ArmDesign>,
-    point: Point,
-    masses: &[f64],
+    point: &Point,
     adjust: &Adjust,
     travel: &BTreeMap<Adjuster, [f64; 2]>,
-    hooks: &Hooks,
-) -> Result<PayloadReport> {
-    let design = balanced.design();
-    point.check(design).map_err(CoreError::Payload)?;
-    if masses.is_empty() {
-        return Err(CoreError::Payload("name the payloads (from, to and step in kg)".into()));
-    }
+) -> Result<Vec<String>> {
     let names: Vec<String> = match adjust {
         Adjust::Arm(ps) => {
             if arm.is_none() {
@@ -251,6 +244,26 @@ pub fn payload(
             )));
         }
     }
+    Ok(names)
+}
+
+/// The payload range of `design` (with `arm` for an arm support), each payload re-balanced on
+/// its own (in parallel).
+pub fn payload(
+    balanced: &Balanced,
+    arm: Option<&ArmDesign>,
+    point: Point,
+    masses: &[f64],
+    adjust: &Adjust,
+    travel: &BTreeMap<Adjuster, [f64; 2]>,
+    hooks: &Hooks,
+) -> Result<PayloadReport> {
+    let design = balanced.design();
+    point.check(design).map_err(CoreError::Payload)?;
+    if masses.is_empty() {
+        return Err(CoreError::Payload("name the payloads (from, to and step in kg)".into()));
+    }
+    let names = adjusted_names(design, arm, &point, adjust, travel)?;
     let travel: BTreeMap<String, [f64; 2]> = travel.iter().map(|(a, r)| (a.name(), *r)).collect();
     // Each adjustment's travel: as given, else what the design allows.
     let mut travel_from: BTreeMap<String, String> = BTreeMap::new();

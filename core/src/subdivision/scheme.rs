@@ -762,7 +762,8 @@ pub fn pose_leaves(leaves: &[&Element], motion: &EndMotion) -> Result<Vec<PosedS
         }
         if last_move > 1e-10 * size {
             return Err(CoreError::Subdivision(format!(
-                "the floating parts did not settle (still moving {last_move:.1e} m after 500 steps)"
+                "the floating parts did not settle (still moving {} after 500 steps)",
+                crate::units::prefixed(last_move, "m", 3)
             )));
         }
     }

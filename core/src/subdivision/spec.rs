@@ -401,7 +401,9 @@ pub fn analyse_with_progress(
     // plane); what the workspace shows decides the warning.
     if wfe > EXACT_TOL || wme > EXACT_TOL {
         warnings.push(format!(
-            "not exact over the workspace (force error {wfe:.1e}, moment error {wme:.1e}): exact only when {}",
+            "not exact over the workspace (relative force error {}, moment error {}): exact only when {}",
+            crate::units::Unit::Plain.residual(wfe),
+            crate::units::Unit::Plain.residual(wme),
             check.exact_when
         ));
     }
@@ -409,7 +411,8 @@ pub fn analyse_with_progress(
     let energy_offset_spread_j = if spread.is_finite() { spread.max(0.0) } else { f64::INFINITY };
     if energy_offset_spread_j > EXACT_TOL * swept.energy_scale.max(1e-300) {
         warnings.push(format!(
-            "over the workspace the physical springs' energy departs from the virtual spring's by up to {energy_offset_spread_j:.2e} J: they do not act as one"
+            "over the workspace the physical springs' energy departs from the virtual spring's by up to {}: they do not act as one",
+            crate::units::Unit::Energy.residual(energy_offset_spread_j)
         ));
     }
     let parts = bodies(&tree)

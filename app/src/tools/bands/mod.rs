@@ -1,12 +1,14 @@
 //! The Bands tab: a tensile test imported and fitted on a worker thread, the materials and the
 //! banded springs, and the fitted curve and plots exported.
 
+pub mod action;
+pub use action::BandsAction;
 mod panel;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Arc;
 
-use poise_core::bands::material::{FitSettings, SpringBands};
+use poise_core::bands::material::FitSettings;
 use poise_core::io::import::Table;
 
 pub use poise_core::bands::plots::{BandPlots, curve_csv, thin};
@@ -14,7 +16,7 @@ pub use poise_core::bands::plots::{BandPlots, curve_csv, thin};
 use crate::action::{Action, FilePurpose, PanelKind};
 use crate::document::Document;
 use crate::job::JobSlot;
-use crate::tools::{Cx, IsToolAction, Peers, Place, Show, Tool};
+use crate::tools::{Cx, Place, Show, Tool};
 
 pub const IMPORT: FilePurpose = FilePurpose {
     title: "Import a tensile test",
@@ -42,14 +44,14 @@ pub const EXPORT_PNG: FilePurpose = FilePurpose {
 };
 
 /// What a background band job returns.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 enum BandJob {
     Imported(Table),
     Fitted(Box<poise_core::bands::material::Material>),
 }
 
 /// The panel's own state (not saved in projects).
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct BandsView {
     /// The file to import.
     pub path: String,
@@ -129,31 +131,22 @@ pub fn with_units(t: &Table, mapping: [usize; 3], units: &[Option<String>; 3]) -
     out
 }
 
-/// What the Bands tab asks for.
-#[derive(Debug, Clone, PartialEq)]
-pub enum BandsAction {
-    /// Make the assignment being edited for spring j (from the inspector).
-    ForSpring(usize),
-    Import(PathBuf),
-    Fit,
-    Assign(SpringBands),
-    RemoveMaterial(usize),
-    RemoveAssignment(usize),
-    /// Ask where to write the fitted curve (CSV), then write it.
-    ExportCsv,
-    WriteCsv(PathBuf),
-    /// Ask where to draw the plots (PNG).
-    ExportPng,
-}
-
-impl IsToolAction for BandsAction {}
-
 impl Tool for BandsView {
     type Action = BandsAction;
     const NAME: &'static str = "bands";
     const PLACE: Place = Place::Tab(crate::view::Tab::Bands);
 
-    fn apply(&mut self, action: BandsAction, cx: &mut Cx, _: &dyn Peers) {
+    fn realisations(&self, doc: &Document, spring: usize, into: &mut Vec<crate::tools::Realisation>) {
+        into.push(crate::tools::Realisation {
+            order: 1,
+            label: "bands",
+            tip: "Rubber bands of a fitted material: the Bands tab assigns them",
+            chosen: doc.realisation(spring) == "bands",
+            then: vec![BandsAction::ForSpring(spring).into(), Action::Command(crate::commands::Command::ViewBands)],
+        });
+    }
+
+    fn apply(&mut self, action: BandsAction, cx: &mut Cx) {
         match action {
             BandsAction::Import(p) => self.import(&p, cx),
             BandsAction::Fit => self.fit(cx),
@@ -198,10 +191,6 @@ impl Tool for BandsView {
 
     fn busy(&self) -> bool {
         self.work.is_running()
-    }
-
-    fn copy_view(&self) -> Self {
-        BandsView { work: Default::default(), ..self.fit_inputs() }
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, show: &Show, actions: &mut Vec<Action>) {

@@ -263,12 +263,10 @@ impl BandsPanel<'_> {
             ui.colored_label(BAD, "not stable (dP/dλ ≤ 0) somewhere in the fitted range");
         }
         let determined = f.determined();
-        egui::Grid::new("band_params").striped(true).num_columns(4).show(ui, |ui| {
+        egui::Grid::new("band_params").striped(true).num_columns(3).show(ui, |ui| {
             for (i, n) in f.names.iter().enumerate() {
                 ui.label(egui::RichText::new(n).monospace());
-                let show = poise_core::bands::hyperelastic::Model::show_param;
-                ui.label(show(n, f.parameters[i], 6));
-                ui.label(format!("± {}", show(n, f.std_errors[i], 2)));
+                ui.label(Model::show_estimate(n, f.parameters[i], f.std_errors[i]));
                 if !determined[i] {
                     ui.colored_label(BAD, "not determined by this record")
                         .on_hover_text("Its standard error exceeds its value: the record cannot tell it apart");

@@ -2,13 +2,16 @@
 //! arm-support frame on a worker thread: the share covered, a coverage plot of body mass against
 //! the d and b (or c) each needs with the travel drawn, and the patients not covered and why.
 
+pub mod action;
+pub use action::CohortAction;
 mod window;
 
 use poise_core::arm::cohort::CohortReport;
 use poise_core::arm::design::ArmParam;
 
 use crate::action::{Action, FilePurpose};
-use crate::tools::{Cx, IsToolAction, Peers, Place, Show, Tool};
+use crate::commands::Command;
+use crate::tools::{Cx, Place, Show, Tool};
 
 pub const OPEN_PATIENTS: FilePurpose = FilePurpose {
     title: "Open a patient table (CSV)",
@@ -19,7 +22,7 @@ pub const OPEN_PATIENTS: FilePurpose = FilePurpose {
     then: |p| CohortAction::File(p.display().to_string()).into(),
 };
 
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct CohortView {
     pub open: bool,
     /// The patient table's path.
@@ -43,23 +46,16 @@ impl Default for CohortView {
     }
 }
 
-/// What the Cohort window asks for.
-#[derive(Debug, Clone, PartialEq)]
-pub enum CohortAction {
-    Show(bool),
-    Browse,
-    File(String),
-    Run,
-}
-
-impl IsToolAction for CohortAction {}
-
 impl Tool for CohortView {
     type Action = CohortAction;
     const NAME: &'static str = "cohort";
     const PLACE: Place = Place::Window;
 
-    fn apply(&mut self, action: CohortAction, cx: &mut Cx, _: &dyn Peers) {
+    fn command(&self, cmd: Command) -> Option<CohortAction> {
+        (cmd == Command::ShowCohort).then_some(CohortAction::Show(true))
+    }
+
+    fn apply(&mut self, action: CohortAction, cx: &mut Cx) {
         match action {
             CohortAction::Show(open) => self.open = open,
             CohortAction::Browse => cx.then.push(Action::Browse(OPEN_PATIENTS)),
@@ -72,10 +68,6 @@ impl Tool for CohortView {
     }
 
     crate::tools::unit::job_slot_hooks!(run);
-
-    fn copy_view(&self) -> Self {
-        CohortView { path: self.path.clone(), run: Default::default(), ..*self }
-    }
 
     fn window(&mut self, ctx: &egui::Context, show: &Show, actions: &mut Vec<Action>) {
         if self.open {

@@ -2,10 +2,13 @@
 //! on a worker thread from a snapshot of the project and the results the other tools computed in
 //! this session (their [`Session`], marked stale where the design changed since).
 
+pub mod action;
+pub use action::{ExportAction, ExportKind};
 use std::path::PathBuf;
 
 use crate::action::{Action, FilePurpose};
-use crate::tools::{Cx, IsToolAction, Peers, Place, Session, Tool};
+use crate::commands::Command;
+use crate::tools::{Cx, Place, Session, Tool};
 
 pub const SVG: FilePurpose = FilePurpose {
     title: "Export the drawing (SVG, ISO sheet)",
@@ -39,15 +42,6 @@ pub const REPORT: FilePurpose = FilePurpose {
     file_name: "report.html",
     then: |p| ExportAction::Write(ExportKind::Report, p).into(),
 };
-
-/// What an export writes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ExportKind {
-    Svg,
-    Dxf,
-    CutList,
-    Report,
-}
 
 impl ExportKind {
     /// Where to write it.
@@ -120,19 +114,8 @@ fn write_of(
     }
 }
 
-/// What File › Export asks for.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum ExportAction {
-    /// Ask where to write it.
-    Ask(ExportKind),
-    /// Write it to a path, in the background.
-    Write(ExportKind, PathBuf),
-}
-
-impl IsToolAction for ExportAction {}
-
 /// The export being written.
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct Export {
     run: crate::job::JobSlot<String>,
 }
@@ -142,11 +125,37 @@ impl Tool for Export {
     const NAME: &'static str = "export";
     const PLACE: Place = Place::Menu;
 
-    fn apply(&mut self, action: ExportAction, cx: &mut Cx, peers: &dyn Peers) {
+    /// One export at a time: the menu greys the others while one is written.
+    fn can_run(&self, cmd: Command) -> bool {
+        self.command(cmd).is_none() || !self.run.is_running()
+    }
+
+    /// The export asks where to write only where it can write (it says why not).
+    fn command(&self, cmd: Command) -> Option<ExportAction> {
+        let kind = match cmd {
+            Command::ExportDrawingSvg => ExportKind::Svg,
+            Command::ExportDrawingDxf => ExportKind::Dxf,
+            Command::ExportCutList => ExportKind::CutList,
+            Command::ExportReport => ExportKind::Report,
+            _ => return None,
+        };
+        Some(ExportAction::Ask(kind))
+    }
+
+    fn apply(&mut self, action: ExportAction, cx: &mut Cx) {
         match action {
             ExportAction::Ask(kind) => cx.then.push(Action::Browse(kind.purpose())),
-            ExportAction::Write(kind, path) => self.start(kind, path, cx, peers),
+            ExportAction::Write(kind, path) => {
+                // Every result the session computed for this document goes in the report,
+                // marked stale where the design changed since (they are dropped on New and Open).
+                let session = cx.session.take().unwrap_or_default();
+                self.start(kind, path, cx, session)
+            }
         }
+    }
+
+    fn needs_session(action: &ExportAction) -> bool {
+        matches!(action, ExportAction::Write(ExportKind::Report, _))
     }
 
     fn poll(&mut self, cx: &mut Cx) {
@@ -172,7 +181,7 @@ impl Tool for Export {
 
 impl Export {
     /// Starts writing `kind` to `path` in the background; the status line says when it is done.
-    fn start(&mut self, kind: ExportKind, path: PathBuf, cx: &mut Cx, peers: &dyn Peers) {
+    fn start(&mut self, kind: ExportKind, path: PathBuf, cx: &mut Cx, session: Session) {
         if self.run.is_running() {
             cx.error("An export is running: wait for it to finish");
             return;
@@ -185,16 +194,19 @@ impl Export {
             cx.view.joint_deg.clone()
         };
         let joint_angles: Vec<f64> = shown_deg.iter().map(|a| a.to_radians()).collect();
-        // Every result the session computed for this document goes in the report, marked
-        // stale where the design changed since (they are dropped on New and Open).
-        let session = peers.session(cx.doc.revision());
         cx.info(format!("Exporting {} to {}…", kind.what(), path.display()));
         self.run.start(format!("exporting {}", kind.what()), cx.doc.revision(), 0, move |_| {
             let (text, warning) = build(kind, &project, &joint_angles, session).map_err(|e| e.to_string())?;
             poise_core::io::fs::atomic_write(&path, text.as_bytes()).map_err(|e| e.to_string())?;
             Ok(match warning {
                 None => format!("Wrote {} to {}", kind.what(), path.display()),
-                Some(w) => format!("Wrote {} of the design as built, which is {w}, to {}", kind.what(), path.display()),
+                // The verdict's words without its numbers, which an edit would leave stale here.
+                Some(w) => format!(
+                    "Wrote {} of the design as built, which is {}, to {}",
+                    kind.what(),
+                    w.split(" (").next().unwrap_or(&w),
+                    path.display()
+                ),
             })
         });
     }

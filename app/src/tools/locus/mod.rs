@@ -2,6 +2,8 @@
 //! inspector) and keep-balanced dragging (the followers re-solved every frame, warm-started; one
 //! undo step).
 
+pub mod action;
+pub use action::LocusAction;
 mod section;
 
 use poise_core::linkage::locus::{Locus, LocusPoint};
@@ -9,14 +11,14 @@ use poise_core::linkage::track::Tracker;
 use poise_core::{Design, Param};
 
 use crate::document::Document;
-use crate::tools::{Cx, IsToolAction, Peers, Place, Show, Tool};
+use crate::tools::{Cx, Place, Show, Tool};
 use crate::view::ViewState;
 
 /// How far from its position a point's locus is traced: this many times the longest link.
 const LOCUS_RADIUS_LINKS: f64 = 1.0;
 
 /// The locus shown on the canvas and how it came about.
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct LocusView {
     /// The point, followers and document revision the result is for.
     pub key: Option<(LocusPoint, Vec<Param>, u64)>,
@@ -38,17 +40,6 @@ impl LocusView {
     }
 }
 
-/// What the Locus section and the canvas ask for.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum LocusAction {
-    /// Add or remove a follower of the selected point.
-    ToggleFollower(Param),
-    /// A keep-balanced drag's frame: the point towards a position (m, its link's coordinates).
-    DragBalanced(LocusPoint, [f64; 2]),
-}
-
-impl IsToolAction for LocusAction {}
-
 /// The selected point, if the selection is an attachment or a centre of mass of the design.
 pub fn selected_point(doc: &Document, view: &ViewState) -> Option<LocusPoint> {
     let p = view.selection.point()?;
@@ -66,7 +57,16 @@ impl Tool for LocusView {
     const NAME: &'static str = "locus";
     const PLACE: Place = Place::Inspector;
 
-    fn apply(&mut self, action: LocusAction, cx: &mut Cx, _: &dyn Peers) {
+    fn overlay<'a>(&'a self, doc: &Document, view: &ViewState, into: &mut crate::tools::Overlay<'a>) {
+        let Some(p) = view.selection.point() else { return };
+        into.locus = self.shown_for(p).zip(p.link(doc.design().linkage()));
+    }
+
+    fn drag_balanced(&self, point: LocusPoint, target_m: [f64; 2]) -> Option<LocusAction> {
+        Some(LocusAction::DragBalanced(point, target_m))
+    }
+
+    fn apply(&mut self, action: LocusAction, cx: &mut Cx) {
         match action {
             LocusAction::ToggleFollower(p) => self.toggle_follower(p, cx),
             LocusAction::DragBalanced(point, target) => self.drag_balanced(point, target, cx),

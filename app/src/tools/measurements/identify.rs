@@ -16,7 +16,7 @@ pub const STEEL_FITTABLE: [(&str, usize); 4] =
 /// What may be fitted, in the form's order.
 pub const FITTABLE: [&str; 12] = ["d", "b", "c", "f", "k", "L", "s1", "s2", "m1", "m2", "ms", "ss"];
 
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct IdentifyView {
     /// Per [`FITTABLE`]: fitted or not.
     pub fit: [bool; 12],
@@ -74,16 +74,5 @@ impl IdentifyView {
             _ => {}
         }
         v
-    }
-}
-
-impl IdentifyView {
-    /// The form and the last answer, without the job (an offscreen copy draws the answer).
-    pub fn copy_view(&self) -> IdentifyView {
-        let mut run = crate::job::JobSlot::default();
-        if let Some(r) = self.run.result() {
-            run.set_result(r.clone(), self.run.revision());
-        }
-        IdentifyView { linkage: self.linkage.clone(), run, ..*self }
     }
 }

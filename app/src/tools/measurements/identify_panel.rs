@@ -87,102 +87,106 @@ impl IdentifyPanel<'_> {
             self.actions,
         );
         let Some(r) = crate::panels::outcome(ui, v.run.result()) else { return };
-        if self.stale {
-            ui.colored_label(BAD, "for the design before the last edit: Identify again");
-        }
-        ui.label(format!(
-            "RMS {} before, {} after, over {} forces; rank {}, condition {:.1}",
-            Unit::Force.show(r.rms_before_n),
-            Unit::Force.show(r.rms_after_n),
-            r.readings,
-            r.rank,
-            r.condition
-        ));
-        let region = |g: poise_core::arm::identify::FitStats| {
-            format!(
-                "RMS {} to {}, max {} to {}",
-                poise_core::units::Unit::Force.show(g.rms_before_n),
-                poise_core::units::Unit::Force.show(g.rms_after_n),
-                poise_core::units::Unit::Force.show(g.max_before_n),
-                poise_core::units::Unit::Force.show(g.max_after_n)
-            )
-        };
-        if r.regions.low.readings > 0 {
-            ui.label(format!("φ3 ≤ 70°: {}", region(r.regions.low)));
-        }
-        if r.regions.high.readings > 0 {
-            ui.label(format!("φ3 ≥ 90°: {}", region(r.regions.high)));
-        }
-        // Two columns, the interval on a row of its own: the panel keeps its width.
-        egui::Grid::new("identified").num_columns(2).striped(true).show(ui, |ui| {
-            for (name, e) in &r.parameters {
-                ui.label(egui::RichText::new(name).monospace());
-                match (e.value, e.std_error, e.ci95) {
-                    (Some(x), Some(_), Some(ci)) => {
-                        ui.label(format!("{} (was {})", shown(name, x), shown(name, e.start)));
-                        ui.end_row();
-                        ui.label("");
-                        ui.label(
-                            egui::RichText::new(format!("95 %: {} to {}", shown(name, ci[0]), shown(name, ci[1])))
-                                .small(),
-                        );
-                    }
-                    _ => {
-                        ui.colored_label(BAD, "not identified alone");
-                    }
+        report_ui(ui, r, self.actions, self.stale);
+    }
+}
+
+/// The identification's answer: the fit's RMS, the values with their intervals, what the readings cannot tell apart, the adjustment to apply.
+fn report_ui(ui: &mut egui::Ui, r: &poise_core::arm::identify::Identified, actions: &mut Vec<Action>, stale: bool) {
+    if stale {
+        ui.colored_label(BAD, "for the design before the last edit: Identify again");
+    }
+    ui.label(format!(
+        "RMS {} before, {} after, over {} forces; rank {}, condition {:.1}",
+        Unit::Force.show(r.rms_before_n),
+        Unit::Force.show(r.rms_after_n),
+        r.readings,
+        r.rank,
+        r.condition
+    ));
+    let region = |g: poise_core::arm::identify::FitStats| {
+        format!(
+            "RMS {} to {}, max {} to {}",
+            poise_core::units::Unit::Force.show(g.rms_before_n),
+            poise_core::units::Unit::Force.show(g.rms_after_n),
+            poise_core::units::Unit::Force.show(g.max_before_n),
+            poise_core::units::Unit::Force.show(g.max_after_n)
+        )
+    };
+    if r.regions.low.readings > 0 {
+        ui.label(format!("φ3 ≤ 70°: {}", region(r.regions.low)));
+    }
+    if r.regions.high.readings > 0 {
+        ui.label(format!("φ3 ≥ 90°: {}", region(r.regions.high)));
+    }
+    // Two columns, the interval on a row of its own: the panel keeps its width.
+    egui::Grid::new("identified").num_columns(2).striped(true).show(ui, |ui| {
+        for (name, e) in &r.parameters {
+            ui.label(egui::RichText::new(name).monospace());
+            match (e.value, e.std_error, e.ci95) {
+                (Some(x), Some(_), Some(ci)) => {
+                    ui.label(format!("{} (was {})", shown(name, x), shown(name, e.start)));
+                    ui.end_row();
+                    ui.label("");
+                    ui.label(
+                        egui::RichText::new(format!("95 %: {} to {}", shown(name, ci[0]), shown(name, ci[1]))).small(),
+                    );
                 }
-                ui.end_row();
+                _ => {
+                    ui.colored_label(BAD, "not identified alone");
+                }
             }
-        });
-        for c in &r.combinations {
-            ui.colored_label(
-                BAD,
-                format!(
-                    "{} cannot be told apart: the readings see only {} = {:.6}",
-                    c.params.join(" and "),
-                    c.expr,
-                    c.value
-                ),
-            );
+            ui.end_row();
         }
-        for g in r.confounded.iter().filter(|g| !r.combinations.iter().any(|c| &c.params == *g)) {
-            ui.colored_label(BAD, format!("not determined by these readings: {}", g.join(", ")));
-        }
-        if let Some(f) = &r.friction_n {
-            let v: Vec<String> = f.iter().map(|x| Unit::Force.number(x.value)).collect();
-            ui.label(format!("friction per set (N): {}", v.join(" ")));
-        }
-        let mm = |x: Option<f64>| x.map_or("none".to_string(), |x| Unit::Length.signed(x * 1e-3));
+    });
+    for c in &r.combinations {
+        ui.colored_label(
+            BAD,
+            format!(
+                "{} cannot be told apart: the readings see only {} = {:.6}",
+                c.params.join(" and "),
+                c.expr,
+                c.value
+            ),
+        );
+    }
+    for g in r.confounded.iter().filter(|g| !r.combinations.iter().any(|c| &c.params == *g)) {
+        ui.colored_label(BAD, format!("not determined by these readings: {}", g.join(", ")));
+    }
+    if let Some(f) = &r.friction_n {
+        let v: Vec<String> = f.iter().map(|x| Unit::Force.number(x.value)).collect();
+        ui.label(format!("friction per set (N): {}", v.join(" ")));
+    }
+    let mm = |x: Option<f64>| x.map_or("none".to_string(), |x| Unit::Length.signed(x * 1e-3));
+    ui.label(format!(
+        "re-balance as built: d {}, and b {} (or c {})",
+        mm(r.adjustment.d_mm),
+        mm(r.adjustment.b_mm),
+        mm(r.adjustment.c_mm)
+    ));
+    if let Some(k) = r.effective_k_n_per_m {
         ui.label(format!(
-            "re-balance as built: d {}, and b {} (or c {})",
-            mm(r.adjustment.d_mm),
-            mm(r.adjustment.b_mm),
-            mm(r.adjustment.c_mm)
+            "the springs' effective stiffness (bands, steel as built): top {}, bottom {}",
+            Unit::Stiffness.show(k[0]),
+            Unit::Stiffness.show(k[1])
         ));
-        if let Some(k) = r.effective_k_n_per_m {
-            ui.label(format!(
-                "the springs' effective stiffness (bands, steel as built): top {}, bottom {}",
-                Unit::Stiffness.show(k[0]),
-                Unit::Stiffness.show(k[1])
-            ));
-        }
-        if let Some(n) = &r.adjustment_note {
-            ui.colored_label(BAD, n);
-        }
-        for w in &r.band_extrapolation {
-            ui.colored_label(BAD, format!("band law extrapolated at the rig's poses: {w}"));
-        }
-        let can = r.adjustment.d_mm.is_some() && r.adjustment.b_mm.is_some() && !self.stale && r.confounded.is_empty();
-        if ui
-            .add_enabled(can, egui::Button::new("Apply adjustment"))
-            .on_hover_text("Make the project the prototype as identified, re-balanced by d and b (one undo step)")
-            .on_disabled_hover_text(
-                "Identify parameters the readings can tell apart (no confounded ones) for the design as it is",
-            )
-            .clicked()
-        {
-            self.actions.push(MeasureAction::IdentifyApply.into());
-        }
+    }
+    if let Some(n) = &r.adjustment_note {
+        ui.colored_label(BAD, n);
+    }
+    for w in &r.band_extrapolation {
+        ui.colored_label(BAD, format!("band law extrapolated at the rig's poses: {w}"));
+    }
+    let can = r.adjustment.d_mm.is_some() && r.adjustment.b_mm.is_some() && !stale && r.confounded.is_empty();
+    if ui
+        .add_enabled(can, egui::Button::new("Apply adjustment"))
+        .on_hover_text("Make the project the prototype as identified, re-balanced by d and b (one undo step)")
+        .on_disabled_hover_text(
+            "Identify parameters the readings can tell apart (no confounded ones) for the design as it is",
+        )
+        .clicked()
+    {
+        actions.push(MeasureAction::IdentifyApply.into());
     }
 }
 

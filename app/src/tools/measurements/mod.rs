@@ -1,6 +1,8 @@
 //! The Measurements tab: rig readings imported (on a worker thread), compared with the ideal and
 //! predicted lines, exported; and the prototype identified from them (Identify).
 
+pub mod action;
+pub use action::MeasureAction;
 mod identify;
 mod identify_panel;
 mod panel;
@@ -16,7 +18,7 @@ pub use identify::{BAND_FITTABLE, FITTABLE, IdentifyView, STEEL_FITTABLE};
 use crate::action::{Action, FilePurpose, PanelKind};
 use crate::document::Document;
 use crate::job::JobSlot;
-use crate::tools::{Cx, IsToolAction, Peers, Place, Session, Show, Tool};
+use crate::tools::{Cx, Place, Session, Show, Tool};
 
 pub const IMPORT_RIG: FilePurpose = FilePurpose {
     title: "Import rig readings",
@@ -54,7 +56,7 @@ pub fn keys(c: Convention) -> &'static [&'static str] {
 /// Half the spring scales' 0.5 N resolution: the error bar of a reading (N).
 pub const SCALE_HALF_RESOLUTION_N: f64 = 0.25;
 
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct MeasureView {
     pub path: String,
     pub table: Option<Arc<Table>>,
@@ -140,25 +142,6 @@ impl MeasureView {
     }
 }
 
-/// What the Measurements tab asks for.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum MeasureAction {
-    Import(PathBuf),
-    Recompute,
-    /// Ask where to write the comparison (CSV), then write it.
-    ExportCsv,
-    WriteCsv(PathBuf),
-    /// Ask where to draw the plots (PNG).
-    ExportPng,
-    /// Identify the prototype from the imported rig readings.
-    IdentifyRun,
-    IdentifyCancel,
-    /// The project becomes the identified prototype, re-balanced (one undo step).
-    IdentifyApply,
-}
-
-impl IsToolAction for MeasureAction {}
-
 /// Which of the arm's springs (top, bottom) are made of bands.
 pub fn banded_springs(doc: &Document) -> [bool; 2] {
     let b = |j| doc.spring_bands().iter().any(|s| s.spring == j);
@@ -175,7 +158,7 @@ impl Tool for MeasureView {
     const NAME: &'static str = "measurements";
     const PLACE: Place = Place::Tab(crate::view::Tab::Measurements);
 
-    fn apply(&mut self, action: MeasureAction, cx: &mut Cx, _: &dyn Peers) {
+    fn apply(&mut self, action: MeasureAction, cx: &mut Cx) {
         match action {
             MeasureAction::Import(p) if p.as_os_str().is_empty() => {
                 cx.error("Type the path of the rig table to import")
@@ -238,22 +221,6 @@ impl Tool for MeasureView {
         into.identified = self.identify.run.ok().map(|r| (r.clone(), self.identify.run.is_stale(revision)));
     }
 
-    fn copy_view(&self) -> Self {
-        MeasureView {
-            path: self.path.clone(),
-            table: self.table.clone(),
-            convention: self.convention,
-            mapping: self.mapping.clone(),
-            sets: self.sets.clone(),
-            error: self.error.clone(),
-            selected: self.selected,
-            computed_for: self.computed_for.clone(),
-            table_number: self.table_number,
-            identify: self.identify.copy_view(),
-            ..Default::default()
-        }
-    }
-
     fn ui(&mut self, ui: &mut egui::Ui, show: &Show, actions: &mut Vec<Action>) {
         self.panel(ui, show, actions);
     }
@@ -280,7 +247,7 @@ impl MeasureView {
                 let (rows, skipped) = (t.rows(), t.rows_skipped_count);
                 // A table that reads but cannot be compared (not a rig table) leaves the readings
                 // there were, as a file that cannot be read does.
-                let before = self.copy_view();
+                let before = self.clone();
                 self.path = path;
                 self.set_table(t);
                 self.auto_map();

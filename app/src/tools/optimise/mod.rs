@@ -1,6 +1,8 @@
 //! The Optimise window: design variables with bounds, objectives and constraints; the search on
 //! a worker thread with progress and cancel; the answer applied as one undo step.
 
+pub mod action;
+pub use action::OptimiseAction;
 mod window;
 
 use poise_core::Param;
@@ -8,9 +10,10 @@ use poise_core::robust::optimise::{
     self, Constraint, Objective, OptimiseOptions, OptimiseReport, OptimiseStatus, Term, Variable,
 };
 
+use crate::commands::Command;
 use crate::document::Document;
 use crate::panels::RangeRow;
-use crate::tools::{Cx, IsToolAction, Peers, Place, Show, Tool};
+use crate::tools::{Cx, Place, Show, Tool};
 use crate::undo::{Edit, ParamChange};
 
 /// A linkage drawn small: links, springs and centres of mass in world coordinates (m).
@@ -40,7 +43,7 @@ impl Sketch {
 }
 
 /// The form and the last answer.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct OptimiseView {
     pub open: bool,
     pub vars: Vec<RangeRow>,
@@ -88,19 +91,6 @@ impl Default for OptimiseView {
     }
 }
 
-/// What the Optimise window asks for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum OptimiseAction {
-    /// Open or close the window.
-    Show(bool),
-    Run,
-    Cancel,
-    /// Make the design the optimised one (one undo step).
-    Apply,
-}
-
-impl IsToolAction for OptimiseAction {}
-
 /// Parameters the Optimise window may vary: all but the unknowns and g.
 pub fn candidates(doc: &Document) -> Vec<Param> {
     let u = doc.unknowns();
@@ -112,7 +102,11 @@ impl Tool for OptimiseView {
     const NAME: &'static str = "optimise";
     const PLACE: Place = Place::Window;
 
-    fn apply(&mut self, action: OptimiseAction, cx: &mut Cx, _: &dyn Peers) {
+    fn command(&self, cmd: Command) -> Option<OptimiseAction> {
+        (cmd == Command::ShowOptimise).then_some(OptimiseAction::Show(true))
+    }
+
+    fn apply(&mut self, action: OptimiseAction, cx: &mut Cx) {
         match action {
             OptimiseAction::Show(true) => {
                 self.open = true;

@@ -1,6 +1,8 @@
 //! The payload range (Robustness tab): the payloads that the design's adjustments re-balance,
 //! with their travel, computed on a worker thread with progress and cancel.
 
+pub mod action;
+pub use action::PayloadAction;
 mod panel;
 
 use std::collections::BTreeMap;
@@ -10,9 +12,9 @@ use poise_core::robust::payload::PayloadReport;
 use poise_core::robust::{payload, tolerance};
 
 use crate::document::Document;
-use crate::tools::{Cx, IsToolAction, Peers, Place, Session, Show, Tool};
+use crate::tools::{Cx, Place, Session, Show, Tool};
 
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct PayloadView {
     pub from_kg: f64,
     pub to_kg: f64,
@@ -38,21 +40,12 @@ impl Default for PayloadView {
     }
 }
 
-/// What the Payload panel asks for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PayloadAction {
-    Run,
-    Cancel,
-}
-
-impl IsToolAction for PayloadAction {}
-
 impl Tool for PayloadView {
     type Action = PayloadAction;
     const NAME: &'static str = "payload";
     const PLACE: Place = Place::Tab(crate::view::Tab::Robustness);
 
-    fn apply(&mut self, action: PayloadAction, cx: &mut Cx, _: &dyn Peers) {
+    fn apply(&mut self, action: PayloadAction, cx: &mut Cx) {
         match action {
             PayloadAction::Run => self.start(cx),
             PayloadAction::Cancel => self.run.cancel(),
@@ -63,10 +56,6 @@ impl Tool for PayloadView {
 
     fn session(&self, revision: u64, into: &mut Session) {
         into.payload = self.run.ok().map(|r| (r.clone(), self.run.is_stale(revision)));
-    }
-
-    fn copy_view(&self) -> Self {
-        PayloadView { adjust: self.adjust.clone(), travel: self.travel.clone(), run: Default::default(), ..*self }
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, show: &Show, actions: &mut Vec<crate::action::Action>) {

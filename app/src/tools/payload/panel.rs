@@ -100,106 +100,111 @@ impl PayloadPanel<'_> {
         let actions = (PayloadAction::Run.into(), PayloadAction::Cancel.into());
         crate::panels::run_row(ui, ready, self.busy, "payloads", actions, self.actions);
         let Some(r) = crate::panels::outcome(ui, v.run.result()) else { return };
-        ui.separator();
-        if self.stale {
-            ui.colored_label(BAD, "for the design before the last edit: Compute again");
-        }
-        match r.covered_kg {
-            Some([a, b]) => ui.colored_label(GOOD, format!("covers {} to {}", Unit::Mass.show(a), Unit::Mass.show(b))),
-            None => ui.colored_label(BAD, "covers no payload"),
-        };
-        if r.adjust.len() > 1 {
-            let each: Vec<String> = r
-                .covered_by
-                .iter()
-                .map(|(n, c)| match c {
-                    Some([a, b]) => format!("{n} {}", Unit::Mass.range(*a, *b)),
-                    None => format!("{n} none"),
-                })
-                .collect();
-            ui.label(egui::RichText::new(format!("within its own travel: {}", each.join(", "))).small());
-        }
-        // The travel the design gives an adjustment that was not given one, and its rule.
-        for (n, t) in &r.travel {
-            if let Some(rule) = r.travel_from.get(n).filter(|w| w.as_str() != "given") {
-                let unit = unit_of(n);
-                ui.label(
-                    egui::RichText::new(format!("{n} travel from {} to {}: {rule}", unit.show(t[0]), unit.show(t[1])))
-                        .small(),
-                );
-            }
-        }
-        // The table scrolls where it is long, so that the plot below it stays whole on a small
-        // screen (its axis titles included).
-        let table_h = (ui.available_height() - 190.0).max(90.0);
-        egui::ScrollArea::vertical().id_salt("payload_table_scroll").max_height(table_h).show(ui, |ui| {
-            egui::Grid::new("payload_table").num_columns(r.adjust.len() + 2).striped(true).show(ui, |ui| {
-                ui.label(egui::RichText::new("payload").strong());
-                for n in &r.adjust {
-                    ui.label(egui::RichText::new(format!("{n} ({})", unit_of(n).symbol())).strong());
-                }
-                ui.label("");
-                ui.end_row();
-                for p in &r.points {
-                    ui.label(Unit::Mass.show(p.mass_kg));
-                    for n in &r.adjust {
-                        ui.label(p.adjustment.get(n).map_or("—".to_string(), |x| unit_of(n).number(*x)));
-                    }
-                    let (text, color) = match (p.balanced, p.within_travel) {
-                        (true, true) => ("balanced".to_string(), GOOD),
-                        (true, false) => ("beyond travel".to_string(), BAD),
-                        _ => (p.note.clone().unwrap_or_else(|| "not balanced".into()), BAD),
-                    };
-                    ui.colored_label(color, text);
-                    ui.end_row();
-                }
-            });
-        });
-        // The legend in the upper left, which the rising curves leave free, with headroom above
-        // the highest point so it never covers a curve's end.
-        let top = crate::panels::legend_headroom(
-            r.points
-                .iter()
-                .flat_map(|p| r.adjust.iter().filter_map(|n| p.adjustment.get(n).map(|x| x * unit_of(n).factor()))),
-        );
-        crate::panels::plot("payload_plot")
-            .height((ui.available_height() - 8.0).clamp(150.0, 260.0))
-            .include_y(top.unwrap_or(0.0))
-            .legend(
-                Legend::default()
-                    .text_style(egui::TextStyle::Small)
-                    .background_alpha(0.6)
-                    .position(egui_plot::Corner::LeftTop),
-            )
-            .x_axis_label("payload (kg)")
-            .y_axis_label(format!("adjustment ({})", r.adjust.first().map_or("", |n| unit_of(n).symbol())))
-            .allow_scroll(false)
-            .show(ui, |plot| {
-                for n in &r.adjust {
-                    let (f, unit) = (unit_of(n).factor(), unit_of(n).symbol());
-                    let pts: Vec<[f64; 2]> =
-                        r.points.iter().filter_map(|p| p.adjustment.get(n).map(|x| [p.mass_kg, x * f])).collect();
-                    // Beyond this adjustment's own travel (not another's).
-                    let travel = r.travel.get(n).copied();
-                    let beyond: Vec<[f64; 2]> = r
-                        .points
-                        .iter()
-                        .filter_map(|p| p.adjustment.get(n).map(|x| (p.mass_kg, *x)))
-                        .filter(|(_, x)| travel.is_some_and(|t| *x < t[0] - 1e-12 || *x > t[1] + 1e-12))
-                        .map(|(m, x)| [m, x * f])
-                        .collect();
-                    let colour = if Some(n) == r.adjust.first() {
-                        egui::Color32::from_rgb(31, 119, 180)
-                    } else {
-                        egui::Color32::from_rgb(44, 160, 44)
-                    };
-                    plot.line(Line::new(format!("{n} ({unit})"), PlotPoints::from(pts)).width(2.0).color(colour));
-                    if !beyond.is_empty() {
-                        plot.points(
-                            Points::new(format!("{n} beyond travel"), PlotPoints::from(beyond)).radius(4.0).color(BAD),
-                        );
-                    }
-                }
-            });
+        report_ui(ui, r, self.stale);
     }
+}
+
+/// The payload range's answer: what it covers, each adjustment's travel, the table and the plot.
+fn report_ui(ui: &mut egui::Ui, r: &poise_core::robust::payload::PayloadReport, stale: bool) {
+    ui.separator();
+    if stale {
+        ui.colored_label(BAD, "for the design before the last edit: Compute again");
+    }
+    match r.covered_kg {
+        Some([a, b]) => ui.colored_label(GOOD, format!("covers {} to {}", Unit::Mass.show(a), Unit::Mass.show(b))),
+        None => ui.colored_label(BAD, "covers no payload"),
+    };
+    if r.adjust.len() > 1 {
+        let each: Vec<String> = r
+            .covered_by
+            .iter()
+            .map(|(n, c)| match c {
+                Some([a, b]) => format!("{n} {}", Unit::Mass.range(*a, *b)),
+                None => format!("{n} none"),
+            })
+            .collect();
+        ui.label(egui::RichText::new(format!("within its own travel: {}", each.join(", "))).small());
+    }
+    // The travel the design gives an adjustment that was not given one, and its rule.
+    for (n, t) in &r.travel {
+        if let Some(rule) = r.travel_from.get(n).filter(|w| w.as_str() != "given") {
+            let unit = unit_of(n);
+            ui.label(
+                egui::RichText::new(format!("{n} travel from {} to {}: {rule}", unit.show(t[0]), unit.show(t[1])))
+                    .small(),
+            );
+        }
+    }
+    // The table scrolls where it is long, so that the plot below it stays whole on a small
+    // screen (its axis titles included).
+    let table_h = (ui.available_height() - 190.0).max(90.0);
+    egui::ScrollArea::vertical().id_salt("payload_table_scroll").max_height(table_h).show(ui, |ui| {
+        egui::Grid::new("payload_table").num_columns(r.adjust.len() + 2).striped(true).show(ui, |ui| {
+            ui.label(egui::RichText::new("payload").strong());
+            for n in &r.adjust {
+                ui.label(egui::RichText::new(format!("{n} ({})", unit_of(n).symbol())).strong());
+            }
+            ui.label("");
+            ui.end_row();
+            for p in &r.points {
+                ui.label(Unit::Mass.show(p.mass_kg));
+                for n in &r.adjust {
+                    ui.label(p.adjustment.get(n).map_or("—".to_string(), |x| unit_of(n).number(*x)));
+                }
+                let (text, color) = match (p.balanced, p.within_travel) {
+                    (true, true) => ("balanced".to_string(), GOOD),
+                    (true, false) => ("beyond travel".to_string(), BAD),
+                    _ => (p.note.clone().unwrap_or_else(|| "not balanced".into()), BAD),
+                };
+                ui.colored_label(color, text);
+                ui.end_row();
+            }
+        });
+    });
+    // The legend in the upper left, which the rising curves leave free, with headroom above
+    // the highest point so it never covers a curve's end.
+    let top = crate::panels::legend_headroom(
+        r.points
+            .iter()
+            .flat_map(|p| r.adjust.iter().filter_map(|n| p.adjustment.get(n).map(|x| x * unit_of(n).factor()))),
+    );
+    crate::panels::plot("payload_plot")
+        .height((ui.available_height() - 8.0).clamp(150.0, 260.0))
+        .include_y(top.unwrap_or(0.0))
+        .legend(
+            Legend::default()
+                .text_style(egui::TextStyle::Small)
+                .background_alpha(0.6)
+                .position(egui_plot::Corner::LeftTop),
+        )
+        .x_axis_label("payload (kg)")
+        .y_axis_label(format!("adjustment ({})", r.adjust.first().map_or("", |n| unit_of(n).symbol())))
+        .allow_scroll(false)
+        .show(ui, |plot| {
+            for n in &r.adjust {
+                let (f, unit) = (unit_of(n).factor(), unit_of(n).symbol());
+                let pts: Vec<[f64; 2]> =
+                    r.points.iter().filter_map(|p| p.adjustment.get(n).map(|x| [p.mass_kg, x * f])).collect();
+                // Beyond this adjustment's own travel (not another's).
+                let travel = r.travel.get(n).copied();
+                let beyond: Vec<[f64; 2]> = r
+                    .points
+                    .iter()
+                    .filter_map(|p| p.adjustment.get(n).map(|x| (p.mass_kg, *x)))
+                    .filter(|(_, x)| travel.is_some_and(|t| *x < t[0] - 1e-12 || *x > t[1] + 1e-12))
+                    .map(|(m, x)| [m, x * f])
+                    .collect();
+                let colour = if Some(n) == r.adjust.first() {
+                    egui::Color32::from_rgb(31, 119, 180)
+                } else {
+                    egui::Color32::from_rgb(44, 160, 44)
+                };
+                plot.line(Line::new(format!("{n} ({unit})"), PlotPoints::from(pts)).width(2.0).color(colour));
+                if !beyond.is_empty() {
+                    plot.points(
+                        Points::new(format!("{n} beyond travel"), PlotPoints::from(beyond)).radius(4.0).color(BAD),
+                    );
+                }
+            }
+        });
 }

@@ -1,15 +1,18 @@
 //! The Relations window: the document's unknowns eliminated exactly (on a worker thread), each
 //! as a formula in the other parameters, with its value at the current design.
 
+pub mod action;
+pub use action::RelationsAction;
 pub mod window;
 
 use poise_core::linkage::relations::Relations;
 
+use crate::commands::Command;
 use crate::document::Document;
-use crate::tools::{Cx, IsToolAction, Peers, Place, Show, Tool};
+use crate::tools::{Cx, Place, Show, Tool};
 
 /// The last elimination and what the window shows of it.
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct RelationsView {
     pub open: bool,
     /// The unknowns it was for, its outcome, and each relation's value at the design (by the
@@ -28,25 +31,16 @@ pub struct RelationsView {
     pub run: crate::job::JobSlot<Relations>,
 }
 
-/// What the Relations window asks for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum RelationsAction {
-    /// Open or close the window.
-    Show(bool),
-    /// Eliminate the document's unknowns (on a worker thread).
-    Compute,
-    /// Show (`Some`) or hide a relation's inputs.
-    Pick(Option<usize>),
-}
-
-impl IsToolAction for RelationsAction {}
-
 impl Tool for RelationsView {
     type Action = RelationsAction;
     const NAME: &'static str = "relations";
     const PLACE: Place = Place::Window;
 
-    fn apply(&mut self, action: RelationsAction, cx: &mut Cx, _: &dyn Peers) {
+    fn command(&self, cmd: Command) -> Option<RelationsAction> {
+        (cmd == Command::ShowRelations).then_some(RelationsAction::Show(!self.open))
+    }
+
+    fn apply(&mut self, action: RelationsAction, cx: &mut Cx) {
         match action {
             RelationsAction::Show(open) => self.open = open,
             RelationsAction::Compute => self.start(cx),

@@ -78,7 +78,8 @@ impl RelationsWindow<'_> {
                 ui.label(format!("eliminating… {s:.0} s"));
             }
         });
-        let Some((for_unknowns, outcome)) = &self.view.result else { return };
+        let view: &RelationsView = self.view;
+        let Some((for_unknowns, outcome)) = &view.result else { return };
         ui.separator();
         if self.stale {
             ui.colored_label(
@@ -119,73 +120,7 @@ impl RelationsWindow<'_> {
                     ui.separator();
                 }
                 for (i, rel) in r.relations.iter().enumerate() {
-                    let value = match self.view.values.get(i) {
-                        Some(Ok(v)) => *v,
-                        _ => f64::NAN,
-                    };
-                    let unit = unit_of(&rel.unknown);
-                    let shown = match self.view.values.get(i) {
-                        Some(Ok(v)) if v.is_finite() => unit.show(*v),
-                        Some(Ok(_)) => "undefined (its denominator vanishes here)".into(),
-                        Some(Err(e)) => format!("no value: {e}"),
-                        None => "not yet evaluated".into(),
-                    };
-                    let picked = self.view.picked == Some(i);
-                    ui.horizontal_wrapped(|ui| {
-                        let symbol =
-                            ui.selectable_label(picked, egui::RichText::new(&rel.unknown).monospace().strong());
-                        symbol.widget_info(|| {
-                            let label = format!("symbol {}", rel.unknown);
-                            egui::WidgetInfo::selected(egui::Role::Button, true, picked, label)
-                        });
-                        let symbol =
-                            symbol.on_hover_text(format!("{}: click for its value at the current design", rel.unknown));
-                        if symbol.clicked() {
-                            self.actions.push(RelationsAction::Pick(if picked { None } else { Some(i) }).into());
-                        }
-                        let body = match named.iter().find(|(_, d)| *d == rel.denominator_text) {
-                            Some((name, _)) => format!("({}) / {name}", rel.numerator_text),
-                            None => rel.text.split_once('=').map_or(rel.text.clone(), |(_, r)| r.trim().to_string()),
-                        };
-                        ui.add(egui::Label::new(egui::RichText::new(format!("= {body}")).monospace()).wrap())
-                            .on_hover_text(format!(
-                                "{} = {shown} at the current design; depends on {}",
-                                rel.unknown,
-                                rel.depends_on.join(", ")
-                            ));
-                        if ui
-                            .small_button("copy")
-                            .on_hover_text(format!("Copy {} = … in SymPy's form (the whole expression)", rel.unknown))
-                            .clicked()
-                        {
-                            ui.ctx().copy_text(format!("{} = {}", rel.unknown, rel.expr));
-                        }
-                    });
-                    if picked {
-                        let now = self.view.current.get(i).copied().unwrap_or(f64::NAN);
-                        ui.label(
-                            egui::RichText::new(format!(
-                                "    = {shown} at the current design (the design has {} = {}{})",
-                                rel.unknown,
-                                unit.show(now),
-                                if value.is_finite()
-                                    && (value - now).abs() <= 1e-9 * value.abs().max(now.abs()).max(1e-12)
-                                {
-                                    ": on its relation"
-                                } else {
-                                    ": not on its relation"
-                                }
-                            ))
-                            .small(),
-                        );
-                        if let Some(inputs) = self.view.inputs.get(i) {
-                            let list: Vec<String> =
-                                inputs.iter().map(|(n, v)| format!("{n} = {}", unit_of(n).show(*v))).collect();
-                            ui.label(egui::RichText::new(format!("    with {}", list.join(", "))).small().weak());
-                        }
-                    } else {
-                        ui.label(egui::RichText::new(format!("    = {shown} at the current design")).small());
-                    }
+                    self.relation_row(ui, i, rel, &named);
                 }
                 for d in &r.degenerate_at_design {
                     ui.colored_label(crate::panels::BAD, d);
@@ -224,6 +159,76 @@ impl RelationsWindow<'_> {
                     ui.label(format!("Free (no equation holds them): {}", r.free.join(", ")));
                 }
             }
+        }
+    }
+
+    /// One relation: its symbol (click for its value), its formula over the named denominators,
+    /// a copy button, and its value at the current design.
+    fn relation_row(
+        &mut self,
+        ui: &mut egui::Ui,
+        i: usize,
+        rel: &poise_core::linkage::relations::Relation,
+        named: &[(String, String)],
+    ) {
+        let value = match self.view.values.get(i) {
+            Some(Ok(v)) => *v,
+            _ => f64::NAN,
+        };
+        let unit = unit_of(&rel.unknown);
+        let shown = match self.view.values.get(i) {
+            Some(Ok(v)) if v.is_finite() => unit.show(*v),
+            Some(Ok(_)) => "undefined (its denominator vanishes here)".into(),
+            Some(Err(e)) => format!("no value: {e}"),
+            None => "not yet evaluated".into(),
+        };
+        let picked = self.view.picked == Some(i);
+        ui.horizontal_wrapped(|ui| {
+            let symbol = ui.selectable_label(picked, egui::RichText::new(&rel.unknown).monospace().strong());
+            symbol.widget_info(|| {
+                let label = format!("symbol {}", rel.unknown);
+                egui::WidgetInfo::selected(egui::Role::Button, true, picked, label)
+            });
+            let symbol = symbol.on_hover_text(format!("{}: click for its value at the current design", rel.unknown));
+            if symbol.clicked() {
+                self.actions.push(RelationsAction::Pick(if picked { None } else { Some(i) }).into());
+            }
+            let body = match named.iter().find(|(_, d)| *d == rel.denominator_text) {
+                Some((name, _)) => format!("({}) / {name}", rel.numerator_text),
+                None => rel.text.split_once('=').map_or(rel.text.clone(), |(_, r)| r.trim().to_string()),
+            };
+            ui.add(egui::Label::new(egui::RichText::new(format!("= {body}")).monospace()).wrap()).on_hover_text(
+                format!("{} = {shown} at the current design; depends on {}", rel.unknown, rel.depends_on.join(", ")),
+            );
+            if ui
+                .small_button("copy")
+                .on_hover_text(format!("Copy {} = … in SymPy's form (the whole expression)", rel.unknown))
+                .clicked()
+            {
+                ui.ctx().copy_text(format!("{} = {}", rel.unknown, rel.expr));
+            }
+        });
+        if picked {
+            let now = self.view.current.get(i).copied().unwrap_or(f64::NAN);
+            ui.label(
+                egui::RichText::new(format!(
+                    "    = {shown} at the current design (the design has {} = {}{})",
+                    rel.unknown,
+                    unit.show(now),
+                    if value.is_finite() && (value - now).abs() <= 1e-9 * value.abs().max(now.abs()).max(1e-12) {
+                        ": on its relation"
+                    } else {
+                        ": not on its relation"
+                    }
+                ))
+                .small(),
+            );
+            if let Some(inputs) = self.view.inputs.get(i) {
+                let list: Vec<String> = inputs.iter().map(|(n, v)| format!("{n} = {}", unit_of(n).show(*v))).collect();
+                ui.label(egui::RichText::new(format!("    with {}", list.join(", "))).small().weak());
+            }
+        } else {
+            ui.label(egui::RichText::new(format!("    = {shown} at the current design")).small());
         }
     }
 }

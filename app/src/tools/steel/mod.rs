@@ -4,6 +4,8 @@
 //! becomes the spring's realisation (one undo step). The realised spring's law against the
 //! wire's extension, its range and the design's balance by the steel law are shown.
 
+pub mod action;
+pub use action::SteelAction;
 mod panel;
 pub mod view3d;
 
@@ -18,7 +20,7 @@ use poise_core::units::Unit;
 use crate::action::{Action, FilePurpose};
 use crate::document::Document;
 use crate::job::JobSlot;
-use crate::tools::{Cx, IsToolAction, Peers, Place, Show, Tool};
+use crate::tools::{Cx, Place, Show, Tool};
 
 pub const OPEN_CATALOGUE: FilePurpose = FilePurpose {
     title: "Open a spring catalogue (CSV)",
@@ -100,7 +102,7 @@ pub struct Shown {
     pub law: Option<LawPlot>,
 }
 
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct SteelView {
     /// The spring shown (1-based).
     pub spring: usize,
@@ -113,39 +115,48 @@ pub struct SteelView {
     pub camera: crate::gpu3d::Orbit,
 }
 
-/// What the Steel springs tab and the inspector ask for.
-#[derive(Debug, Clone, PartialEq)]
-pub enum SteelAction {
-    /// Show spring j.
-    Show(usize),
-    /// Find candidates for the shown spring.
-    Search,
-    /// Realise the shown spring by candidate i of the last search.
-    Pick(usize),
-    /// Make spring j ideal again (its steel spring, bands or subdivision go).
-    MakeIdeal(usize),
-    /// Browse for a catalogue file.
-    BrowseCatalogue,
-    /// Use this catalogue file.
-    Catalogue(String),
-    /// From the inspector: realise spring j as a steel spring (show it and search).
-    RealiseAsSteel(usize),
-}
-
-impl IsToolAction for SteelAction {}
-
 impl Tool for SteelView {
     type Action = SteelAction;
     const NAME: &'static str = "steel springs";
     const PLACE: Place = Place::Tab(crate::view::Tab::Steel);
 
-    fn apply(&mut self, action: SteelAction, cx: &mut Cx, _: &dyn Peers) {
+    fn realisations(&self, doc: &Document, spring: usize, into: &mut Vec<crate::tools::Realisation>) {
+        let now = doc.realisation(spring);
+        into.push(crate::tools::Realisation {
+            order: 0,
+            label: "ideal",
+            tip: "An ideal zero-free-length spring of rate k (what the design equations assume)",
+            chosen: now == "ideal",
+            then: if now == "ideal" { Vec::new() } else { vec![SteelAction::MakeIdeal(spring).into()] },
+        });
+        into.push(crate::tools::Realisation {
+            order: 2,
+            label: "steel spring",
+            tip: "A helical extension spring behind a wire and pulley: the Steel springs tab sizes or picks one",
+            chosen: now == "steel spring",
+            then: vec![
+                SteelAction::RealiseAsSteel(spring).into(),
+                Action::Command(crate::commands::Command::ViewSteel),
+            ],
+        });
+    }
+
+    /// The selected spring's steel spring, where it is one.
+    fn inspector_section(&mut self, ui: &mut egui::Ui, show: &Show, _: &mut Vec<Action>) {
+        let Some(c) = show.view.selection.spring().and_then(|j| show.doc.spring_coil(j)) else { return };
+        ui.label(egui::RichText::new(coil_name(c)).strong());
+        for line in coil_lines(c) {
+            ui.label(line);
+        }
+    }
+
+    fn apply(&mut self, action: SteelAction, cx: &mut Cx) {
         match action {
             SteelAction::Show(j) => self.show(j, cx.doc),
             SteelAction::Search => self.search(cx),
             SteelAction::Pick(i) => self.pick(i, cx),
             SteelAction::MakeIdeal(j) => {
-                let was = realisation(cx.doc, j);
+                let was = cx.doc.realisation(j);
                 if was != "ideal" {
                     cx.doc.realise_spring(&format!("make spring {j} ideal"), j, None);
                     cx.info(format!("Spring {j} is ideal again (undo brings its {was} back)"));
@@ -187,21 +198,6 @@ impl Tool for SteelView {
 
     fn refresh(&mut self, cx: &mut Cx) {
         self.refresh_shown(cx.doc, cx.live);
-    }
-
-    fn copy_view(&self) -> Self {
-        let mut found = JobSlot::default();
-        if let Some(Ok(f)) = self.found.result() {
-            found.set_result(Ok(f.clone()), self.found.revision());
-        }
-        SteelView {
-            spring: self.spring,
-            settings: self.settings.clone(),
-            found,
-            found_for: self.found_for,
-            shown: self.shown.clone(),
-            camera: self.camera,
-        }
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, show: &Show, actions: &mut Vec<Action>) {
@@ -385,19 +381,6 @@ enum SourceSpec {
     Size(Wire),
     /// A catalogue file, or the sample (`None`).
     Catalogue(Option<String>, Wire),
-}
-
-/// How spring `j` of `doc` is made, in words.
-pub fn realisation(doc: &Document, j: usize) -> &'static str {
-    if doc.spring_coil(j).is_some() {
-        "steel spring"
-    } else if doc.spring_bands().iter().any(|b| b.spring == j) {
-        "bands"
-    } else if doc.subdivisions().iter().any(|d| d.spring == j) {
-        "subdivided"
-    } else {
-        "ideal"
-    }
 }
 
 /// A candidate's name: its part number, else its wire and coil.

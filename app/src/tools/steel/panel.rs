@@ -8,7 +8,7 @@ use egui_plot::{Legend, Line, PlotPoints, Polygon};
 use poise_core::coil::Rank;
 use poise_core::units::Unit;
 
-use super::{Found, SourceChoice, SteelAction, SteelView, candidate_name, coil_lines, coil_name, realisation};
+use super::{Found, SourceChoice, SteelAction, SteelView, candidate_name, coil_lines, coil_name};
 use crate::action::Action;
 use crate::document::Document;
 use crate::live::LiveAnalysis;
@@ -100,7 +100,7 @@ impl SteelPanel<'_> {
             ui.label("The design has no spring: add one in the Linkage tab.");
             return;
         }
-        let name = |j: usize| format!("spring {j} ({})", realisation(self.doc, j));
+        let name = |j: usize| format!("spring {j} ({})", self.doc.realisation(j));
         egui::ComboBox::from_label("realise")
             .selected_text(name(self.spring))
             .show_ui(ui, |ui| {
@@ -230,7 +230,7 @@ impl SteelPanel<'_> {
         let Some(c) = self.doc.spring_coil(j) else {
             ui.label(format!(
                 "Spring {j} is {}: pick a steel spring from the list to realise it.",
-                realisation(self.doc, j)
+                self.doc.realisation(j)
             ));
             return;
         };

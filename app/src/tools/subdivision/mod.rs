@@ -2,13 +2,16 @@
 //! physical springs checked over the workspace on a worker thread ([`live`]), drawn beside the
 //! editor, in cross-section and in 3D.
 
+pub mod action;
+pub use action::SubdivisionAction;
 pub mod live;
 mod panel;
 mod section;
 mod view3d;
 
 use crate::action::Action;
-use crate::tools::{Cx, IsToolAction, Peers, Place, Show, Tool};
+use crate::document::Document;
+use crate::tools::{Cx, Place, Show, Tool};
 use crate::undo::SubdivisionState;
 use live::SubdivisionLive;
 
@@ -33,27 +36,43 @@ impl Default for SubView {
 pub use crate::gpu3d::Orbit;
 
 /// The Subdivision tool: what the tab shows and the live workspace check.
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct SubdivisionTool {
     pub view: SubView,
     pub live: SubdivisionLive,
 }
-
-/// What the Subdivision tab asks for.
-#[derive(Debug, Clone, PartialEq)]
-pub enum SubdivisionAction {
-    /// Subdivisions, limbs or workspace changed (label, new state).
-    Set(String, Box<SubdivisionState>),
-}
-
-impl IsToolAction for SubdivisionAction {}
 
 impl Tool for SubdivisionTool {
     type Action = SubdivisionAction;
     const NAME: &'static str = "subdivision";
     const PLACE: Place = Place::Tab(crate::view::Tab::Subdivision);
 
-    fn apply(&mut self, action: SubdivisionAction, cx: &mut Cx, _: &dyn Peers) {
+    fn overlay<'a>(&'a self, _: &Document, _: &crate::view::ViewState, into: &mut crate::tools::Overlay<'a>) {
+        into.subdivisions = &self.live.scenes;
+    }
+
+    fn realisations(&self, doc: &Document, spring: usize, into: &mut Vec<crate::tools::Realisation>) {
+        if doc.realisation(spring) == "subdivided" {
+            into.push(crate::tools::Realisation {
+                order: 3,
+                label: "subdivided",
+                tip: "Several physical springs: the Subdivision tab",
+                chosen: true,
+                then: vec![Action::Command(crate::commands::Command::ViewSubdivision)],
+            });
+        }
+    }
+
+    fn panel_ui(&mut self, panel: crate::action::PanelKind, ui: &mut egui::Ui, gpu_3d: bool) -> bool {
+        match panel {
+            crate::action::PanelKind::Section => self.section_ui(ui),
+            crate::action::PanelKind::View3d => self.view3d_ui(ui, gpu_3d),
+            _ => return false,
+        }
+        true
+    }
+
+    fn apply(&mut self, action: SubdivisionAction, cx: &mut Cx) {
         let SubdivisionAction::Set(label, state) = action;
         set_subdivision(&label, *state, cx);
     }
@@ -73,10 +92,6 @@ impl Tool for SubdivisionTool {
     /// The old project's springs must never be drawn on the new one.
     fn forget(&mut self) {
         self.live = Default::default();
-    }
-
-    fn copy_view(&self) -> Self {
-        SubdivisionTool { view: self.view.clone(), live: Default::default() }
     }
 
     /// The panel on the left and the cross-section and 3D view at the foot; the editor (the

@@ -523,7 +523,7 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
     }
     ui.label(RichText::new("Physical springs").strong());
     egui::Grid::new("sub_leaves").num_columns(6).striped(true).show(ui, |ui| {
-        for h in ["#", "k (N/m)", "from (mm)", "to (mm)", "length (mm)", "made of · clearance"] {
+        for h in ["#", "k (N/m)", "from", "to", "length (mm)", "made of · clearance"] {
             ui.label(RichText::new(h).size(11.0).strong());
         }
         ui.end_row();
@@ -535,8 +535,8 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
             let now = scene.and_then(|s| s.leaves.get(i)).map(|x| (x.p, x.q));
             let (pw, qw) = now.unwrap_or((l.p_world_m, l.q_world_m));
             let at = if now.is_some() { "at the current pose" } else { "at the reference pose" };
-            ui.label(format!("{} {}", l.p_body, mm(l.p_local_m))).on_hover_text(format!("world {} mm {at}", mm(pw)));
-            ui.label(format!("{} {}", l.q_body, mm(l.q_local_m))).on_hover_text(format!("world {} mm {at}", mm(qw)));
+            ui.label(format!("{} {}", l.p_body, mm(l.p_local_m))).on_hover_text(format!("world {} {at}", mm(pw)));
+            ui.label(format!("{} {}", l.q_body, mm(l.q_local_m))).on_hover_text(format!("world {} {at}", mm(qw)));
             let n = |v: f64| Unit::Length.number(v);
             ui.label(format!("{}–{}", n(l.length_range_m[0]), n(l.length_range_m[1])));
             let mut notes = Vec::new();
@@ -578,10 +578,10 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
     }
 }
 
-/// A point in millimetres to 0.01 (never `-0`).
+/// A point in millimetres to 0.01 (never `-0`), with its unit.
 fn mm(p: [f64; 3]) -> String {
     let n = |v: f64| Unit::Length.number(v);
-    format!("({}, {}, {})", n(p[0]), n(p[1]), n(p[2]))
+    format!("({}, {}, {}) mm", n(p[0]), n(p[1]), n(p[2]))
 }
 
 fn spring_name(doc: &Document, j: usize) -> String {

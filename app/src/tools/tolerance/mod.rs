@@ -1,12 +1,14 @@
 //! The tolerance analysis (Robustness tab): the tolerances table, a Monte Carlo on a worker
 //! thread with progress and cancel, and its report (fans, sensitivity, variance shares).
 
+pub mod action;
+pub use action::ToleranceAction;
 mod panel;
 
 use poise_core::Param;
 use poise_core::robust::tolerance::{self, ToleranceReport};
 
-use crate::tools::{Cx, IsToolAction, Peers, Place, Session, Show, Tool};
+use crate::tools::{Cx, Place, Session, Show, Tool};
 
 /// One tolerance: absolute (SI) or relative (a fraction).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -75,7 +77,7 @@ impl SteelRow {
     }
 }
 
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct ToleranceView {
     pub rows: Vec<TolRow>,
     /// Tolerances on the steel springs (shown when the design has some).
@@ -143,21 +145,12 @@ impl Default for ToleranceView {
     }
 }
 
-/// What the Tolerance panel asks for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ToleranceAction {
-    Run,
-    Cancel,
-}
-
-impl IsToolAction for ToleranceAction {}
-
 impl Tool for ToleranceView {
     type Action = ToleranceAction;
     const NAME: &'static str = "tolerance";
     const PLACE: Place = Place::Tab(crate::view::Tab::Robustness);
 
-    fn apply(&mut self, action: ToleranceAction, cx: &mut Cx, _: &dyn Peers) {
+    fn apply(&mut self, action: ToleranceAction, cx: &mut Cx) {
         match action {
             ToleranceAction::Run => {
                 self.following = true;
@@ -229,19 +222,6 @@ impl Tool for ToleranceView {
 
     fn session(&self, revision: u64, into: &mut Session) {
         into.tolerance = self.run.ok().map(|r| (r.clone(), self.run.is_stale(revision)));
-    }
-
-    fn copy_view(&self) -> Self {
-        ToleranceView {
-            rows: self.rows.clone(),
-            normal: self.normal,
-            samples: self.samples,
-            seed: self.seed,
-            band_scatter: self.band_scatter,
-            fan_joint: self.fan_joint,
-            live: self.live,
-            ..Default::default()
-        }
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, show: &Show, actions: &mut Vec<crate::action::Action>) {

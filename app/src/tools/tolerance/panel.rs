@@ -140,154 +140,158 @@ impl TolerancePanel<'_> {
         let actions = (ToleranceAction::Run.into(), ToleranceAction::Cancel.into());
         crate::panels::run_row(ui, ready, self.busy, "samples", actions, self.actions);
         let Some(r) = crate::panels::outcome(ui, v.run.result()) else { return };
-        ui.separator();
-        if let Some(n) = &v.live_note {
-            ui.colored_label(crate::panels::WARN, format!("not following the last edit: {n}"));
-        } else if self.stale {
-            ui.colored_label(crate::panels::BAD, "for the design before the last edit: Run again");
-        }
-        ui.label(format!(
-            "{} samples over {} poses; the force a hand at link {} {} must add",
-            r.samples,
-            r.poses,
-            r.point.link,
-            poise_core::units::point_mm(r.point.local_m[0], r.point.local_m[1])
-        ));
-        // Which design: the balanced one (the unknowns re-solved for the values as edited), or
-        // the stored one where the project names no unknowns.
-        let unknowns: Vec<String> = self.doc.unknowns().iter().map(|p| p.to_string()).collect();
-        ui.label(
-            egui::RichText::new(if unknowns.is_empty() {
-                "the design as stored (it names no unknowns to re-solve)".to_string()
-            } else {
-                format!("the balanced design: {} solved for the values as edited", unknowns.join(", "))
-            })
-            .small()
-            .weak(),
-        );
-        if let Some(w) = &r.nominal_not_balanced {
-            ui.colored_label(
-                crate::panels::WARN,
-                format!(
-                    "the design as it stands is {w}: the spread is about a design off balance before any tolerance"
-                ),
-            );
-        }
-        for p in &r.inert_tolerances {
-            ui.colored_label(
-                crate::panels::WARN,
-                format!(
-                    "{p}'s tolerance acts on nothing over this workspace (a banded spring's k: its force is its bands' law, whose scatter is the bands: share); the worst case leaves it out"
-                ),
-            );
-        }
-        egui::Grid::new("tol_stats").num_columns(4).striped(true).show(ui, |ui| {
-            for h in ["", "P50", "P95", "max"] {
-                ui.label(egui::RichText::new(h).strong());
-            }
-            ui.end_row();
-            for j in &r.joint_torque_nm {
-                ui.label(format!("J{} torque (N·m)", j.joint));
-                for x in [j.p50, j.p95, j.max] {
-                    ui.label(Unit::Torque.number(x));
-                }
-                ui.end_row();
-            }
-            let f = &r.point_force_error_n;
-            ui.label("hand force (N)");
-            for x in [f.p50, f.p95, f.max] {
-                ui.label(Unit::Force.number(x));
-            }
-            ui.end_row();
-        });
-        ui.label(format!(
-            "worst case {} ({} corners{}); the nominal design {}",
-            poise_core::units::Unit::Force.show(r.worst_case.point_force_error_n),
-            r.worst_case.corners,
-            if r.worst_case.band_scatter_left_out {
-                ", without the bands' scatter, which the max above has"
-            } else {
-                ""
-            },
-            poise_core::units::Unit::Force.residual(r.nominal_point_force_error_n)
-        ));
-        if r.point_force_excluded_poses > 0 {
-            ui.label(format!(
-                "{} of {} poses left out of the hand force: the arm within about 3° of straight or folded, where the hand cannot resist a force along it",
-                r.point_force_excluded_poses, r.poses
-            ));
-        }
-        for w in &r.band_extrapolation {
-            ui.colored_label(crate::panels::BAD, format!("band law extrapolated: {w}"));
-        }
-        ui.horizontal(|ui| {
-            ui.label("fan over");
-            for f in &r.fans {
-                ui.selectable_value(&mut v.fan_joint, f.joint, format!("J{}", f.joint));
-            }
-            // The fan is a slice: the table's figures are over the whole workspace.
-            ui.label(
-                egui::RichText::new("(the other joints at the reference pose; the table is over the whole workspace)")
-                    .small()
-                    .weak(),
-            );
-        });
-        if let Some(f) = r.fans.iter().find(|f| f.joint == v.fan_joint) {
-            if f.reference_moved {
-                let held: Vec<String> =
-                    f.held().iter().map(|(k, a)| format!("J{k} at {}", Unit::Angle.show(*a))).collect();
-                ui.label(
-                    egui::RichText::new(format!(
-                        "this fan holds {}: at the reference pose the arm is straight or folded all along it, where the hand force is undefined",
-                        held.join(", ")
-                    ))
-                    .small(),
-                );
-            }
-            let pts = |y: &[f64]| {
-                // Angles where the force error is undefined are left out.
-                PlotPoints::from(
-                    f.angle_rad
-                        .iter()
-                        .zip(y)
-                        .filter(|(_, b)| b.is_finite())
-                        .map(|(a, b)| [a.to_degrees(), *b])
-                        .collect::<Vec<_>>(),
-                )
-            };
-            let top = crate::panels::legend_headroom(f.max.iter().copied().filter(|x| x.is_finite()));
-            crate::panels::plot("tol_fan")
-                .height(150.0)
-                .include_y(0.0)
-                .include_y(top.unwrap_or(1.0))
-                .legend(Legend::default().text_style(egui::TextStyle::Small).background_alpha(0.6))
-                .x_axis_label(format!("J{} angle (°)", f.joint))
-                .y_axis_label("force error (N)")
-                .allow_scroll(false)
-                .show(ui, |p| {
-                    p.line(Line::new("max", pts(&f.max)).width(1.0));
-                    p.line(Line::new("P95", pts(&f.p95)).width(2.0));
-                    p.line(Line::new("P50", pts(&f.p50)).width(2.0));
-                    p.line(Line::new("nominal", pts(&f.nominal)).width(1.0));
-                });
-        }
-        ui.label(egui::RichText::new("Each tolerance's share of the variance (first order)").strong());
-        let dark = ui.visuals().dark_mode;
-        let bar = if dark { Color32::from_rgb(120, 160, 220) } else { Color32::from_rgb(45, 85, 150) };
-        // A grid, so that the bars line up whatever the names' widths (`bands:vhb4910`).
-        egui::Grid::new("tol_shares").num_columns(3).show(ui, |ui| {
-            for s in &r.sensitivity {
-                ui.label(egui::RichText::new(&s.param).monospace());
-                let (rect, _) = ui.allocate_exact_size(Vec2::new(160.0, 12.0), Sense::hover());
-                ui.painter().rect_filled(rect, 2.0, ui.visuals().faint_bg_color);
-                let mut filled = rect;
-                filled.set_width(rect.width() * s.share.clamp(0.0, 1.0) as f32);
-                ui.painter().rect_filled(filled, 2.0, bar);
-                ui.label(if s.share == 0.0 { "none".to_string() } else { Unit::Percent.show(s.share) });
-                ui.end_row();
-            }
-        });
+        report_ui(ui, r, (self.doc, self.stale, &v.live_note), &mut v.fan_joint);
     }
+}
+
+/// The analysis's answer: what it analysed, the statistics, the worst case, the fan of one
+/// joint (`fan_joint`, chosen here) and the tolerances' shares of the variance.
+fn report_ui(
+    ui: &mut egui::Ui,
+    r: &poise_core::robust::tolerance::ToleranceReport,
+    (doc, stale, live_note): (&crate::document::Document, bool, &Option<String>),
+    fan_joint: &mut usize,
+) {
+    ui.separator();
+    if let Some(n) = live_note.as_ref() {
+        ui.colored_label(crate::panels::WARN, format!("not following the last edit: {n}"));
+    } else if stale {
+        ui.colored_label(crate::panels::BAD, "for the design before the last edit: Run again");
+    }
+    ui.label(format!(
+        "{} samples over {} poses; the force a hand at link {} {} must add",
+        r.samples,
+        r.poses,
+        r.point.link,
+        poise_core::units::point_mm(r.point.local_m[0], r.point.local_m[1])
+    ));
+    // Which design: the balanced one (the unknowns re-solved for the values as edited), or
+    // the stored one where the project names no unknowns.
+    let unknowns: Vec<String> = doc.unknowns().iter().map(|p| p.to_string()).collect();
+    ui.label(
+        egui::RichText::new(if unknowns.is_empty() {
+            "the design as stored (it names no unknowns to re-solve)".to_string()
+        } else {
+            format!("the balanced design: {} solved for the values as edited", unknowns.join(", "))
+        })
+        .small()
+        .weak(),
+    );
+    if let Some(w) = &r.nominal_not_balanced {
+        ui.colored_label(
+            crate::panels::WARN,
+            format!("the design as it stands is {w}: the spread is about a design off balance before any tolerance"),
+        );
+    }
+    for p in &r.inert_tolerances {
+        ui.colored_label(
+            crate::panels::WARN,
+            format!(
+                "{p}'s tolerance acts on nothing over this workspace (a banded spring's k: its force is its bands' law, whose scatter is the bands: share); the worst case leaves it out"
+            ),
+        );
+    }
+    egui::Grid::new("tol_stats").num_columns(4).striped(true).show(ui, |ui| {
+        for h in ["", "P50", "P95", "max"] {
+            ui.label(egui::RichText::new(h).strong());
+        }
+        ui.end_row();
+        for j in &r.joint_torque_nm {
+            ui.label(format!("J{} torque (N·m)", j.joint));
+            for x in [j.p50, j.p95, j.max] {
+                ui.label(Unit::Torque.number(x));
+            }
+            ui.end_row();
+        }
+        let f = &r.point_force_error_n;
+        ui.label("hand force (N)");
+        for x in [f.p50, f.p95, f.max] {
+            ui.label(Unit::Force.number(x));
+        }
+        ui.end_row();
+    });
+    ui.label(format!(
+        "worst case {} ({} corners{}); the nominal design {}",
+        poise_core::units::Unit::Force.show(r.worst_case.point_force_error_n),
+        r.worst_case.corners,
+        if r.worst_case.band_scatter_left_out { ", without the bands' scatter, which the max above has" } else { "" },
+        poise_core::units::Unit::Force.residual(r.nominal_point_force_error_n)
+    ));
+    if r.point_force_excluded_poses > 0 {
+        ui.label(format!(
+            "{} of {} poses left out of the hand force: the arm within about 3° of straight or folded, where the hand cannot resist a force along it",
+            r.point_force_excluded_poses, r.poses
+        ));
+    }
+    for w in &r.band_extrapolation {
+        ui.colored_label(crate::panels::BAD, format!("band law extrapolated: {w}"));
+    }
+    ui.horizontal(|ui| {
+        ui.label("fan over");
+        for f in &r.fans {
+            ui.selectable_value(&mut *fan_joint, f.joint, format!("J{}", f.joint));
+        }
+        // The fan is a slice: the table's figures are over the whole workspace.
+        ui.label(
+            egui::RichText::new("(the other joints at the reference pose; the table is over the whole workspace)")
+                .small()
+                .weak(),
+        );
+    });
+    if let Some(f) = r.fans.iter().find(|f| f.joint == *fan_joint) {
+        if f.reference_moved {
+            let held: Vec<String> = f.held().iter().map(|(k, a)| format!("J{k} at {}", Unit::Angle.show(*a))).collect();
+            ui.label(
+                egui::RichText::new(format!(
+                    "this fan holds {}: at the reference pose the arm is straight or folded all along it, where the hand force is undefined",
+                    held.join(", ")
+                ))
+                .small(),
+            );
+        }
+        let pts = |y: &[f64]| {
+            // Angles where the force error is undefined are left out.
+            PlotPoints::from(
+                f.angle_rad
+                    .iter()
+                    .zip(y)
+                    .filter(|(_, b)| b.is_finite())
+                    .map(|(a, b)| [a.to_degrees(), *b])
+                    .collect::<Vec<_>>(),
+            )
+        };
+        let top = crate::panels::legend_headroom(f.max.iter().copied().filter(|x| x.is_finite()));
+        crate::panels::plot("tol_fan")
+            .height(150.0)
+            .include_y(0.0)
+            .include_y(top.unwrap_or(1.0))
+            .legend(Legend::default().text_style(egui::TextStyle::Small).background_alpha(0.6))
+            .x_axis_label(format!("J{} angle (°)", f.joint))
+            .y_axis_label("force error (N)")
+            .allow_scroll(false)
+            .show(ui, |p| {
+                p.line(Line::new("max", pts(&f.max)).width(1.0));
+                p.line(Line::new("P95", pts(&f.p95)).width(2.0));
+                p.line(Line::new("P50", pts(&f.p50)).width(2.0));
+                p.line(Line::new("nominal", pts(&f.nominal)).width(1.0));
+            });
+    }
+    ui.label(egui::RichText::new("Each tolerance's share of the variance (first order)").strong());
+    let dark = ui.visuals().dark_mode;
+    let bar = if dark { Color32::from_rgb(120, 160, 220) } else { Color32::from_rgb(45, 85, 150) };
+    // A grid, so that the bars line up whatever the names' widths (`bands:vhb4910`).
+    egui::Grid::new("tol_shares").num_columns(3).show(ui, |ui| {
+        for s in &r.sensitivity {
+            ui.label(egui::RichText::new(&s.param).monospace());
+            let (rect, _) = ui.allocate_exact_size(Vec2::new(160.0, 12.0), Sense::hover());
+            ui.painter().rect_filled(rect, 2.0, ui.visuals().faint_bg_color);
+            let mut filled = rect;
+            filled.set_width(rect.width() * s.share.clamp(0.0, 1.0) as f32);
+            ui.painter().rect_filled(filled, 2.0, bar);
+            ui.label(if s.share == 0.0 { "none".to_string() } else { Unit::Percent.show(s.share) });
+            ui.end_row();
+        }
+    });
 }
 
 /// The steel springs' tolerances: a spring's initial tension (% or N) or its pulley's radius
