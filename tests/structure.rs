@@ -724,3 +724,213 @@ fn the_tool_check_sees_paths_uses_and_fields() {
     let m = tool_mentions(code, &tools).expect("parses");
     assert_eq!(m.len(), 3, "{m:?}");
 }
+
+/// Every string literal of a source, with its line, outside test code (`#[cfg(test)]` modules,
+/// `#[test]` functions): in expressions and in macro calls (`format!`, `write!`) alike.
+fn string_literals(code: &str) -> Option<Vec<(usize, String)>> {
+    use syn::visit::Visit;
+    struct Strings(Vec<(usize, String)>);
+    fn is_test(attrs: &[syn::Attribute]) -> bool {
+        attrs.iter().any(|a| {
+            a.path().is_ident("test")
+                || (a.path().is_ident("cfg") && a.parse_args::<syn::Ident>().is_ok_and(|i| i == "test"))
+        })
+    }
+    fn tokens(ts: proc_macro2::TokenStream, out: &mut Vec<(usize, String)>) {
+        for t in ts {
+            match t {
+                proc_macro2::TokenTree::Group(g) => tokens(g.stream(), out),
+                proc_macro2::TokenTree::Literal(l) => {
+                    if let Ok(s) = syn::parse_str::<syn::LitStr>(&l.to_string()) {
+                        out.push((l.span().start().line, s.value()));
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    impl<'ast> Visit<'ast> for Strings {
+        fn visit_item_mod(&mut self, m: &'ast syn::ItemMod) {
+            if !is_test(&m.attrs) {
+                syn::visit::visit_item_mod(self, m);
+            }
+        }
+        fn visit_item_fn(&mut self, f: &'ast syn::ItemFn) {
+            if !is_test(&f.attrs) {
+                syn::visit::visit_item_fn(self, f);
+            }
+        }
+        fn visit_lit_str(&mut self, s: &'ast syn::LitStr) {
+            self.0.push((s.span().start().line, s.value()));
+        }
+        fn visit_macro(&mut self, m: &'ast syn::Macro) {
+            tokens(m.tokens.clone(), &mut self.0);
+        }
+        fn visit_attribute(&mut self, _: &'ast syn::Attribute) {}
+    }
+    let file = syn::parse_file(code).ok()?;
+    let mut v = Strings(Vec::new());
+    v.visit_file(&file);
+    Some(v.0)
+}
+
+/// What in a string is the CLI's or the window's word: a flag (`--set`), a command
+/// (`poise solve`), a tab or a menu (`the Measurements tab`, `File › Export`).
+fn edge_words(s: &str) -> Vec<String> {
+    let mut found = Vec::new();
+    let b = s.as_bytes();
+    for i in 0..b.len().saturating_sub(2) {
+        if b[i] == b'-'
+            && b[i + 1] == b'-'
+            && b[i + 2].is_ascii_lowercase()
+            && (i == 0 || !b[i - 1].is_ascii_alphanumeric())
+        {
+            let flag: String = s[i..].chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '-').collect();
+            found.push(flag);
+        }
+    }
+    if let Some(at) = s.find("poise ") {
+        let next: String = s[at + 6..].chars().take_while(|c| c.is_ascii_lowercase() || *c == '-').collect();
+        if !next.is_empty() {
+            found.push(format!("poise {next}"));
+        }
+    }
+    for tab in ["Linkage", "Bands", "Measurements", "Subdivision", "Robustness", "Steel springs"] {
+        if s.contains(&format!("{tab} tab")) {
+            found.push(format!("the {tab} tab"));
+        }
+    }
+    for menu in ["File ›", "Edit ›", "View ›", "Design ›", "Help ›"] {
+        if s.contains(menu) {
+            found.push(menu.to_string());
+        }
+    }
+    found
+}
+
+/// Issue 38 §2: the core is a library anyone can script; its strings name no CLI flag, no
+/// `poise` command and no window tab or menu (the CLI and the window add their own hints).
+#[test]
+fn no_core_string_names_the_cli_or_the_window() {
+    let mut found = Vec::new();
+    let mut strings = 0;
+    for (rel, path) in sources(&root().join("core/src")) {
+        let code = std::fs::read_to_string(&path).expect("readable source");
+        let Some(lits) = string_literals(&code) else {
+            found.push(format!("core/src/{rel}: does not parse"));
+            continue;
+        };
+        strings += lits.len();
+        for (line, s) in lits {
+            for w in edge_words(&s) {
+                found.push(format!("core/src/{rel}:{line}: {w} in {s:?}"));
+            }
+        }
+    }
+    assert!(strings > 1000, "only {strings} strings seen");
+    assert!(found.is_empty(), "core strings that name the CLI or the window:\n{}", found.join("\n"));
+}
+
+#[test]
+fn the_edge_words_are_found() {
+    assert_eq!(edge_words("name fewer unknowns (--set), or solve (poise solve)"), ["--set", "poise solve"]);
+    assert_eq!(edge_words("import it in the Measurements tab"), ["the Measurements tab"]);
+    assert!(edge_words("a range −1 to 1, x--y, 2 -- 3").is_empty());
+    let code = "fn f() -> String { format!(\"see --out {}\", 1) }\n#[cfg(test)]\nmod t { const S: &str = \"--ok\"; }\n";
+    let lits = string_literals(code).expect("parses");
+    assert_eq!(lits.iter().map(|(_, s)| s.as_str()).collect::<Vec<_>>(), ["see --out {}"]);
+}
+
+/// Comparisons in a source against a small float literal (`x <= 1e-9 * s`, `e.abs() < 1e-12`):
+/// a tolerance deciding something, with the function it is in.
+fn tolerance_comparisons(code: &str) -> Option<Vec<(String, String)>> {
+    use syn::visit::Visit;
+    struct Finder {
+        func: Vec<String>,
+        found: Vec<(String, String)>,
+    }
+    fn small_literal(e: &syn::Expr) -> Option<String> {
+        struct Lits(Vec<String>);
+        impl<'ast> Visit<'ast> for Lits {
+            fn visit_lit_float(&mut self, l: &'ast syn::LitFloat) {
+                if l.base10_parse::<f64>().is_ok_and(|v| v > 0.0 && v <= 1e-6) {
+                    self.0.push(l.to_string());
+                }
+            }
+        }
+        let mut v = Lits(Vec::new());
+        v.visit_expr(e);
+        v.0.into_iter().next()
+    }
+    impl<'ast> Visit<'ast> for Finder {
+        fn visit_item_mod(&mut self, m: &'ast syn::ItemMod) {
+            let test = m
+                .attrs
+                .iter()
+                .any(|a| a.path().is_ident("cfg") && a.parse_args::<syn::Ident>().is_ok_and(|i| i == "test"));
+            if !test {
+                syn::visit::visit_item_mod(self, m);
+            }
+        }
+        fn visit_item_fn(&mut self, f: &'ast syn::ItemFn) {
+            self.func.push(f.sig.ident.to_string());
+            syn::visit::visit_item_fn(self, f);
+            self.func.pop();
+        }
+        fn visit_impl_item_fn(&mut self, f: &'ast syn::ImplItemFn) {
+            self.func.push(f.sig.ident.to_string());
+            syn::visit::visit_impl_item_fn(self, f);
+            self.func.pop();
+        }
+        fn visit_expr_binary(&mut self, b: &'ast syn::ExprBinary) {
+            use syn::BinOp::*;
+            if matches!(b.op, Lt(_) | Le(_) | Gt(_) | Ge(_))
+                && let Some(l) = small_literal(&b.left).or_else(|| small_literal(&b.right))
+            {
+                self.found.push((self.func.last().cloned().unwrap_or_default(), l));
+            }
+            syn::visit::visit_expr_binary(self, b);
+        }
+    }
+    let file = syn::parse_file(code).ok()?;
+    let mut v = Finder { func: Vec::new(), found: Vec::new() };
+    v.visit_file(&file);
+    Some(v.found)
+}
+
+/// The app's comparisons against a small literal that decide no verdict, each with why: the
+/// geometry's and the view's own guards.
+const APP_GUARDS: &[(&str, &str, &str)] = &[
+    ("panels/editor.rs", "handle_input", "a wheel step that changes the zoom"),
+    ("scene.rs", "section_axes", "a working line of zero length has no direction"),
+    ("scene.rs", "section", "a part of zero extent has no major direction"),
+    ("cli/arm.rs", "run", "an elevation whose sine vanishes scales no force"),
+    ("cli/design.rs", "text", "a coefficient that vanishes is not written"),
+    ("tools/subdivision/live.rs", "part_outline", "points of a rigid part that coincide"),
+];
+
+/// Issue 38 §2: no float tolerance literal decides a verdict in the app: the core says pass or
+/// fail (`BalanceError::met`, `SubdivisionReport::exact_over_workspace`, `within_travel`, …).
+#[test]
+fn no_tolerance_literal_decides_a_verdict_in_the_app() {
+    let mut found = Vec::new();
+    let mut guards_seen = BTreeSet::new();
+    for (rel, path) in sources(&root().join("app/src")) {
+        let code = std::fs::read_to_string(&path).expect("readable source");
+        let Some(cmps) = tolerance_comparisons(&code) else {
+            found.push(format!("app/src/{rel}: does not parse"));
+            continue;
+        };
+        for (func, lit) in cmps {
+            if let Some(g) = APP_GUARDS.iter().find(|(f, n, _)| *f == rel && *n == func) {
+                guards_seen.insert(g.1);
+            } else {
+                found.push(format!("app/src/{rel} {func}: compares against {lit}"));
+            }
+        }
+    }
+    assert!(found.is_empty(), "tolerances that decide in the app (ask the core):\n{}", found.join("\n"));
+    for (f, n, _) in APP_GUARDS {
+        assert!(guards_seen.contains(n), "{f} {n} compares against no small literal now: take it off APP_GUARDS");
+    }
+}

@@ -279,6 +279,12 @@ impl ser::SerializeMap for Compound<'_> {
     }
 }
 
+/// Whether `a` and `b` are the same number to round-off (relative 1e-9, absolute 1e-12 near
+/// zero): the one rule by which a value "did not change" or "is on its relation".
+pub fn same_to_round_off(a: f64, b: f64) -> bool {
+    a.is_finite() && b.is_finite() && (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1e-3)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -201,7 +201,7 @@ impl ModelArgs {
         for (name, v) in set.iter().cloned() {
             let p = m.design.linkage().parse_param(&name).context("--set")?;
             let solved = b.design().get(p);
-            if m.unknowns.contains(&p) && (solved - v).abs() > 1e-9 * v.abs().max(solved.abs()) + 1e-12 {
+            if m.unknowns.contains(&p) && !poise_core::finite::same_to_round_off(solved, v) {
                 let all: Vec<String> = m.unknowns.iter().map(|u| u.to_string()).collect();
                 let unit = p.dimension().unit();
                 bail!(

@@ -72,8 +72,8 @@ impl ArmPanel<'_> {
         if deviation.is_empty() {
             let e = arm.balance_error();
             ui.label("Balance error of the design equations:");
-            for (limb, err) in [("upper arm", e.upper), ("lower arm", e.lower)] {
-                let ok = err.abs() < 1e-9 * (1.0 + arm.get(ArmParam::K));
+            let met = e.met(arm.get(ArmParam::K));
+            for ((limb, err), ok) in [("upper arm", e.upper), ("lower arm", e.lower)].into_iter().zip(met) {
                 ui.colored_label(
                     if ok { GOOD } else { BAD },
                     format!("{limb}: {}", poise_core::units::Unit::Torque.residual(err)),

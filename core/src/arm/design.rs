@@ -233,6 +233,15 @@ pub struct BalanceError {
     pub lower: f64,
 }
 
+impl BalanceError {
+    /// Whether each equation (upper arm, lower arm) is met to round-off, relative to the
+    /// design's stiffness: the one rule the form and the CLI colour by.
+    pub fn met(&self, k_n_per_m: f64) -> [bool; 2] {
+        let tol = 1e-9 * (1.0 + k_n_per_m.abs());
+        [self.upper.abs() < tol, self.lower.abs() < tol]
+    }
+}
+
 impl ArmDesign {
     pub fn get(&self, p: ArmParam) -> f64 {
         self.values[p.index()]

@@ -425,13 +425,21 @@ pub fn adjust(frame: &ArmDesign, arm: &PatientArm, pair: AdjustPair, travel: &[[
     let adjustment = [d.get(ArmParam::D), d.get(pair.lower)];
     let mut reasons = Vec::new();
     for ((name, v), [lo, hi]) in pair.names().iter().zip(adjustment).zip(travel) {
-        if v < *lo - 1e-12 {
-            reasons.push(format!("{name} = {:.1} mm is below its travel's {:.1} mm", v * 1e3, lo * 1e3));
-        } else if v > *hi + 1e-12 {
-            reasons.push(format!("{name} = {:.1} mm is above its travel's {:.1} mm", v * 1e3, hi * 1e3));
+        let show = |x: f64| crate::units::Unit::Length.show(x);
+        if within_travel(v, [*lo, *hi]) {
+        } else if v < *lo {
+            reasons.push(format!("{name} = {} is below its travel's {}", show(v), show(*lo)));
+        } else {
+            reasons.push(format!("{name} = {} is above its travel's {}", show(v), show(*hi)));
         }
     }
     Ok(Fitted { arm: *arm, design: d, adjustment, within_travel: reasons.is_empty(), reasons })
+}
+
+/// Whether an adjustment `v` (m) lies within its travel `[lo, hi]` (to round-off): the one
+/// rule the fit, the cohort and their plots colour by.
+pub fn within_travel(v: f64, [lo, hi]: [f64; 2]) -> bool {
+    v >= lo - 1e-12 && v <= hi + 1e-12
 }
 
 /// What the output says of the table and the estimates for `p`.

@@ -142,7 +142,7 @@ fn branch_points(
     if fl.len() < 3 {
         return Err(CoreError::Fit(format!(
             "only {} of the {} points of loading branch {} can be fitted: {low} below the minimum stretch {min_stretch} \
-             (--min-stretch; the branch reaches λ = {:.4} with L0 = {} m), {high} beyond λ = {MAX_STRETCH}, \
+             (the branch reaches λ = {:.4} with L0 = {} m), {high} beyond λ = {MAX_STRETCH}, \
              {weak} with a force at or below {} (zero or negative)",
             fl.len(),
             seg.end - seg.start,

@@ -585,8 +585,8 @@ pub fn ideal_note(coils: &[SpringCoil], tool: &str) -> Option<String> {
         (format!("springs {} are steel springs", springs.join(", ")), "them as the ideal zero-free-length springs")
     };
     Some(format!(
-        "{what} behind a wire and pulley; {tool} takes {takes} of the design's k (`poise energy` and \
-         `poise spring fit` check the steel springs by their own law)"
+        "{what} behind a wire and pulley; {tool} takes {takes} of the design's k (the energy check by \
+         the steel springs' own law checks them)"
     ))
 }
 

@@ -453,7 +453,7 @@ fn drop_measurements(mut value: Value) -> Result<Value> {
         if !empty {
             return Err(CoreError::Project(
                 "\"measurements\" holds entries, but project files do not store rig readings: Poise never read \
-                 them; keep them in their own file, import it in the Measurements tab, and delete the field"
+                 them; keep them in their own file, import it as rig readings, and delete the field"
                     .into(),
             ));
         }
@@ -775,6 +775,6 @@ mod tests {
         let with = |m: &str| text.replacen("\"version\": 2,", &format!("\"version\": 1, \"measurements\": {m},"), 1);
         assert_eq!(Project::from_json_str(&with("[]")).unwrap(), p);
         let e = Project::from_json_str(&with(r#"[{"phi1": 1}]"#)).unwrap_err().to_string();
-        assert!(e.contains("\"measurements\" holds entries") && e.contains("Measurements tab"), "{e}");
+        assert!(e.contains("\"measurements\" holds entries") && e.contains("import it as rig readings"), "{e}");
     }
 }

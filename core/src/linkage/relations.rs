@@ -225,8 +225,7 @@ pub fn relations_at(
     if spent {
         return Err(CoreError::Relations(format!(
             "eliminating {} unknowns grows beyond {WORK_BUDGET} term products or {TIME_BUDGET_S} s: no closed form \
-             within reach; name fewer unknowns, set more parameters to numbers (--set), or solve numerically \
-             (poise solve)",
+             within reach; name fewer unknowns, set more parameters to numbers, or solve numerically",
             unknowns.len()
         )));
     }
@@ -474,6 +473,12 @@ fn relation(v: usize, r: RatFunc, names: &[String]) -> Relation {
 }
 
 impl Relation {
+    /// Whether the design's value `now` of the unknown lies on this relation, whose value at
+    /// the design is `value` (equal to round-off, relative).
+    pub fn holds(value: f64, now: f64) -> bool {
+        crate::finite::same_to_round_off(value, now)
+    }
+
     /// The relation's value with every symbol at `values` (the design's values, by variable).
     /// An error when `values` lacks a variable the relation uses.
     pub fn value_at(&self, values: &[f64]) -> Result<f64> {

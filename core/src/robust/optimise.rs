@@ -136,7 +136,7 @@ impl Objective {
             Objective::Clearance => "subdivided springs and limbs",
             Objective::Bands => "banded springs",
             Objective::Utilisation | Objective::SteelMass => {
-                "steel springs (by `spring fit … --out` or a steel subdivision)"
+                "steel springs (a spring realised as one, or a steel subdivision)"
             }
             _ => "",
         }
@@ -848,7 +848,7 @@ fn check_at_start(
         if matches!(t.objective, Objective::SteelMass | Objective::Utilisation) && before.steel_unmade > 0 {
             return Err(CoreError::Optimise(format!(
                 "{}: {} of the subdivisions' steel physical springs cannot be made for the starting design \
-                 (no standard wire sizes one for its k over its lengths: see `poise subdivide`)",
+                 (no standard wire sizes one for its k over its lengths: see the subdivision's check)",
                 t.objective.name(),
                 before.steel_unmade
             )));

@@ -134,7 +134,7 @@ pub fn check_steel_tolerances(sc: &Scenario, steel: &[SteelTolerance]) -> Result
                 ));
             }
             return bad(if realised.is_empty() {
-                "the design has no steel spring (realise one with `poise spring fit … --out`)".into()
+                "the design has no steel spring (realise a spring as one first)".into()
             } else {
                 format!("spring {} is not a steel spring (the steel springs: {})", t.spring, realised.join(", "))
             });
@@ -1307,8 +1307,8 @@ fn steel_spreads(sc: &Scenario, steel: &[SteelTolerance], dist: Distribution) ->
         };
         if t.quantity == SteelQuantity::PulleyRadius && v == 0.0 {
             return Err(CoreError::Tolerance(format!(
-                "{name}: spring {}'s pulley is a pin (r = 0), whose radius cannot scatter; give it a pulley first \
-                 (`poise spring fit … --pulley-radius`)",
+                "{name}: spring {}'s pulley is a pin (r = 0), whose radius cannot scatter; give it a pulley \
+                 of a radius first",
                 t.spring
             )));
         }

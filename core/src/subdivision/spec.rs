@@ -233,6 +233,20 @@ pub struct SubdivisionReport {
     pub warnings: Vec<String>,
 }
 
+impl SubdivisionReport {
+    /// Exact over the whole workspace: the physical springs' force and moment equal the
+    /// virtual spring's at every pose checked (relative errors within the exactness bound).
+    pub fn exact_over_workspace(&self) -> bool {
+        self.workspace_max_force_error <= EXACT_TOL && self.workspace_max_moment_error <= EXACT_TOL
+    }
+
+    /// The physical springs' energy stays the virtual spring's plus a constant over the
+    /// workspace (its spread within the exactness bound of the energy's scale).
+    pub fn energy_acts_as_one(&self) -> bool {
+        self.energy_offset_spread_j <= EXACT_TOL * self.energy_scale_j.max(1e-300)
+    }
+}
+
 fn p3(a: [f64; 3]) -> Point3<f64> {
     Point3::new(a[0], a[1], a[2])
 }

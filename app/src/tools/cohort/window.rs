@@ -89,7 +89,7 @@ fn answer_ui(ui: &mut egui::Ui, r: &CohortReport) {
         for (col, n) in cols.iter_mut().zip(&names) {
             let travel = r.travel[n];
             // Coloured by this adjustment's own travel (a patient may need the other beyond its).
-            let within = |v: f64| v >= travel[0] - 1e-12 && v <= travel[1] + 1e-12;
+            let within = |v: f64| poise_core::arm::patient::within_travel(v, travel);
             let pts = |inside: bool| -> Vec<[f64; 2]> {
                 r.rows
                     .iter()

@@ -163,16 +163,11 @@ impl OptimiseWindow<'_> {
             }
         });
         ui.horizontal(|ui| {
-            if !constraint_checkbox(
-                ui,
-                &mut v.clearance.0,
-                "limb clearance at least",
-                self.clearance_unavailable.as_deref(),
-            ) {
+            if !constraint_checkbox(ui, &mut v.clearance.0, "limb clearance", self.clearance_unavailable.as_deref()) {
                 return;
             }
             let mut mm = v.clearance.1 * 1e3;
-            let l = ui.label("mm");
+            let l = ui.label("at least");
             if ui
                 .add(crate::panels::drag(&mut mm, poise_core::units::Unit::Length).speed(0.1).range(-1000.0..=1000.0))
                 .labelled_by(l.id)
@@ -241,7 +236,7 @@ impl OptimiseWindow<'_> {
         };
         // A search that moved nothing is not a success to celebrate: say so plainly.
         let same = |a: Option<f64>, b: Option<f64>| match (a, b) {
-            (Some(a), Some(b)) => (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1e-12),
+            (Some(a), Some(b)) => poise_core::finite::same_to_round_off(a, b),
             _ => false,
         };
         let unchanged = same(r.objective.before, r.objective.after)
@@ -250,7 +245,7 @@ impl OptimiseWindow<'_> {
                     .iter()
                     .position(|p| p.to_string() == *n)
                     .and_then(|i| self.current.get(i))
-                    .is_none_or(|c| (c - x).abs() <= 1e-9 * c.abs().max(x.abs()).max(1e-12))
+                    .is_none_or(|c| poise_core::finite::same_to_round_off(*c, *x))
             });
         if unchanged && r.status != OptimiseStatus::Infeasible {
             ui.label(format!(

@@ -191,7 +191,7 @@ fn report_ui(ui: &mut egui::Ui, r: &poise_core::robust::payload::PayloadReport, 
                     .points
                     .iter()
                     .filter_map(|p| p.adjustment.get(n).map(|x| (p.mass_kg, *x)))
-                    .filter(|(_, x)| travel.is_some_and(|t| *x < t[0] - 1e-12 || *x > t[1] + 1e-12))
+                    .filter(|(_, x)| travel.is_some_and(|t| !poise_core::arm::patient::within_travel(*x, t)))
                     .map(|(m, x)| [m, x * f])
                     .collect();
                 let colour = if Some(n) == r.adjust.first() {

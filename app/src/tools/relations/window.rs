@@ -215,7 +215,7 @@ impl RelationsWindow<'_> {
                     "    = {shown} at the current design (the design has {} = {}{})",
                     rel.unknown,
                     unit.show(now),
-                    if value.is_finite() && (value - now).abs() <= 1e-9 * value.abs().max(now.abs()).max(1e-12) {
+                    if poise_core::linkage::relations::Relation::holds(value, now) {
                         ": on its relation"
                     } else {
                         ": not on its relation"

@@ -240,9 +240,10 @@ impl SteelPanel<'_> {
         }
         // The settings are for the next search: say so where they differ from the spring in use.
         let s = &self.view.settings;
-        let differs = (s.pulley_radius_mm / 1e3 - c.pulley.radius_m).abs() > 1e-12
+        let same = poise_core::finite::same_to_round_off;
+        let differs = !same(s.pulley_radius_mm / 1e3, c.pulley.radius_m)
             || s.friction != c.pulley.friction
-            || s.axis_deg.is_some_and(|a| (a.to_radians() - c.pulley.axis_rad).abs() > 1e-9);
+            || s.axis_deg.is_some_and(|a| !same(a.to_radians(), c.pulley.axis_rad));
         if differs {
             ui.colored_label(
                 WARN,

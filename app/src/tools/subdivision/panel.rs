@@ -483,7 +483,7 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
             r.check.poses
         ),
     );
-    let ws_ok = r.workspace_max_force_error <= 1e-9 && r.workspace_max_moment_error <= 1e-9;
+    let ws_ok = r.exact_over_workspace();
     ui.colored_label(
         if ws_ok { GOOD } else { BAD },
         format!(
@@ -493,7 +493,7 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
             Unit::Plain.residual(r.workspace_max_moment_error)
         ),
     );
-    let e_ok = r.energy_offset_spread_j <= 1e-9 * r.energy_scale_j.max(1e-300);
+    let e_ok = r.energy_acts_as_one();
     ui.colored_label(
         if e_ok { GOOD } else { BAD },
         format!(
