@@ -1788,6 +1788,32 @@ fn the_menus_match_the_readme_and_the_help_items_open() {
     }
 }
 
+/// One file dialog at a time (a second export asked for is refused, the first keeps what was
+/// typed), and while it is open the canvas's letters do not act on what is typed.
+#[test]
+fn a_file_dialog_is_one_at_a_time_and_takes_the_canvas_keys() {
+    use poise_app::commands::Command;
+    let mut h = harness(case4(), WINDOW, PanelKind::All);
+    h.state_mut().run(Command::ExportDrawingSvg);
+    h.run_ok();
+    let title = h.state().files.as_ref().expect("the browser opens").purpose.title;
+    h.state_mut().files.as_mut().unwrap().input = "typed.svg".into();
+    // A second export asked for meanwhile is refused by name; the first keeps what was typed.
+    h.state_mut().run(Command::ExportDrawingDxf);
+    h.run_ok();
+    let b = h.state().files.as_ref().expect("still open");
+    assert_eq!((b.purpose.title, b.input.as_str()), (title, "typed.svg"));
+    assert!(h.state().message.is_error && h.state().message.text.contains("one file dialog at a time"));
+    // Letters typed with the pointer over the canvas, no field focused, do not reach it.
+    let before = h.state().view.animate;
+    let c = h.state().view.editor_rect.unwrap().center();
+    h.hover_at(c);
+    h.run_ok();
+    h.key_press(Key::A);
+    h.run_ok();
+    assert_eq!(h.state().view.animate, before, "A reached the canvas under the file browser");
+}
+
 /// Bare-letter shortcuts are the canvas's: F typed while a parameter field has the keyboard,
 /// or with the pointer elsewhere, does nothing; over the canvas it fits the view.
 #[test]

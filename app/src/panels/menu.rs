@@ -44,7 +44,8 @@ impl MenuBar<'_> {
                         Command::ExportCutList,
                         Command::ExportReport,
                     ] {
-                        self.item(ui, cmd, self.wb.tools.can_run(cmd));
+                        // Greyed while a file dialog is open (one at a time) or an export runs.
+                        self.item(ui, cmd, self.wb.files.is_none() && self.wb.tools.can_run(cmd));
                     }
                 });
                 ui.separator();

@@ -113,6 +113,12 @@ impl Workbench {
     /// returns at once without asking: no portal, a bare X server) Poise's own browser, with one
     /// message saying so. The choice arrives through [`Workbench::file_chosen`].
     pub fn browse(&mut self, purpose: FilePurpose) {
+        // One file browser at a time: a second request never replaces the one being filled in.
+        if let Some(open) = &self.files {
+            let title = open.purpose.title;
+            self.error(format!("Finish or cancel \"{title}\" first: one file dialog at a time"));
+            return;
+        }
         let name = if purpose == FilePurpose::SAVE_PROJECT {
             format!("{}.poise.json", self.doc.name().trim_end_matches(".json").trim_end_matches(".poise"))
         } else {
@@ -137,6 +143,8 @@ impl Workbench {
             }
         }
         self.files = Some(FileBrowser::new(purpose, dir, &name));
+        // The browser takes the keys: the canvas's letters must not act on what is typed.
+        self.view.canvas_active = false;
     }
 
     /// Carries out what a file was picked for.

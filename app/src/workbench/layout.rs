@@ -17,7 +17,10 @@ impl Workbench {
         {
             self.view.canvas_active = false;
         }
-        let canvas = self.view.editor_rect.map(|r| (self.view.canvas_active, r)).filter(|_| self.tab == Tab::Linkage);
+        // A dialog over the canvas (a file browser, "save changes?") takes its keys.
+        let modal = self.files.is_some() || self.pending.is_some();
+        let canvas =
+            self.view.editor_rect.map(|r| (self.view.canvas_active, r)).filter(|_| self.tab == Tab::Linkage && !modal);
         for cmd in Command::from_input(&ctx, canvas) {
             self.run(cmd);
         }
