@@ -934,3 +934,33 @@ fn no_tolerance_literal_decides_a_verdict_in_the_app() {
         assert!(guards_seen.contains(n), "{f} {n} compares against no small literal now: take it off APP_GUARDS");
     }
 }
+
+/// Issue 38 §2: no module is included by `#[path]` (a file compiled into two crates under two
+/// names); what the benchmarks, examples and tests share is a crate (`poise-testdata`).
+#[test]
+fn no_module_is_included_by_path() {
+    use syn::visit::Visit;
+    struct PathMods(Vec<String>);
+    impl<'ast> Visit<'ast> for PathMods {
+        fn visit_item_mod(&mut self, m: &'ast syn::ItemMod) {
+            if m.attrs.iter().any(|a| a.path().is_ident("path")) {
+                self.0.push(m.ident.to_string());
+            }
+            syn::visit::visit_item_mod(self, m);
+        }
+    }
+    let mut found = Vec::new();
+    for dir in ["core", "app", "tests"] {
+        for (rel, path) in sources(&root().join(dir)) {
+            if rel.starts_with("target/") || rel.contains("/target/") {
+                continue;
+            }
+            let code = std::fs::read_to_string(&path).expect("readable source");
+            let Ok(file) = syn::parse_file(&code) else { continue };
+            let mut v = PathMods(Vec::new());
+            v.visit_file(&file);
+            found.extend(v.0.into_iter().map(|m| format!("{dir}/{rel}: mod {m}")));
+        }
+    }
+    assert!(found.is_empty(), "modules included by #[path]:\n{}", found.join("\n"));
+}

@@ -13,9 +13,7 @@ use poise_core::bands::material::{FitSettings, Material};
 use poise_core::bands::record::BandGeometry;
 use poise_core::robust::{CANDIDATE_ENERGY_POSES, Scenario, metrics::evaluate, size_bands, tolerance};
 
-#[path = "../../tests/support/shared_data.rs"]
-#[allow(clippy::panic)]
-mod shared_data;
+use poise_testdata as shared_data;
 
 fn banded_arm() -> Scenario {
     let project = poise_core::examples::example("arm-support").expect("bundled");

@@ -10,9 +10,7 @@
 use poise_core::bands::material::{FitSettings, Material};
 use poise_core::bands::record::BandGeometry;
 
-#[path = "../../tests/support/shared_data.rs"]
-#[allow(clippy::panic)]
-mod shared_data;
+use poise_testdata as shared_data;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = std::env::args().nth(1).ok_or("usage: banded_arm OUT.poise.json")?;

@@ -1,26 +1,6 @@
-//! Where the real test data lives: `shared/data/` beside the checkout (as CI lays it out) or
-//! above it, or `$POISE_SHARED_DATA`.
+//! Where the real test data lives (see the `poise-testdata` crate, which the benchmarks and the
+//! examples use too).
 
 #![allow(dead_code)]
 
-use std::path::PathBuf;
-
-/// The path of `shared/data/<rel>`.
-pub fn shared_data(rel: &str) -> PathBuf {
-    if let Ok(dir) = std::env::var("POISE_SHARED_DATA") {
-        return PathBuf::from(dir).join(rel);
-    }
-    let mut dir = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    loop {
-        let candidate = dir.join("shared/data").join(rel);
-        if candidate.exists() {
-            return candidate;
-        }
-        if !dir.pop() {
-            panic!(
-                "shared/data/{rel} not found beside or above {} (set POISE_SHARED_DATA)",
-                env!("CARGO_MANIFEST_DIR")
-            );
-        }
-    }
-}
+pub use poise_testdata::shared_data;
