@@ -594,6 +594,21 @@ fn sources(dir: &Path) -> Vec<(String, PathBuf)> {
     out
 }
 
+/// Every source under `dir` (from the root, `/` separated) read and handed to `check`, with its
+/// path relative to `dir`; the files `check` cannot parse (`None`) come back by name, so that a
+/// check fails on them rather than passing them unseen.
+fn each_source<T>(dir: &str, mut check: impl FnMut(&str, &str) -> Option<T>) -> (Vec<(String, T)>, Vec<String>) {
+    let (mut seen, mut unparsed) = (Vec::new(), Vec::new());
+    for (rel, path) in sources(&root().join(dir)) {
+        let code = std::fs::read_to_string(&path).expect("readable source");
+        match check(&rel, &code) {
+            Some(t) => seen.push((rel, t)),
+            None => unparsed.push(format!("{dir}/{rel}: does not parse")),
+        }
+    }
+    (seen, unparsed)
+}
+
 /// Issue 38 §2: no function in either crate over 150 lines, every function seen (a file that
 /// does not parse fails, rather than passing unseen).
 #[test]
@@ -601,18 +616,15 @@ fn no_function_over_150_lines_in_either_crate() {
     let mut long = Vec::new();
     let mut counted = 0;
     for krate in ["core/src", "app/src"] {
-        for (rel, path) in sources(&root().join(krate)) {
-            let code = std::fs::read_to_string(&path).expect("readable source");
-            let Some(fns) = function_lengths(&code) else {
-                long.push(format!("{krate}/{rel}: does not parse"));
-                continue;
-            };
+        let (files, unparsed) = each_source(krate, |_, code| function_lengths(code));
+        long.extend(unparsed);
+        for (rel, fns) in files {
             counted += fns.len();
-            for (name, len) in fns {
-                if len > 150 {
-                    long.push(format!("{krate}/{rel} {name}: {len} lines"));
-                }
-            }
+            long.extend(
+                fns.into_iter()
+                    .filter(|(_, len)| *len > 150)
+                    .map(|(name, len)| format!("{krate}/{rel} {name}: {len} lines")),
+            );
         }
     }
     assert!(counted > 1500, "only {counted} functions seen");
@@ -701,16 +713,13 @@ fn tool_mentions(code: &str, tools: &BTreeSet<String>) -> Option<Vec<String>> {
 fn no_file_outside_the_tools_names_a_tool() {
     let tools = tool_names();
     assert!(tools.len() >= 11, "tools found: {tools:?}");
-    let mut found = Vec::new();
-    for (rel, path) in sources(&root().join("app/src")) {
-        if rel.starts_with("tools/") {
-            continue;
-        }
-        let code = std::fs::read_to_string(&path).expect("readable source");
-        match tool_mentions(&code, &tools) {
-            None => found.push(format!("app/src/{rel}: does not parse")),
-            Some(m) => found.extend(m.into_iter().map(|m| format!("app/src/{rel}: {m}"))),
-        }
+    let (files, mut found) =
+        each_source(
+            "app/src",
+            |rel, code| if rel.starts_with("tools/") { Some(Vec::new()) } else { tool_mentions(code, &tools) },
+        );
+    for (rel, mentions) in files {
+        found.extend(mentions.into_iter().map(|m| format!("app/src/{rel}: {m}")));
     }
     assert!(found.is_empty(), "files outside app/src/tools/ that name a tool:\n{}", found.join("\n"));
 }
@@ -812,14 +821,9 @@ fn edge_words(s: &str) -> Vec<String> {
 /// `poise` command and no window tab or menu (the CLI and the window add their own hints).
 #[test]
 fn no_core_string_names_the_cli_or_the_window() {
-    let mut found = Vec::new();
+    let (files, mut found) = each_source("core/src", |_, code| string_literals(code));
     let mut strings = 0;
-    for (rel, path) in sources(&root().join("core/src")) {
-        let code = std::fs::read_to_string(&path).expect("readable source");
-        let Some(lits) = string_literals(&code) else {
-            found.push(format!("core/src/{rel}: does not parse"));
-            continue;
-        };
+    for (rel, lits) in files {
         strings += lits.len();
         for (line, s) in lits {
             for w in edge_words(&s) {
@@ -913,14 +917,9 @@ const APP_GUARDS: &[(&str, &str, &str)] = &[
 /// fail (`BalanceError::met`, `SubdivisionReport::exact_over_workspace`, `within_travel`, …).
 #[test]
 fn no_tolerance_literal_decides_a_verdict_in_the_app() {
-    let mut found = Vec::new();
+    let (files, mut found) = each_source("app/src", |_, code| tolerance_comparisons(code));
     let mut guards_seen = BTreeSet::new();
-    for (rel, path) in sources(&root().join("app/src")) {
-        let code = std::fs::read_to_string(&path).expect("readable source");
-        let Some(cmps) = tolerance_comparisons(&code) else {
-            found.push(format!("app/src/{rel}: does not parse"));
-            continue;
-        };
+    for (rel, cmps) in files {
         for (func, lit) in cmps {
             if let Some(g) = APP_GUARDS.iter().find(|(f, n, _)| *f == rel && *n == func) {
                 guards_seen.insert(g.1);
@@ -951,15 +950,17 @@ fn no_module_is_included_by_path() {
     }
     let mut found = Vec::new();
     for dir in ["core", "app", "tests"] {
-        for (rel, path) in sources(&root().join(dir)) {
+        let (files, unparsed) = each_source(dir, |rel, code| {
             if rel.starts_with("target/") || rel.contains("/target/") {
-                continue;
+                return Some(Vec::new());
             }
-            let code = std::fs::read_to_string(&path).expect("readable source");
-            let Ok(file) = syn::parse_file(&code) else { continue };
             let mut v = PathMods(Vec::new());
-            v.visit_file(&file);
-            found.extend(v.0.into_iter().map(|m| format!("{dir}/{rel}: mod {m}")));
+            v.visit_file(&syn::parse_file(code).ok()?);
+            Some(v.0)
+        });
+        found.extend(unparsed);
+        for (rel, mods) in files {
+            found.extend(mods.into_iter().map(|m| format!("{dir}/{rel}: mod {m}")));
         }
     }
     assert!(found.is_empty(), "modules included by #[path]:\n{}", found.join("\n"));

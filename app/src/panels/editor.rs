@@ -416,8 +416,9 @@ impl EditorPanel<'_> {
         let scene = Scene::build(self.doc, self.live);
         // While animating, the view holds every pose the sweep can reach, so the arm never
         // leaves the canvas.
-        let (lo, hi) =
-            if self.view.animate { sweep_bounds(self.doc.design(), &self.view.anim_base_deg) } else { scene.bounds() };
+        // Computed only when the view is checked or fitted, not every frame.
+        let (animate, design, base) = (self.view.animate, self.doc.design(), &self.view.anim_base_deg);
+        let bounds = || if animate { sweep_bounds(design, base) } else { scene.bounds() };
         let canvas = &mut self.view.canvas;
         let size = [rect.width(), rect.height()];
         // A resized canvas re-fits; so does a solve that moved the linkage out of view.
@@ -427,12 +428,14 @@ impl EditorPanel<'_> {
         canvas.last_size = Some(size);
         if canvas.fit_if_outside {
             canvas.fit_if_outside = false;
+            let (lo, hi) = bounds();
             let inside = |p: [f64; 2]| rect.shrink(8.0).contains(canvas.to_screen(rect, p));
             if !(inside(lo) && inside(hi) && inside([lo[0], hi[1]]) && inside([hi[0], lo[1]])) {
                 canvas.fit_pending = true;
             }
         }
         if canvas.fit_pending && rect.width() > 10.0 && rect.height() > 10.0 {
+            let (lo, hi) = bounds();
             canvas.fit(rect, lo, hi);
         }
         self.handle_input(ui, rect, &response, &scene);

@@ -426,11 +426,9 @@ pub fn adjust(frame: &ArmDesign, arm: &PatientArm, pair: AdjustPair, travel: &[[
     let mut reasons = Vec::new();
     for ((name, v), [lo, hi]) in pair.names().iter().zip(adjustment).zip(travel) {
         let show = |x: f64| crate::units::Unit::Length.show(x);
-        if within_travel(v, [*lo, *hi]) {
-        } else if v < *lo {
-            reasons.push(format!("{name} = {} is below its travel's {}", show(v), show(*lo)));
-        } else {
-            reasons.push(format!("{name} = {} is above its travel's {}", show(v), show(*hi)));
+        if !within_travel(v, [*lo, *hi]) {
+            let (side, end) = if v < *lo { ("below", *lo) } else { ("above", *hi) };
+            reasons.push(format!("{name} = {} is {side} its travel's {}", show(v), show(end)));
         }
     }
     Ok(Fitted { arm: *arm, design: d, adjustment, within_travel: reasons.is_empty(), reasons })

@@ -50,18 +50,9 @@ impl Model {
         })
     }
 
-    /// A fitted parameter as a person reads it: a modulus (μ, C) in pascals with an SI prefix
-    /// (`25.3 kPa`), an exponent (α) or a limit (Jm) as a plain number (`5.42`).
-    pub fn show_param(name: &str, v: f64, sig: usize) -> String {
-        if name.starts_with("alpha") || name == "Jm" {
-            crate::units::plain(v, sig)
-        } else {
-            crate::units::prefixed(v, "Pa", sig)
-        }
-    }
-
-    /// A fitted parameter with its standard error, in one unit and at the error's precision
-    /// (`-11.29 ± 0.24 kPa`, `4.191 ± 0.042`).
+    /// A fitted parameter with its standard error as a person reads it, in one unit and at the
+    /// error's precision: a modulus (μ, C) in pascals with an SI prefix (`-11.29 ± 0.24 kPa`),
+    /// an exponent (α) or a limit (Jm) as a plain number (`4.191 ± 0.042`).
     pub fn show_estimate(name: &str, v: f64, se: f64) -> String {
         let symbol = if name.starts_with("alpha") || name == "Jm" { "" } else { "Pa" };
         crate::units::estimate(v, se, symbol)

@@ -2,17 +2,13 @@
 //! and the orientation option; the identified values with their intervals, what the readings
 //! cannot tell apart (in words), the fit's RMS, and "Apply adjustment".
 
+use poise_core::arm::identify::show_value as shown;
 use poise_core::units::Unit;
 
 use super::MeasureAction;
 use super::identify::{BAND_FITTABLE, FITTABLE, IdentifyView, STEEL_FITTABLE};
 use crate::action::Action;
 use crate::panels::BAD;
-
-/// An identified value with its unit (the core's words, as the report's).
-fn shown(name: &str, v: f64) -> String {
-    poise_core::arm::identify::show_value(name, v)
-}
 
 #[derive(Debug)]
 pub struct IdentifyPanel<'a> {
