@@ -2052,6 +2052,30 @@ fn animate_keeps_the_arm_on_the_canvas() {
     }
 }
 
+/// F while animating looks closer, at the pose (the view zooms in from the sweep's), and a
+/// second F holds the whole sweep again.
+#[test]
+fn fit_while_animating_toggles_between_the_pose_and_the_sweep() {
+    use poise_app::commands::Command;
+    let mut h = harness(case4(), [1024.0, 700.0], PanelKind::All);
+    h.run_ok();
+    let still = h.state().view.canvas.px_per_m;
+    h.state_mut().run(Command::ToggleAnimate);
+    h.run_ok();
+    let sweep = h.state().view.canvas.px_per_m;
+    assert!(sweep < still, "the sweep needs more room than one pose: {sweep} vs {still}");
+    h.state_mut().run(Command::FitView);
+    h.run_ok();
+    let pose = h.state().view.canvas.px_per_m;
+    assert!(pose > 1.2 * sweep, "F while animating zooms to the pose: {pose} vs the sweep's {sweep}");
+    h.state_mut().run(Command::FitView);
+    h.run_ok();
+    assert!((h.state().view.canvas.px_per_m - sweep).abs() < 1e-6 * sweep, "a second F fits the sweep");
+    h.state_mut().run(Command::ToggleAnimate);
+    h.run_ok();
+    assert!(!h.state().view.canvas.fit_pose, "Animate off: the next Animate starts with the sweep");
+}
+
 /// A new limb segment goes on the link selected in the editor (as long as the link), and the
 /// button says which.
 #[test]

@@ -77,11 +77,21 @@ pub struct CanvasView {
     pub fit_if_outside: bool,
     /// The canvas size last drawn (a resize re-fits).
     pub last_size: Option<[f32; 2]>,
+    /// While animating, fits hold the pose on screen rather than all the sweep (F toggles it:
+    /// a closer look, which the swinging arm may leave); Animate starts with the sweep.
+    pub fit_pose: bool,
 }
 
 impl Default for CanvasView {
     fn default() -> Self {
-        CanvasView { center_m: [0.0, 0.0], px_per_m: 800.0, fit_pending: true, fit_if_outside: false, last_size: None }
+        CanvasView {
+            center_m: [0.0, 0.0],
+            px_per_m: 800.0,
+            fit_pending: true,
+            fit_if_outside: false,
+            last_size: None,
+            fit_pose: false,
+        }
     }
 }
 

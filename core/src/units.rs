@@ -136,6 +136,18 @@ impl Unit {
         if s.starts_with('-') || !v_si.is_finite() { s } else { format!("+{s}") }
     }
 
+    /// An error shown beside values of the same quantity: at the unit's one precision where
+    /// that shows it (`11.50 N` beside `13.76 N`), in the residual's form below it (`< 1e-12 N`,
+    /// `2.41 µN`), so one quantity never has two precisions and a small error is never `0.00`.
+    pub fn error(self, v_si: f64) -> String {
+        let shown = (v_si * self.factor()).abs();
+        if v_si.is_finite() && shown >= 10f64.powi(-(self.decimals() as i32)) {
+            self.show(v_si)
+        } else {
+            self.residual(v_si)
+        }
+    }
+
     /// A residual or error that should be zero: `< 1e-12 N·m` when it is zero to round-off,
     /// otherwise three significant figures (`2.41e-6 N·m`).
     pub fn residual(self, v_si: f64) -> String {
@@ -311,6 +323,16 @@ mod tests {
         assert_eq!(point_mm(-0.0003, 0.001), "(-0.30, 1.00) mm");
         assert_eq!(count(1, "unknown", "unknowns"), "1 unknown");
         assert_eq!(count(6, "unknown", "unknowns"), "6 unknowns");
+    }
+
+    #[test]
+    fn an_error_beside_its_quantity_has_that_quantitys_precision() {
+        assert_eq!(Unit::Force.error(11.5), "11.50 N");
+        assert_eq!(Unit::Force.error(0.013), "0.01 N");
+        assert_eq!(Unit::Force.error(0.004), "0.00400 N");
+        assert_eq!(Unit::Force.error(2.41e-6), Unit::Force.residual(2.41e-6));
+        assert_eq!(Unit::Force.error(1e-15), "< 1e-12 N");
+        assert_eq!(Unit::Force.error(f64::NAN), "undefined");
     }
 
     #[test]

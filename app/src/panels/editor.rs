@@ -415,9 +415,10 @@ impl EditorPanel<'_> {
         }
         let scene = Scene::build(self.doc, self.live);
         // While animating, the view holds every pose the sweep can reach, so the arm never
-        // leaves the canvas.
-        // Computed only when the view is checked or fitted, not every frame.
-        let (animate, design, base) = (self.view.animate, self.doc.design(), &self.view.anim_base_deg);
+        // leaves the canvas, unless F asked for the pose (`fit_pose`). Computed only when the
+        // view is checked or fitted, not every frame.
+        let animate = self.view.animate && !self.view.canvas.fit_pose;
+        let (design, base) = (self.doc.design(), &self.view.anim_base_deg);
         let bounds = || if animate { sweep_bounds(design, base) } else { scene.bounds() };
         let canvas = &mut self.view.canvas;
         let size = [rect.width(), rect.height()];

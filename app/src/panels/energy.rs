@@ -49,7 +49,8 @@ impl EnergyPanel<'_> {
         // A balanced design's residual torque is rounding noise: show it against the size of the
         // energies (J per radian) so that a flat line looks flat.
         let torque_floor = self.live.summary.as_ref().map_or(1.0, |s| (0.05 * s.energy.energy_scale).max(1e-3));
-        let top = super::legend_headroom(s.spring_j.iter().chain(&s.gravity_j).chain(&s.total_j).copied());
+        // Room above the curves for the legend's three lines, whatever the plot's height.
+        let top = super::legend_room(s.spring_j.iter().chain(&s.gravity_j).chain(&s.total_j).copied(), 3, h * 0.62);
         crate::panels::plot("energy_plot")
             .height(h * 0.62)
             .include_y(top.unwrap_or(0.0))

@@ -295,11 +295,26 @@ pub fn param_row(ui: &mut egui::Ui, doc: &Document, p: Param, with_unknown: bool
 /// The top of a plot's y range that leaves the upper third free for its legend (so the legend
 /// never covers a curve): `None` without finite values.
 pub fn legend_headroom(values: impl IntoIterator<Item = f64>) -> Option<f64> {
+    span(values).map(|(lo, hi)| hi + 0.5 * (hi - lo).max(1e-9 * hi.abs().max(1.0)))
+}
+
+/// The smallest and largest finite values; `None` without any.
+fn span(values: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
     let (lo, hi) = values
         .into_iter()
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
-    (lo <= hi).then(|| hi + 0.5 * (hi - lo).max(1e-9 * hi.abs().max(1.0)))
+    (lo <= hi).then_some((lo, hi))
+}
+
+/// The top of the y range of a plot `height_px` tall whose legend lists `entries` lines: the
+/// band the legend takes (about 15 px a line, its frame and the x axis's labels besides) is
+/// kept above every value, so the legend covers no curve even in a short plot.
+pub fn legend_room(values: impl IntoIterator<Item = f64>, entries: usize, height_px: f32) -> Option<f64> {
+    let legend_px = 15.0 * entries as f64 + 16.0;
+    let area_px = (height_px as f64 - 30.0).max(legend_px + 20.0);
+    let free = (legend_px / area_px).min(0.8);
+    span(values).map(|(lo, hi)| lo + (hi - lo).max(1e-9 * hi.abs().max(1.0)) / (1.0 - free))
 }
 
 /// A side, top or bottom panel's frame without its fill. The window is cleared to the panel
@@ -307,6 +322,17 @@ pub fn legend_headroom(values: impl IntoIterator<Item = f64>) -> Option<f64> {
 /// shades the background once instead of once per nested panel.
 pub fn bare_side(ui: &egui::Ui) -> egui::Frame {
     egui::Frame::side_top_panel(ui.style()).fill(Color32::TRANSPARENT)
+}
+
+/// A tool's resizable controls panel on the left, `default_px` wide: at most half the window,
+/// so that a wide table in it (scrolled sideways instead) never squeezes the views beside it
+/// out of sight in a small window.
+pub fn controls_panel(ui: &egui::Ui, id: &'static str, default_px: f32) -> egui::Panel {
+    egui::Panel::left(id)
+        .frame(bare_side(ui))
+        .resizable(true)
+        .default_size(default_px)
+        .max_size((0.5 * ui.available_width()).max(default_px.min(ui.available_width())))
 }
 
 /// The central panel's frame without its fill; see [`bare_side`].

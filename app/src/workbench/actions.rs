@@ -78,7 +78,13 @@ impl Workbench {
                     "Keep balanced off: dragging a point changes only the point (hold Alt to keep balance)"
                 });
             }
-            Command::FitView => self.view.canvas.fit_pending = true,
+            Command::FitView => {
+                // While animating the view holds the sweep: F looks closer, at the pose, and a
+                // second F fits the sweep again.
+                let c = &mut self.view.canvas;
+                c.fit_pose = self.view.animate && !c.fit_pose;
+                c.fit_pending = true;
+            }
             Command::ToggleAnimate => {
                 self.view.animate = !self.view.animate;
                 if self.view.animate {
@@ -89,6 +95,7 @@ impl Workbench {
                 }
                 // The view fits the sweep's reach while animating, and the linkage after.
                 self.view.canvas.fit_pending = true;
+                self.view.canvas.fit_pose = false;
             }
             Command::ToggleTheme => self.prefs.dark_mode = !self.prefs.dark_mode,
             Command::ShowHelp => self.view.show_help = !self.view.show_help,

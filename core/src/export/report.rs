@@ -855,7 +855,7 @@ fn tolerance(h: &mut Html, s: &Stamped<ToleranceReport>) {
             Unit::Force.show(r.point_force_error_n.p50),
             Unit::Force.show(r.point_force_error_n.p95),
             Unit::Force.show(r.point_force_error_n.max),
-            Unit::Force.residual(r.nominal_point_force_error_n),
+            Unit::Force.error(r.nominal_point_force_error_n),
             r.worst_case.corners,
             Unit::Force.show(r.worst_case.point_force_error_n)
         ))],

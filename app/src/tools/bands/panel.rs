@@ -41,18 +41,14 @@ fn number(ui: &mut egui::Ui, label: &str, v: &mut f64, unit: Unit, range: std::o
 
 impl BandsPanel<'_> {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
-        egui::Panel::left("bands_controls")
-            .frame(crate::panels::bare_side(ui))
-            .resizable(true)
-            .default_size(330.0)
-            .show(ui, |ui| {
-                if self.doc.materials().get(self.view.selected).is_some_and(|m| m.result.is_some()) {
-                    egui::Panel::bottom("bands_exports")
-                        .frame(crate::panels::bare_side(ui))
-                        .show(ui, |ui| self.exports(ui));
-                }
-                egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
-            });
+        crate::panels::controls_panel(ui, "bands_controls", 330.0).show(ui, |ui| {
+            if self.doc.materials().get(self.view.selected).is_some_and(|m| m.result.is_some()) {
+                egui::Panel::bottom("bands_exports")
+                    .frame(crate::panels::bare_side(ui))
+                    .show(ui, |ui| self.exports(ui));
+            }
+            egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
+        });
         egui::CentralPanel::default().frame(crate::panels::bare_central(ui)).show(ui, |ui| self.plots(ui));
     }
 
@@ -473,8 +469,11 @@ impl BandsPanel<'_> {
         ui.horizontal(|ui| {
             ui.vertical(|ui| {
                 ui.set_width(w * 0.5 - 6.0);
-                let top =
-                    crate::panels::legend_headroom(p.branches.iter().flat_map(|(_, pts)| pts.iter().map(|q| q[1])));
+                let top = crate::panels::legend_room(
+                    p.branches.iter().flat_map(|(_, pts)| pts.iter().map(|q| q[1])),
+                    p.branches.len() + 1,
+                    h * 0.5 - 12.0,
+                );
                 crate::panels::plot("band_force")
                     .height(h * 0.5 - 12.0)
                     .include_y(top.unwrap_or(0.0))

@@ -40,33 +40,29 @@ pub struct MeasurementsPanel<'a> {
 
 impl MeasurementsPanel<'_> {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
-        egui::Panel::left("measure_controls")
-            .frame(crate::panels::bare_side(ui))
-            .resizable(true)
-            .default_size(320.0)
-            .show(ui, |ui| {
-                if !self.view.sets.is_empty() {
-                    egui::Panel::bottom("measure_exports")
-                        .frame(crate::panels::bare_side(ui))
-                        .show(ui, |ui| self.exports(ui));
-                }
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    self.controls(ui);
-                    if self.is_arm {
-                        ui.separator();
-                        super::identify_panel::IdentifyPanel {
-                            busy: self.view.identify.run.progress(),
-                            stale: self.identify_stale,
-                            view: &mut self.view.identify,
-                            banded: self.banded,
-                            steel: self.steel,
-                            ready: !self.view.sets.is_empty(),
-                            actions: self.actions,
-                        }
-                        .ui(ui);
+        crate::panels::controls_panel(ui, "measure_controls", 320.0).show(ui, |ui| {
+            if !self.view.sets.is_empty() {
+                egui::Panel::bottom("measure_exports")
+                    .frame(crate::panels::bare_side(ui))
+                    .show(ui, |ui| self.exports(ui));
+            }
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                self.controls(ui);
+                if self.is_arm {
+                    ui.separator();
+                    super::identify_panel::IdentifyPanel {
+                        busy: self.view.identify.run.progress(),
+                        stale: self.identify_stale,
+                        view: &mut self.view.identify,
+                        banded: self.banded,
+                        steel: self.steel,
+                        ready: !self.view.sets.is_empty(),
+                        actions: self.actions,
                     }
-                });
+                    .ui(ui);
+                }
             });
+        });
         egui::CentralPanel::default().frame(crate::panels::bare_central(ui)).show(ui, |ui| self.plots(ui));
     }
 

@@ -163,13 +163,28 @@ fn report_ui(ui: &mut egui::Ui, r: &poise_core::robust::payload::PayloadReport, 
     });
     // The legend in the upper left, which the rising curves leave free, with headroom above
     // the highest point so it never covers a curve's end.
-    let top = crate::panels::legend_headroom(
+    let height = (ui.available_height() - 8.0).clamp(150.0, 260.0);
+    // A line per adjustment, and its points beyond travel where there are any.
+    let entries = r.adjust.len()
+        + r.adjust
+            .iter()
+            .filter(|n| {
+                let t = r.travel.get(*n).copied();
+                r.points
+                    .iter()
+                    .filter_map(|p| p.adjustment.get(*n))
+                    .any(|x| t.is_some_and(|t| !poise_core::arm::patient::within_travel(*x, t)))
+            })
+            .count();
+    let top = crate::panels::legend_room(
         r.points
             .iter()
             .flat_map(|p| r.adjust.iter().filter_map(|n| p.adjustment.get(n).map(|x| x * unit_of(n).factor()))),
+        entries,
+        height,
     );
     crate::panels::plot("payload_plot")
-        .height((ui.available_height() - 8.0).clamp(150.0, 260.0))
+        .height(height)
         .include_y(top.unwrap_or(0.0))
         .legend(
             Legend::default()

@@ -63,10 +63,7 @@ fn number(
 
 impl SteelPanel<'_> {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
-        egui::Panel::left("steel_controls")
-            .frame(crate::panels::bare_side(ui))
-            .resizable(true)
-            .default_size(320.0)
+        crate::panels::controls_panel(ui, "steel_controls", 320.0)
             .show(ui, |ui| egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui)));
         egui::CentralPanel::default().frame(crate::panels::bare_central(ui)).show(ui, |ui| {
             let h = ui.available_height();

@@ -97,13 +97,9 @@ impl Tool for SubdivisionTool {
     /// The panel on the left and the cross-section and 3D view at the foot; the editor (the
     /// tab's host draws it) takes the rest.
     fn ui(&mut self, ui: &mut egui::Ui, show: &Show, actions: &mut Vec<Action>) {
-        egui::Panel::left("subdivision_panel")
-            .frame(crate::panels::bare_side(ui))
-            .resizable(true)
-            .default_size(440.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| self.panel(ui, show, actions));
-            });
+        crate::panels::controls_panel(ui, "subdivision_panel", 440.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| self.panel(ui, show, actions));
+        });
         let h = ui.available_height();
         egui::Panel::bottom("subdivision_views")
             .frame(crate::panels::bare_side(ui))

@@ -522,6 +522,17 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
         ui.colored_label(BAD, format!("warning: {w}"));
     }
     ui.label(RichText::new("Physical springs").strong());
+    // Wider than the panel in a small window: scrolled sideways, never widening the panel.
+    egui::ScrollArea::horizontal().id_salt("sub_leaves_scroll").show(ui, |ui| leaves_grid(ui, r, scene));
+    ui.label(RichText::new("Rigid parts").strong());
+    for p in &r.parts {
+        let pts: Vec<String> = p.points_local_m.iter().map(|x| mm(*x)).collect();
+        ui.label(format!("{} ({}, {}): {}", p.body, p.kind, p.shape, pts.join(", ")));
+    }
+}
+
+/// The physical springs' table: numbered as the cut list, with their ends, lengths and notes.
+fn leaves_grid(ui: &mut egui::Ui, r: &SubdivisionReport, scene: Option<&super::live::SubScene>) {
     egui::Grid::new("sub_leaves").num_columns(6).striped(true).show(ui, |ui| {
         for h in ["#", "k (N/m)", "from", "to", "length (mm)", "made of · clearance"] {
             ui.label(RichText::new(h).size(11.0).strong());
@@ -571,11 +582,6 @@ fn report_ui(ui: &mut egui::Ui, r: &SubdivisionReport, current: bool, scene: Opt
             ui.end_row();
         }
     });
-    ui.label(RichText::new("Rigid parts").strong());
-    for p in &r.parts {
-        let pts: Vec<String> = p.points_local_m.iter().map(|x| mm(*x)).collect();
-        ui.label(format!("{} ({}, {}): {}", p.body, p.kind, p.shape, pts.join(", ")));
-    }
 }
 
 /// A point in millimetres to 0.01 (never `-0`), with its unit.

@@ -8,7 +8,7 @@ use egui::{Align2, Color32, FontId, Pos2, Sense, Shape, Stroke, Vec2};
 use super::SubdivisionTool;
 use super::live::Section;
 use crate::panels::{BAD, SELECT, SPRING};
-use poise_core::units::nice_step;
+use poise_core::units::{Unit, nice_step};
 
 impl SubdivisionTool {
     /// The cross-section of the shown spring's physical springs.
@@ -30,9 +30,10 @@ const VIRTUAL_DOT_PX: f32 = 16.0;
 
 impl SectionPanel<'_> {
     pub fn ui(&mut self, ui: &mut egui::Ui) {
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             let l = ui.label("cross-section at");
-            // The slider gives way in a narrow view, so that its value stays in sight.
+            // The slider gives way in a narrow view, so that its value stays in sight (the row
+            // wraps before it widens the column).
             ui.spacing_mut().slider_width = (ui.available_width() - 60.0).clamp(30.0, 100.0);
             ui.add(egui::Slider::new(self.fraction, 0.0..=1.0).fixed_decimals(2))
                 .labelled_by(l.id)
@@ -119,14 +120,20 @@ impl SectionPanel<'_> {
                 painter.circle_filled(p, r + 4.0, SELECT.gamma_multiply(0.6));
             }
             painter.circle(p, r, color.gamma_multiply(0.85), Stroke::new(1.0, ink));
-            painter.text(p + Vec2::new(r + 3.0, 0.0), Align2::LEFT_CENTER, format!("{:.0}", d.k), small.clone(), ink);
+            painter.text(
+                p + Vec2::new(r + 3.0, 0.0),
+                Align2::LEFT_CENTER,
+                Unit::Stiffness.show(d.k),
+                small.clone(),
+                ink,
+            );
         }
         let note = format!(
             "at {} of PQ: {} springs cross, Σk = {}\nvirtual k = {} (dashed); dot area proportional to k",
-            poise_core::units::Unit::Percent.show(sec.fraction),
+            Unit::Percent.show(sec.fraction),
             sec.dots.len(),
-            poise_core::units::Unit::Stiffness.show(sec.crossing_k),
-            poise_core::units::Unit::Stiffness.show(sec.virtual_k)
+            Unit::Stiffness.show(sec.crossing_k),
+            Unit::Stiffness.show(sec.virtual_k)
         );
         // The caption wraps to the panel's width; the scale bar sits above it, never across it.
         let caption = painter.layout(note, small.clone(), ink, (rect.width() - 12.0).max(40.0));
@@ -139,7 +146,7 @@ impl SectionPanel<'_> {
         painter.text(
             b0 + Vec2::new(px / 2.0, -3.0),
             Align2::CENTER_BOTTOM,
-            format!("{} mm", (bar_m * 1e3).round()),
+            Unit::DrawingLength.show(bar_m),
             small,
             ink,
         );

@@ -144,6 +144,9 @@ impl TolerancePanel<'_> {
     }
 }
 
+/// The fan plot's height (px).
+const FAN_PX: f32 = 170.0;
+
 /// The analysis's answer: what it analysed, the statistics, the worst case, the fan of one
 /// joint (`fan_joint`, chosen here) and the tolerances' shares of the variance.
 fn report_ui(
@@ -215,7 +218,7 @@ fn report_ui(
         poise_core::units::Unit::Force.show(r.worst_case.point_force_error_n),
         r.worst_case.corners,
         if r.worst_case.band_scatter_left_out { ", without the bands' scatter, which the max above has" } else { "" },
-        poise_core::units::Unit::Force.residual(r.nominal_point_force_error_n)
+        poise_core::units::Unit::Force.error(r.nominal_point_force_error_n)
     ));
     if r.point_force_excluded_poses > 0 {
         ui.label(format!(
@@ -260,9 +263,10 @@ fn report_ui(
                     .collect::<Vec<_>>(),
             )
         };
-        let top = crate::panels::legend_headroom(f.max.iter().copied().filter(|x| x.is_finite()));
+        // From 0 (the plot includes it), room above the curves for the legend's four lines.
+        let top = crate::panels::legend_room(f.max.iter().copied().chain([0.0]), 4, FAN_PX);
         crate::panels::plot("tol_fan")
-            .height(150.0)
+            .height(FAN_PX)
             .include_y(0.0)
             .include_y(top.unwrap_or(1.0))
             .legend(Legend::default().text_style(egui::TextStyle::Small).background_alpha(0.6))
