@@ -9,10 +9,7 @@ use std::path::PathBuf;
 use poise_core::bands::{characterise::*, hyperelastic::*, record::*, zfls::*};
 use poise_core::io::import::{ImportOptions, Quantity, import_file};
 
-mod support {
-    pub mod band_records;
-    pub mod shared_data;
-}
+use crate::support;
 use support::band_records;
 use support::shared_data;
 

@@ -228,9 +228,7 @@ fn bad_input_is_refused_with_one_line() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
-mod support {
-    pub mod shared_data;
-}
+use crate::support;
 use support::shared_data;
 
 fn shared(name: &str) -> String {

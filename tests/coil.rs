@@ -8,9 +8,7 @@ use poise_core::coil::catalogue::Catalogue;
 use poise_core::coil::fit::{Source, SpringCoil, fit, realised_check};
 use poise_core::coil::{Rank, Wire};
 
-mod support {
-    pub mod band_records;
-}
+use crate::support;
 
 fn arm() -> (poise_core::linkage::model::Design, Vec<Vec<f64>>) {
     let p = poise_core::examples::example("arm-support").unwrap();

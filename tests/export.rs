@@ -438,9 +438,7 @@ fn the_drawing_pose_is_chosen_and_checked() {
     assert!(export::sheet(&bal(&p), Some(&[f64::NAN, 0.0]), "").is_err());
 }
 
-mod support {
-    pub mod shared_data;
-}
+use crate::support;
 use support::shared_data;
 
 /// The report of a project with a band material: the material's fit, residuals and

@@ -4,11 +4,7 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-mod support {
-    pub mod band_records;
-    pub mod gui;
-    pub mod shared_data;
-}
+use crate::support;
 
 use egui::{Key, Modifiers};
 use egui_kittest::SnapshotResults;

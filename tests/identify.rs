@@ -343,9 +343,7 @@ fn the_per_spring_rebalance_agrees_with_the_arm_equations() {
     assert!((lhs - rhs).abs() < 1e-9 * rhs.abs(), "{lhs} vs {rhs}");
 }
 
-mod support {
-    pub mod shared_data;
-}
+use crate::support;
 use support::shared_data;
 
 /// The thesis's case in a linkage parameter: the top spring's world attachment built 6 mm

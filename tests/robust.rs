@@ -3,9 +3,7 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-mod support {
-    pub mod shared_data;
-}
+use crate::support;
 use support::shared_data;
 
 use poise_core::bands::material::{FitSettings, Material, SpringBands};

@@ -2,9 +2,7 @@
 
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-mod support {
-    pub mod shared_data;
-}
+use crate::support;
 use support::shared_data;
 
 use std::path::PathBuf;

@@ -9,9 +9,7 @@ use poise_core::subdivision::scheme::{
 };
 use poise_core::subdivision::spec::{Stock, analyse, limb_axes, posed_springs, tree_of};
 
-mod support {
-    pub mod band_records;
-}
+use crate::support;
 use proptest::prelude::*;
 use support::band_records;
 
