@@ -115,7 +115,7 @@ fn drag_solve_undo() {
     h.get_by_label("Solve").click();
     h.run_ok();
     wait_for_solve(&mut h);
-    assert!(h.state().live.balanced(), "{:?}", h.state().diagnosis);
+    assert!(h.state().live.balanced(), "{:?}", h.state().solver.diagnosis);
     h.get_by_label("BALANCED");
     assert_eq!(h.state().doc.undo_stack().len(), steps0 + 2);
     // The solve moved the unknowns back to the one balanced answer.
@@ -167,7 +167,7 @@ fn failed_solve_leaves_the_design_unchanged() {
     wb.solve_now();
     assert_eq!(wb.doc.design(), &before);
     assert!(wb.message.is_error);
-    assert!(wb.diagnosis.iter().any(|l| l.contains("left free")), "{:?}", wb.diagnosis);
+    assert!(wb.solver.diagnosis.iter().any(|l| l.contains("left free")), "{:?}", wb.solver.diagnosis);
     let h = harness(wb, WINDOW, PanelKind::All);
     assert!(h.get_all_by_label_contains("underdetermined").next().is_some());
 }
@@ -182,7 +182,7 @@ fn a_solve_to_a_negative_stiffness_is_not_a_success() {
     assert!(wb.doc.design().get(Param::K(1)) < 0.0);
     assert!(wb.message.is_error, "{}", wb.message.text);
     assert!(wb.message.text.contains("balanced but not realisable: k1 = -98.1 N/m"), "{}", wb.message.text);
-    assert!(wb.diagnosis.iter().any(|l| l.contains("not realisable")), "{:?}", wb.diagnosis);
+    assert!(wb.solver.diagnosis.iter().any(|l| l.contains("not realisable")), "{:?}", wb.solver.diagnosis);
     let h = harness(wb, WINDOW, PanelKind::All);
     assert!(h.get_all_by_label_contains("NOT REALISABLE").next().is_some());
     assert!(h.query_by_label("BALANCED").is_none());
@@ -271,18 +271,18 @@ fn unsaved_changes_are_guarded() {
     let mut wb = case4();
     wb.doc.set_param(Param::M(3), 2.5);
     wb.guarded(Pending::New);
-    assert_eq!(wb.pending, Some(Pending::New));
+    assert_eq!(wb.file_state.pending, Some(Pending::New));
     assert_eq!(wb.doc.design().get(Param::M(3)), 2.5, "nothing happens before the answer");
     let mut h = harness(wb, WINDOW, PanelKind::All);
     h.get_by_label("Unsaved changes");
     h.get_by_label("Discard").click();
     h.run_ok();
-    assert_eq!(h.state().pending, None);
+    assert_eq!(h.state().file_state.pending, None);
     assert_eq!(h.state().doc.design().linkage().links(), 2, "the new project is the pendulum");
     // A clean document is replaced without asking.
     let mut wb = case4();
     wb.guarded(Pending::New);
-    assert_eq!(wb.pending, None);
+    assert_eq!(wb.file_state.pending, None);
 }
 
 #[test]
@@ -410,8 +410,8 @@ fn bands_import_fit_assign_export() {
     assert!(wb.doc.is_dirty());
     // Spring 1 of 30 bands.
     make_spring1_of_bands(&mut wb, 30);
-    assert_eq!(wb.live.band_checks.len(), 1);
-    let c = &wb.live.band_checks[0];
+    assert_eq!(wb.live.bands.checks.len(), 1);
+    let c = &wb.live.bands.checks[0];
     assert!(c.length_range_m[0] < c.length_range_m[1]);
     // Exports.
     let dir = temp("bands");
@@ -425,10 +425,10 @@ fn bands_import_fit_assign_export() {
     let mut other = case4();
     other.open_path(&dir.join("banded.poise.json")).unwrap();
     assert_eq!(other.doc.materials(), wb.doc.materials());
-    assert_eq!(other.live.band_checks, wb.live.band_checks);
+    assert_eq!(other.live.bands.checks, wb.live.bands.checks);
     // Undo the assignment and the material.
     wb.run(poise_app::commands::Command::Undo);
-    assert!(wb.doc.spring_bands().is_empty() && wb.live.band_checks.is_empty());
+    assert!(wb.doc.spring_bands().is_empty() && wb.live.bands.checks.is_empty());
     wb.run(poise_app::commands::Command::Undo);
     assert!(wb.doc.materials().is_empty());
     // No file given: said so, nothing started.
@@ -882,11 +882,11 @@ fn open_without_a_native_dialog_goes_through_the_file_browser() {
     src.doc.set_param(Param::M(3), 2.25);
     src.save_to(&path).unwrap();
     let wb = Workbench::with_default_project(prefs());
-    assert!(!wb.native_dialogs);
+    assert!(!wb.file_state.native_dialogs);
     let mut h = harness(wb, WINDOW, PanelKind::All);
     h.key_press_modifiers(Modifiers::COMMAND, Key::O);
     h.run_ok();
-    assert!(h.state().files.is_some(), "Ctrl+O opens Poise's own browser");
+    assert!(h.state().file_state.files.is_some(), "Ctrl+O opens Poise's own browser");
     h.get_by_label("Open project");
     let field = h.get_by_label("File name");
     field.click();
@@ -894,13 +894,13 @@ fn open_without_a_native_dialog_goes_through_the_file_browser() {
     h.run_ok();
     h.get_by_role_and_label(egui::accesskit::Role::Button, "Open").click();
     h.run_ok();
-    assert!(h.state().files.is_none(), "the browser closes");
+    assert!(h.state().file_state.files.is_none(), "the browser closes");
     assert_eq!(h.state().doc.design().get(Param::M(3)), 2.25, "{}", h.state().message.text);
     assert_eq!(h.state().doc.path(), Some(path.as_path()));
     // A name that is no file keeps the browser open with the reason, the project untouched.
     h.state_mut().run(poise_app::commands::Command::Open);
     h.run_ok();
-    let b = h.state_mut().files.as_mut().unwrap();
+    let b = h.state_mut().file_state.files.as_mut().unwrap();
     b.input = "missing.poise.json".into();
     assert!(b.choose().is_none() && b.error.as_deref().is_some_and(|e| e.contains("not a file")));
     let _ = std::fs::remove_dir_all(dir);
@@ -987,20 +987,20 @@ fn an_underdetermined_solve_offers_the_free_unknowns() {
     let mut h = harness(wb, WINDOW, PanelKind::All);
     h.state_mut().run(poise_app::commands::Command::Solve);
     wait_for_solve(&mut h);
-    let free = h.state().solve_free.clone();
-    assert!(!free.is_empty(), "{:?}", h.state().diagnosis);
-    let first = h.state().diagnosis[0].clone();
+    let free = h.state().solver.free.clone();
+    assert!(!free.is_empty(), "{:?}", h.state().solver.diagnosis);
+    let first = h.state().solver.diagnosis[0].clone();
     // Two unknowns are free (a two-parameter family): both must be marked known to pick one.
     assert_eq!(free.len(), 2, "{free:?}");
     assert!(first.contains("Mark two of them known") && !first.contains("--set"), "{first}");
-    assert!(h.state().diagnosis.iter().all(|l| !l.contains("--set")));
+    assert!(h.state().solver.diagnosis.iter().all(|l| !l.contains("--set")));
     assert!(h.state().message.text.contains("see Parameters") && !h.state().message.text.contains("--set"));
     // Clicking a free unknown marks it known and clears the diagnosis.
     let p = free[0];
     h.get_by_label(&format!("keep {p}")).click();
     h.run_ok();
     assert!(!h.state().doc.is_unknown(p));
-    assert!(h.state().diagnosis.is_empty() && h.state().solve_free.is_empty());
+    assert!(h.state().solver.diagnosis.is_empty() && h.state().solver.free.is_empty());
 }
 
 /// Labels on the canvas never overlap each other and stay inside it, also in a crowded design.
@@ -1212,7 +1212,7 @@ fn menu_switches_and_answers_are_actions() {
     wb.doc.set_param(Param::M(3), 2.5);
     wb.guarded(Pending::New);
     wb.apply(poise_app::workbench::Action::AnswerUnsaved(poise_app::workbench::UnsavedAnswer::Cancel));
-    assert_eq!(wb.pending, None);
+    assert_eq!(wb.file_state.pending, None);
     assert_eq!(wb.doc.design().get(Param::M(3)), 2.5);
 }
 
@@ -1432,7 +1432,10 @@ fn the_locus_of_a1_is_drawn_and_alt_drag_keeps_balance_in_one_undo_step() {
     assert_eq!(kind, poise_core::linkage::locus::LocusKind::Curve);
     assert_eq!(link, 1);
     assert!(n > 20, "{n} positions");
-    assert_eq!(h.state().view.followers, vec![Param::Bx(1), Param::By(1), Param::Bx(2), Param::By(2), Param::K(1)]);
+    assert_eq!(
+        h.state().tools.locus.followers,
+        vec![Param::Bx(1), Param::By(1), Param::Bx(2), Param::By(2), Param::K(1)]
+    );
     h.get_by_label_contains("a curve of");
     snapshot(&mut h, "window_locus_a1");
 
@@ -1474,7 +1477,7 @@ fn the_locus_of_a1_is_drawn_and_alt_drag_keeps_balance_in_one_undo_step() {
     // Followers chosen with a click: k1 held, A1 can no longer move.
     h.get_by_label("follower k1").click();
     h.run_ok();
-    assert!(!h.state().view.followers.contains(&Param::K(1)));
+    assert!(!h.state().tools.locus.followers.contains(&Param::K(1)));
     h.state_mut().wait();
     h.run_ok();
     let kind = h.state().tools.locus.shown(&h.state().doc, &h.state().view).map(|(l, _)| l.kind);
@@ -1689,7 +1692,7 @@ fn file_export_writes_the_drawing_the_cut_list_and_the_report() {
     wb.wait();
     // Without a native dialog the command opens Poise's own file browser for its purpose.
     wb.run(Command::ExportReport);
-    assert_eq!(wb.files.as_ref().map(|f| f.purpose), Some(poise_app::tools::export::REPORT));
+    assert_eq!(wb.file_state.files.as_ref().map(|f| f.purpose), Some(poise_app::tools::export::REPORT));
     for (purpose, name, expect) in [
         (poise_app::tools::export::SVG, "d.svg", "viewBox"),
         (poise_app::tools::export::DXF, "d.dxf", "AC1009"),
@@ -1709,10 +1712,10 @@ fn file_export_writes_the_drawing_the_cut_list_and_the_report() {
     // A design as built that is not balanced and names no unknowns (issue 37 §4): written as it
     // stands, the report with its verdict at its head, the drawing with it by its title block,
     // and the status line says so.
-    wb.files = None;
+    wb.file_state.files = None;
     wb.doc.set_param(poise_core::Param::K(2), 450.0);
     wb.run(Command::ExportReport);
-    assert!(wb.files.is_some(), "the report's file dialog did not open");
+    assert!(wb.file_state.files.is_some(), "the report's file dialog did not open");
     for (purpose, name, expect) in [
         (poise_app::tools::export::SVG, "b.svg", "AS BUILT: not balanced"),
         (poise_app::tools::export::DXF, "b.dxf", "AS BUILT: not balanced"),
@@ -1792,22 +1795,22 @@ fn a_file_dialog_is_one_at_a_time_and_takes_the_canvas_keys() {
     let mut h = harness(case4(), WINDOW, PanelKind::All);
     h.state_mut().run(Command::ExportDrawingSvg);
     h.run_ok();
-    let title = h.state().files.as_ref().expect("the browser opens").purpose.title;
-    h.state_mut().files.as_mut().unwrap().input = "typed.svg".into();
+    let title = h.state().file_state.files.as_ref().expect("the browser opens").purpose.title;
+    h.state_mut().file_state.files.as_mut().unwrap().input = "typed.svg".into();
     // A second export asked for meanwhile is refused by name; the first keeps what was typed.
     h.state_mut().run(Command::ExportDrawingDxf);
     h.run_ok();
-    let b = h.state().files.as_ref().expect("still open");
+    let b = h.state().file_state.files.as_ref().expect("still open");
     assert_eq!((b.purpose.title, b.input.as_str()), (title, "typed.svg"));
     assert!(h.state().message.is_error && h.state().message.text.contains("one file dialog at a time"));
     // Letters typed with the pointer over the canvas, no field focused, do not reach it.
-    let before = h.state().view.animate;
+    let before = h.state().view.animation.on;
     let c = h.state().view.editor_rect.unwrap().center();
     h.hover_at(c);
     h.run_ok();
     h.key_press(Key::A);
     h.run_ok();
-    assert_eq!(h.state().view.animate, before, "A reached the canvas under the file browser");
+    assert_eq!(h.state().view.animation.on, before, "A reached the canvas under the file browser");
 }
 
 /// Bare-letter shortcuts are the canvas's: F typed while a parameter field has the keyboard,
@@ -1815,20 +1818,20 @@ fn a_file_dialog_is_one_at_a_time_and_takes_the_canvas_keys() {
 #[test]
 fn bare_letter_shortcuts_act_only_on_the_canvas() {
     let mut h = harness(case4(), WINDOW, PanelKind::All);
-    let before = h.state().view.animate;
+    let before = h.state().view.animation.on;
     // The pointer over the parameters panel: A does not animate.
     h.hover_at(egui::pos2(40.0, 300.0));
     h.run_ok();
     h.key_press(Key::A);
     h.run_ok();
-    assert_eq!(h.state().view.animate, before, "A acted with the pointer off the canvas");
+    assert_eq!(h.state().view.animation.on, before, "A acted with the pointer off the canvas");
     // Over the canvas it does.
     let c = h.state().view.editor_rect.unwrap().center();
     h.hover_at(c);
     h.run_ok();
     h.key_press(Key::A);
     h.run_ok();
-    assert_ne!(h.state().view.animate, before, "A over the canvas did not animate");
+    assert_ne!(h.state().view.animation.on, before, "A over the canvas did not animate");
 }
 
 /// A physical spring that cuts the limb has its own colour and a legend, and the inspector says
@@ -1973,11 +1976,15 @@ fn a_solves_diagnosis_goes_when_the_design_changes() {
     let mut wb = case4();
     wb.doc.set_param(Param::M(3), 2.5);
     wb.solve_now();
-    assert!(!wb.diagnosis.is_empty() && wb.diagnosis[0].starts_with("solved: 6 unknowns from"), "{:?}", wb.diagnosis);
+    assert!(
+        !wb.solver.diagnosis.is_empty() && wb.solver.diagnosis[0].starts_with("solved: 6 unknowns from"),
+        "{:?}",
+        wb.solver.diagnosis
+    );
     assert!(wb.message.text.starts_with("Solved and verified"), "{}", wb.message.text);
     wb.run(poise_app::commands::Command::Undo);
     wb.refresh();
-    assert!(wb.diagnosis.is_empty(), "{:?}", wb.diagnosis);
+    assert!(wb.solver.diagnosis.is_empty(), "{:?}", wb.solver.diagnosis);
     assert!(!wb.message.text.starts_with("Solved"), "{}", wb.message.text);
 }
 
@@ -2019,8 +2026,8 @@ fn the_status_bar_says_when_bands_leave_their_range() {
     let mut wb = case4_with_vhb_material();
     make_spring1_of_bands(&mut wb, 50);
     wb.refresh();
-    let out = wb.live.band_checks.iter().any(|c| !c.within_zfls_range);
-    assert!(out && wb.live.balanced(), "{:?}", wb.live.band_checks);
+    let out = wb.live.bands.checks.iter().any(|c| !c.within_zfls_range);
+    assert!(out && wb.live.balanced(), "{:?}", wb.live.bands.checks);
     let mut h = harness(wb, WINDOW, PanelKind::All);
     h.run_ok();
     assert!(
@@ -2038,7 +2045,7 @@ fn animate_keeps_the_arm_on_the_canvas() {
     h.state_mut().run(poise_app::commands::Command::ToggleAnimate);
     let canvas = h.state().view.editor_rect.unwrap();
     for k in 0..6 {
-        h.state_mut().view.anim_time_s = 0.7 * k as f64;
+        h.state_mut().view.animation.time_s = 0.7 * k as f64;
         h.run_ok();
         let g = h.state().live.geometry.clone();
         for p in g.joints.iter().chain(std::iter::once(&g.tip)) {
@@ -2306,11 +2313,11 @@ fn a_spring_realised_as_a_steel_spring_from_the_workbench() {
     let c = wb.doc.spring_coil(1).expect("spring 1 is a steel spring");
     assert_eq!(c.coil, best.coil);
     assert!(wb.doc.spring_bands().iter().all(|b| b.spring != 1), "its bands went");
-    let check = wb.live.steel.iter().find(|s| s.spring == 1).expect("laid out");
+    let check = wb.live.steel.checks.iter().find(|s| s.spring == 1).expect("laid out");
     assert!(check.in_range(), "{:?}", check.placed);
-    let balance = wb.live.steel_balance.as_ref().unwrap().as_ref().unwrap();
+    let balance = wb.live.steel.balance.as_ref().unwrap().as_ref().unwrap();
     assert!(balance.balanced, "{balance:?}");
-    assert_eq!(wb.live.steel_shapes.len(), 1);
+    assert_eq!(wb.live.steel.shapes.len(), 1);
     // The project saves and loads with it.
     let path = temp("steel").join("steel-from-workbench.poise.json");
     wb.doc.save_as(&path).unwrap();
@@ -2463,8 +2470,8 @@ fn the_status_bar_states_every_failing_check() {
     let mut wb = arm_with_steel_springs();
     let v = StatusView::of(&wb).unwrap();
     // Each check computed independently of the status bar.
-    let steel_off = wb.live.steel_balance.as_ref().is_some_and(|r| !r.as_ref().is_ok_and(|b| b.balanced));
-    let steel_out = wb.live.steel.iter().any(|c| !c.in_range())
+    let steel_off = wb.live.steel.balance.as_ref().is_some_and(|r| !r.as_ref().is_ok_and(|b| b.balanced));
+    let steel_out = wb.live.steel.checks.iter().any(|c| !c.in_range())
         || wb.tools.subdivision.live.scenes.iter().any(|s| s.steel && s.leaves.iter().any(|l| l.out_of_range));
     assert_eq!(v.checks.iter().any(|c| c.starts_with("not balanced with its steel springs")), steel_off, "{v:?}");
     assert_eq!(v.checks.iter().any(|c| c.starts_with("steel springs out of")), steel_out, "{v:?}");

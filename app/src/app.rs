@@ -56,7 +56,7 @@ impl PoiseApp {
     pub fn new(cc: &eframe::CreationContext<'_>, path: Option<PathBuf>) -> PoiseApp {
         let prefs: Preferences = cc.storage.and_then(|s| eframe::get_value(s, STORAGE_KEY)).unwrap_or_default();
         let (mut wb, _) = Workbench::open_or_default(path.as_deref(), prefs);
-        wb.native_dialogs = true;
+        wb.file_state.native_dialogs = true;
         if let Some(rs) = &cc.wgpu_render_state {
             crate::gpu3d::install(rs);
             wb.gpu_3d = true;
@@ -70,12 +70,15 @@ impl eframe::App for PoiseApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         let started = std::time::Instant::now();
-        if ctx.input(|i| i.viewport().close_requested()) && self.wb.doc.is_dirty() && !self.wb.close_confirmed {
+        if ctx.input(|i| i.viewport().close_requested())
+            && self.wb.doc.is_dirty()
+            && !self.wb.file_state.close_confirmed
+        {
             ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
-            self.wb.pending = Some(Pending::Close);
+            self.wb.file_state.pending = Some(Pending::Close);
         }
         self.wb.ui(ui);
-        if self.wb.close_confirmed {
+        if self.wb.file_state.close_confirmed {
             ctx.send_viewport_cmd(egui::ViewportCommand::Close);
         }
         if let Some(stats) = &mut self.stats {

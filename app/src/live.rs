@@ -18,6 +18,26 @@ pub const BAND_POSES: usize = 2000;
 /// Samples of the energy plot over a full turn.
 pub const SWEEP_SAMPLES: usize = 361;
 
+/// The banded springs checked over the workspace.
+#[derive(Debug, Clone, Default)]
+pub struct BandsLive {
+    /// Each banded spring's check.
+    pub checks: Vec<poise_core::bands::material::BandCheck>,
+    /// Why the band check could not run.
+    pub error: Option<String>,
+}
+
+/// The steel springs: laid out and checked over the workspace, and their shapes at the pose.
+#[derive(Debug, Clone, Default)]
+pub struct SteelLive {
+    /// Each steel spring laid out and checked.
+    pub checks: Vec<SteelCheck>,
+    /// The energy check with the steel springs' own law over the workspace (none without them).
+    pub balance: Option<Result<poise_core::coil::fit::RealisedCheck, String>>,
+    /// The steel springs at the current pose (those that could be laid out).
+    pub shapes: Vec<poise_core::coil::fit::SteelShape>,
+}
+
 #[derive(Debug, Clone)]
 pub struct LiveAnalysis {
     key: Option<(u64, Vec<u64>, usize)>,
@@ -33,15 +53,9 @@ pub struct LiveAnalysis {
     pub pose_rad: Vec<f64>,
     pub geometry: PoseGeometry,
     /// Banded springs checked over the workspace.
-    pub band_checks: Vec<poise_core::bands::material::BandCheck>,
-    /// Why the band check could not run.
-    pub band_error: Option<String>,
-    /// Steel springs laid out and checked over the workspace.
-    pub steel: Vec<SteelCheck>,
-    /// The energy check with the steel springs' own law over the workspace (none without them).
-    pub steel_balance: Option<Result<poise_core::coil::fit::RealisedCheck, String>>,
-    /// The steel springs at the current pose (those that could be laid out).
-    pub steel_shapes: Vec<poise_core::coil::fit::SteelShape>,
+    pub bands: BandsLive,
+    /// Steel springs laid out and checked over the workspace, and drawn at the pose.
+    pub steel: SteelLive,
     /// Time the last update took.
     pub compute_time: Duration,
 }
@@ -59,11 +73,8 @@ impl Default for LiveAnalysis {
             sweep_joint: 1,
             pose_rad: Vec::new(),
             geometry: PoseGeometry::default(),
-            band_checks: Vec::new(),
-            band_error: None,
-            steel: Vec::new(),
-            steel_balance: None,
-            steel_shapes: Vec::new(),
+            bands: BandsLive::default(),
+            steel: SteelLive::default(),
             compute_time: Duration::ZERO,
         }
     }
@@ -91,8 +102,8 @@ impl LiveAnalysis {
             if let Some(eqs) = &self.eqs {
                 self.summary = Some(balance_summary(eqs, design, SolveOptions::default().residual_rel_tol));
             }
-            self.band_error = None;
-            self.band_checks = if doc.spring_bands().is_empty() {
+            self.bands.error = None;
+            self.bands.checks = if doc.spring_bands().is_empty() {
                 Vec::new()
             } else {
                 match doc.project_workspace() {
@@ -107,14 +118,14 @@ impl LiveAnalysis {
                     ),
                 }
                 .unwrap_or_else(|e| {
-                    self.band_error = Some(e.to_string());
+                    self.bands.error = Some(e.to_string());
                     Vec::new()
                 })
             };
         }
         if design_changed {
-            self.steel = steel_checks(doc);
-            self.steel_balance = (!doc.project().spring_coils.is_empty()).then(|| {
+            self.steel.checks = steel_checks(doc);
+            self.steel.balance = (!doc.project().spring_coils.is_empty()).then(|| {
                 let poses = doc.workspace().poses(design.linkage().links() - 1);
                 poise_core::coil::fit::realised_check(design, &doc.project().spring_coils, &poses)
                     .map_err(|e| e.to_string())
@@ -122,8 +133,9 @@ impl LiveAnalysis {
         }
         self.pose_rad = pose_from_joint_angles(joint_angles_rad);
         self.geometry = design.geometry(&self.pose_rad);
-        self.steel_shapes = self
+        self.steel.shapes = self
             .steel
+            .checks
             .iter()
             .filter_map(|c| {
                 let (coil, (_, layout, _)) = (doc.spring_coil(c.spring)?, c.placed.as_ref().ok()?);
@@ -227,7 +239,7 @@ impl LiveAnalysis {
                 text: format!("red: in the unmet design equations {}", unmet.join(", ")),
             });
         }
-        if !link && let Some(c) = self.band_checks.iter().find(|c| c.spring == index && !c.within_zfls_range) {
+        if !link && let Some(c) = self.bands.checks.iter().find(|c| c.spring == index && !c.within_zfls_range) {
             out.push(Mark {
                 kind: MarkKind::OutOfRange,
                 text: format!(
@@ -237,7 +249,7 @@ impl LiveAnalysis {
                 ),
             });
         }
-        if !link && let Some(c) = self.steel.iter().find(|c| c.spring == index) {
+        if !link && let Some(c) = self.steel.checks.iter().find(|c| c.spring == index) {
             out.extend(steel_marks(c));
         }
         out

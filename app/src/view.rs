@@ -206,11 +206,8 @@ pub struct ViewState {
     pub selection: Selection,
     pub hovered: Option<Handle>,
     pub dragging: Option<Handle>,
-    pub animate: bool,
-    /// Animation clock (s) and the pose it sweeps around.
-    pub anim_time_s: f64,
-    pub anim_base_deg: Vec<f64>,
-    pub anim_pacer: AnimPacer,
+    /// Animate: on or off, its clock, the pose it sweeps around and its frame pacing.
+    pub animation: Animation,
     /// The joint swept by the energy plot (1-based).
     pub sweep_joint: usize,
     pub show_help: bool,
@@ -224,10 +221,17 @@ pub struct ViewState {
     /// Dragging a point keeps the design balanced, its followers re-solved every frame (also
     /// while Alt is held).
     pub keep_balanced: bool,
-    /// The parameters re-solved as the selected point moves (its locus, keep-balanced drags),
-    /// and the point they were chosen for (another point starts from the document's unknowns).
-    pub followers: Vec<poise_core::Param>,
-    pub followers_for: Option<poise_core::linkage::locus::LocusPoint>,
+}
+
+/// Animate: each joint swinging ±60° about the pose it began at.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Animation {
+    pub on: bool,
+    /// The animation's clock (s).
+    pub time_s: f64,
+    /// The pose (joint angles, degrees) it sweeps around: the pose when Animate began.
+    pub base_deg: Vec<f64>,
+    pub pacer: AnimPacer,
 }
 
 impl ViewState {
@@ -238,10 +242,7 @@ impl ViewState {
             selection: Selection::None,
             hovered: None,
             dragging: None,
-            animate: false,
-            anim_time_s: 0.0,
-            anim_base_deg: Vec::new(),
-            anim_pacer: AnimPacer::default(),
+            animation: Animation::default(),
             sweep_joint: 1,
             show_help: false,
             show_about: false,
@@ -249,8 +250,6 @@ impl ViewState {
             editor_rect: None,
             canvas_active: false,
             keep_balanced: false,
-            followers: Vec::new(),
-            followers_for: None,
         }
     }
 

@@ -1,5 +1,8 @@
 #![doc = include_str!("../../README.md")]
 //!
+//! `poise-core` is the kernel: every number Poise reports, scriptable on its own, with no UI
+//! dependency.
+//!
 //! # Crate layout
 //! - [`balanced`]: the one rule: [`Balanced`], the project's design solved and verified, is
 //!   what every analysis takes; [`Verification`] is the one verdict.

@@ -30,7 +30,7 @@ pub fn solved_example(name: &str) -> Workbench {
     let project = poise_core::io::examples::example(name).unwrap();
     let mut wb = Workbench::new(Document::from_project(project, None).unwrap(), prefs());
     wb.solve_now();
-    assert!(wb.live.balanced(), "{name} does not solve: {:?}", wb.diagnosis);
+    assert!(wb.live.balanced(), "{name} does not solve: {:?}", wb.solver.diagnosis);
     wb
 }
 

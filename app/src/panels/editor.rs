@@ -104,7 +104,7 @@ impl Scene {
             })
             .collect();
         // Steel springs' anchors and pulleys, so that fitting the view keeps them in sight.
-        let steel = live.steel_shapes.iter().flat_map(|x| [x.anchor_m, x.pulley_centre_m]).collect();
+        let steel = live.steel.shapes.iter().flat_map(|x| [x.anchor_m, x.pulley_centre_m]).collect();
         Scene { links, coms: g.centres.clone(), springs, steel }
     }
 
@@ -417,8 +417,8 @@ impl EditorPanel<'_> {
         // While animating, the view holds every pose the sweep can reach, so the arm never
         // leaves the canvas, unless F asked for the pose (`fit_pose`). Computed only when the
         // view is checked or fitted, not every frame.
-        let animate = self.view.animate && !self.view.canvas.fit_pose;
-        let (design, base) = (self.doc.design(), &self.view.anim_base_deg);
+        let animate = self.view.animation.on && !self.view.canvas.fit_pose;
+        let (design, base) = (self.doc.design(), &self.view.animation.base_deg);
         let bounds = || if animate { sweep_bounds(design, base) } else { scene.bounds() };
         let canvas = &mut self.view.canvas;
         let size = [rect.width(), rect.height()];
@@ -649,7 +649,7 @@ impl EditorPanel<'_> {
             labels.avoid(Obstacle::segment(s(*from), s(*foot), 1.5));
         }
         // Steel springs: the pulley (its rim as a ring of short segments), the wire, the coil.
-        for shape in &self.live.steel_shapes {
+        for shape in &self.live.steel.shapes {
             let centre = s(shape.pulley_centre_m);
             let r_px = ((shape.pulley_radius_m * c.px_per_m) as f32).max(2.0);
             let rim: Vec<Pos2> =
@@ -788,10 +788,10 @@ impl EditorPanel<'_> {
         let small = pen.small.clone();
         let summary = self.live.summary.as_ref();
         let any_unmet = summary.is_some_and(|s| s.unbalanced_springs.iter().chain(&s.unbalanced_links).any(|b| *b));
-        let any_band = self.live.band_checks.iter().any(|c| !c.within_zfls_range)
+        let any_band = self.live.bands.checks.iter().any(|c| !c.within_zfls_range)
             || self.subdivisions.iter().filter(|x| !x.steel).flat_map(|x| &x.leaves).any(|l| l.out_of_range);
         let any_cut = self.subdivisions.iter().flat_map(|x| &x.leaves).any(crate::panels::leaf_cuts);
-        let any_steel = self.live.steel.iter().any(|c| !c.in_range())
+        let any_steel = self.live.steel.checks.iter().any(|c| !c.in_range())
             || self.subdivisions.iter().filter(|x| x.steel).flat_map(|x| &x.leaves).any(|l| l.out_of_range);
         let mut corner = rect.right_bottom() + Vec2::new(-10.0, -8.0);
         for (on, text, color) in [
@@ -895,10 +895,10 @@ impl EditorPanel<'_> {
                     (format!("{} springs", sub.leaves.len()), color)
                 };
                 labels.place(painter, mid, Vec2::new(8.0, 8.0), Align2::LEFT_TOP, text, small.clone(), tc);
-            } else if let Some(shape) = self.live.steel_shapes.iter().find(|x| x.spring == j) {
+            } else if let Some(shape) = self.live.steel.shapes.iter().find(|x| x.spring == j) {
                 // A steel spring behind its wire and pulley: the virtual spring dashed, the pulley
                 // at A, the wire over it to B and the coil body from its anchor.
-                let in_range = self.live.steel.iter().find(|c| c.spring == j).is_some_and(|c| c.in_range());
+                let in_range = self.live.steel.checks.iter().find(|c| c.spring == j).is_some_and(|c| c.in_range());
                 let sc = if in_range { STEEL } else { OUT_OF_RANGE };
                 painter.add(Shape::dashed_line(&[a, b], Stroke::new(1.5, color), 7.0, 4.0));
                 let r_px = (shape.pulley_radius_m * c.px_per_m) as f32;
@@ -924,7 +924,7 @@ impl EditorPanel<'_> {
                 color,
             );
             // A spring made of bands that leave their zero-free-length range somewhere in the workspace.
-            if let Some(c) = self.live.band_checks.iter().find(|c| c.spring == j) {
+            if let Some(c) = self.live.bands.checks.iter().find(|c| c.spring == j) {
                 let band_color = if c.within_zfls_range { Color32::from_rgb(40, 160, 70) } else { OUT_OF_RANGE };
                 painter.add(Shape::dashed_line(&[a, b], Stroke::new(3.0, band_color.gamma_multiply(0.7)), 6.0, 4.0));
                 let text = if c.within_zfls_range {

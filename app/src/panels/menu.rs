@@ -45,7 +45,7 @@ impl MenuBar<'_> {
                         Command::ExportReport,
                     ] {
                         // Greyed while a file dialog is open (one at a time) or an export runs.
-                        self.item(ui, cmd, self.wb.files.is_none() && self.wb.tools.can_run(cmd));
+                        self.item(ui, cmd, self.wb.file_state.files.is_none() && self.wb.tools.can_run(cmd));
                     }
                 });
                 ui.separator();

@@ -34,7 +34,7 @@ impl PosePanel<'_> {
             }
         });
         ui.horizontal(|ui| {
-            let mut animate = self.view.animate;
+            let mut animate = self.view.animation.on;
             if ui
                 .checkbox(&mut animate, Command::ToggleAnimate.label())
                 .on_hover_text(Command::ToggleAnimate.tooltip())

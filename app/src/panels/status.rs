@@ -35,18 +35,19 @@ impl StatusView {
         // Balanced is a success only when every spring can be built and every band law is
         // used within the stretch it was fitted to.
         let not_realisable = poise_core::balanced::not_realisable(wb.doc.design());
-        let beyond = poise_core::bands::material::extrapolations(&wb.live.band_checks);
+        let beyond = poise_core::bands::material::extrapolations(&wb.live.bands.checks);
         // Bands that leave their zero-free-length range somewhere in the workspace (a banded
         // spring's, or a subdivided spring's physical ones).
         let mut out_of_range: Vec<String> = wb
             .live
-            .band_checks
+            .bands
+            .checks
             .iter()
             .filter(|c| !c.within_zfls_range)
             .map(|c| format!("spring {}", c.spring))
             .collect();
         let mut steel_out: Vec<String> =
-            wb.live.steel.iter().filter(|c| !c.in_range()).map(|c| format!("spring {}", c.spring)).collect();
+            wb.live.steel.checks.iter().filter(|c| !c.in_range()).map(|c| format!("spring {}", c.spring)).collect();
         for sc in wb.tools.overlay(&wb.doc, &wb.view).subdivisions {
             if sc.leaves.iter().any(|l| l.out_of_range) {
                 let list = if sc.steel { &mut steel_out } else { &mut out_of_range };
@@ -55,7 +56,7 @@ impl StatusView {
         }
         // Steel springs by their own law: the design may balance with ideal springs and not
         // with them (a pulley's radius, a stock rate).
-        let steel_off = match &wb.live.steel_balance {
+        let steel_off = match &wb.live.steel.balance {
             Some(Ok(b)) if !b.balanced => Some(format!(
                 "not balanced with its steel springs: energy spread {} (the Steel springs tab says why)",
                 Unit::Energy.residual(b.energy_spread_j)

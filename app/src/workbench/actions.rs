@@ -82,16 +82,16 @@ impl Workbench {
                 // While animating the view holds the sweep: F looks closer, at the pose, and a
                 // second F fits the sweep again.
                 let c = &mut self.view.canvas;
-                c.fit_pose = self.view.animate && !c.fit_pose;
+                c.fit_pose = self.view.animation.on && !c.fit_pose;
                 c.fit_pending = true;
             }
             Command::ToggleAnimate => {
-                self.view.animate = !self.view.animate;
-                if self.view.animate {
-                    self.view.anim_base_deg = self.view.joint_deg.clone();
-                    self.view.anim_time_s = 0.0;
-                } else if !self.view.anim_base_deg.is_empty() {
-                    self.view.joint_deg = std::mem::take(&mut self.view.anim_base_deg);
+                self.view.animation.on = !self.view.animation.on;
+                if self.view.animation.on {
+                    self.view.animation.base_deg = self.view.joint_deg.clone();
+                    self.view.animation.time_s = 0.0;
+                } else if !self.view.animation.base_deg.is_empty() {
+                    self.view.joint_deg = std::mem::take(&mut self.view.animation.base_deg);
                 }
                 // The view fits the sweep's reach while animating, and the linkage after.
                 self.view.canvas.fit_pending = true;
@@ -123,8 +123,8 @@ impl Workbench {
                 if self.doc.is_unknown(p) != u {
                     self.doc.apply(Edit::SetUnknown { param: p, unknown: u });
                     // The last solve's diagnosis was about other unknowns.
-                    self.diagnosis.clear();
-                    self.solve_free.clear();
+                    self.solver.diagnosis.clear();
+                    self.solver.free.clear();
                 }
             }
             Action::Select(s) => self.view.selection = s,
@@ -171,7 +171,7 @@ impl Workbench {
             },
             Action::Browse(purpose) => self.browse(purpose),
             Action::FileChosen(purpose, p) => self.file_chosen(purpose, p),
-            Action::FileCancelled => self.files = None,
+            Action::FileCancelled => self.file_state.files = None,
             Action::AnswerUnsaved(answer) => self.answer_unsaved(answer),
             Action::SetAddSpring(state) => self.view.add_spring = state,
             Action::ShowPanel(which, on) => {

@@ -33,9 +33,9 @@ impl Workbench {
         self.live = LiveAnalysis::default();
         let links = self.doc.design().linkage().links();
         self.view = ViewState::new(links);
-        self.diagnosis.clear();
-        self.solve_free.clear();
-        self.solve.clear();
+        self.solver.diagnosis.clear();
+        self.solver.free.clear();
+        self.solver.job.clear();
         self.clear_results();
         self.refresh();
     }
@@ -72,7 +72,7 @@ impl Workbench {
     /// Runs an action that discards the document, asking first when there are unsaved changes.
     pub fn guarded(&mut self, what: Pending) {
         if self.doc.is_dirty() {
-            self.pending = Some(what);
+            self.file_state.pending = Some(what);
         } else {
             self.do_pending(what);
         }
@@ -81,20 +81,20 @@ impl Workbench {
     /// The answer to "save changes?": Save (then go on if the save succeeded), Discard (go on)
     /// or Cancel (stay).
     pub fn answer_unsaved(&mut self, answer: UnsavedAnswer) {
-        let Some(pending) = self.pending.clone() else { return };
+        let Some(pending) = self.file_state.pending.clone() else { return };
         match answer {
             UnsavedAnswer::Save => {
                 self.run(Command::Save);
                 if !self.doc.is_dirty() {
-                    self.pending = None;
+                    self.file_state.pending = None;
                     self.do_pending(pending);
                 }
             }
             UnsavedAnswer::Discard => {
-                self.pending = None;
+                self.file_state.pending = None;
                 self.do_pending(pending);
             }
-            UnsavedAnswer::Cancel => self.pending = None,
+            UnsavedAnswer::Cancel => self.file_state.pending = None,
         }
     }
 
@@ -105,7 +105,7 @@ impl Workbench {
             Pending::Open(p) => {
                 let _ = self.open_path(&p);
             }
-            Pending::Close => self.close_confirmed = true,
+            Pending::Close => self.file_state.close_confirmed = true,
         }
     }
 
@@ -114,7 +114,7 @@ impl Workbench {
     /// message saying so. The choice arrives through [`Workbench::file_chosen`].
     pub fn browse(&mut self, purpose: FilePurpose) {
         // One file browser at a time: a second request never replaces the one being filled in.
-        if let Some(open) = &self.files {
+        if let Some(open) = &self.file_state.files {
             let title = open.purpose.title;
             self.error(format!("Finish or cancel \"{title}\" first: one file dialog at a time"));
             return;
@@ -125,7 +125,7 @@ impl Workbench {
             purpose.file_name.to_string()
         };
         let dir = self.doc.path().and_then(Path::parent).filter(|d| !d.as_os_str().is_empty()).map(Path::to_path_buf);
-        if self.native_dialogs {
+        if self.file_state.native_dialogs {
             let started = std::time::Instant::now();
             let mut d = rfd::FileDialog::new().add_filter(purpose.title, purpose.extensions);
             if let Some(dir) = &dir {
@@ -136,20 +136,20 @@ impl Workbench {
                 Some(p) => return self.file_chosen(purpose, p),
                 // A person takes longer than this to cancel: no dialog was shown.
                 None if started.elapsed() < std::time::Duration::from_millis(250) => {
-                    self.native_dialogs = false;
+                    self.file_state.native_dialogs = false;
                     self.info("No native file dialog here: Poise's own file browser opens instead");
                 }
                 None => return,
             }
         }
-        self.files = Some(FileBrowser::new(purpose, dir, &name));
+        self.file_state.files = Some(FileBrowser::new(purpose, dir, &name));
         // The browser takes the keys: the canvas's letters must not act on what is typed.
         self.view.canvas_active = false;
     }
 
     /// Carries out what a file was picked for.
     pub fn file_chosen(&mut self, purpose: FilePurpose, p: PathBuf) {
-        self.files = None;
+        self.file_state.files = None;
         self.apply((purpose.then)(p));
     }
 

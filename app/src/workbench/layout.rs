@@ -18,7 +18,7 @@ impl Workbench {
             self.view.canvas_active = false;
         }
         // A dialog over the canvas (a file browser, "save changes?") takes its keys.
-        let modal = self.files.is_some() || self.pending.is_some();
+        let modal = self.file_state.files.is_some() || self.file_state.pending.is_some();
         let canvas =
             self.view.editor_rect.map(|r| (self.view.canvas_active, r)).filter(|_| self.tab == Tab::Linkage && !modal);
         for cmd in Command::from_input(&ctx, canvas) {
@@ -138,9 +138,9 @@ impl Workbench {
         self.tools.windows(&ctx, &show, &mut actions);
         panels::dialogs::Dialogs {
             doc: &self.doc,
-            pending: self.pending.as_ref(),
+            pending: self.file_state.pending.as_ref(),
             view: &self.view,
-            files: &mut self.files,
+            files: &mut self.file_state.files,
             actions: &mut actions,
         }
         .ui(&ctx);
@@ -178,8 +178,8 @@ impl Workbench {
     pub(super) fn parameters_panel(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         panels::parameters::ParametersPanel {
             doc: &self.doc,
-            diagnosis: &self.diagnosis,
-            free: &self.solve_free,
+            diagnosis: &self.solver.diagnosis,
+            free: &self.solver.free,
             progress: self.solve_progress(),
             actions,
         }
@@ -245,15 +245,15 @@ impl Workbench {
     }
 
     pub(super) fn animate(&mut self, ctx: &egui::Context) {
-        if !self.view.animate {
-            self.view.anim_pacer.reset();
+        if !self.view.animation.on {
+            self.view.animation.pacer.reset();
             return;
         }
         // The real time since the last frame (slow frames still move at the same pace).
         let dt = ctx.input(|i| i.unstable_dt).clamp(0.0, 0.6) as f64;
-        self.view.anim_time_s += dt;
-        let t = self.view.anim_time_s;
-        let base = self.view.anim_base_deg.clone();
+        self.view.animation.time_s += dt;
+        let t = self.view.animation.time_s;
+        let base = self.view.animation.base_deg.clone();
         for (i, a) in self.view.joint_deg.iter_mut().enumerate() {
             let b = base.get(i).copied().unwrap_or(*a);
             // Each joint swings ±60° at its own pace: the whole workspace is visited.
@@ -262,7 +262,7 @@ impl Workbench {
         // 30 frames a second where the renderer keeps up; fewer where frames are expensive, so
         // that Animate stays under one core (see AnimPacer).
         let cpu = cpu_time::ProcessTime::try_now().ok().map(|t| t.as_duration());
-        let delay_s = self.view.anim_pacer.next_delay_s(cpu);
+        let delay_s = self.view.animation.pacer.next_delay_s(cpu);
         ctx.request_repaint_after(std::time::Duration::from_secs_f64(delay_s));
     }
 

@@ -56,21 +56,22 @@ pub fn blank_project() -> Project {
     p
 }
 
-#[derive(Debug)]
-pub struct Workbench {
-    pub doc: Document,
-    pub view: ViewState,
-    pub live: LiveAnalysis,
-    pub prefs: Preferences,
-    pub message: Message,
+/// The Solve command: its job on a worker thread and what the last solve said.
+#[derive(Debug, Default)]
+pub struct Solver {
     /// The diagnosis of the last solve, in words.
     pub diagnosis: Vec<String>,
     /// The unknowns an under-determined solve left free (offered to be marked known).
-    pub solve_free: Vec<Param>,
+    pub free: Vec<Param>,
     /// The document revision the diagnosis is for.
-    diagnosis_revision: u64,
+    revision: u64,
     /// A solve on a worker thread; a result for an edited design (another revision) is dropped.
-    solve: crate::job::JobSlot<SolveReport>,
+    job: crate::job::JobSlot<SolveReport>,
+}
+
+/// Files: the action waiting on the unsaved-changes guard, the dialogs, closing.
+#[derive(Debug, Default)]
+pub struct FileState {
     pub pending: Option<Pending>,
     /// Use native file dialogs (off in tests and headless rendering, and once one turned out
     /// not to exist: then Poise's own browser serves).
@@ -79,6 +80,19 @@ pub struct Workbench {
     pub files: Option<FileBrowser>,
     /// Close without asking again (after the user said so).
     pub close_confirmed: bool,
+}
+
+#[derive(Debug)]
+pub struct Workbench {
+    pub doc: Document,
+    pub view: ViewState,
+    pub live: LiveAnalysis,
+    pub prefs: Preferences,
+    pub message: Message,
+    /// The Solve command's job and what the last solve said.
+    pub solver: Solver,
+    /// Files: what waits on the unsaved-changes guard, the dialogs, closing.
+    pub file_state: FileState,
     pub tab: Tab,
     /// Every tool: its settings, job, cache and panels ([`crate::tools`]).
     pub tools: Tools,
@@ -97,14 +111,8 @@ impl Workbench {
             live: LiveAnalysis::default(),
             prefs,
             message: Message::default(),
-            diagnosis: Vec::new(),
-            solve_free: Vec::new(),
-            diagnosis_revision: 0,
-            solve: Default::default(),
-            pending: None,
-            native_dialogs: false,
-            files: None,
-            close_confirmed: false,
+            solver: Solver::default(),
+            file_state: FileState::default(),
             tab: Tab::Linkage,
             tools: Tools::default(),
             arm_view: Default::default(),
@@ -127,10 +135,11 @@ impl Workbench {
     pub fn refresh(&mut self) {
         // A solve's diagnosis and message are about the design it solved: an edit, a Grow, an
         // applied adjustment or an undo since makes them history.
-        if self.diagnosis_revision != self.doc.revision() && !(self.diagnosis.is_empty() && self.solve_free.is_empty())
+        if self.solver.revision != self.doc.revision()
+            && !(self.solver.diagnosis.is_empty() && self.solver.free.is_empty())
         {
-            self.diagnosis.clear();
-            self.solve_free.clear();
+            self.solver.diagnosis.clear();
+            self.solver.free.clear();
         }
         if self.message.for_revision.is_some_and(|r| r != self.doc.revision()) {
             self.message = Message::default();
@@ -172,7 +181,7 @@ impl Workbench {
 
     /// Whether any background job runs.
     pub fn busy(&self) -> bool {
-        self.solve.is_running() || self.tools.busy()
+        self.solver.job.is_running() || self.tools.busy()
     }
 
     pub fn info(&mut self, text: impl Into<String>) {
@@ -189,11 +198,11 @@ impl Workbench {
     }
 
     pub fn is_solving(&self) -> bool {
-        self.solve.is_running()
+        self.solver.job.is_running()
     }
 
     pub fn solve_progress(&self) -> Option<usize> {
-        self.solve.progress().map(|p| p.0)
+        self.solver.job.progress().map(|p| p.0)
     }
 
     /// The window title: file name and an unsaved-changes mark.

@@ -6,19 +6,20 @@ use crate::undo::ParamChange;
 impl Workbench {
     /// Starts solving the design equations for the unknowns on a worker thread.
     pub fn start_solve(&mut self) {
-        if self.solve.is_running() {
+        if self.solver.job.is_running() {
             return;
         }
         self.doc.commit_preview();
         let unknowns = self.doc.unknowns().to_vec();
         if unknowns.is_empty() {
-            self.diagnosis = vec!["no unknowns: tick the parameters to solve for in the Parameters panel".into()];
-            self.diagnosis_revision = self.doc.revision();
+            self.solver.diagnosis =
+                vec!["no unknowns: tick the parameters to solve for in the Parameters panel".into()];
+            self.solver.revision = self.doc.revision();
             self.error("Nothing to solve: mark some parameters as unknown");
             return;
         }
         let design = self.doc.design().clone();
-        self.solve.start("solving", self.doc.revision(), 0, move |ctx| {
+        self.solver.job.start("solving", self.doc.revision(), 0, move |ctx| {
             let opts = SolveOptions { progress: Some(ctx.progress_counter()), ..SolveOptions::default() };
             design.solve(&unknowns, &opts).map_err(|e| e.to_string())
         });
@@ -27,23 +28,23 @@ impl Workbench {
 
     /// Takes a finished solve's result. A solve that fails leaves the design unchanged.
     pub fn poll_solve(&mut self) {
-        if self.solve.poll() {
+        if self.solver.job.poll() {
             self.solve_answered();
         }
     }
 
     /// Applies (or drops) the answer that just arrived.
     fn solve_answered(&mut self) {
-        let revision = self.solve.revision();
-        let Some(result) = self.solve.take_result() else { return };
+        let revision = self.solver.job.revision();
+        let Some(result) = self.solver.job.take_result() else { return };
         if revision != self.doc.revision() {
             self.info("The design changed while solving; the result was dropped (solve again)");
             return;
         }
         match result {
             Ok(r) => {
-                self.diagnosis = poise_core::balanced::diagnosis(&r);
-                self.solve_free =
+                self.solver.diagnosis = poise_core::balanced::diagnosis(&r);
+                self.solver.free =
                     if r.status == poise_core::SolveStatus::Underdetermined { r.free.clone() } else { Vec::new() };
                 if r.is_solved() {
                     let changes: Vec<ParamChange> = r
@@ -75,12 +76,12 @@ impl Workbench {
                 }
             }
             Err(e) => {
-                self.diagnosis = vec![e.clone()];
+                self.solver.diagnosis = vec![e.clone()];
                 self.about_design(format!("Solve failed, design unchanged: {e}"), true);
             }
         }
         // The diagnosis is about the design as it now is (after the solve's own edit).
-        self.diagnosis_revision = self.doc.revision();
+        self.solver.revision = self.doc.revision();
         self.refresh();
     }
 
@@ -92,7 +93,7 @@ impl Workbench {
 
     /// Waits for a running solve and takes its answer.
     pub(super) fn solve_wait(&mut self) {
-        if self.solve.wait() {
+        if self.solver.job.wait() {
             self.solve_answered();
         }
     }

@@ -336,7 +336,7 @@ impl BandsPanel<'_> {
         let springs = self.doc.design().linkage().springs().len();
         let mats = self.doc.materials();
         for (i, sb) in self.doc.spring_bands().iter().enumerate() {
-            let check = self.live.band_checks.iter().find(|c| c.spring == sb.spring);
+            let check = self.live.bands.checks.iter().find(|c| c.spring == sb.spring);
             ui.horizontal(|ui| {
                 ui.label(format!("spring {}: {} × {}", sb.spring, sb.bands, printable(&sb.material)));
                 if ui.small_button("remove").on_hover_text("Make it an ideal spring again (undoable)").clicked() {
@@ -363,7 +363,7 @@ impl BandsPanel<'_> {
                 }
             }
         }
-        if let Some(e) = &self.live.band_error {
+        if let Some(e) = &self.live.bands.error {
             ui.colored_label(BAD, e);
         }
         if springs == 0 || mats.is_empty() {

@@ -188,8 +188,8 @@ impl Export {
         }
         let project = cx.doc.to_project();
         // The drawing is of the pose shown (while animating, the pose the sweep started from).
-        let shown_deg = if cx.view.animate && !cx.view.anim_base_deg.is_empty() {
-            cx.view.anim_base_deg.clone()
+        let shown_deg = if cx.view.animation.on && !cx.view.animation.base_deg.is_empty() {
+            cx.view.animation.base_deg.clone()
         } else {
             cx.view.joint_deg.clone()
         };

@@ -28,6 +28,11 @@ pub struct LocusView {
     tracker: Option<Tracker>,
     /// The design when the current keep-balanced drag began.
     drag_start: Option<Design>,
+    /// The parameters re-solved as the selected point moves (keep balanced, its locus); by
+    /// default the project's unknowns, chosen in the Locus section.
+    pub followers: Vec<Param>,
+    /// The point `followers` were chosen for (a new point starts from the defaults).
+    followers_for: Option<LocusPoint>,
 }
 
 impl LocusView {
@@ -108,12 +113,12 @@ impl LocusView {
 
     /// Followers for a newly selected point: the document's unknowns (but the point's own).
     fn default_followers(&mut self, point: LocusPoint, cx: &mut Cx) {
-        if cx.view.followers_for == Some(point) {
+        if self.followers_for == Some(point) {
             return;
         }
         let own = point.params();
-        cx.view.followers = cx.doc.unknowns().iter().copied().filter(|p| !own.contains(p)).collect();
-        cx.view.followers_for = Some(point);
+        self.followers = cx.doc.unknowns().iter().copied().filter(|p| !own.contains(p)).collect();
+        self.followers_for = Some(point);
         self.tracker = None;
     }
 
@@ -123,11 +128,11 @@ impl LocusView {
         if point.params().contains(&p) || cx.doc.design().linkage().var(p).is_none() {
             return;
         }
-        match cx.view.followers.iter().position(|f| *f == p) {
+        match self.followers.iter().position(|f| *f == p) {
             Some(i) => {
-                cx.view.followers.remove(i);
+                self.followers.remove(i);
             }
-            None => cx.view.followers.push(p),
+            None => self.followers.push(p),
         }
         self.tracker = None;
     }
@@ -145,17 +150,17 @@ impl LocusView {
         if cx.view.dragging.is_some() || cx.doc.has_preview() {
             return;
         }
-        let key = (point, cx.view.followers.clone(), cx.doc.revision());
+        let key = (point, self.followers.clone(), cx.doc.revision());
         if self.key.as_ref() == Some(&key) {
             return;
         }
         self.key = Some(key);
-        if cx.view.followers.is_empty() {
+        if self.followers.is_empty() {
             self.run.clear();
             return;
         }
         let design = cx.doc.design().clone();
-        let followers = cx.view.followers.clone();
+        let followers = self.followers.clone();
         let params = design.linkage().params();
         let longest =
             params.iter().filter(|p| matches!(p, Param::L(_))).map(|p| design.get(*p).abs()).fold(0.0, f64::max);
@@ -171,7 +176,7 @@ impl LocusView {
     /// none, nothing moves and the status says why.
     fn drag_balanced(&mut self, point: LocusPoint, target_m: [f64; 2], cx: &mut Cx) {
         self.default_followers(point, cx);
-        if cx.view.followers.is_empty() {
+        if self.followers.is_empty() {
             cx.error(format!(
                 "Keep balanced: choose followers for {} in the inspector (click their parameters)",
                 point.name()
@@ -180,10 +185,10 @@ impl LocusView {
         }
         let linkage = cx.doc.design().linkage();
         let fresh = self.tracker.as_ref().is_some_and(|t| {
-            t.point() == point.params() && t.followers() == cx.view.followers && t.equations().linkage() == linkage
+            t.point() == point.params() && t.followers() == self.followers && t.equations().linkage() == linkage
         });
         if !fresh {
-            match Tracker::new(cx.doc.design(), point, &cx.view.followers) {
+            match Tracker::new(cx.doc.design(), point, &self.followers) {
                 Ok(t) => self.tracker = Some(t),
                 Err(e) => {
                     cx.error(format!("Keep balanced: {e}"));

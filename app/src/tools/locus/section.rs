@@ -17,7 +17,7 @@ impl LocusView {
         LocusSection {
             point,
             candidates: super::follower_candidates(show.doc, point),
-            followers: &show.view.followers,
+            followers: &self.followers,
             keep_balanced: show.view.keep_balanced,
             view: self,
             actions,

@@ -241,7 +241,7 @@ impl SteelView {
             return;
         }
         let law = doc.spring_coil(spring).and_then(|c| {
-            let check = live.steel.iter().find(|s| s.spring == spring)?;
+            let check = live.steel.checks.iter().find(|s| s.spring == spring)?;
             let (report, _, _) = check.placed.as_ref().ok()?;
             Some(law_plot(doc.design(), c, report))
         });

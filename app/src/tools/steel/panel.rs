@@ -247,7 +247,7 @@ impl SteelPanel<'_> {
                 "The pulley settings above differ from this spring's: find springs and use one to apply them",
             );
         }
-        if let Some(check) = self.live.steel.iter().find(|s| s.spring == j) {
+        if let Some(check) = self.live.steel.checks.iter().find(|s| s.spring == j) {
             match &check.placed {
                 Ok((r, layout, in_range)) => {
                     let ext = [r.path_range_m[0] - c.offset_m, r.path_range_m[1] - c.offset_m];
@@ -287,7 +287,7 @@ impl SteelPanel<'_> {
                 self.actions.push(Action::SetParam(poise_core::Param::K(j), rate));
             }
         }
-        match &self.live.steel_balance {
+        match &self.live.steel.balance {
             Some(Ok(b)) => {
                 ui.colored_label(
                     if b.balanced { GOOD } else { WARN },

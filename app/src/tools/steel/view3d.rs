@@ -48,9 +48,9 @@ impl Scene {
         for j in &g.joints {
             s.balls.push((p3(*j), 0.008, link));
         }
-        for shape in &live.steel_shapes {
+        for shape in &live.steel.shapes {
             let Some(coil) = doc.spring_coil(shape.spring) else { continue };
-            let in_range = live.steel.iter().find(|c| c.spring == shape.spring).is_some_and(|c| c.in_range());
+            let in_range = live.steel.checks.iter().find(|c| c.spring == shape.spring).is_some_and(|c| c.in_range());
             let color = if in_range { STEEL } else { OUT_OF_RANGE };
             if let Some((a, b)) = g.springs.get(shape.spring - 1) {
                 s.lines.push(Line {
@@ -178,7 +178,7 @@ impl Steel3dPanel<'_> {
         let vis = ui.visuals();
         painter.rect_filled(rect, 0.0, vis.extreme_bg_color);
         let ink = vis.text_color();
-        if self.live.steel_shapes.is_empty() {
+        if self.live.steel.shapes.is_empty() {
             let text = "no steel spring laid out at this pose";
             painter.text(rect.center(), Align2::CENTER_CENTER, text, FontId::proportional(11.0), ink);
             return;
@@ -200,7 +200,7 @@ impl Steel3dPanel<'_> {
         } else {
             scene.flat(&painter, &cam);
         }
-        for shape in &self.live.steel_shapes {
+        for shape in &self.live.steel.shapes {
             let (p, _) = cam.project(p3(shape.spring_end_m));
             let label = format!("steel {}", shape.spring);
             painter.text(p + egui::vec2(6.0, 0.0), Align2::LEFT_CENTER, label, FontId::proportional(11.0), ink);
