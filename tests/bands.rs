@@ -249,7 +249,6 @@ fn malformed_files_give_clear_errors() {
     assert!(TensileRecord::from_table(&t, &ColumnChoice::default(), L0).is_err());
     let t = import_reader(&b"(s),(mm)\n0,0\n1,1\n2,2\n3,3\n"[..], &opts).unwrap();
     assert!(TensileRecord::from_table(&t, &ColumnChoice::default(), L0).unwrap_err().to_string().contains("force"));
-    assert!(ColumnChoice::parse("a,b").is_err());
 }
 
 /// A reader of `len` bytes of pseudo-random garbage, made on the fly (no disk, no memory).

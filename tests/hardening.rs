@@ -201,7 +201,7 @@ fn the_issue_decimal_comma_export_and_its_columns_by_index() {
     let text = "Time;Extension;Force\ns;mm;N\n0,0200;0,1600;0,00160\n0,0400;0,3200;0,00330\n0,0600;0,4800;0,00510\n";
     let t = import_reader(text.as_bytes(), &ImportOptions::default()).unwrap();
     assert!(t.decimal_comma && t.delimiter == ';');
-    let rec = TensileRecord::from_table(&t, &ColumnChoice::parse("0,1,2").unwrap(), 0.08).unwrap();
+    let rec = TensileRecord::from_table(&t, &poise_app::cli::parse::column_choice("0,1,2").unwrap(), 0.08).unwrap();
     assert_eq!(rec.time_s, vec![0.02, 0.04, 0.06]);
     assert!((rec.length_m[1] - (0.08 + 0.32e-3)).abs() < 1e-15);
     assert_eq!(rec.force_n[2], 0.0051);

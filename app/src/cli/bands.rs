@@ -233,7 +233,7 @@ impl FitBandArgs {
             bail!("--tol must be between 0 and 1, got {}", self.tol);
         }
         let choice = match &self.columns {
-            Some(c) => ColumnChoice::parse(c)?,
+            Some(c) => super::parse::column_choice(c).map_err(anyhow::Error::msg)?,
             None => ColumnChoice::default(),
         };
         let table = self.table.import(&self.data)?;

@@ -425,3 +425,21 @@ pub fn say_units_assumed(assumed: &[poise_core::io::import::UnitAssumed]) {
         say!("unit assumed: \"{}\" in {} ({}); say otherwise with --units", u.column, u.unit, u.why);
     }
 }
+
+/// What a tool that takes every spring as ideal says of a project's steel springs: `None` when
+/// it has none.
+pub fn ideal_note(coils: &[poise_core::coil::fit::SpringCoil], tool: &str) -> Option<String> {
+    if coils.is_empty() {
+        return None;
+    }
+    let springs: Vec<String> = coils.iter().map(|c| c.spring.to_string()).collect();
+    let (what, takes) = if coils.len() == 1 {
+        (format!("spring {} is a steel spring", springs[0]), "it as the ideal zero-free-length spring")
+    } else {
+        (format!("springs {} are steel springs", springs.join(", ")), "them as the ideal zero-free-length springs")
+    };
+    Some(format!(
+        "{what} behind a wire and pulley; {tool} takes {takes} of the design's k (the energy check by \
+         the steel springs' own law checks them)"
+    ))
+}

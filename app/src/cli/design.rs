@@ -197,7 +197,7 @@ impl SolveArgs {
 
     pub fn run(&self) -> Result<i32> {
         let (m, p) = self.model.load_with_project()?;
-        if let Some(n) = poise_core::coil::fit::ideal_note(&p.spring_coils, "the solve") {
+        if let Some(n) = super::common::ideal_note(&p.spring_coils, "the solve") {
             warn!("poise: note: {n}");
         }
         let linkage = m.design.linkage();

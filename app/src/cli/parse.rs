@@ -5,9 +5,24 @@
 //! where the value is used.
 
 use poise_core::Param;
+use poise_core::bands::record::ColumnChoice;
 use poise_core::robust::optimise::{Constraint, Objective, Term};
 use poise_core::robust::payload::{Adjuster, MassRange};
 use poise_core::robust::tolerance::{Point, Spread, Tolerance};
+
+/// `--columns TIME,EXTENSION,FORCE`: the tensile record's three columns as names or 0-based
+/// indices.
+pub fn column_choice(spec: &str) -> Result<ColumnChoice, String> {
+    let parts: Vec<&str> = spec.split(',').map(str::trim).collect();
+    if parts.len() != 3 || parts.iter().any(|p| p.is_empty()) {
+        return Err(format!("--columns `{spec}`: expected time,extension,force (names or 0-based indices)"));
+    }
+    Ok(ColumnChoice {
+        time: Some(parts[0].to_string()),
+        extension: Some(parts[1].to_string()),
+        force: Some(parts[2].to_string()),
+    })
+}
 
 /// A finite number.
 fn number(s: &str, what: &str) -> Result<f64, String> {
@@ -166,6 +181,13 @@ mod tests {
     /// What the core's parsers asserted before they moved here.
     #[test]
     fn the_syntax_parses_into_types() {
+        let c = column_choice(" Zeit , 1,Kraft ").unwrap();
+        assert_eq!(
+            (c.time.as_deref(), c.extension.as_deref(), c.force.as_deref()),
+            (Some("Zeit"), Some("1"), Some("Kraft"))
+        );
+        assert!(column_choice("a,b").unwrap_err().contains("--columns"));
+        assert!(column_choice("a,,c").is_err());
         assert_eq!(bounds("ay1=0.05:0.15").unwrap(), (Param::Ay(1), [0.05, 0.15]));
         assert!(bounds("ay1=0.15:0.05").is_err());
         assert_eq!(term("stretch-margin").unwrap(), Term { objective: Objective::StretchMargin, weight: 1.0 });

@@ -16,7 +16,7 @@ use poise_core::Balanced;
 /// `ideal`: the analysis takes steel springs as ideal ones (said on stderr).
 fn scenario(model: &ModelArgs, follow: &Option<Vec<String>>, ideal: bool) -> Result<(Balanced, Scenario, String)> {
     let (b, source) = model.load_balanced()?;
-    if ideal && let Some(n) = poise_core::coil::fit::ideal_note(&b.project().spring_coils, "this analysis") {
+    if ideal && let Some(n) = super::common::ideal_note(&b.project().spring_coils, "this analysis") {
         warn!("poise: note: {n}");
     }
     let mut sc = Scenario::from_balanced(&b).with_context(|| format!("the scenario of {source}"))?;
@@ -312,16 +312,18 @@ impl Report for ToleranceOutput {
         if let Some(w) = &r.nominal_not_balanced {
             say!("  the design analysed is {w}: every figure is about a design off balance before any tolerance");
         }
+        use poise_core::units::Unit;
         for j in &r.joint_torque_nm {
-            say!("  J{} residual torque: P50 {:.4}  P95 {:.4}  max {:.4} N·m", j.joint, j.p50, j.p95, j.max);
+            let t = |v: f64| Unit::Torque.show(v);
+            say!("  J{} residual torque: P50 {}  P95 {}  max {}", j.joint, t(j.p50), t(j.p95), t(j.max));
         }
         let f = &r.point_force_error_n;
         say!(
-            "  vertical force error: P50 {:.4}  P95 {:.4}  max {:.4} N (nominal {:.4} N)",
-            f.p50,
-            f.p95,
-            f.max,
-            r.nominal_point_force_error_n
+            "  vertical force error: P50 {}  P95 {}  max {} (nominal {})",
+            Unit::Force.show(f.p50),
+            Unit::Force.show(f.p95),
+            Unit::Force.show(f.max),
+            Unit::Force.error(r.nominal_point_force_error_n)
         );
         if r.point_force_excluded_poses > 0 {
             say!(
@@ -349,11 +351,18 @@ impl Report for ToleranceOutput {
             );
         }
         let scatter = if r.worst_case.band_scatter_left_out {
-            format!("; the bands' scatter is not among them: with it the Monte Carlo's max is {:.4} N", f.max)
+            format!(
+                "; the bands' scatter is not among them: with it the Monte Carlo's max is {}",
+                Unit::Force.show(f.max)
+            )
         } else {
             String::new()
         };
-        say!("  worst case ({} corners{scatter}): {:.4} N", r.worst_case.corners, r.worst_case.point_force_error_n);
+        say!(
+            "  worst case ({} corners{scatter}): {}",
+            r.worst_case.corners,
+            Unit::Force.show(r.worst_case.point_force_error_n)
+        );
         say!("  sensitivity (share of the variance):");
         for s in &r.sensitivity {
             if s.share == 0.0 {
@@ -435,15 +444,17 @@ impl Report for PayloadOutput {
     const WHAT: &'static str = "payload";
     fn text(&self) {
         let r = &self.report;
+        use poise_core::units::Unit;
+        // An adjustment in its parameter's unit (a length in mm, a stiffness in N/m).
+        let unit = |n: &str| n.parse::<poise_core::Param>().map_or(Unit::Length, Unit::of_param);
         say!(
-            "Payload at link {} ({:.4}, {:.4}) m, adjusting {}",
+            "Payload at link {} {}, adjusting {}",
             r.point.link,
-            r.point.local_m[0],
-            r.point.local_m[1],
+            poise_core::units::point_mm(r.point.local_m[0], r.point.local_m[1]),
             r.adjust.join(", ")
         );
         for p in &r.points {
-            let adj: Vec<String> = p.adjustment.iter().map(|(n, v)| format!("{n} = {v:.5}")).collect();
+            let adj: Vec<String> = p.adjustment.iter().map(|(n, v)| format!("{n} = {}", unit(n).show(*v))).collect();
             let state = match (p.balanced, p.within_travel) {
                 (true, true) => "balanced",
                 (true, false) => "balanced, beyond its travel",
@@ -457,10 +468,14 @@ impl Report for PayloadOutput {
             );
         }
         for (n, t) in &r.travel {
-            say!("  travel of {n}: {} to {} ({})", t[0], t[1], r.travel_from.get(n).map_or("given", String::as_str));
+            say!(
+                "  travel of {n}: {} ({})",
+                unit(n).range(t[0], t[1]),
+                r.travel_from.get(n).map_or("given", String::as_str)
+            );
         }
         match r.covered_kg {
-            Some([a, b]) => say!("  covers {a} to {b} kg"),
+            Some([a, b]) => say!("  covers {}", Unit::Mass.range(a, b)),
             None => say!("  covers no payload"),
         }
     }
@@ -500,7 +515,7 @@ pub fn adjust_of(
 impl PayloadArgs {
     pub fn run(&self) -> Result<i32> {
         let (b, source) = self.model.load_balanced()?;
-        if let Some(n) = poise_core::coil::fit::ideal_note(&b.project().spring_coils, "this analysis") {
+        if let Some(n) = super::common::ideal_note(&b.project().spring_coils, "this analysis") {
             warn!("poise: note: {n}");
         }
         let project = b.project();

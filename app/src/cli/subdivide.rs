@@ -123,7 +123,7 @@ pub struct SubdivideOutput {
 
 /// A point in millimetres for the text output.
 fn mm3(p: [f64; 3]) -> String {
-    let n = |v: f64| poise_core::units::fixed(v * 1e3, 1);
+    let n = |v: f64| poise_core::units::Unit::Length.number(v);
     format!("({}, {}, {}) mm", n(p[0]), n(p[1]), n(p[2]))
 }
 
@@ -163,15 +163,14 @@ impl Report for SubdivideOutput {
                         };
                     }
                     say!(
-                        "  {:>2}  k = {:>9.3} N/m  {} {} → {} {}  length {:.1}–{:.1} mm{bands}",
+                        "  {:>2}  k = {:>12}  {} {} → {} {}  length {}{bands}",
                         i + 1,
-                        l.k_n_per_m,
+                        k.show(l.k_n_per_m),
                         l.p_body,
                         mm3(l.p_local_m),
                         l.q_body,
                         mm3(l.q_local_m),
-                        l.length_range_m[0] * 1e3,
-                        l.length_range_m[1] * 1e3
+                        poise_core::units::Unit::Length.range(l.length_range_m[0], l.length_range_m[1])
                     );
                 }
                 for p in self.parts.iter().flatten() {
@@ -187,9 +186,9 @@ impl Report for SubdivideOutput {
                 );
                 for c in &ws.clearance {
                     say!(
-                        "  clearance to the {}: {:.1} mm (spring {}){}",
+                        "  clearance to the {}: {} (physical spring {}){}",
                         c.limb,
-                        c.min_clearance_m * 1e3,
+                        poise_core::units::Unit::Length.show(c.min_clearance_m),
                         c.leaf + 1,
                         if c.poses_cutting > 0 {
                             format!(", cuts it in {} poses", c.poses_cutting)

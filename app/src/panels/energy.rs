@@ -14,6 +14,11 @@ pub struct EnergyPanel<'a> {
     pub actions: &'a mut Vec<Action>,
 }
 
+/// The energy curves' colours, in the plot and in its key.
+const SPRING_J: egui::Color32 = egui::Color32::from_rgb(214, 39, 40);
+const GRAVITY_J: egui::Color32 = egui::Color32::from_rgb(31, 119, 180);
+const TOTAL_J: egui::Color32 = egui::Color32::from_rgb(44, 160, 44);
+
 fn series(x: &[f64], y: &[f64]) -> PlotPoints<'static> {
     PlotPoints::from(x.iter().zip(y).map(|(a, b)| [a.to_degrees(), *b]).collect::<Vec<[f64; 2]>>())
 }
@@ -49,20 +54,22 @@ impl EnergyPanel<'_> {
         // A balanced design's residual torque is rounding noise: show it against the size of the
         // energies (J per radian) so that a flat line looks flat.
         let torque_floor = self.live.summary.as_ref().map_or(1.0, |s| (0.05 * s.energy.energy_scale).max(1e-3));
-        // Room above the curves for the legend's three lines, whatever the plot's height.
-        let top = super::legend_room(s.spring_j.iter().chain(&s.gravity_j).chain(&s.total_j).copied(), 3, h * 0.62);
+        // The key above the plot, not over the curves (a short plot has no room for it).
+        ui.horizontal_wrapped(|ui| {
+            for (name, colour) in [("spring", SPRING_J), ("gravity", GRAVITY_J), ("total", TOTAL_J)] {
+                ui.colored_label(colour, egui::RichText::new(format!("— {name}")).small());
+            }
+        });
         crate::panels::plot("energy_plot")
-            .height(h * 0.62)
-            .include_y(top.unwrap_or(0.0))
-            .legend(Legend::default().text_style(egui::TextStyle::Small).background_alpha(0.6))
+            .height(h * 0.62 - 16.0)
             .x_axis_label(format!("J{} angle (°)", self.live.sweep_joint))
             .y_axis_label("energy (J)")
             .y_axis_min_width(48.0)
             .allow_scroll(false)
             .show(ui, |p| {
-                p.line(Line::new("spring", series(&s.angle_rad, &s.spring_j)).width(1.5));
-                p.line(Line::new("gravity", series(&s.angle_rad, &s.gravity_j)).width(1.5));
-                p.line(Line::new("total", series(&s.angle_rad, &s.total_j)).width(2.5));
+                p.line(Line::new("spring", series(&s.angle_rad, &s.spring_j)).width(1.5).color(SPRING_J));
+                p.line(Line::new("gravity", series(&s.angle_rad, &s.gravity_j)).width(1.5).color(GRAVITY_J));
+                p.line(Line::new("total", series(&s.angle_rad, &s.total_j)).width(2.5).color(TOTAL_J));
                 p.vline(VLine::new("", current).style(LineStyle::dashed_loose()));
             });
         crate::panels::plot("torque_plot")

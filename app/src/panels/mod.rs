@@ -199,17 +199,17 @@ pub fn range_row(ui: &mut egui::Ui, id: &str, candidates: &[Param], row: &mut Ra
 /// its progress in `unit`s with a Cancel button (`cancel`).
 pub fn run_row(
     ui: &mut egui::Ui,
-    (label, tip, ready): (&str, &str, bool),
+    (label, tip, not_ready): (&str, &str, Option<&str>),
     busy: Option<(usize, usize, f64)>,
     unit: &str,
     (run, cancel): (Action, Action),
     actions: &mut Vec<Action>,
 ) {
     ui.horizontal(|ui| {
-        let why_not =
-            if busy.is_some() { "running" } else { "not ready: fill in the form above (a variable, an objective)" };
+        // Why it cannot run: running already, or what the form still lacks (the tool's words).
+        let why_not = if busy.is_some() { "running" } else { not_ready.unwrap_or("") };
         if ui
-            .add_enabled(ready && busy.is_none(), egui::Button::new(label))
+            .add_enabled(not_ready.is_none() && busy.is_none(), egui::Button::new(label))
             .on_hover_text(tip)
             .on_disabled_hover_text(format!("{tip} — {why_not}"))
             .clicked()

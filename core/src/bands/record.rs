@@ -68,23 +68,6 @@ pub struct ColumnChoice {
     pub force: Option<String>,
 }
 
-impl ColumnChoice {
-    /// `time,extension,force` as names or indices.
-    pub fn parse(spec: &str) -> Result<ColumnChoice> {
-        let parts: Vec<&str> = spec.split(',').map(str::trim).collect();
-        if parts.len() != 3 || parts.iter().any(|p| p.is_empty()) {
-            return Err(CoreError::Import(format!(
-                "columns `{spec}`: expected time,extension,force (names or indices)"
-            )));
-        }
-        Ok(ColumnChoice {
-            time: Some(parts[0].to_string()),
-            extension: Some(parts[1].to_string()),
-            force: Some(parts[2].to_string()),
-        })
-    }
-}
-
 /// The largest stretch any elastomer survives: the most extensible common rubbers break at
 /// about 1000 % elongation (Smooth-On, Dragon Skin 10 technical bulletin: 1000 %; Ecoflex 00-30:
 /// 900 %; natural rubber gum about 700 %), a stretch λ of 11. A record beyond it is a wrong unit

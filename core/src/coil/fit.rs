@@ -572,24 +572,6 @@ pub fn rate_mismatches(design: &Design, coils: &[SpringCoil]) -> Vec<(usize, f64
         .collect()
 }
 
-/// What a tool that takes every spring as ideal says of a project's steel springs: `None` when
-/// it has none.
-pub fn ideal_note(coils: &[SpringCoil], tool: &str) -> Option<String> {
-    if coils.is_empty() {
-        return None;
-    }
-    let springs: Vec<String> = coils.iter().map(|c| c.spring.to_string()).collect();
-    let (what, takes) = if coils.len() == 1 {
-        (format!("spring {} is a steel spring", springs[0]), "it as the ideal zero-free-length spring")
-    } else {
-        (format!("springs {} are steel springs", springs.join(", ")), "them as the ideal zero-free-length springs")
-    };
-    Some(format!(
-        "{what} behind a wire and pulley; {tool} takes {takes} of the design's k (the energy check by \
-         the steel springs' own law checks them)"
-    ))
-}
-
 /// The balance of `design` with some springs realised as steel springs behind wires
 /// (`coils`), the rest ideal: the energy check with the coil law over `poses`.
 #[derive(Debug, Clone, PartialEq, Serialize)]

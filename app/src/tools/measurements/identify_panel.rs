@@ -69,11 +69,14 @@ impl IdentifyPanel<'_> {
                     .on_hover_text("Its height = nominal + a·(90° − φ3), a identified");
             }
         });
-        let ready = (
-            "Identify",
-            "Least squares over every set at once",
-            self.ready && !v.targets(self.banded, self.steel).is_empty(),
-        );
+        let why = if !self.ready {
+            Some("not ready: import rig readings first")
+        } else if v.targets(self.banded, self.steel).is_empty() {
+            Some("not ready: tick a parameter to identify")
+        } else {
+            None
+        };
+        let ready = ("Identify", "Least squares over every set at once", why);
         crate::panels::run_row(
             ui,
             ready,

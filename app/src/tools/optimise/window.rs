@@ -210,8 +210,9 @@ impl OptimiseWindow<'_> {
         if form_state(v) != before && matches!(v.run.result(), Some(Err(_))) {
             v.run.take_result();
         }
-        let ready =
-            ("Optimise", "Search on a worker thread", !v.vars.is_empty() && v.objectives.iter().any(|(on, _)| *on));
+        let form = !v.vars.is_empty() && v.objectives.iter().any(|(on, _)| *on);
+        let why = "not ready: fill in the form above (a variable, an objective)";
+        let ready = ("Optimise", "Search on a worker thread", (!form).then_some(why));
         let actions = (OptimiseAction::Run.into(), OptimiseAction::Cancel.into());
         crate::panels::run_row(ui, ready, self.busy, "candidates", actions, self.actions);
     }

@@ -96,7 +96,7 @@ impl PayloadPanel<'_> {
                 ui.end_row();
             }
         });
-        let ready = ("Compute", "Re-balance each payload (on a worker thread)", true);
+        let ready = ("Compute", "Re-balance each payload (on a worker thread)", None);
         let actions = (PayloadAction::Run.into(), PayloadAction::Cancel.into());
         crate::panels::run_row(ui, ready, self.busy, "payloads", actions, self.actions);
         let Some(r) = crate::panels::outcome(ui, v.run.result()) else { return };

@@ -110,8 +110,9 @@ impl SubdivisionPanel<'_> {
         egui::CollapsingHeader::new("Limb (capsules)").default_open(false).show(ui, |ui| self.limbs_form(ui));
         egui::CollapsingHeader::new("Workspace").default_open(false).show(ui, |ui| self.workspace_form(ui));
         ui.separator();
-        // The report scrolls: a small window keeps its last lines (the rigid parts) reachable.
-        egui::ScrollArea::vertical().id_salt("sub_report").show(ui, |ui| self.report(ui, j));
+        // The report scrolls with the whole panel (the tool's ScrollArea), not in a strip of its
+        // own: a small window reaches its last lines (the rigid parts) by scrolling the panel.
+        self.report(ui, j);
     }
 
     fn outline(&mut self, ui: &mut egui::Ui, j: usize, spec: Option<&SubdivisionSpec>) {

@@ -35,7 +35,11 @@ impl SectionPanel<'_> {
             // The slider gives way in a narrow view, so that its value stays in sight (the row
             // wraps before it widens the column).
             ui.spacing_mut().slider_width = (ui.available_width() - 60.0).clamp(30.0, 100.0);
-            ui.add(egui::Slider::new(self.fraction, 0.0..=1.0).fixed_decimals(2))
+            // In percent, as the caption says it.
+            let slider = egui::Slider::new(self.fraction, 0.0..=1.0)
+                .custom_formatter(|v, _| Unit::Percent.show(v))
+                .custom_parser(|t| t.trim().trim_end_matches('%').trim().parse::<f64>().ok().map(|v| v / 100.0));
+            ui.add(slider)
                 .labelled_by(l.id)
                 .on_hover_text("Where along the working line the plane is taken: 0 at P, 1 at Q");
         });
@@ -50,29 +54,44 @@ impl SectionPanel<'_> {
             painter.text(rect.center(), Align2::CENTER_CENTER, "no subdivided spring", small, ink);
             return;
         };
-        // Scale: everything in view with a margin.
+        // The caption at the foot and the scale bar above it first: the drawing takes the room
+        // left above them, so no dot, label or axis runs into the caption.
+        let note = format!(
+            "at {} of PQ: {} springs cross, Σk = {}\nvirtual k = {} (dashed); dot area proportional to k",
+            Unit::Percent.show(sec.fraction),
+            sec.dots.len(),
+            Unit::Stiffness.show(sec.crossing_k),
+            Unit::Stiffness.show(sec.virtual_k)
+        );
+        let caption = painter.layout(note, small.clone(), ink, (rect.width() - 12.0).max(40.0));
+        let caption_top = rect.bottom() - 6.0 - caption.size().y;
+        painter.galley(egui::pos2(rect.left() + 6.0, caption_top), caption, ink);
+        let bar_y = caption_top - 8.0;
+        let mut area = rect;
+        area.max.y = (bar_y - 18.0).max(rect.top() + 20.0);
+        // Scale: everything in view with a margin (room for a dot's label beside it).
         let extent = sec
             .dots
             .iter()
             .map(|d| d.u_m.abs().max(d.v_m.abs()))
             .chain(sec.limbs.iter().map(|l| l.u_m.abs().max(l.v_m.abs()) + l.major_m))
             .fold(0.02f64, f64::max);
-        let half = 0.5 * rect.width().min(rect.height()) - 24.0;
+        let half = 0.5 * area.width().min(area.height()) - 28.0;
         let px_per_m = (half.max(10.0) as f64) / extent;
-        let c = rect.center();
+        let c = area.center();
         let at = |u: f64, v: f64| c + Vec2::new((u * px_per_m) as f32, -(v * px_per_m) as f32);
         let faint = ink.gamma_multiply(0.3);
-        painter.line_segment([Pos2::new(rect.left(), c.y), Pos2::new(rect.right(), c.y)], Stroke::new(1.0, faint));
-        painter.line_segment([Pos2::new(c.x, rect.top()), Pos2::new(c.x, rect.bottom())], Stroke::new(1.0, faint));
+        painter.line_segment([Pos2::new(area.left(), c.y), Pos2::new(area.right(), c.y)], Stroke::new(1.0, faint));
+        painter.line_segment([Pos2::new(c.x, area.top()), Pos2::new(c.x, area.bottom())], Stroke::new(1.0, faint));
         painter.text(
-            Pos2::new(rect.right() - 6.0, c.y - 4.0),
+            Pos2::new(area.right() - 6.0, c.y - 4.0),
             Align2::RIGHT_BOTTOM,
             "in the plane",
             small.clone(),
             faint,
         );
         painter.text(
-            Pos2::new(c.x + 4.0, rect.top() + 4.0),
+            Pos2::new(c.x + 4.0, area.top() + 4.0),
             Align2::LEFT_TOP,
             "out of the plane",
             small.clone(),
@@ -128,20 +147,9 @@ impl SectionPanel<'_> {
                 ink,
             );
         }
-        let note = format!(
-            "at {} of PQ: {} springs cross, Σk = {}\nvirtual k = {} (dashed); dot area proportional to k",
-            Unit::Percent.show(sec.fraction),
-            sec.dots.len(),
-            Unit::Stiffness.show(sec.crossing_k),
-            Unit::Stiffness.show(sec.virtual_k)
-        );
-        // The caption wraps to the panel's width; the scale bar sits above it, never across it.
-        let caption = painter.layout(note, small.clone(), ink, (rect.width() - 12.0).max(40.0));
-        let caption_top = rect.bottom() - 6.0 - caption.size().y;
-        painter.galley(egui::pos2(rect.left() + 6.0, caption_top), caption, ink);
         let bar_m = nice_step(60.0 / px_per_m);
         let px = (bar_m * px_per_m) as f32;
-        let b0 = egui::pos2(rect.right() - 16.0 - px, caption_top - 8.0);
+        let b0 = egui::pos2(rect.right() - 16.0 - px, bar_y);
         painter.line_segment([b0, b0 + Vec2::new(px, 0.0)], Stroke::new(2.0, ink));
         painter.text(
             b0 + Vec2::new(px / 2.0, -3.0),

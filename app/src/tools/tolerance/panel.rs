@@ -136,7 +136,9 @@ impl TolerancePanel<'_> {
                 }
             });
         }
-        let ready = ("Run", "Monte Carlo on a worker thread", !v.rows.is_empty() || !v.steel_rows.is_empty());
+        let none = v.rows.is_empty() && v.steel_rows.is_empty();
+        let ready =
+            ("Run", "Monte Carlo on a worker thread", none.then_some("not ready: add a tolerance (+ tolerance)"));
         let actions = (ToleranceAction::Run.into(), ToleranceAction::Cancel.into());
         crate::panels::run_row(ui, ready, self.busy, "samples", actions, self.actions);
         let Some(r) = crate::panels::outcome(ui, v.run.result()) else { return };
