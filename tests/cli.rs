@@ -306,6 +306,13 @@ fn fit_band_json_contract_on_the_real_export() {
     ]));
     assert_eq!(hold["relaxation"][0]["quantity"], "force");
     assert!(!hold["relaxation"][0]["time_constants_s"].as_array().unwrap().is_empty());
+    // The text says the held force in newtons, its amplitudes too (the JSON's y∞ at 0.01 N).
+    let text = poise(&["fit-band", &shared("relaxation_stretch2.0.csv"), "--length0", "0.08", "--area", "1e-6"]);
+    let out = String::from_utf8_lossy(&text.stdout);
+    let line = out.lines().find(|l| l.starts_with("force hold")).unwrap_or_else(|| panic!("{out}"));
+    let y_inf = hold["relaxation"][0]["y_inf"].as_f64().unwrap();
+    assert!(line.contains(&format!("y∞ = {:.2} N,", y_inf)), "{line}");
+    assert!(line.trim_end().ends_with("] N"), "{line}");
 }
 
 #[test]

@@ -205,14 +205,18 @@ impl Report for FitBandOutput {
         }
         let list = |v: &[f64]| v.iter().map(|x| poise_core::units::plain(*x, 4)).collect::<Vec<_>>().join(", ");
         for p in self.relaxation.iter().flatten() {
+            // Stress relaxation holds a force, creep a length: y∞ and the amplitudes are in it.
+            let unit = if p.quantity == "force" { Unit::Force } else { Unit::Length };
+            let amplitudes: Vec<String> = p.amplitudes.iter().map(|a| unit.number(*a)).collect();
             say!(
-                "{} hold at t = {} for {}: y∞ = {:.4}, τ = [{}] s, amplitudes [{}]",
+                "{} hold at t = {} for {}: y∞ = {}, τ = [{}] s, amplitudes [{}] {}",
                 p.quantity,
                 Unit::Time.show(p.start_time_s),
                 Unit::Time.show(p.duration_s),
-                p.y_inf,
+                unit.show(p.y_inf),
                 list(&p.time_constants_s),
-                list(&p.amplitudes)
+                amplitudes.join(", "),
+                unit.symbol()
             );
         }
     }
