@@ -172,7 +172,10 @@ pub fn characterise(
     let seg = match opts.cycle {
         CycleChoice::Steady => *loads[loads.len() - 1],
         CycleChoice::Cycle(n) => **loads.get(n.wrapping_sub(1)).ok_or_else(|| {
-            CoreError::Fit(format!("cycle {n} does not exist (the record has {} cycles)", loads.len()))
+            CoreError::Fit(format!(
+                "cycle {n} does not exist (the record has {})",
+                crate::units::count(loads.len(), "cycle", "cycles")
+            ))
         })?,
     };
     let (fl, ff, len) = branch_points(rec, &lambda, seg, opts.min_stretch, geometry.length0_m)?;
