@@ -445,8 +445,7 @@ impl Report for PayloadOutput {
     fn text(&self) {
         let r = &self.report;
         use poise_core::units::Unit;
-        // An adjustment in its parameter's unit (a length in mm, a stiffness in N/m).
-        let unit = |n: &str| n.parse::<poise_core::Param>().map_or(Unit::Length, Unit::of_param);
+        let unit = payload::adjustment_unit;
         say!(
             "Payload at link {} {}, adjusting {}",
             r.point.link,

@@ -117,6 +117,12 @@ impl MassRange {
     }
 }
 
+/// The unit an adjustment of a [`PayloadReport`] (by its name in `adjust`) is shown in: a
+/// linkage parameter's own (N/m for a k, kg for a mass), a length for the arm support's d, b, c.
+pub fn adjustment_unit(name: &str) -> crate::units::Unit {
+    name.parse::<Param>().map_or(crate::units::Unit::Length, crate::units::Unit::of_param)
+}
+
 /// One adjusted parameter: the arm support's own (d, b, c) or one of the linkage's.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Adjuster {

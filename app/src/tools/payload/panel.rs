@@ -17,12 +17,11 @@ fn is_length(name: &str) -> bool {
     }
 }
 
-fn unit_of(name: &str) -> Unit {
-    match name.parse::<poise_core::Param>() {
-        Ok(p) => Unit::of_param(p),
-        Err(_) => Unit::Length,
-    }
-}
+use poise_core::robust::payload::adjustment_unit as unit_of;
+
+/// An adjustment's plot: its name, its line and its points beyond travel (payload kg, value in
+/// its unit).
+type Series<'a> = (&'a String, Vec<[f64; 2]>, Vec<[f64; 2]>);
 
 impl PayloadView {
     /// The panel, given what it shows.
@@ -164,25 +163,29 @@ fn report_ui(ui: &mut egui::Ui, r: &poise_core::robust::payload::PayloadReport, 
     // The legend in the upper left, which the rising curves leave free, with headroom above
     // the highest point so it never covers a curve's end.
     let height = (ui.available_height() - 8.0).clamp(150.0, 260.0);
-    // A line per adjustment, and its points beyond travel where there are any.
-    let entries = r.adjust.len()
-        + r.adjust
-            .iter()
-            .filter(|n| {
-                let t = r.travel.get(*n).copied();
-                r.points
-                    .iter()
-                    .filter_map(|p| p.adjustment.get(*n))
-                    .any(|x| t.is_some_and(|t| !poise_core::arm::patient::within_travel(*x, t)))
-            })
-            .count();
-    let top = crate::panels::legend_room(
-        r.points
-            .iter()
-            .flat_map(|p| r.adjust.iter().filter_map(|n| p.adjustment.get(n).map(|x| x * unit_of(n).factor()))),
-        entries,
-        height,
-    );
+    // Each adjustment's line and its points beyond its own travel (not another's), in its unit;
+    // the legend lists a line per adjustment and a set of points where there are any.
+    let series: Vec<Series> = r
+        .adjust
+        .iter()
+        .map(|n| {
+            let f = unit_of(n).factor();
+            let travel = r.travel.get(n).copied();
+            let at = |p: &poise_core::robust::payload::PayloadPoint| p.adjustment.get(n).map(|x| (p.mass_kg, *x));
+            let pts = r.points.iter().filter_map(at).map(|(m, x)| [m, x * f]).collect();
+            let beyond = r
+                .points
+                .iter()
+                .filter_map(at)
+                .filter(|(_, x)| travel.is_some_and(|t| !poise_core::arm::patient::within_travel(*x, t)))
+                .map(|(m, x)| [m, x * f])
+                .collect();
+            (n, pts, beyond)
+        })
+        .collect();
+    let entries = series.len() + series.iter().filter(|(_, _, beyond)| !beyond.is_empty()).count();
+    let top =
+        crate::panels::legend_room(series.iter().flat_map(|(_, pts, _)| pts.iter().map(|q| q[1])), entries, height);
     crate::panels::plot("payload_plot")
         .height(height)
         .include_y(top.unwrap_or(0.0))
@@ -196,19 +199,8 @@ fn report_ui(ui: &mut egui::Ui, r: &poise_core::robust::payload::PayloadReport, 
         .y_axis_label(format!("adjustment ({})", r.adjust.first().map_or("", |n| unit_of(n).symbol())))
         .allow_scroll(false)
         .show(ui, |plot| {
-            for n in &r.adjust {
-                let (f, unit) = (unit_of(n).factor(), unit_of(n).symbol());
-                let pts: Vec<[f64; 2]> =
-                    r.points.iter().filter_map(|p| p.adjustment.get(n).map(|x| [p.mass_kg, x * f])).collect();
-                // Beyond this adjustment's own travel (not another's).
-                let travel = r.travel.get(n).copied();
-                let beyond: Vec<[f64; 2]> = r
-                    .points
-                    .iter()
-                    .filter_map(|p| p.adjustment.get(n).map(|x| (p.mass_kg, *x)))
-                    .filter(|(_, x)| travel.is_some_and(|t| !poise_core::arm::patient::within_travel(*x, t)))
-                    .map(|(m, x)| [m, x * f])
-                    .collect();
+            for (n, pts, beyond) in series {
+                let unit = unit_of(n).symbol();
                 let colour = if Some(n) == r.adjust.first() {
                     egui::Color32::from_rgb(31, 119, 180)
                 } else {
