@@ -371,7 +371,7 @@ fn payload_travel_comes_from_the_design_and_nothing_covered_exits_1() {
     assert_eq!(last["mass_kg"], 2.0);
     assert_eq!(last["within_travel"], false);
     assert!((last["adjustment"]["b"].as_f64().unwrap() - 0.39147).abs() < 1e-4);
-    assert!(last["note"].as_str().unwrap().contains("b = 0.39147 beyond its travel"), "{last}");
+    assert!(last["note"].as_str().unwrap().contains("b = 391.47 mm beyond its travel 0.00–381.00 mm"), "{last}");
     assert_eq!(v["covered_kg"], serde_json::json!([0.0, 1.5]));
     // Nothing covered: exit 1, the verdict in the JSON.
     let out = poise(&["payload", "--example", "arm-support", "--mass", "2:3:0.5", "--json"]);

@@ -332,12 +332,8 @@ pub fn payload(
                         && !(*v >= r[0] && *v <= r[1])
                     {
                         let rule = travel_from.get(n).map_or(String::new(), |t| format!(" ({t})"));
-                        why.push(format!(
-                            "{n} = {} beyond its travel {} to {}{rule}",
-                            crate::limits::show_rounded(*v, 5),
-                            crate::limits::show_rounded(r[0], 5),
-                            crate::limits::show_rounded(r[1], 5)
-                        ));
+                        let unit = adjustment_unit(n);
+                        why.push(format!("{n} = {} beyond its travel {}{rule}", unit.show(*v), unit.range(r[0], r[1])));
                     }
                     if n.starts_with('k') && n[1..].parse::<usize>().is_ok() && *v <= 0.0 {
                         why.push(format!("{n} = {} N/m: a spring needs k > 0", crate::limits::show_rounded(*v, 5)));
